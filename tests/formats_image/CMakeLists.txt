@@ -1,0 +1,1 @@
+isoplane_add_test(test_image_io SOURCES image_io_test.cpp LIBS isoplane_image PNG::PNG)
