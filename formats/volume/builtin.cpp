@@ -1,0 +1,162 @@
+// Built-in volumes: the paper's Figure 5 sphere (section 5.1) and Marschner-Lobb (Vis 1994).
+#include "formats/volume/builtin.h"
+
+#include "formats/volume/sample_io.h"
+#include "runtime/isoplane.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace isoplane {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRampSlope = 255.0 / 8.0;  // value change per voxel of distance
+
+// The one expression every sphere sample goes through, so the fast fill and sphereField agree.
+inline double sphereValue(double distance, double radius) {
+    return 127.5 - (distance - radius) * kRampSlope;
+}
+
+inline uint8_t sphereSample(double distance, double radius) {
+    const double v = std::round(sphereValue(distance, radius));
+    return uint8_t(std::min(255.0, std::max(0.0, v)));
+}
+
+void checkSize(size_t n, const char* what) {
+    if (n < 2 || n > 4096)
+        throw Error(std::string("builtin:") + what + ": size " + std::to_string(n) +
+                    " is outside 2..4096.");
+}
+
+}  // namespace
+
+double sphereRadius(size_t n) { return 0.47 * double(n); }
+
+double sphereField(const std::array<double, 3>& p, size_t n) {
+    const double c = (double(n) - 1) / 2;
+    const double d = std::sqrt((p[0] - c) * (p[0] - c) + (p[1] - c) * (p[1] - c) + (p[2] - c) * (p[2] - c));
+    return sphereValue(d, sphereRadius(n));
+}
+
+std::array<double, 3> sphereGradient(const std::array<double, 3>& p, size_t n) {
+    const double c = (double(n) - 1) / 2;
+    const double q[3] = {p[0] - c, p[1] - c, p[2] - c};
+    const double d = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    if (d == 0) return {0, 0, 0};
+    return {-kRampSlope * q[0] / d, -kRampSlope * q[1] / d, -kRampSlope * q[2] / d};
+}
+
+Volume makeSphereVolume(size_t n) {
+    checkSize(n, "sphere");
+    Volume v;
+    v.dims = {n, n, n};
+    v.type = ScalarType::UInt8;
+    v.source = "builtin:sphere:" + std::to_string(n);
+    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(n) * n * n, v.source);
+    uint8_t* out = buffer.get();
+    const double c = (double(n) - 1) / 2, radius = sphereRadius(n);
+    // Samples rounding to 255 need distance <= R - 127/kRampSlope (3.98); to 0, >= R + 3.98.
+    // Margins of 4.5 voxels leave the formula to decide everything near the ramp.
+    const double inner = std::max(0.0, radius - 4.5), outer = radius + 4.5;
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y) {
+            uint8_t* row = out + n * (y + n * z);
+            const double dyz2 = (double(y) - c) * (double(y) - c) + (double(z) - c) * (double(z) - c);
+            // [o0, o1) holds every x nearer than `outer`, [i0, i1) only x nearer than `inner`;
+            // each bound has a voxel of slack against rounding in the square roots.
+            const auto index = [n](double x) {
+                return size_t(std::min(double(n), std::max(0.0, x)));
+            };
+            size_t o0 = 0, o1 = 0, i0 = 0, i1 = 0;
+            if (dyz2 < outer * outer) {
+                const double h = std::sqrt(outer * outer - dyz2);
+                o0 = index(std::ceil(c - h) - 1);
+                o1 = index(std::floor(c + h) + 2);
+            }
+            if (dyz2 < inner * inner) {
+                const double h = std::sqrt(inner * inner - dyz2);
+                i0 = index(std::ceil(c - h) + 1);
+                i1 = index(std::floor(c + h));
+            }
+            if (i1 <= i0) i0 = i1 = o1;
+            std::memset(row, 0, o0);
+            std::memset(row + o1, 0, n - o1);
+            std::memset(row + i0, 255, i1 - i0);
+            for (size_t x = o0; x < o1; ++x) {
+                if (x == i0) x = i1;
+                if (x >= o1) break;
+                const double dx = double(x) - c;
+                row[x] = sphereSample(std::sqrt(dx * dx + dyz2), radius);
+            }
+        }
+    v.data = out;
+    v.owner = buffer;
+    return v;
+}
+
+double marschnerLobb(double x, double y, double z) {
+    const double r = std::sqrt(x * x + y * y);
+    const double rho = std::cos(2 * kPi * kMarschnerLobbFM * std::cos(kPi * r / 2));
+    return (1 - std::sin(kPi * z / 2) + kMarschnerLobbAlpha * (1 + rho)) /
+           (2 * (1 + kMarschnerLobbAlpha));
+}
+
+std::array<double, 3> marschnerLobbGradient(double x, double y, double z) {
+    const double k = 1 / (2 * (1 + kMarschnerLobbAlpha));
+    const double r = std::sqrt(x * x + y * y);
+    // d rho / d r = 2 pi f_M (pi/2) sin(pi r / 2) sin(2 pi f_M cos(pi r / 2)); it is O(r) at 0,
+    // so (d rho/d r) x / r stays finite and the r = 0 limit is 0.
+    double gx = 0, gy = 0;
+    if (r > 0) {
+        const double drho = 2 * kPi * kMarschnerLobbFM * (kPi / 2) * std::sin(kPi * r / 2) *
+                            std::sin(2 * kPi * kMarschnerLobbFM * std::cos(kPi * r / 2));
+        gx = k * kMarschnerLobbAlpha * drho * x / r;
+        gy = k * kMarschnerLobbAlpha * drho * y / r;
+    }
+    const double gz = -k * (kPi / 2) * std::cos(kPi * z / 2);
+    return {gx, gy, gz};
+}
+
+Volume makeMarschnerLobbVolume(size_t n) {
+    checkSize(n, "marschner-lobb");
+    Volume v;
+    v.dims = {n, n, n};
+    v.type = ScalarType::Float32;
+    v.source = "builtin:marschner-lobb:" + std::to_string(n);
+    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(n) * n * n * 4, v.source);
+    float* out = reinterpret_cast<float*>(buffer.get());
+    const double step = 2.0 / double(n - 1);
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < n; ++x)
+                out[x + n * (y + n * z)] =
+                    float(marschnerLobb(-1 + step * double(x), -1 + step * double(y), -1 + step * double(z)));
+    v.data = out;
+    v.owner = buffer;
+    return v;
+}
+
+Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& options) {
+    const std::string prefix = "builtin:";
+    if (spec.compare(0, prefix.size(), prefix) != 0) return loadVolume(spec, options);
+    std::string name = spec.substr(prefix.size());
+    size_t n = 0;
+    const size_t colon = name.find(':');
+    if (colon != std::string::npos) {
+        const std::string digits = name.substr(colon + 1);
+        name = name.substr(0, colon);
+        if (digits.empty() || digits.size() > 5 ||
+            digits.find_first_not_of("0123456789") != std::string::npos)
+            throw Error(spec + ": the size '" + digits + "' is not a whole number.");
+        n = size_t(std::stoul(digits));
+    }
+    if (name == "sphere") return makeSphereVolume(n ? n : 256);
+    if (name == "marschner-lobb") return makeMarschnerLobbVolume(n ? n : 64);
+    throw Error(spec + ": unknown built-in volume '" + name +
+                "' (built-ins: sphere[:N], marschner-lobb[:N]).");
+}
+
+}  // namespace isoplane

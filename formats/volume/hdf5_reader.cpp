@@ -1,0 +1,170 @@
+// HDF5 datasets through the HDF5 C library (1.10 API).
+#include "formats/volume/readers.h"
+#include "formats/volume/sample_io.h"
+
+#include <hdf5.h>
+
+#include <cctype>
+#include <cmath>
+#include <mutex>
+
+namespace isoplane {
+
+using volume_detail::fail;
+
+bool splitHdf5Spec(const std::string& spec, std::string* file, std::string* dataset) {
+    std::string lower = spec;
+    for (char& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+    for (const char* ext : {".h5:", ".hdf5:", ".he5:"}) {
+        const size_t at = lower.rfind(ext);
+        if (at == std::string::npos) continue;
+        const size_t colon = at + std::string(ext).size() - 1;
+        *file = spec.substr(0, colon);
+        *dataset = spec.substr(colon + 1);
+        return true;
+    }
+    return false;
+}
+
+namespace {
+
+// Closes an HDF5 id with the right function when it goes out of scope.
+struct Id {
+    hid_t id;
+    herr_t (*close)(hid_t);
+    ~Id() {
+        if (id >= 0) close(id);
+    }
+};
+
+// HDF5 prints its error stack to stderr by default; the message we throw says it better.
+struct QuietErrors {
+    H5E_auto2_t func = nullptr;
+    void* data = nullptr;
+    QuietErrors() {
+        H5Eget_auto2(H5E_DEFAULT, &func, &data);
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    }
+    ~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func, data); }
+};
+
+bool scalarTypeOf(hid_t type, ScalarType* out, hid_t* native) {
+    const H5T_class_t cls = H5Tget_class(type);
+    const size_t size = H5Tget_size(type);
+    if (cls == H5T_INTEGER) {
+        const bool is_signed = H5Tget_sign(type) == H5T_SGN_2;
+        switch (size) {
+            case 1: *out = is_signed ? ScalarType::Int8 : ScalarType::UInt8;
+                    *native = is_signed ? H5T_NATIVE_INT8 : H5T_NATIVE_UINT8; return true;
+            case 2: *out = is_signed ? ScalarType::Int16 : ScalarType::UInt16;
+                    *native = is_signed ? H5T_NATIVE_INT16 : H5T_NATIVE_UINT16; return true;
+            case 4: *out = is_signed ? ScalarType::Int32 : ScalarType::UInt32;
+                    *native = is_signed ? H5T_NATIVE_INT32 : H5T_NATIVE_UINT32; return true;
+            default: return false;
+        }
+    }
+    if (cls == H5T_FLOAT && size == 4) {
+        *out = ScalarType::Float32;
+        *native = H5T_NATIVE_FLOAT;
+        return true;
+    }
+    if (cls == H5T_FLOAT && size == 8) {
+        *out = ScalarType::Float64;
+        *native = H5T_NATIVE_DOUBLE;
+        return true;
+    }
+    return false;
+}
+
+// The HDF5 library is not built thread-safe on Debian; loads are serialised.
+std::mutex& hdf5Mutex() {
+    static std::mutex m;
+    return m;
+}
+
+}  // namespace
+
+Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options) {
+    std::lock_guard<std::mutex> lock(hdf5Mutex());
+    QuietErrors quiet;
+    const std::string name = file + ":" + dataset;
+    if (dataset.empty()) fail(name, "no dataset named after the ':' (expected FILE.h5:/path/to/dataset).");
+    if (H5Fis_hdf5(file.c_str()) <= 0) fail(file, "cannot open as an HDF5 file (missing or not HDF5).");
+    Id f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
+    if (f.id < 0) fail(file, "cannot open as an HDF5 file.");
+    // H5Lexists only checks the last link, so walk the path one group at a time.
+    {
+        size_t at = dataset[0] == '/' ? 1 : 0;
+        while (true) {
+            const size_t slash = dataset.find('/', at);
+            const std::string prefix = dataset.substr(0, slash);
+            if (!prefix.empty() && prefix != "/" && H5Lexists(f.id, prefix.c_str(), H5P_DEFAULT) <= 0)
+                fail(file, "has no dataset '" + dataset + "' ('" + prefix + "' does not exist).");
+            if (slash == std::string::npos) break;
+            at = slash + 1;
+        }
+    }
+    Id d{H5Dopen2(f.id, dataset.c_str(), H5P_DEFAULT), H5Dclose};
+    if (d.id < 0) fail(file, "'" + dataset + "' is not a dataset.");
+    Id space{H5Dget_space(d.id), H5Sclose};
+    const int rank = H5Sget_simple_extent_ndims(space.id);
+    if (rank != 3)
+        fail(file, "dataset '" + dataset + "' has rank " + std::to_string(rank) +
+                       " (dataspace), expected 3.");
+    hsize_t hd[3];
+    H5Sget_simple_extent_dims(space.id, hd, nullptr);
+
+    Volume v;
+    v.source = name;
+    v.dims = {size_t(hd[2]), size_t(hd[1]), size_t(hd[0])};
+    Id ftype{H5Dget_type(d.id), H5Tclose};
+    hid_t native = -1;
+    if (!scalarTypeOf(ftype.id, &v.type, &native))
+        fail(file, "dataset '" + dataset + "' has a type (class " +
+                       std::to_string(int(H5Tget_class(ftype.id))) + ", " +
+                       std::to_string(H5Tget_size(ftype.id)) +
+                       " bytes) isoplane does not read; it reads 8..32-bit integers, float and double.");
+    const uint64_t bytes = volume_detail::checkedByteCount(v.dims, v.type, file, "dataspace");
+
+    if (H5Aexists(d.id, "spacing") > 0) {
+        Id attr{H5Aopen(d.id, "spacing", H5P_DEFAULT), H5Aclose};
+        Id aspace{H5Aget_space(attr.id), H5Sclose};
+        Id atype{H5Aget_type(attr.id), H5Tclose};
+        if (H5Sget_simple_extent_npoints(aspace.id) != 3 ||
+            (H5Tget_class(atype.id) != H5T_FLOAT && H5Tget_class(atype.id) != H5T_INTEGER))
+            fail(file, "attribute 'spacing' of '" + dataset + "' is not 3 numbers (x, y, z).");
+        double s[3];
+        if (H5Aread(attr.id, H5T_NATIVE_DOUBLE, s) < 0)
+            fail(file, "cannot read attribute 'spacing' of '" + dataset + "'.");
+        for (int a = 0; a < 3; ++a) {
+            if (!std::isfinite(s[a]) || s[a] == 0)
+                fail(file, "attribute 'spacing' of '" + dataset + "' has a zero or non-finite value.");
+            v.spacing[a] = std::fabs(s[a]);
+        }
+    }
+
+    // Contiguous, unfiltered, already in memory layout: the bytes in the file are the samples.
+    Id dcpl{H5Dget_create_plist(d.id), H5Pclose};
+    const haddr_t offset = H5Dget_offset(d.id);
+    if (options.allow_mmap && H5Pget_layout(dcpl.id) == H5D_CONTIGUOUS && H5Pget_nfilters(dcpl.id) == 0 &&
+        offset != HADDR_UNDEF && H5Dget_storage_size(d.id) == bytes && H5Tequal(ftype.id, native) > 0) {
+        volume_detail::SampleSource src;
+        src.path = file;
+        src.named_as = file;
+        src.byte_skip = uint64_t(offset);
+        src.big_endian = volume_detail::hostIsBigEndian();
+        src.offset_field = "dataset offset";
+        src.dims_field = "dataspace";
+        volume_detail::readSamples(src, options, &v);
+        if (v.mapped) return v;
+    }
+    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(bytes, file);
+    if (H5Dread(d.id, native, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.get()) < 0)
+        fail(file, "cannot read dataset '" + dataset + "' (corrupt or truncated file).");
+    v.data = buffer.get();
+    v.owner = buffer;
+    v.mapped = false;
+    return v;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,177 @@
+// NIfTI-1 header and data, after the NIfTI-1 definition (nifti1.h, NIfTI DFWG 2004): only the
+// fields that place and type the samples are read; orientation (qform/sform) is dropped, as the
+// renderer works in index space with per-axis spacing.
+#include "formats/volume/nifti.h"
+
+#include "formats/volume/sample_io.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+namespace isoplane {
+
+using volume_detail::fail;
+
+namespace {
+
+struct Fields {
+    const uint8_t* p;
+    bool swap;
+    int32_t i32(size_t at) const {
+        uint32_t v;
+        std::memcpy(&v, p + at, 4);
+        if (swap) v = __builtin_bswap32(v);
+        int32_t r;
+        std::memcpy(&r, &v, 4);
+        return r;
+    }
+    int16_t i16(size_t at) const {
+        uint16_t v;
+        std::memcpy(&v, p + at, 2);
+        if (swap) v = __builtin_bswap16(v);
+        int16_t r;
+        std::memcpy(&r, &v, 2);
+        return r;
+    }
+    float f32(size_t at) const {
+        uint32_t v;
+        std::memcpy(&v, p + at, 4);
+        if (swap) v = __builtin_bswap32(v);
+        float r;
+        std::memcpy(&r, &v, 4);
+        return r;
+    }
+};
+
+// Byte offsets of the NIfTI-1 fields used here.
+constexpr size_t kSizeofHdr = 0, kDim = 40, kDatatype = 70, kBitpix = 72, kPixdim = 76,
+                 kVoxOffset = 108, kSclSlope = 112, kSclInter = 116, kMagic = 344;
+
+bool datatypeOf(int code, ScalarType* out) {
+    switch (code) {
+        case 2: *out = ScalarType::UInt8; return true;      // DT_UINT8
+        case 4: *out = ScalarType::Int16; return true;      // DT_INT16
+        case 8: *out = ScalarType::Int32; return true;      // DT_INT32
+        case 16: *out = ScalarType::Float32; return true;   // DT_FLOAT32
+        case 64: *out = ScalarType::Float64; return true;   // DT_FLOAT64
+        case 256: *out = ScalarType::Int8; return true;     // DT_INT8
+        case 512: *out = ScalarType::UInt16; return true;   // DT_UINT16
+        case 768: *out = ScalarType::UInt32; return true;   // DT_UINT32
+        default: return false;
+    }
+}
+
+}  // namespace
+
+NiftiHeader parseNiftiHeader(const uint8_t* bytes, size_t size, const std::string& file) {
+    if (size < kNiftiHeaderBytes)
+        fail(file, "the file holds " + std::to_string(size) +
+                       " bytes, fewer than the 348-byte NIfTI-1 header (field 'sizeof_hdr').");
+    NiftiHeader h;
+    Fields f{bytes, false};
+    int32_t sizeof_hdr = f.i32(kSizeofHdr);
+    if (sizeof_hdr != 348) {
+        f.swap = true;
+        if (f.i32(kSizeofHdr) == 348) {
+            h.big_endian = !volume_detail::hostIsBigEndian();
+        } else {
+            if (sizeof_hdr == 540 || f.i32(kSizeofHdr) == 540)
+                fail(file, "field 'sizeof_hdr' is 540: this is a NIfTI-2 file, and isoplane reads NIfTI-1.");
+            fail(file, "field 'sizeof_hdr' is " + std::to_string(sizeof_hdr) +
+                           ", expected 348 (not a NIfTI-1 file).");
+        }
+    } else {
+        h.big_endian = volume_detail::hostIsBigEndian();
+    }
+
+    const uint8_t* magic = bytes + kMagic;
+    if (std::memcmp(magic, "ni1\0", 4) == 0)
+        fail(file, "field 'magic' is 'ni1': a header/image pair; isoplane reads single-file "
+                   "NIfTI-1 ('n+1') only.");
+    if (std::memcmp(magic, "n+1\0", 4) != 0)
+        fail(file, "field 'magic' is not 'n+1' (an Analyze 7.5 file, or not NIfTI-1).");
+
+    const int dim0 = f.i16(kDim);
+    if (dim0 < 3 || dim0 > 7)
+        fail(file, "field 'dim[0]' is " + std::to_string(dim0) + "; isoplane reads 3-D volumes.");
+    for (int a = 4; a <= dim0; ++a)
+        if (f.i16(kDim + 2 * a) != 1)
+            fail(file, "field 'dim[" + std::to_string(a) + "]' is " +
+                           std::to_string(f.i16(kDim + 2 * a)) +
+                           "; isoplane reads one 3-D scalar volume, so axes past the third must "
+                           "have size 1.");
+    for (int a = 0; a < 3; ++a) {
+        const int d = f.i16(kDim + 2 * (a + 1));
+        if (d < 1)
+            fail(file, "field 'dim[" + std::to_string(a + 1) + "]' is " + std::to_string(d) +
+                           "; every axis needs at least 1 sample.");
+        h.dims[a] = size_t(d);
+    }
+
+    const int datatype = f.i16(kDatatype);
+    if (!datatypeOf(datatype, &h.type))
+        fail(file, "field 'datatype' is " + std::to_string(datatype) +
+                       ", which isoplane does not read (it reads codes 2, 4, 8, 16, 64, 256, 512, 768).");
+    const int bitpix = f.i16(kBitpix);
+    if (bitpix != int(8 * scalarSize(h.type)))
+        fail(file, "field 'bitpix' is " + std::to_string(bitpix) + " but datatype " +
+                       std::to_string(datatype) + " has " + std::to_string(8 * scalarSize(h.type)) +
+                       "-bit samples.");
+
+    for (int a = 0; a < 3; ++a) {
+        const float s = f.f32(kPixdim + 4 * (a + 1));
+        if (!std::isfinite(s) || s == 0.0f)
+            fail(file, "field 'pixdim[" + std::to_string(a + 1) + "]' is " + std::to_string(s) +
+                           "; isoplane needs a finite non-zero spacing on every axis.");
+        h.spacing[a] = std::fabs(double(s));
+    }
+
+    const float vox = f.f32(kVoxOffset);
+    if (!std::isfinite(vox) || vox < float(kNiftiHeaderBytes) || vox != std::floor(vox) ||
+        double(vox) > double(volume_detail::kMaxVolumeBytes))
+        fail(file, "field 'vox_offset' is " + std::to_string(vox) +
+                       "; it must be a whole number of bytes, at least 348.");
+    h.vox_offset = uint64_t(vox);
+
+    // NIfTI: a slope of 0 means the values are not scaled.
+    const float slope = f.f32(kSclSlope), inter = f.f32(kSclInter);
+    if (std::isfinite(slope) && slope != 0.0f) {
+        h.scl_slope = slope;
+        h.scl_inter = std::isfinite(inter) ? inter : 0.0;
+    }
+    volume_detail::checkedByteCount(h.dims, h.type, file, "dim");
+    return h;
+}
+
+Volume loadNifti(const std::string& path, const VolumeLoadOptions& options) {
+    // gzopen reads plain files transparently, so one path reads both .nii and .nii.gz headers.
+    volume_detail::GzFile gz(gzopen(path.c_str(), "rb"));
+    if (!gz) fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    uint8_t bytes[kNiftiHeaderBytes];
+    const uint64_t got = volume_detail::gzReadFully(gz.get(), bytes, sizeof bytes, path);
+    const bool compressed = !gzdirect(gz.get());
+    gz.reset();
+    const NiftiHeader h = parseNiftiHeader(bytes, size_t(got), path);
+
+    Volume v;
+    v.dims = h.dims;
+    v.spacing = h.spacing;
+    v.type = h.type;
+    v.source = path;
+    v.value_scale = h.scl_slope;
+    v.value_offset = h.scl_inter;
+
+    volume_detail::SampleSource src;
+    src.path = path;
+    src.named_as = path;
+    src.gzip = compressed;
+    src.byte_skip = h.vox_offset;
+    src.big_endian = h.big_endian;
+    src.offset_field = "vox_offset";
+    src.dims_field = "dim";
+    volume_detail::readSamples(src, options, &v);
+    return v;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,67 @@
+// NRRD files: reads the header text, then hands the data's position to the shared sample reader.
+#include "formats/volume/nrrd.h"
+
+#include "formats/volume/sample_io.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+namespace isoplane {
+
+using volume_detail::fail;
+
+namespace {
+
+// Headers are short; one this long without its blank line is not a NRRD header.
+constexpr size_t kMaxHeaderBytes = size_t(1) << 20;
+
+std::string folderOf(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+}  // namespace
+
+Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    std::vector<char> text(kMaxHeaderBytes);
+    const size_t got = std::fread(text.data(), 1, text.size(), f);
+    const bool more = got == text.size() && std::fgetc(f) != EOF;
+    std::fclose(f);
+
+    const NrrdHeader h = parseNrrdHeader(text.data(), got, path);
+    if (!h.blank_line && more)
+        fail(path, "the header is longer than 1 MiB or lacks the blank line that ends it.");
+
+    Volume v;
+    v.dims = h.dims;
+    v.spacing = h.spacing;
+    v.type = h.type;
+    v.source = path;
+
+    volume_detail::SampleSource src;
+    src.named_as = path;
+    src.gzip = h.gzip;
+    src.require_gzip = true;
+    src.line_skip = h.line_skip;
+    src.byte_skip = h.byte_skip > 0 ? uint64_t(h.byte_skip) : 0;
+    src.data_at_end = h.byte_skip == -1;
+    src.big_endian = h.big_endian;
+    if (h.data_file.empty()) {
+        if (!h.blank_line)
+            fail(path, "field 'data file' is missing and no blank line separates attached data "
+                       "from the header.");
+        src.path = path;
+        src.offset = h.header_bytes;
+    } else {
+        src.path = h.data_file[0] == '/' ? h.data_file : folderOf(path) + h.data_file;
+        src.offset = 0;
+    }
+    volume_detail::readSamples(src, options, &v);
+    return v;
+}
+
+}  // namespace isoplane

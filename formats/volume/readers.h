@@ -1,0 +1,24 @@
+// Internal to formats/volume: the readers loadVolume chooses between (SPEC.md).
+#pragma once
+
+#include "formats/volume/nifti.h"
+#include "formats/volume/nrrd.h"
+#include "formats/volume/volume.h"
+
+#include <string>
+
+namespace isoplane {
+
+// A headerless file laid out as options.raw says; the file must hold exactly header_bytes plus
+// the samples, since nothing else corroborates the layout.
+Volume loadRaw(const std::string& path, const VolumeLoadOptions& options);
+
+// A 3-D dataset of an HDF5 file. HDF5 lists dims slowest first, so dataspace (Z, Y, X) gives
+// dims {X, Y, Z}; an optional attribute "spacing" of 3 numbers (x, y, z) gives the spacing.
+// A contiguous, unfiltered dataset stored in host byte order is memory-mapped.
+Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options);
+
+// Splits "FILE.h5:/path/to/dataset" (also .hdf5, .he5; any case); false when `spec` is not one.
+bool splitHdf5Spec(const std::string& spec, std::string* file, std::string* dataset);
+
+}  // namespace isoplane

@@ -1,0 +1,271 @@
+// Sample blocks: mapping, reading, gzip, byte order (issue 3 item 1, issue 5 item 5).
+#include "formats/volume/sample_io.h"
+
+#include "runtime/isoplane.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <vector>
+
+namespace isoplane {
+namespace volume_detail {
+
+void fail(const std::string& file, const std::string& message) {
+    throw Error(file + ": " + message);
+}
+
+uint64_t checkedByteCount(const std::array<size_t, 3>& dims, ScalarType type,
+                          const std::string& file, const std::string& field) {
+    uint64_t bytes = scalarSize(type);
+    for (int a = 0; a < 3; ++a) {
+        if (dims[a] < 1)
+            fail(file, "field '" + field + "' gives axis " + std::to_string(a) + " size " +
+                           std::to_string(dims[a]) + "; every axis needs at least 1 sample.");
+        // Dividing first keeps the test itself from overflowing.
+        if (dims[a] > kMaxVolumeBytes / bytes)
+            fail(file, "field '" + field + "' describes more than 2^40 bytes of samples (" +
+                           std::to_string(dims[0]) + " x " + std::to_string(dims[1]) + " x " +
+                           std::to_string(dims[2]) + " " + scalarTypeName(type) + ").");
+        bytes *= dims[a];
+    }
+    return bytes;
+}
+
+std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file) {
+    const long pages = sysconf(_SC_PHYS_PAGES);
+    const long page_size = sysconf(_SC_PAGESIZE);
+    if (pages > 0 && page_size > 0 && bytes > uint64_t(pages) * uint64_t(page_size))
+        fail(file, "the samples need " + std::to_string(bytes) +
+                       " bytes in memory, more than this machine's " +
+                       std::to_string(uint64_t(pages) * uint64_t(page_size)) +
+                       " bytes of physical memory; store the volume as little-endian raw data "
+                       "so that it can be memory-mapped.");
+    const uint64_t rounded = (bytes + 63) / 64 * 64;
+    void* p = std::aligned_alloc(64, size_t(rounded));
+    if (!p) fail(file, "cannot allocate " + std::to_string(bytes) + " bytes for the samples.");
+    return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [](uint8_t* q) { std::free(q); });
+}
+
+void byteSwapSamples(void* data, uint64_t count, size_t size) {
+    uint8_t* p = static_cast<uint8_t*>(data);
+    switch (size) {
+        case 1: return;
+        case 2:
+            for (uint64_t i = 0; i < count; ++i) {
+                uint16_t v;
+                std::memcpy(&v, p + 2 * i, 2);
+                v = __builtin_bswap16(v);
+                std::memcpy(p + 2 * i, &v, 2);
+            }
+            return;
+        case 4:
+            for (uint64_t i = 0; i < count; ++i) {
+                uint32_t v;
+                std::memcpy(&v, p + 4 * i, 4);
+                v = __builtin_bswap32(v);
+                std::memcpy(p + 4 * i, &v, 4);
+            }
+            return;
+        case 8:
+            for (uint64_t i = 0; i < count; ++i) {
+                uint64_t v;
+                std::memcpy(&v, p + 8 * i, 8);
+                v = __builtin_bswap64(v);
+                std::memcpy(p + 8 * i, &v, 8);
+            }
+            return;
+        default:
+            for (uint64_t i = 0; i < count; ++i) std::reverse(p + size * i, p + size * (i + 1));
+    }
+}
+
+bool hostIsBigEndian() {
+    const uint16_t probe = 1;
+    uint8_t first;
+    std::memcpy(&first, &probe, 1);
+    return first == 0;
+}
+
+uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file) {
+    uint8_t* out = static_cast<uint8_t*>(dst);
+    uint64_t done = 0;
+    while (done < bytes) {
+        const unsigned chunk = unsigned(std::min<uint64_t>(bytes - done, uint64_t(1) << 30));
+        const int got = gzread(gz, out + done, chunk);
+        if (got < 0) {
+            int code = 0;
+            const char* why = gzerror(gz, &code);
+            fail(file, std::string("the gzip stream is corrupt (zlib: ") + (why ? why : "?") + ").");
+        }
+        if (got == 0) break;
+        done += uint64_t(got);
+    }
+    return done;
+}
+
+uint64_t gzSkip(gzFile gz, uint64_t bytes, const std::string& file) {
+    std::vector<uint8_t> scratch(size_t(std::min<uint64_t>(bytes, 1 << 16)));
+    uint64_t done = 0;
+    while (done < bytes) {
+        const uint64_t want = std::min<uint64_t>(bytes - done, scratch.size());
+        const uint64_t got = gzReadFully(gz, scratch.data(), want, file);
+        done += got;
+        if (got < want) break;
+    }
+    return done;
+}
+
+namespace {
+
+struct Fd {
+    int fd = -1;
+    ~Fd() {
+        if (fd >= 0) close(fd);
+    }
+};
+
+std::string errnoText() { return std::strerror(errno); }
+
+// Offset just past `lines` newline characters counted from `offset`.
+uint64_t skipLines(int fd, uint64_t offset, uint64_t lines, uint64_t file_size,
+                   const SampleSource& src) {
+    std::vector<char> buf(1 << 16);
+    uint64_t pos = offset;
+    while (lines > 0) {
+        if (pos >= file_size)
+            fail(src.named_as, "field 'line skip' skips " + std::to_string(src.line_skip) +
+                                   " lines but data file '" + src.path + "' ends first.");
+        const ssize_t got = pread(fd, buf.data(), buf.size(), off_t(pos));
+        if (got <= 0) fail(src.named_as, "cannot read data file '" + src.path + "': " + errnoText() + ".");
+        ssize_t i = 0;
+        for (; i < got && lines > 0; ++i)
+            if (buf[size_t(i)] == '\n') --lines;
+        pos += uint64_t(i);
+    }
+    return pos;
+}
+
+void readRaw(int fd, uint64_t file_size, uint64_t start, uint64_t bytes, bool swap,
+             const SampleSource& src, const VolumeLoadOptions& options, Volume* volume) {
+    if (options.allow_mmap && !swap) {
+        const uint64_t page = uint64_t(sysconf(_SC_PAGESIZE));
+        const uint64_t map_start = start / page * page;
+        const size_t map_len = size_t(bytes + (start - map_start));
+        void* base = mmap(nullptr, map_len, PROT_READ, MAP_PRIVATE, fd, off_t(map_start));
+        if (base != MAP_FAILED) {
+            volume->data = static_cast<const uint8_t*>(base) + (start - map_start);
+            volume->owner = std::shared_ptr<const void>(
+                base, [map_len](const void* p) { munmap(const_cast<void*>(p), map_len); });
+            volume->mapped = true;
+            return;
+        }
+        // Falling back to reading is right for file systems without mmap; a volume too large
+        // for memory is then reported by allocateSamples.
+    }
+    (void)file_size;
+    std::shared_ptr<uint8_t> buffer = allocateSamples(bytes, src.named_as);
+    uint64_t done = 0;
+    while (done < bytes) {
+        const size_t chunk = size_t(std::min<uint64_t>(bytes - done, uint64_t(1) << 30));
+        const ssize_t got = pread(fd, buffer.get() + done, chunk, off_t(start + done));
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0)
+            fail(src.named_as, "cannot read data file '" + src.path + "': " +
+                                   (got < 0 ? errnoText() : std::string("unexpected end")) + ".");
+        done += uint64_t(got);
+    }
+    if (swap) byteSwapSamples(buffer.get(), volume->voxelCount(), scalarSize(volume->type));
+    volume->data = buffer.get();
+    volume->owner = buffer;
+    volume->mapped = false;
+}
+
+}  // namespace
+
+void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volume* volume) {
+    const uint64_t bytes = checkedByteCount(volume->dims, volume->type, src.named_as, src.dims_field);
+    const bool swap = src.big_endian != hostIsBigEndian() && scalarSize(volume->type) > 1;
+
+    Fd file;
+    file.fd = open(src.path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (file.fd < 0) {
+        if (src.path == src.named_as) fail(src.named_as, "cannot open: " + errnoText() + ".");
+        fail(src.named_as, "cannot open data file '" + src.path + "': " + errnoText() + ".");
+    }
+    struct stat st;
+    if (fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode))
+        fail(src.named_as, "data file '" + src.path + "' is not a regular file.");
+    const uint64_t file_size = uint64_t(st.st_size);
+    if (src.offset > file_size)
+        fail(src.named_as, "the data would start at byte " + std::to_string(src.offset) +
+                               ", beyond the end of '" + src.path + "' (" +
+                               std::to_string(file_size) + " bytes).");
+    const uint64_t after_lines = skipLines(file.fd, src.offset, src.line_skip, file_size, src);
+    const std::string size_message = "field '" + src.dims_field + "' (" +
+                                     std::to_string(volume->dims[0]) + " x " +
+                                     std::to_string(volume->dims[1]) + " x " +
+                                     std::to_string(volume->dims[2]) + " " +
+                                     scalarTypeName(volume->type) + ") needs " +
+                                     std::to_string(bytes) + " bytes";
+
+    if (!src.gzip) {
+        uint64_t start;
+        if (src.data_at_end) {
+            if (file_size - after_lines < bytes)
+                fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " +
+                                       std::to_string(file_size - after_lines) +
+                                       " bytes but " + size_message + ".");
+            start = file_size - bytes;
+        } else {
+            if (src.byte_skip > file_size - after_lines)
+                fail(src.named_as, "field '" + src.offset_field + "' skips " +
+                                       std::to_string(src.byte_skip) + " bytes, beyond the end of '" +
+                                       src.path + "' (" + std::to_string(file_size) + " bytes).");
+            start = after_lines + src.byte_skip;
+            if (file_size - start < bytes)
+                fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " +
+                                       std::to_string(file_size - start) +
+                                       " bytes of samples but " + size_message + ".");
+        }
+        readRaw(file.fd, file_size, start, bytes, swap, src, options, volume);
+        return;
+    }
+
+    if (lseek(file.fd, off_t(after_lines), SEEK_SET) < 0)
+        fail(src.named_as, "cannot seek in '" + src.path + "': " + errnoText() + ".");
+    GzFile gz(gzdopen(file.fd, "rb"));
+    if (!gz) fail(src.named_as, "cannot open the gzip stream of '" + src.path + "'.");
+    file.fd = -1;  // gzclose closes it now
+    gzbuffer(gz.get(), 1 << 17);
+    const uint64_t skipped = gzSkip(gz.get(), src.byte_skip, src.named_as);
+    if (src.require_gzip && gzdirect(gz.get()))
+        fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
+                               "' does not hold a gzip stream.");
+    if (skipped < src.byte_skip)
+        fail(src.named_as, "field '" + src.offset_field + "' skips " +
+                               std::to_string(src.byte_skip) + " bytes but the decompressed data of '" +
+                               src.path + "' holds only " + std::to_string(skipped) + ".");
+    std::shared_ptr<uint8_t> buffer = allocateSamples(bytes, src.named_as);
+    const uint64_t got = gzReadFully(gz.get(), buffer.get(), bytes, src.named_as);
+    if (src.require_gzip && gzdirect(gz.get()))
+        fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
+                               "' does not hold a gzip stream.");
+    if (got < bytes)
+        fail(src.named_as, "data file '" + src.path + "' is truncated: it decompresses to " +
+                               std::to_string(got) + " bytes of samples but " +
+                               size_message + ".");
+    if (swap) byteSwapSamples(buffer.get(), volume->voxelCount(), scalarSize(volume->type));
+    volume->data = buffer.get();
+    volume->owner = buffer;
+    volume->mapped = false;
+}
+
+}  // namespace volume_detail
+}  // namespace isoplane

@@ -1,0 +1,61 @@
+// Volumes as isoplane reads them: a regular grid of scalars, x fastest (index = x + X*(y + Y*z)),
+// held in the file's own scalar type, native-endian, either memory-mapped or in memory.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+namespace isoplane {
+
+enum class ScalarType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
+
+size_t scalarSize(ScalarType type);
+const char* scalarTypeName(ScalarType type);  // "int8", "uint8", ..., "float64"
+// Inverse of scalarTypeName; also takes the C names "uchar", "short", "float", ... (SPEC.md).
+bool parseScalarType(const std::string& name, ScalarType* out);
+
+struct Volume {
+    std::array<size_t, 3> dims{0, 0, 0};           // X, Y, Z samples
+    std::array<double, 3> spacing{1.0, 1.0, 1.0};  // world distance between samples per axis
+    ScalarType type = ScalarType::UInt8;
+    const void* data = nullptr;                    // dims[0]*dims[1]*dims[2] samples
+    std::shared_ptr<const void> owner;             // keeps the mapping or buffer alive
+    bool mapped = false;                           // data points into a read-only file mapping
+    std::string source;                            // file path, or the built-in's name
+    // Physical value = stored * value_scale + value_offset (NIfTI scl_slope/scl_inter). Readers
+    // never apply it: every isoplane stage works on the stored values, so a caller that takes an
+    // isovalue in physical units converts it once with these.
+    double value_scale = 1.0;
+    double value_offset = 0.0;
+
+    size_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
+    size_t byteCount() const { return voxelCount() * scalarSize(type); }
+    // The sample at (x, y, z) as a double; for tests and slow paths only.
+    double value(size_t x, size_t y, size_t z) const;
+    template <class T> const T* as() const { return static_cast<const T*>(data); }
+};
+
+// Options for a headerless raw file (and overrides for the other readers).
+struct RawLayout {
+    std::array<size_t, 3> dims{0, 0, 0};
+    std::array<double, 3> spacing{1.0, 1.0, 1.0};
+    ScalarType type = ScalarType::UInt8;
+    bool big_endian = false;
+    uint64_t header_bytes = 0;  // bytes to skip before the samples
+};
+
+struct VolumeLoadOptions {
+    bool have_raw_layout = false;  // required for a headerless raw file
+    RawLayout raw;
+    bool allow_mmap = true;        // map raw little-endian data instead of copying it
+};
+
+// Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz
+// (NIfTI-1), FILE.h5:/path/to/dataset (HDF5), anything else with options.have_raw_layout (raw).
+// Throws isoplane::Error naming the file and the field on any problem; never reads past a buffer.
+Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
+
+}  // namespace isoplane
