@@ -1,0 +1,10 @@
+# The renderer library (isorender issue). Sources are listed in render/sources.cmake by its owner.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/reference/CMakeLists.txt)
+  add_subdirectory(reference)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/metrics/CMakeLists.txt)
+  add_subdirectory(metrics)
+endif()

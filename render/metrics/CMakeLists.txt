@@ -1,0 +1,7 @@
+# Image metrics shared by isocompare and the benchmarks (issue 4, item 2).
+add_library(isoplane_metrics STATIC
+  pixel_errors.cpp
+  ssim.cpp
+  difference_image.cpp
+  metrics_json.cpp)
+target_include_directories(isoplane_metrics PUBLIC ${PROJECT_SOURCE_DIR})
