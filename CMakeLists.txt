@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.20)
+project(isoplane VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+option(ISOPLANE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(ISOPLANE_BUILD_BENCH "Build the benchmarks" ON)
+option(ISOPLANE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ISOPLANE_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Table bytes must not depend on the compiler's choice to fuse multiply-adds.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+if(ISOPLANE_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(ISOPLANE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Ceres QUIET)
+
+# Version of the generator, recorded in every table file header.
+set(ISOPLANE_GENERATOR_VERSION "${PROJECT_VERSION}")
+
+add_subdirectory(runtime)
+add_subdirectory(formats)
+add_subdirectory(tablegen)
+add_subdirectory(render)
+add_subdirectory(tools)
+if(ISOPLANE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(ISOPLANE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,11 @@
+# The table file format: SPEC.md, table_layout.h (plain data), the reader (compiled into
+# isoplane_runtime, see runtime/CMakeLists.txt), the writer and the HDF5 interchange.
+add_library(isoplane_table_writer STATIC table_writer.cpp)
+target_link_libraries(isoplane_table_writer PUBLIC isoplane_runtime)
+target_compile_definitions(isoplane_table_writer PRIVATE ISOPLANE_GENERATOR_VERSION="${ISOPLANE_GENERATOR_VERSION}")
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/table_hdf5.cpp)
+  add_library(isoplane_table_hdf5 STATIC table_hdf5.cpp)
+  target_include_directories(isoplane_table_hdf5 PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_link_libraries(isoplane_table_hdf5 PUBLIC isoplane_table_writer ${HDF5_C_LIBRARIES})
+endif()

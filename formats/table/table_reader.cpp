@@ -1,0 +1,274 @@
+// Reader for table files, format 1.0 (formats/table/SPEC.md). Validation order follows the
+// spec's "validation" section so that a damaged file reports its first problem.
+#include "formats/table/table_reader.h"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+#include <zstd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "runtime/crc32.h"
+#include "runtime/indexing.h"
+
+namespace isoplane {
+namespace {
+
+[[noreturn]] void fail(const std::string& name, const std::string& problem) {
+    throw Error(name + ": " + problem);
+}
+
+std::string sectionName(uint32_t kind) {
+    switch (SectionKind(kind)) {
+        case SectionKind::Geometry: return "geometry";
+        case SectionKind::Flags: return "flags";
+        case SectionKind::Residual: return "residual";
+        case SectionKind::Remap: return "remap";
+        case SectionKind::SceneClasses: return "scene-classes";
+        case SectionKind::EntryErrors: return "entry-errors";
+    }
+    return "kind " + std::to_string(kind);
+}
+
+bool allZero(const uint8_t* p, size_t n) {
+    for (size_t i = 0; i < n; ++i)
+        if (p[i]) return false;
+    return true;
+}
+
+struct Mapping {
+    void* base = MAP_FAILED;
+    size_t bytes = 0;
+    ~Mapping() {
+        if (base != MAP_FAILED) munmap(base, bytes);
+    }
+};
+
+std::shared_ptr<Mapping> mapFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail(path, std::string("cannot open the table file: ") + std::strerror(errno));
+    struct stat st {};
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        ::close(fd);
+        fail(path, "is not a regular file");
+    }
+    auto mapping = std::make_shared<Mapping>();
+    mapping->bytes = size_t(st.st_size);
+    if (mapping->bytes > 0) mapping->base = mmap(nullptr, mapping->bytes, PROT_READ, MAP_PRIVATE, fd, 0);
+    ::close(fd);
+    if (mapping->bytes > 0 && mapping->base == MAP_FAILED)
+        fail(path, std::string("cannot map the table file: ") + std::strerror(errno));
+    return mapping;
+}
+
+struct ExpectedSection {
+    SectionKind kind;
+    uint32_t element_bytes;
+    bool required;
+};
+
+}  // namespace
+
+uint64_t expectedEntryCount(Scheme scheme, int r) {
+    switch (scheme) {
+        case Scheme::Full: {
+            uint64_t n = 1;
+            for (int i = 0; i < 8; ++i) n *= uint64_t(r);
+            return n;
+        }
+        case Scheme::Paper: return paperCount(r);
+        case Scheme::Exact48: return burnsideCount48(r);
+        case Scheme::Exact96: return burnsideCount96(r);
+    }
+    return 0;
+}
+
+void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::string& name) {
+    if (std::memcmp(h.magic, kTableMagic, 8) != 0) {
+        if (std::memcmp(h.magic, "\x28\xB5\x2F\xFD", 4) == 0)
+            fail(name, "is a bare zstd stream, not an isoplane table; tables compress per section inside the file");
+        fail(name, "is not an isoplane table file (bad magic; expected \"ISOPLTAB\")");
+    }
+    if (h.version_major > kTableVersionMajor) {
+        std::ostringstream s;
+        s << "has table format version " << h.version_major << "." << h.version_minor
+          << ", newer than this reader's " << kTableVersionMajor << "." << kTableVersionMinor
+          << "; upgrade isoplane or regenerate the table with this version";
+        fail(name, s.str());
+    }
+    if (h.version_major == 0) fail(name, "has table format version 0, which was never released");
+    if (h.header_bytes != sizeof(TableFileHeader))
+        fail(name, "has a header size of " + std::to_string(h.header_bytes) + " bytes; version 1 headers are 128");
+    if (h.header_crc != crc32(&h, offsetof(TableFileHeader, header_crc)))
+        fail(name, "has a corrupt header (header checksum mismatch)");
+    if (!allZero(h.reserved, sizeof(h.reserved))) fail(name, "has reserved header bytes that are not zero");
+    if (h.flags & ~kHeaderFlagSceneSubset) fail(name, "has reserved header flag bits set");
+    if (h.generator[sizeof(h.generator) - 1] != 0) fail(name, "has a generator string without a terminating NUL");
+    if (h.range < uint32_t(kMinRange) || h.range > uint32_t(kMaxRange))
+        fail(name, "has range r = " + std::to_string(h.range) + "; supported ranges are 2..10");
+    if (h.method > uint8_t(Method::SansClamped)) fail(name, "has an unknown fit method " + std::to_string(h.method));
+    if (h.scheme > uint8_t(Scheme::Exact96)) fail(name, "has an unknown indexing scheme " + std::to_string(h.scheme));
+    if (h.payload_encoding != uint8_t(PayloadEncoding::GeometryF32))
+        fail(name, "has an unknown payload encoding " + std::to_string(h.payload_encoding));
+    const int r = int(h.range);
+    if (!std::isfinite(h.level) || h.level < 0 || h.level > r - 1) {
+        std::ostringstream s;
+        s << "has level " << h.level << " outside 0..r-1 = 0.." << r - 1;
+        fail(name, s.str());
+    }
+    const Scheme scheme = Scheme(h.scheme);
+    if (scheme == Scheme::Exact96 && (r % 2 != 0 || h.level != (r - 1) / 2.0))
+        fail(name, "uses the exact96 scheme, which is valid only for even r at level (r-1)/2");
+    const bool scene = h.flags & kHeaderFlagSceneSubset;
+    if (scene && scheme != Scheme::Exact48 && scheme != Scheme::Exact96)
+        fail(name, "is a scene table with a scheme other than exact48 or exact96");
+    const uint64_t full = expectedEntryCount(scheme, r);
+    if (scene ? h.entry_count > full : h.entry_count != full) {
+        std::ostringstream s;
+        s << "holds " << h.entry_count << " entries; scheme " << schemeName(scheme) << " at r = " << r
+          << (scene ? " has at most " : " has ") << full;
+        fail(name, s.str());
+    }
+    const bool exact = scheme == Scheme::Exact48 || scheme == Scheme::Exact96;
+    const uint64_t index = exact ? paperCount(r) : 0;
+    if (h.index_count != index)
+        fail(name, "has index count " + std::to_string(h.index_count) + ", expected " + std::to_string(index));
+    if (h.section_count == 0 || h.section_count > kMaxSections)
+        fail(name, "has " + std::to_string(h.section_count) + " sections; 1.." + std::to_string(kMaxSections) + " allowed");
+    const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(h.section_count) * sizeof(SectionRecord);
+    if (file_bytes < directory_end)
+        fail(name, "is truncated: " + std::to_string(file_bytes) + " bytes, the section directory ends at " +
+                       std::to_string(directory_end));
+}
+
+OpenedTableFile openTableFile(const std::string& path, Verify verify) {
+    OpenedTableFile out;
+    out.path = path;
+    auto mapping = mapFile(path);
+    out.file_bytes = mapping->bytes;
+    if (out.file_bytes < sizeof(TableFileHeader))
+        fail(path, "is truncated: " + std::to_string(out.file_bytes) + " bytes, a table header needs 128");
+    const uint8_t* base = static_cast<const uint8_t*>(mapping->base);
+    std::memcpy(&out.header, base, sizeof(TableFileHeader));
+    validateHeader(out.header, out.file_bytes, path);
+    const TableFileHeader& h = out.header;
+
+    out.records.resize(h.section_count);
+    std::memcpy(out.records.data(), base + sizeof(TableFileHeader), h.section_count * sizeof(SectionRecord));
+    if (crc32(out.records.data(), out.records.size() * sizeof(SectionRecord)) != h.directory_crc)
+        fail(path, "has a corrupt section directory (directory checksum mismatch)");
+
+    const Scheme scheme = Scheme(h.scheme);
+    const bool exact = scheme == Scheme::Exact48 || scheme == Scheme::Exact96;
+    const bool scene = h.flags & kHeaderFlagSceneSubset;
+    const ExpectedSection expected[] = {
+        {SectionKind::Geometry, sizeof(Isoplane), true},
+        {SectionKind::Flags, 1, true},
+        {SectionKind::Residual, 4, true},
+        {SectionKind::Remap, 4, exact},
+        {SectionKind::SceneClasses, 4, scene},
+    };
+    const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(h.section_count) * sizeof(SectionRecord);
+    std::vector<const SectionRecord*> found(6, nullptr);
+    for (const SectionRecord& rec : out.records) {
+        const std::string sname = "section " + sectionName(rec.kind);
+        if (rec.reserved0 != 0 || !allZero(rec.reserved1, sizeof(rec.reserved1)))
+            fail(path, sname + " has reserved bytes that are not zero");
+        if (rec.codec > uint16_t(SectionCodec::Zstd)) fail(path, sname + " has an unknown codec " + std::to_string(rec.codec));
+        if (rec.offset % kSectionAlignment != 0) fail(path, sname + " does not start at a multiple of 64 bytes");
+        if (rec.offset < directory_end) fail(path, sname + " overlaps the header or the directory");
+        if (rec.offset > out.file_bytes || rec.stored_bytes > out.file_bytes - rec.offset)
+            fail(path, "is truncated: " + sname + " needs bytes up to " + std::to_string(rec.offset + rec.stored_bytes) +
+                           ", the file has " + std::to_string(out.file_bytes));
+        if (rec.element_bytes == 0 || rec.raw_bytes / rec.element_bytes != rec.element_count ||
+            rec.raw_bytes % rec.element_bytes != 0)
+            fail(path, sname + " has inconsistent sizes");
+        if (rec.codec == uint16_t(SectionCodec::None) && rec.stored_bytes != rec.raw_bytes)
+            fail(path, sname + " is uncompressed but its stored and raw sizes differ");
+        for (const SectionRecord& other : out.records) {
+            if (&other == &rec) continue;
+            if (other.kind == rec.kind) fail(path, "has two " + sectionName(rec.kind) + " sections");
+            if (rec.offset < other.offset + other.stored_bytes && other.offset < rec.offset + rec.stored_bytes &&
+                rec.stored_bytes > 0 && other.stored_bytes > 0)
+                fail(path, sname + " overlaps section " + sectionName(other.kind));
+        }
+        bool known = false;
+        for (const ExpectedSection& e : expected) {
+            if (uint32_t(e.kind) != rec.kind) continue;
+            known = true;
+            const uint64_t count = e.kind == SectionKind::Remap ? h.index_count : h.entry_count;
+            if (rec.element_bytes != e.element_bytes || rec.element_count != count)
+                fail(path, sname + " holds " + std::to_string(rec.element_count) + " elements of " +
+                               std::to_string(rec.element_bytes) + " bytes; the header implies " +
+                               std::to_string(count) + " of " + std::to_string(e.element_bytes));
+            found[size_t(e.kind)] = &rec;
+        }
+        if (rec.kind == uint32_t(SectionKind::EntryErrors)) {
+            if (rec.element_bytes != 4 || h.entry_count == 0 || rec.element_count % h.entry_count != 0)
+                fail(path, sname + " is not a whole number of float32 rows per entry");
+            known = true;
+        }
+        if (!known && rec.kind < 0x8000) fail(path, "has an unknown required section (" + sectionName(rec.kind) + ")");
+    }
+    for (const ExpectedSection& e : expected)
+        if (e.required && !found[size_t(e.kind)]) fail(path, "lacks its " + sectionName(uint32_t(e.kind)) + " section");
+
+    // Tier 3 and decoding.
+    for (const SectionRecord& rec : out.records) {
+        const std::string sname = "section " + sectionName(rec.kind);
+        const uint8_t* stored = base + rec.offset;
+        if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) &&
+            crc32(stored, rec.stored_bytes) != rec.stored_crc)
+            fail(path, sname + " is corrupt (stored checksum mismatch)");
+        const uint8_t* data = stored;
+        if (rec.codec == uint16_t(SectionCodec::Zstd)) {
+            const unsigned long long content = ZSTD_getFrameContentSize(stored, rec.stored_bytes);
+            if (content != rec.raw_bytes) fail(path, sname + " has a zstd frame whose size disagrees with the directory");
+            std::unique_ptr<uint8_t[]> buffer(new uint8_t[rec.raw_bytes + 1]);
+            const size_t got = ZSTD_decompress(buffer.get(), rec.raw_bytes, stored, rec.stored_bytes);
+            if (ZSTD_isError(got) || got != rec.raw_bytes)
+                fail(path, sname + " does not decompress: " + (ZSTD_isError(got) ? ZSTD_getErrorName(got) : "short output"));
+            data = buffer.get();
+            out.decoded.push_back(std::move(buffer));
+        }
+        if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) &&
+            crc32(data, rec.raw_bytes) != rec.raw_crc)
+            fail(path, sname + " is corrupt (decoded checksum mismatch)");
+        switch (SectionKind(rec.kind)) {
+            case SectionKind::Geometry: out.sections.geometry = reinterpret_cast<const Isoplane*>(data); break;
+            case SectionKind::Flags: out.sections.flags = data; break;
+            case SectionKind::Residual: out.sections.residuals = reinterpret_cast<const float*>(data); break;
+            case SectionKind::Remap: out.sections.remap = reinterpret_cast<const uint32_t*>(data); break;
+            case SectionKind::SceneClasses: out.sections.scene_classes = reinterpret_cast<const uint32_t*>(data); break;
+            case SectionKind::EntryErrors:
+                out.sections.entry_errors = reinterpret_cast<const float*>(data);
+                out.sections.entry_error_stride = rec.element_count / h.entry_count;
+                break;
+        }
+    }
+
+    if (verify == Verify::Full) {
+        for (uint64_t i = 0; i < h.entry_count; ++i)
+            if (out.sections.flags[i] & ~uint8_t(kFlagEmpty | kFlagAmbiguous | kFlagHole))
+                fail(path, "entry " + std::to_string(i) + " has reserved flag bits set");
+        if (exact) {
+            const bool complement_allowed = scheme == Scheme::Exact96;
+            for (uint64_t i = 0; i < h.index_count; ++i) {
+                const uint32_t w = out.sections.remap[i];
+                if (w == kRemapMissing && scene) continue;
+                if ((w >> 31) || (w & kRemapClassMask) >= h.entry_count || ((w >> kRemapClassBits) & 63) >= 48 ||
+                    (!complement_allowed && (w >> 30 & 1)))
+                    fail(path, "remap word " + std::to_string(i) + " is invalid");
+            }
+        }
+    }
+    out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
+    return out;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,47 @@
+// Reading and validating isoplane table files (formats/table/SPEC.md). Validation runs in tiers
+// and reports the first failure as a sentence that names the file:
+//   1. header: size, magic, version, header checksum, reserved bytes, parameters, counts;
+//   2. directory: checksum, known kinds, alignment, bounds, overlap, sizes;
+//   3. contents (Verify::Full): every section's stored and decoded checksum, remap words, flags.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "formats/table/table_layout.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+
+struct TableSections {
+    const Isoplane* geometry = nullptr;
+    const uint8_t* flags = nullptr;
+    const float* residuals = nullptr;
+    const uint32_t* remap = nullptr;
+    const uint32_t* scene_classes = nullptr;
+    const float* entry_errors = nullptr;
+    size_t entry_error_stride = 0;
+};
+
+struct OpenedTableFile {
+    std::string path;
+    TableFileHeader header{};
+    std::vector<SectionRecord> records;
+    TableSections sections;
+    uint64_t file_bytes = 0;
+    std::shared_ptr<const void> mapping;                  // the whole file, read-only
+    std::vector<std::unique_ptr<uint8_t[]>> decoded;      // decompressed sections
+};
+
+// Opens and validates; throws Error on the first failure.
+OpenedTableFile openTableFile(const std::string& path, Verify verify);
+
+// Checks a header on its own (tier 1) against a file of file_bytes bytes; throws Error prefixed
+// with `name`. The writer calls it too, so that it never writes what the reader would refuse.
+void validateHeader(const TableFileHeader& header, uint64_t file_bytes, const std::string& name);
+
+// The expected number of entries for a full (non-scene) table.
+uint64_t expectedEntryCount(Scheme scheme, int r);
+
+}  // namespace isoplane

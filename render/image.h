@@ -1,0 +1,20 @@
+// The image every isoplane renderer writes: premultiplied RGBA in float, row 0 at the top.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+namespace isoplane {
+
+struct Image {
+    int width = 0;
+    int height = 0;
+    std::vector<float> rgba;  // width*height*4, premultiplied by alpha
+
+    Image() = default;
+    Image(int w, int h) : width(w), height(h), rgba(size_t(w) * size_t(h) * 4, 0.0f) {}
+    float* pixel(int x, int y) { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
+    const float* pixel(int x, int y) const { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
+};
+
+}  // namespace isoplane

@@ -1,0 +1,137 @@
+// isoplane runtime: the public interface a renderer or a validation tool uses to read isoplane
+// tables. Depends on the C++17 standard library and zstd only.
+//
+// Conventions shared by every part of isoplane (Durkin & Hughes 1994, section 4.1):
+// - A cell is the unit cube; vertex i sits at (x, y, z) = ((i >> 2) & 1, (i >> 1) & 1, i & 1), so
+//   i = 4x + 2y + z and vertex 6 is (1, 1, 0). Vertices 1, 2 and 4 are the neighbours of vertex 0.
+// - A cell's 8-tuple lists the quantized values v[0..7] at those vertices, each in 0..r-1.
+// - The fitted function is f(p) = A x + B y + C z + D; the isoplane is f = level (the paper's l').
+//   A vertex is "above" the level when v > level, "below" otherwise (v == level counts as below).
+// - Isoplane::normal is the unit gradient (A, B, C) / |(A, B, C)|: it points towards increasing
+//   values, i.e. into the material of a bright object. Isoplane::area is the area of the plane
+//   clipped to the unit cell (0 .. sqrt(2)). A renderer looking along direction d (from the eye
+//   into the scene) sees a fragment as front-facing when dot(normal, d) > 0, and its projected
+//   area is area * dot(normal, d).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace isoplane {
+
+constexpr int kMinRange = 2;   // smallest supported quantization range r
+constexpr int kMaxRange = 10;  // largest: 8 values of 4 bits each still pack into 32 bits
+
+// Which cell vertices take part in the least-squares fit (paper section 4.1).
+enum class Method : uint8_t {
+    AllVoxels = 0,      // every vertex
+    EdgeCrossings = 1,  // endpoints of the edges whose ends lie on opposite sides of the level
+    SansClamped = 2,    // all but the vertices at 0 or r-1 whose three neighbours share their value
+};
+
+// How 8-tuples are folded into table entries.
+enum class Scheme : uint8_t {
+    Full = 0,     // r^8 entries, no symmetry (the paper's "uncompressed" table)
+    Paper = 1,    // the paper's compression: v0 minimal and v1 <= v2 <= v4 (Table 1 counts)
+    Exact48 = 2,  // one entry per equivalence class under the 48 cube symmetries
+    Exact96 = 3,  // Exact48 plus the complement v -> r-1-v; only for level (r-1)/2 with r even
+};
+
+// Per-entry flags (formats/table/SPEC.md, section "flags").
+enum EntryFlag : uint8_t {
+    kFlagEmpty = 1,      // the cell does not straddle the level: area 0, normal 0
+    kFlagAmbiguous = 2,  // straddles, but A = B = C = 0 or the fit was rank-deficient
+    kFlagHole = 4,       // straddles, but the plane misses the cell: area 0
+    kFlagMissing = 8,    // look-up result only: a scene table does not hold this class
+};
+
+const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped"
+const char* schemeName(Scheme s);     // "full", "paper", "exact48", "exact96"
+bool parseMethod(const std::string& name, Method* out);
+bool parseScheme(const std::string& name, Scheme* out);
+// "empty,hole" style list of the flag names, or "-" when no flag is set.
+std::string flagNames(uint8_t flags);
+
+// Every error isoplane reports: the message is a full sentence that names the file (where there
+// is one) and the problem.
+class Error : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// The geometry of one entry: 16 bytes, the layout of the table file's geometry section.
+struct Isoplane {
+    float normal[3];
+    float area;
+};
+static_assert(sizeof(Isoplane) == 16, "geometry entries are 16 bytes on disk");
+
+struct LookupResult {
+    Isoplane plane;     // transformed back to the cell's own orientation
+    float residual;     // sum of squared residuals of the fit over the marked vertices
+    uint8_t flags;      // EntryFlag bits
+    uint32_t entry;     // index of the stored entry that answered
+};
+
+struct TableInfo {
+    int r = 0;
+    double level = 0;
+    Method method = Method::EdgeCrossings;
+    Scheme scheme = Scheme::Exact48;
+    uint64_t entries = 0;        // stored entries
+    uint64_t index_entries = 0;  // entries of the paper-index remap (exact schemes), else 0
+    bool scene_subset = false;   // a scene table: only the classes one volume uses
+    std::string generator;       // generator version string
+};
+
+class TableImpl;
+
+// How much of a table file open() checks (formats/table/SPEC.md, "validation").
+enum class Verify {
+    Full,       // header, directory and every section checksum: reads the whole file
+    Structure,  // header and directory (their checksums too), not the sections' contents, so that
+                // a renderer reads only the mapped pages its scene touches; tableaudit checks all
+};
+
+// A table file opened for look-ups. Opening validates the header, the directory and (with
+// Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and
+// used in place (only the pages a scene touches are read); compressed sections are decompressed
+// once at open. All const members are safe to call from any number of threads at once.
+class Table {
+public:
+    static Table open(const std::string& path, Verify verify = Verify::Full);
+
+    Table(Table&&) noexcept;
+    Table& operator=(Table&&) noexcept;
+    ~Table();
+
+    const TableInfo& info() const;
+    int range() const { return info().r; }
+    double level() const { return info().level; }
+
+    // The isoplane of the cell with values v[0..7] (each < r; unchecked in release builds),
+    // already in the cell's orientation. For a scene table, a class it does not hold returns
+    // area 0 and sets *missing (when given) to true.
+    Isoplane lookup(const uint8_t v[8], bool* missing = nullptr) const;
+    LookupResult lookupFull(const uint8_t v[8]) const;
+    // n tuples stored back to back (8 bytes each) -> n results.
+    void lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const;
+
+    // Raw stored sections, for tools and audits (entry order of the file).
+    const Isoplane* geometry() const;
+    const uint8_t* flags() const;
+    const float* residuals() const;
+    const uint32_t* remap() const;  // nullptr for Full and Paper
+    // Optional error section (issue 4): nullptr when absent.
+    const float* entryErrors() const;
+    size_t entryErrorStride() const;
+
+private:
+    explicit Table(std::unique_ptr<TableImpl> impl);
+    std::unique_ptr<TableImpl> impl_;
+};
+
+}  // namespace isoplane

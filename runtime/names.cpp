@@ -1,0 +1,45 @@
+// Names of the enumerations in runtime/isoplane.h, as the tools and file names spell them.
+#include <cstring>
+
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace {
+constexpr const char* kMethodNames[] = {"all-voxels", "edge-crossings", "sans-clamped"};
+constexpr const char* kSchemeNames[] = {"full", "paper", "exact48", "exact96"};
+constexpr const char* kFlagNames[] = {"empty", "ambiguous", "hole", "missing"};
+}  // namespace
+
+const char* methodName(Method m) {
+    const unsigned i = unsigned(m);
+    return i < 3 ? kMethodNames[i] : "unknown";
+}
+
+const char* schemeName(Scheme s) {
+    const unsigned i = unsigned(s);
+    return i < 4 ? kSchemeNames[i] : "unknown";
+}
+
+bool parseMethod(const std::string& name, Method* out) {
+    for (unsigned i = 0; i < 3; ++i)
+        if (name == kMethodNames[i]) return *out = Method(i), true;
+    return false;
+}
+
+bool parseScheme(const std::string& name, Scheme* out) {
+    for (unsigned i = 0; i < 4; ++i)
+        if (name == kSchemeNames[i]) return *out = Scheme(i), true;
+    return false;
+}
+
+std::string flagNames(uint8_t flags) {
+    std::string out;
+    for (unsigned bit = 0; bit < 4; ++bit) {
+        if (!(flags >> bit & 1)) continue;
+        if (!out.empty()) out += ',';
+        out += kFlagNames[bit];
+    }
+    return out.empty() ? "-" : out;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,11 @@
+# Offline table generation: enumeration, fits, clipping, the slow reference path and the
+# straightforward baseline kept for the benchmark.
+add_library(isoplane_tablegen STATIC
+  entry.cpp
+  plane_fit.cpp
+  plane_clip.cpp
+  enumerate.cpp
+  generate.cpp
+  reference_entry.cpp
+  baseline_entry.cpp)
+target_link_libraries(isoplane_tablegen PUBLIC isoplane_runtime isoplane_table_writer Eigen3::Eigen)

@@ -1,0 +1,72 @@
+// computeEntry: paper section 4.1, with the decisions documented in tablegen/entry.h.
+#include "tablegen/entry.h"
+
+#include <cmath>
+
+#include "tablegen/plane_clip.h"
+#include "tablegen/plane_fit.h"
+
+namespace isoplane {
+namespace {
+
+// Gradients of fits to integer data have components that are rationals with small denominators
+// (or exactly 0); anything below this is rounding noise in the pseudo-inverse.
+constexpr double kZeroGradient = 1e-9;
+// A plane that only touches the cell at a vertex or an edge leaves a sliver of rounding noise;
+// genuine sections of fits to integer data are many orders of magnitude larger.
+constexpr double kHoleArea = 1e-12;
+
+}  // namespace
+
+uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
+    switch (method) {
+        case Method::AllVoxels: return 0xFF;
+        case Method::EdgeCrossings: {
+            uint8_t mask = 0;
+            for (int i = 0; i < 8; ++i)
+                for (int bit = 1; bit < 8; bit <<= 1) {
+                    const int j = i ^ bit;
+                    if ((v[i] > level) != (v[j] > level)) mask |= uint8_t(1u << i | 1u << j);
+                }
+            return mask;
+        }
+        case Method::SansClamped: {
+            uint8_t mask = 0;
+            for (int i = 0; i < 8; ++i) {
+                const bool extreme = v[i] == 0 || v[i] == r - 1;
+                const bool plateau = v[i ^ 1] == v[i] && v[i ^ 2] == v[i] && v[i ^ 4] == v[i];
+                if (!(extreme && plateau)) mask |= uint8_t(1u << i);
+            }
+            return mask;
+        }
+    }
+    return 0;
+}
+
+EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) {
+    EntryValue out;
+    bool any_above = false, any_below = false;
+    for (int i = 0; i < 8; ++i) (v[i] > level ? any_above : any_below) = true;
+    if (!(any_above && any_below)) {
+        out.flags = kFlagEmpty;
+        return out;
+    }
+    const uint8_t mask = markedVertices(v, r, level, method);
+    const PlaneFit fit = fitPlane(v, mask);
+    out.residual = float(fit.residual);
+    const std::array<double, 3> gradient{fit.coefficients[0], fit.coefficients[1], fit.coefficients[2]};
+    const double length = std::sqrt(gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2]);
+    if (fit.rank_deficient) out.flags |= kFlagAmbiguous;
+    if (length < kZeroGradient) {
+        out.flags |= kFlagAmbiguous;
+        return out;
+    }
+    double area = clippedPlaneArea(gradient, level - fit.coefficients[3]);
+    if (area < kHoleArea) area = 0;
+    for (int k = 0; k < 3; ++k) out.plane.normal[k] = float(gradient[k] / length);
+    out.plane.area = float(area);
+    if (area <= 0) out.flags |= kFlagHole;
+    return out;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,125 @@
+// Class enumeration for the exact schemes (derivation in tablegen/enumerate.h).
+#include "tablegen/enumerate.h"
+
+#include "tablegen/parallel.h"
+
+namespace isoplane {
+namespace {
+
+// kToOrigin[j]: the 6 symmetries g with g(j) = 0.
+struct ToOrigin {
+    uint8_t g[8][6];
+    ToOrigin() {
+        int count[8] = {};
+        for (int s = 0; s < kSymmetryCount; ++s) {
+            const int j = cubeSymmetries()[s].source[0];
+            g[j][count[j]++] = uint8_t(s);
+        }
+    }
+};
+
+const ToOrigin& toOrigin() {
+    static const ToOrigin instance;
+    return instance;
+}
+
+}  // namespace
+
+std::vector<uint32_t> paperFormKeys(int r) {
+    const PaperIndexer paper(r);
+    std::vector<uint32_t> keys;
+    keys.reserve(paper.entryCount());
+    uint8_t t[8];
+    for (int a = 0; a < r; ++a)
+        for (int b = a; b < r; ++b)
+            for (int c = b; c < r; ++c)
+                for (int d = c; d < r; ++d)
+                    for (int v3 = a; v3 < r; ++v3)
+                        for (int v5 = a; v5 < r; ++v5)
+                            for (int v6 = a; v6 < r; ++v6)
+                                for (int v7 = a; v7 < r; ++v7) {
+                                    t[0] = uint8_t(a), t[1] = uint8_t(b), t[2] = uint8_t(c), t[4] = uint8_t(d);
+                                    t[3] = uint8_t(v3), t[5] = uint8_t(v5), t[6] = uint8_t(v6), t[7] = uint8_t(v7);
+                                    keys.push_back(tupleKey(t));
+                                }
+    return keys;
+}
+
+CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_complement) {
+    const ToOrigin& to = toOrigin();
+    CanonicalForm best{0xFFFFFFFFu, 0, false};
+    int lo = t[0], hi = t[0];
+    for (int i = 1; i < 8; ++i) hi = t[i] > hi ? t[i] : hi;
+    const int complement_first = r - 1 - hi;  // the complement's smallest value
+    uint8_t complemented[8];
+    for (int i = 0; i < 8; ++i) complemented[i] = uint8_t(r - 1 - t[i]);
+    for (int pass = 0; pass < (with_complement ? 2 : 1); ++pass) {
+        if (pass == 1 && complement_first > lo) break;
+        if (pass == 0 && with_complement && complement_first < lo) continue;
+        const uint8_t* source = pass ? complemented : t;
+        const int first = pass ? complement_first : lo;
+        for (int j = 0; j < 8; ++j) {
+            if (source[j] != first) continue;
+            for (int s = 0; s < 6; ++s) {
+                const int g = to.g[j][s];
+                uint8_t image[8];
+                cubeSymmetries()[g].applyToTuple(source, image);
+                const uint32_t key = tupleKey(image);
+                if (key < best.key || (key == best.key && pass == best.complement && g < best.symmetry))
+                    best = {key, uint8_t(g), pass == 1};
+            }
+        }
+    }
+    return best;
+}
+
+SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
+    if (r < kMinRange || r > kMaxRange) throw Error("range r = " + std::to_string(r) + " is outside 2..10");
+    if (scheme == Scheme::Exact96 && r % 2 != 0)
+        throw Error("the exact96 scheme needs an even r: at odd r the midpoint level is a value, and the "
+                    "rule v > l' makes v -> r-1-v change which vertices are above");
+    SchemeEnumeration out;
+    out.scheme = scheme;
+    out.r = r;
+    if (scheme == Scheme::Full) {
+        out.entries = 1;
+        for (int i = 0; i < 8; ++i) out.entries *= uint64_t(r);
+        return out;
+    }
+    std::vector<uint32_t> keys = paperFormKeys(r);
+    if (scheme == Scheme::Paper) {
+        out.entries = keys.size();
+        out.entry_keys = std::move(keys);
+        return out;
+    }
+    const bool with_complement = scheme == Scheme::Exact96;
+    const PaperIndexer paper(r);
+    const uint64_t n = keys.size();
+    std::vector<uint32_t> rep_index(n);
+    std::vector<uint8_t> rep_symmetry(n), rep_complement(n);
+    parallelFor(n, threads, [&](uint64_t begin, uint64_t end) {
+        uint8_t t[8], rep[8];
+        for (uint64_t p = begin; p < end; ++p) {
+            keyToTuple(keys[p], t);
+            const CanonicalForm form = canonicalOfPaperForm(t, r, with_complement);
+            keyToTuple(form.key, rep);
+            rep_index[p] = uint32_t(paper.indexOfPaperForm(rep));
+            rep_symmetry[p] = form.symmetry;
+            rep_complement[p] = form.complement;
+        }
+    });
+    std::vector<uint32_t> class_of(n, 0);
+    uint32_t classes = 0;
+    for (uint64_t p = 0; p < n; ++p)
+        if (rep_index[p] == p) {
+            class_of[p] = classes++;
+            out.entry_keys.push_back(keys[p]);
+        }
+    out.entries = classes;
+    out.remap.resize(n);
+    for (uint64_t p = 0; p < n; ++p)
+        out.remap[p] = makeRemapWord(class_of[rep_index[p]], rep_symmetry[p], rep_complement[p]);
+    return out;
+}
+
+}  // namespace isoplane

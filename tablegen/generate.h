@@ -1,0 +1,33 @@
+// Generation of one table: every entry of a scheme computed with tablegen/entry.h, in parallel
+// chunks whose results depend only on the entry index (bytes identical for any thread count).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "formats/table/table_writer.h"
+#include "tablegen/enumerate.h"
+
+namespace isoplane {
+
+struct GeneratedTable {
+    TableParameters params;
+    std::vector<Isoplane> geometry;
+    std::vector<uint8_t> flags;
+    std::vector<float> residuals;
+    const std::vector<uint32_t>* remap = nullptr;  // the enumeration's, exact schemes only
+};
+
+// level must lie in [0, r-1]; Exact96 needs level == (r-1)/2 (throws Error otherwise).
+GeneratedTable generateTable(const SchemeEnumeration& scheme, Method method, double level, int threads);
+
+// The sections of a generated table, in file order, pointing into `table` (not encoded yet).
+std::vector<SectionPayload> tableSections(const GeneratedTable& table);
+
+// "isoplane-r8-edge-crossings-exact48-L3.5.iptab": the name renderers look for.
+std::string standardTableName(int r, Method method, Scheme scheme, double level);
+
+// Midpoint level (r-1)/2, the default.
+inline double midpointLevel(int r) { return (r - 1) / 2.0; }
+
+}  // namespace isoplane

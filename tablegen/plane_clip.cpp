@@ -1,0 +1,63 @@
+// Plane-cube section area by dominant-axis projection (derivation in tablegen/plane_clip.h).
+#include "tablegen/plane_clip.h"
+
+#include <cmath>
+
+namespace isoplane {
+namespace {
+
+struct Polygon {
+    double x[8], y[8];
+    int n = 0;
+};
+
+// Keeps the part of `in` where alpha*x + beta*y <= bound.
+Polygon clipHalfPlane(const Polygon& in, double alpha, double beta, double bound) {
+    Polygon out;
+    for (int i = 0; i < in.n; ++i) {
+        const int j = (i + 1) % in.n;
+        const double di = alpha * in.x[i] + beta * in.y[i] - bound;
+        const double dj = alpha * in.x[j] + beta * in.y[j] - bound;
+        if (di <= 0) out.x[out.n] = in.x[i], out.y[out.n] = in.y[i], ++out.n;
+        if ((di < 0 && dj > 0) || (di > 0 && dj < 0)) {
+            const double t = di / (di - dj);
+            out.x[out.n] = in.x[i] + t * (in.x[j] - in.x[i]);
+            out.y[out.n] = in.y[i] + t * (in.y[j] - in.y[i]);
+            ++out.n;
+        }
+    }
+    return out;
+}
+
+double shoelace(const Polygon& p) {
+    double twice = 0;
+    for (int i = 0; i < p.n; ++i) {
+        const int j = (i + 1) % p.n;
+        twice += p.x[i] * p.y[j] - p.x[j] * p.y[i];
+    }
+    return std::fabs(twice) * 0.5;
+}
+
+}  // namespace
+
+double clippedPlaneArea(const std::array<double, 3>& n, double c) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i)
+        if (std::fabs(n[i]) > std::fabs(n[k])) k = i;
+    if (n[k] == 0) return 0;
+    const int a = (k + 1) % 3, b = (k + 2) % 3;
+    // n_a x + n_b y + n_k z = c with z in [0, 1]  <=>  s = n_a x + n_b y in [c - max(n_k,0), c - min(n_k,0)]
+    const double lo = c - std::fmax(n[k], 0.0), hi = c - std::fmin(n[k], 0.0);
+    Polygon square;
+    square.n = 4;
+    const double sx[4] = {0, 1, 1, 0}, sy[4] = {0, 0, 1, 1};
+    for (int i = 0; i < 4; ++i) square.x[i] = sx[i], square.y[i] = sy[i];
+    const Polygon upper = clipHalfPlane(square, n[a], n[b], hi);
+    if (upper.n < 3) return 0;
+    const Polygon strip = clipHalfPlane(upper, -n[a], -n[b], -lo);
+    if (strip.n < 3) return 0;
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    return shoelace(strip) * length / std::fabs(n[k]);
+}
+
+}  // namespace isoplane

@@ -1,0 +1,148 @@
+// Slow reference entry (tablegen/reference_entry.h).
+#include "tablegen/reference_entry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace isoplane {
+namespace {
+
+using Vec = std::array<long double, 3>;
+
+constexpr int kEdges[12][2] = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3},
+                               {4, 6}, {5, 7}, {0, 4}, {1, 5}, {2, 6}, {3, 7}};
+
+using Real = long double;
+Vec corner(int i) { return {Real((i >> 2) & 1), Real((i >> 1) & 1), Real(i & 1)}; }
+
+bool isNeighbour(int i, int j) {
+    for (const auto& e : kEdges)
+        if ((e[0] == i && e[1] == j) || (e[0] == j && e[1] == i)) return true;
+    return false;
+}
+
+bool marked(const uint8_t v[8], int r, double level, Method method, int i) {
+    switch (method) {
+        case Method::AllVoxels: return true;
+        case Method::EdgeCrossings:
+            for (const auto& e : kEdges)
+                if ((e[0] == i || e[1] == i) && ((v[e[0]] > level) != (v[e[1]] > level))) return true;
+            return false;
+        case Method::SansClamped: {
+            if (v[i] != 0 && v[i] != r - 1) return true;
+            for (int j = 0; j < 8; ++j)
+                if (isNeighbour(i, j) && v[j] != v[i]) return true;
+            return false;
+        }
+    }
+    return true;
+}
+
+// Solves G x = b (4x4); false when a pivot vanishes (rank-deficient normal equations).
+bool solve4(long double G[4][5], long double x[4]) {
+    for (int col = 0; col < 4; ++col) {
+        int pivot = col;
+        for (int row = col + 1; row < 4; ++row)
+            if (std::fabs(G[row][col]) > std::fabs(G[pivot][col])) pivot = row;
+        if (std::fabs(G[pivot][col]) < 1e-12L) return false;
+        for (int k = 0; k < 5; ++k) std::swap(G[col][k], G[pivot][k]);
+        for (int row = 0; row < 4; ++row) {
+            if (row == col) continue;
+            const long double f = G[row][col] / G[col][col];
+            for (int k = col; k < 5; ++k) G[row][k] -= f * G[col][k];
+        }
+    }
+    for (int k = 0; k < 4; ++k) x[k] = G[k][4] / G[k][k];
+    return true;
+}
+
+}  // namespace
+
+long double referencePlaneArea(const Vec& n, long double c) {
+    const long double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len == 0) return 0;
+    std::vector<Vec> points;
+    for (const auto& e : kEdges) {
+        const Vec a = corner(e[0]), b = corner(e[1]);
+        const long double fa = n[0] * a[0] + n[1] * a[1] + n[2] * a[2] - c;
+        const long double fb = n[0] * b[0] + n[1] * b[1] + n[2] * b[2] - c;
+        if (fa == 0) points.push_back(a);
+        if (fb == 0) points.push_back(b);
+        if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
+            const long double t = fa / (fa - fb);
+            points.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])});
+        }
+    }
+    if (points.size() < 3) return 0;
+    Vec centre{0, 0, 0};
+    for (const Vec& p : points)
+        for (int k = 0; k < 3; ++k) centre[k] += p[k] / points.size();
+    // An orthonormal basis (e1, e2) of the plane.
+    const Vec unit{n[0] / len, n[1] / len, n[2] / len};
+    const Vec helper = std::fabs(unit[0]) < 0.9L ? Vec{1, 0, 0} : Vec{0, 1, 0};
+    Vec e1{unit[1] * helper[2] - unit[2] * helper[1], unit[2] * helper[0] - unit[0] * helper[2],
+           unit[0] * helper[1] - unit[1] * helper[0]};
+    const long double l1 = std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+    for (auto& x : e1) x /= l1;
+    const Vec e2{unit[1] * e1[2] - unit[2] * e1[1], unit[2] * e1[0] - unit[0] * e1[2], unit[0] * e1[1] - unit[1] * e1[0]};
+    std::vector<std::pair<long double, std::array<long double, 2>>> polar;
+    for (const Vec& p : points) {
+        const Vec d{p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]};
+        const long double u = d[0] * e1[0] + d[1] * e1[1] + d[2] * e1[2];
+        const long double w = d[0] * e2[0] + d[1] * e2[1] + d[2] * e2[2];
+        polar.push_back({std::atan2(w, u), {u, w}});
+    }
+    std::sort(polar.begin(), polar.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    long double twice = 0;
+    for (size_t i = 0; i < polar.size(); ++i) {
+        const auto& a = polar[i].second;
+        const auto& b = polar[(i + 1) % polar.size()].second;
+        twice += a[0] * b[1] - a[1] * b[0];
+    }
+    return std::fabs(twice) / 2;
+}
+
+ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method method) {
+    ReferenceEntry out;
+    int above = 0;
+    for (int i = 0; i < 8; ++i) above += v[i] > level;
+    if (above == 0 || above == 8) {
+        out.flags = kFlagEmpty;
+        return out;
+    }
+    long double G[4][5] = {};
+    int marked_count = 0;
+    for (int i = 0; i < 8; ++i) {
+        if (!marked(v, r, level, method, i)) continue;
+        ++marked_count;
+        const Vec p = corner(i);
+        const long double a[4] = {p[0], p[1], p[2], 1};
+        for (int row = 0; row < 4; ++row) {
+            for (int col = 0; col < 4; ++col) G[row][col] += a[row] * a[col];
+            G[row][4] += a[row] * v[i];
+        }
+    }
+    long double x[4];
+    if (marked_count < 4 || !solve4(G, x)) {
+        out.flags = kFlagAmbiguous;  // the fast path's minimum-norm plane is not re-derived here
+        return out;
+    }
+    for (int i = 0; i < 8; ++i) {
+        if (!marked(v, r, level, method, i)) continue;
+        const Vec p = corner(i);
+        const long double e = x[0] * p[0] + x[1] * p[1] + x[2] * p[2] + x[3] - v[i];
+        out.residual += e * e;
+    }
+    const long double len = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    if (len < 1e-9L) {
+        out.flags = kFlagAmbiguous;
+        return out;
+    }
+    out.normal = {x[0] / len, x[1] / len, x[2] / len};
+    out.area = referencePlaneArea({x[0], x[1], x[2]}, level - x[3]);
+    if (out.area <= 1e-12L) out.flags |= kFlagHole;
+    return out;
+}
+
+}  // namespace isoplane

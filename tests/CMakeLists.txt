@@ -1,0 +1,24 @@
+# Tests mirror the source tree: tests/<area>/ holds the Catch2 tests of <area>/.
+find_package(Catch2 REQUIRED)
+add_library(isoplane_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
+target_link_libraries(isoplane_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(isoplane_test_main PUBLIC
+  ISOPLANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISOPLANE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# isoplane_add_test(NAME sources... LIBS libs...): one Catch2 executable registered with ctest.
+function(isoplane_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE isoplane_test_main ${T_LIBS})
+  add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1200)
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+list(SORT test_dirs)
+foreach(d ${test_dirs})
+  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
+    add_subdirectory(${d})
+  endif()
+endforeach()
