@@ -2,6 +2,16 @@
 add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/view.cpp
   ${CMAKE_CURRENT_LIST_DIR}/shading.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/quantize.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/minmax_blocks.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/projection_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/table_locator.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(isoplane_render PRIVATE
+  ISOPLANE_DEFAULT_TABLE_DIR="${PROJECT_SOURCE_DIR}/tables/generated")
 target_link_libraries(isoplane_render PUBLIC isoplane_runtime isoplane_volume isoplane_image Threads::Threads)

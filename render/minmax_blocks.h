@@ -1,0 +1,33 @@
+// Min-max blocks for empty-space skipping (issue 5, item 1; the "spatial data structure" the paper
+// anticipates in section 6). The cells are grouped into blocks of kBlockCells^3; each block keeps
+// the minimum and maximum of its voxels, including the voxels it shares with the next block, so a
+// block holds a surface cell only if min <= iso < max. The structure depends on the volume alone:
+// it is built once and serves every isovalue and view.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <vector>
+
+#include "formats/volume/volume.h"
+
+namespace isoplane {
+
+constexpr int kBlockCells = 8;
+
+struct MinMaxBlocks {
+    std::array<size_t, 3> cells{0, 0, 0};   // cells per axis: dims - 1 (0 when an axis has < 2 samples)
+    std::array<size_t, 3> blocks{0, 0, 0};  // ceil(cells / kBlockCells) per axis
+    std::vector<double> min, max;           // per block, index bx + nbx*(by + nby*bz)
+    double data_min = 0, data_max = 0;      // over the whole volume
+
+    size_t count() const { return blocks[0] * blocks[1] * blocks[2]; }
+    size_t index(size_t bx, size_t by, size_t bz) const { return bx + blocks[0] * (by + blocks[1] * bz); }
+    // Whether block i can hold a cell with a vertex above iso and one at or below it.
+    bool straddles(size_t i, double iso) const { return min[i] <= iso && iso < max[i]; }
+};
+
+// Reads every voxel once. Throws isoplane::Error for a volume without samples.
+MinMaxBlocks buildMinMaxBlocks(const Volume& volume);
+
+}  // namespace isoplane

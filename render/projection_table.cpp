@@ -1,0 +1,114 @@
+// Cell projection table of paper section 4.3: convex hull of the projected cell, then
+// Sutherland-Hodgman clipping of the hull against each footprint pixel at every marker position.
+#include "render/projection_table.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace {
+
+using Pt = std::array<double, 2>;
+
+double cross(const Pt& o, const Pt& a, const Pt& b) {
+    return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
+}
+
+// Andrew's monotone chain; counter-clockwise, no collinear points.
+std::vector<Pt> convexHull(std::vector<Pt> p) {
+    std::sort(p.begin(), p.end());
+    std::vector<Pt> h(2 * p.size());
+    size_t k = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 1e-12) --k;
+        h[k++] = p[i];
+    }
+    for (size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+        while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 1e-12) --k;
+        h[k++] = p[i];
+    }
+    h.resize(k - 1);
+    return h;
+}
+
+double polygonArea(const std::vector<Pt>& p) {
+    double a = 0;
+    for (size_t i = 0; i < p.size(); ++i) {
+        const Pt& q = p[i];
+        const Pt& r = p[(i + 1) % p.size()];
+        a += q[0] * r[1] - r[0] * q[1];
+    }
+    return 0.5 * a;
+}
+
+// Keeps the part of the polygon with sign * (coordinate axis - bound) >= 0.
+std::vector<Pt> clipHalfPlane(const std::vector<Pt>& in, int axis, double bound, double sign) {
+    std::vector<Pt> out;
+    for (size_t i = 0; i < in.size(); ++i) {
+        const Pt& a = in[i];
+        const Pt& b = in[(i + 1) % in.size()];
+        double da = sign * (a[axis] - bound), db = sign * (b[axis] - bound);
+        if (da >= 0) out.push_back(a);
+        if ((da >= 0) != (db >= 0)) {
+            double t = da / (da - db);
+            out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double x1, double y1) {
+    std::vector<Pt> p = clipHalfPlane(polygon, 0, x0, 1);
+    if (p.size() >= 3) p = clipHalfPlane(p, 0, x1, -1);
+    if (p.size() >= 3) p = clipHalfPlane(p, 1, y0, 1);
+    if (p.size() >= 3) p = clipHalfPlane(p, 1, y1, -1);
+    return p.size() >= 3 ? std::fabs(polygonArea(p)) : 0.0;
+}
+
+CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n) {
+    CellProjection cp;
+    cp.n = n;
+    for (int a = 0; a < 3; ++a) {
+        cp.step[a] = {cam.u[a] * spacing[a] / cam.pixel_size, cam.v[a] * spacing[a] / cam.pixel_size};
+    }
+    std::vector<Pt> corners;
+    double umin = HUGE_VAL, vmin = HUGE_VAL, umax = -HUGE_VAL, vmax = -HUGE_VAL;
+    for (int i = 0; i < 8; ++i) {
+        int x = (i >> 2) & 1, y = (i >> 1) & 1, z = i & 1;
+        Pt p{x * cp.step[0][0] + y * cp.step[1][0] + z * cp.step[2][0],
+             x * cp.step[0][1] + y * cp.step[1][1] + z * cp.step[2][1]};
+        corners.push_back(p);
+        umin = std::min(umin, p[0]);
+        vmin = std::min(vmin, p[1]);
+        umax = std::max(umax, p[0]);
+        vmax = std::max(vmax, p[1]);
+    }
+    for (Pt& p : corners) p = {p[0] - umin, p[1] - vmin};
+    cp.hull = convexHull(corners);
+    cp.hull_area = polygonArea(cp.hull);
+    // Vertex 0 of the cell at the world origin sits at image position (-origin / pixel_size).
+    cp.marker0 = {-cam.origin_u / cam.pixel_size + umin, -cam.origin_v / cam.pixel_size + vmin};
+
+    const double extent = std::max(umax - umin, vmax - vmin);
+    const double last_offset = (n - 0.5) / n;
+    cp.K = int(std::ceil(extent + last_offset - 1e-9));
+    if (cp.K > 16) throw Error("The image scale makes one cell cover more than 16 x 16 pixels; use a smaller --scale.");
+    cp.fraction.assign(size_t(n) * n * cp.K * cp.K, 0.0f);
+    std::vector<Pt> moved(cp.hull.size());
+    for (int sy = 0; sy < n; ++sy)
+        for (int sx = 0; sx < n; ++sx) {
+            const double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
+            for (size_t i = 0; i < cp.hull.size(); ++i) moved[i] = {cp.hull[i][0] + ox, cp.hull[i][1] + oy};
+            float* f = &cp.fraction[size_t(sy * n + sx) * cp.K * cp.K];
+            for (int row = 0; row < cp.K; ++row)
+                for (int col = 0; col < cp.K; ++col)
+                    f[row * cp.K + col] = float(clippedArea(moved, col, row, col + 1, row + 1) / cp.hull_area);
+        }
+    return cp;
+}
+
+}  // namespace isoplane

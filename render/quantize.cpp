@@ -1,0 +1,91 @@
+// Quantization maps (paper sections 3 and 5.1); the formulas and the topology guard are derived in
+// quantize.h.
+#include "render/quantize.h"
+
+#include <cstring>
+#include <string>
+
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace {
+
+QuantMap baseMap(double iso, double level, int r) {
+    if (r < kMinRange || r > kMaxRange)
+        throw Error("The quantization range r = " + std::to_string(r) + " is outside 2..10.");
+    if (!(level >= 0 && level < r - 1))
+        throw Error("The table level " + std::to_string(level) + " is outside 0 <= level < r-1 = " +
+                    std::to_string(r - 1) + ", so quantization cannot keep inside and outside apart.");
+    if (!std::isfinite(iso)) throw Error("The isovalue must be a finite number.");
+    QuantMap m;
+    m.iso = iso;
+    m.level = level;
+    m.r = r;
+    m.below_max = int(std::floor(level));
+    return m;
+}
+
+template <class T>
+void quantizeTyped(const T* src, size_t n, const QuantMap& m, uint8_t* dst) {
+    for (size_t i = 0; i < n; ++i) dst[i] = quantize(m, double(src[i]));
+}
+
+}  // namespace
+
+const char* quantModeName(QuantMode mode) {
+    switch (mode) {
+        case QuantMode::Clamp: return "clamp";
+        case QuantMode::Scale: return "scale";
+        case QuantMode::Cell: return "cell";
+    }
+    return "?";
+}
+
+bool parseQuantMode(const char* name, QuantMode* out) {
+    for (QuantMode m : {QuantMode::Clamp, QuantMode::Scale, QuantMode::Cell})
+        if (std::strcmp(name, quantModeName(m)) == 0) {
+            *out = m;
+            return true;
+        }
+    return false;
+}
+
+QuantMap makeClampMap(double iso, double level, int r, double step) {
+    QuantMap m = baseMap(iso, level, r);
+    if (!(std::isfinite(step) && step > 0)) throw Error("The clamp step must be a finite number greater than 0.");
+    m.scale = 1.0 / step;
+    return m;
+}
+
+QuantMap makeScaleMap(double iso, double level, int r, double lo, double hi) {
+    QuantMap m = baseMap(iso, level, r);
+    if (!(std::isfinite(lo) && std::isfinite(hi) && lo <= iso && iso < hi))
+        throw Error("The scale window [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                    "] must contain the isovalue " + std::to_string(iso) + " with values above it.");
+    m.scale = windowScale(iso, level, r, lo, hi);
+    return m;
+}
+
+std::array<uint8_t, 256> buildQuantLut(const QuantMap& map) {
+    std::array<uint8_t, 256> lut{};
+    for (int v = 0; v < 256; ++v) lut[v] = quantize(map, double(v));
+    return lut;
+}
+
+std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map) {
+    std::vector<uint8_t> out(volume.voxelCount());
+    const size_t n = out.size();
+    switch (volume.type) {
+        case ScalarType::Int8: quantizeTyped(volume.as<int8_t>(), n, map, out.data()); break;
+        case ScalarType::UInt8: quantizeTyped(volume.as<uint8_t>(), n, map, out.data()); break;
+        case ScalarType::Int16: quantizeTyped(volume.as<int16_t>(), n, map, out.data()); break;
+        case ScalarType::UInt16: quantizeTyped(volume.as<uint16_t>(), n, map, out.data()); break;
+        case ScalarType::Int32: quantizeTyped(volume.as<int32_t>(), n, map, out.data()); break;
+        case ScalarType::UInt32: quantizeTyped(volume.as<uint32_t>(), n, map, out.data()); break;
+        case ScalarType::Float32: quantizeTyped(volume.as<float>(), n, map, out.data()); break;
+        case ScalarType::Float64: quantizeTyped(volume.as<double>(), n, map, out.data()); break;
+    }
+    return out;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,83 @@
+// Quantization of voxel values to the table's range 0..r-1 around the isovalue (paper sections 3
+// and 5.1). Every mode is one linear map around the isovalue,
+//     t = level' + (x - iso) * s,   q = clamp(roundHalfDown(t), 0, r-1),
+// followed by a topology guard: q > level' exactly when x > iso (a voxel "inside" the quantized
+// data iff it was inside the original), so quantization never adds or removes surface cells
+// (section 2, "Data can be quantized"). The modes differ only in s:
+// - clamp: s = 1 / step (step in data units, default 1): values within about (r-1)/2 steps of iso
+//   keep their differences, the rest clamp to 0 or r-1;
+// - scale: a data window [lo, hi] with lo <= iso < hi (default: the data's min..max) is mapped with
+//   the largest s for which both ends stay inside 0..r-1: s = min(level'/(iso-lo),
+//   (r-1-level')/(hi-iso)); iso lands on level' and the map stays linear (no kink at iso);
+// - cell: the same formula with [lo, hi] = the cell's own 8 values, applied per surface cell during
+//   the traversal (section 5.1).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "formats/volume/volume.h"
+
+namespace isoplane {
+
+enum class QuantMode : uint8_t { Clamp, Scale, Cell };
+
+const char* quantModeName(QuantMode mode);                 // "clamp", "scale", "cell"
+bool parseQuantMode(const char* name, QuantMode* out);
+
+struct QuantMap {
+    double iso = 0;    // data value that maps onto the level
+    double level = 0;  // the table's level l' (0 <= level < r-1)
+    double scale = 1;  // s: quantized units per data unit
+    int r = 8;
+    int below_max = 0;  // largest q that counts as outside: floor(level)
+};
+
+// Throws isoplane::Error unless 2 <= r <= 10, 0 <= level < r-1 and iso is finite.
+QuantMap makeClampMap(double iso, double level, int r, double step);
+// Throws isoplane::Error unless lo <= iso < hi (all finite).
+QuantMap makeScaleMap(double iso, double level, int r, double lo, double hi);
+
+// s of the scale formula for a window; requires lo <= iso < hi.
+inline double windowScale(double iso, double level, int r, double lo, double hi) {
+    double up = (double(r - 1) - level) / (hi - iso);
+    return iso > lo ? std::fmin(level / (iso - lo), up) : up;
+}
+
+inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {
+    const double t = level + (x - iso) * scale;
+    // Round half down, so that x == iso with a half-integer level stays at or below the level.
+    double q = std::ceil(t - 0.5);
+    q = q < 0 ? 0 : (q > r - 1 ? r - 1 : q);
+    int qi = (q == q) ? int(q) : 0;  // NaN samples count as outside
+    // The guard makes the topology exact even where t rounds (e.g. x - iso below the ulp of t).
+    if (x > iso) return uint8_t(qi > below_max ? qi : below_max + 1);
+    return uint8_t(qi <= below_max ? qi : below_max);
+}
+
+inline uint8_t quantize(const QuantMap& m, double x) {
+    return quantizeValue(x, m.iso, m.level, m.scale, m.r, m.below_max);
+}
+
+// The 256-entry table q(v) for uint8 volumes: applied on the fly, so no copy of the volume exists.
+std::array<uint8_t, 256> buildQuantLut(const QuantMap& map);
+
+// A quantized uint8 copy of a volume of any type (clamp and scale modes for non-uint8 data).
+std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map);
+
+// Quantizes one cell's values with its own range (cell mode, section 5.1). Requires the cell to
+// straddle iso (some value > iso, some <= iso).
+inline void quantizeCell(const double x[8], double iso, double level, int r, int below_max,
+                         uint8_t q[8]) {
+    double lo = x[0], hi = x[0];
+    for (int i = 1; i < 8; ++i) {
+        lo = std::fmin(lo, x[i]);
+        hi = std::fmax(hi, x[i]);
+    }
+    const double s = windowScale(iso, level, r, lo, hi);
+    for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);
+}
+
+}  // namespace isoplane

@@ -1,0 +1,199 @@
+// Sets up one render (quantization, camera, tables, block order, bands) and runs the traversal of
+// traversal.cpp on a pool of threads, each taking whole bands of image rows. Bands do not share
+// pixels and every band composites its pixels' fragments in the one global visibility order, so
+// the image does not depend on the number of threads.
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <thread>
+#include <vector>
+
+#include "render/intensity_table.h"
+#include "render/projection_table.h"
+#include "render/schedule.h"
+#include "render/traversal.h"
+
+namespace isoplane {
+namespace {
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string tupleText(const std::array<uint8_t, 8>& v) {
+    std::string s;
+    for (int i = 0; i < 8; ++i) s += (i ? "," : "") + std::to_string(int(v[i]));
+    return s;
+}
+
+// Largest integer threshold t with (v > t) == (v > iso) for every integer v in 0..255, clamped to
+// -1 (every sample inside) .. 255 (none).
+int uint8Threshold(double iso) {
+    if (iso < 0) return -1;
+    if (iso >= 255) return 255;
+    return int(std::floor(iso));
+}
+
+}  // namespace
+
+Renderer::Renderer(const Volume& volume) : volume_(volume) {}
+Renderer::~Renderer() = default;
+
+const MinMaxBlocks& Renderer::blocks() {
+    if (!blocks_) blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_));
+    return *blocks_;
+}
+
+Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats* stats_out) {
+    using Clock = std::chrono::steady_clock;
+    const auto t_start = Clock::now();
+    RenderStats st;
+
+    auto t0 = Clock::now();
+    const bool had_blocks = blocks_ != nullptr;
+    const MinMaxBlocks& mb = blocks();
+    st.blocks_s = had_blocks ? 0.0 : secondsSince(t0);
+
+    const TableInfo& info = table.info();
+    const double iso = std::isnan(opt.iso) ? 0.5 * (mb.data_min + mb.data_max) : opt.iso;
+    st.iso = iso;
+
+    // Quantization (sections 3 and 5.1).
+    t0 = Clock::now();
+    Traversal t;
+    t.dims = volume_.dims;
+    t.iso = iso;
+    t.level = info.level;
+    t.r = info.r;
+    std::vector<uint8_t> quantized;
+    if (opt.quant == QuantMode::Cell) {
+        makeClampMap(iso, info.level, info.r, 1.0);  // validates r, level and iso
+        t.cell_quant = true;
+        t.data = volume_.data;
+        t.type = volume_.type;
+        t.below_max = int(std::floor(info.level));
+        t.threshold_u8 = uint8Threshold(iso);
+    } else {
+        QuantMap map;
+        if (opt.quant == QuantMode::Clamp) {
+            map = makeClampMap(iso, info.level, info.r, opt.clamp_step);
+        } else {
+            const double lo = std::isnan(opt.window_lo) ? mb.data_min : opt.window_lo;
+            const double hi = std::isnan(opt.window_hi) ? mb.data_max : opt.window_hi;
+            map = makeScaleMap(iso, info.level, info.r, lo, hi);
+        }
+        t.below_max = map.below_max;
+        t.type = ScalarType::UInt8;
+        if (volume_.type == ScalarType::UInt8) {
+            t.lut = buildQuantLut(map);  // applied on the fly: no copy of the volume
+            t.data = volume_.data;
+            t.threshold_u8 = uint8Threshold(iso);
+        } else {
+            quantized = quantizeVolume(volume_, map);
+            for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
+            t.data = quantized.data();
+            t.threshold_u8 = map.below_max;
+        }
+    }
+    st.quantize_s = secondsSince(t0);
+
+    // View, cell projection table, intensity table, block order and bands.
+    t0 = Clock::now();
+    const Camera cam = makeCamera(opt.view, volume_.dims, volume_.spacing);
+    const CellProjection projection = buildCellProjection(cam, volume_.spacing);
+    IntensityTable intensity(info.r, opt.lighting, cam.d);
+    t.table = &table;
+    t.intensity = &intensity;
+    t.projection = &projection;
+    t.width = cam.width;
+    t.height = cam.height;
+    t.d = cam.d;
+    for (int a = 0; a < 3; ++a) t.inv_spacing[a] = 1.0 / volume_.spacing[a];
+    t.area_factor = volume_.spacing[0] * volume_.spacing[1] * volume_.spacing[2] / (cam.pixel_size * cam.pixel_size);
+    t.occlusion = opt.skip;
+    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip, iso);
+
+    int threads = opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, 256);
+    // A few bands per thread even out the work; one band when single-threaded costs nothing.
+    const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
+    const int bands = int(bounds.size()) - 1;
+    threads = std::min(threads, bands);
+    Image image(cam.width, cam.height);
+    st.setup_s = secondsSince(t0);
+
+    t0 = Clock::now();
+    std::vector<BandCounters> counters(bands);
+    std::atomic<int> next_band{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto worker = [&]() {
+        try {
+            for (int b; (b = next_band.fetch_add(1)) < bands && !t.missing.load();)
+                traverseBand(t, bounds[b], bounds[b + 1], image, counters[b]);
+        } catch (...) {
+            std::lock_guard<std::mutex> lock(failure_mutex);
+            if (!failure) failure = std::current_exception();
+        }
+    };
+    if (threads == 1) {
+        worker();
+    } else {
+        std::vector<std::thread> pool;
+        for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
+        for (std::thread& th : pool) th.join();
+    }
+    st.traverse_s = secondsSince(t0);
+    if (failure) std::rethrow_exception(failure);
+    if (t.missing.load())
+        throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
+                    tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
+                    "tablegen --scene for this volume and isovalue, or use the full table.");
+
+    for (const BandCounters& c : counters) {
+        st.cells_visited += c.cells_visited;
+        st.surface_cells += c.surface_cells;
+        st.backfacing_cells += c.backfacing_cells;
+        st.distinct_entries += c.distinct_entries;
+        st.blocks_visited += c.blocks_visited;
+        st.blocks_occluded += c.blocks_occluded;
+    }
+    st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
+    st.blocks_total = mb.count();
+    st.blocks_empty = opt.skip ? st.blocks_total - t.blocks.size() : 0;
+    st.intensity_pages = intensity.pagesAllocated();
+    st.intensity_page_slots = intensity.pageCount();
+    st.width = cam.width;
+    st.height = cam.height;
+    st.footprint = projection.K;
+    st.threads = threads;
+    st.bands = bands;
+    st.render_s = secondsSince(t_start);
+    if (stats_out) *stats_out = st;
+    return image;
+}
+
+std::string statsJson(const RenderStats& s, const std::string& extra) {
+    char buf[1600];
+    std::snprintf(buf, sizeof buf,
+                  "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
+                  "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
+                  "\"distinct_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
+                  "\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
+                  "\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"render_s\":%.6f}",
+                  extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
+                  (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
+                  (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
+                  (unsigned long long)s.distinct_entries, (unsigned long long)s.intensity_pages,
+                  (unsigned long long)s.intensity_page_slots, (unsigned long long)s.blocks_total,
+                  (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
+                  (unsigned long long)s.blocks_occluded, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
+                  s.render_s);
+    return buf;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,68 @@
+// isoplane's renderer: the non-polygonal isosurface renderer of Durkin & Hughes 1994 (sections 3 to
+// 5) with the empty-space skipping, occlusion culling and threads of issue 5. docs/renderer.md
+// describes the pipeline, the quantization formulas and the statistics.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "formats/volume/volume.h"
+#include "render/image.h"
+#include "render/minmax_blocks.h"
+#include "render/quantize.h"
+#include "render/shading.h"
+#include "render/view.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+
+struct RenderOptions {
+    double iso = NAN;                   // NaN: the midpoint of the data range
+    QuantMode quant = QuantMode::Cell;
+    double clamp_step = 1.0;            // clamp mode: data units per quantization step
+    double window_lo = NAN, window_hi = NAN;  // scale mode: NaN = the data's min / max
+    ViewSpec view;
+    Lighting lighting;
+    int threads = 0;                    // 0: every core
+    bool skip = true;                   // empty-space skipping and occlusion culling
+    std::string table_name;             // for messages about the table
+};
+
+struct RenderStats {
+    uint64_t cells_total = 0;       // cells in the volume
+    uint64_t cells_visited = 0;     // cells of the blocks the traversal entered
+    uint64_t surface_cells = 0;     // cells with vertices on both sides of iso
+    uint64_t backfacing_cells = 0;  // surface cells whose isoplane faces away from the eye
+    uint64_t distinct_entries = 0;  // intensity-table entries computed (distinct 8-tuples lit)
+    uint64_t intensity_pages = 0;   // intensity-table pages allocated
+    uint64_t intensity_page_slots = 0;  // r^4
+    uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
+    int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
+    double iso = 0;
+    // Seconds per stage; render_s covers everything from volume in memory to finished image.
+    double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, render_s = 0;
+};
+
+// One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
+std::string statsJson(const RenderStats& stats, const std::string& extra = "");
+
+// Renders one volume, keeping its min-max blocks between images. The volume must outlive it.
+class Renderer {
+public:
+    explicit Renderer(const Volume& volume);
+    ~Renderer();
+
+    // The blocks (built on first use, in blocks_s of that render).
+    const MinMaxBlocks& blocks();
+    // Throws isoplane::Error on a bad option, a table whose range or level cannot be used, or a
+    // scene table that lacks a class this view needs.
+    Image render(const Table& table, const RenderOptions& options, RenderStats* stats = nullptr);
+
+private:
+    const Volume& volume_;
+    std::unique_ptr<MinMaxBlocks> blocks_;
+};
+
+}  // namespace isoplane

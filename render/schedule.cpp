@@ -1,0 +1,73 @@
+// Block visit order and band split (issue 5); the visibility-order argument is in traversal.h.
+#include "render/schedule.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isoplane {
+
+std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P,
+                                    const std::array<double, 3>& d, bool skip_empty, double iso) {
+    std::vector<BlockVisit> out;
+    const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
+    const size_t ncell[3] = {mb.cells[0], mb.cells[1], mb.cells[2]};
+    if (ncell[0] == 0 || ncell[1] == 0 || ncell[2] == 0) return out;
+    for (size_t kz = 0; kz < nb[2]; ++kz) {
+        const size_t bz = d[2] >= 0 ? kz : nb[2] - 1 - kz;
+        for (size_t ky = 0; ky < nb[1]; ++ky) {
+            const size_t by = d[1] >= 0 ? ky : nb[1] - 1 - ky;
+            for (size_t kx = 0; kx < nb[0]; ++kx) {
+                const size_t bx = d[0] >= 0 ? kx : nb[0] - 1 - kx;
+                if (skip_empty && !mb.straddles(mb.index(bx, by, bz), iso)) continue;
+                const size_t b[3] = {bx, by, bz};
+                double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
+                for (int a = 0; a < 3; ++a) {
+                    const double first = double(b[a] * kBlockCells);
+                    const double last = double(std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
+                    for (int k = 0; k < 2; ++k) {
+                        const double s0 = first * P.step[a][k], s1 = last * P.step[a][k];
+                        lo[k] += std::min(s0, s1);
+                        hi[k] += std::max(s0, s1);
+                    }
+                }
+                BlockVisit v;
+                v.bx = uint32_t(bx), v.by = uint32_t(by), v.bz = uint32_t(bz);
+                v.col0 = int(std::floor(lo[0]));
+                v.row0 = int(std::floor(lo[1]));
+                v.col1 = int(std::floor(hi[0])) + P.K - 1;
+                v.row1 = int(std::floor(hi[1])) + P.K - 1;
+                out.push_back(v);
+            }
+        }
+    }
+    return out;
+}
+
+std::vector<int> splitBands(const std::vector<BlockVisit>& visits, int height, int max_bands) {
+    max_bands = std::max(1, std::min(max_bands, height));
+    if (max_bands == 1) return {0, height};
+    // Difference array of the rectangles' row coverage.
+    std::vector<double> work(size_t(height) + 1, 0.0);
+    for (const BlockVisit& v : visits) {
+        const int r0 = std::clamp(v.row0, 0, height - 1), r1 = std::clamp(v.row1, 0, height - 1);
+        work[r0] += 1;
+        work[r1 + 1] -= 1;
+    }
+    double total = 0, running = 0;
+    for (int row = 0; row < height; ++row) {
+        running += work[row];
+        work[row] = running + 1e-3;  // a little work per row keeps empty images splittable
+        total += work[row];
+    }
+    std::vector<int> bounds{0};
+    double acc = 0;
+    for (int row = 0; row < height; ++row) {
+        acc += work[row];
+        const int next = int(bounds.size());
+        if (next < max_bands && acc >= total * next / max_bands && row + 1 < height) bounds.push_back(row + 1);
+    }
+    bounds.push_back(height);
+    return bounds;
+}
+
+}  // namespace isoplane

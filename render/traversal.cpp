@@ -1,0 +1,212 @@
+// Front-to-back traversal of paper sections 3-4 with block skipping and occlusion (issue 5): the
+// per-cell steps are the empty-cell test, quantization, isoplane look-up, back-face test, the
+// non-uniform transform of section 5.2, the intensity table (4.2), the cell projection table (4.3)
+// and the 'add' operator (4.4). The order and the skipping rules are argued in traversal.h.
+#include "render/traversal.h"
+
+#include <algorithm>
+#include <cmath>
+#include <emmintrin.h>
+
+#include "render/composite.h"
+
+namespace isoplane {
+namespace {
+
+// Bit i set when sample i of p[0..count) is inside (above the level); count <= 16.
+inline uint32_t aboveBits(const uint8_t* p, int count, int threshold, const uint8_t* end) {
+    const uint32_t keep = (1u << count) - 1;
+    if (threshold < 0) return keep;
+    if (end - p >= 16) {
+        // SSE2 has only signed byte compares: flip the sign bit of both sides.
+        const __m128i bias = _mm_set1_epi8(char(0x80));
+        __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), bias);
+        __m128i t = _mm_set1_epi8(char(threshold ^ 0x80));
+        return uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, t))) & keep;
+    }
+    uint32_t bits = 0;
+    for (int i = 0; i < count; ++i) bits |= uint32_t(p[i] > threshold) << i;
+    return bits;
+}
+
+template <class T>
+inline uint32_t aboveBits(const T* p, int count, double iso) {
+    uint32_t bits = 0;
+    for (int i = 0; i < count; ++i) bits |= uint32_t(double(p[i]) > iso) << i;
+    return bits;
+}
+
+template <class T>
+struct Rows {
+    const T *p00, *p01, *p10, *p11;  // rows (y, z), (y, z+1), (y+1, z), (y+1, z+1)
+};
+
+// Bit i set when cell i of the row (cells i..i+1 of the samples) has vertices on both sides.
+template <class T>
+inline uint32_t surfaceMask(const Traversal& t, const Rows<T>& rows, int cells, const T* end) {
+    uint32_t a[4];
+    const T* p[4] = {rows.p00, rows.p01, rows.p10, rows.p11};
+    for (int k = 0; k < 4; ++k) {
+        if constexpr (std::is_same<T, uint8_t>::value)
+            a[k] = aboveBits(p[k], cells + 1, t.threshold_u8, end);
+        else
+            a[k] = aboveBits(p[k], cells + 1, t.iso);
+    }
+    (void)end;
+    const uint32_t any = a[0] | a[1] | a[2] | a[3], all = a[0] & a[1] & a[2] & a[3];
+    return ((any | (any >> 1)) & ~(all & (all >> 1))) & ((1u << cells) - 1);
+}
+
+bool opaque(const Image& image, int r0, int r1, int c0, int c1) {
+    for (int row = r0; row <= r1; ++row) {
+        const float* px = image.pixel(c0, row);
+        for (int col = c0; col <= c1; ++col, px += 4)
+            if (px[3] < 1.0f) return false;
+    }
+    return true;
+}
+
+template <class T, bool kCellQuant>
+void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
+    const T* data = static_cast<const T*>(t.data);
+    const size_t X = t.dims[0], Y = t.dims[1], Z = t.dims[2], XY = X * Y;
+    const T* end = data + X * Y * Z;
+    const CellProjection& P = *t.projection;
+    const int K = P.K, n = P.n, W = t.width, H = t.height;
+    const int band_lo = std::max(row0, 0), band_hi = std::min(row1, H);  // rows [lo, hi)
+    const bool fwd_x = t.d[0] >= 0, fwd_y = t.d[1] >= 0, fwd_z = t.d[2] >= 0;
+    const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
+    const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
+
+    for (const BlockVisit& b : t.blocks) {
+        const int r0 = std::max(b.row0, band_lo), r1 = std::min(b.row1, band_hi - 1);
+        const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, W - 1);
+        if (r0 > r1 || c0 > c1) continue;
+        const int owner_row = std::clamp(b.row0, 0, H - 1);
+        const bool owner = owner_row >= band_lo && owner_row < band_hi;
+        if (t.occlusion && opaque(image, r0, r1, c0, c1)) {
+            c.blocks_occluded += owner;
+            continue;
+        }
+        const size_t x0 = size_t(b.bx) * kBlockCells, y0 = size_t(b.by) * kBlockCells,
+                     z0 = size_t(b.bz) * kBlockCells;
+        const int nx = int(std::min<size_t>(kBlockCells, X - 1 - x0));
+        const int ny = int(std::min<size_t>(kBlockCells, Y - 1 - y0));
+        const int nz = int(std::min<size_t>(kBlockCells, Z - 1 - z0));
+        if (owner) {
+            c.cells_visited += uint64_t(nx) * ny * nz;
+            ++c.blocks_visited;
+        }
+        for (int zi = 0; zi < nz; ++zi) {
+            const size_t z = fwd_z ? z0 + zi : z0 + nz - 1 - zi;
+            for (int yi = 0; yi < ny; ++yi) {
+                const size_t y = fwd_y ? y0 + yi : y0 + ny - 1 - yi;
+                Rows<T> rows;
+                rows.p00 = data + x0 + X * (y + Y * z);
+                rows.p01 = rows.p00 + XY;
+                rows.p10 = rows.p00 + X;
+                rows.p11 = rows.p10 + XY;
+                uint32_t mask = surfaceMask(t, rows, nx, end);
+                if (mask == 0) continue;
+                const double mu = P.marker0[0] + double(y) * P.step[1][0] + double(z) * P.step[2][0] +
+                                  double(x0) * P.step[0][0];
+                const double mv = P.marker0[1] + double(y) * P.step[1][1] + double(z) * P.step[2][1] +
+                                  double(x0) * P.step[0][1];
+                while (mask) {
+                    int i;
+                    if (fwd_x) {
+                        i = __builtin_ctz(mask);
+                        mask &= mask - 1;
+                    } else {
+                        i = 31 - __builtin_clz(mask);
+                        mask &= ~(1u << i);
+                    }
+                    const double cu = mu + i * P.step[0][0], cv = mv + i * P.step[0][1];
+                    const double fu_d = std::floor(cu), fv_d = std::floor(cv);
+                    const int fu = int(fu_d), fv = int(fv_d);
+                    if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
+                    const int own_row = std::clamp(fv, 0, H - 1);
+                    const bool own = own_row >= band_lo && own_row < band_hi;
+                    c.surface_cells += own;
+
+                    uint8_t q[8];
+                    if constexpr (kCellQuant) {
+                        const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
+                                             double(rows.p10[i]),     double(rows.p11[i]),
+                                             double(rows.p00[i + 1]), double(rows.p01[i + 1]),
+                                             double(rows.p10[i + 1]), double(rows.p11[i + 1])};
+                        quantizeCell(v, t.iso, t.level, t.r, t.below_max, q);
+                    } else {
+                        q[0] = t.lut[rows.p00[i]], q[1] = t.lut[rows.p01[i]];
+                        q[2] = t.lut[rows.p10[i]], q[3] = t.lut[rows.p11[i]];
+                        q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
+                        q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
+                    }
+                    bool missing = false;
+                    const Isoplane plane = t.table->lookup(q, &missing);
+                    if (missing) {
+                        if (!t.missing.exchange(true)) {
+                            std::lock_guard<std::mutex> lock(t.missing_mutex);
+                            std::copy(q, q + 8, t.missing_tuple.begin());
+                        }
+                        return;
+                    }
+                    if (!(plane.area > 0)) continue;  // hole or ambiguous cell: nothing to draw
+                    // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its
+                    // projected area is A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d).
+                    const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy,
+                                 uz = plane.normal[2] * isz;
+                    const double ud = ux * dx + uy * dy + uz * dz;
+                    if (!(ud > 0)) {
+                        c.backfacing_cells += own;
+                        continue;
+                    }
+                    const float alpha_total = float(plane.area * t.area_factor * ud);
+                    const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
+                    const double world_normal[3] = {ux / ulen, uy / ulen, uz / ulen};
+                    bool computed = false;
+                    const uint32_t e = t.intensity->entry(q, world_normal, &computed);
+                    c.distinct_entries += computed;
+                    float rgb[3];
+                    entryColor(e, rgb);
+
+                    const int sx = std::min(int((cu - fu_d) * n), n - 1);
+                    const int sy = std::min(int((cv - fv_d) * n), n - 1);
+                    const float* frac = P.fractions(sx, sy);
+                    for (int rr = 0; rr < K; ++rr) {
+                        const int row = fv + rr;
+                        if (row < band_lo || row >= band_hi) continue;
+                        float* line = image.pixel(0, row);
+                        for (int cc = 0; cc < K; ++cc) {
+                            const int col = fu + cc;
+                            const float f = frac[rr * K + cc];
+                            if (f <= 0 || col < 0 || col >= W) continue;
+                            compositeAdd(line + 4 * col, rgb, std::min(alpha_total * f, 1.0f));
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+}  // namespace
+
+void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters) {
+    if (!t.cell_quant) {
+        runBand<uint8_t, false>(t, row0, row1, image, counters);
+        return;
+    }
+    switch (t.type) {
+        case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters); break;
+        case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters); break;
+        case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters); break;
+    }
+}
+
+}  // namespace isoplane

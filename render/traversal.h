@@ -1,0 +1,83 @@
+// The front-to-back cell traversal (paper sections 3 and 4, with the block skipping of issue 5).
+// Internal to the renderer: renderer.cpp sets a Traversal up and runs traverseBand() for each
+// horizontal band of the image, possibly on several threads.
+//
+// Order. With an orthographic view, visiting the grid in nested loops with each axis running in
+// the direction of the sign of d's component is a visibility order: if cell a is in front of cell b
+// along d, a comes first (compare the outermost axis on which they differ). Blocks are visited in
+// that order, and the cells of a block in the same order; blocks are boxes of the same grid, so the
+// combined order is again a visibility order. The order never depends on skipping or on threads,
+// and each pixel belongs to exactly one band, so every pixel receives the same fragments in the
+// same sequence whatever the skipping and thread settings: the images are identical.
+//
+// Skipping (on unless --no-skip). A block whose min-max range does not straddle iso holds no
+// surface cell, and a block whose footprint within the band is already opaque (alpha = 1 exactly,
+// see composite.h) can change no pixel of the band: skipping either leaves the image unchanged.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "formats/volume/volume.h"
+#include "render/image.h"
+#include "render/intensity_table.h"
+#include "render/minmax_blocks.h"
+#include "render/projection_table.h"
+#include "render/quantize.h"
+#include "render/view.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+
+// A block to visit, with the pixel rectangle (inclusive) that its cells' footprints can touch.
+struct BlockVisit {
+    uint32_t bx, by, bz;
+    int col0, col1, row0, row1;
+};
+
+struct BandCounters {
+    uint64_t cells_visited = 0;     // cells of visited blocks (owned by this band)
+    uint64_t surface_cells = 0;     // cells straddling iso (owned by this band)
+    uint64_t backfacing_cells = 0;  // surface cells whose isoplane faces away
+    uint64_t distinct_entries = 0;  // intensity entries this band computed
+    uint64_t blocks_visited = 0;
+    uint64_t blocks_occluded = 0;
+};
+
+struct Traversal {
+    std::array<size_t, 3> dims{};
+    const void* data = nullptr;  // the volume's samples, or its quantized uint8 copy
+    ScalarType type = ScalarType::UInt8;
+    bool cell_quant = false;      // quantize per cell from the samples (section 5.1)
+    std::array<uint8_t, 256> lut{};  // uint8 data outside cell mode: sample -> q
+    int threshold_u8 = 0;         // uint8 data: a sample is inside (above) when v > threshold_u8
+    double iso = 0;               // other types: inside when v > iso
+    double level = 0;
+    int r = 8;
+    int below_max = 0;
+
+    const Table* table = nullptr;
+    IntensityTable* intensity = nullptr;
+    const CellProjection* projection = nullptr;
+    int width = 0, height = 0;
+    std::array<double, 3> d{};           // unit view direction
+    std::array<double, 3> inv_spacing{};  // 1 / S per axis (section 5.2)
+    double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
+    bool occlusion = true;
+
+    std::vector<BlockVisit> blocks;  // front to back
+
+    // The first look-up a scene table could not answer (reported after the render).
+    std::atomic<bool> missing{false};
+    std::mutex missing_mutex;
+    std::array<uint8_t, 8> missing_tuple{};
+};
+
+// Renders the rows [row0, row1) of the image from every block of t.blocks that reaches them.
+void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters);
+
+}  // namespace isoplane

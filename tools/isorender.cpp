@@ -1,0 +1,243 @@
+// isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
+// 1994 (isorender issue; docs/renderer.md). See `isorender --help`.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "formats/image/image_io.h"
+#include "formats/volume/builtin.h"
+#include "formats/volume/volume.h"
+#include "render/renderer.h"
+#include "render/table_locator.h"
+#include "runtime/isoplane.h"
+#include "tools/cli_args.h"
+
+using namespace isoplane;
+
+namespace {
+
+const char* kUsage =
+    "usage: isorender INPUT [options] -o OUT.png\n"
+    "INPUT is a volume file (.nhdr/.nrrd, .nii/.nii.gz, FILE.h5:/dataset, or a raw file with --raw-*),\n"
+    "or builtin:sphere[:N] / builtin:marschner-lobb[:N].\n"
+    "  --iso L              isovalue in data units (default: midpoint of the data range)\n"
+    "  --r R                quantization range 2..10 (default 8)\n"
+    "  --method M           edge-crossings (default) | all-voxels | sans-clamped\n"
+    "  --level L            the table level l' (default (r-1)/2)\n"
+    "  --quant Q            cell (default; section 5.1) | clamp | scale\n"
+    "  --clamp-step S       clamp mode: data units per quantization step (default 1)\n"
+    "  --window LO,HI       scale mode: data window mapped onto 0..r-1 (default: data min,max)\n"
+    "  --view AZ,EL         azimuth and elevation of the eye in degrees (default 30,20)\n"
+    "  --view-dir X,Y,Z     view direction from the eye into the scene, instead of --view\n"
+    "  --scale S            pixels per minimum voxel spacing (default 1)\n"
+    "  --light X,Y,Z[,R,G,B]  directional light towards (X,Y,Z) with colour; repeatable;\n"
+    "                       replaces the default headlight (--headlight adds it back)\n"
+    "  --headlight          add a white light from the eye\n"
+    "  --color R,G,B        surface colour in 0..1 (default 0.90,0.86,0.78)\n"
+    "  --threads N          render threads (default: all cores)\n"
+    "  --no-skip            visit every block (no empty-space skipping, no occlusion culling)\n"
+    "  --tables DIR         table folder (default $ISOPLANE_TABLES or <repo>/tables/generated);\n"
+    "                       a missing standard table is built there with tablegen\n"
+    "  --table FILE         use this table file (full or scene table)\n"
+    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header N]\n"
+    "                       layout of a headerless raw INPUT\n"
+    "  -o, --output FILE    PNG to write (RGBA; opaque with --background)\n"
+    "  --png16              16-bit PNG\n"
+    "  --background R,G,B   composite over this colour (0..1) and write an opaque PNG\n"
+    "  --raw-out FILE       also write the float RGBA image (formats/image/SPEC.md)\n"
+    "  --stats              print render statistics as one JSON object on stdout\n";
+
+std::vector<double> numbers(const std::string& option, const std::string& text, size_t lo, size_t hi) {
+    std::vector<double> out;
+    for (const std::string& part : cli::split(text, ',')) {
+        const double v = cli::parseNumber(option, part);
+        if (!std::isfinite(v)) throw Error("option " + option + ": '" + part + "' is not a finite number");
+        out.push_back(v);
+    }
+    if (out.size() < lo || out.size() > hi)
+        throw Error("option " + option + ": expected " + std::to_string(lo) +
+                    (hi != lo ? " to " + std::to_string(hi) : std::string()) + " comma-separated numbers, got '" +
+                    text + "'");
+    return out;
+}
+
+std::array<double, 3> color3(const std::string& option, const std::string& text) {
+    std::vector<double> v = numbers(option, text, 3, 3);
+    for (double c : v)
+        if (c < 0 || c > 1) throw Error("option " + option + ": colour components must lie in 0..1");
+    return {v[0], v[1], v[2]};
+}
+
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string jsonString(const std::string& s) {
+    std::string out = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') out += '\\';
+        if (static_cast<unsigned char>(c) < 0x20) continue;
+        out += c;
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        std::string input, output, raw_out, table_file, table_dir = defaultTableDir();
+        int r = 8, bits = 8;
+        Method method = Method::EdgeCrossings;
+        double level = NAN;
+        bool stats = false, have_background = false, custom_lights = false, headlight = false;
+        float background[3] = {0, 0, 0};
+        RenderOptions opt;
+        VolumeLoadOptions load;
+        std::vector<DirectionalLight> lights;
+        for (int i = 1; i < argc; ++i) {
+            const std::string arg = argv[i];
+            if (arg == "--help" || arg == "-h") {
+                std::fputs(kUsage, stdout);
+                return 0;
+            } else if (arg == "--iso") {
+                opt.iso = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+            } else if (arg == "--r") {
+                r = cli::parseInt(arg, cli::value(argc, argv, i));
+                if (r < kMinRange || r > kMaxRange) throw Error("option --r: the range must be 2..10");
+            } else if (arg == "--method") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseMethod(name, &method))
+                    throw Error("option --method: unknown method '" + name + "' (all-voxels, edge-crossings, sans-clamped)");
+            } else if (arg == "--level") {
+                level = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+            } else if (arg == "--quant") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseQuantMode(name.c_str(), &opt.quant))
+                    throw Error("option --quant: unknown mode '" + name + "' (cell, clamp, scale)");
+            } else if (arg == "--clamp-step") {
+                opt.clamp_step = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+            } else if (arg == "--window") {
+                std::vector<double> w = numbers(arg, cli::value(argc, argv, i), 2, 2);
+                opt.window_lo = w[0], opt.window_hi = w[1];
+            } else if (arg == "--view") {
+                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 2, 2);
+                opt.view.use_direction = false;
+                opt.view.azimuth_deg = v[0], opt.view.elevation_deg = v[1];
+            } else if (arg == "--view-dir") {
+                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
+                opt.view.use_direction = true;
+                opt.view.direction = {v[0], v[1], v[2]};
+            } else if (arg == "--scale") {
+                opt.view.scale = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+            } else if (arg == "--light") {
+                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 6);
+                if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");
+                const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                if (!(len > 0)) throw Error("option --light: the direction must not be zero");
+                DirectionalLight l;
+                l.to_light = {v[0] / len, v[1] / len, v[2] / len};
+                if (v.size() == 6) l.color = {v[3], v[4], v[5]};
+                l.headlight = false;
+                lights.push_back(l);
+                custom_lights = true;
+            } else if (arg == "--headlight") {
+                headlight = true;
+            } else if (arg == "--color") {
+                opt.lighting.surface = color3(arg, cli::value(argc, argv, i));
+            } else if (arg == "--threads") {
+                opt.threads = cli::parseInt(arg, cli::value(argc, argv, i));
+                if (opt.threads < 1 || opt.threads > 256) throw Error("option --threads: must be 1..256");
+            } else if (arg == "--no-skip") {
+                opt.skip = false;
+            } else if (arg == "--tables") {
+                table_dir = cli::value(argc, argv, i);
+            } else if (arg == "--table") {
+                table_file = cli::value(argc, argv, i);
+            } else if (arg == "--raw-dims") {
+                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
+                for (int a = 0; a < 3; ++a) {
+                    if (v[a] < 1 || v[a] != std::floor(v[a]) || v[a] > 1e9)
+                        throw Error("option --raw-dims: dimensions must be positive integers");
+                    load.raw.dims[a] = size_t(v[a]);
+                }
+                load.have_raw_layout = true;
+            } else if (arg == "--raw-type") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseScalarType(name, &load.raw.type)) throw Error("option --raw-type: unknown type '" + name + "'");
+            } else if (arg == "--raw-spacing") {
+                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
+                load.raw.spacing = {v[0], v[1], v[2]};
+            } else if (arg == "--raw-big-endian") {
+                load.raw.big_endian = true;
+            } else if (arg == "--raw-header") {
+                const int n = cli::parseInt(arg, cli::value(argc, argv, i));
+                if (n < 0) throw Error("option --raw-header: must be >= 0");
+                load.raw.header_bytes = uint64_t(n);
+            } else if (arg == "-o" || arg == "--output") {
+                output = cli::value(argc, argv, i);
+            } else if (arg == "--png16") {
+                bits = 16;
+            } else if (arg == "--background") {
+                std::array<double, 3> c = color3(arg, cli::value(argc, argv, i));
+                for (int k = 0; k < 3; ++k) background[k] = float(c[k]);
+                have_background = true;
+            } else if (arg == "--raw-out") {
+                raw_out = cli::value(argc, argv, i);
+            } else if (arg == "--stats") {
+                stats = true;
+            } else if (!arg.empty() && arg[0] == '-') {
+                throw Error("unknown option '" + arg + "' (see --help)");
+            } else if (input.empty()) {
+                input = arg;
+            } else {
+                throw Error("more than one input given ('" + input + "' and '" + arg + "')");
+            }
+        }
+        if (input.empty()) throw Error("no input volume given (see --help)");
+        if (output.empty() && raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
+        if (custom_lights) {
+            opt.lighting.lights = lights;
+            if (headlight) opt.lighting.lights.push_back(DirectionalLight{{0, 0, 1}, {1, 1, 1}, true});
+        }
+
+        auto t0 = std::chrono::steady_clock::now();
+        const Volume volume = loadVolumeOrBuiltin(input, load);
+        const double load_s = seconds(t0);
+
+        t0 = std::chrono::steady_clock::now();
+        if (std::isnan(level)) level = 0.5 * (r - 1);
+        if (table_file.empty())
+            table_file = ensureStandardTable(table_dir, r, method, Scheme::Exact48, level, argv[0]);
+        const Table table = Table::open(table_file);
+        const double table_s = seconds(t0);
+        opt.table_name = table_file;
+
+        Renderer renderer(volume);
+        RenderStats st;
+        const Image image = renderer.render(table, opt, &st);
+
+        t0 = std::chrono::steady_clock::now();
+        if (!output.empty()) writePng(output, image, bits, have_background ? background : nullptr);
+        if (!raw_out.empty()) writeRawRgba(raw_out, image);
+        const double write_s = seconds(t0);
+
+        if (stats) {
+            char buf[512];
+            std::snprintf(buf, sizeof buf,
+                          "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
+                          "\"quant\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
+                          "\"write_s\":%.6f,",
+                          jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], r,
+                          methodName(table.info().method), table.info().level, quantModeName(opt.quant),
+                          opt.skip ? "true" : "false", jsonString(table_file).c_str(), load_s, table_s, write_s);
+            std::printf("%s\n", statsJson(st, buf).c_str());
+        }
+        return 0;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "isorender: %s\n", e.what());
+        return 1;
+    }
+}
