@@ -8,7 +8,7 @@ add_library(isoplane_volume STATIC
   hdf5_reader.cpp
   builtin.cpp)
 target_include_directories(isoplane_volume PUBLIC ${PROJECT_SOURCE_DIR})
-target_include_directories(isoplane_volume PRIVATE ${HDF5_C_INCLUDE_DIRS})
+target_include_directories(isoplane_volume PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(isoplane_volume PRIVATE ${HDF5_C_DEFINITIONS})
 # Only runtime/isoplane.h (isoplane::Error, header-only) is used from the runtime.
 target_link_libraries(isoplane_volume PUBLIC ZLIB::ZLIB ${HDF5_C_LIBRARIES})
