@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace isoplane {
 
@@ -97,11 +98,21 @@ Volume makeSphereVolume(size_t n) {
     return v;
 }
 
-double marschnerLobb(double x, double y, double z) {
+namespace {
+
+// f = (axial(z) + radial(x, y)) / (2 (1 + alpha)); split so that the volume can tabulate the
+// two terms, with the same operations in the same order as marschnerLobb (identical bits).
+inline double mlAxial(double z) { return 1 - std::sin(kPi * z / 2); }
+inline double mlRadial(double x, double y) {
     const double r = std::sqrt(x * x + y * y);
-    const double rho = std::cos(2 * kPi * kMarschnerLobbFM * std::cos(kPi * r / 2));
-    return (1 - std::sin(kPi * z / 2) + kMarschnerLobbAlpha * (1 + rho)) /
-           (2 * (1 + kMarschnerLobbAlpha));
+    return kMarschnerLobbAlpha * (1 + std::cos(2 * kPi * kMarschnerLobbFM * std::cos(kPi * r / 2)));
+}
+constexpr double kMlDenominator = 2 * (1 + kMarschnerLobbAlpha);
+
+}  // namespace
+
+double marschnerLobb(double x, double y, double z) {
+    return (mlAxial(z) + mlRadial(x, y)) / kMlDenominator;
 }
 
 std::array<double, 3> marschnerLobbGradient(double x, double y, double z) {
@@ -128,12 +139,13 @@ Volume makeMarschnerLobbVolume(size_t n) {
     v.source = "builtin:marschner-lobb:" + std::to_string(n);
     std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(n) * n * n * 4, v.source);
     float* out = reinterpret_cast<float*>(buffer.get());
-    const double step = 2.0 / double(n - 1);
+    std::vector<double> coord(n), radial(n * n), axial(n);
+    for (size_t i = 0; i < n; ++i) coord[i] = -1 + 2.0 * double(i) / double(n - 1);
+    for (size_t y = 0; y < n; ++y)
+        for (size_t x = 0; x < n; ++x) radial[x + n * y] = mlRadial(coord[x], coord[y]);
+    for (size_t z = 0; z < n; ++z) axial[z] = mlAxial(coord[z]);
     for (size_t z = 0; z < n; ++z)
-        for (size_t y = 0; y < n; ++y)
-            for (size_t x = 0; x < n; ++x)
-                out[x + n * (y + n * z)] =
-                    float(marschnerLobb(-1 + step * double(x), -1 + step * double(y), -1 + step * double(z)));
+        for (size_t i = 0; i < n * n; ++i) out[i + n * n * z] = float((axial[z] + radial[i]) / kMlDenominator);
     v.data = out;
     v.owner = buffer;
     return v;

@@ -108,8 +108,12 @@ TEST_CASE("the Marschner-Lobb volume samples the function on [-1, 1]^3") {
     CHECK(v.spacing == std::array<double, 3>{1, 1, 1});
     CHECK(v.source == "builtin:marschner-lobb:41");
     auto at = [&](size_t i) { return -1 + 2.0 * double(i) / double(n - 1); };
-    for (const auto& i : {std::array<size_t, 3>{0, 0, 0}, {40, 40, 40}, {20, 20, 20}, {3, 17, 29}, {40, 0, 11}})
-        CHECK(v.value(i[0], i[1], i[2]) == Approx(marschnerLobb(at(i[0]), at(i[1]), at(i[2]))).epsilon(1e-6));
+    size_t mismatches = 0;
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < n; ++x)
+                mismatches += v.value(x, y, z) != double(float(marschnerLobb(at(x), at(y), at(z))));
+    CHECK(mismatches == 0);
     CHECK(v.value(20, 20, 20) == Approx(0.6));  // the centre sample is the origin
 }
 
