@@ -9,12 +9,9 @@
 namespace isoplane {
 namespace {
 
-// Gradients of fits to integer data have components that are rationals with small denominators
-// (or exactly 0); anything below this is rounding noise in the pseudo-inverse.
+// Only the minimum-norm solutions of singular masks carry rounding noise; full-rank fits are
+// exact, and their zero gradients exactly zero.
 constexpr double kZeroGradient = 1e-9;
-// A plane that only touches the cell at a vertex or an edge leaves a sliver of rounding noise;
-// genuine sections of fits to integer data are many orders of magnitude larger.
-constexpr double kHoleArea = 1e-12;
 
 }  // namespace
 
@@ -54,15 +51,16 @@ EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) 
     const uint8_t mask = markedVertices(v, r, level, method);
     const PlaneFit fit = fitPlane(v, mask);
     out.residual = float(fit.residual);
-    const std::array<double, 3> gradient{fit.coefficients[0], fit.coefficients[1], fit.coefficients[2]};
+    // The scaled plane det*(A,B,C) . p = det*(level - D) has integer coefficients (exact for
+    // level * det representable, as for every half-integer level), so vertex tests are exact.
+    const std::array<double, 3> gradient{fit.scaled[0], fit.scaled[1], fit.scaled[2]};
     const double length = std::sqrt(gradient[0] * gradient[0] + gradient[1] * gradient[1] + gradient[2] * gradient[2]);
     if (fit.rank_deficient) out.flags |= kFlagAmbiguous;
-    if (length < kZeroGradient) {
+    if (length < kZeroGradient * fit.scale) {
         out.flags |= kFlagAmbiguous;
         return out;
     }
-    double area = clippedPlaneArea(gradient, level - fit.coefficients[3]);
-    if (area < kHoleArea) area = 0;
+    const double area = clippedPlaneArea(gradient, level * fit.scale - fit.scaled[3]);
     for (int k = 0; k < 3; ++k) out.plane.normal[k] = float(gradient[k] / length);
     out.plane.area = float(area);
     if (area <= 0) out.flags |= kFlagHole;

@@ -1,7 +1,15 @@
 // Least-squares fit of f(p) = A x + B y + C z + D to the marked vertices of a cell (paper section
-// 4.1). The design matrix depends only on which vertices are marked, so the solution operator
-// (the 4x8 pseudo-inverse, zero columns for unmarked vertices) is computed once per mask with
-// Eigen's complete orthogonal decomposition, and a fit is then a 4x8 matrix-vector product.
+// 4.1), in exact integer arithmetic.
+//
+// Derivation: with the design matrix X of the marked vertices (rows [x y z 1], entries 0 or 1)
+// and G = X^T X, the solution is (A, B, C, D) = adj(G) X^T v / det(G). G depends only on which
+// vertices are marked, so the integer operator adj(G) X^T (4x8, zero columns for unmarked
+// vertices) and det(G) are computed once per mask (256). A fit is then an integer 4x8
+// matrix-vector product: the numerators are exact, and so are the decisions that depend on them
+// (a gradient that is exactly zero, a plane exactly through a vertex, an edge or a face). The
+// clipping works on the plane scaled by det(G), whose coefficients are exact integers.
+// A mask whose G is singular (the marked vertices are fewer than 4 or coplanar) takes Eigen's
+// minimum-norm solution and is reported as rank-deficient.
 #pragma once
 
 #include <array>
@@ -11,6 +19,8 @@ namespace isoplane {
 
 struct PlaneFit {
     std::array<double, 4> coefficients{};  // A, B, C, D
+    std::array<double, 4> scaled{};        // det(G) * (A, B, C, D): exact integers when full rank
+    double scale = 1;                      // det(G) (1 for rank-deficient masks)
     double residual = 0;                   // sum over marked vertices of (f(p_i) - v_i)^2
     bool rank_deficient = false;           // the marked points do not determine f
 };

@@ -39,18 +39,40 @@ bool marked(const uint8_t v[8], int r, double level, Method method, int i) {
     return true;
 }
 
-// Solves G x = b (4x4); false when a pivot vanishes (rank-deficient normal equations).
-bool solve4(long double G[4][5], long double x[4]) {
+// Exact rationals, enough for the normal equations of a unit cube (numerators and denominators
+// stay far below 2^62; products are formed in 128 bits and reduced).
+struct Rational {
+    int64_t num = 0, den = 1;
+    static int64_t gcd(int64_t a, int64_t b) {
+        a = a < 0 ? -a : a, b = b < 0 ? -b : b;
+        while (b) a %= b, std::swap(a, b);
+        return a ? a : 1;
+    }
+    static Rational make(__int128 n, __int128 d) {
+        if (d < 0) n = -n, d = -d;
+        __int128 a = n < 0 ? -n : n, b = d;
+        while (b) a %= b, std::swap(a, b);
+        if (a == 0) a = 1;
+        return {int64_t(n / a), int64_t(d / a)};
+    }
+    Rational operator-(const Rational& o) const { return make(__int128(num) * o.den - __int128(o.num) * den, __int128(den) * o.den); }
+    Rational operator*(const Rational& o) const { return make(__int128(num) * o.num, __int128(den) * o.den); }
+    Rational operator/(const Rational& o) const { return make(__int128(num) * o.den, __int128(den) * o.num); }
+    bool zero() const { return num == 0; }
+};
+
+// Solves G x = b (4x4) by Gauss-Jordan elimination over the rationals; false when G is singular.
+bool solve4(Rational G[4][5], Rational x[4]) {
     for (int col = 0; col < 4; ++col) {
-        int pivot = col;
-        for (int row = col + 1; row < 4; ++row)
-            if (std::fabs(G[row][col]) > std::fabs(G[pivot][col])) pivot = row;
-        if (std::fabs(G[pivot][col]) < 1e-12L) return false;
+        int pivot = -1;
+        for (int row = col; row < 4 && pivot < 0; ++row)
+            if (!G[row][col].zero()) pivot = row;
+        if (pivot < 0) return false;
         for (int k = 0; k < 5; ++k) std::swap(G[col][k], G[pivot][k]);
         for (int row = 0; row < 4; ++row) {
-            if (row == col) continue;
-            const long double f = G[row][col] / G[col][col];
-            for (int k = col; k < 5; ++k) G[row][k] -= f * G[col][k];
+            if (row == col || G[row][col].zero()) continue;
+            const Rational f = G[row][col] / G[col][col];
+            for (int k = col; k < 5; ++k) G[row][k] = G[row][k] - f * G[col][k];
         }
     }
     for (int k = 0; k < 4; ++k) x[k] = G[k][4] / G[k][k];
@@ -111,37 +133,42 @@ ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method me
         out.flags = kFlagEmpty;
         return out;
     }
-    long double G[4][5] = {};
+    Rational G[4][5];
     int marked_count = 0;
     for (int i = 0; i < 8; ++i) {
         if (!marked(v, r, level, method, i)) continue;
         ++marked_count;
-        const Vec p = corner(i);
-        const long double a[4] = {p[0], p[1], p[2], 1};
+        const int64_t a[4] = {(i >> 2) & 1, (i >> 1) & 1, i & 1, 1};
         for (int row = 0; row < 4; ++row) {
-            for (int col = 0; col < 4; ++col) G[row][col] += a[row] * a[col];
-            G[row][4] += a[row] * v[i];
+            for (int col = 0; col < 4; ++col) G[row][col].num += a[row] * a[col];
+            G[row][4].num += a[row] * v[i];
         }
     }
-    long double x[4];
+    Rational x[4];
     if (marked_count < 4 || !solve4(G, x)) {
         out.flags = kFlagAmbiguous;  // the fast path's minimum-norm plane is not re-derived here
         return out;
     }
+    // Scale the plane to integer coefficients: n . p = level * L - D * L with L the common
+    // denominator, so that the polygon's vertex tests are exact.
+    int64_t L = 1;
+    for (const Rational& q : x) L = L / Rational::gcd(L, q.den) * q.den;
+    Real n[4];
+    for (int k = 0; k < 4; ++k) n[k] = Real(x[k].num * (L / x[k].den));
     for (int i = 0; i < 8; ++i) {
         if (!marked(v, r, level, method, i)) continue;
         const Vec p = corner(i);
-        const long double e = x[0] * p[0] + x[1] * p[1] + x[2] * p[2] + x[3] - v[i];
+        const Real e = (n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + n[3]) / Real(L) - v[i];
         out.residual += e * e;
     }
-    const long double len = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
-    if (len < 1e-9L) {
+    const Real len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (len == 0) {
         out.flags = kFlagAmbiguous;
         return out;
     }
-    out.normal = {x[0] / len, x[1] / len, x[2] / len};
-    out.area = referencePlaneArea({x[0], x[1], x[2]}, level - x[3]);
-    if (out.area <= 1e-12L) out.flags |= kFlagHole;
+    out.normal = {n[0] / len, n[1] / len, n[2] / len};
+    out.area = referencePlaneArea({n[0], n[1], n[2]}, Real(level) * L - n[3]);
+    if (out.area == 0) out.flags |= kFlagHole;
     return out;
 }
 

@@ -7,8 +7,25 @@ target_compile_definitions(isoplane_test_main PUBLIC
   ISOPLANE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # isoplane_add_test(NAME sources... LIBS libs...): one Catch2 executable registered with ctest.
+# ISOPLANE_DEV_SKIP_MISSING (OFF by default, never in CI) skips tests whose sources or libraries are
+# not written yet, for builds of a tree that several people are editing at once.
+option(ISOPLANE_DEV_SKIP_MISSING "Skip tests whose sources or libraries do not exist yet" OFF)
 function(isoplane_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  if(ISOPLANE_DEV_SKIP_MISSING)
+    foreach(src ${T_SOURCES})
+      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${src})
+        message(WARNING "skipping test ${name}: ${src} does not exist yet")
+        return()
+      endif()
+    endforeach()
+    foreach(lib ${T_LIBS})
+      if(NOT TARGET ${lib})
+        message(WARNING "skipping test ${name}: library ${lib} does not exist yet")
+        return()
+      endif()
+    endforeach()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE isoplane_test_main ${T_LIBS})
   add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,176 @@
+// Table audit (tablegen/audit.h).
+#include "tablegen/audit.h"
+
+#include <cmath>
+#include <mutex>
+#include <random>
+#include <sstream>
+
+#include "runtime/indexing.h"
+#include "tablegen/parallel.h"
+#include "tablegen/reference_entry.h"
+
+namespace isoplane {
+namespace {
+
+long double angleBetween(const float a[3], const std::array<long double, 3>& b) {
+    const long double cx = a[1] * b[2] - a[2] * b[1], cy = a[2] * b[0] - a[0] * b[2], cz = a[0] * b[1] - a[1] * b[0];
+    const long double dot = a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dot);
+}
+
+struct Accumulator {
+    std::mutex mutex;
+    AuditReport& report;
+    explicit Accumulator(AuditReport& r) : report(r) {}
+    void fail(const std::string& message) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (report.first_failure.empty()) report.first_failure = message;
+    }
+};
+
+std::string tupleText(const uint8_t v[8]) {
+    std::ostringstream s;
+    s << "[";
+    for (int i = 0; i < 8; ++i) s << (i ? " " : "") << int(v[i]);
+    s << "]";
+    return s.str();
+}
+
+// Compares one stored or looked-up value with the reference; returns the errors measured.
+struct Comparison {
+    double area_error = 0, angle_error = 0;
+    bool flags_match = true, has_nan = false;
+};
+
+Comparison compare(const Isoplane& plane, uint8_t flags, const ReferenceEntry& ref) {
+    Comparison c;
+    for (float x : {plane.normal[0], plane.normal[1], plane.normal[2], plane.area}) c.has_nan |= !std::isfinite(x);
+    c.flags_match = (flags & (kFlagEmpty | kFlagAmbiguous | kFlagHole)) == ref.flags;
+    if (!c.flags_match || (ref.flags & (kFlagEmpty | kFlagAmbiguous))) return c;
+    c.area_error = double(std::fabs(plane.area - ref.area));
+    c.angle_error = double(angleBetween(plane.normal, ref.normal));
+    return c;
+}
+
+}  // namespace
+
+AuditReport auditTable(const Table& table, const AuditOptions& options) {
+    AuditReport report;
+    Accumulator acc(report);
+    const TableInfo& info = table.info();
+    const int r = info.r;
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    for (uint64_t i = 0; i < info.entries; ++i) {
+        report.empty += table.flags()[i] & kFlagEmpty ? 1 : 0;
+        report.ambiguous += table.flags()[i] & kFlagAmbiguous ? 1 : 0;
+        report.hole += table.flags()[i] & kFlagHole ? 1 : 0;
+    }
+
+    // 1. Entries, each from the tuple it stores.
+    const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;
+    const PaperIndexer paper(r);
+    std::vector<uint32_t> tuple_of_entry;  // exact schemes: the representative's key
+    if (exact && !info.scene_subset) {
+        tuple_of_entry.assign(info.entries, 0xFFFFFFFFu);
+        const uint32_t* remap = table.remap();
+        for (uint64_t p = 0; p < info.index_entries; ++p) {
+            uint8_t c[8], rep[8];
+            paper.unrank(p, c);
+            const uint32_t w = remap[p];
+            const bool complement = (w >> 30) & 1;
+            if (complement)
+                for (auto& x : c) x = uint8_t(r - 1 - x);
+            applySymmetry(int(w >> kRemapClassBits) & 63, c, rep);
+            const uint32_t key = tupleKey(rep);
+            uint32_t& slot = tuple_of_entry[w & kRemapClassMask];
+            if (slot == 0xFFFFFFFFu) slot = key;
+            else if (slot != key) {
+                ++report.class_mismatches;
+                acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(w & kRemapClassMask) +
+                         " through a symmetry that does not reach that class's representative");
+            }
+        }
+    }
+    const bool exhaustive = r <= options.exhaustive_max_r;
+    const uint64_t entry_count = exhaustive ? info.entries : std::min<uint64_t>(options.samples, info.entries);
+    if (!info.scene_subset) {
+        parallelFor(entry_count, threads, [&](uint64_t begin, uint64_t end) {
+            std::mt19937_64 rng(options.seed * 7919 + begin);
+            AuditReport local;
+            for (uint64_t k = begin; k < end; ++k) {
+                const uint64_t e = exhaustive ? k : rng() % info.entries;
+                uint8_t t[8];
+                if (info.scheme == Scheme::Full) fullUnrank(e, r, t);
+                else if (info.scheme == Scheme::Paper) paper.unrank(e, t);
+                else keyToTuple(tuple_of_entry[e], t);
+                if (exact && canonicalForm(t, r, info.scheme == Scheme::Exact96).key != tupleKey(t)) {
+                    ++local.class_mismatches;
+                    acc.fail("entry " + std::to_string(e) + " holds " + tupleText(t) + ", which is not its class's representative");
+                }
+                const ReferenceEntry ref = referenceEntry(t, r, info.level, info.method);
+                const Comparison c = compare(table.geometry()[e], table.flags()[e], ref);
+                local.nan_values += c.has_nan;
+                if (!c.flags_match) {
+                    ++local.flag_mismatches;
+                    acc.fail("entry " + std::to_string(e) + " " + tupleText(t) + " has flags " + flagNames(table.flags()[e]) +
+                             ", the reference says " + flagNames(ref.flags));
+                }
+                local.max_area_error = std::max(local.max_area_error, c.area_error);
+                local.max_angle_error = std::max(local.max_angle_error, c.angle_error);
+            }
+            std::lock_guard<std::mutex> lock(acc.mutex);
+            report.max_area_error = std::max(report.max_area_error, local.max_area_error);
+            report.max_angle_error = std::max(report.max_angle_error, local.max_angle_error);
+            report.flag_mismatches += local.flag_mismatches;
+            report.class_mismatches += local.class_mismatches;
+            report.nan_values += local.nan_values;
+        });
+        report.entries_checked = entry_count;
+    }
+
+    // 2. Random tuples through the runtime, against the reference of the tuple itself.
+    parallelFor(options.samples, threads, [&](uint64_t begin, uint64_t end) {
+        std::mt19937_64 rng(options.seed * 104729 + begin);
+        AuditReport local;
+        for (uint64_t k = begin; k < end; ++k) {
+            uint8_t v[8];
+            for (auto& x : v) x = uint8_t(rng() % uint64_t(r));
+            const LookupResult got = table.lookupFull(v);
+            if (got.flags & kFlagMissing) continue;  // scene tables hold only their scene's classes
+            const ReferenceEntry ref = referenceEntry(v, r, info.level, info.method);
+            const Comparison c = compare(got.plane, got.flags, ref);
+            local.nan_values += c.has_nan;
+            if (!c.flags_match) {
+                ++local.flag_mismatches;
+                acc.fail("look-up of " + tupleText(v) + " has flags " + flagNames(got.flags) + ", the reference says " +
+                         flagNames(ref.flags));
+            }
+            local.max_lookup_area_error = std::max(local.max_lookup_area_error, c.area_error);
+            local.max_lookup_angle_error = std::max(local.max_lookup_angle_error, c.angle_error);
+            ++local.tuples_checked;
+        }
+        std::lock_guard<std::mutex> lock(acc.mutex);
+        report.max_lookup_area_error = std::max(report.max_lookup_area_error, local.max_lookup_area_error);
+        report.max_lookup_angle_error = std::max(report.max_lookup_angle_error, local.max_lookup_angle_error);
+        report.flag_mismatches += local.flag_mismatches;
+        report.nan_values += local.nan_values;
+        report.tuples_checked += local.tuples_checked;
+    });
+
+    auto check = [&](double value, const char* what) {
+        if (value > options.tolerance) {
+            std::ostringstream s;
+            s << what << " " << value << " exceeds the tolerance " << options.tolerance;
+            acc.fail(s.str());
+        }
+    };
+    check(report.max_area_error, "maximum entry area error");
+    check(report.max_angle_error, "maximum entry normal angle error (rad)");
+    check(report.max_lookup_area_error, "maximum look-up area error");
+    check(report.max_lookup_angle_error, "maximum look-up normal angle error (rad)");
+    if (report.nan_values) acc.fail(std::to_string(report.nan_values) + " values are not finite");
+    return report;
+}
+
+}  // namespace isoplane

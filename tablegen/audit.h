@@ -1,0 +1,40 @@
+// Auditing a table file against the slow reference path (tablegen/reference_entry.h) and the slow
+// canonical forms (runtime/indexing.h canonicalForm). Used by `tableaudit` and the tests.
+//
+// - Entries: every entry (r <= exhaustive_max_r) or `samples` random entries is recomputed from
+//   its tuple with the reference path; flags must agree exactly; for entries that are neither
+//   empty nor ambiguous, area and normal angle errors are measured.
+// - Symmetry: `samples` uniformly random 8-tuples are looked up through the runtime and compared
+//   with the reference fit of the tuple itself, in its own orientation; for the exact schemes the
+//   entry must also be the slow canonical form's class.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+
+struct AuditOptions {
+    int exhaustive_max_r = 6;
+    uint64_t samples = 1000000;  // random entries (r > exhaustive_max_r) and random tuples
+    uint64_t seed = 1;
+    double tolerance = 1e-6;     // on area (absolute) and normal angle (radians)
+    int threads = 0;             // 0: all cores
+};
+
+struct AuditReport {
+    uint64_t entries_checked = 0, tuples_checked = 0;
+    double max_area_error = 0, max_angle_error = 0;            // over entries
+    double max_lookup_area_error = 0, max_lookup_angle_error = 0;  // over random tuples
+    uint64_t flag_mismatches = 0, class_mismatches = 0, nan_values = 0;
+    uint64_t empty = 0, ambiguous = 0, hole = 0;               // stored flags over all entries
+    std::string first_failure;                                 // empty when passed
+    bool passed() const { return first_failure.empty(); }
+};
+
+// The table must have been opened with Verify::Full for the checksum part of an audit.
+AuditReport auditTable(const Table& table, const AuditOptions& options);
+
+}  // namespace isoplane
