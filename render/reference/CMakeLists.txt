@@ -1,0 +1,9 @@
+# The ground-truth ray caster of issue 4 (docs/reference.md).
+add_library(isoplane_reference STATIC
+  cubic_root.cpp
+  trilinear_cell.cpp
+  trilinear_tracer.cpp
+  analytic_tracer.cpp
+  reference_render.cpp)
+target_include_directories(isoplane_reference PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(isoplane_reference PUBLIC isoplane_render isoplane_volume Threads::Threads)

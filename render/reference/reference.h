@@ -1,0 +1,58 @@
+// The ground-truth renderer of issue 4: a ray cast of the trilinear isosurface of the original,
+// unquantized samples (or of the exact surface of a built-in volume), on the pixel grid, camera
+// and lighting that isorender uses (render/view.h, render/shading.h). docs/reference.md describes
+// what it computes.
+//
+// Each pixel is sampled by k x k rays at the centres of a regular k x k grid of sub-pixels, parallel
+// to the view direction. A ray's colour is shade() at its first intersection with the surface, with
+// the normal -grad f / |grad f| (f the interpolant: the outward normal of a bright object, facing a
+// viewer who enters the object); a surface seen from its inside (the ray leaves the material first)
+// is lit two-sided, with the normal flipped to face the viewer, and counted in back_hits. The
+// pixel's alpha is the fraction of its rays that hit, its colour the sum of their shades over k^2,
+// so it is premultiplied, and alpha is comparable with isorender's coverage.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "formats/volume/volume.h"
+#include "render/image.h"
+#include "render/shading.h"
+#include "render/view.h"
+
+namespace isoplane {
+
+enum class ReferenceSurface : uint8_t {
+    Trilinear = 0,              // the trilinear interpolant of the volume's samples
+    AnalyticSphere = 1,         // the exact sphere of makeSphereVolume(n)
+    AnalyticMarschnerLobb = 2,  // the exact level set of makeMarschnerLobbVolume(n)
+};
+
+constexpr int kReferenceMaxRays = 64;  // k at most 64 (4096 rays per pixel)
+
+struct ReferenceOptions {
+    double iso = NAN;  // required
+    ViewSpec view;
+    Lighting lighting;
+    int rays = 4;      // k: k x k rays per pixel
+    int threads = 0;   // 0: every core
+    ReferenceSurface surface = ReferenceSurface::Trilinear;
+};
+
+struct ReferenceStats {
+    int width = 0, height = 0, rays_per_pixel = 0, threads = 0;
+    uint64_t rays = 0, hits = 0, back_hits = 0;
+    uint64_t blocks_visited = 0, cells_solved = 0;
+    double render_s = 0;  // from the volume in memory to the finished image
+};
+
+// For the analytic surfaces the volume must be the matching built-in (n^3, spacing 1); it supplies
+// the camera's box. Throws isoplane::Error for a missing iso, k outside 1..64, a volume with
+// fewer than 2 samples on an axis, or an analytic surface on a volume that does not match it.
+Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats = nullptr);
+
+// One line of JSON; extra is inserted verbatim after the opening brace.
+std::string referenceStatsJson(const ReferenceStats& stats, const std::string& extra = "");
+
+}  // namespace isoplane

@@ -1,0 +1,157 @@
+// The reference's pixel loop: k x k parallel rays per pixel on makeCamera's grid, rows shared out
+// to threads through an atomic counter, shading by shade() with the interpolant's own gradient.
+#include "render/reference/reference.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "render/minmax_blocks.h"
+#include "render/reference/analytic_tracer.h"
+#include "render/reference/trilinear_tracer.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+struct ThreadTally {
+    uint64_t rays = 0, hits = 0, back_hits = 0;
+    TraceCounters counters;
+};
+
+}  // namespace
+
+Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats) {
+    const auto start = std::chrono::steady_clock::now();
+    if (!std::isfinite(options.iso)) throw Error("The reference renderer needs a finite isovalue.");
+    if (options.rays < 1 || options.rays > kReferenceMaxRays) {
+        throw Error("The reference renderer takes 1 to " + std::to_string(kReferenceMaxRays) +
+                    " rays per pixel side, not " + std::to_string(options.rays) + ".");
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (volume.dims[a] < 2) throw Error("The volume '" + volume.source + "' has fewer than 2 samples on an axis.");
+    }
+    const Camera cam = makeCamera(options.view, volume.dims, volume.spacing);
+
+    std::unique_ptr<MinMaxBlocks> blocks;
+    std::unique_ptr<TrilinearTracer> trilinear;
+    std::unique_ptr<SphereTracer> sphere;
+    std::unique_ptr<MarschnerLobbTracer> ml;
+    if (options.surface == ReferenceSurface::Trilinear) {
+        blocks = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume));
+        trilinear = std::make_unique<TrilinearTracer>(volume, *blocks, options.iso);
+    } else {
+        const size_t n = volume.dims[0];
+        if (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
+            volume.spacing[2] != 1) {
+            throw Error("An analytic reference needs the built-in n^3 volume with spacing 1, not '" +
+                        volume.source + "'.");
+        }
+        if (options.surface == ReferenceSurface::AnalyticSphere) {
+            sphere = std::make_unique<SphereTracer>(n, options.iso);
+        } else {
+            ml = std::make_unique<MarschnerLobbTracer>(n, options.iso);
+        }
+    }
+
+    Image image(cam.width, cam.height);
+    const int k = options.rays;
+    const Vec3 dir{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]};
+    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    threads = std::min(threads, cam.height);
+    std::vector<ThreadTally> tallies(static_cast<size_t>(threads));
+    std::atomic<int> next_row{0};
+
+    auto work = [&](ThreadTally* tally) {
+        for (int y = next_row++; y < cam.height; y = next_row++) {
+            for (int x = 0; x < cam.width; ++x) {
+                double rgb[3] = {0, 0, 0};
+                int hits = 0;
+                for (int sy = 0; sy < k; ++sy) {
+                    for (int sx = 0; sx < k; ++sx) {
+                        const double pu = cam.origin_u + (x + (sx + 0.5) / k) * cam.pixel_size;
+                        const double pv = cam.origin_v + (y + (sy + 0.5) / k) * cam.pixel_size;
+                        Vec3 o;
+                        for (int a = 0; a < 3; ++a) o[a] = (pu * cam.u[a] + pv * cam.v[a]) / volume.spacing[a];
+                        ++tally->rays;
+                        double t0, t1;
+                        if (!clipToVolumeBox(volume.dims, o, dir, &t0, &t1)) continue;
+                        SurfaceHit hit;
+                        bool found = trilinear ? trilinear->trace(o, dir, t0, t1, &hit, &tally->counters)
+                                     : sphere  ? sphere->trace(o, dir, t0, t1, &hit)
+                                               : ml->trace(o, dir, t0, t1, &hit);
+                        if (!found) continue;
+                        // World gradient: df/dworld = (df/dq) / spacing.
+                        Vec3 n;
+                        double len2 = 0;
+                        for (int a = 0; a < 3; ++a) {
+                            n[a] = -hit.gradient[a] / volume.spacing[a];
+                            len2 += n[a] * n[a];
+                        }
+                        if (len2 > 0) {
+                            const double len = std::sqrt(len2);
+                            for (double& c : n) c /= len;
+                        } else {
+                            n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // a critical point: face the eye
+                        }
+                        if (n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0) {
+                            for (double& c : n) c = -c;
+                            ++tally->back_hits;
+                        }
+                        const std::array<double, 3> s = shade(options.lighting, n, cam.d);
+                        for (int c = 0; c < 3; ++c) rgb[c] += s[c];
+                        ++hits;
+                    }
+                }
+                float* p = image.pixel(x, y);
+                const double inv = 1.0 / (double(k) * k);
+                for (int c = 0; c < 3; ++c) p[c] = float(rgb[c] * inv);
+                p[3] = float(hits * inv);
+                tally->hits += uint64_t(hits);
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work, &tallies[size_t(i)]);
+    work(&tallies[0]);
+    for (std::thread& t : pool) t.join();
+
+    if (stats) {
+        *stats = ReferenceStats{};
+        stats->width = cam.width;
+        stats->height = cam.height;
+        stats->rays_per_pixel = k * k;
+        stats->threads = threads;
+        for (const ThreadTally& t : tallies) {
+            stats->rays += t.rays;
+            stats->hits += t.hits;
+            stats->back_hits += t.back_hits;
+            stats->blocks_visited += t.counters.blocks_visited;
+            stats->cells_solved += t.counters.cells_solved;
+        }
+        stats->render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return image;
+}
+
+std::string referenceStatsJson(const ReferenceStats& s, const std::string& extra) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "\"width\":%d,\"height\":%d,\"rays_per_pixel\":%d,\"threads\":%d,\"rays\":%llu,"
+                  "\"hits\":%llu,\"back_hits\":%llu,\"blocks_visited\":%llu,\"cells_solved\":%llu,"
+                  "\"render_s\":%.6f}",
+                  s.width, s.height, s.rays_per_pixel, s.threads,
+                  static_cast<unsigned long long>(s.rays), static_cast<unsigned long long>(s.hits),
+                  static_cast<unsigned long long>(s.back_hits),
+                  static_cast<unsigned long long>(s.blocks_visited),
+                  static_cast<unsigned long long>(s.cells_solved), s.render_s);
+    return "{" + extra + buf;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,167 @@
+// Two-level front-to-back grid traversal (Amanatides and Woo 1987) with exact per-cell roots
+// (Parker et al. 1998; Marmitt et al. 2004). The sample type is a template parameter so that the
+// original values are read as stored, without a converted copy of the volume.
+#include "render/reference/trilinear_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "render/reference/cubic_root.h"
+#include "render/reference/trilinear_cell.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace {
+
+using Vec3 = std::array<double, 3>;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// One level of the traversal: cells of edge `size` numbered lo..hi per axis.
+struct Dda {
+    long cell[3];
+    long lo[3], hi[3];
+    int step[3];
+    double t_max[3], t_delta[3];
+
+    void start(const Vec3& o, const Vec3& d, double t, double size, const long l[3], const long h[3]) {
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = l[a];
+            hi[a] = h[a];
+            double p = o[a] + t * d[a];
+            // The entry point lies on a boundary: rounding may put it in the neighbour, which the
+            // clamp undoes (for the other axes the neighbour's segment is empty, which is harmless).
+            cell[a] = std::clamp(long(std::floor(p / size)), lo[a], hi[a]);
+            if (d[a] > 0) {
+                step[a] = 1;
+                t_max[a] = ((cell[a] + 1) * size - o[a]) / d[a];
+                t_delta[a] = size / d[a];
+            } else if (d[a] < 0) {
+                step[a] = -1;
+                t_max[a] = (cell[a] * size - o[a]) / d[a];
+                t_delta[a] = -size / d[a];
+            } else {
+                step[a] = 0;
+                t_max[a] = kInf;
+                t_delta[a] = kInf;
+            }
+        }
+    }
+    double exitT() const { return std::min(t_max[0], std::min(t_max[1], t_max[2])); }
+    // Steps into the next cell; false when that leaves lo..hi.
+    bool advance() {
+        int a = t_max[0] <= t_max[1] ? (t_max[0] <= t_max[2] ? 0 : 2) : (t_max[1] <= t_max[2] ? 1 : 2);
+        cell[a] += step[a];
+        t_max[a] += t_delta[a];
+        return cell[a] >= lo[a] && cell[a] <= hi[a];
+    }
+};
+
+template <class T>
+bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, const Vec3& o, const Vec3& d,
+                double t0, double t1, SurfaceHit* hit, TraceCounters* counters) {
+    const T* data = vol.as<T>();
+    const size_t sx = 1, sy = vol.dims[0], sz = vol.dims[0] * vol.dims[1];
+    const long block_lo[3] = {0, 0, 0};
+    const long block_hi[3] = {long(blocks.blocks[0]) - 1, long(blocks.blocks[1]) - 1, long(blocks.blocks[2]) - 1};
+    Dda bdda;
+    bdda.start(o, d, t0, kBlockCells, block_lo, block_hi);
+    double tb = t0;
+    while (true) {
+        const double tb_exit = std::min(bdda.exitT(), t1);
+        ++counters->blocks_visited;
+        size_t bi = blocks.index(size_t(bdda.cell[0]), size_t(bdda.cell[1]), size_t(bdda.cell[2]));
+        if (tb_exit > tb && blocks.straddles(bi, level)) {
+            long clo[3], chi[3];
+            for (int a = 0; a < 3; ++a) {
+                clo[a] = bdda.cell[a] * kBlockCells;
+                chi[a] = std::min(clo[a] + kBlockCells, long(blocks.cells[a])) - 1;
+            }
+            Dda cdda;
+            cdda.start(o, d, tb, 1.0, clo, chi);
+            double tc = tb;
+            while (true) {
+                const double tc_exit = std::min(cdda.exitT(), tb_exit);
+                if (tc_exit > tc) {
+                    const size_t base = size_t(cdda.cell[0]) * sx + size_t(cdda.cell[1]) * sy + size_t(cdda.cell[2]) * sz;
+                    double v[8];
+                    double vmin = kInf, vmax = -kInf;
+                    for (int i = 0; i < 8; ++i) {
+                        v[i] = double(data[base + ((i >> 2) & 1) * sx + ((i >> 1) & 1) * sy + (i & 1) * sz]);
+                        vmin = std::min(vmin, v[i]);
+                        vmax = std::max(vmax, v[i]);
+                    }
+                    if (vmin <= level && level < vmax) {
+                        ++counters->cells_solved;
+                        Vec3 a, b;
+                        const double len = tc_exit - tc;
+                        for (int k = 0; k < 3; ++k) {
+                            a[k] = o[k] + tc * d[k] - double(cdda.cell[k]);
+                            b[k] = d[k] * len;
+                        }
+                        double c[4], s;
+                        cubicAlongRay(v, a, b, level, c);
+                        if (firstCubicRoot(c, 0.0, 1.0, &s)) {
+                            Vec3 p;
+                            for (int k = 0; k < 3; ++k) p[k] = std::clamp(a[k] + s * b[k], 0.0, 1.0);
+                            hit->t = tc + s * len;
+                            hit->gradient = trilinearGradient(v, p);
+                            return true;
+                        }
+                    }
+                }
+                if (cdda.exitT() >= tb_exit || !cdda.advance()) break;
+                tc = std::max(tc, tc_exit);
+            }
+        }
+        if (bdda.exitT() >= t1 || !bdda.advance()) return false;
+        tb = std::max(tb, tb_exit);
+    }
+}
+
+}  // namespace
+
+bool clipToVolumeBox(const std::array<size_t, 3>& dims, const Vec3& o, const Vec3& d, double* t0, double* t1) {
+    double lo = -kInf, hi = kInf;
+    for (int a = 0; a < 3; ++a) {
+        const double top = double(dims[a]) - 1;
+        if (d[a] == 0) {
+            if (o[a] < 0 || o[a] > top) return false;
+            continue;
+        }
+        double ta = (0 - o[a]) / d[a], tb = (top - o[a]) / d[a];
+        if (ta > tb) std::swap(ta, tb);
+        lo = std::max(lo, ta);
+        hi = std::min(hi, tb);
+    }
+    *t0 = lo;
+    *t1 = hi;
+    return lo <= hi;
+}
+
+TrilinearTracer::TrilinearTracer(const Volume& volume, const MinMaxBlocks& blocks, double level)
+    : volume_(volume), blocks_(blocks), level_(level) {
+    for (int a = 0; a < 3; ++a) {
+        if (volume.dims[a] < 2 || blocks.cells[a] != volume.dims[a] - 1) {
+            throw Error("The reference ray caster needs at least 2 samples on every axis of '" + volume.source +
+                        "', and min-max blocks built from it.");
+        }
+    }
+}
+
+bool TrilinearTracer::trace(const Vec3& o, const Vec3& d, double t0, double t1, SurfaceHit* hit,
+                            TraceCounters* counters) const {
+    switch (volume_.type) {
+        case ScalarType::Int8: return traceTyped<int8_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt8: return traceTyped<uint8_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::Int16: return traceTyped<int16_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt16: return traceTyped<uint16_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::Int32: return traceTyped<int32_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt32: return traceTyped<uint32_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::Float32: return traceTyped<float>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::Float64: return traceTyped<double>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+    }
+    return false;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,226 @@
+// The reference renderer (render/reference/reference.h): coverage of the sphere against the area of
+// its disc, analytic against trilinear surfaces, mirrored views, non-uniform spacing and shading.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "formats/volume/builtin.h"
+#include "render/metrics/metrics.h"
+#include "render/reference/reference.h"
+#include "render/view.h"
+#include "runtime/isoplane.h"
+
+using namespace isoplane;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double totalAlpha(const Image& img) {
+    double sum = 0;
+    for (size_t i = 3; i < img.rgba.size(); i += 4) sum += img.rgba[i];
+    return sum;
+}
+
+// A float volume that owns its samples.
+Volume floatVolume(std::array<size_t, 3> dims, std::array<double, 3> spacing, std::vector<float> samples) {
+    auto buf = std::make_shared<std::vector<float>>(std::move(samples));
+    Volume v;
+    v.dims = dims;
+    v.spacing = spacing;
+    v.type = ScalarType::Float32;
+    v.data = buf->data();
+    v.owner = std::shared_ptr<const void>(buf, buf->data());
+    v.source = "test volume";
+    return v;
+}
+
+// Two blobs of different sizes, off centre: no mirror symmetry.
+Volume blobs(size_t n, bool mirror_x) {
+    std::vector<float> s(n * n * n);
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < n; ++x) {
+                double px = mirror_x ? double(n - 1 - x) : double(x);
+                double d1 = std::hypot(px - 0.3 * n, std::hypot(double(y) - 0.4 * n, double(z) - 0.5 * n));
+                double d2 = std::hypot(px - 0.7 * n, std::hypot(double(y) - 0.6 * n, double(z) - 0.45 * n));
+                s[x + n * (y + n * z)] = float(std::exp(-d1 * d1 / (0.04 * n * n)) + 0.7 * std::exp(-d2 * d2 / (0.02 * n * n)));
+            }
+    return floatVolume({n, n, n}, {1, 1, 1}, std::move(s));
+}
+
+}  // namespace
+
+TEST_CASE("sphere coverage equals the area of its disc within the sampling bound", "[reference]") {
+    // With k x k sample points per pixel on a lattice of spacing h = 1/k pixel, the count of points
+    // inside a disc of radius rho pixels differs from its area by at most the area of the annulus
+    // of half-width h/sqrt(2) around the circle, where the point's square and the disc disagree:
+    // |sum alpha - pi rho^2| <= 2 sqrt(2) pi rho / k. The trilinear sphere of the rounded uint8 samples
+    // also moves its silhouette by up to 0.5 / (255/8) voxel (rounding) plus the interpolation error
+    // of the distance ramp (< 1/(8 rho) voxel): 2 pi rho dr more.
+    const size_t n = 48;
+    Volume vol = makeSphereVolume(n);
+    for (double scale : {1.0, 1.7}) {
+        for (int k : {2, 4}) {
+            for (ReferenceSurface surf : {ReferenceSurface::AnalyticSphere, ReferenceSurface::Trilinear}) {
+                ReferenceOptions opt;
+                opt.iso = kSphereLevel;
+                opt.rays = k;
+                opt.threads = 2;
+                opt.view.scale = scale;
+                opt.view.azimuth_deg = 37;
+                opt.view.elevation_deg = 21;
+                opt.surface = surf;
+                Image img = renderReference(vol, opt, nullptr);
+                const double rho = sphereRadius(n) * scale;  // radius in pixels
+                double bound = 2 * std::sqrt(2.0) * kPi * rho / k;
+                if (surf == ReferenceSurface::Trilinear) bound += 2 * kPi * rho * scale * (0.5 * 8 / 255 + 1 / (8 * sphereRadius(n)));
+                INFO("scale " << scale << " k " << k << " surface " << int(surf));
+                CHECK(std::fabs(totalAlpha(img) - kPi * rho * rho) <= bound);
+            }
+        }
+    }
+}
+
+TEST_CASE("the analytic and the trilinear sphere give nearly the same image", "[reference]") {
+    Volume vol = makeSphereVolume(64);
+    ReferenceOptions opt;
+    opt.iso = kSphereLevel;
+    opt.rays = 3;
+    opt.threads = 2;
+    opt.view.azimuth_deg = 15;
+    opt.view.elevation_deg = 50;
+    Image tri = renderReference(vol, opt);
+    opt.surface = ReferenceSurface::AnalyticSphere;
+    Image ana = renderReference(vol, opt);
+    ImageMetrics m = compareImages(ana, tri);
+    INFO("psnr " << m.psnr << " ssim " << m.ssim);
+    CHECK(m.psnr > 35.0);
+    CHECK(m.ssim > 0.98);
+    CHECK(m.silhouette_mismatch <= 8);
+}
+
+TEST_CASE("the centre of the sphere faces the eye under the headlight", "[reference]") {
+    Volume vol = makeSphereVolume(32);
+    ReferenceOptions opt;
+    opt.iso = kSphereLevel;
+    opt.rays = 1;
+    opt.view.use_direction = true;
+    opt.view.direction = {0, 0, -1};  // looking down z: the sphere's centre is at the image centre
+    ReferenceStats stats;
+    Image img = renderReference(vol, opt, &stats);
+    CHECK(stats.back_hits == 0);
+    CHECK(stats.hits > 0);
+    const float* p = img.pixel(img.width / 2, img.height / 2);
+    std::array<double, 3> facing = shade(opt.lighting, {0, 0, 1}, {0, 0, -1});
+    REQUIRE(p[3] == 1.0f);
+    for (int c = 0; c < 3; ++c) CHECK(p[c] == Approx(facing[size_t(c)]).margin(2e-3));
+    // Outside the disc nothing.
+    CHECK(img.pixel(0, 0)[3] == 0.0f);
+}
+
+TEST_CASE("a mirrored volume seen from the mirrored direction gives the mirrored image", "[reference]") {
+    // Mirroring x maps d to Md and u = d x up to -M u (the image columns flip) and v to M v (rows
+    // stay); the headlight follows the eye. So the image must be the column-flip of the original.
+    Volume a = blobs(24, false), b = blobs(24, true);
+    ReferenceOptions opt;
+    opt.iso = 0.3;
+    opt.rays = 2;
+    opt.threads = 2;
+    opt.view.use_direction = true;
+    opt.view.direction = {0.4, -0.7, -0.35};
+    Image ia = renderReference(a, opt);
+    opt.view.direction = {-0.4, -0.7, -0.35};
+    Image ib = renderReference(b, opt);
+    REQUIRE(ia.width == ib.width);
+    REQUIRE(ia.height == ib.height);
+    REQUIRE(totalAlpha(ia) > 50);
+    int differ = 0;
+    for (int y = 0; y < ia.height; ++y)
+        for (int x = 0; x < ia.width; ++x)
+            for (int c = 0; c < 4; ++c)
+                if (std::fabs(ia.pixel(x, y)[c] - ib.pixel(ia.width - 1 - x, y)[c]) > 1e-4) ++differ;
+    CHECK(differ <= 2);  // a sample exactly on a silhouette may round either way
+    // And the view from the opposite side is not a flip of it (the blobs are not symmetric).
+    opt.view.direction = {-0.4, 0.7, 0.35};
+    Image ic = renderReference(a, opt);
+    ImageMetrics m = compareImages(ia, ic);
+    CHECK(m.rgb_rmse > 0.01);
+}
+
+TEST_CASE("non-uniform spacing: a linear field renders as one flat plane", "[reference]") {
+    // Trilinear interpolation reproduces a linear function exactly, so with spacing (1, 1, 2) the
+    // field f = w . p (p in world units) has the single plane w . p = level with normal -w/|w|.
+    const std::array<size_t, 3> dims{9, 8, 6};
+    const std::array<double, 3> spacing{1, 1, 2};
+    const std::array<double, 3> w{0.3, 0.5, 0.8};
+    std::vector<float> s(dims[0] * dims[1] * dims[2]);
+    for (size_t z = 0; z < dims[2]; ++z)
+        for (size_t y = 0; y < dims[1]; ++y)
+            for (size_t x = 0; x < dims[0]; ++x)
+                s[x + dims[0] * (y + dims[1] * z)] = float(w[0] * x * spacing[0] + w[1] * y * spacing[1] + w[2] * z * spacing[2]);
+    Volume vol = floatVolume(dims, spacing, std::move(s));
+    ReferenceOptions opt;
+    opt.iso = 6.0;
+    opt.rays = 2;
+    opt.view.use_direction = true;
+    opt.view.direction = {0.2, 0.3, 1.0};  // looking up +z, into increasing values
+    opt.lighting.lights = {DirectionalLight{{0.6, 0.0, -0.8}, {1, 1, 1}, false}};
+    ReferenceStats stats;
+    Image img = renderReference(vol, opt, &stats);
+    Camera cam = makeCamera(opt.view, dims, spacing);
+    double len = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+    std::array<double, 3> n{-w[0] / len, -w[1] / len, -w[2] / len};
+    std::array<double, 3> expect = shade(opt.lighting, n, cam.d);
+    int full = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const float* p = img.pixel(x, y);
+            if (p[3] != 1.0f) continue;
+            ++full;
+            for (int c = 0; c < 3; ++c) CHECK(p[c] == Approx(expect[size_t(c)]).margin(1e-5));
+        }
+    CHECK(full > 10);
+    CHECK(stats.back_hits == 0);
+}
+
+TEST_CASE("the analytic Marschner-Lobb surface is close to its trilinear sampling", "[reference]") {
+    Volume vol = makeMarschnerLobbVolume(41);
+    ReferenceOptions opt;
+    opt.iso = kMarschnerLobbLevel;
+    opt.rays = 2;
+    opt.threads = 2;
+    opt.view.azimuth_deg = 30;
+    opt.view.elevation_deg = 35;
+    ReferenceStats st_tri, st_ana;
+    Image tri = renderReference(vol, opt, &st_tri);
+    opt.surface = ReferenceSurface::AnalyticMarschnerLobb;
+    Image ana = renderReference(vol, opt, &st_ana);
+    ImageMetrics m = compareImages(ana, tri);
+    INFO("psnr " << m.psnr << " ssim " << m.ssim << " mismatch " << m.silhouette_mismatch);
+    // The surface fills the slab |z| < 0.16 across the box, which covers much of the image; n = 41
+    // is the classic coarse sampling, whose trilinear surface is visibly aliased, hence the loose
+    // bounds (measured: 6 % fewer hits, 20 dB).
+    CHECK(double(st_ana.hits) > 0.25 * double(st_ana.rays));
+    CHECK(std::fabs(double(st_ana.hits) - double(st_tri.hits)) < 0.10 * double(st_ana.hits));
+    CHECK(m.psnr > 15.0);
+}
+
+TEST_CASE("bad reference options are errors", "[reference]") {
+    Volume vol = makeSphereVolume(16);
+    ReferenceOptions opt;
+    CHECK_THROWS_AS(renderReference(vol, opt), Error);  // no iso
+    opt.iso = kSphereLevel;
+    opt.rays = 0;
+    CHECK_THROWS_AS(renderReference(vol, opt), Error);
+    opt.rays = 65;
+    CHECK_THROWS_AS(renderReference(vol, opt), Error);
+    opt.rays = 2;
+    opt.surface = ReferenceSurface::AnalyticSphere;
+    Volume flat = floatVolume({4, 4, 1}, {1, 1, 1}, std::vector<float>(16, 0.0f));
+    CHECK_THROWS_AS(renderReference(flat, opt), Error);
+    Volume odd = floatVolume({4, 4, 4}, {1, 1, 2}, std::vector<float>(64, 0.0f));
+    CHECK_THROWS_AS(renderReference(odd, opt), Error);
+}
