@@ -1,0 +1,106 @@
+// Look-ups through table files: every tuple's look-up equals the direct fit of the tuple itself.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <thread>
+
+#include "runtime/indexing.h"
+#include "tablegen/entry.h"
+#include "tablegen/generate.h"
+#include "tests/test_util.h"
+
+using namespace isoplane;
+
+namespace {
+
+std::string writeTable(const isoplane_test::TempDir& dir, int r, Method m, Scheme s, int zstd_level) {
+    const SchemeEnumeration e = enumerateScheme(s, r, 2);
+    GeneratedTable t = generateTable(e, m, midpointLevel(r), 2);
+    std::vector<SectionPayload> sections = tableSections(t);
+    const std::string path = dir.file(standardTableName(r, m, s, midpointLevel(r)));
+    writeTableFile(path, t.params, sections, zstd_level);
+    return path;
+}
+
+void requireSameAsDirectFit(const Table& table, const uint8_t v[8]) {
+    const TableInfo& info = table.info();
+    const EntryValue direct = computeEntry(v, info.r, info.level, info.method);
+    const LookupResult got = table.lookupFull(v);
+    INFO("tuple " << int(v[0]) << int(v[1]) << int(v[2]) << int(v[3]) << int(v[4]) << int(v[5]) << int(v[6]) << int(v[7])
+                  << " scheme " << schemeName(info.scheme) << " method " << methodName(info.method));
+    REQUIRE(got.flags == direct.flags);
+    REQUIRE(std::fabs(got.plane.area - direct.plane.area) <= 1e-6);
+    if (direct.flags & kFlagAmbiguous) return;  // a minimum-norm plane has no canonical orientation
+    for (int k = 0; k < 3; ++k) REQUIRE(std::fabs(got.plane.normal[k] - direct.plane.normal[k]) <= 1e-6);
+    const Isoplane fast = table.lookup(v);
+    REQUIRE(fast.area == got.plane.area);
+    for (int k = 0; k < 3; ++k) REQUIRE(fast.normal[k] == got.plane.normal[k]);
+}
+
+}  // namespace
+
+TEST_CASE("every tuple's look-up equals its direct fit, all schemes and methods, r = 2..4 exhaustive") {
+    isoplane_test::TempDir dir;
+    for (int r = 2; r <= 4; ++r)
+        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped})
+            for (Scheme s : {Scheme::Full, Scheme::Paper, Scheme::Exact48, Scheme::Exact96}) {
+                if (s == Scheme::Exact96 && r % 2) continue;
+                const Table table = Table::open(writeTable(dir, r, m, s, r == 3 ? 0 : 3));
+                uint64_t n = 1;
+                for (int i = 0; i < 8; ++i) n *= uint64_t(r);
+                for (uint64_t i = 0; i < n; ++i) {
+                    uint8_t v[8];
+                    fullUnrank(i, r, v);
+                    requireSameAsDirectFit(table, v);
+                }
+            }
+}
+
+TEST_CASE("sampled tuples at r = 7, 8 and 10 look up to their direct fit") {
+    isoplane_test::TempDir dir;
+    std::mt19937_64 rng(11);
+    for (int r : {7, 8, 10})
+        for (Scheme s : {Scheme::Exact48, Scheme::Exact96, Scheme::Paper}) {
+            if (s == Scheme::Exact96 && r % 2) continue;
+            if (s == Scheme::Paper && r != 8) continue;
+            const Table table = Table::open(writeTable(dir, r, Method::EdgeCrossings, s, 1));
+            for (int k = 0; k < 100000; ++k) {
+                uint8_t v[8];
+                for (auto& x : v) x = uint8_t(rng() % uint64_t(r));
+                requireSameAsDirectFit(table, v);
+            }
+        }
+}
+
+TEST_CASE("concurrent readers and the batch look-up agree with single look-ups") {
+    isoplane_test::TempDir dir;
+    const Table table = Table::open(writeTable(dir, 6, Method::SansClamped, Scheme::Exact48, 3));
+    std::mt19937_64 rng(2);
+    std::vector<uint8_t> tuples(8 * 50000);
+    for (auto& x : tuples) x = uint8_t(rng() % 6);
+    std::vector<Isoplane> batch(50000);
+    table.lookupBatch(tuples.data(), 50000, batch.data());
+    std::vector<Isoplane> per_thread[4];
+    std::vector<std::thread> pool;
+    for (int t = 0; t < 4; ++t)
+        pool.emplace_back([&, t] {
+            per_thread[t].resize(50000);
+            for (size_t i = 0; i < 50000; ++i) per_thread[t][i] = table.lookup(&tuples[8 * i]);
+        });
+    for (auto& th : pool) th.join();
+    for (int t = 0; t < 4; ++t)
+        for (size_t i = 0; i < 50000; ++i) {
+            REQUIRE(per_thread[t][i].area == batch[i].area);
+            for (int k = 0; k < 3; ++k) REQUIRE(per_thread[t][i].normal[k] == batch[i].normal[k]);
+        }
+}
+
+TEST_CASE("a structure-only open maps the file and answers like a fully verified one") {
+    isoplane_test::TempDir dir;
+    const std::string path = writeTable(dir, 5, Method::AllVoxels, Scheme::Exact48, 0);
+    const Table full = Table::open(path, Verify::Full);
+    const Table mapped = Table::open(path, Verify::Structure);
+    CHECK(mapped.info().entries == full.info().entries);
+    for (uint64_t e = 0; e < full.info().entries; ++e) REQUIRE(mapped.geometry()[e].area == full.geometry()[e].area);
+}
