@@ -154,7 +154,9 @@ uint64_t skipLines(int fd, uint64_t offset, uint64_t lines, uint64_t file_size,
 
 void readRaw(int fd, uint64_t file_size, uint64_t start, uint64_t bytes, bool swap,
              const SampleSource& src, const VolumeLoadOptions& options, Volume* volume) {
-    if (options.allow_mmap && !swap) {
+    // A mapping starts on a page, so the samples are aligned only when their offset is; an
+    // unaligned start is copied to keep every `as<T>()` pointer aligned.
+    if (options.allow_mmap && !swap && start % scalarSize(volume->type) == 0) {
         const uint64_t page = uint64_t(sysconf(_SC_PAGESIZE));
         const uint64_t map_start = start / page * page;
         const size_t map_len = size_t(bytes + (start - map_start));

@@ -54,9 +54,9 @@ struct SampleSource {
 };
 
 // Fills volume->data/owner/mapped from `source`; volume->dims and ->type must be set (and
-// checked with checkedByteCount). Raw samples in host byte order are memory-mapped read-only
-// when options.allow_mmap; everything else is read into a heap buffer and byte-swapped to host
-// order. Throws when the file is missing, shorter than the samples, or not valid gzip.
+// checked with checkedByteCount). Raw samples in host byte order that start at a multiple of
+// the sample size are memory-mapped read-only when options.allow_mmap; everything else is read
+// into a 64-byte-aligned heap buffer and byte-swapped to host order, so data is always aligned. Throws when the file is missing, shorter than the samples, or not valid gzip.
 void readSamples(const SampleSource& source, const VolumeLoadOptions& options, Volume* volume);
 
 // A gzFile that closes itself.

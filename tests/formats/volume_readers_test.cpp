@@ -16,6 +16,7 @@ namespace {
 void requireTestVolume(const Volume& v) {
     REQUIRE(v.dims == std::array<size_t, 3>{kX, kY, kZ});
     REQUIRE(v.type == ScalarType::Int16);
+    REQUIRE(reinterpret_cast<uintptr_t>(v.data) % alignof(int16_t) == 0);
     for (size_t z = 0; z < kZ; ++z)
         for (size_t y = 0; y < kY; ++y)
             for (size_t x = 0; x < kX; ++x) REQUIRE(v.value(x, y, z) == testValue(x, y, z));
@@ -43,12 +44,16 @@ TEST_CASE("detached NRRD, little-endian raw data: mapped, values and spacing") {
 
 TEST_CASE("detached NRRD with an absolute data file path, line skip and byte skip") {
     ScratchDir dir;
-    writeFile(dir.file("v.raw"), concat("line one\nline two\nXYZ", testVolumeBytes()));
-    writeFile(dir.file("v.nhdr"), std::string(kHeader) + "endian: little\nencoding: raw\nline skip: 2\n"
-                                  "byte skip: 3\ndata file: " + dir.file("v.raw") + "\n");
-    const Volume v = loadVolume(dir.file("v.nhdr"));
-    requireTestVolume(v);
-    CHECK(v.mapped);  // an unaligned start is mapped from the page below it
+    // 20 bytes before the samples: mapped from the page below; 21: copied, to stay aligned.
+    for (const char* junk : {"XY", "XYZ"}) {
+        writeFile(dir.file("v.raw"), concat(std::string("line one\nline two\n") + junk, testVolumeBytes()));
+        writeFile(dir.file("v.nhdr"), std::string(kHeader) + "endian: little\nencoding: raw\nline skip: 2\n"
+                                      "byte skip: " + std::to_string(std::strlen(junk)) +
+                                      "\ndata file: " + dir.file("v.raw") + "\n");
+        const Volume v = loadVolume(dir.file("v.nhdr"));
+        requireTestVolume(v);
+        CHECK(v.mapped == (std::strlen(junk) == 2));
+    }
 }
 
 TEST_CASE("NRRD byte skip -1 takes the samples from the end of the file") {
@@ -76,7 +81,7 @@ TEST_CASE("attached NRRD with CRLF lines and key/value pairs") {
     writeFile(dir.file("v.nrrd"), concat(header, testVolumeBytes()));
     const Volume v = loadVolume(dir.file("v.nrrd"));
     requireTestVolume(v);
-    CHECK(v.mapped);
+    CHECK(v.mapped == (header.size() % 2 == 0));
     CHECK(v.spacing == std::array<double, 3>{2, 3, 0.25});
 }
 
