@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
@@ -26,14 +27,19 @@ const char* kUsage =
     "  --rays K            K x K rays per pixel (default 4, at most 64)\n"
     "  --analytic          for a built-in volume: its exact surface instead of the trilinear one\n"
     "  --threads N         threads (default: every core)\n"
-    "  --light X,Y,Z[,R,G,B]  a directional light towards (X,Y,Z) (repeatable; replaces the\n"
-    "                      default headlight); --light headlight[,R,G,B] is a light at the eye\n"
-    "  --color R,G,B       surface colour (default 0.90,0.86,0.78)\n"
-    "  --ambient A, --diffuse D, --specular S, --shininess N   lighting terms\n"
-    "  -o OUT.png          output PNG (straight alpha)\n"
-    "  --bits 8|16         PNG bit depth (default 8)\n"
-    "  --raw-out F         also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats             print a JSON line of statistics on standard output\n";
+    "  --light X,Y,Z[,R,G,B]  directional light towards (X,Y,Z) with colour; repeatable;\n"
+    "                      replaces the default headlight (--headlight adds it back)\n"
+    "  --headlight         add a white light from the eye\n"
+    "  --color R,G,B       surface colour in 0..1 (default 0.90,0.86,0.78)\n"
+    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header N]\n"
+    "                      layout of a headerless raw INPUT\n"
+    "  -o, --output FILE   PNG to write (RGBA, straight alpha; opaque with --background)\n"
+    "  --png16             16-bit PNG\n"
+    "  --background R,G,B  composite over this colour (0..1) and write an opaque PNG\n"
+    "  --raw-out FILE      also write the float RGBA image (formats/image/SPEC.md)\n"
+    "  --stats             print a JSON line of statistics on standard output\n"
+    "The options shared with isorender are spelled, and default, as there, so that the same\n"
+    "command line gives both images on the same pixel grid.\n";
 
 std::vector<double> numbers(const std::string& option, const std::string& text, size_t lo, size_t hi) {
     std::vector<double> out;
@@ -50,6 +56,13 @@ std::vector<double> numbers(const std::string& option, const std::string& text, 
     return out;
 }
 
+std::array<double, 3> color3(const std::string& option, const std::string& text) {
+    std::vector<double> v = numbers(option, text, 3, 3);
+    for (double c : v)
+        if (c < 0 || c > 1) throw isoplane::Error("option " + option + ": colour components must lie in 0..1");
+    return {v[0], v[1], v[2]};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -57,7 +70,11 @@ int main(int argc, char** argv) {
     try {
         std::string input, out_png, raw_out;
         ReferenceOptions opt;
-        bool analytic = false, print_stats = false, have_lights = false;
+        bool analytic = false, print_stats = false, custom_lights = false, headlight = false;
+        bool have_background = false;
+        float background[3] = {0, 0, 0};
+        std::vector<DirectionalLight> lights;
+        VolumeLoadOptions load;
         int bits = 8;
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
@@ -85,43 +102,48 @@ int main(int argc, char** argv) {
                 opt.threads = cli::parseInt(a, cli::value(argc, argv, i));
                 if (opt.threads < 1) throw Error("option --threads: needs at least 1");
             } else if (a == "--light") {
-                std::string text = cli::value(argc, argv, i);
-                if (!have_lights) opt.lighting.lights.clear();
-                have_lights = true;
+                std::vector<double> v = numbers(a, cli::value(argc, argv, i), 3, 6);
+                if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");
+                const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+                if (!(len > 0)) throw Error("option --light: the direction must not be zero");
                 DirectionalLight light;
-                if (text.rfind("headlight", 0) == 0) {
-                    light.headlight = true;
-                    if (text.size() > 9) {
-                        if (text[9] != ',') throw Error("option --light: '" + text + "' is not headlight[,R,G,B]");
-                        std::vector<double> c = numbers(a, text.substr(10), 3, 3);
-                        light.color = {c[0], c[1], c[2]};
-                    }
-                } else {
-                    std::vector<double> v = numbers(a, text, 3, 6);
-                    if (v.size() != 3 && v.size() != 6) throw Error("option --light: expected X,Y,Z or X,Y,Z,R,G,B");
-                    double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-                    if (len == 0) throw Error("option --light: the direction must not be zero");
-                    light.headlight = false;
-                    light.to_light = {v[0] / len, v[1] / len, v[2] / len};
-                    if (v.size() == 6) light.color = {v[3], v[4], v[5]};
-                }
-                opt.lighting.lights.push_back(light);
+                light.headlight = false;
+                light.to_light = {v[0] / len, v[1] / len, v[2] / len};
+                if (v.size() == 6) light.color = {v[3], v[4], v[5]};
+                lights.push_back(light);
+                custom_lights = true;
+            } else if (a == "--headlight") {
+                headlight = true;
             } else if (a == "--color") {
-                std::vector<double> c = numbers(a, cli::value(argc, argv, i), 3, 3);
-                opt.lighting.surface = {c[0], c[1], c[2]};
-            } else if (a == "--ambient") {
-                opt.lighting.ambient = cli::parseNumber(a, cli::value(argc, argv, i));
-            } else if (a == "--diffuse") {
-                opt.lighting.diffuse = cli::parseNumber(a, cli::value(argc, argv, i));
-            } else if (a == "--specular") {
-                opt.lighting.specular = cli::parseNumber(a, cli::value(argc, argv, i));
-            } else if (a == "--shininess") {
-                opt.lighting.shininess = cli::parseNumber(a, cli::value(argc, argv, i));
+                opt.lighting.surface = color3(a, cli::value(argc, argv, i));
+            } else if (a == "--raw-dims") {
+                std::vector<double> v = numbers(a, cli::value(argc, argv, i), 3, 3);
+                for (int k = 0; k < 3; ++k) {
+                    if (v[size_t(k)] < 1 || v[size_t(k)] != std::floor(v[size_t(k)]) || v[size_t(k)] > 1e9)
+                        throw Error("option --raw-dims: dimensions must be positive integers");
+                    load.raw.dims[size_t(k)] = size_t(v[size_t(k)]);
+                }
+                load.have_raw_layout = true;
+            } else if (a == "--raw-type") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseScalarType(name, &load.raw.type)) throw Error("option --raw-type: unknown type '" + name + "'");
+            } else if (a == "--raw-spacing") {
+                std::vector<double> v = numbers(a, cli::value(argc, argv, i), 3, 3);
+                load.raw.spacing = {v[0], v[1], v[2]};
+            } else if (a == "--raw-big-endian") {
+                load.raw.big_endian = true;
+            } else if (a == "--raw-header") {
+                const int n = cli::parseInt(a, cli::value(argc, argv, i));
+                if (n < 0) throw Error("option --raw-header: must be >= 0");
+                load.raw.header_bytes = uint64_t(n);
             } else if (a == "-o" || a == "--output") {
                 out_png = cli::value(argc, argv, i);
-            } else if (a == "--bits") {
-                bits = cli::parseInt(a, cli::value(argc, argv, i));
-                if (bits != 8 && bits != 16) throw Error("option --bits: must be 8 or 16");
+            } else if (a == "--png16") {
+                bits = 16;
+            } else if (a == "--background") {
+                std::array<double, 3> c = color3(a, cli::value(argc, argv, i));
+                for (int k = 0; k < 3; ++k) background[k] = float(c[size_t(k)]);
+                have_background = true;
             } else if (a == "--raw-out") {
                 raw_out = cli::value(argc, argv, i);
             } else if (a == "--stats") {
@@ -137,6 +159,10 @@ int main(int argc, char** argv) {
         if (input.empty()) throw Error("no input volume given (see --help)");
         if (!std::isfinite(opt.iso)) throw Error("--iso L is required");
         if (out_png.empty() && raw_out.empty()) throw Error("no output given: use -o OUT.png and/or --raw-out F");
+        if (custom_lights) {
+            opt.lighting.lights = lights;
+            if (headlight) opt.lighting.lights.push_back(DirectionalLight{{0, 0, 1}, {1, 1, 1}, true});
+        }
         if (analytic) {
             if (input.rfind("builtin:sphere", 0) == 0) {
                 opt.surface = ReferenceSurface::AnalyticSphere;
@@ -146,10 +172,10 @@ int main(int argc, char** argv) {
                 throw Error("--analytic needs builtin:sphere[:N] or builtin:marschner-lobb[:N], not '" + input + "'");
             }
         }
-        Volume volume = loadVolumeOrBuiltin(input);
+        Volume volume = loadVolumeOrBuiltin(input, load);
         ReferenceStats stats;
         Image image = renderReference(volume, opt, &stats);
-        if (!out_png.empty()) writePng(out_png, image, bits);
+        if (!out_png.empty()) writePng(out_png, image, bits, have_background ? background : nullptr);
         if (!raw_out.empty()) writeRawRgba(raw_out, image);
         if (print_stats) {
             char extra[64];
