@@ -42,8 +42,9 @@ QuantMap makeScaleMap(double iso, double level, int r, double lo, double hi);
 
 // s of the scale formula for a window; requires lo <= iso < hi.
 inline double windowScale(double iso, double level, int r, double lo, double hi) {
+    // A side with no room (level 0, or no data below iso) does not limit s.
     double up = (double(r - 1) - level) / (hi - iso);
-    return iso > lo ? std::fmin(level / (iso - lo), up) : up;
+    return (iso > lo && level > 0) ? std::fmin(level / (iso - lo), up) : up;
 }
 
 inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {

@@ -161,6 +161,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         st.distinct_entries += c.distinct_entries;
         st.blocks_visited += c.blocks_visited;
         st.blocks_occluded += c.blocks_occluded;
+        st.projected_area += c.projected_area;
     }
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
@@ -184,14 +185,14 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
-                  "\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"render_s\":%.6f}",
+                  "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
                   (unsigned long long)s.distinct_entries, (unsigned long long)s.intensity_pages,
                   (unsigned long long)s.intensity_page_slots, (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
-                  (unsigned long long)s.blocks_occluded, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
+                  (unsigned long long)s.blocks_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
                   s.render_s);
     return buf;
 }

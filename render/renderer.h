@@ -39,6 +39,7 @@ struct RenderStats {
     uint64_t intensity_pages = 0;   // intensity-table pages allocated
     uint64_t intensity_page_slots = 0;  // r^4
     uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
+    double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
     double iso = 0;
     // Seconds per stage; render_s covers everything from volume in memory to finished image.

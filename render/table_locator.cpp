@@ -32,7 +32,7 @@ std::string tablegenPath(const std::string& program_path) {
 
 }  // namespace
 
-std::string standardTableName(int r, Method method, Scheme scheme, double level) {
+std::string standardTableFileName(int r, Method method, Scheme scheme, double level) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "isoplane-r%d-%s-%s-L%g.iptab", r, methodName(method), schemeName(scheme), level);
     return buf;
@@ -41,7 +41,7 @@ std::string standardTableName(int r, Method method, Scheme scheme, double level)
 std::string standardTablePath(const std::string& dir, int r, Method method, Scheme scheme, double level) {
     std::string d = dir.empty() ? "." : dir;
     if (d.back() != '/') d += '/';
-    return d + standardTableName(r, method, scheme, level);
+    return d + standardTableFileName(r, method, scheme, level);
 }
 
 std::string defaultTableDir() {

@@ -9,7 +9,7 @@
 
 namespace isoplane {
 
-std::string standardTableName(int r, Method method, Scheme scheme, double level);
+std::string standardTableFileName(int r, Method method, Scheme scheme, double level);
 std::string standardTablePath(const std::string& dir, int r, Method method, Scheme scheme, double level);
 
 // $ISOPLANE_TABLES when set and non-empty, else <repo>/tables/generated.

@@ -162,6 +162,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         continue;
                     }
                     const float alpha_total = float(plane.area * t.area_factor * ud);
+                    if (own) c.projected_area += alpha_total;
                     const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
                     const double world_normal[3] = {ux / ulen, uy / ulen, uz / ulen};
                     bool computed = false;

@@ -46,6 +46,7 @@ struct BandCounters {
     uint64_t distinct_entries = 0;  // intensity entries this band computed
     uint64_t blocks_visited = 0;
     uint64_t blocks_occluded = 0;
+    double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
 };
 
 struct Traversal {

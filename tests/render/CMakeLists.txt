@@ -1,0 +1,12 @@
+# Tests of the renderer (render/); reference_* files belong to the reference ray caster's owner.
+isoplane_add_test(render_units_test
+  SOURCES quantize_test.cpp projection_table_test.cpp composite_test.cpp intensity_table_test.cpp
+          view_test.cpp minmax_blocks_test.cpp
+  LIBS isoplane_render)
+isoplane_add_test(render_scene_test
+  SOURCES render_scene_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
+file(GLOB reference_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference_*.cmake)
+foreach(f ${reference_tests})
+  include(${f})
+endforeach()

@@ -1,0 +1,54 @@
+// Min-max blocks (render/minmax_blocks.h): the skip test never drops a surface cell.
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <vector>
+
+#include "render/minmax_blocks.h"
+
+using namespace isoplane;
+
+TEST_CASE("a block straddles iso whenever one of its cells does") {
+    const size_t X = 21, Y = 17, Z = 9;  // not multiples of the block size
+    std::vector<uint8_t> v(X * Y * Z);
+    std::mt19937 rng(3);
+    for (auto& s : v) s = uint8_t(rng() % 4 == 0 ? rng() % 256 : 100);
+    Volume vol;
+    vol.dims = {X, Y, Z};
+    vol.type = ScalarType::UInt8;
+    vol.data = v.data();
+    const MinMaxBlocks mb = buildMinMaxBlocks(vol);
+    CHECK(mb.blocks[0] == 3);
+    CHECK(mb.blocks[1] == 2);
+    CHECK(mb.blocks[2] == 1);
+    for (double iso : {50.5, 99.0, 100.0, 180.0}) {
+        size_t straddling_cells = 0, missed = 0;
+        for (size_t z = 0; z + 1 < Z; ++z)
+            for (size_t y = 0; y + 1 < Y; ++y)
+                for (size_t x = 0; x + 1 < X; ++x) {
+                    int above = 0;
+                    for (int i = 0; i < 8; ++i)
+                        above += v[(x + ((i >> 2) & 1)) + X * ((y + ((i >> 1) & 1)) + Y * (z + (i & 1)))] > iso;
+                    if (above == 0 || above == 8) continue;
+                    ++straddling_cells;
+                    missed += !mb.straddles(mb.index(x / kBlockCells, y / kBlockCells, z / kBlockCells), iso);
+                }
+        CHECK(straddling_cells > 0);
+        CHECK(missed == 0);
+    }
+    CHECK(mb.data_min == 0.0 + *std::min_element(v.begin(), v.end()));
+    CHECK(mb.data_max == 0.0 + *std::max_element(v.begin(), v.end()));
+}
+
+TEST_CASE("a uniform block does not straddle") {
+    std::vector<float> v(10 * 10 * 10, 2.5f);
+    v[999] = 7.0f;  // only the last corner block sees it
+    Volume vol;
+    vol.dims = {10, 10, 10};
+    vol.type = ScalarType::Float32;
+    vol.data = v.data();
+    const MinMaxBlocks mb = buildMinMaxBlocks(vol);
+    CHECK_FALSE(mb.straddles(mb.index(0, 0, 0), 3.0));
+    CHECK(mb.straddles(mb.index(1, 1, 1), 3.0));
+    CHECK_FALSE(mb.straddles(mb.index(1, 1, 1), 2.5 - 1e-9));
+}

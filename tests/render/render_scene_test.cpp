@@ -1,0 +1,210 @@
+// Whole-scene checks of the renderer (render/renderer.h) on built-in and shared volumes.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "formats/volume/builtin.h"
+#include "formats/volume/volume.h"
+#include "render/renderer.h"
+#include "tests/render/test_tables.h"
+
+using namespace isoplane;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double sumAlpha(const Image& im) {
+    double s = 0;
+    for (size_t i = 3; i < im.rgba.size(); i += 4) s += im.rgba[i];
+    return s;
+}
+
+// Alpha-weighted mean of the straight colour: sum(C) / sum(alpha), per channel averaged.
+double meanColour(const Image& im) {
+    double c = 0, a = 0;
+    for (size_t i = 0; i < im.rgba.size(); i += 4) {
+        c += (im.rgba[i] + im.rgba[i + 1] + im.rgba[i + 2]) / 3.0;
+        a += im.rgba[i + 3];
+    }
+    return c / a;
+}
+
+// The built-in sphere's field sampled at world points (x Sx, y Sy, z Sz), centre (n-1)/2 in world
+// units, rounded to uint8 like makeSphereVolume.
+struct OwnedVolume {
+    std::vector<uint8_t> samples;
+    Volume volume;
+};
+std::unique_ptr<OwnedVolume> sphereSampled(size_t n, const std::array<size_t, 3>& dims,
+                                           const std::array<double, 3>& spacing) {
+    auto out = std::make_unique<OwnedVolume>();
+    out->samples.resize(dims[0] * dims[1] * dims[2]);
+    for (size_t z = 0; z < dims[2]; ++z)
+        for (size_t y = 0; y < dims[1]; ++y)
+            for (size_t x = 0; x < dims[0]; ++x) {
+                const double f = sphereField({x * spacing[0], y * spacing[1], z * spacing[2]}, n);
+                out->samples[x + dims[0] * (y + dims[1] * z)] = uint8_t(std::clamp(std::round(f), 0.0, 255.0));
+            }
+    out->volume.dims = dims;
+    out->volume.spacing = spacing;
+    out->volume.type = ScalarType::UInt8;
+    out->volume.data = out->samples.data();
+    out->volume.source = "test sphere";
+    return out;
+}
+
+RenderOptions options(double az, double el) {
+    RenderOptions o;
+    o.iso = kSphereLevel;
+    o.view.azimuth_deg = az;
+    o.view.elevation_deg = el;
+    o.threads = 1;
+    return o;
+}
+
+}  // namespace
+
+TEST_CASE("the sphere's total coverage matches the area of its disc") {
+    const size_t n = 128;
+    const Volume vol = makeSphereVolume(n);
+    Renderer renderer(vol);
+    const double disc = kPi * sphereRadius(n) * sphereRadius(n);  // pixel_size = 1
+    for (QuantMode q : {QuantMode::Cell, QuantMode::Clamp, QuantMode::Scale})
+        for (auto view : {std::array<double, 2>{30, 20}, {0, 0}, {45, 35.26}, {-110, -60}}) {
+            RenderOptions o = options(view[0], view[1]);
+            o.quant = q;
+            RenderStats st;
+            const Image im = renderer.render(testTable(), o, &st);
+            const double rel = sumAlpha(im) / disc - 1, geometric = st.projected_area / disc - 1;
+            INFO("quant " << quantModeName(q) << " view " << view[0] << "," << view[1] << ": coverage error " << rel
+                          << ", projected-area error " << geometric);
+            std::printf("coverage %s %g,%g: %+.5f (fragments %+.5f)\n", quantModeName(q), view[0], view[1], rel,
+                        geometric);
+            // docs/renderer.md, "Coverage of the test sphere", derives these bounds: the fragments'
+            // projected areas exceed the disc (quantized planes are rougher than the sphere), and
+            // 'add' can only discard the excess of a pixel, never create coverage, so the image
+            // lies between the disc minus the unfilled share and the fragment total.
+            CHECK(geometric > -0.01);
+            CHECK(geometric < 0.10);
+            CHECK(rel > -0.035);
+            CHECK(rel < 0.01);
+            CHECK(sumAlpha(im) <= st.projected_area * 1.0005);
+        }
+}
+
+TEST_CASE("images are identical with and without skipping, and for 1 and 2 threads") {
+    const Volume vol = makeSphereVolume(96);
+    Renderer renderer(vol);
+    for (auto view : {std::array<double, 2>{30, 20}, {200, -45}}) {
+        RenderOptions o = options(view[0], view[1]);
+        RenderStats on, off, two;
+        const Image a = renderer.render(testTable(), o, &on);
+        o.skip = false;
+        const Image b = renderer.render(testTable(), o, &off);
+        o.skip = true;
+        o.threads = 2;
+        const Image c = renderer.render(testTable(), o, &two);
+        CHECK(a.rgba == b.rgba);
+        CHECK(a.rgba == c.rgba);
+        CHECK(off.cells_visited == off.cells_total);
+        CHECK(on.cells_visited < off.cells_visited / 2);
+        CHECK(on.blocks_empty > 0);
+        CHECK(on.surface_cells <= off.surface_cells);
+        CHECK(two.bands > 1);
+    }
+}
+
+TEST_CASE("a volume mirrored in x, seen along the mirrored direction, gives the mirrored image") {
+    const size_t n = 96;
+    // An off-centre sphere so that the mirror is not a symmetry of the volume.
+    auto a = std::make_unique<OwnedVolume>();
+    const size_t X = n + 17;
+    a->samples.resize(X * n * n);
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < X; ++x)
+                a->samples[x + X * (y + n * z)] =
+                    uint8_t(std::clamp(std::round(sphereField({double(x) - 17 * (x > 60), double(y), double(z)}, n)), 0.0, 255.0));
+    a->volume.dims = {X, n, n};
+    a->volume.type = ScalarType::UInt8;
+    a->volume.data = a->samples.data();
+    std::vector<uint8_t> mirrored(a->samples.size());
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < X; ++x) mirrored[(X - 1 - x) + X * (y + n * z)] = a->samples[x + X * (y + n * z)];
+    Volume b = a->volume;
+    b.data = mirrored.data();
+    Renderer ra(a->volume), rb(b);
+    RenderOptions o = options(0, 0);
+    o.view.use_direction = true;
+    o.view.direction = {0.45, -0.7, -0.3};
+    const Image ia = ra.render(testTable(), o, nullptr);
+    o.view.direction = {-0.45, -0.7, -0.3};
+    const Image ib = rb.render(testTable(), o, nullptr);
+    REQUIRE(ia.width == ib.width);
+    REQUIRE(ia.height == ib.height);
+    double max_diff = 0, sum_diff = 0;
+    for (int y = 0; y < ia.height; ++y)
+        for (int x = 0; x < ia.width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                const double d = std::fabs(ia.pixel(x, y)[c] - ib.pixel(ia.width - 1 - x, y)[c]);
+                max_diff = std::max(max_diff, d);
+                sum_diff += d;
+            }
+    const double mean_diff = sum_diff / (4.0 * ia.width * ia.height);
+    std::printf("mirror: max %.5f mean %.6f coverage %.6f vs %.6f\n", max_diff, mean_diff, sumAlpha(ia), sumAlpha(ib));
+    // Not bit-identical: a mirrored marker has a different sub-pixel fraction, so its footprint
+    // comes from another of the 20 x 20 sampled positions (up to 1/20 pixel apart).
+    CHECK(mean_diff < 5e-3);
+    CHECK(max_diff < 0.1);
+    CHECK(sumAlpha(ib) == Approx(sumAlpha(ia)).epsilon(2e-3));
+}
+
+TEST_CASE("a 1x1x2 volume renders like the same sphere sampled at uniform spacing") {
+    const size_t n = 129;  // 2 * (65 - 1) = 128 = n - 1: both volumes span the same box
+    auto uniform = sphereSampled(n, {n, n, n}, {1, 1, 1});
+    auto coarse = sphereSampled(n, {n, n, 65}, {1, 1, 2});
+    Renderer ru(uniform->volume), rc(coarse->volume);
+    for (auto view : {std::array<double, 2>{30, 20}, {90, 60}, {10, -5}}) {
+        RenderOptions o = options(view[0], view[1]);
+        RenderStats su, sc;
+        const Image iu = ru.render(testTable(), o, &su);
+        const Image ic = rc.render(testTable(), o, &sc);
+        REQUIRE(iu.width == ic.width);
+        REQUIRE(iu.height == ic.height);
+        CHECK(sc.footprint >= su.footprint);
+        if (view[1] == -5) CHECK(sc.footprint == 4);  // the 2-unit z edge seen nearly side-on
+        const double cov = sumAlpha(ic) / sumAlpha(iu) - 1, col = meanColour(ic) - meanColour(iu);
+        std::printf("non-uniform %g,%g: coverage %+.5f mean colour %+.5f\n", view[0], view[1], cov, col);
+        // Both images lose 1.5-3 % of the disc to unfilled pixels (see the coverage test); the
+        // coarser sampling changes that loss, not the geometry: 3 % on coverage, 1 % on colour.
+        CHECK(std::fabs(cov) < 0.03);
+        CHECK(std::fabs(col) < 0.01);
+    }
+}
+
+TEST_CASE("engine: the surface cells match the data README's active-cell count") {
+    const std::string path = std::string(ISOPLANE_SHARED_DATA) + "/engine/engine.nhdr";
+    Volume vol;
+    try {
+        vol = loadVolume(path);
+    } catch (const Error&) {
+        WARN("skipped: " << path << " is not available");
+        return;
+    }
+    Renderer renderer(vol);
+    RenderOptions o = options(30, 20);
+    o.skip = false;
+    // The README counts a corner inside when value >= 80, i.e. value > 79.5 for integers.
+    o.iso = 79.5;
+    RenderStats st;
+    renderer.render(testTable(), o, &st);
+    CHECK(st.surface_cells == 293070);
+    o.iso = 189.5;
+    renderer.render(testTable(), o, &st);
+    CHECK(st.surface_cells == 67153);
+}

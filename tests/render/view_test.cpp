@@ -1,0 +1,76 @@
+// Orthographic camera (render/view.h) and shading (render/shading.h).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "render/shading.h"
+#include "render/view.h"
+#include "runtime/isoplane.h"
+
+using namespace isoplane;
+
+namespace {
+double dot(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+}  // namespace
+
+TEST_CASE("face-on view of a cube: one pixel per voxel spacing, image just covers it") {
+    ViewSpec spec;
+    spec.use_direction = true;
+    spec.direction = {0, 0, -5};
+    const Camera cam = makeCamera(spec, {256, 128, 64}, {1, 1, 1});
+    CHECK(cam.width == 255);
+    CHECK(cam.height == 127);
+    CHECK(cam.d[2] == -1.0);
+    CHECK(std::fabs(dot(cam.u, cam.v)) < 1e-12);
+    CHECK(std::fabs(dot(cam.u, cam.d)) < 1e-12);
+    // Corner (0,0,0) and (255,127,0) map to opposite image corners.
+    const double a = cam.px({0, 0, 0}), b = cam.px({255, 127, 0});
+    CHECK(std::min(a, b) == Approx(0).margin(1e-9));
+    CHECK(std::max(a, b) == Approx(255).margin(1e-9));
+    spec.scale = 2;
+    CHECK(makeCamera(spec, {256, 128, 64}, {1, 1, 1}).width == 510);
+}
+
+TEST_CASE("azimuth and elevation put the eye at (cos e cos a, cos e sin a, sin e)") {
+    ViewSpec spec;
+    spec.azimuth_deg = 90;
+    spec.elevation_deg = 0;
+    const Camera cam = makeCamera(spec, {10, 10, 10}, {1, 1, 1});
+    CHECK(cam.d[0] == Approx(0).margin(1e-12));
+    CHECK(cam.d[1] == Approx(-1));
+    // u = d x z, v = d x u points down the screen: world +z is up, i.e. towards row 0.
+    CHECK(cam.v[2] == Approx(-1));
+    const std::array<double, 3> top{5, 5, 9}, bottom{5, 5, 0};
+    CHECK(cam.py(top) < cam.py(bottom));
+}
+
+TEST_CASE("bad views are errors") {
+    ViewSpec spec;
+    spec.use_direction = true;
+    spec.direction = {0, 0, 0};
+    CHECK_THROWS_AS(makeCamera(spec, {4, 4, 4}, {1, 1, 1}), Error);
+    spec.direction = {0, 0, 1};
+    spec.scale = 0;
+    CHECK_THROWS_AS(makeCamera(spec, {4, 4, 4}, {1, 1, 1}), Error);
+    spec.scale = 1e4;
+    CHECK_THROWS_AS(makeCamera(spec, {100, 100, 100}, {1, 1, 1}), Error);
+    ViewSpec angles;
+    angles.azimuth_deg = NAN;
+    CHECK_THROWS_AS(makeCamera(angles, {4, 4, 4}, {1, 1, 1}), Error);
+}
+
+TEST_CASE("Blinn-Phong shading: ambient only from behind, brightest facing the headlight") {
+    Lighting l;
+    const std::array<double, 3> d{0, 0, -1};
+    const auto facing = shade(l, {0, 0, 1}, d);
+    const auto away = shade(l, {0, 0, -1}, d);
+    const auto oblique = shade(l, {0, std::sqrt(0.5), std::sqrt(0.5)}, d);
+    for (int c = 0; c < 3; ++c) {
+        CHECK(away[c] == Approx(l.ambient * l.surface[c]));
+        CHECK(facing[c] == Approx(std::min(1.0, l.ambient * l.surface[c] + l.diffuse * l.surface[c] + l.specular)));
+        CHECK(oblique[c] < facing[c]);
+        CHECK(oblique[c] > away[c]);
+    }
+}
