@@ -20,9 +20,13 @@ Polygon clipHalfPlane(const Polygon& in, double alpha, double beta, double bound
         const double dj = alpha * in.x[j] + beta * in.y[j] - bound;
         if (di <= 0) out.x[out.n] = in.x[i], out.y[out.n] = in.y[i], ++out.n;
         if ((di < 0 && dj > 0) || (di > 0 && dj < 0)) {
-            const double t = di / (di - dj);
-            out.x[out.n] = in.x[i] + t * (in.x[j] - in.x[i]);
-            out.y[out.n] = in.y[i] + t * (in.y[j] - in.y[i]);
+            // Step from the endpoint nearer the line, so that a crossing close to a vertex keeps
+            // its relative precision (tiny corner sections).
+            const bool from_i = std::fabs(di) <= std::fabs(dj);
+            const int a = from_i ? i : j, b = from_i ? j : i;
+            const double t = (from_i ? di : dj) / (from_i ? di - dj : dj - di);
+            out.x[out.n] = in.x[a] + t * (in.x[b] - in.x[a]);
+            out.y[out.n] = in.y[a] + t * (in.y[b] - in.y[a]);
             ++out.n;
         }
     }
