@@ -103,11 +103,13 @@ void writeTableFile(const std::string& path, const TableParameters& p, std::vect
         rec.raw_crc = s.raw_crc;
         offset = alignUp(offset + rec.stored_bytes, kSectionAlignment);
     }
+    // No padding after the last section: any truncation cuts into data.
+    const uint64_t file_bytes = records.empty() ? offset : records.back().offset + records.back().stored_bytes;
     h.directory_crc = crc32(records.data(), records.size() * sizeof(SectionRecord));
     h.header_crc = crc32(&h, offsetof(TableFileHeader, header_crc));
-    validateHeader(h, offset, path);
+    validateHeader(h, file_bytes, path);
 
-    std::vector<uint8_t> bytes(offset, 0);
+    std::vector<uint8_t> bytes(file_bytes, 0);
     std::memcpy(bytes.data(), &h, sizeof h);
     std::memcpy(bytes.data() + sizeof h, records.data(), records.size() * sizeof(SectionRecord));
     for (size_t i = 0; i < sections.size(); ++i) {

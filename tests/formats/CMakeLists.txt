@@ -3,3 +3,10 @@ isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
           volume_hdf5_test.cpp volume_builtin_test.cpp
   LIBS isoplane_volume)
+
+# Table format: golden and corrupted files (tests/formats/data/table/, written by make_table_corpus).
+add_executable(make_table_corpus make_table_corpus.cpp)
+target_link_libraries(make_table_corpus PRIVATE isoplane_tablegen)
+isoplane_add_test(table_format_test
+  SOURCES table_format_test.cpp
+  LIBS isoplane_tablegen)

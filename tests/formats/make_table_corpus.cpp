@@ -1,0 +1,106 @@
+// Writes the checked-in golden and corrupted table files of tests/formats/data/table/ (format
+// 1.0). Run once per format version: make_table_corpus tests/formats/data/table
+// Each corrupted file damages one thing and keeps every checksum that would otherwise fire first,
+// so that each exercises exactly one validation path.
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "formats/table/table_layout.h"
+#include "runtime/crc32.h"
+#include "tablegen/generate.h"
+#include "tests/test_util.h"
+
+using namespace isoplane;
+using Bytes = std::vector<unsigned char>;
+
+namespace {
+
+TableFileHeader& header(Bytes& b) { return *reinterpret_cast<TableFileHeader*>(b.data()); }
+SectionRecord& record(Bytes& b, int i) { return *reinterpret_cast<SectionRecord*>(b.data() + 128 + 64 * i); }
+
+void fixCrcs(Bytes& b) {
+    TableFileHeader& h = header(b);
+    h.directory_crc = crc32(b.data() + 128, 64 * h.section_count);
+    h.header_crc = crc32(b.data(), 124);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 2) {
+        std::fputs("usage: make_table_corpus DIR\n", stderr);
+        return 2;
+    }
+    const std::string dir = argv[1];
+    const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, 2, 1);
+    GeneratedTable t = generateTable(e, Method::EdgeCrossings, 0.5, 1);
+    for (int level : {0, 3}) {
+        std::vector<SectionPayload> sections = tableSections(t);
+        writeTableFile(dir + (level ? "/good-r2-v1.0-zstd.iptab" : "/good-r2-v1.0.iptab"), t.params, sections, level);
+    }
+    const Bytes good = isoplane_test::readBytes(dir + "/good-r2-v1.0.iptab");
+    auto emit = [&](const char* name, Bytes b) { isoplane_test::writeBytes(dir + "/" + name, b); };
+
+    Bytes b = good;
+    std::memcpy(b.data(), "ISOPLTAC", 8);
+    emit("bad-magic.iptab", b);
+
+    b = good;
+    header(b).version_major = 2;
+    fixCrcs(b);
+    emit("newer-major.iptab", b);
+
+    emit("truncated-header.iptab", Bytes(good.begin(), good.begin() + 100));
+    emit("truncated-section.iptab", Bytes(good.begin(), good.end() - 40));
+
+    b = good;
+    b[record(b, 0).offset + 5] ^= 0x10;  // a bit of the geometry section
+    emit("flipped-byte.iptab", b);
+
+    b = good;
+    header(b).flags |= 0x80;
+    fixCrcs(b);
+    emit("reserved-bit.iptab", b);
+
+    b = good;
+    record(b, 1).reserved1[3] = 1;
+    fixCrcs(b);
+    emit("reserved-section-bytes.iptab", b);
+
+    b = good;
+    header(b).generator[3] ^= 1;  // no checksum fixed: the header checksum fires
+    emit("bad-header-crc.iptab", b);
+
+    b = good;
+    header(b).entry_count = 23;
+    fixCrcs(b);
+    emit("inconsistent-entry-count.iptab", b);
+
+    b = good;
+    header(b).level = 1.5;  // outside 0..r-1 for r = 2
+    fixCrcs(b);
+    emit("inconsistent-level.iptab", b);
+
+    b = good;
+    header(b).scheme = uint8_t(Scheme::Exact96);
+    header(b).range = 3;  // exact96 at odd r
+    fixCrcs(b);
+    emit("exact96-odd-range.iptab", b);
+
+    Bytes z = isoplane_test::readBytes(dir + "/good-r2-v1.0-zstd.iptab");
+    z[record(z, 0).offset + record(z, 0).stored_bytes / 2] ^= 0x55;
+    {
+        SectionRecord& rec = record(z, 0);
+        rec.stored_crc = crc32(z.data() + rec.offset, rec.stored_bytes);  // get past the stored CRC
+        fixCrcs(z);
+    }
+    emit("corrupt-zstd-stream.iptab", z);
+
+    b = good;
+    std::memcpy(b.data(), "\x28\xB5\x2F\xFD", 4);
+    emit("bare-zstd.iptab", b);
+    std::puts("corpus written");
+    return 0;
+}
