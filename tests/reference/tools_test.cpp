@@ -1,0 +1,117 @@
+// isocompare and isoref as programs: output format, error messages and exit codes.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "formats/image/image_io.h"
+#include "render/metrics/metrics.h"
+
+using namespace isoplane;
+
+namespace {
+
+struct Run {
+    int status;
+    std::string output;  // stdout and stderr
+};
+
+Run run(const std::string& command) {
+    Run r{-1, ""};
+    FILE* p = popen((command + " 2>&1").c_str(), "r");
+    REQUIRE(p != nullptr);
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
+    int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+}
+
+std::string tempDir() {
+    static std::string dir = [] {
+        char tmpl[] = "/tmp/isoplane_reftools_XXXXXX";
+        char* d = mkdtemp(tmpl);
+        REQUIRE(d != nullptr);
+        return std::string(d);
+    }();
+    return dir;
+}
+
+Image ramp(int w, int h, float gain) {
+    Image img(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = img.pixel(x, y);
+            p[3] = (x + y) % 3 == 0 ? 0.0f : 1.0f;
+            for (int c = 0; c < 3; ++c) p[c] = p[3] * gain * float(x + c) / float(w + 2);
+        }
+    return img;
+}
+
+}  // namespace
+
+TEST_CASE("isocompare prints the metrics as JSON and writes a difference image", "[tools]") {
+    const std::string a = tempDir() + "/a.rgba", b = tempDir() + "/b.rgba", diff = tempDir() + "/d.png";
+    writeRawRgba(a, ramp(20, 16, 1.0f));
+    writeRawRgba(b, ramp(20, 16, 0.9f));
+    Run same = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + a + " --json");
+    REQUIRE(same.status == 0);
+    CHECK(same.output.find("\"psnr\":null") != std::string::npos);
+    CHECK(same.output.find("\"rgb_rmse\":0,") != std::string::npos);
+    CHECK(same.output.find("\"ssim\":1,") != std::string::npos);
+
+    Run other = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b + " --json --diff " + diff);
+    REQUIRE(other.status == 0);
+    ImageMetrics m = compareImages(readRawRgba(a), readRawRgba(b));
+    CHECK(other.output == metricsJson(m) + "\n");
+    Image d = readPng(diff);
+    CHECK(d.width == 20);
+    CHECK(d.height == 16);
+
+    Run text = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b);
+    REQUIRE(text.status == 0);
+    CHECK(text.output.find("psnr") != std::string::npos);
+}
+
+TEST_CASE("isocompare rejects images of different sizes and bad arguments", "[tools]") {
+    const std::string a = tempDir() + "/s1.rgba", b = tempDir() + "/s2.png";
+    writeRawRgba(a, ramp(20, 16, 1.0f));
+    writePng(b, ramp(21, 16, 1.0f), 8);
+    Run r = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b);
+    CHECK(r.status != 0);
+    CHECK(r.output.find("isocompare: ") == 0);
+    CHECK(r.output.find("s1.rgba") != std::string::npos);
+    CHECK(r.output.find("21x16") != std::string::npos);
+    CHECK(run(std::string(ISOCOMPARE_EXE) + " " + a).status != 0);
+    CHECK(run(std::string(ISOCOMPARE_EXE) + " " + a + " " + a + " --bogus").status != 0);
+    Run missing = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + tempDir() + "/none.png");
+    CHECK(missing.status != 0);
+    CHECK(missing.output.find("none.png") != std::string::npos);
+}
+
+TEST_CASE("isoref renders a built-in on the camera's grid and reports errors", "[tools]") {
+    const std::string png = tempDir() + "/s.png", raw = tempDir() + "/s.rgba";
+    Run r = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 127.5 --rays 2 --view-dir 0,0,-1 -o " + png +
+                " --raw-out " + raw + " --stats");
+    REQUIRE(r.status == 0);
+    CHECK(r.output.find("\"hits\":") != std::string::npos);
+    Image img = readRawRgba(raw);
+    // Looking down z at a 24^3 box: 23 x 23 pixels of size 1.
+    CHECK(img.width == 23);
+    CHECK(img.height == 23);
+    CHECK(readPng(png).width == 23);
+    CHECK(img.pixel(11, 11)[3] == 1.0f);
+    CHECK(img.pixel(0, 0)[3] == 0.0f);
+
+    Run noiso = run(std::string(ISOREF_EXE) + " builtin:sphere:24 -o " + png);
+    CHECK(noiso.status != 0);
+    CHECK(noiso.output.find("isoref: ") == 0);
+    CHECK(noiso.output.find("--iso") != std::string::npos);
+    CHECK(run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 1 --rays 99 -o " + png).status != 0);
+    CHECK(run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 1 --view 1 -o " + png).status != 0);
+    CHECK(run(std::string(ISOREF_EXE) + " " + tempDir() + "/none.nhdr --iso 1 -o " + png).status != 0);
+}
