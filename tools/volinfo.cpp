@@ -3,6 +3,7 @@
 #include "formats/volume/volume.h"
 #include "runtime/isoplane.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -78,29 +79,29 @@ std::string jsonNumber(double v) {
     return buf;
 }
 
-template <class T> void range(const Volume& v, double* lo, double* hi) {
-    const T* s = v.as<T>();
-    const size_t n = v.voxelCount();
+// Kept out of main: GCC compiles main, which runs once, for size and would not vectorize this.
+template <class T> __attribute__((noinline)) void range(const T* s, size_t n, double* lo, double* hi) {
     T mn = std::numeric_limits<T>::max(), mx = std::numeric_limits<T>::lowest();
     for (size_t i = 0; i < n; ++i) {
-        const T x = s[i];
-        if (x < mn) mn = x;  // NaN compares false both ways and is skipped
-        if (x > mx) mx = x;
+        // std::min(mn, NaN) is mn, so NaN samples are skipped; the form vectorizes.
+        mn = std::min(mn, s[i]);
+        mx = std::max(mx, s[i]);
     }
     *lo = mn <= mx ? double(mn) : NAN;
     *hi = mn <= mx ? double(mx) : NAN;
 }
 
 void valueRange(const Volume& v, double* lo, double* hi) {
+    const size_t n = v.voxelCount();
     switch (v.type) {
-        case ScalarType::Int8: return range<int8_t>(v, lo, hi);
-        case ScalarType::UInt8: return range<uint8_t>(v, lo, hi);
-        case ScalarType::Int16: return range<int16_t>(v, lo, hi);
-        case ScalarType::UInt16: return range<uint16_t>(v, lo, hi);
-        case ScalarType::Int32: return range<int32_t>(v, lo, hi);
-        case ScalarType::UInt32: return range<uint32_t>(v, lo, hi);
-        case ScalarType::Float32: return range<float>(v, lo, hi);
-        case ScalarType::Float64: return range<double>(v, lo, hi);
+        case ScalarType::Int8: return range(v.as<int8_t>(), n, lo, hi);
+        case ScalarType::UInt8: return range(v.as<uint8_t>(), n, lo, hi);
+        case ScalarType::Int16: return range(v.as<int16_t>(), n, lo, hi);
+        case ScalarType::UInt16: return range(v.as<uint16_t>(), n, lo, hi);
+        case ScalarType::Int32: return range(v.as<int32_t>(), n, lo, hi);
+        case ScalarType::UInt32: return range(v.as<uint32_t>(), n, lo, hi);
+        case ScalarType::Float32: return range(v.as<float>(), n, lo, hi);
+        case ScalarType::Float64: return range(v.as<double>(), n, lo, hi);
     }
 }
 
