@@ -46,7 +46,8 @@ std::vector<uint32_t> paperFormKeys(int r) {
 }
 
 CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_complement) {
-    const ToOrigin& to = toOrigin();
+    static const ToOrigin& to = toOrigin();
+    static const auto& group = cubeSymmetries();
     CanonicalForm best{0xFFFFFFFFu, 0, false};
     int lo = t[0], hi = t[0];
     for (int i = 1; i < 8; ++i) hi = t[i] > hi ? t[i] : hi;
@@ -62,9 +63,9 @@ CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_compleme
             if (source[j] != first) continue;
             for (int s = 0; s < 6; ++s) {
                 const int g = to.g[j][s];
-                uint8_t image[8];
-                cubeSymmetries()[g].applyToTuple(source, image);
-                const uint32_t key = tupleKey(image);
+                const uint8_t* src = group[g].source;
+                uint32_t key = 0;
+                for (int k = 0; k < 8; ++k) key = key << 4 | source[src[k]];
                 if (key < best.key || (key == best.key && pass == best.complement && g < best.symmetry))
                     best = {key, uint8_t(g), pass == 1};
             }

@@ -3,9 +3,10 @@
 
 #include <chrono>
 #include <cstdio>
-#include <future>
-#include <map>
-#include <memory>
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
 
 #include "tablegen/generate.h"
 #include "tablegen/parallel.h"
@@ -26,7 +27,32 @@ const char* kUsage =
     "  --threads N    worker threads (default: all cores)\n"
     "  --zstd-level N zstd level of every section (default 3); --uncompressed stores them raw\n"
     "Writes one file per (r, method, scheme, level), named\n"
-    "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file.\n";
+    "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file\n"
+    "(time_s: that r's wall time shared equally among its files).\n";
+
+// Runs task(0..n-1) on `threads` workers that take the next index as they finish; the first
+// exception is rethrown once all workers stop.
+template <class Task>
+void runTasks(size_t n, int threads, Task task) {
+    std::atomic<size_t> next{0};
+    std::exception_ptr error;
+    std::mutex error_mutex;
+    auto worker = [&] {
+        for (size_t i; (i = next++) < n;) {
+            try {
+                task(i);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(error_mutex);
+                if (!error) error = std::current_exception();
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads && size_t(k) < n; ++k) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+    if (error) std::rethrow_exception(error);
+}
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -104,41 +130,49 @@ int main(int argc, char** argv) {
         for (int r : ranges) {
             const auto r_start = std::chrono::steady_clock::now();
             const SchemeEnumeration e = enumerateScheme(scheme, r, threads);
-            const double enumerate_s = seconds(r_start);
             const double lvl = have_level ? level : midpointLevel(r);
-            // The remap is the same for every method of this r: encode it once.
-            std::unique_ptr<SectionPayload> shared_remap;
-            for (Method m : methods) {
-                const auto t0 = std::chrono::steady_clock::now();
-                if (!quiet && e.entries > 500000)
-                    std::fprintf(stderr, "tablegen: r = %d %s: %llu entries...\n", r, methodName(m),
-                                 (unsigned long long)e.entries);
-                GeneratedTable table = generateTable(e, m, lvl, threads);
-                std::vector<SectionPayload> sections = tableSections(table);
-                // Sections compress independently: one task each, bytes unchanged by the count.
-                std::vector<std::future<void>> jobs;
-                for (SectionPayload& s : sections) {
-                    if (s.kind == SectionKind::Remap && shared_remap) {
-                        s = *shared_remap;
-                        continue;
-                    }
-                    jobs.push_back(std::async(threads > 1 ? std::launch::async : std::launch::deferred,
-                                              [&s, zstd_level] { encodeSection(s, zstd_level); }));
+            if (!quiet && e.entries > 500000)
+                std::fprintf(stderr, "tablegen: r = %d: %zu methods x %llu entries...\n", r, methods.size(),
+                             (unsigned long long)e.entries);
+            // All methods of this r are generated, then every section of every file is encoded as
+            // one task of a pool (largest first, for balance), then the files are written in
+            // parallel. Each task's bytes depend only on its inputs, never on the schedule.
+            std::vector<GeneratedTable> tables;
+            for (Method m : methods) tables.push_back(generateTable(e, m, lvl, threads));
+            std::vector<std::vector<SectionPayload>> sections;
+            for (const GeneratedTable& t : tables) sections.push_back(tableSections(t));
+            std::vector<SectionPayload*> jobs;
+            SectionPayload* remap_owner = nullptr;
+            for (auto& file : sections)
+                for (SectionPayload& sec : file) {
+                    if (sec.kind == SectionKind::Remap && remap_owner) continue;  // same remap for every method
+                    if (sec.kind == SectionKind::Remap) remap_owner = &sec;
+                    jobs.push_back(&sec);
                 }
-                for (auto& j : jobs) j.get();
-                for (SectionPayload& s : sections)
-                    if (s.kind == SectionKind::Remap && !shared_remap) shared_remap = std::make_unique<SectionPayload>(s);
-                const std::string path = out_dir + "/" + standardTableName(r, m, scheme, lvl);
-                writeTableFile(path, table.params, sections, zstd_level);
+            std::stable_sort(jobs.begin(), jobs.end(), [](const SectionPayload* x, const SectionPayload* y) {
+                return x->element_count * x->element_bytes > y->element_count * y->element_bytes;
+            });
+            runTasks(jobs.size(), threads, [&](size_t i) { encodeSection(*jobs[i], zstd_level); });
+            for (auto& file : sections)
+                for (SectionPayload& sec : file)
+                    if (sec.kind == SectionKind::Remap && &sec != remap_owner) sec = *remap_owner;
+            std::vector<std::string> paths(tables.size());
+            std::vector<long long> sizes(tables.size());
+            runTasks(tables.size(), threads, [&](size_t i) {
+                paths[i] = out_dir + "/" + standardTableName(r, methods[i], scheme, lvl);
+                writeTableFile(paths[i], tables[i].params, sections[i], zstd_level);
                 struct stat fst {};
-                ::stat(path.c_str(), &fst);
-                const double t = seconds(t0) + (m == methods.front() ? enumerate_s : 0.0);
-                std::printf("%-3d %-15s %-8s %10llu %12lld %8.3f  %s\n", r, methodName(m), schemeName(scheme),
-                            (unsigned long long)e.entries, (long long)fst.st_size, t, path.c_str());
-                std::fflush(stdout);
+                ::stat(paths[i].c_str(), &fst);
+                sizes[i] = (long long)fst.st_size;
+            });
+            const double t = seconds(r_start);
+            for (size_t i = 0; i < tables.size(); ++i) {
+                std::printf("%-3d %-15s %-8s %10llu %12lld %8.3f  %s\n", r, methodName(methods[i]), schemeName(scheme),
+                            (unsigned long long)e.entries, sizes[i], t / double(tables.size()), paths[i].c_str());
                 total_entries += e.entries;
-                total_bytes += uint64_t(fst.st_size);
+                total_bytes += uint64_t(sizes[i]);
             }
+            std::fflush(stdout);
         }
         std::printf("total: %llu entries, %llu bytes, %.3f s wall, %d threads\n", (unsigned long long)total_entries,
                     (unsigned long long)total_bytes, seconds(start), threads);
