@@ -149,7 +149,7 @@ Volume loadNifti(const std::string& path, const VolumeLoadOptions& options) {
     volume_detail::GzFile gz(gzopen(path.c_str(), "rb"));
     if (!gz) fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
     uint8_t bytes[kNiftiHeaderBytes];
-    const uint64_t got = volume_detail::gzReadFully(gz.get(), bytes, sizeof bytes, path);
+    const uint64_t got = volume_detail::gzReadFully(gz.get(), bytes, sizeof bytes, path, path);
     const bool compressed = !gzdirect(gz.get());
     gz.reset();
     const NiftiHeader h = parseNiftiHeader(bytes, size_t(got), path);

@@ -45,8 +45,11 @@ std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file
         fail(file, "the samples need " + std::to_string(bytes) +
                        " bytes in memory, more than this machine's " +
                        std::to_string(uint64_t(pages) * uint64_t(page_size)) +
-                       " bytes of physical memory; store the volume as little-endian raw data "
-                       "so that it can be memory-mapped.");
+                       " bytes of physical memory" +
+                       (file.compare(0, 8, "builtin:") == 0
+                            ? std::string(".")
+                            : std::string("; stored as little-endian raw data it would be "
+                                          "memory-mapped instead.")));
     const uint64_t rounded = (bytes + 63) / 64 * 64;
     void* p = std::aligned_alloc(64, size_t(rounded));
     if (!p) fail(file, "cannot allocate " + std::to_string(bytes) + " bytes for the samples.");
@@ -93,7 +96,8 @@ bool hostIsBigEndian() {
     return first == 0;
 }
 
-uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file) {
+uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file,
+                     const std::string& stream) {
     uint8_t* out = static_cast<uint8_t*>(dst);
     uint64_t done = 0;
     while (done < bytes) {
@@ -102,7 +106,11 @@ uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& fi
         if (got < 0) {
             int code = 0;
             const char* why = gzerror(gz, &code);
-            fail(file, std::string("the gzip stream is corrupt (zlib: ") + (why ? why : "?") + ").");
+            std::string reason = why ? why : "?";
+            // zlib prefixes its message with "<fd:N>: " for gzdopen'ed files.
+            if (reason.compare(0, 4, "<fd:") == 0 && reason.find(": ") != std::string::npos)
+                reason = reason.substr(reason.find(": ") + 2);
+            fail(file, "the gzip stream of '" + stream + "' is corrupt (zlib: " + reason + ").");
         }
         if (got == 0) break;
         done += uint64_t(got);
@@ -110,12 +118,12 @@ uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& fi
     return done;
 }
 
-uint64_t gzSkip(gzFile gz, uint64_t bytes, const std::string& file) {
+uint64_t gzSkip(gzFile gz, uint64_t bytes, const std::string& file, const std::string& stream) {
     std::vector<uint8_t> scratch(size_t(std::min<uint64_t>(bytes, 1 << 16)));
     uint64_t done = 0;
     while (done < bytes) {
         const uint64_t want = std::min<uint64_t>(bytes - done, scratch.size());
-        const uint64_t got = gzReadFully(gz, scratch.data(), want, file);
+        const uint64_t got = gzReadFully(gz, scratch.data(), want, file, stream);
         done += got;
         if (got < want) break;
     }
@@ -246,7 +254,7 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
     if (!gz) fail(src.named_as, "cannot open the gzip stream of '" + src.path + "'.");
     file.fd = -1;  // gzclose closes it now
     gzbuffer(gz.get(), 1 << 17);
-    const uint64_t skipped = gzSkip(gz.get(), src.byte_skip, src.named_as);
+    const uint64_t skipped = gzSkip(gz.get(), src.byte_skip, src.named_as, src.path);
     if (src.require_gzip && gzdirect(gz.get()))
         fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
                                "' does not hold a gzip stream.");
@@ -255,7 +263,7 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
                                std::to_string(src.byte_skip) + " bytes but the decompressed data of '" +
                                src.path + "' holds only " + std::to_string(skipped) + ".");
     std::shared_ptr<uint8_t> buffer = allocateSamples(bytes, src.named_as);
-    const uint64_t got = gzReadFully(gz.get(), buffer.get(), bytes, src.named_as);
+    const uint64_t got = gzReadFully(gz.get(), buffer.get(), bytes, src.named_as, src.path);
     if (src.require_gzip && gzdirect(gz.get()))
         fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
                                "' does not hold a gzip stream.");

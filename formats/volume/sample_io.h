@@ -66,10 +66,12 @@ struct GzCloser {
 using GzFile = std::unique_ptr<gzFile_s, GzCloser>;
 
 // Reads up to `bytes` from `gz` into `dst` (any size; gzread takes 32-bit counts); returns the
-// bytes read, which is less than asked only at the end of the stream. Throws on a corrupt stream.
-uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file);
+// bytes read, which is less than asked only at the end of the stream. Throws on a corrupt stream,
+// naming `file` (the header) and `stream` (the file holding the stream).
+uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file,
+                     const std::string& stream);
 // Reads and discards `bytes`; returns how many were there.
-uint64_t gzSkip(gzFile gz, uint64_t bytes, const std::string& file);
+uint64_t gzSkip(gzFile gz, uint64_t bytes, const std::string& file, const std::string& stream);
 
 }  // namespace volume_detail
 }  // namespace isoplane

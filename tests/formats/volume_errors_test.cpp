@@ -105,7 +105,7 @@ TEST_CASE("NRRD data errors: truncation, skips, missing or bad data files") {
     std::vector<uint8_t> gz = gzipBytes(testVolumeBytes());
     for (size_t i = 20; i < gz.size() - 8; ++i) gz[i] ^= 0x5A;
     writeFile(dir.file("bad.gz"), gz);
-    fails(replaced(replaced(kGood, "encoding: raw", "encoding: gzip"), "v.raw", "bad.gz"), "gzip");
+    fails(replaced(replaced(kGood, "encoding: raw", "encoding: gzip"), "v.raw", "bad.gz"), "bad.gz' is corrupt");
     writeFile(dir.file("short.gz"), gzipBytes(std::vector<uint8_t>(100, 1)));
     fails(replaced(replaced(kGood, "encoding: raw", "encoding: gzip"), "v.raw", "short.gz"), "truncated");
     // An attached file without the blank line, and an attached file with no data at all.
