@@ -26,6 +26,8 @@ const char* kUsage =
     "  --scale S           pixels per smallest voxel spacing (default 1)\n"
     "  --rays K            K x K rays per pixel (default 4, at most 64)\n"
     "  --analytic          for a built-in volume: its exact surface instead of the trilinear one\n"
+    "  --front-only        only surfaces the ray enters the material through (isorender's front\n"
+    "                      faces); by default the first surface counts, lit two-sided\n"
     "  --threads N         threads (default: every core)\n"
     "  --light X,Y,Z[,R,G,B]  directional light towards (X,Y,Z) with colour; repeatable;\n"
     "                      replaces the default headlight (--headlight adds it back)\n"
@@ -98,6 +100,8 @@ int main(int argc, char** argv) {
                 opt.rays = cli::parseInt(a, cli::value(argc, argv, i));
             } else if (a == "--analytic") {
                 analytic = true;
+            } else if (a == "--front-only") {
+                opt.front_only = true;
             } else if (a == "--threads") {
                 opt.threads = cli::parseInt(a, cli::value(argc, argv, i));
                 if (opt.threads < 1) throw Error("option --threads: needs at least 1");

@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 }  // namespace
 
-SphereTracer::SphereTracer(size_t n, double level) : n_(n) {
+SphereTracer::SphereTracer(size_t n, double level, bool front_only) : n_(n), front_only_(front_only) {
     centre_ = 0.5 * (double(n) - 1);
     radius_ = sphereRadius(n) + (kSphereLevel - level) * 8.0 / 255.0;
     if (!(radius_ > 0)) throw Error("The analytic sphere has no surface at level " + std::to_string(level) + ".");
@@ -39,7 +39,8 @@ bool SphereTracer::trace(const std::array<double, 3>& o, const std::array<double
     double q = -(b + std::copysign(std::sqrt(disc), b));
     double r1 = q / a, r2 = q != 0 ? c / q : r1;
     double first = std::min(r1, r2), second = std::max(r1, r2);
-    double t = first >= t0 ? first : second;  // starting inside the sphere, the exit is the hit
+    // Starting inside the ball, the exit is the first hit (seen from inside).
+    double t = first >= t0 ? first : front_only_ ? -HUGE_VAL : second;
     if (t < t0 || t > t1) return false;
     hit->t = t;
     std::array<double, 3> p{o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]};
@@ -47,7 +48,8 @@ bool SphereTracer::trace(const std::array<double, 3>& o, const std::array<double
     return true;
 }
 
-MarschnerLobbTracer::MarschnerLobbTracer(size_t n, double level) : n_(n), level_(level) {
+MarschnerLobbTracer::MarschnerLobbTracer(size_t n, double level, bool front_only)
+    : n_(n), level_(level), front_only_(front_only) {
     if (n < 2) throw Error("The analytic Marschner-Lobb surface needs n >= 2.");
     scale_ = 2.0 / (double(n) - 1);
     const double alpha = kMarschnerLobbAlpha, fm = kMarschnerLobbFM;
@@ -91,7 +93,8 @@ bool MarschnerLobbTracer::trace(const std::array<double, 3>& o, const std::array
         if (t >= t1) return false;
         double step = std::max(std::fabs(gt) / (lipschitz_ * speed), min_step);
         double tn = std::min(t + step, t1), gn = g(tn);
-        if (gn == 0 || (gn < 0) != (gt < 0)) {
+        const bool crossing = gn == 0 || (gn < 0) != (gt < 0);
+        if (crossing && (!front_only_ || gt < 0)) {
             double lo = t, hi = tn, glo = gt;
             if (gn == 0) {
                 t_root = tn;

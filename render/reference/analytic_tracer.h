@@ -15,7 +15,8 @@ namespace isoplane {
 // Throws Error when that radius is not positive.
 class SphereTracer {
 public:
-    SphereTracer(size_t n, double level);
+    // front_only: only the entry into the (bright) ball counts, not the exit.
+    SphereTracer(size_t n, double level, bool front_only = false);
     double radius() const { return radius_; }
     // First intersection in [t0, t1]; the gradient is sphereGradient at the hit (per index unit).
     bool trace(const std::array<double, 3>& origin, const std::array<double, 3>& dir, double t0, double t1,
@@ -24,6 +25,7 @@ public:
 private:
     size_t n_;
     double centre_, radius_;
+    bool front_only_;
 };
 
 // The level set marschnerLobb = level of the n^3 built-in volume, whose sample i sits at the
@@ -34,7 +36,8 @@ private:
 // (a ray all but touching the surface) can be missed; nothing else can.
 class MarschnerLobbTracer {
 public:
-    MarschnerLobbTracer(size_t n, double level);
+    // front_only: only a crossing from below the level to above it counts.
+    MarschnerLobbTracer(size_t n, double level, bool front_only = false);
     bool trace(const std::array<double, 3>& origin, const std::array<double, 3>& dir, double t0, double t1,
                SurfaceHit* hit) const;
 
@@ -45,6 +48,7 @@ private:
     double lipschitz_;          // bound of |grad f| in function units
     double z_lo_, z_hi_;        // function-coordinate z range where f can equal the level
     bool reachable_;
+    bool front_only_;
 };
 
 }  // namespace isoplane

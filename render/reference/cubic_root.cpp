@@ -48,7 +48,7 @@ double bisect(const double c[4], double lo, double hi, double g_lo) {
 
 }  // namespace
 
-bool firstCubicRoot(const double c[4], double s0, double s1, double* root) {
+bool firstCubicRoot(const double c[4], double s0, double s1, double* root, bool rising_only) {
     // Break points: the ends and the extrema of g strictly inside.
     double pts[4];
     int n = 0;
@@ -63,19 +63,28 @@ bool firstCubicRoot(const double c[4], double s0, double s1, double* root) {
     const double scale = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]) + std::fabs(c[3]);
     const double touch = 64 * 2.220446049250313e-16 * scale;
     double g_prev = evalCubic(c, pts[0]);
-    if (g_prev == 0) {
-        *root = pts[0];
-        return true;
-    }
     for (int i = 1; i < n; ++i) {
         double g = evalCubic(c, pts[i]);
-        if (g == 0 || (g < 0) != (g_prev < 0)) {
-            *root = g == 0 ? pts[i] : bisect(c, pts[i - 1], pts[i], g_prev);
-            return true;
-        }
-        if (i < n - 1 && std::fabs(g) <= touch) {  // an extremum that touches zero
-            *root = pts[i];
-            return true;
+        if (rising_only) {
+            // g is monotone on the piece: it rises through zero iff g_prev <= 0 < g. (A piece that
+            // rises to exactly 0 is decided by the next piece, or the next cell.)
+            if (g_prev <= 0 && g > 0) {
+                *root = g_prev == 0 ? pts[i - 1] : bisect(c, pts[i - 1], pts[i], g_prev);
+                return true;
+            }
+        } else {
+            if (g_prev == 0) {
+                *root = pts[i - 1];
+                return true;
+            }
+            if (g == 0 || (g < 0) != (g_prev < 0)) {
+                *root = g == 0 ? pts[i] : bisect(c, pts[i - 1], pts[i], g_prev);
+                return true;
+            }
+            if (i < n - 1 && std::fabs(g) <= touch) {  // an extremum that touches zero
+                *root = pts[i];
+                return true;
+            }
         }
         g_prev = g;
     }

@@ -13,7 +13,9 @@ namespace isoplane {
 // (the ray touching the surface without crossing it) is found when g is zero, to a relative
 // tolerance, at the extremum that makes it; any other ray that merely comes close is a miss.
 // Returns false when there is no root. Requires s0 <= s1 and finite coefficients.
-bool firstCubicRoot(const double c[4], double s0, double s1, double* root);
+// With rising_only, only a root where g goes from negative to positive counts (the ray entering
+// the region above the level); touching roots are then skipped.
+bool firstCubicRoot(const double c[4], double s0, double s1, double* root, bool rising_only = false);
 
 // g(s) for the same coefficients (Horner).
 inline double evalCubic(const double c[4], double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }

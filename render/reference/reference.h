@@ -38,6 +38,10 @@ struct ReferenceOptions {
     int rays = 4;      // k: k x k rays per pixel
     int threads = 0;   // 0: every core
     ReferenceSurface surface = ReferenceSurface::Trilinear;
+    // Only surfaces the ray crosses into the material (values rising through iso) count: the
+    // faces isorender keeps after its back-face culling. Off by default: the reference shows the
+    // first surface, from whichever side.
+    bool front_only = false;
 };
 
 struct ReferenceStats {

@@ -45,7 +45,7 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
     std::unique_ptr<MarschnerLobbTracer> ml;
     if (options.surface == ReferenceSurface::Trilinear) {
         blocks = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume));
-        trilinear = std::make_unique<TrilinearTracer>(volume, *blocks, options.iso);
+        trilinear = std::make_unique<TrilinearTracer>(volume, *blocks, options.iso, options.front_only);
     } else {
         const size_t n = volume.dims[0];
         if (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
@@ -54,9 +54,9 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
                         volume.source + "'.");
         }
         if (options.surface == ReferenceSurface::AnalyticSphere) {
-            sphere = std::make_unique<SphereTracer>(n, options.iso);
+            sphere = std::make_unique<SphereTracer>(n, options.iso, options.front_only);
         } else {
-            ml = std::make_unique<MarschnerLobbTracer>(n, options.iso);
+            ml = std::make_unique<MarschnerLobbTracer>(n, options.iso, options.front_only);
         }
     }
 

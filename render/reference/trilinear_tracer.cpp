@@ -58,8 +58,8 @@ struct Dda {
 };
 
 template <class T>
-bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, const Vec3& o, const Vec3& d,
-                double t0, double t1, SurfaceHit* hit, TraceCounters* counters) {
+bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, bool front_only, const Vec3& o,
+                const Vec3& d, double t0, double t1, SurfaceHit* hit, TraceCounters* counters) {
     const T* data = vol.as<T>();
     const size_t sx = 1, sy = vol.dims[0], sz = vol.dims[0] * vol.dims[1];
     const long block_lo[3] = {0, 0, 0};
@@ -101,7 +101,7 @@ bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, con
                         }
                         double c[4], s;
                         cubicAlongRay(v, a, b, level, c);
-                        if (firstCubicRoot(c, 0.0, 1.0, &s)) {
+                        if (firstCubicRoot(c, 0.0, 1.0, &s, front_only)) {
                             Vec3 p;
                             for (int k = 0; k < 3; ++k) p[k] = std::clamp(a[k] + s * b[k], 0.0, 1.0);
                             hit->t = tc + s * len;
@@ -139,8 +139,8 @@ bool clipToVolumeBox(const std::array<size_t, 3>& dims, const Vec3& o, const Vec
     return lo <= hi;
 }
 
-TrilinearTracer::TrilinearTracer(const Volume& volume, const MinMaxBlocks& blocks, double level)
-    : volume_(volume), blocks_(blocks), level_(level) {
+TrilinearTracer::TrilinearTracer(const Volume& volume, const MinMaxBlocks& blocks, double level, bool front_only)
+    : volume_(volume), blocks_(blocks), level_(level), front_only_(front_only) {
     for (int a = 0; a < 3; ++a) {
         if (volume.dims[a] < 2 || blocks.cells[a] != volume.dims[a] - 1) {
             throw Error("The reference ray caster needs at least 2 samples on every axis of '" + volume.source +
@@ -152,14 +152,14 @@ TrilinearTracer::TrilinearTracer(const Volume& volume, const MinMaxBlocks& block
 bool TrilinearTracer::trace(const Vec3& o, const Vec3& d, double t0, double t1, SurfaceHit* hit,
                             TraceCounters* counters) const {
     switch (volume_.type) {
-        case ScalarType::Int8: return traceTyped<int8_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt8: return traceTyped<uint8_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::Int16: return traceTyped<int16_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt16: return traceTyped<uint16_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::Int32: return traceTyped<int32_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt32: return traceTyped<uint32_t>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::Float32: return traceTyped<float>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
-        case ScalarType::Float64: return traceTyped<double>(volume_, blocks_, level_, o, d, t0, t1, hit, counters);
+        case ScalarType::Int8: return traceTyped<int8_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt8: return traceTyped<uint8_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::Int16: return traceTyped<int16_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt16: return traceTyped<uint16_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::Int32: return traceTyped<int32_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::UInt32: return traceTyped<uint32_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::Float32: return traceTyped<float>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
+        case ScalarType::Float64: return traceTyped<double>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
     }
     return false;
 }

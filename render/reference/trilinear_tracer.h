@@ -34,7 +34,9 @@ public:
     // volume and blocks (built from this volume) must outlive the tracer. Cells and blocks take
     // part when min <= level < max over their vertices (a vertex equal to the level is "below",
     // as in runtime/isoplane.h), so the surface found is the one isorender's cells describe.
-    TrilinearTracer(const Volume& volume, const MinMaxBlocks& blocks, double level);
+    // With front_only, only a crossing into values above the level counts (the ray entering a bright
+    // object: isorender's front faces), and the ray goes on past the others.
+    TrilinearTracer(const Volume& volume, const MinMaxBlocks& blocks, double level, bool front_only = false);
 
     // The first hit in [t0, t1] (normally from clipToVolumeBox); thread-safe.
     bool trace(const std::array<double, 3>& origin, const std::array<double, 3>& dir, double t0, double t1,
@@ -44,6 +46,7 @@ private:
     const Volume& volume_;
     const MinMaxBlocks& blocks_;
     double level_;
+    bool front_only_;
 };
 
 }  // namespace isoplane

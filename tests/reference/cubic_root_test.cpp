@@ -154,3 +154,23 @@ TEST_CASE("the first root agrees with brute-force sampling on random cells", "[r
     }
     CHECK(hits > 100);
 }
+
+TEST_CASE("rising_only skips the roots where g falls and the touching ones", "[reference][cubic]") {
+    // g = 0.2 - s (1 - s): falls through 0 at (1 - sqrt(0.2)) / 2, rises at (1 + sqrt(0.2)) / 2.
+    const double c[4] = {0.2, -1.0, 1.0, 0.0};
+    double s;
+    REQUIRE(firstCubicRoot(c, 0.0, 1.0, &s));
+    CHECK(s == Approx((1 - std::sqrt(0.2)) / 2).margin(1e-12));
+    REQUIRE(firstCubicRoot(c, 0.0, 1.0, &s, true));
+    CHECK(s == Approx((1 + std::sqrt(0.2)) / 2).margin(1e-12));
+    // -(s - 0.5)^2 touches zero from below: a root, but not a rising one.
+    const double t[4] = {-0.25, 1.0, -1.0, 0.0};
+    CHECK(firstCubicRoot(t, 0.0, 1.0, &s));
+    CHECK_FALSE(firstCubicRoot(t, 0.0, 1.0, &s, true));
+    // g = s rises from an exact zero at the start.
+    const double r[4] = {0.0, 1.0, 0.0, 0.0};
+    REQUIRE(firstCubicRoot(r, 0.0, 1.0, &s, true));
+    CHECK(s == 0.0);
+    const double f[4] = {0.0, -1.0, 0.0, 0.0};  // g = -s falls from it
+    CHECK_FALSE(firstCubicRoot(f, 0.0, 1.0, &s, true));
+}

@@ -186,6 +186,48 @@ TEST_CASE("non-uniform spacing: a linear field renders as one flat plane", "[ref
     CHECK(stats.back_hits == 0);
 }
 
+TEST_CASE("a surface seen from inside is lit two-sided, or dropped with front_only", "[reference]") {
+    // The linear field seen looking down -z, i.e. into decreasing values: every ray meets the
+    // plane leaving the material.
+    const std::array<size_t, 3> dims{9, 8, 6};
+    std::vector<float> s(dims[0] * dims[1] * dims[2]);
+    for (size_t z = 0; z < dims[2]; ++z)
+        for (size_t y = 0; y < dims[1]; ++y)
+            for (size_t x = 0; x < dims[0]; ++x) s[x + dims[0] * (y + dims[1] * z)] = float(0.3 * x + 0.5 * y + 0.8 * z);
+    Volume vol = floatVolume(dims, {1, 1, 1}, std::move(s));
+    ReferenceOptions opt;
+    opt.iso = 4.0;
+    opt.rays = 2;
+    opt.view.use_direction = true;
+    opt.view.direction = {-0.2, -0.3, -1.0};
+    ReferenceStats two, front, up;
+    renderReference(vol, opt, &two);
+    CHECK(two.hits > 20);
+    CHECK(two.back_hits == two.hits);
+    opt.front_only = true;
+    Image none = renderReference(vol, opt, &front);
+    CHECK(front.hits == 0);
+    CHECK(totalAlpha(none) == 0.0);
+    opt.view.direction = {0.2, 0.3, 1.0};  // from the other side it is a front face either way
+    renderReference(vol, opt, &up);
+    CHECK(up.hits > 20);
+    CHECK(up.back_hits == 0);
+}
+
+TEST_CASE("front_only on the sphere changes nothing seen from outside", "[reference]") {
+    Volume vol = makeSphereVolume(32);
+    for (ReferenceSurface surf : {ReferenceSurface::Trilinear, ReferenceSurface::AnalyticSphere}) {
+        ReferenceOptions opt;
+        opt.iso = kSphereLevel;
+        opt.rays = 2;
+        opt.surface = surf;
+        Image a = renderReference(vol, opt);
+        opt.front_only = true;
+        Image b = renderReference(vol, opt);
+        CHECK(a.rgba == b.rgba);
+    }
+}
+
 TEST_CASE("the analytic Marschner-Lobb surface is close to its trilinear sampling", "[reference]") {
     Volume vol = makeMarschnerLobbVolume(41);
     ReferenceOptions opt;
@@ -206,6 +248,12 @@ TEST_CASE("the analytic Marschner-Lobb surface is close to its trilinear samplin
     CHECK(double(st_ana.hits) > 0.25 * double(st_ana.rays));
     CHECK(std::fabs(double(st_ana.hits) - double(st_tri.hits)) < 0.10 * double(st_ana.hits));
     CHECK(m.psnr > 15.0);
+    // Front faces only: the rays that met the surface from below the level first now go on.
+    opt.front_only = true;
+    ReferenceStats st_front;
+    renderReference(vol, opt, &st_front);
+    CHECK(st_front.back_hits == 0);
+    CHECK(st_ana.back_hits > 0);
 }
 
 TEST_CASE("bad reference options are errors", "[reference]") {
