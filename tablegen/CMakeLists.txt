@@ -8,5 +8,6 @@ add_library(isoplane_tablegen STATIC
   generate.cpp
   reference_entry.cpp
   audit.cpp
+  sha256.cpp
   baseline_entry.cpp)
 target_link_libraries(isoplane_tablegen PUBLIC isoplane_runtime isoplane_table_writer Eigen3::Eigen)

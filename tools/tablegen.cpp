@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "tablegen/generate.h"
+#include "tablegen/sha256.h"
 #include "tablegen/parallel.h"
 #include "tools/cli_args.h"
 
@@ -26,6 +27,8 @@ const char* kUsage =
     "  --out DIR      output folder (default: tables/generated), created if missing\n"
     "  --threads N    worker threads (default: all cores)\n"
     "  --zstd-level N zstd level of every section (default 3); --uncompressed stores them raw\n"
+    "  --manifest F   also write a manifest (TSV: file, r, method, scheme, level, entries,\n"
+    "                 bytes, sha256 of the whole file) of the files written, as tables/MANIFEST.tsv\n"
     "Writes one file per (r, method, scheme, level), named\n"
     "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file\n"
     "(time_s: that r's wall time shared equally among its files).\n";
@@ -67,7 +70,8 @@ int main(int argc, char** argv) {
         Scheme scheme = Scheme::Exact48;
         bool have_level = false, quiet = false;
         double level = 0;
-        std::string out_dir = "tables/generated";
+        std::string out_dir = "tables/generated", manifest_path;
+        std::string manifest = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
         int threads = defaultThreadCount(), zstd_level = 3;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
@@ -100,6 +104,8 @@ int main(int argc, char** argv) {
             } else if (arg == "--zstd-level") {
                 zstd_level = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (zstd_level < 1 || zstd_level > 19) throw Error("option --zstd-level: must be 1..19");
+            } else if (arg == "--manifest") {
+                manifest_path = cli::value(argc, argv, i);
             } else if (arg == "--uncompressed") {
                 zstd_level = 0;
             } else if (arg == "--quiet") {
@@ -171,9 +177,17 @@ int main(int argc, char** argv) {
                             (unsigned long long)e.entries, sizes[i], t / double(tables.size()), paths[i].c_str());
                 total_entries += e.entries;
                 total_bytes += uint64_t(sizes[i]);
+                const std::string name = standardTableName(r, methods[i], scheme, lvl);
+                char row[640];
+                std::snprintf(row, sizeof row, "%s\t%d\t%s\t%s\t%g\t%llu\t%lld\t%s\n", name.c_str(), r,
+                              methodName(methods[i]), schemeName(scheme), lvl, (unsigned long long)e.entries, sizes[i],
+                              sha256File(paths[i]).c_str());
+                manifest += row;
             }
             std::fflush(stdout);
         }
+        if (!manifest_path.empty())
+            writeFileAtomically(manifest_path, std::vector<uint8_t>(manifest.begin(), manifest.end()));
         std::printf("total: %llu entries, %llu bytes, %.3f s wall, %d threads\n", (unsigned long long)total_entries,
                     (unsigned long long)total_bytes, seconds(start), threads);
         return 0;

@@ -1,0 +1,30 @@
+// SHA-256 (FIPS 180-4), for the golden checksums of tables/MANIFEST.tsv, which `sha256sum` can
+// check. A whole-file CRC-32 would not do: each table header ends with the CRC-32 of the bytes
+// before it, and CRC(M || CRC(M)) is the same for every M, so a whole-file CRC-32 never sees a
+// change in the header.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace isoplane {
+
+class Sha256 {
+public:
+    Sha256();
+    void update(const void* data, size_t size);
+    std::string hexDigest();  // finishes the hash
+
+private:
+    void block(const uint8_t* p);
+    uint32_t h_[8];
+    uint8_t buffer_[64];
+    uint64_t length_ = 0;
+    size_t used_ = 0;
+};
+
+// Hex SHA-256 of a file's bytes; throws Error when it cannot be read.
+std::string sha256File(const std::string& path);
+
+}  // namespace isoplane

@@ -1,0 +1,4 @@
+# The standard table set's manifest and golden checksums (tables/MANIFEST.tsv).
+isoplane_add_test(tables_manifest_test
+  SOURCES manifest_test.cpp
+  LIBS isoplane_tablegen)

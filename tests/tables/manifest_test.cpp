@@ -1,0 +1,89 @@
+// tables/MANIFEST.tsv lists the standard set (r = 2..10 x three methods, exact48, midpoint
+// level) with golden SHA-256s; regenerating a few files must reproduce them byte for byte.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "tablegen/generate.h"
+#include "tablegen/sha256.h"
+#include "tests/test_util.h"
+
+using namespace isoplane;
+
+namespace {
+
+struct Row {
+    int r;
+    std::string method, scheme;
+    double level;
+    uint64_t entries;
+    long long bytes;
+    std::string sha256;
+};
+
+std::map<std::string, Row> readManifest() {
+    std::ifstream in(std::string(ISOPLANE_SOURCE_DIR) + "/tables/MANIFEST.tsv");
+    REQUIRE(in.good());
+    std::map<std::string, Row> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream s(line);
+        std::string name;
+        Row row;
+        s >> name >> row.r >> row.method >> row.scheme >> row.level >> row.entries >> row.bytes >> row.sha256;
+        REQUIRE(s);
+        rows[name] = row;
+    }
+    return rows;
+}
+
+}  // namespace
+
+TEST_CASE("the manifest lists the whole standard set with Burnside's entry counts") {
+    const auto rows = readManifest();
+    CHECK(rows.size() == 27);
+    for (int r = 2; r <= 10; ++r)
+        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped}) {
+            const std::string name = standardTableName(r, m, Scheme::Exact48, midpointLevel(r));
+            INFO(name);
+            REQUIRE(rows.count(name) == 1);
+            const Row& row = rows.at(name);
+            CHECK(row.r == r);
+            CHECK(row.level == midpointLevel(r));
+            CHECK(row.entries == burnsideCount48(r));
+            CHECK(row.sha256.size() == 64);
+        }
+}
+
+TEST_CASE("regenerated standard files match their golden checksums") {
+    const auto rows = readManifest();
+    isoplane_test::TempDir dir;
+    for (int r : {2, 3, 4, 5, 6, 7, 10}) {
+        const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 2);
+        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped}) {
+            if (r == 10 && m != Method::EdgeCrossings) continue;  // keep the suite quick
+            GeneratedTable t = generateTable(e, m, midpointLevel(r), 2);
+            std::vector<SectionPayload> sections = tableSections(t);
+            const std::string name = standardTableName(r, m, Scheme::Exact48, midpointLevel(r));
+            writeTableFile(dir.file(name), t.params, sections, 3);  // tablegen's default level
+            INFO(name);
+            CHECK(sha256File(dir.file(name)) == rows.at(name).sha256);
+            CHECK((long long)isoplane_test::readBytes(dir.file(name)).size() == rows.at(name).bytes);
+        }
+    }
+}
+
+TEST_CASE("sha256 matches the FIPS 180-4 examples") {
+    Sha256 empty;
+    CHECK(empty.hexDigest() == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+    Sha256 abc;
+    abc.update("abc", 3);
+    CHECK(abc.hexDigest() == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    Sha256 two_blocks;
+    const std::string text = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+    two_blocks.update(text.data(), text.size());
+    CHECK(two_blocks.hexDigest() == "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
