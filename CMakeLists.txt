@@ -43,6 +43,7 @@ add_subdirectory(formats)
 add_subdirectory(tablegen)
 add_subdirectory(render)
 add_subdirectory(tools)
+add_subdirectory(fuzz)  # libFuzzer targets; built only with clang
 if(ISOPLANE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -14,3 +14,16 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     target_link_libraries(${target} PRIVATE ZLIB::ZLIB ${HDF5_C_LIBRARIES})
   endforeach()
 endif()
+
+# The table reader, with the runtime's sources instrumented alike
+# (seed corpus: tests/formats/data/table/).
+if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
+  add_executable(fuzz_table_reader ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_table_reader.cpp
+    ${PROJECT_SOURCE_DIR}/formats/table/table_reader.cpp ${PROJECT_SOURCE_DIR}/runtime/table.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/indexing.cpp ${PROJECT_SOURCE_DIR}/runtime/symmetry.cpp
+    ${PROJECT_SOURCE_DIR}/runtime/crc32.cpp ${PROJECT_SOURCE_DIR}/runtime/names.cpp)
+  target_include_directories(fuzz_table_reader PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(fuzz_table_reader PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_table_reader PRIVATE ${fuzz_flags})
+  target_link_libraries(fuzz_table_reader PRIVATE PkgConfig::ZSTD)
+endif()

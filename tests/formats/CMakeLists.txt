@@ -10,3 +10,7 @@ target_link_libraries(make_table_corpus PRIVATE isoplane_tablegen)
 isoplane_add_test(table_format_test
   SOURCES table_format_test.cpp
   LIBS isoplane_tablegen)
+isoplane_add_test(table_hdf5_test
+  SOURCES table_hdf5_test.cpp
+  LIBS isoplane_table_hdf5 isoplane_tablegen)
+target_include_directories(table_hdf5_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
