@@ -8,18 +8,73 @@ namespace isoplane {
 
 IntensityTable::IntensityTable(int r, const Lighting& lighting, const std::array<double, 3>& d)
     : r_(r), page_count_(size_t(r) * r * r * r), lighting_(lighting), d_(d),
-      pages_(new std::atomic<std::atomic<uint32_t>*>[page_count_]) {
-    for (size_t i = 0; i < page_count_; ++i) pages_[i].store(nullptr, std::memory_order_relaxed);
+      pages_(new std::atomic<Slot*>[page_count_]), page_epoch_(new std::atomic<uint32_t>[page_count_]) {
+    for (size_t i = 0; i < page_count_; ++i) {
+        pages_[i].store(nullptr, std::memory_order_relaxed);
+        page_epoch_[i].store(0, std::memory_order_relaxed);
+    }
+}
+
+void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>& d) {
+    lighting_ = lighting;
+    d_ = d;
+    pages_used_.store(0);
+    ++use_epoch_;
+    if (++epoch_ > kIntensityMaxEpoch) {
+        for (size_t i = 0; i < page_count_; ++i) {
+            Slot* page = pages_[i].load(std::memory_order_relaxed);
+            page_epoch_[i].store(0, std::memory_order_relaxed);
+            if (!page) continue;
+            for (size_t k = 0; k < page_count_; ++k) page[k].entry.store(0, std::memory_order_relaxed);
+        }
+        epoch_ = 1;
+    }
+}
+
+namespace {
+bool sameLighting(const Lighting& a, const Lighting& b) {
+    if (a.surface != b.surface || a.ambient != b.ambient || a.diffuse != b.diffuse || a.specular != b.specular ||
+        a.shininess != b.shininess || a.lights.size() != b.lights.size())
+        return false;
+    for (size_t i = 0; i < a.lights.size(); ++i)
+        if (a.lights[i].to_light != b.lights[i].to_light || a.lights[i].color != b.lights[i].color ||
+            a.lights[i].headlight != b.lights[i].headlight)
+            return false;
+    return true;
+}
+}  // namespace
+
+bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key) {
+    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_)) {
+        pages_used_.store(0);
+        ++use_epoch_;
+        return true;
+    }
+    table_key_ = table_key;
+    reset(lighting, d);
+    return false;
+}
+
+void IntensityTable::claimPage(uint32_t hi) {
+    uint32_t seen = page_epoch_[hi].load(std::memory_order_relaxed);
+    while (seen != use_epoch_)
+        if (page_epoch_[hi].compare_exchange_weak(seen, use_epoch_, std::memory_order_relaxed)) {
+            pages_used_.fetch_add(1, std::memory_order_relaxed);
+            return;
+        }
 }
 
 IntensityTable::~IntensityTable() {
     for (size_t i = 0; i < page_count_; ++i) delete[] pages_[i].load(std::memory_order_relaxed);
 }
 
-std::atomic<uint32_t>* IntensityTable::installPage(uint32_t hi) {
-    std::atomic<uint32_t>* fresh = new std::atomic<uint32_t>[page_count_];
-    for (size_t i = 0; i < page_count_; ++i) fresh[i].store(0, std::memory_order_relaxed);
-    std::atomic<uint32_t>* expected = nullptr;
+IntensityTable::Slot* IntensityTable::installPage(uint32_t hi) {
+    Slot* fresh = new Slot[page_count_];
+    for (size_t i = 0; i < page_count_; ++i) {
+        fresh[i].entry.store(0, std::memory_order_relaxed);
+        fresh[i].alpha.store(0.0f, std::memory_order_relaxed);
+    }
+    Slot* expected = nullptr;
     if (pages_[hi].compare_exchange_strong(expected, fresh, std::memory_order_acq_rel)) {
         pages_allocated_.fetch_add(1, std::memory_order_relaxed);
         return fresh;
@@ -28,13 +83,16 @@ std::atomic<uint32_t>* IntensityTable::installPage(uint32_t hi) {
     return expected;
 }
 
-uint32_t IntensityTable::computeEntry(std::atomic<uint32_t>& slot, const double normal[3], bool* computed_now) {
-    const std::array<double, 3> outward{-normal[0], -normal[1], -normal[2]};
-    const std::array<double, 3> c = shade(lighting_, outward, d_);
-    uint32_t e = kIntensityComputed;
-    for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
-    uint32_t expected = 0;
-    if (slot.compare_exchange_strong(expected, e, std::memory_order_relaxed)) {
+uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now) {
+    uint32_t e = kIntensityComputed | g.flags | (epoch_ << kIntensityEpochShift);
+    if (!(g.flags & kIntensityInvisible)) {
+        const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
+        const std::array<double, 3> c = shade(lighting_, outward, d_);
+        for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+    }
+    slot.alpha.store(g.alpha, std::memory_order_relaxed);
+    uint32_t expected = old;
+    if (slot.entry.compare_exchange_strong(expected, e, std::memory_order_release, std::memory_order_acquire)) {
         if (computed_now) *computed_now = true;
         return e;
     }

@@ -1,61 +1,119 @@
 // The intensity table of paper section 4.2: the colour reflected by the isoplane of each 8-tuple,
 // computed on demand and cached. r^4 page pointers are indexed by v0..v3; a page of r^4 entries,
 // indexed by v4..v7, is allocated the first time one of its entries is needed. An entry is 4 bytes:
-// R, G, B (8 bits each) and a flags byte whose bit kIntensityComputed says the entry is valid.
+// R, G, B (8 bits each) and a flags byte: three kIntensity* bits and a 5-bit render epoch.
+//
+// Reuse across images (issue 5, item 4): the renderer keeps one table and calls reset() before
+// each image, which bumps the epoch instead of freeing the pages; an entry from an older epoch
+// counts as not computed. Every 31 epochs the pages are cleared. So a warm render touches no
+// fresh memory, and a page counts as allocated for an image when that image first uses it.
+//
+// Beside each page the table keeps a page of the tuples' projected areas (float, pixels), so that
+// a tuple seen before costs two loads instead of a table look-up, the non-uniform transform and
+// the back-face test: the isoplane table is consulted once per distinct tuple, not once per cell.
+// This is the paper's caching idea applied to the view-dependent geometry as well; the colour
+// entry itself keeps the paper's 4-byte layout.
 //
 // Thread safety: one table is shared by all render threads. A page is installed with an atomic
-// compare-and-swap (the loser frees its page), and an entry is one 32-bit atomic word, so a reader
-// sees either "not computed" or the final value. Two threads may compute the same entry at once;
-// both compute the same value, and only the one whose store wins counts it as a distinct entry.
+// compare-and-swap (the loser frees its page). An entry is one 32-bit atomic word, published with
+// release order after its area, so a reader that sees the computed flag also sees the area. Two
+// threads may compute the same entry at once; both compute the same value, and only the one whose
+// store wins counts it as a distinct entry.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 
 #include "render/shading.h"
 
 namespace isoplane {
 
-constexpr uint32_t kIntensityComputed = 1u << 24;
+constexpr uint32_t kIntensityComputed = 1u << 24;  // the entry is valid (in its epoch)
+constexpr uint32_t kIntensityBackfacing = 1u << 25;  // the isoplane faces away: nothing to draw
+constexpr uint32_t kIntensityNoArea = 1u << 26;      // empty, hole or ambiguous: nothing to draw
+constexpr uint32_t kIntensityInvisible = kIntensityBackfacing | kIntensityNoArea;
+constexpr int kIntensityEpochShift = 27;
+constexpr uint32_t kIntensityMaxEpoch = 31;
+
+// What the renderer computes for a tuple the first time it meets it.
+struct FragmentGeometry {
+    double normal[3] = {0, 0, 0};  // unit normal in world orientation, towards increasing values
+    float alpha = 0;               // projected area in pixels (0 when invisible)
+    uint32_t flags = 0;            // kIntensityBackfacing or kIntensityNoArea, else 0
+};
 
 class IntensityTable {
 public:
     // d: the unit view direction (eye -> scene) the colours are computed for.
     IntensityTable(int r, const Lighting& lighting, const std::array<double, 3>& d);
+    // Starts a new image with other lighting or view: every entry becomes "not computed". Not
+    // safe while another thread uses the table.
+    void reset(const Lighting& lighting, const std::array<double, 3>& d);
+    // Starts a new image; keeps the entries when lighting, d and the isoplane table (identified by
+    // table_key) are those of the last image, since an entry depends on nothing else (not on the
+    // isovalue or the quantization: it is a function of the tuple). Returns true when it kept them.
+    bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key);
     ~IntensityTable();
     IntensityTable(const IntensityTable&) = delete;
     IntensityTable& operator=(const IntensityTable&) = delete;
 
-    // The packed entry (R | G<<8 | B<<16 | flags<<24) of tuple v; normal is the cell's unit normal
-    // in world orientation (towards increasing values), so shading uses the outward normal -normal.
-    // *computed_now is set when this call computed and stored the entry.
-    uint32_t entry(const uint8_t v[8], const double normal[3], bool* computed_now) {
+    // The packed entry (R | G<<8 | B<<16 | flags<<24) of tuple v and its projected area. On the
+    // tuple's first use geometry(v) -> FragmentGeometry is called and the colour is shaded with the
+    // outward normal -normal; *computed_now is then set for the caller that stored the entry.
+    template <class Geometry>
+    uint32_t entry(const uint8_t v[8], float* alpha, Geometry&& geometry, bool* computed_now) {
         const uint32_t hi = index4(v), lo = index4(v + 4);
-        std::atomic<uint32_t>* page = pages_[hi].load(std::memory_order_acquire);
+        Slot* page = pages_[hi].load(std::memory_order_acquire);
         if (page == nullptr) page = installPage(hi);
-        uint32_t e = page[lo].load(std::memory_order_relaxed);
-        if (e & kIntensityComputed) return e;
-        return computeEntry(page[lo], normal, computed_now);
+        if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
+        uint32_t e = page[lo].entry.load(std::memory_order_acquire);
+        if ((e >> kIntensityEpochShift) != epoch_) e = computeEntry(page[lo], e, geometry(v), computed_now);
+        *alpha = page[lo].alpha.load(std::memory_order_relaxed);
+        return e;
     }
 
-    size_t pagesAllocated() const { return pages_allocated_.load(); }
+    // Installs the page of tuple v if needed and prefetches its slot: the traversal calls this for a
+    // block's surface cells before it composites them, so that the cache misses overlap.
+    void prefetch(const uint8_t v[8]) {
+        const uint32_t hi = index4(v), lo = index4(v + 4);
+        Slot* page = pages_[hi].load(std::memory_order_acquire);
+        if (page == nullptr) page = installPage(hi);
+        __builtin_prefetch(&page[lo]);
+    }
+
+    // Pages this image has used (allocated or reused), and pages in memory.
+    size_t pagesAllocated() const { return pages_used_.load(); }
+    size_t pagesInMemory() const { return pages_allocated_.load(); }
     size_t pageCount() const { return page_count_; }
     int range() const { return r_; }
 
 private:
+    // The colour entry and the cached projected area share a cache line.
+    struct Slot {
+        std::atomic<uint32_t> entry;
+        std::atomic<float> alpha;
+    };
+
     uint32_t index4(const uint8_t* v) const { return ((uint32_t(v[0]) * r_ + v[1]) * r_ + v[2]) * r_ + v[3]; }
-    std::atomic<uint32_t>* installPage(uint32_t hi);
-    uint32_t computeEntry(std::atomic<uint32_t>& slot, const double normal[3], bool* computed_now);
+    Slot* installPage(uint32_t hi);
+    void claimPage(uint32_t hi);
+    uint32_t computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now);
 
     int r_;
     size_t page_count_;  // r^4 pointers, r^4 entries per page
     Lighting lighting_;
     std::array<double, 3> d_;
-    std::unique_ptr<std::atomic<std::atomic<uint32_t>*>[]> pages_;
+    std::unique_ptr<std::atomic<Slot*>[]> pages_;     // r^4 pointers to pages of r^4 slots
+    std::unique_ptr<std::atomic<uint32_t>[]> page_epoch_;  // use_epoch_ of the last image that used each page
     std::atomic<size_t> pages_allocated_{0};
+    std::atomic<size_t> pages_used_{0};
+    uint32_t epoch_ = 1;       // entries of other epochs are stale
+    uint32_t use_epoch_ = 1;   // counts images, for pagesAllocated()
+    const void* table_key_ = nullptr;
 };
 
 // Unpacks an entry's colour to [0, 1].

@@ -44,7 +44,9 @@ QuantMap makeScaleMap(double iso, double level, int r, double lo, double hi);
 inline double windowScale(double iso, double level, int r, double lo, double hi) {
     // A side with no room (level 0, or no data below iso) does not limit s.
     double up = (double(r - 1) - level) / (hi - iso);
-    return (iso > lo && level > 0) ? std::fmin(level / (iso - lo), up) : up;
+    if (!(iso > lo && level > 0)) return up;
+    const double down = level / (iso - lo);
+    return down < up ? down : up;
 }
 
 inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {
@@ -73,9 +75,9 @@ std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map);
 inline void quantizeCell(const double x[8], double iso, double level, int r, int below_max,
                          uint8_t q[8]) {
     double lo = x[0], hi = x[0];
-    for (int i = 1; i < 8; ++i) {
-        lo = std::fmin(lo, x[i]);
-        hi = std::fmax(hi, x[i]);
+    for (int i = 1; i < 8; ++i) {  // ternaries, not fmin/fmax: those are library calls here
+        lo = x[i] < lo ? x[i] : lo;
+        hi = x[i] > hi ? x[i] : hi;
     }
     const double s = windowScale(iso, level, r, lo, hi);
     for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);

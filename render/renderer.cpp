@@ -69,10 +69,10 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     t.iso = iso;
     t.level = info.level;
     t.r = info.r;
-    std::vector<uint8_t> quantized;
     if (opt.quant == QuantMode::Cell) {
         makeClampMap(iso, info.level, info.r, 1.0);  // validates r, level and iso
         t.cell_quant = true;
+        std::vector<uint8_t>().swap(quantized_);
         t.data = volume_.data;
         t.type = volume_.type;
         t.below_max = int(std::floor(info.level));
@@ -93,9 +93,9 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
             t.data = volume_.data;
             t.threshold_u8 = uint8Threshold(iso);
         } else {
-            quantized = quantizeVolume(volume_, map);
+            quantized_ = quantizeVolume(volume_, map);
             for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
-            t.data = quantized.data();
+            t.data = quantized_.data();
             t.threshold_u8 = map.below_max;
         }
     }
@@ -105,7 +105,10 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     t0 = Clock::now();
     const Camera cam = makeCamera(opt.view, volume_.dims, volume_.spacing);
     const CellProjection projection = buildCellProjection(cam, volume_.spacing);
-    IntensityTable intensity(info.r, opt.lighting, cam.d);
+    if (!intensity_ || intensity_->range() != info.r)
+        intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
+    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table);
+    IntensityTable& intensity = *intensity_;
     t.table = &table;
     t.intensity = &intensity;
     t.projection = &projection;
@@ -133,7 +136,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     std::mutex failure_mutex;
     auto worker = [&]() {
         try {
-            for (int b; (b = next_band.fetch_add(1)) < bands && !t.missing.load();)
+            for (int b; (b = next_band.fetch_add(1)) < bands;)
                 traverseBand(t, bounds[b], bounds[b + 1], image, counters[b]);
         } catch (...) {
             std::lock_guard<std::mutex> lock(failure_mutex);
@@ -184,13 +187,14 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
-                  "\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
+                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
                   "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
                   (unsigned long long)s.distinct_entries, (unsigned long long)s.intensity_pages,
-                  (unsigned long long)s.intensity_page_slots, (unsigned long long)s.blocks_total,
+                  (unsigned long long)s.intensity_page_slots, s.intensity_reused ? "true" : "false",
+                  (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
                   (unsigned long long)s.blocks_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
                   s.render_s);

@@ -7,9 +7,11 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "formats/volume/volume.h"
 #include "render/image.h"
+#include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
 #include "render/quantize.h"
 #include "render/shading.h"
@@ -38,6 +40,7 @@ struct RenderStats {
     uint64_t distinct_entries = 0;  // intensity-table entries computed (distinct 8-tuples lit)
     uint64_t intensity_pages = 0;   // intensity-table pages allocated
     uint64_t intensity_page_slots = 0;  // r^4
+    bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept
     uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
@@ -49,7 +52,8 @@ struct RenderStats {
 // One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
 std::string statsJson(const RenderStats& stats, const std::string& extra = "");
 
-// Renders one volume, keeping its min-max blocks between images. The volume must outlive it.
+// Renders one volume, keeping its min-max blocks and its intensity table's pages between images.
+// The volume must outlive it. One image at a time: render() itself uses the threads.
 class Renderer {
 public:
     explicit Renderer(const Volume& volume);
@@ -64,6 +68,8 @@ public:
 private:
     const Volume& volume_;
     std::unique_ptr<MinMaxBlocks> blocks_;
+    std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
+    std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
 };
 
 }  // namespace isoplane

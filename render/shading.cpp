@@ -7,6 +7,21 @@
 #include <cmath>
 
 namespace isoplane {
+namespace {
+
+// x^e; integer exponents (the usual shininess) by repeated squaring, which is exact enough and
+// several times faster than pow() in the intensity table's inner loop.
+double power(double x, double e) {
+    if (e >= 0 && e <= 1024 && e == std::floor(e)) {
+        double result = 1, base = x;
+        for (unsigned n = unsigned(e); n; n >>= 1, base *= base)
+            if (n & 1) result *= base;
+        return result;
+    }
+    return std::pow(x, e);
+}
+
+}  // namespace
 
 std::array<double, 3> shade(const Lighting& lighting, const std::array<double, 3>& n,
                             const std::array<double, 3>& d) {
@@ -22,7 +37,7 @@ std::array<double, 3> shade(const Lighting& lighting, const std::array<double, 3
         double spec = 0;
         if (hlen > 0) {
             double ndoth = (n[0] * h[0] + n[1] * h[1] + n[2] * h[2]) / hlen;
-            if (ndoth > 0) spec = lighting.specular * std::pow(ndoth, lighting.shininess);
+            if (ndoth > 0) spec = lighting.specular * power(ndoth, lighting.shininess);
         }
         for (int c = 0; c < 3; ++c)
             out[c] += light.color[c] * (lighting.diffuse * ndotl * lighting.surface[c] + spec);

@@ -66,6 +66,14 @@ bool opaque(const Image& image, int r0, int r1, int c0, int c1) {
     return true;
 }
 
+// A surface cell found in a block, waiting to be composited.
+struct CellWork {
+    uint8_t q[8];
+    int fu, fv;      // footprint's first pixel
+    uint8_t sx, sy;  // marker's sub-pixel position
+    bool own;        // counted by this band
+};
+
 template <class T, bool kCellQuant>
 void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const T* data = static_cast<const T*>(t.data);
@@ -77,6 +85,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const bool fwd_x = t.d[0] >= 0, fwd_y = t.d[1] >= 0, fwd_z = t.d[2] >= 0;
     const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
+    std::vector<CellWork> work(size_t(kBlockCells) * kBlockCells * kBlockCells);
 
     for (const BlockVisit& b : t.blocks) {
         const int r0 = std::max(b.row0, band_lo), r1 = std::min(b.row1, band_hi - 1);
@@ -97,6 +106,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             c.cells_visited += uint64_t(nx) * ny * nz;
             ++c.blocks_visited;
         }
+        int count = 0;
         for (int zi = 0; zi < nz; ++zi) {
             const size_t z = fwd_z ? z0 + zi : z0 + nz - 1 - zi;
             for (int yi = 0; yi < ny; ++yi) {
@@ -129,7 +139,11 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     const bool own = own_row >= band_lo && own_row < band_hi;
                     c.surface_cells += own;
 
-                    uint8_t q[8];
+                    CellWork& w = work[count++];
+                    w.fu = fu, w.fv = fv, w.own = own;
+                    w.sx = uint8_t(std::min(int((cu - fu_d) * n), n - 1));
+                    w.sy = uint8_t(std::min(int((cv - fv_d) * n), n - 1));
+                    uint8_t* q = w.q;
                     if constexpr (kCellQuant) {
                         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
                                              double(rows.p10[i]),     double(rows.p11[i]),
@@ -142,49 +156,70 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
                         q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
                     }
-                    bool missing = false;
-                    const Isoplane plane = t.table->lookup(q, &missing);
-                    if (missing) {
-                        if (!t.missing.exchange(true)) {
-                            std::lock_guard<std::mutex> lock(t.missing_mutex);
-                            std::copy(q, q + 8, t.missing_tuple.begin());
-                        }
-                        return;
+                    t.intensity->prefetch(q);
+                }
+            }
+        }
+        // Composite the block's surface cells in traversal order; their table slots were
+        // prefetched above, so the misses of one block overlap instead of queueing.
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work[k];
+            const uint8_t* q = w.q;
+            const int fu = w.fu, fv = w.fv;
+            const bool own = w.own;
+            // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its
+            // projected area is A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once
+            // per distinct tuple, then cached beside its colour (intensity_table.h).
+            auto geometry = [&](const uint8_t* tuple) {
+                FragmentGeometry g;
+                bool missing = false;
+                const Isoplane plane = t.table->lookup(tuple, &missing);
+                if (missing) {
+                    if (!t.missing.exchange(true)) {
+                        std::lock_guard<std::mutex> lock(t.missing_mutex);
+                        std::copy(tuple, tuple + 8, t.missing_tuple.begin());
                     }
-                    if (!(plane.area > 0)) continue;  // hole or ambiguous cell: nothing to draw
-                    // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its
-                    // projected area is A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d).
-                    const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy,
-                                 uz = plane.normal[2] * isz;
-                    const double ud = ux * dx + uy * dy + uz * dz;
-                    if (!(ud > 0)) {
-                        c.backfacing_cells += own;
-                        continue;
-                    }
-                    const float alpha_total = float(plane.area * t.area_factor * ud);
-                    if (own) c.projected_area += alpha_total;
-                    const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
-                    const double world_normal[3] = {ux / ulen, uy / ulen, uz / ulen};
-                    bool computed = false;
-                    const uint32_t e = t.intensity->entry(q, world_normal, &computed);
-                    c.distinct_entries += computed;
-                    float rgb[3];
-                    entryColor(e, rgb);
+                    g.flags = kIntensityNoArea;
+                    return g;
+                }
+                if (!(plane.area > 0)) {  // hole or ambiguous cell: nothing to draw
+                    g.flags = kIntensityNoArea;
+                    return g;
+                }
+                const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy,
+                             uz = plane.normal[2] * isz;
+                const double ud = ux * dx + uy * dy + uz * dz;
+                if (!(ud > 0)) {
+                    g.flags = kIntensityBackfacing;
+                    return g;
+                }
+                const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
+                g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
+                g.alpha = float(plane.area * t.area_factor * ud);
+                return g;
+            };
+            float alpha_total = 0;
+            bool computed = false;
+            const uint32_t e = t.intensity->entry(q, &alpha_total, geometry, &computed);
+            c.distinct_entries += computed;
+            if (e & kIntensityInvisible) {
+                c.backfacing_cells += own && (e & kIntensityBackfacing);
+                continue;
+            }
+            if (own) c.projected_area += alpha_total;
+            float rgb[3];
+            entryColor(e, rgb);
 
-                    const int sx = std::min(int((cu - fu_d) * n), n - 1);
-                    const int sy = std::min(int((cv - fv_d) * n), n - 1);
-                    const float* frac = P.fractions(sx, sy);
-                    for (int rr = 0; rr < K; ++rr) {
-                        const int row = fv + rr;
-                        if (row < band_lo || row >= band_hi) continue;
-                        float* line = image.pixel(0, row);
-                        for (int cc = 0; cc < K; ++cc) {
-                            const int col = fu + cc;
-                            const float f = frac[rr * K + cc];
-                            if (f <= 0 || col < 0 || col >= W) continue;
-                            compositeAdd(line + 4 * col, rgb, std::min(alpha_total * f, 1.0f));
-                        }
-                    }
+            const float* frac = P.fractions(w.sx, w.sy);
+            for (int rr = 0; rr < K; ++rr) {
+                const int row = fv + rr;
+                if (row < band_lo || row >= band_hi) continue;
+                float* line = image.pixel(0, row);
+                for (int cc = 0; cc < K; ++cc) {
+                    const int col = fu + cc;
+                    const float f = frac[rr * K + cc];
+                    if (f <= 0 || col < 0 || col >= W) continue;
+                    compositeAdd(line + 4 * col, rgb, std::min(alpha_total * f, 1.0f));
                 }
             }
         }

@@ -16,17 +16,29 @@ TEST_CASE("pages are allocated on first use and entries computed once") {
     CHECK(table.pageCount() == 4096);
     CHECK(table.pagesAllocated() == 0);
     const uint8_t a[8] = {0, 1, 2, 3, 4, 5, 6, 7}, b[8] = {0, 1, 2, 3, 7, 7, 7, 7}, c[8] = {1, 1, 2, 3, 4, 5, 6, 7};
-    const double n[3] = {0, 0, 1};  // towards increasing values, away from the eye: outward faces the eye
+    // Normal towards increasing values, away from the eye: the outward normal faces the eye.
+    int calls = 0;
+    auto geometry = [&](const uint8_t*) {
+        ++calls;
+        FragmentGeometry g;
+        g.normal[2] = 1;
+        g.alpha = 0.75f;
+        return g;
+    };
     bool computed = false;
-    const uint32_t ea = table.entry(a, n, &computed);
+    float alpha = 0;
+    const uint32_t ea = table.entry(a, &alpha, geometry, &computed);
+    CHECK(alpha == 0.75f);
+    CHECK(calls == 1);
     CHECK(computed);
     CHECK(table.pagesAllocated() == 1);
     computed = false;
-    CHECK(table.entry(a, n, &computed) == ea);
+    CHECK(table.entry(a, &alpha, geometry, &computed) == ea);
     CHECK_FALSE(computed);
-    table.entry(b, n, &computed);  // same page (v0..v3 equal)
+    CHECK(calls == 1);
+    table.entry(b, &alpha, geometry, &computed);  // same page (v0..v3 equal)
     CHECK(table.pagesAllocated() == 1);
-    table.entry(c, n, &computed);
+    table.entry(c, &alpha, geometry, &computed);
     CHECK(table.pagesAllocated() == 2);
     // The stored colour is shade() of the outward normal, in 8 bits.
     const auto expect = shade(lighting, {0, 0, -1}, d);
@@ -34,6 +46,77 @@ TEST_CASE("pages are allocated on first use and entries computed once") {
     entryColor(ea, rgb);
     for (int k = 0; k < 3; ++k) CHECK(rgb[k] == Approx(expect[k]).margin(0.5 / 255 + 1e-6));
     CHECK((ea & kIntensityComputed) != 0);
+    CHECK((ea & kIntensityInvisible) == 0);
+    // Back-facing tuples are cached as invisible, without a colour.
+    const uint8_t d8[8] = {7, 7, 7, 7, 0, 0, 0, 0};
+    auto back = [](const uint8_t*) {
+        FragmentGeometry g;
+        g.flags = kIntensityBackfacing;
+        return g;
+    };
+    const uint32_t eb = table.entry(d8, &alpha, back, &computed);
+    CHECK((eb & kIntensityBackfacing) != 0);
+    CHECK((eb & 0xffffff) == 0);
+    CHECK(alpha == 0.0f);
+}
+
+TEST_CASE("reset keeps the pages but recomputes every entry for the new view") {
+    Lighting lighting;
+    IntensityTable table(6, lighting, {0, 0, 1});
+    const uint8_t a[8] = {5, 4, 3, 2, 1, 0, 0, 1};
+    int calls = 0;
+    auto geometry = [&](const uint8_t*) {
+        ++calls;
+        FragmentGeometry g;
+        g.normal[2] = 1;
+        g.alpha = 0.25f * calls;
+        return g;
+    };
+    float alpha = 0;
+    bool computed = false;
+    const uint32_t before = table.entry(a, &alpha, geometry, &computed);
+    for (int image = 0; image < 70; ++image) {  // across the epoch wrap-around
+        table.reset(lighting, {0, 1, 0});
+        CHECK(table.pagesAllocated() == 0);
+        computed = false;
+        const uint32_t e = table.entry(a, &alpha, geometry, &computed);
+        CHECK(computed);
+        CHECK(alpha == 0.25f * calls);
+        CHECK(table.pagesAllocated() == 1);
+        CHECK(table.pagesInMemory() == 1);
+        CHECK((e & 0xffffff) != (before & 0xffffff));  // lit from another direction
+    }
+    CHECK(calls == 71);
+}
+
+TEST_CASE("prepare keeps entries only for the same view, lighting and table") {
+    Lighting lighting;
+    IntensityTable table(4, lighting, {0, 0, 1});
+    int calls = 0;
+    auto geometry = [&](const uint8_t*) {
+        ++calls;
+        FragmentGeometry g;
+        g.normal[2] = 1;
+        g.alpha = 0.5f;
+        return g;
+    };
+    const uint8_t a[8] = {0, 1, 2, 3, 3, 2, 1, 0};
+    float alpha;
+    bool computed;
+    int key1 = 0, key2 = 0;
+    CHECK_FALSE(table.prepare(lighting, {0, 0, 1}, &key1));
+    table.entry(a, &alpha, geometry, &computed);
+    CHECK(table.prepare(lighting, {0, 0, 1}, &key1));
+    CHECK(table.pagesAllocated() == 0);
+    table.entry(a, &alpha, geometry, &computed);
+    CHECK(calls == 1);
+    CHECK(table.pagesAllocated() == 1);
+    CHECK_FALSE(table.prepare(lighting, {0, 0, 1}, &key2));
+    table.entry(a, &alpha, geometry, &computed);
+    CHECK(calls == 2);
+    lighting.ambient = 0.2;
+    CHECK_FALSE(table.prepare(lighting, {0, 0, 1}, &key2));
+    CHECK_FALSE(table.prepare(lighting, {0, 1, 0}, &key2));
 }
 
 TEST_CASE("concurrent readers count each entry once") {
@@ -46,9 +129,16 @@ TEST_CASE("concurrent readers count each entry once") {
             for (int i = 0; i < 65536; ++i) {
                 uint8_t v[8];
                 for (int k = 0; k < 8; ++k) v[k] = uint8_t((i >> (2 * k)) & 3);
-                const double n[3] = {0, -0.6, -0.8};
+                auto geometry = [](const uint8_t*) {
+                    FragmentGeometry g;
+                    g.normal[1] = -0.6, g.normal[2] = -0.8;
+                    g.alpha = 0.5f;
+                    return g;
+                };
                 bool computed = false;
-                table.entry(v, n, &computed);
+                float alpha = 0;
+                table.entry(v, &alpha, geometry, &computed);
+                if (alpha != 0.5f) ++counts[t];  // a torn read would show here (and fail the sum)
                 counts[t] += computed;
             }
         });
