@@ -84,6 +84,50 @@ TEST_CASE("sphere coverage equals the area of its disc within the sampling bound
     }
 }
 
+TEST_CASE("a sphere sampled with non-uniform spacing covers its disc", "[reference]") {
+    // f = R - |p - c| in world units on a grid of spacing (1, 1, 2): the interpolated distance
+    // ramp errs by at most h^2 / (8 R) for a sample step h (the ramp's curvature is 1/R across
+    // it), so the silhouette moves by dr <= 2^2 / (8 R) and the coverage bound of the uniform case
+    // grows by 2 pi rho dr.
+    const std::array<size_t, 3> dims{32, 32, 16};
+    const std::array<double, 3> spacing{1, 1, 2};
+    const double radius = 11.0, cx = 15.5, cy = 15.5, cz = 15.0;
+    std::vector<float> s(dims[0] * dims[1] * dims[2]);
+    for (size_t z = 0; z < dims[2]; ++z)
+        for (size_t y = 0; y < dims[1]; ++y)
+            for (size_t x = 0; x < dims[0]; ++x)
+                s[x + dims[0] * (y + dims[1] * z)] =
+                    float(radius - std::hypot(x - cx, std::hypot(y - cy, 2.0 * z - cz)));
+    Volume vol = floatVolume(dims, spacing, std::move(s));
+    for (auto dir : {std::array<double, 3>{0.3, -0.5, -0.8}, std::array<double, 3>{1, 0, 0}}) {
+        ReferenceOptions opt;
+        opt.iso = 0.0;
+        opt.rays = 4;
+        opt.view.use_direction = true;
+        opt.view.direction = dir;
+        opt.view.scale = 1.5;
+        ReferenceStats st;
+        Image img = renderReference(vol, opt, &st);
+        const double rho = radius * opt.view.scale;  // pixel size is min spacing / scale = 1 / 1.5
+        const double bound = 2 * std::sqrt(2.0) * kPi * rho / opt.rays + 2 * kPi * rho * opt.view.scale * 4 / (8 * radius);
+        INFO("direction " << dir[0] << "," << dir[1] << "," << dir[2]);
+        CHECK(std::fabs(totalAlpha(img) - kPi * rho * rho) <= bound);
+        CHECK(st.back_hits == 0);
+    }
+}
+
+TEST_CASE("the image does not depend on the number of threads", "[reference]") {
+    Volume vol = blobs(20, false);
+    ReferenceOptions opt;
+    opt.iso = 0.3;
+    opt.rays = 3;
+    opt.threads = 1;
+    Image one = renderReference(vol, opt);
+    opt.threads = 3;
+    Image three = renderReference(vol, opt);
+    CHECK(one.rgba == three.rgba);
+}
+
 TEST_CASE("the analytic and the trilinear sphere give nearly the same image", "[reference]") {
     Volume vol = makeSphereVolume(64);
     ReferenceOptions opt;
