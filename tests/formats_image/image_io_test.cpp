@@ -153,6 +153,36 @@ TEST_CASE("PNG reader accepts grey, RGB and palette files", "[image]") {
             CHECK(img.rgba[size_t(i) * 4 + 3] == 1.0f);
         }
     }
+    SECTION("16-bit grey and 8-bit grey with alpha") {
+        std::vector<uint16_t> px(w * h);
+        for (int i = 0; i < w * h; ++i) px[size_t(i)] = uint16_t(i * 5000 + 7);
+        png_image pi{};
+        pi.version = PNG_IMAGE_VERSION;
+        pi.width = w; pi.height = h; pi.format = PNG_FORMAT_LINEAR_Y;
+        std::string path = tempPath("grey16.png");
+        REQUIRE(png_image_write_to_file(&pi, path.c_str(), 0, px.data(), 0, nullptr));
+        Image img = readPng(path);
+        for (int i = 0; i < w * h; ++i) {
+            CHECK(img.rgba[size_t(i) * 4 + 1] == Approx(px[size_t(i)] / 65535.0).margin(1e-7));
+            CHECK(img.rgba[size_t(i) * 4 + 3] == 1.0f);
+        }
+        std::vector<uint8_t> ga(w * h * 2);
+        for (int i = 0; i < w * h; ++i) {
+            ga[size_t(i) * 2] = 200;
+            ga[size_t(i) * 2 + 1] = uint8_t(i * 20);
+        }
+        png_image pa{};
+        pa.version = PNG_IMAGE_VERSION;
+        pa.width = w; pa.height = h; pa.format = PNG_FORMAT_GA;
+        std::string apath = tempPath("grey_alpha.png");
+        REQUIRE(png_image_write_to_file(&pa, apath.c_str(), 0, ga.data(), 0, nullptr));
+        Image aimg = readPng(apath);
+        for (int i = 0; i < w * h; ++i) {
+            double alpha = i * 20 / 255.0;
+            CHECK(aimg.rgba[size_t(i) * 4 + 3] == Approx(alpha).margin(1e-6));
+            if (i > 0) CHECK(aimg.rgba[size_t(i) * 4 + 2] == Approx(200 / 255.0 * alpha).margin(1e-6));
+        }
+    }
     SECTION("8-bit RGB") {
         std::vector<uint8_t> px(w * h * 3);
         for (size_t i = 0; i < px.size(); ++i) px[i] = uint8_t(i * 7);
