@@ -65,8 +65,13 @@ std::string ensureStandardTable(const std::string& dir, int r, Method method, Sc
     for (std::string& a : args) argv.push_back(&a[0]);
     argv.push_back(nullptr);
     std::fprintf(stderr, "isorender: building the missing table %s with %s ...\n", path.c_str(), tool.c_str());
+    // tablegen's summary goes to our stderr: stdout may carry isorender's --stats JSON.
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
     pid_t pid;
-    int rc = ::posix_spawnp(&pid, tool.c_str(), nullptr, nullptr, argv.data(), environ);
+    int rc = ::posix_spawnp(&pid, tool.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
     if (rc != 0)
         throw Error("The table '" + path + "' does not exist and tablegen ('" + tool +
                     "') could not be started: " + std::strerror(rc) + ".");
