@@ -50,11 +50,14 @@ inline double windowScale(double iso, double level, int r, double lo, double hi)
 }
 
 inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {
-    const double t = level + (x - iso) * scale;
-    // Round half down, so that x == iso with a half-integer level stays at or below the level.
-    double q = std::ceil(t - 0.5);
-    q = q < 0 ? 0 : (q > r - 1 ? r - 1 : q);
-    int qi = (q == q) ? int(q) : 0;  // NaN samples count as outside
+    double t = level + (x - iso) * scale;
+    // NaN samples (t NaN) and far-off values clamp first, so the conversion below stays in range.
+    if (!(t >= -1.0)) t = -1.0;
+    if (t > double(r)) t = double(r);
+    // Round half down, q = ceil(t - 0.5), with one truncation of a positive number (16.5 - t > 0):
+    // x == iso with a half-integer level stays at or below the level.
+    int qi = 16 - int(16.5 - t);
+    qi = qi < 0 ? 0 : (qi > r - 1 ? r - 1 : qi);
     // The guard makes the topology exact even where t rounds (e.g. x - iso below the ulp of t).
     if (x > iso) return uint8_t(qi > below_max ? qi : below_max + 1);
     return uint8_t(qi <= below_max ? qi : below_max);
