@@ -1,60 +1,72 @@
-// Builds the min-max blocks of minmax_blocks.h in one pass over the volume, slice by slice: each
-// row is cut into block-wide segments (one shared voxel of overlap), and a segment's min and max
-// update the one or two blocks per axis that contain its row.
+// Builds the min-max blocks of minmax_blocks.h in one pass over the volume, one row of blocks at a
+// time (see fillBlocks).
 #include "render/minmax_blocks.h"
 
 #include <algorithm>
 #include <cmath>
+#include <emmintrin.h>
 
 #include "runtime/isoplane.h"
 
 namespace isoplane {
 namespace {
 
-// Blocks along one axis that contain sample s: s belongs to block s / B, and also to the
-// previous block when it is that block's last (shared) sample.
-inline int blocksOfSample(size_t s, size_t nblocks, size_t out[2]) {
-    size_t b = s / kBlockCells;
-    int n = 0;
-    if (b < nblocks) out[n++] = b;
-    if (s % kBlockCells == 0 && b > 0) out[n++] = b - 1;
-    return n;
+// Column-wise min and max of one more sample row: lo[x] = min(lo[x], row[x]), hi likewise.
+template <class T>
+void accumulateRow(const T* row, size_t n, T* lo, T* hi) {
+    for (size_t x = 0; x < n; ++x) {
+        lo[x] = row[x] < lo[x] ? row[x] : lo[x];
+        hi[x] = row[x] > hi[x] ? row[x] : hi[x];
+    }
 }
 
+// uint8, the common case of large volumes: 16 samples per instruction.
+template <>
+void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* hi) {
+    size_t x = 0;
+    for (; x + 16 <= n; x += 16) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
+        __m128i* l = reinterpret_cast<__m128i*>(lo + x);
+        __m128i* h = reinterpret_cast<__m128i*>(hi + x);
+        _mm_storeu_si128(l, _mm_min_epu8(_mm_loadu_si128(l), v));
+        _mm_storeu_si128(h, _mm_max_epu8(_mm_loadu_si128(h), v));
+    }
+    for (; x < n; ++x) {
+        lo[x] = row[x] < lo[x] ? row[x] : lo[x];
+        hi[x] = row[x] > hi[x] ? row[x] : hi[x];
+    }
+}
+
+// For each row of blocks (by, bz): reduce the block row's (up to 9 x 9) sample rows column-wise
+// first, with whole-row vector operations, then each block's 9 columns. A sample shared by two
+// blocks is read once per block, so about (9/8)^2 reads per sample.
 template <class T>
 void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& mb) {
     const size_t X = dims[0], Y = dims[1], Z = dims[2];
     const size_t nbx = mb.blocks[0];
-    std::vector<double> seg_min(nbx), seg_max(nbx);
+    std::vector<T> lo(X), hi(X);
     double gmin = HUGE_VAL, gmax = -HUGE_VAL;
-    for (size_t z = 0; z < Z; ++z) {
-        size_t bzs[2];
-        int nbz = blocksOfSample(z, mb.blocks[2], bzs);
-        for (size_t y = 0; y < Y; ++y) {
-            size_t bys[2];
-            int nby = blocksOfSample(y, mb.blocks[1], bys);
-            const T* row = data + X * (y + Y * z);
+    for (size_t bz = 0; bz < mb.blocks[2]; ++bz) {
+        const size_t z0 = bz * kBlockCells, z1 = std::min(z0 + kBlockCells, Z - 1);
+        for (size_t by = 0; by < mb.blocks[1]; ++by) {
+            const size_t y0 = by * kBlockCells, y1 = std::min(y0 + kBlockCells, Y - 1);
+            const T* first = data + X * (y0 + Y * z0);
+            std::copy(first, first + X, lo.begin());
+            std::copy(first, first + X, hi.begin());
+            for (size_t z = z0; z <= z1; ++z)
+                for (size_t y = y0; y <= y1; ++y) accumulateRow(data + X * (y + Y * z), X, lo.data(), hi.data());
+            const size_t base = mb.index(0, by, bz);
             for (size_t bx = 0; bx < nbx; ++bx) {
-                size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, X - 1);
-                T lo = row[x0], hi = row[x0];
+                const size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, X - 1);
+                T l = lo[x0], h = hi[x0];
                 for (size_t x = x0 + 1; x <= x1; ++x) {
-                    lo = row[x] < lo ? row[x] : lo;
-                    hi = row[x] > hi ? row[x] : hi;
+                    l = lo[x] < l ? lo[x] : l;
+                    h = hi[x] > h ? hi[x] : h;
                 }
-                seg_min[bx] = double(lo);
-                seg_max[bx] = double(hi);
-            }
-            for (int iz = 0; iz < nbz; ++iz)
-                for (int iy = 0; iy < nby; ++iy) {
-                    size_t base = mb.index(0, bys[iy], bzs[iz]);
-                    for (size_t bx = 0; bx < nbx; ++bx) {
-                        mb.min[base + bx] = std::min(mb.min[base + bx], seg_min[bx]);
-                        mb.max[base + bx] = std::max(mb.max[base + bx], seg_max[bx]);
-                    }
-                }
-            for (size_t bx = 0; bx < nbx; ++bx) {
-                gmin = std::min(gmin, seg_min[bx]);
-                gmax = std::max(gmax, seg_max[bx]);
+                mb.min[base + bx] = double(l);
+                mb.max[base + bx] = double(h);
+                gmin = std::min(gmin, double(l));
+                gmax = std::max(gmax, double(h));
             }
         }
     }
