@@ -18,6 +18,13 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Table bytes must not depend on the compiler's choice to fuse multiply-adds.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# The minimum instruction set (x86-64-v2: SSE4.2, SSSE3, POPCNT; every x86-64 CPU since 2009).
+# The runtime's look-up uses SSE4.1 where present and plain C++ elsewhere. v2 has no FMA, so
+# float results do not depend on it.
+set(ISOPLANE_ARCH "x86-64-v2" CACHE STRING "-march value (empty: the compiler's default)")
+if(ISOPLANE_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-march=${ISOPLANE_ARCH})
+endif()
 if(ISOPLANE_WERROR)
   add_compile_options(-Werror)
 endif()

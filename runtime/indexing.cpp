@@ -70,6 +70,8 @@ int PaperIndexer::paperSymmetry(const uint8_t v[8]) {
     return sortTable().symmetry[j][pattern];
 }
 
+const uint8_t (*PaperIndexer::sortSymmetryTable())[8] { return sortTable().symmetry; }
+
 void applySymmetry(int g, const uint8_t v[8], uint8_t out[8]) { cubeSymmetries()[g].applyToTuple(v, out); }
 
 Rank PaperIndexer::rank(const uint8_t v[8]) const {

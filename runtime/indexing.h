@@ -64,8 +64,12 @@ public:
     }
     // The symmetry that brings v into paper form (minimal vertex first; ties: the lowest index).
     static int paperSymmetry(const uint8_t v[8]);
+    // The same, from the minimal vertex j and the comparison pattern of its mirrored neighbours
+    // (w1 <= w2) | (w2 <= w4) << 1 | (w1 <= w4) << 2, for callers that inline the comparisons.
+    static const uint8_t (*sortSymmetryTable())[8];
     Rank rank(const uint8_t v[8]) const;
     void unrank(uint64_t index, uint8_t out[8]) const;
+    const uint32_t* offsets() const { return offset_.data(); }
 
 private:
     int r_;

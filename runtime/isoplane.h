@@ -117,7 +117,9 @@ public:
     // area 0 and sets *missing (when given) to true.
     Isoplane lookup(const uint8_t v[8], bool* missing = nullptr) const;
     LookupResult lookupFull(const uint8_t v[8]) const;
-    // n tuples stored back to back (8 bytes each) -> n results.
+    // n tuples stored back to back (8 bytes each) -> n results, equal to n calls of lookup()
+    // (a scene table's missing classes give area 0). Faster than single look-ups when the table
+    // does not fit in cache: the look-ups of a block of 32 overlap their memory accesses.
     void lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const;
 
     // Raw stored sections, for tools and audits (entry order of the file).

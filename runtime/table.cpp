@@ -1,7 +1,12 @@
 // Table look-ups (paper section 4.1, "In accessing the compressed table ... we apply the inverse
 // adjoint of this transformation in extracting the normal vector"): rank the tuple, read the
 // entry, carry the normal back with M^T (runtime/symmetry.h).
+#include <algorithm>
 #include <cstring>
+
+#if defined(__SSE4_1__)
+#include <smmintrin.h>
+#endif
 
 #include "formats/table/table_reader.h"
 #include "runtime/indexing.h"
@@ -9,10 +14,11 @@
 
 namespace isoplane {
 
-// n_v[axis[k]] = sign[k] * n[k] for every symmetry, as floats, so the back-transform is three
-// multiplies and no branch.
+// The back-transform n_v[axis[k]] = sign[k] n[k], stored as a gather, n_v[i] = sign[i] n[from[i]],
+// so that the result is built in registers (a scatter into a stack array stalls on
+// store-to-load forwarding when the struct is read back whole).
 struct NormalTransform {
-    uint8_t axis[3];
+    uint8_t from[3];
     float sign[3];
 };
 
@@ -21,13 +27,26 @@ public:
     OpenedTableFile file;
     TableInfo info;
     PaperIndexer paper;
+    // The hot path's tables, copied next to each other so that a look-up touches few cache lines.
+    int r;
+    const uint32_t* offset;               // PaperIndexer's (a, b, c, d) offsets, r^4
+    const uint8_t (*sort_symmetry)[8];    // [minimal vertex][comparison pattern] -> symmetry
+    uint8_t source[kSymmetryCount][8];    // (g.v)[k] = v[source[g][k]]
+    uint8_t compose[kSymmetryCount][kSymmetryCount];
     NormalTransform transform[kSymmetryCount];
     const Isoplane* geometry;
     const uint32_t* remap;
+#if defined(__SSE4_1__)
+    __m128i shuffle[kSymmetryCount];      // pshufb masks: byte k of g.v is byte source[g][k] of v
+    __m128i offset_weights;               // (r^3, r^2, r, 0, 1, 0, 0, 0) on (c0 .. c7)
+    __m128i rest_weights[kMaxRange];      // per a: (0, 0, 0, s^3, 0, s^2, s, 1), s = r - a
+    int32_t rest_bias[kMaxRange];         // a (s^3 + s^2 + s + 1)
+#endif
 
     TableImpl(OpenedTableFile f)
-        : file(std::move(f)), paper(int(file.header.range)), geometry(file.sections.geometry),
-          remap(file.sections.remap) {
+        : file(std::move(f)), paper(int(file.header.range)), r(int(file.header.range)),
+          offset(paper.offsets()), sort_symmetry(PaperIndexer::sortSymmetryTable()),
+          geometry(file.sections.geometry), remap(file.sections.remap) {
         const TableFileHeader& h = file.header;
         info.r = int(h.range);
         info.level = h.level;
@@ -40,31 +59,92 @@ public:
         for (int g = 0; g < kSymmetryCount; ++g) {
             const CubeSymmetry& s = cubeSymmetries()[g];
             for (int k = 0; k < 3; ++k) {
-                transform[g].axis[k] = s.axis[k];
-                transform[g].sign[k] = float(s.matrix[k][s.axis[k]]);
+                transform[g].from[s.axis[k]] = uint8_t(k);
+                transform[g].sign[s.axis[k]] = float(s.matrix[k][s.axis[k]]);
             }
+            for (int k = 0; k < 8; ++k) source[g][k] = s.source[k];
+            for (int b = 0; b < kSymmetryCount; ++b) compose[g][b] = uint8_t(composeSymmetries(g, b));
+#if defined(__SSE4_1__)
+            alignas(16) uint8_t mask[16];
+            for (int k = 0; k < 16; ++k) mask[k] = k < 8 ? s.source[k] : 0x80;
+            shuffle[g] = _mm_load_si128(reinterpret_cast<const __m128i*>(mask));
+#endif
         }
+#if defined(__SSE4_1__)
+        offset_weights = _mm_setr_epi16(int16_t(r * r * r), int16_t(r * r), int16_t(r), 0, 1, 0, 0, 0);
+        for (int a = 0; a < r; ++a) {
+            const int size = r - a;
+            rest_weights[a] = _mm_setr_epi16(0, 0, 0, int16_t(size * size * size), 0, int16_t(size * size), int16_t(size), 1);
+            rest_bias[a] = a * (size * size * size + size * size + size + 1);
+        }
+#endif
     }
 
     Isoplane back(const Isoplane& e, int g, bool complement) const {
         const NormalTransform& t = transform[g];
         const float flip = complement ? -1.0f : 1.0f;
-        Isoplane out;
-        out.area = e.area;
-        for (int k = 0; k < 3; ++k) out.normal[t.axis[k]] = flip * t.sign[k] * e.normal[k];
-        return out;
+        return Isoplane{{flip * t.sign[0] * e.normal[t.from[0]], flip * t.sign[1] * e.normal[t.from[1]],
+                         flip * t.sign[2] * e.normal[t.from[2]]},
+                        e.area};
     }
 
-    // Entry index, symmetry and complement for v; entry = UINT64_MAX when missing.
+    // Paper rank, inlined (runtime/indexing.h describes it): the symmetry into *g. With SSE4.1
+    // the minimum and its first index come from one PHMINPOSUW, the symmetry is one PSHUFB and
+    // both halves of the index are two PMADDWD dot products.
+    uint32_t paperIndex(const uint8_t* v, int* g) const {
+#if defined(__SSE4_1__)
+        uint64_t packed;
+        std::memcpy(&packed, v, 8);
+        const __m128i bytes = _mm_cvtsi64_si128(int64_t(packed));
+        const uint32_t min_pos = uint32_t(_mm_cvtsi128_si32(_mm_minpos_epu16(_mm_cvtepu8_epi16(bytes))));
+        const int a = int(min_pos & 0xFFFF), j = int(min_pos >> 16) & 7;
+        const int w1 = v[1 ^ j], w2 = v[2 ^ j], w4 = v[4 ^ j];
+        *g = sort_symmetry[j][(w1 <= w2) | (w2 <= w4) << 1 | (w1 <= w4) << 2];
+        const __m128i c = _mm_cvtepu8_epi16(_mm_shuffle_epi8(bytes, shuffle[*g]));
+        const __m128i head = _mm_madd_epi16(c, offset_weights), tail = _mm_madd_epi16(c, rest_weights[a]);
+        const __m128i sums = _mm_hadd_epi32(_mm_hadd_epi32(head, tail), _mm_setzero_si128());
+        const uint32_t head_index = uint32_t(_mm_cvtsi128_si32(sums));
+        const uint32_t rest = uint32_t(_mm_extract_epi32(sums, 1) - rest_bias[a]);
+        return offset[head_index] + rest;
+#else
+        int j = 0, a = v[0];
+        for (int i = 1; i < 8; ++i) {
+            const bool less = v[i] < a;
+            a = less ? v[i] : a;
+            j = less ? i : j;
+        }
+        const int w1 = v[1 ^ j], w2 = v[2 ^ j], w4 = v[4 ^ j];
+        *g = sort_symmetry[j][(w1 <= w2) | (w2 <= w4) << 1 | (w1 <= w4) << 2];
+        const uint8_t* s = source[*g];
+        const uint32_t size = uint32_t(r - a);
+        const uint32_t rest = ((uint32_t(v[s[3]] - a) * size + uint32_t(v[s[5]] - a)) * size + uint32_t(v[s[6]] - a)) * size +
+                              uint32_t(v[s[7]] - a);
+        return offset[((a * r + v[s[1]]) * r + v[s[2]]) * r + v[s[4]]] + rest;
+#endif
+    }
+
     Rank rank(const uint8_t v[8]) const {
+        Rank out;
         switch (info.scheme) {
-            case Scheme::Full: {
-                Rank out;
-                out.entry = fullIndex(v, info.r);
+            case Scheme::Full: out.entry = fullIndex(v, r); return out;
+            case Scheme::Paper: {
+                int g;
+                out.entry = paperIndex(v, &g);
+                out.symmetry = uint8_t(g);
                 return out;
             }
-            case Scheme::Paper: return paper.rank(v);
-            default: return rankThroughRemap(paper, remap, v);
+            default: {
+                int g;
+                const uint32_t word = remap[paperIndex(v, &g)];
+                if (word == kRemapMissing) {
+                    out.missing = true;
+                    return out;
+                }
+                out.entry = word & kRemapClassMask;
+                out.symmetry = compose[(word >> kRemapClassBits) & 63][g];
+                out.complement = (word >> 30) & 1;
+                return out;
+            }
         }
     }
 };
@@ -108,7 +188,49 @@ LookupResult Table::lookupFull(const uint8_t v[8]) const {
 }
 
 void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
-    for (size_t i = 0; i < n; ++i) out[i] = lookup(tuples + 8 * i);
+    // Software-pipelined in blocks: rank every tuple of a block and prefetch its remap word, then
+    // read the words and prefetch the entries, then gather. The look-ups of a block overlap their
+    // cache misses instead of paying them one after another.
+    const TableImpl& t = *impl_;
+    constexpr size_t kBlock = 32;
+    uint32_t index[kBlock];
+    uint8_t symmetry[kBlock];
+    bool complement[kBlock];
+    for (size_t base = 0; base < n; base += kBlock) {
+        const size_t m = std::min(kBlock, n - base);
+        const uint8_t* v = tuples + 8 * base;
+        if (t.info.scheme == Scheme::Full) {
+            for (size_t i = 0; i < m; ++i) {
+                index[i] = uint32_t(fullIndex(v + 8 * i, t.r));
+                __builtin_prefetch(&t.geometry[index[i]]);
+            }
+            for (size_t i = 0; i < m; ++i) out[base + i] = t.geometry[index[i]];
+            continue;
+        }
+        for (size_t i = 0; i < m; ++i) {
+            int g;
+            index[i] = t.paperIndex(v + 8 * i, &g);
+            symmetry[i] = uint8_t(g);
+            complement[i] = false;
+            __builtin_prefetch(t.remap ? static_cast<const void*>(&t.remap[index[i]]) : &t.geometry[index[i]]);
+        }
+        if (t.remap) {
+            for (size_t i = 0; i < m; ++i) {
+                const uint32_t word = t.remap[index[i]];
+                if (word == kRemapMissing) {
+                    index[i] = UINT32_MAX;
+                    continue;
+                }
+                index[i] = word & kRemapClassMask;
+                symmetry[i] = t.compose[(word >> kRemapClassBits) & 63][symmetry[i]];
+                complement[i] = (word >> 30) & 1;
+                __builtin_prefetch(&t.geometry[index[i]]);
+            }
+        }
+        for (size_t i = 0; i < m; ++i)
+            out[base + i] = index[i] == UINT32_MAX ? Isoplane{{0, 0, 0}, 0}
+                                                   : t.back(t.geometry[index[i]], symmetry[i], complement[i]);
+    }
 }
 
 const Isoplane* Table::geometry() const { return impl_->geometry; }

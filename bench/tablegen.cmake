@@ -1,0 +1,5 @@
+add_executable(tablegen_bench ${CMAKE_CURRENT_LIST_DIR}/tablegen_bench.cpp)
+target_link_libraries(tablegen_bench PRIVATE isoplane_tablegen)
+add_executable(lookup_bench ${CMAKE_CURRENT_LIST_DIR}/lookup_bench.cpp)
+target_link_libraries(lookup_bench PRIVATE isoplane_tablegen isoplane_volume)
+target_compile_definitions(lookup_bench PRIVATE ISOPLANE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
