@@ -8,6 +8,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <exception>
 #include <thread>
 #include <vector>
@@ -19,6 +20,12 @@
 
 namespace isoplane {
 namespace {
+
+double processCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -130,6 +137,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     st.setup_s = secondsSince(t0);
 
     t0 = Clock::now();
+    const double cpu0 = processCpuSeconds();
     std::vector<BandCounters> counters(bands);
     std::atomic<int> next_band{0};
     std::exception_ptr failure;
@@ -151,6 +159,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         for (std::thread& th : pool) th.join();
     }
     st.traverse_s = secondsSince(t0);
+    st.traverse_cpu_s = processCpuSeconds() - cpu0;
     if (failure) std::rethrow_exception(failure);
     if (t.missing.load())
         throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
@@ -188,7 +197,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
-                  "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"render_s\":%.6f}",
+                  "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
@@ -197,7 +206,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
                   (unsigned long long)s.blocks_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
-                  s.render_s);
+                  s.traverse_cpu_s, s.render_s);
     return buf;
 }
 

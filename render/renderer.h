@@ -47,6 +47,7 @@ struct RenderStats {
     double iso = 0;
     // Seconds per stage; render_s covers everything from volume in memory to finished image.
     double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, render_s = 0;
+    double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)
 };
 
 // One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").

@@ -228,21 +228,25 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
 
 }  // namespace
 
-void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters) {
+void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& out) {
+    // Counted on the stack: bands' counters sit side by side in memory, and updating them in place
+    // from several threads would share their cache lines.
+    BandCounters counters;
     if (!t.cell_quant) {
         runBand<uint8_t, false>(t, row0, row1, image, counters);
-        return;
+    } else {
+        switch (t.type) {
+            case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters); break;
+            case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters); break;
+            case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters); break;
+        }
     }
-    switch (t.type) {
-        case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters); break;
-        case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters); break;
-        case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters); break;
-    }
+    out = counters;
 }
 
 }  // namespace isoplane
