@@ -7,6 +7,7 @@
 // runs (the renderer keeps its blocks and its intensity entries, which stay valid), and K-1
 // "warm-new-view" runs (azimuth turned by 7 degrees each time: blocks and pages reused, every
 // intensity entry recomputed). cells_per_s = cells_visited / traverse_s; surface_cells_per_s too.
+// --skip-only / --no-skip-only run one of the two settings.
 //   render_bench --sphere-series [--max-n N] [--threads T]
 // renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
 // one cold, one warm-same-view and one warm-new-view image each, so the growth law shows (issue 5).
@@ -30,13 +31,15 @@ int main(int argc, char** argv) {
         int threads = 1, runs = 4;
         RenderOptions base;
         std::vector<std::pair<std::string, double>> cases;
-        bool series = false;
+        bool series = false, only_skip = false, only_noskip = false;
         int max_n = 512;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
             if (arg == "--tables") tables = cli::value(argc, argv, i);
             else if (arg == "--threads") threads = cli::parseInt(arg, cli::value(argc, argv, i));
             else if (arg == "--sphere-series") series = true;
+            else if (arg == "--skip-only") only_skip = true;
+            else if (arg == "--no-skip-only") only_noskip = true;
             else if (arg == "--max-n") max_n = cli::parseInt(arg, cli::value(argc, argv, i));
             else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
             else if (arg == "--quant") {
@@ -72,7 +75,8 @@ int main(int argc, char** argv) {
             }
             const Volume volume = loadVolumeOrBuiltin(c.first);
             for (bool skip : {false, true}) {
-                if (series && !skip) continue;
+                if ((series || only_skip) && !skip) continue;
+                if (only_noskip && skip) continue;
                 Renderer renderer(volume);
                 for (int run = 0; run < 2 * runs - 1; ++run) {
                     const char* kind = run == 0 ? "cold" : run < runs ? "warm-same-view" : "warm-new-view";

@@ -118,6 +118,29 @@ TEST_CASE("images are identical with and without skipping, and for 1 and 2 threa
     }
 }
 
+TEST_CASE("float volumes: identical images for threads and skipping, same surface cells in every mode") {
+    const Volume vol = makeMarschnerLobbVolume(48);
+    Renderer renderer(vol);
+    uint64_t surface = 0;
+    for (QuantMode q : {QuantMode::Cell, QuantMode::Scale, QuantMode::Clamp}) {
+        RenderOptions o = options(30, 20);
+        o.iso = kMarschnerLobbLevel;
+        o.quant = q;
+        o.clamp_step = 0.05;
+        RenderStats st;
+        o.skip = false;
+        const Image a = renderer.render(testTable(), o, &st);
+        if (surface == 0) surface = st.surface_cells;
+        CHECK(st.surface_cells == surface);  // quantization keeps inside and outside
+        CHECK(st.surface_cells > 1000);
+        o.skip = true;
+        o.threads = 2;
+        const Image b = renderer.render(testTable(), o, nullptr);
+        CHECK(a.rgba == b.rgba);
+        CHECK(sumAlpha(a) > 100);
+    }
+}
+
 TEST_CASE("a volume mirrored in x, seen along the mirrored direction, gives the mirrored image") {
     const size_t n = 96;
     // An off-centre sphere so that the mirror is not a symmetry of the volume.
