@@ -126,6 +126,10 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     t.area_factor = volume_.spacing[0] * volume_.spacing[1] * volume_.spacing[2] / (cam.pixel_size * cam.pixel_size);
     t.occlusion = opt.skip;
     t.blocks = orderBlocks(mb, projection, cam.d, opt.skip, iso);
+    const size_t touched_words = size_t((info.entries + 63) / 64);
+    std::unique_ptr<std::atomic<uint64_t>[]> touched(new std::atomic<uint64_t>[touched_words]);
+    for (size_t i = 0; i < touched_words; ++i) touched[i].store(0, std::memory_order_relaxed);
+    t.entries_touched = touched.get();
 
     int threads = opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()));
     threads = std::min(threads, 256);
@@ -174,10 +178,12 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         st.blocks_visited += c.blocks_visited;
         st.blocks_occluded += c.blocks_occluded;
         st.projected_area += c.projected_area;
+        st.table_entries_touched += c.table_entries;
     }
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
     st.blocks_empty = opt.skip ? st.blocks_total - t.blocks.size() : 0;
+    st.table_entries = info.entries;
     st.intensity_pages = intensity.pagesAllocated();
     st.intensity_page_slots = intensity.pageCount();
     st.width = cam.width;
@@ -195,13 +201,14 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
     std::snprintf(buf, sizeof buf,
                   "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
-                  "\"distinct_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
+                  "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
                   "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
-                  (unsigned long long)s.distinct_entries, (unsigned long long)s.intensity_pages,
+                  (unsigned long long)s.distinct_entries, (unsigned long long)s.table_entries_touched,
+                  (unsigned long long)s.table_entries, (unsigned long long)s.intensity_pages,
                   (unsigned long long)s.intensity_page_slots, s.intensity_reused ? "true" : "false",
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,

@@ -38,6 +38,9 @@ struct RenderStats {
     uint64_t surface_cells = 0;     // cells with vertices on both sides of iso
     uint64_t backfacing_cells = 0;  // surface cells whose isoplane faces away from the eye
     uint64_t distinct_entries = 0;  // intensity-table entries computed (distinct 8-tuples lit)
+    // Stored isoplane-table entries (classes) the tuples computed for this image fell into, of
+    // table_entries: the share of the table the scene touches.
+    uint64_t table_entries_touched = 0, table_entries = 0;
     uint64_t intensity_pages = 0;   // intensity-table pages allocated
     uint64_t intensity_page_slots = 0;  // r^4
     bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept

@@ -172,9 +172,8 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             // per distinct tuple, then cached beside its colour (intensity_table.h).
             auto geometry = [&](const uint8_t* tuple) {
                 FragmentGeometry g;
-                bool missing = false;
-                const Isoplane plane = t.table->lookup(tuple, &missing);
-                if (missing) {
+                const LookupResult found = t.table->lookupFull(tuple);
+                if (found.flags & kFlagMissing) {
                     if (!t.missing.exchange(true)) {
                         std::lock_guard<std::mutex> lock(t.missing_mutex);
                         std::copy(tuple, tuple + 8, t.missing_tuple.begin());
@@ -182,6 +181,11 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     g.flags = kIntensityNoArea;
                     return g;
                 }
+                // Which stored entries this image uses (issue 3, item 9).
+                const uint64_t bit = uint64_t(1) << (found.entry & 63);
+                if (!(t.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
+                    ++c.table_entries;
+                const Isoplane& plane = found.plane;
                 if (!(plane.area > 0)) {  // hole or ambiguous cell: nothing to draw
                     g.flags = kIntensityNoArea;
                     return g;

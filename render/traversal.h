@@ -47,6 +47,7 @@ struct BandCounters {
     uint64_t blocks_visited = 0;
     uint64_t blocks_occluded = 0;
     double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
+    uint64_t table_entries = 0;     // stored table entries this band used first
 };
 
 struct Traversal {
@@ -71,6 +72,7 @@ struct Traversal {
     bool occlusion = true;
 
     std::vector<BlockVisit> blocks;  // front to back
+    std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry
 
     // The first look-up a scene table could not answer (reported after the render).
     std::atomic<bool> missing{false};
