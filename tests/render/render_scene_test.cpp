@@ -210,24 +210,43 @@ TEST_CASE("a 1x1x2 volume renders like the same sphere sampled at uniform spacin
     }
 }
 
-TEST_CASE("engine: the surface cells match the data README's active-cell count") {
-    const std::string path = std::string(ISOPLANE_SHARED_DATA) + "/engine/engine.nhdr";
+TEST_CASE("shared datasets: surface cells match the data README's active-cell counts") {
+    // The README counts a corner inside when value >= iso, i.e. value > iso - 0.5 for the integer
+    // samples of these volumes; the renderer's count must agree exactly (uint8 and int16 paths).
+    struct Case {
+        const char* file;
+        double iso;
+        uint64_t active;
+    };
+    const Case cases[] = {{"engine/engine.nhdr", 80, 293070},   {"engine/engine.nhdr", 190, 67153},
+                          {"bonsai/bonsai.nhdr", 40, 432535},   {"bonsai/bonsai.nhdr", 100, 224066},
+                          {"bonsai/bonsai.nhdr", 190, 122626},  {"heptane/heptane.nhdr", 30, 535006},
+                          {"heptane/heptane.nhdr", 100, 269200}, {"stent/stent.nhdr", 250, 201319},
+                          {"stent/stent.nhdr", 800, 33688},     {"headsq/headsq.nhdr", 500, 28612},
+                          {"headsq/headsq.nhdr", 1150, 38432}};
+    std::string loaded;
     Volume vol;
-    try {
-        vol = loadVolume(path);
-    } catch (const Error&) {
-        WARN("skipped: " << path << " is not available");
-        return;
+    std::unique_ptr<Renderer> renderer;
+    for (const Case& c : cases) {
+        const std::string path = std::string(ISOPLANE_SHARED_DATA) + "/" + c.file;
+        if (path != loaded) {
+            try {
+                vol = loadVolume(path);
+            } catch (const Error&) {
+                WARN("skipped: " << path << " is not available");
+                continue;
+            }
+            loaded = path;
+            renderer = std::make_unique<Renderer>(vol);
+        }
+        RenderOptions o = options(30, 20);
+        o.skip = false;
+        o.threads = 2;
+        o.iso = c.iso - 0.5;
+        RenderStats st;
+        renderer->render(testTable(), o, &st);
+        INFO(c.file << " at " << c.iso);
+        CHECK(st.surface_cells == c.active);
+        CHECK(st.cells_visited == st.cells_total);
     }
-    Renderer renderer(vol);
-    RenderOptions o = options(30, 20);
-    o.skip = false;
-    // The README counts a corner inside when value >= 80, i.e. value > 79.5 for integers.
-    o.iso = 79.5;
-    RenderStats st;
-    renderer.render(testTable(), o, &st);
-    CHECK(st.surface_cells == 293070);
-    o.iso = 189.5;
-    renderer.render(testTable(), o, &st);
-    CHECK(st.surface_cells == 67153);
 }
