@@ -71,13 +71,14 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
     const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;
     const PaperIndexer paper(r);
     std::vector<uint32_t> tuple_of_entry;  // exact schemes: the representative's key
-    if (exact && !info.scene_subset) {
+    if (exact) {
         tuple_of_entry.assign(info.entries, 0xFFFFFFFFu);
         const uint32_t* remap = table.remap();
         for (uint64_t p = 0; p < info.index_entries; ++p) {
             uint8_t c[8], rep[8];
             paper.unrank(p, c);
             const uint32_t w = remap[p];
+            if (w == kRemapMissing) continue;  // a class a scene table does not hold
             const bool complement = (w >> 30) & 1;
             if (complement)
                 for (auto& x : c) x = uint8_t(r - 1 - x);
@@ -94,7 +95,7 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
     }
     const bool exhaustive = r <= options.exhaustive_max_r;
     const uint64_t entry_count = exhaustive ? info.entries : std::min<uint64_t>(options.samples, info.entries);
-    if (!info.scene_subset) {
+    {
         parallelFor(entry_count, threads, [&](uint64_t begin, uint64_t end) {
             std::mt19937_64 rng(options.seed * 7919 + begin);
             AuditReport local;

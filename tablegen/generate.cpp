@@ -43,6 +43,54 @@ GeneratedTable generateTable(const SchemeEnumeration& e, Method method, double l
     return out;
 }
 
+GeneratedTable generateSceneTable(const SchemeEnumeration& e, Method method, double level,
+                                  const std::vector<uint32_t>& tuple_keys, int threads) {
+    if (e.remap.empty()) throw Error("scene tables need the exact48 or exact96 scheme");
+    const PaperIndexer paper(e.r);
+    std::vector<uint8_t> used(e.entries, 0);
+    for (uint32_t key : tuple_keys) {
+        uint8_t v[8];
+        keyToTuple(key, v);
+        for (int k = 0; k < 8; ++k)
+            if (v[k] >= e.r) throw Error("scene tuple value " + std::to_string(v[k]) + " is outside 0..r-1");
+        used[rankThroughRemap(paper, e.remap.data(), v).entry] = 1;
+    }
+    GeneratedTable out;
+    std::vector<uint32_t> new_id(e.entries, kRemapMissing);
+    for (uint64_t c = 0; c < e.entries; ++c)
+        if (used[c]) {
+            new_id[c] = uint32_t(out.scene_classes.size());
+            out.scene_classes.push_back(uint32_t(c));
+        }
+    const uint64_t n = out.scene_classes.size();
+    out.params.r = e.r;
+    out.params.level = level;
+    out.params.method = method;
+    out.params.scheme = e.scheme;
+    out.params.entry_count = n;
+    out.params.index_count = e.remap.size();
+    out.params.scene_subset = true;
+    out.scene_remap.resize(e.remap.size());
+    for (size_t p = 0; p < e.remap.size(); ++p) {
+        const uint32_t w = e.remap[p], id = new_id[w & kRemapClassMask];
+        out.scene_remap[p] = id == kRemapMissing ? kRemapMissing : (w & ~kRemapClassMask) | id;
+    }
+    out.geometry.resize(n);
+    out.flags.resize(n);
+    out.residuals.resize(n);
+    parallelFor(n, threads, [&](uint64_t begin, uint64_t end) {
+        uint8_t t[8];
+        for (uint64_t i = begin; i < end; ++i) {
+            e.entryTuple(out.scene_classes[i], t);
+            const EntryValue value = computeEntry(t, e.r, level, method);
+            out.geometry[i] = value.plane;
+            out.flags[i] = value.flags;
+            out.residuals[i] = value.residual;
+        }
+    });
+    return out;
+}
+
 std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
     std::vector<SectionPayload> sections;
     const uint64_t n = t.params.entry_count;
@@ -57,7 +105,8 @@ std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
     add(SectionKind::Geometry, sizeof(Isoplane), n, t.geometry.data());
     add(SectionKind::Flags, 1, n, t.flags.data());
     add(SectionKind::Residual, 4, n, t.residuals.data());
-    if (t.remap) add(SectionKind::Remap, 4, t.remap->size(), t.remap->data());
+    if (const std::vector<uint32_t>* remap = t.remapWords()) add(SectionKind::Remap, 4, remap->size(), remap->data());
+    if (t.params.scene_subset) add(SectionKind::SceneClasses, 4, n, t.scene_classes.data());
     return sections;
 }
 

@@ -16,10 +16,19 @@ struct GeneratedTable {
     std::vector<uint8_t> flags;
     std::vector<float> residuals;
     const std::vector<uint32_t>* remap = nullptr;  // the enumeration's, exact schemes only
+    // Scene subsets (formats/table/SPEC.md section 6) own their remap and list their classes.
+    std::vector<uint32_t> scene_remap, scene_classes;
+
+    const std::vector<uint32_t>* remapWords() const { return params.scene_subset ? &scene_remap : remap; }
 };
 
 // level must lie in [0, r-1]; Exact96 needs level == (r-1)/2 (throws Error otherwise).
 GeneratedTable generateTable(const SchemeEnumeration& scheme, Method method, double level, int threads);
+
+// A scene subset of an exact scheme: only the classes of `tuple_keys` (any orientation), the
+// others absent (a look-up of one reports it missing). Throws Error for a non-exact scheme.
+GeneratedTable generateSceneTable(const SchemeEnumeration& scheme, Method method, double level,
+                                  const std::vector<uint32_t>& tuple_keys, int threads);
 
 // The sections of a generated table, in file order, pointing into `table` (not encoded yet).
 std::vector<SectionPayload> tableSections(const GeneratedTable& table);

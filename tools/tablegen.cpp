@@ -4,10 +4,13 @@
 #include <chrono>
 #include <cstdio>
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <mutex>
 #include <thread>
 
+#include "formats/volume/builtin.h"
+#include "render/scene/scene_tuples.h"
 #include "tablegen/generate.h"
 #include "tablegen/sha256.h"
 #include "tablegen/parallel.h"
@@ -27,6 +30,9 @@ const char* kUsage =
     "  --out DIR      output folder (default: tables/generated), created if missing\n"
     "  --threads N    worker threads (default: all cores)\n"
     "  --zstd-level N zstd level of every section (default 3); --uncompressed stores them raw\n"
+    "  --scene VOLUME a scene table: only the classes of VOLUME's surface cells at --iso, as\n"
+    "                 isorender quantizes them (--quant cell|clamp|scale, --clamp-step S); one\n"
+    "                 r and the methods given; renderers accept it in place of the full table\n"
     "  --manifest F   also write a manifest (TSV: file, r, method, scheme, level, entries,\n"
     "                 bytes, sha256 of the whole file) of the files written, as tables/MANIFEST.tsv\n"
     "Writes one file per (r, method, scheme, level), named\n"
@@ -61,6 +67,41 @@ double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// tablegen --scene: the classes one volume's surface cells use (issue 3, item 9).
+int writeSceneTables(const std::string& volume_path, const RenderOptions& options, int r,
+                     const std::vector<Method>& methods, Scheme scheme, double lvl, const std::string& out_dir,
+                     int threads, int zstd_level) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Volume volume = loadVolumeOrBuiltin(volume_path, VolumeLoadOptions{});
+    const SceneTuples tuples = sceneTuples(volume, options, r, lvl);
+    const SchemeEnumeration e = enumerateScheme(scheme, r, threads);
+    std::string stem = volume_path.substr(volume_path.find_last_of('/') + 1);
+    stem = stem.substr(0, stem.find('.'));
+    for (char& c : stem)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-') c = '-';
+    char suffix[160];
+    std::snprintf(suffix, sizeof suffix, "-scene-%s-iso%g-%s.iptab", stem.c_str(), tuples.iso, quantModeName(options.quant));
+    for (Method m : methods) {
+        GeneratedTable t = generateSceneTable(e, m, lvl, tuples.keys, threads);
+        std::vector<SectionPayload> sections = tableSections(t);
+        std::string name = standardTableName(r, m, scheme, lvl);
+        name = name.substr(0, name.size() - 6) + suffix;
+        const std::string path = out_dir + "/" + name;
+        writeTableFile(path, t.params, sections, zstd_level);
+        struct stat st {};
+        ::stat(path.c_str(), &st);
+        std::printf("{\"scene\": \"%s\", \"iso\": %g, \"quant\": \"%s\", \"r\": %d, \"method\": \"%s\", "
+                    "\"scheme\": \"%s\", \"surface_cells\": %llu, \"distinct_tuples\": %zu, \"classes\": %llu, "
+                    "\"full_classes\": %llu, \"share_of_full_table\": %.5f, \"bytes\": %lld, \"seconds\": %.3f, "
+                    "\"file\": \"%s\"}\n",
+                    volume_path.c_str(), tuples.iso, quantModeName(options.quant), r, methodName(m), schemeName(scheme),
+                    (unsigned long long)tuples.surface_cells, tuples.keys.size(), (unsigned long long)t.params.entry_count,
+                    (unsigned long long)e.entries, double(t.params.entry_count) / double(e.entries), (long long)st.st_size,
+                    seconds(t0), path.c_str());
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,7 +111,8 @@ int main(int argc, char** argv) {
         Scheme scheme = Scheme::Exact48;
         bool have_level = false, quiet = false;
         double level = 0;
-        std::string out_dir = "tables/generated", manifest_path;
+        std::string out_dir = "tables/generated", manifest_path, scene_volume;
+        RenderOptions scene_options;
         std::string manifest = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
         int threads = defaultThreadCount(), zstd_level = 3;
         for (int i = 1; i < argc; ++i) {
@@ -104,6 +146,16 @@ int main(int argc, char** argv) {
             } else if (arg == "--zstd-level") {
                 zstd_level = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (zstd_level < 1 || zstd_level > 19) throw Error("option --zstd-level: must be 1..19");
+            } else if (arg == "--scene") {
+                scene_volume = cli::value(argc, argv, i);
+            } else if (arg == "--iso") {
+                scene_options.iso = cli::parseNumber(arg, cli::value(argc, argv, i));
+            } else if (arg == "--quant") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseQuantMode(name.c_str(), &scene_options.quant))
+                    throw Error("option --quant: unknown mode '" + name + "' (cell, clamp, scale)");
+            } else if (arg == "--clamp-step") {
+                scene_options.clamp_step = cli::parseNumber(arg, cli::value(argc, argv, i));
             } else if (arg == "--manifest") {
                 manifest_path = cli::value(argc, argv, i);
             } else if (arg == "--uncompressed") {
@@ -130,6 +182,13 @@ int main(int argc, char** argv) {
         if (::stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
             throw Error("option --out: cannot create the folder '" + out_dir + "'");
 
+        if (!scene_volume.empty()) {
+            if (ranges.size() != 1) throw Error("option --scene: give one r (e.g. --r 8)");
+            if (scheme != Scheme::Exact48 && scheme != Scheme::Exact96)
+                throw Error("option --scene: scene tables use the exact48 or exact96 scheme");
+            return writeSceneTables(scene_volume, scene_options, ranges[0], methods, scheme,
+                                    have_level ? level : midpointLevel(ranges[0]), out_dir, threads, zstd_level);
+        }
         const auto start = std::chrono::steady_clock::now();
         std::printf("%-3s %-15s %-8s %10s %12s %8s  %s\n", "r", "method", "scheme", "entries", "bytes", "time_s", "file");
         uint64_t total_entries = 0, total_bytes = 0;

@@ -1,0 +1,3 @@
+# Scene tuples for scene tables (tablegen --scene).
+add_library(isoplane_scene STATIC scene_tuples.cpp)
+target_link_libraries(isoplane_scene PUBLIC isoplane_render)
