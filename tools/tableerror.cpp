@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <glog/logging.h>
+
 #include "formats/table/table_reader.h"
 #include "tablegen/entry_error.h"
 #include "tablegen/parallel.h"
@@ -63,6 +65,9 @@ int main(int argc, char** argv) {
     bool json = false;
     TableErrorOptions options;
     options.threads = defaultThreadCount();
+    // Ceres' line search logs a warning when it meets a flat direction (surfaces whose minimum
+    // is not unique); the fit is still right, and the warnings would drown the summary.
+    FLAGS_minloglevel = google::GLOG_ERROR;
     try {
         for (int i = 1; i < argc; ++i) {
             const std::string a = argv[i];
@@ -94,7 +99,7 @@ int main(int argc, char** argv) {
 
         const uint64_t n = f.header.entry_count;
         std::vector<double> area, angle, vector_area, spread, fit_area, fit_angle, fit_rms;
-        uint64_t holes = 0, ambiguous = 0, empty = 0;
+        uint64_t holes = 0, ambiguous = 0, empty = 0, degenerate = 0;
         for (uint64_t i = 0; i < n; ++i) {
             const uint8_t fl = f.sections.flags[i];
             holes += fl & kFlagHole ? 1 : 0;
@@ -105,6 +110,7 @@ int main(int argc, char** argv) {
             }
             const float* row = &rows[i * kEntryErrorColumns];
             area.push_back(std::fabs(row[kColAreaError]));
+            degenerate += row[kColTrilinearArea] == 0 ? 1 : 0;
             if (row[kColAngleError] >= 0) angle.push_back(row[kColAngleError]);
             vector_area.push_back(row[kColVectorAreaError]);
             // arccos of the flatness: any plane's normal n has mean (1 − n·n_S) over S of at
@@ -125,10 +131,11 @@ int main(int argc, char** argv) {
         const TableFileHeader& h = f.header;
         if (json) {
             std::printf("{\"file\": \"%s\", \"r\": %u, \"method\": \"%s\", \"scheme\": \"%s\", \"level\": %.17g, "
-                        "\"entries\": %llu, \"empty\": %llu, \"hole\": %llu, \"ambiguous\": %llu, \"subdivision\": %d, ",
+                        "\"entries\": %llu, \"empty\": %llu, \"hole\": %llu, \"ambiguous\": %llu, \"zero_area_surface\": %llu, "
+                        "\"subdivision\": %d, ",
                         path.c_str(), h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
                         (unsigned long long)n, (unsigned long long)empty, (unsigned long long)holes,
-                        (unsigned long long)ambiguous, options.subdivision);
+                        (unsigned long long)ambiguous, (unsigned long long)degenerate, options.subdivision);
             printJsonStats("area_error", s_area, true);
             printJsonStats("angle_error_rad", s_angle, true);
             printJsonStats("vector_area_error", s_vector, true);
@@ -143,6 +150,9 @@ int main(int argc, char** argv) {
                         path.c_str(), h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
                         (unsigned long long)n, (unsigned long long)empty, (unsigned long long)holes,
                         (unsigned long long)ambiguous);
+            if (degenerate)
+                std::printf("%llu straddling entries whose trilinear surface has zero area (it touches the level)\n",
+                            (unsigned long long)degenerate);
             std::printf("%-30s %9s %9s %9s\n", "non-empty entries", "mean", "p99", "max");
             printTextStats("value fit |area error|", s_area, 1, "");
             printTextStats("value fit normal angle", s_angle, 180 / M_PI, "deg");
