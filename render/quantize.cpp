@@ -72,6 +72,20 @@ std::array<uint8_t, 256> buildQuantLut(const QuantMap& map) {
     return lut;
 }
 
+CellQuantLut buildCellQuantLut(double iso, double level, int r) {
+    CellQuantLut lut;
+    lut.iso = iso;
+    lut.level = level;
+    lut.r = r;
+    lut.below_max = int(std::floor(level));
+    for (int v = 0; v < 256; ++v) {
+        // Mirrors windowScale: the lower side limits s only when it has room and data below iso.
+        lut.down[v] = (iso > v && level > 0) ? level / (iso - v) : HUGE_VAL;
+        lut.up[v] = v > iso ? (double(r - 1) - level) / (double(v) - iso) : HUGE_VAL;
+    }
+    return lut;
+}
+
 std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map) {
     std::vector<uint8_t> out(volume.voxelCount());
     const size_t n = out.size();

@@ -86,4 +86,25 @@ inline void quantizeCell(const double x[8], double iso, double level, int r, int
     for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);
 }
 
+// Cell mode for uint8 samples, with the two divisions of windowScale taken from tables built once
+// per image: the same result as quantizeCell, bit for bit, at a fraction of the cost.
+struct CellQuantLut {
+    double down[256];  // level / (iso - lo), or +inf where the lower side does not limit s
+    double up[256];    // (r-1-level) / (hi - iso) for hi > iso
+    double iso = 0, level = 0;
+    int r = 8, below_max = 0;
+};
+CellQuantLut buildCellQuantLut(double iso, double level, int r);
+
+inline void quantizeCellU8(const CellQuantLut& lut, const uint8_t x[8], uint8_t q[8]) {
+    int lo = x[0], hi = x[0];
+    for (int i = 1; i < 8; ++i) {
+        lo = x[i] < lo ? x[i] : lo;
+        hi = x[i] > hi ? x[i] : hi;
+    }
+    const double down = lut.down[lo], up = lut.up[hi];
+    const double s = down < up ? down : up;
+    for (int i = 0; i < 8; ++i) q[i] = quantizeValue(double(x[i]), lut.iso, lut.level, s, lut.r, lut.below_max);
+}
+
 }  // namespace isoplane

@@ -84,6 +84,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         t.type = volume_.type;
         t.below_max = int(std::floor(info.level));
         t.threshold_u8 = uint8Threshold(iso);
+        if (volume_.type == ScalarType::UInt8) t.cell_lut = buildCellQuantLut(iso, info.level, info.r);
     } else {
         QuantMap map;
         if (opt.quant == QuantMode::Clamp) {

@@ -144,7 +144,11 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     w.sx = uint8_t(std::min(int((cu - fu_d) * n), n - 1));
                     w.sy = uint8_t(std::min(int((cv - fv_d) * n), n - 1));
                     uint8_t* q = w.q;
-                    if constexpr (kCellQuant) {
+                    if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
+                        const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                                              rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+                        quantizeCellU8(t.cell_lut, v, q);
+                    } else if constexpr (kCellQuant) {
                         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
                                              double(rows.p10[i]),     double(rows.p11[i]),
                                              double(rows.p00[i + 1]), double(rows.p01[i + 1]),

@@ -56,6 +56,7 @@ struct Traversal {
     ScalarType type = ScalarType::UInt8;
     bool cell_quant = false;      // quantize per cell from the samples (section 5.1)
     std::array<uint8_t, 256> lut{};  // uint8 data outside cell mode: sample -> q
+    CellQuantLut cell_lut;           // uint8 data in cell mode
     int threshold_u8 = 0;         // uint8 data: a sample is inside (above) when v > threshold_u8
     double iso = 0;               // other types: inside when v > iso
     double level = 0;

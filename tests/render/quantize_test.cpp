@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <algorithm>
 #include <random>
 
 #include "formats/volume/volume.h"
@@ -121,4 +122,28 @@ TEST_CASE("the uint8 LUT and the quantized copy agree with the map") {
     v16.data = s16.data();
     const std::vector<uint8_t> c16 = quantizeVolume(v16, m);
     for (size_t i = 0; i < s16.size(); ++i) CHECK((c16[i] > 3.5) == (s16[i] > 40.5));
+}
+
+TEST_CASE("the uint8 cell-mode tables give exactly quantizeCell's result") {
+    std::mt19937 rng(11);
+    for (double iso : {80.0, 79.5, 0.0, 254.5, 127.5}) {
+        for (double level : {3.5, 0.0, 3.0}) {
+            const CellQuantLut lut = buildCellQuantLut(iso, level, 8);
+            for (int i = 0; i < 20000; ++i) {
+                uint8_t x[8];
+                double xd[8];
+                int above = 0;
+                for (int k = 0; k < 8; ++k) {
+                    x[k] = uint8_t(i % 3 == 0 ? rng() % 256 : std::clamp<int>(int(iso) - 20 + int(rng() % 41), 0, 255));
+                    xd[k] = x[k];
+                    above += x[k] > iso;
+                }
+                if (above == 0 || above == 8) continue;  // cell mode quantizes surface cells only
+                uint8_t a[8], b[8];
+                quantizeCellU8(lut, x, a);
+                quantizeCell(xd, iso, level, 8, int(std::floor(level)), b);
+                for (int k = 0; k < 8; ++k) REQUIRE(a[k] == b[k]);
+            }
+        }
+    }
 }
