@@ -9,6 +9,7 @@
 #include "formats/table/table_writer.h"
 #include "tablegen/enumerate.h"
 #include "tablegen/plane_clip.h"
+#include "tablegen/plane_fit.h"
 
 namespace isoplane {
 namespace {
@@ -157,6 +158,7 @@ void entryErrorRow(const uint8_t v[8], double level, const Isoplane& plane, uint
                    bool fit_plane, float row[kEntryErrorColumns]) {
     std::fill(row, row + kEntryErrorColumns, 0.0f);
     row[kColSubdivision] = float(subdivision);
+    row[kColNonlinearity] = float(fitPlane(v, 0xFF).residual);
     if (flags & kFlagEmpty) return;  // neither surface exists: every error is 0
     double values[8];
     for (int i = 0; i < 8; ++i) values[i] = v[i];

@@ -36,8 +36,9 @@ enum EntryErrorColumn : int {
     kColFitAreaError = 6,      // clipped area of the orthogonal-fit plane − trilinear area; 0 if not computed
     kColFitRmsDistance = 7,    // rms orthogonal distance of S to that plane; -1 not computed (the marker)
     kColSubdivision = 8,       // s used for the row
+    kColNonlinearity = 9,      // Σ squared residuals of the linear fit to all 8 values (0: linear data)
 };
-constexpr int kEntryErrorColumns = 9;
+constexpr int kEntryErrorColumns = 10;
 constexpr float kNotComputed = -1.0f;
 
 struct TrilinearSurface {

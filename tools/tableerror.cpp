@@ -58,6 +58,49 @@ void printTextStats(const char* name, const Stats& s, double scale, const char* 
                 (unsigned long long)s.count);
 }
 
+// Entries whose 8 values lie within this sum of squared residuals of a linear function: about
+// what rounding a linear function to integers leaves (8 × 1/12), the cells of smooth data.
+constexpr double kNearLinear = 1.0;
+
+struct Group {
+    uint64_t entries = 0;
+    std::vector<double> area, angle, vector_area, spread, fit_area, fit_angle, fit_rms;
+
+    void add(const float* row) {
+        ++entries;
+        area.push_back(std::fabs(row[kColAreaError]));
+        if (row[kColAngleError] >= 0) angle.push_back(row[kColAngleError]);
+        vector_area.push_back(row[kColVectorAreaError]);
+        // arccos of the flatness: any plane's normal n has mean (1 − n·n_S) over S of at least
+        // 1 − flatness (docs/table-error.md), so this is the angle no plane avoids.
+        if (row[kColTrilinearArea] > 0)
+            spread.push_back(std::acos(std::min(1.0, double(row[kColTrilinearVector]) / row[kColTrilinearArea])));
+        if (row[kColFitRmsDistance] >= 0) {
+            fit_area.push_back(std::fabs(row[kColFitAreaError]));
+            fit_rms.push_back(row[kColFitRmsDistance]);
+            if (row[kColFitAngle] >= 0) fit_angle.push_back(row[kColFitAngle]);
+        }
+    }
+    void printJson() const {
+        printJsonStats("area_error", statsOf(area), true);
+        printJsonStats("angle_error_rad", statsOf(angle), true);
+        printJsonStats("vector_area_error", statsOf(vector_area), true);
+        printJsonStats("normal_spread_rad", statsOf(spread), true);
+        printJsonStats("fit_area_error", statsOf(fit_area), true);
+        printJsonStats("fit_angle_error_rad", statsOf(fit_angle), true);
+        printJsonStats("fit_rms_distance", statsOf(fit_rms), true);
+    }
+    void printText() const {
+        printTextStats("value fit |area error|", statsOf(area), 1, "");
+        printTextStats("value fit normal angle", statsOf(angle), 180 / M_PI, "deg");
+        printTextStats("value fit |vector area error|", statsOf(vector_area), 1, "");
+        printTextStats("surface normal spread", statsOf(spread), 180 / M_PI, "deg");
+        printTextStats("orthogonal fit |area error|", statsOf(fit_area), 1, "");
+        printTextStats("orthogonal fit normal angle", statsOf(fit_angle), 180 / M_PI, "deg");
+        printTextStats("orthogonal fit rms distance", statsOf(fit_rms), 1, "");
+    }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,8 +141,8 @@ int main(int argc, char** argv) {
         const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
         const uint64_t n = f.header.entry_count;
-        std::vector<double> area, angle, vector_area, spread, fit_area, fit_angle, fit_rms;
         uint64_t holes = 0, ambiguous = 0, empty = 0, degenerate = 0;
+        Group all, near_linear;
         for (uint64_t i = 0; i < n; ++i) {
             const uint8_t fl = f.sections.flags[i];
             holes += fl & kFlagHole ? 1 : 0;
@@ -109,23 +152,10 @@ int main(int argc, char** argv) {
                 continue;
             }
             const float* row = &rows[i * kEntryErrorColumns];
-            area.push_back(std::fabs(row[kColAreaError]));
             degenerate += row[kColTrilinearArea] == 0 ? 1 : 0;
-            if (row[kColAngleError] >= 0) angle.push_back(row[kColAngleError]);
-            vector_area.push_back(row[kColVectorAreaError]);
-            // arccos of the flatness: any plane's normal n has mean (1 − n·n_S) over S of at
-            // least 1 − flatness (docs/table-error.md), so this is the angle no plane avoids.
-            if (row[kColTrilinearArea] > 0)
-                spread.push_back(std::acos(std::min(1.0, double(row[kColTrilinearVector]) / row[kColTrilinearArea])));
-            if (row[kColFitRmsDistance] >= 0) {
-                fit_area.push_back(std::fabs(row[kColFitAreaError]));
-                fit_rms.push_back(row[kColFitRmsDistance]);
-                if (row[kColFitAngle] >= 0) fit_angle.push_back(row[kColFitAngle]);
-            }
+            all.add(row);
+            if (row[kColNonlinearity] <= kNearLinear) near_linear.add(row);
         }
-        const Stats s_area = statsOf(area), s_angle = statsOf(angle), s_vector = statsOf(vector_area),
-                    s_spread = statsOf(spread), s_fit_area = statsOf(fit_area),
-                    s_fit_angle = statsOf(fit_angle), s_fit_rms = statsOf(fit_rms);
         if (!out.empty()) writeTableWithErrors(f, rows, kEntryErrorColumns, out, 3);
         const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const TableFileHeader& h = f.header;
@@ -136,13 +166,10 @@ int main(int argc, char** argv) {
                         path.c_str(), h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
                         (unsigned long long)n, (unsigned long long)empty, (unsigned long long)holes,
                         (unsigned long long)ambiguous, (unsigned long long)degenerate, options.subdivision);
-            printJsonStats("area_error", s_area, true);
-            printJsonStats("angle_error_rad", s_angle, true);
-            printJsonStats("vector_area_error", s_vector, true);
-            printJsonStats("normal_spread_rad", s_spread, true);
-            printJsonStats("fit_area_error", s_fit_area, true);
-            printJsonStats("fit_angle_error_rad", s_fit_angle, true);
-            printJsonStats("fit_rms_distance", s_fit_rms, true);
+            all.printJson();
+            std::printf("\"near_linear\": {\"max_nonlinearity\": %g, ", kNearLinear);
+            near_linear.printJson();
+            std::printf("\"entries\": %llu}, ", (unsigned long long)near_linear.entries);
             std::printf("\"compute_s\": %.3f, \"total_s\": %.3f, \"threads\": %d%s%s%s}\n", compute_s, total_s,
                         options.threads, out.empty() ? "" : ", \"written\": \"", out.c_str(), out.empty() ? "" : "\"");
         } else {
@@ -154,13 +181,10 @@ int main(int argc, char** argv) {
                 std::printf("%llu straddling entries whose trilinear surface has zero area (it touches the level)\n",
                             (unsigned long long)degenerate);
             std::printf("%-30s %9s %9s %9s\n", "non-empty entries", "mean", "p99", "max");
-            printTextStats("value fit |area error|", s_area, 1, "");
-            printTextStats("value fit normal angle", s_angle, 180 / M_PI, "deg");
-            printTextStats("value fit |vector area error|", s_vector, 1, "");
-            printTextStats("surface normal spread", s_spread, 180 / M_PI, "deg");
-            printTextStats("orthogonal fit |area error|", s_fit_area, 1, "");
-            printTextStats("orthogonal fit normal angle", s_fit_angle, 180 / M_PI, "deg");
-            printTextStats("orthogonal fit rms distance", s_fit_rms, 1, "");
+            all.printText();
+            std::printf("%-30s %9s %9s %9s  (%llu entries within %g of linear)\n", "near-linear entries", "mean", "p99",
+                        "max", (unsigned long long)near_linear.entries, kNearLinear);
+            near_linear.printText();
             std::printf("subdivision %d, %.2f s with %d threads%s%s\n", options.subdivision, total_s, options.threads,
                         out.empty() ? "" : ", written to ", out.c_str());
         }

@@ -45,6 +45,7 @@ TEST_CASE("rows follow the flag rules and do not depend on the thread count") {
         if (fl & kFlagEmpty) {
             ++empty;
             for (int k = 0; k < kColSubdivision; ++k) CHECK(row[k] == 0);
+            CHECK(row[kColNonlinearity] >= 0);
             continue;
         }
         CHECK(row[kColTrilinearVector] <= row[kColTrilinearArea] * (1 + 1e-6));

@@ -74,6 +74,7 @@ TEST_CASE("on planar data the trilinear surface is the table's plane, and all-vo
                         float row[kEntryErrorColumns];
                         entryErrorRow(t, level, e.plane, e.flags, 16, true, row);
                         CHECK(std::fabs(row[kColAreaError]) < 1e-5);
+                        CHECK(row[kColNonlinearity] < 1e-9);
                         CHECK(row[kColVectorAreaError] < 1e-5);
                         if (!(e.flags & (kFlagEmpty | kFlagHole)) && expected > 1e-6) {
                             CHECK(row[kColAngleError] >= 0);
@@ -156,6 +157,7 @@ TEST_CASE("a curved entry has a positive area error and a tilted entry a positiv
     CHECK(row[kColAngleError] < 1e-3);  // symmetric about (1, 1, 1): both normals lie on it
     CHECK(row[kColFitRmsDistance] > 0.01);
     CHECK(row[kColTrilinearVector] < row[kColTrilinearArea]);
+    CHECK(row[kColNonlinearity] > 1);
 
     const uint8_t tilted[8] = {0, 0, 0, 0, 0, 1, 3, 7};
     const EntryValue t = computeEntry(tilted, 8, 3.5, Method::AllVoxels);

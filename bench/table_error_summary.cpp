@@ -1,0 +1,84 @@
+// table_error_bench [--r R]: per-entry cost of the table error (tablegen/entry_error.h), one
+// JSON line per stage: the trilinear surface at several subdivisions, the surface with
+// moments, and the Ceres orthogonal fit, over every exact48 class of r (default 5), one thread.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "tablegen/entry_error.h"
+#include "tablegen/enumerate.h"
+#include "tools/cli_args.h"
+
+using namespace isoplane;
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        int r = 5;
+        for (int i = 1; i < argc; ++i) {
+            if (!std::strcmp(argv[i], "--r")) r = cli::parseInt("--r", cli::value(argc, argv, i));
+            else throw Error(std::string("unknown option '") + argv[i] + "'");
+        }
+        if (r < kMinRange || r > 7) throw Error("option --r: use 2..7 (one thread, every class)");
+        const double level = (r - 1) / 2.0;
+        const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 1);
+        std::vector<std::array<double, 8>> tuples(e.entries);
+        for (uint64_t i = 0; i < e.entries; ++i) {
+            uint8_t t[8];
+            e.entryTuple(i, t);
+            for (int k = 0; k < 8; ++k) tuples[i][k] = t[k];
+        }
+        for (int s : {8, 16, 32, 64}) {
+            for (bool moments : {false, true}) {
+                const auto start = std::chrono::steady_clock::now();
+                double area = 0;
+                long triangles = 0;
+                for (const auto& v : tuples) {
+                    const TrilinearSurface surface = trilinearSurface(v.data(), level, s, moments);
+                    area += surface.area;
+                    triangles += surface.triangles;
+                }
+                const double t = seconds(start);
+                std::printf("{\"bench\": \"trilinear_surface\", \"r\": %d, \"subdivision\": %d, \"moments\": %s, "
+                            "\"entries\": %llu, \"us_per_entry\": %.3f, \"triangles_per_entry\": %.1f, "
+                            "\"area_sum\": %.6f}\n",
+                            r, s, moments ? "true" : "false", (unsigned long long)e.entries, 1e6 * t / e.entries,
+                            double(triangles) / e.entries, area);
+            }
+        }
+        std::vector<TrilinearSurface> surfaces;
+        for (const auto& v : tuples) surfaces.push_back(trilinearSurface(v.data(), level, 16, true));
+        for (bool with_ceres : {true, false}) {
+            const auto start = std::chrono::steady_clock::now();
+            uint64_t fitted = 0;
+            long iterations = 0;
+            double rms = 0;
+            for (const TrilinearSurface& s : surfaces) {
+                if (s.area <= 0) continue;
+                const OrthogonalPlane p = with_ceres ? fitOrthogonalPlane(s.moments, s.vector_area, s.vector_area)
+                                                     : orthogonalPlaneClosedForm(s.moments, s.vector_area);
+                ++fitted;
+                iterations += p.iterations;
+                rms += p.rms_distance;
+            }
+            const double t = seconds(start);
+            std::printf("{\"bench\": \"%s\", \"r\": %d, \"fits\": %llu, \"us_per_fit\": %.3f, "
+                        "\"iterations_per_fit\": %.1f, \"mean_rms\": %.6f}\n",
+                        with_ceres ? "orthogonal_fit_ceres" : "orthogonal_fit_closed_form", r,
+                        (unsigned long long)fitted, 1e6 * t / double(fitted), double(iterations) / double(fitted),
+                        rms / double(fitted));
+        }
+        return 0;
+    } catch (const std::exception& ex) {
+        std::fprintf(stderr, "table_error_bench: %s\n", ex.what());
+        return 1;
+    }
+}
