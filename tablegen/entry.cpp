@@ -1,6 +1,7 @@
 // computeEntry: paper section 4.1, with the decisions documented in tablegen/entry.h.
 #include "tablegen/entry.h"
 
+#include <array>
 #include <cmath>
 
 #include "tablegen/plane_clip.h"
@@ -19,13 +20,18 @@ uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
     switch (method) {
         case Method::AllVoxels: return 0xFF;
         case Method::EdgeCrossings: {
-            uint8_t mask = 0;
-            for (int i = 0; i < 8; ++i)
-                for (int bit = 1; bit < 8; bit <<= 1) {
-                    const int j = i ^ bit;
-                    if ((v[i] > level) != (v[j] > level)) mask |= uint8_t(1u << i | 1u << j);
-                }
-            return mask;
+            // The marked set depends only on which vertices are above: one table of 256 masks.
+            static const auto table = [] {
+                std::array<uint8_t, 256> t{};
+                for (int above = 0; above < 256; ++above)
+                    for (int i = 0; i < 8; ++i)
+                        for (int bit = 1; bit < 8; bit <<= 1)
+                            if ((above >> i & 1) != (above >> (i ^ bit) & 1)) t[above] |= uint8_t(1u << i);
+                return t;
+            }();
+            int above = 0;
+            for (int i = 0; i < 8; ++i) above |= int(v[i] > level) << i;
+            return table[above];
         }
         case Method::SansClamped: {
             uint8_t mask = 0;

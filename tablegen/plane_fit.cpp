@@ -79,10 +79,12 @@ PlaneFit fitPlane(const uint8_t v[8], uint8_t mask) {
     PlaneFit fit;
     const int64_t det = ops.det[mask];
     if (det != 0) {
-        int64_t num[4];
+        // |adj(G)| <= 3! 8^3 (3x3 minors of entries <= 8), so |op| <= 4 * 3072 and, with v < 16, a sum of
+        // eight products stays below 2^21: 32 bits are exact.
+        int32_t num[4];
         for (int k = 0; k < 4; ++k) {
-            int64_t sum = 0;
-            for (int i = 0; i < 8; ++i) sum += int64_t(ops.op[mask][k][i]) * v[i];
+            int32_t sum = 0;
+            for (int i = 0; i < 8; ++i) sum += ops.op[mask][k][i] * int32_t(v[i]);
             num[k] = sum;
             fit.scaled[k] = double(sum);
             fit.coefficients[k] = double(sum) / double(det);
@@ -91,7 +93,8 @@ PlaneFit fitPlane(const uint8_t v[8], uint8_t mask) {
         int64_t squared = 0;  // sum of (det * residual_i)^2, exact
         for (int i = 0; i < 8; ++i) {
             if (!(mask >> i & 1)) continue;
-            const int64_t e = num[0] * ((i >> 2) & 1) + num[1] * ((i >> 1) & 1) + num[2] * (i & 1) + num[3] - det * v[i];
+            const int64_t e = int64_t(num[0]) * ((i >> 2) & 1) + int64_t(num[1]) * ((i >> 1) & 1) + int64_t(num[2]) * (i & 1) +
+                              num[3] - det * v[i];
             squared += e * e;
         }
         fit.residual = double(squared) / (double(det) * double(det));
