@@ -1,0 +1,97 @@
+// tablegen, tableinfo, tableaudit and tableh5 as a user runs them.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <sys/wait.h>
+
+#include "runtime/isoplane.h"
+#include "tests/test_util.h"
+
+namespace {
+
+struct Run {
+    int status;
+    std::string out;
+};
+
+// Runs a shell command; stdout (and stderr, when merged with 2>&1 in the command) is captured.
+Run run(const std::string& command) {
+    Run r{0, ""};
+    FILE* p = popen(command.c_str(), "r");
+    REQUIRE(p);
+    char buffer[4096];
+    size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, p)) > 0) r.out.append(buffer, n);
+    const int status = pclose(p);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    return r;
+}
+
+const std::string kTablegen = TABLEGEN_EXE, kInfo = TABLEINFO_EXE, kAudit = TABLEAUDIT_EXE, kH5 = TABLEH5_EXE;
+
+}  // namespace
+
+TEST_CASE("tablegen writes named files, prints a row per file, and tableinfo/tableaudit read them") {
+    isoplane_test::TempDir dir;
+    const Run gen = run(kTablegen + " --r 2..4 --method edge-crossings,all-voxels --out " + dir.path() + " --threads 2");
+    REQUIRE(gen.status == 0);
+    CHECK_THAT(gen.out, Catch::Contains("isoplane-r3-edge-crossings-exact48-L1.iptab"));
+    CHECK_THAT(gen.out, Catch::Contains("total: "));
+    const std::string file = dir.file("isoplane-r4-all-voxels-exact48-L1.5.iptab");
+    const Run info = run(kInfo + " " + file + " --json");
+    REQUIRE(info.status == 0);
+    for (const char* key : {"\"r\": 4", "\"level\": 1.5", "\"method\": \"all-voxels\"", "\"scheme\": \"exact48\"", "\"entries\": 1996"})
+        CHECK_THAT(info.out, Catch::Contains(key));
+    const Run audit = run(kAudit + " " + file + " --samples 20000");
+    CHECK(audit.status == 0);
+    CHECK_THAT(audit.out, Catch::Contains("PASSED"));
+}
+
+TEST_CASE("tableaudit lookup prints area, normal and flags per input line") {
+    isoplane_test::TempDir dir;
+    REQUIRE(run(kTablegen + " --r 3 --method edge-crossings --out " + dir.path()).status == 0);
+    const std::string file = dir.file("isoplane-r3-edge-crossings-exact48-L1.iptab");
+    const Run ok = run("printf '0 0 0 0 0 0 0 2\\n1 1 1 1 1 1 1 1\\n' | " + kAudit + " lookup " + file);
+    REQUIRE(ok.status == 0);
+    float area, nx, ny, nz;
+    char flags[64];
+    REQUIRE(std::sscanf(ok.out.c_str(), "%f %f %f %f %63s", &area, &nx, &ny, &nz, flags) == 5);
+    CHECK(area == Approx(0.216506));  // sqrt(3)/8
+    CHECK(nx == Approx(0.57735));
+    CHECK(std::string(flags) == "-");
+    CHECK_THAT(ok.out, Catch::Contains("0 0 0 0 empty"));
+    const Run bad = run("printf '0 0 0\\n0 0 0 0 0 0 0 9\\n' | " + kAudit + " lookup " + file + " 2>&1");
+    CHECK(bad.status != 0);
+    CHECK_THAT(bad.out, Catch::Contains("line 1: expected 8 integers in 0..2"));
+    CHECK_THAT(bad.out, Catch::Contains("line 2"));
+}
+
+TEST_CASE("impossible parameters and bad files give a message and a non-zero exit") {
+    isoplane_test::TempDir dir;
+    const std::pair<std::string, std::string> cases[] = {
+        {kTablegen + " --r 11 --out " + dir.path(), "outside 2..10"},
+        {kTablegen + " --r 4 --level 3.5 --out " + dir.path(), "outside 0..r-1"},
+        {kTablegen + " --r 3 --scheme exact96 --out " + dir.path(), "exact96"},
+        {kTablegen + " --method best --out " + dir.path(), "unknown method 'best'"},
+        {kTablegen + " --threads 0", "--threads"},
+        {kTablegen + " --r x", "not an integer"},
+        {kInfo + " " + dir.file("absent.iptab"), "absent.iptab: cannot open"},
+        {kAudit + " " + std::string(ISOPLANE_SOURCE_DIR) + "/tests/formats/data/table/flipped-byte.iptab", "corrupt"},
+        {kH5 + " import " + dir.file("absent.h5") + " " + dir.file("x.iptab"), "absent.h5"},
+    };
+    for (const auto& c : cases) {
+        INFO(c.first);
+        const Run r = run(c.first + " 2>&1");
+        CHECK(r.status != 0);
+        CHECK_THAT(r.out, Catch::Contains(c.second));
+    }
+}
+
+TEST_CASE("tableh5 exports and imports a table through the command line") {
+    isoplane_test::TempDir dir;
+    REQUIRE(run(kTablegen + " --r 4 --method sans-clamped --out " + dir.path()).status == 0);
+    const std::string file = dir.file("isoplane-r4-sans-clamped-exact48-L1.5.iptab");
+    REQUIRE(run(kH5 + " export " + file + " " + dir.file("t.h5")).status == 0);
+    REQUIRE(run(kH5 + " import " + dir.file("t.h5") + " " + dir.file("back.iptab")).status == 0);
+    CHECK(isoplane_test::readBytes(file) == isoplane_test::readBytes(dir.file("back.iptab")));
+}
