@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 #include <emmintrin.h>
 
 #include "runtime/isoplane.h"
@@ -11,12 +13,19 @@
 namespace isoplane {
 namespace {
 
+// Quiet comparisons for floating-point samples: a NaN sample is ignored and raises nothing.
+template <class T>
+inline bool less(T a, T b) {
+    if constexpr (std::is_floating_point<T>::value) return std::isless(a, b);
+    else return a < b;
+}
+
 // Column-wise min and max of one more sample row: lo[x] = min(lo[x], row[x]), hi likewise.
 template <class T>
 void accumulateRow(const T* row, size_t n, T* lo, T* hi) {
     for (size_t x = 0; x < n; ++x) {
-        lo[x] = row[x] < lo[x] ? row[x] : lo[x];
-        hi[x] = row[x] > hi[x] ? row[x] : hi[x];
+        lo[x] = less(row[x], lo[x]) ? row[x] : lo[x];
+        hi[x] = less(hi[x], row[x]) ? row[x] : hi[x];
     }
 }
 
@@ -50,9 +59,8 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
         const size_t z0 = bz * kBlockCells, z1 = std::min(z0 + kBlockCells, Z - 1);
         for (size_t by = 0; by < mb.blocks[1]; ++by) {
             const size_t y0 = by * kBlockCells, y1 = std::min(y0 + kBlockCells, Y - 1);
-            const T* first = data + X * (y0 + Y * z0);
-            std::copy(first, first + X, lo.begin());
-            std::copy(first, first + X, hi.begin());
+            std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
+            std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
             for (size_t z = z0; z <= z1; ++z)
                 for (size_t y = y0; y <= y1; ++y) accumulateRow(data + X * (y + Y * z), X, lo.data(), hi.data());
             const size_t base = mb.index(0, by, bz);
@@ -60,8 +68,8 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
                 const size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, X - 1);
                 T l = lo[x0], h = hi[x0];
                 for (size_t x = x0 + 1; x <= x1; ++x) {
-                    l = lo[x] < l ? lo[x] : l;
-                    h = hi[x] > h ? hi[x] : h;
+                    l = less(lo[x], l) ? lo[x] : l;
+                    h = less(h, hi[x]) ? hi[x] : h;
                 }
                 mb.min[base + bx] = double(l);
                 mb.max[base + bx] = double(h);

@@ -49,17 +49,20 @@ inline double windowScale(double iso, double level, int r, double lo, double hi)
     return down < up ? down : up;
 }
 
+// The comparisons are the quiet ones (std::isless and friends), so a NaN sample, which counts as
+// outside, raises no floating-point exception (debug test builds trap them).
 inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {
+    if (std::isnan(x)) return 0;
     double t = level + (x - iso) * scale;
-    // NaN samples (t NaN) and far-off values clamp first, so the conversion below stays in range.
-    if (!(t >= -1.0)) t = -1.0;
-    if (t > double(r)) t = double(r);
+    // Far-off values clamp first, so the conversion below stays in range.
+    if (std::isless(t, -1.0)) t = -1.0;
+    if (std::isgreater(t, double(r))) t = double(r);
     // Round half down, q = ceil(t - 0.5), with one truncation of a positive number (16.5 - t > 0):
     // x == iso with a half-integer level stays at or below the level.
     int qi = 16 - int(16.5 - t);
     qi = qi < 0 ? 0 : (qi > r - 1 ? r - 1 : qi);
     // The guard makes the topology exact even where t rounds (e.g. x - iso below the ulp of t).
-    if (x > iso) return uint8_t(qi > below_max ? qi : below_max + 1);
+    if (std::isgreater(x, iso)) return uint8_t(qi > below_max ? qi : below_max + 1);
     return uint8_t(qi <= below_max ? qi : below_max);
 }
 
@@ -77,10 +80,11 @@ std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map);
 // straddle iso (some value > iso, some <= iso).
 inline void quantizeCell(const double x[8], double iso, double level, int r, int below_max,
                          uint8_t q[8]) {
-    double lo = x[0], hi = x[0];
-    for (int i = 1; i < 8; ++i) {  // ternaries, not fmin/fmax: those are library calls here
-        lo = x[i] < lo ? x[i] : lo;
-        hi = x[i] > hi ? x[i] : hi;
+    // Ternaries, not fmin/fmax (library calls here); quiet comparisons skip NaN samples.
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int i = 0; i < 8; ++i) {
+        lo = std::isless(x[i], lo) ? x[i] : lo;
+        hi = std::isgreater(x[i], hi) ? x[i] : hi;
     }
     const double s = windowScale(iso, level, r, lo, hi);
     for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);

@@ -32,7 +32,7 @@ inline uint32_t aboveBits(const uint8_t* p, int count, int threshold, const uint
 template <class T>
 inline uint32_t aboveBits(const T* p, int count, double iso) {
     uint32_t bits = 0;
-    for (int i = 0; i < count; ++i) bits |= uint32_t(double(p[i]) > iso) << i;
+    for (int i = 0; i < count; ++i) bits |= uint32_t(std::isgreater(double(p[i]), iso)) << i;  // NaN: outside
     return bits;
 }
 

@@ -1,6 +1,8 @@
 // Min-max blocks (render/minmax_blocks.h): the skip test never drops a surface cell.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -51,4 +53,18 @@ TEST_CASE("a uniform block does not straddle") {
     CHECK_FALSE(mb.straddles(mb.index(0, 0, 0), 3.0));
     CHECK(mb.straddles(mb.index(1, 1, 1), 3.0));
     CHECK_FALSE(mb.straddles(mb.index(1, 1, 1), 2.5 - 1e-9));
+}
+
+TEST_CASE("NaN samples are ignored by the blocks") {
+    std::vector<float> v(9 * 9 * 9, 1.0f);
+    v[0] = std::nanf("");
+    v[40] = 5.0f;
+    Volume vol;
+    vol.dims = {9, 9, 9};
+    vol.type = ScalarType::Float32;
+    vol.data = v.data();
+    const MinMaxBlocks mb = buildMinMaxBlocks(vol);
+    CHECK(mb.min[0] == 1.0);
+    CHECK(mb.max[0] == 5.0);
+    CHECK(mb.straddles(0, 2.0));
 }
