@@ -6,7 +6,9 @@
 // min-max blocks are built and every buffer is touched for the first time), K-1 "warm-same-view"
 // runs (the renderer keeps its blocks and its intensity entries, which stay valid), and K-1
 // "warm-new-view" runs (azimuth turned by 7 degrees each time: blocks and pages reused, every
-// intensity entry recomputed). cells_per_s = cells_visited / traverse_s; surface_cells_per_s too.
+// intensity entry recomputed). cells_per_s = cells_visited / traverse_s; surface_cells_per_s too;
+// surface_cells_per_cpu_s divides by the traversal's CPU time (all threads), which other jobs on a
+// shared machine disturb less than the wall time.
 // --skip-only / --no-skip-only run one of the two settings.
 //   render_bench --sphere-series [--max-n N] [--threads T]
 // renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
@@ -90,10 +92,11 @@ int main(int argc, char** argv) {
                     char extra[600];
                     std::snprintf(extra, sizeof extra,
                                   "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"run\":%d,"
-                                  "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,",
+                                  "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
+                                  "\"surface_cells_per_cpu_s\":%.4g,",
                                   c.first.c_str(), quantModeName(o.quant), skip ? "true" : "false", run + 1, kind,
                                   s.cells_visited / s.traverse_s,
-                                  s.surface_cells / s.traverse_s);
+                                  s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
                     std::printf("%s\n", statsJson(s, extra).c_str());
                     std::fflush(stdout);
                 }
