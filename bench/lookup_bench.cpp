@@ -20,11 +20,8 @@ using namespace isoplane;
 namespace {
 
 std::string writeTable(const std::string& dir, int r, Scheme s) {
-    const SchemeEnumeration e = enumerateScheme(s, r, 2);
-    GeneratedTable t = generateTable(e, Method::EdgeCrossings, midpointLevel(r), 2);
-    std::vector<SectionPayload> sections = tableSections(t);
     const std::string path = dir + "/" + standardTableName(r, Method::EdgeCrossings, s, midpointLevel(r));
-    writeTableFile(path, t.params, sections, 0);  // uncompressed: mapped in place
+    generateTableFile(path, s, r, Method::EdgeCrossings, midpointLevel(r), 0, 2);  // uncompressed: mapped in place
     return path;
 }
 

@@ -27,6 +27,18 @@ struct Accumulator {
         std::lock_guard<std::mutex> lock(mutex);
         if (report.first_failure.empty()) report.first_failure = message;
     }
+    // Folds one worker's figures into the report: maxima of the errors, sums of the counts.
+    void merge(const AuditReport& local) {
+        std::lock_guard<std::mutex> lock(mutex);
+        report.max_area_error = std::max(report.max_area_error, local.max_area_error);
+        report.max_angle_error = std::max(report.max_angle_error, local.max_angle_error);
+        report.max_lookup_area_error = std::max(report.max_lookup_area_error, local.max_lookup_area_error);
+        report.max_lookup_angle_error = std::max(report.max_lookup_angle_error, local.max_lookup_angle_error);
+        report.flag_mismatches += local.flag_mismatches;
+        report.class_mismatches += local.class_mismatches;
+        report.nan_values += local.nan_values;
+        report.tuples_checked += local.tuples_checked;
+    }
 };
 
 std::string tupleText(const uint8_t v[8]) {
@@ -120,12 +132,7 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
                 local.max_area_error = std::max(local.max_area_error, c.area_error);
                 local.max_angle_error = std::max(local.max_angle_error, c.angle_error);
             }
-            std::lock_guard<std::mutex> lock(acc.mutex);
-            report.max_area_error = std::max(report.max_area_error, local.max_area_error);
-            report.max_angle_error = std::max(report.max_angle_error, local.max_angle_error);
-            report.flag_mismatches += local.flag_mismatches;
-            report.class_mismatches += local.class_mismatches;
-            report.nan_values += local.nan_values;
+            acc.merge(local);
         });
         report.entries_checked = entry_count;
     }
@@ -151,12 +158,7 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
             local.max_lookup_angle_error = std::max(local.max_lookup_angle_error, c.angle_error);
             ++local.tuples_checked;
         }
-        std::lock_guard<std::mutex> lock(acc.mutex);
-        report.max_lookup_area_error = std::max(report.max_lookup_area_error, local.max_lookup_area_error);
-        report.max_lookup_angle_error = std::max(report.max_lookup_angle_error, local.max_lookup_angle_error);
-        report.flag_mismatches += local.flag_mismatches;
-        report.nan_values += local.nan_values;
-        report.tuples_checked += local.tuples_checked;
+        acc.merge(local);
     });
 
     auto check = [&](double value, const char* what) {

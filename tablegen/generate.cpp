@@ -110,6 +110,14 @@ std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
     return sections;
 }
 
+void generateTableFile(const std::string& path, Scheme scheme, int r, Method method, double level, int zstd_level,
+                       int threads) {
+    const SchemeEnumeration e = enumerateScheme(scheme, r, threads);
+    GeneratedTable t = generateTable(e, method, level, threads);
+    std::vector<SectionPayload> sections = tableSections(t);
+    writeTableFile(path, t.params, sections, zstd_level);
+}
+
 std::string standardTableName(int r, Method method, Scheme scheme, double level) {
     char buf[128];
     std::snprintf(buf, sizeof buf, "isoplane-r%d-%s-%s-L%g.iptab", r, methodName(method), schemeName(scheme), level);

@@ -33,6 +33,10 @@ GeneratedTable generateSceneTable(const SchemeEnumeration& scheme, Method method
 // The sections of a generated table, in file order, pointing into `table` (not encoded yet).
 std::vector<SectionPayload> tableSections(const GeneratedTable& table);
 
+// Enumerates, generates and writes one table file in one call (zstd_level 0: uncompressed).
+void generateTableFile(const std::string& path, Scheme scheme, int r, Method method, double level, int zstd_level,
+                       int threads);
+
 // "isoplane-r8-edge-crossings-exact48-L3.5.iptab": the name renderers look for.
 std::string standardTableName(int r, Method method, Scheme scheme, double level);
 

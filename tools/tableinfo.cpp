@@ -10,18 +10,6 @@ namespace {
 
 const char* codecName(uint16_t codec) { return codec == uint16_t(SectionCodec::Zstd) ? "zstd" : "none"; }
 
-const char* kindName(uint32_t kind) {
-    switch (SectionKind(kind)) {
-        case SectionKind::Geometry: return "geometry";
-        case SectionKind::Flags: return "flags";
-        case SectionKind::Residual: return "residual";
-        case SectionKind::Remap: return "remap";
-        case SectionKind::SceneClasses: return "scene-classes";
-        case SectionKind::EntryErrors: return "entry-errors";
-    }
-    return "unknown";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,7 +54,7 @@ int main(int argc, char** argv) {
                 const SectionRecord& s = f.records[i];
                 std::printf("%s{\"kind\": \"%s\", \"codec\": \"%s\", \"offset\": %llu, \"stored_bytes\": %llu, "
                             "\"raw_bytes\": %llu, \"stored_crc\": \"%08x\", \"raw_crc\": \"%08x\"}",
-                            i ? ", " : "", kindName(s.kind), codecName(s.codec), (unsigned long long)s.offset,
+                            i ? ", " : "", sectionKindName(s.kind).c_str(), codecName(s.codec), (unsigned long long)s.offset,
                             (unsigned long long)s.stored_bytes, (unsigned long long)s.raw_bytes, s.stored_crc, s.raw_crc);
             }
             std::puts("]}");
@@ -81,7 +69,7 @@ int main(int argc, char** argv) {
             std::printf("%-14s %-5s %10s %12s %12s %9s %9s\n", "section", "codec", "offset", "stored", "raw",
                         "stored_crc", "raw_crc");
             for (const SectionRecord& s : f.records)
-                std::printf("%-14s %-5s %10llu %12llu %12llu  %08x  %08x\n", kindName(s.kind), codecName(s.codec),
+                std::printf("%-14s %-5s %10llu %12llu %12llu  %08x  %08x\n", sectionKindName(s.kind).c_str(), codecName(s.codec),
                             (unsigned long long)s.offset, (unsigned long long)s.stored_bytes,
                             (unsigned long long)s.raw_bytes, s.stored_crc, s.raw_crc);
         }

@@ -23,18 +23,6 @@ namespace {
     throw Error(name + ": " + problem);
 }
 
-std::string sectionName(uint32_t kind) {
-    switch (SectionKind(kind)) {
-        case SectionKind::Geometry: return "geometry";
-        case SectionKind::Flags: return "flags";
-        case SectionKind::Residual: return "residual";
-        case SectionKind::Remap: return "remap";
-        case SectionKind::SceneClasses: return "scene-classes";
-        case SectionKind::EntryErrors: return "entry-errors";
-    }
-    return "kind " + std::to_string(kind);
-}
-
 bool allZero(const uint8_t* p, size_t n) {
     for (size_t i = 0; i < n; ++i)
         if (p[i]) return false;
@@ -73,6 +61,18 @@ struct ExpectedSection {
 };
 
 }  // namespace
+
+std::string sectionKindName(uint32_t kind) {
+    switch (SectionKind(kind)) {
+        case SectionKind::Geometry: return "geometry";
+        case SectionKind::Flags: return "flags";
+        case SectionKind::Residual: return "residual";
+        case SectionKind::Remap: return "remap";
+        case SectionKind::SceneClasses: return "scene-classes";
+        case SectionKind::EntryErrors: return "entry-errors";
+    }
+    return "kind " + std::to_string(kind);
+}
 
 uint64_t expectedEntryCount(Scheme scheme, int r) {
     switch (scheme) {
@@ -176,7 +176,7 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify) {
     const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(h.section_count) * sizeof(SectionRecord);
     std::vector<const SectionRecord*> found(6, nullptr);
     for (const SectionRecord& rec : out.records) {
-        const std::string sname = "section " + sectionName(rec.kind);
+        const std::string sname = "section " + sectionKindName(rec.kind);
         if (rec.reserved0 != 0 || !allZero(rec.reserved1, sizeof(rec.reserved1)))
             fail(path, sname + " has reserved bytes that are not zero");
         if (rec.codec > uint16_t(SectionCodec::Zstd)) fail(path, sname + " has an unknown codec " + std::to_string(rec.codec));
@@ -192,10 +192,10 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify) {
             fail(path, sname + " is uncompressed but its stored and raw sizes differ");
         for (const SectionRecord& other : out.records) {
             if (&other == &rec) continue;
-            if (other.kind == rec.kind) fail(path, "has two " + sectionName(rec.kind) + " sections");
+            if (other.kind == rec.kind) fail(path, "has two " + sectionKindName(rec.kind) + " sections");
             if (rec.offset < other.offset + other.stored_bytes && other.offset < rec.offset + rec.stored_bytes &&
                 rec.stored_bytes > 0 && other.stored_bytes > 0)
-                fail(path, sname + " overlaps section " + sectionName(other.kind));
+                fail(path, sname + " overlaps section " + sectionKindName(other.kind));
         }
         bool known = false;
         for (const ExpectedSection& e : expected) {
@@ -213,14 +213,14 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify) {
                 fail(path, sname + " is not a whole number of float32 rows per entry");
             known = true;
         }
-        if (!known && rec.kind < 0x8000) fail(path, "has an unknown required section (" + sectionName(rec.kind) + ")");
+        if (!known && rec.kind < 0x8000) fail(path, "has an unknown required section (" + sectionKindName(rec.kind) + ")");
     }
     for (const ExpectedSection& e : expected)
-        if (e.required && !found[size_t(e.kind)]) fail(path, "lacks its " + sectionName(uint32_t(e.kind)) + " section");
+        if (e.required && !found[size_t(e.kind)]) fail(path, "lacks its " + sectionKindName(uint32_t(e.kind)) + " section");
 
     // Tier 3 and decoding.
     for (const SectionRecord& rec : out.records) {
-        const std::string sname = "section " + sectionName(rec.kind);
+        const std::string sname = "section " + sectionKindName(rec.kind);
         const uint8_t* stored = base + rec.offset;
         if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) &&
             crc32(stored, rec.stored_bytes) != rec.stored_crc)

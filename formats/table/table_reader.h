@@ -41,6 +41,9 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify);
 // with `name`. The writer calls it too, so that it never writes what the reader would refuse.
 void validateHeader(const TableFileHeader& header, uint64_t file_bytes, const std::string& name);
 
+// "geometry", "flags", "residual", "remap", "scene-classes", "entry-errors", or "kind N".
+std::string sectionKindName(uint32_t kind);
+
 // The expected number of entries for a full (non-scene) table.
 uint64_t expectedEntryCount(Scheme scheme, int r);
 

@@ -12,11 +12,8 @@ using namespace isoplane;
 
 namespace {
 std::string writeTable(const isoplane_test::TempDir& dir, int r, Scheme s) {
-    const SchemeEnumeration e = enumerateScheme(s, r, 2);
-    GeneratedTable t = generateTable(e, Method::SansClamped, midpointLevel(r), 2);
-    std::vector<SectionPayload> sections = tableSections(t);
     const std::string path = dir.file("t.iptab");
-    writeTableFile(path, t.params, sections, 3);
+    generateTableFile(path, s, r, Method::SansClamped, midpointLevel(r), 3, 2);
     return path;
 }
 }  // namespace

@@ -15,11 +15,8 @@ using namespace isoplane;
 namespace {
 
 std::string writeTable(const isoplane_test::TempDir& dir, int r, Method m, Scheme s, int zstd_level) {
-    const SchemeEnumeration e = enumerateScheme(s, r, 2);
-    GeneratedTable t = generateTable(e, m, midpointLevel(r), 2);
-    std::vector<SectionPayload> sections = tableSections(t);
     const std::string path = dir.file(standardTableName(r, m, s, midpointLevel(r)));
-    writeTableFile(path, t.params, sections, zstd_level);
+    generateTableFile(path, s, r, m, midpointLevel(r), zstd_level, 2);
     return path;
 }
 

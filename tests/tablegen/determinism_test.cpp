@@ -9,10 +9,7 @@ using namespace isoplane;
 namespace {
 std::vector<unsigned char> generateBytes(const isoplane_test::TempDir& dir, int r, Method m, Scheme s, int threads,
                                          int zstd_level, const std::string& name) {
-    const SchemeEnumeration e = enumerateScheme(s, r, threads);
-    GeneratedTable t = generateTable(e, m, midpointLevel(r), threads);
-    std::vector<SectionPayload> sections = tableSections(t);
-    writeTableFile(dir.file(name), t.params, sections, zstd_level);
+    generateTableFile(dir.file(name), s, r, m, midpointLevel(r), zstd_level, threads);
     return isoplane_test::readBytes(dir.file(name));
 }
 }  // namespace
