@@ -36,6 +36,12 @@ inline uint32_t aboveBits(const T* p, int count, double iso) {
     return bits;
 }
 
+// floor() for |x| < 2^31 without the library call that plain SSE2 code makes for std::floor.
+inline int floorToInt(double x) {
+    const int i = int(x);
+    return i - (double(i) > x);
+}
+
 template <class T>
 struct Rows {
     const T *p00, *p01, *p10, *p11;  // rows (y, z), (y, z+1), (y+1, z), (y+1, z+1)
@@ -132,8 +138,8 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         mask &= ~(1u << i);
                     }
                     const double cu = mu + i * P.step[0][0], cv = mv + i * P.step[0][1];
-                    const double fu_d = std::floor(cu), fv_d = std::floor(cv);
-                    const int fu = int(fu_d), fv = int(fv_d);
+                    const int fu = floorToInt(cu), fv = floorToInt(cv);
+                    const double fu_d = fu, fv_d = fv;
                     if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
                     const int own_row = std::clamp(fv, 0, H - 1);
                     const bool own = own_row >= band_lo && own_row < band_hi;
