@@ -1,0 +1,363 @@
+#!/usr/bin/python3
+"""The polygonal peer of isoplane: VTK's vtkFlyingEdges3D plus an OpenGL render of the mesh, on
+exactly isorender's pixel grid, camera and lighting (issue 4 item 4, issue 5 item 6).
+
+Run it under Xvfb (Debian's VTK 9.1 has only the X11 window; shared/notes/vtk-peer.md):
+    xvfb-run -a -s "-screen 0 1280x1024x24" /usr/bin/python3 bench/vtk_peer.py \
+        builtin:sphere:256 --iso 127.5 --view 30,20 --threads 2 -o peer.png --raw-out peer.rgba
+or with --jobs FILE (a JSON list of objects with the same keys as the options: input, iso, view or
+view_dir, scale, threads, png, raw) to measure many scenes in one process, one window and one X
+connection (opening a connection per window fails intermittently under Xvfb). One JSON line per
+scene on standard output: extract_s (Flying Edges' Update, the SMP threads given), first_render_s
+(the first Render of the new mesh: upload plus draw), steady_render_s (median of --runs further
+Renders), triangles, width, height, vtk_version, smp_backend, threads, multisamples.
+
+Camera (render/view.h, makeCamera): d = view direction, u = normalize(d x up), v = d x u (down the
+screen); pixel (i, j) covers image-plane [i, i+1) x [j, j+1) from (origin_u, origin_v) in steps of
+pixel_size. VTK: parallel projection, direction of projection d, view up -v, parallel scale
+height * pixel_size / 2 (half the viewport's height), window width x height, focal point at the
+world position of the image centre. The clipping range spans the volume's box along d.
+
+Lighting (render/shading.h defaults): one white headlight; ambient 0.12 and diffuse 0.78 of the
+surface colour (0.90, 0.86, 0.78), specular 0.25 white with power 24. VTK's single-headlight shader
+computes Blinn-Phong with the half vector along the view, which equals isoplane's for a headlight.
+No anti-aliasing unless --multisamples; the framebuffer is read as RGBA over a black, transparent
+background, so its colour is premultiplied, as in the raw format formats/image/SPEC.md describes.
+"""
+
+import argparse
+import json
+import math
+import os
+import statistics
+import struct
+import sys
+import time
+
+import numpy as np
+import vtk
+from vtk.util import numpy_support
+
+SURFACE = (0.90, 0.86, 0.78)
+AMBIENT, DIFFUSE, SPECULAR, SHININESS = 0.12, 0.78, 0.25, 24.0
+
+
+# ---- volumes ---------------------------------------------------------------------------------
+def sphere_volume(n):
+    """formats/volume/builtin.h makeSphereVolume: clamp(round(127.5 - (|p-c| - 0.47n) 255/8))."""
+    c = (n - 1) / 2.0
+    ax = (np.arange(n, dtype=np.float64) - c) ** 2
+    out = np.empty((n, n, n), dtype=np.uint8)  # [z][y][x]
+    radius = 0.47 * n
+    for z in range(n):
+        dist = np.sqrt(ax[None, :] + ax[:, None] + ax[z])
+        f = 127.5 - (dist - radius) * 255.0 / 8.0
+        # std::round rounds halves away from zero; values are clamped to >= 0 first.
+        out[z] = np.floor(np.clip(f, 0, 255) + 0.5).astype(np.uint8)
+    return out, (1.0, 1.0, 1.0)
+
+
+def marschner_lobb_volume(n):
+    """makeMarschnerLobbVolume: float32 samples of the function at -1 + 2i/(n-1)."""
+    alpha, fm = 0.25, 6.0
+    t = -1.0 + 2.0 * np.arange(n, dtype=np.float64) / (n - 1)
+    out = np.empty((n, n, n), dtype=np.float32)
+    r = np.sqrt(t[None, :] ** 2 + t[:, None] ** 2)  # [y][x]
+    rho = np.cos(2 * math.pi * fm * np.cos(math.pi * r / 2))
+    for z in range(n):
+        out[z] = ((1 - math.sin(math.pi * t[z] / 2) + alpha * (1 + rho)) / (2 * (1 + alpha))).astype(np.float32)
+    return out, (1.0, 1.0, 1.0)
+
+
+NRRD_TYPES = {"uchar": np.uint8, "unsigned char": np.uint8, "uint8": np.uint8, "char": np.int8, "int8": np.int8,
+              "short": np.int16, "int16": np.int16, "ushort": np.uint16, "unsigned short": np.uint16,
+              "uint16": np.uint16, "int": np.int32, "int32": np.int32, "uint": np.uint32,
+              "uint32": np.uint32, "float": np.float32, "double": np.float64}
+
+
+def nrrd_volume(path):
+    """A detached-header raw NRRD (the shared datasets); other encodings are not needed here."""
+    fields = {}
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if ":" in line and not line.startswith("#"):
+                k, v = line.split(":", 1)
+                fields[k.strip()] = v.strip()
+    if fields.get("encoding", "raw") != "raw" or "data file" not in fields:
+        raise SystemExit(f"vtk_peer.py: {path}: only detached raw NRRD headers are supported.")
+    dims = [int(s) for s in fields["sizes"].split()]
+    spacing = tuple(float(s) for s in fields.get("spacings", "1 1 1").split())
+    dtype = np.dtype(NRRD_TYPES[fields["type"]])
+    dtype = dtype.newbyteorder(">" if fields.get("endian", "little") == "big" else "<")
+    raw = os.path.join(os.path.dirname(path), fields["data file"])
+    data = np.fromfile(raw, dtype=dtype, count=dims[0] * dims[1] * dims[2])
+    return data.reshape(dims[2], dims[1], dims[0]), spacing
+
+
+def load_volume(spec):
+    if spec.startswith("builtin:"):
+        parts = spec.split(":")
+        if parts[1] == "sphere":
+            return sphere_volume(int(parts[2]) if len(parts) > 2 else 256)
+        if parts[1] == "marschner-lobb":
+            return marschner_lobb_volume(int(parts[2]) if len(parts) > 2 else 64)
+        raise SystemExit(f"vtk_peer.py: unknown built-in volume {spec}.")
+    return nrrd_volume(spec)
+
+
+def to_image_data(arr, spacing):
+    img = vtk.vtkImageData()
+    img.SetDimensions(arr.shape[2], arr.shape[1], arr.shape[0])
+    img.SetSpacing(*spacing)
+    img.SetOrigin(0, 0, 0)
+    flat = np.ascontiguousarray(arr).reshape(-1)
+    if flat.dtype.byteorder == ">":
+        flat = flat.astype(flat.dtype.newbyteorder("="))
+    scalars = numpy_support.numpy_to_vtk(flat, deep=1)
+    img.GetPointData().SetScalars(scalars)
+    return img
+
+
+# ---- camera (render/view.cpp) ------------------------------------------------------------------
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def make_camera(dims, spacing, view=None, view_dir=None, scale=1.0):
+    if view_dir is not None:
+        n = math.sqrt(dot(view_dir, view_dir))
+        d = tuple(c / n for c in view_dir)
+    else:
+        az, el = (math.radians(x) for x in (view or (30.0, 20.0)))
+        d = (-math.cos(el) * math.cos(az), -math.cos(el) * math.sin(az), -math.sin(el))
+    up = (0.0, 0.0, 1.0)
+    if math.sqrt(dot(cross(d, up), cross(d, up))) < 1e-6:
+        up = (0.0, 1.0, 0.0)
+    u = cross(d, up)
+    ul = math.sqrt(dot(u, u))
+    u = tuple(c / ul for c in u)
+    v = cross(d, u)
+    corners = [(((i >> 2) & 1) * (dims[0] - 1) * spacing[0], ((i >> 1) & 1) * (dims[1] - 1) * spacing[1],
+                (i & 1) * (dims[2] - 1) * spacing[2]) for i in range(8)]
+    pu = [dot(p, u) for p in corners]
+    pv = [dot(p, v) for p in corners]
+    pd = [dot(p, d) for p in corners]
+    ps = min(spacing) / scale
+    width = max(1, math.ceil((max(pu) - min(pu)) / ps - 1e-9))
+    height = max(1, math.ceil((max(pv) - min(pv)) / ps - 1e-9))
+    ou = min(pu) - 0.5 * (width * ps - (max(pu) - min(pu)))
+    ov = min(pv) - 0.5 * (height * ps - (max(pv) - min(pv)))
+    return dict(d=d, u=u, v=v, pixel_size=ps, width=width, height=height, origin_u=ou, origin_v=ov,
+                dmin=min(pd), dmax=max(pd))
+
+
+def set_vtk_camera(renderer, cam):
+    cu = cam["origin_u"] + 0.5 * cam["width"] * cam["pixel_size"]
+    cv = cam["origin_v"] + 0.5 * cam["height"] * cam["pixel_size"]
+    cd = 0.5 * (cam["dmin"] + cam["dmax"])
+    d, u, v = cam["d"], cam["u"], cam["v"]
+    focal = tuple(cu * u[i] + cv * v[i] + cd * d[i] for i in range(3))
+    depth = cam["dmax"] - cam["dmin"]
+    dist = depth + 10.0
+    c = renderer.GetActiveCamera()
+    c.ParallelProjectionOn()
+    c.SetFocalPoint(*focal)
+    c.SetPosition(*(focal[i] - dist * d[i] for i in range(3)))
+    c.SetViewUp(-v[0], -v[1], -v[2])
+    c.SetParallelScale(0.5 * cam["height"] * cam["pixel_size"])
+    c.SetClippingRange(max(1e-3, dist - 0.5 * depth - 1.0), dist + 0.5 * depth + 1.0)
+
+
+# ---- image output ------------------------------------------------------------------------------
+def write_atomic(path, data):
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "wb") as f:
+        f.write(data)
+    os.replace(tmp, path)
+
+
+def read_framebuffer(window, width, height):
+    """Premultiplied float RGBA, row 0 at the top (VTK's row 0 is the bottom)."""
+    w2i = vtk.vtkWindowToImageFilter()
+    w2i.SetInput(window)
+    w2i.SetInputBufferTypeToRGBA()
+    w2i.ReadFrontBufferOff()
+    w2i.Update()
+    out = w2i.GetOutput()
+    arr = numpy_support.vtk_to_numpy(out.GetPointData().GetScalars()).reshape(height, width, 4)
+    return np.ascontiguousarray(arr[::-1]).astype(np.float32) / 255.0
+
+
+def write_raw(path, rgba):
+    h, w, _ = rgba.shape
+    write_atomic(path, b"IPRGBA32" + struct.pack("<III", w, h, 0) + rgba.astype("<f4").tobytes())
+
+
+def write_png(path, rgba):
+    """Straight-alpha 8-bit PNG, as isoplane's writer stores it."""
+    import zlib
+    h, w, _ = rgba.shape
+    a = rgba[:, :, 3:4]
+    straight = np.where(a > 0, rgba[:, :, :3] / np.maximum(a, 1e-12), 0.0)
+    px = np.concatenate([straight, a], axis=2)
+    px = np.clip(np.floor(px * 255.0 + 0.5), 0, 255).astype(np.uint8)
+    rows = b"".join(b"\x00" + px[y].tobytes() for y in range(h))
+
+    def chunk(tag, body):
+        return struct.pack(">I", len(body)) + tag + body + struct.pack(">I", zlib.crc32(tag + body) & 0xFFFFFFFF)
+
+    data = (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0)) +
+            chunk(b"IDAT", zlib.compress(rows, 6)) + chunk(b"IEND", b""))
+    write_atomic(path, data)
+
+
+# ---- one scene ---------------------------------------------------------------------------------
+class Peer:
+    def __init__(self, multisamples):
+        self.window = vtk.vtkRenderWindow()
+        self.window.SetOffScreenRendering(1)
+        self.window.SetMultiSamples(multisamples)
+        self.window.SetAlphaBitPlanes(1)
+        self.multisamples = multisamples
+        self.volumes = {}
+
+    def volume(self, spec):
+        if spec not in self.volumes:
+            self.volumes.clear()  # one volume at a time keeps memory bounded
+            arr, spacing = load_volume(spec)
+            self.volumes[spec] = (to_image_data(arr, spacing), arr.shape[::-1], spacing)
+        return self.volumes[spec]
+
+    def run(self, job):
+        image, dims, spacing = self.volume(job["input"])
+        threads = int(job.get("threads", 2))
+        vtk.vtkSMPTools.Initialize(threads)
+        fe = vtk.vtkFlyingEdges3D()
+        fe.SetInputData(image)
+        fe.SetValue(0, float(job["iso"]))
+        fe.ComputeNormalsOn()
+        fe.ComputeScalarsOff()
+        fe.ComputeGradientsOff()
+        t0 = time.perf_counter()
+        fe.Update()
+        extract_s = time.perf_counter() - t0
+        mesh = fe.GetOutput()
+
+        cam = make_camera(dims, spacing, job.get("view"), job.get("view_dir"), float(job.get("scale", 1.0)))
+        renderer = vtk.vtkRenderer()
+        renderer.SetBackground(0, 0, 0)
+        renderer.SetBackgroundAlpha(0.0)
+        renderer.AutomaticLightCreationOff()
+        light = vtk.vtkLight()
+        light.SetLightTypeToHeadlight()
+        light.SetColor(1, 1, 1)
+        light.SetIntensity(1.0)
+        renderer.AddLight(light)
+        mapper = vtk.vtkPolyDataMapper()
+        mapper.SetInputData(mesh)
+        mapper.ScalarVisibilityOff()
+        actor = vtk.vtkActor()
+        actor.SetMapper(mapper)
+        prop = actor.GetProperty()
+        prop.SetColor(*SURFACE)
+        prop.SetAmbientColor(*SURFACE)
+        prop.SetDiffuseColor(*SURFACE)
+        prop.SetSpecularColor(1, 1, 1)
+        prop.SetAmbient(AMBIENT)
+        prop.SetDiffuse(DIFFUSE)
+        prop.SetSpecular(SPECULAR)
+        prop.SetSpecularPower(SHININESS)
+        prop.SetInterpolationToPhong()
+        renderer.AddActor(actor)
+        set_vtk_camera(renderer, cam)
+
+        for r in list(self.window.GetRenderers()):
+            self.window.RemoveRenderer(r)
+        self.window.AddRenderer(renderer)
+        self.window.SetSize(cam["width"], cam["height"])
+        t0 = time.perf_counter()
+        self.window.Render()
+        first_render_s = time.perf_counter() - t0
+        steady = []
+        for _ in range(int(job.get("runs", 3))):
+            renderer.GetActiveCamera().Modified()
+            t0 = time.perf_counter()
+            self.window.Render()
+            steady.append(time.perf_counter() - t0)
+        size = self.window.GetSize()
+        if tuple(size) != (cam["width"], cam["height"]):
+            raise SystemExit(f"vtk_peer.py: the window is {size[0]}x{size[1]}, not "
+                             f"{cam['width']}x{cam['height']} (Xvfb screen too small?).")
+        rgba = read_framebuffer(self.window, cam["width"], cam["height"])
+        if job.get("png"):
+            write_png(job["png"], rgba)
+        if job.get("raw"):
+            write_raw(job["raw"], rgba)
+        result = dict(input=job["input"], iso=float(job["iso"]), extract_s=extract_s,
+                      first_render_s=first_render_s,
+                      steady_render_s=statistics.median(steady) if steady else None,
+                      triangles=mesh.GetNumberOfPolys(), width=cam["width"], height=cam["height"],
+                      threads=threads, smp_backend=vtk.vtkSMPTools.GetBackend(),
+                      multisamples=self.multisamples, vtk_version=vtk.vtkVersion.GetVTKVersion())
+        for key in ("tag", "view", "view_dir", "scale"):
+            if key in job:
+                result[key] = job[key]
+        self.window.RemoveRenderer(renderer)
+        return result
+
+
+def parse_triple(text, n):
+    vals = [float(x) for x in text.split(",")]
+    if len(vals) != n:
+        raise argparse.ArgumentTypeError(f"expected {n} comma-separated numbers, got '{text}'")
+    return vals
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("input", nargs="?", help="builtin:sphere[:N], builtin:marschner-lobb[:N] or a .nhdr file")
+    ap.add_argument("--iso", type=float)
+    ap.add_argument("--view", type=lambda s: parse_triple(s, 2))
+    ap.add_argument("--view-dir", type=lambda s: parse_triple(s, 3))
+    ap.add_argument("--scale", type=float, default=1.0)
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--runs", type=int, default=3, help="steady renders after the first")
+    ap.add_argument("--multisamples", type=int, default=0)
+    ap.add_argument("--no-warmup", action="store_true",
+                    help="do not draw a small scene first (shader compilation then counts in the first render)")
+    ap.add_argument("-o", dest="png")
+    ap.add_argument("--raw-out", dest="raw")
+    ap.add_argument("--jobs", help="JSON file: a list of scenes (keys as the options)")
+    args = ap.parse_args()
+
+    if args.jobs:
+        with open(args.jobs) as f:
+            jobs = json.load(f)
+    else:
+        if not args.input or args.iso is None:
+            ap.error("INPUT and --iso are required (or --jobs FILE)")
+        job = dict(input=args.input, iso=args.iso, scale=args.scale, threads=args.threads, runs=args.runs,
+                   png=args.png, raw=args.raw)
+        if args.view_dir:
+            job["view_dir"] = args.view_dir
+        else:
+            job["view"] = args.view or [30.0, 20.0]
+        jobs = [job]
+
+    peer = Peer(args.multisamples)
+    if not args.no_warmup:
+        # Shader compilation and the first X round trips happen once per process; keep them out of
+        # the first scene's first render.
+        peer.run(dict(input="builtin:sphere:16", iso=127.5, view=[30, 20], threads=1, runs=0))
+        peer.volumes.clear()
+    for job in jobs:
+        print(json.dumps(peer.run(job)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
