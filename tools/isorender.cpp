@@ -211,7 +211,9 @@ int main(int argc, char** argv) {
         if (std::isnan(level)) level = 0.5 * (r - 1);
         if (table_file.empty())
             table_file = ensureStandardTable(table_dir, r, method, Scheme::Exact48, level, argv[0]);
-        const Table table = Table::open(table_file);
+        // Header and directory are checked; uncompressed sections are used in place, so that only
+        // the pages this scene touches are read (tableaudit verifies every checksum).
+        const Table table = Table::open(table_file, Verify::Structure);
         const double table_s = seconds(t0);
         opt.table_name = table_file;
 
