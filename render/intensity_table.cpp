@@ -3,6 +3,10 @@
 #include "render/intensity_table.h"
 
 #include <cmath>
+#include <string>
+#include <sys/mman.h>
+
+#include "runtime/isoplane.h"
 
 namespace isoplane {
 
@@ -13,6 +17,16 @@ IntensityTable::IntensityTable(int r, const Lighting& lighting, const std::array
         pages_[i].store(nullptr, std::memory_order_relaxed);
         page_epoch_[i].store(0, std::memory_order_relaxed);
     }
+    // Address space only: pages are touched when installed (MAP_NORESERVE: no commit charge).
+    arena_bytes_ = page_count_ * page_count_ * sizeof(Slot);
+    void* p = mmap(nullptr, arena_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED)
+        throw Error("The intensity table could not reserve " + std::to_string(arena_bytes_ >> 20) +
+                    " MiB of address space for r = " + std::to_string(r) + ".");
+#ifdef MADV_HUGEPAGE
+    madvise(p, arena_bytes_, MADV_HUGEPAGE);  // advice only: 4 KB pages still work
+#endif
+    arena_ = static_cast<Slot*>(p);
 }
 
 void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>& d) {
@@ -64,23 +78,18 @@ void IntensityTable::claimPage(uint32_t hi) {
         }
 }
 
-IntensityTable::~IntensityTable() {
-    for (size_t i = 0; i < page_count_; ++i) delete[] pages_[i].load(std::memory_order_relaxed);
-}
+IntensityTable::~IntensityTable() { munmap(arena_, arena_bytes_); }
 
 IntensityTable::Slot* IntensityTable::installPage(uint32_t hi) {
-    Slot* fresh = new Slot[page_count_];
-    for (size_t i = 0; i < page_count_; ++i) {
-        fresh[i].entry.store(0, std::memory_order_relaxed);
-        fresh[i].alpha.store(0.0f, std::memory_order_relaxed);
-    }
-    Slot* expected = nullptr;
-    if (pages_[hi].compare_exchange_strong(expected, fresh, std::memory_order_acq_rel)) {
-        pages_allocated_.fetch_add(1, std::memory_order_relaxed);
-        return fresh;
-    }
-    delete[] fresh;
-    return expected;
+    std::lock_guard<std::mutex> lock(install_mutex_);
+    Slot* page = pages_[hi].load(std::memory_order_acquire);
+    if (page) return page;
+    // Zero-filled anonymous memory: every entry reads as "not computed" (epoch 0), alpha 0. An
+    // all-zero Slot is a valid std::atomic object representation on every platform we build for.
+    page = arena_ + pages_allocated_.load(std::memory_order_relaxed) * page_count_;
+    pages_allocated_.fetch_add(1, std::memory_order_relaxed);
+    pages_[hi].store(page, std::memory_order_release);
+    return page;
 }
 
 uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now) {

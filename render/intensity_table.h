@@ -14,8 +14,15 @@
 // This is the paper's caching idea applied to the view-dependent geometry as well; the colour
 // entry itself keeps the paper's 4-byte layout.
 //
-// Thread safety: one table is shared by all render threads. A page is installed with an atomic
-// compare-and-swap (the loser frees its page). An entry is one 32-bit atomic word, published with
+// Memory: the pages come from one reserved address range (r^4 pages of virtual memory, none of it
+// touched until used), handed out in order of first use and backed by transparent huge pages where
+// the kernel allows. A scene touches a few hundred to a few thousand pages of 32 KB, each holding
+// a handful of live entries, so with 4 KB pages nearly every look-up was a TLB miss (the largest
+// single cost per surface cell, measured with perf); packed in first-use order they share a few
+// dozen 2 MB pages. Fresh anonymous memory is zero, so a new page needs no clearing.
+//
+// Thread safety: one table is shared by all render threads. A page is installed under a mutex (a
+// few thousand times per scene at most) and published with release order. An entry is one 32-bit atomic word, published with
 // release order after its area, so a reader that sees the computed flag also sees the area. Two
 // threads may compute the same entry at once; both compute the same value, and only the one whose
 // store wins counts it as a distinct entry.
@@ -27,6 +34,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <mutex>
 
 #include "render/shading.h"
 
@@ -108,6 +116,9 @@ private:
     Lighting lighting_;
     std::array<double, 3> d_;
     std::unique_ptr<std::atomic<Slot*>[]> pages_;     // r^4 pointers to pages of r^4 slots
+    Slot* arena_ = nullptr;        // r^4 pages of reserved memory, handed out in first-use order
+    size_t arena_bytes_ = 0;
+    std::mutex install_mutex_;
     std::unique_ptr<std::atomic<uint32_t>[]> page_epoch_;  // use_epoch_ of the last image that used each page
     std::atomic<size_t> pages_allocated_{0};
     std::atomic<size_t> pages_used_{0};
