@@ -83,6 +83,18 @@ CellQuantLut buildCellQuantLut(double iso, double level, int r) {
         lut.down[v] = (iso > v && level > 0) ? level / (iso - v) : HUGE_VAL;
         lut.up[v] = v > iso ? (double(r - 1) - level) / (double(v) - iso) : HUGE_VAL;
     }
+    // Only rows with a finite s can be chosen (a straddling cell has hi > iso, so up[hi] is finite
+    // and an infinite down never wins); the other rows stay 0 and are never read.
+    lut.q_down.assign(256 * 256, 0);
+    lut.q_up.assign(256 * 256, 0);
+    for (int e = 0; e < 256; ++e) {
+        if (lut.down[e] != HUGE_VAL)
+            for (int x = 0; x < 256; ++x)
+                lut.q_down[size_t(e) * 256 + x] = quantizeValue(double(x), iso, level, lut.down[e], r, lut.below_max);
+        if (lut.up[e] != HUGE_VAL)
+            for (int x = 0; x < 256; ++x)
+                lut.q_up[size_t(e) * 256 + x] = quantizeValue(double(x), iso, level, lut.up[e], r, lut.below_max);
+    }
     return lut;
 }
 

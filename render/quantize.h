@@ -90,25 +90,30 @@ inline void quantizeCell(const double x[8], double iso, double level, int r, int
     for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);
 }
 
-// Cell mode for uint8 samples, with the two divisions of windowScale taken from tables built once
-// per image: the same result as quantizeCell, bit for bit, at a fraction of the cost.
+// Cell mode for uint8 samples. s = min(down(lo), up(hi)) is decided by one end of the cell's
+// range alone, so q(x) is a function of (x, lo) or of (x, hi): two 256 x 256 tables of results,
+// built once per isovalue, turn the quantization of a cell into a compare and 8 byte loads. Bit for
+// bit the result of quantizeCell (tests/render/quantize_test.cpp).
 struct CellQuantLut {
     double down[256];  // level / (iso - lo), or +inf where the lower side does not limit s
-    double up[256];    // (r-1-level) / (hi - iso) for hi > iso
+    double up[256];    // (r-1-level) / (hi - iso) for hi > iso, +inf otherwise
+    std::vector<uint8_t> q_down;  // [lo * 256 + x]: q(x) with s = down[lo] (rows with finite s)
+    std::vector<uint8_t> q_up;    // [hi * 256 + x]: q(x) with s = up[hi]
     double iso = 0, level = 0;
     int r = 8, below_max = 0;
 };
 CellQuantLut buildCellQuantLut(double iso, double level, int r);
 
+// x: the cell's 8 samples, which must straddle iso (some above, some at or below).
 inline void quantizeCellU8(const CellQuantLut& lut, const uint8_t x[8], uint8_t q[8]) {
     int lo = x[0], hi = x[0];
     for (int i = 1; i < 8; ++i) {
         lo = x[i] < lo ? x[i] : lo;
         hi = x[i] > hi ? x[i] : hi;
     }
-    const double down = lut.down[lo], up = lut.up[hi];
-    const double s = down < up ? down : up;
-    for (int i = 0; i < 8; ++i) q[i] = quantizeValue(double(x[i]), lut.iso, lut.level, s, lut.r, lut.below_max);
+    // Ties take up, as windowScale does.
+    const uint8_t* row = lut.down[lo] < lut.up[hi] ? &lut.q_down[size_t(lo) << 8] : &lut.q_up[size_t(hi) << 8];
+    for (int i = 0; i < 8; ++i) q[i] = row[x[i]];
 }
 
 }  // namespace isoplane

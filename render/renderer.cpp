@@ -84,7 +84,12 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         t.type = volume_.type;
         t.below_max = int(std::floor(info.level));
         t.threshold_u8 = uint8Threshold(iso);
-        if (volume_.type == ScalarType::UInt8) t.cell_lut = buildCellQuantLut(iso, info.level, info.r);
+        if (volume_.type == ScalarType::UInt8) {
+            // Kept while the isovalue, level and range stay (a new view does not change it).
+            if (!cell_lut_ || cell_lut_->iso != iso || cell_lut_->level != info.level || cell_lut_->r != info.r)
+                cell_lut_ = std::make_unique<CellQuantLut>(buildCellQuantLut(iso, info.level, info.r));
+            t.cell_lut = cell_lut_.get();
+        }
     } else {
         QuantMap map;
         if (opt.quant == QuantMode::Clamp) {
@@ -178,6 +183,7 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
         st.distinct_entries += c.distinct_entries;
         st.blocks_visited += c.blocks_visited;
         st.blocks_occluded += c.blocks_occluded;
+        st.cells_occluded += c.cells_occluded;
         st.projected_area += c.projected_area;
         st.table_entries_touched += c.table_entries;
     }
@@ -203,7 +209,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
-                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,"
+                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,"
                   "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
@@ -213,7 +219,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.intensity_page_slots, s.intensity_reused ? "true" : "false",
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
-                  (unsigned long long)s.blocks_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
+                  (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
                   s.traverse_cpu_s, s.render_s);
     return buf;
 }

@@ -45,6 +45,7 @@ struct RenderStats {
     uint64_t intensity_page_slots = 0;  // r^4
     bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept
     uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
+    uint64_t cells_occluded = 0;  // surface cells skipped because every pixel they cover was finished
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
     double iso = 0;
@@ -74,6 +75,7 @@ private:
     std::unique_ptr<MinMaxBlocks> blocks_;
     std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
     std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
+    std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue
 };
 
 }  // namespace isoplane

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <emmintrin.h>
+#include <smmintrin.h>
 
 #include "render/composite.h"
 
@@ -67,7 +67,7 @@ bool opaque(const Image& image, int r0, int r1, int c0, int c1) {
     for (int row = r0; row <= r1; ++row) {
         const float* px = image.pixel(c0, row);
         for (int col = c0; col <= c1; ++col, px += 4)
-            if (px[3] < 1.0f) return false;
+            if (px[3] < kFinishedAlpha) return false;
     }
     return true;
 }
@@ -91,7 +91,45 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const bool fwd_x = t.d[0] >= 0, fwd_y = t.d[1] >= 0, fwd_z = t.d[2] >= 0;
     const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
+    const bool occlusion = t.occlusion;
+    const size_t stride = size_t(W) * 4;
+    float* const pixels = image.rgba.data();
     std::vector<CellWork> work(size_t(kBlockCells) * kBlockCells * kBlockCells);
+
+    // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
+    // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
+    // beside its colour (intensity_table.h).
+    auto geometry = [&](const uint8_t* tuple) {
+        FragmentGeometry g;
+        const LookupResult found = t.table->lookupFull(tuple);
+        if (found.flags & kFlagMissing) {
+            if (!t.missing.exchange(true)) {
+                std::lock_guard<std::mutex> lock(t.missing_mutex);
+                std::copy(tuple, tuple + 8, t.missing_tuple.begin());
+            }
+            g.flags = kIntensityNoArea;
+            return g;
+        }
+        // Which stored entries this image uses (issue 3, item 9).
+        const uint64_t bit = uint64_t(1) << (found.entry & 63);
+        if (!(t.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
+            ++c.table_entries;
+        const Isoplane& plane = found.plane;
+        if (!(plane.area > 0)) {  // hole or ambiguous cell: nothing to draw
+            g.flags = kIntensityNoArea;
+            return g;
+        }
+        const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy, uz = plane.normal[2] * isz;
+        const double ud = ux * dx + uy * dy + uz * dz;
+        if (!(ud > 0)) {
+            g.flags = kIntensityBackfacing;
+            return g;
+        }
+        const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
+        g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
+        g.alpha = float(plane.area * t.area_factor * ud);
+        return g;
+    };
 
     for (const BlockVisit& b : t.blocks) {
         const int r0 = std::max(b.row0, band_lo), r1 = std::min(b.row1, band_hi - 1);
@@ -99,7 +137,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
         if (r0 > r1 || c0 > c1) continue;
         const int owner_row = std::clamp(b.row0, 0, H - 1);
         const bool owner = owner_row >= band_lo && owner_row < band_hi;
-        if (t.occlusion && opaque(image, r0, r1, c0, c1)) {
+        if (occlusion && opaque(image, r0, r1, c0, c1)) {
             c.blocks_occluded += owner;
             continue;
         }
@@ -112,6 +150,10 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             c.cells_visited += uint64_t(nx) * ny * nz;
             ++c.blocks_visited;
         }
+        // Whether the footprint of a block's cell can reach outside the image or the band: only
+        // then do its pixel writes need checks.
+        // One pixel of margin: the cells' markers and the block's rectangle are rounded separately.
+        const bool inside = b.col0 >= 1 && b.col1 < W - 1 && b.row0 >= band_lo + 1 && b.row1 < band_hi - 1;
         int count = 0;
         for (int zi = 0; zi < nz; ++zi) {
             const size_t z = fwd_z ? z0 + zi : z0 + nz - 1 - zi;
@@ -145,15 +187,34 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     const bool own = own_row >= band_lo && own_row < band_hi;
                     c.surface_cells += own;
 
-                    CellWork& w = work[count++];
+                    CellWork& w = work[count];
                     w.fu = fu, w.fv = fv, w.own = own;
                     w.sx = uint8_t(std::min(int((cu - fu_d) * n), n - 1));
                     w.sy = uint8_t(std::min(int((cv - fv_d) * n), n - 1));
+                    if (occlusion && inside) {
+                        // Cell-level occlusion: every pixel the cell covers is finished already,
+                        // so it cannot change the image (composite.h); nor will it later, since
+                        // alpha only grows. Saves the quantization and the table look-up.
+                        const float* frac = P.fractions(w.sx, w.sy);
+                        const float* px = pixels + size_t(fv) * stride + size_t(fu) * 4 + 3;
+                        bool hidden = true;
+                        for (int rr = 0; rr < K && hidden; ++rr, px += stride, frac += K)
+                            for (int cc = 0; cc < K; ++cc)
+                                if (frac[cc] > 0 && px[4 * cc] < kFinishedAlpha) {
+                                    hidden = false;
+                                    break;
+                                }
+                        if (hidden) {
+                            c.cells_occluded += own;
+                            continue;
+                        }
+                    }
+                    ++count;
                     uint8_t* q = w.q;
                     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
                         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-                        quantizeCellU8(t.cell_lut, v, q);
+                        quantizeCellU8(*t.cell_lut, v, q);
                     } else if constexpr (kCellQuant) {
                         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
                                              double(rows.p10[i]),     double(rows.p11[i]),
@@ -174,66 +235,37 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
         // prefetched above, so the misses of one block overlap instead of queueing.
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
-            const uint8_t* q = w.q;
             const int fu = w.fu, fv = w.fv;
-            const bool own = w.own;
-            // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its
-            // projected area is A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once
-            // per distinct tuple, then cached beside its colour (intensity_table.h).
-            auto geometry = [&](const uint8_t* tuple) {
-                FragmentGeometry g;
-                const LookupResult found = t.table->lookupFull(tuple);
-                if (found.flags & kFlagMissing) {
-                    if (!t.missing.exchange(true)) {
-                        std::lock_guard<std::mutex> lock(t.missing_mutex);
-                        std::copy(tuple, tuple + 8, t.missing_tuple.begin());
-                    }
-                    g.flags = kIntensityNoArea;
-                    return g;
-                }
-                // Which stored entries this image uses (issue 3, item 9).
-                const uint64_t bit = uint64_t(1) << (found.entry & 63);
-                if (!(t.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
-                    ++c.table_entries;
-                const Isoplane& plane = found.plane;
-                if (!(plane.area > 0)) {  // hole or ambiguous cell: nothing to draw
-                    g.flags = kIntensityNoArea;
-                    return g;
-                }
-                const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy,
-                             uz = plane.normal[2] * isz;
-                const double ud = ux * dx + uy * dy + uz * dz;
-                if (!(ud > 0)) {
-                    g.flags = kIntensityBackfacing;
-                    return g;
-                }
-                const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
-                g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
-                g.alpha = float(plane.area * t.area_factor * ud);
-                return g;
-            };
             float alpha_total = 0;
             bool computed = false;
-            const uint32_t e = t.intensity->entry(q, &alpha_total, geometry, &computed);
+            const uint32_t e = t.intensity->entry(w.q, &alpha_total, geometry, &computed);
             c.distinct_entries += computed;
             if (e & kIntensityInvisible) {
-                c.backfacing_cells += own && (e & kIntensityBackfacing);
+                c.backfacing_cells += w.own && (e & kIntensityBackfacing);
                 continue;
             }
-            if (own) c.projected_area += alpha_total;
-            float rgb[3];
-            entryColor(e, rgb);
-
+            if (w.own) c.projected_area += alpha_total;
+            const __m128 rgb1 = _mm_setr_ps(float(e & 0xff) * (1.0f / 255.0f), float((e >> 8) & 0xff) * (1.0f / 255.0f),
+                                            float((e >> 16) & 0xff) * (1.0f / 255.0f), 1.0f);
             const float* frac = P.fractions(w.sx, w.sy);
+            if (inside) {
+                float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
+                for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
+                    for (int cc = 0; cc < K; ++cc) {
+                        const float f = frac[cc];
+                        if (f > 0) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha_total * f, 1.0f));
+                    }
+                continue;
+            }
             for (int rr = 0; rr < K; ++rr) {
                 const int row = fv + rr;
                 if (row < band_lo || row >= band_hi) continue;
-                float* line = image.pixel(0, row);
+                float* line = pixels + size_t(row) * stride;
                 for (int cc = 0; cc < K; ++cc) {
                     const int col = fu + cc;
                     const float f = frac[rr * K + cc];
                     if (f <= 0 || col < 0 || col >= W) continue;
-                    compositeAdd(line + 4 * col, rgb, std::min(alpha_total * f, 1.0f));
+                    compositeAdd4(line + 4 * col, rgb1, std::min(alpha_total * f, 1.0f));
                 }
             }
         }

@@ -46,6 +46,7 @@ struct BandCounters {
     uint64_t distinct_entries = 0;  // intensity entries this band computed
     uint64_t blocks_visited = 0;
     uint64_t blocks_occluded = 0;
+    uint64_t cells_occluded = 0;    // surface cells whose covered pixels were all finished
     double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
     uint64_t table_entries = 0;     // stored table entries this band used first
 };
@@ -56,7 +57,7 @@ struct Traversal {
     ScalarType type = ScalarType::UInt8;
     bool cell_quant = false;      // quantize per cell from the samples (section 5.1)
     std::array<uint8_t, 256> lut{};  // uint8 data outside cell mode: sample -> q
-    CellQuantLut cell_lut;           // uint8 data in cell mode
+    const CellQuantLut* cell_lut = nullptr;  // uint8 data in cell mode
     int threshold_u8 = 0;         // uint8 data: a sample is inside (above) when v > threshold_u8
     double iso = 0;               // other types: inside when v > iso
     double level = 0;
