@@ -78,6 +78,7 @@ struct CellWork {
     int fu, fv;      // footprint's first pixel
     uint8_t sx, sy;  // marker's sub-pixel position
     bool own;        // counted by this band
+    bool inside;     // footprint inside the image and the band
 };
 
 template <class T, bool kCellQuant>
@@ -150,10 +151,6 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             c.cells_visited += uint64_t(nx) * ny * nz;
             ++c.blocks_visited;
         }
-        // Whether the footprint of a block's cell can reach outside the image or the band: only
-        // then do its pixel writes need checks.
-        // One pixel of margin: the cells' markers and the block's rectangle are rounded separately.
-        const bool inside = b.col0 >= 1 && b.col1 < W - 1 && b.row0 >= band_lo + 1 && b.row1 < band_hi - 1;
         int count = 0;
         for (int zi = 0; zi < nz; ++zi) {
             const size_t z = fwd_z ? z0 + zi : z0 + nz - 1 - zi;
@@ -191,20 +188,20 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     w.fu = fu, w.fv = fv, w.own = own;
                     w.sx = uint8_t(std::min(int((cu - fu_d) * n), n - 1));
                     w.sy = uint8_t(std::min(int((cv - fv_d) * n), n - 1));
-                    if (occlusion && inside) {
+                    // Whether the footprint lies within the image and the band: only then may
+                    // pixels be read and written without checks.
+                    w.inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
+                    if (occlusion && w.inside) {
                         // Cell-level occlusion: every pixel the cell covers is finished already,
                         // so it cannot change the image (composite.h); nor will it later, since
                         // alpha only grows. Saves the quantization and the table look-up.
                         const float* frac = P.fractions(w.sx, w.sy);
                         const float* px = pixels + size_t(fv) * stride + size_t(fu) * 4 + 3;
-                        bool hidden = true;
-                        for (int rr = 0; rr < K && hidden; ++rr, px += stride, frac += K)
-                            for (int cc = 0; cc < K; ++cc)
-                                if (frac[cc] > 0 && px[4 * cc] < kFinishedAlpha) {
-                                    hidden = false;
-                                    break;
-                                }
-                        if (hidden) {
+                        // Without branches: which pixels are open is unpredictable.
+                        int open = 0;
+                        for (int rr = 0; rr < K; ++rr, px += stride, frac += K)
+                            for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (px[4 * cc] < kFinishedAlpha);
+                        if (!open) {
                             c.cells_occluded += own;
                             continue;
                         }
@@ -248,7 +245,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             const __m128 rgb1 = _mm_setr_ps(float(e & 0xff) * (1.0f / 255.0f), float((e >> 8) & 0xff) * (1.0f / 255.0f),
                                             float((e >> 16) & 0xff) * (1.0f / 255.0f), 1.0f);
             const float* frac = P.fractions(w.sx, w.sy);
-            if (inside) {
+            if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
                 for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
                     for (int cc = 0; cc < K; ++cc) {
