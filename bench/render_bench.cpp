@@ -10,9 +10,14 @@
 // surface_cells_per_cpu_s divides by the traversal's CPU time (all threads), which other jobs on a
 // shared machine disturb less than the wall time.
 // --skip-only / --no-skip-only run one of the two settings.
+// After the runs of a case and setting, one "render_summary" line: the cold figures and the
+// medians of each warm kind (wall and CPU time, cells/s, surface cells/s). After a case run with
+// both settings, one "render_skip_ratio" line: no-skip time / skip time for each warm kind (the
+// issue 5 target: >= 5 on engine at 80, one thread), from the medians of wall and of CPU time.
 //   render_bench --sphere-series [--max-n N] [--threads T]
-// renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
-// one cold, one warm-same-view and one warm-new-view image each, so the growth law shows (issue 5).
+// renders the built-in sphere for N = 64, 128, ... up to --max-n (default 1024) with skipping on,
+// one cold, then warm-same-view and warm-new-view images, so the growth law shows (issue 5); the
+// summary lines give time, cells visited and surface cells per N.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +25,7 @@
 #include <sys/stat.h>
 #include <vector>
 
+#include "bench/bench_util.h"
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "render/table_locator.h"
@@ -34,7 +40,7 @@ int main(int argc, char** argv) {
         RenderOptions base;
         std::vector<std::pair<std::string, double>> cases;
         bool series = false, only_skip = false, only_noskip = false;
-        int max_n = 512;
+        int max_n = 1024;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
             if (arg == "--tables") tables = cli::value(argc, argv, i);
@@ -60,7 +66,7 @@ int main(int argc, char** argv) {
         }
         if (series) {
             for (int n = 64; n <= max_n; n *= 2) cases.push_back({"builtin:sphere:" + std::to_string(n), 127.5});
-            runs = 2;
+            runs = std::min(runs, 3);
         }
         if (cases.empty()) {
             const std::string data = std::string(ISOPLANE_SOURCE_DIR) + "/../shared/data";
@@ -76,10 +82,16 @@ int main(int argc, char** argv) {
                 continue;
             }
             const Volume volume = loadVolumeOrBuiltin(c.first);
+            // Per setting (no skip, skip): the medians of each warm kind, for the ratio line.
+            double med[2][2][2] = {};  // [skip][same, new][wall, cpu]
+            int settings = 0;
             for (bool skip : {false, true}) {
                 if ((series || only_skip) && !skip) continue;
                 if (only_noskip && skip) continue;
+                ++settings;
                 Renderer renderer(volume);
+                RenderStats cold;
+                std::vector<double> wall[2], cpu[2], cells[2], surface[2];
                 for (int run = 0; run < 2 * runs - 1; ++run) {
                     const char* kind = run == 0 ? "cold" : run < runs ? "warm-same-view" : "warm-new-view";
                     RenderOptions o = base;
@@ -89,6 +101,14 @@ int main(int argc, char** argv) {
                     o.skip = skip;
                     RenderStats s;
                     renderer.render(table, o, &s);
+                    if (run == 0) cold = s;
+                    else {
+                        const int k = run < runs ? 0 : 1;
+                        wall[k].push_back(s.traverse_s);
+                        cpu[k].push_back(s.traverse_cpu_s);
+                        cells[k].push_back(double(s.cells_visited));
+                        surface[k].push_back(double(s.surface_cells));
+                    }
                     char extra[600];
                     std::snprintf(extra, sizeof extra,
                                   "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"run\":%d,"
@@ -100,7 +120,34 @@ int main(int argc, char** argv) {
                     std::printf("%s\n", statsJson(s, extra).c_str());
                     std::fflush(stdout);
                 }
+                using isoplane_bench::median;
+                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"threads\":%d,"
+                            "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
+                            "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
+                            "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
+                            c.first.c_str(), quantModeName(base.quant), skip ? "true" : "false", cold.threads,
+                            (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
+                            (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,
+                            cold.cells_visited / cold.traverse_s, cold.surface_cells / cold.traverse_s,
+                            cold.surface_cells / cold.traverse_cpu_s);
+                for (int k = 0; k < 2; ++k) {
+                    const char* name = k == 0 ? "warm_same_view" : "warm_new_view";
+                    const double w = median(wall[k]), u = median(cpu[k]), n = median(cells[k]), m = median(surface[k]);
+                    med[skip][k][0] = w, med[skip][k][1] = u;
+                    std::printf(",\"%s_traverse_s\":%.6f,\"%s_traverse_cpu_s\":%.6f,\"%s_cells_visited\":%.0f,"
+                                "\"%s_surface_cells\":%.0f,\"%s_cells_per_s\":%.4g,\"%s_surface_cells_per_s\":%.4g,"
+                                "\"%s_surface_cells_per_cpu_s\":%.4g",
+                                name, w, name, u, name, n, name, m, name, n / w, name, m / w, name, m / u);
+                }
+                std::printf("}\n");
+                std::fflush(stdout);
             }
+            if (settings == 2)
+                std::printf("{\"bench\":\"render_skip_ratio\",\"input\":\"%s\",\"threads\":%d,"
+                            "\"warm_same_view\":%.3f,\"warm_same_view_cpu\":%.3f,\"warm_new_view\":%.3f,"
+                            "\"warm_new_view_cpu\":%.3f}\n",
+                            c.first.c_str(), threads, med[0][0][0] / med[1][0][0], med[0][0][1] / med[1][0][1],
+                            med[0][1][0] / med[1][1][0], med[0][1][1] / med[1][1][1]);
         }
         return 0;
     } catch (const std::exception& e) {
