@@ -84,14 +84,31 @@ public:
         return e;
     }
 
-    // Installs the page of tuple v if needed and prefetches its slot: the traversal calls this for a
-    // block's surface cells before it composites them, so that the cache misses overlap.
-    void prefetch(const uint8_t v[8]) {
+    struct Slot;
+    // The slot of tuple v, its page installed and claimed for this image, and prefetched: the
+    // traversal calls this for a block's surface cells before it composites them, so that the
+    // cache misses overlap, and keeps the slot for entryAt().
+    Slot* locate(const uint8_t v[8]) {
         const uint32_t hi = index4(v), lo = index4(v + 4);
         Slot* page = pages_[hi].load(std::memory_order_acquire);
         if (page == nullptr) page = installPage(hi);
+        if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
         __builtin_prefetch(&page[lo]);
+        return &page[lo];
     }
+    // entry() for a slot from locate(v).
+    template <class Geometry>
+    uint32_t entryAt(Slot* slot, const uint8_t v[8], float* alpha, Geometry&& geometry, bool* computed_now) {
+        uint32_t e = slot->entry.load(std::memory_order_acquire);
+        if ((e >> kIntensityEpochShift) != epoch_) e = computeEntry(*slot, e, geometry(v), computed_now);
+        *alpha = slot->alpha.load(std::memory_order_relaxed);
+        return e;
+    }
+    // The colour entry and the cached projected area share a cache line.
+    struct Slot {
+        std::atomic<uint32_t> entry;
+        std::atomic<float> alpha;
+    };
 
     // Pages this image has used (allocated or reused), and pages in memory.
     size_t pagesAllocated() const { return pages_used_.load(); }
@@ -100,11 +117,6 @@ public:
     int range() const { return r_; }
 
 private:
-    // The colour entry and the cached projected area share a cache line.
-    struct Slot {
-        std::atomic<uint32_t> entry;
-        std::atomic<float> alpha;
-    };
 
     uint32_t index4(const uint8_t* v) const { return ((uint32_t(v[0]) * r_ + v[1]) * r_ + v[2]) * r_ + v[3]; }
     Slot* installPage(uint32_t hi);

@@ -74,12 +74,25 @@ bool opaque(const Image& image, int r0, int r1, int c0, int c1) {
 
 // A surface cell found in a block, waiting to be composited.
 struct CellWork {
+    IntensityTable::Slot* slot;  // the tuple's intensity slot (prefetched)
     uint8_t q[8];
     int fu, fv;      // footprint's first pixel
     uint8_t sx, sy;  // marker's sub-pixel position
     bool own;        // counted by this band
     bool inside;     // footprint inside the image and the band
 };
+
+// Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
+// compile time, else 0 and k given).
+template <int kK>
+inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha, int k = kK) {
+    const int K = kK ? kK : k;
+    for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
+        for (int cc = 0; cc < K; ++cc) {
+            const float f = frac[cc];
+            if (f > 0) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * f, 1.0f));
+        }
+}
 
 template <class T, bool kCellQuant>
 void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
@@ -224,7 +237,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
                         q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
                     }
-                    t.intensity->prefetch(q);
+                    w.slot = t.intensity->locate(q);
                 }
             }
         }
@@ -235,7 +248,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             const int fu = w.fu, fv = w.fv;
             float alpha_total = 0;
             bool computed = false;
-            const uint32_t e = t.intensity->entry(w.q, &alpha_total, geometry, &computed);
+            const uint32_t e = t.intensity->entryAt(w.slot, w.q, &alpha_total, geometry, &computed);
             c.distinct_entries += computed;
             if (e & kIntensityInvisible) {
                 c.backfacing_cells += w.own && (e & kIntensityBackfacing);
@@ -247,11 +260,10 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
-                for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
-                    for (int cc = 0; cc < K; ++cc) {
-                        const float f = frac[cc];
-                        if (f > 0) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha_total * f, 1.0f));
-                    }
+                if (K == 3)  // the usual footprint (unit spacing, scale 1): unrolled
+                    compositeFootprint<3>(line, stride, frac, rgb1, alpha_total);
+                else
+                    compositeFootprint<0>(line, stride, frac, rgb1, alpha_total, K);
                 continue;
             }
             for (int rr = 0; rr < K; ++rr) {

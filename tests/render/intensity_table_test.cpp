@@ -146,3 +146,39 @@ TEST_CASE("concurrent readers count each entry once") {
     CHECK(counts[0] + counts[1] + counts[2] + counts[3] == 65536);
     CHECK(table.pagesAllocated() == 256);
 }
+
+TEST_CASE("locate and entryAt give entry()'s slot, entry and page accounting") {
+    Lighting lighting;
+    const std::array<double, 3> d{0, 0, 1};
+    IntensityTable table(8, lighting, d), other(8, lighting, d);
+    int calls = 0;
+    auto geometry = [&](const uint8_t* v) {
+        ++calls;
+        FragmentGeometry g;
+        g.normal[2] = 1;
+        g.alpha = 0.125f * float(v[7] + 1);
+        return g;
+    };
+    const uint8_t a[8] = {0, 1, 2, 3, 4, 5, 6, 7}, b[8] = {7, 6, 5, 4, 3, 2, 1, 0};
+    bool computed = false;
+    float alpha = 0, alpha_other = 0;
+    IntensityTable::Slot* slot = table.locate(a);
+    CHECK(table.pagesAllocated() == 1);
+    CHECK(table.locate(a) == slot);
+    const uint32_t e = table.entryAt(slot, a, &alpha, geometry, &computed);
+    CHECK(computed);
+    CHECK(alpha == 1.0f);
+    CHECK(e == other.entry(a, &alpha_other, geometry, &computed));
+    computed = false;
+    CHECK(table.entryAt(table.locate(a), a, &alpha, geometry, &computed) == e);
+    CHECK_FALSE(computed);
+    CHECK(calls == 2);  // once per table
+    table.entryAt(table.locate(b), b, &alpha, geometry, &computed);
+    CHECK(alpha == 0.125f);
+    CHECK(table.pagesAllocated() == 2);
+    // A new image claims the page again on locate.
+    table.prepare(lighting, d, nullptr);
+    CHECK(table.pagesAllocated() == 0);
+    table.locate(a);
+    CHECK(table.pagesAllocated() == 1);
+}
