@@ -204,7 +204,10 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     // Whether the footprint lies within the image and the band: only then may
                     // pixels be read and written without checks.
                     w.inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
-                    if (occlusion && w.inside) {
+                    // The centre pixel first: when it is open (the common case on a surface
+                    // seen for the first time) the cell is drawn without reading the others.
+                    if (occlusion && w.inside &&
+                        pixels[(size_t(fv + K / 2) * W + size_t(fu + K / 2)) * 4 + 3] >= kFinishedAlpha) {
                         // Cell-level occlusion: every pixel the cell covers is finished already,
                         // so it cannot change the image (composite.h); nor will it later, since
                         // alpha only grows. Saves the quantization and the table look-up.
