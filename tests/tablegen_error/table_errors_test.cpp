@@ -146,3 +146,34 @@ TEST_CASE("the rewritten table verifies in full and returns the rows; rewriting 
         CHECK_THROWS_AS(writeTableWithErrors(f, std::vector<float>(n * 2 + 1), 2, out, 0), Error);
     }
 }
+
+TEST_CASE("a scene table's rows are the full table's rows of its classes") {
+    isoplane_test::TempDir dir;
+    const int r = 6;
+    const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 2);
+    std::vector<uint32_t> keys;
+    for (uint32_t i = 0; i < 300; ++i) {
+        uint8_t t[8];
+        for (int k = 0; k < 8; ++k) t[k] = uint8_t((i * 7 + k * k * 3 + (i >> k)) % r);
+        keys.push_back(tupleKey(t));
+    }
+    GeneratedTable scene = generateSceneTable(e, Method::AllVoxels, midpointLevel(r), keys, 2);
+    std::vector<SectionPayload> sections = tableSections(scene);
+    writeTableFile(dir.file("scene.iptab"), scene.params, sections, 3);
+    const std::string full = writeTable(dir, r, Method::AllVoxels, 3);
+    const OpenedTableFile fs = openTableFile(dir.file("scene.iptab"), Verify::Full);
+    const OpenedTableFile ff = openTableFile(full, Verify::Full);
+    REQUIRE(fs.sections.scene_classes != nullptr);
+    TableErrorOptions o;
+    o.subdivision = 8;
+    const std::vector<float> rs = computeTableErrors(fs, o), rf = computeTableErrors(ff, o);
+    REQUIRE(fs.header.entry_count > 10);
+    for (uint64_t i = 0; i < fs.header.entry_count; ++i) {
+        const uint64_t c = fs.sections.scene_classes[i];
+        for (int k = 0; k < kEntryErrorColumns; ++k) CHECK(rs[i * kEntryErrorColumns + k] == rf[c * kEntryErrorColumns + k]);
+    }
+    writeTableWithErrors(fs, rs, kEntryErrorColumns, dir.file("scene-errors.iptab"), 3);
+    const Table t = Table::open(dir.file("scene-errors.iptab"), Verify::Full);
+    CHECK(t.info().scene_subset);
+    CHECK(t.entryErrorStride() == size_t(kEntryErrorColumns));
+}
