@@ -111,9 +111,10 @@ private:
         Vec3 x{{u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]}};
         const double sign = x[0] * g[0] + x[1] * g[1] + x[2] * g[2] < 0 ? -0.5 : 0.5;
         for (int k = 0; k < 3; ++k) out_->vector_area[k] += sign * x[k];
-        out_->area += 0.5 * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        const double area = 0.5 * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+        out_->area += area;
         ++out_->triangles;
-        if (want_moments_) out_->moments.addTriangle(a, b, c);
+        if (want_moments_) out_->moments.addTriangle(a, b, c, area);
     }
 
     double v_[8];

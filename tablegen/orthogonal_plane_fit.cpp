@@ -128,13 +128,20 @@ OrthogonalPlane solve(ceres::Problem& problem, const Frame& frame, double angles
 void SurfaceMoments::addTriangle(const Vec3& a, const Vec3& b, const Vec3& c) {
     const Vec3 u{{b[0] - a[0], b[1] - a[1], b[2] - a[2]}}, v{{c[0] - a[0], c[1] - a[1], c[2] - a[2]}};
     const Vec3 x{{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]}};
-    const double area = 0.5 * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+    addTriangle(a, b, c, 0.5 * std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]));
+}
+
+void SurfaceMoments::addTriangle(const Vec3& a, const Vec3& b, const Vec3& c, double area) {
     if (area == 0) return;
     const double qa[4] = {a[0], a[1], a[2], 1}, qb[4] = {b[0], b[1], b[2], 1}, qc[4] = {c[0], c[1], c[2], 1};
+    const double sum[4] = {qa[0] + qb[0] + qc[0], qa[1] + qb[1] + qc[1], qa[2] + qb[2] + qc[2], 3};
+    const double w = area / 12;
+    // Symmetric: the upper triangle, mirrored (the products commute, so both halves are equal).
     for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-            const double sum_i = qa[i] + qb[i] + qc[i], sum_j = qa[j] + qb[j] + qc[j];
-            m[4 * i + j] += area / 12 * (qa[i] * qa[j] + qb[i] * qb[j] + qc[i] * qc[j] + sum_i * sum_j);
+        for (int j = i; j < 4; ++j) {
+            const double add = w * (qa[i] * qa[j] + qb[i] * qb[j] + qc[i] * qc[j] + sum[i] * sum[j]);
+            m[4 * i + j] += add;
+            if (j != i) m[4 * j + i] += add;
         }
 }
 

@@ -28,6 +28,7 @@ using Vec3 = std::array<double, 3>;
 struct SurfaceMoments {
     std::array<double, 16> m{};
     void addTriangle(const Vec3& a, const Vec3& b, const Vec3& c);  // exact for the flat triangle
+    void addTriangle(const Vec3& a, const Vec3& b, const Vec3& c, double area);  // area known
     void addPoint(const Vec3& p, double weight);
     double area() const { return m[15]; }
     Vec3 centroid() const;  // (0, 0, 0) for an empty surface
