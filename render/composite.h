@@ -33,16 +33,22 @@ inline void compositeAdd(float* px, const float rgb[3], float alpha_b) {
     }
 }
 
-// The same operator on the four channels at once; rgb1 = (r, g, b, 1). Bit for bit the result of
-// compositeAdd (each lane is one multiply and one add, and -ffp-contract=off forbids fusing).
+// The same operator on the four channels at once and without branches (whether a fragment fills
+// its pixel is unpredictable); rgb1 = (r, g, b, 1). Bit for bit the result of compositeAdd: with
+// t = min(1 - alpha_A, alpha_B) each lane is one multiply and one add (-ffp-contract=off forbids
+// fusing), and the alpha lane is set to exactly 1 when the fragment fills the pixel. A finished
+// pixel (alpha_A = 1, the only value >= kFinishedAlpha) gets t = 0, and so does alpha_b = 0: both
+// leave the pixel unchanged, so callers need not test either case.
 inline void compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
-    const float alpha_a = px[3];
-    if (alpha_a >= kFinishedAlpha) return;
-    const float room = 1.0f - alpha_a;
-    const bool fill = alpha_b >= room;
-    __m128 v = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, _mm_set1_ps(fill ? room : alpha_b)));
-    if (fill) v = _mm_blend_ps(v, _mm_set1_ps(1.0f), 8);
-    _mm_storeu_ps(px, v);
+    static_assert(kFinishedAlpha == 1.0f, "the branchless form relies on 'finished' meaning alpha = 1");
+    const __m128 p = _mm_loadu_ps(px);
+    const __m128 room = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 3)));
+    const __m128 b = _mm_set1_ps(alpha_b);
+    const __m128 fill = _mm_cmpge_ps(b, room);
+    const __m128 t = _mm_blendv_ps(b, room, fill);
+    const __m128 v = _mm_add_ps(p, _mm_mul_ps(rgb1, t));
+    const __m128 lane3 = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, -1));
+    _mm_storeu_ps(px, _mm_blendv_ps(v, _mm_set1_ps(1.0f), _mm_and_ps(fill, lane3)));
 }
 
 }  // namespace isoplane

@@ -87,11 +87,9 @@ struct CellWork {
 template <int kK>
 inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha, int k = kK) {
     const int K = kK ? kK : k;
+    // No test of f > 0: a zero fraction gives alpha_b = 0, which compositeAdd4 leaves unchanged.
     for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
-        for (int cc = 0; cc < K; ++cc) {
-            const float f = frac[cc];
-            if (f > 0) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * f, 1.0f));
-        }
+        for (int cc = 0; cc < K; ++cc) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
 }
 
 template <class T, bool kCellQuant>

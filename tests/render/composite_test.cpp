@@ -1,6 +1,9 @@
 // The 'add' operator (render/composite.h, paper section 4.4) against hand-computed pixels.
 #include <catch2/catch.hpp>
 
+#include <cstring>
+#include <random>
+
 #include "render/composite.h"
 
 using namespace isoplane;
@@ -43,4 +46,29 @@ TEST_CASE("fragments that fit are added unchanged") {
     // Exactly the remaining room: alpha lands on 1 exactly.
     compositeAdd(px, c1, 0.25f);
     CHECK(px[3] == 1.0f);
+}
+
+TEST_CASE("compositeAdd4 is compositeAdd bit for bit, and leaves finished pixels and zero fragments alone") {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    for (int i = 0; i < 20000; ++i) {
+        const float rgb[3] = {unit(rng), unit(rng), unit(rng)};
+        float a[4] = {0, 0, 0, 0}, b[4] = {0, 0, 0, 0};
+        for (int k = 0; k < 6; ++k) {
+            // Mix in exact zeros and full fragments, the cases the branchless form must not change.
+            const int pick = int(rng() % 8);
+            const float alpha = pick == 0 ? 0.0f : pick == 1 ? 1.0f : unit(rng) * 0.6f;
+            compositeAdd(a, rgb, alpha);
+            compositeAdd4(b, _mm_setr_ps(rgb[0], rgb[1], rgb[2], 1.0f), alpha);
+            for (int c = 0; c < 4; ++c) REQUIRE(std::memcmp(&a[c], &b[c], sizeof(float)) == 0);
+        }
+    }
+    float px[4] = {0.3f, 0.2f, 0.1f, 1.0f};
+    compositeAdd4(px, _mm_setr_ps(1, 1, 1, 1), 0.5f);
+    CHECK(px[0] == 0.3f);
+    CHECK(px[3] == 1.0f);
+    float open[4] = {0.1f, 0.1f, 0.1f, 0.25f};
+    compositeAdd4(open, _mm_setr_ps(1, 1, 1, 1), 0.0f);
+    CHECK(open[0] == 0.1f);
+    CHECK(open[3] == 0.25f);
 }
