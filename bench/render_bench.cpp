@@ -10,12 +10,13 @@
 // surface_cells_per_cpu_s divides by the traversal's CPU time (all threads), which other jobs on a
 // shared machine disturb less than the wall time.
 // --skip-only / --no-skip-only run one of the two settings.
-// After the runs of a case and setting, one "render_summary" line: the cold figures and the
-// medians of each warm kind (wall and CPU time, cells/s, surface cells/s). After a case run with
-// both settings, one "render_skip_ratio" line: no-skip time / skip time for each warm kind (the
-// issue 5 target: >= 5 on engine at 80, one thread), from the medians of wall and of CPU time.
-//   render_bench --sphere-series [--max-n N] [--threads T]
-// renders the built-in sphere for N = 64, 128, ... up to --max-n (default 1024) with skipping on,
+// With --summary (off by default, so scripts reading the per-run lines see only those), after the
+// runs of a case and setting one "render_summary" line: the cold figures and the medians of each
+// warm kind (wall and CPU time, cells/s, surface cells/s); after a case run with both settings one
+// "render_skip_ratio" line: no-skip time / skip time per warm kind, from the medians of wall and
+// of CPU time (issue 5's target: >= 5 on engine at 80, one thread).
+//   render_bench --sphere-series [--max-n N] [--threads T] [--summary]
+// renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
 // one cold, then warm-same-view and warm-new-view images, so the growth law shows (issue 5); the
 // summary lines give time, cells visited and surface cells per N.
 #include <cmath>
@@ -40,13 +41,15 @@ int main(int argc, char** argv) {
         RenderOptions base;
         std::vector<std::pair<std::string, double>> cases;
         bool series = false, only_skip = false, only_noskip = false;
-        int max_n = 1024;
+        int max_n = 512;
+        bool summary = false;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
             if (arg == "--tables") tables = cli::value(argc, argv, i);
             else if (arg == "--threads") threads = cli::parseInt(arg, cli::value(argc, argv, i));
             else if (arg == "--sphere-series") series = true;
             else if (arg == "--skip-only") only_skip = true;
+            else if (arg == "--summary") summary = true;
             else if (arg == "--no-skip-only") only_noskip = true;
             else if (arg == "--max-n") max_n = cli::parseInt(arg, cli::value(argc, argv, i));
             else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
@@ -121,6 +124,8 @@ int main(int argc, char** argv) {
                     std::fflush(stdout);
                 }
                 using isoplane_bench::median;
+                for (int k = 0; k < 2; ++k) med[skip][k][0] = median(wall[k]), med[skip][k][1] = median(cpu[k]);
+                if (!summary) continue;
                 std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"threads\":%d,"
                             "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
                             "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
@@ -133,7 +138,6 @@ int main(int argc, char** argv) {
                 for (int k = 0; k < 2; ++k) {
                     const char* name = k == 0 ? "warm_same_view" : "warm_new_view";
                     const double w = median(wall[k]), u = median(cpu[k]), n = median(cells[k]), m = median(surface[k]);
-                    med[skip][k][0] = w, med[skip][k][1] = u;
                     std::printf(",\"%s_traverse_s\":%.6f,\"%s_traverse_cpu_s\":%.6f,\"%s_cells_visited\":%.0f,"
                                 "\"%s_surface_cells\":%.0f,\"%s_cells_per_s\":%.4g,\"%s_surface_cells_per_s\":%.4g,"
                                 "\"%s_surface_cells_per_cpu_s\":%.4g",
@@ -142,7 +146,7 @@ int main(int argc, char** argv) {
                 std::printf("}\n");
                 std::fflush(stdout);
             }
-            if (settings == 2)
+            if (settings == 2 && summary)
                 std::printf("{\"bench\":\"render_skip_ratio\",\"input\":\"%s\",\"threads\":%d,"
                             "\"warm_same_view\":%.3f,\"warm_same_view_cpu\":%.3f,\"warm_new_view\":%.3f,"
                             "\"warm_new_view_cpu\":%.3f}\n",
