@@ -218,7 +218,8 @@ def write_png(path, rgba):
 
 # ---- one scene ---------------------------------------------------------------------------------
 class Peer:
-    def __init__(self, multisamples):
+    def __init__(self, multisamples, cull=True):
+        self.cull = cull
         self.window = vtk.vtkRenderWindow()
         self.window.SetOffScreenRendering(1)
         self.window.SetMultiSamples(multisamples)
@@ -273,6 +274,10 @@ class Peer:
         prop.SetSpecular(SPECULAR)
         prop.SetSpecularPower(SHININESS)
         prop.SetInterpolationToPhong()
+        # isorender culls back faces (and the report's reference is --front-only); Flying Edges
+        # winds its triangles so that the front faces the lower values, i.e. the outside of a
+        # bright object (checked: culling keeps the whole sphere).
+        prop.SetBackfaceCulling(1 if job.get("cull", self.cull) else 0)
         renderer.AddActor(actor)
         set_vtk_camera(renderer, cam)
 
@@ -303,7 +308,8 @@ class Peer:
                       steady_render_s=statistics.median(steady) if steady else None,
                       triangles=mesh.GetNumberOfPolys(), width=cam["width"], height=cam["height"],
                       threads=threads, smp_backend=vtk.vtkSMPTools.GetBackend(),
-                      multisamples=self.multisamples, vtk_version=vtk.vtkVersion.GetVTKVersion())
+                      multisamples=self.multisamples, backface_culling=bool(job.get("cull", self.cull)),
+                      vtk_version=vtk.vtkVersion.GetVTKVersion())
         for key in ("tag", "view", "view_dir", "scale"):
             if key in job:
                 result[key] = job[key]
@@ -327,7 +333,9 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--runs", type=int, default=3, help="steady renders after the first")
-    ap.add_argument("--multisamples", type=int, default=0)
+    ap.add_argument("--multisamples", type=int, default=0, help="MSAA samples per pixel (0: none)")
+    ap.add_argument("--no-cull", action="store_true",
+                    help="draw back faces too (VTK's default); by default they are culled, like isorender")
     ap.add_argument("--no-warmup", action="store_true",
                     help="do not draw a small scene first (shader compilation then counts in the first render)")
     ap.add_argument("-o", dest="png")
@@ -349,7 +357,7 @@ def main():
             job["view"] = args.view or [30.0, 20.0]
         jobs = [job]
 
-    peer = Peer(args.multisamples)
+    peer = Peer(args.multisamples, cull=not args.no_cull)
     if not args.no_warmup:
         # Shader compilation and the first X round trips happen once per process; keep them out of
         # the first scene's first render.

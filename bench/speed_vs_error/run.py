@@ -124,18 +124,18 @@ def render_config(tools, args, scene, work, r, method, quant):
     return row
 
 
-def run_peer(args, scene_list, work):
+def run_peer(args, scene_list, work, multisamples, suffix):
     jobs = []
     for s in scene_list:
         az, el = (float(x) for x in s["view"].split(","))
         jobs.append(dict(tag=s["name"], input=s["input"], iso=s["iso"], view=[az, el], threads=args.threads,
-                         runs=3, png=os.path.join(work, f"{s['name']}-vtk.png"),
-                         raw=os.path.join(work, f"{s['name']}-vtk.rgba")))
-    jobs_path = os.path.join(work, "peer-jobs.json")
+                         runs=3, png=os.path.join(work, f"{s['name']}-{suffix}.png"),
+                         raw=os.path.join(work, f"{s['name']}-{suffix}.rgba")))
+    jobs_path = os.path.join(work, f"peer-jobs-{suffix}.json")
     with open(jobs_path, "w") as f:
         json.dump(jobs, f)
     cmd = ["xvfb-run", "-a", "-s", "-screen 0 1600x1200x24", "/usr/bin/python3",
-           os.path.join(REPO, "bench", "vtk_peer.py"), "--jobs", jobs_path]
+           os.path.join(REPO, "bench", "vtk_peer.py"), "--jobs", jobs_path, "--multisamples", str(multisamples)]
     out = run(cmd)
     results = {}
     for line in out.splitlines():
@@ -199,18 +199,21 @@ def main():
     if not args.no_peer:
         if peer_available():
             t0 = time.time()
-            peer = run_peer(args, scene_list, work)
-            for s in scene_list:
-                p = peer.get(s["name"])
-                if not p:
-                    continue
-                row = dict(scene=s["name"], renderer="vtk", method="flying-edges",
-                           time_s=p["extract_s"] + p["first_render_s"], extract_s=p["extract_s"],
-                           first_render_s=p["first_render_s"], steady_render_s=p["steady_render_s"],
-                           triangles=p["triangles"], width=p["width"], height=p["height"],
-                           image=os.path.join(work, f"{s['name']}-vtk.png"))
-                row.update(compare(tools, s["ref"], os.path.join(work, f"{s['name']}-vtk.rgba")))
-                rows.append(row)
+            # Without anti-aliasing (VTK's usual off-screen set-up) and with 8x MSAA, since the
+            # reference and isoplane's coverage both anti-alias the silhouettes.
+            for multisamples, label in ((0, "vtk"), (8, "vtk-msaa8")):
+                peer = run_peer(args, scene_list, work, multisamples, label)
+                for s in scene_list:
+                    p = peer.get(s["name"])
+                    if not p:
+                        continue
+                    row = dict(scene=s["name"], renderer=label, method="flying-edges",
+                               time_s=p["extract_s"] + p["first_render_s"], extract_s=p["extract_s"],
+                               first_render_s=p["first_render_s"], steady_render_s=p["steady_render_s"],
+                               triangles=p["triangles"], width=p["width"], height=p["height"],
+                               image=os.path.join(work, f"{s['name']}-{label}.png"))
+                    row.update(compare(tools, s["ref"], os.path.join(work, f"{s['name']}-{label}.rgba")))
+                    rows.append(row)
             peer_note = f"VTK {next(iter(peer.values()))['vtk_version']} measured in {time.time() - t0:.0f} s" if peer else "no result"
         else:
             peer_note = "not run: python3-vtk9 or xvfb-run is not installed"

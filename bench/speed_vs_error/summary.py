@@ -15,8 +15,8 @@ def _iso(rows, scene):
     return [r for r in rows if r["scene"] == scene and r["renderer"] == "isoplane"]
 
 
-def _peer(rows, scene):
-    p = [r for r in rows if r["scene"] == scene and r["renderer"] == "vtk"]
+def _peer(rows, scene, label="vtk"):
+    p = [r for r in rows if r["scene"] == scene and r["renderer"] == label]
     return p[0] if p else None
 
 
@@ -60,12 +60,13 @@ def markdown(meta, rows):
         for b in best:
             lines.append(f"| {b['r']} | {b['method']} | {b['quant']} | {_fmt_psnr(_psnr(b))} | {b['ssim']:.4f} | "
                          f"{b['hole_pixels']} | {b['silhouette_mismatch']} | {_ms(b['time_s'])} |")
-        p = _peer(rows, scene)
-        if p:
-            lines.append(f"| VTK | flying edges + mesh | - | {_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | "
-                         f"{p['hole_pixels']} | {p['silhouette_mismatch']} | {_ms(p['time_s'])} "
-                         f"(extract {_ms(p['extract_s'])} + first render {_ms(p['first_render_s'])}; "
-                         f"{p['triangles']:,} triangles) |")
+        for label, name in (("vtk", "VTK"), ("vtk-msaa8", "VTK 8x MSAA")):
+            p = _peer(rows, scene, label)
+            if p:
+                lines.append(f"| {name} | flying edges + mesh | - | {_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | "
+                             f"{p['hole_pixels']} | {p['silhouette_mismatch']} | {_ms(p['time_s'])} "
+                             f"(extract {_ms(p['extract_s'])} + first render {_ms(p['first_render_s'])}; "
+                             f"{p['triangles']:,} triangles) |")
         lines.append("")
 
     lines += ["### PSNR (dB) per method and mode against r", ""]
@@ -88,16 +89,17 @@ def markdown(meta, rows):
 
     lines += ["### Best isoplane image against the peer", "",
               "| scene | isoplane best (r, method, quant) | PSNR | SSIM | ms | fastest within 1 dB of it | PSNR | ms | "
-              "VTK PSNR | VTK SSIM | VTK ms (extract + first render) |",
-              "|---|---|---|---|---|---|---|---|---|---|---|"]
+              "VTK PSNR | VTK SSIM | VTK ms (extract + first render) | VTK 8x MSAA PSNR | SSIM | ms |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for scene in scenes:
         iso = _iso(rows, scene)
         if not iso:
             continue
         best = max(iso, key=_psnr)
         near = min((x for x in iso if _psnr(x) >= _psnr(best) - 1.0), key=lambda x: x["time_s"])
-        p = _peer(rows, scene)
-        peer_cells = (f"{_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | {_ms(p['time_s'])}" if p else "- | - | -")
+        peer_cells = " | ".join(
+            (f"{_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | {_ms(p['time_s'])}" if p else "- | - | -")
+            for p in (_peer(rows, scene), _peer(rows, scene, "vtk-msaa8")))
         lines.append(f"| {scene} | r={best['r']} {best['method']} {best['quant']} | {_fmt_psnr(_psnr(best))} | "
                      f"{best['ssim']:.4f} | {_ms(best['time_s'])} | r={near['r']} {near['method']} {near['quant']} | "
                      f"{_fmt_psnr(_psnr(near))} | {_ms(near['time_s'])} | {peer_cells} |")
@@ -110,7 +112,8 @@ def plot(rows, scene, path):
     if not iso:
         return
     peer = _peer(rows, scene)
-    pts = iso + ([peer] if peer else [])
+    msaa = _peer(rows, scene, "vtk-msaa8")
+    pts = iso + [p for p in (peer, msaa) if p]
     times = [1000 * r["time_s"] for r in pts]
     tmin, tmax = min(times) / 1.3, max(times) * 1.3
     finite = [_psnr(r) for r in pts if _psnr(r) != float("inf")]
@@ -135,10 +138,12 @@ def plot(rows, scene, path):
                 for x in (s[0], s[-1]):
                     c.text(int(panels[0].px(1000 * x["time_s"])) + 6,
                            int(min(max(panels[0].py(_psnr(x)), 62), 392)) - 3, f"r{x['r']}", color)
-    if peer:
-        for panel, y in ((panels[0], _psnr(peer)), (panels[1], peer["ssim"])):
-            panel.series([(1000 * peer["time_s"], y)], (0, 0, 0), "star", line=False)
-            c.text(int(panel.px(1000 * peer["time_s"])) + 8, int(panel.py(y)) - 3, "VTK", (0, 0, 0))
+    for p, name in ((peer, "VTK"), (msaa, "VTK MSAA")):
+        if not p:
+            continue
+        for panel, y in ((panels[0], _psnr(p)), (panels[1], p["ssim"])):
+            panel.series([(1000 * p["time_s"], y)], (0, 0, 0), "star", line=False)
+            c.text(int(panel.px(1000 * p["time_s"])) + 8, int(panel.py(y)) - 3, name, (0, 0, 0))
     # legend
     x = 70
     for quant, color in QUANT_COLORS.items():
