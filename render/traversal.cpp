@@ -104,6 +104,12 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
     const bool occlusion = t.occlusion;
+    // Locals, not members: the byte stores of the tuples may alias any object, so values read
+    // through t, P or c inside the cell loop would be reloaded after each of them.
+    const double step_u = P.step[0][0], step_v = P.step[0][1];
+    const CellQuantLut* const cell_lut = t.cell_lut;
+    IntensityTable* const intensity = t.intensity;
+    uint64_t surface_cells = 0, cells_occluded = 0;
     const size_t stride = size_t(W) * 4;
     float* const pixels = image.rgba.data();
     std::vector<CellWork> work(size_t(kBlockCells) * kBlockCells * kBlockCells);
@@ -187,13 +193,13 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         i = 31 - __builtin_clz(mask);
                         mask &= ~(1u << i);
                     }
-                    const double cu = mu + i * P.step[0][0], cv = mv + i * P.step[0][1];
+                    const double cu = mu + i * step_u, cv = mv + i * step_v;
                     const int fu = floorToInt(cu), fv = floorToInt(cv);
                     const double fu_d = fu, fv_d = fv;
                     if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
                     const int own_row = std::clamp(fv, 0, H - 1);
                     const bool own = own_row >= band_lo && own_row < band_hi;
-                    c.surface_cells += own;
+                    surface_cells += own;
 
                     CellWork& w = work[count];
                     w.fu = fu, w.fv = fv, w.own = own;
@@ -216,7 +222,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         for (int rr = 0; rr < K; ++rr, px += stride, frac += K)
                             for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (px[4 * cc] < kFinishedAlpha);
                         if (!open) {
-                            c.cells_occluded += own;
+                            cells_occluded += own;
                             continue;
                         }
                     }
@@ -225,7 +231,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
                         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-                        quantizeCellU8(*t.cell_lut, v, q);
+                        quantizeCellU8(*cell_lut, v, q);
                     } else if constexpr (kCellQuant) {
                         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
                                              double(rows.p10[i]),     double(rows.p11[i]),
@@ -238,7 +244,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
                         q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
                     }
-                    w.slot = t.intensity->locate(q);
+                    w.slot = intensity->locate(q);
                 }
             }
         }
@@ -280,6 +286,8 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             }
         }
     }
+    c.surface_cells += surface_cells;
+    c.cells_occluded += cells_occluded;
 }
 
 }  // namespace
