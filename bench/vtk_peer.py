@@ -21,7 +21,7 @@ world position of the image centre. The clipping range spans the volume's box al
 Lighting (render/shading.h defaults): one white headlight; ambient 0.12 and diffuse 0.78 of the
 surface colour (0.90, 0.86, 0.78), specular 0.25 white with power 24. VTK's single-headlight shader
 computes Blinn-Phong with the half vector along the view, which equals isoplane's for a headlight.
-No anti-aliasing unless --multisamples; the framebuffer is read as RGBA over a black, transparent
+No anti-aliasing unless --multisamples (a new vtkRenderWindow would ask for 8); the framebuffer is read as RGBA over a black, transparent
 background, so its colour is premultiplied, as in the raw format formats/image/SPEC.md describes.
 """
 
