@@ -6,9 +6,10 @@
 // min-max blocks are built and every buffer is touched for the first time), K-1 "warm-same-view"
 // runs (the renderer keeps its blocks and its intensity entries, which stay valid), and K-1
 // "warm-new-view" runs (azimuth turned by 7 degrees each time: blocks and pages reused, every
-// intensity entry recomputed). cells_per_s = cells_visited / traverse_s; surface_cells_per_s too;
-// surface_cells_per_cpu_s divides by the traversal's CPU time (all threads), which other jobs on a
-// shared machine disturb less than the wall time.
+// intensity entry recomputed); the warm images reuse the image buffer. cells_per_s =
+// cells_visited / traverse_s; surface_cells_per_s too; surface_cells_per_cpu_s divides by the
+// traversal's CPU time (all threads), which other jobs on a shared machine disturb less than the
+// wall time.
 // --skip-only / --no-skip-only run one of the two settings.
 // With --summary (off by default, so scripts reading the per-run lines see only those), after the
 // runs of a case and setting one "render_summary" line: the cold figures and the medians of each
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
                 if (only_noskip && skip) continue;
                 ++settings;
                 Renderer renderer(volume);
+                Image image;  // reused by the warm images, as an interactive viewer would
                 RenderStats cold;
                 std::vector<double> wall[2], cpu[2], cells[2], surface[2];
                 for (int run = 0; run < 2 * runs - 1; ++run) {
@@ -103,7 +105,7 @@ int main(int argc, char** argv) {
                     o.threads = threads;
                     o.skip = skip;
                     RenderStats s;
-                    renderer.render(table, o, &s);
+                    renderer.render(table, o, image, &s);
                     if (run == 0) cold = s;
                     else {
                         const int k = run < runs ? 0 : 1;

@@ -56,6 +56,12 @@ const MinMaxBlocks& Renderer::blocks() {
 }
 
 Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats* stats_out) {
+    Image image;
+    render(table, opt, image, stats_out);
+    return image;
+}
+
+void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out) {
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();
     RenderStats st;
@@ -143,7 +149,22 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
     const int bands = int(bounds.size()) - 1;
     threads = std::min(threads, bands);
-    Image image(cam.width, cam.height);
+    // A buffer with room enough is reused (a new view changes the size a little) and cleared by the
+    // bands, each its own rows, on their threads; a new one comes zeroed from the allocation.
+    const size_t samples = size_t(cam.width) * size_t(cam.height) * 4;
+    t.clear_image = image.rgba.capacity() >= samples;
+    if (t.clear_image) {
+        image.width = cam.width;
+        image.height = cam.height;
+        image.rgba.resize(samples);
+    } else {
+        // Room for views a little larger than this one, so that turning the view keeps the buffer.
+        image = Image();
+        image.rgba.reserve(samples + samples / 4);
+        image.rgba.resize(samples);
+        image.width = cam.width;
+        image.height = cam.height;
+    }
     st.setup_s = secondsSince(t0);
 
     t0 = Clock::now();
@@ -200,7 +221,6 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     st.bands = bands;
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;
-    return image;
 }
 
 std::string statsJson(const RenderStats& s, const std::string& extra) {

@@ -69,6 +69,9 @@ public:
     // Throws isoplane::Error on a bad option, a table whose range or level cannot be used, or a
     // scene table that lacks a class this view needs.
     Image render(const Table& table, const RenderOptions& options, RenderStats* stats = nullptr);
+    // The same, into image: its buffer is reused when it has room (cleared by the render threads),
+    // so a sequence of images touches no fresh memory (issue 5, item 4); otherwise it is replaced.
+    void render(const Table& table, const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
 
 private:
     const Volume& volume_;

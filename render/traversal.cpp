@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <smmintrin.h>
 
 #include "render/composite.h"
@@ -296,6 +297,10 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     // Counted on the stack: bands' counters sit side by side in memory, and updating them in place
     // from several threads would share their cache lines.
     BandCounters counters;
+    if (t.clear_image) {
+        const int lo = std::max(row0, 0), hi = std::min(row1, image.height);
+        if (hi > lo) std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
+    }
     if (!t.cell_quant) {
         runBand<uint8_t, false>(t, row0, row1, image, counters);
     } else {

@@ -72,6 +72,7 @@ struct Traversal {
     std::array<double, 3> inv_spacing{};  // 1 / S per axis (section 5.2)
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;
+    bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back
     std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry

@@ -118,6 +118,22 @@ TEST_CASE("images are identical with and without skipping, and for 1 and 2 threa
     }
 }
 
+TEST_CASE("an image buffer reused across views gives the fresh render's image") {
+    const Volume vol = makeSphereVolume(96);
+    Renderer renderer(vol);
+    Image reused;
+    for (int threads : {1, 2})
+        for (auto view : {std::array<double, 2>{30, 20}, {37, 20}, {200, -45}, {0, 90}}) {
+            RenderOptions o = options(view[0], view[1]);
+            o.threads = threads;
+            renderer.render(testTable(), o, reused);
+            const Image fresh = renderer.render(testTable(), o);
+            CHECK(reused.width == fresh.width);
+            CHECK(reused.height == fresh.height);
+            CHECK(reused.rgba == fresh.rgba);
+        }
+}
+
 TEST_CASE("float volumes: identical images for threads and skipping, same surface cells in every mode") {
     const Volume vol = makeMarschnerLobbVolume(48);
     Renderer renderer(vol);
