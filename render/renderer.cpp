@@ -137,7 +137,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     for (int a = 0; a < 3; ++a) t.inv_spacing[a] = 1.0 / volume_.spacing[a];
     t.area_factor = volume_.spacing[0] * volume_.spacing[1] * volume_.spacing[2] / (cam.pixel_size * cam.pixel_size);
     t.occlusion = opt.skip;
-    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip, iso);
+    if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))  // kept for every view of iso
+        straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
+    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr);
     const size_t touched_words = size_t((info.entries + 63) / 64);
     std::unique_ptr<std::atomic<uint64_t>[]> touched(new std::atomic<uint64_t>[touched_words]);
     for (size_t i = 0; i < touched_words; ++i) touched[i].store(0, std::memory_order_relaxed);

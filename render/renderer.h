@@ -20,6 +20,8 @@
 
 namespace isoplane {
 
+struct StraddlingBlocks;  // render/schedule.h
+
 struct RenderOptions {
     double iso = NAN;                   // NaN: the midpoint of the data range
     QuantMode quant = QuantMode::Cell;
@@ -76,6 +78,7 @@ public:
 private:
     const Volume& volume_;
     std::unique_ptr<MinMaxBlocks> blocks_;
+    std::unique_ptr<StraddlingBlocks> straddling_;  // of the last isovalue (schedule.h)
     std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
     std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
     std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue

@@ -6,38 +6,62 @@
 
 namespace isoplane {
 
+StraddlingBlocks findStraddling(const MinMaxBlocks& mb, double iso) {
+    StraddlingBlocks out;
+    out.iso = iso;
+    const size_t nbx = mb.blocks[0], rows = mb.blocks[1] * mb.blocks[2];
+    out.row_start.reserve(rows + 1);
+    out.row_start.push_back(0);
+    for (size_t row = 0; row < rows; ++row) {
+        for (size_t bx = 0; bx < nbx; ++bx)
+            if (mb.straddles(bx + nbx * row, iso)) out.bx.push_back(uint32_t(bx));
+        out.row_start.push_back(uint32_t(out.bx.size()));
+    }
+    return out;
+}
+
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P,
-                                    const std::array<double, 3>& d, bool skip_empty, double iso) {
+                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling) {
     std::vector<BlockVisit> out;
     const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
     const size_t ncell[3] = {mb.cells[0], mb.cells[1], mb.cells[2]};
     if (ncell[0] == 0 || ncell[1] == 0 || ncell[2] == 0) return out;
+    out.reserve(straddling ? straddling->bx.size() : mb.count());
+    auto visit = [&](size_t bx, size_t by, size_t bz) {
+        const size_t b[3] = {bx, by, bz};
+        double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
+        for (int a = 0; a < 3; ++a) {
+            const double first = double(b[a] * kBlockCells);
+            const double last = double(std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
+            for (int k = 0; k < 2; ++k) {
+                const double s0 = first * P.step[a][k], s1 = last * P.step[a][k];
+                lo[k] += std::min(s0, s1);
+                hi[k] += std::max(s0, s1);
+            }
+        }
+        BlockVisit v;
+        v.bx = uint32_t(bx), v.by = uint32_t(by), v.bz = uint32_t(bz);
+        v.col0 = int(std::floor(lo[0]));
+        v.row0 = int(std::floor(lo[1]));
+        v.col1 = int(std::floor(hi[0])) + P.K - 1;
+        v.row1 = int(std::floor(hi[1])) + P.K - 1;
+        out.push_back(v);
+    };
     for (size_t kz = 0; kz < nb[2]; ++kz) {
         const size_t bz = d[2] >= 0 ? kz : nb[2] - 1 - kz;
         for (size_t ky = 0; ky < nb[1]; ++ky) {
             const size_t by = d[1] >= 0 ? ky : nb[1] - 1 - ky;
-            for (size_t kx = 0; kx < nb[0]; ++kx) {
-                const size_t bx = d[0] >= 0 ? kx : nb[0] - 1 - kx;
-                if (skip_empty && !mb.straddles(mb.index(bx, by, bz), iso)) continue;
-                const size_t b[3] = {bx, by, bz};
-                double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
-                for (int a = 0; a < 3; ++a) {
-                    const double first = double(b[a] * kBlockCells);
-                    const double last = double(std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
-                    for (int k = 0; k < 2; ++k) {
-                        const double s0 = first * P.step[a][k], s1 = last * P.step[a][k];
-                        lo[k] += std::min(s0, s1);
-                        hi[k] += std::max(s0, s1);
-                    }
-                }
-                BlockVisit v;
-                v.bx = uint32_t(bx), v.by = uint32_t(by), v.bz = uint32_t(bz);
-                v.col0 = int(std::floor(lo[0]));
-                v.row0 = int(std::floor(lo[1]));
-                v.col1 = int(std::floor(hi[0])) + P.K - 1;
-                v.row1 = int(std::floor(hi[1])) + P.K - 1;
-                out.push_back(v);
+            if (!straddling) {
+                for (size_t kx = 0; kx < nb[0]; ++kx) visit(d[0] >= 0 ? kx : nb[0] - 1 - kx, by, bz);
+                continue;
             }
+            // The row's straddling blocks, ascending in bx: forwards or backwards.
+            const size_t row = by + nb[1] * bz;
+            const uint32_t s = straddling->row_start[row], e = straddling->row_start[row + 1];
+            if (d[0] >= 0)
+                for (uint32_t i = s; i < e; ++i) visit(straddling->bx[i], by, bz);
+            else
+                for (uint32_t i = e; i-- > s;) visit(straddling->bx[i], by, bz);
         }
     }
     return out;

@@ -2,6 +2,7 @@
 // with each block's pixel rectangle, and the split of the image into bands for the threads.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "render/minmax_blocks.h"
@@ -10,12 +11,22 @@
 
 namespace isoplane {
 
-// Every block in visibility order for view direction d (see traversal.h), or only the blocks that
-// straddle iso when skip_empty is set. A block's rectangle holds every pixel of the K x K
+// The blocks that straddle one isovalue, in ascending (bz, by, bx) order, grouped by block row:
+// the blocks of row (by, bz) are index[row_start[by + nby*bz] .. row_start[by + nby*bz + 1]).
+// Depends on the isovalue only, so a renderer keeps it for every view of that isovalue.
+struct StraddlingBlocks {
+    double iso = 0;
+    std::vector<uint32_t> bx;         // block x of each straddling block
+    std::vector<uint32_t> row_start;  // nby*nbz + 1 offsets into bx
+};
+StraddlingBlocks findStraddling(const MinMaxBlocks& blocks, double iso);
+
+// The blocks in visibility order for view direction d (see traversal.h): every block, or only the
+// straddling ones when straddling is given. A block's rectangle holds every pixel of the K x K
 // footprints of its cells: the marker is affine in the cell position, so its extremes are at the
 // block's corner cells.
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& blocks, const CellProjection& projection,
-                                    const std::array<double, 3>& d, bool skip_empty, double iso);
+                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling);
 
 // Row boundaries b[0] = 0 < ... < b[n] = height of at most max_bands bands with about equal work,
 // the work of a row being the number of block rectangles covering it.
