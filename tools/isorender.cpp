@@ -12,7 +12,7 @@
 #include "render/renderer.h"
 #include "render/table_locator.h"
 #include "runtime/isoplane.h"
-#include "tools/cli_args.h"
+#include "tools/render_cli.h"
 
 using namespace isoplane;
 
@@ -49,27 +49,6 @@ const char* kUsage =
     "  --raw-out FILE       also write the float RGBA image (formats/image/SPEC.md)\n"
     "  --stats              print render statistics as one JSON object on stdout\n";
 
-std::vector<double> numbers(const std::string& option, const std::string& text, size_t lo, size_t hi) {
-    std::vector<double> out;
-    for (const std::string& part : cli::split(text, ',')) {
-        const double v = cli::parseNumber(option, part);
-        if (!std::isfinite(v)) throw Error("option " + option + ": '" + part + "' is not a finite number");
-        out.push_back(v);
-    }
-    if (out.size() < lo || out.size() > hi)
-        throw Error("option " + option + ": expected " + std::to_string(lo) +
-                    (hi != lo ? " to " + std::to_string(hi) : std::string()) + " comma-separated numbers, got '" +
-                    text + "'");
-    return out;
-}
-
-std::array<double, 3> color3(const std::string& option, const std::string& text) {
-    std::vector<double> v = numbers(option, text, 3, 3);
-    for (double c : v)
-        if (c < 0 || c > 1) throw Error("option " + option + ": colour components must lie in 0..1");
-    return {v[0], v[1], v[2]};
-}
-
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -88,22 +67,21 @@ std::string jsonString(const std::string& s) {
 
 int main(int argc, char** argv) {
     try {
-        std::string input, output, raw_out, table_file, table_dir = defaultTableDir();
-        int r = 8, bits = 8;
+        std::string input, table_file, table_dir = defaultTableDir();
+        int r = 8;
         Method method = Method::EdgeCrossings;
         double level = NAN;
-        bool stats = false, have_background = false, custom_lights = false, headlight = false;
-        float background[3] = {0, 0, 0};
         RenderOptions opt;
-        VolumeLoadOptions load;
-        std::vector<DirectionalLight> lights;
+        cli::SharedRenderOptions shared;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
-            if (arg == "--help" || arg == "-h") {
+            if (shared.parse(argc, argv, i)) {
+                continue;
+            } else if (arg == "--help" || arg == "-h") {
                 std::fputs(kUsage, stdout);
                 return 0;
             } else if (arg == "--iso") {
-                opt.iso = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+                opt.iso = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
             } else if (arg == "--r") {
                 r = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (r < kMinRange || r > kMaxRange) throw Error("option --r: the range must be 2..10");
@@ -112,82 +90,22 @@ int main(int argc, char** argv) {
                 if (!parseMethod(name, &method))
                     throw Error("option --method: unknown method '" + name + "' (all-voxels, edge-crossings, sans-clamped)");
             } else if (arg == "--level") {
-                level = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+                level = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
             } else if (arg == "--quant") {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseQuantMode(name.c_str(), &opt.quant))
                     throw Error("option --quant: unknown mode '" + name + "' (cell, clamp, scale)");
             } else if (arg == "--clamp-step") {
-                opt.clamp_step = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+                opt.clamp_step = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
             } else if (arg == "--window") {
-                std::vector<double> w = numbers(arg, cli::value(argc, argv, i), 2, 2);
+                std::vector<double> w = cli::numbers(arg, cli::value(argc, argv, i), 2, 2);
                 opt.window_lo = w[0], opt.window_hi = w[1];
-            } else if (arg == "--view") {
-                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 2, 2);
-                opt.view.use_direction = false;
-                opt.view.azimuth_deg = v[0], opt.view.elevation_deg = v[1];
-            } else if (arg == "--view-dir") {
-                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
-                opt.view.use_direction = true;
-                opt.view.direction = {v[0], v[1], v[2]};
-            } else if (arg == "--scale") {
-                opt.view.scale = numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
-            } else if (arg == "--light") {
-                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 6);
-                if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");
-                const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-                if (!(len > 0)) throw Error("option --light: the direction must not be zero");
-                DirectionalLight l;
-                l.to_light = {v[0] / len, v[1] / len, v[2] / len};
-                if (v.size() == 6) l.color = {v[3], v[4], v[5]};
-                l.headlight = false;
-                lights.push_back(l);
-                custom_lights = true;
-            } else if (arg == "--headlight") {
-                headlight = true;
-            } else if (arg == "--color") {
-                opt.lighting.surface = color3(arg, cli::value(argc, argv, i));
-            } else if (arg == "--threads") {
-                opt.threads = cli::parseInt(arg, cli::value(argc, argv, i));
-                if (opt.threads < 1 || opt.threads > 256) throw Error("option --threads: must be 1..256");
             } else if (arg == "--no-skip") {
                 opt.skip = false;
             } else if (arg == "--tables") {
                 table_dir = cli::value(argc, argv, i);
             } else if (arg == "--table") {
                 table_file = cli::value(argc, argv, i);
-            } else if (arg == "--raw-dims") {
-                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
-                for (int a = 0; a < 3; ++a) {
-                    if (v[a] < 1 || v[a] != std::floor(v[a]) || v[a] > 1e9)
-                        throw Error("option --raw-dims: dimensions must be positive integers");
-                    load.raw.dims[a] = size_t(v[a]);
-                }
-                load.have_raw_layout = true;
-            } else if (arg == "--raw-type") {
-                const std::string name = cli::value(argc, argv, i);
-                if (!parseScalarType(name, &load.raw.type)) throw Error("option --raw-type: unknown type '" + name + "'");
-            } else if (arg == "--raw-spacing") {
-                std::vector<double> v = numbers(arg, cli::value(argc, argv, i), 3, 3);
-                load.raw.spacing = {v[0], v[1], v[2]};
-            } else if (arg == "--raw-big-endian") {
-                load.raw.big_endian = true;
-            } else if (arg == "--raw-header") {
-                const int n = cli::parseInt(arg, cli::value(argc, argv, i));
-                if (n < 0) throw Error("option --raw-header: must be >= 0");
-                load.raw.header_bytes = uint64_t(n);
-            } else if (arg == "-o" || arg == "--output") {
-                output = cli::value(argc, argv, i);
-            } else if (arg == "--png16") {
-                bits = 16;
-            } else if (arg == "--background") {
-                std::array<double, 3> c = color3(arg, cli::value(argc, argv, i));
-                for (int k = 0; k < 3; ++k) background[k] = float(c[k]);
-                have_background = true;
-            } else if (arg == "--raw-out") {
-                raw_out = cli::value(argc, argv, i);
-            } else if (arg == "--stats") {
-                stats = true;
             } else if (!arg.empty() && arg[0] == '-') {
                 throw Error("unknown option '" + arg + "' (see --help)");
             } else if (input.empty()) {
@@ -197,11 +115,12 @@ int main(int argc, char** argv) {
             }
         }
         if (input.empty()) throw Error("no input volume given (see --help)");
-        if (output.empty() && raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
-        if (custom_lights) {
-            opt.lighting.lights = lights;
-            if (headlight) opt.lighting.lights.push_back(DirectionalLight{{0, 0, 1}, {1, 1, 1}, true});
-        }
+        if (shared.output.empty() && shared.raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
+        opt.view = shared.view;
+        opt.lighting = shared.lighting(opt.lighting);
+        opt.threads = shared.threads;
+        const std::string &output = shared.output, &raw_out = shared.raw_out;
+        const VolumeLoadOptions& load = shared.load;
 
         auto t0 = std::chrono::steady_clock::now();
         const Volume volume = loadVolumeOrBuiltin(input, load);
@@ -222,11 +141,11 @@ int main(int argc, char** argv) {
         const Image image = renderer.render(table, opt, &st);
 
         t0 = std::chrono::steady_clock::now();
-        if (!output.empty()) writePng(output, image, bits, have_background ? background : nullptr);
+        if (!output.empty()) writePng(output, image, shared.bits, shared.have_background ? shared.background : nullptr);
         if (!raw_out.empty()) writeRawRgba(raw_out, image);
         const double write_s = seconds(t0);
 
-        if (stats) {
+        if (shared.stats) {
             char buf[512];
             std::snprintf(buf, sizeof buf,
                           "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
