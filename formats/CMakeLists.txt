@@ -1,4 +1,7 @@
 # Each on-disk format lives in its own folder with its SPEC.md, reader and writer.
+# file_io: whole-file reads and atomic writes, shared by every writer.
+add_library(isoplane_file_io STATIC file_io.cpp)
+target_include_directories(isoplane_file_io PUBLIC ${PROJECT_SOURCE_DIR})
 foreach(part table volume image)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})

@@ -1,8 +1,7 @@
 # Image files: PNG through libpng, and the raw float RGBA format of SPEC.md.
 add_library(isoplane_image STATIC
-  atomic_file.cpp
   png_write.cpp
   png_read.cpp
   raw_rgba.cpp)
 target_include_directories(isoplane_image PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isoplane_image PUBLIC PNG::PNG)
+target_link_libraries(isoplane_image PUBLIC PNG::PNG isoplane_file_io)

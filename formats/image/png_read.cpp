@@ -5,7 +5,7 @@
 #include <cstring>
 #include <png.h>
 
-#include "formats/image/atomic_file.h"
+#include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "runtime/isoplane.h"
 
@@ -92,7 +92,7 @@ bool decode(ReadContext* ctx, Decoded* out) {
 }  // namespace
 
 Image readPng(const std::string& path) {
-    std::vector<uint8_t> bytes = image_detail::readWholeFile(path, "PNG");
+    std::vector<uint8_t> bytes = readWholeFile(path, "PNG");
     if (bytes.size() < 8 || png_sig_cmp(bytes.data(), 0, 8) != 0) {
         throw Error("Cannot read '" + path + "': it is not a PNG file (no PNG signature).");
     }

@@ -6,7 +6,7 @@
 #include <cstring>
 #include <png.h>
 
-#include "formats/image/atomic_file.h"
+#include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "runtime/isoplane.h"
 
@@ -110,7 +110,7 @@ void writePng(const std::string& path, const Image& image, int bits, const float
     if (!encode(&ctx, image.width, image.height, bits, rows.data())) {
         throw Error("Cannot encode PNG '" + path + "': libpng says: " + ctx.message + ".");
     }
-    image_detail::writeFileAtomic(path, encoded, "PNG");
+    writeFileAtomically(path, encoded, "PNG");
 }
 
 }  // namespace isoplane

@@ -2,7 +2,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "formats/image/atomic_file.h"
+#include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "runtime/isoplane.h"
 
@@ -40,11 +40,11 @@ void writeRawRgba(const std::string& path, const Image& image) {
         std::memcpy(&bits, &f, 4);
         putU32(out, bits);  // little-endian whatever the host
     }
-    image_detail::writeFileAtomic(path, out, "raw RGBA image");
+    writeFileAtomically(path, out, "raw RGBA image");
 }
 
 Image readRawRgba(const std::string& path) {
-    std::vector<uint8_t> bytes = image_detail::readWholeFile(path, "raw RGBA image");
+    std::vector<uint8_t> bytes = readWholeFile(path, "raw RGBA image");
     const std::string where = "Cannot read raw RGBA image '" + path + "': ";
     if (bytes.size() < kHeaderBytes) {
         throw Error(where + "the file is truncated (" + std::to_string(bytes.size()) +

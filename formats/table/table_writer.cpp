@@ -1,11 +1,8 @@
 // Writer for table files, format 1.0 (formats/table/SPEC.md).
 #include "formats/table/table_writer.h"
 
-#include <fcntl.h>
-#include <unistd.h>
 #include <zstd.h>
 
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 
@@ -35,33 +32,6 @@ void encodeSection(SectionPayload& s, int zstd_level) {
         s.stored_crc = s.raw_crc;
     }
     s.is_encoded = true;
-}
-
-void writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes) {
-    const std::string temporary = path + ".tmp." + std::to_string(getpid());
-    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw Error(path + ": cannot create " + temporary + ": " + std::strerror(errno));
-    size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) {
-            const int saved = errno;
-            ::close(fd);
-            ::unlink(temporary.c_str());
-            throw Error(path + ": write failed: " + std::strerror(saved));
-        }
-        done += size_t(n);
-    }
-    if (::fsync(fd) != 0 || ::close(fd) != 0) {
-        ::unlink(temporary.c_str());
-        throw Error(path + ": cannot flush the file: " + std::strerror(errno));
-    }
-    if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-        const int saved = errno;
-        ::unlink(temporary.c_str());
-        throw Error(path + ": cannot rename the temporary file into place: " + std::strerror(saved));
-    }
 }
 
 void writeTableFile(const std::string& path, const TableParameters& p, std::vector<SectionPayload>& sections,
@@ -116,7 +86,7 @@ void writeTableFile(const std::string& path, const TableParameters& p, std::vect
         const void* stored = sections[i].codec == SectionCodec::None ? sections[i].data : sections[i].encoded.data();
         std::memcpy(bytes.data() + records[i].offset, stored, records[i].stored_bytes);
     }
-    writeFileAtomically(path, bytes);
+    writeFileAtomically(path, bytes, "table file");
 }
 
 }  // namespace isoplane

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/file_io.h"
 #include "formats/table/table_layout.h"
 #include "runtime/isoplane.h"
 
@@ -42,8 +43,5 @@ void encodeSection(SectionPayload& section, int zstd_level);
 // Encodes whatever is not yet encoded, validates the header as a reader would, and writes.
 void writeTableFile(const std::string& path, const TableParameters& params,
                     std::vector<SectionPayload>& sections, int zstd_level);
-
-// Writes `bytes` to `path` atomically (temporary file + fsync + rename); throws Error.
-void writeFileAtomically(const std::string& path, const std::vector<uint8_t>& bytes);
 
 }  // namespace isoplane
