@@ -1,7 +1,11 @@
-// Helpers shared by the tests: a temporary folder removed at scope exit, and file bytes.
+// Helpers shared by the tests: a temporary folder removed at scope exit, file bytes, and a
+// program run through the shell with its output captured.
 #pragma once
 
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include <cstdlib>
 #include <fstream>
@@ -37,6 +41,30 @@ inline std::vector<unsigned char> readBytes(const std::string& path) {
 inline void writeBytes(const std::string& path, const std::vector<unsigned char>& bytes) {
     std::ofstream out(path, std::ios::binary);
     out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+}
+
+// A folder for the whole test program, removed when it exits.
+inline const std::string& processTempDir() {
+    static const TempDir dir;
+    return dir.path();
+}
+
+struct CommandResult {
+    int status;          // the exit code, or -1 when the command did not exit normally
+    std::string output;  // standard output, and standard error when the command redirects it
+};
+
+// Runs `command` through /bin/sh; append " 2>&1" to capture standard error too.
+inline CommandResult runCommand(const std::string& command) {
+    CommandResult r{-1, ""};
+    FILE* p = popen(command.c_str(), "r");
+    if (!p) return r;
+    char buffer[4096];
+    size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, p)) > 0) r.output.append(buffer, n);
+    const int status = pclose(p);
+    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return r;
 }
 
 }  // namespace isoplane_test

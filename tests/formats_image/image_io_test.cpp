@@ -13,20 +13,13 @@
 
 #include "formats/image/image_io.h"
 #include "runtime/isoplane.h"
+#include "tests/test_util.h"
 
 using namespace isoplane;
 
 namespace {
 
-std::string tempDir() {
-    static std::string dir = [] {
-        char tmpl[] = "/tmp/isoplane_image_test_XXXXXX";
-        char* d = mkdtemp(tmpl);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
-    return dir;
-}
+std::string tempDir() { return isoplane_test::processTempDir(); }
 
 std::string tempPath(const std::string& name) { return tempDir() + "/" + name; }
 

@@ -9,37 +9,17 @@
 
 #include "formats/image/image_io.h"
 #include "render/metrics/metrics.h"
+#include "tests/test_util.h"
 
 using namespace isoplane;
 
 namespace {
 
-struct Run {
-    int status;
-    std::string output;  // stdout and stderr
-};
+using Run = isoplane_test::CommandResult;
 
-Run run(const std::string& command) {
-    Run r{-1, ""};
-    FILE* p = popen((command + " 2>&1").c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
-}
+Run run(const std::string& command) { return isoplane_test::runCommand(command + " 2>&1"); }
 
-std::string tempDir() {
-    static std::string dir = [] {
-        char tmpl[] = "/tmp/isoplane_reftools_XXXXXX";
-        char* d = mkdtemp(tmpl);
-        REQUIRE(d != nullptr);
-        return std::string(d);
-    }();
-    return dir;
-}
+std::string tempDir() { return isoplane_test::processTempDir(); }
 
 Image ramp(int w, int h, float gain) {
     Image img(w, h);

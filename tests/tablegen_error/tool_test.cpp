@@ -14,21 +14,10 @@ using namespace isoplane;
 
 namespace {
 
-struct Run {
-    int status;
-    std::string output;  // stdout and stderr
-};
+using Run = isoplane_test::CommandResult;
 
 Run run(const std::string& arguments) {
-    Run r{-1, ""};
-    FILE* p = popen((std::string(TABLEERROR_EXE) + " " + arguments + " 2>&1").c_str(), "r");
-    REQUIRE(p != nullptr);
-    char buf[4096];
-    size_t n;
-    while ((n = fread(buf, 1, sizeof buf, p)) > 0) r.output.append(buf, n);
-    const int st = pclose(p);
-    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-    return r;
+    return isoplane_test::runCommand(std::string(TABLEERROR_EXE) + " " + arguments + " 2>&1");
 }
 
 std::string writeTable(const isoplane_test::TempDir& dir) {

@@ -9,21 +9,11 @@
 
 namespace {
 
-struct Run {
-    int status;
-    std::string out;
-};
+using Run = isoplane_test::CommandResult;
 
-// Runs a shell command; stdout (and stderr, when merged with 2>&1 in the command) is captured.
 Run run(const std::string& command) {
-    Run r{0, ""};
-    FILE* p = popen(command.c_str(), "r");
-    REQUIRE(p);
-    char buffer[4096];
-    size_t n;
-    while ((n = fread(buffer, 1, sizeof buffer, p)) > 0) r.out.append(buffer, n);
-    const int status = pclose(p);
-    r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
+    Run r = isoplane_test::runCommand(command);
+    REQUIRE(r.status != -1);
     return r;
 }
 
@@ -35,16 +25,16 @@ TEST_CASE("tablegen writes named files, prints a row per file, and tableinfo/tab
     isoplane_test::TempDir dir;
     const Run gen = run(kTablegen + " --r 2..4 --method edge-crossings,all-voxels --out " + dir.path() + " --threads 2");
     REQUIRE(gen.status == 0);
-    CHECK_THAT(gen.out, Catch::Contains("isoplane-r3-edge-crossings-exact48-L1.iptab"));
-    CHECK_THAT(gen.out, Catch::Contains("total: "));
+    CHECK_THAT(gen.output, Catch::Contains("isoplane-r3-edge-crossings-exact48-L1.iptab"));
+    CHECK_THAT(gen.output, Catch::Contains("total: "));
     const std::string file = dir.file("isoplane-r4-all-voxels-exact48-L1.5.iptab");
     const Run info = run(kInfo + " " + file + " --json");
     REQUIRE(info.status == 0);
     for (const char* key : {"\"r\": 4", "\"level\": 1.5", "\"method\": \"all-voxels\"", "\"scheme\": \"exact48\"", "\"entries\": 1996"})
-        CHECK_THAT(info.out, Catch::Contains(key));
+        CHECK_THAT(info.output, Catch::Contains(key));
     const Run audit = run(kAudit + " " + file + " --samples 20000");
     CHECK(audit.status == 0);
-    CHECK_THAT(audit.out, Catch::Contains("PASSED"));
+    CHECK_THAT(audit.output, Catch::Contains("PASSED"));
 }
 
 TEST_CASE("tableaudit lookup prints area, normal and flags per input line") {
@@ -55,15 +45,15 @@ TEST_CASE("tableaudit lookup prints area, normal and flags per input line") {
     REQUIRE(ok.status == 0);
     float area, nx, ny, nz;
     char flags[64];
-    REQUIRE(std::sscanf(ok.out.c_str(), "%f %f %f %f %63s", &area, &nx, &ny, &nz, flags) == 5);
+    REQUIRE(std::sscanf(ok.output.c_str(), "%f %f %f %f %63s", &area, &nx, &ny, &nz, flags) == 5);
     CHECK(area == Approx(0.216506));  // sqrt(3)/8
     CHECK(nx == Approx(0.57735));
     CHECK(std::string(flags) == "-");
-    CHECK_THAT(ok.out, Catch::Contains("0 0 0 0 empty"));
+    CHECK_THAT(ok.output, Catch::Contains("0 0 0 0 empty"));
     const Run bad = run("printf '0 0 0\\n0 0 0 0 0 0 0 9\\n' | " + kAudit + " lookup " + file + " 2>&1");
     CHECK(bad.status != 0);
-    CHECK_THAT(bad.out, Catch::Contains("line 1: expected 8 integers in 0..2"));
-    CHECK_THAT(bad.out, Catch::Contains("line 2"));
+    CHECK_THAT(bad.output, Catch::Contains("line 1: expected 8 integers in 0..2"));
+    CHECK_THAT(bad.output, Catch::Contains("line 2"));
 }
 
 TEST_CASE("impossible parameters and bad files give a message and a non-zero exit") {
@@ -83,7 +73,7 @@ TEST_CASE("impossible parameters and bad files give a message and a non-zero exi
         INFO(c.first);
         const Run r = run(c.first + " 2>&1");
         CHECK(r.status != 0);
-        CHECK_THAT(r.out, Catch::Contains(c.second));
+        CHECK_THAT(r.output, Catch::Contains(c.second));
     }
 }
 
