@@ -83,6 +83,16 @@ int writeSceneTables(const std::string& volume_path, const RenderOptions& option
     std::snprintf(suffix, sizeof suffix, "-scene-%s-iso%g-%s.iptab", stem.c_str(), tuples.iso, quantModeName(options.quant));
     for (Method m : methods) {
         GeneratedTable t = generateSceneTable(e, m, lvl, tuples.keys, threads);
+        // How many of the scene's surface cells land on hole or ambiguous entries.
+        const PaperIndexer paper(r);
+        uint64_t hole_cells = 0, ambiguous_cells = 0;
+        for (size_t k = 0; k < tuples.keys.size(); ++k) {
+            uint8_t v[8];
+            keyToTuple(tuples.keys[k], v);
+            const uint64_t held = rankThroughRemap(paper, t.scene_remap.data(), v).entry;
+            if (t.flags[held] & kFlagHole) hole_cells += tuples.cells[k];
+            if (t.flags[held] & kFlagAmbiguous) ambiguous_cells += tuples.cells[k];
+        }
         std::vector<SectionPayload> sections = tableSections(t);
         std::string name = standardTableName(r, m, scheme, lvl);
         name = name.substr(0, name.size() - 6) + suffix;
@@ -92,11 +102,12 @@ int writeSceneTables(const std::string& volume_path, const RenderOptions& option
         ::stat(path.c_str(), &st);
         std::printf("{\"scene\": \"%s\", \"iso\": %g, \"quant\": \"%s\", \"r\": %d, \"method\": \"%s\", "
                     "\"scheme\": \"%s\", \"surface_cells\": %llu, \"distinct_tuples\": %zu, \"classes\": %llu, "
-                    "\"full_classes\": %llu, \"share_of_full_table\": %.5f, \"bytes\": %lld, \"seconds\": %.3f, "
-                    "\"file\": \"%s\"}\n",
+                    "\"full_classes\": %llu, \"share_of_full_table\": %.5f, \"hole_cells\": %llu, "
+                    "\"ambiguous_cells\": %llu, \"bytes\": %lld, \"seconds\": %.3f, \"file\": \"%s\"}\n",
                     volume_path.c_str(), tuples.iso, quantModeName(options.quant), r, methodName(m), schemeName(scheme),
                     (unsigned long long)tuples.surface_cells, tuples.keys.size(), (unsigned long long)t.params.entry_count,
-                    (unsigned long long)e.entries, double(t.params.entry_count) / double(e.entries), (long long)st.st_size,
+                    (unsigned long long)e.entries, double(t.params.entry_count) / double(e.entries),
+                    (unsigned long long)hole_cells, (unsigned long long)ambiguous_cells, (long long)st.st_size,
                     seconds(t0), path.c_str());
     }
     return 0;

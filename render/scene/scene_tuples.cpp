@@ -31,10 +31,6 @@ void collect(const Volume& vol, const T* data, double iso, const RenderOptions& 
                 else
                     for (int k = 0; k < 8; ++k) q[k] = quantize(*map, v[k]);
                 keys.push_back(tupleKey(q));
-                if (keys.size() >= (1u << 22)) {  // keep memory bounded on huge volumes
-                    std::sort(keys.begin(), keys.end());
-                    keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-                }
             }
 }
 
@@ -64,8 +60,17 @@ SceneTuples sceneTuples(const Volume& vol, const RenderOptions& opt, int r, doub
         case ScalarType::Float32: collect(vol, vol.as<float>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
         case ScalarType::Float64: collect(vol, vol.as<double>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
     }
+    // One key per surface cell (4 bytes each), then counted: sort and run-length.
     std::sort(out.keys.begin(), out.keys.end());
-    out.keys.erase(std::unique(out.keys.begin(), out.keys.end()), out.keys.end());
+    size_t distinct = 0;
+    for (size_t i = 0; i < out.keys.size();) {
+        size_t j = i;
+        while (j < out.keys.size() && out.keys[j] == out.keys[i]) ++j;
+        out.keys[distinct++] = out.keys[i];
+        out.cells.push_back(j - i);
+        i = j;
+    }
+    out.keys.resize(distinct);
     return out;
 }
 

@@ -14,6 +14,7 @@ namespace isoplane {
 
 struct SceneTuples {
     std::vector<uint32_t> keys;  // distinct tupleKey()s, sorted
+    std::vector<uint64_t> cells; // how many surface cells present each key
     uint64_t surface_cells = 0;  // cells with vertices on both sides of iso
     double iso = 0;              // the isovalue used (options.iso, or the data's midpoint)
 };

@@ -85,6 +85,10 @@ TEST_CASE("the renderer draws the same image from the scene table as from the fu
         options.threads = 2;
         const SceneTuples tuples = sceneTuples(sphere, options, r, 3.5);
         CHECK(tuples.surface_cells > 1000);
+        REQUIRE(tuples.cells.size() == tuples.keys.size());
+        uint64_t counted = 0;
+        for (uint64_t c : tuples.cells) counted += c;
+        CHECK(counted == tuples.surface_cells);
         GeneratedTable full = generateTable(e, Method::EdgeCrossings, 3.5, 2);
         GeneratedTable scene = generateSceneTable(e, Method::EdgeCrossings, 3.5, tuples.keys, 2);
         const Table a = Table::open(write(dir, "full.iptab", full));
