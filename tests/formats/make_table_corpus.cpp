@@ -101,6 +101,25 @@ int main(int argc, char** argv) {
     b = good;
     std::memcpy(b.data(), "\x28\xB5\x2F\xFD", 4);
     emit("bare-zstd.iptab", b);
+
+    // Forward compatibility (SPEC.md 4.1): a later minor version may add optional sections
+    // (kind >= 0x8000), which a 1.0 reader skips; an unknown kind below 0x8000 is refused.
+    for (const uint32_t kind : {0x8F00u, 0x0042u}) {
+        std::vector<SectionPayload> sections = tableSections(t);
+        const uint32_t extra[4] = {1, 2, 3, 4};
+        SectionPayload future;
+        future.kind = SectionKind(kind);
+        future.element_bytes = 4;
+        future.element_count = 4;
+        future.data = extra;
+        sections.push_back(std::move(future));
+        const std::string name = kind >= 0x8000 ? "/future-minor-optional-section.iptab" : "/unknown-required-section.iptab";
+        writeTableFile(dir + name, t.params, sections, 0);
+        Bytes f = isoplane_test::readBytes(dir + name);
+        header(f).version_minor = 1;
+        fixCrcs(f);
+        isoplane_test::writeBytes(dir + name, f);
+    }
     std::puts("corpus written");
     return 0;
 }

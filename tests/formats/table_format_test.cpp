@@ -63,6 +63,15 @@ TEST_CASE("each damaged file is rejected with its own reason") {
     requireRejected("inconsistent-level.iptab", "level 1.5");
     requireRejected("exact96-odd-range.iptab", "exact96");
     requireRejected("corrupt-zstd-stream.iptab", "section geometry");
+    requireRejected("unknown-required-section.iptab", "unknown required section");
+}
+
+TEST_CASE("a later minor version with an unknown optional section opens, the section skipped") {
+    const Table t = Table::open(kCorpus + "future-minor-optional-section.iptab", Verify::Full);
+    CHECK(t.info().entries == 22);
+    CHECK(t.entryErrors() == nullptr);
+    const Table golden = Table::open(kCorpus + "good-r2-v1.0.iptab");
+    for (uint64_t i = 0; i < 22; ++i) CHECK(std::memcmp(&t.geometry()[i], &golden.geometry()[i], sizeof(Isoplane)) == 0);
 }
 
 TEST_CASE("missing files, folders and empty files are errors, not crashes") {
