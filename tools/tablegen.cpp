@@ -39,30 +39,6 @@ const char* kUsage =
     "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file\n"
     "(time_s: that r's wall time shared equally among its files).\n";
 
-// Runs task(0..n-1) on `threads` workers that take the next index as they finish; the first
-// exception is rethrown once all workers stop.
-template <class Task>
-void runTasks(size_t n, int threads, Task task) {
-    std::atomic<size_t> next{0};
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    auto worker = [&] {
-        for (size_t i; (i = next++) < n;) {
-            try {
-                task(i);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(error_mutex);
-                if (!error) error = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < threads && size_t(k) < n; ++k) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
-    if (error) std::rethrow_exception(error);
-}
-
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }

@@ -4,37 +4,14 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <map>
-#include <mutex>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "formats/table/table_writer.h"
-#include "render/table_locator.h"
-#include "tablegen/generate.h"
-#include "tests/test_util.h"
+#include "tests/render/test_tables.h"
 
 using namespace isoplane;
 
 namespace isoplane_hard {
 
-const Table& table(int r, Method method) {
-    static std::mutex mutex;
-    static std::map<std::pair<int, int>, std::unique_ptr<Table>> tables;
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& slot = tables[{r, int(method)}];
-    if (!slot) {
-        isoplane_test::TempDir dir;
-        const double level = midpointLevel(r);
-        const std::string path = standardTablePath(dir.path(), r, method, Scheme::Exact48, level);
-        const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 2);
-        GeneratedTable t = generateTable(e, method, level, 2);
-        std::vector<SectionPayload> sections = tableSections(t);
-        writeTableFile(path, t.params, sections, 0);
-        slot = std::make_unique<Table>(Table::open(path));
-    }
-    return *slot;
-}
+const Table& table(int r, Method method) { return testTable(r, method); }
 
 template <class T>
 OwnedVolume makeVolume(std::array<size_t, 3> dims, const std::function<double(size_t, size_t, size_t)>& f,

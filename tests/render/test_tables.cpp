@@ -7,7 +7,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "formats/table/table_writer.h"
 #include "render/table_locator.h"
 #include "tablegen/generate.h"
 
@@ -23,10 +22,7 @@ const Table& testTable(int r, Method method) {
         ::mkdir(dir.c_str(), 0755);
         const double level = midpointLevel(r);
         const std::string path = standardTablePath(dir, r, method, Scheme::Exact48, level);
-        const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 2);
-        GeneratedTable t = generateTable(e, method, level, 2);
-        std::vector<SectionPayload> sections = tableSections(t);
-        writeTableFile(path, t.params, sections, 0);
+        generateTableFile(path, Scheme::Exact48, r, method, level, 0, 2);
         slot = std::make_unique<Table>(Table::open(path));
         ::unlink(path.c_str());  // the open table keeps its mapping
         ::rmdir(dir.c_str());
