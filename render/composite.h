@@ -38,8 +38,10 @@ inline void compositeAdd(float* px, const float rgb[3], float alpha_b) {
 // t = min(1 - alpha_A, alpha_B) each lane is one multiply and one add (-ffp-contract=off forbids
 // fusing), and the alpha lane is set to exactly 1 when the fragment fills the pixel. A finished
 // pixel (alpha_A = 1, the only value >= kFinishedAlpha) gets t = 0, and so does alpha_b = 0: both
-// leave the pixel unchanged, so callers need not test either case.
-inline void compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
+// leave the pixel unchanged, so callers need not test either case. Returns 1 when the pixel is
+// finished afterwards (it was, or this fragment filled it), else 0: for a finished pixel room = 0
+// <= alpha_b, so the fill test holds exactly when the pixel ends at alpha 1.
+inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
     static_assert(kFinishedAlpha == 1.0f, "the branchless form relies on 'finished' meaning alpha = 1");
     const __m128 p = _mm_loadu_ps(px);
     const __m128 room = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 3)));
@@ -49,6 +51,7 @@ inline void compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
     const __m128 v = _mm_add_ps(p, _mm_mul_ps(rgb1, t));
     const __m128 lane3 = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, -1));
     _mm_storeu_ps(px, _mm_blendv_ps(v, _mm_set1_ps(1.0f), _mm_and_ps(fill, lane3)));
+    return _mm_movemask_ps(fill) & 1;
 }
 
 }  // namespace isoplane

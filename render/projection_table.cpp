@@ -108,6 +108,13 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
                 for (int col = 0; col < cp.K; ++col)
                     f[row * cp.K + col] = float(clippedArea(moved, col, row, col + 1, row + 1) / cp.hull_area);
         }
+    if (cp.K <= 4) {
+        cp.cover.assign(size_t(n) * n * cp.K, 0);
+        for (size_t m = 0; m < size_t(n) * n; ++m)
+            for (int row = 0; row < cp.K; ++row)
+                for (int col = 0; col < cp.K; ++col)
+                    if (cp.fraction[(m * cp.K + row) * cp.K + col] > 0) cp.cover[m * cp.K + row] |= 1u << (8 * col);
+    }
     return cp;
 }
 

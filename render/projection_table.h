@@ -11,6 +11,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "render/view.h"
@@ -29,8 +30,13 @@ struct CellProjection {
     std::vector<std::array<double, 2>> hull;  // counter-clockwise, marker at (0, 0)
     double hull_area = 0;                     // in pixels^2
     std::vector<float> fraction;              // n*n*K*K: [(sy*n + sx)*K*K + row*K + col]
+    // For K <= 4, per marker position and footprint row, the byte mask of the columns with a
+    // non-zero fraction (byte col = 0x01): n*n*K words, [(sy*n + sx)*K + row]. It lets the
+    // traversal test four bytes of its finished-pixel map at once (traversal.cpp).
+    std::vector<uint32_t> cover;
 
     const float* fractions(int sx, int sy) const { return &fraction[size_t(sy * n + sx) * K * K]; }
+    const uint32_t* covers(int sx, int sy) const { return &cover[size_t(sy * n + sx) * K]; }
 };
 
 // Throws isoplane::Error if the footprint would exceed 16 x 16 pixels (a scale far above 1).

@@ -167,6 +167,11 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         image.width = cam.width;
         image.height = cam.height;
     }
+    if (t.occlusion) {
+        t.finished_stride = (size_t(cam.width) + 16 + 15) / 16 * 16;
+        finished_.resize(t.finished_stride * size_t(cam.height));  // cleared by the bands
+        t.finished = finished_.data();
+    }
     st.setup_s = secondsSince(t0);
 
     t0 = Clock::now();

@@ -82,6 +82,7 @@ private:
     std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
     std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
     std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue
+    std::vector<uint8_t> finished_;              // the traversal's finished-pixel map (traversal.h)
 };
 
 }  // namespace isoplane

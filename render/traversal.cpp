@@ -64,11 +64,18 @@ inline uint32_t surfaceMask(const Traversal& t, const Rows<T>& rows, int cells, 
     return ((any | (any >> 1)) & ~(all & (all >> 1))) & ((1u << cells) - 1);
 }
 
-bool opaque(const Image& image, int r0, int r1, int c0, int c1) {
+// Whether every pixel of rows r0..r1 and columns c0..c1 (inclusive, within the band) is finished,
+// from the finished-pixel map (traversal.h), sixteen pixels per compare.
+bool opaque(const uint8_t* finished, size_t stride, int r0, int r1, int c0, int c1) {
+    const __m128i zero = _mm_setzero_si128();
     for (int row = r0; row <= r1; ++row) {
-        const float* px = image.pixel(c0, row);
-        for (int col = c0; col <= c1; ++col, px += 4)
-            if (px[3] < kFinishedAlpha) return false;
+        const uint8_t* p = finished + size_t(row) * stride;
+        for (int col = c0; col <= c1; col += 16) {
+            const int left = c1 - col + 1;
+            const uint32_t keep = left >= 16 ? 0xffffu : (1u << left) - 1;
+            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + col));
+            if (uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero))) & keep) return false;
+        }
     }
     return true;
 }
@@ -84,13 +91,18 @@ struct CellWork {
 };
 
 // Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
-// compile time, else 0 and k given).
-template <int kK>
-inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha, int k = kK) {
+// compile time, else 0 and k given); with kTrack, records in fin (the finished-pixel map at the
+// footprint's first pixel) which pixels are finished afterwards.
+template <int kK, bool kTrack>
+inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha,
+                               uint8_t* fin, size_t fin_stride, int k = kK) {
     const int K = kK ? kK : k;
     // No test of f > 0: a zero fraction gives alpha_b = 0, which compositeAdd4 leaves unchanged.
-    for (int rr = 0; rr < K; ++rr, line += stride, frac += K)
-        for (int cc = 0; cc < K; ++cc) compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
+    for (int rr = 0; rr < K; ++rr, line += stride, frac += K, fin += fin_stride)
+        for (int cc = 0; cc < K; ++cc) {
+            const int done = compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
+            if constexpr (kTrack) fin[cc] = uint8_t(done);
+        }
 }
 
 template <class T, bool kCellQuant>
@@ -104,7 +116,9 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const bool fwd_x = t.d[0] >= 0, fwd_y = t.d[1] >= 0, fwd_z = t.d[2] >= 0;
     const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
-    const bool occlusion = t.occlusion;
+    const bool occlusion = t.occlusion && t.finished != nullptr;
+    uint8_t* const fin_map = occlusion ? t.finished : nullptr;
+    const size_t fs = t.finished_stride;
     // Locals, not members: the byte stores of the tuples may alias any object, so values read
     // through t, P or c inside the cell loop would be reloaded after each of them.
     const double step_u = P.step[0][0], step_v = P.step[0][1];
@@ -156,7 +170,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
         if (r0 > r1 || c0 > c1) continue;
         const int owner_row = std::clamp(b.row0, 0, H - 1);
         const bool owner = owner_row >= band_lo && owner_row < band_hi;
-        if (occlusion && opaque(image, r0, r1, c0, c1)) {
+        if (occlusion && opaque(fin_map, fs, r0, r1, c0, c1)) {
             c.blocks_occluded += owner;
             continue;
         }
@@ -211,17 +225,27 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     w.inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
                     // The centre pixel first: when it is open (the common case on a surface
                     // seen for the first time) the cell is drawn without reading the others.
-                    if (occlusion && w.inside &&
-                        pixels[(size_t(fv + K / 2) * W + size_t(fu + K / 2)) * 4 + 3] >= kFinishedAlpha) {
+                    if (occlusion && w.inside && fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) {
                         // Cell-level occlusion: every pixel the cell covers is finished already,
                         // so it cannot change the image (composite.h); nor will it later, since
                         // alpha only grows. Saves the quantization and the table look-up.
-                        const float* frac = P.fractions(w.sx, w.sy);
-                        const float* px = pixels + size_t(fv) * stride + size_t(fu) * 4 + 3;
-                        // Without branches: which pixels are open is unpredictable.
-                        int open = 0;
-                        for (int rr = 0; rr < K; ++rr, px += stride, frac += K)
-                            for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (px[4 * cc] < kFinishedAlpha);
+                        const uint8_t* f = fin_map + size_t(fv) * fs + size_t(fu);
+                        bool open = false;
+                        if (K <= 4) {
+                            // Four map bytes per row against the footprint row's cover mask.
+                            const uint32_t* cov = P.covers(w.sx, w.sy);
+                            uint32_t missing = 0;
+                            for (int rr = 0; rr < K; ++rr, f += fs) {
+                                uint32_t done;
+                                std::memcpy(&done, f, 4);
+                                missing |= cov[rr] & ~done;
+                            }
+                            open = missing != 0;
+                        } else {
+                            const float* frac = P.fractions(w.sx, w.sy);
+                            for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
+                                for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);
+                        }
                         if (!open) {
                             cells_occluded += own;
                             continue;
@@ -268,10 +292,16 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
-                if (K == 3)  // the usual footprint (unit spacing, scale 1): unrolled
-                    compositeFootprint<3>(line, stride, frac, rgb1, alpha_total);
+                uint8_t* fin = fin_map ? fin_map + size_t(fv) * fs + size_t(fu) : nullptr;
+                // The usual footprint (unit spacing, scale 1) unrolled; the map kept with occlusion.
+                if (K == 3 && fin)
+                    compositeFootprint<3, true>(line, stride, frac, rgb1, alpha_total, fin, fs);
+                else if (K == 3)
+                    compositeFootprint<3, false>(line, stride, frac, rgb1, alpha_total, fin, fs);
+                else if (fin)
+                    compositeFootprint<0, true>(line, stride, frac, rgb1, alpha_total, fin, fs, K);
                 else
-                    compositeFootprint<0>(line, stride, frac, rgb1, alpha_total, K);
+                    compositeFootprint<0, false>(line, stride, frac, rgb1, alpha_total, fin, fs, K);
                 continue;
             }
             for (int rr = 0; rr < K; ++rr) {
@@ -282,7 +312,8 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     const int col = fu + cc;
                     const float f = frac[rr * K + cc];
                     if (f <= 0 || col < 0 || col >= W) continue;
-                    compositeAdd4(line + 4 * col, rgb1, std::min(alpha_total * f, 1.0f));
+                    const int done = compositeAdd4(line + 4 * col, rgb1, std::min(alpha_total * f, 1.0f));
+                    if (fin_map) fin_map[size_t(row) * fs + size_t(col)] = uint8_t(done);
                 }
             }
         }
@@ -297,10 +328,10 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     // Counted on the stack: bands' counters sit side by side in memory, and updating them in place
     // from several threads would share their cache lines.
     BandCounters counters;
-    if (t.clear_image) {
-        const int lo = std::max(row0, 0), hi = std::min(row1, image.height);
-        if (hi > lo) std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
-    }
+    const int lo = std::max(row0, 0), hi = std::min(row1, image.height);
+    if (t.clear_image && hi > lo)
+        std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
+    if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (!t.cell_quant) {
         runBand<uint8_t, false>(t, row0, row1, image, counters);
     } else {

@@ -72,6 +72,12 @@ struct Traversal {
     std::array<double, 3> inv_spacing{};  // 1 / S per axis (section 5.2)
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;
+    // With occlusion: one byte per pixel, 1 once the pixel is finished (alpha = 1), rows of
+    // finished_stride bytes (>= width + 16, so a 16-byte read from any column stays in its row).
+    // Each band clears and writes only its own rows. Occlusion tests read it instead of the
+    // image's alpha: sixteen times denser, and four footprint pixels per load.
+    uint8_t* finished = nullptr;
+    size_t finished_stride = 0;
     bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back

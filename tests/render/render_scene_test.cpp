@@ -118,6 +118,36 @@ TEST_CASE("images are identical with and without skipping, and for 1 and 2 threa
     }
 }
 
+TEST_CASE("occlusion culls cells and blocks without changing a pixel, for every footprint size") {
+    // 3 x 3 footprints (unit spacing), 4 x 4 (1 x 1 x 2 seen nearly side-on: the map's four-byte
+    // row test) and 5 x 5 (scale 2: the general path), with 1 and 2 threads (band edges).
+    auto uniform = sphereSampled(97, {97, 97, 97}, {1, 1, 1});
+    auto coarse = sphereSampled(97, {97, 97, 49}, {1, 1, 2});
+    struct Case {
+        const Volume* volume;
+        double az, el, scale;
+    };
+    for (const Case& c : {Case{&uniform->volume, 30, 20, 1}, Case{&coarse->volume, 10, -5, 1},
+                          Case{&uniform->volume, 200, -45, 2}}) {
+        Renderer renderer(*c.volume);
+        for (int threads : {1, 2}) {
+            RenderOptions o = options(c.az, c.el);
+            o.view.scale = c.scale;
+            o.threads = threads;
+            RenderStats on, off;
+            const Image a = renderer.render(testTable(), o, &on);
+            o.skip = false;
+            const Image b = renderer.render(testTable(), o, &off);
+            INFO("view " << c.az << "," << c.el << " scale " << c.scale << " threads " << threads << " footprint "
+                         << on.footprint);
+            CHECK(a.rgba == b.rgba);
+            CHECK(on.cells_occluded > 0);
+            CHECK(on.cells_occluded + on.backfacing_cells < off.backfacing_cells + off.surface_cells);
+            CHECK(off.cells_occluded == 0);
+        }
+    }
+}
+
 TEST_CASE("an image buffer reused across views gives the fresh render's image") {
     const Volume vol = makeSphereVolume(96);
     Renderer renderer(vol);
