@@ -10,7 +10,10 @@
 // cells_visited / traverse_s; surface_cells_per_s too; surface_cells_per_cpu_s divides by the
 // traversal's CPU time (all threads), which other jobs on a shared machine disturb less than the
 // wall time.
-// --skip-only / --no-skip-only run one of the two settings.
+// --skip-only / --no-skip-only run one of the two settings; --no-occlusion keeps the empty-space
+// skipping but draws every surface cell ("occlusion":false in the lines), which with a run at an
+// isovalue without surface (only the scan of the cells) splits the time into its parts
+// (docs/renderer.md, "What skipping can gain").
 // With --summary (off by default, so scripts reading the per-run lines see only those), after the
 // runs of a case and setting one "render_summary" line: the cold figures and the medians of each
 // warm kind (wall and CPU time, cells/s, surface cells/s); after a case run with both settings one
@@ -52,6 +55,7 @@ int main(int argc, char** argv) {
             else if (arg == "--skip-only") only_skip = true;
             else if (arg == "--summary") summary = true;
             else if (arg == "--no-skip-only") only_noskip = true;
+            else if (arg == "--no-occlusion") base.occlusion = false;
             else if (arg == "--max-n") max_n = cli::parseInt(arg, cli::value(argc, argv, i));
             else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
             else if (arg == "--quant") {
@@ -116,10 +120,11 @@ int main(int argc, char** argv) {
                     }
                     char extra[600];
                     std::snprintf(extra, sizeof extra,
-                                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"run\":%d,"
+                                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
                                   "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
                                   "\"surface_cells_per_cpu_s\":%.4g,",
-                                  c.first.c_str(), quantModeName(o.quant), skip ? "true" : "false", run + 1, kind,
+                                  c.first.c_str(), quantModeName(o.quant), skip ? "true" : "false",
+                                  skip && o.occlusion ? "true" : "false", run + 1, kind,
                                   s.cells_visited / s.traverse_s,
                                   s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
                     std::printf("%s\n", statsJson(s, extra).c_str());
@@ -128,11 +133,12 @@ int main(int argc, char** argv) {
                 using isoplane_bench::median;
                 for (int k = 0; k < 2; ++k) med[skip][k][0] = median(wall[k]), med[skip][k][1] = median(cpu[k]);
                 if (!summary) continue;
-                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"threads\":%d,"
+                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
                             "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
                             "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
                             "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
-                            c.first.c_str(), quantModeName(base.quant), skip ? "true" : "false", cold.threads,
+                            c.first.c_str(), quantModeName(base.quant), skip ? "true" : "false",
+                            skip && base.occlusion ? "true" : "false", cold.threads,
                             (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
                             (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,
                             cold.cells_visited / cold.traverse_s, cold.surface_cells / cold.traverse_s,

@@ -136,7 +136,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t.d = cam.d;
     for (int a = 0; a < 3; ++a) t.inv_spacing[a] = 1.0 / volume_.spacing[a];
     t.area_factor = volume_.spacing[0] * volume_.spacing[1] * volume_.spacing[2] / (cam.pixel_size * cam.pixel_size);
-    t.occlusion = opt.skip;
+    t.occlusion = opt.skip && opt.occlusion;
+    t.audit_occlusion = opt.audit_occlusion;
     if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))  // kept for every view of iso
         straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
     t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr);
@@ -146,7 +147,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t.entries_touched = touched.get();
 
     int threads = opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min(threads, 256);
+    threads = opt.audit_occlusion ? 1 : std::min(threads, 256);
     // A few bands per thread even out the work; one band when single-threaded costs nothing.
     const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
     const int bands = int(bounds.size()) - 1;
@@ -212,8 +213,13 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         st.blocks_visited += c.blocks_visited;
         st.blocks_occluded += c.blocks_occluded;
         st.cells_occluded += c.cells_occluded;
+        st.cells_composited += c.cells_composited;
         st.projected_area += c.projected_area;
         st.table_entries_touched += c.table_entries;
+    }
+    if (opt.audit_occlusion) {
+        st.cells_changing = 0;
+        for (const BandCounters& c : counters) st.cells_changing += int64_t(c.cells_changing);
     }
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
@@ -231,12 +237,13 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
 }
 
 std::string statsJson(const RenderStats& s, const std::string& extra) {
-    char buf[1600];
+    const std::string changing = s.cells_changing < 0 ? "null" : std::to_string(s.cells_changing);
+    char buf[2000];
     std::snprintf(buf, sizeof buf,
                   "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
-                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,"
+                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,\"cells_composited\":%llu,\"cells_changing\":%s,"
                   "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
@@ -246,7 +253,8 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.intensity_page_slots, s.intensity_reused ? "true" : "false",
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
-                  (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded, s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
+                  (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded,
+                  (unsigned long long)s.cells_composited, changing.c_str(), s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
                   s.traverse_cpu_s, s.render_s);
     return buf;
 }

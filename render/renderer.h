@@ -31,6 +31,10 @@ struct RenderOptions {
     Lighting lighting;
     int threads = 0;                    // 0: every core
     bool skip = true;                   // empty-space skipping and occlusion culling
+    bool occlusion = true;              // with skip: occlusion culling too (off: for measuring)
+    // Count the composited cells that change a pixel (cells_changing): one more read of the
+    // footprint per composited cell, and one band (one thread) so that each cell is counted once.
+    bool audit_occlusion = false;
     std::string table_name;             // for messages about the table
 };
 
@@ -48,6 +52,10 @@ struct RenderStats {
     bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept
     uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
     uint64_t cells_occluded = 0;  // surface cells skipped because every pixel they cover was finished
+    uint64_t cells_composited = 0;  // front-facing fragments drawn with 'add'
+    // With audit_occlusion: of those, the ones that changed a pixel (one covered pixel not yet
+    // finished), the least any exact occlusion test has to draw; -1 when not audited.
+    int64_t cells_changing = -1;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
     double iso = 0;

@@ -286,7 +286,21 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                 c.backfacing_cells += w.own && (e & kIntensityBackfacing);
                 continue;
             }
-            if (w.own) c.projected_area += alpha_total;
+            if (w.own) {
+                c.projected_area += alpha_total;
+                ++c.cells_composited;
+            }
+            if (t.audit_occlusion) {  // before drawing: does one covered pixel still take light?
+                const float* frac_audit = P.fractions(w.sx, w.sy);
+                bool open = false;
+                for (int rr = 0; rr < K; ++rr)
+                    for (int cc = 0; cc < K; ++cc) {
+                        const int row = fv + rr, col = fu + cc;
+                        if (row < band_lo || row >= band_hi || col < 0 || col >= W || !(frac_audit[rr * K + cc] > 0)) continue;
+                        open |= pixels[(size_t(row) * W + size_t(col)) * 4 + 3] < kFinishedAlpha;
+                    }
+                c.cells_changing += open;
+            }
             const __m128 rgb1 = _mm_setr_ps(float(e & 0xff) * (1.0f / 255.0f), float((e >> 8) & 0xff) * (1.0f / 255.0f),
                                             float((e >> 16) & 0xff) * (1.0f / 255.0f), 1.0f);
             const float* frac = P.fractions(w.sx, w.sy);

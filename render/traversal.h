@@ -47,6 +47,8 @@ struct BandCounters {
     uint64_t blocks_visited = 0;
     uint64_t blocks_occluded = 0;
     uint64_t cells_occluded = 0;    // surface cells whose covered pixels were all finished
+    uint64_t cells_composited = 0;  // front-facing fragments drawn (owned by this band)
+    uint64_t cells_changing = 0;    // with audit_occlusion: of those, the ones that changed a pixel
     double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
     uint64_t table_entries = 0;     // stored table entries this band used first
 };
@@ -72,6 +74,7 @@ struct Traversal {
     std::array<double, 3> inv_spacing{};  // 1 / S per axis (section 5.2)
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;
+    bool audit_occlusion = false;  // count cells_changing (RenderOptions::audit_occlusion)
     // With occlusion: one byte per pixel, 1 once the pixel is finished (alpha = 1), rows of
     // finished_stride bytes (>= width + 16, so a 16-byte read from any column stays in its row).
     // Each band clears and writes only its own rows. Occlusion tests read it instead of the

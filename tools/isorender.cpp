@@ -38,6 +38,9 @@ const char* kUsage =
     "  --color R,G,B        surface colour in 0..1 (default 0.90,0.86,0.78)\n"
     "  --threads N          render threads (default: all cores)\n"
     "  --no-skip            visit every block (no empty-space skipping, no occlusion culling)\n"
+    "  --no-occlusion       skip empty blocks but draw every surface cell (for measuring)\n"
+    "  --audit-occlusion    count in --stats the drawn cells that change a pixel (cells_changing;\n"
+    "                       one thread)\n"
     "  --tables DIR         table folder (default $ISOPLANE_TABLES or <repo>/tables/generated);\n"
     "                       a missing standard table is built there with tablegen\n"
     "  --table FILE         use this table file (full or scene table)\n"
@@ -102,6 +105,10 @@ int main(int argc, char** argv) {
                 opt.window_lo = w[0], opt.window_hi = w[1];
             } else if (arg == "--no-skip") {
                 opt.skip = false;
+            } else if (arg == "--no-occlusion") {
+                opt.occlusion = false;
+            } else if (arg == "--audit-occlusion") {
+                opt.audit_occlusion = true;
             } else if (arg == "--tables") {
                 table_dir = cli::value(argc, argv, i);
             } else if (arg == "--table") {

@@ -144,6 +144,28 @@ TEST_CASE("occlusion culls cells and blocks without changing a pixel, for every 
             CHECK(on.cells_occluded > 0);
             CHECK(on.cells_occluded + on.backfacing_cells < off.backfacing_cells + off.surface_cells);
             CHECK(off.cells_occluded == 0);
+            CHECK(on.cells_changing == -1);
+            // Skipping without occlusion draws every surface cell, in the same order.
+            o.skip = true;
+            o.occlusion = false;
+            RenderStats no_occ;
+            CHECK(renderer.render(testTable(), o, &no_occ).rgba == a.rgba);
+            CHECK(no_occ.surface_cells == off.surface_cells);
+            CHECK(no_occ.cells_composited == off.cells_composited);
+            CHECK(no_occ.cells_occluded == 0);
+            // Exactness in numbers: the cells that change a pixel are the same set with and
+            // without culling.
+            o.occlusion = true;
+            o.audit_occlusion = true;
+            RenderStats audit_on, audit_off;
+            CHECK(renderer.render(testTable(), o, &audit_on).rgba == a.rgba);
+            o.skip = false;
+            CHECK(renderer.render(testTable(), o, &audit_off).rgba == a.rgba);
+            CHECK(audit_on.threads == 1);
+            CHECK(audit_on.cells_changing > 0);
+            CHECK(audit_on.cells_changing == audit_off.cells_changing);
+            CHECK(audit_on.cells_changing <= int64_t(audit_on.cells_composited));
+            CHECK(audit_on.cells_composited <= audit_off.cells_composited);  // equal on one convex surface
         }
     }
 }
