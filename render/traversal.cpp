@@ -37,30 +37,22 @@ inline uint32_t aboveBits(const T* p, int count, double iso) {
     return bits;
 }
 
-// floor() for |x| < 2^31 without the library call that plain SSE2 code makes for std::floor.
-inline int floorToInt(double x) {
-    const int i = int(x);
-    return i - (double(i) > x);
-}
-
 template <class T>
 struct Rows {
     const T *p00, *p01, *p10, *p11;  // rows (y, z), (y, z+1), (y+1, z), (y+1, z+1)
 };
 
-// Bit i set when cell i of the row (cells i..i+1 of the samples) has vertices on both sides.
+// Bit i set when sample i of the row p[0..samples) is above the level.
 template <class T>
-inline uint32_t surfaceMask(const Traversal& t, const Rows<T>& rows, int cells, const T* end) {
-    uint32_t a[4];
-    const T* p[4] = {rows.p00, rows.p01, rows.p10, rows.p11};
-    for (int k = 0; k < 4; ++k) {
-        if constexpr (std::is_same<T, uint8_t>::value)
-            a[k] = aboveBits(p[k], cells + 1, t.threshold_u8, end);
-        else
-            a[k] = aboveBits(p[k], cells + 1, t.iso);
-    }
-    (void)end;
-    const uint32_t any = a[0] | a[1] | a[2] | a[3], all = a[0] & a[1] & a[2] & a[3];
+inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* end) {
+    if constexpr (std::is_same<T, uint8_t>::value) return aboveBits(p, samples, t.threshold_u8, end);
+    else return aboveBits(p, samples, t.iso);
+}
+
+// Bit i set when cell i of a row has vertices on both sides, from the above-bits of its four
+// sample rows.
+inline uint32_t cellMask(uint32_t a00, uint32_t a01, uint32_t a10, uint32_t a11, int cells) {
+    const uint32_t any = a00 | a01 | a10 | a11, all = a00 & a01 & a10 & a11;
     return ((any | (any >> 1)) & ~(all & (all >> 1))) & ((1u << cells) - 1);
 }
 
@@ -121,7 +113,9 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const size_t fs = t.finished_stride;
     // Locals, not members: the byte stores of the tuples may alias any object, so values read
     // through t, P or c inside the cell loop would be reloaded after each of them.
-    const double step_u = P.step[0][0], step_v = P.step[0][1];
+    const __m128d step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
+    const __m128d n_pd = _mm_set1_pd(double(n));
+    const __m128i n_max = _mm_set1_epi32(n - 1);
     const CellQuantLut* const cell_lut = t.cell_lut;
     IntensityTable* const intensity = t.intensity;
     uint64_t surface_cells = 0, cells_occluded = 0;
@@ -183,22 +177,34 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             c.cells_visited += uint64_t(nx) * ny * nz;
             ++c.blocks_visited;
         }
+        // Every footprint of the block inside the image and the band, with a pixel to spare
+        // against rounding between the rectangle and the markers: no per-cell tests needed.
+        const bool block_inside = b.col0 >= 1 && b.col1 <= W - 2 && b.row0 >= band_lo + 1 && b.row1 <= band_hi - 2;
+        // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, each read once: a cell
+        // row's four sample rows are shared with its neighbours'.
+        uint32_t above[kBlockCells + 1][kBlockCells + 1];  // [z - z0][y - y0]
+        for (int lz = 0; lz <= nz; ++lz)
+            for (int ly = 0; ly <= ny; ++ly)
+                above[lz][ly] = rowAbove(t, data + x0 + X * ((y0 + ly) + Y * (z0 + lz)), nx + 1, end);
         int count = 0;
         for (int zi = 0; zi < nz; ++zi) {
-            const size_t z = fwd_z ? z0 + zi : z0 + nz - 1 - zi;
+            const int lz = fwd_z ? zi : nz - 1 - zi;
+            const size_t z = z0 + lz;
             for (int yi = 0; yi < ny; ++yi) {
-                const size_t y = fwd_y ? y0 + yi : y0 + ny - 1 - yi;
+                const int ly = fwd_y ? yi : ny - 1 - yi;
+                const size_t y = y0 + ly;
+                uint32_t mask = cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], nx);
+                if (mask == 0) continue;
                 Rows<T> rows;
                 rows.p00 = data + x0 + X * (y + Y * z);
                 rows.p01 = rows.p00 + XY;
                 rows.p10 = rows.p00 + X;
                 rows.p11 = rows.p10 + XY;
-                uint32_t mask = surfaceMask(t, rows, nx, end);
-                if (mask == 0) continue;
                 const double mu = P.marker0[0] + double(y) * P.step[1][0] + double(z) * P.step[2][0] +
                                   double(x0) * P.step[0][0];
                 const double mv = P.marker0[1] + double(y) * P.step[1][1] + double(z) * P.step[2][1] +
                                   double(x0) * P.step[0][1];
+                const __m128d m_uv = _mm_setr_pd(mu, mv);
                 while (mask) {
                     int i;
                     if (fwd_x) {
@@ -208,21 +214,29 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         i = 31 - __builtin_clz(mask);
                         mask &= ~(1u << i);
                     }
-                    const double cu = mu + i * step_u, cv = mv + i * step_v;
-                    const int fu = floorToInt(cu), fv = floorToInt(cv);
-                    const double fu_d = fu, fv_d = fv;
-                    if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
-                    const int own_row = std::clamp(fv, 0, H - 1);
-                    const bool own = own_row >= band_lo && own_row < band_hi;
+                    // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel
+                    // position, for u and v at once; the same operations as in scalar form.
+                    const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), step_uv));
+                    const __m128d f_uv = _mm_floor_pd(c_uv);
+                    const __m128i fi = _mm_cvttpd_epi32(f_uv);
+                    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(_mm_sub_pd(c_uv, f_uv), n_pd)), n_max);
+                    const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
+                    bool own = true, inside = true;
+                    if (!block_inside) {
+                        if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
+                        const int own_row = std::clamp(fv, 0, H - 1);
+                        own = own_row >= band_lo && own_row < band_hi;
+                        // Whether the footprint lies within the image and the band: only then may
+                        // pixels be read and written without checks.
+                        inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
+                    }
                     surface_cells += own;
 
                     CellWork& w = work[count];
                     w.fu = fu, w.fv = fv, w.own = own;
-                    w.sx = uint8_t(std::min(int((cu - fu_d) * n), n - 1));
-                    w.sy = uint8_t(std::min(int((cv - fv_d) * n), n - 1));
-                    // Whether the footprint lies within the image and the band: only then may
-                    // pixels be read and written without checks.
-                    w.inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
+                    w.sx = uint8_t(_mm_cvtsi128_si32(si));
+                    w.sy = uint8_t(_mm_extract_epi32(si, 1));
+                    w.inside = inside;
                     // The centre pixel first: when it is open (the common case on a surface
                     // seen for the first time) the cell is drawn without reading the others.
                     if (occlusion && w.inside && fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) {
