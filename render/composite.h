@@ -41,11 +41,12 @@ inline void compositeAdd(float* px, const float rgb[3], float alpha_b) {
 // leave the pixel unchanged, so callers need not test either case. Returns 1 when the pixel is
 // finished afterwards (it was, or this fragment filled it), else 0: for a finished pixel room = 0
 // <= alpha_b, so the fill test holds exactly when the pixel ends at alpha 1.
-inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
+// b4: alpha_b in all four lanes.
+inline int compositeAdd4(float* px, __m128 rgb1, __m128 b4) {
     static_assert(kFinishedAlpha == 1.0f, "the branchless form relies on 'finished' meaning alpha = 1");
     const __m128 p = _mm_loadu_ps(px);
     const __m128 room = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 3)));
-    const __m128 b = _mm_set1_ps(alpha_b);
+    const __m128 b = b4;
     const __m128 fill = _mm_cmpge_ps(b, room);
     const __m128 t = _mm_blendv_ps(b, room, fill);
     const __m128 v = _mm_add_ps(p, _mm_mul_ps(rgb1, t));
@@ -53,5 +54,7 @@ inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) {
     _mm_storeu_ps(px, _mm_blendv_ps(v, _mm_set1_ps(1.0f), _mm_and_ps(fill, lane3)));
     return _mm_movemask_ps(fill) & 1;
 }
+
+inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) { return compositeAdd4(px, rgb1, _mm_set1_ps(alpha_b)); }
 
 }  // namespace isoplane

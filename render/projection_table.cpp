@@ -97,7 +97,8 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
     const double last_offset = (n - 0.5) / n;
     cp.K = int(std::ceil(extent + last_offset - 1e-9));
     if (cp.K > 16) throw Error("The image scale makes one cell cover more than 16 x 16 pixels; use a smaller --scale.");
-    cp.fraction.assign(size_t(n) * n * cp.K * cp.K, 0.0f);
+    // Four floats of padding: the traversal reads a footprint row of 3 as 4 floats.
+    cp.fraction.assign(size_t(n) * n * cp.K * cp.K + 4, 0.0f);
     std::vector<Pt> moved(cp.hull.size());
     for (int sy = 0; sy < n; ++sy)
         for (int sx = 0; sx < n; ++sx) {

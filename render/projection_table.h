@@ -29,7 +29,7 @@ struct CellProjection {
     std::array<std::array<double, 2>, 3> step{};
     std::vector<std::array<double, 2>> hull;  // counter-clockwise, marker at (0, 0)
     double hull_area = 0;                     // in pixels^2
-    std::vector<float> fraction;              // n*n*K*K: [(sy*n + sx)*K*K + row*K + col]
+    std::vector<float> fraction;              // n*n*K*K (+4 padding): [(sy*n + sx)*K*K + row*K + col]
     // For K <= 4, per marker position and footprint row, the byte mask of the columns with a
     // non-zero fraction (byte col = 0x01): n*n*K words, [(sy*n + sx)*K + row]. It lets the
     // traversal test four bytes of its finished-pixel map at once (traversal.cpp).

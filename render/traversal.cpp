@@ -88,13 +88,26 @@ struct CellWork {
 template <int kK, bool kTrack>
 inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha,
                                uint8_t* fin, size_t fin_stride, int k = kK) {
-    const int K = kK ? kK : k;
     // No test of f > 0: a zero fraction gives alpha_b = 0, which compositeAdd4 leaves unchanged.
-    for (int rr = 0; rr < K; ++rr, line += stride, frac += K, fin += fin_stride)
-        for (int cc = 0; cc < K; ++cc) {
-            const int done = compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
-            if constexpr (kTrack) fin[cc] = uint8_t(done);
+    if constexpr (kK == 3) {
+        // A row's three fragment alphas min(alpha f, 1) in one multiply (the fourth lane is
+        // unused; the fraction table is padded for it), the same values as one at a time.
+        const __m128 a4 = _mm_set1_ps(alpha), one = _mm_set1_ps(1.0f);
+        for (int rr = 0; rr < 3; ++rr, line += stride, frac += 3, fin += fin_stride) {
+            const __m128 ab = _mm_min_ps(_mm_mul_ps(a4, _mm_loadu_ps(frac)), one);
+            const int d0 = compositeAdd4(line, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(0, 0, 0, 0)));
+            const int d1 = compositeAdd4(line + 4, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(1, 1, 1, 1)));
+            const int d2 = compositeAdd4(line + 8, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(2, 2, 2, 2)));
+            if constexpr (kTrack) fin[0] = uint8_t(d0), fin[1] = uint8_t(d1), fin[2] = uint8_t(d2);
         }
+    } else {
+        const int K = kK ? kK : k;
+        for (int rr = 0; rr < K; ++rr, line += stride, frac += K, fin += fin_stride)
+            for (int cc = 0; cc < K; ++cc) {
+                const int done = compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
+                if constexpr (kTrack) fin[cc] = uint8_t(done);
+            }
+    }
 }
 
 template <class T, bool kCellQuant>
@@ -109,6 +122,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
     const bool occlusion = t.occlusion && t.finished != nullptr;
+    const bool audit = t.audit_occlusion;
     uint8_t* const fin_map = occlusion ? t.finished : nullptr;
     const size_t fs = t.finished_stride;
     // Locals, not members: the byte stores of the tuples may alias any object, so values read
@@ -304,7 +318,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                 c.projected_area += alpha_total;
                 ++c.cells_composited;
             }
-            if (t.audit_occlusion) {  // before drawing: does one covered pixel still take light?
+            if (audit) {  // before drawing: does one covered pixel still take light?
                 const float* frac_audit = P.fractions(w.sx, w.sy);
                 bool open = false;
                 for (int rr = 0; rr < K; ++rr)
@@ -315,8 +329,10 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     }
                 c.cells_changing += open;
             }
-            const __m128 rgb1 = _mm_setr_ps(float(e & 0xff) * (1.0f / 255.0f), float((e >> 8) & 0xff) * (1.0f / 255.0f),
-                                            float((e >> 16) & 0xff) * (1.0f / 255.0f), 1.0f);
+            // (R, G, B) / 255 and 1: the entry's bytes widened, converted and scaled at once.
+            const __m128 rgb1 = _mm_blend_ps(
+                _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
+                _mm_set1_ps(1.0f), 0x8);
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
