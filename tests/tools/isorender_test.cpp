@@ -5,17 +5,12 @@
 
 #include <string>
 
-#include "tests/test_util.h"
+#include "tests/run_checked.h"
 
 namespace {
 
 using Run = isoplane_test::CommandResult;
-
-Run run(const std::string& command) {
-    Run r = isoplane_test::runCommand(command);
-    REQUIRE(r.status != -1);
-    return r;
-}
+const auto run = isoplane_test::runChecked;
 
 const std::string kIsorender = ISORENDER_EXE;
 
