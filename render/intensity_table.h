@@ -104,6 +104,10 @@ public:
         *alpha = slot->alpha.load(std::memory_order_relaxed);
         return e;
     }
+    // Whether the slot's entry is computed for this image.
+    bool isCurrent(const Slot* slot) const {
+        return (slot->entry.load(std::memory_order_acquire) >> kIntensityEpochShift) == epoch_;
+    }
     // The colour entry and the cached projected area share a cache line.
     struct Slot {
         std::atomic<uint32_t> entry;

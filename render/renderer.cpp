@@ -127,6 +127,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     if (!intensity_ || intensity_->range() != info.r)
         intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
     st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table);
+    t.batch_stale_entries = !st.intensity_reused;
     IntensityTable& intensity = *intensity_;
     t.table = &table;
     t.intensity = &intensity;

@@ -123,6 +123,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
     const bool occlusion = t.occlusion && t.finished != nullptr;
     const bool audit = t.audit_occlusion;
+    const bool batch_stale = t.batch_stale_entries;
     uint8_t* const fin_map = occlusion ? t.finished : nullptr;
     const size_t fs = t.finished_stride;
     // Locals, not members: the byte stores of the tuples may alias any object, so values read
@@ -136,13 +137,17 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
     const size_t stride = size_t(W) * 4;
     float* const pixels = image.rgba.data();
     std::vector<CellWork> work(size_t(kBlockCells) * kBlockCells * kBlockCells);
+    // A block's cells whose intensity entries are stale in this image (a new view), looked up
+    // together before they are drawn (Table::lookupFullBatch overlaps the look-ups' misses).
+    std::vector<uint8_t> stale_tuples(8 * work.size());
+    std::vector<int> stale_cells(work.size());
+    std::vector<LookupResult> stale_found(work.size());
 
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
     // beside its colour (intensity_table.h).
-    auto geometry = [&](const uint8_t* tuple) {
+    auto geometryOf = [&](const LookupResult& found, const uint8_t* tuple) {
         FragmentGeometry g;
-        const LookupResult found = t.table->lookupFull(tuple);
         if (found.flags & kFlagMissing) {
             if (!t.missing.exchange(true)) {
                 std::lock_guard<std::mutex> lock(t.missing_mutex);
@@ -171,6 +176,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
         g.alpha = float(plane.area * t.area_factor * ud);
         return g;
     };
+    auto geometry = [&](const uint8_t* tuple) { return geometryOf(t.table->lookupFull(tuple), tuple); };
 
     for (const BlockVisit& b : t.blocks) {
         const int r0 = std::max(b.row0, band_lo), r1 = std::min(b.row1, band_hi - 1);
@@ -299,6 +305,25 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     }
                     w.slot = intensity->locate(q);
                 }
+            }
+        }
+        int stale = 0;
+        for (int k = 0; batch_stale && k < count; ++k) {
+            if (intensity->isCurrent(work[k].slot)) continue;
+            std::memcpy(&stale_tuples[8 * size_t(stale)], work[k].q, 8);
+            stale_cells[stale++] = k;
+        }
+        if (stale > 0) {
+            t.table->lookupFullBatch(stale_tuples.data(), size_t(stale), stale_found.data());
+            for (int m = 0; m < stale; ++m) {
+                const CellWork& w = work[stale_cells[m]];
+                float alpha_unused;
+                bool computed = false;
+                // A tuple met twice in the block is computed once: entryAt() computes only a
+                // stale entry.
+                intensity->entryAt(w.slot, w.q, &alpha_unused,
+                                   [&](const uint8_t* tuple) { return geometryOf(stale_found[m], tuple); }, &computed);
+                c.distinct_entries += computed;
             }
         }
         // Composite the block's surface cells in traversal order; their table slots were

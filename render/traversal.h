@@ -75,6 +75,9 @@ struct Traversal {
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;
     bool audit_occlusion = false;  // count cells_changing (RenderOptions::audit_occlusion)
+    // The intensity entries start stale (a new view or table): look each block's stale tuples up
+    // in one batch. Off when the last image's entries were kept, where few are stale.
+    bool batch_stale_entries = true;
     // With occlusion: one byte per pixel, 1 once the pixel is finished (alpha = 1), rows of
     // finished_stride bytes (>= width + 16, so a 16-byte read from any column stays in its row).
     // Each band clears and writes only its own rows. Occlusion tests read it instead of the

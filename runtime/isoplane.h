@@ -121,6 +121,8 @@ public:
     // (a scene table's missing classes give area 0). Faster than single look-ups when the table
     // does not fit in cache: the look-ups of a block of 32 overlap their memory accesses.
     void lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const;
+    // The same pipeline for lookupFull(): out[i] == lookupFull(tuples + 8 i).
+    void lookupFullBatch(const uint8_t* tuples, size_t n, LookupResult* out) const;
 
     // Raw stored sections, for tools and audits (entry order of the file).
     const Isoplane* geometry() const;

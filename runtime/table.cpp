@@ -187,11 +187,14 @@ LookupResult Table::lookupFull(const uint8_t v[8]) const {
     return out;
 }
 
-void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
-    // Software-pipelined in blocks: rank every tuple of a block and prefetch its remap word, then
-    // read the words and prefetch the entries, then gather. The look-ups of a block overlap their
-    // cache misses instead of paying them one after another.
-    const TableImpl& t = *impl_;
+namespace {
+
+// The batched look-up's pipeline, software-pipelined in blocks: rank every tuple of a block and
+// prefetch its remap word, then read the words and prefetch the entries, then hand each result to
+// emit(i, entry, symmetry, complement) in order (entry UINT32_MAX: a class the table lacks). The
+// look-ups of a block overlap their cache misses instead of paying them one after another.
+template <class Impl, class Emit>
+void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emit) {
     constexpr size_t kBlock = 32;
     uint32_t index[kBlock];
     uint8_t symmetry[kBlock];
@@ -204,7 +207,7 @@ void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
                 index[i] = uint32_t(fullIndex(v + 8 * i, t.r));
                 __builtin_prefetch(&t.geometry[index[i]]);
             }
-            for (size_t i = 0; i < m; ++i) out[base + i] = t.geometry[index[i]];
+            for (size_t i = 0; i < m; ++i) emit(base + i, index[i], 0, false);
             continue;
         }
         for (size_t i = 0; i < m; ++i) {
@@ -227,10 +230,36 @@ void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
                 __builtin_prefetch(&t.geometry[index[i]]);
             }
         }
-        for (size_t i = 0; i < m; ++i)
-            out[base + i] = index[i] == UINT32_MAX ? Isoplane{{0, 0, 0}, 0}
-                                                   : t.back(t.geometry[index[i]], symmetry[i], complement[i]);
+        for (size_t i = 0; i < m; ++i) emit(base + i, index[i], symmetry[i], complement[i]);
     }
+}
+
+}  // namespace
+
+void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
+    const TableImpl& t = *impl_;
+    pipelinedLookups(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
+        out[i] = entry == UINT32_MAX ? Isoplane{{0, 0, 0}, 0}
+                 : t.info.scheme == Scheme::Full ? t.geometry[entry]
+                                                 : t.back(t.geometry[entry], g, complement);
+    });
+}
+
+void Table::lookupFullBatch(const uint8_t* tuples, size_t n, LookupResult* out) const {
+    const TableImpl& t = *impl_;
+    pipelinedLookups(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
+        LookupResult& r = out[i];
+        if (entry == UINT32_MAX) {
+            r = LookupResult{};
+            r.flags = kFlagMissing;
+            r.entry = UINT32_MAX;
+            return;
+        }
+        r.plane = t.info.scheme == Scheme::Full ? t.geometry[entry] : t.back(t.geometry[entry], g, complement);
+        r.residual = t.file.sections.residuals[entry];
+        r.flags = t.file.sections.flags[entry];
+        r.entry = entry;
+    });
 }
 
 const Isoplane* Table::geometry() const { return impl_->geometry; }

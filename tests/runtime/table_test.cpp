@@ -1,6 +1,8 @@
 // Look-ups through table files: every tuple's look-up equals the direct fit of the tuple itself.
 #include <catch2/catch.hpp>
 
+#include <cstring>
+
 #include <cmath>
 #include <random>
 #include <thread>
@@ -68,6 +70,27 @@ TEST_CASE("sampled tuples at r = 7, 8 and 10 look up to their direct fit") {
                 requireSameAsDirectFit(table, v);
             }
         }
+}
+
+TEST_CASE("the full batch look-up equals lookupFull for every scheme") {
+    isoplane_test::TempDir dir;
+    std::mt19937_64 rng(5);
+    for (Scheme s : {Scheme::Exact48, Scheme::Exact96, Scheme::Paper, Scheme::Full}) {
+        const int r = 6;
+        INFO(schemeName(s));
+        const Table table = Table::open(writeTable(dir, r, Method::AllVoxels, s, 1));
+        std::vector<uint8_t> tuples(8 * 20000);
+        for (auto& x : tuples) x = uint8_t(rng() % r);
+        std::vector<LookupResult> batch(20000);
+        table.lookupFullBatch(tuples.data(), 20000, batch.data());
+        for (size_t i = 0; i < 20000; ++i) {
+            const LookupResult one = table.lookupFull(&tuples[8 * i]);
+            REQUIRE(batch[i].entry == one.entry);
+            REQUIRE(batch[i].flags == one.flags);
+            REQUIRE(batch[i].residual == one.residual);
+            REQUIRE(std::memcmp(&batch[i].plane, &one.plane, sizeof one.plane) == 0);
+        }
+    }
 }
 
 TEST_CASE("concurrent readers and the batch look-up agree with single look-ups") {

@@ -3,6 +3,8 @@
 // renders the same image.
 #include <catch2/catch.hpp>
 
+#include <vector>
+
 #include <cstring>
 #include <random>
 
@@ -52,16 +54,21 @@ TEST_CASE("a scene table answers its tuples, in every orientation, like the full
             REQUIRE(std::memcmp(&x, &y, sizeof x) == 0);
         }
     }
-    // A class the scene does not hold is reported, not answered.
+    // A class the scene does not hold is reported, not answered, by single and batched look-ups.
     int missing_seen = 0;
+    std::vector<uint8_t> tuples(8 * 2000);
+    for (auto& x : tuples) x = uint8_t(rng() % r);
+    std::vector<LookupResult> batch(2000);
+    b.lookupFullBatch(tuples.data(), 2000, batch.data());
     for (int k = 0; k < 2000; ++k) {
-        uint8_t v[8];
-        for (auto& x : v) x = uint8_t(rng() % r);
-        const LookupResult got = b.lookupFull(v);
+        const LookupResult got = b.lookupFull(&tuples[8 * k]);
         if (got.flags & kFlagMissing) {
             ++missing_seen;
             CHECK(got.plane.area == 0);
         }
+        REQUIRE(batch[k].flags == got.flags);
+        REQUIRE(batch[k].entry == got.entry);
+        REQUIRE(std::memcmp(&batch[k].plane, &got.plane, sizeof got.plane) == 0);
     }
     CHECK(missing_seen > 0);
     AuditOptions options;
