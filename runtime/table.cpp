@@ -80,6 +80,23 @@ public:
 #endif
     }
 
+    // The answer for a class the (scene) table does not hold.
+    static LookupResult missingResult() {
+        LookupResult out{};
+        out.flags = kFlagMissing;
+        out.entry = UINT32_MAX;
+        return out;
+    }
+    // The full answer of stored entry `entry` seen through symmetry g (and the complement).
+    LookupResult result(uint32_t entry, int g, bool complement) const {
+        LookupResult out;
+        out.plane = back(geometry[entry], g, complement);
+        out.residual = file.sections.residuals[entry];
+        out.flags = file.sections.flags[entry];
+        out.entry = entry;
+        return out;
+    }
+
     Isoplane back(const Isoplane& e, int g, bool complement) const {
         const NormalTransform& t = transform[g];
         const float flip = complement ? -1.0f : 1.0f;
@@ -174,17 +191,8 @@ Isoplane Table::lookup(const uint8_t v[8], bool* missing) const {
 LookupResult Table::lookupFull(const uint8_t v[8]) const {
     const TableImpl& t = *impl_;
     const Rank rank = t.rank(v);
-    LookupResult out{};
-    if (rank.missing) {
-        out.flags = kFlagMissing;
-        out.entry = UINT32_MAX;
-        return out;
-    }
-    out.plane = t.back(t.geometry[rank.entry], rank.symmetry, rank.complement);
-    out.residual = t.file.sections.residuals[rank.entry];
-    out.flags = t.file.sections.flags[rank.entry];
-    out.entry = uint32_t(rank.entry);
-    return out;
+    if (rank.missing) return TableImpl::missingResult();
+    return t.result(uint32_t(rank.entry), rank.symmetry, rank.complement);
 }
 
 namespace {
@@ -248,17 +256,7 @@ void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
 void Table::lookupFullBatch(const uint8_t* tuples, size_t n, LookupResult* out) const {
     const TableImpl& t = *impl_;
     pipelinedLookups(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
-        LookupResult& r = out[i];
-        if (entry == UINT32_MAX) {
-            r = LookupResult{};
-            r.flags = kFlagMissing;
-            r.entry = UINT32_MAX;
-            return;
-        }
-        r.plane = t.info.scheme == Scheme::Full ? t.geometry[entry] : t.back(t.geometry[entry], g, complement);
-        r.residual = t.file.sections.residuals[entry];
-        r.flags = t.file.sections.flags[entry];
-        r.entry = entry;
+        out[i] = entry == UINT32_MAX ? TableImpl::missingResult() : t.result(entry, g, complement);
     });
 }
 
