@@ -18,30 +18,17 @@ namespace {
 struct Fields {
     const uint8_t* p;
     bool swap;
-    int32_t i32(size_t at) const {
-        uint32_t v;
-        std::memcpy(&v, p + at, 4);
-        if (swap) v = __builtin_bswap32(v);
-        int32_t r;
-        std::memcpy(&r, &v, 4);
+    // The field of type T at byte offset `at`, in the machine's byte order.
+    template <class T>
+    T get(size_t at) const {
+        T r;
+        std::memcpy(&r, p + at, sizeof r);
+        if (swap) volume_detail::byteSwapSamples(&r, 1, sizeof r);
         return r;
     }
-    int16_t i16(size_t at) const {
-        uint16_t v;
-        std::memcpy(&v, p + at, 2);
-        if (swap) v = __builtin_bswap16(v);
-        int16_t r;
-        std::memcpy(&r, &v, 2);
-        return r;
-    }
-    float f32(size_t at) const {
-        uint32_t v;
-        std::memcpy(&v, p + at, 4);
-        if (swap) v = __builtin_bswap32(v);
-        float r;
-        std::memcpy(&r, &v, 4);
-        return r;
-    }
+    int32_t i32(size_t at) const { return get<int32_t>(at); }
+    int16_t i16(size_t at) const { return get<int16_t>(at); }
+    float f32(size_t at) const { return get<float>(at); }
 };
 
 // Byte offsets of the NIfTI-1 fields used here.

@@ -56,34 +56,28 @@ std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file
     return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [](uint8_t* q) { std::free(q); });
 }
 
+namespace {
+
+// Reverses the bytes of each of count words of type U (unaligned) with the compiler's byte swap.
+template <class U, class Swap>
+void swapWords(uint8_t* p, uint64_t count, Swap swap) {
+    for (uint64_t i = 0; i < count; ++i) {
+        U v;
+        std::memcpy(&v, p + sizeof(U) * i, sizeof(U));
+        v = swap(v);
+        std::memcpy(p + sizeof(U) * i, &v, sizeof(U));
+    }
+}
+
+}  // namespace
+
 void byteSwapSamples(void* data, uint64_t count, size_t size) {
     uint8_t* p = static_cast<uint8_t*>(data);
     switch (size) {
         case 1: return;
-        case 2:
-            for (uint64_t i = 0; i < count; ++i) {
-                uint16_t v;
-                std::memcpy(&v, p + 2 * i, 2);
-                v = __builtin_bswap16(v);
-                std::memcpy(p + 2 * i, &v, 2);
-            }
-            return;
-        case 4:
-            for (uint64_t i = 0; i < count; ++i) {
-                uint32_t v;
-                std::memcpy(&v, p + 4 * i, 4);
-                v = __builtin_bswap32(v);
-                std::memcpy(p + 4 * i, &v, 4);
-            }
-            return;
-        case 8:
-            for (uint64_t i = 0; i < count; ++i) {
-                uint64_t v;
-                std::memcpy(&v, p + 8 * i, 8);
-                v = __builtin_bswap64(v);
-                std::memcpy(p + 8 * i, &v, 8);
-            }
-            return;
+        case 2: return swapWords<uint16_t>(p, count, [](uint16_t v) { return __builtin_bswap16(v); });
+        case 4: return swapWords<uint32_t>(p, count, [](uint32_t v) { return __builtin_bswap32(v); });
+        case 8: return swapWords<uint64_t>(p, count, [](uint64_t v) { return __builtin_bswap64(v); });
         default:
             for (uint64_t i = 0; i < count; ++i) std::reverse(p + size * i, p + size * (i + 1));
     }
