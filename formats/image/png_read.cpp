@@ -7,6 +7,7 @@
 
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
+#include "formats/image/png_errors.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -29,12 +30,6 @@ struct Decoded {
     std::vector<png_bytep> rows;
 };
 
-void onError(png_structp png, png_const_charp msg) {
-    auto* ctx = static_cast<ReadContext*>(png_get_error_ptr(png));
-    std::snprintf(ctx->message, sizeof ctx->message, "%s", msg);
-    png_longjmp(png, 1);
-}
-void onWarning(png_structp, png_const_charp) {}
 
 void onRead(png_structp png, png_bytep out, png_size_t n) {
     auto* ctx = static_cast<ReadContext*>(png_get_io_ptr(png));
@@ -46,7 +41,8 @@ void onRead(png_structp png, png_bytep out, png_size_t n) {
 // libpng reports errors by longjmp: no object with a destructor lives in this frame; every buffer
 // belongs to *out, which the caller owns.
 bool decode(ReadContext* ctx, Decoded* out) {
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, ctx, onError, onWarning);
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, ctx, png_detail::onError<ReadContext>,
+                                             png_detail::onWarning);
     if (!png) {
         std::snprintf(ctx->message, sizeof ctx->message, "out of memory");
         return false;

@@ -8,6 +8,7 @@
 
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
+#include "formats/image/png_errors.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -18,12 +19,6 @@ struct WriteContext {
     char message[256];
 };
 
-void onError(png_structp png, png_const_charp msg) {
-    auto* ctx = static_cast<WriteContext*>(png_get_error_ptr(png));
-    std::snprintf(ctx->message, sizeof ctx->message, "%s", msg);
-    png_longjmp(png, 1);
-}
-void onWarning(png_structp, png_const_charp) {}
 
 void onWrite(png_structp png, png_bytep data, png_size_t n) {
     auto* ctx = static_cast<WriteContext*>(png_get_io_ptr(png));
@@ -34,7 +29,8 @@ void onFlush(png_structp) {}
 // libpng reports errors by longjmp, so this function holds no object with a destructor between
 // setjmp and the end; rows points into a buffer the caller owns.
 bool encode(WriteContext* ctx, int width, int height, int bits, png_bytep* rows) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, onError, onWarning);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, png_detail::onError<WriteContext>,
+                                              png_detail::onWarning);
     if (!png) {
         std::snprintf(ctx->message, sizeof ctx->message, "out of memory");
         return false;
