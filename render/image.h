@@ -17,4 +17,11 @@ struct Image {
     const float* pixel(int x, int y) const { return &rgba[(size_t(y) * size_t(width) + size_t(x)) * 4]; }
 };
 
+// The image's total coverage in pixels: the sum of its alphas.
+inline double alphaSum(const Image& image) {
+    double sum = 0;
+    for (size_t i = 3; i < image.rgba.size(); i += 4) sum += image.rgba[i];
+    return sum;
+}
+
 }  // namespace isoplane

@@ -91,7 +91,7 @@ TEST_CASE("a volume of saddle cells renders an empty, finite image in every mode
                 INFO("r " << r << " " << methodName(m) << " " << quantModeName(q));
                 checkImage(im, "saddles");
                 CHECK(st.surface_cells == 16u * 14u * 12u);
-                CHECK(sumAlpha(im) == 0.0);
+                CHECK(alphaSum(im) == 0.0);
                 CHECK(st.projected_area == 0.0);
             }
 }

@@ -57,12 +57,6 @@ size_t checkImage(const Image& image, const std::string& what) {
     return bad;
 }
 
-double sumAlpha(const Image& image) {
-    double s = 0;
-    for (size_t i = 3; i < image.rgba.size(); i += 4) s += image.rgba[i];
-    return s;
-}
-
 uint64_t countSurfaceCells(const Volume& v, double iso) {
     uint64_t n = 0;
     for (size_t z = 0; z + 1 < v.dims[2]; ++z)

@@ -32,8 +32,6 @@ OwnedVolume makeVolume(std::array<size_t, 3> dims, const std::function<double(si
 // premultiplied colour in [0, alpha] (to 1e-6); returns the number of bad samples.
 size_t checkImage(const isoplane::Image& image, const std::string& what);
 
-double sumAlpha(const isoplane::Image& image);
-
 // Cells with min <= iso < max over their 8 samples (the convention of runtime/isoplane.h),
 // counted directly from Volume::value.
 uint64_t countSurfaceCells(const isoplane::Volume& volume, double iso);

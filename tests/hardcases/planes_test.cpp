@@ -108,14 +108,14 @@ TEST_CASE("near-degenerate gradients give the image of the exact ramp", "[hardca
             INFO(methodName(m) << " " << quantModeName(q));
             checkImage(a, "ramp");
             checkImage(b, "tilted ramp");
-            CHECK(sumAlpha(a) > 50);
+            CHECK(alphaSum(a) > 50);
             CHECK(a.rgba == b.rgba);
             RenderOptions os = o;
             os.iso = 1.0 + 5.5e-12;
             const Image c = rs.render(table(8, m), os);
             checkImage(c, "ramp scaled by 1e-12");
             if (q == QuantMode::Cell) CHECK(a.rgba == c.rgba);
-            else CHECK(sumAlpha(c) > 0);  // clamp/scale: a valid, binary-looking image
+            else CHECK(alphaSum(c) > 0);  // clamp/scale: a valid, binary-looking image
         }
     // The same ramp with iso on the sample plane x = 5 and the tilt pushing those samples above
     // it: the surface moves into the cells [4, 5] but the picture stays the plane.
@@ -135,7 +135,7 @@ TEST_CASE("near-degenerate gradients give the image of the exact ramp", "[hardca
         // The level moves into the cells [4, 5] (plus the one cell of [5, 6] whose corner (5, 0, 0)
         // is still exactly 5).
         CHECK(sb.surface_cells == sa.surface_cells + 1);
-        CHECK(std::fabs(sumAlpha(a) - sumAlpha(b)) < 0.05 * sumAlpha(a));
+        CHECK(std::fabs(alphaSum(a) - alphaSum(b)) < 0.05 * alphaSum(a));
     }
 }
 

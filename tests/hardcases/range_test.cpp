@@ -26,7 +26,7 @@ TEST_CASE("r = 10 renders the sphere with every method and mode", "[hardcases][r
             o.skip = false;  // every surface cell counted (occluded blocks are not)
             RenderStats st;
             const Image im = renderer.render(table(10, m), o, &st);
-            const double rel = sumAlpha(im) / disc - 1;
+            const double rel = alphaSum(im) / disc - 1;
             INFO(methodName(m) << " " << quantModeName(q) << ": coverage error " << rel);
             std::printf("r10 sphere %s %s: coverage %+.4f\n", methodName(m), quantModeName(q), rel);
             checkImage(im, "r = 10 sphere");

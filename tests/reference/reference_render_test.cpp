@@ -18,11 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double totalAlpha(const Image& img) {
-    double sum = 0;
-    for (size_t i = 3; i < img.rgba.size(); i += 4) sum += img.rgba[i];
-    return sum;
-}
 
 // A float volume that owns its samples.
 Volume floatVolume(std::array<size_t, 3> dims, std::array<double, 3> spacing, std::vector<float> samples) {
@@ -78,7 +73,7 @@ TEST_CASE("sphere coverage equals the area of its disc within the sampling bound
                 double bound = 2 * std::sqrt(2.0) * kPi * rho / k;
                 if (surf == ReferenceSurface::Trilinear) bound += 2 * kPi * rho * scale * (0.5 * 8 / 255 + 1 / (8 * sphereRadius(n)));
                 INFO("scale " << scale << " k " << k << " surface " << int(surf));
-                CHECK(std::fabs(totalAlpha(img) - kPi * rho * rho) <= bound);
+                CHECK(std::fabs(alphaSum(img) - kPi * rho * rho) <= bound);
             }
         }
     }
@@ -111,7 +106,7 @@ TEST_CASE("a sphere sampled with non-uniform spacing covers its disc", "[referen
         const double rho = radius * opt.view.scale;  // pixel size is min spacing / scale = 1 / 1.5
         const double bound = 2 * std::sqrt(2.0) * kPi * rho / opt.rays + 2 * kPi * rho * opt.view.scale * 4 / (8 * radius);
         INFO("direction " << dir[0] << "," << dir[1] << "," << dir[2]);
-        CHECK(std::fabs(totalAlpha(img) - kPi * rho * rho) <= bound);
+        CHECK(std::fabs(alphaSum(img) - kPi * rho * rho) <= bound);
         CHECK(st.back_hits == 0);
     }
 }
@@ -180,7 +175,7 @@ TEST_CASE("a mirrored volume seen from the mirrored direction gives the mirrored
     Image ib = renderReference(b, opt);
     REQUIRE(ia.width == ib.width);
     REQUIRE(ia.height == ib.height);
-    REQUIRE(totalAlpha(ia) > 50);
+    REQUIRE(alphaSum(ia) > 50);
     int differ = 0;
     for (int y = 0; y < ia.height; ++y)
         for (int x = 0; x < ia.width; ++x)
@@ -251,7 +246,7 @@ TEST_CASE("a surface seen from inside is lit two-sided, or dropped with front_on
     opt.front_only = true;
     Image none = renderReference(vol, opt, &front);
     CHECK(front.hits == 0);
-    CHECK(totalAlpha(none) == 0.0);
+    CHECK(alphaSum(none) == 0.0);
     opt.view.direction = {0.2, 0.3, 1.0};  // from the other side it is a front face either way
     renderReference(vol, opt, &up);
     CHECK(up.hits > 20);

@@ -17,11 +17,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double sumAlpha(const Image& im) {
-    double s = 0;
-    for (size_t i = 3; i < im.rgba.size(); i += 4) s += im.rgba[i];
-    return s;
-}
 
 // Alpha-weighted mean of the straight colour: sum(C) / sum(alpha), per channel averaged.
 double meanColour(const Image& im) {
@@ -79,7 +74,7 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
             o.quant = q;
             RenderStats st;
             const Image im = renderer.render(testTable(), o, &st);
-            const double rel = sumAlpha(im) / disc - 1, geometric = st.projected_area / disc - 1;
+            const double rel = alphaSum(im) / disc - 1, geometric = st.projected_area / disc - 1;
             INFO("quant " << quantModeName(q) << " view " << view[0] << "," << view[1] << ": coverage error " << rel
                           << ", projected-area error " << geometric);
             std::printf("coverage %s %g,%g: %+.5f (fragments %+.5f)\n", quantModeName(q), view[0], view[1], rel,
@@ -92,7 +87,7 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
             CHECK(geometric < 0.10);
             CHECK(rel > -0.035);
             CHECK(rel < 0.01);
-            CHECK(sumAlpha(im) <= st.projected_area * 1.0005);
+            CHECK(alphaSum(im) <= st.projected_area * 1.0005);
         }
 }
 
@@ -205,7 +200,7 @@ TEST_CASE("float volumes: identical images for threads and skipping, same surfac
         o.threads = 2;
         const Image b = renderer.render(testTable(), o, nullptr);
         CHECK(a.rgba == b.rgba);
-        CHECK(sumAlpha(a) > 100);
+        CHECK(alphaSum(a) > 100);
     }
 }
 
@@ -247,12 +242,12 @@ TEST_CASE("a volume mirrored in x, seen along the mirrored direction, gives the 
                 sum_diff += d;
             }
     const double mean_diff = sum_diff / (4.0 * ia.width * ia.height);
-    std::printf("mirror: max %.5f mean %.6f coverage %.6f vs %.6f\n", max_diff, mean_diff, sumAlpha(ia), sumAlpha(ib));
+    std::printf("mirror: max %.5f mean %.6f coverage %.6f vs %.6f\n", max_diff, mean_diff, alphaSum(ia), alphaSum(ib));
     // Not bit-identical: a mirrored marker has a different sub-pixel fraction, so its footprint
     // comes from another of the 20 x 20 sampled positions (up to 1/20 pixel apart).
     CHECK(mean_diff < 5e-3);
     CHECK(max_diff < 0.1);
-    CHECK(sumAlpha(ib) == Approx(sumAlpha(ia)).epsilon(2e-3));
+    CHECK(alphaSum(ib) == Approx(alphaSum(ia)).epsilon(2e-3));
 }
 
 TEST_CASE("a 1x1x2 volume renders like the same sphere sampled at uniform spacing") {
@@ -269,7 +264,7 @@ TEST_CASE("a 1x1x2 volume renders like the same sphere sampled at uniform spacin
         REQUIRE(iu.height == ic.height);
         CHECK(sc.footprint >= su.footprint);
         if (view[1] == -5) CHECK(sc.footprint == 4);  // the 2-unit z edge seen nearly side-on
-        const double cov = sumAlpha(ic) / sumAlpha(iu) - 1, col = meanColour(ic) - meanColour(iu);
+        const double cov = alphaSum(ic) / alphaSum(iu) - 1, col = meanColour(ic) - meanColour(iu);
         std::printf("non-uniform %g,%g: coverage %+.5f mean colour %+.5f\n", view[0], view[1], cov, col);
         // Both images lose 1.5-3 % of the disc to unfilled pixels (see the coverage test); the
         // coarser sampling changes that loss, not the geometry: 3 % on coverage, 1 % on colour.
