@@ -3,6 +3,7 @@
 #include "render/intensity_table.h"
 
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <sys/mman.h>
 
@@ -45,26 +46,16 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
     }
 }
 
-namespace {
-bool sameLighting(const Lighting& a, const Lighting& b) {
-    if (a.surface != b.surface || a.ambient != b.ambient || a.diffuse != b.diffuse || a.specular != b.specular ||
-        a.shininess != b.shininess || a.lights.size() != b.lights.size())
-        return false;
-    for (size_t i = 0; i < a.lights.size(); ++i)
-        if (a.lights[i].to_light != b.lights[i].to_light || a.lights[i].color != b.lights[i].color ||
-            a.lights[i].headlight != b.lights[i].headlight)
-            return false;
-    return true;
-}
-}  // namespace
 
-bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key) {
-    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_)) {
+bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
+                             bool with_shapes) {
+    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && (shapes_current_ || !with_shapes)) {
         pages_used_.store(0);
         ++use_epoch_;
         return true;
     }
     table_key_ = table_key;
+    shapes_current_ = with_shapes;
     reset(lighting, d);
     return false;
 }
@@ -78,7 +69,23 @@ void IntensityTable::claimPage(uint32_t hi) {
         }
 }
 
-IntensityTable::~IntensityTable() { munmap(arena_, arena_bytes_); }
+IntensityTable::~IntensityTable() {
+    munmap(arena_, arena_bytes_);
+    if (shapes_) munmap(shapes_, arena_bytes_ / sizeof(Slot) * sizeof(FragmentShape));
+}
+
+void IntensityTable::keepShapes() {
+    if (shapes_) return;
+    const size_t bytes = arena_bytes_ / sizeof(Slot) * sizeof(FragmentShape);
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED)
+        throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
+                    " MiB of address space for the fragment shapes of r = " + std::to_string(r_) + ".");
+#ifdef MADV_HUGEPAGE
+    madvise(p, bytes, MADV_HUGEPAGE);
+#endif
+    shapes_ = static_cast<std::atomic<uint32_t>*>(p);
+}
 
 IntensityTable::Slot* IntensityTable::installPage(uint32_t hi) {
     std::lock_guard<std::mutex> lock(install_mutex_);
@@ -98,6 +105,12 @@ uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGe
         const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
         const std::array<double, 3> c = shade(lighting_, outward, d_);
         for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+    }
+    if (g.has_shape && shapes_) {
+        uint32_t words[kShapeWords];
+        std::memcpy(words, &g.shape, sizeof words);
+        std::atomic<uint32_t>* dst = &shapes_[size_t(&slot - arena_) * kShapeWords];
+        for (size_t k = 0; k < kShapeWords; ++k) dst[k].store(words[k], std::memory_order_relaxed);
     }
     slot.alpha.store(g.alpha, std::memory_order_relaxed);
     uint32_t expected = old;

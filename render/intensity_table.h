@@ -36,6 +36,7 @@
 #include <memory>
 #include <mutex>
 
+#include "render/coverage.h"
 #include "render/shading.h"
 
 namespace isoplane {
@@ -52,6 +53,8 @@ struct FragmentGeometry {
     double normal[3] = {0, 0, 0};  // unit normal in world orientation, towards increasing values
     float alpha = 0;               // projected area in pixels (0 when invisible)
     uint32_t flags = 0;            // kIntensityBackfacing or kIntensityNoArea, else 0
+    bool has_shape = false;        // coverage compositing: shape is set (the table keeps shapes)
+    FragmentShape shape{};
 };
 
 class IntensityTable {
@@ -63,8 +66,10 @@ public:
     void reset(const Lighting& lighting, const std::array<double, 3>& d);
     // Starts a new image; keeps the entries when lighting, d and the isoplane table (identified by
     // table_key) are those of the last image, since an entry depends on nothing else (not on the
-    // isovalue or the quantization: it is a function of the tuple). Returns true when it kept them.
-    bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key);
+    // isovalue or the quantization: it is a function of the tuple), and the last image kept
+    // shapes too if this one needs them (with_shapes). Returns true when it kept them.
+    bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
+                 bool with_shapes = false);
     ~IntensityTable();
     IntensityTable(const IntensityTable&) = delete;
     IntensityTable& operator=(const IntensityTable&) = delete;
@@ -114,6 +119,13 @@ public:
         std::atomic<float> alpha;
     };
 
+    // Coverage compositing keeps each tuple's FragmentShape beside its entry, in a second arena
+    // laid out like the slots' (reserved on the first call). Valid while the entry is current.
+    void keepShapes();
+    const FragmentShape& shape(const Slot* slot) const {
+        return *reinterpret_cast<const FragmentShape*>(&shapes_[size_t(slot - arena_) * kShapeWords]);
+    }
+
     // Pages this image has used (allocated or reused), and pages in memory.
     size_t pagesAllocated() const { return pages_used_.load(); }
     size_t pagesInMemory() const { return pages_allocated_.load(); }
@@ -133,6 +145,9 @@ private:
     std::array<double, 3> d_;
     std::unique_ptr<std::atomic<Slot*>[]> pages_;     // r^4 pointers to pages of r^4 slots
     Slot* arena_ = nullptr;        // r^4 pages of reserved memory, handed out in first-use order
+    static constexpr size_t kShapeWords = sizeof(FragmentShape) / 4;
+    // Written as relaxed atomic words: two threads may compute one entry at once (same values).
+    std::atomic<uint32_t>* shapes_ = nullptr;
     size_t arena_bytes_ = 0;
     std::mutex install_mutex_;
     std::unique_ptr<std::atomic<uint32_t>[]> page_epoch_;  // use_epoch_ of the last image that used each page
@@ -141,6 +156,7 @@ private:
     uint32_t epoch_ = 1;       // entries of other epochs are stale
     uint32_t use_epoch_ = 1;   // counts images, for pagesAllocated()
     const void* table_key_ = nullptr;
+    bool shapes_current_ = false;  // the entries of this epoch were computed with their shapes
 };
 
 // Unpacks an entry's colour to [0, 1].

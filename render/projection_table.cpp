@@ -69,7 +69,7 @@ double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double 
     return p.size() >= 3 ? std::fabs(polygonArea(p)) : 0.0;
 }
 
-CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n) {
+CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n, double margin) {
     CellProjection cp;
     cp.n = n;
     for (int a = 0; a < 3; ++a) {
@@ -87,13 +87,14 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
         umax = std::max(umax, p[0]);
         vmax = std::max(vmax, p[1]);
     }
-    for (Pt& p : corners) p = {p[0] - umin, p[1] - vmin};
+    for (Pt& p : corners) p = {p[0] - umin + margin, p[1] - vmin + margin};
+    cp.vertex0 = {margin - umin, margin - vmin};
     cp.hull = convexHull(corners);
     cp.hull_area = polygonArea(cp.hull);
     // Vertex 0 of the cell at the world origin sits at image position (-origin / pixel_size).
-    cp.marker0 = {-cam.origin_u / cam.pixel_size + umin, -cam.origin_v / cam.pixel_size + vmin};
+    cp.marker0 = {-cam.origin_u / cam.pixel_size + umin - margin, -cam.origin_v / cam.pixel_size + vmin - margin};
 
-    const double extent = std::max(umax - umin, vmax - vmin);
+    const double extent = std::max(umax - umin, vmax - vmin) + 2 * margin;
     const double last_offset = (n - 0.5) / n;
     cp.K = int(std::ceil(extent + last_offset - 1e-9));
     if (cp.K > 16) throw Error("The image scale makes one cell cover more than 16 x 16 pixels; use a smaller --scale.");
@@ -115,6 +116,20 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
             for (int row = 0; row < cp.K; ++row)
                 for (int col = 0; col < cp.K; ++col)
                     if (cp.fraction[(m * cp.K + row) * cp.K + col] > 0) cp.cover[m * cp.K + row] |= 1u << (8 * col);
+        if (margin > 0) {
+            // Any pixel the hull comes within margin of, for any marker position in the bin.
+            const double reach = margin + 0.5 / n + 1e-6;
+            for (int sy = 0; sy < n; ++sy)
+                for (int sx = 0; sx < n; ++sx) {
+                    const double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
+                    for (size_t i = 0; i < cp.hull.size(); ++i) moved[i] = {cp.hull[i][0] + ox, cp.hull[i][1] + oy};
+                    const size_t m = size_t(sy * n + sx);
+                    for (int row = 0; row < cp.K; ++row)
+                        for (int col = 0; col < cp.K; ++col)
+                            if (clippedArea(moved, col - reach, row - reach, col + 1 + reach, row + 1 + reach) > 0)
+                                cp.cover[m * cp.K + row] |= 1u << (8 * col);
+                }
+        }
     }
     return cp;
 }

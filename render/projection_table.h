@@ -27,6 +27,7 @@ struct CellProjection {
     // change per cell along each volume axis: {column, row}.
     std::array<double, 2> marker0{0, 0};
     std::array<std::array<double, 2>, 3> step{};
+    std::array<double, 2> vertex0{0, 0};      // the cell's vertex 0 relative to its marker
     std::vector<std::array<double, 2>> hull;  // counter-clockwise, marker at (0, 0)
     double hull_area = 0;                     // in pixels^2
     std::vector<float> fraction;              // n*n*K*K (+4 padding): [(sy*n + sx)*K*K + row*K + col]
@@ -40,8 +41,12 @@ struct CellProjection {
 };
 
 // Throws isoplane::Error if the footprint would exceed 16 x 16 pixels (a scale far above 1).
+// margin > 0 (pixels) makes room for fragments that reach that far beyond the cell's projection
+// (coverage.h): the marker moves up and left by margin, K grows to hold the larger shape, and a
+// footprint row's cover mask holds every pixel within margin of the hull at the positions of its
+// sub-pixel bin. margin = 0 is the paper's table.
 CellProjection buildCellProjection(const Camera& camera, const std::array<double, 3>& spacing,
-                                   int n = kMarkerSteps);
+                                   int n = kMarkerSteps, double margin = 0);
 
 // Area of the part of a convex polygon inside the axis-aligned box [x0, x1] x [y0, y1].
 double clippedArea(const std::vector<std::array<double, 2>>& polygon, double x0, double y0, double x1,

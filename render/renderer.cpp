@@ -47,6 +47,19 @@ int uint8Threshold(double iso) {
 
 }  // namespace
 
+const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
+const char* normalSourceName(NormalSource n) { return n == NormalSource::Table ? "table" : "gradient"; }
+bool parseCompositeMode(const std::string& name, CompositeMode* out) {
+    for (CompositeMode m : {CompositeMode::Add, CompositeMode::Coverage})
+        if (name == compositeModeName(m)) return *out = m, true;
+    return false;
+}
+bool parseNormalSource(const std::string& name, NormalSource* out) {
+    for (NormalSource n : {NormalSource::Table, NormalSource::Gradient})
+        if (name == normalSourceName(n)) return *out = n, true;
+    return false;
+}
+
 Renderer::Renderer(const Volume& volume) : volume_(volume) {}
 Renderer::~Renderer() = default;
 
@@ -123,10 +136,25 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     // View, cell projection table, intensity table, block order and bands.
     t0 = Clock::now();
     const Camera cam = makeCamera(opt.view, volume_.dims, volume_.spacing);
-    const CellProjection projection = buildCellProjection(cam, volume_.spacing);
+    const bool coverage = opt.composite == CompositeMode::Coverage;
+    const CellProjection projection = buildCellProjection(
+        cam, volume_.spacing, kMarkerSteps, coverage ? coverageFootprintMargin(cam, volume_.spacing) : 0.0);
+    CoverageView coverage_view;
+    t.composite = opt.composite;
+    t.normals = opt.normals;
+    if (coverage) {
+        coverage_view = makeCoverageView(cam, volume_.spacing, projection);
+        t.coverage_view = &coverage_view;
+    }
     if (!intensity_ || intensity_->range() != info.r)
         intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
-    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table);
+    if (coverage) intensity_->keepShapes();
+    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage);
+    if (opt.normals == NormalSource::Gradient) {
+        if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
+        normal_shading_->prepare(opt.lighting, cam.d);
+        t.normal_shading = normal_shading_.get();
+    }
     t.batch_stale_entries = !st.intensity_reused;
     IntensityTable& intensity = *intensity_;
     t.table = &table;
@@ -173,6 +201,10 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         t.finished_stride = (size_t(cam.width) + 16 + 15) / 16 * 16;
         finished_.resize(t.finished_stride * size_t(cam.height));  // cleared by the bands
         t.finished = finished_.data();
+    }
+    if (coverage) {
+        coverage_.resize(size_t(cam.width) * size_t(cam.height));  // cleared by the bands
+        t.coverage = coverage_.data();
     }
     st.setup_s = secondsSince(t0);
 

@@ -13,6 +13,7 @@
 #include "render/image.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
+#include "render/normal_shading.h"
 #include "render/quantize.h"
 #include "render/shading.h"
 #include "render/view.h"
@@ -22,9 +23,29 @@ namespace isoplane {
 
 struct StraddlingBlocks;  // render/schedule.h
 
+// How fragments combine into pixels.
+enum class CompositeMode : uint8_t {
+    Add = 0,       // the paper's 'add' over the cell's whole projection (sections 4.3, 4.4)
+    Coverage = 1,  // 4 x 4 sub-sample masks of the fragment's polygon, united (render/coverage.h)
+};
+// Where a fragment's shading normal comes from.
+enum class NormalSource : uint8_t {
+    Table = 0,     // the isoplane table's normal of the quantized tuple (the paper's intensity table)
+    Gradient = 1,  // the gradient of the trilinear interpolant of the cell's real samples at the
+                   // fragment's centroid, shaded through a per-view table (render/normal_shading.h)
+};
+const char* compositeModeName(CompositeMode m);  // "add", "coverage"
+const char* normalSourceName(NormalSource n);    // "table", "gradient"
+bool parseCompositeMode(const std::string& name, CompositeMode* out);
+bool parseNormalSource(const std::string& name, NormalSource* out);
+
 struct RenderOptions {
     double iso = NAN;                   // NaN: the midpoint of the data range
     QuantMode quant = QuantMode::Cell;
+    // The defaults give the smallest image error per millisecond (docs/accuracy.md); Add with
+    // Table is the paper's renderer, image for image.
+    CompositeMode composite = CompositeMode::Coverage;
+    NormalSource normals = NormalSource::Gradient;
     double clamp_step = 1.0;            // clamp mode: data units per quantization step
     double window_lo = NAN, window_hi = NAN;  // scale mode: NaN = the data's min / max
     ViewSpec view;
@@ -91,6 +112,8 @@ private:
     std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
     std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue
     std::vector<uint8_t> finished_;              // the traversal's finished-pixel map (traversal.h)
+    std::vector<uint16_t> coverage_;             // coverage mode: each pixel's sub-sample mask
+    std::unique_ptr<NormalShading> normal_shading_;  // gradient normals, kept between images
 };
 
 }  // namespace isoplane

@@ -46,4 +46,15 @@ std::array<double, 3> shade(const Lighting& lighting, const std::array<double, 3
     return out;
 }
 
+bool sameLighting(const Lighting& a, const Lighting& b) {
+    if (a.surface != b.surface || a.ambient != b.ambient || a.diffuse != b.diffuse || a.specular != b.specular ||
+        a.shininess != b.shininess || a.lights.size() != b.lights.size())
+        return false;
+    for (size_t i = 0; i < a.lights.size(); ++i)
+        if (a.lights[i].to_light != b.lights[i].to_light || a.lights[i].color != b.lights[i].color ||
+            a.lights[i].headlight != b.lights[i].headlight)
+            return false;
+    return true;
+}
+
 }  // namespace isoplane

@@ -22,6 +22,9 @@ struct Lighting {
     std::vector<DirectionalLight> lights{DirectionalLight{{0, 0, 1}, {1, 1, 1}, true}};
 };
 
+// Whether two lightings shade every normal alike (every field equal).
+bool sameLighting(const Lighting& a, const Lighting& b);
+
 // Colour reflected towards the eye by a surface with outward unit normal n (pointing towards the
 // viewer for a front face) seen along view direction d (eye -> scene); each channel in [0, 1].
 std::array<double, 3> shade(const Lighting& lighting, const std::array<double, 3>& n,

@@ -5,6 +5,8 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/quantize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/minmax_blocks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/projection_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/coverage.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/normal_shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp

@@ -80,6 +80,8 @@ struct CellWork {
     uint8_t sx, sy;  // marker's sub-pixel position
     bool own;        // counted by this band
     bool inside;     // footprint inside the image and the band
+    float frac_u, frac_v;  // coverage mode: the marker's exact sub-pixel position
+    float value[8];        // gradient normals: the cell's real samples
 };
 
 // Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
@@ -110,102 +112,143 @@ inline void compositeFootprint(float* line, size_t stride, const float* frac, __
     }
 }
 
-template <class T, bool kCellQuant>
-void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
-    const T* data = static_cast<const T*>(t.data);
-    const size_t X = t.dims[0], Y = t.dims[1], Z = t.dims[2], XY = X * Y;
-    const T* end = data + X * Y * Z;
-    const CellProjection& P = *t.projection;
-    const int K = P.K, n = P.n, W = t.width, H = t.height;
-    const int band_lo = std::max(row0, 0), band_hi = std::min(row1, H);  // rows [lo, hi)
-    const bool fwd_x = t.d[0] >= 0, fwd_y = t.d[1] >= 0, fwd_z = t.d[2] >= 0;
-    const double dx = t.d[0], dy = t.d[1], dz = t.d[2];
-    const double isx = t.inv_spacing[0], isy = t.inv_spacing[1], isz = t.inv_spacing[2];
-    const bool occlusion = t.occlusion && t.finished != nullptr;
-    const bool audit = t.audit_occlusion;
-    const bool batch_stale = t.batch_stale_entries;
-    uint8_t* const fin_map = occlusion ? t.finished : nullptr;
-    const size_t fs = t.finished_stride;
-    // Locals, not members: the byte stores of the tuples may alias any object, so values read
-    // through t, P or c inside the cell loop would be reloaded after each of them.
-    const __m128d step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
-    const __m128d n_pd = _mm_set1_pd(double(n));
-    const __m128i n_max = _mm_set1_epi32(n - 1);
-    const CellQuantLut* const cell_lut = t.cell_lut;
-    IntensityTable* const intensity = t.intensity;
-    uint64_t surface_cells = 0, cells_occluded = 0;
-    const size_t stride = size_t(W) * 4;
-    float* const pixels = image.rgba.data();
-    std::vector<CellWork> work(size_t(kBlockCells) * kBlockCells * kBlockCells);
-    // A block's cells whose intensity entries are stale in this image (a new view), looked up
-    // together before they are drawn (Table::lookupFullBatch overlaps the look-ups' misses).
-    std::vector<uint8_t> stale_tuples(8 * work.size());
-    std::vector<int> stale_cells(work.size());
-    std::vector<LookupResult> stale_found(work.size());
+// (R, G, B) / 255 and 1: a packed colour's bytes widened, converted and scaled at once.
+inline __m128 unpackColor(uint32_t e) {
+    return _mm_blend_ps(
+        _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
+        _mm_set1_ps(1.0f), 0x8);
+}
 
+// The gradient of the trilinear interpolant of v at p (cell index coordinates).
+inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
+    const float x = p[0], y = p[1], z = p[2];
+    const float d4 = v[4] - v[0], d5 = v[5] - v[1], d6 = v[6] - v[2], d7 = v[7] - v[3];
+    g[0] = (1 - y) * ((1 - z) * d4 + z * d5) + y * ((1 - z) * d6 + z * d7);
+    const float e2 = v[2] - v[0], e3 = v[3] - v[1], e6 = v[6] - v[4], e7 = v[7] - v[5];
+    g[1] = (1 - x) * ((1 - z) * e2 + z * e3) + x * ((1 - z) * e6 + z * e7);
+    const float f1 = v[1] - v[0], f3 = v[3] - v[2], f5 = v[5] - v[4], f7 = v[7] - v[6];
+    g[2] = (1 - x) * ((1 - y) * f1 + y * f3) + x * ((1 - y) * f5 + y * f7);
+}
+
+// One band's traversal, in stages: for each block in visibility order, the block-level occlusion
+// test, the gathering of its surface cells (cell occlusion, quantization, intensity slots), the
+// batched look-up of the tuples the intensity table does not hold yet, and the compositing of the
+// cells in traversal order with the operator kMode. The stages share the block's CellWork list.
+template <class T, bool kCellQuant, CompositeMode kMode>
+class BandRun {
+public:
+    BandRun(Traversal& t, int row0, int row1, Image& image, BandCounters& c)
+        : t_(t), c_(c), P_(*t.projection), data_(static_cast<const T*>(t.data)), pixels_(image.rgba.data()),
+          W_(t.width), H_(t.height), band_lo_(std::max(row0, 0)), band_hi_(std::min(row1, t.height)),
+          occlusion_(t.occlusion && t.finished != nullptr), fin_map_(occlusion_ ? t.finished : nullptr),
+          work_(size_t(kBlockCells) * kBlockCells * kBlockCells), stale_tuples_(8 * work_.size()),
+          stale_cells_(work_.size()), stale_found_(work_.size()) {}
+
+    void run() {
+        for (const BlockVisit& b : t_.blocks) {
+            const int r0 = std::max(b.row0, band_lo_), r1 = std::min(b.row1, band_hi_ - 1);
+            const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, W_ - 1);
+            if (r0 > r1 || c0 > c1) continue;
+            const int owner_row = std::clamp(b.row0, 0, H_ - 1);
+            const bool owner = owner_row >= band_lo_ && owner_row < band_hi_;
+            if (occlusion_ && opaque(fin_map_, t_.finished_stride, r0, r1, c0, c1)) {
+                c_.blocks_occluded += owner;
+                continue;
+            }
+            const int count = gatherCells(b, owner);
+            refreshStaleEntries(count);
+            if constexpr (kMode == CompositeMode::Add) compositeAdd(count);
+            else compositeCoverage(count);
+        }
+        c_.surface_cells += surface_cells_;
+        c_.cells_occluded += cells_occluded_;
+    }
+
+private:
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
-    // beside its colour (intensity_table.h).
-    auto geometryOf = [&](const LookupResult& found, const uint8_t* tuple) {
+    // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
+    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple) {
         FragmentGeometry g;
         if (found.flags & kFlagMissing) {
-            if (!t.missing.exchange(true)) {
-                std::lock_guard<std::mutex> lock(t.missing_mutex);
-                std::copy(tuple, tuple + 8, t.missing_tuple.begin());
+            if (!t_.missing.exchange(true)) {
+                std::lock_guard<std::mutex> lock(t_.missing_mutex);
+                std::copy(tuple, tuple + 8, t_.missing_tuple.begin());
             }
             g.flags = kIntensityNoArea;
             return g;
         }
-        // Which stored entries this image uses (issue 3, item 9).
+        // Which stored entries this image uses.
         const uint64_t bit = uint64_t(1) << (found.entry & 63);
-        if (!(t.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
-            ++c.table_entries;
+        if (!(t_.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
+            ++c_.table_entries;
         const Isoplane& plane = found.plane;
-        if (!(plane.area > 0)) {  // hole or ambiguous cell: nothing to draw
+        const float* n = plane.normal;
+        // A hole's plane misses the cell, but coverage mode places it through the cell's edge
+        // crossings (coverage.h), so it is drawn there.
+        const bool drawable = plane.area > 0 ||
+                              (kMode == CompositeMode::Coverage && (found.flags & kFlagHole) &&
+                               n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f);
+        if (!drawable) {  // empty, ambiguous, or (with 'add') a hole: nothing to draw
             g.flags = kIntensityNoArea;
             return g;
         }
-        const double ux = plane.normal[0] * isx, uy = plane.normal[1] * isy, uz = plane.normal[2] * isz;
-        const double ud = ux * dx + uy * dy + uz * dz;
+        const double ux = n[0] * t_.inv_spacing[0], uy = n[1] * t_.inv_spacing[1], uz = n[2] * t_.inv_spacing[2];
+        const double ud = ux * t_.d[0] + uy * t_.d[1] + uz * t_.d[2];
         if (!(ud > 0)) {
             g.flags = kIntensityBackfacing;
             return g;
         }
         const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
         g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
-        g.alpha = float(plane.area * t.area_factor * ud);
-        return g;
-    };
-    auto geometry = [&](const uint8_t* tuple) { return geometryOf(t.table->lookupFull(tuple), tuple); };
-
-    for (const BlockVisit& b : t.blocks) {
-        const int r0 = std::max(b.row0, band_lo), r1 = std::min(b.row1, band_hi - 1);
-        const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, W - 1);
-        if (r0 > r1 || c0 > c1) continue;
-        const int owner_row = std::clamp(b.row0, 0, H - 1);
-        const bool owner = owner_row >= band_lo && owner_row < band_hi;
-        if (occlusion && opaque(fin_map, fs, r0, r1, c0, c1)) {
-            c.blocks_occluded += owner;
-            continue;
+        g.alpha = float(plane.area * t_.area_factor * ud);
+        if constexpr (kMode == CompositeMode::Coverage) {
+            g.has_shape = makeFragmentShape(*t_.coverage_view, n, tuple, t_.level, &g.shape);
+            if (!g.has_shape) g.flags = kIntensityNoArea;
         }
-        const size_t x0 = size_t(b.bx) * kBlockCells, y0 = size_t(b.by) * kBlockCells,
-                     z0 = size_t(b.bz) * kBlockCells;
+        return g;
+    }
+
+    // The block's surface cells in traversal order, minus those the finished-pixel map proves
+    // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
+    int gatherCells(const BlockVisit& b, bool owner) {
+        const size_t X = t_.dims[0], Y = t_.dims[1], Z = t_.dims[2], XY = X * Y;
+        const T* const data = data_;
+        const T* end = data + X * Y * Z;
+        const CellProjection& P = P_;
+        const int K = P.K, n = P.n, H = H_, band_lo = band_lo_, band_hi = band_hi_;
+        const bool fwd_x = t_.d[0] >= 0, fwd_y = t_.d[1] >= 0, fwd_z = t_.d[2] >= 0;
+        const bool occlusion = occlusion_;
+        const bool keep_values = t_.normals == NormalSource::Gradient;
+        uint8_t* const fin_map = fin_map_;
+        const size_t fs = t_.finished_stride;
+        // Locals, not members: the byte stores of the tuples may alias any object, so values read
+        // through t_, P or this inside the cell loop would be reloaded after each of them.
+        const __m128d step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
+        const __m128d n_pd = _mm_set1_pd(double(n));
+        const __m128i n_max = _mm_set1_epi32(n - 1);
+        const CellQuantLut* const cell_lut = t_.cell_lut;
+        IntensityTable* const intensity = t_.intensity;
+        CellWork* const work = work_.data();
+        uint64_t surface_cells = 0, cells_occluded = 0;
+
+        const size_t x0 = size_t(b.bx) * kBlockCells, y0 = size_t(b.by) * kBlockCells, z0 = size_t(b.bz) * kBlockCells;
         const int nx = int(std::min<size_t>(kBlockCells, X - 1 - x0));
         const int ny = int(std::min<size_t>(kBlockCells, Y - 1 - y0));
         const int nz = int(std::min<size_t>(kBlockCells, Z - 1 - z0));
         if (owner) {
-            c.cells_visited += uint64_t(nx) * ny * nz;
-            ++c.blocks_visited;
+            c_.cells_visited += uint64_t(nx) * ny * nz;
+            ++c_.blocks_visited;
         }
         // Every footprint of the block inside the image and the band, with a pixel to spare
         // against rounding between the rectangle and the markers: no per-cell tests needed.
-        const bool block_inside = b.col0 >= 1 && b.col1 <= W - 2 && b.row0 >= band_lo + 1 && b.row1 <= band_hi - 2;
+        const bool block_inside = b.col0 >= 1 && b.col1 <= W_ - 2 && b.row0 >= band_lo + 1 && b.row1 <= band_hi - 2;
         // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, each read once: a cell
         // row's four sample rows are shared with its neighbours'.
         uint32_t above[kBlockCells + 1][kBlockCells + 1];  // [z - z0][y - y0]
         for (int lz = 0; lz <= nz; ++lz)
             for (int ly = 0; ly <= ny; ++ly)
-                above[lz][ly] = rowAbove(t, data + x0 + X * ((y0 + ly) + Y * (z0 + lz)), nx + 1, end);
+                above[lz][ly] = rowAbove(t_, data + x0 + X * ((y0 + ly) + Y * (z0 + lz)), nx + 1, end);
         int count = 0;
         for (int zi = 0; zi < nz; ++zi) {
             const int lz = fwd_z ? zi : nz - 1 - zi;
@@ -239,7 +282,8 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), step_uv));
                     const __m128d f_uv = _mm_floor_pd(c_uv);
                     const __m128i fi = _mm_cvttpd_epi32(f_uv);
-                    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(_mm_sub_pd(c_uv, f_uv), n_pd)), n_max);
+                    const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
+                    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, n_pd)), n_max);
                     const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
                     bool own = true, inside = true;
                     if (!block_inside) {
@@ -248,7 +292,7 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         own = own_row >= band_lo && own_row < band_hi;
                         // Whether the footprint lies within the image and the band: only then may
                         // pixels be read and written without checks.
-                        inside = fu >= 0 && fu + K <= W && fv >= band_lo && fv + K <= band_hi;
+                        inside = fu >= 0 && fu + K <= W_ && fv >= band_lo && fv + K <= band_hi;
                     }
                     surface_cells += own;
 
@@ -260,9 +304,10 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                     // The centre pixel first: when it is open (the common case on a surface
                     // seen for the first time) the cell is drawn without reading the others.
                     if (occlusion && w.inside && fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) {
-                        // Cell-level occlusion: every pixel the cell covers is finished already,
-                        // so it cannot change the image (composite.h); nor will it later, since
-                        // alpha only grows. Saves the quantization and the table look-up.
+                        // Cell-level occlusion: every pixel the cell can write is finished
+                        // already, so it cannot change the image (composite.h, coverage.h); nor
+                        // will it later, since coverage only grows. Saves the quantization and
+                        // the table look-up.
                         const uint8_t* f = fin_map + size_t(fv) * fs + size_t(fu);
                         bool open = false;
                         if (K <= 4) {
@@ -275,10 +320,14 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                                 missing |= cov[rr] & ~done;
                             }
                             open = missing != 0;
-                        } else {
+                        } else if constexpr (kMode == CompositeMode::Add) {
                             const float* frac = P.fractions(w.sx, w.sy);
                             for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
                                 for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);
+                        } else {
+                            // A dilated polygon may reach any pixel of a large footprint.
+                            for (int rr = 0; rr < K; ++rr, f += fs)
+                                for (int cc = 0; cc < K; ++cc) open |= f[cc] == 0;
                         }
                         if (!open) {
                             cells_occluded += own;
@@ -286,6 +335,15 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         }
                     }
                     ++count;
+                    if constexpr (kMode == CompositeMode::Coverage) {
+                        w.frac_u = float(_mm_cvtsd_f64(frac_uv));
+                        w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
+                    }
+                    if (keep_values) {
+                        const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                                        rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+                        for (int k = 0; k < 8; ++k) w.value[k] = float(v[k]);
+                    }
                     uint8_t* q = w.q;
                     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
                         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
@@ -296,54 +354,97 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                                              double(rows.p10[i]),     double(rows.p11[i]),
                                              double(rows.p00[i + 1]), double(rows.p01[i + 1]),
                                              double(rows.p10[i + 1]), double(rows.p11[i + 1])};
-                        quantizeCell(v, t.iso, t.level, t.r, t.below_max, q);
+                        quantizeCell(v, t_.iso, t_.level, t_.r, t_.below_max, q);
                     } else {
-                        q[0] = t.lut[rows.p00[i]], q[1] = t.lut[rows.p01[i]];
-                        q[2] = t.lut[rows.p10[i]], q[3] = t.lut[rows.p11[i]];
-                        q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
-                        q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
+                        q[0] = t_.lut[rows.p00[i]], q[1] = t_.lut[rows.p01[i]];
+                        q[2] = t_.lut[rows.p10[i]], q[3] = t_.lut[rows.p11[i]];
+                        q[4] = t_.lut[rows.p00[i + 1]], q[5] = t_.lut[rows.p01[i + 1]];
+                        q[6] = t_.lut[rows.p10[i + 1]], q[7] = t_.lut[rows.p11[i + 1]];
                     }
                     w.slot = intensity->locate(q);
                 }
             }
         }
+        surface_cells_ += surface_cells;
+        cells_occluded_ += cells_occluded;
+        return count;
+    }
+
+    // A block's cells whose intensity entries are stale in this image (a new view), looked up
+    // together before they are drawn (Table::lookupFullBatch overlaps the look-ups' misses).
+    // Skipped when the last image's entries were kept, where few are stale.
+    void refreshStaleEntries(int count) {
+        if (!t_.batch_stale_entries) return;
+        IntensityTable* const intensity = t_.intensity;
         int stale = 0;
-        for (int k = 0; batch_stale && k < count; ++k) {
-            if (intensity->isCurrent(work[k].slot)) continue;
-            std::memcpy(&stale_tuples[8 * size_t(stale)], work[k].q, 8);
-            stale_cells[stale++] = k;
+        for (int k = 0; k < count; ++k) {
+            if (intensity->isCurrent(work_[k].slot)) continue;
+            std::memcpy(&stale_tuples_[8 * size_t(stale)], work_[k].q, 8);
+            stale_cells_[stale++] = k;
         }
-        if (stale > 0) {
-            t.table->lookupFullBatch(stale_tuples.data(), size_t(stale), stale_found.data());
-            for (int m = 0; m < stale; ++m) {
-                const CellWork& w = work[stale_cells[m]];
-                float alpha_unused;
-                bool computed = false;
-                // A tuple met twice in the block is computed once: entryAt() computes only a
-                // stale entry.
-                intensity->entryAt(w.slot, w.q, &alpha_unused,
-                                   [&](const uint8_t* tuple) { return geometryOf(stale_found[m], tuple); }, &computed);
-                c.distinct_entries += computed;
-            }
+        if (stale == 0) return;
+        t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
+        for (int m = 0; m < stale; ++m) {
+            const CellWork& w = work_[stale_cells_[m]];
+            float alpha_unused;
+            bool computed = false;
+            // A tuple met twice in the block is computed once: entryAt() computes only a stale
+            // entry.
+            intensity->entryAt(w.slot, w.q, &alpha_unused,
+                               [&](const uint8_t* tuple) { return geometryOf(stale_found_[m], tuple); }, &computed);
+            c_.distinct_entries += computed;
         }
+    }
+
+    // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
+    bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
+        bool computed = false;
+        *e = t_.intensity->entryAt(w.slot, w.q, alpha,
+                                   [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
+                                   &computed);
+        c_.distinct_entries += computed;
+        if (*e & kIntensityInvisible) {
+            c_.backfacing_cells += w.own && (*e & kIntensityBackfacing);
+            return false;
+        }
+        if (w.own) {
+            c_.projected_area += *alpha;
+            ++c_.cells_composited;
+        }
+        return true;
+    }
+
+    // The fragment's colour and 1: the entry's (table normal) or, with gradient normals, the
+    // shading of the real samples' gradient at the fragment's centroid.
+    __m128 fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape) {
+        if (t_.normals == NormalSource::Table) return unpackColor(e);
+        float centre[3] = {0.5f, 0.5f, 0.5f}, g[3];
+        if (shape) centre[0] = shape->centroid[0], centre[1] = shape->centroid[1], centre[2] = shape->centroid[2];
+        trilinearGradient(w.value, centre, g);
+        // Outward (towards falling values) in world orientation.
+        const float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
+                    nz = -g[2] * float(t_.inv_spacing[2]);
+        if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
+        return unpackColor(t_.normal_shading->color(octahedralCode(nx, ny, nz)));
+    }
+
+    // The paper's operator: the fragment's projected area spread over the cell's footprint by the
+    // cell projection table, each share composited with 'add' (composite.h).
+    void compositeAdd(int count) {
+        const CellProjection& P = P_;
+        const int K = P.K, W = W_, band_lo = band_lo_, band_hi = band_hi_;
+        const size_t stride = size_t(W) * 4, fs = t_.finished_stride;
+        float* const pixels = pixels_;
+        uint8_t* const fin_map = fin_map_;
         // Composite the block's surface cells in traversal order; their table slots were
         // prefetched above, so the misses of one block overlap instead of queueing.
         for (int k = 0; k < count; ++k) {
-            const CellWork& w = work[k];
+            const CellWork& w = work_[k];
             const int fu = w.fu, fv = w.fv;
             float alpha_total = 0;
-            bool computed = false;
-            const uint32_t e = t.intensity->entryAt(w.slot, w.q, &alpha_total, geometry, &computed);
-            c.distinct_entries += computed;
-            if (e & kIntensityInvisible) {
-                c.backfacing_cells += w.own && (e & kIntensityBackfacing);
-                continue;
-            }
-            if (w.own) {
-                c.projected_area += alpha_total;
-                ++c.cells_composited;
-            }
-            if (audit) {  // before drawing: does one covered pixel still take light?
+            uint32_t e;
+            if (!visibleEntry(w, &e, &alpha_total)) continue;
+            if (t_.audit_occlusion) {  // before drawing: does one covered pixel still take light?
                 const float* frac_audit = P.fractions(w.sx, w.sy);
                 bool open = false;
                 for (int rr = 0; rr < K; ++rr)
@@ -352,12 +453,9 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
                         if (row < band_lo || row >= band_hi || col < 0 || col >= W || !(frac_audit[rr * K + cc] > 0)) continue;
                         open |= pixels[(size_t(row) * W + size_t(col)) * 4 + 3] < kFinishedAlpha;
                     }
-                c.cells_changing += open;
+                c_.cells_changing += open;
             }
-            // (R, G, B) / 255 and 1: the entry's bytes widened, converted and scaled at once.
-            const __m128 rgb1 = _mm_blend_ps(
-                _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
-                _mm_set1_ps(1.0f), 0x8);
+            const __m128 rgb1 = fragmentColor(w, e, nullptr);
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
@@ -387,8 +485,72 @@ void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
             }
         }
     }
-    c.surface_cells += surface_cells;
-    c.cells_occluded += cells_occluded;
+
+    // Sub-sample coverage (coverage.h): the fragment's polygon masks, united with each pixel's
+    // mask; the sub-samples it adds take its colour.
+    void compositeCoverage(int count) {
+        const int K = P_.K, W = W_, band_lo = band_lo_, band_hi = band_hi_;
+        const size_t fs = t_.finished_stride;
+        float* const pixels = pixels_;
+        uint8_t* const fin_map = fin_map_;
+        uint16_t* const cover = t_.coverage;
+        const CoverageView& view = *t_.coverage_view;
+        uint16_t masks[16 * 16];
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work_[k];
+            float alpha_total = 0;
+            uint32_t e;
+            if (!visibleEntry(w, &e, &alpha_total)) continue;
+            const FragmentShape& shape = t_.intensity->shape(w.slot);
+            fragmentMasks(view, shape, K, w.frac_u, w.frac_v, masks);
+            const __m128 rgb1 = fragmentColor(w, e, &shape);
+            bool changed = false;
+            for (int rr = 0; rr < K; ++rr) {
+                const int row = w.fv + rr;
+                if (row < band_lo || row >= band_hi) continue;
+                for (int cc = 0; cc < K; ++cc) {
+                    const int col = w.fu + cc;
+                    const uint32_t m = masks[rr * K + cc];
+                    if (m == 0 || col < 0 || col >= W) continue;
+                    const size_t p = size_t(row) * size_t(W) + size_t(col);
+                    const uint32_t had = cover[p], added = m & ~had;
+                    if (added == 0) continue;
+                    changed = true;
+                    const uint32_t now = had | added;
+                    cover[p] = uint16_t(now);
+                    float* px = pixels + 4 * p;
+                    // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+                    const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+                    _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
+                    if (now == kCoverageFull) {
+                        px[3] = 1.0f;
+                        if (fin_map) fin_map[size_t(row) * fs + size_t(col)] = 1;
+                    }
+                }
+            }
+            c_.cells_changing += changed;
+        }
+    }
+
+    Traversal& t_;
+    BandCounters& c_;
+    const CellProjection& P_;
+    const T* const data_;
+    float* const pixels_;
+    const int W_, H_, band_lo_, band_hi_;
+    const bool occlusion_;
+    uint8_t* const fin_map_;
+    std::vector<CellWork> work_;
+    std::vector<uint8_t> stale_tuples_;
+    std::vector<int> stale_cells_;
+    std::vector<LookupResult> stale_found_;
+    uint64_t surface_cells_ = 0, cells_occluded_ = 0;
+};
+
+template <class T, bool kCellQuant>
+void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
+    if (t.composite == CompositeMode::Add) BandRun<T, kCellQuant, CompositeMode::Add>(t, row0, row1, image, c).run();
+    else BandRun<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, c).run();
 }
 
 }  // namespace
@@ -401,6 +563,7 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     if (t.clear_image && hi > lo)
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
+    if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
     if (!t.cell_quant) {
         runBand<uint8_t, false>(t, row0, row1, image, counters);
     } else {

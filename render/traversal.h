@@ -23,11 +23,14 @@
 #include <vector>
 
 #include "formats/volume/volume.h"
+#include "render/coverage.h"
 #include "render/image.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
+#include "render/normal_shading.h"
 #include "render/projection_table.h"
 #include "render/quantize.h"
+#include "render/renderer.h"
 #include "render/view.h"
 #include "runtime/isoplane.h"
 
@@ -65,6 +68,14 @@ struct Traversal {
     double level = 0;
     int r = 8;
     int below_max = 0;
+
+    CompositeMode composite = CompositeMode::Add;
+    NormalSource normals = NormalSource::Table;
+    // Coverage mode: the view's ray-test constants and one 16-bit sub-sample mask per pixel
+    // (width x height, rows owned by bands like the image's).
+    const CoverageView* coverage_view = nullptr;
+    uint16_t* coverage = nullptr;
+    NormalShading* normal_shading = nullptr;  // Gradient normals
 
     const Table* table = nullptr;
     IntensityTable* intensity = nullptr;

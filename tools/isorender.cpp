@@ -27,6 +27,11 @@ const char* kUsage =
     "  --method M           edge-crossings (default) | all-voxels | sans-clamped\n"
     "  --level L            the table level l' (default (r-1)/2)\n"
     "  --quant Q            cell (default; section 5.1) | clamp | scale\n"
+    "  --composite C        coverage (default: 4x4 sub-sample masks of each fragment's polygon,\n"
+    "                       united) | add (the paper's 'add' over the cell's projection, section 4.4)\n"
+    "  --normals N          gradient (default: the trilinear gradient of the cell's real samples at\n"
+    "                       the fragment) | table (the isoplane table's normal, the paper's shading)\n"
+    "  --paper              the paper's renderer: --composite add --normals table\n"
     "  --clamp-step S       clamp mode: data units per quantization step (default 1)\n"
     "  --window LO,HI       scale mode: data window mapped onto 0..r-1 (default: data min,max)\n"
     "  --view AZ,EL         azimuth and elevation of the eye in degrees (default 30,20)\n"
@@ -98,6 +103,17 @@ int main(int argc, char** argv) {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseQuantMode(name.c_str(), &opt.quant))
                     throw Error("option --quant: unknown mode '" + name + "' (cell, clamp, scale)");
+            } else if (arg == "--composite") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseCompositeMode(name, &opt.composite))
+                    throw Error("option --composite: unknown operator '" + name + "' (coverage, add)");
+            } else if (arg == "--normals") {
+                const std::string name = cli::value(argc, argv, i);
+                if (!parseNormalSource(name, &opt.normals))
+                    throw Error("option --normals: unknown source '" + name + "' (gradient, table)");
+            } else if (arg == "--paper") {
+                opt.composite = CompositeMode::Add;
+                opt.normals = NormalSource::Table;
             } else if (arg == "--clamp-step") {
                 opt.clamp_step = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
             } else if (arg == "--window") {
@@ -156,11 +172,11 @@ int main(int argc, char** argv) {
             char buf[512];
             std::snprintf(buf, sizeof buf,
                           "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
-                          "\"quant\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
+                          "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
                           "\"write_s\":%.6f,",
                           jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], r,
                           methodName(table.info().method), table.info().level, quantModeName(opt.quant),
-                          opt.skip ? "true" : "false", jsonString(table_file).c_str(), load_s, table_s, write_s);
+                          compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false", jsonString(table_file).c_str(), load_s, table_s, write_s);
             std::printf("%s\n", statsJson(st, buf).c_str());
         }
         return 0;

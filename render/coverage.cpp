@@ -1,0 +1,149 @@
+// Sub-pixel coverage of a fragment's polygon: the slab form of the ray-plane-cell test derived in
+// coverage.h, in 16-bit fixed point with SSE4.1.
+#include "render/coverage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <smmintrin.h>
+
+namespace isoplane {
+namespace {
+
+double norm3(const std::array<double, 3>& x) { return std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]); }
+
+}  // namespace
+
+double coverageFootprintMargin(const Camera& cam, const std::array<double, 3>& spacing) {
+    double extent_u = 0, extent_v = 0;
+    for (int k = 0; k < 3; ++k) {
+        extent_u += std::fabs(cam.u[k] * spacing[k] / cam.pixel_size);
+        extent_v += std::fabs(cam.v[k] * spacing[k] / cam.pixel_size);
+    }
+    return kCoverageDilation * std::max(extent_u, extent_v);
+}
+
+CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& spacing, const CellProjection& P) {
+    CoverageView view;
+    for (int k = 0; k < 3; ++k) {
+        view.a[k] = cam.u[k] * cam.pixel_size / spacing[k];
+        view.b[k] = cam.v[k] * cam.pixel_size / spacing[k];
+        view.e[k] = cam.d[k] / spacing[k];
+        view.step[k] = P.step[k];
+    }
+    view.vertex0 = P.vertex0;
+    // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| sqrt(3) (rho is
+    // the centroid's distance along n), eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and
+    // screen offsets below K + 1 pixels. The fixed-point scale is the largest power of two that
+    // keeps it inside int16 with room for the per-pixel increments' rounding.
+    const double ae = norm3(view.a) * norm3(view.e), be = norm3(view.b) * norm3(view.e);
+    const double bound = norm3(view.e) * (std::sqrt(3.0) + 3 * view.dilation) + 2 * (ae + be) * (P.K + 2);
+    view.fixed_scale = std::exp2(std::floor(std::log2(30000.0 / bound)));
+    return view;
+}
+
+bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_t q[8], double level,
+                       FragmentShape* out) {
+    // The centroid of the edge crossings (vertex i at ((i >> 2) & 1, (i >> 1) & 1, i & 1)).
+    double c[3] = {0, 0, 0};
+    int crossings = 0;
+    for (int i = 0; i < 8; ++i)
+        for (int axis = 0; axis < 3; ++axis) {
+            const int bit = 4 >> axis;
+            if (i & bit) continue;
+            const int j = i | bit;
+            const bool above_i = q[i] > level, above_j = q[j] > level;
+            if (above_i == above_j) continue;
+            const double t = (level - q[i]) / (double(q[j]) - double(q[i]));
+            c[0] += (i >> 2) & 1, c[1] += (i >> 1) & 1, c[2] += i & 1;
+            c[axis] += t;
+            ++crossings;
+        }
+    if (crossings == 0) return false;
+    for (double& x : c) x /= crossings;
+    const double n[3] = {nf[0], nf[1], nf[2]};
+    const double rho = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+    double ne = 0, na = 0, nb = 0;
+    for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
+    const double eps = view.dilation;
+    for (int k = 0; k < 3; ++k) {
+        out->slab_base[k] = float(view.e[k] * rho + eps * ne);
+        out->slab_g[k] = float(ne * view.a[k] - na * view.e[k]);
+        out->slab_h[k] = float(ne * view.b[k] - nb * view.e[k]);
+        out->centroid[k] = float(c[k]);
+    }
+    out->slab_width = float((1 + 2 * eps) * ne);
+    out->pad = 0;
+
+    // Bounding box: the plane's crossings of the dilated cell's 12 edges, projected.
+    double box[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    const double lo = -eps, hi = 1 + eps;
+    for (int axis = 0; axis < 3; ++axis) {
+        if (n[axis] == 0) continue;
+        const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+        for (int corner = 0; corner < 4; ++corner) {
+            double x[3];
+            x[o1] = (corner & 1) ? hi : lo;
+            x[o2] = (corner & 2) ? hi : lo;
+            x[axis] = (rho - n[o1] * x[o1] - n[o2] * x[o2]) / n[axis];
+            if (!(x[axis] >= lo && x[axis] <= hi)) continue;
+            double su = 0, sv = 0;
+            for (int k = 0; k < 3; ++k) su += x[k] * view.step[k][0], sv += x[k] * view.step[k][1];
+            box[0] = std::min(box[0], su), box[1] = std::max(box[1], su);
+            box[2] = std::min(box[2], sv), box[3] = std::max(box[3], sv);
+        }
+    }
+    if (!(box[0] <= box[1])) return false;  // cannot happen: the centroid lies in the cell
+    for (int k = 0; k < 4; ++k) {
+        const double units = (k % 2 == 0 ? std::floor(box[k] * 256) : std::ceil(box[k] * 256));
+        out->bbox[k] = int16_t(std::clamp(units, -32768.0, 32767.0));
+    }
+    return true;
+}
+
+void fragmentMasks(const CoverageView& view, const FragmentShape& s, int K, float fu, float fv, uint16_t* masks) {
+    for (int i = 0; i < K * K; ++i) masks[i] = 0;
+    const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
+    const float unit = 1.0f / 256.0f;
+    const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
+    const int r0 = std::max(0, int(std::floor(s.bbox[2] * unit + ov))), r1 = std::min(K - 1, int(std::floor(s.bbox[3] * unit + ov)));
+    if (c0 > c1 || r0 > r1) return;
+    const float Q = float(view.fixed_scale);
+    const __m128 sub = _mm_setr_ps(0.125f, 0.375f, 0.625f, 0.875f);
+    // Per axis: the slab values of pixel (c0, r0)'s sixteen sub-samples (two registers, rows 0-1
+    // and 2-3) and the increments per pixel column and row.
+    __m128i value[3][2], dcol[3], drow[3];
+    for (int k = 0; k < 3; ++k) {
+        const float g = s.slab_g[k] * Q, h = s.slab_h[k] * Q;
+        const float base = s.slab_base[k] * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
+        const __m128 across = _mm_add_ps(_mm_set1_ps(base), _mm_mul_ps(_mm_set1_ps(g), sub));
+        __m128i rows[4];
+        for (int j = 0; j < 4; ++j)
+            rows[j] = _mm_cvtps_epi32(_mm_add_ps(across, _mm_set1_ps(h * (float(j) * 0.25f + 0.125f))));
+        value[k][0] = _mm_packs_epi32(rows[0], rows[1]);
+        value[k][1] = _mm_packs_epi32(rows[2], rows[3]);
+        dcol[k] = _mm_set1_epi16(int16_t(std::lround(g)));
+        drow[k] = _mm_set1_epi16(int16_t(std::lround(h)));
+    }
+    const __m128i width = _mm_set1_epi16(int16_t(std::lround(s.slab_width * Q)));
+    for (int row = r0; row <= r1; ++row) {
+        __m128i v[3][2];
+        for (int k = 0; k < 3; ++k) v[k][0] = value[k][0], v[k][1] = value[k][1];
+        for (int col = c0; col <= c1; ++col) {
+            __m128i in0 = _mm_set1_epi8(-1), in1 = in0;
+            for (int k = 0; k < 3; ++k) {
+                // 0 <= z <= width as unsigned 16-bit: a negative z wraps above width.
+                in0 = _mm_and_si128(in0, _mm_cmpeq_epi16(_mm_min_epu16(v[k][0], width), v[k][0]));
+                in1 = _mm_and_si128(in1, _mm_cmpeq_epi16(_mm_min_epu16(v[k][1], width), v[k][1]));
+                v[k][0] = _mm_add_epi16(v[k][0], dcol[k]);
+                v[k][1] = _mm_add_epi16(v[k][1], dcol[k]);
+            }
+            masks[row * K + col] = uint16_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1)));
+        }
+        for (int k = 0; k < 3; ++k) {
+            value[k][0] = _mm_add_epi16(value[k][0], drow[k]);
+            value[k][1] = _mm_add_epi16(value[k][1], drow[k]);
+        }
+    }
+}
+
+}  // namespace isoplane

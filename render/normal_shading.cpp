@@ -1,0 +1,60 @@
+// Octahedral normal codes and the per-view shading table of normal_shading.h.
+#include "render/normal_shading.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isoplane {
+
+uint32_t octahedralCode(float x, float y, float z) {
+    const float s = std::fabs(x) + std::fabs(y) + std::fabs(z);
+    float u = x / s, v = y / s;
+    if (z < 0) {
+        const float fu = (1 - std::fabs(v)) * (u >= 0 ? 1.0f : -1.0f);
+        const float fv = (1 - std::fabs(u)) * (v >= 0 ? 1.0f : -1.0f);
+        u = fu, v = fv;
+    }
+    const float side = float(kNormalCodeSide);
+    const int iu = std::min(int(kNormalCodeSide) - 1, std::max(0, int((u * 0.5f + 0.5f) * side)));
+    const int iv = std::min(int(kNormalCodeSide) - 1, std::max(0, int((v * 0.5f + 0.5f) * side)));
+    return uint32_t(iu) + kNormalCodeSide * uint32_t(iv);
+}
+
+std::array<double, 3> octahedralDirection(uint32_t code) {
+    const double side = double(kNormalCodeSide);
+    double u = ((code % kNormalCodeSide) + 0.5) / side * 2 - 1;
+    double v = ((code / kNormalCodeSide) + 0.5) / side * 2 - 1;
+    const double z = 1 - std::fabs(u) - std::fabs(v);
+    if (z < 0) {
+        const double fu = (1 - std::fabs(v)) * (u >= 0 ? 1.0 : -1.0);
+        const double fv = (1 - std::fabs(u)) * (v >= 0 ? 1.0 : -1.0);
+        u = fu, v = fv;
+    }
+    const double len = std::sqrt(u * u + v * v + z * z);
+    return {u / len, v / len, z / len};
+}
+
+NormalShading::NormalShading() : entries_(new std::atomic<uint32_t>[size_t(kNormalCodeSide) * kNormalCodeSide]) {
+    for (size_t i = 0; i < size_t(kNormalCodeSide) * kNormalCodeSide; ++i) entries_[i].store(0, std::memory_order_relaxed);
+}
+
+void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3>& d) {
+    if (ready_ && d == d_ && sameLighting(lighting, lighting_)) return;
+    lighting_ = lighting;
+    d_ = d;
+    ready_ = true;
+    if (++epoch_ > 255) {
+        for (size_t i = 0; i < size_t(kNormalCodeSide) * kNormalCodeSide; ++i) entries_[i].store(0, std::memory_order_relaxed);
+        epoch_ = 1;
+    }
+}
+
+uint32_t NormalShading::compute(uint32_t code) {
+    const std::array<double, 3> c = shade(lighting_, octahedralDirection(code), d_);
+    uint32_t e = epoch_ << 24;
+    for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+    entries_[code].store(e, std::memory_order_relaxed);
+    return e;
+}
+
+}  // namespace isoplane

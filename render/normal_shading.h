@@ -1,0 +1,50 @@
+// Shading by a quantized normal: the colour of a unit normal looked up in a per-view table indexed
+// by its octahedral code (Meyer et al., "On floating-point normal vectors", EGSR 2010), 2 x 9 bits,
+// bins under 0.4 degrees wide. It lets the renderer shade each cell with a normal from its real,
+// unquantized samples (the quantized tuples' table normals take only a few hundred directions on
+// a sphere, which shows as rings) while the inner loop stays a look-up, as in paper section 4.2.
+//
+// An entry is computed on first use from the centre direction of its bin (not from the normal that
+// asked), so the image does not depend on which thread got there first, and kept until the view
+// or the lighting change. Entries are atomic words: several threads may compute one at once, and
+// all compute the same value.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+
+#include "render/shading.h"
+
+namespace isoplane {
+
+constexpr int kNormalCodeBits = 9;
+constexpr uint32_t kNormalCodeSide = 1u << kNormalCodeBits;
+
+// Octahedral code of a non-zero vector n (need not be unit): u + side * v.
+uint32_t octahedralCode(float x, float y, float z);
+// The unit direction at the centre of a code's bin.
+std::array<double, 3> octahedralDirection(uint32_t code);
+
+class NormalShading {
+public:
+    NormalShading();
+    // A new image: entries stay when lighting and d are those of the last image.
+    void prepare(const Lighting& lighting, const std::array<double, 3>& d);
+    // Packed colour R | G << 8 | B << 16 of the outward unit normal in bin `code`.
+    uint32_t color(uint32_t code) {
+        const uint32_t e = entries_[code].load(std::memory_order_relaxed);
+        return (e >> 24) == epoch_ ? e : compute(code);
+    }
+
+private:
+    uint32_t compute(uint32_t code);
+    std::unique_ptr<std::atomic<uint32_t>[]> entries_;  // colour | epoch << 24
+    uint32_t epoch_ = 0;
+    Lighting lighting_;
+    std::array<double, 3> d_{};
+    bool ready_ = false;
+};
+
+}  // namespace isoplane
