@@ -1,6 +1,7 @@
 // render_bench: per-stage times and throughput of the renderer (isorender issue, "Benchmark";
 // issue 5 item 4). One JSON line per run:
-//   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL] [SPEC:ISO ...]
+//   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL]
+//                [--composite C] [--normals N] [--paper] [SPEC:ISO ...]
 // Default cases: engine at 80 and bonsai at 40 from ../shared/data (skipped when absent), r = 8,
 // edge-crossings, one thread, skipping off and on. Per setting: one "cold" run (fresh renderer: the
 // min-max blocks are built and every buffer is touched for the first time), K-1 "warm-same-view"
@@ -57,7 +58,14 @@ int main(int argc, char** argv) {
             else if (arg == "--no-skip-only") only_noskip = true;
             else if (arg == "--no-occlusion") base.occlusion = false;
             else if (arg == "--max-n") max_n = cli::parseInt(arg, cli::value(argc, argv, i));
-            else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
+            else if (arg == "--paper") base.composite = CompositeMode::Add, base.normals = NormalSource::Table;
+            else if (arg == "--composite") {
+                const std::string m = cli::value(argc, argv, i);
+                if (!parseCompositeMode(m, &base.composite)) throw Error("option --composite: unknown operator '" + m + "'");
+            } else if (arg == "--normals") {
+                const std::string m = cli::value(argc, argv, i);
+                if (!parseNormalSource(m, &base.normals)) throw Error("option --normals: unknown source '" + m + "'");
+            } else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
             else if (arg == "--quant") {
                 const std::string q = cli::value(argc, argv, i);
                 if (!parseQuantMode(q.c_str(), &base.quant)) throw Error("option --quant: unknown mode '" + q + "'");
@@ -120,10 +128,11 @@ int main(int argc, char** argv) {
                     }
                     char extra[600];
                     std::snprintf(extra, sizeof extra,
-                                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
+                                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
                                   "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
                                   "\"surface_cells_per_cpu_s\":%.4g,",
-                                  c.first.c_str(), quantModeName(o.quant), skip ? "true" : "false",
+                                  c.first.c_str(), quantModeName(o.quant), compositeModeName(o.composite),
+                                  normalSourceName(o.normals), skip ? "true" : "false",
                                   skip && o.occlusion ? "true" : "false", run + 1, kind,
                                   s.cells_visited / s.traverse_s,
                                   s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
@@ -133,11 +142,12 @@ int main(int argc, char** argv) {
                 using isoplane_bench::median;
                 for (int k = 0; k < 2; ++k) med[skip][k][0] = median(wall[k]), med[skip][k][1] = median(cpu[k]);
                 if (!summary) continue;
-                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
+                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
                             "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
                             "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
                             "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
-                            c.first.c_str(), quantModeName(base.quant), skip ? "true" : "false",
+                            c.first.c_str(), quantModeName(base.quant), compositeModeName(base.composite),
+                            normalSourceName(base.normals), skip ? "true" : "false",
                             skip && base.occlusion ? "true" : "false", cold.threads,
                             (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
                             (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,

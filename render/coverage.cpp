@@ -31,12 +31,12 @@ CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& sp
         view.step[k] = P.step[k];
     }
     view.vertex0 = P.vertex0;
-    // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| sqrt(3) (rho is
-    // the centroid's distance along n), eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and
+    // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| (sqrt(3) +
+    // kPlaneShift) (rho is a point of the cell's distance along n, moved by at most kPlaneShift), eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and
     // screen offsets below K + 1 pixels. The fixed-point scale is the largest power of two that
     // keeps it inside int16 with room for the per-pixel increments' rounding.
     const double ae = norm3(view.a) * norm3(view.e), be = norm3(view.b) * norm3(view.e);
-    const double bound = norm3(view.e) * (std::sqrt(3.0) + 3 * view.dilation) + 2 * (ae + be) * (P.K + 2);
+    const double bound = norm3(view.e) * (std::sqrt(3.0) + kPlaneShift + 3 * view.dilation) + 2 * (ae + be) * (P.K + 2);
     view.fixed_scale = std::exp2(std::floor(std::log2(30000.0 / bound)));
     return view;
 }
@@ -66,32 +66,44 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation;
     for (int k = 0; k < 3; ++k) {
-        out->slab_base[k] = float(view.e[k] * rho + eps * ne);
+        out->normal[k] = nf[k];
         out->slab_g[k] = float(ne * view.a[k] - na * view.e[k]);
         out->slab_h[k] = float(ne * view.b[k] - nb * view.e[k]);
-        out->centroid[k] = float(c[k]);
     }
+    out->slab_eps = float(eps * ne);
     out->slab_width = float((1 + 2 * eps) * ne);
-    out->pad = 0;
+    out->rho = float(rho);
+    out->alpha = 0;
+    out->reserved = 0;
 
-    // Bounding box: the plane's crossings of the dilated cell's 12 edges, projected.
+    // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: the
+    // planes' crossings of its 12 edges and its corners between them, projected.
     double box[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+    auto add = [&](const double x[3]) {
+        double su = 0, sv = 0;
+        for (int k = 0; k < 3; ++k) su += x[k] * view.step[k][0], sv += x[k] * view.step[k][1];
+        box[0] = std::min(box[0], su), box[1] = std::max(box[1], su);
+        box[2] = std::min(box[2], sv), box[3] = std::max(box[3], sv);
+    };
     const double lo = -eps, hi = 1 + eps;
-    for (int axis = 0; axis < 3; ++axis) {
-        if (n[axis] == 0) continue;
-        const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
-        for (int corner = 0; corner < 4; ++corner) {
-            double x[3];
-            x[o1] = (corner & 1) ? hi : lo;
-            x[o2] = (corner & 2) ? hi : lo;
-            x[axis] = (rho - n[o1] * x[o1] - n[o2] * x[o2]) / n[axis];
-            if (!(x[axis] >= lo && x[axis] <= hi)) continue;
-            double su = 0, sv = 0;
-            for (int k = 0; k < 3; ++k) su += x[k] * view.step[k][0], sv += x[k] * view.step[k][1];
-            box[0] = std::min(box[0], su), box[1] = std::max(box[1], su);
-            box[2] = std::min(box[2], sv), box[3] = std::max(box[3], sv);
-        }
+    const double r_lo = rho - kPlaneShift, r_hi = rho + kPlaneShift;
+    for (int corner = 0; corner < 8; ++corner) {
+        const double x[3] = {(corner & 4) ? hi : lo, (corner & 2) ? hi : lo, (corner & 1) ? hi : lo};
+        const double d = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
+        if (d >= r_lo && d <= r_hi) add(x);
     }
+    for (const double r : {r_lo, r_hi})
+        for (int axis = 0; axis < 3; ++axis) {
+            if (n[axis] == 0) continue;
+            const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
+            for (int corner = 0; corner < 4; ++corner) {
+                double x[3];
+                x[o1] = (corner & 1) ? hi : lo;
+                x[o2] = (corner & 2) ? hi : lo;
+                x[axis] = (r - n[o1] * x[o1] - n[o2] * x[o2]) / n[axis];
+                if (x[axis] >= lo && x[axis] <= hi) add(x);
+            }
+        }
     if (!(box[0] <= box[1])) return false;  // cannot happen: the centroid lies in the cell
     for (int k = 0; k < 4; ++k) {
         const double units = (k % 2 == 0 ? std::floor(box[k] * 256) : std::ceil(box[k] * 256));
@@ -100,7 +112,47 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     return true;
 }
 
-void fragmentMasks(const CoverageView& view, const FragmentShape& s, int K, float fu, float fv, uint16_t* masks) {
+namespace {
+
+// For each above-pattern of the 8 vertices, the vertices that end an edge with a crossing.
+struct CrossingMarks {
+    uint8_t marks[256];
+    CrossingMarks() {
+        for (int above = 0; above < 256; ++above) {
+            uint8_t m = 0;
+            for (int i = 0; i < 8; ++i)
+                for (int bit : {1, 2, 4})
+                    if (((above >> i) & 1) != ((above >> (i ^ bit)) & 1)) m |= uint8_t(1u << i);
+            marks[above] = m;
+        }
+    }
+};
+const CrossingMarks kCrossingMarks;
+
+}  // namespace
+
+float planeOffset(const FragmentShape& s, const float v[8], float iso) {
+    const float n0 = s.normal[0], n1 = s.normal[1], n2 = s.normal[2];
+    // n.p_i for vertex i = 4x + 2y + z.
+    const float d[8] = {0, n2, n1, n1 + n2, n0, n0 + n2, n0 + n1, n0 + n1 + n2};
+    int above = 0;
+    for (int i = 0; i < 8; ++i) above |= int(v[i] > iso) << i;
+    const int marks = kCrossingMarks.marks[above];
+    float w = 0, sd = 0, sdd = 0, sv = 0, sdv = 0;
+    for (int i = 0; i < 8; ++i) {
+        const float m = float((marks >> i) & 1);
+        w += m, sd += m * d[i], sdd += m * d[i] * d[i], sv += m * v[i], sdv += m * d[i] * v[i];
+    }
+    const float det = w * sdd - sd * sd;
+    if (!(det > 1e-6f * w * w)) return s.rho;
+    const float slope = (w * sdv - sd * sv) / det;
+    if (!(slope != 0)) return s.rho;
+    const float rho = (iso - (sv - slope * sd) / w) / slope;
+    return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
+}
+
+void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
+                   uint16_t* masks) {
     for (int i = 0; i < K * K; ++i) masks[i] = 0;
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
     const float unit = 1.0f / 256.0f;
@@ -114,17 +166,17 @@ void fragmentMasks(const CoverageView& view, const FragmentShape& s, int K, floa
     __m128i value[3][2], dcol[3], drow[3];
     for (int k = 0; k < 3; ++k) {
         const float g = s.slab_g[k] * Q, h = s.slab_h[k] * Q;
-        const float base = s.slab_base[k] * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
+        const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
         const __m128 across = _mm_add_ps(_mm_set1_ps(base), _mm_mul_ps(_mm_set1_ps(g), sub));
         __m128i rows[4];
         for (int j = 0; j < 4; ++j)
             rows[j] = _mm_cvtps_epi32(_mm_add_ps(across, _mm_set1_ps(h * (float(j) * 0.25f + 0.125f))));
         value[k][0] = _mm_packs_epi32(rows[0], rows[1]);
         value[k][1] = _mm_packs_epi32(rows[2], rows[3]);
-        dcol[k] = _mm_set1_epi16(int16_t(std::lround(g)));
-        drow[k] = _mm_set1_epi16(int16_t(std::lround(h)));
+        dcol[k] = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(g))));  // nearest, ties to even
+        drow[k] = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(h))));
     }
-    const __m128i width = _mm_set1_epi16(int16_t(std::lround(s.slab_width * Q)));
+    const __m128i width = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(s.slab_width * Q))));
     for (int row = r0; row <= r1; ++row) {
         __m128i v[3][2];
         for (int k = 0; k < 3; ++k) v[k][0] = value[k][0], v[k][1] = value[k][1];
@@ -144,6 +196,31 @@ void fragmentMasks(const CoverageView& view, const FragmentShape& s, int K, floa
             value[k][1] = _mm_add_epi16(value[k][1], drow[k]);
         }
     }
+}
+
+uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {
+    uint64_t closed = 0;
+    auto half = [&](size_t p) { return __builtin_popcount(masks[p]) >= kCloseMinSamples; };
+    for (int y = std::max(row0, 1); y < std::min(row1, height - 1); ++y)
+        for (int x = 1; x < width - 1; ++x) {
+            const size_t p = size_t(y) * size_t(width) + size_t(x);
+            const uint32_t m = masks[p];
+            if (m == kCoverageFull || __builtin_popcount(m) < kCloseMinSamples) continue;
+            bool inside = true;
+            for (int dy = -1; dy <= 1 && inside; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if (!half(p + size_t(dy * width) + size_t(dx))) {
+                        inside = false;
+                        break;
+                    }
+            if (!inside) continue;
+            float* px = rgba + 4 * p;
+            const float scale = 16.0f / float(__builtin_popcount(m));
+            px[0] *= scale, px[1] *= scale, px[2] *= scale;
+            px[3] = 1.0f;
+            ++closed;
+        }
+    return closed;
 }
 
 }  // namespace isoplane

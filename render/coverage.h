@@ -13,11 +13,12 @@
 // it, like a 16-sample z-buffer, and a pixel's alpha is the fraction of its sub-samples covered.
 // Alpha therefore reaches exactly 1 where the surface closes and stays fractional at silhouettes.
 //
-// The plane of a fragment is the table's normal n (cell index coordinates) through the centroid p
-// of the cell's edge crossings of its quantized tuple (linear interpolation along each edge whose
-// ends straddle the level): the table gives the orientation, the crossings the position, which the
-// table does not store. The centroid lies in the cell, so every straddling cell with a normal has a
-// polygon, including the table's holes (whose least-squares plane misses the cell).
+// The plane of a fragment is the table's normal n (cell index coordinates) at an offset the table
+// does not store: first that of the centroid p of the edge crossings of the quantized tuple
+// (linear interpolation along each edge whose ends straddle the level), which lies in the cell, so
+// that every straddling cell with a normal has a polygon, including the table's holes (whose
+// least-squares plane misses the cell); then, per cell, refined from the cell's real samples
+// (planeOffset) so that neighbouring cells' planes meet.
 //
 // The ray test. With e = d / S (the view direction in index units per world unit) and a, b the
 // index-space steps of one pixel along the image's columns and rows, the ray through screen offset
@@ -39,24 +40,32 @@ namespace isoplane {
 
 constexpr int kCoverageGrid = 4;  // sub-samples per pixel side
 constexpr uint32_t kCoverageFull = 0xffffu;
-// Half-width of the overlap between neighbouring cells' polygons, in cells. Measured on the
-// built-in sphere and engine 80 (docs/accuracy.md): 0 leaves cracks between independently fitted
-// planes; larger values thicken silhouettes.
-constexpr double kCoverageDilation = 0.125;
+// Half-width of the overlap between neighbouring cells' polygons, in cells. Measured on the ten
+// scenes of docs/accuracy.md: 0 leaves cracks between independently fitted planes, larger values
+// thicken silhouettes and occluding edges (engine 80: 45.1 dB at 1/32, 43.9 at 1/16, 41.0 at 1/8
+// against the trilinear reference); 1/16 with the resolve's crack closing keeps fewer than 1 % of
+// the sphere's interior pixels below opaque.
+constexpr double kCoverageDilation = 0.0625;
 
 // What a tuple's fragment needs for a view, computed once per distinct tuple (intensity_table.h
 // keeps it beside the colour). Screen offsets are in pixels from the cell's vertex 0.
 struct FragmentShape {
-    float slab_base[3];     // e_k rho + eps (n.e): the slab test's lower bound moved to 0
+    float normal[3];        // n, cell index coordinates
     float slab_g[3];        // G_k
     float slab_h[3];        // H_k
+    float slab_eps;         // eps (n.e): the slab test's lower bound moved to 0
     float slab_width;       // (1 + 2 eps) (n.e)
-    float centroid[3];      // p: the edge crossings' centroid, cell index coordinates
-    // The polygon's screen offsets u_min, u_max, v_min, v_max in 1/256 pixel, rounded outwards.
+    float rho;              // the tuple's plane offset n.p (p: its edge crossings' centroid)
+    // The screen offsets u_min, u_max, v_min, v_max (1/256 pixel, rounded outwards) of every
+    // polygon n.x = rho' with |rho' - rho| <= kPlaneShift, in the dilated cell.
     int16_t bbox[4];
-    float pad;
+    float alpha;            // the projected area in pixels (statistics), set by the intensity table
+    float reserved;
 };
 static_assert(sizeof(FragmentShape) == 64, "one shape per cache line");
+
+// How far a cell's own plane offset (planeOffset) may move from its tuple's, in cells along n.
+constexpr double kPlaneShift = 0.375;
 
 // The view's constants for the ray test.
 struct CoverageView {
@@ -81,11 +90,29 @@ double coverageFootprintMargin(const Camera& camera, const std::array<double, 3>
 bool makeFragmentShape(const CoverageView& view, const float n[3], const uint8_t q[8], double level,
                        FragmentShape* out);
 
+// The plane offset rho of the cell with real samples v[0..7] (data units) at isovalue iso, for the
+// shape's normal n: the least-squares fit v_i ~ alpha (n.p_i) + beta over the vertices that end a
+// crossing edge (the edge-crossings marking of paper section 4.1, on the real values), solved for
+// alpha (n.x) + beta = iso. Neighbouring cells share their face's samples, so their planes meet
+// far more closely than those of their independently quantized tuples. Falls back to the tuple's
+// offset when the fit is degenerate, and stays within kPlaneShift of it.
+float planeOffset(const FragmentShape& shape, const float v[8], float iso);
+
 // The 4 x 4 sub-sample masks (bit 4 j + i: column i, row j of the pixel's sub-samples) that the
-// fragment covers in each pixel of a K x K footprint whose first pixel is at screen offset
-// -(vertex0 + f) from the cell's vertex 0, f = the marker's sub-pixel position in [0, 1)^2.
-// masks[row * K + col]; pixels outside the polygon's bounding box get 0.
-void fragmentMasks(const CoverageView& view, const FragmentShape& shape, int K, float fu, float fv,
+// fragment n.x = rho covers in each pixel of a K x K footprint whose first pixel is at screen
+// offset -(vertex0 + f) from the cell's vertex 0, f = the marker's sub-pixel position in [0, 1)^2.
+// masks[row * K + col]; pixels outside the shape's bounding box get 0.
+void fragmentMasks(const CoverageView& view, const FragmentShape& shape, float rho, int K, float fu, float fv,
                    uint16_t* masks);
+
+// The resolve after the traversal. A sub-sample crack between two neighbouring cells' planes is
+// far narrower than a pixel, while a silhouette has empty pixels beside it; so a pixel at least
+// half covered (kCloseMinSamples of 16) whose eight neighbours all are too lies inside the
+// surface's projection, and is made opaque with its colour scaled to full coverage (its
+// sub-samples' mean colour). Decided from the masks alone, which it leaves unchanged, so the result
+// does not depend on the order pixels are visited. Border pixels are left as they are. Returns the
+// number of pixels closed. Rows [row0, row1) of an image of width x height.
+constexpr int kCloseMinSamples = 8;
+uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba);
 
 }  // namespace isoplane

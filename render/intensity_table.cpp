@@ -2,6 +2,7 @@
 // and the thread-safety argument.
 #include "render/intensity_table.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -35,6 +36,7 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
     d_ = d;
     pages_used_.store(0);
     ++use_epoch_;
+    shape_count_.store(0, std::memory_order_relaxed);
     if (++epoch_ > kIntensityMaxEpoch) {
         for (size_t i = 0; i < page_count_; ++i) {
             Slot* page = pages_[i].load(std::memory_order_relaxed);
@@ -49,7 +51,7 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
 
 bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
                              bool with_shapes) {
-    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && (shapes_current_ || !with_shapes)) {
+    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && shapes_current_ == with_shapes) {
         pages_used_.store(0);
         ++use_epoch_;
         return true;
@@ -71,12 +73,14 @@ void IntensityTable::claimPage(uint32_t hi) {
 
 IntensityTable::~IntensityTable() {
     munmap(arena_, arena_bytes_);
-    if (shapes_) munmap(shapes_, arena_bytes_ / sizeof(Slot) * sizeof(FragmentShape));
+    if (shapes_) munmap(shapes_, shape_capacity_ * sizeof(FragmentShape));
 }
 
 void IntensityTable::keepShapes() {
     if (shapes_) return;
-    const size_t bytes = arena_bytes_ / sizeof(Slot) * sizeof(FragmentShape);
+    // Each entry is computed once per epoch, plus at most one more per extra thread racing on it.
+    shape_capacity_ = std::min<size_t>(page_count_ * page_count_ * 2, size_t(1) << 32);
+    const size_t bytes = shape_capacity_ * sizeof(FragmentShape);
     void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (p == MAP_FAILED)
         throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
@@ -106,13 +110,21 @@ uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGe
         const std::array<double, 3> c = shade(lighting_, outward, d_);
         for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
     }
-    if (g.has_shape && shapes_) {
+    if (shapes_current_) {
+        const uint32_t index = shape_count_.fetch_add(1, std::memory_order_relaxed);
+        if (index >= shape_capacity_) throw Error("The intensity table's shape pool is full.");
+        FragmentShape shape = g.shape;
+        shape.alpha = g.alpha;
         uint32_t words[kShapeWords];
-        std::memcpy(words, &g.shape, sizeof words);
-        std::atomic<uint32_t>* dst = &shapes_[size_t(&slot - arena_) * kShapeWords];
+        std::memcpy(words, &shape, sizeof words);
+        std::atomic<uint32_t>* dst = &shapes_[size_t(index) * kShapeWords];
         for (size_t k = 0; k < kShapeWords; ++k) dst[k].store(words[k], std::memory_order_relaxed);
+        slot.payload.store(index, std::memory_order_release);
+    } else {
+        uint32_t bits;
+        std::memcpy(&bits, &g.alpha, 4);
+        slot.payload.store(bits, std::memory_order_relaxed);
     }
-    slot.alpha.store(g.alpha, std::memory_order_relaxed);
     uint32_t expected = old;
     if (slot.entry.compare_exchange_strong(expected, e, std::memory_order_release, std::memory_order_acquire)) {
         if (computed_now) *computed_now = true;

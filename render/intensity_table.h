@@ -66,8 +66,9 @@ public:
     void reset(const Lighting& lighting, const std::array<double, 3>& d);
     // Starts a new image; keeps the entries when lighting, d and the isoplane table (identified by
     // table_key) are those of the last image, since an entry depends on nothing else (not on the
-    // isovalue or the quantization: it is a function of the tuple), and the last image kept
-    // shapes too if this one needs them (with_shapes). Returns true when it kept them.
+    // isovalue or the quantization: it is a function of the tuple), and with_shapes (entries
+    // with FragmentShapes, keepShapes() called first) is the last image's. Returns true when it
+    // kept them.
     bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
                  bool with_shapes = false);
     ~IntensityTable();
@@ -85,7 +86,7 @@ public:
         if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
         uint32_t e = page[lo].entry.load(std::memory_order_acquire);
         if ((e >> kIntensityEpochShift) != epoch_) e = computeEntry(page[lo], e, geometry(v), computed_now);
-        *alpha = page[lo].alpha.load(std::memory_order_relaxed);
+        *alpha = page[lo].alpha();
         return e;
     }
 
@@ -106,24 +107,35 @@ public:
     uint32_t entryAt(Slot* slot, const uint8_t v[8], float* alpha, Geometry&& geometry, bool* computed_now) {
         uint32_t e = slot->entry.load(std::memory_order_acquire);
         if ((e >> kIntensityEpochShift) != epoch_) e = computeEntry(*slot, e, geometry(v), computed_now);
-        *alpha = slot->alpha.load(std::memory_order_relaxed);
+        *alpha = slot->alpha();
         return e;
     }
     // Whether the slot's entry is computed for this image.
     bool isCurrent(const Slot* slot) const {
         return (slot->entry.load(std::memory_order_acquire) >> kIntensityEpochShift) == epoch_;
     }
-    // The colour entry and the cached projected area share a cache line.
+    // The colour entry and the cached projected area share a cache line. With shapes kept
+    // (keepShapes), payload holds the index of the entry's FragmentShape in the shape pool
+    // instead, and the projected area is the shape's.
     struct Slot {
         std::atomic<uint32_t> entry;
-        std::atomic<float> alpha;
+        std::atomic<uint32_t> payload;
+        float alpha() const {
+            const uint32_t bits = payload.load(std::memory_order_relaxed);
+            float a;
+            std::memcpy(&a, &bits, 4);
+            return a;
+        }
     };
 
-    // Coverage compositing keeps each tuple's FragmentShape beside its entry, in a second arena
-    // laid out like the slots' (reserved on the first call). Valid while the entry is current.
+    // Coverage compositing keeps each tuple's FragmentShape: the shapes of an epoch are packed in
+    // a pool in the order they are computed (dense, unlike the pages' sparse slots), and a slot's
+    // payload names its shape. The pool is reserved on the first call. A shape is valid while its
+    // entry is current; the payload is read with acquire order, so its shape's words are visible.
     void keepShapes();
     const FragmentShape& shape(const Slot* slot) const {
-        return *reinterpret_cast<const FragmentShape*>(&shapes_[size_t(slot - arena_) * kShapeWords]);
+        const uint32_t index = slot->payload.load(std::memory_order_acquire);
+        return *reinterpret_cast<const FragmentShape*>(&shapes_[size_t(index) * kShapeWords]);
     }
 
     // Pages this image has used (allocated or reused), and pages in memory.
@@ -146,8 +158,11 @@ private:
     std::unique_ptr<std::atomic<Slot*>[]> pages_;     // r^4 pointers to pages of r^4 slots
     Slot* arena_ = nullptr;        // r^4 pages of reserved memory, handed out in first-use order
     static constexpr size_t kShapeWords = sizeof(FragmentShape) / 4;
-    // Written as relaxed atomic words: two threads may compute one entry at once (same values).
+    // Written as relaxed atomic words: two threads may compute one entry at once (each into its
+    // own pool place, with the same values).
     std::atomic<uint32_t>* shapes_ = nullptr;
+    size_t shape_capacity_ = 0;
+    std::atomic<uint32_t> shape_count_{0};
     size_t arena_bytes_ = 0;
     std::mutex install_mutex_;
     std::unique_ptr<std::atomic<uint32_t>[]> page_epoch_;  // use_epoch_ of the last image that used each page

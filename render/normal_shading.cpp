@@ -7,8 +7,8 @@
 namespace isoplane {
 
 uint32_t octahedralCode(float x, float y, float z) {
-    const float s = std::fabs(x) + std::fabs(y) + std::fabs(z);
-    float u = x / s, v = y / s;
+    const float inv = 1.0f / (std::fabs(x) + std::fabs(y) + std::fabs(z));
+    float u = x * inv, v = y * inv;
     if (z < 0) {
         const float fu = (1 - std::fabs(v)) * (u >= 0 ? 1.0f : -1.0f);
         const float fv = (1 - std::fabs(u)) * (v >= 0 ? 1.0f : -1.0f);

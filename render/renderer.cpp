@@ -131,6 +131,10 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
             t.threshold_u8 = map.below_max;
         }
     }
+    if (!quantized_.empty() && t.data == quantized_.data()) {
+        t.values = volume_.data;
+        t.values_type = volume_.type;
+    }
     st.quantize_s = secondsSince(t0);
 
     // View, cell projection table, intensity table, block order and bands.
@@ -233,6 +237,11 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     st.traverse_s = secondsSince(t0);
     st.traverse_cpu_s = processCpuSeconds() - cpu0;
     if (failure) std::rethrow_exception(failure);
+    if (coverage) {
+        const auto t_resolve = Clock::now();
+        st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
+        st.resolve_s = secondsSince(t_resolve);
+    }
     if (t.missing.load())
         throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
                     tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
@@ -277,7 +286,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,\"cells_composited\":%llu,\"cells_changing\":%s,"
-                  "\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"render_s\":%.6f}",
+                  "\"pixels_closed\":%llu,\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"resolve_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
@@ -287,8 +296,9 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
                   (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded,
-                  (unsigned long long)s.cells_composited, changing.c_str(), s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s,
-                  s.traverse_cpu_s, s.render_s);
+                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.pixels_closed,
+                  s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s, s.traverse_cpu_s, s.resolve_s,
+                  s.render_s);
     return buf;
 }
 

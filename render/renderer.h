@@ -77,11 +77,13 @@ struct RenderStats {
     // With audit_occlusion: of those, the ones that changed a pixel (one covered pixel not yet
     // finished), the least any exact occlusion test has to draw; -1 when not audited.
     int64_t cells_changing = -1;
+    // Coverage mode: pixels the resolve made opaque (closeCoverageCracks, render/coverage.h).
+    uint64_t pixels_closed = 0;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
     double iso = 0;
     // Seconds per stage; render_s covers everything from volume in memory to finished image.
-    double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, render_s = 0;
+    double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, resolve_s = 0, render_s = 0;
     double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)
 };
 

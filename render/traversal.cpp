@@ -130,6 +130,30 @@ inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
     g[2] = (1 - x) * ((1 - y) * f1 + y * f3) + x * ((1 - y) * f5 + y * f7);
 }
 
+// The eight samples of the cell whose vertex 0 is sample `first` of a volume of type S.
+template <class S>
+void loadCellValues(const void* samples, size_t first, size_t X, size_t XY, float v[8]) {
+    const S* p = static_cast<const S*>(samples) + first;
+    const size_t offset[8] = {0, XY, X, X + XY, 1, 1 + XY, 1 + X, 1 + X + XY};
+    for (int k = 0; k < 8; ++k) v[k] = float(p[offset[k]]);
+}
+
+using CellValueLoader = void (*)(const void*, size_t, size_t, size_t, float*);
+
+inline CellValueLoader cellValueLoader(ScalarType type) {
+    switch (type) {
+        case ScalarType::Int8: return loadCellValues<int8_t>;
+        case ScalarType::UInt8: return loadCellValues<uint8_t>;
+        case ScalarType::Int16: return loadCellValues<int16_t>;
+        case ScalarType::UInt16: return loadCellValues<uint16_t>;
+        case ScalarType::Int32: return loadCellValues<int32_t>;
+        case ScalarType::UInt32: return loadCellValues<uint32_t>;
+        case ScalarType::Float32: return loadCellValues<float>;
+        case ScalarType::Float64: return loadCellValues<double>;
+    }
+    return loadCellValues<uint8_t>;
+}
+
 // One band's traversal, in stages: for each block in visibility order, the block-level occlusion
 // test, the gathering of its surface cells (cell occlusion, quantization, intensity slots), the
 // batched look-up of the tuples the intensity table does not hold yet, and the compositing of the
@@ -219,7 +243,9 @@ private:
         const int K = P.K, n = P.n, H = H_, band_lo = band_lo_, band_hi = band_hi_;
         const bool fwd_x = t_.d[0] >= 0, fwd_y = t_.d[1] >= 0, fwd_z = t_.d[2] >= 0;
         const bool occlusion = occlusion_;
-        const bool keep_values = t_.normals == NormalSource::Gradient;
+        const bool keep_values = t_.normals == NormalSource::Gradient || kMode == CompositeMode::Coverage;
+        const bool separate_values = t_.values != nullptr;
+        const CellValueLoader load_values = cellValueLoader(t_.values_type);
         uint8_t* const fin_map = fin_map_;
         const size_t fs = t_.finished_stride;
         // Locals, not members: the byte stores of the tuples may alias any object, so values read
@@ -339,7 +365,9 @@ private:
                         w.frac_u = float(_mm_cvtsd_f64(frac_uv));
                         w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
                     }
-                    if (keep_values) {
+                    if (keep_values && separate_values) {
+                        load_values(t_.values, size_t(rows.p00 - data) + size_t(i), X, XY, w.value);
+                    } else if (keep_values) {
                         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                                         rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
                         for (int k = 0; k < 8; ++k) w.value[k] = float(v[k]);
@@ -397,6 +425,7 @@ private:
     }
 
     // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
+    // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
     bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
         bool computed = false;
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
@@ -407,6 +436,7 @@ private:
             c_.backfacing_cells += w.own && (*e & kIntensityBackfacing);
             return false;
         }
+        if constexpr (kMode == CompositeMode::Coverage) *alpha = t_.intensity->shape(w.slot).alpha;
         if (w.own) {
             c_.projected_area += *alpha;
             ++c_.cells_composited;
@@ -415,11 +445,16 @@ private:
     }
 
     // The fragment's colour and 1: the entry's (table normal) or, with gradient normals, the
-    // shading of the real samples' gradient at the fragment's centroid.
-    __m128 fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape) {
+    // shading of the real samples' gradient at the fragment: the point of the plane n.x = rho
+    // nearest the cell's centre with a shape, else the centre.
+    __m128 fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) {
         if (t_.normals == NormalSource::Table) return unpackColor(e);
         float centre[3] = {0.5f, 0.5f, 0.5f}, g[3];
-        if (shape) centre[0] = shape->centroid[0], centre[1] = shape->centroid[1], centre[2] = shape->centroid[2];
+        if (shape) {
+            const float* n = shape->normal;
+            const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
+            for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
+        }
         trilinearGradient(w.value, centre, g);
         // Outward (towards falling values) in world orientation.
         const float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
@@ -455,7 +490,7 @@ private:
                     }
                 c_.cells_changing += open;
             }
-            const __m128 rgb1 = fragmentColor(w, e, nullptr);
+            const __m128 rgb1 = fragmentColor(w, e, nullptr, 0.0f);
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
@@ -495,6 +530,7 @@ private:
         uint8_t* const fin_map = fin_map_;
         uint16_t* const cover = t_.coverage;
         const CoverageView& view = *t_.coverage_view;
+        const float value_iso = float(t_.iso);
         uint16_t masks[16 * 16];
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work_[k];
@@ -502,8 +538,9 @@ private:
             uint32_t e;
             if (!visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = t_.intensity->shape(w.slot);
-            fragmentMasks(view, shape, K, w.frac_u, w.frac_v, masks);
-            const __m128 rgb1 = fragmentColor(w, e, &shape);
+            const float rho = planeOffset(shape, w.value, value_iso);
+            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks);
+            const __m128 rgb1 = fragmentColor(w, e, &shape, rho);
             bool changed = false;
             for (int rr = 0; rr < K; ++rr) {
                 const int row = w.fv + rr;

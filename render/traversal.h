@@ -65,6 +65,11 @@ struct Traversal {
     const CellQuantLut* cell_lut = nullptr;  // uint8 data in cell mode
     int threshold_u8 = 0;         // uint8 data: a sample is inside (above) when v > threshold_u8
     double iso = 0;               // other types: inside when v > iso
+    // The real samples, when data is a quantized copy (clamp and scale modes of a volume that is
+    // not uint8): the plane offsets and gradient normals are computed from them, so that a volume
+    // renders alike whatever its sample type. Else nullptr, and data's samples are the real ones.
+    const void* values = nullptr;
+    ScalarType values_type = ScalarType::UInt8;
     double level = 0;
     int r = 8;
     int below_max = 0;

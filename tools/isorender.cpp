@@ -77,6 +77,7 @@ int main(int argc, char** argv) {
     try {
         std::string input, table_file, table_dir = defaultTableDir();
         int r = 8;
+        bool have_r = false;
         Method method = Method::EdgeCrossings;
         double level = NAN;
         RenderOptions opt;
@@ -93,6 +94,7 @@ int main(int argc, char** argv) {
             } else if (arg == "--r") {
                 r = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (r < kMinRange || r > kMaxRange) throw Error("option --r: the range must be 2..10");
+                have_r = true;
             } else if (arg == "--method") {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseMethod(name, &method))
@@ -156,12 +158,22 @@ int main(int argc, char** argv) {
         // Header and directory are checked; uncompressed sections are used in place, so that only
         // the pages this scene touches are read (tableaudit verifies every checksum).
         const Table table = Table::open(table_file, Verify::Structure);
+        if (have_r && table.info().r != r)
+            throw Error("option --r: " + std::to_string(r) + " differs from the table " + table_file + ", made for r = " +
+                        std::to_string(table.info().r) + " (leave out --r to use the table's)");
         const double table_s = seconds(t0);
         opt.table_name = table_file;
 
         Renderer renderer(volume);
         RenderStats st;
         const Image image = renderer.render(table, opt, &st);
+        if (st.surface_cells == 0) {
+            double lo = 0, hi = 0;
+            if (!sampleRange(volume, &lo, &hi))
+                throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+            std::fprintf(stderr, "isorender: warning: no cell of %s straddles the isovalue %g (its samples lie in %g..%g); the image is empty\n",
+                         input.c_str(), st.iso, lo, hi);
+        }
 
         t0 = std::chrono::steady_clock::now();
         if (!output.empty()) writePng(output, image, shared.bits, shared.have_background ? shared.background : nullptr);
@@ -174,7 +186,7 @@ int main(int argc, char** argv) {
                           "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
                           "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
                           "\"write_s\":%.6f,",
-                          jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], r,
+                          jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
                           methodName(table.info().method), table.info().level, quantModeName(opt.quant),
                           compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false", jsonString(table_file).c_str(), load_s, table_s, write_s);
             std::printf("%s\n", statsJson(st, buf).c_str());

@@ -38,13 +38,10 @@ void collect(const Volume& vol, const T* data, double iso, const RenderOptions& 
 
 SceneTuples sceneTuples(const Volume& vol, const RenderOptions& opt, int r, double level) {
     SceneTuples out;
-    double lo = INFINITY, hi = -INFINITY;
-    for (size_t z = 0; z < vol.dims[2]; ++z)
-        for (size_t y = 0; y < vol.dims[1]; ++y)
-            for (size_t x = 0; x < vol.dims[0]; ++x) {
-                const double v = vol.value(x, y, z);
-                lo = std::min(lo, v), hi = std::max(hi, v);
-            }
+    double lo = 0, hi = 0;
+    if (!sampleRange(vol, &lo, &hi))
+        throw Error(vol.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    out.data_min = lo, out.data_max = hi;
     out.iso = std::isnan(opt.iso) ? 0.5 * (lo + hi) : opt.iso;
     QuantMap map = makeClampMap(out.iso, level, r, opt.quant == QuantMode::Clamp ? opt.clamp_step : 1.0);
     if (opt.quant == QuantMode::Scale)

@@ -17,9 +17,11 @@ struct SceneTuples {
     std::vector<uint64_t> cells; // how many surface cells present each key
     uint64_t surface_cells = 0;  // cells with vertices on both sides of iso
     double iso = 0;              // the isovalue used (options.iso, or the data's midpoint)
+    double data_min = 0, data_max = 0;  // the samples' range, NaN left out
 };
 
-// Throws isoplane::Error on an impossible option (as the renderer would).
+// Throws isoplane::Error on an impossible option (as the renderer would), and naming the volume
+// when every sample is NaN.
 SceneTuples sceneTuples(const Volume& volume, const RenderOptions& options, int r, double level);
 
 }  // namespace isoplane
