@@ -61,6 +61,28 @@ RenderOptions options(double az, double el) {
     return o;
 }
 
+// The renderer's two pipelines: the default (coverage masks, gradient normals) and the paper's.
+struct Pipeline {
+    CompositeMode composite;
+    NormalSource normals;
+};
+constexpr Pipeline kPipelines[] = {{CompositeMode::Coverage, NormalSource::Gradient},
+                                   {CompositeMode::Add, NormalSource::Table}};
+RenderOptions options(double az, double el, const Pipeline& p) {
+    RenderOptions o = options(az, el);
+    o.composite = p.composite;
+    o.normals = p.normals;
+    return o;
+}
+
+// FNV-1a 64 of the image's float bytes.
+uint64_t imageHash(const Image& im) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(im.rgba.data());
+    for (size_t i = 0; i < im.rgba.size() * sizeof(float); ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
+    return h;
+}
+
 }  // namespace
 
 TEST_CASE("the sphere's total coverage matches the area of its disc") {
@@ -70,7 +92,7 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
     const double disc = kPi * sphereRadius(n) * sphereRadius(n);  // pixel_size = 1
     for (QuantMode q : {QuantMode::Cell, QuantMode::Clamp, QuantMode::Scale})
         for (auto view : {std::array<double, 2>{30, 20}, {0, 0}, {45, 35.26}, {-110, -60}}) {
-            RenderOptions o = options(view[0], view[1]);
+            RenderOptions o = options(view[0], view[1], kPipelines[1]);
             o.quant = q;
             RenderStats st;
             const Image im = renderer.render(testTable(), o, &st);
@@ -91,11 +113,70 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
         }
 }
 
+TEST_CASE("coverage compositing closes the sphere: opaque interior, total coverage of its disc") {
+    // Interior: pixels whose centre lies more than 2 pixels inside the disc's outline (all their
+    // sub-samples see the sphere). The paper's 'add' leaves 43 % of them below 1 on sphere 256
+    // (docs/accuracy.md); the masks must leave at most 1 %, and the total within 0.5 % of the disc,
+    // in cell mode (measured: none open, -0.35 % .. -0.08 %).
+    const size_t n = 128;
+    const Volume vol = makeSphereVolume(n);
+    Renderer renderer(vol);
+    const double R = sphereRadius(n), disc = kPi * R * R;
+    for (QuantMode q : {QuantMode::Cell, QuantMode::Clamp, QuantMode::Scale})
+        for (auto view : {std::array<double, 2>{30, 20}, {0, 0}, {45, 35.26}, {-110, -60}}) {
+            RenderOptions o = options(view[0], view[1], kPipelines[0]);
+            o.quant = q;
+            RenderStats st;
+            const Image im = renderer.render(testTable(), o, &st);
+            const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
+            const double c = (double(n) - 1) / 2;
+            const double cu = cam.px({c, c, c}), cv = cam.py({c, c, c});
+            size_t interior = 0, open = 0;
+            for (int y = 0; y < im.height; ++y)
+                for (int x = 0; x < im.width; ++x) {
+                    if (std::hypot(x + 0.5 - cu, y + 0.5 - cv) > R - 2) continue;
+                    ++interior;
+                    open += im.pixel(x, y)[3] < 0.999f;
+                }
+            const double rel = alphaSum(im) / disc - 1;
+            INFO("quant " << quantModeName(q) << " view " << view[0] << "," << view[1] << ": " << open << " of "
+                          << interior << " interior pixels open, coverage error " << rel);
+            std::printf("coverage masks %s %g,%g: %zu of %zu interior open, %+.5f, %llu closed\n", quantModeName(q),
+                        view[0], view[1], open, interior, rel, (unsigned long long)st.pixels_closed);
+            CHECK(interior > 10000);
+            if (q == QuantMode::Cell) {
+                CHECK(double(open) <= 0.01 * double(interior));
+                CHECK(std::fabs(rel) < 0.005);
+                // Cracks closed by the resolve: 2.1 % .. 5.3 % of the interior (most along an axis).
+                CHECK(double(st.pixels_closed) < 0.08 * double(interior));
+            } else {
+                // Clamp and scale keep about one bit per voxel of this ramp (paper section 5.1):
+                // rougher planes, so more cracks to close.
+                CHECK(double(open) <= 0.03 * double(interior));
+                CHECK(std::fabs(rel) < 0.03);
+            }
+        }
+}
+
+TEST_CASE("the paper's pipeline reproduces the 1994 renderer's image bit for bit") {
+    // The hash of the image isorender wrote for builtin:sphere:256 (r 8, edge-crossings, cell
+    // mode, view 30,20) before the coverage pipeline existed.
+    const Volume vol = makeSphereVolume(256);
+    Renderer renderer(vol);
+    RenderOptions o = options(30, 20, kPipelines[1]);
+    o.threads = 2;
+    const Image im = renderer.render(testTable(), o);
+    CHECK(im.width == 349);
+    CHECK(im.height == 359);
+    CHECK(imageHash(im) == 0x5896529abab51f34ull);
+}
+
 TEST_CASE("images are identical with and without skipping, and for 1 and 2 threads") {
     const Volume vol = makeSphereVolume(96);
     Renderer renderer(vol);
+    for (const Pipeline& pipeline : kPipelines)
     for (auto view : {std::array<double, 2>{30, 20}, {200, -45}}) {
-        RenderOptions o = options(view[0], view[1]);
+        RenderOptions o = options(view[0], view[1], pipeline);
         RenderStats on, off, two;
         const Image a = renderer.render(testTable(), o, &on);
         o.skip = false;
@@ -125,8 +206,9 @@ TEST_CASE("occlusion culls cells and blocks without changing a pixel, for every 
     for (const Case& c : {Case{&uniform->volume, 30, 20, 1}, Case{&coarse->volume, 10, -5, 1},
                           Case{&uniform->volume, 200, -45, 2}}) {
         Renderer renderer(*c.volume);
+        for (const Pipeline& pipeline : kPipelines)
         for (int threads : {1, 2}) {
-            RenderOptions o = options(c.az, c.el);
+            RenderOptions o = options(c.az, c.el, pipeline);
             o.view.scale = c.scale;
             o.threads = threads;
             RenderStats on, off;
@@ -134,7 +216,7 @@ TEST_CASE("occlusion culls cells and blocks without changing a pixel, for every 
             o.skip = false;
             const Image b = renderer.render(testTable(), o, &off);
             INFO("view " << c.az << "," << c.el << " scale " << c.scale << " threads " << threads << " footprint "
-                         << on.footprint);
+                         << on.footprint << " composite " << compositeModeName(pipeline.composite));
             CHECK(a.rgba == b.rgba);
             CHECK(on.cells_occluded > 0);
             CHECK(on.cells_occluded + on.backfacing_cells < off.backfacing_cells + off.surface_cells);
