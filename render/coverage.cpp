@@ -64,17 +64,19 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     const double rho = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
-    const double eps = view.dilation;
+    const double eps = view.dilation, Q = view.fixed_scale;
+    auto fixed = [](double x) { return int16_t(std::lround(std::clamp(x, -32767.0, 32767.0))); };
     for (int k = 0; k < 3; ++k) {
         out->normal[k] = nf[k];
-        out->slab_g[k] = float(ne * view.a[k] - na * view.e[k]);
-        out->slab_h[k] = float(ne * view.b[k] - nb * view.e[k]);
+        const double g = (ne * view.a[k] - na * view.e[k]) * Q, h = (ne * view.b[k] - nb * view.e[k]) * Q;
+        out->slab_g[k] = fixed(g), out->slab_h[k] = fixed(h);
+        out->slab_g8[k] = fixed(g / 8), out->slab_h8[k] = fixed(h / 8);
     }
     out->slab_eps = float(eps * ne);
-    out->slab_width = float((1 + 2 * eps) * ne);
+    out->slab_width = fixed((1 + 2 * eps) * ne * Q);
     out->rho = float(rho);
     out->alpha = 0;
-    out->reserved = 0;
+    for (int16_t& r : out->reserved) r = 0;
 
     // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: the
     // planes' crossings of its 12 edges and its corners between them, projected.
@@ -132,17 +134,30 @@ const CrossingMarks kCrossingMarks;
 }  // namespace
 
 float planeOffset(const FragmentShape& s, const float v[8], float iso) {
-    const float n0 = s.normal[0], n1 = s.normal[1], n2 = s.normal[2];
-    // n.p_i for vertex i = 4x + 2y + z.
-    const float d[8] = {0, n2, n1, n1 + n2, n0, n0 + n2, n0 + n1, n0 + n1 + n2};
-    int above = 0;
-    for (int i = 0; i < 8; ++i) above |= int(v[i] > iso) << i;
+    const __m128 n0 = _mm_set1_ps(s.normal[0]), n1 = _mm_set1_ps(s.normal[1]), n2 = _mm_set1_ps(s.normal[2]);
+    // n.p_i for vertex i = 4x + 2y + z: (0, n2, n1, n1 + n2) and n0 plus those.
+    const __m128 d_lo = _mm_add_ps(_mm_mul_ps(n1, _mm_setr_ps(0, 0, 1, 1)), _mm_mul_ps(n2, _mm_setr_ps(0, 1, 0, 1)));
+    const __m128 d_hi = _mm_add_ps(d_lo, n0);
+    const __m128 v_lo = _mm_loadu_ps(v), v_hi = _mm_loadu_ps(v + 4), iso4 = _mm_set1_ps(iso);
+    const int above = _mm_movemask_ps(_mm_cmpgt_ps(v_lo, iso4)) | _mm_movemask_ps(_mm_cmpgt_ps(v_hi, iso4)) << 4;
     const int marks = kCrossingMarks.marks[above];
-    float w = 0, sd = 0, sdd = 0, sv = 0, sdv = 0;
-    for (int i = 0; i < 8; ++i) {
-        const float m = float((marks >> i) & 1);
-        w += m, sd += m * d[i], sdd += m * d[i] * d[i], sv += m * v[i], sdv += m * d[i] * v[i];
-    }
+    const __m128 m_lo = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(
+                                       _mm_and_si128(_mm_set1_epi32(marks), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128())),
+                                   _mm_set1_ps(1.0f));
+    const __m128 m_hi = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(
+                                       _mm_and_si128(_mm_set1_epi32(marks), _mm_setr_epi32(16, 32, 64, 128)), _mm_setzero_si128())),
+                                   _mm_set1_ps(1.0f));
+    // Sums over the marked vertices of 1, d, d^2, v and d v, four lanes each.
+    const __m128 md_lo = _mm_mul_ps(m_lo, d_lo), md_hi = _mm_mul_ps(m_hi, d_hi);
+    auto total = [](__m128 x) {
+        x = _mm_add_ps(x, _mm_movehl_ps(x, x));
+        return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
+    };
+    const float w = total(_mm_add_ps(m_lo, m_hi));
+    const float sd = total(_mm_add_ps(md_lo, md_hi));
+    const float sdd = total(_mm_add_ps(_mm_mul_ps(md_lo, d_lo), _mm_mul_ps(md_hi, d_hi)));
+    const float sv = total(_mm_add_ps(_mm_mul_ps(m_lo, v_lo), _mm_mul_ps(m_hi, v_hi)));
+    const float sdv = total(_mm_add_ps(_mm_mul_ps(md_lo, v_lo), _mm_mul_ps(md_hi, v_hi)));
     const float det = w * sdd - sd * sd;
     if (!(det > 1e-6f * w * w)) return s.rho;
     const float slope = (w * sdv - sd * sv) / det;
@@ -151,50 +166,51 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
     return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
 }
 
+namespace {
+
+// Lanes of 16-bit slab values whose value lies in 0 ..= width (unsigned: a negative value wraps
+// above any width), as all-ones lanes.
+inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min_epu16(v, width), v); }
+
+}  // namespace
+
 void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
-                   uint16_t* masks) {
-    for (int i = 0; i < K * K; ++i) masks[i] = 0;
+                   uint16_t* masks, int rect[4]) {
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
     const float unit = 1.0f / 256.0f;
     const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
     const int r0 = std::max(0, int(std::floor(s.bbox[2] * unit + ov))), r1 = std::min(K - 1, int(std::floor(s.bbox[3] * unit + ov)));
+    rect[0] = c0, rect[1] = c1, rect[2] = r0, rect[3] = r1;
     if (c0 > c1 || r0 > r1) return;
     const float Q = float(view.fixed_scale);
-    const __m128 sub = _mm_setr_ps(0.125f, 0.375f, 0.625f, 0.875f);
-    // Per axis: the slab values of pixel (c0, r0)'s sixteen sub-samples (two registers, rows 0-1
-    // and 2-3) and the increments per pixel column and row.
-    __m128i value[3][2], dcol[3], drow[3];
+    // Sub-sample (i, j) sits at ((2i + 1) / 8, (2j + 1) / 8) of its pixel: lanes i + 4 j of two
+    // registers, rows 0-1 and 2-3.
+    const __m128i odd_i = _mm_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7);
+    const __m128i odd_j0 = _mm_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3), odd_j1 = _mm_setr_epi16(5, 5, 5, 5, 7, 7, 7, 7);
+    __m128i lo[3], hi[3], dcol[3], drow[3];
     for (int k = 0; k < 3; ++k) {
-        const float g = s.slab_g[k] * Q, h = s.slab_h[k] * Q;
+        const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
         const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
-        const __m128 across = _mm_add_ps(_mm_set1_ps(base), _mm_mul_ps(_mm_set1_ps(g), sub));
-        __m128i rows[4];
-        for (int j = 0; j < 4; ++j)
-            rows[j] = _mm_cvtps_epi32(_mm_add_ps(across, _mm_set1_ps(h * (float(j) * 0.25f + 0.125f))));
-        value[k][0] = _mm_packs_epi32(rows[0], rows[1]);
-        value[k][1] = _mm_packs_epi32(rows[2], rows[3]);
-        dcol[k] = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(g))));  // nearest, ties to even
-        drow[k] = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(h))));
+        const __m128i b = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(base))));  // nearest
+        const __m128i start = _mm_add_epi16(b, _mm_mullo_epi16(_mm_set1_epi16(s.slab_g8[k]), odd_i));
+        const __m128i down = _mm_set1_epi16(s.slab_h8[k]);
+        lo[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j0));
+        hi[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j1));
+        dcol[k] = _mm_set1_epi16(s.slab_g[k]);
+        drow[k] = _mm_set1_epi16(s.slab_h[k]);
     }
-    const __m128i width = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(s.slab_width * Q))));
+    const __m128i width = _mm_set1_epi16(s.slab_width);
     for (int row = r0; row <= r1; ++row) {
-        __m128i v[3][2];
-        for (int k = 0; k < 3; ++k) v[k][0] = value[k][0], v[k][1] = value[k][1];
+        __m128i x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
         for (int col = c0; col <= c1; ++col) {
-            __m128i in0 = _mm_set1_epi8(-1), in1 = in0;
-            for (int k = 0; k < 3; ++k) {
-                // 0 <= z <= width as unsigned 16-bit: a negative z wraps above width.
-                in0 = _mm_and_si128(in0, _mm_cmpeq_epi16(_mm_min_epu16(v[k][0], width), v[k][0]));
-                in1 = _mm_and_si128(in1, _mm_cmpeq_epi16(_mm_min_epu16(v[k][1], width), v[k][1]));
-                v[k][0] = _mm_add_epi16(v[k][0], dcol[k]);
-                v[k][1] = _mm_add_epi16(v[k][1], dcol[k]);
-            }
+            const __m128i in0 = _mm_and_si128(_mm_and_si128(inSlab(x0, width), inSlab(y0, width)), inSlab(z0, width));
+            const __m128i in1 = _mm_and_si128(_mm_and_si128(inSlab(x1, width), inSlab(y1, width)), inSlab(z1, width));
             masks[row * K + col] = uint16_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1)));
+            x0 = _mm_add_epi16(x0, dcol[0]), x1 = _mm_add_epi16(x1, dcol[0]);
+            y0 = _mm_add_epi16(y0, dcol[1]), y1 = _mm_add_epi16(y1, dcol[1]);
+            z0 = _mm_add_epi16(z0, dcol[2]), z1 = _mm_add_epi16(z1, dcol[2]);
         }
-        for (int k = 0; k < 3; ++k) {
-            value[k][0] = _mm_add_epi16(value[k][0], drow[k]);
-            value[k][1] = _mm_add_epi16(value[k][1], drow[k]);
-        }
+        for (int k = 0; k < 3; ++k) lo[k] = _mm_add_epi16(lo[k], drow[k]), hi[k] = _mm_add_epi16(hi[k], drow[k]);
     }
 }
 

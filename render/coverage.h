@@ -51,21 +51,22 @@ constexpr double kCoverageDilation = 0.0625;
 // keeps it beside the colour). Screen offsets are in pixels from the cell's vertex 0.
 struct FragmentShape {
     float normal[3];        // n, cell index coordinates
-    float slab_g[3];        // G_k
-    float slab_h[3];        // H_k
     float slab_eps;         // eps (n.e): the slab test's lower bound moved to 0
-    float slab_width;       // (1 + 2 eps) (n.e)
     float rho;              // the tuple's plane offset n.p (p: its edge crossings' centroid)
+    float alpha;            // the projected area in pixels (statistics), set by the intensity table
     // The screen offsets u_min, u_max, v_min, v_max (1/256 pixel, rounded outwards) of every
     // polygon n.x = rho' with |rho' - rho| <= kPlaneShift, in the dilated cell.
     int16_t bbox[4];
-    float alpha;            // the projected area in pixels (statistics), set by the intensity table
-    float reserved;
+    // The slab coefficients in the view's fixed point (CoverageView::fixed_scale): G_k and H_k
+    // per pixel and per eighth of a pixel, and the slab width (1 + 2 eps) (n.e).
+    int16_t slab_g[3], slab_h[3], slab_g8[3], slab_h8[3];
+    int16_t slab_width;
+    int16_t reserved[3];
 };
 static_assert(sizeof(FragmentShape) == 64, "one shape per cache line");
 
 // How far a cell's own plane offset (planeOffset) may move from its tuple's, in cells along n.
-constexpr double kPlaneShift = 0.375;
+constexpr double kPlaneShift = 0.25;
 
 // The view's constants for the ray test.
 struct CoverageView {
@@ -101,9 +102,10 @@ float planeOffset(const FragmentShape& shape, const float v[8], float iso);
 // The 4 x 4 sub-sample masks (bit 4 j + i: column i, row j of the pixel's sub-samples) that the
 // fragment n.x = rho covers in each pixel of a K x K footprint whose first pixel is at screen
 // offset -(vertex0 + f) from the cell's vertex 0, f = the marker's sub-pixel position in [0, 1)^2.
-// masks[row * K + col]; pixels outside the shape's bounding box get 0.
+// masks[row * K + col], written for the pixels of rect = {first column, last column, first row,
+// last row} only (the shape's bounding box within the footprint; empty when first > last).
 void fragmentMasks(const CoverageView& view, const FragmentShape& shape, float rho, int K, float fu, float fv,
-                   uint16_t* masks);
+                   uint16_t* masks, int rect[4]);
 
 // The resolve after the traversal. A sub-sample crack between two neighbouring cells' planes is
 // far narrower than a pixel, while a silhouette has empty pixels beside it; so a pixel at least

@@ -539,13 +539,15 @@ private:
             if (!visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = t_.intensity->shape(w.slot);
             const float rho = planeOffset(shape, w.value, value_iso);
-            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks);
+            int rect[4];
+            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect);
+            if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
             const __m128 rgb1 = fragmentColor(w, e, &shape, rho);
             bool changed = false;
-            for (int rr = 0; rr < K; ++rr) {
+            for (int rr = rect[2]; rr <= rect[3]; ++rr) {
                 const int row = w.fv + rr;
                 if (row < band_lo || row >= band_hi) continue;
-                for (int cc = 0; cc < K; ++cc) {
+                for (int cc = rect[0]; cc <= rect[1]; ++cc) {
                     const int col = w.fu + cc;
                     const uint32_t m = masks[rr * K + cc];
                     if (m == 0 || col < 0 || col >= W) continue;
