@@ -307,7 +307,8 @@ TEST_CASE("a volume mirrored in x, seen along the mirrored direction, gives the 
     Volume b = a->volume;
     b.data = mirrored.data();
     Renderer ra(a->volume), rb(b);
-    RenderOptions o = options(0, 0);
+    for (const Pipeline& pipeline : kPipelines) {
+    RenderOptions o = options(0, 0, pipeline);
     o.view.use_direction = true;
     o.view.direction = {0.45, -0.7, -0.3};
     const Image ia = ra.render(testTable(), o, nullptr);
@@ -326,10 +327,14 @@ TEST_CASE("a volume mirrored in x, seen along the mirrored direction, gives the 
     const double mean_diff = sum_diff / (4.0 * ia.width * ia.height);
     std::printf("mirror: max %.5f mean %.6f coverage %.6f vs %.6f\n", max_diff, mean_diff, alphaSum(ia), alphaSum(ib));
     // Not bit-identical: a mirrored marker has a different sub-pixel fraction, so its footprint
-    // comes from another of the 20 x 20 sampled positions (up to 1/20 pixel apart).
+    // comes from another of the 20 x 20 sampled positions (up to 1/20 pixel apart); with coverage
+    // masks a sub-sample on a polygon's edge may fall to either side of it in fixed point, and
+    // the resolve may then close one image's pixel and not the other's.
+    INFO("composite " << compositeModeName(pipeline.composite));
     CHECK(mean_diff < 5e-3);
-    CHECK(max_diff < 0.1);
+    CHECK(max_diff < (pipeline.composite == CompositeMode::Add ? 0.1 : 0.5));
     CHECK(alphaSum(ib) == Approx(alphaSum(ia)).epsilon(2e-3));
+    }
 }
 
 TEST_CASE("a 1x1x2 volume renders like the same sphere sampled at uniform spacing") {
