@@ -31,6 +31,13 @@ CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& sp
         view.step[k] = P.step[k];
     }
     view.vertex0 = P.vertex0;
+    const double lo = -view.dilation, hi = 1 + view.dilation;
+    for (int i = 0; i < 8; ++i) {
+        view.corner[i] = {(i & 4) ? hi : lo, (i & 2) ? hi : lo, (i & 1) ? hi : lo};
+        view.corner_screen[i] = {0, 0};
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 2; ++c) view.corner_screen[i][c] += view.corner[i][k] * view.step[k][c];
+    }
     // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| (sqrt(3) +
     // kPlaneShift) (rho is a point of the cell's distance along n, moved by at most kPlaneShift), eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and
     // screen offsets below K + 1 pixels. The fixed-point scale is the largest power of two that
@@ -65,7 +72,7 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation, Q = view.fixed_scale;
-    auto fixed = [](double x) { return int16_t(std::lround(std::clamp(x, -32767.0, 32767.0))); };
+    auto fixed = [](double x) { return int16_t(_mm_cvtsd_si32(_mm_set_sd(std::clamp(x, -32767.0, 32767.0)))); };
     for (int k = 0; k < 3; ++k) {
         out->normal[k] = nf[k];
         const double g = (ne * view.a[k] - na * view.e[k]) * Q, h = (ne * view.b[k] - nb * view.e[k]) * Q;
@@ -78,32 +85,32 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     out->alpha = 0;
     for (int16_t& r : out->reserved) r = 0;
 
-    // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: the
-    // planes' crossings of its 12 edges and its corners between them, projected.
+    // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: its
+    // corners between them and the planes' crossings of its 12 edges, projected (a crossing's
+    // screen offset interpolates its edge's ends').
     double box[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-    auto add = [&](const double x[3]) {
-        double su = 0, sv = 0;
-        for (int k = 0; k < 3; ++k) su += x[k] * view.step[k][0], sv += x[k] * view.step[k][1];
+    auto add = [&](double su, double sv) {
         box[0] = std::min(box[0], su), box[1] = std::max(box[1], su);
         box[2] = std::min(box[2], sv), box[3] = std::max(box[3], sv);
     };
-    const double lo = -eps, hi = 1 + eps;
     const double r_lo = rho - kPlaneShift, r_hi = rho + kPlaneShift;
-    for (int corner = 0; corner < 8; ++corner) {
-        const double x[3] = {(corner & 4) ? hi : lo, (corner & 2) ? hi : lo, (corner & 1) ? hi : lo};
-        const double d = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
-        if (d >= r_lo && d <= r_hi) add(x);
+    double dist[8];
+    for (int i = 0; i < 8; ++i) {
+        const std::array<double, 3>& x = view.corner[i];
+        dist[i] = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
+        if (dist[i] >= r_lo && dist[i] <= r_hi) add(view.corner_screen[i][0], view.corner_screen[i][1]);
     }
-    for (const double r : {r_lo, r_hi})
-        for (int axis = 0; axis < 3; ++axis) {
-            if (n[axis] == 0) continue;
-            const int o1 = (axis + 1) % 3, o2 = (axis + 2) % 3;
-            for (int corner = 0; corner < 4; ++corner) {
-                double x[3];
-                x[o1] = (corner & 1) ? hi : lo;
-                x[o2] = (corner & 2) ? hi : lo;
-                x[axis] = (r - n[o1] * x[o1] - n[o2] * x[o2]) / n[axis];
-                if (x[axis] >= lo && x[axis] <= hi) add(x);
+    for (int i = 0; i < 8; ++i)
+        for (int bit : {1, 2, 4}) {
+            if (i & bit) continue;
+            const int j = i | bit;
+            const double da = dist[i], db = dist[j];
+            if (da == db) continue;
+            for (const double r : {r_lo, r_hi}) {
+                const double t = (r - da) / (db - da);
+                if (!(t >= 0 && t <= 1)) continue;
+                add(view.corner_screen[i][0] + t * (view.corner_screen[j][0] - view.corner_screen[i][0]),
+                    view.corner_screen[i][1] + t * (view.corner_screen[j][1] - view.corner_screen[i][1]));
             }
         }
     if (!(box[0] <= box[1])) return false;  // cannot happen: the centroid lies in the cell
@@ -175,7 +182,7 @@ inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min
 }  // namespace
 
 void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
-                   uint16_t* masks, int rect[4]) {
+                   uint16_t* masks, int rect[4], const uint8_t* finished, size_t finished_stride) {
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
     const float unit = 1.0f / 256.0f;
     const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
@@ -203,9 +210,13 @@ void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, 
     for (int row = r0; row <= r1; ++row) {
         __m128i x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
         for (int col = c0; col <= c1; ++col) {
+            if (finished && finished[size_t(row) * finished_stride + size_t(col)]) {
+                masks[row * K + col] = 0;
+            } else {
             const __m128i in0 = _mm_and_si128(_mm_and_si128(inSlab(x0, width), inSlab(y0, width)), inSlab(z0, width));
             const __m128i in1 = _mm_and_si128(_mm_and_si128(inSlab(x1, width), inSlab(y1, width)), inSlab(z1, width));
             masks[row * K + col] = uint16_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1)));
+            }
             x0 = _mm_add_epi16(x0, dcol[0]), x1 = _mm_add_epi16(x1, dcol[0]);
             y0 = _mm_add_epi16(y0, dcol[1]), y1 = _mm_add_epi16(y1, dcol[1]);
             z0 = _mm_add_epi16(z0, dcol[2]), z1 = _mm_add_epi16(z1, dcol[2]);

@@ -75,6 +75,9 @@ struct CoverageView {
     std::array<std::array<double, 2>, 3> step{};  // screen offset per unit of each index axis
     double fixed_scale = 1024;           // fixed-point units per slab unit
     double dilation = kCoverageDilation;
+    // The dilated cell's corners (vertex numbering) and their screen offsets from vertex 0.
+    std::array<std::array<double, 3>, 8> corner{};
+    std::array<std::array<double, 2>, 8> corner_screen{};
 };
 
 // footprint: the renderer's cell projection table, built with
@@ -103,9 +106,10 @@ float planeOffset(const FragmentShape& shape, const float v[8], float iso);
 // fragment n.x = rho covers in each pixel of a K x K footprint whose first pixel is at screen
 // offset -(vertex0 + f) from the cell's vertex 0, f = the marker's sub-pixel position in [0, 1)^2.
 // masks[row * K + col], written for the pixels of rect = {first column, last column, first row,
-// last row} only (the shape's bounding box within the footprint; empty when first > last).
+// last row} only (the shape's bounding box within the footprint; empty when first > last). With
+// finished (the finished-pixel map at the footprint's first pixel), finished pixels get 0 untested.
 void fragmentMasks(const CoverageView& view, const FragmentShape& shape, float rho, int K, float fu, float fv,
-                   uint16_t* masks, int rect[4]);
+                   uint16_t* masks, int rect[4], const uint8_t* finished = nullptr, size_t finished_stride = 0);
 
 // The resolve after the traversal. A sub-sample crack between two neighbouring cells' planes is
 // far narrower than a pixel, while a silhouette has empty pixels beside it; so a pixel at least

@@ -105,7 +105,7 @@ IntensityTable::Slot* IntensityTable::installPage(uint32_t hi) {
 
 uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now) {
     uint32_t e = kIntensityComputed | g.flags | (epoch_ << kIntensityEpochShift);
-    if (!(g.flags & kIntensityInvisible)) {
+    if (!(g.flags & kIntensityInvisible) && g.shaded) {
         const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
         const std::array<double, 3> c = shade(lighting_, outward, d_);
         for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);

@@ -54,6 +54,7 @@ struct FragmentGeometry {
     float alpha = 0;               // projected area in pixels (0 when invisible)
     uint32_t flags = 0;            // kIntensityBackfacing or kIntensityNoArea, else 0
     bool has_shape = false;        // coverage compositing: shape is set (the table keeps shapes)
+    bool shaded = true;            // false: the caller shades elsewhere; the entry's colour stays 0
     FragmentShape shape{};
 };
 

@@ -52,7 +52,7 @@ void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3
 uint32_t NormalShading::compute(uint32_t code) {
     const std::array<double, 3> c = shade(lighting_, octahedralDirection(code), d_);
     uint32_t e = epoch_ << 24;
-    for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+    for (int k = 0; k < 3; ++k) e |= uint32_t(c[k] * 255.0 + 0.5) << (8 * k);  // c in [0, 1]
     entries_[code].store(e, std::memory_order_relaxed);
     return e;
 }

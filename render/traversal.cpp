@@ -226,6 +226,7 @@ private:
         const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
         g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
         g.alpha = float(plane.area * t_.area_factor * ud);
+        g.shaded = t_.normals == NormalSource::Table;
         if constexpr (kMode == CompositeMode::Coverage) {
             g.has_shape = makeFragmentShape(*t_.coverage_view, n, tuple, t_.level, &g.shape);
             if (!g.has_shape) g.flags = kIntensityNoArea;
@@ -540,7 +541,8 @@ private:
             const FragmentShape& shape = t_.intensity->shape(w.slot);
             const float rho = planeOffset(shape, w.value, value_iso);
             int rect[4];
-            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect);
+            const uint8_t* fin = fin_map && w.inside ? fin_map + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
+            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
             if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
             const __m128 rgb1 = fragmentColor(w, e, &shape, rho);
             bool changed = false;

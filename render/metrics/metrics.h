@@ -27,6 +27,11 @@ struct ImageMetrics {
     int width = 0, height = 0;
     double rgb_rmse = 0;   // over all pixels and the three colour channels
     double psnr = 0;       // dB, peak 1.0; +infinity for identical colour
+    // The same over the pixels where either image has alpha > 0 only: the background both
+    // renderers get right for free would otherwise dilute the error of a small object.
+    double rgb_rmse_covered = 0;  // 0 when no pixel is covered in either image
+    double psnr_covered = 0;      // +infinity for identical colour (or no covered pixel)
+    int64_t covered_any = 0;      // the pixels rgb_rmse_covered averages over
     double ssim = 1;       // mean SSIM of the Rec. 709 luminance
     double alpha_rmse = 0;
     int64_t silhouette_mismatch = 0;  // covered in exactly one of the two images
@@ -42,6 +47,8 @@ ImageMetrics compareImages(const Image& reference, const Image& test);
 double rgbRmse(const Image& a, const Image& b);
 double alphaRmse(const Image& a, const Image& b);
 double psnrFromRmse(double rmse);  // 20 log10(1 / rmse); +infinity when rmse == 0
+// rgbRmse over the pixels where either image has alpha > 0; *pixels (optional) receives their count.
+double rgbRmseCovered(const Image& a, const Image& b, int64_t* pixels = nullptr);
 // Mean of the SSIM map over every window position that lies inside the image ("valid"
 // filtering, as in Wang et al.'s reference code, without its automatic downsampling). A side
 // shorter than 11 pixels uses a window as long as that side, with the same sigma.
@@ -52,9 +59,9 @@ double luminance(const float* rgba);  // 0.2126 R + 0.7152 G + 0.0722 B
 // reference-only covered pixels (holes) are magenta (1, 0, 1), test-only ones cyan (0, 1, 1).
 Image differenceImage(const Image& reference, const Image& test, double gain = 4.0);
 
-// One JSON object (no trailing newline) with the keys width, height, rgb_rmse, psnr, ssim,
-// alpha_rmse, silhouette_mismatch, hole_pixels, covered_reference, covered_test. An infinite PSNR is
-// written as null, since JSON has no infinity.
+// One JSON object (no trailing newline) with the keys width, height, rgb_rmse, psnr,
+// rgb_rmse_covered, psnr_covered, covered_any, ssim, alpha_rmse, silhouette_mismatch, hole_pixels,
+// covered_reference, covered_test. An infinite PSNR is written as null, since JSON has no infinity.
 std::string metricsJson(const ImageMetrics& m);
 
 }  // namespace isoplane

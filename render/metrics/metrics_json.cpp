@@ -19,6 +19,8 @@ std::string number(double v) {
 std::string metricsJson(const ImageMetrics& m) {
     return "{\"width\":" + std::to_string(m.width) + ",\"height\":" + std::to_string(m.height) +
            ",\"rgb_rmse\":" + number(m.rgb_rmse) + ",\"psnr\":" + number(m.psnr) +
+           ",\"rgb_rmse_covered\":" + number(m.rgb_rmse_covered) + ",\"psnr_covered\":" + number(m.psnr_covered) +
+           ",\"covered_any\":" + std::to_string(m.covered_any) +
            ",\"ssim\":" + number(m.ssim) + ",\"alpha_rmse\":" + number(m.alpha_rmse) +
            ",\"silhouette_mismatch\":" + std::to_string(m.silhouette_mismatch) +
            ",\"hole_pixels\":" + std::to_string(m.hole_pixels) +

@@ -38,6 +38,23 @@ double channelRmse(const Image& a, const Image& b, int first, int count) {
 double rgbRmse(const Image& a, const Image& b) { return channelRmse(a, b, 0, 3); }
 double alphaRmse(const Image& a, const Image& b) { return channelRmse(a, b, 3, 1); }
 
+double rgbRmseCovered(const Image& a, const Image& b, int64_t* pixels) {
+    requireSameSize(a, b);
+    double sum = 0;
+    int64_t count = 0;
+    const size_t n = size_t(a.width) * size_t(a.height);
+    for (size_t i = 0; i < n; ++i) {
+        if (!(a.rgba[i * 4 + 3] > 0) && !(b.rgba[i * 4 + 3] > 0)) continue;
+        ++count;
+        for (int c = 0; c < 3; ++c) {
+            double e = double(a.rgba[i * 4 + size_t(c)]) - double(b.rgba[i * 4 + size_t(c)]);
+            sum += e * e;
+        }
+    }
+    if (pixels) *pixels = count;
+    return count > 0 ? std::sqrt(sum / (double(count) * 3)) : 0.0;
+}
+
 double psnrFromRmse(double rmse) {
     if (rmse <= 0) return std::numeric_limits<double>::infinity();
     return -20.0 * std::log10(rmse);
@@ -52,6 +69,8 @@ ImageMetrics compareImages(const Image& reference, const Image& test) {
     m.height = reference.height;
     m.rgb_rmse = rgbRmse(reference, test);
     m.psnr = psnrFromRmse(m.rgb_rmse);
+    m.rgb_rmse_covered = rgbRmseCovered(reference, test, &m.covered_any);
+    m.psnr_covered = psnrFromRmse(m.rgb_rmse_covered);
     m.alpha_rmse = alphaRmse(reference, test);
     m.ssim = ssimLuminance(reference, test);
     const size_t n = size_t(m.width) * size_t(m.height);
