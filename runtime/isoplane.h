@@ -45,7 +45,8 @@ enum EntryFlag : uint8_t {
     kFlagEmpty = 1,      // the cell does not straddle the level: area 0, normal 0
     kFlagAmbiguous = 2,  // straddles, but A = B = C = 0 or the fit was rank-deficient
     kFlagHole = 4,       // straddles, but the plane misses the cell: area 0
-    kFlagMissing = 8,    // look-up result only: a scene table does not hold this class
+    kFlagMissing = 8,    // look-up result only: a scene table does not hold this class, or the
+                         // file's remap word for it is invalid (see Table)
 };
 
 const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped"
@@ -99,7 +100,13 @@ enum class Verify {
 // A table file opened for look-ups. Opening validates the header, the directory and (with
 // Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and
 // used in place (only the pages a scene touches are read); compressed sections are decompressed
-// once at open. All const members are safe to call from any number of threads at once.
+// once at open, and a decompressed remap's words are checked whatever the Verify level. All const
+// members are safe to call from any number of threads at once.
+//
+// Look-ups are memory-safe for every file that opens, even one crafted with valid checksums and
+// opened with Verify::Structure: a mapped remap word that names an entry past the table's entries
+// or a symmetry beyond the 48 answers as a class the table does not hold (area 0, *missing set,
+// kFlagMissing, entry UINT32_MAX). Only Verify::Full guarantees that every answer is meaningful.
 class Table {
 public:
     static Table open(const std::string& path, Verify verify = Verify::Full);

@@ -36,6 +36,7 @@ public:
     NormalTransform transform[kSymmetryCount];
     const Isoplane* geometry;
     const uint32_t* remap;
+    uint32_t entry_count;                 // the bound of every remap word's class
 #if defined(__SSE4_1__)
     __m128i shuffle[kSymmetryCount];      // pshufb masks: byte k of g.v is byte source[g][k] of v
     __m128i offset_weights;               // (r^3, r^2, r, 0, 1, 0, 0, 0) on (c0 .. c7)
@@ -46,7 +47,7 @@ public:
     TableImpl(OpenedTableFile f)
         : file(std::move(f)), paper(int(file.header.range)), r(int(file.header.range)),
           offset(paper.offsets()), sort_symmetry(PaperIndexer::sortSymmetryTable()),
-          geometry(file.sections.geometry), remap(file.sections.remap) {
+          geometry(file.sections.geometry), remap(file.sections.remap), entry_count(uint32_t(file.header.entry_count)) {
         const TableFileHeader& h = file.header;
         info.r = int(h.range);
         info.level = h.level;
@@ -140,6 +141,14 @@ public:
 #endif
     }
 
+    // Whether a remap word can be followed: its class is a held entry and its symmetry one of the
+    // 48. A mapped remap is not read at open under Verify::Structure, so a crafted file reaches
+    // here with any word; a word that fails reads as a class the table does not hold, which
+    // also covers kRemapMissing (its class field, 2^24 - 1, exceeds every entry count).
+    bool usable(uint32_t word) const {
+        return (word & kRemapClassMask) < entry_count && (word >> kRemapClassBits & 63) < uint32_t(kSymmetryCount);
+    }
+
     Rank rank(const uint8_t v[8]) const {
         Rank out;
         switch (info.scheme) {
@@ -153,12 +162,12 @@ public:
             default: {
                 int g;
                 const uint32_t word = remap[paperIndex(v, &g)];
-                if (word == kRemapMissing) {
+                if (!usable(word)) {
                     out.missing = true;
                     return out;
                 }
                 out.entry = word & kRemapClassMask;
-                out.symmetry = compose[(word >> kRemapClassBits) & 63][g];
+                out.symmetry = compose[word >> kRemapClassBits & 63][g];
                 out.complement = (word >> 30) & 1;
                 return out;
             }
@@ -228,12 +237,12 @@ void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emi
         if (t.remap) {
             for (size_t i = 0; i < m; ++i) {
                 const uint32_t word = t.remap[index[i]];
-                if (word == kRemapMissing) {
+                if (!t.usable(word)) {
                     index[i] = UINT32_MAX;
                     continue;
                 }
                 index[i] = word & kRemapClassMask;
-                symmetry[i] = t.compose[(word >> kRemapClassBits) & 63][symmetry[i]];
+                symmetry[i] = t.compose[word >> kRemapClassBits & 63][symmetry[i]];
                 complement[i] = (word >> 30) & 1;
                 __builtin_prefetch(&t.geometry[index[i]]);
             }

@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <sstream>
 
@@ -52,6 +53,28 @@ std::shared_ptr<Mapping> mapFile(const std::string& path) {
     if (mapping->bytes > 0 && mapping->base == MAP_FAILED)
         fail(path, std::string("cannot map the table file: ") + std::strerror(errno));
     return mapping;
+}
+
+// Every remap word names a held entry and one of the 48 symmetries, sets the complement only for
+// exact96 and leaves bit 31 clear; a scene table may also mark a class absent.
+void checkRemapWords(const std::string& path, const TableFileHeader& h, const uint32_t* remap) {
+    const bool scene = h.flags & kHeaderFlagSceneSubset;
+    const bool complement_allowed = Scheme(h.scheme) == Scheme::Exact96;
+    for (uint64_t i = 0; i < h.index_count; ++i) {
+        const uint32_t w = remap[i];
+        if (w == kRemapMissing && scene) continue;
+        std::string problem;
+        if (w >> 31) problem = "sets the reserved bit 31";
+        else if ((w & kRemapClassMask) >= h.entry_count)
+            problem = "names entry " + std::to_string(w & kRemapClassMask) + " of " + std::to_string(h.entry_count);
+        else if (((w >> kRemapClassBits) & 63) >= kSymmetryCount)
+            problem = "names symmetry " + std::to_string((w >> kRemapClassBits) & 63) + " of 48";
+        else if (!complement_allowed && (w >> 30 & 1)) problem = "sets the complement bit outside the exact96 scheme";
+        if (problem.empty()) continue;
+        char hex[16];
+        std::snprintf(hex, sizeof hex, "0x%08X", unsigned(w));
+        fail(path, "remap word " + std::to_string(i) + " (" + hex + ") is invalid: it " + problem);
+    }
 }
 
 struct ExpectedSection {
@@ -256,17 +279,14 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify) {
         for (uint64_t i = 0; i < h.entry_count; ++i)
             if (out.sections.flags[i] & ~uint8_t(kFlagEmpty | kFlagAmbiguous | kFlagHole))
                 fail(path, "entry " + std::to_string(i) + " has reserved flag bits set");
-        if (exact) {
-            const bool complement_allowed = scheme == Scheme::Exact96;
-            for (uint64_t i = 0; i < h.index_count; ++i) {
-                const uint32_t w = out.sections.remap[i];
-                if (w == kRemapMissing && scene) continue;
-                if ((w >> 31) || (w & kRemapClassMask) >= h.entry_count || ((w >> kRemapClassBits) & 63) >= 48 ||
-                    (!complement_allowed && (w >> 30 & 1)))
-                    fail(path, "remap word " + std::to_string(i) + " is invalid");
-            }
-        }
     }
+    // A decompressed remap is checked whatever the verification: its words are in memory
+    // already, so the check is one pass over a buffer just written and reads no extra page. A
+    // mapped remap is checked only by Verify::Full; the look-up path bounds its words instead
+    // (runtime/table.cpp), so that Verify::Structure never has to read the whole section.
+    const SectionRecord* remap_record = found[size_t(SectionKind::Remap)];
+    if (exact && (verify == Verify::Full || remap_record->codec != uint16_t(SectionCodec::None)))
+        checkRemapWords(path, h, out.sections.remap);
     out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
     return out;
 }

@@ -2,7 +2,8 @@
 // and reports the first failure as a sentence that names the file:
 //   1. header: size, magic, version, header checksum, reserved bytes, parameters, counts;
 //   2. directory: checksum, known kinds, alignment, bounds, overlap, sizes;
-//   3. contents (Verify::Full): every section's stored and decoded checksum, remap words, flags.
+//   3. contents (Verify::Full): every section's stored and decoded checksum, remap words, flags;
+//      compressed sections are decoded and checked at every level, their remap words included.
 #pragma once
 
 #include <memory>
