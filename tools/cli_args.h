@@ -37,16 +37,25 @@ inline std::vector<std::string> split(const std::string& text, char sep) {
     }
 }
 
-// "2..10", "2,4,8" or "8".
-inline std::vector<int> parseIntList(const std::string& option, const std::string& text) {
+// "2..10", "2,4,8" or "8", every value in min..max. The bounds are checked on the endpoints,
+// before a range is expanded, so that "2..1000000000" is refused at once instead of after
+// building a billion-element list.
+inline std::vector<int> parseIntList(const std::string& option, const std::string& text, int min, int max) {
     std::vector<int> out;
+    auto bounded = [&](const std::string& number, const std::string& part) {
+        const int v = parseInt(option, number);
+        if (v < min || v > max)
+            throw Error("option " + option + ": " + std::to_string(v) + (part != number ? " (in '" + part + "')" : "") +
+                        " is outside " + std::to_string(min) + ".." + std::to_string(max));
+        return v;
+    };
     for (const std::string& part : split(text, ',')) {
         const size_t dots = part.find("..");
         if (dots == std::string::npos) {
-            out.push_back(parseInt(option, part));
+            out.push_back(bounded(part, part));
             continue;
         }
-        const int lo = parseInt(option, part.substr(0, dots)), hi = parseInt(option, part.substr(dots + 2));
+        const int lo = bounded(part.substr(0, dots), part), hi = bounded(part.substr(dots + 2), part);
         if (hi < lo) throw Error("option " + option + ": empty range '" + part + "'");
         for (int i = lo; i <= hi; ++i) out.push_back(i);
     }

@@ -93,7 +93,7 @@ int writeSceneTables(const std::string& volume_path, const RenderOptions& option
 
 int main(int argc, char** argv) {
     try {
-        std::vector<int> ranges = cli::parseIntList("--r", "2..10");
+        std::vector<int> ranges = cli::parseIntList("--r", "2..10", kMinRange, kMaxRange);
         std::vector<Method> methods = {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped};
         Scheme scheme = Scheme::Exact48;
         bool have_level = false, quiet = false;
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
                 std::fputs(kUsage, stdout);
                 return 0;
             } else if (arg == "--r") {
-                ranges = cli::parseIntList(arg, cli::value(argc, argv, i));
+                ranges = cli::parseIntList(arg, cli::value(argc, argv, i), kMinRange, kMaxRange);
             } else if (arg == "--method") {
                 methods.clear();
                 for (const std::string& name : cli::split(cli::value(argc, argv, i), ',')) {

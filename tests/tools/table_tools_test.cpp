@@ -1,6 +1,7 @@
 // tablegen, tableinfo, tableaudit and tableh5 as a user runs them.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cstdio>
 #include <sys/wait.h>
 
@@ -55,6 +56,9 @@ TEST_CASE("impossible parameters and bad files give a message and a non-zero exi
     isoplane_test::TempDir dir;
     const std::pair<std::string, std::string> cases[] = {
         {kTablegen + " --r 11 --out " + dir.path(), "outside 2..10"},
+        {kTablegen + " --r 2..1000000000 --out " + dir.path(), "1000000000 (in '2..1000000000') is outside 2..10"},
+        {kTablegen + " --r -1000000000..1000000000 --out " + dir.path(), "-1000000000 (in '-1000000000..1000000000')"},
+        {kTablegen + " --r 4,1..3 --out " + dir.path(), "1 (in '1..3') is outside 2..10"},
         {kTablegen + " --r 4 --level 3.5 --out " + dir.path(), "outside 0..r-1"},
         {kTablegen + " --r 3 --scheme exact96 --out " + dir.path(), "exact96"},
         {kTablegen + " --method best --out " + dir.path(), "unknown method 'best'"},
@@ -69,6 +73,19 @@ TEST_CASE("impossible parameters and bad files give a message and a non-zero exi
         const Run r = run(c.first + " 2>&1");
         CHECK(r.status != 0);
         CHECK_THAT(r.output, Catch::Contains(c.second));
+    }
+}
+
+TEST_CASE("a huge --r range is refused before it is expanded") {
+    isoplane_test::TempDir dir;
+    for (const char* range : {"2..1000000000", "-1000000000..1000000000", "1000000000..1000000000"}) {
+        INFO(range);
+        const auto start = std::chrono::steady_clock::now();
+        const Run r = run(kTablegen + " --r " + range + " --out " + dir.path() + " 2>&1");
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        CHECK(r.status == 1);
+        CHECK_THAT(r.output, Catch::Contains("option --r") && Catch::Contains("outside 2..10"));
+        CHECK(seconds < 5);  // the expansion alone took a minute and 4 GB
     }
 }
 
