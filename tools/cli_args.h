@@ -2,6 +2,7 @@
 // "2..10" or "2,4,8". Every failure throws isoplane::Error naming the option.
 #pragma once
 
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -15,6 +16,14 @@ inline double parseNumber(const std::string& option, const std::string& text) {
     char* end = nullptr;
     const double value = std::strtod(text.c_str(), &end);
     if (text.empty() || *end != '\0') throw Error("option " + option + ": '" + text + "' is not a number");
+    return value;
+}
+
+// parseNumber for options whose value must be finite: strtod reads "nan" and "inf" as numbers,
+// and a NaN would otherwise pass for "not given" wherever NaN means "use the default".
+inline double parseFiniteNumber(const std::string& option, const std::string& text) {
+    const double value = parseNumber(option, text);
+    if (!std::isfinite(value)) throw Error("option " + option + ": '" + text + "' is not a finite number");
     return value;
 }
 

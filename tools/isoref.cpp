@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
                 std::fputs(kUsage, stdout);
                 return 0;
             } else if (a == "--iso") {
-                opt.iso = cli::parseNumber(a, cli::value(argc, argv, i));
+                opt.iso = cli::parseFiniteNumber(a, cli::value(argc, argv, i));
             } else if (a == "--rays") {
                 opt.rays = cli::parseInt(a, cli::value(argc, argv, i));
             } else if (a == "--analytic") {
@@ -92,6 +92,12 @@ int main(int argc, char** argv) {
             }
         }
         Volume volume = loadVolumeOrBuiltin(input, shared.load);
+        double lo = 0, hi = 0;
+        if (!sampleRange(volume, &lo, &hi))
+            throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+        if (!(opt.iso >= lo && opt.iso < hi))
+            std::fprintf(stderr, "isoref: warning: the isovalue %g lies outside %s's samples (%g..%g); the image is empty\n",
+                         opt.iso, input.c_str(), lo, hi);
         ReferenceStats stats;
         Image image = renderReference(volume, opt, &stats);
         if (!shared.output.empty()) writePng(shared.output, image, shared.bits, shared.have_background ? shared.background : nullptr);

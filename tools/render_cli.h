@@ -66,6 +66,7 @@ struct SharedRenderOptions {
             view.direction = {v[0], v[1], v[2]};
         } else if (arg == "--scale") {
             view.scale = numbers(arg, value(argc, argv, i), 1, 1)[0];
+            if (!(view.scale >= 1e-3)) throw Error("option --scale: must be at least 0.001 pixels per voxel spacing");
         } else if (arg == "--light") {
             const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 6);
             if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");

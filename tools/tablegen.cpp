@@ -1,7 +1,9 @@
 // tablegen: writes isoplane table files (issue 2; paper section 4.1). See `tablegen --help`.
 #include <sys/stat.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <algorithm>
 #include <cctype>
@@ -43,6 +45,19 @@ double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
+// mkdir -p: the folder and any missing parents; Error naming the first one that cannot be made.
+void makeFolders(const std::string& dir) {
+    for (size_t end = dir.find('/', 1);; end = dir.find('/', end + 1)) {
+        const std::string prefix = dir.substr(0, end);
+        if (!prefix.empty() && ::mkdir(prefix.c_str(), 0755) != 0 && errno != EEXIST)
+            throw Error("option --out: cannot create the folder '" + prefix + "': " + std::strerror(errno));
+        if (end == std::string::npos) break;
+    }
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+        throw Error("option --out: '" + dir + "' is not a folder");
+}
+
 // tablegen --scene: the classes one volume's surface cells use (issue 3, item 9).
 int writeSceneTables(const std::string& volume_path, const RenderOptions& options, int r,
                      const std::vector<Method>& methods, Scheme scheme, double lvl, const std::string& out_dir,
@@ -50,6 +65,9 @@ int writeSceneTables(const std::string& volume_path, const RenderOptions& option
     const auto t0 = std::chrono::steady_clock::now();
     const Volume volume = loadVolumeOrBuiltin(volume_path, VolumeLoadOptions{});
     const SceneTuples tuples = sceneTuples(volume, options, r, lvl);
+    if (tuples.surface_cells == 0)
+        std::fprintf(stderr, "tablegen: warning: %s has no surface cell at the isovalue %g (its samples lie in %g..%g); "
+                     "the scene table holds no class\n", volume_path.c_str(), tuples.iso, tuples.data_min, tuples.data_max);
     const SchemeEnumeration e = enumerateScheme(scheme, r, threads);
     std::string stem = volume_path.substr(volume_path.find_last_of('/') + 1);
     stem = stem.substr(0, stem.find('.'));
@@ -123,7 +141,7 @@ int main(int argc, char** argv) {
                 if (!parseScheme(name, &scheme))
                     throw Error("option --scheme: unknown scheme '" + name + "' (full, paper, exact48, exact96)");
             } else if (arg == "--level") {
-                level = cli::parseNumber(arg, cli::value(argc, argv, i));
+                level = cli::parseFiniteNumber(arg, cli::value(argc, argv, i));
                 have_level = true;
             } else if (arg == "--out") {
                 out_dir = cli::value(argc, argv, i);
@@ -136,13 +154,13 @@ int main(int argc, char** argv) {
             } else if (arg == "--scene") {
                 scene_volume = cli::value(argc, argv, i);
             } else if (arg == "--iso") {
-                scene_options.iso = cli::parseNumber(arg, cli::value(argc, argv, i));
+                scene_options.iso = cli::parseFiniteNumber(arg, cli::value(argc, argv, i));
             } else if (arg == "--quant") {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseQuantMode(name.c_str(), &scene_options.quant))
                     throw Error("option --quant: unknown mode '" + name + "' (cell, clamp, scale)");
             } else if (arg == "--clamp-step") {
-                scene_options.clamp_step = cli::parseNumber(arg, cli::value(argc, argv, i));
+                scene_options.clamp_step = cli::parseFiniteNumber(arg, cli::value(argc, argv, i));
             } else if (arg == "--manifest") {
                 manifest_path = cli::value(argc, argv, i);
             } else if (arg == "--uncompressed") {
@@ -164,10 +182,7 @@ int main(int argc, char** argv) {
                 throw Error("option --scheme full: r = " + std::to_string(r) + " would need " +
                             std::to_string(uint64_t(r) * r * r * r * r * r * r * r * 21 >> 20) + " MiB; use r <= 8");
         }
-        ::mkdir(out_dir.c_str(), 0755);
-        struct stat st {};
-        if (::stat(out_dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-            throw Error("option --out: cannot create the folder '" + out_dir + "'");
+        makeFolders(out_dir);
 
         if (!scene_volume.empty()) {
             if (ranges.size() != 1) throw Error("option --scene: give one r (e.g. --r 8)");

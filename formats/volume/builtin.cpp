@@ -164,6 +164,7 @@ Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& opt
             digits.find_first_not_of("0123456789") != std::string::npos)
             throw Error(spec + ": the size '" + digits + "' is not a whole number.");
         n = size_t(std::stoul(digits));
+        if (n == 0) throw Error(spec + ": the size must be at least 2 (or leave out ':N' for the default).");
     }
     if (name == "sphere") return makeSphereVolume(n ? n : 256);
     if (name == "marschner-lobb") return makeMarschnerLobbVolume(n ? n : 64);

@@ -81,6 +81,40 @@ double Volume::value(size_t x, size_t y, size_t z) const {
     return 0;
 }
 
+namespace {
+
+template <class T>
+bool typedRange(const T* p, size_t n, double* lo, double* hi) {
+    T a{}, b{};
+    bool any = false;
+    for (size_t i = 0; i < n; ++i) {
+        const T v = p[i];
+        if (v != v) continue;  // NaN
+        if (!any) a = b = v, any = true;
+        a = v < a ? v : a;
+        b = v > b ? v : b;
+    }
+    if (any) *lo = double(a), *hi = double(b);
+    return any;
+}
+
+}  // namespace
+
+bool sampleRange(const Volume& v, double* lo, double* hi) {
+    const size_t n = v.data ? v.voxelCount() : 0;
+    switch (v.type) {
+        case ScalarType::Int8: return typedRange(v.as<int8_t>(), n, lo, hi);
+        case ScalarType::UInt8: return typedRange(v.as<uint8_t>(), n, lo, hi);
+        case ScalarType::Int16: return typedRange(v.as<int16_t>(), n, lo, hi);
+        case ScalarType::UInt16: return typedRange(v.as<uint16_t>(), n, lo, hi);
+        case ScalarType::Int32: return typedRange(v.as<int32_t>(), n, lo, hi);
+        case ScalarType::UInt32: return typedRange(v.as<uint32_t>(), n, lo, hi);
+        case ScalarType::Float32: return typedRange(v.as<float>(), n, lo, hi);
+        case ScalarType::Float64: return typedRange(v.as<double>(), n, lo, hi);
+    }
+    return false;
+}
+
 Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
     if (!options.have_raw_layout)
         volume_detail::fail(path, "not a NRRD (.nhdr, .nrrd), NIfTI-1 (.nii, .nii.gz) or HDF5 "

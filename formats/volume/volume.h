@@ -38,6 +38,11 @@ struct Volume {
     template <class T> const T* as() const { return static_cast<const T*>(data); }
 };
 
+// The smallest and largest sample, NaN samples left out (the renderers count them as outside
+// the surface). Returns false, leaving *lo and *hi alone, when the volume holds no sample that is
+// not NaN: such a volume has no isosurface at any isovalue. One pass over the samples.
+bool sampleRange(const Volume& volume, double* lo, double* hi);
+
 // Options for a headerless raw file (and overrides for the other readers).
 struct RawLayout {
     std::array<size_t, 3> dims{0, 0, 0};

@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <vector>
 
 using namespace isoplane;
 
@@ -124,4 +125,30 @@ TEST_CASE("loadVolumeOrBuiltin builds the named volumes") {
     const Volume m = loadVolumeOrBuiltin("builtin:marschner-lobb");
     CHECK(m.dims == std::array<size_t, 3>{64, 64, 64});
     CHECK(m.type == ScalarType::Float32);
+}
+
+TEST_CASE("a built-in of size 0 is refused, not read as the default size") {
+    for (const char* spec : {"builtin:sphere:0", "builtin:marschner-lobb:0", "builtin:sphere:00"}) {
+        INFO(spec);
+        REQUIRE_THROWS_WITH(loadVolumeOrBuiltin(spec), Catch::Contains(spec) && Catch::Contains("at least 2"));
+    }
+}
+
+TEST_CASE("sampleRange leaves NaN samples out and reports a volume that holds only NaN") {
+    std::vector<float> samples(27, std::nanf(""));
+    Volume v;
+    v.dims = {3, 3, 3};
+    v.type = ScalarType::Float32;
+    v.data = samples.data();
+    double lo = -7, hi = -7;
+    CHECK_FALSE(sampleRange(v, &lo, &hi));
+    CHECK(lo == -7);
+    samples[4] = 2.5f, samples[20] = -1.0f;
+    REQUIRE(sampleRange(v, &lo, &hi));
+    CHECK(lo == -1.0);
+    CHECK(hi == 2.5);
+    const Volume s = loadVolumeOrBuiltin("builtin:sphere:16");
+    REQUIRE(sampleRange(s, &lo, &hi));
+    CHECK(lo == 0);
+    CHECK(hi == 255);
 }

@@ -91,6 +91,12 @@ TEST_CASE("isoref renders a built-in on the camera's grid and reports errors", "
     CHECK(noiso.status != 0);
     CHECK(noiso.output.find("isoref: ") == 0);
     CHECK(noiso.output.find("--iso") != std::string::npos);
+    Run nan_iso = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso nan -o " + png);
+    CHECK(nan_iso.status == 1);
+    CHECK(nan_iso.output.find("option --iso: 'nan' is not a finite number") != std::string::npos);
+    Run outside = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 300 --rays 1 -o " + png);
+    CHECK(outside.status == 0);
+    CHECK(outside.output.find("warning: the isovalue 300 lies outside") != std::string::npos);
     CHECK(run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 1 --rays 99 -o " + png).status != 0);
     CHECK(run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 1 --view 1 -o " + png).status != 0);
     CHECK(run(std::string(ISOREF_EXE) + " " + tempDir() + "/none.nhdr --iso 1 -o " + png).status != 0);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tests/run_checked.h"
+#include "tests/tools/volume_files.h"
 
 namespace {
 
@@ -70,5 +71,46 @@ TEST_CASE("isorender's measuring switches change the statistics, not the image")
             CHECK_THAT(stats, !Catch::Contains("\"cells_changing\":null"));
         }
         if (std::string(option) == "--no-occlusion") CHECK_THAT(stats, Catch::Contains("\"cells_occluded\":0,"));
+    }
+}
+
+TEST_CASE("isorender never answers silently wrong: NaN volumes, empty isovalues, r against --table") {
+    const std::string dir = isoplane_test::processTempDir();
+    const std::string out = " -o " + dir + "/silent.png --threads 2 --tables " + tables() + " 2>&1";
+
+    // NaN samples count as outside; the default isovalue is the midpoint of the other samples.
+    const Run some_nan = run(kIsorender + " " + isoplane_test::distanceVolume("some-nan", 7) + " --r 4 --stats" + out);
+    CHECK(some_nan.status == 0);
+    CHECK_THAT(some_nan.output, !Catch::Contains("warning"));
+    const std::string all_nan = isoplane_test::distanceVolume("all-nan", 1);
+    for (const char* iso : {"", " --iso 3"}) {
+        const Run r = run(kIsorender + " " + all_nan + " --r 4" + iso + out);
+        CHECK(r.status == 1);
+        CHECK_THAT(r.output, Catch::Contains(all_nan) && Catch::Contains("every sample is NaN"));
+    }
+
+    const Run outside = run(kIsorender + " builtin:sphere:16 --r 4 --iso 300" + out);
+    CHECK(outside.status == 0);
+    CHECK_THAT(outside.output, Catch::Contains("warning") && Catch::Contains("300") && Catch::Contains("empty"));
+
+    // The r = 4 table of the first render, given with a different --r: refused; without --r, the
+    // statistics report the table's r.
+    const std::string table = tables() + "/isoplane-r4-edge-crossings-exact48-L1.5.iptab";
+    REQUIRE(run(kIsorender + " builtin:sphere:16 --r 4" + out).status == 0);
+    const Run mismatch = run(kIsorender + " builtin:sphere:16 --table " + table + " --r 8" + out);
+    CHECK(mismatch.status == 1);
+    CHECK_THAT(mismatch.output, Catch::Contains("--r") && Catch::Contains(table) && Catch::Contains("r = 4"));
+    const Run by_table = run(kIsorender + " builtin:sphere:16 --table " + table + " --stats" + out);
+    CHECK(by_table.status == 0);
+    CHECK_THAT(by_table.output, Catch::Contains("\"r\":4,"));
+
+    const Run zero = run(kIsorender + " builtin:sphere:0" + out);
+    CHECK(zero.status == 1);
+    CHECK_THAT(zero.output, Catch::Contains("builtin:sphere:0") && Catch::Contains("at least 2"));
+    for (const char* scale : {"1e-7", "0", "-1", "nan"}) {
+        INFO(scale);
+        const Run tiny = run(kIsorender + " builtin:sphere:16 --paper --scale " + scale + out);
+        CHECK(tiny.status == 1);
+        CHECK_THAT(tiny.output, Catch::Contains("option --scale"));
     }
 }

@@ -7,6 +7,7 @@
 
 #include "runtime/isoplane.h"
 #include "tests/run_checked.h"
+#include "tests/tools/volume_files.h"
 
 namespace {
 
@@ -96,4 +97,31 @@ TEST_CASE("tableh5 exports and imports a table through the command line") {
     REQUIRE(run(kH5 + " export " + file + " " + dir.file("t.h5")).status == 0);
     REQUIRE(run(kH5 + " import " + dir.file("t.h5") + " " + dir.file("back.iptab")).status == 0);
     CHECK(isoplane_test::readBytes(file) == isoplane_test::readBytes(dir.file("back.iptab")));
+}
+
+TEST_CASE("tablegen refuses NaN isovalues and NaN volumes, warns of an empty scene, and makes --out's parents") {
+    isoplane_test::TempDir dir;
+    const std::string scene = " --r 4 --method edge-crossings --out " + dir.path() + " 2>&1";
+    for (const char* option : {"--iso nan", "--iso inf", "--level nan", "--clamp-step nan"}) {
+        INFO(option);
+        const Run r = run(kTablegen + " --scene builtin:sphere:16 " + option + scene);
+        CHECK(r.status == 1);
+        CHECK_THAT(r.output, Catch::Contains("not a finite number"));
+    }
+    const std::string all_nan = isoplane_test::distanceVolume("tablegen-all-nan", 1);
+    const Run nan_volume = run(kTablegen + " --scene " + all_nan + scene);
+    CHECK(nan_volume.status == 1);
+    CHECK_THAT(nan_volume.output, Catch::Contains(all_nan) && Catch::Contains("every sample is NaN"));
+    const Run outside = run(kTablegen + " --scene builtin:sphere:16 --iso 1000" + scene);
+    CHECK(outside.status == 0);
+    CHECK_THAT(outside.output, Catch::Contains("warning") && Catch::Contains("no surface cell"));
+
+    const std::string nested = dir.file("a/b/c");
+    const Run made = run(kTablegen + " --r 2 --method edge-crossings --out " + nested + " 2>&1");
+    CHECK(made.status == 0);
+    CHECK(!isoplane_test::readBytes(nested + "/isoplane-r2-edge-crossings-exact48-L0.5.iptab").empty());
+    isoplane_test::writeBytes(dir.file("plain"), {1});
+    const Run blocked = run(kTablegen + " --r 2 --out " + dir.file("plain/sub") + " 2>&1");
+    CHECK(blocked.status == 1);
+    CHECK_THAT(blocked.output, Catch::Contains("option --out") && Catch::Contains("plain"));
 }
