@@ -134,6 +134,12 @@ public:
     // payload names its shape. The pool is reserved on the first call. A shape is valid while its
     // entry is current; the payload is read with acquire order, so its shape's words are visible.
     void keepShapes();
+    // Starts loading the shape of a current, visible entry (no effect on others).
+    void prefetchShape(const Slot* slot) const {
+        const uint32_t e = slot->entry.load(std::memory_order_relaxed);
+        if ((e >> kIntensityEpochShift) != epoch_ || (e & kIntensityInvisible)) return;
+        __builtin_prefetch(&shapes_[size_t(slot->payload.load(std::memory_order_relaxed)) * kShapeWords]);
+    }
     const FragmentShape& shape(const Slot* slot) const {
         const uint32_t index = slot->payload.load(std::memory_order_acquire);
         return *reinterpret_cast<const FragmentShape*>(&shapes_[size_t(index) * kShapeWords]);

@@ -533,6 +533,8 @@ private:
         const CoverageView& view = *t_.coverage_view;
         const float value_iso = float(t_.iso);
         uint16_t masks[16 * 16];
+        // The block's shapes are spread over the pool: start their loads together.
+        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work_[k].slot);
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work_[k];
             float alpha_total = 0;
