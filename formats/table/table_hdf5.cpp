@@ -101,9 +101,16 @@ void exportTableHdf5(const std::string& table_path, const std::string& h5_path) 
     quietErrors();
     const OpenedTableFile f = openTableFile(table_path, Verify::Full);
     const TableFileHeader& h = f.header;
-    const std::string temporary = h5_path + ".tmp." + std::to_string(getpid());
+    // The file is built in memory (the core driver, no backing store) and written with the
+    // atomic writer every other format uses. HDF5 then never writes to disk itself: a full disk
+    // is one failed write(2) the writer reports and cleans up, not a half-flushed file that
+    // HDF5's own close at exit trips over.
+    std::vector<uint8_t> image;
     {
-        Handle file(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+        Handle access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+        if (access < 0 || H5Pset_fapl_core(access, 1 << 20, 0) < 0)
+            throw Error(h5_path + ": cannot set up an in-memory HDF5 file");
+        Handle file(H5Fcreate(h5_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), H5Fclose);
         if (file < 0) throw Error(h5_path + ": cannot create the HDF5 file");
         writeStringAttribute(file, "format", "isoplane-table");
         writeStringAttribute(file, "format_version", "1.0");
@@ -130,11 +137,14 @@ void exportTableHdf5(const std::string& table_path, const std::string& h5_path) 
         if (f.sections.entry_errors)
             writeDataset(file, "entry_errors", H5T_NATIVE_FLOAT, f.sections.entry_errors, n,
                          f.sections.entry_error_stride, h5_path);
+        if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw Error(h5_path + ": cannot finish the HDF5 file in memory");
+        const ssize_t bytes = H5Fget_file_image(file, nullptr, 0);
+        if (bytes <= 0) throw Error(h5_path + ": cannot take the HDF5 file's image");
+        image.resize(size_t(bytes));
+        if (H5Fget_file_image(file, image.data(), image.size()) != bytes)
+            throw Error(h5_path + ": cannot take the HDF5 file's image");
     }
-    if (std::rename(temporary.c_str(), h5_path.c_str()) != 0) {
-        ::unlink(temporary.c_str());
-        throw Error(h5_path + ": cannot rename the temporary HDF5 file into place");
-    }
+    writeFileAtomically(h5_path, image, "HDF5 file");
 }
 
 void importTableHdf5(const std::string& h5_path, const std::string& table_path, int zstd_level) {

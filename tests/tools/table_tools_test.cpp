@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include "runtime/isoplane.h"
@@ -124,4 +125,18 @@ TEST_CASE("tablegen refuses NaN isovalues and NaN volumes, warns of an empty sce
     const Run blocked = run(kTablegen + " --r 2 --out " + dir.file("plain/sub") + " 2>&1");
     CHECK(blocked.status == 1);
     CHECK_THAT(blocked.output, Catch::Contains("option --out") && Catch::Contains("plain"));
+}
+
+TEST_CASE("tableh5 export on a write error: a message, no crash, nothing left") {
+    isoplane_test::TempDir dir;
+    REQUIRE(run(kTablegen + " --r 4 --method edge-crossings --out " + dir.path()).status == 0);
+    const std::string table = dir.file("isoplane-r4-edge-crossings-exact48-L1.5.iptab");
+    const std::string out = dir.file("out");
+    REQUIRE(::mkdir(out.c_str(), 0755) == 0);
+    // The file size limit stands in for a full disk (8 blocks: a few kilobytes), SIGXFSZ ignored
+    // so that the write fails with EFBIG.
+    const Run full = run("sh -c 'trap \"\" XFSZ; ulimit -f 8; exec " + kH5 + " export " + table + " " + out + "/t.h5' 2>&1");
+    CHECK(full.status == 1);
+    CHECK_THAT(full.output, Catch::Contains("Cannot write HDF5 file '" + out + "/t.h5'") && Catch::Contains("File too large"));
+    CHECK(run("ls -A " + out).output.empty());
 }
