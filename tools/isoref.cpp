@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
 #include "render/reference/reference.h"
@@ -79,6 +80,9 @@ int main(int argc, char** argv) {
         if (!std::isfinite(opt.iso)) throw Error("--iso L is required");
         if (shared.output.empty() && shared.raw_out.empty())
             throw Error("no output given: use -o OUT.png and/or --raw-out F");
+        // Before the render, so that a refused destination costs nothing.
+        if (!shared.output.empty()) checkDestination(shared.output, "PNG");
+        if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
         opt.view = shared.view;
         opt.lighting = shared.lighting(opt.lighting);
         opt.threads = shared.threads;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
@@ -141,6 +142,9 @@ int main(int argc, char** argv) {
         }
         if (input.empty()) throw Error("no input volume given (see --help)");
         if (shared.output.empty() && shared.raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
+        // Before the render, so that a refused destination costs nothing.
+        if (!shared.output.empty()) checkDestination(shared.output, "PNG");
+        if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
         opt.view = shared.view;
         opt.lighting = shared.lighting(opt.lighting);
         opt.threads = shared.threads;

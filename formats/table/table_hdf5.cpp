@@ -100,6 +100,7 @@ bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsi
 void exportTableHdf5(const std::string& table_path, const std::string& h5_path) {
     quietErrors();
     const OpenedTableFile f = openTableFile(table_path, Verify::Full);
+    checkDestination(h5_path, "HDF5 file");
     const TableFileHeader& h = f.header;
     // The file is built in memory (the core driver, no backing store) and written with the
     // atomic writer every other format uses. HDF5 then never writes to disk itself: a full disk
@@ -210,18 +211,18 @@ void importTableHdf5(const std::string& h5_path, const std::string& table_path, 
     if (has_errors) add(SectionKind::EntryErrors, 4, errors.size(), errors.data());
     // Written to a temporary name first and fully verified, so that an HDF5 file that breaks a
     // rule the header checks cannot (flags, remap words) never becomes a table file.
+    checkDestination(table_path, "table file");
     const std::string temporary = table_path + ".import." + std::to_string(getpid());
+    TemporaryFileGuard guard(temporary);
     writeTableFile(temporary, p, sections, zstd_level);
     try {
         openTableFile(temporary, Verify::Full);
     } catch (const Error& e) {
-        ::unlink(temporary.c_str());
         throw Error(h5_path + ": imports to an invalid table: " + e.what());
     }
-    if (std::rename(temporary.c_str(), table_path.c_str()) != 0) {
-        ::unlink(temporary.c_str());
+    if (std::rename(temporary.c_str(), table_path.c_str()) != 0)
         throw Error(table_path + ": cannot rename the imported table into place");
-    }
+    guard.release();
 }
 
 }  // namespace isoplane

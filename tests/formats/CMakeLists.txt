@@ -14,3 +14,8 @@ isoplane_add_test(table_hdf5_test
   SOURCES table_hdf5_test.cpp
   LIBS isoplane_table_hdf5 isoplane_tablegen)
 target_include_directories(table_hdf5_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
+
+# The atomic writer shared by every format: destinations, the file size limit, signals.
+isoplane_add_test(file_io_test
+  SOURCES file_io_test.cpp
+  LIBS isoplane_file_io)

@@ -127,16 +127,28 @@ TEST_CASE("tablegen refuses NaN isovalues and NaN volumes, warns of an empty sce
     CHECK_THAT(blocked.output, Catch::Contains("option --out") && Catch::Contains("plain"));
 }
 
-TEST_CASE("tableh5 export on a write error: a message, no crash, nothing left") {
+TEST_CASE("tableh5 on a write error or a destination that is no regular file: a message, no crash, nothing left") {
     isoplane_test::TempDir dir;
     REQUIRE(run(kTablegen + " --r 4 --method edge-crossings --out " + dir.path()).status == 0);
     const std::string table = dir.file("isoplane-r4-edge-crossings-exact48-L1.5.iptab");
     const std::string out = dir.file("out");
     REQUIRE(::mkdir(out.c_str(), 0755) == 0);
-    // The file size limit stands in for a full disk (8 blocks: a few kilobytes), SIGXFSZ ignored
-    // so that the write fails with EFBIG.
-    const Run full = run("sh -c 'trap \"\" XFSZ; ulimit -f 8; exec " + kH5 + " export " + table + " " + out + "/t.h5' 2>&1");
+    // The file size limit stands in for a full disk (8 blocks: a few kilobytes).
+    const Run full = run("sh -c 'ulimit -f 8; exec " + kH5 + " export " + table + " " + out + "/t.h5' 2>&1");
     CHECK(full.status == 1);
     CHECK_THAT(full.output, Catch::Contains("Cannot write HDF5 file '" + out + "/t.h5'") && Catch::Contains("File too large"));
     CHECK(run("ls -A " + out).output.empty());
+
+    REQUIRE(run(kH5 + " export " + table + " " + dir.file("t.h5")).status == 0);
+    REQUIRE(run("mkfifo " + out + "/fifo && ln -s /dev/null " + out + "/link").status == 0);
+    for (const std::string& dest : {out + "/fifo", out + "/link"}) {
+        INFO(dest);
+        const Run exported = run(kH5 + " export " + table + " " + dest + " 2>&1");
+        CHECK(exported.status == 1);
+        CHECK_THAT(exported.output, Catch::Contains(dest) && Catch::Contains("regular files"));
+        const Run imported = run(kH5 + " import " + dir.file("t.h5") + " " + dest + " 2>&1");
+        CHECK(imported.status == 1);
+        CHECK_THAT(imported.output, Catch::Contains(dest) && Catch::Contains("regular files"));
+    }
+    CHECK(run("ls -A " + out).output == "fifo\nlink\n");
 }
