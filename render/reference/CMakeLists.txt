@@ -3,6 +3,7 @@ add_library(isoplane_reference STATIC
   cubic_root.cpp
   trilinear_cell.cpp
   trilinear_tracer.cpp
+  central_gradient.cpp
   analytic_tracer.cpp
   reference_render.cpp)
 target_include_directories(isoplane_reference PUBLIC ${PROJECT_SOURCE_DIR})

@@ -29,6 +29,16 @@ enum class ReferenceSurface : uint8_t {
     AnalyticMarschnerLobb = 2,  // the exact level set of makeMarschnerLobbVolume(n)
 };
 
+// Where the shading normal of a trilinear hit comes from; the side of the surface (front or
+// back hit) is the cell's own interpolant's in both.
+enum class ReferenceNormals : uint8_t {
+    Trilinear = 0,          // the cell's own trilinear gradient at the hit: the per-cell model
+                            // isoplane's planes approximate
+    CentralDifference = 1,  // central differences at the cell's 8 corners, trilinearly interpolated
+                            // at the hit (render/reference/central_gradient.h): VTK's and volume
+                            // renderers' smooth normals
+};
+
 constexpr int kReferenceMaxRays = 64;  // k at most 64 (4096 rays per pixel)
 
 struct ReferenceOptions {
@@ -42,6 +52,8 @@ struct ReferenceOptions {
     // faces isorender keeps after its back-face culling. Off by default: the reference shows the
     // first surface, from whichever side.
     bool front_only = false;
+    // For ReferenceSurface::Trilinear only: the analytic surfaces always use their exact normals.
+    ReferenceNormals normals = ReferenceNormals::Trilinear;
 };
 
 struct ReferenceStats {

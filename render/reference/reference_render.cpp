@@ -1,5 +1,6 @@
 // The reference's pixel loop: k x k parallel rays per pixel on makeCamera's grid, rows shared out
-// to threads through an atomic counter, shading by shade() with the interpolant's own gradient.
+// to threads through an atomic counter, shading by shade() with the interpolant's own gradient or
+// the interpolated central differences.
 #include "render/reference/reference.h"
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "render/minmax_blocks.h"
 #include "render/reference/analytic_tracer.h"
+#include "render/reference/central_gradient.h"
 #include "render/reference/trilinear_tracer.h"
 #include "runtime/isoplane.h"
 
@@ -60,6 +62,21 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
         }
     }
 
+    const bool central = trilinear && options.normals == ReferenceNormals::CentralDifference;
+    // The unit outward normal -grad / |grad| in world units (df/dworld = (df/dq) / spacing); false
+    // at a critical point, where it has no direction.
+    auto outwardNormal = [&volume](const Vec3& gradient, Vec3* n) {
+        double len2 = 0;
+        for (int a = 0; a < 3; ++a) {
+            (*n)[size_t(a)] = -gradient[size_t(a)] / volume.spacing[size_t(a)];
+            len2 += (*n)[size_t(a)] * (*n)[size_t(a)];
+        }
+        if (!(len2 > 0)) return false;
+        const double len = std::sqrt(len2);
+        for (double& c : *n) c /= len;
+        return true;
+    };
+
     Image image(cam.width, cam.height);
     const int k = options.rays;
     const Vec3 dir{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]};
@@ -87,20 +104,17 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
                                      : sphere  ? sphere->trace(o, dir, t0, t1, &hit)
                                                : ml->trace(o, dir, t0, t1, &hit);
                         if (!found) continue;
-                        // World gradient: df/dworld = (df/dq) / spacing.
                         Vec3 n;
-                        double len2 = 0;
-                        for (int a = 0; a < 3; ++a) {
-                            n[a] = -hit.gradient[a] / volume.spacing[a];
-                            len2 += n[a] * n[a];
+                        if (!outwardNormal(hit.gradient, &n)) n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // face the eye
+                        // The side comes from the cell's own interpolant even with central
+                        // normals: it is the one whose sign change the ray crossed, whereas the
+                        // smoothed normal may tilt past the silhouette.
+                        const bool back = n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0;
+                        if (central) {
+                            Vec3 smooth;
+                            if (outwardNormal(centralDifferenceGradient(volume, hit.cell, hit.local), &smooth)) n = smooth;
                         }
-                        if (len2 > 0) {
-                            const double len = std::sqrt(len2);
-                            for (double& c : n) c /= len;
-                        } else {
-                            n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // a critical point: face the eye
-                        }
-                        if (n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0) {
+                        if (back) {
                             for (double& c : n) c = -c;
                             ++tally->back_hits;
                         }

@@ -106,6 +106,8 @@ bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, boo
                             for (int k = 0; k < 3; ++k) p[k] = std::clamp(a[k] + s * b[k], 0.0, 1.0);
                             hit->t = tc + s * len;
                             hit->gradient = trilinearGradient(v, p);
+                            for (int k = 0; k < 3; ++k) hit->cell[size_t(k)] = size_t(cdda.cell[k]);
+                            hit->local = p;
                             return true;
                         }
                     }

@@ -18,6 +18,10 @@ namespace isoplane {
 struct SurfaceHit {
     double t = 0;                          // ray parameter of the hit
     std::array<double, 3> gradient{0, 0, 0};  // df/dq of the interpolant at the hit (per index unit)
+    // The cell hit (its lowest corner) and the hit in its local coordinates [0, 1]^3, for normals
+    // computed from more than the cell's own samples; set by the trilinear tracer only.
+    std::array<size_t, 3> cell{0, 0, 0};
+    std::array<double, 3> local{0, 0, 0};
 };
 
 struct TraceCounters {

@@ -46,6 +46,14 @@ Volume blobs(size_t n, bool mirror_x) {
     return floatVolume({n, n, n}, {1, 1, 1}, std::move(s));
 }
 
+// FNV-1a 64 of the image's float bytes.
+uint64_t imageHash(const Image& im) {
+    uint64_t h = 0xcbf29ce484222325ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(im.rgba.data());
+    for (size_t i = 0; i < im.rgba.size() * sizeof(float); ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
+    return h;
+}
+
 }  // namespace
 
 TEST_CASE("sphere coverage equals the area of its disc within the sampling bound", "[reference]") {
@@ -310,4 +318,99 @@ TEST_CASE("bad reference options are errors", "[reference]") {
     CHECK_THROWS_AS(renderReference(flat, opt), Error);
     Volume odd = floatVolume({4, 4, 4}, {1, 1, 2}, std::vector<float>(64, 0.0f));
     CHECK_THROWS_AS(renderReference(odd, opt), Error);
+}
+
+TEST_CASE("the default normals give the images of the reference before central differences existed", "[reference]") {
+    // Hashes of renderReference's images computed before ReferenceNormals was added: the default
+    // (the cell's own gradient) must stay bit for bit what every earlier figure was measured with.
+    Volume sphere = makeSphereVolume(48);
+    ReferenceOptions opt;
+    opt.iso = kSphereLevel;
+    opt.rays = 2;
+    opt.threads = 2;
+    opt.view.azimuth_deg = 37;
+    opt.view.elevation_deg = 21;
+    CHECK(imageHash(renderReference(sphere, opt)) == 0x621adc8b12b5f6d8ull);
+    Volume b = blobs(24, false);
+    opt.iso = 0.3;
+    opt.rays = 3;
+    CHECK(imageHash(renderReference(b, opt)) == 0x223d1e72871c2ae3ull);
+    opt.normals = ReferenceNormals::Trilinear;  // spelled out: the same
+    CHECK(imageHash(renderReference(b, opt)) == 0x223d1e72871c2ae3ull);
+    opt.normals = ReferenceNormals::CentralDifference;
+    CHECK(imageHash(renderReference(b, opt)) != 0x223d1e72871c2ae3ull);
+}
+
+TEST_CASE("central normals: a linear field gives the plane's normal in both modes", "[reference]") {
+    // Central and one-sided differences of a linear field are exact, so both modes see the
+    // gradient w, also with non-uniform spacing and at the volume's border cells.
+    const std::array<size_t, 3> dims{9, 8, 6};
+    const std::array<double, 3> spacing{1, 1, 2};
+    const std::array<double, 3> w{0.3, 0.5, 0.8};
+    std::vector<float> s(dims[0] * dims[1] * dims[2]);
+    for (size_t z = 0; z < dims[2]; ++z)
+        for (size_t y = 0; y < dims[1]; ++y)
+            for (size_t x = 0; x < dims[0]; ++x)
+                s[x + dims[0] * (y + dims[1] * z)] = float(w[0] * x * spacing[0] + w[1] * y * spacing[1] + w[2] * z * spacing[2]);
+    Volume vol = floatVolume(dims, spacing, std::move(s));
+    ReferenceOptions opt;
+    opt.iso = 6.0;
+    opt.rays = 2;
+    opt.view.use_direction = true;
+    opt.view.direction = {0.2, 0.3, 1.0};
+    opt.lighting.lights = {DirectionalLight{{0.6, 0.0, -0.8}, {1, 1, 1}, false}};
+    ReferenceStats st_tri, st_cen;
+    Image tri = renderReference(vol, opt, &st_tri);
+    opt.normals = ReferenceNormals::CentralDifference;
+    Image cen = renderReference(vol, opt, &st_cen);
+    REQUIRE(alphaSum(tri) > 10);
+    CHECK(st_cen.hits == st_tri.hits);
+    CHECK(st_cen.back_hits == 0);
+    for (size_t i = 0; i < tri.rgba.size(); ++i) CHECK(cen.rgba[i] == Approx(tri.rgba[i]).margin(1e-5));
+    // Seen from the other side every hit is a back hit in both modes.
+    opt.view.direction = {-0.2, -0.3, -1.0};
+    ReferenceStats back;
+    renderReference(vol, opt, &back);
+    CHECK(back.hits > 20);
+    CHECK(back.back_hits == back.hits);
+}
+
+TEST_CASE("central normals on the built-in sphere are close to the exact ones", "[reference]") {
+    // The same rays hit the same trilinear surface in both modes; only the shading differs, and
+    // the central differences of the sphere's rounded distance ramp are within a few degrees of
+    // the exact normal (tests/reference/central_gradient_test.cpp bounds the angle), closer than
+    // the cell's own gradient, so the central-normal image is the closer one to the analytic image
+    // (measured: 60.9 dB against 55.4 dB).
+    Volume vol = makeSphereVolume(64);
+    ReferenceOptions opt;
+    opt.iso = kSphereLevel;
+    opt.rays = 3;
+    opt.threads = 2;
+    opt.view.azimuth_deg = 15;
+    opt.view.elevation_deg = 50;
+    ReferenceStats st_tri, st_cen;
+    Image tri = renderReference(vol, opt, &st_tri);
+    opt.normals = ReferenceNormals::CentralDifference;
+    Image cen = renderReference(vol, opt, &st_cen);
+    opt.surface = ReferenceSurface::AnalyticSphere;
+    Image ana = renderReference(vol, opt);
+    CHECK(st_cen.hits == st_tri.hits);
+    for (size_t i = 3; i < tri.rgba.size(); i += 4) CHECK(cen.rgba[i] == tri.rgba[i]);  // same coverage
+    ImageMetrics mc = compareImages(ana, cen), mt = compareImages(ana, tri);
+    INFO("central " << mc.psnr << " dB, SSIM " << mc.ssim << "; trilinear " << mt.psnr << " dB");
+    CHECK(mc.psnr > 35.0);
+    CHECK(mc.ssim > 0.98);
+    CHECK(mc.psnr > mt.psnr);
+    CHECK(compareImages(tri, cen).rgb_rmse > 0);
+}
+
+TEST_CASE("the normals option leaves the analytic surfaces alone", "[reference]") {
+    Volume vol = makeSphereVolume(32);
+    ReferenceOptions opt;
+    opt.iso = kSphereLevel;
+    opt.rays = 2;
+    opt.surface = ReferenceSurface::AnalyticSphere;
+    Image exact = renderReference(vol, opt);
+    opt.normals = ReferenceNormals::CentralDifference;
+    CHECK(renderReference(vol, opt).rgba == exact.rgba);
 }

@@ -101,3 +101,25 @@ TEST_CASE("isoref renders a built-in on the camera's grid and reports errors", "
     CHECK(run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 1 --view 1 -o " + png).status != 0);
     CHECK(run(std::string(ISOREF_EXE) + " " + tempDir() + "/none.nhdr --iso 1 -o " + png).status != 0);
 }
+
+TEST_CASE("isoref --normals central keeps the coverage and changes the shading", "[tools]") {
+    const std::string tri = tempDir() + "/n-tri.rgba", cen = tempDir() + "/n-cen.rgba", png = tempDir() + "/n.png";
+    const std::string base = std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 127.5 --rays 2 --stats --raw-out ";
+    Run a = run(base + tri);
+    Run b = run(base + cen + " --normals central");
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    CHECK(a.output.find("\"normals\":\"trilinear\"") != std::string::npos);
+    CHECK(b.output.find("\"normals\":\"central\"") != std::string::npos);
+    const ImageMetrics m = compareImages(readRawRgba(tri), readRawRgba(cen));
+    CHECK(m.alpha_rmse == 0.0);
+    CHECK(m.rgb_rmse > 0.0);
+    Run analytic = run(base + cen + " --normals central --analytic");
+    REQUIRE(analytic.status == 0);
+    CHECK(analytic.output.find("\"normals\":\"analytic\"") != std::string::npos);
+    Run bad = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 127.5 --normals gouraud -o " + png);
+    CHECK(bad.status == 1);
+    CHECK(bad.output.find("option --normals: 'gouraud' is neither 'trilinear' nor 'central'") != std::string::npos);
+    Run help = run(std::string(ISOREF_EXE) + " --help");
+    CHECK(help.output.find("--normals trilinear|central") != std::string::npos);
+}
