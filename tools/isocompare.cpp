@@ -18,6 +18,8 @@ const char* kUsage =
     "Colour metrics use premultiplied colour (the image over black), values in [0, 1]:\n"
     "  rgb_rmse             RMSE over all pixels and the R, G, B channels\n"
     "  psnr                 20 log10(1 / rgb_rmse) dB (JSON null when the colours are identical)\n"
+    "  rgb_rmse_covered, psnr_covered\n"
+    "                       the same over covered_any: the pixels where either image has alpha > 0\n"
     "  ssim                 mean SSIM of Rec. 709 luminance (Wang et al. 2004, 11x11 Gaussian,\n"
     "                       sigma 1.5, K1 0.01, K2 0.03, L 1)\n"
     "  alpha_rmse           RMSE of alpha\n"
@@ -82,6 +84,13 @@ int main(int argc, char** argv) {
                 std::printf("psnr                 %.4f dB\n", m.psnr);
             } else {
                 std::printf("psnr                 inf (identical colour)\n");
+            }
+            std::printf("rgb_rmse_covered     %.6g over %lld pixels\n", m.rgb_rmse_covered,
+                        static_cast<long long>(m.covered_any));
+            if (std::isfinite(m.psnr_covered)) {
+                std::printf("psnr_covered         %.4f dB\n", m.psnr_covered);
+            } else {
+                std::printf("psnr_covered         inf (identical colour)\n");
             }
             std::printf("ssim                 %.6f\n", m.ssim);
             std::printf("alpha_rmse           %.6g\n", m.alpha_rmse);

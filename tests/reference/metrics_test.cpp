@@ -100,6 +100,41 @@ TEST_CASE("colour RMSE and PSNR of a hand-computed case", "[metrics]") {
     CHECK(psnrFromRmse(1.0) == Approx(0.0).margin(1e-12));
 }
 
+TEST_CASE("covered PSNR averages over the pixels either image covers", "[metrics]") {
+    // 4 x 2 pixels: the reference covers pixels 0 and 1 (alpha 1 and 0.25), the test image pixel 0
+    // and pixel 2 (alpha 0.01); pixels 3..7 are background in both and stay out of the mean.
+    Image a(4, 2), b(4, 2);
+    a.pixel(0, 0)[3] = 1.0f;
+    a.pixel(0, 0)[0] = 0.5f;
+    a.pixel(1, 0)[3] = 0.25f;
+    a.pixel(1, 0)[1] = 0.2f;
+    b.pixel(0, 0)[3] = 1.0f;
+    b.pixel(0, 0)[0] = 0.3f;   // error 0.2
+    b.pixel(2, 0)[3] = 0.01f;
+    b.pixel(2, 0)[2] = 0.01f;  // error 0.01; pixel 1 errs by 0.2 (the test image has nothing there)
+    const double sum = 0.2 * 0.2 + 0.2 * 0.2 + 0.01 * 0.01;
+    ImageMetrics m = compareImages(a, b);
+    CHECK(m.covered_any == 3);
+    CHECK(m.rgb_rmse_covered == Approx(std::sqrt(sum / 9)).epsilon(1e-6));
+    CHECK(m.psnr_covered == Approx(-20 * std::log10(std::sqrt(sum / 9))).epsilon(1e-6));
+    CHECK(m.rgb_rmse == Approx(std::sqrt(sum / 24)).epsilon(1e-6));
+    // The whole-frame figure is the covered one diluted by the background: 10 log10(24 / 9) dB more.
+    CHECK(m.psnr - m.psnr_covered == Approx(10 * std::log10(24.0 / 9.0)).epsilon(1e-6));
+    int64_t pixels = 0;
+    CHECK(rgbRmseCovered(b, a, &pixels) == Approx(m.rgb_rmse_covered).epsilon(1e-12));
+    CHECK(pixels == 3);
+    const std::string json = metricsJson(m);
+    for (const char* key : {"rgb_rmse_covered", "psnr_covered", "covered_any"})
+        CHECK(json.find(std::string("\"") + key + "\":") != std::string::npos);
+    // No pixel covered in either image: nothing to differ, so the covered PSNR is infinite (null).
+    Image empty(3, 3);
+    ImageMetrics e = compareImages(empty, empty);
+    CHECK(e.covered_any == 0);
+    CHECK(e.rgb_rmse_covered == 0.0);
+    CHECK(std::isinf(e.psnr_covered));
+    CHECK(metricsJson(e).find("\"psnr_covered\":null") != std::string::npos);
+}
+
 TEST_CASE("alpha RMSE, silhouette mismatch and holes of a hand-computed case", "[metrics]") {
     Image a(4, 1), b(4, 1);
     const float ref_alpha[4] = {1.0f, 0.6f, 0.4f, 0.0f};

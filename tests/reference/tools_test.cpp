@@ -55,6 +55,8 @@ TEST_CASE("isocompare prints the metrics as JSON and writes a difference image",
     Run text = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b);
     REQUIRE(text.status == 0);
     CHECK(text.output.find("psnr") != std::string::npos);
+    CHECK(text.output.find("psnr_covered") != std::string::npos);
+    CHECK(other.output.find("\"psnr_covered\":") != std::string::npos);
 }
 
 TEST_CASE("isocompare rejects images of different sizes and bad arguments", "[tools]") {
