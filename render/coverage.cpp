@@ -105,12 +105,15 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
             if (i & bit) continue;
             const int j = i | bit;
             const double da = dist[i], db = dist[j];
-            if (da == db) continue;
+            // Only edges that reach one of the planes: both ends beyond the same one do not.
+            if ((da < r_lo && db < r_lo) || (da > r_hi && db > r_hi) || da == db) continue;
+            const double inv = 1 / (db - da);
+            const double du = view.corner_screen[j][0] - view.corner_screen[i][0];
+            const double dv = view.corner_screen[j][1] - view.corner_screen[i][1];
             for (const double r : {r_lo, r_hi}) {
-                const double t = (r - da) / (db - da);
+                const double t = (r - da) * inv;
                 if (!(t >= 0 && t <= 1)) continue;
-                add(view.corner_screen[i][0] + t * (view.corner_screen[j][0] - view.corner_screen[i][0]),
-                    view.corner_screen[i][1] + t * (view.corner_screen[j][1] - view.corner_screen[i][1]));
+                add(view.corner_screen[i][0] + t * du, view.corner_screen[i][1] + t * dv);
             }
         }
     if (!(box[0] <= box[1])) return false;  // cannot happen: the centroid lies in the cell

@@ -39,6 +39,25 @@ NormalShading::NormalShading() : entries_(new std::atomic<uint32_t>[size_t(kNorm
 }
 
 void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3>& d) {
+    headlight_only_ = !lighting.lights.empty();
+    for (const DirectionalLight& light : lighting.lights) headlight_only_ = headlight_only_ && light.headlight;
+    if (headlight_only_) {
+        dx_ = float(d[0]), dy_ = float(d[1]), dz_ = float(d[2]);
+        if (headlight_ready_ && sameLighting(lighting, headlight_lighting_)) return;
+        if (!headlight_) headlight_.reset(new uint32_t[kHeadlightBins]);
+        // Any view will do: the colour is a function of n.(-d). Here d = -z, n in the x-z plane.
+        const std::array<double, 3> down{0, 0, -1};
+        for (int i = 0; i < kHeadlightBins; ++i) {
+            const double c = -1 + (i + 0.5) * 2.0 / kHeadlightBins;
+            const std::array<double, 3> rgb = shade(lighting, {std::sqrt(std::max(0.0, 1 - c * c)), 0, c}, down);
+            uint32_t e = 0;
+            for (int k = 0; k < 3; ++k) e |= uint32_t(rgb[k] * 255.0 + 0.5) << (8 * k);
+            headlight_[size_t(i)] = e;
+        }
+        headlight_lighting_ = lighting;
+        headlight_ready_ = true;
+        return;
+    }
     if (ready_ && d == d_ && sameLighting(lighting, lighting_)) return;
     lighting_ = lighting;
     d_ = d;

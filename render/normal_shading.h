@@ -8,11 +8,18 @@
 // asked), so the image does not depend on which thread got there first, and kept until the view
 // or the lighting change. Entries are atomic words: several threads may compute one at once, and
 // all compute the same value.
+//
+// With headlights only (the default lighting) the colour depends on the normal only through
+// n.(-d) (Blinn-Phong with light and eye both along -d), so a table of kHeadlightBins bins of that
+// cosine serves every view: no per-view recomputation and no octahedral code. It is filled when
+// the lighting changes, from bin centres.
 #pragma once
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "render/shading.h"
@@ -20,6 +27,7 @@
 namespace isoplane {
 
 constexpr int kNormalCodeBits = 9;
+constexpr int kHeadlightBins = 8192;
 constexpr uint32_t kNormalCodeSide = 1u << kNormalCodeBits;
 
 // Octahedral code of a non-zero vector n (need not be unit): u + side * v.
@@ -32,14 +40,26 @@ public:
     NormalShading();
     // A new image: entries stay when lighting and d are those of the last image.
     void prepare(const Lighting& lighting, const std::array<double, 3>& d);
-    // Packed colour R | G << 8 | B << 16 of the outward unit normal in bin `code`.
-    uint32_t color(uint32_t code) {
+    // Packed colour R | G << 8 | B << 16 (the high byte is not colour) of the outward normal
+    // (x, y, z), which need not be unit but must not be zero.
+    uint32_t color(float x, float y, float z) {
+        if (headlight_only_) {
+            const float c = -(x * dx_ + y * dy_ + z * dz_) / std::sqrt(x * x + y * y + z * z);
+            const int bin = int((c + 1.0f) * (0.5f * float(kHeadlightBins)));
+            return headlight_[size_t(std::min(kHeadlightBins - 1, std::max(0, bin)))];
+        }
+        const uint32_t code = octahedralCode(x, y, z);
         const uint32_t e = entries_[code].load(std::memory_order_relaxed);
         return (e >> 24) == epoch_ ? e : compute(code);
     }
 
 private:
     uint32_t compute(uint32_t code);
+    bool headlight_only_ = false;
+    float dx_ = 0, dy_ = 0, dz_ = 1;
+    std::unique_ptr<uint32_t[]> headlight_;  // kHeadlightBins colours by n.(-d)
+    Lighting headlight_lighting_;            // the lighting headlight_ was filled for
+    bool headlight_ready_ = false;
     std::unique_ptr<std::atomic<uint32_t>[]> entries_;  // colour | epoch << 24
     uint32_t epoch_ = 0;
     Lighting lighting_;

@@ -461,7 +461,7 @@ private:
         const float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
                     nz = -g[2] * float(t_.inv_spacing[2]);
         if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
-        return unpackColor(t_.normal_shading->color(octahedralCode(nx, ny, nz)));
+        return unpackColor(t_.normal_shading->color(nx, ny, nz));
     }
 
     // The paper's operator: the fragment's projected area spread over the cell's footprint by the
