@@ -97,9 +97,22 @@ enum class Verify {
                 // a renderer reads only the mapped pages its scene touches; tableaudit checks all
 };
 
+// How open() holds the file's bytes.
+enum class Load {
+    Map,   // mmap: uncompressed sections are used in place and only the pages used are read. If
+           // the file shrinks while mapped (truncated, rewritten in place), a read past its new
+           // end raises SIGBUS, as with every mapped file (LMDB and SQLite document the same). A
+           // program can turn that into a message naming the file and exit status 1 with
+           // exitOnMappedFileFault() (runtime/mapped_files.h), as the isoplane tools do. Files
+           // isoplane writes are replaced by rename, never rewritten in place, so a mapped table
+           // keeps its old contents when tablegen regenerates it.
+    Read,  // read into memory at open: a later change to the file cannot reach the table. The
+           // safe mode for tables on shared or network storage, at the cost of reading it all.
+};
+
 // A table file opened for look-ups. Opening validates the header, the directory and (with
 // Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and
-// used in place (only the pages a scene touches are read); compressed sections are decompressed
+// used in place (only the pages a scene touches are read; see Load); compressed sections are decompressed
 // once at open, and a decompressed remap's words are checked whatever the Verify level. All const
 // members are safe to call from any number of threads at once.
 //
@@ -109,7 +122,7 @@ enum class Verify {
 // kFlagMissing, entry UINT32_MAX). Only Verify::Full guarantees that every answer is meaningful.
 class Table {
 public:
-    static Table open(const std::string& path, Verify verify = Verify::Full);
+    static Table open(const std::string& path, Verify verify = Verify::Full, Load load = Load::Map);
 
     Table(Table&&) noexcept;
     Table& operator=(Table&&) noexcept;

@@ -180,8 +180,8 @@ Table::Table(Table&&) noexcept = default;
 Table& Table::operator=(Table&&) noexcept = default;
 Table::~Table() = default;
 
-Table Table::open(const std::string& path, Verify verify) {
-    return Table(std::make_unique<TableImpl>(openTableFile(path, verify)));
+Table Table::open(const std::string& path, Verify verify, Load load) {
+    return Table(std::make_unique<TableImpl>(openTableFile(path, verify, load)));
 }
 
 const TableInfo& Table::info() const { return impl_->info; }

@@ -14,6 +14,7 @@
 #include "render/table_locator.h"
 #include "runtime/isoplane.h"
 #include "tools/render_cli.h"
+#include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
@@ -75,6 +76,7 @@ std::string jsonString(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("isorender");
     try {
         std::string input, table_file, table_dir = defaultTableDir();
         int r = 8;

@@ -8,6 +8,7 @@
 
 #include "tablegen/audit.h"
 #include "tools/cli_args.h"
+#include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
@@ -55,6 +56,7 @@ int runLookup(const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("tableaudit");
     try {
         if (argc >= 2 && !std::strcmp(argv[1], "lookup")) {
             if (argc != 3) throw Error("usage: tableaudit lookup FILE");

@@ -15,6 +15,7 @@
 #include "tablegen/entry_error.h"
 #include "tablegen/parallel.h"
 #include "tools/cli_args.h"
+#include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
@@ -104,6 +105,7 @@ struct Group {
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("tableerror");
     std::string path, out;
     bool json = false;
     TableErrorOptions options;

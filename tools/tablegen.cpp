@@ -17,6 +17,7 @@
 #include "tablegen/sha256.h"
 #include "tablegen/parallel.h"
 #include "tools/cli_args.h"
+#include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
@@ -110,6 +111,7 @@ int writeSceneTables(const std::string& volume_path, const RenderOptions& option
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("tablegen");
     try {
         std::vector<int> ranges = cli::parseIntList("--r", "2..10", kMinRange, kMaxRange);
         std::vector<Method> methods = {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped};

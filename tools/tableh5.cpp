@@ -6,8 +6,10 @@
 #include "formats/table/table_hdf5.h"
 #include "runtime/isoplane.h"
 #include "tools/cli_args.h"
+#include "runtime/mapped_files.h"
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("tableh5");
     const char* usage =
         "usage: tableh5 export TABLE.iptab OUT.h5\n"
         "       tableh5 import IN.h5 OUT.iptab [--zstd-level N | --uncompressed]\n";

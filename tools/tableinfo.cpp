@@ -3,6 +3,7 @@
 #include <cstring>
 
 #include "formats/table/table_reader.h"
+#include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
@@ -13,6 +14,7 @@ const char* codecName(uint16_t codec) { return codec == uint16_t(SectionCodec::Z
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("tableinfo");
     std::string path;
     bool json = false;
     for (int i = 1; i < argc; ++i) {

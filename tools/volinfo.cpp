@@ -2,6 +2,7 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "runtime/isoplane.h"
+#include "runtime/mapped_files.h"
 
 #include <algorithm>
 #include <chrono>
@@ -108,6 +109,7 @@ void valueRange(const Volume& v, double* lo, double* hi) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    isoplane::exitOnMappedFileFault("volinfo");
     std::string file;
     VolumeLoadOptions options;
     bool have_dims = false, have_type = false;

@@ -16,6 +16,7 @@
 
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
+#include "runtime/mapped_files.h"
 
 namespace isoplane {
 namespace {
@@ -30,15 +31,19 @@ bool allZero(const uint8_t* p, size_t n) {
     return true;
 }
 
+// The whole file, mapped (Load::Map) or read into memory (Load::Read).
 struct Mapping {
     void* base = MAP_FAILED;
     size_t bytes = 0;
+    std::unique_ptr<uint8_t[]> copy;
+    int registered = -1;
     ~Mapping() {
-        if (base != MAP_FAILED) munmap(base, bytes);
+        unregisterMappedFile(registered);
+        if (base != MAP_FAILED && !copy) munmap(base, bytes);
     }
 };
 
-std::shared_ptr<Mapping> mapFile(const std::string& path) {
+std::shared_ptr<Mapping> mapFile(const std::string& path, Load load) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) fail(path, std::string("cannot open the table file: ") + std::strerror(errno));
     struct stat st {};
@@ -48,10 +53,30 @@ std::shared_ptr<Mapping> mapFile(const std::string& path) {
     }
     auto mapping = std::make_shared<Mapping>();
     mapping->bytes = size_t(st.st_size);
+    if (load == Load::Read) {
+        mapping->copy.reset(new uint8_t[mapping->bytes + 1]);
+        mapping->base = mapping->copy.get();
+        size_t done = 0;
+        while (done < mapping->bytes) {
+            const ssize_t got = pread(fd, mapping->copy.get() + done, mapping->bytes - done, off_t(done));
+            if (got < 0 && errno == EINTR) continue;
+            if (got <= 0) {
+                const int err = errno;
+                ::close(fd);
+                // Shorter than fstat said: the file shrank between the two, as good as truncated.
+                fail(path, got < 0 ? std::string("cannot read the table file: ") + std::strerror(err)
+                                   : "shrank while it was being read");
+            }
+            done += size_t(got);
+        }
+        ::close(fd);
+        return mapping;
+    }
     if (mapping->bytes > 0) mapping->base = mmap(nullptr, mapping->bytes, PROT_READ, MAP_PRIVATE, fd, 0);
     ::close(fd);
     if (mapping->bytes > 0 && mapping->base == MAP_FAILED)
         fail(path, std::string("cannot map the table file: ") + std::strerror(errno));
+    if (mapping->bytes > 0) mapping->registered = registerMappedFile(mapping->base, mapping->bytes, path);
     return mapping;
 }
 
@@ -169,10 +194,10 @@ void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::st
                        std::to_string(directory_end));
 }
 
-OpenedTableFile openTableFile(const std::string& path, Verify verify) {
+OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load) {
     OpenedTableFile out;
     out.path = path;
-    auto mapping = mapFile(path);
+    auto mapping = mapFile(path, load);
     out.file_bytes = mapping->bytes;
     if (out.file_bytes < sizeof(TableFileHeader))
         fail(path, "is truncated: " + std::to_string(out.file_bytes) + " bytes, a table header needs 128");

@@ -36,7 +36,7 @@ struct OpenedTableFile {
 };
 
 // Opens and validates; throws Error on the first failure.
-OpenedTableFile openTableFile(const std::string& path, Verify verify);
+OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load = Load::Map);
 
 // Checks a header on its own (tier 1) against a file of file_bytes bytes; throws Error prefixed
 // with `name`. The writer calls it too, so that it never writes what the reader would refuse.

@@ -2,6 +2,7 @@
 #include "formats/volume/sample_io.h"
 
 #include "runtime/isoplane.h"
+#include "runtime/mapped_files.h"
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -165,8 +166,11 @@ void readRaw(int fd, uint64_t file_size, uint64_t start, uint64_t bytes, bool sw
         void* base = mmap(nullptr, map_len, PROT_READ, MAP_PRIVATE, fd, off_t(map_start));
         if (base != MAP_FAILED) {
             volume->data = static_cast<const uint8_t*>(base) + (start - map_start);
-            volume->owner = std::shared_ptr<const void>(
-                base, [map_len](const void* p) { munmap(const_cast<void*>(p), map_len); });
+            const int slot = registerMappedFile(base, map_len, src.path);
+            volume->owner = std::shared_ptr<const void>(base, [map_len, slot](const void* p) {
+                unregisterMappedFile(slot);
+                munmap(const_cast<void*>(p), map_len);
+            });
             volume->mapped = true;
             return;
         }

@@ -55,7 +55,10 @@ struct RawLayout {
 struct VolumeLoadOptions {
     bool have_raw_layout = false;  // required for a headerless raw file
     RawLayout raw;
-    bool allow_mmap = true;        // map raw little-endian data instead of copying it
+    // Map raw little-endian data instead of copying it. A mapped file that shrinks while in use
+    // raises SIGBUS on the next read past its new end (runtime/mapped_files.h: the tools turn it
+    // into a message and exit status 1); false is the safe mode that copies the samples.
+    bool allow_mmap = true;
 };
 
 // Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz

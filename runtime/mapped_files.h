@@ -1,0 +1,100 @@
+// Files isoplane reads through mmap (uncompressed tables, raw volumes) and what happens when one
+// shrinks while mapped. A read of a mapped page past the file's new end raises SIGBUS, which by
+// default kills the process without a word; LMDB and SQLite document the same hazard for their
+// memory-mapped modes, and it cannot be checked away, since the file can shrink between any check
+// and any read. isoplane therefore offers both usual answers:
+//   - a safe mode that reads instead of mapping (Table::open with Load::Read; a volume with
+//     VolumeLoadOptions::allow_mmap = false), which a file changing underneath cannot crash;
+//   - for programs, exitOnMappedFileFault(): a SIGBUS inside a mapped isoplane file then prints
+//     one line naming the file and exits with status 1.
+// Header-only (C++17 inline variables), so that every library that maps a file can register it
+// without a link dependency.
+#pragma once
+
+#include <limits.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstddef>
+#include <cstring>
+#include <string>
+
+namespace isoplane {
+namespace mapped_detail {
+
+// Lock-free slots, because the handler reads them from whichever thread faulted.
+constexpr int kSlots = 64;
+enum : int { kFree = 0, kBusy = 1, kReady = 2 };
+struct Range {
+    std::atomic<int> state{kFree};
+    const char* begin = nullptr;
+    size_t bytes = 0;
+    char path[PATH_MAX];
+};
+inline Range g_ranges[kSlots];
+inline char g_program[64];
+
+inline void writeText(const char* s) {
+    size_t n = std::strlen(s);
+    while (n > 0) {
+        const ssize_t w = ::write(2, s, n);
+        if (w <= 0) return;
+        s += w, n -= size_t(w);
+    }
+}
+
+inline void onBusError(int sig, siginfo_t* info, void*) {
+    const char* at = static_cast<const char*>(info->si_addr);
+    for (const Range& r : g_ranges) {
+        if (r.state.load(std::memory_order_acquire) != kReady || at < r.begin || at >= r.begin + r.bytes) continue;
+        writeText(g_program);
+        writeText(": the file '");
+        writeText(r.path);
+        writeText("' shrank or was truncated while it was mapped, and reading it raised SIGBUS; stopping.\n");
+        ::_exit(1);
+    }
+    // Not an isoplane mapping: a genuine fault, or a SIGBUS sent by kill. With the default
+    // action back, the signal raised here (pending until the handler returns) ends the process
+    // by SIGBUS as it would have.
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+}  // namespace mapped_detail
+
+// Registers a mapping for exitOnMappedFileFault's message; returns a slot for
+// unregisterMappedFile, or -1 when the table is full (the mapping then dies by plain SIGBUS).
+inline int registerMappedFile(const void* base, size_t bytes, const std::string& path) {
+    using namespace mapped_detail;
+    for (int i = 0; i < kSlots; ++i) {
+        int expected = kFree;
+        if (!g_ranges[i].state.compare_exchange_strong(expected, kBusy, std::memory_order_acq_rel)) continue;
+        g_ranges[i].begin = static_cast<const char*>(base);
+        g_ranges[i].bytes = bytes;
+        std::strncpy(g_ranges[i].path, path.c_str(), sizeof g_ranges[i].path - 1);
+        g_ranges[i].path[sizeof g_ranges[i].path - 1] = '\0';
+        g_ranges[i].state.store(kReady, std::memory_order_release);
+        return i;
+    }
+    return -1;
+}
+
+inline void unregisterMappedFile(int slot) {
+    if (slot >= 0) mapped_detail::g_ranges[slot].state.store(mapped_detail::kFree, std::memory_order_release);
+}
+
+// For programs (the isoplane tools call it first thing): a SIGBUS inside a registered mapping
+// prints "<program>: the file '<path>' shrank ... while it was mapped ..." and exits with status 1.
+// A library leaves SIGBUS alone unless its caller asks: the process-wide handler is the
+// program's choice.
+inline void exitOnMappedFileFault(const char* program) {
+    std::strncpy(mapped_detail::g_program, program, sizeof mapped_detail::g_program - 1);
+    struct sigaction sa {};
+    sa.sa_sigaction = mapped_detail::onBusError;
+    sigemptyset(&sa.sa_mask);
+    sa.sa_flags = SA_SIGINFO;
+    sigaction(SIGBUS, &sa, nullptr);
+}
+
+}  // namespace isoplane
