@@ -30,6 +30,11 @@ const char* kUsage =
     "  --analytic          for a built-in volume: its exact surface instead of the trilinear one\n"
     "  --front-only        only surfaces the ray enters the material through (isorender's front\n"
     "                      faces); by default the first surface counts, lit two-sided\n"
+    "  --normals trilinear|central  shading normal of the trilinear surface: the cell's own\n"
+    "                      interpolant's gradient (default), or central differences at the cell's\n"
+    "                      8 corners interpolated trilinearly at the hit (VTK's and volume\n"
+    "                      renderers' smooth normals); no effect with --analytic, whose surfaces\n"
+    "                      use their exact normals\n"
     "  --threads N         threads (default: every core)\n"
     "  --light X,Y,Z[,R,G,B]  directional light towards (X,Y,Z) with colour; repeatable;\n"
     "                      replaces the default headlight (--headlight adds it back)\n"
@@ -70,6 +75,15 @@ int main(int argc, char** argv) {
                 analytic = true;
             } else if (a == "--front-only") {
                 opt.front_only = true;
+            } else if (a == "--normals") {
+                const std::string v = cli::value(argc, argv, i);
+                if (v == "trilinear") {
+                    opt.normals = ReferenceNormals::Trilinear;
+                } else if (v == "central") {
+                    opt.normals = ReferenceNormals::CentralDifference;
+                } else {
+                    throw Error("option --normals: '" + v + "' is neither 'trilinear' nor 'central'");
+                }
             } else if (!a.empty() && a[0] == '-') {
                 throw Error("unknown option '" + a + "' (see --help)");
             } else if (input.empty()) {
@@ -115,6 +129,10 @@ int main(int argc, char** argv) {
                             std::string(opt.surface == ReferenceSurface::Trilinear ? "trilinear"
                                         : opt.surface == ReferenceSurface::AnalyticSphere ? "analytic-sphere"
                                                                                             : "analytic-marschner-lobb") +
+                            "\",\"normals\":\"" +
+                            std::string(opt.surface != ReferenceSurface::Trilinear ? "analytic"
+                                        : opt.normals == ReferenceNormals::CentralDifference ? "central"
+                                                                                             : "trilinear") +
                             "\"," + extra;
             std::printf("%s\n", referenceStatsJson(stats, e).c_str());
         }
