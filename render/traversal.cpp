@@ -81,7 +81,11 @@ struct CellWork {
     bool own;        // counted by this band
     bool inside;     // footprint inside the image and the band
     float frac_u, frac_v;  // coverage mode: the marker's exact sub-pixel position
-    float value[8];        // gradient normals: the cell's real samples
+    // The cell's real samples less its first one, and the isovalue less it, subtracted in double:
+    // plane offsets and gradients depend on differences only, which float keeps for data on any
+    // scale and offset (samples of 1 + 1e-12 x, or of 1e6 + x).
+    float value[8];
+    float iso;
 };
 
 // Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
@@ -131,14 +135,22 @@ inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
 }
 
 // The eight samples of the cell whose vertex 0 is sample `first` of a volume of type S.
+// v[k] = sample k - sample 0 and *iso_rel = iso - sample 0 (CellWork::value).
 template <class S>
-void loadCellValues(const void* samples, size_t first, size_t X, size_t XY, float v[8]) {
-    const S* p = static_cast<const S*>(samples) + first;
-    const size_t offset[8] = {0, XY, X, X + XY, 1, 1 + XY, 1 + X, 1 + X + XY};
-    for (int k = 0; k < 8; ++k) v[k] = float(p[offset[k]]);
+inline void relativeValues(const S (&x)[8], double iso, float v[8], float* iso_rel) {
+    const double base = double(x[0]);
+    for (int k = 0; k < 8; ++k) v[k] = float(double(x[k]) - base);
+    *iso_rel = float(iso - base);
 }
 
-using CellValueLoader = void (*)(const void*, size_t, size_t, size_t, float*);
+template <class S>
+void loadCellValues(const void* samples, size_t first, size_t X, size_t XY, double iso, float v[8], float* iso_rel) {
+    const S* p = static_cast<const S*>(samples) + first;
+    const S x[8] = {p[0], p[XY], p[X], p[X + XY], p[1], p[1 + XY], p[1 + X], p[1 + X + XY]};
+    relativeValues(x, iso, v, iso_rel);
+}
+
+using CellValueLoader = void (*)(const void*, size_t, size_t, size_t, double, float*, float*);
 
 inline CellValueLoader cellValueLoader(ScalarType type) {
     switch (type) {
@@ -367,11 +379,11 @@ private:
                         w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
                     }
                     if (keep_values && separate_values) {
-                        load_values(t_.values, size_t(rows.p00 - data) + size_t(i), X, XY, w.value);
+                        load_values(t_.values, size_t(rows.p00 - data) + size_t(i), X, XY, t_.iso, w.value, &w.iso);
                     } else if (keep_values) {
                         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                                         rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-                        for (int k = 0; k < 8; ++k) w.value[k] = float(v[k]);
+                        relativeValues(v, t_.iso, w.value, &w.iso);
                     }
                     uint8_t* q = w.q;
                     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
@@ -458,9 +470,15 @@ private:
         }
         trilinearGradient(w.value, centre, g);
         // Outward (towards falling values) in world orientation.
-        const float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
-                    nz = -g[2] * float(t_.inv_spacing[2]);
-        if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
+        float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
+              nz = -g[2] * float(t_.inv_spacing[2]);
+        if (nx == 0 && ny == 0 && nz == 0) {
+            // A flat patch of the real samples (a saddle's centre): the table's normal instead.
+            // (Rare: one more look-up.) U = N / S, as in geometryOf.
+            const float* n = t_.table->lookupFull(w.q).plane.normal;
+            nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]), nz = -n[2] * float(t_.inv_spacing[2]);
+            if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
+        }
         return unpackColor(t_.normal_shading->color(nx, ny, nz));
     }
 
@@ -531,7 +549,6 @@ private:
         uint8_t* const fin_map = fin_map_;
         uint16_t* const cover = t_.coverage;
         const CoverageView& view = *t_.coverage_view;
-        const float value_iso = float(t_.iso);
         uint16_t masks[16 * 16];
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work_[k].slot);
@@ -541,7 +558,7 @@ private:
             uint32_t e;
             if (!visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = t_.intensity->shape(w.slot);
-            const float rho = planeOffset(shape, w.value, value_iso);
+            const float rho = planeOffset(shape, w.value, w.iso);
             int rect[4];
             const uint8_t* fin = fin_map && w.inside ? fin_map + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
             fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
