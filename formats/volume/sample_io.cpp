@@ -6,11 +6,13 @@
 
 #include <fcntl.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <vector>
@@ -39,18 +41,53 @@ uint64_t checkedByteCount(const std::array<size_t, 3>& dims, ScalarType type,
     return bytes;
 }
 
-std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file) {
+namespace {
+
+// MemAvailable of /proc/meminfo in bytes (the kernel's estimate of what can be allocated without
+// swapping), or 0 when it cannot be read.
+uint64_t availableMemory() {
+    FILE* f = std::fopen("/proc/meminfo", "r");
+    if (!f) return 0;
+    char line[256];
+    unsigned long long kb = 0;
+    bool found = false;
+    while (!found && std::fgets(line, sizeof line, f)) found = std::sscanf(line, "MemAvailable: %llu kB", &kb) == 1;
+    std::fclose(f);
+    return found ? uint64_t(kb) * 1024 : 0;
+}
+
+}  // namespace
+
+void checkAllocation(uint64_t bytes, const std::string& file) {
+    const std::string hint = file.compare(0, 8, "builtin:") == 0
+                                 ? std::string(".")
+                                 : std::string("; stored as little-endian raw data it would be memory-mapped instead.");
     const long pages = sysconf(_SC_PHYS_PAGES);
     const long page_size = sysconf(_SC_PAGESIZE);
-    if (pages > 0 && page_size > 0 && bytes > uint64_t(pages) * uint64_t(page_size))
-        fail(file, "the samples need " + std::to_string(bytes) +
-                       " bytes in memory, more than this machine's " +
-                       std::to_string(uint64_t(pages) * uint64_t(page_size)) +
-                       " bytes of physical memory" +
-                       (file.compare(0, 8, "builtin:") == 0
-                            ? std::string(".")
-                            : std::string("; stored as little-endian raw data it would be "
-                                          "memory-mapped instead.")));
+    const uint64_t physical = pages > 0 && page_size > 0 ? uint64_t(pages) * uint64_t(page_size) : 0;
+    if (physical > 0 && bytes > physical)
+        fail(file, "the samples need " + std::to_string(bytes) + " bytes in memory, more than this machine's " +
+                       std::to_string(physical) + " bytes of physical memory" + hint);
+    // Physical memory is not what a process can have: other programs hold some, and limits
+    // (ulimit -v, -d; a container's) hold back more. Refusing here, before the allocation and
+    // before inflating a gzip stream, turns "killed by the OOM killer after a minute" into a
+    // sentence.
+    const uint64_t available = availableMemory();
+    if (available > 0 && bytes > available)
+        fail(file, "the samples need " + std::to_string(bytes) + " bytes in memory, more than the " +
+                       std::to_string(available) + " bytes available now (MemAvailable; " + std::to_string(physical) +
+                       " bytes of physical memory)" + hint);
+    for (const auto& [resource, name] : {std::pair<int, const char*>{RLIMIT_AS, "address space"},
+                                         std::pair<int, const char*>{RLIMIT_DATA, "data segment"}}) {
+        rlimit limit{};
+        if (getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && bytes > uint64_t(limit.rlim_cur))
+            fail(file, "the samples need " + std::to_string(bytes) + " bytes in memory, more than this process's " +
+                           name + " limit of " + std::to_string(uint64_t(limit.rlim_cur)) + " bytes (ulimit)" + hint);
+    }
+}
+
+std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file) {
+    checkAllocation(bytes, file);
     const uint64_t rounded = (bytes + 63) / 64 * 64;
     void* p = std::aligned_alloc(64, size_t(rounded));
     if (!p) fail(file, "cannot allocate " + std::to_string(bytes) + " bytes for the samples.");
@@ -260,6 +297,14 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
         fail(src.named_as, "field '" + src.offset_field + "' skips " +
                                std::to_string(src.byte_skip) + " bytes but the decompressed data of '" +
                                src.path + "' holds only " + std::to_string(skipped) + ".");
+    // Deflate expands at most 1032:1, so a stream of n bytes cannot hold more than ~1032 n: a
+    // header that declares more is refused before any memory is set aside for it.
+    checkAllocation(bytes, src.named_as);
+    const uint64_t stream_bytes = file_size - after_lines;
+    if (!gzdirect(gz.get()) && bytes + src.byte_skip > stream_bytes * kMaxDeflateRatio + 4096)
+        fail(src.named_as, "the gzip stream of '" + src.path + "' holds " + std::to_string(stream_bytes) +
+                               " bytes, which inflate to at most " + std::to_string(stream_bytes * kMaxDeflateRatio) +
+                               ", but " + size_message + ".");
     std::shared_ptr<uint8_t> buffer = allocateSamples(bytes, src.named_as);
     const uint64_t got = gzReadFully(gz.get(), buffer.get(), bytes, src.named_as, src.path);
     if (src.require_gzip && gzdirect(gz.get()))

@@ -28,8 +28,15 @@ constexpr uint64_t kMaxVolumeBytes = uint64_t(1) << 40;
 uint64_t checkedByteCount(const std::array<size_t, 3>& dims, ScalarType type,
                           const std::string& file, const std::string& field);
 
+// Deflate's largest expansion (zlib's technical details: 1032:1).
+constexpr uint64_t kMaxDeflateRatio = 1032;
+
+// Throws Error naming `file` when `bytes` exceed the machine's physical memory, the memory
+// available now (MemAvailable) or the process's address-space or data limits.
+void checkAllocation(uint64_t bytes, const std::string& file);
+
 // A 64-byte-aligned heap block of `bytes` owned by the returned pointer. Throws when `bytes` is
-// larger than the machine's physical memory (sysconf(_SC_PHYS_PAGES)) or the allocation fails:
+// refused by checkAllocation or the allocation fails:
 // a volume that cannot fit is reported, never half-loaded or swapped to death.
 std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file);
 

@@ -9,6 +9,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -131,6 +136,43 @@ TEST_CASE("overflowing or oversized NRRD dims are refused before any allocation"
     writeFile(dir.file("tiny.gz"), gzipBytes(std::vector<uint8_t>(10, 0)));
     const std::string big = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 8192 8192 8192\nencoding: gzip\ndata file: tiny.gz\n";
     REQUIRE_THROWS_WITH(loadHeader(dir, big), Contains(f) && Contains("physical memory"));
+}
+
+TEST_CASE("a gzip volume is bounded by what its stream can hold and by the process's limits before inflating") {
+    ScratchDir dir;
+    const std::string f = dir.file("v.nhdr");
+    // 100 MB declared, a stream of a few dozen bytes: deflate cannot expand that far.
+    writeFile(dir.file("tiny.gz"), gzipBytes(std::vector<uint8_t>(10, 0)));
+    const std::string declared = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 1000 1000 100\nencoding: gzip\ndata file: tiny.gz\n";
+    REQUIRE_THROWS_WITH(loadHeader(dir, declared), Contains(f) && Contains("inflate to at most") && Contains("tiny.gz"));
+    // 2 GB declared under an address-space limit 512 MB above what the process uses: the limit
+    // is named before the stream is looked at (or the memory available, on a small machine).
+    const std::string large = replaced(declared, "sizes: 1000 1000 100", "sizes: 2000 1000 1000");
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+        unsigned long long pages = 0;
+        if (FILE* statm = std::fopen("/proc/self/statm", "r")) {
+            if (std::fscanf(statm, "%llu", &pages) != 1) pages = 0;
+            std::fclose(statm);
+        }
+        const rlim_t bytes = rlim_t(pages) * rlim_t(sysconf(_SC_PAGESIZE)) + (rlim_t(512) << 20);
+        const rlimit limit{bytes, bytes};
+        setrlimit(RLIMIT_AS, &limit);
+        try {
+            loadHeader(dir, large);
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            _exit(m.find("address space limit") != std::string::npos || m.find("available now") != std::string::npos ? 1 : 3);
+        } catch (...) {
+            _exit(4);
+        }
+        _exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 1);
 }
 
 TEST_CASE("random corruptions of a header give Error or a volume, never a crash") {
