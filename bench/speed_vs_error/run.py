@@ -1,16 +1,25 @@
 #!/usr/bin/env python3
-"""The speed-against-error report of issue 4 item 4 (docs/accuracy.md explains the results).
+"""The speed-against-error report (docs/accuracy.md explains the results).
 
-For every scene (built-in sphere and Marschner-Lobb, the shared datasets at their isovalues) and
-every r = 2..10 x method x quantization mode it runs isorender --stats a few times (render_s, the
-median) and compares the last image with the reference (isoref, k x k rays, --front-only, the
-analytic surface for the built-ins) using isocompare. When Debian's python3-vtk9 and xvfb-run
-exist, the VTK peer (bench/vtk_peer.py: vtkFlyingEdges3D + OpenGL mesh render of the same view) is
-measured in the same run and compared with the same reference. Writes OUT/results.csv,
-OUT/results.json, OUT/summary.md (the tables of docs/accuracy.md) and OUT/accuracy_*.png plots.
+For every scene (built-in sphere and Marschner-Lobb, the shared datasets at their isovalues), both
+of isorender's pipelines (the default, coverage masks and gradient normals, and --paper, the 1994
+'add' compositing with table normals) and every r = 2..10 x method x quantization mode it runs
+isorender --stats a few times (render_s, the median) and compares the last image with isocompare
+against the references (isoref, k x k rays, --front-only): the analytic surface for the built-ins;
+for the data scenes the trilinear surface twice, shaded with the cell's own gradient (the
+"trilinear" reference, as the per-cell planes approximate it) and with interpolated central
+differences (--normals central, the smooth normals of VTK and volume renderers). When Debian's
+python3-vtk9 and xvfb-run exist, the VTK peer (bench/vtk_peer.py: vtkFlyingEdges3D + OpenGL mesh
+render of the same view) is measured in the same run and compared with the same references.
+Writes OUT/results.csv, OUT/results.json, OUT/summary.md (the tables of docs/accuracy.md) and
+OUT/accuracy_*.png plots.
 
-    bench/speed_vs_error/run.py [--bin DIR] [--out DIR] [--quick] [--sphere-n N] [--runs K]
-                                [--rays K] [--threads N] [--no-peer] [--tables DIR]
+    bench/speed_vs_error/run.py [--bin DIR] [--ref-bin DIR] [--out DIR] [--quick] [--configs all|r8-only]
+                                [--pipelines default,paper] [--sphere-n N] [--runs K] [--rays K]
+                                [--threads N] [--no-peer] [--tables DIR]
+
+--configs r8-only runs r = 8, edge-crossings, cell (isorender's default table) for each pipeline:
+all ten scenes with both references and the peer in a few minutes.
 
 Python 3 standard library only; the plots are drawn by plot_png.py next to this file.
 """
@@ -34,8 +43,12 @@ import summary  # noqa: E402
 DATA = os.path.join(os.path.dirname(REPO), "shared", "data")
 METHODS = ["edge-crossings", "all-voxels", "sans-clamped"]
 QUANTS = ["cell", "scale", "clamp"]
-METRIC_KEYS = ["rgb_rmse", "psnr", "ssim", "alpha_rmse", "silhouette_mismatch", "hole_pixels",
-               "covered_reference", "covered_test"]
+# isorender's switches per pipeline: the default adds nothing, so that it follows isorender's own.
+PIPELINES = {"default": [], "paper": ["--paper"]}
+METRIC_KEYS = ["rgb_rmse", "psnr", "rgb_rmse_covered", "psnr_covered", "covered_any", "ssim", "alpha_rmse",
+               "silhouette_mismatch", "hole_pixels", "covered_reference", "covered_test"]
+# Against the central-difference reference only the headline figures are kept, prefixed.
+CENTRAL_KEYS = ["psnr", "psnr_covered", "ssim", "rgb_rmse", "rgb_rmse_covered"]
 
 
 def scenes(args):
@@ -83,13 +96,38 @@ def compare(tools, ref, img):
     return {k: m.get(k) for k in METRIC_KEYS}
 
 
-def find_bin(explicit):
+def compare_all(tools, scene, img):
+    """The metrics against the scene's main reference, and the central_* ones against its
+    central-difference reference when it has one."""
+    row = compare(tools, scene["ref"], img)
+    if scene.get("ref_central"):
+        c = compare(tools, scene["ref_central"], img)
+        row.update({f"central_{k}": c[k] for k in CENTRAL_KEYS})
+    return row
+
+
+def find_bin(explicit, ref_bin):
     for d in ([explicit] if explicit else []) + [os.environ.get("ISOPLANE_BIN", ""),
                                                    os.path.join(os.path.dirname(REPO), "build-report", "bin"),
                                                    os.path.join(REPO, "build", "bin")]:
         if d and all(os.access(os.path.join(d, t), os.X_OK) for t in ("isorender", "isoref", "isocompare")):
-            return {t: os.path.join(d, t) for t in ("isorender", "isoref", "isocompare", "tablegen")}
-    raise SystemExit("run.py: isorender, isoref and isocompare not found; build them and pass --bin DIR")
+            tools = {t: os.path.join(d, t) for t in ("isorender", "isoref", "isocompare", "tablegen")}
+            break
+    else:
+        raise SystemExit("run.py: isorender, isoref and isocompare not found; build them and pass --bin DIR")
+    if ref_bin:
+        for t in ("isoref", "isocompare"):
+            tools[t] = os.path.join(ref_bin, t)
+            if not os.access(tools[t], os.X_OK):
+                raise SystemExit(f"run.py: --ref-bin {ref_bin} has no executable {t}")
+    # An isoref or isocompare older than the second reference would fail in the middle of the run.
+    if "--normals" not in run([tools["isoref"], "--help"]):
+        raise SystemExit(f"run.py: {tools['isoref']} has no --normals (the central-difference reference); "
+                         "rebuild it or pass --ref-bin DIR with a newer one")
+    if "psnr_covered" not in run([tools["isocompare"], "--help"]):
+        raise SystemExit(f"run.py: {tools['isocompare']} does not report psnr_covered; rebuild it or pass "
+                         "--ref-bin DIR with a newer one")
+    return tools
 
 
 def peer_available():
@@ -99,13 +137,13 @@ def peer_available():
     return p.returncode == 0
 
 
-def render_config(tools, args, scene, work, r, method, quant):
+def render_config(tools, args, scene, work, pipeline, r, method, quant):
     base = [tools["isorender"], scene["input"], "--iso", repr(scene["iso"]), "--r", str(r), "--method", method,
             "--quant", quant, "--view", scene["view"], "--threads", str(args.threads), "--stats",
-            "--tables", args.tables]
+            "--tables", args.tables] + PIPELINES[pipeline]
     if quant == "clamp" and "clamp_step" in scene:
         base += ["--clamp-step", repr(scene["clamp_step"])]
-    stem = os.path.join(work, f"{scene['name']}-r{r}-{method}-{quant}")
+    stem = os.path.join(work, f"{scene['name']}-{pipeline}-r{r}-{method}-{quant}")
     times, stats = [], None
     for k in range(args.runs):
         # Only the last run keeps its image; the others write to a scratch file.
@@ -115,12 +153,12 @@ def render_config(tools, args, scene, work, r, method, quant):
             extra = ["-o", os.path.join(work, "scratch.png")]
         stats = last_json(run(base + extra))
         times.append(stats["render_s"])
-    row = dict(scene=scene["name"], renderer="isoplane", r=r, method=method, quant=quant,
+    row = dict(scene=scene["name"], renderer="isoplane", pipeline=pipeline, r=r, method=method, quant=quant,
                time_s=statistics.median(times), time_min_s=min(times),
                traverse_s=stats.get("traverse_s"), surface_cells=stats.get("surface_cells"),
                distinct_entries=stats.get("distinct_entries"), width=stats.get("width"),
                height=stats.get("height"), image=stem + ".png")
-    row.update(compare(tools, scene["ref"], stem + ".rgba"))
+    row.update(compare_all(tools, scene, stem + ".rgba"))
     return row
 
 
@@ -148,9 +186,14 @@ def run_peer(args, scene_list, work, multisamples, suffix):
 def main():
     ap = argparse.ArgumentParser(description="isoplane speed-against-error report (docs/accuracy.md)")
     ap.add_argument("--bin", help="folder with isorender, isoref, isocompare, tablegen")
+    ap.add_argument("--ref-bin", help="folder with the isoref and isocompare to use instead of --bin's")
     ap.add_argument("--out", default=os.path.join(REPO, "out", "speed_vs_error"))
     ap.add_argument("--tables", default=os.environ.get("ISOPLANE_TABLES") or os.path.join(REPO, "tables", "generated"))
     ap.add_argument("--quick", action="store_true", help="sphere:128 and engine 80, r = 2, 5, 8, 10")
+    ap.add_argument("--configs", choices=["all", "r8-only"], default="all",
+                    help="all: r x method x quant; r8-only: r = 8, edge-crossings, cell")
+    ap.add_argument("--pipelines", default="default,paper",
+                    help="comma-separated isorender pipelines: default (coverage, gradient normals), paper")
     ap.add_argument("--sphere-n", type=int, default=None, help="sphere size (default 256, --quick 128)")
     ap.add_argument("--runs", type=int, default=5, help="isorender runs per configuration (median)")
     ap.add_argument("--rays", type=int, default=4, help="reference rays per pixel side (k)")
@@ -159,18 +202,25 @@ def main():
     args = ap.parse_args()
     if args.sphere_n is None:
         args.sphere_n = 128 if args.quick else 256
-    tools = find_bin(args.bin)
+    pipelines = [p for p in args.pipelines.split(",") if p]
+    for p in pipelines:
+        if p not in PIPELINES:
+            raise SystemExit(f"run.py: --pipelines: unknown pipeline '{p}' (known: {', '.join(PIPELINES)})")
+    tools = find_bin(args.bin, args.ref_bin)
     work = os.path.join(args.out, "images")
     os.makedirs(work, exist_ok=True)
     os.makedirs(args.tables, exist_ok=True)
-    radii = [2, 5, 8, 10] if args.quick else list(range(2, 11))
+    if args.configs == "r8-only":
+        radii, methods, quants = [8], ["edge-crossings"], ["cell"]
+    else:
+        radii, methods, quants = ([2, 5, 8, 10] if args.quick else list(range(2, 11))), METHODS, QUANTS
     t_start = time.time()
 
     # The tables first (a missing one is built by isorender's tablegen), so that building them
     # stays out of the timed runs and the log shows what it cost.
     t0 = time.time()
     for r in radii:
-        for method in METHODS:
+        for method in methods:
             run([tools["isorender"], "builtin:sphere:8", "--iso", "127.5", "--r", str(r), "--method", method,
                  "--tables", args.tables, "-o", os.path.join(work, "scratch.png")])
     print(f"tables ready in {time.time() - t0:.1f} s", file=sys.stderr)
@@ -178,21 +228,29 @@ def main():
     scene_list = scenes(args)
     rows = []
     for s in scene_list:
-        s["ref"] = os.path.join(work, f"{s['name']}-ref.rgba")
-        cmd = [tools["isoref"], s["input"], "--iso", repr(s["iso"]), "--view", s["view"], "--rays", str(args.rays),
-               "--front-only", "--threads", str(args.threads), "--stats", "-o",
-               os.path.join(work, f"{s['name']}-ref.png"), "--raw-out", s["ref"]]
-        if s["analytic"]:
-            cmd.append("--analytic")
-        st = last_json(run(cmd))
-        rows.append(dict(scene=s["name"], renderer="reference", time_s=st.get("render_s"),
-                         width=st.get("width"), height=st.get("height"), image=os.path.join(work, f"{s['name']}-ref.png")))
+        refs = [("ref", "trilinear" if not s["analytic"] else "analytic", [])]
+        if not s["analytic"]:
+            refs.append(("ref_central", "central", ["--normals", "central"]))
+        for key, label, extra in refs:
+            stem = os.path.join(work, f"{s['name']}-{key.replace('_', '-')}")
+            s[key] = stem + ".rgba"
+            cmd = [tools["isoref"], s["input"], "--iso", repr(s["iso"]), "--view", s["view"], "--rays",
+                   str(args.rays), "--front-only", "--threads", str(args.threads), "--stats", "-o", stem + ".png",
+                   "--raw-out", s[key]] + extra
+            if s["analytic"]:
+                cmd.append("--analytic")
+            st = last_json(run(cmd))
+            rows.append(dict(scene=s["name"], renderer="reference", reference=label, time_s=st.get("render_s"),
+                             width=st.get("width"), height=st.get("height"), image=stem + ".png"))
         t0 = time.time()
-        for r in radii:
-            for method in METHODS:
-                for quant in QUANTS:
-                    rows.append(render_config(tools, args, s, work, r, method, quant))
-        print(f"{s['name']}: reference {st.get('render_s', 0):.2f} s, {len(radii) * 9} configurations in "
+        count = 0
+        for pipeline in pipelines:
+            for r in radii:
+                for method in methods:
+                    for quant in quants:
+                        rows.append(render_config(tools, args, s, work, pipeline, r, method, quant))
+                        count += 1
+        print(f"{s['name']}: references {', '.join(r[1] for r in refs)}, {count} configurations in "
               f"{time.time() - t0:.0f} s", file=sys.stderr)
 
     peer_note = "not run (--no-peer)" if args.no_peer else None
@@ -212,7 +270,7 @@ def main():
                                first_render_s=p["first_render_s"], steady_render_s=p["steady_render_s"],
                                triangles=p["triangles"], width=p["width"], height=p["height"],
                                image=os.path.join(work, f"{s['name']}-{label}.png"))
-                    row.update(compare(tools, s["ref"], os.path.join(work, f"{s['name']}-{label}.rgba")))
+                    row.update(compare_all(tools, s, os.path.join(work, f"{s['name']}-{label}.rgba")))
                     rows.append(row)
             peer_note = f"VTK {next(iter(peer.values()))['vtk_version']} measured in {time.time() - t0:.0f} s" if peer else "no result"
         else:
@@ -221,12 +279,14 @@ def main():
 
     meta = dict(command=" ".join(sys.argv), date=time.strftime("%Y-%m-%d %H:%M:%S UTC", time.gmtime()),
                 seconds=round(time.time() - t_start, 1), runs=args.runs, rays=args.rays, threads=args.threads,
-                radii=radii, peer=peer_note, scenes=[{k: v for k, v in s.items() if k != "ref"} for s in scene_list])
+                radii=radii, methods=methods, quants=quants, pipelines=pipelines, configs=args.configs,
+                peer=peer_note,
+                scenes=[{k: v for k, v in s.items() if k not in ("ref", "ref_central")} for s in scene_list])
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(dict(meta=meta, rows=rows), f, indent=1)
-    keys = ["scene", "renderer", "r", "method", "quant", "time_s", "time_min_s", "traverse_s", "extract_s",
+    keys = ["scene", "renderer", "pipeline", "reference", "r", "method", "quant", "time_s", "time_min_s", "traverse_s", "extract_s",
             "first_render_s", "steady_render_s", "triangles", "surface_cells", "distinct_entries", "width",
-            "height"] + METRIC_KEYS + ["image"]
+            "height"] + METRIC_KEYS + [f"central_{k}" for k in CENTRAL_KEYS] + ["image"]
     with open(os.path.join(args.out, "results.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()

@@ -9,10 +9,27 @@ import plot_png
 
 QUANT_COLORS = {"cell": (31, 100, 200), "scale": (30, 150, 60), "clamp": (210, 60, 40)}
 METHOD_SHAPES = {"edge-crossings": "circle", "all-voxels": "square", "sans-clamped": "triangle"}
+PIPELINE_NAMES = {"default": "default (coverage, gradient normals)", "paper": "paper (--paper: add, table normals)"}
+# isorender's default table: the setting the headline table shows for each pipeline.
+HEADLINE = dict(r=8, method="edge-crossings", quant="cell")
 
 
-def _iso(rows, scene):
-    return [r for r in rows if r["scene"] == scene and r["renderer"] == "isoplane"]
+def _pipeline(row):
+    # Rows of runs before the pipelines existed are the paper's renderer.
+    return row.get("pipeline") or "paper"
+
+
+def _iso(rows, scene, pipeline=None):
+    return [r for r in rows if r["scene"] == scene and r["renderer"] == "isoplane"
+            and (pipeline is None or _pipeline(r) == pipeline)]
+
+
+def _pipelines(rows):
+    out = []
+    for r in rows:
+        if r["renderer"] == "isoplane" and _pipeline(r) not in out:
+            out.append(_pipeline(r))
+    return out
 
 
 def _peer(rows, scene, label="vtk"):
@@ -29,13 +46,24 @@ def _fmt_psnr(v):
     return "inf" if v == float("inf") else f"{v:.2f}"
 
 
+def _fmt_db(row, key):
+    """A PSNR-like column: '-' when the row has no such figure (no central reference), inf for null."""
+    if key not in row:
+        return "-"
+    return _fmt_psnr(float("inf") if row[key] is None else row[key])
+
+
+def _fmt_ssim(row, key):
+    return f"{row[key]:.4f}" if row.get(key) is not None else "-"
+
+
 def _ms(t):
     return f"{1000 * t:.1f}" if t is not None else "-"
 
 
-def best_per_r(rows, scene):
+def best_per_r(rows, scene, pipeline=None):
     out = {}
-    for row in _iso(rows, scene):
+    for row in _iso(rows, scene, pipeline):
         if row["r"] not in out or _psnr(row) > _psnr(out[row["r"]]):
             out[row["r"]] = row
     return [out[r] for r in sorted(out)]
@@ -46,63 +74,105 @@ def markdown(meta, rows):
     for row in rows:
         if row["scene"] not in scenes:
             scenes.append(row["scene"])
+    pipelines = _pipelines(rows)
     lines = [f"Run: `{meta['command']}`, {meta['date']}, {meta['seconds']:.0f} s; isorender runs per "
              f"configuration: {meta['runs']} (median render_s); reference rays {meta['rays']}x{meta['rays']}, "
-             f"--front-only; threads {meta['threads']}; peer: {meta['peer']}.", ""]
+             f"--front-only; threads {meta['threads']}; pipelines: {', '.join(pipelines)}; "
+             f"configurations: {meta.get('configs', 'all')}; peer: {meta['peer']}.", ""]
+
+    lines += ["### Both pipelines against both references", "",
+              "r = 8, edge-crossings, cell (isorender's default table) for each pipeline. \"trilinear ref.\": "
+              "normals from the cell's own interpolant (the analytic surface for the built-ins); \"central "
+              "ref.\": interpolated central differences (isoref --normals central; none for the built-ins). "
+              "\"cov.\": PSNR over the pixels where either image has alpha > 0.", ""]
+    for scene in scenes:
+        iso = _iso(rows, scene)
+        if not iso:
+            continue
+        lines += [f"**{scene}**", "",
+                  "| renderer | PSNR dB | SSIM | cov. PSNR dB | central ref. PSNR dB | SSIM | cov. PSNR dB | render ms |",
+                  "|---|---|---|---|---|---|---|---|"]
+        for pipeline in pipelines:
+            pick = [x for x in _iso(rows, scene, pipeline) if all(x.get(k) == v for k, v in HEADLINE.items())]
+            if not pick:
+                continue
+            x = pick[0]
+            lines.append(f"| isoplane {PIPELINE_NAMES.get(pipeline, pipeline)} | {_fmt_db(x, 'psnr')} | "
+                         f"{_fmt_ssim(x, 'ssim')} | {_fmt_db(x, 'psnr_covered')} | {_fmt_db(x, 'central_psnr')} | "
+                         f"{_fmt_ssim(x, 'central_ssim')} | {_fmt_db(x, 'central_psnr_covered')} | {_ms(x['time_s'])} |")
+        for label, name in (("vtk", "VTK Flying Edges + mesh"), ("vtk-msaa8", "VTK, 8x MSAA")):
+            p = _peer(rows, scene, label)
+            if p:
+                lines.append(f"| {name} | {_fmt_db(p, 'psnr')} | {_fmt_ssim(p, 'ssim')} | "
+                             f"{_fmt_db(p, 'psnr_covered')} | {_fmt_db(p, 'central_psnr')} | "
+                             f"{_fmt_ssim(p, 'central_ssim')} | {_fmt_db(p, 'central_psnr_covered')} | "
+                             f"{_ms(p['time_s'])} (extract {_ms(p['extract_s'])} + first render "
+                             f"{_ms(p['first_render_s'])}) |")
+        lines.append("")
+
+    if len({(x["r"], x["method"], x["quant"]) for x in rows if x["renderer"] == "isoplane"}) <= 1:
+        return "\n".join(lines)
 
     lines += ["### Best PSNR at each r (best method and mode of the 9)", ""]
     for scene in scenes:
-        best = best_per_r(rows, scene)
-        if not best:
-            continue
-        lines += [f"**{scene}**", "", "| r | method | quant | PSNR dB | SSIM | holes | silhouette | render ms |",
-                  "|---|---|---|---|---|---|---|---|"]
-        for b in best:
-            lines.append(f"| {b['r']} | {b['method']} | {b['quant']} | {_fmt_psnr(_psnr(b))} | {b['ssim']:.4f} | "
-                         f"{b['hole_pixels']} | {b['silhouette_mismatch']} | {_ms(b['time_s'])} |")
-        for label, name in (("vtk", "VTK"), ("vtk-msaa8", "VTK 8x MSAA")):
-            p = _peer(rows, scene, label)
-            if p:
-                lines.append(f"| {name} | flying edges + mesh | - | {_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | "
-                             f"{p['hole_pixels']} | {p['silhouette_mismatch']} | {_ms(p['time_s'])} "
-                             f"(extract {_ms(p['extract_s'])} + first render {_ms(p['first_render_s'])}; "
-                             f"{p['triangles']:,} triangles) |")
-        lines.append("")
+        for pipeline in pipelines:
+            best = best_per_r(rows, scene, pipeline)
+            if not best:
+                continue
+            lines += [f"**{scene}, {pipeline}**", "",
+                      "| r | method | quant | PSNR dB | SSIM | cov. PSNR dB | central PSNR dB | holes | silhouette | render ms |",
+                      "|---|---|---|---|---|---|---|---|---|---|"]
+            for b in best:
+                lines.append(f"| {b['r']} | {b['method']} | {b['quant']} | {_fmt_psnr(_psnr(b))} | {b['ssim']:.4f} | "
+                             f"{_fmt_db(b, 'psnr_covered')} | {_fmt_db(b, 'central_psnr')} | "
+                             f"{b['hole_pixels']} | {b['silhouette_mismatch']} | {_ms(b['time_s'])} |")
+            for label, name in (("vtk", "VTK"), ("vtk-msaa8", "VTK 8x MSAA")):
+                p = _peer(rows, scene, label)
+                if p:
+                    lines.append(f"| {name} | flying edges + mesh | - | {_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | "
+                                 f"{_fmt_db(p, 'psnr_covered')} | {_fmt_db(p, 'central_psnr')} | "
+                                 f"{p['hole_pixels']} | {p['silhouette_mismatch']} | {_ms(p['time_s'])} "
+                                 f"(extract {_ms(p['extract_s'])} + first render {_ms(p['first_render_s'])}; "
+                                 f"{p['triangles']:,} triangles) |")
+            lines.append("")
 
     lines += ["### PSNR (dB) per method and mode against r", ""]
     for scene in scenes:
-        iso = _iso(rows, scene)
-        if not iso:
-            continue
-        radii = sorted({r["r"] for r in iso})
-        lines += [f"**{scene}** (PSNR dB / render ms)", "",
-                  "| method | quant | " + " | ".join(f"r={r}" for r in radii) + " |",
-                  "|---|---|" + "---|" * len(radii)]
-        for method in METHOD_SHAPES:
-            for quant in QUANT_COLORS:
-                cells = []
-                for r in radii:
-                    m = [x for x in iso if x["r"] == r and x["method"] == method and x["quant"] == quant]
-                    cells.append(f"{_fmt_psnr(_psnr(m[0]))} / {_ms(m[0]['time_s'])}" if m else "-")
-                lines.append(f"| {method} | {quant} | " + " | ".join(cells) + " |")
-        lines.append("")
+        for pipeline in pipelines:
+            iso = _iso(rows, scene, pipeline)
+            if not iso:
+                continue
+            radii = sorted({r["r"] for r in iso})
+            lines += [f"**{scene}, {pipeline}** (PSNR dB / render ms)", "",
+                      "| method | quant | " + " | ".join(f"r={r}" for r in radii) + " |",
+                      "|---|---|" + "---|" * len(radii)]
+            for method in METHOD_SHAPES:
+                for quant in QUANT_COLORS:
+                    cells = []
+                    for r in radii:
+                        m = [x for x in iso if x["r"] == r and x["method"] == method and x["quant"] == quant]
+                        cells.append(f"{_fmt_psnr(_psnr(m[0]))} / {_ms(m[0]['time_s'])}" if m else "-")
+                    lines.append(f"| {method} | {quant} | " + " | ".join(cells) + " |")
+            lines.append("")
 
     lines += ["### Best isoplane image against the peer", "",
-              "| scene | isoplane best (r, method, quant) | PSNR | SSIM | ms | fastest within 1 dB of it | PSNR | ms | "
+              "| scene | pipeline | isoplane best (r, method, quant) | PSNR | SSIM | ms | fastest within 1 dB of it | PSNR | ms | "
               "VTK PSNR | VTK SSIM | VTK ms (extract + first render) | VTK 8x MSAA PSNR | SSIM | ms |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for scene in scenes:
-        iso = _iso(rows, scene)
-        if not iso:
-            continue
-        best = max(iso, key=_psnr)
-        near = min((x for x in iso if _psnr(x) >= _psnr(best) - 1.0), key=lambda x: x["time_s"])
-        peer_cells = " | ".join(
-            (f"{_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | {_ms(p['time_s'])}" if p else "- | - | -")
-            for p in (_peer(rows, scene), _peer(rows, scene, "vtk-msaa8")))
-        lines.append(f"| {scene} | r={best['r']} {best['method']} {best['quant']} | {_fmt_psnr(_psnr(best))} | "
-                     f"{best['ssim']:.4f} | {_ms(best['time_s'])} | r={near['r']} {near['method']} {near['quant']} | "
-                     f"{_fmt_psnr(_psnr(near))} | {_ms(near['time_s'])} | {peer_cells} |")
+        for pipeline in pipelines:
+            iso = _iso(rows, scene, pipeline)
+            if not iso:
+                continue
+            best = max(iso, key=_psnr)
+            near = min((x for x in iso if _psnr(x) >= _psnr(best) - 1.0), key=lambda x: x["time_s"])
+            peer_cells = " | ".join(
+                (f"{_fmt_psnr(_psnr(p))} | {p['ssim']:.4f} | {_ms(p['time_s'])}" if p else "- | - | -")
+                for p in (_peer(rows, scene), _peer(rows, scene, "vtk-msaa8")))
+            lines.append(f"| {scene} | {pipeline} | r={best['r']} {best['method']} {best['quant']} | "
+                         f"{_fmt_psnr(_psnr(best))} | {best['ssim']:.4f} | {_ms(best['time_s'])} | "
+                         f"r={near['r']} {near['method']} {near['quant']} | {_fmt_psnr(_psnr(near))} | "
+                         f"{_ms(near['time_s'])} | {peer_cells} |")
     lines.append("")
     return "\n".join(lines)
 
@@ -128,16 +198,21 @@ def plot(rows, scene, path):
         plot_png.Panel(c, 610, 60, 1060, 400, (tmin, tmax), (slo, 1.0), "SSIM VS TIME", "RENDER TIME MS", "SSIM",
                        log_x=True),
     ]
-    for method, shape in METHOD_SHAPES.items():
-        for quant, color in QUANT_COLORS.items():
-            s = sorted((x for x in iso if x["method"] == method and x["quant"] == quant), key=lambda x: x["r"])
-            panels[0].series([(1000 * x["time_s"], _psnr(x)) for x in s], color, shape)
-            panels[1].series([(1000 * x["time_s"], x["ssim"]) for x in s], color, shape)
-            # r labels at the ends of the edge-crossings series
-            if method == "edge-crossings" and s:
-                for x in (s[0], s[-1]):
-                    c.text(int(panels[0].px(1000 * x["time_s"])) + 6,
-                           int(min(max(panels[0].py(_psnr(x)), 62), 392)) - 3, f"r{x['r']}", color)
+    for pipeline in _pipelines(rows):
+        for method, shape in METHOD_SHAPES.items():
+            for quant, full in QUANT_COLORS.items():
+                # The paper's pipeline in the same hue, paled, so that each pair reads as one setting.
+                color = full if pipeline == "default" else tuple(int(v + 0.6 * (255 - v)) for v in full)
+                s = sorted((x for x in iso if _pipeline(x) == pipeline and x["method"] == method and x["quant"] == quant),
+                           key=lambda x: x["r"])
+                panels[0].series([(1000 * x["time_s"], _psnr(x)) for x in s], color, shape)
+                panels[1].series([(1000 * x["time_s"], x["ssim"]) for x in s], color, shape)
+                # r labels at the ends of the edge-crossings series
+                if method == "edge-crossings" and s:
+                    for x in (s[0], s[-1]):
+                        label = f"r{x['r']}" + ("" if pipeline == "default" else " paper")
+                        c.text(int(panels[0].px(1000 * x["time_s"])) + 6,
+                               int(min(max(panels[0].py(_psnr(x)), 62), 392)) - 3, label, color)
     for p, name in ((peer, "VTK"), (msaa, "VTK MSAA")):
         if not p:
             continue
@@ -156,6 +231,8 @@ def plot(rows, scene, path):
         x += 120 + 6 * len(method)
     c.marker(x + 5, 445, "star", (0, 0, 0))
     c.text(x + 16, 442, "VTK FLYING EDGES + MESH")
+    c.text(70, 456, "PALE: THE PAPER PIPELINE (--PAPER); FULL COLOUR: THE DEFAULT (COVERAGE, GRADIENT NORMALS)",
+           (90, 90, 90))
     c.save(path)
 
 
