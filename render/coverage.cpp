@@ -22,6 +22,29 @@ double coverageFootprintMargin(const Camera& cam, const std::array<double, 3>& s
     return kCoverageDilation * std::max(extent_u, extent_v);
 }
 
+namespace {
+
+// The dilated corners' screen offsets and the fixed-point scale of a view with a, b, e and step set.
+void finishView(CoverageView& view, int K) {
+    const double lo = -view.dilation, hi = 1 + view.dilation;
+    for (int i = 0; i < 8; ++i) {
+        view.corner[i] = {(i & 4) ? hi : lo, (i & 2) ? hi : lo, (i & 1) ? hi : lo};
+        view.corner_screen[i] = {0, 0};
+        for (int k = 0; k < 3; ++k)
+            for (int c = 0; c < 2; ++c) view.corner_screen[i][c] += view.corner[i][k] * view.step[k][c];
+    }
+    // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| (sqrt(3) +
+    // kPlaneShift) (rho is a point of the cell's distance along n, moved by at most kPlaneShift),
+    // eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and screen offsets below K + 1
+    // pixels. The fixed-point scale is the largest power of two that keeps it inside int16 with
+    // room for the per-pixel increments' rounding.
+    const double ae = norm3(view.a) * norm3(view.e), be = norm3(view.b) * norm3(view.e);
+    const double bound = norm3(view.e) * (std::sqrt(3.0) + kPlaneShift + 3 * view.dilation) + 2 * (ae + be) * (K + 2);
+    view.fixed_scale = std::exp2(std::floor(std::log2(30000.0 / bound)));
+}
+
+}  // namespace
+
 CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& spacing, const CellProjection& P) {
     CoverageView view;
     for (int k = 0; k < 3; ++k) {
@@ -31,21 +54,25 @@ CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& sp
         view.step[k] = P.step[k];
     }
     view.vertex0 = P.vertex0;
-    const double lo = -view.dilation, hi = 1 + view.dilation;
-    for (int i = 0; i < 8; ++i) {
-        view.corner[i] = {(i & 4) ? hi : lo, (i & 2) ? hi : lo, (i & 1) ? hi : lo};
-        view.corner_screen[i] = {0, 0};
-        for (int k = 0; k < 3; ++k)
-            for (int c = 0; c < 2; ++c) view.corner_screen[i][c] += view.corner[i][k] * view.step[k][c];
-    }
-    // Largest slab value any sub-sample of the footprint can reach: |e rho| <= |e| (sqrt(3) +
-    // kPlaneShift) (rho is a point of the cell's distance along n, moved by at most kPlaneShift), eps (n.e) <= eps |e|, |G|, |H| <= 2 |a| |e|, 2 |b| |e|, and
-    // screen offsets below K + 1 pixels. The fixed-point scale is the largest power of two that
-    // keeps it inside int16 with room for the per-pixel increments' rounding.
-    const double ae = norm3(view.a) * norm3(view.e), be = norm3(view.b) * norm3(view.e);
-    const double bound = norm3(view.e) * (std::sqrt(3.0) + kPlaneShift + 3 * view.dilation) + 2 * (ae + be) * (P.K + 2);
-    view.fixed_scale = std::exp2(std::floor(std::log2(30000.0 / bound)));
+    finishView(view, P.K);
     return view;
+}
+
+CoverageView makeSubcellView(const CoverageView& cell, int K) {
+    CoverageView view = cell;
+    for (int k = 0; k < 3; ++k) {
+        view.a[k] = 2 * cell.a[k], view.b[k] = 2 * cell.b[k], view.e[k] = 2 * cell.e[k];
+        view.step[k] = {cell.step[k][0] / 2, cell.step[k][1] / 2};
+    }
+    finishView(view, K);
+    return view;
+}
+
+std::array<float, 2> subcellShift(const CoverageView& cell, int ox, int oy, int oz) {
+    const int o[3] = {ox, oy, oz};
+    double u = 0, v = 0;
+    for (int k = 0; k < 3; ++k) u += 0.5 * o[k] * cell.step[k][0], v += 0.5 * o[k] * cell.step[k][1];
+    return {float(u), float(v)};
 }
 
 bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_t q[8], double level,
@@ -83,6 +110,7 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     out->slab_width = fixed((1 + 2 * eps) * ne * Q);
     out->rho = float(rho);
     out->alpha = 0;
+    out->refine = 0;
     for (int16_t& r : out->reserved) r = 0;
 
     // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: its

@@ -61,7 +61,8 @@ struct FragmentShape {
     // per pixel and per eighth of a pixel, and the slab width (1 + 2 eps) (n.e).
     int16_t slab_g[3], slab_h[3], slab_g8[3], slab_h8[3];
     int16_t slab_width;
-    int16_t reserved[3];
+    int16_t refine;         // 1: draw the cell as 8 sub-cells (RenderOptions::refine), else 0
+    int16_t reserved[2];
 };
 static_assert(sizeof(FragmentShape) == 64, "one shape per cache line");
 
@@ -84,6 +85,13 @@ struct CoverageView {
 // coverageFootprintMargin(camera, spacing) so that the dilated polygons fit in its footprint.
 CoverageView makeCoverageView(const Camera& camera, const std::array<double, 3>& spacing,
                               const CellProjection& footprint);
+
+// The view of the cells' half-size sub-cells (refinement, paper section 7): the same pixels, with
+// index steps doubled and screen steps halved, for K x K footprints of the parent cell. A sub-cell
+// (ox, oy, oz) in {0, 1}^3 uses its parent's footprint with the marker position shifted by
+// subcellShift.
+CoverageView makeSubcellView(const CoverageView& cell_view, int K);
+std::array<float, 2> subcellShift(const CoverageView& cell_view, int ox, int oy, int oz);
 
 // How far (pixels) a dilated polygon can reach beyond the cell's undilated projection.
 double coverageFootprintMargin(const Camera& camera, const std::array<double, 3>& spacing);

@@ -50,14 +50,16 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
 
 
 bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
-                             bool with_shapes) {
-    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && shapes_current_ == with_shapes) {
+                             bool with_shapes, double refine) {
+    if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && shapes_current_ == with_shapes &&
+        refine == refine_) {
         pages_used_.store(0);
         ++use_epoch_;
         return true;
     }
     table_key_ = table_key;
     shapes_current_ = with_shapes;
+    refine_ = refine;
     reset(lighting, d);
     return false;
 }

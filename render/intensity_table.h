@@ -70,8 +70,9 @@ public:
     // isovalue or the quantization: it is a function of the tuple), and with_shapes (entries
     // with FragmentShapes, keepShapes() called first) is the last image's. Returns true when it
     // kept them.
+    // refine: the refinement bound the shapes' refine flags were set for (-1: off).
     bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
-                 bool with_shapes = false);
+                 bool with_shapes = false, double refine = -1);
     ~IntensityTable();
     IntensityTable(const IntensityTable&) = delete;
     IntensityTable& operator=(const IntensityTable&) = delete;
@@ -179,6 +180,7 @@ private:
     uint32_t use_epoch_ = 1;   // counts images, for pagesAllocated()
     const void* table_key_ = nullptr;
     bool shapes_current_ = false;  // the entries of this epoch were computed with their shapes
+    double refine_ = -1;           // and for this refinement bound
 };
 
 // Unpacks an entry's colour to [0, 1].

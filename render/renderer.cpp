@@ -143,18 +143,32 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     const bool coverage = opt.composite == CompositeMode::Coverage;
     const CellProjection projection = buildCellProjection(
         cam, volume_.spacing, kMarkerSteps, coverage ? coverageFootprintMargin(cam, volume_.spacing) : 0.0);
-    CoverageView coverage_view;
+    CoverageView coverage_view, subcell_view;
     t.composite = opt.composite;
     t.normals = opt.normals;
     if (coverage) {
         coverage_view = makeCoverageView(cam, volume_.spacing, projection);
         t.coverage_view = &coverage_view;
     }
+    const bool refine = !std::isnan(opt.refine);
+    if (refine) {
+        if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
+            throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
+        if (!coverage) throw Error("Refinement needs coverage compositing (--composite coverage).");
+        if (!table.entryErrors() || table.entryErrorStride() < 3)
+            throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
+                        "add it with tableerror TABLE --write OUT.");
+        subcell_view = makeSubcellView(coverage_view, projection.K);
+        t.subcell_view = &subcell_view;
+        t.refine = opt.refine;
+        t.entry_errors = table.entryErrors();
+        t.entry_error_stride = table.entryErrorStride();
+    }
     if (!intensity_ || intensity_->range() != info.r)
         intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
     if (coverage) intensity_->keepShapes();
-    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage);
-    if (opt.normals == NormalSource::Gradient) {
+    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine);
+    if (opt.normals == NormalSource::Gradient || refine) {
         if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
         normal_shading_->prepare(opt.lighting, cam.d);
         t.normal_shading = normal_shading_.get();
@@ -257,6 +271,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         st.cells_occluded += c.cells_occluded;
         st.cells_composited += c.cells_composited;
         st.projected_area += c.projected_area;
+        st.cells_refined += c.cells_refined;
         st.table_entries_touched += c.table_entries;
     }
     if (opt.audit_occlusion) {
@@ -286,7 +301,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,\"cells_composited\":%llu,\"cells_changing\":%s,"
-                  "\"pixels_closed\":%llu,\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"resolve_s\":%.6f,\"render_s\":%.6f}",
+                  "\"cells_refined\":%llu,\"pixels_closed\":%llu,\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"resolve_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
                   (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
@@ -296,7 +311,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
                   (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded,
-                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.pixels_closed,
+                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.cells_refined, (unsigned long long)s.pixels_closed,
                   s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s, s.traverse_cpu_s, s.resolve_s,
                   s.render_s);
     return buf;

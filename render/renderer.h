@@ -46,6 +46,10 @@ struct RenderOptions {
     // Table is the paper's renderer, image for image.
     CompositeMode composite = CompositeMode::Coverage;
     NormalSource normals = NormalSource::Gradient;
+    // Refinement (paper section 7), coverage mode only: cells whose table entry's vector-area
+    // error (the table's entry-error section, written by tableerror --write) exceeds refine are
+    // drawn as 8 sub-cells. NaN: off.
+    double refine = NAN;
     double clamp_step = 1.0;            // clamp mode: data units per quantization step
     double window_lo = NAN, window_hi = NAN;  // scale mode: NaN = the data's min / max
     ViewSpec view;
@@ -77,6 +81,7 @@ struct RenderStats {
     // With audit_occlusion: of those, the ones that changed a pixel (one covered pixel not yet
     // finished), the least any exact occlusion test has to draw; -1 when not audited.
     int64_t cells_changing = -1;
+    uint64_t cells_refined = 0;     // with refine: composited cells drawn as sub-cells
     // Coverage mode: pixels the resolve made opaque (closeCoverageCracks, render/coverage.h).
     uint64_t pixels_closed = 0;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'

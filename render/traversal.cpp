@@ -220,6 +220,19 @@ private:
             ++c_.table_entries;
         const Isoplane& plane = found.plane;
         const float* n = plane.normal;
+        if constexpr (kMode == CompositeMode::Coverage) {
+            if (t_.refine >= 0 && !(found.flags & kFlagEmpty) &&
+                t_.entry_errors[size_t(found.entry) * t_.entry_error_stride + 2] > t_.refine) {
+                // Drawn through its sub-cells, which decide their own facing.
+                g.has_shape = true;
+                g.shape.refine = 1;
+                g.alpha = float(plane.area * t_.area_factor *
+                                std::fabs(n[0] * t_.inv_spacing[0] * t_.d[0] + n[1] * t_.inv_spacing[1] * t_.d[1] +
+                                          n[2] * t_.inv_spacing[2] * t_.d[2]));
+                g.shaded = false;
+                return g;
+            }
+        }
         // A hole's plane misses the cell, but coverage mode places it through the cell's edge
         // crossings (coverage.h), so it is drawn there.
         const bool drawable = plane.area > 0 ||
@@ -540,14 +553,43 @@ private:
         }
     }
 
+    // Unites a fragment's masks over rect with the pixels' masks; the sub-samples it adds take
+    // rgb1's colour. Returns whether a pixel changed.
+    bool compositeMasks(const CellWork& w, const uint16_t* masks, const int rect[4], __m128 rgb1) {
+        const int K = P_.K, W = W_;
+        const size_t fs = t_.finished_stride;
+        bool changed = false;
+        for (int rr = rect[2]; rr <= rect[3]; ++rr) {
+            const int row = w.fv + rr;
+            if (row < band_lo_ || row >= band_hi_) continue;
+            for (int cc = rect[0]; cc <= rect[1]; ++cc) {
+                const int col = w.fu + cc;
+                const uint32_t m = masks[rr * K + cc];
+                if (m == 0 || col < 0 || col >= W) continue;
+                const size_t p = size_t(row) * size_t(W) + size_t(col);
+                const uint32_t had = t_.coverage[p], added = m & ~had;
+                if (added == 0) continue;
+                changed = true;
+                const uint32_t now = had | added;
+                t_.coverage[p] = uint16_t(now);
+                float* px = pixels_ + 4 * p;
+                // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+                const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+                _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
+                if (now == kCoverageFull) {
+                    px[3] = 1.0f;
+                    if (fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = 1;
+                }
+            }
+        }
+        return changed;
+    }
+
     // Sub-sample coverage (coverage.h): the fragment's polygon masks, united with each pixel's
     // mask; the sub-samples it adds take its colour.
     void compositeCoverage(int count) {
-        const int K = P_.K, W = W_, band_lo = band_lo_, band_hi = band_hi_;
+        const int K = P_.K;
         const size_t fs = t_.finished_stride;
-        float* const pixels = pixels_;
-        uint8_t* const fin_map = fin_map_;
-        uint16_t* const cover = t_.coverage;
         const CoverageView& view = *t_.coverage_view;
         uint16_t masks[16 * 16];
         // The block's shapes are spread over the pool: start their loads together.
@@ -558,38 +600,97 @@ private:
             uint32_t e;
             if (!visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = t_.intensity->shape(w.slot);
+            if (shape.refine) {
+                c_.cells_refined += w.own;
+                c_.cells_changing += compositeSubcells(w);
+                continue;
+            }
             const float rho = planeOffset(shape, w.value, w.iso);
             int rect[4];
-            const uint8_t* fin = fin_map && w.inside ? fin_map + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
+            const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
             fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
             if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
-            const __m128 rgb1 = fragmentColor(w, e, &shape, rho);
-            bool changed = false;
-            for (int rr = rect[2]; rr <= rect[3]; ++rr) {
-                const int row = w.fv + rr;
-                if (row < band_lo || row >= band_hi) continue;
-                for (int cc = rect[0]; cc <= rect[1]; ++cc) {
-                    const int col = w.fu + cc;
-                    const uint32_t m = masks[rr * K + cc];
-                    if (m == 0 || col < 0 || col >= W) continue;
-                    const size_t p = size_t(row) * size_t(W) + size_t(col);
-                    const uint32_t had = cover[p], added = m & ~had;
-                    if (added == 0) continue;
-                    changed = true;
-                    const uint32_t now = had | added;
-                    cover[p] = uint16_t(now);
-                    float* px = pixels + 4 * p;
-                    // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-                    const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
-                    _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
-                    if (now == kCoverageFull) {
-                        px[3] = 1.0f;
-                        if (fin_map) fin_map[size_t(row) * fs + size_t(col)] = 1;
-                    }
-                }
-            }
-            c_.cells_changing += changed;
+            c_.cells_changing += compositeMasks(w, masks, rect, fragmentColor(w, e, &shape, rho));
         }
+    }
+
+    // Refinement (paper section 7: "subdivide the cell, interpolating interior values as
+    // necessary, and recursively apply our surface approximation method to the resulting
+    // sub-cells"), one level: the cell's real samples interpolated trilinearly at the 27 points of
+    // its 2 x 2 x 2 sub-cells, each sub-cell quantized with its own range (cell mode, section 5.1),
+    // looked up and drawn like a cell at half size, the sub-cells in visibility order. Shaded with
+    // the sub-cell's gradient. Returns whether a pixel changed.
+    bool compositeSubcells(const CellWork& w) {
+        const CoverageView& cell_view = *t_.coverage_view;
+        const CoverageView& view = *t_.subcell_view;
+        const int K = P_.K;
+        const size_t fs = t_.finished_stride;
+        const float* v = w.value;
+        float lattice[3][3][3];
+        for (int ix = 0; ix < 3; ++ix)
+            for (int iy = 0; iy < 3; ++iy)
+                for (int iz = 0; iz < 3; ++iz) {
+                    const float x = 0.5f * ix, y = 0.5f * iy, z = 0.5f * iz;
+                    const float c00 = v[0] + (v[4] - v[0]) * x, c01 = v[1] + (v[5] - v[1]) * x;
+                    const float c10 = v[2] + (v[6] - v[2]) * x, c11 = v[3] + (v[7] - v[3]) * x;
+                    const float c0 = c00 + (c10 - c00) * y, c1 = c01 + (c11 - c01) * y;
+                    lattice[ix][iy][iz] = c0 + (c1 - c0) * z;
+                }
+        const int below_max = int(std::floor(t_.level));
+        bool changed = false;
+        uint16_t masks[16 * 16];
+        for (int zi = 0; zi < 2; ++zi)
+            for (int yi = 0; yi < 2; ++yi)
+                for (int xi = 0; xi < 2; ++xi) {
+                    const int ox = t_.d[0] >= 0 ? xi : 1 - xi, oy = t_.d[1] >= 0 ? yi : 1 - yi,
+                              oz = t_.d[2] >= 0 ? zi : 1 - zi;
+                    float sv[8];
+                    double sd[8];
+                    bool above = false, below = false;
+                    for (int i = 0; i < 8; ++i) {
+                        sv[i] = lattice[ox + ((i >> 2) & 1)][oy + ((i >> 1) & 1)][oz + (i & 1)];
+                        sd[i] = sv[i];
+                        above |= sv[i] > w.iso, below |= !(sv[i] > w.iso);
+                    }
+                    if (!(above && below)) continue;
+                    uint8_t q[8];
+                    quantizeCell(sd, w.iso, t_.level, t_.r, below_max, q);
+                    const LookupResult found = t_.table->lookupFull(q);
+                    if (found.flags & kFlagMissing) {
+                        if (!t_.missing.exchange(true)) {
+                            std::lock_guard<std::mutex> lock(t_.missing_mutex);
+                            std::copy(q, q + 8, t_.missing_tuple.begin());
+                        }
+                        continue;
+                    }
+                    const float* n = found.plane.normal;
+                    if (!(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f)) continue;
+                    const double ne = n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2];
+                    if (!(ne > 0)) continue;
+                    FragmentShape shape;
+                    if (!makeFragmentShape(view, n, q, t_.level, &shape)) continue;
+                    float rel[8];
+                    for (int i = 0; i < 8; ++i) rel[i] = sv[i] - sv[0];
+                    const float rho = planeOffset(shape, rel, w.iso - sv[0]);
+                    const std::array<float, 2> shift = subcellShift(cell_view, ox, oy, oz);
+                    int rect[4];
+                    const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
+                    fragmentMasks(view, shape, rho, K, w.frac_u + shift[0], w.frac_v + shift[1], masks, rect, fin, fs);
+                    if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
+                    // The sub-cell's gradient at its fragment, in world orientation (the factor 2
+                    // of the sub-cell's units does not change the direction).
+                    float centre[3], g[3];
+                    const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
+                    for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
+                    trilinearGradient(rel, centre, g);
+                    float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
+                          nz = -g[2] * float(t_.inv_spacing[2]);
+                    if (t_.normals == NormalSource::Table || (nx == 0 && ny == 0 && nz == 0))
+                        nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]),
+                        nz = -n[2] * float(t_.inv_spacing[2]);
+                    changed |= compositeMasks(w, masks, rect, unpackColor(t_.normal_shading->color(nx, ny, nz)));
+                }
+        return changed;
     }
 
     Traversal& t_;

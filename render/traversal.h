@@ -52,6 +52,7 @@ struct BandCounters {
     uint64_t cells_occluded = 0;    // surface cells whose covered pixels were all finished
     uint64_t cells_composited = 0;  // front-facing fragments drawn (owned by this band)
     uint64_t cells_changing = 0;    // with audit_occlusion: of those, the ones that changed a pixel
+    uint64_t cells_refined = 0;     // composited cells drawn as sub-cells (owned by this band)
     double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
     uint64_t table_entries = 0;     // stored table entries this band used first
 };
@@ -80,7 +81,13 @@ struct Traversal {
     // (width x height, rows owned by bands like the image's).
     const CoverageView* coverage_view = nullptr;
     uint16_t* coverage = nullptr;
-    NormalShading* normal_shading = nullptr;  // Gradient normals
+    NormalShading* normal_shading = nullptr;  // Gradient normals, and refined sub-cells
+    // Refinement (coverage mode): cells whose entry's vector-area error (the table's entry-error
+    // section, column 2) exceeds refine are drawn as 8 sub-cells; off when refine < 0.
+    double refine = -1;
+    const float* entry_errors = nullptr;
+    size_t entry_error_stride = 0;
+    const CoverageView* subcell_view = nullptr;
 
     const Table* table = nullptr;
     IntensityTable* intensity = nullptr;

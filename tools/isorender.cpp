@@ -34,6 +34,8 @@ const char* kUsage =
     "  --normals N          gradient (default: the trilinear gradient of the cell's real samples at\n"
     "                       the fragment) | table (the isoplane table's normal, the paper's shading)\n"
     "  --paper              the paper's renderer: --composite add --normals table\n"
+    "  --refine E           draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
+    "                       (paper section 7; needs a table with entry errors: tableerror --write)\n"
     "  --clamp-step S       clamp mode: data units per quantization step (default 1)\n"
     "  --window LO,HI       scale mode: data window mapped onto 0..r-1 (default: data min,max)\n"
     "  --view AZ,EL         azimuth and elevation of the eye in degrees (default 30,20)\n"
@@ -116,6 +118,10 @@ int main(int argc, char** argv) {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseNormalSource(name, &opt.normals))
                     throw Error("option --normals: unknown source '" + name + "' (gradient, table)");
+            } else if (arg == "--refine") {
+                opt.refine = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
+                if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
+                    throw Error("option --refine: the bound must be a finite number >= 0");
             } else if (arg == "--paper") {
                 opt.composite = CompositeMode::Add;
                 opt.normals = NormalSource::Table;

@@ -5,7 +5,7 @@ isoplane_add_test(render_units_test
   LIBS isoplane_render)
 isoplane_add_test(render_scene_test
   SOURCES render_scene_test.cpp test_tables.cpp
-  LIBS isoplane_render isoplane_tablegen)
+  LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 file(GLOB reference_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference_*.cmake)
 foreach(f ${reference_tests})
   include(${f})
