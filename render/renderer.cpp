@@ -48,14 +48,16 @@ int uint8Threshold(double iso) {
 }  // namespace
 
 const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
-const char* normalSourceName(NormalSource n) { return n == NormalSource::Table ? "table" : "gradient"; }
+const char* normalSourceName(NormalSource n) {
+    return n == NormalSource::Table ? "table" : n == NormalSource::Gradient ? "gradient" : "central";
+}
 bool parseCompositeMode(const std::string& name, CompositeMode* out) {
     for (CompositeMode m : {CompositeMode::Add, CompositeMode::Coverage})
         if (name == compositeModeName(m)) return *out = m, true;
     return false;
 }
 bool parseNormalSource(const std::string& name, NormalSource* out) {
-    for (NormalSource n : {NormalSource::Table, NormalSource::Gradient})
+    for (NormalSource n : {NormalSource::Table, NormalSource::Gradient, NormalSource::Central})
         if (name == normalSourceName(n)) return *out = n, true;
     return false;
 }
@@ -168,7 +170,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
     if (coverage) intensity_->keepShapes();
     st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine);
-    if (opt.normals == NormalSource::Gradient || refine) {
+    if (opt.normals != NormalSource::Table || refine) {
         if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
         normal_shading_->prepare(opt.lighting, cam.d);
         t.normal_shading = normal_shading_.get();

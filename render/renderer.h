@@ -33,9 +33,11 @@ enum class NormalSource : uint8_t {
     Table = 0,     // the isoplane table's normal of the quantized tuple (the paper's intensity table)
     Gradient = 1,  // the gradient of the trilinear interpolant of the cell's real samples at the
                    // fragment's centroid, shaded through a per-view table (render/normal_shading.h)
+    Central = 2,   // the central differences at the cell's corners, interpolated at the fragment
+                   // (render/central_gradient.h): smooth across cells, like VTK's normals
 };
 const char* compositeModeName(CompositeMode m);  // "add", "coverage"
-const char* normalSourceName(NormalSource n);    // "table", "gradient"
+const char* normalSourceName(NormalSource n);    // "table", "gradient", "central"
 bool parseCompositeMode(const std::string& name, CompositeMode* out);
 bool parseNormalSource(const std::string& name, NormalSource* out);
 
@@ -45,7 +47,7 @@ struct RenderOptions {
     // The defaults give the smallest image error per millisecond (docs/accuracy.md); Add with
     // Table is the paper's renderer, image for image.
     CompositeMode composite = CompositeMode::Coverage;
-    NormalSource normals = NormalSource::Gradient;
+    NormalSource normals = NormalSource::Central;
     // Refinement (paper section 7), coverage mode only: cells whose table entry's vector-area
     // error (the table's entry-error section, written by tableerror --write) exceeds refine are
     // drawn as 8 sub-cells. NaN: off.

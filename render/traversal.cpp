@@ -9,6 +9,7 @@
 #include <cstring>
 #include <smmintrin.h>
 
+#include "render/central_gradient.h"
 #include "render/composite.h"
 
 namespace isoplane {
@@ -86,6 +87,7 @@ struct CellWork {
     // scale and offset (samples of 1 + 1e-12 x, or of 1e6 + x).
     float value[8];
     float iso;
+    uint32_t x, y, z;  // central normals: the cell's lowest corner
 };
 
 // Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
@@ -166,6 +168,27 @@ inline CellValueLoader cellValueLoader(ScalarType type) {
     return loadCellValues<uint8_t>;
 }
 
+using CentralGradientLoader = void (*)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t,
+                                       const float*, float*);
+template <class S>
+void centralOf(const void* samples, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z, const float* p,
+               float* g) {
+    centralDifferenceAt(static_cast<const S*>(samples), dims, x, y, z, p, g);
+}
+inline CentralGradientLoader centralLoader(ScalarType type) {
+    switch (type) {
+        case ScalarType::Int8: return centralOf<int8_t>;
+        case ScalarType::UInt8: return centralOf<uint8_t>;
+        case ScalarType::Int16: return centralOf<int16_t>;
+        case ScalarType::UInt16: return centralOf<uint16_t>;
+        case ScalarType::Int32: return centralOf<int32_t>;
+        case ScalarType::UInt32: return centralOf<uint32_t>;
+        case ScalarType::Float32: return centralOf<float>;
+        case ScalarType::Float64: return centralOf<double>;
+    }
+    return centralOf<uint8_t>;
+}
+
 // One band's traversal, in stages: for each block in visibility order, the block-level occlusion
 // test, the gathering of its surface cells (cell occlusion, quantization, intensity slots), the
 // batched look-up of the tuples the intensity table does not hold yet, and the compositing of the
@@ -177,6 +200,7 @@ public:
         : t_(t), c_(c), P_(*t.projection), data_(static_cast<const T*>(t.data)), pixels_(image.rgba.data()),
           W_(t.width), H_(t.height), band_lo_(std::max(row0, 0)), band_hi_(std::min(row1, t.height)),
           occlusion_(t.occlusion && t.finished != nullptr), fin_map_(occlusion_ ? t.finished : nullptr),
+          central_values_(centralLoader(t.values_type)),
           work_(size_t(kBlockCells) * kBlockCells * kBlockCells), stale_tuples_(8 * work_.size()),
           stale_cells_(work_.size()), stale_found_(work_.size()) {}
 
@@ -269,7 +293,8 @@ private:
         const int K = P.K, n = P.n, H = H_, band_lo = band_lo_, band_hi = band_hi_;
         const bool fwd_x = t_.d[0] >= 0, fwd_y = t_.d[1] >= 0, fwd_z = t_.d[2] >= 0;
         const bool occlusion = occlusion_;
-        const bool keep_values = t_.normals == NormalSource::Gradient || kMode == CompositeMode::Coverage;
+        const bool keep_values = t_.normals != NormalSource::Table || kMode == CompositeMode::Coverage;
+        const bool keep_position = t_.normals == NormalSource::Central;
         const bool separate_values = t_.values != nullptr;
         const CellValueLoader load_values = cellValueLoader(t_.values_type);
         uint8_t* const fin_map = fin_map_;
@@ -391,6 +416,7 @@ private:
                         w.frac_u = float(_mm_cvtsd_f64(frac_uv));
                         w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
                     }
+                    if (keep_position) w.x = uint32_t(x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
                     if (keep_values && separate_values) {
                         load_values(t_.values, size_t(rows.p00 - data) + size_t(i), X, XY, t_.iso, w.value, &w.iso);
                     } else if (keep_values) {
@@ -481,18 +507,26 @@ private:
             const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
             for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
         }
-        trilinearGradient(w.value, centre, g);
+        if (t_.normals == NormalSource::Central) centralGradient(w, centre, g);
+        else trilinearGradient(w.value, centre, g);
         // Outward (towards falling values) in world orientation.
         float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
               nz = -g[2] * float(t_.inv_spacing[2]);
         if (nx == 0 && ny == 0 && nz == 0) {
             // A flat patch of the real samples (a saddle's centre): the table's normal instead.
             // (Rare: one more look-up.) U = N / S, as in geometryOf.
-            const float* n = t_.table->lookupFull(w.q).plane.normal;
+            const LookupResult found = t_.table->lookupFull(w.q);
+            const float* n = found.plane.normal;
             nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]), nz = -n[2] * float(t_.inv_spacing[2]);
             if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
         }
         return unpackColor(t_.normal_shading->color(nx, ny, nz));
+    }
+
+    // Central differences of the real samples (the volume's, also beside a quantized copy).
+    void centralGradient(const CellWork& w, const float p[3], float g[3]) {
+        if (t_.values) central_values_(t_.values, t_.dims, w.x, w.y, w.z, p, g);
+        else centralDifferenceAt(data_, t_.dims, w.x, w.y, w.z, p, g);
     }
 
     // The paper's operator: the fragment's projected area spread over the cell's footprint by the
@@ -701,6 +735,7 @@ private:
     const int W_, H_, band_lo_, band_hi_;
     const bool occlusion_;
     uint8_t* const fin_map_;
+    const CentralGradientLoader central_values_;
     std::vector<CellWork> work_;
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;

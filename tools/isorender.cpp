@@ -31,8 +31,9 @@ const char* kUsage =
     "  --quant Q            cell (default; section 5.1) | clamp | scale\n"
     "  --composite C        coverage (default: 4x4 sub-sample masks of each fragment's polygon,\n"
     "                       united) | add (the paper's 'add' over the cell's projection, section 4.4)\n"
-    "  --normals N          gradient (default: the trilinear gradient of the cell's real samples at\n"
-    "                       the fragment) | table (the isoplane table's normal, the paper's shading)\n"
+    "  --normals N          central (default: central differences of the real samples at the cell's\n"
+    "                       corners, interpolated at the fragment: VTK's smooth normals) | gradient\n"
+    "                       (the cell's own trilinear gradient) | table (the isoplane table's normal)\n"
     "  --paper              the paper's renderer: --composite add --normals table\n"
     "  --refine E           draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
     "                       (paper section 7; needs a table with entry errors: tableerror --write)\n"
@@ -117,7 +118,7 @@ int main(int argc, char** argv) {
             } else if (arg == "--normals") {
                 const std::string name = cli::value(argc, argv, i);
                 if (!parseNormalSource(name, &opt.normals))
-                    throw Error("option --normals: unknown source '" + name + "' (gradient, table)");
+                    throw Error("option --normals: unknown source '" + name + "' (gradient, central, table)");
             } else if (arg == "--refine") {
                 opt.refine = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
                 if (!(opt.refine >= 0) || !std::isfinite(opt.refine))

@@ -5,7 +5,12 @@ isoplane_add_test(render_units_test
   LIBS isoplane_render)
 isoplane_add_test(render_scene_test
   SOURCES render_scene_test.cpp test_tables.cpp
-  LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
+  LIBS isoplane_render isoplane_tablegen)
+if(TARGET isoplane_entry_error)  # built when Ceres is found
+  isoplane_add_test(render_refine_test
+    SOURCES render_refine_test.cpp test_tables.cpp
+    LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
+endif()
 file(GLOB reference_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference_*.cmake)
 foreach(f ${reference_tests})
   include(${f})

@@ -66,7 +66,7 @@ struct Pipeline {
     CompositeMode composite;
     NormalSource normals;
 };
-constexpr Pipeline kPipelines[] = {{CompositeMode::Coverage, NormalSource::Gradient},
+constexpr Pipeline kPipelines[] = {{CompositeMode::Coverage, NormalSource::Central},
                                    {CompositeMode::Add, NormalSource::Table}};
 RenderOptions options(double az, double el, const Pipeline& p) {
     RenderOptions o = options(az, el);
@@ -156,38 +156,6 @@ TEST_CASE("coverage compositing closes the sphere: opaque interior, total covera
                 CHECK(std::fabs(rel) < 0.03);
             }
         }
-}
-
-TEST_CASE("refinement draws sub-cells exactly where entries are wrong enough, keeping every invariant") {
-    const size_t n = 64;
-    const Volume vol = makeSphereVolume(n);
-    Renderer renderer(vol);
-    const Table& table = testTableWithErrors(4);
-    RenderOptions o = options(30, 20, kPipelines[0]);
-    o.table_name = "r4 with errors";
-    RenderStats plain, none, all, all_two, all_noskip;
-    const Image base = renderer.render(table, o, &plain);
-    o.refine = 1e9;  // no entry is that wrong
-    CHECK(renderer.render(table, o, &none).rgba == base.rgba);
-    CHECK(none.cells_refined == 0);
-    o.refine = 0;  // every straddling entry has some error: all cells become sub-cells
-    const Image a = renderer.render(table, o, &all);
-    CHECK(all.cells_refined > 0);
-    CHECK(all.cells_refined <= all.cells_composited);
-    CHECK(a.rgba != base.rgba);
-    o.threads = 2;
-    CHECK(renderer.render(table, o, &all_two).rgba == a.rgba);
-    o.skip = false;
-    CHECK(renderer.render(table, o, &all_noskip).rgba == a.rgba);
-    // Sub-cells close the surface like cells: the total within 1 % of the disc.
-    const double disc = kPi * sphereRadius(n) * sphereRadius(n);
-    INFO("coverage " << alphaSum(a) / disc - 1 << ", refined " << all.cells_refined);
-    CHECK(std::fabs(alphaSum(a) / disc - 1) < 0.01);
-    // What refinement needs, said as errors.
-    o.skip = true;
-    CHECK_THROWS_WITH(renderer.render(testTable(4), o), Catch::Contains("no entry-error section"));
-    o.composite = CompositeMode::Add;
-    CHECK_THROWS_WITH(renderer.render(table, o), Catch::Contains("coverage compositing"));
 }
 
 TEST_CASE("the paper's pipeline reproduces the 1994 renderer's image bit for bit") {

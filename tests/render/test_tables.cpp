@@ -8,8 +8,6 @@
 #include <unistd.h>
 
 #include "render/table_locator.h"
-#include "formats/table/table_reader.h"
-#include "tablegen/entry_error.h"
 #include "tablegen/generate.h"
 
 namespace isoplane {
@@ -27,34 +25,6 @@ const Table& testTable(int r, Method method) {
         generateTableFile(path, Scheme::Exact48, r, method, level, 0, 2);
         slot = std::make_unique<Table>(Table::open(path));
         ::unlink(path.c_str());  // the open table keeps its mapping
-        ::rmdir(dir.c_str());
-    }
-    return *slot;
-}
-
-const Table& testTableWithErrors(int r, Method method) {
-    static std::mutex mutex;
-    static std::map<std::pair<int, int>, std::unique_ptr<Table>> tables;
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& slot = tables[{r, int(method)}];
-    if (!slot) {
-        const std::string dir = "render-test-error-tables-" + std::to_string(::getpid());
-        ::mkdir(dir.c_str(), 0755);
-        const double level = midpointLevel(r);
-        const std::string path = standardTablePath(dir, r, method, Scheme::Exact48, level);
-        const std::string with_errors = path + ".errors.iptab";
-        generateTableFile(path, Scheme::Exact48, r, method, level, 0, 2);
-        {
-            const OpenedTableFile opened = openTableFile(path, Verify::Full);
-            TableErrorOptions options;
-            options.subdivision = 8;
-            options.plane_fit_sample = 0;
-            options.threads = 2;
-            writeTableWithErrors(opened, computeTableErrors(opened, options), kEntryErrorColumns, with_errors, 0);
-        }
-        slot = std::make_unique<Table>(Table::open(with_errors));
-        ::unlink(path.c_str());
-        ::unlink(with_errors.c_str());
         ::rmdir(dir.c_str());
     }
     return *slot;

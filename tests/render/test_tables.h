@@ -10,7 +10,6 @@ namespace isoplane {
 
 // The standard r-range table of a method at the midpoint level, exact48 scheme.
 const Table& testTable(int r = 8, Method method = Method::EdgeCrossings);
-// The same table with its entry-error section (tablegen/entry_error.h, subdivision 8).
-const Table& testTableWithErrors(int r, Method method = Method::EdgeCrossings);
+
 
 }  // namespace isoplane
