@@ -20,7 +20,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "isoplane_export.h"
+#include "isoplane_version.h"
+
 namespace isoplane {
+
+// The linked library's version, "MAJOR.MINOR.PATCH" (the ISOPLANE_VERSION_* macros give the
+// version this program was compiled against).
+ISOPLANE_API const char* version();
 
 constexpr int kMinRange = 2;   // smallest supported quantization range r
 constexpr int kMaxRange = 10;  // largest: 8 values of 4 bits each still pack into 32 bits
@@ -49,16 +56,16 @@ enum EntryFlag : uint8_t {
                          // file's remap word for it is invalid (see Table)
 };
 
-const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped"
-const char* schemeName(Scheme s);     // "full", "paper", "exact48", "exact96"
-bool parseMethod(const std::string& name, Method* out);
-bool parseScheme(const std::string& name, Scheme* out);
+ISOPLANE_API const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped"
+ISOPLANE_API const char* schemeName(Scheme s);     // "full", "paper", "exact48", "exact96"
+ISOPLANE_API bool parseMethod(const std::string& name, Method* out);
+ISOPLANE_API bool parseScheme(const std::string& name, Scheme* out);
 // "empty,hole" style list of the flag names, or "-" when no flag is set.
-std::string flagNames(uint8_t flags);
+ISOPLANE_API std::string flagNames(uint8_t flags);
 
 // Every error isoplane reports: the message is a full sentence that names the file (where there
 // is one) and the problem.
-class Error : public std::runtime_error {
+class ISOPLANE_API Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
 };
@@ -120,9 +127,14 @@ enum class Load {
 // opened with Verify::Structure: a mapped remap word that names an entry past the table's entries
 // or a symmetry beyond the 48 answers as a class the table does not hold (area 0, *missing set,
 // kFlagMissing, entry UINT32_MAX). Only Verify::Full guarantees that every answer is meaningful.
-class Table {
+class ISOPLANE_API Table {
 public:
     static Table open(const std::string& path, Verify verify = Verify::Full, Load load = Load::Map);
+    // A table file's bytes already in memory (received over a network, embedded, or a fuzzer's
+    // input): validated exactly as open() validates a file, copied so that the caller's buffer
+    // may go. `name` stands for the file in error messages.
+    static Table openMemory(const void* bytes, size_t size, Verify verify = Verify::Full,
+                            const std::string& name = "in-memory table");
 
     Table(Table&&) noexcept;
     Table& operator=(Table&&) noexcept;

@@ -93,7 +93,9 @@ public:
         LookupResult out;
         out.plane = back(geometry[entry], g, complement);
         out.residual = file.sections.residuals[entry];
-        out.flags = file.sections.flags[entry];
+        // Only the stored bits: a file opened with Verify::Structure may set reserved ones,
+        // kFlagMissing among them, which must keep meaning "not held" and nothing else.
+        out.flags = file.sections.flags[entry] & uint8_t(kFlagEmpty | kFlagAmbiguous | kFlagHole);
         out.entry = entry;
         return out;
     }
@@ -182,6 +184,10 @@ Table::~Table() = default;
 
 Table Table::open(const std::string& path, Verify verify, Load load) {
     return Table(std::make_unique<TableImpl>(openTableFile(path, verify, load)));
+}
+
+Table Table::openMemory(const void* bytes, size_t size, Verify verify, const std::string& name) {
+    return Table(std::make_unique<TableImpl>(openTableMemory(bytes, size, name, verify)));
 }
 
 const TableInfo& Table::info() const { return impl_->info; }

@@ -194,10 +194,12 @@ void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::st
                        std::to_string(directory_end));
 }
 
-OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load) {
+namespace {
+
+// Validation and decoding of the bytes `mapping` holds, shared by the file and in-memory opens.
+OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string& path, Verify verify) {
     OpenedTableFile out;
     out.path = path;
-    auto mapping = mapFile(path, load);
     out.file_bytes = mapping->bytes;
     if (out.file_bytes < sizeof(TableFileHeader))
         fail(path, "is truncated: " + std::to_string(out.file_bytes) + " bytes, a table header needs 128");
@@ -314,6 +316,23 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load)
         checkRemapWords(path, h, out.sections.remap);
     out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
     return out;
+}
+
+}  // namespace
+
+OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load) {
+    return openMapping(mapFile(path, load), path, verify);
+}
+
+OpenedTableFile openTableMemory(const void* bytes, size_t size, const std::string& name, Verify verify) {
+    // A private copy, as Load::Read makes: the sections are used in place and must be aligned
+    // for their floats and words (operator new aligns to 16), and the caller's buffer may go.
+    auto mapping = std::make_shared<Mapping>();
+    mapping->bytes = size;
+    mapping->copy.reset(new uint8_t[size + 1]);
+    mapping->base = mapping->copy.get();
+    if (size > 0) std::memcpy(mapping->copy.get(), bytes, size);
+    return openMapping(std::move(mapping), name, verify);
 }
 
 }  // namespace isoplane

@@ -37,6 +37,9 @@ struct OpenedTableFile {
 
 // Opens and validates; throws Error on the first failure.
 OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load = Load::Map);
+// The same validation of a table file's bytes held in memory (copied; `name` stands for the file
+// in messages), as Load::Read would have read them.
+OpenedTableFile openTableMemory(const void* bytes, size_t size, const std::string& name, Verify verify);
 
 // Checks a header on its own (tier 1) against a file of file_bytes bytes; throws Error prefixed
 // with `name`. The writer calls it too, so that it never writes what the reader would refuse.

@@ -34,8 +34,8 @@ void encodeSection(SectionPayload& s, int zstd_level) {
     s.is_encoded = true;
 }
 
-void writeTableFile(const std::string& path, const TableParameters& p, std::vector<SectionPayload>& sections,
-                    int zstd_level) {
+std::vector<uint8_t> encodeTableFile(const TableParameters& p, std::vector<SectionPayload>& sections, int zstd_level,
+                                     const std::string& path) {
     for (SectionPayload& s : sections)
         if (!s.is_encoded) encodeSection(s, zstd_level);
 
@@ -84,9 +84,15 @@ void writeTableFile(const std::string& path, const TableParameters& p, std::vect
     std::memcpy(bytes.data() + sizeof h, records.data(), records.size() * sizeof(SectionRecord));
     for (size_t i = 0; i < sections.size(); ++i) {
         const void* stored = sections[i].codec == SectionCodec::None ? sections[i].data : sections[i].encoded.data();
-        std::memcpy(bytes.data() + records[i].offset, stored, records[i].stored_bytes);
+        // An empty section (a scene table of a scene without surface cells) has no data pointer.
+        if (records[i].stored_bytes > 0) std::memcpy(bytes.data() + records[i].offset, stored, records[i].stored_bytes);
     }
-    writeFileAtomically(path, bytes, "table file");
+    return bytes;
+}
+
+void writeTableFile(const std::string& path, const TableParameters& p, std::vector<SectionPayload>& sections,
+                    int zstd_level) {
+    writeFileAtomically(path, encodeTableFile(p, sections, zstd_level, path), "table file");
 }
 
 }  // namespace isoplane

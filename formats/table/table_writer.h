@@ -43,5 +43,8 @@ void encodeSection(SectionPayload& section, int zstd_level);
 // Encodes whatever is not yet encoded, validates the header as a reader would, and writes.
 void writeTableFile(const std::string& path, const TableParameters& params,
                     std::vector<SectionPayload>& sections, int zstd_level);
+// The bytes writeTableFile would write, in memory (`name` stands for the file in messages).
+std::vector<uint8_t> encodeTableFile(const TableParameters& params, std::vector<SectionPayload>& sections,
+                                     int zstd_level, const std::string& name = "in-memory table");
 
 }  // namespace isoplane

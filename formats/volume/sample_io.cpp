@@ -77,6 +77,15 @@ void checkAllocation(uint64_t bytes, const std::string& file) {
         fail(file, "the samples need " + std::to_string(bytes) + " bytes in memory, more than the " +
                        std::to_string(available) + " bytes available now (MemAvailable; " + std::to_string(physical) +
                        " bytes of physical memory)" + hint);
+    // A bound of the caller's own, for processes whose limits the kernel cannot state: a fuzzer
+    // or a sanitizer reserves terabytes of address space, so ulimit -v is not available to them.
+    if (const char* cap = std::getenv("ISOPLANE_MAX_MEMORY")) {
+        char* end = nullptr;
+        const unsigned long long limit = std::strtoull(cap, &end, 10);
+        if (end != cap && *end == '\0' && bytes > limit)
+            fail(file, "the samples need " + std::to_string(bytes) + " bytes in memory, more than the " +
+                           std::to_string(limit) + " bytes ISOPLANE_MAX_MEMORY allows" + hint);
+    }
     for (const auto& [resource, name] : {std::pair<int, const char*>{RLIMIT_AS, "address space"},
                                          std::pair<int, const char*>{RLIMIT_DATA, "data segment"}}) {
         rlimit limit{};

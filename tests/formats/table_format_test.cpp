@@ -2,9 +2,11 @@
 // sentence naming the file (files written by make_table_corpus.cpp).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 
 #include "formats/table/table_reader.h"
+#include "formats/table/table_writer.h"
 #include "tablegen/generate.h"
 #include "tests/test_util.h"
 
@@ -72,6 +74,61 @@ TEST_CASE("a later minor version with an unknown optional section opens, the sec
     CHECK(t.entryErrors() == nullptr);
     const Table golden = Table::open(kCorpus + "good-r2-v1.0.iptab");
     for (uint64_t i = 0; i < 22; ++i) CHECK(std::memcmp(&t.geometry()[i], &golden.geometry()[i], sizeof(Isoplane)) == 0);
+}
+
+TEST_CASE("Table::openMemory validates bytes as open() validates the file they came from") {
+    for (const char* name : {"good-r2-v1.0.iptab", "good-r2-v1.0-zstd.iptab"}) {
+        auto bytes = isoplane_test::readBytes(kCorpus + name);
+        const Table file = Table::open(kCorpus + name, Verify::Full);
+        const Table memory = Table::openMemory(bytes.data(), bytes.size(), Verify::Structure, name);
+        std::fill(bytes.begin(), bytes.end(), 0);  // the table holds its own copy
+        CHECK(memory.info().entries == 22);
+        uint8_t v[8];
+        for (int key = 0; key < 256; ++key) {
+            for (int k = 0; k < 8; ++k) v[k] = uint8_t(key >> k & 1);
+            const LookupResult a = file.lookupFull(v), b = memory.lookupFull(v);
+            CHECK(std::memcmp(&a.plane, &b.plane, sizeof(Isoplane)) == 0);
+            CHECK(a.entry == b.entry);
+        }
+    }
+    const auto bad = isoplane_test::readBytes(kCorpus + "flipped-byte.iptab");
+    REQUIRE_THROWS_WITH(Table::openMemory(bad.data(), bad.size(), Verify::Full, "received.iptab"),
+                        Catch::Contains("received.iptab") && Catch::Contains("section geometry is corrupt"));
+    REQUIRE_THROWS_WITH(Table::openMemory(nullptr, 0, Verify::Full), Catch::Contains("truncated"));
+}
+
+TEST_CASE("a scene table of no class (a scene without surface cells) encodes, opens and answers missing") {
+    // Its sections are empty, with no data behind them (found by fuzz_scene_table under UBSan).
+    const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, 3, 1);
+    GeneratedTable t = generateSceneTable(e, Method::EdgeCrossings, 1, {}, 1);
+    for (int zstd : {0, 3}) {
+        std::vector<SectionPayload> sections = tableSections(t);
+        const std::vector<uint8_t> bytes = encodeTableFile(t.params, sections, zstd);
+        const Table table = Table::openMemory(bytes.data(), bytes.size(), Verify::Full, "empty-scene.iptab");
+        CHECK(table.info().entries == 0);
+        const uint8_t v[8] = {0, 1, 2, 0, 1, 2, 0, 1};
+        CHECK((table.lookupFull(v).flags & kFlagMissing) != 0);
+    }
+}
+
+TEST_CASE("look-ups report only the stored flag bits, never a reserved bit as kFlagMissing") {
+    // Verify::Structure does not read the flags section, so a stored byte may carry bit 3
+    // (found by fuzz_table_lookup): lookupFull must not turn it into "missing".
+    auto bytes = isoplane_test::readBytes(kCorpus + "good-r2-v1.0.iptab");
+    auto* h = reinterpret_cast<TableFileHeader*>(bytes.data());
+    for (uint32_t i = 0; i < h->section_count; ++i) {
+        auto* rec = reinterpret_cast<SectionRecord*>(bytes.data() + 128 + 64 * i);
+        if (rec->kind == uint32_t(SectionKind::Flags))
+            for (uint64_t k = 0; k < rec->raw_bytes; ++k) bytes[rec->offset + k] |= kFlagMissing | 0xF0;
+    }
+    const Table t = Table::openMemory(bytes.data(), bytes.size(), Verify::Structure, "flags.iptab");
+    uint8_t v[8];
+    for (int key = 0; key < 256; ++key) {
+        for (int k = 0; k < 8; ++k) v[k] = uint8_t(key >> k & 1);
+        const LookupResult r = t.lookupFull(v);
+        CHECK((r.flags & ~uint8_t(kFlagEmpty | kFlagAmbiguous | kFlagHole)) == 0);
+        CHECK(r.entry < 22);
+    }
 }
 
 TEST_CASE("missing files, folders and empty files are errors, not crashes") {

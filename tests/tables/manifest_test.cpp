@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "tablegen/generate.h"
+#include "tablegen/manifest.h"
 #include "tablegen/sha256.h"
 #include "tests/test_util.h"
 
@@ -24,19 +25,13 @@ struct Row {
 };
 
 std::map<std::string, Row> readManifest() {
-    std::ifstream in(std::string(ISOPLANE_SOURCE_DIR) + "/tables/MANIFEST.tsv");
-    REQUIRE(in.good());
+    const std::string path = std::string(ISOPLANE_SOURCE_DIR) + "/tables/MANIFEST.tsv";
+    const auto bytes = isoplane_test::readBytes(path);
+    REQUIRE(!bytes.empty());
     std::map<std::string, Row> rows;
-    std::string line;
-    while (std::getline(in, line)) {
-        if (line.empty() || line[0] == '#') continue;
-        std::istringstream s(line);
-        std::string name;
-        Row row;
-        s >> name >> row.r >> row.method >> row.scheme >> row.level >> row.entries >> row.bytes >> row.sha256;
-        REQUIRE(s);
-        rows[name] = row;
-    }
+    for (const ManifestRow& m : parseManifest(std::string(bytes.begin(), bytes.end()), path))
+        rows[m.file] = Row{m.r, methodName(m.method), schemeName(m.scheme), m.level, m.entries, (long long)m.bytes,
+                           m.sha256};
     return rows;
 }
 
@@ -74,6 +69,23 @@ TEST_CASE("regenerated standard files match their golden checksums") {
             CHECK((long long)isoplane_test::readBytes(dir.file(name)).size() == rows.at(name).bytes);
         }
     }
+}
+
+TEST_CASE("a damaged manifest row is refused with its line and field") {
+    const std::string good = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
+    const std::string sha(64, 'a');
+    CHECK(parseManifest(good + "t.iptab\t2\tall-voxels\texact48\t0.5\t22\t772\t" + sha + "\n", "M").size() == 1);
+    CHECK_THROWS_WITH(parseManifest(good + "t.iptab\t2\n", "M"), Catch::Contains("M: line 2 has 2"));
+    CHECK_THROWS_WITH(parseManifest(good + "t.iptab\t11\tall-voxels\texact48\t0.5\t22\t772\t" + sha, "M"),
+                      Catch::Contains("r '11'"));
+    CHECK_THROWS_WITH(parseManifest(good + "t.iptab\t2\tall-voxels\texact48\tnan\t22\t772\t" + sha, "M"),
+                      Catch::Contains("level 'nan'"));
+    CHECK_THROWS_WITH(parseManifest(good + "../t\t2\tall-voxels\texact48\t0.5\t22\t772\t" + sha, "M"),
+                      Catch::Contains("bare file name"));
+    CHECK_THROWS_WITH(parseManifest(good + "t.iptab\t2\tall-voxels\texact48\t0.5\t-1\t772\t" + sha, "M"),
+                      Catch::Contains("entries '-1'"));
+    CHECK_THROWS_WITH(parseManifest(good + "t.iptab\t2\tall-voxels\texact48\t0.5\t22\t772\tabc", "M"),
+                      Catch::Contains("sha256"));
 }
 
 TEST_CASE("sha256 matches the FIPS 180-4 examples") {

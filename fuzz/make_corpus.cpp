@@ -1,0 +1,263 @@
+// Writes the checked-in seed corpus of the fuzz targets (fuzz/corpus/<target>/) and the crafted
+// files of the hostile-input corpus (tests/hostile/files/). The files are small (a few KB) and
+// checked in; rerun after a format change:
+//   build/bin/make_corpus fuzz/corpus tests/hostile/files
+// Every crafted table keeps its checksums valid, so that only the damage named is wrong.
+#include <sys/stat.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <hdf5.h>
+#include <string>
+#include <vector>
+
+#include "formats/image/image_io.h"
+#include "formats/table/table_layout.h"
+#include "formats/table/table_writer.h"
+#include "runtime/crc32.h"
+#include "runtime/indexing.h"
+#include "tablegen/generate.h"
+#include "tests/formats/volume_test_util.h"
+
+using namespace isoplane;
+using Bytes = std::vector<uint8_t>;
+
+namespace {
+
+void put(const std::string& path, const Bytes& b) { volume_test::writeFile(path, b); }
+void put(const std::string& path, const std::string& s) { volume_test::writeFile(path, s); }
+Bytes cat(const std::string& s, const Bytes& b) { return volume_test::concat(s, b); }
+Bytes readAll(const std::string& path) { return volume_test::readFile(path); }
+
+TableFileHeader& header(Bytes& b) { return *reinterpret_cast<TableFileHeader*>(b.data()); }
+SectionRecord& record(Bytes& b, int i) { return *reinterpret_cast<SectionRecord*>(b.data() + 128 + 64 * i); }
+void fixHeaderCrcs(Bytes& b) {
+    TableFileHeader& h = header(b);
+    h.directory_crc = crc32(b.data() + 128, 64 * h.section_count);
+    h.header_crc = crc32(b.data(), 124);
+}
+int findSection(Bytes& b, SectionKind kind) {
+    for (int i = 0; i < int(header(b).section_count); ++i)
+        if (record(b, i).kind == uint32_t(kind)) return i;
+    return -1;
+}
+
+Bytes tableBytes(const GeneratedTable& t, int zstd_level, const std::vector<uint32_t>* remap = nullptr) {
+    std::vector<SectionPayload> sections = tableSections(t);
+    if (remap)
+        for (SectionPayload& s : sections)
+            if (s.kind == SectionKind::Remap) s.data = remap->data();
+    return encodeTableFile(t.params, sections, zstd_level);
+}
+
+// 5 x 4 x 3 int16 samples with values around 0 (volume_test's pattern).
+Bytes le16() { return volume_test::testVolumeBytes(); }
+
+void writeHdf5(const std::string& path, hid_t file_type, bool chunked, bool spacing) {
+    const std::vector<uint8_t> bytes = le16();
+    std::vector<int16_t> s(bytes.size() / 2);
+    std::memcpy(s.data(), bytes.data(), bytes.size());
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[3] = {volume_test::kZ, volume_test::kY, volume_test::kX};
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    if (chunked) {
+        H5Pset_chunk(dcpl, 3, dims);
+        H5Pset_deflate(dcpl, 6);
+    }
+    const hid_t space = H5Screate_simple(3, dims, nullptr);
+    const hid_t d = H5Dcreate2(f, "/volume", file_type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Dwrite(d, H5T_NATIVE_INT16, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data());
+    if (spacing) {
+        const double sp[3] = {0.5, 1, 2};
+        const hsize_t three = 3;
+        const hid_t aspace = H5Screate_simple(1, &three, nullptr);
+        const hid_t a = H5Acreate2(d, "spacing", H5T_IEEE_F64LE, aspace, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, H5T_NATIVE_DOUBLE, sp);
+        H5Aclose(a);
+        H5Sclose(aspace);
+    }
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Pclose(dcpl);
+    H5Fclose(f);
+}
+
+Image smallImage(int w, int h) {
+    Image im(w, h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = im.pixel(x, y);
+            const float a = float((x + y) % 3) / 2.0f;
+            p[0] = a * 0.8f, p[1] = a * float(x) / float(w), p[2] = a * 0.25f, p[3] = a;
+        }
+    return im;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 3) {
+        std::fputs("usage: make_corpus FUZZ_CORPUS_DIR HOSTILE_FILES_DIR\n", stderr);
+        return 2;
+    }
+    const std::string fz = argv[1], hf = argv[2];
+    for (const char* t : {"fuzz_table_reader", "fuzz_table_lookup", "fuzz_volume_nrrd", "fuzz_volume_nifti",
+                          "fuzz_volume_hdf5", "fuzz_image_png", "fuzz_image_raw", "fuzz_manifest",
+                          "fuzz_scene_table"})
+        mkdir((fz + "/" + t).c_str(), 0777);
+    mkdir(hf.c_str(), 0777);
+
+    // Tables: every scheme at r = 2 or 3, packed and not, a scene subset; the same seeds serve
+    // the reader (Verify::Full) and the look-up target (Verify::Structure).
+    const SchemeEnumeration e2 = enumerateScheme(Scheme::Exact48, 2, 1);
+    const SchemeEnumeration e3 = enumerateScheme(Scheme::Exact48, 3, 1);
+    const GeneratedTable r3 = generateTable(e3, Method::EdgeCrossings, 1, 1);
+    const GeneratedTable r2 = generateTable(e2, Method::AllVoxels, 0.5, 1);
+    const GeneratedTable r2_96 = generateTable(enumerateScheme(Scheme::Exact96, 2, 1), Method::EdgeCrossings, 0.5, 1);
+    const GeneratedTable r2_full = generateTable(enumerateScheme(Scheme::Full, 2, 1), Method::SansClamped, 0.5, 1);
+    const GeneratedTable r2_paper = generateTable(enumerateScheme(Scheme::Paper, 2, 1), Method::EdgeCrossings, 0.5, 1);
+    std::vector<uint32_t> keys;
+    for (uint64_t i = 0; i < e3.entries; i += 9) keys.push_back(e3.entry_keys[i]);
+    const GeneratedTable r3_scene = generateSceneTable(e3, Method::EdgeCrossings, 1, keys, 1);
+    std::vector<std::pair<std::string, Bytes>> tables = {
+        {"r3-exact48.iptab", tableBytes(r3, 0)},         {"r3-exact48-zstd.iptab", tableBytes(r3, 3)},
+        {"r2-exact48.iptab", tableBytes(r2, 0)},         {"r2-exact96-zstd.iptab", tableBytes(r2_96, 3)},
+        {"r2-full.iptab", tableBytes(r2_full, 0)},       {"r2-paper-zstd.iptab", tableBytes(r2_paper, 1)},
+        {"r3-scene.iptab", tableBytes(r3_scene, 0)},     {"r3-scene-zstd.iptab", tableBytes(r3_scene, 3)},
+    };
+    // Remap words that leave the table, with valid checksums (the renderer's crash of old).
+    std::vector<uint32_t> past = *r3.remapWords(), sym63 = *r3.remapWords();
+    for (size_t i = 0; i < past.size(); i += 7) past[i] = 0x00FFFFFFu;
+    for (size_t i = 0; i < sym63.size(); i += 5) sym63[i] = (sym63[i] & kRemapClassMask) | 63u << kRemapClassBits;
+    tables.push_back({"r3-remap-past-entries.iptab", tableBytes(r3, 0, &past)});
+    tables.push_back({"r3-remap-past-entries-zstd.iptab", tableBytes(r3, 3, &past)});
+    tables.push_back({"r3-remap-symmetry63.iptab", tableBytes(r3, 0, &sym63)});
+    tables.push_back({"r3-remap-symmetry63-zstd.iptab", tableBytes(r3, 3, &sym63)});
+    for (const auto& [name, bytes] : tables) {
+        put(fz + "/fuzz_table_reader/" + name, bytes);
+        put(fz + "/fuzz_table_lookup/" + name, bytes);
+        if (name.find("remap") != std::string::npos) put(hf + "/" + name, bytes);
+    }
+
+    // Hostile tables: truncations, and bit flips with every checksum recomputed.
+    const Bytes good = tableBytes(r3, 0);
+    put(hf + "/r3-good.iptab", good);
+    put(hf + "/truncated-in-header.iptab", Bytes(good.begin(), good.begin() + 100));
+    put(hf + "/truncated-in-directory.iptab", Bytes(good.begin(), good.begin() + 200));
+    put(hf + "/truncated-in-sections.iptab", Bytes(good.begin(), good.end() - 300));
+    put(hf + "/truncated-last-byte.iptab", Bytes(good.begin(), good.end() - 1));
+    {
+        Bytes b = good;
+        header(b).range = 11;  // a flipped bit of r, header checksum recomputed
+        fixHeaderCrcs(b);
+        put(hf + "/flip-range-crc-fixed.iptab", b);
+    }
+    {
+        Bytes b = good;
+        header(b).entry_count ^= 1u << 20;
+        fixHeaderCrcs(b);
+        put(hf + "/flip-entry-count-crc-fixed.iptab", b);
+    }
+    {
+        Bytes b = good;
+        record(b, 0).offset ^= 8;  // off the 64-byte grid, directory checksum recomputed
+        fixHeaderCrcs(b);
+        put(hf + "/flip-section-offset-crc-fixed.iptab", b);
+    }
+    {
+        Bytes b = good;
+        record(b, 1).raw_bytes ^= 1u << 30;
+        fixHeaderCrcs(b);
+        put(hf + "/flip-section-size-crc-fixed.iptab", b);
+    }
+    {
+        Bytes b = good;
+        const int f = findSection(b, SectionKind::Flags);
+        SectionRecord& rec = record(b, f);
+        b[rec.offset + 3] ^= 0x80;  // a reserved flag bit, the section's checksums recomputed
+        rec.stored_crc = rec.raw_crc = crc32(b.data() + rec.offset, rec.stored_bytes);
+        fixHeaderCrcs(b);
+        put(hf + "/flip-entry-flag-crc-fixed.iptab", b);
+    }
+    {
+        Bytes b = good;
+        const int g = findSection(b, SectionKind::Geometry);
+        b[record(b, g).offset + 40] ^= 0x10;  // checksum left stale: Verify::Full must notice
+        put(hf + "/flip-geometry-stale-crc.iptab", b);
+    }
+
+    // NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
+    const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
+    const std::string dims = "sizes: 5 4 3\n";
+    const std::string n = fz + "/fuzz_volume_nrrd/";
+    put(n + "attached-raw-int16.nrrd", cat("NRRD0004\ntype: short\ndimension: 3\n" + dims + "endian: little\nencoding: raw\n\n", v));
+    put(n + "attached-gzip-int16.nrrd", cat("NRRD0005\ntype: int16\ndimension: 3\n" + dims + "encoding: gzip\nspacings: 1 2 0.5\n\n", volume_test::gzipBytes(v)));
+    put(n + "attached-big-endian.nrrd", cat("NRRD0004\ntype: short\ndimension: 3\n" + dims + "endian: big\nencoding: raw\n\n", be));
+    put(n + "attached-uint8-4d.nrrd", cat("NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 4 3 2\nencoding: raw\n\n", Bytes(v.begin(), v.begin() + 24)));
+    put(n + "attached-float.nrrd", cat("NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 3\nendian: little\nencoding: raw\n\n", Bytes(v.begin(), v.begin() + 48)));
+    put(n + "detached-byte-skip-end.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nbyte skip: -1\ndata file: fuzz.raw\n");
+    put(n + "detached-line-skip.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 2\ndata file: fuzz.raw\n");
+    put(n + "detached-gzip.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gz\ndata file: fuzz.raw.gz\n");
+
+    // NIfTI-1: int16 little- and big-endian, gzip, float with scaling, uint8.
+    const std::string ni = fz + "/fuzz_volume_nifti/";
+    volume_test::NiftiBytes h16({5, 4, 3}, 4, 16, {0.5f, 1.0f, 2.0f});
+    put(ni + "int16.nii", cat("", [&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
+    put(ni + "int16-big-endian.nii", [&] { Bytes b = h16.bigEndian(); b.insert(b.end(), be.begin(), be.end()); return b; }());
+    put(ni + "int16.nii.gz", volume_test::gzipBytes([&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
+    volume_test::NiftiBytes hf32({2, 2, 3}, 16, 32);
+    hf32.put<float>(112, 2.0f);
+    hf32.put<float>(116, -1.0f);
+    put(ni + "float-scaled.nii", [&] { Bytes b = hf32.b; b.insert(b.end(), v.begin(), v.begin() + 48); return b; }());
+    volume_test::NiftiBytes h8({2, 2, 2}, 2, 8);
+    put(ni + "uint8.nii", [&] { Bytes b = h8.b; b.insert(b.end(), v.begin(), v.begin() + 8); return b; }());
+
+    // HDF5: contiguous (mapped), chunked and deflated, big-endian with spacing.
+    const std::string h5 = fz + "/fuzz_volume_hdf5/";
+    writeHdf5(h5 + "contiguous-int16.h5", H5T_STD_I16LE, false, false);
+    writeHdf5(h5 + "chunked-deflate.h5", H5T_STD_I16LE, true, true);
+    writeHdf5(h5 + "big-endian-spacing.h5", H5T_STD_I16BE, false, true);
+
+    // Images.
+    writePng(fz + "/fuzz_image_png/rgba8.png", smallImage(5, 3), 8);
+    writePng(fz + "/fuzz_image_png/rgba16.png", smallImage(3, 4), 16);
+    const float bg[3] = {0.1f, 0.2f, 0.3f};
+    writePng(fz + "/fuzz_image_png/opaque8.png", smallImage(4, 4), 8, bg);
+    writeRawRgba(fz + "/fuzz_image_raw/3x2.iprgba", smallImage(3, 2));
+    writeRawRgba(fz + "/fuzz_image_raw/1x1.iprgba", smallImage(1, 1));
+
+    // Manifest: the head of the real one, a CRLF copy.
+    std::string manifest = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
+    manifest += "isoplane-r2-all-voxels-exact48-L0.5.iptab\t2\tall-voxels\texact48\t0.5\t22\t772\te6eb31b69fdf40914320793aec96f7686bb0c0f93c0b742167e598794df8d671\n";
+    manifest += "isoplane-r3-edge-crossings-exact48-L1.iptab\t3\tedge-crossings\texact48\t1\t267\t3953\td370990e003b80634bfc3efd8af7a8f2988eb0a4db5772d23f13261117607b74\n";
+    put(fz + "/fuzz_manifest/head.tsv", manifest);
+    std::string crlf;
+    for (char c : manifest) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+    put(fz + "/fuzz_manifest/crlf.tsv", crlf);
+
+    // Scene path: r, method/quant, iso, clamp step, dims, type, samples (fuzz_scene_table.cpp).
+    const std::string sc = fz + "/fuzz_scene_table/";
+    Bytes sphere = {1, 1, 64 + 4, 0, 5, 5, 5, 0};
+    for (int z = 0; z < 6; ++z)
+        for (int y = 0; y < 6; ++y)
+            for (int x = 0; x < 6; ++x)
+                sphere.push_back(uint8_t(3 * ((x - 2.5) * (x - 2.5) + (y - 2.5) * (y - 2.5) + (z - 2.5) * (z - 2.5))));
+    put(sc + "sphere-r3-cell.bin", sphere);
+    Bytes clamp = sphere;
+    clamp[0] = 2 + 0x10, clamp[1] = 0;  // r 4, exact96, clamp
+    put(sc + "sphere-r4-exact96-clamp.bin", clamp);
+    Bytes scale = sphere;
+    scale[1] = 1 << 2 | 2 | 0x80, scale[2] = 255;  // scale mode, midpoint isovalue, zstd
+    put(sc + "sphere-r2-scale-zstd.bin", scale);
+    Bytes fl = {2, 1, 64, 0, 3, 3, 3, 2};
+    for (int i = 0; i < 64; ++i) {
+        const float f = float(i % 7) - 3.0f;
+        uint8_t b[4];
+        std::memcpy(b, &f, 4);
+        fl.insert(fl.end(), b, b + 4);
+    }
+    put(sc + "float-r4.bin", fl);
+    std::puts("make_corpus: written");
+    return 0;
+}
