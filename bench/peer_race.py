@@ -6,7 +6,8 @@ OpenGL render of the mesh, for the same view and image size, measured in one run
 
 Per scene (built-in sphere and Marschner-Lobb at 256^3 and 512^3, bonsai at 40 and heptane at 30,
 view 30,20, isorender's default pixel grid):
-- isoplane: render_bench --skip-only with 1 and 2 threads: the cold image (first of a process:
+- isoplane: render_bench --skip-only with 1 and 2 threads (the default pipeline) and with 2
+  threads and --paper (the paper's pipeline): the cold image (first of a process:
   blocks built, buffers touched for the first time), warm images of the same view and warm images
   of a new view (azimuth turned by 7 degrees: every intensity entry recomputed); render_s each;
 - the peer (when python3-vtk9 and xvfb-run exist): bench/vtk_peer.py with 2 threads: extraction
@@ -50,9 +51,9 @@ def scenes(quick):
     return out
 
 
-def isoplane_times(bin_dir, tables, scene, threads, runs):
+def isoplane_times(bin_dir, tables, scene, threads, runs, extra=()):
     out = report.run([os.path.join(bin_dir, "render_bench"), "--tables", tables, "--threads", str(threads),
-                      "--skip-only", "--runs", str(runs), "--view", scene["view"],
+                      "--skip-only", "--runs", str(runs), "--view", scene["view"], *extra,
                       f"{scene['input']}:{scene['iso']!r}"])
     rows = [json.loads(l) for l in out.splitlines() if l.startswith("{")]
     pick = lambda case: [r["render_s"] for r in rows if r.get("case") == case]
@@ -85,8 +86,14 @@ def main():
         report.run([tools["isorender"], s["input"], "--iso", repr(s["iso"]), "--view", s["view"], "--threads", "2",
                     "--tables", args.tables, "-o", img + ".png", "--raw-out", img + ".rgba"])
         s["isoplane_metrics"] = report.compare(tools, s["ref"], img + ".rgba")
+        # The paper's pipeline beside the default, image and 2-thread times.
+        paper = os.path.join(args.out, f"{s['name']}-paper")
+        report.run([tools["isorender"], s["input"], "--iso", repr(s["iso"]), "--view", s["view"], "--threads", "2",
+                    "--paper", "--tables", args.tables, "-o", paper + ".png", "--raw-out", paper + ".rgba"])
+        s["paper_metrics"] = report.compare(tools, s["ref"], paper + ".rgba")
         for threads in (1, 2):
             s[f"isoplane_{threads}t"] = isoplane_times(args.bin, args.tables, s, threads, args.runs)
+        s["paper_2t"] = isoplane_times(args.bin, args.tables, s, 2, args.runs, ("--paper",))
     peer = {}
     if not args.no_peer and report.peer_available():
         class PeerArgs:
@@ -95,13 +102,15 @@ def main():
     results = []
     for s in scene_list:
         row = dict(scene=s["name"], input=s["input"], iso=s["iso"], view=s["view"],
-                   isoplane_1t=s["isoplane_1t"], isoplane_2t=s["isoplane_2t"], isoplane_metrics=s["isoplane_metrics"])
+                   isoplane_1t=s["isoplane_1t"], isoplane_2t=s["isoplane_2t"], isoplane_metrics=s["isoplane_metrics"],
+                   paper_2t=s["paper_2t"], paper_metrics=s["paper_metrics"])
         p = peer.get(s["name"])
         if p:
             row["peer"] = {k: p.get(k) for k in ("extract_s", "first_render_s", "steady_render_s", "triangles",
                                                  "width", "height", "threads")}
             row["peer_metrics"] = report.compare(tools, s["ref"], os.path.join(args.out, f"{s['name']}-peer.rgba"))
             row["ratio_peer_over_isoplane"] = (p["extract_s"] + p["first_render_s"]) / s["isoplane_2t"]["warm_new_s"]
+            row["ratio_peer_over_paper"] = (p["extract_s"] + p["first_render_s"]) / s["paper_2t"]["warm_new_s"]
         results.append(row)
         print(json.dumps(row), flush=True)
     series = report.run([os.path.join(args.bin, "render_bench"), "--tables", args.tables, "--sphere-series",
@@ -110,15 +119,19 @@ def main():
     with open(os.path.join(args.out, "peer_race.json"), "w") as f:
         json.dump(dict(scenes=results, sphere_series=series_rows), f, indent=1)
     lines = ["| scene | isoplane 1 thr cold / warm same / warm new (s) | isoplane 2 thr cold / warm same / warm new (s) "
-             "| peer extract + first render (s) | ratio | isoplane PSNR / SSIM | peer PSNR / SSIM |", "|---|---|---|---|---|---|---|"]
+             "| --paper 2 thr cold / warm same / warm new (s) | peer extract + first render (s) | ratio (default, paper) "
+             "| isoplane PSNR / SSIM | --paper PSNR / SSIM | peer PSNR / SSIM |", "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
-        a, b, m = r["isoplane_1t"], r["isoplane_2t"], r["isoplane_metrics"]
+        a, b, c, m, pa = r["isoplane_1t"], r["isoplane_2t"], r["paper_2t"], r["isoplane_metrics"], r["paper_metrics"]
         p, pm = r.get("peer"), r.get("peer_metrics")
         fmt = lambda x: "—" if x is None else f"{x:.2f}"
         lines.append(f"| {r['scene']} | {a['cold_s']:.4f} / {a['warm_same_s']:.4f} / {a['warm_new_s']:.4f} | "
                      f"{b['cold_s']:.4f} / {b['warm_same_s']:.4f} / {b['warm_new_s']:.4f} | "
-                     + (f"{p['extract_s']:.3f} + {p['first_render_s']:.3f} | {r['ratio_peer_over_isoplane']:.1f}x | " if p else "— | — | ")
-                     + f"{fmt(m['psnr'])} / {m['ssim']:.3f} | " + (f"{fmt(pm['psnr'])} / {pm['ssim']:.3f} |" if pm else "— |"))
+                     f"{c['cold_s']:.4f} / {c['warm_same_s']:.4f} / {c['warm_new_s']:.4f} | "
+                     + (f"{p['extract_s']:.3f} + {p['first_render_s']:.3f} | {r['ratio_peer_over_isoplane']:.1f}x, "
+                        f"{r['ratio_peer_over_paper']:.1f}x | " if p else "— | — | ")
+                     + f"{fmt(m['psnr'])} / {m['ssim']:.3f} | {fmt(pa['psnr'])} / {pa['ssim']:.3f} | "
+                     + (f"{fmt(pm['psnr'])} / {pm['ssim']:.3f} |" if pm else "— |"))
     lines += ["", "| N | case | render_s | cells visited | surface cells |", "|---|---|---|---|---|"]
     for r in series_rows:
         lines.append(f"| {r.get('input')} | {r.get('case')} | {r['render_s']:.4f} | {r['cells_visited']} | {r['surface_cells']} |")

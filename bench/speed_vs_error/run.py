@@ -2,7 +2,7 @@
 """The speed-against-error report (docs/accuracy.md explains the results).
 
 For every scene (built-in sphere and Marschner-Lobb, the shared datasets at their isovalues), both
-of isorender's pipelines (the default, coverage masks and gradient normals, and --paper, the 1994
+of isorender's pipelines (the default, coverage masks and central-difference normals, and --paper, the 1994
 'add' compositing with table normals) and every r = 2..10 x method x quantization mode it runs
 isorender --stats a few times (render_s, the median) and compares the last image with isocompare
 against the references (isoref, k x k rays, --front-only): the analytic surface for the built-ins;
@@ -193,7 +193,7 @@ def main():
     ap.add_argument("--configs", choices=["all", "r8-only"], default="all",
                     help="all: r x method x quant; r8-only: r = 8, edge-crossings, cell")
     ap.add_argument("--pipelines", default="default,paper",
-                    help="comma-separated isorender pipelines: default (coverage, gradient normals), paper")
+                    help="comma-separated isorender pipelines: default (coverage, central-difference normals), paper")
     ap.add_argument("--sphere-n", type=int, default=None, help="sphere size (default 256, --quick 128)")
     ap.add_argument("--runs", type=int, default=5, help="isorender runs per configuration (median)")
     ap.add_argument("--rays", type=int, default=4, help="reference rays per pixel side (k)")

@@ -9,7 +9,7 @@ import plot_png
 
 QUANT_COLORS = {"cell": (31, 100, 200), "scale": (30, 150, 60), "clamp": (210, 60, 40)}
 METHOD_SHAPES = {"edge-crossings": "circle", "all-voxels": "square", "sans-clamped": "triangle"}
-PIPELINE_NAMES = {"default": "default (coverage, gradient normals)", "paper": "paper (--paper: add, table normals)"}
+PIPELINE_NAMES = {"default": "default (coverage, central-difference normals)", "paper": "paper (--paper: add, table normals)"}
 # isorender's default table: the setting the headline table shows for each pipeline.
 HEADLINE = dict(r=8, method="edge-crossings", quant="cell")
 
