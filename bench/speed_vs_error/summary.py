@@ -231,7 +231,7 @@ def plot(rows, scene, path):
         x += 120 + 6 * len(method)
     c.marker(x + 5, 445, "star", (0, 0, 0))
     c.text(x + 16, 442, "VTK FLYING EDGES + MESH")
-    c.text(70, 456, "PALE: THE PAPER PIPELINE (--PAPER); FULL COLOUR: THE DEFAULT (COVERAGE, GRADIENT NORMALS)",
+    c.text(70, 456, "PALE: THE PAPER PIPELINE (--PAPER); FULL COLOUR: THE DEFAULT (COVERAGE, CENTRAL NORMALS)",
            (90, 90, 90))
     c.save(path)
 
