@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 namespace isoplane {
 
@@ -20,22 +21,24 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
     if (x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2]) {
         // Away from the border every difference is central: per axis, the 4 rows of 4 samples
         // along it through the cell's corners give both corners' differences of each row.
+        // Differences of 8- and 16-bit integers are exact in float; wider types in double.
+        using D = typename std::conditional<std::is_integral<S>::value && sizeof(S) <= 2, float, double>::type;
         const S* base = data + x + X * y + XY * z;
         const size_t stride[3] = {1, X, XY};
         float out[3];
         for (int a = 0; a < 3; ++a) {
             const int b = (a + 1) % 3, c = (a + 2) % 3;  // the other two axes
             const size_t sa = stride[a], sb = stride[b], sc = stride[c];
-            double acc = 0;
+            D acc = 0;
             for (int jb = 0; jb < 2; ++jb)
                 for (int jc = 0; jc < 2; ++jc) {
                     const S* row = base + size_t(jb) * sb + size_t(jc) * sc;
-                    const double near = double(row[sa]) - double(row[0 - sa]);       // corner at 0
-                    const double far = double(row[2 * sa]) - double(row[0]);         // corner at 1
-                    const double wb = jb ? p[b] : 1 - p[b], wc = jc ? p[c] : 1 - p[c];
-                    acc += wb * wc * (near + (far - near) * p[a]);
+                    const D near = D(row[sa]) - D(row[0 - sa]);  // the corner at 0
+                    const D far = D(row[2 * sa]) - D(row[0]);    // the corner at 1
+                    const D wb = jb ? D(p[b]) : 1 - D(p[b]), wc = jc ? D(p[c]) : 1 - D(p[c]);
+                    acc += wb * wc * (near + (far - near) * D(p[a]));
                 }
-            out[a] = float(0.5 * acc);
+            out[a] = float(D(0.5) * acc);
         }
         g[0] = out[0], g[1] = out[1], g[2] = out[2];
         return;

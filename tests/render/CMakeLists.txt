@@ -3,6 +3,9 @@ isoplane_add_test(render_units_test
   SOURCES quantize_test.cpp projection_table_test.cpp composite_test.cpp intensity_table_test.cpp
           view_test.cpp minmax_blocks_test.cpp
   LIBS isoplane_render)
+isoplane_add_test(render_central_gradient_test
+  SOURCES central_gradient_test.cpp
+  LIBS isoplane_render isoplane_reference)
 isoplane_add_test(render_scene_test
   SOURCES render_scene_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
