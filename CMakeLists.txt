@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(isoplane VERSION 0.1.0 LANGUAGES C CXX)
+project(isoplane VERSION 0.2.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -13,6 +13,10 @@ option(ISOPLANE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(ISOPLANE_BUILD_BENCH "Build the benchmarks" ON)
 option(ISOPLANE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISOPLANE_WERROR "Treat warnings as errors" OFF)
+# Only the runtime library, its headers and its CMake/pkg-config package: needs nothing but a
+# C++17 compiler and zstd (no Eigen, Ceres, HDF5, PNG, zlib or Catch2), for renderers that only
+# read tables. BUILD_SHARED_LIBS=ON installs a shared libisoplane instead of the static one.
+option(ISOPLANE_RUNTIME_ONLY "Build and install only the runtime library" OFF)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -34,16 +38,41 @@ if(ISOPLANE_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
+# zstd through pkg-config where there is one (PkgConfig::ZSTD is used beyond the runtime), else by
+# name, so that a runtime-only build needs no pkg-config.
+if(NOT ISOPLANE_RUNTIME_ONLY)
+  find_package(PkgConfig REQUIRED)
+else()
+  find_package(PkgConfig QUIET)
+endif()
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+endif()
+add_library(isoplane_zstd INTERFACE)
+if(TARGET PkgConfig::ZSTD)
+  target_link_libraries(isoplane_zstd INTERFACE PkgConfig::ZSTD)
+else()
+  find_path(ISOPLANE_ZSTD_INCLUDE_DIR zstd.h REQUIRED)
+  find_library(ISOPLANE_ZSTD_LIBRARY NAMES zstd REQUIRED)
+  target_include_directories(isoplane_zstd INTERFACE ${ISOPLANE_ZSTD_INCLUDE_DIR})
+  target_link_libraries(isoplane_zstd INTERFACE ${ISOPLANE_ZSTD_LIBRARY})
+endif()
+
+if(ISOPLANE_RUNTIME_ONLY)
+  add_subdirectory(runtime)
+  return()
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 find_package(ZLIB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(Ceres QUIET)
 
-# Version of the generator, recorded in every table file header.
-set(ISOPLANE_GENERATOR_VERSION "${PROJECT_VERSION}")
+# Version of the generator, recorded in every table file header. It moves only when generated
+# tables change (the golden SHA-256s in tables/MANIFEST.tsv cover the header), not with the
+# library's version: a release that leaves the tables alone ships the same bytes.
+set(ISOPLANE_GENERATOR_VERSION "0.1.0")
 
 add_subdirectory(runtime)
 add_subdirectory(formats)

@@ -1,0 +1,138 @@
+// The C API: every entry point catches every exception, since none may unwind into C.
+#include "runtime/isoplane_c.h"
+
+#include <cstring>
+#include <exception>
+#include <new>
+#include <string>
+
+#include "runtime/isoplane.h"
+
+struct isoplane_table {
+    isoplane::Table table;
+};
+
+namespace {
+
+thread_local std::string g_last_error;
+
+int fail(const char* message) {
+    try {
+        g_last_error = message;
+    } catch (...) {  // out of memory while keeping the message: keep the old one
+    }
+    return -1;
+}
+
+int failCurrentException() {
+    try {
+        throw;
+    } catch (const std::exception& e) {
+        return fail(e.what());
+    } catch (...) {
+        return fail("isoplane: unknown error");
+    }
+}
+
+void copyResult(const isoplane::LookupResult& in, isoplane_lookup_result* out) {
+    for (int k = 0; k < 3; ++k) out->normal[k] = in.plane.normal[k];
+    out->area = in.plane.area;
+    out->residual = in.residual;
+    out->entry = in.entry;
+    out->flags = in.flags;
+}
+
+// The C++ look-ups leave values >= r unchecked for speed; a C caller's tuples are checked.
+bool tuplesInRange(const uint8_t* tuples, size_t n, int r, size_t* bad) {
+    const uint8_t limit = uint8_t(r);
+    for (size_t i = 0; i < n * 8; ++i)
+        if (tuples[i] >= limit) {
+            *bad = i;
+            return false;
+        }
+    return true;
+}
+
+int failOutOfRange(const uint8_t* tuples, size_t bad, int r) {
+    const std::string message = "isoplane: tuple " + std::to_string(bad / 8) + " has value " +
+                                std::to_string(int(tuples[bad])) + " at vertex " + std::to_string(bad % 8) +
+                                ", outside 0.." + std::to_string(r - 1) + " of this table";
+    return fail(message.c_str());
+}
+
+}  // namespace
+
+extern "C" {
+
+const char* isoplane_last_error(void) { return g_last_error.c_str(); }
+
+isoplane_table* isoplane_table_open(const char* path, isoplane_verify verify, isoplane_load load) {
+    if (!path) {
+        fail("isoplane_table_open: path is NULL");
+        return nullptr;
+    }
+    if (verify != ISOPLANE_VERIFY_FULL && verify != ISOPLANE_VERIFY_STRUCTURE) {
+        fail("isoplane_table_open: verify must be ISOPLANE_VERIFY_FULL or ISOPLANE_VERIFY_STRUCTURE");
+        return nullptr;
+    }
+    if (load != ISOPLANE_LOAD_MAP && load != ISOPLANE_LOAD_READ) {
+        fail("isoplane_table_open: load must be ISOPLANE_LOAD_MAP or ISOPLANE_LOAD_READ");
+        return nullptr;
+    }
+    try {
+        const auto v = verify == ISOPLANE_VERIFY_FULL ? isoplane::Verify::Full : isoplane::Verify::Structure;
+        const auto l = load == ISOPLANE_LOAD_MAP ? isoplane::Load::Map : isoplane::Load::Read;
+        return new isoplane_table{isoplane::Table::open(path, v, l)};
+    } catch (...) {
+        failCurrentException();
+        return nullptr;
+    }
+}
+
+void isoplane_table_close(isoplane_table* table) { delete table; }
+
+int isoplane_table_get_info(const isoplane_table* table, isoplane_table_info* out) {
+    if (!table || !out) return fail("isoplane_table_get_info: table or out is NULL");
+    const isoplane::TableInfo& info = table->table.info();
+    out->r = info.r;
+    out->level = info.level;
+    out->method = int(info.method);
+    out->scheme = int(info.scheme);
+    out->entries = info.entries;
+    out->index_entries = info.index_entries;
+    out->scene_subset = info.scene_subset ? 1 : 0;
+    out->method_name = isoplane::methodName(info.method);
+    out->scheme_name = isoplane::schemeName(info.scheme);
+    out->generator = info.generator.c_str();
+    return 0;
+}
+
+int isoplane_table_lookup(const isoplane_table* table, const uint8_t v[8], isoplane_lookup_result* out) {
+    if (!table || !v || !out) return fail("isoplane_table_lookup: table, v or out is NULL");
+    const int r = table->table.range();
+    size_t bad = 0;
+    if (!tuplesInRange(v, 1, r, &bad)) return failOutOfRange(v, bad, r);
+    copyResult(table->table.lookupFull(v), out);
+    return 0;
+}
+
+int isoplane_table_lookup_batch(const isoplane_table* table, const uint8_t* tuples, size_t n,
+                                isoplane_lookup_result* out) {
+    if (n == 0) return 0;
+    if (!table || !tuples || !out) return fail("isoplane_table_lookup_batch: table, tuples or out is NULL");
+    const int r = table->table.range();
+    size_t bad = 0;
+    if (!tuplesInRange(tuples, n, r, &bad)) return failOutOfRange(tuples, bad, r);
+    // Blocks through a stack buffer: the C++ batch keeps its overlapped memory accesses and the
+    // C layout needs no allocation.
+    constexpr size_t kBlock = 256;
+    isoplane::LookupResult block[kBlock];
+    for (size_t start = 0; start < n; start += kBlock) {
+        const size_t count = n - start < kBlock ? n - start : kBlock;
+        table->table.lookupFullBatch(tuples + 8 * start, count, block);
+        for (size_t i = 0; i < count; ++i) copyResult(block[i], out + start + i);
+    }
+    return 0;
+}
+
+}  // extern "C"

@@ -1,0 +1,7 @@
+# The installed package as another project sees it: a runtime-only build of this tree installed
+# into a temporary prefix, examples/ built out of tree against that prefix alone (find_package
+# and pkg-config), static and shared.
+add_test(NAME package_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_SOURCE_DIR}
+          $<TARGET_FILE:tablegen> $<TARGET_FILE:tableaudit> ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+set_tests_properties(package_test PROPERTIES LABELS package TIMEOUT 600)

@@ -1,0 +1,152 @@
+// The C API (runtime/isoplane_c.h) against the C++ one it wraps: the same answers for many
+// tuples, one at a time and in batches, and errors as text instead of exceptions.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "runtime/isoplane.h"
+#include "runtime/isoplane_c.h"
+#include "tablegen/generate.h"
+#include "tests/test_util.h"
+
+using namespace isoplane;
+
+namespace {
+
+std::string writeTable(const isoplane_test::TempDir& dir, int r, Method m, Scheme s) {
+    const std::string path = dir.file(standardTableName(r, m, s, midpointLevel(r)));
+    generateTableFile(path, s, r, m, midpointLevel(r), 3, 2);
+    return path;
+}
+
+void requireSame(const LookupResult& want, const isoplane_lookup_result& got) {
+    REQUIRE(got.area == want.plane.area);
+    for (int k = 0; k < 3; ++k) REQUIRE(got.normal[k] == want.plane.normal[k]);
+    REQUIRE(got.residual == want.residual);
+    REQUIRE(got.flags == want.flags);
+    REQUIRE(got.entry == want.entry);
+}
+
+std::vector<uint8_t> randomTuples(size_t n, int r, uint32_t seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> value(0, r - 1);
+    std::vector<uint8_t> tuples(8 * n);
+    for (uint8_t& v : tuples) v = uint8_t(value(rng));
+    return tuples;
+}
+
+}  // namespace
+
+TEST_CASE("C look-ups equal Table::lookupFull, single and batched, for every scheme") {
+    isoplane_test::TempDir dir;
+    struct Case {
+        int r;
+        Method method;
+        Scheme scheme;
+    };
+    const Case cases[] = {{4, Method::EdgeCrossings, Scheme::Full},  {5, Method::AllVoxels, Scheme::Paper},
+                          {6, Method::SansClamped, Scheme::Exact48}, {4, Method::EdgeCrossings, Scheme::Exact96},
+                          {8, Method::EdgeCrossings, Scheme::Exact48}};
+    for (const Case& c : cases) {
+        INFO("r " << c.r << " " << methodName(c.method) << " " << schemeName(c.scheme));
+        const std::string path = writeTable(dir, c.r, c.method, c.scheme);
+        const Table table = Table::open(path);
+        for (isoplane_verify verify : {ISOPLANE_VERIFY_FULL, ISOPLANE_VERIFY_STRUCTURE}) {
+            for (isoplane_load load : {ISOPLANE_LOAD_MAP, ISOPLANE_LOAD_READ}) {
+                isoplane_table* t = isoplane_table_open(path.c_str(), verify, load);
+                REQUIRE(t != nullptr);
+
+                isoplane_table_info info;
+                std::memset(&info, 0xff, sizeof info);
+                REQUIRE(isoplane_table_get_info(t, &info) == 0);
+                REQUIRE(info.r == c.r);
+                REQUIRE(info.level == table.info().level);
+                REQUIRE(info.method == int(c.method));
+                REQUIRE(info.scheme == int(c.scheme));
+                REQUIRE(info.entries == table.info().entries);
+                REQUIRE(info.index_entries == table.info().index_entries);
+                REQUIRE(info.scene_subset == 0);
+                REQUIRE(std::string(info.method_name) == methodName(c.method));
+                REQUIRE(std::string(info.scheme_name) == schemeName(c.scheme));
+                REQUIRE(std::string(info.generator) == table.info().generator);
+
+                // 1000 tuples is not a multiple of the batch's internal block.
+                const size_t n = 1000;
+                const std::vector<uint8_t> tuples = randomTuples(n, c.r, uint32_t(c.r * 131 + int(c.scheme)));
+                std::vector<isoplane_lookup_result> batch(n);
+                REQUIRE(isoplane_table_lookup_batch(t, tuples.data(), n, batch.data()) == 0);
+                for (size_t i = 0; i < n; ++i) {
+                    const LookupResult want = table.lookupFull(&tuples[8 * i]);
+                    isoplane_lookup_result one;
+                    REQUIRE(isoplane_table_lookup(t, &tuples[8 * i], &one) == 0);
+                    requireSame(want, one);
+                    requireSame(want, batch[i]);
+                }
+                isoplane_table_close(t);
+            }
+        }
+    }
+}
+
+TEST_CASE("C errors come back as -1 or NULL with a thread-local message") {
+    isoplane_test::TempDir dir;
+    const std::string path = writeTable(dir, 4, Method::EdgeCrossings, Scheme::Exact48);
+
+    const std::string missing = dir.file("no-such-table.iptab");
+    REQUIRE(isoplane_table_open(missing.c_str(), ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP) == nullptr);
+    REQUIRE(std::string(isoplane_last_error()).find("no-such-table.iptab") != std::string::npos);
+
+    const std::string garbage = dir.file("garbage.iptab");
+    isoplane_test::writeBytes(garbage, std::vector<unsigned char>(300, 7));
+    REQUIRE(isoplane_table_open(garbage.c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_READ) == nullptr);
+    REQUIRE(std::string(isoplane_last_error()).find("garbage.iptab") != std::string::npos);
+
+    REQUIRE(isoplane_table_open(nullptr, ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP) == nullptr);
+    REQUIRE(isoplane_table_open(path.c_str(), isoplane_verify(7), ISOPLANE_LOAD_MAP) == nullptr);
+    REQUIRE(std::string(isoplane_last_error()).find("verify") != std::string::npos);
+
+    isoplane_table* t = isoplane_table_open(path.c_str(), ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP);
+    REQUIRE(t != nullptr);
+    isoplane_lookup_result out;
+    const uint8_t bad[8] = {0, 1, 2, 3, 4, 0, 0, 0};  // 4 is outside 0..3
+    REQUIRE(isoplane_table_lookup(t, bad, &out) == -1);
+    REQUIRE(std::string(isoplane_last_error()).find("outside 0..3") != std::string::npos);
+
+    std::vector<uint8_t> tuples = randomTuples(300, 4, 5);
+    tuples[8 * 270 + 6] = 9;
+    std::vector<isoplane_lookup_result> results(300);
+    std::memset(results.data(), 0, results.size() * sizeof results[0]);
+    REQUIRE(isoplane_table_lookup_batch(t, tuples.data(), 300, results.data()) == -1);
+    REQUIRE(std::string(isoplane_last_error()).find("tuple 270") != std::string::npos);
+    REQUIRE(results[0].area == 0);  // nothing written
+    REQUIRE(isoplane_table_lookup_batch(t, nullptr, 0, nullptr) == 0);
+    REQUIRE(isoplane_table_get_info(nullptr, nullptr) == -1);
+
+    // Another thread's failure leaves this thread's message alone, and its own starts empty.
+    const std::string mine = isoplane_last_error();
+    std::string theirs_before, theirs_after;
+    std::thread other([&] {
+        theirs_before = isoplane_last_error();
+        (void)isoplane_table_open("/nonexistent/other.iptab", ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP);
+        theirs_after = isoplane_last_error();
+    });
+    other.join();
+    REQUIRE(theirs_before.empty());
+    REQUIRE(theirs_after.find("other.iptab") != std::string::npos);
+    REQUIRE(std::string(isoplane_last_error()) == mine);
+
+    isoplane_table_close(t);
+    isoplane_table_close(nullptr);
+}
+
+TEST_CASE("versions: the macros, isoplane::version() and isoplane_version() agree") {
+    const std::string expected = std::to_string(ISOPLANE_VERSION_MAJOR) + "." + std::to_string(ISOPLANE_VERSION_MINOR) +
+                                 "." + std::to_string(ISOPLANE_VERSION_PATCH);
+    REQUIRE(expected == ISOPLANE_VERSION_STRING);
+    REQUIRE(std::string(isoplane::version()) == expected);
+    REQUIRE(std::string(isoplane_version()) == expected);
+}
