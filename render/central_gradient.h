@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cstddef>
-#include <type_traits>
 
 namespace isoplane {
 
@@ -21,8 +20,9 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
     if (x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2]) {
         // Away from the border every difference is central: per axis, the 4 rows of 4 samples
         // along it through the cell's corners give both corners' differences of each row.
-        // Differences of 8- and 16-bit integers are exact in float; wider types in double.
-        using D = typename std::conditional<std::is_integral<S>::value && sizeof(S) <= 2, float, double>::type;
+        // In double for every sample type, so that the same values give the same normal whatever
+        // their type (integer-valued samples render alike as uint8, int16, float32 and float64).
+        using D = double;
         const S* base = data + x + X * y + XY * z;
         const size_t stride[3] = {1, X, XY};
         float out[3];

@@ -34,9 +34,7 @@ std::array<double, 3> octahedralDirection(uint32_t code) {
     return {u / len, v / len, z / len};
 }
 
-NormalShading::NormalShading() : entries_(new std::atomic<uint32_t>[size_t(kNormalCodeSide) * kNormalCodeSide]) {
-    for (size_t i = 0; i < size_t(kNormalCodeSide) * kNormalCodeSide; ++i) entries_[i].store(0, std::memory_order_relaxed);
-}
+NormalShading::NormalShading() = default;
 
 void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3>& d) {
     headlight_only_ = !lighting.lights.empty();
@@ -44,21 +42,21 @@ void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3
     if (headlight_only_) {
         dx_ = float(d[0]), dy_ = float(d[1]), dz_ = float(d[2]);
         if (headlight_ready_ && sameLighting(lighting, headlight_lighting_)) return;
-        if (!headlight_) headlight_.reset(new uint32_t[kHeadlightBins]);
-        // Any view will do: the colour is a function of n.(-d). Here d = -z, n in the x-z plane.
-        const std::array<double, 3> down{0, 0, -1};
-        for (int i = 0; i < kHeadlightBins; ++i) {
-            const double c = -1 + (i + 0.5) * 2.0 / kHeadlightBins;
-            const std::array<double, 3> rgb = shade(lighting, {std::sqrt(std::max(0.0, 1 - c * c)), 0, c}, down);
-            uint32_t e = 0;
-            for (int k = 0; k < 3; ++k) e |= uint32_t(rgb[k] * 255.0 + 0.5) << (8 * k);
-            headlight_[size_t(i)] = e;
-        }
+        if (!headlight_) headlight_.reset(new std::atomic<uint32_t>[kHeadlightBins]);
+        for (int i = 0; i < kHeadlightBins; ++i) headlight_[size_t(i)].store(0, std::memory_order_relaxed);
+        lighting_ = lighting;
+        ready_ = false;  // the octahedral entries, if any, were shaded for another lighting
         headlight_lighting_ = lighting;
         headlight_ready_ = true;
         return;
     }
     if (ready_ && d == d_ && sameLighting(lighting, lighting_)) return;
+    if (!entries_) {
+        // Only lights other than headlights need this table (1 MB).
+        entries_.reset(new std::atomic<uint32_t>[size_t(kNormalCodeSide) * kNormalCodeSide]);
+        for (size_t i = 0; i < size_t(kNormalCodeSide) * kNormalCodeSide; ++i) entries_[i].store(0, std::memory_order_relaxed);
+        epoch_ = 0;
+    }
     lighting_ = lighting;
     d_ = d;
     ready_ = true;
@@ -66,6 +64,16 @@ void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3
         for (size_t i = 0; i < size_t(kNormalCodeSide) * kNormalCodeSide; ++i) entries_[i].store(0, std::memory_order_relaxed);
         epoch_ = 1;
     }
+}
+
+uint32_t NormalShading::computeHeadlight(int bin) {
+    // Any view will do: the colour is a function of n.(-d). Here d = -z, n in the x-z plane.
+    const double c = -1 + (bin + 0.5) * 2.0 / kHeadlightBins;
+    const std::array<double, 3> rgb = shade(lighting_, {std::sqrt(std::max(0.0, 1 - c * c)), 0, c}, {0, 0, -1});
+    uint32_t e = kHeadlightReady;
+    for (int k = 0; k < 3; ++k) e |= uint32_t(rgb[k] * 255.0 + 0.5) << (8 * k);
+    headlight_[size_t(bin)].store(e, std::memory_order_relaxed);
+    return e;
 }
 
 uint32_t NormalShading::compute(uint32_t code) {

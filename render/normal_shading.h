@@ -11,8 +11,8 @@
 //
 // With headlights only (the default lighting) the colour depends on the normal only through
 // n.(-d) (Blinn-Phong with light and eye both along -d), so a table of kHeadlightBins bins of that
-// cosine serves every view: no per-view recomputation and no octahedral code. It is filled when
-// the lighting changes, from bin centres.
+// cosine serves every view: no per-view recomputation and no octahedral code. Its entries too are
+// computed on first use from their bin's centre, and kept until the lighting changes.
 #pragma once
 
 #include <array>
@@ -45,8 +45,9 @@ public:
     uint32_t color(float x, float y, float z) {
         if (headlight_only_) {
             const float c = -(x * dx_ + y * dy_ + z * dz_) / std::sqrt(x * x + y * y + z * z);
-            const int bin = int((c + 1.0f) * (0.5f * float(kHeadlightBins)));
-            return headlight_[size_t(std::min(kHeadlightBins - 1, std::max(0, bin)))];
+            const int bin = std::min(kHeadlightBins - 1, std::max(0, int((c + 1.0f) * (0.5f * float(kHeadlightBins)))));
+            const uint32_t e = headlight_[size_t(bin)].load(std::memory_order_relaxed);
+            return (e & kHeadlightReady) ? e : computeHeadlight(bin);
         }
         const uint32_t code = octahedralCode(x, y, z);
         const uint32_t e = entries_[code].load(std::memory_order_relaxed);
@@ -55,9 +56,11 @@ public:
 
 private:
     uint32_t compute(uint32_t code);
+    uint32_t computeHeadlight(int bin);
+    static constexpr uint32_t kHeadlightReady = 1u << 31;
     bool headlight_only_ = false;
     float dx_ = 0, dy_ = 0, dz_ = 1;
-    std::unique_ptr<uint32_t[]> headlight_;  // kHeadlightBins colours by n.(-d)
+    std::unique_ptr<std::atomic<uint32_t>[]> headlight_;  // kHeadlightBins colours by n.(-d), | ready
     Lighting headlight_lighting_;            // the lighting headlight_ was filled for
     bool headlight_ready_ = false;
     std::unique_ptr<std::atomic<uint32_t>[]> entries_;  // colour | epoch << 24

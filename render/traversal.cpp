@@ -140,9 +140,15 @@ inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
 // v[k] = sample k - sample 0 and *iso_rel = iso - sample 0 (CellWork::value).
 template <class S>
 inline void relativeValues(const S (&x)[8], double iso, float v[8], float* iso_rel) {
-    const double base = double(x[0]);
-    for (int k = 0; k < 8; ++k) v[k] = float(double(x[k]) - base);
-    *iso_rel = float(iso - base);
+    if constexpr (std::is_integral<S>::value && sizeof(S) <= 2) {
+        // Exact in float already.
+        const float base = float(x[0]);
+        for (int k = 0; k < 8; ++k) v[k] = float(x[k]) - base;
+    } else {
+        const double base = double(x[0]);
+        for (int k = 0; k < 8; ++k) v[k] = float(double(x[k]) - base);
+    }
+    *iso_rel = float(iso - double(x[0]));
 }
 
 template <class S>
