@@ -4,4 +4,4 @@
 # by scripts/sanitize.sh.
 isoplane_add_test(hardcases_test
   SOURCES hardcase_support.cpp ${PROJECT_SOURCE_DIR}/tests/render/test_tables.cpp ambiguous_test.cpp planes_test.cpp precision_test.cpp range_test.cpp
-  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen isoplane_entry_error isoplane_volume)
+  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen isoplane_volume)
