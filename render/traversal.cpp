@@ -158,41 +158,34 @@ void loadCellValues(const void* samples, size_t first, size_t X, size_t XY, doub
     relativeValues(x, iso, v, iso_rel);
 }
 
-using CellValueLoader = void (*)(const void*, size_t, size_t, size_t, double, float*, float*);
-
-inline CellValueLoader cellValueLoader(ScalarType type) {
-    switch (type) {
-        case ScalarType::Int8: return loadCellValues<int8_t>;
-        case ScalarType::UInt8: return loadCellValues<uint8_t>;
-        case ScalarType::Int16: return loadCellValues<int16_t>;
-        case ScalarType::UInt16: return loadCellValues<uint16_t>;
-        case ScalarType::Int32: return loadCellValues<int32_t>;
-        case ScalarType::UInt32: return loadCellValues<uint32_t>;
-        case ScalarType::Float32: return loadCellValues<float>;
-        case ScalarType::Float64: return loadCellValues<double>;
-    }
-    return loadCellValues<uint8_t>;
-}
-
-using CentralGradientLoader = void (*)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t,
-                                       const float*, float*);
 template <class S>
 void centralOf(const void* samples, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z, const float* p,
                float* g) {
     centralDifferenceAt(static_cast<const S*>(samples), dims, x, y, z, p, g);
 }
-inline CentralGradientLoader centralLoader(ScalarType type) {
+
+// How the traversal reads the real samples when they are not the ones it traverses (a quantized
+// copy): a cell's values and its central-difference gradient, for the volume's sample type.
+struct SeparateSamples {
+    void (*values)(const void*, size_t, size_t, size_t, double, float*, float*);
+    void (*central)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*, float*);
+};
+template <class S>
+SeparateSamples separateSamplesOf() {
+    return {loadCellValues<S>, centralOf<S>};
+}
+inline SeparateSamples separateSamples(ScalarType type) {
     switch (type) {
-        case ScalarType::Int8: return centralOf<int8_t>;
-        case ScalarType::UInt8: return centralOf<uint8_t>;
-        case ScalarType::Int16: return centralOf<int16_t>;
-        case ScalarType::UInt16: return centralOf<uint16_t>;
-        case ScalarType::Int32: return centralOf<int32_t>;
-        case ScalarType::UInt32: return centralOf<uint32_t>;
-        case ScalarType::Float32: return centralOf<float>;
-        case ScalarType::Float64: return centralOf<double>;
+        case ScalarType::Int8: return separateSamplesOf<int8_t>();
+        case ScalarType::UInt8: return separateSamplesOf<uint8_t>();
+        case ScalarType::Int16: return separateSamplesOf<int16_t>();
+        case ScalarType::UInt16: return separateSamplesOf<uint16_t>();
+        case ScalarType::Int32: return separateSamplesOf<int32_t>();
+        case ScalarType::UInt32: return separateSamplesOf<uint32_t>();
+        case ScalarType::Float32: return separateSamplesOf<float>();
+        case ScalarType::Float64: return separateSamplesOf<double>();
     }
-    return centralOf<uint8_t>;
+    return separateSamplesOf<uint8_t>();
 }
 
 // One band's traversal, in stages: for each block in visibility order, the block-level occlusion
@@ -206,7 +199,7 @@ public:
         : t_(t), c_(c), P_(*t.projection), data_(static_cast<const T*>(t.data)), pixels_(image.rgba.data()),
           W_(t.width), H_(t.height), band_lo_(std::max(row0, 0)), band_hi_(std::min(row1, t.height)),
           occlusion_(t.occlusion && t.finished != nullptr), fin_map_(occlusion_ ? t.finished : nullptr),
-          central_values_(centralLoader(t.values_type)),
+          separate_(separateSamples(t.values_type)),
           work_(size_t(kBlockCells) * kBlockCells * kBlockCells), stale_tuples_(8 * work_.size()),
           stale_cells_(work_.size()), stale_found_(work_.size()) {}
 
@@ -302,7 +295,7 @@ private:
         const bool keep_values = t_.normals != NormalSource::Table || kMode == CompositeMode::Coverage;
         const bool keep_position = t_.normals == NormalSource::Central;
         const bool separate_values = t_.values != nullptr;
-        const CellValueLoader load_values = cellValueLoader(t_.values_type);
+        const auto load_values = separate_.values;
         uint8_t* const fin_map = fin_map_;
         const size_t fs = t_.finished_stride;
         // Locals, not members: the byte stores of the tuples may alias any object, so values read
@@ -531,7 +524,7 @@ private:
 
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     void centralGradient(const CellWork& w, const float p[3], float g[3]) {
-        if (t_.values) central_values_(t_.values, t_.dims, w.x, w.y, w.z, p, g);
+        if (t_.values) separate_.central(t_.values, t_.dims, w.x, w.y, w.z, p, g);
         else centralDifferenceAt(data_, t_.dims, w.x, w.y, w.z, p, g);
     }
 
@@ -741,7 +734,7 @@ private:
     const int W_, H_, band_lo_, band_hi_;
     const bool occlusion_;
     uint8_t* const fin_map_;
-    const CentralGradientLoader central_values_;
+    const SeparateSamples separate_;
     std::vector<CellWork> work_;
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
