@@ -33,6 +33,9 @@ inline const std::string& privateDir() {
 // Writes the input to privateDir()/name and returns the path.
 inline std::string writeInput(const std::string& name, const uint8_t* data, size_t size) {
     const std::string path = privateDir() + "/" + name;
+    // A new file rather than the old one truncated: ext4 (auto_da_alloc) writes a file that was
+    // truncated and rewritten back to disk on close, 6 ms per input here, 30 times the run.
+    ::unlink(path.c_str());
     FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) {
         std::perror(path.c_str());

@@ -41,9 +41,11 @@ run_one() {
   # makes runaway memory one.
   # libhdf5 keeps allocations of a file it failed to open (its free lists and caches, freed only by
   # H5close), which LeakSanitizer would report for every damaged input: leaks are not counted there.
-  local leaks=1
-  [ "$t" = fuzz_volume_hdf5 ] && leaks=0
-  "$build/bin/$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 -detect_leaks=$leaks \
+  # It also overflows buffers on crafted files (docs/hostile-inputs.md), so that target runs in
+  # fork mode, which goes on after a crash; its findings are then triaged by their stacks.
+  local extra=(-detect_leaks=1)
+  [ "$t" = fuzz_volume_hdf5 ] && extra=(-detect_leaks=0 -fork=1 -ignore_crashes=1)
+  "$build/bin/$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 "${extra[@]}" \
     -print_final_stats=1 -artifact_prefix="$dir/crashes/" "$dir/corpus" >"$dir/log" 2>&1 || true
 }
 
@@ -64,6 +66,9 @@ for t in $targets; do
   dir=$runs/$t
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$dir/log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$dir/log" | tail -1)
+  # Fork mode prints no final stats: its last status line "#N: cov: ..." counts the executions.
+  [ -n "$execs" ] || execs=$(sed -n 's/^#\([0-9]*\): cov:.*/\1/p' "$dir/log" | tail -1)
+  [ -n "$rate" ] || rate=$(sed -n 's/^#[0-9]*: cov:.* exec\/s: \([0-9]*\).*/\1/p' "$dir/log" | tail -1)
   corpus=$(find "$dir/corpus" -type f | wc -l)
   findings=$(find "$dir/crashes" -type f | wc -l)
   printf '%-20s %8s %12s %10s %8s  %s\n' "$t" "$seconds" "${execs:-?}" "${rate:-?}" "$corpus" "$findings"
