@@ -38,13 +38,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     std::vector<uint8_t> samples(volume.byteCount() + 8, 0);
     std::memcpy(samples.data(), data + 8, std::min(size - 8, volume.byteCount()));
     volume.data = samples.data();  // vector storage is aligned for float
-    // Infinite samples reach undefined behaviour in render/quantize.h (an open finding, reproducer
-    // fuzz/findings/quantize-infinite-sample.bin, docs/hostile-inputs.md); they are left out until
-    // it is fixed, so that the rest of the path keeps being fuzzed.
-    if (volume.type == ScalarType::Float32)
-        for (size_t i = 0; i < volume.voxelCount(); ++i)
-            if (std::isinf(reinterpret_cast<const float*>(samples.data())[i])) return 0;
-
     static std::map<std::pair<int, int>, SchemeEnumeration> enumerations;
     auto key = std::make_pair(int(scheme), r);
     if (!enumerations.count(key)) enumerations.emplace(key, enumerateScheme(scheme, r, 1));

@@ -201,6 +201,7 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
     const float slope = (w * sdv - sd * sv) / det;
     if (!(slope != 0)) return s.rho;
     const float rho = (iso - (sv - slope * sd) / w) / slope;
+    if (!std::isfinite(rho)) return s.rho;  // infinite samples
     return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
 }
 

@@ -54,6 +54,8 @@ inline double windowScale(double iso, double level, int r, double lo, double hi)
 inline uint8_t quantizeValue(double x, double iso, double level, double scale, int r, int below_max) {
     if (std::isnan(x)) return 0;
     double t = level + (x - iso) * scale;
+    // An infinite sample in a cell's range makes the scale 0 and t = inf * 0: its side decides.
+    if (std::isnan(t)) t = std::isgreater(x, iso) ? double(r) : -1.0;
     // Far-off values clamp first, so the conversion below stays in range.
     if (std::isless(t, -1.0)) t = -1.0;
     if (std::isgreater(t, double(r))) t = double(r);

@@ -258,10 +258,15 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
         st.resolve_s = secondsSince(t_resolve);
     }
-    if (t.missing.load())
+    if (t.missing.load()) {
+        if (!info.scene_subset)
+            throw Error("The table '" + opt.table_name + "' has no valid entry for cell tuple (" +
+                        tupleText(t.missing_tuple) + "): its remap section points outside the entries; " +
+                        "check the file with tableaudit.");
         throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
                     tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
                     "tablegen --scene for this volume and isovalue, or use the full table.");
+    }
 
     for (const BandCounters& c : counters) {
         st.cells_visited += c.cells_visited;

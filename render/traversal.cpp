@@ -511,8 +511,9 @@ private:
         // Outward (towards falling values) in world orientation.
         float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
               nz = -g[2] * float(t_.inv_spacing[2]);
-        if (nx == 0 && ny == 0 && nz == 0) {
-            // A flat patch of the real samples (a saddle's centre): the table's normal instead.
+        if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) {
+            // A flat patch of the real samples (a saddle's centre), or infinite samples: the
+            // table's normal instead.
             // (Rare: one more look-up.) U = N / S, as in geometryOf.
             const LookupResult found = t_.table->lookupFull(w.q);
             const float* n = found.plane.normal;
@@ -718,7 +719,8 @@ private:
                     trilinearGradient(rel, centre, g);
                     float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
                           nz = -g[2] * float(t_.inv_spacing[2]);
-                    if (t_.normals == NormalSource::Table || (nx == 0 && ny == 0 && nz == 0))
+                    if (t_.normals == NormalSource::Table || (nx == 0 && ny == 0 && nz == 0) ||
+                        !std::isfinite(nx + ny + nz))
                         nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]),
                         nz = -n[2] * float(t_.inv_spacing[2]);
                     changed |= compositeMasks(w, masks, rect, unpackColor(t_.normal_shading->color(nx, ny, nz)));

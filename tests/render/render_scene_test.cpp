@@ -158,6 +158,37 @@ TEST_CASE("coverage compositing closes the sphere: opaque interior, total covera
         }
 }
 
+TEST_CASE("infinite samples render as far-off values in both pipelines") {
+    // A float sphere with +inf inside and -inf outside near the surface: cell mode's range becomes
+    // infinite (scale 0), plane offsets and gradients non-finite; none may reach an integer
+    // conversion or a pixel.
+    const size_t n = 24;
+    std::vector<float> samples(n * n * n);
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < n; ++x)
+                samples[x + n * (y + n * z)] = float(sphereField({double(x), double(y), double(z)}, n));
+    samples[12 + n * (12 + n * 2)] = -INFINITY;
+    samples[12 + n * (12 + n * 3)] = INFINITY;
+    samples[2 + n * (12 + n * 12)] = INFINITY;
+    Volume vol;
+    vol.dims = {n, n, n};
+    vol.type = ScalarType::Float32;
+    vol.data = samples.data();
+    Renderer renderer(vol);
+    for (const Pipeline& pipeline : kPipelines)
+        for (QuantMode q : {QuantMode::Cell, QuantMode::Clamp}) {
+            RenderOptions o = options(30, 20, pipeline);
+            o.quant = q;
+            const Image im = renderer.render(testTable(), o);
+            INFO("composite " << compositeModeName(pipeline.composite) << " quant " << quantModeName(q));
+            bool finite = true;
+            for (float v : im.rgba) finite = finite && std::isfinite(v) && v >= 0 && v <= 1.0001f;
+            CHECK(finite);
+            CHECK(alphaSum(im) > 100);
+        }
+}
+
 TEST_CASE("the paper's pipeline reproduces the 1994 renderer's image bit for bit") {
     // The hash of the image isorender wrote for builtin:sphere:256 (r 8, edge-crossings, cell
     // mode, view 30,20) before the coverage pipeline existed.
