@@ -1,5 +1,6 @@
 // isoplane's renderer: the non-polygonal isosurface renderer of Durkin & Hughes 1994 (sections 3 to
-// 5) with the empty-space skipping, occlusion culling and threads of issue 5. docs/renderer.md
+// 5) with empty-space skipping, occlusion culling and threads, and its coverage pipeline beyond the
+// paper (render/coverage.h). docs/renderer.md
 // describes the pipeline, the quantization formulas and the statistics.
 #pragma once
 
@@ -110,7 +111,7 @@ public:
     // scene table that lacks a class this view needs.
     Image render(const Table& table, const RenderOptions& options, RenderStats* stats = nullptr);
     // The same, into image: its buffer is reused when it has room (cleared by the render threads),
-    // so a sequence of images touches no fresh memory (issue 5, item 4); otherwise it is replaced.
+    // so a sequence of images touches no fresh memory; otherwise it is replaced.
     void render(const Table& table, const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
 
 private:

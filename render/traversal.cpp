@@ -1,7 +1,9 @@
-// Front-to-back traversal of paper sections 3-4 with block skipping and occlusion (issue 5): the
+// Front-to-back traversal of paper sections 3-4 with block skipping and occlusion culling: the
 // per-cell steps are the empty-cell test, quantization, isoplane look-up, back-face test, the
 // non-uniform transform of section 5.2, the intensity table (4.2), the cell projection table (4.3)
-// and the 'add' operator (4.4). The order and the skipping rules are argued in traversal.h.
+// and the 'add' operator (4.4), or instead of the last two the sub-sample coverage masks of
+// render/coverage.h and the real samples' normals. The order and the skipping rules are argued in
+// traversal.h.
 #include "render/traversal.h"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// The front-to-back cell traversal (paper sections 3 and 4, with the block skipping of issue 5).
+// The front-to-back cell traversal (paper sections 3 and 4, with block skipping and occlusion).
 // Internal to the renderer: renderer.cpp sets a Traversal up and runs traverseBand() for each
 // horizontal band of the image, possibly on several threads.
 //
