@@ -1,7 +1,9 @@
 // isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
 // 1994 (isorender issue; docs/renderer.md). See `isorender --help`.
 #include <chrono>
+#include <cctype>
 #include <cmath>
+#include <unistd.h>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -19,6 +21,37 @@
 using namespace isoplane;
 
 namespace {
+
+// A --turntable output pattern holds exactly one integer conversion, %d or %0Nd, and no other %
+// but %%.
+void checkFramePattern(const std::string& pattern, const char* option) {
+    int conversions = 0;
+    for (size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        size_t j = i + 1;
+        if (j < pattern.size() && pattern[j] == '0') ++j;
+        while (j < pattern.size() && j - i <= 3 && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
+        if (j >= pattern.size() || pattern[j] != 'd')
+            throw Error(std::string("option ") + option + ": '" + pattern + "' has a % that is not %d, %0Nd or %%");
+        ++conversions;
+        i = j;
+    }
+    if (conversions != 1)
+        throw Error(std::string("option ") + option + ": with --turntable, '" + pattern +
+                    "' needs exactly one %d (or %0Nd) for the frame number");
+}
+
+// The file name of a frame: the pattern itself for a single image.
+std::string frameName(const std::string& pattern, int turntable, int frame) {
+    if (turntable == 0) return pattern;
+    char name[4096];
+    std::snprintf(name, sizeof name, pattern.c_str(), frame);  // checked by checkFramePattern
+    return name;
+}
 
 const char* kUsage =
     "usage: isorender INPUT [options] -o OUT.png\n"
@@ -60,7 +93,10 @@ const char* kUsage =
     "  --png16              16-bit PNG\n"
     "  --background R,G,B   composite over this colour (0..1) and write an opaque PNG\n"
     "  --raw-out FILE       also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats              print render statistics as one JSON object on stdout\n";
+    "  --stats              print render statistics as one JSON object on stdout (per frame)\n"
+    "  --turntable N        N images in one process, the azimuth turned by 360/N degrees each time\n"
+    "                       from --view's; -o and --raw-out are then name patterns with one %d\n"
+    "                       (or %0Nd) for the frame number 0..N-1; frames/s on stderr\n";
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -84,6 +120,7 @@ int main(int argc, char** argv) {
         std::string input, table_file, table_dir = defaultTableDir();
         int r = 8;
         bool have_r = false;
+        int turntable = 0;  // frames of a turntable, 0: one image
         Method method = Method::EdgeCrossings;
         double level = NAN;
         RenderOptions opt;
@@ -137,6 +174,9 @@ int main(int argc, char** argv) {
                 opt.occlusion = false;
             } else if (arg == "--audit-occlusion") {
                 opt.audit_occlusion = true;
+            } else if (arg == "--turntable") {
+                turntable = cli::parseInt(arg, cli::value(argc, argv, i));
+                if (turntable < 1 || turntable > 100000) throw Error("option --turntable: the frame count must be 1..100000");
             } else if (arg == "--tables") {
                 table_dir = cli::value(argc, argv, i);
             } else if (arg == "--table") {
@@ -152,8 +192,13 @@ int main(int argc, char** argv) {
         if (input.empty()) throw Error("no input volume given (see --help)");
         if (shared.output.empty() && shared.raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
         // Before the render, so that a refused destination costs nothing.
-        if (!shared.output.empty()) checkDestination(shared.output, "PNG");
-        if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
+        if (turntable > 0) {
+            if (!shared.output.empty()) checkFramePattern(shared.output, "-o");
+            if (!shared.raw_out.empty()) checkFramePattern(shared.raw_out, "--raw-out");
+        }
+        // Before the render, so that a refused destination costs nothing.
+        if (!shared.output.empty()) checkDestination(frameName(shared.output, turntable, 0), "PNG");
+        if (!shared.raw_out.empty()) checkDestination(frameName(shared.raw_out, turntable, 0), "raw RGBA image");
         opt.view = shared.view;
         opt.lighting = shared.lighting(opt.lighting);
         opt.threads = shared.threads;
@@ -178,31 +223,50 @@ int main(int argc, char** argv) {
         opt.table_name = table_file;
 
         Renderer renderer(volume);
-        RenderStats st;
-        const Image image = renderer.render(table, opt, &st);
-        if (st.surface_cells == 0) {
-            double lo = 0, hi = 0;
-            if (!sampleRange(volume, &lo, &hi))
-                throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
-            std::fprintf(stderr, "isorender: warning: no cell of %s straddles the isovalue %g (its samples lie in %g..%g); the image is empty\n",
-                         input.c_str(), st.iso, lo, hi);
+        Image image;  // reused by every frame
+        const int frames = turntable > 0 ? turntable : 1;
+        const double azimuth0 = opt.view.azimuth_deg;
+        const bool progress = turntable > 0 && isatty(2);
+        const auto t_frames = std::chrono::steady_clock::now();
+        double render_total = 0;
+        for (int frame = 0; frame < frames; ++frame) {
+            if (turntable > 0) opt.view.azimuth_deg = azimuth0 + 360.0 * frame / frames;
+            RenderStats st;
+            renderer.render(table, opt, image, &st);
+            render_total += st.render_s;
+            if (frame == 0 && st.surface_cells == 0) {
+                double lo = 0, hi = 0;
+                if (!sampleRange(volume, &lo, &hi))
+                    throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+                std::fprintf(stderr, "isorender: warning: no cell of %s straddles the isovalue %g (its samples lie in %g..%g); the image is empty\n",
+                             input.c_str(), st.iso, lo, hi);
+            }
+
+            t0 = std::chrono::steady_clock::now();
+            if (!output.empty())
+                writePng(frameName(output, turntable, frame), image, shared.bits,
+                         shared.have_background ? shared.background : nullptr);
+            if (!raw_out.empty()) writeRawRgba(frameName(raw_out, turntable, frame), image);
+            const double write_s = seconds(t0);
+
+            if (shared.stats) {
+                char buf[640];
+                std::snprintf(buf, sizeof buf,
+                              "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
+                              "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
+                              "\"write_s\":%.6f,\"frame\":%d,\"azimuth\":%.17g,",
+                              jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
+                              methodName(table.info().method), table.info().level, quantModeName(opt.quant),
+                              compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false",
+                              jsonString(table_file).c_str(), load_s, table_s, write_s, frame, opt.view.azimuth_deg);
+                std::printf("%s\n", statsJson(st, buf).c_str());
+            }
+            if (progress) std::fprintf(stderr, "\risorender: frame %d of %d", frame + 1, frames);
         }
-
-        t0 = std::chrono::steady_clock::now();
-        if (!output.empty()) writePng(output, image, shared.bits, shared.have_background ? shared.background : nullptr);
-        if (!raw_out.empty()) writeRawRgba(raw_out, image);
-        const double write_s = seconds(t0);
-
-        if (shared.stats) {
-            char buf[512];
-            std::snprintf(buf, sizeof buf,
-                          "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
-                          "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
-                          "\"write_s\":%.6f,",
-                          jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
-                          methodName(table.info().method), table.info().level, quantModeName(opt.quant),
-                          compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false", jsonString(table_file).c_str(), load_s, table_s, write_s);
-            std::printf("%s\n", statsJson(st, buf).c_str());
+        if (turntable > 0) {
+            const double wall = seconds(t_frames);
+            std::fprintf(stderr, "%sisorender: %d frames in %.3f s: %.1f frames/s (rendering alone %.1f frames/s)\n",
+                         progress ? "\n" : "", frames, wall, frames / wall, frames / render_total);
         }
         return 0;
     } catch (const std::exception& e) {

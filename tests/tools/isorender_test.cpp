@@ -114,3 +114,30 @@ TEST_CASE("isorender never answers silently wrong: NaN volumes, empty isovalues,
         CHECK_THAT(tiny.output, Catch::Contains("option --scale"));
     }
 }
+
+TEST_CASE("isorender --turntable renders every frame in one process as separate runs would") {
+    const std::string dir = isoplane_test::processTempDir() + "/turntable";
+    REQUIRE(run("mkdir -p " + dir).status == 0);
+    const Run r = run(kIsorender + " builtin:sphere:48 --r 4 --threads 2 --tables " + tables() +
+                      " --turntable 3 --view 10,25 --raw-out " + dir + "/f%02d.rgba 2>&1");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    CHECK_THAT(r.output, Catch::Contains("3 frames in") && Catch::Contains("frames/s"));
+    for (int frame = 0; frame < 3; ++frame) {
+        const std::string single = dir + "/single.rgba";
+        const std::string view = std::to_string(10 + 120 * frame) + ",25";
+        REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() + " --view " + view +
+                    " --raw-out " + single).status == 0);
+        INFO("frame " << frame);
+        const std::string name = dir + "/f0" + std::to_string(frame) + ".rgba";
+        CHECK(isoplane_test::readBytes(name) == isoplane_test::readBytes(single));
+    }
+    for (const char* pattern : {"/plain.png", "/two%d%d.png", "/bad%s.png"}) {
+        const Run bad = run(kIsorender + " builtin:sphere:48 --r 4 --tables " + tables() + " --turntable 2 -o " + dir +
+                            pattern + " 2>&1");
+        INFO(pattern << ": " << bad.output);
+        CHECK(bad.status == 1);
+        CHECK_THAT(bad.output, Catch::Contains("option -o"));
+    }
+    CHECK(run(kIsorender + " builtin:sphere:48 --turntable 0 -o " + dir + "/x%d.png 2>&1").status == 1);
+}
