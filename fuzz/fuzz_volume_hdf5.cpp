@@ -19,6 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     try {
         isoplane::VolumeLoadOptions options;
         options.allow_mmap = size % 2 == 0;
+        options.isolate_hdf5 = false;  // the fuzzer wants libhdf5's crashes in its own process
         const isoplane::Volume v = isoplane::loadVolume(path + (size % 10 == 0 ? ":/data" : ":/volume"), options);
         double lo = 0, hi = 0;
         (void)isoplane::sampleRange(v, &lo, &hi);

@@ -6,7 +6,12 @@
 
 #include <cctype>
 #include <cmath>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
 #include <mutex>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace isoplane {
 
@@ -85,6 +90,33 @@ std::mutex& hdf5Mutex() {
 }  // namespace
 
 Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options) {
+    if (options.isolate_hdf5) {
+        // The same read in a child; only a death by signal matters here (an ordinary error is
+        // reported by the read below, with its message).
+        std::fflush(nullptr);
+        const pid_t child = fork();
+        if (child == 0) {
+            VolumeLoadOptions inner = options;
+            inner.isolate_hdf5 = false;
+            inner.allow_mmap = true;
+            int status = 0;
+            try {
+                loadHdf5(file, dataset, inner);
+            } catch (...) {
+                status = 1;
+            }
+            _exit(status);  // no atexit handlers: libhdf5's would run in the child too
+        }
+        if (child > 0) {
+            int status = 0;
+            while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
+            }
+            if (WIFSIGNALED(status))
+                fail(file, std::string("made the HDF5 library crash while reading it (") + strsignal(WTERMSIG(status)) +
+                               "): the file is malformed.");
+        }
+        // fork() failing (no processes left) reads in-process, as without isolation.
+    }
     std::lock_guard<std::mutex> lock(hdf5Mutex());
     QuietErrors quiet;
     const std::string name = file + ":" + dataset;

@@ -59,6 +59,11 @@ struct VolumeLoadOptions {
     // raises SIGBUS on the next read past its new end (runtime/mapped_files.h: the tools turn it
     // into a message and exit status 1); false is the safe mode that copies the samples.
     bool allow_mmap = true;
+    // Read an HDF5 file in a child process first: libhdf5 crashes (SIGSEGV, heap overflows) on
+    // some malformed files (docs/hostile-inputs.md), and a crash there then becomes an Error naming
+    // the file instead of killing the caller. It forks, so a multi-threaded caller that loads HDF5
+    // while other threads hold locks should set it false.
+    bool isolate_hdf5 = true;
 };
 
 // Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz
