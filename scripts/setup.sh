@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages that isoplane builds and tests with. Idempotent: when every
-# package is already installed it does nothing.
+# Installs the Debian 12 packages that isoplane builds and tests with, and any further packages
+# named as arguments (scripts/setup-fuzz.sh). Idempotent: when every package is already installed
+# it does nothing.
 set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libhdf5-dev libzstd-dev
-          catch2 libpng-dev zlib1g-dev)
+          catch2 libpng-dev zlib1g-dev "$@")
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
