@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     // Remap words that leave the table, with valid checksums (the renderer's crash of old).
     std::vector<uint32_t> past = *r3.remapWords(), sym63 = *r3.remapWords();
     for (size_t i = 0; i < past.size(); i += 7) past[i] = 0x00FFFFFFu;
-    for (size_t i = 0; i < sym63.size(); i += 5) sym63[i] = (sym63[i] & kRemapClassMask) | 63u << kRemapClassBits;
+    for (size_t i = 0; i < sym63.size(); i += 5) sym63[i] = makeRemapWord(remapClass(sym63[i]), 63, false);
     tables.push_back({"r3-remap-past-entries.iptab", tableBytes(r3, 0, &past)});
     tables.push_back({"r3-remap-past-entries-zstd.iptab", tableBytes(r3, 3, &past)});
     tables.push_back({"r3-remap-symmetry63.iptab", tableBytes(r3, 0, &sym63)});

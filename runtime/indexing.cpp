@@ -131,9 +131,9 @@ Rank rankThroughRemap(const PaperIndexer& paper, const uint32_t* remap, const ui
         out.missing = true;
         return out;
     }
-    out.entry = word & kRemapClassMask;
-    out.symmetry = uint8_t(composeSymmetries(int(word >> kRemapClassBits) & 63, first.symmetry));
-    out.complement = (word >> 30) & 1;
+    out.entry = remapClass(word);
+    out.symmetry = uint8_t(composeSymmetries(int(remapSymmetry(word)), first.symmetry));
+    out.complement = remapComplement(word);
     return out;
 }
 

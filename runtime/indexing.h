@@ -45,9 +45,21 @@ struct Rank {
 constexpr uint32_t kRemapMissing = 0xFFFFFFFFu;
 constexpr uint32_t kRemapClassBits = 24;
 constexpr uint32_t kRemapClassMask = (1u << kRemapClassBits) - 1;
+constexpr uint32_t kRemapSymmetryMask = 63;  // six bits above the class
+constexpr uint32_t kRemapComplementBit = 30;
+constexpr uint32_t kRemapReservedBit = 31;
 inline uint32_t makeRemapWord(uint32_t cls, int symmetry, bool complement) {
-    return cls | uint32_t(symmetry) << kRemapClassBits | uint32_t(complement) << 30;
+    return cls | uint32_t(symmetry) << kRemapClassBits | uint32_t(complement) << kRemapComplementBit;
 }
+// The fields of a word, the inverse of makeRemapWord. They decode any word: in a file opened
+// without full verification the symmetry may be 48..63 and the class past the entries, so callers
+// check before they index (Table's look-ups do).
+inline uint32_t remapClass(uint32_t word) { return word & kRemapClassMask; }
+inline uint32_t remapSymmetry(uint32_t word) { return word >> kRemapClassBits & kRemapSymmetryMask; }
+inline bool remapComplement(uint32_t word) { return (word >> kRemapComplementBit & 1) != 0; }
+inline bool remapReservedBitSet(uint32_t word) { return (word >> kRemapReservedBit) != 0; }
+// A class field with the class replaced (scene tables renumber the held classes).
+inline uint32_t withRemapClass(uint32_t word, uint32_t cls) { return (word & ~kRemapClassMask) | cls; }
 
 // The paper scheme's rank and unrank, with O(r^4) precomputed offsets.
 class PaperIndexer {

@@ -148,7 +148,7 @@ public:
     // here with any word; a word that fails reads as a class the table does not hold, which
     // also covers kRemapMissing (its class field, 2^24 - 1, exceeds every entry count).
     bool usable(uint32_t word) const {
-        return (word & kRemapClassMask) < entry_count && (word >> kRemapClassBits & 63) < uint32_t(kSymmetryCount);
+        return remapClass(word) < entry_count && remapSymmetry(word) < uint32_t(kSymmetryCount);
     }
 
     Rank rank(const uint8_t v[8]) const {
@@ -168,9 +168,9 @@ public:
                     out.missing = true;
                     return out;
                 }
-                out.entry = word & kRemapClassMask;
-                out.symmetry = compose[word >> kRemapClassBits & 63][g];
-                out.complement = (word >> 30) & 1;
+                out.entry = remapClass(word);
+                out.symmetry = compose[remapSymmetry(word)][g];
+                out.complement = remapComplement(word);
                 return out;
             }
         }
@@ -247,9 +247,9 @@ void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emi
                     index[i] = UINT32_MAX;
                     continue;
                 }
-                index[i] = word & kRemapClassMask;
-                symmetry[i] = t.compose[word >> kRemapClassBits & 63][symmetry[i]];
-                complement[i] = (word >> 30) & 1;
+                index[i] = remapClass(word);
+                symmetry[i] = t.compose[remapSymmetry(word)][symmetry[i]];
+                complement[i] = remapComplement(word);
                 __builtin_prefetch(&t.geometry[index[i]]);
             }
         }

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "runtime/indexing.h"
-#include "tablegen/parallel.h"
+#include "common/parallel.h"
 #include "tablegen/reference_entry.h"
 
 namespace isoplane {
@@ -91,16 +91,16 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
             paper.unrank(p, c);
             const uint32_t w = remap[p];
             if (w == kRemapMissing) continue;  // a class a scene table does not hold
-            const bool complement = (w >> 30) & 1;
+            const bool complement = remapComplement(w);
             if (complement)
                 for (auto& x : c) x = uint8_t(r - 1 - x);
-            applySymmetry(int(w >> kRemapClassBits) & 63, c, rep);
+            applySymmetry(int(remapSymmetry(w)), c, rep);
             const uint32_t key = tupleKey(rep);
-            uint32_t& slot = tuple_of_entry[w & kRemapClassMask];
+            uint32_t& slot = tuple_of_entry[remapClass(w)];
             if (slot == 0xFFFFFFFFu) slot = key;
             else if (slot != key) {
                 ++report.class_mismatches;
-                acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(w & kRemapClassMask) +
+                acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(remapClass(w)) +
                          " through a symmetry that does not reach that class's representative");
             }
         }

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "tablegen/entry.h"
-#include "tablegen/parallel.h"
+#include "common/parallel.h"
 
 namespace isoplane {
 
@@ -72,8 +72,8 @@ GeneratedTable generateSceneTable(const SchemeEnumeration& e, Method method, dou
     out.params.scene_subset = true;
     out.scene_remap.resize(e.remap.size());
     for (size_t p = 0; p < e.remap.size(); ++p) {
-        const uint32_t w = e.remap[p], id = new_id[w & kRemapClassMask];
-        out.scene_remap[p] = id == kRemapMissing ? kRemapMissing : (w & ~kRemapClassMask) | id;
+        const uint32_t w = e.remap[p], id = new_id[remapClass(w)];
+        out.scene_remap[p] = id == kRemapMissing ? kRemapMissing : withRemapClass(w, id);
     }
     out.geometry.resize(n);
     out.flags.resize(n);
