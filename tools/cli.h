@@ -1,0 +1,138 @@
+// The command-line parser every isoplane program shares, so that they all behave alike
+// (docs/tools.md): -h/--help and --version answered (exit 0), --quiet, "--name VALUE" and
+// "--name=VALUE", every numeric value checked (not a number, NaN, negative, out of range) with
+// the option's name in the message, usage errors reported with exit status 2 and failures with 1
+// (cli::runTool), the help text built from the options declared, old spellings kept as aliases.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace cli {
+
+constexpr int kExitFailure = 1;  // the work failed: bad file, failed audit, write error
+constexpr int kExitUsage = 2;    // the command line is wrong; nothing was done
+
+// A mistake in the command line. runTool prints it with a pointer to --help and exits 2.
+struct UsageError : Error {
+    explicit UsageError(const std::string& message) : Error(message) {}
+};
+
+// Whether --quiet was given to the parser that ran last (progress lines and notes are off).
+bool quiet();
+
+class Parser {
+public:
+    // synopsis: the usage lines after "usage: " (several separated by '\n', each starting with
+    // the tool's name); description: what the tool does, printed after them in --help.
+    Parser(std::string tool, std::string synopsis, std::string description = "");
+
+    // `names`: the option's spellings separated by '|', the one --help shows first; the others
+    // are accepted aliases ("--raw-header-bytes|--raw-header"). A help text may hold '\n'.
+    Parser& flag(const std::string& names, const std::string& help, bool* target);
+    Parser& action(const std::string& names, const std::string& help, std::function<void()> on_given);
+    // The handler gets the spelling used and the value; an isoplane::Error it throws becomes a
+    // UsageError.
+    Parser& value(const std::string& names, const std::string& metavar, const std::string& help,
+                  std::function<void(const std::string& option, const std::string& value)> handler);
+    Parser& text(const std::string& names, const std::string& metavar, const std::string& help, std::string* target);
+    // An integer in lo..hi.
+    Parser& integer(const std::string& names, const std::string& metavar, const std::string& help, int* target,
+                    int lo, int hi);
+    // A whole number in lo..hi, also written as 1e6 (hi at most 2^53).
+    Parser& count(const std::string& names, const std::string& metavar, const std::string& help, uint64_t* target,
+                  uint64_t lo, uint64_t hi);
+    // A finite number in lo..hi.
+    Parser& number(const std::string& names, const std::string& metavar, const std::string& help, double* target,
+                   double lo, double hi);
+    // The next positional argument goes to *target; `required` ones must be given.
+    Parser& positional(const std::string& metavar, std::string* target, bool required = true);
+    // Text printed after the options in --help.
+    Parser& epilog(const std::string& text);
+
+    // Parses argv[first..argc). Returns false when -h/--help or --version was answered on
+    // standard output (the tool then exits 0); throws UsageError for anything wrong.
+    bool parse(int argc, char** argv, int first = 1);
+    std::string help() const;
+    const std::string& tool() const { return tool_; }
+
+private:
+    struct Option {
+        std::vector<std::string> names;
+        std::string metavar, help;
+        std::function<void(const std::string&, const std::string&)> handler;  // metavar empty: no value
+    };
+    struct Positional {
+        std::string metavar;
+        std::string* target;
+        bool required;
+    };
+    const Option* find(const std::string& name) const;
+    void take(const Option& o, const std::string& name, const std::string& value) const;
+
+    std::string tool_, synopsis_, description_, epilog_;
+    std::vector<Option> options_;
+    std::vector<Positional> positionals_;
+    bool quiet_ = false;
+};
+
+// Strict number parsing, every failure a UsageError naming the option: "option --samples: -5
+// is negative", "... 'nan' is not a finite number", "... 1e+30 is outside 1..1e+12".
+int parseInteger(const std::string& option, const std::string& text, int lo, int hi);
+uint64_t parseCount(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi);
+double parseBoundedNumber(const std::string& option, const std::string& text, double lo, double hi);
+
+// The quantization ranges the project supports, kMinRange..kMaxRange, as every message spells
+// them ("2..10"), and the one check of an r given on a command line.
+std::string supportedRanges();
+int checkRange(const std::string& option, int r);
+
+// "a | b | c" of the names of the first `count` values of an enumeration, for help texts and
+// messages, and the value whose name is `name` (UsageError listing the names otherwise).
+template <class E>
+std::string nameList(int count, const char* (*name_of)(E), const char* separator = " | ") {
+    std::string out;
+    for (int i = 0; i < count; ++i) out += (i ? separator : "") + std::string(name_of(E(i)));
+    return out;
+}
+template <class E>
+E parseName(const std::string& option, const std::string& text, int count, const char* (*name_of)(E)) {
+    for (int i = 0; i < count; ++i)
+        if (text == name_of(E(i))) return E(i);
+    throw UsageError("option " + option + ": unknown value '" + text + "' (" + nameList(count, name_of, ", ") + ")");
+}
+
+// Runs body(argc, argv) and maps what it throws to the exit status: UsageError -> message
+// "TOOL: ... (see TOOL --help)" and 2; any other exception -> "TOOL: ..." and 1.
+int runTool(const char* tool, int argc, char** argv, int (*body)(int, char**));
+
+// "TOOL: warning: TEXT" on standard error. Warnings say a result may not be what was meant
+// (an empty image), so --quiet keeps them.
+void warn(const std::string& tool, const std::string& text);
+
+// A progress line on standard error for work that may take longer than about two seconds:
+// nothing for the first two seconds, then "TOOL: WHAT 41% (410/1000), 3 s left" rewritten in
+// place at most five times a second; off when standard error is not a terminal or with --quiet.
+// update() may be called from any thread; the destructor clears the line.
+class Progress {
+public:
+    Progress(std::string tool, std::string what, uint64_t total);
+    ~Progress();
+    Progress(const Progress&) = delete;
+    Progress& operator=(const Progress&) = delete;
+    void update(uint64_t done);
+    // A callback for the libraries' progress hooks: fn(done, total) calls update(done).
+    std::function<void(uint64_t, uint64_t)> callback();
+
+private:
+    struct State;
+    State* state_;
+};
+
+}  // namespace cli
+}  // namespace isoplane
