@@ -1,6 +1,7 @@
 // Table audit (tablegen/audit.h).
 #include "tablegen/audit.h"
 
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <random>
@@ -107,6 +108,10 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
     }
     const bool exhaustive = r <= options.exhaustive_max_r;
     const uint64_t entry_count = exhaustive ? info.entries : std::min<uint64_t>(options.samples, info.entries);
+    std::atomic<uint64_t> done{0};
+    auto progress = [&](uint64_t k) {
+        if (options.progress && (k & 4095) == 4095) options.progress(done += 4096, entry_count + options.samples);
+    };
     {
         parallelFor(entry_count, threads, [&](uint64_t begin, uint64_t end) {
             std::mt19937_64 rng(options.seed * 7919 + begin);
@@ -131,6 +136,7 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
                 }
                 local.max_area_error = std::max(local.max_area_error, c.area_error);
                 local.max_angle_error = std::max(local.max_angle_error, c.angle_error);
+                progress(k - begin);
             }
             acc.merge(local);
         });
@@ -157,6 +163,7 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
             local.max_lookup_area_error = std::max(local.max_lookup_area_error, c.area_error);
             local.max_lookup_angle_error = std::max(local.max_lookup_angle_error, c.angle_error);
             ++local.tuples_checked;
+            progress(k - begin);
         }
         acc.merge(local);
     });

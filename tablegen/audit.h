@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "runtime/isoplane.h"
@@ -22,6 +23,9 @@ struct AuditOptions {
     uint64_t seed = 1;
     double tolerance = 1e-6;     // on area (absolute) and normal angle (radians)
     int threads = 0;             // 0: all cores
+    // When set, called from the worker threads now and then with the entries and tuples checked
+    // so far and their total (for a progress line; an audit of r = 10 takes seconds).
+    std::function<void(uint64_t done, uint64_t total)> progress;
 };
 
 struct AuditReport {

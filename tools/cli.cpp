@@ -29,7 +29,7 @@ std::vector<std::string> splitNames(const std::string& names) {
 
 std::string formatNumber(double v) {
     char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
+    std::snprintf(buf, sizeof buf, "%.15g", v);
     return buf;
 }
 
@@ -270,16 +270,20 @@ Progress::Progress(std::string tool, std::string what, uint64_t total) : state_(
     state_->live = !quiet() && isatty(2);
 }
 
-Progress::~Progress() {
+void Progress::finish() {
+    if (!state_) return;
     if (state_->shown) std::fputs("\r\033[K", stderr);
     delete state_;
+    state_ = nullptr;
 }
 
-void Progress::update(uint64_t done) {
-    State& s = *state_;
-    if (!s.live) return;
+void Progress::update(uint64_t done, uint64_t total) {
+    State* state = state_;
+    if (!state || !state->live) return;
+    State& s = *state;
     std::unique_lock<std::mutex> lock(s.mutex, std::try_to_lock);
     if (!lock.owns_lock()) return;  // another thread is printing; its line is as good
+    if (total) s.total = total;
     const auto now = std::chrono::steady_clock::now();
     const double elapsed = std::chrono::duration<double>(now - s.start).count();
     if (elapsed < 2.0 || (s.shown && std::chrono::duration<double>(now - s.last).count() < 0.2)) return;
@@ -294,7 +298,7 @@ void Progress::update(uint64_t done) {
 }
 
 std::function<void(uint64_t, uint64_t)> Progress::callback() {
-    return [this](uint64_t done, uint64_t) { update(done); };
+    return [this](uint64_t done, uint64_t total) { update(done, total); };
 }
 
 }  // namespace cli

@@ -17,6 +17,7 @@ namespace cli {
 
 constexpr int kExitFailure = 1;  // the work failed: bad file, failed audit, write error
 constexpr int kExitUsage = 2;    // the command line is wrong; nothing was done
+constexpr int kMaxThreads = 1024;  // the largest --threads any tool takes
 
 // A mistake in the command line. runTool prints it with a pointer to --help and exits 2.
 struct UsageError : Error {
@@ -118,15 +119,18 @@ void warn(const std::string& tool, const std::string& text);
 // A progress line on standard error for work that may take longer than about two seconds:
 // nothing for the first two seconds, then "TOOL: WHAT 41% (410/1000), 3 s left" rewritten in
 // place at most five times a second; off when standard error is not a terminal or with --quiet.
-// update() may be called from any thread; the destructor clears the line.
+// update() may be called from any thread; finish() (or the destructor) clears the line, and must
+// come before the results are printed.
 class Progress {
 public:
-    Progress(std::string tool, std::string what, uint64_t total);
-    ~Progress();
+    Progress(std::string tool, std::string what, uint64_t total = 0);
+    ~Progress() { finish(); }
     Progress(const Progress&) = delete;
     Progress& operator=(const Progress&) = delete;
-    void update(uint64_t done);
-    // A callback for the libraries' progress hooks: fn(done, total) calls update(done).
+    void update(uint64_t done) { update(done, 0); }
+    void update(uint64_t done, uint64_t total);  // total 0: the one given before
+    void finish();
+    // For the libraries' progress hooks: fn(done, total) calls update(done, total).
     std::function<void(uint64_t, uint64_t)> callback();
 
 private:

@@ -1,4 +1,4 @@
-// tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--sample N] [--threads N] [--json]
+// tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--samples N] [--threads N] [--json]
 // Per-entry error of a table against the trilinear isosurface of each entry's tuple, and of the
 // best orthogonal plane to that surface (tablegen/entry_error.h; docs/table-error.md).
 #include <algorithm>
@@ -13,22 +13,14 @@
 
 #include "formats/table/table_reader.h"
 #include "tablegen/entry_error.h"
-#include "tablegen/parallel.h"
-#include "tools/cli_args.h"
+#include "common/parallel.h"
+#include "tools/cli.h"
+#include "tools/json.h"
 #include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
 namespace {
-
-const char* kUsage =
-    "usage: tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--sample N] [--threads N] [--json]\n"
-    "  --write OUT     rewrite the table with the entry-errors section (may equal TABLE)\n"
-    "  --subdivision S sub-cells per axis for the trilinear surface (default 16)\n"
-    "  --sample N      orthogonal plane fit (Ceres) for N evenly spaced entries only (default: all)\n"
-    "  --threads N     worker threads (default: all cores)\n"
-    "  --json          one JSON object instead of the text summary\n"
-    "Statistics run over the non-empty entries; angles over the entries where they are defined.\n";
 
 struct Stats {
     uint64_t count = 0;
@@ -49,9 +41,13 @@ Stats statsOf(std::vector<double> x) {
     return s;
 }
 
-void printJsonStats(const char* name, const Stats& s, bool comma) {
-    std::printf("\"%s\": {\"count\": %llu, \"mean\": %.6g, \"p99\": %.6g, \"max\": %.6g}%s", name,
-                (unsigned long long)s.count, s.mean, s.p99, s.max, comma ? ", " : "");
+void addJsonStats(json::Object& o, const char* name, const Stats& s) {
+    o.addJson(name, json::Object()
+                        .add("count", (unsigned long long)s.count)
+                        .add("mean", s.mean, "%.6g")
+                        .add("p99", s.p99, "%.6g")
+                        .add("max", s.max, "%.6g")
+                        .text());
 }
 
 void printTextStats(const char* name, const Stats& s, double scale, const char* unit) {
@@ -82,14 +78,14 @@ struct Group {
             if (row[kColFitAngle] >= 0) fit_angle.push_back(row[kColFitAngle]);
         }
     }
-    void printJson() const {
-        printJsonStats("area_error", statsOf(area), true);
-        printJsonStats("angle_error_rad", statsOf(angle), true);
-        printJsonStats("vector_area_error", statsOf(vector_area), true);
-        printJsonStats("normal_spread_rad", statsOf(spread), true);
-        printJsonStats("fit_area_error", statsOf(fit_area), true);
-        printJsonStats("fit_angle_error_rad", statsOf(fit_angle), true);
-        printJsonStats("fit_rms_distance", statsOf(fit_rms), true);
+    void addJson(json::Object& o) const {
+        addJsonStats(o, "area_error", statsOf(area));
+        addJsonStats(o, "angle_error_rad", statsOf(angle));
+        addJsonStats(o, "vector_area_error", statsOf(vector_area));
+        addJsonStats(o, "normal_spread_rad", statsOf(spread));
+        addJsonStats(o, "fit_area_error", statsOf(fit_area));
+        addJsonStats(o, "fit_angle_error_rad", statsOf(fit_angle));
+        addJsonStats(o, "fit_rms_distance", statsOf(fit_rms));
     }
     void printText() const {
         printTextStats("value fit |area error|", statsOf(area), 1, "");
@@ -102,97 +98,120 @@ struct Group {
     }
 };
 
-}  // namespace
+// The counts over a table's entries and its two groups of error rows.
+struct Summary {
+    uint64_t empty = 0, holes = 0, ambiguous = 0, degenerate = 0;
+    Group all, near_linear;
+};
 
-int main(int argc, char** argv) {
-    isoplane::exitOnMappedFileFault("tableerror");
+Summary summarize(const OpenedTableFile& f, const std::vector<float>& rows) {
+    Summary s;
+    for (uint64_t i = 0; i < f.header.entry_count; ++i) {
+        const uint8_t fl = f.sections.flags[i];
+        s.holes += fl & kFlagHole ? 1 : 0;
+        s.ambiguous += fl & kFlagAmbiguous ? 1 : 0;
+        if (fl & kFlagEmpty) {
+            ++s.empty;
+            continue;
+        }
+        const float* row = &rows[i * kEntryErrorColumns];
+        s.degenerate += row[kColTrilinearArea] == 0 ? 1 : 0;
+        s.all.add(row);
+        if (row[kColNonlinearity] <= kNearLinear) s.near_linear.add(row);
+    }
+    return s;
+}
+
+struct Run {
     std::string path, out;
-    bool json = false;
     TableErrorOptions options;
-    options.threads = defaultThreadCount();
+    double compute_s = 0, total_s = 0;
+};
+
+void printJson(const Run& run, const TableFileHeader& h, const Summary& s) {
+    json::Object o;
+    o.add("file", run.path)
+        .add("r", h.range)
+        .add("method", methodName(Method(h.method)))
+        .add("scheme", schemeName(Scheme(h.scheme)))
+        .add("level", h.level)
+        .add("entries", (unsigned long long)h.entry_count)
+        .add("empty", (unsigned long long)s.empty)
+        .add("hole", (unsigned long long)s.holes)
+        .add("ambiguous", (unsigned long long)s.ambiguous)
+        .add("zero_area_surface", (unsigned long long)s.degenerate)
+        .add("subdivision", run.options.subdivision);
+    s.all.addJson(o);
+    json::Object near;
+    near.add("max_nonlinearity", kNearLinear, "%g");
+    s.near_linear.addJson(near);
+    near.add("entries", (unsigned long long)s.near_linear.entries);
+    o.addJson("near_linear", near.text())
+        .add("compute_s", run.compute_s, "%.3f")
+        .add("total_s", run.total_s, "%.3f")
+        .add("threads", run.options.threads);
+    if (!run.out.empty()) o.add("written", run.out);
+    std::puts(o.text().c_str());
+}
+
+void printText(const Run& run, const TableFileHeader& h, const Summary& s) {
+    std::printf("%s: r %u, %s, %s, level %g, %llu entries (empty %llu, hole %llu, ambiguous %llu)\n", run.path.c_str(),
+                h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
+                (unsigned long long)h.entry_count, (unsigned long long)s.empty, (unsigned long long)s.holes,
+                (unsigned long long)s.ambiguous);
+    if (s.degenerate)
+        std::printf("%llu straddling entries whose trilinear surface has zero area (it touches the level)\n",
+                    (unsigned long long)s.degenerate);
+    std::printf("%-30s %9s %9s %9s\n", "non-empty entries", "mean", "p99", "max");
+    s.all.printText();
+    std::printf("%-30s %9s %9s %9s  (%llu entries within %g of linear)\n", "near-linear entries", "mean", "p99", "max",
+                (unsigned long long)s.near_linear.entries, kNearLinear);
+    s.near_linear.printText();
+    std::printf("subdivision %d, %.2f s with %d threads%s%s\n", run.options.subdivision, run.total_s,
+                run.options.threads, run.out.empty() ? "" : ", written to ", run.out.c_str());
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int run(int argc, char** argv) {
+    Run run;
+    bool json = false;
+    run.options.threads = defaultThreadCount();
+    cli::Parser p("tableerror",
+                  "tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--samples N] [--threads N] [--json]",
+                  "Per-entry error of a table against the trilinear isosurface of each entry's tuple, and of\n"
+                  "the best orthogonal plane to that surface (docs/table-error.md).");
+    p.positional("TABLE.iptab", &run.path)
+        .text("--write", "OUT", "rewrite the table with the entry-errors section (may equal TABLE)", &run.out)
+        .integer("--subdivision", "S", "sub-cells per axis for the trilinear surface, 1..1024 (default 16)",
+                 &run.options.subdivision, 1, 1024)
+        .count("--samples|--sample", "N", "orthogonal plane fit (Ceres) for N evenly spaced entries only\n(default: all)",
+               &run.options.plane_fit_sample, 0, uint64_t(1) << 53)
+        .integer("--threads", "N", "worker threads, 1..1024 (default: all cores)", &run.options.threads, 1,
+                 cli::kMaxThreads)
+        .flag("--json", "one JSON object instead of the text summary", &json)
+        .epilog("Statistics run over the non-empty entries; angles over the entries where they are defined.");
+    if (!p.parse(argc, argv)) return 0;
     // Ceres' line search logs a warning when it meets a flat direction (surfaces whose minimum
     // is not unique); the fit is still right, and the warnings would drown the summary.
     FLAGS_minloglevel = google::GLOG_ERROR;
-    try {
-        for (int i = 1; i < argc; ++i) {
-            const std::string a = argv[i];
-            if (a == "--help") {
-                std::fputs(kUsage, stdout);
-                return 0;
-            } else if (a == "--json") json = true;
-            else if (a == "--write") out = cli::value(argc, argv, i);
-            else if (a == "--subdivision") options.subdivision = cli::parseInt(a, cli::value(argc, argv, i));
-            else if (a == "--sample") {
-                const int n = cli::parseInt(a, cli::value(argc, argv, i));
-                if (n < 0) throw Error("option --sample: the sample size must not be negative");
-                options.plane_fit_sample = uint64_t(n);
-            } else if (a == "--threads") {
-                options.threads = cli::parseInt(a, cli::value(argc, argv, i));
-                if (options.threads < 1) throw Error("option --threads: need at least one thread");
-            } else if (!a.empty() && a[0] == '-') throw Error("unknown option '" + a + "'");
-            else if (path.empty()) path = a;
-            else throw Error("unexpected argument '" + a + "'");
-        }
-        if (path.empty()) {
-            std::fputs(kUsage, stderr);
-            return 2;
-        }
-        const auto start = std::chrono::steady_clock::now();
-        const OpenedTableFile f = openTableFile(path, Verify::Full);
-        const std::vector<float> rows = computeTableErrors(f, options);
-        const double compute_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto start = std::chrono::steady_clock::now();
+    const OpenedTableFile f = openTableFile(run.path, Verify::Full);
+    const std::vector<float> rows = computeTableErrors(f, run.options);
+    run.compute_s = secondsSince(start);
+    const Summary s = summarize(f, rows);
+    if (!run.out.empty()) writeTableWithErrors(f, rows, kEntryErrorColumns, run.out, 3);
+    run.total_s = secondsSince(start);
+    if (json) printJson(run, f.header, s);
+    else printText(run, f.header, s);
+    return 0;
+}
 
-        const uint64_t n = f.header.entry_count;
-        uint64_t holes = 0, ambiguous = 0, empty = 0, degenerate = 0;
-        Group all, near_linear;
-        for (uint64_t i = 0; i < n; ++i) {
-            const uint8_t fl = f.sections.flags[i];
-            holes += fl & kFlagHole ? 1 : 0;
-            ambiguous += fl & kFlagAmbiguous ? 1 : 0;
-            if (fl & kFlagEmpty) {
-                ++empty;
-                continue;
-            }
-            const float* row = &rows[i * kEntryErrorColumns];
-            degenerate += row[kColTrilinearArea] == 0 ? 1 : 0;
-            all.add(row);
-            if (row[kColNonlinearity] <= kNearLinear) near_linear.add(row);
-        }
-        if (!out.empty()) writeTableWithErrors(f, rows, kEntryErrorColumns, out, 3);
-        const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        const TableFileHeader& h = f.header;
-        if (json) {
-            std::printf("{\"file\": \"%s\", \"r\": %u, \"method\": \"%s\", \"scheme\": \"%s\", \"level\": %.17g, "
-                        "\"entries\": %llu, \"empty\": %llu, \"hole\": %llu, \"ambiguous\": %llu, \"zero_area_surface\": %llu, "
-                        "\"subdivision\": %d, ",
-                        path.c_str(), h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
-                        (unsigned long long)n, (unsigned long long)empty, (unsigned long long)holes,
-                        (unsigned long long)ambiguous, (unsigned long long)degenerate, options.subdivision);
-            all.printJson();
-            std::printf("\"near_linear\": {\"max_nonlinearity\": %g, ", kNearLinear);
-            near_linear.printJson();
-            std::printf("\"entries\": %llu}, ", (unsigned long long)near_linear.entries);
-            std::printf("\"compute_s\": %.3f, \"total_s\": %.3f, \"threads\": %d%s%s%s}\n", compute_s, total_s,
-                        options.threads, out.empty() ? "" : ", \"written\": \"", out.c_str(), out.empty() ? "" : "\"");
-        } else {
-            std::printf("%s: r %u, %s, %s, level %g, %llu entries (empty %llu, hole %llu, ambiguous %llu)\n",
-                        path.c_str(), h.range, methodName(Method(h.method)), schemeName(Scheme(h.scheme)), h.level,
-                        (unsigned long long)n, (unsigned long long)empty, (unsigned long long)holes,
-                        (unsigned long long)ambiguous);
-            if (degenerate)
-                std::printf("%llu straddling entries whose trilinear surface has zero area (it touches the level)\n",
-                            (unsigned long long)degenerate);
-            std::printf("%-30s %9s %9s %9s\n", "non-empty entries", "mean", "p99", "max");
-            all.printText();
-            std::printf("%-30s %9s %9s %9s  (%llu entries within %g of linear)\n", "near-linear entries", "mean", "p99",
-                        "max", (unsigned long long)near_linear.entries, kNearLinear);
-            near_linear.printText();
-            std::printf("subdivision %d, %.2f s with %d threads%s%s\n", options.subdivision, total_s, options.threads,
-                        out.empty() ? "" : ", written to ", out.c_str());
-        }
-        return 0;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "tableerror: %s\n", e.what());
-        return 1;
-    }
+}  // namespace
+
+int main(int argc, char** argv) {
+    exitOnMappedFileFault("tableerror");
+    return cli::runTool("tableerror", argc, argv, run);
 }
