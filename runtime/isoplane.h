@@ -37,7 +37,10 @@ enum class Method : uint8_t {
     AllVoxels = 0,      // every vertex
     EdgeCrossings = 1,  // endpoints of the edges whose ends lie on opposite sides of the level
     SansClamped = 2,    // all but the vertices at 0 or r-1 whose three neighbours share their value
+    VectorArea = 3,     // no fit: area and normal are the exact vector area of the trilinear patch
+                        // (tablegen/vector_area_entry.h); not in the standard table set
 };
+constexpr int kMethodCount = 4;
 
 // How 8-tuples are folded into table entries.
 enum class Scheme : uint8_t {
@@ -56,7 +59,7 @@ enum EntryFlag : uint8_t {
                          // file's remap word for it is invalid (see Table)
 };
 
-ISOPLANE_API const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped"
+ISOPLANE_API const char* methodName(Method m);     // "all-voxels", "edge-crossings", "sans-clamped", "vector-area"
 ISOPLANE_API const char* schemeName(Scheme s);     // "full", "paper", "exact48", "exact96"
 ISOPLANE_API bool parseMethod(const std::string& name, Method* out);
 ISOPLANE_API bool parseScheme(const std::string& name, Scheme* out);

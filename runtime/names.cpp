@@ -5,14 +5,15 @@
 
 namespace isoplane {
 namespace {
-constexpr const char* kMethodNames[] = {"all-voxels", "edge-crossings", "sans-clamped"};
+constexpr const char* kMethodNames[] = {"all-voxels", "edge-crossings", "sans-clamped", "vector-area"};
+static_assert(sizeof kMethodNames / sizeof *kMethodNames == kMethodCount, "one name per Method");
 constexpr const char* kSchemeNames[] = {"full", "paper", "exact48", "exact96"};
 constexpr const char* kFlagNames[] = {"empty", "ambiguous", "hole", "missing"};
 }  // namespace
 
 const char* methodName(Method m) {
     const unsigned i = unsigned(m);
-    return i < 3 ? kMethodNames[i] : "unknown";
+    return i < unsigned(kMethodCount) ? kMethodNames[i] : "unknown";
 }
 
 const char* schemeName(Scheme s) {
@@ -21,7 +22,7 @@ const char* schemeName(Scheme s) {
 }
 
 bool parseMethod(const std::string& name, Method* out) {
-    for (unsigned i = 0; i < 3; ++i)
+    for (unsigned i = 0; i < unsigned(kMethodCount); ++i)
         if (name == kMethodNames[i]) return *out = Method(i), true;
     return false;
 }

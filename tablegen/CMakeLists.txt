@@ -2,6 +2,7 @@
 # straightforward baseline kept for the benchmark.
 add_library(isoplane_tablegen STATIC
   entry.cpp
+  vector_area_entry.cpp
   plane_fit.cpp
   plane_clip.cpp
   enumerate.cpp

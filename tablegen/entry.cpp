@@ -6,6 +6,7 @@
 
 #include "tablegen/plane_clip.h"
 #include "tablegen/plane_fit.h"
+#include "tablegen/vector_area_entry.h"
 
 namespace isoplane {
 namespace {
@@ -19,6 +20,7 @@ constexpr double kZeroGradient = 1e-9;
 uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
     switch (method) {
         case Method::AllVoxels: return 0xFF;
+        case Method::VectorArea: return 0;  // no vertex is fitted
         case Method::EdgeCrossings: {
             // The marked set depends only on which vertices are above: one table of 256 masks.
             static const auto table = [] {
@@ -47,6 +49,7 @@ uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
 }
 
 EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) {
+    if (method == Method::VectorArea) return vectorAreaEntry(v, level);
     EntryValue out;
     bool any_above = false, any_below = false;
     for (int i = 0; i < 8; ++i) (v[i] > level ? any_above : any_below) = true;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 namespace isoplane {
@@ -25,6 +26,7 @@ bool isNeighbour(int i, int j) {
 bool marked(const uint8_t v[8], int r, double level, Method method, int i) {
     switch (method) {
         case Method::AllVoxels: return true;
+        case Method::VectorArea: return false;
         case Method::EdgeCrossings:
             for (const auto& e : kEdges)
                 if ((e[0] == i || e[1] == i) && ((v[e[0]] > level) != (v[e[1]] > level))) return true;
@@ -125,6 +127,86 @@ long double referencePlaneArea(const Vec& n, long double c) {
     return std::fabs(twice) / 2;
 }
 
+namespace {
+
+// Length of {s in [0,1] : a + (b - a) s > level}, by solving the linear equation directly.
+Real superLevelLength(Real a, Real b, Real level) {
+    const bool above_a = a > level, above_b = b > level;
+    if (above_a == above_b) return above_a ? 1 : 0;
+    const Real s = (level - a) / (b - a);
+    return above_a ? s : 1 - s;
+}
+
+// 16-point Gauss-Legendre quadrature of the line lengths over [a, b].
+Real gaussPanel(Real f00, Real f10, Real f01, Real f11, Real level, Real a, Real b) {
+    static const Real node[8] = {0.0950125098376374401853193L, 0.2816035507792589132304605L, 0.4580167776572273863424194L,
+                                 0.6178762444026437484466718L, 0.7554044083550030338951012L, 0.8656312023878317438804679L,
+                                 0.9445750230732325760779884L, 0.9894009349916499325961542L};
+    static const Real weight[8] = {0.1894506104550684962853967L, 0.1826034150449235888667637L, 0.1691565193950025381893121L,
+                                   0.1495959888165767320815017L, 0.1246289712555338720524763L, 0.0951585116824927848099251L,
+                                   0.0622535239386478928628438L, 0.0271524594117540948517806L};
+    const Real half = (b - a) / 2, mid = (b + a) / 2;
+    Real sum = 0;
+    for (int k = 0; k < 8; ++k)
+        for (Real u : {mid - half * node[k], mid + half * node[k]})
+            sum += weight[k] * superLevelLength(f00 + (f10 - f00) * u, f01 + (f11 - f01) * u, level);
+    return half * sum;
+}
+
+// Bisects a panel until its two halves agree with it: the length is smooth on the panel but a
+// pole of its rational form may lie just outside.
+Real adaptivePanel(Real f00, Real f10, Real f01, Real f11, Real level, Real a, Real b, Real whole, int depth) {
+    const Real m = (a + b) / 2;
+    const Real left = gaussPanel(f00, f10, f01, f11, level, a, m);
+    const Real right = gaussPanel(f00, f10, f01, f11, level, m, b);
+    if (depth == 0 || std::fabs(left + right - whole) < 1e-16L) return left + right;
+    return adaptivePanel(f00, f10, f01, f11, level, a, m, left, depth - 1) +
+           adaptivePanel(f00, f10, f01, f11, level, m, b, right, depth - 1);
+}
+
+// Area of {f > level} on a face: adaptive quadrature of the line lengths over the pieces
+// between the face edges' level crossings, where the length is smooth.
+Real referenceFaceArea(Real f00, Real f10, Real f01, Real f11, Real level) {
+    std::vector<Real> cuts = {0, 1};
+    for (auto [a, b] : {std::pair<Real, Real>{f00, f10}, {f01, f11}})
+        if ((a > level) != (b > level)) cuts.push_back((level - a) / (b - a));
+    std::sort(cuts.begin(), cuts.end());
+    Real area = 0;
+    for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+        const Real whole = gaussPanel(f00, f10, f01, f11, level, cuts[i], cuts[i + 1]);
+        area += adaptivePanel(f00, f10, f01, f11, level, cuts[i], cuts[i + 1], whole, 40);
+    }
+    return area;
+}
+
+// The vector-area method: the divergence-theorem face sums of tablegen/vector_area_entry.h by
+// quadrature instead of its closed form.
+ReferenceEntry referenceVectorAreaEntry(const uint8_t v[8], double level) {
+    ReferenceEntry out;
+    Vec a{0, 0, 0};
+    for (int axis = 0; axis < 3; ++axis) {
+        int others[2], n = 0;
+        for (int k = 0; k < 3; ++k)
+            if (k != axis) others[n++] = 4 >> k;
+        for (int side = 0; side < 2; ++side) {
+            const int base = side ? 4 >> axis : 0;
+            const Real face = referenceFaceArea(v[base], v[base | others[0]], v[base | others[1]],
+                                                v[base | others[0] | others[1]], level);
+            a[axis] += side ? face : -face;
+        }
+    }
+    const Real len = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (len < 1e-12L) {
+        out.flags = kFlagAmbiguous;
+        return out;
+    }
+    out.normal = {a[0] / len, a[1] / len, a[2] / len};
+    out.area = len;
+    return out;
+}
+
+}  // namespace
+
 ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method method) {
     ReferenceEntry out;
     int above = 0;
@@ -133,6 +215,7 @@ ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method me
         out.flags = kFlagEmpty;
         return out;
     }
+    if (method == Method::VectorArea) return referenceVectorAreaEntry(v, level);
     Rational G[4][5];
     int marked_count = 0;
     for (int i = 0; i < 8; ++i) {

@@ -3,6 +3,8 @@
 // Marking walks an explicit list of the cube's 12 edges; the fit solves the 4x4 normal equations
 // in long double by Gaussian elimination with partial pivoting; the area comes from the polygon
 // of all plane-edge intersections ordered by angle in the plane, by the 3-D shoelace formula.
+// The vector-area method integrates each face's super-level set by Gauss-Legendre quadrature
+// instead of the fast path's closed form.
 // tableaudit compares every table entry (or a sample) with this.
 #pragma once
 

@@ -159,7 +159,7 @@ void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::st
     if (h.generator[sizeof(h.generator) - 1] != 0) fail(name, "has a generator string without a terminating NUL");
     if (h.range < uint32_t(kMinRange) || h.range > uint32_t(kMaxRange))
         fail(name, "has range r = " + std::to_string(h.range) + "; supported ranges are 2..10");
-    if (h.method > uint8_t(Method::SansClamped)) fail(name, "has an unknown fit method " + std::to_string(h.method));
+    if (h.method >= kMethodCount) fail(name, "has an unknown fit method " + std::to_string(h.method));
     if (h.scheme > uint8_t(Scheme::Exact96)) fail(name, "has an unknown indexing scheme " + std::to_string(h.scheme));
     if (h.payload_encoding != uint8_t(PayloadEncoding::GeometryF32))
         fail(name, "has an unknown payload encoding " + std::to_string(h.payload_encoding));

@@ -29,7 +29,7 @@ TEST_CASE("audits of good tables pass with errors far below 1e-6") {
     AuditOptions options;
     options.samples = 20000;
     for (Scheme s : {Scheme::Paper, Scheme::Exact48, Scheme::Exact96})
-        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped}) {
+        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped, Method::VectorArea}) {
             const Table table = Table::open(write(dir, 4, m, s, 0), Verify::Full);
             const AuditReport a = auditTable(table, options);
             INFO(a.first_failure);

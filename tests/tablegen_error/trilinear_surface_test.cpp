@@ -8,6 +8,7 @@
 #include "tablegen/entry.h"
 #include "tablegen/entry_error.h"
 #include "tablegen/plane_clip.h"
+#include "tablegen/vector_area_entry.h"
 
 using namespace isoplane;
 
@@ -169,4 +170,24 @@ TEST_CASE("a curved entry has a positive area error and a tilted entry a positiv
 TEST_CASE("bad subdivisions are refused") {
     const double v[8] = {0, 0, 0, 0, 0, 0, 0, 7};
     CHECK_THROWS_AS(trilinearSurface(v, 3.5, 0, false), Error);
+}
+
+TEST_CASE("the vector-area method's closed form is the limit of the subdivided surface") {
+    uint32_t seed = 777;
+    for (int trial = 0; trial < 60; ++trial) {
+        double v[8];
+        for (double& x : v) {
+            seed = seed * 1664525u + 1013904223u;
+            x = double(seed >> 24 & 7);
+        }
+        const std::array<double, 3> exact = trilinearVectorArea(v, 3.5);
+        const Vec3 s32 = trilinearSurface(v, 3.5, 32, false).vector_area;
+        const Vec3 s128 = trilinearSurface(v, 3.5, 128, false).vector_area;
+        for (int k = 0; k < 3; ++k) {
+            CHECK(std::fabs(s128[k] - exact[k]) < 2e-4);
+            // second order: the error at s = 128 is about 1/16 of the error at s = 32 (at least
+            // 1/4 on every tuple; below 1e-6 the subdivision's own rounding takes over)
+            CHECK(std::fabs(s128[k] - exact[k]) <= std::fabs(s32[k] - exact[k]) / 4 + 1e-6);
+        }
+    }
 }
