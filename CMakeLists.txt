@@ -74,6 +74,7 @@ find_package(Ceres QUIET)
 # library's version: a release that leaves the tables alone ships the same bytes.
 set(ISOPLANE_GENERATOR_VERSION "0.1.0")
 
+add_subdirectory(common)
 add_subdirectory(runtime)
 add_subdirectory(formats)
 add_subdirectory(tablegen)

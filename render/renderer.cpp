@@ -9,10 +9,9 @@
 #include <chrono>
 #include <cstdio>
 #include <ctime>
-#include <exception>
-#include <thread>
 #include <vector>
 
+#include "common/parallel.h"
 #include "render/intensity_table.h"
 #include "render/projection_table.h"
 #include "render/schedule.h"
@@ -195,7 +194,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     for (size_t i = 0; i < touched_words; ++i) touched[i].store(0, std::memory_order_relaxed);
     t.entries_touched = touched.get();
 
-    int threads = opt.threads > 0 ? opt.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    int threads = opt.threads > 0 ? opt.threads : defaultThreadCount();
     threads = opt.audit_occlusion ? 1 : std::min(threads, 256);
     // A few bands per thread even out the work; one band when single-threaded costs nothing.
     const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
@@ -231,28 +230,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t0 = Clock::now();
     const double cpu0 = processCpuSeconds();
     std::vector<BandCounters> counters(bands);
-    std::atomic<int> next_band{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto worker = [&]() {
-        try {
-            for (int b; (b = next_band.fetch_add(1)) < bands;)
-                traverseBand(t, bounds[b], bounds[b + 1], image, counters[b]);
-        } catch (...) {
-            std::lock_guard<std::mutex> lock(failure_mutex);
-            if (!failure) failure = std::current_exception();
-        }
-    };
-    if (threads == 1) {
-        worker();
-    } else {
-        std::vector<std::thread> pool;
-        for (int i = 0; i < threads; ++i) pool.emplace_back(worker);
-        for (std::thread& th : pool) th.join();
-    }
+    runTasks(size_t(bands), threads, [&](size_t b) { traverseBand(t, bounds[b], bounds[b + 1], image, counters[b]); });
     st.traverse_s = secondsSince(t0);
     st.traverse_cpu_s = processCpuSeconds() - cpu0;
-    if (failure) std::rethrow_exception(failure);
     if (coverage) {
         const auto t_resolve = Clock::now();
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());

@@ -16,4 +16,4 @@ add_library(isoplane_render STATIC
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(isoplane_render PRIVATE
   ISOPLANE_DEFAULT_TABLE_DIR="${PROJECT_SOURCE_DIR}/tables/generated")
-target_link_libraries(isoplane_render PUBLIC isoplane_runtime isoplane_volume isoplane_image Threads::Threads)
+target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image)

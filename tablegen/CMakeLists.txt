@@ -12,5 +12,5 @@ add_library(isoplane_tablegen STATIC
   sha256.cpp
   manifest.cpp
   baseline_entry.cpp)
-target_link_libraries(isoplane_tablegen PUBLIC isoplane_runtime isoplane_table_writer Eigen3::Eigen)
+target_link_libraries(isoplane_tablegen PUBLIC isoplane_parallel isoplane_runtime isoplane_table_writer Eigen3::Eigen)
 include(${CMAKE_CURRENT_LIST_DIR}/entry_error.cmake)

@@ -10,7 +10,7 @@ if(TARGET Ceres::ceres OR TARGET ceres)
     set(isoplane_ceres_target ceres)
   endif()
   target_link_libraries(isoplane_entry_error PUBLIC isoplane_tablegen isoplane_table_writer Eigen3::Eigen
-    PRIVATE ${isoplane_ceres_target} Threads::Threads)
+    PRIVATE ${isoplane_ceres_target} isoplane_parallel)
 else()
   message(STATUS "Ceres not found: isoplane_entry_error, tableerror and their tests are not built")
 endif()

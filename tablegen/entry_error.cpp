@@ -2,10 +2,9 @@
 #include "tablegen/entry_error.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
+#include "common/parallel.h"
 #include "formats/table/table_writer.h"
 #include "tablegen/enumerate.h"
 #include "tablegen/plane_clip.h"
@@ -130,20 +129,15 @@ double angleBetween(const Vec3& a, const Vec3& b) {
     return std::acos(std::max(-1.0, std::min(1.0, c)));
 }
 
-// Runs body(i) for i in [0, n) on `threads` threads taking chunks from a shared counter: the
-// cost per entry varies a lot (empty entries are free), so fixed chunks would idle.
+// Runs body(i) for i in [0, n) in chunks of 256 that the workers take as they finish: the cost
+// per entry varies a lot (empty entries are free), so fixed chunks would idle.
 template <class Body>
 void dynamicParallelFor(uint64_t n, int threads, Body body) {
     constexpr uint64_t kChunk = 256;
-    std::atomic<uint64_t> next{0};
-    auto worker = [&] {
-        for (uint64_t begin; (begin = next.fetch_add(kChunk)) < n;)
-            for (uint64_t i = begin; i < std::min(n, begin + kChunk); ++i) body(i);
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
+    runTasks(size_t((n + kChunk - 1) / kChunk), threads, [&](size_t chunk) {
+        const uint64_t begin = uint64_t(chunk) * kChunk;
+        for (uint64_t i = begin; i < std::min(n, begin + kChunk); ++i) body(i);
+    });
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // Class enumeration for the exact schemes (derivation in tablegen/enumerate.h).
 #include "tablegen/enumerate.h"
 
-#include "tablegen/parallel.h"
+#include "common/parallel.h"
 
 namespace isoplane {
 namespace {

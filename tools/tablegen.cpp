@@ -15,7 +15,7 @@
 #include "render/scene/scene_tuples.h"
 #include "tablegen/generate.h"
 #include "tablegen/sha256.h"
-#include "tablegen/parallel.h"
+#include "common/parallel.h"
 #include "tools/cli_args.h"
 #include "runtime/mapped_files.h"
 

@@ -7,4 +7,4 @@ add_library(isoplane_reference STATIC
   analytic_tracer.cpp
   reference_render.cpp)
 target_include_directories(isoplane_reference PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isoplane_reference PUBLIC isoplane_render isoplane_volume Threads::Threads)
+target_link_libraries(isoplane_reference PUBLIC isoplane_parallel isoplane_render isoplane_volume)

@@ -1,16 +1,15 @@
-// The reference's pixel loop: k x k parallel rays per pixel on makeCamera's grid, rows shared out
-// to threads through an atomic counter, shading by shade() with the interpolant's own gradient or
-// the interpolated central differences.
+// The reference's pixel loop: k x k parallel rays per pixel on makeCamera's grid, rows handed to
+// the workers of common/parallel.h one at a time, shading by shade() with the interpolant's own
+// gradient or the interpolated central differences.
 #include "render/reference/reference.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
-#include <thread>
 #include <vector>
 
+#include "common/parallel.h"
 #include "render/minmax_blocks.h"
 #include "render/reference/analytic_tracer.h"
 #include "render/reference/central_gradient.h"
@@ -80,68 +79,63 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
     Image image(cam.width, cam.height);
     const int k = options.rays;
     const Vec3 dir{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]};
-    int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min(threads, cam.height);
-    std::vector<ThreadTally> tallies(static_cast<size_t>(threads));
-    std::atomic<int> next_row{0};
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    std::vector<ThreadTally> tallies(size_t(taskWorkers(size_t(cam.height), threads)));
 
-    auto work = [&](ThreadTally* tally) {
-        for (int y = next_row++; y < cam.height; y = next_row++) {
-            for (int x = 0; x < cam.width; ++x) {
-                double rgb[3] = {0, 0, 0};
-                int hits = 0;
-                for (int sy = 0; sy < k; ++sy) {
-                    for (int sx = 0; sx < k; ++sx) {
-                        const double pu = cam.origin_u + (x + (sx + 0.5) / k) * cam.pixel_size;
-                        const double pv = cam.origin_v + (y + (sy + 0.5) / k) * cam.pixel_size;
-                        Vec3 o;
-                        for (int a = 0; a < 3; ++a) o[a] = (pu * cam.u[a] + pv * cam.v[a]) / volume.spacing[a];
-                        ++tally->rays;
-                        double t0, t1;
-                        if (!clipToVolumeBox(volume.dims, o, dir, &t0, &t1)) continue;
-                        SurfaceHit hit;
-                        bool found = trilinear ? trilinear->trace(o, dir, t0, t1, &hit, &tally->counters)
-                                     : sphere  ? sphere->trace(o, dir, t0, t1, &hit)
-                                               : ml->trace(o, dir, t0, t1, &hit);
-                        if (!found) continue;
-                        Vec3 n;
-                        if (!outwardNormal(hit.gradient, &n)) n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // face the eye
-                        // The side comes from the cell's own interpolant even with central
-                        // normals: it is the one whose sign change the ray crossed, whereas the
-                        // smoothed normal may tilt past the silhouette.
-                        const bool back = n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0;
-                        if (central) {
-                            Vec3 smooth;
-                            if (outwardNormal(centralDifferenceGradient(volume, hit.cell, hit.local), &smooth)) n = smooth;
-                        }
-                        if (back) {
-                            for (double& c : n) c = -c;
-                            ++tally->back_hits;
-                        }
-                        const std::array<double, 3> s = shade(options.lighting, n, cam.d);
-                        for (int c = 0; c < 3; ++c) rgb[c] += s[c];
-                        ++hits;
+    auto traceRow = [&](size_t row, int worker) {
+        ThreadTally* tally = &tallies[size_t(worker)];
+        const int y = int(row);
+        for (int x = 0; x < cam.width; ++x) {
+            double rgb[3] = {0, 0, 0};
+            int hits = 0;
+            for (int sy = 0; sy < k; ++sy) {
+                for (int sx = 0; sx < k; ++sx) {
+                    const double pu = cam.origin_u + (x + (sx + 0.5) / k) * cam.pixel_size;
+                    const double pv = cam.origin_v + (y + (sy + 0.5) / k) * cam.pixel_size;
+                    Vec3 o;
+                    for (int a = 0; a < 3; ++a) o[a] = (pu * cam.u[a] + pv * cam.v[a]) / volume.spacing[a];
+                    ++tally->rays;
+                    double t0, t1;
+                    if (!clipToVolumeBox(volume.dims, o, dir, &t0, &t1)) continue;
+                    SurfaceHit hit;
+                    bool found = trilinear ? trilinear->trace(o, dir, t0, t1, &hit, &tally->counters)
+                                 : sphere  ? sphere->trace(o, dir, t0, t1, &hit)
+                                           : ml->trace(o, dir, t0, t1, &hit);
+                    if (!found) continue;
+                    Vec3 n;
+                    if (!outwardNormal(hit.gradient, &n)) n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // face the eye
+                    // The side comes from the cell's own interpolant even with central
+                    // normals: it is the one whose sign change the ray crossed, whereas the
+                    // smoothed normal may tilt past the silhouette.
+                    const bool back = n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0;
+                    if (central) {
+                        Vec3 smooth;
+                        if (outwardNormal(centralDifferenceGradient(volume, hit.cell, hit.local), &smooth)) n = smooth;
                     }
+                    if (back) {
+                        for (double& c : n) c = -c;
+                        ++tally->back_hits;
+                    }
+                    const std::array<double, 3> s = shade(options.lighting, n, cam.d);
+                    for (int c = 0; c < 3; ++c) rgb[c] += s[c];
+                    ++hits;
                 }
-                float* p = image.pixel(x, y);
-                const double inv = 1.0 / (double(k) * k);
-                for (int c = 0; c < 3; ++c) p[c] = float(rgb[c] * inv);
-                p[3] = float(hits * inv);
-                tally->hits += uint64_t(hits);
             }
+            float* p = image.pixel(x, y);
+            const double inv = 1.0 / (double(k) * k);
+            for (int c = 0; c < 3; ++c) p[c] = float(rgb[c] * inv);
+            p[3] = float(hits * inv);
+            tally->hits += uint64_t(hits);
         }
     };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(work, &tallies[size_t(i)]);
-    work(&tallies[0]);
-    for (std::thread& t : pool) t.join();
+    runTasks(size_t(cam.height), threads, traceRow);
 
     if (stats) {
         *stats = ReferenceStats{};
         stats->width = cam.width;
         stats->height = cam.height;
         stats->rays_per_pixel = k * k;
-        stats->threads = threads;
+        stats->threads = int(tallies.size());
         for (const ThreadTally& t : tallies) {
             stats->rays += t.rays;
             stats->hits += t.hits;
