@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "formats/volume/volume.h"
-#include "render/image.h"
+#include "formats/image/image.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
 #include "render/normal_shading.h"

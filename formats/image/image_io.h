@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "render/image.h"
+#include "formats/image/image.h"
 
 namespace isoplane {
 

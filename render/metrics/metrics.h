@@ -1,13 +1,14 @@
 // Image metrics for comparing a rendered image against the reference (docs/reference.md has the
-// definitions). Every function takes premultiplied float RGBA images (render/image.h) of the same
-// size; the first argument is the reference. Colour metrics use the premultiplied colour, i.e. the
-// image composited over black, so a pixel's coverage error shows in its colour error too.
+// definitions). Every function takes premultiplied float RGBA images (formats/image/image.h) of
+// the same size; the first argument is the reference. Colour metrics use the premultiplied
+// colour, i.e. the image composited over black, so a pixel's coverage error shows in its colour
+// error too.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
-#include "render/image.h"
+#include "formats/image/image.h"
 
 namespace isoplane {
 

@@ -17,7 +17,7 @@
 #include <string>
 
 #include "formats/volume/volume.h"
-#include "render/image.h"
+#include "formats/image/image.h"
 #include "render/shading.h"
 #include "render/view.h"
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "formats/volume/volume.h"
-#include "render/image.h"
+#include "formats/image/image.h"
 #include "render/renderer.h"
 #include "runtime/isoplane.h"
 

@@ -1,4 +1,5 @@
-// The image every isoplane renderer writes: premultiplied RGBA in float, row 0 at the top.
+// The image every isoplane renderer writes and every image format reads: premultiplied RGBA in
+// float, row 0 at the top.
 #pragma once
 
 #include <cstddef>
