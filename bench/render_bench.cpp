@@ -34,8 +34,8 @@
 #include "bench/bench_util.h"
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
-#include "render/table_locator.h"
 #include "tools/cli_args.h"
+#include "tools/table_locator.h"
 
 using namespace isoplane;
 
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
             cases = {{data + "/engine/engine.nhdr", 80}, {data + "/bonsai/bonsai.nhdr", 40}};
         }
         const std::string table_path =
-            ensureStandardTable(tables, 8, Method::EdgeCrossings, Scheme::Exact48, 3.5, argv[0]);
+            ensureStandardTable(tables, 8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8), threads);
         const Table table = Table::open(table_path);
         for (const auto& c : cases) {
             struct stat st {};

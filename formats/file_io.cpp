@@ -146,6 +146,18 @@ void checkDestination(const std::string& path, const char* what) {
     refuse(path, what, "is a symbolic link (to '" + std::string(target) + "')");
 }
 
+void makeFolders(const std::string& dir, const char* what) {
+    for (size_t end = dir.find('/', 1);; end = dir.find('/', end + 1)) {
+        const std::string prefix = dir.substr(0, end);
+        if (!prefix.empty() && ::mkdir(prefix.c_str(), 0755) != 0 && errno != EEXIST)
+            throw Error(std::string(what) + ": cannot create the folder '" + prefix + "': " + std::strerror(errno));
+        if (end == std::string::npos) break;
+    }
+    struct stat st {};
+    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+        throw Error(std::string(what) + ": '" + dir + "' is not a folder");
+}
+
 void writeFileAtomically(const std::string& path, const void* data, size_t size, const char* what) {
     checkDestination(path, what);
     std::string pattern = path + ".tmpXXXXXX";

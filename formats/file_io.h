@@ -40,6 +40,10 @@ inline void writeFileAtomically(const std::string& path, const std::vector<uint8
 // temporary files into place: throws the same Error for a destination it refuses.
 void checkDestination(const std::string& path, const char* what = "file");
 
+// mkdir -p: creates the folder and its missing parents (0755 less the umask). Throws Error
+// naming `what` and the first folder that cannot be made, or the path when it is not a folder.
+void makeFolders(const std::string& dir, const char* what = "folder");
+
 // A temporary file of the caller's own (written by other means, then renamed into place or
 // dropped), removed on the signals above and when the guard goes out of scope unless release()d
 // after a successful rename.

@@ -11,9 +11,6 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/table_locator.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_compile_definitions(isoplane_render PRIVATE
-  ISOPLANE_DEFAULT_TABLE_DIR="${PROJECT_SOURCE_DIR}/tables/generated")
 target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image)

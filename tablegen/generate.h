@@ -16,7 +16,7 @@ struct GeneratedTable {
     std::vector<uint8_t> flags;
     std::vector<float> residuals;
     const std::vector<uint32_t>* remap = nullptr;  // the enumeration's, exact schemes only
-    // Scene subsets (formats/table/SPEC.md section 6) own their remap and list their classes.
+    // Scene subsets (runtime/SPEC.md section 6) own their remap and list their classes.
     std::vector<uint32_t> scene_remap, scene_classes;
 
     const std::vector<uint32_t>* remapWords() const { return params.scene_subset ? &scene_remap : remap; }
@@ -39,6 +39,10 @@ void generateTableFile(const std::string& path, Scheme scheme, int r, Method met
 
 // "isoplane-r8-edge-crossings-exact48-L3.5.iptab": the name renderers look for.
 std::string standardTableName(int r, Method method, Scheme scheme, double level);
+
+// The zstd level of the standard set's sections (tablegen's default): the golden SHA-256s in
+// tables/MANIFEST.tsv are those of files written at this level.
+constexpr int kStandardZstdLevel = 3;
 
 // Midpoint level (r-1)/2, the default.
 inline double midpointLevel(int r) { return (r - 1) / 2.0; }

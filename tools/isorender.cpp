@@ -8,14 +8,15 @@
 #include <string>
 #include <vector>
 
+#include "common/parallel.h"
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
-#include "render/table_locator.h"
 #include "runtime/isoplane.h"
 #include "tools/render_cli.h"
+#include "tools/table_locator.h"
 #include "runtime/mapped_files.h"
 
 using namespace isoplane;
@@ -210,9 +211,14 @@ int main(int argc, char** argv) {
         const double load_s = seconds(t0);
 
         t0 = std::chrono::steady_clock::now();
-        if (std::isnan(level)) level = 0.5 * (r - 1);
+        if (std::isnan(level)) level = midpointLevel(r);
         if (table_file.empty())
-            table_file = ensureStandardTable(table_dir, r, method, Scheme::Exact48, level, argv[0]);
+            table_file = ensureStandardTable(table_dir, r, method, Scheme::Exact48, level,
+                                             opt.threads > 0 ? opt.threads : defaultThreadCount(),
+                                             [](const std::string& path) {
+                                                 std::fprintf(stderr, "isorender: building the missing table %s ...\n",
+                                                              path.c_str());
+                                             });
         // Header and directory are checked; uncompressed sections are used in place, so that only
         // the pages this scene touches are read (tableaudit verifies every checksum).
         const Table table = Table::open(table_file, Verify::Structure);

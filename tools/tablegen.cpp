@@ -11,6 +11,7 @@
 #include <mutex>
 #include <thread>
 
+#include "formats/file_io.h"
 #include "formats/volume/builtin.h"
 #include "render/scene/scene_tuples.h"
 #include "tablegen/generate.h"
@@ -44,19 +45,6 @@ const char* kUsage =
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
-
-// mkdir -p: the folder and any missing parents; Error naming the first one that cannot be made.
-void makeFolders(const std::string& dir) {
-    for (size_t end = dir.find('/', 1);; end = dir.find('/', end + 1)) {
-        const std::string prefix = dir.substr(0, end);
-        if (!prefix.empty() && ::mkdir(prefix.c_str(), 0755) != 0 && errno != EEXIST)
-            throw Error("option --out: cannot create the folder '" + prefix + "': " + std::strerror(errno));
-        if (end == std::string::npos) break;
-    }
-    struct stat st {};
-    if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
-        throw Error("option --out: '" + dir + "' is not a folder");
 }
 
 // tablegen --scene: the classes one volume's surface cells use (issue 3, item 9).
@@ -121,7 +109,7 @@ int main(int argc, char** argv) {
         std::string out_dir = "tables/generated", manifest_path, scene_volume;
         RenderOptions scene_options;
         std::string manifest = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
-        int threads = defaultThreadCount(), zstd_level = 3;
+        int threads = defaultThreadCount(), zstd_level = kStandardZstdLevel;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
             if (arg == "--help" || arg == "-h") {
@@ -184,7 +172,7 @@ int main(int argc, char** argv) {
                 throw Error("option --scheme full: r = " + std::to_string(r) + " would need " +
                             std::to_string(uint64_t(r) * r * r * r * r * r * r * r * 21 >> 20) + " MiB; use r <= 8");
         }
-        makeFolders(out_dir);
+        makeFolders(out_dir, "option --out");
 
         if (!scene_volume.empty()) {
             if (ranges.size() != 1) throw Error("option --scene: give one r (e.g. --r 8)");

@@ -12,7 +12,6 @@
 #include "formats/table/table_reader.h"
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
-#include "render/table_locator.h"
 #include "tablegen/entry_error.h"
 #include "tablegen/generate.h"
 #include "tests/render/test_tables.h"
@@ -34,7 +33,7 @@ const Table& tableWithErrors(int r) {
         const std::string dir = "render-refine-tables-" + std::to_string(::getpid());
         ::mkdir(dir.c_str(), 0755);
         const double level = midpointLevel(r);
-        const std::string path = standardTablePath(dir, r, Method::EdgeCrossings, Scheme::Exact48, level);
+        const std::string path = dir + "/" + standardTableName(r, Method::EdgeCrossings, Scheme::Exact48, level);
         const std::string with_errors = path + ".errors.iptab";
         generateTableFile(path, Scheme::Exact48, r, Method::EdgeCrossings, level, 0, 2);
         {

@@ -7,7 +7,6 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "render/table_locator.h"
 #include "tablegen/generate.h"
 
 namespace isoplane {
@@ -21,7 +20,7 @@ const Table& testTable(int r, Method method) {
         const std::string dir = "render-test-tables-" + std::to_string(::getpid());
         ::mkdir(dir.c_str(), 0755);
         const double level = midpointLevel(r);
-        const std::string path = standardTablePath(dir, r, method, Scheme::Exact48, level);
+        const std::string path = dir + "/" + standardTableName(r, method, Scheme::Exact48, level);
         generateTableFile(path, Scheme::Exact48, r, method, level, 0, 2);
         slot = std::make_unique<Table>(Table::open(path));
         ::unlink(path.c_str());  // the open table keeps its mapping
