@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cctype>
 #include <cmath>
-#include <unistd.h>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -15,50 +14,21 @@
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
 #include "runtime/isoplane.h"
-#include "tools/render_cli.h"
+#include "tools/frame_sequence.h"
 #include "tools/table_locator.h"
+#include "tools/render_cli.h"
 #include "runtime/mapped_files.h"
 
 using namespace isoplane;
 
 namespace {
 
-// A --turntable output pattern holds exactly one integer conversion, %d or %0Nd, and no other %
-// but %%.
-void checkFramePattern(const std::string& pattern, const char* option) {
-    int conversions = 0;
-    for (size_t i = 0; i < pattern.size(); ++i) {
-        if (pattern[i] != '%') continue;
-        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
-            ++i;
-            continue;
-        }
-        size_t j = i + 1;
-        if (j < pattern.size() && pattern[j] == '0') ++j;
-        while (j < pattern.size() && j - i <= 3 && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
-        if (j >= pattern.size() || pattern[j] != 'd')
-            throw Error(std::string("option ") + option + ": '" + pattern + "' has a % that is not %d, %0Nd or %%");
-        ++conversions;
-        i = j;
-    }
-    if (conversions != 1)
-        throw Error(std::string("option ") + option + ": with --turntable, '" + pattern +
-                    "' needs exactly one %d (or %0Nd) for the frame number");
-}
-
-// The file name of a frame: the pattern itself for a single image.
-std::string frameName(const std::string& pattern, int turntable, int frame) {
-    if (turntable == 0) return pattern;
-    char name[4096];
-    std::snprintf(name, sizeof name, pattern.c_str(), frame);  // checked by checkFramePattern
-    return name;
-}
-
 const char* kUsage =
     "usage: isorender INPUT [options] -o OUT.png\n"
     "INPUT is a volume file (.nhdr/.nrrd, .nii/.nii.gz, FILE.h5:/dataset, or a raw file with --raw-*),\n"
     "or builtin:sphere[:N] / builtin:marschner-lobb[:N].\n"
-    "  --iso L              isovalue in data units (default: midpoint of the data range)\n"
+    "  --iso L              isovalue in data units (default: midpoint of the data range); a list\n"
+    "                       L1,L2,... or a sweep A:B:STEP (B included) renders one image each\n"
     "  --r R                quantization range 2..10 (default 8)\n"
     "  --method M           edge-crossings (default) | all-voxels | sans-clamped\n"
     "  --level L            the table level l' (default (r-1)/2)\n"
@@ -95,9 +65,14 @@ const char* kUsage =
     "  --background R,G,B   composite over this colour (0..1) and write an opaque PNG\n"
     "  --raw-out FILE       also write the float RGBA image (formats/image/SPEC.md)\n"
     "  --stats              print render statistics as one JSON object on stdout (per frame)\n"
-    "  --turntable N        N images in one process, the azimuth turned by 360/N degrees each time\n"
-    "                       from --view's; -o and --raw-out are then name patterns with one %d\n"
-    "                       (or %0Nd) for the frame number 0..N-1; frames/s on stderr\n";
+    "Sequences: many images in one process (volume, table and blocks loaded once). Frames run\n"
+    "isovalue by isovalue, each through every view; -o and --raw-out are then name patterns with\n"
+    "exactly one %d (or %0Nd) for the frame number 0..N-1; with --stats, one line per frame and a\n"
+    "last line with frames_per_s.\n"
+    "  --turntable N        N views, the azimuth turned by 360/N degrees each time from --view's\n"
+    "  --views FILE         the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)\n"
+    "  --quiet              no progress line (shown when stderr is a terminal) and no frames/s summary\n"
+    "Exit status: 0 done, 1 failure (input, table, output), 2 bad command line.\n";
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -117,24 +92,23 @@ std::string jsonString(const std::string& s) {
 
 int main(int argc, char** argv) {
     isoplane::exitOnMappedFileFault("isorender");
+    int failure_status = 2;  // a bad command line, until it has been checked
     try {
         std::string input, table_file, table_dir = defaultTableDir();
         int r = 8;
         bool have_r = false;
-        int turntable = 0;  // frames of a turntable, 0: one image
+        cli::SequenceOptions sequence;
         Method method = Method::EdgeCrossings;
         double level = NAN;
         RenderOptions opt;
         cli::SharedRenderOptions shared;
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
-            if (shared.parse(argc, argv, i)) {
+            if (shared.parse(argc, argv, i) || sequence.parse(argc, argv, i)) {
                 continue;
             } else if (arg == "--help" || arg == "-h") {
                 std::fputs(kUsage, stdout);
                 return 0;
-            } else if (arg == "--iso") {
-                opt.iso = cli::numbers(arg, cli::value(argc, argv, i), 1, 1)[0];
             } else if (arg == "--r") {
                 r = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (r < kMinRange || r > kMaxRange) throw Error("option --r: the range must be 2..10");
@@ -175,9 +149,6 @@ int main(int argc, char** argv) {
                 opt.occlusion = false;
             } else if (arg == "--audit-occlusion") {
                 opt.audit_occlusion = true;
-            } else if (arg == "--turntable") {
-                turntable = cli::parseInt(arg, cli::value(argc, argv, i));
-                if (turntable < 1 || turntable > 100000) throw Error("option --turntable: the frame count must be 1..100000");
             } else if (arg == "--tables") {
                 table_dir = cli::value(argc, argv, i);
             } else if (arg == "--table") {
@@ -192,14 +163,18 @@ int main(int argc, char** argv) {
         }
         if (input.empty()) throw Error("no input volume given (see --help)");
         if (shared.output.empty() && shared.raw_out.empty()) throw Error("no output given: use -o OUT.png (see --help)");
-        // Before the render, so that a refused destination costs nothing.
-        if (turntable > 0) {
-            if (!shared.output.empty()) checkFramePattern(shared.output, "-o");
-            if (!shared.raw_out.empty()) checkFramePattern(shared.raw_out, "--raw-out");
+        if (sequence.isSequence()) {
+            if (!shared.output.empty()) cli::checkFramePattern(shared.output, "-o");
+            if (!shared.raw_out.empty()) cli::checkFramePattern(shared.raw_out, "--raw-out");
         }
+        const std::vector<cli::Frame> frames = cli::expandFrames(sequence, shared.view);
+        failure_status = 1;
+        auto frameName = [&](const std::string& pattern, int frame) {
+            return sequence.isSequence() ? cli::frameFileName(pattern, frame) : pattern;
+        };
         // Before the render, so that a refused destination costs nothing.
-        if (!shared.output.empty()) checkDestination(frameName(shared.output, turntable, 0), "PNG");
-        if (!shared.raw_out.empty()) checkDestination(frameName(shared.raw_out, turntable, 0), "raw RGBA image");
+        if (!shared.output.empty()) checkDestination(frameName(shared.output, 0), "PNG");
+        if (!shared.raw_out.empty()) checkDestination(frameName(shared.raw_out, 0), "raw RGBA image");
         opt.view = shared.view;
         opt.lighting = shared.lighting(opt.lighting);
         opt.threads = shared.threads;
@@ -230,17 +205,15 @@ int main(int argc, char** argv) {
 
         Renderer renderer(volume);
         Image image;  // reused by every frame
-        const int frames = turntable > 0 ? turntable : 1;
-        const double azimuth0 = opt.view.azimuth_deg;
-        const bool progress = turntable > 0 && isatty(2);
-        const auto t_frames = std::chrono::steady_clock::now();
-        double render_total = 0;
-        for (int frame = 0; frame < frames; ++frame) {
-            if (turntable > 0) opt.view.azimuth_deg = azimuth0 + 360.0 * frame / frames;
+        cli::SequenceProgress progress(int(frames.size()), sequence.quiet);
+        double render_total = 0, write_total = 0;
+        for (const cli::Frame& frame : frames) {
+            opt.view = frame.view;
+            opt.iso = frame.iso;
             RenderStats st;
             renderer.render(table, opt, image, &st);
             render_total += st.render_s;
-            if (frame == 0 && st.surface_cells == 0) {
+            if (frame.view_index == 0 && st.surface_cells == 0) {
                 double lo = 0, hi = 0;
                 if (!sampleRange(volume, &lo, &hi))
                     throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
@@ -250,33 +223,41 @@ int main(int argc, char** argv) {
 
             t0 = std::chrono::steady_clock::now();
             if (!output.empty())
-                writePng(frameName(output, turntable, frame), image, shared.bits,
+                writePng(frameName(output, frame.number), image, shared.bits,
                          shared.have_background ? shared.background : nullptr);
-            if (!raw_out.empty()) writeRawRgba(frameName(raw_out, turntable, frame), image);
+            if (!raw_out.empty()) writeRawRgba(frameName(raw_out, frame.number), image);
             const double write_s = seconds(t0);
+            write_total += write_s;
 
             if (shared.stats) {
-                char buf[640];
+                char buf[720];
                 std::snprintf(buf, sizeof buf,
                               "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
                               "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
-                              "\"write_s\":%.6f,\"frame\":%d,\"azimuth\":%.17g,",
+                              "\"write_s\":%.6f,\"frame\":%d,\"view_index\":%d,\"iso_index\":%d,\"azimuth\":%.17g,\"elevation\":%.17g,",
                               jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
                               methodName(table.info().method), table.info().level, quantModeName(opt.quant),
                               compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false",
-                              jsonString(table_file).c_str(), load_s, table_s, write_s, frame, opt.view.azimuth_deg);
+                              jsonString(table_file).c_str(), load_s, table_s, write_s, frame.number, frame.view_index,
+                              frame.iso_index, opt.view.azimuth_deg, opt.view.elevation_deg);
                 std::printf("%s\n", statsJson(st, buf).c_str());
             }
-            if (progress) std::fprintf(stderr, "\risorender: frame %d of %d", frame + 1, frames);
+            progress.frameDone(frame.number + 1);
         }
-        if (turntable > 0) {
-            const double wall = seconds(t_frames);
-            std::fprintf(stderr, "%sisorender: %d frames in %.3f s: %.1f frames/s (rendering alone %.1f frames/s)\n",
-                         progress ? "\n" : "", frames, wall, frames / wall, frames / render_total);
+        if (sequence.isSequence()) {
+            const double wall = progress.wallSeconds();
+            progress.finish(render_total);
+            // frames_per_s counts everything a user waits for after the table is open: renders
+            // and file writes; render_frames_per_s the renders alone.
+            if (shared.stats)
+                std::printf("{\"sequence\":true,\"frames\":%zu,\"load_s\":%.6f,\"table_s\":%.6f,\"frames_s\":%.6f,"
+                            "\"render_s\":%.6f,\"write_s\":%.6f,\"frames_per_s\":%.4f,\"render_frames_per_s\":%.4f}\n",
+                            frames.size(), load_s, table_s, wall, render_total, write_total, frames.size() / wall,
+                            frames.size() / render_total);
         }
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "isorender: %s\n", e.what());
-        return 1;
+        return failure_status;
     }
 }

@@ -3,6 +3,7 @@
 // must leave the image unchanged.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <string>
 
 #include "tests/run_checked.h"
@@ -110,7 +111,7 @@ TEST_CASE("isorender never answers silently wrong: NaN volumes, empty isovalues,
     for (const char* scale : {"1e-7", "0", "-1", "nan"}) {
         INFO(scale);
         const Run tiny = run(kIsorender + " builtin:sphere:16 --paper --scale " + scale + out);
-        CHECK(tiny.status == 1);
+        CHECK(tiny.status == 2);
         CHECK_THAT(tiny.output, Catch::Contains("option --scale"));
     }
 }
@@ -136,8 +137,78 @@ TEST_CASE("isorender --turntable renders every frame in one process as separate 
         const Run bad = run(kIsorender + " builtin:sphere:48 --r 4 --tables " + tables() + " --turntable 2 -o " + dir +
                             pattern + " 2>&1");
         INFO(pattern << ": " << bad.output);
-        CHECK(bad.status == 1);
+        CHECK(bad.status == 2);
         CHECK_THAT(bad.output, Catch::Contains("option -o"));
     }
-    CHECK(run(kIsorender + " builtin:sphere:48 --turntable 0 -o " + dir + "/x%d.png 2>&1").status == 1);
+    CHECK(run(kIsorender + " builtin:sphere:48 --turntable 0 -o " + dir + "/x%d.png 2>&1").status == 2);
+}
+
+TEST_CASE("isorender renders a views file times an isovalue sweep in one process as separate runs would") {
+    const std::string dir = isoplane_test::processTempDir() + "/sequence";
+    REQUIRE(run("mkdir -p " + dir).status == 0);
+    const std::string views = dir + "/views.txt";
+    REQUIRE(run("printf '# azimuth,elevation or a direction\\n10,25\\n\\n  0.3,-1,-0.5\\n' > " + views).status == 0);
+    const Run r = run(kIsorender + " builtin:sphere:48 --r 4 --threads 2 --tables " + tables() + " --views " + views +
+                      " --iso 100:140:20 --stats --raw-out " + dir + "/f%d.rgba 2>" + dir + "/stderr.txt");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    // One line per frame, then the summary with frames/s; no progress line off a terminal.
+    CHECK(std::count(r.output.begin(), r.output.end(), '\n') == 7);
+    CHECK_THAT(r.output, Catch::Contains("\"frame\":5,\"view_index\":1,\"iso_index\":2,"));
+    CHECK_THAT(r.output, Catch::Contains("{\"sequence\":true,\"frames\":6,") && Catch::Contains("\"frames_per_s\":"));
+    const std::string err = run("cat " + dir + "/stderr.txt").output;
+    CHECK_THAT(err, Catch::Contains("6 frames in") && !Catch::Contains("\r"));
+    const char* view_args[] = {"--view 10,25", "--view-dir 0.3,-1,-0.5"};
+    const char* isovalues[] = {"100", "120", "140"};
+    for (int frame = 0; frame < 6; ++frame) {
+        const std::string single = dir + "/single.rgba";
+        REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() + " " +
+                    view_args[frame % 2] + " --iso " + isovalues[frame / 2] + " --raw-out " + single).status == 0);
+        INFO("frame " << frame);
+        CHECK(isoplane_test::readBytes(dir + "/f" + std::to_string(frame) + ".rgba") == isoplane_test::readBytes(single));
+    }
+    // A list of isovalues with a turntable; --quiet leaves stderr empty.
+    const Run list = run(kIsorender + " builtin:sphere:48 --r 4 --threads 2 --tables " + tables() +
+                         " --turntable 2 --view 10,25 --iso 140,100 --quiet --raw-out " + dir + "/g%03d.rgba 2>&1");
+    INFO(list.output);
+    REQUIRE(list.status == 0);
+    CHECK(list.output.empty());
+    const std::string single = dir + "/single.rgba";
+    REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() +
+                " --view 190,25 --iso 100 --raw-out " + single).status == 0);
+    CHECK(isoplane_test::readBytes(dir + "/g003.rgba") == isoplane_test::readBytes(single));
+}
+
+TEST_CASE("isorender refuses bad sweeps, views and patterns with exit status 2 and the option named") {
+    const std::string dir = isoplane_test::processTempDir() + "/bad-sequence";
+    REQUIRE(run("mkdir -p " + dir).status == 0);
+    REQUIRE(run("printf '10,25\\nten,20\\n' > " + dir + "/bad.txt && printf '# none\\n' > " + dir + "/empty.txt && "
+                "printf '0,0,0\\n' > " + dir + "/zero.txt").status == 0);
+    const std::string base = kIsorender + " builtin:sphere:16 --r 4 --tables " + tables() + " ";
+    const std::string out = " -o " + dir + "/f%d.png 2>&1";
+    const std::pair<std::string, std::string> cases[] = {
+        {"--iso 1:2" + out, "--iso"},
+        {"--iso 5:1:1" + out, "never reaches"},
+        {"--iso 0:1:0" + out, "step 0"},
+        {"--iso 0:1e9:1e-3" + out, "more than 100000"},
+        {"--iso 1,nan" + out, "--iso"},
+        {"--iso 1:2:nan" + out, "--iso"},
+        {"--views " + dir + "/absent.txt" + out, "absent.txt"},
+        {"--views " + dir + "/bad.txt" + out, "bad.txt line 2"},
+        {"--views " + dir + "/empty.txt" + out, "holds no view"},
+        {"--views " + dir + "/zero.txt" + out, "direction is zero"},
+        {"--turntable 3 --views " + dir + "/bad.txt" + out, "--turntable and --views"},
+        {"--turntable 3 --view-dir 1,0,0" + out, "--view-dir"},
+        {"--turntable 400 --iso 0:255:1" + out, "more than 100000 frames"},
+        {"--iso 1,2 -o " + dir + "/plain.png 2>&1", "option -o"},
+        {"--iso 1:3:1 --raw-out " + dir + "/f%d%d.rgba 2>&1", "option --raw-out"},
+        {"--views " + dir + "/bad.txt --raw-out " + dir + "/f%x.rgba 2>&1", "option --raw-out"},
+    };
+    for (const auto& c : cases) {
+        const Run bad = run(base + c.first);
+        INFO(c.first << ": " << bad.output);
+        CHECK(bad.status == 2);
+        CHECK_THAT(bad.output, Catch::Contains(c.second));
+    }
+    CHECK(run("ls " + dir + "/*.png 2>/dev/null").output.empty());  // nothing rendered
 }

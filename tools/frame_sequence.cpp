@@ -1,0 +1,184 @@
+#include "tools/frame_sequence.h"
+
+#include <unistd.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "tools/render_cli.h"
+
+namespace isoplane {
+namespace cli {
+
+namespace {
+
+std::string trim(const std::string& s) {
+    size_t a = 0, b = s.size();
+    while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
+    while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
+    return s.substr(a, b - a);
+}
+
+}  // namespace
+
+std::vector<double> parseIsovalues(const std::string& option, const std::string& text) {
+    const std::vector<std::string> parts = split(text, ':');
+    if (parts.size() == 1) return numbers(option, text, 1, size_t(kMaxFrames));
+    if (parts.size() != 3)
+        throw Error("option " + option + ": '" + text + "' is neither L, L1,L2,... nor a sweep A:B:STEP");
+    const double a = parseFiniteNumber(option, parts[0]), b = parseFiniteNumber(option, parts[1]);
+    const double step = parseFiniteNumber(option, parts[2]);
+    if (step == 0) throw Error("option " + option + ": the sweep '" + text + "' has step 0");
+    const double steps = (b - a) / step;
+    if (steps < 0)
+        throw Error("option " + option + ": the sweep '" + text + "' never reaches " + parts[1] + " from " + parts[0] +
+                    " in steps of " + parts[2]);
+    // Checked before the list is built, so that a tiny step is refused at once.
+    if (!(steps < kMaxFrames))
+        throw Error("option " + option + ": the sweep '" + text + "' has more than " + std::to_string(kMaxFrames) +
+                    " isovalues");
+    // The 1e-9 lets B count when rounding puts it a hair past the last step (0:1:0.1).
+    const int count = int(std::floor(steps + 1e-9)) + 1;
+    std::vector<double> out;
+    for (int k = 0; k < count; ++k) out.push_back(k + 1 == count && std::fabs(steps - (count - 1)) < 1e-9 ? b : a + k * step);
+    return out;
+}
+
+std::vector<ViewSpec> readViewsFile(const std::string& path, const ViewSpec& base) {
+    std::ifstream in(path);
+    if (!in) throw Error("option --views: cannot open '" + path + "'");
+    std::vector<ViewSpec> out;
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        line = trim(line);
+        if (line.empty() || line[0] == '#') continue;
+        const std::string where = path + " line " + std::to_string(number);
+        std::vector<double> v;
+        try {
+            v = numbers("--views", line, 2, 3);
+        } catch (const Error&) {
+            throw Error("option --views: " + where + ": '" + line + "' is neither AZ,EL nor X,Y,Z");
+        }
+        ViewSpec view = base;
+        view.use_direction = v.size() == 3;
+        if (view.use_direction) {
+            if (v[0] == 0 && v[1] == 0 && v[2] == 0) throw Error("option --views: " + where + ": the direction is zero");
+            view.direction = {v[0], v[1], v[2]};
+        } else {
+            view.azimuth_deg = v[0], view.elevation_deg = v[1];
+        }
+        out.push_back(view);
+        if (out.size() > size_t(kMaxFrames))
+            throw Error("option --views: " + path + " has more than " + std::to_string(kMaxFrames) + " views");
+    }
+    if (in.bad()) throw Error("option --views: cannot read '" + path + "'");
+    if (out.empty()) throw Error("option --views: " + path + " holds no view");
+    return out;
+}
+
+void checkFramePattern(const std::string& pattern, const std::string& option) {
+    int conversions = 0;
+    for (size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') continue;
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            ++i;
+            continue;
+        }
+        size_t j = i + 1;
+        if (j < pattern.size() && pattern[j] == '0') ++j;
+        while (j < pattern.size() && j - i <= 3 && std::isdigit(static_cast<unsigned char>(pattern[j]))) ++j;
+        if (j >= pattern.size() || pattern[j] != 'd')
+            throw Error("option " + option + ": '" + pattern + "' has a % that is not %d, %0Nd or %%");
+        ++conversions;
+        i = j;
+    }
+    if (conversions != 1)
+        throw Error("option " + option + ": for a sequence of images, '" + pattern + "' needs exactly one %d (or %0Nd) for the frame number; it has " +
+                    std::to_string(conversions));
+}
+
+std::string frameFileName(const std::string& pattern, int frame) {
+    char name[4096];
+    const int n = std::snprintf(name, sizeof name, pattern.c_str(), frame);  // checked by checkFramePattern
+    if (n < 0 || size_t(n) >= sizeof name) throw Error("the file name pattern '" + pattern + "' gives a name too long");
+    return name;
+}
+
+bool SequenceOptions::parse(int argc, char** argv, int& i) {
+    const std::string arg = argv[i];
+    if (arg == "--iso") {
+        const std::string text = value(argc, argv, i);
+        isovalues = parseIsovalues(arg, text);
+        iso_list = text.find_first_of(",:") != std::string::npos;
+    } else if (arg == "--turntable") {
+        turntable = parseInt(arg, value(argc, argv, i));
+        if (turntable < 1 || turntable > kMaxFrames)
+            throw Error("option --turntable: the frame count must be 1.." + std::to_string(kMaxFrames));
+    } else if (arg == "--views") {
+        views_file = value(argc, argv, i);
+    } else if (arg == "--quiet") {
+        quiet = true;
+    } else {
+        return false;
+    }
+    return true;
+}
+
+std::vector<Frame> expandFrames(const SequenceOptions& options, const ViewSpec& base_view) {
+    if (options.turntable > 0 && !options.views_file.empty())
+        throw Error("options --turntable and --views both give the views: use one");
+    if (options.turntable > 0 && base_view.use_direction)
+        throw Error("option --turntable turns the azimuth of --view; it cannot turn --view-dir");
+    std::vector<ViewSpec> views;
+    if (!options.views_file.empty()) views = readViewsFile(options.views_file, base_view);
+    if (options.turntable > 0) {
+        for (int k = 0; k < options.turntable; ++k) {
+            ViewSpec v = base_view;
+            v.azimuth_deg = base_view.azimuth_deg + 360.0 * k / options.turntable;
+            views.push_back(v);
+        }
+    }
+    if (views.empty()) views.push_back(base_view);
+    std::vector<double> isovalues = options.isovalues;
+    if (isovalues.empty()) isovalues.push_back(NAN);
+    if (double(views.size()) * double(isovalues.size()) > kMaxFrames)
+        throw Error(std::to_string(views.size()) + " views times " + std::to_string(isovalues.size()) +
+                    " isovalues make more than " + std::to_string(kMaxFrames) + " frames");
+    std::vector<Frame> frames;
+    for (size_t i = 0; i < isovalues.size(); ++i)
+        for (size_t v = 0; v < views.size(); ++v) {
+            Frame f;
+            f.number = int(frames.size());
+            f.view_index = int(v), f.iso_index = int(i);
+            f.view = views[v];
+            f.iso = isovalues[i];
+            frames.push_back(f);
+        }
+    return frames;
+}
+
+SequenceProgress::SequenceProgress(int frames, bool quiet)
+    : frames_(frames), quiet_(quiet), live_(!quiet && isatty(2)), start_(std::chrono::steady_clock::now()) {}
+
+double SequenceProgress::wallSeconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void SequenceProgress::frameDone(int done) {
+    if (!live_) return;
+    const double wall = wallSeconds();
+    std::fprintf(stderr, "\risorender: frame %d of %d, %.1f frames/s", done, frames_, wall > 0 ? done / wall : 0.0);
+    std::fflush(stderr);
+}
+
+void SequenceProgress::finish(double render_s) {
+    if (quiet_) return;
+    const double wall = wallSeconds();
+    std::fprintf(stderr, "%sisorender: %d frames in %.3f s: %.1f frames/s (rendering alone %.1f frames/s)\n",
+                 live_ ? "\n" : "", frames_, wall, frames_ / wall, render_s > 0 ? frames_ / render_s : 0.0);
+}
+
+}  // namespace cli
+}  // namespace isoplane
