@@ -1,10 +1,11 @@
-# Volume input (SPEC.md): NRRD, NIfTI-1, raw, HDF5, and the built-in test volumes.
+# Volume input (SPEC.md): NRRD, NIfTI-1, NumPy .npy, raw, HDF5, and the built-in test volumes.
 add_library(isoplane_volume STATIC
   volume.cpp
   sample_io.cpp
   nrrd_header.cpp
   nrrd_reader.cpp
   nifti.cpp
+  npy_reader.cpp
   hdf5_reader.cpp
   builtin.cpp)
 target_include_directories(isoplane_volume PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 // Scalar types, the slow sample accessor, the headerless raw reader and the choice of reader.
 #include "formats/volume/volume.h"
 
+#include "formats/volume/npy.h"
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
@@ -117,8 +118,8 @@ bool sampleRange(const Volume& v, double* lo, double* hi) {
 
 Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
     if (!options.have_raw_layout)
-        volume_detail::fail(path, "not a NRRD (.nhdr, .nrrd), NIfTI-1 (.nii, .nii.gz) or HDF5 "
-                                  "(FILE.h5:/dataset) name, and no raw layout (dims, type, spacing) "
+        volume_detail::fail(path, "not a NRRD (.nhdr, .nrrd), NIfTI-1 (.nii, .nii.gz), NumPy (.npy) or "
+                                  "HDF5 (FILE.h5:/dataset) name, and no raw layout (dims, type, spacing) "
                                   "was given for a headerless file.");
     const RawLayout& raw = options.raw;
     for (int a = 0; a < 3; ++a)
@@ -170,6 +171,7 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
     if (splitHdf5Spec(path, &h5_file, &h5_dataset)) return loadHdf5(h5_file, h5_dataset, options);
     if (endsWith(path, ".nhdr") || endsWith(path, ".nrrd")) return loadNrrd(path, options);
     if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) return loadNifti(path, options);
+    if (endsWith(path, ".npy")) return loadNpy(path, options);
     return loadRaw(path, options);
 }
 

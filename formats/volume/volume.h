@@ -67,7 +67,7 @@ struct VolumeLoadOptions {
 };
 
 // Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz
-// (NIfTI-1), FILE.h5:/path/to/dataset (HDF5), anything else with options.have_raw_layout (raw).
+// (NIfTI-1), *.npy (NumPy), FILE.h5:/path/to/dataset (HDF5), anything else with options.have_raw_layout (raw).
 // Throws isoplane::Error naming the file and the field on any problem; never reads past a buffer.
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
 

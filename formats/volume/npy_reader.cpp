@@ -1,0 +1,252 @@
+// The .npy reader (SPEC.md, "NumPy .npy"), following the format description of numpy's
+// numpy/lib/format.py: magic "\x93NUMPY", version, header length, a Python dict literal.
+#include "formats/volume/npy.h"
+
+#include "formats/volume/readers.h"
+#include "formats/volume/sample_io.h"
+#include "runtime/isoplane.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+namespace isoplane {
+namespace {
+
+// numpy itself refuses headers above 10000 bytes unless told otherwise; a volume's is ~120.
+constexpr uint64_t kMaxNpyHeaderBytes = 1 << 20;
+
+// A cursor over the header dictionary; every failure names the file and what was expected.
+class DictParser {
+public:
+    DictParser(const char* text, size_t size, const std::string& file)
+        : begin_(text), p_(text), end_(text + size), file_(file) {}
+
+    [[noreturn]] void fail(const std::string& what) const {
+        volume_detail::fail(file_, "the .npy header " + what + " (header: " + excerpt() + ").");
+    }
+    void skipSpace() {
+        while (p_ < end_ && (*p_ == ' ' || *p_ == '\t' || *p_ == '\n' || *p_ == '\r')) ++p_;
+    }
+    bool accept(char c) {
+        skipSpace();
+        if (p_ < end_ && *p_ == c) return ++p_, true;
+        return false;
+    }
+    void expect(char c, const char* where) {
+        if (!accept(c)) fail(std::string("lacks '") + c + "' " + where);
+    }
+    std::string string(const char* what) {
+        skipSpace();
+        if (p_ >= end_ || (*p_ != '\'' && *p_ != '"')) fail(std::string("has no quoted string for ") + what);
+        const char quote = *p_++;
+        const char* start = p_;
+        while (p_ < end_ && *p_ != quote) {
+            if (*p_ == '\\') fail(std::string("has an escape sequence in ") + what);
+            ++p_;
+        }
+        if (p_ >= end_) fail(std::string("has an unterminated string for ") + what);
+        return std::string(start, p_++);
+    }
+    bool boolean(const char* key) {
+        skipSpace();
+        for (const char* word : {"True", "False"}) {
+            const size_t n = std::strlen(word);
+            if (size_t(end_ - p_) >= n && std::memcmp(p_, word, n) == 0) {
+                p_ += n;
+                return word[0] == 'T';
+            }
+        }
+        fail(std::string("gives '") + key + "' a value that is neither True nor False");
+    }
+    // "(a, b, c)" with an optional trailing comma and Python 2's L suffixes.
+    std::vector<uint64_t> tuple() {
+        expect('(', "to open the 'shape' tuple");
+        std::vector<uint64_t> out;
+        while (!accept(')')) {
+            skipSpace();
+            if (p_ >= end_ || *p_ < '0' || *p_ > '9') fail("has a 'shape' entry that is not a whole number");
+            uint64_t v = 0;
+            while (p_ < end_ && *p_ >= '0' && *p_ <= '9') {
+                if (v > (uint64_t(1) << 50)) fail("has a 'shape' entry too large for any volume");
+                v = v * 10 + uint64_t(*p_++ - '0');
+            }
+            if (p_ < end_ && *p_ == 'L') ++p_;
+            out.push_back(v);
+            if (out.size() > 32) fail("has a 'shape' of more than 32 axes");
+            if (!accept(',')) {
+                expect(')', "to close the 'shape' tuple");
+                break;
+            }
+        }
+        return out;
+    }
+    bool atEnd() {
+        skipSpace();
+        return p_ == end_;
+    }
+
+private:
+    // The header as printable text, for messages (the padding trimmed).
+    std::string excerpt() const {
+        std::string text;
+        for (const char* q = begin_; q < end_ && text.size() < 200; ++q) text += (*q >= 0x20 && *q < 0x7f) ? *q : ' ';
+        while (!text.empty() && text.back() == ' ') text.pop_back();
+        return text.empty() ? "empty" : text;
+    }
+
+    const char* begin_;
+    const char* p_;
+    const char* end_;
+    const std::string& file_;
+};
+
+// descr such as '<u2', '|u1', '>f8': byte order, kind, size.
+void parseDescr(const std::string& descr, const std::string& file, NpyHeader* h) {
+    auto refuse = [&](const std::string& why) {
+        volume_detail::fail(file, "the .npy header's 'descr' is '" + descr + "', " + why +
+                                      " (isoplane reads |u1 |i1 and <u2 <i2 <u4 <i4 <f4 <f8, or the same with >).");
+    };
+    if (descr.size() < 3) refuse("not a byte order, kind and size");
+    const char order = descr[0], kind = descr[1];
+    const std::string size_text = descr.substr(2);
+    if (order != '<' && order != '>' && order != '|')
+        refuse(order == '=' ? "native byte order, which a file cannot state" : "without a byte order '<', '>' or '|'");
+    if (size_text != "1" && size_text != "2" && size_text != "4" && size_text != "8")
+        refuse("a sample size isoplane does not read");
+    const int size = size_text[0] - '0';
+    static const struct {
+        char kind;
+        int size;
+        ScalarType type;
+    } types[] = {{'u', 1, ScalarType::UInt8},   {'i', 1, ScalarType::Int8},    {'u', 2, ScalarType::UInt16},
+                 {'i', 2, ScalarType::Int16},   {'u', 4, ScalarType::UInt32},  {'i', 4, ScalarType::Int32},
+                 {'f', 4, ScalarType::Float32}, {'f', 8, ScalarType::Float64}};
+    for (const auto& t : types)
+        if (t.kind == kind && t.size == size) {
+            if (size > 1 && order == '|') refuse("a multi-byte type without a byte order");
+            h->type = t.type;
+            h->big_endian = size > 1 && order == '>';
+            return;
+        }
+    refuse("a type isoplane does not read");
+}
+
+}  // namespace
+
+NpyHeader parseNpyHeader(const uint8_t* bytes, size_t size, const std::string& file) {
+    static const uint8_t kMagic[6] = {0x93, 'N', 'U', 'M', 'P', 'Y'};
+    if (size < 10 || std::memcmp(bytes, kMagic, 6) != 0)
+        volume_detail::fail(file, size < 10 ? "is shorter than the 10-byte .npy preamble."
+                                            : "is not a .npy file (the magic \\x93NUMPY is missing).");
+    NpyHeader h;
+    h.major_version = bytes[6];
+    if (h.major_version < 1 || h.major_version > 3)
+        volume_detail::fail(file, ".npy format version " + std::to_string(bytes[6]) + "." + std::to_string(bytes[7]) +
+                                      " is not one isoplane reads (1.0, 2.0, 3.0).");
+    const size_t length_bytes = h.major_version == 1 ? 2 : 4;
+    const size_t preamble = 8 + length_bytes;
+    if (size < preamble) volume_detail::fail(file, "is truncated inside the .npy header length.");
+    uint64_t header_len = 0;
+    for (size_t i = 0; i < length_bytes; ++i) header_len |= uint64_t(bytes[8 + i]) << (8 * i);
+    if (header_len > kMaxNpyHeaderBytes)
+        volume_detail::fail(file, "the .npy header claims " + std::to_string(header_len) +
+                                      " bytes, more than the 1 MiB isoplane accepts.");
+    if (size - preamble < header_len)
+        volume_detail::fail(file, "is truncated: the .npy header claims " + std::to_string(header_len) +
+                                      " bytes but the file holds " + std::to_string(size - preamble) + " after the preamble.");
+    h.data_offset = preamble + header_len;
+    const char* text = reinterpret_cast<const char*>(bytes + preamble);
+    if (header_len == 0 || text[header_len - 1] != '\n')
+        volume_detail::fail(file, "the .npy header does not end with a newline.");
+
+    DictParser dict(text, size_t(header_len), file);
+    bool have_descr = false, have_order = false, have_shape = false;
+    std::vector<uint64_t> shape;
+    dict.expect('{', "at its start");
+    while (!dict.accept('}')) {
+        const std::string key = dict.string("a key");
+        dict.expect(':', ("after the key '" + key + "'").c_str());
+        if (key == "descr") {
+            if (have_descr) dict.fail("names 'descr' twice");
+            dict.skipSpace();
+            if (dict.accept('['))
+                dict.fail("gives a structured 'descr' (a list of fields), not one sample type");
+            parseDescr(dict.string("'descr'"), file, &h);
+            have_descr = true;
+        } else if (key == "fortran_order") {
+            if (have_order) dict.fail("names 'fortran_order' twice");
+            h.fortran_order = dict.boolean("fortran_order");
+            have_order = true;
+        } else if (key == "shape") {
+            if (have_shape) dict.fail("names 'shape' twice");
+            shape = dict.tuple();
+            have_shape = true;
+        } else {
+            dict.fail("has the key '" + key + "', which is not 'descr', 'fortran_order' or 'shape'");
+        }
+        if (!dict.accept(',')) {
+            dict.expect('}', "to close the dictionary");
+            break;
+        }
+    }
+    if (!dict.atEnd()) dict.fail("has text after the dictionary's closing '}'");
+    if (!have_descr) dict.fail("lacks the key 'descr'");
+    if (!have_order) dict.fail("lacks the key 'fortran_order'");
+    if (!have_shape) dict.fail("lacks the key 'shape'");
+    if (shape.size() != 3)
+        volume_detail::fail(file, "the .npy header's 'shape' has " + std::to_string(shape.size()) +
+                                      " axes; a volume needs 3 ((z, y, x) in C order, (x, y, z) in Fortran order).");
+    for (int a = 0; a < 3; ++a) h.shape[size_t(a)] = size_t(shape[size_t(a)]);
+    // The axis that varies fastest in the file is the last in C order and the first in Fortran.
+    h.dims = h.fortran_order ? h.shape : std::array<size_t, 3>{h.shape[2], h.shape[1], h.shape[0]};
+    return h;
+}
+
+Volume loadNpy(const std::string& path, const VolumeLoadOptions& options) {
+    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) volume_detail::fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    struct stat st;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+        close(fd);
+        volume_detail::fail(path, "is not a regular file.");
+    }
+    // The preamble (at most 12 bytes) says how long the header is; then the header itself.
+    std::vector<uint8_t> head(size_t(std::min<uint64_t>(uint64_t(st.st_size), 12 + kMaxNpyHeaderBytes)));
+    size_t got = 0;
+    while (got < head.size()) {
+        const ssize_t n = pread(fd, head.data() + got, head.size() - got, off_t(got));
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        got += size_t(n);
+    }
+    close(fd);
+    const NpyHeader h = parseNpyHeader(head.data(), got, path);
+
+    Volume v;
+    v.dims = h.dims;
+    v.type = h.type;
+    v.source = path;
+    const uint64_t bytes = volume_detail::checkedByteCount(v.dims, v.type, path, "shape");
+    // numpy.save writes nothing after the samples, so extra bytes mean a wrong shape or type.
+    if (uint64_t(st.st_size) > h.data_offset + bytes)
+        volume_detail::fail(path, "the file holds " + std::to_string(st.st_size) + " bytes but the .npy header (shape " +
+                                      std::to_string(h.shape[0]) + " x " + std::to_string(h.shape[1]) + " x " +
+                                      std::to_string(h.shape[2]) + " " + scalarTypeName(v.type) + ") describes " +
+                                      std::to_string(h.data_offset + bytes) + ".");
+    volume_detail::SampleSource src;
+    src.path = path;
+    src.named_as = path;
+    src.offset = h.data_offset;
+    src.big_endian = h.big_endian;
+    src.offset_field = "header length";
+    src.dims_field = "shape";
+    volume_detail::readSamples(src, options, &v);
+    return v;
+}
+
+}  // namespace isoplane
