@@ -1,15 +1,9 @@
-// HDF5 interchange of isoplane tables, for analysis tools (h5py, MATLAB). Layout of the file:
-//   attributes on "/": format = "isoplane-table", format_version = "1.0", r (int32),
-//     level (float64), method, scheme, generator (strings), scene_subset (int32 0/1)
-//   /normal        float32 [entries][3]   unit normal of each entry
-//   /area          float32 [entries]
-//   /flags         uint8   [entries]      EntryFlag bits (formats/table/SPEC.md 4.2)
-//   /residual      float32 [entries]
-//   /remap         uint32  [index_count]  exact schemes only
-//   /scene_classes uint32  [entries]      scene subsets only
-//   /entry_errors  float32 [entries][k]   when the table has them
-// Import validates every shape against the attributes and writes a table file atomically, which
-// is then checked by the same rules as any table file. Errors throw isoplane::Error.
+// HDF5 interchange of isoplane tables, for analysis tools (h5py, MATLAB): the layout, its
+// attributes and measured sizes are in formats/table/HDF5.md (version 1.1: chunked, deflated
+// datasets with descriptions and units, UTF-8 variable-length strings, each entry's
+// representative 8-tuple and the 48-symmetry table). Import reads layouts 1.0 and 1.1, validates
+// every shape against the attributes and writes a table file atomically, which is then checked by
+// the same rules as any table file. Errors throw isoplane::Error.
 #pragma once
 
 #include <string>
