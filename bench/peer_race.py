@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The race against Flying Edges (issue 5 item 6): isoplane against VTK's vtkFlyingEdges3D plus an
+"""The race against Flying Edges (docs/peer-race.md): isoplane against VTK's vtkFlyingEdges3D plus an
 OpenGL render of the mesh, for the same view and image size, measured in one run.
 
     bench/peer_race.py [--bin DIR] [--tables DIR] [--out DIR] [--quick] [--no-peer] [--max-n N]

@@ -1,5 +1,5 @@
-// render_bench: per-stage times and throughput of the renderer (isorender issue, "Benchmark";
-// issue 5 item 4). One JSON line per run:
+// render_bench: per-stage times and throughput of the renderer (docs/renderer.md, "Speed").
+// One JSON line per run:
 //   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL]
 //                [--composite C] [--normals N] [--paper] [SPEC:ISO ...]
 // Default cases: engine at 80 and bonsai at 40 from ../shared/data (skipped when absent), r = 8,
@@ -19,10 +19,10 @@
 // runs of a case and setting one "render_summary" line: the cold figures and the medians of each
 // warm kind (wall and CPU time, cells/s, surface cells/s); after a case run with both settings one
 // "render_skip_ratio" line: no-skip time / skip time per warm kind, from the medians of wall and
-// of CPU time (issue 5's target: >= 5 on engine at 80, one thread).
+// of CPU time (the target: >= 5 on engine at 80, one thread).
 //   render_bench --sphere-series [--max-n N] [--threads T] [--summary]
 // renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
-// one cold, then warm-same-view and warm-new-view images, so the growth law shows (issue 5); the
+// one cold, then warm-same-view and warm-new-view images, so the growth law shows; the
 // summary lines give time, cells visited and surface cells per N.
 #include <cmath>
 #include <cstdio>

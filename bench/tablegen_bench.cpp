@@ -1,4 +1,4 @@
-// Table generation throughput (issue 2, item 9): entries per second per core of the fast path
+// Table generation throughput (docs/tables.md, "Performance"): entries per second per core of the fast path
 // (tablegen/entry.h: exact integer fits, dominant-axis clipping) against the straightforward
 // baseline (tablegen/baseline_entry.h: Eigen QR per entry, generic 3-D polygon clipper), per
 // method and scheme, single-threaded, measured side by side in one run.

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """The polygonal peer of isoplane: VTK's vtkFlyingEdges3D plus an OpenGL render of the mesh, on
-exactly isorender's pixel grid, camera and lighting (issue 4 item 4, issue 5 item 6).
+exactly isorender's pixel grid, camera and lighting (docs/accuracy.md, docs/peer-race.md).
 
 Run it under Xvfb (Debian's VTK 9.1 has only the X11 window; shared/notes/vtk-peer.md):
     xvfb-run -a -s "-screen 0 1280x1024x24" /usr/bin/python3 bench/vtk_peer.py \

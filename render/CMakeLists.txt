@@ -1,4 +1,5 @@
-# The renderer library (isorender issue). Sources are listed in render/sources.cmake by its owner.
+# The renderer library (its sources in render/sources.cmake), the reference ray caster, the image
+# metrics and the scene tuples.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
 endif()

@@ -3,7 +3,7 @@
 // indexed by v4..v7, is allocated the first time one of its entries is needed. An entry is 4 bytes:
 // R, G, B (8 bits each) and a flags byte: three kIntensity* bits and a 5-bit render epoch.
 //
-// Reuse across images (issue 5, item 4): the renderer keeps one table and calls reset() before
+// Reuse across images: the renderer keeps one table and calls reset() before
 // each image, which bumps the epoch instead of freeing the pages; an entry from an older epoch
 // counts as not computed. Every 31 epochs the pages are cleared. So a warm render touches no
 // fresh memory, and a page counts as allocated for an image when that image first uses it.

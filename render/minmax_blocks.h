@@ -1,4 +1,4 @@
-// Min-max blocks for empty-space skipping (issue 5, item 1; the "spatial data structure" the paper
+// Min-max blocks for empty-space skipping (the "spatial data structure" the paper
 // anticipates in section 6). The cells are grouped into blocks of kBlockCells^3; each block keeps
 // the minimum and maximum of its voxels, including the voxels it shares with the next block, so a
 // block holds a surface cell only if min <= iso < max. The structure depends on the volume alone:

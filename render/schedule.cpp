@@ -1,4 +1,4 @@
-// Block visit order and band split (issue 5); the visibility-order argument is in traversal.h.
+// Block visit order and band split (render/schedule.h); the visibility-order argument is in traversal.h.
 #include "render/schedule.h"
 
 #include <algorithm>

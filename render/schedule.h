@@ -1,4 +1,4 @@
-// Work order of the traversal (issue 5, items 1-3): the front-to-back list of blocks to visit
+// Work order of the traversal: the front-to-back list of blocks to visit
 // with each block's pixel rectangle, and the split of the image into bands for the threads.
 #pragma once
 

@@ -1,4 +1,4 @@
-# The renderer library: paper sections 3 to 5 (isorender issue) and the fast traversal (issue 5).
+# The renderer library: paper sections 3 to 5 and the traversal with skipping and threads (docs/renderer.md).
 add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/view.cpp
   ${CMAKE_CURRENT_LIST_DIR}/shading.cpp

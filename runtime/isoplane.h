@@ -164,7 +164,7 @@ public:
     const uint8_t* flags() const;
     const float* residuals() const;
     const uint32_t* remap() const;  // nullptr for Full and Paper
-    // Optional error section (issue 4): nullptr when absent.
+    // Optional per-entry error section (tablegen/entry_error.h): nullptr when absent.
     const float* entryErrors() const;
     size_t entryErrorStride() const;
 

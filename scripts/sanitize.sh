@@ -1,7 +1,7 @@
 #!/bin/sh
 # Builds isoplane with AddressSanitizer and UndefinedBehaviorSanitizer (-DISOPLANE_SANITIZE=ON,
-# Debug) and runs the test suite there (issue 4 item 5: "the suite also passes under ASan and
-# UBSan"). Any sanitizer report aborts the test that triggered it, so a clean ctest run is a pass.
+# Debug) and runs the test suite there. Any sanitizer report aborts the test that triggered it,
+# so a clean ctest run is a pass.
 #
 #   scripts/sanitize.sh                 # the whole suite
 #   scripts/sanitize.sh -R hardcases    # extra arguments go to ctest (here: the hard-case suite only)

@@ -1,5 +1,5 @@
 // Per-entry error of an isoplane table against the trilinear isosurface of the same 8 quantized
-// values (issue 4 item 3; the paper's section 6 names per-entry error as future work).
+// values (the paper's section 6 names per-entry error as future work).
 //
 // Derivation. The reference surface is S = {p in [0,1]^3 : t(p) = level}, t the trilinear
 // interpolant of v[0..7] at the cell vertices (vertex i at ((i>>2)&1, (i>>1)&1, i&1)). Its

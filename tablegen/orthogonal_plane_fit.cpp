@@ -186,7 +186,7 @@ OrthogonalPlane fitOrthogonalPlane(const SurfaceMoments& s, const Vec3& initial_
     const Vec3 c = s.centroid();
     // The stationary points of E on the sphere are the covariance's eigenvectors, and a start
     // exactly on a saddle or the maximum (symmetric entries put the mean normal there) has zero
-    // gradient: LM would stop at once. Starting also from the two directions orthogonal to
+    // gradient: any descent method would stop at once. Starting also from the two directions orthogonal to
     // the initial normal, one start is the minimum or descends towards it.
     const Frame triad = frameAround(start);
     OrthogonalPlane best;

@@ -1,9 +1,9 @@
-// The best plane to a surface in the orthogonal-distance sense (issue 4 item 3: the error any
-// plane must make, apart from the paper's value fit of section 4.1).
+// The best plane to a surface in the orthogonal-distance sense: the error any plane must make,
+// as opposed to the paper's value fit of section 4.1.
 //
 // Problem: minimise E(n, d) = ∫_S (n·p − d)² dA over unit normals n and offsets d, with n in
-// spherical coordinates (θ, φ). E is non-linear in (θ, φ, d); it is solved with Ceres
-// (Levenberg–Marquardt, automatic derivatives).
+// spherical coordinates (θ, φ). E is non-linear in (θ, φ, d); it is solved with Ceres's
+// line-search minimiser (BFGS, automatic derivatives; the .cpp says why not Levenberg–Marquardt).
 //
 // Derivation of the small residual vector: with q = (x, y, z, 1) and x = (n, −d), E = xᵀ M x for
 // the 4×4 moment matrix M = ∫ q qᵀ dA. Writing M = Rᵀ R (R = Λ^½ Vᵀ from M's eigen-decomposition)

@@ -1,5 +1,5 @@
 // isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
-// 1994 (isorender issue; docs/renderer.md). See `isorender --help`.
+// 1994 (docs/renderer.md). See `isorender --help`.
 #include <chrono>
 #include <cctype>
 #include <cmath>

@@ -1,4 +1,4 @@
-// Built-in test volumes (issue 3 item 7) and the analytic fields they sample, for demos, tests
+// Built-in test volumes (builtin:NAME[:N], no file needed) and the analytic fields they sample, for demos, tests
 // and an analytic reference renderer.
 #pragma once
 

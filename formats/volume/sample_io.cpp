@@ -1,4 +1,4 @@
-// Sample blocks: mapping, reading, gzip, byte order (issue 3 item 1, issue 5 item 5).
+// Sample blocks: mapping, reading, gzip, byte order (formats/volume/SPEC.md).
 #include "formats/volume/sample_io.h"
 
 #include "runtime/isoplane.h"

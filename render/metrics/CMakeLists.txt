@@ -1,4 +1,4 @@
-# Image metrics shared by isocompare and the benchmarks (issue 4, item 2).
+# Image metrics shared by isocompare and the benchmarks (docs/reference.md).
 add_library(isoplane_metrics STATIC
   pixel_errors.cpp
   ssim.cpp

@@ -1,4 +1,4 @@
-# The ground-truth ray caster of issue 4 (docs/reference.md).
+# The ground-truth ray caster (docs/reference.md).
 add_library(isoplane_reference STATIC
   cubic_root.cpp
   trilinear_cell.cpp

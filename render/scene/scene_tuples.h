@@ -1,5 +1,5 @@
 // The quantized 8-tuples a volume's surface cells present to the renderer, for scene tables
-// (issue 3, item 9: "model only what a scene needs"). The quantization is the renderer's own
+// (tables that model only what a scene needs). The quantization is the renderer's own
 // (render/quantize.h), with the same options and defaults as render/renderer.h's RenderOptions,
 // so a scene table built from these tuples answers every look-up of any view of that volume.
 #pragma once

@@ -1,4 +1,4 @@
-# The stability suite of issue 4 item 5 (hard cases through the whole pipeline: table look-up,
+# The stability suite (hard cases through the whole pipeline: table look-up,
 # quantization, renderer, reference, metrics). Tables are generated in-process, so no table set is
 # needed; the stent case skips cleanly when ../shared/data is absent. Also run under ASan and UBSan
 # by scripts/sanitize.sh.

@@ -1,6 +1,6 @@
 // Ambiguous cells (saddles): tuples whose fitted linear function has A = B = C = 0. The table
 // must flag them with area 0 and a finite normal, and the renderer must draw nothing for them and
-// never a NaN (issue 4 item 5; paper section 4.1 leaves the case open).
+// never a NaN (paper section 4.1 leaves the case open).
 #include <catch2/catch.hpp>
 
 #include <cmath>

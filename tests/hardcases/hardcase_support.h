@@ -1,4 +1,4 @@
-// Shared pieces of the hard-case suite (issue 4 item 5): tables generated in-process, volumes
+// Shared pieces of the hard-case suite: tables generated in-process, volumes
 // built from a function, and the checks every image of the suite must pass.
 #pragma once
 

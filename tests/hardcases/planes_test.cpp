@@ -1,5 +1,5 @@
 // Planes through voxel positions, near-degenerate gradients and an integer level l' equal to
-// vertex values (issue 4 item 5). The isosurface of a linear ramp at an integer isovalue runs
+// vertex values. The isosurface of a linear ramp at an integer isovalue runs
 // exactly through sample positions and cell edges, where "x > iso is inside" decides every vertex;
 // the renderer must agree with the reference ray caster there and stay finite.
 #include <catch2/catch.hpp>

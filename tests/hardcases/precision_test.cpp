@@ -1,4 +1,4 @@
-// Float against double, and the integer types against float (issue 4 item 5): the same samples
+// Float against double, and the integer types against float: the same samples
 // stored in different scalar types must give the same image. Integer-valued samples are exact in
 // every type, so the images must be bit-identical; samples that float32 rounds differ only where
 // the rounding moves a quantized value across a rounding boundary, within the stated tolerance.

@@ -1,4 +1,4 @@
-// r = 10 everywhere and thin structures (issue 4 item 5): the largest range with every method and
+// r = 10 everywhere and thin structures: the largest range with every method and
 // quantization mode, on the built-in sphere (coverage against the disc) and the float
 // Marschner-Lobb volume, and the stent's struts at isovalue 800.
 #include <catch2/catch.hpp>

@@ -1,4 +1,4 @@
-// Scene tables (issue 3, item 9): a table holding only the classes a volume's surface cells use
+// Scene tables (docs/scene-tables.md): a table holding only the classes a volume's surface cells use
 // answers those cells exactly like the full table, reports every other class as missing, and
 // renders the same image.
 #include <catch2/catch.hpp>
