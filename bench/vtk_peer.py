@@ -217,6 +217,40 @@ def write_png(path, rgba):
 
 
 # ---- one scene ---------------------------------------------------------------------------------
+def make_renderer(mesh, cull):
+    """A renderer of the mesh with isorender's lighting and material (see the module's docstring)."""
+    renderer = vtk.vtkRenderer()
+    renderer.SetBackground(0, 0, 0)
+    renderer.SetBackgroundAlpha(0.0)
+    renderer.AutomaticLightCreationOff()
+    light = vtk.vtkLight()
+    light.SetLightTypeToHeadlight()
+    light.SetColor(1, 1, 1)
+    light.SetIntensity(1.0)
+    renderer.AddLight(light)
+    mapper = vtk.vtkPolyDataMapper()
+    mapper.SetInputData(mesh)
+    mapper.ScalarVisibilityOff()
+    actor = vtk.vtkActor()
+    actor.SetMapper(mapper)
+    prop = actor.GetProperty()
+    prop.SetColor(*SURFACE)
+    prop.SetAmbientColor(*SURFACE)
+    prop.SetDiffuseColor(*SURFACE)
+    prop.SetSpecularColor(1, 1, 1)
+    prop.SetAmbient(AMBIENT)
+    prop.SetDiffuse(DIFFUSE)
+    prop.SetSpecular(SPECULAR)
+    prop.SetSpecularPower(SHININESS)
+    prop.SetInterpolationToPhong()
+    # isorender culls back faces (and the report's reference is --front-only); Flying Edges
+    # winds its triangles so that the front faces the lower values, i.e. the outside of a
+    # bright object (checked: culling keeps the whole sphere).
+    prop.SetBackfaceCulling(1 if cull else 0)
+    renderer.AddActor(actor)
+    return renderer
+
+
 class Peer:
     def __init__(self, multisamples, cull=True):
         self.cull = cull
@@ -250,35 +284,7 @@ class Peer:
         mesh = fe.GetOutput()
 
         cam = make_camera(dims, spacing, job.get("view"), job.get("view_dir"), float(job.get("scale", 1.0)))
-        renderer = vtk.vtkRenderer()
-        renderer.SetBackground(0, 0, 0)
-        renderer.SetBackgroundAlpha(0.0)
-        renderer.AutomaticLightCreationOff()
-        light = vtk.vtkLight()
-        light.SetLightTypeToHeadlight()
-        light.SetColor(1, 1, 1)
-        light.SetIntensity(1.0)
-        renderer.AddLight(light)
-        mapper = vtk.vtkPolyDataMapper()
-        mapper.SetInputData(mesh)
-        mapper.ScalarVisibilityOff()
-        actor = vtk.vtkActor()
-        actor.SetMapper(mapper)
-        prop = actor.GetProperty()
-        prop.SetColor(*SURFACE)
-        prop.SetAmbientColor(*SURFACE)
-        prop.SetDiffuseColor(*SURFACE)
-        prop.SetSpecularColor(1, 1, 1)
-        prop.SetAmbient(AMBIENT)
-        prop.SetDiffuse(DIFFUSE)
-        prop.SetSpecular(SPECULAR)
-        prop.SetSpecularPower(SHININESS)
-        prop.SetInterpolationToPhong()
-        # isorender culls back faces (and the report's reference is --front-only); Flying Edges
-        # winds its triangles so that the front faces the lower values, i.e. the outside of a
-        # bright object (checked: culling keeps the whole sphere).
-        prop.SetBackfaceCulling(1 if job.get("cull", self.cull) else 0)
-        renderer.AddActor(actor)
+        renderer = make_renderer(mesh, job.get("cull", self.cull))
         set_vtk_camera(renderer, cam)
 
         for r in list(self.window.GetRenderers()):
