@@ -134,19 +134,34 @@ struct Parser {
     }
 };
 
-}  // namespace
+// The header's fields by lower-case name, each value trimmed.
+using FieldMap = std::map<std::string, std::string>;
 
-NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& file) {
-    NrrdHeader h;
-    Parser p{file};
+bool isKnownField(const std::string& name) {
+    static const char* const names[] = {
+        "type", "dimension", "sizes", "spacings", "space directions", "encoding", "endian",
+        "data file", "datafile", "line skip", "lineskip", "byte skip", "byteskip"};
+    for (const char* n : names)
+        if (name == n) return true;
+    return isIgnoredField(name);
+}
+
+// The magic line's version N of "NRRD000N".
+int readMagic(const char* text, size_t size, const std::string& file) {
     if (size < 8 || std::string(text, 7) != "NRRD000" || text[7] < '1' || text[7] > '9')
         fail(file, "not a NRRD file (the first line must be a 'NRRD0001'..'NRRD0005' magic).");
-    h.version = text[7] - '0';
-    if (h.version > 5)
-        fail(file, "NRRD version " + std::to_string(h.version) +
+    const int version = text[7] - '0';
+    if (version > 5)
+        fail(file, "NRRD version " + std::to_string(version) +
                        " is newer than the newest this reader knows (NRRD0005).");
+    return version;
+}
 
-    std::map<std::string, std::string> fields;
+// The 'field: value' lines after the magic, up to the first blank line (which sets
+// h->blank_line) or the end of the text; h->header_bytes counts the bytes read. Comments and
+// key:=value pairs are skipped; an unknown or repeated field is an error.
+FieldMap readFields(const char* text, size_t size, const std::string& file, NrrdHeader* h) {
+    FieldMap fields;
     size_t pos = 0;
     bool first = true;
     while (pos < size) {
@@ -162,7 +177,7 @@ NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& fil
             continue;
         }
         if (line.empty()) {
-            h.blank_line = true;
+            h->blank_line = true;
             break;
         }
         if (line[0] == '#') continue;
@@ -176,81 +191,97 @@ NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& fil
         for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
         const std::string value = trim(line.substr(field_sep + 2));
         if (fields.count(name)) fail(file, "field '" + name + "' appears twice.");
-        if (!isIgnoredField(name) && name != "type" &&
-            name != "dimension" && name != "sizes" && name != "spacings" &&
-            name != "space directions" && name != "encoding" && name != "endian" &&
-            name != "data file" && name != "datafile" && name != "line skip" &&
-            name != "lineskip" && name != "byte skip" && name != "byteskip")
-            fail(file, "field '" + name.substr(0, 60) + "' is not a NRRD field.");
+        if (!isKnownField(name)) fail(file, "field '" + name.substr(0, 60) + "' is not a NRRD field.");
         fields[name] = value;
     }
-    h.header_bytes = pos;
+    h->header_bytes = pos;
+    return fields;
+}
 
-    auto get = [&](const char* a, const char* b = nullptr) -> const std::string* {
+// The stages below each read one group of fields into the header.
+struct FieldReader {
+    const std::string& file;
+    const FieldMap& fields;
+    Parser p{file};
+
+    // The value of field a (or of its other spelling b), nullptr when absent.
+    const std::string* get(const char* a, const char* b = nullptr) const {
         auto it = fields.find(a);
         if (it == fields.end() && b) it = fields.find(b);
         return it == fields.end() ? nullptr : &it->second;
-    };
-    auto need = [&](const char* name) -> const std::string& {
+    }
+    const std::string& need(const char* name) const {
         const std::string* v = get(name);
         if (!v) fail(file, "field '" + std::string(name) + "' is missing.");
         return *v;
-    };
-
-    const std::string& type = need("type");
-    auto type_it = typeNames().find(type);
-    if (type_it == typeNames().end()) {
-        if (isKnownUnsupportedType(type))
-            fail(file, "field 'type' is '" + type + "', which isoplane does not read (it reads "
-                           "8, 16 and 32-bit integers, float and double).");
-        fail(file, "field 'type' value '" + type.substr(0, 40) + "' is not a NRRD type.");
     }
-    h.type = type_it->second;
 
-    const uint64_t dimension = p.parseCount("dimension", need("dimension"));
-    if (dimension != 3 && dimension != 4)
-        fail(file, "field 'dimension' is " + std::to_string(dimension) +
-                       "; isoplane reads 3-D scalar volumes (or 4-D with one axis of size 1).");
-    const std::vector<std::string> size_words = p.perAxis("sizes", need("sizes"), dimension);
-    std::vector<uint64_t> sizes;
-    for (const std::string& w : size_words) sizes.push_back(p.parseCount("sizes", w));
-    // A 4-D header with a size-1 first (component) or last (time) axis is a 3-D volume.
-    size_t dropped = dimension;
-    if (dimension == 4) {
-        if (sizes[0] == 1) dropped = 0;
-        else if (sizes[3] == 1) dropped = 3;
-        else
-            fail(file, "field 'sizes' has 4 axes but neither the first nor the last has size 1; "
-                       "isoplane reads scalar 3-D volumes.");
+    ScalarType type() const {
+        const std::string& type = need("type");
+        auto it = typeNames().find(type);
+        if (it == typeNames().end()) {
+            if (isKnownUnsupportedType(type))
+                fail(file, "field 'type' is '" + type + "', which isoplane does not read (it reads "
+                               "8, 16 and 32-bit integers, float and double).");
+            fail(file, "field 'type' value '" + type.substr(0, 40) + "' is not a NRRD type.");
+        }
+        return it->second;
     }
-    std::vector<size_t> spatial;
-    for (size_t a = 0; a < dimension; ++a)
-        if (a != dropped) spatial.push_back(a);
-    for (int a = 0; a < 3; ++a) {
-        if (sizes[spatial[a]] == 0 || sizes[spatial[a]] > (uint64_t(1) << 40))
-            fail(file, "field 'sizes' value " + std::to_string(sizes[spatial[a]]) +
-                           " is not a usable axis size.");
-        h.dims[a] = size_t(sizes[spatial[a]]);
-    }
-    volume_detail::checkedByteCount(h.dims, h.type, file, "sizes");
 
-    const std::string* spacings = get("spacings");
-    const std::string* directions = get("space directions");
-    if (spacings && directions)
-        fail(file, "fields 'spacings' and 'space directions' are both given; NRRD allows one.");
-    if (spacings) {
-        const std::vector<std::string> w = p.perAxis("spacings", *spacings, dimension);
+    uint64_t dimension() const {
+        const uint64_t dimension = p.parseCount("dimension", need("dimension"));
+        if (dimension != 3 && dimension != 4)
+            fail(file, "field 'dimension' is " + std::to_string(dimension) +
+                           "; isoplane reads 3-D scalar volumes (or 4-D with one axis of size 1).");
+        return dimension;
+    }
+
+    // h->dims from 'sizes'; returns the indices of the three spatial axes among the dimension
+    // axes: a 4-D header with a size-1 first (component) or last (time) axis is a 3-D volume.
+    std::array<size_t, 3> sizes(uint64_t dimension, NrrdHeader* h) const {
+        const std::vector<std::string> size_words = p.perAxis("sizes", need("sizes"), dimension);
+        std::vector<uint64_t> sizes;
+        for (const std::string& w : size_words) sizes.push_back(p.parseCount("sizes", w));
+        size_t dropped = dimension;
+        if (dimension == 4) {
+            if (sizes[0] == 1) dropped = 0;
+            else if (sizes[3] == 1) dropped = 3;
+            else
+                fail(file, "field 'sizes' has 4 axes but neither the first nor the last has size 1; "
+                           "isoplane reads scalar 3-D volumes.");
+        }
+        std::array<size_t, 3> spatial{};
+        for (size_t a = 0, k = 0; a < dimension; ++a)
+            if (a != dropped) spatial[k++] = a;
+        for (int a = 0; a < 3; ++a) {
+            if (sizes[spatial[a]] == 0 || sizes[spatial[a]] > (uint64_t(1) << 40))
+                fail(file, "field 'sizes' value " + std::to_string(sizes[spatial[a]]) +
+                               " is not a usable axis size.");
+            h->dims[a] = size_t(sizes[spatial[a]]);
+        }
+        volume_detail::checkedByteCount(h->dims, h->type, file, "sizes");
+        return spatial;
+    }
+
+    void spacings(const std::string& value, uint64_t dimension, const std::array<size_t, 3>& spatial,
+                  NrrdHeader* h) const {
+        const std::vector<std::string> w = p.perAxis("spacings", value, dimension);
         for (int a = 0; a < 3; ++a) {
             const std::string& s = w[spatial[a]];
             const double v = s == "nan" || s == "NaN" ? NAN : p.parseReal("spacings", s);
             if (!std::isfinite(v) || v == 0)
                 fail(file, "field 'spacings' gives axis " + std::to_string(a) + " the spacing '" +
                                s + "'; isoplane needs a finite non-zero spacing on every axis.");
-            h.spacing[a] = std::fabs(v);  // a negative spacing flips the axis; shape is kept
+            h->spacing[a] = std::fabs(v);  // a negative spacing flips the axis; shape is kept
         }
     }
-    if (directions) {
-        const std::vector<std::string> w = p.perAxis("space directions", *directions, dimension);
+
+    // The spacing of each axis is its direction's length. Orthogonal axes render correctly in
+    // index space with per-axis spacing (orientation is dropped, shape kept); a sheared grid
+    // would not, so it is refused.
+    void spaceDirections(const std::string& value, uint64_t dimension, const std::array<size_t, 3>& spatial,
+                         NrrdHeader* h) const {
+        const std::vector<std::string> w = p.perAxis("space directions", value, dimension);
         std::array<std::vector<double>, 3> dir;
         for (int a = 0; a < 3; ++a) {
             dir[a] = p.direction(w[spatial[a]]);
@@ -262,56 +293,84 @@ NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& fil
             double n2 = 0;
             for (double c : dir[a]) n2 += c * c;
             if (!(n2 > 0)) fail(file, "field 'space directions' gives axis " + std::to_string(a) + " a zero vector.");
-            h.spacing[a] = std::sqrt(n2);
+            h->spacing[a] = std::sqrt(n2);
         }
-        // Orthogonal axes render correctly in index space with per-axis spacing (orientation is
-        // dropped, shape kept); a sheared grid would not, so it is refused.
         for (int a = 0; a < 3; ++a)
             for (int b = a + 1; b < 3; ++b) {
                 double d = 0;
                 for (size_t c = 0; c < dir[a].size(); ++c) d += dir[a][c] * dir[b][c];
-                if (std::fabs(d) > 1e-6 * h.spacing[a] * h.spacing[b])
+                if (std::fabs(d) > 1e-6 * h->spacing[a] * h->spacing[b])
                     fail(file, "field 'space directions' describes a sheared grid (axes " +
                                    std::to_string(a) + " and " + std::to_string(b) +
                                    " are not orthogonal); isoplane needs an axis-aligned grid.");
             }
     }
 
-    const std::string& encoding = need("encoding");
-    if (encoding == "raw") h.gzip = false;
-    else if (encoding == "gzip" || encoding == "gz") h.gzip = true;
-    else if (encoding == "ascii" || encoding == "text" || encoding == "txt" || encoding == "hex" ||
-             encoding == "bzip2" || encoding == "bz2" || encoding == "zrl")
-        fail(file, "field 'encoding' is '" + encoding + "'; isoplane reads raw and gzip only.");
-    else fail(file, "field 'encoding' value '" + encoding.substr(0, 40) + "' is not a NRRD encoding.");
-
-    if (const std::string* endian = get("endian")) {
-        if (*endian == "little") h.big_endian = false;
-        else if (*endian == "big") h.big_endian = true;
-        else fail(file, "field 'endian' is '" + endian->substr(0, 40) + "', expected 'little' or 'big'.");
-    } else if (scalarSize(h.type) > 1) {
-        fail(file, "field 'endian' is missing; it is required for " +
-                       std::to_string(scalarSize(h.type)) + "-byte samples.");
+    void spacing(uint64_t dimension, const std::array<size_t, 3>& spatial, NrrdHeader* h) const {
+        const std::string* spacings_value = get("spacings");
+        const std::string* directions = get("space directions");
+        if (spacings_value && directions)
+            fail(file, "fields 'spacings' and 'space directions' are both given; NRRD allows one.");
+        if (spacings_value) spacings(*spacings_value, dimension, spatial, h);
+        if (directions) spaceDirections(*directions, dimension, spatial, h);
     }
 
-    if (const std::string* ls = get("line skip", "lineskip")) h.line_skip = p.parseCount("line skip", *ls);
-    if (const std::string* bs = get("byte skip", "byteskip")) {
-        if (*bs == "-1") {
-            if (h.gzip) fail(file, "field 'byte skip' is -1, which NRRD allows only with raw encoding.");
-            h.byte_skip = -1;
-        } else {
-            const uint64_t v = p.parseCount("byte skip", *bs);
-            if (v > volume_detail::kMaxVolumeBytes) fail(file, "field 'byte skip' value " + *bs + " is too large.");
-            h.byte_skip = int64_t(v);
+    // 'encoding' and 'endian' (required for samples wider than a byte).
+    void encoding(NrrdHeader* h) const {
+        const std::string& encoding = need("encoding");
+        if (encoding == "raw") h->gzip = false;
+        else if (encoding == "gzip" || encoding == "gz") h->gzip = true;
+        else if (encoding == "ascii" || encoding == "text" || encoding == "txt" || encoding == "hex" ||
+                 encoding == "bzip2" || encoding == "bz2" || encoding == "zrl")
+            fail(file, "field 'encoding' is '" + encoding + "'; isoplane reads raw and gzip only.");
+        else fail(file, "field 'encoding' value '" + encoding.substr(0, 40) + "' is not a NRRD encoding.");
+
+        if (const std::string* endian = get("endian")) {
+            if (*endian == "little") h->big_endian = false;
+            else if (*endian == "big") h->big_endian = true;
+            else fail(file, "field 'endian' is '" + endian->substr(0, 40) + "', expected 'little' or 'big'.");
+        } else if (scalarSize(h->type) > 1) {
+            fail(file, "field 'endian' is missing; it is required for " +
+                           std::to_string(scalarSize(h->type)) + "-byte samples.");
         }
     }
-    if (const std::string* df = get("data file", "datafile")) {
-        const std::vector<std::string> w = words(*df);
-        if (df->empty()) fail(file, "field 'data file' is empty.");
-        if (w[0] == "LIST" || (w.size() >= 4 && w[0].find('%') != std::string::npos))
-            fail(file, "field 'data file' names several files; isoplane reads one data file.");
-        h.data_file = *df;
+
+    // Where the samples are: 'line skip', 'byte skip' (-1: the last bytes, raw only) and 'data file'.
+    void dataPlacement(NrrdHeader* h) const {
+        if (const std::string* ls = get("line skip", "lineskip")) h->line_skip = p.parseCount("line skip", *ls);
+        if (const std::string* bs = get("byte skip", "byteskip")) {
+            if (*bs == "-1") {
+                if (h->gzip) fail(file, "field 'byte skip' is -1, which NRRD allows only with raw encoding.");
+                h->byte_skip = -1;
+            } else {
+                const uint64_t v = p.parseCount("byte skip", *bs);
+                if (v > volume_detail::kMaxVolumeBytes) fail(file, "field 'byte skip' value " + *bs + " is too large.");
+                h->byte_skip = int64_t(v);
+            }
+        }
+        if (const std::string* df = get("data file", "datafile")) {
+            const std::vector<std::string> w = words(*df);
+            if (df->empty()) fail(file, "field 'data file' is empty.");
+            if (w[0] == "LIST" || (w.size() >= 4 && w[0].find('%') != std::string::npos))
+                fail(file, "field 'data file' names several files; isoplane reads one data file.");
+            h->data_file = *df;
+        }
     }
+};
+
+}  // namespace
+
+NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& file) {
+    NrrdHeader h;
+    h.version = readMagic(text, size, file);
+    const FieldMap fields = readFields(text, size, file, &h);
+    const FieldReader read{file, fields};
+    h.type = read.type();
+    const uint64_t dimension = read.dimension();
+    const std::array<size_t, 3> spatial = read.sizes(dimension, &h);
+    read.spacing(dimension, spatial, &h);
+    read.encoding(&h);
+    read.dataPlacement(&h);
     return h;
 }
 
