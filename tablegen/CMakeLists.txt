@@ -7,6 +7,7 @@ add_library(isoplane_tablegen STATIC
   plane_clip.cpp
   enumerate.cpp
   generate.cpp
+  table_set.cpp
   reference_entry.cpp
   audit.cpp
   sha256.cpp

@@ -94,7 +94,7 @@ std::string supportedRanges();
 int checkRange(const std::string& option, int r);
 
 // "a | b | c" of the names of the first `count` values of an enumeration, for help texts and
-// messages, and the value whose name is `name` (UsageError listing the names otherwise).
+// messages, and the value whose name is `text` (UsageError "unknown WHAT 'text' (a, b, c)").
 template <class E>
 std::string nameList(int count, const char* (*name_of)(E), const char* separator = " | ") {
     std::string out;
@@ -102,10 +102,11 @@ std::string nameList(int count, const char* (*name_of)(E), const char* separator
     return out;
 }
 template <class E>
-E parseName(const std::string& option, const std::string& text, int count, const char* (*name_of)(E)) {
+E parseName(const std::string& option, const char* what, const std::string& text, int count,
+            const char* (*name_of)(E)) {
     for (int i = 0; i < count; ++i)
         if (text == name_of(E(i))) return E(i);
-    throw UsageError("option " + option + ": unknown value '" + text + "' (" + nameList(count, name_of, ", ") + ")");
+    throw UsageError("option " + option + ": unknown " + what + " '" + text + "' (" + nameList(count, name_of, ", ") + ")");
 }
 
 // Runs body(argc, argv) and maps what it throws to the exit status: UsageError -> message

@@ -85,7 +85,7 @@ TEST_CASE("a huge --r range is refused before it is expanded") {
         const auto start = std::chrono::steady_clock::now();
         const Run r = run(kTablegen + " --r " + range + " --out " + dir.path() + " 2>&1");
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        CHECK(r.status == 1);
+        CHECK(r.status == 2);  // a usage error
         CHECK_THAT(r.output, Catch::Contains("option --r") && Catch::Contains("outside 2..10"));
         CHECK(seconds < 5);  // the expansion alone took a minute and 4 GB
     }
@@ -106,7 +106,7 @@ TEST_CASE("tablegen refuses NaN isovalues and NaN volumes, warns of an empty sce
     for (const char* option : {"--iso nan", "--iso inf", "--level nan", "--clamp-step nan"}) {
         INFO(option);
         const Run r = run(kTablegen + " --scene builtin:sphere:16 " + option + scene);
-        CHECK(r.status == 1);
+        CHECK(r.status == 2);
         CHECK_THAT(r.output, Catch::Contains("not a finite number"));
     }
     const std::string all_nan = isoplane_test::distanceVolume("tablegen-all-nan", 1);
