@@ -9,7 +9,7 @@
 // change the image), so skipping never changes a pixel.
 #pragma once
 
-#include <smmintrin.h>
+#include "render/simd.h"
 
 namespace isoplane {
 

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <smmintrin.h>
+#include "render/simd.h"
 
 namespace isoplane {
 namespace {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include <emmintrin.h>
+#include "render/simd.h"
 
 #include "runtime/isoplane.h"
 

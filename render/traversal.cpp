@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <smmintrin.h>
+#include "render/simd.h"
 
 #include "render/central_gradient.h"
 #include "render/composite.h"
