@@ -81,6 +81,20 @@ add_subdirectory(tablegen)
 add_subdirectory(render)
 add_subdirectory(tools)
 add_subdirectory(fuzz)  # libFuzzer targets; built only with clang
+# The Python module (python/, docs/python.md), when pybind11 is installed: built for and tested
+# with ISOPLANE_PYTHON, Debian's interpreter by default (it has python3-numpy), not whichever
+# python3 comes first on PATH.
+option(ISOPLANE_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+set(ISOPLANE_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter of the isoplane module")
+if(ISOPLANE_BUILD_PYTHON AND EXISTS "${ISOPLANE_PYTHON}")
+  set(PYTHON_EXECUTABLE "${ISOPLANE_PYTHON}")
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "pybind11 not found: the Python module is not built")
+  endif()
+endif()
 if(ISOPLANE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

@@ -1,0 +1,94 @@
+// Images between isoplane and numpy, and isoplane.compare: isocompare's metrics
+// (render/metrics/metrics.h) of an image against a reference.
+#include "python/bindings.h"
+
+#include <memory>
+
+#include "formats/image/image_io.h"
+#include "render/metrics/metrics.h"
+#include "runtime/isoplane.h"
+
+namespace isoplane {
+namespace python {
+
+py::array imageToArray(Image&& image) {
+    auto* owned = new Image(std::move(image));
+    py::capsule free_image(owned, [](void* p) { delete static_cast<Image*>(p); });
+    const py::ssize_t w = owned->width, h = owned->height, f = py::ssize_t(sizeof(float));
+    return py::array_t<float>({h, w, py::ssize_t(4)}, {w * 4 * f, 4 * f, f}, owned->rgba.data(), free_image);
+}
+
+Image imageFromPython(py::handle obj, const char* what) {
+    if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
+        const std::string path = py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
+        py::gil_scoped_release release;
+        return readImage(path);
+    }
+    py::array any = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj)
+                                                   : py::array(py::module_::import("numpy").attr("asarray")(obj));
+    const char kind = any.dtype().kind();
+    if (kind != 'f' && kind != 'u' && kind != 'i')
+        throw py::type_error(std::string(what) + " must be a real-valued (H, W, 4) array, not " +
+                             py::str(any.dtype()).cast<std::string>());
+    if (any.ndim() != 3 || any.shape(2) != 4 || any.shape(0) < 1 || any.shape(1) < 1)
+        throw py::value_error(std::string(what) + " must have shape (H, W, 4) (premultiplied RGBA), got " +
+                              py::str(any.attr("shape")).cast<std::string>());
+    auto a = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(any);
+    if (!a) throw py::error_already_set();
+    Image image(int(a.shape(1)), int(a.shape(0)));
+    std::copy(a.data(), a.data() + a.size(), image.rgba.begin());
+    return image;
+}
+
+void bindImage(py::module_& m) {
+    m.def(
+        "compare",
+        [](py::object reference, py::object image) {
+            const Image a = imageFromPython(reference, "reference");
+            const Image b = imageFromPython(image, "image");
+            if (a.width != b.width || a.height != b.height)
+                throw py::value_error("the images differ in size: reference " + std::to_string(a.width) + "x" +
+                                      std::to_string(a.height) + ", image " + std::to_string(b.width) + "x" +
+                                      std::to_string(b.height));
+            ImageMetrics mm;
+            {
+                py::gil_scoped_release release;
+                mm = compareImages(a, b);
+            }
+            py::dict d;
+            d["width"] = mm.width;
+            d["height"] = mm.height;
+            d["rgb_rmse"] = mm.rgb_rmse;
+            d["psnr"] = mm.psnr;
+            d["rgb_rmse_covered"] = mm.rgb_rmse_covered;
+            d["psnr_covered"] = mm.psnr_covered;
+            d["covered_any"] = mm.covered_any;
+            d["ssim"] = mm.ssim;
+            d["alpha_rmse"] = mm.alpha_rmse;
+            d["silhouette_mismatch"] = mm.silhouette_mismatch;
+            d["hole_pixels"] = mm.hole_pixels;
+            d["covered_reference"] = mm.covered_reference;
+            d["covered_test"] = mm.covered_test;
+            return d;
+        },
+        py::arg("reference"), py::arg("image"), R"doc(
+isocompare's metrics of image against reference (the reference first), each an (H, W, 4)
+premultiplied RGBA array or a PNG / raw RGBA file: a dict with width, height, rgb_rmse, psnr,
+rgb_rmse_covered, psnr_covered, covered_any, ssim, alpha_rmse, silhouette_mismatch, hole_pixels,
+covered_reference, covered_test (docs/reference.md). Identical colour gives psnr = inf.)doc");
+    m.def(
+        "read_image",
+        [](py::object path) { return imageToArray(imageFromPython(path, "path")); }, py::arg("path"),
+        "Reads a PNG or raw float RGBA file (formats/image/SPEC.md) as an (H, W, 4) float32 premultiplied array.");
+    m.def(
+        "write_raw_image",
+        [](const std::string& path, py::object image) {
+            const Image im = imageFromPython(image, "image");
+            py::gil_scoped_release release;
+            writeRawRgba(path, im);
+        },
+        py::arg("path"), py::arg("image"), "Writes an (H, W, 4) image as a raw float RGBA file (atomically).");
+}
+
+}  // namespace python
+}  // namespace isoplane

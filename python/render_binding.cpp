@@ -1,0 +1,280 @@
+// isoplane.render and isoplane.reference: isorender's renderer (render/renderer.h) and isoref's
+// reference ray caster (render/reference/reference.h) on a numpy array or a volume file, with the
+// same defaults as the tools, so that the same settings give the same float image bit for bit.
+#include "python/bindings.h"
+
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <vector>
+
+#include "common/parallel.h"
+#include "render/reference/reference.h"
+#include "render/renderer.h"
+#include "runtime/isoplane.h"
+#include "tablegen/generate.h"
+#include "tools/table_locator.h"
+
+namespace isoplane {
+namespace python {
+namespace {
+
+// The view, lights and colour isorender and isoref share (tools/render_cli.h), from keywords.
+struct Scene {
+    ViewSpec view;
+    Lighting lighting;
+};
+
+std::vector<double> numbers(py::handle obj, const char* name, size_t lo, size_t hi) {
+    std::vector<double> v;
+    try {
+        v = obj.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+        throw py::type_error(std::string(name) + " must be a sequence of numbers");
+    }
+    if (v.size() < lo || v.size() > hi)
+        throw py::value_error(std::string(name) + " needs " + std::to_string(lo) +
+                              (hi != lo ? " to " + std::to_string(hi) : std::string()) + " numbers, got " +
+                              std::to_string(v.size()));
+    for (double x : v)
+        if (!std::isfinite(x)) throw py::value_error(std::string(name) + ": " + std::to_string(x) + " is not a finite number");
+    return v;
+}
+
+Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle lights, bool headlight, py::handle color) {
+    Scene s;
+    if (!view_dir.is_none()) {
+        const std::vector<double> d = numbers(view_dir, "view_dir", 3, 3);
+        s.view.use_direction = true;
+        s.view.direction = {d[0], d[1], d[2]};
+    } else {
+        const std::vector<double> v = numbers(view, "view", 2, 2);
+        s.view.azimuth_deg = v[0], s.view.elevation_deg = v[1];
+    }
+    if (!(scale >= 1e-3) || !std::isfinite(scale)) throw py::value_error("scale must be at least 0.001 pixels per voxel spacing");
+    s.view.scale = scale;
+    if (!color.is_none()) {
+        const std::vector<double> c = numbers(color, "color", 3, 3);
+        for (double x : c)
+            if (x < 0 || x > 1) throw py::value_error("color components must lie in 0..1");
+        s.lighting.surface = {c[0], c[1], c[2]};
+    }
+    // As isorender's --light: the lights replace the default headlight; headlight adds it back.
+    if (!lights.is_none()) {
+        std::vector<DirectionalLight> list;
+        for (py::handle item : lights) {
+            const std::vector<double> v = numbers(item, "each light", 3, 6);
+            if (v.size() != 3 && v.size() != 6) throw py::value_error("each light is (x, y, z) or (x, y, z, r, g, b)");
+            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            if (!(len > 0)) throw py::value_error("a light's direction must not be zero");
+            DirectionalLight light;
+            light.headlight = false;
+            light.to_light = {v[0] / len, v[1] / len, v[2] / len};
+            if (v.size() == 6) light.color = {v[3], v[4], v[5]};
+            list.push_back(light);
+        }
+        if (!list.empty()) {
+            s.lighting.lights = list;
+            if (headlight) s.lighting.lights.push_back(DirectionalLight{{0, 0, 1}, {1, 1, 1}, true});
+        }
+    }
+    return s;
+}
+
+int threadsArg(int threads) {
+    if (threads < 0 || threads > 256) throw py::value_error("threads must be 0 (every core) or 1..256");
+    return threads;
+}
+
+py::object parseJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+// The table to render with: `table` (an isoplane.Table or a path) or the standard one for r,
+// method and level in `tables`, generated there first when it is missing, as isorender does.
+struct TableChoice {
+    std::optional<Table> owned;
+    const Table* table = nullptr;
+    std::string name;
+};
+
+TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& method_name, py::handle level_arg,
+                        py::handle tables, int threads) {
+    TableChoice c;
+    if (py::isinstance<Table>(table)) {
+        c.table = &table.cast<const Table&>();
+        c.name = "isoplane.Table";
+    } else if (!table.is_none()) {
+        c.name = py::str(py::module_::import("os").attr("fspath")(table)).cast<std::string>();
+        py::gil_scoped_release release;
+        c.owned.emplace(Table::open(c.name, Verify::Structure));
+    } else {
+        const int r = r_arg.is_none() ? 8 : r_arg.cast<int>();
+        if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
+        Method method;
+        if (!parseMethod(method_name, &method))
+            throw py::value_error("unknown method '" + method_name + "' (all-voxels, edge-crossings, sans-clamped)");
+        const double level = level_arg.is_none() ? 0.5 * (r - 1) : level_arg.cast<double>();
+        const std::string dir = tables.is_none() ? defaultTableDir()
+                                                 : py::str(py::module_::import("os").attr("fspath")(tables)).cast<std::string>();
+        py::gil_scoped_release release;
+        c.name = ensureStandardTable(dir, r, method, Scheme::Exact48, level, threads > 0 ? threads : defaultThreadCount(),
+                                     [](const std::string& path) {
+                                         std::fprintf(stderr, "isoplane: building the missing table %s ...\n", path.c_str());
+                                     });
+        c.owned.emplace(Table::open(c.name, Verify::Structure));
+    }
+    if (c.owned) c.table = &*c.owned;
+    if (!r_arg.is_none() && r_arg.cast<int>() != c.table->range())
+        throw py::value_error("r = " + std::to_string(r_arg.cast<int>()) + " differs from the table " + c.name +
+                              ", made for r = " + std::to_string(c.table->range()) + " (leave out r to use the table's)");
+    return c;
+}
+
+}  // namespace
+
+void bindRender(py::module_& m) {
+    m.def(
+        "render",
+        [](py::object volume_obj, py::object iso, py::object spacing, const std::string& axes, py::object table,
+           py::object r, const std::string& method, py::object level, py::object tables, bool paper,
+           py::object composite, py::object normals, const std::string& quant, py::object refine, double clamp_step,
+           py::object window, py::object view, py::object view_dir, double scale, py::object lights, bool headlight,
+           py::object color, int threads, bool skip, bool occlusion, bool stats) -> py::object {
+            const PyVolume pv = toVolume(volume_obj, spacing, axes);
+            RenderOptions opt;
+            opt.iso = iso.is_none() ? NAN : iso.cast<double>();
+            if (!iso.is_none() && !std::isfinite(opt.iso)) throw py::value_error("iso must be a finite number (None: the midpoint of the data range)");
+            if (!parseQuantMode(quant.c_str(), &opt.quant)) throw py::value_error("unknown quant '" + quant + "' (cell, clamp, scale)");
+            if (paper) opt.composite = CompositeMode::Add, opt.normals = NormalSource::Table;
+            if (!composite.is_none()) {
+                const std::string name = composite.cast<std::string>();
+                if (!parseCompositeMode(name, &opt.composite)) throw py::value_error("unknown composite '" + name + "' (coverage, add)");
+                if (paper && opt.composite != CompositeMode::Add) throw py::value_error("paper=True composites with 'add'");
+            }
+            if (!normals.is_none()) {
+                const std::string name = normals.cast<std::string>();
+                if (!parseNormalSource(name, &opt.normals))
+                    throw py::value_error("unknown normals '" + name + "' (central, gradient, table)");
+                if (paper && opt.normals != NormalSource::Table) throw py::value_error("paper=True shades with the table's normals");
+            }
+            if (!refine.is_none()) {
+                opt.refine = refine.cast<double>();
+                if (!(opt.refine >= 0) || !std::isfinite(opt.refine)) throw py::value_error("refine must be a finite number >= 0");
+            }
+            opt.clamp_step = clamp_step;
+            if (!window.is_none()) {
+                const std::vector<double> w = numbers(window, "window", 2, 2);
+                opt.window_lo = w[0], opt.window_hi = w[1];
+            }
+            const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+            opt.view = scene.view;
+            opt.lighting = scene.lighting;
+            opt.threads = threadsArg(threads);
+            opt.skip = skip;
+            opt.occlusion = occlusion;
+            TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads);
+            opt.table_name = chosen.name;
+            Image image;
+            RenderStats st;
+            {
+                py::gil_scoped_release release;
+                Renderer renderer(pv.volume);
+                renderer.render(*chosen.table, opt, image, &st);
+            }
+            if (st.surface_cells == 0) {
+                double lo = 0, hi = 0;
+                if (!sampleRange(pv.volume, &lo, &hi))
+                    throw Error(pv.volume.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+                py::module_::import("warnings").attr("warn")(
+                    "no cell straddles the isovalue " + py::str(py::float_(st.iso)).cast<std::string>() + " (the samples lie in " +
+                    py::str(py::float_(lo)).cast<std::string>() + ".." + py::str(py::float_(hi)).cast<std::string>() +
+                    "); the image is empty");
+            }
+            py::array out = imageToArray(std::move(image));
+            if (!stats) return out;
+            return py::make_tuple(out, parseJson(statsJson(st)));
+        },
+        py::arg("volume"), py::arg("iso") = py::none(), py::kw_only(), py::arg("spacing") = py::none(),
+        py::arg("axes") = "zyx", py::arg("table") = py::none(), py::arg("r") = py::none(),
+        py::arg("method") = "edge-crossings", py::arg("level") = py::none(), py::arg("tables") = py::none(),
+        py::arg("paper") = false, py::arg("composite") = py::none(), py::arg("normals") = py::none(),
+        py::arg("quant") = "cell", py::arg("refine") = py::none(), py::arg("clamp_step") = 1.0,
+        py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0), py::arg("view_dir") = py::none(),
+        py::arg("scale") = 1.0, py::arg("lights") = py::none(), py::arg("headlight") = false,
+        py::arg("color") = py::none(), py::arg("threads") = 0, py::arg("skip") = true, py::arg("occlusion") = true,
+        py::arg("stats") = false, R"doc(
+Renders the isosurface iso of a volume with isoplane's renderer and returns the premultiplied
+float RGBA image as an (H, W, 4) float32 array, row 0 at the top: the image isorender writes with
+--raw-out for the same settings, bit for bit.
+
+volume   numpy array indexed [z, y, x] (C order, used in place), an isoplane.Volume, or a path
+         (.nhdr, .nrrd, .nii, .nii.gz, .npy, FILE.h5:/dataset) or builtin:sphere[:N]
+iso      isovalue in the volume's stored units; None: the midpoint of the data range
+spacing  (sz, sy, sx) in the array's axis order; axes="xyz" for an array indexed [x, y, z]
+table    an isoplane.Table or a table path; default the standard table for r (8), method
+         ("edge-crossings") and level ((r-1)/2) in tables (default $ISOPLANE_TABLES or the
+         repository's tables/generated), built there when missing, as isorender does
+paper    the paper's renderer (composite "add", normals "table"); default composite "coverage",
+         normals "central"
+quant "cell" | "clamp" | "scale", refine, clamp_step, window=(lo, hi): as isorender's options
+view=(azimuth, elevation) degrees, view_dir=(x, y, z), scale (pixels per minimum spacing),
+lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
+threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
+stats    also return isorender's --stats dict: (image, stats)
+The GIL is released while rendering.)doc");
+
+    m.def(
+        "reference",
+        [](py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays, bool front_only,
+           const std::string& normals, bool analytic, py::object view, py::object view_dir, double scale, py::object lights,
+           bool headlight, py::object color, int threads, bool stats) -> py::object {
+            if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
+            ReferenceOptions opt;
+            opt.iso = iso;
+            opt.rays = rays;
+            opt.front_only = front_only;
+            if (normals == "trilinear")
+                opt.normals = ReferenceNormals::Trilinear;
+            else if (normals == "central")
+                opt.normals = ReferenceNormals::CentralDifference;
+            else
+                throw py::value_error("normals must be 'trilinear' or 'central', not '" + normals + "'");
+            if (analytic) {
+                const std::string spec = py::isinstance<py::str>(volume_obj) ? volume_obj.cast<std::string>() : "";
+                if (spec.rfind("builtin:sphere", 0) == 0)
+                    opt.surface = ReferenceSurface::AnalyticSphere;
+                else if (spec.rfind("builtin:marschner-lobb", 0) == 0)
+                    opt.surface = ReferenceSurface::AnalyticMarschnerLobb;
+                else
+                    throw py::value_error("analytic=True needs volume 'builtin:sphere[:N]' or 'builtin:marschner-lobb[:N]'");
+            }
+            const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+            opt.view = scene.view;
+            opt.lighting = scene.lighting;
+            opt.threads = threadsArg(threads);
+            const PyVolume pv = toVolume(volume_obj, spacing, axes);
+            Image image;
+            ReferenceStats st;
+            {
+                py::gil_scoped_release release;
+                image = renderReference(pv.volume, opt, &st);
+            }
+            py::array out = imageToArray(std::move(image));
+            if (!stats) return out;
+            return py::make_tuple(out, parseJson(referenceStatsJson(st)));
+        },
+        py::arg("volume"), py::arg("iso"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("axes") = "zyx",
+        py::arg("rays") = 4, py::arg("front_only") = false, py::arg("normals") = "trilinear", py::arg("analytic") = false,
+        py::arg("view") = py::make_tuple(30.0, 20.0), py::arg("view_dir") = py::none(), py::arg("scale") = 1.0,
+        py::arg("lights") = py::none(), py::arg("headlight") = false, py::arg("color") = py::none(),
+        py::arg("threads") = 0, py::arg("stats") = false, R"doc(
+The reference ray cast of the trilinear isosurface (isoref; docs/reference.md) on the pixel grid
+and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
+equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
+analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
+surface. The GIL is released while tracing.)doc");
+}
+
+}  // namespace python
+}  // namespace isoplane
