@@ -1,2 +1,2 @@
 add_executable(isocompare ${CMAKE_CURRENT_LIST_DIR}/isocompare.cpp)
-target_link_libraries(isocompare PRIVATE isoplane_metrics isoplane_image)
+target_link_libraries(isocompare PRIVATE isoplane_metrics isoplane_image isoplane_cli)

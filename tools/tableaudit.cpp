@@ -116,7 +116,7 @@ int run(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const Table table = Table::open(path, Verify::Full);  // every checksum
-    cli::Progress progress("tableaudit", "auditing " + path);
+    cli::Progress progress("tableaudit", "auditing " + path.substr(path.find_last_of('/') + 1));
     options.progress = progress.callback();
     const AuditReport a = auditTable(table, options);
     progress.finish();

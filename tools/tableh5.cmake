@@ -1,2 +1,2 @@
 add_executable(tableh5 ${CMAKE_CURRENT_LIST_DIR}/tableh5.cpp)
-target_link_libraries(tableh5 PRIVATE isoplane_table_hdf5)
+target_link_libraries(tableh5 PRIVATE isoplane_table_hdf5 isoplane_cli)

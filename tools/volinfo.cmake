@@ -1,2 +1,2 @@
 add_executable(volinfo ${CMAKE_CURRENT_LIST_DIR}/volinfo.cpp)
-target_link_libraries(volinfo PRIVATE isoplane_volume)
+target_link_libraries(volinfo PRIVATE isoplane_volume isoplane_cli)
