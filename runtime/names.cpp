@@ -7,8 +7,11 @@ namespace isoplane {
 namespace {
 constexpr const char* kMethodNames[] = {"all-voxels", "edge-crossings", "sans-clamped", "vector-area"};
 static_assert(sizeof kMethodNames / sizeof *kMethodNames == kMethodCount, "one name per Method");
+constexpr unsigned kSchemeCount = unsigned(Scheme::Exact96) + 1;
 constexpr const char* kSchemeNames[] = {"full", "paper", "exact48", "exact96"};
+static_assert(sizeof kSchemeNames / sizeof *kSchemeNames == kSchemeCount, "one name per Scheme");
 constexpr const char* kFlagNames[] = {"empty", "ambiguous", "hole", "missing"};
+static_assert(sizeof kFlagNames / sizeof *kFlagNames == 4 && kFlagMissing == 1 << 3, "one name per flag bit");
 }  // namespace
 
 const char* methodName(Method m) {
@@ -18,7 +21,7 @@ const char* methodName(Method m) {
 
 const char* schemeName(Scheme s) {
     const unsigned i = unsigned(s);
-    return i < 4 ? kSchemeNames[i] : "unknown";
+    return i < kSchemeCount ? kSchemeNames[i] : "unknown";
 }
 
 bool parseMethod(const std::string& name, Method* out) {
@@ -28,7 +31,7 @@ bool parseMethod(const std::string& name, Method* out) {
 }
 
 bool parseScheme(const std::string& name, Scheme* out) {
-    for (unsigned i = 0; i < 4; ++i)
+    for (unsigned i = 0; i < kSchemeCount; ++i)
         if (name == kSchemeNames[i]) return *out = Scheme(i), true;
     return false;
 }
