@@ -180,5 +180,23 @@ void SequenceProgress::finish(double render_s) {
                  live_ ? "\n" : "", frames_, wall, frames_ / wall, render_s > 0 ? frames_ / render_s : 0.0);
 }
 
+FrameWriter::~FrameWriter() {
+    if (pending_.valid()) pending_.wait();  // a write's exception is dropped: another is on its way
+}
+
+void FrameWriter::start(std::function<void()> write) {
+    wait();
+    pending_ = std::async(std::launch::async, [write = std::move(write)] {
+        const auto t0 = std::chrono::steady_clock::now();
+        write();
+        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    });
+}
+
+double FrameWriter::wait() {
+    if (!pending_.valid()) return 0;
+    return pending_.get();
+}
+
 }  // namespace cli
 }  // namespace isoplane

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
+#include <future>
 #include <string>
 #include <vector>
 
@@ -78,6 +80,21 @@ private:
     int frames_;
     bool quiet_, live_;
     std::chrono::steady_clock::time_point start_;
+};
+
+// Writes a frame's files on a thread of its own while the next frame renders, so that a sequence
+// pays about max(render, write) per frame instead of their sum where a core is free (PNG encoding
+// is single-threaded). One write at a time: start() waits for the previous one first.
+class FrameWriter {
+public:
+    ~FrameWriter();
+    void start(std::function<void()> write);
+    // Waits for the write in flight and returns its seconds (0 when none was started); rethrows
+    // its exception.
+    double wait();
+
+private:
+    std::future<double> pending_;
 };
 
 }  // namespace cli

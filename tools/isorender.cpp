@@ -204,10 +204,38 @@ int main(int argc, char** argv) {
         opt.table_name = table_file;
 
         Renderer renderer(volume);
-        Image image;  // reused by every frame
+        // Two images take turns: frame k renders into one while frame k-1's files are written
+        // from the other on the writer's thread.
+        Image images[2];
+        cli::FrameWriter writer;
         cli::SequenceProgress progress(int(frames.size()), sequence.quiet);
         double render_total = 0, write_total = 0;
+        RenderStats pending_stats;  // of the frame being written
+        const cli::Frame* pending = nullptr;
+        // Once a frame's files are written: its --stats line, with write_s, and the progress.
+        auto finishPending = [&]() {
+            const double write_s = writer.wait();
+            if (!pending) return;
+            write_total += write_s;
+            if (shared.stats) {
+                char buf[720];
+                std::snprintf(buf, sizeof buf,
+                              "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
+                              "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
+                              "\"write_s\":%.6f,\"frame\":%d,\"view_index\":%d,\"iso_index\":%d,\"azimuth\":%.17g,\"elevation\":%.17g,",
+                              jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
+                              methodName(table.info().method), table.info().level, quantModeName(opt.quant),
+                              compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false",
+                              jsonString(table_file).c_str(), load_s, table_s, write_s, pending->number,
+                              pending->view_index, pending->iso_index, pending->view.azimuth_deg,
+                              pending->view.elevation_deg);
+                std::printf("%s\n", statsJson(pending_stats, buf).c_str());
+            }
+            progress.frameDone(pending->number + 1);
+            pending = nullptr;
+        };
         for (const cli::Frame& frame : frames) {
+            Image& image = images[frame.number % 2];
             opt.view = frame.view;
             opt.iso = frame.iso;
             RenderStats st;
@@ -220,30 +248,17 @@ int main(int argc, char** argv) {
                 std::fprintf(stderr, "isorender: warning: no cell of %s straddles the isovalue %g (its samples lie in %g..%g); the image is empty\n",
                              input.c_str(), st.iso, lo, hi);
             }
-
-            t0 = std::chrono::steady_clock::now();
-            if (!output.empty())
-                writePng(frameName(output, frame.number), image, shared.bits,
-                         shared.have_background ? shared.background : nullptr);
-            if (!raw_out.empty()) writeRawRgba(frameName(raw_out, frame.number), image);
-            const double write_s = seconds(t0);
-            write_total += write_s;
-
-            if (shared.stats) {
-                char buf[720];
-                std::snprintf(buf, sizeof buf,
-                              "\"input\":%s,\"dims\":[%zu,%zu,%zu],\"r\":%d,\"method\":\"%s\",\"level\":%g,"
-                              "\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"table\":%s,\"load_s\":%.6f,\"table_s\":%.6f,"
-                              "\"write_s\":%.6f,\"frame\":%d,\"view_index\":%d,\"iso_index\":%d,\"azimuth\":%.17g,\"elevation\":%.17g,",
-                              jsonString(input).c_str(), volume.dims[0], volume.dims[1], volume.dims[2], table.info().r,
-                              methodName(table.info().method), table.info().level, quantModeName(opt.quant),
-                              compositeModeName(opt.composite), normalSourceName(opt.normals), opt.skip ? "true" : "false",
-                              jsonString(table_file).c_str(), load_s, table_s, write_s, frame.number, frame.view_index,
-                              frame.iso_index, opt.view.azimuth_deg, opt.view.elevation_deg);
-                std::printf("%s\n", statsJson(st, buf).c_str());
-            }
-            progress.frameDone(frame.number + 1);
+            finishPending();
+            pending = &frame;
+            pending_stats = st;
+            const std::string png = output.empty() ? "" : frameName(output, frame.number);
+            const std::string raw = raw_out.empty() ? "" : frameName(raw_out, frame.number);
+            writer.start([&image, &shared, png, raw] {
+                if (!png.empty()) writePng(png, image, shared.bits, shared.have_background ? shared.background : nullptr);
+                if (!raw.empty()) writeRawRgba(raw, image);
+            });
         }
+        finishPending();
         if (sequence.isSequence()) {
             const double wall = progress.wallSeconds();
             progress.finish(render_total);
