@@ -4,9 +4,10 @@ process against VTK re-rendering its Flying Edges mesh for the same N views, run
 
     bench/turntable_race.py [--bin DIR] [--tables DIR] [--input builtin:sphere:512] [--iso 127.5]
                             [--frames 360] [--view 30,20] [--threads 2] [--rounds 1] [--out DIR] [--no-peer]
+                            [--pipelines default,paper]
 
-- isoplane: `isorender INPUT --iso L --turntable N --view AZ,EL --threads T -o OUT/iso%03d.png
-  --stats --quiet`; its last --stats line gives frames_per_s (renders and PNG writes, after the
+- isoplane, for each of --pipelines (the default and `--paper`): `isorender INPUT --iso L
+  --turntable N --view AZ,EL --threads T -o OUT/default%03d.png --stats --quiet`; its last --stats line gives frames_per_s (renders and PNG writes, after the
   table is open) and render_frames_per_s (renders alone); the process's wall time is measured too
   (volume load, table open, the cold first frame included).
 - VTK (python3-vtk9 under xvfb-run, bench/vtk_peer.py's camera, lighting and material, so each
@@ -14,8 +15,8 @@ process against VTK re-rendering its Flying Edges mesh for the same N views, run
   first render, then the same N azimuths three times: Render() alone (the steady re-render), Render()
   and reading the framebuffer back (vtkWindowToImageFilter), and that plus vtkPNGWriter to
   OUT/vtk%03d.png (the same work as isorender's frames).
-Prints one JSON line per side and round, then one with the ratios (isoplane frames/s over VTK
-frames/s, same round; medians over rounds when --rounds > 1).
+Prints one JSON line per side and round, then one per pipeline with the ratios (isoplane frames/s
+over VTK frames/s; medians over rounds when --rounds > 1).
 """
 
 import argparse
@@ -36,10 +37,12 @@ def size_range(sizes):
     return [f"{sizes[0][0]}x{sizes[0][1]}", f"{sizes[-1][0]}x{sizes[-1][1]}"]
 
 
-def run_isoplane(args):
+def run_isoplane(args, pipeline):
     cmd = [os.path.join(args.bin, "isorender"), args.input, "--iso", repr(args.iso), "--turntable",
            str(args.frames), "--view", args.view, "--threads", str(args.threads), "--tables", args.tables,
-           "-o", os.path.join(args.out, "iso%03d.png"), "--stats", "--quiet"]
+           "-o", os.path.join(args.out, f"{pipeline}%03d.png"), "--stats", "--quiet"]
+    if pipeline == "paper":
+        cmd.append("--paper")
     t0 = time.perf_counter()
     p = subprocess.run(cmd, capture_output=True, text=True)
     wall = time.perf_counter() - t0
@@ -49,7 +52,7 @@ def run_isoplane(args):
     summary, frames = lines[-1], lines[:-1]
     if not summary.get("sequence") or len(frames) != args.frames:
         raise SystemExit(f"turntable_race.py: isorender gave {len(frames)} frame lines and no summary")
-    return dict(side="isoplane", frames=args.frames, process_s=wall, load_s=summary["load_s"],
+    return dict(side="isoplane", pipeline=pipeline, frames=args.frames, process_s=wall, load_s=summary["load_s"],
                 table_s=summary["table_s"], frames_s=summary["frames_s"], render_s=summary["render_s"],
                 write_s=summary["write_s"], frames_per_s=summary["frames_per_s"],
                 render_frames_per_s=summary["render_frames_per_s"], cold_first_render_s=frames[0]["render_s"],
@@ -163,18 +166,22 @@ def main():
     ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--out", default=os.path.join(REPO, "out", "turntable_race"))
     ap.add_argument("--no-peer", action="store_true")
+    ap.add_argument("--pipelines", default="default,paper",
+                    help="isorender pipelines to race, comma-separated: default, paper (--paper)")
     ap.add_argument("--peer-side", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     if args.peer_side:
         peer_side(args)
         return
-    iso_rows, vtk_rows = [], []
+    pipelines = args.pipelines.split(",")
+    iso_rows, vtk_rows = {p: [] for p in pipelines}, []
     for round_index in range(args.rounds):
-        row = run_isoplane(args)
-        row["round"] = round_index
-        iso_rows.append(row)
-        print(json.dumps(row), flush=True)
+        for pipeline in pipelines:
+            row = run_isoplane(args, pipeline)
+            row["round"] = round_index
+            iso_rows[pipeline].append(row)
+            print(json.dumps(row), flush=True)
         if not args.no_peer:
             row = run_peer(args)
             row["round"] = round_index
@@ -182,17 +189,18 @@ def main():
             print(json.dumps(row), flush=True)
     if vtk_rows:
         med = lambda rows, key: statistics.median(r[key] for r in rows)
-        print(json.dumps(dict(
-            ratio=True, rounds=args.rounds,
-            # The user's view: isoplane's frames with PNG writes against VTK's bare re-render.
-            isoplane_frames_per_s=med(iso_rows, "frames_per_s"), vtk_render_frames_per_s=med(vtk_rows, "render_frames_per_s"),
-            isoplane_over_vtk_render=med(iso_rows, "frames_per_s") / med(vtk_rows, "render_frames_per_s"),
-            # Like for like: both write PNGs; both render alone.
-            isoplane_over_vtk_png=med(iso_rows, "frames_per_s") / med(vtk_rows, "png_frames_per_s"),
-            isoplane_render_over_vtk_render=med(iso_rows, "render_frames_per_s") / med(vtk_rows, "render_frames_per_s"),
-            isoplane_over_vtk_readback=med(iso_rows, "frames_per_s") / med(vtk_rows, "readback_frames_per_s"))),
-            flush=True)
-
+        for pipeline in pipelines:
+            rows = iso_rows[pipeline]
+            print(json.dumps(dict(
+                ratio=True, pipeline=pipeline, rounds=args.rounds,
+                # The user's view: isoplane's frames with PNG writes against VTK's bare re-render.
+                isoplane_frames_per_s=med(rows, "frames_per_s"), vtk_render_frames_per_s=med(vtk_rows, "render_frames_per_s"),
+                isoplane_over_vtk_render=med(rows, "frames_per_s") / med(vtk_rows, "render_frames_per_s"),
+                # Like for like: both write PNGs; both render alone.
+                isoplane_over_vtk_png=med(rows, "frames_per_s") / med(vtk_rows, "png_frames_per_s"),
+                isoplane_render_over_vtk_render=med(rows, "render_frames_per_s") / med(vtk_rows, "render_frames_per_s"),
+                isoplane_over_vtk_readback=med(rows, "frames_per_s") / med(vtk_rows, "readback_frames_per_s"))),
+                flush=True)
 
 if __name__ == "__main__":
     main()
