@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "formats/image/image_io.h"
-#include "formats/table/table_layout.h"
+#include "runtime/table_layout.h"
 #include "formats/table/table_writer.h"
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"

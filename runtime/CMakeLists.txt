@@ -1,5 +1,5 @@
-# The runtime: standard library and zstd only. The table reader's source sits in formats/table/
-# beside the format's spec, and is compiled into this library.
+# The runtime: standard library and zstd only. It reads table files: their spec (SPEC.md), layout
+# (table_layout.h) and reader live here; formats/table/ holds the writer and the HDF5 interchange.
 #
 # The sources are compiled once, with hidden visibility (only ISOPLANE_API names leave a shared
 # library), into isoplane_runtime_objects, and linked from there into
@@ -24,9 +24,10 @@ add_library(isoplane_runtime_objects OBJECT
   indexing.cpp
   crc32.cpp
   table.cpp
+  table_cache.cpp
   version.cpp
   isoplane_c.cpp
-  ${PROJECT_SOURCE_DIR}/formats/table/table_reader.cpp)
+  table_reader.cpp)
 set_target_properties(isoplane_runtime_objects PROPERTIES
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON POSITION_INDEPENDENT_CODE ON)
 target_include_directories(isoplane_runtime_objects PUBLIC ${PROJECT_SOURCE_DIR})

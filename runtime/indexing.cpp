@@ -1,4 +1,4 @@
-// Ranking of 8-tuples (paper section 4.1; formats/table/SPEC.md section "schemes").
+// Ranking of 8-tuples (paper section 4.1; runtime/SPEC.md section "schemes").
 #include "runtime/indexing.h"
 
 #include <algorithm>

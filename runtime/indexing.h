@@ -1,5 +1,5 @@
 // Canonical forms and entry indices of 8-tuples for the four table schemes (paper section 4.1;
-// the exact schemes are isoplane's, formats/table/SPEC.md section "schemes").
+// the exact schemes are isoplane's, runtime/SPEC.md section "schemes").
 //
 // - Full: index = sum v[i] r^(7-i), no symmetry.
 // - Paper: a symmetry moves a minimal vertex to vertex 0 and sorts v1 <= v2 <= v4; entries are

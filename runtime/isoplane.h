@@ -50,7 +50,7 @@ enum class Scheme : uint8_t {
     Exact96 = 3,  // Exact48 plus the complement v -> r-1-v; only for level (r-1)/2 with r even
 };
 
-// Per-entry flags (formats/table/SPEC.md, section "flags").
+// Per-entry flags (runtime/SPEC.md, section "flags").
 enum EntryFlag : uint8_t {
     kFlagEmpty = 1,      // the cell does not straddle the level: area 0, normal 0
     kFlagAmbiguous = 2,  // straddles, but A = B = C = 0 or the fit was rank-deficient
@@ -87,6 +87,16 @@ struct LookupResult {
     uint32_t entry;     // index of the stored entry that answered
 };
 
+// What Table::open did with the decompressed-table cache (see Cache).
+enum class CacheUse : uint8_t {
+    None,         // not consulted: Cache::Off, the cache switched off, or nothing worth caching
+                  // (no compressed section, or less than 1 MiB decompressed)
+    Hit,          // the sections are the cache file's, mapped (or read, with Load::Read)
+    Written,      // decompressed in memory, and the cache file written for the next open
+    Unavailable,  // decompressed in memory; the cache folder could not be written (read-only,
+                  // absent and not creatable, full): every open decompresses
+};
+
 struct TableInfo {
     int r = 0;
     double level = 0;
@@ -96,11 +106,13 @@ struct TableInfo {
     uint64_t index_entries = 0;  // entries of the paper-index remap (exact schemes), else 0
     bool scene_subset = false;   // a scene table: only the classes one volume uses
     std::string generator;       // generator version string
+    CacheUse cache = CacheUse::None;
+    std::string cache_file;      // the cache file consulted (Hit, Written, Unavailable), else ""
 };
 
 class TableImpl;
 
-// How much of a table file open() checks (formats/table/SPEC.md, "validation").
+// How much of a table file open() checks (runtime/SPEC.md, "validation").
 enum class Verify {
     Full,       // header, directory and every section checksum: reads the whole file
     Structure,  // header and directory (their checksums too), not the sections' contents, so that
@@ -120,6 +132,22 @@ enum class Load {
            // safe mode for tables on shared or network storage, at the cost of reading it all.
 };
 
+// Whether open() may keep a decompressed copy of a compressed table, so that later opens map
+// it instead of decompressing (bench/table_open_bench measures both: a decompressing open of
+// the standard r = 10 table costs hundreds of times a mapped one).
+//   Use: the cache folder is $ISOPLANE_CACHE_DIR, else $XDG_CACHE_HOME/isoplane, else
+//        $HOME/.cache/isoplane; ISOPLANE_TABLE_CACHE=0 (or off, no, false) switches it off for
+//        the process. The copy is keyed by the source's header and directory checksums (its
+//        content, not its modification time), written atomically, and used only when its header,
+//        directory and size are exactly those the source implies; anything else is ignored and
+//        rewritten. A folder that cannot be written means decompressing in memory, silently
+//        (TableInfo::cache says which happened). The copy's contents are checked by
+//        Verify::Full, not by Verify::Structure, as for any uncompressed table file; a mapped copy
+//        that shrinks raises SIGBUS like any mapped table (exitOnMappedFileFault names it).
+//   Off: always decompress in memory.
+// Tables under 1 MiB decompressed (r <= 5) are never cached: they decode in well under 1 ms.
+enum class Cache : uint8_t { Use, Off };
+
 // A table file opened for look-ups. Opening validates the header, the directory and (with
 // Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and
 // used in place (only the pages a scene touches are read; see Load); compressed sections are decompressed
@@ -132,7 +160,8 @@ enum class Load {
 // kFlagMissing, entry UINT32_MAX). Only Verify::Full guarantees that every answer is meaningful.
 class ISOPLANE_API Table {
 public:
-    static Table open(const std::string& path, Verify verify = Verify::Full, Load load = Load::Map);
+    static Table open(const std::string& path, Verify verify = Verify::Full, Load load = Load::Map,
+                      Cache cache = Cache::Use);
     // A table file's bytes already in memory (received over a network, embedded, or a fuzzer's
     // input): validated exactly as open() validates a file, copied so that the caller's buffer
     // may go. `name` stands for the file in error messages.

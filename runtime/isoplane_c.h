@@ -39,7 +39,7 @@ enum {
 };
 enum { ISOPLANE_SCHEME_FULL = 0, ISOPLANE_SCHEME_PAPER = 1, ISOPLANE_SCHEME_EXACT48 = 2, ISOPLANE_SCHEME_EXACT96 = 3 };
 
-/* Entry flags (formats/table/SPEC.md, "flags"). */
+/* Entry flags (runtime/SPEC.md, "flags"). */
 enum {
     ISOPLANE_FLAG_EMPTY = 1,     /* the cell does not straddle the level: area 0, normal 0 */
     ISOPLANE_FLAG_AMBIGUOUS = 2, /* straddles, but the fit has no gradient */

@@ -8,7 +8,7 @@
 #include <smmintrin.h>
 #endif
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "runtime/indexing.h"
 #include "runtime/isoplane.h"
 
@@ -57,6 +57,8 @@ public:
         info.index_entries = h.index_count;
         info.scene_subset = h.flags & kHeaderFlagSceneSubset;
         info.generator = std::string(h.generator);
+        info.cache = file.cache;
+        info.cache_file = file.cache_path;
         for (int g = 0; g < kSymmetryCount; ++g) {
             const CubeSymmetry& s = cubeSymmetries()[g];
             for (int k = 0; k < 3; ++k) {
@@ -182,8 +184,8 @@ Table::Table(Table&&) noexcept = default;
 Table& Table::operator=(Table&&) noexcept = default;
 Table::~Table() = default;
 
-Table Table::open(const std::string& path, Verify verify, Load load) {
-    return Table(std::make_unique<TableImpl>(openTableFile(path, verify, load)));
+Table Table::open(const std::string& path, Verify verify, Load load, Cache cache) {
+    return Table(std::make_unique<TableImpl>(openTableFile(path, verify, load, cache)));
 }
 
 Table Table::openMemory(const void* bytes, size_t size, Verify verify, const std::string& name) {

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "runtime/isoplane.h"
 #include "tablegen/orthogonal_plane_fit.h"
 

@@ -11,7 +11,7 @@
 
 #include <glog/logging.h>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "tablegen/entry_error.h"
 #include "common/parallel.h"
 #include "tools/cli.h"

@@ -2,7 +2,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/json.h"

@@ -1,5 +1,5 @@
-# The table file format: SPEC.md, table_layout.h (plain data), the reader (compiled into
-# isoplane_runtime, see runtime/CMakeLists.txt), the writer and the HDF5 interchange.
+# Writing table files, and the HDF5 interchange. The format's spec, layout and reader belong to
+# the runtime (runtime/SPEC.md, runtime/table_layout.h, runtime/table_reader.h).
 add_library(isoplane_table_writer STATIC table_writer.cpp)
 target_link_libraries(isoplane_table_writer PUBLIC isoplane_runtime isoplane_file_io)
 target_compile_definitions(isoplane_table_writer PRIVATE ISOPLANE_GENERATOR_VERSION="${ISOPLANE_GENERATOR_VERSION}")

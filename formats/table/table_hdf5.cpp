@@ -10,7 +10,7 @@
 #include <cstring>
 #include <vector>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "formats/table/table_writer.h"
 #include "runtime/indexing.h"
 #include "runtime/symmetry.h"

@@ -1,4 +1,4 @@
-// Writing table files, format 1.0 (formats/table/SPEC.md). The writer lays sections out at
+// Writing table files, format 1.0 (runtime/SPEC.md). The writer lays sections out at
 // 64-byte boundaries in the order given, compresses each (when asked) as one zstd frame at a
 // fixed level with the frame content size recorded, and writes atomically: a temporary file in
 // the destination's folder, fsync, then rename. The output bytes depend only on the inputs.
@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "formats/file_io.h"
-#include "formats/table/table_layout.h"
+#include "runtime/table_layout.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "formats/table/table_layout.h"
+#include "runtime/table_layout.h"
 #include "runtime/crc32.h"
 #include "tablegen/generate.h"
 #include "tests/test_util.h"

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "formats/table/table_writer.h"
 #include "tablegen/generate.h"
 #include "tests/test_util.h"

@@ -9,7 +9,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "tablegen/entry_error.h"

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "tablegen/entry_error.h"
 #include "tablegen/generate.h"
 #include "tests/test_util.h"

@@ -1,4 +1,4 @@
-// Reading and validating isoplane table files (formats/table/SPEC.md). Validation runs in tiers
+// Reading and validating isoplane table files (runtime/SPEC.md). Validation runs in tiers
 // and reports the first failure as a sentence that names the file:
 //   1. header: size, magic, version, header checksum, reserved bytes, parameters, counts;
 //   2. directory: checksum, known kinds, alignment, bounds, overlap, sizes;
@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "formats/table/table_layout.h"
 #include "runtime/isoplane.h"
+#include "runtime/table_layout.h"
 
 namespace isoplane {
 
@@ -33,10 +33,16 @@ struct OpenedTableFile {
     uint64_t file_bytes = 0;
     std::shared_ptr<const void> mapping;                  // the whole file, read-only
     std::vector<std::unique_ptr<uint8_t[]>> decoded;      // decompressed sections
+    // With Cache::Use (runtime/table_cache.h): what the cache did, the raw copy's path, and on a
+    // hit the copy's bytes, which the sections then point into (`mapping` stays the source's).
+    CacheUse cache = CacheUse::None;
+    std::string cache_path;
+    std::shared_ptr<const void> cache_mapping;
 };
 
-// Opens and validates; throws Error on the first failure.
-OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load = Load::Map);
+// Opens and validates; throws Error on the first failure. Tools that look at the file itself
+// (audits, section dumps) keep the default Cache::Off; Table::open uses the cache.
+OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load = Load::Map, Cache cache = Cache::Off);
 // The same validation of a table file's bytes held in memory (copied; `name` stands for the file
 // in messages), as Load::Read would have read them.
 OpenedTableFile openTableMemory(const void* bytes, size_t size, const std::string& name, Verify verify);

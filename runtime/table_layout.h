@@ -1,6 +1,6 @@
-// On-disk layout of an isoplane table file, version 1.0 (formats/table/SPEC.md is the normative
+// On-disk layout of an isoplane table file, version 1.0 (runtime/SPEC.md is the normative
 // text; these structs mirror it and static_asserts pin every offset). Plain data only: the views
-// over it are in formats/table/table_reader.h and runtime/isoplane.h. All fields little-endian.
+// over it are in runtime/table_reader.h and runtime/isoplane.h. All fields little-endian.
 //
 //   offset 0    TableFileHeader (128 bytes)
 //   offset 128  SectionRecord[section_count] (64 bytes each)
@@ -28,7 +28,7 @@ enum class SectionKind : uint32_t {
     Remap = 4,         // uint32 x index_count (exact schemes; runtime/indexing.h RemapWord)
     SceneClasses = 5,  // uint32 x entry_count: the exact48/96 class of each held entry (scene)
     // Kinds >= 0x8000 are optional: a reader that does not know one skips it.
-    EntryErrors = 0x8001,  // float32 x entry_count x element_count/entry_count (issue 4)
+    EntryErrors = 0x8001,  // float32 x entry_count x element_count/entry_count (tablegen/entry_error.h)
 };
 
 // Header flag bits; all others are reserved and must be zero.

@@ -1,6 +1,6 @@
-// Reader for table files, format 1.0 (formats/table/SPEC.md). Validation order follows the
+// Reader for table files, format 1.0 (runtime/SPEC.md). Validation order follows the
 // spec's "validation" section so that a damaged file reports its first problem.
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -17,6 +17,7 @@
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
 #include "runtime/mapped_files.h"
+#include "runtime/table_cache.h"
 
 namespace isoplane {
 namespace {
@@ -80,6 +81,15 @@ std::shared_ptr<Mapping> mapFile(const std::string& path, Load load) {
     return mapping;
 }
 
+// The cache's open: a missing or unreadable file is simply no cache file.
+std::shared_ptr<Mapping> tryMapFile(const std::string& path, Load load) {
+    try {
+        return mapFile(path, load);
+    } catch (const Error&) {
+        return nullptr;
+    }
+}
+
 // Every remap word names a held entry and one of the 48 symmetries, sets the complement only for
 // exact96 and leaves bit 31 clear; a scene table may also mark a class absent.
 void checkRemapWords(const std::string& path, const TableFileHeader& h, const uint32_t* remap) {
@@ -89,12 +99,12 @@ void checkRemapWords(const std::string& path, const TableFileHeader& h, const ui
         const uint32_t w = remap[i];
         if (w == kRemapMissing && scene) continue;
         std::string problem;
-        if (w >> 31) problem = "sets the reserved bit 31";
-        else if ((w & kRemapClassMask) >= h.entry_count)
-            problem = "names entry " + std::to_string(w & kRemapClassMask) + " of " + std::to_string(h.entry_count);
-        else if (((w >> kRemapClassBits) & 63) >= kSymmetryCount)
-            problem = "names symmetry " + std::to_string((w >> kRemapClassBits) & 63) + " of 48";
-        else if (!complement_allowed && (w >> 30 & 1)) problem = "sets the complement bit outside the exact96 scheme";
+        if (remapReservedBitSet(w)) problem = "sets the reserved bit 31";
+        else if (remapClass(w) >= h.entry_count)
+            problem = "names entry " + std::to_string(remapClass(w)) + " of " + std::to_string(h.entry_count);
+        else if (remapSymmetry(w) >= uint32_t(kSymmetryCount))
+            problem = "names symmetry " + std::to_string(remapSymmetry(w)) + " of 48";
+        else if (!complement_allowed && remapComplement(w)) problem = "sets the complement bit outside the exact96 scheme";
         if (problem.empty()) continue;
         char hex[16];
         std::snprintf(hex, sizeof hex, "0x%08X", unsigned(w));
@@ -196,20 +206,23 @@ void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::st
 
 namespace {
 
-// Validation and decoding of the bytes `mapping` holds, shared by the file and in-memory opens.
-OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string& path, Verify verify) {
-    OpenedTableFile out;
+// Tier 1: the header, copied out of the file's first 128 bytes.
+void readHeader(const Mapping& mapping, const std::string& path, OpenedTableFile& out) {
     out.path = path;
-    out.file_bytes = mapping->bytes;
+    out.file_bytes = mapping.bytes;
     if (out.file_bytes < sizeof(TableFileHeader))
         fail(path, "is truncated: " + std::to_string(out.file_bytes) + " bytes, a table header needs 128");
-    const uint8_t* base = static_cast<const uint8_t*>(mapping->base);
-    std::memcpy(&out.header, base, sizeof(TableFileHeader));
+    std::memcpy(&out.header, mapping.base, sizeof(TableFileHeader));
     validateHeader(out.header, out.file_bytes, path);
-    const TableFileHeader& h = out.header;
+}
 
+// Tier 2: the directory, each record on its own and against the others and the header.
+void readDirectory(const Mapping& mapping, OpenedTableFile& out) {
+    const std::string& path = out.path;
+    const TableFileHeader& h = out.header;
     out.records.resize(h.section_count);
-    std::memcpy(out.records.data(), base + sizeof(TableFileHeader), h.section_count * sizeof(SectionRecord));
+    std::memcpy(out.records.data(), static_cast<const uint8_t*>(mapping.base) + sizeof(TableFileHeader),
+                h.section_count * sizeof(SectionRecord));
     if (crc32(out.records.data(), out.records.size() * sizeof(SectionRecord)) != h.directory_crc)
         fail(path, "has a corrupt section directory (directory checksum mismatch)");
 
@@ -224,7 +237,7 @@ OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string&
         {SectionKind::SceneClasses, 4, scene},
     };
     const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(h.section_count) * sizeof(SectionRecord);
-    std::vector<const SectionRecord*> found(6, nullptr);
+    std::vector<bool> found(6, false);
     for (const SectionRecord& rec : out.records) {
         const std::string sname = "section " + sectionKindName(rec.kind);
         if (rec.reserved0 != 0 || !allZero(rec.reserved1, sizeof(rec.reserved1)))
@@ -256,7 +269,7 @@ OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string&
                 fail(path, sname + " holds " + std::to_string(rec.element_count) + " elements of " +
                                std::to_string(rec.element_bytes) + " bytes; the header implies " +
                                std::to_string(count) + " of " + std::to_string(e.element_bytes));
-            found[size_t(e.kind)] = &rec;
+            found[size_t(e.kind)] = true;
         }
         if (rec.kind == uint32_t(SectionKind::EntryErrors)) {
             if (rec.element_bytes != 4 || h.entry_count == 0 || rec.element_count % h.entry_count != 0)
@@ -267,14 +280,45 @@ OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string&
     }
     for (const ExpectedSection& e : expected)
         if (e.required && !found[size_t(e.kind)]) fail(path, "lacks its " + sectionKindName(uint32_t(e.kind)) + " section");
+}
 
-    // Tier 3 and decoding.
+// Points the table's views at a section's decoded bytes.
+void bindSection(const SectionRecord& rec, const uint8_t* data, OpenedTableFile& out) {
+    switch (SectionKind(rec.kind)) {
+        case SectionKind::Geometry: out.sections.geometry = reinterpret_cast<const Isoplane*>(data); break;
+        case SectionKind::Flags: out.sections.flags = data; break;
+        case SectionKind::Residual: out.sections.residuals = reinterpret_cast<const float*>(data); break;
+        case SectionKind::Remap: out.sections.remap = reinterpret_cast<const uint32_t*>(data); break;
+        case SectionKind::SceneClasses: out.sections.scene_classes = reinterpret_cast<const uint32_t*>(data); break;
+        case SectionKind::EntryErrors:
+            out.sections.entry_errors = reinterpret_cast<const float*>(data);
+            out.sections.entry_error_stride = rec.element_count / out.header.entry_count;
+            break;
+    }
+}
+
+bool anyCompressed(const OpenedTableFile& f) {
+    for (const SectionRecord& rec : f.records)
+        if (rec.codec != uint16_t(SectionCodec::None)) return true;
+    return false;
+}
+
+// Tier 3 for the stored bytes: their checksum (always for a compressed section, which is read
+// whole to decode it anyway).
+void checkStoredCrc(const SectionRecord& rec, const uint8_t* stored, Verify verify, const std::string& path) {
+    if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) && crc32(stored, rec.stored_bytes) != rec.stored_crc)
+        fail(path, "section " + sectionKindName(rec.kind) + " is corrupt (stored checksum mismatch)");
+}
+
+// Tier 3 and decoding: every section's bytes in place (raw) or decompressed into `decoded`.
+// Returns each section's decoded bytes, in directory order.
+std::vector<const uint8_t*> decodeSections(const Mapping& mapping, Verify verify, OpenedTableFile& out) {
+    const std::string& path = out.path;
+    std::vector<const uint8_t*> data_of;
     for (const SectionRecord& rec : out.records) {
         const std::string sname = "section " + sectionKindName(rec.kind);
-        const uint8_t* stored = base + rec.offset;
-        if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) &&
-            crc32(stored, rec.stored_bytes) != rec.stored_crc)
-            fail(path, sname + " is corrupt (stored checksum mismatch)");
+        const uint8_t* stored = static_cast<const uint8_t*>(mapping.base) + rec.offset;
+        checkStoredCrc(rec, stored, verify, path);
         const uint8_t* data = stored;
         if (rec.codec == uint16_t(SectionCodec::Zstd)) {
             const unsigned long long content = ZSTD_getFrameContentSize(stored, rec.stored_bytes);
@@ -286,42 +330,98 @@ OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string&
             data = buffer.get();
             out.decoded.push_back(std::move(buffer));
         }
-        if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) &&
-            crc32(data, rec.raw_bytes) != rec.raw_crc)
+        if ((verify == Verify::Full || rec.codec != uint16_t(SectionCodec::None)) && crc32(data, rec.raw_bytes) != rec.raw_crc)
             fail(path, sname + " is corrupt (decoded checksum mismatch)");
-        switch (SectionKind(rec.kind)) {
-            case SectionKind::Geometry: out.sections.geometry = reinterpret_cast<const Isoplane*>(data); break;
-            case SectionKind::Flags: out.sections.flags = data; break;
-            case SectionKind::Residual: out.sections.residuals = reinterpret_cast<const float*>(data); break;
-            case SectionKind::Remap: out.sections.remap = reinterpret_cast<const uint32_t*>(data); break;
-            case SectionKind::SceneClasses: out.sections.scene_classes = reinterpret_cast<const uint32_t*>(data); break;
-            case SectionKind::EntryErrors:
-                out.sections.entry_errors = reinterpret_cast<const float*>(data);
-                out.sections.entry_error_stride = rec.element_count / h.entry_count;
-                break;
-        }
+        bindSection(rec, data, out);
+        data_of.push_back(data);
     }
+    return data_of;
+}
 
+// The checks of the decoded contents: reserved flag bits (Verify::Full) and remap words.
+// `remap_in_memory`: the remap was decompressed at this open, so its words are in memory
+// already and checking them is one pass over a buffer just written, reading no extra page. A
+// mapped remap is checked only by Verify::Full; the look-up path bounds its words instead
+// (runtime/table.cpp), so that Verify::Structure never has to read the whole section.
+void checkContents(Verify verify, bool remap_in_memory, OpenedTableFile& out) {
+    const TableFileHeader& h = out.header;
     if (verify == Verify::Full) {
         for (uint64_t i = 0; i < h.entry_count; ++i)
             if (out.sections.flags[i] & ~uint8_t(kFlagEmpty | kFlagAmbiguous | kFlagHole))
-                fail(path, "entry " + std::to_string(i) + " has reserved flag bits set");
+                fail(out.path, "entry " + std::to_string(i) + " has reserved flag bits set");
     }
-    // A decompressed remap is checked whatever the verification: its words are in memory
-    // already, so the check is one pass over a buffer just written and reads no extra page. A
-    // mapped remap is checked only by Verify::Full; the look-up path bounds its words instead
-    // (runtime/table.cpp), so that Verify::Structure never has to read the whole section.
-    const SectionRecord* remap_record = found[size_t(SectionKind::Remap)];
-    if (exact && (verify == Verify::Full || remap_record->codec != uint16_t(SectionCodec::None)))
-        checkRemapWords(path, h, out.sections.remap);
+    if (out.sections.remap && (verify == Verify::Full || remap_in_memory)) checkRemapWords(out.path, h, out.sections.remap);
+}
+
+bool remapCompressed(const OpenedTableFile& f) {
+    for (const SectionRecord& rec : f.records)
+        if (rec.kind == uint32_t(SectionKind::Remap)) return rec.codec != uint16_t(SectionCodec::None);
+    return false;
+}
+
+// Validation and decoding of the bytes `mapping` holds, shared by the file and in-memory opens.
+OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string& path, Verify verify) {
+    OpenedTableFile out;
+    readHeader(*mapping, path, out);
+    readDirectory(*mapping, out);
+    decodeSections(*mapping, verify, out);
+    checkContents(verify, remapCompressed(out), out);
     out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
     return out;
 }
 
+// A cache hit (runtime/table_cache.h): the raw copy at cache_path, if it is exactly the layout
+// derived from the source's validated header and directory, becomes the sections' bytes. Under
+// Verify::Full the source's stored bytes and the copy's contents are checked as decoding would
+// have checked them, and a copy whose contents fail is treated as absent (rebuilt), since the
+// copy, not the source, is then at fault.
+bool openRawCopy(const Mapping& source, const RawCopyLayout& layout, const std::string& cache_path, Verify verify,
+                 Load load, OpenedTableFile& out) {
+    std::shared_ptr<Mapping> copy = tryMapFile(cache_path, load);
+    if (!copy || !matchesRawCopyLayout(copy->base, copy->bytes, layout)) return false;
+    const uint8_t* base = static_cast<const uint8_t*>(copy->base);
+    if (verify == Verify::Full) {
+        for (const SectionRecord& rec : out.records)
+            checkStoredCrc(rec, static_cast<const uint8_t*>(source.base) + rec.offset, verify, out.path);
+        for (const SectionRecord& rec : layout.records)
+            if (crc32(base + rec.offset, rec.raw_bytes) != rec.raw_crc) return false;
+    }
+    for (const SectionRecord& rec : layout.records) bindSection(rec, base + rec.offset, out);
+    // The copy's remap words were checked when it was written from a decompressed remap; now
+    // they are mapped, read only by Verify::Full and bounded by the look-ups otherwise.
+    checkContents(verify, false, out);
+    out.cache_mapping = std::shared_ptr<const void>(copy, copy->base);
+    return true;
+}
+
 }  // namespace
 
-OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load) {
-    return openMapping(mapFile(path, load), path, verify);
+OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load, Cache cache) {
+    const std::shared_ptr<Mapping> mapping = mapFile(path, load);
+    OpenedTableFile out;
+    readHeader(*mapping, path, out);
+    readDirectory(*mapping, out);
+    out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
+    uint64_t raw_bytes = 0;
+    for (const SectionRecord& rec : out.records) raw_bytes += rec.raw_bytes;
+    const std::string folder = cache == Cache::Use && anyCompressed(out) && raw_bytes >= kTableCacheMinRawBytes
+                                   ? tableCacheFolder()
+                                   : std::string();
+    if (folder.empty()) {
+        decodeSections(*mapping, verify, out);
+        checkContents(verify, remapCompressed(out), out);
+        return out;
+    }
+    const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
+    out.cache_path = tableCachePath(folder, path, out.header);
+    if (openRawCopy(*mapping, layout, out.cache_path, verify, load, out)) {
+        out.cache = CacheUse::Hit;
+        return out;
+    }
+    const std::vector<const uint8_t*> data = decodeSections(*mapping, verify, out);
+    checkContents(verify, remapCompressed(out), out);
+    out.cache = writeRawCopy(out.cache_path, layout, data) ? CacheUse::Written : CacheUse::Unavailable;
+    return out;
 }
 
 OpenedTableFile openTableMemory(const void* bytes, size_t size, const std::string& name, Verify verify) {

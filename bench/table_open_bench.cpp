@@ -1,0 +1,107 @@
+// Table open time with and without the decompressed-table cache (runtime/table_cache.h): the
+// median wall time of Table::open on the standard r = 8 and r = 10 tables (zstd-compressed)
+//   - uncached: Cache::Off, every open decompresses (what every start paid before the cache);
+//   - first: Cache::Use with no cache file, so the open decompresses and writes it;
+//   - repeated: Cache::Use with the cache file in place, so the open maps it.
+// each with Verify::Structure (a renderer's open) and Verify::Full (an audit's). The cache folder
+// is a fresh temporary one, so the user's own cache is neither used nor filled.
+//   table_open_bench [--repeats N] [--tables DIR] [--r LIST]   (default 9, tables/generated, 8,10)
+// A missing standard table is generated first (as isorender does), which takes minutes at r = 10.
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "tablegen/generate.h"
+
+using namespace isoplane;
+
+namespace {
+
+const char* verifyName(Verify v) { return v == Verify::Full ? "full" : "structure"; }
+
+const char* cacheUseName(CacheUse c) {
+    switch (c) {
+        case CacheUse::None: return "none";
+        case CacheUse::Hit: return "hit";
+        case CacheUse::Written: return "written";
+        case CacheUse::Unavailable: return "unavailable";
+    }
+    return "?";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int repeats = 9;
+    std::string tables = std::string(ISOPLANE_SOURCE_DIR) + "/tables/generated";
+    std::vector<int> ranges = {8, 10};
+    for (int i = 1; i + 1 < argc; i += 2) {
+        if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+        else if (!std::strcmp(argv[i], "--tables")) tables = argv[i + 1];
+        else if (!std::strcmp(argv[i], "--r")) {
+            ranges.clear();
+            for (const char* p = argv[i + 1]; *p;) {
+                ranges.push_back(std::atoi(p));
+                while (*p && *p != ',') ++p;
+                if (*p == ',') ++p;
+            }
+        }
+    }
+    char folder_template[] = "/tmp/table-open-bench-XXXXXX";
+    const std::string folder = mkdtemp(folder_template);
+    setenv("ISOPLANE_CACHE_DIR", folder.c_str(), 1);
+    unsetenv("ISOPLANE_TABLE_CACHE");
+
+    for (int r : ranges) {
+        const std::string path = tables + "/" + standardTableName(r, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(r));
+        struct stat st {};
+        if (::stat(path.c_str(), &st) != 0) {
+            std::fprintf(stderr, "table_open_bench: generating %s\n", path.c_str());
+            generateTableFile(path, Scheme::Exact48, r, Method::EdgeCrossings, midpointLevel(r), kStandardZstdLevel, 2);
+            ::stat(path.c_str(), &st);
+        }
+        for (Verify verify : {Verify::Structure, Verify::Full}) {
+            std::string cache_file;
+            auto openOnce = [&](Cache cache, CacheUse expected) {
+                Table t = Table::open(path, verify, Load::Map, cache);
+                if (t.info().cache != expected) {
+                    std::fprintf(stderr, "table_open_bench: %s: cache %s, expected %s\n", path.c_str(),
+                                 cacheUseName(t.info().cache), cacheUseName(expected));
+                    std::exit(1);
+                }
+                cache_file = t.info().cache_file;
+            };
+            openOnce(Cache::Off, CacheUse::None);  // warm the source's pages
+            const double uncached = isoplane_bench::medianSeconds(repeats, [&] { openOnce(Cache::Off, CacheUse::None); });
+            std::vector<double> first_times;
+            for (int i = 0; i < repeats; ++i) {
+                if (!cache_file.empty()) ::unlink(cache_file.c_str());
+                const double t0 = isoplane_bench::now();
+                openOnce(Cache::Use, CacheUse::Written);
+                first_times.push_back(isoplane_bench::now() - t0);
+            }
+            const double repeated = isoplane_bench::medianSeconds(repeats, [&] { openOnce(Cache::Use, CacheUse::Hit); });
+            struct stat cs {};
+            ::stat(cache_file.c_str(), &cs);
+            const struct {
+                const char* mode;
+                double seconds;
+            } rows[] = {{"uncached", uncached}, {"first", isoplane_bench::median(first_times)}, {"repeated", repeated}};
+            for (const auto& row : rows)
+                std::printf("{\"bench\": \"table_open\", \"r\": %d, \"verify\": \"%s\", \"mode\": \"%s\", \"median_ms\": %.3f, "
+                            "\"repeats\": %d, \"file_bytes\": %lld, \"cache_bytes\": %lld}\n",
+                            r, verifyName(verify), row.mode, 1e3 * row.seconds, repeats, (long long)st.st_size,
+                            (long long)cs.st_size);
+            std::fflush(stdout);
+            ::unlink(cache_file.c_str());
+        }
+    }
+    ::rmdir(folder.c_str());
+    return 0;
+}
