@@ -30,7 +30,10 @@ function(isoplane_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE isoplane_test_main ${T_LIBS})
   add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(${name} PROPERTIES TIMEOUT 1200)
+  # Table::open caches decompressed tables (runtime/table_cache.h): tests keep theirs in the
+  # build tree, never in the user's cache folder.
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1200
+    ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
 endfunction()
 
 file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)

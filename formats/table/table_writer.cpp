@@ -1,4 +1,4 @@
-// Writer for table files, format 1.0 (formats/table/SPEC.md).
+// Writer for table files, format 1.0 (runtime/SPEC.md).
 #include "formats/table/table_writer.h"
 
 #include <zstd.h>
@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "formats/table/table_reader.h"
+#include "runtime/table_reader.h"
 #include "runtime/crc32.h"
 
 namespace isoplane {
