@@ -151,7 +151,8 @@ enum class Cache : uint8_t { Use, Off };
 // A table file opened for look-ups. Opening validates the header, the directory and (with
 // Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and
 // used in place (only the pages a scene touches are read; see Load); compressed sections are decompressed
-// once at open, and a decompressed remap's words are checked whatever the Verify level. All const
+// at open, or mapped from the cache's raw copy (see Cache), and a remap decompressed at open has its words
+// checked whatever the Verify level. All const
 // members are safe to call from any number of threads at once.
 //
 // Look-ups are memory-safe for every file that opens, even one crafted with valid checksums and

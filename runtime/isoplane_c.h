@@ -76,7 +76,9 @@ ISOPLANE_API const char* isoplane_version(void);
  * has failed. Valid until the thread's next failing call. */
 ISOPLANE_API const char* isoplane_last_error(void);
 
-/* Opens and validates a table file; NULL on failure. */
+/* Opens and validates a table file; NULL on failure. A compressed table is decompressed once and
+ * kept in the runtime's cache folder for later opens, as isoplane::Table::open does with
+ * Cache::Use (isoplane.h: $ISOPLANE_CACHE_DIR, ISOPLANE_TABLE_CACHE=off to switch it off). */
 ISOPLANE_API isoplane_table* isoplane_table_open(const char* path, isoplane_verify verify, isoplane_load load);
 /* Closes a table (NULL is accepted and ignored). */
 ISOPLANE_API void isoplane_table_close(isoplane_table* table);

@@ -141,3 +141,23 @@ TEST_CASE("the fast canonical form of paper-form tuples equals the slow one") {
         }
     }
 }
+
+TEST_CASE("remap words decode to the fields they were made of") {
+    for (const uint32_t cls : {0u, 1u, 12345u, kRemapClassMask - 1})
+        for (int g = 0; g < kSymmetryCount; ++g)
+            for (const bool complement : {false, true}) {
+                const uint32_t w = makeRemapWord(cls, g, complement);
+                CHECK(remapClass(w) == cls);
+                CHECK(remapSymmetry(w) == uint32_t(g));
+                CHECK(remapComplement(w) == complement);
+                CHECK_FALSE(remapReservedBitSet(w));
+                CHECK(remapClass(withRemapClass(w, 7)) == 7);
+                CHECK(remapSymmetry(withRemapClass(w, 7)) == uint32_t(g));
+                CHECK(remapComplement(withRemapClass(w, 7)) == complement);
+            }
+    // The all-ones word of a scene table's absent class: every field at its maximum.
+    CHECK(remapClass(kRemapMissing) == kRemapClassMask);
+    CHECK(remapSymmetry(kRemapMissing) == 63);
+    CHECK(remapComplement(kRemapMissing));
+    CHECK(remapReservedBitSet(kRemapMissing));
+}
