@@ -9,6 +9,7 @@
 // change the image), so skipping never changes a pixel.
 #pragma once
 
+#include <cstdint>
 #include "render/simd.h"
 
 namespace isoplane {
@@ -56,5 +57,23 @@ inline int compositeAdd4(float* px, __m128 rgb1, __m128 b4) {
 }
 
 inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) { return compositeAdd4(px, rgb1, _mm_set1_ps(alpha_b)); }
+
+// (R, G, B) / 255 and 1 of a colour packed as the intensity and shading tables store it (byte 0
+// red): the bytes widened, converted and scaled at once. Every fragment colour passes through
+// here, so a fragment is fully described by its packed colour (render/partial_image.h relies on it).
+inline __m128 unpackColor(uint32_t e) {
+    return _mm_blend_ps(
+        _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
+        _mm_set1_ps(1.0f), 0x8);
+}
+
+// The coverage operator's pixel update (render/coverage.h): `added` sub-samples, newly covered,
+// take the colour rgb1 = (r, g, b, 1); their share is a multiple of 1/16, exact in float, and a
+// pixel whose mask became full gets alpha exactly 1.
+inline void compositeCoverageShare(float* px, __m128 rgb1, uint32_t added, bool full) {
+    const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+    _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
+    if (full) px[3] = 1.0f;
+}
 
 }  // namespace isoplane

@@ -49,23 +49,28 @@ void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* 
 // For each row of blocks (by, bz): reduce the block row's (up to 9 x 9) sample rows column-wise
 // first, with whole-row vector operations, then each block's 9 columns. A sample shared by two
 // blocks is read once per block, so about (9/8)^2 reads per sample.
+// The blocks of the cells mb.origin + [0, cells) of a volume of dims samples; an axis without
+// cells still reads its one sample row.
 template <class T>
 void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& mb) {
-    const size_t X = dims[0], Y = dims[1], Z = dims[2];
+    const size_t X = dims[0], Y = dims[1];
+    const size_t ox = mb.origin[0], oy = mb.origin[1], oz = mb.origin[2];
+    const size_t sx = std::min(mb.cells[0] + 1, X - ox);  // samples per row read
+    const size_t last_y = oy + std::min(mb.cells[1], Y - 1 - oy), last_z = oz + std::min(mb.cells[2], dims[2] - 1 - oz);
     const size_t nbx = mb.blocks[0];
-    std::vector<T> lo(X), hi(X);
+    std::vector<T> lo(sx), hi(sx);
     double gmin = HUGE_VAL, gmax = -HUGE_VAL;
     for (size_t bz = 0; bz < mb.blocks[2]; ++bz) {
-        const size_t z0 = bz * kBlockCells, z1 = std::min(z0 + kBlockCells, Z - 1);
+        const size_t z0 = oz + bz * kBlockCells, z1 = std::min(z0 + kBlockCells, last_z);
         for (size_t by = 0; by < mb.blocks[1]; ++by) {
-            const size_t y0 = by * kBlockCells, y1 = std::min(y0 + kBlockCells, Y - 1);
+            const size_t y0 = oy + by * kBlockCells, y1 = std::min(y0 + kBlockCells, last_y);
             std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
             std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
             for (size_t z = z0; z <= z1; ++z)
-                for (size_t y = y0; y <= y1; ++y) accumulateRow(data + X * (y + Y * z), X, lo.data(), hi.data());
+                for (size_t y = y0; y <= y1; ++y) accumulateRow(data + ox + X * (y + Y * z), sx, lo.data(), hi.data());
             const size_t base = mb.index(0, by, bz);
             for (size_t bx = 0; bx < nbx; ++bx) {
-                const size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, X - 1);
+                const size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, sx - 1);
                 T l = lo[x0], h = hi[x0];
                 for (size_t x = x0 + 1; x <= x1; ++x) {
                     l = less(lo[x], l) ? lo[x] : l;
@@ -85,11 +90,21 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
 }  // namespace
 
 MinMaxBlocks buildMinMaxBlocks(const Volume& volume) {
+    std::array<size_t, 3> cells;
+    for (int a = 0; a < 3; ++a) cells[a] = volume.dims[a] >= 2 ? volume.dims[a] - 1 : 0;
+    return buildMinMaxBlocks(volume, {0, 0, 0}, cells);
+}
+
+MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>& first,
+                               const std::array<size_t, 3>& cells) {
     if (volume.voxelCount() == 0 || volume.data == nullptr)
         throw Error("The volume '" + volume.source + "' has no samples to render.");
     MinMaxBlocks mb;
+    mb.origin = first;
     for (int a = 0; a < 3; ++a) {
-        mb.cells[a] = volume.dims[a] >= 2 ? volume.dims[a] - 1 : 0;
+        if (first[a] >= volume.dims[a] || (cells[a] > 0 && first[a] + cells[a] >= volume.dims[a]))
+            throw Error("The cells to render lie outside the samples of '" + volume.source + "'.");
+        mb.cells[a] = cells[a];
         mb.blocks[a] = (mb.cells[a] + kBlockCells - 1) / kBlockCells;
     }
     // A volume with a single-sample axis has no cells; its data range is still useful.

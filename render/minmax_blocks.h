@@ -17,6 +17,7 @@ constexpr int kBlockCells = 8;
 
 struct MinMaxBlocks {
     std::array<size_t, 3> cells{0, 0, 0};   // cells per axis: dims - 1 (0 when an axis has < 2 samples)
+    std::array<size_t, 3> origin{0, 0, 0};  // the sample where block (0, 0, 0)'s first cell starts
     std::array<size_t, 3> blocks{0, 0, 0};  // ceil(cells / kBlockCells) per axis
     std::vector<double> min, max;           // per block, index bx + nbx*(by + nby*bz)
     double data_min = 0, data_max = 0;      // over the whole volume
@@ -29,5 +30,9 @@ struct MinMaxBlocks {
 
 // Reads every voxel once. Throws isoplane::Error for a volume without samples.
 MinMaxBlocks buildMinMaxBlocks(const Volume& volume);
+// The blocks of the cells [first, first + cells) per axis only (a part of a distributed volume);
+// they must lie within the volume. Reads those cells' samples once.
+MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>& first,
+                               const std::array<size_t, 3>& cells);
 
 }  // namespace isoplane

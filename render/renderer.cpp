@@ -62,10 +62,29 @@ bool parseNormalSource(const std::string& name, NormalSource* out) {
 }
 
 Renderer::Renderer(const Volume& volume) : volume_(volume) {}
+Renderer::Renderer(const Volume& volume, const VolumePart& part) : volume_(volume), has_part_(true), part_(part) {
+    for (int a = 0; a < 3; ++a) {
+        const size_t lo = part.cell_lo[a], hi = part.cell_hi[a], o = part.origin[a];
+        if (!(lo < hi && hi < part.full_dims[a] && o <= lo && hi < o + volume.dims[a] &&
+              o + volume.dims[a] <= part.full_dims[a]))
+            throw Error("The part of '" + volume.source + "' to render does not fit its samples or the whole volume.");
+        if (lo % kBlockCells != 0)
+            throw Error("The part of '" + volume.source + "' to render does not start on a block boundary.");
+    }
+}
 Renderer::~Renderer() = default;
 
 const MinMaxBlocks& Renderer::blocks() {
-    if (!blocks_) blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_));
+    if (!blocks_) {
+        if (has_part_) {
+            std::array<size_t, 3> first, cells;
+            for (int a = 0; a < 3; ++a)
+                first[a] = part_.cell_lo[a] - part_.origin[a], cells[a] = part_.cell_hi[a] - part_.cell_lo[a];
+            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_, first, cells));
+        } else {
+            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_));
+        }
+    }
     return *blocks_;
 }
 
@@ -75,7 +94,8 @@ Image Renderer::render(const Table& table, const RenderOptions& opt, RenderStats
     return image;
 }
 
-void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out) {
+void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out,
+                      std::vector<std::vector<PixelEvent>>* events) {
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();
     RenderStats st;
@@ -93,6 +113,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t0 = Clock::now();
     Traversal t;
     t.dims = volume_.dims;
+    t.cell_origin = mb.origin;
+    for (int a = 0; a < 3; ++a) t.cell_end[a] = mb.origin[a] + mb.cells[a];
+    if (has_part_) t.global_origin = part_.origin;
     t.iso = iso;
     t.level = info.level;
     t.r = info.r;
@@ -140,7 +163,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
 
     // View, cell projection table, intensity table, block order and bands.
     t0 = Clock::now();
-    const Camera cam = makeCamera(opt.view, volume_.dims, volume_.spacing);
+    const Camera cam = makeCamera(opt.view, has_part_ ? part_.full_dims : volume_.dims, volume_.spacing);
     const bool coverage = opt.composite == CompositeMode::Coverage;
     const CellProjection projection = buildCellProjection(
         cam, volume_.spacing, kMarkerSteps, coverage ? coverageFootprintMargin(cam, volume_.spacing) : 0.0);
@@ -188,7 +211,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t.audit_occlusion = opt.audit_occlusion;
     if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))  // kept for every view of iso
         straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
-    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr);
+    std::array<size_t, 3> first_cell = mb.origin;
+    for (int a = 0; a < 3; ++a) first_cell[a] += t.global_origin[a];
+    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr, first_cell);
     const size_t touched_words = size_t((info.entries + 63) / 64);
     std::unique_ptr<std::atomic<uint64_t>[]> touched(new std::atomic<uint64_t>[touched_words]);
     for (size_t i = 0; i < touched_words; ++i) touched[i].store(0, std::memory_order_relaxed);
@@ -230,7 +255,10 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t0 = Clock::now();
     const double cpu0 = processCpuSeconds();
     std::vector<BandCounters> counters(bands);
-    runTasks(size_t(bands), threads, [&](size_t b) { traverseBand(t, bounds[b], bounds[b + 1], image, counters[b]); });
+    if (events) events->resize(size_t(bands));
+    runTasks(size_t(bands), threads, [&](size_t b) {
+        traverseBand(t, bounds[b], bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
+    });
     st.traverse_s = secondsSince(t0);
     st.traverse_cpu_s = processCpuSeconds() - cpu0;
     if (coverage) {

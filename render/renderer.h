@@ -23,6 +23,7 @@
 namespace isoplane {
 
 struct StraddlingBlocks;  // render/schedule.h
+struct PixelEvent;        // render/partial_image.h
 
 // How fragments combine into pixels.
 enum class CompositeMode : uint8_t {
@@ -98,11 +99,28 @@ struct RenderStats {
 // One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
 std::string statsJson(const RenderStats& stats, const std::string& extra = "");
 
+// A part of a larger volume (one brick of a distributed render, docs/distributed.md): the Volume
+// given to the Renderer holds the samples [origin, origin + its dims) of a volume of full_dims
+// samples, and only the cells [cell_lo, cell_hi) (indices in the whole volume) are drawn, with the
+// whole volume's camera, at the pixels the whole volume's render gives them. The samples must
+// include each drawn cell's corners and, for central-difference normals, one more sample on each
+// side where the whole volume has one. cell_lo must be a multiple of kBlockCells on every axis, so
+// that the part's blocks are blocks of the whole volume and its cells are drawn in the whole
+// render's order restricted to them. Data-dependent defaults (the isovalue, scale mode's window)
+// come from the part's samples: a caller gives them explicitly.
+struct VolumePart {
+    std::array<size_t, 3> full_dims{0, 0, 0};
+    std::array<size_t, 3> origin{0, 0, 0};
+    std::array<size_t, 3> cell_lo{0, 0, 0}, cell_hi{0, 0, 0};
+};
+
 // Renders one volume, keeping its min-max blocks and its intensity table's pages between images.
 // The volume must outlive it. One image at a time: render() itself uses the threads.
 class Renderer {
 public:
     explicit Renderer(const Volume& volume);
+    // Throws isoplane::Error when the part does not fit the volume or the rules above.
+    Renderer(const Volume& volume, const VolumePart& part);
     ~Renderer();
 
     // The blocks (built on first use, in blocks_s of that render).
@@ -111,11 +129,15 @@ public:
     // scene table that lacks a class this view needs.
     Image render(const Table& table, const RenderOptions& options, RenderStats* stats = nullptr);
     // The same, into image: its buffer is reused when it has room (cleared by the render threads),
-    // so a sequence of images touches no fresh memory; otherwise it is replaced.
-    void render(const Table& table, const RenderOptions& options, Image& image, RenderStats* stats = nullptr);
+    // so a sequence of images touches no fresh memory; otherwise it is replaced. With events, also
+    // records every change of a pixel (partial_image.h), one list per band of rows, in band order.
+    void render(const Table& table, const RenderOptions& options, Image& image, RenderStats* stats = nullptr,
+                std::vector<std::vector<PixelEvent>>* events = nullptr);
 
 private:
     const Volume& volume_;
+    bool has_part_ = false;
+    VolumePart part_;  // with has_part_
     std::unique_ptr<MinMaxBlocks> blocks_;
     std::unique_ptr<StraddlingBlocks> straddling_;  // of the last isovalue (schedule.h)
     std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r

@@ -21,7 +21,8 @@ StraddlingBlocks findStraddling(const MinMaxBlocks& mb, double iso) {
 }
 
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P,
-                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling) {
+                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling,
+                                    const std::array<size_t, 3>& first_cell) {
     std::vector<BlockVisit> out;
     const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
     const size_t ncell[3] = {mb.cells[0], mb.cells[1], mb.cells[2]};
@@ -31,8 +32,8 @@ std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection
         const size_t b[3] = {bx, by, bz};
         double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
         for (int a = 0; a < 3; ++a) {
-            const double first = double(b[a] * kBlockCells);
-            const double last = double(std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
+            const double first = double(first_cell[a] + b[a] * kBlockCells);
+            const double last = double(first_cell[a] + std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
             for (int k = 0; k < 2; ++k) {
                 const double s0 = first * P.step[a][k], s1 = last * P.step[a][k];
                 lo[k] += std::min(s0, s1);

@@ -24,9 +24,11 @@ StraddlingBlocks findStraddling(const MinMaxBlocks& blocks, double iso);
 // The blocks in visibility order for view direction d (see traversal.h): every block, or only the
 // straddling ones when straddling is given. A block's rectangle holds every pixel of the K x K
 // footprints of its cells: the marker is affine in the cell position, so its extremes are at the
-// block's corner cells.
+// block's corner cells. first_cell: the index, in the projection's volume, of the first cell of
+// block (0, 0, 0) (not 0 for a part of a larger volume).
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& blocks, const CellProjection& projection,
-                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling);
+                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling,
+                                    const std::array<size_t, 3>& first_cell = {0, 0, 0});
 
 // Row boundaries b[0] = 0 < ... < b[n] = height of at most max_bands bands with about equal work,
 // the work of a row being the number of block rectangles covering it.

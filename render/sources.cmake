@@ -10,6 +10,7 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/partial_image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})

@@ -120,13 +120,6 @@ inline void compositeFootprint(float* line, size_t stride, const float* frac, __
     }
 }
 
-// (R, G, B) / 255 and 1: a packed colour's bytes widened, converted and scaled at once.
-inline __m128 unpackColor(uint32_t e) {
-    return _mm_blend_ps(
-        _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
-        _mm_set1_ps(1.0f), 0x8);
-}
-
 // The gradient of the trilinear interpolant of v at p (cell index coordinates).
 inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
     const float x = p[0], y = p[1], z = p[2];
@@ -197,8 +190,8 @@ inline SeparateSamples separateSamples(ScalarType type) {
 template <class T, bool kCellQuant, CompositeMode kMode>
 class BandRun {
 public:
-    BandRun(Traversal& t, int row0, int row1, Image& image, BandCounters& c)
-        : t_(t), c_(c), P_(*t.projection), data_(static_cast<const T*>(t.data)), pixels_(image.rgba.data()),
+    BandRun(Traversal& t, int row0, int row1, Image& image, BandCounters& c, std::vector<PixelEvent>* log)
+        : t_(t), c_(c), log_(log), P_(*t.projection), data_(static_cast<const T*>(t.data)), pixels_(image.rgba.data()),
           W_(t.width), H_(t.height), band_lo_(std::max(row0, 0)), band_hi_(std::min(row1, t.height)),
           occlusion_(t.occlusion && t.finished != nullptr), fin_map_(occlusion_ ? t.finished : nullptr),
           separate_(separateSamples(t.values_type)),
@@ -310,10 +303,15 @@ private:
         CellWork* const work = work_.data();
         uint64_t surface_cells = 0, cells_occluded = 0;
 
-        const size_t x0 = size_t(b.bx) * kBlockCells, y0 = size_t(b.by) * kBlockCells, z0 = size_t(b.bz) * kBlockCells;
-        const int nx = int(std::min<size_t>(kBlockCells, X - 1 - x0));
-        const int ny = int(std::min<size_t>(kBlockCells, Y - 1 - y0));
-        const int nz = int(std::min<size_t>(kBlockCells, Z - 1 - z0));
+        const std::array<size_t, 3>& co = t_.cell_origin;
+        const size_t x0 = co[0] + size_t(b.bx) * kBlockCells, y0 = co[1] + size_t(b.by) * kBlockCells,
+                     z0 = co[2] + size_t(b.bz) * kBlockCells;
+        const int nx = int(std::min<size_t>(kBlockCells, t_.cell_end[0] - x0));
+        const int ny = int(std::min<size_t>(kBlockCells, t_.cell_end[1] - y0));
+        const int nz = int(std::min<size_t>(kBlockCells, t_.cell_end[2] - z0));
+        // Markers from the cell's position in the whole volume: a part renders its cells at the
+        // same pixels and sub-pixel positions, bit for bit, as the whole volume does.
+        const std::array<size_t, 3>& g = t_.global_origin;
         if (owner) {
             c_.cells_visited += uint64_t(nx) * ny * nz;
             ++c_.blocks_visited;
@@ -341,10 +339,10 @@ private:
                 rows.p01 = rows.p00 + XY;
                 rows.p10 = rows.p00 + X;
                 rows.p11 = rows.p10 + XY;
-                const double mu = P.marker0[0] + double(y) * P.step[1][0] + double(z) * P.step[2][0] +
-                                  double(x0) * P.step[0][0];
-                const double mv = P.marker0[1] + double(y) * P.step[1][1] + double(z) * P.step[2][1] +
-                                  double(x0) * P.step[0][1];
+                const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
+                                  double(x0 + g[0]) * P.step[0][0];
+                const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
+                                  double(x0 + g[0]) * P.step[0][1];
                 const __m128d m_uv = _mm_setr_pd(mu, mv);
                 while (mask) {
                     int i;
@@ -497,11 +495,11 @@ private:
         return true;
     }
 
-    // The fragment's colour and 1: the entry's (table normal) or, with gradient normals, the
+    // The fragment's packed colour: the entry's (table normal) or, with gradient normals, the
     // shading of the real samples' gradient at the fragment: the point of the plane n.x = rho
     // nearest the cell's centre with a shape, else the centre.
-    __m128 fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) {
-        if (t_.normals == NormalSource::Table) return unpackColor(e);
+    uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) {
+        if (t_.normals == NormalSource::Table) return e;
         float centre[3] = {0.5f, 0.5f, 0.5f}, g[3];
         if (shape) {
             const float* n = shape->normal;
@@ -520,9 +518,9 @@ private:
             const LookupResult found = t_.table->lookupFull(w.q);
             const float* n = found.plane.normal;
             nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]), nz = -n[2] * float(t_.inv_spacing[2]);
-            if (nx == 0 && ny == 0 && nz == 0) return unpackColor(e);
+            if (nx == 0 && ny == 0 && nz == 0) return e;
         }
-        return unpackColor(t_.normal_shading->color(nx, ny, nz));
+        return t_.normal_shading->color(nx, ny, nz);
     }
 
     // Central differences of the real samples (the volume's, also beside a quantized copy).
@@ -558,9 +556,10 @@ private:
                     }
                 c_.cells_changing += open;
             }
-            const __m128 rgb1 = fragmentColor(w, e, nullptr, 0.0f);
+            const uint32_t color = fragmentColor(w, e, nullptr, 0.0f);
+            const __m128 rgb1 = unpackColor(color);
             const float* frac = P.fractions(w.sx, w.sy);
-            if (w.inside) {
+            if (w.inside && !log_) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
                 uint8_t* fin = fin_map ? fin_map + size_t(fv) * fs + size_t(fu) : nullptr;
                 // The usual footprint (unit spacing, scale 1) unrolled; the map kept with occlusion.
@@ -582,7 +581,11 @@ private:
                     const int col = fu + cc;
                     const float f = frac[rr * K + cc];
                     if (f <= 0 || col < 0 || col >= W) continue;
-                    const int done = compositeAdd4(line + 4 * col, rgb1, std::min(alpha_total * f, 1.0f));
+                    const float b = std::min(alpha_total * f, 1.0f);
+                    // A finished pixel takes no more light here nor behind anything in front.
+                    if (log_ && line[4 * col + 3] < kFinishedAlpha)
+                        log_->push_back({uint32_t(size_t(row) * size_t(W) + size_t(col)), color, floatBits(b)});
+                    const int done = compositeAdd4(line + 4 * col, rgb1, b);
                     if (fin_map) fin_map[size_t(row) * fs + size_t(col)] = uint8_t(done);
                 }
             }
@@ -590,8 +593,13 @@ private:
     }
 
     // Unites a fragment's masks over rect with the pixels' masks; the sub-samples it adds take
-    // rgb1's colour. Returns whether a pixel changed.
-    bool compositeMasks(const CellWork& w, const uint16_t* masks, const int rect[4], __m128 rgb1) {
+    // the packed colour colorOf() returns, asked for only once a mask adds a sub-sample (most
+    // fragments behind the front surface add none, and shading is the dearer part). Returns
+    // whether a pixel changed.
+    template <class ColorOf>
+    bool compositeMasks(const CellWork& w, const uint16_t* masks, const int rect[4], ColorOf&& colorOf) {
+        uint32_t color = 0;
+        __m128 rgb1 = _mm_setzero_ps();
         const int K = P_.K, W = W_;
         const size_t fs = t_.finished_stride;
         bool changed = false;
@@ -605,17 +613,17 @@ private:
                 const size_t p = size_t(row) * size_t(W) + size_t(col);
                 const uint32_t had = t_.coverage[p], added = m & ~had;
                 if (added == 0) continue;
-                changed = true;
+                if (!changed) {
+                    color = colorOf();
+                    rgb1 = unpackColor(color);
+                    changed = true;
+                }
                 const uint32_t now = had | added;
                 t_.coverage[p] = uint16_t(now);
-                float* px = pixels_ + 4 * p;
+                if (log_) log_->push_back({uint32_t(p), color, added});
                 // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-                const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
-                _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
-                if (now == kCoverageFull) {
-                    px[3] = 1.0f;
-                    if (fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = 1;
-                }
+                compositeCoverageShare(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
+                if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = 1;
             }
         }
         return changed;
@@ -646,7 +654,7 @@ private:
             const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
             fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
             if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
-            c_.cells_changing += compositeMasks(w, masks, rect, fragmentColor(w, e, &shape, rho));
+            c_.cells_changing += compositeMasks(w, masks, rect, [&] { return fragmentColor(w, e, &shape, rho); });
         }
     }
 
@@ -725,13 +733,14 @@ private:
                         !std::isfinite(nx + ny + nz))
                         nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]),
                         nz = -n[2] * float(t_.inv_spacing[2]);
-                    changed |= compositeMasks(w, masks, rect, unpackColor(t_.normal_shading->color(nx, ny, nz)));
+                    changed |= compositeMasks(w, masks, rect, [&] { return t_.normal_shading->color(nx, ny, nz); });
                 }
         return changed;
     }
 
     Traversal& t_;
     BandCounters& c_;
+    std::vector<PixelEvent>* const log_;  // every pixel change, when recorded (partial_image.h)
     const CellProjection& P_;
     const T* const data_;
     float* const pixels_;
@@ -747,34 +756,35 @@ private:
 };
 
 template <class T, bool kCellQuant>
-void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c) {
-    if (t.composite == CompositeMode::Add) BandRun<T, kCellQuant, CompositeMode::Add>(t, row0, row1, image, c).run();
-    else BandRun<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, c).run();
+void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c, std::vector<PixelEvent>* log) {
+    if (t.composite == CompositeMode::Add) BandRun<T, kCellQuant, CompositeMode::Add>(t, row0, row1, image, c, log).run();
+    else BandRun<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, c, log).run();
 }
 
 }  // namespace
 
-void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& out) {
+void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& out, std::vector<PixelEvent>* log) {
     // Counted on the stack: bands' counters sit side by side in memory, and updating them in place
     // from several threads would share their cache lines.
     BandCounters counters;
+    if (log) log->clear();
     const int lo = std::max(row0, 0), hi = std::min(row1, image.height);
     if (t.clear_image && hi > lo)
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
     if (!t.cell_quant) {
-        runBand<uint8_t, false>(t, row0, row1, image, counters);
+        runBand<uint8_t, false>(t, row0, row1, image, counters, log);
     } else {
         switch (t.type) {
-            case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters); break;
-            case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters); break;
-            case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters); break;
+            case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters, log); break;
+            case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters, log); break;
         }
     }
     out = counters;

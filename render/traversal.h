@@ -28,6 +28,7 @@
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
 #include "render/normal_shading.h"
+#include "render/partial_image.h"
 #include "render/projection_table.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
@@ -59,6 +60,10 @@ struct BandCounters {
 
 struct Traversal {
     std::array<size_t, 3> dims{};
+    // The cells drawn: block (0, 0, 0) starts at sample cell_origin of data, the last cell ends
+    // before cell_end (sample indices of data). global_origin: the index, in the whole volume, of
+    // data's sample (0, 0, 0) when data holds a part of it (VolumePart), else 0.
+    std::array<size_t, 3> cell_origin{}, cell_end{}, global_origin{};
     const void* data = nullptr;  // the volume's samples, or its quantized uint8 copy
     ScalarType type = ScalarType::UInt8;
     bool cell_quant = false;      // quantize per cell from the samples (section 5.1)
@@ -118,7 +123,10 @@ struct Traversal {
     std::array<uint8_t, 8> missing_tuple{};
 };
 
-// Renders the rows [row0, row1) of the image from every block of t.blocks that reaches them.
-void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters);
+// Renders the rows [row0, row1) of the image from every block of t.blocks that reaches them. With
+// log, also records there every change of a pixel not yet finished, in the order made
+// (partial_image.h); the log is cleared first.
+void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
+                  std::vector<PixelEvent>* log = nullptr);
 
 }  // namespace isoplane

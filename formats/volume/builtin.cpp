@@ -50,21 +50,25 @@ std::array<double, 3> sphereGradient(const std::array<double, 3>& p, size_t n) {
     return {-kRampSlope * q[0] / d, -kRampSlope * q[1] / d, -kRampSlope * q[2] / d};
 }
 
-Volume makeSphereVolume(size_t n) {
+Volume makeSphereVolume(size_t n) { return makeSphereSlab(n, 0, n); }
+
+Volume makeSphereSlab(size_t n, size_t z_first, size_t z_end) {
     checkSize(n, "sphere");
+    if (!(z_first < z_end && z_end <= n))
+        throw Error("builtin:sphere:" + std::to_string(n) + ": the planes to build lie outside 0.." + std::to_string(n - 1) + ".");
     Volume v;
-    v.dims = {n, n, n};
+    v.dims = {n, n, z_end - z_first};
     v.type = ScalarType::UInt8;
     v.source = "builtin:sphere:" + std::to_string(n);
-    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(n) * n * n, v.source);
+    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(n) * n * v.dims[2], v.source);
     uint8_t* out = buffer.get();
     const double c = (double(n) - 1) / 2, radius = sphereRadius(n);
     // Samples rounding to 255 need distance <= R - 127/kRampSlope (3.98); to 0, >= R + 3.98.
     // Margins of 4.5 voxels leave the formula to decide everything near the ramp.
     const double inner = std::max(0.0, radius - 4.5), outer = radius + 4.5;
-    for (size_t z = 0; z < n; ++z)
+    for (size_t z = z_first; z < z_end; ++z)
         for (size_t y = 0; y < n; ++y) {
-            uint8_t* row = out + n * (y + n * z);
+            uint8_t* row = out + n * (y + n * (z - z_first));
             const double dyz2 = (double(y) - c) * (double(y) - c) + (double(z) - c) * (double(z) - c);
             // [o0, o1) holds every x nearer than `outer`, [i0, i1) only x nearer than `inner`;
             // each bound has a voxel of slack against rounding in the square roots.
@@ -151,9 +155,9 @@ Volume makeMarschnerLobbVolume(size_t n) {
     return v;
 }
 
-Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& options) {
+bool parseBuiltinSpec(const std::string& spec, std::string* name_out, size_t* n_out) {
     const std::string prefix = "builtin:";
-    if (spec.compare(0, prefix.size(), prefix) != 0) return loadVolume(spec, options);
+    if (spec.compare(0, prefix.size(), prefix) != 0) return false;
     std::string name = spec.substr(prefix.size());
     size_t n = 0;
     const size_t colon = name.find(':');
@@ -166,10 +170,19 @@ Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& opt
         n = size_t(std::stoul(digits));
         if (n == 0) throw Error(spec + ": the size must be at least 2 (or leave out ':N' for the default).");
     }
-    if (name == "sphere") return makeSphereVolume(n ? n : 256);
-    if (name == "marschner-lobb") return makeMarschnerLobbVolume(n ? n : 64);
-    throw Error(spec + ": unknown built-in volume '" + name +
-                "' (built-ins: sphere[:N], marschner-lobb[:N]).");
+    if (name == "sphere") n = n ? n : 256;
+    else if (name == "marschner-lobb") n = n ? n : 64;
+    else throw Error(spec + ": unknown built-in volume '" + name + "' (built-ins: sphere[:N], marschner-lobb[:N]).");
+    *name_out = name;
+    *n_out = n;
+    return true;
+}
+
+Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& options) {
+    std::string name;
+    size_t n = 0;
+    if (!parseBuiltinSpec(spec, &name, &n)) return loadVolume(spec, options);
+    return name == "sphere" ? makeSphereVolume(n) : makeMarschnerLobbVolume(n);
 }
 
 }  // namespace isoplane

@@ -28,6 +28,9 @@ double sphereRadius(size_t n);  // 0.47 n
 // zero) at the integer points p, spacing 1; owns its heap buffer. Built at memory speed: only the
 // samples within the ramp's shell are computed, the rest filled as 0 or 255. n >= 2.
 Volume makeSphereVolume(size_t n = 256);
+// The planes z_first <= z < z_end of makeSphereVolume(n), the same samples, without building the
+// rest: dims {n, n, z_end - z_first}.
+Volume makeSphereSlab(size_t n, size_t z_first, size_t z_end);
 
 // The Marschner-Lobb test function (Marschner & Lobb, Vis 1994) with alpha = 0.25, f_M = 6:
 //   rho(r) = cos(2 pi f_M cos(pi r / 2)),  r = sqrt(x^2 + y^2)
@@ -42,6 +45,11 @@ std::array<double, 3> marschnerLobbGradient(double x, double y, double z);
 // float32 n^3 samples of marschnerLobb at x_i = -1 + 2 i / (n - 1) (same for y, z), spacing 1
 // (index space; one sample step is 2/(n-1) in the function's coordinates). n >= 2.
 Volume makeMarschnerLobbVolume(size_t n = 64);
+
+// "builtin:sphere[:N]" (default 256) or "builtin:marschner-lobb[:N]" (default 64): false for a
+// spec without the "builtin:" prefix, else the built-in's name and size (the default filled in).
+// Throws Error on an unknown built-in or a bad N.
+bool parseBuiltinSpec(const std::string& spec, std::string* name, size_t* n);
 
 // "builtin:sphere[:N]" (default 256) or "builtin:marschner-lobb[:N]" (default 64) builds that
 // volume; any other spec goes to loadVolume. Throws Error on an unknown built-in or a bad N.

@@ -87,6 +87,11 @@ std::mutex& hdf5Mutex() {
     return m;
 }
 
+// The dataset's samples, or with choose only its z range choose(dims) (one hyperslab), *full then
+// receiving the whole dataset's dims.
+Volume readDataset(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options,
+                   const ZRangeChooser* choose, std::array<size_t, 3>* full, size_t* z_first);
+
 }  // namespace
 
 Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options) {
@@ -117,6 +122,18 @@ Volume loadHdf5(const std::string& file, const std::string& dataset, const Volum
         }
         // fork() failing (no processes left) reads in-process, as without isolation.
     }
+    return readDataset(file, dataset, options, nullptr, nullptr, nullptr);
+}
+
+Volume loadHdf5Slab(const std::string& file, const std::string& dataset, const ZRangeChooser& choose,
+                    std::array<size_t, 3>* full, size_t* z_first) {
+    return readDataset(file, dataset, VolumeLoadOptions(), &choose, full, z_first);
+}
+
+namespace {
+
+Volume readDataset(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options,
+                   const ZRangeChooser* choose, std::array<size_t, 3>* full, size_t* z_first) {
     std::lock_guard<std::mutex> lock(hdf5Mutex());
     QuietErrors quiet;
     const std::string name = file + ":" + dataset;
@@ -175,6 +192,28 @@ Volume loadHdf5(const std::string& file, const std::string& dataset, const Volum
         }
     }
 
+    if (choose) {
+        // Only the planes z0 <= z < z1: a hyperslab of the file's dataspace (slowest axis first).
+        *full = v.dims;
+        const std::array<size_t, 2> range = (*choose)(v.dims);
+        if (!(range[0] < range[1] && range[1] <= v.dims[2]))
+            fail(file, "dataset '" + dataset + "': the z range to read lies outside its " + std::to_string(v.dims[2]) +
+                           " planes.");
+        *z_first = range[0];
+        v.dims[2] = range[1] - range[0];
+        const hsize_t start[3] = {hsize_t(range[0]), 0, 0}, count[3] = {hsize_t(v.dims[2]), hd[1], hd[2]};
+        if (H5Sselect_hyperslab(space.id, H5S_SELECT_SET, start, nullptr, count, nullptr) < 0)
+            fail(file, "cannot select planes of dataset '" + dataset + "'.");
+        Id memspace{H5Screate_simple(3, count, nullptr), H5Sclose};
+        std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(v.voxelCount()) * scalarSize(v.type), file);
+        if (H5Dread(d.id, native, memspace.id, space.id, H5P_DEFAULT, buffer.get()) < 0)
+            fail(file, "cannot read dataset '" + dataset + "' (corrupt or truncated file).");
+        v.data = buffer.get();
+        v.owner = buffer;
+        v.mapped = false;
+        return v;
+    }
+
     // Contiguous, unfiltered, already in memory layout: the bytes in the file are the samples.
     Id dcpl{H5Dget_create_plist(d.id), H5Pclose};
     const haddr_t offset = H5Dget_offset(d.id);
@@ -199,4 +238,5 @@ Volume loadHdf5(const std::string& file, const std::string& dataset, const Volum
     return v;
 }
 
+}  // namespace
 }  // namespace isoplane

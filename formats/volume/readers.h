@@ -3,8 +3,10 @@
 
 #include "formats/volume/nifti.h"
 #include "formats/volume/nrrd.h"
+#include "formats/volume/slab.h"
 #include "formats/volume/volume.h"
 
+#include <array>
 #include <string>
 
 namespace isoplane {
@@ -17,6 +19,11 @@ Volume loadRaw(const std::string& path, const VolumeLoadOptions& options);
 // dims {X, Y, Z}; an optional attribute "spacing" of 3 numbers (x, y, z) gives the spacing.
 // A contiguous, unfiltered dataset stored in host byte order is memory-mapped.
 Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options);
+
+// The planes z in choose(dims) = [z0, z1) of an HDF5 dataset (every x and y), read as one
+// hyperslab, in process; *full gets the dataset's dims and *z_first z0.
+Volume loadHdf5Slab(const std::string& file, const std::string& dataset, const ZRangeChooser& choose,
+                    std::array<size_t, 3>* full, size_t* z_first);
 
 // Splits "FILE.h5:/path/to/dataset" (also .hdf5, .he5; any case); false when `spec` is not one.
 bool splitHdf5Spec(const std::string& spec, std::string* file, std::string* dataset);

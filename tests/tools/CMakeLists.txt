@@ -12,3 +12,17 @@ isoplane_add_test(isorender_test
   LIBS isoplane_runtime)
 target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>")
 add_dependencies(isorender_test isorender tablegen)
+
+# The distributed renderer under mpirun, when MPI was found. CI runs as root, which Open MPI refuses
+# unless told otherwise: the permission is given to these tests only.
+if(ISOPLANE_HAVE_MPI)
+  isoplane_add_test(isorender_mpi_test
+    SOURCES isorender_mpi_test.cpp
+    LIBS isoplane_runtime ${HDF5_C_LIBRARIES})
+  target_include_directories(isorender_mpi_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
+  target_compile_definitions(isorender_mpi_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
+    ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>" MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(isorender_mpi_test isorender isorender-mpi tablegen)
+  set_tests_properties(isorender_mpi_test PROPERTIES
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()

@@ -1,0 +1,192 @@
+// isorender-mpi under mpirun (docs/distributed.md): on 1 to 4 processes it gives isorender's image
+// byte for byte, in both pipelines, for views whose slab order runs either way along z, for every
+// way of reading a slab (generated, mapped NRRD, HDF5 hyperslab), with processes that own no cells
+// or no surface; and every fault ends the job with a message from every process, never a hang.
+#include <catch2/catch.hpp>
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "tests/run_checked.h"
+#include "tests/tools/volume_files.h"
+
+namespace {
+
+using Run = isoplane_test::CommandResult;
+const auto run = isoplane_test::runChecked;
+
+const std::string kIsorender = ISORENDER_EXE;
+const std::string kIsorenderMpi = ISORENDER_MPI_EXE;
+// Each job is bounded: a hang fails the test (status 124) instead of stalling the suite.
+const std::string kMpirun = "timeout 60 " MPIEXEC_EXE " --oversubscribe";
+
+const std::string& tables() {
+    static const std::string dir = isoplane_test::processTempDir() + "/tables";
+    return dir;
+}
+
+std::string common() { return " --r 4 --threads 1 --tables " + tables(); }
+
+// isorender's raw image of input with args.
+std::vector<unsigned char> single(const std::string& input, const std::string& args) {
+    const std::string out = isoplane_test::processTempDir() + "/single.rgba";
+    const Run r = run(kIsorender + " " + input + common() + " " + args + " --raw-out " + out + " 2>&1");
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    return isoplane_test::readBytes(out);
+}
+
+Run mpi(int processes, const std::string& input, const std::string& args) {
+    return run(kMpirun + " -np " + std::to_string(processes) + " " + kIsorenderMpi + " " + input + common() + " " +
+               args + " 2>&1");
+}
+
+// isorender-mpi's raw image on `processes` processes.
+std::vector<unsigned char> distributed(int processes, const std::string& input, const std::string& args) {
+    const std::string out = isoplane_test::processTempDir() + "/mpi.rgba";
+    std::remove(out.c_str());
+    const Run r = mpi(processes, input, args + " --raw-out " + out);
+    INFO(r.output);
+    REQUIRE(r.status == 0);
+    return isoplane_test::readBytes(out);
+}
+
+void requireSameOn1To4(const std::string& input, const std::string& args) {
+    const std::vector<unsigned char> expected = single(input, args);
+    REQUIRE(expected.size() > 100);
+    for (int n = 1; n <= 4; ++n) {
+        INFO(input << " " << args << " on " << n << " processes");
+        CHECK(distributed(n, input, args) == expected);
+    }
+}
+
+// A 32^3 uint8 raw volume holding a ball of radius 5 around (15, 15, 6): the slabs above z = 12
+// hold no surface.
+std::string lowBallRaw() {
+    const std::string path = isoplane_test::processTempDir() + "/lowball.raw";
+    std::vector<unsigned char> bytes;
+    for (int z = 0; z < 32; ++z)
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 32; ++x) {
+                const double d = std::sqrt((x - 15.0) * (x - 15.0) + (y - 15.0) * (y - 15.0) + (z - 6.0) * (z - 6.0));
+                bytes.push_back((unsigned char)(std::max(0.0, std::min(255.0, 128 - (d - 5) * 30))));
+            }
+    isoplane_test::writeBytes(path, bytes);
+    return path;
+}
+
+// 32^3 uint8 samples of a ball around the centre, as an HDF5 dataset chunked in 4-plane chunks
+// and deflated; with corrupt_last, the last chunk's bytes are overwritten, so that only a process
+// reading planes 28..31 fails.
+std::string chunkedHdf5(const std::string& name, bool corrupt_last) {
+    const std::string path = isoplane_test::processTempDir() + "/" + name + ".h5";
+    std::vector<unsigned char> samples;
+    for (int z = 0; z < 32; ++z)
+        for (int y = 0; y < 32; ++y)
+            for (int x = 0; x < 32; ++x) {
+                const double d = std::sqrt((x - 15.5) * (x - 15.5) + (y - 15.5) * (y - 15.5) + (z - 15.5) * (z - 15.5));
+                samples.push_back((unsigned char)(std::max(0.0, std::min(255.0, 128 - (d - 11) * 30))));
+            }
+    const hsize_t dims[3] = {32, 32, 32}, chunk[3] = {4, 32, 32};
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    REQUIRE(f >= 0);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 3, chunk);
+    H5Pset_deflate(dcpl, 6);
+    const hid_t space = H5Screate_simple(3, dims, nullptr);
+    const hid_t d = H5Dcreate2(f, "ball", H5T_STD_U8LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    REQUIRE(d >= 0);
+    REQUIRE(H5Dwrite(d, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, samples.data()) >= 0);
+    haddr_t addr = 0;
+    hsize_t size = 0;
+    if (corrupt_last) {
+        hsize_t offset[3];
+        unsigned filter_mask = 0;
+        REQUIRE(H5Dget_chunk_info(d, space, 7, offset, &filter_mask, &addr, &size) >= 0);
+        REQUIRE(offset[0] == 28);
+    }
+    H5Dclose(d);
+    H5Sclose(space);
+    H5Pclose(dcpl);
+    H5Fclose(f);
+    if (corrupt_last) {
+        std::vector<unsigned char> bytes = isoplane_test::readBytes(path);
+        REQUIRE(addr + size <= bytes.size());
+        for (hsize_t i = 0; i < size; ++i) bytes[size_t(addr + i)] = (unsigned char)(0x5a ^ i);
+        isoplane_test::writeBytes(path, bytes);
+    }
+    return path + ":/ball";
+}
+
+}  // namespace
+
+TEST_CASE("isorender-mpi on 1 to 4 processes gives isorender's image byte for byte") {
+    // Elevation 20 looks down (slabs front to back from the top), -35 and the direction +z up.
+    for (const char* args : {"", "--paper", "--view 30,-35 --normals gradient", "--paper --view-dir 0.2,0.1,1",
+                             "--view 200,50 --composite add --normals central"})
+        requireSameOn1To4("builtin:sphere:40", args);
+}
+
+TEST_CASE("isorender-mpi reads mapped NRRD slabs and HDF5 hyperslabs into the same image") {
+    // 11 cells along z: two blocks, so processes 2 and 3 own no cells.
+    const std::string nrrd = isoplane_test::distanceVolume("mpi_distance", 0);
+    requireSameOn1To4(nrrd, "--iso 4");
+    requireSameOn1To4(chunkedHdf5("ball", false), "--iso 128 --view 60,-20");
+}
+
+TEST_CASE("isorender-mpi: slabs without surface contribute nothing, and the image stays equal") {
+    const std::string raw = lowBallRaw() + " --raw-dims 32,32,32 --raw-type uint8 --iso 128";
+    requireSameOn1To4(raw, "");
+    requireSameOn1To4(raw, "--paper --view 10,-70");
+    const Run stats = mpi(4, raw, "--stats -o " + isoplane_test::processTempDir() + "/lowball.png");
+    REQUIRE(stats.status == 0);
+    CHECK_THAT(stats.output, Catch::Contains("\"rank\":3,\"cells_z\":[24,31]"));
+    const size_t last = stats.output.find("\"rank\":3,");
+    REQUIRE(last != std::string::npos);
+    const std::string rank3 = stats.output.substr(last, stats.output.find('}', last) - last);
+    CHECK_THAT(rank3, Catch::Contains("\"surface_cells\":0,"));
+    for (const char* field : {"\"render_s\":", "\"cells\":", "\"bytes_sent\":", "\"composite_s\":", "\"peak_rss_bytes\":"})
+        CHECK_THAT(stats.output, Catch::Contains(field));
+}
+
+TEST_CASE("isorender-mpi faults end the job with a message from every process") {
+    const std::string out = " -o " + isoplane_test::processTempDir() + "/never.png";
+    SECTION("an unreadable file") {
+        const Run r = mpi(3, "/nonexistent/volume.nhdr", out);
+        CHECK(r.status != 0);
+        CHECK(r.status != 124);
+        for (const char* rank : {"rank 0 of 3", "rank 1 of 3", "rank 2 of 3"}) CHECK_THAT(r.output, Catch::Contains(rank));
+        CHECK_THAT(r.output, Catch::Contains("/nonexistent/volume.nhdr"));
+    }
+    SECTION("one process cannot read its part") {
+        const Run r = mpi(4, chunkedHdf5("corrupt", true), "--iso 128" + out);
+        INFO(r.output);
+        CHECK(r.status != 0);
+        CHECK(r.status != 124);
+        CHECK_THAT(r.output, Catch::Contains("rank 3 of 4: "));
+        CHECK_THAT(r.output, Catch::Contains("corrupt"));
+        for (const char* rank : {"rank 0 of 4: stopping", "rank 1 of 4: stopping", "rank 2 of 4: stopping"})
+            CHECK_THAT(r.output, Catch::Contains(rank));
+    }
+    SECTION("a destination that cannot be written") {
+        const Run r = mpi(2, "builtin:sphere:16", "-o /nonexistent/dir/out.png");
+        CHECK(r.status != 0);
+        CHECK(r.status != 124);
+        CHECK_THAT(r.output, Catch::Contains("/nonexistent/dir/out.png"));
+        CHECK_THAT(r.output, Catch::Contains("rank 1 of 2: stopping"));
+    }
+    SECTION("a bad command line") {
+        const Run r = mpi(2, "builtin:sphere:16", "--frobnicate" + out);
+        CHECK(r.status != 0);
+        CHECK_THAT(r.output, Catch::Contains("--frobnicate"));
+    }
+    SECTION("a job that outlives --timeout") {
+        const Run r = mpi(2, "builtin:sphere:1024", "--timeout 1" + out);
+        CHECK(r.status != 0);
+        CHECK(r.status != 124);
+        CHECK_THAT(r.output, Catch::Contains("no result after 1 s"));
+    }
+}
