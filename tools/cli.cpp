@@ -137,6 +137,24 @@ Parser& Parser::positional(const std::string& metavar, std::string* target, bool
     return *this;
 }
 
+Parser& Parser::group(std::function<bool(int, char**, int&)> consume, const std::string& help_rows) {
+    groups_.push_back({std::move(consume), help_rows});
+    return *this;
+}
+
+bool Parser::takeGroup(int argc, char** argv, int& i) const {
+    for (const Group& g : groups_) {
+        try {
+            if (g.consume(argc, argv, i)) return true;
+        } catch (const UsageError&) {
+            throw;
+        } catch (const Error& e) {
+            throw UsageError(e.what());
+        }
+    }
+    return false;
+}
+
 Parser& Parser::epilog(const std::string& text) {
     epilog_ = text;
     return *this;
@@ -188,6 +206,7 @@ bool Parser::parse(int argc, char** argv, int first) {
         const size_t eq = arg.rfind("--", 0) == 0 ? arg.find('=') : std::string::npos;
         const std::string name = arg.substr(0, eq);
         const Option* o = find(name);
+        if (!o && takeGroup(argc, argv, i)) continue;
         if (!o) throw UsageError("unknown option '" + name + "'");
         if (o->metavar.empty()) {
             if (eq != std::string::npos) throw UsageError("option " + name + " takes no value");
@@ -214,6 +233,13 @@ std::string Parser::help() const {
         start = nl + 1;
     }
     if (!description_.empty()) out += description_ + (description_.back() == '\n' ? "" : "\n");
+    out += "options:\n" + optionRows();
+    if (!epilog_.empty()) out += epilog_ + (epilog_.back() == '\n' ? "" : "\n");
+    return out;
+}
+
+std::string Parser::optionRows() const {
+    std::string out;
     std::vector<std::pair<std::string, std::string>> rows;
     for (const Option& o : options_) {
         std::string help = o.help;
@@ -225,17 +251,20 @@ std::string Parser::help() const {
     rows.push_back({"-h, --help", "this text"});
     rows.push_back({"--version", "the program's name and isoplane version"});
     size_t width = 0;
-    for (const auto& row : rows) width = std::max(width, std::min<size_t>(row.first.size(), 22));
-    out += "options:\n";
-    for (const auto& row : rows) {
+    for (const auto& row : rows) width = std::max(width, std::min<size_t>(row.first.size(), 20));
+    const std::string indent = "\n" + std::string(width + 4, ' ');
+    for (size_t i = 0; i < rows.size(); ++i) {
+        // The shared structures' rows before the three every tool has.
+        if (i + 3 == rows.size())
+            for (const Group& g : groups_) out += g.help_rows;
         // The help column starts two spaces after the widest name; a longer name gets a line
         // of its own.
+        const auto& row = rows[i];
         out += "  " + row.first;
-        out += row.first.size() > width ? "\n" + std::string(width + 4, ' ') : std::string(width - row.first.size() + 2, ' ');
-        for (char c : row.second) out += c == '\n' ? "\n" + std::string(width + 4, ' ') : std::string(1, c);
+        out += row.first.size() > width ? indent : std::string(width - row.first.size() + 2, ' ');
+        for (char c : row.second) out += c == '\n' ? indent : std::string(1, c);
         out += "\n";
     }
-    if (!epilog_.empty()) out += epilog_ + (epilog_.back() == '\n' ? "" : "\n");
     return out;
 }
 

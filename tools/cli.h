@@ -53,6 +53,11 @@ public:
                    double lo, double hi);
     // The next positional argument goes to *target; `required` ones must be given.
     Parser& positional(const std::string& metavar, std::string* target, bool required = true);
+    // Options that a structure shared by several tools parses itself (render_cli.h): consume
+    // returns true when argv[i] is one of them, having moved i past its value, and false for any
+    // other argument; an isoplane::Error it throws becomes a UsageError. help_rows: their lines
+    // of --help, formatted as the rows above ("  --name VALUE   text\n").
+    Parser& group(std::function<bool(int argc, char** argv, int& i)> consume, const std::string& help_rows);
     // Text printed after the options in --help.
     Parser& epilog(const std::string& text);
 
@@ -73,12 +78,19 @@ private:
         std::string* target;
         bool required;
     };
+    struct Group {
+        std::function<bool(int, char**, int&)> consume;
+        std::string help_rows;
+    };
     const Option* find(const std::string& name) const;
     void take(const Option& o, const std::string& name, const std::string& value) const;
+    bool takeGroup(int argc, char** argv, int& i) const;
+    std::string optionRows() const;
 
     std::string tool_, synopsis_, description_, epilog_;
     std::vector<Option> options_;
     std::vector<Positional> positionals_;
+    std::vector<Group> groups_;
     bool quiet_ = false;
 };
 

@@ -1,2 +1,2 @@
 add_executable(isoref ${CMAKE_CURRENT_LIST_DIR}/isoref.cpp)
-target_link_libraries(isoref PRIVATE isoplane_reference isoplane_image isoplane_volume)
+target_link_libraries(isoref PRIVATE isoplane_reference isoplane_image isoplane_volume isoplane_cli)

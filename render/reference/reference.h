@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 
 #include "formats/volume/volume.h"
@@ -54,6 +55,9 @@ struct ReferenceOptions {
     bool front_only = false;
     // For ReferenceSurface::Trilinear only: the analytic surfaces always use their exact normals.
     ReferenceNormals normals = ReferenceNormals::Trilinear;
+    // When set, called from the workers after each image row with the rows done and the total
+    // (for a progress line: a large image takes minutes).
+    std::function<void(uint64_t rows_done, uint64_t rows)> progress;
 };
 
 struct ReferenceStats {

@@ -4,6 +4,7 @@
 #include "render/reference/reference.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -81,6 +82,7 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
     const Vec3 dir{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]};
     const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
     std::vector<ThreadTally> tallies(size_t(taskWorkers(size_t(cam.height), threads)));
+    std::atomic<uint64_t> rows_done{0};
 
     auto traceRow = [&](size_t row, int worker) {
         ThreadTally* tally = &tallies[size_t(worker)];
@@ -127,6 +129,7 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
             p[3] = float(hits * inv);
             tally->hits += uint64_t(hits);
         }
+        if (options.progress) options.progress(++rows_done, uint64_t(cam.height));
     };
     runTasks(size_t(cam.height), threads, traceRow);
 

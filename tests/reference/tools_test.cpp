@@ -94,7 +94,7 @@ TEST_CASE("isoref renders a built-in on the camera's grid and reports errors", "
     CHECK(noiso.output.find("isoref: ") == 0);
     CHECK(noiso.output.find("--iso") != std::string::npos);
     Run nan_iso = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso nan -o " + png);
-    CHECK(nan_iso.status == 1);
+    CHECK(nan_iso.status == 2);  // a usage error
     CHECK(nan_iso.output.find("option --iso: 'nan' is not a finite number") != std::string::npos);
     Run outside = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 300 --rays 1 -o " + png);
     CHECK(outside.status == 0);
@@ -120,7 +120,7 @@ TEST_CASE("isoref --normals central keeps the coverage and changes the shading",
     REQUIRE(analytic.status == 0);
     CHECK(analytic.output.find("\"normals\":\"analytic\"") != std::string::npos);
     Run bad = run(std::string(ISOREF_EXE) + " builtin:sphere:24 --iso 127.5 --normals gouraud -o " + png);
-    CHECK(bad.status == 1);
+    CHECK(bad.status == 2);
     CHECK(bad.output.find("option --normals: 'gouraud' is neither 'trilinear' nor 'central'") != std::string::npos);
     Run help = run(std::string(ISOREF_EXE) + " --help");
     CHECK(help.output.find("--normals trilinear|central") != std::string::npos);
