@@ -26,3 +26,23 @@ if(ISOPLANE_HAVE_MPI)
   set_tests_properties(isorender_mpi_test PROPERTIES
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 endif()
+
+# The conventions every tool keeps (docs/tools.md); nlohmann-json checks that --json output parses.
+find_package(nlohmann_json 3 QUIET)
+if(nlohmann_json_FOUND)
+  isoplane_add_test(cli_conventions_test
+    SOURCES cli_conventions_test.cpp
+    LIBS isoplane_runtime nlohmann_json::nlohmann_json)
+  target_compile_definitions(cli_conventions_test PRIVATE
+    TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEINFO_EXE="$<TARGET_FILE:tableinfo>"
+    TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>" TABLEH5_EXE="$<TARGET_FILE:tableh5>"
+    VOLINFO_EXE="$<TARGET_FILE:volinfo>" ISOCOMPARE_EXE="$<TARGET_FILE:isocompare>"
+    ISOREF_EXE="$<TARGET_FILE:isoref>" ISORENDER_EXE="$<TARGET_FILE:isorender>")
+  add_dependencies(cli_conventions_test tablegen tableinfo tableaudit tableh5 volinfo isocompare isoref isorender)
+  if(TARGET tableerror)
+    target_compile_definitions(cli_conventions_test PRIVATE TABLEERROR_EXE="$<TARGET_FILE:tableerror>")
+    add_dependencies(cli_conventions_test tableerror)
+  endif()
+else()
+  message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
+endif()

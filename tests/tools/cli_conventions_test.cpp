@@ -1,0 +1,138 @@
+// The conventions every command-line program keeps (docs/tools.md): --version and -h answer with
+// exit 0, a usage error exits 2 naming the problem, numeric options are refused when negative,
+// NaN or out of range, and --json output stays valid JSON for any file name.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+#include "tests/run_checked.h"
+
+namespace {
+
+using Run = isoplane_test::CommandResult;
+const auto run = isoplane_test::runChecked;
+
+struct Tool {
+    std::string name, exe;
+};
+
+std::vector<Tool> tools() {
+    std::vector<Tool> t = {{"tablegen", TABLEGEN_EXE}, {"tableinfo", TABLEINFO_EXE}, {"tableaudit", TABLEAUDIT_EXE},
+                           {"tableh5", TABLEH5_EXE},   {"volinfo", VOLINFO_EXE},     {"isocompare", ISOCOMPARE_EXE},
+                           {"isoref", ISOREF_EXE}};
+#ifdef TABLEERROR_EXE
+    t.push_back({"tableerror", TABLEERROR_EXE});
+#endif
+    return t;
+}
+
+// A file name with a double quote, a backslash, a tab, a newline and a control character: each
+// must be escaped in JSON. No single quote, so that the shell's '...' carries it unchanged.
+const std::string kAwkward = "q\"uote\\back\tslash\nnew\x01line";
+
+std::string quoted(const std::string& path) { return "'" + path + "'"; }
+
+}  // namespace
+
+TEST_CASE("every tool answers --version and -h with exit 0, and exits 2 on an unknown option") {
+    for (const Tool& t : tools()) {
+        INFO(t.name);
+        const Run version = run(t.exe + " --version");
+        CHECK(version.status == 0);
+        CHECK(version.output.rfind(t.name + " (isoplane ", 0) == 0);
+        for (const char* help : {" -h", " --help"}) {
+            const Run h = run(t.exe + help);
+            CHECK(h.status == 0);
+            CHECK(h.output.rfind("usage: " + t.name, 0) == 0);
+            CHECK_THAT(h.output, Catch::Contains("--quiet") && Catch::Contains("--version"));
+        }
+        const Run bad = run(t.exe + " --no-such-option 2>&1");
+        CHECK(bad.status == 2);
+        CHECK_THAT(bad.output, Catch::Contains(t.name + ": unknown option '--no-such-option' (see " + t.name + " --help)"));
+    }
+}
+
+TEST_CASE("tablegen without arguments prints its usage and does nothing") {
+    isoplane_test::TempDir dir;
+    const Run r = run("cd " + dir.path() + " && " + std::string(TABLEGEN_EXE) + " 2>&1");
+    CHECK(r.status == 2);
+    CHECK_THAT(r.output, Catch::Contains("usage: tablegen") && Catch::Contains("--all"));
+    CHECK(run("ls -A " + dir.path()).output.empty());
+}
+
+TEST_CASE("numeric options are refused when negative, NaN or out of range, naming the option") {
+    isoplane_test::TempDir dir;
+    const std::string table = dir.file("t.iptab");
+    REQUIRE(run(std::string(TABLEGEN_EXE) + " --r 3 --method edge-crossings --out " + dir.path()).status == 0);
+    REQUIRE(run("mv " + dir.file("isoplane-r3-edge-crossings-exact48-L1.iptab") + " " + table).status == 0);
+    const std::string audit = std::string(TABLEAUDIT_EXE) + " " + table, gen = std::string(TABLEGEN_EXE) + " --out " + dir.path();
+    const std::string ref = std::string(ISOREF_EXE) + " builtin:sphere:8 -o " + dir.file("x.png");
+    const std::string png = std::string(ISOPLANE_SOURCE_DIR) + "/docs/images/accuracy_bonsai40.png";
+    const std::string small = std::string(ISOPLANE_SOURCE_DIR) + "/tests/hostile/files/small.nrrd";
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {audit + " --samples -5", "option --samples: -5 is negative"},
+        {audit + " --samples nan", "option --samples: 'nan' is not a finite number"},
+        {audit + " --samples 1e30", "option --samples: 1e30 is outside 1..1000000000000"},
+        {audit + " --sample 2.5", "option --sample: 2.5 is not a whole number"},
+        {audit + " --threads 0", "option --threads: 0 is outside 1..1024"},
+        {gen + " --threads -2", "option --threads: -2 is negative"},
+        {gen + " --zstd-level nan", "option --zstd-level: 'nan' is not a finite number"},
+        {gen + " --zstd-level 20", "option --zstd-level: 20 is outside 1..19"},
+        {gen + " --level -0.5", "option --level: -0.5 is negative"},
+        {gen + " --r 11", "outside 2..10"},
+        {gen + " --scene builtin:sphere:8 --r 3 --clamp-step -1", "option --clamp-step: -1 is negative"},
+        {std::string(TABLEH5_EXE) + " import a.h5 b.iptab --zstd-level -1", "option --zstd-level: -1 is negative"},
+        {std::string(VOLINFO_EXE) + " " + small + " --raw-header-bytes -4", "option --raw-header-bytes: -4 is negative"},
+        {std::string(VOLINFO_EXE) + " x.raw --raw-type uint8 --raw-dims 2,nan,2", "option --raw-dims: 'nan' is not a finite"},
+        {std::string(ISOCOMPARE_EXE) + " " + png + " " + png + " --diff-gain -1", "option --diff-gain: -1 is negative"},
+        {std::string(ISOCOMPARE_EXE) + " " + png + " " + png + " --diff-gain 0", "option --diff-gain: the gain must be above 0"},
+        {ref + " --iso 100 --rays 65", "option --rays: 65 is outside 1..64"},
+        {ref + " --iso nan", "option --iso: 'nan' is not a finite number"},
+        {ref + " --iso 100 --rays -1", "option --rays: -1 is negative"},
+#ifdef TABLEERROR_EXE
+        {std::string(TABLEERROR_EXE) + " " + table + " --samples -1", "option --samples: -1 is negative"},
+        {std::string(TABLEERROR_EXE) + " " + table + " --subdivision 0", "option --subdivision: 0 is outside 1..1024"},
+        {std::string(TABLEERROR_EXE) + " " + table + " --threads nan", "option --threads: 'nan' is not a finite number"},
+#endif
+    };
+    for (const auto& c : cases) {
+        INFO(c.first);
+        const Run r = run(c.first + " 2>&1");
+        CHECK(r.status == 2);
+        CHECK_THAT(r.output, Catch::Contains(c.second));
+    }
+}
+
+TEST_CASE("--json output is valid JSON for a file name with quotes, backslashes and control characters") {
+    isoplane_test::TempDir dir;
+    const std::string table = dir.file(kAwkward + ".iptab");
+    REQUIRE(run(std::string(TABLEGEN_EXE) + " --r 3 --method edge-crossings --out " + dir.path()).status == 0);
+    REQUIRE(run("mv " + dir.file("isoplane-r3-edge-crossings-exact48-L1.iptab") + " " + quoted(table)).status == 0);
+    const std::string volume = dir.file(kAwkward + ".nrrd");
+    REQUIRE(run("cp " + std::string(ISOPLANE_SOURCE_DIR) + "/tests/hostile/files/small.nrrd " + quoted(volume)).status == 0);
+    struct Case {
+        std::string command, key, expected;
+    };
+    std::vector<Case> cases = {
+        {std::string(TABLEINFO_EXE) + " " + quoted(table) + " --json", "file", table},
+        {std::string(TABLEAUDIT_EXE) + " " + quoted(table) + " --json --samples 1000", "file", table},
+        {std::string(VOLINFO_EXE) + " " + quoted(volume), "source", volume},
+        {std::string(TABLEGEN_EXE) + " --scene " + quoted(volume) + " --iso 100 --r 3 --method edge-crossings --out " +
+             dir.path(),
+         "scene", volume},
+#ifdef TABLEERROR_EXE
+        {std::string(TABLEERROR_EXE) + " " + quoted(table) + " --json --threads 2", "file", table},
+#endif
+    };
+    for (const Case& c : cases) {
+        INFO(c.command);
+        const Run r = run(c.command);
+        REQUIRE(r.status == 0);
+        nlohmann::json parsed;
+        REQUIRE_NOTHROW(parsed = nlohmann::json::parse(r.output));
+        CHECK(parsed.at(c.key).get<std::string>() == c.expected);
+    }
+}
