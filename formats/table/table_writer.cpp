@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <cstring>
+#include <memory>
 
 #include "runtime/table_reader.h"
 #include "runtime/crc32.h"
@@ -15,15 +16,19 @@ void encodeSection(SectionPayload& s, int zstd_level) {
     const size_t raw = size_t(s.element_count) * s.element_bytes;
     s.raw_crc = crc32(s.data, raw);
     if (zstd_level > 0) {
-        s.encoded.resize(ZSTD_compressBound(raw));
+        // Compressed into an uninitialized buffer of the worst-case size, then copied at its real
+        // size: zero-filling the bound (ten times the output for a geometry section) and faulting
+        // its pages in cost more than the compression itself.
+        const size_t bound = ZSTD_compressBound(raw);
+        std::unique_ptr<uint8_t[]> buffer(new uint8_t[bound]);
         ZSTD_CCtx* cctx = ZSTD_createCCtx();
         ZSTD_CCtx_setParameter(cctx, ZSTD_c_compressionLevel, zstd_level);
         ZSTD_CCtx_setParameter(cctx, ZSTD_c_contentSizeFlag, 1);
         ZSTD_CCtx_setParameter(cctx, ZSTD_c_checksumFlag, 0);
-        const size_t got = ZSTD_compress2(cctx, s.encoded.data(), s.encoded.size(), s.data, raw);
+        const size_t got = ZSTD_compress2(cctx, buffer.get(), bound, s.data, raw);
         ZSTD_freeCCtx(cctx);
         if (ZSTD_isError(got)) throw Error(std::string("zstd compression failed: ") + ZSTD_getErrorName(got));
-        s.encoded.resize(got);
+        s.encoded.assign(buffer.get(), buffer.get() + got);
         s.codec = SectionCodec::Zstd;
         s.stored_crc = crc32(s.encoded.data(), s.encoded.size());
     } else {
