@@ -2,6 +2,7 @@
 #include "tablegen/entry_error.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "common/parallel.h"
@@ -198,7 +199,9 @@ std::vector<float> computeTableErrors(const OpenedTableFile& f, const TableError
                         std::to_string(f.sections.scene_classes[i]) + ", beyond the scheme's " +
                         std::to_string(e.entries));
     std::vector<float> rows(n * kEntryErrorColumns);
+    std::atomic<uint64_t> done{0};
     dynamicParallelFor(n, std::max(1, o.threads), [&](uint64_t i) {
+        if (o.progress && (++done & 1023) == 0) o.progress(done, n);
         uint8_t t[8];
         e.entryTuple(scene ? f.sections.scene_classes[i] : i, t);
         // Evenly spaced sample: entry i is fitted when floor(i * sample / n) steps at i.

@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -63,6 +64,9 @@ struct TableErrorOptions {
     int subdivision = 16;
     uint64_t plane_fit_sample = UINT64_MAX;  // fit planes for this many evenly spaced entries
     int threads = 1;
+    // When set, called from the workers now and then with the entries done and their total
+    // (for a progress line: r = 10 takes minutes).
+    std::function<void(uint64_t done, uint64_t total)> progress;
 };
 
 // Rows for every entry of an opened table (entry_count × kEntryErrorColumns floats). The

@@ -199,7 +199,10 @@ int run(int argc, char** argv) {
     FLAGS_minloglevel = google::GLOG_ERROR;
     const auto start = std::chrono::steady_clock::now();
     const OpenedTableFile f = openTableFile(run.path, Verify::Full);
+    cli::Progress progress("tableerror", "measuring " + run.path.substr(run.path.find_last_of('/') + 1));
+    run.options.progress = progress.callback();
     const std::vector<float> rows = computeTableErrors(f, run.options);
+    progress.finish();
     run.compute_s = secondsSince(start);
     const Summary s = summarize(f, rows);
     if (!run.out.empty()) writeTableWithErrors(f, rows, kEntryErrorColumns, run.out, 3);
