@@ -1,7 +1,7 @@
 """Batched table look-ups from Python against lookup_bench's batched C++ figure, side by side.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_lookup_bench.py [--bin build/bin] [--count 1000000]
-        [--repeats 7] [--r 8] [--rounds 2]
+        [--repeats 7] [--r 8] [--rounds 5]
 
 Builds the uncompressed r-8 edge-crossings exact48 table that lookup_bench builds (mapped in
 place, opened with verify="structure" as lookup_bench opens it), draws `count` uniform random
@@ -48,7 +48,7 @@ def main():
     parser.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin"))
     parser.add_argument("--count", type=int, default=1_000_000)
     parser.add_argument("--repeats", type=int, default=7)
-    parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--rounds", type=int, default=5)
     parser.add_argument("--r", type=int, default=8)
     args = parser.parse_args()
 
@@ -57,7 +57,11 @@ def main():
         isoplane.generate(path, r=args.r, zstd_level=0, threads=2)
         table = isoplane.Table.open(path, verify="structure")
         tuples = np.random.default_rng(1).integers(0, args.r, size=(args.count, 8), dtype=np.uint8)
-        table.lookup(tuples)  # warm: map the pages these tuples touch
+        # Warm: map the table pages these tuples touch, and let the allocator settle on reusing
+        # the result arrays' pages (the first calls of a process pay their page faults).
+        for _ in range(3):
+            table.lookup(tuples)
+            table.lookup_planes(tuples)
         rows = []
         for round_ in range(args.rounds):
             full_ns = 1e9 * median_seconds(args.repeats, lambda: table.lookup(tuples)) / args.count
@@ -69,10 +73,15 @@ def main():
                    "lookup_planes_over_cpp": round(planes_ns / cpp_ns, 3)}
             rows.append(row)
             print(json.dumps(row), flush=True)
-        ratios = sorted(r["lookup_over_cpp"] for r in rows)
+        def median(key):
+            values = sorted(r[key] for r in rows)
+            mid = len(values) // 2
+            return values[mid] if len(values) % 2 else 0.5 * (values[mid - 1] + values[mid])
+
         print(json.dumps({"bench": "python_lookup_summary", "rounds": len(rows),
-                          "median_lookup_over_cpp": ratios[len(ratios) // 2],
-                          "max_lookup_over_cpp": ratios[-1]}))
+                          "median_lookup_over_cpp": round(median("lookup_over_cpp"), 3),
+                          "median_lookup_planes_over_cpp": round(median("lookup_planes_over_cpp"), 3),
+                          "max_lookup_over_cpp": max(r["lookup_over_cpp"] for r in rows)}))
     return 0
 
 

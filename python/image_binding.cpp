@@ -2,7 +2,10 @@
 // (render/metrics/metrics.h) of an image against a reference.
 #include "python/bindings.h"
 
+#include <pybind11/stl.h>
+
 #include <memory>
+#include <vector>
 
 #include "formats/image/image_io.h"
 #include "render/metrics/metrics.h"
@@ -88,6 +91,27 @@ covered_reference, covered_test (docs/reference.md). Identical colour gives psnr
             writeRawRgba(path, im);
         },
         py::arg("path"), py::arg("image"), "Writes an (H, W, 4) image as a raw float RGBA file (atomically).");
+    m.def(
+        "write_png",
+        [](const std::string& path, py::object image, int bits, py::object background) {
+            if (bits != 8 && bits != 16) throw py::value_error("bits must be 8 or 16");
+            const Image im = imageFromPython(image, "image");
+            float rgb[3] = {0, 0, 0};
+            const bool opaque = !background.is_none();
+            if (opaque) {
+                const std::vector<double> c = background.cast<std::vector<double>>();
+                if (c.size() != 3) throw py::value_error("background needs 3 numbers (r, g, b) in 0..1");
+                for (int k = 0; k < 3; ++k) {
+                    if (!(c[size_t(k)] >= 0 && c[size_t(k)] <= 1)) throw py::value_error("background components must lie in 0..1");
+                    rgb[k] = float(c[size_t(k)]);
+                }
+            }
+            py::gil_scoped_release release;
+            writePng(path, im, bits, opaque ? rgb : nullptr);
+        },
+        py::arg("path"), py::arg("image"), py::arg("bits") = 8, py::arg("background") = py::none(),
+        "Writes an (H, W, 4) premultiplied image as a PNG (straight alpha), as isorender -o does; with "
+        "background=(r, g, b) composited over it and opaque. Atomic.");
 }
 
 }  // namespace python

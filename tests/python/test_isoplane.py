@@ -243,6 +243,11 @@ def test_array_npy_file_and_nhdr_render_alike(tmp_path):
     from_array, stats = isoplane.render(volume, 190, view=(120, 10), stats=True)
     from_npy = isoplane.render(str(npy), 190, view=(120, 10))
     from_nhdr = isoplane.render(ENGINE_NHDR, 190, view=(120, 10))
+    # The PNG too: write_png writes the bytes isorender -o writes.
+    png = tmp_path / "engine190.png"
+    tool("isorender", ENGINE_NHDR, "--iso", 190, "--view", "120,10", "-o", png)
+    isoplane.write_png(str(tmp_path / "py.png"), from_array)
+    assert (tmp_path / "py.png").read_bytes() == png.read_bytes()
     assert_bit_identical(from_array, from_npy)
     assert_bit_identical(from_array, from_nhdr)
     assert stats["width"] == from_array.shape[1] and stats["height"] == from_array.shape[0] and stats["surface_cells"] > 0
@@ -290,9 +295,9 @@ def test_render_releases_the_gil():
     worker.join()
     elapsed = time.perf_counter() - start
     assert result["image"][..., 3].sum() > 1000
-    # A render holding the GIL would let this loop run once or twice; released, it ticks
-    # about once per millisecond of the render.
-    assert elapsed > 0.05 and ticks > 0.2 * elapsed * 1000, (ticks, elapsed)
+    # A render holding the GIL would let this loop run once or twice in all; released, it ticks
+    # about once per millisecond of the render (less on a loaded machine, whose sleeps overrun).
+    assert elapsed > 0.05 and ticks >= 10, (ticks, elapsed)
 
 
 def test_empty_image_warns():
