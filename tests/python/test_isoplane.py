@@ -348,3 +348,17 @@ def test_write_and_read_raw_images(tmp_path):
     isoplane.write_raw_image(str(path), image)
     assert_bit_identical(read_raw_rgba(path), image)
     assert_bit_identical(isoplane.read_image(str(path)), image)
+
+
+@needs_tools
+def test_float_volume_from_numpy_equals_isorender_without_shared_data(tmp_path):
+    # The built-in Marschner-Lobb volume (float32) as a numpy array, in both pipelines: needs no
+    # shared data, so the bit-for-bit check runs on every machine.
+    spec = "builtin:marschner-lobb:40"
+    array = np.array(isoplane.Volume(spec).array())
+    assert array.dtype == np.float32 and array.shape == (40, 40, 40)
+    for args, kwargs in (([], {}), (["--paper", "--view", "200,-30"], dict(paper=True, view=(200, -30))),
+                         (["--quant", "scale", "--normals", "table", "--r", "5"], dict(quant="scale", normals="table", r=5))):
+        raw = tmp_path / "ml.rgba"
+        tool("isorender", spec, "--iso", 0.5, *args, "--raw-out", raw)
+        assert_bit_identical(isoplane.render(array, 0.5, **kwargs), read_raw_rgba(raw))
