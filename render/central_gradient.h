@@ -8,6 +8,9 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
+
+#include "render/simd.h"
 
 namespace isoplane {
 
@@ -18,28 +21,50 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
                          const float p[3], float g[3]) {
     const size_t X = dims[0], XY = dims[0] * dims[1];
     if (x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2]) {
-        // Away from the border every difference is central: per axis, the 4 rows of 4 samples
-        // along it through the cell's corners give both corners' differences of each row.
-        // In double for every sample type, so that the same values give the same normal whatever
-        // their type (integer-valued samples render alike as uint8, int16, float32 and float64).
-        using D = double;
+        // Away from the border every difference is central. The 8 corners and the 24 samples one
+        // step outside the cell along each axis are loaded once, relative to the first corner
+        // (differences only; exact in float for integer-valued samples of any type, so that the
+        // same values give the same normal whether stored as uint8, int16, float32 or float64),
+        // and per axis a the corners' differences are weighted by their trilinear weights:
+        //   g_a = 1/2 Σ_{j,k} w_j w_k [(1 - p_a)(s(1,j,k) - s(-1,j,k)) + p_a (s(2,j,k) - s(0,j,k))]
+        // over the other two coordinates (j, k), the four (j, k) terms in one vector.
         const S* base = data + x + X * y + XY * z;
-        const size_t stride[3] = {1, X, XY};
-        float out[3];
-        for (int a = 0; a < 3; ++a) {
-            const int b = (a + 1) % 3, c = (a + 2) % 3;  // the other two axes
-            const size_t sa = stride[a], sb = stride[b], sc = stride[c];
-            D acc = 0;
-            for (int jb = 0; jb < 2; ++jb)
-                for (int jc = 0; jc < 2; ++jc) {
-                    const S* row = base + size_t(jb) * sb + size_t(jc) * sc;
-                    const D near = D(row[sa]) - D(row[0 - sa]);  // the corner at 0
-                    const D far = D(row[2 * sa]) - D(row[0]);    // the corner at 1
-                    const D wb = jb ? D(p[b]) : 1 - D(p[b]), wc = jc ? D(p[c]) : 1 - D(p[c]);
-                    acc += wb * wc * (near + (far - near) * D(p[a]));
-                }
-            out[a] = float(D(0.5) * acc);
-        }
+        const S first = base[0];
+        auto rel = [first](S value) {
+            if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) return float(int(value) - int(first));
+            else return float(double(value) - double(first));
+        };
+        auto at = [&](ptrdiff_t dx, ptrdiff_t dy, ptrdiff_t dz) {
+            return rel(base[dx + ptrdiff_t(X) * dy + ptrdiff_t(XY) * dz]);
+        };
+        // Corners i = 4x + 2y + z: lo holds x = 0, hi x = 1.
+        const __m128 lo = _mm_setr_ps(0.0f, at(0, 0, 1), at(0, 1, 0), at(0, 1, 1));
+        const __m128 hi = _mm_setr_ps(at(1, 0, 0), at(1, 0, 1), at(1, 1, 0), at(1, 1, 1));
+        // Along x over (y, z) = (0,0), (0,1), (1,0), (1,1); along y over (x, z); along z over (x, y).
+        const __m128 x_before = _mm_setr_ps(at(-1, 0, 0), at(-1, 0, 1), at(-1, 1, 0), at(-1, 1, 1));
+        const __m128 x_after = _mm_setr_ps(at(2, 0, 0), at(2, 0, 1), at(2, 1, 0), at(2, 1, 1));
+        const __m128 y_before = _mm_setr_ps(at(0, -1, 0), at(0, -1, 1), at(1, -1, 0), at(1, -1, 1));
+        const __m128 y_after = _mm_setr_ps(at(0, 2, 0), at(0, 2, 1), at(1, 2, 0), at(1, 2, 1));
+        const __m128 z_before = _mm_setr_ps(at(0, 0, -1), at(0, 1, -1), at(1, 0, -1), at(1, 1, -1));
+        const __m128 z_after = _mm_setr_ps(at(0, 0, 2), at(0, 1, 2), at(1, 0, 2), at(1, 1, 2));
+        // The corners at coordinate 0 and 1 of each axis, in the same (j, k) order.
+        const __m128 y0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(1, 0, 1, 0)), y1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 2, 3, 2));
+        const __m128 z0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)), z1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
+        const __m128 w0 = _mm_setr_ps(1 - p[0], 1 - p[0], p[0], p[0]), w1 = _mm_setr_ps(1 - p[1], 1 - p[1], p[1], p[1]);
+        const __m128 u1 = _mm_setr_ps(1 - p[1], p[1], 1 - p[1], p[1]), u2 = _mm_setr_ps(1 - p[2], p[2], 1 - p[2], p[2]);
+        auto term = [](__m128 near0, __m128 near1, __m128 before, __m128 after, float pa, __m128 weight) {
+            const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1 - pa), _mm_sub_ps(near1, before)),
+                                        _mm_mul_ps(_mm_set1_ps(pa), _mm_sub_ps(after, near0)));
+            return _mm_mul_ps(weight, d);
+        };
+        __m128 tx = term(lo, hi, x_before, x_after, p[0], _mm_mul_ps(w1, u2));
+        __m128 ty = term(y0, y1, y_before, y_after, p[1], _mm_mul_ps(w0, u2));
+        __m128 tz = term(z0, z1, z_before, z_after, p[2], _mm_mul_ps(w0, u1));
+        __m128 tw = _mm_setzero_ps();
+        _MM_TRANSPOSE4_PS(tx, ty, tz, tw);
+        const __m128 sum = _mm_mul_ps(_mm_set1_ps(0.5f), _mm_add_ps(_mm_add_ps(tx, ty), _mm_add_ps(tz, tw)));
+        alignas(16) float out[4];
+        _mm_store_ps(out, sum);
         g[0] = out[0], g[1] = out[1], g[2] = out[2];
         return;
     }

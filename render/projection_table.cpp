@@ -43,30 +43,53 @@ double polygonArea(const std::vector<Pt>& p) {
     return 0.5 * a;
 }
 
+// A convex polygon of at most the hull's 6 vertices plus one per clipping line: clipping runs
+// K^2 n^2 times per view, so it stays off the heap.
+struct SmallPolygon {
+    static constexpr int kCapacity = 16;
+    Pt p[kCapacity];
+    int n = 0;
+};
+
 // Keeps the part of the polygon with sign * (coordinate axis - bound) >= 0.
-std::vector<Pt> clipHalfPlane(const std::vector<Pt>& in, int axis, double bound, double sign) {
-    std::vector<Pt> out;
-    for (size_t i = 0; i < in.size(); ++i) {
-        const Pt& a = in[i];
-        const Pt& b = in[(i + 1) % in.size()];
+SmallPolygon clipHalfPlane(const SmallPolygon& in, int axis, double bound, double sign) {
+    SmallPolygon out;
+    for (int i = 0; i < in.n; ++i) {
+        const Pt& a = in.p[i];
+        const Pt& b = in.p[(i + 1) % in.n];
         double da = sign * (a[axis] - bound), db = sign * (b[axis] - bound);
-        if (da >= 0) out.push_back(a);
+        if (da >= 0) out.p[out.n++] = a;
         if ((da >= 0) != (db >= 0)) {
             double t = da / (da - db);
-            out.push_back({a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])});
+            out.p[out.n++] = {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])};
         }
     }
     return out;
 }
 
+double clippedArea(const Pt* polygon, size_t count, double x0, double y0, double x1, double y1) {
+    SmallPolygon p;
+    if (count + 4 > size_t(SmallPolygon::kCapacity)) throw Error("clippedArea: polygon of more than 12 vertices");
+    std::copy(polygon, polygon + count, p.p);
+    p.n = int(count);
+    p = clipHalfPlane(p, 0, x0, 1);
+    if (p.n >= 3) p = clipHalfPlane(p, 0, x1, -1);
+    if (p.n >= 3) p = clipHalfPlane(p, 1, y0, 1);
+    if (p.n >= 3) p = clipHalfPlane(p, 1, y1, -1);
+    if (p.n < 3) return 0.0;
+    double a = 0;
+    for (int i = 0; i < p.n; ++i) {
+        const Pt& q = p.p[i];
+        const Pt& r = p.p[(i + 1) % p.n];
+        a += q[0] * r[1] - r[0] * q[1];
+    }
+    return std::fabs(0.5 * a);
+}
+
 }  // namespace
 
 double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double x1, double y1) {
-    std::vector<Pt> p = clipHalfPlane(polygon, 0, x0, 1);
-    if (p.size() >= 3) p = clipHalfPlane(p, 0, x1, -1);
-    if (p.size() >= 3) p = clipHalfPlane(p, 1, y0, 1);
-    if (p.size() >= 3) p = clipHalfPlane(p, 1, y1, -1);
-    return p.size() >= 3 ? std::fabs(polygonArea(p)) : 0.0;
+    return clippedArea(polygon.data(), polygon.size(), x0, y0, x1, y1);
 }
 
 CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n, double margin) {
@@ -108,7 +131,7 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
             float* f = &cp.fraction[size_t(sy * n + sx) * cp.K * cp.K];
             for (int row = 0; row < cp.K; ++row)
                 for (int col = 0; col < cp.K; ++col)
-                    f[row * cp.K + col] = float(clippedArea(moved, col, row, col + 1, row + 1) / cp.hull_area);
+                    f[row * cp.K + col] = float(clippedArea(moved.data(), moved.size(), col, row, col + 1, row + 1) / cp.hull_area);
         }
     if (cp.K <= 4) {
         cp.cover.assign(size_t(n) * n * cp.K, 0);
@@ -126,7 +149,7 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
                     const size_t m = size_t(sy * n + sx);
                     for (int row = 0; row < cp.K; ++row)
                         for (int col = 0; col < cp.K; ++col)
-                            if (clippedArea(moved, col - reach, row - reach, col + 1 + reach, row + 1 + reach) > 0)
+                            if (clippedArea(moved.data(), moved.size(), col - reach, row - reach, col + 1 + reach, row + 1 + reach) > 0)
                                 cp.cover[m * cp.K + row] |= 1u << (8 * col);
                 }
         }
