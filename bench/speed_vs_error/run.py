@@ -15,7 +15,7 @@ Writes OUT/results.csv, OUT/results.json, OUT/summary.md (the tables of docs/acc
 OUT/accuracy_*.png plots.
 
     bench/speed_vs_error/run.py [--bin DIR] [--ref-bin DIR] [--out DIR] [--quick] [--configs all|r8-only]
-                                [--pipelines default,paper] [--sphere-n N] [--runs K] [--rays K]
+                                [--methods LIST] [--pipelines default,paper] [--sphere-n N] [--runs K] [--rays K]
                                 [--threads N] [--no-peer] [--tables DIR]
 
 --configs r8-only runs r = 8, edge-crossings, cell (isorender's default table) for each pipeline:
@@ -192,6 +192,8 @@ def main():
     ap.add_argument("--quick", action="store_true", help="sphere:128 and engine 80, r = 2, 5, 8, 10")
     ap.add_argument("--configs", choices=["all", "r8-only"], default="all",
                     help="all: r x method x quant; r8-only: r = 8, edge-crossings, cell")
+    ap.add_argument("--methods", default=None,
+                    help="comma-separated table methods, replacing the --configs choice (e.g. edge-crossings,vector-area)")
     ap.add_argument("--pipelines", default="default,paper",
                     help="comma-separated isorender pipelines: default (coverage, central-difference normals), paper")
     ap.add_argument("--sphere-n", type=int, default=None, help="sphere size (default 256, --quick 128)")
@@ -214,6 +216,8 @@ def main():
         radii, methods, quants = [8], ["edge-crossings"], ["cell"]
     else:
         radii, methods, quants = ([2, 5, 8, 10] if args.quick else list(range(2, 11))), METHODS, QUANTS
+    if args.methods:
+        methods = [m for m in args.methods.split(",") if m]
     t_start = time.time()
 
     # The tables first (a missing one is built by isorender's tablegen), so that building them
