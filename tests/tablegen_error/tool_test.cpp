@@ -64,9 +64,10 @@ TEST_CASE("tableerror refuses bad input with a message and a non-zero status", "
     CHECK(junk.status == 1);
     CHECK(junk.output.find("junk.iptab") != std::string::npos);
 
-    CHECK(run(table + " --subdivision 0").status == 1);
-    CHECK(run(table + " --subdivision x").status == 1);
-    CHECK(run(table + " --sample -3").status == 1);
-    CHECK(run(table + " --frobnicate").status == 1);
+    // Command-line mistakes are usage errors (docs/tools.md).
+    CHECK(run(table + " --subdivision 0").status == 2);
+    CHECK(run(table + " --subdivision x").status == 2);
+    CHECK(run(table + " --sample -3").status == 2);
+    CHECK(run(table + " --frobnicate").status == 2);
     CHECK(run("").status == 2);
 }
