@@ -7,7 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <optional>
+#include <memory>
+#include <mutex>
 #include <vector>
 
 #include "common/parallel.h"
@@ -93,13 +94,35 @@ py::object parseJson(const std::string& text) { return py::module_::import("json
 // The table to render with: `table` (an isoplane.Table or a path) or the standard one for r,
 // method and level in `tables`, generated there first when it is missing, as isorender does.
 struct TableChoice {
-    std::optional<Table> owned;
+    std::shared_ptr<const Table> owned;
     const Table* table = nullptr;
     std::string name;
 };
 
+// The last table a Renderer drew with, kept so that the next image of the same table finds its
+// intensity-table entries still valid (the renderer recognises the table by its address).
+struct KeptTable {
+    std::mutex lock;
+    std::string path;
+    std::shared_ptr<const Table> table;
+};
+
+std::shared_ptr<const Table> openTable(const std::string& path, KeptTable* kept) {
+    if (kept) {
+        std::lock_guard<std::mutex> hold(kept->lock);
+        if (kept->table && kept->path == path) return kept->table;
+    }
+    auto table = std::make_shared<const Table>(Table::open(path, Verify::Structure));
+    if (kept) {
+        std::lock_guard<std::mutex> hold(kept->lock);
+        kept->path = path;
+        kept->table = table;
+    }
+    return table;
+}
+
 TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& method_name, py::handle level_arg,
-                        py::handle tables, int threads) {
+                        py::handle tables, int threads, KeptTable* kept = nullptr) {
     TableChoice c;
     if (py::isinstance<Table>(table)) {
         c.table = &table.cast<const Table&>();
@@ -107,7 +130,7 @@ TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& m
     } else if (!table.is_none()) {
         c.name = py::str(py::module_::import("os").attr("fspath")(table)).cast<std::string>();
         py::gil_scoped_release release;
-        c.owned.emplace(Table::open(c.name, Verify::Structure));
+        c.owned = openTable(c.name, kept);
     } else {
         const int r = r_arg.is_none() ? 8 : r_arg.cast<int>();
         if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
@@ -122,14 +145,25 @@ TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& m
                                      [](const std::string& path) {
                                          std::fprintf(stderr, "isoplane: building the missing table %s ...\n", path.c_str());
                                      });
-        c.owned.emplace(Table::open(c.name, Verify::Structure));
+        c.owned = openTable(c.name, kept);
     }
-    if (c.owned) c.table = &*c.owned;
+    if (c.owned) c.table = c.owned.get();
     if (!r_arg.is_none() && r_arg.cast<int>() != c.table->range())
         throw py::value_error("r = " + std::to_string(r_arg.cast<int>()) + " differs from the table " + c.name +
                               ", made for r = " + std::to_string(c.table->range()) + " (leave out r to use the table's)");
     return c;
 }
+
+// isoplane.Renderer: one volume and the renderer state kept between its images (the min-max
+// blocks, the intensity table's pages, the image buffer), for sequences of views. The C++
+// Renderer draws one image at a time, so its images are serialised by a mutex taken without the GIL.
+struct PyRenderer {
+    PyVolume volume;
+    std::unique_ptr<Renderer> renderer;
+    std::mutex busy;
+    KeptTable table;
+    explicit PyRenderer(PyVolume v) : volume(std::move(v)), renderer(std::make_unique<Renderer>(volume.volume)) {}
+};
 
 }  // namespace
 
@@ -141,7 +175,10 @@ void bindRender(py::module_& m) {
            py::object composite, py::object normals, const std::string& quant, py::object refine, double clamp_step,
            py::object window, py::object view, py::object view_dir, double scale, py::object lights, bool headlight,
            py::object color, int threads, bool skip, bool occlusion, bool stats) -> py::object {
-            const PyVolume pv = toVolume(volume_obj, spacing, axes);
+            PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
+            if (kept && (!spacing.is_none() || axes != "zyx"))
+                throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
+            const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
             RenderOptions opt;
             opt.iso = iso.is_none() ? NAN : iso.cast<double>();
             if (!iso.is_none() && !std::isfinite(opt.iso)) throw py::value_error("iso must be a finite number (None: the midpoint of the data range)");
@@ -173,14 +210,19 @@ void bindRender(py::module_& m) {
             opt.threads = threadsArg(threads);
             opt.skip = skip;
             opt.occlusion = occlusion;
-            TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads);
+            TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
             opt.table_name = chosen.name;
             Image image;
             RenderStats st;
             {
                 py::gil_scoped_release release;
-                Renderer renderer(pv.volume);
-                renderer.render(*chosen.table, opt, image, &st);
+                if (kept) {
+                    std::lock_guard<std::mutex> lock(kept->busy);
+                    kept->renderer->render(*chosen.table, opt, image, &st);
+                } else {
+                    Renderer renderer(pv.volume);
+                    renderer.render(*chosen.table, opt, image, &st);
+                }
             }
             if (st.surface_cells == 0) {
                 double lo = 0, hi = 0;
@@ -208,7 +250,8 @@ Renders the isosurface iso of a volume with isoplane's renderer and returns the 
 float RGBA image as an (H, W, 4) float32 array, row 0 at the top: the image isorender writes with
 --raw-out for the same settings, bit for bit.
 
-volume   numpy array indexed [z, y, x] (C order, used in place), an isoplane.Volume, or a path
+volume   numpy array indexed [z, y, x] (C order, used in place), an isoplane.Volume, an
+         isoplane.Renderer (its state is reused: faster for a sequence of images), or a path
          (.nhdr, .nrrd, .nii, .nii.gz, .npy, FILE.h5:/dataset) or builtin:sphere[:N]
 iso      isovalue in the volume's stored units; None: the midpoint of the data range
 spacing  (sz, sy, sx) in the array's axis order; axes="xyz" for an array indexed [x, y, z]
@@ -223,6 +266,25 @@ lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
 threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
 stats    also return isorender's --stats dict: (image, stats)
 The GIL is released while rendering.)doc");
+
+    py::class_<PyRenderer>(m, "Renderer", R"doc(
+Renderer(volume, spacing=None, axes="zyx"): a volume (as render() takes it) with the renderer
+state kept between its images: the min-max blocks, the intensity table's pages for an unchanged
+view and lighting, the buffers. r.render(iso=None, **options) takes render()'s options and
+returns what render() returns, bit for bit; a turntable of views costs the set-up once. One
+image at a time per Renderer (calls from several threads wait for each other).)doc")
+        .def(py::init([](py::object volume, py::object spacing, const std::string& axes) {
+                 PyVolume pv = toVolume(volume, spacing, axes);
+                 return std::make_unique<PyRenderer>(std::move(pv));
+             }),
+             py::arg("volume"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx")
+        .def(
+            "render",
+            [](py::object self, py::object iso, py::kwargs options) {
+                return py::module_::import("isoplane").attr("render")(self, iso, **options);
+            },
+            py::arg("iso") = py::none(), "render(self, iso, **options): see isoplane.render")
+        .def_property_readonly("volume", [](const PyRenderer& r) { return r.volume; });
 
     m.def(
         "reference",

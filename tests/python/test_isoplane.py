@@ -362,3 +362,32 @@ def test_float_volume_from_numpy_equals_isorender_without_shared_data(tmp_path):
         raw = tmp_path / "ml.rgba"
         tool("isorender", spec, "--iso", 0.5, *args, "--raw-out", raw)
         assert_bit_identical(isoplane.render(array, 0.5, **kwargs), read_raw_rgba(raw))
+
+
+def test_renderer_keeps_state_and_gives_the_same_images():
+    volume = np.array(isoplane.Volume("builtin:sphere:96").array())
+    renderer = isoplane.Renderer(volume)
+    assert renderer.volume.data_address == volume.ctypes.data
+    for azimuth in (0, 40, 80, 80, 300):
+        for kwargs in ({}, dict(paper=True)):
+            assert_bit_identical(renderer.render(127.5, view=(azimuth, 15), **kwargs),
+                                 isoplane.render(volume, 127.5, view=(azimuth, 15), **kwargs))
+    renderer.render(127.5, view=(80, 15))
+    image, stats = renderer.render(127.5, view=(80, 15), stats=True)
+    assert stats["intensity_reused"] is True  # same view, lighting and table as the image before
+    assert isoplane.render(volume, 127.5, view=(80, 15), stats=True)[1]["intensity_reused"] is False
+    with pytest.raises(ValueError, match="keeps the spacing"):
+        isoplane.render(renderer, 127.5, spacing=(1, 1, 2))
+    with pytest.raises(TypeError):
+        renderer.render(127.5, no_such_option=1)
+    # Threads sharing one Renderer wait for each other and still get the right images.
+    expected = {az: isoplane.render(volume, 127.5, view=(az, 15)) for az in (10, 70, 130, 190)}
+    results = {}
+    workers = [threading.Thread(target=lambda az=az: results.__setitem__(az, renderer.render(127.5, view=(az, 15))))
+               for az in expected]
+    for w in workers:
+        w.start()
+    for w in workers:
+        w.join()
+    for az, image in expected.items():
+        assert_bit_identical(results[az], image)
