@@ -14,7 +14,9 @@ target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:i
 add_dependencies(isorender_test isorender tablegen)
 
 # The distributed renderer under mpirun, when MPI was found. CI runs as root, which Open MPI refuses
-# unless told otherwise: the permission is given to these tests only.
+# unless told otherwise: the permission is given to these tests only. Shared-memory transfers copy
+# through the shared segment instead of process_vm_readv, which containers without ptrace rights
+# refuse.
 if(ISOPLANE_HAVE_MPI)
   isoplane_add_test(isorender_mpi_test
     SOURCES isorender_mpi_test.cpp
@@ -24,7 +26,7 @@ if(ISOPLANE_HAVE_MPI)
     ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>" MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
   add_dependencies(isorender_mpi_test isorender isorender-mpi tablegen)
   set_tests_properties(isorender_mpi_test PROPERTIES
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endif()
 
 # The conventions every tool keeps (docs/tools.md); nlohmann-json checks that --json output parses.
