@@ -81,6 +81,13 @@ double parseBoundedNumber(const std::string& option, const std::string& text, do
     return v;
 }
 
+double parsePositiveNumber(const std::string& option, const std::string& text) {
+    const double v = finiteNumber(option, text);
+    if (v < 0) throw UsageError("option " + option + ": " + text + " is negative");
+    if (v == 0) throw UsageError("option " + option + ": " + text + " is not above 0");
+    return v;
+}
+
 std::string supportedRanges() { return std::to_string(kMinRange) + ".." + std::to_string(kMaxRange); }
 
 int checkRange(const std::string& option, int r) {
@@ -130,6 +137,12 @@ Parser& Parser::number(const std::string& names, const std::string& metavar, con
                        double* target, double lo, double hi) {
     return value(names, metavar, help,
                  [=](const std::string& o, const std::string& v) { *target = parseBoundedNumber(o, v, lo, hi); });
+}
+
+Parser& Parser::positive(const std::string& names, const std::string& metavar, const std::string& help,
+                         double* target) {
+    return value(names, metavar, help,
+                 [=](const std::string& o, const std::string& v) { *target = parsePositiveNumber(o, v); });
 }
 
 Parser& Parser::positional(const std::string& metavar, std::string* target, bool required) {

@@ -51,6 +51,8 @@ public:
     // A finite number in lo..hi.
     Parser& number(const std::string& names, const std::string& metavar, const std::string& help, double* target,
                    double lo, double hi);
+    // A finite number above 0.
+    Parser& positive(const std::string& names, const std::string& metavar, const std::string& help, double* target);
     // The next positional argument goes to *target; `required` ones must be given.
     Parser& positional(const std::string& metavar, std::string* target, bool required = true);
     // Options that a structure shared by several tools parses itself (render_cli.h): consume
@@ -99,6 +101,8 @@ private:
 int parseInteger(const std::string& option, const std::string& text, int lo, int hi);
 uint64_t parseCount(const std::string& option, const std::string& text, uint64_t lo, uint64_t hi);
 double parseBoundedNumber(const std::string& option, const std::string& text, double lo, double hi);
+// A finite number above 0 ("option --clamp-step: 0 is not above 0").
+double parsePositiveNumber(const std::string& option, const std::string& text);
 
 // The quantization ranges the project supports, kMinRange..kMaxRange, as every message spells
 // them ("2..10"), and the one check of an r given on a command line.

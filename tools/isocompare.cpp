@@ -51,11 +51,7 @@ int run(int argc, char** argv) {
         .positional("IMAGE", &paths[1])
         .flag("--json", "print one JSON object instead of text", &json)
         .text("--diff", "OUT.png", "write min(1, G*|A-B|) per channel; holes magenta, extra pixels cyan", &diff_path)
-        .value("--diff-gain", "G", "the gain G of --diff, above 0 (default 4)",
-               [&gain](const std::string& o, const std::string& v) {
-                   gain = cli::parseBoundedNumber(o, v, 0, 1e300);
-                   if (gain == 0) throw cli::UsageError("option " + o + ": the gain must be above 0");
-               });
+        .positive("--diff-gain", "G", "the gain G of --diff, above 0 (default 4)", &gain);
     if (!p.parse(argc, argv)) return 0;
     const Image ref = readImage(paths[0]);
     const Image img = readImage(paths[1]);

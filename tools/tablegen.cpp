@@ -67,8 +67,8 @@ void addSceneOptions(cli::Parser& p, Options& o) {
         .number("--iso", "L", "the scene's isovalue (default: the midpoint of its data range)", &s.iso, -HUGE_VAL, HUGE_VAL)
         .value("--quant", "Q", cli::nameList(kQuantModeCount, quantModeName) + " (default cell)",
                [&s](const std::string& opt, const std::string& v) { s.quant = cli::parseName(opt, "mode", v, kQuantModeCount, quantModeName); })
-        .number("--clamp-step", "S", "clamp mode: data units per quantization step (default 1)", &s.clamp_step,
-                1e-9, 1e12);
+        .positive("--clamp-step", "S", "clamp mode: data units per quantization step, above 0 (default 1)",
+                  &s.clamp_step);
 }
 
 // The checks that need several options at once; UsageError naming the option.

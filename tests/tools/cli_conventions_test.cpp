@@ -88,7 +88,7 @@ TEST_CASE("numeric options are refused when negative, NaN or out of range, namin
         {std::string(VOLINFO_EXE) + " " + small + " --raw-header-bytes -4", "option --raw-header-bytes: -4 is negative"},
         {std::string(VOLINFO_EXE) + " x.raw --raw-type uint8 --raw-dims 2,nan,2", "option --raw-dims: 'nan' is not a finite"},
         {std::string(ISOCOMPARE_EXE) + " " + png + " " + png + " --diff-gain -1", "option --diff-gain: -1 is negative"},
-        {std::string(ISOCOMPARE_EXE) + " " + png + " " + png + " --diff-gain 0", "option --diff-gain: the gain must be above 0"},
+        {std::string(ISOCOMPARE_EXE) + " " + png + " " + png + " --diff-gain 0", "option --diff-gain: 0 is not above 0"},
         {ref + " --iso 100 --rays 65", "option --rays: 65 is outside 1..64"},
         {ref + " --iso nan", "option --iso: 'nan' is not a finite number"},
         {ref + " --iso 100 --rays -1", "option --rays: -1 is negative"},
