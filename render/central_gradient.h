@@ -34,19 +34,30 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
             if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) return float(int(value) - int(first));
             else return float(double(value) - double(first));
         };
-        auto at = [&](ptrdiff_t dx, ptrdiff_t dy, ptrdiff_t dz) {
-            return rel(base[dx + ptrdiff_t(X) * dy + ptrdiff_t(XY) * dz]);
+        auto sample = [&](ptrdiff_t dx, ptrdiff_t dy, ptrdiff_t dz) { return base[dx + ptrdiff_t(X) * dy + ptrdiff_t(XY) * dz]; };
+        using O = std::array<ptrdiff_t, 3>;
+        // Four samples as one float vector: small integers widened and subtracted in integer
+        // lanes (one conversion for four), other types one at a time.
+        auto four = [&](O a, O b, O c, O d) {
+            if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) {
+                const __m128i v = _mm_setr_epi32(int(sample(a[0], a[1], a[2])), int(sample(b[0], b[1], b[2])),
+                                                 int(sample(c[0], c[1], c[2])), int(sample(d[0], d[1], d[2])));
+                return _mm_cvtepi32_ps(_mm_sub_epi32(v, _mm_set1_epi32(int(first))));
+            } else {
+                return _mm_setr_ps(rel(sample(a[0], a[1], a[2])), rel(sample(b[0], b[1], b[2])),
+                                   rel(sample(c[0], c[1], c[2])), rel(sample(d[0], d[1], d[2])));
+            }
         };
         // Corners i = 4x + 2y + z: lo holds x = 0, hi x = 1.
-        const __m128 lo = _mm_setr_ps(0.0f, at(0, 0, 1), at(0, 1, 0), at(0, 1, 1));
-        const __m128 hi = _mm_setr_ps(at(1, 0, 0), at(1, 0, 1), at(1, 1, 0), at(1, 1, 1));
+        const __m128 lo = four(O{0, 0, 0}, O{0, 0, 1}, O{0, 1, 0}, O{0, 1, 1});
+        const __m128 hi = four(O{1, 0, 0}, O{1, 0, 1}, O{1, 1, 0}, O{1, 1, 1});
         // Along x over (y, z) = (0,0), (0,1), (1,0), (1,1); along y over (x, z); along z over (x, y).
-        const __m128 x_before = _mm_setr_ps(at(-1, 0, 0), at(-1, 0, 1), at(-1, 1, 0), at(-1, 1, 1));
-        const __m128 x_after = _mm_setr_ps(at(2, 0, 0), at(2, 0, 1), at(2, 1, 0), at(2, 1, 1));
-        const __m128 y_before = _mm_setr_ps(at(0, -1, 0), at(0, -1, 1), at(1, -1, 0), at(1, -1, 1));
-        const __m128 y_after = _mm_setr_ps(at(0, 2, 0), at(0, 2, 1), at(1, 2, 0), at(1, 2, 1));
-        const __m128 z_before = _mm_setr_ps(at(0, 0, -1), at(0, 1, -1), at(1, 0, -1), at(1, 1, -1));
-        const __m128 z_after = _mm_setr_ps(at(0, 0, 2), at(0, 1, 2), at(1, 0, 2), at(1, 1, 2));
+        const __m128 x_before = four(O{-1, 0, 0}, O{-1, 0, 1}, O{-1, 1, 0}, O{-1, 1, 1});
+        const __m128 x_after = four(O{2, 0, 0}, O{2, 0, 1}, O{2, 1, 0}, O{2, 1, 1});
+        const __m128 y_before = four(O{0, -1, 0}, O{0, -1, 1}, O{1, -1, 0}, O{1, -1, 1});
+        const __m128 y_after = four(O{0, 2, 0}, O{0, 2, 1}, O{1, 2, 0}, O{1, 2, 1});
+        const __m128 z_before = four(O{0, 0, -1}, O{0, 1, -1}, O{1, 0, -1}, O{1, 1, -1});
+        const __m128 z_after = four(O{0, 0, 2}, O{0, 1, 2}, O{1, 0, 2}, O{1, 1, 2});
         // The corners at coordinate 0 and 1 of each axis, in the same (j, k) order.
         const __m128 y0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(1, 0, 1, 0)), y1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 2, 3, 2));
         const __m128 z0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)), z1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
