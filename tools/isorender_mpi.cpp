@@ -247,6 +247,11 @@ int run(int argc, char** argv, MPI_Comm comm) {
     double global_range[2];
     MPI_Allreduce(range, global_range, 2, MPI_DOUBLE, MPI_MIN, comm);
     const double data_min = global_range[0], data_max = -global_range[1];
+    // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
+    agree(comm, 3, 1, [&] {
+        if (full[0] >= 2 && full[1] >= 2 && full[2] >= 2 && !(data_min <= data_max))
+            throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    });
     // The defaults the whole volume's render takes from its data range.
     if (std::isnan(opt.iso)) opt.iso = 0.5 * (data_min + data_max);
     if (opt.quant == QuantMode::Scale) {

@@ -171,6 +171,14 @@ TEST_CASE("isorender-mpi faults end the job with a message from every process") 
         for (const char* rank : {"rank 0 of 4: stopping", "rank 1 of 4: stopping", "rank 2 of 4: stopping"})
             CHECK_THAT(r.output, Catch::Contains(rank));
     }
+    SECTION("a volume whose every sample is NaN") {
+        const std::string nrrd = isoplane_test::distanceVolume("mpi_all_nan", 1);
+        const Run r = mpi(2, nrrd, out);
+        CHECK(r.status != 0);
+        CHECK(r.status != 124);
+        for (const char* rank : {"rank 0 of 2", "rank 1 of 2"}) CHECK_THAT(r.output, Catch::Contains(rank));
+        CHECK_THAT(r.output, Catch::Contains("every sample is NaN"));
+    }
     SECTION("a destination that cannot be written") {
         const Run r = mpi(2, "builtin:sphere:16", "-o /nonexistent/dir/out.png");
         CHECK(r.status != 0);
