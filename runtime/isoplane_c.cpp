@@ -135,4 +135,10 @@ int isoplane_table_lookup_batch(const isoplane_table* table, const uint8_t* tupl
     return 0;
 }
 
+const float* isoplane_table_entry_errors(const isoplane_table* table, size_t* columns) {
+    const float* rows = table ? table->table.entryErrors() : nullptr;
+    if (columns) *columns = rows ? table->table.entryErrorStride() : 0;
+    return rows;
+}
+
 }  // extern "C"

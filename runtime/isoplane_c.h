@@ -94,6 +94,11 @@ ISOPLANE_API int isoplane_table_lookup(const isoplane_table* table, const uint8_
 ISOPLANE_API int isoplane_table_lookup_batch(const isoplane_table* table, const uint8_t* tuples, size_t n,
                                              isoplane_lookup_result* out);
 
+/* The optional entry-errors section (SPEC.md section 4.3): info.entries rows of *columns float32,
+ * row after row in entry order, valid until the table is closed. NULL, with *columns = 0, when
+ * the file has none or table is NULL. */
+ISOPLANE_API const float* isoplane_table_entry_errors(const isoplane_table* table, size_t* columns);
+
 #ifdef __cplusplus
 }
 #endif

@@ -216,6 +216,26 @@ void readHeader(const Mapping& mapping, const std::string& path, OpenedTableFile
     validateHeader(out.header, out.file_bytes, path);
 }
 
+// Tier 2 for one record on its own: reserved fields, codec, alignment, bounds, sizes.
+void checkRecordPlacement(const SectionRecord& rec, const OpenedTableFile& out) {
+    const std::string& path = out.path;
+    const std::string sname = "section " + sectionKindName(rec.kind);
+    const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(out.header.section_count) * sizeof(SectionRecord);
+    if (rec.reserved0 != 0 || !allZero(rec.reserved1, sizeof(rec.reserved1)))
+        fail(path, sname + " has reserved bytes that are not zero");
+    if (rec.codec > uint16_t(SectionCodec::Zstd)) fail(path, sname + " has an unknown codec " + std::to_string(rec.codec));
+    if (rec.offset % kSectionAlignment != 0) fail(path, sname + " does not start at a multiple of 64 bytes");
+    if (rec.offset < directory_end) fail(path, sname + " overlaps the header or the directory");
+    if (rec.offset > out.file_bytes || rec.stored_bytes > out.file_bytes - rec.offset)
+        fail(path, "is truncated: " + sname + " needs bytes up to " + std::to_string(rec.offset + rec.stored_bytes) +
+                       ", the file has " + std::to_string(out.file_bytes));
+    if (rec.element_bytes == 0 || rec.raw_bytes / rec.element_bytes != rec.element_count ||
+        rec.raw_bytes % rec.element_bytes != 0)
+        fail(path, sname + " has inconsistent sizes");
+    if (rec.codec == uint16_t(SectionCodec::None) && rec.stored_bytes != rec.raw_bytes)
+        fail(path, sname + " is uncompressed but its stored and raw sizes differ");
+}
+
 // Tier 2: the directory, each record on its own and against the others and the header.
 void readDirectory(const Mapping& mapping, OpenedTableFile& out) {
     const std::string& path = out.path;
@@ -236,23 +256,10 @@ void readDirectory(const Mapping& mapping, OpenedTableFile& out) {
         {SectionKind::Remap, 4, exact},
         {SectionKind::SceneClasses, 4, scene},
     };
-    const uint64_t directory_end = sizeof(TableFileHeader) + uint64_t(h.section_count) * sizeof(SectionRecord);
     std::vector<bool> found(6, false);
     for (const SectionRecord& rec : out.records) {
         const std::string sname = "section " + sectionKindName(rec.kind);
-        if (rec.reserved0 != 0 || !allZero(rec.reserved1, sizeof(rec.reserved1)))
-            fail(path, sname + " has reserved bytes that are not zero");
-        if (rec.codec > uint16_t(SectionCodec::Zstd)) fail(path, sname + " has an unknown codec " + std::to_string(rec.codec));
-        if (rec.offset % kSectionAlignment != 0) fail(path, sname + " does not start at a multiple of 64 bytes");
-        if (rec.offset < directory_end) fail(path, sname + " overlaps the header or the directory");
-        if (rec.offset > out.file_bytes || rec.stored_bytes > out.file_bytes - rec.offset)
-            fail(path, "is truncated: " + sname + " needs bytes up to " + std::to_string(rec.offset + rec.stored_bytes) +
-                           ", the file has " + std::to_string(out.file_bytes));
-        if (rec.element_bytes == 0 || rec.raw_bytes / rec.element_bytes != rec.element_count ||
-            rec.raw_bytes % rec.element_bytes != 0)
-            fail(path, sname + " has inconsistent sizes");
-        if (rec.codec == uint16_t(SectionCodec::None) && rec.stored_bytes != rec.raw_bytes)
-            fail(path, sname + " is uncompressed but its stored and raw sizes differ");
+        checkRecordPlacement(rec, out);
         for (const SectionRecord& other : out.records) {
             if (&other == &rec) continue;
             if (other.kind == rec.kind) fail(path, "has two " + sectionKindName(rec.kind) + " sections");
@@ -359,15 +366,28 @@ bool remapCompressed(const OpenedTableFile& f) {
     return false;
 }
 
-// Validation and decoding of the bytes `mapping` holds, shared by the file and in-memory opens.
-OpenedTableFile openMapping(std::shared_ptr<Mapping> mapping, const std::string& path, Verify verify) {
+// Tiers 1 and 2 of the bytes `mapping` holds, which the result keeps alive.
+OpenedTableFile readStructure(const std::shared_ptr<Mapping>& mapping, const std::string& path) {
     OpenedTableFile out;
     readHeader(*mapping, path, out);
     readDirectory(*mapping, out);
-    decodeSections(*mapping, verify, out);
-    checkContents(verify, remapCompressed(out), out);
     out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
     return out;
+}
+
+// Tier 3 and the content checks, without a cache. Returns each section's decoded bytes.
+std::vector<const uint8_t*> decodeAndCheck(const Mapping& mapping, Verify verify, OpenedTableFile& out) {
+    std::vector<const uint8_t*> data = decodeSections(mapping, verify, out);
+    checkContents(verify, remapCompressed(out), out);
+    return data;
+}
+
+// Whether the cache may hold a raw copy of this file: only compressed files big enough that
+// decoding costs more than mapping (runtime/table_cache.h).
+bool worthCaching(const OpenedTableFile& f) {
+    uint64_t raw_bytes = 0;
+    for (const SectionRecord& rec : f.records) raw_bytes += rec.raw_bytes;
+    return anyCompressed(f) && raw_bytes >= kTableCacheMinRawBytes;
 }
 
 // A cache hit (runtime/table_cache.h): the raw copy at cache_path, if it is exactly the layout
@@ -398,18 +418,10 @@ bool openRawCopy(const Mapping& source, const RawCopyLayout& layout, const std::
 
 OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load, Cache cache) {
     const std::shared_ptr<Mapping> mapping = mapFile(path, load);
-    OpenedTableFile out;
-    readHeader(*mapping, path, out);
-    readDirectory(*mapping, out);
-    out.mapping = std::shared_ptr<const void>(mapping, mapping->base);
-    uint64_t raw_bytes = 0;
-    for (const SectionRecord& rec : out.records) raw_bytes += rec.raw_bytes;
-    const std::string folder = cache == Cache::Use && anyCompressed(out) && raw_bytes >= kTableCacheMinRawBytes
-                                   ? tableCacheFolder()
-                                   : std::string();
+    OpenedTableFile out = readStructure(mapping, path);
+    const std::string folder = cache == Cache::Use && worthCaching(out) ? tableCacheFolder() : std::string();
     if (folder.empty()) {
-        decodeSections(*mapping, verify, out);
-        checkContents(verify, remapCompressed(out), out);
+        decodeAndCheck(*mapping, verify, out);
         return out;
     }
     const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
@@ -418,8 +430,7 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load,
         out.cache = CacheUse::Hit;
         return out;
     }
-    const std::vector<const uint8_t*> data = decodeSections(*mapping, verify, out);
-    checkContents(verify, remapCompressed(out), out);
+    const std::vector<const uint8_t*> data = decodeAndCheck(*mapping, verify, out);
     out.cache = writeRawCopy(out.cache_path, layout, data) ? CacheUse::Written : CacheUse::Unavailable;
     return out;
 }
@@ -432,7 +443,9 @@ OpenedTableFile openTableMemory(const void* bytes, size_t size, const std::strin
     mapping->copy.reset(new uint8_t[size + 1]);
     mapping->base = mapping->copy.get();
     if (size > 0) std::memcpy(mapping->copy.get(), bytes, size);
-    return openMapping(std::move(mapping), name, verify);
+    OpenedTableFile out = readStructure(mapping, name);
+    decodeAndCheck(*mapping, verify, out);
+    return out;
 }
 
 }  // namespace isoplane

@@ -150,3 +150,18 @@ TEST_CASE("versions: the macros, isoplane::version() and isoplane_version() agre
     REQUIRE(std::string(isoplane::version()) == expected);
     REQUIRE(std::string(isoplane_version()) == expected);
 }
+
+TEST_CASE("C entry errors: NULL and no columns for a table without them") {
+    isoplane_test::TempDir dir;
+    const std::string path = writeTable(dir, 3, Method::EdgeCrossings, Scheme::Exact48);
+    isoplane_table* t = isoplane_table_open(path.c_str(), ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP);
+    REQUIRE(t);
+    size_t columns = 99;
+    CHECK(isoplane_table_entry_errors(t, &columns) == nullptr);
+    CHECK(columns == 0);
+    isoplane_table_close(t);
+    columns = 99;
+    CHECK(isoplane_table_entry_errors(nullptr, &columns) == nullptr);
+    CHECK(columns == 0);
+    // Tables with the section: tests/runtime/reference_reader_test.py compares their rows.
+}

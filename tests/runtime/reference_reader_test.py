@@ -45,6 +45,8 @@ class Runtime:
         lib.isoplane_table_get_info.argtypes = [ctypes.c_void_p, ctypes.POINTER(Info)]
         lib.isoplane_table_lookup_batch.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_size_t, ctypes.c_void_p]
         lib.isoplane_last_error.restype = ctypes.c_char_p
+        lib.isoplane_table_entry_errors.restype = ctypes.POINTER(ctypes.c_float)
+        lib.isoplane_table_entry_errors.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_size_t)]
         self.lib = lib
 
     def open(self, path):
@@ -55,6 +57,13 @@ class Runtime:
         out = Info()
         assert self.lib.isoplane_table_get_info(handle, ctypes.byref(out)) == 0
         return out
+
+    def entry_errors(self, handle, entries):
+        columns = ctypes.c_size_t(0)
+        rows = self.lib.isoplane_table_entry_errors(handle, ctypes.byref(columns))
+        if not rows:
+            return None
+        return np.ctypeslib.as_array(rows, shape=(entries * columns.value,)).reshape(entries, columns.value).copy()
 
     def lookup(self, handle, tuples):
         tuples = np.ascontiguousarray(tuples, dtype=np.uint8)
@@ -128,6 +137,12 @@ def check_file(path, runtime, golden, problems):
         for field, mine, theirs in fields:
             if mine != theirs:
                 problems.append(f"{name}: info {field}: python {mine!r} runtime {theirs!r}")
+        theirs_errors = runtime.entry_errors(handle, t.entries)
+        if (theirs_errors is None) != (t.entry_errors is None):
+            problems.append(f"{name}: entry-errors section seen by one reader only")
+        elif theirs_errors is not None and not np.array_equal(theirs_errors.view(np.uint32),
+                                                              t.entry_errors.view(np.uint32)):
+            problems.append(f"{name}: entry-errors rows differ")
         count = 0
         for what, tuples in tuple_sets(t):
             chunks = paper_form_tuples(t.r) if tuples is None else [tuples]
@@ -143,7 +158,7 @@ def check_file(path, runtime, golden, problems):
                     part = chunk[start:start + (1 << 18)]
                     compare(name, what, t.lookup(part), runtime.lookup(handle, part), problems)
                     count += len(part)
-        state = "golden, " if name in golden else ""
+        state = ("golden, " if name in golden else "") + ("entry errors compared, " if theirs_errors is not None else "")
         print(f"{name}: {state}{ref.SCHEMES[t.scheme]} r = {t.r}, {t.entries} entries, {count} look-ups compared")
         return count
     finally:
