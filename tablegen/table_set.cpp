@@ -32,13 +32,16 @@ struct RangeWork {
     double generate_s = 0;
 };
 
-std::unique_ptr<RangeWork> generateRange(const TableSetRequest& q, int r) {
+std::unique_ptr<RangeWork> generateRange(const TableSetRequest& q, int r, const std::function<void()>& table_done) {
     auto w = std::make_unique<RangeWork>();
     const auto start = std::chrono::steady_clock::now();
     w->r = r;
     w->level = q.have_level ? q.level : midpointLevel(r);
     w->enumeration = enumerateScheme(q.scheme, r, q.threads);
-    for (Method m : q.methods) w->tables.push_back(generateTable(w->enumeration, m, w->level, q.threads));
+    for (Method m : q.methods) {
+        w->tables.push_back(generateTable(w->enumeration, m, w->level, q.threads));
+        table_done();
+    }
     for (const GeneratedTable& t : w->tables) w->files.push_back(tableSections(t));
     w->generate_s = secondsSince(start);
     return w;
@@ -89,8 +92,15 @@ uint64_t storedBytes(const std::vector<SectionPayload>& file) {
 
 std::vector<WrittenTable> writeTableSet(const TableSetRequest& q,
                                         const std::function<void(uint64_t, uint64_t)>& progress) {
+    // Progress counts two steps per file: its table generated, then its file written.
+    const uint64_t steps = 2 * q.ranges.size() * q.methods.size();
+    std::atomic<uint64_t> done{0};
+    auto step = [&] {
+        const uint64_t now = ++done;
+        if (progress) progress(now, steps);
+    };
     std::vector<std::unique_ptr<RangeWork>> ranges;
-    for (int r : q.ranges) ranges.push_back(generateRange(q, r));
+    for (int r : q.ranges) ranges.push_back(generateRange(q, r, step));
     std::vector<std::vector<double>> task_s(ranges.size(), std::vector<double>(q.methods.size(), 0.0));
     encodeAll(ranges, q, task_s);
 
@@ -114,7 +124,6 @@ std::vector<WrittenTable> writeTableSet(const TableSetRequest& q,
     for (size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
     auto size_of = [&](size_t i) { return storedBytes(ranges[order[i].first]->files[order[i].second]); };
     std::stable_sort(by_size.begin(), by_size.end(), [&](size_t a, size_t b) { return size_of(a) > size_of(b); });
-    std::atomic<uint64_t> written{0};
     runTasks(by_size.size(), q.threads, [&](size_t j) {
         const auto start = std::chrono::steady_clock::now();
         const size_t i = by_size[j];
@@ -127,7 +136,7 @@ std::vector<WrittenTable> writeTableSet(const TableSetRequest& q,
         out[i].bytes = bytes.size();
         writeFileAtomically(out[i].path, bytes, "table file");
         task_s[order[i].first][order[i].second] += secondsSince(start);
-        if (progress) progress(++written, out.size());
+        step();
     });
     for (size_t i = 0; i < out.size(); ++i)
         out[i].seconds = ranges[order[i].first]->generate_s / double(q.methods.size()) +

@@ -40,7 +40,8 @@ struct WrittenTable {
 // Generates and writes every (r, method) file of the request, returns them in request order
 // (r, then method). Throws Error for what generateTable refuses (a level outside 0..r-1, exact96
 // at an odd r) before anything is written, and for a file that cannot be written. `progress`,
-// when set, is called from any of the workers with the files written so far and their total.
+// when set, is called from any of the workers with the steps done so far and their total: two
+// per file, its table generated and the file written.
 std::vector<WrittenTable> writeTableSet(const TableSetRequest& request,
                                         const std::function<void(uint64_t done, uint64_t total)>& progress = {});
 

@@ -162,7 +162,7 @@ int writeSceneTables(const Options& o) {
 // The full tables of every r and method asked for, with one summary row per file (quiet: none).
 int writeStandardTables(const Options& o) {
     const auto start = std::chrono::steady_clock::now();
-    cli::Progress progress("tablegen", "writing tables");
+    cli::Progress progress("tablegen", "generating and writing tables");
     const std::vector<WrittenTable> tables = writeTableSet(o.set, progress.callback());
     progress.finish();
     uint64_t total_entries = 0, total_bytes = 0;

@@ -27,11 +27,11 @@ TEST_CASE("writeTableSet writes generateTableFile's bytes for 1 and 3 threads, c
             const std::vector<WrittenTable> set = writeTableSet(q, [&](uint64_t done, uint64_t total) {
                 ++progress_calls;
                 last_done = done;
-                CHECK(total == 6);
+                CHECK(total == 12);  // two steps per file
             });
             REQUIRE(set.size() == 6);
-            CHECK(progress_calls == 6);
-            CHECK(last_done == 6);
+            CHECK(progress_calls == 12);
+            CHECK(last_done == 12);
             for (size_t i = 0; i < set.size(); ++i) {
                 const WrittenTable& t = set[i];
                 INFO(t.name);
