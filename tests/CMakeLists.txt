@@ -2,6 +2,7 @@
 find_package(Catch2 REQUIRED)
 add_library(isoplane_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
 target_link_libraries(isoplane_test_main PUBLIC Catch2::Catch2)
+target_include_directories(isoplane_test_main PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(isoplane_test_main PUBLIC
   ISOPLANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOPLANE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -32,7 +33,8 @@ function(isoplane_add_test name)
   add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # Table::open caches decompressed tables (runtime/table_cache.h): tests keep theirs in the
   # build tree, never in the user's cache folder.
-  set_tests_properties(${name} PROPERTIES TIMEOUT 1200
+  # Exit status 77: every test case was skipped for an absent file (tests/skip.h).
+  set_tests_properties(${name} PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77
     ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
 endfunction()
 

@@ -2,6 +2,7 @@
 #include "formats/volume/nrrd.h"
 #include "formats/volume/volume.h"
 #include "tests/formats/volume_test_util.h"
+#include "tests/skip.h"
 
 #include <catch2/catch.hpp>
 
@@ -106,11 +107,9 @@ TEST_CASE("gzip NRRD, attached and detached, with byte skip inside the stream") 
 
 TEST_CASE("gzip NRRD of a shared dataset equals its raw file") {
     const std::string raw = std::string(ISOPLANE_SHARED_DATA) + "/headsq/headsq_64x64x93_int16le.raw";
+    if (!isoplane_test::skipUnlessPresent(raw)) return;
     const std::vector<uint8_t> bytes = readFile(raw);
-    if (bytes.empty()) {
-        WARN(raw << " is absent; skipped");
-        return;
-    }
+    REQUIRE(!bytes.empty());
     ScratchDir dir;
     writeFile(dir.file("h.nrrd"), concat("NRRD0004\ntype: short\ndimension: 3\nsizes: 64 64 93\n"
                                          "spacings: 3.2 3.2 1.5\nendian: little\nencoding: gzip\n\n",

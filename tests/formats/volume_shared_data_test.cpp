@@ -2,6 +2,7 @@
 // samples are the raw files' bytes, through every route (NRRD, NIfTI-1 .nii.gz, raw layout).
 #include "formats/volume/volume.h"
 #include "tests/formats/volume_test_util.h"
+#include "tests/skip.h"
 
 #include <catch2/catch.hpp>
 
@@ -34,11 +35,6 @@ std::string dataPath(const Dataset& d, const std::string& name) {
     return std::string(ISOPLANE_SHARED_DATA) + "/" + d.folder + "/" + name;
 }
 
-bool exists(const std::string& path) {
-    struct stat st;
-    return stat(path.c_str(), &st) == 0;
-}
-
 // First and last sample read straight from the raw file's bytes, little-endian.
 double rawSample(const std::vector<uint8_t>& raw, ScalarType type, size_t index) {
     if (type == ScalarType::UInt8) return raw[index];
@@ -52,10 +48,7 @@ double rawSample(const std::vector<uint8_t>& raw, ScalarType type, size_t index)
 TEST_CASE("every shared dataset loads through its NRRD header, mapped, equal to its raw file") {
     for (const Dataset& d : kDatasets) {
         const std::string nhdr = dataPath(d, std::string(d.folder) + ".nhdr");
-        if (!exists(nhdr)) {
-            WARN("shared dataset " << nhdr << " is absent; skipped");
-            continue;
-        }
+        if (!isoplane_test::skipUnlessPresent(nhdr)) continue;
         INFO(nhdr);
         const Volume v = loadVolume(nhdr);
         CHECK(v.dims == d.dims);
@@ -78,10 +71,7 @@ TEST_CASE("the shared .nii.gz copies decode to the same samples as the raw files
     for (const Dataset& d : kDatasets) {
         if (!d.has_nii) continue;
         const std::string nii = dataPath(d, std::string(d.folder) + ".nii.gz");
-        if (!exists(nii)) {
-            WARN("shared dataset " << nii << " is absent; skipped");
-            continue;
-        }
+        if (!isoplane_test::skipUnlessPresent(nii)) continue;
         INFO(nii);
         const Volume v = loadVolume(nii);
         CHECK(v.dims == d.dims);
@@ -97,10 +87,7 @@ TEST_CASE("the shared .nii.gz copies decode to the same samples as the raw files
 TEST_CASE("a shared raw file loads headerless with a raw layout, mapped or copied on request") {
     const Dataset& d = kDatasets[0];
     const std::string raw_path = dataPath(d, d.raw);
-    if (!exists(raw_path)) {
-        WARN("shared dataset " << raw_path << " is absent; skipped");
-        return;
-    }
+    if (!isoplane_test::skipUnlessPresent(raw_path)) return;
     VolumeLoadOptions options;
     options.have_raw_layout = true;
     options.raw.dims = d.dims;

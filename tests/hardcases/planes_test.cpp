@@ -194,5 +194,7 @@ TEST_CASE("integer levels at odd r: vertices equal to l' count as below", "[hard
             std::printf("integer level r %d %s: psnr %.2f, covered %lld vs %lld\n", r, quantModeName(q), mm.psnr,
                         (long long)mm.covered_test, (long long)mm.covered_reference);
             CHECK(std::fabs(double(mm.covered_test - mm.covered_reference)) < 0.05 * double(mm.covered_reference));
+            // Measured 34.2..34.8 dB for r 3..9 in every mode; 2 dB below the worst.
+            CHECK(mm.psnr > 32.0);
         }
 }

@@ -11,6 +11,7 @@
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "tests/hardcases/hardcase_support.h"
+#include "tests/skip.h"
 
 using namespace isoplane;
 using namespace isoplane_hard;
@@ -70,11 +71,7 @@ TEST_CASE("r = 10 renders the float Marschner-Lobb volume with every method and 
 
 TEST_CASE("thin structures: the stent's struts at isovalue 800", "[hardcases][range]") {
     const std::string path = std::string(ISOPLANE_SHARED_DATA) + "/stent/stent.nhdr";
-    struct stat sb;
-    if (::stat(path.c_str(), &sb) != 0) {
-        WARN("skipped: " << path << " is absent");
-        return;
-    }
+    if (!isoplane_test::skipUnlessPresent(path)) return;
     const Volume vol = loadVolume(path);
     Renderer renderer(vol);
     // The reference's coverage of the struts (k = 1, front faces only, as isorender culls).
@@ -98,8 +95,11 @@ TEST_CASE("thin structures: the stent's struts at isovalue 800", "[hardcases][ra
             const ImageMetrics m = compareImages(ref, im);
             std::printf("stent r %d %s: covered %lld of the reference's %lld, holes %lld\n", r, quantModeName(q),
                         (long long)m.covered_test, (long long)m.covered_reference, (long long)m.hole_pixels);
-            CHECK(m.covered_test > 0);
-            // Struts one or two voxels thick: a per-cell plane still covers most of their pixels.
-            CHECK(m.hole_pixels < m.covered_reference / 2);
+            // Struts one or two voxels thick: a per-cell plane still covers nearly all their
+            // pixels. Measured (r 4, 8, 10 x cell, scale, clamp): holes 45..102 of the reference's
+            // 3664 pixels (at most 2.8 %), coverage 7..11 % above the reference's (the planes
+            // overhang the thin struts). The bounds leave about a third more than the worst.
+            CHECK(m.hole_pixels < 0.04 * double(m.covered_reference));
+            CHECK(std::fabs(double(m.covered_test - m.covered_reference)) < 0.15 * double(m.covered_reference));
         }
 }

@@ -6,6 +6,16 @@ isoplane_add_test(render_units_test
 isoplane_add_test(render_central_gradient_test
   SOURCES central_gradient_test.cpp
   LIBS isoplane_render isoplane_reference)
+# Image orientation against a right-handed viewer, worked out without the camera code.
+isoplane_add_test(render_orientation_test
+  SOURCES orientation_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_reference isoplane_image isoplane_tablegen)
+target_compile_definitions(render_orientation_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>")
+add_dependencies(render_orientation_test isorender)
+# Golden images of four small scenes (tests/render/golden/; how to update them: golden_test.cpp).
+isoplane_add_test(render_golden_test
+  SOURCES golden_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_image isoplane_tablegen)
 isoplane_add_test(render_scene_test
   SOURCES render_scene_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)

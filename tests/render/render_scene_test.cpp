@@ -10,6 +10,7 @@
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
 #include "tests/render/test_tables.h"
+#include "tests/skip.h"
 
 using namespace isoplane;
 
@@ -411,12 +412,9 @@ TEST_CASE("shared datasets: surface cells match the data README's active-cell co
     for (const Case& c : cases) {
         const std::string path = std::string(ISOPLANE_SHARED_DATA) + "/" + c.file;
         if (path != loaded) {
-            try {
-                vol = loadVolume(path);
-            } catch (const Error&) {
-                WARN("skipped: " << path << " is not available");
-                continue;
-            }
+            // Only an absent file is a skip: one that exists must load.
+            if (!isoplane_test::skipUnlessPresent(path)) continue;
+            vol = loadVolume(path);
             loaded = path;
             renderer = std::make_unique<Renderer>(vol);
         }

@@ -46,6 +46,34 @@ TEST_CASE("azimuth and elevation put the eye at (cos e cos a, cos e sin a, sin e
     CHECK(cam.py(top) < cam.py(bottom));
 }
 
+TEST_CASE("the image is right-handed: image right x image down = into the screen") {
+    // Eye at +x (azimuth 0), world up +z: a viewer sees +y to the right and +z up, as VTK and
+    // ParaView show the "-X" view; a mirrored image would put +y on the left.
+    ViewSpec spec;
+    spec.azimuth_deg = 0;
+    spec.elevation_deg = 0;
+    const Camera side = makeCamera(spec, {10, 10, 10}, {1, 1, 1});
+    CHECK(side.px({5, 9, 5}) > side.px({5, 0, 5}));  // +y to the right
+    CHECK(side.py({5, 5, 9}) < side.py({5, 5, 0}));  // +z up
+    // From +z (elevation 90, world up then +y): +x to the right, +y up.
+    spec.elevation_deg = 90;
+    const Camera top = makeCamera(spec, {10, 10, 10}, {1, 1, 1});
+    CHECK(top.px({9, 5, 5}) > top.px({0, 5, 5}));
+    CHECK(top.py({5, 9, 5}) < top.py({5, 0, 5}));
+    // Every view: u x v = d (column, row and depth axes form a right-handed frame).
+    for (double az : {0.0, 30.0, 135.0, 270.0})
+        for (double el : {-90.0, -40.0, 0.0, 20.0, 89.0, 90.0}) {
+            spec.azimuth_deg = az;
+            spec.elevation_deg = el;
+            const Camera cam = makeCamera(spec, {10, 10, 10}, {1, 1, 1});
+            const std::array<double, 3> uxv{cam.u[1] * cam.v[2] - cam.u[2] * cam.v[1],
+                                            cam.u[2] * cam.v[0] - cam.u[0] * cam.v[2],
+                                            cam.u[0] * cam.v[1] - cam.u[1] * cam.v[0]};
+            INFO("azimuth " << az << ", elevation " << el);
+            CHECK(dot(uxv, cam.d) == Approx(1).margin(1e-9));
+        }
+}
+
 TEST_CASE("bad views are errors") {
     ViewSpec spec;
     spec.use_direction = true;
