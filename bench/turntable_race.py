@@ -9,10 +9,11 @@ process against VTK re-rendering its Flying Edges mesh for the same N views, run
 - isoplane, for each of --pipelines (the default and `--paper`): `isorender INPUT --iso L
   --turntable N --view AZ,EL --threads T -o OUT/default%03d.png --stats --quiet`; its last --stats line gives frames_per_s (renders and PNG writes, after the
   table is open) and render_frames_per_s (renders alone); the process's wall time is measured too
-  (volume load, table open, the cold first frame included).
+  (volume load, table open, the cold first frame included), and its CPU time per frame.
 - VTK (python3-vtk9 under xvfb-run, bench/vtk_peer.py's camera, lighting and material, so each
   frame has isorender's pixel grid for that azimuth): vtkFlyingEdges3D once (T SMP threads), the
-  first render, then the same N azimuths three times: Render() alone (the steady re-render), Render()
+  first render, then the same N azimuths three times (wall and CPU time per frame, all threads of
+  the process, which holds Mesa's llvmpipe): Render() alone (the steady re-render), Render()
   and reading the framebuffer back (vtkWindowToImageFilter), and that plus vtkPNGWriter to
   OUT/vtk%03d.png (the same work as isorender's frames).
 Prints one JSON line per side and round, then one per pipeline with the ratios (isoplane frames/s
@@ -31,6 +32,13 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 
 
+def children_cpu():
+    """CPU seconds (user + system, all threads) of the finished child processes."""
+    import resource
+    u = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return u.ru_utime + u.ru_stime
+
+
 def size_range(sizes):
     """The smallest and largest image of the turntable (the pixel grid follows the azimuth)."""
     sizes = sorted(set(sizes), key=lambda s: s[0] * s[1])
@@ -43,16 +51,17 @@ def run_isoplane(args, pipeline):
            "-o", os.path.join(args.out, f"{pipeline}%03d.png"), "--stats", "--quiet"]
     if pipeline == "paper":
         cmd.append("--paper")
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), children_cpu()
     p = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, children_cpu() - cpu0
     if p.returncode != 0:
         raise SystemExit(f"turntable_race.py: isorender failed ({p.returncode}): {' '.join(cmd)}\n{p.stderr}")
     lines = [json.loads(l) for l in p.stdout.splitlines() if l.startswith("{")]
     summary, frames = lines[-1], lines[:-1]
     if not summary.get("sequence") or len(frames) != args.frames:
         raise SystemExit(f"turntable_race.py: isorender gave {len(frames)} frame lines and no summary")
-    return dict(side="isoplane", pipeline=pipeline, frames=args.frames, process_s=wall, load_s=summary["load_s"],
+    return dict(side="isoplane", pipeline=pipeline, frames=args.frames, process_s=wall,
+                process_cpu_s_per_frame=cpu / args.frames, load_s=summary["load_s"],
                 table_s=summary["table_s"], frames_s=summary["frames_s"], render_s=summary["render_s"],
                 write_s=summary["write_s"], frames_per_s=summary["frames_per_s"],
                 render_frames_per_s=summary["render_frames_per_s"], cold_first_render_s=frames[0]["render_s"],
@@ -112,14 +121,14 @@ def peer_side(args):
 
     def turntable(after_render):
         times = []
-        t_all = time.perf_counter()
+        t_all, cpu_all = time.perf_counter(), time.process_time()
         for k, cam in enumerate(cams):
             t0 = time.perf_counter()
             show(cam)
             window.Render()
             after_render(k, cam)
             times.append(time.perf_counter() - t0)
-        return time.perf_counter() - t_all, statistics.median(times)
+        return time.perf_counter() - t_all, statistics.median(times), (time.process_time() - cpu_all) / len(cams)
 
     def readback(k, cam):
         w2i = vtk.vtkWindowToImageFilter()
@@ -140,15 +149,16 @@ def peer_side(args):
         writer.SetFileName(os.path.join(args.out, f"vtk{k:03d}.png"))
         writer.Write()
 
-    render_wall, render_median = turntable(lambda k, cam: None)
-    readback_wall, readback_median = turntable(readback)
-    png_wall, png_median = turntable(png)
+    render_wall, render_median, render_cpu = turntable(lambda k, cam: None)
+    readback_wall, readback_median, readback_cpu = turntable(readback)
+    png_wall, png_median, png_cpu = turntable(png)
     n = args.frames
     print(json.dumps(dict(side="vtk", frames=n, triangles=mesh.GetNumberOfPolys(), extract_s=extract_s,
                           first_render_s=first_render_s, render_frames_per_s=n / render_wall,
                           median_render_s=render_median, readback_frames_per_s=n / readback_wall,
                           median_readback_s=readback_median, png_frames_per_s=n / png_wall,
-                          median_png_s=png_median, threads=args.threads,
+                          median_png_s=png_median, render_cpu_s_per_frame=render_cpu,
+                          readback_cpu_s_per_frame=readback_cpu, png_cpu_s_per_frame=png_cpu, threads=args.threads,
                           image_sizes=size_range((c["width"], c["height"]) for c in cams),
                           vtk_version=vtk.vtkVersion.GetVTKVersion(), smp_backend=vtk.vtkSMPTools.GetBackend())),
           flush=True)
