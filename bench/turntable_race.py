@@ -135,6 +135,7 @@ def peer_side(args):
         w2i.SetInput(window)
         w2i.SetInputBufferTypeToRGBA()
         w2i.ReadFrontBufferOff()
+        w2i.ShouldRerenderOff()  # the frame was just rendered: read it, do not draw it again
         w2i.Update()
         size = w2i.GetOutput().GetDimensions()
         if (size[0], size[1]) != (cam["width"], cam["height"]):
