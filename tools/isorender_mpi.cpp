@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "common/parallel.h"
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/slab.h"
@@ -51,6 +52,8 @@ const char* kUsage =
     "  --stats              one JSON object on stdout: the image's figures and, per process, its\n"
     "                       slab, cells, render time, bytes sent and received, compositing times\n"
     "                       and peak RSS\n"
+    "  --quiet              accepted for the tools' conventions (isorender-mpi prints no progress)\n"
+    "  --version            isorender-mpi (isoplane X.Y.Z)\n"
     "  --timeout S          stop every process with a message when the job has not finished after\n"
     "                       S seconds (default 600; 0: never)\n"
     "Exit status: 0 done, 1 failure (input, table, output, timeout), 2 bad command line.\n";
@@ -146,30 +149,39 @@ int run(int argc, char** argv, MPI_Comm comm) {
     std::string input;
     cli::RenderArgs args;
     cli::SharedRenderOptions shared;
-    bool help = false;
+    bool help = false, version = false;
     try {
         for (int i = 1; i < argc; ++i) {
             const std::string arg = argv[i];
             if (shared.parse(argc, argv, i) || args.parse(argc, argv, i)) continue;
             if (arg == "--help" || arg == "-h") {
                 help = true;
+            } else if (arg == "--version") {
+                version = true;
+            } else if (arg == "--quiet") {
+                // Nothing to silence: isorender-mpi prints no progress, only errors and warnings.
             } else if (arg == "--timeout") {
                 g_timeout = cli::parseInt(arg, cli::value(argc, argv, i));
                 if (g_timeout < 0) throw Error("option --timeout: must be >= 0 seconds");
             } else if (!arg.empty() && arg[0] == '-') {
-                throw Error("unknown option '" + arg + "' (see --help)");
+                throw Error("unknown option '" + arg + "'");
             } else if (input.empty()) {
                 input = arg;
             } else {
                 throw Error("more than one input given ('" + input + "' and '" + arg + "')");
             }
         }
-        if (!help && input.empty()) throw Error("no input volume given (see --help)");
-        if (!help && shared.output.empty() && shared.raw_out.empty())
-            throw Error("no output given: use -o OUT.png (see --help)");
+        if (!help && !version && input.empty()) throw Error("no input volume given");
+        if (!help && !version && shared.output.empty() && shared.raw_out.empty())
+            throw Error("no output given: use -o OUT.png");
     } catch (const std::exception& e) {
-        if (g_rank == 0) std::fprintf(stderr, "isorender-mpi: %s\n", e.what());
+        // A usage error, the same on every process: said once (docs/tools.md's form).
+        if (g_rank == 0) std::fprintf(stderr, "isorender-mpi: %s (see isorender-mpi --help)\n", e.what());
         return 2;
+    }
+    if (version) {
+        if (g_rank == 0) std::printf("isorender-mpi (isoplane %s)\n", isoplane::version());
+        return 0;
     }
     if (help) {
         if (g_rank == 0) std::printf(kUsage, cli::kRenderArgsUsage);
@@ -217,7 +229,8 @@ int run(int argc, char** argv, MPI_Comm comm) {
     std::unique_ptr<Table> table;
     agree(comm, 2, 1, [&] {
         if (g_rank == 0 && args.table_file.empty())
-            ensureStandardTable(args.table_dir, args.r, args.method, Scheme::Exact48, level, shared.threads,
+            ensureStandardTable(args.table_dir, args.r, args.method, Scheme::Exact48, level,
+                                shared.threads > 0 ? shared.threads : defaultThreadCount(),
                                 [](const std::string& path) {
                                     std::fprintf(stderr, "isorender-mpi: building the standard table %s\n", path.c_str());
                                 });
