@@ -265,6 +265,7 @@ std::string Parser::optionRows() const {
     rows.push_back({"--version", "the program's name and isoplane version"});
     size_t width = 0;
     for (const auto& row : rows) width = std::max(width, std::min<size_t>(row.first.size(), 20));
+    if (!groups_.empty()) width = 20;  // the column the groups' rows are written for
     const std::string indent = "\n" + std::string(width + 4, ' ');
     for (size_t i = 0; i < rows.size(); ++i) {
         // The shared structures' rows before the three every tool has.

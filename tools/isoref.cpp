@@ -35,7 +35,7 @@ const char* kSharedRows =
     "                        replaces the default headlight (--headlight adds it back)\n"
     "  --headlight           add a white light from the eye\n"
     "  --color R,G,B         surface colour in 0..1 (default 0.90,0.86,0.78)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header N]\n"
+    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header-bytes N]\n"
     "                        layout of a headerless raw INPUT\n"
     "  -o, --output FILE     PNG to write (RGBA, straight alpha; opaque with --background)\n"
     "  --png16               16-bit PNG\n"

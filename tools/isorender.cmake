@@ -1,2 +1,2 @@
 add_executable(isorender ${CMAKE_CURRENT_LIST_DIR}/isorender.cpp ${CMAKE_CURRENT_LIST_DIR}/frame_sequence.cpp)
-target_link_libraries(isorender PRIVATE isoplane_render isoplane_table_locator isoplane_volume isoplane_image isoplane_runtime)
+target_link_libraries(isorender PRIVATE isoplane_render isoplane_table_locator isoplane_volume isoplane_image isoplane_runtime isoplane_cli)

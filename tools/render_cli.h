@@ -101,9 +101,9 @@ struct SharedRenderOptions {
             load.raw.spacing = {v[0], v[1], v[2]};
         } else if (arg == "--raw-big-endian") {
             load.raw.big_endian = true;
-        } else if (arg == "--raw-header") {
+        } else if (arg == "--raw-header-bytes" || arg == "--raw-header") {  // volinfo's spelling and the old one
             const int n = parseInt(arg, value(argc, argv, i));
-            if (n < 0) throw Error("option --raw-header: must be >= 0");
+            if (n < 0) throw Error("option " + arg + ": " + std::to_string(n) + " is negative");
             load.raw.header_bytes = uint64_t(n);
         } else if (arg == "-o" || arg == "--output") {
             output = value(argc, argv, i);

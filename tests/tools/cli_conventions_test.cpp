@@ -22,7 +22,7 @@ struct Tool {
 std::vector<Tool> tools() {
     std::vector<Tool> t = {{"tablegen", TABLEGEN_EXE}, {"tableinfo", TABLEINFO_EXE}, {"tableaudit", TABLEAUDIT_EXE},
                            {"tableh5", TABLEH5_EXE},   {"volinfo", VOLINFO_EXE},     {"isocompare", ISOCOMPARE_EXE},
-                           {"isoref", ISOREF_EXE}};
+                           {"isoref", ISOREF_EXE},     {"isorender", ISORENDER_EXE}};
 #ifdef TABLEERROR_EXE
     t.push_back({"tableerror", TABLEERROR_EXE});
 #endif
@@ -70,6 +70,7 @@ TEST_CASE("numeric options are refused when negative, NaN or out of range, namin
     REQUIRE(run("mv " + dir.file("isoplane-r3-edge-crossings-exact48-L1.iptab") + " " + table).status == 0);
     const std::string audit = std::string(TABLEAUDIT_EXE) + " " + table, gen = std::string(TABLEGEN_EXE) + " --out " + dir.path();
     const std::string ref = std::string(ISOREF_EXE) + " builtin:sphere:8 -o " + dir.file("x.png");
+    const std::string render = std::string(ISORENDER_EXE) + " builtin:sphere:8 -o " + dir.file("x.png");
     const std::string png = std::string(ISOPLANE_SOURCE_DIR) + "/docs/images/accuracy_bonsai40.png";
     const std::string small = std::string(ISOPLANE_SOURCE_DIR) + "/tests/hostile/files/small.nrrd";
     const std::vector<std::pair<std::string, std::string>> cases = {
@@ -92,6 +93,12 @@ TEST_CASE("numeric options are refused when negative, NaN or out of range, namin
         {ref + " --iso 100 --rays 65", "option --rays: 65 is outside 1..64"},
         {ref + " --iso nan", "option --iso: 'nan' is not a finite number"},
         {ref + " --iso 100 --rays -1", "option --rays: -1 is negative"},
+        {render + " --r 11", "option --r: r = 11 is outside 2..10"},
+        {render + " --level -1", "option --level: -1 is negative"},
+        {render + " --refine nan", "option --refine: 'nan' is not a finite number"},
+        {render + " --clamp-step 0", "option --clamp-step: 0 is not above 0"},
+        {render + " --threads 0", "option --threads"},
+        {render + " --raw-header-bytes -3", "option --raw-header-bytes: -3 is negative"},
 #ifdef TABLEERROR_EXE
         {std::string(TABLEERROR_EXE) + " " + table + " --samples -1", "option --samples: -1 is negative"},
         {std::string(TABLEERROR_EXE) + " " + table + " --subdivision 0", "option --subdivision: 0 is outside 1..1024"},
