@@ -130,6 +130,9 @@ TEST_CASE("--json output is valid JSON for a file name with quotes, backslashes 
         {std::string(TABLEGEN_EXE) + " --scene " + quoted(volume) + " --iso 100 --r 3 --method edge-crossings --out " +
              dir.path(),
          "scene", volume},
+        {std::string(ISORENDER_EXE) + " " + quoted(volume) + " --r 3 --tables " + dir.path() + " --stats -o " +
+             quoted(dir.file(kAwkward + ".png")),
+         "input", volume},
 #ifdef TABLEERROR_EXE
         {std::string(TABLEERROR_EXE) + " " + quoted(table) + " --json --threads 2", "file", table},
 #endif
