@@ -37,6 +37,7 @@ add_test(NAME reference_reader_test
           --reader ${PROJECT_SOURCE_DIR}/runtime/reference_reader.py
           --spec ${PROJECT_SOURCE_DIR}/runtime/SPEC.md
           --manifest ${PROJECT_SOURCE_DIR}/tables/MANIFEST.tsv --require-golden 15
-          ${PROJECT_SOURCE_DIR}/tests/formats/data/table ${reference_tables} ${PROJECT_SOURCE_DIR}/tables/generated)
+          --also ${PROJECT_SOURCE_DIR}/tables/generated
+          ${PROJECT_SOURCE_DIR}/tests/formats/data/table ${reference_tables})
 set_tests_properties(reference_reader_test PROPERTIES FIXTURES_REQUIRED reference_tables TIMEOUT 1200
   ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")

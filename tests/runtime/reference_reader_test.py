@@ -10,7 +10,7 @@ the C API (runtime/isoplane_c.h, loaded with ctypes, so that no C++ tool stands 
 - the test vectors of SPEC.md section 9 hold for both readers.
 
     reference_reader_test.py --lib LIBRARY --reader reference_reader.py --spec SPEC.md
-                             --manifest MANIFEST.tsv [--require-golden N] FILE_OR_FOLDER...
+                             --manifest MANIFEST.tsv [--require-golden N] [--also FOLDER] FILE_OR_FOLDER...
 """
 import argparse
 import ctypes
@@ -202,6 +202,8 @@ def main():
     parser.add_argument("--spec", required=True)
     parser.add_argument("--manifest", required=True)
     parser.add_argument("--require-golden", type=int, default=1)
+    parser.add_argument("--also", action="append", default=[],
+                        help="a folder whose tables are read too when it exists (tables/generated)")
     parser.add_argument("files", nargs="+")
     args = parser.parse_args()
     global ref
@@ -216,7 +218,7 @@ def main():
             golden[cols[0]] = cols[7]
     problems, golden_seen = [], 0
     files = []
-    for f in args.files:
+    for f in args.files + [d for d in args.also if os.path.isdir(d)]:
         files += sorted(glob.glob(os.path.join(f, "*.iptab"))) if os.path.isdir(f) else [f]
     for f in files:
         name = os.path.basename(f)
