@@ -28,7 +28,7 @@ int main(int argc, char** argv) {
             else throw Error(std::string("unknown option '") + argv[i] + "'");
         }
         if (r < kMinRange || r > 7) throw Error("option --r: use 2..7 (one thread, every class)");
-        const double level = (r - 1) / 2.0;
+        const double level = midpointLevel(r);
         const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, r, 1);
         std::vector<std::array<double, 8>> tuples(e.entries);
         for (uint64_t i = 0; i < e.entries; ++i) {

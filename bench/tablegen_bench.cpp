@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
         else if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
         else if (!std::strcmp(argv[i], "--baseline-sample")) baseline_sample = std::strtoull(argv[i + 1], nullptr, 10);
     }
-    const double level = (r - 1) / 2.0;
+    const double level = midpointLevel(r);
     for (Scheme scheme : {Scheme::Paper, Scheme::Exact48, Scheme::Exact96}) {
         if (scheme == Scheme::Exact96 && r % 2) continue;
         const double t0 = isoplane_bench::now();

@@ -137,7 +137,7 @@ TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& m
         Method method;
         if (!parseMethod(method_name, &method))
             throw py::value_error("unknown method '" + method_name + "' (all-voxels, edge-crossings, sans-clamped)");
-        const double level = level_arg.is_none() ? 0.5 * (r - 1) : level_arg.cast<double>();
+        const double level = level_arg.is_none() ? midpointLevel(r) : level_arg.cast<double>();
         const std::string dir = tables.is_none() ? defaultTableDir()
                                                  : py::str(py::module_::import("os").attr("fspath")(tables)).cast<std::string>();
         py::gil_scoped_release release;

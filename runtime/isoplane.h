@@ -63,6 +63,9 @@ ISOPLANE_API const char* methodName(Method m);     // "all-voxels", "edge-crossi
 ISOPLANE_API const char* schemeName(Scheme s);     // "full", "paper", "exact48", "exact96"
 ISOPLANE_API bool parseMethod(const std::string& name, Method* out);
 ISOPLANE_API bool parseScheme(const std::string& name, Scheme* out);
+// The midpoint level (r-1)/2 of range r: every table's default level, and the only level the
+// exact96 scheme allows (there v -> r-1-v maps the isosurface onto itself).
+inline double midpointLevel(int r) { return (r - 1) / 2.0; }
 // "empty,hole" style list of the flag names, or "-" when no flag is set.
 ISOPLANE_API std::string flagNames(uint8_t flags);
 

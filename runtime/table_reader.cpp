@@ -180,7 +180,7 @@ void validateHeader(const TableFileHeader& h, uint64_t file_bytes, const std::st
         fail(name, s.str());
     }
     const Scheme scheme = Scheme(h.scheme);
-    if (scheme == Scheme::Exact96 && (r % 2 != 0 || h.level != (r - 1) / 2.0))
+    if (scheme == Scheme::Exact96 && (r % 2 != 0 || h.level != midpointLevel(r)))
         fail(name, "uses the exact96 scheme, which is valid only for even r at level (r-1)/2");
     const bool scene = h.flags & kHeaderFlagSceneSubset;
     if (scene && scheme != Scheme::Exact48 && scheme != Scheme::Exact96)

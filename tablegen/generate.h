@@ -44,7 +44,4 @@ std::string standardTableName(int r, Method method, Scheme scheme, double level)
 // tables/MANIFEST.tsv are those of files written at this level.
 constexpr int kStandardZstdLevel = 3;
 
-// Midpoint level (r-1)/2, the default.
-inline double midpointLevel(int r) { return (r - 1) / 2.0; }
-
 }  // namespace isoplane

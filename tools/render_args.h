@@ -99,7 +99,7 @@ struct RenderArgs {
         return true;
     }
 
-    double tableLevel() const { return std::isnan(level) ? 0.5 * (r - 1) : level; }
+    double tableLevel() const { return std::isnan(level) ? midpointLevel(r) : level; }
 };
 
 }  // namespace cli

@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
 """Checks that the source folders' #include lines point one way, down the layers of README.md:
 
-    common -> runtime -> formats -> tablegen / render -> tools -> bench
+    common -> runtime -> formats -> tablegen / render -> tools -> bench / python
 
 A file may include files of its own layer and of the layers before it; tablegen and render are
-one layer but neither may include the other (they are separate uses of the table format), and
-fuzz/ (fuzz targets, beside tools) may include anything below bench. Within a layer, no two
+one layer but neither may include the other (they are separate uses of the table format), as are
+bench and python (the Python module); fuzz/ (fuzz targets, beside tools) may include anything
+below bench. Within a layer, no two
 folders may include each other, directly or through a longer cycle (folder = a file's directory,
 e.g. formats/table, render/reference).
 
@@ -19,7 +20,7 @@ import re
 import sys
 
 # Layer rank of each top-level source folder; peers share a rank and must not include each other.
-RANKS = {"common": 0, "runtime": 1, "formats": 2, "tablegen": 3, "render": 3, "tools": 4, "fuzz": 4, "bench": 5}
+RANKS = {"common": 0, "runtime": 1, "formats": 2, "tablegen": 3, "render": 3, "tools": 4, "fuzz": 4, "bench": 5, "python": 5}
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
 SOURCE_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp")
 
