@@ -1,6 +1,5 @@
-# One bench/<name>.cmake per benchmark program; each prints JSON lines.
-file(GLOB bench_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
-list(SORT bench_files)
-foreach(f ${bench_files})
-  include(${f})
-endforeach()
+# One bench/<name>.cmake per benchmark program (each prints JSON lines); a new one gets a line here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/tablegen.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/table_open.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/table_error.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)

@@ -2,8 +2,6 @@
 # file_io: whole-file reads and atomic writes, shared by every writer.
 add_library(isoplane_file_io STATIC file_io.cpp)
 target_include_directories(isoplane_file_io PUBLIC ${PROJECT_SOURCE_DIR})
-foreach(part table volume image)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(table)
+add_subdirectory(volume)
+add_subdirectory(image)

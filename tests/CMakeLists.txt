@@ -1,4 +1,16 @@
-# Tests mirror the source tree: tests/<area>/ holds the Catch2 tests of <area>/.
+# Tests mirror the source tree: tests/<area>/ holds the Catch2 tests of <area>/ (tests/render/
+# reference/ those of render/reference/, and so on); hardcases/, hostile/, package/, structure/
+# and python/ test the whole tree.
+#
+# To add a test:
+#   1. write tests/<area>/<name>_test.cpp with TEST_CASEs (Catch2 2.13; helpers in
+#      tests/test_util.h; a file outside the tree only through tests/skip.h);
+#   2. add it to an isoplane_add_test(...) in tests/<area>/CMakeLists.txt, either to the SOURCES
+#      of that folder's existing executable or as a new one:
+#        isoplane_add_test(<area>_<name>_test SOURCES <name>_test.cpp LIBS isoplane_<library>)
+#   3. a new folder also needs its add_subdirectory() line below (or in its parent folder's
+#      CMakeLists.txt); nothing is picked up by globbing, so a file not listed is not built.
+# Run it with `ctest -R <name>` in the build folder, and make it fail once on purpose.
 find_package(Catch2 REQUIRED)
 add_library(isoplane_test_main STATIC ${CMAKE_CURRENT_SOURCE_DIR}/test_main.cpp)
 target_link_libraries(isoplane_test_main PUBLIC Catch2::Catch2)
@@ -7,27 +19,10 @@ target_compile_definitions(isoplane_test_main PUBLIC
   ISOPLANE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ISOPLANE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 
-# isoplane_add_test(NAME sources... LIBS libs...): one Catch2 executable registered with ctest.
-# ISOPLANE_DEV_SKIP_MISSING (OFF by default, never in CI) skips tests whose sources or libraries are
-# not written yet, for builds of a tree that several people are editing at once.
-option(ISOPLANE_DEV_SKIP_MISSING "Skip tests whose sources or libraries do not exist yet" OFF)
+# isoplane_add_test(NAME SOURCES sources... LIBS libs...): one Catch2 executable registered with
+# ctest, run in its build folder.
 function(isoplane_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  if(ISOPLANE_DEV_SKIP_MISSING)
-    foreach(src ${T_SOURCES})
-      get_filename_component(src_path ${src} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
-      if(NOT EXISTS ${src_path})
-        message(WARNING "skipping test ${name}: ${src} does not exist yet")
-        return()
-      endif()
-    endforeach()
-    foreach(lib ${T_LIBS})
-      if(NOT TARGET ${lib})
-        message(WARNING "skipping test ${name}: library ${lib} does not exist yet")
-        return()
-      endif()
-    endforeach()
-  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE isoplane_test_main ${T_LIBS})
   add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
@@ -38,10 +33,14 @@ function(isoplane_add_test name)
     ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
 endfunction()
 
-file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-list(SORT test_dirs)
-foreach(d ${test_dirs})
-  if(IS_DIRECTORY ${d} AND EXISTS ${d}/CMakeLists.txt)
-    add_subdirectory(${d})
-  endif()
-endforeach()
+add_subdirectory(runtime)
+add_subdirectory(formats)
+add_subdirectory(tablegen)
+add_subdirectory(tables)
+add_subdirectory(render)
+add_subdirectory(tools)
+add_subdirectory(hardcases)
+add_subdirectory(hostile)
+add_subdirectory(package)
+add_subdirectory(structure)
+add_subdirectory(python)

@@ -19,3 +19,5 @@ target_include_directories(table_hdf5_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 isoplane_add_test(file_io_test
   SOURCES file_io_test.cpp
   LIBS isoplane_file_io)
+
+add_subdirectory(image)

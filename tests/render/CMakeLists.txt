@@ -1,4 +1,4 @@
-# Tests of the renderer (render/); reference_* files belong to the reference ray caster's owner.
+# Tests of the renderer (render/), then of its subfolders.
 isoplane_add_test(render_units_test
   SOURCES quantize_test.cpp projection_table_test.cpp composite_test.cpp intensity_table_test.cpp
           view_test.cpp minmax_blocks_test.cpp
@@ -24,7 +24,6 @@ if(TARGET isoplane_entry_error)  # built when Ceres is found
     SOURCES render_refine_test.cpp test_tables.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
-file(GLOB reference_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/reference_*.cmake)
-foreach(f ${reference_tests})
-  include(${f})
-endforeach()
+add_subdirectory(metrics)
+add_subdirectory(reference)
+add_subdirectory(scene)

@@ -1,1 +1,2 @@
+# Tests of the image files (formats/image/): PNG and raw float RGBA.
 isoplane_add_test(test_image_io SOURCES image_io_test.cpp LIBS isoplane_image PNG::PNG)

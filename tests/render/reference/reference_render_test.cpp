@@ -378,7 +378,7 @@ TEST_CASE("central normals: a linear field gives the plane's normal in both mode
 TEST_CASE("central normals on the built-in sphere are close to the exact ones", "[reference]") {
     // The same rays hit the same trilinear surface in both modes; only the shading differs, and
     // the central differences of the sphere's rounded distance ramp are within a few degrees of
-    // the exact normal (tests/reference/central_gradient_test.cpp bounds the angle), closer than
+    // the exact normal (tests/render/reference/central_gradient_test.cpp bounds the angle), closer than
     // the cell's own gradient, so the central-normal image is the closer one to the analytic image
     // (measured: 60.9 dB against 55.4 dB).
     Volume vol = makeSphereVolume(64);

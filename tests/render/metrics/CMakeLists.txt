@@ -1,0 +1,2 @@
+# Tests of the image metrics (render/metrics/).
+isoplane_add_test(test_metrics SOURCES metrics_test.cpp LIBS isoplane_metrics)
