@@ -3,16 +3,18 @@
 
     common -> runtime -> formats -> tablegen / render -> tools -> bench / python
 
-A file may include files of its own layer and of the layers before it; tablegen and render are
-one layer but neither may include the other (they are separate uses of the table format), as are
-bench and python (the Python module); fuzz/ (fuzz targets, beside tools) may include anything
-below bench. Within a layer, no two
-folders may include each other, directly or through a longer cycle (folder = a file's directory,
-e.g. formats/table, render/reference).
+A file may include files of its own layer and of the layers before it. tablegen and render are
+one layer but neither may include the other (they are separate uses of the table format); so
+are bench and python (the Python module); fuzz/ (fuzz targets, beside tools) may include
+anything below bench. Within a layer, no two folders may include each other, directly or
+through a longer cycle (folder = a file's directory, e.g. formats/table, render/reference).
 
-Usage: check_layers.py [SOURCE_DIR] | --self-test. Prints every offending #include as file:line, the included
-path and the rule it breaks; exits 1 when there is one, 0 otherwise. tests/, examples/ and
-build folders are not checked: tests may include every layer, examples see only installed headers.
+Library code (common, runtime, formats, tablegen, render) must not print: only the tools,
+benchmarks, fuzz targets and the Python module talk to a user.
+
+Usage: check_layers.py [SOURCE_DIR] | --self-test. Prints every offending line as file:line with
+the rule it breaks; exits 1 when there is one, 0 otherwise. tests/, examples/ and build folders
+are not checked: tests may include every layer, examples see only installed headers.
 --self-test runs the checker on small made-up trees, one clean and one breaking each rule.
 """
 import os
@@ -22,6 +24,10 @@ import sys
 # Layer rank of each top-level source folder; peers share a rank and must not include each other.
 RANKS = {"common": 0, "runtime": 1, "formats": 2, "tablegen": 3, "render": 3, "tools": 4, "fuzz": 4, "bench": 5, "python": 5}
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
+# Library layers report through isoplane::Error and statistics, never by printing: only tools,
+# benchmarks, fuzz targets and the Python module talk to a user.
+LIBRARY_FOLDERS = ("common", "runtime", "formats", "tablegen", "render")
+PRINTING = re.compile(r'\b(std::cout|std::cerr|std::clog|fprintf\s*\(\s*std(out|err)|(?<![sn])printf\s*\(|puts\s*\(|perror\s*\()')
 SOURCE_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp")
 
 
@@ -40,6 +46,22 @@ def project_includes(root):
                         m = INCLUDE.match(line)
                         if m:
                             yield rel, number, m.group(1)
+
+
+def printing_lines(root):
+    """(file, line number, text) of every line of library code that writes to the terminal."""
+    for top in LIBRARY_FOLDERS:
+        for folder, dirs, files in os.walk(os.path.join(root, top)):
+            dirs.sort()
+            for name in sorted(files):
+                if not name.endswith(SOURCE_SUFFIXES):
+                    continue
+                path = os.path.join(folder, name)
+                with open(path, encoding="utf-8", errors="replace") as f:
+                    for number, line in enumerate(f, 1):
+                        code = line.split("//", 1)[0]
+                        if PRINTING.search(code):
+                            yield os.path.relpath(path, root), number, line.strip()
 
 
 def top_folder(rel):
@@ -108,6 +130,9 @@ def check(root):
         a, b = os.path.dirname(source), os.path.dirname(target)
         if a != b:
             edges.setdefault((a, b), (source, number, target))
+    for source, number, text in printing_lines(root):
+        problems.append("%s:%d: library code prints (%s): report through isoplane::Error or return the "
+                        "text to the tool" % (source, number, text[:60]))
     for component in folder_cycles(edges):
         members = set(component)
         inside = [(e, first) for e, first in sorted(edges.items()) if e[0] in members and e[1] in members]
@@ -130,6 +155,7 @@ def self_test():
                           "render/v.h": ["formats/image/i.h"], "tools/t.cpp": ["render/v.h"]}, 0),
         ("a format including the renderer", {"render/image.h": [], "formats/image/io.h": ["render/image.h"]}, 1),
         ("peers including each other", {"tablegen/g.h": [], "render/l.cpp": ["tablegen/g.h"]}, 1),
+        ("a library printing as a tool", {"render/noisy.cpp": [], "tools/t.cpp": []}, 1),
         ("two folders of a layer including each other",
          {"render/a.h": ["render/reference/b.h"], "render/reference/b.h": ["render/a.h"]}, 1),
     ]
@@ -140,6 +166,8 @@ def self_test():
                 os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
                 with open(os.path.join(root, path), "w") as f:
                     f.write("".join('#include "%s"\n' % i for i in includes) or "#include <cstddef>\n")
+                    if path == "render/noisy.cpp":
+                        f.write('void f() { std::fprintf(stderr, "isorender: building\\n"); }\n')
             problems, _ = check(root)
             got = 1 if problems else 0
             print("%s: %s (%d problem%s)" % ("ok" if got == expected else "WRONG", name, len(problems),
