@@ -7,8 +7,9 @@
 //     [0, taskWorkers(n, threads)), for per-worker tallies.
 // Results must depend only on the index, never on which worker ran it or on the chunking: then
 // table bytes and images are identical for every thread count. An exception thrown by the body
-// on any thread is carried to the caller: runTasks hands out no new index after it, and the first
-// one thrown is rethrown once every worker has stopped (later ones are dropped).
+// on any thread is carried to the caller: runTasks hands out no new index once it has caught one
+// (tasks that other workers started meanwhile still run), and the first one caught is rethrown
+// once every worker has stopped (later ones are dropped).
 #pragma once
 
 #include <algorithm>

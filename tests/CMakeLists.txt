@@ -33,6 +33,7 @@ function(isoplane_add_test name)
     ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
 endfunction()
 
+add_subdirectory(common)
 add_subdirectory(runtime)
 add_subdirectory(formats)
 add_subdirectory(tablegen)

@@ -1,0 +1,2 @@
+# Tests of common/: the thread pool.
+isoplane_add_test(common_parallel_test SOURCES parallel_test.cpp LIBS isoplane_parallel)
