@@ -197,24 +197,39 @@ TEST_CASE("a mirrored volume seen from the mirrored direction gives the mirrored
     CHECK(m.rgb_rmse > 0.01);
 }
 
+// The linear field f = w . p (p in world units) on 9 x 8 x 6 samples with spacing (1, 1, 2),
+// seen at level 6 from a fixed direction under one directional light.
+struct LinearField {
+    std::array<size_t, 3> dims{9, 8, 6};
+    std::array<double, 3> spacing{1, 1, 2};
+    std::array<double, 3> w{0.3, 0.5, 0.8};
+    Volume vol;
+    ReferenceOptions opt;
+    LinearField() {
+        std::vector<float> s(dims[0] * dims[1] * dims[2]);
+        for (size_t z = 0; z < dims[2]; ++z)
+            for (size_t y = 0; y < dims[1]; ++y)
+                for (size_t x = 0; x < dims[0]; ++x)
+                    s[x + dims[0] * (y + dims[1] * z)] =
+                        float(w[0] * x * spacing[0] + w[1] * y * spacing[1] + w[2] * z * spacing[2]);
+        vol = floatVolume(dims, spacing, std::move(s));
+        opt.iso = 6.0;
+        opt.rays = 2;
+        opt.view.use_direction = true;
+        opt.view.direction = {0.2, 0.3, 1.0};  // looking up +z, into increasing values
+        opt.lighting.lights = {DirectionalLight{{0.6, 0.0, -0.8}, {1, 1, 1}, false}};
+    }
+};
+
 TEST_CASE("non-uniform spacing: a linear field renders as one flat plane", "[reference]") {
     // Trilinear interpolation reproduces a linear function exactly, so with spacing (1, 1, 2) the
     // field f = w . p (p in world units) has the single plane w . p = level with normal -w/|w|.
-    const std::array<size_t, 3> dims{9, 8, 6};
-    const std::array<double, 3> spacing{1, 1, 2};
-    const std::array<double, 3> w{0.3, 0.5, 0.8};
-    std::vector<float> s(dims[0] * dims[1] * dims[2]);
-    for (size_t z = 0; z < dims[2]; ++z)
-        for (size_t y = 0; y < dims[1]; ++y)
-            for (size_t x = 0; x < dims[0]; ++x)
-                s[x + dims[0] * (y + dims[1] * z)] = float(w[0] * x * spacing[0] + w[1] * y * spacing[1] + w[2] * z * spacing[2]);
-    Volume vol = floatVolume(dims, spacing, std::move(s));
-    ReferenceOptions opt;
-    opt.iso = 6.0;
-    opt.rays = 2;
-    opt.view.use_direction = true;
-    opt.view.direction = {0.2, 0.3, 1.0};  // looking up +z, into increasing values
-    opt.lighting.lights = {DirectionalLight{{0.6, 0.0, -0.8}, {1, 1, 1}, false}};
+    LinearField field;
+    const auto& dims = field.dims;
+    const auto& spacing = field.spacing;
+    const auto& w = field.w;
+    Volume& vol = field.vol;
+    ReferenceOptions& opt = field.opt;
     ReferenceStats stats;
     Image img = renderReference(vol, opt, &stats);
     Camera cam = makeCamera(opt.view, dims, spacing);
@@ -344,21 +359,9 @@ TEST_CASE("the default normals give the images of the reference before central d
 TEST_CASE("central normals: a linear field gives the plane's normal in both modes", "[reference]") {
     // Central and one-sided differences of a linear field are exact, so both modes see the
     // gradient w, also with non-uniform spacing and at the volume's border cells.
-    const std::array<size_t, 3> dims{9, 8, 6};
-    const std::array<double, 3> spacing{1, 1, 2};
-    const std::array<double, 3> w{0.3, 0.5, 0.8};
-    std::vector<float> s(dims[0] * dims[1] * dims[2]);
-    for (size_t z = 0; z < dims[2]; ++z)
-        for (size_t y = 0; y < dims[1]; ++y)
-            for (size_t x = 0; x < dims[0]; ++x)
-                s[x + dims[0] * (y + dims[1] * z)] = float(w[0] * x * spacing[0] + w[1] * y * spacing[1] + w[2] * z * spacing[2]);
-    Volume vol = floatVolume(dims, spacing, std::move(s));
-    ReferenceOptions opt;
-    opt.iso = 6.0;
-    opt.rays = 2;
-    opt.view.use_direction = true;
-    opt.view.direction = {0.2, 0.3, 1.0};
-    opt.lighting.lights = {DirectionalLight{{0.6, 0.0, -0.8}, {1, 1, 1}, false}};
+    LinearField field;
+    Volume& vol = field.vol;
+    ReferenceOptions& opt = field.opt;
     ReferenceStats st_tri, st_cen;
     Image tri = renderReference(vol, opt, &st_tri);
     opt.normals = ReferenceNormals::CentralDifference;
