@@ -11,6 +11,7 @@
 
 #include "render/renderer.h"
 #include "runtime/isoplane.h"
+#include "tools/cli.h"
 #include "tools/render_cli.h"
 #include "tools/table_locator.h"
 
@@ -20,7 +21,7 @@ namespace cli {
 constexpr const char* kRenderArgsUsage =
     "  --iso L              isovalue in data units (default: midpoint of the data range)\n"
     "  --r R                quantization range 2..10 (default 8)\n"
-    "  --method M           edge-crossings (default) | all-voxels | sans-clamped\n"
+    "  --method M           edge-crossings (default) | all-voxels | sans-clamped | vector-area\n"
     "  --level L            the table level l' (default (r-1)/2)\n"
     "  --quant Q            cell (default; section 5.1) | clamp | scale\n"
     "  --composite C        coverage (default) | add (the paper's 'add', section 4.4)\n"
@@ -56,9 +57,7 @@ struct RenderArgs {
             if (r < kMinRange || r > kMaxRange) throw Error("option --r: the range must be 2..10");
             have_r = true;
         } else if (arg == "--method") {
-            const std::string name = value(argc, argv, i);
-            if (!parseMethod(name, &method))
-                throw Error("option --method: unknown method '" + name + "' (all-voxels, edge-crossings, sans-clamped)");
+            method = parseName(arg, "method", value(argc, argv, i), kMethodCount, methodName);
         } else if (arg == "--level") {
             level = numbers(arg, value(argc, argv, i), 1, 1)[0];
         } else if (arg == "--quant") {
