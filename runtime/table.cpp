@@ -218,8 +218,17 @@ namespace {
 // prefetch its remap word, then read the words and prefetch the entries, then hand each result to
 // emit(i, entry, symmetry, complement) in order (entry UINT32_MAX: a class the table lacks). The
 // look-ups of a block overlap their cache misses instead of paying them one after another.
-template <class Impl, class Emit>
+// kAllSections: the emitted look-ups read the flags and residuals too, so those are prefetched
+// with the geometry.
+template <bool kAllSections, class Impl, class Emit>
 void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emit) {
+    auto prefetchEntry = [&t](uint32_t entry) {
+        __builtin_prefetch(&t.geometry[entry]);
+        if constexpr (kAllSections) {
+            if (t.file.sections.flags) __builtin_prefetch(&t.file.sections.flags[entry]);
+            if (t.file.sections.residuals) __builtin_prefetch(&t.file.sections.residuals[entry]);
+        }
+    };
     constexpr size_t kBlock = 32;
     uint32_t index[kBlock];
     uint8_t symmetry[kBlock];
@@ -230,7 +239,7 @@ void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emi
         if (t.info.scheme == Scheme::Full) {
             for (size_t i = 0; i < m; ++i) {
                 index[i] = uint32_t(fullIndex(v + 8 * i, t.r));
-                __builtin_prefetch(&t.geometry[index[i]]);
+                prefetchEntry(index[i]);
             }
             for (size_t i = 0; i < m; ++i) emit(base + i, index[i], 0, false);
             continue;
@@ -252,7 +261,7 @@ void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emi
                 index[i] = remapClass(word);
                 symmetry[i] = t.compose[remapSymmetry(word)][symmetry[i]];
                 complement[i] = remapComplement(word);
-                __builtin_prefetch(&t.geometry[index[i]]);
+                prefetchEntry(index[i]);
             }
         }
         for (size_t i = 0; i < m; ++i) emit(base + i, index[i], symmetry[i], complement[i]);
@@ -263,7 +272,7 @@ void pipelinedLookups(const Impl& t, const uint8_t* tuples, size_t n, Emit&& emi
 
 void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
     const TableImpl& t = *impl_;
-    pipelinedLookups(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
+    pipelinedLookups<false>(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
         out[i] = entry == UINT32_MAX ? Isoplane{{0, 0, 0}, 0}
                  : t.info.scheme == Scheme::Full ? t.geometry[entry]
                                                  : t.back(t.geometry[entry], g, complement);
@@ -272,7 +281,7 @@ void Table::lookupBatch(const uint8_t* tuples, size_t n, Isoplane* out) const {
 
 void Table::lookupFullBatch(const uint8_t* tuples, size_t n, LookupResult* out) const {
     const TableImpl& t = *impl_;
-    pipelinedLookups(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
+    pipelinedLookups<true>(t, tuples, n, [&](size_t i, uint32_t entry, int g, bool complement) {
         out[i] = entry == UINT32_MAX ? TableImpl::missingResult() : t.result(entry, g, complement);
     });
 }
