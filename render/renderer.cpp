@@ -44,6 +44,134 @@ int uint8Threshold(double iso) {
     return int(std::floor(iso));
 }
 
+// Quantization (sections 3 and 5.1): how the traversal turns samples into table tuples. Cell mode
+// reads the volume itself (uint8 through a table kept while the isovalue, level and range stay);
+// clamp and scale map uint8 samples on the fly and quantize a copy of other types.
+void setUpQuantization(Traversal& t, const Volume& volume_, const RenderOptions& opt, const TableInfo& info,
+                       const MinMaxBlocks& mb, double iso, std::vector<uint8_t>& quantized_,
+                       std::unique_ptr<CellQuantLut>& cell_lut_) {
+    if (opt.quant == QuantMode::Cell) {
+        makeClampMap(iso, info.level, info.r, 1.0);  // validates r, level and iso
+        t.cell_quant = true;
+        std::vector<uint8_t>().swap(quantized_);
+        t.data = volume_.data;
+        t.type = volume_.type;
+        t.below_max = int(std::floor(info.level));
+        t.threshold_u8 = uint8Threshold(iso);
+        if (volume_.type == ScalarType::UInt8) {
+            // Kept while the isovalue, level and range stay (a new view does not change it).
+            if (!cell_lut_ || cell_lut_->iso != iso || cell_lut_->level != info.level || cell_lut_->r != info.r)
+                cell_lut_ = std::make_unique<CellQuantLut>(buildCellQuantLut(iso, info.level, info.r));
+            t.cell_lut = cell_lut_.get();
+        }
+    } else {
+        QuantMap map;
+        if (opt.quant == QuantMode::Clamp) {
+            map = makeClampMap(iso, info.level, info.r, opt.clamp_step);
+        } else {
+            const double lo = std::isnan(opt.window_lo) ? mb.data_min : opt.window_lo;
+            const double hi = std::isnan(opt.window_hi) ? mb.data_max : opt.window_hi;
+            map = makeScaleMap(iso, info.level, info.r, lo, hi);
+        }
+        t.below_max = map.below_max;
+        t.type = ScalarType::UInt8;
+        if (volume_.type == ScalarType::UInt8) {
+            t.lut = buildQuantLut(map);  // applied on the fly: no copy of the volume
+            t.data = volume_.data;
+            t.threshold_u8 = uint8Threshold(iso);
+        } else {
+            quantized_ = quantizeVolume(volume_, map);
+            for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
+            t.data = quantized_.data();
+            t.threshold_u8 = map.below_max;
+        }
+    }
+    if (!quantized_.empty() && t.data == quantized_.data()) {
+        t.values = volume_.data;
+        t.values_type = volume_.type;
+    }
+}
+
+// Refinement (paper section 7) needs coverage compositing and the table's entry errors; the
+// sub-cells are drawn with a view of half the cell's size.
+void setUpRefinement(Traversal& t, const Table& table, const RenderOptions& opt, bool coverage,
+                     const CoverageView& coverage_view, int footprint, CoverageView* subcell_view) {
+    if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
+        throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
+    if (!coverage) throw Error("Refinement needs coverage compositing (--composite coverage).");
+    if (!table.entryErrors() || table.entryErrorStride() < 3)
+        throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
+                    "add it with tableerror TABLE --write OUT.");
+    *subcell_view = makeSubcellView(coverage_view, footprint);
+    t.subcell_view = subcell_view;
+    t.refine = opt.refine;
+    t.entry_errors = table.entryErrors();
+    t.entry_error_stride = table.entryErrorStride();
+}
+
+// The image and the traversal's per-pixel buffers for a cam.width x cam.height frame.
+void prepareBuffers(Image& image, const Camera& cam, bool coverage, Traversal& t, std::vector<uint8_t>& finished_,
+                    std::vector<uint16_t>& coverage_) {
+    // A buffer with room enough is reused (a new view changes the size a little) and cleared by the
+    // bands, each its own rows, on their threads; a new one comes zeroed from the allocation.
+    const size_t samples = size_t(cam.width) * size_t(cam.height) * 4;
+    t.clear_image = image.rgba.capacity() >= samples;
+    if (t.clear_image) {
+        image.width = cam.width;
+        image.height = cam.height;
+        image.rgba.resize(samples);
+    } else {
+        // Room for views a little larger than this one, so that turning the view keeps the buffer.
+        image = Image();
+        image.rgba.reserve(samples + samples / 4);
+        image.rgba.resize(samples);
+        image.width = cam.width;
+        image.height = cam.height;
+    }
+    if (t.occlusion) {
+        t.finished_stride = (size_t(cam.width) + 16 + 15) / 16 * 16;
+        finished_.resize(t.finished_stride * size_t(cam.height));  // cleared by the bands
+        t.finished = finished_.data();
+    }
+    if (coverage) {
+        coverage_.resize(size_t(cam.width) * size_t(cam.height));  // cleared by the bands
+        t.coverage = coverage_.data();
+    }
+}
+
+// A look-up found no entry: a damaged remap section, or a scene table without the scene's class.
+[[noreturn]] void throwMissingEntry(const Traversal& t, const TableInfo& info, const RenderOptions& opt) {
+    if (!info.scene_subset)
+        throw Error("The table '" + opt.table_name + "' has no valid entry for cell tuple (" +
+                    tupleText(t.missing_tuple) + "): its remap section points outside the entries; " +
+                    "check the file with tableaudit.");
+    throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
+                tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
+                "tablegen --scene for this volume and isovalue, or use the full table.");
+}
+
+// The bands' counters summed into the frame's statistics.
+void addBandCounters(const std::vector<BandCounters>& counters, bool audit_occlusion, RenderStats* out) {
+    RenderStats& st = *out;
+    for (const BandCounters& c : counters) {
+        st.cells_visited += c.cells_visited;
+        st.surface_cells += c.surface_cells;
+        st.backfacing_cells += c.backfacing_cells;
+        st.distinct_entries += c.distinct_entries;
+        st.blocks_visited += c.blocks_visited;
+        st.blocks_occluded += c.blocks_occluded;
+        st.cells_occluded += c.cells_occluded;
+        st.cells_composited += c.cells_composited;
+        st.projected_area += c.projected_area;
+        st.cells_refined += c.cells_refined;
+        st.table_entries_touched += c.table_entries;
+    }
+    if (audit_occlusion) {
+        st.cells_changing = 0;
+        for (const BandCounters& c : counters) st.cells_changing += int64_t(c.cells_changing);
+    }
+}
+
 }  // namespace
 
 const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
@@ -119,46 +247,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     t.iso = iso;
     t.level = info.level;
     t.r = info.r;
-    if (opt.quant == QuantMode::Cell) {
-        makeClampMap(iso, info.level, info.r, 1.0);  // validates r, level and iso
-        t.cell_quant = true;
-        std::vector<uint8_t>().swap(quantized_);
-        t.data = volume_.data;
-        t.type = volume_.type;
-        t.below_max = int(std::floor(info.level));
-        t.threshold_u8 = uint8Threshold(iso);
-        if (volume_.type == ScalarType::UInt8) {
-            // Kept while the isovalue, level and range stay (a new view does not change it).
-            if (!cell_lut_ || cell_lut_->iso != iso || cell_lut_->level != info.level || cell_lut_->r != info.r)
-                cell_lut_ = std::make_unique<CellQuantLut>(buildCellQuantLut(iso, info.level, info.r));
-            t.cell_lut = cell_lut_.get();
-        }
-    } else {
-        QuantMap map;
-        if (opt.quant == QuantMode::Clamp) {
-            map = makeClampMap(iso, info.level, info.r, opt.clamp_step);
-        } else {
-            const double lo = std::isnan(opt.window_lo) ? mb.data_min : opt.window_lo;
-            const double hi = std::isnan(opt.window_hi) ? mb.data_max : opt.window_hi;
-            map = makeScaleMap(iso, info.level, info.r, lo, hi);
-        }
-        t.below_max = map.below_max;
-        t.type = ScalarType::UInt8;
-        if (volume_.type == ScalarType::UInt8) {
-            t.lut = buildQuantLut(map);  // applied on the fly: no copy of the volume
-            t.data = volume_.data;
-            t.threshold_u8 = uint8Threshold(iso);
-        } else {
-            quantized_ = quantizeVolume(volume_, map);
-            for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
-            t.data = quantized_.data();
-            t.threshold_u8 = map.below_max;
-        }
-    }
-    if (!quantized_.empty() && t.data == quantized_.data()) {
-        t.values = volume_.data;
-        t.values_type = volume_.type;
-    }
+    setUpQuantization(t, volume_, opt, info, mb, iso, quantized_, cell_lut_);
     st.quantize_s = secondsSince(t0);
 
     // View, cell projection table, intensity table, block order and bands.
@@ -175,19 +264,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         t.coverage_view = &coverage_view;
     }
     const bool refine = !std::isnan(opt.refine);
-    if (refine) {
-        if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
-            throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
-        if (!coverage) throw Error("Refinement needs coverage compositing (--composite coverage).");
-        if (!table.entryErrors() || table.entryErrorStride() < 3)
-            throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
-                        "add it with tableerror TABLE --write OUT.");
-        subcell_view = makeSubcellView(coverage_view, projection.K);
-        t.subcell_view = &subcell_view;
-        t.refine = opt.refine;
-        t.entry_errors = table.entryErrors();
-        t.entry_error_stride = table.entryErrorStride();
-    }
+    if (refine) setUpRefinement(t, table, opt, coverage, coverage_view, projection.K, &subcell_view);
     if (!intensity_ || intensity_->range() != info.r)
         intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
     if (coverage) intensity_->keepShapes();
@@ -225,31 +302,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
     const int bands = int(bounds.size()) - 1;
     threads = std::min(threads, bands);
-    // A buffer with room enough is reused (a new view changes the size a little) and cleared by the
-    // bands, each its own rows, on their threads; a new one comes zeroed from the allocation.
-    const size_t samples = size_t(cam.width) * size_t(cam.height) * 4;
-    t.clear_image = image.rgba.capacity() >= samples;
-    if (t.clear_image) {
-        image.width = cam.width;
-        image.height = cam.height;
-        image.rgba.resize(samples);
-    } else {
-        // Room for views a little larger than this one, so that turning the view keeps the buffer.
-        image = Image();
-        image.rgba.reserve(samples + samples / 4);
-        image.rgba.resize(samples);
-        image.width = cam.width;
-        image.height = cam.height;
-    }
-    if (t.occlusion) {
-        t.finished_stride = (size_t(cam.width) + 16 + 15) / 16 * 16;
-        finished_.resize(t.finished_stride * size_t(cam.height));  // cleared by the bands
-        t.finished = finished_.data();
-    }
-    if (coverage) {
-        coverage_.resize(size_t(cam.width) * size_t(cam.height));  // cleared by the bands
-        t.coverage = coverage_.data();
-    }
+    prepareBuffers(image, cam, coverage, t, finished_, coverage_);
     st.setup_s = secondsSince(t0);
 
     t0 = Clock::now();
@@ -266,33 +319,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
         st.resolve_s = secondsSince(t_resolve);
     }
-    if (t.missing.load()) {
-        if (!info.scene_subset)
-            throw Error("The table '" + opt.table_name + "' has no valid entry for cell tuple (" +
-                        tupleText(t.missing_tuple) + "): its remap section points outside the entries; " +
-                        "check the file with tableaudit.");
-        throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
-                    tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
-                    "tablegen --scene for this volume and isovalue, or use the full table.");
-    }
-
-    for (const BandCounters& c : counters) {
-        st.cells_visited += c.cells_visited;
-        st.surface_cells += c.surface_cells;
-        st.backfacing_cells += c.backfacing_cells;
-        st.distinct_entries += c.distinct_entries;
-        st.blocks_visited += c.blocks_visited;
-        st.blocks_occluded += c.blocks_occluded;
-        st.cells_occluded += c.cells_occluded;
-        st.cells_composited += c.cells_composited;
-        st.projected_area += c.projected_area;
-        st.cells_refined += c.cells_refined;
-        st.table_entries_touched += c.table_entries;
-    }
-    if (opt.audit_occlusion) {
-        st.cells_changing = 0;
-        for (const BandCounters& c : counters) st.cells_changing += int64_t(c.cells_changing);
-    }
+    if (t.missing.load()) throwMissingEntry(t, info, opt);
+    addBandCounters(counters, opt.audit_occlusion, &st);
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
     st.blocks_empty = opt.skip ? st.blocks_total - t.blocks.size() : 0;
