@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "formats/volume/builtin.h"
+#include "formats/volume/npy.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -16,21 +17,7 @@ namespace {
 
 // The Volume sample type of a numpy dtype in native byte order, or false.
 bool scalarTypeOf(const py::dtype& dtype, ScalarType* type) {
-    const char kind = dtype.kind();
-    const py::ssize_t size = dtype.itemsize();
-    static const struct {
-        char kind;
-        py::ssize_t size;
-        ScalarType type;
-    } types[] = {{'u', 1, ScalarType::UInt8},   {'i', 1, ScalarType::Int8},    {'u', 2, ScalarType::UInt16},
-                 {'i', 2, ScalarType::Int16},   {'u', 4, ScalarType::UInt32},  {'i', 4, ScalarType::Int32},
-                 {'f', 4, ScalarType::Float32}, {'f', 8, ScalarType::Float64}};
-    for (const auto& t : types)
-        if (t.kind == kind && t.size == size) {
-            *type = t.type;
-            return true;
-        }
-    return false;
+    return dtype.itemsize() > 0 && npyScalarType(dtype.kind(), size_t(dtype.itemsize()), type);
 }
 
 bool nativeByteOrder(const py::dtype& dtype) {

@@ -22,6 +22,10 @@ struct NpyHeader {
     uint64_t data_offset = 0;              // bytes before the first sample (magic + header)
 };
 
+// The Volume sample type of a numpy dtype's kind ('u', 'i', 'f') and item size in bytes, as
+// .npy descrs and numpy arrays spell them; false for any other dtype.
+bool npyScalarType(char kind, size_t item_size, ScalarType* type);
+
 // Parses the magic, version, header length and header dictionary at the start of bytes[0..size).
 // `file` names the file in messages. Accepts the dictionary numpy writes (keys 'descr',
 // 'fortran_order', 'shape' in any order, either quote, trailing commas, padding) with a 3-D shape

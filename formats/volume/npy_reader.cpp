@@ -119,24 +119,30 @@ void parseDescr(const std::string& descr, const std::string& file, NpyHeader* h)
     if (size_text != "1" && size_text != "2" && size_text != "4" && size_text != "8")
         refuse("a sample size isoplane does not read");
     const int size = size_text[0] - '0';
+    ScalarType type;
+    if (npyScalarType(kind, size_t(size), &type)) {
+        if (size > 1 && order == '|') refuse("a multi-byte type without a byte order");
+        h->type = type;
+        h->big_endian = size > 1 && order == '>';
+        return;
+    }
+    refuse("a type isoplane does not read");
+}
+
+}  // namespace
+
+bool npyScalarType(char kind, size_t item_size, ScalarType* type) {
     static const struct {
         char kind;
-        int size;
+        size_t size;
         ScalarType type;
     } types[] = {{'u', 1, ScalarType::UInt8},   {'i', 1, ScalarType::Int8},    {'u', 2, ScalarType::UInt16},
                  {'i', 2, ScalarType::Int16},   {'u', 4, ScalarType::UInt32},  {'i', 4, ScalarType::Int32},
                  {'f', 4, ScalarType::Float32}, {'f', 8, ScalarType::Float64}};
     for (const auto& t : types)
-        if (t.kind == kind && t.size == size) {
-            if (size > 1 && order == '|') refuse("a multi-byte type without a byte order");
-            h->type = t.type;
-            h->big_endian = size > 1 && order == '>';
-            return;
-        }
-    refuse("a type isoplane does not read");
+        if (t.kind == kind && t.size == item_size) return *type = t.type, true;
+    return false;
 }
-
-}  // namespace
 
 NpyHeader parseNpyHeader(const uint8_t* bytes, size_t size, const std::string& file) {
     static const uint8_t kMagic[6] = {0x93, 'N', 'U', 'M', 'P', 'Y'};
