@@ -1,5 +1,5 @@
-// Helpers shared by the tests: a temporary folder removed at scope exit, file bytes, and a
-// program run through the shell with its output captured.
+// Helpers shared by the tests: a temporary folder removed at scope exit, file bytes, a program
+// run through the shell with its output captured, and a body run in a child process.
 #pragma once
 
 #include <sys/wait.h>
@@ -65,6 +65,18 @@ inline CommandResult runCommand(const std::string& command) {
     const int status = pclose(p);
     r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return r;
+}
+
+// Runs `body` (returning an exit status) in a forked child process: its exit status, or 128 + the
+// signal that ended it.
+template <class Body>
+int inChild(Body body) {
+    std::fflush(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) _exit(body());
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace isoplane_test

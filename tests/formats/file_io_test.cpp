@@ -31,16 +31,6 @@ std::vector<std::string> folderEntries(const std::string& dir) {
     return out;
 }
 
-// Runs `body` in a child process; its exit status, or 128 + the signal that ended it.
-template <class Body>
-int inChild(Body body) {
-    std::fflush(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) _exit(body());
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 }  // namespace
 
@@ -89,7 +79,7 @@ TEST_CASE("destinations that are not regular files are refused by name and left 
 TEST_CASE("a write past the file size limit is an error, not SIGXFSZ, and leaves no temporary file") {
     isoplane_test::TempDir dir;
     const std::string path = dir.file("big.bin");
-    const int status = inChild([&] {
+    const int status = isoplane_test::inChild([&] {
         const rlimit limit{4096, 4096};
         setrlimit(RLIMIT_FSIZE, &limit);
         try {
@@ -108,7 +98,7 @@ TEST_CASE("a registered temporary file is removed when SIGTERM or SIGINT ends th
     for (const int sig : {SIGTERM, SIGINT, SIGHUP}) {
         INFO("signal " << sig);
         const std::string path = dir.file("partial.tmp");
-        const int status = inChild([&] {
+        const int status = isoplane_test::inChild([&] {
             // As in a tool: the default disposition (Catch2 handles these signals in the tests).
             signal(sig, SIG_DFL);
             isoplane_test::writeBytes(path, {1, 2, 3});

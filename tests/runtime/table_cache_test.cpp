@@ -74,16 +74,6 @@ void corrupt(const std::string& path, uint64_t offset) {
     isoplane_test::writeBytes(path, bytes);
 }
 
-template <class Body>
-int inChild(Body body) {
-    std::fflush(nullptr);
-    const pid_t pid = fork();
-    if (pid == 0) _exit(body());
-    int status = 0;
-    waitpid(pid, &status, 0);
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
 }  // namespace
 
 TEST_CASE("a cache hit answers every look-up exactly as decompressing does") {
@@ -243,7 +233,7 @@ TEST_CASE("a mapped cache file that shrinks is reported by name, like any mapped
     CacheFolder cache;
     const std::string cache_file = Table::open(sourceTable(), Verify::Structure).info().cache_file;
     const std::string log = cache.dir.file("log");
-    const int status = inChild([&] {
+    const int status = isoplane_test::inChild([&] {
         const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         dup2(fd, 2);
         exitOnMappedFileFault("table_cache_test");
