@@ -49,7 +49,6 @@ uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
 }
 
 EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) {
-    if (method == Method::VectorArea) return vectorAreaEntry(v, level);
     EntryValue out;
     bool any_above = false, any_below = false;
     for (int i = 0; i < 8; ++i) (v[i] > level ? any_above : any_below) = true;
@@ -57,6 +56,7 @@ EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) 
         out.flags = kFlagEmpty;
         return out;
     }
+    if (method == Method::VectorArea) return vectorAreaEntry(v, level);
     const uint8_t mask = markedVertices(v, r, level, method);
     const PlaneFit fit = fitPlane(v, mask);
     out.residual = float(fit.residual);

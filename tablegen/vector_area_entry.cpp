@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace isoplane {
 namespace {
@@ -54,14 +55,16 @@ double superLevelArea(double f00, double f10, double f01, double f11, double lev
     // the length of {v : f > level} is 1, 0, g0/(g0-g1) or g1/(g1-g0) by the signs of g0, g1.
     const Linear g0{f00 - level, f10 - f00};
     const Linear g1{f01 - level, f11 - f01};
-    double breaks[4] = {0, 1, 0, 0};
-    int count = 2;
+    // 0, the roots of g0 and g1 inside (0, 1) in increasing order, 1.
+    double breaks[4] = {0};
+    int count = 1;
     for (const Linear& g : {g0, g1}) {
         if (g.slope == 0) continue;
         const double root = -g.at0 / g.slope;
         if (root > 0 && root < 1) breaks[count++] = root;
     }
-    std::sort(breaks, breaks + count);
+    if (count == 3 && breaks[2] < breaks[1]) std::swap(breaks[1], breaks[2]);
+    breaks[count++] = 1;
     double area = 0;
     for (int i = 0; i + 1 < count; ++i) {
         const double ua = breaks[i], ub = breaks[i + 1];
@@ -91,16 +94,8 @@ std::array<double, 3> trilinearVectorArea(const double v[8], double level) {
 
 EntryValue vectorAreaEntry(const uint8_t v[8], double level) {
     EntryValue out;
-    bool any_above = false, any_below = false;
     double values[8];
-    for (int i = 0; i < 8; ++i) {
-        (v[i] > level ? any_above : any_below) = true;
-        values[i] = v[i];
-    }
-    if (!(any_above && any_below)) {
-        out.flags = kFlagEmpty;
-        return out;
-    }
+    for (int i = 0; i < 8; ++i) values[i] = v[i];
     const std::array<double, 3> a = trilinearVectorArea(values, level);
     const double length = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
     if (length < 1e-12) {

@@ -36,7 +36,8 @@ double superLevelArea(double f00, double f10, double f01, double f11, double lev
 // ∫_S n dA of the trilinear patch of v (vertex i at ((i>>2)&1, (i>>1)&1, i&1)) at `level`.
 std::array<double, 3> trilinearVectorArea(const double v[8], double level);
 
-// The table entry of the vector-area method (decisions above).
+// The table entry of the vector-area method for a tuple that straddles the level (computeEntry
+// flags the others empty first); decisions above.
 EntryValue vectorAreaEntry(const uint8_t v[8], double level);
 
 }  // namespace isoplane

@@ -51,10 +51,10 @@ TEST_CASE("linear data gives the clipped plane's vector area exactly") {
 
 TEST_CASE("vector-area entries: empty, ambiguous and never a hole") {
     const uint8_t below[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-    CHECK(vectorAreaEntry(below, 3.5).flags == kFlagEmpty);
+    CHECK(computeEntry(below, 8, 3.5, Method::VectorArea).flags == kFlagEmpty);
     // Two opposite corner caps of equal size: their vector areas cancel.
     const uint8_t caps[8] = {7, 0, 0, 0, 0, 0, 0, 7};
-    const EntryValue c = vectorAreaEntry(caps, 3.5);
+    const EntryValue c = computeEntry(caps, 8, 3.5, Method::VectorArea);
     CHECK(c.flags == kFlagAmbiguous);
     CHECK(c.plane.area == 0);
     for (int r = 2; r <= 6; ++r) {
