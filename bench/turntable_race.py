@@ -89,17 +89,7 @@ def peer_side(args):
     arr, spacing = vtk_peer.load_volume(args.input)
     dims = arr.shape[::-1]
     image = vtk_peer.to_image_data(arr, spacing)
-    vtk.vtkSMPTools.Initialize(args.threads)
-    fe = vtk.vtkFlyingEdges3D()
-    fe.SetInputData(image)
-    fe.SetValue(0, args.iso)
-    fe.ComputeNormalsOn()
-    fe.ComputeScalarsOff()
-    fe.ComputeGradientsOff()
-    t0 = time.perf_counter()
-    fe.Update()
-    extract_s = time.perf_counter() - t0
-    mesh = fe.GetOutput()
+    mesh, extract_s = vtk_peer.extract_flying_edges(image, float(args.iso), args.threads)
 
     window = vtk.vtkRenderWindow()
     window.SetOffScreenRendering(1)

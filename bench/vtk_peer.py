@@ -217,6 +217,21 @@ def write_png(path, rgba):
 
 
 # ---- one scene ---------------------------------------------------------------------------------
+def extract_flying_edges(image, iso, threads):
+    """vtkFlyingEdges3D's mesh of image at iso with point normals, on threads SMP threads, and the
+    seconds its Update() took."""
+    vtk.vtkSMPTools.Initialize(threads)
+    fe = vtk.vtkFlyingEdges3D()
+    fe.SetInputData(image)
+    fe.SetValue(0, iso)
+    fe.ComputeNormalsOn()
+    fe.ComputeScalarsOff()
+    fe.ComputeGradientsOff()
+    t0 = time.perf_counter()
+    fe.Update()
+    return fe.GetOutput(), time.perf_counter() - t0
+
+
 def make_renderer(mesh, cull):
     """A renderer of the mesh with isorender's lighting and material (see the module's docstring)."""
     renderer = vtk.vtkRenderer()
@@ -271,17 +286,7 @@ class Peer:
     def run(self, job):
         image, dims, spacing = self.volume(job["input"])
         threads = int(job.get("threads", 2))
-        vtk.vtkSMPTools.Initialize(threads)
-        fe = vtk.vtkFlyingEdges3D()
-        fe.SetInputData(image)
-        fe.SetValue(0, float(job["iso"]))
-        fe.ComputeNormalsOn()
-        fe.ComputeScalarsOff()
-        fe.ComputeGradientsOff()
-        t0 = time.perf_counter()
-        fe.Update()
-        extract_s = time.perf_counter() - t0
-        mesh = fe.GetOutput()
+        mesh, extract_s = extract_flying_edges(image, float(job["iso"]), threads)
 
         cam = make_camera(dims, spacing, job.get("view"), job.get("view_dir"), float(job.get("scale", 1.0)))
         renderer = make_renderer(mesh, job.get("cull", self.cull))
