@@ -31,9 +31,9 @@ PRINTING = re.compile(r'\b(std::cout|std::cerr|std::clog|fprintf\s*\(\s*std(out|
 SOURCE_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp")
 
 
-def project_includes(root):
-    """(file, line number, included path) for every quoted #include of a checked folder."""
-    for top in sorted(RANKS):
+def source_lines(root, tops):
+    """(path relative to root, line number, line) of every C/C++ source under the folders tops."""
+    for top in tops:
         for folder, dirs, files in os.walk(os.path.join(root, top)):
             dirs.sort()
             for name in sorted(files):
@@ -43,25 +43,23 @@ def project_includes(root):
                 rel = os.path.relpath(path, root)
                 with open(path, encoding="utf-8", errors="replace") as f:
                     for number, line in enumerate(f, 1):
-                        m = INCLUDE.match(line)
-                        if m:
-                            yield rel, number, m.group(1)
+                        yield rel, number, line
+
+
+def project_includes(root):
+    """(file, line number, included path) for every quoted #include of a checked folder."""
+    for rel, number, line in source_lines(root, sorted(RANKS)):
+        m = INCLUDE.match(line)
+        if m:
+            yield rel, number, m.group(1)
 
 
 def printing_lines(root):
     """(file, line number, text) of every line of library code that writes to the terminal."""
-    for top in LIBRARY_FOLDERS:
-        for folder, dirs, files in os.walk(os.path.join(root, top)):
-            dirs.sort()
-            for name in sorted(files):
-                if not name.endswith(SOURCE_SUFFIXES):
-                    continue
-                path = os.path.join(folder, name)
-                with open(path, encoding="utf-8", errors="replace") as f:
-                    for number, line in enumerate(f, 1):
-                        code = line.split("//", 1)[0]
-                        if PRINTING.search(code):
-                            yield os.path.relpath(path, root), number, line.strip()
+    for rel, number, line in source_lines(root, LIBRARY_FOLDERS):
+        code = line.split("//", 1)[0]
+        if PRINTING.search(code):
+            yield rel, number, line.strip()
 
 
 def top_folder(rel):
