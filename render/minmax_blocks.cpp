@@ -8,6 +8,8 @@
 #include <type_traits>
 #include "render/simd.h"
 
+#include "common/parallel.h"
+
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -50,17 +52,24 @@ void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* 
 // first, with whole-row vector operations, then each block's 9 columns. A sample shared by two
 // blocks is read once per block, so about (9/8)^2 reads per sample.
 // The blocks of the cells mb.origin + [0, cells) of a volume of dims samples; an axis without
-// cells still reads its one sample row.
+// cells still reads its one sample row. Each slice of blocks (one bz) is a task of its own: a
+// block's min and max depend on its samples alone, and the volume's range is a min and max over
+// the slices, so the result is the same for every thread count.
 template <class T>
-void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& mb) {
+void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& mb, int threads) {
     const size_t X = dims[0], Y = dims[1];
     const size_t ox = mb.origin[0], oy = mb.origin[1], oz = mb.origin[2];
     const size_t sx = std::min(mb.cells[0] + 1, X - ox);  // samples per row read
     const size_t last_y = oy + std::min(mb.cells[1], Y - 1 - oy), last_z = oz + std::min(mb.cells[2], dims[2] - 1 - oz);
     const size_t nbx = mb.blocks[0];
-    std::vector<T> lo(sx), hi(sx);
-    double gmin = HUGE_VAL, gmax = -HUGE_VAL;
-    for (size_t bz = 0; bz < mb.blocks[2]; ++bz) {
+    const int workers = taskWorkers(mb.blocks[2], threads);
+    std::vector<std::vector<T>> lo_rows(static_cast<size_t>(workers), std::vector<T>(sx));
+    std::vector<std::vector<T>> hi_rows = lo_rows;
+    std::vector<double> slice_min(mb.blocks[2], HUGE_VAL), slice_max(mb.blocks[2], -HUGE_VAL);
+    runTasks(mb.blocks[2], threads, [&](size_t bz, int worker) {
+        std::vector<T>& lo = lo_rows[size_t(worker)];
+        std::vector<T>& hi = hi_rows[size_t(worker)];
+        double gmin = HUGE_VAL, gmax = -HUGE_VAL;
         const size_t z0 = oz + bz * kBlockCells, z1 = std::min(z0 + kBlockCells, last_z);
         for (size_t by = 0; by < mb.blocks[1]; ++by) {
             const size_t y0 = oy + by * kBlockCells, y1 = std::min(y0 + kBlockCells, last_y);
@@ -82,21 +91,23 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
                 gmax = std::max(gmax, double(h));
             }
         }
-    }
-    mb.data_min = gmin;
-    mb.data_max = gmax;
+        slice_min[bz] = gmin;
+        slice_max[bz] = gmax;
+    });
+    mb.data_min = *std::min_element(slice_min.begin(), slice_min.end());
+    mb.data_max = *std::max_element(slice_max.begin(), slice_max.end());
 }
 
 }  // namespace
 
-MinMaxBlocks buildMinMaxBlocks(const Volume& volume) {
+MinMaxBlocks buildMinMaxBlocks(const Volume& volume, int threads) {
     std::array<size_t, 3> cells;
     for (int a = 0; a < 3; ++a) cells[a] = volume.dims[a] >= 2 ? volume.dims[a] - 1 : 0;
-    return buildMinMaxBlocks(volume, {0, 0, 0}, cells);
+    return buildMinMaxBlocks(volume, {0, 0, 0}, cells, threads);
 }
 
 MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>& first,
-                               const std::array<size_t, 3>& cells) {
+                               const std::array<size_t, 3>& cells, int threads) {
     if (volume.voxelCount() == 0 || volume.data == nullptr)
         throw Error("The volume '" + volume.source + "' has no samples to render.");
     MinMaxBlocks mb;
@@ -113,14 +124,14 @@ MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>
     mb.min.assign(mb.count(), HUGE_VAL);
     mb.max.assign(mb.count(), -HUGE_VAL);
     switch (volume.type) {
-        case ScalarType::Int8: fillBlocks(volume.as<int8_t>(), volume.dims, mb); break;
-        case ScalarType::UInt8: fillBlocks(volume.as<uint8_t>(), volume.dims, mb); break;
-        case ScalarType::Int16: fillBlocks(volume.as<int16_t>(), volume.dims, mb); break;
-        case ScalarType::UInt16: fillBlocks(volume.as<uint16_t>(), volume.dims, mb); break;
-        case ScalarType::Int32: fillBlocks(volume.as<int32_t>(), volume.dims, mb); break;
-        case ScalarType::UInt32: fillBlocks(volume.as<uint32_t>(), volume.dims, mb); break;
-        case ScalarType::Float32: fillBlocks(volume.as<float>(), volume.dims, mb); break;
-        case ScalarType::Float64: fillBlocks(volume.as<double>(), volume.dims, mb); break;
+        case ScalarType::Int8: fillBlocks(volume.as<int8_t>(), volume.dims, mb, threads); break;
+        case ScalarType::UInt8: fillBlocks(volume.as<uint8_t>(), volume.dims, mb, threads); break;
+        case ScalarType::Int16: fillBlocks(volume.as<int16_t>(), volume.dims, mb, threads); break;
+        case ScalarType::UInt16: fillBlocks(volume.as<uint16_t>(), volume.dims, mb, threads); break;
+        case ScalarType::Int32: fillBlocks(volume.as<int32_t>(), volume.dims, mb, threads); break;
+        case ScalarType::UInt32: fillBlocks(volume.as<uint32_t>(), volume.dims, mb, threads); break;
+        case ScalarType::Float32: fillBlocks(volume.as<float>(), volume.dims, mb, threads); break;
+        case ScalarType::Float64: fillBlocks(volume.as<double>(), volume.dims, mb, threads); break;
     }
     if (blocks_for_fill != mb.blocks) {
         mb.blocks = blocks_for_fill;

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "common/huge_pages.h"
+
 #include "formats/volume/volume.h"
 
 namespace isoplane {
@@ -19,7 +21,7 @@ struct MinMaxBlocks {
     std::array<size_t, 3> cells{0, 0, 0};   // cells per axis: dims - 1 (0 when an axis has < 2 samples)
     std::array<size_t, 3> origin{0, 0, 0};  // the sample where block (0, 0, 0)'s first cell starts
     std::array<size_t, 3> blocks{0, 0, 0};  // ceil(cells / kBlockCells) per axis
-    std::vector<double> min, max;           // per block, index bx + nbx*(by + nby*bz)
+    std::vector<double, HugePageAllocator<double>> min, max;  // per block, index bx + nbx*(by + nby*bz)
     double data_min = 0, data_max = 0;      // over the whole volume
 
     size_t count() const { return blocks[0] * blocks[1] * blocks[2]; }
@@ -28,11 +30,12 @@ struct MinMaxBlocks {
     bool straddles(size_t i, double iso) const { return min[i] <= iso && iso < max[i]; }
 };
 
-// Reads every voxel once. Throws isoplane::Error for a volume without samples.
-MinMaxBlocks buildMinMaxBlocks(const Volume& volume);
+// Reads every voxel once, on up to `threads` threads (the blocks are the same for every count).
+// Throws isoplane::Error for a volume without samples.
+MinMaxBlocks buildMinMaxBlocks(const Volume& volume, int threads = 1);
 // The blocks of the cells [first, first + cells) per axis only (a part of a distributed volume);
 // they must lie within the volume. Reads those cells' samples once.
 MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>& first,
-                               const std::array<size_t, 3>& cells);
+                               const std::array<size_t, 3>& cells, int threads = 1);
 
 }  // namespace isoplane

@@ -110,8 +110,9 @@ void setUpRefinement(Traversal& t, const Table& table, const RenderOptions& opt,
 }
 
 // The image and the traversal's per-pixel buffers for a cam.width x cam.height frame.
-void prepareBuffers(Image& image, const Camera& cam, bool coverage, Traversal& t, std::vector<uint8_t>& finished_,
-                    std::vector<uint16_t>& coverage_) {
+void prepareBuffers(Image& image, const Camera& cam, bool coverage, Traversal& t,
+                    std::vector<uint8_t, HugePageAllocator<uint8_t>>& finished_,
+                    std::vector<uint16_t, HugePageAllocator<uint16_t>>& coverage_) {
     // A buffer with room enough is reused (a new view changes the size a little) and cleared by the
     // bands, each its own rows, on their threads; a new one comes zeroed from the allocation.
     const size_t samples = size_t(cam.width) * size_t(cam.height) * 4;
@@ -202,15 +203,15 @@ Renderer::Renderer(const Volume& volume, const VolumePart& part) : volume_(volum
 }
 Renderer::~Renderer() = default;
 
-const MinMaxBlocks& Renderer::blocks() {
+const MinMaxBlocks& Renderer::blocks(int threads) {
     if (!blocks_) {
         if (has_part_) {
             std::array<size_t, 3> first, cells;
             for (int a = 0; a < 3; ++a)
                 first[a] = part_.cell_lo[a] - part_.origin[a], cells[a] = part_.cell_hi[a] - part_.cell_lo[a];
-            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_, first, cells));
+            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_, first, cells, threads));
         } else {
-            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_));
+            blocks_ = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume_, threads));
         }
     }
     return *blocks_;
@@ -230,7 +231,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
 
     auto t0 = Clock::now();
     const bool had_blocks = blocks_ != nullptr;
-    const MinMaxBlocks& mb = blocks();
+    const MinMaxBlocks& mb = blocks(opt.threads > 0 ? opt.threads : defaultThreadCount());
     st.blocks_s = had_blocks ? 0.0 : secondsSince(t0);
 
     const TableInfo& info = table.info();

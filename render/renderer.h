@@ -123,8 +123,8 @@ public:
     Renderer(const Volume& volume, const VolumePart& part);
     ~Renderer();
 
-    // The blocks (built on first use, in blocks_s of that render).
-    const MinMaxBlocks& blocks();
+    // The blocks (built on first use, on up to `threads` threads, in blocks_s of that render).
+    const MinMaxBlocks& blocks(int threads = 1);
     // Throws isoplane::Error on a bad option, a table whose range or level cannot be used, or a
     // scene table that lacks a class this view needs.
     Image render(const Table& table, const RenderOptions& options, RenderStats* stats = nullptr);
@@ -143,8 +143,8 @@ private:
     std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
     std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
     std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue
-    std::vector<uint8_t> finished_;              // the traversal's finished-pixel map (traversal.h)
-    std::vector<uint16_t> coverage_;             // coverage mode: each pixel's sub-sample mask
+    std::vector<uint8_t, HugePageAllocator<uint8_t>> finished_;     // the traversal's finished-pixel map (traversal.h)
+    std::vector<uint16_t, HugePageAllocator<uint16_t>> coverage_;   // coverage mode: each pixel's sub-sample mask
     std::unique_ptr<NormalShading> normal_shading_;  // gradient normals, kept between images
 };
 

@@ -293,7 +293,7 @@ int run(int argc, char** argv, MPI_Comm comm) {
     }
     // Only the changes are needed from here on: the samples, the partial image and the renderer's
     // buffers go before the compositing buffers arrive.
-    std::vector<float>().swap(partial.rgba);
+    ImageSamples().swap(partial.rgba);
     renderer.reset();
     slab.volume = Volume();
     fig[kCells] = double(st.cells_total), fig[kSurfaceCells] = double(st.surface_cells);

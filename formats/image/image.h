@@ -5,12 +5,17 @@
 #include <cstddef>
 #include <vector>
 
+#include "common/huge_pages.h"
+
 namespace isoplane {
+
+// Image samples live in huge-page memory: a fresh image is faulted in once per 2 MiB, not per 4 KiB.
+using ImageSamples = std::vector<float, HugePageAllocator<float>>;
 
 struct Image {
     int width = 0;
     int height = 0;
-    std::vector<float> rgba;  // width*height*4, premultiplied by alpha
+    ImageSamples rgba;  // width*height*4, premultiplied by alpha
 
     Image() = default;
     Image(int w, int h) : width(w), height(h), rgba(size_t(w) * size_t(h) * 4, 0.0f) {}

@@ -1,6 +1,8 @@
 // Sample blocks: mapping, reading, gzip, byte order (formats/volume/SPEC.md).
 #include "formats/volume/sample_io.h"
 
+#include "common/huge_pages.h"
+
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 
@@ -97,10 +99,14 @@ void checkAllocation(uint64_t bytes, const std::string& file) {
 
 std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file) {
     checkAllocation(bytes, file);
-    const uint64_t rounded = (bytes + 63) / 64 * 64;
-    void* p = std::aligned_alloc(64, size_t(rounded));
-    if (!p) fail(file, "cannot allocate " + std::to_string(bytes) + " bytes for the samples.");
-    return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [](uint8_t* q) { std::free(q); });
+    const size_t size = size_t(std::max<uint64_t>(bytes, 1));
+    void* p = nullptr;
+    try {
+        p = allocateLarge(size);
+    } catch (const std::bad_alloc&) {
+        fail(file, "cannot allocate " + std::to_string(bytes) + " bytes for the samples.");
+    }
+    return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [size](uint8_t* q) { releaseLarge(q, size); });
 }
 
 namespace {
@@ -241,13 +247,8 @@ void readRaw(int fd, uint64_t file_size, uint64_t start, uint64_t bytes, bool sw
     volume->mapped = false;
 }
 
-}  // namespace
-
-void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volume* volume) {
-    const uint64_t bytes = checkedByteCount(volume->dims, volume->type, src.named_as, src.dims_field);
-    const bool swap = src.big_endian != hostIsBigEndian() && scalarSize(volume->type) > 1;
-
-    Fd file;
+// Opens the data file of src into file; returns its size.
+uint64_t openDataFile(const SampleSource& src, Fd& file) {
     file.fd = open(src.path.c_str(), O_RDONLY | O_CLOEXEC);
     if (file.fd < 0) {
         if (src.path == src.named_as) fail(src.named_as, "cannot open: " + errnoText() + ".");
@@ -256,42 +257,39 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
     struct stat st;
     if (fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode))
         fail(src.named_as, "data file '" + src.path + "' is not a regular file.");
-    const uint64_t file_size = uint64_t(st.st_size);
-    if (src.offset > file_size)
-        fail(src.named_as, "the data would start at byte " + std::to_string(src.offset) +
-                               ", beyond the end of '" + src.path + "' (" +
-                               std::to_string(file_size) + " bytes).");
-    const uint64_t after_lines = skipLines(file.fd, src.offset, src.line_skip, file_size, src);
-    const std::string size_message = "field '" + src.dims_field + "' (" +
-                                     std::to_string(volume->dims[0]) + " x " +
-                                     std::to_string(volume->dims[1]) + " x " +
-                                     std::to_string(volume->dims[2]) + " " +
-                                     scalarTypeName(volume->type) + ") needs " +
-                                     std::to_string(bytes) + " bytes";
+    return uint64_t(st.st_size);
+}
 
-    if (!src.gzip) {
-        uint64_t start;
-        if (src.data_at_end) {
-            if (file_size - after_lines < bytes)
-                fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " +
-                                       std::to_string(file_size - after_lines) +
-                                       " bytes but " + size_message + ".");
-            start = file_size - bytes;
-        } else {
-            if (src.byte_skip > file_size - after_lines)
-                fail(src.named_as, "field '" + src.offset_field + "' skips " +
-                                       std::to_string(src.byte_skip) + " bytes, beyond the end of '" +
-                                       src.path + "' (" + std::to_string(file_size) + " bytes).");
-            start = after_lines + src.byte_skip;
-            if (file_size - start < bytes)
-                fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " +
-                                       std::to_string(file_size - start) +
-                                       " bytes of samples but " + size_message + ".");
-        }
-        readRaw(file.fd, file_size, start, bytes, swap, src, options, volume);
-        return;
+// What the header asks for, for the messages about a file that holds less.
+std::string sizeMessage(const SampleSource& src, const Volume& volume, uint64_t bytes) {
+    return "field '" + src.dims_field + "' (" + std::to_string(volume.dims[0]) + " x " +
+           std::to_string(volume.dims[1]) + " x " + std::to_string(volume.dims[2]) + " " +
+           scalarTypeName(volume.type) + ") needs " + std::to_string(bytes) + " bytes";
+}
+
+// Offset of the first sample of an uncompressed data file, checked against its size.
+uint64_t rawStart(const SampleSource& src, uint64_t file_size, uint64_t after_lines, uint64_t bytes,
+                  const std::string& size_message) {
+    if (src.data_at_end) {
+        if (file_size - after_lines < bytes)
+            fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " +
+                                   std::to_string(file_size - after_lines) + " bytes but " + size_message + ".");
+        return file_size - bytes;
     }
+    if (src.byte_skip > file_size - after_lines)
+        fail(src.named_as, "field '" + src.offset_field + "' skips " + std::to_string(src.byte_skip) +
+                               " bytes, beyond the end of '" + src.path + "' (" + std::to_string(file_size) +
+                               " bytes).");
+    const uint64_t start = after_lines + src.byte_skip;
+    if (file_size - start < bytes)
+        fail(src.named_as, "data file '" + src.path + "' is truncated: it holds " + std::to_string(file_size - start) +
+                               " bytes of samples but " + size_message + ".");
+    return start;
+}
 
+// The samples of a gzip stream starting at after_lines (after byte_skip decompressed bytes).
+void readGzipSamples(Fd& file, uint64_t file_size, uint64_t after_lines, uint64_t bytes, bool swap,
+                     const SampleSource& src, const std::string& size_message, Volume* volume) {
     if (lseek(file.fd, off_t(after_lines), SEEK_SET) < 0)
         fail(src.named_as, "cannot seek in '" + src.path + "': " + errnoText() + ".");
     GzFile gz(gzdopen(file.fd, "rb"));
@@ -300,12 +298,11 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
     gzbuffer(gz.get(), 1 << 17);
     const uint64_t skipped = gzSkip(gz.get(), src.byte_skip, src.named_as, src.path);
     if (src.require_gzip && gzdirect(gz.get()))
-        fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
-                               "' does not hold a gzip stream.");
+        fail(src.named_as, "field 'encoding' says gzip but '" + src.path + "' does not hold a gzip stream.");
     if (skipped < src.byte_skip)
-        fail(src.named_as, "field '" + src.offset_field + "' skips " +
-                               std::to_string(src.byte_skip) + " bytes but the decompressed data of '" +
-                               src.path + "' holds only " + std::to_string(skipped) + ".");
+        fail(src.named_as, "field '" + src.offset_field + "' skips " + std::to_string(src.byte_skip) +
+                               " bytes but the decompressed data of '" + src.path + "' holds only " +
+                               std::to_string(skipped) + ".");
     // Deflate expands at most 1032:1, so a stream of n bytes cannot hold more than ~1032 n: a
     // header that declares more is refused before any memory is set aside for it.
     checkAllocation(bytes, src.named_as);
@@ -317,16 +314,34 @@ void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volu
     std::shared_ptr<uint8_t> buffer = allocateSamples(bytes, src.named_as);
     const uint64_t got = gzReadFully(gz.get(), buffer.get(), bytes, src.named_as, src.path);
     if (src.require_gzip && gzdirect(gz.get()))
-        fail(src.named_as, "field 'encoding' says gzip but '" + src.path +
-                               "' does not hold a gzip stream.");
+        fail(src.named_as, "field 'encoding' says gzip but '" + src.path + "' does not hold a gzip stream.");
     if (got < bytes)
-        fail(src.named_as, "data file '" + src.path + "' is truncated: it decompresses to " +
-                               std::to_string(got) + " bytes of samples but " +
-                               size_message + ".");
+        fail(src.named_as, "data file '" + src.path + "' is truncated: it decompresses to " + std::to_string(got) +
+                               " bytes of samples but " + size_message + ".");
     if (swap) byteSwapSamples(buffer.get(), volume->voxelCount(), scalarSize(volume->type));
     volume->data = buffer.get();
     volume->owner = buffer;
     volume->mapped = false;
+}
+
+}  // namespace
+
+void readSamples(const SampleSource& src, const VolumeLoadOptions& options, Volume* volume) {
+    const uint64_t bytes = checkedByteCount(volume->dims, volume->type, src.named_as, src.dims_field);
+    const bool swap = src.big_endian != hostIsBigEndian() && scalarSize(volume->type) > 1;
+    Fd file;
+    const uint64_t file_size = openDataFile(src, file);
+    if (src.offset > file_size)
+        fail(src.named_as, "the data would start at byte " + std::to_string(src.offset) + ", beyond the end of '" +
+                               src.path + "' (" + std::to_string(file_size) + " bytes).");
+    const uint64_t after_lines = skipLines(file.fd, src.offset, src.line_skip, file_size, src);
+    const std::string size_message = sizeMessage(src, *volume, bytes);
+    if (!src.gzip) {
+        const uint64_t start = rawStart(src, file_size, after_lines, bytes, size_message);
+        readRaw(file.fd, file_size, start, bytes, swap, src, options, volume);
+        return;
+    }
+    readGzipSamples(file, file_size, after_lines, bytes, swap, src, size_message, volume);
 }
 
 }  // namespace volume_detail

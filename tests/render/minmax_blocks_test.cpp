@@ -68,3 +68,28 @@ TEST_CASE("NaN samples are ignored by the blocks") {
     CHECK(mb.max[0] == 5.0);
     CHECK(mb.straddles(0, 2.0));
 }
+
+TEST_CASE("the blocks are the same for every thread count") {
+    const size_t X = 37, Y = 29, Z = 45;  // 6 slices of blocks, the last one partial
+    std::vector<int16_t> v(X * Y * Z);
+    std::mt19937 rng(11);
+    for (auto& s : v) s = int16_t(int(rng() % 4001) - 2000);
+    Volume vol;
+    vol.dims = {X, Y, Z};
+    vol.type = ScalarType::Int16;
+    vol.data = v.data();
+    const MinMaxBlocks one = buildMinMaxBlocks(vol, 1);
+    REQUIRE(one.blocks[2] == 6);
+    for (int threads : {2, 3, 8}) {
+        const MinMaxBlocks many = buildMinMaxBlocks(vol, threads);
+        CHECK(many.min == one.min);
+        CHECK(many.max == one.max);
+        CHECK(many.data_min == one.data_min);
+        CHECK(many.data_max == one.data_max);
+    }
+    const MinMaxBlocks part = buildMinMaxBlocks(vol, {8, 0, 16}, {16, 28, 24}, 3);
+    const MinMaxBlocks part_one = buildMinMaxBlocks(vol, {8, 0, 16}, {16, 28, 24}, 1);
+    CHECK(part.min == part_one.min);
+    CHECK(part.max == part_one.max);
+    CHECK(part.data_min == part_one.data_min);
+}
