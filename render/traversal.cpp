@@ -75,6 +75,19 @@ bool opaque(const uint8_t* finished, size_t stride, int r0, int r1, int c0, int 
     return true;
 }
 
+// The next cell of a row's cell mask in traversal order (x rising when forward), taken out of
+// the mask.
+inline int takeNextCell(uint32_t& mask, bool forward) {
+    if (forward) {
+        const int i = __builtin_ctz(mask);
+        mask &= mask - 1;
+        return i;
+    }
+    const int i = 31 - __builtin_clz(mask);
+    mask &= ~(1u << i);
+    return i;
+}
+
 // A surface cell found in a block, waiting to be composited.
 struct CellWork {
     IntensityTable::Slot* slot;  // the tuple's intensity slot (prefetched)
@@ -277,176 +290,219 @@ private:
         return g;
     }
 
+    // The constants of one block's cell scan, copied out of t_, P_ and this into a local: the
+    // byte stores of the tuples may alias any object, so values read through t_, P or this inside
+    // the cell loop would be reloaded after each of them.
+    struct BlockScan {
+        size_t X, Y, XY;
+        const T* data;
+        const T* end;
+        int K, n, W, H, band_lo, band_hi;
+        bool fwd_x, fwd_y, fwd_z, occlusion, keep_values, keep_position, separate_values;
+        void (*load_values)(const void*, size_t, size_t, size_t, double, float*, float*);
+        uint8_t* fin_map;
+        size_t fs;
+        __m128d step_uv, n_pd;
+        __m128i n_max;
+        const CellQuantLut* cell_lut;
+        IntensityTable* intensity;
+        CellWork* work;
+        size_t x0, y0, z0;  // the block's first cell
+        int nx, ny, nz;     // its cells along each axis
+        // Every footprint of the block inside the image and the band, with a pixel to spare
+        // against rounding between the rectangle and the markers: no per-cell tests needed.
+        bool block_inside;
+    };
+
+    // The surface cells a block scan met and those it found occluded, owned by this band.
+    struct ScanCounts {
+        uint64_t surface_cells = 0, cells_occluded = 0;
+    };
+
+    BlockScan blockScan(const BlockVisit& b) {
+        BlockScan s;
+        s.X = t_.dims[0], s.Y = t_.dims[1], s.XY = s.X * s.Y;
+        s.data = data_;
+        s.end = data_ + s.XY * t_.dims[2];
+        const CellProjection& P = P_;
+        s.K = P.K, s.n = P.n, s.W = W_, s.H = H_, s.band_lo = band_lo_, s.band_hi = band_hi_;
+        s.fwd_x = t_.d[0] >= 0, s.fwd_y = t_.d[1] >= 0, s.fwd_z = t_.d[2] >= 0;
+        s.occlusion = occlusion_;
+        s.keep_values = t_.normals != NormalSource::Table || kMode == CompositeMode::Coverage;
+        s.keep_position = t_.normals == NormalSource::Central;
+        s.separate_values = t_.values != nullptr;
+        s.load_values = separate_.values;
+        s.fin_map = fin_map_;
+        s.fs = t_.finished_stride;
+        s.step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
+        s.n_pd = _mm_set1_pd(double(s.n));
+        s.n_max = _mm_set1_epi32(s.n - 1);
+        s.cell_lut = t_.cell_lut;
+        s.intensity = t_.intensity;
+        s.work = work_.data();
+        const std::array<size_t, 3>& co = t_.cell_origin;
+        s.x0 = co[0] + size_t(b.bx) * kBlockCells, s.y0 = co[1] + size_t(b.by) * kBlockCells,
+        s.z0 = co[2] + size_t(b.bz) * kBlockCells;
+        s.nx = int(std::min<size_t>(kBlockCells, t_.cell_end[0] - s.x0));
+        s.ny = int(std::min<size_t>(kBlockCells, t_.cell_end[1] - s.y0));
+        s.nz = int(std::min<size_t>(kBlockCells, t_.cell_end[2] - s.z0));
+        s.block_inside = b.col0 >= 1 && b.col1 <= s.W - 2 && b.row0 >= s.band_lo + 1 && b.row1 <= s.band_hi - 2;
+        return s;
+    }
+
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
     // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
     int gatherCells(const BlockVisit& b, bool owner) {
-        const size_t X = t_.dims[0], Y = t_.dims[1], Z = t_.dims[2], XY = X * Y;
-        const T* const data = data_;
-        const T* end = data + X * Y * Z;
-        const CellProjection& P = P_;
-        const int K = P.K, n = P.n, H = H_, band_lo = band_lo_, band_hi = band_hi_;
-        const bool fwd_x = t_.d[0] >= 0, fwd_y = t_.d[1] >= 0, fwd_z = t_.d[2] >= 0;
-        const bool occlusion = occlusion_;
-        const bool keep_values = t_.normals != NormalSource::Table || kMode == CompositeMode::Coverage;
-        const bool keep_position = t_.normals == NormalSource::Central;
-        const bool separate_values = t_.values != nullptr;
-        const auto load_values = separate_.values;
-        uint8_t* const fin_map = fin_map_;
-        const size_t fs = t_.finished_stride;
-        // Locals, not members: the byte stores of the tuples may alias any object, so values read
-        // through t_, P or this inside the cell loop would be reloaded after each of them.
-        const __m128d step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
-        const __m128d n_pd = _mm_set1_pd(double(n));
-        const __m128i n_max = _mm_set1_epi32(n - 1);
-        const CellQuantLut* const cell_lut = t_.cell_lut;
-        IntensityTable* const intensity = t_.intensity;
-        CellWork* const work = work_.data();
-        uint64_t surface_cells = 0, cells_occluded = 0;
-
-        const std::array<size_t, 3>& co = t_.cell_origin;
-        const size_t x0 = co[0] + size_t(b.bx) * kBlockCells, y0 = co[1] + size_t(b.by) * kBlockCells,
-                     z0 = co[2] + size_t(b.bz) * kBlockCells;
-        const int nx = int(std::min<size_t>(kBlockCells, t_.cell_end[0] - x0));
-        const int ny = int(std::min<size_t>(kBlockCells, t_.cell_end[1] - y0));
-        const int nz = int(std::min<size_t>(kBlockCells, t_.cell_end[2] - z0));
-        // Markers from the cell's position in the whole volume: a part renders its cells at the
-        // same pixels and sub-pixel positions, bit for bit, as the whole volume does.
-        const std::array<size_t, 3>& g = t_.global_origin;
+        const BlockScan s = blockScan(b);
         if (owner) {
-            c_.cells_visited += uint64_t(nx) * ny * nz;
+            c_.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
             ++c_.blocks_visited;
         }
-        // Every footprint of the block inside the image and the band, with a pixel to spare
-        // against rounding between the rectangle and the markers: no per-cell tests needed.
-        const bool block_inside = b.col0 >= 1 && b.col1 <= W_ - 2 && b.row0 >= band_lo + 1 && b.row1 <= band_hi - 2;
         // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, each read once: a cell
         // row's four sample rows are shared with its neighbours'.
         uint32_t above[kBlockCells + 1][kBlockCells + 1];  // [z - z0][y - y0]
-        for (int lz = 0; lz <= nz; ++lz)
-            for (int ly = 0; ly <= ny; ++ly)
-                above[lz][ly] = rowAbove(t_, data + x0 + X * ((y0 + ly) + Y * (z0 + lz)), nx + 1, end);
+        for (int lz = 0; lz <= s.nz; ++lz)
+            for (int ly = 0; ly <= s.ny; ++ly)
+                above[lz][ly] = rowAbove(t_, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);
+        ScanCounts counts;
         int count = 0;
-        for (int zi = 0; zi < nz; ++zi) {
-            const int lz = fwd_z ? zi : nz - 1 - zi;
-            const size_t z = z0 + lz;
-            for (int yi = 0; yi < ny; ++yi) {
-                const int ly = fwd_y ? yi : ny - 1 - yi;
-                const size_t y = y0 + ly;
-                uint32_t mask = cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], nx);
-                if (mask == 0) continue;
-                Rows<T> rows;
-                rows.p00 = data + x0 + X * (y + Y * z);
-                rows.p01 = rows.p00 + XY;
-                rows.p10 = rows.p00 + X;
-                rows.p11 = rows.p10 + XY;
-                const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
-                                  double(x0 + g[0]) * P.step[0][0];
-                const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
-                                  double(x0 + g[0]) * P.step[0][1];
-                const __m128d m_uv = _mm_setr_pd(mu, mv);
-                while (mask) {
-                    int i;
-                    if (fwd_x) {
-                        i = __builtin_ctz(mask);
-                        mask &= mask - 1;
-                    } else {
-                        i = 31 - __builtin_clz(mask);
-                        mask &= ~(1u << i);
-                    }
-                    // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel
-                    // position, for u and v at once; the same operations as in scalar form.
-                    const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), step_uv));
-                    const __m128d f_uv = _mm_floor_pd(c_uv);
-                    const __m128i fi = _mm_cvttpd_epi32(f_uv);
-                    const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
-                    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, n_pd)), n_max);
-                    const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
-                    bool own = true, inside = true;
-                    if (!block_inside) {
-                        if (fv + K <= band_lo || fv >= band_hi) continue;  // footprint outside the band
-                        const int own_row = std::clamp(fv, 0, H - 1);
-                        own = own_row >= band_lo && own_row < band_hi;
-                        // Whether the footprint lies within the image and the band: only then may
-                        // pixels be read and written without checks.
-                        inside = fu >= 0 && fu + K <= W_ && fv >= band_lo && fv + K <= band_hi;
-                    }
-                    surface_cells += own;
-
-                    CellWork& w = work[count];
-                    w.fu = fu, w.fv = fv, w.own = own;
-                    w.sx = uint8_t(_mm_cvtsi128_si32(si));
-                    w.sy = uint8_t(_mm_extract_epi32(si, 1));
-                    w.inside = inside;
-                    // The centre pixel first: when it is open (the common case on a surface
-                    // seen for the first time) the cell is drawn without reading the others.
-                    if (occlusion && w.inside && fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) {
-                        // Cell-level occlusion: every pixel the cell can write is finished
-                        // already, so it cannot change the image (composite.h, coverage.h); nor
-                        // will it later, since coverage only grows. Saves the quantization and
-                        // the table look-up.
-                        const uint8_t* f = fin_map + size_t(fv) * fs + size_t(fu);
-                        bool open = false;
-                        if (K <= 4) {
-                            // Four map bytes per row against the footprint row's cover mask.
-                            const uint32_t* cov = P.covers(w.sx, w.sy);
-                            uint32_t missing = 0;
-                            for (int rr = 0; rr < K; ++rr, f += fs) {
-                                uint32_t done;
-                                std::memcpy(&done, f, 4);
-                                missing |= cov[rr] & ~done;
-                            }
-                            open = missing != 0;
-                        } else if constexpr (kMode == CompositeMode::Add) {
-                            const float* frac = P.fractions(w.sx, w.sy);
-                            for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
-                                for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);
-                        } else {
-                            // A dilated polygon may reach any pixel of a large footprint.
-                            for (int rr = 0; rr < K; ++rr, f += fs)
-                                for (int cc = 0; cc < K; ++cc) open |= f[cc] == 0;
-                        }
-                        if (!open) {
-                            cells_occluded += own;
-                            continue;
-                        }
-                    }
-                    ++count;
-                    if constexpr (kMode == CompositeMode::Coverage) {
-                        w.frac_u = float(_mm_cvtsd_f64(frac_uv));
-                        w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
-                    }
-                    if (keep_position) w.x = uint32_t(x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
-                    if (keep_values && separate_values) {
-                        load_values(t_.values, size_t(rows.p00 - data) + size_t(i), X, XY, t_.iso, w.value, &w.iso);
-                    } else if (keep_values) {
-                        const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
-                                        rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-                        relativeValues(v, t_.iso, w.value, &w.iso);
-                    }
-                    uint8_t* q = w.q;
-                    if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
-                        const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
-                                              rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-                        quantizeCellU8(*cell_lut, v, q);
-                    } else if constexpr (kCellQuant) {
-                        const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
-                                             double(rows.p10[i]),     double(rows.p11[i]),
-                                             double(rows.p00[i + 1]), double(rows.p01[i + 1]),
-                                             double(rows.p10[i + 1]), double(rows.p11[i + 1])};
-                        quantizeCell(v, t_.iso, t_.level, t_.r, t_.below_max, q);
-                    } else {
-                        q[0] = t_.lut[rows.p00[i]], q[1] = t_.lut[rows.p01[i]];
-                        q[2] = t_.lut[rows.p10[i]], q[3] = t_.lut[rows.p11[i]];
-                        q[4] = t_.lut[rows.p00[i + 1]], q[5] = t_.lut[rows.p01[i + 1]];
-                        q[6] = t_.lut[rows.p10[i + 1]], q[7] = t_.lut[rows.p11[i + 1]];
-                    }
-                    w.slot = intensity->locate(q);
-                }
+        for (int zi = 0; zi < s.nz; ++zi) {
+            const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+            for (int yi = 0; yi < s.ny; ++yi) {
+                const int ly = s.fwd_y ? yi : s.ny - 1 - yi;
+                const uint32_t mask =
+                    cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], s.nx);
+                if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, counts);
             }
         }
-        surface_cells_ += surface_cells;
-        cells_occluded_ += cells_occluded;
+        surface_cells_ += counts.surface_cells;
+        cells_occluded_ += counts.cells_occluded;
         return count;
+    }
+
+    // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
+    // from position count in traversal order. Returns the new count.
+    int gatherRow(const BlockScan& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        Rows<T> rows;
+        rows.p00 = s.data + s.x0 + s.X * (y + s.Y * z);
+        rows.p01 = rows.p00 + s.XY;
+        rows.p10 = rows.p00 + s.X;
+        rows.p11 = rows.p10 + s.XY;
+        // Markers from the cell's position in the whole volume: a part renders its cells at the
+        // same pixels and sub-pixel positions, bit for bit, as the whole volume does.
+        const CellProjection& P = P_;
+        const std::array<size_t, 3>& g = t_.global_origin;
+        const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
+                          double(s.x0 + g[0]) * P.step[0][0];
+        const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
+                          double(s.x0 + g[0]) * P.step[0][1];
+        const __m128d m_uv = _mm_setr_pd(mu, mv);
+        while (mask) {
+            const int i = takeNextCell(mask, s.fwd_x);
+            // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel
+            // position, for u and v at once; the same operations as in scalar form.
+            const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), s.step_uv));
+            const __m128d f_uv = _mm_floor_pd(c_uv);
+            const __m128i fi = _mm_cvttpd_epi32(f_uv);
+            const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
+            const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, s.n_pd)), s.n_max);
+            const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
+            bool own = true, inside = true;
+            if (!s.block_inside) {
+                if (fv + s.K <= s.band_lo || fv >= s.band_hi) continue;  // footprint outside the band
+                const int own_row = std::clamp(fv, 0, s.H - 1);
+                own = own_row >= s.band_lo && own_row < s.band_hi;
+                // Whether the footprint lies within the image and the band: only then may
+                // pixels be read and written without checks.
+                inside = fu >= 0 && fu + s.K <= s.W && fv >= s.band_lo && fv + s.K <= s.band_hi;
+            }
+            counts.surface_cells += own;
+
+            CellWork& w = s.work[count];
+            w.fu = fu, w.fv = fv, w.own = own;
+            w.sx = uint8_t(_mm_cvtsi128_si32(si));
+            w.sy = uint8_t(_mm_extract_epi32(si, 1));
+            w.inside = inside;
+            if (s.occlusion && w.inside && footprintFinished(s, w)) {
+                counts.cells_occluded += own;
+                continue;
+            }
+            ++count;
+            if constexpr (kMode == CompositeMode::Coverage) {
+                w.frac_u = float(_mm_cvtsd_f64(frac_uv));
+                w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
+            }
+            if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
+            keepValues(s, rows, i, w);
+            quantizeTuple(s, rows, i, w.q);
+            w.slot = s.intensity->locate(w.q);
+        }
+        return count;
+    }
+
+    // Cell-level occlusion: whether every pixel the cell can write is finished already, so that it
+    // cannot change the image (composite.h, coverage.h); nor will it later, since coverage only
+    // grows. Saves the quantization and the table look-up. The centre pixel first: when it is
+    // open (the common case on a surface seen for the first time) the others are not read.
+    bool footprintFinished(const BlockScan& s, const CellWork& w) const {
+        const int K = s.K;
+        const size_t fs = s.fs;
+        if (!s.fin_map[size_t(w.fv + K / 2) * fs + size_t(w.fu + K / 2)]) return false;
+        const uint8_t* f = s.fin_map + size_t(w.fv) * fs + size_t(w.fu);
+        bool open = false;
+        if (K <= 4) {
+            // Four map bytes per row against the footprint row's cover mask.
+            const uint32_t* cov = P_.covers(w.sx, w.sy);
+            uint32_t missing = 0;
+            for (int rr = 0; rr < K; ++rr, f += fs) {
+                uint32_t done;
+                std::memcpy(&done, f, 4);
+                missing |= cov[rr] & ~done;
+            }
+            open = missing != 0;
+        } else if constexpr (kMode == CompositeMode::Add) {
+            const float* frac = P_.fractions(w.sx, w.sy);
+            for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
+                for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);
+        } else {
+            // A dilated polygon may reach any pixel of a large footprint.
+            for (int rr = 0; rr < K; ++rr, f += fs)
+                for (int cc = 0; cc < K; ++cc) open |= f[cc] == 0;
+        }
+        return !open;
+    }
+
+    // The cell's real samples less its first one (CellWork::value), when its shading or its
+    // coverage shape needs them.
+    void keepValues(const BlockScan& s, const Rows<T>& rows, int i, CellWork& w) const {
+        if (s.keep_values && s.separate_values) {
+            s.load_values(t_.values, size_t(rows.p00 - s.data) + size_t(i), s.X, s.XY, t_.iso, w.value, &w.iso);
+        } else if (s.keep_values) {
+            const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                            rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+            relativeValues(v, t_.iso, w.value, &w.iso);
+        }
+    }
+
+    // The cell's table tuple q: per cell (section 5.1) with kCellQuant, else each sample through
+    // the quantization table (section 3).
+    void quantizeTuple(const BlockScan& s, const Rows<T>& rows, int i, uint8_t* q) const {
+        if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
+            const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                                  rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+            quantizeCellU8(*s.cell_lut, v, q);
+        } else if constexpr (kCellQuant) {
+            const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),
+                                 double(rows.p10[i]),     double(rows.p11[i]),
+                                 double(rows.p00[i + 1]), double(rows.p01[i + 1]),
+                                 double(rows.p10[i + 1]), double(rows.p11[i + 1])};
+            quantizeCell(v, t_.iso, t_.level, t_.r, t_.below_max, q);
+        } else {
+            q[0] = t_.lut[rows.p00[i]], q[1] = t_.lut[rows.p01[i]];
+            q[2] = t_.lut[rows.p10[i]], q[3] = t_.lut[rows.p11[i]];
+            q[4] = t_.lut[rows.p00[i + 1]], q[5] = t_.lut[rows.p01[i + 1]];
+            q[6] = t_.lut[rows.p10[i + 1]], q[7] = t_.lut[rows.p11[i + 1]];
+        }
     }
 
     // A block's cells whose intensity entries are stale in this image (a new view), looked up
