@@ -173,6 +173,121 @@ void addBandCounters(const std::vector<BandCounters>& counters, bool audit_occlu
     }
 }
 
+// The grid the traversal walks: the volume's samples, the cells of the min-max blocks, and for
+// a part of a larger volume where its samples sit in the whole.
+void setUpGrid(Traversal& t, const Volume& volume, const MinMaxBlocks& mb, const VolumePart* part, double iso,
+               const TableInfo& info) {
+    t.dims = volume.dims;
+    t.cell_origin = mb.origin;
+    for (int a = 0; a < 3; ++a) t.cell_end[a] = mb.origin[a] + mb.cells[a];
+    if (part) t.global_origin = part->origin;
+    t.iso = iso;
+    t.level = info.level;
+    t.r = info.r;
+}
+
+// The intensity table for this view and lighting (kept while they stay: then its entries are
+// reused) and, for gradient normals or refined sub-cells, the shading of real normals. Returns
+// whether the intensity entries were reused.
+bool prepareShading(Traversal& t, const Table& table, const RenderOptions& opt, const Camera& cam, bool coverage,
+                    bool refine, std::unique_ptr<IntensityTable>& intensity_,
+                    std::unique_ptr<NormalShading>& normal_shading_) {
+    const int r = table.info().r;
+    if (!intensity_ || intensity_->range() != r) intensity_ = std::make_unique<IntensityTable>(r, opt.lighting, cam.d);
+    if (coverage) intensity_->keepShapes();
+    const bool reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine);
+    if (opt.normals != NormalSource::Table || refine) {
+        if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
+        normal_shading_->prepare(opt.lighting, cam.d);
+        t.normal_shading = normal_shading_.get();
+    }
+    t.batch_stale_entries = !reused;
+    t.table = &table;
+    t.intensity = intensity_.get();
+    return reused;
+}
+
+// The view's image size, direction and the units of the tables' areas (section 5.2).
+void setUpView(Traversal& t, const Camera& cam, const CellProjection& projection, const std::array<double, 3>& spacing,
+               const RenderOptions& opt) {
+    t.projection = &projection;
+    t.width = cam.width;
+    t.height = cam.height;
+    t.d = cam.d;
+    for (int a = 0; a < 3; ++a) t.inv_spacing[a] = 1.0 / spacing[a];
+    t.area_factor = spacing[0] * spacing[1] * spacing[2] / (cam.pixel_size * cam.pixel_size);
+    t.occlusion = opt.skip && opt.occlusion;
+    t.audit_occlusion = opt.audit_occlusion;
+}
+
+// The blocks to visit, front to back: with skipping only those straddling iso (found once for
+// every view of iso).
+void orderVisibleBlocks(Traversal& t, const MinMaxBlocks& mb, const CellProjection& projection, const Camera& cam,
+                        const RenderOptions& opt, double iso, std::unique_ptr<StraddlingBlocks>& straddling_) {
+    if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))
+        straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
+    std::array<size_t, 3> first_cell = mb.origin;
+    for (int a = 0; a < 3; ++a) first_cell[a] += t.global_origin[a];
+    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr, first_cell);
+}
+
+// One bit per stored table entry, all clear.
+std::unique_ptr<std::atomic<uint64_t>[]> clearedEntryBits(uint64_t entries) {
+    const size_t words = size_t((entries + 63) / 64);
+    std::unique_ptr<std::atomic<uint64_t>[]> bits(new std::atomic<uint64_t>[words]);
+    for (size_t i = 0; i < words; ++i) bits[i].store(0, std::memory_order_relaxed);
+    return bits;
+}
+
+// The bands of image rows and the threads that take them.
+struct BandPlan {
+    std::vector<int> bounds;  // band b is rows bounds[b] .. bounds[b + 1] - 1
+    int bands = 0, threads = 1;
+};
+
+BandPlan planBands(const std::vector<BlockVisit>& blocks, int height, const RenderOptions& opt) {
+    BandPlan p;
+    int threads = opt.threads > 0 ? opt.threads : defaultThreadCount();
+    threads = opt.audit_occlusion ? 1 : std::min(threads, 256);
+    // A few bands per thread even out the work; one band when single-threaded costs nothing.
+    p.bounds = splitBands(blocks, height, threads == 1 ? 1 : 4 * threads);
+    p.bands = int(p.bounds.size()) - 1;
+    p.threads = std::min(threads, p.bands);
+    return p;
+}
+
+// Every band traversed on the pool, with its counters (and its pixel events when asked for);
+// the wall and CPU time go to st.
+std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Image& image,
+                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuSeconds();
+    std::vector<BandCounters> counters(plan.bands);
+    if (events) events->resize(size_t(plan.bands));
+    runTasks(size_t(plan.bands), plan.threads, [&](size_t b) {
+        traverseBand(t, plan.bounds[b], plan.bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
+    });
+    st.traverse_s = secondsSince(t0);
+    st.traverse_cpu_s = processCpuSeconds() - cpu0;
+    return counters;
+}
+
+// The frame's sizes and totals, beside the bands' counters.
+void addFrameFigures(const MinMaxBlocks& mb, const Traversal& t, const TableInfo& info, const Camera& cam,
+                     const CellProjection& projection, const BandPlan& plan, bool skip, RenderStats& st) {
+    st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
+    st.blocks_total = mb.count();
+    st.blocks_empty = skip ? st.blocks_total - t.blocks.size() : 0;
+    st.table_entries = info.entries;
+    st.intensity_pages = t.intensity->pagesAllocated();
+    st.intensity_page_slots = t.intensity->pageCount();
+    st.width = cam.width;
+    st.height = cam.height;
+    st.footprint = projection.K;
+    st.threads = plan.threads;
+    st.bands = plan.bands;
+}
+
 }  // namespace
 
 const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
@@ -241,13 +356,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     // Quantization (sections 3 and 5.1).
     t0 = Clock::now();
     Traversal t;
-    t.dims = volume_.dims;
-    t.cell_origin = mb.origin;
-    for (int a = 0; a < 3; ++a) t.cell_end[a] = mb.origin[a] + mb.cells[a];
-    if (has_part_) t.global_origin = part_.origin;
-    t.iso = iso;
-    t.level = info.level;
-    t.r = info.r;
+    setUpGrid(t, volume_, mb, has_part_ ? &part_ : nullptr, iso, info);
     setUpQuantization(t, volume_, opt, info, mb, iso, quantized_, cell_lut_);
     st.quantize_s = secondsSince(t0);
 
@@ -266,55 +375,16 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     }
     const bool refine = !std::isnan(opt.refine);
     if (refine) setUpRefinement(t, table, opt, coverage, coverage_view, projection.K, &subcell_view);
-    if (!intensity_ || intensity_->range() != info.r)
-        intensity_ = std::make_unique<IntensityTable>(info.r, opt.lighting, cam.d);
-    if (coverage) intensity_->keepShapes();
-    st.intensity_reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine);
-    if (opt.normals != NormalSource::Table || refine) {
-        if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
-        normal_shading_->prepare(opt.lighting, cam.d);
-        t.normal_shading = normal_shading_.get();
-    }
-    t.batch_stale_entries = !st.intensity_reused;
-    IntensityTable& intensity = *intensity_;
-    t.table = &table;
-    t.intensity = &intensity;
-    t.projection = &projection;
-    t.width = cam.width;
-    t.height = cam.height;
-    t.d = cam.d;
-    for (int a = 0; a < 3; ++a) t.inv_spacing[a] = 1.0 / volume_.spacing[a];
-    t.area_factor = volume_.spacing[0] * volume_.spacing[1] * volume_.spacing[2] / (cam.pixel_size * cam.pixel_size);
-    t.occlusion = opt.skip && opt.occlusion;
-    t.audit_occlusion = opt.audit_occlusion;
-    if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))  // kept for every view of iso
-        straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
-    std::array<size_t, 3> first_cell = mb.origin;
-    for (int a = 0; a < 3; ++a) first_cell[a] += t.global_origin[a];
-    t.blocks = orderBlocks(mb, projection, cam.d, opt.skip ? straddling_.get() : nullptr, first_cell);
-    const size_t touched_words = size_t((info.entries + 63) / 64);
-    std::unique_ptr<std::atomic<uint64_t>[]> touched(new std::atomic<uint64_t>[touched_words]);
-    for (size_t i = 0; i < touched_words; ++i) touched[i].store(0, std::memory_order_relaxed);
+    st.intensity_reused = prepareShading(t, table, opt, cam, coverage, refine, intensity_, normal_shading_);
+    setUpView(t, cam, projection, volume_.spacing, opt);
+    orderVisibleBlocks(t, mb, projection, cam, opt, iso, straddling_);
+    const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
     t.entries_touched = touched.get();
-
-    int threads = opt.threads > 0 ? opt.threads : defaultThreadCount();
-    threads = opt.audit_occlusion ? 1 : std::min(threads, 256);
-    // A few bands per thread even out the work; one band when single-threaded costs nothing.
-    const std::vector<int> bounds = splitBands(t.blocks, cam.height, threads == 1 ? 1 : 4 * threads);
-    const int bands = int(bounds.size()) - 1;
-    threads = std::min(threads, bands);
+    const BandPlan plan = planBands(t.blocks, cam.height, opt);
     prepareBuffers(image, cam, coverage, t, finished_, coverage_);
     st.setup_s = secondsSince(t0);
 
-    t0 = Clock::now();
-    const double cpu0 = processCpuSeconds();
-    std::vector<BandCounters> counters(bands);
-    if (events) events->resize(size_t(bands));
-    runTasks(size_t(bands), threads, [&](size_t b) {
-        traverseBand(t, bounds[b], bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
-    });
-    st.traverse_s = secondsSince(t0);
-    st.traverse_cpu_s = processCpuSeconds() - cpu0;
+    const std::vector<BandCounters> counters = traverseBands(t, plan, image, events, st);
     if (coverage) {
         const auto t_resolve = Clock::now();
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
@@ -322,17 +392,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     }
     if (t.missing.load()) throwMissingEntry(t, info, opt);
     addBandCounters(counters, opt.audit_occlusion, &st);
-    st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
-    st.blocks_total = mb.count();
-    st.blocks_empty = opt.skip ? st.blocks_total - t.blocks.size() : 0;
-    st.table_entries = info.entries;
-    st.intensity_pages = intensity.pagesAllocated();
-    st.intensity_page_slots = intensity.pageCount();
-    st.width = cam.width;
-    st.height = cam.height;
-    st.footprint = projection.K;
-    st.threads = threads;
-    st.bands = bands;
+    addFrameFigures(mb, t, info, cam, projection, plan, opt.skip, st);
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;
 }
