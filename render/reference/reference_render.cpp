@@ -27,10 +27,7 @@ struct ThreadTally {
     TraceCounters counters;
 };
 
-}  // namespace
-
-Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats) {
-    const auto start = std::chrono::steady_clock::now();
+void checkReferenceInput(const Volume& volume, const ReferenceOptions& options) {
     if (!std::isfinite(options.iso)) throw Error("The reference renderer needs a finite isovalue.");
     if (options.rays < 1 || options.rays > kReferenceMaxRays) {
         throw Error("The reference renderer takes 1 to " + std::to_string(kReferenceMaxRays) +
@@ -39,113 +36,156 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
     for (int a = 0; a < 3; ++a) {
         if (volume.dims[a] < 2) throw Error("The volume '" + volume.source + "' has fewer than 2 samples on an axis.");
     }
-    const Camera cam = makeCamera(options.view, volume.dims, volume.spacing);
+}
 
+// The tracer of the surface options.surface names: one of the three is set.
+struct SurfaceTracer {
     std::unique_ptr<MinMaxBlocks> blocks;
     std::unique_ptr<TrilinearTracer> trilinear;
     std::unique_ptr<SphereTracer> sphere;
     std::unique_ptr<MarschnerLobbTracer> ml;
-    if (options.surface == ReferenceSurface::Trilinear) {
-        blocks = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume));
-        trilinear = std::make_unique<TrilinearTracer>(volume, *blocks, options.iso, options.front_only);
-    } else {
-        const size_t n = volume.dims[0];
-        if (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
-            volume.spacing[2] != 1) {
-            throw Error("An analytic reference needs the built-in n^3 volume with spacing 1, not '" +
-                        volume.source + "'.");
-        }
-        if (options.surface == ReferenceSurface::AnalyticSphere) {
-            sphere = std::make_unique<SphereTracer>(n, options.iso, options.front_only);
-        } else {
-            ml = std::make_unique<MarschnerLobbTracer>(n, options.iso, options.front_only);
-        }
+
+    bool trace(const Vec3& o, const Vec3& dir, double t0, double t1, SurfaceHit* hit, TraceCounters* counters) const {
+        return trilinear ? trilinear->trace(o, dir, t0, t1, hit, counters)
+               : sphere  ? sphere->trace(o, dir, t0, t1, hit)
+                         : ml->trace(o, dir, t0, t1, hit);
     }
+};
 
-    const bool central = trilinear && options.normals == ReferenceNormals::CentralDifference;
-    // The unit outward normal -grad / |grad| in world units (df/dworld = (df/dq) / spacing); false
-    // at a critical point, where it has no direction.
-    auto outwardNormal = [&volume](const Vec3& gradient, Vec3* n) {
-        double len2 = 0;
-        for (int a = 0; a < 3; ++a) {
-            (*n)[size_t(a)] = -gradient[size_t(a)] / volume.spacing[size_t(a)];
-            len2 += (*n)[size_t(a)] * (*n)[size_t(a)];
-        }
-        if (!(len2 > 0)) return false;
-        const double len = std::sqrt(len2);
-        for (double& c : *n) c /= len;
-        return true;
-    };
+SurfaceTracer makeSurfaceTracer(const Volume& volume, const ReferenceOptions& options) {
+    SurfaceTracer s;
+    if (options.surface == ReferenceSurface::Trilinear) {
+        s.blocks = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume));
+        s.trilinear = std::make_unique<TrilinearTracer>(volume, *s.blocks, options.iso, options.front_only);
+        return s;
+    }
+    const size_t n = volume.dims[0];
+    if (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
+        volume.spacing[2] != 1) {
+        throw Error("An analytic reference needs the built-in n^3 volume with spacing 1, not '" + volume.source + "'.");
+    }
+    if (options.surface == ReferenceSurface::AnalyticSphere) {
+        s.sphere = std::make_unique<SphereTracer>(n, options.iso, options.front_only);
+    } else {
+        s.ml = std::make_unique<MarschnerLobbTracer>(n, options.iso, options.front_only);
+    }
+    return s;
+}
 
-    Image image(cam.width, cam.height);
-    const int k = options.rays;
-    const Vec3 dir{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]};
-    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
-    std::vector<ThreadTally> tallies(size_t(taskWorkers(size_t(cam.height), threads)));
-    std::atomic<uint64_t> rows_done{0};
+// The unit outward normal -grad / |grad| in world units (df/dworld = (df/dq) / spacing); false at
+// a critical point, where it has no direction.
+bool outwardNormal(const Vec3& spacing, const Vec3& gradient, Vec3* n) {
+    double len2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        (*n)[size_t(a)] = -gradient[size_t(a)] / spacing[size_t(a)];
+        len2 += (*n)[size_t(a)] * (*n)[size_t(a)];
+    }
+    if (!(len2 > 0)) return false;
+    const double len = std::sqrt(len2);
+    for (double& c : *n) c /= len;
+    return true;
+}
 
-    auto traceRow = [&](size_t row, int worker) {
-        ThreadTally* tally = &tallies[size_t(worker)];
-        const int y = int(row);
-        for (int x = 0; x < cam.width; ++x) {
+// The k x k rays of each pixel, traced and shaded, for the workers of runTasks.
+class PixelTracer {
+public:
+    PixelTracer(const Volume& volume, const ReferenceOptions& options, const Camera& cam, const SurfaceTracer& tracer)
+        : volume_(volume), options_(options), cam_(cam), tracer_(tracer),
+          central_(tracer.trilinear && options.normals == ReferenceNormals::CentralDifference),
+          dir_{cam.d[0] / volume.spacing[0], cam.d[1] / volume.spacing[1], cam.d[2] / volume.spacing[2]} {}
+
+    void traceRow(int y, Image& image, ThreadTally* tally) const {
+        const int k = options_.rays;
+        for (int x = 0; x < cam_.width; ++x) {
             double rgb[3] = {0, 0, 0};
             int hits = 0;
-            for (int sy = 0; sy < k; ++sy) {
-                for (int sx = 0; sx < k; ++sx) {
-                    const double pu = cam.origin_u + (x + (sx + 0.5) / k) * cam.pixel_size;
-                    const double pv = cam.origin_v + (y + (sy + 0.5) / k) * cam.pixel_size;
-                    Vec3 o;
-                    for (int a = 0; a < 3; ++a) o[a] = (pu * cam.u[a] + pv * cam.v[a]) / volume.spacing[a];
-                    ++tally->rays;
-                    double t0, t1;
-                    if (!clipToVolumeBox(volume.dims, o, dir, &t0, &t1)) continue;
-                    SurfaceHit hit;
-                    bool found = trilinear ? trilinear->trace(o, dir, t0, t1, &hit, &tally->counters)
-                                 : sphere  ? sphere->trace(o, dir, t0, t1, &hit)
-                                           : ml->trace(o, dir, t0, t1, &hit);
-                    if (!found) continue;
-                    Vec3 n;
-                    if (!outwardNormal(hit.gradient, &n)) n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // face the eye
-                    // The side comes from the cell's own interpolant even with central
-                    // normals: it is the one whose sign change the ray crossed, whereas the
-                    // smoothed normal may tilt past the silhouette.
-                    const bool back = n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0;
-                    if (central) {
-                        Vec3 smooth;
-                        if (outwardNormal(centralDifferenceGradient(volume, hit.cell, hit.local), &smooth)) n = smooth;
-                    }
-                    if (back) {
-                        for (double& c : n) c = -c;
-                        ++tally->back_hits;
-                    }
-                    const std::array<double, 3> s = shade(options.lighting, n, cam.d);
-                    for (int c = 0; c < 3; ++c) rgb[c] += s[c];
-                    ++hits;
-                }
-            }
+            for (int sy = 0; sy < k; ++sy)
+                for (int sx = 0; sx < k; ++sx) hits += traceRay(x, y, sx, sy, rgb, tally);
             float* p = image.pixel(x, y);
             const double inv = 1.0 / (double(k) * k);
             for (int c = 0; c < 3; ++c) p[c] = float(rgb[c] * inv);
             p[3] = float(hits * inv);
             tally->hits += uint64_t(hits);
         }
-        if (options.progress) options.progress(++rows_done, uint64_t(cam.height));
-    };
-    runTasks(size_t(cam.height), threads, traceRow);
+    }
 
-    if (stats) {
-        *stats = ReferenceStats{};
-        stats->width = cam.width;
-        stats->height = cam.height;
-        stats->rays_per_pixel = k * k;
-        stats->threads = int(tallies.size());
-        for (const ThreadTally& t : tallies) {
-            stats->rays += t.rays;
-            stats->hits += t.hits;
-            stats->back_hits += t.back_hits;
-            stats->blocks_visited += t.counters.blocks_visited;
-            stats->cells_solved += t.counters.cells_solved;
+private:
+    // Ray (sx, sy) of pixel (x, y): adds its shade to rgb and returns 1 when it hits the surface.
+    int traceRay(int x, int y, int sx, int sy, double rgb[3], ThreadTally* tally) const {
+        const int k = options_.rays;
+        const Camera& cam = cam_;
+        const double pu = cam.origin_u + (x + (sx + 0.5) / k) * cam.pixel_size;
+        const double pv = cam.origin_v + (y + (sy + 0.5) / k) * cam.pixel_size;
+        Vec3 o;
+        for (int a = 0; a < 3; ++a) o[a] = (pu * cam.u[a] + pv * cam.v[a]) / volume_.spacing[a];
+        ++tally->rays;
+        double t0, t1;
+        if (!clipToVolumeBox(volume_.dims, o, dir_, &t0, &t1)) return 0;
+        SurfaceHit hit;
+        if (!tracer_.trace(o, dir_, t0, t1, &hit, &tally->counters)) return 0;
+        Vec3 n;
+        if (!outwardNormal(volume_.spacing, hit.gradient, &n)) n = {-cam.d[0], -cam.d[1], -cam.d[2]};  // face the eye
+        // The side comes from the cell's own interpolant even with central normals: it is the one
+        // whose sign change the ray crossed, whereas the smoothed normal may tilt past the
+        // silhouette.
+        const bool back = n[0] * cam.d[0] + n[1] * cam.d[1] + n[2] * cam.d[2] > 0;
+        if (central_) {
+            Vec3 smooth;
+            if (outwardNormal(volume_.spacing, centralDifferenceGradient(volume_, hit.cell, hit.local), &smooth))
+                n = smooth;
         }
+        if (back) {
+            for (double& c : n) c = -c;
+            ++tally->back_hits;
+        }
+        const std::array<double, 3> s = shade(options_.lighting, n, cam.d);
+        for (int c = 0; c < 3; ++c) rgb[c] += s[c];
+        return 1;
+    }
+
+    const Volume& volume_;
+    const ReferenceOptions& options_;
+    const Camera& cam_;
+    const SurfaceTracer& tracer_;
+    const bool central_;
+    const Vec3 dir_;
+};
+
+ReferenceStats tallyStats(const Camera& cam, int k, const std::vector<ThreadTally>& tallies) {
+    ReferenceStats stats;
+    stats.width = cam.width;
+    stats.height = cam.height;
+    stats.rays_per_pixel = k * k;
+    stats.threads = int(tallies.size());
+    for (const ThreadTally& t : tallies) {
+        stats.rays += t.rays;
+        stats.hits += t.hits;
+        stats.back_hits += t.back_hits;
+        stats.blocks_visited += t.counters.blocks_visited;
+        stats.cells_solved += t.counters.cells_solved;
+    }
+    return stats;
+}
+
+}  // namespace
+
+Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats) {
+    const auto start = std::chrono::steady_clock::now();
+    checkReferenceInput(volume, options);
+    const Camera cam = makeCamera(options.view, volume.dims, volume.spacing);
+    const SurfaceTracer tracer = makeSurfaceTracer(volume, options);
+    const PixelTracer pixels(volume, options, cam, tracer);
+
+    Image image(cam.width, cam.height);
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    std::vector<ThreadTally> tallies(size_t(taskWorkers(size_t(cam.height), threads)));
+    std::atomic<uint64_t> rows_done{0};
+    runTasks(size_t(cam.height), threads, [&](size_t row, int worker) {
+        pixels.traceRow(int(row), image, &tallies[size_t(worker)]);
+        if (options.progress) options.progress(++rows_done, uint64_t(cam.height));
+    });
+    if (stats) {
+        *stats = tallyStats(cam, options.rays, tallies);
         stats->render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     return image;
