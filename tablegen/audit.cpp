@@ -66,108 +66,128 @@ Comparison compare(const Isoplane& plane, uint8_t flags, const ReferenceEntry& r
     return c;
 }
 
-}  // namespace
-
-AuditReport auditTable(const Table& table, const AuditOptions& options) {
-    AuditReport report;
-    Accumulator acc(report);
-    const TableInfo& info = table.info();
-    const int r = info.r;
-    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
-    for (uint64_t i = 0; i < info.entries; ++i) {
+// The stored entries' flags, counted into the report.
+void countStoredFlags(const Table& table, AuditReport& report) {
+    for (uint64_t i = 0; i < table.info().entries; ++i) {
         report.empty += table.flags()[i] & kFlagEmpty ? 1 : 0;
         report.ambiguous += table.flags()[i] & kFlagAmbiguous ? 1 : 0;
         report.hole += table.flags()[i] & kFlagHole ? 1 : 0;
     }
+}
 
-    // 1. Entries, each from the tuple it stores.
-    const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;
-    const PaperIndexer paper(r);
-    std::vector<uint32_t> tuple_of_entry;  // exact schemes: the representative's key
-    if (exact) {
-        tuple_of_entry.assign(info.entries, 0xFFFFFFFFu);
-        const uint32_t* remap = table.remap();
-        for (uint64_t p = 0; p < info.index_entries; ++p) {
-            uint8_t c[8], rep[8];
-            paper.unrank(p, c);
-            const uint32_t w = remap[p];
-            if (w == kRemapMissing) continue;  // a class a scene table does not hold
-            const bool complement = remapComplement(w);
-            if (complement)
-                for (auto& x : c) x = uint8_t(r - 1 - x);
-            applySymmetry(int(remapSymmetry(w)), c, rep);
-            const uint32_t key = tupleKey(rep);
-            uint32_t& slot = tuple_of_entry[remapClass(w)];
-            if (slot == 0xFFFFFFFFu) slot = key;
-            else if (slot != key) {
-                ++report.class_mismatches;
-                acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(remapClass(w)) +
-                         " through a symmetry that does not reach that class's representative");
-            }
+// Exact schemes: the key of each entry's representative, from the remap words of every paper
+// index (0xFFFFFFFF for an entry no index reaches); an index whose symmetry leads to another
+// representative than its class's is a class mismatch.
+std::vector<uint32_t> representativeKeys(const Table& table, const PaperIndexer& paper, AuditReport& report,
+                                         Accumulator& acc) {
+    const TableInfo& info = table.info();
+    const int r = info.r;
+    std::vector<uint32_t> tuple_of_entry(info.entries, 0xFFFFFFFFu);
+    const uint32_t* remap = table.remap();
+    for (uint64_t p = 0; p < info.index_entries; ++p) {
+        uint8_t c[8], rep[8];
+        paper.unrank(p, c);
+        const uint32_t w = remap[p];
+        if (w == kRemapMissing) continue;  // a class a scene table does not hold
+        const bool complement = remapComplement(w);
+        if (complement)
+            for (auto& x : c) x = uint8_t(r - 1 - x);
+        applySymmetry(int(remapSymmetry(w)), c, rep);
+        const uint32_t key = tupleKey(rep);
+        uint32_t& slot = tuple_of_entry[remapClass(w)];
+        if (slot == 0xFFFFFFFFu) slot = key;
+        else if (slot != key) {
+            ++report.class_mismatches;
+            acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(remapClass(w)) +
+                     " through a symmetry that does not reach that class's representative");
         }
     }
-    const bool exhaustive = r <= options.exhaustive_max_r;
-    const uint64_t entry_count = exhaustive ? info.entries : std::min<uint64_t>(options.samples, info.entries);
+    return tuple_of_entry;
+}
+
+// Reports progress every 4096 checks of a worker, over the entries and the tuples together.
+struct AuditProgress {
+    const AuditOptions& options;
+    uint64_t total;
     std::atomic<uint64_t> done{0};
-    auto progress = [&](uint64_t k) {
-        if (options.progress && (k & 4095) == 4095) options.progress(done += 4096, entry_count + options.samples);
-    };
-    {
-        parallelFor(entry_count, threads, [&](uint64_t begin, uint64_t end) {
-            std::mt19937_64 rng(options.seed * 7919 + begin);
-            AuditReport local;
-            for (uint64_t k = begin; k < end; ++k) {
-                const uint64_t e = exhaustive ? k : rng() % info.entries;
-                uint8_t t[8];
-                if (info.scheme == Scheme::Full) fullUnrank(e, r, t);
-                else if (info.scheme == Scheme::Paper) paper.unrank(e, t);
-                else keyToTuple(tuple_of_entry[e], t);
-                if (exact && canonicalForm(t, r, info.scheme == Scheme::Exact96).key != tupleKey(t)) {
-                    ++local.class_mismatches;
-                    acc.fail("entry " + std::to_string(e) + " holds " + tupleText(t) + ", which is not its class's representative");
-                }
-                const ReferenceEntry ref = referenceEntry(t, r, info.level, info.method);
-                const Comparison c = compare(table.geometry()[e], table.flags()[e], ref);
-                local.nan_values += c.has_nan;
-                if (!c.flags_match) {
-                    ++local.flag_mismatches;
-                    acc.fail("entry " + std::to_string(e) + " " + tupleText(t) + " has flags " + flagNames(table.flags()[e]) +
-                             ", the reference says " + flagNames(ref.flags));
-                }
-                local.max_area_error = std::max(local.max_area_error, c.area_error);
-                local.max_angle_error = std::max(local.max_angle_error, c.angle_error);
-                progress(k - begin);
-            }
-            acc.merge(local);
-        });
-        report.entries_checked = entry_count;
+    void tick(uint64_t k) {
+        if (options.progress && (k & 4095) == 4095) options.progress(done += 4096, total);
     }
+};
 
-    // 2. Random tuples through the runtime, against the reference of the tuple itself.
-    parallelFor(options.samples, threads, [&](uint64_t begin, uint64_t end) {
-        std::mt19937_64 rng(options.seed * 104729 + begin);
-        AuditReport local;
-        for (uint64_t k = begin; k < end; ++k) {
-            uint8_t v[8];
-            for (auto& x : v) x = uint8_t(rng() % uint64_t(r));
-            const LookupResult got = table.lookupFull(v);
-            if (got.flags & kFlagMissing) continue;  // scene tables hold only their scene's classes
-            const ReferenceEntry ref = referenceEntry(v, r, info.level, info.method);
-            const Comparison c = compare(got.plane, got.flags, ref);
-            local.nan_values += c.has_nan;
-            if (!c.flags_match) {
-                ++local.flag_mismatches;
-                acc.fail("look-up of " + tupleText(v) + " has flags " + flagNames(got.flags) + ", the reference says " +
-                         flagNames(ref.flags));
-            }
-            local.max_lookup_area_error = std::max(local.max_lookup_area_error, c.area_error);
-            local.max_lookup_angle_error = std::max(local.max_lookup_angle_error, c.angle_error);
-            ++local.tuples_checked;
-            progress(k - begin);
+// What the entry check needs: the table, how its entries map to tuples, and where results go.
+struct EntryAudit {
+    const Table& table;
+    const AuditOptions& options;
+    const PaperIndexer& paper;
+    const std::vector<uint32_t>& tuple_of_entry;  // exact schemes
+    Accumulator& acc;
+    AuditProgress& progress;
+};
+
+// The entries begin..end of the check (all entries when exhaustive, else random ones), each
+// from the tuple it stores, against the reference.
+void checkEntryRange(const EntryAudit& a, bool exhaustive, uint64_t begin, uint64_t end) {
+    const TableInfo& info = a.table.info();
+    const int r = info.r;
+    const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;
+    std::mt19937_64 rng(a.options.seed * 7919 + begin);
+    AuditReport local;
+    for (uint64_t k = begin; k < end; ++k) {
+        const uint64_t e = exhaustive ? k : rng() % info.entries;
+        uint8_t t[8];
+        if (info.scheme == Scheme::Full) fullUnrank(e, r, t);
+        else if (info.scheme == Scheme::Paper) a.paper.unrank(e, t);
+        else keyToTuple(a.tuple_of_entry[e], t);
+        if (exact && canonicalForm(t, r, info.scheme == Scheme::Exact96).key != tupleKey(t)) {
+            ++local.class_mismatches;
+            a.acc.fail("entry " + std::to_string(e) + " holds " + tupleText(t) + ", which is not its class's representative");
         }
-        acc.merge(local);
-    });
+        const ReferenceEntry ref = referenceEntry(t, r, info.level, info.method);
+        const Comparison c = compare(a.table.geometry()[e], a.table.flags()[e], ref);
+        local.nan_values += c.has_nan;
+        if (!c.flags_match) {
+            ++local.flag_mismatches;
+            a.acc.fail("entry " + std::to_string(e) + " " + tupleText(t) + " has flags " + flagNames(a.table.flags()[e]) +
+                       ", the reference says " + flagNames(ref.flags));
+        }
+        local.max_area_error = std::max(local.max_area_error, c.area_error);
+        local.max_angle_error = std::max(local.max_angle_error, c.angle_error);
+        a.progress.tick(k - begin);
+    }
+    a.acc.merge(local);
+}
 
+// The random tuples begin..end through the runtime's look-up, against the reference of the tuple
+// itself.
+void checkLookupRange(const Table& table, const AuditOptions& options, Accumulator& acc, AuditProgress& progress,
+                      uint64_t begin, uint64_t end) {
+    const TableInfo& info = table.info();
+    std::mt19937_64 rng(options.seed * 104729 + begin);
+    AuditReport local;
+    for (uint64_t k = begin; k < end; ++k) {
+        uint8_t v[8];
+        for (auto& x : v) x = uint8_t(rng() % uint64_t(info.r));
+        const LookupResult got = table.lookupFull(v);
+        if (got.flags & kFlagMissing) continue;  // scene tables hold only their scene's classes
+        const ReferenceEntry ref = referenceEntry(v, info.r, info.level, info.method);
+        const Comparison c = compare(got.plane, got.flags, ref);
+        local.nan_values += c.has_nan;
+        if (!c.flags_match) {
+            ++local.flag_mismatches;
+            acc.fail("look-up of " + tupleText(v) + " has flags " + flagNames(got.flags) + ", the reference says " +
+                     flagNames(ref.flags));
+        }
+        local.max_lookup_area_error = std::max(local.max_lookup_area_error, c.area_error);
+        local.max_lookup_angle_error = std::max(local.max_lookup_angle_error, c.angle_error);
+        ++local.tuples_checked;
+        progress.tick(k - begin);
+    }
+    acc.merge(local);
+}
+
+// The largest errors against the tolerance, and any value that is not finite.
+void checkTolerances(const AuditReport& report, const AuditOptions& options, Accumulator& acc) {
     auto check = [&](double value, const char* what) {
         if (value > options.tolerance) {
             std::ostringstream s;
@@ -180,6 +200,35 @@ AuditReport auditTable(const Table& table, const AuditOptions& options) {
     check(report.max_lookup_area_error, "maximum look-up area error");
     check(report.max_lookup_angle_error, "maximum look-up normal angle error (rad)");
     if (report.nan_values) acc.fail(std::to_string(report.nan_values) + " values are not finite");
+}
+
+}  // namespace
+
+AuditReport auditTable(const Table& table, const AuditOptions& options) {
+    AuditReport report;
+    Accumulator acc(report);
+    const TableInfo& info = table.info();
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    countStoredFlags(table, report);
+
+    // 1. Entries, each from the tuple it stores.
+    const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;
+    const PaperIndexer paper(info.r);
+    const std::vector<uint32_t> tuple_of_entry =
+        exact ? representativeKeys(table, paper, report, acc) : std::vector<uint32_t>();
+    const bool exhaustive = info.r <= options.exhaustive_max_r;
+    const uint64_t entry_count = exhaustive ? info.entries : std::min<uint64_t>(options.samples, info.entries);
+    AuditProgress progress{options, entry_count + options.samples};
+    const EntryAudit entries{table, options, paper, tuple_of_entry, acc, progress};
+    parallelFor(entry_count, threads,
+                [&](uint64_t begin, uint64_t end) { checkEntryRange(entries, exhaustive, begin, end); });
+    report.entries_checked = entry_count;
+
+    // 2. Random tuples through the runtime, against the reference of the tuple itself.
+    parallelFor(options.samples, threads,
+                [&](uint64_t begin, uint64_t end) { checkLookupRange(table, options, acc, progress, begin, end); });
+
+    checkTolerances(report, options, acc);
     return report;
 }
 
