@@ -242,13 +242,109 @@ bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsi
     return true;
 }
 
+// The root group's attributes: what the file is and the table's parameters.
+void writeTableAttributes(hid_t file, const TableFileHeader& h) {
+    writeStringAttribute(file, "format", "isoplane-table");
+    writeStringAttribute(file, "format_version", kFormatVersion);
+    writeStringAttribute(file, "description",
+                         "Isoplane table of Durkin & Hughes 1994 (section 4.1): for every class of quantized cell "
+                         "8-tuples, the plane approximating the isosurface at the level. Layout: formats/table/HDF5.md");
+    const int32_t r = int32_t(h.range), scene = h.flags & kHeaderFlagSceneSubset ? 1 : 0;
+    const uint64_t n = h.entry_count, index_count = h.index_count;
+    writeAttribute(file, "r", H5T_NATIVE_INT32, &r);
+    writeAttribute(file, "level", H5T_NATIVE_DOUBLE, &h.level);
+    writeAttribute(file, "scene_subset", H5T_NATIVE_INT32, &scene);
+    writeAttribute(file, "entry_count", H5T_NATIVE_UINT64, &n);
+    writeAttribute(file, "index_count", H5T_NATIVE_UINT64, &index_count);
+    writeStringAttribute(file, "method", methodName(Method(h.method)));
+    writeStringAttribute(file, "scheme", schemeName(Scheme(h.scheme)));
+    writeStringAttribute(file, "generator", h.generator);
+    writeStringAttribute(file, "vertex_order", kVertexOrder);
+}
+
+// /normal and /area: the entries' planes.
+void writeEntryPlanes(hid_t file, const OpenedTableFile& f, const std::string& path) {
+    const uint64_t n = f.header.entry_count;
+    std::vector<float> normal(3 * n), area(n);
+    for (uint64_t i = 0; i < n; ++i) {
+        for (int k = 0; k < 3; ++k) normal[3 * i + k] = f.sections.geometry[i].normal[k];
+        area[i] = f.sections.geometry[i].area;
+    }
+    describe(writeDataset(file, "normal", H5T_NATIVE_FLOAT, normal.data(), n, 3, path),
+             "unit normal (nx, ny, nz) of the entry's plane (runtime/SPEC.md section 4.2), pointing "
+             "towards values above the level, in the orientation of the entry's representative tuple; 0 for "
+             "empty and ambiguous entries",
+             "1 (unit vector; x, y, z as in vertex_order)");
+    describe(writeDataset(file, "area", H5T_NATIVE_FLOAT, area.data(), n, 0, path),
+             "area of the plane inside the unit cell, 0 to sqrt(2)", "cell edge^2");
+}
+
+// /flags, with the names, values and meanings of its bits.
+void writeEntryFlags(hid_t file, const OpenedTableFile& f, const std::string& path) {
+    const hid_t set = writeDataset(file, "flags", H5T_NATIVE_UINT8, f.sections.flags, f.header.entry_count, 0, path);
+    Handle closer(set, H5Dclose);
+    writeStringAttribute(set, "description", "EntryFlag bits of each entry; bits 3-7 are reserved, zero");
+    writeStringAttribute(set, "units", "bit mask");
+    writeStringListAttribute(set, "flag_names", {"empty", "ambiguous", "hole"});
+    const uint8_t values[3] = {kFlagEmpty, kFlagAmbiguous, kFlagHole};
+    writeAttribute(set, "flag_values", H5T_NATIVE_UINT8, values, 3);
+    writeStringListAttribute(set, "flag_meanings",
+                             {"the cell does not straddle the level: area 0, normal 0",
+                              "straddles, but the fit's gradient vanishes or the fit is rank-deficient",
+                              "straddles, but the plane misses the cell: area 0"});
+}
+
+// /residual and /representative: each entry's fit residual and the tuple it stands for.
+void writeResidualsAndRepresentatives(hid_t file, const OpenedTableFile& f, const std::string& path) {
+    const uint64_t n = f.header.entry_count;
+    describe(writeDataset(file, "residual", H5T_NATIVE_FLOAT, f.sections.residuals, n, 0, path),
+             "sum of squared residuals of the least-squares fit over the marked vertices (0 for the "
+             "vector-area method)",
+             "quantization step^2");
+    const std::vector<uint8_t> tuples = entryRepresentatives(f, path);
+    describe(writeDataset(file, "representative", H5T_NATIVE_UINT8, tuples.data(), n, 8, path),
+             "the 8-tuple (v0..v7, each 0..r-1) each entry stands for, in its own orientation: its class's "
+             "smallest tuple (exact schemes), its paper-form tuple (paper) or its tuple (full)",
+             "quantization step");
+}
+
+// /remap, /scene_classes and /entry_errors, each when the table has the section.
+void writeOptionalSections(hid_t file, const OpenedTableFile& f, const std::string& path) {
+    const uint64_t n = f.header.entry_count;
+    if (f.sections.remap)
+        describe(writeDataset(file, "remap", H5T_NATIVE_UINT32, f.sections.remap, f.header.index_count, 0, path),
+                 "for each paper index p: class | symmetry << 24 | complement << 30; symmetry (a row of "
+                 "/symmetry) takes the paper-form tuple of p to the class's representative; 0xFFFFFFFF: a "
+                 "class absent from a scene subset",
+                 "bit fields");
+    if (f.sections.scene_classes)
+        describe(writeDataset(file, "scene_classes", H5T_NATIVE_UINT32, f.sections.scene_classes, n, 0, path),
+                 "the full table's class index of each held entry", "entry index");
+    if (f.sections.entry_errors)
+        describe(writeDataset(file, "entry_errors", H5T_NATIVE_FLOAT, f.sections.entry_errors, n,
+                              f.sections.entry_error_stride, path),
+                 "per-entry errors of the plane against the cell's trilinear isosurface (tableerror --write), "
+                 "one column per measure in the order of EntryErrorColumn in tablegen/entry_error.h "
+                 "(docs/table-error.md)", "per column: cell edge^2 for areas, radians for angles");
+}
+
+// The bytes of the finished in-memory file.
+std::vector<uint8_t> fileImage(hid_t file, const std::string& path) {
+    if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw Error(path + ": cannot finish the HDF5 file in memory");
+    const ssize_t bytes = H5Fget_file_image(file, nullptr, 0);
+    if (bytes <= 0) throw Error(path + ": cannot take the HDF5 file's image");
+    std::vector<uint8_t> image(static_cast<size_t>(bytes));
+    if (H5Fget_file_image(file, image.data(), image.size()) != bytes)
+        throw Error(path + ": cannot take the HDF5 file's image");
+    return image;
+}
+
 }  // namespace
 
 void exportTableHdf5(const std::string& table_path, const std::string& h5_path) {
     quietErrors();
     const OpenedTableFile f = openTableFile(table_path, Verify::Full);
     checkDestination(h5_path, "HDF5 file");
-    const TableFileHeader& h = f.header;
     // The file is built in memory (the core driver, no backing store) and written with the
     // atomic writer every other format uses. HDF5 then never writes to disk itself: a full disk
     // is one failed write(2) the writer reports and cleans up, not a half-flushed file that
@@ -260,79 +356,13 @@ void exportTableHdf5(const std::string& table_path, const std::string& h5_path) 
             throw Error(h5_path + ": cannot set up an in-memory HDF5 file");
         Handle file(H5Fcreate(h5_path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access), H5Fclose);
         if (file < 0) throw Error(h5_path + ": cannot create the HDF5 file");
-        writeStringAttribute(file, "format", "isoplane-table");
-        writeStringAttribute(file, "format_version", kFormatVersion);
-        writeStringAttribute(file, "description",
-                             "Isoplane table of Durkin & Hughes 1994 (section 4.1): for every class of quantized cell "
-                             "8-tuples, the plane approximating the isosurface at the level. Layout: formats/table/HDF5.md");
-        const int32_t r = int32_t(h.range), scene = h.flags & kHeaderFlagSceneSubset ? 1 : 0;
-        const uint64_t n = h.entry_count, index_count = h.index_count;
-        writeAttribute(file, "r", H5T_NATIVE_INT32, &r);
-        writeAttribute(file, "level", H5T_NATIVE_DOUBLE, &h.level);
-        writeAttribute(file, "scene_subset", H5T_NATIVE_INT32, &scene);
-        writeAttribute(file, "entry_count", H5T_NATIVE_UINT64, &n);
-        writeAttribute(file, "index_count", H5T_NATIVE_UINT64, &index_count);
-        writeStringAttribute(file, "method", methodName(Method(h.method)));
-        writeStringAttribute(file, "scheme", schemeName(Scheme(h.scheme)));
-        writeStringAttribute(file, "generator", h.generator);
-        writeStringAttribute(file, "vertex_order", kVertexOrder);
-
-        std::vector<float> normal(3 * n), area(n);
-        for (uint64_t i = 0; i < n; ++i) {
-            for (int k = 0; k < 3; ++k) normal[3 * i + k] = f.sections.geometry[i].normal[k];
-            area[i] = f.sections.geometry[i].area;
-        }
-        describe(writeDataset(file, "normal", H5T_NATIVE_FLOAT, normal.data(), n, 3, h5_path),
-                 "unit normal (nx, ny, nz) of the entry's plane (runtime/SPEC.md section 4.2), pointing "
-                 "towards values above the level, in the orientation of the entry's representative tuple; 0 for "
-                 "empty and ambiguous entries",
-                 "1 (unit vector; x, y, z as in vertex_order)");
-        describe(writeDataset(file, "area", H5T_NATIVE_FLOAT, area.data(), n, 0, h5_path),
-                 "area of the plane inside the unit cell, 0 to sqrt(2)", "cell edge^2");
-        {
-            const hid_t set = writeDataset(file, "flags", H5T_NATIVE_UINT8, f.sections.flags, n, 0, h5_path);
-            Handle closer(set, H5Dclose);
-            writeStringAttribute(set, "description", "EntryFlag bits of each entry; bits 3-7 are reserved, zero");
-            writeStringAttribute(set, "units", "bit mask");
-            writeStringListAttribute(set, "flag_names", {"empty", "ambiguous", "hole"});
-            const uint8_t values[3] = {kFlagEmpty, kFlagAmbiguous, kFlagHole};
-            writeAttribute(set, "flag_values", H5T_NATIVE_UINT8, values, 3);
-            writeStringListAttribute(set, "flag_meanings",
-                                     {"the cell does not straddle the level: area 0, normal 0",
-                                      "straddles, but the fit's gradient vanishes or the fit is rank-deficient",
-                                      "straddles, but the plane misses the cell: area 0"});
-        }
-        describe(writeDataset(file, "residual", H5T_NATIVE_FLOAT, f.sections.residuals, n, 0, h5_path),
-                 "sum of squared residuals of the least-squares fit over the marked vertices (0 for the "
-                 "vector-area method)",
-                 "quantization step^2");
-        const std::vector<uint8_t> tuples = entryRepresentatives(f, h5_path);
-        describe(writeDataset(file, "representative", H5T_NATIVE_UINT8, tuples.data(), n, 8, h5_path),
-                 "the 8-tuple (v0..v7, each 0..r-1) each entry stands for, in its own orientation: its class's "
-                 "smallest tuple (exact schemes), its paper-form tuple (paper) or its tuple (full)",
-                 "quantization step");
-        if (f.sections.remap)
-            describe(writeDataset(file, "remap", H5T_NATIVE_UINT32, f.sections.remap, h.index_count, 0, h5_path),
-                     "for each paper index p: class | symmetry << 24 | complement << 30; symmetry (a row of "
-                     "/symmetry) takes the paper-form tuple of p to the class's representative; 0xFFFFFFFF: a "
-                     "class absent from a scene subset",
-                     "bit fields");
-        if (f.sections.scene_classes)
-            describe(writeDataset(file, "scene_classes", H5T_NATIVE_UINT32, f.sections.scene_classes, n, 0, h5_path),
-                     "the full table's class index of each held entry", "entry index");
-        if (f.sections.entry_errors)
-            describe(writeDataset(file, "entry_errors", H5T_NATIVE_FLOAT, f.sections.entry_errors, n,
-                                  f.sections.entry_error_stride, h5_path),
-                     "per-entry errors of the plane against the cell's trilinear isosurface (tableerror --write), "
-                     "one column per measure in the order of EntryErrorColumn in tablegen/entry_error.h "
-                     "(docs/table-error.md)", "per column: cell edge^2 for areas, radians for angles");
+        writeTableAttributes(file, f.header);
+        writeEntryPlanes(file, f, h5_path);
+        writeEntryFlags(file, f, h5_path);
+        writeResidualsAndRepresentatives(file, f, h5_path);
+        writeOptionalSections(file, f, h5_path);
         writeSymmetryGroup(file, h5_path);
-        if (H5Fflush(file, H5F_SCOPE_GLOBAL) < 0) throw Error(h5_path + ": cannot finish the HDF5 file in memory");
-        const ssize_t bytes = H5Fget_file_image(file, nullptr, 0);
-        if (bytes <= 0) throw Error(h5_path + ": cannot take the HDF5 file's image");
-        image.resize(size_t(bytes));
-        if (H5Fget_file_image(file, image.data(), image.size()) != bytes)
-            throw Error(h5_path + ": cannot take the HDF5 file's image");
+        image = fileImage(file, h5_path);
     }
     writeFileAtomically(h5_path, image, "HDF5 file");
 }
