@@ -70,129 +70,136 @@ Scheme schemeArg(const std::string& name) {
     return s;
 }
 
+Table openTable(const std::string& path, const std::string& verify, const std::string& load) {
+    if (verify != "full" && verify != "structure")
+        throw py::value_error("verify must be 'full' (every checksum) or 'structure' (header and directory)");
+    if (load != "map" && load != "read") throw py::value_error("load must be 'map' or 'read'");
+    py::gil_scoped_release release;
+    return Table::open(path, verify == "full" ? Verify::Full : Verify::Structure, load == "map" ? Load::Map : Load::Read);
+}
+
+py::dict tableInfo(const Table& t) {
+    const TableInfo& i = t.info();
+    py::dict d;
+    d["r"] = i.r;
+    d["level"] = i.level;
+    d["method"] = methodName(i.method);
+    d["scheme"] = schemeName(i.scheme);
+    d["entries"] = i.entries;
+    d["index_entries"] = i.index_entries;
+    d["scene_subset"] = i.scene_subset;
+    d["generator"] = i.generator;
+    return d;
+}
+
+// Table.lookup: the full results of every tuple, as isoplane.Lookup's five arrays.
+py::object lookupFull(const Table& t, py::handle obj) {
+    size_t n = 0;
+    const auto tuples = tupleArray(obj, t.range(), &n);
+    py::array_t<float> normal(resultShape(tuples, {3})), area(resultShape(tuples, {}));
+    py::array_t<uint8_t> flags(resultShape(tuples, {}));
+    py::array_t<float> residual(resultShape(tuples, {}));
+    py::array_t<uint32_t> entry(resultShape(tuples, {}));
+    float *pn = normal.mutable_data(), *pa = area.mutable_data(), *pr = residual.mutable_data();
+    uint8_t* pf = flags.mutable_data();
+    uint32_t* pe = entry.mutable_data();
+    const uint8_t* pt = tuples.data();
+    {
+        py::gil_scoped_release release;
+        // In blocks, so that the full results stay in cache between look-up and scatter.
+        constexpr size_t kBlock = 4096;
+        std::vector<LookupResult> block(kBlock);
+        for (size_t start = 0; start < n; start += kBlock) {
+            const size_t k = std::min(kBlock, n - start);
+            t.lookupFullBatch(pt + 8 * start, k, block.data());
+            for (size_t i = 0; i < k; ++i) {
+                const LookupResult& res = block[i];
+                const size_t j = start + i;
+                pn[3 * j] = res.plane.normal[0], pn[3 * j + 1] = res.plane.normal[1], pn[3 * j + 2] = res.plane.normal[2];
+                pa[j] = res.plane.area;
+                pf[j] = res.flags;
+                pr[j] = res.residual;
+                pe[j] = res.entry;
+            }
+        }
+    }
+    return py::module_::import("isoplane").attr("Lookup")(normal, area, flags, residual, entry);
+}
+
+py::array_t<float> lookupPlanes(const Table& t, py::handle obj) {
+    size_t n = 0;
+    const auto tuples = tupleArray(obj, t.range(), &n);
+    py::array_t<float> planes(resultShape(tuples, {4}));
+    static_assert(sizeof(Isoplane) == 4 * sizeof(float), "an Isoplane is 4 floats");
+    Isoplane* out = reinterpret_cast<Isoplane*>(planes.mutable_data());
+    const uint8_t* pt = tuples.data();
+    {
+        py::gil_scoped_release release;
+        t.lookupBatch(pt, n, out);
+    }
+    return planes;
+}
+
+std::string tableRepr(const Table& t) {
+    const TableInfo& i = t.info();
+    return "<isoplane.Table r=" + std::to_string(i.r) + " " + methodName(i.method) + " " + schemeName(i.scheme) +
+           " level=" + py::str(py::float_(i.level)).cast<std::string>() + " entries=" + std::to_string(i.entries) + ">";
+}
+
+Table generateAndOpen(const std::string& path, int r, const std::string& method, const std::string& scheme,
+                      py::object level, int zstd_level, int threads) {
+    if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
+    if (zstd_level < 0 || zstd_level > 19) throw py::value_error("zstd_level must be 0 (uncompressed) .. 19");
+    if (threads < 0) throw py::value_error("threads must be >= 0 (0: every core)");
+    const Method m = methodArg(method);
+    const Scheme s = schemeArg(scheme);
+    const double l = level.is_none() ? midpointLevel(r) : level.cast<double>();
+    py::gil_scoped_release release;
+    generateTableFile(path, s, r, m, l, zstd_level, threads > 0 ? threads : defaultThreadCount());
+    return Table::open(path, Verify::Full);
+}
+
+std::string standardName(int r, const std::string& method, const std::string& scheme, py::object level) {
+    return standardTableName(r, methodArg(method), schemeArg(scheme),
+                             level.is_none() ? midpointLevel(r) : level.cast<double>());
+}
+
+constexpr const char* kLookupDoc = R"doc(
+Looks up cells: tuples is an (n, 8) integer array (uint8 is used in place; more leading axes are
+allowed) of quantized vertex values in 0..r-1, vertex i at (x, y, z) = (i>>2&1, i>>1&1, i&1).
+Returns Lookup(normal (n, 3) float32, area (n,) float32, flags (n,) uint8, residual (n,) float32,
+entry (n,) uint32), each equal to Table::lookupFull (flags: 1 empty, 2 ambiguous, 4 hole,
+8 missing). The GIL is released during the look-ups.)doc";
+
+constexpr const char* kGenerateDoc = R"doc(
+Generates one table and writes it atomically to path, as tablegen does (same bytes for the same
+parameters and compression; default zstd level 3 like tablegen's); returns it opened. level
+defaults to (r-1)/2. The GIL is released while generating.)doc";
+
 }  // namespace
 
 void bindTable(py::module_& m) {
     m.attr("Lookup") = py::module_::import("collections").attr("namedtuple")("Lookup", "normal area flags residual entry");
 
     py::class_<Table>(m, "Table", "An isoplane table file opened for look-ups (runtime/SPEC.md).")
-        .def_static(
-            "open",
-            [](const std::string& path, const std::string& verify, const std::string& load) {
-                if (verify != "full" && verify != "structure")
-                    throw py::value_error("verify must be 'full' (every checksum) or 'structure' (header and directory)");
-                if (load != "map" && load != "read") throw py::value_error("load must be 'map' or 'read'");
-                py::gil_scoped_release release;
-                return Table::open(path, verify == "full" ? Verify::Full : Verify::Structure,
-                                   load == "map" ? Load::Map : Load::Read);
-            },
-            py::arg("path"), py::arg("verify") = "full", py::arg("load") = "map",
-            "Opens a table file; verify='full' checks every section checksum, 'structure' only the header and "
-            "directory. Raises isoplane.Error naming the file on any problem.")
-        .def_property_readonly("info", [](const Table& t) {
-            const TableInfo& i = t.info();
-            py::dict d;
-            d["r"] = i.r;
-            d["level"] = i.level;
-            d["method"] = methodName(i.method);
-            d["scheme"] = schemeName(i.scheme);
-            d["entries"] = i.entries;
-            d["index_entries"] = i.index_entries;
-            d["scene_subset"] = i.scene_subset;
-            d["generator"] = i.generator;
-            return d;
-        }, "dict: r, level, method, scheme, entries, index_entries, scene_subset, generator")
+        .def_static("open", &openTable, py::arg("path"), py::arg("verify") = "full", py::arg("load") = "map",
+                    "Opens a table file; verify='full' checks every section checksum, 'structure' only the header and "
+                    "directory. Raises isoplane.Error naming the file on any problem.")
+        .def_property_readonly("info", &tableInfo,
+                               "dict: r, level, method, scheme, entries, index_entries, scene_subset, generator")
         .def_property_readonly("r", &Table::range)
         .def_property_readonly("level", &Table::level)
-        .def(
-            "lookup",
-            [](const Table& t, py::handle obj) {
-                size_t n = 0;
-                const auto tuples = tupleArray(obj, t.range(), &n);
-                py::array_t<float> normal(resultShape(tuples, {3})), area(resultShape(tuples, {}));
-                py::array_t<uint8_t> flags(resultShape(tuples, {}));
-                py::array_t<float> residual(resultShape(tuples, {}));
-                py::array_t<uint32_t> entry(resultShape(tuples, {}));
-                float *pn = normal.mutable_data(), *pa = area.mutable_data(), *pr = residual.mutable_data();
-                uint8_t* pf = flags.mutable_data();
-                uint32_t* pe = entry.mutable_data();
-                const uint8_t* pt = tuples.data();
-                {
-                    py::gil_scoped_release release;
-                    // In blocks, so that the full results stay in cache between look-up and scatter.
-                    constexpr size_t kBlock = 4096;
-                    std::vector<LookupResult> block(kBlock);
-                    for (size_t start = 0; start < n; start += kBlock) {
-                        const size_t k = std::min(kBlock, n - start);
-                        t.lookupFullBatch(pt + 8 * start, k, block.data());
-                        for (size_t i = 0; i < k; ++i) {
-                            const LookupResult& res = block[i];
-                            const size_t j = start + i;
-                            pn[3 * j] = res.plane.normal[0], pn[3 * j + 1] = res.plane.normal[1], pn[3 * j + 2] = res.plane.normal[2];
-                            pa[j] = res.plane.area;
-                            pf[j] = res.flags;
-                            pr[j] = res.residual;
-                            pe[j] = res.entry;
-                        }
-                    }
-                }
-                return py::module_::import("isoplane").attr("Lookup")(normal, area, flags, residual, entry);
-            },
-            py::arg("tuples"), R"doc(
-Looks up cells: tuples is an (n, 8) integer array (uint8 is used in place; more leading axes are
-allowed) of quantized vertex values in 0..r-1, vertex i at (x, y, z) = (i>>2&1, i>>1&1, i&1).
-Returns Lookup(normal (n, 3) float32, area (n,) float32, flags (n,) uint8, residual (n,) float32,
-entry (n,) uint32), each equal to Table::lookupFull (flags: 1 empty, 2 ambiguous, 4 hole,
-8 missing). The GIL is released during the look-ups.)doc")
-        .def(
-            "lookup_planes",
-            [](const Table& t, py::handle obj) {
-                size_t n = 0;
-                const auto tuples = tupleArray(obj, t.range(), &n);
-                py::array_t<float> planes(resultShape(tuples, {4}));
-                static_assert(sizeof(Isoplane) == 4 * sizeof(float), "an Isoplane is 4 floats");
-                Isoplane* out = reinterpret_cast<Isoplane*>(planes.mutable_data());
-                const uint8_t* pt = tuples.data();
-                {
-                    py::gil_scoped_release release;
-                    t.lookupBatch(pt, n, out);
-                }
-                return planes;
-            },
-            py::arg("tuples"),
-            "The fast path: an (n, 4) float32 array of (nx, ny, nz, area) per tuple, written by Table::lookupBatch "
-            "straight into the result (no flags or residuals).")
-        .def("__repr__", [](const Table& t) {
-            const TableInfo& i = t.info();
-            return "<isoplane.Table r=" + std::to_string(i.r) + " " + methodName(i.method) + " " + schemeName(i.scheme) +
-                   " level=" + py::str(py::float_(i.level)).cast<std::string>() + " entries=" + std::to_string(i.entries) + ">";
-        });
+        .def("lookup", &lookupFull, py::arg("tuples"), kLookupDoc)
+        .def("lookup_planes", &lookupPlanes, py::arg("tuples"),
+             "The fast path: an (n, 4) float32 array of (nx, ny, nz, area) per tuple, written by Table::lookupBatch "
+             "straight into the result (no flags or residuals).")
+        .def("__repr__", &tableRepr);
 
-    m.def(
-        "generate",
-        [](const std::string& path, int r, const std::string& method, const std::string& scheme, py::object level,
-           int zstd_level, int threads) {
-            if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
-            if (zstd_level < 0 || zstd_level > 19) throw py::value_error("zstd_level must be 0 (uncompressed) .. 19");
-            if (threads < 0) throw py::value_error("threads must be >= 0 (0: every core)");
-            const Method m = methodArg(method);
-            const Scheme s = schemeArg(scheme);
-            const double l = level.is_none() ? midpointLevel(r) : level.cast<double>();
-            py::gil_scoped_release release;
-            generateTableFile(path, s, r, m, l, zstd_level, threads > 0 ? threads : defaultThreadCount());
-            return Table::open(path, Verify::Full);
-        },
-        py::arg("path"), py::arg("r") = 8, py::arg("method") = "edge-crossings", py::arg("scheme") = "exact48",
-        py::arg("level") = py::none(), py::arg("zstd_level") = 3, py::arg("threads") = 0, R"doc(
-Generates one table and writes it atomically to path, as tablegen does (same bytes for the same
-parameters and compression; default zstd level 3 like tablegen's); returns it opened. level
-defaults to (r-1)/2. The GIL is released while generating.)doc");
-    m.def("standard_table_name",
-          [](int r, const std::string& method, const std::string& scheme, py::object level) {
-              return standardTableName(r, methodArg(method), schemeArg(scheme),
-                                       level.is_none() ? midpointLevel(r) : level.cast<double>());
-          },
-          py::arg("r") = 8, py::arg("method") = "edge-crossings", py::arg("scheme") = "exact48", py::arg("level") = py::none(),
+    m.def("generate", &generateAndOpen, py::arg("path"), py::arg("r") = 8, py::arg("method") = "edge-crossings",
+          py::arg("scheme") = "exact48", py::arg("level") = py::none(), py::arg("zstd_level") = 3,
+          py::arg("threads") = 0, kGenerateDoc);
+    m.def("standard_table_name", &standardName, py::arg("r") = 8, py::arg("method") = "edge-crossings",
+          py::arg("scheme") = "exact48", py::arg("level") = py::none(),
           "The file name isorender looks for, e.g. isoplane-r8-edge-crossings-exact48-L3.5.iptab.");
 }
 
