@@ -165,87 +165,90 @@ struct PyRenderer {
     explicit PyRenderer(PyVolume v) : volume(std::move(v)), renderer(std::make_unique<Renderer>(volume.volume)) {}
 };
 
-}  // namespace
+// RenderOptions from render()'s keywords, checked in the order isorender checks its options.
+RenderOptions renderOptions(py::object iso, bool paper, py::object composite, py::object normals,
+                            const std::string& quant, py::object refine, double clamp_step, py::object window) {
+    RenderOptions opt;
+    opt.iso = iso.is_none() ? NAN : iso.cast<double>();
+    if (!iso.is_none() && !std::isfinite(opt.iso)) throw py::value_error("iso must be a finite number (None: the midpoint of the data range)");
+    if (!parseQuantMode(quant.c_str(), &opt.quant)) throw py::value_error("unknown quant '" + quant + "' (cell, clamp, scale)");
+    if (paper) opt.composite = CompositeMode::Add, opt.normals = NormalSource::Table;
+    if (!composite.is_none()) {
+        const std::string name = composite.cast<std::string>();
+        if (!parseCompositeMode(name, &opt.composite)) throw py::value_error("unknown composite '" + name + "' (coverage, add)");
+        if (paper && opt.composite != CompositeMode::Add) throw py::value_error("paper=True composites with 'add'");
+    }
+    if (!normals.is_none()) {
+        const std::string name = normals.cast<std::string>();
+        if (!parseNormalSource(name, &opt.normals))
+            throw py::value_error("unknown normals '" + name + "' (central, gradient, table)");
+        if (paper && opt.normals != NormalSource::Table) throw py::value_error("paper=True shades with the table's normals");
+    }
+    if (!refine.is_none()) {
+        opt.refine = refine.cast<double>();
+        if (!(opt.refine >= 0) || !std::isfinite(opt.refine)) throw py::value_error("refine must be a finite number >= 0");
+    }
+    opt.clamp_step = clamp_step;
+    if (!window.is_none()) {
+        const std::vector<double> w = numbers(window, "window", 2, 2);
+        opt.window_lo = w[0], opt.window_hi = w[1];
+    }
+    return opt;
+}
 
-void bindRender(py::module_& m) {
-    m.def(
-        "render",
-        [](py::object volume_obj, py::object iso, py::object spacing, const std::string& axes, py::object table,
-           py::object r, const std::string& method, py::object level, py::object tables, bool paper,
-           py::object composite, py::object normals, const std::string& quant, py::object refine, double clamp_step,
-           py::object window, py::object view, py::object view_dir, double scale, py::object lights, bool headlight,
-           py::object color, int threads, bool skip, bool occlusion, bool stats) -> py::object {
-            PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
-            if (kept && (!spacing.is_none() || axes != "zyx"))
-                throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
-            const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
-            RenderOptions opt;
-            opt.iso = iso.is_none() ? NAN : iso.cast<double>();
-            if (!iso.is_none() && !std::isfinite(opt.iso)) throw py::value_error("iso must be a finite number (None: the midpoint of the data range)");
-            if (!parseQuantMode(quant.c_str(), &opt.quant)) throw py::value_error("unknown quant '" + quant + "' (cell, clamp, scale)");
-            if (paper) opt.composite = CompositeMode::Add, opt.normals = NormalSource::Table;
-            if (!composite.is_none()) {
-                const std::string name = composite.cast<std::string>();
-                if (!parseCompositeMode(name, &opt.composite)) throw py::value_error("unknown composite '" + name + "' (coverage, add)");
-                if (paper && opt.composite != CompositeMode::Add) throw py::value_error("paper=True composites with 'add'");
-            }
-            if (!normals.is_none()) {
-                const std::string name = normals.cast<std::string>();
-                if (!parseNormalSource(name, &opt.normals))
-                    throw py::value_error("unknown normals '" + name + "' (central, gradient, table)");
-                if (paper && opt.normals != NormalSource::Table) throw py::value_error("paper=True shades with the table's normals");
-            }
-            if (!refine.is_none()) {
-                opt.refine = refine.cast<double>();
-                if (!(opt.refine >= 0) || !std::isfinite(opt.refine)) throw py::value_error("refine must be a finite number >= 0");
-            }
-            opt.clamp_step = clamp_step;
-            if (!window.is_none()) {
-                const std::vector<double> w = numbers(window, "window", 2, 2);
-                opt.window_lo = w[0], opt.window_hi = w[1];
-            }
-            const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
-            opt.view = scene.view;
-            opt.lighting = scene.lighting;
-            opt.threads = threadsArg(threads);
-            opt.skip = skip;
-            opt.occlusion = occlusion;
-            TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
-            opt.table_name = chosen.name;
-            Image image;
-            RenderStats st;
-            {
-                py::gil_scoped_release release;
-                if (kept) {
-                    std::lock_guard<std::mutex> lock(kept->busy);
-                    kept->renderer->render(*chosen.table, opt, image, &st);
-                } else {
-                    Renderer renderer(pv.volume);
-                    renderer.render(*chosen.table, opt, image, &st);
-                }
-            }
-            if (st.surface_cells == 0) {
-                double lo = 0, hi = 0;
-                if (!sampleRange(pv.volume, &lo, &hi))
-                    throw Error(pv.volume.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
-                py::module_::import("warnings").attr("warn")(
-                    "no cell straddles the isovalue " + py::str(py::float_(st.iso)).cast<std::string>() + " (the samples lie in " +
-                    py::str(py::float_(lo)).cast<std::string>() + ".." + py::str(py::float_(hi)).cast<std::string>() +
-                    "); the image is empty");
-            }
-            py::array out = imageToArray(std::move(image));
-            if (!stats) return out;
-            return py::make_tuple(out, parseJson(statsJson(st)));
-        },
-        py::arg("volume"), py::arg("iso") = py::none(), py::kw_only(), py::arg("spacing") = py::none(),
-        py::arg("axes") = "zyx", py::arg("table") = py::none(), py::arg("r") = py::none(),
-        py::arg("method") = "edge-crossings", py::arg("level") = py::none(), py::arg("tables") = py::none(),
-        py::arg("paper") = false, py::arg("composite") = py::none(), py::arg("normals") = py::none(),
-        py::arg("quant") = "cell", py::arg("refine") = py::none(), py::arg("clamp_step") = 1.0,
-        py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0), py::arg("view_dir") = py::none(),
-        py::arg("scale") = 1.0, py::arg("lights") = py::none(), py::arg("headlight") = false,
-        py::arg("color") = py::none(), py::arg("threads") = 0, py::arg("skip") = true, py::arg("occlusion") = true,
-        py::arg("stats") = false, R"doc(
+// The image, without the GIL: with the kept renderer of an isoplane.Renderer, else a new one.
+void renderWithoutGil(PyRenderer* kept, const PyVolume& pv, const Table& table, const RenderOptions& opt, Image& image,
+                      RenderStats* st) {
+    py::gil_scoped_release release;
+    if (kept) {
+        std::lock_guard<std::mutex> lock(kept->busy);
+        kept->renderer->render(table, opt, image, st);
+    } else {
+        Renderer renderer(pv.volume);
+        renderer.render(table, opt, image, st);
+    }
+}
+
+// An image without a surface cell: an error when every sample is NaN, else a warning.
+void warnOfEmptyImage(const PyVolume& pv, const RenderStats& st) {
+    double lo = 0, hi = 0;
+    if (!sampleRange(pv.volume, &lo, &hi))
+        throw Error(pv.volume.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    py::module_::import("warnings").attr("warn")(
+        "no cell straddles the isovalue " + py::str(py::float_(st.iso)).cast<std::string>() + " (the samples lie in " +
+        py::str(py::float_(lo)).cast<std::string>() + ".." + py::str(py::float_(hi)).cast<std::string>() +
+        "); the image is empty");
+}
+
+py::object render(py::object volume_obj, py::object iso, py::object spacing, const std::string& axes, py::object table,
+                  py::object r, const std::string& method, py::object level, py::object tables, bool paper,
+                  py::object composite, py::object normals, const std::string& quant, py::object refine,
+                  double clamp_step, py::object window, py::object view, py::object view_dir, double scale,
+                  py::object lights, bool headlight, py::object color, int threads, bool skip, bool occlusion,
+                  bool stats) {
+    PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
+    if (kept && (!spacing.is_none() || axes != "zyx"))
+        throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
+    const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
+    RenderOptions opt = renderOptions(iso, paper, composite, normals, quant, refine, clamp_step, window);
+    const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+    opt.view = scene.view;
+    opt.lighting = scene.lighting;
+    opt.threads = threadsArg(threads);
+    opt.skip = skip;
+    opt.occlusion = occlusion;
+    TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
+    opt.table_name = chosen.name;
+    Image image;
+    RenderStats st;
+    renderWithoutGil(kept, pv, *chosen.table, opt, image, &st);
+    if (st.surface_cells == 0) warnOfEmptyImage(pv, st);
+    py::array out = imageToArray(std::move(image));
+    if (!stats) return out;
+    return py::make_tuple(out, parseJson(statsJson(st)));
+}
+
+constexpr const char* kRenderDoc = R"doc(
 Renders the isosurface iso of a volume with isoplane's renderer and returns the premultiplied
 float RGBA image as an (H, W, 4) float32 array, row 0 at the top: the image isorender writes with
 --raw-out for the same settings, bit for bit.
@@ -265,8 +268,21 @@ view=(azimuth, elevation) degrees, view_dir=(x, y, z), scale (pixels per minimum
 lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
 threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
 stats    also return isorender's --stats dict: (image, stats)
-The GIL is released while rendering.)doc");
+The GIL is released while rendering.)doc";
 
+void bindRenderFunction(py::module_& m) {
+    m.def("render", &render, py::arg("volume"), py::arg("iso") = py::none(), py::kw_only(),
+          py::arg("spacing") = py::none(), py::arg("axes") = "zyx", py::arg("table") = py::none(),
+          py::arg("r") = py::none(), py::arg("method") = "edge-crossings", py::arg("level") = py::none(),
+          py::arg("tables") = py::none(), py::arg("paper") = false, py::arg("composite") = py::none(),
+          py::arg("normals") = py::none(), py::arg("quant") = "cell", py::arg("refine") = py::none(),
+          py::arg("clamp_step") = 1.0, py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0),
+          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("lights") = py::none(),
+          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
+          py::arg("skip") = true, py::arg("occlusion") = true, py::arg("stats") = false, kRenderDoc);
+}
+
+void bindRendererClass(py::module_& m) {
     py::class_<PyRenderer>(m, "Renderer", R"doc(
 Renderer(volume, spacing=None, axes="zyx"): a volume (as render() takes it) with the renderer
 state kept between its images: the min-max blocks, the intensity table's pages for an unchanged
@@ -285,57 +301,67 @@ image at a time per Renderer (calls from several threads wait for each other).)d
             },
             py::arg("iso") = py::none(), "render(self, iso, **options): see isoplane.render")
         .def_property_readonly("volume", [](const PyRenderer& r) { return r.volume; });
+}
 
-    m.def(
-        "reference",
-        [](py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays, bool front_only,
-           const std::string& normals, bool analytic, py::object view, py::object view_dir, double scale, py::object lights,
-           bool headlight, py::object color, int threads, bool stats) -> py::object {
-            if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
-            ReferenceOptions opt;
-            opt.iso = iso;
-            opt.rays = rays;
-            opt.front_only = front_only;
-            if (normals == "trilinear")
-                opt.normals = ReferenceNormals::Trilinear;
-            else if (normals == "central")
-                opt.normals = ReferenceNormals::CentralDifference;
-            else
-                throw py::value_error("normals must be 'trilinear' or 'central', not '" + normals + "'");
-            if (analytic) {
-                const std::string spec = py::isinstance<py::str>(volume_obj) ? volume_obj.cast<std::string>() : "";
-                if (spec.rfind("builtin:sphere", 0) == 0)
-                    opt.surface = ReferenceSurface::AnalyticSphere;
-                else if (spec.rfind("builtin:marschner-lobb", 0) == 0)
-                    opt.surface = ReferenceSurface::AnalyticMarschnerLobb;
-                else
-                    throw py::value_error("analytic=True needs volume 'builtin:sphere[:N]' or 'builtin:marschner-lobb[:N]'");
-            }
-            const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
-            opt.view = scene.view;
-            opt.lighting = scene.lighting;
-            opt.threads = threadsArg(threads);
-            const PyVolume pv = toVolume(volume_obj, spacing, axes);
-            Image image;
-            ReferenceStats st;
-            {
-                py::gil_scoped_release release;
-                image = renderReference(pv.volume, opt, &st);
-            }
-            py::array out = imageToArray(std::move(image));
-            if (!stats) return out;
-            return py::make_tuple(out, parseJson(referenceStatsJson(st)));
-        },
-        py::arg("volume"), py::arg("iso"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("axes") = "zyx",
-        py::arg("rays") = 4, py::arg("front_only") = false, py::arg("normals") = "trilinear", py::arg("analytic") = false,
-        py::arg("view") = py::make_tuple(30.0, 20.0), py::arg("view_dir") = py::none(), py::arg("scale") = 1.0,
-        py::arg("lights") = py::none(), py::arg("headlight") = false, py::arg("color") = py::none(),
-        py::arg("threads") = 0, py::arg("stats") = false, R"doc(
+py::object reference(py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays,
+                     bool front_only, const std::string& normals, bool analytic, py::object view, py::object view_dir,
+                     double scale, py::object lights, bool headlight, py::object color, int threads, bool stats) {
+    if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
+    ReferenceOptions opt;
+    opt.iso = iso;
+    opt.rays = rays;
+    opt.front_only = front_only;
+    if (normals == "trilinear")
+        opt.normals = ReferenceNormals::Trilinear;
+    else if (normals == "central")
+        opt.normals = ReferenceNormals::CentralDifference;
+    else
+        throw py::value_error("normals must be 'trilinear' or 'central', not '" + normals + "'");
+    if (analytic) {
+        const std::string spec = py::isinstance<py::str>(volume_obj) ? volume_obj.cast<std::string>() : "";
+        if (spec.rfind("builtin:sphere", 0) == 0)
+            opt.surface = ReferenceSurface::AnalyticSphere;
+        else if (spec.rfind("builtin:marschner-lobb", 0) == 0)
+            opt.surface = ReferenceSurface::AnalyticMarschnerLobb;
+        else
+            throw py::value_error("analytic=True needs volume 'builtin:sphere[:N]' or 'builtin:marschner-lobb[:N]'");
+    }
+    const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+    opt.view = scene.view;
+    opt.lighting = scene.lighting;
+    opt.threads = threadsArg(threads);
+    const PyVolume pv = toVolume(volume_obj, spacing, axes);
+    Image image;
+    ReferenceStats st;
+    {
+        py::gil_scoped_release release;
+        image = renderReference(pv.volume, opt, &st);
+    }
+    py::array out = imageToArray(std::move(image));
+    if (!stats) return out;
+    return py::make_tuple(out, parseJson(referenceStatsJson(st)));
+}
+
+void bindReferenceFunction(py::module_& m) {
+    m.def("reference", &reference, py::arg("volume"), py::arg("iso"), py::kw_only(), py::arg("spacing") = py::none(),
+          py::arg("axes") = "zyx", py::arg("rays") = 4, py::arg("front_only") = false,
+          py::arg("normals") = "trilinear", py::arg("analytic") = false, py::arg("view") = py::make_tuple(30.0, 20.0),
+          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("lights") = py::none(),
+          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
+          py::arg("stats") = false, R"doc(
 The reference ray cast of the trilinear isosurface (isoref; docs/reference.md) on the pixel grid
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
 surface. The GIL is released while tracing.)doc");
+}
+
+}  // namespace
+
+void bindRender(py::module_& m) {
+    bindRenderFunction(m);
+    bindRendererClass(m);
+    bindReferenceFunction(m);
 }
 
 }  // namespace python
