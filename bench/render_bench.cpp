@@ -39,138 +39,178 @@
 
 using namespace isoplane;
 
+namespace {
+
+struct BenchArgs {
+    std::string tables = defaultTableDir();
+    int threads = 1, runs = 4;
+    RenderOptions base;
+    std::vector<std::pair<std::string, double>> cases;  // SPEC, ISO
+    bool series = false, only_skip = false, only_noskip = false;
+    int max_n = 512;
+    bool summary = false;
+};
+
+BenchArgs parseArgs(int argc, char** argv) {
+    BenchArgs a;
+    RenderOptions& base = a.base;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        if (arg == "--tables") a.tables = cli::value(argc, argv, i);
+        else if (arg == "--threads") a.threads = cli::parseInt(arg, cli::value(argc, argv, i));
+        else if (arg == "--sphere-series") a.series = true;
+        else if (arg == "--skip-only") a.only_skip = true;
+        else if (arg == "--summary") a.summary = true;
+        else if (arg == "--no-skip-only") a.only_noskip = true;
+        else if (arg == "--no-occlusion") base.occlusion = false;
+        else if (arg == "--max-n") a.max_n = cli::parseInt(arg, cli::value(argc, argv, i));
+        else if (arg == "--paper") base.composite = CompositeMode::Add, base.normals = NormalSource::Table;
+        else if (arg == "--composite") {
+            const std::string m = cli::value(argc, argv, i);
+            if (!parseCompositeMode(m, &base.composite)) throw Error("option --composite: unknown operator '" + m + "'");
+        } else if (arg == "--normals") {
+            const std::string m = cli::value(argc, argv, i);
+            if (!parseNormalSource(m, &base.normals)) throw Error("option --normals: unknown source '" + m + "'");
+        } else if (arg == "--runs") a.runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
+        else if (arg == "--quant") {
+            const std::string q = cli::value(argc, argv, i);
+            if (!parseQuantMode(q.c_str(), &base.quant)) throw Error("option --quant: unknown mode '" + q + "'");
+        } else if (arg == "--view") {
+            const std::vector<std::string> p = cli::split(cli::value(argc, argv, i), ',');
+            if (p.size() != 2) throw Error("option --view: expected AZ,EL");
+            base.view.azimuth_deg = cli::parseNumber(arg, p[0]);
+            base.view.elevation_deg = cli::parseNumber(arg, p[1]);
+        } else {
+            const size_t colon = arg.rfind(':');
+            if (colon == std::string::npos) throw Error("expected SPEC:ISO, got '" + arg + "'");
+            a.cases.push_back({arg.substr(0, colon), cli::parseNumber(arg, arg.substr(colon + 1))});
+        }
+    }
+    if (a.series) {
+        for (int n = 64; n <= a.max_n; n *= 2) a.cases.push_back({"builtin:sphere:" + std::to_string(n), 127.5});
+        a.runs = std::min(a.runs, 3);
+    }
+    if (a.cases.empty()) {
+        const std::string data = std::string(ISOPLANE_SOURCE_DIR) + "/../shared/data";
+        a.cases = {{data + "/engine/engine.nhdr", 80}, {data + "/bonsai/bonsai.nhdr", 40}};
+    }
+    return a;
+}
+
+// The runs of one case and setting: the cold one's statistics and the warm ones' figures,
+// [0] of the same view, [1] of new views.
+struct SettingRuns {
+    RenderStats cold;
+    std::vector<double> wall[2], cpu[2], cells[2], surface[2];
+};
+
+void printRunLine(const std::string& input, const RenderOptions& o, bool skip, int run, const char* kind,
+                  const RenderStats& s) {
+    char extra[600];
+    std::snprintf(extra, sizeof extra,
+                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
+                  "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
+                  "\"surface_cells_per_cpu_s\":%.4g,",
+                  input.c_str(), quantModeName(o.quant), compositeModeName(o.composite),
+                  normalSourceName(o.normals), skip ? "true" : "false",
+                  skip && o.occlusion ? "true" : "false", run + 1, kind,
+                  s.cells_visited / s.traverse_s,
+                  s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
+    std::printf("%s\n", statsJson(s, extra).c_str());
+    std::fflush(stdout);
+}
+
+// One cold run, then runs - 1 of the same view and runs - 1 of new views, each printed.
+SettingRuns runSetting(const Table& table, const Volume& volume, const std::pair<std::string, double>& c,
+                       const BenchArgs& a, bool skip) {
+    Renderer renderer(volume);
+    Image image;  // reused by the warm images, as an interactive viewer would
+    SettingRuns r;
+    for (int run = 0; run < 2 * a.runs - 1; ++run) {
+        const char* kind = run == 0 ? "cold" : run < a.runs ? "warm-same-view" : "warm-new-view";
+        RenderOptions o = a.base;
+        if (run >= a.runs) o.view.azimuth_deg += 7.0 * (run - a.runs + 1);
+        o.iso = c.second;
+        o.threads = a.threads;
+        o.skip = skip;
+        RenderStats s;
+        renderer.render(table, o, image, &s);
+        if (run == 0) r.cold = s;
+        else {
+            const int k = run < a.runs ? 0 : 1;
+            r.wall[k].push_back(s.traverse_s);
+            r.cpu[k].push_back(s.traverse_cpu_s);
+            r.cells[k].push_back(double(s.cells_visited));
+            r.surface[k].push_back(double(s.surface_cells));
+        }
+        printRunLine(c.first, o, skip, run, kind, s);
+    }
+    return r;
+}
+
+void printSummary(const std::string& input, const RenderOptions& base, bool skip, const SettingRuns& r) {
+    using isoplane_bench::median;
+    const RenderStats& cold = r.cold;
+    std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
+                "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
+                "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
+                "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
+                input.c_str(), quantModeName(base.quant), compositeModeName(base.composite),
+                normalSourceName(base.normals), skip ? "true" : "false",
+                skip && base.occlusion ? "true" : "false", cold.threads,
+                (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
+                (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,
+                cold.cells_visited / cold.traverse_s, cold.surface_cells / cold.traverse_s,
+                cold.surface_cells / cold.traverse_cpu_s);
+    for (int k = 0; k < 2; ++k) {
+        const char* name = k == 0 ? "warm_same_view" : "warm_new_view";
+        const double w = median(r.wall[k]), u = median(r.cpu[k]), n = median(r.cells[k]), m = median(r.surface[k]);
+        std::printf(",\"%s_traverse_s\":%.6f,\"%s_traverse_cpu_s\":%.6f,\"%s_cells_visited\":%.0f,"
+                    "\"%s_surface_cells\":%.0f,\"%s_cells_per_s\":%.4g,\"%s_surface_cells_per_s\":%.4g,"
+                    "\"%s_surface_cells_per_cpu_s\":%.4g",
+                    name, w, name, u, name, n, name, m, name, n / w, name, m / w, name, m / u);
+    }
+    std::printf("}\n");
+    std::fflush(stdout);
+}
+
+// Every setting of one case (no skip, skip, as the options select), with the summary lines.
+void runCase(const Table& table, const std::pair<std::string, double>& c, const BenchArgs& a) {
+    struct stat st {};
+    if (c.first.rfind("builtin:", 0) != 0 && ::stat(c.first.c_str(), &st) != 0) {
+        std::printf("{\"input\":\"%s\",\"skipped\":\"not found\"}\n", c.first.c_str());
+        return;
+    }
+    const Volume volume = loadVolumeOrBuiltin(c.first);
+    // Per setting (no skip, skip): the medians of each warm kind, for the ratio line.
+    double med[2][2][2] = {};  // [skip][same, new][wall, cpu]
+    int settings = 0;
+    for (bool skip : {false, true}) {
+        if ((a.series || a.only_skip) && !skip) continue;
+        if (a.only_noskip && skip) continue;
+        ++settings;
+        const SettingRuns r = runSetting(table, volume, c, a, skip);
+        using isoplane_bench::median;
+        for (int k = 0; k < 2; ++k) med[skip][k][0] = median(r.wall[k]), med[skip][k][1] = median(r.cpu[k]);
+        if (a.summary) printSummary(c.first, a.base, skip, r);
+    }
+    if (settings == 2 && a.summary)
+        std::printf("{\"bench\":\"render_skip_ratio\",\"input\":\"%s\",\"threads\":%d,"
+                    "\"warm_same_view\":%.3f,\"warm_same_view_cpu\":%.3f,\"warm_new_view\":%.3f,"
+                    "\"warm_new_view_cpu\":%.3f}\n",
+                    c.first.c_str(), a.threads, med[0][0][0] / med[1][0][0], med[0][0][1] / med[1][0][1],
+                    med[0][1][0] / med[1][1][0], med[0][1][1] / med[1][1][1]);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     try {
-        std::string tables = defaultTableDir();
-        int threads = 1, runs = 4;
-        RenderOptions base;
-        std::vector<std::pair<std::string, double>> cases;
-        bool series = false, only_skip = false, only_noskip = false;
-        int max_n = 512;
-        bool summary = false;
-        for (int i = 1; i < argc; ++i) {
-            const std::string arg = argv[i];
-            if (arg == "--tables") tables = cli::value(argc, argv, i);
-            else if (arg == "--threads") threads = cli::parseInt(arg, cli::value(argc, argv, i));
-            else if (arg == "--sphere-series") series = true;
-            else if (arg == "--skip-only") only_skip = true;
-            else if (arg == "--summary") summary = true;
-            else if (arg == "--no-skip-only") only_noskip = true;
-            else if (arg == "--no-occlusion") base.occlusion = false;
-            else if (arg == "--max-n") max_n = cli::parseInt(arg, cli::value(argc, argv, i));
-            else if (arg == "--paper") base.composite = CompositeMode::Add, base.normals = NormalSource::Table;
-            else if (arg == "--composite") {
-                const std::string m = cli::value(argc, argv, i);
-                if (!parseCompositeMode(m, &base.composite)) throw Error("option --composite: unknown operator '" + m + "'");
-            } else if (arg == "--normals") {
-                const std::string m = cli::value(argc, argv, i);
-                if (!parseNormalSource(m, &base.normals)) throw Error("option --normals: unknown source '" + m + "'");
-            } else if (arg == "--runs") runs = std::max(2, cli::parseInt(arg, cli::value(argc, argv, i)));
-            else if (arg == "--quant") {
-                const std::string q = cli::value(argc, argv, i);
-                if (!parseQuantMode(q.c_str(), &base.quant)) throw Error("option --quant: unknown mode '" + q + "'");
-            } else if (arg == "--view") {
-                const std::vector<std::string> p = cli::split(cli::value(argc, argv, i), ',');
-                if (p.size() != 2) throw Error("option --view: expected AZ,EL");
-                base.view.azimuth_deg = cli::parseNumber(arg, p[0]);
-                base.view.elevation_deg = cli::parseNumber(arg, p[1]);
-            } else {
-                const size_t colon = arg.rfind(':');
-                if (colon == std::string::npos) throw Error("expected SPEC:ISO, got '" + arg + "'");
-                cases.push_back({arg.substr(0, colon), cli::parseNumber(arg, arg.substr(colon + 1))});
-            }
-        }
-        if (series) {
-            for (int n = 64; n <= max_n; n *= 2) cases.push_back({"builtin:sphere:" + std::to_string(n), 127.5});
-            runs = std::min(runs, 3);
-        }
-        if (cases.empty()) {
-            const std::string data = std::string(ISOPLANE_SOURCE_DIR) + "/../shared/data";
-            cases = {{data + "/engine/engine.nhdr", 80}, {data + "/bonsai/bonsai.nhdr", 40}};
-        }
+        const BenchArgs a = parseArgs(argc, argv);
         const std::string table_path =
-            ensureStandardTable(tables, 8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8), threads);
+            ensureStandardTable(a.tables, 8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8), a.threads);
         const Table table = Table::open(table_path);
-        for (const auto& c : cases) {
-            struct stat st {};
-            if (c.first.rfind("builtin:", 0) != 0 && ::stat(c.first.c_str(), &st) != 0) {
-                std::printf("{\"input\":\"%s\",\"skipped\":\"not found\"}\n", c.first.c_str());
-                continue;
-            }
-            const Volume volume = loadVolumeOrBuiltin(c.first);
-            // Per setting (no skip, skip): the medians of each warm kind, for the ratio line.
-            double med[2][2][2] = {};  // [skip][same, new][wall, cpu]
-            int settings = 0;
-            for (bool skip : {false, true}) {
-                if ((series || only_skip) && !skip) continue;
-                if (only_noskip && skip) continue;
-                ++settings;
-                Renderer renderer(volume);
-                Image image;  // reused by the warm images, as an interactive viewer would
-                RenderStats cold;
-                std::vector<double> wall[2], cpu[2], cells[2], surface[2];
-                for (int run = 0; run < 2 * runs - 1; ++run) {
-                    const char* kind = run == 0 ? "cold" : run < runs ? "warm-same-view" : "warm-new-view";
-                    RenderOptions o = base;
-                    if (run >= runs) o.view.azimuth_deg += 7.0 * (run - runs + 1);
-                    o.iso = c.second;
-                    o.threads = threads;
-                    o.skip = skip;
-                    RenderStats s;
-                    renderer.render(table, o, image, &s);
-                    if (run == 0) cold = s;
-                    else {
-                        const int k = run < runs ? 0 : 1;
-                        wall[k].push_back(s.traverse_s);
-                        cpu[k].push_back(s.traverse_cpu_s);
-                        cells[k].push_back(double(s.cells_visited));
-                        surface[k].push_back(double(s.surface_cells));
-                    }
-                    char extra[600];
-                    std::snprintf(extra, sizeof extra,
-                                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
-                                  "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
-                                  "\"surface_cells_per_cpu_s\":%.4g,",
-                                  c.first.c_str(), quantModeName(o.quant), compositeModeName(o.composite),
-                                  normalSourceName(o.normals), skip ? "true" : "false",
-                                  skip && o.occlusion ? "true" : "false", run + 1, kind,
-                                  s.cells_visited / s.traverse_s,
-                                  s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
-                    std::printf("%s\n", statsJson(s, extra).c_str());
-                    std::fflush(stdout);
-                }
-                using isoplane_bench::median;
-                for (int k = 0; k < 2; ++k) med[skip][k][0] = median(wall[k]), med[skip][k][1] = median(cpu[k]);
-                if (!summary) continue;
-                std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
-                            "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
-                            "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
-                            "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
-                            c.first.c_str(), quantModeName(base.quant), compositeModeName(base.composite),
-                            normalSourceName(base.normals), skip ? "true" : "false",
-                            skip && base.occlusion ? "true" : "false", cold.threads,
-                            (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
-                            (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,
-                            cold.cells_visited / cold.traverse_s, cold.surface_cells / cold.traverse_s,
-                            cold.surface_cells / cold.traverse_cpu_s);
-                for (int k = 0; k < 2; ++k) {
-                    const char* name = k == 0 ? "warm_same_view" : "warm_new_view";
-                    const double w = median(wall[k]), u = median(cpu[k]), n = median(cells[k]), m = median(surface[k]);
-                    std::printf(",\"%s_traverse_s\":%.6f,\"%s_traverse_cpu_s\":%.6f,\"%s_cells_visited\":%.0f,"
-                                "\"%s_surface_cells\":%.0f,\"%s_cells_per_s\":%.4g,\"%s_surface_cells_per_s\":%.4g,"
-                                "\"%s_surface_cells_per_cpu_s\":%.4g",
-                                name, w, name, u, name, n, name, m, name, n / w, name, m / w, name, m / u);
-                }
-                std::printf("}\n");
-                std::fflush(stdout);
-            }
-            if (settings == 2 && summary)
-                std::printf("{\"bench\":\"render_skip_ratio\",\"input\":\"%s\",\"threads\":%d,"
-                            "\"warm_same_view\":%.3f,\"warm_same_view_cpu\":%.3f,\"warm_new_view\":%.3f,"
-                            "\"warm_new_view_cpu\":%.3f}\n",
-                            c.first.c_str(), threads, med[0][0][0] / med[1][0][0], med[0][0][1] / med[1][0][1],
-                            med[0][1][0] / med[1][1][0], med[0][1][1] / med[1][1][1]);
-        }
+        for (const auto& c : a.cases) runCase(table, c, a);
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "render_bench: %s\n", e.what());
