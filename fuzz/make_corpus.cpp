@@ -94,25 +94,18 @@ Image smallImage(int w, int h) {
     return im;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-    if (argc != 3) {
-        std::fputs("usage: make_corpus FUZZ_CORPUS_DIR HOSTILE_FILES_DIR\n", stderr);
-        return 2;
-    }
-    const std::string fz = argv[1], hf = argv[2];
+void makeFolders(const std::string& fz, const std::string& hf) {
     for (const char* t : {"fuzz_table_reader", "fuzz_table_lookup", "fuzz_volume_nrrd", "fuzz_volume_nifti",
                           "fuzz_volume_hdf5", "fuzz_image_png", "fuzz_image_raw", "fuzz_manifest",
                           "fuzz_scene_table"})
         mkdir((fz + "/" + t).c_str(), 0777);
     mkdir(hf.c_str(), 0777);
+}
 
-    // Tables: every scheme at r = 2 or 3, packed and not, a scene subset; the same seeds serve
-    // the reader (Verify::Full) and the look-up target (Verify::Structure).
+// Tables: every scheme at r = 2 or 3, packed and not, a scene subset; the same seeds serve the
+// reader (Verify::Full) and the look-up target (Verify::Structure).
+void writeTableSeeds(const std::string& fz, const std::string& hf, const SchemeEnumeration& e3, const GeneratedTable& r3) {
     const SchemeEnumeration e2 = enumerateScheme(Scheme::Exact48, 2, 1);
-    const SchemeEnumeration e3 = enumerateScheme(Scheme::Exact48, 3, 1);
-    const GeneratedTable r3 = generateTable(e3, Method::EdgeCrossings, 1, 1);
     const GeneratedTable r2 = generateTable(e2, Method::AllVoxels, 0.5, 1);
     const GeneratedTable r2_96 = generateTable(enumerateScheme(Scheme::Exact96, 2, 1), Method::EdgeCrossings, 0.5, 1);
     const GeneratedTable r2_full = generateTable(enumerateScheme(Scheme::Full, 2, 1), Method::SansClamped, 0.5, 1);
@@ -139,8 +132,10 @@ int main(int argc, char** argv) {
         put(fz + "/fuzz_table_lookup/" + name, bytes);
         if (name.find("remap") != std::string::npos) put(hf + "/" + name, bytes);
     }
+}
 
-    // Hostile tables: truncations, and bit flips with every checksum recomputed.
+// Hostile tables: truncations, and bit flips with every checksum recomputed.
+void writeHostileTables(const std::string& hf, const GeneratedTable& r3) {
     const Bytes good = tableBytes(r3, 0);
     put(hf + "/r3-good.iptab", good);
     put(hf + "/truncated-in-header.iptab", Bytes(good.begin(), good.begin() + 100));
@@ -186,8 +181,10 @@ int main(int argc, char** argv) {
         b[record(b, g).offset + 40] ^= 0x10;  // checksum left stale: Verify::Full must notice
         put(hf + "/flip-geometry-stale-crc.iptab", b);
     }
+}
 
-    // NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
+// NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
+void writeNrrdSeeds(const std::string& fz) {
     const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
     const std::string dims = "sizes: 5 4 3\n";
     const std::string n = fz + "/fuzz_volume_nrrd/";
@@ -199,8 +196,11 @@ int main(int argc, char** argv) {
     put(n + "detached-byte-skip-end.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nbyte skip: -1\ndata file: fuzz.raw\n");
     put(n + "detached-line-skip.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\nline skip: 2\ndata file: fuzz.raw\n");
     put(n + "detached-gzip.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gz\ndata file: fuzz.raw.gz\n");
+}
 
-    // NIfTI-1: int16 little- and big-endian, gzip, float with scaling, uint8.
+// NIfTI-1: int16 little- and big-endian, gzip, float with scaling, uint8.
+void writeNiftiSeeds(const std::string& fz) {
+    const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
     const std::string ni = fz + "/fuzz_volume_nifti/";
     volume_test::NiftiBytes h16({5, 4, 3}, 4, 16, {0.5f, 1.0f, 2.0f});
     put(ni + "int16.nii", cat("", [&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
@@ -212,14 +212,16 @@ int main(int argc, char** argv) {
     put(ni + "float-scaled.nii", [&] { Bytes b = hf32.b; b.insert(b.end(), v.begin(), v.begin() + 48); return b; }());
     volume_test::NiftiBytes h8({2, 2, 2}, 2, 8);
     put(ni + "uint8.nii", [&] { Bytes b = h8.b; b.insert(b.end(), v.begin(), v.begin() + 8); return b; }());
+}
 
-    // HDF5: contiguous (mapped), chunked and deflated, big-endian with spacing.
+// HDF5: contiguous (mapped), chunked and deflated, big-endian with spacing; images; the
+// manifest's head and a CRLF copy.
+void writeHdf5ImageAndManifestSeeds(const std::string& fz) {
     const std::string h5 = fz + "/fuzz_volume_hdf5/";
     writeHdf5(h5 + "contiguous-int16.h5", H5T_STD_I16LE, false, false);
     writeHdf5(h5 + "chunked-deflate.h5", H5T_STD_I16LE, true, true);
     writeHdf5(h5 + "big-endian-spacing.h5", H5T_STD_I16BE, false, true);
 
-    // Images.
     writePng(fz + "/fuzz_image_png/rgba8.png", smallImage(5, 3), 8);
     writePng(fz + "/fuzz_image_png/rgba16.png", smallImage(3, 4), 16);
     const float bg[3] = {0.1f, 0.2f, 0.3f};
@@ -227,7 +229,6 @@ int main(int argc, char** argv) {
     writeRawRgba(fz + "/fuzz_image_raw/3x2.iprgba", smallImage(3, 2));
     writeRawRgba(fz + "/fuzz_image_raw/1x1.iprgba", smallImage(1, 1));
 
-    // Manifest: the head of the real one, a CRLF copy.
     std::string manifest = "# file\tr\tmethod\tscheme\tlevel\tentries\tbytes\tsha256\n";
     manifest += "isoplane-r2-all-voxels-exact48-L0.5.iptab\t2\tall-voxels\texact48\t0.5\t22\t772\te6eb31b69fdf40914320793aec96f7686bb0c0f93c0b742167e598794df8d671\n";
     manifest += "isoplane-r3-edge-crossings-exact48-L1.iptab\t3\tedge-crossings\texact48\t1\t267\t3953\td370990e003b80634bfc3efd8af7a8f2988eb0a4db5772d23f13261117607b74\n";
@@ -235,8 +236,10 @@ int main(int argc, char** argv) {
     std::string crlf;
     for (char c : manifest) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
     put(fz + "/fuzz_manifest/crlf.tsv", crlf);
+}
 
-    // Scene path: r, method/quant, iso, clamp step, dims, type, samples (fuzz_scene_table.cpp).
+// Scene path: r, method/quant, iso, clamp step, dims, type, samples (fuzz_scene_table.cpp).
+void writeSceneSeeds(const std::string& fz) {
     const std::string sc = fz + "/fuzz_scene_table/";
     Bytes sphere = {1, 1, 64 + 4, 0, 5, 5, 5, 0};
     for (int z = 0; z < 6; ++z)
@@ -258,6 +261,25 @@ int main(int argc, char** argv) {
         fl.insert(fl.end(), b, b + 4);
     }
     put(sc + "float-r4.bin", fl);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 3) {
+        std::fputs("usage: make_corpus FUZZ_CORPUS_DIR HOSTILE_FILES_DIR\n", stderr);
+        return 2;
+    }
+    const std::string fz = argv[1], hf = argv[2];
+    makeFolders(fz, hf);
+    const SchemeEnumeration e3 = enumerateScheme(Scheme::Exact48, 3, 1);
+    const GeneratedTable r3 = generateTable(e3, Method::EdgeCrossings, 1, 1);
+    writeTableSeeds(fz, hf, e3, r3);
+    writeHostileTables(hf, r3);
+    writeNrrdSeeds(fz);
+    writeNiftiSeeds(fz);
+    writeHdf5ImageAndManifestSeeds(fz);
+    writeSceneSeeds(fz);
     std::puts("make_corpus: written");
     return 0;
 }
