@@ -26,84 +26,82 @@ void fixCrcs(Bytes& b) {
     h.header_crc = crc32(b.data(), 124);
 }
 
-}  // namespace
+void emit(const std::string& dir, const char* name, const Bytes& b) { isoplane_test::writeBytes(dir + "/" + name, b); }
 
-int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fputs("usage: make_table_corpus DIR\n", stderr);
-        return 2;
-    }
-    const std::string dir = argv[1];
-    const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, 2, 1);
-    GeneratedTable t = generateTable(e, Method::EdgeCrossings, 0.5, 1);
+// The golden files: one r = 2 table, uncompressed and zstd-compressed.
+void writeGoodTables(const std::string& dir, const GeneratedTable& t) {
     for (int level : {0, 3}) {
         std::vector<SectionPayload> sections = tableSections(t);
         writeTableFile(dir + (level ? "/good-r2-v1.0-zstd.iptab" : "/good-r2-v1.0.iptab"), t.params, sections, level);
     }
-    const Bytes good = isoplane_test::readBytes(dir + "/good-r2-v1.0.iptab");
-    auto emit = [&](const char* name, Bytes b) { isoplane_test::writeBytes(dir + "/" + name, b); };
+}
 
+// The uncompressed golden file with one thing in its header, directory or sections damaged.
+void writeDamagedFiles(const std::string& dir, const Bytes& good) {
     Bytes b = good;
     std::memcpy(b.data(), "ISOPLTAC", 8);
-    emit("bad-magic.iptab", b);
+    emit(dir, "bad-magic.iptab", b);
 
     b = good;
     header(b).version_major = 2;
     fixCrcs(b);
-    emit("newer-major.iptab", b);
+    emit(dir, "newer-major.iptab", b);
 
-    emit("truncated-header.iptab", Bytes(good.begin(), good.begin() + 100));
-    emit("truncated-section.iptab", Bytes(good.begin(), good.end() - 40));
+    emit(dir, "truncated-header.iptab", Bytes(good.begin(), good.begin() + 100));
+    emit(dir, "truncated-section.iptab", Bytes(good.begin(), good.end() - 40));
 
     b = good;
     b[record(b, 0).offset + 5] ^= 0x10;  // a bit of the geometry section
-    emit("flipped-byte.iptab", b);
+    emit(dir, "flipped-byte.iptab", b);
 
     b = good;
     header(b).flags |= 0x80;
     fixCrcs(b);
-    emit("reserved-bit.iptab", b);
+    emit(dir, "reserved-bit.iptab", b);
 
     b = good;
     record(b, 1).reserved1[3] = 1;
     fixCrcs(b);
-    emit("reserved-section-bytes.iptab", b);
+    emit(dir, "reserved-section-bytes.iptab", b);
 
     b = good;
     header(b).generator[3] ^= 1;  // no checksum fixed: the header checksum fires
-    emit("bad-header-crc.iptab", b);
+    emit(dir, "bad-header-crc.iptab", b);
 
     b = good;
     header(b).entry_count = 23;
     fixCrcs(b);
-    emit("inconsistent-entry-count.iptab", b);
+    emit(dir, "inconsistent-entry-count.iptab", b);
 
     b = good;
     header(b).level = 1.5;  // outside 0..r-1 for r = 2
     fixCrcs(b);
-    emit("inconsistent-level.iptab", b);
+    emit(dir, "inconsistent-level.iptab", b);
 
     b = good;
     header(b).scheme = uint8_t(Scheme::Exact96);
     header(b).range = 3;  // exact96 at odd r
     fixCrcs(b);
-    emit("exact96-odd-range.iptab", b);
-
-    Bytes z = isoplane_test::readBytes(dir + "/good-r2-v1.0-zstd.iptab");
-    z[record(z, 0).offset + record(z, 0).stored_bytes / 2] ^= 0x55;
-    {
-        SectionRecord& rec = record(z, 0);
-        rec.stored_crc = crc32(z.data() + rec.offset, rec.stored_bytes);  // get past the stored CRC
-        fixCrcs(z);
-    }
-    emit("corrupt-zstd-stream.iptab", z);
+    emit(dir, "exact96-odd-range.iptab", b);
 
     b = good;
     std::memcpy(b.data(), "\x28\xB5\x2F\xFD", 4);
-    emit("bare-zstd.iptab", b);
+    emit(dir, "bare-zstd.iptab", b);
+}
 
-    // Forward compatibility (SPEC.md 4.1): a later minor version may add optional sections
-    // (kind >= 0x8000), which a 1.0 reader skips; an unknown kind below 0x8000 is refused.
+// The zstd golden file with a byte of its geometry stream changed, every checksum kept valid.
+void writeCorruptZstdStream(const std::string& dir) {
+    Bytes z = isoplane_test::readBytes(dir + "/good-r2-v1.0-zstd.iptab");
+    z[record(z, 0).offset + record(z, 0).stored_bytes / 2] ^= 0x55;
+    SectionRecord& rec = record(z, 0);
+    rec.stored_crc = crc32(z.data() + rec.offset, rec.stored_bytes);  // get past the stored CRC
+    fixCrcs(z);
+    emit(dir, "corrupt-zstd-stream.iptab", z);
+}
+
+// Forward compatibility (SPEC.md 4.1): a later minor version may add optional sections (kind >=
+// 0x8000), which a 1.0 reader skips; an unknown kind below 0x8000 is refused.
+void writeFutureSectionFiles(const std::string& dir, const GeneratedTable& t) {
     for (const uint32_t kind : {0x8F00u, 0x0042u}) {
         std::vector<SectionPayload> sections = tableSections(t);
         const uint32_t extra[4] = {1, 2, 3, 4};
@@ -120,6 +118,22 @@ int main(int argc, char** argv) {
         fixCrcs(f);
         isoplane_test::writeBytes(dir + name, f);
     }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 2) {
+        std::fputs("usage: make_table_corpus DIR\n", stderr);
+        return 2;
+    }
+    const std::string dir = argv[1];
+    const SchemeEnumeration e = enumerateScheme(Scheme::Exact48, 2, 1);
+    GeneratedTable t = generateTable(e, Method::EdgeCrossings, 0.5, 1);
+    writeGoodTables(dir, t);
+    writeDamagedFiles(dir, isoplane_test::readBytes(dir + "/good-r2-v1.0.iptab"));
+    writeCorruptZstdStream(dir);
+    writeFutureSectionFiles(dir, t);
     std::puts("corpus written");
     return 0;
 }
