@@ -1,7 +1,12 @@
 # The source tree's shape: #include lines point down the layers of README.md (check_layers.py
-# names each include that breaks a rule), and the checker itself fails on made-up broken trees.
+# names each include that breaks a rule), no function body is longer than 80 lines
+# (check_function_length.py names each one), and each checker fails on made-up broken trees.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME structure_layers_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_layers_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layers.py --self-test)
+add_test(NAME structure_function_length_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py ${PROJECT_SOURCE_DIR})
+add_test(NAME structure_function_length_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py --self-test)
