@@ -21,7 +21,7 @@
 namespace isoplane {
 
 constexpr size_t kHugePageBytes = size_t(2) << 20;
-constexpr size_t kHugePageMinimum = size_t(1) << 20;
+constexpr size_t kHugePageMinimum = size_t(256) << 10;
 
 namespace huge_pages_detail {
 
