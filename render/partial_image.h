@@ -22,6 +22,13 @@
 // are monotone). Replaying its changes over the front's pixels therefore reproduces the whole
 // render's float operations in order: coverage bits already taken drop out (m & ~had), and a
 // pixel already finished takes t = 0.
+//
+// What a part's own image is. Its render's image (Renderer::render with events) is exactly the
+// replay of its records onto empty pixels, followed in coverage mode by the crack resolve
+// (coverage.h: closeCoverageCracks), which changes only pixels whose mask is not full, making them
+// opaque, while every pixel it leaves has the alpha of its coverage (popcount / 16, 1 only when
+// full). So a part that composites first at some pixels can start from its own image there and
+// needs only to replay the records of the pixels its resolve closed (alpha 1, mask not full).
 #pragma once
 
 #include <cstddef>

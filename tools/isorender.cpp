@@ -17,6 +17,7 @@
 #include "tools/cli.h"
 #include "tools/frame_sequence.h"
 #include "tools/json.h"
+#include "tools/render_args.h"
 #include "tools/render_cli.h"
 #include "tools/table_locator.h"
 
@@ -24,31 +25,10 @@ using namespace isoplane;
 
 namespace {
 
-constexpr int kQuantModeCount = int(QuantMode::Cell) + 1;
-constexpr int kCompositeModeCount = int(CompositeMode::Coverage) + 1;
-constexpr int kNormalSourceCount = int(NormalSource::Central) + 1;
-
 const char* kDescription =
     "INPUT is a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, or a raw file with\n"
     "--raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
 
-// The rows of render_cli.h's and frame_sequence.h's options, which those files parse.
-const char* kSharedRows =
-    "  --view AZ,EL          azimuth and elevation of the eye in degrees (default 30,20)\n"
-    "  --view-dir X,Y,Z      view direction from the eye into the scene, instead of --view\n"
-    "  --scale S             pixels per minimum voxel spacing (default 1)\n"
-    "  --light X,Y,Z[,R,G,B] directional light towards (X,Y,Z) with colour; repeatable;\n"
-    "                        replaces the default headlight (--headlight adds it back)\n"
-    "  --headlight           add a white light from the eye\n"
-    "  --color R,G,B         surface colour in 0..1 (default 0.90,0.86,0.78)\n"
-    "  --threads N           render threads, 1..256 (default: all cores)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian]\n"
-    "  [--raw-header-bytes N] layout of a headerless raw INPUT (--raw-header N also works)\n"
-    "  -o, --output FILE     PNG to write (RGBA; opaque with --background)\n"
-    "  --png16               16-bit PNG\n"
-    "  --background R,G,B    composite over this colour (0..1) and write an opaque PNG\n"
-    "  --raw-out FILE        also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats               print render statistics as one JSON object on stdout (per frame)\n";
 const char* kSequenceRows =
     "  --iso L               isovalue in data units (default: midpoint of the data range); a list\n"
     "                        L1,L2,... or a sweep A:B:STEP (B included) renders one image each\n"
@@ -62,78 +42,21 @@ const char* kEpilog =
     "Exit status: 0 done, 1 failure (input, table, output), 2 bad command line.";
 
 struct Command {
-    std::string input, table_file, table_dir = defaultTableDir();
-    int r = 8;
-    bool have_r = false;
-    Method method = Method::EdgeCrossings;
-    double level = NAN;
+    std::string input;
+    cli::TableChoice table;
     RenderOptions opt;
     cli::SharedRenderOptions shared;
     cli::SequenceOptions sequence;
 };
-
-void addTableOptions(cli::Parser& p, Command& c) {
-    p.value("--r", "R", "quantization range " + cli::supportedRanges() + " (default 8)",
-            [&c](const std::string& o, const std::string& v) {
-                c.r = cli::checkRange(o, cli::parseInteger(o, v, -1000000000, 1000000000));
-                c.have_r = true;
-            })
-        .value("--method", "M", cli::nameList(kMethodCount, methodName) + " (default edge-crossings)",
-               [&c](const std::string& o, const std::string& v) {
-                   c.method = cli::parseName(o, "method", v, kMethodCount, methodName);
-               })
-        .number("--level", "L", "the table level l' (default (r-1)/2)", &c.level, 0, kMaxRange - 1)
-        .text("--tables", "DIR", "table folder (default $ISOPLANE_TABLES or <repo>/tables/generated);\n"
-              "a missing standard table is built there", &c.table_dir)
-        .text("--table", "FILE", "use this table file (full or scene table)", &c.table_file);
-}
-
-void addRenderOptions(cli::Parser& p, RenderOptions& opt) {
-    p.value("--quant", "Q", cli::nameList(kQuantModeCount, quantModeName) + " (default cell; section 5.1)",
-            [&opt](const std::string& o, const std::string& v) {
-                opt.quant = cli::parseName(o, "mode", v, kQuantModeCount, quantModeName);
-            })
-        .value("--composite", "C", cli::nameList(kCompositeModeCount, compositeModeName) +
-               ": the paper's 'add' over the cell's\nprojection (section 4.4), or coverage (default: 4x4 sub-sample "
-               "masks of each\nfragment's polygon, united)",
-               [&opt](const std::string& o, const std::string& v) {
-                   opt.composite = cli::parseName(o, "operator", v, kCompositeModeCount, compositeModeName);
-               })
-        .value("--normals", "N", cli::nameList(kNormalSourceCount, normalSourceName) +
-               ": the isoplane table's normal, the cell's\nown trilinear gradient, or central (default: central "
-               "differences of the real\nsamples at the cell's corners, interpolated at the fragment: VTK's smooth normals)",
-               [&opt](const std::string& o, const std::string& v) {
-                   opt.normals = cli::parseName(o, "source", v, kNormalSourceCount, normalSourceName);
-               })
-        .action("--paper", "the paper's renderer: --composite add --normals table", [&opt] {
-            opt.composite = CompositeMode::Add;
-            opt.normals = NormalSource::Table;
-        })
-        .number("--refine", "E", "draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
-                "(paper section 7; needs a table with entry errors: tableerror --write)", &opt.refine, 0, HUGE_VAL)
-        .positive("--clamp-step", "S", "clamp mode: data units per quantization step, above 0 (default 1)",
-                  &opt.clamp_step)
-        .value("--window", "LO,HI", "scale mode: data window mapped onto 0..r-1 (default: data min,max)",
-               [&opt](const std::string& o, const std::string& v) {
-                   const std::vector<double> w = cli::numbers(o, v, 2, 2);
-                   opt.window_lo = w[0], opt.window_hi = w[1];
-               })
-        .action("--no-skip", "visit every block (no empty-space skipping, no occlusion culling)",
-                [&opt] { opt.skip = false; })
-        .action("--no-occlusion", "skip empty blocks but draw every surface cell (for measuring)",
-                [&opt] { opt.occlusion = false; })
-        .flag("--audit-occlusion", "count in --stats the drawn cells that change a pixel (cells_changing;\n"
-              "one thread)", &opt.audit_occlusion);
-}
 
 // false: --help or --version was answered. UsageError for anything wrong with the command line,
 // the views file included.
 bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* frames) {
     cli::Parser p("isorender", "isorender INPUT [options] -o OUT.png", kDescription);
     p.positional("INPUT", &c.input);
-    addTableOptions(p, c);
-    addRenderOptions(p, c.opt);
-    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, kSharedRows)
+    cli::addTableOptions(p, c.table);
+    cli::addRenderOptions(p, c.opt);
+    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
         .group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
         .epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
@@ -157,22 +80,11 @@ double seconds(std::chrono::steady_clock::time_point since) {
 
 // The standard table for the command (built when missing) or --table, opened.
 Table openTable(Command& c) {
-    if (std::isnan(c.level)) c.level = midpointLevel(c.r);
-    if (c.table_file.empty())
-        c.table_file = ensureStandardTable(c.table_dir, c.r, c.method, Scheme::Exact48, c.level,
-                                           c.opt.threads > 0 ? c.opt.threads : defaultThreadCount(),
-                                           [](const std::string& path) {
-                                               if (!cli::quiet())
-                                                   std::fprintf(stderr, "isorender: building the missing table %s ...\n",
-                                                                path.c_str());
-                                           });
-    // Header and directory are checked; uncompressed sections are used in place, so that only
-    // the pages this scene touches are read (tableaudit verifies every checksum).
-    Table table = Table::open(c.table_file, Verify::Structure);
-    if (c.have_r && table.info().r != c.r)
-        throw Error("option --r: " + std::to_string(c.r) + " differs from the table " + c.table_file +
-                    ", made for r = " + std::to_string(table.info().r) + " (leave out --r to use the table's)");
-    c.opt.table_name = c.table_file;
+    c.table.ensureBuilt(c.opt.threads > 0 ? c.opt.threads : defaultThreadCount(), [](const std::string& path) {
+        if (!cli::quiet()) std::fprintf(stderr, "isorender: building the missing table %s ...\n", path.c_str());
+    });
+    Table table = c.table.open();
+    c.opt.table_name = c.table.path();
     return table;
 }
 
@@ -196,7 +108,7 @@ std::string frameStatsPrefix(const Command& c, const Volume& volume, const Table
         .add("composite", compositeModeName(c.opt.composite))
         .add("normals", normalSourceName(c.opt.normals))
         .add("skip", c.opt.skip)
-        .add("table", c.table_file)
+        .add("table", c.table.path())
         .add("load_s", t.load_s, "%.6f")
         .add("table_s", t.table_s, "%.6f")
         .add("write_s", write_s, "%.6f")

@@ -1,8 +1,8 @@
 // isorender-mpi: isorender's renderer on MPI for volumes that do not fit one machine
 // (docs/distributed.md). Each process reads one z slab of cells (with the ghost samples its cells'
 // normals need), renders it with the whole volume's camera while recording its pixel changes, and
-// the changes are composited by direct send in the slabs' visibility order into exactly the image
-// one process renders. See `isorender-mpi --help`.
+// the changes are composited in the slabs' visibility order, in tiles owned by their front-most
+// process, into exactly the image one process renders. See `isorender-mpi --help`.
 #include <mpi.h>
 
 #include <sys/resource.h>
@@ -14,8 +14,8 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstring>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -23,45 +23,39 @@
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/slab.h"
-#include "render/coverage.h"
 #include "render/minmax_blocks.h"
 #include "render/partial_image.h"
 #include "render/renderer.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
+#include "tools/cli.h"
+#include "tools/json.h"
 #include "tools/mpi_composite.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
-#include "tools/table_locator.h"
 
 using namespace isoplane;
 
 namespace {
 
-const char* kUsage =
-    "usage: mpirun -np N isorender-mpi INPUT [options] -o OUT.png\n"
-    "isorender on N MPI processes: each reads one z slab of the volume (a mapped byte range of a\n"
-    "raw or NRRD file, a hyperslab of an HDF5 dataset, planes of builtin:sphere), and the partial\n"
-    "images are composited in visibility order into the image isorender gives (docs/distributed.md).\n"
-    "INPUT and the options are isorender's:\n"
-    "%s"
-    "  --view AZ,EL | --view-dir X,Y,Z | --scale S | --light ... | --headlight | --color R,G,B\n"
-    "  --threads N          render threads per process (default: all cores)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header N]\n"
-    "  -o FILE | --png16 | --background R,G,B | --raw-out FILE\n"
-    "  --stats              one JSON object on stdout: the image's figures and, per process, its\n"
-    "                       slab, cells, render time, bytes sent and received, compositing times\n"
-    "                       and peak RSS\n"
-    "  --quiet              accepted for the tools' conventions (isorender-mpi prints no progress)\n"
-    "  --version            isorender-mpi (isoplane X.Y.Z)\n"
-    "  --timeout S          stop every process with a message when the job has not finished after\n"
-    "                       S seconds (default 600; 0: never)\n"
-    "Exit status: 0 done, 1 failure (input, table, output, timeout), 2 bad command line.\n";
+const char* kDescription =
+    "Run under mpirun -np N. isorender on N MPI processes: each reads one z slab of the volume (a\n"
+    "mapped byte range of a raw or NRRD file, a hyperslab of an HDF5 dataset, planes of\n"
+    "builtin:sphere), and the partial images are composited in visibility order into the image\n"
+    "isorender gives, byte for byte (docs/distributed.md). INPUT and the options are isorender's,\n"
+    "for one isovalue and one view: a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset,\n"
+    "or a raw file with --raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
+const char* kEpilog =
+    "--stats prints one JSON object on stdout: the image's figures and, per process, its slab,\n"
+    "cells, render time, bytes sent and received, compositing times and peak RSS. Messages name\n"
+    "the process: 'isorender-mpi: rank R of N: ...'; a bad command line is said once.\n"
+    "Exit status: 0 done, 1 failure (input, table, output, timeout), 2 bad command line.";
 
 // The watchdog: the stage each process is in, for the message of a timeout.
 volatile sig_atomic_t g_stage = 0;
 const char* const kStages[] = {"start", "reading the slab", "opening the table", "building the min-max blocks",
                                "rendering", "compositing", "writing", "statistics"};
+enum Stage { kStart, kReading, kTable, kBlocks, kRendering, kCompositing, kWriting, kStatistics };
 int g_rank = 0, g_size = 1, g_timeout = 600;
 
 void onTimeout(int) {
@@ -69,7 +63,7 @@ void onTimeout(int) {
     const int len = std::snprintf(msg, sizeof msg, "isorender-mpi: rank %d of %d: no result after %d s (while %s); stopping\n",
                                   g_rank, g_size, g_timeout, kStages[g_stage]);
     if (len > 0) (void)!write(2, msg, size_t(len));
-    _exit(1);
+    _exit(cli::kExitFailure);
 }
 
 // Thrown once every process has agreed to stop; each has printed its line.
@@ -79,8 +73,9 @@ struct Stop {
 
 // Runs step on every process, then lets all of them learn whether it failed anywhere: on failure
 // the failing processes print their error, the others which process stopped them, and all throw
-// Stop. Every process must call it at the same points, which keeps every collective reachable.
-void agree(MPI_Comm comm, int stage, int status, const std::function<void()>& step) {
+// Stop with exit status 1. Every process must call it at the same points, which keeps every
+// collective reachable.
+void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
     g_stage = stage;
     std::string error;
     try {
@@ -90,29 +85,94 @@ void agree(MPI_Comm comm, int stage, int status, const std::function<void()>& st
         if (error.empty()) error = "unknown error";
     }
     int mine = error.empty() ? g_size : g_rank, first = 0;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    MPI_Request request;
+    MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm, &request);
+    waitFor(request);
     if (first == g_size) return;
     if (!error.empty())
         std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, error.c_str());
     else
         std::fprintf(stderr, "isorender-mpi: rank %d of %d: stopping (%s): rank %d failed\n", g_rank, g_size,
                      kStages[stage], first);
-    throw Stop{status};
+    throw Stop{cli::kExitFailure};
 }
 
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-std::string jsonString(const std::string& s) {
-    std::string out = "\"";
-    for (char c : s) {
-        if (c == '"' || c == '\\') out += '\\';
-        if (static_cast<unsigned char>(c) < 0x20) continue;
-        out += c;
-    }
-    return out + "\"";
+struct Command {
+    std::string input;
+    cli::TableChoice table;
+    RenderOptions opt;
+    cli::SharedRenderOptions shared;
+};
+
+// isorender's options for one isovalue and one view (render_args.h, render_cli.h), and --timeout.
+void declareOptions(cli::Parser& p, Command& c) {
+    p.positional("INPUT", &c.input)
+        .number("--iso", "L", "isovalue in data units (default: midpoint of the data range)", &c.opt.iso, -HUGE_VAL,
+                HUGE_VAL);
+    cli::addTableOptions(p, c.table);
+    cli::addRenderOptions(p, c.opt);
+    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
+        .integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
+                 "S seconds (default 600; 0: never)", &g_timeout, 0, 1000000000)
+        .epilog(kEpilog);
 }
+
+// -1: parsed; otherwise the exit status (0: --help or --version answered). speak: this process
+// prints the answer or the usage error.
+int parseOn(int argc, char** argv, Command& c, bool speak) {
+    try {
+        cli::Parser p("isorender-mpi", "isorender-mpi INPUT [options] -o OUT.png", kDescription);
+        declareOptions(p, c);
+        if (!p.parse(argc, argv)) return 0;
+        if (c.shared.output.empty() && c.shared.raw_out.empty()) throw cli::UsageError("no output given: use -o OUT.png");
+        return -1;
+    } catch (const cli::UsageError& e) {
+        if (speak) std::fprintf(stderr, "isorender-mpi: %s (see isorender-mpi --help)\n", e.what());
+        return cli::kExitUsage;
+    }
+}
+
+// Every process gets the same command line; rank 0 parses it first and alone answers --help and
+// --version or says what is wrong, so that each is said once; the others parse it once rank 0 has
+// accepted it. -1: go on; otherwise every process's exit status.
+int parseCommand(int argc, char** argv, MPI_Comm comm, Command& c) {
+    int status = g_rank == 0 ? parseOn(argc, argv, c, true) : -1;
+    MPI_Bcast(&status, 1, MPI_INT, 0, comm);
+    if (status >= 0) return status;
+    if (g_rank != 0) status = parseOn(argc, argv, c, true);  // differs only if the command lines do
+    int worst = status;
+    MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, comm);
+    return worst;
+}
+
+// Per-process figures gathered to the root for --stats.
+enum Figure {
+    kCellLo, kCellHi, kSampleBytes, kCells, kSurfaceCells, kCellsComposited, kCellsChanging, kLoadS, kRenderS,
+    kEvents, kEventsSent, kTilesOwned, kImageBytes, kBytesSent, kBytesReceived, kWaitS, kClassifyS, kReplayS,
+    kExchangeS, kResolveS, kConvertS, kGatherS, kCompositeS, kPeakRss, kFigures
+};
+
+// One process's state through the stages of the job.
+struct Job {
+    Command c;
+    bool central = false;                   // central-difference normals: two ghost planes
+    std::array<size_t, 2> cells{0, 0};      // this process's slab of cells along z
+    VolumeSlab slab;
+    std::unique_ptr<Table> table;
+    std::unique_ptr<Renderer> renderer;     // none when the slab holds no cells
+    double data_min = 0, data_max = 0;      // the whole volume's
+    Camera cam;
+    RenderStats st;
+    Image partial;                          // the slab's render: the start of the tiles it owns
+    std::vector<std::vector<PixelEvent>> events;
+    CompositeResult result;
+    double write_s = 0;
+    std::vector<double> fig = std::vector<double>(kFigures, 0.0);
+};
 
 // The z slab of cells [lo, hi) of process `rank` of `n`: whole min-max blocks, as equal in number
 // as they can be; empty (lo == hi) for the processes beyond the volume's blocks along z.
@@ -132,255 +192,280 @@ std::array<size_t, 2> slabSamples(std::array<size_t, 2> cells, size_t planes, bo
     return {cells[0] > 0 ? cells[0] - 1 : 0, std::min(cells[1] + 2, planes)};
 }
 
-// Per-process figures gathered to the root for --stats.
-enum Figure {
-    kCellLo, kCellHi, kSampleBytes, kCells, kSurfaceCells, kCellsComposited, kLoadS, kRenderS, kEvents,
-    kImageBytes, kBytesSent, kBytesReceived, kWaitS, kBucketS, kExchangeS, kReplayS, kGatherS, kPeakRss, kFigures
-};
-
 double peakRssBytes() {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     return double(ru.ru_maxrss) * 1024.0;
 }
 
-int run(int argc, char** argv, MPI_Comm comm) {
-    // The command line: the same on every process, so every process accepts or refuses it alike.
-    std::string input;
-    cli::RenderArgs args;
-    cli::SharedRenderOptions shared;
-    bool help = false, version = false;
+// Before anything is read, so that a refused destination costs nothing.
+void checkOutputs(MPI_Comm comm, const Job& job) {
+    agree(comm, kStart, [&] {
+        if (g_rank != 0) return;
+        if (!job.c.shared.output.empty()) checkDestination(job.c.shared.output, "PNG");
+        if (!job.c.shared.raw_out.empty()) checkDestination(job.c.shared.raw_out, "raw RGBA image");
+    });
+}
+
+// This process's slab: its cells and the samples they read.
+void readSlab(MPI_Comm comm, Job& job) {
+    const auto t0 = std::chrono::steady_clock::now();
+    agree(comm, kReading, [&] {
+        VolumeLoadOptions load = job.c.shared.load;
+        load.isolate_hdf5 = false;  // no fork() inside an MPI process; a libhdf5 crash ends the job
+        job.slab = loadVolumeSlab(job.c.input, load, [&](const std::array<size_t, 3>& dims) {
+            job.cells = slabCells(dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2 ? dims[2] - 1 : 0, g_rank, g_size);
+            return slabSamples(job.cells, dims[2], job.central);
+        });
+    });
+    job.fig[kLoadS] = seconds(t0);
+    job.fig[kCellLo] = double(job.cells[0]), job.fig[kCellHi] = double(job.cells[1]);
+    job.fig[kSampleBytes] = job.cells[0] < job.cells[1] ? double(job.slab.volume.byteCount()) : 0.0;
+}
+
+// The table: built by the first process when missing, then opened by all.
+void openTable(MPI_Comm comm, Job& job) {
+    const cli::TableChoice& choice = job.c.table;
+    agree(comm, kTable, [&] {
+        if (g_rank != 0) return;
+        const int threads = job.c.shared.threads > 0 ? job.c.shared.threads : defaultThreadCount();
+        choice.ensureBuilt(threads, [](const std::string& path) {
+            if (!cli::quiet()) std::fprintf(stderr, "isorender-mpi: building the missing table %s ...\n", path.c_str());
+        });
+    });
+    agree(comm, kTable, [&] { job.table = std::make_unique<Table>(choice.open()); });
+    job.c.opt.table_name = choice.path();
+}
+
+// The blocks of the slab, and from them the whole volume's data range and the defaults the whole
+// volume's render takes from it.
+void prepareRender(MPI_Comm comm, Job& job) {
+    const std::array<size_t, 3> full = job.slab.full_dims;
+    double range[2] = {HUGE_VAL, HUGE_VAL};  // min, -max
+    agree(comm, kBlocks, [&] {
+        if (job.cells[0] >= job.cells[1]) return;
+        VolumePart part;
+        part.full_dims = full;
+        part.origin = {0, 0, job.slab.z_first};
+        part.cell_lo = {0, 0, job.cells[0]};
+        part.cell_hi = {full[0] - 1, full[1] - 1, job.cells[1]};
+        job.renderer = std::make_unique<Renderer>(job.slab.volume, part);
+        const int threads = job.c.opt.threads > 0 ? job.c.opt.threads : defaultThreadCount();
+        const MinMaxBlocks& mb = job.renderer->blocks(threads);
+        range[0] = mb.data_min, range[1] = -mb.data_max;
+    });
+    double global[2];
+    MPI_Request request;
+    MPI_Iallreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, comm, &request);
+    waitFor(request);
+    job.data_min = global[0], job.data_max = -global[1];
+    // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
+    agree(comm, kBlocks, [&] {
+        if (full[0] >= 2 && full[1] >= 2 && full[2] >= 2 && !(job.data_min <= job.data_max))
+            throw Error(job.c.input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    });
+    RenderOptions& opt = job.c.opt;
+    if (std::isnan(opt.iso)) opt.iso = 0.5 * (job.data_min + job.data_max);
+    if (opt.quant == QuantMode::Scale) {
+        if (std::isnan(opt.window_lo)) opt.window_lo = job.data_min;
+        if (std::isnan(opt.window_hi)) opt.window_hi = job.data_max;
+    }
+}
+
+// The render of the slab, recording its pixel changes; then everything but its image and the
+// changes goes, before the compositing buffers arrive.
+void renderSlab(MPI_Comm comm, Job& job) {
+    const RenderOptions& opt = job.c.opt;
+    agree(comm, kRendering, [&] {
+        job.cam = makeCamera(opt.view, job.slab.full_dims, job.slab.volume.spacing);
+        if (job.renderer) job.renderer->render(*job.table, opt, job.partial, &job.st, &job.events);
+    });
+    // What the render held besides the samples: the partial image, its coverage masks and
+    // finished-pixel map (render/renderer.cpp), and the change records.
+    if (job.renderer) {
+        double records = 0, count = 0;
+        for (const std::vector<PixelEvent>& list : job.events)
+            records += double(list.capacity() * sizeof(PixelEvent)), count += double(list.size());
+        const double pixels = double(job.cam.width) * double(job.cam.height);
+        job.fig[kImageBytes] =
+            pixels * 16 + (opt.composite == CompositeMode::Coverage ? pixels * 2 : 0) +
+            (opt.skip && opt.occlusion ? double((size_t(job.cam.width) + 31) / 16 * 16) * job.cam.height : 0) + records;
+        job.fig[kEvents] = count;
+    }
+    job.renderer.reset();
+    job.slab.volume = Volume();
+    const RenderStats& st = job.st;
+    job.fig[kCells] = double(st.cells_total), job.fig[kSurfaceCells] = double(st.surface_cells);
+    job.fig[kCellsComposited] = double(st.cells_composited), job.fig[kRenderS] = st.render_s;
+    job.fig[kCellsChanging] = double(std::max<int64_t>(st.cells_changing, 0));
+}
+
+// The compositing. The wait for the slowest render is measured apart: it is the decomposition's
+// imbalance, not a cost of compositing. A failure met by every process alike (CompositeError)
+// stops the job as any other step's does; any other leaves processes in a collective, so it aborts.
+void composite(MPI_Comm comm, Job& job) {
+    g_stage = kCompositing;
+    const auto t0 = std::chrono::steady_clock::now();
+    MPI_Request request;
+    MPI_Ibarrier(comm, &request);
+    waitFor(request);
+    job.fig[kWaitS] = seconds(t0);
+    std::vector<int> order(static_cast<size_t>(g_size));
+    for (int k = 0; k < g_size; ++k) order[size_t(k)] = job.cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back
+    const cli::SharedRenderOptions& shared = job.c.shared;
+    CompositeOutput output;
+    output.float_rgba = !shared.raw_out.empty();
+    output.png_bits = shared.output.empty() ? 0 : shared.bits;
+    output.have_background = shared.have_background;
+    std::copy(shared.background, shared.background + 3, output.background);
+    std::string error;
     try {
-        for (int i = 1; i < argc; ++i) {
-            const std::string arg = argv[i];
-            if (shared.parse(argc, argv, i) || args.parse(argc, argv, i)) continue;
-            if (arg == "--help" || arg == "-h") {
-                help = true;
-            } else if (arg == "--version") {
-                version = true;
-            } else if (arg == "--quiet") {
-                // Nothing to silence: isorender-mpi prints no progress, only errors and warnings.
-            } else if (arg == "--timeout") {
-                g_timeout = cli::parseInt(arg, cli::value(argc, argv, i));
-                if (g_timeout < 0) throw Error("option --timeout: must be >= 0 seconds");
-            } else if (!arg.empty() && arg[0] == '-') {
-                throw Error("unknown option '" + arg + "'");
-            } else if (input.empty()) {
-                input = arg;
-            } else {
-                throw Error("more than one input given ('" + input + "' and '" + arg + "')");
-            }
-        }
-        if (!help && !version && input.empty()) throw Error("no input volume given");
-        if (!help && !version && shared.output.empty() && shared.raw_out.empty())
-            throw Error("no output given: use -o OUT.png");
+        job.result = compositeTiles(comm, job.c.opt.composite, job.events, job.partial, order, job.cam.width,
+                                    job.cam.height, output);
+    } catch (const CompositeError& e) {
+        error = e.what();
     } catch (const std::exception& e) {
-        // A usage error, the same on every process: said once (docs/tools.md's form).
-        if (g_rank == 0) std::fprintf(stderr, "isorender-mpi: %s (see isorender-mpi --help)\n", e.what());
-        return 2;
+        std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, e.what());
+        MPI_Abort(comm, cli::kExitFailure);
     }
-    if (version) {
-        if (g_rank == 0) std::printf("isorender-mpi (isoplane %s)\n", isoplane::version());
-        return 0;
+    agree(comm, kCompositing, [&] {
+        if (!error.empty()) throw Error(error);
+    });
+    const CompositeResult& r = job.result;
+    job.fig[kEventsSent] = double(r.events_sent), job.fig[kTilesOwned] = double(r.tiles_owned);
+    job.fig[kBytesSent] = double(r.bytes_sent), job.fig[kBytesReceived] = double(r.bytes_received);
+    job.fig[kClassifyS] = r.classify_s, job.fig[kReplayS] = r.replay_s, job.fig[kExchangeS] = r.exchange_s;
+    job.fig[kResolveS] = r.resolve_s, job.fig[kConvertS] = r.convert_s, job.fig[kGatherS] = r.gather_s;
+    job.fig[kCompositeS] = r.total_s();
+}
+
+// The root writes the files from the converted pixels it gathered.
+void writeFiles(MPI_Comm comm, Job& job) {
+    agree(comm, kWriting, [&] {
+        if (g_rank != 0) return;
+        const auto t0 = std::chrono::steady_clock::now();
+        const cli::SharedRenderOptions& shared = job.c.shared;
+        if (!shared.output.empty())
+            writePngSamples(shared.output, job.cam.width, job.cam.height, shared.bits, job.result.png);
+        if (!shared.raw_out.empty()) writeRawRgba(shared.raw_out, job.result.image);
+        job.write_s = seconds(t0);
+    });
+}
+
+// One process's member of --stats' "ranks".
+std::string rankJson(int k, const double* f, bool audit) {
+    const char* const count = "%.0f";
+    const char* const time = "%.6f";
+    const json::Spacing compact = json::Spacing::Compact;
+    json::Object o(compact);
+    o.add("rank", k)
+        .addJson("cells_z", json::array({json::number(f[kCellLo], count), json::number(f[kCellHi], count)}, compact))
+        .add("sample_bytes", f[kSampleBytes], count)
+        .add("cells", f[kCells], count)
+        .add("surface_cells", f[kSurfaceCells], count)
+        .add("cells_composited", f[kCellsComposited], count);
+    if (audit) o.add("cells_changing", f[kCellsChanging], count);
+    o.add("image_buffer_bytes", f[kImageBytes], count)
+        .add("load_s", f[kLoadS], time)
+        .add("render_s", f[kRenderS], time)
+        .add("events_recorded", f[kEvents], count)
+        .add("events_sent", f[kEventsSent], count)
+        .add("tiles_owned", f[kTilesOwned], count)
+        .add("bytes_sent", f[kBytesSent], count)
+        .add("bytes_received", f[kBytesReceived], count)
+        .add("wait_s", f[kWaitS], time)
+        .add("classify_s", f[kClassifyS], time)
+        .add("replay_s", f[kReplayS], time)
+        .add("exchange_s", f[kExchangeS], time)
+        .add("resolve_s", f[kResolveS], time)
+        .add("convert_s", f[kConvertS], time)
+        .add("gather_s", f[kGatherS], time)
+        .add("composite_s", f[kCompositeS], time)
+        .add("peak_rss_bytes", f[kPeakRss], count);
+    return o.text();
+}
+
+// --stats: the image's figures, then every process's.
+void printStats(const Job& job, const std::vector<double>& all, double surface) {
+    double max_render = 0, max_composite = 0, bytes = 0;
+    std::vector<std::string> ranks;
+    for (int k = 0; k < g_size; ++k) {
+        const double* f = &all[size_t(k) * kFigures];
+        max_render = std::max(max_render, f[kRenderS]), max_composite = std::max(max_composite, f[kCompositeS]);
+        bytes += f[kBytesSent];
+        ranks.push_back(rankJson(k, f, job.c.opt.audit_occlusion));
     }
-    if (help) {
-        if (g_rank == 0) std::printf(kUsage, cli::kRenderArgsUsage);
-        return 0;
-    }
+    const TableInfo& info = job.table->info();
+    const RenderOptions& opt = job.c.opt;
+    const std::array<size_t, 3>& full = job.slab.full_dims;
+    const json::Spacing compact = json::Spacing::Compact;
+    json::Object o(compact);
+    o.add("input", job.c.input)
+        .addJson("dims", json::array({std::to_string(full[0]), std::to_string(full[1]), std::to_string(full[2])}, compact))
+        .add("processes", g_size)
+        .add("decomposition", "z-slabs")
+        .add("compositing", "tiles")
+        .add("tile", kCompositeTile)
+        .add("access", job.slab.access)
+        .add("r", info.r)
+        .add("method", methodName(info.method))
+        .add("level", info.level, "%g")
+        .add("quant", quantModeName(opt.quant))
+        .add("composite", compositeModeName(opt.composite))
+        .add("normals", normalSourceName(opt.normals))
+        .add("iso", opt.iso)
+        .add("width", job.cam.width)
+        .add("height", job.cam.height)
+        .add("surface_cells", surface, "%.0f")
+        .add("pixels_closed", (unsigned long long)job.result.pixels_closed)
+        .add("render_s_max", max_render, "%.6f")
+        .add("composite_s_max", max_composite, "%.6f")
+        .add("write_s", job.write_s, "%.6f")
+        .add("bytes_sent", bytes, "%.0f")
+        .add("bytes_per_pixel", bytes / (double(job.cam.width) * double(job.cam.height)), "%.4f")
+        .addJson("ranks", json::array(ranks, compact));
+    std::printf("%s\n", o.text().c_str());
+}
+
+// Every process's figures to the root, which warns of an empty image and prints --stats.
+void report(MPI_Comm comm, Job& job) {
+    g_stage = kStatistics;
+    job.fig[kPeakRss] = peakRssBytes();
+    std::vector<double> all(g_rank == 0 ? size_t(kFigures) * size_t(g_size) : 0);
+    MPI_Gather(job.fig.data(), kFigures, MPI_DOUBLE, all.data(), kFigures, MPI_DOUBLE, 0, comm);
+    if (g_rank != 0) return;
+    double surface = 0;
+    for (int k = 0; k < g_size; ++k) surface += all[size_t(k) * kFigures + kSurfaceCells];
+    if (surface == 0)
+        cli::warn("isorender-mpi", "no cell of " + job.c.input + " straddles the isovalue " +
+                                       json::number(job.c.opt.iso, "%g") + " (its samples lie in " +
+                                       json::number(job.data_min, "%g") + ".." + json::number(job.data_max, "%g") +
+                                       "); the image is empty");
+    if (job.c.shared.stats) printStats(job, all, surface);
+}
+
+int run(int argc, char** argv, MPI_Comm comm) {
+    Job job;
+    const int status = parseCommand(argc, argv, comm, job.c);
+    if (status >= 0) return status;
+    chooseWaiting(comm);
     if (g_timeout > 0) {
         std::signal(SIGALRM, onTimeout);
         alarm(unsigned(g_timeout));
     }
-    RenderOptions opt = args.render;
-    opt.view = shared.view;
-    opt.lighting = shared.lighting(opt.lighting);
-    opt.threads = shared.threads;
-    const bool central = opt.normals == NormalSource::Central;
-    std::vector<double> fig(kFigures, 0.0);
-
-    agree(comm, 0, 1, [&] {
-        if (g_rank != 0) return;
-        if (!shared.output.empty()) checkDestination(shared.output, "PNG");
-        if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
-    });
-
-    // This process's slab: its cells and the samples they read.
-    std::array<size_t, 2> cells{0, 0};
-    VolumeSlab slab;
-    auto t0 = std::chrono::steady_clock::now();
-    agree(comm, 1, 1, [&] {
-        VolumeLoadOptions load = shared.load;
-        load.isolate_hdf5 = false;  // no fork() inside an MPI process; a libhdf5 crash ends the job
-        slab = loadVolumeSlab(input, load, [&](const std::array<size_t, 3>& dims) {
-            cells = slabCells(dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2 ? dims[2] - 1 : 0, g_rank, g_size);
-            return slabSamples(cells, dims[2], central);
-        });
-    });
-    fig[kLoadS] = seconds(t0);
-    const bool has_part = cells[0] < cells[1];
-    const std::array<size_t, 3> full = slab.full_dims;
-    fig[kCellLo] = double(cells[0]), fig[kCellHi] = double(cells[1]);
-    fig[kSampleBytes] = has_part ? double(slab.volume.byteCount()) : 0.0;
-
-    // The table: built by the first process when missing, then opened by all.
-    const double level = args.tableLevel();
-    std::string table_file = args.table_file;
-    if (table_file.empty()) table_file = standardTablePath(args.table_dir, args.r, args.method, Scheme::Exact48, level);
-    std::unique_ptr<Table> table;
-    agree(comm, 2, 1, [&] {
-        if (g_rank == 0 && args.table_file.empty())
-            ensureStandardTable(args.table_dir, args.r, args.method, Scheme::Exact48, level,
-                                shared.threads > 0 ? shared.threads : defaultThreadCount(),
-                                [](const std::string& path) {
-                                    std::fprintf(stderr, "isorender-mpi: building the standard table %s\n", path.c_str());
-                                });
-    });
-    agree(comm, 2, 1, [&] {
-        table = std::make_unique<Table>(Table::open(table_file, Verify::Structure));
-        if (args.have_r && table->info().r != args.r)
-            throw Error("option --r: " + std::to_string(args.r) + " differs from the table " + table_file +
-                        ", made for r = " + std::to_string(table->info().r) + " (leave out --r to use the table's)");
-    });
-    opt.table_name = table_file;
-
-    // The blocks of the slab, and from them the whole volume's data range.
-    std::unique_ptr<Renderer> renderer;
-    double range[2] = {HUGE_VAL, HUGE_VAL};  // min, -max
-    agree(comm, 3, 1, [&] {
-        if (!has_part) return;
-        VolumePart part;
-        part.full_dims = full;
-        part.origin = {0, 0, slab.z_first};
-        part.cell_lo = {0, 0, cells[0]};
-        part.cell_hi = {full[0] - 1, full[1] - 1, cells[1]};
-        renderer = std::make_unique<Renderer>(slab.volume, part);
-        const MinMaxBlocks& mb = renderer->blocks();
-        range[0] = mb.data_min, range[1] = -mb.data_max;
-    });
-    double global_range[2];
-    MPI_Allreduce(range, global_range, 2, MPI_DOUBLE, MPI_MIN, comm);
-    const double data_min = global_range[0], data_max = -global_range[1];
-    // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
-    agree(comm, 3, 1, [&] {
-        if (full[0] >= 2 && full[1] >= 2 && full[2] >= 2 && !(data_min <= data_max))
-            throw Error(input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
-    });
-    // The defaults the whole volume's render takes from its data range.
-    if (std::isnan(opt.iso)) opt.iso = 0.5 * (data_min + data_max);
-    if (opt.quant == QuantMode::Scale) {
-        if (std::isnan(opt.window_lo)) opt.window_lo = data_min;
-        if (std::isnan(opt.window_hi)) opt.window_hi = data_max;
-    }
-
-    // The render of the slab, recording its pixel changes.
-    Camera cam;
-    RenderStats st;
-    Image partial;
-    std::vector<std::vector<PixelEvent>> events;
-    agree(comm, 4, 1, [&] {
-        cam = makeCamera(opt.view, full, slab.volume.spacing);
-        if (renderer) renderer->render(*table, opt, partial, &st, &events);
-    });
-    // What the render held besides the samples: the partial image, its coverage masks and
-    // finished-pixel map (render/renderer.cpp), and the change records.
-    if (renderer) {
-        double records = 0;
-        for (const std::vector<PixelEvent>& list : events) records += double(list.capacity() * sizeof(PixelEvent));
-        const double pixels = double(cam.width) * double(cam.height);
-        fig[kImageBytes] = pixels * 16 + (opt.composite == CompositeMode::Coverage ? pixels * 2 : 0) +
-                           (opt.skip && opt.occlusion ? double((size_t(cam.width) + 31) / 16 * 16) * cam.height : 0) +
-                           records;
-    }
-    // Only the changes are needed from here on: the samples, the partial image and the renderer's
-    // buffers go before the compositing buffers arrive.
-    ImageSamples().swap(partial.rgba);
-    renderer.reset();
-    slab.volume = Volume();
-    fig[kCells] = double(st.cells_total), fig[kSurfaceCells] = double(st.surface_cells);
-    fig[kCellsComposited] = double(st.cells_composited), fig[kRenderS] = st.render_s;
-
-    // Compositing: a failure inside it leaves other processes in a collective, so it aborts. The
-    // wait for the slowest render is measured apart: it is the decomposition's imbalance, not a
-    // cost of compositing.
-    g_stage = 5;
-    t0 = std::chrono::steady_clock::now();
-    MPI_Barrier(comm);
-    fig[kWaitS] = seconds(t0);
-    CompositeResult result;
-    std::vector<int> order(static_cast<size_t>(g_size));
-    for (int k = 0; k < g_size; ++k) order[size_t(k)] = cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back
-    try {
-        result = compositeDirectSend(comm, opt.composite, events, order, cam.width, cam.height);
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, e.what());
-        MPI_Abort(comm, 1);
-    }
-    fig[kEvents] = double(result.events_sent), fig[kBytesSent] = double(result.bytes_sent);
-    fig[kBytesReceived] = double(result.bytes_received);
-    fig[kBucketS] = result.bucket_s, fig[kExchangeS] = result.exchange_s, fig[kReplayS] = result.replay_s;
-    fig[kGatherS] = result.gather_s;
-
-    // The resolve, once, on the whole image; then the files.
-    uint64_t pixels_closed = 0;
-    double resolve_s = 0, write_s = 0;
-    agree(comm, 6, 1, [&] {
-        if (g_rank != 0) return;
-        auto t1 = std::chrono::steady_clock::now();
-        if (opt.composite == CompositeMode::Coverage)
-            pixels_closed = closeCoverageCracks(result.masks.data(), cam.width, cam.height, 0, cam.height,
-                                                result.image.rgba.data());
-        resolve_s = seconds(t1);
-        t1 = std::chrono::steady_clock::now();
-        if (!shared.output.empty())
-            writePng(shared.output, result.image, shared.bits, shared.have_background ? shared.background : nullptr);
-        if (!shared.raw_out.empty()) writeRawRgba(shared.raw_out, result.image);
-        write_s = seconds(t1);
-    });
-
-    g_stage = 7;
-    fig[kPeakRss] = peakRssBytes();
-    std::vector<double> all(g_rank == 0 ? size_t(kFigures) * size_t(g_size) : 0);
-    MPI_Gather(fig.data(), kFigures, MPI_DOUBLE, all.data(), kFigures, MPI_DOUBLE, 0, comm);
-    if (g_rank != 0) return 0;
-    double surface = 0;
-    for (int k = 0; k < g_size; ++k) surface += all[size_t(k) * kFigures + kSurfaceCells];
-    if (surface == 0)
-        std::fprintf(stderr, "isorender-mpi: warning: no cell of %s straddles the isovalue %g (its samples lie in %g..%g); the image is empty\n",
-                     input.c_str(), opt.iso, data_min, data_max);
-    if (!shared.stats) return 0;
-    std::string ranks;
-    double max_render = 0, max_composite = 0, bytes = 0;
-    for (int k = 0; k < g_size; ++k) {
-        const double* f = &all[size_t(k) * kFigures];
-        const double composite_s = f[kBucketS] + f[kExchangeS] + f[kReplayS] + f[kGatherS];
-        max_render = std::max(max_render, f[kRenderS]);
-        max_composite = std::max(max_composite, composite_s);
-        bytes += f[kBytesSent];
-        char buf[900];
-        std::snprintf(buf, sizeof buf,
-                      "%s{\"rank\":%d,\"cells_z\":[%.0f,%.0f],\"sample_bytes\":%.0f,\"cells\":%.0f,\"surface_cells\":%.0f,"
-                      "\"cells_composited\":%.0f,\"image_buffer_bytes\":%.0f,\"load_s\":%.6f,\"render_s\":%.6f,\"events_sent\":%.0f,\"bytes_sent\":%.0f,"
-                      "\"bytes_received\":%.0f,\"wait_s\":%.6f,\"bucket_s\":%.6f,\"exchange_s\":%.6f,\"replay_s\":%.6f,\"gather_s\":%.6f,"
-                      "\"composite_s\":%.6f,\"peak_rss_bytes\":%.0f}",
-                      k ? "," : "", k, f[kCellLo], f[kCellHi], f[kSampleBytes], f[kCells], f[kSurfaceCells],
-                      f[kCellsComposited], f[kImageBytes], f[kLoadS], f[kRenderS], f[kEvents], f[kBytesSent], f[kBytesReceived], f[kWaitS],
-                      f[kBucketS], f[kExchangeS], f[kReplayS], f[kGatherS], composite_s, f[kPeakRss]);
-        ranks += buf;
-    }
-    const TableInfo& info = table->info();
-    char head[1400];
-    std::snprintf(head, sizeof head,
-                  "{\"input\":%s,\"dims\":[%zu,%zu,%zu],\"processes\":%d,\"decomposition\":\"z-slabs\",\"access\":%s,"
-                  "\"r\":%d,\"method\":\"%s\",\"level\":%g,\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\","
-                  "\"iso\":%.17g,\"width\":%d,\"height\":%d,\"surface_cells\":%.0f,\"pixels_closed\":%llu,"
-                  "\"render_s_max\":%.6f,\"composite_s_max\":%.6f,\"resolve_s\":%.6f,\"write_s\":%.6f,"
-                  "\"bytes_sent\":%.0f,\"bytes_per_pixel\":%.4f,\"ranks\":[",
-                  jsonString(input).c_str(), full[0], full[1], full[2], g_size, jsonString(slab.access).c_str(), info.r,
-                  methodName(info.method), info.level, quantModeName(opt.quant), compositeModeName(opt.composite),
-                  normalSourceName(opt.normals), opt.iso, cam.width, cam.height, surface,
-                  (unsigned long long)pixels_closed, max_render, max_composite, resolve_s, write_s, bytes,
-                  bytes / (double(cam.width) * double(cam.height)));
-    std::printf("%s%s]}\n", head, ranks.c_str());
+    RenderOptions& opt = job.c.opt;
+    opt.view = job.c.shared.view;
+    opt.lighting = job.c.shared.lighting(opt.lighting);
+    opt.threads = job.c.shared.threads;
+    job.central = opt.normals == NormalSource::Central;
+    checkOutputs(comm, job);
+    readSlab(comm, job);
+    openTable(comm, job);
+    prepareRender(comm, job);
+    renderSlab(comm, job);
+    composite(comm, job);
+    writeFiles(comm, job);
+    report(comm, job);
     return 0;
 }
 
@@ -399,7 +484,7 @@ int main(int argc, char** argv) {
     } catch (const std::exception& e) {
         // Outside the agreed steps: the other processes may be waiting in a collective.
         std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, e.what());
-        MPI_Abort(MPI_COMM_WORLD, 1);
+        MPI_Abort(MPI_COMM_WORLD, cli::kExitFailure);
     }
     std::fflush(stdout);
     MPI_Finalize();

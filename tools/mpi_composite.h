@@ -1,43 +1,117 @@
-// Sort-last compositing of the partial images of a distributed render across MPI processes, by
-// direct send (docs/distributed.md): the image is cut into one band of rows per process; every
-// process sends each band's owner the pixel changes it recorded there (render/partial_image.h);
-// the owner replays them onto an empty band, process by process in visibility order; the root
-// gathers the bands.
+// Sort-last compositing of the partial images of a distributed render across MPI processes
+// (docs/distributed.md), from the pixel changes each process recorded (render/partial_image.h).
 //
-// Why direct send and not binary swap. Binary swap halves the image between pairs of processes in
-// log2(N) rounds and needs an operator that combines two partial images into one of the same kind.
-// Neither renderer operator does that exactly (partial_image.h); what combines exactly is a
-// replay, in visibility order, of the parts' recorded changes, which direct send does in one
-// exchange with every change sent once. Binary swap would forward the merged records of each
-// round again (about log2(N) / 2 times as many bytes) for no gain in exactness.
+// Tiles owned by their front-most process. The image is cut into kCompositeTile x kCompositeTile
+// tiles. Every process tells every other which tiles it changed (one bit a tile); a tile belongs
+// to the first process in visibility order that changed it. No process in front of the owner
+// touched the tile, so the whole render's pixels there are the owner's own changes replayed onto
+// empty pixels, followed by the changes of the processes behind it in their order: those are the
+// only changes that travel, each once, to the tile's owner. Each owner then resolves its tiles
+// (the coverage crack resolve needs only whether each neighbouring pixel is half covered: one bit
+// a pixel, united over the processes) and converts them to the bytes the files need, which the
+// root gathers. With a surface of depth complexity 1 (a sphere) almost nothing but the finished
+// tiles moves; hidden layers add their changes in the tiles they share with a surface in front.
+//
+// Why not binary swap. It halves the image between pairs of processes in log2(N) rounds and needs
+// an operator that combines two partial images into one of the same kind. Neither renderer
+// operator does that exactly (partial_image.h); what combines exactly is a replay, in visibility
+// order, of the changes, which binary swap would forward again in every round (about log2(N) / 2
+// times the bytes) for no gain in exactness. Why not direct send by row bands (the first design):
+// every change then travels to a band owner, the front-most process's included, which for a
+// surface seen once moves every change (12 bytes each, about 20 bytes a pixel) where the tiles
+// move a bit a tile.
 #pragma once
 
 #include <mpi.h>
 
+#include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "formats/image/image.h"
 #include "render/partial_image.h"
+#include "runtime/isoplane.h"
 
 namespace isoplane {
 
-struct CompositeResult {
-    Image image;                   // the root's: the whole composited image (empty elsewhere)
-    std::vector<uint16_t> masks;   // the root's, coverage mode: every pixel's sub-sample mask
-    uint64_t events_sent = 0, bytes_sent = 0, bytes_received = 0;  // this process's, itself included
-    double bucket_s = 0, exchange_s = 0, replay_s = 0, gather_s = 0;
+constexpr int kCompositeTile = 8;  // pixels along each side of a tile
+
+// Zero-filled memory from allocateLarge (common/huge_pages.h): compositing's buffers are fresh
+// memory written at once, and on the virtual machines this is measured on the first touch of a
+// 4 KiB page costs about 13 us (3 ms a MiB, more than copying it), so large ones are faulted in
+// once per 2 MiB where the kernel has transparent huge pages. Throws std::bad_alloc when the
+// memory is not there.
+class FreshBytes {
+public:
+    FreshBytes() = default;
+    explicit FreshBytes(size_t size);
+    ~FreshBytes();
+    FreshBytes(FreshBytes&& other) noexcept : data_(other.data_), size_(other.size_) { other.data_ = nullptr, other.size_ = 0; }
+    FreshBytes& operator=(FreshBytes&& other) noexcept;
+    FreshBytes(const FreshBytes&) = delete;
+    FreshBytes& operator=(const FreshBytes&) = delete;
+    uint8_t* data() const { return data_; }
+    size_t size() const { return size_; }
+    template <class T>
+    T* as() const { return reinterpret_cast<T*>(data_); }
+
+private:
+    uint8_t* data_ = nullptr;
+    size_t size_ = 0;
 };
 
-// The first row of band t of n bands of an image `height` rows high.
-inline int bandRow(int height, int n, int t) { return int(int64_t(height) * t / n); }
+// How this process waits for a collective to finish: MPI's own wait, which spins (the lowest
+// latency while every process has a core of its own), or, when the node runs more processes of
+// comm than it has cores, MPI_Test with sleeps of about 20 us between, so that a waiting process
+// leaves its core to those still working instead of taking half of it. Collective over comm (it
+// counts the processes on each node); the choice holds for every later wait.
+void chooseWaiting(MPI_Comm comm);
+// Waits for the request as chosen (MPI_Wait before chooseWaiting).
+void waitFor(MPI_Request& request);
+bool waitsBySleeping();
 
-// Collective over comm (every process calls it with the same mode, order and size). events: this
-// process's recorded changes, one list per render band, each list in the order made; released as
-// they are sent. order: the ranks of comm front to back along the view direction. Throws
-// isoplane::Error when a band's changes exceed what one MPI message can count; MPI's own failures
-// abort the job (MPI_ERRORS_ARE_FATAL).
-CompositeResult compositeDirectSend(MPI_Comm comm, CompositeMode mode, std::vector<std::vector<PixelEvent>>& events,
-                                    const std::vector<int>& order, int width, int height, int root = 0);
+// What the root receives: the premultiplied float image and/or the PNG samples writePng would
+// store for it (formats/image/image_io.h: pngSamples), each converted where its tile was
+// composited.
+struct CompositeOutput {
+    bool float_rgba = false;
+    int png_bits = 0;                // 8 or 16; 0: no PNG samples
+    bool have_background = false;    // PNG samples composited over background (opaque)
+    float background[3] = {0, 0, 0};
+};
+
+// A failure every process of the compositing meets alike (so every one throws it and none is
+// left waiting in a collective).
+struct CompositeError : Error {
+    explicit CompositeError(const std::string& message) : Error(message) {}
+};
+
+struct CompositeResult {
+    Image image;                    // the root's, float_rgba: the whole image (empty elsewhere)
+    const uint8_t* png = nullptr;   // the root's, png_bits: the whole image's PNG samples, row 0 first,
+    Image held;                     //   in the memory of the root's render's image
+    FreshBytes png_held;            //   or in fresh memory (with float_rgba, or where it has no image)
+    uint64_t pixels_closed = 0;     // the root's: pixels the coverage resolve made opaque, every tile
+    uint64_t tiles_owned = 0, events_replayed = 0, events_sent = 0;  // this process's
+    uint64_t bytes_sent = 0, bytes_received = 0;  // this process's, to and from the others
+    double classify_s = 0, replay_s = 0, exchange_s = 0, resolve_s = 0, convert_s = 0, gather_s = 0;
+    double total_s() const { return classify_s + replay_s + exchange_s + resolve_s + convert_s + gather_s; }
+};
+
+// Collective over comm: every process calls it with the same mode, order, size and output.
+// events: this process's recorded changes, one list per render band, each list in the order made
+// (a pixel's changes lie in one list). own: the image its render drew from those changes
+// (Renderer::render's, the coverage resolve included), width x height, or empty when it recorded
+// nothing: used in place as the start of the tiles this process owns, and its memory then holds
+// the pixels the process sends; at the root it becomes the result's image or holds its PNG
+// samples. Either way its contents are used up.
+// order: the ranks of comm front to back along the view direction. Throws CompositeError when the
+// changes or pixels exceed what one MPI message can count, and when a composited pixel is not
+// finite (PNG samples); Error when own does not fit. MPI's own failures abort the job
+// (MPI_ERRORS_ARE_FATAL).
+CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vector<std::vector<PixelEvent>>& events,
+                               Image& own, const std::vector<int>& order, int width, int height,
+                               const CompositeOutput& output, int root = 0);
 
 }  // namespace isoplane

@@ -4,6 +4,8 @@
 // Writes are atomic (temporary file, then rename). Errors throw isoplane::Error naming the file.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 #include "formats/image/image.h"
@@ -14,6 +16,15 @@ namespace isoplane {
 // written opaque.
 void writePng(const std::string& path, const Image& image, int bits = 8,
               const float* background_rgb = nullptr);
+// writePng in two steps, for a program that converts parts of an image in different places (the
+// distributed renderer converts each part where it was composited): the samples writePng stores
+// for `count` premultiplied RGBA pixels, 4 channels of bits / 8 bytes each (16 bits big-endian),
+// written to out. Returns the index of the first pixel holding a non-finite value, before which
+// out is complete, or count.
+size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out);
+// Encodes width x height pixels of pngSamples' samples (width * height * 4 * bits / 8 bytes), row 0
+// first, and writes them atomically: the file writePng writes for the image they came from.
+void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples);
 Image readPng(const std::string& path);  // back to premultiplied float
 void writeRawRgba(const std::string& path, const Image& image);
 Image readRawRgba(const std::string& path);

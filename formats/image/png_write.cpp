@@ -51,7 +51,65 @@ bool encode(WriteContext* ctx, int width, int height, int bits, png_bytep* rows)
     return true;
 }
 
+// std::lround of 0 <= x < 2^31 without the library call (made once a channel): the whole part and
+// the fraction x - q are exact in double, and a half rounds up as lround rounds it.
+inline unsigned roundHalfUp(double x) {
+    const unsigned q = unsigned(x);
+    return q + (x - double(q) >= 0.5 ? 1u : 0u);
+}
+
 }  // namespace
+
+size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
+    const double maxv = bits == 8 ? 255.0 : 65535.0;
+    for (size_t i = 0; i < count; ++i) {
+        const float* p = rgba + 4 * i;
+        for (int c = 0; c < 4; ++c)
+            if (!std::isfinite(p[c])) return i;
+        double a = std::clamp(double(p[3]), 0.0, 1.0);
+        double v[4];
+        for (int c = 0; c < 3; ++c) {
+            if (background_rgb) {
+                v[c] = double(p[c]) + (1.0 - a) * double(background_rgb[c]);
+            } else {
+                v[c] = a > 0 ? double(p[c]) / a : 0.0;  // PNG stores straight alpha
+            }
+            v[c] = std::clamp(v[c], 0.0, 1.0);
+        }
+        v[3] = background_rgb ? 1.0 : a;
+        uint8_t* px = out + i * 4 * size_t(bits / 8);
+        for (int c = 0; c < 4; ++c) {
+            const unsigned q = roundHalfUp(v[c] * maxv);  // v[c] lies in 0..1
+            if (bits == 8) {
+                px[c] = uint8_t(q);
+            } else {  // PNG samples are big-endian
+                px[2 * c] = uint8_t(q >> 8);
+                px[2 * c + 1] = uint8_t(q & 0xff);
+            }
+        }
+    }
+    return count;
+}
+
+void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples) {
+    if (bits != 8 && bits != 16) {
+        throw Error("Cannot write PNG '" + path + "': bit depth " + std::to_string(bits) +
+                    " is not 8 or 16.");
+    }
+    if (width <= 0 || height <= 0 || width > 1000000 || height > 1000000) {
+        throw Error("Cannot write PNG '" + path + "': the image is " + std::to_string(width) + "x" +
+                    std::to_string(height) + ", not a non-empty image of at most 1000000 x 1000000 pixels.");
+    }
+    const size_t row_bytes = size_t(width) * 4 * size_t(bits / 8);
+    std::vector<png_bytep> rows(static_cast<size_t>(height));
+    for (int y = 0; y < height; ++y) rows[size_t(y)] = const_cast<png_bytep>(samples + size_t(y) * row_bytes);
+    std::vector<uint8_t> encoded;
+    WriteContext ctx{&encoded, {0}};
+    if (!encode(&ctx, width, height, bits, rows.data())) {
+        throw Error("Cannot encode PNG '" + path + "': libpng says: " + ctx.message + ".");
+    }
+    writeFileAtomically(path, encoded, "PNG");
+}
 
 void writePng(const std::string& path, const Image& image, int bits, const float* background_rgb) {
     if (bits != 8 && bits != 16) {
@@ -64,49 +122,14 @@ void writePng(const std::string& path, const Image& image, int bits, const float
                     "x" + std::to_string(image.height) + " with " + std::to_string(image.rgba.size()) +
                     " samples, not a non-empty width*height*4.");
     }
-    const double maxv = bits == 8 ? 255.0 : 65535.0;
-    const size_t row_bytes = size_t(image.width) * 4 * size_t(bits / 8);
-    std::vector<uint8_t> pixels(row_bytes * size_t(image.height));
-    for (int y = 0; y < image.height; ++y) {
-        uint8_t* row = &pixels[size_t(y) * row_bytes];
-        for (int x = 0; x < image.width; ++x) {
-            const float* p = image.pixel(x, y);
-            for (int c = 0; c < 4; ++c) {
-                if (!std::isfinite(p[c])) {
-                    throw Error("Cannot write PNG '" + path + "': pixel (" + std::to_string(x) + ", " +
-                                std::to_string(y) + ") holds a non-finite value.");
-                }
-            }
-            double a = std::clamp(double(p[3]), 0.0, 1.0);
-            double out[4];
-            for (int c = 0; c < 3; ++c) {
-                if (background_rgb) {
-                    out[c] = double(p[c]) + (1.0 - a) * double(background_rgb[c]);
-                } else {
-                    out[c] = a > 0 ? double(p[c]) / a : 0.0;  // PNG stores straight alpha
-                }
-                out[c] = std::clamp(out[c], 0.0, 1.0);
-            }
-            out[3] = background_rgb ? 1.0 : a;
-            for (int c = 0; c < 4; ++c) {
-                unsigned q = unsigned(std::lround(out[c] * maxv));
-                if (bits == 8) {
-                    row[size_t(x) * 4 + size_t(c)] = uint8_t(q);
-                } else {  // PNG samples are big-endian
-                    row[(size_t(x) * 4 + size_t(c)) * 2] = uint8_t(q >> 8);
-                    row[(size_t(x) * 4 + size_t(c)) * 2 + 1] = uint8_t(q & 0xff);
-                }
-            }
-        }
+    const size_t count = size_t(image.width) * size_t(image.height);
+    std::vector<uint8_t> samples(count * 4 * size_t(bits / 8));
+    const size_t bad = pngSamples(image.rgba.data(), count, bits, background_rgb, samples.data());
+    if (bad < count) {
+        throw Error("Cannot write PNG '" + path + "': pixel (" + std::to_string(bad % size_t(image.width)) + ", " +
+                    std::to_string(bad / size_t(image.width)) + ") holds a non-finite value.");
     }
-    std::vector<png_bytep> rows(size_t(image.height));
-    for (int y = 0; y < image.height; ++y) rows[size_t(y)] = &pixels[size_t(y) * row_bytes];
-    std::vector<uint8_t> encoded;
-    WriteContext ctx{&encoded, {0}};
-    if (!encode(&ctx, image.width, image.height, bits, rows.data())) {
-        throw Error("Cannot encode PNG '" + path + "': libpng says: " + ctx.message + ".");
-    }
-    writeFileAtomically(path, encoded, "PNG");
+    writePngSamples(path, image.width, image.height, bits, samples.data());
 }
 
 }  // namespace isoplane

@@ -28,8 +28,6 @@ SKIPPED_DIRS = ("corpus", "findings")
 
 # (file, function) -> why it may be long. Keep this short: the rule is to split.
 EXEMPT = {
-    ("tools/isorender_mpi.cpp", "run"): "being split by its owner",
-    ("tools/mpi_composite.cpp", "compositeDirectSend"): "being split by its owner",
 }
 
 IDENT = re.compile(r"[A-Za-z_]\w*")

@@ -19,12 +19,24 @@ struct Tool {
     std::string name, exe;
 };
 
+#ifdef ISORENDER_MPI_EXE
+// isorender-mpi under mpirun on `processes` processes, allowed to run as root (CI does) for this
+// command only; each job bounded so that a hang fails instead of stalling the suite.
+std::string mpiRun(int processes) {
+    return "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
+           "timeout 60 " MPIEXEC_EXE " --oversubscribe -np " + std::to_string(processes) + " " ISORENDER_MPI_EXE;
+}
+#endif
+
 std::vector<Tool> tools() {
     std::vector<Tool> t = {{"tablegen", TABLEGEN_EXE}, {"tableinfo", TABLEINFO_EXE}, {"tableaudit", TABLEAUDIT_EXE},
                            {"tableh5", TABLEH5_EXE},   {"volinfo", VOLINFO_EXE},     {"isocompare", ISOCOMPARE_EXE},
                            {"isoref", ISOREF_EXE},     {"isorender", ISORENDER_EXE}};
 #ifdef TABLEERROR_EXE
     t.push_back({"tableerror", TABLEERROR_EXE});
+#endif
+#ifdef ISORENDER_MPI_EXE
+    t.push_back({"isorender-mpi", mpiRun(2)});
 #endif
     return t;
 }
@@ -54,6 +66,21 @@ TEST_CASE("every tool answers --version and -h with exit 0, and exits 2 on an un
         CHECK_THAT(bad.output, Catch::Contains(t.name + ": unknown option '--no-such-option' (see " + t.name + " --help)"));
     }
 }
+
+#ifdef ISORENDER_MPI_EXE
+TEST_CASE("isorender-mpi answers --help and --version and says a usage error once, whatever the processes") {
+    for (const char* args : {" --version", " --help", " --no-such-option 2>&1", " builtin:sphere:8 2>&1"}) {
+        INFO(args);
+        const Run r = run(mpiRun(3) + args);
+        const std::string first = std::string(args).find("version") != std::string::npos ? "isorender-mpi (isoplane "
+                                  : std::string(args).find("help") != std::string::npos  ? "usage: isorender-mpi"
+                                                                                          : "isorender-mpi: ";
+        CHECK(r.status == (first == "isorender-mpi: " ? 2 : 0));
+        CHECK(r.output.rfind(first, 0) == 0);
+        CHECK(r.output.find(first, 1) == std::string::npos);
+    }
+}
+#endif
 
 TEST_CASE("tablegen without arguments prints its usage and does nothing") {
     isoplane_test::TempDir dir;
@@ -99,6 +126,16 @@ TEST_CASE("numeric options are refused when negative, NaN or out of range, namin
         {render + " --clamp-step 0", "option --clamp-step: 0 is not above 0"},
         {render + " --threads 0", "option --threads"},
         {render + " --raw-header-bytes -3", "option --raw-header-bytes: -3 is negative"},
+#ifdef ISORENDER_MPI_EXE
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --r 11", "option --r: r = 11 is outside 2..10"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --level -1", "option --level: -1 is negative"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --iso nan", "option --iso: 'nan' is not a finite number"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --clamp-step 0", "option --clamp-step: 0 is not above 0"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --timeout -5", "option --timeout: -5 is negative"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --threads 0", "option --threads"},
+        {mpiRun(2) + " builtin:sphere:8 -o " + dir.file("x.png") + " --raw-header-bytes -3",
+         "option --raw-header-bytes: -3 is negative"},
+#endif
 #ifdef TABLEERROR_EXE
         {std::string(TABLEERROR_EXE) + " " + table + " --samples -1", "option --samples: -1 is negative"},
         {std::string(TABLEERROR_EXE) + " " + table + " --subdivision 0", "option --subdivision: 0 is outside 1..1024"},
@@ -135,6 +172,11 @@ TEST_CASE("--json output is valid JSON for a file name with quotes, backslashes 
          "input", volume},
 #ifdef TABLEERROR_EXE
         {std::string(TABLEERROR_EXE) + " " + quoted(table) + " --json --threads 2", "file", table},
+#endif
+#ifdef ISORENDER_MPI_EXE
+        {mpiRun(2) + " " + quoted(volume) + " --r 3 --tables " + dir.path() + " --stats -o " +
+             quoted(dir.file(kAwkward + "-mpi.png")),
+         "input", volume},
 #endif
     };
     for (const Case& c : cases) {

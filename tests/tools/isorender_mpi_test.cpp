@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -30,13 +31,30 @@ const std::string& tables() {
 
 std::string common() { return " --r 4 --threads 1 --tables " + tables(); }
 
-// isorender's raw image of input with args.
-std::vector<unsigned char> single(const std::string& input, const std::string& args) {
-    const std::string out = isoplane_test::processTempDir() + "/single.rgba";
-    const Run r = run(kIsorender + " " + input + common() + " " + args + " --raw-out " + out + " 2>&1");
+// An image as isorender-mpi and isorender write it: the raw float image and the PNG.
+struct Files {
+    std::vector<unsigned char> raw, png;
+    bool operator==(const Files& o) const { return raw == o.raw && png == o.png; }
+};
+
+std::string outputs(const std::string& stem) {
+    const std::string dir = isoplane_test::processTempDir();
+    std::remove((dir + "/" + stem + ".rgba").c_str());
+    std::remove((dir + "/" + stem + ".png").c_str());
+    return " --raw-out " + dir + "/" + stem + ".rgba -o " + dir + "/" + stem + ".png";
+}
+
+Files readOutputs(const std::string& stem) {
+    const std::string dir = isoplane_test::processTempDir();
+    return {isoplane_test::readBytes(dir + "/" + stem + ".rgba"), isoplane_test::readBytes(dir + "/" + stem + ".png")};
+}
+
+// isorender's files of input with args.
+Files single(const std::string& input, const std::string& args) {
+    const Run r = run(kIsorender + " " + input + common() + " " + args + outputs("single") + " 2>&1");
     INFO(r.output);
     REQUIRE(r.status == 0);
-    return isoplane_test::readBytes(out);
+    return readOutputs("single");
 }
 
 Run mpi(int processes, const std::string& input, const std::string& args) {
@@ -44,22 +62,33 @@ Run mpi(int processes, const std::string& input, const std::string& args) {
                args + " 2>&1");
 }
 
-// isorender-mpi's raw image on `processes` processes.
-std::vector<unsigned char> distributed(int processes, const std::string& input, const std::string& args) {
-    const std::string out = isoplane_test::processTempDir() + "/mpi.rgba";
-    std::remove(out.c_str());
-    const Run r = mpi(processes, input, args + " --raw-out " + out);
+// isorender-mpi's files on `processes` processes. Writing the PNG and the raw image in one run
+// checks both conversions (each tile's owner converts its pixels for both files).
+Files distributed(int processes, const std::string& input, const std::string& args) {
+    const Run r = mpi(processes, input, args + outputs("mpi"));
     INFO(r.output);
     REQUIRE(r.status == 0);
-    return isoplane_test::readBytes(out);
+    return readOutputs("mpi");
+}
+
+// The sum of the numbers after every "key": in text (the processes' members of --stats).
+double sumOf(const std::string& text, const std::string& key) {
+    const std::string tag = "\"" + key + "\":";
+    double sum = 0;
+    for (size_t at = text.find(tag); at != std::string::npos; at = text.find(tag, at + 1))
+        sum += std::strtod(text.c_str() + at + tag.size(), nullptr);
+    return sum;
 }
 
 void requireSameOn1To4(const std::string& input, const std::string& args) {
-    const std::vector<unsigned char> expected = single(input, args);
-    REQUIRE(expected.size() > 100);
+    const Files expected = single(input, args);
+    REQUIRE(expected.raw.size() > 100);
+    REQUIRE(expected.png.size() > 50);
     for (int n = 1; n <= 4; ++n) {
         INFO(input << " " << args << " on " << n << " processes");
-        CHECK(distributed(n, input, args) == expected);
+        const Files got = distributed(n, input, args);
+        CHECK(got.raw == expected.raw);
+        CHECK(got.png == expected.png);
     }
 }
 
@@ -76,6 +105,25 @@ std::string lowBallRaw() {
             }
     isoplane_test::writeBytes(path, bytes);
     return path;
+}
+
+// A 48^3 uint8 raw volume holding three balls of radius 7 stacked along z and shifted a little
+// in x and y, so that each hides part of the next from every view along z: processes behind
+// change pixels in the tiles the ones in front own, and the tiles have several owners.
+std::string stackedBallsRaw() {
+    const std::string path = isoplane_test::processTempDir() + "/stacked.raw";
+    std::vector<unsigned char> bytes;
+    const double centres[3][3] = {{20, 22, 9}, {24, 24, 24}, {28, 25, 39}};
+    for (int z = 0; z < 48; ++z)
+        for (int y = 0; y < 48; ++y)
+            for (int x = 0; x < 48; ++x) {
+                double d = 1e9;
+                for (const auto& c : centres)
+                    d = std::min(d, std::sqrt((x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2])));
+                bytes.push_back((unsigned char)(std::max(0.0, std::min(255.0, 128 - (d - 7) * 30))));
+            }
+    isoplane_test::writeBytes(path, bytes);
+    return path + " --raw-dims 48,48,48 --raw-type uint8";
 }
 
 // 32^3 uint8 samples of a ball around the centre, as an HDF5 dataset chunked in 4-plane chunks
@@ -128,6 +176,20 @@ TEST_CASE("isorender-mpi on 1 to 4 processes gives isorender's image byte for by
     for (const char* args : {"", "--paper", "--view 30,-35 --normals gradient", "--paper --view-dir 0.2,0.1,1",
                              "--view 200,50 --composite add --normals central"})
         requireSameOn1To4("builtin:sphere:40", args);
+}
+
+TEST_CASE("isorender-mpi: hidden surfaces, many tiles, a background and 16-bit PNGs give the same files") {
+    const std::string stacked = stackedBallsRaw() + " --iso 128";
+    requireSameOn1To4(stacked, "--view-dir 0.1,0.05,-1 --scale 3");
+    requireSameOn1To4(stacked, "--view-dir -0.1,0,1 --scale 3 --paper --png16");
+    requireSameOn1To4(stacked, "--view 40,60 --scale 2 --background 0.2,0.3,0.4");
+    const Run stats = mpi(4, stacked, "--view-dir 0.1,0.05,-1 --scale 3 --stats" + outputs("stats"));
+    REQUIRE(stats.status == 0);
+    // Processes behind send changes to the owners of the tiles they share with those in front.
+    for (const char* field : {"\"events_sent\":", "\"tiles_owned\":", "\"classify_s\":", "\"convert_s\":"})
+        CHECK_THAT(stats.output, Catch::Contains(field));
+    CHECK(sumOf(stats.output, "events_sent") > 0);
+    CHECK(sumOf(stats.output, "tiles_owned") > 0);
 }
 
 TEST_CASE("isorender-mpi reads mapped NRRD slabs and HDF5 hyperslabs into the same image") {
@@ -186,10 +248,16 @@ TEST_CASE("isorender-mpi faults end the job with a message from every process") 
         CHECK_THAT(r.output, Catch::Contains("/nonexistent/dir/out.png"));
         CHECK_THAT(r.output, Catch::Contains("rank 1 of 2: stopping"));
     }
-    SECTION("a bad command line") {
-        const Run r = mpi(2, "builtin:sphere:16", "--frobnicate" + out);
-        CHECK(r.status != 0);
-        CHECK_THAT(r.output, Catch::Contains("--frobnicate"));
+    SECTION("a bad command line is said once, exit 2") {
+        for (const char* bad : {"--frobnicate", "--threads 0", "--timeout -1", "--iso nan", "--r 11"}) {
+            INFO(bad);
+            const Run r = mpi(2, "builtin:sphere:16", bad + out);
+            CHECK(r.status == 2);
+            const std::string said = "isorender-mpi: ";
+            CHECK(r.output.find(said) != std::string::npos);
+            CHECK(r.output.find(said) == r.output.rfind(said));
+            CHECK_THAT(r.output, Catch::Contains("(see isorender-mpi --help)"));
+        }
     }
     SECTION("a job that outlives --timeout") {
         const Run r = mpi(2, "builtin:sphere:1024", "--timeout 1" + out);
