@@ -6,8 +6,10 @@
 #include <limits.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -158,7 +160,39 @@ void makeFolders(const std::string& dir, const char* what) {
         throw Error(std::string(what) + ": '" + dir + "' is not a folder");
 }
 
+namespace {
+
+// Writes every piece to fd, resuming after short writes and EINTR; 0 or the errno of the failure.
+int writePieces(int fd, const std::vector<FilePiece>& pieces) {
+    std::vector<iovec> left;
+    for (const FilePiece& p : pieces)
+        if (p.size > 0) left.push_back({const_cast<void*>(p.data), p.size});
+    size_t first = 0;
+    while (first < left.size()) {
+        const int count = int(std::min<size_t>(left.size() - first, IOV_MAX));
+        const ssize_t w = ::writev(fd, left.data() + first, count);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) return errno;
+        if (w == 0) return EIO;
+        for (size_t done = size_t(w); done > 0;) {
+            iovec& v = left[first];
+            const size_t take = std::min(done, v.iov_len);
+            v.iov_base = static_cast<uint8_t*>(v.iov_base) + take;
+            v.iov_len -= take;
+            done -= take;
+            if (v.iov_len == 0) ++first;
+        }
+    }
+    return 0;
+}
+
+}  // namespace
+
 void writeFileAtomically(const std::string& path, const void* data, size_t size, const char* what) {
+    writeFileAtomically(path, std::vector<FilePiece>{{data, size}}, what);
+}
+
+void writeFileAtomically(const std::string& path, const std::vector<FilePiece>& pieces, const char* what) {
     checkDestination(path, what);
     std::string pattern = path + ".tmpXXXXXX";
     std::vector<char> name(pattern.begin(), pattern.end());
@@ -181,20 +215,12 @@ void writeFileAtomically(const std::string& path, const void* data, size_t size,
         unregisterTemporary(slot);
         throw Error("Cannot " + std::string(action) + " " + std::string(what) + " '" + path + "': " + std::strerror(err) + ".");
     };
-    auto failOpen = [&](const char* action) {
-        const int err = errno;
+    auto failOpen = [&](const char* action, int err) {
         ::close(fd);
         fail(action, err);
     };
-    const uint8_t* bytes = static_cast<const uint8_t*>(data);
-    size_t done = 0;
-    while (done < size) {
-        const ssize_t w = ::write(fd, bytes + done, size - done);
-        if (w < 0 && errno == EINTR) continue;
-        if (w <= 0) failOpen("write");
-        done += size_t(w);
-    }
-    if (::fsync(fd) != 0) failOpen("flush");
+    if (const int err = writePieces(fd, pieces)) failOpen("write", err);
+    if (::fsync(fd) != 0) failOpen("flush", errno);
     if (::close(fd) != 0) fail("write", errno);
     if (std::rename(name.data(), path.c_str()) != 0) {
         const int err = errno;

@@ -36,6 +36,16 @@ inline void writeFileAtomically(const std::string& path, const std::vector<uint8
     writeFileAtomically(path, bytes.data(), bytes.size(), what);
 }
 
+// A run of a file's bytes held in its own buffer.
+struct FilePiece {
+    const void* data;
+    size_t size;
+};
+// The same, the file being the pieces one after the other: gathered by writev (one call for a
+// file of up to IOV_MAX pieces that the kernel takes whole), so that a file made of a header and
+// separately held sections is never first copied into one buffer.
+void writeFileAtomically(const std::string& path, const std::vector<FilePiece>& pieces, const char* what = "file");
+
 // The check writeFileAtomically makes before it writes, for callers that rename their own
 // temporary files into place: throws the same Error for a destination it refuses.
 void checkDestination(const std::string& path, const char* what = "file");
