@@ -5,6 +5,8 @@
 //   runTasks(n, threads, task(i)) or task(i, worker): workers take the next index as they finish
 //     (tasks of unequal size: image bands, rows, table sections); worker is in
 //     [0, taskWorkers(n, threads)), for per-worker tallies.
+// And for work in stages that should overlap (a table set's enumerations, fits, compressions
+// and writes), TaskGraph: tasks that wait for others, run by runTasks' workers.
 // Results must depend only on the index, never on which worker ran it or on the chunking: then
 // table bytes and images are identical for every thread count. An exception thrown by the body
 // on any thread is carried to the caller: runTasks hands out no new index once it has caught one
@@ -14,10 +16,14 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
+#include <functional>
 #include <mutex>
+#include <queue>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -108,5 +114,75 @@ void runTasks(size_t n, int threads, Task task) {
     for (std::thread& th : pool) th.join();
     error.rethrow();
 }
+
+// Tasks with prerequisites. A task is ready once every prerequisite has finished; a free worker
+// takes the ready task of highest priority (among equals, the one added first). A prerequisite
+// is always a task added earlier, so there is no cycle and every task runs exactly once. As with
+// runTasks, results must not depend on which worker runs a task or when, and an exception is
+// carried to the caller: no task starts once one is caught, the ones running finish, the first
+// is rethrown by run().
+class TaskGraph {
+public:
+    using Task = std::function<void(int worker)>;  // worker in [0, taskWorkers(size(), threads))
+
+    size_t add(int64_t priority, Task task) {
+        nodes_.push_back({std::move(task), priority, 0, {}});
+        return nodes_.size() - 1;
+    }
+    // `task` waits for `prerequisite`, which must have been added before it.
+    void addPrerequisite(size_t task, size_t prerequisite) {
+        if (prerequisite >= task || task >= nodes_.size()) throw std::logic_error("TaskGraph: a prerequisite must come first");
+        nodes_[prerequisite].next.push_back(task);
+        ++nodes_[task].waiting;
+    }
+    size_t size() const { return nodes_.size(); }
+
+    void run(int threads) {
+        auto lower = [this](size_t a, size_t b) {
+            return nodes_[a].priority != nodes_[b].priority ? nodes_[a].priority < nodes_[b].priority : a > b;
+        };
+        std::priority_queue<size_t, std::vector<size_t>, decltype(lower)> ready(lower);
+        std::vector<size_t> waiting(nodes_.size());
+        for (size_t i = 0; i < nodes_.size(); ++i)
+            if ((waiting[i] = nodes_[i].waiting) == 0) ready.push(i);
+        std::mutex mutex;
+        std::condition_variable changed;
+        size_t finished = 0;
+        parallel_detail::FirstError error;
+        runTasks(taskWorkers(nodes_.size(), threads), threads, [&](size_t, int worker) {
+            std::unique_lock<std::mutex> lock(mutex);
+            for (;;) {
+                changed.wait(lock, [&] { return error.failed() || finished == nodes_.size() || !ready.empty(); });
+                if (error.failed() || finished == nodes_.size()) return;
+                const size_t i = ready.top();
+                ready.pop();
+                lock.unlock();
+                try {
+                    nodes_[i].task(worker);
+                } catch (...) {
+                    error.capture();
+                    lock.lock();
+                    changed.notify_all();
+                    return;
+                }
+                lock.lock();
+                ++finished;
+                for (size_t j : nodes_[i].next)
+                    if (--waiting[j] == 0) ready.push(j);
+                changed.notify_all();
+            }
+        });
+        error.rethrow();
+    }
+
+private:
+    struct Node {
+        Task task;
+        int64_t priority;
+        size_t waiting;
+        std::vector<size_t> next;
+    };
+    std::vector<Node> nodes_;
+};
 
 }  // namespace isoplane

@@ -1,5 +1,6 @@
 // The thread pool (common/parallel.h): every index exactly once, chunks fixed by n and threads
-// alone, worker indices in range, and a worker's exception rethrown to the caller.
+// alone, worker indices in range, a worker's exception rethrown to the caller, and TaskGraph's
+// order: no task before its prerequisites, the ready one of highest priority first.
 #include <catch2/catch.hpp>
 
 #include <atomic>
@@ -67,5 +68,60 @@ TEST_CASE("an exception on any worker reaches the caller") {
                                           if (begin <= 99999 && 99999 < end) throw std::runtime_error("last chunk failed");
                                       }),
                           "last chunk failed");
+    }
+}
+
+TEST_CASE("TaskGraph runs each task once, after its prerequisites, on workers in range") {
+    for (int threads : {1, 2, 5}) {
+        INFO("threads " << threads);
+        // A chain of layers: every task of layer k waits for two tasks of layer k - 1.
+        TaskGraph graph;
+        const size_t width = 7, layers = 30;
+        std::vector<std::atomic<int>> runs(width * layers);
+        std::atomic<int> early{0}, bad_worker{0};
+        for (size_t k = 0; k < layers; ++k)
+            for (size_t j = 0; j < width; ++j) {
+                const size_t id = graph.add(int64_t(j), [&, k, j](int worker) {
+                    if (k > 0 && (runs[(k - 1) * width + j].load() != 1 || runs[(k - 1) * width + (j + 1) % width].load() != 1))
+                        early.fetch_add(1);
+                    if (worker < 0 || worker >= threads) bad_worker.fetch_add(1);
+                    runs[k * width + j].fetch_add(1);
+                });
+                if (k > 0) {
+                    graph.addPrerequisite(id, (k - 1) * width + j);
+                    graph.addPrerequisite(id, (k - 1) * width + (j + 1) % width);
+                }
+            }
+        graph.run(threads);
+        int wrong = 0;
+        for (auto& r : runs) wrong += r.load() != 1;
+        CHECK(wrong == 0);
+        CHECK(early.load() == 0);
+        CHECK(bad_worker.load() == 0);
+    }
+    TaskGraph empty;
+    empty.run(2);
+    CHECK_THROWS_AS(empty.addPrerequisite(0, 0), std::logic_error);
+}
+
+TEST_CASE("TaskGraph takes the ready task of highest priority, the first added among equals") {
+    TaskGraph graph;
+    std::vector<int> order;
+    for (int i = 0; i < 6; ++i) graph.add(i % 3, [&order, i](int) { order.push_back(i); });
+    const size_t late = graph.add(10, [&order](int) { order.push_back(6); });
+    graph.addPrerequisite(late, 4);  // ready only once task 4 (priority 1) has run
+    graph.run(1);
+    CHECK(order == std::vector<int>{2, 5, 1, 4, 6, 0, 3});
+}
+
+TEST_CASE("TaskGraph carries a task's exception to the caller and starts nothing after it") {
+    for (int threads : {1, 2, 4}) {
+        INFO("threads " << threads);
+        TaskGraph graph;
+        std::atomic<int> after{0};
+        const size_t failing = graph.add(0, [](int) { throw std::runtime_error("task failed"); });
+        for (int i = 0; i < 50; ++i) graph.addPrerequisite(graph.add(0, [&](int) { after.fetch_add(1); }), failing);
+        CHECK_THROWS_WITH(graph.run(threads), "task failed");
+        CHECK(after.load() == 0);
     }
 }
