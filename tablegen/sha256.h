@@ -12,16 +12,22 @@ namespace isoplane {
 
 class Sha256 {
 public:
-    Sha256();
+    // Portable code, or the x86 SHA extensions where the processor has them (about six times
+    // faster; the same digest, which the tests check against the portable code).
+    enum class Implementation { Portable, Fastest };
+    explicit Sha256(Implementation implementation = Implementation::Fastest);
     void update(const void* data, size_t size);
     std::string hexDigest();  // finishes the hash
 
+    static bool hasShaExtensions();
+
 private:
-    void block(const uint8_t* p);
+    void blocks(const uint8_t* p, size_t count);
     uint32_t h_[8];
     uint8_t buffer_[64];
     uint64_t length_ = 0;
     size_t used_ = 0;
+    bool extensions_;
 };
 
 // Hex SHA-256 of a file's bytes; throws Error when it cannot be read.

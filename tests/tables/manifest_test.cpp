@@ -2,9 +2,11 @@
 // level) with golden SHA-256s; regenerating a few files must reproduce them byte for byte.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <vector>
 
 #include "tablegen/generate.h"
 #include "tablegen/manifest.h"
@@ -98,4 +100,20 @@ TEST_CASE("sha256 matches the FIPS 180-4 examples") {
     const std::string text = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
     two_blocks.update(text.data(), text.size());
     CHECK(two_blocks.hexDigest() == "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST_CASE("sha256 gives the portable code's digest with the SHA extensions, for any split of the input") {
+    INFO("SHA extensions on this processor: " << Sha256::hasShaExtensions());
+    std::vector<uint8_t> data(3 * 64 * 1024 + 77);
+    uint32_t x = 12345;
+    for (uint8_t& b : data) b = uint8_t((x = x * 1664525u + 1013904223u) >> 24);
+    for (size_t size : {size_t(0), size_t(1), size_t(55), size_t(56), size_t(63), size_t(64), size_t(65), size_t(1000),
+                        data.size()})
+        for (size_t piece : {size_t(1), size_t(7), size_t(64), size_t(4096), data.size()}) {
+            INFO("size " << size << ", pieces of " << piece);
+            Sha256 fast, portable(Sha256::Implementation::Portable);
+            for (size_t at = 0; at < size; at += piece) fast.update(data.data() + at, std::min(piece, size - at));
+            portable.update(data.data(), size);
+            CHECK(fast.hexDigest() == portable.hexDigest());
+        }
 }
