@@ -2,6 +2,7 @@
 #include "tablegen/enumerate.h"
 
 #include "common/parallel.h"
+#include "formats/large_buffer.h"
 
 namespace isoplane {
 namespace {
@@ -28,7 +29,7 @@ const ToOrigin& toOrigin() {
 std::vector<uint32_t> paperFormKeys(int r) {
     const PaperIndexer paper(r);
     std::vector<uint32_t> keys;
-    keys.reserve(paper.entryCount());
+    reserveLarge(keys, paper.entryCount());
     uint8_t t[8];
     for (int a = 0; a < r; ++a)
         for (int b = a; b < r; ++b)
@@ -74,11 +75,15 @@ CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_compleme
     return best;
 }
 
-SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
+void checkScheme(Scheme scheme, int r) {
     if (r < kMinRange || r > kMaxRange) throw Error("range r = " + std::to_string(r) + " is outside 2..10");
     if (scheme == Scheme::Exact96 && r % 2 != 0)
         throw Error("the exact96 scheme needs an even r: at odd r the midpoint level is a value, and the "
                     "rule v > l' makes v -> r-1-v change which vertices are above");
+}
+
+SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
+    checkScheme(scheme, r);
     SchemeEnumeration out;
     out.scheme = scheme;
     out.r = r;
@@ -96,8 +101,12 @@ SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
     const bool with_complement = scheme == Scheme::Exact96;
     const PaperIndexer paper(r);
     const uint64_t n = keys.size();
-    std::vector<uint32_t> rep_index(n);
-    std::vector<uint8_t> rep_symmetry(n), rep_complement(n);
+    // Each array written in full before it is read, in huge pages where the kernel has them.
+    std::vector<uint32_t> rep_index, class_of;
+    std::vector<uint8_t> rep_symmetry, rep_complement;
+    reserveLarge(rep_index, n), reserveLarge(class_of, n), reserveLarge(out.remap, n), reserveLarge(out.entry_keys, n);
+    reserveLarge(rep_symmetry, n), reserveLarge(rep_complement, n);
+    rep_index.resize(n), rep_symmetry.resize(n), rep_complement.resize(n);
     parallelFor(n, threads, [&](uint64_t begin, uint64_t end) {
         uint8_t t[8], rep[8];
         for (uint64_t p = begin; p < end; ++p) {
@@ -109,7 +118,7 @@ SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
             rep_complement[p] = form.complement;
         }
     });
-    std::vector<uint32_t> class_of(n, 0);
+    class_of.resize(n, 0);
     uint32_t classes = 0;
     for (uint64_t p = 0; p < n; ++p)
         if (rep_index[p] == p) {

@@ -31,6 +31,8 @@ struct SchemeEnumeration {
 
 // Throws Error for Exact96 at an odd r (the complement is not a symmetry of the v > l' rule).
 SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads);
+// The checks enumerateScheme makes first: r in 2..10, and the rule above.
+void checkScheme(Scheme scheme, int r);
 
 // Every paper-form tuple's key, in paper-index order.
 std::vector<uint32_t> paperFormKeys(int r);

@@ -4,42 +4,60 @@
 #include <cmath>
 #include <cstdio>
 
-#include "tablegen/entry.h"
 #include "common/parallel.h"
+#include "formats/large_buffer.h"
+#include "tablegen/entry.h"
 
 namespace isoplane {
 
-GeneratedTable generateTable(const SchemeEnumeration& e, Method method, double level, int threads) {
-    const int r = e.r;
+void checkTableLevel(Scheme scheme, int r, double level) {
     if (!std::isfinite(level) || level < 0 || level > r - 1) {
         char buf[128];
         std::snprintf(buf, sizeof buf, "level %g is outside 0..r-1 = 0..%d", level, r - 1);
         throw Error(buf);
     }
-    if (e.scheme == Scheme::Exact96 && level != midpointLevel(r))
+    if (scheme == Scheme::Exact96 && level != midpointLevel(r))
         throw Error("the exact96 scheme is valid only at the midpoint level (r-1)/2, where v -> r-1-v maps "
                     "the isosurface to itself; use exact48 for other levels");
+}
+
+TableParameters tableParameters(const SchemeEnumeration& e, Method method, double level) {
+    TableParameters p;
+    p.r = e.r;
+    p.level = level;
+    p.method = method;
+    p.scheme = e.scheme;
+    p.entry_count = e.entries;
+    p.index_count = e.remap.size();
+    return p;
+}
+
+void computeEntries(const SchemeEnumeration& e, Method method, double level, uint64_t begin, uint64_t end,
+                    const EntryArrays& out) {
+    uint8_t t[8];
+    for (uint64_t i = begin; i < end; ++i) {
+        e.entryTuple(i, t);
+        const EntryValue value = computeEntry(t, e.r, level, method);
+        out.geometry[i] = value.plane;
+        out.flags[i] = value.flags;
+        out.residuals[i] = value.residual;
+    }
+}
+
+GeneratedTable generateTable(const SchemeEnumeration& e, Method method, double level, int threads) {
+    checkTableLevel(e.scheme, e.r, level);
     GeneratedTable out;
-    out.params.r = r;
-    out.params.level = level;
-    out.params.method = method;
-    out.params.scheme = e.scheme;
-    out.params.entry_count = e.entries;
-    out.params.index_count = e.remap.size();
+    out.params = tableParameters(e, method, level);
+    reserveLarge(out.geometry, e.entries);
+    reserveLarge(out.flags, e.entries);
+    reserveLarge(out.residuals, e.entries);
     out.geometry.resize(e.entries);
     out.flags.resize(e.entries);
     out.residuals.resize(e.entries);
     out.remap = e.remap.empty() ? nullptr : &e.remap;
-    parallelFor(e.entries, threads, [&](uint64_t begin, uint64_t end) {
-        uint8_t t[8];
-        for (uint64_t i = begin; i < end; ++i) {
-            e.entryTuple(i, t);
-            const EntryValue value = computeEntry(t, r, level, method);
-            out.geometry[i] = value.plane;
-            out.flags[i] = value.flags;
-            out.residuals[i] = value.residual;
-        }
-    });
+    const EntryArrays arrays{out.geometry.data(), out.flags.data(), out.residuals.data()};
+    parallelFor(e.entries, threads,
+                [&](uint64_t begin, uint64_t end) { computeEntries(e, method, level, begin, end, arrays); });
     return out;
 }
 
@@ -91,9 +109,9 @@ GeneratedTable generateSceneTable(const SchemeEnumeration& e, Method method, dou
     return out;
 }
 
-std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
+std::vector<SectionPayload> tableSections(const TableParameters& p, const Isoplane* geometry, const uint8_t* flags,
+                                          const float* residuals, const std::vector<uint32_t>* remap) {
     std::vector<SectionPayload> sections;
-    const uint64_t n = t.params.entry_count;
     auto add = [&](SectionKind kind, uint32_t element_bytes, uint64_t count, const void* data) {
         SectionPayload s;
         s.kind = kind;
@@ -102,11 +120,24 @@ std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
         s.data = data;
         sections.push_back(std::move(s));
     };
-    add(SectionKind::Geometry, sizeof(Isoplane), n, t.geometry.data());
-    add(SectionKind::Flags, 1, n, t.flags.data());
-    add(SectionKind::Residual, 4, n, t.residuals.data());
-    if (const std::vector<uint32_t>* remap = t.remapWords()) add(SectionKind::Remap, 4, remap->size(), remap->data());
-    if (t.params.scene_subset) add(SectionKind::SceneClasses, 4, n, t.scene_classes.data());
+    add(SectionKind::Geometry, sizeof(Isoplane), p.entry_count, geometry);
+    add(SectionKind::Flags, 1, p.entry_count, flags);
+    add(SectionKind::Residual, 4, p.entry_count, residuals);
+    if (remap) add(SectionKind::Remap, 4, remap->size(), remap->data());
+    return sections;
+}
+
+std::vector<SectionPayload> tableSections(const GeneratedTable& t) {
+    std::vector<SectionPayload> sections =
+        tableSections(t.params, t.geometry.data(), t.flags.data(), t.residuals.data(), t.remapWords());
+    if (t.params.scene_subset) {
+        SectionPayload s;
+        s.kind = SectionKind::SceneClasses;
+        s.element_bytes = 4;
+        s.element_count = t.params.entry_count;
+        s.data = t.scene_classes.data();
+        sections.push_back(std::move(s));
+    }
     return sections;
 }
 

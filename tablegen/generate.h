@@ -25,6 +25,20 @@ struct GeneratedTable {
 // level must lie in [0, r-1]; Exact96 needs level == (r-1)/2 (throws Error otherwise).
 GeneratedTable generateTable(const SchemeEnumeration& scheme, Method method, double level, int threads);
 
+// The pieces of generateTable, for callers that schedule the work themselves (tablegen/table_set.h):
+// the checks it makes (before anything is computed), the parameters of the table, and the entries
+// [begin, end) written into caller-owned arrays of the scheme's entry count. An entry depends only
+// on its index, so any split into ranges gives generateTable's values.
+void checkTableLevel(Scheme scheme, int r, double level);
+TableParameters tableParameters(const SchemeEnumeration& scheme, Method method, double level);
+struct EntryArrays {
+    Isoplane* geometry;
+    uint8_t* flags;
+    float* residuals;
+};
+void computeEntries(const SchemeEnumeration& scheme, Method method, double level, uint64_t begin, uint64_t end,
+                    const EntryArrays& out);
+
 // A scene subset of an exact scheme: only the classes of `tuple_keys` (any orientation), the
 // others absent (a look-up of one reports it missing). Throws Error for a non-exact scheme.
 GeneratedTable generateSceneTable(const SchemeEnumeration& scheme, Method method, double level,
@@ -32,6 +46,9 @@ GeneratedTable generateSceneTable(const SchemeEnumeration& scheme, Method method
 
 // The sections of a generated table, in file order, pointing into `table` (not encoded yet).
 std::vector<SectionPayload> tableSections(const GeneratedTable& table);
+// The same for entries held elsewhere: geometry, flags, residual, then the remap when given.
+std::vector<SectionPayload> tableSections(const TableParameters& params, const Isoplane* geometry, const uint8_t* flags,
+                                          const float* residuals, const std::vector<uint32_t>* remap);
 
 // Enumerates, generates and writes one table file in one call (zstd_level 0: uncompressed).
 void generateTableFile(const std::string& path, Scheme scheme, int r, Method method, double level, int zstd_level,

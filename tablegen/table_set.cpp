@@ -1,8 +1,6 @@
-// Generation and writing of a set of table files with the work spread over the threads
-// (tablegen/table_set.h).
+// Generation and writing of a set of table files as one graph of tasks (tablegen/table_set.h).
 #include "tablegen/table_set.h"
 
-#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -10,6 +8,7 @@
 
 #include "common/parallel.h"
 #include "formats/file_io.h"
+#include "formats/large_buffer.h"
 #include "formats/table/table_writer.h"
 #include "tablegen/generate.h"
 #include "tablegen/sha256.h"
@@ -21,127 +20,207 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Everything of one r: the enumeration the tables point into, its tables and their sections.
-// Held through a unique_ptr so that the pointers into it stay valid.
+// Entries per fit task, counted on an upper bound of the entry count known before the
+// enumeration (so that the tasks can be set up front): r = 10 exact48 gives 63 tasks of 35 000.
+constexpr uint64_t kFitChunk = uint64_t(1) << 16;
+
+uint64_t entryBound(Scheme scheme, int r) {
+    if (scheme != Scheme::Full) return PaperIndexer(r).entryCount();
+    uint64_t n = 1;
+    for (int i = 0; i < 8; ++i) n *= uint64_t(r);
+    return n;
+}
+
+// Priorities: the larger r first, its work being the largest and its chain of stages the longest;
+// within one r the later stages first, so that a file's data is written and released as soon as
+// it can be. The run then ends on the small tables' short tasks, with both workers busy till then.
+enum Stage : int64_t { kEnumerate = 0, kFit = 1, kEncode = 2, kWrite = 3 };
+
+// One file: its entries (written by the fit tasks, in huge pages, never zero-filled) and its
+// geometry, flags and residual sections.
+struct FileWork {
+    TableParameters params;
+    LargeArray<Isoplane> geometry;
+    LargeArray<uint8_t> flags;
+    LargeArray<float> residuals;
+    std::vector<SectionPayload> sections;
+    std::atomic<size_t> fits_left{0};
+};
+
+// One r: the enumeration its files point into, its remap section (the same for every method,
+// so encoded once) and its files.
 struct RangeWork {
     int r = 0;
     double level = 0;
+    size_t fit_tasks = 0;  // per file
     SchemeEnumeration enumeration;
-    std::vector<GeneratedTable> tables;             // one per method
-    std::vector<std::vector<SectionPayload>> files;  // the sections of each table, pointing into it
-    double generate_s = 0;
+    SectionPayload remap;
+    std::vector<FileWork> files;
+    std::atomic<size_t> files_left{0};
 };
 
-std::unique_ptr<RangeWork> generateRange(const TableSetRequest& q, int r, const std::function<void()>& table_done) {
-    auto w = std::make_unique<RangeWork>();
-    const auto start = std::chrono::steady_clock::now();
-    w->r = r;
-    w->level = q.have_level ? q.level : midpointLevel(r);
-    w->enumeration = enumerateScheme(q.scheme, r, q.threads);
-    for (Method m : q.methods) {
-        w->tables.push_back(generateTable(w->enumeration, m, w->level, q.threads));
-        table_done();
+// The graph of one writeTableSet call and what its tasks share; a task touches only its own
+// r's and file's parts, and the counters that say which task finishes a file or an r.
+class SetRun {
+public:
+    SetRun(const TableSetRequest& q, std::function<void()> step) : q_(q), step_(std::move(step)) {}
+
+    std::vector<WrittenTable> run() {
+        for (int r : q_.ranges) addRange(r);
+        const int workers = taskWorkers(graph_.size(), q_.threads);
+        for (int w = 0; w < workers; ++w) encoders_.push_back(std::make_unique<SectionEncoder>(q_.zstd_level));
+        graph_.run(q_.threads);
+        chargeTaskTimes();
+        return std::move(out_);
     }
-    for (const GeneratedTable& t : w->tables) w->files.push_back(tableSections(t));
-    w->generate_s = secondsSince(start);
-    return w;
-}
 
-uint64_t rawBytes(const SectionPayload& s) { return s.element_count * s.element_bytes; }
+private:
+    static constexpr size_t kShared = ~size_t(0);  // a task of an r rather than of one file
 
-// Compresses and checksums every section of every file, each one task, largest first. The remap
-// is the enumeration's, the same for every method of an r, so it is encoded once per r and
-// copied. Adds each task's time to its file's entry of `task_s`.
-void encodeAll(std::vector<std::unique_ptr<RangeWork>>& ranges, const TableSetRequest& q,
-               std::vector<std::vector<double>>& task_s) {
-    struct Job {
-        SectionPayload* section;
-        size_t range, file;
-    };
-    std::vector<Job> jobs;
-    std::vector<SectionPayload*> remap_owner(ranges.size(), nullptr);
-    for (size_t k = 0; k < ranges.size(); ++k)
-        for (size_t f = 0; f < ranges[k]->files.size(); ++f)
-            for (SectionPayload& s : ranges[k]->files[f]) {
-                if (s.kind == SectionKind::Remap && remap_owner[k]) continue;
-                if (s.kind == SectionKind::Remap) remap_owner[k] = &s;
-                jobs.push_back({&s, k, f});
+    // A task charged to file f of range k (kShared: to all of its files equally), timed.
+    size_t add(size_t k, size_t f, Stage stage, std::function<void(int)> body) {
+        const size_t id = graph_.size();
+        owner_.push_back({k, f});
+        task_s_.push_back(0);
+        return graph_.add(int64_t(ranges_[k]->r) * 4 + stage, [this, id, body = std::move(body)](int worker) {
+            const auto start = std::chrono::steady_clock::now();
+            body(worker);
+            task_s_[id] = secondsSince(start);
+        });
+    }
+
+    void addRange(int r) {
+        const size_t k = ranges_.size();
+        ranges_.push_back(std::make_unique<RangeWork>());
+        RangeWork& w = *ranges_.back();
+        w.r = r;
+        w.level = q_.have_level ? q_.level : midpointLevel(r);
+        w.fit_tasks = size_t((entryBound(q_.scheme, r) + kFitChunk - 1) / kFitChunk);
+        w.files = std::vector<FileWork>(q_.methods.size());
+        w.files_left = w.files.size();
+        const size_t enumerate = add(k, kShared, kEnumerate, [this, &w](int) { enumerateRange(w); });
+        const size_t remap = add(k, kShared, kEncode, [this, &w](int worker) {
+            if (w.remap.data) encoders_[worker]->encode(w.remap);
+        });
+        graph_.addPrerequisite(remap, enumerate);
+        for (size_t f = 0; f < w.files.size(); ++f) {
+            out_.push_back(WrittenTable{});
+            addFile(k, f, out_.size() - 1, enumerate, remap);
+        }
+    }
+
+    // The fits of file f in fit_tasks ranges of entries, its three sections' encodings once they
+    // are all done, and its write once the remap is encoded too.
+    void addFile(size_t k, size_t f, size_t index, size_t enumerate, size_t remap) {
+        RangeWork& w = *ranges_[k];
+        FileWork& file = w.files[f];
+        std::vector<size_t> fits, encodings;
+        for (size_t c = 0; c < w.fit_tasks; ++c) {
+            fits.push_back(add(k, f, kFit, [this, &w, &file, f, c](int) { fitEntries(w, file, q_.methods[f], c); }));
+            graph_.addPrerequisite(fits.back(), enumerate);
+        }
+        for (size_t s = 0; s < 3; ++s) {
+            encodings.push_back(add(k, f, kEncode, [this, &file, s](int worker) { encoders_[worker]->encode(file.sections[s]); }));
+            for (size_t fit : fits) graph_.addPrerequisite(encodings.back(), fit);
+        }
+        const size_t write = add(k, f, kWrite, [this, &w, &file, index](int) { writeFile(w, file, out_[index]); });
+        for (size_t e : encodings) graph_.addPrerequisite(write, e);
+        graph_.addPrerequisite(write, remap);
+        WrittenTable& t = out_[index];
+        t.r = w.r;
+        t.method = q_.methods[f];
+        t.scheme = q_.scheme;
+        t.level = w.level;
+        t.name = standardTableName(t.r, t.method, t.scheme, t.level);
+        t.path = q_.out_dir + "/" + t.name;
+    }
+
+    // The enumeration, and every file's arrays and sections (pointing into them, not encoded).
+    void enumerateRange(RangeWork& w) {
+        w.enumeration = enumerateScheme(q_.scheme, w.r, 1);
+        const SchemeEnumeration& e = w.enumeration;
+        if (!e.remap.empty()) w.remap = tableSections(tableParameters(e, Method::EdgeCrossings, w.level), nullptr,
+                                                      nullptr, nullptr, &e.remap).back();
+        for (size_t f = 0; f < w.files.size(); ++f) {
+            FileWork& file = w.files[f];
+            file.params = tableParameters(e, q_.methods[f], w.level);
+            file.geometry = LargeArray<Isoplane>(e.entries);
+            file.flags = LargeArray<uint8_t>(e.entries);
+            file.residuals = LargeArray<float>(e.entries);
+            file.sections = tableSections(file.params, file.geometry.data(), file.flags.data(), file.residuals.data(), nullptr);
+            file.fits_left = w.fit_tasks;
+        }
+    }
+
+    void fitEntries(const RangeWork& w, FileWork& file, Method method, size_t c) {
+        const uint64_t n = w.enumeration.entries, begin = n * c / w.fit_tasks, end = n * (c + 1) / w.fit_tasks;
+        computeEntries(w.enumeration, method, w.level, begin, end,
+                       EntryArrays{file.geometry.data(), file.flags.data(), file.residuals.data()});
+        if (--file.fits_left == 0) step_();
+    }
+
+    // Lays the file out, hashes it and writes it from the sections where they are, then releases
+    // its memory (and its r's, after the r's last file).
+    void writeFile(RangeWork& w, FileWork& file, WrittenTable& t) {
+        std::vector<const SectionPayload*> sections;
+        for (const SectionPayload& s : file.sections) sections.push_back(&s);
+        if (w.remap.data) sections.push_back(&w.remap);
+        const TableFileLayout layout = layOutTableFile(file.params, sections, t.path);
+        Sha256 hash;
+        for (const FilePiece& piece : layout.pieces) hash.update(piece.data, piece.size);
+        t.sha256 = hash.hexDigest();
+        t.bytes = layout.bytes;
+        t.entries = file.params.entry_count;
+        writeFileAtomically(t.path, layout.pieces, "table file");
+        file.geometry.reset(), file.flags.reset(), file.residuals.reset();
+        file.sections.clear();
+        if (--w.files_left == 0) {
+            w.enumeration = SchemeEnumeration{};
+            w.remap = SectionPayload{};
+        }
+        step_();
+    }
+
+    // Each file's seconds: its own tasks' times plus an equal share of its r's shared tasks.
+    void chargeTaskTimes() {
+        size_t first = 0;
+        for (size_t k = 0; k < ranges_.size(); ++k, first += q_.methods.size())
+            for (size_t id = 0; id < task_s_.size(); ++id) {
+                if (owner_[id].first != k) continue;
+                if (owner_[id].second != kShared) out_[first + owner_[id].second].seconds += task_s_[id];
+                else
+                    for (size_t f = 0; f < q_.methods.size(); ++f)
+                        out_[first + f].seconds += task_s_[id] / double(q_.methods.size());
             }
-    std::stable_sort(jobs.begin(), jobs.end(),
-                     [](const Job& a, const Job& b) { return rawBytes(*a.section) > rawBytes(*b.section); });
-    std::vector<double> job_s(jobs.size());
-    runTasks(jobs.size(), q.threads, [&](size_t i) {
-        const auto start = std::chrono::steady_clock::now();
-        encodeSection(*jobs[i].section, q.zstd_level);
-        job_s[i] = secondsSince(start);
-    });
-    for (size_t i = 0; i < jobs.size(); ++i) task_s[jobs[i].range][jobs[i].file] += job_s[i];
-    for (size_t k = 0; k < ranges.size(); ++k)
-        for (auto& file : ranges[k]->files)
-            for (SectionPayload& s : file)
-                if (s.kind == SectionKind::Remap && &s != remap_owner[k]) s = *remap_owner[k];
-}
+    }
 
-uint64_t storedBytes(const std::vector<SectionPayload>& file) {
-    uint64_t n = 0;
-    for (const SectionPayload& s : file) n += s.codec == SectionCodec::None ? rawBytes(s) : s.encoded.size();
-    return n;
-}
+    const TableSetRequest& q_;
+    std::function<void()> step_;
+    std::vector<std::unique_ptr<RangeWork>> ranges_;
+    std::vector<WrittenTable> out_;                          // r, then method
+    std::vector<std::unique_ptr<SectionEncoder>> encoders_;  // one per worker
+    TaskGraph graph_;
+    std::vector<std::pair<size_t, size_t>> owner_;  // (range, file or kShared) of each task
+    std::vector<double> task_s_;                    // each task's duration
+};
 
 }  // namespace
 
 std::vector<WrittenTable> writeTableSet(const TableSetRequest& q,
                                         const std::function<void(uint64_t, uint64_t)>& progress) {
-    // Progress counts two steps per file: its table generated, then its file written.
+    // Everything generateTable would refuse, refused before anything is written.
+    for (int r : q.ranges) {
+        checkScheme(q.scheme, r);
+        checkTableLevel(q.scheme, r, q.have_level ? q.level : midpointLevel(r));
+    }
+    // Progress counts two steps per file: its entries computed, then its file written.
     const uint64_t steps = 2 * q.ranges.size() * q.methods.size();
     std::atomic<uint64_t> done{0};
-    auto step = [&] {
+    SetRun set(q, [&] {
         const uint64_t now = ++done;
         if (progress) progress(now, steps);
-    };
-    std::vector<std::unique_ptr<RangeWork>> ranges;
-    for (int r : q.ranges) ranges.push_back(generateRange(q, r, step));
-    std::vector<std::vector<double>> task_s(ranges.size(), std::vector<double>(q.methods.size(), 0.0));
-    encodeAll(ranges, q, task_s);
-
-    // Every file laid out, hashed and written, each one task, largest first.
-    std::vector<WrittenTable> out;
-    std::vector<std::pair<size_t, size_t>> order;  // (range, file) of each entry of `out`
-    for (size_t k = 0; k < ranges.size(); ++k)
-        for (size_t f = 0; f < q.methods.size(); ++f) {
-            WrittenTable t;
-            t.r = ranges[k]->r;
-            t.method = q.methods[f];
-            t.scheme = q.scheme;
-            t.level = ranges[k]->level;
-            t.entries = ranges[k]->enumeration.entries;
-            t.name = standardTableName(t.r, t.method, t.scheme, t.level);
-            t.path = q.out_dir + "/" + t.name;
-            out.push_back(t);
-            order.push_back({k, f});
-        }
-    std::vector<size_t> by_size(out.size());
-    for (size_t i = 0; i < by_size.size(); ++i) by_size[i] = i;
-    auto size_of = [&](size_t i) { return storedBytes(ranges[order[i].first]->files[order[i].second]); };
-    std::stable_sort(by_size.begin(), by_size.end(), [&](size_t a, size_t b) { return size_of(a) > size_of(b); });
-    runTasks(by_size.size(), q.threads, [&](size_t j) {
-        const auto start = std::chrono::steady_clock::now();
-        const size_t i = by_size[j];
-        RangeWork& w = *ranges[order[i].first];
-        const std::vector<uint8_t> bytes =
-            encodeTableFile(w.tables[order[i].second].params, w.files[order[i].second], q.zstd_level, out[i].path);
-        Sha256 hash;
-        hash.update(bytes.data(), bytes.size());
-        out[i].sha256 = hash.hexDigest();
-        out[i].bytes = bytes.size();
-        writeFileAtomically(out[i].path, bytes, "table file");
-        task_s[order[i].first][order[i].second] += secondsSince(start);
-        step();
     });
-    for (size_t i = 0; i < out.size(); ++i)
-        out[i].seconds = ranges[order[i].first]->generate_s / double(q.methods.size()) +
-                         task_s[order[i].first][order[i].second];
-    return out;
+    return set.run();
 }
 
 std::string manifestText(const std::vector<WrittenTable>& tables) {

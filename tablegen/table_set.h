@@ -1,9 +1,10 @@
 // Writing a set of table files, e.g. the standard set (r = 2..10 x three methods, exact48, the
-// midpoint level; tables/MANIFEST.tsv): the tables are generated range by range (each fit runs on
-// every thread), then every section of every file is compressed and checksummed as one task of a
-// pool, largest first, and then every file is laid out, hashed (SHA-256) and written atomically as
-// one task of a pool, largest first. Each task's bytes depend only on its inputs, never on the
-// schedule or the thread count, so the files are identical to one-at-a-time generateTableFile.
+// midpoint level; tables/MANIFEST.tsv), as one graph of tasks on the thread pool (TaskGraph):
+// per r its enumeration, then per file its fits in ranges of entries, the compression and
+// checksums of each of its sections (the remap, the same for every method, once per r), and its
+// layout, SHA-256 and atomic write. The stages of different files overlap, so that every worker
+// stays busy to the end. Each task's bytes depend only on its inputs, never on the schedule or
+// the thread count, so the files are identical to one-at-a-time generateTableFile.
 #pragma once
 
 #include <cstdint>
@@ -34,7 +35,7 @@ struct WrittenTable {
     double level = 0;
     uint64_t entries = 0, bytes = 0;
     std::string sha256;          // hex, of the whole file
-    double seconds = 0;          // wall time of its r shared equally among that r's files
+    double seconds = 0;          // its tasks' times, its r's enumeration and remap shared equally
 };
 
 // Generates and writes every (r, method) file of the request, returns them in request order

@@ -195,7 +195,8 @@ int run(int argc, char** argv) {
                   "tablegen --out DIR --scene VOLUME --r R [--iso L] [--quant Q] [--clamp-step S] [--method LIST]",
                   "Writes one table file per (r, method, scheme, level), named\n"
                   "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file\n"
-                  "(time_s: its share of its r's generation plus its own compression and writing).\n"
+                  "(time_s: the time of its own tasks, fits, compression and writing, plus its share of\n"
+                  "its r's enumeration; files are made side by side, so the rows add up to more than the wall time).\n"
                   "Without arguments it prints this text: give --out DIR, or --all for tables/generated.");
     addSetOptions(p, o);
     addSceneOptions(p, o);
