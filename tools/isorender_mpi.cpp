@@ -57,6 +57,7 @@ const char* const kStages[] = {"start", "reading the slab", "opening the table",
                                "rendering", "compositing", "writing", "statistics"};
 enum Stage { kStart, kReading, kTable, kBlocks, kRendering, kCompositing, kWriting, kStatistics };
 int g_rank = 0, g_size = 1, g_timeout = 600;
+double g_agreement_wait_s = 0;  // how long the last agreement waited for the other processes
 
 void onTimeout(int) {
     char msg[256];
@@ -71,7 +72,12 @@ struct Stop {
     int status;
 };
 
-// Runs step on every process, then lets all of them learn whether it failed anywhere: on failure
+double seconds(std::chrono::steady_clock::time_point since) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Runs step on every process, then lets all of them learn whether it failed anywhere (the wait
+// for the others is kept in g_agreement_wait_s): on failure
 // the failing processes print their error, the others which process stopped them, and all throw
 // Stop with exit status 1. Every process must call it at the same points, which keeps every
 // collective reachable.
@@ -85,9 +91,9 @@ void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
         if (error.empty()) error = "unknown error";
     }
     int mine = error.empty() ? g_size : g_rank, first = 0;
-    MPI_Request request;
-    MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm, &request);
-    waitFor(request);
+    const auto t0 = std::chrono::steady_clock::now();
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    g_agreement_wait_s = seconds(t0);
     if (first == g_size) return;
     if (!error.empty())
         std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, error.c_str());
@@ -97,9 +103,6 @@ void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
     throw Stop{cli::kExitFailure};
 }
 
-double seconds(std::chrono::steady_clock::time_point since) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 struct Command {
     std::string input;
@@ -255,9 +258,7 @@ void prepareRender(MPI_Comm comm, Job& job) {
         range[0] = mb.data_min, range[1] = -mb.data_max;
     });
     double global[2];
-    MPI_Request request;
-    MPI_Iallreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, comm, &request);
-    waitFor(request);
+    MPI_Allreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, comm);
     job.data_min = global[0], job.data_max = -global[1];
     // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
     agree(comm, kBlocks, [&] {
@@ -280,6 +281,7 @@ void renderSlab(MPI_Comm comm, Job& job) {
         job.cam = makeCamera(opt.view, job.slab.full_dims, job.slab.volume.spacing);
         if (job.renderer) job.renderer->render(*job.table, opt, job.partial, &job.st, &job.events);
     });
+    job.fig[kWaitS] = g_agreement_wait_s;  // the slowest render's lead: the decomposition's imbalance
     // What the render held besides the samples: the partial image, its coverage masks and
     // finished-pixel map (render/renderer.cpp), and the change records.
     if (job.renderer) {
@@ -300,16 +302,15 @@ void renderSlab(MPI_Comm comm, Job& job) {
     job.fig[kCellsChanging] = double(std::max<int64_t>(st.cells_changing, 0));
 }
 
-// The compositing. The wait for the slowest render is measured apart: it is the decomposition's
-// imbalance, not a cost of compositing. A failure met by every process alike (CompositeError)
-// stops the job as any other step's does; any other leaves processes in a collective, so it aborts.
+// The compositing, after a barrier: the processes release their samples at different speeds, and
+// that wait, like the one for the slowest render, is measured apart (wait_s), not as compositing.
+// A failure met by every process alike (CompositeError) stops the job as any other step's does;
+// any other leaves processes in a collective, so it aborts.
 void composite(MPI_Comm comm, Job& job) {
     g_stage = kCompositing;
     const auto t0 = std::chrono::steady_clock::now();
-    MPI_Request request;
-    MPI_Ibarrier(comm, &request);
-    waitFor(request);
-    job.fig[kWaitS] = seconds(t0);
+    MPI_Barrier(comm);
+    job.fig[kWaitS] += seconds(t0);
     std::vector<int> order(static_cast<size_t>(g_size));
     for (int k = 0; k < g_size; ++k) order[size_t(k)] = job.cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back
     const cli::SharedRenderOptions& shared = job.c.shared;
@@ -448,7 +449,6 @@ int run(int argc, char** argv, MPI_Comm comm) {
     Job job;
     const int status = parseCommand(argc, argv, comm, job.c);
     if (status >= 0) return status;
-    chooseWaiting(comm);
     if (g_timeout > 0) {
         std::signal(SIGALRM, onTimeout);
         alarm(unsigned(g_timeout));

@@ -1,9 +1,6 @@
 // Compositing of recorded pixel changes in tiles owned by their front-most process (mpi_composite.h).
 #include "tools/mpi_composite.h"
 
-#include <time.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <climits>
@@ -20,10 +17,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-bool g_sleep_waits = false;
-
-void finish(MPI_Request& request) { waitFor(request); }
-
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 bool bitAt(const uint64_t* bits, size_t i) { return (bits[i >> 6] >> (i & 63)) & 1; }
@@ -33,9 +26,7 @@ void setBit(uint64_t* bits, size_t i) { bits[i >> 6] |= uint64_t(1) << (i & 63);
 // none does and no process is left waiting in the next collective.
 void agreeCountsFit(MPI_Comm comm, uint64_t largest, const char* what) {
     int fits = largest <= uint64_t(INT_MAX), all = 0;
-    MPI_Request request;
-    MPI_Iallreduce(&fits, &all, 1, MPI_INT, MPI_MIN, comm, &request);
-    finish(request);
+    MPI_Allreduce(&fits, &all, 1, MPI_INT, MPI_MIN, comm);
     if (!all) throw CompositeError(std::string("compositing: ") + what + " exceed one MPI message on some process; use more processes");
 }
 
@@ -81,9 +72,7 @@ std::vector<int> tileOwners(MPI_Comm comm, const TileGrid& grid, const std::vect
     for (size_t t = 0; t < grid.tiles(); ++t)
         if (changes[t]) setBit(mine.data(), t);
     sameCount(words * n, "the tile maps");
-    MPI_Request request;
-    MPI_Iallgather(mine.data(), int(words), MPI_UINT64_T, all.data(), int(words), MPI_UINT64_T, comm, &request);
-    finish(request);
+    MPI_Allgather(mine.data(), int(words), MPI_UINT64_T, all.data(), int(words), MPI_UINT64_T, comm);
     out.bytes_sent += words * 8 * (n - 1), out.bytes_received += words * 8 * (n - 1);
     std::vector<int> owner(grid.tiles(), -1);
     for (size_t w = 0; w < words; ++w) {
@@ -164,9 +153,7 @@ void exchangeAndReplay(MPI_Comm comm, CompositeMode mode, const TileGrid& grid, 
     auto t0 = Clock::now();
     const size_t n = order.size();
     std::vector<uint64_t> incoming(n);
-    MPI_Request request;
-    MPI_Ialltoall(outgoing.count.data(), 1, MPI_UINT64_T, incoming.data(), 1, MPI_UINT64_T, comm, &request);
-    finish(request);
+    MPI_Alltoall(outgoing.count.data(), 1, MPI_UINT64_T, incoming.data(), 1, MPI_UINT64_T, comm);
     uint64_t sent = 0, received = 0;
     for (size_t k = 0; k < n; ++k) sent += outgoing.count[k], received += incoming[k];
     agreeCountsFit(comm, std::max(sent, received), "the changes exchanged");
@@ -179,9 +166,8 @@ void exchangeAndReplay(MPI_Comm comm, CompositeMode mode, const TileGrid& grid, 
     MPI_Type_contiguous(int(sizeof(PixelEvent)), MPI_BYTE, &event_type);
     MPI_Type_commit(&event_type);
     std::unique_ptr<PixelEvent[]> recv(new PixelEvent[received]);
-    MPI_Ialltoallv(outgoing.records.get(), send_count.data(), send_displ.data(), event_type, recv.get(),
-                   recv_count.data(), recv_displ.data(), event_type, comm, &request);
-    finish(request);
+    MPI_Alltoallv(outgoing.records.get(), send_count.data(), send_displ.data(), event_type, recv.get(),
+                  recv_count.data(), recv_displ.data(), event_type, comm);
     MPI_Type_free(&event_type);
     out.events_sent = sent;
     out.bytes_sent += sent * sizeof(PixelEvent), out.bytes_received += received * sizeof(PixelEvent);
@@ -216,9 +202,7 @@ uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<
             }
     }
     sameCount(words, "the half-coverage map");
-    MPI_Request request;
-    MPI_Iallreduce(MPI_IN_PLACE, half.data(), int(words), MPI_UINT64_T, MPI_BOR, comm, &request);
-    finish(request);
+    MPI_Allreduce(MPI_IN_PLACE, half.data(), int(words), MPI_UINT64_T, MPI_BOR, comm);
     out.bytes_sent += words * 8, out.bytes_received += words * 8;
     if (row_lo >= row_hi) return 0;
     // Other tiles hold this process's own masks, or none: the bit stands in for them, so that the
@@ -235,11 +219,6 @@ uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<
             }
     }
     return closeCoverageCracks(masks, grid.width, grid.height, row_lo, row_hi, rgba);
-}
-
-// Waits for every request, as waitFor does.
-void finishAll(std::vector<MPI_Request>& requests) {
-    for (MPI_Request& r : requests) finish(r);
 }
 
 // Pixels [first, first + count) of one row, all of one owner.
@@ -368,9 +347,7 @@ void gatherPixels(MPI_Comm comm, const TileGrid& grid, const std::vector<int>& o
         out.png = png;
     }
     out.convert_s = secondsSince(t0);
-    MPI_Request check;
-    MPI_Iallreduce(MPI_IN_PLACE, &convert.bad, 1, MPI_DOUBLE, MPI_MIN, comm, &check);
-    finish(check);
+    MPI_Allreduce(MPI_IN_PLACE, &convert.bad, 1, MPI_DOUBLE, MPI_MIN, comm);
     if (convert.bad != HUGE_VAL)
         throw CompositeError("compositing: pixel (" + std::to_string(size_t(convert.bad) % size_t(grid.width)) + ", " +
                              std::to_string(size_t(convert.bad) / size_t(grid.width)) + ") is not a finite value");
@@ -396,7 +373,7 @@ void gatherPixels(MPI_Comm comm, const TileGrid& grid, const std::vector<int>& o
             }
         }
     }
-    finishAll(requests);
+    MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
     for (MPI_Datatype& t : types) MPI_Type_free(&t);
 }
 
@@ -417,34 +394,6 @@ FreshBytes& FreshBytes::operator=(FreshBytes&& other) noexcept {
         other.data_ = nullptr, other.size_ = 0;
     }
     return *this;
-}
-
-void chooseWaiting(MPI_Comm comm) {
-    MPI_Comm node;
-    MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
-    int here = 1;
-    MPI_Comm_size(node, &here);
-    MPI_Comm_free(&node);
-    const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    g_sleep_waits = cores > 0 && here > cores;
-}
-
-bool waitsBySleeping() { return g_sleep_waits; }
-
-void waitFor(MPI_Request& request) {
-    if (!g_sleep_waits) {
-        MPI_Wait(&request, MPI_STATUS_IGNORE);
-        return;
-    }
-    // Short waits end soon after the request does; long ones cost the waiting process little.
-    long pause_ns = 10000;
-    for (int done = 0;;) {
-        MPI_Test(&request, &done, MPI_STATUS_IGNORE);
-        if (done) return;
-        const timespec pause{0, pause_ns};
-        nanosleep(&pause, nullptr);
-        pause_ns = std::min(2 * pause_ns, 200000L);
-    }
 }
 
 CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vector<std::vector<PixelEvent>>& events,
@@ -480,9 +429,7 @@ CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vec
 
     t0 = Clock::now();
     uint64_t closed = coverage ? resolveOwnTiles(comm, grid, owner, rank, rgba, masks, out) : 0;
-    MPI_Request request;
-    MPI_Ireduce(rank == root ? MPI_IN_PLACE : &closed, &closed, 1, MPI_UINT64_T, MPI_SUM, root, comm, &request);
-    finish(request);
+    MPI_Reduce(rank == root ? MPI_IN_PLACE : &closed, &closed, 1, MPI_UINT64_T, MPI_SUM, root, comm);
     out.pixels_closed = rank == root ? closed : 0;
     out.resolve_s = secondsSince(t0);
 

@@ -61,16 +61,6 @@ private:
     size_t size_ = 0;
 };
 
-// How this process waits for a collective to finish: MPI's own wait, which spins (the lowest
-// latency while every process has a core of its own), or, when the node runs more processes of
-// comm than it has cores, MPI_Test with sleeps of about 20 us between, so that a waiting process
-// leaves its core to those still working instead of taking half of it. Collective over comm (it
-// counts the processes on each node); the choice holds for every later wait.
-void chooseWaiting(MPI_Comm comm);
-// Waits for the request as chosen (MPI_Wait before chooseWaiting).
-void waitFor(MPI_Request& request);
-bool waitsBySleeping();
-
 // What the root receives: the premultiplied float image and/or the PNG samples writePng would
 // store for it (formats/image/image_io.h: pngSamples), each converted where its tile was
 // composited.
