@@ -203,7 +203,9 @@ uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<
     }
     sameCount(words, "the half-coverage map");
     MPI_Allreduce(MPI_IN_PLACE, half.data(), int(words), MPI_UINT64_T, MPI_BOR, comm);
-    out.bytes_sent += words * 8, out.bytes_received += words * 8;
+    int processes = 1;
+    MPI_Comm_size(comm, &processes);
+    if (processes > 1) out.bytes_sent += words * 8, out.bytes_received += words * 8;  // its share, the union
     if (row_lo >= row_hi) return 0;
     // Other tiles hold this process's own masks, or none: the bit stands in for them, so that the
     // resolve reads the right neighbours and changes no pixel outside this process's tiles.
