@@ -17,8 +17,8 @@
 
 namespace isoplane {
 
-// Ranges below this are left to the allocator: a huge page would be mostly unused.
-constexpr size_t kLargeBufferMinimum = size_t(4) << 20;
+// Ranges below this are left to the allocator: a huge page would be more than half unused.
+constexpr size_t kLargeBufferMinimum = size_t(1) << 20;
 
 // Advises huge pages for the 2 MiB-aligned part of [data, data + bytes) (nothing for a small
 // range). Best before the range is first written: pages already faulted in stay as they are.

@@ -101,12 +101,11 @@ SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
     const bool with_complement = scheme == Scheme::Exact96;
     const PaperIndexer paper(r);
     const uint64_t n = keys.size();
-    // Each array written in full before it is read, in huge pages where the kernel has them.
-    std::vector<uint32_t> rep_index, class_of;
-    std::vector<uint8_t> rep_symmetry, rep_complement;
-    reserveLarge(rep_index, n), reserveLarge(class_of, n), reserveLarge(out.remap, n), reserveLarge(out.entry_keys, n);
-    reserveLarge(rep_symmetry, n), reserveLarge(rep_complement, n);
-    rep_index.resize(n), rep_symmetry.resize(n), rep_complement.resize(n);
+    // Every element written before it is read (class_of: at the representatives, the only
+    // indices rep_index holds), so none is zero-filled first; huge pages where the kernel has them.
+    LargeArray<uint32_t> rep_index(n), class_of(n);
+    LargeArray<uint8_t> rep_symmetry(n), rep_complement(n);
+    reserveLarge(out.remap, n), reserveLarge(out.entry_keys, n);
     parallelFor(n, threads, [&](uint64_t begin, uint64_t end) {
         uint8_t t[8], rep[8];
         for (uint64_t p = begin; p < end; ++p) {
@@ -118,7 +117,6 @@ SchemeEnumeration enumerateScheme(Scheme scheme, int r, int threads) {
             rep_complement[p] = form.complement;
         }
     });
-    class_of.resize(n, 0);
     uint32_t classes = 0;
     for (uint64_t p = 0; p < n; ++p)
         if (rep_index[p] == p) {
