@@ -1,27 +1,75 @@
 // Class enumeration for the exact schemes (derivation in tablegen/enumerate.h).
 #include "tablegen/enumerate.h"
 
+#include <cstring>
+
+#if defined(__SSSE3__) && defined(__x86_64__)
+#define ISOPLANE_SSSE3_KEYS 1
+#include <tmmintrin.h>
+#endif
+
 #include "common/parallel.h"
 #include "formats/large_buffer.h"
 
 namespace isoplane {
 namespace {
 
-// kToOrigin[j]: the 6 symmetries g with g(j) = 0.
+// g[j]: the 6 symmetries g with g(j) = 0; with SSSE3 also, per pair of them, the byte shuffle
+// that permutes a tuple by both at once (bytes 0..7 the first image, 8..15 the second).
 struct ToOrigin {
     uint8_t g[8][6];
+#ifdef ISOPLANE_SSSE3_KEYS
+    __m128i shuffle[8][3];
+#endif
     ToOrigin() {
         int count[8] = {};
         for (int s = 0; s < kSymmetryCount; ++s) {
             const int j = cubeSymmetries()[s].source[0];
             g[j][count[j]++] = uint8_t(s);
         }
+#ifdef ISOPLANE_SSSE3_KEYS
+        for (int j = 0; j < 8; ++j)
+            for (int q = 0; q < 3; ++q) {
+                alignas(16) uint8_t mask[16];
+                for (int k = 0; k < 8; ++k) {
+                    mask[k] = cubeSymmetries()[g[j][2 * q]].source[k];
+                    mask[8 + k] = cubeSymmetries()[g[j][2 * q + 1]].source[k];
+                }
+                shuffle[j][q] = _mm_load_si128(reinterpret_cast<const __m128i*>(mask));
+            }
+#endif
     }
 };
 
 const ToOrigin& toOrigin() {
     static const ToOrigin instance;
     return instance;
+}
+
+// The keys (tupleKey) of the images of `source` under the 6 symmetries g[j], in that order.
+// With SSSE3 two images per shuffle; a multiply-add by 16 and 1 joins neighbouring values into
+// bytes and a pack puts each key's four bytes together, most significant first.
+inline void imageKeys(const ToOrigin& to, int j, const uint8_t source[8], uint32_t keys[6]) {
+#ifdef ISOPLANE_SSSE3_KEYS
+    uint64_t word;
+    std::memcpy(&word, source, 8);
+    const __m128i tuple = _mm_cvtsi64_si128(int64_t(word));
+    const __m128i weights = _mm_set1_epi16(0x0110);  // bytes 16, 1: high nibble first
+    for (int q = 0; q < 3; ++q) {
+        const __m128i pairs = _mm_maddubs_epi16(_mm_shuffle_epi8(tuple, to.shuffle[j][q]), weights);
+        const uint64_t both = uint64_t(_mm_cvtsi128_si64(_mm_packus_epi16(pairs, pairs)));
+        keys[2 * q] = __builtin_bswap32(uint32_t(both));
+        keys[2 * q + 1] = __builtin_bswap32(uint32_t(both >> 32));
+    }
+#else
+    static const auto& group = cubeSymmetries();
+    for (int s = 0; s < 6; ++s) {
+        const uint8_t* src = group[to.g[j][s]].source;
+        uint32_t key = 0;
+        for (int k = 0; k < 8; ++k) key = key << 4 | source[src[k]];
+        keys[s] = key;
+    }
+#endif
 }
 
 }  // namespace
@@ -48,7 +96,6 @@ std::vector<uint32_t> paperFormKeys(int r) {
 
 CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_complement) {
     static const ToOrigin& to = toOrigin();
-    static const auto& group = cubeSymmetries();
     CanonicalForm best{0xFFFFFFFFu, 0, false};
     int lo = t[0], hi = t[0];
     for (int i = 1; i < 8; ++i) hi = t[i] > hi ? t[i] : hi;
@@ -62,11 +109,11 @@ CanonicalForm canonicalOfPaperForm(const uint8_t t[8], int r, bool with_compleme
         const int first = pass ? complement_first : lo;
         for (int j = 0; j < 8; ++j) {
             if (source[j] != first) continue;
+            uint32_t keys[6];
+            imageKeys(to, j, source, keys);
             for (int s = 0; s < 6; ++s) {
                 const int g = to.g[j][s];
-                const uint8_t* src = group[g].source;
-                uint32_t key = 0;
-                for (int k = 0; k < 8; ++k) key = key << 4 | source[src[k]];
+                const uint32_t key = keys[s];
                 if (key < best.key || (key == best.key && pass == best.complement && g < best.symmetry))
                     best = {key, uint8_t(g), pass == 1};
             }
