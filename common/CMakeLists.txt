@@ -1,4 +1,5 @@
-# Header-only helpers below every other layer, standard library only: the thread pool.
+# Header-only helpers below every other layer, standard library and POSIX only: the thread pool,
+# huge-page memory and the uninitialized large arrays built on it.
 add_library(isoplane_parallel INTERFACE)
 target_include_directories(isoplane_parallel INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_parallel INTERFACE Threads::Threads)

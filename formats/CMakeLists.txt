@@ -1,7 +1,6 @@
 # Each on-disk format lives in its own folder with its SPEC.md, reader and writer.
-# file_io: whole-file reads and atomic writes, shared by every writer; large_buffer: huge-page
-# buffers for the writers' large transient data.
-add_library(isoplane_file_io STATIC file_io.cpp large_buffer.cpp)
+# file_io: whole-file reads and atomic writes, shared by every writer.
+add_library(isoplane_file_io STATIC file_io.cpp)
 target_include_directories(isoplane_file_io PUBLIC ${PROJECT_SOURCE_DIR})
 add_subdirectory(table)
 add_subdirectory(volume)

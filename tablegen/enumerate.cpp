@@ -8,8 +8,8 @@
 #include <tmmintrin.h>
 #endif
 
+#include "common/large_array.h"
 #include "common/parallel.h"
-#include "formats/large_buffer.h"
 
 namespace isoplane {
 namespace {

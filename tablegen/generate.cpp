@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/large_array.h"
 #include "common/parallel.h"
-#include "formats/large_buffer.h"
 #include "tablegen/entry.h"
 
 namespace isoplane {

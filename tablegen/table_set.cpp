@@ -6,9 +6,9 @@
 #include <cstdio>
 #include <memory>
 
+#include "common/large_array.h"
 #include "common/parallel.h"
 #include "formats/file_io.h"
-#include "formats/large_buffer.h"
 #include "formats/table/table_writer.h"
 #include "tablegen/generate.h"
 #include "tablegen/sha256.h"

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "common/large_array.h"
 #include "formats/file_io.h"
-#include "formats/large_buffer.h"
 #include "runtime/table_layout.h"
 #include "runtime/isoplane.h"
 
