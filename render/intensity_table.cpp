@@ -12,23 +12,38 @@
 
 namespace isoplane {
 
+namespace {
+
+// Address space only: the memory is touched when handed out (MAP_NORESERVE: no commit charge).
+void* reserveArena(size_t bytes, int r) {
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (p == MAP_FAILED)
+        throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
+                    " MiB of address space for r = " + std::to_string(r) + ".");
+#ifdef MADV_HUGEPAGE
+    madvise(p, bytes, MADV_HUGEPAGE);  // advice only: 4 KB pages still work
+#endif
+    return p;
+}
+
+}  // namespace
+
 IntensityTable::IntensityTable(int r, const Lighting& lighting, const std::array<double, 3>& d)
-    : r_(r), page_count_(size_t(r) * r * r * r), lighting_(lighting), d_(d),
-      pages_(new std::atomic<Slot*>[page_count_]), page_epoch_(new std::atomic<uint32_t>[page_count_]) {
+    : r_(r), page_count_(size_t(r) * r * r * r), line_count_(size_t(r) * r), lighting_(lighting), d_(d),
+      pages_(new std::atomic<Line*>[page_count_]), page_epoch_(new std::atomic<uint32_t>[page_count_]) {
     for (size_t i = 0; i < page_count_; ++i) {
         pages_[i].store(nullptr, std::memory_order_relaxed);
         page_epoch_[i].store(0, std::memory_order_relaxed);
     }
-    // Address space only: pages are touched when installed (MAP_NORESERVE: no commit charge).
-    arena_bytes_ = page_count_ * page_count_ * sizeof(Slot);
-    void* p = mmap(nullptr, arena_bytes_, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (p == MAP_FAILED)
-        throw Error("The intensity table could not reserve " + std::to_string(arena_bytes_ >> 20) +
-                    " MiB of address space for r = " + std::to_string(r) + ".");
-#ifdef MADV_HUGEPAGE
-    madvise(p, arena_bytes_, MADV_HUGEPAGE);  // advice only: 4 KB pages still work
-#endif
-    arena_ = static_cast<Slot*>(p);
+    page_arena_bytes_ = page_count_ * line_count_ * sizeof(Line);
+    line_arena_bytes_ = page_count_ * page_count_ * sizeof(Slot);
+    page_arena_ = static_cast<Line*>(reserveArena(page_arena_bytes_, r));
+    try {
+        line_arena_ = static_cast<Slot*>(reserveArena(line_arena_bytes_, r));
+    } catch (...) {
+        munmap(page_arena_, page_arena_bytes_);
+        throw;
+    }
 }
 
 void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>& d) {
@@ -38,12 +53,9 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
     ++use_epoch_;
     shape_count_.store(0, std::memory_order_relaxed);
     if (++epoch_ > kIntensityMaxEpoch) {
-        for (size_t i = 0; i < page_count_; ++i) {
-            Slot* page = pages_[i].load(std::memory_order_relaxed);
-            page_epoch_[i].store(0, std::memory_order_relaxed);
-            if (!page) continue;
-            for (size_t k = 0; k < page_count_; ++k) page[k].entry.store(0, std::memory_order_relaxed);
-        }
+        for (size_t i = 0; i < page_count_; ++i) page_epoch_[i].store(0, std::memory_order_relaxed);
+        const size_t slots = lines_allocated_ * line_count_;  // the lines in use, packed from the start
+        for (size_t k = 0; k < slots; ++k) line_arena_[k].entry.store(0, std::memory_order_relaxed);
         epoch_ = 1;
     }
 }
@@ -74,7 +86,8 @@ void IntensityTable::claimPage(uint32_t hi) {
 }
 
 IntensityTable::~IntensityTable() {
-    munmap(arena_, arena_bytes_);
+    munmap(page_arena_, page_arena_bytes_);
+    munmap(line_arena_, line_arena_bytes_);
     if (shapes_) munmap(shapes_, shape_capacity_ * sizeof(FragmentShape));
 }
 
@@ -93,16 +106,27 @@ void IntensityTable::keepShapes() {
     shapes_ = static_cast<std::atomic<uint32_t>*>(p);
 }
 
-IntensityTable::Slot* IntensityTable::installPage(uint32_t hi) {
+IntensityTable::Line* IntensityTable::installPage(uint32_t hi) {
     std::lock_guard<std::mutex> lock(install_mutex_);
-    Slot* page = pages_[hi].load(std::memory_order_acquire);
+    Line* page = pages_[hi].load(std::memory_order_acquire);
     if (page) return page;
-    // Zero-filled anonymous memory: every entry reads as "not computed" (epoch 0), alpha 0. An
-    // all-zero Slot is a valid std::atomic object representation on every platform we build for.
-    page = arena_ + pages_allocated_.load(std::memory_order_relaxed) * page_count_;
+    // Zero-filled anonymous memory: every line pointer reads as null. An all-zero std::atomic is
+    // a valid object representation on every platform we build for.
+    page = page_arena_ + pages_allocated_.load(std::memory_order_relaxed) * line_count_;
     pages_allocated_.fetch_add(1, std::memory_order_relaxed);
     pages_[hi].store(page, std::memory_order_release);
     return page;
+}
+
+IntensityTable::Slot* IntensityTable::installLine(Line* page, uint32_t mid) {
+    std::lock_guard<std::mutex> lock(install_mutex_);
+    Slot* line = page[mid].load(std::memory_order_acquire);
+    if (line) return line;
+    // Zero-filled, or cleared by reset(): every entry reads as "not computed" (epoch 0), alpha 0.
+    line = line_arena_ + lines_allocated_ * line_count_;
+    ++lines_allocated_;
+    page[mid].store(line, std::memory_order_release);
+    return line;
 }
 
 uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now) {

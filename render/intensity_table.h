@@ -1,6 +1,7 @@
 // The intensity table of paper section 4.2: the colour reflected by the isoplane of each 8-tuple,
-// computed on demand and cached. r^4 page pointers are indexed by v0..v3; a page of r^4 entries,
-// indexed by v4..v7, is allocated the first time one of its entries is needed. An entry is 4 bytes:
+// computed on demand and cached. r^4 page pointers are indexed by v0..v3; a page is a directory
+// of r^2 line pointers indexed by v4, v5, and a line holds the r^2 entries of v6, v7. A page and
+// a line are allocated the first time one of their entries is needed. An entry is 4 bytes:
 // R, G, B (8 bits each) and a flags byte: three kIntensity* bits and a 5-bit render epoch.
 //
 // Reuse across images: the renderer keeps one table and calls reset() before
@@ -14,15 +15,19 @@
 // This is the paper's caching idea applied to the view-dependent geometry as well; the colour
 // entry itself keeps the paper's 4-byte layout.
 //
-// Memory: the pages come from one reserved address range (r^4 pages of virtual memory, none of it
+// Memory: directories and lines come from two reserved address ranges (virtual memory, none of it
 // touched until used), handed out in order of first use and backed by transparent huge pages where
-// the kernel allows. A scene touches a few hundred to a few thousand pages of 32 KB, each holding
-// a handful of live entries, so with 4 KB pages nearly every look-up was a TLB miss (the largest
-// single cost per surface cell, measured with perf); packed in first-use order they share a few
-// dozen 2 MB pages. Fresh anonymous memory is zero, so a new page needs no clearing.
+// the kernel allows. A scene uses a few hundred to a few thousand pages, each with a handful of
+// live entries: with whole pages of r^4 entries (32 KB at r = 8) the sphere 512 touched 31 MB for
+// its 15 k entries, and first touching fresh memory is the dearest part of a cold image on a
+// virtual machine (docs/renderer.md, "The cold first image"). Lines of r^2 entries (512 B at
+// r = 8) hold the same entries in a few MB, packed in first-use order, which also keeps the
+// look-ups within a few 2 MB pages of the TLB (with 4 KB pages nearly every look-up was a TLB
+// miss, measured with perf). Fresh anonymous memory is zero, so a new directory or line needs no
+// clearing.
 //
-// Thread safety: one table is shared by all render threads. A page is installed under a mutex (a
-// few thousand times per scene at most) and published with release order. An entry is one 32-bit atomic word, published with
+// Thread safety: one table is shared by all render threads. A page or a line is installed under a
+// mutex (a few thousand times per scene at most) and published with release order. An entry is one 32-bit atomic word, published with
 // release order after its area, so a reader that sees the computed flag also sees the area. Two
 // threads may compute the same entry at once; both compute the same value, and only the one whose
 // store wins counts it as a distinct entry.
@@ -82,14 +87,7 @@ public:
     // outward normal -normal; *computed_now is then set for the caller that stored the entry.
     template <class Geometry>
     uint32_t entry(const uint8_t v[8], float* alpha, Geometry&& geometry, bool* computed_now) {
-        const uint32_t hi = index4(v), lo = index4(v + 4);
-        Slot* page = pages_[hi].load(std::memory_order_acquire);
-        if (page == nullptr) page = installPage(hi);
-        if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
-        uint32_t e = page[lo].entry.load(std::memory_order_acquire);
-        if ((e >> kIntensityEpochShift) != epoch_) e = computeEntry(page[lo], e, geometry(v), computed_now);
-        *alpha = page[lo].alpha();
-        return e;
+        return entryAt(locate(v), v, alpha, geometry, computed_now);
     }
 
     struct Slot;
@@ -97,12 +95,14 @@ public:
     // traversal calls this for a block's surface cells before it composites them, so that the
     // cache misses overlap, and keeps the slot for entryAt().
     Slot* locate(const uint8_t v[8]) {
-        const uint32_t hi = index4(v), lo = index4(v + 4);
-        Slot* page = pages_[hi].load(std::memory_order_acquire);
+        const uint32_t hi = index4(v), mid = index2(v + 4), lo = index2(v + 6);
+        Line* page = pages_[hi].load(std::memory_order_acquire);
         if (page == nullptr) page = installPage(hi);
         if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
-        __builtin_prefetch(&page[lo]);
-        return &page[lo];
+        Slot* line = page[mid].load(std::memory_order_acquire);
+        if (line == nullptr) line = installLine(page, mid);
+        __builtin_prefetch(&line[lo]);
+        return &line[lo];
     }
     // entry() for a slot from locate(v).
     template <class Geometry>
@@ -154,24 +154,30 @@ public:
 
 private:
 
+    using Line = std::atomic<Slot*>;  // a page: r^2 pointers to lines of r^2 slots
     uint32_t index4(const uint8_t* v) const { return ((uint32_t(v[0]) * r_ + v[1]) * r_ + v[2]) * r_ + v[3]; }
-    Slot* installPage(uint32_t hi);
+    uint32_t index2(const uint8_t* v) const { return uint32_t(v[0]) * r_ + v[1]; }
+    Line* installPage(uint32_t hi);
+    Slot* installLine(Line* page, uint32_t mid);
     void claimPage(uint32_t hi);
     uint32_t computeEntry(Slot& slot, uint32_t old, const FragmentGeometry& g, bool* computed_now);
 
     int r_;
-    size_t page_count_;  // r^4 pointers, r^4 entries per page
+    size_t page_count_;  // r^4 pages, r^4 entries per page
+    size_t line_count_;  // r^2 lines per page, r^2 entries per line
     Lighting lighting_;
     std::array<double, 3> d_;
-    std::unique_ptr<std::atomic<Slot*>[]> pages_;     // r^4 pointers to pages of r^4 slots
-    Slot* arena_ = nullptr;        // r^4 pages of reserved memory, handed out in first-use order
+    std::unique_ptr<std::atomic<Line*>[]> pages_;  // r^4 pointers to pages
+    Line* page_arena_ = nullptr;   // r^4 pages of reserved memory, handed out in first-use order
+    Slot* line_arena_ = nullptr;   // r^6 lines of reserved memory, likewise
     static constexpr size_t kShapeWords = sizeof(FragmentShape) / 4;
     // Written as relaxed atomic words: two threads may compute one entry at once (each into its
     // own pool place, with the same values).
     std::atomic<uint32_t>* shapes_ = nullptr;
     size_t shape_capacity_ = 0;
     std::atomic<uint32_t> shape_count_{0};
-    size_t arena_bytes_ = 0;
+    size_t page_arena_bytes_ = 0, line_arena_bytes_ = 0;
+    size_t lines_allocated_ = 0;  // under install_mutex_
     std::mutex install_mutex_;
     std::unique_ptr<std::atomic<uint32_t>[]> page_epoch_;  // use_epoch_ of the last image that used each page
     std::atomic<size_t> pages_allocated_{0};
