@@ -7,7 +7,8 @@
 Each round runs, for every variant in turn and every case, one fresh `render_bench --runs 2
 --skip-only` process: a cold first image (fresh renderer: min-max blocks built, every buffer
 touched for the first time), a warm image of the same view and a warm new view. Alternating the
-variants inside each round spreads the noise of a shared machine over all of them. FLAGS are
+variants inside each round spreads the noise of a shared machine over all of them, and each round
+starts with the next variant, so that each follows each other one equally often. FLAGS are
 render_bench options separated by spaces (e.g. `--paper`). Prints one JSON line per process
 image kept ("cold" and "warm-new-view"; a stage a build does not report counts 0) and, at the end, one "cold_image_summary" line per
 variant and case with the medians of render_s and of its stages over the rounds.
@@ -56,8 +57,12 @@ def main():
         if os.path.exists(engine):
             cases.append(os.path.normpath(engine) + ":80")
     kept = {}
-    for _ in range(args.rounds):
-        for label, bindir, flags in variants:
+    for round_index in range(args.rounds):
+        # Each round starts with the next variant: a cold image depends on the memory the process
+        # before it freed (on this VM, memory touched again after another process freed it can
+        # be much dearer or cheaper), so every variant follows every other one equally often.
+        shift = round_index % len(variants)
+        for label, bindir, flags in variants[shift:] + variants[:shift]:
             for case in cases:
                 cmd = [os.path.join(bindir, "render_bench"), "--tables", args.tables, "--threads",
                        str(args.threads), "--runs", "2", "--skip-only", *flags, case]
