@@ -131,7 +131,8 @@ public:
     }
     // `task` waits for `prerequisite`, which must have been added before it.
     void addPrerequisite(size_t task, size_t prerequisite) {
-        if (prerequisite >= task || task >= nodes_.size()) throw std::logic_error("TaskGraph: a prerequisite must come first");
+        if (prerequisite >= task || task >= nodes_.size())
+            throw std::logic_error("TaskGraph: a prerequisite must come first");
         nodes_[prerequisite].next.push_back(task);
         ++nodes_[task].waiting;
     }

@@ -120,7 +120,8 @@ private:
             graph_.addPrerequisite(fits.back(), enumerate);
         }
         for (size_t s = 0; s < 3; ++s) {
-            encodings.push_back(add(k, f, kEncode, [this, &file, s](int worker) { encoders_[worker]->encode(file.sections[s]); }));
+            encodings.push_back(
+                add(k, f, kEncode, [this, &file, s](int worker) { encoders_[worker]->encode(file.sections[s]); }));
             for (size_t fit : fits) graph_.addPrerequisite(encodings.back(), fit);
         }
         const size_t write = add(k, f, kWrite, [this, &w, &file, index](int) { writeFile(w, file, out_[index]); });
@@ -139,15 +140,20 @@ private:
     void enumerateRange(RangeWork& w) {
         w.enumeration = enumerateScheme(q_.scheme, w.r, 1);
         const SchemeEnumeration& e = w.enumeration;
-        if (!e.remap.empty()) w.remap = tableSections(tableParameters(e, Method::EdgeCrossings, w.level), nullptr,
-                                                      nullptr, nullptr, &e.remap).back();
+        // The remap section as tableSections makes it for every file (whatever the method), kept
+        // apart to be encoded once.
+        if (!e.remap.empty()) {
+            const TableParameters any = tableParameters(e, Method::EdgeCrossings, w.level);
+            w.remap = tableSections(any, nullptr, nullptr, nullptr, &e.remap).back();
+        }
         for (size_t f = 0; f < w.files.size(); ++f) {
             FileWork& file = w.files[f];
             file.params = tableParameters(e, q_.methods[f], w.level);
             file.geometry = LargeArray<Isoplane>(e.entries);
             file.flags = LargeArray<uint8_t>(e.entries);
             file.residuals = LargeArray<float>(e.entries);
-            file.sections = tableSections(file.params, file.geometry.data(), file.flags.data(), file.residuals.data(), nullptr);
+            file.sections =
+                tableSections(file.params, file.geometry.data(), file.flags.data(), file.residuals.data(), nullptr);
             file.fits_left = w.fit_tasks;
         }
     }

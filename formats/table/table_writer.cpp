@@ -122,7 +122,8 @@ TableFileLayout layOutTableFile(const TableParameters& p, const std::vector<cons
         const SectionPayload& s = *sections[i];
         // An empty section (a scene table of a scene without surface cells) has no data pointer.
         if (records[i].stored_bytes > 0)
-            out.pieces.push_back({s.codec == SectionCodec::None ? s.data : s.encoded.data(), size_t(records[i].stored_bytes)});
+            out.pieces.push_back(
+                {s.codec == SectionCodec::None ? s.data : s.encoded.data(), size_t(records[i].stored_bytes)});
         const uint64_t end = records[i].offset + records[i].stored_bytes;
         const uint64_t next = i + 1 < sections.size() ? records[i + 1].offset : end;
         if (next > end) out.pieces.push_back({kZeroPadding, size_t(next - end)});

@@ -82,8 +82,10 @@ TEST_CASE("TaskGraph runs each task once, after its prerequisites, on workers in
         for (size_t k = 0; k < layers; ++k)
             for (size_t j = 0; j < width; ++j) {
                 const size_t id = graph.add(int64_t(j), [&, k, j](int worker) {
-                    if (k > 0 && (runs[(k - 1) * width + j].load() != 1 || runs[(k - 1) * width + (j + 1) % width].load() != 1))
-                        early.fetch_add(1);
+                    if (k > 0) {
+                        const size_t left = (k - 1) * width + j, right = (k - 1) * width + (j + 1) % width;
+                        if (runs[left].load() != 1 || runs[right].load() != 1) early.fetch_add(1);
+                    }
                     if (worker < 0 || worker >= threads) bad_worker.fetch_add(1);
                     runs[k * width + j].fetch_add(1);
                 });
