@@ -1,7 +1,12 @@
 // Wall and CPU time of writing the standard table set (tablegen/table_set.h: r = 2..10 x the three
 // standard methods, exact48, midpoint levels, zstd level 3) into a temporary folder, per thread
-// count; one JSON line per thread count with the medians over the repeats. CPU time is the
-// process's user + system time, which on a shared machine says more than the wall time does.
+// count; one JSON line per thread count with the medians over the repeats, and the first run
+// apart: it is the only run of a tablegen process, and later runs reuse memory the allocator
+// kept, so they fault in fewer fresh pages. CPU time is the process's user + system time, which
+// on a shared machine says more than the wall time does; system time and minor page faults are
+// given apart because fresh memory and the writes are most of the kernel's share. load_1min is
+// the load average when the line's runs started: above the core count, other processes took
+// part of the cores and the wall time is an upper bound.
 //   table_set_bench [--threads LIST] [--repeats N] [--r LIST]
 #include <sys/resource.h>
 
@@ -20,10 +25,20 @@ using namespace isoplane;
 
 namespace {
 
-double cpuSeconds() {
+struct Usage {
+    double user_s, sys_s, minor_faults;
+};
+
+Usage usage() {
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
-    return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    return {double(u.ru_utime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec),
+            double(u.ru_stime.tv_sec) + 1e-6 * double(u.ru_stime.tv_usec), double(u.ru_minflt)};
+}
+
+double loadAverage() {
+    double load[1] = {0};
+    return getloadavg(load, 1) == 1 ? load[0] : -1;
 }
 
 }  // namespace
@@ -45,19 +60,28 @@ int main(int argc, char** argv) {
     q.out_dir = folder;
     for (int threads : thread_counts) {
         q.threads = threads;
-        std::vector<double> wall, cpu;
+        std::vector<double> wall, cpu, user, sys, faults;
         uint64_t bytes = 0;
+        const double load = loadAverage();
         for (int k = 0; k < repeats; ++k) {
-            const double c0 = cpuSeconds(), t0 = isoplane_bench::now();
+            const Usage u0 = usage();
+            const double t0 = isoplane_bench::now();
             bytes = 0;
             for (const WrittenTable& t : writeTableSet(q)) bytes += t.bytes;
             wall.push_back(isoplane_bench::now() - t0);
-            cpu.push_back(cpuSeconds() - c0);
+            const Usage u1 = usage();
+            user.push_back(u1.user_s - u0.user_s);
+            sys.push_back(u1.sys_s - u0.sys_s);
+            cpu.push_back(user.back() + sys.back());
+            faults.push_back(u1.minor_faults - u0.minor_faults);
         }
         std::printf("{\"bench\": \"table_set\", \"ranges\": %zu, \"methods\": 3, \"threads\": %d, \"repeats\": %d, "
-                    "\"bytes\": %llu, \"wall_s_median\": %.3f, \"cpu_s_median\": %.3f}\n",
+                    "\"bytes\": %llu, \"wall_s_median\": %.3f, \"cpu_s_median\": %.3f, \"user_s_median\": %.3f, "
+                    "\"sys_s_median\": %.3f, \"minor_faults_median\": %.0f, \"first_wall_s\": %.3f, "
+                    "\"first_cpu_s\": %.3f, \"first_sys_s\": %.3f, \"first_minor_faults\": %.0f, \"load_1min\": %.2f}\n",
                     ranges.size(), threads, repeats, (unsigned long long)bytes, isoplane_bench::median(wall),
-                    isoplane_bench::median(cpu));
+                    isoplane_bench::median(cpu), isoplane_bench::median(user), isoplane_bench::median(sys),
+                    isoplane_bench::median(faults), wall[0], cpu[0], sys[0], faults[0], load);
         std::fflush(stdout);
     }
     std::system((std::string("rm -rf ") + folder).c_str());
