@@ -29,6 +29,20 @@ inline size_t mappedBytes(size_t bytes) { return (bytes + kHugePageBytes - 1) / 
 
 }  // namespace huge_pages_detail
 
+// Advises transparent huge pages for [p, p + bytes), which must start on a page boundary. Advice
+// only: a kernel (or a system) without them leaves the memory as it is.
+inline void adviseAlignedHugePages(void* p, size_t bytes) {
+#ifdef MADV_HUGEPAGE
+    (void)::madvise(p, bytes, MADV_HUGEPAGE);
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+namespace huge_pages_detail {
+
+}  // namespace huge_pages_detail
+
 // At least `bytes` bytes, aligned to 64 bytes at least (2 MiB for large requests). Throws
 // std::bad_alloc when the memory is not there. Release with releaseLarge(p, bytes).
 inline void* allocateLarge(size_t bytes) {
@@ -45,7 +59,7 @@ inline void* allocateLarge(size_t bytes) {
     const uintptr_t end = start + span, used_end = aligned + mapped;
     if (end > used_end) ::munmap(reinterpret_cast<void*>(used_end), end - used_end);
     void* p = reinterpret_cast<void*>(aligned);
-    ::madvise(p, mapped, MADV_HUGEPAGE);
+    adviseAlignedHugePages(p, mapped);
     return p;
 }
 

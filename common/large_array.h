@@ -27,7 +27,7 @@ inline void adviseHugePages(void* data, size_t bytes) {
     const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
     const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) / kHugePageBytes * kHugePageBytes;
     // Only advice: a kernel without transparent huge pages refuses it, which changes nothing.
-    if (begin < end) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+    if (begin < end) adviseAlignedHugePages(reinterpret_cast<void*>(begin), end - begin);
 }
 
 template <class T>

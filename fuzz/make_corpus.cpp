@@ -28,7 +28,6 @@ namespace {
 void put(const std::string& path, const Bytes& b) { volume_test::writeFile(path, b); }
 void put(const std::string& path, const std::string& s) { volume_test::writeFile(path, s); }
 Bytes cat(const std::string& s, const Bytes& b) { return volume_test::concat(s, b); }
-Bytes readAll(const std::string& path) { return volume_test::readFile(path); }
 
 TableFileHeader& header(Bytes& b) { return *reinterpret_cast<TableFileHeader*>(b.data()); }
 SectionRecord& record(Bytes& b, int i) { return *reinterpret_cast<SectionRecord*>(b.data() + 128 + 64 * i); }

@@ -8,6 +8,7 @@
 #include <string>
 #include <sys/mman.h>
 
+#include "common/huge_pages.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -20,9 +21,7 @@ void* reserveArena(size_t bytes, int r) {
     if (p == MAP_FAILED)
         throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
                     " MiB of address space for r = " + std::to_string(r) + ".");
-#ifdef MADV_HUGEPAGE
-    madvise(p, bytes, MADV_HUGEPAGE);  // advice only: 4 KB pages still work
-#endif
+    adviseAlignedHugePages(p, bytes);  // advice only: 4 KB pages still work
     return p;
 }
 
@@ -100,9 +99,7 @@ void IntensityTable::keepShapes() {
     if (p == MAP_FAILED)
         throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
                     " MiB of address space for the fragment shapes of r = " + std::to_string(r_) + ".");
-#ifdef MADV_HUGEPAGE
-    madvise(p, bytes, MADV_HUGEPAGE);
-#endif
+    adviseAlignedHugePages(p, bytes);
     shapes_ = static_cast<std::atomic<uint32_t>*>(p);
 }
 
