@@ -23,11 +23,8 @@ namespace isoplane {
 constexpr size_t kHugePageBytes = size_t(2) << 20;
 constexpr size_t kHugePageMinimum = size_t(256) << 10;
 
-namespace huge_pages_detail {
-
-inline size_t mappedBytes(size_t bytes) { return (bytes + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes; }
-
-}  // namespace huge_pages_detail
+// x rounded up to a multiple of kHugePageBytes (an address or a length).
+inline uintptr_t roundUpToHugePage(uintptr_t x) { return (x + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes; }
 
 // Advises transparent huge pages for [p, p + bytes), which must start on a page boundary. Advice
 // only: a kernel (or a system) without them leaves the memory as it is.
@@ -39,22 +36,19 @@ inline void adviseAlignedHugePages(void* p, size_t bytes) {
 #endif
 }
 
-namespace huge_pages_detail {
-
-}  // namespace huge_pages_detail
-
 // At least `bytes` bytes, aligned to 64 bytes at least (2 MiB for large requests). Throws
 // std::bad_alloc when the memory is not there. Release with releaseLarge(p, bytes).
 inline void* allocateLarge(size_t bytes) {
     if (bytes < kHugePageMinimum) return ::operator new(bytes, std::align_val_t(64));
-    const size_t mapped = huge_pages_detail::mappedBytes(bytes);
-    if (mapped > std::numeric_limits<size_t>::max() - kHugePageBytes) throw std::bad_alloc();
+    // Checked before rounding, which would wrap for a size near the top of size_t.
+    if (bytes > std::numeric_limits<size_t>::max() - 2 * kHugePageBytes) throw std::bad_alloc();
+    const size_t mapped = roundUpToHugePage(bytes);
     // Map one huge page more than needed and give back the unaligned head and the tail.
     const size_t span = mapped + kHugePageBytes;
     void* raw = ::mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (raw == MAP_FAILED) throw std::bad_alloc();
     const uintptr_t start = reinterpret_cast<uintptr_t>(raw);
-    const uintptr_t aligned = (start + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    const uintptr_t aligned = roundUpToHugePage(start);
     if (aligned > start) ::munmap(raw, aligned - start);
     const uintptr_t end = start + span, used_end = aligned + mapped;
     if (end > used_end) ::munmap(reinterpret_cast<void*>(used_end), end - used_end);
@@ -66,7 +60,7 @@ inline void* allocateLarge(size_t bytes) {
 inline void releaseLarge(void* p, size_t bytes) noexcept {
     if (p == nullptr) return;
     if (bytes < kHugePageMinimum) ::operator delete(p, std::align_val_t(64));
-    else ::munmap(p, huge_pages_detail::mappedBytes(bytes));
+    else ::munmap(p, roundUpToHugePage(bytes));
 }
 
 // A std::allocator replacement for containers of large buffers (see the top of the file).

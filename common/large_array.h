@@ -24,7 +24,7 @@ namespace isoplane {
 // kHugePageMinimum). Pages already faulted in stay as they are: call it before the first write.
 inline void adviseHugePages(void* data, size_t bytes) {
     if (!data || bytes < kHugePageMinimum) return;
-    const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePageBytes - 1) / kHugePageBytes * kHugePageBytes;
+    const uintptr_t begin = roundUpToHugePage(reinterpret_cast<uintptr_t>(data));
     const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) / kHugePageBytes * kHugePageBytes;
     // Only advice: a kernel without transparent huge pages refuses it, which changes nothing.
     if (begin < end) adviseAlignedHugePages(reinterpret_cast<void*>(begin), end - begin);

@@ -16,11 +16,12 @@ namespace isoplane {
 namespace {
 
 // Address space only: the memory is touched when handed out (MAP_NORESERVE: no commit charge).
-void* reserveArena(size_t bytes, int r) {
+// purpose completes the error message ("r = 8", "the fragment shapes of r = 8").
+void* reserveArena(size_t bytes, const std::string& purpose) {
     void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (p == MAP_FAILED)
         throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
-                    " MiB of address space for r = " + std::to_string(r) + ".");
+                    " MiB of address space for " + purpose + ".");
     adviseAlignedHugePages(p, bytes);  // advice only: 4 KB pages still work
     return p;
 }
@@ -36,9 +37,10 @@ IntensityTable::IntensityTable(int r, const Lighting& lighting, const std::array
     }
     page_arena_bytes_ = page_count_ * line_count_ * sizeof(Line);
     line_arena_bytes_ = page_count_ * page_count_ * sizeof(Slot);
-    page_arena_ = static_cast<Line*>(reserveArena(page_arena_bytes_, r));
+    const std::string purpose = "r = " + std::to_string(r);
+    page_arena_ = static_cast<Line*>(reserveArena(page_arena_bytes_, purpose));
     try {
-        line_arena_ = static_cast<Slot*>(reserveArena(line_arena_bytes_, r));
+        line_arena_ = static_cast<Slot*>(reserveArena(line_arena_bytes_, purpose));
     } catch (...) {
         munmap(page_arena_, page_arena_bytes_);
         throw;
@@ -95,12 +97,7 @@ void IntensityTable::keepShapes() {
     // Each entry is computed once per epoch, plus at most one more per extra thread racing on it.
     shape_capacity_ = std::min<size_t>(page_count_ * page_count_ * 2, size_t(1) << 32);
     const size_t bytes = shape_capacity_ * sizeof(FragmentShape);
-    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
-    if (p == MAP_FAILED)
-        throw Error("The intensity table could not reserve " + std::to_string(bytes >> 20) +
-                    " MiB of address space for the fragment shapes of r = " + std::to_string(r_) + ".");
-    adviseAlignedHugePages(p, bytes);
-    shapes_ = static_cast<std::atomic<uint32_t>*>(p);
+    shapes_ = static_cast<std::atomic<uint32_t>*>(reserveArena(bytes, "the fragment shapes of r = " + std::to_string(r_)));
 }
 
 IntensityTable::Line* IntensityTable::installPage(uint32_t hi) {

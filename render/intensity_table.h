@@ -27,8 +27,9 @@
 // clearing.
 //
 // Thread safety: one table is shared by all render threads. A page or a line is installed under a
-// mutex (a few thousand times per scene at most) and published with release order. An entry is one 32-bit atomic word, published with
-// release order after its area, so a reader that sees the computed flag also sees the area. Two
+// mutex (a few thousand times per scene at most) and published with release order. An entry is
+// one 32-bit atomic word, published with release order after its area, so a reader that sees the
+// computed flag also sees the area. Two
 // threads may compute the same entry at once; both compute the same value, and only the one whose
 // store wins counts it as a distinct entry.
 #pragma once
