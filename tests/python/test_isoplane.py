@@ -277,7 +277,10 @@ def test_spacing_is_given_in_the_arrays_axis_order(tmp_path):
 
 
 def test_render_releases_the_gil():
-    volume = isoplane.Volume("builtin:sphere:256")
+    # Large enough that one render without skipping lasts well over 50 ms (sphere 384: about 90 ms
+    # on the 2-core test machine; sphere 256 came down to about 40 ms once its buffers stopped
+    # faulting in page by page).
+    volume = isoplane.Volume("builtin:sphere:384")
     done = threading.Event()
     result = {}
 
