@@ -75,8 +75,7 @@ std::array<float, 2> subcellShift(const CoverageView& cell, int ox, int oy, int 
     return {float(u), float(v)};
 }
 
-bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_t q[8], double level,
-                       FragmentShape* out) {
+bool crossingOffset(const float nf[3], const uint8_t q[8], double level, double* rho) {
     // The centroid of the edge crossings (vertex i at ((i >> 2) & 1, (i >> 1) & 1, i & 1)).
     double c[3] = {0, 0, 0};
     int crossings = 0;
@@ -95,7 +94,15 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     if (crossings == 0) return false;
     for (double& x : c) x /= crossings;
     const double n[3] = {nf[0], nf[1], nf[2]};
-    const double rho = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+    *rho = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+    return true;
+}
+
+bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_t q[8], double level,
+                       FragmentShape* out) {
+    double rho;
+    if (!crossingOffset(nf, q, level, &rho)) return false;
+    const double n[3] = {nf[0], nf[1], nf[2]};
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation, Q = view.fixed_scale;

@@ -102,6 +102,10 @@ double coverageFootprintMargin(const Camera& camera, const std::array<double, 3>
 bool makeFragmentShape(const CoverageView& view, const float n[3], const uint8_t q[8], double level,
                        FragmentShape* out);
 
+// The tuple's plane offset n.p, p the centroid of the edge crossings of the quantized tuple q at
+// level (FragmentShape::rho, before its rounding to float). Returns false when q has no crossing.
+bool crossingOffset(const float n[3], const uint8_t q[8], double level, double* rho);
+
 // The plane offset rho of the cell with real samples v[0..7] (data units) at isovalue iso, for the
 // shape's normal n: the least-squares fit v_i ~ alpha (n.p_i) + beta over the vertices that end a
 // crossing edge (the edge-crossings marking of paper section 4.1, on the real values), solved for

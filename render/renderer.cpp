@@ -15,6 +15,7 @@
 #include "render/intensity_table.h"
 #include "render/projection_table.h"
 #include "render/schedule.h"
+#include "render/surface_cells.h"
 #include "render/traversal.h"
 
 namespace isoplane {
@@ -161,6 +162,7 @@ void addBandCounters(const std::vector<BandCounters>& counters, bool audit_occlu
         st.distinct_entries += c.distinct_entries;
         st.blocks_visited += c.blocks_visited;
         st.blocks_occluded += c.blocks_occluded;
+        st.blocks_backfacing += c.blocks_backfacing;
         st.cells_occluded += c.cells_occluded;
         st.cells_composited += c.cells_composited;
         st.projected_area += c.projected_area;
@@ -288,6 +290,38 @@ void addFrameFigures(const MinMaxBlocks& mb, const Traversal& t, const TableInfo
     st.bands = plan.bands;
 }
 
+// With keep_surface_cells, the surface cells t reads: those kept when they were collected for the
+// same isovalue, table and quantization, else collected now.
+void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
+                     Image& image, int threads, std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine)) {
+        kept.reset();
+        return;
+    }
+    SurfaceCellsKey key;
+    key.iso = iso, key.table = &table, key.r = t.r, key.level = t.level, key.quant = opt.quant;
+    if (opt.quant != QuantMode::Cell)
+        key.clamp_step = opt.clamp_step, key.window_lo = opt.window_lo, key.window_hi = opt.window_hi;
+    key.composite = uint8_t(opt.composite), key.normals = uint8_t(opt.normals);
+    st.surface_cells_kept = "reused";
+    if (!kept || !(kept->key == key)) {
+        const auto t0 = std::chrono::steady_clock::now();
+        kept.reset();
+        auto cells = std::make_unique<SurfaceCells>();
+        cells->key = key;
+        cells->has_offset = opt.composite == CompositeMode::Coverage;
+        cells->has_normal = opt.normals != NormalSource::Table;
+        cells->blocks_per_axis = mb.blocks;
+        cells->block_index.assign(mb.count(), -1);
+        collectSurfaceCells(t, image, threads, *cells);
+        kept = std::move(cells);
+        st.surface_cells_kept = "built";
+        st.surface_cells_s = secondsSince(t0);
+    }
+    st.surface_cells_bytes = kept->bytes();
+    t.surface_cells = kept.get();
+}
+
 }  // namespace
 
 const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
@@ -383,6 +417,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     const BandPlan plan = planBands(t.blocks, cam.height, opt);
     prepareBuffers(image, cam, coverage, t, finished_, coverage_);
     st.setup_s = secondsSince(t0);
+    useSurfaceCells(t, table, opt, mb, iso, image, plan.threads, surface_cells_, st);
 
     const std::vector<BandCounters> counters = traverseBands(t, plan, image, events, st);
     if (coverage) {
@@ -405,6 +440,7 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
                   "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
                   "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,\"cells_composited\":%llu,\"cells_changing\":%s,"
+                  "\"blocks_backfacing\":%llu,\"surface_cells_kept\":\"%s\",\"surface_cells_s\":%.6f,\"surface_cells_bytes\":%llu,"
                   "\"cells_refined\":%llu,\"pixels_closed\":%llu,\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"resolve_s\":%.6f,\"render_s\":%.6f}",
                   extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
                   (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
@@ -415,7 +451,9 @@ std::string statsJson(const RenderStats& s, const std::string& extra) {
                   (unsigned long long)s.blocks_total,
                   (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
                   (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded,
-                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.cells_refined, (unsigned long long)s.pixels_closed,
+                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.blocks_backfacing,
+                  s.surface_cells_kept, s.surface_cells_s, (unsigned long long)s.surface_cells_bytes,
+                  (unsigned long long)s.cells_refined, (unsigned long long)s.pixels_closed,
                   s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s, s.traverse_cpu_s, s.resolve_s,
                   s.render_s);
     return buf;

@@ -23,6 +23,7 @@
 namespace isoplane {
 
 struct StraddlingBlocks;  // render/schedule.h
+struct SurfaceCells;      // render/surface_cells.h
 struct PixelEvent;        // render/partial_image.h
 
 // How fragments combine into pixels.
@@ -64,6 +65,13 @@ struct RenderOptions {
     // Count the composited cells that change a pixel (cells_changing): one more read of the
     // footprint per composited cell, and one band (one thread) so that each cell is counted once.
     bool audit_occlusion = false;
+    // Keep the surface cells of this isovalue for the next images (render/surface_cells.h): for a
+    // sequence of views of one isovalue. The first image with a new isovalue, table, quantization,
+    // composite mode or normal source collects them (slower than a plain render); the next images
+    // read them instead of the volume, with the same result bit for bit. Costs 9 (paper pipeline)
+    // to 25 bytes a surface cell. Ignored with refine or without skip; when off, cells
+    // kept before are freed.
+    bool keep_surface_cells = false;
     std::string table_name;             // for messages about the table
 };
 
@@ -80,6 +88,7 @@ struct RenderStats {
     uint64_t intensity_page_slots = 0;  // r^4
     bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept
     uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
+    uint64_t blocks_backfacing = 0;  // with kept surface cells: blocks whose cells all face away
     uint64_t cells_occluded = 0;  // surface cells skipped because every pixel they cover was finished
     uint64_t cells_composited = 0;  // front-facing fragments drawn with 'add'
     // With audit_occlusion: of those, the ones that changed a pixel (one covered pixel not yet
@@ -94,6 +103,11 @@ struct RenderStats {
     // Seconds per stage; render_s covers everything from volume in memory to finished image.
     double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, resolve_s = 0, render_s = 0;
     double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)
+    // keep_surface_cells: "built" (collected for this image, in surface_cells_s, part of render_s),
+    // "reused", or "off".
+    const char* surface_cells_kept = "off";
+    double surface_cells_s = 0;
+    uint64_t surface_cells_bytes = 0;
 };
 
 // One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
@@ -146,6 +160,7 @@ private:
     std::vector<uint8_t, HugePageAllocator<uint8_t>> finished_;     // the traversal's finished-pixel map (traversal.h)
     std::vector<uint16_t, HugePageAllocator<uint16_t>> coverage_;   // coverage mode: each pixel's sub-sample mask
     std::unique_ptr<NormalShading> normal_shading_;  // gradient normals, kept between images
+    std::unique_ptr<SurfaceCells> surface_cells_;    // with keep_surface_cells
 };
 
 }  // namespace isoplane

@@ -11,34 +11,13 @@
 #include <cstring>
 #include "render/simd.h"
 
+#include "render/cell_samples.h"
+#include "common/parallel.h"
 #include "render/central_gradient.h"
 #include "render/composite.h"
 
 namespace isoplane {
 namespace {
-
-// Bit i set when sample i of p[0..count) is inside (above the level); count <= 16.
-inline uint32_t aboveBits(const uint8_t* p, int count, int threshold, const uint8_t* end) {
-    const uint32_t keep = (1u << count) - 1;
-    if (threshold < 0) return keep;
-    if (end - p >= 16) {
-        // SSE2 has only signed byte compares: flip the sign bit of both sides.
-        const __m128i bias = _mm_set1_epi8(char(0x80));
-        __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), bias);
-        __m128i t = _mm_set1_epi8(char(threshold ^ 0x80));
-        return uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, t))) & keep;
-    }
-    uint32_t bits = 0;
-    for (int i = 0; i < count; ++i) bits |= uint32_t(p[i] > threshold) << i;
-    return bits;
-}
-
-template <class T>
-inline uint32_t aboveBits(const T* p, int count, double iso) {
-    uint32_t bits = 0;
-    for (int i = 0; i < count; ++i) bits |= uint32_t(std::isgreater(double(p[i]), iso)) << i;  // NaN: outside
-    return bits;
-}
 
 template <class T>
 struct Rows {
@@ -50,13 +29,6 @@ template <class T>
 inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* end) {
     if constexpr (std::is_same<T, uint8_t>::value) return aboveBits(p, samples, t.threshold_u8, end);
     else return aboveBits(p, samples, t.iso);
-}
-
-// Bit i set when cell i of a row has vertices on both sides, from the above-bits of its four
-// sample rows.
-inline uint32_t cellMask(uint32_t a00, uint32_t a01, uint32_t a10, uint32_t a11, int cells) {
-    const uint32_t any = a00 | a01 | a10 | a11, all = a00 & a01 & a10 & a11;
-    return ((any | (any >> 1)) & ~(all & (all >> 1))) & ((1u << cells) - 1);
 }
 
 // Whether every pixel of rows r0..r1 and columns c0..c1 (inclusive, within the band) is finished,
@@ -75,19 +47,6 @@ bool opaque(const uint8_t* finished, size_t stride, int r0, int r1, int c0, int 
     return true;
 }
 
-// The next cell of a row's cell mask in traversal order (x rising when forward), taken out of
-// the mask.
-inline int takeNextCell(uint32_t& mask, bool forward) {
-    if (forward) {
-        const int i = __builtin_ctz(mask);
-        mask &= mask - 1;
-        return i;
-    }
-    const int i = 31 - __builtin_clz(mask);
-    mask &= ~(1u << i);
-    return i;
-}
-
 // A surface cell found in a block, waiting to be composited.
 struct CellWork {
     IntensityTable::Slot* slot;  // the tuple's intensity slot (prefetched)
@@ -103,6 +62,10 @@ struct CellWork {
     float value[8];
     float iso;
     uint32_t x, y, z;  // central normals: the cell's lowest corner
+    // From the surface-cell cache (Traversal::surface_cells) instead of value and iso: the plane
+    // offset (coverage) and the outward shading normal of real normals, (0, 0, 0) for the entry's.
+    float offset;
+    float shade[3];
 };
 
 // Composites one fragment over a K x K footprint that lies inside the band (kK: K known at
@@ -133,69 +96,6 @@ inline void compositeFootprint(float* line, size_t stride, const float* frac, __
     }
 }
 
-// The gradient of the trilinear interpolant of v at p (cell index coordinates).
-inline void trilinearGradient(const float v[8], const float p[3], float g[3]) {
-    const float x = p[0], y = p[1], z = p[2];
-    const float d4 = v[4] - v[0], d5 = v[5] - v[1], d6 = v[6] - v[2], d7 = v[7] - v[3];
-    g[0] = (1 - y) * ((1 - z) * d4 + z * d5) + y * ((1 - z) * d6 + z * d7);
-    const float e2 = v[2] - v[0], e3 = v[3] - v[1], e6 = v[6] - v[4], e7 = v[7] - v[5];
-    g[1] = (1 - x) * ((1 - z) * e2 + z * e3) + x * ((1 - z) * e6 + z * e7);
-    const float f1 = v[1] - v[0], f3 = v[3] - v[2], f5 = v[5] - v[4], f7 = v[7] - v[6];
-    g[2] = (1 - x) * ((1 - y) * f1 + y * f3) + x * ((1 - y) * f5 + y * f7);
-}
-
-// The eight samples of the cell whose vertex 0 is sample `first` of a volume of type S.
-// v[k] = sample k - sample 0 and *iso_rel = iso - sample 0 (CellWork::value).
-template <class S>
-inline void relativeValues(const S (&x)[8], double iso, float v[8], float* iso_rel) {
-    if constexpr (std::is_integral<S>::value && sizeof(S) <= 2) {
-        // Exact in float already.
-        const float base = float(x[0]);
-        for (int k = 0; k < 8; ++k) v[k] = float(x[k]) - base;
-    } else {
-        const double base = double(x[0]);
-        for (int k = 0; k < 8; ++k) v[k] = float(double(x[k]) - base);
-    }
-    *iso_rel = float(iso - double(x[0]));
-}
-
-template <class S>
-void loadCellValues(const void* samples, size_t first, size_t X, size_t XY, double iso, float v[8], float* iso_rel) {
-    const S* p = static_cast<const S*>(samples) + first;
-    const S x[8] = {p[0], p[XY], p[X], p[X + XY], p[1], p[1 + XY], p[1 + X], p[1 + X + XY]};
-    relativeValues(x, iso, v, iso_rel);
-}
-
-template <class S>
-void centralOf(const void* samples, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z, const float* p,
-               float* g) {
-    centralDifferenceAt(static_cast<const S*>(samples), dims, x, y, z, p, g);
-}
-
-// How the traversal reads the real samples when they are not the ones it traverses (a quantized
-// copy): a cell's values and its central-difference gradient, for the volume's sample type.
-struct SeparateSamples {
-    void (*values)(const void*, size_t, size_t, size_t, double, float*, float*);
-    void (*central)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*, float*);
-};
-template <class S>
-SeparateSamples separateSamplesOf() {
-    return {loadCellValues<S>, centralOf<S>};
-}
-inline SeparateSamples separateSamples(ScalarType type) {
-    switch (type) {
-        case ScalarType::Int8: return separateSamplesOf<int8_t>();
-        case ScalarType::UInt8: return separateSamplesOf<uint8_t>();
-        case ScalarType::Int16: return separateSamplesOf<int16_t>();
-        case ScalarType::UInt16: return separateSamplesOf<uint16_t>();
-        case ScalarType::Int32: return separateSamplesOf<int32_t>();
-        case ScalarType::UInt32: return separateSamplesOf<uint32_t>();
-        case ScalarType::Float32: return separateSamplesOf<float>();
-        case ScalarType::Float64: return separateSamplesOf<double>();
-    }
-    return separateSamplesOf<uint8_t>();
-}
-
 // One band's traversal, in stages: for each block in visibility order, the block-level occlusion
 // test, the gathering of its surface cells (cell occlusion, quantization, intensity slots), the
 // batched look-up of the tuples the intensity table does not hold yet, and the compositing of the
@@ -218,11 +118,22 @@ public:
             if (r0 > r1 || c0 > c1) continue;
             const int owner_row = std::clamp(b.row0, 0, H_ - 1);
             const bool owner = owner_row >= band_lo_ && owner_row < band_hi_;
+            const SurfaceCells::Block* cached = nullptr;
+            if (t_.surface_cells) {
+                const SurfaceCells& cells = *t_.surface_cells;
+                const std::array<size_t, 3>& nb = cells.blocks_per_axis;
+                const int32_t k = cells.block_index[b.bx + nb[0] * (b.by + nb[1] * size_t(b.bz))];
+                if (k >= 0 && cells.facesAway(cells.blocks[size_t(k)], t_.d)) {
+                    c_.blocks_backfacing += owner;
+                    continue;
+                }
+                if (k >= 0) cached = &cells.blocks[size_t(k)];
+            }
             if (occlusion_ && opaque(fin_map_, t_.finished_stride, r0, r1, c0, c1)) {
                 c_.blocks_occluded += owner;
                 continue;
             }
-            const int count = gatherCells(b, owner);
+            const int count = t_.surface_cells ? gatherCached(b, owner, cached) : gatherCells(b, owner);
             refreshStaleEntries(count);
             if constexpr (kMode == CompositeMode::Add) compositeAdd(count);
             else compositeCoverage(count);
@@ -231,7 +142,6 @@ public:
         c_.cells_occluded += cells_occluded_;
     }
 
-private:
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
     // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
@@ -350,6 +260,15 @@ private:
         return s;
     }
 
+    // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, [z - z0][y - y0], each read
+    // once: a cell row's four sample rows are shared with its neighbours'.
+    using BlockAbove = uint32_t[kBlockCells + 1][kBlockCells + 1];
+    void blockAbove(const BlockScan& s, BlockAbove& above) const {
+        for (int lz = 0; lz <= s.nz; ++lz)
+            for (int ly = 0; ly <= s.ny; ++ly)
+                above[lz][ly] = rowAbove(t_, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);
+    }
+
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
     // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
     int gatherCells(const BlockVisit& b, bool owner) {
@@ -358,12 +277,8 @@ private:
             c_.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
             ++c_.blocks_visited;
         }
-        // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, each read once: a cell
-        // row's four sample rows are shared with its neighbours'.
-        uint32_t above[kBlockCells + 1][kBlockCells + 1];  // [z - z0][y - y0]
-        for (int lz = 0; lz <= s.nz; ++lz)
-            for (int ly = 0; ly <= s.ny; ++ly)
-                above[lz][ly] = rowAbove(t_, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);
+        BlockAbove above;
+        blockAbove(s, above);
         ScanCounts counts;
         int count = 0;
         for (int zi = 0; zi < s.nz; ++zi) {
@@ -380,63 +295,119 @@ private:
         return count;
     }
 
-    // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
-    // from position count in traversal order. Returns the new count.
-    int gatherRow(const BlockScan& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
+    // The four sample rows of cell row (y, z) of the block.
+    Rows<T> rowsAt(const BlockScan& s, size_t y, size_t z) const {
         Rows<T> rows;
         rows.p00 = s.data + s.x0 + s.X * (y + s.Y * z);
         rows.p01 = rows.p00 + s.XY;
         rows.p10 = rows.p00 + s.X;
         rows.p11 = rows.p10 + s.XY;
-        // Markers from the cell's position in the whole volume: a part renders its cells at the
-        // same pixels and sub-pixel positions, bit for bit, as the whole volume does.
+        return rows;
+    }
+
+    // The marker of the block's first cell in cell row (y, z), u and v. From the cell's position
+    // in the whole volume: a part renders its cells at the same pixels and sub-pixel positions,
+    // bit for bit, as the whole volume does.
+    __m128d rowMarker(const BlockScan& s, size_t y, size_t z) const {
         const CellProjection& P = P_;
         const std::array<size_t, 3>& g = t_.global_origin;
         const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
                           double(s.x0 + g[0]) * P.step[0][0];
         const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
                           double(s.x0 + g[0]) * P.step[0][1];
-        const __m128d m_uv = _mm_setr_pd(mu, mv);
+        return _mm_setr_pd(mu, mv);
+    }
+
+    // Cell i of a row whose first marker is m_uv: its footprint, sub-pixel position, band
+    // ownership and (coverage) exact sub-pixel position in w. False when the footprint misses the
+    // band, or when the cell is occluded (counted).
+    bool placeCell(const BlockScan& s, __m128d m_uv, int i, CellWork& w, ScanCounts& counts) const {
+        // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel
+        // position, for u and v at once; the same operations as in scalar form.
+        const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), s.step_uv));
+        const __m128d f_uv = _mm_floor_pd(c_uv);
+        const __m128i fi = _mm_cvttpd_epi32(f_uv);
+        const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
+        const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, s.n_pd)), s.n_max);
+        const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
+        bool own = true, inside = true;
+        if (!s.block_inside) {
+            if (fv + s.K <= s.band_lo || fv >= s.band_hi) return false;  // footprint outside the band
+            const int own_row = std::clamp(fv, 0, s.H - 1);
+            own = own_row >= s.band_lo && own_row < s.band_hi;
+            // Whether the footprint lies within the image and the band: only then may
+            // pixels be read and written without checks.
+            inside = fu >= 0 && fu + s.K <= s.W && fv >= s.band_lo && fv + s.K <= s.band_hi;
+        }
+        counts.surface_cells += own;
+        w.fu = fu, w.fv = fv, w.own = own;
+        w.sx = uint8_t(_mm_cvtsi128_si32(si));
+        w.sy = uint8_t(_mm_extract_epi32(si, 1));
+        w.inside = inside;
+        if (s.occlusion && w.inside && footprintFinished(s, w)) {
+            counts.cells_occluded += own;
+            return false;
+        }
+        if constexpr (kMode == CompositeMode::Coverage) {
+            w.frac_u = float(_mm_cvtsd_f64(frac_uv));
+            w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
+        }
+        return true;
+    }
+
+    // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
+    // from position count in traversal order. Returns the new count.
+    int gatherRow(const BlockScan& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        const Rows<T> rows = rowsAt(s, y, z);
+        const __m128d m_uv = rowMarker(s, y, z);
         while (mask) {
             const int i = takeNextCell(mask, s.fwd_x);
-            // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel
-            // position, for u and v at once; the same operations as in scalar form.
-            const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), s.step_uv));
-            const __m128d f_uv = _mm_floor_pd(c_uv);
-            const __m128i fi = _mm_cvttpd_epi32(f_uv);
-            const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
-            const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, s.n_pd)), s.n_max);
-            const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
-            bool own = true, inside = true;
-            if (!s.block_inside) {
-                if (fv + s.K <= s.band_lo || fv >= s.band_hi) continue;  // footprint outside the band
-                const int own_row = std::clamp(fv, 0, s.H - 1);
-                own = own_row >= s.band_lo && own_row < s.band_hi;
-                // Whether the footprint lies within the image and the band: only then may
-                // pixels be read and written without checks.
-                inside = fu >= 0 && fu + s.K <= s.W && fv >= s.band_lo && fv + s.K <= s.band_hi;
-            }
-            counts.surface_cells += own;
-
             CellWork& w = s.work[count];
-            w.fu = fu, w.fv = fv, w.own = own;
-            w.sx = uint8_t(_mm_cvtsi128_si32(si));
-            w.sy = uint8_t(_mm_extract_epi32(si, 1));
-            w.inside = inside;
-            if (s.occlusion && w.inside && footprintFinished(s, w)) {
-                counts.cells_occluded += own;
-                continue;
-            }
+            if (!placeCell(s, m_uv, i, w, counts)) continue;
             ++count;
-            if constexpr (kMode == CompositeMode::Coverage) {
-                w.frac_u = float(_mm_cvtsd_f64(frac_uv));
-                w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
-            }
             if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(s, rows, i, w);
             quantizeTuple(s, rows, i, w.q);
             w.slot = s.intensity->locate(w.q);
         }
+        return count;
+    }
+
+    // gatherCells from the surface-cell cache: the block's cells read from cached (nullptr: the
+    // block holds none) in the same order, with their tuples, offsets and normals.
+    int gatherCached(const BlockVisit& b, bool owner, const SurfaceCells::Block* cached) {
+        const BlockScan s = blockScan(b);
+        if (owner) {
+            c_.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
+            ++c_.blocks_visited;
+        }
+        if (!cached) return 0;
+        const SurfaceCells& cells = *t_.surface_cells;
+        ScanCounts counts;
+        int count = 0;
+        for (int zi = 0; zi < s.nz; ++zi) {
+            const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+            for (int yi = 0; yi < s.ny; ++yi) {
+                const int ly = s.fwd_y ? yi : s.ny - 1 - yi;
+                const int row = ly + kBlockCells * lz;
+                const uint32_t begin = cached->first + cached->row_start[row];
+                const uint32_t end = cached->first + cached->row_start[row + 1];
+                if (begin == end) continue;
+                const __m128d m_uv = rowMarker(s, s.y0 + size_t(ly), s.z0 + size_t(lz));
+                for (uint32_t k = 0; k < end - begin; ++k) {
+                    const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
+                    CellWork& w = s.work[count];
+                    if (!placeCell(s, m_uv, cells.x.data()[c], w, counts)) continue;
+                    ++count;
+                    std::memcpy(w.q, cells.tuples.data()[c].data(), 8);
+                    if (cells.has_offset) w.offset = cells.offset.data()[c];
+                    if (cells.has_normal) std::memcpy(w.shade, cells.normal.data() + 3 * size_t(c), sizeof w.shade);
+                    w.slot = s.intensity->locate(w.q);
+                }
+            }
+        }
+        surface_cells_ += counts.surface_cells;
+        cells_occluded_ += counts.cells_occluded;
         return count;
     }
 
@@ -551,14 +522,29 @@ private:
         return true;
     }
 
-    // The fragment's packed colour: the entry's (table normal) or, with gradient normals, the
-    // shading of the real samples' gradient at the fragment: the point of the plane n.x = rho
-    // nearest the cell's centre with a shape, else the centre.
+    // The fragment's packed colour: the entry's (table normal) or the shading of the real normal
+    // (realNormal; read from the surface-cell cache when it is used).
     uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) {
         if (t_.normals == NormalSource::Table) return e;
+        float n[3];
+        if (t_.surface_cells) {
+            if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
+            std::copy(w.shade, w.shade + 3, n);
+        } else if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) {
+            return e;
+        }
+        return t_.normal_shading->color(n[0], n[1], n[2]);
+    }
+
+    // The outward normal in world orientation of the real samples' gradient (central differences
+    // or trilinear) at the fragment: the point of the plane plane_normal.x = rho nearest the
+    // cell's centre with a plane, else the centre. Where the gradient vanishes (a saddle's centre)
+    // or is not finite (infinite samples), the table's normal; false when that is 0 too (then the
+    // entry's colour is used).
+    bool realNormal(const CellWork& w, const float* plane_normal, float rho, float out[3]) {
         float centre[3] = {0.5f, 0.5f, 0.5f}, g[3];
-        if (shape) {
-            const float* n = shape->normal;
+        if (plane_normal) {
+            const float* n = plane_normal;
             const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
             for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
         }
@@ -568,15 +554,14 @@ private:
         float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
               nz = -g[2] * float(t_.inv_spacing[2]);
         if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) {
-            // A flat patch of the real samples (a saddle's centre), or infinite samples: the
-            // table's normal instead.
             // (Rare: one more look-up.) U = N / S, as in geometryOf.
             const LookupResult found = t_.table->lookupFull(w.q);
             const float* n = found.plane.normal;
             nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]), nz = -n[2] * float(t_.inv_spacing[2]);
-            if (nx == 0 && ny == 0 && nz == 0) return e;
+            if (nx == 0 && ny == 0 && nz == 0) return false;
         }
-        return t_.normal_shading->color(nx, ny, nz);
+        out[0] = nx, out[1] = ny, out[2] = nz;
+        return true;
     }
 
     // Central differences of the real samples (the volume's, also beside a quantized copy).
@@ -705,7 +690,7 @@ private:
                 c_.cells_changing += compositeSubcells(w);
                 continue;
             }
-            const float rho = planeOffset(shape, w.value, w.iso);
+            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
             int rect[4];
             const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
             fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
@@ -794,6 +779,84 @@ private:
         return changed;
     }
 
+public:
+    // The number of surface cells of block b.
+    uint32_t countBlock(const BlockVisit& b) {
+        const BlockScan s = blockScan(b);
+        BlockAbove above;
+        blockAbove(s, above);
+        uint32_t n = 0;
+        for (int lz = 0; lz < s.nz; ++lz)
+            for (int ly = 0; ly < s.ny; ++ly)
+                n += uint32_t(__builtin_popcount(
+                    cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], s.nx)));
+        return n;
+    }
+
+    // Writes block b's surface cells to out from block.first on, in rising z, y and x, with what
+    // they need that does not depend on the view (surface_cells.h), and block's rows and box.
+    void fillBlock(const BlockVisit& b, SurfaceCells& out, SurfaceCells::Block& block) {
+        const BlockScan s = blockScan(b);
+        BlockAbove above;
+        blockAbove(s, above);
+        int count = 0;
+        for (int lz = 0; lz < kBlockCells; ++lz)
+            for (int ly = 0; ly < kBlockCells; ++ly) {
+                block.row_start[ly + kBlockCells * lz] = uint16_t(count);
+                if (lz >= s.nz || ly >= s.ny) continue;
+                uint32_t mask = cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], s.nx);
+                const size_t y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
+                const Rows<T> rows = rowsAt(s, y, z);
+                while (mask) {
+                    const int i = takeNextCell(mask, true);
+                    CellWork& w = work_[size_t(count)];
+                    w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
+                    keepValues(s, rows, i, w);
+                    quantizeTuple(s, rows, i, w.q);
+                    std::memcpy(&stale_tuples_[8 * size_t(count++)], w.q, 8);
+                }
+            }
+        block.row_start[kBlockCells * kBlockCells] = uint16_t(count);
+        for (int k = 0; k < 3; ++k) block.facing_lo[k] = HUGE_VAL, block.facing_hi[k] = -HUGE_VAL;
+        t_.table->lookupFullBatch(stale_tuples_.data(), size_t(count), stale_found_.data());
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work_[size_t(k)];
+            collectCell(w, stale_found_[size_t(k)], out, block.first + uint32_t(k), block);
+            out.x[block.first + uint32_t(k)] = uint8_t(w.x - s.x0);
+        }
+    }
+
+private:
+    // The cell w with table entry found, as cell `index` of out: its tuple, and its offset and
+    // normal when the pipeline uses them, computed as the traversal computes them
+    // (compositeCoverage, fragmentColor); its U = N / S widens the block's box.
+    void collectCell(const CellWork& w, const LookupResult& found, SurfaceCells& out, uint32_t index,
+                     SurfaceCells::Block& block) {
+        float offset = 0, normal[3] = {0, 0, 0};
+        if (found.flags & kFlagMissing) {
+            block.always_read = true;
+        } else {
+            const float* n = found.plane.normal;
+            for (int k = 0; k < 3; ++k) {
+                const double u = n[k] * t_.inv_spacing[k];
+                block.facing_lo[k] = std::min(block.facing_lo[k], u), block.facing_hi[k] = std::max(block.facing_hi[k], u);
+            }
+            double tuple_offset;
+            const bool has_shape = out.has_offset && crossingOffset(n, w.q, t_.level, &tuple_offset);
+            if (has_shape) {
+                FragmentShape shape{};
+                std::copy(n, n + 3, shape.normal);
+                shape.rho = float(tuple_offset);
+                offset = planeOffset(shape, w.value, w.iso);
+            }
+            if (out.has_normal && !realNormal(w, has_shape ? n : nullptr, offset, normal))
+                normal[0] = normal[1] = normal[2] = 0;
+        }
+        std::memcpy(out.tuples.data()[index].data(), w.q, 8);
+        if (out.has_offset) out.offset.data()[index] = offset;
+        if (out.has_normal) std::copy(normal, normal + 3, out.normal.data() + 3 * size_t(index));
+    }
+
     Traversal& t_;
     BandCounters& c_;
     std::vector<PixelEvent>* const log_;  // every pixel change, when recorded (partial_image.h)
@@ -811,10 +874,45 @@ private:
     uint64_t surface_cells_ = 0, cells_occluded_ = 0;
 };
 
+// The traversal's sample type T and quantization, as a tag: dispatchSamples calls f with the
+// tag that t's data and quantization need.
 template <class T, bool kCellQuant>
-void runBand(Traversal& t, int row0, int row1, Image& image, BandCounters& c, std::vector<PixelEvent>* log) {
+struct SampleKind {};
+
+template <class F>
+void dispatchSamples(const Traversal& t, F&& f) {
+    if (!t.cell_quant) return f(SampleKind<uint8_t, false>{});
+    switch (t.type) {
+        case ScalarType::Int8: return f(SampleKind<int8_t, true>{});
+        case ScalarType::UInt8: return f(SampleKind<uint8_t, true>{});
+        case ScalarType::Int16: return f(SampleKind<int16_t, true>{});
+        case ScalarType::UInt16: return f(SampleKind<uint16_t, true>{});
+        case ScalarType::Int32: return f(SampleKind<int32_t, true>{});
+        case ScalarType::UInt32: return f(SampleKind<uint32_t, true>{});
+        case ScalarType::Float32: return f(SampleKind<float, true>{});
+        case ScalarType::Float64: return f(SampleKind<double, true>{});
+    }
+}
+
+template <class T, bool kCellQuant>
+void runBand(SampleKind<T, kCellQuant>, Traversal& t, int row0, int row1, Image& image, BandCounters& c,
+             std::vector<PixelEvent>* log) {
     if (t.composite == CompositeMode::Add) BandRun<T, kCellQuant, CompositeMode::Add>(t, row0, row1, image, c, log).run();
     else BandRun<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, c, log).run();
+}
+
+// f(run) with the BandRun of t's composite mode for samples of kind, over the whole image: the
+// surface-cell collection's use of the traversal's scan.
+template <class T, bool kCellQuant, class F>
+void withCollector(SampleKind<T, kCellQuant>, Traversal& t, Image& image, F&& f) {
+    BandCounters unused;
+    if (t.composite == CompositeMode::Add) {
+        BandRun<T, kCellQuant, CompositeMode::Add> run(t, 0, t.height, image, unused, nullptr);
+        f(run);
+    } else {
+        BandRun<T, kCellQuant, CompositeMode::Coverage> run(t, 0, t.height, image, unused, nullptr);
+        f(run);
+    }
 }
 
 }  // namespace
@@ -829,21 +927,47 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
-    if (!t.cell_quant) {
-        runBand<uint8_t, false>(t, row0, row1, image, counters, log);
-    } else {
-        switch (t.type) {
-            case ScalarType::Int8: runBand<int8_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::UInt8: runBand<uint8_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::Int16: runBand<int16_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::UInt16: runBand<uint16_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::Int32: runBand<int32_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::UInt32: runBand<uint32_t, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::Float32: runBand<float, true>(t, row0, row1, image, counters, log); break;
-            case ScalarType::Float64: runBand<double, true>(t, row0, row1, image, counters, log); break;
-        }
-    }
+    dispatchSamples(t, [&](auto kind) { runBand(kind, t, row0, row1, image, counters, log); });
     out = counters;
+}
+
+void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& out) {
+    // Two passes over chunks of blocks in parallel: count each block's cells, then write them
+    // where the counts place them, so that the arrays are allocated once and first touched by the
+    // threads that fill them.
+    threads = std::max(threads, 1);
+    const size_t blocks = t.blocks.size(), chunks = std::min(blocks, size_t(threads) * 8);
+    auto forChunks = [&](auto&& perBlock) {
+        runTasks(chunks, threads, [&](size_t c) {
+            dispatchSamples(t, [&](auto kind) {
+                withCollector(kind, t, image, [&](auto& run) {
+                    for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks; ++b) perBlock(run, b);
+                });
+            });
+        });
+    };
+    std::vector<uint32_t> counts(blocks);
+    forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(t.blocks[b]); });
+    std::vector<int32_t> kept(blocks, -1);
+    uint64_t total = 0;
+    for (size_t b = 0; b < blocks; ++b) {
+        if (counts[b] == 0) continue;
+        const BlockVisit& v = t.blocks[b];
+        const std::array<size_t, 3>& nb = out.blocks_per_axis;
+        kept[b] = int32_t(out.blocks.size());
+        out.block_index[v.bx + nb[0] * (v.by + nb[1] * size_t(v.bz))] = kept[b];
+        out.blocks.emplace_back();
+        out.blocks.back().first = uint32_t(total);
+        total += counts[b];
+        if (total > UINT32_MAX) throw Error("The volume has more than 2^32 surface cells at this isovalue to keep.");
+    }
+    out.tuples = LargeArray<std::array<uint8_t, 8>>(total);
+    out.x = LargeArray<uint8_t>(total);
+    if (out.has_offset) out.offset = LargeArray<float>(total);
+    if (out.has_normal) out.normal = LargeArray<float>(3 * total);
+    forChunks([&](auto& run, size_t b) {
+        if (kept[b] >= 0) run.fillBlock(t.blocks[b], out, out.blocks[size_t(kept[b])]);
+    });
 }
 
 }  // namespace isoplane

@@ -32,6 +32,7 @@
 #include "render/projection_table.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
+#include "render/surface_cells.h"
 #include "render/view.h"
 #include "runtime/isoplane.h"
 
@@ -50,6 +51,7 @@ struct BandCounters {
     uint64_t distinct_entries = 0;  // intensity entries this band computed
     uint64_t blocks_visited = 0;
     uint64_t blocks_occluded = 0;
+    uint64_t blocks_backfacing = 0;  // with surface_cells: blocks skipped as facing away
     uint64_t cells_occluded = 0;    // surface cells whose covered pixels were all finished
     uint64_t cells_composited = 0;  // front-facing fragments drawn (owned by this band)
     uint64_t cells_changing = 0;    // with audit_occlusion: of those, the ones that changed a pixel
@@ -115,6 +117,10 @@ struct Traversal {
     bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back
+    // The surface cells of this isovalue, table and quantization (surface_cells.h), read instead
+    // of the samples; nullptr: the samples are scanned. Not with refinement, which reads the
+    // samples of each refined cell.
+    const SurfaceCells* surface_cells = nullptr;
     std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry
 
     // The first look-up a scene table could not answer (reported after the render).
@@ -128,5 +134,11 @@ struct Traversal {
 // (partial_image.h); the log is cleared first.
 void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                   std::vector<PixelEvent>* log = nullptr);
+
+// Collects the surface cells of every block of t.blocks into out (its has_offset, has_normal,
+// blocks_per_axis and block_index, all -1, set by the caller), for t's isovalue, table,
+// quantization, composite mode and normals, on up to `threads` threads: what traverseBand reads
+// from t.surface_cells instead of the samples. image: the frame's image (not written).
+void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& out);
 
 }  // namespace isoplane

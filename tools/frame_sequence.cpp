@@ -120,6 +120,8 @@ bool SequenceOptions::parse(int argc, char** argv, int& i) {
         views_file = value(argc, argv, i);
     } else if (arg == "--quiet") {
         quiet = true;
+    } else if (arg == "--rescan") {
+        rescan = true;
     } else {
         return false;
     }

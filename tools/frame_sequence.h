@@ -24,9 +24,12 @@ struct SequenceOptions {
     std::vector<double> isovalues;   // --iso: one value, a list or a sweep; empty: the default
     bool iso_list = false;           // --iso gave a list or a sweep (even of one value)
     bool quiet = false;              // --quiet: no progress line and no summary on stderr
+    // --rescan: scan the volume for every frame instead of keeping each isovalue's surface cells
+    // for its views (RenderOptions::keep_surface_cells); the same images, for measuring.
+    bool rescan = false;
 
-    // Consumes argv[i] (advancing i past its value) when it is --iso, --turntable, --views or
-    // --quiet, and returns false for any other argument.
+    // Consumes argv[i] (advancing i past its value) when it is --iso, --turntable, --views,
+    // --quiet or --rescan, and returns false for any other argument.
     bool parse(int argc, char** argv, int& i);
     // Whether the output names are patterns: any sequence option, whatever its frame count.
     bool isSequence() const { return turntable > 0 || !views_file.empty() || iso_list; }

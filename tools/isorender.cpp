@@ -33,7 +33,9 @@ const char* kSequenceRows =
     "  --iso L               isovalue in data units (default: midpoint of the data range); a list\n"
     "                        L1,L2,... or a sweep A:B:STEP (B included) renders one image each\n"
     "  --turntable N         N views, the azimuth turned by 360/N degrees each time from --view's\n"
-    "  --views FILE          the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)\n";
+    "  --views FILE          the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)\n"
+    "  --rescan              scan the volume for every frame instead of keeping each isovalue's surface\n"
+    "                        cells for its other views (the same images; for measuring)\n";
 const char* kEpilog =
     "Sequences: many images in one process (volume, table and blocks loaded once). Frames run\n"
     "isovalue by isovalue, each through every view; -o and --raw-out are then name patterns with\n"
@@ -138,6 +140,11 @@ void renderFrames(Command& c, const Volume& volume, const Table& table, const st
         return c.sequence.isSequence() ? cli::frameFileName(pattern, frame) : pattern;
     };
     Renderer renderer(volume);
+    // Several views of an isovalue: its surface cells are collected with its first view and read
+    // by the others (the same images, bit for bit).
+    bool several_views = false;
+    for (const cli::Frame& frame : frames) several_views |= frame.view_index > 0;
+    c.opt.keep_surface_cells = several_views && !c.sequence.rescan;
     Image images[2];
     cli::FrameWriter writer;
     RenderStats pending_stats;  // of the frame being written

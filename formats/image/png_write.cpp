@@ -42,6 +42,12 @@ bool encode(WriteContext* ctx, int width, int height, int bits, png_bytep* rows)
         return false;
     }
     png_set_write_fn(png, ctx, onWrite, onFlush);
+    // zlib level 1 with the Sub filter on every row: measured on rendered frames (sphere 512,
+    // engine 80, bonsai 40) 4.7-6.3x faster to encode than libpng's default (level 6, adaptive
+    // filters), for files between 8 % smaller and 9 % larger: a sequence of frames is not bound by
+    // its PNG writer (docs/peer-race.md).
+    png_set_compression_level(png, 1);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
     png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, PNG_COLOR_TYPE_RGB_ALPHA,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);

@@ -19,6 +19,9 @@ isoplane_add_test(render_golden_test
 isoplane_add_test(render_scene_test
   SOURCES render_scene_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+isoplane_add_test(render_surface_cells_test
+  SOURCES surface_cells_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
 if(TARGET isoplane_entry_error)  # built when Ceres is found
   isoplane_add_test(render_refine_test
     SOURCES render_refine_test.cpp test_tables.cpp
