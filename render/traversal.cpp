@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <tuple>
 #include "render/simd.h"
 
 #include "render/cell_samples.h"
@@ -935,8 +936,15 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
     // Two passes over chunks of blocks in parallel: count each block's cells, then write them
     // where the counts place them, so that the arrays are allocated once and first touched by the
     // threads that fill them.
+    // The cells are stored in ascending (bz, by, bx) block order, whatever the first view: every
+    // view visits the blocks in nested loops over z, y and x, each rising or falling, so that it
+    // reads the arrays in runs forward or backward, which the processor's prefetchers follow.
     threads = std::max(threads, 1);
-    const size_t blocks = t.blocks.size(), chunks = std::min(blocks, size_t(threads) * 8);
+    std::vector<BlockVisit> order = t.blocks;
+    std::sort(order.begin(), order.end(), [](const BlockVisit& a, const BlockVisit& b) {
+        return std::tie(a.bz, a.by, a.bx) < std::tie(b.bz, b.by, b.bx);
+    });
+    const size_t blocks = order.size(), chunks = std::min(blocks, size_t(threads) * 8);
     auto forChunks = [&](auto&& perBlock) {
         runTasks(chunks, threads, [&](size_t c) {
             dispatchSamples(t, [&](auto kind) {
@@ -947,12 +955,12 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
         });
     };
     std::vector<uint32_t> counts(blocks);
-    forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(t.blocks[b]); });
+    forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(order[b]); });
     std::vector<int32_t> kept(blocks, -1);
     uint64_t total = 0;
     for (size_t b = 0; b < blocks; ++b) {
         if (counts[b] == 0) continue;
-        const BlockVisit& v = t.blocks[b];
+        const BlockVisit& v = order[b];
         const std::array<size_t, 3>& nb = out.blocks_per_axis;
         kept[b] = int32_t(out.blocks.size());
         out.block_index[v.bx + nb[0] * (v.by + nb[1] * size_t(v.bz))] = kept[b];
@@ -966,7 +974,7 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
     if (out.has_offset) out.offset = LargeArray<float>(total);
     if (out.has_normal) out.normal = LargeArray<float>(3 * total);
     forChunks([&](auto& run, size_t b) {
-        if (kept[b] >= 0) run.fillBlock(t.blocks[b], out, out.blocks[size_t(kept[b])]);
+        if (kept[b] >= 0) run.fillBlock(order[b], out, out.blocks[size_t(kept[b])]);
     });
 }
 
