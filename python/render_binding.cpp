@@ -225,7 +225,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
                   py::object composite, py::object normals, const std::string& quant, py::object refine,
                   double clamp_step, py::object window, py::object view, py::object view_dir, double scale,
                   py::object lights, bool headlight, py::object color, int threads, bool skip, bool occlusion,
-                  bool stats) {
+                  bool keep_cells, bool stats) {
     PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
     if (kept && (!spacing.is_none() || axes != "zyx"))
         throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
@@ -237,6 +237,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.threads = threadsArg(threads);
     opt.skip = skip;
     opt.occlusion = occlusion;
+    opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
     TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
     opt.table_name = chosen.name;
     Image image;
@@ -267,6 +268,9 @@ quant "cell" | "clamp" | "scale", refine, clamp_step, window=(lo, hi): as isoren
 view=(azimuth, elevation) degrees, view_dir=(x, y, z), scale (pixels per minimum spacing),
 lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
 threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
+keep_cells  with an isoplane.Renderer: keep this isovalue's surface cells for its next images
+         (several views of one isovalue; the first collects them, the later ones read them
+         instead of the volume; the same images; docs/renderer.md "Sequences")
 stats    also return isorender's --stats dict: (image, stats)
 The GIL is released while rendering.)doc";
 
@@ -279,7 +283,8 @@ void bindRenderFunction(py::module_& m) {
           py::arg("clamp_step") = 1.0, py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0),
           py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("lights") = py::none(),
           py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
-          py::arg("skip") = true, py::arg("occlusion") = true, py::arg("stats") = false, kRenderDoc);
+          py::arg("skip") = true, py::arg("occlusion") = true, py::arg("keep_cells") = false,
+          py::arg("stats") = false, kRenderDoc);
 }
 
 void bindRendererClass(py::module_& m) {

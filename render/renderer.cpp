@@ -419,7 +419,14 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     st.setup_s = secondsSince(t0);
     useSurfaceCells(t, table, opt, mb, iso, image, plan.threads, surface_cells_, st);
 
-    const std::vector<BandCounters> counters = traverseBands(t, plan, image, events, st);
+    std::vector<IntensityTable::Slot*> cached_slots;
+    BandCounters entry_counters;
+    const auto t_entries = Clock::now();
+    if (t.surface_cells) prepareSurfaceEntries(t, image, plan.threads, cached_slots, entry_counters);
+    const double entries_s = secondsSince(t_entries);
+    std::vector<BandCounters> counters = traverseBands(t, plan, image, events, st);
+    st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
+    counters.push_back(entry_counters);
     if (coverage) {
         const auto t_resolve = Clock::now();
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace isoplane {
 
@@ -18,8 +19,43 @@ bool SurfaceCellsKey::operator==(const SurfaceCellsKey& o) const {
 }
 
 size_t SurfaceCells::bytes() const {
-    return block_index.size() * sizeof(int32_t) + blocks.size() * sizeof(Block) + tuples.size() * 8 + x.size() +
-           offset.size() * sizeof(float) + normal.size() * sizeof(float);
+    return block_index.size() * sizeof(int32_t) + blocks.size() * sizeof(Block) + tuple.size() * sizeof(uint32_t) +
+           x.size() + offset.size() * sizeof(float) + normal.size() * sizeof(float) + distinct.size() * 8;
+}
+
+void SurfaceCells::indexTuples(const LargeArray<std::array<uint8_t, 8>>& tuples) {
+    // Open addressing on the tuple's 8 bytes as one word; a slot holds 1 + the index in distinct,
+    // 0 when empty; the table doubles at half full. A scene holds a few thousand to a few hundred
+    // thousand distinct tuples, for millions of cells.
+    distinct.clear();
+    tuple = LargeArray<uint32_t>(tuples.size());
+    std::vector<uint64_t> keys;
+    std::vector<uint32_t> slots(1u << 12, 0);
+    int shift = 64 - 12;
+    auto hashOf = [&](uint64_t key) { return size_t((key * 0x9E3779B97F4A7C15ull) >> shift); };
+    for (size_t c = 0; c < tuples.size(); ++c) {
+        uint64_t key;
+        std::memcpy(&key, tuples[c].data(), 8);
+        size_t h = hashOf(key);
+        while (slots[h] != 0 && keys[slots[h] - 1] != key) h = (h + 1) & (slots.size() - 1);
+        if (slots[h] != 0) {
+            tuple[c] = slots[h] - 1;
+            continue;
+        }
+        tuple[c] = uint32_t(keys.size());
+        keys.push_back(key);
+        distinct.push_back(tuples[c]);
+        slots[h] = uint32_t(keys.size());
+        if (2 * keys.size() > slots.size()) {  // grow, and place every key again
+            slots.assign(2 * slots.size(), 0);
+            --shift;
+            for (size_t k = 0; k < keys.size(); ++k) {
+                size_t g = hashOf(keys[k]);
+                while (slots[g] != 0) g = (g + 1) & (slots.size() - 1);
+                slots[g] = uint32_t(k + 1);
+            }
+        }
+    }
 }
 
 bool SurfaceCells::facesAway(const Block& b, const std::array<double, 3>& d) const {

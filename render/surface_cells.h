@@ -12,9 +12,9 @@
 // U.d <= 0 for every corner of the box, every cell of the block faces away from the eye, draws
 // nothing, and the block is skipped before its cells are read (statistics: blocks_backfacing).
 //
-// Memory: 9 bytes a surface cell with the paper's pipeline and 25 with the coverage pipeline's
-// offsets and real normals (the sphere 512: 1.09 M cells, 14 and 32 MB), 192 bytes a block holding
-// cells and 4 bytes a min-max block.
+// Memory: 5 bytes a surface cell with the paper's pipeline and 21 with the coverage pipeline's
+// offsets and real normals, 8 bytes a distinct tuple, 192 bytes a block holding cells and 4 bytes
+// a min-max block (the sphere 512: 1.09 M cells, 17 k distinct tuples; 7 and 25 MB).
 // Internal to the renderer: renderer.cpp builds and keeps it, traversal.cpp reads it.
 #pragma once
 
@@ -63,16 +63,35 @@ struct SurfaceCells {
     std::vector<int32_t> block_index;  // per min-max block (MinMaxBlocks::index): into blocks, or -1
     std::vector<Block> blocks;
     // Per cell, in huge-page memory written by the threads that collect the cells.
-    LargeArray<std::array<uint8_t, 8>> tuples;  // the quantized tuple
+    LargeArray<uint32_t> tuple;                 // the quantized tuple: its index in distinct
     LargeArray<uint8_t> x;                      // x within the block
     LargeArray<float> offset;                   // coverage: the plane offset rho (planeOffset)
     // Real normals (NormalSource Gradient or Central): the outward shading normal in world
     // orientation, 3 per cell; (0, 0, 0): shade with the table's normal, the entry's colour.
     LargeArray<float> normal;
     bool has_offset = false, has_normal = false;
+    // The cells' distinct tuples, in order of first appearance. Each image computes their
+    // intensity entries once before its traversal (the paper's intensity table, section 4.2), and
+    // a cell reads its slot through its index instead of locating its tuple.
+    std::vector<std::array<uint8_t, 8>> distinct;
 
-    size_t cells() const { return tuples.size(); }
+    size_t cells() const { return x.size(); }
+    // Sets tuple and distinct from the cells' own tuples (collected in that order).
+    void indexTuples(const LargeArray<std::array<uint8_t, 8>>& tuples);
     size_t bytes() const;
+    // Starts loading block b's cells (a block ahead of the one being read: its arrays sit
+    // elsewhere when the view runs through the blocks in another order than they are stored).
+    void prefetch(const Block& b) const {
+        const size_t n = b.row_start[kBlockCells * kBlockCells];
+        auto lines = [](const void* p, size_t bytes) {
+            const char* c = static_cast<const char*>(p);
+            for (size_t k = 0; k < bytes; k += 64) __builtin_prefetch(c + k);
+        };
+        lines(tuple.data() + b.first, n * sizeof(uint32_t));
+        lines(x.data() + b.first, n);
+        if (has_offset) lines(offset.data() + b.first, n * sizeof(float));
+        if (has_normal) lines(normal.data() + 3 * size_t(b.first), 3 * n * sizeof(float));
+    }
     // Whether every cell of block b faces away from view direction d: U.d <= 0 for every U of the
     // box, with a margin so that rounding never skips a block holding a front-facing cell.
     bool facesAway(const Block& b, const std::array<double, 3>& d) const;

@@ -113,7 +113,9 @@ public:
           stale_cells_(work_.size()), stale_found_(work_.size()) {}
 
     void run() {
-        for (const BlockVisit& b : t_.blocks) {
+        for (size_t visit = 0; visit < t_.blocks.size(); ++visit) {
+            const BlockVisit& b = t_.blocks[visit];
+            if (t_.surface_cells && visit + 1 < t_.blocks.size()) prefetchCached(t_.blocks[visit + 1]);
             const int r0 = std::max(b.row0, band_lo_), r1 = std::min(b.row1, band_hi_ - 1);
             const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, W_ - 1);
             if (r0 > r1 || c0 > c1) continue;
@@ -374,6 +376,14 @@ public:
         return count;
     }
 
+    // Starts loading the cached cells of block b, the next to be visited.
+    void prefetchCached(const BlockVisit& b) const {
+        const SurfaceCells& cells = *t_.surface_cells;
+        const std::array<size_t, 3>& nb = cells.blocks_per_axis;
+        const int32_t k = cells.block_index[b.bx + nb[0] * (b.by + nb[1] * size_t(b.bz))];
+        if (k >= 0) cells.prefetch(cells.blocks[size_t(k)]);
+    }
+
     // gatherCells from the surface-cell cache: the block's cells read from cached (nullptr: the
     // block holds none) in the same order, with their tuples, offsets and normals.
     int gatherCached(const BlockVisit& b, bool owner, const SurfaceCells::Block* cached) {
@@ -400,10 +410,12 @@ public:
                     CellWork& w = s.work[count];
                     if (!placeCell(s, m_uv, cells.x.data()[c], w, counts)) continue;
                     ++count;
-                    std::memcpy(w.q, cells.tuples.data()[c].data(), 8);
+                    const uint32_t tuple = cells.tuple.data()[c];
+                    w.slot = t_.cached_slots[tuple];
+                    __builtin_prefetch(w.slot);
+                    std::memcpy(w.q, cells.distinct[tuple].data(), 8);
                     if (cells.has_offset) w.offset = cells.offset.data()[c];
                     if (cells.has_normal) std::memcpy(w.shade, cells.normal.data() + 3 * size_t(c), sizeof w.shade);
-                    w.slot = s.intensity->locate(w.q);
                 }
             }
         }
@@ -796,7 +808,8 @@ public:
 
     // Writes block b's surface cells to out from block.first on, in rising z, y and x, with what
     // they need that does not depend on the view (surface_cells.h), and block's rows and box.
-    void fillBlock(const BlockVisit& b, SurfaceCells& out, SurfaceCells::Block& block) {
+    void fillBlock(const BlockVisit& b, SurfaceCells& out, LargeArray<std::array<uint8_t, 8>>& tuples,
+                   SurfaceCells::Block& block) {
         const BlockScan s = blockScan(b);
         BlockAbove above;
         blockAbove(s, above);
@@ -823,7 +836,38 @@ public:
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work_[size_t(k)];
             collectCell(w, stale_found_[size_t(k)], out, block.first + uint32_t(k), block);
+            std::memcpy(tuples[block.first + uint32_t(k)].data(), w.q, 8);
             out.x[block.first + uint32_t(k)] = uint8_t(w.x - s.x0);
+        }
+    }
+
+    // The intensity slots of the cached distinct tuples [lo, hi) into slots, with their entries
+    // computed for this image, looked up in batches. A tuple the table has no entry for is left
+    // stale: a cell that reaches it reports it, as in the scan.
+    void prepareEntries(size_t lo, size_t hi, IntensityTable::Slot** slots) {
+        const SurfaceCells& cells = *t_.surface_cells;
+        IntensityTable* const intensity = t_.intensity;
+        for (size_t start = lo; start < hi; start += work_.size()) {
+            const size_t n = std::min(work_.size(), hi - start);
+            int stale = 0;
+            for (size_t k = start; k < start + n; ++k) {
+                slots[k] = intensity->locate(cells.distinct[k].data());
+                if (intensity->isCurrent(slots[k])) continue;
+                std::memcpy(&stale_tuples_[8 * size_t(stale)], cells.distinct[k].data(), 8);
+                stale_cells_[size_t(stale++)] = int(k - start);
+            }
+            if (stale == 0) continue;
+            t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
+            for (int m = 0; m < stale; ++m) {
+                const LookupResult& found = stale_found_[size_t(m)];
+                if (found.flags & kFlagMissing) continue;
+                float alpha_unused;
+                bool computed = false;
+                intensity->entryAt(slots[start + size_t(stale_cells_[size_t(m)])], &stale_tuples_[8 * size_t(m)],
+                                   &alpha_unused, [&](const uint8_t* tuple) { return geometryOf(found, tuple); },
+                                   &computed);
+                c_.distinct_entries += computed;
+            }
         }
     }
 
@@ -853,7 +897,6 @@ private:
             if (out.has_normal && !realNormal(w, has_shape ? n : nullptr, offset, normal))
                 normal[0] = normal[1] = normal[2] = 0;
         }
-        std::memcpy(out.tuples.data()[index].data(), w.q, 8);
         if (out.has_offset) out.offset.data()[index] = offset;
         if (out.has_normal) std::copy(normal, normal + 3, out.normal.data() + 3 * size_t(index));
     }
@@ -905,13 +948,12 @@ void runBand(SampleKind<T, kCellQuant>, Traversal& t, int row0, int row1, Image&
 // f(run) with the BandRun of t's composite mode for samples of kind, over the whole image: the
 // surface-cell collection's use of the traversal's scan.
 template <class T, bool kCellQuant, class F>
-void withCollector(SampleKind<T, kCellQuant>, Traversal& t, Image& image, F&& f) {
-    BandCounters unused;
+void withCollector(SampleKind<T, kCellQuant>, Traversal& t, Image& image, BandCounters& counters, F&& f) {
     if (t.composite == CompositeMode::Add) {
-        BandRun<T, kCellQuant, CompositeMode::Add> run(t, 0, t.height, image, unused, nullptr);
+        BandRun<T, kCellQuant, CompositeMode::Add> run(t, 0, t.height, image, counters, nullptr);
         f(run);
     } else {
-        BandRun<T, kCellQuant, CompositeMode::Coverage> run(t, 0, t.height, image, unused, nullptr);
+        BandRun<T, kCellQuant, CompositeMode::Coverage> run(t, 0, t.height, image, counters, nullptr);
         f(run);
     }
 }
@@ -932,6 +974,28 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     out = counters;
 }
 
+void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<IntensityTable::Slot*>& slots,
+                           BandCounters& counters) {
+    const SurfaceCells& cells = *t.surface_cells;
+    slots.assign(cells.distinct.size(), nullptr);
+    threads = std::max(threads, 1);
+    const size_t n = cells.distinct.size(), chunks = std::min(n, size_t(threads) * 4);
+    std::vector<BandCounters> parts(chunks);
+    runTasks(chunks, threads, [&](size_t c) {
+        dispatchSamples(t, [&](auto kind) {
+            withCollector(kind, t, image, parts[c], [&](auto& run) {
+                run.prepareEntries(n * c / chunks, n * (c + 1) / chunks, slots.data());
+            });
+        });
+    });
+    for (const BandCounters& p : parts) {
+        counters.distinct_entries += p.distinct_entries;
+        counters.table_entries += p.table_entries;
+    }
+    t.cached_slots = slots.data();
+    t.batch_stale_entries = false;
+}
+
 void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& out) {
     // Two passes over chunks of blocks in parallel: count each block's cells, then write them
     // where the counts place them, so that the arrays are allocated once and first touched by the
@@ -947,8 +1011,9 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
     const size_t blocks = order.size(), chunks = std::min(blocks, size_t(threads) * 8);
     auto forChunks = [&](auto&& perBlock) {
         runTasks(chunks, threads, [&](size_t c) {
+            BandCounters unused;
             dispatchSamples(t, [&](auto kind) {
-                withCollector(kind, t, image, [&](auto& run) {
+                withCollector(kind, t, image, unused, [&](auto& run) {
                     for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks; ++b) perBlock(run, b);
                 });
             });
@@ -969,13 +1034,14 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
         total += counts[b];
         if (total > UINT32_MAX) throw Error("The volume has more than 2^32 surface cells at this isovalue to keep.");
     }
-    out.tuples = LargeArray<std::array<uint8_t, 8>>(total);
+    LargeArray<std::array<uint8_t, 8>> tuples(total);
     out.x = LargeArray<uint8_t>(total);
     if (out.has_offset) out.offset = LargeArray<float>(total);
     if (out.has_normal) out.normal = LargeArray<float>(3 * total);
     forChunks([&](auto& run, size_t b) {
-        if (kept[b] >= 0) run.fillBlock(order[b], out, out.blocks[size_t(kept[b])]);
+        if (kept[b] >= 0) run.fillBlock(order[b], out, tuples, out.blocks[size_t(kept[b])]);
     });
+    out.indexTuples(tuples);
 }
 
 }  // namespace isoplane

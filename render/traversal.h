@@ -121,6 +121,8 @@ struct Traversal {
     // of the samples; nullptr: the samples are scanned. Not with refinement, which reads the
     // samples of each refined cell.
     const SurfaceCells* surface_cells = nullptr;
+    // With surface_cells: the intensity slot of each of its distinct tuples (prepareSurfaceEntries).
+    IntensityTable::Slot* const* cached_slots = nullptr;
     std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry
 
     // The first look-up a scene table could not answer (reported after the render).
@@ -140,5 +142,12 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
 // quantization, composite mode and normals, on up to `threads` threads: what traverseBand reads
 // from t.surface_cells instead of the samples. image: the frame's image (not written).
 void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& out);
+
+// With t.surface_cells, before the bands: the intensity slot of each of its distinct tuples into
+// slots, their entries computed for this image, on up to `threads` threads (the paper's intensity
+// table, section 4.2, filled for the tuples the isovalue has); sets t.cached_slots and turns the
+// bands' batched look-ups off. The entries computed and the table entries used go to counters.
+void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<IntensityTable::Slot*>& slots,
+                           BandCounters& counters);
 
 }  // namespace isoplane

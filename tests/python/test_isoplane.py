@@ -367,6 +367,18 @@ def test_float_volume_from_numpy_equals_isorender_without_shared_data(tmp_path):
         assert_bit_identical(isoplane.render(array, 0.5, **kwargs), read_raw_rgba(raw))
 
 
+def test_renderer_keeps_surface_cells_for_a_turntable():
+    volume = np.array(isoplane.Volume("builtin:sphere:96").array())
+    renderer = isoplane.Renderer(volume)
+    for kwargs in ({}, dict(paper=True)):
+        for k, azimuth in enumerate((0, 1, 120, 250)):
+            image, stats = renderer.render(127.5, view=(azimuth, 15), keep_cells=True, stats=True, **kwargs)
+            assert stats["surface_cells_kept"] == ("built" if k == 0 else "reused")
+            assert_bit_identical(image, isoplane.render(volume, 127.5, view=(azimuth, 15), **kwargs))
+    # A one-off render has no next image to keep them for.
+    assert isoplane.render(volume, 127.5, keep_cells=True, stats=True)[1]["surface_cells_kept"] == "off"
+
+
 def test_renderer_keeps_state_and_gives_the_same_images():
     volume = np.array(isoplane.Volume("builtin:sphere:96").array())
     renderer = isoplane.Renderer(volume)

@@ -141,6 +141,19 @@ TEST_CASE("isorender --turntable renders every frame in one process as separate 
         CHECK_THAT(bad.output, Catch::Contains("option -o"));
     }
     CHECK(run(kIsorender + " builtin:sphere:48 --turntable 0 -o " + dir + "/x%d.png 2>&1").status == 2);
+    // The frames after the first read the surface cells the first collected; --rescan scans the
+    // volume for each (the images above are those of separate runs either way).
+    for (const std::string& extra : {std::string(), std::string(" --rescan")}) {
+        const Run stats = run(kIsorender + " builtin:sphere:48 --r 4 --tables " + tables() + " --turntable 3 --view 10,25 --quiet" +
+                              extra + " --stats --raw-out " + dir + "/s%d.rgba");
+        INFO(stats.output);
+        REQUIRE(stats.status == 0);
+        const std::string kept = extra.empty() ? "reused" : "off";
+        CHECK_THAT(stats.output, Catch::Contains("\"surface_cells_kept\":\"" + kept + "\""));
+        for (int frame = 0; frame < 3; ++frame)
+            CHECK(isoplane_test::readBytes(dir + "/s" + std::to_string(frame) + ".rgba") ==
+                  isoplane_test::readBytes(dir + "/f0" + std::to_string(frame) + ".rgba"));
+    }
 }
 
 TEST_CASE("isorender renders a views file times an isovalue sweep in one process as separate runs would") {
