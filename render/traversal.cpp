@@ -393,7 +393,15 @@ public:
             ++c_.blocks_visited;
         }
         if (!cached) return 0;
+        // The arrays in locals: the stores into the work list may alias anything read through
+        // t_ or cells, which would otherwise be reloaded for every cell.
         const SurfaceCells& cells = *t_.surface_cells;
+        const uint8_t* const xs = cells.x.data();
+        const uint32_t* const tuples = cells.tuple.data();
+        const std::array<uint8_t, 8>* const distinct = cells.distinct.data();
+        const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
+        const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
+        IntensityTable::Slot* const* const slots = t_.cached_slots;
         ScanCounts counts;
         int count = 0;
         for (int zi = 0; zi < s.nz; ++zi) {
@@ -408,14 +416,14 @@ public:
                 for (uint32_t k = 0; k < end - begin; ++k) {
                     const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
                     CellWork& w = s.work[count];
-                    if (!placeCell(s, m_uv, cells.x.data()[c], w, counts)) continue;
+                    if (!placeCell(s, m_uv, xs[c], w, counts)) continue;
                     ++count;
-                    const uint32_t tuple = cells.tuple.data()[c];
-                    w.slot = t_.cached_slots[tuple];
+                    const uint32_t tuple = tuples[c];
+                    w.slot = slots[tuple];
                     __builtin_prefetch(w.slot);
-                    std::memcpy(w.q, cells.distinct[tuple].data(), 8);
-                    if (cells.has_offset) w.offset = cells.offset.data()[c];
-                    if (cells.has_normal) std::memcpy(w.shade, cells.normal.data() + 3 * size_t(c), sizeof w.shade);
+                    std::memcpy(w.q, distinct[tuple].data(), 8);
+                    if (offsets) w.offset = offsets[c];
+                    if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
                 }
             }
         }

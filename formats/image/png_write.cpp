@@ -68,8 +68,20 @@ inline unsigned roundHalfUp(double x) {
 
 size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
     const double maxv = bits == 8 ? 255.0 : 65535.0;
+    const size_t pixel_bytes = 4 * size_t(bits / 8);
+    // An empty pixel (all four words +0.0, most of a rendered frame) gives the same samples each
+    // time: those of the first one met, copied.
+    uint8_t empty[8];
+    bool have_empty = false;
     for (size_t i = 0; i < count; ++i) {
         const float* p = rgba + 4 * i;
+        uint64_t words[2];
+        std::memcpy(words, p, 16);
+        const bool is_empty = (words[0] | words[1]) == 0;
+        if (is_empty && have_empty) {
+            std::memcpy(out + i * pixel_bytes, empty, pixel_bytes);
+            continue;
+        }
         for (int c = 0; c < 4; ++c)
             if (!std::isfinite(p[c])) return i;
         double a = std::clamp(double(p[3]), 0.0, 1.0);
@@ -92,6 +104,10 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
                 px[2 * c] = uint8_t(q >> 8);
                 px[2 * c + 1] = uint8_t(q & 0xff);
             }
+        }
+        if (is_empty) {
+            std::memcpy(empty, px, pixel_bytes);
+            have_empty = true;
         }
     }
     return count;
