@@ -275,27 +275,39 @@ public:
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
     // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
     int gatherCells(const BlockVisit& b, bool owner) {
+        const BlockScan s = enterBlock(b, owner);
+        BlockAbove above;
+        blockAbove(s, above);
+        ScanCounts counts;
+        int count = 0;
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const uint32_t mask =
+                cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], s.nx);
+            if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, counts);
+        });
+        surface_cells_ += counts.surface_cells;
+        cells_occluded_ += counts.cells_occluded;
+        return count;
+    }
+
+    // The block's scan constants; the block counted as entered by the band that owns it.
+    BlockScan enterBlock(const BlockVisit& b, bool owner) {
         const BlockScan s = blockScan(b);
         if (owner) {
             c_.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
             ++c_.blocks_visited;
         }
-        BlockAbove above;
-        blockAbove(s, above);
-        ScanCounts counts;
-        int count = 0;
+        return s;
+    }
+
+    // f(ly, lz) for the block's cell rows in traversal order: z outer, y inner, each rising when
+    // d's component is >= 0 (traversal.h); the cells of a row follow in x, likewise.
+    template <class F>
+    static void forRowsInOrder(const BlockScan& s, F&& f) {
         for (int zi = 0; zi < s.nz; ++zi) {
             const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
-            for (int yi = 0; yi < s.ny; ++yi) {
-                const int ly = s.fwd_y ? yi : s.ny - 1 - yi;
-                const uint32_t mask =
-                    cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], s.nx);
-                if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, counts);
-            }
+            for (int yi = 0; yi < s.ny; ++yi) f(s.fwd_y ? yi : s.ny - 1 - yi, lz);
         }
-        surface_cells_ += counts.surface_cells;
-        cells_occluded_ += counts.cells_occluded;
-        return count;
     }
 
     // The four sample rows of cell row (y, z) of the block.
@@ -387,11 +399,7 @@ public:
     // gatherCells from the surface-cell cache: the block's cells read from cached (nullptr: the
     // block holds none) in the same order, with their tuples, offsets and normals.
     int gatherCached(const BlockVisit& b, bool owner, const SurfaceCells::Block* cached) {
-        const BlockScan s = blockScan(b);
-        if (owner) {
-            c_.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
-            ++c_.blocks_visited;
-        }
+        const BlockScan s = enterBlock(b, owner);
         if (!cached) return 0;
         // The arrays in locals: the stores into the work list may alias anything read through
         // t_ or cells, which would otherwise be reloaded for every cell.
@@ -404,29 +412,25 @@ public:
         IntensityTable::Slot* const* const slots = t_.cached_slots;
         ScanCounts counts;
         int count = 0;
-        for (int zi = 0; zi < s.nz; ++zi) {
-            const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
-            for (int yi = 0; yi < s.ny; ++yi) {
-                const int ly = s.fwd_y ? yi : s.ny - 1 - yi;
-                const int row = ly + kBlockCells * lz;
-                const uint32_t begin = cached->first + cached->row_start[row];
-                const uint32_t end = cached->first + cached->row_start[row + 1];
-                if (begin == end) continue;
-                const __m128d m_uv = rowMarker(s, s.y0 + size_t(ly), s.z0 + size_t(lz));
-                for (uint32_t k = 0; k < end - begin; ++k) {
-                    const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
-                    CellWork& w = s.work[count];
-                    if (!placeCell(s, m_uv, xs[c], w, counts)) continue;
-                    ++count;
-                    const uint32_t tuple = tuples[c];
-                    w.slot = slots[tuple];
-                    __builtin_prefetch(w.slot);
-                    std::memcpy(w.q, distinct[tuple].data(), 8);
-                    if (offsets) w.offset = offsets[c];
-                    if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
-                }
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const int row = ly + kBlockCells * lz;
+            const uint32_t begin = cached->first + cached->row_start[row];
+            const uint32_t end = cached->first + cached->row_start[row + 1];
+            if (begin == end) return;
+            const __m128d m_uv = rowMarker(s, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            for (uint32_t k = 0; k < end - begin; ++k) {
+                const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
+                CellWork& w = s.work[count];
+                if (!placeCell(s, m_uv, xs[c], w, counts)) continue;
+                ++count;
+                const uint32_t tuple = tuples[c];
+                w.slot = slots[tuple];
+                __builtin_prefetch(w.slot);
+                std::memcpy(w.q, distinct[tuple].data(), 8);
+                if (offsets) w.offset = offsets[c];
+                if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
             }
-        }
+        });
         surface_cells_ += counts.surface_cells;
         cells_occluded_ += counts.cells_occluded;
         return count;
