@@ -884,6 +884,21 @@ public:
     }
 
 private:
+    // crossingOffset(n, q, t_.level) through tuple_offsets_; n is the table's normal of q.
+    bool tupleOffset(const float n[3], const uint8_t q[8], double* offset) {
+        if (tuple_offsets_.empty()) tuple_offsets_.resize(4096);
+        uint64_t key;
+        std::memcpy(&key, q, 8);
+        TupleOffset& memo = tuple_offsets_[size_t((key * 0x9E3779B97F4A7C15ull) >> 52)];
+        if (!memo.valid || memo.tuple != key) {
+            memo.tuple = key;
+            memo.valid = true;
+            memo.has_crossing = crossingOffset(n, q, t_.level, &memo.offset);
+        }
+        *offset = memo.offset;
+        return memo.has_crossing;
+    }
+
     // The cell w with table entry found, as cell `index` of out: its tuple, and its offset and
     // normal when the pipeline uses them, computed as the traversal computes them
     // (compositeCoverage, fragmentColor); its U = N / S widens the block's box.
@@ -899,7 +914,7 @@ private:
                 block.facing_lo[k] = std::min(block.facing_lo[k], u), block.facing_hi[k] = std::max(block.facing_hi[k], u);
             }
             double tuple_offset;
-            const bool has_shape = out.has_offset && crossingOffset(n, w.q, t_.level, &tuple_offset);
+            const bool has_shape = out.has_offset && tupleOffset(n, w.q, &tuple_offset);
             if (has_shape) {
                 FragmentShape shape{};
                 std::copy(n, n + 3, shape.normal);
@@ -927,6 +942,14 @@ private:
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;
+    // The collection's crossingOffset results by tuple, direct-mapped: a scene has far fewer
+    // distinct tuples than surface cells (the sphere 512: 18 k for 1.09 M).
+    struct TupleOffset {
+        uint64_t tuple = 0;
+        double offset = 0;
+        bool valid = false, has_crossing = false;
+    };
+    std::vector<TupleOffset> tuple_offsets_;
     uint64_t surface_cells_ = 0, cells_occluded_ = 0;
 };
 
@@ -1034,6 +1057,7 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
     std::vector<uint32_t> counts(blocks);
     forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(order[b]); });
     std::vector<int32_t> kept(blocks, -1);
+    out.blocks.reserve(size_t(std::count_if(counts.begin(), counts.end(), [](uint32_t n) { return n > 0; })));
     uint64_t total = 0;
     for (size_t b = 0; b < blocks; ++b) {
         if (counts[b] == 0) continue;
