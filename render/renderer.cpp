@@ -304,6 +304,10 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
         key.clamp_step = opt.clamp_step, key.window_lo = opt.window_lo, key.window_hi = opt.window_hi;
     key.composite = uint8_t(opt.composite), key.normals = uint8_t(opt.normals);
     st.surface_cells_kept = "reused";
+    if (kept && kept->key == key && kept->too_many) {
+        st.surface_cells_kept = "too-many";
+        return;
+    }
     if (!kept || !(kept->key == key)) {
         const auto t0 = std::chrono::steady_clock::now();
         kept.reset();
@@ -313,10 +317,15 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
         cells->has_normal = opt.normals != NormalSource::Table;
         cells->blocks_per_axis = mb.blocks;
         cells->block_index.assign(mb.count(), -1);
-        collectSurfaceCells(t, image, threads, *cells);
-        kept = std::move(cells);
-        st.surface_cells_kept = "built";
+        const bool collected = collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *cells);
         st.surface_cells_s = secondsSince(t0);
+        kept = std::move(cells);
+        if (!collected) {
+            kept->too_many = true;  // not counted again for this key's next images
+            st.surface_cells_kept = "too-many";
+            return;
+        }
+        st.surface_cells_kept = "built";
     }
     st.surface_cells_bytes = kept->bytes();
     t.surface_cells = kept.get();

@@ -72,6 +72,8 @@ struct RenderOptions {
     // to 25 bytes a surface cell. Ignored with refine or without skip; when off, cells
     // kept before are freed.
     bool keep_surface_cells = false;
+    // The most surface cells kept; a surface with more is scanned for every image.
+    uint64_t max_kept_surface_cells = uint64_t(1) << 27;  // 2.8 GB with the coverage pipeline
     std::string table_name;             // for messages about the table
 };
 
@@ -104,7 +106,8 @@ struct RenderStats {
     double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, resolve_s = 0, render_s = 0;
     double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)
     // keep_surface_cells: "built" (collected for this image, in surface_cells_s, part of render_s),
-    // "reused", or "off".
+    // "reused", "too-many" (more than max_kept_surface_cells: counted once, in surface_cells_s,
+    // then scanned), or "off".
     const char* surface_cells_kept = "off";
     double surface_cells_s = 0;
     uint64_t surface_cells_bytes = 0;

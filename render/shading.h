@@ -19,7 +19,15 @@ struct Lighting {
     double diffuse = 0.78;
     double specular = 0.25;
     double shininess = 24.0;
-    std::vector<DirectionalLight> lights{DirectionalLight{{0, 0, 1}, {1, 1, 1}, true}};
+    // One white headlight. Sized, then set: GCC 12 falsely warns (-Wmaybe-uninitialized) about
+    // an initializer list of this struct wherever the constructor is inlined.
+    std::vector<DirectionalLight> lights = std::vector<DirectionalLight>(1, whiteHeadlight());
+
+    static DirectionalLight whiteHeadlight() {
+        DirectionalLight light;
+        light.headlight = true;
+        return light;
+    }
 };
 
 // Whether two lightings shade every normal alike (every field equal).

@@ -70,6 +70,9 @@ struct SurfaceCells {
     // orientation, 3 per cell; (0, 0, 0): shade with the table's normal, the entry's colour.
     LargeArray<float> normal;
     bool has_offset = false, has_normal = false;
+    // More than the most cells to keep (RenderOptions::max_kept_surface_cells): nothing kept, and
+    // the images of this key scan the volume.
+    bool too_many = false;
     // The cells' distinct tuples, in order of first appearance. Each image computes their
     // intensity entries once before its traversal (the paper's intensity table, section 4.2), and
     // a cell reads its slot through its index instead of locating its tuple.

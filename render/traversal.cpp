@@ -1031,7 +1031,7 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
     t.batch_stale_entries = false;
 }
 
-void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& out) {
+bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_cells, SurfaceCells& out) {
     // Two passes over chunks of blocks in parallel: count each block's cells, then write them
     // where the counts place them, so that the arrays are allocated once and first touched by the
     // threads that fill them.
@@ -1068,8 +1068,8 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
         out.blocks.emplace_back();
         out.blocks.back().first = uint32_t(total);
         total += counts[b];
-        if (total > UINT32_MAX) throw Error("The volume has more than 2^32 surface cells at this isovalue to keep.");
     }
+    if (total > max_cells || total > UINT32_MAX) return false;
     LargeArray<std::array<uint8_t, 8>> tuples(total);
     out.x = LargeArray<uint8_t>(total);
     if (out.has_offset) out.offset = LargeArray<float>(total);
@@ -1078,6 +1078,7 @@ void collectSurfaceCells(Traversal& t, Image& image, int threads, SurfaceCells& 
         if (kept[b] >= 0) run.fillBlock(order[b], out, tuples, out.blocks[size_t(kept[b])]);
     });
     out.indexTuples(tuples);
+    return true;
 }
 
 }  // namespace isoplane

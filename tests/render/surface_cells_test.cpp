@@ -130,6 +130,21 @@ TEST_CASE("kept surface cells are collected again for a new isovalue or pipeline
         CHECK(std::string(st.surface_cells_kept) == step.expect);
         CHECK(sameImage(a, b));
     }
+    // A surface with more cells than the bound (for an isovalue not kept yet) is counted once and
+    // then scanned.
+    opt.max_kept_surface_cells = 1000;
+    opt.iso = 90.5;
+    for (const char* expect : {"too-many", "too-many"}) {
+        opt.view.azimuth_deg += 7;
+        RenderStats st;
+        const Image a = renderer.render(testTable(), opt, &st);
+        RenderOptions plain = opt;
+        plain.keep_surface_cells = false;
+        CHECK(std::string(st.surface_cells_kept) == expect);
+        CHECK(st.surface_cells_bytes == 0);
+        CHECK(sameImage(a, reference.render(testTable(), plain)));
+    }
+    opt.max_kept_surface_cells = RenderOptions().max_kept_surface_cells;
     opt.keep_surface_cells = false;
     RenderStats off;
     renderer.render(testTable(), opt, &off);
