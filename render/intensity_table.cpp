@@ -53,6 +53,7 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
     pages_used_.store(0);
     ++use_epoch_;
     shape_count_.store(0, std::memory_order_relaxed);
+    shape_generation_ = nextShapeGeneration();
     if (++epoch_ > kIntensityMaxEpoch) {
         for (size_t i = 0; i < page_count_; ++i) page_epoch_[i].store(0, std::memory_order_relaxed);
         const size_t slots = lines_allocated_ * line_count_;  // the lines in use, packed from the start
@@ -75,6 +76,28 @@ bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 
     refine_ = refine;
     reset(lighting, d);
     return false;
+}
+
+uint64_t IntensityTable::nextShapeGeneration() {
+    static std::atomic<uint64_t> generations{0};
+    return generations.fetch_add(1, std::memory_order_relaxed) + 1;
+}
+
+uint32_t IntensityTable::claimShapeIndex() {
+    // Each thread takes pool places kShapeChunk at a time: one shared counter bumped for every
+    // entry bounced its cache line between the cores (bonsai, 100 k entries a view: computeEntry
+    // was 15 % of a turntable's time). The generation is unique over every table and image, so a
+    // thread's chunk from another table or an older image is never used.
+    struct Cursor {
+        uint64_t generation = 0;
+        uint32_t next = 0, end = 0;
+    };
+    thread_local Cursor cursor;
+    if (cursor.generation != shape_generation_ || cursor.next == cursor.end) {
+        const uint32_t base = shape_count_.fetch_add(kShapeChunk, std::memory_order_relaxed);
+        cursor = Cursor{shape_generation_, base, base + kShapeChunk};
+    }
+    return cursor.next++;
 }
 
 void IntensityTable::claimPage(uint32_t hi) {
@@ -131,7 +154,7 @@ uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGe
         for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
     }
     if (shapes_current_) {
-        const uint32_t index = shape_count_.fetch_add(1, std::memory_order_relaxed);
+        const uint32_t index = claimShapeIndex();
         if (index >= shape_capacity_) throw Error("The intensity table's shape pool is full.");
         FragmentShape shape = g.shape;
         shape.alpha = g.alpha;

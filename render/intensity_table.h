@@ -177,6 +177,12 @@ private:
     std::atomic<uint32_t>* shapes_ = nullptr;
     size_t shape_capacity_ = 0;
     std::atomic<uint32_t> shape_count_{0};
+    // The pool places of this image's shapes are claimed in chunks per thread (claimShapeIndex),
+    // tagged with a generation unique to the table and image.
+    static constexpr uint32_t kShapeChunk = 64;
+    uint64_t shape_generation_ = nextShapeGeneration();
+    static uint64_t nextShapeGeneration();
+    uint32_t claimShapeIndex();
     size_t page_arena_bytes_ = 0, line_arena_bytes_ = 0;
     size_t lines_allocated_ = 0;  // under install_mutex_
     std::mutex install_mutex_;
