@@ -5,6 +5,9 @@
 #include <csetjmp>
 #include <cstring>
 #include <png.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
@@ -64,6 +67,36 @@ inline unsigned roundHalfUp(double x) {
     return q + (x - double(q) >= 0.5 ? 1u : 0u);
 }
 
+#if defined(__SSE2__)
+// The samples of one pixel, 8 bits, straight alpha (no background), by the scalar code's
+// operations two channels at a time: (r, g) / a and (b, alpha) / (a, 1) in double, clamped to
+// [0, 1] (clamp(alpha) is a), times 255, rounded half up. A -0.0 the scalar clamp keeps becomes
+// +0.0 here, which rounds to the same 0. False when a channel is not finite.
+inline bool straightSamples8(const float* p, uint8_t* px) {
+    const __m128 x = _mm_loadu_ps(p);
+    const __m128 d = _mm_sub_ps(x, x);  // NaN exactly where x is NaN or infinite
+    if (_mm_movemask_ps(_mm_cmpunord_ps(d, d))) return false;
+    const double a = std::clamp(double(p[3]), 0.0, 1.0);
+    const __m128d lo = _mm_cvtps_pd(x), hi = _mm_cvtps_pd(_mm_movehl_ps(x, x));
+    const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);
+    __m128d v_lo = zero, v_hi = _mm_unpackhi_pd(zero, hi);  // a = 0: colour 0, alpha clamp(p[3])
+    if (a > 0) v_lo = _mm_div_pd(lo, _mm_set1_pd(a)), v_hi = _mm_div_pd(hi, _mm_setr_pd(a, 1.0));
+    v_lo = _mm_min_pd(_mm_max_pd(v_lo, zero), one);
+    v_hi = _mm_min_pd(_mm_max_pd(v_hi, zero), one);
+    auto rounded = [](__m128d v) {  // two int32 lanes: roundHalfUp(v * 255)
+        const __m128d y = _mm_mul_pd(v, _mm_set1_pd(255.0));
+        const __m128i q = _mm_cvttpd_epi32(y);
+        const __m128d up = _mm_cmpge_pd(_mm_sub_pd(y, _mm_cvtepi32_pd(q)), _mm_set1_pd(0.5));
+        return _mm_sub_epi32(q, _mm_shuffle_epi32(_mm_castpd_si128(up), _MM_SHUFFLE(2, 0, 2, 0)));
+    };
+    const __m128i q = _mm_unpacklo_epi64(rounded(v_lo), rounded(v_hi));
+    const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(q, q), _mm_setzero_si128());
+    const int word = _mm_cvtsi128_si32(bytes);
+    std::memcpy(px, &word, 4);
+    return true;
+}
+#endif
+
 }  // namespace
 
 size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
@@ -82,6 +115,12 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
             std::memcpy(out + i * pixel_bytes, empty, pixel_bytes);
             continue;
         }
+#if defined(__SSE2__)
+        if (bits == 8 && !background_rgb && !is_empty) {
+            if (!straightSamples8(p, out + i * 4)) return i;
+            continue;
+        }
+#endif
         for (int c = 0; c < 4; ++c)
             if (!std::isfinite(p[c])) return i;
         double a = std::clamp(double(p[3]), 0.0, 1.0);

@@ -2,6 +2,7 @@
 // types, and every error path of both readers.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <dirent.h>
@@ -127,6 +128,48 @@ TEST_CASE("PNG stores straight alpha and flattens over a background", "[image]")
     CHECK(back.pixel(0, 0)[3] == 1.0f);
     CHECK(back.pixel(1, 0)[0] == 1.0f);
     CHECK(back.pixel(1, 0)[2] == Approx(0.5).margin(1e-4));
+}
+
+TEST_CASE("pngSamples gives the documented formula's bytes for any finite pixel and stops at the first other",
+          "[image]") {
+    // The formula: a = clamp(alpha, 0, 1); channel = clamp(c / a, 0, 1) (0 when a = 0), or
+    // c + (1 - a) background; then round(x * 255) with halves up, in double.
+    auto formula = [](const float* p, const float* background, uint8_t* out) {
+        const double a = std::clamp(double(p[3]), 0.0, 1.0);
+        for (int c = 0; c < 4; ++c) {
+            double v = c == 3 ? (background ? 1.0 : a)
+                              : background ? double(p[c]) + (1.0 - a) * double(background[c])
+                                           : (a > 0 ? double(p[c]) / a : 0.0);
+            v = std::clamp(v, 0.0, 1.0) * 255.0;
+            const unsigned q = unsigned(v);
+            out[c] = uint8_t(q + (v - double(q) >= 0.5 ? 1 : 0));
+        }
+    };
+    const float specials[] = {0.0f, -0.0f, 1.0f, 1e-40f, -1e-40f, 0.5f / 255, 1.5f / 255, 254.5f / 255,
+                              1e-30f, 3e38f, -3e38f, 0.99999994f};
+    uint32_t state = 12345;
+    auto next = [&state] { return state = state * 1664525u + 1013904223u; };
+    const size_t n = 200000;
+    std::vector<float> px(4 * n);
+    for (float& x : px) {
+        const uint32_t k = next() % 6;
+        x = k == 0 ? specials[next() % 12] : k == 1 ? float(next() % 256) / 255.0f : float(next() % 20000) / 10000.0f - 0.5f;
+    }
+    std::fill(px.begin(), px.begin() + 4 * 100, 0.0f);  // empty pixels too
+    const float background[3] = {0.2f, 0.5f, 0.9f};
+    for (const float* bg : {static_cast<const float*>(nullptr), background}) {
+        std::vector<uint8_t> got(4 * n), want(4 * n);
+        REQUIRE(pngSamples(px.data(), n, 8, bg, got.data()) == n);
+        for (size_t i = 0; i < n; ++i) formula(&px[4 * i], bg, &want[4 * i]);
+        CHECK(got == want);
+    }
+    for (const float bad : {NAN, INFINITY, -INFINITY})
+        for (int c = 0; c < 4; ++c) {
+            std::vector<float> q(px.begin(), px.begin() + 4 * 1000);
+            q[4 * 777 + size_t(c)] = bad;
+            std::vector<uint8_t> out(4 * 1000);
+            CHECK(pngSamples(q.data(), 1000, 8, nullptr, out.data()) == 777);
+        }
 }
 
 TEST_CASE("PNG reader accepts grey, RGB and palette files", "[image]") {
