@@ -24,17 +24,12 @@ import statistics
 import subprocess
 import sys
 
+from variants import parse_variant
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 STAGES = ["blocks_s", "setup_s", "traverse_s", "resolve_s", "render_s"]
 
-
-def parse_variant(text):
-    label, _, rest = text.partition("=")
-    bindir, _, flags = rest.partition(",")
-    if not label or not bindir:
-        raise SystemExit(f"cold_image.py: --variant expects LABEL=BINDIR[,FLAGS], got '{text}'")
-    return label, bindir, flags.split()
 
 
 def main():

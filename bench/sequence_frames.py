@@ -27,16 +27,11 @@ import statistics
 import subprocess
 import sys
 
+from variants import parse_variant
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 
-
-def parse_variant(text):
-    label, _, rest = text.partition("=")
-    bindir, _, flags = rest.partition(",")
-    if not label or not bindir:
-        raise SystemExit(f"sequence_frames.py: --variant expects LABEL=BINDIR[,FLAGS], got '{text}'")
-    return label, bindir, flags.split()
 
 
 def run_variant(args, label, bindir, flags):
