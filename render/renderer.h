@@ -68,8 +68,8 @@ struct RenderOptions {
     // Keep the surface cells of this isovalue for the next images (render/surface_cells.h): for a
     // sequence of views of one isovalue. The first image with a new isovalue, table, quantization,
     // composite mode or normal source collects them (slower than a plain render); the next images
-    // read them instead of the volume, with the same result bit for bit. Costs 9 (paper pipeline)
-    // to 25 bytes a surface cell. Ignored with refine or without skip; when off, cells
+    // read them instead of the volume, with the same result bit for bit. Costs 5 (paper pipeline)
+    // to 21 bytes a surface cell. Ignored with refine or without skip; when off, cells
     // kept before are freed.
     bool keep_surface_cells = false;
     // The most surface cells kept; a surface with more is scanned for every image.

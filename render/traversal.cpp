@@ -113,24 +113,23 @@ public:
           stale_cells_(work_.size()), stale_found_(work_.size()) {}
 
     void run() {
+        // With kept cells, the next block's are located (and prefetched) while this one is drawn.
+        const SurfaceCells::Block* next_cached = t_.surface_cells && !t_.blocks.empty() ? cachedBlock(t_.blocks[0]) : nullptr;
         for (size_t visit = 0; visit < t_.blocks.size(); ++visit) {
             const BlockVisit& b = t_.blocks[visit];
-            if (t_.surface_cells && visit + 1 < t_.blocks.size()) prefetchCached(t_.blocks[visit + 1]);
+            const SurfaceCells::Block* const cached = next_cached;
+            if (t_.surface_cells && visit + 1 < t_.blocks.size()) {
+                next_cached = cachedBlock(t_.blocks[visit + 1]);
+                if (next_cached) t_.surface_cells->prefetch(*next_cached);
+            }
             const int r0 = std::max(b.row0, band_lo_), r1 = std::min(b.row1, band_hi_ - 1);
             const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, W_ - 1);
             if (r0 > r1 || c0 > c1) continue;
             const int owner_row = std::clamp(b.row0, 0, H_ - 1);
             const bool owner = owner_row >= band_lo_ && owner_row < band_hi_;
-            const SurfaceCells::Block* cached = nullptr;
-            if (t_.surface_cells) {
-                const SurfaceCells& cells = *t_.surface_cells;
-                const std::array<size_t, 3>& nb = cells.blocks_per_axis;
-                const int32_t k = cells.block_index[b.bx + nb[0] * (b.by + nb[1] * size_t(b.bz))];
-                if (k >= 0 && cells.facesAway(cells.blocks[size_t(k)], t_.d)) {
-                    c_.blocks_backfacing += owner;
-                    continue;
-                }
-                if (k >= 0) cached = &cells.blocks[size_t(k)];
+            if (cached && t_.surface_cells->facesAway(*cached, t_.d)) {
+                c_.blocks_backfacing += owner;
+                continue;
             }
             if (occlusion_ && opaque(fin_map_, t_.finished_stride, r0, r1, c0, c1)) {
                 c_.blocks_occluded += owner;
@@ -388,12 +387,12 @@ public:
         return count;
     }
 
-    // Starts loading the cached cells of block b, the next to be visited.
-    void prefetchCached(const BlockVisit& b) const {
+    // The kept cells of block b, or nullptr when it holds none.
+    const SurfaceCells::Block* cachedBlock(const BlockVisit& b) const {
         const SurfaceCells& cells = *t_.surface_cells;
         const std::array<size_t, 3>& nb = cells.blocks_per_axis;
         const int32_t k = cells.block_index[b.bx + nb[0] * (b.by + nb[1] * size_t(b.bz))];
-        if (k >= 0) cells.prefetch(cells.blocks[size_t(k)]);
+        return k >= 0 ? &cells.blocks[size_t(k)] : nullptr;
     }
 
     // gatherCells from the surface-cell cache: the block's cells read from cached (nullptr: the
@@ -506,23 +505,32 @@ public:
     // Skipped when the last image's entries were kept, where few are stale.
     void refreshStaleEntries(int count) {
         if (!t_.batch_stale_entries) return;
+        computeStaleEntries(
+            count, [&](int k) { return work_[size_t(k)].slot; }, [&](int k) { return work_[size_t(k)].q; }, false);
+    }
+
+    // The stale entries among n slots (at most work_.size()), slotOf(k) and tupleOf(k) giving the
+    // k-th slot and its tuple, looked up in one batch and computed. A tuple met twice is computed
+    // once: entryAt() computes only a stale entry. With defer_missing, a tuple the table has no
+    // entry for stays stale, for the cell that reaches it to report.
+    template <class SlotOf, class TupleOf>
+    void computeStaleEntries(int n, SlotOf&& slotOf, TupleOf&& tupleOf, bool defer_missing) {
         IntensityTable* const intensity = t_.intensity;
         int stale = 0;
-        for (int k = 0; k < count; ++k) {
-            if (intensity->isCurrent(work_[k].slot)) continue;
-            std::memcpy(&stale_tuples_[8 * size_t(stale)], work_[k].q, 8);
-            stale_cells_[stale++] = k;
+        for (int k = 0; k < n; ++k) {
+            if (intensity->isCurrent(slotOf(k))) continue;
+            std::memcpy(&stale_tuples_[8 * size_t(stale)], tupleOf(k), 8);
+            stale_cells_[size_t(stale++)] = k;
         }
         if (stale == 0) return;
         t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
         for (int m = 0; m < stale; ++m) {
-            const CellWork& w = work_[stale_cells_[m]];
+            const LookupResult& found = stale_found_[size_t(m)];
+            if (defer_missing && (found.flags & kFlagMissing)) continue;
             float alpha_unused;
             bool computed = false;
-            // A tuple met twice in the block is computed once: entryAt() computes only a stale
-            // entry.
-            intensity->entryAt(w.slot, w.q, &alpha_unused,
-                               [&](const uint8_t* tuple) { return geometryOf(stale_found_[m], tuple); }, &computed);
+            intensity->entryAt(slotOf(stale_cells_[size_t(m)]), &stale_tuples_[8 * size_t(m)], &alpha_unused,
+                               [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
             c_.distinct_entries += computed;
         }
     }
@@ -858,28 +866,12 @@ public:
     // stale: a cell that reaches it reports it, as in the scan.
     void prepareEntries(size_t lo, size_t hi, IntensityTable::Slot** slots) {
         const SurfaceCells& cells = *t_.surface_cells;
-        IntensityTable* const intensity = t_.intensity;
         for (size_t start = lo; start < hi; start += work_.size()) {
-            const size_t n = std::min(work_.size(), hi - start);
-            int stale = 0;
-            for (size_t k = start; k < start + n; ++k) {
-                slots[k] = intensity->locate(cells.distinct[k].data());
-                if (intensity->isCurrent(slots[k])) continue;
-                std::memcpy(&stale_tuples_[8 * size_t(stale)], cells.distinct[k].data(), 8);
-                stale_cells_[size_t(stale++)] = int(k - start);
-            }
-            if (stale == 0) continue;
-            t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
-            for (int m = 0; m < stale; ++m) {
-                const LookupResult& found = stale_found_[size_t(m)];
-                if (found.flags & kFlagMissing) continue;
-                float alpha_unused;
-                bool computed = false;
-                intensity->entryAt(slots[start + size_t(stale_cells_[size_t(m)])], &stale_tuples_[8 * size_t(m)],
-                                   &alpha_unused, [&](const uint8_t* tuple) { return geometryOf(found, tuple); },
-                                   &computed);
-                c_.distinct_entries += computed;
-            }
+            const int n = int(std::min(work_.size(), hi - start));
+            for (int k = 0; k < n; ++k) slots[start + size_t(k)] = t_.intensity->locate(cells.distinct[start + size_t(k)].data());
+            computeStaleEntries(
+                n, [&](int k) { return slots[start + size_t(k)]; },
+                [&](int k) { return cells.distinct[start + size_t(k)].data(); }, true);
         }
     }
 
@@ -980,10 +972,9 @@ void runBand(SampleKind<T, kCellQuant>, Traversal& t, int row0, int row1, Image&
     else BandRun<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, c, log).run();
 }
 
-// f(run) with the BandRun of t's composite mode for samples of kind, over the whole image: the
-// surface-cell collection's use of the traversal's scan.
+// f(run) with the BandRun of t's composite mode for samples of kind, over the whole image.
 template <class T, bool kCellQuant, class F>
-void withCollector(SampleKind<T, kCellQuant>, Traversal& t, Image& image, BandCounters& counters, F&& f) {
+void withWholeImageRun(SampleKind<T, kCellQuant>, Traversal& t, Image& image, BandCounters& counters, F&& f) {
     if (t.composite == CompositeMode::Add) {
         BandRun<T, kCellQuant, CompositeMode::Add> run(t, 0, t.height, image, counters, nullptr);
         f(run);
@@ -991,6 +982,19 @@ void withCollector(SampleKind<T, kCellQuant>, Traversal& t, Image& image, BandCo
         BandRun<T, kCellQuant, CompositeMode::Coverage> run(t, 0, t.height, image, counters, nullptr);
         f(run);
     }
+}
+
+// f(run, c) for c in [0, chunks) on up to `threads` threads, each with its own whole-image BandRun
+// counting into counters[c]: how the surface-cell collection and the kept tuples' entries use the
+// traversal's scan and look-ups outside the bands.
+template <class F>
+void forChunkRuns(Traversal& t, Image& image, size_t chunks, int threads, std::vector<BandCounters>& counters, F&& f) {
+    counters.assign(chunks, BandCounters());
+    runTasks(chunks, threads, [&](size_t c) {
+        dispatchSamples(t, [&](auto kind) {
+            withWholeImageRun(kind, t, image, counters[c], [&](auto& run) { f(run, c); });
+        });
+    });
 }
 
 }  // namespace
@@ -1015,13 +1019,9 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
     slots.assign(cells.distinct.size(), nullptr);
     threads = std::max(threads, 1);
     const size_t n = cells.distinct.size(), chunks = std::min(n, size_t(threads) * 4);
-    std::vector<BandCounters> parts(chunks);
-    runTasks(chunks, threads, [&](size_t c) {
-        dispatchSamples(t, [&](auto kind) {
-            withCollector(kind, t, image, parts[c], [&](auto& run) {
-                run.prepareEntries(n * c / chunks, n * (c + 1) / chunks, slots.data());
-            });
-        });
+    std::vector<BandCounters> parts;
+    forChunkRuns(t, image, chunks, threads, parts, [&](auto& run, size_t c) {
+        run.prepareEntries(n * c / chunks, n * (c + 1) / chunks, slots.data());
     });
     for (const BandCounters& p : parts) {
         counters.distinct_entries += p.distinct_entries;
@@ -1044,14 +1044,10 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
         return std::tie(a.bz, a.by, a.bx) < std::tie(b.bz, b.by, b.bx);
     });
     const size_t blocks = order.size(), chunks = std::min(blocks, size_t(threads) * 8);
+    std::vector<BandCounters> unused;
     auto forChunks = [&](auto&& perBlock) {
-        runTasks(chunks, threads, [&](size_t c) {
-            BandCounters unused;
-            dispatchSamples(t, [&](auto kind) {
-                withCollector(kind, t, image, unused, [&](auto& run) {
-                    for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks; ++b) perBlock(run, b);
-                });
-            });
+        forChunkRuns(t, image, chunks, threads, unused, [&](auto& run, size_t c) {
+            for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks; ++b) perBlock(run, b);
         });
     };
     std::vector<uint32_t> counts(blocks);

@@ -134,7 +134,7 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
             v[c] = std::clamp(v[c], 0.0, 1.0);
         }
         v[3] = background_rgb ? 1.0 : a;
-        uint8_t* px = out + i * 4 * size_t(bits / 8);
+        uint8_t* px = out + i * pixel_bytes;
         for (int c = 0; c < 4; ++c) {
             const unsigned q = roundHalfUp(v[c] * maxv);  // v[c] lies in 0..1
             if (bits == 8) {
