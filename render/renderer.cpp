@@ -303,29 +303,25 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
     if (opt.quant != QuantMode::Cell)
         key.clamp_step = opt.clamp_step, key.window_lo = opt.window_lo, key.window_hi = opt.window_hi;
     key.composite = uint8_t(opt.composite), key.normals = uint8_t(opt.normals);
-    st.surface_cells_kept = "reused";
-    if (kept && kept->key == key && kept->too_many) {
-        st.surface_cells_kept = "too-many";
-        return;
-    }
-    if (!kept || !(kept->key == key)) {
+    if (kept && kept->key == key) {
+        st.surface_cells_kept = "reused";
+    } else {
         const auto t0 = std::chrono::steady_clock::now();
         kept.reset();
-        auto cells = std::make_unique<SurfaceCells>();
-        cells->key = key;
-        cells->has_offset = opt.composite == CompositeMode::Coverage;
-        cells->has_normal = opt.normals != NormalSource::Table;
-        cells->blocks_per_axis = mb.blocks;
-        cells->block_index.assign(mb.count(), -1);
-        const bool collected = collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *cells);
+        kept = std::make_unique<SurfaceCells>();
+        kept->key = key;
+        kept->has_offset = opt.composite == CompositeMode::Coverage;
+        kept->has_normal = opt.normals != NormalSource::Table;
+        kept->blocks_per_axis = mb.blocks;
+        kept->block_index.assign(mb.count(), -1);
+        // Too many: kept without cells, so that this key's next images do not count them again.
+        kept->too_many = !collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *kept);
         st.surface_cells_s = secondsSince(t0);
-        kept = std::move(cells);
-        if (!collected) {
-            kept->too_many = true;  // not counted again for this key's next images
-            st.surface_cells_kept = "too-many";
-            return;
-        }
         st.surface_cells_kept = "built";
+    }
+    if (kept->too_many) {
+        st.surface_cells_kept = "too-many";
+        return;
     }
     st.surface_cells_bytes = kept->bytes();
     t.surface_cells = kept.get();

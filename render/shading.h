@@ -19,8 +19,9 @@ struct Lighting {
     double diffuse = 0.78;
     double specular = 0.25;
     double shininess = 24.0;
-    // One white headlight. Sized, then set: GCC 12 falsely warns (-Wmaybe-uninitialized) about
-    // an initializer list of this struct wherever the constructor is inlined.
+    // One white headlight, copied from whiteHeadlight() rather than given as an initializer list:
+    // GCC 12 falsely warns (-Wmaybe-uninitialized) about the list wherever this constructor is
+    // inlined.
     std::vector<DirectionalLight> lights = std::vector<DirectionalLight>(1, whiteHeadlight());
 
     static DirectionalLight whiteHeadlight() {

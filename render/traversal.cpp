@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numeric>
 #include <tuple>
 #include "render/simd.h"
 
@@ -1052,9 +1053,11 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
     };
     std::vector<uint32_t> counts(blocks);
     forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(order[b]); });
+    const uint64_t total = std::accumulate(counts.begin(), counts.end(), uint64_t(0));
+    if (total > max_cells || total > UINT32_MAX) return false;
     std::vector<int32_t> kept(blocks, -1);
     out.blocks.reserve(size_t(std::count_if(counts.begin(), counts.end(), [](uint32_t n) { return n > 0; })));
-    uint64_t total = 0;
+    uint32_t first = 0;
     for (size_t b = 0; b < blocks; ++b) {
         if (counts[b] == 0) continue;
         const BlockVisit& v = order[b];
@@ -1062,10 +1065,9 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
         kept[b] = int32_t(out.blocks.size());
         out.block_index[v.bx + nb[0] * (v.by + nb[1] * size_t(v.bz))] = kept[b];
         out.blocks.emplace_back();
-        out.blocks.back().first = uint32_t(total);
-        total += counts[b];
+        out.blocks.back().first = first;
+        first += counts[b];
     }
-    if (total > max_cells || total > UINT32_MAX) return false;
     LargeArray<std::array<uint8_t, 8>> tuples(total);
     out.x = LargeArray<uint8_t>(total);
     if (out.has_offset) out.offset = LargeArray<float>(total);

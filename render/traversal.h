@@ -141,7 +141,7 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
 // blocks_per_axis and block_index, all -1, set by the caller), for t's isovalue, table,
 // quantization, composite mode and normals, on up to `threads` threads: what traverseBand reads
 // from t.surface_cells instead of the samples. image: the frame's image (not written). Returns
-// false, having counted them only, when there are more than max_cells.
+// false, having counted them and left out as it was, when there are more than max_cells.
 bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_cells, SurfaceCells& out);
 
 // With t.surface_cells, before the bands: the intensity slot of each of its distinct tuples into
