@@ -1,4 +1,4 @@
-# libFuzzer targets, one per parser (scripts/fuzz.sh builds and runs them all; seeds in
+# libFuzzer targets, one per parser and one for the PNG encoder (scripts/fuzz.sh builds and runs them all; seeds in
 # fuzz/corpus/<target>/). libFuzzer ships with clang only. The parsers' sources are compiled
 # into object libraries with coverage and sanitizer instrumentation, rather than linked from the
 # uninstrumented libraries; -fno-sanitize-recover makes every UBSan report a finding.
@@ -44,6 +44,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   fuzz_add(fuzz_volume_hdf5 OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_image_png OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_add(fuzz_image_raw OBJECTS fuzz_image_objs LIBS PNG::PNG)
+  fuzz_objects(fuzz_png_deflate_objs ${src}/formats/image/png_deflate.cpp)
+  fuzz_add(fuzz_png_deflate OBJECTS fuzz_png_deflate_objs)
   add_executable(fuzz_manifest ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_manifest.cpp ${src}/tablegen/manifest.cpp
     ${src}/runtime/names.cpp)
   target_include_directories(fuzz_manifest PRIVATE ${PROJECT_SOURCE_DIR})

@@ -95,7 +95,7 @@ Image smallImage(int w, int h) {
 
 void makeFolders(const std::string& fz, const std::string& hf) {
     for (const char* t : {"fuzz_table_reader", "fuzz_table_lookup", "fuzz_volume_nrrd", "fuzz_volume_nifti",
-                          "fuzz_volume_hdf5", "fuzz_image_png", "fuzz_image_raw", "fuzz_manifest",
+                          "fuzz_volume_hdf5", "fuzz_image_png", "fuzz_image_raw", "fuzz_png_deflate", "fuzz_manifest",
                           "fuzz_scene_table"})
         mkdir((fz + "/" + t).c_str(), 0777);
     mkdir(hf.c_str(), 0777);
@@ -262,6 +262,24 @@ void writeSceneSeeds(const std::string& fz) {
     put(sc + "float-r4.bin", fl);
 }
 
+// The encoder's input: pixel size selector, row length - 1, samples (fuzz/fuzz_png_deflate.cpp).
+void writeDeflateSeeds(const std::string& fz) {
+    const std::string d = fz + "/fuzz_png_deflate/";
+    Bytes flat = {3, 63};
+    flat.resize(2 + 64 * 20, 0);
+    put(d + "flat", flat);
+    Bytes gradient = {3, 127};
+    for (int i = 0; i < 128 * 30; ++i) gradient.push_back(uint8_t(i / 4 * (i % 4 + 1)));
+    put(d + "gradient", gradient);
+    Bytes mixed = {7, 200};
+    uint32_t state = 1;
+    for (int i = 0; i < 201 * 25; ++i) {
+        state = state * 1664525u + 1013904223u;
+        mixed.push_back((i / 50) % 2 ? uint8_t(state >> 24) : uint8_t(i / 8));
+    }
+    put(d + "mixed", mixed);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -279,6 +297,7 @@ int main(int argc, char** argv) {
     writeNiftiSeeds(fz);
     writeHdf5ImageAndManifestSeeds(fz);
     writeSceneSeeds(fz);
+    writeDeflateSeeds(fz);
     std::puts("make_corpus: written");
     return 0;
 }

@@ -1,63 +1,54 @@
-// PNG writer: premultiplied float RGBA -> straight-alpha RGBA, 8 or 16 bits, through libpng, encoded
-// into memory and then written atomically. No gamma chunk: the values are written as computed.
+// PNG writer: premultiplied float RGBA -> straight-alpha RGBA, 8 or 16 bits, encoded into memory
+// by formats/image/png_deflate.h (the image data) and the chunks below, then written atomically.
+// No gamma chunk: the values are written as computed.
 #include <algorithm>
 #include <cmath>
-#include <csetjmp>
 #include <cstring>
-#include <png.h>
+#include <zlib.h>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
 
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
-#include "formats/image/png_errors.h"
+#include "formats/image/png_deflate.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
 namespace {
 
-struct WriteContext {
-    std::vector<uint8_t>* out;
-    char message[256];
-};
-
-
-void onWrite(png_structp png, png_bytep data, png_size_t n) {
-    auto* ctx = static_cast<WriteContext*>(png_get_io_ptr(png));
-    ctx->out->insert(ctx->out->end(), data, data + n);
+// A PNG chunk (PNG specification section 5.3): length, type, data, CRC-32 of type and data.
+void appendChunk(std::vector<uint8_t>& png, const char* type, const uint8_t* data, size_t n) {
+    auto put32 = [&png](uint32_t v) {
+        for (int b = 3; b >= 0; --b) png.push_back(uint8_t(v >> (8 * b)));
+    };
+    put32(uint32_t(n));
+    png.insert(png.end(), type, type + 4);
+    png.insert(png.end(), data, data + n);
+    uLong crc = crc32(0, reinterpret_cast<const Bytef*>(type), 4);
+    if (n > 0) crc = crc32_z(crc, data, n);  // a null data pointer would restart the CRC
+    put32(uint32_t(crc));
 }
-void onFlush(png_structp) {}
 
-// libpng reports errors by longjmp, so this function holds no object with a destructor between
-// setjmp and the end; rows points into a buffer the caller owns.
-bool encode(WriteContext* ctx, int width, int height, int bits, png_bytep* rows) {
-    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, ctx, png_detail::onError<WriteContext>,
-                                              png_detail::onWarning);
-    if (!png) {
-        std::snprintf(ctx->message, sizeof ctx->message, "out of memory");
-        return false;
+// Signature, IHDR (RGBA, no interlace), the image data in IDAT chunks of at most 1 MiB, IEND.
+std::vector<uint8_t> encodePng(int width, int height, int bits, const uint8_t* samples) {
+    const size_t pixel_bytes = 4 * size_t(bits / 8);
+    const std::vector<uint8_t> data =
+        deflatePngRows(samples, size_t(width) * pixel_bytes, size_t(height), pixel_bytes);
+    std::vector<uint8_t> png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    png.reserve(data.size() + 64 + data.size() / (1 << 20) * 12);
+    uint8_t header[13] = {0};
+    for (int b = 0; b < 4; ++b) {
+        header[b] = uint8_t(uint32_t(width) >> (24 - 8 * b));
+        header[4 + b] = uint8_t(uint32_t(height) >> (24 - 8 * b));
     }
-    png_infop info = png_create_info_struct(png);
-    if (!info || setjmp(png_jmpbuf(png))) {
-        if (!info) std::snprintf(ctx->message, sizeof ctx->message, "out of memory");
-        png_destroy_write_struct(&png, info ? &info : nullptr);
-        return false;
-    }
-    png_set_write_fn(png, ctx, onWrite, onFlush);
-    // zlib level 1 with the Sub filter on every row: measured on rendered frames (sphere 512,
-    // engine 80, bonsai 40) 4.7-6.3x faster to encode than libpng's default (level 6, adaptive
-    // filters), for files between 8 % smaller and 9 % larger: a sequence of frames is not bound by
-    // its PNG writer (docs/peer-race.md).
-    png_set_compression_level(png, 1);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), bits, PNG_COLOR_TYPE_RGB_ALPHA,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    png_write_image(png, rows);
-    png_write_end(png, nullptr);
-    png_destroy_write_struct(&png, &info);
-    return true;
+    header[8] = uint8_t(bits);
+    header[9] = 6;  // colour type: RGB with alpha; compression, filter method and interlace 0
+    appendChunk(png, "IHDR", header, sizeof header);
+    for (size_t at = 0; at < data.size(); at += size_t(1) << 20)
+        appendChunk(png, "IDAT", data.data() + at, std::min(data.size() - at, size_t(1) << 20));
+    appendChunk(png, "IEND", nullptr, 0);
+    return png;
 }
 
 // std::lround of 0 <= x < 2^31 without the library call (made once a channel): the whole part and
@@ -161,15 +152,7 @@ void writePngSamples(const std::string& path, int width, int height, int bits, c
         throw Error("Cannot write PNG '" + path + "': the image is " + std::to_string(width) + "x" +
                     std::to_string(height) + ", not a non-empty image of at most 1000000 x 1000000 pixels.");
     }
-    const size_t row_bytes = size_t(width) * 4 * size_t(bits / 8);
-    std::vector<png_bytep> rows(static_cast<size_t>(height));
-    for (int y = 0; y < height; ++y) rows[size_t(y)] = const_cast<png_bytep>(samples + size_t(y) * row_bytes);
-    std::vector<uint8_t> encoded;
-    WriteContext ctx{&encoded, {0}};
-    if (!encode(&ctx, width, height, bits, rows.data())) {
-        throw Error("Cannot encode PNG '" + path + "': libpng says: " + ctx.message + ".");
-    }
-    writeFileAtomically(path, encoded, "PNG");
+    writeFileAtomically(path, encodePng(width, height, bits, samples), "PNG");
 }
 
 void writePng(const std::string& path, const Image& image, int bits, const float* background_rgb) {
