@@ -1,6 +1,7 @@
 // Sub-pixel coverage of a fragment's polygon: the slab form of the ray-plane-cell test derived in
 // coverage.h, in 16-bit fixed point with SSE4.1.
 #include "render/coverage.h"
+#include "render/fragment_masks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -212,56 +213,13 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
     return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
 }
 
-namespace {
-
-// Lanes of 16-bit slab values whose value lies in 0 ..= width (unsigned: a negative value wraps
-// above any width), as all-ones lanes.
-inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min_epu16(v, width), v); }
-
-}  // namespace
-
 void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
                    uint16_t* masks, int rect[4], const uint8_t* finished, size_t finished_stride) {
-    const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
-    const float unit = 1.0f / 256.0f;
-    const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
-    const int r0 = std::max(0, int(std::floor(s.bbox[2] * unit + ov))), r1 = std::min(K - 1, int(std::floor(s.bbox[3] * unit + ov)));
-    rect[0] = c0, rect[1] = c1, rect[2] = r0, rect[3] = r1;
-    if (c0 > c1 || r0 > r1) return;
-    const float Q = float(view.fixed_scale);
-    // Sub-sample (i, j) sits at ((2i + 1) / 8, (2j + 1) / 8) of its pixel: lanes i + 4 j of two
-    // registers, rows 0-1 and 2-3.
-    const __m128i odd_i = _mm_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7);
-    const __m128i odd_j0 = _mm_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3), odd_j1 = _mm_setr_epi16(5, 5, 5, 5, 7, 7, 7, 7);
-    __m128i lo[3], hi[3], dcol[3], drow[3];
-    for (int k = 0; k < 3; ++k) {
-        const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
-        const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
-        const __m128i b = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(base))));  // nearest
-        const __m128i start = _mm_add_epi16(b, _mm_mullo_epi16(_mm_set1_epi16(s.slab_g8[k]), odd_i));
-        const __m128i down = _mm_set1_epi16(s.slab_h8[k]);
-        lo[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j0));
-        hi[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j1));
-        dcol[k] = _mm_set1_epi16(s.slab_g[k]);
-        drow[k] = _mm_set1_epi16(s.slab_h[k]);
-    }
-    const __m128i width = _mm_set1_epi16(s.slab_width);
-    for (int row = r0; row <= r1; ++row) {
-        __m128i x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
-        for (int col = c0; col <= c1; ++col) {
-            if (finished && finished[size_t(row) * finished_stride + size_t(col)]) {
-                masks[row * K + col] = 0;
-            } else {
-            const __m128i in0 = _mm_and_si128(_mm_and_si128(inSlab(x0, width), inSlab(y0, width)), inSlab(z0, width));
-            const __m128i in1 = _mm_and_si128(_mm_and_si128(inSlab(x1, width), inSlab(y1, width)), inSlab(z1, width));
-            masks[row * K + col] = uint16_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1)));
-            }
-            x0 = _mm_add_epi16(x0, dcol[0]), x1 = _mm_add_epi16(x1, dcol[0]);
-            y0 = _mm_add_epi16(y0, dcol[1]), y1 = _mm_add_epi16(y1, dcol[1]);
-            z0 = _mm_add_epi16(z0, dcol[2]), z1 = _mm_add_epi16(z1, dcol[2]);
-        }
-        for (int k = 0; k < 3; ++k) lo[k] = _mm_add_epi16(lo[k], drow[k]), hi[k] = _mm_add_epi16(hi[k], drow[k]);
-    }
+    const int whole[4] = {0, K - 1, 0, K - 1};
+    forFragmentMasks(view, s, rho, K, fu, fv, whole, rect, [&](int row, int col, uint32_t mask) {
+        const bool done = finished && finished[size_t(row) * finished_stride + size_t(col)];
+        masks[row * K + col] = done ? 0 : uint16_t(mask);
+    });
 }
 
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {

@@ -17,6 +17,7 @@
 #include "common/parallel.h"
 #include "render/central_gradient.h"
 #include "render/composite.h"
+#include "render/fragment_masks.h"
 
 namespace isoplane {
 namespace {
@@ -560,13 +561,12 @@ public:
     // (realNormal; read from the surface-cell cache when it is used).
     uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) {
         if (t_.normals == NormalSource::Table) return e;
-        float n[3];
         if (t_.surface_cells) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
-            std::copy(w.shade, w.shade + 3, n);
-        } else if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) {
-            return e;
+            return t_.normal_shading->color(w.shade[0], w.shade[1], w.shade[2]);
         }
+        float n[3];
+        if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
         return t_.normal_shading->color(n[0], n[1], n[2]);
     }
 
@@ -676,7 +676,6 @@ public:
         uint32_t color = 0;
         __m128 rgb1 = _mm_setzero_ps();
         const int K = P_.K, W = W_;
-        const size_t fs = t_.finished_stride;
         bool changed = false;
         for (int rr = rect[2]; rr <= rect[3]; ++rr) {
             const int row = w.fv + rr;
@@ -693,24 +692,27 @@ public:
                     rgb1 = unpackColor(color);
                     changed = true;
                 }
-                const uint32_t now = had | added;
-                t_.coverage[p] = uint16_t(now);
-                if (log_) log_->push_back({uint32_t(p), color, added});
-                // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-                compositeCoverageShare(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
-                if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = 1;
+                compositeSubsamples(p, col, row, had, added, color, rgb1);
             }
         }
         return changed;
+    }
+
+    // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
+    void compositeSubsamples(size_t p, int col, int row, uint32_t had, uint32_t added, uint32_t color, __m128 rgb1) {
+        const uint32_t now = had | added;
+        t_.coverage[p] = uint16_t(now);
+        if (log_) log_->push_back({uint32_t(p), color, added});
+        // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+        compositeCoverageShare(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
+        if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
     }
 
     // Sub-sample coverage (coverage.h): the fragment's polygon masks, united with each pixel's
     // mask; the sub-samples it adds take its colour.
     void compositeCoverage(int count) {
         const int K = P_.K;
-        const size_t fs = t_.finished_stride;
         const CoverageView& view = *t_.coverage_view;
-        uint16_t masks[16 * 16];
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work_[k].slot);
         for (int k = 0; k < count; ++k) {
@@ -725,11 +727,24 @@ public:
                 continue;
             }
             const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            // The pixels in the image and the band; a finished one is full, so its mask adds nothing.
+            const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
             int rect[4];
-            const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
-            fragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, masks, rect, fin, fs);
-            if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
-            c_.cells_changing += compositeMasks(w, masks, rect, [&] { return fragmentColor(w, e, &shape, rho); });
+            bool changed = false;
+            uint32_t color = 0;
+            __m128 rgb1 = _mm_setzero_ps();
+            forFragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, clip, rect, [&](int rr, int cc, uint32_t m) {
+                const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
+                const uint32_t had = t_.coverage[p], added = m & ~had;
+                if (added == 0) return;
+                if (!changed) {
+                    color = fragmentColor(w, e, &shape, rho);
+                    rgb1 = unpackColor(color);
+                    changed = true;
+                }
+                compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
+            });
+            c_.cells_changing += changed;
         }
     }
 

@@ -1,0 +1,76 @@
+// The slab test of render/coverage.h over a fragment's footprint, as an inline kernel that hands
+// each pixel's 4 x 4 sub-sample mask to the caller as it is made: the compositing loop then unites
+// it with the pixel's mask at once, instead of storing the masks and walking them again, and pixels
+// outside the image or the band are not tested at all. fragmentMasks (coverage.h) is this kernel
+// writing the masks out.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "render/coverage.h"
+#include "render/simd.h"
+
+namespace isoplane {
+namespace fragment_masks_detail {
+
+// Lanes of 16-bit slab values whose value lies in 0 ..= width (unsigned: a negative value wraps
+// above any width), as all-ones lanes.
+inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min_epu16(v, width), v); }
+
+}  // namespace fragment_masks_detail
+
+// Calls visit(row, col, mask) for the pixels of the fragment's rectangle within the footprint
+// (rect, written as fragmentMasks writes it: the shape's bounding box for marker position f) that
+// also lie in clip = {first column, last column, first row, last row} (footprint coordinates), row
+// by row, with the mask fragmentMasks gives an unfinished pixel (bit 4 j + i: sub-sample column
+// i, row j). The slab values of a pixel are those of the rectangle's first pixel stepped by whole
+// pixels in 16-bit wrapping arithmetic, so clipping does not change any mask.
+template <class Visit>
+inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
+                             const int clip[4], int rect[4], Visit&& visit) {
+    using fragment_masks_detail::inSlab;
+    const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
+    const float unit = 1.0f / 256.0f;
+    const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
+    const int r0 = std::max(0, int(std::floor(s.bbox[2] * unit + ov))), r1 = std::min(K - 1, int(std::floor(s.bbox[3] * unit + ov)));
+    rect[0] = c0, rect[1] = c1, rect[2] = r0, rect[3] = r1;
+    const int first_col = std::max(c0, clip[0]), last_col = std::min(c1, clip[1]);
+    const int first_row = std::max(r0, clip[2]), last_row = std::min(r1, clip[3]);
+    if (first_col > last_col || first_row > last_row) return;
+    const float Q = float(view.fixed_scale);
+    // Sub-sample (i, j) sits at ((2i + 1) / 8, (2j + 1) / 8) of its pixel: lanes i + 4 j of two
+    // registers, rows 0-1 and 2-3.
+    const __m128i odd_i = _mm_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7);
+    const __m128i odd_j0 = _mm_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3), odd_j1 = _mm_setr_epi16(5, 5, 5, 5, 7, 7, 7, 7);
+    const __m128i skip_cols = _mm_set1_epi16(int16_t(first_col - c0)), skip_rows = _mm_set1_epi16(int16_t(first_row - r0));
+    __m128i lo[3], hi[3], dcol[3], drow[3];
+    for (int k = 0; k < 3; ++k) {
+        const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
+        const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
+        const __m128i b = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(base))));  // nearest
+        dcol[k] = _mm_set1_epi16(s.slab_g[k]);
+        drow[k] = _mm_set1_epi16(s.slab_h[k]);
+        const __m128i skipped = _mm_add_epi16(_mm_mullo_epi16(dcol[k], skip_cols), _mm_mullo_epi16(drow[k], skip_rows));
+        const __m128i start = _mm_add_epi16(_mm_add_epi16(b, skipped), _mm_mullo_epi16(_mm_set1_epi16(s.slab_g8[k]), odd_i));
+        const __m128i down = _mm_set1_epi16(s.slab_h8[k]);
+        lo[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j0));
+        hi[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j1));
+    }
+    const __m128i width = _mm_set1_epi16(s.slab_width);
+    for (int row = first_row; row <= last_row; ++row) {
+        __m128i x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
+        for (int col = first_col; col <= last_col; ++col) {
+            const __m128i in0 = _mm_and_si128(_mm_and_si128(inSlab(x0, width), inSlab(y0, width)), inSlab(z0, width));
+            const __m128i in1 = _mm_and_si128(_mm_and_si128(inSlab(x1, width), inSlab(y1, width)), inSlab(z1, width));
+            visit(row, col, uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1))));
+            x0 = _mm_add_epi16(x0, dcol[0]), x1 = _mm_add_epi16(x1, dcol[0]);
+            y0 = _mm_add_epi16(y0, dcol[1]), y1 = _mm_add_epi16(y1, dcol[1]);
+            z0 = _mm_add_epi16(z0, dcol[2]), z1 = _mm_add_epi16(z1, dcol[2]);
+        }
+        for (int k = 0; k < 3; ++k) lo[k] = _mm_add_epi16(lo[k], drow[k]), hi[k] = _mm_add_epi16(hi[k], drow[k]);
+    }
+}
+
+}  // namespace isoplane
