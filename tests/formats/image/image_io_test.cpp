@@ -108,6 +108,34 @@ TEST_CASE("16-bit PNG round trip is within half a 16-bit step", "[image]") {
     CHECK(worst > 1.0 / 65535 + 1e-7);
 }
 
+TEST_CASE("PNG image data in several IDAT chunks, 8 and 16 bits, reads back exactly", "[image]") {
+    // Noise does not compress: 700 x 500 pixels are stored blocks of more than 1 MiB, so the
+    // writer splits them over IDAT chunks (at most 1 MiB each).
+    Image img(700, 500);
+    uint32_t state = 9;
+    for (size_t i = 0; i < img.rgba.size(); i += 4) {
+        float straight[4];
+        for (float& v : straight) state = state * 1664525u + 1013904223u, v = float(state >> 24) / 255.0f;
+        for (int c = 0; c < 3; ++c) img.rgba[i + size_t(c)] = straight[c] * straight[3];
+        img.rgba[i + 3] = straight[3];
+    }
+    for (int bits : {8, 16}) {
+        const std::string path = tempPath("chunks" + std::to_string(bits) + ".png");
+        writePng(path, img, bits);
+        const std::vector<uint8_t> file = readBytes(path);
+        size_t idat_chunks = 0;
+        for (size_t at = 8; at + 8 <= file.size();) {
+            const size_t n = size_t(file[at]) << 24 | size_t(file[at + 1]) << 16 | size_t(file[at + 2]) << 8 | file[at + 3];
+            idat_chunks += std::string(file.begin() + long(at) + 4, file.begin() + long(at) + 8) == "IDAT";
+            CHECK(n <= (size_t(1) << 20));
+            at += 12 + n;
+        }
+        CHECK(idat_chunks >= size_t(bits == 8 ? 2 : 3));
+        // Straight 8-bit samples come back within the premultiplication's rounding.
+        requireClose(readPng(path), img, bits == 8 ? 1e-6 : 1.0 / 65535 + 1e-7);
+    }
+}
+
 TEST_CASE("PNG stores straight alpha and flattens over a background", "[image]") {
     Image img(2, 1);
     float* p = img.pixel(0, 0);
