@@ -730,21 +730,39 @@ public:
             // The pixels in the image and the band; a finished one is full, so its mask adds nothing.
             const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
             int rect[4];
-            bool changed = false;
-            uint32_t color = 0;
-            __m128 rgb1 = _mm_setzero_ps();
+            uint32_t any_added = 0;
+            // The colour first when it is cheap (the entry's, or the shading of a kept normal);
+            // else once a mask adds a sub-sample (most fragments behind the front surface add none).
+            const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
+            bool have_color = eager;
+            uint32_t color = eager ? fragmentColor(w, e, &shape, rho) : 0;
+            __m128 rgb1 = unpackColor(color);
             forFragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, clip, rect, [&](int rr, int cc, uint32_t m) {
                 const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
                 const uint32_t had = t_.coverage[p], added = m & ~had;
-                if (added == 0) return;
-                if (!changed) {
+                any_added |= added;
+                if (!have_color) {
+                    if (!added) return;
                     color = fragmentColor(w, e, &shape, rho);
                     rgb1 = unpackColor(color);
-                    changed = true;
+                    have_color = true;
                 }
-                compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
+                if (log_ || !eager) {
+                    if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
+                    return;
+                }
+                // Without a branch on the mask, which no predictor guesses: a pixel it adds nothing
+                // to is written back unchanged (its colour plus 0, its mask, its finished byte).
+                const uint32_t now = had | added;
+                t_.coverage[p] = uint16_t(now);
+                float* px = pixels_ + 4 * p;
+                const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+                const __m128 sum = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share));
+                const __m128 full = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, now == kCoverageFull ? -1 : 0));
+                _mm_storeu_ps(px, _mm_blendv_ps(sum, _mm_set1_ps(1.0f), full));
+                if (fin_map_) fin_map_[size_t(w.fv + rr) * t_.finished_stride + size_t(w.fu + cc)] |= uint8_t(now == kCoverageFull);
             });
-            c_.cells_changing += changed;
+            c_.cells_changing += any_added != 0;
         }
     }
 
