@@ -708,6 +708,20 @@ public:
         if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
     }
 
+    // compositeSubsamples without a branch on the mask, which no predictor guesses (no pixel
+    // events): a pixel it adds nothing to is written back unchanged (its colour plus 0, its mask,
+    // its finished byte).
+    void compositeSubsamplesAlways(size_t p, int col, int row, uint32_t had, uint32_t added, __m128 rgb1) {
+        const uint32_t now = had | added;
+        t_.coverage[p] = uint16_t(now);
+        float* px = pixels_ + 4 * p;
+        const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+        const __m128 sum = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share));
+        const __m128 full = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, now == kCoverageFull ? -1 : 0));
+        _mm_storeu_ps(px, _mm_blendv_ps(sum, _mm_set1_ps(1.0f), full));
+        if (fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] |= uint8_t(now == kCoverageFull);
+    }
+
     // Sub-sample coverage (coverage.h): the fragment's polygon masks, united with each pixel's
     // mask; the sub-samples it adds take its colour.
     void compositeCoverage(int count) {
@@ -751,16 +765,7 @@ public:
                     if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
                     return;
                 }
-                // Without a branch on the mask, which no predictor guesses: a pixel it adds nothing
-                // to is written back unchanged (its colour plus 0, its mask, its finished byte).
-                const uint32_t now = had | added;
-                t_.coverage[p] = uint16_t(now);
-                float* px = pixels_ + 4 * p;
-                const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
-                const __m128 sum = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share));
-                const __m128 full = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, now == kCoverageFull ? -1 : 0));
-                _mm_storeu_ps(px, _mm_blendv_ps(sum, _mm_set1_ps(1.0f), full));
-                if (fin_map_) fin_map_[size_t(w.fv + rr) * t_.finished_stride + size_t(w.fu + cc)] |= uint8_t(now == kCoverageFull);
+                compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, had, added, rgb1);
             });
             c_.cells_changing += any_added != 0;
         }
