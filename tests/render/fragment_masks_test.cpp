@@ -1,0 +1,136 @@
+// The fragment mask kernel (render/fragment_masks.h): clipping to the image and the band must not
+// change a mask, only which pixels are visited, and the visits come in row order; and the masks
+// must agree with a direct ray-plane-cell test in double wherever the sub-sample is not within
+// the fixed point's rounding of a slab's edge.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "render/coverage.h"
+#include "render/fragment_masks.h"
+#include "render/projection_table.h"
+#include "render/view.h"
+
+using namespace isoplane;
+
+namespace {
+
+struct Fragment {
+    FragmentShape shape;
+    float rho;
+};
+
+// Random facing fragments of tuples at level 3.5 (r = 8), their normal the tuple's gradient.
+std::vector<Fragment> randomFragments(const CoverageView& view, std::mt19937& rng, int count) {
+    std::vector<Fragment> out;
+    std::uniform_int_distribution<int> sample(0, 7);
+    std::uniform_real_distribution<float> shift(-float(kPlaneShift), float(kPlaneShift));
+    while (int(out.size()) < count) {
+        uint8_t q[8];
+        for (uint8_t& v : q) v = uint8_t(sample(rng));
+        float g[3] = {0, 0, 0};  // vertex i = 4x + 2y + z
+        for (int i = 0; i < 8; ++i)
+            for (int k = 0; k < 3; ++k) g[k] += float(q[i]) * (((i >> (2 - k)) & 1) ? 1.0f : -1.0f);
+        const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
+        if (!(len > 0)) continue;
+        const float n[3] = {g[0] / len, g[1] / len, g[2] / len};
+        if (!(n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2] > 0)) continue;
+        Fragment f;
+        if (!makeFragmentShape(view, n, q, 3.5, &f.shape)) continue;
+        f.rho = f.shape.rho + shift(rng);
+        out.push_back(f);
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their masks", "[coverage]") {
+    const std::array<double, 3> spacing = {1.0, 1.0, 1.0};
+    for (const ViewSpec& spec : {ViewSpec{30, 20, false, {0, 0, -1}, 1.0}, ViewSpec{-70, 55, false, {0, 0, -1}, 1.3},
+                                 ViewSpec{0, 0, true, {0.3, -0.2, -1}, 0.7}}) {
+        const Camera cam = makeCamera(spec, {64, 64, 64}, spacing);
+        const CellProjection footprint =
+            buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
+        const CoverageView view = makeCoverageView(cam, spacing, footprint);
+        const int K = footprint.K;
+        std::mt19937 rng(17);
+        std::uniform_real_distribution<float> frac(0.0f, 0.999f);
+        std::uniform_int_distribution<int> edge(-1, K);
+        int clipped_visits = 0;
+        for (const Fragment& f : randomFragments(view, rng, 400)) {
+            const float fu = frac(rng), fv = frac(rng);
+            std::vector<uint16_t> whole(size_t(K) * size_t(K), 0xdead);
+            int rect[4];
+            fragmentMasks(view, f.shape, f.rho, K, fu, fv, whole.data(), rect);
+            for (int trial = 0; trial < 4; ++trial) {
+                int clip[4] = {edge(rng), edge(rng), edge(rng), edge(rng)};
+                int clipped_rect[4];
+                int last_row = -1, last_col = -1;
+                forFragmentMasks(view, f.shape, f.rho, K, fu, fv, clip, clipped_rect, [&](int row, int col, uint32_t m) {
+                    INFO("view " << spec.azimuth_deg << ", pixel " << col << ", " << row);
+                    REQUIRE(row >= std::max(rect[2], clip[2]));
+                    REQUIRE(row <= std::min(rect[3], clip[3]));
+                    REQUIRE(col >= std::max(rect[0], clip[0]));
+                    REQUIRE(col <= std::min(rect[1], clip[1]));
+                    REQUIRE((row > last_row || (row == last_row && col > last_col)));
+                    last_row = row, last_col = col;
+                    REQUIRE(m == whole[size_t(row) * size_t(K) + size_t(col)]);
+                    ++clipped_visits;
+                });
+                for (int k = 0; k < 4; ++k) REQUIRE(clipped_rect[k] == rect[k]);
+            }
+        }
+        CHECK(clipped_visits > 300);  // clips of -1..K on each side leave some pixels
+    }
+}
+
+TEST_CASE("fragmentMasks agrees with the ray-plane-cell test away from the slabs' edges", "[coverage]") {
+    const std::array<double, 3> spacing = {1.0, 1.0, 1.0};
+    const Camera cam = makeCamera(ViewSpec{40, 25, false, {0, 0, -1}, 1.0}, {64, 64, 64}, spacing);
+    const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
+    const CoverageView view = makeCoverageView(cam, spacing, footprint);
+    const int K = footprint.K;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> frac(0.0f, 0.999f);
+    size_t decided = 0, covered = 0;
+    for (const Fragment& f : randomFragments(view, rng, 300)) {
+        const float fu = frac(rng), fv = frac(rng);
+        std::vector<uint16_t> masks(size_t(K) * size_t(K), 0);
+        int rect[4];
+        fragmentMasks(view, f.shape, f.rho, K, fu, fv, masks.data(), rect);
+        const double n[3] = {f.shape.normal[0], f.shape.normal[1], f.shape.normal[2]};
+        const double ne = n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2];
+        if (ne < 0.3) continue;  // grazing planes magnify the fixed point's rounding
+        for (int row = rect[2]; row <= rect[3]; ++row)
+            for (int col = rect[0]; col <= rect[1]; ++col)
+                for (int j = 0; j < 4; ++j)
+                    for (int i = 0; i < 4; ++i) {
+                        // Screen offset of the sub-sample from vertex 0 (coverage.h's s), then the
+                        // point where its ray meets n.x = rho, in cell index coordinates.
+                        const double su = col + (2 * i + 1) / 8.0 - (view.vertex0[0] + fu);
+                        const double sv = row + (2 * j + 1) / 8.0 - (view.vertex0[1] + fv);
+                        double x[3], na = 0, nb = 0;
+                        for (int k = 0; k < 3; ++k) na += n[k] * view.a[k], nb += n[k] * view.b[k];
+                        const double t = (f.rho - su * na - sv * nb) / ne;
+                        double margin = 1;  // distance to the nearest face of the dilated cell, in cells
+                        bool inside = true;
+                        for (int k = 0; k < 3; ++k) {
+                            x[k] = su * view.a[k] + sv * view.b[k] + t * view.e[k];
+                            const double lo = x[k] + view.dilation, hi = 1 + view.dilation - x[k];
+                            inside &= lo >= 0 && hi >= 0;
+                            margin = std::min(margin, std::min(std::fabs(lo), std::fabs(hi)));
+                        }
+                        if (margin < 0.03) continue;  // within the fixed point's rounding
+                        ++decided;
+                        const bool bit = (masks[size_t(row) * size_t(K) + size_t(col)] >> (4 * j + i)) & 1;
+                        INFO("pixel " << col << ", " << row << ", sub-sample " << i << ", " << j);
+                        REQUIRE(bit == inside);
+                        covered += inside;
+                    }
+    }
+    CHECK(decided > 10000);
+    CHECK(covered > 1000);
+}
