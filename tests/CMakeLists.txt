@@ -33,6 +33,18 @@ function(isoplane_add_test name)
     ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
 endfunction()
 
+# Tests that load the sanitized libraries into Python (ctypes, the module) need the sanitizers'
+# runtimes loaded first, and Python's own allocations at exit are not this project's leaks.
+set(ISOPLANE_TEST_HOST_ENV "")
+if(ISOPLANE_SANITIZE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                  OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+                  OUTPUT_VARIABLE ubsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+  set(ISOPLANE_TEST_HOST_ENV "LD_PRELOAD=${asan_runtime}:${ubsan_runtime}"
+      "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1")
+endif()
+
 add_subdirectory(common)
 add_subdirectory(runtime)
 add_subdirectory(formats)

@@ -1,12 +1,13 @@
 // Helpers shared by the tests: a temporary folder removed at scope exit, file bytes, a program
-// run through the shell with its output captured, and a body run in a child process.
+// run through the shell with its output captured, a body run in a child process, and the
+// invalid-operation trap switched off for a scope.
 #pragma once
 
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cfenv>
 #include <cstdio>
-
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -14,6 +15,29 @@
 #include <vector>
 
 namespace isoplane_test {
+
+// Debug test runs trap invalid floating-point operations (tests/test_main.cpp). Code fed
+// infinities on purpose computes NaNs from them (inf - inf) and must then keep them out of its
+// results; this lets it, for the scope, on this thread and the threads it starts.
+class InvalidOperationsAllowed {
+public:
+    InvalidOperationsAllowed() {
+#if !defined(NDEBUG) && defined(__GLIBC__)
+        trapped_ = (fedisableexcept(FE_INVALID) & FE_INVALID) != 0;
+#endif
+    }
+    ~InvalidOperationsAllowed() {
+#if !defined(NDEBUG) && defined(__GLIBC__)
+        std::feclearexcept(FE_INVALID);
+        if (trapped_) feenableexcept(FE_INVALID);
+#endif
+    }
+    InvalidOperationsAllowed(const InvalidOperationsAllowed&) = delete;
+    InvalidOperationsAllowed& operator=(const InvalidOperationsAllowed&) = delete;
+
+private:
+    bool trapped_ = false;
+};
 
 class TempDir {
 public:

@@ -4,6 +4,9 @@
 // the changes are composited in the slabs' visibility order, in tiles owned by their front-most
 // process, into exactly the image one process renders. See `isorender-mpi --help`.
 #include <mpi.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -470,6 +473,14 @@ int run(int argc, char** argv, MPI_Comm comm) {
 }
 
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__)
+// Open MPI and its plugins allocate as they are first used, on their own threads too, and keep it
+// to the end, which LeakSanitizer reports as leaks of the sanitized build; so this program's leaks
+// are not checked there (lsan_interface.h: a constant non-zero return turns the check off). The
+// renderer it runs is checked through isorender and the render tests.
+extern "C" int __lsan_is_turned_off() { return 1; }
+#endif
 
 int main(int argc, char** argv) {
     MPI_Init(&argc, &argv);

@@ -65,8 +65,12 @@ inline unsigned roundHalfUp(double x) {
 // +0.0 here, which rounds to the same 0. False when a channel is not finite.
 inline bool straightSamples8(const float* p, uint8_t* px) {
     const __m128 x = _mm_loadu_ps(p);
-    const __m128 d = _mm_sub_ps(x, x);  // NaN exactly where x is NaN or infinite
-    if (_mm_movemask_ps(_mm_cmpunord_ps(d, d))) return false;
+    // Not finite: all exponent bits set. Tested on the bits, so that no floating-point operation
+    // meets an infinity or a NaN (which would raise the invalid-operation flag, a trap in the
+    // debug tests).
+    const __m128i exponent = _mm_set1_epi32(0x7f800000);
+    const __m128i e = _mm_and_si128(_mm_castps_si128(x), exponent);
+    if (_mm_movemask_epi8(_mm_cmpeq_epi32(e, exponent))) return false;
     const double a = std::clamp(double(p[3]), 0.0, 1.0);
     const __m128d lo = _mm_cvtps_pd(x), hi = _mm_cvtps_pd(_mm_movehl_ps(x, x));
     const __m128d zero = _mm_setzero_pd(), one = _mm_set1_pd(1.0);

@@ -148,6 +148,11 @@ TEST_CASE("a gzip volume is bounded by what its stream can hold and by the proce
     // 2 GB declared under an address-space limit 512 MB above what the process uses: the limit
     // is named before the stream is looked at (or the memory available, on a small machine).
     const std::string large = replaced(declared, "sizes: 1000 1000 100", "sizes: 2000 1000 1000");
+#if defined(__SANITIZE_ADDRESS__)
+    // AddressSanitizer's shadow memory is most of the address space a process uses: a limit a
+    // little above it means nothing here.
+    return;
+#endif
     std::fflush(nullptr);
     const pid_t pid = fork();
     if (pid == 0) {

@@ -10,4 +10,7 @@ if(TARGET isoplane_python)
       ${ISOPLANE_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_module_test PROPERTIES TIMEOUT 1200)
+  if(ISOPLANE_TEST_HOST_ENV)
+    set_property(TEST python_module_test APPEND PROPERTY ENVIRONMENT ${ISOPLANE_TEST_HOST_ENV})
+  endif()
 endif()

@@ -11,6 +11,7 @@
 #include "render/renderer.h"
 #include "tests/render/test_tables.h"
 #include "tests/skip.h"
+#include "tests/test_util.h"
 
 using namespace isoplane;
 
@@ -163,6 +164,7 @@ TEST_CASE("infinite samples render as far-off values in both pipelines") {
     // A float sphere with +inf inside and -inf outside near the surface: cell mode's range becomes
     // infinite (scale 0), plane offsets and gradients non-finite; none may reach an integer
     // conversion or a pixel.
+    const isoplane_test::InvalidOperationsAllowed nans_from_infinities;
     const size_t n = 24;
     std::vector<float> samples(n * n * n);
     for (size_t z = 0; z < n; ++z)

@@ -41,3 +41,6 @@ add_test(NAME reference_reader_test
           ${PROJECT_SOURCE_DIR}/tests/formats/data/table ${reference_tables})
 set_tests_properties(reference_reader_test PROPERTIES FIXTURES_REQUIRED reference_tables TIMEOUT 1200
   ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
+if(ISOPLANE_TEST_HOST_ENV)
+  set_property(TEST reference_reader_test APPEND PROPERTY ENVIRONMENT ${ISOPLANE_TEST_HOST_ENV})
+endif()
