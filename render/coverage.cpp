@@ -1,7 +1,6 @@
 // Sub-pixel coverage of a fragment's polygon: the slab form of the ray-plane-cell test derived in
 // coverage.h, in 16-bit fixed point with SSE4.1.
 #include "render/coverage.h"
-#include "render/fragment_masks.h"
 
 #include <algorithm>
 #include <cmath>
@@ -211,15 +210,6 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
     const float rho = (iso - (sv - slope * sd) / w) / slope;
     if (!std::isfinite(rho)) return s.rho;  // infinite samples
     return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
-}
-
-void fragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
-                   uint16_t* masks, int rect[4], const uint8_t* finished, size_t finished_stride) {
-    const int whole[4] = {0, K - 1, 0, K - 1};
-    forFragmentMasks(view, s, rho, K, fu, fv, whole, rect, [&](int row, int col, uint32_t mask) {
-        const bool done = finished && finished[size_t(row) * finished_stride + size_t(col)];
-        masks[row * K + col] = done ? 0 : uint16_t(mask);
-    });
 }
 
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {

@@ -114,15 +114,6 @@ bool crossingOffset(const float n[3], const uint8_t q[8], double level, double* 
 // offset when the fit is degenerate, and stays within kPlaneShift of it.
 float planeOffset(const FragmentShape& shape, const float v[8], float iso);
 
-// The 4 x 4 sub-sample masks (bit 4 j + i: column i, row j of the pixel's sub-samples) that the
-// fragment n.x = rho covers in each pixel of a K x K footprint whose first pixel is at screen
-// offset -(vertex0 + f) from the cell's vertex 0, f = the marker's sub-pixel position in [0, 1)^2.
-// masks[row * K + col], written for the pixels of rect = {first column, last column, first row,
-// last row} only (the shape's bounding box within the footprint; empty when first > last). With
-// finished (the finished-pixel map at the footprint's first pixel), finished pixels get 0 untested.
-void fragmentMasks(const CoverageView& view, const FragmentShape& shape, float rho, int K, float fu, float fv,
-                   uint16_t* masks, int rect[4], const uint8_t* finished = nullptr, size_t finished_stride = 0);
-
 // The resolve after the traversal. A sub-sample crack between two neighbouring cells' planes is
 // far narrower than a pixel, while a silhouette has empty pixels beside it; so a pixel at least
 // half covered (kCloseMinSamples of 16) whose eight neighbours all are too lies inside the

@@ -1,8 +1,6 @@
 // The slab test of render/coverage.h over a fragment's footprint, as an inline kernel that hands
-// each pixel's 4 x 4 sub-sample mask to the caller as it is made: the compositing loop then unites
-// it with the pixel's mask at once, instead of storing the masks and walking them again, and pixels
-// outside the image or the band are not tested at all. fragmentMasks (coverage.h) is this kernel
-// writing the masks out.
+// each pixel's 4 x 4 sub-sample mask to the caller as it is made: the compositing loop unites it
+// with the pixel's mask at once, and pixels outside the image or the band are not tested at all.
 #pragma once
 
 #include <algorithm>
@@ -21,12 +19,14 @@ inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min
 
 }  // namespace fragment_masks_detail
 
-// Calls visit(row, col, mask) for the pixels of the fragment's rectangle within the footprint
-// (rect, written as fragmentMasks writes it: the shape's bounding box for marker position f) that
-// also lie in clip = {first column, last column, first row, last row} (footprint coordinates), row
-// by row, with the mask fragmentMasks gives an unfinished pixel (bit 4 j + i: sub-sample column
-// i, row j). The slab values of a pixel are those of the rectangle's first pixel stepped by whole
-// pixels in 16-bit wrapping arithmetic, so clipping does not change any mask.
+// Calls visit(row, col, mask) with the 4 x 4 sub-sample mask (bit 4 j + i: column i, row j of the
+// pixel's sub-samples) that the fragment n.x = rho covers in pixel (col, row) of a K x K footprint
+// whose first pixel is at screen offset -(vertex0 + f) from the cell's vertex 0, f = (fu, fv) the
+// marker's sub-pixel position in [0, 1)^2. Row by row, for the pixels of rect = {first column,
+// last column, first row, last row} (written: the shape's bounding box within the footprint, empty
+// when first > last) that also lie in clip (the same form, footprint coordinates). The slab values
+// of a pixel are those of the rectangle's first pixel stepped by whole pixels in 16-bit wrapping
+// arithmetic, so clipping does not change any mask.
 template <class Visit>
 inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
                              const int clip[4], int rect[4], Visit&& visit) {

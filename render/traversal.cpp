@@ -667,35 +667,38 @@ public:
         }
     }
 
-    // Unites a fragment's masks over rect with the pixels' masks; the sub-samples it adds take
-    // the packed colour colorOf() returns, asked for only once a mask adds a sub-sample (most
-    // fragments behind the front surface add none, and shading is the dearer part). Returns
-    // whether a pixel changed.
+    // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
+    // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
+    // sub-samples it adds take the packed colour colorOf() returns. With eager, the colour is asked
+    // for first and each pixel is written without a branch on its mask; else only once a mask adds
+    // a sub-sample (most fragments behind the front surface add none, and shading may need a
+    // gradient). Returns whether a pixel changed.
     template <class ColorOf>
-    bool compositeMasks(const CellWork& w, const uint16_t* masks, const int rect[4], ColorOf&& colorOf) {
-        uint32_t color = 0;
-        __m128 rgb1 = _mm_setzero_ps();
-        const int K = P_.K, W = W_;
-        bool changed = false;
-        for (int rr = rect[2]; rr <= rect[3]; ++rr) {
-            const int row = w.fv + rr;
-            if (row < band_lo_ || row >= band_hi_) continue;
-            for (int cc = rect[0]; cc <= rect[1]; ++cc) {
-                const int col = w.fu + cc;
-                const uint32_t m = masks[rr * K + cc];
-                if (m == 0 || col < 0 || col >= W) continue;
-                const size_t p = size_t(row) * size_t(W) + size_t(col);
-                const uint32_t had = t_.coverage[p], added = m & ~had;
-                if (added == 0) continue;
-                if (!changed) {
-                    color = colorOf();
-                    rgb1 = unpackColor(color);
-                    changed = true;
-                }
-                compositeSubsamples(p, col, row, had, added, color, rgb1);
+    bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
+                       float fv, bool eager, ColorOf&& colorOf) {
+        const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
+        int rect[4];
+        uint32_t any_added = 0;
+        bool have_color = eager;
+        uint32_t color = eager ? colorOf() : 0;
+        __m128 rgb1 = unpackColor(color);
+        forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
+            const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
+            const uint32_t had = t_.coverage[p], added = m & ~had;
+            any_added |= added;
+            if (!have_color) {
+                if (!added) return;
+                color = colorOf();
+                rgb1 = unpackColor(color);
+                have_color = true;
             }
-        }
-        return changed;
+            if (log_ || !eager) {
+                if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
+                return;
+            }
+            compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, had, added, rgb1);
+        });
+        return any_added != 0;
     }
 
     // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
@@ -725,8 +728,9 @@ public:
     // Sub-sample coverage (coverage.h): the fragment's polygon masks, united with each pixel's
     // mask; the sub-samples it adds take its colour.
     void compositeCoverage(int count) {
-        const int K = P_.K;
         const CoverageView& view = *t_.coverage_view;
+        // The colour first when it is cheap: the entry's, or the shading of a kept normal.
+        const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work_[k].slot);
         for (int k = 0; k < count; ++k) {
@@ -741,33 +745,8 @@ public:
                 continue;
             }
             const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
-            // The pixels in the image and the band; a finished one is full, so its mask adds nothing.
-            const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
-            int rect[4];
-            uint32_t any_added = 0;
-            // The colour first when it is cheap (the entry's, or the shading of a kept normal);
-            // else once a mask adds a sub-sample (most fragments behind the front surface add none).
-            const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
-            bool have_color = eager;
-            uint32_t color = eager ? fragmentColor(w, e, &shape, rho) : 0;
-            __m128 rgb1 = unpackColor(color);
-            forFragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, clip, rect, [&](int rr, int cc, uint32_t m) {
-                const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
-                const uint32_t had = t_.coverage[p], added = m & ~had;
-                any_added |= added;
-                if (!have_color) {
-                    if (!added) return;
-                    color = fragmentColor(w, e, &shape, rho);
-                    rgb1 = unpackColor(color);
-                    have_color = true;
-                }
-                if (log_ || !eager) {
-                    if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
-                    return;
-                }
-                compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, had, added, rgb1);
-            });
-            c_.cells_changing += any_added != 0;
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
+                                               [&] { return fragmentColor(w, e, &shape, rho); });
         }
     }
 
@@ -780,8 +759,6 @@ public:
     bool compositeSubcells(const CellWork& w) {
         const CoverageView& cell_view = *t_.coverage_view;
         const CoverageView& view = *t_.subcell_view;
-        const int K = P_.K;
-        const size_t fs = t_.finished_stride;
         const float* v = w.value;
         float lattice[3][3][3];
         for (int ix = 0; ix < 3; ++ix)
@@ -795,7 +772,6 @@ public:
                 }
         const int below_max = int(std::floor(t_.level));
         bool changed = false;
-        uint16_t masks[16 * 16];
         for (int zi = 0; zi < 2; ++zi)
             for (int yi = 0; yi < 2; ++yi)
                 for (int xi = 0; xi < 2; ++xi) {
@@ -830,23 +806,22 @@ public:
                     for (int i = 0; i < 8; ++i) rel[i] = sv[i] - sv[0];
                     const float rho = planeOffset(shape, rel, w.iso - sv[0]);
                     const std::array<float, 2> shift = subcellShift(cell_view, ox, oy, oz);
-                    int rect[4];
-                    const uint8_t* fin = fin_map_ && w.inside ? fin_map_ + size_t(w.fv) * fs + size_t(w.fu) : nullptr;
-                    fragmentMasks(view, shape, rho, K, w.frac_u + shift[0], w.frac_v + shift[1], masks, rect, fin, fs);
-                    if (rect[0] > rect[1] || rect[2] > rect[3]) continue;
-                    // The sub-cell's gradient at its fragment, in world orientation (the factor 2
-                    // of the sub-cell's units does not change the direction).
-                    float centre[3], g[3];
-                    const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
-                    for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
-                    trilinearGradient(rel, centre, g);
-                    float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
-                          nz = -g[2] * float(t_.inv_spacing[2]);
-                    if (t_.normals == NormalSource::Table || (nx == 0 && ny == 0 && nz == 0) ||
-                        !std::isfinite(nx + ny + nz))
-                        nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]),
-                        nz = -n[2] * float(t_.inv_spacing[2]);
-                    changed |= compositeMasks(w, masks, rect, [&] { return t_.normal_shading->color(nx, ny, nz); });
+                    // Shaded with the sub-cell's gradient at its fragment, in world orientation (the
+                    // factor 2 of the sub-cell's units does not change the direction).
+                    auto colorOf = [&] {
+                        float centre[3], g[3];
+                        const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
+                        for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
+                        trilinearGradient(rel, centre, g);
+                        float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
+                              nz = -g[2] * float(t_.inv_spacing[2]);
+                        if (t_.normals == NormalSource::Table || (nx == 0 && ny == 0 && nz == 0) ||
+                            !std::isfinite(nx + ny + nz))
+                            nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]),
+                            nz = -n[2] * float(t_.inv_spacing[2]);
+                        return t_.normal_shading->color(nx, ny, nz);
+                    };
+                    changed |= uniteFragment(w, view, shape, rho, w.frac_u + shift[0], w.frac_v + shift[1], false, colorOf);
                 }
         return changed;
     }

@@ -368,6 +368,7 @@ void encodeBlock(BitWriter& writer, const uint8_t* f, size_t n, size_t pixel_byt
                  std::vector<Match>& matches) {
     uint32_t litlen_freq[kLitLenSymbols] = {0}, dist_freq[kDistSymbols] = {0};
     findRuns(f, n, pixel_bytes, matches, litlen_freq, dist_freq);
+    const DistanceCode pixel = distanceCode(pixel_bytes);
     const auto litlen = buildCode<kLitLenSymbols>(litlen_freq, 15);
     const auto dist = buildCode<kDistSymbols>(dist_freq, 15);
 
@@ -390,7 +391,7 @@ void encodeBlock(BitWriter& writer, const uint8_t* f, size_t n, size_t pixel_byt
     const auto& lengths = lengthCodes();
     for (int s = 0; s < kLitLenSymbols; ++s) bits += uint64_t(litlen_freq[s]) * litlen.length[size_t(s)];
     for (int s = 0; s < kDistSymbols; ++s) bits += uint64_t(dist_freq[s]) * dist.length[size_t(s)];
-    for (const Match& m : matches) bits += lengths[m.length].extra_bits + (m.at_pixel ? distanceCode(pixel_bytes).extra_bits : 0);
+    for (const Match& m : matches) bits += lengths[m.length].extra_bits + (m.at_pixel ? pixel.extra_bits : 0);
     if (bits > 8 * (n + 5 * (n / 65535 + 1))) return storedBlocks(writer, f, n, final);
 
     BitSink out = writer.take(size_t(bits / 8) + 8);
@@ -404,7 +405,6 @@ void encodeBlock(BitWriter& writer, const uint8_t* f, size_t n, size_t pixel_byt
         out.put(codelen.bits[s.symbol], codelen.length[s.symbol]);
         if (s.extra_bits) out.put(s.extra, s.extra_bits);
     }
-    const DistanceCode pixel = distanceCode(pixel_bytes);
     const uint32_t pixel_dist = uint32_t(dist.bits[size_t(pixel.symbol)]) | uint32_t(pixel.extra) << dist.length[size_t(pixel.symbol)];
     const int pixel_dist_bits = dist.length[size_t(pixel.symbol)] + pixel.extra_bits;
     size_t p = 0;

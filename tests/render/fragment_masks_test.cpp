@@ -45,6 +45,15 @@ std::vector<Fragment> randomFragments(const CoverageView& view, std::mt19937& rn
     return out;
 }
 
+// The masks of the whole footprint, masks[row * K + col], 0 outside rect.
+std::vector<uint16_t> footprintMasks(const CoverageView& view, const Fragment& f, int K, float fu, float fv, int rect[4]) {
+    std::vector<uint16_t> masks(size_t(K) * size_t(K), 0);
+    const int whole[4] = {0, K - 1, 0, K - 1};
+    forFragmentMasks(view, f.shape, f.rho, K, fu, fv, whole, rect,
+                     [&](int row, int col, uint32_t m) { masks[size_t(row) * size_t(K) + size_t(col)] = uint16_t(m); });
+    return masks;
+}
+
 }  // namespace
 
 TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their masks", "[coverage]") {
@@ -62,9 +71,8 @@ TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their 
         int clipped_visits = 0;
         for (const Fragment& f : randomFragments(view, rng, 400)) {
             const float fu = frac(rng), fv = frac(rng);
-            std::vector<uint16_t> whole(size_t(K) * size_t(K), 0xdead);
             int rect[4];
-            fragmentMasks(view, f.shape, f.rho, K, fu, fv, whole.data(), rect);
+            const std::vector<uint16_t> whole = footprintMasks(view, f, K, fu, fv, rect);
             for (int trial = 0; trial < 4; ++trial) {
                 int clip[4] = {edge(rng), edge(rng), edge(rng), edge(rng)};
                 int clipped_rect[4];
@@ -77,7 +85,7 @@ TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their 
                     REQUIRE(col <= std::min(rect[1], clip[1]));
                     REQUIRE((row > last_row || (row == last_row && col > last_col)));
                     last_row = row, last_col = col;
-                    REQUIRE(m == whole[size_t(row) * size_t(K) + size_t(col)]);
+                    REQUIRE(m == whole[size_t(row) * size_t(K) + size_t(col)]);  // unclipped
                     ++clipped_visits;
                 });
                 for (int k = 0; k < 4; ++k) REQUIRE(clipped_rect[k] == rect[k]);
@@ -87,7 +95,7 @@ TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their 
     }
 }
 
-TEST_CASE("fragmentMasks agrees with the ray-plane-cell test away from the slabs' edges", "[coverage]") {
+TEST_CASE("the masks agree with the ray-plane-cell test away from the slabs' edges", "[coverage]") {
     const std::array<double, 3> spacing = {1.0, 1.0, 1.0};
     const Camera cam = makeCamera(ViewSpec{40, 25, false, {0, 0, -1}, 1.0}, {64, 64, 64}, spacing);
     const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
@@ -98,9 +106,8 @@ TEST_CASE("fragmentMasks agrees with the ray-plane-cell test away from the slabs
     size_t decided = 0, covered = 0;
     for (const Fragment& f : randomFragments(view, rng, 300)) {
         const float fu = frac(rng), fv = frac(rng);
-        std::vector<uint16_t> masks(size_t(K) * size_t(K), 0);
         int rect[4];
-        fragmentMasks(view, f.shape, f.rho, K, fu, fv, masks.data(), rect);
+        const std::vector<uint16_t> masks = footprintMasks(view, f, K, fu, fv, rect);
         const double n[3] = {f.shape.normal[0], f.shape.normal[1], f.shape.normal[2]};
         const double ne = n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2];
         if (ne < 0.3) continue;  // grazing planes magnify the fixed point's rounding
