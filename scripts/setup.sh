@@ -8,7 +8,7 @@ packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libhdf5-dev libzs
           pybind11-dev python3-dev python3-pytest libopenmpi-dev openmpi-bin nlohmann-json3-dev "$@")
 missing=()
 for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" = "install ok installed" ] || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#packages[@]} packages present"

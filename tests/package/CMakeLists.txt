@@ -3,5 +3,6 @@
 # and pkg-config), static and shared.
 add_test(NAME package_test
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_test.sh ${PROJECT_SOURCE_DIR}
-          $<TARGET_FILE:tablegen> $<TARGET_FILE:tableaudit> ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER})
+          $<TARGET_FILE:tablegen> $<TARGET_FILE:tableaudit> ${CMAKE_C_COMPILER} ${CMAKE_CXX_COMPILER}
+          ${PROJECT_VERSION})
 set_tests_properties(package_test PROPERTIES LABELS package TIMEOUT 600)

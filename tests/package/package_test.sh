@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# package_test.sh SOURCE_DIR TABLEGEN TABLEAUDIT CC CXX (see CMakeLists.txt). Everything happens in
-# a temporary folder; the consumer sees the install prefix and nothing of this tree.
+# package_test.sh SOURCE_DIR TABLEGEN TABLEAUDIT CC CXX VERSION (see CMakeLists.txt). Everything
+# happens in a temporary folder; the consumer sees the install prefix and nothing of this tree.
+# Under pipefail no reader here may stop before its writer is done (grep -q, head): a writer killed
+# by SIGPIPE would fail the test at random, so output is captured first and matched afterwards.
 set -euo pipefail
-src=$1 tablegen=$2 tableaudit=$3 cc=$4 cxx=$5
+src=$1 tablegen=$2 tableaudit=$3 cc=$4 cxx=$5 version=$6
+soversion=${version%.*}  # SONAME major.minor while the version is 0.x
 work=$(mktemp -d /tmp/isoplane-package-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "package_test: $*" >&2; exit 1; }
@@ -33,19 +36,20 @@ for kind in static shared; do
     done
 
     if [ $kind = shared ]; then
-        lib=$prefix/lib/libisoplane.so.0.2.0
+        lib=$prefix/lib/libisoplane.so.$version
         [ -f "$lib" ] || fail "no $lib"
         soname=$(readelf -d "$lib" | sed -n 's/.*SONAME.*\[\(.*\)\].*/\1/p')
-        [ "$soname" = libisoplane.so.0.2 ] || fail "SONAME is '$soname', not libisoplane.so.0.2"
+        [ "$soname" = "libisoplane.so.$soversion" ] || fail "SONAME is '$soname', not libisoplane.so.$soversion"
         # Hidden visibility: the internals stay inside the library.
-        internal=$(nm -DC --defined-only "$lib" | grep -cE ' isoplane::(PaperIndexer|openTableFile|crc32|TableImpl|symmetr)' || true)
+        exported=$(nm -DC --defined-only "$lib")
+        internal=$(grep -cE ' isoplane::(PaperIndexer|openTableFile|crc32|TableImpl|symmetr)' <<<"$exported" || true)
         [ "$internal" = 0 ] || fail "the shared library exports $internal internal symbols"
-        nm -DC --defined-only "$lib" | grep -q 'isoplane_table_lookup_batch' || fail "the C API is not exported"
+        grep -q 'isoplane_table_lookup_batch' <<<"$exported" || fail "the C API is not exported"
     else
         [ -f "$prefix/lib/libisoplane.a" ] || fail "no libisoplane.a"
     fi
 
-    step "$kind: build examples/ against the prefix with find_package(isoplane 0.2)"
+    step "$kind: build examples/ against the prefix with find_package(isoplane $soversion)"
     cmake -S "$src/examples" -B "$examples" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
         -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER="$cxx" \
         >"$work/$kind-examples.log" 2>&1 || { cat "$work/$kind-examples.log"; fail "$kind: examples configure failed"; }
@@ -54,7 +58,7 @@ for kind in static shared; do
 
     step "$kind: pkg-config --cflags --libs isoplane builds the C example"
     pc_flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs isoplane)
-    [ "$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --modversion isoplane)" = 0.2.0 ] || fail "pkg-config version"
+    [ "$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --modversion isoplane)" = "$version" ] || fail "pkg-config version"
     # shellcheck disable=SC2086
     "$cc" -std=c99 -Wall -Wextra -Werror "$src/examples/lookup.c" -o "$work/$kind/lookup_pkgconfig" $pc_flags \
         -Wl,-rpath,"$prefix/lib" || fail "$kind: the C example does not build with pkg-config's flags ($pc_flags)"
@@ -68,8 +72,9 @@ for kind in static shared; do
         # shellcheck disable=SC2086
         c=$("$work/$kind/lookup_pkgconfig" "$table" $t) || fail "$kind: the pkg-config build failed on $t"
         [ "$a" = "$b" ] && [ "$a" = "$c" ] || fail "$kind: the examples disagree on $t:"$'\n'"$a"$'\n'"$b"$'\n'"$c"
-        echo "$a" | head -1 | grep -q "^isoplane 0.2.0 r 4 level 1.5 edge-crossings exact48" || fail "$kind: info line: $a"
-        got=$(echo "$a" | sed -n 2p | awk '{print $4, $6, $7, $8}')
+        first_line=${a%%$'\n'*}
+        [[ $first_line == "isoplane $version r 4 level 1.5 edge-crossings exact48"* ]] || fail "$kind: info line: $a"
+        got=$(sed -n 2p <<<"$a" | awk '{print $4, $6, $7, $8}')
         want=$(echo "$t" | "$tableaudit" lookup "$table" | awk '{print $1, $2, $3, $4}')
         [ "$got" = "$want" ] || fail "$kind: $t gives '$got', tableaudit '$want'"
     done
@@ -79,7 +84,8 @@ for kind in static shared; do
     if "$examples/lookup_c" "$work/missing.iptab" 0 0 0 0 0 0 0 0 2>"$work/err"; then fail "opened a missing file"; fi
     grep -q "missing.iptab" "$work/err" || fail "$kind: C error message: $(cat "$work/err")"
     if [ $kind = shared ]; then
-        readelf -d "$examples/lookup_c" | grep -q 'NEEDED.*libisoplane.so.0.2' || fail "lookup_c does not use the shared library"
+        needed=$(readelf -d "$examples/lookup_c")
+        grep -q "NEEDED.*libisoplane.so.$soversion" <<<"$needed" || fail "lookup_c does not use the shared library"
     fi
 done
 echo "package_test: static and shared packages work"

@@ -10,3 +10,8 @@ add_test(NAME structure_function_length_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_function_length_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_function_length.py --self-test)
+# No shell pipeline of the tree's scripts can die of SIGPIPE under pipefail (check_pipelines.py).
+add_test(NAME structure_pipelines_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pipelines.py ${PROJECT_SOURCE_DIR})
+add_test(NAME structure_pipelines_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pipelines.py --self-test)
