@@ -42,7 +42,7 @@ using namespace isoplane;
 namespace {
 
 struct BenchArgs {
-    std::string tables = defaultTableDir();
+    std::string tables;  // empty: the search order of tools/table_locator.h
     int threads = 1, runs = 4;
     RenderOptions base;
     std::vector<std::pair<std::string, double>> cases;  // SPEC, ISO
@@ -208,7 +208,8 @@ int main(int argc, char** argv) {
     try {
         const BenchArgs a = parseArgs(argc, argv);
         const std::string table_path =
-            ensureStandardTable(a.tables, 8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8), a.threads);
+            ensureStandardTable(standardTableDir(a.tables, 8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8)),
+                                8, Method::EdgeCrossings, Scheme::Exact48, midpointLevel(8), a.threads);
         const Table table = Table::open(table_path);
         for (const auto& c : a.cases) runCase(table, c, a);
         return 0;

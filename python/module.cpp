@@ -5,7 +5,7 @@
 
 #include "runtime/isoplane.h"
 
-PYBIND11_MODULE(isoplane, m) {
+PYBIND11_MODULE(_isoplane, m) {
     namespace py = pybind11;
     m.doc() =
         "isoplane: table-driven non-polygonal isosurface rendering (Durkin & Hughes 1994).\n"

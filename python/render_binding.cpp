@@ -121,6 +121,16 @@ std::shared_ptr<const Table> openTable(const std::string& path, KeptTable* kept)
     return table;
 }
 
+// The installed share/isoplane/tables folder of the package this module belongs to
+// (isoplane/_paths.py); "" for the bare module, which has none.
+std::string installedTablesOfPackage() {
+    try {
+        return py::module_::import("isoplane._paths").attr("installed_tables")().cast<std::string>();
+    } catch (const py::error_already_set&) {
+        return "";
+    }
+}
+
 TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& method_name, py::handle level_arg,
                         py::handle tables, int threads, KeptTable* kept = nullptr) {
     TableChoice c;
@@ -138,8 +148,10 @@ TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& m
         if (!parseMethod(method_name, &method))
             throw py::value_error("unknown method '" + method_name + "' (all-voxels, edge-crossings, sans-clamped)");
         const double level = level_arg.is_none() ? midpointLevel(r) : level_arg.cast<double>();
-        const std::string dir = tables.is_none() ? defaultTableDir()
-                                                 : py::str(py::module_::import("os").attr("fspath")(tables)).cast<std::string>();
+        const std::string dir =
+            tables.is_none()
+                ? standardTableDir("", r, method, Scheme::Exact48, level, installedTablesOfPackage())
+                : py::str(py::module_::import("os").attr("fspath")(tables)).cast<std::string>();
         py::gil_scoped_release release;
         c.name = ensureStandardTable(dir, r, method, Scheme::Exact48, level, threads > 0 ? threads : defaultThreadCount(),
                                      [](const std::string& path) {
@@ -260,8 +272,9 @@ volume   numpy array indexed [z, y, x] (C order, used in place), an isoplane.Vol
 iso      isovalue in the volume's stored units; None: the midpoint of the data range
 spacing  (sz, sy, sx) in the array's axis order; axes="xyz" for an array indexed [x, y, z]
 table    an isoplane.Table or a table path; default the standard table for r (8), method
-         ("edge-crossings") and level ((r-1)/2) in tables (default $ISOPLANE_TABLES or the
-         repository's tables/generated), built there when missing, as isorender does
+         ("edge-crossings") and level ((r-1)/2) in tables (default: $ISOPLANE_TABLES, else the
+         user's ~/.local/share/isoplane/tables, then the installed share/isoplane/tables),
+         built when missing (in the user's folder when tables is not given), as isorender does
 paper    the paper's renderer (composite "add", normals "table"); default composite "coverage",
          normals "central"
 quant "cell" | "clamp" | "scale", refine, clamp_step, window=(lo, hi): as isorender's options

@@ -33,11 +33,23 @@ set_target_properties(isoplane_runtime_objects PROPERTIES
 target_include_directories(isoplane_runtime_objects PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_runtime_objects PRIVATE isoplane_zstd)
 
+# The C++ standard library as the C++ compiler links it (stdc++ for GCC, c++ for clang's libc++),
+# and libm: a static libisoplane is C++ inside, and a C program's link (project(x LANGUAGES C))
+# adds neither by itself.
+set(ISOPLANE_CXX_RUNTIME stdc++)
+foreach(lib stdc++ c++)
+  if(lib IN_LIST CMAKE_CXX_IMPLICIT_LINK_LIBRARIES)
+    set(ISOPLANE_CXX_RUNTIME ${lib})
+    break()
+  endif()
+endforeach()
+
 add_library(isoplane_runtime STATIC $<TARGET_OBJECTS:isoplane_runtime_objects>)
 target_include_directories(isoplane_runtime PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(isoplane_runtime PUBLIC
-  $<BUILD_INTERFACE:isoplane_zstd> $<INSTALL_INTERFACE:isoplane::zstd> Threads::Threads)
+  $<BUILD_INTERFACE:isoplane_zstd> $<INSTALL_INTERFACE:isoplane::zstd> Threads::Threads
+  $<INSTALL_INTERFACE:${ISOPLANE_CXX_RUNTIME}> $<INSTALL_INTERFACE:m>)
 
 if(BUILD_SHARED_LIBS)
   add_library(isoplane_runtime_shared SHARED $<TARGET_OBJECTS:isoplane_runtime_objects>)
@@ -93,9 +105,9 @@ isoplane_pc_dir(PC_LIBDIR_FULL "${CMAKE_INSTALL_LIBDIR}")
 isoplane_pc_dir(PC_INCLUDEDIR_FULL "${CMAKE_INSTALL_INCLUDEDIR}")
 if(ISOPLANE_PACKAGE_SHARED)
   set(PC_LIBS "-L\${libdir} -lisoplane")
-  set(PC_LIBS_PRIVATE "-lzstd -lstdc++ -lm -pthread")
+  set(PC_LIBS_PRIVATE "-lzstd -l${ISOPLANE_CXX_RUNTIME} -lm -pthread")
 else()
-  set(PC_LIBS "-L\${libdir} -lisoplane -lzstd -lstdc++ -lm -pthread")
+  set(PC_LIBS "-L\${libdir} -lisoplane -lzstd -l${ISOPLANE_CXX_RUNTIME} -lm -pthread")
   set(PC_LIBS_PRIVATE "")
 endif()
 configure_file(${PROJECT_SOURCE_DIR}/cmake/isoplane.pc.in ${CMAKE_CURRENT_BINARY_DIR}/isoplane.pc @ONLY)

@@ -12,6 +12,25 @@ struct isoplane_table {
     isoplane::Table table;
 };
 
+// Every C enumerator equals its C++ twin: a C caller's int means what the C++ API means by it.
+static_assert(ISOPLANE_VERIFY_FULL == int(isoplane::Verify::Full), "isoplane_verify");
+static_assert(ISOPLANE_VERIFY_STRUCTURE == int(isoplane::Verify::Structure), "isoplane_verify");
+static_assert(ISOPLANE_LOAD_MAP == int(isoplane::Load::Map), "isoplane_load");
+static_assert(ISOPLANE_LOAD_READ == int(isoplane::Load::Read), "isoplane_load");
+static_assert(ISOPLANE_METHOD_ALL_VOXELS == int(isoplane::Method::AllVoxels), "ISOPLANE_METHOD_*");
+static_assert(ISOPLANE_METHOD_EDGE_CROSSINGS == int(isoplane::Method::EdgeCrossings), "ISOPLANE_METHOD_*");
+static_assert(ISOPLANE_METHOD_SANS_CLAMPED == int(isoplane::Method::SansClamped), "ISOPLANE_METHOD_*");
+static_assert(ISOPLANE_METHOD_VECTOR_AREA == int(isoplane::Method::VectorArea), "ISOPLANE_METHOD_*");
+static_assert(ISOPLANE_METHOD_VECTOR_AREA + 1 == isoplane::kMethodCount, "a C++ method without its C twin");
+static_assert(ISOPLANE_SCHEME_FULL == int(isoplane::Scheme::Full), "ISOPLANE_SCHEME_*");
+static_assert(ISOPLANE_SCHEME_PAPER == int(isoplane::Scheme::Paper), "ISOPLANE_SCHEME_*");
+static_assert(ISOPLANE_SCHEME_EXACT48 == int(isoplane::Scheme::Exact48), "ISOPLANE_SCHEME_*");
+static_assert(ISOPLANE_SCHEME_EXACT96 == int(isoplane::Scheme::Exact96), "ISOPLANE_SCHEME_*");
+static_assert(ISOPLANE_FLAG_EMPTY == isoplane::kFlagEmpty, "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_AMBIGUOUS == isoplane::kFlagAmbiguous, "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_HOLE == isoplane::kFlagHole, "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_MISSING == isoplane::kFlagMissing, "ISOPLANE_FLAG_*");
+
 namespace {
 
 thread_local std::string g_last_error;

@@ -31,11 +31,14 @@ typedef enum isoplane_verify { ISOPLANE_VERIFY_FULL = 0, ISOPLANE_VERIFY_STRUCTU
  * file changing underneath, e.g. on network storage). Values equal to isoplane::Load. */
 typedef enum isoplane_load { ISOPLANE_LOAD_MAP = 0, ISOPLANE_LOAD_READ = 1 } isoplane_load;
 
-/* Fitting methods and folding schemes, values equal to isoplane::Method and isoplane::Scheme. */
+/* Fitting methods and folding schemes, values equal to isoplane::Method and isoplane::Scheme
+ * (isoplane_c.cpp checks every pair at compile time; tests/structure/check_c_enums.py checks that
+ * every C++ enumerator has its twin here). */
 enum {
     ISOPLANE_METHOD_ALL_VOXELS = 0,
     ISOPLANE_METHOD_EDGE_CROSSINGS = 1,
-    ISOPLANE_METHOD_SANS_CLAMPED = 2
+    ISOPLANE_METHOD_SANS_CLAMPED = 2,
+    ISOPLANE_METHOD_VECTOR_AREA = 3
 };
 enum { ISOPLANE_SCHEME_FULL = 0, ISOPLANE_SCHEME_PAPER = 1, ISOPLANE_SCHEME_EXACT48 = 2, ISOPLANE_SCHEME_EXACT96 = 3 };
 

@@ -27,10 +27,11 @@ function(isoplane_add_test name)
   target_link_libraries(${name} PRIVATE isoplane_test_main ${T_LIBS})
   add_test(NAME ${name} COMMAND ${name} --reporter compact WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # Table::open caches decompressed tables (runtime/table_cache.h): tests keep theirs in the
-  # build tree, never in the user's cache folder.
+  # build tree, never in the user's cache folder; a tool run without --tables builds its
+  # standard table in the build tree too, never in the user's data folder.
   # Exit status 77: every test case was skipped for an absent file (tests/skip.h).
   set_tests_properties(${name} PROPERTIES TIMEOUT 1200 SKIP_RETURN_CODE 77
-    ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache")
+    ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache;XDG_DATA_HOME=${CMAKE_BINARY_DIR}/test-data-home")
 endfunction()
 
 # Tests that load the sanitized libraries into Python (ctypes, the module) need the sanitizers'

@@ -50,17 +50,19 @@ struct TableChoice {
     Method method = Method::EdgeCrossings;
     double level = NAN;          // NaN: midpointLevel(r)
     std::string file;            // --table; empty: the standard table in dir
-    std::string dir = defaultTableDir();
+    std::string dir;             // --tables; empty: the search order of table_locator.h
 
     double tableLevel() const { return std::isnan(level) ? midpointLevel(r) : level; }
-    // --table's file, or the standard table's path in dir.
+    // The folder of the standard table: dir, or the first folder of the search path holding it.
+    std::string tableDir() const { return standardTableDir(dir, r, method, Scheme::Exact48, tableLevel()); }
+    // --table's file, or the standard table's path in tableDir().
     std::string path() const {
-        return file.empty() ? standardTablePath(dir, r, method, Scheme::Exact48, tableLevel()) : file;
+        return file.empty() ? standardTablePath(tableDir(), r, method, Scheme::Exact48, tableLevel()) : file;
     }
     // Without --table: generates the standard table with `threads` threads when its file does not
     // exist, telling on_build its path first (table_locator.h). Error when it cannot be built.
     void ensureBuilt(int threads, const std::function<void(const std::string& path)>& on_build) const {
-        if (file.empty()) ensureStandardTable(dir, r, method, Scheme::Exact48, tableLevel(), threads, on_build);
+        if (file.empty()) ensureStandardTable(tableDir(), r, method, Scheme::Exact48, tableLevel(), threads, on_build);
     }
     // path() opened with its header and directory checked; uncompressed sections are used in
     // place, so that only the pages a scene touches are read (tableaudit verifies every
@@ -86,8 +88,10 @@ inline void addTableOptions(Parser& p, TableChoice& c) {
                    c.method = parseName(o, "method", v, kMethodCount, methodName);
                })
         .number("--level", "L", "the table level l' (default (r-1)/2)", &c.level, 0, kMaxRange - 1)
-        .text("--tables", "DIR", "table folder (default $ISOPLANE_TABLES or <repo>/tables/generated);\n"
-              "a missing standard table is built there", &c.dir)
+        .text("--tables", "DIR", "table folder (default $ISOPLANE_TABLES, else the user's\n"
+              "~/.local/share/isoplane/tables, then the installed\n"
+              "share/isoplane/tables); a missing standard table is built\n"
+              "there (in the user's folder when none is given)", &c.dir)
         .text("--table", "FILE", "use this table file (full or scene table)", &c.file);
 }
 

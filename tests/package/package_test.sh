@@ -56,6 +56,16 @@ for kind in static shared; do
     cmake --build "$examples" -j2 >>"$work/$kind-examples.log" 2>&1 ||
         { cat "$work/$kind-examples.log"; fail "$kind: examples build failed"; }
 
+    step "$kind: examples/c_only, a project(... LANGUAGES C) with no C++ compiler, links isoplane::runtime"
+    c_only=$work/$kind/c_only
+    cmake -S "$src/examples/c_only" -B "$c_only" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+        -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF -DCMAKE_C_COMPILER="$cc" -DCMAKE_CXX_COMPILER=/nonexistent/c++ \
+        >"$work/$kind-c-only.log" 2>&1 || { cat "$work/$kind-c-only.log"; fail "$kind: the C-only project's configure failed"; }
+    cmake --build "$c_only" --verbose >>"$work/$kind-c-only.log" 2>&1 ||
+        { cat "$work/$kind-c-only.log"; fail "$kind: the C-only project does not link isoplane::runtime"; }
+    c_link=$(grep -E -- "-o lookup_c_only( |$)" "$work/$kind-c-only.log" || true)
+    [[ $c_link == "$cc "* ]] || fail "$kind: lookup_c_only was not linked by the C compiler $cc: $c_link"
+
     step "$kind: pkg-config --cflags --libs isoplane builds the C example"
     pc_flags=$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --cflags --libs isoplane)
     [ "$(PKG_CONFIG_PATH="$prefix/lib/pkgconfig" pkg-config --modversion isoplane)" = "$version" ] || fail "pkg-config version"
@@ -71,7 +81,10 @@ for kind in static shared; do
         b=$("$examples/lookup_c" "$table" $t) || fail "$kind: lookup_c failed on $t"
         # shellcheck disable=SC2086
         c=$("$work/$kind/lookup_pkgconfig" "$table" $t) || fail "$kind: the pkg-config build failed on $t"
-        [ "$a" = "$b" ] && [ "$a" = "$c" ] || fail "$kind: the examples disagree on $t:"$'\n'"$a"$'\n'"$b"$'\n'"$c"
+        # shellcheck disable=SC2086
+        d=$("$c_only/lookup_c_only" "$table" $t) || fail "$kind: lookup_c_only failed on $t"
+        [ "$a" = "$b" ] && [ "$a" = "$c" ] && [ "$a" = "$d" ] ||
+            fail "$kind: the examples disagree on $t:"$'\n'"$a"$'\n'"$b"$'\n'"$c"$'\n'"$d"
         first_line=${a%%$'\n'*}
         [[ $first_line == "isoplane $version r 4 level 1.5 edge-crossings exact48"* ]] || fail "$kind: info line: $a"
         got=$(sed -n 2p <<<"$a" | awk '{print $4, $6, $7, $8}')
@@ -86,6 +99,8 @@ for kind in static shared; do
     if [ $kind = shared ]; then
         needed=$(readelf -d "$examples/lookup_c")
         grep -q "NEEDED.*libisoplane.so.$soversion" <<<"$needed" || fail "lookup_c does not use the shared library"
+        needed=$(readelf -d "$c_only/lookup_c_only")
+        grep -q "NEEDED.*libisoplane.so.$soversion" <<<"$needed" || fail "lookup_c_only does not use the shared library"
     fi
 done
-echo "package_test: static and shared packages work"
+echo "package_test: static and shared packages work, from C++, C and a C-only project"
