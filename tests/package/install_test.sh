@@ -13,6 +13,7 @@ trap 'rm -rf "$work"' EXIT
 fail() { echo "install_test: $*" >&2; exit 1; }
 step() { echo "== $*"; }
 [ -f "$engine" ] || { echo "install_test: SKIPPED: no $engine (../shared/data)"; exit 77; }
+engine=$(realpath "$engine")  # a path through the source tree would show in the output
 
 # A user with nothing set: no tables variable, an empty home, a working folder outside the tree.
 unset ISOPLANE_TABLES XDG_DATA_HOME PYTHONPATH
@@ -74,12 +75,11 @@ assert not isoplane.__file__.startswith(src), isoplane.__file__
 from isoplane import _paths
 assert _paths.tools_dir() == os.path.join(prefix, "bin"), _paths.tools_dir()
 assert _paths.installed_tables() == os.path.join(prefix, "share", "isoplane", "tables"), _paths.installed_tables()
-img, stats = isoplane.render(engine, 80, stats=True)
-assert stats["table"].startswith(_paths.installed_tables()), stats["table"]
-isoplane.write_png(out, img)
+isoplane.write_png(out, isoplane.render(engine, 80))
 print("isoplane", isoplane.__version__, "from", os.path.dirname(isoplane.__file__))
 PY
 [ "$(md5sum <"$work/py.png")" = "$want" ] || fail "the installed module's image differs from isorender's"
+[ ! -e "$user_tables" ] || fail "the installed module built a table although the share folder has it"
 PYTHONPATH=$site "$python" -m isoplane render "$engine" --iso 80 -o "$work/m.png" --quiet
 [ "$(md5sum <"$work/m.png")" = "$want" ] || fail "python3 -m isoplane render's image differs"
 listing=$(PYTHONPATH=$site "$python" -m isoplane --help)
