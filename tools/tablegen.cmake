@@ -1,2 +1,2 @@
 add_executable(tablegen ${CMAKE_CURRENT_LIST_DIR}/tablegen.cpp)
-target_link_libraries(tablegen PRIVATE isoplane_tablegen isoplane_scene isoplane_cli)
+target_link_libraries(tablegen PRIVATE isoplane_tablegen isoplane_scene isoplane_cli isoplane_table_locator)

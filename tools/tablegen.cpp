@@ -17,6 +17,7 @@
 #include "tools/cli.h"
 #include "tools/cli_args.h"
 #include "tools/json.h"
+#include "tools/table_locator.h"
 
 using namespace isoplane;
 
@@ -51,7 +52,8 @@ void addSetOptions(cli::Parser& p, Options& o) {
                    q.have_level = true;
                })
         .text("--out", "DIR", "output folder, created if missing", &q.out_dir)
-        .flag("--all", "write to tables/generated (the folder the renderers look in) when no --out is given", &o.all)
+        .flag("--all", "write to the folder the renderers build missing tables in when no --out\n"
+              "is given: $ISOPLANE_TABLES, else ~/.local/share/isoplane/tables", &o.all)
         .integer("--threads", "N", "worker threads, 1..1024 (default: all cores)", &q.threads, 1, cli::kMaxThreads)
         .integer("--zstd-level", "N", "zstd level of every section, 1..19 (default 3)", &q.zstd_level, 1, 19)
         .action("--uncompressed", "store the sections raw", [&q] { q.zstd_level = 0; })
@@ -197,7 +199,7 @@ int run(int argc, char** argv) {
                   "isoplane-r{R}-{method}-{scheme}-L{level}.iptab, and prints one summary row per file\n"
                   "(time_s: the time of its own tasks, fits, compression and writing, plus its share of\n"
                   "its r's enumeration; files are made side by side, so the rows add up to more than the wall time).\n"
-                  "Without arguments it prints this text: give --out DIR, or --all for tables/generated.");
+                  "Without arguments it prints this text: give --out DIR, or --all for the renderers' folder.");
     addSetOptions(p, o);
     addSceneOptions(p, o);
     if (argc == 1) {
@@ -205,8 +207,13 @@ int run(int argc, char** argv) {
         return cli::kExitUsage;
     }
     if (!p.parse(argc, argv)) return 0;
-    if (o.set.out_dir.empty() && !o.all) throw cli::UsageError("no output folder: give --out DIR, or --all for tables/generated");
-    if (o.set.out_dir.empty()) o.set.out_dir = "tables/generated";
+    if (o.set.out_dir.empty() && !o.all)
+        throw cli::UsageError("no output folder: give --out DIR, or --all for the renderers' table folder");
+    if (o.set.out_dir.empty()) {
+        const std::vector<std::string> dirs = standardTableSearchPath();
+        if (dirs.empty()) throw cli::UsageError("option --all: no table folder (HOME is unset): give --out DIR");
+        o.set.out_dir = dirs.front();
+    }
     checkOptions(o);
     makeFolders(o.set.out_dir, "option --out");
     return o.scene_volume.empty() ? writeStandardTables(o) : writeSceneTables(o);
