@@ -26,10 +26,10 @@ static_assert(ISOPLANE_SCHEME_FULL == int(isoplane::Scheme::Full), "ISOPLANE_SCH
 static_assert(ISOPLANE_SCHEME_PAPER == int(isoplane::Scheme::Paper), "ISOPLANE_SCHEME_*");
 static_assert(ISOPLANE_SCHEME_EXACT48 == int(isoplane::Scheme::Exact48), "ISOPLANE_SCHEME_*");
 static_assert(ISOPLANE_SCHEME_EXACT96 == int(isoplane::Scheme::Exact96), "ISOPLANE_SCHEME_*");
-static_assert(ISOPLANE_FLAG_EMPTY == isoplane::kFlagEmpty, "ISOPLANE_FLAG_*");
-static_assert(ISOPLANE_FLAG_AMBIGUOUS == isoplane::kFlagAmbiguous, "ISOPLANE_FLAG_*");
-static_assert(ISOPLANE_FLAG_HOLE == isoplane::kFlagHole, "ISOPLANE_FLAG_*");
-static_assert(ISOPLANE_FLAG_MISSING == isoplane::kFlagMissing, "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_EMPTY == int(isoplane::kFlagEmpty), "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_AMBIGUOUS == int(isoplane::kFlagAmbiguous), "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_HOLE == int(isoplane::kFlagHole), "ISOPLANE_FLAG_*");
+static_assert(ISOPLANE_FLAG_MISSING == int(isoplane::kFlagMissing), "ISOPLANE_FLAG_*");
 
 namespace {
 
