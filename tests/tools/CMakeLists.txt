@@ -53,3 +53,8 @@ if(nlohmann_json_FOUND)
 else()
   message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
+
+# The standard table search order (tools/table_locator.h).
+isoplane_add_test(tools_table_locator_test
+  SOURCES table_locator_test.cpp
+  LIBS isoplane_table_locator)
