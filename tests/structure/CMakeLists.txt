@@ -21,3 +21,6 @@ add_test(NAME structure_c_enums_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_c_enums.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_c_enums_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_c_enums.py --self-test)
+# check_spdx.py names every source file without its SPDX line; its self-test runs on made-up trees.
+add_test(NAME structure_spdx_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py --self-test)
