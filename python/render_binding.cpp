@@ -216,8 +216,8 @@ void warnOfEmptyImage(const PyVolume& pv, const RenderStats& st) {
         throw Error(pv.volume.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
     py::module_::import("warnings").attr("warn")(
         "no cell straddles the isovalue " + py::str(py::float_(st.iso)).cast<std::string>() + " (the samples lie in " +
-        py::str(py::float_(lo)).cast<std::string>() + ".." + py::str(py::float_(hi)).cast<std::string>() +
-        "); the image is empty");
+        py::str(py::float_(pv.volume.physicalValue(lo))).cast<std::string>() + ".." +
+        py::str(py::float_(pv.volume.physicalValue(hi))).cast<std::string>() + "); the image is empty");
 }
 
 py::object render(py::object volume_obj, py::object iso, py::object spacing, const std::string& axes, py::object table,
@@ -257,7 +257,8 @@ float RGBA image as an (H, W, 4) float32 array, row 0 at the top: the image isor
 volume   numpy array indexed [z, y, x] (C order, used in place), an isoplane.Volume, an
          isoplane.Renderer (its state is reused: faster for a sequence of images), or a path
          (.nhdr, .nrrd, .nii, .nii.gz, .npy, FILE.h5:/dataset) or builtin:sphere[:N]
-iso      isovalue in the volume's stored units; None: the midpoint of the data range
+iso      isovalue in the volume's physical units (a NIfTI or DICOM file's scaling applied;
+         a numpy array's own values); None: the midpoint of the data range
 spacing  (sz, sy, sx) in the array's axis order; axes="xyz" for an array indexed [x, y, z]
 table    an isoplane.Table or a table path; default the standard table for r (8), method
          ("edge-crossings") and level ((r-1)/2) in tables (default $ISOPLANE_TABLES or the

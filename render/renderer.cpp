@@ -45,6 +45,20 @@ int uint8Threshold(double iso) {
     return int(std::floor(iso));
 }
 
+}  // namespace
+
+RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt) {
+    if (!volume.scaled()) return opt;
+    RenderOptions s = opt;
+    s.iso = volume.storedValue(opt.iso);
+    s.window_lo = volume.storedValue(opt.window_lo);
+    s.window_hi = volume.storedValue(opt.window_hi);
+    s.clamp_step = opt.clamp_step / volume.value_scale;
+    return s;
+}
+
+namespace {
+
 // Quantization (sections 3 and 5.1): how the traversal turns samples into table tuples. Cell mode
 // reads the volume itself (uint8 through a table kept while the isovalue, level and range stay);
 // clamp and scale map uint8 samples on the fly and quantize a copy of other types.
@@ -390,14 +404,16 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     st.blocks_s = had_blocks ? 0.0 : secondsSince(t0);
 
     const TableInfo& info = table.info();
-    const double iso = std::isnan(opt.iso) ? 0.5 * (mb.data_min + mb.data_max) : opt.iso;
-    st.iso = iso;
+    // The options speak physical units; the samples, the blocks and the tables stored ones.
+    const RenderOptions stored = inStoredUnits(volume_, opt);
+    const double iso = std::isnan(stored.iso) ? 0.5 * (mb.data_min + mb.data_max) : stored.iso;
+    st.iso = std::isnan(opt.iso) ? volume_.physicalValue(iso) : opt.iso;
 
     // Quantization (sections 3 and 5.1).
     t0 = Clock::now();
     Traversal t;
     setUpGrid(t, volume_, mb, has_part_ ? &part_ : nullptr, iso, info);
-    setUpQuantization(t, volume_, opt, info, mb, iso, quantized_, cell_lut_);
+    setUpQuantization(t, volume_, stored, info, mb, iso, quantized_, cell_lut_);
     st.quantize_s = secondsSince(t0);
 
     // View, cell projection table, intensity table, block order and bands.

@@ -44,6 +44,9 @@ const char* normalSourceName(NormalSource n);    // "table", "gradient", "centra
 bool parseCompositeMode(const std::string& name, CompositeMode* out);
 bool parseNormalSource(const std::string& name, NormalSource* out);
 
+// Isovalues, windows and clamp steps are in the volume's physical units (Volume::value_scale and
+// value_offset applied: NIfTI scl_slope/scl_inter, DICOM rescale), which are its stored units
+// for an unscaled volume.
 struct RenderOptions {
     double iso = NAN;                   // NaN: the midpoint of the data range
     QuantMode quant = QuantMode::Cell;
@@ -77,6 +80,10 @@ struct RenderOptions {
     std::string table_name;             // for messages about the table
 };
 
+// The options with iso, window_lo/hi and clamp_step in the volume's stored units; `opt` itself
+// when the volume is not scaled.
+RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt);
+
 struct RenderStats {
     uint64_t cells_total = 0;       // cells in the volume
     uint64_t cells_visited = 0;     // cells of the blocks the traversal entered
@@ -101,7 +108,7 @@ struct RenderStats {
     uint64_t pixels_closed = 0;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
-    double iso = 0;
+    double iso = 0;                 // the isovalue drawn, in physical units
     // Seconds per stage; render_s covers everything from volume in memory to finished image.
     double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, resolve_s = 0, render_s = 0;
     double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)

@@ -8,5 +8,6 @@ launcher=()
 if command -v ccache >/dev/null 2>&1; then
   launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 fi
-cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" >/dev/null
+# GDCM (DICOM series) is optional in CMake but required here: setup.sh installs it.
+cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DISOPLANE_REQUIRE_GDCM=ON "${launcher[@]}" "$@" >/dev/null
 cmake --build "$BUILD_DIR" -j"$(nproc)"

@@ -111,6 +111,7 @@ int run(int argc, char** argv) {
     double lo = 0, hi = 0;
     if (!sampleRange(volume, &lo, &hi))
         throw Error(c.input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    lo = volume.physicalValue(lo), hi = volume.physicalValue(hi);  // --iso's units
     if (!(c.opt.iso >= lo && c.opt.iso < hi))
         cli::warn("isoref", "the isovalue " + json::number(c.opt.iso, "%g") + " lies outside " + c.input + "'s samples (" +
                                 json::number(lo, "%g") + ".." + json::number(hi, "%g") + "); the image is empty");

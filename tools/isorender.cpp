@@ -30,7 +30,8 @@ const char* kDescription =
     "--raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
 
 const char* kSequenceRows =
-    "  --iso L               isovalue in data units (default: midpoint of the data range); a list\n"
+    "  --iso L               isovalue in physical units (NIfTI/DICOM scaling applied; default: the\n"
+    "                        midpoint of the data range); a list\n"
     "                        L1,L2,... or a sweep A:B:STEP (B included) renders one image each\n"
     "  --turntable N         N views, the azimuth turned by 360/N degrees each time from --view's\n"
     "  --views FILE          the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)\n"
@@ -127,9 +128,12 @@ void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) 
     double lo = 0, hi = 0;
     if (!sampleRange(volume, &lo, &hi))
         throw Error(c.input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
+    std::string range = json::number(volume.physicalValue(lo), "%g") + ".." + json::number(volume.physicalValue(hi), "%g");
+    if (volume.scaled())
+        range += " in physical units, stored " + json::number(lo, "%g") + ".." + json::number(hi, "%g") + " times " +
+                 json::number(volume.value_scale, "%g") + " plus " + json::number(volume.value_offset, "%g");
     cli::warn("isorender", "no cell of " + c.input + " straddles the isovalue " + json::number(st.iso, "%g") +
-                               " (its samples lie in " + json::number(lo, "%g") + ".." + json::number(hi, "%g") +
-                               "); the image is empty");
+                               " (its samples lie in " + range + "); the image is empty");
 }
 
 // Renders every frame; frame k renders into one of two images while frame k-1's files are

@@ -117,7 +117,7 @@ struct Command {
 // isorender's options for one isovalue and one view (render_args.h, render_cli.h), and --timeout.
 void declareOptions(cli::Parser& p, Command& c) {
     p.positional("INPUT", &c.input)
-        .number("--iso", "L", "isovalue in data units (default: midpoint of the data range)", &c.opt.iso, -HUGE_VAL,
+        .number("--iso", "L", "isovalue in physical units (default: midpoint of the data range)", &c.opt.iso, -HUGE_VAL,
                 HUGE_VAL);
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
@@ -262,7 +262,9 @@ void prepareRender(MPI_Comm comm, Job& job) {
     });
     double global[2];
     MPI_Allreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, comm);
-    job.data_min = global[0], job.data_max = -global[1];
+    // In physical units, as --iso and --window take them (the renderer maps them back).
+    job.data_min = job.slab.volume.physicalValue(global[0]);
+    job.data_max = job.slab.volume.physicalValue(-global[1]);
     // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
     agree(comm, kBlocks, [&] {
         if (full[0] >= 2 && full[1] >= 2 && full[2] >= 2 && !(job.data_min <= job.data_max))

@@ -132,7 +132,11 @@ int writeSceneTables(const Options& o) {
     const double level = q.have_level ? q.level : midpointLevel(r);
     const auto t0 = std::chrono::steady_clock::now();
     const Volume volume = loadVolumeOrBuiltin(o.scene_volume, VolumeLoadOptions{});
-    const SceneTuples tuples = sceneTuples(volume, o.scene, r, level);
+    SceneTuples tuples = sceneTuples(volume, o.scene, r, level);
+    // Named and reported in the units --iso takes.
+    tuples.iso = volume.physicalValue(tuples.iso);
+    tuples.data_min = volume.physicalValue(tuples.data_min);
+    tuples.data_max = volume.physicalValue(tuples.data_max);
     if (tuples.surface_cells == 0)
         cli::warn("tablegen", o.scene_volume + " has no surface cell at the isovalue " + json::number(tuples.iso, "%g") +
                                   " (its samples lie in " + json::number(tuples.data_min, "%g") + ".." +

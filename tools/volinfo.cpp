@@ -64,6 +64,17 @@ void valueRange(const Volume& v, double* lo, double* hi) {
     }
 }
 
+// Where the file placed its samples and what the reader did (formats/volume/SPEC.md, "Orientation").
+std::string orientationJson(const VolumeOrientation& o) {
+    const json::Spacing compact = json::Spacing::Compact;
+    json::Object j(compact);
+    j.add("source", o.source).add("frame", o.frame).add("file_axes", o.file_axes).add("reoriented", o.reoriented);
+    j.addJson("origin", json::array({json::shortestNumber(o.origin[0]), json::shortestNumber(o.origin[1]),
+                                     json::shortestNumber(o.origin[2])},
+                                    compact));
+    return j.text();
+}
+
 std::string volumeJson(const Volume& v, double lo, double hi, double load_s, double range_s) {
     const json::Spacing compact = json::Spacing::Compact;
     json::Object o(compact);
@@ -80,6 +91,9 @@ std::string volumeJson(const Volume& v, double lo, double hi, double load_s, dou
         .addJson("max", json::shortestNumber(hi))
         .addJson("value_scale", json::shortestNumber(v.value_scale))
         .addJson("value_offset", json::shortestNumber(v.value_offset))
+        .addJson("physical_min", json::shortestNumber(v.physicalValue(lo)))
+        .addJson("physical_max", json::shortestNumber(v.physicalValue(hi)))
+        .addJson("orientation", orientationJson(v.orientation))
         .add("load_s", load_s, "%.6f")
         .add("range_s", range_s, "%.6f");
     return o.text();
@@ -113,7 +127,8 @@ int run(int argc, char** argv) {
     VolumeLoadOptions options;
     bool have_dims = false, have_type = false;
     cli::Parser p("volinfo", "volinfo FILE [options]",
-                  "Prints the dims, scalar type, spacing, value range and storage (mapped or in memory) of a\n"
+                  "Prints the dims, scalar type, spacing, value range (stored and physical), orientation and\n"
+                  "storage (mapped or in memory) of a\n"
                   "volume as JSON. FILE is a .nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset,\n"
                   "builtin:sphere[:N], builtin:marschner-lobb[:N], or a headerless raw file with --raw-dims\n"
                   "and --raw-type.");

@@ -8,9 +8,29 @@ add_library(isoplane_volume STATIC
   npy_reader.cpp
   hdf5_reader.cpp
   builtin.cpp
-  slab.cpp)
+  slab.cpp
+  orientation.cpp
+  dicom.cpp)
 target_include_directories(isoplane_volume PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(isoplane_volume PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(isoplane_volume PRIVATE ${HDF5_C_DEFINITIONS})
 # Only runtime/isoplane.h (isoplane::Error, header-only) is used from the runtime.
 target_link_libraries(isoplane_volume PUBLIC ZLIB::ZLIB ${HDF5_C_LIBRARIES})
+
+# DICOM series through GDCM (Debian: libgdcm-dev). Optional for a hand-made build; scripts/build.sh
+# (and so CI) sets ISOPLANE_REQUIRE_GDCM.
+option(ISOPLANE_REQUIRE_GDCM "Fail the configuration when GDCM (DICOM series) is missing" OFF)
+if(ISOPLANE_REQUIRE_GDCM)
+  find_package(GDCM REQUIRED)
+else()
+  find_package(GDCM QUIET)
+endif()
+if(GDCM_FOUND)
+  target_compile_definitions(isoplane_volume PRIVATE ISOPLANE_HAVE_GDCM=1)
+  target_link_libraries(isoplane_volume PRIVATE gdcmMSFF)
+  target_include_directories(isoplane_volume PRIVATE ${GDCM_INCLUDE_DIRS})
+else()
+  target_compile_definitions(isoplane_volume PRIVATE ISOPLANE_HAVE_GDCM=0)
+  message(WARNING "GDCM not found (Debian: libgdcm-dev): DICOM series are not read (isorender DIR fails with a message)")
+endif()
+set(ISOPLANE_HAVE_GDCM ${GDCM_FOUND} CACHE INTERNAL "GDCM found: DICOM series are read")

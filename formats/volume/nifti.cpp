@@ -1,6 +1,6 @@
-// NIfTI-1 header and data, after the NIfTI-1 definition (nifti1.h, NIfTI DFWG 2004): only the
-// fields that place and type the samples are read; orientation (qform/sform) is dropped, as the
-// renderer works in index space with per-axis spacing.
+// NIfTI-1 header and data, after the NIfTI-1 definition (nifti1.h, NIfTI DFWG 2004): the fields
+// that place, type and scale the samples are read; the qform/sform placement is applied at load
+// (orientation.h) so that the renderer, which works in index space, shows the RAS world.
 #include "formats/volume/nifti.h"
 
 #include "formats/volume/sample_io.h"
@@ -33,7 +33,8 @@ struct Fields {
 
 // Byte offsets of the NIfTI-1 fields used here.
 constexpr size_t kSizeofHdr = 0, kDim = 40, kDatatype = 70, kBitpix = 72, kPixdim = 76,
-                 kVoxOffset = 108, kSclSlope = 112, kSclInter = 116, kMagic = 344;
+                 kVoxOffset = 108, kSclSlope = 112, kSclInter = 116, kQformCode = 252, kSformCode = 254,
+                 kQuaternB = 256, kQoffsetX = 268, kSrowX = 280, kMagic = 344;
 
 bool datatypeOf(int code, ScalarType* out) {
     switch (code) {
@@ -47,6 +48,53 @@ bool datatypeOf(int code, ScalarType* out) {
         case 768: *out = ScalarType::UInt32; return true;   // DT_UINT32
         default: return false;
     }
+}
+
+// The qform's matrix, as nifti1.h defines it: R(quaternion b, c, d) * diag(dx, dy, qfac * dz),
+// with a = sqrt(1 - b^2 - c^2 - d^2) (b, c, d renormalised when that is not positive).
+volume_detail::AxisMatrix qformAxes(const Fields& f, const std::array<double, 3>& spacing) {
+    double b = f.f32(kQuaternB), c = f.f32(kQuaternB + 4), d = f.f32(kQuaternB + 8);
+    double a = 1.0 - (b * b + c * c + d * d);
+    if (a < 1e-7) {
+        const double n = std::sqrt(b * b + c * c + d * d);
+        a = 0, b /= n, c /= n, d /= n;
+    } else {
+        a = std::sqrt(a);
+    }
+    const double qfac = f.f32(kPixdim) < 0 ? -1.0 : 1.0;
+    const double r[3][3] = {{a * a + b * b - c * c - d * d, 2 * (b * c - a * d), 2 * (b * d + a * c)},
+                            {2 * (b * c + a * d), a * a + c * c - b * b - d * d, 2 * (c * d - a * b)},
+                            {2 * (b * d - a * c), 2 * (c * d + a * b), a * a + d * d - c * c - b * b}};
+    const double scale[3] = {spacing[0], spacing[1], qfac * spacing[2]};
+    volume_detail::AxisMatrix m;
+    for (int w = 0; w < 3; ++w)
+        for (int k = 0; k < 3; ++k) m[w][k] = r[w][k] * scale[k];
+    return m;
+}
+
+// sform when sform_code > 0, else qform when qform_code > 0 (NIfTI's preference for the
+// "aligned" over the "scanner" transform), else none.
+void readPlacement(const Fields& f, NiftiHeader* h, const std::string& file) {
+    h->qform_code = f.i16(kQformCode);
+    h->sform_code = f.i16(kSformCode);
+    volume_detail::Placement& p = h->placement;
+    if (h->sform_code > 0) {
+        for (int w = 0; w < 3; ++w) {
+            for (int k = 0; k < 3; ++k) p.axes[w][k] = f.f32(kSrowX + 16 * w + 4 * k);
+            p.origin[w] = f.f32(kSrowX + 16 * w + 12);
+        }
+        p.source = "sform";
+    } else if (h->qform_code > 0) {
+        p.axes = qformAxes(f, h->spacing);
+        for (int w = 0; w < 3; ++w) p.origin[w] = f.f32(kQoffsetX + 4 * w);
+        p.source = "qform";
+    } else {
+        return;
+    }
+    p.frame = "RAS";
+    for (double o : p.origin)
+        if (!std::isfinite(o))
+            fail(file, "field '" + std::string(p.source == "sform" ? "srow" : "qoffset") + "' gives a non-finite origin.");
 }
 
 }  // namespace
@@ -127,6 +175,7 @@ NiftiHeader parseNiftiHeader(const uint8_t* bytes, size_t size, const std::strin
         h.scl_slope = slope;
         h.scl_inter = std::isfinite(inter) ? inter : 0.0;
     }
+    readPlacement(f, &h, file);
     volume_detail::checkedByteCount(h.dims, h.type, file, "dim");
     return h;
 }
@@ -146,8 +195,6 @@ Volume loadNifti(const std::string& path, const VolumeLoadOptions& options) {
     v.spacing = h.spacing;
     v.type = h.type;
     v.source = path;
-    v.value_scale = h.scl_slope;
-    v.value_offset = h.scl_inter;
 
     volume_detail::SampleSource src;
     src.path = path;
@@ -158,6 +205,9 @@ Volume loadNifti(const std::string& path, const VolumeLoadOptions& options) {
     src.offset_field = "vox_offset";
     src.dims_field = "dim";
     volume_detail::readSamples(src, options, &v);
+    if (h.scl_slope != 1.0 || h.scl_inter != 0.0) volume_detail::applyValueScaling(&v, h.scl_slope, h.scl_inter);
+    if (h.placement.source != "none")
+        volume_detail::placeVolume(&v, h.placement, h.placement.source == "sform" ? "srow_x/y/z" : "quatern_b/c/d");
     return v;
 }
 

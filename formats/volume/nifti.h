@@ -2,6 +2,7 @@
 // parser works on bytes alone so that it can be fuzzed (fuzz/fuzz_volume_nifti.cpp).
 #pragma once
 
+#include "formats/volume/orientation.h"
 #include "formats/volume/volume.h"
 
 #include <array>
@@ -21,6 +22,10 @@ struct NiftiHeader {
     uint64_t vox_offset = 0;                // byte of the first sample in the (decompressed) file
     double scl_slope = 1.0;                 // 1 when the file's slope is 0 (NIfTI: "no scaling")
     double scl_inter = 0.0;
+    // The file's world placement (RAS): sform when sform_code > 0, else qform when
+    // qform_code > 0; placement.source "none" when both codes are 0.
+    volume_detail::Placement placement;
+    int qform_code = 0, sform_code = 0;
 };
 
 // Parses the 348-byte header at bytes[0..size). Throws Error naming `file` and the field on a
@@ -30,7 +35,8 @@ struct NiftiHeader {
 NiftiHeader parseNiftiHeader(const uint8_t* bytes, size_t size, const std::string& file);
 
 // Reads a .nii or .nii.gz file (gzip is detected from the content, not the name). scl_slope and
-// scl_inter are NOT applied; they are returned in Volume::value_scale / value_offset.
+// scl_inter become Volume::value_scale / value_offset (the samples stay as stored, reflected for a
+// negative slope); the sform or qform is applied (placeVolume: an oblique one is refused).
 Volume loadNifti(const std::string& path, const VolumeLoadOptions& options);
 
 }  // namespace isoplane

@@ -2,6 +2,7 @@
 // that it can be fuzzed on bytes alone (fuzz/fuzz_volume_nrrd.cpp).
 #pragma once
 
+#include "formats/volume/orientation.h"
 #include "formats/volume/volume.h"
 
 #include <array>
@@ -16,6 +17,10 @@ struct NrrdHeader {
     ScalarType type = ScalarType::UInt8;
     std::array<size_t, 3> dims{0, 0, 0};    // the three spatial axes (a size-1 axis dropped)
     std::array<double, 3> spacing{1.0, 1.0, 1.0};
+    // 'space directions' (turned into RAS for a patient 'space'), 'space origin', or signed
+    // 'spacings'; placement.source "none" when the header gives neither.
+    volume_detail::Placement placement;
+    std::string space;                      // the 'space' field as written, "" when absent
     bool gzip = false;                      // encoding gzip/gz, else raw
     bool big_endian = false;                // 'endian: big'
     std::string data_file;                  // as written; empty when the data is attached
@@ -33,7 +38,8 @@ struct NrrdHeader {
 NrrdHeader parseNrrdHeader(const char* text, size_t size, const std::string& file);
 
 // Reads a .nrrd (attached or with 'data file') or .nhdr volume; detached data files are found
-// relative to the header's folder.
+// relative to the header's folder. The placement is applied (placeVolume: flips and permutations
+// of the samples; an oblique 'space directions' is refused).
 Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options);
 
 }  // namespace isoplane

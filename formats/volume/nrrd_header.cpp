@@ -72,7 +72,7 @@ bool isKnownUnsupportedType(const std::string& t) {
 bool isIgnoredField(const std::string& name) {
     static const char* const names[] = {
         "content", "min", "max", "old min", "oldmin", "old max", "oldmax", "sample units",
-        "sampleunits", "space", "space dimension", "space origin", "space units",
+        "sampleunits", "space units",
         "measurement frame", "thicknesses", "axis mins", "axismins", "axis maxs", "axismaxs",
         "centers", "centerings", "labels", "units", "kinds", "number", "block size", "blocksize"};
     for (const char* n : names)
@@ -139,7 +139,8 @@ using FieldMap = std::map<std::string, std::string>;
 
 bool isKnownField(const std::string& name) {
     static const char* const names[] = {
-        "type", "dimension", "sizes", "spacings", "space directions", "encoding", "endian",
+        "type", "dimension", "sizes", "spacings", "space directions", "space", "space dimension",
+        "spacedimension", "space origin", "spaceorigin", "encoding", "endian",
         "data file", "datafile", "line skip", "lineskip", "byte skip", "byteskip"};
     for (const char* n : names)
         if (name == n) return true;
@@ -272,13 +273,14 @@ struct FieldReader {
             if (!std::isfinite(v) || v == 0)
                 fail(file, "field 'spacings' gives axis " + std::to_string(a) + " the spacing '" +
                                s + "'; isoplane needs a finite non-zero spacing on every axis.");
-            h->spacing[a] = std::fabs(v);  // a negative spacing flips the axis; shape is kept
+            h->spacing[a] = std::fabs(v);
+            h->placement.axes[a][a] = v;  // a negative spacing runs the axis the other way
         }
+        h->placement.source = "spacings";
     }
 
-    // The spacing of each axis is its direction's length. Orthogonal axes render correctly in
-    // index space with per-axis spacing (orientation is dropped, shape kept); a sheared grid
-    // would not, so it is refused.
+    // The spacing of each axis is its direction's length, and the directions are the placement
+    // (loadNrrd applies it, refusing an oblique one). A sheared grid is refused here already.
     void spaceDirections(const std::string& value, uint64_t dimension, const std::array<size_t, 3>& spatial,
                          NrrdHeader* h) const {
         const std::vector<std::string> w = p.perAxis("space directions", value, dimension);
@@ -294,7 +296,12 @@ struct FieldReader {
             for (double c : dir[a]) n2 += c * c;
             if (!(n2 > 0)) fail(file, "field 'space directions' gives axis " + std::to_string(a) + " a zero vector.");
             h->spacing[a] = std::sqrt(n2);
+            if (dir[a].size() != 3)
+                fail(file, "field 'space directions' has vectors of " + std::to_string(dir[a].size()) +
+                               " components; isoplane places volumes in 3-D spaces.");
+            for (int w = 0; w < 3; ++w) h->placement.axes[w][a] = dir[a][w];
         }
+        h->placement.source = "space directions";
         for (int a = 0; a < 3; ++a)
             for (int b = a + 1; b < 3; ++b) {
                 double d = 0;
@@ -313,6 +320,44 @@ struct FieldReader {
             fail(file, "fields 'spacings' and 'space directions' are both given; NRRD allows one.");
         if (spacings_value) spacings(*spacings_value, dimension, spatial, h);
         if (directions) spaceDirections(*directions, dimension, spatial, h);
+        space(directions != nullptr, h);
+    }
+
+    // 'space' names the world frame; patient frames are turned into RAS (VolumeOrientation), the
+    // others kept as named. 'space origin' is the world position of the first sample.
+    void space(bool have_directions, NrrdHeader* h) const {
+        const std::string* name = get("space");
+        const std::string* origin = get("space origin", "spaceorigin");
+        if (const std::string* sd = get("space dimension", "spacedimension")) {
+            if (name) fail(file, "fields 'space' and 'space dimension' are both given; NRRD allows one.");
+            if (p.parseCount("space dimension", *sd) != 3)
+                fail(file, "field 'space dimension' is " + *sd + "; isoplane places volumes in 3-D spaces.");
+        }
+        std::array<double, 3> flip{1, 1, 1};
+        if (name) {
+            h->space = *name;
+            std::string n = *name;
+            for (char& c : n) c = char(std::tolower(static_cast<unsigned char>(c)));
+            if (n == "right-anterior-superior" || n == "ras") h->placement.frame = "RAS";
+            else if (n == "left-anterior-superior" || n == "las") h->placement.frame = "RAS", flip = {-1, 1, 1};
+            else if (n == "left-posterior-superior" || n == "lps") h->placement.frame = "RAS", flip = {-1, -1, 1};
+            else if (n == "scanner-xyz" || n == "3d-right-handed" || n == "3d-left-handed") h->placement.frame = *name;
+            else
+                fail(file, "field 'space' is '" + name->substr(0, 40) + "'; isoplane reads the 3-D spaces "
+                           "right-anterior-superior, left-anterior-superior, left-posterior-superior, scanner-xyz, "
+                           "3D-right-handed and 3D-left-handed.");
+        }
+        if (origin) {
+            const std::vector<double> o = p.direction(*origin);
+            if (o.size() != 3) fail(file, "field 'space origin' is '" + origin->substr(0, 60) + "', expected (x,y,z).");
+            for (int w = 0; w < 3; ++w) h->placement.origin[w] = o[w];
+        }
+        if (!have_directions && (name || origin) && h->placement.source == "none")
+            h->placement.source = "space directions";  // identity steps of length 1 in a named frame
+        for (int w = 0; w < 3; ++w) {
+            h->placement.origin[w] *= flip[w];
+            for (int a = 0; a < 3; ++a) h->placement.axes[w][a] *= flip[w];
+        }
     }
 
     // 'encoding' and 'endian' (required for samples wider than a byte).

@@ -61,6 +61,7 @@ Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
         src.offset = 0;
     }
     volume_detail::readSamples(src, options, &v);
+    if (h.placement.source != "none") volume_detail::placeVolume(&v, h.placement, h.placement.source);
     return v;
 }
 

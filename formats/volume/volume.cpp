@@ -1,6 +1,7 @@
 // Scalar types, the slow sample accessor, the headerless raw reader and the choice of reader.
 #include "formats/volume/volume.h"
 
+#include "formats/volume/dicom.h"
 #include "formats/volume/npy.h"
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
@@ -119,8 +120,8 @@ bool sampleRange(const Volume& v, double* lo, double* hi) {
 Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
     if (!options.have_raw_layout)
         volume_detail::fail(path, "not a NRRD (.nhdr, .nrrd), NIfTI-1 (.nii, .nii.gz), NumPy (.npy) or "
-                                  "HDF5 (FILE.h5:/dataset) name, and no raw layout (dims, type, spacing) "
-                                  "was given for a headerless file.");
+                                  "HDF5 (FILE.h5:/dataset) name, nor a DICOM file or series folder, and no raw "
+                                  "layout (dims, type, spacing) was given for a headerless file.");
     const RawLayout& raw = options.raw;
     for (int a = 0; a < 3; ++a)
         if (!(raw.spacing[a] > 0) || raw.spacing[a] > 1e300)
@@ -172,6 +173,13 @@ Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
     if (endsWith(path, ".nhdr") || endsWith(path, ".nrrd")) return loadNrrd(path, options);
     if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) return loadNifti(path, options);
     if (endsWith(path, ".npy")) return loadNpy(path, options);
+    if (!options.have_raw_layout && looksLikeDicom(path)) {
+        struct stat st {};
+        const bool folder = ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
+        Volume v = loadDicomSeries(folder ? dicomFolderFiles(path) : std::vector<std::string>{path}, options);
+        v.source = path;
+        return v;
+    }
     return loadRaw(path, options);
 }
 

@@ -17,6 +17,26 @@ const char* scalarTypeName(ScalarType type);  // "int8", "uint8", ..., "float64"
 // Inverse of scalarTypeName; also takes the C names "uchar", "short", "float", ... (SPEC.md).
 bool parseScalarType(const std::string& name, ScalarType* out);
 
+// Where a file placed its samples in its world frame, and what the reader made of it
+// (SPEC.md, "Orientation"). The readers turn every axis-aligned placement into the renderer's
+// frame: index axis a of the Volume increases along world axis a, so the image shows the world
+// frame (RAS for patient data) whatever the order and sense of the file's axes.
+struct VolumeOrientation {
+    // Where the placement came from: "sform", "qform", "space directions", "spacings",
+    // "ImagePositionPatient", or "none" (the file places nothing: index space is shown).
+    std::string source = "none";
+    // The world frame of Volume's axes: "RAS" (patient: +x right, +y anterior, +z superior;
+    // NIfTI's frame, LPS files are turned into it), a NRRD 'space' that is not a patient frame
+    // ("scanner-xyz", "3D-right-handed", "3D-left-handed"), or "" (no frame declared).
+    std::string frame;
+    // The world direction along which each of the file's index axes i, j, k increases, as the
+    // file stored them: "RAS" (the file is in Volume's order), "LAS" (i runs right to left: the
+    // samples were mirrored in x at load), "-x+y+z" in a frame without anatomical names, ...
+    std::string file_axes;
+    bool reoriented = false;                   // the samples were permuted or flipped (a copy)
+    std::array<double, 3> origin{0, 0, 0};     // world position of Volume's sample (0, 0, 0)
+};
+
 struct Volume {
     std::array<size_t, 3> dims{0, 0, 0};           // X, Y, Z samples
     std::array<double, 3> spacing{1.0, 1.0, 1.0};  // world distance between samples per axis
@@ -25,11 +45,24 @@ struct Volume {
     std::shared_ptr<const void> owner;             // keeps the mapping or buffer alive
     bool mapped = false;                           // data points into a read-only file mapping
     std::string source;                            // file path, or the built-in's name
-    // Physical value = stored * value_scale + value_offset (NIfTI scl_slope/scl_inter). Readers
-    // never apply it: every isoplane stage works on the stored values, so a caller that takes an
-    // isovalue in physical units converts it once with these.
+    // Physical value = stored * value_scale + value_offset (NIfTI scl_slope/scl_inter, DICOM
+    // RescaleSlope/RescaleIntercept). The samples stay as stored, so that a mapped file needs no
+    // copy and an integer volume stays integer; isovalues and windows given in physical units are
+    // mapped to stored units once (storedValue), which is exact for integer samples. value_scale
+    // is always > 0: a reader that meets a negative slope reflects the samples at load (SPEC.md),
+    // so "inside" (stored > stored isovalue) means physical > physical isovalue for every reader.
     double value_scale = 1.0;
     double value_offset = 0.0;
+    VolumeOrientation orientation;
+
+    // Physical units <-> stored units; the identity (bit for bit) when the volume is not scaled.
+    double physicalValue(double stored) const {
+        return value_scale == 1.0 && value_offset == 0.0 ? stored : stored * value_scale + value_offset;
+    }
+    double storedValue(double physical) const {
+        return value_scale == 1.0 && value_offset == 0.0 ? physical : (physical - value_offset) / value_scale;
+    }
+    bool scaled() const { return !(value_scale == 1.0 && value_offset == 0.0); }
 
     size_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
     size_t byteCount() const { return voxelCount() * scalarSize(type); }
@@ -67,7 +100,8 @@ struct VolumeLoadOptions {
 };
 
 // Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz
-// (NIfTI-1), *.npy (NumPy), FILE.h5:/path/to/dataset (HDF5), anything else with options.have_raw_layout (raw).
+// (NIfTI-1), *.npy (NumPy), FILE.h5:/path/to/dataset (HDF5), a folder or a file starting like a
+// DICOM file (a DICOM series, formats/volume/dicom.h), anything else with options.have_raw_layout (raw).
 // Throws isoplane::Error naming the file and the field on any problem; never reads past a buffer.
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
 

@@ -43,7 +43,7 @@ enum class ReferenceNormals : uint8_t {
 constexpr int kReferenceMaxRays = 64;  // k at most 64 (4096 rays per pixel)
 
 struct ReferenceOptions {
-    double iso = NAN;  // required
+    double iso = NAN;  // required; in physical units (Volume::value_scale/value_offset applied)
     ViewSpec view;
     Lighting lighting;
     int rays = 4;      // k: k x k rays per pixel

@@ -56,7 +56,8 @@ SurfaceTracer makeSurfaceTracer(const Volume& volume, const ReferenceOptions& op
     SurfaceTracer s;
     if (options.surface == ReferenceSurface::Trilinear) {
         s.blocks = std::make_unique<MinMaxBlocks>(buildMinMaxBlocks(volume));
-        s.trilinear = std::make_unique<TrilinearTracer>(volume, *s.blocks, options.iso, options.front_only);
+        s.trilinear = std::make_unique<TrilinearTracer>(volume, *s.blocks, volume.storedValue(options.iso),
+                                                      options.front_only);
         return s;
     }
     const size_t n = volume.dims[0];

@@ -36,7 +36,8 @@ void collect(const Volume& vol, const T* data, double iso, const RenderOptions& 
 
 }  // namespace
 
-SceneTuples sceneTuples(const Volume& vol, const RenderOptions& opt, int r, double level) {
+SceneTuples sceneTuples(const Volume& vol, const RenderOptions& physical, int r, double level) {
+    const RenderOptions opt = inStoredUnits(vol, physical);
     SceneTuples out;
     double lo = 0, hi = 0;
     if (!sampleRange(vol, &lo, &hi))

@@ -16,8 +16,8 @@ struct SceneTuples {
     std::vector<uint32_t> keys;  // distinct tupleKey()s, sorted
     std::vector<uint64_t> cells; // how many surface cells present each key
     uint64_t surface_cells = 0;  // cells with vertices on both sides of iso
-    double iso = 0;              // the isovalue used (options.iso, or the data's midpoint)
-    double data_min = 0, data_max = 0;  // the samples' range, NaN left out
+    double iso = 0;              // the isovalue used in stored units (options.iso, or the data's midpoint)
+    double data_min = 0, data_max = 0;  // the samples' range in stored units, NaN left out
 };
 
 // Throws isoplane::Error on an impossible option (as the renderer would), and naming the volume

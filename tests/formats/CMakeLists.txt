@@ -1,7 +1,7 @@
 # Tests of formats/: one executable per format.
 isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
-          volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp
+          volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp volume_orientation_test.cpp
   LIBS isoplane_volume)
 
 # Table format: golden and corrupted files (tests/formats/data/table/, written by make_table_corpus).

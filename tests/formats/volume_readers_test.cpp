@@ -78,7 +78,7 @@ TEST_CASE("attached NRRD with CRLF lines and key/value pairs") {
     const std::string header =
         "NRRD0005\r\ntype: int16\r\ndimension: 3\r\nsizes: 5 4 3\r\nendian: little\r\n"
         "encoding: raw\r\nmodality:=CT\r\nspace directions: (2,0,0) (0,3,0) (0,0,0.25)\r\n"
-        "space: left-posterior-superior\r\n\r\n";
+        "space: right-anterior-superior\r\n\r\n";
     writeFile(dir.file("v.nrrd"), concat(header, testVolumeBytes()));
     const Volume v = loadVolume(dir.file("v.nrrd"));
     requireTestVolume(v);
@@ -202,7 +202,7 @@ TEST_CASE("each scalar type's samples come back as stored, both byte orders") {
     }
 }
 
-TEST_CASE("NIfTI-1 .nii and .nii.gz, little- and big-endian, scl_slope reported not applied") {
+TEST_CASE("NIfTI-1 .nii and .nii.gz, little- and big-endian, scl_slope carried as value_scale") {
     ScratchDir dir;
     NiftiBytes h({5, 4, 3}, 4, 16, {0.5f, 1.0f, 2.5f});
     h.put<float>(112, 2.0f);   // scl_slope
