@@ -20,6 +20,7 @@
 #if ISOPLANE_HAVE_GDCM
 #include <gdcmAttribute.h>
 #include <gdcmImageReader.h>
+#include <gdcmTrace.h>
 #endif
 
 namespace isoplane {
@@ -103,6 +104,9 @@ bool scalarTypeOf(const gdcm::PixelFormat& pf, ScalarType* out) {
 }
 
 Slice readSlice(const std::string& file) {
+    // GDCM's warnings go to stderr; the reader's own messages name what matters.
+    gdcm::Trace::WarningOff();
+    gdcm::Trace::DebugOff();
     gdcm::ImageReader reader;
     reader.SetFileName(file.c_str());
     if (!reader.Read()) fail(file, "GDCM cannot read it as a DICOM image.");

@@ -4,6 +4,17 @@ isoplane_add_test(volume_test
           volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp volume_orientation_test.cpp
   LIBS isoplane_volume)
 
+# DICOM series, written by GDCM in the test (formats/volume/dicom.h); GDCM is required by
+# scripts/build.sh, so CI runs it.
+if(ISOPLANE_HAVE_GDCM)
+  find_package(GDCM REQUIRED)  # its imported targets are per folder
+  isoplane_add_test(volume_dicom_test
+    SOURCES volume_dicom_test.cpp
+    LIBS isoplane_volume gdcmMSFF)
+else()
+  message(STATUS "GDCM not found: volume_dicom_test is not built (scripts/setup.sh installs libgdcm-dev)")
+endif()
+
 # Table format: golden and corrupted files (tests/formats/data/table/, written by make_table_corpus).
 add_executable(make_table_corpus make_table_corpus.cpp)
 target_link_libraries(make_table_corpus PRIVATE isoplane_tablegen)

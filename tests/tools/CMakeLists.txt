@@ -8,10 +8,17 @@ target_compile_definitions(table_tools_test PRIVATE
 add_dependencies(table_tools_test tablegen tableinfo tableaudit tableh5)
 
 isoplane_add_test(isorender_test
-  SOURCES isorender_test.cpp
-  LIBS isoplane_runtime)
-target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>")
-add_dependencies(isorender_test isorender tablegen)
+  SOURCES isorender_test.cpp isorender_volumes_test.cpp
+  LIBS isoplane_runtime isoplane_image)
+target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
+  VOLINFO_EXE="$<TARGET_FILE:volinfo>")
+add_dependencies(isorender_test isorender tablegen volinfo)
+# The DICOM series case writes its series with GDCM.
+if(ISOPLANE_HAVE_GDCM)
+  find_package(GDCM REQUIRED)
+  target_link_libraries(isorender_test PRIVATE gdcmMSFF)
+  target_compile_definitions(isorender_test PRIVATE ISOPLANE_TEST_HAVE_GDCM=1)
+endif()
 
 # The distributed renderer under mpirun, when MPI was found. CI runs as root, which Open MPI refuses
 # unless told otherwise: the permission is given to these tests only. Shared-memory transfers copy
