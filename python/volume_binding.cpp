@@ -125,6 +125,19 @@ Volume(source, spacing=None, axes="zyx")
         .def_property_readonly("source", [](const PyVolume& v) { return v.volume.source; })
         .def_property_readonly("mapped", [](const PyVolume& v) { return v.volume.mapped; },
                                "the samples are a read-only mapping of the file")
+        .def_property_readonly("value_scale", [](const PyVolume& v) { return v.volume.value_scale; },
+                               "physical value = stored * value_scale + value_offset (NIfTI, DICOM); "
+                               "render's iso is physical")
+        .def_property_readonly("value_offset", [](const PyVolume& v) { return v.volume.value_offset; })
+        .def_property_readonly("orientation", [](const PyVolume& v) {
+            const VolumeOrientation& o = v.volume.orientation;
+            py::dict d;
+            d["source"] = o.source, d["frame"] = o.frame, d["file_axes"] = o.file_axes;
+            d["reoriented"] = o.reoriented;
+            d["origin"] = py::make_tuple(o.origin[0], o.origin[1], o.origin[2]);
+            return d;
+        }, "where the file placed its samples (formats/volume/SPEC.md, \"Orientation\"): source, frame, "
+           "file_axes, reoriented, origin (x, y, z)")
         .def_property_readonly("copied", [](const PyVolume& v) { return v.copied; },
                                "the samples were copied out of the caller's array to get the layout")
         .def_property_readonly("data_address", [](const PyVolume& v) { return reinterpret_cast<uintptr_t>(v.volume.data); },
