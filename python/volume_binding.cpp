@@ -92,19 +92,39 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
     return out;
 }
 
+// What the file's header says the samples mean: their physical units and their placement.
+void addMeaning(py::class_<PyVolume>& c) {
+    c.def_property_readonly("value_scale", [](const PyVolume& v) { return v.volume.value_scale; },
+                               "physical value = stored * value_scale + value_offset (NIfTI, DICOM); "
+                               "render's iso is physical")
+        .def_property_readonly("value_offset", [](const PyVolume& v) { return v.volume.value_offset; })
+        .def_property_readonly("orientation", [](const PyVolume& v) {
+            const VolumeOrientation& o = v.volume.orientation;
+            py::dict d;
+            d["source"] = o.source, d["frame"] = o.frame, d["file_axes"] = o.file_axes;
+            d["reoriented"] = o.reoriented;
+            d["origin"] = py::make_tuple(o.origin[0], o.origin[1], o.origin[2]);
+            return d;
+        }, "where the file placed its samples (formats/volume/SPEC.md, \"Orientation\"): source, frame, "
+           "file_axes, reoriented, origin (x, y, z)");
+}
+
 void bindVolume(py::module_& m) {
-    py::class_<PyVolume>(m, "Volume", R"doc(
+    py::class_<PyVolume> volume_class(m, "Volume", R"doc(
 A volume as isoplane renders it: samples x fastest, which is a C-contiguous numpy array indexed
 [z, y, x] (the layout scikit-image, h5py and numpy.load give). Such an array is used in place, not
 copied (copied is False and array() shares its memory); a Fortran-contiguous array indexed
 [x, y, z] also is, with axes="xyz". Any other layout or a non-native byte order is copied once.
 
 Volume(source, spacing=None, axes="zyx")
-  source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset) or
+  source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM
+           series folder; orientation and scaling applied as formats/volume/SPEC.md says) or
            "builtin:sphere[:N]" / "builtin:marschner-lobb[:N]"
   spacing  3 positive numbers in the array's axis order ((sz, sy, sx) for "zyx"); default the
            file's spacing, or 1
-  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing)doc")
+  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing)doc");
+    addMeaning(volume_class);
+    volume_class
         .def(py::init([](py::object source, py::object spacing, const std::string& axes) {
                  return toVolume(source, spacing, axes);
              }),
@@ -125,19 +145,6 @@ Volume(source, spacing=None, axes="zyx")
         .def_property_readonly("source", [](const PyVolume& v) { return v.volume.source; })
         .def_property_readonly("mapped", [](const PyVolume& v) { return v.volume.mapped; },
                                "the samples are a read-only mapping of the file")
-        .def_property_readonly("value_scale", [](const PyVolume& v) { return v.volume.value_scale; },
-                               "physical value = stored * value_scale + value_offset (NIfTI, DICOM); "
-                               "render's iso is physical")
-        .def_property_readonly("value_offset", [](const PyVolume& v) { return v.volume.value_offset; })
-        .def_property_readonly("orientation", [](const PyVolume& v) {
-            const VolumeOrientation& o = v.volume.orientation;
-            py::dict d;
-            d["source"] = o.source, d["frame"] = o.frame, d["file_axes"] = o.file_axes;
-            d["reoriented"] = o.reoriented;
-            d["origin"] = py::make_tuple(o.origin[0], o.origin[1], o.origin[2]);
-            return d;
-        }, "where the file placed its samples (formats/volume/SPEC.md, \"Orientation\"): source, frame, "
-           "file_axes, reoriented, origin (x, y, z)")
         .def_property_readonly("copied", [](const PyVolume& v) { return v.copied; },
                                "the samples were copied out of the caller's array to get the layout")
         .def_property_readonly("data_address", [](const PyVolume& v) { return reinterpret_cast<uintptr_t>(v.volume.data); },

@@ -27,7 +27,8 @@ namespace {
 
 const char* kDescription =
     "INPUT is a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, or a raw file with\n"
-    "--raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
+    "--raw-*), a DICOM series folder, or builtin:sphere[:N] / builtin:marschner-lobb[:N]. Files are\n"
+    "shown in their world frame (RAS for patient data: flips and axis swaps of the header applied).";
 
 const char* kSequenceRows =
     "  --iso L               isovalue in physical units (NIfTI/DICOM scaling applied; default: the\n"

@@ -114,9 +114,9 @@ inline void addRenderOptions(Parser& p, RenderOptions& opt) {
         })
         .number("--refine", "E", "draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
                 "(paper section 7; needs a table with entry errors: tableerror --write)", &opt.refine, 0, HUGE_VAL)
-        .positive("--clamp-step", "S", "clamp mode: data units per quantization step, above 0 (default 1)",
+        .positive("--clamp-step", "S", "clamp mode: physical units per quantization step, above 0 (default 1)",
                   &opt.clamp_step)
-        .value("--window", "LO,HI", "scale mode: data window mapped onto 0..r-1 (default: data min,max)",
+        .value("--window", "LO,HI", "scale mode: physical window mapped onto 0..r-1 (default: data min,max)",
                [&opt](const std::string& o, const std::string& v) {
                    const std::vector<double> w = numbers(o, v, 2, 2);
                    opt.window_lo = w[0], opt.window_hi = w[1];

@@ -129,7 +129,7 @@ int run(int argc, char** argv) {
     cli::Parser p("volinfo", "volinfo FILE [options]",
                   "Prints the dims, scalar type, spacing, value range (stored and physical), orientation and\n"
                   "storage (mapped or in memory) of a\n"
-                  "volume as JSON. FILE is a .nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset,\n"
+                  "volume as JSON. FILE is a .nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM series folder,\n"
                   "builtin:sphere[:N], builtin:marschner-lobb[:N], or a headerless raw file with --raw-dims\n"
                   "and --raw-type.");
     p.positional("FILE", &file);

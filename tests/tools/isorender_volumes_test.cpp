@@ -81,10 +81,10 @@ std::string nrrd(const std::string& name, const std::string& type, const std::ve
 }
 
 // The image isorender draws of `input` at `iso`, seen from +y (image right is -x, up is +z).
-isoplane::Image render(const std::string& input, const std::string& iso) {
+isoplane::Image render(const std::string& input, const std::string& iso, const std::string& extra = "") {
     static int count = 0;
     const std::string out = folder() + "/image" + std::to_string(count++) + ".rgba";
-    const Run r = run(kIsorender + " " + input + " --iso " + iso + " --r 4 --threads 2 --view 90,0 --tables " +
+    const Run r = run(kIsorender + " " + input + " --iso " + iso + " --r 4 --threads 2 --view 90,0 " + extra + " --tables " +
                       isoplane_test::processTempDir() + "/tables --raw-out " + out + " 2>&1");
     INFO(r.output);
     REQUIRE(r.status == 0);
@@ -155,6 +155,11 @@ TEST_CASE("a scaled NIfTI renders at its physical isovalue as the unscaled file 
     const isoplane::Image a = render(plain, "100.5");
     REQUIRE(alpha(a) > 50);
     CHECK(sameImage(a, render(scaled, "-799")));  // 2 * 100.5 - 1000
+    // Clamp steps and windows are physical too.
+    CHECK(sameImage(render(plain, "100.5", "--quant clamp --clamp-step 3"),
+                    render(scaled, "-799", "--quant clamp --clamp-step 6")));
+    CHECK(sameImage(render(plain, "100.5", "--quant scale --window 20,220"),
+                    render(scaled, "-799", "--quant scale --window -960,-560")));
 
     // A negative slope: physical = -stored, so the inside is where stored < 100.5; the same image
     // as a file holding 255 - stored, unscaled, at 154.5.
