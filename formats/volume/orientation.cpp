@@ -35,6 +35,8 @@ AxisRun axisRun(const AxisMatrix& m, int a, const std::string& file, const std::
     }
     r.length = std::sqrt(n2);
     if (!(r.length > 0)) fail(file, "field '" + field + "' gives file axis " + kFileAxisNames[a] + " a zero step.");
+    if (!std::isfinite(r.length))
+        fail(file, "field '" + field + "' gives file axis " + kFileAxisNames[a] + " a step too long to be a spacing.");
     r.sense = m[r.world][a] < 0 ? -1 : 1;
     const double off = std::sqrt(std::max(0.0, n2 - m[r.world][a] * m[r.world][a]));
     if (off > kObliqueTolerance * r.length) {

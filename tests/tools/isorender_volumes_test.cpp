@@ -139,6 +139,17 @@ TEST_CASE("a NIfTI mirrored by its sform, and a NRRD by its space directions, re
     CHECK(sameImage(a, c));
     CHECK(mirrored(c, render(nrrd_flip, "100.5")));
 
+    // An oblique sform stops isorender with the file and the field named (exit status 1).
+    const std::string oblique = nifti("oblique.nii", 2, 8, fieldU8(), [](NiftiBytes& h) {
+        h.put<int16_t>(254, 1);
+        const float rows[3][4] = {{0.8f, -0.6f, 0, 0}, {0.6f, 0.8f, 0, 0}, {0, 0, 1, 0}};
+        for (int w = 0; w < 3; ++w)
+            for (int k = 0; k < 4; ++k) h.put<float>(280 + 16 * w + 4 * k, rows[w][k]);
+    });
+    const Run refused = run(kIsorender + " " + oblique + " --r 4 -o " + folder() + "/oblique.png 2>&1");
+    CHECK(refused.status == 1);
+    CHECK_THAT(refused.output, Catch::Contains(oblique) && Catch::Contains("srow") && Catch::Contains("obliquely"));
+
     const Run info = run(kVolinfo + " " + mirror);
     REQUIRE(info.status == 0);
     CHECK_THAT(info.output, Catch::Contains("\"orientation\":{\"source\":\"sform\",\"frame\":\"RAS\",\"file_axes\":\"LAS\","
@@ -205,6 +216,22 @@ TEST_CASE("a DICOM series folder renders as the NRRD of the same volume, and vol
     const isoplane::Image a = render(same, "-622");  // (100.5 * 4) - 1024
     REQUIRE(alpha(a) > 50);
     CHECK(sameImage(a, render(series, "-622")));
+
+    // A gantry tilt: each slice also moves along y. volinfo and isorender refuse it, naming a slice.
+    const std::string tilted = folder() + "/tilted";
+    std::filesystem::create_directories(tilted);
+    for (int k = 0; k < 4; ++k) {
+        isoplane_test::DicomSliceSpec s = spec;
+        s.cols = kX, s.rows = kY;
+        s.pixels.assign(size_t(kX * kY), 0);
+        s.position = {0, 0.3 * k, 1.0 * k};
+        isoplane_test::writeDicomSlice(tilted + "/t" + std::to_string(k), s);
+    }
+    for (const std::string& command : {kVolinfo + " " + tilted, kIsorender + " " + tilted + " -o " + folder() + "/t.png"}) {
+        const Run r = run(command + " 2>&1");
+        CHECK(r.status == 1);
+        CHECK_THAT(r.output, Catch::Contains(tilted + "/t") && Catch::Contains("gantry tilt"));
+    }
 
     const Run info = run(kVolinfo + " " + series);
     REQUIRE(info.status == 0);
