@@ -67,3 +67,13 @@ def test_volinfo_reads_nibabel_files_alike(files):
     out = subprocess.run([os.path.join(BIN, "volinfo"), str(files / "mirror.nii")], capture_output=True, text=True)
     assert out.returncode == 0
     assert '"file_axes":"LAS"' in out.stdout
+
+
+def test_reference_ray_caster_takes_physical_isovalues_too(files):
+    plain = isoplane.reference(files / "plain.nii", 100.5, rays=1, view=(90, 0), threads=2)
+    scaled = isoplane.reference(files / "scaled.nii", -799.0, rays=1, view=(90, 0), threads=2)
+    mirrored = isoplane.reference(files / "mirror.nii", 100.5, rays=1, view=(90, 0), threads=2)
+    assert plain[..., 3].sum() > 50
+    assert np.array_equal(plain.view(np.uint32), scaled.view(np.uint32))
+    # The ray caster's pixel centres are symmetric too: its mirrored image is exact.
+    assert np.array_equal(plain[:, ::-1].view(np.uint32), mirrored.view(np.uint32))
