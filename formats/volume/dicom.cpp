@@ -174,12 +174,16 @@ void checkConsistent(const std::vector<Slice>& slices) {
         if (s.slope != f.slope || s.intercept != f.intercept)
             fail(s.file, "its RescaleSlope/RescaleIntercept" + versus + "; isoplane reads series with one rescale.");
     }
-    if (std::fabs(dot(f.row_dir, f.col_dir)) > 1e-4 || std::fabs(dot(f.row_dir, f.row_dir) - 1) > 1e-3 ||
+    if (std::fabs(dot(f.row_dir, f.col_dir)) > 1e-3 || std::fabs(dot(f.row_dir, f.row_dir) - 1) > 1e-3 ||
         std::fabs(dot(f.col_dir, f.col_dir) - 1) > 1e-3)
         fail(f.file, "its ImageOrientationPatient's row and column directions are not orthogonal unit vectors.");
 }
 
-// Sorts the slices along the normal and returns the slice step; refuses duplicates, gaps and tilts.
+// Sorts the slices along the normal and returns the mean slice step; refuses duplicates, gaps and
+// tilts.
+// Positions are decimal strings, often with 3 decimals, so neighbours may differ from the step by
+// rounding: 1 % of the step is allowed (a missing slice is 100 %), and a slice may lie off the
+// normal by 0.1 % of its distance plus 1 % of the step (a gantry tilt of 5 degrees is 8.7 %).
 double orderSlices(std::vector<Slice>& slices, const Vec3& normal) {
     for (Slice& s : slices) s.along = dot(s.position, normal);
     std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.along < b.along; });
@@ -194,7 +198,7 @@ double orderSlices(std::vector<Slice>& slices, const Vec3& normal) {
     }
     for (size_t k = 1; k < slices.size(); ++k) {
         const double d = slices[k].along - slices[k - 1].along;
-        if (d > step * (1 + 1e-3) + 1e-6)
+        if (d > step * 1.01)
             fail(slices[k].file, "is " + mm(d) + " from the slice before it (" + slices[k - 1].file +
                                      ") where the series' slices are " + mm(step) +
                                      " apart: a slice is missing or the spacing is uneven.");
@@ -204,12 +208,13 @@ double orderSlices(std::vector<Slice>& slices, const Vec3& normal) {
         Vec3 off{s.position[0] - p0[0], s.position[1] - p0[1], s.position[2] - p0[2]};
         const double a = dot(off, normal);
         const double perp = std::sqrt(std::max(0.0, dot(off, off) - a * a));
-        if (perp > 1e-3 * std::max(step, std::fabs(a)))
+        if (perp > 1e-3 * std::fabs(a) + 1e-2 * step)
             fail(s.file, "its ImagePositionPatient is " + mm(perp) + " off the slice normal through " + slices[0].file +
                              ": the series has a gantry tilt (its slices do not stack along their normal); "
                              "isoplane refuses tilted series rather than render them sheared.");
     }
-    return step;
+    // The mean step: rounding errors of the positions average out.
+    return (slices.back().along - slices.front().along) / double(slices.size() - 1);
 }
 
 }  // namespace

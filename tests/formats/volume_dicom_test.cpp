@@ -10,6 +10,7 @@
 #include "tests/formats/dicom_series_writer.h"
 #include "tests/formats/volume_test_util.h"
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -117,6 +118,23 @@ TEST_CASE("DICOM slices stacked against the normal, and a slope, are honoured") 
     // Slice 0 of the files lies highest, so it is Volume's last plane.
     CHECK(d.value(0, 0, kDims[2] - 1) == stored(kDims[0] - 1, kDims[1] - 1, 0));
     CHECK(d.value(0, 0, 0) == stored(kDims[0] - 1, kDims[1] - 1, kDims[2] - 1));
+}
+
+TEST_CASE("DICOM positions rounded to 3 decimals are one even series") {
+    ScratchDir dir;
+    const std::string folder = dir.file("rounded");
+    std::filesystem::create_directory(folder);
+    DicomSliceSpec s = ctSpec();
+    s.cols = kDims[0], s.rows = kDims[1];
+    for (size_t k = 0; k < 5; ++k) {
+        s.pixels.assign(kDims[0] * kDims[1], int16_t(k));
+        s.position = {-10, 20, std::round(2000.0 * double(k) / 3.0) / 1000.0};  // 0, 0.667, 1.333, 2, 2.667
+        isoplane_test::writeDicomSlice(folder + "/r" + std::to_string(k), s);
+    }
+    const Volume v = loadVolume(folder);
+    CHECK(v.dims[2] == 5);
+    CHECK(v.spacing[2] == Approx(2.667 / 4).epsilon(1e-12));  // the mean step
+    for (size_t k = 0; k < 5; ++k) CHECK(v.value(0, 0, k) == double(k));
 }
 
 TEST_CASE("inconsistent DICOM series are refused naming the file") {
