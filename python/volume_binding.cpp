@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "formats/volume/builtin.h"
+#include "formats/volume/dicom.h"
 #include "formats/volume/npy.h"
 #include "runtime/isoplane.h"
 
@@ -74,6 +75,19 @@ PyVolume fromArray(py::handle obj, const std::string& axes) {
     return out;
 }
 
+// A list or tuple whose items are all paths: the slice files of a DICOM series.
+bool isPathList(py::handle obj, std::vector<std::string>* paths) {
+    if (!py::isinstance<py::list>(obj) && !py::isinstance<py::tuple>(obj)) return false;
+    const py::sequence items = py::reinterpret_borrow<py::sequence>(obj);
+    if (items.size() == 0) return false;
+    const py::object fspath = py::module_::import("os").attr("fspath");
+    for (py::handle item : items) {
+        if (!py::isinstance<py::str>(item) && !py::hasattr(item, "__fspath__")) return false;
+        paths->push_back(py::str(fspath(item)).cast<std::string>());
+    }
+    return true;
+}
+
 }  // namespace
 
 PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
@@ -85,6 +99,9 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
         const std::string path = py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
         py::gil_scoped_release release;
         out.volume = loadVolumeOrBuiltin(path);
+    } else if (std::vector<std::string> paths; isPathList(obj, &paths)) {
+        py::gil_scoped_release release;
+        out.volume = loadDicomSeries(paths);
     } else {
         out = fromArray(obj, axes);
     }
@@ -118,7 +135,8 @@ copied (copied is False and array() shares its memory); a Fortran-contiguous arr
 
 Volume(source, spacing=None, axes="zyx")
   source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM
-           series folder; orientation and scaling applied as formats/volume/SPEC.md says) or
+           series folder; orientation and scaling applied as formats/volume/SPEC.md says), a
+           list of a DICOM series' slice files (any order), or
            "builtin:sphere[:N]" / "builtin:marschner-lobb[:N]"
   spacing  3 positive numbers in the array's axis order ((sz, sy, sx) for "zyx"); default the
            file's spacing, or 1

@@ -1,6 +1,7 @@
 """The Python module reads volumes through the same readers as the tools (formats/volume/SPEC.md):
-a NIfTI's scl_slope/scl_inter make render()'s iso physical, and its sform mirrors the image. The
-NIfTI files are written by nibabel, a second writer next to the C++ tests' own headers.
+a NIfTI's scl_slope/scl_inter make render()'s iso physical, and its sform mirrors the image; a
+list of DICOM slice files is one series. The NIfTI files are written by nibabel and the DICOM
+slices by hand from the standard: writers other than the C++ tests' own headers and GDCM.
 """
 import os
 import subprocess
@@ -77,3 +78,62 @@ def test_reference_ray_caster_takes_physical_isovalues_too(files):
     assert np.array_equal(plain.view(np.uint32), scaled.view(np.uint32))
     # The ray caster's pixel centres are symmetric too: its mirrored image is exact.
     assert np.array_equal(plain[:, ::-1].view(np.uint32), mirrored.view(np.uint32))
+
+
+def dicom_slice(path, pixels, position, series_uid, intercept):
+    """One CT slice as a DICOM Part 10 file (explicit VR little endian), written from the standard
+    (PS3.5, PS3.10) by hand: a third writer next to GDCM's and nibabel's."""
+    import struct
+
+    def element(group, elem, vr, value):
+        if isinstance(value, str):
+            value = value.encode()
+            if len(value) % 2:
+                value += b"\0" if vr == "UI" else b" "
+        head = struct.pack("<HH", group, elem) + vr.encode()
+        if vr in ("OB", "OW", "SQ", "UN"):
+            return head + b"\0\0" + struct.pack("<I", len(value)) + value
+        return head + struct.pack("<H", len(value)) + value
+
+    ct = "1.2.840.10008.5.1.4.1.1.2"
+    instance = series_uid + "." + str(int(position[2] * 1000) + 5000)
+    meta = (element(0x0002, 0x0001, "OB", b"\0\1") + element(0x0002, 0x0002, "UI", ct) +
+            element(0x0002, 0x0003, "UI", instance) + element(0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1"))
+    rows, cols = pixels.shape
+    ds = b"".join([
+        element(0x0008, 0x0016, "UI", ct), element(0x0008, 0x0018, "UI", instance),
+        element(0x0008, 0x0060, "CS", "CT"),
+        element(0x0020, 0x000D, "UI", series_uid + ".1"), element(0x0020, 0x000E, "UI", series_uid),
+        element(0x0020, 0x0032, "DS", "\\".join("%g" % p for p in position)),
+        element(0x0020, 0x0037, "DS", "1\\0\\0\\0\\1\\0"),
+        element(0x0028, 0x0002, "US", struct.pack("<H", 1)),
+        element(0x0028, 0x0004, "CS", "MONOCHROME2"),
+        element(0x0028, 0x0010, "US", struct.pack("<H", rows)), element(0x0028, 0x0011, "US", struct.pack("<H", cols)),
+        element(0x0028, 0x0030, "DS", "0.5\\0.5"),
+        element(0x0028, 0x0100, "US", struct.pack("<H", 16)), element(0x0028, 0x0101, "US", struct.pack("<H", 16)),
+        element(0x0028, 0x0102, "US", struct.pack("<H", 15)), element(0x0028, 0x0103, "US", struct.pack("<H", 1)),
+        element(0x0028, 0x1052, "DS", "%g" % intercept), element(0x0028, 0x1053, "DS", "1"),
+        element(0x7FE0, 0x0010, "OW", pixels.astype("<i2").tobytes()),
+    ])
+    group_length = element(0x0002, 0x0000, "UL", struct.pack("<I", len(meta)))
+    with open(path, "wb") as f:
+        f.write(b"\0" * 128 + b"DICM" + group_length + meta + ds)
+
+
+def test_a_list_of_dicom_slices_is_one_volume(tmp_path):
+    f = field().transpose(2, 1, 0).astype(np.int16)  # [z, y, x]
+    paths = []
+    for k in range(f.shape[0]):
+        paths.append(tmp_path / ("slice%02d.dcm" % ((7 * k + 3) % f.shape[0])))
+        dicom_slice(paths[-1], f[k] + 1024, (0, 0, 2.0 * k), "1.2.826.0.1.3680043.9.7777", -1024)
+    v = isoplane.Volume(paths[::-1])  # any order
+    assert v.spacing == (2.0, 0.5, 0.5) and (v.value_scale, v.value_offset) == (1.0, -1024.0)
+    assert v.orientation["file_axes"] == "LPS" and v.orientation["source"] == "ImagePositionPatient"
+    assert np.array_equal(v.array(), f[:, ::-1, ::-1] + 1024)  # LPS -> RAS: x and y reversed
+    # The folder through the tools reads the same slices.
+    if os.path.isfile(os.path.join(BIN, "volinfo")):
+        out = subprocess.run([os.path.join(BIN, "volinfo"), str(tmp_path)], capture_output=True, text=True)
+        assert out.returncode == 0 and '"dims":[24,20,16]' in out.stdout and '"value_offset":-1024' in out.stdout
+    with pytest.raises(Exception, match="notes.txt"):
+        (tmp_path / "notes.txt").write_text("not a slice")
+        isoplane.Volume(paths + [tmp_path / "notes.txt"])
