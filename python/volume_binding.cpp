@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "formats/volume/builtin.h"
+#include "formats/volume/dicom.h"
 #include "formats/volume/npy.h"
 #include "runtime/isoplane.h"
 
@@ -74,6 +75,19 @@ PyVolume fromArray(py::handle obj, const std::string& axes) {
     return out;
 }
 
+// A list or tuple whose items are all paths: the slice files of a DICOM series.
+bool isPathList(py::handle obj, std::vector<std::string>* paths) {
+    if (!py::isinstance<py::list>(obj) && !py::isinstance<py::tuple>(obj)) return false;
+    const py::sequence items = py::reinterpret_borrow<py::sequence>(obj);
+    if (items.size() == 0) return false;
+    const py::object fspath = py::module_::import("os").attr("fspath");
+    for (py::handle item : items) {
+        if (!py::isinstance<py::str>(item) && !py::hasattr(item, "__fspath__")) return false;
+        paths->push_back(py::str(fspath(item)).cast<std::string>());
+    }
+    return true;
+}
+
 }  // namespace
 
 PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
@@ -85,6 +99,9 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
         const std::string path = py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
         py::gil_scoped_release release;
         out.volume = loadVolumeOrBuiltin(path);
+    } else if (std::vector<std::string> paths; isPathList(obj, &paths)) {
+        py::gil_scoped_release release;
+        out.volume = loadDicomSeries(paths);
     } else {
         out = fromArray(obj, axes);
     }
@@ -92,19 +109,40 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
     return out;
 }
 
+// What the file's header says the samples mean: their physical units and their placement.
+void addMeaning(py::class_<PyVolume>& c) {
+    c.def_property_readonly("value_scale", [](const PyVolume& v) { return v.volume.value_scale; },
+                               "physical value = stored * value_scale + value_offset (NIfTI, DICOM); "
+                               "render's iso is physical")
+        .def_property_readonly("value_offset", [](const PyVolume& v) { return v.volume.value_offset; })
+        .def_property_readonly("orientation", [](const PyVolume& v) {
+            const VolumeOrientation& o = v.volume.orientation;
+            py::dict d;
+            d["source"] = o.source, d["frame"] = o.frame, d["file_axes"] = o.file_axes;
+            d["reoriented"] = o.reoriented;
+            d["origin"] = py::make_tuple(o.origin[0], o.origin[1], o.origin[2]);
+            return d;
+        }, "where the file placed its samples (formats/volume/SPEC.md, \"Orientation\"): source, frame, "
+           "file_axes, reoriented, origin (x, y, z)");
+}
+
 void bindVolume(py::module_& m) {
-    py::class_<PyVolume>(m, "Volume", R"doc(
+    py::class_<PyVolume> volume_class(m, "Volume", R"doc(
 A volume as isoplane renders it: samples x fastest, which is a C-contiguous numpy array indexed
 [z, y, x] (the layout scikit-image, h5py and numpy.load give). Such an array is used in place, not
 copied (copied is False and array() shares its memory); a Fortran-contiguous array indexed
 [x, y, z] also is, with axes="xyz". Any other layout or a non-native byte order is copied once.
 
 Volume(source, spacing=None, axes="zyx")
-  source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset) or
+  source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM
+           series folder; orientation and scaling applied as formats/volume/SPEC.md says), a
+           list of a DICOM series' slice files (any order), or
            "builtin:sphere[:N]" / "builtin:marschner-lobb[:N]"
   spacing  3 positive numbers in the array's axis order ((sz, sy, sx) for "zyx"); default the
            file's spacing, or 1
-  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing)doc")
+  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing)doc");
+    addMeaning(volume_class);
+    volume_class
         .def(py::init([](py::object source, py::object spacing, const std::string& axes) {
                  return toVolume(source, spacing, axes);
              }),

@@ -1,8 +1,19 @@
 # Tests of formats/: one executable per format.
 isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
-          volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp
+          volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp volume_orientation_test.cpp
   LIBS isoplane_volume)
+
+# DICOM series, written by GDCM in the test (formats/volume/dicom.h); GDCM is required by
+# scripts/build.sh, so CI runs it.
+if(ISOPLANE_HAVE_GDCM)
+  find_package(GDCM REQUIRED)  # its imported targets are per folder
+  isoplane_add_test(volume_dicom_test
+    SOURCES volume_dicom_test.cpp
+    LIBS isoplane_volume gdcmMSFF)
+else()
+  message(STATUS "GDCM not found: volume_dicom_test is not built (scripts/setup.sh installs libgdcm-dev)")
+endif()
 
 # Table format: golden and corrupted files (tests/formats/data/table/, written by make_table_corpus).
 add_executable(make_table_corpus make_table_corpus.cpp)
