@@ -317,6 +317,10 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
         kept->block_index.assign(mb.count(), -1);
         // Too many: kept without cells, so that this key's next images do not count them again.
         kept->too_many = !collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *kept);
+        if (t.cancelled()) {
+            kept.reset();  // partly collected
+            throw RenderCancelled();
+        }
         st.surface_cells_s = secondsSince(t0);
         st.surface_cells_kept = "built";
     }
@@ -396,6 +400,13 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     // Quantization (sections 3 and 5.1).
     t0 = Clock::now();
     Traversal t;
+    if (opt.control) {
+        opt.control->blocks_done.store(0);
+        opt.control->blocks_total.store(0);
+        t.cancel = &opt.control->cancel;
+        t.blocks_done = &opt.control->blocks_done;
+        if (t.cancelled()) throw RenderCancelled();
+    }
     setUpGrid(t, volume_, mb, has_part_ ? &part_ : nullptr, iso, info);
     setUpQuantization(t, volume_, opt, info, mb, iso, quantized_, cell_lut_);
     st.quantize_s = secondsSince(t0);
@@ -430,7 +441,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     const auto t_entries = Clock::now();
     if (t.surface_cells) prepareSurfaceEntries(t, image, plan.threads, cached_slots, entry_counters);
     const double entries_s = secondsSince(t_entries);
+    if (opt.control) opt.control->blocks_total.store(uint64_t(plan.bands) * t.blocks.size());
     std::vector<BandCounters> counters = traverseBands(t, plan, image, events, st);
+    if (t.cancelled()) throw RenderCancelled();
     st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
     counters.push_back(entry_counters);
     if (coverage) {

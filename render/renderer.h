@@ -4,6 +4,7 @@
 // describes the pipeline, the quantization formulas and the statistics.
 #pragma once
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <memory>
@@ -44,6 +45,29 @@ const char* normalSourceName(NormalSource n);    // "table", "gradient", "centra
 bool parseCompositeMode(const std::string& name, CompositeMode* out);
 bool parseNormalSource(const std::string& name, NormalSource* out);
 
+// A render watched from another thread (a viewer, the Python module waiting for its render):
+// progress to read and a request to stop, both atomic. The renderer resets blocks_done and sets
+// blocks_total when its traversal starts, counts block visits over every band as it goes, and
+// reads cancel between phases and every few blocks; once cancel is set the render stops within a
+// few blocks per band and throws RenderCancelled, leaving the image undefined (the Renderer itself
+// stays usable: its next image is the one it would have drawn anyway).
+struct RenderControl {
+    std::atomic<bool> cancel{false};
+    std::atomic<uint64_t> blocks_done{0}, blocks_total{0};
+    // The traversal's share done, 0..1 (0 before it starts).
+    double fraction() const {
+        const uint64_t total = blocks_total.load(std::memory_order_relaxed);
+        const uint64_t done = blocks_done.load(std::memory_order_relaxed);
+        return total ? std::fmin(1.0, double(done) / double(total)) : 0.0;
+    }
+};
+
+// What render() throws once RenderControl::cancel is set.
+class RenderCancelled : public Error {
+public:
+    RenderCancelled() : Error("The render was cancelled.") {}
+};
+
 struct RenderOptions {
     double iso = NAN;                   // NaN: the midpoint of the data range
     QuantMode quant = QuantMode::Cell;
@@ -75,6 +99,7 @@ struct RenderOptions {
     // The most surface cells kept; a surface with more is scanned for every image.
     uint64_t max_kept_surface_cells = uint64_t(1) << 27;  // 2.8 GB with the coverage pipeline
     std::string table_name;             // for messages about the table
+    RenderControl* control = nullptr;   // progress and cancellation; nullptr: neither
 };
 
 struct RenderStats {

@@ -118,6 +118,7 @@ public:
         // With kept cells, the next block's are located (and prefetched) while this one is drawn.
         const SurfaceCells::Block* next_cached = t_.surface_cells && !t_.blocks.empty() ? cachedBlock(t_.blocks[0]) : nullptr;
         for (size_t visit = 0; visit < t_.blocks.size(); ++visit) {
+            if (visit % kControlStride == kControlStride - 1 && stopRequested()) break;
             const BlockVisit& b = t_.blocks[visit];
             const SurfaceCells::Block* const cached = next_cached;
             if (t_.surface_cells && visit + 1 < t_.blocks.size()) {
@@ -142,8 +143,15 @@ public:
             if constexpr (kMode == CompositeMode::Add) compositeAdd(count);
             else compositeCoverage(count);
         }
+        if (t_.blocks_done) t_.blocks_done->fetch_add(t_.blocks.size() % kControlStride, std::memory_order_relaxed);
         c_.surface_cells += surface_cells_;
         c_.cells_occluded += cells_occluded_;
+    }
+
+    // Counts the last kControlStride visits as done; true when the render is to stop.
+    bool stopRequested() {
+        if (t_.blocks_done) t_.blocks_done->fetch_add(kControlStride, std::memory_order_relaxed);
+        return t_.cancelled();
     }
 
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
@@ -1061,13 +1069,13 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
     std::vector<BandCounters> unused;
     auto forChunks = [&](auto&& perBlock) {
         forChunkRuns(t, image, chunks, threads, unused, [&](auto& run, size_t c) {
-            for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks; ++b) perBlock(run, b);
+            for (size_t b = blocks * c / chunks; b < blocks * (c + 1) / chunks && !t.cancelled(); ++b) perBlock(run, b);
         });
     };
     std::vector<uint32_t> counts(blocks);
     forChunks([&](auto& run, size_t b) { counts[b] = run.countBlock(order[b]); });
     const uint64_t total = std::accumulate(counts.begin(), counts.end(), uint64_t(0));
-    if (total > max_cells || total > UINT32_MAX) return false;
+    if (total > max_cells || total > UINT32_MAX || t.cancelled()) return false;
     std::vector<int32_t> kept(blocks, -1);
     out.blocks.reserve(size_t(std::count_if(counts.begin(), counts.end(), [](uint32_t n) { return n > 0; })));
     uint32_t first = 0;
@@ -1088,6 +1096,7 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
     forChunks([&](auto& run, size_t b) {
         if (kept[b] >= 0) run.fillBlock(order[b], out, tuples, out.blocks[size_t(kept[b])]);
     });
+    if (t.cancelled()) return false;
     out.indexTuples(tuples);
     return true;
 }

@@ -60,6 +60,8 @@ struct BandCounters {
     uint64_t table_entries = 0;     // stored table entries this band used first
 };
 
+constexpr size_t kControlStride = 16;  // block visits between two looks at Traversal::cancel
+
 struct Traversal {
     std::array<size_t, 3> dims{};
     // The cells drawn: block (0, 0, 0) starts at sample cell_origin of data, the last cell ends
@@ -124,6 +126,11 @@ struct Traversal {
     // With surface_cells: the intensity slot of each of its distinct tuples (prepareSurfaceEntries).
     IntensityTable::Slot* const* cached_slots = nullptr;
     std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry
+    // RenderControl's stop request and block-visit count (renderer.h); nullptr: neither. Read
+    // every kControlStride block visits of a band, and between the blocks of the collection.
+    const std::atomic<bool>* cancel = nullptr;
+    std::atomic<uint64_t>* blocks_done = nullptr;
+    bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 
     // The first look-up a scene table could not answer (reported after the render).
     std::atomic<bool> missing{false};
@@ -141,7 +148,8 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
 // blocks_per_axis and block_index, all -1, set by the caller), for t's isovalue, table,
 // quantization, composite mode and normals, on up to `threads` threads: what traverseBand reads
 // from t.surface_cells instead of the samples. image: the frame's image (not written). Returns
-// false, having counted them and left out as it was, when there are more than max_cells.
+// false, having counted them and left out as it was, when there are more than max_cells; also
+// false, with out partly filled, when t.cancelled() (the caller discards out).
 bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_cells, SurfaceCells& out);
 
 // With t.surface_cells, before the bands: the intensity slot of each of its distinct tuples into

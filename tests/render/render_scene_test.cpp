@@ -3,7 +3,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <atomic>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "formats/volume/builtin.h"
@@ -430,4 +432,72 @@ TEST_CASE("shared datasets: surface cells match the data README's active-cell co
         CHECK(st.surface_cells == c.active);
         CHECK(st.cells_visited == st.cells_total);
     }
+}
+
+TEST_CASE("a render control counts every block visit and a set cancel stops the render") {
+    const Volume vol = makeSphereVolume(96);
+    for (bool keep : {false, true}) {
+        Renderer renderer(vol);
+        RenderControl control;
+        RenderOptions o = options(30, 20);
+        o.threads = 2;
+        o.keep_surface_cells = keep;
+        o.control = &control;
+        const Image first = renderer.render(testTable(), o);
+        CHECK(control.blocks_total.load() > 0);
+        CHECK(control.blocks_done.load() == control.blocks_total.load());
+        CHECK(control.fraction() == 1.0);
+        control.cancel = true;
+        CHECK_THROWS_AS(renderer.render(testTable(), o), RenderCancelled);
+        // The Renderer stays usable, and its next image is the one a fresh renderer draws.
+        control.cancel = false;
+        o.view.azimuth_deg = 75;
+        const Image next = renderer.render(testTable(), o);
+        RenderOptions plain = o;
+        plain.control = nullptr;
+        plain.keep_surface_cells = false;
+        CHECK(next.rgba == Renderer(vol).render(testTable(), plain).rgba);
+        CHECK(first.width > 0);
+    }
+}
+
+TEST_CASE("cancelling a render in flight stops it within a few blocks and leaves the renderer usable") {
+    const Volume vol = makeSphereVolume(160);
+    Renderer renderer(vol);
+    RenderControl control;
+    RenderOptions o = options(30, 20);
+    o.threads = 2;
+    o.view.scale = 3;
+    o.keep_surface_cells = true;
+    o.control = &control;
+    // Cancelled as soon as it starts (before or while it collects the surface cells), then once its
+    // traversal of the kept cells has begun.
+    for (int attempt = 0; attempt < 2; ++attempt) {
+        control.cancel = false;
+        control.blocks_done = 0;
+        std::atomic<bool> threw{false};
+        std::thread render([&] {
+            try {
+                renderer.render(testTable(), o);
+            } catch (const RenderCancelled&) {
+                threw = true;
+            }
+        });
+        if (attempt == 1) {
+            while (control.blocks_done.load() == 0) std::this_thread::yield();
+        }
+        control.cancel = true;
+        render.join();
+        CHECK(threw.load());
+        if (attempt == 1) CHECK(control.blocks_done.load() < control.blocks_total.load());
+        if (attempt == 0) {
+            control.cancel = false;
+            renderer.render(testTable(), o);  // collects the cells for the second attempt
+        }
+    }
+    control.cancel = false;
+    RenderOptions plain = o;
+    plain.control = nullptr;
+    plain.keep_surface_cells = false;
+    CHECK(renderer.render(testTable(), o).rgba == Renderer(vol).render(testTable(), plain).rgba);
 }
