@@ -35,11 +35,41 @@ int pixelCount(double extent, double pixel_size, const char* axis) {
     return n < 1 ? 1 : int(n);
 }
 
+// The image-plane range [umin, umax] x [vmin, vmax] a view frames: the projection of the box of
+// the 8 corner samples, or of the box's bounding sphere.
+struct Extent {
+    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL;
+};
+
+Extent framedExtent(const Camera& cam, ViewSpec::Framing framing, const std::array<size_t, 3>& dims,
+                    const std::array<double, 3>& spacing) {
+    Extent e;
+    const Vec3 far{double(dims[0] - 1) * spacing[0], double(dims[1] - 1) * spacing[1], double(dims[2] - 1) * spacing[2]};
+    if (framing == ViewSpec::Framing::Sphere) {
+        const Vec3 centre{0.5 * far[0], 0.5 * far[1], 0.5 * far[2]};
+        const double radius = 0.5 * norm(far), cu = dot(centre, cam.u), cv = dot(centre, cam.v);
+        e.umin = cu - radius, e.umax = cu + radius, e.vmin = cv - radius, e.vmax = cv + radius;
+        return e;
+    }
+    for (int i = 0; i < 8; ++i) {
+        Vec3 p{((i >> 2) & 1) * far[0], ((i >> 1) & 1) * far[1], (i & 1) * far[2]};
+        double pu = dot(p, cam.u), pv = dot(p, cam.v);
+        e.umin = std::fmin(e.umin, pu);
+        e.umax = std::fmax(e.umax, pu);
+        e.vmin = std::fmin(e.vmin, pv);
+        e.vmax = std::fmax(e.vmax, pv);
+    }
+    return e;
+}
+
 }  // namespace
 
 Camera makeCamera(const ViewSpec& spec, const std::array<size_t, 3>& dims,
                   const std::array<double, 3>& spacing) {
-    if (!std::isfinite(spec.scale) || spec.scale <= 0)
+    const bool sized = spec.width > 0 || spec.height > 0;
+    if (sized && (spec.width <= 0 || spec.height <= 0))
+        throw Error("A requested image size needs both a width and a height of at least 1 pixel.");
+    if (!sized && (!std::isfinite(spec.scale) || spec.scale <= 0))
         throw Error("The view's image scale must be a finite number greater than 0.");
     for (int a = 0; a < 3; ++a) {
         if (dims[a] == 0) throw Error("The view cannot be set up for a volume with an empty axis.");
@@ -70,22 +100,25 @@ Camera makeCamera(const ViewSpec& spec, const std::array<size_t, 3>& dims,
     cam.u = u;
     cam.v = cross(d, u);
 
-    double umin = HUGE_VAL, umax = -HUGE_VAL, vmin = HUGE_VAL, vmax = -HUGE_VAL;
-    for (int i = 0; i < 8; ++i) {
-        Vec3 p{((i >> 2) & 1) * double(dims[0] - 1) * spacing[0],
-               ((i >> 1) & 1) * double(dims[1] - 1) * spacing[1], (i & 1) * double(dims[2] - 1) * spacing[2]};
-        double pu = dot(p, cam.u), pv = dot(p, cam.v);
-        umin = std::fmin(umin, pu);
-        umax = std::fmax(umax, pu);
-        vmin = std::fmin(vmin, pv);
-        vmax = std::fmax(vmax, pv);
+    const Extent e = framedExtent(cam, spec.framing, dims, spacing);
+    if (spec.width > 0 && spec.height > 0) {
+        if (spec.width > kMaxImageSide || spec.height > kMaxImageSide)
+            throw Error("The requested image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
+                        " exceeds the limit of " + std::to_string(kMaxImageSide) + " pixels a side.");
+        // The least pixel size whose width x height pixels hold the extent; a flat extent (one
+        // sample thick) is held by any size, so it does not decide.
+        cam.pixel_size = std::fmax((e.umax - e.umin) / spec.width, (e.vmax - e.vmin) / spec.height);
+        if (!(cam.pixel_size > 0)) cam.pixel_size = std::fmin(spacing[0], std::fmin(spacing[1], spacing[2]));
+        cam.width = spec.width;
+        cam.height = spec.height;
+    } else {
+        double min_spacing = std::fmin(spacing[0], std::fmin(spacing[1], spacing[2]));
+        cam.pixel_size = min_spacing / spec.scale;
+        cam.width = pixelCount(e.umax - e.umin, cam.pixel_size, "wide");
+        cam.height = pixelCount(e.vmax - e.vmin, cam.pixel_size, "high");
     }
-    double min_spacing = std::fmin(spacing[0], std::fmin(spacing[1], spacing[2]));
-    cam.pixel_size = min_spacing / spec.scale;
-    cam.width = pixelCount(umax - umin, cam.pixel_size, "wide");
-    cam.height = pixelCount(vmax - vmin, cam.pixel_size, "high");
-    cam.origin_u = umin - 0.5 * (cam.width * cam.pixel_size - (umax - umin));
-    cam.origin_v = vmin - 0.5 * (cam.height * cam.pixel_size - (vmax - vmin));
+    cam.origin_u = e.umin - 0.5 * (cam.width * cam.pixel_size - (e.umax - e.umin));
+    cam.origin_v = e.vmin - 0.5 * (cam.height * cam.pixel_size - (e.vmax - e.vmin));
     return cam;
 }
 

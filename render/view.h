@@ -10,6 +10,11 @@
 // ((p.u - origin_u) / pixel_size, (p.v - origin_v) / pixel_size). The default image just covers the
 // projection of the volume's bounding box (the 8 corner samples), with pixel_size = min spacing /
 // scale; width = ceil(extent_u / pixel_size), likewise height, and the box is centred in it.
+// Framing::Sphere frames the box's bounding sphere instead (centre the box's centre, radius half
+// its diagonal), whose projection is the same disc from every direction: every view of a volume
+// gets the same image size, for turntables and other sequences. A requested size (width, height
+// > 0) replaces the scale: the pixel size is the least that fits the framed extent into
+// width x height pixels, and the extent is centred in them.
 #pragma once
 
 #include <array>
@@ -22,7 +27,10 @@ struct ViewSpec {
     double elevation_deg = 20.0;
     bool use_direction = false;   // take direction instead of azimuth / elevation
     std::array<double, 3> direction{0, 0, -1};  // eye -> scene, need not be unit
-    double scale = 1.0;           // pixels per min-spacing
+    double scale = 1.0;           // pixels per min-spacing; ignored with a requested size
+    enum class Framing { Box, Sphere };
+    Framing framing = Framing::Box;
+    int width = 0, height = 0;    // both > 0: the image size in pixels, fitted to the framing
 };
 
 struct Camera {
@@ -40,8 +48,8 @@ struct Camera {
     }
 };
 
-// Throws isoplane::Error for a zero direction, a non-finite angle or scale <= 0, or an image
-// larger than 32768 pixels a side.
+// Throws isoplane::Error for a zero direction, a non-finite angle or scale <= 0, a requested size
+// with one side 0 or negative, or an image larger than 32768 pixels a side.
 Camera makeCamera(const ViewSpec& spec, const std::array<size_t, 3>& dims,
                   const std::array<double, 3>& spacing);
 

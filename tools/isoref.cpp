@@ -30,6 +30,8 @@ const char* kSharedRows =
     "  --view AZ,EL          azimuth and elevation in degrees (default 30,20)\n"
     "  --view-dir X,Y,Z      view direction, eye to scene, instead of --view\n"
     "  --scale S             pixels per smallest voxel spacing (default 1)\n"
+    "  --size WxH            the image's size in pixels, the volume fitted into it (instead of --scale)\n"
+    "  --frame box|sphere    frame the volume's box (default) or its bounding sphere\n"
     "  --threads N           threads (default: every core)\n"
     "  --light X,Y,Z[,R,G,B] directional light towards (X,Y,Z) with colour; repeatable;\n"
     "                        replaces the default headlight (--headlight adds it back)\n"

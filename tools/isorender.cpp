@@ -70,6 +70,12 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
             if (!c.shared.raw_out.empty()) cli::checkFramePattern(c.shared.raw_out, "--raw-out");
         }
         *frames = cli::expandFrames(c.sequence, c.shared.view);
+        // Several views frame the bounding sphere unless --frame says otherwise, so that every frame
+        // of a turntable or a views file has one size.
+        bool several_views = false;
+        for (const cli::Frame& frame : *frames) several_views |= frame.view_index > 0;
+        if (several_views && !c.shared.have_framing)
+            for (cli::Frame& frame : *frames) frame.view.framing = ViewSpec::Framing::Sphere;
     } catch (const Error& e) {
         throw cli::UsageError(e.what());
     }

@@ -38,6 +38,16 @@ inline std::array<double, 3> color3(const std::string& option, const std::string
     return {v[0], v[1], v[2]};
 }
 
+// --size's value WxH (each 1..32768) into view's width and height.
+inline void parseImageSize(const std::string& option, const std::string& text, ViewSpec& view) {
+    const std::vector<std::string> parts = split(text, 'x');
+    if (parts.size() != 2) throw Error("option " + option + ": expected WIDTHxHEIGHT in pixels, got '" + text + "'");
+    const int w = parseInt(option, parts[0]), h = parseInt(option, parts[1]);
+    if (w < 1 || h < 1 || w > 32768 || h > 32768)
+        throw Error("option " + option + ": each side must be 1..32768 pixels, got '" + text + "'");
+    view.width = w, view.height = h;
+}
+
 struct SharedRenderOptions {
     ViewSpec view;
     bool have_surface = false;             // --color given
@@ -51,6 +61,8 @@ struct SharedRenderOptions {
     float background[3] = {0, 0, 0};
     bool stats = false;
     int threads = 0;                       // 0: every core
+    bool have_scale = false;               // --scale given
+    bool have_framing = false;             // --frame given
 
     // Consumes argv[i] (advancing i past its value) when it is one of the shared options, and
     // returns false for any other argument.
@@ -67,6 +79,16 @@ struct SharedRenderOptions {
         } else if (arg == "--scale") {
             view.scale = numbers(arg, value(argc, argv, i), 1, 1)[0];
             if (!(view.scale >= 1e-3)) throw Error("option --scale: must be at least 0.001 pixels per voxel spacing");
+            if (view.width > 0) throw Error("option --scale: --size already sets the image's size");
+            have_scale = true;
+        } else if (arg == "--size") {
+            parseImageSize(arg, value(argc, argv, i), view);
+            if (have_scale) throw Error("option --size: --scale already sets the image's size");
+        } else if (arg == "--frame") {
+            const std::string name = value(argc, argv, i);
+            if (name != "box" && name != "sphere") throw Error("option --frame: give box or sphere, not '" + name + "'");
+            view.framing = name == "box" ? ViewSpec::Framing::Box : ViewSpec::Framing::Sphere;
+            have_framing = true;
         } else if (arg == "--light") {
             const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 6);
             if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");

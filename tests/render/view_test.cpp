@@ -1,7 +1,9 @@
 // Orthographic camera (render/view.h) and shading (render/shading.h).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "render/shading.h"
 #include "render/view.h"
@@ -101,4 +103,77 @@ TEST_CASE("Blinn-Phong shading: ambient only from behind, brightest facing the h
         CHECK(oblique[c] < facing[c]);
         CHECK(oblique[c] > away[c]);
     }
+}
+
+namespace {
+// The pixel range [lo, hi] the 8 corner samples of a dims / spacing box project to.
+struct Span {
+    double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+};
+Span cornerSpan(const Camera& cam, const std::array<size_t, 3>& dims, const std::array<double, 3>& s) {
+    Span out;
+    for (int i = 0; i < 8; ++i) {
+        const std::array<double, 3> p{((i >> 2) & 1) * double(dims[0] - 1) * s[0], ((i >> 1) & 1) * double(dims[1] - 1) * s[1],
+                                      (i & 1) * double(dims[2] - 1) * s[2]};
+        out.u0 = std::fmin(out.u0, cam.px(p)), out.u1 = std::fmax(out.u1, cam.px(p));
+        out.v0 = std::fmin(out.v0, cam.py(p)), out.v1 = std::fmax(out.v1, cam.py(p));
+    }
+    return out;
+}
+}  // namespace
+
+TEST_CASE("a requested size gives exactly that image, the box fitted into it and centred") {
+    const std::array<size_t, 3> dims{256, 128, 64};
+    const std::array<double, 3> spacing{1, 1.5, 2};
+    for (const std::array<int, 2> size : {std::array<int, 2>{640, 480}, {100, 400}, {1, 1}}) {
+        ViewSpec spec;
+        spec.width = size[0], spec.height = size[1];
+        spec.scale = 7;  // ignored with a size
+        const Camera cam = makeCamera(spec, dims, spacing);
+        CHECK(cam.width == size[0]);
+        CHECK(cam.height == size[1]);
+        const Span s = cornerSpan(cam, dims, spacing);
+        CHECK(s.u0 >= -1e-9);
+        CHECK(s.v0 >= -1e-9);
+        CHECK(s.u1 <= size[0] + 1e-9);
+        CHECK(s.v1 <= size[1] + 1e-9);
+        // Fitted: the box touches two opposite sides of the image, and it is centred.
+        const bool fills_width = std::fabs(s.u1 - s.u0 - size[0]) < 1e-6, fills_height = std::fabs(s.v1 - s.v0 - size[1]) < 1e-6;
+        CHECK((fills_width || fills_height));
+        CHECK(s.u0 == Approx(size[0] - s.u1).margin(1e-6));
+        CHECK(s.v0 == Approx(size[1] - s.v1).margin(1e-6));
+    }
+    ViewSpec half;
+    half.width = 640;
+    CHECK_THROWS_WITH(makeCamera(half, dims, spacing), Catch::Contains("both a width and a height"));
+    half.height = 40000;
+    CHECK_THROWS_WITH(makeCamera(half, dims, spacing), Catch::Contains("exceeds the limit"));
+}
+
+TEST_CASE("framing the bounding sphere gives every view the same size, the box inside it") {
+    const std::array<size_t, 3> dims{256, 128, 64};
+    const std::array<double, 3> spacing{1, 1, 2};
+    int width = -1, height = -1;
+    std::vector<int> box_widths;
+    for (int k = 0; k < 8; ++k) {
+        ViewSpec spec;
+        spec.framing = ViewSpec::Framing::Sphere;
+        spec.azimuth_deg = 45.0 * k + 10, spec.elevation_deg = 20 + 5 * k;
+        const Camera cam = makeCamera(spec, dims, spacing);
+        if (k == 0) width = cam.width, height = cam.height;
+        CHECK(cam.width == width);
+        CHECK(cam.height == height);
+        const Span s = cornerSpan(cam, dims, spacing);
+        CHECK(s.u0 >= -1e-9);
+        CHECK(s.v0 >= -1e-9);
+        CHECK(s.u1 <= cam.width + 1e-9);
+        CHECK(s.v1 <= cam.height + 1e-9);
+        spec.framing = ViewSpec::Framing::Box;
+        box_widths.push_back(makeCamera(spec, dims, spacing).width);
+    }
+    // The diameter of the sphere through the corners, in pixels of one voxel spacing: ceil(|box|).
+    CHECK(width == int(std::ceil(std::sqrt(255.0 * 255 + 127.0 * 127 + 126.0 * 126) - 1e-9)));
+    CHECK(width == height);
+    // The box framing of the same views does change size (what the sphere framing is for).
+    CHECK(*std::min_element(box_widths.begin(), box_widths.end()) < *std::max_element(box_widths.begin(), box_widths.end()));
 }

@@ -4,7 +4,11 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <array>
+#include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/run_checked.h"
 #include "tests/tools/volume_files.h"
@@ -127,8 +131,9 @@ TEST_CASE("isorender --turntable renders every frame in one process as separate 
     for (int frame = 0; frame < 3; ++frame) {
         const std::string single = dir + "/single.rgba";
         const std::string view = std::to_string(10 + 120 * frame) + ",25";
+        // Several views frame the bounding sphere: so does a single run with --frame sphere.
         REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() + " --view " + view +
-                    " --raw-out " + single).status == 0);
+                    " --frame sphere --raw-out " + single).status == 0);
         INFO("frame " << frame);
         const std::string name = dir + "/f0" + std::to_string(frame) + ".rgba";
         CHECK(isoplane_test::readBytes(name) == isoplane_test::readBytes(single));
@@ -176,7 +181,7 @@ TEST_CASE("isorender renders a views file times an isovalue sweep in one process
     for (int frame = 0; frame < 6; ++frame) {
         const std::string single = dir + "/single.rgba";
         REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() + " " +
-                    view_args[frame % 2] + " --iso " + isovalues[frame / 2] + " --raw-out " + single).status == 0);
+                    view_args[frame % 2] + " --iso " + isovalues[frame / 2] + " --frame sphere --raw-out " + single).status == 0);
         INFO("frame " << frame);
         CHECK(isoplane_test::readBytes(dir + "/f" + std::to_string(frame) + ".rgba") == isoplane_test::readBytes(single));
     }
@@ -188,8 +193,47 @@ TEST_CASE("isorender renders a views file times an isovalue sweep in one process
     CHECK(list.output.empty());
     const std::string single = dir + "/single.rgba";
     REQUIRE(run(kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() +
-                " --view 190,25 --iso 100 --raw-out " + single).status == 0);
+                " --view 190,25 --iso 100 --frame sphere --raw-out " + single).status == 0);
     CHECK(isoplane_test::readBytes(dir + "/g003.rgba") == isoplane_test::readBytes(single));
+}
+
+TEST_CASE("isorender --size and --frame: the requested size, one frame size for a turntable, --frame box") {
+    const std::string dir = isoplane_test::processTempDir() + "/framing";
+    REQUIRE(run("mkdir -p " + dir).status == 0);
+    const std::string base = kIsorender + " builtin:sphere:48 --r 4 --threads 1 --tables " + tables() + " ";
+    const auto dims = [](const std::string& raw) {  // width, height of a raw RGBA file (formats/image/SPEC.md)
+        const std::vector<uint8_t> b = isoplane_test::readBytes(raw);
+        REQUIRE(b.size() >= 20);
+        return std::array<uint32_t, 2>{b[8] | b[9] << 8 | b[10] << 16 | uint32_t(b[11]) << 24,
+                                       b[12] | b[13] << 8 | b[14] << 16 | uint32_t(b[15]) << 24};
+    };
+    REQUIRE(run(base + "--size 200x120 --raw-out " + dir + "/sized.rgba").status == 0);
+    CHECK(dims(dir + "/sized.rgba") == std::array<uint32_t, 2>{200, 120});
+    // A turntable frames the bounding sphere by default (one size), and the box with --frame box,
+    // whose frames are then the single runs' default images.
+    REQUIRE(run(base + "--turntable 8 --view 10,25 --quiet --raw-out " + dir + "/t%d.rgba").status == 0);
+    REQUIRE(run(base + "--turntable 8 --view 10,25 --quiet --frame box --raw-out " + dir + "/b%d.rgba").status == 0);
+    REQUIRE(run(base + "--view 55,25 --raw-out " + dir + "/single.rgba").status == 0);
+    CHECK(isoplane_test::readBytes(dir + "/b1.rgba") == isoplane_test::readBytes(dir + "/single.rgba"));
+    std::set<std::array<uint32_t, 2>> sphere_sizes, box_sizes;
+    for (int frame = 0; frame < 8; ++frame) {
+        sphere_sizes.insert(dims(dir + "/t" + std::to_string(frame) + ".rgba"));
+        box_sizes.insert(dims(dir + "/b" + std::to_string(frame) + ".rgba"));
+    }
+    CHECK(sphere_sizes.size() == 1);
+    CHECK(box_sizes.size() > 1);
+    // --size with a turntable: every frame that size.
+    REQUIRE(run(base + "--turntable 3 --size 64x48 --quiet --raw-out " + dir + "/s%d.rgba").status == 0);
+    for (int frame = 0; frame < 3; ++frame) CHECK(dims(dir + "/s" + std::to_string(frame) + ".rgba") == std::array<uint32_t, 2>{64, 48});
+    for (const std::pair<std::string, std::string> bad : std::vector<std::pair<std::string, std::string>>{
+             {"--size 200", "WIDTHxHEIGHT"}, {"--size 0x10", "1..32768"}, {"--size 10x40000", "1..32768"},
+             {"--size 20x20 --scale 2", "--size already"}, {"--scale 2 --size 20x20", "--scale already"},
+             {"--frame circle", "box or sphere"}}) {
+        const Run r = run(base + bad.first + " -o " + dir + "/x.png 2>&1");
+        INFO(bad.first << ": " << r.output);
+        CHECK(r.status == 2);
+        CHECK_THAT(r.output, Catch::Contains(bad.second));
+    }
 }
 
 TEST_CASE("isorender refuses bad sweeps, views and patterns with exit status 2 and the option named") {
