@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "formats/image/image.h"
 
@@ -25,6 +26,9 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
 // Encodes width x height pixels of pngSamples' samples (width * height * 4 * bits / 8 bytes), row 0
 // first, and writes them atomically: the file writePng writes for the image they came from.
 void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples);
+// The bytes writePng writes for the image, in memory (for a notebook or a server). Throws
+// isoplane::Error for a bit depth other than 8 or 16, an empty image or a non-finite value.
+std::vector<uint8_t> encodePngImage(const Image& image, int bits = 8, const float* background_rgb = nullptr);
 Image readPng(const std::string& path);  // back to premultiplied float
 void writeRawRgba(const std::string& path, const Image& image);
 Image readRawRgba(const std::string& path);

@@ -180,4 +180,19 @@ void writePng(const std::string& path, const Image& image, int bits, const float
     writePngSamples(path, image.width, image.height, bits, samples.data());
 }
 
+std::vector<uint8_t> encodePngImage(const Image& image, int bits, const float* background_rgb) {
+    if (bits != 8 && bits != 16) throw Error("Cannot encode a PNG of bit depth " + std::to_string(bits) + ": give 8 or 16.");
+    if (image.width <= 0 || image.height <= 0 || image.width > 1000000 || image.height > 1000000 ||
+        image.rgba.size() != size_t(image.width) * size_t(image.height) * 4)
+        throw Error("Cannot encode a PNG of an image " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                    " with " + std::to_string(image.rgba.size()) + " samples: not a non-empty width*height*4.");
+    const size_t count = size_t(image.width) * size_t(image.height);
+    std::vector<uint8_t> samples(count * 4 * size_t(bits / 8));
+    const size_t bad = pngSamples(image.rgba.data(), count, bits, background_rgb, samples.data());
+    if (bad < count)
+        throw Error("Cannot encode a PNG: pixel (" + std::to_string(bad % size_t(image.width)) + ", " +
+                    std::to_string(bad / size_t(image.width)) + ") holds a non-finite value.");
+    return encodePng(image.width, image.height, bits, samples.data());
+}
+
 }  // namespace isoplane
