@@ -5,7 +5,8 @@ pybind11_add_module(isoplane_python MODULE
   table_binding.cpp
   volume_binding.cpp
   render_binding.cpp
-  image_binding.cpp)
+  image_binding.cpp
+  python_layer.cpp)
 set_target_properties(isoplane_python PROPERTIES
   OUTPUT_NAME isoplane
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
@@ -13,3 +14,8 @@ target_include_directories(isoplane_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_python PRIVATE
   isoplane_render isoplane_reference isoplane_metrics isoplane_image isoplane_volume
   isoplane_table_locator isoplane_tablegen isoplane_parallel isoplane_runtime)
+# The Python layer (python_layer.py) compiled in as a string, regenerated when the file changes.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/python_layer.py ISOPLANE_PYTHON_LAYER)
+configure_file(python_layer_source.h.in ${CMAKE_BINARY_DIR}/generated/python/python_layer_source.h @ONLY)
+target_include_directories(isoplane_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python_layer.py)

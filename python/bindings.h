@@ -29,6 +29,13 @@ struct PyVolume {
     bool copied = false;  // the samples were copied out of the caller's array to get the layout
 };
 
+// A file path argument: a str or any os.PathLike (pathlib.Path), as Python's own file functions
+// take it; it converts to the path text where a std::string is wanted.
+struct PathArg {
+    std::string text;
+    operator const std::string&() const { return text; }
+};
+
 // obj: an isoplane.Volume, a numpy array (or anything numpy.asarray takes), or a path / built-in
 // name for loadVolumeOrBuiltin. spacing (None or 3 positive numbers) is given in the order of the
 // array's axes, like scikit-image's, so (sz, sy, sx) for axes "zyx"; for a Volume or a path it
@@ -37,16 +44,61 @@ struct PyVolume {
 // isoplane.Error for a file that cannot be read.
 PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes);
 
-// The image as a numpy (height, width, 4) float32 array that takes over its buffer (no copy).
-py::array imageToArray(Image&& image);
+// The image as a numpy (height, width, 4) float32 array that takes over its buffer (no copy): an
+// isoplane.Image (asImage) when premultiplied, else (straight colour) a plain ndarray, which
+// would not display as it is.
+py::array imageToArray(Image&& image, bool premultiplied = true);
+// Premultiplied colour to straight colour in place: rgb / alpha (0 where alpha is 0), each
+// channel and alpha clamped to 0..1, computed as the PNG writer computes it before quantizing.
+void toStraightAlpha(Image& image);
 // A (height, width, 4) array (any real dtype; converted to float32) or a PNG / raw RGBA path.
 Image imageFromPython(py::handle obj, const char* what);
+
+// The premultiplied image of an (H, W, 4) float32 array as isoplane.Image (a numpy.ndarray that
+// displays itself in Jupyter through _repr_png_); the plain array before the Python layer is set up.
+py::object asImage(py::array array);
 
 // Registration of each area's classes and functions on the module.
 void bindTable(py::module_& m);
 void bindVolume(py::module_& m);
 void bindRender(py::module_& m);
 void bindImage(py::module_& m);
+// The module's Python layer (python/python_layer.py, run at import): isoplane.Image, show(), and
+// short TypeErrors for calls whose arguments do not match, wrapped around every function.
+void addPythonLayer(py::module_& m);
 
 }  // namespace python
 }  // namespace isoplane
+
+namespace pybind11 {
+namespace detail {
+
+template <>
+struct type_caster<isoplane::python::PathArg> {
+    PYBIND11_TYPE_CASTER(isoplane::python::PathArg, const_name("os.PathLike"));
+    bool load(handle src, bool) {
+        object fs = reinterpret_steal<object>(PyOS_FSPath(src.ptr()));
+        if (!fs) {
+            PyErr_Clear();
+            return false;
+        }
+        if (PyBytes_Check(fs.ptr())) {
+            value.text = std::string(PyBytes_AS_STRING(fs.ptr()), size_t(PyBytes_GET_SIZE(fs.ptr())));
+            return true;
+        }
+        Py_ssize_t size = 0;
+        const char* utf8 = PyUnicode_AsUTF8AndSize(fs.ptr(), &size);
+        if (!utf8) {
+            PyErr_Clear();
+            return false;
+        }
+        value.text.assign(utf8, size_t(size));
+        return true;
+    }
+    static handle cast(const isoplane::python::PathArg& path, return_value_policy, handle) {
+        return PyUnicode_DecodeFSDefaultAndSize(path.text.data(), Py_ssize_t(path.text.size()));
+    }
+};
+
+}  // namespace detail
+}  // namespace pybind11

@@ -4,6 +4,7 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -14,12 +15,98 @@
 namespace isoplane {
 namespace python {
 
-py::array imageToArray(Image&& image) {
+py::array imageToArray(Image&& image, bool premultiplied) {
     auto* owned = new Image(std::move(image));
     py::capsule free_image(owned, [](void* p) { delete static_cast<Image*>(p); });
     const py::ssize_t w = owned->width, h = owned->height, f = py::ssize_t(sizeof(float));
-    return py::array_t<float>({h, w, py::ssize_t(4)}, {w * 4 * f, 4 * f, f}, owned->rgba.data(), free_image);
+    py::array plain = py::array_t<float>({h, w, py::ssize_t(4)}, {w * 4 * f, 4 * f, f}, owned->rgba.data(), free_image);
+    if (!premultiplied) return plain;
+    return py::reinterpret_borrow<py::array>(asImage(plain));
 }
+
+py::object asImage(py::array array) {
+    py::module_ self = py::module_::import("isoplane");
+    if (!py::hasattr(self, "Image")) return std::move(array);
+    return array.attr("view")(self.attr("Image"));
+}
+
+void toStraightAlpha(Image& image) {
+    for (size_t i = 0; i < image.rgba.size(); i += 4) {
+        float* p = &image.rgba[i];
+        const double a = std::clamp(double(p[3]), 0.0, 1.0);
+        for (int c = 0; c < 3; ++c) p[c] = a > 0 ? float(std::clamp(double(p[c]) / a, 0.0, 1.0)) : 0.0f;
+        p[3] = float(a);
+    }
+}
+
+namespace {
+
+// write_png's and png_bytes' background: None (keep alpha) or (r, g, b) in 0..1 into rgb.
+bool backgroundArg(py::handle background, float rgb[3]) {
+    if (background.is_none()) return false;
+    std::vector<double> c;
+    try {
+        c = background.cast<std::vector<double>>();
+    } catch (const py::cast_error&) {
+        throw py::type_error("background must be (r, g, b), three numbers in 0..1");
+    }
+    if (c.size() != 3) throw py::value_error("background needs 3 numbers (r, g, b) in 0..1");
+    for (int k = 0; k < 3; ++k) {
+        if (!(c[size_t(k)] >= 0 && c[size_t(k)] <= 1)) throw py::value_error("background components must lie in 0..1");
+        rgb[k] = float(c[size_t(k)]);
+    }
+    return true;
+}
+
+
+// write_png, png_bytes and straight_alpha: a premultiplied image as its PNG or its straight colour.
+void bindImageEncoding(py::module_& m) {
+    m.def(
+        "write_png",
+        [](const PathArg& path, py::object image, int bits, py::object background) {
+            if (bits != 8 && bits != 16) throw py::value_error("bits must be 8 or 16");
+            const Image im = imageFromPython(image, "image");
+            float rgb[3] = {0, 0, 0};
+            const bool opaque = backgroundArg(background, rgb);
+            py::gil_scoped_release release;
+            writePng(path, im, bits, opaque ? rgb : nullptr);
+        },
+        py::arg("path"), py::arg("image"), py::arg("bits") = 8, py::arg("background") = py::none(),
+        "Writes an (H, W, 4) premultiplied image as a PNG (straight alpha), as isorender -o does; with "
+        "background=(r, g, b) composited over it and opaque. Atomic. path: str or os.PathLike.");
+    m.def(
+        "png_bytes",
+        [](py::object image, int bits, py::object background) {
+            if (bits != 8 && bits != 16) throw py::value_error("bits must be 8 or 16");
+            const Image im = imageFromPython(image, "image");
+            float rgb[3] = {0, 0, 0};
+            const bool opaque = backgroundArg(background, rgb);
+            std::vector<uint8_t> png;
+            {
+                py::gil_scoped_release release;
+                png = encodePngImage(im, bits, opaque ? rgb : nullptr);
+            }
+            return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
+        },
+        py::arg("image"), py::arg("bits") = 8, py::arg("background") = py::none(),
+        "The bytes write_png writes for the image, in memory (what an isoplane.Image shows in Jupyter).");
+    m.def(
+        "straight_alpha",
+        [](py::object image) {
+            Image im = imageFromPython(image, "image");
+            {
+                py::gil_scoped_release release;
+                toStraightAlpha(im);
+            }
+            return imageToArray(std::move(im), false);
+        },
+        py::arg("image"), R"doc(
+The premultiplied (H, W, 4) image with straight colour: rgb / alpha (0 where alpha is 0), clamped
+to 0..1, as matplotlib's imshow and PIL expect (render(..., straight_alpha=True) returns it
+directly). Computed as the PNG writer computes it before quantizing.)doc");
+}
+
+}  // namespace
 
 Image imageFromPython(py::handle obj, const char* what) {
     if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
@@ -44,6 +131,7 @@ Image imageFromPython(py::handle obj, const char* what) {
 }
 
 void bindImage(py::module_& m) {
+    bindImageEncoding(m);
     m.def(
         "compare",
         [](py::object reference, py::object image) {
@@ -85,33 +173,12 @@ covered_reference, covered_test (docs/reference.md). Identical colour gives psnr
         "Reads a PNG or raw float RGBA file (formats/image/SPEC.md) as an (H, W, 4) float32 premultiplied array.");
     m.def(
         "write_raw_image",
-        [](const std::string& path, py::object image) {
+        [](const PathArg& path, py::object image) {
             const Image im = imageFromPython(image, "image");
             py::gil_scoped_release release;
             writeRawRgba(path, im);
         },
         py::arg("path"), py::arg("image"), "Writes an (H, W, 4) image as a raw float RGBA file (atomically).");
-    m.def(
-        "write_png",
-        [](const std::string& path, py::object image, int bits, py::object background) {
-            if (bits != 8 && bits != 16) throw py::value_error("bits must be 8 or 16");
-            const Image im = imageFromPython(image, "image");
-            float rgb[3] = {0, 0, 0};
-            const bool opaque = !background.is_none();
-            if (opaque) {
-                const std::vector<double> c = background.cast<std::vector<double>>();
-                if (c.size() != 3) throw py::value_error("background needs 3 numbers (r, g, b) in 0..1");
-                for (int k = 0; k < 3; ++k) {
-                    if (!(c[size_t(k)] >= 0 && c[size_t(k)] <= 1)) throw py::value_error("background components must lie in 0..1");
-                    rgb[k] = float(c[size_t(k)]);
-                }
-            }
-            py::gil_scoped_release release;
-            writePng(path, im, bits, opaque ? rgb : nullptr);
-        },
-        py::arg("path"), py::arg("image"), py::arg("bits") = 8, py::arg("background") = py::none(),
-        "Writes an (H, W, 4) premultiplied image as a PNG (straight alpha), as isorender -o does; with "
-        "background=(r, g, b) composited over it and opaque. Atomic.");
 }
 
 }  // namespace python

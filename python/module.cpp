@@ -17,4 +17,5 @@ PYBIND11_MODULE(isoplane, m) {
     isoplane::python::bindVolume(m);
     isoplane::python::bindImage(m);
     isoplane::python::bindRender(m);
+    isoplane::python::addPythonLayer(m);
 }

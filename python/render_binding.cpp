@@ -5,10 +5,14 @@
 
 #include <pybind11/stl.h>
 
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <exception>
 #include <memory>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "common/parallel.h"
@@ -44,7 +48,26 @@ std::vector<double> numbers(py::handle obj, const char* name, size_t lo, size_t 
     return v;
 }
 
-Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle lights, bool headlight, py::handle color) {
+// size=(W, H) and frame="box" | "sphere" (render/view.h) into view.
+void framingArgs(py::handle size, py::handle frame, double scale, ViewSpec& view) {
+    if (!size.is_none()) {
+        const std::vector<double> wh = numbers(size, "size", 2, 2);
+        for (double x : wh)
+            if (!(x >= 1 && x <= 32768 && x == std::floor(x)))
+                throw py::value_error("size is (width, height), whole numbers of pixels in 1..32768");
+        if (scale != 1.0) throw py::value_error("give size or scale, not both: size fits the volume to the image");
+        view.width = int(wh[0]), view.height = int(wh[1]);
+    }
+    if (frame.is_none()) return;
+    const std::string name = py::str(frame).cast<std::string>();
+    if (name != "box" && name != "sphere")
+        throw py::value_error("frame must be 'box' (the volume's box, the default) or 'sphere' (its bounding sphere: "
+                              "every view the same size), not '" + name + "'");
+    view.framing = name == "box" ? ViewSpec::Framing::Box : ViewSpec::Framing::Sphere;
+}
+
+Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle size, py::handle frame,
+                py::handle lights, bool headlight, py::handle color) {
     Scene s;
     if (!view_dir.is_none()) {
         const std::vector<double> d = numbers(view_dir, "view_dir", 3, 3);
@@ -56,6 +79,7 @@ Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle l
     }
     if (!(scale >= 1e-3) || !std::isfinite(scale)) throw py::value_error("scale must be at least 0.001 pixels per voxel spacing");
     s.view.scale = scale;
+    framingArgs(size, frame, scale, s.view);
     if (!color.is_none()) {
         const std::vector<double> c = numbers(color, "color", 3, 3);
         for (double x : c)
@@ -196,17 +220,61 @@ RenderOptions renderOptions(py::object iso, bool paper, py::object composite, py
     return opt;
 }
 
-// The image, without the GIL: with the kept renderer of an isoplane.Renderer, else a new one.
-void renderWithoutGil(PyRenderer* kept, const PyVolume& pv, const Table& table, const RenderOptions& opt, Image& image,
-                      RenderStats* st) {
-    py::gil_scoped_release release;
-    if (kept) {
-        std::lock_guard<std::mutex> lock(kept->busy);
-        kept->renderer->render(table, opt, image, st);
-    } else {
-        Renderer renderer(pv.volume);
-        renderer.render(table, opt, image, st);
+// The image, rendered on a thread of its own without the GIL while this thread watches it: every
+// kPollMs it takes the GIL to run Python's signal handlers (so that Ctrl-C raises KeyboardInterrupt
+// within about that time plus a few blocks) and to report the fraction done to progress. An
+// exception from either cancels the render, which is waited for, and is raised.
+constexpr int kPollMs = 20;
+
+void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, RenderOptions opt, Image& image,
+                   RenderStats* st, py::handle progress) {
+    RenderControl control;
+    opt.control = &control;
+    std::mutex lock;
+    std::condition_variable finished;
+    bool done = false;
+    std::exception_ptr failure;
+    std::unique_ptr<py::error_already_set> raised;  // by a signal handler or progress
+    {
+        py::gil_scoped_release release;
+        std::thread worker([&] {
+            try {
+                if (kept) {
+                    std::lock_guard<std::mutex> hold(kept->busy);
+                    kept->renderer->render(table, opt, image, st);
+                } else {
+                    Renderer renderer(pv.volume);
+                    renderer.render(table, opt, image, st);
+                }
+            } catch (...) {
+                failure = std::current_exception();
+            }
+            std::lock_guard<std::mutex> hold(lock);
+            done = true;
+            finished.notify_all();
+        });
+        double reported = -1;
+        std::unique_lock<std::mutex> wait(lock);
+        while (!finished.wait_for(wait, std::chrono::milliseconds(kPollMs), [&] { return done; })) {
+            if (raised) continue;
+            wait.unlock();
+            py::gil_scoped_acquire gil;
+            try {
+                if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+                const double f = control.fraction();
+                if (!progress.is_none() && f != reported) progress(reported = f);
+            } catch (py::error_already_set& e) {
+                raised = std::make_unique<py::error_already_set>(std::move(e));
+                control.cancel = true;
+            }
+            wait.lock();
+        }
+        wait.unlock();
+        worker.join();
     }
+    if (raised) throw std::move(*raised);
+    if (failure) std::rethrow_exception(failure);
+    if (!progress.is_none()) progress(1.0);
 }
 
 // An image without a surface cell: an error when every sample is NaN, else a warning.
@@ -224,17 +292,19 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
                   py::object r, const std::string& method, py::object level, py::object tables, bool paper,
                   py::object composite, py::object normals, const std::string& quant, py::object refine,
                   double clamp_step, py::object window, py::object view, py::object view_dir, double scale,
-                  py::object lights, bool headlight, py::object color, int threads, bool skip, bool occlusion,
-                  bool keep_cells, bool stats) {
+                  py::object size, py::object frame, py::object lights, bool headlight, py::object color, int threads,
+                  bool skip, bool occlusion, bool keep_cells, bool straight_alpha, py::object progress, bool stats) {
     PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
     if (kept && (!spacing.is_none() || axes != "zyx"))
         throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
     const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
     RenderOptions opt = renderOptions(iso, paper, composite, normals, quant, refine, clamp_step, window);
-    const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color);
     opt.view = scene.view;
     opt.lighting = scene.lighting;
     opt.threads = threadsArg(threads);
+    if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+        throw py::type_error("progress must be callable (it is called with the fraction done, 0..1)");
     opt.skip = skip;
     opt.occlusion = occlusion;
     opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
@@ -242,9 +312,10 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.table_name = chosen.name;
     Image image;
     RenderStats st;
-    renderWithoutGil(kept, pv, *chosen.table, opt, image, &st);
+    renderWatched(kept, pv, *chosen.table, opt, image, &st, progress);
     if (st.surface_cells == 0) warnOfEmptyImage(pv, st);
-    py::array out = imageToArray(std::move(image));
+    if (straight_alpha) toStraightAlpha(image);
+    py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;
     return py::make_tuple(out, parseJson(statsJson(st)));
 }
@@ -267,12 +338,20 @@ paper    the paper's renderer (composite "add", normals "table"); default compos
 quant "cell" | "clamp" | "scale", refine, clamp_step, window=(lo, hi): as isorender's options
 view=(azimuth, elevation) degrees, view_dir=(x, y, z), scale (pixels per minimum spacing),
 lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
+size=(W, H)  the image's size in pixels, the volume fitted into it (isorender --size WxH;
+         instead of scale)
+frame    "box" (default: the volume's box fills the image) or "sphere" (its bounding sphere
+         does: every view the same size, for turntables; isorender --frame)
 threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
 keep_cells  with an isoplane.Renderer: keep this isovalue's surface cells for its next images
          (several views of one isovalue; the first collects them, the later ones read them
          instead of the volume; the same images; docs/renderer.md "Sequences")
+straight_alpha  return straight (not premultiplied) colour, clamped to 0..1, as matplotlib's
+         imshow and PIL expect; the default premultiplied image is isorender's --raw-out
+progress a callable, called with the fraction done (0..1) about every 20 ms and with 1.0 at the end
 stats    also return isorender's --stats dict: (image, stats)
-The GIL is released while rendering.)doc";
+The GIL is released while rendering; Ctrl-C (KeyboardInterrupt) stops a render within about
+20 ms plus a few blocks.)doc";
 
 void bindRenderFunction(py::module_& m) {
     m.def("render", &render, py::arg("volume"), py::arg("iso") = py::none(), py::kw_only(),
@@ -281,10 +360,11 @@ void bindRenderFunction(py::module_& m) {
           py::arg("tables") = py::none(), py::arg("paper") = false, py::arg("composite") = py::none(),
           py::arg("normals") = py::none(), py::arg("quant") = "cell", py::arg("refine") = py::none(),
           py::arg("clamp_step") = 1.0, py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0),
-          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("lights") = py::none(),
+          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
+          py::arg("frame") = py::none(), py::arg("lights") = py::none(),
           py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
           py::arg("skip") = true, py::arg("occlusion") = true, py::arg("keep_cells") = false,
-          py::arg("stats") = false, kRenderDoc);
+          py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, kRenderDoc);
 }
 
 void bindRendererClass(py::module_& m) {
@@ -310,7 +390,8 @@ image at a time per Renderer (calls from several threads wait for each other).)d
 
 py::object reference(py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays,
                      bool front_only, const std::string& normals, bool analytic, py::object view, py::object view_dir,
-                     double scale, py::object lights, bool headlight, py::object color, int threads, bool stats) {
+                     double scale, py::object size, py::object frame, py::object lights, bool headlight,
+                     py::object color, int threads, bool straight_alpha, bool stats) {
     if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
     ReferenceOptions opt;
     opt.iso = iso;
@@ -331,7 +412,7 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
         else
             throw py::value_error("analytic=True needs volume 'builtin:sphere[:N]' or 'builtin:marschner-lobb[:N]'");
     }
-    const Scene scene = sceneArgs(view, view_dir, scale, lights, headlight, color);
+    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color);
     opt.view = scene.view;
     opt.lighting = scene.lighting;
     opt.threads = threadsArg(threads);
@@ -342,7 +423,8 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
         py::gil_scoped_release release;
         image = renderReference(pv.volume, opt, &st);
     }
-    py::array out = imageToArray(std::move(image));
+    if (straight_alpha) toStraightAlpha(image);
+    py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;
     return py::make_tuple(out, parseJson(referenceStatsJson(st)));
 }
@@ -351,14 +433,15 @@ void bindReferenceFunction(py::module_& m) {
     m.def("reference", &reference, py::arg("volume"), py::arg("iso"), py::kw_only(), py::arg("spacing") = py::none(),
           py::arg("axes") = "zyx", py::arg("rays") = 4, py::arg("front_only") = false,
           py::arg("normals") = "trilinear", py::arg("analytic") = false, py::arg("view") = py::make_tuple(30.0, 20.0),
-          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("lights") = py::none(),
+          py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
+          py::arg("frame") = py::none(), py::arg("lights") = py::none(),
           py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
-          py::arg("stats") = false, R"doc(
+          py::arg("straight_alpha") = false, py::arg("stats") = false, R"doc(
 The reference ray cast of the trilinear isosurface (isoref; docs/reference.md) on the pixel grid
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
-surface. The GIL is released while tracing.)doc");
+surface. size, frame and straight_alpha as render()'s. The GIL is released while tracing.)doc");
 }
 
 }  // namespace

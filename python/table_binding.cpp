@@ -70,7 +70,7 @@ Scheme schemeArg(const std::string& name) {
     return s;
 }
 
-Table openTable(const std::string& path, const std::string& verify, const std::string& load) {
+Table openTable(const PathArg& path, const std::string& verify, const std::string& load) {
     if (verify != "full" && verify != "structure")
         throw py::value_error("verify must be 'full' (every checksum) or 'structure' (header and directory)");
     if (load != "map" && load != "read") throw py::value_error("load must be 'map' or 'read'");
@@ -146,7 +146,7 @@ std::string tableRepr(const Table& t) {
            " level=" + py::str(py::float_(i.level)).cast<std::string>() + " entries=" + std::to_string(i.entries) + ">";
 }
 
-Table generateAndOpen(const std::string& path, int r, const std::string& method, const std::string& scheme,
+Table generateAndOpen(const PathArg& path, int r, const std::string& method, const std::string& scheme,
                       py::object level, int zstd_level, int threads) {
     if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
     if (zstd_level < 0 || zstd_level > 19) throw py::value_error("zstd_level must be 0 (uncompressed) .. 19");
