@@ -48,7 +48,8 @@ def size_range(sizes):
 def run_isoplane(args, pipeline):
     cmd = [os.path.join(args.bin, "isorender"), args.input, "--iso", repr(args.iso), "--turntable",
            str(args.frames), "--view", args.view, "--threads", str(args.threads), "--tables", args.tables,
-           "-o", os.path.join(args.out, f"{pipeline}%03d.png"), "--stats", "--quiet"]
+           "-o", os.path.join(args.out, f"{pipeline}%03d.png"), "--stats", "--quiet",
+           "--frame", "box"]  # the pixel grid vtk_peer.make_camera gives VTK for each azimuth
     if pipeline == "paper":
         cmd.append("--paper")
     t0, cpu0 = time.perf_counter(), children_cpu()
