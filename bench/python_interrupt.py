@@ -3,7 +3,7 @@
 builtin:marschner-lobb:320 at scale 2 in a loop through one Renderer; SIGINT is sent after a
 delay that differs from run to run; the child stamps the moment its KeyboardInterrupt arrives.
 
-    PYTHONPATH=build/python bench/python_interrupt.py [--runs 7] [--tables DIR]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_interrupt.py [--runs 7] [--tables DIR]
 
 Prints one JSON line per thread count (1 and 2) with every latency in ms and their median.
 """

@@ -3,7 +3,7 @@
 the wall time of one render() call as Python sees it (the call's own cost included: argument
 checks, the watched render thread, the image array) and the renderer's render_s.
 
-    bench/python_render_loop.py --variant LABEL=PYTHONPATH_DIR [...] [--input builtin:sphere:256]
+    /usr/bin/python3 bench/python_render_loop.py --variant LABEL=PYTHONPATH_DIR [...] [--input builtin:sphere:256]
                                 [--iso 127.5] [--frames 24] [--threads 2] [--rounds 5]
                                 [--tables DIR]
 

@@ -51,12 +51,14 @@ def show(volume, iso=None, *, view=(30.0, 20.0), **options):
                                    readout_format=".4g"),
     }
     picture = widgets.Image(format="png")
-    figures = widgets.Label()
+    figures = widgets.HTML()  # a Label would cut the line short
 
     def draw(change=None):
         image, stats = renderer.render(controls["iso"].value,
                                        view=(controls["azimuth"].value, controls["elevation"].value), **options)
         picture.value = png_bytes(image)
+        # Shown at its own size: one image pixel per screen pixel, as the PNG output of render().
+        picture.width, picture.height = str(stats["width"]), str(stats["height"])
         figures.value = "%dx%d, %.1f ms, %d surface cells (%s)" % (
             stats["width"], stats["height"], 1000 * stats["render_s"], stats["surface_cells"],
             stats["surface_cells_kept"])
