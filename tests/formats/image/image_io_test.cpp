@@ -395,3 +395,21 @@ TEST_CASE("writes replace an existing file whole", "[image]") {
     CHECK(readRawRgba(path).width == 2);
     CHECK(noTemporaries());
 }
+
+TEST_CASE("encodePngImage gives the bytes writePng writes, 8 and 16 bits, with and without a background",
+          "[image]") {
+    Image image = gridImage(37, 23, 255);
+    image.rgba[4 * 5 + 3] = 0.25f;  // a partly covered pixel: straight alpha divides it
+    const float background[3] = {0.2f, 0.4f, 0.6f};
+    for (int bits : {8, 16})
+        for (const float* bg : {static_cast<const float*>(nullptr), background}) {
+            const std::string path = tempPath("encoded.png");
+            writePng(path, image, bits, bg);
+            CHECK(encodePngImage(image, bits, bg) == readBytes(path));
+        }
+    requireErrorContaining([&] { encodePngImage(image, 12); }, "bit depth 12", "8 or 16");
+    requireErrorContaining([&] { encodePngImage(Image()); }, "0x0", "non-empty");
+    Image bad = gridImage(3, 2, 255);
+    bad.rgba[4 * 4 + 1] = NAN;
+    requireErrorContaining([&] { encodePngImage(bad); }, "pixel (1, 1)", "non-finite");
+}
