@@ -5,11 +5,13 @@
 
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <exception>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -220,16 +222,15 @@ RenderOptions renderOptions(py::object iso, bool paper, py::object composite, py
     return opt;
 }
 
-// The image, rendered on a thread of its own without the GIL while this thread watches it: every
-// kPollMs it takes the GIL to run Python's signal handlers (so that Ctrl-C raises KeyboardInterrupt
-// within about that time plus a few blocks) and to report the fraction done to progress. An
-// exception from either cancels the render, which is waited for, and is raised.
+// Runs work on a thread of its own without the GIL while this thread watches it: every kPollMs it
+// takes the GIL to run Python's signal handlers (so that Ctrl-C raises KeyboardInterrupt within
+// about that time plus the work's next look at cancel) and to report fraction() to progress. An
+// exception from either sets cancel, the work is waited for, and the exception is raised; else
+// the work's own exception is rethrown, or progress gets 1.0.
 constexpr int kPollMs = 20;
 
-void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, RenderOptions opt, Image& image,
-                   RenderStats* st, py::handle progress) {
-    RenderControl control;
-    opt.control = &control;
+void runWatched(const std::function<void()>& work, const std::function<double()>& fraction, std::atomic<bool>& cancel,
+                py::handle progress) {
     std::mutex lock;
     std::condition_variable finished;
     bool done = false;
@@ -239,13 +240,7 @@ void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, Ren
         py::gil_scoped_release release;
         std::thread worker([&] {
             try {
-                if (kept) {
-                    std::lock_guard<std::mutex> hold(kept->busy);
-                    kept->renderer->render(table, opt, image, st);
-                } else {
-                    Renderer renderer(pv.volume);
-                    renderer.render(table, opt, image, st);
-                }
+                work();
             } catch (...) {
                 failure = std::current_exception();
             }
@@ -261,11 +256,11 @@ void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, Ren
             py::gil_scoped_acquire gil;
             try {
                 if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-                const double f = control.fraction();
+                const double f = fraction();
                 if (!progress.is_none() && f != reported) progress(reported = f);
             } catch (py::error_already_set& e) {
                 raised = std::make_unique<py::error_already_set>(std::move(e));
-                control.cancel = true;
+                cancel = true;
             }
             wait.lock();
         }
@@ -275,6 +270,29 @@ void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, Ren
     if (raised) throw std::move(*raised);
     if (failure) std::rethrow_exception(failure);
     if (!progress.is_none()) progress(1.0);
+}
+
+// The image, watched by runWatched: with the kept renderer of an isoplane.Renderer, else a new one.
+void renderWatched(PyRenderer* kept, const PyVolume& pv, const Table& table, RenderOptions opt, Image& image,
+                   RenderStats* st, py::handle progress) {
+    RenderControl control;
+    opt.control = &control;
+    runWatched(
+        [&] {
+            if (kept) {
+                std::lock_guard<std::mutex> hold(kept->busy);
+                kept->renderer->render(table, opt, image, st);
+            } else {
+                Renderer renderer(pv.volume);
+                renderer.render(table, opt, image, st);
+            }
+        },
+        [&] { return control.fraction(); }, control.cancel, progress);
+}
+
+void checkProgress(py::handle progress) {
+    if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+        throw py::type_error("progress must be callable (it is called with the fraction done, 0..1)");
 }
 
 // An image without a surface cell: an error when every sample is NaN, else a warning.
@@ -303,8 +321,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.view = scene.view;
     opt.lighting = scene.lighting;
     opt.threads = threadsArg(threads);
-    if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-        throw py::type_error("progress must be callable (it is called with the fraction done, 0..1)");
+    checkProgress(progress);
     opt.skip = skip;
     opt.occlusion = occlusion;
     opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
@@ -391,7 +408,7 @@ image at a time per Renderer (calls from several threads wait for each other).)d
 py::object reference(py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays,
                      bool front_only, const std::string& normals, bool analytic, py::object view, py::object view_dir,
                      double scale, py::object size, py::object frame, py::object lights, bool headlight,
-                     py::object color, int threads, bool straight_alpha, bool stats) {
+                     py::object color, int threads, bool straight_alpha, py::object progress, bool stats) {
     if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
     ReferenceOptions opt;
     opt.iso = iso;
@@ -416,13 +433,23 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
     opt.view = scene.view;
     opt.lighting = scene.lighting;
     opt.threads = threadsArg(threads);
+    checkProgress(progress);
     const PyVolume pv = toVolume(volume_obj, spacing, axes);
     Image image;
     ReferenceStats st;
-    {
-        py::gil_scoped_release release;
-        image = renderReference(pv.volume, opt, &st);
-    }
+    // The rows done, and a stop request the workers see after their next row (runTasks hands out
+    // no row after an exception).
+    std::atomic<bool> cancel{false};
+    std::atomic<uint64_t> rows_done{0}, rows{0};
+    opt.progress = [&](uint64_t done, uint64_t total) {
+        rows = total;
+        uint64_t seen = rows_done.load();  // workers finish rows out of order: keep the largest count
+        while (seen < done && !rows_done.compare_exchange_weak(seen, done)) {
+        }
+        if (cancel.load(std::memory_order_relaxed)) throw Error("The reference render was cancelled.");
+    };
+    runWatched([&] { image = renderReference(pv.volume, opt, &st); },
+               [&] { return rows.load() ? double(rows_done.load()) / double(rows.load()) : 0.0; }, cancel, progress);
     if (straight_alpha) toStraightAlpha(image);
     py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;
@@ -436,12 +463,13 @@ void bindReferenceFunction(py::module_& m) {
           py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
           py::arg("frame") = py::none(), py::arg("lights") = py::none(),
           py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
-          py::arg("straight_alpha") = false, py::arg("stats") = false, R"doc(
+          py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, R"doc(
 The reference ray cast of the trilinear isosurface (isoref; docs/reference.md) on the pixel grid
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
-surface. size, frame and straight_alpha as render()'s. The GIL is released while tracing.)doc");
+surface. size, frame, straight_alpha and progress as render()'s. The GIL is released while
+tracing; Ctrl-C stops it after the rows being traced.)doc");
 }
 
 }  // namespace

@@ -114,6 +114,20 @@ def test_an_exception_in_progress_stops_the_render(table):
                           isoplane.render(sphere(200), 127.5, table=table, view=(10, 5)))
 
 
+def test_the_reference_ray_caster_reports_progress_and_stops_on_an_exception():
+    seen = []
+    image = isoplane.reference("builtin:sphere:48", 127.5, rays=1, threads=2, progress=seen.append)
+    assert seen[-1] == 1.0 and seen == sorted(seen) and all(0 <= f <= 1 for f in seen)
+    assert np.array_equal(image, isoplane.reference("builtin:sphere:48", 127.5, rays=1, threads=2))
+
+    def stop(fraction):
+        if fraction > 0:
+            raise RuntimeError("enough rows")
+
+    with pytest.raises(RuntimeError, match="enough rows"):
+        isoplane.reference("builtin:sphere:200", 127.5, rays=4, scale=3, threads=1, progress=stop)
+
+
 def test_ctrl_c_stops_a_long_render_within_a_fraction_of_a_second(table_path):
     """A child process renders for seconds; SIGINT must end the render with KeyboardInterrupt soon."""
     child = textwrap.dedent("""
