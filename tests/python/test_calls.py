@@ -177,6 +177,7 @@ def test_size_and_frame_equal_isorender_size_and_frame(tmp_path, table_path, tab
         image = isoplane.render(vol, None, table=table_path, **kwargs)
         assert np.array_equal(image.view(np.uint32), isoplane.read_image(out).view(np.uint32))
     assert isoplane.render(vol, None, table=table, size=(200, 120)).shape == (120, 200, 4)
+    assert isoplane.reference(vol, 127.5, rays=1, size=(200, 120), frame="sphere").shape == (120, 200, 4)
     with pytest.raises(ValueError, match="size or scale"):
         isoplane.render(vol, None, table=table, size=(200, 120), scale=2)
     with pytest.raises(ValueError, match="frame must be"):
