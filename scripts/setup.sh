@@ -10,6 +10,8 @@ packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libhdf5-dev libzs
 packages+=(python3-setuptools python3-wheel python3-pip python3-venv)
 # DICOM series (GDCM); NIfTI files from a second writer in the tests (nibabel).
 packages+=(libgdcm-dev python3-nibabel)
+# Notebooks: ipywidgets for isoplane.show, nbclient and a kernel for its test.
+packages+=(python3-ipywidgets jupyter-notebook python3-nbclient python3-ipykernel)
 packages+=("$@")
 missing=()
 for p in "${packages[@]}"; do
