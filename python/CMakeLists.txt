@@ -6,8 +6,7 @@ pybind11_add_module(isoplane_python MODULE
   table_binding.cpp
   volume_binding.cpp
   render_binding.cpp
-  image_binding.cpp
-  python_layer.cpp)
+  image_binding.cpp)
 set_target_properties(isoplane_python PROPERTIES
   OUTPUT_NAME _isoplane
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/isoplane)
@@ -17,7 +16,8 @@ target_link_libraries(isoplane_python PRIVATE
   isoplane_table_locator isoplane_tablegen isoplane_parallel isoplane_runtime)
 
 include(GNUInstallDirs)
-set(package_sources ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__init__.py ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__main__.py)
+set(package_sources ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__init__.py ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__main__.py
+                    ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/_layer.py)
 foreach(file ${package_sources})
   get_filename_component(name ${file} NAME)
   configure_file(${file} ${CMAKE_BINARY_DIR}/python/isoplane/${name} COPYONLY)
@@ -74,8 +74,3 @@ install(TARGETS isoplane_python LIBRARY DESTINATION ${python_install_destination
 install(FILES ${package_sources} ${CMAKE_CURRENT_BINARY_DIR}/installed/_paths.py
         DESTINATION ${python_install_destination}/isoplane COMPONENT python)
 
-# The Python layer (python_layer.py) compiled in as a string, regenerated when the file changes.
-file(READ ${CMAKE_CURRENT_SOURCE_DIR}/python_layer.py ISOPLANE_PYTHON_LAYER)
-configure_file(python_layer_source.h.in ${CMAKE_BINARY_DIR}/generated/python/python_layer_source.h @ONLY)
-target_include_directories(isoplane_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python_layer.py)

@@ -63,9 +63,6 @@ void bindTable(py::module_& m);
 void bindVolume(py::module_& m);
 void bindRender(py::module_& m);
 void bindImage(py::module_& m);
-// The module's Python layer (python/python_layer.py, run at import): isoplane.Image, show(), and
-// short TypeErrors for calls whose arguments do not match, wrapped around every function.
-void addPythonLayer(py::module_& m);
 
 }  // namespace python
 }  // namespace isoplane

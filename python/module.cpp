@@ -17,5 +17,4 @@ PYBIND11_MODULE(_isoplane, m) {
     isoplane::python::bindVolume(m);
     isoplane::python::bindImage(m);
     isoplane::python::bindRender(m);
-    isoplane::python::addPythonLayer(m);
 }

@@ -1,5 +1,6 @@
-# The isoplane module's Python layer, compiled into the module and run in its namespace when it is
-# imported (python/python_layer.cpp): what is easier said in Python than through pybind11.
+# The isoplane package's Python layer over the compiled module (isoplane._isoplane), whose names it
+# takes as its own and re-exports through isoplane/__init__.py: what is easier said in Python
+# than through pybind11.
 #   Image: the premultiplied image arrays the module returns, displayed by Jupyter (_repr_png_).
 #   show(): turn a volume and slide its isovalue in a notebook (ipywidgets), on a kept Renderer.
 #   Short TypeErrors: pybind11 answers a call whose arguments do not match with every overload and
@@ -11,6 +12,9 @@ import os as _os
 import re as _re
 
 import numpy as _numpy
+
+from . import _isoplane as _compiled
+from ._isoplane import *  # noqa: F401,F403 (wrapped below, then re-exported by the package)
 
 
 class Image(_numpy.ndarray):
@@ -138,7 +142,7 @@ def _accepts(kind, value):
     if kind == "os.PathLike":
         return isinstance(value, (str, bytes, _os.PathLike))
     if kind.startswith("isoplane."):
-        cls = globals().get(kind[len("isoplane."):])
+        cls = globals().get(kind.rsplit(".", 1)[1])
         return cls is None or isinstance(value, cls)
     return True
 
@@ -198,9 +202,9 @@ def _with_short_errors(function, name, is_method):
 def _wrap_module():
     builtin = type(len)
     for key, value in list(globals().items()):
-        if isinstance(value, builtin) and getattr(value, "__module__", None) == "isoplane":
+        if isinstance(value, builtin) and getattr(value, "__module__", None) == _compiled.__name__:
             globals()[key] = _with_short_errors(value, key, False)
-        elif isinstance(value, type) and value.__module__ == "isoplane" and value is not Image:
+        elif isinstance(value, type) and value.__module__ == _compiled.__name__:
             for attr, member in list(vars(value).items()):
                 if attr.startswith("__") and attr != "__init__":
                     continue
