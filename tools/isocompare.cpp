@@ -9,6 +9,7 @@
 #include "render/metrics/metrics.h"
 #include "runtime/isoplane.h"
 #include "tools/cli.h"
+#include "tools/output_paths.h"
 
 namespace {
 
@@ -53,6 +54,7 @@ int run(int argc, char** argv) {
         .text("--diff", "OUT.png", "write min(1, G*|A-B|) per channel; holes magenta, extra pixels cyan", &diff_path)
         .positive("--diff-gain", "G", "the gain G of --diff, above 0 (default 4)", &gain);
     if (!p.parse(argc, argv)) return 0;
+    cli::refuseOutputsOverInputs({{paths[0], "REFERENCE"}, {paths[1], "IMAGE"}}, {{diff_path, "--diff"}});
     const Image ref = readImage(paths[0]);
     const Image img = readImage(paths[1]);
     if (ref.width != img.width || ref.height != img.height) {

@@ -11,6 +11,7 @@
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
+#include "tools/output_paths.h"
 #include "tools/json.h"
 #include "tools/render_cli.h"
 
@@ -102,6 +103,7 @@ int run(int argc, char** argv) {
     if (!parseCommand(argc, argv, c)) return 0;
     const cli::SharedRenderOptions& shared = c.shared;
     // Before the render, so that a refused destination costs nothing.
+    cli::refuseOutputsOverInputs(cli::volumeInputs(c.input), {{shared.output, "-o"}, {shared.raw_out, "--raw-out"}});
     if (!shared.output.empty()) checkDestination(shared.output, "PNG");
     if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
     c.opt.view = shared.view;

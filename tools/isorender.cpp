@@ -17,6 +17,7 @@
 #include "tools/cli.h"
 #include "tools/frame_sequence.h"
 #include "tools/json.h"
+#include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
 #include "tools/table_locator.h"
@@ -197,17 +198,33 @@ void printSequenceStats(size_t frames, const Timings& t, double wall) {
     std::puts(o.text().c_str());
 }
 
+// Before anything is read or written, so that a refused destination costs nothing: no output
+// may replace an input (the volume, its data file, the table, the views file) or another
+// output, whichever frame's; the first frame's destinations must be writable.
+void checkFiles(const Command& c, const std::vector<cli::Frame>& frames) {
+    const cli::SharedRenderOptions& shared = c.shared;
+    std::vector<cli::CommandFile> inputs = cli::volumeInputs(c.input);
+    inputs.push_back({c.table.path(), c.table.file.empty() ? "the table" : "--table"});
+    inputs.push_back({c.sequence.views_file, "--views"});
+    std::vector<cli::CommandFile> outputs;
+    for (const cli::Frame& frame : frames) {
+        const auto name = [&](const std::string& pattern) {
+            return pattern.empty() || !c.sequence.isSequence() ? pattern : cli::frameFileName(pattern, frame.number);
+        };
+        outputs.push_back({name(shared.output), "-o"});
+        outputs.push_back({name(shared.raw_out), "--raw-out"});
+    }
+    cli::refuseOutputsOverInputs(inputs, outputs);
+    if (!frames.empty() && !outputs[0].path.empty()) checkDestination(outputs[0].path, "PNG");
+    if (!frames.empty() && !outputs[1].path.empty()) checkDestination(outputs[1].path, "raw RGBA image");
+}
+
 int run(int argc, char** argv) {
     Command c;
     std::vector<cli::Frame> frames;
     if (!parseCommand(argc, argv, c, &frames)) return 0;
     const cli::SharedRenderOptions& shared = c.shared;
-    // Before the render, so that a refused destination costs nothing.
-    const auto first = [&](const std::string& pattern) {
-        return c.sequence.isSequence() ? cli::frameFileName(pattern, 0) : pattern;
-    };
-    if (!shared.output.empty()) checkDestination(first(shared.output), "PNG");
-    if (!shared.raw_out.empty()) checkDestination(first(shared.raw_out), "raw RGBA image");
+    checkFiles(c, frames);
     c.opt.view = shared.view;
     c.opt.lighting = shared.lighting(c.opt.lighting);
     c.opt.threads = shared.threads;

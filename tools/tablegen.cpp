@@ -17,6 +17,7 @@
 #include "tools/cli.h"
 #include "tools/cli_args.h"
 #include "tools/json.h"
+#include "tools/output_paths.h"
 
 using namespace isoplane;
 
@@ -137,12 +138,19 @@ int writeSceneTables(const Options& o) {
         cli::warn("tablegen", o.scene_volume + " has no surface cell at the isovalue " + json::number(tuples.iso, "%g") +
                                   " (its samples lie in " + json::number(tuples.data_min, "%g") + ".." +
                                   json::number(tuples.data_max, "%g") + "); the scene table holds no class");
+    // Before any is written: no scene table may replace the volume's files (or another's).
+    std::vector<cli::CommandFile> outputs;
+    for (Method m : q.methods)
+        outputs.push_back({q.out_dir + "/" + sceneTableName(o.scene_volume, tuples, o.scene, r, m, q.scheme, level),
+                           std::string("the ") + methodName(m) + " scene table"});
+    cli::refuseOutputsOverInputs(cli::volumeInputs(o.scene_volume, "--scene"), outputs);
     const SchemeEnumeration e = enumerateScheme(q.scheme, r, q.threads);
-    for (Method m : q.methods) {
+    for (size_t k = 0; k < q.methods.size(); ++k) {
+        const Method m = q.methods[k];
         GeneratedTable t = generateSceneTable(e, m, level, tuples.keys, q.threads);
         const auto cells = holeAndAmbiguousCells(tuples, t, r);
         std::vector<SectionPayload> sections = tableSections(t);
-        const std::string path = q.out_dir + "/" + sceneTableName(o.scene_volume, tuples, o.scene, r, m, q.scheme, level);
+        const std::string& path = outputs[k].path;
         writeTableFile(path, t.params, sections, q.zstd_level);
         struct stat st {};
         ::stat(path.c_str(), &st);
@@ -162,6 +170,14 @@ int writeSceneTables(const Options& o) {
 // The full tables of every r and method asked for, with one summary row per file (quiet: none).
 int writeStandardTables(const Options& o) {
     const auto start = std::chrono::steady_clock::now();
+    // The manifest must not replace a table of the set.
+    std::vector<cli::CommandFile> outputs;
+    for (int r : o.set.ranges)
+        for (Method m : o.set.methods)
+            outputs.push_back({o.set.out_dir + "/" + standardTableName(r, m, o.set.scheme, o.set.have_level ? o.set.level : midpointLevel(r)),
+                               "a table of the set"});
+    outputs.push_back({o.manifest_path, "--manifest"});
+    cli::refuseOutputsOverInputs({}, outputs);
     cli::Progress progress("tablegen", "generating and writing tables");
     const std::vector<WrittenTable> tables = writeTableSet(o.set, progress.callback());
     progress.finish();

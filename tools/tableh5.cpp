@@ -7,6 +7,7 @@
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
+#include "tools/output_paths.h"
 
 namespace {
 
@@ -32,6 +33,9 @@ int run(int argc, char** argv) {
             .action("--uncompressed", "store the sections raw", [&level] { level = 0; });
     }
     if (!p.parse(argc, argv, command == "export" || command == "import" ? 2 : 1)) return 0;
+    if (command == "export" || command == "import")
+        cli::refuseOutputsOverInputs({{in, command == "export" ? "TABLE.iptab" : "IN.h5"}},
+                                     {{out, command == "export" ? "OUT.h5" : "OUT.iptab"}});
     if (command == "export") exportTableHdf5(in, out);
     else if (command == "import") importTableHdf5(in, out, level);
     else throw cli::UsageError(command.empty() ? "no command given (export or import)" : "unknown command '" + command + "'");

@@ -8,7 +8,8 @@ add_library(isoplane_volume STATIC
   npy_reader.cpp
   hdf5_reader.cpp
   builtin.cpp
-  slab.cpp)
+  slab.cpp
+  volume_files.cpp)
 target_include_directories(isoplane_volume PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(isoplane_volume PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(isoplane_volume PRIVATE ${HDF5_C_DEFINITIONS})

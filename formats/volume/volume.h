@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace isoplane {
 
@@ -70,5 +71,12 @@ struct VolumeLoadOptions {
 // (NIfTI-1), *.npy (NumPy), FILE.h5:/path/to/dataset (HDF5), anything else with options.have_raw_layout (raw).
 // Throws isoplane::Error naming the file and the field on any problem; never reads past a buffer.
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options = {});
+
+// The files loadVolume(spec) or loadVolumeOrBuiltin(spec) reads, for a tool to check that it will
+// not write over them: the file itself; FILE.h5 of FILE.h5:/dataset; with a NRRD header naming a
+// 'data file', that file too (found as the reader finds it); none for builtin:. A header that
+// cannot be read or parsed gives itself alone (loading it says what is wrong). Reads at most the
+// first MiB of a NRRD header, and only of a regular file (it never waits on a FIFO); never throws.
+std::vector<std::string> volumeFiles(const std::string& spec);
 
 }  // namespace isoplane

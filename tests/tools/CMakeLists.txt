@@ -53,3 +53,15 @@ if(nlohmann_json_FOUND)
 else()
   message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
+
+# No tool writes over its inputs (tools/output_paths.h): the check, and every tool that writes.
+isoplane_add_test(output_paths_test
+  SOURCES output_paths_test.cpp
+  LIBS isoplane_cli)
+target_compile_definitions(output_paths_test PRIVATE ISORENDER_EXE_DIR="$<TARGET_FILE_DIR:isorender>")
+add_dependencies(output_paths_test isorender isoref isocompare tableh5 tablegen)
+if(ISOPLANE_HAVE_MPI)
+  target_compile_definitions(output_paths_test PRIVATE ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>"
+    MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(output_paths_test isorender-mpi)
+endif()

@@ -1,0 +1,65 @@
+// The files a volume argument reads (volume.h: volumeFiles).
+#include "formats/volume/volume.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cstring>
+#include <exception>
+#include <vector>
+
+#include "formats/volume/readers.h"
+
+namespace isoplane {
+namespace {
+
+bool endsWithNoCase(const std::string& s, const char* suffix) {
+    const size_t n = std::strlen(suffix);
+    if (s.size() < n) return false;
+    for (size_t i = 0; i < n; ++i)
+        if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != suffix[i]) return false;
+    return true;
+}
+
+// The start of a regular file, at most `limit` bytes; empty for anything else (never waits on a
+// FIFO or a device).
+std::vector<char> regularFileStart(const std::string& path, size_t limit) {
+    std::vector<char> text;
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return text;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+        text.resize(limit);
+        size_t got = 0;
+        for (ssize_t n; got < limit && (n = ::read(fd, text.data() + got, limit - got)) > 0;) got += size_t(n);
+        text.resize(got);
+    }
+    ::close(fd);
+    return text;
+}
+
+}  // namespace
+
+std::vector<std::string> volumeFiles(const std::string& spec) {
+    if (spec.rfind("builtin:", 0) == 0) return {};
+    std::string h5_file, h5_dataset;
+    if (splitHdf5Spec(spec, &h5_file, &h5_dataset)) return {h5_file};
+    std::vector<std::string> files{spec};
+    if (!endsWithNoCase(spec, ".nhdr") && !endsWithNoCase(spec, ".nrrd")) return files;
+    const std::vector<char> text = regularFileStart(spec, size_t(1) << 20);
+    try {
+        const NrrdHeader h = parseNrrdHeader(text.data(), text.size(), spec);
+        if (!h.data_file.empty()) {
+            const size_t slash = spec.rfind('/');
+            const std::string folder = slash == std::string::npos ? std::string() : spec.substr(0, slash + 1);
+            files.push_back(h.data_file[0] == '/' ? h.data_file : folder + h.data_file);
+        }
+    } catch (const std::exception&) {
+        // Loading the header says what is wrong with it.
+    }
+    return files;
+}
+
+}  // namespace isoplane
