@@ -17,6 +17,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <memory>
 #include <string>
@@ -34,6 +35,8 @@
 #include "tools/cli.h"
 #include "tools/json.h"
 #include "tools/mpi_composite.h"
+#include "tools/mpi_liveness.h"
+#include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
 
@@ -59,13 +62,18 @@ volatile sig_atomic_t g_stage = 0;
 const char* const kStages[] = {"start", "reading the slab", "opening the table", "building the min-max blocks",
                                "rendering", "compositing", "writing", "statistics"};
 enum Stage { kStart, kReading, kTable, kBlocks, kRendering, kCompositing, kWriting, kStatistics };
-int g_rank = 0, g_size = 1, g_timeout = 600;
+int g_rank = 0, g_size = 0, g_timeout = 600;  // g_size 0: before MPI_Init
+double g_stall_timeout = 10;  // --stall-timeout
+Heartbeat* g_heartbeat = nullptr;
 double g_agreement_wait_s = 0;  // how long the last agreement waited for the other processes
 
 void onTimeout(int) {
     char msg[256];
-    const int len = std::snprintf(msg, sizeof msg, "isorender-mpi: rank %d of %d: no result after %d s (while %s); stopping\n",
-                                  g_rank, g_size, g_timeout, kStages[g_stage]);
+    // Before MPI_Init has returned the process has no rank yet.
+    const int len = g_size > 0 ? std::snprintf(msg, sizeof msg, "isorender-mpi: rank %d of %d: no result after %d s (while %s); stopping\n",
+                                               g_rank, g_size, g_timeout, kStages[g_stage])
+                               : std::snprintf(msg, sizeof msg, "isorender-mpi: no result after %d s (while starting MPI); stopping\n",
+                                               g_timeout);
     if (len > 0) (void)!write(2, msg, size_t(len));
     _exit(cli::kExitFailure);
 }
@@ -95,7 +103,9 @@ void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
     }
     int mine = error.empty() ? g_size : g_rank, first = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    MPI_Request request;
+    MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm, &request);
+    waitSleeping(&request);
     g_agreement_wait_s = seconds(t0);
     if (first == g_size) return;
     if (!error.empty())
@@ -124,6 +134,8 @@ void declareOptions(cli::Parser& p, Command& c) {
     p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
         .integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
                  "S seconds (default 600; 0: never)", &g_timeout, 0, 1000000000)
+        .number("--stall-timeout", "S", "end the job when a process has not been heard from for S seconds:\n"
+                "stopped (SIGSTOP), frozen or unreachable (default 10; 0: never)", &g_stall_timeout, 0, 1e9)
         .epilog(kEpilog);
 }
 
@@ -142,14 +154,77 @@ int parseOn(int argc, char** argv, Command& c, bool speak) {
     }
 }
 
-// Every process gets the same command line; rank 0 parses it first and alone answers --help and
-// --version or says what is wrong, so that each is said once; the others parse it once rank 0 has
-// accepted it. -1: go on; otherwise every process's exit status.
+// Rank 0's text (its length first), on every process.
+std::string broadcastText(MPI_Comm comm, const std::string& mine) {
+    unsigned long long size = mine.size();
+    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+    std::string text = g_rank == 0 ? mine : std::string(size_t(size), '\0');
+    if (size > 0) MPI_Bcast(&text[0], int(size), MPI_CHAR, 0, comm);
+    return text;
+}
+
+std::vector<std::string> splitOnNul(const std::string& joined) {
+    std::vector<std::string> out;
+    for (size_t start = 0, end; start < joined.size(); start = end + 1) {
+        end = joined.find('\0', start);
+        if (end == std::string::npos) end = joined.size();
+        out.push_back(joined.substr(start, end - start));
+    }
+    return out;
+}
+
+// How this process's arguments differ from rank 0's, naming the option whose name or value
+// differs first ("option --iso: '140' here, '100' on rank 0"); empty when they are the same.
+std::string argumentDifference(const std::vector<std::string>& mine, const std::vector<std::string>& root) {
+    size_t i = 0;
+    while (i < mine.size() && i < root.size() && mine[i] == root[i]) ++i;
+    if (i == mine.size() && i == root.size()) return "";
+    auto isOption = [](const std::string& a) { return a.size() >= 2 && a[0] == '-'; };
+    const std::vector<std::string>& at = i < mine.size() ? mine : root;
+    // The option the differing argument names, or whose value it is.
+    size_t first = i;
+    if (!isOption(at[i]) && i > 0 && isOption(at[i - 1]) && at[i - 1].find('=') == std::string::npos) first = i - 1;
+    // ... and with an option, its value.
+    size_t last = i;
+    if (isOption(at[i]) && at[i].find('=') == std::string::npos && i + 1 < at.size() && !isOption(at[i + 1])) last = i + 1;
+    auto words = [&](const std::vector<std::string>& args) {
+        std::string text;
+        for (size_t k = first; k <= last && k < args.size(); ++k) text += (text.empty() ? "" : " ") + args[k];
+        return text.empty() ? std::string("nothing") : "'" + text + "'";
+    };
+    const std::string named = isOption(at[first]) ? "option " + at[first].substr(0, at[first].find('='))
+                                                  : "argument " + std::to_string(i + 1);
+    return "the command line differs from rank 0's at " + named + ": " + words(mine) + " here, " + words(root) +
+           " on rank 0; every process must be given the same command line";
+}
+
+// Whether every process was given rank 0's arguments: the processes whose arguments differ say
+// how, the others which process stopped them. Usage status 2, or -1 when all agree.
+int checkSameArguments(int argc, char** argv, MPI_Comm comm) {
+    std::string joined;
+    for (int k = 1; k < argc; ++k) joined += std::string(argv[k]) + (k + 1 < argc ? std::string(1, '\0') : "");
+    const std::string root = broadcastText(comm, joined);
+    const std::string difference = argumentDifference(splitOnNul(joined), splitOnNul(root));
+    int mine = difference.empty() ? g_size : g_rank, first = g_size;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    if (first == g_size) return -1;
+    if (!difference.empty())
+        std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, difference.c_str());
+    else
+        std::fprintf(stderr, "isorender-mpi: rank %d of %d: stopping: rank %d was given another command line\n",
+                     g_rank, g_size, first);
+    return cli::kExitUsage;
+}
+
+// Every process must get the same command line, which is checked first; rank 0 parses it and
+// alone answers --help and --version or says what is wrong, so that each is said once; the others
+// parse it once rank 0 has accepted it. -1: go on; otherwise every process's exit status.
 int parseCommand(int argc, char** argv, MPI_Comm comm, Command& c) {
+    if (checkSameArguments(argc, argv, comm) >= 0) return cli::kExitUsage;
     int status = g_rank == 0 ? parseOn(argc, argv, c, true) : -1;
     MPI_Bcast(&status, 1, MPI_INT, 0, comm);
     if (status >= 0) return status;
-    if (g_rank != 0) status = parseOn(argc, argv, c, true);  // differs only if the command lines do
+    if (g_rank != 0) status = parseOn(argc, argv, c, true);  // the same line, so the same answer
     int worst = status;
     MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, comm);
     return worst;
@@ -204,10 +279,14 @@ double peakRssBytes() {
     return double(ru.ru_maxrss) * 1024.0;
 }
 
-// Before anything is read, so that a refused destination costs nothing.
+// Before anything is read, so that a refused destination costs nothing. Only rank 0 writes:
+// no output may replace an input (the volume, its data file, the table) or the other output.
 void checkOutputs(MPI_Comm comm, const Job& job) {
     agree(comm, kStart, [&] {
         if (g_rank != 0) return;
+        std::vector<cli::CommandFile> inputs = cli::volumeInputs(job.c.input);
+        inputs.push_back({job.c.table.path(), job.c.table.file.empty() ? "the table" : "--table"});
+        cli::refuseOutputsOverInputs(inputs, {{job.c.shared.output, "-o"}, {job.c.shared.raw_out, "--raw-out"}});
         if (!job.c.shared.output.empty()) checkDestination(job.c.shared.output, "PNG");
         if (!job.c.shared.raw_out.empty()) checkDestination(job.c.shared.raw_out, "raw RGBA image");
     });
@@ -232,7 +311,13 @@ void readSlab(MPI_Comm comm, Job& job) {
 // The table: built by the first process when missing, then opened by all.
 void openTable(MPI_Comm comm, Job& job) {
     const cli::TableChoice& choice = job.c.table;
+    // The same command line can name different tables where the environment differs
+    // (ISOPLANE_TABLES), and the slabs would then not fit together.
+    const std::string root_table = broadcastText(comm, choice.path());
     agree(comm, kTable, [&] {
+        if (choice.path() != root_table)
+            throw Error("the table file is " + choice.path() + " here and " + root_table +
+                        " on rank 0 (is ISOPLANE_TABLES set alike?); every process must use the same table");
         if (g_rank != 0) return;
         const int threads = job.c.shared.threads > 0 ? job.c.shared.threads : defaultThreadCount();
         choice.ensureBuilt(threads, [](const std::string& path) {
@@ -312,7 +397,9 @@ void renderSlab(MPI_Comm comm, Job& job) {
 void composite(MPI_Comm comm, Job& job) {
     g_stage = kCompositing;
     const auto t0 = std::chrono::steady_clock::now();
-    MPI_Barrier(comm);
+    MPI_Request request;
+    MPI_Ibarrier(comm, &request);
+    waitSleeping(&request);
     job.fig[kWaitS] += seconds(t0);
     std::vector<int> order(static_cast<size_t>(g_size));
     for (int k = 0; k < g_size; ++k) order[size_t(k)] = job.cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back
@@ -452,10 +539,8 @@ int run(int argc, char** argv, MPI_Comm comm) {
     Job job;
     const int status = parseCommand(argc, argv, comm, job.c);
     if (status >= 0) return status;
-    if (g_timeout > 0) {
-        std::signal(SIGALRM, onTimeout);
-        alarm(unsigned(g_timeout));
-    }
+    if (g_heartbeat) g_heartbeat->setDeadline(g_stall_timeout);
+    if (g_timeout == 0) alarm(0);  // main set it from the same command line
     RenderOptions& opt = job.c.opt;
     opt.view = job.c.shared.view;
     opt.lighting = job.c.shared.lighting(opt.lighting);
@@ -482,11 +567,46 @@ int run(int argc, char** argv, MPI_Comm comm) {
 extern "C" int __lsan_is_turned_off() { return 1; }
 #endif
 
+// The value of option `name`, read before MPI_Init and the parser (which checks it later), so
+// that the watchdog and the heartbeat also cover a process stopped while the others start MPI
+// or check the command line; fallback when it is not given or not a number in 0..1e9.
+static double earlyOption(int argc, char** argv, const std::string& name, double fallback) {
+    for (int k = 1; k < argc; ++k) {
+        const std::string arg = argv[k];
+        const char* value = arg == name && k + 1 < argc ? argv[k + 1]
+                            : arg.rfind(name + "=", 0) == 0 ? argv[k] + name.size() + 1 : nullptr;
+        char* end = nullptr;
+        const double v = value ? std::strtod(value, &end) : 0;
+        if (value && *value && *end == '\0' && v >= 0 && v <= 1e9) return v;
+    }
+    return fallback;
+}
+
+// The heartbeat's thread: its predecessor in the ring has fallen silent.
+static void onSilence(int rank, double silent_s) {
+    std::fprintf(stderr, "isorender-mpi: rank %d of %d: rank %d has not been heard from for %.0f s (stopped, frozen "
+                 "or unreachable); ending the job\n", g_rank, g_size, rank, silent_s);
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, cli::kExitFailure);
+}
+
 int main(int argc, char** argv) {
-    MPI_Init(&argc, &argv);
+    g_timeout = int(earlyOption(argc, argv, "--timeout", g_timeout));
+    if (g_timeout > 0) {
+        std::signal(SIGALRM, onTimeout);
+        alarm(unsigned(g_timeout));
+    }
+    int threading = MPI_THREAD_SINGLE;
+    MPI_Init_thread(&argc, &argv, MPI_THREAD_MULTIPLE, &threading);
     MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
     MPI_Comm_size(MPI_COMM_WORLD, &g_size);
     isoplane::exitOnMappedFileFault("isorender-mpi");
+    // Without MPI_THREAD_MULTIPLE no process is watched; the --timeout watchdog remains.
+    std::unique_ptr<Heartbeat> heartbeat;
+    if (threading >= MPI_THREAD_MULTIPLE)
+        heartbeat = std::make_unique<Heartbeat>(MPI_COMM_WORLD, 0.25, earlyOption(argc, argv, "--stall-timeout", g_stall_timeout),
+                                                onSilence);
+    g_heartbeat = heartbeat.get();
     int status = 0;
     try {
         status = run(argc, argv, MPI_COMM_WORLD);
@@ -498,6 +618,7 @@ int main(int argc, char** argv) {
         MPI_Abort(MPI_COMM_WORLD, cli::kExitFailure);
     }
     std::fflush(stdout);
+    if (heartbeat) heartbeat->stop();
     MPI_Finalize();
     return status;
 }

@@ -3,9 +3,16 @@
 // way of reading a slab (generated, mapped NRRD, HDF5 hyperslab), with processes that own no cells
 // or no surface; and every fault ends the job with a message from every process, never a hang.
 #include <catch2/catch.hpp>
+#include <dirent.h>
 #include <hdf5.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <sstream>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -169,6 +176,145 @@ std::string chunkedHdf5(const std::string& name, bool corrupt_last) {
     return path + ":/ball";
 }
 
+// A /proc file's text; empty when the process has gone.
+std::string procText(const std::string& path) {
+    std::string text;
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+        char buf[4096];
+        for (size_t got; (got = std::fread(buf, 1, sizeof buf, f)) > 0;) text.append(buf, got);
+        std::fclose(f);
+    }
+    return text;
+}
+
+// The processes whose parent is `parent` (/proc/PID/stat's fourth field).
+std::vector<pid_t> childrenOf(pid_t parent) {
+    std::vector<pid_t> out;
+    DIR* proc = opendir("/proc");
+    if (!proc) return out;
+    while (const dirent* e = readdir(proc)) {
+        const pid_t pid = pid_t(std::atoi(e->d_name));
+        if (pid <= 0) continue;
+        const std::string text = procText("/proc/" + std::to_string(pid) + "/stat");
+        const size_t close = text.rfind(')');
+        if (close == std::string::npos) continue;
+        std::istringstream rest(text.substr(close + 2));
+        char state = 0;
+        long ppid = 0;
+        rest >> state >> ppid;
+        if (ppid == long(parent)) out.push_back(pid);
+    }
+    closedir(proc);
+    return out;
+}
+
+// The MPI rank of a process, from its environment (Open MPI's OMPI_COMM_WORLD_RANK); -1 if none.
+int rankOf(pid_t pid) {
+    std::istringstream env(procText("/proc/" + std::to_string(pid) + "/environ"));
+    const std::string key = "OMPI_COMM_WORLD_RANK=";
+    for (std::string entry; std::getline(env, entry, '\0');)
+        if (entry.rfind(key, 0) == 0) return std::atoi(entry.c_str() + key.size());
+    return -1;
+}
+
+// Whether the process exists and has not exited (a zombie has, its parent gone).
+bool running(pid_t pid) {
+    const std::string text = procText("/proc/" + std::to_string(pid) + "/stat");
+    const size_t close = text.rfind(')');
+    return close != std::string::npos && close + 2 < text.size() && text[close + 2] != 'Z' && text[close + 2] != 'X';
+}
+
+// Whether the process runs a thread named `name` (/proc/PID/task/TID/comm).
+bool hasThread(pid_t pid, const std::string& name) {
+    const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+    DIR* dir = opendir(tasks.c_str());
+    if (!dir) return false;
+    bool found = false;
+    while (const dirent* e = readdir(dir)) {
+        if (e->d_name[0] == '.') continue;
+        found |= procText(tasks + "/" + e->d_name + "/comm") == name + "\n";
+    }
+    closedir(dir);
+    return found;
+}
+
+// CPU seconds (user + system) a process has used so far.
+double cpuSeconds(pid_t pid) {
+    const std::string text = procText("/proc/" + std::to_string(pid) + "/stat");
+    const size_t close = text.rfind(')');
+    if (close == std::string::npos) return 0;
+    std::istringstream rest(text.substr(close + 2));
+    std::string field;
+    double ticks = 0;
+    for (int k = 3; k <= 15 && rest >> field; ++k)
+        if (k >= 14) ticks += std::atof(field.c_str());  // utime, stime
+    return ticks / double(sysconf(_SC_CLK_TCK));
+}
+
+// A job whose rank `victim` is sent `signal` once the job's heartbeats run (every process is then
+// past MPI_Init), or at_once, as soon as it exists: how it ended, how long after the signal, and
+// what the others did meanwhile.
+struct SignalledJob {
+    int status = -1;
+    double seconds_after_signal = 0;
+    double others_cpu_s = -1;  // the other ranks' CPU over cpu_window_s, starting cpu_after_s after the signal
+    bool victim_found = false;
+    std::string output;
+};
+
+SignalledJob signalRank(int processes, const std::string& args, int victim, int signal, double cpu_after_s = 0,
+                        double cpu_window_s = 0, bool at_once = false) {
+    using Clock = std::chrono::steady_clock;
+    SignalledJob job;
+    const std::string log = isoplane_test::processTempDir() + "/signalled.log";
+    const std::string command = "exec " + kMpirun + " -np " + std::to_string(processes) + " " + kIsorenderMpi + " " +
+                                args + " > " + log + " 2>&1";
+    const pid_t shell = fork();
+    REQUIRE(shell >= 0);
+    if (shell == 0) {
+        execl("/bin/sh", "sh", "-c", command.c_str(), (char*)nullptr);
+        _exit(127);
+    }
+    // timeout -> mpirun -> the ranks
+    pid_t target = 0;
+    std::vector<pid_t> others;
+    const auto start = Clock::now();
+    while (!target && std::chrono::duration<double>(Clock::now() - start).count() < 30) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        for (pid_t mpirun : childrenOf(shell)) {
+            const std::vector<pid_t> ranks = childrenOf(mpirun);
+            if (int(ranks.size()) != processes) continue;
+            others.clear();
+            for (pid_t p : ranks) {
+                if (rankOf(p) == victim && (at_once || hasThread(p, "heartbeat"))) target = p;
+                else if (rankOf(p) != victim) others.push_back(p);
+            }
+        }
+    }
+    job.victim_found = target != 0;
+    const auto signalled = Clock::now();
+    if (target) kill(target, signal);
+    if (cpu_window_s > 0 && target) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(cpu_after_s));
+        double before = 0, after = 0;
+        for (pid_t p : others) before += cpuSeconds(p);
+        std::this_thread::sleep_for(std::chrono::duration<double>(cpu_window_s));
+        for (pid_t p : others) after += cpuSeconds(p);
+        job.others_cpu_s = after - before;
+    }
+    int wstatus = 0;
+    waitpid(shell, &wstatus, 0);
+    job.seconds_after_signal = std::chrono::duration<double>(Clock::now() - signalled).count();
+    job.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+    if (target && running(target)) {  // left behind by mpirun: not this test's to keep
+        job.output += "[the signalled process was still there after the job]\n";
+        kill(target, SIGKILL);
+    }
+    const std::vector<unsigned char> text = isoplane_test::readBytes(log);
+    job.output += std::string(text.begin(), text.end());
+    return job;
+}
+
 }  // namespace
 
 TEST_CASE("isorender-mpi on 1 to 4 processes gives isorender's image byte for byte") {
@@ -264,5 +410,102 @@ TEST_CASE("isorender-mpi faults end the job with a message from every process") 
         CHECK(r.status != 0);
         CHECK(r.status != 124);
         CHECK_THAT(r.output, Catch::Contains("no result after 1 s"));
+    }
+}
+
+TEST_CASE("isorender-mpi refuses processes given different command lines, naming the option") {
+    const std::string dir = isoplane_test::processTempDir();
+    const std::string base = "builtin:sphere:24" + common();
+    // mpirun's MPMD form: one command line per group of processes.
+    auto mpmd = [&](const std::string& a, const std::string& b) {
+        return run(kMpirun + " -np 1 " + kIsorenderMpi + " " + base + " " + a + " : -np 2 " + kIsorenderMpi + " " +
+                   base + " " + b + " 2>&1");
+    };
+    const std::string out = " -o " + dir + "/differ.png";
+    const struct {
+        std::string rank0, others, option;
+    } cases[] = {{"--iso 100" + out, "--iso 140" + out, "option --iso: '--iso 140' here, '--iso 100' on rank 0"},
+                 {"--normals table" + out, "--normals central" + out, "option --normals"},
+                 {"--r 4" + out, "--r 5" + out, "option --r"},
+                 {"--iso=100" + out, "--iso=101" + out, "option --iso"},
+                 {out, "", "option -o: nothing here, '-o " + dir + "/differ.png' on rank 0"},
+                 {"", out, "option -o: '-o " + dir + "/differ.png' here, nothing on rank 0"},
+                 {out, " --raw-out " + dir + "/differ.rgba", "option "}};
+    for (const auto& c : cases) {
+        INFO(c.rank0 << " | " << c.others);
+        std::remove((dir + "/differ.png").c_str());
+        const auto t0 = std::chrono::steady_clock::now();
+        const Run r = mpmd(c.rank0, c.others);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        INFO(r.output);
+        CHECK(r.status == 2);
+        CHECK(seconds < 30);
+        CHECK_THAT(r.output, Catch::Contains("rank 1 of 3: the command line differs from rank 0's at " + c.option));
+        CHECK_THAT(r.output, Catch::Contains("rank 2 of 3: the command line differs"));
+        CHECK_THAT(r.output, Catch::Contains("rank 0 of 3: stopping: rank 1 was given another command line"));
+        CHECK(isoplane_test::readBytes(dir + "/differ.png").empty());
+    }
+    // The same options in the same order run.
+    const Run same = mpmd("--iso 100" + out, "--iso 100" + out);
+    INFO(same.output);
+    CHECK(same.status == 0);
+}
+
+TEST_CASE("isorender-mpi refuses processes that would open different tables") {
+    const std::string dir = isoplane_test::processTempDir();
+    // Without --tables, the table folder is ISOPLANE_TABLES, which differs here.
+    const std::string args = "builtin:sphere:24 --r 4 --threads 1 -o " + dir + "/tables.png";
+    const Run r = run(kMpirun + " -np 1 -x ISOPLANE_TABLES=" + tables() + " " + kIsorenderMpi + " " + args +
+                      " : -np 1 -x ISOPLANE_TABLES=" + dir + "/other-tables " + kIsorenderMpi + " " + args + " 2>&1");
+    INFO(r.output);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.output, Catch::Contains("rank 1 of 2: the table file is " + dir + "/other-tables/"));
+    CHECK_THAT(r.output, Catch::Contains("every process must use the same table"));
+    CHECK_THAT(r.output, Catch::Contains("rank 0 of 2: stopping (opening the table): rank 1 failed"));
+}
+
+TEST_CASE("isorender-mpi: a stopped process ends the job within seconds, and the others wait asleep") {
+    // Built first, so that the job below spends its time rendering.
+    REQUIRE(mpi(1, "builtin:sphere:16", "-o " + isoplane_test::processTempDir() + "/warm.png").status == 0);
+    const std::string args = "builtin:sphere:320" + common() + " -o " + isoplane_test::processTempDir() + "/stopped.png";
+    SECTION("SIGSTOP: the next process in the ring names it") {
+        const SignalledJob job = signalRank(3, args + " --stall-timeout 2", 1, SIGSTOP);
+        INFO(job.output);
+        REQUIRE(job.victim_found);
+        CHECK(job.status != 0);
+        CHECK(job.status != 124);
+        CHECK(job.seconds_after_signal < 15);
+        CHECK_THAT(job.output, Catch::Contains("rank 2 of 3: rank 1 has not been heard from for 2 s"));
+        CHECK_THAT(job.output, !Catch::Contains("still there after the job"));
+    }
+    SECTION("SIGKILL") {
+        const SignalledJob job = signalRank(3, args, 1, SIGKILL);
+        INFO(job.output);
+        REQUIRE(job.victim_found);
+        CHECK(job.status != 0);
+        CHECK(job.status != 124);
+        CHECK(job.seconds_after_signal < 15);
+    }
+    SECTION("SIGSTOP before MPI has started: the watchdog") {
+        const SignalledJob job = signalRank(3, args + " --timeout 6", 1, SIGSTOP, 0, 0, true);
+        INFO(job.output);
+        REQUIRE(job.victim_found);
+        CHECK(job.status != 0);
+        CHECK(job.status != 124);
+        CHECK(job.seconds_after_signal < 20);
+        CHECK_THAT(job.output, Catch::Contains("no result after 6 s"));
+    }
+    SECTION("waiting for a stopped process costs the others no CPU") {
+        // No stall deadline: the others wait in the agreement after their render until --timeout.
+        const SignalledJob job = signalRank(3, args + " --stall-timeout 0 --timeout 12", 1, SIGSTOP, 5, 3);
+        INFO(job.output);
+        REQUIRE(job.victim_found);
+        CHECK(job.status == 1);
+        CHECK_THAT(job.output, Catch::Contains("no result after 12 s"));
+        // Polling, or yielding, would take all the CPU it is given: 6 s of two processes on an
+        // idle machine, 0.75 s even with 16 processes ready to run on each core.
+        INFO("the waiting processes' CPU over 3 s: " << job.others_cpu_s << " s");
+        CHECK(job.others_cpu_s >= 0);
+        CHECK(job.others_cpu_s < 0.3);
     }
 }
