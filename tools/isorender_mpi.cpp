@@ -163,18 +163,17 @@ std::string broadcastText(MPI_Comm comm, const std::string& mine) {
     return text;
 }
 
+// The arguments of joined, each ended by a NUL (so that empty ones count too).
 std::vector<std::string> splitOnNul(const std::string& joined) {
     std::vector<std::string> out;
-    for (size_t start = 0, end; start < joined.size(); start = end + 1) {
-        end = joined.find('\0', start);
-        if (end == std::string::npos) end = joined.size();
+    for (size_t start = 0, end; (end = joined.find('\0', start)) != std::string::npos; start = end + 1)
         out.push_back(joined.substr(start, end - start));
-    }
     return out;
 }
 
 // How this process's arguments differ from rank 0's, naming the option whose name or value
-// differs first ("option --iso: '140' here, '100' on rank 0"); empty when they are the same.
+// differs first ("option --iso: '--iso 140' here, '--iso 100' on rank 0"); empty when they are
+// the same.
 std::string argumentDifference(const std::vector<std::string>& mine, const std::vector<std::string>& root) {
     size_t i = 0;
     while (i < mine.size() && i < root.size() && mine[i] == root[i]) ++i;
@@ -202,7 +201,7 @@ std::string argumentDifference(const std::vector<std::string>& mine, const std::
 // how, the others which process stopped them. Usage status 2, or -1 when all agree.
 int checkSameArguments(int argc, char** argv, MPI_Comm comm) {
     std::string joined;
-    for (int k = 1; k < argc; ++k) joined += std::string(argv[k]) + (k + 1 < argc ? std::string(1, '\0') : "");
+    for (int k = 1; k < argc; ++k) joined += std::string(argv[k]) + std::string(1, '\0');
     const std::string root = broadcastText(comm, joined);
     const std::string difference = argumentDifference(splitOnNul(joined), splitOnNul(root));
     int mine = difference.empty() ? g_size : g_rank, first = g_size;
@@ -400,6 +399,9 @@ void composite(MPI_Comm comm, Job& job) {
     MPI_Request request;
     MPI_Ibarrier(comm, &request);
     waitSleeping(&request);
+    // The sleepers wake at different times, each as the scheduler lets it: a blocking barrier,
+    // with every process already there, starts the compositing together.
+    MPI_Barrier(comm);
     job.fig[kWaitS] += seconds(t0);
     std::vector<int> order(static_cast<size_t>(g_size));
     for (int k = 0; k < g_size; ++k) order[size_t(k)] = job.cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back

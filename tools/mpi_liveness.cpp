@@ -70,7 +70,7 @@ void Heartbeat::run() {
         }
         const double deadline = deadline_s_;
         if (!predecessor_done && deadline > 0 && since(heard) > deadline) on_silence_(predecessor_, since(heard));
-        sleepMicroseconds(stopping_ ? 200 : 10000);
+        sleepMicroseconds(stopping_ ? 200 : 50000);  // rare wake-ups: they preempt working processes
     }
     MPI_Wait(&send, MPI_STATUS_IGNORE);  // the successor receives until it has the last message
 }
