@@ -78,6 +78,21 @@ void onTimeout(int) {
     _exit(cli::kExitFailure);
 }
 
+// The collectives outside the compositing, which can wait as long as the slowest process (or
+// forever for a stopped one), wait asleep (waitSleeping): the waiting processes then leave their
+// cores to the working ones.
+void allreduceAsleep(const void* mine, void* result, int count, MPI_Datatype type, MPI_Op op, MPI_Comm comm) {
+    MPI_Request request;
+    MPI_Iallreduce(mine, result, count, type, op, comm, &request);
+    waitSleeping(&request);
+}
+
+void bcastAsleep(void* data, int count, MPI_Datatype type, MPI_Comm comm) {
+    MPI_Request request;
+    MPI_Ibcast(data, count, type, 0, comm, &request);
+    waitSleeping(&request);
+}
+
 // Thrown once every process has agreed to stop; each has printed its line.
 struct Stop {
     int status;
@@ -103,9 +118,7 @@ void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
     }
     int mine = error.empty() ? g_size : g_rank, first = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    MPI_Request request;
-    MPI_Iallreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm, &request);
-    waitSleeping(&request);
+    allreduceAsleep(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
     g_agreement_wait_s = seconds(t0);
     if (first == g_size) return;
     if (!error.empty())
@@ -157,9 +170,9 @@ int parseOn(int argc, char** argv, Command& c, bool speak) {
 // Rank 0's text (its length first), on every process.
 std::string broadcastText(MPI_Comm comm, const std::string& mine) {
     unsigned long long size = mine.size();
-    MPI_Bcast(&size, 1, MPI_UNSIGNED_LONG_LONG, 0, comm);
+    bcastAsleep(&size, 1, MPI_UNSIGNED_LONG_LONG, comm);
     std::string text = g_rank == 0 ? mine : std::string(size_t(size), '\0');
-    if (size > 0) MPI_Bcast(&text[0], int(size), MPI_CHAR, 0, comm);
+    if (size > 0) bcastAsleep(&text[0], int(size), MPI_CHAR, comm);
     return text;
 }
 
@@ -205,7 +218,7 @@ int checkSameArguments(int argc, char** argv, MPI_Comm comm) {
     const std::string root = broadcastText(comm, joined);
     const std::string difference = argumentDifference(splitOnNul(joined), splitOnNul(root));
     int mine = difference.empty() ? g_size : g_rank, first = g_size;
-    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
+    allreduceAsleep(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
     if (first == g_size) return -1;
     if (!difference.empty())
         std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, difference.c_str());
@@ -221,11 +234,11 @@ int checkSameArguments(int argc, char** argv, MPI_Comm comm) {
 int parseCommand(int argc, char** argv, MPI_Comm comm, Command& c) {
     if (checkSameArguments(argc, argv, comm) >= 0) return cli::kExitUsage;
     int status = g_rank == 0 ? parseOn(argc, argv, c, true) : -1;
-    MPI_Bcast(&status, 1, MPI_INT, 0, comm);
+    bcastAsleep(&status, 1, MPI_INT, comm);
     if (status >= 0) return status;
     if (g_rank != 0) status = parseOn(argc, argv, c, true);  // the same line, so the same answer
     int worst = status;
-    MPI_Allreduce(&status, &worst, 1, MPI_INT, MPI_MAX, comm);
+    allreduceAsleep(&status, &worst, 1, MPI_INT, MPI_MAX, comm);
     return worst;
 }
 
@@ -345,7 +358,7 @@ void prepareRender(MPI_Comm comm, Job& job) {
         range[0] = mb.data_min, range[1] = -mb.data_max;
     });
     double global[2];
-    MPI_Allreduce(range, global, 2, MPI_DOUBLE, MPI_MIN, comm);
+    allreduceAsleep(range, global, 2, MPI_DOUBLE, MPI_MIN, comm);
     job.data_min = global[0], job.data_max = -global[1];
     // Every sample belongs to some process's cells, so an empty range means every sample is NaN.
     agree(comm, kBlocks, [&] {
@@ -525,7 +538,9 @@ void report(MPI_Comm comm, Job& job) {
     g_stage = kStatistics;
     job.fig[kPeakRss] = peakRssBytes();
     std::vector<double> all(g_rank == 0 ? size_t(kFigures) * size_t(g_size) : 0);
-    MPI_Gather(job.fig.data(), kFigures, MPI_DOUBLE, all.data(), kFigures, MPI_DOUBLE, 0, comm);
+    MPI_Request request;
+    MPI_Igather(job.fig.data(), kFigures, MPI_DOUBLE, all.data(), kFigures, MPI_DOUBLE, 0, comm, &request);
+    waitSleeping(&request);
     if (g_rank != 0) return;
     double surface = 0;
     for (int k = 0; k < g_size; ++k) surface += all[size_t(k) * kFigures + kSurfaceCells];

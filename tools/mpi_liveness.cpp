@@ -30,7 +30,9 @@ Heartbeat::Heartbeat(MPI_Comm comm, double period_s, double deadline_s, std::fun
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &size);
     if (size < 2) return;
-    MPI_Comm_dup(comm, &comm_);
+    MPI_Request request;
+    MPI_Comm_idup(comm, &comm_, &request);
+    waitSleeping(&request);
     successor_ = (rank + 1) % size, predecessor_ = (rank + size - 1) % size;
     thread_ = std::thread([this] { run(); });
 }
