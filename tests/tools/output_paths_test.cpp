@@ -76,6 +76,7 @@ TEST_CASE("refuseOutputsOverInputs: the same file by name, link, hard link or fo
 namespace {
 
 const std::string kBin = ISORENDER_EXE_DIR;
+const char* const kSceneTable = "isoplane-r3-edge-crossings-exact48-L1-scene-sc-iso6-cell.iptab";
 
 // A folder of inputs: a NRRD header and its data file, a second one whose data file is named as
 // a frame of a sequence, a table, two images and an HDF5 export of the table.
@@ -94,6 +95,10 @@ struct Inputs {
         isoplane_test::writeBytes(d + "/s2.raw", samples);
         touch(d + "/vol.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: vol.raw\n");
         touch(d + "/s.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: s2.raw\n");
+        // A volume whose data file has the name tablegen --scene gives its scene table.
+        isoplane_test::writeBytes(d + "/" + kSceneTable, samples);
+        touch(d + "/sc.nhdr", "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nencoding: raw\ndata file: " +
+                                  std::string(kSceneTable) + "\n");
         const Run a = isoplane_test::runChecked(kBin + "/isorender " + d + "/vol.nhdr --r 3 --tables " + d +
                                                 "/tables --iso 6 -o " + d + "/a.png --raw-out " + d + "/a.rgba 2>&1");
         INFO(a.output);
@@ -111,7 +116,7 @@ struct Inputs {
     std::map<std::string, std::vector<unsigned char>> snapshot() const {
         std::map<std::string, std::vector<unsigned char>> files;
         for (const char* name : {"vol.raw", "s2.raw", "vol.nhdr", "s.nhdr", "a.png", "a.rgba", "b.png", "t.iptab", "t.h5",
-                                 "hard.raw"})
+                                 "hard.raw", "sc.nhdr", kSceneTable})
             files[name] = isoplane_test::readBytes(d + "/" + name);
         return files;
     }
@@ -151,6 +156,8 @@ std::vector<Case> overwritingCommands(const std::string& d, const std::string& t
         {kBin + "/tablegen --out " + d + "/gen --r 3 --method edge-crossings --manifest " + d + "/gen/" +
              "isoplane-r3-edge-crossings-exact48-L1.iptab",
          "--manifest " + d + "/gen/isoplane-r3-edge-crossings-exact48-L1.iptab is the same file as a table of the set"},
+        {kBin + "/tablegen --out " + d + " --scene " + d + "/sc.nhdr --r 3 --iso 6 --method edge-crossings",
+         "the edge-crossings scene table " + d + "/" + kSceneTable + " is the same file as --scene's data file"},
 #ifdef ISORENDER_MPI_EXE
         {"OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
          "timeout 60 " MPIEXEC_EXE " --oversubscribe -np 2 " ISORENDER_MPI_EXE " " + d + "/vol.nhdr --r 3 --tables " +
