@@ -65,3 +65,15 @@ endif()
 isoplane_add_test(tools_table_locator_test
   SOURCES table_locator_test.cpp
   LIBS isoplane_table_locator)
+
+# No tool writes over its inputs (tools/output_paths.h): the check, and every tool that writes.
+isoplane_add_test(output_paths_test
+  SOURCES output_paths_test.cpp
+  LIBS isoplane_cli)
+target_compile_definitions(output_paths_test PRIVATE ISORENDER_EXE_DIR="$<TARGET_FILE_DIR:isorender>")
+add_dependencies(output_paths_test isorender isoref isocompare tableh5 tablegen)
+if(ISOPLANE_HAVE_MPI)
+  target_compile_definitions(output_paths_test PRIVATE ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>"
+    MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(output_paths_test isorender-mpi)
+endif()
