@@ -6,6 +6,8 @@ set -euo pipefail
 packages=(cmake g++ make pkg-config libeigen3-dev libceres-dev libhdf5-dev libzstd-dev
           catch2 libpng-dev zlib1g-dev python3-numpy python3-zstandard python3-h5py
           pybind11-dev python3-dev python3-pytest libopenmpi-dev openmpi-bin nlohmann-json3-dev "$@")
+# isoview's server library, and the headless browser its page is tested in.
+packages+=(libcpp-httplib-dev chromium chromium-driver python3-selenium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "formats/image/image.h"
 
@@ -16,6 +17,10 @@ namespace isoplane {
 // written opaque.
 void writePng(const std::string& path, const Image& image, int bits = 8,
               const float* background_rgb = nullptr);
+// The bytes writePng writes, in memory (for a program that serves images rather than files);
+// `name` stands for the file in error messages.
+std::vector<uint8_t> pngBytes(const Image& image, int bits = 8, const float* background_rgb = nullptr,
+                              const std::string& name = "image");
 // writePng in two steps, for a program that converts parts of an image in different places (the
 // distributed renderer converts each part where it was composited): the samples writePng stores
 // for `count` premultiplied RGBA pixels, 4 channels of bits / 8 bytes each (16 bits big-endian),

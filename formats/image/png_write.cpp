@@ -159,14 +159,14 @@ void writePngSamples(const std::string& path, int width, int height, int bits, c
     writeFileAtomically(path, encodePng(width, height, bits, samples), "PNG");
 }
 
-void writePng(const std::string& path, const Image& image, int bits, const float* background_rgb) {
+std::vector<uint8_t> pngBytes(const Image& image, int bits, const float* background_rgb, const std::string& name) {
     if (bits != 8 && bits != 16) {
-        throw Error("Cannot write PNG '" + path + "': bit depth " + std::to_string(bits) +
+        throw Error("Cannot write PNG '" + name + "': bit depth " + std::to_string(bits) +
                     " is not 8 or 16.");
     }
     if (image.width <= 0 || image.height <= 0 || image.width > 1000000 || image.height > 1000000 ||
         image.rgba.size() != size_t(image.width) * size_t(image.height) * 4) {
-        throw Error("Cannot write PNG '" + path + "': the image is " + std::to_string(image.width) +
+        throw Error("Cannot write PNG '" + name + "': the image is " + std::to_string(image.width) +
                     "x" + std::to_string(image.height) + " with " + std::to_string(image.rgba.size()) +
                     " samples, not a non-empty width*height*4.");
     }
@@ -174,10 +174,14 @@ void writePng(const std::string& path, const Image& image, int bits, const float
     std::vector<uint8_t> samples(count * 4 * size_t(bits / 8));
     const size_t bad = pngSamples(image.rgba.data(), count, bits, background_rgb, samples.data());
     if (bad < count) {
-        throw Error("Cannot write PNG '" + path + "': pixel (" + std::to_string(bad % size_t(image.width)) + ", " +
+        throw Error("Cannot write PNG '" + name + "': pixel (" + std::to_string(bad % size_t(image.width)) + ", " +
                     std::to_string(bad / size_t(image.width)) + ") holds a non-finite value.");
     }
-    writePngSamples(path, image.width, image.height, bits, samples.data());
+    return encodePng(image.width, image.height, bits, samples.data());
+}
+
+void writePng(const std::string& path, const Image& image, int bits, const float* background_rgb) {
+    writeFileAtomically(path, pngBytes(image, bits, background_rgb, path), "PNG");
 }
 
 }  // namespace isoplane

@@ -395,3 +395,19 @@ TEST_CASE("writes replace an existing file whole", "[image]") {
     CHECK(readRawRgba(path).width == 2);
     CHECK(noTemporaries());
 }
+
+TEST_CASE("pngBytes gives the bytes writePng writes, and its checks", "[image][png]") {
+    const Image img = gridImage(37, 11, 6);
+    const float background[3] = {0.25f, 0.5f, 1.0f};
+    for (int bits : {8, 16}) {
+        for (const float* bg : {static_cast<const float*>(nullptr), static_cast<const float*>(background)}) {
+            const std::string path = tempPath("png_bytes.png");
+            writePng(path, img, bits, bg);
+            REQUIRE(pngBytes(img, bits, bg) == readBytes(path));
+        }
+    }
+    REQUIRE_THROWS_WITH(pngBytes(img, 12, nullptr, "frame 3"), Catch::Contains("frame 3") && Catch::Contains("bit depth 12"));
+    Image bad(2, 2);
+    bad.rgba[5] = NAN;
+    REQUIRE_THROWS_WITH(pngBytes(bad), Catch::Contains("non-finite"));
+}
