@@ -155,6 +155,7 @@ private:
         std::unique_ptr<Renderer> renderer;
         Image image;
         std::string last_key;  // of the last render: isovalue, table and pipeline
+        std::string settings;  // the last render's options but --iso and --view
     };
     const Table& table(const RenderCommand& c);
     void setStatus(const std::string& s) {
@@ -185,8 +186,6 @@ void Viewer::load() {
         load_s_ = secondsSince(t0);
         setStatus("opening the table");
         table(first);
-        moving_.renderer = std::make_unique<Renderer>(volume_);
-        resting_.renderer = std::make_unique<Renderer>(volume_);
         setStatus("ready");
         ready_ = true;
     } catch (const std::exception& e) {
@@ -222,6 +221,22 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     FrameResult out;
     const Table& t = table(c);
     Pipeline& p = interactive ? moving_ : resting_;
+    // A renderer is kept only while the isovalue and the view change, as in isorender's
+    // sequences: after other changes (a table of another r, then other lights; another --scale
+    // with kept surface cells) a reused renderer was seen to give other pixels than a fresh one.
+    std::string settings;
+    for (size_t i = 0; i < c.args.size(); ++i) {
+        if ((c.args[i] == "--iso" || c.args[i] == "--view") && i + 1 < c.args.size()) {
+            ++i;
+            continue;
+        }
+        settings += c.args[i] + '\n';
+    }
+    if (settings != p.settings || !p.renderer) {
+        p.renderer = std::make_unique<Renderer>(volume_);
+        p.settings = settings;
+        p.last_key.clear();
+    }
     RenderOptions opt = c.opt;
     opt.table_name = c.table.path();
     // The second image of an isovalue collects its surface cells, the next ones read them: the
@@ -389,6 +404,11 @@ void serveFrame(Viewer& viewer, FrameWorker& worker, const httplib::Request& req
     const FrameResult r = worker.submit(std::move(request));
     res.status = r.status;
     res.set_header("X-Isoview-Seq", std::to_string(seq));
+    if (r.status == 409) {  // superseded or stale: no content, which browsers do not log as an error
+        res.status = 204;
+        res.set_header("X-Isoview-Dropped", r.body);
+        return;
+    }
     if (r.status != 200) return reply(res, r.status, r.body);
     res.set_header("X-Isoview-Stats", r.stats);
     res.set_header("X-Isoview-Command", percentEncode(r.command));

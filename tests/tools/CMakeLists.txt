@@ -53,3 +53,20 @@ if(nlohmann_json_FOUND)
 else()
   message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
+
+# isoview over loopback (token, 200+ malformed requests, isorender's bytes, two tabs, signals) and
+# its page in headless Chromium, both driven by Debian's python3 with the built programs.
+if(TARGET isoview)
+  isoplane_add_test(isoview_session_test
+    SOURCES isoview_session_test.cpp isoview_frames_test.cpp
+    LIBS isoplane_isoview)
+  foreach(script server browser)
+    add_test(NAME isoview_${script}_test
+      COMMAND ${ISOPLANE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/isoview_${script}_test.py
+        $<TARGET_FILE:isoview> $<TARGET_FILE:isorender> ${PROJECT_SOURCE_DIR}/tables/generated
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(isoview_${script}_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
+      ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache;PYTHONDONTWRITEBYTECODE=1")
+  endforeach()
+  add_dependencies(isoview_session_test isoview isorender)
+endif()

@@ -21,7 +21,8 @@ const pointers = new Map();
 let pinchDistance = 0;
 
 // Read by the browser test and the benchmark (tests/tools/isoview_browser_test.py, bench/isoview_bench.py).
-window.isoview = { log: [], ready: false, error: '', shownSeq: -1, resting: null, lastInput: 0, state };
+window.isoview = { log: [], ready: false, error: '', shownSeq: -1, resting: null, lastInput: 0, state,
+                   restingKey: () => JSON.stringify(pageQuery(false)) };
 
 function setStatus(text, error) {
   $('status').textContent = text;
@@ -101,7 +102,7 @@ async function requestFrame(query, fast, factor) {
     const full = [['client', clientId], ['seq', String(mySeq)], ['moving', fast ? '1' : '0'], ...query];
     const res = await fetch(url('frame', full), { cache: 'no-store' });
     const received = performance.now();
-    if (res.status === 409) return;
+    if (res.status === 204) return;  // superseded by a newer request
     if (res.status === 503) { setTimeout(() => { lastSentKey = ''; dirty = true; pump(); }, 300); return; }
     if (!res.ok) { setStatus((await res.text()).trim(), true); return; }
     const blob = await res.blob();
@@ -152,13 +153,19 @@ function show(bitmap, fast, frame) {
 
 function error() { return window.isoview.error !== ''; }
 
-// Keeps fast frames at about 20 to 30 per second: fewer pixels when they come slower.
+// Keeps fast frames at about 20 to 30 per second: fewer pixels when they come slower. A few
+// levels only, since a new --scale starts a new renderer on the server.
+const MOVING_LEVELS = [1, 0.7, 0.5, 0.35];
+let movingLevel = 0, framesAtLevel = 0;
 function adaptMovingFactor(shown) {
-  if (lastMovingShown > 0) {
+  if (lastMovingShown > 0 && shown - lastMovingShown < 500) {
     const dt = shown - lastMovingShown;
     movingInterval = movingInterval ? 0.7 * movingInterval + 0.3 * dt : dt;
-    if (movingInterval > 45) movingFactor = Math.max(0.3, movingFactor * 0.9);
-    else if (movingInterval < 30) movingFactor = Math.min(1, movingFactor * 1.05);
+    if (++framesAtLevel >= 4) {
+      if (movingInterval > 45 && movingLevel < MOVING_LEVELS.length - 1) { movingLevel++; framesAtLevel = 0; }
+      else if (movingInterval < 22 && movingLevel > 0) { movingLevel--; framesAtLevel = 0; }
+    }
+    movingFactor = MOVING_LEVELS[movingLevel];
   }
   lastMovingShown = shown;
 }
