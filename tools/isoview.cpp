@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -151,12 +152,23 @@ public:
     FrameResult render(const RenderCommand& c, bool interactive);
 
 private:
+    // A renderer with the settings it renders (its options but --iso and --view), and the
+    // isovalue-and-pipeline key whose surface cells it keeps.
     struct Pipeline {
         std::unique_ptr<Renderer> renderer;
         Image image;
-        std::string last_key;  // of the last render: isovalue, table and pipeline
-        std::string settings;  // the last render's options but --iso and --view
+        std::string settings;
+        std::string last_key;   // of its last render
+        std::string cells_key;  // the surface cells it keeps; empty: none
     };
+    // The last few renderers of one kind, the latest first: the fast pipeline switches between a
+    // few --scale levels, each keeping its own surface cells.
+    struct Pipelines {
+        std::list<Pipeline> recent;
+        size_t capacity;
+        Pipeline& get(const std::string& settings, const Volume& volume);
+    };
+    Pipeline& pipelineFor(const RenderCommand& c, bool moving, std::string* key);
     const Table& table(const RenderCommand& c);
     void setStatus(const std::string& s) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -172,7 +184,15 @@ private:
     mutable std::mutex mutex_;
     std::string failure_, status_ = "loading";
     std::map<std::string, Table> tables_;
-    Pipeline moving_, resting_;
+    Pipelines moving_{{}, 4}, resting_{{}, 2};
+    // The last image at rest whose surface cells are not kept yet: collected when idle, so that
+    // turning it from there reads them.
+    std::unique_ptr<RenderCommand> uncollected_;
+    Image scratch_;
+    std::string too_many_cells_key_;
+
+public:
+    void collectWhenIdle();
 };
 
 void Viewer::load() {
@@ -217,13 +237,23 @@ void Viewer::checkImageSize(const RenderCommand& c) const {
                          " pixels; isoview serves at most 4096 x 4096 (lower --scale)");
 }
 
-FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
-    FrameResult out;
-    const Table& t = table(c);
-    Pipeline& p = interactive ? moving_ : resting_;
-    // A renderer is kept only while the isovalue and the view change, as in isorender's
-    // sequences: after other changes (a table of another r, then other lights; another --scale
-    // with kept surface cells) a reused renderer was seen to give other pixels than a fresh one.
+Viewer::Pipeline& Viewer::Pipelines::get(const std::string& settings, const Volume& volume) {
+    for (auto it = recent.begin(); it != recent.end(); ++it)
+        if (it->settings == settings) {
+            recent.splice(recent.begin(), recent, it);
+            return recent.front();
+        }
+    recent.emplace_front();
+    recent.front().renderer = std::make_unique<Renderer>(volume);
+    recent.front().settings = settings;
+    if (recent.size() > capacity) recent.pop_back();
+    return recent.front();
+}
+
+// A renderer is kept only while the isovalue and the view change, as in isorender's sequences:
+// after other changes (a table of another r, then other lights; another --scale with kept
+// surface cells) a reused renderer was seen to give other pixels than a fresh one.
+Viewer::Pipeline& Viewer::pipelineFor(const RenderCommand& c, bool moving, std::string* key) {
     std::string settings;
     for (size_t i = 0; i < c.args.size(); ++i) {
         if ((c.args[i] == "--iso" || c.args[i] == "--view") && i + 1 < c.args.size()) {
@@ -232,18 +262,37 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
         }
         settings += c.args[i] + '\n';
     }
-    if (settings != p.settings || !p.renderer) {
-        p.renderer = std::make_unique<Renderer>(volume_);
-        p.settings = settings;
-        p.last_key.clear();
-    }
+    *key = json::shortestNumber(c.opt.iso) + "|" + c.table.path() + "|" + quantModeName(c.opt.quant) +
+           compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals);
+    return (moving ? moving_ : resting_).get(settings, volume_);
+}
+
+void Viewer::collectWhenIdle() {
+    if (!uncollected_) return;
+    const std::unique_ptr<RenderCommand> c = std::move(uncollected_);
+    std::string key;
+    Pipeline& p = pipelineFor(*c, false, &key);
+    if (p.cells_key == key) return;
+    RenderOptions opt = c->opt;
+    opt.table_name = c->table.path();
+    opt.keep_surface_cells = true;
+    RenderStats st;
+    p.renderer->render(table(*c), opt, scratch_, &st);
+    p.cells_key = std::string(st.surface_cells_kept) == "built" ? key : "";
+    if (p.cells_key.empty()) too_many_cells_key_ = key;  // more than the renderer keeps: do not retry
+}
+
+FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
+    FrameResult out;
+    const Table& t = table(c);
+    std::string key;
+    Pipeline& p = pipelineFor(c, interactive, &key);
     RenderOptions opt = c.opt;
     opt.table_name = c.table.path();
-    // The second image of an isovalue collects its surface cells, the next ones read them: the
-    // same pixels (render/renderer.h), and views of one isovalue cost a fraction of a scan.
-    const std::string key = json::shortestNumber(opt.iso) + "|" + opt.table_name + "|" +
-                            quantModeName(opt.quant) + compositeModeName(opt.composite) + normalSourceName(opt.normals);
-    opt.keep_surface_cells = key == p.last_key;
+    // Surface cells, once kept, make the next views of an isovalue cost a fraction of a scan, with
+    // the same pixels (render/renderer.h); collecting them costs more than a plain render. While
+    // moving they are collected by the second frame of an isovalue; at rest by collectWhenIdle.
+    opt.keep_surface_cells = key == p.cells_key || (interactive && key == p.last_key);
     p.last_key = key;
     RenderStats st;
     try {
@@ -251,6 +300,13 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     } catch (const Error& e) {
         throw BadRequest(e.what());
     }
+    const std::string kept = st.surface_cells_kept;
+    p.cells_key = kept == "built" || kept == "reused" ? key : "";
+    // Collected when the user turned this isovalue just before (they will likely turn it again);
+    // not after a new isovalue, whose collection would delay the next one.
+    const bool turned = !moving_.recent.empty() && moving_.recent.front().last_key.rfind(
+                                                      json::shortestNumber(c.opt.iso) + "|", 0) == 0;
+    if (!interactive && turned && p.cells_key.empty() && key != too_many_cells_key_) uncollected_ = std::make_unique<RenderCommand>(c);
     const auto t0 = std::chrono::steady_clock::now();
     out.body = [&] {
         const std::vector<uint8_t> png = pngBytes(p.image, c.bits, c.have_background ? c.background : nullptr);
@@ -493,6 +549,7 @@ int run(int argc, char** argv) {
     server.set_keep_alive_max_count(1000);
     server.set_tcp_nodelay(true);
     addRoutes(server, viewer, worker, token);
+    worker.setIdleTask([&viewer] { viewer.collectWhenIdle(); }, std::chrono::milliseconds(150));
     const int port = bindPort(server, startup);
     if (port < 0) throw Error("cannot listen on 127.0.0.1:" + std::to_string(startup.port) + (startup.port_given ? "" : " or the next 19 ports"));
     std::thread listener([&server] { server.listen_after_bind(); });

@@ -86,13 +86,36 @@ std::shared_ptr<FrameWorker::Job> FrameWorker::nextJob() {
     return nullptr;
 }
 
+void FrameWorker::setIdleTask(std::function<void()> task, std::chrono::milliseconds after) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    idle_task_ = std::move(task);
+    idle_after_ = after;
+}
+
 void FrameWorker::run() {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
         std::shared_ptr<Job> job;
-        wake_.wait(lock, [&] { return stopping_ || (job = nextJob()) != nullptr; });
+        const auto ready = [&] { return stopping_ || (job = nextJob()) != nullptr; };
+        if (idle_armed_ && idle_task_) {
+            if (!wake_.wait_for(lock, idle_after_, ready)) {
+                idle_armed_ = false;
+                const std::function<void()> task = idle_task_;
+                lock.unlock();
+                try {
+                    task();
+                } catch (const std::exception&) {
+                    // The idle work only prepares later frames; their own render reports errors.
+                }
+                lock.lock();
+                continue;
+            }
+        } else {
+            wake_.wait(lock, ready);
+        }
         if (stopping_ && !job) return;
         if (!job) continue;
+        idle_armed_ = true;
         lock.unlock();
         FrameResult result;
         try {

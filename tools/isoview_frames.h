@@ -4,6 +4,7 @@
 // drags; the clients' newest requests are served in turn, so two tabs both get frames.
 #pragma once
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -45,6 +46,9 @@ public:
     FrameResult submit(FrameRequest request);
     // Answers every waiting request with 503 and joins the worker (the render running finishes).
     void stop();
+    // Runs `task` on the worker once whenever it has been idle for `after` since its last frame
+    // (work that makes the next frames cheaper); a request that comes meanwhile waits for it.
+    void setIdleTask(std::function<void()> task, std::chrono::milliseconds after);
 
 private:
     struct Job {
@@ -68,6 +72,9 @@ private:
     std::string last_client_;
     uint64_t clock_ = 0;
     bool stopping_ = false;
+    std::function<void()> idle_task_;
+    std::chrono::milliseconds idle_after_{0};
+    bool idle_armed_ = false;  // a frame was rendered since the idle task last ran
     std::thread worker_;
 };
 
