@@ -98,7 +98,10 @@ void splitWords(const std::vector<std::string>& w, Startup* s) {
             continue;
         }
         const bool flag = isFlagOption(a);
-        if (!flag && i + 1 >= w.size()) throw cli::UsageError("option " + a + " needs a value");
+        if (!flag && i + 1 >= w.size()) {  // isorender's parser says "needs a value" or "unknown"
+            s->fixed.push_back(a);
+            continue;
+        }
         if (const PageKey* k = pageKeyOfOption(a)) {
             // A later option wins, as in isorender: --paper sets the composite mode and normals.
             const std::string key = k->key;
