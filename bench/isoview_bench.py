@@ -95,6 +95,7 @@ def measure_drag(d, volume, seconds, rounds):
               "fast_width": fast[-1]["width"] if fast else None, "rest_width": last["width"]})
         emit({"bench": "isoview", "measure": "rest", "volume": volume, "round": k,
               "release_to_screen_ms": round(last["shown"] - release, 1), "render_ms": round(last["render_ms"], 1),
+              "surface_cells_kept": last["kept"],
               "encode_ms": round(last["encode_ms"], 1), "png_bytes": last["bytes"],
               "transport_decode_ms": round(last["shown"] - last["sent"] - last["render_ms"] - last["encode_ms"], 1)})
 

@@ -99,34 +99,39 @@ struct VolumeFacts {
     std::vector<uint64_t> counts;  // kHistogramBins bins over lo..hi, NaN left out
 };
 
+// progress: the share of the samples counted, for the page's load indicator.
 template <class T>
-void countSamples(const Volume& v, VolumeFacts& f) {
+void countSamples(const Volume& v, VolumeFacts& f, std::atomic<double>& progress) {
     const T* s = v.as<T>();
     const size_t n = v.voxelCount();
     const double width = f.hi > f.lo ? f.hi - f.lo : 1.0;
     const double per = double(kHistogramBins) / width;
-    for (size_t i = 0; i < n; ++i) {
-        const double x = double(s[i]);
-        if (std::isnan(x)) continue;
-        const int b = int((x - f.lo) * per);
-        ++f.counts[size_t(std::min(std::max(b, 0), kHistogramBins - 1))];
+    for (size_t start = 0; start < n; start += size_t(1) << 22) {
+        const size_t end = std::min(n, start + (size_t(1) << 22));
+        for (size_t i = start; i < end; ++i) {
+            const double x = double(s[i]);
+            if (std::isnan(x)) continue;
+            const int b = int((x - f.lo) * per);
+            ++f.counts[size_t(std::min(std::max(b, 0), kHistogramBins - 1))];
+        }
+        progress = double(end) / double(n);
     }
 }
 
-VolumeFacts volumeFacts(const Volume& v) {
+VolumeFacts volumeFacts(const Volume& v, std::atomic<double>& progress) {
     VolumeFacts f;
     f.counts.assign(kHistogramBins, 0);
     f.has_samples = sampleRange(v, &f.lo, &f.hi);
     if (!f.has_samples) return f;
     switch (v.type) {
-        case ScalarType::Int8: countSamples<int8_t>(v, f); break;
-        case ScalarType::UInt8: countSamples<uint8_t>(v, f); break;
-        case ScalarType::Int16: countSamples<int16_t>(v, f); break;
-        case ScalarType::UInt16: countSamples<uint16_t>(v, f); break;
-        case ScalarType::Int32: countSamples<int32_t>(v, f); break;
-        case ScalarType::UInt32: countSamples<uint32_t>(v, f); break;
-        case ScalarType::Float32: countSamples<float>(v, f); break;
-        case ScalarType::Float64: countSamples<double>(v, f); break;
+        case ScalarType::Int8: countSamples<int8_t>(v, f, progress); break;
+        case ScalarType::UInt8: countSamples<uint8_t>(v, f, progress); break;
+        case ScalarType::Int16: countSamples<int16_t>(v, f, progress); break;
+        case ScalarType::UInt16: countSamples<uint16_t>(v, f, progress); break;
+        case ScalarType::Int32: countSamples<int32_t>(v, f, progress); break;
+        case ScalarType::UInt32: countSamples<uint32_t>(v, f, progress); break;
+        case ScalarType::Float32: countSamples<float>(v, f, progress); break;
+        case ScalarType::Float64: countSamples<double>(v, f, progress); break;
     }
     return f;
 }
@@ -181,6 +186,7 @@ private:
     double load_s_ = 0;
     std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();
     std::atomic<bool> ready_{false};
+    std::atomic<double> progress_{-1};  // of the scan of the samples; negative: not started
     mutable std::mutex mutex_;
     std::string failure_, status_ = "loading";
     std::map<std::string, Table> tables_;
@@ -201,7 +207,7 @@ void Viewer::load() {
         const RenderCommand first = parseRenderCommand(startup_.input, startup_.fixed);
         volume_ = loadVolumeOrBuiltin(startup_.input, first.load);
         setStatus("scanning the samples");
-        facts_ = volumeFacts(volume_);
+        facts_ = volumeFacts(volume_, progress_);
         if (!facts_.has_samples) throw Error(startup_.input + ": every sample is NaN: there is no isosurface to show");
         load_s_ = secondsSince(t0);
         setStatus("opening the table");
@@ -332,6 +338,7 @@ std::string Viewer::infoJson() const {
     }
     o.add("input", startup_.input).add("ready", bool(ready_)).add("status", status)
         .add("elapsed_s", secondsSince(started_), "%.3f");
+    if (progress_ >= 0 && !ready_) o.add("progress", progress_.load(), "%.3f");
     struct stat st;
     if (::stat(startup_.input.c_str(), &st) == 0) o.add("file_bytes", (unsigned long long)st.st_size);
     std::vector<std::string> fixed, initial;

@@ -83,8 +83,11 @@ function setMoving(on) {
 }
 
 function pump() {
-  if (!window.isoview.ready || !dirty || inFlight >= MAX_IN_FLIGHT) return;
   const fast = moving && $('fast-moving').checked;
+  // The image at rest does not wait for the fast frames in flight: the server drops the one
+  // that waits, so the rest image starts right after the frame being rendered.
+  const limit = fast ? MAX_IN_FLIGHT : MAX_IN_FLIGHT + 1;
+  if (!window.isoview.ready || !dirty || inFlight >= limit) return;
   const query = pageQuery(fast);
   const key = JSON.stringify(query) + fast;
   dirty = false;
@@ -138,7 +141,7 @@ function show(bitmap, fast, frame) {
   const entry = { seq: frame.seq, fast, sent: frame.sent, received: frame.received, shown,
                   render_ms: 1000 * (frame.stats.render_s || 0), encode_ms: 1000 * (frame.stats.encode_s || 0),
                   bytes: frame.stats.png_bytes || 0, width: bw, height: bh,
-                  surface_cells: frame.stats.surface_cells || 0 };
+                  surface_cells: frame.stats.surface_cells || 0, kept: frame.stats.surface_cells_kept || '' };
   window.isoview.log.push(entry);
   if (window.isoview.log.length > 5000) window.isoview.log.splice(0, 1000);
   if (fast) adaptMovingFactor(shown);
@@ -282,8 +285,11 @@ async function start() {
     if (info.ready) break;
     if (info.status.startsWith('failed')) { setStatus(info.status, true); $('load-progress').hidden = true; return; }
     $('load-progress').hidden = false;
+    if (info.progress !== undefined) $('load-progress').value = info.progress;
+    else $('load-progress').removeAttribute('value');
     const size = info.file_bytes ? ` of ${(info.file_bytes / 1048576).toFixed(0)} MiB` : '';
-    setStatus(`${info.status}${size}: ${info.elapsed_s.toFixed(1)} s`);
+    const share = info.progress !== undefined ? ` ${Math.round(100 * info.progress)}%` : '';
+    setStatus(`${info.status}${share}${size}: ${info.elapsed_s.toFixed(1)} s`);
     await new Promise(r => setTimeout(r, 250));
   }
   $('load-progress').hidden = true;
