@@ -95,17 +95,17 @@ def browser():
     return webdriver.Chrome(service=Service(CHROMEDRIVER), options=o)
 
 
-def wait_at_rest(d, after_seq=-1, timeout=60):
+def wait_at_rest(d, after_seq=-1, timeout=60, error_shown=False):
     """Waits until the page shows the image of its own state at rest; returns window.isoview.resting."""
     t0 = time.time()
     while time.time() - t0 < timeout:
         r = d.execute_script(
-            "const v = window.isoview; if (!v || !v.resting || v.error) return v ? v.error || null : null;"
+            "const v = window.isoview; if (!v || !v.resting || (v.error && !arguments[1])) return v ? v.error || null : null;"
             "return v.resting.seq > arguments[0] && v.resting.seq === v.shownSeq && v.resting.key === v.restingKey()"
-            " ? {seq: v.resting.seq, command: v.resting.command} : null;", after_seq)
+            " ? {seq: v.resting.seq, command: v.resting.command} : null;", after_seq, error_shown)
         if isinstance(r, dict):
             return r
-        if isinstance(r, str) and r:
+        if isinstance(r, str) and r and not error_shown:
             raise RuntimeError("page error: " + r)
         time.sleep(0.05)
     raise RuntimeError("the page did not settle within %d s" % timeout)
@@ -193,6 +193,19 @@ def run(d, url, workdir):
     rest = wait_at_rest(d, rest["seq"])
     check("--paper" in rest["command"], "pipeline --paper: " + rest["command"])
     compare_with_isorender(d, rest, workdir, "--paper")
+    iso_box = d.find_element(By.ID, "iso")
+    iso_box.send_keys(Keys.CONTROL, "a")
+    iso_box.send_keys("abc\n")
+    t0 = time.time()
+    while time.time() - t0 < 30 and not d.execute_script("return window.isoview.error"):
+        time.sleep(0.05)
+    message = d.execute_script("return window.isoview.error")
+    check("--iso" in message, "a bad isovalue shows the server's message: %r" % message)
+    iso_box.send_keys(Keys.CONTROL, "a")
+    iso_box.send_keys("90\n")
+    rest = wait_at_rest(d, rest["seq"], error_shown=True)
+    check(d.execute_script("return window.isoview.error") == "" and "--iso 90" in rest["command"],
+          "a good isovalue after it clears the message: " + rest["command"])
     screenshot_check(d, os.path.join(workdir, "page.png"))
     first = d.current_window_handle
     d.switch_to.new_window("tab")
@@ -201,7 +214,8 @@ def run(d, url, workdir):
     check(rest2["seq"] >= 1, "a second tab gets its own image")
     d.close()
     d.switch_to.window(first)
-    errors = [e for e in d.get_log("browser") if e.get("level") == "SEVERE"]
+    # The refused isovalues above are the only errors expected (a 400 is logged by the browser).
+    errors = [e for e in d.get_log("browser") if e.get("level") == "SEVERE" and "400 (Bad Request)" not in e["message"]]
     check(not errors, "no errors in the browser's console: %s" % errors[:3])
 
 

@@ -15,7 +15,7 @@ const state = { iso: '', az: 30, el: 20, scale: 1, r: '8', method: 'edge-crossin
                 composite: 'coverage', normals: 'central', color: '', background: '', lights: '', headlight: false };
 let initialView = { az: 30, el: 20, scale: 1 };
 let info = null, histogram = null;
-let seq = 0, shownSeq = -1, inFlight = 0, dirty = false, lastSentKey = '';
+let seq = 0, shownSeq = -1, inFlight = 0, dirty = false, lastSentKey = '', errorSeq = -1;
 let moving = false, wheelTimer = 0, movingFactor = 1, lastMovingShown = 0, movingInterval = 0;
 const pointers = new Map();
 let pinchDistance = 0;
@@ -107,7 +107,7 @@ async function requestFrame(query, fast, factor) {
     const received = performance.now();
     if (res.status === 204) return;  // superseded by a newer request
     if (res.status === 503) { setTimeout(() => { lastSentKey = ''; dirty = true; pump(); }, 300); return; }
-    if (!res.ok) { setStatus((await res.text()).trim(), true); return; }
+    if (!res.ok) { errorSeq = mySeq; setStatus((await res.text()).trim(), true); return; }
     const blob = await res.blob();
     if (mySeq <= shownSeq) return;
     const bitmap = await createImageBitmap(blob, { colorSpaceConversion: 'none' });
@@ -137,7 +137,7 @@ function show(bitmap, fast, frame) {
   const shown = performance.now();
   shownSeq = frame.seq;
   window.isoview.shownSeq = frame.seq;
-  if (!error()) setStatus(fast ? 'moving' : 'at rest');
+  if (frame.seq > errorSeq) setStatus(fast ? 'moving' : 'at rest');  // a newer state than the refused one
   const entry = { seq: frame.seq, fast, sent: frame.sent, received: frame.received, shown,
                   render_ms: 1000 * (frame.stats.render_s || 0), encode_ms: 1000 * (frame.stats.encode_s || 0),
                   bytes: frame.stats.png_bytes || 0, width: bw, height: bh,
@@ -154,7 +154,6 @@ function show(bitmap, fast, frame) {
   showStats(frame, entry);
 }
 
-function error() { return window.isoview.error !== ''; }
 
 // Keeps fast frames at about 20 to 30 per second: fewer pixels when they come slower. A few
 // levels only, since a new --scale starts a new renderer on the server.
@@ -279,7 +278,7 @@ async function start() {
   $('input-name').textContent = '';
   for (;;) {
     const res = await fetch(url('info', []), { cache: 'no-store' });
-    if (!res.ok) { setStatus((await res.text()).trim(), true); return; }
+    if (!res.ok) { errorSeq = mySeq; setStatus((await res.text()).trim(), true); return; }
     info = await res.json();
     $('input-name').textContent = info.input;
     if (info.ready) break;
