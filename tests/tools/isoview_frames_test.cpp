@@ -34,17 +34,30 @@ FrameRequest request(const std::string& client, uint64_t seq, std::atomic<int>* 
 TEST_CASE("a newer request of the same client supersedes the waiting one") {
     FrameWorker worker;
     std::atomic<int> renders{0};
-    auto busy = std::async(std::launch::async, [&] { return worker.submit(request("a", 1, &renders, 300)); });
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));  // seq 1 is rendering
+    std::promise<void> started, release;
+    std::shared_future<void> gate = release.get_future().share();
+    FrameRequest first = request("a", 1, &renders);
+    first.render = [&renders, &started, gate] {
+        started.set_value();
+        gate.wait();
+        ++renders;
+        FrameResult out;
+        out.body = "a:1";
+        return out;
+    };
+    auto busy = std::async(std::launch::async, [&] { return worker.submit(std::move(first)); });
+    started.get_future().wait();  // seq 1 is rendering: 2 and 3 both wait for it
     auto waiting = std::async(std::launch::async, [&] { return worker.submit(request("a", 2, &renders)); });
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    const FrameResult newest = worker.submit(request("a", 3, &renders));
+    auto newest = std::async(std::launch::async, [&] { return worker.submit(request("a", 3, &renders)); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    release.set_value();
     CHECK(busy.get().body == "a:1");
-    const FrameResult superseded = waiting.get();
-    CHECK(superseded.status == 409);
-    CHECK_THAT(superseded.body, Catch::Contains("superseded by seq 3"));
-    CHECK(newest.status == 200);
-    CHECK(newest.body == "a:3");
+    const FrameResult dropped = waiting.get();
+    CHECK(dropped.status == 409);  // superseded by 3 or, had it come after 3, stale
+    const FrameResult last = newest.get();
+    CHECK(last.status == 200);
+    CHECK(last.body == "a:3");
     CHECK(renders == 2);
     const FrameResult stale = worker.submit(request("a", 3, &renders));
     CHECK(stale.status == 409);
@@ -72,14 +85,26 @@ TEST_CASE("two clients both get their frames") {
 TEST_CASE("stop answers the waiting requests with 503, and later ones too") {
     FrameWorker worker;
     std::atomic<int> renders{0};
-    auto busy = std::async(std::launch::async, [&] { return worker.submit(request("a", 1, &renders, 200)); });
-    std::this_thread::sleep_for(std::chrono::milliseconds(30));
+    std::promise<void> started, release;
+    std::shared_future<void> gate = release.get_future().share();
+    FrameRequest first = request("a", 1, &renders);
+    first.render = [&started, gate] {
+        started.set_value();
+        gate.wait();
+        return FrameResult();
+    };
+    auto busy = std::async(std::launch::async, [&] { return worker.submit(std::move(first)); });
+    started.get_future().wait();
     auto waiting = std::async(std::launch::async, [&] { return worker.submit(request("b", 1, &renders)); });
-    std::this_thread::sleep_for(std::chrono::milliseconds(30));
-    worker.stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    auto stopped = std::async(std::launch::async, [&] { worker.stop(); });
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    release.set_value();  // the render running finishes
+    stopped.get();
     CHECK(busy.get().status == 200);
     CHECK(waiting.get().status == 503);
     CHECK(worker.submit(request("c", 1, &renders)).status == 503);
+    CHECK(renders == 0);
 }
 
 TEST_CASE("a render that throws becomes a 500 with its message") {
@@ -91,4 +116,18 @@ TEST_CASE("a render that throws becomes a 500 with its message") {
     const FrameResult out = worker.submit(std::move(r));
     CHECK(out.status == 500);
     CHECK(out.body == "boom");
+}
+
+TEST_CASE("the idle task runs once after each frame, when no request comes") {
+    FrameWorker worker;
+    std::atomic<int> renders{0}, idle{0};
+    worker.setIdleTask([&idle] { ++idle; }, std::chrono::milliseconds(20));
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    CHECK(idle == 0);  // no frame yet
+    CHECK(worker.submit(request("a", 1, &renders)).status == 200);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(idle == 1);
+    CHECK(worker.submit(request("a", 2, &renders)).status == 200);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    CHECK(idle == 2);
 }
