@@ -84,7 +84,7 @@ void bindImageEncoding(py::module_& m) {
             std::vector<uint8_t> png;
             {
                 py::gil_scoped_release release;
-                png = encodePngImage(im, bits, opaque ? rgb : nullptr);
+                png = pngBytes(im, bits, opaque ? rgb : nullptr);
             }
             return py::bytes(reinterpret_cast<const char*>(png.data()), png.size());
         },

@@ -12,6 +12,8 @@ packages+=(python3-setuptools python3-wheel python3-pip python3-venv)
 packages+=(libgdcm-dev python3-nibabel)
 # Notebooks: ipywidgets for isoplane.show, nbclient and a kernel for its test.
 packages+=(python3-ipywidgets jupyter-notebook python3-nbclient python3-ipykernel)
+# isoview's server library, and the headless browser its page is tested in.
+packages+=(libcpp-httplib-dev chromium chromium-driver python3-selenium)
 packages+=("$@")
 missing=()
 for p in "${packages[@]}"; do

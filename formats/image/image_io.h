@@ -17,6 +17,11 @@ namespace isoplane {
 // written opaque.
 void writePng(const std::string& path, const Image& image, int bits = 8,
               const float* background_rgb = nullptr);
+// The bytes writePng writes, in memory (for a server or a notebook that shows images rather than
+// writing files); `name` stands for the file in error messages. Throws isoplane::Error for a bit
+// depth other than 8 or 16, an empty image or a non-finite value.
+std::vector<uint8_t> pngBytes(const Image& image, int bits = 8, const float* background_rgb = nullptr,
+                              const std::string& name = "image");
 // writePng in two steps, for a program that converts parts of an image in different places (the
 // distributed renderer converts each part where it was composited): the samples writePng stores
 // for `count` premultiplied RGBA pixels, 4 channels of bits / 8 bytes each (16 bits big-endian),
@@ -26,9 +31,6 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
 // Encodes width x height pixels of pngSamples' samples (width * height * 4 * bits / 8 bytes), row 0
 // first, and writes them atomically: the file writePng writes for the image they came from.
 void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples);
-// The bytes writePng writes for the image, in memory (for a notebook or a server). Throws
-// isoplane::Error for a bit depth other than 8 or 16, an empty image or a non-finite value.
-std::vector<uint8_t> encodePngImage(const Image& image, int bits = 8, const float* background_rgb = nullptr);
 Image readPng(const std::string& path);  // back to premultiplied float
 void writeRawRgba(const std::string& path, const Image& image);
 Image readRawRgba(const std::string& path);

@@ -396,8 +396,8 @@ TEST_CASE("writes replace an existing file whole", "[image]") {
     CHECK(noTemporaries());
 }
 
-TEST_CASE("encodePngImage gives the bytes writePng writes, 8 and 16 bits, with and without a background",
-          "[image]") {
+TEST_CASE("pngBytes gives the bytes writePng writes, 8 and 16 bits, with and without a background",
+          "[image][png]") {
     Image image = gridImage(37, 23, 255);
     image.rgba[4 * 5 + 3] = 0.25f;  // a partly covered pixel: straight alpha divides it
     const float background[3] = {0.2f, 0.4f, 0.6f};
@@ -405,11 +405,16 @@ TEST_CASE("encodePngImage gives the bytes writePng writes, 8 and 16 bits, with a
         for (const float* bg : {static_cast<const float*>(nullptr), background}) {
             const std::string path = tempPath("encoded.png");
             writePng(path, image, bits, bg);
-            CHECK(encodePngImage(image, bits, bg) == readBytes(path));
+            CHECK(pngBytes(image, bits, bg) == readBytes(path));
         }
-    requireErrorContaining([&] { encodePngImage(image, 12); }, "bit depth 12", "8 or 16");
-    requireErrorContaining([&] { encodePngImage(Image()); }, "0x0", "non-empty");
+    requireErrorContaining([&] { pngBytes(image, 12); }, "bit depth 12", "8 or 16");
+    requireErrorContaining([&] { pngBytes(Image()); }, "0x0", "non-empty");
     Image bad = gridImage(3, 2, 255);
     bad.rgba[4 * 4 + 1] = NAN;
-    requireErrorContaining([&] { encodePngImage(bad); }, "pixel (1, 1)", "non-finite");
+    requireErrorContaining([&] { pngBytes(bad); }, "pixel (1, 1)", "non-finite");
+}
+
+TEST_CASE("pngBytes names the image it was given in its errors", "[image][png]") {
+    const Image img = gridImage(37, 11, 6);
+    REQUIRE_THROWS_WITH(pngBytes(img, 12, nullptr, "frame 3"), Catch::Contains("frame 3") && Catch::Contains("bit depth 12"));
 }
