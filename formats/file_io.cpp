@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 
 #include "runtime/isoplane.h"
 
@@ -186,6 +187,28 @@ int writePieces(int fd, const std::vector<FilePiece>& pieces) {
     return 0;
 }
 
+// Creates `path`.tmpXXXXXX (six random letters or digits) exclusively, with mode 0666 for the
+// kernel to narrow by the umask, so the result is an ordinary user file without reading the
+// umask: umask() can only be read by setting it, which for a moment changes the mode of every
+// file any other thread creates. Returns the descriptor (name set) or -1 with errno.
+int createTemporary(const std::string& path, std::vector<char>& name) {
+    static const char kLetters[] = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+    static std::atomic<uint64_t> counter{0};
+    uint64_t seed = uint64_t(getpid()) << 40 ^ uint64_t(time(nullptr)) ^ uint64_t(uintptr_t(&name));
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+        uint64_t x = seed ^ (counter.fetch_add(1) * 0x9E3779B97F4A7C15ULL);
+        x ^= x >> 31, x *= 0xBF58476D1CE4E5B9ULL, x ^= x >> 29;
+        std::string candidate = path + ".tmp";
+        for (int i = 0; i < 6; ++i, x /= 62) candidate += kLetters[x % 62];
+        name.assign(candidate.begin(), candidate.end());
+        name.push_back('\0');
+        const int fd = ::open(name.data(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0666);
+        if (fd >= 0 || errno != EEXIST) return fd;
+    }
+    errno = EEXIST;
+    return -1;
+}
+
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const void* data, size_t size, const char* what) {
@@ -194,22 +217,16 @@ void writeFileAtomically(const std::string& path, const void* data, size_t size,
 
 void writeFileAtomically(const std::string& path, const std::vector<FilePiece>& pieces, const char* what) {
     checkDestination(path, what);
-    std::string pattern = path + ".tmpXXXXXX";
-    std::vector<char> name(pattern.begin(), pattern.end());
-    name.push_back('\0');
+    std::vector<char> name;
     int fd, slot;
     {
         SignalBlock block;
-        fd = mkstemp(name.data());
+        fd = createTemporary(path, name);
         slot = fd >= 0 ? registerTemporary(name.data()) : -1;
     }
     if (fd < 0)
         throw Error("Cannot create a temporary file next to " + std::string(what) + " '" + path + "': " +
                     std::strerror(errno) + ".");
-    // mkstemp creates the file 0600; the result is an ordinary user file.
-    const mode_t mask = umask(0);
-    umask(mask);
-    fchmod(fd, 0666 & ~mask);
     auto fail = [&](const char* action, int err) {
         ::unlink(name.data());
         unregisterTemporary(slot);

@@ -13,8 +13,9 @@ namespace isoplane {
 // The file's bytes; throws Error naming `what` and the file when it cannot be opened or read.
 std::vector<uint8_t> readWholeFile(const std::string& path, const char* what = "file");
 
-// Writes the bytes to a new temporary file in the destination's folder (mkstemp), gives it the
-// usual permissions (0666 less the umask), flushes it to disk (fsync), then renames it over
+// Writes the bytes to a new temporary file in the destination's folder (created exclusively,
+// `path`.tmpXXXXXX), with the usual permissions (0666 less the umask, applied by the kernel: the
+// process's umask is never changed, not even for a moment), flushes it to disk (fsync), then renames it over
 // `path`, which POSIX makes atomic within a file system. Throws Error naming `what` and the file;
 // leaves no temporary file behind.
 //

@@ -89,7 +89,19 @@ py::dict tableInfo(const Table& t) {
     d["index_entries"] = i.index_entries;
     d["scene_subset"] = i.scene_subset;
     d["generator"] = i.generator;
+    static const char* const kCacheUse[] = {"none", "hit", "written", "unavailable", "refused"};
+    d["cache"] = kCacheUse[size_t(i.cache)];
+    d["cache_file"] = i.cache_file;
+    d["cache_message"] = i.cache_message;
     return d;
+}
+
+void setTableCache(bool enabled, py::object folder, uint64_t max_bytes) {
+    TableCacheSettings settings;
+    settings.enabled = enabled;
+    settings.folder = folder.is_none() ? std::string() : py::str(folder).cast<std::string>();
+    settings.max_bytes = max_bytes;
+    setTableCacheSettings(settings);
 }
 
 // Table.lookup: the full results of every tuple, as isoplane.Lookup's five arrays.
@@ -186,7 +198,8 @@ void bindTable(py::module_& m) {
                     "Opens a table file; verify='full' checks every section checksum, 'structure' only the header and "
                     "directory. Raises isoplane.Error naming the file on any problem.")
         .def_property_readonly("info", &tableInfo,
-                               "dict: r, level, method, scheme, entries, index_entries, scene_subset, generator")
+                               "dict: r, level, method, scheme, entries, index_entries, scene_subset, generator, "
+                               "cache (none, hit, written, unavailable, refused), cache_file, cache_message")
         .def_property_readonly("r", &Table::range)
         .def_property_readonly("level", &Table::level)
         .def("lookup", &lookupFull, py::arg("tuples"), kLookupDoc)
@@ -198,6 +211,13 @@ void bindTable(py::module_& m) {
     m.def("generate", &generateAndOpen, py::arg("path"), py::arg("r") = 8, py::arg("method") = "edge-crossings",
           py::arg("scheme") = "exact48", py::arg("level") = py::none(), py::arg("zstd_level") = 3,
           py::arg("threads") = 0, kGenerateDoc);
+    m.def("set_table_cache", &setTableCache, py::arg("enabled") = true, py::arg("folder") = py::none(),
+          py::arg("max_bytes") = 0,
+          "Sets the decompressed-table cache for this process, in place of the environment's ISOPLANE_TABLE_CACHE, "
+          "ISOPLANE_CACHE_DIR and ISOPLANE_CACHE_MAX_MB: on or off, its folder (absolute; None: the environment's) "
+          "and its size bound in bytes (0: the environment's, 1 GiB by default). Raises isoplane.Error for a "
+          "relative folder.");
+    m.def("reset_table_cache", &resetTableCacheSettings, "Back to the environment's table cache settings.");
     m.def("standard_table_name", &standardName, py::arg("r") = 8, py::arg("method") = "edge-crossings",
           py::arg("scheme") = "exact48", py::arg("level") = py::none(),
           "The file name isorender looks for, e.g. isoplane-r8-edge-crossings-exact48-L3.5.iptab.");

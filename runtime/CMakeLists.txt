@@ -24,6 +24,7 @@ add_library(isoplane_runtime_objects OBJECT
   indexing.cpp
   crc32.cpp
   table.cpp
+  sha256.cpp
   table_cache.cpp
   version.cpp
   isoplane_c.cpp

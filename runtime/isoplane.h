@@ -98,6 +98,9 @@ enum class CacheUse : uint8_t {
     Written,      // decompressed in memory, and the cache file written for the next open
     Unavailable,  // decompressed in memory; the cache folder could not be written (read-only,
                   // absent and not creatable, full): every open decompresses
+    Refused,      // decompressed in memory; the cache folder failed a safety check (another
+                  // user's, writable by others, a symbolic link, a relative path): see
+                  // TableInfo::cache_message, which is also printed to standard error once
 };
 
 struct TableInfo {
@@ -111,6 +114,7 @@ struct TableInfo {
     std::string generator;       // generator version string
     CacheUse cache = CacheUse::None;
     std::string cache_file;      // the cache file consulted (Hit, Written, Unavailable), else ""
+    std::string cache_message;   // why the cache was refused, or why an entry was replaced, else ""
 };
 
 class TableImpl;
@@ -138,18 +142,32 @@ enum class Load {
 // Whether open() may keep a decompressed copy of a compressed table, so that later opens map
 // it instead of decompressing (bench/table_open_bench measures both: a decompressing open of
 // the standard r = 10 table costs hundreds of times a mapped one).
-//   Use: the cache folder is $ISOPLANE_CACHE_DIR, else $XDG_CACHE_HOME/isoplane, else
-//        $HOME/.cache/isoplane; ISOPLANE_TABLE_CACHE=0 (or off, no, false) switches it off for
-//        the process. The copy is keyed by the source's header and directory checksums (its
-//        content, not its modification time), written atomically, and used only when its header,
-//        directory and size are exactly those the source implies; anything else is ignored and
-//        rewritten. A folder that cannot be written means decompressing in memory, silently
-//        (TableInfo::cache says which happened). The copy's contents are checked by
-//        Verify::Full, not by Verify::Structure, as for any uncompressed table file; a mapped copy
-//        that shrinks raises SIGBUS like any mapped table (exitOnMappedFileFault names it).
+//   Use: the cache folder is setTableCacheSettings()'s, else $ISOPLANE_CACHE_DIR (absolute
+//        only), else $XDG_CACHE_HOME/isoplane, else $HOME/.cache/isoplane;
+//        ISOPLANE_TABLE_CACHE=0 (or off, no, false) switches it off for the process and
+//        ISOPLANE_CACHE_MAX_MB bounds its size (default 1024; least recently used entries go).
+//        The folder and its files must be the user's own and writable by nobody else, and no
+//        symbolic link is followed: anything else is refused with a message (CacheUse::Refused)
+//        and the table decompressed in memory. The copy is keyed by the SHA-256 of the source
+//        file's bytes, and at every hit read whole into private memory and checked against its
+//        SHA-256 before use, so a copy changed on disk, before or after the open, never reaches
+//        the table; a copy that fails is replaced. A folder that cannot be written means
+//        decompressing in memory (TableInfo::cache says which happened). A hit thus reads the
+//        source and the copy whole whatever the Verify and Load options.
 //   Off: always decompress in memory.
 // Tables under 1 MiB decompressed (r <= 5) are never cached: they decode in well under 1 ms.
 enum class Cache : uint8_t { Use, Off };
+
+// The cache's settings for the whole process, in place of the environment's (see Cache).
+struct TableCacheSettings {
+    bool enabled = true;
+    std::string folder;      // an absolute path; "" = the environment's folder
+    uint64_t max_bytes = 0;  // the folder's size bound; 0 = the environment's (1 GiB by default)
+};
+// Applies to the opens that follow, from any thread. Throws Error for a relative folder.
+ISOPLANE_API void setTableCacheSettings(const TableCacheSettings& settings);
+// Back to the environment's settings.
+ISOPLANE_API void resetTableCacheSettings();
 
 // A table file opened for look-ups. Opening validates the header, the directory and (with
 // Verify::Full) every checksum, and throws Error on the first failure. Uncompressed sections are memory-mapped and

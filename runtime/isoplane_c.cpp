@@ -89,6 +89,21 @@ isoplane_table* isoplane_table_open(const char* path, isoplane_verify verify, is
     }
 }
 
+int isoplane_set_table_cache(int enabled, const char* folder, uint64_t max_bytes) {
+    try {
+        isoplane::TableCacheSettings settings;
+        settings.enabled = enabled != 0;
+        settings.folder = folder ? folder : "";
+        settings.max_bytes = max_bytes;
+        isoplane::setTableCacheSettings(settings);
+        return 0;
+    } catch (...) {
+        return failCurrentException();
+    }
+}
+
+void isoplane_reset_table_cache(void) { isoplane::resetTableCacheSettings(); }
+
 void isoplane_table_close(isoplane_table* table) { delete table; }
 
 int isoplane_table_get_info(const isoplane_table* table, isoplane_table_info* out) {

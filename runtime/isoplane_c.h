@@ -78,8 +78,17 @@ ISOPLANE_API const char* isoplane_last_error(void);
 
 /* Opens and validates a table file; NULL on failure. A compressed table is decompressed once and
  * kept in the runtime's cache folder for later opens, as isoplane::Table::open does with
- * Cache::Use (isoplane.h: $ISOPLANE_CACHE_DIR, ISOPLANE_TABLE_CACHE=off to switch it off). */
+ * Cache::Use (isoplane.h: $ISOPLANE_CACHE_DIR, ISOPLANE_TABLE_CACHE=off to switch it off, or
+ * isoplane_set_table_cache()). */
 ISOPLANE_API isoplane_table* isoplane_table_open(const char* path, isoplane_verify verify, isoplane_load load);
+/* The table cache's settings for the whole process, in place of the environment's (isoplane.h,
+ * TableCacheSettings): enabled 0 switches it off; folder is an absolute path, or NULL for the
+ * environment's folder; max_bytes bounds the folder's size, 0 for the environment's bound (1 GiB
+ * by default). Fails (-1) for a relative folder. Applies to the opens that follow. */
+ISOPLANE_API int isoplane_set_table_cache(int enabled, const char* folder, uint64_t max_bytes);
+/* Back to the environment's settings. */
+ISOPLANE_API void isoplane_reset_table_cache(void);
+
 /* Closes a table (NULL is accepted and ignored). */
 ISOPLANE_API void isoplane_table_close(isoplane_table* table);
 

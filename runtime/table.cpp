@@ -59,6 +59,7 @@ public:
         info.generator = std::string(h.generator);
         info.cache = file.cache;
         info.cache_file = file.cache_path;
+        info.cache_message = file.cache_message;
         for (int g = 0; g < kSymmetryCount; ++g) {
             const CubeSymmetry& s = cubeSymmetries()[g];
             for (int k = 0; k < 3; ++k) {

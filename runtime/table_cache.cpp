@@ -1,22 +1,37 @@
 // The decompressed-table cache (runtime/table_cache.h). The runtime depends on the standard
-// library and zstd only, so the atomic write is its own: the cache needs no more than
-// temporary file, fsync, rename (a stale temporary file left by a kill is harmless here, it
-// never carries a cache file's name).
+// library and zstd only, so the folder checks, the atomic write and the sweep are its own.
 #include "runtime/table_cache.h"
 
+#include <dirent.h>
 #include <fcntl.h>
+#include <signal.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
+#include <mutex>
+#include <random>
 
 #include "runtime/crc32.h"
+#include "runtime/sha256.h"
 
 namespace isoplane {
 namespace {
+
+// Part of every key: a change to the entry format gives every entry a new name.
+constexpr char kLayoutVersion[] = "isoplane table cache entry 2";
+constexpr char kEntrySuffix[] = ".raw.iptab";
+constexpr char kTemporaryMark[] = ".tmp-";
+
+std::mutex g_settings_mutex;
+bool g_settings_set = false;
+TableCacheSettings g_settings;
 
 std::string environment(const char* name) {
     const char* value = std::getenv(name);
@@ -27,13 +42,32 @@ bool switchedOff(const std::string& value) {
     return value == "0" || value == "off" || value == "no" || value == "false";
 }
 
-// mkdir -p, each new folder private to the user, as the XDG base directory rules ask.
-bool makeFolders(const std::string& folder) {
-    struct stat st {};
-    if (::stat(folder.c_str(), &st) == 0) return S_ISDIR(st.st_mode);
-    const size_t slash = folder.find_last_of('/');
-    if (slash != std::string::npos && slash > 0 && !makeFolders(folder.substr(0, slash))) return false;
-    return ::mkdir(folder.c_str(), 0700) == 0 || errno == EEXIST;
+bool endsWith(const std::string& s, const std::string& tail) {
+    return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+std::string octal(mode_t mode) {
+    char text[8];
+    std::snprintf(text, sizeof text, "%04o", unsigned(mode & 07777));
+    return text;
+}
+
+// Why a file or folder of the cache, by its fstat, cannot be trusted; "" when it can.
+std::string untrusted(const struct stat& st) {
+    if (st.st_uid != geteuid())
+        return "is owned by uid " + std::to_string(st.st_uid) + ", not by this user (uid " + std::to_string(geteuid()) + ")";
+    if (st.st_mode & (S_IWGRP | S_IWOTH)) return "is writable by its group or by others (mode " + octal(st.st_mode) + ")";
+    return "";
+}
+
+// mkdir -p of the folders above the cache folder, each new one private to the user, as the XDG
+// base directory rules ask.
+void makeParents(const std::string& folder) {
+    for (size_t end = folder.find('/', 1); end != std::string::npos; end = folder.find('/', end + 1)) {
+        const std::string prefix = folder.substr(0, end);
+        if (::mkdir(prefix.c_str(), 0700) != 0 && errno != EEXIST)
+            throw Error("table cache: cannot create the folder '" + prefix + "': " + std::strerror(errno));
+    }
 }
 
 bool writeAll(int fd, const void* data, uint64_t size) {
@@ -41,36 +75,197 @@ bool writeAll(int fd, const void* data, uint64_t size) {
     while (size > 0) {
         const ssize_t wrote = ::write(fd, p, size_t(size < (1u << 30) ? size : (1u << 30)));
         if (wrote < 0 && errno == EINTR) continue;
-        if (wrote <= 0) return false;
+        if (wrote < 0) return false;
+        if (wrote == 0) {
+            errno = EIO;
+            return false;
+        }
         p += wrote, size -= uint64_t(wrote);
+    }
+    return true;
+}
+
+// Blocks SIGXFSZ in this thread while the cache writes, so that a write past RLIMIT_FSIZE fails
+// with EFBIG instead of ending the process; a signal the writes raised meanwhile is taken off
+// the pending set before the old mask is back. Thread-local: the process's dispositions stay
+// the application's.
+class FileSizeSignalBlock {
+public:
+    FileSizeSignalBlock() {
+        sigemptyset(&set_);
+        sigaddset(&set_, SIGXFSZ);
+        pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    }
+    ~FileSizeSignalBlock() {
+        const timespec zero{0, 0};
+        if (!sigismember(&old_, SIGXFSZ))
+            while (sigtimedwait(&set_, nullptr, &zero) == SIGXFSZ) {
+            }
+        pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+    }
+
+private:
+    sigset_t set_, old_;
+};
+
+std::string temporaryName(const std::string& name) {
+    static std::mutex mutex;
+    static std::mt19937_64 random{std::random_device{}()};
+    uint64_t r;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        r = random();
+    }
+    char tail[48];
+    std::snprintf(tail, sizeof tail, "%s%ld-%016llx", kTemporaryMark, long(getpid()), (unsigned long long)r);
+    return name + tail;
+}
+
+// The writer's process id in a temporary's name, or 0 when the name is not one of ours.
+long temporaryOwner(const std::string& name) {
+    const size_t mark = name.rfind(kTemporaryMark);
+    if (mark == std::string::npos) return 0;
+    char* end = nullptr;
+    const long pid = std::strtol(name.c_str() + mark + std::strlen(kTemporaryMark), &end, 10);
+    return end && *end == '-' && pid > 0 ? pid : 0;
+}
+
+// The bytes of the entry's digest: SHA-256 of the key and the raw copy.
+void entryDigest(const std::string& key, const uint8_t* bytes, uint64_t size, uint8_t out[32]) {
+    Sha256 hash;
+    hash.update(key.data(), key.size());
+    hash.update(bytes, size_t(size));
+    hash.digest(out);
+}
+
+// Private anonymous memory of `bytes` bytes, unmapped with the last reference.
+std::shared_ptr<uint8_t> anonymousMemory(uint64_t bytes) {
+    void* p = ::mmap(nullptr, size_t(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) return nullptr;
+    return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [bytes](uint8_t* q) { ::munmap(q, size_t(bytes)); });
+}
+
+bool readAll(int fd, uint8_t* p, uint64_t size) {
+    uint64_t done = 0;
+    while (done < size) {
+        const ssize_t got = ::pread(fd, p + done, size_t(std::min<uint64_t>(size - done, 1u << 30)), off_t(done));
+        if (got < 0 && errno == EINTR) continue;
+        if (got <= 0) return false;
+        done += uint64_t(got);
     }
     return true;
 }
 
 }  // namespace
 
-std::string tableCacheFolder() {
-    if (switchedOff(environment("ISOPLANE_TABLE_CACHE"))) return "";
-    std::string folder = environment("ISOPLANE_CACHE_DIR");
-    if (folder.empty()) {
+void setTableCacheSettings(const TableCacheSettings& settings) {
+    if (!settings.folder.empty() && settings.folder[0] != '/')
+        throw Error("table cache: the folder '" + settings.folder + "' is a relative path; the cache needs an absolute one");
+    std::lock_guard<std::mutex> lock(g_settings_mutex);
+    g_settings = settings;
+    g_settings_set = true;
+}
+
+void resetTableCacheSettings() {
+    std::lock_guard<std::mutex> lock(g_settings_mutex);
+    g_settings = TableCacheSettings{};
+    g_settings_set = false;
+}
+
+TableCacheConfig tableCacheConfig() {
+    TableCacheSettings settings;
+    bool set;
+    {
+        std::lock_guard<std::mutex> lock(g_settings_mutex);
+        settings = g_settings;
+        set = g_settings_set;
+    }
+    TableCacheConfig out;
+    out.enabled = set ? settings.enabled : !switchedOff(environment("ISOPLANE_TABLE_CACHE"));
+    if (!out.enabled) return out;
+    const std::string max_mb = environment("ISOPLANE_CACHE_MAX_MB");
+    if (set && settings.max_bytes > 0) out.max_bytes = settings.max_bytes;
+    else if (!max_mb.empty() && std::strtoull(max_mb.c_str(), nullptr, 10) > 0)
+        out.max_bytes = std::strtoull(max_mb.c_str(), nullptr, 10) << 20;
+    out.folder = set ? settings.folder : std::string();
+    if (out.folder.empty()) out.folder = environment("ISOPLANE_CACHE_DIR");
+    if (!out.folder.empty() && out.folder[0] != '/') {
+        out.problem = "table cache: ISOPLANE_CACHE_DIR '" + out.folder +
+                      "' is a relative path, which would put the cache wherever the program runs; set an absolute "
+                      "folder (the cache is not used)";
+    } else if (out.folder.empty()) {
         const std::string xdg = environment("XDG_CACHE_HOME");
         const std::string home = environment("HOME");
         // XDG: a relative XDG_CACHE_HOME is invalid and to be ignored.
-        if (!xdg.empty() && xdg[0] == '/') folder = xdg + "/isoplane";
-        else if (!home.empty()) folder = home + "/.cache/isoplane";
+        if (!xdg.empty() && xdg[0] == '/') out.folder = xdg + "/isoplane";
+        else if (!home.empty() && home[0] == '/') out.folder = home + "/.cache/isoplane";
+        else out.problem = "table cache: neither XDG_CACHE_HOME nor HOME names an absolute folder (the cache is not used)";
     }
-    while (folder.size() > 1 && folder.back() == '/') folder.pop_back();
-    return folder;
+    while (out.folder.size() > 1 && out.folder.back() == '/') out.folder.pop_back();
+    if (!out.problem.empty()) out.enabled = false, out.folder.clear();
+    return out;
 }
 
-std::string tableCachePath(const std::string& folder, const std::string& source_path, const TableFileHeader& source) {
+std::string tableCacheFolder() {
+    const TableCacheConfig config = tableCacheConfig();
+    return config.enabled ? config.folder : std::string();
+}
+
+TableCacheFolder::TableCacheFolder(const std::string& path) : path_(path) {
+    try {
+        open();
+    } catch (const Error& e) {
+        problem_ = e.what();
+    }
+}
+
+void TableCacheFolder::open() {
+    const std::string name = "table cache: the folder '" + path_ + "'";
+    unsafe_ = true;
+    if (path_.empty() || path_[0] != '/') throw Error(name + " is not an absolute path");
+    unsafe_ = false;
+    makeParents(path_);
+    if (::mkdir(path_.c_str(), 0700) != 0 && errno != EEXIST)
+        throw Error("table cache: cannot create the folder '" + path_ + "': " + std::strerror(errno));
+    fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    unsafe_ = true;
+    if (fd_ < 0) {
+        const int err = errno;
+        struct stat st {};
+        if (::lstat(path_.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
+            throw Error(name + " is a symbolic link, and the cache follows none; name the real folder (the cache is not used)");
+        if (err == ENOTDIR) throw Error(name + " is not a folder (the cache is not used)");
+        unsafe_ = false;
+        throw Error("table cache: cannot open the folder '" + path_ + "': " + std::strerror(err));
+    }
+    struct stat st {};
+    const std::string problem = ::fstat(fd_, &st) != 0 ? std::string("cannot be examined") : untrusted(st);
+    if (problem.empty()) {
+        unsafe_ = false;
+        return;
+    }
+    ::close(fd_);
+    fd_ = -1;
+    throw Error(name + " " + problem + ", so another user could plant tables in it (the cache is not used)");
+}
+
+TableCacheFolder::~TableCacheFolder() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+std::string tableCacheKey(const void* source_bytes, uint64_t size) {
+    Sha256 hash;
+    hash.update(kLayoutVersion, sizeof kLayoutVersion);
+    hash.update(source_bytes, size_t(size));
+    return hash.hexDigest();
+}
+
+std::string tableCacheEntryName(const std::string& source_path, const std::string& key) {
     std::string name = source_path.substr(source_path.find_last_of('/') + 1);
-    const std::string suffix = ".iptab";
-    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-        name.resize(name.size() - suffix.size());
-    char key[24];
-    std::snprintf(key, sizeof key, ".%08x%08x", unsigned(source.header_crc), unsigned(source.directory_crc));
-    return folder + "/" + name + key + ".raw.iptab";
+    if (endsWith(name, ".iptab")) name.resize(name.size() - 6);
+    // Room for the key, the suffix and a temporary's tail within NAME_MAX.
+    if (name.size() > 100) name.resize(100);
+    return name + "." + key + kEntrySuffix;
 }
 
 RawCopyLayout rawCopyLayout(const TableFileHeader& source, const std::vector<SectionRecord>& source_records) {
@@ -102,27 +297,167 @@ bool matchesRawCopyLayout(const void* bytes, uint64_t size, const RawCopyLayout&
            std::memcmp(p + sizeof(TableFileHeader), layout.records.data(), directory) == 0;
 }
 
-bool writeRawCopy(const std::string& path, const RawCopyLayout& layout, const std::vector<const uint8_t*>& section_data) {
-    const size_t slash = path.find_last_of('/');
-    if (slash == std::string::npos || !makeFolders(path.substr(0, slash))) return false;
-    std::string temporary = path + ".tmpXXXXXX";
-    const int fd = ::mkstemp(&temporary[0]);
-    if (fd < 0) return false;
+namespace {
+
+// Opens the entry for reading if it is there and trustworthy; -1 with `entry` saying why not.
+int openEntry(const TableCacheFolder& folder, const std::string& name, TableCacheEntry& entry, struct stat& st) {
+    const std::string file = "table cache entry '" + folder.path() + "/" + name + "'";
+    // O_NONBLOCK: a FIFO planted under the name must not block the open.
+    const int fd = ::openat(folder.fd(), name.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        if (errno == ENOENT) return -1;
+        entry.status = TableCacheEntry::Status::Unsafe;
+        entry.problem = file + (errno == ELOOP ? std::string(" is a symbolic link") : " cannot be opened: " + std::string(std::strerror(errno)));
+        return -1;
+    }
+    std::string problem;
+    if (::fstat(fd, &st) != 0) problem = "cannot be examined";
+    else if (!S_ISREG(st.st_mode)) problem = "is not a regular file";
+    else problem = untrusted(st);
+    if (problem.empty()) return fd;
+    ::close(fd);
+    entry.status = TableCacheEntry::Status::Unsafe;
+    entry.problem = file + " " + problem;
+    return -1;
+}
+
+}  // namespace
+
+TableCacheEntry readTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
+                                    const RawCopyLayout& layout) {
+    TableCacheEntry entry;
+    struct stat st {};
+    const int fd = openEntry(folder, name, entry, st);
+    if (fd < 0) return entry;
+    const std::string file = "table cache entry '" + folder.path() + "/" + name + "'";
+    const uint64_t expected = layout.file_bytes + kTableCacheDigestBytes;
+    entry.status = TableCacheEntry::Status::Damaged;
+    std::shared_ptr<uint8_t> memory = uint64_t(st.st_size) == expected ? anonymousMemory(expected) : nullptr;
+    if (uint64_t(st.st_size) != expected)
+        entry.problem = file + " has " + std::to_string(st.st_size) + " bytes, not the " + std::to_string(expected) + " its source implies";
+    else if (!memory) entry.problem = file + " does not fit in memory";
+    else if (!readAll(fd, memory.get(), expected)) entry.problem = file + " shrank or could not be read";
+    if (!entry.problem.empty()) {
+        ::close(fd);
+        return entry;
+    }
+    uint8_t digest[32];
+    entryDigest(key, memory.get(), layout.file_bytes, digest);
+    if (std::memcmp(digest, memory.get() + layout.file_bytes, sizeof digest) != 0)
+        entry.problem = file + " does not match its SHA-256 (changed or damaged)";
+    else if (!matchesRawCopyLayout(memory.get(), layout.file_bytes, layout))
+        entry.problem = file + " is not the raw copy of its source";
+    if (entry.problem.empty()) {
+        const timespec times[2] = {{0, UTIME_OMIT}, {0, UTIME_NOW}};
+        ::futimens(fd, times);
+        ::mprotect(memory.get(), size_t(expected), PROT_READ);
+        entry.status = TableCacheEntry::Status::Read;
+        entry.bytes = std::move(memory);
+    }
+    ::close(fd);
+    return entry;
+}
+
+namespace {
+
+// The entry's bytes into fd: header, directory, each section after its padding, the digest.
+bool writeEntryBytes(int fd, const std::string& key, const RawCopyLayout& layout,
+                     const std::vector<const uint8_t*>& section_data) {
     static const uint8_t zeros[kSectionAlignment] = {};
-    bool ok = writeAll(fd, &layout.header, sizeof(TableFileHeader)) &&
-              writeAll(fd, layout.records.data(), layout.records.size() * sizeof(SectionRecord));
+    Sha256 hash;
+    hash.update(key.data(), key.size());
+    auto put = [&](const void* data, uint64_t size) {
+        hash.update(data, size_t(size));
+        return writeAll(fd, data, size);
+    };
+    bool ok = put(&layout.header, sizeof(TableFileHeader)) &&
+              put(layout.records.data(), layout.records.size() * sizeof(SectionRecord));
     uint64_t at = sizeof(TableFileHeader) + layout.records.size() * sizeof(SectionRecord);
     for (size_t i = 0; ok && i < layout.records.size(); ++i) {
         const SectionRecord& rec = layout.records[i];
-        ok = writeAll(fd, zeros, rec.offset - at) && (rec.raw_bytes == 0 || writeAll(fd, section_data[i], rec.raw_bytes));
+        ok = put(zeros, rec.offset - at) && (rec.raw_bytes == 0 || put(section_data[i], rec.raw_bytes));
         at = rec.offset + rec.raw_bytes;
     }
-    // mkstemp makes the file 0600; a cache file is as readable as the folder lets it be.
-    ok = ok && ::fchmod(fd, 0644) == 0 && ::fsync(fd) == 0;
+    if (!ok) return false;
+    uint8_t digest[32];
+    hash.digest(digest);
+    return writeAll(fd, digest, sizeof digest);
+}
+
+}  // namespace
+
+std::string writeTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
+                                 const RawCopyLayout& layout, const std::vector<const uint8_t*>& section_data) {
+    const std::string temporary = temporaryName(name);
+    const std::string file = "table cache entry '" + folder.path() + "/" + name + "'";
+    FileSizeSignalBlock block;
+    // Explicit modes, never the process's umask: 0600 at creation and again by fchmod.
+    const int fd = ::openat(folder.fd(), temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
+    if (fd < 0) return "cannot create a temporary file for the " + file + ": " + std::strerror(errno);
+    const char* step = "write";
+    bool ok = ::fchmod(fd, 0600) == 0 && writeEntryBytes(fd, key, layout, section_data);
+    if (ok && ::fsync(fd) != 0) ok = false, step = "flush";
+    const int err = errno;
     ok = ::close(fd) == 0 && ok;
-    ok = ok && ::rename(temporary.c_str(), path.c_str()) == 0;
-    if (!ok) ::unlink(temporary.c_str());
-    return ok;
+    if (ok && ::renameat(folder.fd(), temporary.c_str(), folder.fd(), name.c_str()) == 0) return "";
+    const int final_err = ok ? errno : err;
+    ::unlinkat(folder.fd(), temporary.c_str(), 0);
+    if (final_err == EFBIG)
+        return "cannot write the " + file + ": it exceeds the file size limit (ulimit -f); the table is decompressed in memory";
+    return std::string("cannot ") + (ok ? "rename into place" : step) + " the " + file + ": " + std::strerror(final_err);
+}
+
+namespace {
+
+struct CacheFile {
+    std::string name;
+    uint64_t bytes;
+    timespec modified;
+};
+
+bool olderThan(const timespec& a, const timespec& b) { return a.tv_sec != b.tv_sec ? a.tv_sec < b.tv_sec : a.tv_nsec < b.tv_nsec; }
+
+// A temporary is stale when it has not changed for kTableCacheStaleSeconds and its writer is
+// gone, or, since a process id on another host of a shared folder says nothing, after a day.
+bool staleTemporary(const std::string& name, const struct stat& st, time_t now) {
+    const long pid = temporaryOwner(name);
+    if (pid == 0) return false;
+    const double age = std::difftime(now, st.st_mtim.tv_sec);
+    const bool writer_gone = ::kill(pid_t(pid), 0) != 0 && errno == ESRCH;
+    return (age > kTableCacheStaleSeconds && writer_gone) || age > 24 * 3600;
+}
+
+}  // namespace
+
+void sweepTableCache(const TableCacheFolder& folder, uint64_t max_bytes, const std::string& keep) {
+    const int fd = ::openat(folder.fd(), ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    DIR* dir = fd >= 0 ? ::fdopendir(fd) : nullptr;
+    if (!dir) {
+        if (fd >= 0) ::close(fd);
+        return;
+    }
+    std::vector<CacheFile> entries;
+    uint64_t total = 0;
+    const time_t now = std::time(nullptr);
+    while (const dirent* d = ::readdir(dir)) {
+        const std::string name = d->d_name;
+        struct stat st {};
+        if (name[0] == '.' || ::fstatat(folder.fd(), name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode))
+            continue;
+        if (staleTemporary(name, st, now)) {
+            ::unlinkat(folder.fd(), name.c_str(), 0);
+        } else if (endsWith(name, kEntrySuffix) && st.st_uid == geteuid()) {
+            entries.push_back({name, uint64_t(st.st_size), st.st_mtim});
+            total += uint64_t(st.st_size);
+        }
+    }
+    ::closedir(dir);
+    std::sort(entries.begin(), entries.end(), [](const CacheFile& a, const CacheFile& b) { return olderThan(a.modified, b.modified); });
+    for (const CacheFile& e : entries) {
+        if (total <= max_bytes) break;
+        if (e.name == keep) continue;
+        if (::unlinkat(folder.fd(), e.name.c_str(), 0) == 0) total -= e.bytes;
+    }
 }
 
 }  // namespace isoplane

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <set>
 #include <sstream>
 
 #include "runtime/crc32.h"
@@ -79,15 +81,6 @@ std::shared_ptr<Mapping> mapFile(const std::string& path, Load load) {
         fail(path, std::string("cannot map the table file: ") + std::strerror(errno));
     if (mapping->bytes > 0) mapping->registered = registerMappedFile(mapping->base, mapping->bytes, path);
     return mapping;
-}
-
-// The cache's open: a missing or unreadable file is simply no cache file.
-std::shared_ptr<Mapping> tryMapFile(const std::string& path, Load load) {
-    try {
-        return mapFile(path, load);
-    } catch (const Error&) {
-        return nullptr;
-    }
 }
 
 // Every remap word names a held entry and one of the 48 symmetries, sets the complement only for
@@ -390,16 +383,28 @@ bool worthCaching(const OpenedTableFile& f) {
     return anyCompressed(f) && raw_bytes >= kTableCacheMinRawBytes;
 }
 
-// A cache hit (runtime/table_cache.h): the raw copy at cache_path, if it is exactly the layout
-// derived from the source's validated header and directory, becomes the sections' bytes. Under
-// Verify::Full the source's stored bytes and the copy's contents are checked as decoding would
-// have checked them, and a copy whose contents fail is treated as absent (rebuilt), since the
-// copy, not the source, is then at fault.
-bool openRawCopy(const Mapping& source, const RawCopyLayout& layout, const std::string& cache_path, Verify verify,
-                 Load load, OpenedTableFile& out) {
-    std::shared_ptr<Mapping> copy = tryMapFile(cache_path, load);
-    if (!copy || !matchesRawCopyLayout(copy->base, copy->bytes, layout)) return false;
-    const uint8_t* base = static_cast<const uint8_t*>(copy->base);
+// Prints each distinct cache message once per process: a refused or replaced cache entry is
+// something the user must hear of (someone else's file, a rewritten entry, a full disk), but a
+// program that opens tables in a loop must not repeat it.
+void warnOnce(const std::string& message) {
+    static std::mutex mutex;
+    static std::set<std::string> said;
+    std::lock_guard<std::mutex> lock(mutex);
+    if (said.insert(message).second) std::fprintf(stderr, "isoplane: warning: %s\n", message.c_str());
+}
+
+void noteCacheProblem(const std::string& message, OpenedTableFile& out) {
+    out.cache_message = message;
+    warnOnce(message);
+}
+
+// A cache hit (runtime/table_cache.h): the entry, read into private memory and its digest checked,
+// becomes the sections' bytes. Under Verify::Full the source's stored bytes and the copy's
+// section CRCs are checked as decoding would have checked them; a copy whose CRCs fail is
+// treated as damaged (rebuilt), since the copy, not the source, is then at fault.
+bool useCacheEntry(const Mapping& source, const TableCacheEntry& entry, const RawCopyLayout& layout, Verify verify,
+                   OpenedTableFile& out) {
+    const uint8_t* base = entry.bytes.get();
     if (verify == Verify::Full) {
         for (const SectionRecord& rec : out.records)
             checkStoredCrc(rec, static_cast<const uint8_t*>(source.base) + rec.offset, verify, out.path);
@@ -407,11 +412,42 @@ bool openRawCopy(const Mapping& source, const RawCopyLayout& layout, const std::
             if (crc32(base + rec.offset, rec.raw_bytes) != rec.raw_crc) return false;
     }
     for (const SectionRecord& rec : layout.records) bindSection(rec, base + rec.offset, out);
-    // The copy's remap words were checked when it was written from a decompressed remap; now
-    // they are mapped, read only by Verify::Full and bounded by the look-ups otherwise.
+    // The copy's remap words were checked when it was written from a decompressed remap, and
+    // its digest says these are the bytes written.
     checkContents(verify, false, out);
-    out.cache_mapping = std::shared_ptr<const void>(copy, copy->base);
+    out.cache_mapping = std::shared_ptr<const void>(entry.bytes, entry.bytes.get());
     return true;
+}
+
+// Cache::Use with the cache on: a hit, or decompressing and writing the entry.
+void openThroughCache(const Mapping& source, const TableCacheConfig& config, Verify verify, OpenedTableFile& out) {
+    const TableCacheFolder folder(config.folder);
+    if (folder.fd() < 0) {
+        out.cache = folder.unsafe() ? CacheUse::Refused : CacheUse::Unavailable;
+        if (folder.unsafe()) noteCacheProblem(folder.problem(), out);
+        else out.cache_message = folder.problem();
+        decodeAndCheck(source, verify, out);
+        return;
+    }
+    const std::string key = tableCacheKey(source.base, source.bytes);
+    const std::string name = tableCacheEntryName(out.path, key);
+    const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
+    out.cache_path = folder.path() + "/" + name;
+    const TableCacheEntry entry = readTableCacheEntry(folder, name, key, layout);
+    if (entry.status == TableCacheEntry::Status::Read && useCacheEntry(source, entry, layout, verify, out)) {
+        out.cache = CacheUse::Hit;
+        sweepTableCache(folder, config.max_bytes, name);
+        return;
+    }
+    if (entry.status == TableCacheEntry::Status::Read)
+        noteCacheProblem("table cache entry '" + out.cache_path + "' has a section that fails its CRC; replaced", out);
+    else if (entry.status != TableCacheEntry::Status::Missing) noteCacheProblem(entry.problem + "; replaced", out);
+    const std::vector<const uint8_t*> data = decodeAndCheck(source, verify, out);
+    const std::string problem = writeTableCacheEntry(folder, name, key, layout, data);
+    out.cache = problem.empty() ? CacheUse::Written : CacheUse::Unavailable;
+    if (problem.find("file size limit") != std::string::npos) noteCacheProblem(problem, out);
+    else if (!problem.empty()) out.cache_message = problem;
+    sweepTableCache(folder, config.max_bytes, name);
 }
 
 }  // namespace
@@ -419,19 +455,16 @@ bool openRawCopy(const Mapping& source, const RawCopyLayout& layout, const std::
 OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load, Cache cache) {
     const std::shared_ptr<Mapping> mapping = mapFile(path, load);
     OpenedTableFile out = readStructure(mapping, path);
-    const std::string folder = cache == Cache::Use && worthCaching(out) ? tableCacheFolder() : std::string();
-    if (folder.empty()) {
-        decodeAndCheck(*mapping, verify, out);
+    const TableCacheConfig config = cache == Cache::Use && worthCaching(out) ? tableCacheConfig() : TableCacheConfig{};
+    if (config.enabled) {
+        openThroughCache(*mapping, config, verify, out);
         return out;
     }
-    const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
-    out.cache_path = tableCachePath(folder, path, out.header);
-    if (openRawCopy(*mapping, layout, out.cache_path, verify, load, out)) {
-        out.cache = CacheUse::Hit;
-        return out;
+    if (!config.problem.empty()) {
+        out.cache = CacheUse::Refused;
+        noteCacheProblem(config.problem, out);
     }
-    const std::vector<const uint8_t*> data = decodeAndCheck(*mapping, verify, out);
-    out.cache = writeRawCopy(out.cache_path, layout, data) ? CacheUse::Written : CacheUse::Unavailable;
+    decodeAndCheck(*mapping, verify, out);
     return out;
 }
 

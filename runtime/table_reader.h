@@ -33,10 +33,12 @@ struct OpenedTableFile {
     uint64_t file_bytes = 0;
     std::shared_ptr<const void> mapping;                  // the whole file, read-only
     std::vector<std::unique_ptr<uint8_t[]>> decoded;      // decompressed sections
-    // With Cache::Use (runtime/table_cache.h): what the cache did, the raw copy's path, and on a
-    // hit the copy's bytes, which the sections then point into (`mapping` stays the source's).
+    // With Cache::Use (runtime/table_cache.h): what the cache did, the raw copy's path, a refusal
+    // or replacement message, and on a hit the copy's bytes (private memory), which the sections
+    // then point into (`mapping` stays the source's).
     CacheUse cache = CacheUse::None;
     std::string cache_path;
+    std::string cache_message;
     std::shared_ptr<const void> cache_mapping;
 };
 

@@ -10,7 +10,6 @@ add_library(isoplane_tablegen STATIC
   table_set.cpp
   reference_entry.cpp
   audit.cpp
-  sha256.cpp
   manifest.cpp
   baseline_entry.cpp)
 target_link_libraries(isoplane_tablegen PUBLIC isoplane_parallel isoplane_runtime isoplane_table_writer Eigen3::Eigen)

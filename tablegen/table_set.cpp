@@ -11,7 +11,7 @@
 #include "formats/file_io.h"
 #include "formats/table/table_writer.h"
 #include "tablegen/generate.h"
-#include "tablegen/sha256.h"
+#include "runtime/sha256.h"
 
 namespace isoplane {
 namespace {

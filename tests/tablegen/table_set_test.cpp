@@ -6,7 +6,7 @@
 
 #include "tablegen/generate.h"
 #include "tablegen/manifest.h"
-#include "tablegen/sha256.h"
+#include "runtime/sha256.h"
 #include "tablegen/table_set.h"
 #include "tests/test_util.h"
 

@@ -10,7 +10,7 @@
 
 #include "tablegen/generate.h"
 #include "tablegen/manifest.h"
-#include "tablegen/sha256.h"
+#include "runtime/sha256.h"
 #include "tests/test_util.h"
 
 using namespace isoplane;

@@ -2,7 +2,7 @@
 // sha256rnds2/sha256msg1/sha256msg2 instructions as laid out in Intel's "Intel SHA Extensions"
 // (Gulley et al., 2013): the state held as ABEF and CDGH, two rounds per sha256rnds2, the
 // message schedule four words at a time.
-#include "tablegen/sha256.h"
+#include "runtime/sha256.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -129,7 +129,7 @@ void Sha256::update(const void* data, size_t size) {
     used_ = size;
 }
 
-std::string Sha256::hexDigest() {
+void Sha256::digest(uint8_t out[32]) {
     const uint64_t bits = length_ * 8;
     const uint8_t one = 0x80, zero = 0;
     update(&one, 1);
@@ -137,8 +137,14 @@ std::string Sha256::hexDigest() {
     uint8_t tail[8];
     for (int i = 0; i < 8; ++i) tail[i] = uint8_t(bits >> (56 - 8 * i));
     update(tail, 8);
+    for (int i = 0; i < 32; ++i) out[i] = uint8_t(h_[i / 4] >> (24 - 8 * (i % 4)));
+}
+
+std::string Sha256::hexDigest() {
+    uint8_t bytes[32];
+    digest(bytes);
     char hex[65];
-    for (int i = 0; i < 8; ++i) std::snprintf(hex + 8 * i, 9, "%08x", h_[i]);
+    for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", bytes[i]);
     return std::string(hex, 64);
 }
 

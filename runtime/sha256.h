@@ -1,5 +1,5 @@
 // SHA-256 (FIPS 180-4), for the golden checksums of tables/MANIFEST.tsv, which `sha256sum` can
-// check. A whole-file CRC-32 would not do: each table header ends with the CRC-32 of the bytes
+// check, and the table cache's content keys and entry digests (runtime/table_cache.h). A whole-file CRC-32 would not do: each table header ends with the CRC-32 of the bytes
 // before it, and CRC(M || CRC(M)) is the same for every M, so a whole-file CRC-32 never sees a
 // change in the header.
 #pragma once
@@ -18,6 +18,7 @@ public:
     explicit Sha256(Implementation implementation = Implementation::Fastest);
     void update(const void* data, size_t size);
     std::string hexDigest();  // finishes the hash
+    void digest(uint8_t out[32]);  // finishes the hash: the 32 digest bytes
 
     static bool hasShaExtensions();
 
