@@ -2,7 +2,9 @@
 // median wall time of Table::open on the standard r = 8 and r = 10 tables (zstd-compressed)
 //   - uncached: Cache::Off, every open decompresses (what every start paid before the cache);
 //   - first: Cache::Use with no cache file, so the open decompresses and writes it;
-//   - repeated: Cache::Use with the cache file in place, so the open maps it.
+//   - repeated: Cache::Use with the cache file in place, so the open reads and verifies it;
+//   - repeated-held: the same while another Table of the process holds the table, whose
+//     verified copy the open then shares.
 // each with Verify::Structure (a renderer's open) and Verify::Full (an audit's). The cache folder
 // is a fresh temporary one, so the user's own cache is neither used nor filled.
 //   table_open_bench [--repeats N] [--tables DIR] [--r LIST]   (default 9, tables/generated, 8,10)
@@ -87,12 +89,18 @@ int main(int argc, char** argv) {
                 first_times.push_back(isoplane_bench::now() - t0);
             }
             const double repeated = isoplane_bench::medianSeconds(repeats, [&] { openOnce(Cache::Use, CacheUse::Hit); });
+            double held = 0;
+            {
+                const Table holder = Table::open(path, verify, Load::Map, Cache::Use);
+                held = isoplane_bench::medianSeconds(repeats, [&] { openOnce(Cache::Use, CacheUse::Hit); });
+            }
             struct stat cs {};
             ::stat(cache_file.c_str(), &cs);
             const struct {
                 const char* mode;
                 double seconds;
-            } rows[] = {{"uncached", uncached}, {"first", isoplane_bench::median(first_times)}, {"repeated", repeated}};
+            } rows[] = {{"uncached", uncached}, {"first", isoplane_bench::median(first_times)}, {"repeated", repeated},
+                        {"repeated-held", held}};
             for (const auto& row : rows)
                 std::printf("{\"bench\": \"table_open\", \"r\": %d, \"verify\": \"%s\", \"mode\": \"%s\", \"median_ms\": %.3f, "
                             "\"repeats\": %d, \"file_bytes\": %lld, \"cache_bytes\": %lld}\n",

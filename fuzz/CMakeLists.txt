@@ -16,7 +16,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     target_link_libraries(${name} PRIVATE PkgConfig::ZSTD PNG::PNG ZLIB::ZLIB Eigen3::Eigen)
   endfunction()
   fuzz_objects(fuzz_runtime_objs ${src}/runtime/table_reader.cpp ${src}/runtime/table.cpp ${src}/runtime/table_cache.cpp
-    ${src}/runtime/indexing.cpp ${src}/runtime/symmetry.cpp ${src}/runtime/crc32.cpp ${src}/runtime/names.cpp)
+    ${src}/runtime/indexing.cpp ${src}/runtime/symmetry.cpp ${src}/runtime/crc32.cpp ${src}/runtime/names.cpp
+    ${src}/runtime/sha256.cpp)
   fuzz_objects(fuzz_volume_objs ${src}/formats/volume/nrrd_header.cpp ${src}/formats/volume/nifti.cpp
     ${src}/formats/volume/sample_io.cpp ${src}/formats/volume/volume.cpp ${src}/formats/volume/nrrd_reader.cpp
     ${src}/formats/volume/hdf5_reader.cpp)
@@ -39,6 +40,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
 
   fuzz_add(fuzz_table_reader OBJECTS fuzz_runtime_objs)
   fuzz_add(fuzz_table_lookup OBJECTS fuzz_runtime_objs)
+  fuzz_add(fuzz_table_cache OBJECTS fuzz_runtime_objs)
   fuzz_add(fuzz_volume_nrrd OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_nifti OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_hdf5 OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})

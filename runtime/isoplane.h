@@ -100,7 +100,7 @@ enum class CacheUse : uint8_t {
                   // absent and not creatable, full): every open decompresses
     Refused,      // decompressed in memory; the cache folder failed a safety check (another
                   // user's, writable by others, a symbolic link, a relative path): see
-                  // TableInfo::cache_message, which is also printed to standard error once
+                  // TableInfo::cache_message, which a program should show
 };
 
 struct TableInfo {

@@ -104,6 +104,10 @@ int isoplane_set_table_cache(int enabled, const char* folder, uint64_t max_bytes
 
 void isoplane_reset_table_cache(void) { isoplane::resetTableCacheSettings(); }
 
+const char* isoplane_table_cache_message(const isoplane_table* table) {
+    return table ? table->table.info().cache_message.c_str() : "";
+}
+
 void isoplane_table_close(isoplane_table* table) { delete table; }
 
 int isoplane_table_get_info(const isoplane_table* table, isoplane_table_info* out) {

@@ -88,6 +88,10 @@ ISOPLANE_API isoplane_table* isoplane_table_open(const char* path, isoplane_veri
 ISOPLANE_API int isoplane_set_table_cache(int enabled, const char* folder, uint64_t max_bytes);
 /* Back to the environment's settings. */
 ISOPLANE_API void isoplane_reset_table_cache(void);
+/* Why the cache was refused for this table, or why its entry was replaced (another user's folder,
+ * a rewritten entry, the file size limit), for the program to show; "" when nothing happened.
+ * Valid until the table is closed. */
+ISOPLANE_API const char* isoplane_table_cache_message(const isoplane_table* table);
 
 /* Closes a table (NULL is accepted and ignored). */
 ISOPLANE_API void isoplane_table_close(isoplane_table* table);

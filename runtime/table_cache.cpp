@@ -15,8 +15,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <map>
 #include <mutex>
 #include <random>
+#include <tuple>
 
 #include "runtime/crc32.h"
 #include "runtime/sha256.h"
@@ -405,6 +407,43 @@ std::string writeTableCacheEntry(const TableCacheFolder& folder, const std::stri
     if (final_err == EFBIG)
         return "cannot write the " + file + ": it exceeds the file size limit (ulimit -f); the table is decompressed in memory";
     return std::string("cannot ") + (ok ? "rename into place" : step) + " the " + file + ": " + std::strerror(final_err);
+}
+
+SourceIdentity sourceIdentity(const struct stat& st) {
+    SourceIdentity id;
+    id.device = uint64_t(st.st_dev), id.inode = uint64_t(st.st_ino), id.size = uint64_t(st.st_size);
+    id.mtime_s = st.st_mtim.tv_sec, id.mtime_ns = st.st_mtim.tv_nsec;
+    id.ctime_s = st.st_ctim.tv_sec, id.ctime_ns = st.st_ctim.tv_nsec;
+    return id;
+}
+
+namespace {
+
+struct Remembered {
+    std::string key, path;
+    std::weak_ptr<const uint8_t> bytes;
+};
+using IdentityTuple = std::tuple<uint64_t, uint64_t, uint64_t, int64_t, int64_t, int64_t, int64_t>;
+IdentityTuple tupleOf(const SourceIdentity& s) {
+    return IdentityTuple(s.device, s.inode, s.size, s.mtime_s, s.mtime_ns, s.ctime_s, s.ctime_ns);
+}
+std::mutex g_remembered_mutex;
+std::map<IdentityTuple, Remembered> g_remembered;
+
+}  // namespace
+
+RememberedEntry rememberedEntry(const SourceIdentity& source) {
+    std::lock_guard<std::mutex> lock(g_remembered_mutex);
+    const auto it = g_remembered.find(tupleOf(source));
+    if (it == g_remembered.end()) return RememberedEntry{};
+    return RememberedEntry{it->second.key, it->second.path, it->second.bytes.lock()};
+}
+
+void rememberEntry(const SourceIdentity& source, const RememberedEntry& entry) {
+    std::lock_guard<std::mutex> lock(g_remembered_mutex);
+    // A bound on what a long-running process keeps: a few hundred bytes per source.
+    if (g_remembered.size() >= 1024) g_remembered.clear();
+    g_remembered[tupleOf(source)] = Remembered{entry.key, entry.path, entry.bytes};
 }
 
 namespace {

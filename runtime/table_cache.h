@@ -22,7 +22,11 @@
 // whatever the umask; a temporary whose writer is gone and that has not changed for
 // kTableCacheStaleSeconds is removed by the next open. The folder is kept under a size bound
 // by removing the least recently used entries (a hit sets the entry's modification time).
+// Within a process, a source opened again while a table still holds its entry shares that
+// entry's verified memory, which costs neither a read nor a hash.
 #pragma once
+
+#include <sys/stat.h>
 
 #include <cstdint>
 #include <memory>
@@ -120,6 +124,25 @@ TableCacheEntry readTableCacheEntry(const TableCacheFolder& folder, const std::s
 // behind on failure).
 std::string writeTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
                                  const RawCopyLayout& layout, const std::vector<const uint8_t*>& section_data);
+
+// A source file as fstat saw it: any change to the file's bytes changes its ctime (which no
+// user can set), so an unchanged identity means unchanged bytes.
+struct SourceIdentity {
+    uint64_t device = 0, inode = 0, size = 0;
+    int64_t mtime_s = 0, mtime_ns = 0, ctime_s = 0, ctime_ns = 0;
+};
+SourceIdentity sourceIdentity(const struct stat& st);
+
+// What this process already knows of a source: its content key (so that a later open need not
+// hash the source again) and, while some table still holds it, the entry it read and verified
+// (so that a later open shares it instead of reading and hashing it again).
+struct RememberedEntry {
+    std::string key;                       // "" when unknown
+    std::string path;                      // the entry file it came from
+    std::shared_ptr<const uint8_t> bytes;  // null when no table holds it any more
+};
+RememberedEntry rememberedEntry(const SourceIdentity& source);
+void rememberEntry(const SourceIdentity& source, const RememberedEntry& entry);
 
 // Removes stale temporaries (see above) and, while the entries total more than max_bytes, the
 // least recently used one other than `keep`. Touches only files of the cache's own naming.

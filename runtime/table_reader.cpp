@@ -12,8 +12,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <mutex>
-#include <set>
 #include <sstream>
 
 #include "runtime/crc32.h"
@@ -40,6 +38,7 @@ struct Mapping {
     size_t bytes = 0;
     std::unique_ptr<uint8_t[]> copy;
     int registered = -1;
+    SourceIdentity identity;  // the file's, for the cache's memory of what it verified
     ~Mapping() {
         unregisterMappedFile(registered);
         if (base != MAP_FAILED && !copy) munmap(base, bytes);
@@ -56,6 +55,7 @@ std::shared_ptr<Mapping> mapFile(const std::string& path, Load load) {
     }
     auto mapping = std::make_shared<Mapping>();
     mapping->bytes = size_t(st.st_size);
+    mapping->identity = sourceIdentity(st);
     if (load == Load::Read) {
         mapping->copy.reset(new uint8_t[mapping->bytes + 1]);
         mapping->base = mapping->copy.get();
@@ -383,20 +383,10 @@ bool worthCaching(const OpenedTableFile& f) {
     return anyCompressed(f) && raw_bytes >= kTableCacheMinRawBytes;
 }
 
-// Prints each distinct cache message once per process: a refused or replaced cache entry is
-// something the user must hear of (someone else's file, a rewritten entry, a full disk), but a
-// program that opens tables in a loop must not repeat it.
-void warnOnce(const std::string& message) {
-    static std::mutex mutex;
-    static std::set<std::string> said;
-    std::lock_guard<std::mutex> lock(mutex);
-    if (said.insert(message).second) std::fprintf(stderr, "isoplane: warning: %s\n", message.c_str());
-}
-
-void noteCacheProblem(const std::string& message, OpenedTableFile& out) {
-    out.cache_message = message;
-    warnOnce(message);
-}
+// A refused or replaced cache entry is something the user must hear of (someone else's file, a
+// rewritten entry, a full disk): the message goes to TableInfo::cache_message, for the program
+// to show.
+void noteCacheProblem(const std::string& message, OpenedTableFile& out) { out.cache_message = message; }
 
 // A cache hit (runtime/table_cache.h): the entry, read into private memory and its digest checked,
 // becomes the sections' bytes. Under Verify::Full the source's stored bytes and the copy's
@@ -421,6 +411,17 @@ bool useCacheEntry(const Mapping& source, const TableCacheEntry& entry, const Ra
 
 // Cache::Use with the cache on: a hit, or decompressing and writing the entry.
 void openThroughCache(const Mapping& source, const TableCacheConfig& config, Verify verify, OpenedTableFile& out) {
+    const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
+    RememberedEntry known = rememberedEntry(source.identity);
+    if (known.bytes) {
+        TableCacheEntry entry;
+        entry.bytes = known.bytes;
+        if (useCacheEntry(source, entry, layout, verify, out)) {
+            out.cache = CacheUse::Hit;
+            out.cache_path = known.path;
+            return;
+        }
+    }
     const TableCacheFolder folder(config.folder);
     if (folder.fd() < 0) {
         out.cache = folder.unsafe() ? CacheUse::Refused : CacheUse::Unavailable;
@@ -429,13 +430,13 @@ void openThroughCache(const Mapping& source, const TableCacheConfig& config, Ver
         decodeAndCheck(source, verify, out);
         return;
     }
-    const std::string key = tableCacheKey(source.base, source.bytes);
-    const std::string name = tableCacheEntryName(out.path, key);
-    const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
+    known.key = known.key.empty() ? tableCacheKey(source.base, source.bytes) : known.key;
+    const std::string name = tableCacheEntryName(out.path, known.key);
     out.cache_path = folder.path() + "/" + name;
-    const TableCacheEntry entry = readTableCacheEntry(folder, name, key, layout);
+    const TableCacheEntry entry = readTableCacheEntry(folder, name, known.key, layout);
     if (entry.status == TableCacheEntry::Status::Read && useCacheEntry(source, entry, layout, verify, out)) {
         out.cache = CacheUse::Hit;
+        rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, entry.bytes});
         sweepTableCache(folder, config.max_bytes, name);
         return;
     }
@@ -443,7 +444,8 @@ void openThroughCache(const Mapping& source, const TableCacheConfig& config, Ver
         noteCacheProblem("table cache entry '" + out.cache_path + "' has a section that fails its CRC; replaced", out);
     else if (entry.status != TableCacheEntry::Status::Missing) noteCacheProblem(entry.problem + "; replaced", out);
     const std::vector<const uint8_t*> data = decodeAndCheck(source, verify, out);
-    const std::string problem = writeTableCacheEntry(folder, name, key, layout, data);
+    const std::string problem = writeTableCacheEntry(folder, name, known.key, layout, data);
+    rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, nullptr});
     out.cache = problem.empty() ? CacheUse::Written : CacheUse::Unavailable;
     if (problem.find("file size limit") != std::string::npos) noteCacheProblem(problem, out);
     else if (!problem.empty()) out.cache_message = problem;

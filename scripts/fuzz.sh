@@ -16,7 +16,7 @@ seconds=${1:-60}
 build=${BUILD_DIR:-build-fuzz}
 parallel=${PARALLEL:-2}
 all="fuzz_table_reader fuzz_table_lookup fuzz_volume_nrrd fuzz_volume_nifti fuzz_volume_hdf5 fuzz_image_png
-     fuzz_image_raw fuzz_png_deflate fuzz_manifest fuzz_scene_table"
+     fuzz_image_raw fuzz_png_deflate fuzz_manifest fuzz_scene_table fuzz_table_cache"
 targets=${TARGETS:-$all}
 
 # The same configuration as scripts/build.sh (Release), with clang; only the fuzz targets are built.

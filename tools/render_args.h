@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -68,6 +69,7 @@ struct TableChoice {
     Table open() const {
         const std::string name = path();
         Table table = Table::open(name, Verify::Structure);
+        if (!table.info().cache_message.empty()) std::fprintf(stderr, "warning: %s\n", table.info().cache_message.c_str());
         if (have_r && table.info().r != r)
             throw Error("option --r: " + std::to_string(r) + " differs from the table " + name + ", made for r = " +
                         std::to_string(table.info().r) + " (leave out --r to use the table's)");

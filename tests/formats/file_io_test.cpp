@@ -1,5 +1,6 @@
 // The atomic writer against destinations that are not regular files, full disks (the file size
-// limit) and signals: nothing is replaced that is not a regular file, and no temporary file stays.
+// limit), signals and other threads: nothing is replaced that is not a regular file, no
+// temporary file stays, and no other thread's file is created under a changed umask.
 #include <catch2/catch.hpp>
 
 #include <dirent.h>
@@ -9,8 +10,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fcntl.h>
+
+#include <atomic>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "formats/file_io.h"
@@ -123,4 +128,45 @@ TEST_CASE("a temporary file guard removes its file unless released") {
         guard.release();
     }
     CHECK(folderEntries(dir.path()) == std::vector<std::string>{"t"});
+}
+
+TEST_CASE("the atomic writer leaves the umask alone while other threads create files") {
+    // On tmpfs where there is one, so that fsync is free and the writes come fast enough for the
+    // other threads to meet many of them.
+    struct stat shm {};
+    char pattern[] = "/dev/shm/isoplane-umask-XXXXXX";
+    const bool on_shm = ::stat("/dev/shm", &shm) == 0 && mkdtemp(pattern) != nullptr;
+    isoplane_test::TempDir fallback;
+    const std::string dir = on_shm ? std::string(pattern) : fallback.path();
+    const mode_t old_mask = umask(022);
+    std::atomic<bool> stop{false};
+    std::atomic<long> created{0}, world_writable{0};
+    std::vector<std::thread> others;
+    for (int t = 0; t < 2; ++t)
+        others.emplace_back([&, t] {
+            const std::string path = dir + "/other" + std::to_string(t);
+            while (!stop.load()) {
+                const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0666);
+                if (fd < 0) continue;
+                struct stat st {};
+                fstat(fd, &st);
+                ::close(fd);
+                ::unlink(path.c_str());
+                ++created;
+                if (st.st_mode & S_IWOTH) ++world_writable;
+            }
+        });
+    const std::vector<uint8_t> bytes(16, 1);
+    const std::string written = dir + "/written";
+    for (int i = 0; i < 20000; ++i) writeFileAtomically(written, bytes);
+    stop = true;
+    for (std::thread& t : others) t.join();
+    struct stat st {};
+    REQUIRE(::stat(written.c_str(), &st) == 0);
+    umask(old_mask);
+    if (on_shm) isoplane_test::runCommand("rm -rf '" + dir + "'");
+    INFO(created.load() << " files created by the other threads");
+    CHECK(created.load() > 0);
+    CHECK(world_writable.load() == 0);
+    CHECK((st.st_mode & 0777) == 0644);  // 0666 less the umask 022
 }

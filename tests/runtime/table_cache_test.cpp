@@ -267,13 +267,18 @@ ChildResult inChildWithErrors(Body body) {
     return r;
 }
 
-// In a child: open the source as a renderer would, and exit 0 only when the cache was not
-// hit and every answer is the decompressed table's (a planted entry's answers are exit 5).
+// In a child: open the source twice as a renderer would, and exit 0 only when the first open
+// did not hit the cache and both answer as the decompressed table (a planted entry's answers
+// are exit 5). Each open's cache message goes to standard error.
 int openRefusingCache(Verify verify) {
     const std::vector<LookupResult> expected = everyLookup(Table::open(sourceTable(), Verify::Full, Load::Map, Cache::Off));
-    const Table t = Table::open(sourceTable(), verify);
-    if (!sameLookups(everyLookup(t), expected)) return 5;
-    return t.info().cache == CacheUse::Hit ? 6 : 0;
+    for (int open = 0; open < 2; ++open) {
+        const Table t = Table::open(sourceTable(), verify);
+        std::fprintf(stderr, "%s\n", t.info().cache_message.c_str());
+        if (!sameLookups(everyLookup(t), expected)) return 5;
+        if (open == 0 && t.info().cache == CacheUse::Hit) return 6;
+    }
+    return 0;
 }
 
 // The genuine entry of sourceTable() made in a fresh folder, then `poisoned`: every area of the
@@ -461,6 +466,7 @@ TEST_CASE("a victim running as another user is not served an entry planted in a 
         setenv("ISOPLANE_CACHE_DIR", folder.c_str(), 1);
         unsetenv("ISOPLANE_TABLE_CACHE");
         const Table t = Table::open(source, Verify::Structure);
+        std::fprintf(stderr, "%s\n", t.info().cache_message.c_str());
         if (!sameLookups(everyLookup(t), expected)) return 5;
         return t.info().cache == CacheUse::Hit ? 6 : 0;
     });
@@ -602,6 +608,8 @@ TEST_CASE("the cache folder stays under its size bound, least recently used entr
 TEST_CASE("a file size limit below the entry's size is a message, not SIGXFSZ, and leaves no temporary") {
     CacheFolder cache;
     const ChildResult r = inChildWithErrors([&] {
+        // A program's default: writing the test's tables installed isoplane's own handler.
+        signal(SIGXFSZ, SIG_DFL);
         const rlimit limit{512 * 1024, 512 * 1024};
         if (setrlimit(RLIMIT_FSIZE, &limit) != 0) return 3;
         const int status = openRefusingCache(Verify::Structure);
