@@ -1,7 +1,13 @@
 // The C API (runtime/isoplane_c.h) against the C++ one it wraps: the same answers for many
-// tuples, one at a time and in batches, and errors as text instead of exceptions.
+// tuples, one at a time and in batches, errors as text instead of exceptions, and the table
+// cache's settings and messages.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -164,4 +170,64 @@ TEST_CASE("C entry errors: NULL and no columns for a table without them") {
     CHECK(isoplane_table_entry_errors(nullptr, &columns) == nullptr);
     CHECK(columns == 0);
     // Tables with the section: tests/runtime/reference_reader_test.py compares their rows.
+}
+
+TEST_CASE("C sets the table cache in place of the environment and tells why it refused one") {
+    isoplane_test::TempDir dir;
+    // r = 6 decodes to 1.3 MB, above the size the cache keeps.
+    const std::string table = writeTable(dir, 6, Method::EdgeCrossings, Scheme::Exact48);
+    setenv("ISOPLANE_CACHE_DIR", dir.file("from-environment").c_str(), 1);
+    unsetenv("ISOPLANE_TABLE_CACHE");
+    struct stat st {};
+
+    CHECK(isoplane_set_table_cache(1, "relative/cache", 0) == -1);
+    CHECK_THAT(isoplane_last_error(), Catch::Contains("'relative/cache' is a relative path"));
+
+    REQUIRE(isoplane_set_table_cache(0, nullptr, 0) == 0);
+    isoplane_table* t = isoplane_table_open(table.c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_READ);
+    REQUIRE(t);
+    CHECK(std::string(isoplane_table_cache_message(t)).empty());
+    isoplane_table_close(t);
+    CHECK(::stat(dir.file("from-environment").c_str(), &st) != 0);  // off: nothing written
+
+    const std::string folder = dir.file("from-c");
+    REQUIRE(isoplane_set_table_cache(1, folder.c_str(), 0) == 0);
+    for (int open = 0; open < 2; ++open) {
+        t = isoplane_table_open(table.c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_READ);
+        REQUIRE(t);
+        isoplane_table_close(t);
+    }
+    CHECK(::stat(folder.c_str(), &st) == 0);
+    CHECK((st.st_mode & 0777) == 0700);
+    CHECK(::stat(dir.file("from-environment").c_str(), &st) != 0);
+
+    REQUIRE(chmod(folder.c_str(), 0777) == 0);
+    t = isoplane_table_open(table.c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_MAP);
+    REQUIRE(t);
+    CHECK_THAT(isoplane_table_cache_message(t), Catch::Contains("is writable by its group or by others (mode 0777)"));
+    isoplane_table_close(t);
+    isoplane_reset_table_cache();
+}
+
+TEST_CASE("a C caller under a file size limit gets its table, not SIGXFSZ, and no temporary stays") {
+    isoplane_test::TempDir dir;
+    const std::string table = writeTable(dir, 6, Method::EdgeCrossings, Scheme::Exact48);
+    const std::string folder = dir.file("cache");
+    setenv("ISOPLANE_CACHE_DIR", folder.c_str(), 1);
+    unsetenv("ISOPLANE_TABLE_CACHE");
+    const int status = isoplane_test::inChild([&] {
+        // A C program's default disposition (writing the test's table installed a handler).
+        signal(SIGXFSZ, SIG_DFL);
+        const rlimit limit{256 * 1024, 256 * 1024};
+        if (setrlimit(RLIMIT_FSIZE, &limit) != 0) return 3;
+        isoplane_table* t = isoplane_table_open(table.c_str(), ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_MAP);
+        if (!t) return 4;
+        const uint8_t v[8] = {0, 1, 2, 3, 4, 5, 0, 1};
+        isoplane_lookup_result got;
+        const int ok = isoplane_table_lookup(t, v, &got);
+        isoplane_table_close(t);
+        return ok == 0 ? 0 : 5;
+    });
+    CHECK(status == 0);
+    CHECK(isoplane_test::runCommand("find '" + folder + "' -name '*.tmp*' | grep -q .").status != 0);
 }
