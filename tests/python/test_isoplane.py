@@ -406,3 +406,37 @@ def test_renderer_keeps_state_and_gives_the_same_images():
         w.join()
     for az, image in expected.items():
         assert_bit_identical(results[az], image)
+
+
+# ---- the table cache ------------------------------------------------------------------------
+
+def test_table_cache_settings_and_refusals(tmp_path):
+    """set_table_cache overrides the environment; an unsafe folder is refused with a message."""
+    source = str(tmp_path / "r6.iptab")
+    isoplane.generate(source, r=6)  # 1.3 MB decoded: above the size the cache keeps
+    expected = isoplane.Table.open(source).lookup(np.zeros((1, 8), np.uint8)).area
+    try:
+        folder = tmp_path / "cache"
+        isoplane.set_table_cache(folder=str(folder))
+        first, second = isoplane.Table.open(source, verify="structure"), isoplane.Table.open(source, verify="structure")
+        assert (first.info["cache"], second.info["cache"]) in {("written", "hit"), ("hit", "hit")}
+        assert second.info["cache_file"].startswith(str(folder) + "/")
+        assert oct(os.stat(folder).st_mode & 0o777) == "0o700"
+        del first, second
+
+        shared = tmp_path / "shared"
+        shared.mkdir(mode=0o700)
+        os.chmod(shared, 0o777)
+        isoplane.set_table_cache(folder=str(shared))
+        t = isoplane.Table.open(source, verify="structure")
+        assert t.info["cache"] == "refused"
+        assert "is writable by its group or by others (mode 0777)" in t.info["cache_message"]
+        assert np.array_equal(t.lookup(np.zeros((1, 8), np.uint8)).area, expected)
+        assert os.listdir(shared) == []
+
+        isoplane.set_table_cache(False)
+        assert isoplane.Table.open(source).info["cache"] == "none"
+        with pytest.raises(isoplane.Error, match="relative path"):
+            isoplane.set_table_cache(folder="relative/cache")
+    finally:
+        isoplane.reset_table_cache()
