@@ -14,7 +14,6 @@
 
 #include "fuzz/fuzz_util.h"
 #include "runtime/isoplane.h"
-#include "runtime/sha256.h"
 #include "runtime/table_cache.h"
 #include "runtime/table_reader.h"
 
@@ -76,11 +75,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         std::memcpy(file.data(), &layout.header, sizeof(TableFileHeader));
         std::memcpy(file.data() + sizeof(TableFileHeader), layout.records.data(),
                     layout.records.size() * sizeof(SectionRecord));
-        Sha256 hash;
-        hash.update(key.data(), key.size());
-        hash.update(file.data(), file.size());
         uint8_t digest[32];
-        hash.digest(digest);
+        tableCacheEntryDigest(key, file.data(), file.size(), digest);
         file.insert(file.end(), digest, digest + 32);
     }
     const std::string name = "entry.raw.iptab";

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +19,8 @@
 #include <map>
 #include <mutex>
 #include <random>
+#include <system_error>
+#include <thread>
 #include <tuple>
 
 #include "runtime/crc32.h"
@@ -132,14 +135,6 @@ long temporaryOwner(const std::string& name) {
     return end && *end == '-' && pid > 0 ? pid : 0;
 }
 
-// The bytes of the entry's digest: SHA-256 of the key and the raw copy.
-void entryDigest(const std::string& key, const uint8_t* bytes, uint64_t size, uint8_t out[32]) {
-    Sha256 hash;
-    hash.update(key.data(), key.size());
-    hash.update(bytes, size_t(size));
-    hash.digest(out);
-}
-
 // Private anonymous memory of `bytes` bytes, unmapped with the last reference.
 std::shared_ptr<uint8_t> anonymousMemory(uint64_t bytes) {
     void* p = ::mmap(nullptr, size_t(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
@@ -147,14 +142,90 @@ std::shared_ptr<uint8_t> anonymousMemory(uint64_t bytes) {
     return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [bytes](uint8_t* q) { ::munmap(q, size_t(bytes)); });
 }
 
-bool readAll(int fd, uint8_t* p, uint64_t size) {
+bool readAll(int fd, uint8_t* p, uint64_t size, uint64_t offset) {
     uint64_t done = 0;
     while (done < size) {
-        const ssize_t got = ::pread(fd, p + done, size_t(std::min<uint64_t>(size - done, 1u << 30)), off_t(done));
+        const ssize_t got = ::pread(fd, p + done, size_t(std::min<uint64_t>(size - done, 1u << 30)), off_t(offset + done));
         if (got < 0 && errno == EINTR) continue;
         if (got <= 0) return false;
         done += uint64_t(got);
     }
+    return true;
+}
+
+// Digests are over chunks: SHA-256(prefix || SHA-256(chunk 0) || SHA-256(chunk 1) || ...), so that
+// a hit hashes (and reads) its chunks on every core instead of one.
+constexpr uint64_t kDigestChunkBytes = uint64_t(4) << 20;
+
+// The chunked digest of bytes that arrive in pieces (the writer's).
+class ChunkedDigest {
+public:
+    explicit ChunkedDigest(const std::string& prefix) : prefix_(prefix) {}
+    void update(const void* data, uint64_t size) {
+        const uint8_t* p = static_cast<const uint8_t*>(data);
+        while (size > 0) {
+            const uint64_t take = std::min(size, kDigestChunkBytes - in_chunk_);
+            chunk_.update(p, size_t(take));
+            in_chunk_ += take, p += take, size -= take;
+            if (in_chunk_ == kDigestChunkBytes) closeChunk();
+        }
+    }
+    void digest(uint8_t out[32]) {
+        if (in_chunk_ > 0) closeChunk();
+        Sha256 hash;
+        hash.update(prefix_.data(), prefix_.size());
+        hash.update(digests_.data(), digests_.size());
+        hash.digest(out);
+    }
+
+private:
+    void closeChunk() {
+        uint8_t d[32];
+        chunk_.digest(d);
+        digests_.insert(digests_.end(), d, d + 32);
+        chunk_ = Sha256();
+        in_chunk_ = 0;
+    }
+    std::string prefix_;
+    Sha256 chunk_;
+    uint64_t in_chunk_ = 0;
+    std::vector<uint8_t> digests_;
+};
+
+// The same digest of `size` bytes, its chunks hashed on up to 8 threads: of `bytes`, or, with
+// fd >= 0, of the file's first `size` bytes, each chunk read into read_into by the thread that
+// hashes it. False when a read comes short.
+bool parallelDigest(const std::string& prefix, uint64_t size, uint8_t out[32], const uint8_t* bytes, int fd = -1,
+                    uint8_t* read_into = nullptr) {
+    const uint64_t chunks = (size + kDigestChunkBytes - 1) / kDigestChunkBytes;
+    std::vector<uint8_t> digests(32 * chunks);
+    std::atomic<uint64_t> next{0};
+    std::atomic<bool> failed{false};
+    auto work = [&] {
+        for (uint64_t c; (c = next.fetch_add(1)) < chunks;) {
+            const uint64_t at = c * kDigestChunkBytes, n = std::min(kDigestChunkBytes, size - at);
+            if (fd >= 0 && !readAll(fd, read_into + at, n, at)) {
+                failed = true;
+                return;
+            }
+            Sha256 hash;
+            hash.update((fd >= 0 ? read_into : bytes) + at, size_t(n));
+            hash.digest(&digests[32 * c]);
+        }
+    };
+    const uint64_t cores = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> pool;
+    try {
+        for (uint64_t t = 1; t < std::min<uint64_t>({chunks, cores, 8}); ++t) pool.emplace_back(work);
+    } catch (const std::system_error&) {  // no more threads: the ones there are do the work
+    }
+    work();
+    for (std::thread& t : pool) t.join();
+    if (failed) return false;
+    Sha256 hash;
+    hash.update(prefix.data(), prefix.size());
+    hash.update(digests.data(), digests.size());
+    hash.digest(out);
     return true;
 }
 
@@ -255,11 +326,16 @@ TableCacheFolder::~TableCacheFolder() {
     if (fd_ >= 0) ::close(fd_);
 }
 
+void tableCacheEntryDigest(const std::string& key, const uint8_t* raw_copy, uint64_t size, uint8_t out[32]) {
+    parallelDigest(key, size, out, raw_copy);
+}
+
 std::string tableCacheKey(const void* source_bytes, uint64_t size) {
-    Sha256 hash;
-    hash.update(kLayoutVersion, sizeof kLayoutVersion);
-    hash.update(source_bytes, size_t(size));
-    return hash.hexDigest();
+    uint8_t digest[32];
+    parallelDigest(std::string(kLayoutVersion, sizeof kLayoutVersion), size, digest, static_cast<const uint8_t*>(source_bytes));
+    char hex[65];
+    for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
+    return std::string(hex, 64);
 }
 
 std::string tableCacheEntryName(const std::string& source_path, const std::string& key) {
@@ -338,13 +414,14 @@ TableCacheEntry readTableCacheEntry(const TableCacheFolder& folder, const std::s
     if (uint64_t(st.st_size) != expected)
         entry.problem = file + " has " + std::to_string(st.st_size) + " bytes, not the " + std::to_string(expected) + " its source implies";
     else if (!memory) entry.problem = file + " does not fit in memory";
-    else if (!readAll(fd, memory.get(), expected)) entry.problem = file + " shrank or could not be read";
+    uint8_t digest[32];
+    if (entry.problem.empty() && (!parallelDigest(key, layout.file_bytes, digest, nullptr, fd, memory.get()) ||
+                                  !readAll(fd, memory.get() + layout.file_bytes, kTableCacheDigestBytes, layout.file_bytes)))
+        entry.problem = file + " shrank or could not be read";
     if (!entry.problem.empty()) {
         ::close(fd);
         return entry;
     }
-    uint8_t digest[32];
-    entryDigest(key, memory.get(), layout.file_bytes, digest);
     if (std::memcmp(digest, memory.get() + layout.file_bytes, sizeof digest) != 0)
         entry.problem = file + " does not match its SHA-256 (changed or damaged)";
     else if (!matchesRawCopyLayout(memory.get(), layout.file_bytes, layout))
@@ -366,10 +443,9 @@ namespace {
 bool writeEntryBytes(int fd, const std::string& key, const RawCopyLayout& layout,
                      const std::vector<const uint8_t*>& section_data) {
     static const uint8_t zeros[kSectionAlignment] = {};
-    Sha256 hash;
-    hash.update(key.data(), key.size());
+    ChunkedDigest hash(key);
     auto put = [&](const void* data, uint64_t size) {
-        hash.update(data, size_t(size));
+        hash.update(data, size);
         return writeAll(fd, data, size);
     };
     bool ok = put(&layout.header, sizeof(TableFileHeader)) &&

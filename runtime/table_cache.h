@@ -118,6 +118,10 @@ struct TableCacheEntry {
 TableCacheEntry readTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
                                     const RawCopyLayout& layout);
 
+// The digest an entry ends with: SHA-256(key || SHA-256(chunk 0) || SHA-256(chunk 1) || ...) over
+// the raw copy's 4 MiB chunks (the last one shorter), which a hit hashes on several cores.
+void tableCacheEntryDigest(const std::string& key, const uint8_t* raw_copy, uint64_t size, uint8_t out[32]);
+
 // Writes an entry, section i's decoded bytes at section_data[i], atomically: a temporary of
 // this process in the folder (0600), fsync, rename. A file size limit (RLIMIT_FSIZE) fails the
 // write with EFBIG instead of raising SIGXFSZ. Returns "" or the problem (nothing is left
