@@ -536,8 +536,12 @@ bool olderThan(const timespec& a, const timespec& b) { return a.tv_sec != b.tv_s
 // gone, or, since a process id on another host of a shared folder says nothing, after a day.
 bool staleTemporary(const std::string& name, const struct stat& st, time_t now) {
     const long pid = temporaryOwner(name);
-    if (pid == 0) return false;
     const double age = std::difftime(now, st.st_mtim.tv_sec);
+    // Earlier versions' mkstemp temporaries (<entry>.tmpXXXXXX) name no process.
+    const size_t mark = name.rfind(std::string(kEntrySuffix) + ".tmp");
+    if (pid == 0 && mark != std::string::npos && name.size() == mark + std::strlen(kEntrySuffix) + 10)
+        return age > kTableCacheStaleSeconds;
+    if (pid == 0) return false;
     const bool writer_gone = ::kill(pid_t(pid), 0) != 0 && errno == ESRCH;
     return (age > kTableCacheStaleSeconds && writer_gone) || age > 24 * 3600;
 }

@@ -8,7 +8,6 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <grp.h>
-#include <pwd.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -24,8 +23,8 @@
 
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
-#include "runtime/mapped_files.h"
-#include "tests/skip.h"
+#include "runtime/table_cache.h"
+#include "runtime/table_reader.h"
 #include "tablegen/generate.h"
 #include "tests/test_util.h"
 
@@ -570,9 +569,13 @@ TEST_CASE("a killed first open's temporary is removed by a later open once stale
             REQUIRE(utimensat(AT_FDCWD, (cache.folder + "/" + n).c_str(), old, 0) == 0);
             live = n.substr(0, n.find(".tmp")) + ".tmp-" + std::to_string(getpid()) + "-0123456789abcdef";
         }
-    isoplane_test::writeBytes(cache.folder + "/" + live, {1});
+    // And one an earlier version's kill left (mkstemp's name, no process id).
+    const std::string legacy = cache_file.substr(cache_file.find_last_of('/') + 1) + ".tmpAbC123";
     const timespec old[2] = {{time(nullptr) - 3600, 0}, {time(nullptr) - 3600, 0}};
-    REQUIRE(utimensat(AT_FDCWD, (cache.folder + "/" + live).c_str(), old, 0) == 0);
+    for (const std::string& n : {live, legacy}) {
+        isoplane_test::writeBytes(cache.folder + "/" + n, {1});
+        REQUIRE(utimensat(AT_FDCWD, (cache.folder + "/" + n).c_str(), old, 0) == 0);
+    }
     Table::open(sourceTable(), Verify::Structure);
     std::vector<std::string> temporaries;
     for (const std::string& n : filesIn(cache.folder))
@@ -619,4 +622,38 @@ TEST_CASE("a file size limit below the entry's size is a message, not SIGXFSZ, a
     CHECK(r.status == 0);
     CHECK_THAT(r.text, Catch::Contains("exceeds the file size limit"));
     CHECK(!anyTemporary(cache.folder));
+}
+
+TEST_CASE("an entry of several digest chunks reads back as written, and a flipped byte in any chunk is found") {
+    isoplane_test::TempDir dir;
+    const TableCacheFolder folder(dir.file("cache"));
+    REQUIRE(folder.fd() >= 0);
+    const OpenedTableFile source = openTableFile(sourceTable(), Verify::Structure);
+    // The source's header and directory with sections made large enough for three chunks and a
+    // piece: what is checked here is the writer's digest against the reader's, not a table.
+    std::vector<SectionRecord> records = source.records;
+    records[0].raw_bytes = (uint64_t(9) << 20) + 5;
+    const RawCopyLayout layout = rawCopyLayout(source.header, records);
+    std::vector<std::vector<uint8_t>> sections;
+    std::vector<const uint8_t*> data;
+    uint32_t x = 1;
+    for (const SectionRecord& rec : layout.records) {
+        sections.emplace_back(rec.raw_bytes);
+        for (uint8_t& b : sections.back()) b = uint8_t((x = x * 1664525u + 1013904223u) >> 24);
+        data.push_back(sections.back().data());
+    }
+    const std::string key(64, 'a'), name = "big" + std::string(".") + key + ".raw.iptab";
+    REQUIRE(writeTableCacheEntry(folder, name, key, layout, data).empty());
+    const TableCacheEntry entry = readTableCacheEntry(folder, name, key, layout);
+    REQUIRE(entry.status == TableCacheEntry::Status::Read);
+    for (size_t i = 0; i < layout.records.size(); ++i)
+        CHECK(std::memcmp(entry.bytes.get() + layout.records[i].offset, data[i], layout.records[i].raw_bytes) == 0);
+    for (const uint64_t at : {uint64_t(100), (uint64_t(4) << 20) + 3, layout.file_bytes - 1}) {
+        const std::string path = folder.path() + "/" + name;
+        REQUIRE(writeTableCacheEntry(folder, name, key, layout, data).empty());
+        corrupt(path, at);
+        const TableCacheEntry damaged = readTableCacheEntry(folder, name, key, layout);
+        CHECK(damaged.status == TableCacheEntry::Status::Damaged);
+        CHECK_THAT(damaged.problem, Catch::Contains("does not match its SHA-256"));
+    }
 }
