@@ -4,7 +4,7 @@
 // layout a source would imply is taken from the input's own header and directory, so that
 // inputs reach past the layout check. Its first byte chooses whether the harness appends the
 // right digest (the bytes then reach the table reader) or leaves the input as it is (the digest
-// check refuses nearly all).
+// check refuses nearly all). The seeds begin with that byte.
 #include <sys/stat.h>
 
 #include <cstdint>
