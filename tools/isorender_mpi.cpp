@@ -239,7 +239,7 @@ void openTable(MPI_Comm comm, Job& job) {
             if (!cli::quiet()) std::fprintf(stderr, "isorender-mpi: building the missing table %s ...\n", path.c_str());
         });
     });
-    agree(comm, kTable, [&] { job.table = std::make_unique<Table>(choice.open()); });
+    agree(comm, kTable, [&] { job.table = std::make_unique<Table>(choice.open("isorender-mpi")); });
     job.c.opt.table_name = choice.path();
 }
 

@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cmath>
-#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -66,10 +65,11 @@ struct TableChoice {
     // path() opened with its header and directory checked; uncompressed sections are used in
     // place, so that only the pages a scene touches are read (tableaudit verifies every
     // checksum). Error when the file cannot be opened, or --r was given and the table's r differs.
-    Table open() const {
+    // A refused or replaced cache entry is a warning of `tool`'s.
+    Table open(const std::string& tool = "isorender") const {
         const std::string name = path();
         Table table = Table::open(name, Verify::Structure);
-        if (!table.info().cache_message.empty()) std::fprintf(stderr, "warning: %s\n", table.info().cache_message.c_str());
+        if (!table.info().cache_message.empty()) warn(tool, table.info().cache_message);
         if (have_r && table.info().r != r)
             throw Error("option --r: " + std::to_string(r) + " differs from the table " + name + ", made for r = " +
                         std::to_string(table.info().r) + " (leave out --r to use the table's)");

@@ -17,7 +17,7 @@ namespace {
 
 int runLookup(const std::string& path) {
     const Table table = Table::open(path);
-    if (!table.info().cache_message.empty()) std::fprintf(stderr, "tableaudit: warning: %s\n", table.info().cache_message.c_str());
+    if (!table.info().cache_message.empty()) cli::warn("tableaudit", table.info().cache_message);
     const int r = table.range();
     std::string line;
     int line_number = 0, bad = 0;
@@ -117,7 +117,7 @@ int run(int argc, char** argv) {
 
     const auto t0 = std::chrono::steady_clock::now();
     const Table table = Table::open(path, Verify::Full);  // every checksum
-    if (!table.info().cache_message.empty()) std::fprintf(stderr, "tableaudit: warning: %s\n", table.info().cache_message.c_str());
+    if (!table.info().cache_message.empty()) cli::warn("tableaudit", table.info().cache_message);
     cli::Progress progress("tableaudit", "auditing " + path.substr(path.find_last_of('/') + 1));
     options.progress = progress.callback();
     const AuditReport a = auditTable(table, options);
