@@ -41,9 +41,11 @@ bool layoutOf(const uint8_t* data, size_t size, RawCopyLayout* layout) {
     std::vector<SectionRecord> records(header.section_count);
     std::memcpy(records.data(), data + sizeof header, records.size() * sizeof(SectionRecord));
     for (const SectionRecord& rec : records)
-        if (rec.raw_bytes > (64u << 20)) return false;  // the harness's memory, not the reader's
+        if (rec.raw_bytes > (1u << 20)) return false;
     *layout = rawCopyLayout(header, records);
-    return true;
+    // Files of a few MB per input would leave the fuzzer a few runs a second; chunks beyond the
+    // first are the unit tests' (tests/runtime/table_cache_test.cpp).
+    return layout->file_bytes <= (1u << 20);
 }
 
 void lookups(const uint8_t* bytes, uint64_t size) {
