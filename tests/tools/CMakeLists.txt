@@ -76,6 +76,7 @@ if(ISOPLANE_HAVE_MPI)
   target_compile_definitions(output_paths_test PRIVATE ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>"
     MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
   add_dependencies(output_paths_test isorender-mpi)
+endif()
 
 # isoview over loopback (token, 200+ malformed requests, isorender's bytes, two tabs, signals) and
 # its page in headless Chromium, both driven by Debian's python3 with the built programs.
@@ -86,7 +87,7 @@ if(TARGET isoview)
   foreach(script server browser)
     add_test(NAME isoview_${script}_test
       COMMAND ${ISOPLANE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/isoview_${script}_test.py
-        $<TARGET_FILE:isoview> $<TARGET_FILE:isorender> ${PROJECT_SOURCE_DIR}/tables/generated
+        $<TARGET_FILE:isoview> $<TARGET_FILE:isorender> ${CMAKE_BINARY_DIR}/test-data-home/isoplane/tables
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(isoview_${script}_test PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77
       ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache;PYTHONDONTWRITEBYTECODE=1")
