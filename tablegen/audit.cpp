@@ -1,6 +1,7 @@
 // Table audit (tablegen/audit.h).
 #include "tablegen/audit.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -20,10 +21,31 @@ long double angleBetween(const float a[3], const std::array<long double, 3>& b) 
     return std::atan2(std::sqrt(cx * cx + cy * cy + cz * cz), dot);
 }
 
+int checkRank(const std::string& check) {
+    return check == "values" ? 0 : check == "class" ? 1 : check == "entry" ? 2 : 3;
+}
+
+bool failureBefore(const AuditFailure& a, const AuditFailure& b) {
+    const int ra = checkRank(a.check), rb = checkRank(b.check);
+    if (ra != rb) return ra < rb;
+    if (a.entry != b.entry) return a.entry < b.entry;
+    if (a.tuple != b.tuple) return a.tuple < b.tuple;
+    return a.field < b.field;
+}
+
+// Keeps the `max` first failures in order: a worker meets its failures in any order (random
+// samples), and the report must not depend on which thread got which.
+void keepFirst(std::vector<AuditFailure>& kept, AuditFailure&& f, size_t max) {
+    if (max == 0 || (kept.size() == max && !failureBefore(f, kept.back()))) return;
+    kept.insert(std::upper_bound(kept.begin(), kept.end(), f, failureBefore), std::move(f));
+    if (kept.size() > max) kept.pop_back();
+}
+
 struct Accumulator {
     std::mutex mutex;
     AuditReport& report;
-    explicit Accumulator(AuditReport& r) : report(r) {}
+    size_t max_failures;
+    Accumulator(AuditReport& r, size_t max) : report(r), max_failures(max) {}
     void fail(const std::string& message) {
         std::lock_guard<std::mutex> lock(mutex);
         if (report.first_failure.empty()) report.first_failure = message;
@@ -39,6 +61,7 @@ struct Accumulator {
         report.class_mismatches += local.class_mismatches;
         report.nan_values += local.nan_values;
         report.tuples_checked += local.tuples_checked;
+        for (AuditFailure f : local.failures) keepFirst(report.failures, std::move(f), max_failures);
     }
 };
 
@@ -56,6 +79,24 @@ struct Comparison {
     bool flags_match = true, has_nan = false;
 };
 
+std::string normalText(const float n[3]) {
+    std::ostringstream s;
+    s.precision(9);
+    s << "[" << n[0] << " " << n[1] << " " << n[2] << "]";
+    return s.str();
+}
+
+std::string normalText(const std::array<long double, 3>& n) {
+    const float f[3] = {float(n[0]), float(n[1]), float(n[2])};
+    return normalText(f);
+}
+
+// The failures one comparison shows, kept in `local` (flags, then area and normal beyond the
+// tolerance). check: "entry" or "lookup".
+void recordFailures(const char* check, uint64_t entry, const uint8_t tuple[8], const Isoplane& plane, uint8_t flags,
+                    const ReferenceEntry& ref, const Comparison& c, const AuditOptions& options,
+                    AuditReport& local);
+
 Comparison compare(const Isoplane& plane, uint8_t flags, const ReferenceEntry& ref) {
     Comparison c;
     for (float x : {plane.normal[0], plane.normal[1], plane.normal[2], plane.area}) c.has_nan |= !std::isfinite(x);
@@ -64,6 +105,73 @@ Comparison compare(const Isoplane& plane, uint8_t flags, const ReferenceEntry& r
     c.area_error = double(std::fabs(plane.area - ref.area));
     c.angle_error = double(angleBetween(plane.normal, ref.normal));
     return c;
+}
+
+void recordFailures(const char* check, uint64_t entry, const uint8_t tuple[8], const Isoplane& plane, uint8_t flags,
+                    const ReferenceEntry& ref, const Comparison& c, const AuditOptions& options, AuditReport& local) {
+    AuditFailure f;
+    f.check = check;
+    f.entry = entry;
+    f.tuple = tupleText(tuple);
+    if (!c.flags_match) {
+        f.field = "flags";
+        f.value_text = flagNames(flags & (kFlagEmpty | kFlagAmbiguous | kFlagHole));
+        f.expected_text = flagNames(ref.flags);
+        f.message = std::string(check) + " " + std::to_string(entry) + " " + f.tuple + " has flags " + f.value_text +
+                    ", the reference says " + f.expected_text;
+        keepFirst(local.failures, std::move(f), options.max_failures);
+        return;
+    }
+    if (!(c.area_error <= options.tolerance) && !(ref.flags & (kFlagEmpty | kFlagAmbiguous))) {
+        AuditFailure a = f;
+        a.field = "area";
+        a.value = plane.area, a.expected = double(ref.area), a.error = c.area_error, a.tolerance = options.tolerance;
+        a.message = std::string(check) + " " + std::to_string(entry) + " " + a.tuple + " has area " +
+                    std::to_string(a.value) + ", the reference says " + std::to_string(a.expected);
+        keepFirst(local.failures, std::move(a), options.max_failures);
+    }
+    if (!(c.angle_error <= options.tolerance) && !(ref.flags & (kFlagEmpty | kFlagAmbiguous))) {
+        f.field = "normal";
+        f.value_text = normalText(plane.normal), f.expected_text = normalText(ref.normal);
+        f.error = c.angle_error, f.tolerance = options.tolerance;
+        f.message = std::string(check) + " " + std::to_string(entry) + " " + f.tuple + " has normal " + f.value_text +
+                    ", the reference says " + f.expected_text + " (angle error in radians)";
+        keepFirst(local.failures, std::move(f), options.max_failures);
+    }
+}
+
+// Every stored entry's normal, area and residual: finite, the area and the residual >= 0.
+void checkStoredValues(const Table& table, const AuditOptions& options, AuditReport& report, Accumulator& acc) {
+    const uint64_t n = table.info().entries;
+    const Isoplane* g = table.geometry();
+    const float* residual = table.residuals();
+    for (uint64_t i = 0; i < n; ++i) {
+        const float values[5] = {g[i].normal[0], g[i].normal[1], g[i].normal[2], g[i].area, residual[i]};
+        const char* fields[5] = {"normal", "normal", "normal", "area", "residual"};
+        bool finite = true;
+        int bad = -1;
+        for (int k = 0; k < 5; ++k) {
+            finite &= std::isfinite(values[k]);
+            if (bad < 0 && (!std::isfinite(values[k]) || (k >= 3 && values[k] < 0))) bad = k;
+        }
+        report.nonfinite_entries += !finite;
+        if (bad < 0) continue;
+        AuditFailure f;
+        f.check = "values";
+        f.entry = i;
+        f.field = fields[bad];
+        f.value = values[bad];
+        if (bad < 3) f.value_text = normalText(g[i].normal);
+        std::ostringstream s;
+        s << "entry " << i << " has " << (bad < 3 ? "normal " + normalText(g[i].normal) : std::string(fields[bad]))
+          << (bad < 3 ? "" : " " + std::to_string(values[bad]))
+          << (std::isfinite(values[bad]) ? ", which is negative" : ", which is not a finite number");
+        f.message = s.str();
+        acc.fail(f.message);
+        keepFirst(report.failures, std::move(f), options.max_failures);
+    }
+    if (report.nonfinite_entries)
+        acc.fail(std::to_string(report.nonfinite_entries) + " stored entries have a normal, area or residual that is not finite");
 }
 
 // The stored entries' flags, counted into the report.
@@ -98,8 +206,12 @@ std::vector<uint32_t> representativeKeys(const Table& table, const PaperIndexer&
         if (slot == 0xFFFFFFFFu) slot = key;
         else if (slot != key) {
             ++report.class_mismatches;
-            acc.fail("paper index " + std::to_string(p) + " maps to class " + std::to_string(remapClass(w)) +
-                     " through a symmetry that does not reach that class's representative");
+            AuditFailure f;
+            f.check = "class", f.entry = remapClass(w), f.tuple = tupleText(c), f.field = "remap";
+            f.message = "paper index " + std::to_string(p) + " maps to class " + std::to_string(remapClass(w)) +
+                        " through a symmetry that does not reach that class's representative";
+            acc.fail(f.message);
+            keepFirst(report.failures, std::move(f), acc.max_failures);
         }
     }
     return tuple_of_entry;
@@ -141,11 +253,16 @@ void checkEntryRange(const EntryAudit& a, bool exhaustive, uint64_t begin, uint6
         else keyToTuple(a.tuple_of_entry[e], t);
         if (exact && canonicalForm(t, r, info.scheme == Scheme::Exact96).key != tupleKey(t)) {
             ++local.class_mismatches;
-            a.acc.fail("entry " + std::to_string(e) + " holds " + tupleText(t) + ", which is not its class's representative");
+            AuditFailure f;
+            f.check = "class", f.entry = e, f.tuple = tupleText(t), f.field = "class";
+            f.message = "entry " + std::to_string(e) + " holds " + tupleText(t) + ", which is not its class's representative";
+            a.acc.fail(f.message);
+            keepFirst(local.failures, std::move(f), a.options.max_failures);
         }
         const ReferenceEntry ref = referenceEntry(t, r, info.level, info.method);
         const Comparison c = compare(a.table.geometry()[e], a.table.flags()[e], ref);
         local.nan_values += c.has_nan;
+        recordFailures("entry", e, t, a.table.geometry()[e], a.table.flags()[e], ref, c, a.options, local);
         if (!c.flags_match) {
             ++local.flag_mismatches;
             a.acc.fail("entry " + std::to_string(e) + " " + tupleText(t) + " has flags " + flagNames(a.table.flags()[e]) +
@@ -173,6 +290,7 @@ void checkLookupRange(const Table& table, const AuditOptions& options, Accumulat
         const ReferenceEntry ref = referenceEntry(v, info.r, info.level, info.method);
         const Comparison c = compare(got.plane, got.flags, ref);
         local.nan_values += c.has_nan;
+        recordFailures("lookup", got.entry, v, got.plane, got.flags, ref, c, options, local);
         if (!c.flags_match) {
             ++local.flag_mismatches;
             acc.fail("look-up of " + tupleText(v) + " has flags " + flagNames(got.flags) + ", the reference says " +
@@ -206,10 +324,11 @@ void checkTolerances(const AuditReport& report, const AuditOptions& options, Acc
 
 AuditReport auditTable(const Table& table, const AuditOptions& options) {
     AuditReport report;
-    Accumulator acc(report);
+    Accumulator acc(report, options.max_failures);
     const TableInfo& info = table.info();
     const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
     countStoredFlags(table, report);
+    checkStoredValues(table, options, report, acc);
 
     // 1. Entries, each from the tuple it stores.
     const bool exact = info.scheme == Scheme::Exact48 || info.scheme == Scheme::Exact96;

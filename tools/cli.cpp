@@ -145,6 +145,11 @@ Parser& Parser::positive(const std::string& names, const std::string& metavar, c
                  [=](const std::string& o, const std::string& v) { *target = parsePositiveNumber(o, v); });
 }
 
+Parser& Parser::rest(std::vector<std::string>* target) {
+    rest_ = target;
+    return *this;
+}
+
 Parser& Parser::positional(const std::string& metavar, std::string* target, bool required) {
     positionals_.push_back({metavar, target, required});
     return *this;
@@ -196,8 +201,9 @@ bool Parser::parse(int argc, char** argv, int first) {
     for (int i = first; i < argc; ++i) {
         const std::string arg = argv[i];
         if (options_done || arg.size() < 2 || arg[0] != '-') {
-            if (next_positional >= positionals_.size()) throw UsageError("unexpected argument '" + arg + "'");
-            *positionals_[next_positional++].target = arg;
+            if (next_positional < positionals_.size()) *positionals_[next_positional++].target = arg;
+            else if (rest_) rest_->push_back(arg);
+            else throw UsageError("unexpected argument '" + arg + "'");
             continue;
         }
         if (arg == "--") {

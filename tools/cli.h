@@ -55,6 +55,9 @@ public:
     Parser& positive(const std::string& names, const std::string& metavar, const std::string& help, double* target);
     // The next positional argument goes to *target; `required` ones must be given.
     Parser& positional(const std::string& metavar, std::string* target, bool required = true);
+    // Positional arguments after those given to positional() go to *target, in order, instead of
+    // being refused.
+    Parser& rest(std::vector<std::string>* target);
     // Options that a structure shared by several tools parses itself (render_cli.h): consume
     // returns true when argv[i] is one of them, having moved i past its value, and false for any
     // other argument; an isoplane::Error it throws becomes a UsageError. help_rows: their lines
@@ -92,6 +95,7 @@ private:
     std::string tool_, synopsis_, description_, epilog_;
     std::vector<Option> options_;
     std::vector<Positional> positionals_;
+    std::vector<std::string>* rest_ = nullptr;
     std::vector<Group> groups_;
     bool quiet_ = false;
 };
