@@ -1,6 +1,7 @@
 // The C API: every entry point catches every exception, since none may unwind into C.
 #include "runtime/isoplane_c.h"
 
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <new>
@@ -51,6 +52,16 @@ bool tuplesInRange(const uint8_t* tuples, size_t n, int r, size_t* bad) {
             return false;
         }
     return true;
+}
+
+// n tuples of 8 bytes and n results must each fit in one object (PTRDIFF_MAX bytes) and end
+// inside the address space, or n * 8 wraps and the range check covers fewer tuples than the
+// look-ups read.
+bool batchSizeFits(const void* tuples, const void* out, size_t n) {
+    const size_t largest = sizeof(isoplane_lookup_result) > 8 ? sizeof(isoplane_lookup_result) : 8;
+    if (n > size_t(PTRDIFF_MAX) / largest) return false;
+    const uintptr_t t = reinterpret_cast<uintptr_t>(tuples), o = reinterpret_cast<uintptr_t>(out);
+    return t <= UINTPTR_MAX - 8 * n && o <= UINTPTR_MAX - sizeof(isoplane_lookup_result) * n;
 }
 
 int failOutOfRange(const uint8_t* tuples, size_t bad, int r) {
@@ -120,6 +131,11 @@ int isoplane_table_lookup_batch(const isoplane_table* table, const uint8_t* tupl
                                 isoplane_lookup_result* out) {
     if (n == 0) return 0;
     if (!table || !tuples || !out) return fail("isoplane_table_lookup_batch: table, tuples or out is NULL");
+    if (!batchSizeFits(tuples, out, n)) {
+        const std::string message = "isoplane_table_lookup_batch: n = " + std::to_string(n) +
+                                    " tuples cannot be held in memory (n * 8 bytes of tuples or n results overflow)";
+        return fail(message.c_str());
+    }
     const int r = table->table.range();
     size_t bad = 0;
     if (!tuplesInRange(tuples, n, r, &bad)) return failOutOfRange(tuples, bad, r);

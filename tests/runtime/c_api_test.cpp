@@ -2,6 +2,8 @@
 // tuples, one at a time and in batches, and errors as text instead of exceptions.
 #include <catch2/catch.hpp>
 
+#include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <string>
@@ -164,4 +166,26 @@ TEST_CASE("C entry errors: NULL and no columns for a table without them") {
     CHECK(isoplane_table_entry_errors(nullptr, &columns) == nullptr);
     CHECK(columns == 0);
     // Tables with the section: tests/runtime/reference_reader_test.py compares their rows.
+}
+
+TEST_CASE("a batch whose size overflows is refused before any tuple is read") {
+    isoplane_test::TempDir dir;
+    const std::string path = writeTable(dir, 3, Method::EdgeCrossings, Scheme::Exact48);
+    isoplane_table* t = isoplane_table_open(path.c_str(), ISOPLANE_VERIFY_FULL, ISOPLANE_LOAD_READ);
+    REQUIRE(t != nullptr);
+    // Every value 0 (in range): a range check over fewer tuples than the look-ups read passes.
+    std::vector<uint8_t> tuples(64, 0);
+    std::vector<isoplane_lookup_result> out(8);
+    const size_t max = ~size_t(0);
+    // n * 8 wraps to 8, 0 and 64; n results wrap too; n * 24 > PTRDIFF_MAX.
+    for (size_t n : {max / 8 + 2, max / 8 + 1, (max / 8 + 1) + 8, max, size_t(PTRDIFF_MAX) / 8 + 1,
+                     size_t(PTRDIFF_MAX) / sizeof(isoplane_lookup_result) + 1}) {
+        INFO("n = " << n);
+        CHECK(isoplane_table_lookup_batch(t, tuples.data(), n, out.data()) == -1);
+        CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains("cannot be held in memory"));
+        CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains(std::to_string(n)));
+    }
+    // The largest sizes that fit still work for a real buffer.
+    REQUIRE(isoplane_table_lookup_batch(t, tuples.data(), 8, out.data()) == 0);
+    isoplane_table_close(t);
 }
