@@ -10,6 +10,7 @@
 #include <cstring>
 #include <hdf5.h>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "formats/image/image_io.h"
@@ -17,6 +18,7 @@
 #include "formats/table/table_writer.h"
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
+#include "runtime/table_reader.h"
 #include "tablegen/generate.h"
 #include "tests/formats/volume_test_util.h"
 
@@ -182,6 +184,66 @@ void writeHostileTables(const std::string& hf, const GeneratedTable& r3) {
     }
 }
 
+// Tables whose every checksum is valid but whose answers are wrong: the renderer and the audit
+// must say so rather than draw a blank or wrong image.
+void writeWrongAnswerTables(const std::string& hf, const GeneratedTable& r3) {
+    GeneratedTable zero = r3;
+    for (Isoplane& g : zero.geometry) g.area = 0;
+    put(hf + "/every-area-zero-crc-valid.iptab", tableBytes(zero, 0));
+    GeneratedTable nan_residual = r3;
+    for (float& x : nan_residual.residuals) x = NAN;
+    put(hf + "/nan-residuals-crc-valid.iptab", tableBytes(nan_residual, 0));
+    GeneratedTable nan_normal = r3;
+    for (Isoplane& g : nan_normal.geometry)
+        if (g.area > 0) g.normal[0] = NAN;
+    put(hf + "/nan-normals-crc-valid.iptab", tableBytes(nan_normal, 0));
+}
+
+void writeStringAttr(hid_t where, const char* name, const char* value) {
+    const hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, H5T_VARIABLE);
+    const hid_t space = H5Screate(H5S_SCALAR);
+    const hid_t a = H5Acreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(a, type, &value);
+    H5Aclose(a);
+    H5Sclose(space);
+    H5Tclose(type);
+}
+
+// A table in HDF5 (formats/table/HDF5.md) whose datasets declare `entries` rows but hold no
+// data: chunked, deflated, never written, so the file stays a few KB.
+void writeHdf5TableDeclaring(const std::string& path, int32_t r, uint64_t entries) {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    writeStringAttr(f, "format", "isoplane-table");
+    writeStringAttr(f, "format_version", "1.1");
+    writeStringAttr(f, "method", "edge-crossings");
+    writeStringAttr(f, "scheme", "exact48");
+    const double level = (r - 1) / 2.0;
+    const int32_t scene = 0;
+    const hid_t scalar = H5Screate(H5S_SCALAR);
+    for (auto [name, type, value] : {std::tuple<const char*, hid_t, const void*>{"r", H5T_NATIVE_INT32, &r},
+                                     {"level", H5T_NATIVE_DOUBLE, &level}, {"scene_subset", H5T_NATIVE_INT32, &scene}}) {
+        const hid_t a = H5Acreate2(f, name, type, scalar, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, type, value);
+        H5Aclose(a);
+    }
+    H5Sclose(scalar);
+    for (auto [name, cols, type] : {std::tuple<const char*, hsize_t, hid_t>{"area", 0, H5T_NATIVE_FLOAT},
+                                    {"normal", 3, H5T_NATIVE_FLOAT}, {"flags", 0, H5T_NATIVE_UINT8},
+                                    {"residual", 0, H5T_NATIVE_FLOAT}}) {
+        const int rank = cols ? 2 : 1;
+        const hsize_t dims[2] = {entries, cols}, chunk[2] = {1 << 16, cols};
+        const hid_t space = H5Screate_simple(rank, dims, nullptr);
+        const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        H5Pset_chunk(dcpl, rank, chunk);
+        H5Pset_deflate(dcpl, 6);
+        H5Dclose(H5Dcreate2(f, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
+        H5Pclose(dcpl);
+        H5Sclose(space);
+    }
+    H5Fclose(f);
+}
+
 // NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
 void writeNrrdSeeds(const std::string& fz) {
     const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
@@ -293,6 +355,10 @@ int main(int argc, char** argv) {
     const GeneratedTable r3 = generateTable(e3, Method::EdgeCrossings, 1, 1);
     writeTableSeeds(fz, hf, e3, r3);
     writeHostileTables(hf, r3);
+    writeWrongAnswerTables(hf, r3);
+    writeHdf5TableDeclaring(hf + "/h5-table-declares-3e7-entries.h5", 10, 30000000);
+    writeHdf5TableDeclaring(hf + "/h5-table-declares-1e9-entries.h5", 10, 1000000000);
+    writeHdf5TableDeclaring(hf + "/h5-table-r10-unwritten.h5", 10, expectedEntryCount(Scheme::Exact48, 10));
     writeNrrdSeeds(fz);
     writeNiftiSeeds(fz);
     writeHdf5ImageAndManifestSeeds(fz);

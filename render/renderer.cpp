@@ -440,6 +440,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     }
     if (t.missing.load()) throwMissingEntry(t, info, opt);
     addBandCounters(counters, opt.audit_occlusion, &st);
+    st.table_answers_nonfinite = t.answers_nonfinite.load();
+    st.table_answers_contradicting = t.answers_contradicting.load();
     addFrameFigures(mb, t, info, cam, projection, plan, opt.skip, st);
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;

@@ -100,6 +100,11 @@ struct RenderStats {
     // Coverage mode: pixels the resolve made opaque (closeCoverageCracks, render/coverage.h).
     uint64_t pixels_closed = 0;
     double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
+    // Distinct tuples of this image whose table answer cannot be right, drawn as nothing: a
+    // normal or area that is not finite; or values on both sides of the level that the table
+    // calls empty, or answers with no area without calling the tuple ambiguous or a hole. Both 0
+    // for a sound table; tuples whose colours were kept from the last image are not counted again.
+    uint64_t table_answers_nonfinite = 0, table_answers_contradicting = 0;
     int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
     double iso = 0;
     // Seconds per stage; render_s covers everything from volume in memory to finished image.

@@ -146,6 +146,23 @@ public:
         c_.cells_occluded += cells_occluded_;
     }
 
+    // Counts a table answer that cannot be right (Traversal::answers_*); false when it is not
+    // finite, which nothing may draw.
+    bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) {
+        const Isoplane& p = found.plane;
+        if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
+            !std::isfinite(p.area)) {
+            t_.answers_nonfinite.fetch_add(1, std::memory_order_relaxed);
+            return false;
+        }
+        bool below = false, above = false;
+        for (int i = 0; i < 8; ++i) below |= tuple[i] < t_.level, above |= tuple[i] > t_.level;
+        const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
+        if (below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))))
+            t_.answers_contradicting.fetch_add(1, std::memory_order_relaxed);
+        return true;
+    }
+
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
     // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
@@ -165,6 +182,10 @@ public:
             ++c_.table_entries;
         const Isoplane& plane = found.plane;
         const float* n = plane.normal;
+        if (!answerLooksRight(found, tuple)) {
+            g.flags = kIntensityNoArea;
+            return g;
+        }
         if constexpr (kMode == CompositeMode::Coverage) {
             if (t_.refine >= 0 && !(found.flags & kFlagEmpty) &&
                 t_.entry_errors[size_t(found.entry) * t_.entry_error_stride + 2] > t_.refine) {

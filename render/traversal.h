@@ -125,6 +125,10 @@ struct Traversal {
     IntensityTable::Slot* const* cached_slots = nullptr;
     std::atomic<uint64_t>* entries_touched = nullptr;  // one bit per stored table entry
 
+    // Distinct tuples whose table answer cannot be right (drawn as nothing; reported in
+    // RenderStats): a normal or area that is not finite, or a tuple with values on both sides of
+    // the level that the table calls empty, or gives no area without calling it ambiguous or a hole.
+    std::atomic<uint64_t> answers_nonfinite{0}, answers_contradicting{0};
     // The first look-up a scene table could not answer (reported after the render).
     std::atomic<bool> missing{false};
     std::mutex missing_mutex;

@@ -79,6 +79,13 @@ struct Comparison {
     bool flags_match = true, has_nan = false;
 };
 
+std::string json9(double x) {
+    std::ostringstream s;
+    s.precision(9);
+    s << x;
+    return s.str();
+}
+
 std::string normalText(const float n[3]) {
     std::ostringstream s;
     s.precision(9);
@@ -127,7 +134,7 @@ void recordFailures(const char* check, uint64_t entry, const uint8_t tuple[8], c
         a.field = "area";
         a.value = plane.area, a.expected = double(ref.area), a.error = c.area_error, a.tolerance = options.tolerance;
         a.message = std::string(check) + " " + std::to_string(entry) + " " + a.tuple + " has area " +
-                    std::to_string(a.value) + ", the reference says " + std::to_string(a.expected);
+                    json9(a.value) + ", the reference says " + json9(a.expected);
         keepFirst(local.failures, std::move(a), options.max_failures);
     }
     if (!(c.angle_error <= options.tolerance) && !(ref.flags & (kFlagEmpty | kFlagAmbiguous))) {

@@ -132,6 +132,32 @@ void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) 
                                "); the image is empty");
 }
 
+// A table whose answers cannot be right (checksums valid, values wrong) must not give a quiet
+// blank or wrong image: non-finite answers fail; answers that contradict their tuple (a sound
+// table has none: every tuple of r = 2..5 checked, docs/hostile-inputs.md) fail when they are at
+// least half of the image's distinct tuples or leave it blank, and warn otherwise; a blank image
+// of a surface that faces the eye warns.
+void checkTableAnswers(const Command& c, const RenderStats& st) {
+    const std::string table = c.table.path(), audit = "; check the table with tableaudit " + table;
+    if (st.table_answers_nonfinite)
+        throw Error(table + ": " + std::to_string(st.table_answers_nonfinite) +
+                    " of its answers for this image have a normal or area that is not a finite number" + audit);
+    const bool blank = st.surface_cells > 0 && st.cells_composited == 0 && st.cells_occluded == 0;
+    if (st.table_answers_contradicting) {
+        const std::string what = std::to_string(st.table_answers_contradicting) +
+                                 " of its answers for this image give no area to cells that cross the level";
+        if (blank) throw Error(table + ": " + what + ", and the image of " + std::to_string(st.surface_cells) +
+                               " surface cells is blank" + audit);
+        if (2 * st.table_answers_contradicting >= st.distinct_entries)
+            throw Error(table + ": " + what + " (of " + std::to_string(st.distinct_entries) +
+                        " distinct cell tuples): the image would be wrong" + audit);
+        cli::warn("isorender", table + ": " + what + audit);
+    } else if (blank && st.backfacing_cells < st.surface_cells) {
+        cli::warn("isorender", c.input + ": none of the " + std::to_string(st.surface_cells - st.backfacing_cells) +
+                                   " surface cells that face the eye was drawn; the image is blank");
+    }
+}
+
 // Renders every frame; frame k renders into one of two images while frame k-1's files are
 // written from the other on the writer's thread.
 void renderFrames(Command& c, const Volume& volume, const Table& table, const std::vector<cli::Frame>& frames,
@@ -167,6 +193,7 @@ void renderFrames(Command& c, const Volume& volume, const Table& table, const st
         renderer.render(table, c.opt, image, &st);
         t.render_s += st.render_s;
         if (frame.view_index == 0 && st.surface_cells == 0) warnIfEmpty(c, volume, st);
+        checkTableAnswers(c, st);
         finishPending();
         pending = &frame;
         pending_stats = st;

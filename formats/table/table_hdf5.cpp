@@ -198,6 +198,8 @@ std::string readStringAttribute(hid_t file, const char* name, const std::string&
         H5free_memory(text);
         return out;
     }
+    // Fixed-length: the size is the file's word; the attributes this reader knows are short.
+    if (H5Tget_size(type) > 4096) throw Error(path + ": attribute '" + name + "' is longer than 4096 bytes");
     std::vector<char> buffer(H5Tget_size(type) + 1, 0);
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem, buffer.size());
@@ -217,6 +219,39 @@ T readNumberAttribute(hid_t file, const char* name, hid_t mem_type, const std::s
     return value;
 }
 
+// The most that deflate (HDF5's only compression filter here) expands: 258-byte matches coded in
+// 1 bit each give about 1032:1; more declared data than that is data the file does not hold.
+constexpr uint64_t kMaxFilterExpansion = 1100;
+constexpr hsize_t kMaxEntryErrorColumns = 256;
+
+uint64_t fileBytes(hid_t file) {
+    hsize_t bytes = 0;
+    return H5Fget_filesize(file, &bytes) < 0 ? 0 : uint64_t(bytes);
+}
+
+// Before anything of the dataset is allocated: a numeric type, stored in the file itself, and no
+// more elements declared than its bytes in the file can hold (rows and cols bounded by the
+// caller, so the product cannot overflow).
+void checkDeclaredExtent(hid_t file, hid_t set, const char* name, hsize_t rows, hsize_t cols, const std::string& path) {
+    const std::string what = path + ": dataset /" + name;
+    Handle type(H5Dget_type(set), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type);
+    const size_t type_bytes = H5Tget_size(type);
+    if ((cls != H5T_INTEGER && cls != H5T_FLOAT) || type_bytes == 0 || type_bytes > 8)
+        throw Error(what + " is not of a numeric type");
+    Handle create(H5Dget_create_plist(set), H5Pclose);
+    const H5D_layout_t layout = H5Pget_layout(create);
+    if ((layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED && layout != H5D_COMPACT) || H5Pget_external_count(create) != 0)
+        throw Error(what + " is not stored in the file itself (external or virtual storage)");
+    const uint64_t declared = uint64_t(rows) * uint64_t(cols ? cols : 1) * type_bytes;
+    const uint64_t stored = H5Dget_storage_size(set), file_bytes = fileBytes(file);
+    const uint64_t expansion = H5Pget_nfilters(create) > 0 ? kMaxFilterExpansion : 1;
+    if (declared > 0 && (stored > file_bytes || declared > stored * expansion))
+        throw Error(what + " declares " + std::to_string(rows) + " rows (" + std::to_string(declared) +
+                    " bytes), more than the " + std::to_string(stored) + " bytes it stores in a file of " +
+                    std::to_string(file_bytes) + " bytes can hold");
+}
+
 // Reads a dataset of exactly rows x cols (cols == 0: one dimension) into out.
 template <class T>
 bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsize_t cols, std::vector<T>& out,
@@ -232,10 +267,14 @@ bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsi
     if (rank < 1 || rank > 2) throw Error(path + ": dataset /" + std::string(name) + " has rank " + std::to_string(rank));
     H5Sget_simple_extent_dims(space, dims, nullptr);
     if (cols == 0 && rank == 2) cols = dims[1];  // free second dimension (entry_errors)
+    if (cols > kMaxEntryErrorColumns)
+        throw Error(path + ": dataset /" + std::string(name) + " has " + std::to_string(cols) + " columns, more than " +
+                    std::to_string(kMaxEntryErrorColumns));
     const bool shape_ok = dims[0] == rows && (rank == 1 ? cols == 0 || cols == 1 : dims[1] == cols);
     if (!shape_ok)
         throw Error(path + ": dataset /" + std::string(name) + " has " + std::to_string(dims[0]) + " rows, expected " +
                     std::to_string(rows));
+    checkDeclaredExtent(file, set, name, rows, cols, path);
     out.resize(size_t(rows) * size_t(cols ? cols : 1));
     if (rows > 0 && H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
         throw Error(path + ": cannot read the dataset /" + std::string(name));
@@ -395,6 +434,12 @@ void importTableHdf5(const std::string& h5_path, const std::string& table_path, 
         H5Sget_simple_extent_dims(space, dims, nullptr);
         p.entry_count = dims[0];
     }
+    // Nothing is allocated before the declared count is one the table's parameters allow.
+    const uint64_t full = expectedEntryCount(p.scheme, p.r);
+    if (p.scene_subset ? p.entry_count > full : p.entry_count != full)
+        throw Error(h5_path + ": dataset /area declares " + std::to_string(p.entry_count) + " entries; scheme " +
+                    schemeName(p.scheme) + " at r = " + std::to_string(p.r) + " has " +
+                    (p.scene_subset ? "at most " : "") + std::to_string(full));
     const uint64_t n = p.entry_count;
     std::vector<float> normal, residual, errors;
     std::vector<uint8_t> flags;
