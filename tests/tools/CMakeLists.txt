@@ -53,3 +53,14 @@ if(nlohmann_json_FOUND)
 else()
   message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
+
+# tableaudit's JSON and --manifest, parsed as scripts parse them.
+if(nlohmann_json_FOUND)
+  isoplane_add_test(tableaudit_test
+    SOURCES tableaudit_test.cpp
+    LIBS isoplane_runtime nlohmann_json::nlohmann_json)
+  target_compile_definitions(tableaudit_test PRIVATE
+    TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>"
+    SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(tableaudit_test tablegen tableaudit)
+endif()
