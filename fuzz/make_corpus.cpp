@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <hdf5.h>
+#include <zlib.h>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -199,6 +200,33 @@ void writeWrongAnswerTables(const std::string& hf, const GeneratedTable& r3) {
     put(hf + "/nan-normals-crc-valid.iptab", tableBytes(nan_normal, 0));
 }
 
+// An optional section (a kind no reader knows) whose 17-byte zstd frame declares 2^34 decoded
+// bytes: a reader that sizes its buffer from the directory allocates 16 GiB.
+void writeOptionalSectionDeclaring16GiB(const std::string& hf, const GeneratedTable& r3) {
+    std::vector<SectionPayload> sections = tableSections(r3);
+    const Bytes zeros(64, 0);
+    SectionPayload extra;
+    extra.kind = SectionKind(0x8002);
+    extra.element_bytes = 1, extra.element_count = zeros.size(), extra.data = zeros.data();
+    sections.push_back(extra);
+    Bytes b = encodeTableFile(r3.params, sections, 0);
+    const int k = findSection(b, SectionKind(0x8002));
+    SectionRecord& rec = record(b, k);
+    const uint64_t declared = uint64_t(1) << 34;
+    // Magic, descriptor (8-byte content size, single segment), the size, one last RLE block.
+    Bytes frame = {0x28, 0xB5, 0x2F, 0xFD, 0xE0};
+    for (int i = 0; i < 8; ++i) frame.push_back(uint8_t(declared >> (8 * i)));
+    const uint32_t block = 1u | (1u << 1) | (uint32_t(1) << 17 << 3);
+    frame.insert(frame.end(), {uint8_t(block), uint8_t(block >> 8), uint8_t(block >> 16), 0});
+    std::memcpy(b.data() + rec.offset, frame.data(), frame.size());
+    rec.codec = uint16_t(SectionCodec::Zstd);
+    rec.stored_bytes = frame.size();
+    rec.raw_bytes = rec.element_count = declared;
+    rec.stored_crc = crc32(frame.data(), frame.size());
+    fixHeaderCrcs(b);
+    put(hf + "/optional-section-declares-16GiB.iptab", b);
+}
+
 void writeStringAttr(hid_t where, const char* name, const char* value) {
     const hid_t type = H5Tcopy(H5T_C_S1);
     H5Tset_size(type, H5T_VARIABLE);
@@ -242,6 +270,43 @@ void writeHdf5TableDeclaring(const std::string& path, int32_t r, uint64_t entrie
         H5Sclose(space);
     }
     H5Fclose(f);
+}
+
+// A volume dataset of 1024^3 uint16 (2 GiB) in a file of a few KB: chunked, never written.
+void writeHdf5VolumeUnwritten(const std::string& path) {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[3] = {1024, 1024, 1024}, chunk[3] = {64, 64, 64};
+    const hid_t space = H5Screate_simple(3, dims, nullptr);
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 3, chunk);
+    H5Pset_deflate(dcpl, 6);
+    H5Dclose(H5Dcreate2(f, "/volume", H5T_STD_U16LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    H5Fclose(f);
+}
+
+void putChunk(Bytes& png, const char* type, const Bytes& data) {
+    const uint32_t n = uint32_t(data.size());
+    for (int k = 3; k >= 0; --k) png.push_back(uint8_t(n >> (8 * k)));
+    Bytes body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    png.insert(png.end(), body.begin(), body.end());
+    const uint32_t crc = uint32_t(::crc32(0, body.data(), uInt(body.size())));
+    for (int k = 3; k >= 0; --k) png.push_back(uint8_t(crc >> (8 * k)));
+}
+
+// A PNG of 110 bytes whose IHDR declares 8192 x 8192 16-bit RGBA (512 MiB decoded).
+Bytes pngDeclaringHugeImage() {
+    Bytes png = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    putChunk(png, "IHDR", {0, 0, 0x20, 0, 0, 0, 0x20, 0, 16, 6, 0, 0, 0});
+    Bytes raw(64, 0), idat(128);
+    uLongf got = uLongf(idat.size());
+    compress(idat.data(), &got, raw.data(), uLong(raw.size()));
+    idat.resize(got);
+    putChunk(png, "IDAT", idat);
+    putChunk(png, "IEND", {});
+    return png;
 }
 
 // NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
@@ -356,9 +421,12 @@ int main(int argc, char** argv) {
     writeTableSeeds(fz, hf, e3, r3);
     writeHostileTables(hf, r3);
     writeWrongAnswerTables(hf, r3);
+    writeOptionalSectionDeclaring16GiB(hf, r3);
     writeHdf5TableDeclaring(hf + "/h5-table-declares-3e7-entries.h5", 10, 30000000);
     writeHdf5TableDeclaring(hf + "/h5-table-declares-1e9-entries.h5", 10, 1000000000);
     writeHdf5TableDeclaring(hf + "/h5-table-r10-unwritten.h5", 10, expectedEntryCount(Scheme::Exact48, 10));
+    writeHdf5VolumeUnwritten(hf + "/h5-volume-unwritten-2GiB.h5");
+    put(hf + "/png-declares-512MiB.png", pngDeclaringHugeImage());
     writeNrrdSeeds(fz);
     writeNiftiSeeds(fz);
     writeHdf5ImageAndManifestSeeds(fz);

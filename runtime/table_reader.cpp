@@ -216,6 +216,8 @@ void readHeader(const Mapping& mapping, const std::string& path, OpenedTableFile
     validateHeader(out.header, out.file_bytes, path);
 }
 
+constexpr uint64_t kMaxZstdExpansion = uint64_t(1) << 16;  // twice the format's 32768:1, for safety
+
 // Tier 2 for one record on its own: reserved fields, codec, alignment, bounds, sizes.
 void checkRecordPlacement(const SectionRecord& rec, const OpenedTableFile& out) {
     const std::string& path = out.path;
@@ -234,6 +236,12 @@ void checkRecordPlacement(const SectionRecord& rec, const OpenedTableFile& out) 
         fail(path, sname + " has inconsistent sizes");
     if (rec.codec == uint16_t(SectionCodec::None) && rec.stored_bytes != rec.raw_bytes)
         fail(path, sname + " is uncompressed but its stored and raw sizes differ");
+    // A zstd block of 128 KiB takes at least 4 bytes (an RLE block), so no frame expands more
+    // than 32768:1; the decode buffer is allocated from raw_bytes, which must be what the stored
+    // bytes can hold (an optional section the reader does not know is otherwise unbounded).
+    if (rec.codec == uint16_t(SectionCodec::Zstd) && rec.raw_bytes / kMaxZstdExpansion > rec.stored_bytes)
+        fail(path, sname + " declares " + std::to_string(rec.raw_bytes) + " decoded bytes, more than its " +
+                       std::to_string(rec.stored_bytes) + " zstd bytes can hold");
 }
 
 // Tier 2: the directory, each record on its own and against the others and the header.

@@ -76,6 +76,11 @@ bool decode(ReadContext* ctx, Decoded* out) {
         row_bytes != size_t(w) * 4 * size_t(out->bits / 8)) {
         png_error(png, "unexpected layout after conversion to RGBA");
     }
+    // What the file can hold: deflate expands its IDAT bytes at most 1032:1, and the conversion to
+    // RGBA at most 32:1 (1-bit grey to 8-bit RGBA); a larger declared image is refused before its
+    // buffer is allocated.
+    if (uint64_t(row_bytes) * h > uint64_t(ctx->size) * 1032 * 32)
+        png_error(png, "the image's size is more than the file's bytes can hold");
     out->pixels.resize(row_bytes * h);
     out->rows.resize(h);
     for (png_uint_32 y = 0; y < h; ++y) out->rows[y] = &out->pixels[size_t(y) * row_bytes];

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "runtime/table_reader.h"
+#include "formats/hdf5_extent.h"
 #include "formats/table/table_writer.h"
 #include "runtime/indexing.h"
 #include "runtime/symmetry.h"
@@ -219,19 +220,11 @@ T readNumberAttribute(hid_t file, const char* name, hid_t mem_type, const std::s
     return value;
 }
 
-// The most that deflate (HDF5's only compression filter here) expands: 258-byte matches coded in
-// 1 bit each give about 1032:1; more declared data than that is data the file does not hold.
-constexpr uint64_t kMaxFilterExpansion = 1100;
 constexpr hsize_t kMaxEntryErrorColumns = 256;
 
-uint64_t fileBytes(hid_t file) {
-    hsize_t bytes = 0;
-    return H5Fget_filesize(file, &bytes) < 0 ? 0 : uint64_t(bytes);
-}
-
-// Before anything of the dataset is allocated: a numeric type, stored in the file itself, and no
-// more elements declared than its bytes in the file can hold (rows and cols bounded by the
-// caller, so the product cannot overflow).
+// Before anything of the dataset is allocated: a numeric type, and no more elements declared
+// than its bytes in the file can hold (rows and cols bounded by the caller, so the product
+// cannot overflow).
 void checkDeclaredExtent(hid_t file, hid_t set, const char* name, hsize_t rows, hsize_t cols, const std::string& path) {
     const std::string what = path + ": dataset /" + name;
     Handle type(H5Dget_type(set), H5Tclose);
@@ -239,17 +232,8 @@ void checkDeclaredExtent(hid_t file, hid_t set, const char* name, hsize_t rows, 
     const size_t type_bytes = H5Tget_size(type);
     if ((cls != H5T_INTEGER && cls != H5T_FLOAT) || type_bytes == 0 || type_bytes > 8)
         throw Error(what + " is not of a numeric type");
-    Handle create(H5Dget_create_plist(set), H5Pclose);
-    const H5D_layout_t layout = H5Pget_layout(create);
-    if ((layout != H5D_CONTIGUOUS && layout != H5D_CHUNKED && layout != H5D_COMPACT) || H5Pget_external_count(create) != 0)
-        throw Error(what + " is not stored in the file itself (external or virtual storage)");
-    const uint64_t declared = uint64_t(rows) * uint64_t(cols ? cols : 1) * type_bytes;
-    const uint64_t stored = H5Dget_storage_size(set), file_bytes = fileBytes(file);
-    const uint64_t expansion = H5Pget_nfilters(create) > 0 ? kMaxFilterExpansion : 1;
-    if (declared > 0 && (stored > file_bytes || declared > stored * expansion))
-        throw Error(what + " declares " + std::to_string(rows) + " rows (" + std::to_string(declared) +
-                    " bytes), more than the " + std::to_string(stored) + " bytes it stores in a file of " +
-                    std::to_string(file_bytes) + " bytes can hold");
+    const std::string problem = hdf5_extent::problem(file, set, uint64_t(rows) * uint64_t(cols ? cols : 1) * type_bytes);
+    if (!problem.empty()) throw Error(what + " of " + std::to_string(rows) + " rows " + problem);
 }
 
 // Reads a dataset of exactly rows x cols (cols == 0: one dimension) into out.

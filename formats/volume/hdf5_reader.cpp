@@ -1,6 +1,7 @@
 // HDF5 datasets through the HDF5 C library (1.10 API).
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
+#include "formats/hdf5_extent.h"
 
 #include <hdf5.h>
 
@@ -249,6 +250,8 @@ Volume readDataset(const std::string& file, const std::string& dataset, const Vo
                        ", " + std::to_string(H5Tget_size(ftype.id)) +
                        " bytes) isoplane does not read; it reads 8..32-bit integers, float and double.");
     const uint64_t bytes = volume_detail::checkedByteCount(v.dims, v.type, file, "dataspace");
+    const std::string problem = hdf5_extent::problem(f.id, d.id, uint64_t(v.voxelCount()) * H5Tget_size(ftype.id));
+    if (!problem.empty()) fail(file, "dataset '" + dataset + "' " + problem + ".");
     readSpacing(d.id, file, dataset, &v);
     if (choose) {
         readPlanes(set, file, dataset, *choose, full, z_first, &v);
