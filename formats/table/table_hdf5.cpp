@@ -362,6 +362,23 @@ std::vector<uint8_t> fileImage(hid_t file, const std::string& path) {
     return image;
 }
 
+// The rows of /area, checked against what the table's parameters allow before anything of
+// that size is allocated.
+uint64_t declaredEntryCount(hid_t file, const TableParameters& p, const std::string& h5_path) {
+    if (H5Lexists(file, "area", H5P_DEFAULT) <= 0) throw Error(h5_path + ": lacks the dataset /area");
+    Handle set(H5Dopen2(file, "area", H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    if (H5Sget_simple_extent_ndims(space) != 1) throw Error(h5_path + ": dataset /area is not one-dimensional");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    const uint64_t full = expectedEntryCount(p.scheme, p.r), n = dims[0];
+    if (p.scene_subset ? n > full : n != full)
+        throw Error(h5_path + ": dataset /area declares " + std::to_string(n) + " entries; scheme " +
+                    schemeName(p.scheme) + " at r = " + std::to_string(p.r) + " has " +
+                    (p.scene_subset ? "at most " : "") + std::to_string(full));
+    return n;
+}
+
 }  // namespace
 
 void exportTableHdf5(const std::string& table_path, const std::string& h5_path) {
@@ -408,22 +425,8 @@ void importTableHdf5(const std::string& h5_path, const std::string& table_path, 
         throw Error(h5_path + ": attribute 'scheme' names no known scheme");
     if (p.r < kMinRange || p.r > kMaxRange) throw Error(h5_path + ": attribute 'r' = " + std::to_string(p.r) + " is outside 2..10");
 
+    p.entry_count = declaredEntryCount(file, p, h5_path);
     std::vector<float> area;
-    if (H5Lexists(file, "area", H5P_DEFAULT) <= 0) throw Error(h5_path + ": lacks the dataset /area");
-    {
-        Handle set(H5Dopen2(file, "area", H5P_DEFAULT), H5Dclose);
-        Handle space(H5Dget_space(set), H5Sclose);
-        hsize_t dims[2] = {0, 0};
-        if (H5Sget_simple_extent_ndims(space) != 1) throw Error(h5_path + ": dataset /area is not one-dimensional");
-        H5Sget_simple_extent_dims(space, dims, nullptr);
-        p.entry_count = dims[0];
-    }
-    // Nothing is allocated before the declared count is one the table's parameters allow.
-    const uint64_t full = expectedEntryCount(p.scheme, p.r);
-    if (p.scene_subset ? p.entry_count > full : p.entry_count != full)
-        throw Error(h5_path + ": dataset /area declares " + std::to_string(p.entry_count) + " entries; scheme " +
-                    schemeName(p.scheme) + " at r = " + std::to_string(p.r) + " has " +
-                    (p.scene_subset ? "at most " : "") + std::to_string(full));
     const uint64_t n = p.entry_count;
     std::vector<float> normal, residual, errors;
     std::vector<uint8_t> flags;
