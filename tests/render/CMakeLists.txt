@@ -30,3 +30,7 @@ endif()
 add_subdirectory(metrics)
 add_subdirectory(reference)
 add_subdirectory(scene)
+# Table answers that cannot be right, as RenderStats counts them.
+isoplane_add_test(render_renderer_test
+  SOURCES renderer_test.cpp
+  LIBS isoplane_render isoplane_tablegen)
