@@ -160,7 +160,14 @@ bool checkManifestBytes(FileAudit& f, const ManifestRow& row) {
     if (uint64_t(st.st_size) != row.bytes) {
         f.message = f.path + ": has " + std::to_string(st.st_size) + " bytes, the manifest says " + std::to_string(row.bytes);
     } else {
-        const std::string digest = sha256File(f.path);
+        std::string digest;
+        try {
+            digest = sha256File(f.path);
+        } catch (const std::exception& e) {
+            f.tier = "open";
+            f.message = e.what();
+            return false;
+        }
         if (digest != row.sha256) f.message = f.path + ": has SHA-256 " + digest + ", the manifest says " + row.sha256;
     }
     if (!f.message.empty()) f.tier = "manifest";
@@ -233,13 +240,20 @@ bool report(const FileAudit& f, const AuditOptions& options, bool json) {
 
 // --manifest: every row's file in dir, then one summary object (JSON) or line.
 bool auditManifest(const std::string& manifest_path, const std::string& dir, const AuditOptions& options, bool json) {
-    std::string text;
-    {
+    std::vector<ManifestRow> rows;
+    try {
         const std::vector<uint8_t> bytes = readWholeFile(manifest_path, "manifest");
-        text.assign(bytes.begin(), bytes.end());
+        rows = parseManifest(std::string(bytes.begin(), bytes.end()), manifest_path);
+        if (rows.empty()) throw Error(manifest_path + ": lists no table file");
+    } catch (const std::exception& e) {
+        // Scripts get their one object for the set even when there is no set to check.
+        if (json) {
+            json::Object o;
+            o.add("manifest", manifest_path).add("folder", dir).add("passed", false).add("tier", "manifest").add("message", e.what());
+            std::puts(o.text().c_str());
+        }
+        throw;
     }
-    const std::vector<ManifestRow> rows = parseManifest(text, manifest_path);
-    if (rows.empty()) throw Error(manifest_path + ": lists no table file");
     std::vector<std::string> failed;
     for (const ManifestRow& row : rows)
         if (!report(auditFile(dir + "/" + row.file, options, &row), options, json)) failed.push_back(row.file);

@@ -197,4 +197,12 @@ TEST_CASE("tableaudit --manifest passes a generated set and names the file with 
     CHECK_THAT(r.output, Catch::Contains(victim));
     CHECK_THAT(r.output, Catch::Contains("isoplane-r2-all-voxels-exact48-L0.5.iptab: cannot open the table file"));
     CHECK_THAT(r.output, Catch::Contains("9 files, 2 failed, FAILED"));
+
+    // A manifest that cannot be read still gives its one object.
+    int status = -1;
+    const Json none = oneObject(kAudit + " --manifest " + dir.file("absent.tsv") + " " + dir.path() + " --json", &status);
+    CHECK(status == 1);
+    CHECK(none.at("passed") == false);
+    CHECK(none.at("tier") == "manifest");
+    CHECK_THAT(none.at("message").get<std::string>(), Catch::Contains("absent.tsv"));
 }
