@@ -16,7 +16,7 @@ seconds=${1:-60}
 build=${BUILD_DIR:-build-fuzz}
 parallel=${PARALLEL:-2}
 all="fuzz_table_reader fuzz_table_lookup fuzz_volume_nrrd fuzz_volume_nifti fuzz_volume_hdf5 fuzz_image_png
-     fuzz_image_raw fuzz_png_deflate fuzz_manifest fuzz_scene_table"
+     fuzz_image_raw fuzz_png_deflate fuzz_manifest fuzz_scene_table fuzz_table_hdf5"
 targets=${TARGETS:-$all}
 
 # The same configuration as scripts/build.sh (Release), with clang; only the fuzz targets are built.
@@ -44,7 +44,7 @@ run_one() {
   # It also overflows buffers on crafted files (docs/hostile-inputs.md), so that target runs in
   # fork mode, which goes on after a crash; its findings are then triaged by their stacks.
   local extra=(-detect_leaks=1)
-  [ "$t" = fuzz_volume_hdf5 ] && extra=(-detect_leaks=0 -fork=1 -ignore_crashes=1)
+  [ "$t" = fuzz_volume_hdf5 ] || [ "$t" = fuzz_table_hdf5 ] && extra=(-detect_leaks=0 -fork=1 -ignore_crashes=1)
   "$build/bin/$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2048 -max_len=65536 "${extra[@]}" \
     -print_final_stats=1 -artifact_prefix="$dir/crashes/" "$dir/corpus" >"$dir/log" 2>&1 || true
 }
