@@ -162,7 +162,8 @@ void checkStoredValues(const Table& table, const AuditOptions& options, AuditRep
             if (bad < 0 && (!std::isfinite(values[k]) || (k >= 3 && values[k] < 0))) bad = k;
         }
         report.nonfinite_entries += !finite;
-        if (bad < 0) continue;
+        // Entries come in order: once the list is full and a message kept, later ones add nothing.
+        if (bad < 0 || (report.failures.size() >= options.max_failures && !report.first_failure.empty())) continue;
         AuditFailure f;
         f.check = "values";
         f.entry = i;
@@ -171,7 +172,7 @@ void checkStoredValues(const Table& table, const AuditOptions& options, AuditRep
         if (bad < 3) f.value_text = normalText(g[i].normal);
         std::ostringstream s;
         s << "entry " << i << " has " << (bad < 3 ? "normal " + normalText(g[i].normal) : std::string(fields[bad]))
-          << (bad < 3 ? "" : " " + std::to_string(values[bad]))
+          << (bad < 3 ? "" : " " + json9(values[bad]))
           << (std::isfinite(values[bad]) ? ", which is negative" : ", which is not a finite number");
         f.message = s.str();
         acc.fail(f.message);
