@@ -20,7 +20,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     ${src}/runtime/sha256.cpp)
   fuzz_objects(fuzz_volume_objs ${src}/formats/volume/nrrd_header.cpp ${src}/formats/volume/nifti.cpp
     ${src}/formats/volume/sample_io.cpp ${src}/formats/volume/volume.cpp ${src}/formats/volume/nrrd_reader.cpp
-    ${src}/formats/volume/hdf5_reader.cpp)
+    ${src}/formats/volume/hdf5_reader.cpp ${src}/formats/volume/npy_reader.cpp)
   fuzz_objects(fuzz_image_objs ${src}/formats/image/png_read.cpp ${src}/formats/image/raw_rgba.cpp
     ${src}/formats/file_io.cpp)
 
@@ -44,6 +44,9 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   fuzz_add(fuzz_volume_nrrd OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_nifti OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_hdf5 OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
+  fuzz_objects(fuzz_table_hdf5_objs ${src}/formats/table/table_hdf5.cpp ${src}/formats/table/table_writer.cpp
+    ${src}/formats/file_io.cpp)
+  fuzz_add(fuzz_table_hdf5 OBJECTS fuzz_table_hdf5_objs fuzz_runtime_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_image_png OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_add(fuzz_image_raw OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_objects(fuzz_png_deflate_objs ${src}/formats/image/png_deflate.cpp)

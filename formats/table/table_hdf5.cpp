@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "runtime/table_reader.h"
+#include "formats/hdf5_extent.h"
 #include "formats/table/table_writer.h"
 #include "runtime/indexing.h"
 #include "runtime/symmetry.h"
@@ -198,6 +199,8 @@ std::string readStringAttribute(hid_t file, const char* name, const std::string&
         H5free_memory(text);
         return out;
     }
+    // Fixed-length: the size is the file's word; the attributes this reader knows are short.
+    if (H5Tget_size(type) > 4096) throw Error(path + ": attribute '" + name + "' is longer than 4096 bytes");
     std::vector<char> buffer(H5Tget_size(type) + 1, 0);
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem, buffer.size());
@@ -217,6 +220,22 @@ T readNumberAttribute(hid_t file, const char* name, hid_t mem_type, const std::s
     return value;
 }
 
+constexpr hsize_t kMaxEntryErrorColumns = 256;
+
+// Before anything of the dataset is allocated: a numeric type, and no more elements declared
+// than its bytes in the file can hold (rows and cols bounded by the caller, so the product
+// cannot overflow).
+void checkDeclaredExtent(hid_t file, hid_t set, const char* name, hsize_t rows, hsize_t cols, const std::string& path) {
+    const std::string what = path + ": dataset /" + name;
+    Handle type(H5Dget_type(set), H5Tclose);
+    const H5T_class_t cls = H5Tget_class(type);
+    const size_t type_bytes = H5Tget_size(type);
+    if ((cls != H5T_INTEGER && cls != H5T_FLOAT) || type_bytes == 0 || type_bytes > 8)
+        throw Error(what + " is not of a numeric type");
+    const std::string problem = hdf5_extent::problem(file, set, uint64_t(rows) * uint64_t(cols ? cols : 1) * type_bytes);
+    if (!problem.empty()) throw Error(what + " of " + std::to_string(rows) + " rows " + problem);
+}
+
 // Reads a dataset of exactly rows x cols (cols == 0: one dimension) into out.
 template <class T>
 bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsize_t cols, std::vector<T>& out,
@@ -232,10 +251,14 @@ bool readDataset(hid_t file, const char* name, hid_t mem_type, hsize_t rows, hsi
     if (rank < 1 || rank > 2) throw Error(path + ": dataset /" + std::string(name) + " has rank " + std::to_string(rank));
     H5Sget_simple_extent_dims(space, dims, nullptr);
     if (cols == 0 && rank == 2) cols = dims[1];  // free second dimension (entry_errors)
+    if (cols > kMaxEntryErrorColumns)
+        throw Error(path + ": dataset /" + std::string(name) + " has " + std::to_string(cols) + " columns, more than " +
+                    std::to_string(kMaxEntryErrorColumns));
     const bool shape_ok = dims[0] == rows && (rank == 1 ? cols == 0 || cols == 1 : dims[1] == cols);
     if (!shape_ok)
         throw Error(path + ": dataset /" + std::string(name) + " has " + std::to_string(dims[0]) + " rows, expected " +
                     std::to_string(rows));
+    checkDeclaredExtent(file, set, name, rows, cols, path);
     out.resize(size_t(rows) * size_t(cols ? cols : 1));
     if (rows > 0 && H5Dread(set, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
         throw Error(path + ": cannot read the dataset /" + std::string(name));
@@ -339,6 +362,23 @@ std::vector<uint8_t> fileImage(hid_t file, const std::string& path) {
     return image;
 }
 
+// The rows of /area, checked against what the table's parameters allow before anything of
+// that size is allocated.
+uint64_t declaredEntryCount(hid_t file, const TableParameters& p, const std::string& h5_path) {
+    if (H5Lexists(file, "area", H5P_DEFAULT) <= 0) throw Error(h5_path + ": lacks the dataset /area");
+    Handle set(H5Dopen2(file, "area", H5P_DEFAULT), H5Dclose);
+    Handle space(H5Dget_space(set), H5Sclose);
+    hsize_t dims[2] = {0, 0};
+    if (H5Sget_simple_extent_ndims(space) != 1) throw Error(h5_path + ": dataset /area is not one-dimensional");
+    H5Sget_simple_extent_dims(space, dims, nullptr);
+    const uint64_t full = expectedEntryCount(p.scheme, p.r), n = dims[0];
+    if (p.scene_subset ? n > full : n != full)
+        throw Error(h5_path + ": dataset /area declares " + std::to_string(n) + " entries; scheme " +
+                    schemeName(p.scheme) + " at r = " + std::to_string(p.r) + " has " +
+                    (p.scene_subset ? "at most " : "") + std::to_string(full));
+    return n;
+}
+
 }  // namespace
 
 void exportTableHdf5(const std::string& table_path, const std::string& h5_path) {
@@ -385,16 +425,8 @@ void importTableHdf5(const std::string& h5_path, const std::string& table_path, 
         throw Error(h5_path + ": attribute 'scheme' names no known scheme");
     if (p.r < kMinRange || p.r > kMaxRange) throw Error(h5_path + ": attribute 'r' = " + std::to_string(p.r) + " is outside 2..10");
 
+    p.entry_count = declaredEntryCount(file, p, h5_path);
     std::vector<float> area;
-    if (H5Lexists(file, "area", H5P_DEFAULT) <= 0) throw Error(h5_path + ": lacks the dataset /area");
-    {
-        Handle set(H5Dopen2(file, "area", H5P_DEFAULT), H5Dclose);
-        Handle space(H5Dget_space(set), H5Sclose);
-        hsize_t dims[2] = {0, 0};
-        if (H5Sget_simple_extent_ndims(space) != 1) throw Error(h5_path + ": dataset /area is not one-dimensional");
-        H5Sget_simple_extent_dims(space, dims, nullptr);
-        p.entry_count = dims[0];
-    }
     const uint64_t n = p.entry_count;
     std::vector<float> normal, residual, errors;
     std::vector<uint8_t> flags;

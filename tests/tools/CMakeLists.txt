@@ -94,3 +94,14 @@ if(TARGET isoview)
   endforeach()
   add_dependencies(isoview_session_test isoview isorender)
 endif()
+
+# tableaudit's JSON and --manifest, parsed as scripts parse them.
+if(nlohmann_json_FOUND)
+  isoplane_add_test(tableaudit_test
+    SOURCES tableaudit_test.cpp
+    LIBS isoplane_runtime nlohmann_json::nlohmann_json)
+  target_compile_definitions(tableaudit_test PRIVATE
+    TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>"
+    SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(tableaudit_test tablegen tableaudit)
+endif()
