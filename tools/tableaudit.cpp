@@ -14,9 +14,9 @@
 
 #include "formats/file_io.h"
 #include "runtime/mapped_files.h"
+#include "runtime/sha256.h"
 #include "tablegen/audit.h"
 #include "tablegen/manifest.h"
-#include "tablegen/sha256.h"
 #include "tools/cli.h"
 #include "tools/json.h"
 
