@@ -17,6 +17,7 @@
 #include <cstring>
 
 #include "runtime/isoplane.h"
+#include "runtime/regular_file.h"
 
 namespace isoplane {
 namespace {
@@ -122,15 +123,22 @@ const char* fileKind(mode_t mode) {
 }  // namespace
 
 std::vector<uint8_t> readWholeFile(const std::string& path, const char* what) {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw Error("Cannot open " + std::string(what) + " '" + path + "' for reading: " + std::strerror(errno) + ".");
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) throw Error("Cannot open " + std::string(what) + " '" + path + "' for reading: " + problem + ".");
     std::vector<uint8_t> bytes;
     uint8_t buf[1 << 16];
-    size_t n;
-    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) bytes.insert(bytes.end(), buf, buf + n);
-    const bool failed = std::ferror(f) != 0;
-    std::fclose(f);
-    if (failed) throw Error("Cannot read " + std::string(what) + " '" + path + "': I/O error.");
+    int err = 0;
+    while (true) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) err = errno;
+        if (n <= 0) break;
+        bytes.insert(bytes.end(), buf, buf + n);
+    }
+    ::close(fd);
+    if (err) throw Error("Cannot read " + std::string(what) + " '" + path + "': " + std::strerror(err) + ".");
     return bytes;
 }
 

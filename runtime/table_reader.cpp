@@ -17,6 +17,7 @@
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
 #include "runtime/mapped_files.h"
+#include "runtime/regular_file.h"
 #include "runtime/table_cache.h"
 
 namespace isoplane {
@@ -45,13 +46,10 @@ struct Mapping {
 };
 
 std::shared_ptr<Mapping> mapFile(const std::string& path, Load load) {
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(path, std::string("cannot open the table file: ") + std::strerror(errno));
     struct stat st {};
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        ::close(fd);
-        fail(path, "is not a regular file");
-    }
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) fail(path, problem);
     auto mapping = std::make_shared<Mapping>();
     mapping->bytes = size_t(st.st_size);
     if (load == Load::Read) {

@@ -15,6 +15,7 @@
 #endif
 
 #include "runtime/isoplane.h"
+#include "runtime/regular_file.h"
 
 namespace isoplane {
 namespace {
@@ -143,8 +144,15 @@ std::string Sha256::hexDigest() {
 }
 
 std::string sha256File(const std::string& path) {
-    FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) throw Error(path + ": cannot be read for its checksum");
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) throw Error(path + ": cannot be read for its checksum: " + problem);
+    FILE* f = fdopen(fd, "rb");
+    if (!f) {
+        ::close(fd);
+        throw Error(path + ": cannot be read for its checksum");
+    }
     Sha256 hash;
     char buffer[1 << 16];
     size_t n;

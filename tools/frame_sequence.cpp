@@ -1,12 +1,16 @@
 #include "tools/frame_sequence.h"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cctype>
+#include <cerrno>
+#include <cstdint>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <sstream>
 
+#include "runtime/regular_file.h"
 #include "tools/render_cli.h"
 
 namespace isoplane {
@@ -46,9 +50,44 @@ std::vector<double> parseIsovalues(const std::string& option, const std::string&
     return out;
 }
 
+namespace {
+
+// A views file holds one short line per view, at most kMaxFrames of them; anything much larger is
+// not a views file, and is refused before it is read.
+constexpr size_t kMaxViewsFileBytes = size_t(16) << 20;
+
+std::string readViewsText(const std::string& path) {
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) throw Error("option --views: " + path + ": " + problem);
+    auto tooLarge = [&] {
+        ::close(fd);
+        throw Error("option --views: " + path + ": larger than " + std::to_string(kMaxViewsFileBytes >> 20) +
+                    " MiB, which no list of " + std::to_string(kMaxFrames) + " views needs");
+    };
+    if (uint64_t(st.st_size) > kMaxViewsFileBytes) tooLarge();
+    std::string text;
+    char buf[1 << 16];
+    while (true) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) {
+            ::close(fd);
+            throw Error("option --views: cannot read '" + path + "'");
+        }
+        if (n == 0) break;
+        text.append(buf, size_t(n));
+        if (text.size() > kMaxViewsFileBytes) tooLarge();  // it grew after the fstat
+    }
+    ::close(fd);
+    return text;
+}
+
+}  // namespace
+
 std::vector<ViewSpec> readViewsFile(const std::string& path, const ViewSpec& base) {
-    std::ifstream in(path);
-    if (!in) throw Error("option --views: cannot open '" + path + "'");
+    std::istringstream in(readViewsText(path));
     std::vector<ViewSpec> out;
     std::string line;
     for (int number = 1; std::getline(in, line); ++number) {
@@ -73,7 +112,6 @@ std::vector<ViewSpec> readViewsFile(const std::string& path, const ViewSpec& bas
         if (out.size() > size_t(kMaxFrames))
             throw Error("option --views: " + path + " has more than " + std::to_string(kMaxFrames) + " views");
     }
-    if (in.bad()) throw Error("option --views: cannot read '" + path + "'");
     if (out.empty()) throw Error("option --views: " + path + " holds no view");
     return out;
 }

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <vector>
 
+#include "runtime/regular_file.h"
 #include "runtime/table_reader.h"
 #include "formats/table/table_writer.h"
 #include "runtime/indexing.h"
@@ -369,6 +370,9 @@ void exportTableHdf5(const std::string& table_path, const std::string& h5_path) 
 
 void importTableHdf5(const std::string& h5_path, const std::string& table_path, int zstd_level) {
     quietErrors();
+    // libhdf5 opens the file by name, blocking: a FIFO is refused here first.
+    const std::string problem = regularFileProblem(h5_path);
+    if (!problem.empty()) throw Error(h5_path + ": " + problem);
     Handle file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (file < 0) throw Error(h5_path + ": is not a readable HDF5 file");
     if (readStringAttribute(file, "format", h5_path) != "isoplane-table")

@@ -4,6 +4,7 @@
 #include "formats/volume/nifti.h"
 
 #include "formats/volume/sample_io.h"
+#include "runtime/regular_file.h"
 
 #include <cerrno>
 #include <cmath>
@@ -133,8 +134,15 @@ NiftiHeader parseNiftiHeader(const uint8_t* bytes, size_t size, const std::strin
 
 Volume loadNifti(const std::string& path, const VolumeLoadOptions& options) {
     // gzopen reads plain files transparently, so one path reads both .nii and .nii.gz headers.
-    volume_detail::GzFile gz(gzopen(path.c_str(), "rb"));
-    if (!gz) fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) fail(path, problem + ".");
+    volume_detail::GzFile gz(gzdopen(fd, "rb"));
+    if (!gz) {
+        ::close(fd);
+        fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    }
     uint8_t bytes[kNiftiHeaderBytes];
     const uint64_t got = volume_detail::gzReadFully(gz.get(), bytes, sizeof bytes, path, path);
     const bool compressed = !gzdirect(gz.get());

@@ -2,6 +2,7 @@
 #include "formats/volume/nrrd.h"
 
 #include "formats/volume/sample_io.h"
+#include "runtime/regular_file.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -25,8 +26,15 @@ std::string folderOf(const std::string& path) {
 }  // namespace
 
 Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) fail(path, problem + ".");
+    std::FILE* f = fdopen(fd, "rb");
+    if (!f) {
+        ::close(fd);
+        fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
+    }
     std::vector<char> text(kMaxHeaderBytes);
     const size_t got = std::fread(text.data(), 1, text.size(), f);
     const bool more = got == text.size() && std::fgetc(f) != EOF;

@@ -5,6 +5,7 @@
 
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
+#include "runtime/regular_file.h"
 
 #include <fcntl.h>
 #include <sys/mman.h>
@@ -249,15 +250,15 @@ void readRaw(int fd, uint64_t file_size, uint64_t start, uint64_t bytes, bool sw
 
 // Opens the data file of src into file; returns its size.
 uint64_t openDataFile(const SampleSource& src, Fd& file) {
-    file.fd = open(src.path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (file.fd < 0) {
-        if (src.path == src.named_as) fail(src.named_as, "cannot open: " + errnoText() + ".");
-        fail(src.named_as, "cannot open data file '" + src.path + "': " + errnoText() + ".");
-    }
-    struct stat st;
-    if (fstat(file.fd, &st) != 0 || !S_ISREG(st.st_mode))
-        fail(src.named_as, "data file '" + src.path + "' is not a regular file.");
-    return uint64_t(st.st_size);
+    struct stat st {};
+    std::string problem;
+    file.fd = openRegularFile(src.path, &st, &problem);
+    if (file.fd >= 0) return uint64_t(st.st_size);
+    if (src.path == src.named_as) fail(src.named_as, problem + ".");
+    const std::string kCannotOpen = "cannot open: ";
+    if (problem.rfind(kCannotOpen, 0) == 0)
+        fail(src.named_as, "cannot open data file '" + src.path + "': " + problem.substr(kCannotOpen.size()) + ".");
+    fail(src.named_as, "data file '" + src.path + "' is " + problem + ".");
 }
 
 // What the header asks for, for the messages about a file that holds less.

@@ -5,4 +5,5 @@ isoplane_add_test(hostile_inputs_test
   LIBS isoplane_runtime)
 target_compile_definitions(hostile_inputs_test PRIVATE
   HOSTILE_BIN_DIR="$<TARGET_FILE_DIR:isorender>" HOSTILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-add_dependencies(hostile_inputs_test isorender isoref isocompare volinfo tablegen tableinfo tableaudit)
+add_dependencies(hostile_inputs_test isorender isoref isocompare volinfo tablegen tableinfo tableaudit tableh5
+  isoplane-hdf5-check)

@@ -2,6 +2,9 @@
 // tuples, one at a time and in batches, and errors as text instead of exceptions.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cstring>
 #include <random>
 #include <string>
@@ -164,4 +167,20 @@ TEST_CASE("C entry errors: NULL and no columns for a table without them") {
     CHECK(isoplane_table_entry_errors(nullptr, &columns) == nullptr);
     CHECK(columns == 0);
     // Tables with the section: tests/runtime/reference_reader_test.py compares their rows.
+}
+
+TEST_CASE("C: a FIFO or a folder as the table is refused at once, not waited on") {
+    isoplane_test::TempDir dir;
+    const std::string fifo = dir.file("t.iptab");
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    // Without a writer, a blocking open of the FIFO would never return: the alarm ends the test
+    // process (a failure) instead of letting it hang.
+    alarm(30);
+    for (isoplane_load load : {ISOPLANE_LOAD_MAP, ISOPLANE_LOAD_READ}) {
+        REQUIRE(isoplane_table_open(fifo.c_str(), ISOPLANE_VERIFY_STRUCTURE, load) == nullptr);
+        CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains("t.iptab: not a regular file (a FIFO)"));
+    }
+    REQUIRE(isoplane_table_open(dir.path().c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_MAP) == nullptr);
+    CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains("not a regular file (a folder)"));
+    alarm(0);
 }
