@@ -13,3 +13,5 @@ target_include_directories(isoplane_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_python PRIVATE
   isoplane_render isoplane_reference isoplane_metrics isoplane_image isoplane_volume
   isoplane_table_locator isoplane_tablegen isoplane_parallel isoplane_runtime)
+# The HDF5 reader's child process, found from the module's folder as ../bin.
+add_dependencies(isoplane_python isoplane-hdf5-check)

@@ -14,3 +14,11 @@ target_include_directories(isoplane_volume PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_compile_definitions(isoplane_volume PRIVATE ${HDF5_C_DEFINITIONS})
 # Only runtime/isoplane.h (isoplane::Error, header-only) is used from the runtime.
 target_link_libraries(isoplane_volume PUBLIC ZLIB::ZLIB ${HDF5_C_LIBRARIES})
+# Where the HDF5 reader looks for its helper program (tools/hdf5_check.cmake) besides
+# $ISOPLANE_LIBEXEC and the folder of the program or module that holds the reader.
+include(GNUInstallDirs)
+target_compile_definitions(isoplane_volume PRIVATE
+  ISOPLANE_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  ISOPLANE_INSTALL_BIN_DIR="${CMAKE_INSTALL_FULL_BINDIR}"
+  ISOPLANE_INSTALL_LIBEXEC_DIR="${CMAKE_INSTALL_FULL_LIBEXECDIR}/isoplane")
+target_link_libraries(isoplane_volume PUBLIC ${CMAKE_DL_LIBS})

@@ -1,17 +1,30 @@
 // HDF5 datasets through the HDF5 C library (1.10 API).
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
+#include "runtime/regular_file.h"
 
 #include <hdf5.h>
 
-#include <cctype>
-#include <cmath>
-#include <cerrno>
-#include <csignal>
-#include <cstring>
-#include <mutex>
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <spawn.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 namespace isoplane {
 
@@ -94,33 +107,112 @@ Volume readDataset(const std::string& file, const std::string& dataset, const Vo
 
 }  // namespace
 
-Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options) {
-    if (options.isolate_hdf5) {
-        // The same read in a child; only a death by signal matters here (an ordinary error is
-        // reported by the read below, with its message).
-        std::fflush(nullptr);
-        const pid_t child = fork();
-        if (child == 0) {
-            VolumeLoadOptions inner = options;
-            inner.isolate_hdf5 = false;
-            inner.allow_mmap = true;
-            int status = 0;
-            try {
-                loadHdf5(file, dataset, inner);
-            } catch (...) {
-                status = 1;
-            }
-            _exit(status);  // no atexit handlers: libhdf5's would run in the child too
-        }
-        if (child > 0) {
-            int status = 0;
+namespace {
+
+constexpr const char* kCheckHelper = "isoplane-hdf5-check";
+
+bool isExecutable(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(path.c_str(), X_OK) == 0;
+}
+
+std::string folderOf(const std::string& path) {
+    const size_t slash = path.rfind('/');
+    return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+// Where the helper may be, in order: $ISOPLANE_LIBEXEC; beside the program or shared object that
+// holds this code (a tool in bin/, or the Python module), its ../bin and ../libexec/isoplane;
+// beside the running executable; the install's and the build's folders of programs.
+std::vector<std::string> helperFolders() {
+    std::vector<std::string> out;
+    if (const char* env = std::getenv("ISOPLANE_LIBEXEC")) out.push_back(env);
+    Dl_info info {};
+    if (dladdr(reinterpret_cast<const void*>(&helperFolders), &info) != 0 && info.dli_fname) {
+        char real[PATH_MAX];
+        const std::string self = ::realpath(info.dli_fname, real) ? real : info.dli_fname;
+        const std::string here = folderOf(self);
+        for (const std::string& f : {here, here + "/../bin", here + "/../libexec/isoplane"}) out.push_back(f);
+    }
+    char exe[PATH_MAX];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    if (n > 0) out.push_back(folderOf(std::string(exe, size_t(n))));
+#ifdef ISOPLANE_INSTALL_LIBEXEC_DIR
+    out.push_back(ISOPLANE_INSTALL_LIBEXEC_DIR);
+#endif
+#ifdef ISOPLANE_INSTALL_BIN_DIR
+    out.push_back(ISOPLANE_INSTALL_BIN_DIR);
+#endif
+#ifdef ISOPLANE_BUILD_BIN_DIR
+    out.push_back(ISOPLANE_BUILD_BIN_DIR);
+#endif
+    return out;
+}
+
+std::string findCheckHelper(const std::string& file) {
+    std::string looked;
+    for (const std::string& folder : helperFolders()) {
+        const std::string path = folder + "/" + kCheckHelper;
+        if (isExecutable(path)) return path;
+        looked += (looked.empty() ? "" : ", ") + folder;
+    }
+    fail(file, std::string("cannot read it in a separate process first: the helper program '") + kCheckHelper +
+                   "' is in none of " + looked + " (set ISOPLANE_LIBEXEC to its folder, or turn the isolation off).");
+}
+
+// Starts the helper on file:dataset with no descriptor but /dev/null for 0..2.
+pid_t spawnCheck(const std::string& helper, const std::string& file, const std::string& dataset) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    for (int fd = 0; fd < 3; ++fd) posix_spawn_file_actions_addopen(&actions, fd, "/dev/null", fd == 0 ? O_RDONLY : O_WRONLY, 0);
+    posix_spawn_file_actions_addclosefrom_np(&actions, 3);
+    std::vector<char*> argv = {const_cast<char*>(helper.c_str()), const_cast<char*>(file.c_str()),
+                               const_cast<char*>(dataset.c_str()), nullptr};
+    pid_t child = -1;
+    const int err = posix_spawn(&child, helper.c_str(), &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (err != 0) fail(file, "cannot start '" + helper + "' to read it in a separate process: " + std::strerror(err) + ".");
+    return child;
+}
+
+// The child's wait status, or kills and reaps it once `seconds` have passed and fails.
+int waitForCheck(pid_t child, double seconds, const std::string& file, const std::string& helper) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    auto pause = std::chrono::microseconds(200);
+    while (true) {
+        int status = 0;
+        const pid_t got = waitpid(child, &status, WNOHANG);
+        if (got == child) return status;
+        if (got < 0 && errno != EINTR)
+            fail(file, "lost the process '" + helper + "' that reads it first: " + std::strerror(errno) + ".");
+        if (std::chrono::steady_clock::now() >= deadline) {
+            kill(child, SIGKILL);
             while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
             }
-            if (WIFSIGNALED(status))
-                fail(file, std::string("made the HDF5 library crash while reading it (") + strsignal(WTERMSIG(status)) +
-                               "): the file is malformed.");
+            char limit[32];
+            std::snprintf(limit, sizeof limit, "%g", seconds);
+            fail(file, std::string("the HDF5 library did not finish reading it within ") + limit +
+                           " s in a separate process (stopped): the file is malformed or too slow to read.");
         }
-        // fork() failing (no processes left) reads in-process, as without isolation.
+        std::this_thread::sleep_for(pause);
+        pause = std::min(pause * 2, std::chrono::microseconds(20000));
+    }
+}
+
+}  // namespace
+
+Volume loadHdf5(const std::string& file, const std::string& dataset, const VolumeLoadOptions& options) {
+    if (options.isolate_hdf5) {
+        // The same read in a helper process started by posix_spawn (a fork of a process whose
+        // other threads may hold locks can deadlock in the child); only a death by signal matters
+        // here, an ordinary error being reported by the read below with its message.
+        const std::string problem = regularFileProblem(file);
+        if (!problem.empty()) fail(file, problem + ".");
+        const std::string helper = findCheckHelper(file);
+        const int status = waitForCheck(spawnCheck(helper, file, dataset), options.hdf5_check_seconds, file, helper);
+        if (WIFSIGNALED(status))
+            fail(file, std::string("made the HDF5 library crash while reading it (") + strsignal(WTERMSIG(status)) +
+                           "): the file is malformed.");
     }
     return readDataset(file, dataset, options, nullptr, nullptr, nullptr);
 }
@@ -227,6 +319,9 @@ Volume readDataset(const std::string& file, const std::string& dataset, const Vo
     QuietErrors quiet;
     const std::string name = file + ":" + dataset;
     if (dataset.empty()) fail(name, "no dataset named after the ':' (expected FILE.h5:/path/to/dataset).");
+    // libhdf5 opens the file by name, blocking: a FIFO is refused here first.
+    const std::string problem = regularFileProblem(file);
+    if (!problem.empty()) fail(file, problem + ".");
     if (H5Fis_hdf5(file.c_str()) <= 0) fail(file, "cannot open as an HDF5 file (missing or not HDF5).");
     Id f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
     if (f.id < 0) fail(file, "cannot open as an HDF5 file.");

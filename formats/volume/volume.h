@@ -61,9 +61,13 @@ struct VolumeLoadOptions {
     bool allow_mmap = true;
     // Read an HDF5 file in a child process first: libhdf5 crashes (SIGSEGV, heap overflows) on
     // some malformed files (docs/hostile-inputs.md), and a crash there then becomes an Error naming
-    // the file instead of killing the caller. It forks, so a multi-threaded caller that loads HDF5
-    // while other threads hold locks should set it false.
+    // the file instead of killing the caller. The child is the program isoplane-hdf5-check, started
+    // by posix_spawn (safe from any thread) and found in $ISOPLANE_LIBEXEC, beside the program or
+    // module that holds the reader, or in the build's and the install's folders of programs; a
+    // missing helper is an Error. A child still running after hdf5_check_seconds is killed and
+    // the file refused.
     bool isolate_hdf5 = true;
+    double hdf5_check_seconds = 600;
 };
 
 // Reads a volume, choosing the reader from the name: *.nhdr / *.nrrd (NRRD), *.nii / *.nii.gz

@@ -3,6 +3,7 @@ isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
           volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp
   LIBS isoplane_volume)
+add_dependencies(volume_test isoplane-hdf5-check)  # the HDF5 reader's child process
 
 # Table format: golden and corrupted files (tests/formats/data/table/, written by make_table_corpus).
 add_executable(make_table_corpus make_table_corpus.cpp)

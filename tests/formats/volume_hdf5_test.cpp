@@ -5,6 +5,12 @@
 
 #include <catch2/catch.hpp>
 #include <hdf5.h>
+#include <sys/stat.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <thread>
 
 using namespace isoplane;
 using namespace volume_test;
@@ -116,4 +122,71 @@ TEST_CASE("HDF5 errors name the file and the dataset") {
     writeFile(dir.file("not.h5"), std::string("plain text"));
     REQUIRE_THROWS_WITH(loadVolume(dir.file("not.h5") + ":/x"), Contains(dir.file("not.h5")) && Contains("HDF5"));
     REQUIRE_THROWS_WITH(loadVolume(dir.file("absent.h5") + ":/x"), Contains(dir.file("absent.h5")));
+}
+
+namespace {
+
+// Sets ISOPLANE_LIBEXEC for the scope of a test and restores what was there.
+struct LibexecOverride {
+    std::string old;
+    bool had;
+    explicit LibexecOverride(const std::string& dir) {
+        const char* v = std::getenv("ISOPLANE_LIBEXEC");
+        had = v != nullptr;
+        if (had) old = v;
+        setenv("ISOPLANE_LIBEXEC", dir.c_str(), 1);
+    }
+    ~LibexecOverride() {
+        if (had) setenv("ISOPLANE_LIBEXEC", old.c_str(), 1);
+        else unsetenv("ISOPLANE_LIBEXEC");
+    }
+};
+
+void writeHelper(const std::string& dir, const std::string& script) {
+    const std::string path = dir + "/isoplane-hdf5-check";
+    writeFile(path, "#!/bin/sh\n" + script + "\n");
+    REQUIRE(chmod(path.c_str(), 0755) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("HDF5: the isolating child process is waited on for a bounded time, then killed") {
+    ScratchDir dir;
+    const std::string path = dir.file("v.h5");
+    const std::vector<int16_t> s = testSamples();
+    writeDataset(path, "vol", H5T_STD_I16LE, H5T_NATIVE_INT16, {kZ, kY, kX}, s.data(), true);
+    VolumeLoadOptions options;
+    options.hdf5_check_seconds = 0.5;
+    {
+        // A helper that never finishes stands for libhdf5 looping on a malformed file.
+        LibexecOverride libexec(dir.path);
+        writeHelper(dir.path, "exec sleep 60");
+        const auto start = std::chrono::steady_clock::now();
+        REQUIRE_THROWS_WITH(loadVolume(path + ":/vol", options),
+                            Contains(path) && Contains("did not finish reading it within 0.5 s"));
+        CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(10));
+        // One that dies by a signal is a crash of the library.
+        writeHelper(dir.path, "kill -SEGV $$");
+        REQUIRE_THROWS_WITH(loadVolume(path + ":/vol", options), Contains(path) && Contains("made the HDF5 library crash"));
+    }
+    // The real helper, found beside the test programs, reads it; so does a read without isolation.
+    requireTestVolume(loadVolume(path + ":/vol", options));
+    options.isolate_hdf5 = false;
+    requireTestVolume(loadVolume(path + ":/vol", options));
+}
+
+TEST_CASE("HDF5: loads from many threads at once finish, each through its own child process") {
+    ScratchDir dir;
+    const std::string path = dir.file("v.h5");
+    const std::vector<int16_t> s = testSamples();
+    writeDataset(path, "vol", H5T_STD_I16LE, H5T_NATIVE_INT16, {kZ, kY, kX}, s.data(), true);
+    std::vector<std::thread> threads;
+    std::atomic<int> loaded{0};
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&] {
+            for (int i = 0; i < 10; ++i)
+                if (loadVolume(path + ":/vol").voxelCount() == kX * kY * kZ) ++loaded;
+        });
+    for (std::thread& t : threads) t.join();
+    CHECK(loaded == 40);
 }
