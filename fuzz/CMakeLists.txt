@@ -19,7 +19,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     ${src}/runtime/indexing.cpp ${src}/runtime/symmetry.cpp ${src}/runtime/crc32.cpp ${src}/runtime/names.cpp)
   fuzz_objects(fuzz_volume_objs ${src}/formats/volume/nrrd_header.cpp ${src}/formats/volume/nifti.cpp
     ${src}/formats/volume/sample_io.cpp ${src}/formats/volume/volume.cpp ${src}/formats/volume/nrrd_reader.cpp
-    ${src}/formats/volume/hdf5_reader.cpp)
+    ${src}/formats/volume/hdf5_reader.cpp ${src}/formats/volume/npy_reader.cpp)
   fuzz_objects(fuzz_image_objs ${src}/formats/image/png_read.cpp ${src}/formats/image/raw_rgba.cpp
     ${src}/formats/file_io.cpp)
 
@@ -42,6 +42,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   fuzz_add(fuzz_volume_nrrd OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_nifti OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_volume_hdf5 OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
+  fuzz_add(fuzz_volume_npy OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_image_png OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_add(fuzz_image_raw OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_objects(fuzz_png_deflate_objs ${src}/formats/image/png_deflate.cpp)

@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-60}
 build=${BUILD_DIR:-build-fuzz}
 parallel=${PARALLEL:-2}
-all="fuzz_table_reader fuzz_table_lookup fuzz_volume_nrrd fuzz_volume_nifti fuzz_volume_hdf5 fuzz_image_png
+all="fuzz_table_reader fuzz_table_lookup fuzz_volume_nrrd fuzz_volume_nifti fuzz_volume_hdf5 fuzz_volume_npy fuzz_image_png
      fuzz_image_raw fuzz_png_deflate fuzz_manifest fuzz_scene_table"
 targets=${TARGETS:-$all}
 

@@ -16,9 +16,9 @@ struct NpyHeader {
     int major_version = 0;                 // 1, 2 or 3
     ScalarType type = ScalarType::UInt8;
     bool big_endian = false;               // descr '>' (one-byte types: false)
-    bool fortran_order = false;
-    std::array<size_t, 3> shape{0, 0, 0};  // as written: (z, y, x) in C order, (x, y, z) in Fortran
-    std::array<size_t, 3> dims{0, 0, 0};   // X, Y, Z: the axis that varies fastest in the file first
+    bool fortran_order = false;            // the samples lie with z fastest, not x
+    std::array<size_t, 3> shape{0, 0, 0};  // as written: (Z, Y, X), the array numpy.load gives
+    std::array<size_t, 3> dims{0, 0, 0};   // X, Y, Z: shape reversed, in either order
     uint64_t data_offset = 0;              // bytes before the first sample (magic + header)
 };
 
@@ -33,9 +33,11 @@ bool npyScalarType(char kind, size_t item_size, ScalarType* type);
 // 'shape' ...") on anything else. Never reads outside bytes[0..size).
 NpyHeader parseNpyHeader(const uint8_t* bytes, size_t size, const std::string& file);
 
-// Reads a .npy volume: C order shape (Z, Y, X) or Fortran order shape (X, Y, Z), both x fastest,
-// so the samples are used (or mapped) as they lie in the file. Spacing 1 on each axis (.npy holds
-// none). The file must end with the last sample.
+// Reads a .npy volume as the array numpy.load gives, indexed [z, y, x] (shape (Z, Y, X)) in either
+// order, so that it is the volume isoplane.render(numpy.load(path)) renders. C order lies x
+// fastest and is used (or mapped) as it lies in the file; Fortran order lies z fastest and is
+// reordered into a buffer of its own. Spacing 1 on each axis (.npy holds none). The file must end
+// with the last sample.
 Volume loadNpy(const std::string& path, const VolumeLoadOptions& options);
 
 }  // namespace isoplane

@@ -5,11 +5,13 @@
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
+#include "runtime/regular_file.h"
 
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <vector>
@@ -206,21 +208,51 @@ NpyHeader parseNpyHeader(const uint8_t* bytes, size_t size, const std::string& f
     if (!have_shape) dict.fail("lacks the key 'shape'");
     if (shape.size() != 3)
         volume_detail::fail(file, "the .npy header's 'shape' has " + std::to_string(shape.size()) +
-                                      " axes; a volume needs 3 ((z, y, x) in C order, (x, y, z) in Fortran order).");
+                                      " axes; a volume needs 3 (z, y, x).");
     for (int a = 0; a < 3; ++a) h.shape[size_t(a)] = size_t(shape[size_t(a)]);
-    // The axis that varies fastest in the file is the last in C order and the first in Fortran.
-    h.dims = h.fortran_order ? h.shape : std::array<size_t, 3>{h.shape[2], h.shape[1], h.shape[0]};
+    // The array numpy.load gives is indexed [z, y, x] whatever the order of its bytes.
+    h.dims = {h.shape[2], h.shape[1], h.shape[0]};
     return h;
 }
 
-Volume loadNpy(const std::string& path, const VolumeLoadOptions& options) {
-    const int fd = open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) volume_detail::fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
-    struct stat st;
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
-        close(fd);
-        volume_detail::fail(path, "is not a regular file.");
+namespace {
+
+// out[x + X*(y + Y*z)] = in[z + Z*(y + Y*x)]: a Fortran-order file's samples (z fastest) into the
+// volume's layout (x fastest), in square tiles of x and z so that both sides stay in cache.
+template <class T>
+void transposeXz(const T* in, T* out, size_t X, size_t Y, size_t Z) {
+    constexpr size_t kTile = 32;
+    for (size_t y = 0; y < Y; ++y)
+        for (size_t z0 = 0; z0 < Z; z0 += kTile)
+            for (size_t x0 = 0; x0 < X; x0 += kTile) {
+                const size_t z1 = std::min(Z, z0 + kTile), x1 = std::min(X, x0 + kTile);
+                for (size_t z = z0; z < z1; ++z)
+                    for (size_t x = x0; x < x1; ++x) out[x + X * (y + Y * z)] = in[z + Z * (y + Y * x)];
+            }
+}
+
+// Replaces the samples of v, read in the file's order (z fastest), by the same samples x fastest.
+void reorderFortran(Volume* v, const std::string& path) {
+    const size_t X = v->dims[0], Y = v->dims[1], Z = v->dims[2];
+    std::shared_ptr<uint8_t> buffer = volume_detail::allocateSamples(uint64_t(v->voxelCount()) * scalarSize(v->type), path);
+    switch (scalarSize(v->type)) {
+        case 1: transposeXz(v->as<uint8_t>(), reinterpret_cast<uint8_t*>(buffer.get()), X, Y, Z); break;
+        case 2: transposeXz(v->as<uint16_t>(), reinterpret_cast<uint16_t*>(buffer.get()), X, Y, Z); break;
+        case 4: transposeXz(v->as<uint32_t>(), reinterpret_cast<uint32_t*>(buffer.get()), X, Y, Z); break;
+        default: transposeXz(v->as<uint64_t>(), reinterpret_cast<uint64_t*>(buffer.get()), X, Y, Z); break;
     }
+    v->data = buffer.get();
+    v->owner = buffer;
+    v->mapped = false;
+}
+
+}  // namespace
+
+Volume loadNpy(const std::string& path, const VolumeLoadOptions& options) {
+    struct stat st {};
+    std::string problem;
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) volume_detail::fail(path, problem + ".");
     // The preamble (at most 12 bytes) says how long the header is; then the header itself.
     std::vector<uint8_t> head(size_t(std::min<uint64_t>(uint64_t(st.st_size), 12 + kMaxNpyHeaderBytes)));
     size_t got = 0;
@@ -251,7 +283,18 @@ Volume loadNpy(const std::string& path, const VolumeLoadOptions& options) {
     src.big_endian = h.big_endian;
     src.offset_field = "header length";
     src.dims_field = "shape";
-    volume_detail::readSamples(src, options, &v);
+    if (!h.fortran_order) {
+        volume_detail::readSamples(src, options, &v);
+        return v;
+    }
+    // A Fortran-order file holds the same [z, y, x] array with z varying fastest: read (or mapped)
+    // as it lies, then reordered once.
+    Volume as_stored = v;
+    as_stored.dims = {v.dims[2], v.dims[1], v.dims[0]};
+    volume_detail::readSamples(src, options, &as_stored);
+    v.data = as_stored.data;
+    v.owner = as_stored.owner;
+    reorderFortran(&v, path);
     return v;
 }
 

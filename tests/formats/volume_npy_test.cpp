@@ -30,21 +30,20 @@ std::vector<uint8_t> npyFile(const std::string& dict, const std::vector<uint8_t>
     return out;
 }
 
-// Samples of a 4 x 3 x 2 (X x Y x Z) volume, value(x, y, z) = x + 10 y + 100 z, in `order` of the
-// file: x fastest ("C", shape (2, 3, 4)) or also x fastest ("F", shape (4, 3, 2)): both orders lay
-// the samples out alike, which is the point of accepting both.
+// Samples of a 4 x 3 x 2 (X x Y x Z) volume, value(x, y, z) = x + 10 y + 100 z, as the file of
+// the array a[z, y, x] (shape (2, 3, 4)) holds them: x fastest in C order, z fastest in Fortran
+// order (numpy.save(np.asfortranarray(a))), which numpy.load gives back as the same array.
 template <class T>
-std::vector<uint8_t> samples(bool big_endian) {
+std::vector<uint8_t> samples(bool big_endian, bool fortran = false) {
     std::vector<uint8_t> out;
-    for (int z = 0; z < 2; ++z)
-        for (int y = 0; y < 3; ++y)
-            for (int x = 0; x < 4; ++x) {
-                const T v = T(x + 10 * y + 100 * z);
-                uint8_t b[sizeof(T)];
-                std::memcpy(b, &v, sizeof(T));
-                if (big_endian) std::reverse(b, b + sizeof(T));
-                out.insert(out.end(), b, b + sizeof(T));
-            }
+    for (int i = 0; i < 24; ++i) {
+        const int x = fortran ? i / 6 : i % 4, y = fortran ? i / 2 % 3 : i / 4 % 3, z = fortran ? i % 2 : i / 12;
+        const T v = T(x + 10 * y + 100 * z);
+        uint8_t b[sizeof(T)];
+        std::memcpy(b, &v, sizeof(T));
+        if (big_endian) std::reverse(b, b + sizeof(T));
+        out.insert(out.end(), b, b + sizeof(T));
+    }
     return out;
 }
 
@@ -64,16 +63,16 @@ TEST_CASE(".npy volumes load in C and Fortran order, both byte orders and every 
     struct Case {
         const char* descr;
         ScalarType type;
-        std::vector<uint8_t> le, be;
+        std::vector<uint8_t> le, be, le_fortran, be_fortran;
     };
     const Case cases[] = {
-        {"u1", ScalarType::UInt8, samples<uint8_t>(false), samples<uint8_t>(false)},
-        {"i2", ScalarType::Int16, samples<int16_t>(false), samples<int16_t>(true)},
-        {"u2", ScalarType::UInt16, samples<uint16_t>(false), samples<uint16_t>(true)},
-        {"i4", ScalarType::Int32, samples<int32_t>(false), samples<int32_t>(true)},
-        {"u4", ScalarType::UInt32, samples<uint32_t>(false), samples<uint32_t>(true)},
-        {"f4", ScalarType::Float32, samples<float>(false), samples<float>(true)},
-        {"f8", ScalarType::Float64, samples<double>(false), samples<double>(true)},
+        {"u1", ScalarType::UInt8, samples<uint8_t>(false), samples<uint8_t>(false), samples<uint8_t>(false, true), samples<uint8_t>(false, true)},
+        {"i2", ScalarType::Int16, samples<int16_t>(false), samples<int16_t>(true), samples<int16_t>(false, true), samples<int16_t>(true, true)},
+        {"u2", ScalarType::UInt16, samples<uint16_t>(false), samples<uint16_t>(true), samples<uint16_t>(false, true), samples<uint16_t>(true, true)},
+        {"i4", ScalarType::Int32, samples<int32_t>(false), samples<int32_t>(true), samples<int32_t>(false, true), samples<int32_t>(true, true)},
+        {"u4", ScalarType::UInt32, samples<uint32_t>(false), samples<uint32_t>(true), samples<uint32_t>(false, true), samples<uint32_t>(true, true)},
+        {"f4", ScalarType::Float32, samples<float>(false), samples<float>(true), samples<float>(false, true), samples<float>(true, true)},
+        {"f8", ScalarType::Float64, samples<double>(false), samples<double>(true), samples<double>(false, true), samples<double>(true, true)},
     };
     for (const Case& c : cases) {
         const bool one_byte = std::strcmp(c.descr, "u1") == 0;
@@ -88,11 +87,13 @@ TEST_CASE(".npy volumes load in C and Fortran order, both byte orders and every 
                 // Samples in host order at an offset of 64 bytes are mapped in place.
                 CHECK(v.mapped == (big == 0 || one_byte));
                 checkValues(v);
-                // Fortran order with the reversed shape: the same bytes, the same volume.
-                writeFile(f, npyFile("{\"shape\": (4, 3, 2), \"fortran_order\": True, \"descr\": \"" + order + c.descr +
+                // Fortran order, the same shape: the same array, so the same volume, reordered.
+                writeFile(f, npyFile("{\"shape\": (2, 3, 4), \"fortran_order\": True, \"descr\": \"" + order + c.descr +
                                          "\"}",
-                                     big ? c.be : c.le, major));
-                checkValues(loadVolume(f));
+                                     big ? c.be_fortran : c.le_fortran, major));
+                const Volume fortran = loadVolume(f);
+                CHECK_FALSE(fortran.mapped);
+                checkValues(fortran);
             }
     }
     // The int8 descr numpy writes, with Python 2's long suffixes.

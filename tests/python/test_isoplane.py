@@ -201,13 +201,14 @@ def test_npy_files_load_as_numpy_saved_them(tmp_path):
         for fortran in (False, True):
             path = tmp_path / f"v{dtype.replace('<', 'le').replace('>', 'be')}{int(fortran)}.npy"
             data = a.astype(dtype)
-            # Fortran order is stored as (x, y, z): the same bytes as the C-order (z, y, x) array.
-            np.save(path, np.asfortranarray(data.transpose(2, 1, 0)) if fortran else data)
+            # Either order holds the array numpy.load gives back: the same volume.
+            np.save(path, np.asfortranarray(data) if fortran else data)
             v = isoplane.load_volume(str(path))
             assert v.dims_xyz == (5, 4, 3), path
-            assert np.array_equal(v.array(), data), path
-            # Samples in the machine's byte order are mapped, not read.
-            assert v.mapped == (np.dtype(dtype).byteorder in "=|" or np.dtype(dtype).isnative), path
+            assert np.array_equal(v.array(), data) and np.array_equal(v.array(), np.load(path)), path
+            # C-order samples in the machine's byte order are mapped, not read.
+            native = np.dtype(dtype).byteorder in "=|" or np.dtype(dtype).isnative
+            assert v.mapped == (native and not fortran), path
 
 
 # ---- rendering ------------------------------------------------------------------------------
