@@ -27,6 +27,29 @@ struct PyVolume {
     Volume volume;
     py::object keep;      // the numpy array holding the samples; None for loaded or built-in volumes
     bool copied = false;  // the samples were copied out of the caller's array to get the layout
+    // When the samples are the caller's numpy.memmap (or a view of one), used in place: its file
+    // and the file offset just past the last sample the volume reads.
+    std::string memmap_file;
+    uint64_t memmap_end = 0;
+};
+
+// A volume used in place from a numpy.memmap reads the caller's mapping of a file, which raises
+// SIGBUS when the file shrinks under it. MemmapCheck checks the file's size against the samples
+// when made (throwing isoplane.Error naming the file when it no longer holds them) and registers
+// the samples as a mapping of that file (runtime/mapped_files.h), so that a fault inside them is
+// reported naming the file; checkAgain() after the work throws when the file shrank meanwhile. A
+// volume of any other kind makes it do nothing.
+class MemmapCheck {
+public:
+    explicit MemmapCheck(const PyVolume& v);
+    ~MemmapCheck();
+    MemmapCheck(const MemmapCheck&) = delete;
+    MemmapCheck& operator=(const MemmapCheck&) = delete;
+    void checkAgain() const;
+
+private:
+    const PyVolume& volume_;
+    int slot_ = -1;
 };
 
 // obj: an isoplane.Volume, a numpy array (or anything numpy.asarray takes), or a path / built-in
@@ -34,8 +57,10 @@ struct PyVolume {
 // array's axes, like scikit-image's, so (sz, sy, sx) for axes "zyx"; for a Volume or a path it
 // replaces the file's spacing in the same order. axes is "zyx" (default) or "xyz". Throws
 // TypeError for an unsupported dtype, ValueError for a wrong shape, axes or spacing, and
-// isoplane.Error for a file that cannot be read.
-PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes);
+// isoplane.Error for a file that cannot be read. A file is read into memory unless `mmap` (then
+// mapped where the format allows: faster and smaller, but a file that shrinks while mapped
+// raises SIGBUS, which the module turns into a message and exit status 1).
+PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes, bool mmap = false);
 
 // The image as a numpy (height, width, 4) float32 array that takes over its buffer (no copy).
 py::array imageToArray(Image&& image);

@@ -4,6 +4,7 @@
 #include "python/bindings.h"
 
 #include "runtime/isoplane.h"
+#include "runtime/mapped_files.h"
 
 PYBIND11_MODULE(isoplane, m) {
     namespace py = pybind11;
@@ -13,6 +14,10 @@ PYBIND11_MODULE(isoplane, m) {
     m.attr("__version__") = isoplane::version();
     // Every error of the library is a sentence naming the file and the problem.
     py::register_exception<isoplane::Error>(m, "Error", PyExc_RuntimeError);
+    // A mapped table, cache file or volume that shrinks under a look-up or a render ends the
+    // interpreter with a line naming the file and exit status 1, as the tools do, instead of a
+    // bare SIGBUS; other SIGBUS faults reach the handler installed before (faulthandler's).
+    isoplane::exitOnMappedFileFault("python (isoplane)");
     isoplane::python::bindTable(m);
     isoplane::python::bindVolume(m);
     isoplane::python::bindImage(m);

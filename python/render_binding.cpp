@@ -242,7 +242,9 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.table_name = chosen.name;
     Image image;
     RenderStats st;
+    const MemmapCheck memmap(pv);
     renderWithoutGil(kept, pv, *chosen.table, opt, image, &st);
+    memmap.checkAgain();
     if (st.surface_cells == 0) warnOfEmptyImage(pv, st);
     py::array out = imageToArray(std::move(image));
     if (!stats) return out;
@@ -289,16 +291,16 @@ void bindRenderFunction(py::module_& m) {
 
 void bindRendererClass(py::module_& m) {
     py::class_<PyRenderer>(m, "Renderer", R"doc(
-Renderer(volume, spacing=None, axes="zyx"): a volume (as render() takes it) with the renderer
+Renderer(volume, spacing=None, axes="zyx", mmap=False): a volume (as render() takes it; mmap as Volume's) with the renderer
 state kept between its images: the min-max blocks, the intensity table's pages for an unchanged
 view and lighting, the buffers. r.render(iso=None, **options) takes render()'s options and
 returns what render() returns, bit for bit; a turntable of views costs the set-up once. One
 image at a time per Renderer (calls from several threads wait for each other).)doc")
-        .def(py::init([](py::object volume, py::object spacing, const std::string& axes) {
-                 PyVolume pv = toVolume(volume, spacing, axes);
+        .def(py::init([](py::object volume, py::object spacing, const std::string& axes, bool mmap) {
+                 PyVolume pv = toVolume(volume, spacing, axes, mmap);
                  return std::make_unique<PyRenderer>(std::move(pv));
              }),
-             py::arg("volume"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx")
+             py::arg("volume"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx", py::arg("mmap") = false)
         .def(
             "render",
             [](py::object self, py::object iso, py::kwargs options) {
@@ -338,10 +340,12 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
     const PyVolume pv = toVolume(volume_obj, spacing, axes);
     Image image;
     ReferenceStats st;
+    const MemmapCheck memmap(pv);
     {
         py::gil_scoped_release release;
         image = renderReference(pv.volume, opt, &st);
     }
+    memmap.checkAgain();
     py::array out = imageToArray(std::move(image));
     if (!stats) return out;
     return py::make_tuple(out, parseJson(referenceStatsJson(st)));

@@ -4,7 +4,9 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "common/parallel.h"
@@ -15,9 +17,10 @@ namespace isoplane {
 namespace python {
 namespace {
 
-// A C-contiguous uint8 array whose last axis has 8 entries, every value below r: the tuples a
-// look-up reads (an out-of-range value would index past the table). Other integer dtypes and
-// layouts are converted (a copy); anything else is a TypeError.
+// A C-contiguous uint8 array whose last axis has 8 entries: the tuples a look-up reads. Other
+// integer dtypes and layouts are converted (a copy, checked before narrowing so that 256 is not
+// taken for 0); anything else is a TypeError. A uint8 C-contiguous array is used in place, so its
+// values are checked later, block by block, by checkedLookups.
 py::array_t<uint8_t, py::array::c_style> tupleArray(py::handle obj, int r, size_t* count) {
     py::module_ np = py::module_::import("numpy");
     py::array any = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj) : py::array(np.attr("asarray")(obj));
@@ -28,7 +31,9 @@ py::array_t<uint8_t, py::array::c_style> tupleArray(py::handle obj, int r, size_
         throw py::value_error("tuples must have shape (n, 8): 8 vertex values per cell (vertex i at x = i>>2&1, "
                               "y = i>>1&1, z = i&1), got shape " + py::str(any.attr("shape")).cast<std::string>());
     if (kind == 'i' || any.dtype().itemsize() != 1) {
-        // Checked before narrowing, so that 256 is not taken for 0.
+        // numpy releases the GIL inside min, max and casts, so another thread could write the
+        // caller's array between the check and the narrowing: both read a private copy.
+        any = py::reinterpret_borrow<py::array>(np.attr("array")(any, py::arg("copy") = true));
         py::object lo = any.attr("min")(), hi = any.attr("max")();
         if (any.size() > 0 && (lo.cast<long long>() < 0 || hi.cast<long long>() >= r))
             throw py::value_error("tuple values must lie in 0.." + std::to_string(r - 1) + " (the table's range r = " +
@@ -38,16 +43,35 @@ py::array_t<uint8_t, py::array::c_style> tupleArray(py::handle obj, int r, size_
     auto tuples = py::array_t<uint8_t, py::array::c_style>::ensure(np.attr("ascontiguousarray")(any, "uint8"));
     if (!tuples) throw py::error_already_set();
     *count = size_t(tuples.size()) / 8;
-    const uint8_t* p = tuples.data();
-    uint8_t hi = 0;
-    {
-        py::gil_scoped_release release;
-        for (size_t i = 0; i < *count * 8; ++i) hi = p[i] > hi ? p[i] : hi;
-    }
-    if (*count > 0 && hi >= r)
-        throw py::value_error("tuple values must lie in 0.." + std::to_string(r - 1) + " (the table's range r = " +
-                              std::to_string(r) + "); found " + std::to_string(hi));
     return tuples;
+}
+
+// Tuples per block of checkedLookups: 32 KiB of tuples, which stay in the first-level cache
+// between their copy, their check and their look-ups.
+constexpr size_t kTupleBlock = 4096;
+
+// Runs lookupBlock(tuples, first, count) over the n tuples at p in blocks, each block first copied
+// out of the caller's memory and its values checked against r in the copy: the look-ups read
+// exactly the bytes that were checked, so another thread writing the array meanwhile (the GIL is
+// released) cannot make them index past the table. Returns -1, or the first value >= r found, at
+// which point no later block is looked up.
+template <class LookupBlock>
+int checkedLookups(const uint8_t* p, size_t n, int r, LookupBlock lookupBlock) {
+    uint8_t copy[8 * kTupleBlock];
+    for (size_t start = 0; start < n; start += kTupleBlock) {
+        const size_t k = std::min(kTupleBlock, n - start);
+        std::memcpy(copy, p + 8 * start, 8 * k);
+        uint8_t hi = 0;
+        for (size_t i = 0; i < 8 * k; ++i) hi = copy[i] > hi ? copy[i] : hi;
+        if (hi >= r) return hi;
+        lookupBlock(copy, start, k);
+    }
+    return -1;
+}
+
+[[noreturn]] void outOfRange(int r, int found) {
+    throw py::value_error("tuple values must lie in 0.." + std::to_string(r - 1) + " (the table's range r = " +
+                          std::to_string(r) + "); found " + std::to_string(found));
 }
 
 // The shape of the result arrays: the tuples' leading axes, then `tail`.
@@ -104,14 +128,13 @@ py::object lookupFull(const Table& t, py::handle obj) {
     uint8_t* pf = flags.mutable_data();
     uint32_t* pe = entry.mutable_data();
     const uint8_t* pt = tuples.data();
+    int bad;
     {
         py::gil_scoped_release release;
         // In blocks, so that the full results stay in cache between look-up and scatter.
-        constexpr size_t kBlock = 4096;
-        std::vector<LookupResult> block(kBlock);
-        for (size_t start = 0; start < n; start += kBlock) {
-            const size_t k = std::min(kBlock, n - start);
-            t.lookupFullBatch(pt + 8 * start, k, block.data());
+        std::vector<LookupResult> block(kTupleBlock);
+        bad = checkedLookups(pt, n, t.range(), [&](const uint8_t* copy, size_t start, size_t k) {
+            t.lookupFullBatch(copy, k, block.data());
             for (size_t i = 0; i < k; ++i) {
                 const LookupResult& res = block[i];
                 const size_t j = start + i;
@@ -121,8 +144,9 @@ py::object lookupFull(const Table& t, py::handle obj) {
                 pr[j] = res.residual;
                 pe[j] = res.entry;
             }
-        }
+        });
     }
+    if (bad >= 0) outOfRange(t.range(), bad);
     return py::module_::import("isoplane").attr("Lookup")(normal, area, flags, residual, entry);
 }
 
@@ -133,10 +157,13 @@ py::array_t<float> lookupPlanes(const Table& t, py::handle obj) {
     static_assert(sizeof(Isoplane) == 4 * sizeof(float), "an Isoplane is 4 floats");
     Isoplane* out = reinterpret_cast<Isoplane*>(planes.mutable_data());
     const uint8_t* pt = tuples.data();
+    int bad;
     {
         py::gil_scoped_release release;
-        t.lookupBatch(pt, n, out);
+        bad = checkedLookups(pt, n, t.range(),
+                             [&](const uint8_t* copy, size_t start, size_t k) { t.lookupBatch(copy, k, out + start); });
     }
+    if (bad >= 0) outOfRange(t.range(), bad);
     return planes;
 }
 

@@ -4,12 +4,18 @@
 
 #include <pybind11/stl.h>
 
+#include <sys/stat.h>
+
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <utility>
 
 #include "formats/volume/builtin.h"
 #include "formats/volume/npy.h"
 #include "runtime/isoplane.h"
+#include "runtime/mapped_files.h"
 
 namespace isoplane {
 namespace python {
@@ -41,10 +47,46 @@ void checkAxes(const std::string& axes) {
                               axes + "'");
 }
 
+// The file size the samples of `v` need, checked before anything reads them.
+void checkMemmapFile(const PyVolume& v) {
+    struct stat st {};
+    if (::stat(v.memmap_file.c_str(), &st) != 0)
+        throw Error(v.memmap_file + ": the file of the numpy.memmap is gone (" + std::strerror(errno) + ").");
+    if (uint64_t(st.st_size) < v.memmap_end)
+        throw Error(v.memmap_file + ": the file of the numpy.memmap holds " + std::to_string(st.st_size) +
+                    " bytes, fewer than the " + std::to_string(v.memmap_end) +
+                    " its samples reach: it shrank after it was mapped, and reading them would raise SIGBUS.");
+}
+
+// When `array` is a numpy.memmap or a view of one: its file and the file offset just past its
+// last byte, into out.
+void findMemmap(py::module_& np, const py::array& array, PyVolume* out) {
+    const py::object memmap_type = np.attr("memmap"), mmap_type = py::module_::import("mmap").attr("mmap");
+    py::object m = array, root;
+    for (int depth = 0; depth < 64 && py::isinstance<py::array>(m); ++depth) {
+        const py::object base = m.attr("base");
+        if (py::isinstance(m, memmap_type) && py::isinstance(base, mmap_type)) {
+            root = m;
+            break;
+        }
+        m = base;
+    }
+    if (!root || root.attr("filename").is_none()) return;
+    const py::object bounds = py::hasattr(np, "byte_bounds") ? np.attr("byte_bounds")
+                                                             : py::module_::import("numpy.lib.array_utils").attr("byte_bounds");
+    const auto span = bounds(array).cast<std::pair<uint64_t, uint64_t>>();
+    const uint64_t root_data = root.attr("ctypes").attr("data").cast<uint64_t>();
+    out->memmap_file = py::str(root.attr("filename")).cast<std::string>();
+    out->memmap_end = root.attr("offset").cast<uint64_t>() + (span.second - root_data);
+}
+
 PyVolume fromArray(py::handle obj, const std::string& axes) {
     py::module_ np = py::module_::import("numpy");
     py::array array = py::isinstance<py::array>(obj) ? py::reinterpret_borrow<py::array>(obj)
                                                      : py::array(np.attr("asarray")(obj));
+    PyVolume out;
+    findMemmap(np, array, &out);
+    if (!out.memmap_file.empty()) checkMemmapFile(out);  // before a copy would read it
     const std::string dtype_name = py::str(array.dtype()).cast<std::string>();
     ScalarType type;
     if (!scalarTypeOf(array.dtype(), &type))
@@ -54,7 +96,6 @@ PyVolume fromArray(py::handle obj, const std::string& axes) {
     if (array.ndim() != 3)
         throw py::value_error("a volume needs a 3-D array (" + std::string(axes == "zyx" ? "z, y, x" : "x, y, z") +
                               "), not one of " + std::to_string(array.ndim()) + " dimensions");
-    PyVolume out;
     const bool c_order = axes == "zyx";
     const int wanted = c_order ? py::array::c_style : py::array::f_style;
     if (!(array.flags() & wanted) || !nativeByteOrder(array.dtype())) {
@@ -62,6 +103,7 @@ PyVolume fromArray(py::handle obj, const std::string& axes) {
         py::object native = array.attr("astype")(array.dtype().attr("newbyteorder")("="), c_order ? "C" : "F");
         array = py::reinterpret_borrow<py::array>(native);
         out.copied = true;
+        out.memmap_file.clear();  // the copy is the module's own memory
     }
     for (int a = 0; a < 3; ++a)
         if (array.shape(a) < 1) throw py::value_error("the volume array has an axis of size 0");
@@ -76,15 +118,29 @@ PyVolume fromArray(py::handle obj, const std::string& axes) {
 
 }  // namespace
 
-PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes) {
+MemmapCheck::MemmapCheck(const PyVolume& v) : volume_(v) {
+    if (v.memmap_file.empty()) return;
+    checkMemmapFile(v);
+    slot_ = registerMappedFile(v.volume.data, v.volume.voxelCount() * scalarSize(v.volume.type), v.memmap_file);
+}
+
+MemmapCheck::~MemmapCheck() { unregisterMappedFile(slot_); }
+
+void MemmapCheck::checkAgain() const {
+    if (!volume_.memmap_file.empty()) checkMemmapFile(volume_);
+}
+
+PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes, bool mmap) {
     checkAxes(axes);
     PyVolume out;
     if (py::isinstance<PyVolume>(obj)) {
         out = obj.cast<const PyVolume&>();
     } else if (py::isinstance<py::str>(obj) || py::hasattr(obj, "__fspath__")) {
         const std::string path = py::str(py::module_::import("os").attr("fspath")(obj)).cast<std::string>();
+        VolumeLoadOptions options;
+        options.allow_mmap = mmap;
         py::gil_scoped_release release;
-        out.volume = loadVolumeOrBuiltin(path);
+        out.volume = loadVolumeOrBuiltin(path, options);
     } else {
         out = fromArray(obj, axes);
     }
@@ -99,16 +155,18 @@ A volume as isoplane renders it: samples x fastest, which is a C-contiguous nump
 copied (copied is False and array() shares its memory); a Fortran-contiguous array indexed
 [x, y, z] also is, with axes="xyz". Any other layout or a non-native byte order is copied once.
 
-Volume(source, spacing=None, axes="zyx")
+Volume(source, spacing=None, axes="zyx", mmap=False)
   source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset) or
            "builtin:sphere[:N]" / "builtin:marschner-lobb[:N]"
   spacing  3 positive numbers in the array's axis order ((sz, sy, sx) for "zyx"); default the
            file's spacing, or 1
-  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing)doc")
-        .def(py::init([](py::object source, py::object spacing, const std::string& axes) {
-                 return toVolume(source, spacing, axes);
+  axes     "zyx" or "xyz": the meaning of the array's axes and of spacing
+  mmap     for a path: map the file where the format allows instead of reading it (faster and
+           no copy, but a file that shrinks while mapped ends the process with a message))doc")
+        .def(py::init([](py::object source, py::object spacing, const std::string& axes, bool mmap) {
+                 return toVolume(source, spacing, axes, mmap);
              }),
-             py::arg("source"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx")
+             py::arg("source"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx", py::arg("mmap") = false)
         .def_property_readonly("shape", [](const PyVolume& v) {
             return py::make_tuple(v.volume.dims[2], v.volume.dims[1], v.volume.dims[0]);
         }, "(Z, Y, X): the shape of array()")
@@ -132,10 +190,12 @@ Volume(source, spacing=None, axes="zyx")
         .def("range", [](const PyVolume& v) -> py::object {
             double lo = 0, hi = 0;
             bool any;
+            const MemmapCheck memmap(v);
             {
                 py::gil_scoped_release release;
                 any = sampleRange(v.volume, &lo, &hi);
             }
+            memmap.checkAgain();
             if (!any) return py::none();
             return py::make_tuple(lo, hi);
         }, "(min, max) of the samples, NaN left out; None when every sample is NaN")
@@ -158,9 +218,10 @@ Volume(source, spacing=None, axes="zyx")
                    std::to_string(v.volume.dims[1]) + ", " + std::to_string(v.volume.dims[0]) + ") " +
                    scalarTypeName(v.volume.type) + ">";
         });
-    m.def("load_volume", [](py::object path, py::object spacing) { return toVolume(path, spacing, "zyx"); },
-          py::arg("path"), py::arg("spacing") = py::none(),
-          "Reads a volume file (or builtin:...) as an isoplane.Volume; spacing (sz, sy, sx) overrides the file's.");
+    m.def("load_volume", [](py::object path, py::object spacing, bool mmap) { return toVolume(path, spacing, "zyx", mmap); },
+          py::arg("path"), py::arg("spacing") = py::none(), py::arg("mmap") = false,
+          "Reads a volume file (or builtin:...) as an isoplane.Volume; spacing (sz, sy, sx) overrides the file's; "
+          "mmap=True maps the file where the format allows instead of reading it.");
 }
 
 }  // namespace python

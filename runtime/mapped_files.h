@@ -34,6 +34,9 @@ struct Range {
 };
 inline Range g_ranges[kSlots];
 inline char g_program[64];
+// The SIGBUS action before exitOnMappedFileFault's (the default, or a host's such as Python's
+// faulthandler), which every fault outside isoplane's mappings is passed on to.
+inline struct sigaction g_previous {};
 
 inline void writeText(const char* s) {
     size_t n = std::strlen(s);
@@ -54,10 +57,10 @@ inline void onBusError(int sig, siginfo_t* info, void*) {
         writeText("' shrank or was truncated while it was mapped, and reading it raised SIGBUS; stopping.\n");
         ::_exit(1);
     }
-    // Not an isoplane mapping: a genuine fault, or a SIGBUS sent by kill. With the default
-    // action back, the signal raised here (pending until the handler returns) ends the process
-    // by SIGBUS as it would have.
-    signal(sig, SIG_DFL);
+    // Not an isoplane mapping: a genuine fault, or a SIGBUS sent by kill. With the previous
+    // action back, the signal raised here (pending until the handler returns) meets it as it
+    // would have, and a fault that repeats when its instruction does meets it too.
+    sigaction(sig, &g_previous, nullptr);
     raise(sig);
 }
 
@@ -84,17 +87,22 @@ inline void unregisterMappedFile(int slot) {
     if (slot >= 0) mapped_detail::g_ranges[slot].state.store(mapped_detail::kFree, std::memory_order_release);
 }
 
-// For programs (the isoplane tools call it first thing): a SIGBUS inside a registered mapping
-// prints "<program>: the file '<path>' shrank ... while it was mapped ..." and exits with status 1.
-// A library leaves SIGBUS alone unless its caller asks: the process-wide handler is the
-// program's choice.
+// For programs (the isoplane tools call it first thing, the Python module when it is imported): a
+// SIGBUS inside a registered mapping prints "<program>: the file '<path>' shrank ... while it was
+// mapped ..." and exits with status 1; any other SIGBUS goes to the action installed before. A
+// fault cannot become an exception: it strikes inside whichever thread read the page, in the
+// middle of a look-up or a render, with locks held. A library leaves SIGBUS alone unless its
+// caller asks: the process-wide handler is the program's choice.
 inline void exitOnMappedFileFault(const char* program) {
-    std::strncpy(mapped_detail::g_program, program, sizeof mapped_detail::g_program - 1);
-    struct sigaction sa {};
-    sa.sa_sigaction = mapped_detail::onBusError;
+    using namespace mapped_detail;
+    std::strncpy(g_program, program, sizeof g_program - 1);
+    struct sigaction sa {}, old {};
+    sa.sa_sigaction = onBusError;
     sigemptyset(&sa.sa_mask);
     sa.sa_flags = SA_SIGINFO;
-    sigaction(SIGBUS, &sa, nullptr);
+    if (sigaction(SIGBUS, &sa, &old) != 0) return;
+    const bool ours = (old.sa_flags & SA_SIGINFO) && old.sa_sigaction == onBusError;
+    if (!ours) g_previous = old;
 }
 
 }  // namespace isoplane
