@@ -27,22 +27,23 @@ def run_child(code, timeout=300):
 
 
 def test_lookups_survive_a_thread_writing_out_of_range_values(tmp_path):
-    # The look-ups run with the GIL released; a writer thread flips a column between 0 and 255
-    # (>= r) all the while. Every call must either answer or raise ValueError, never read past the
-    # table (SIGSEGV).
+    # The look-ups run with the GIL released; a writer thread flips the last 2,048 tuples between
+    # all 0 and all 255 (>= r) all the while, so that a check made at one moment and look-ups
+    # made at another disagree. Every call must either answer or raise ValueError, never read
+    # past the table (all-255 tuples index far past an r = 6 table: SIGSEGV).
     code, out = run_child(f"""
         import threading, numpy as np, isoplane
-        t = isoplane.generate({str(tmp_path / 'r3.iptab')!r}, r=3)
-        a = np.zeros((1 << 18, 8), np.uint8)
+        t = isoplane.generate({str(tmp_path / 'r6.iptab')!r}, r=6, zstd_level=0)
+        a = np.zeros((1 << 20, 8), np.uint8)
         stop = False
         def writer():
             while not stop:
-                a[::5, 3] = 255
-                a[::5, 3] = 0
+                a[-2048:] = 255
+                a[-2048:] = 0
         th = threading.Thread(target=writer)
         th.start()
         answered = refused = 0
-        for i in range(150):
+        for i in range(300):
             for call in (t.lookup_planes, t.lookup):
                 try:
                     call(a)
