@@ -204,11 +204,12 @@ def test_npy_files_load_as_numpy_saved_them(tmp_path):
             # Either order holds the array numpy.load gives back: the same volume.
             np.save(path, np.asfortranarray(data) if fortran else data)
             v = isoplane.load_volume(str(path))
-            assert v.dims_xyz == (5, 4, 3), path
+            assert v.dims_xyz == (5, 4, 3) and not v.mapped, path
             assert np.array_equal(v.array(), data) and np.array_equal(v.array(), np.load(path)), path
-            # C-order samples in the machine's byte order are mapped, not read.
+            # With mmap=True, C-order samples in the machine's byte order are mapped, not read.
+            m = isoplane.load_volume(str(path), mmap=True)
             native = np.dtype(dtype).byteorder in "=|" or np.dtype(dtype).isnative
-            assert v.mapped == (native and not fortran), path
+            assert m.mapped == (native and not fortran) and np.array_equal(m.array(), data), path
 
 
 # ---- rendering ------------------------------------------------------------------------------
