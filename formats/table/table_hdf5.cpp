@@ -372,7 +372,7 @@ void importTableHdf5(const std::string& h5_path, const std::string& table_path, 
     quietErrors();
     // libhdf5 opens the file by name, blocking: a FIFO is refused here first.
     const std::string problem = regularFileProblem(h5_path);
-    if (!problem.empty()) throw Error(h5_path + ": " + problem);
+    if (!problem.empty()) throw Error(h5_path + ": is not a readable HDF5 file: " + problem);
     Handle file(H5Fopen(h5_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose);
     if (file < 0) throw Error(h5_path + ": is not a readable HDF5 file");
     if (readStringAttribute(file, "format", h5_path) != "isoplane-table")
