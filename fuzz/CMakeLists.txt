@@ -47,6 +47,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
   fuzz_objects(fuzz_table_hdf5_objs ${src}/formats/table/table_hdf5.cpp ${src}/formats/table/table_writer.cpp
     ${src}/formats/file_io.cpp)
   fuzz_add(fuzz_table_hdf5 OBJECTS fuzz_table_hdf5_objs fuzz_runtime_objs LIBS ${HDF5_C_LIBRARIES})
+  fuzz_add(fuzz_volume_npy OBJECTS fuzz_volume_objs LIBS ${HDF5_C_LIBRARIES})
   fuzz_add(fuzz_image_png OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_add(fuzz_image_raw OBJECTS fuzz_image_objs LIBS PNG::PNG)
   fuzz_objects(fuzz_png_deflate_objs ${src}/formats/image/png_deflate.cpp)

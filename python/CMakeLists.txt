@@ -74,3 +74,5 @@ install(TARGETS isoplane_python LIBRARY DESTINATION ${python_install_destination
 install(FILES ${package_sources} ${CMAKE_CURRENT_BINARY_DIR}/installed/_paths.py
         DESTINATION ${python_install_destination}/isoplane COMPONENT python)
 
+# The HDF5 reader's child process, found from the module's folder as ../bin.
+add_dependencies(isoplane_python isoplane-hdf5-check)

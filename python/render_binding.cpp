@@ -341,7 +341,9 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.table_name = chosen.name;
     Image image;
     RenderStats st;
+    const MemmapCheck memmap(pv);
     renderWatched(kept, pv, *chosen.table, opt, image, &st, progress);
+    memmap.checkAgain();
     if (st.surface_cells == 0) warnOfEmptyImage(pv, st);
     if (straight_alpha) toStraightAlpha(image);
     py::array out = imageToArray(std::move(image), !straight_alpha);
@@ -400,16 +402,16 @@ void bindRenderFunction(py::module_& m) {
 
 void bindRendererClass(py::module_& m) {
     py::class_<PyRenderer>(m, "Renderer", R"doc(
-Renderer(volume, spacing=None, axes="zyx"): a volume (as render() takes it) with the renderer
+Renderer(volume, spacing=None, axes="zyx", mmap=False): a volume (as render() takes it; mmap as Volume's) with the renderer
 state kept between its images: the min-max blocks, the intensity table's pages for an unchanged
 view and lighting, the buffers. r.render(iso=None, **options) takes render()'s options and
 returns what render() returns, bit for bit; a turntable of views costs the set-up once. One
 image at a time per Renderer (calls from several threads wait for each other).)doc")
-        .def(py::init([](py::object volume, py::object spacing, const std::string& axes) {
-                 PyVolume pv = toVolume(volume, spacing, axes);
+        .def(py::init([](py::object volume, py::object spacing, const std::string& axes, bool mmap) {
+                 PyVolume pv = toVolume(volume, spacing, axes, mmap);
                  return std::make_unique<PyRenderer>(std::move(pv));
              }),
-             py::arg("volume"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx")
+             py::arg("volume"), py::arg("spacing") = py::none(), py::arg("axes") = "zyx", py::arg("mmap") = false)
         .def(
             "render",
             [](py::object self, py::object iso, py::kwargs options) {
@@ -462,8 +464,10 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
         }
         if (cancel.load(std::memory_order_relaxed)) throw Error("The reference render was cancelled.");
     };
+    const MemmapCheck memmap(pv);
     runWatched([&] { image = renderReference(pv.volume, opt, &st); },
                [&] { return rows.load() ? double(rows_done.load()) / double(rows.load()) : 0.0; }, cancel, progress);
+    memmap.checkAgain();
     if (straight_alpha) toStraightAlpha(image);
     py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;

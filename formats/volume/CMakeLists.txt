@@ -35,3 +35,12 @@ else()
   message(WARNING "GDCM not found (Debian: libgdcm-dev): DICOM series are not read (isorender DIR fails with a message)")
 endif()
 set(ISOPLANE_HAVE_GDCM ${GDCM_FOUND} CACHE INTERNAL "GDCM found: DICOM series are read")
+
+# Where the HDF5 reader looks for its helper program (tools/hdf5_check.cmake) besides
+# $ISOPLANE_LIBEXEC and the folder of the program or module that holds the reader.
+include(GNUInstallDirs)
+target_compile_definitions(isoplane_volume PRIVATE
+  ISOPLANE_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
+  ISOPLANE_INSTALL_BIN_DIR="${CMAKE_INSTALL_FULL_BINDIR}"
+  ISOPLANE_INSTALL_LIBEXEC_DIR="${CMAKE_INSTALL_FULL_LIBEXECDIR}/isoplane")
+target_link_libraries(isoplane_volume PUBLIC ${CMAKE_DL_LIBS})

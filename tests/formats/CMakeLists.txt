@@ -3,6 +3,7 @@ isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
           volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp volume_orientation_test.cpp
   LIBS isoplane_volume)
+add_dependencies(volume_test isoplane-hdf5-check)  # the HDF5 reader's child process
 
 # DICOM series, written by GDCM in the test (formats/volume/dicom.h); GDCM is required by
 # scripts/build.sh, so CI runs it.

@@ -6,4 +6,5 @@ isoplane_add_test(hostile_inputs_test
 target_compile_definitions(hostile_inputs_test PRIVATE
   HOSTILE_BIN_DIR="$<TARGET_FILE_DIR:isorender>" HOSTILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(hostile_inputs_test isorender isoref isocompare volinfo tablegen tableinfo tableaudit tableh5
-  runtime_c_api_test)
+  runtime_c_api_test
+  isoplane-hdf5-check)

@@ -6,10 +6,11 @@
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
-#include <cstdlib>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <random>
 #include <string>
@@ -254,4 +255,20 @@ TEST_CASE("a batch whose size overflows is refused before any tuple is read") {
     // The largest sizes that fit still work for a real buffer.
     REQUIRE(isoplane_table_lookup_batch(t, tuples.data(), 8, out.data()) == 0);
     isoplane_table_close(t);
+}
+
+TEST_CASE("C: a FIFO or a folder as the table is refused at once, not waited on") {
+    isoplane_test::TempDir dir;
+    const std::string fifo = dir.file("t.iptab");
+    REQUIRE(mkfifo(fifo.c_str(), 0600) == 0);
+    // Without a writer, a blocking open of the FIFO would never return: the alarm ends the test
+    // process (a failure) instead of letting it hang.
+    alarm(30);
+    for (isoplane_load load : {ISOPLANE_LOAD_MAP, ISOPLANE_LOAD_READ}) {
+        REQUIRE(isoplane_table_open(fifo.c_str(), ISOPLANE_VERIFY_STRUCTURE, load) == nullptr);
+        CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains("t.iptab: not a regular file (a FIFO)"));
+    }
+    REQUIRE(isoplane_table_open(dir.path().c_str(), ISOPLANE_VERIFY_STRUCTURE, ISOPLANE_LOAD_MAP) == nullptr);
+    CHECK_THAT(std::string(isoplane_last_error()), Catch::Contains("not a regular file (a folder)"));
+    alarm(0);
 }
