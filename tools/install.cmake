@@ -6,8 +6,10 @@
 include(GNUInstallDirs)
 option(ISOPLANE_INSTALL_TABLES "Generate the standard table set (82 MB) into share/isoplane/tables at install" ON)
 
-set(isoplane_installed_tools tablegen tableinfo tableaudit tableh5 volinfo isorender isoref isocompare)
-foreach(tool tableerror isorender-mpi)
+# isoplane-hdf5-check: the HDF5 reader's child process, which it looks for beside the tools.
+set(isoplane_installed_tools tablegen tableinfo tableaudit tableh5 volinfo isorender isoref isocompare
+    isoplane-hdf5-check)
+foreach(tool tableerror isorender-mpi isoview)
   if(TARGET ${tool})
     list(APPEND isoplane_installed_tools ${tool})
   endif()

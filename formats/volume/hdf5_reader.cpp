@@ -123,7 +123,8 @@ std::string folderOf(const std::string& path) {
 }
 
 // Where the helper may be, in order: $ISOPLANE_LIBEXEC; beside the program or shared object that
-// holds this code (a tool in bin/, or the Python module), its ../bin and ../libexec/isoplane;
+// holds this code (a tool in bin/, or the Python module), its bin/ (the module of a pip
+// install, whose tools are inside the package), ../bin and ../libexec/isoplane;
 // beside the running executable; the install's and the build's folders of programs.
 std::vector<std::string> helperFolders() {
     std::vector<std::string> out;
@@ -133,7 +134,8 @@ std::vector<std::string> helperFolders() {
         char real[PATH_MAX];
         const std::string self = ::realpath(info.dli_fname, real) ? real : info.dli_fname;
         const std::string here = folderOf(self);
-        for (const std::string& f : {here, here + "/../bin", here + "/../libexec/isoplane"}) out.push_back(f);
+        for (const std::string& f : {here, here + "/bin", here + "/../bin", here + "/../libexec/isoplane"})
+            out.push_back(f);
     }
     char exe[PATH_MAX];
     const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
@@ -321,8 +323,8 @@ Volume readDataset(const std::string& file, const std::string& dataset, const Vo
     const std::string name = file + ":" + dataset;
     if (dataset.empty()) fail(name, "no dataset named after the ':' (expected FILE.h5:/path/to/dataset).");
     // libhdf5 opens the file by name, blocking: a FIFO is refused here first.
-    const std::string problem = regularFileProblem(file);
-    if (!problem.empty()) fail(file, problem + ".");
+    const std::string not_regular = regularFileProblem(file);
+    if (!not_regular.empty()) fail(file, not_regular + ".");
     if (H5Fis_hdf5(file.c_str()) <= 0) fail(file, "cannot open as an HDF5 file (missing or not HDF5).");
     Id f{H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose};
     if (f.id < 0) fail(file, "cannot open as an HDF5 file.");
@@ -345,8 +347,8 @@ Volume readDataset(const std::string& file, const std::string& dataset, const Vo
                        ", " + std::to_string(H5Tget_size(ftype.id)) +
                        " bytes) isoplane does not read; it reads 8..32-bit integers, float and double.");
     const uint64_t bytes = volume_detail::checkedByteCount(v.dims, v.type, file, "dataspace");
-    const std::string problem = hdf5_extent::problem(f.id, d.id, uint64_t(v.voxelCount()) * H5Tget_size(ftype.id));
-    if (!problem.empty()) fail(file, "dataset '" + dataset + "' " + problem + ".");
+    const std::string extent_problem = hdf5_extent::problem(f.id, d.id, uint64_t(v.voxelCount()) * H5Tget_size(ftype.id));
+    if (!extent_problem.empty()) fail(file, "dataset '" + dataset + "' " + extent_problem + ".");
     readSpacing(d.id, file, dataset, &v);
     if (choose) {
         readPlanes(set, file, dataset, *choose, full, z_first, &v);
