@@ -20,6 +20,7 @@
 #include "common/parallel.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
+#include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "tablegen/generate.h"
 #include "tools/table_locator.h"
@@ -345,6 +346,9 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     renderWatched(kept, pv, *chosen.table, opt, image, &st, progress);
     memmap.checkAgain();
     if (st.surface_cells == 0) warnOfEmptyImage(pv, st);
+    const TableAnswerVerdict verdict = judgeTableAnswers(st, chosen.name, pv.volume.source);
+    if (!verdict.failure.empty()) throw Error(verdict.failure);
+    if (!verdict.warning.empty()) py::module_::import("warnings").attr("warn")(verdict.warning);
     if (straight_alpha) toStraightAlpha(image);
     py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;

@@ -12,6 +12,7 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
@@ -144,30 +145,11 @@ void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) 
                                " (its samples lie in " + range + "); the image is empty");
 }
 
-// A table whose answers cannot be right (checksums valid, values wrong) must not give a quiet
-// blank or wrong image: non-finite answers fail; answers that contradict their tuple (a sound
-// table has none: every tuple of r = 2..5 checked, docs/hostile-inputs.md) fail when they are at
-// least half of the image's distinct tuples or leave it blank, and warn otherwise; a blank image
-// of a surface that faces the eye warns.
+// A table whose answers cannot be right fails or warns (render/table_answers.h).
 void checkTableAnswers(const Command& c, const RenderStats& st) {
-    const std::string table = c.table.path(), audit = "; check the table with tableaudit " + table;
-    if (st.table_answers_nonfinite)
-        throw Error(table + ": " + std::to_string(st.table_answers_nonfinite) +
-                    " of its answers for this image have a normal or area that is not a finite number" + audit);
-    const bool blank = st.surface_cells > 0 && st.cells_composited == 0 && st.cells_occluded == 0;
-    if (st.table_answers_contradicting) {
-        const std::string what = std::to_string(st.table_answers_contradicting) +
-                                 " of its answers for this image give no area to cells that cross the level";
-        if (blank) throw Error(table + ": " + what + ", and the image of " + std::to_string(st.surface_cells) +
-                               " surface cells is blank" + audit);
-        if (2 * st.table_answers_contradicting >= st.distinct_entries)
-            throw Error(table + ": " + what + " (of " + std::to_string(st.distinct_entries) +
-                        " distinct cell tuples): the image would be wrong" + audit);
-        cli::warn("isorender", table + ": " + what + audit);
-    } else if (blank && st.backfacing_cells < st.surface_cells) {
-        cli::warn("isorender", c.input + ": none of the " + std::to_string(st.surface_cells - st.backfacing_cells) +
-                                   " surface cells that face the eye was drawn; the image is blank");
-    }
+    const TableAnswerVerdict verdict = judgeTableAnswers(st, c.table.path(), c.input);
+    if (!verdict.failure.empty()) throw Error(verdict.failure);
+    if (!verdict.warning.empty()) cli::warn("isorender", verdict.warning);
 }
 
 // Renders every frame; frame k renders into one of two images while frame k-1's files are

@@ -216,3 +216,23 @@ def test_a_mapped_table_whose_file_shrinks_ends_with_a_message_not_sigbus(tmp_pa
     """)
     assert code == 1, (code, out)
     assert f"the file '{path}' shrank or was truncated while it was mapped" in out, out
+
+
+HOSTILE_FILES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "hostile", "files")
+
+
+@pytest.mark.parametrize("name, words", [
+    ("every-area-zero-crc-valid.iptab", "give no area to cells that cross the level"),
+    ("nan-normals-crc-valid.iptab", "not a finite number"),
+])
+def test_a_table_whose_answers_cannot_be_right_fails_the_render(name, words):
+    # Valid checksums, wrong values: the render must not return a quiet blank or wrong image.
+    table = isoplane.Table.open(os.path.join(HOSTILE_FILES, name))
+    with pytest.raises(isoplane.Error, match=words):
+        isoplane.render("builtin:sphere:64", table=table)
+
+
+def test_a_sound_table_renders_without_a_warning_about_its_answers(recwarn):
+    image = isoplane.render("builtin:sphere:64", r=3, tables=os.environ.get("ISOPLANE_TABLES"))
+    assert image[..., 3].max() > 0
+    assert not [w for w in recwarn if "answers" in str(w.message)]
