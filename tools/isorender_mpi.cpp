@@ -30,6 +30,7 @@
 #include "render/minmax_blocks.h"
 #include "render/partial_image.h"
 #include "render/renderer.h"
+#include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
@@ -381,7 +382,13 @@ void renderSlab(MPI_Comm comm, Job& job) {
     const RenderOptions& opt = job.c.opt;
     agree(comm, kRendering, [&] {
         job.cam = makeCamera(opt.view, job.slab.full_dims, job.slab.volume.spacing);
-        if (job.renderer) job.renderer->render(*job.table, opt, job.partial, &job.st, &job.events);
+        if (!job.renderer) return;
+        job.renderer->render(*job.table, opt, job.partial, &job.st, &job.events);
+        // Each rank judges the answers its slab drew (render/table_answers.h): a sound table has
+        // no wrong answer anywhere, so a slab's own counts suffice to fail the job.
+        const TableAnswerVerdict verdict = judgeTableAnswers(job.st, job.c.table.path(), job.c.input);
+        if (!verdict.failure.empty()) throw Error(verdict.failure);
+        if (!verdict.warning.empty()) cli::warn("isorender-mpi", "rank " + std::to_string(g_rank) + ": " + verdict.warning);
     });
     job.fig[kWaitS] = g_agreement_wait_s;  // the slowest render's lead: the decomposition's imbalance
     // What the render held besides the samples: the partial image, its coverage masks and

@@ -30,7 +30,8 @@ if(ISOPLANE_HAVE_MPI)
     LIBS isoplane_runtime ${HDF5_C_LIBRARIES})
   target_include_directories(isorender_mpi_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
   target_compile_definitions(isorender_mpi_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
-    ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>" MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
+    ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>" MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}"
+    HOSTILE_FILES_DIR="${PROJECT_SOURCE_DIR}/tests/hostile/files")
   add_dependencies(isorender_mpi_test isorender isorender-mpi tablegen)
   set_tests_properties(isorender_mpi_test PROPERTIES
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")

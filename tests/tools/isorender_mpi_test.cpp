@@ -405,6 +405,15 @@ TEST_CASE("isorender-mpi faults end the job with a message from every process") 
             CHECK_THAT(r.output, Catch::Contains("(see isorender-mpi --help)"));
         }
     }
+    SECTION("a table whose answers cannot be right (valid checksums)") {
+        for (const char* name : {"nan-normals-crc-valid.iptab", "every-area-zero-crc-valid.iptab"}) {
+            INFO(name);
+            const Run r = mpi(2, "builtin:sphere:64", std::string("--r 3 --table ") + HOSTILE_FILES_DIR + "/" + name + out);
+            CHECK(r.status == 1);
+            CHECK_THAT(r.output, Catch::Contains("of 2: ") && Catch::Contains(name) &&
+                                     Catch::Contains("check the table with tableaudit"));
+        }
+    }
     SECTION("a job that outlives --timeout") {
         const Run r = mpi(2, "builtin:sphere:1024", "--timeout 1" + out);
         CHECK(r.status != 0);
