@@ -14,6 +14,7 @@
 
 #include "formats/file_io.h"
 #include "runtime/mapped_files.h"
+#include "runtime/regular_file.h"
 #include "runtime/sha256.h"
 #include "tablegen/audit.h"
 #include "tablegen/manifest.h"
@@ -148,7 +149,7 @@ void printText(const FileAudit& f, const AuditOptions& options) {
 bool checkOpens(FileAudit& f) {
     struct stat st;
     if (::stat(f.path.c_str(), &st) != 0) f.message = f.path + ": cannot open the table file: " + std::strerror(errno);
-    else if (!S_ISREG(st.st_mode)) f.message = f.path + ": is not a regular file";
+    else if (!S_ISREG(st.st_mode)) f.message = f.path + ": not a regular file (" + fileKindName(st.st_mode) + ")";
     else if (::access(f.path.c_str(), R_OK) != 0) f.message = f.path + ": cannot read the table file: " + std::strerror(errno);
     if (!f.message.empty()) f.tier = "open";
     return f.message.empty();
