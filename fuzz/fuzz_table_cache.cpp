@@ -80,6 +80,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         uint8_t digest[32];
         tableCacheEntryDigest(key, file.data(), file.size(), digest);
         file.insert(file.end(), digest, digest + 32);
+        file.insert(file.end(), kTableCacheSourceDigestBytes, 0);
     }
     const std::string name = "entry.raw.iptab";
     const TableCacheFolder& cache = folder();

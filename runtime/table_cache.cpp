@@ -24,13 +24,14 @@
 #include <tuple>
 
 #include "runtime/crc32.h"
+#include "runtime/mapped_files.h"
 #include "runtime/sha256.h"
 
 namespace isoplane {
 namespace {
 
 // Part of every key: a change to the entry format gives every entry a new name.
-constexpr char kLayoutVersion[] = "isoplane table cache entry 2";
+constexpr char kLayoutVersion[] = "isoplane table cache entry 3";
 constexpr char kEntrySuffix[] = ".raw.iptab";
 constexpr char kTemporaryMark[] = ".tmp-";
 
@@ -330,12 +331,32 @@ void tableCacheEntryDigest(const std::string& key, const uint8_t* raw_copy, uint
     parallelDigest(key, size, out, raw_copy);
 }
 
-std::string tableCacheKey(const void* source_bytes, uint64_t size) {
+namespace {
+
+template <typename T>
+void hashValue(Sha256& hash, T value) {
+    hash.update(&value, sizeof value);
+}
+
+}  // namespace
+
+std::string tableCacheKey(const SourceIdentity& source, const TableFileHeader& header,
+                          const std::vector<SectionRecord>& records) {
+    Sha256 hash;
+    hash.update(kLayoutVersion, sizeof kLayoutVersion);
+    for (const uint64_t v : {source.device, source.inode, source.size}) hashValue(hash, v);
+    for (const int64_t v : {source.mtime_s, source.mtime_ns, source.ctime_s, source.ctime_ns}) hashValue(hash, v);
+    hash.update(&header, sizeof header);
+    hash.update(records.data(), records.size() * sizeof(SectionRecord));
     uint8_t digest[32];
-    parallelDigest(std::string(kLayoutVersion, sizeof kLayoutVersion), size, digest, static_cast<const uint8_t*>(source_bytes));
+    hash.digest(digest);
     char hex[65];
     for (int i = 0; i < 32; ++i) std::snprintf(hex + 2 * i, 3, "%02x", digest[i]);
     return std::string(hex, 64);
+}
+
+void tableCacheSourceDigest(const void* source_bytes, uint64_t size, uint8_t out[32]) {
+    parallelDigest(std::string(kLayoutVersion, sizeof kLayoutVersion), size, out, static_cast<const uint8_t*>(source_bytes));
 }
 
 std::string tableCacheEntryName(const std::string& source_path, const std::string& key) {
@@ -391,6 +412,8 @@ int openEntry(const TableCacheFolder& folder, const std::string& name, TableCach
     std::string problem;
     if (::fstat(fd, &st) != 0) problem = "cannot be examined";
     else if (!S_ISREG(st.st_mode)) problem = "is not a regular file";
+    // The cache renames each entry into place once, so a second name for it is not the cache's.
+    else if (st.st_nlink != 1) problem = "has " + std::to_string(st.st_nlink) + " hard links, not 1";
     else problem = untrusted(st);
     if (problem.empty()) return fd;
     ::close(fd);
@@ -401,37 +424,72 @@ int openEntry(const TableCacheFolder& folder, const std::string& name, TableCach
 
 }  // namespace
 
+namespace {
+
+// The entry's raw copy mapped privately and read-only, or null.
+std::shared_ptr<const uint8_t> mapEntry(int fd, uint64_t bytes, const std::string& path) {
+    void* p = ::mmap(nullptr, size_t(bytes), PROT_READ, MAP_PRIVATE, fd, 0);
+    if (p == MAP_FAILED) return nullptr;
+    const int registered = registerMappedFile(p, size_t(bytes), path);
+    return std::shared_ptr<const uint8_t>(static_cast<const uint8_t*>(p), [bytes, registered](const uint8_t* q) {
+        unregisterMappedFile(registered);
+        ::munmap(const_cast<uint8_t*>(q), size_t(bytes));
+    });
+}
+
+// The entry's bytes into private memory, the digest checked when `verify`; "" or the problem.
+std::string copyEntry(int fd, const std::string& key, const RawCopyLayout& layout, bool verify, TableCacheEntry& entry) {
+    const uint64_t expected = layout.file_bytes + kTableCacheDigestBytes + kTableCacheSourceDigestBytes;
+    std::shared_ptr<uint8_t> memory = anonymousMemory(expected);
+    if (!memory) return "does not fit in memory";
+    uint8_t digest[32];
+    const bool read = verify ? parallelDigest(key, layout.file_bytes, digest, nullptr, fd, memory.get())
+                             : readAll(fd, memory.get(), layout.file_bytes, 0);
+    if (!read || !readAll(fd, memory.get() + layout.file_bytes, expected - layout.file_bytes, layout.file_bytes))
+        return "shrank or could not be read";
+    if (verify && std::memcmp(digest, memory.get() + layout.file_bytes, sizeof digest) != 0)
+        return "does not match its SHA-256 (changed or damaged)";
+    ::mprotect(memory.get(), size_t(expected), PROT_READ);
+    entry.bytes = std::move(memory);
+    return "";
+}
+
+}  // namespace
+
 TableCacheEntry readTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
-                                    const RawCopyLayout& layout) {
+                                    const RawCopyLayout& layout, TableCacheRead how) {
     TableCacheEntry entry;
     struct stat st {};
     const int fd = openEntry(folder, name, entry, st);
     if (fd < 0) return entry;
     const std::string file = "table cache entry '" + folder.path() + "/" + name + "'";
-    const uint64_t expected = layout.file_bytes + kTableCacheDigestBytes;
+    const uint64_t expected = layout.file_bytes + kTableCacheDigestBytes + kTableCacheSourceDigestBytes;
     entry.status = TableCacheEntry::Status::Damaged;
-    std::shared_ptr<uint8_t> memory = uint64_t(st.st_size) == expected ? anonymousMemory(expected) : nullptr;
-    if (uint64_t(st.st_size) != expected)
-        entry.problem = file + " has " + std::to_string(st.st_size) + " bytes, not the " + std::to_string(expected) + " its source implies";
-    else if (!memory) entry.problem = file + " does not fit in memory";
-    uint8_t digest[32];
-    if (entry.problem.empty() && (!parallelDigest(key, layout.file_bytes, digest, nullptr, fd, memory.get()) ||
-                                  !readAll(fd, memory.get() + layout.file_bytes, kTableCacheDigestBytes, layout.file_bytes)))
-        entry.problem = file + " shrank or could not be read";
-    if (!entry.problem.empty()) {
-        ::close(fd);
-        return entry;
+    std::string problem;
+    if (uint64_t(st.st_size) != expected) {
+        problem = "has " + std::to_string(st.st_size) + " bytes, not the " + std::to_string(expected) + " its source implies";
+    } else if (how == TableCacheRead::Map) {
+        // The source digest is read, not mapped: only Verify::Full uses it, and the mapping
+        // stays exactly the raw copy.
+        entry.bytes = mapEntry(fd, layout.file_bytes, folder.path() + "/" + name);
+        if (!entry.bytes) problem = std::string("cannot be mapped: ") + std::strerror(errno);
+        else if (!readAll(fd, entry.source_digest, 32, layout.file_bytes + kTableCacheDigestBytes))
+            problem = "shrank or could not be read";
+    } else {
+        problem = copyEntry(fd, key, layout, how == TableCacheRead::CopyVerified, entry);
+        if (problem.empty())
+            std::memcpy(entry.source_digest, entry.bytes.get() + layout.file_bytes + kTableCacheDigestBytes, 32);
     }
-    if (std::memcmp(digest, memory.get() + layout.file_bytes, sizeof digest) != 0)
-        entry.problem = file + " does not match its SHA-256 (changed or damaged)";
-    else if (!matchesRawCopyLayout(memory.get(), layout.file_bytes, layout))
-        entry.problem = file + " is not the raw copy of its source";
-    if (entry.problem.empty()) {
+    if (problem.empty() && !matchesRawCopyLayout(entry.bytes.get(), layout.file_bytes, layout))
+        problem = "is not the raw copy of its source";
+    if (problem.empty()) {
         const timespec times[2] = {{0, UTIME_OMIT}, {0, UTIME_NOW}};
         ::futimens(fd, times);
-        ::mprotect(memory.get(), size_t(expected), PROT_READ);
         entry.status = TableCacheEntry::Status::Read;
-        entry.bytes = std::move(memory);
+        entry.verified = how == TableCacheRead::CopyVerified;
+    } else {
+        entry.bytes.reset();
+        entry.problem = file + " " + problem;
     }
     ::close(fd);
     return entry;
@@ -441,7 +499,7 @@ namespace {
 
 // The entry's bytes into fd: header, directory, each section after its padding, the digest.
 bool writeEntryBytes(int fd, const std::string& key, const RawCopyLayout& layout,
-                     const std::vector<const uint8_t*>& section_data) {
+                     const std::vector<const uint8_t*>& section_data, const uint8_t* source_digest) {
     static const uint8_t zeros[kSectionAlignment] = {};
     ChunkedDigest hash(key);
     auto put = [&](const void* data, uint64_t size) {
@@ -459,13 +517,15 @@ bool writeEntryBytes(int fd, const std::string& key, const RawCopyLayout& layout
     if (!ok) return false;
     uint8_t digest[32];
     hash.digest(digest);
-    return writeAll(fd, digest, sizeof digest);
+    const uint8_t no_source_digest[32] = {};
+    return writeAll(fd, digest, sizeof digest) && writeAll(fd, source_digest ? source_digest : no_source_digest, 32);
 }
 
 }  // namespace
 
 std::string writeTableCacheEntry(const TableCacheFolder& folder, const std::string& name, const std::string& key,
-                                 const RawCopyLayout& layout, const std::vector<const uint8_t*>& section_data) {
+                                 const RawCopyLayout& layout, const std::vector<const uint8_t*>& section_data,
+                                 const uint8_t* source_digest) {
     const std::string temporary = temporaryName(name);
     const std::string file = "table cache entry '" + folder.path() + "/" + name + "'";
     FileSizeSignalBlock block;
@@ -473,7 +533,7 @@ std::string writeTableCacheEntry(const TableCacheFolder& folder, const std::stri
     const int fd = ::openat(folder.fd(), temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0600);
     if (fd < 0) return "cannot create a temporary file for the " + file + ": " + std::strerror(errno);
     const char* step = "write";
-    bool ok = ::fchmod(fd, 0600) == 0 && writeEntryBytes(fd, key, layout, section_data);
+    bool ok = ::fchmod(fd, 0600) == 0 && writeEntryBytes(fd, key, layout, section_data, source_digest);
     if (ok && ::fsync(fd) != 0) ok = false, step = "flush";
     const int err = errno;
     ok = ::close(fd) == 0 && ok;
@@ -498,6 +558,7 @@ namespace {
 struct Remembered {
     std::string key, path;
     std::weak_ptr<const uint8_t> bytes;
+    bool verified;
 };
 using IdentityTuple = std::tuple<uint64_t, uint64_t, uint64_t, int64_t, int64_t, int64_t, int64_t>;
 IdentityTuple tupleOf(const SourceIdentity& s) {
@@ -512,14 +573,14 @@ RememberedEntry rememberedEntry(const SourceIdentity& source) {
     std::lock_guard<std::mutex> lock(g_remembered_mutex);
     const auto it = g_remembered.find(tupleOf(source));
     if (it == g_remembered.end()) return RememberedEntry{};
-    return RememberedEntry{it->second.key, it->second.path, it->second.bytes.lock()};
+    return RememberedEntry{it->second.key, it->second.path, it->second.bytes.lock(), it->second.verified};
 }
 
 void rememberEntry(const SourceIdentity& source, const RememberedEntry& entry) {
     std::lock_guard<std::mutex> lock(g_remembered_mutex);
     // A bound on what a long-running process keeps: a few hundred bytes per source.
     if (g_remembered.size() >= 1024) g_remembered.clear();
-    g_remembered[tupleOf(source)] = Remembered{entry.key, entry.path, entry.bytes};
+    g_remembered[tupleOf(source)] = Remembered{entry.key, entry.path, entry.bytes, entry.verified};
 }
 
 namespace {

@@ -396,13 +396,20 @@ bool worthCaching(const OpenedTableFile& f) {
 // to show.
 void noteCacheProblem(const std::string& message, OpenedTableFile& out) { out.cache_message = message; }
 
-// A cache hit (runtime/table_cache.h): the entry, read into private memory and its digest checked,
-// becomes the sections' bytes. Under Verify::Full the source's stored bytes and the copy's
-// section CRCs are checked as decoding would have checked them; a copy whose CRCs fail is
-// treated as damaged (rebuilt), since the copy, not the source, is then at fault.
+// A cache hit (runtime/table_cache.h): the entry's bytes become the sections' bytes. Under
+// Verify::Full only an entry read with its digest checked is used, the source's bytes must hash
+// to the digest the entry stores, and the source's stored bytes and the copy's section CRCs are
+// checked as decoding would have checked them; a copy failing them is treated as damaged
+// (rebuilt), since the copy, not the source, is then at fault.
 bool useCacheEntry(const Mapping& source, const TableCacheEntry& entry, const RawCopyLayout& layout, Verify verify,
-                   OpenedTableFile& out) {
+                   OpenedTableFile& out, bool check_source_digest = true) {
     const uint8_t* base = entry.bytes.get();
+    if (verify == Verify::Full && !entry.verified) return false;
+    if (verify == Verify::Full && check_source_digest) {
+        uint8_t source_digest[32];
+        tableCacheSourceDigest(source.base, source.bytes, source_digest);
+        if (std::memcmp(source_digest, entry.source_digest, sizeof source_digest) != 0) return false;
+    }
     if (verify == Verify::Full) {
         for (const SectionRecord& rec : out.records)
             checkStoredCrc(rec, static_cast<const uint8_t*>(source.base) + rec.offset, verify, out.path);
@@ -411,25 +418,33 @@ bool useCacheEntry(const Mapping& source, const TableCacheEntry& entry, const Ra
     }
     for (const SectionRecord& rec : layout.records) bindSection(rec, base + rec.offset, out);
     // The copy's remap words were checked when it was written from a decompressed remap, and
-    // its digest says these are the bytes written.
+    // only this user's cache writes entries (runtime/table_cache.h).
     checkContents(verify, false, out);
     out.cache_mapping = std::shared_ptr<const void>(entry.bytes, entry.bytes.get());
     return true;
 }
 
+// The entry another table of this process holds for the same source, when it may serve.
+bool useRememberedEntry(const Mapping& source, const RememberedEntry& known, const RawCopyLayout& layout, Verify verify,
+                        OpenedTableFile& out) {
+    if (!known.bytes || (verify == Verify::Full && !known.verified)) return false;
+    TableCacheEntry entry;
+    entry.bytes = known.bytes;
+    entry.verified = known.verified;
+    // A verified entry was checked against the source's digest when it was read, and the source's
+    // identity is the same (a change to its bytes would change its change time).
+    if (!useCacheEntry(source, entry, layout, verify, out, false)) return false;
+    out.cache = CacheUse::Hit;
+    out.cache_path = known.path;
+    return true;
+}
+
 // Cache::Use with the cache on: a hit, or decompressing and writing the entry.
-void openThroughCache(const Mapping& source, const TableCacheConfig& config, Verify verify, OpenedTableFile& out) {
+void openThroughCache(const Mapping& source, const TableCacheConfig& config, Verify verify, Load load,
+                      OpenedTableFile& out) {
     const RawCopyLayout layout = rawCopyLayout(out.header, out.records);
     RememberedEntry known = rememberedEntry(source.identity);
-    if (known.bytes) {
-        TableCacheEntry entry;
-        entry.bytes = known.bytes;
-        if (useCacheEntry(source, entry, layout, verify, out)) {
-            out.cache = CacheUse::Hit;
-            out.cache_path = known.path;
-            return;
-        }
-    }
+    if (useRememberedEntry(source, known, layout, verify, out)) return;
     const TableCacheFolder folder(config.folder);
     if (folder.fd() < 0) {
         out.cache = folder.unsafe() ? CacheUse::Refused : CacheUse::Unavailable;
@@ -438,22 +453,29 @@ void openThroughCache(const Mapping& source, const TableCacheConfig& config, Ver
         decodeAndCheck(source, verify, out);
         return;
     }
-    known.key = known.key.empty() ? tableCacheKey(source.base, source.bytes) : known.key;
+    if (known.key.empty()) known.key = tableCacheKey(source.identity, out.header, out.records);
     const std::string name = tableCacheEntryName(out.path, known.key);
     out.cache_path = folder.path() + "/" + name;
-    const TableCacheEntry entry = readTableCacheEntry(folder, name, known.key, layout);
+    const TableCacheRead how = verify == Verify::Full ? TableCacheRead::CopyVerified
+                               : load == Load::Read   ? TableCacheRead::Copy
+                                                      : TableCacheRead::Map;
+    const TableCacheEntry entry = readTableCacheEntry(folder, name, known.key, layout, how);
     if (entry.status == TableCacheEntry::Status::Read && useCacheEntry(source, entry, layout, verify, out)) {
         out.cache = CacheUse::Hit;
-        rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, entry.bytes});
+        rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, entry.bytes, entry.verified});
         sweepTableCache(folder, config.max_bytes, name);
         return;
     }
     if (entry.status == TableCacheEntry::Status::Read)
-        noteCacheProblem("table cache entry '" + out.cache_path + "' has a section that fails its CRC; replaced", out);
+        noteCacheProblem("table cache entry '" + out.cache_path +
+                             "' does not match its source's SHA-256 or has a section that fails its CRC; replaced",
+                         out);
     else if (entry.status != TableCacheEntry::Status::Missing) noteCacheProblem(entry.problem + "; replaced", out);
     const std::vector<const uint8_t*> data = decodeAndCheck(source, verify, out);
-    const std::string problem = writeTableCacheEntry(folder, name, known.key, layout, data);
-    rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, nullptr});
+    uint8_t source_digest[32];
+    tableCacheSourceDigest(source.base, source.bytes, source_digest);
+    const std::string problem = writeTableCacheEntry(folder, name, known.key, layout, data, source_digest);
+    rememberEntry(source.identity, RememberedEntry{known.key, out.cache_path, nullptr, false});
     out.cache = problem.empty() ? CacheUse::Written : CacheUse::Unavailable;
     if (problem.find("file size limit") != std::string::npos) noteCacheProblem(problem, out);
     else if (!problem.empty()) out.cache_message = problem;
@@ -467,7 +489,7 @@ OpenedTableFile openTableFile(const std::string& path, Verify verify, Load load,
     OpenedTableFile out = readStructure(mapping, path);
     const TableCacheConfig config = cache == Cache::Use && worthCaching(out) ? tableCacheConfig() : TableCacheConfig{};
     if (config.enabled) {
-        openThroughCache(*mapping, config, verify, out);
+        openThroughCache(*mapping, config, verify, load, out);
         return out;
     }
     if (!config.problem.empty()) {

@@ -150,11 +150,27 @@ TEST_CASE("a damaged, truncated or stale cache file is ignored and rewritten") {
         REQUIRE(std::rename(other_cache.c_str(), cache_file.c_str()) == 0);
         CHECK(openedWith(Verify::Structure) == CacheUse::Written);
     }
-    SECTION("a flipped byte inside a section: its digest finds it under either Verify") {
-        corrupt(cache_file, size - 40);
-        const Table structure = Table::open(sourceTable(), Verify::Structure);
-        CHECK(structure.info().cache == CacheUse::Written);
-        CHECK(sameLookups(everyLookup(structure), expected));
+    SECTION("a flipped byte inside a section: Verify::Full's digest finds it") {
+        corrupt(cache_file, size - 72);
+        const Table full = Table::open(sourceTable(), Verify::Full);
+        CHECK(full.info().cache == CacheUse::Written);
+        CHECK(sameLookups(everyLookup(full), expected));
+    }
+    SECTION("a wrong source digest: Verify::Full finds it, Verify::Structure does not read it") {
+        corrupt(cache_file, size - 1);
+        CHECK(openedWith(Verify::Structure) == CacheUse::Hit);
+        const Table full = Table::open(sourceTable(), Verify::Full);
+        CHECK(full.info().cache == CacheUse::Written);
+        CHECK_THAT(full.info().cache_message, Catch::Contains("does not match its source's SHA-256"));
+        CHECK(sameLookups(everyLookup(full), expected));
+    }
+    SECTION("a second hard link to the entry") {
+        const std::string other = cache_file.substr(0, cache_file.find_last_of('/')) + "/second-name";
+        REQUIRE(::link(cache_file.c_str(), other.c_str()) == 0);
+        const Table t = Table::open(sourceTable(), Verify::Structure);
+        CHECK(t.info().cache == CacheUse::Written);
+        CHECK_THAT(t.info().cache_message, Catch::Contains("has 2 hard links, not 1"));
+        ::unlink(other.c_str());
     }
     // Rewritten whole: the next open of any kind hits, and answers as decompressing does.
     const Table after = Table::open(sourceTable(), Verify::Full);
@@ -474,7 +490,9 @@ TEST_CASE("a victim running as another user is not served an entry planted in a 
     CHECK_THAT(r.text, Catch::Contains("is owned by uid 0, not by this user (uid 65534)"));
 }
 
-TEST_CASE("an entry in the user's own folder with forged CRCs is replaced, under either Verify") {
+// Verify::Structure maps an entry of the user's own folder without hashing it (only the user can
+// have written it, runtime/table_cache.h); Verify::Full checks its SHA-256.
+TEST_CASE("an entry in the user's own folder with forged CRCs is replaced under Verify::Full") {
     std::vector<unsigned char> poisoned;
     const std::string name = poisonedEntry(poisoned);
     // Forge the geometry section's CRC back to the directory's: 4 bytes of the last entry's
@@ -484,7 +502,7 @@ TEST_CASE("an entry in the user's own folder with forged CRCs is replaced, under
     REQUIRE(rec.kind == uint32_t(SectionKind::Geometry));
     forgeCrc(&poisoned[rec.offset], rec.raw_bytes, rec.raw_bytes - 16, rec.raw_crc);
     REQUIRE(crc32(&poisoned[rec.offset], rec.raw_bytes) == rec.raw_crc);
-    for (const Verify verify : {Verify::Full, Verify::Structure}) {
+    for (const Verify verify : {Verify::Full}) {
         isoplane_test::TempDir dir;
         const std::string folder = dir.file("cache");
         plant(folder, name, poisoned);
@@ -497,15 +515,18 @@ TEST_CASE("an entry in the user's own folder with forged CRCs is replaced, under
     }
 }
 
-TEST_CASE("an entry rewritten or truncated after the open changes nothing the table answers") {
+// Copied hits: Verify::Full, and Verify::Structure with Load::Read (a Verify::Structure hit with
+// Load::Map maps the entry, as an uncompressed table file is mapped).
+TEST_CASE("an entry rewritten or truncated after a copied hit changes nothing the table answers") {
     CacheFolder cache;
     const std::vector<LookupResult> expected = everyLookup(Table::open(sourceTable(), Verify::Full, Load::Map, Cache::Off));
     const std::string cache_file = Table::open(sourceTable(), Verify::Structure).info().cache_file;
     for (const bool truncate_it : {false, true})
         for (const Verify verify : {Verify::Structure, Verify::Full}) {
-            Table::open(sourceTable(), Verify::Structure);  // an intact entry again
+            // An intact entry again (Verify::Full: a mapped hit would not hash the rewritten one).
+            Table::open(sourceTable(), Verify::Full);
             const ChildResult r = inChildWithErrors([&] {
-                const Table t = Table::open(sourceTable(), verify);
+                const Table t = Table::open(sourceTable(), verify, verify == Verify::Full ? Load::Map : Load::Read);
                 if (t.info().cache != CacheUse::Hit) return 3;
                 if (truncate_it) {
                     if (truncate(cache_file.c_str(), 4096) != 0) return 4;
@@ -656,4 +677,23 @@ TEST_CASE("an entry of several digest chunks reads back as written, and a flippe
         CHECK(damaged.status == TableCacheEntry::Status::Damaged);
         CHECK_THAT(damaged.problem, Catch::Contains("does not match its SHA-256"));
     }
+}
+
+TEST_CASE("a source rewritten with the same bytes, or replaced by a copy, gets an entry of its own") {
+    CacheFolder cache;
+    isoplane_test::TempDir dir;
+    const std::string source = dir.file("isoplane-r6-copy.iptab");
+    const std::vector<unsigned char> bytes = isoplane_test::readBytes(sourceTable());
+    isoplane_test::writeBytes(source, bytes);
+    const Table first = Table::open(source, Verify::Structure);
+    REQUIRE(first.info().cache == CacheUse::Written);
+    CHECK(Table::open(source, Verify::Structure).info().cache == CacheUse::Hit);
+    // The same bytes written again: a new change time, so a new key; nothing here hashes the
+    // source, and the entry of the old identity is never offered for it.
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    isoplane_test::writeBytes(source, bytes);
+    const Table again = Table::open(source, Verify::Structure);
+    CHECK(again.info().cache == CacheUse::Written);
+    CHECK(again.info().cache_file != first.info().cache_file);
+    CHECK(sameLookups(everyLookup(again), everyLookup(Table::open(source, Verify::Full, Load::Map, Cache::Off))));
 }
