@@ -4,7 +4,9 @@
 //   - first: Cache::Use with no cache file, so the open decompresses and writes it;
 //   - repeated: Cache::Use with the cache file in place, so the open reads and verifies it;
 //   - repeated-held: the same while another Table of the process holds the table, whose
-//     verified copy the open then shares.
+//     copy the open then shares;
+//   - new-process: the open of a hit timed inside a fresh process (this program run again with
+//     --open-once), which knows nothing of the table beforehand, as a renderer's start.
 // each with Verify::Structure (a renderer's open) and Verify::Full (an audit's). The cache folder
 // is a fresh temporary one, so the user's own cache is neither used nor filled.
 //   table_open_bench [--repeats N] [--tables DIR] [--r LIST]   (default 9, tables/generated, 8,10)
@@ -12,6 +14,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,13 +36,42 @@ const char* cacheUseName(CacheUse c) {
         case CacheUse::Hit: return "hit";
         case CacheUse::Written: return "written";
         case CacheUse::Unavailable: return "unavailable";
+        case CacheUse::Refused: return "refused";
     }
     return "?";
+}
+
+// --open-once PATH VERIFY: one timed Table::open, its milliseconds on standard output; exit 1
+// unless it hit the cache.
+int openOnceAndPrint(const char* path, const char* verify) {
+    const double t0 = isoplane_bench::now();
+    const Table t = Table::open(path, std::strcmp(verify, "full") == 0 ? Verify::Full : Verify::Structure);
+    const double seconds = isoplane_bench::now() - t0;
+    std::printf("%.6f\n", 1e3 * seconds);
+    return t.info().cache == CacheUse::Hit ? 0 : 1;
+}
+
+// The median of `repeats` new-process opens (openOnceAndPrint), in seconds; -1 on a failure.
+double newProcessOpenSeconds(const std::string& path, Verify verify, int repeats) {
+    char self[4096] = {};
+    if (::readlink("/proc/self/exe", self, sizeof self - 1) <= 0) return -1;
+    std::vector<double> times;
+    for (int i = 0; i < repeats; ++i) {
+        const std::string command = std::string("'") + self + "' --open-once '" + path + "' " + verifyName(verify);
+        FILE* child = ::popen(command.c_str(), "r");
+        double ms = -1;
+        if (!child || std::fscanf(child, "%lf", &ms) != 1) ms = -1;
+        if (child && ::pclose(child) != 0) ms = -1;
+        if (ms < 0) return -1;
+        times.push_back(ms / 1e3);
+    }
+    return isoplane_bench::median(times);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    if (argc == 4 && !std::strcmp(argv[1], "--open-once")) return openOnceAndPrint(argv[2], argv[3]);
     int repeats = 9;
     std::string tables = std::string(ISOPLANE_SOURCE_DIR) + "/tables/generated";
     std::vector<int> ranges = {8, 10};
@@ -94,13 +126,14 @@ int main(int argc, char** argv) {
                 const Table holder = Table::open(path, verify, Load::Map, Cache::Use);
                 held = isoplane_bench::medianSeconds(repeats, [&] { openOnce(Cache::Use, CacheUse::Hit); });
             }
+            const double new_process = newProcessOpenSeconds(path, verify, repeats);
             struct stat cs {};
             ::stat(cache_file.c_str(), &cs);
             const struct {
                 const char* mode;
                 double seconds;
             } rows[] = {{"uncached", uncached}, {"first", isoplane_bench::median(first_times)}, {"repeated", repeated},
-                        {"repeated-held", held}};
+                        {"repeated-held", held}, {"new-process", new_process}};
             for (const auto& row : rows)
                 std::printf("{\"bench\": \"table_open\", \"r\": %d, \"verify\": \"%s\", \"mode\": \"%s\", \"median_ms\": %.3f, "
                             "\"repeats\": %d, \"file_bytes\": %lld, \"cache_bytes\": %lld}\n",
