@@ -148,12 +148,14 @@ enum class Load {
 //        ISOPLANE_CACHE_MAX_MB bounds its size (default 1024; least recently used entries go).
 //        The folder and its files must be the user's own and writable by nobody else, and no
 //        symbolic link is followed: anything else is refused with a message (CacheUse::Refused)
-//        and the table decompressed in memory. The copy is keyed by the SHA-256 of the source
-//        file's bytes, and at every hit read whole into private memory and checked against its
-//        SHA-256 before use, so a copy changed on disk, before or after the open, never reaches
-//        the table; a copy that fails is replaced. A folder that cannot be written means
-//        decompressing in memory (TableInfo::cache says which happened). A hit thus reads the
-//        source and the copy whole whatever the Verify and Load options.
+//        and the table decompressed in memory. The copy is keyed by the source file's identity
+//        (device, inode, size, modification and change times) and header, so a changed source
+//        gets a copy of its own. Verify::Structure maps a hit (Load::Read reads it), since only
+//        the user can have written a file in such a folder; Verify::Full reads it whole into
+//        private memory and checks its SHA-256 and the source's before use, so a copy changed on
+//        disk, before or after the open, never reaches the table; a copy that fails is replaced.
+//        A folder that cannot be written means decompressing in memory (TableInfo::cache says
+//        which happened).
 //   Off: always decompress in memory.
 // Tables under 1 MiB decompressed (r <= 5) are never cached: they decode in well under 1 ms.
 enum class Cache : uint8_t { Use, Off };

@@ -17,6 +17,9 @@
 // change time, which no user can set, so a source rewritten, replaced or crafted never shares an
 // entry with the file an entry was made from, and naming a hit costs no read of the source.
 //
+// An entry is the raw copy (below), a 32-byte SHA-256 of the key and those bytes, and the 32-byte
+// source digest (tableCacheSourceDigest) of the bytes it was decoded from.
+//
 // Hits. Under Verify::Structure a hit maps the entry privately and read-only after those
 // checks and checks its size, header and directory against what the source implies
 // (Load::Read copies it into private memory instead). Under Verify::Full the whole entry is read
