@@ -4,7 +4,9 @@
 // layout a source would imply is taken from the input's own header and directory, so that
 // inputs reach past the layout check. Its first byte chooses whether the harness appends the
 // right digest (the bytes then reach the table reader) or leaves the input as it is (the digest
-// check refuses nearly all). The seeds begin with that byte.
+// check refuses nearly all). The seeds begin with that byte. Every input is also read as a
+// Verify::Structure hit reads it, mapped without its digest, which must then pass the layout
+// check and answer look-ups just as safely.
 #include <sys/stat.h>
 
 #include <cstdint>
@@ -92,6 +94,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         lookups(entry.bytes.get(), layout.file_bytes);
     } else if (add_digest && entry.status == TableCacheEntry::Status::Missing) {
         __builtin_trap();
+    }
+    // A Verify::Structure hit: mapped, no digest, the same layout check.
+    const TableCacheEntry mapped = readTableCacheEntry(cache, name, key, layout, TableCacheRead::Map);
+    if (mapped.status == TableCacheEntry::Status::Read) {
+        if (!matchesRawCopyLayout(mapped.bytes.get(), layout.file_bytes, layout)) __builtin_trap();
+        lookups(mapped.bytes.get(), layout.file_bytes);
     }
     return 0;
 }
