@@ -64,9 +64,9 @@ void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>
 
 
 bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
-                             bool with_shapes, double refine) {
+                             bool with_shapes, double refine, const std::vector<double>& geometry_key) {
     if (table_key == table_key_ && d == d_ && sameLighting(lighting, lighting_) && shapes_current_ == with_shapes &&
-        refine == refine_) {
+        refine == refine_ && geometry_key == geometry_key_) {
         pages_used_.store(0);
         ++use_epoch_;
         return true;
@@ -74,6 +74,7 @@ bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 
     table_key_ = table_key;
     shapes_current_ = with_shapes;
     refine_ = refine;
+    geometry_key_ = geometry_key;
     reset(lighting, d);
     return false;
 }

@@ -41,6 +41,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "render/coverage.h"
 #include "render/shading.h"
@@ -77,8 +78,11 @@ public:
     // with FragmentShapes, keepShapes() called first) is the last image's. Returns true when it
     // kept them.
     // refine: the refinement bound the shapes' refine flags were set for (-1: off).
+    // geometry_key: every other number the caller's geometry function reads (the image's scale,
+    // the coverage view's constants, whether it shades the entries): entries are kept only when it
+    // is the last image's too, compared exactly.
     bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
-                 bool with_shapes = false, double refine = -1);
+                 bool with_shapes = false, double refine = -1, const std::vector<double>& geometry_key = {});
     ~IntensityTable();
     IntensityTable(const IntensityTable&) = delete;
     IntensityTable& operator=(const IntensityTable&) = delete;
@@ -194,6 +198,7 @@ private:
     const void* table_key_ = nullptr;
     bool shapes_current_ = false;  // the entries of this epoch were computed with their shapes
     double refine_ = -1;           // and for this refinement bound
+    std::vector<double> geometry_key_;  // and for this geometry (prepare)
 };
 
 // Unpacks an entry's colour to [0, 1].

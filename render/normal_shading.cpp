@@ -69,7 +69,8 @@ void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3
 uint32_t NormalShading::computeHeadlight(int bin) {
     // Any view will do: the colour is a function of n.(-d). Here d = -z, n in the x-z plane.
     const double c = -1 + (bin + 0.5) * 2.0 / kHeadlightBins;
-    const std::array<double, 3> rgb = shade(lighting_, {std::sqrt(std::max(0.0, 1 - c * c)), 0, c}, {0, 0, -1});
+    // headlight_lighting_, not lighting_: the octahedral table may have been prepared since.
+    const std::array<double, 3> rgb = shade(headlight_lighting_, {std::sqrt(std::max(0.0, 1 - c * c)), 0, c}, {0, 0, -1});
     uint32_t e = kHeadlightReady;
     for (int k = 0; k < 3; ++k) e |= uint32_t(rgb[k] * 255.0 + 0.5) << (8 * k);
     headlight_[size_t(bin)].store(e, std::memory_order_relaxed);

@@ -202,16 +202,34 @@ void setUpGrid(Traversal& t, const Volume& volume, const MinMaxBlocks& mb, const
     t.r = info.r;
 }
 
-// The intensity table for this view and lighting (kept while they stay: then its entries are
-// reused) and, for gradient normals or refined sub-cells, the shading of real normals. Returns
-// whether the intensity entries were reused.
+// What an intensity entry's geometry (Traversal's geometryOf) reads besides the tuple, the table,
+// the view direction, the lighting and the refinement bound: the image's scale through the area
+// factor, whether the entry carries its colour, and with coverage the view's constants its shape
+// is made for (which change with the scale and the footprint, not only with the direction).
+std::vector<double> intensityGeometryKey(const Traversal& t) {
+    std::vector<double> key{t.area_factor, t.normals == NormalSource::Table ? 1.0 : 0.0};
+    if (const CoverageView* v = t.coverage_view) {
+        for (const auto* a : {&v->a, &v->b, &v->e}) key.insert(key.end(), a->begin(), a->end());
+        key.insert(key.end(), v->vertex0.begin(), v->vertex0.end());
+        for (const auto& s : v->step) key.insert(key.end(), s.begin(), s.end());
+        key.push_back(v->fixed_scale);
+        key.push_back(v->dilation);
+        for (const auto& c : v->corner) key.insert(key.end(), c.begin(), c.end());
+        for (const auto& c : v->corner_screen) key.insert(key.end(), c.begin(), c.end());
+    }
+    return key;
+}
+
+// The intensity table for this view and lighting (kept while they and the entries' geometry stay:
+// then its entries are reused) and, for gradient normals or refined sub-cells, the shading of real
+// normals. Returns whether the intensity entries were reused. t's view (setUpView) is set.
 bool prepareShading(Traversal& t, const Table& table, const RenderOptions& opt, const Camera& cam, bool coverage,
                     bool refine, std::unique_ptr<IntensityTable>& intensity_,
                     std::unique_ptr<NormalShading>& normal_shading_) {
     const int r = table.info().r;
     if (!intensity_ || intensity_->range() != r) intensity_ = std::make_unique<IntensityTable>(r, opt.lighting, cam.d);
     if (coverage) intensity_->keepShapes();
-    const bool reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine);
+    const bool reused = intensity_->prepare(opt.lighting, cam.d, &table, coverage, t.refine, intensityGeometryKey(t));
     if (opt.normals != NormalSource::Table || refine) {
         if (!normal_shading_) normal_shading_ = std::make_unique<NormalShading>();
         normal_shading_->prepare(opt.lighting, cam.d);
@@ -442,8 +460,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     }
     const bool refine = !std::isnan(opt.refine);
     if (refine) setUpRefinement(t, table, opt, coverage, coverage_view, projection.K, &subcell_view);
-    st.intensity_reused = prepareShading(t, table, opt, cam, coverage, refine, intensity_, normal_shading_);
     setUpView(t, cam, projection, volume_.spacing, opt);
+    st.intensity_reused = prepareShading(t, table, opt, cam, coverage, refine, intensity_, normal_shading_);
     orderVisibleBlocks(t, mb, projection, cam, opt, iso, straddling_);
     const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
     t.entries_touched = touched.get();

@@ -34,3 +34,7 @@ add_subdirectory(scene)
 isoplane_add_test(render_renderer_test
   SOURCES renderer_test.cpp
   LIBS isoplane_render isoplane_tablegen)
+# A renderer reused between images draws each as a fresh one does.
+isoplane_add_test(render_renderer_reuse_test
+  SOURCES renderer_reuse_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
