@@ -15,7 +15,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <list>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -157,21 +156,14 @@ public:
     FrameResult render(const RenderCommand& c, bool interactive);
 
 private:
-    // A renderer with the settings it renders (its options but --iso and --view), and the
-    // isovalue-and-pipeline key whose surface cells it keeps.
+    // A renderer, kept for every image of its kind whatever the options (a reused Renderer
+    // draws what a fresh one does), and the isovalue-and-pipeline key whose surface cells it
+    // keeps: they do not depend on the view or the scale.
     struct Pipeline {
         std::unique_ptr<Renderer> renderer;
         Image image;
-        std::string settings;
         std::string last_key;   // of its last render
         std::string cells_key;  // the surface cells it keeps; empty: none
-    };
-    // The last few renderers of one kind, the latest first: the fast pipeline switches between a
-    // few --scale levels, each keeping its own surface cells.
-    struct Pipelines {
-        std::list<Pipeline> recent;
-        size_t capacity;
-        Pipeline& get(const std::string& settings, const Volume& volume);
     };
     Pipeline& pipelineFor(const RenderCommand& c, bool moving, std::string* key);
     const Table& table(const RenderCommand& c);
@@ -190,7 +182,7 @@ private:
     mutable std::mutex mutex_;
     std::string failure_, status_ = "loading";
     std::map<std::string, Table> tables_;
-    Pipelines moving_{{}, 4}, resting_{{}, 2};
+    Pipeline moving_, resting_;
     // The last image at rest whose surface cells are not kept yet: collected when idle, so that
     // turning it from there reads them.
     std::unique_ptr<RenderCommand> uncollected_;
@@ -243,34 +235,12 @@ void Viewer::checkImageSize(const RenderCommand& c) const {
                          " pixels; isoview serves at most 4096 x 4096 (lower --scale)");
 }
 
-Viewer::Pipeline& Viewer::Pipelines::get(const std::string& settings, const Volume& volume) {
-    for (auto it = recent.begin(); it != recent.end(); ++it)
-        if (it->settings == settings) {
-            recent.splice(recent.begin(), recent, it);
-            return recent.front();
-        }
-    recent.emplace_front();
-    recent.front().renderer = std::make_unique<Renderer>(volume);
-    recent.front().settings = settings;
-    if (recent.size() > capacity) recent.pop_back();
-    return recent.front();
-}
-
-// A renderer is kept only while the isovalue and the view change, as in isorender's sequences:
-// after other changes (a table of another r, then other lights; another --scale with kept
-// surface cells) a reused renderer was seen to give other pixels than a fresh one.
 Viewer::Pipeline& Viewer::pipelineFor(const RenderCommand& c, bool moving, std::string* key) {
-    std::string settings;
-    for (size_t i = 0; i < c.args.size(); ++i) {
-        if ((c.args[i] == "--iso" || c.args[i] == "--view") && i + 1 < c.args.size()) {
-            ++i;
-            continue;
-        }
-        settings += c.args[i] + '\n';
-    }
     *key = json::shortestNumber(c.opt.iso) + "|" + c.table.path() + "|" + quantModeName(c.opt.quant) +
            compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals);
-    return (moving ? moving_ : resting_).get(settings, volume_);
+    Pipeline& p = moving ? moving_ : resting_;
+    if (!p.renderer) p.renderer = std::make_unique<Renderer>(volume_);
+    return p;
 }
 
 void Viewer::collectWhenIdle() {
@@ -310,8 +280,7 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     p.cells_key = kept == "built" || kept == "reused" ? key : "";
     // Collected when the user turned this isovalue just before (they will likely turn it again);
     // not after a new isovalue, whose collection would delay the next one.
-    const bool turned = !moving_.recent.empty() && moving_.recent.front().last_key.rfind(
-                                                      json::shortestNumber(c.opt.iso) + "|", 0) == 0;
+    const bool turned = moving_.last_key.rfind(json::shortestNumber(c.opt.iso) + "|", 0) == 0;
     if (!interactive && turned && p.cells_key.empty() && key != too_many_cells_key_) uncollected_ = std::make_unique<RenderCommand>(c);
     const auto t0 = std::chrono::steady_clock::now();
     out.body = [&] {
