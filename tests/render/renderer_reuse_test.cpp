@@ -77,7 +77,8 @@ std::string describe(const std::vector<Step>& steps, const std::vector<size_t>& 
              std::to_string(o.view.azimuth_deg) + "," + std::to_string(o.view.elevation_deg) + " scale " +
              std::to_string(o.view.scale) + " lights " + std::to_string(o.lighting.lights.size()) +
              (o.lighting.lights[0].headlight ? " headlight" : " directional") + " " + compositeModeName(o.composite) +
-             " " + normalSourceName(o.normals) + (o.keep_surface_cells ? " kept" : "") + "\n";
+             " " + normalSourceName(o.normals) + " " + quantModeName(o.quant) + (o.keep_surface_cells ? " kept" : "") +
+             "\n";
     }
     return s;
 }
@@ -96,7 +97,7 @@ std::vector<Step> randomSteps(uint32_t seed, size_t count, const std::vector<dou
     for (size_t k = 0; k < count; ++k) {
         // Change one to three options at a time, as a viewer does.
         for (size_t changes = 1 + pick(3); changes > 0; --changes) {
-            switch (pick(7)) {
+            switch (pick(8)) {
                 case 0: s.r = 4 + int(pick(5)); break;
                 case 1: s.opt.iso = isos[pick(isos.size())]; break;
                 case 2: {
@@ -110,6 +111,7 @@ std::vector<Step> randomSteps(uint32_t seed, size_t count, const std::vector<dou
                     s.opt.normals = pick(3) == 0 ? NormalSource::Table : pick(2) ? NormalSource::Central : NormalSource::Gradient;
                     s.opt.composite = pick(3) == 0 ? CompositeMode::Add : CompositeMode::Coverage;
                     break;
+                case 6: s.opt.quant = pick(2) ? QuantMode::Cell : pick(2) ? QuantMode::Clamp : QuantMode::Scale; break;
                 default: s.opt.keep_surface_cells = !s.opt.keep_surface_cells; break;
             }
         }
