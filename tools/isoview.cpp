@@ -528,7 +528,14 @@ int run(int argc, char** argv) {
     worker.setIdleTask([&viewer] { viewer.collectWhenIdle(); }, std::chrono::milliseconds(150));
     const int port = bindPort(server, startup);
     if (port < 0) throw Error("cannot listen on 127.0.0.1:" + std::to_string(startup.port) + (startup.port_given ? "" : " or the next 19 ports"));
-    std::thread listener([&server] { server.listen_after_bind(); });
+    std::atomic<bool> listen_returned{false};
+    std::thread listener([&server, &listen_returned] {
+        server.listen_after_bind();
+        listen_returned = true;
+    });
+    // httplib's stop() does nothing until listen has begun (is_running): a stop that came first
+    // (a load failing at once) would leave the listener in accept for ever. Wait for it.
+    while (!server.is_running() && !listen_returned) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     const std::string url = "http://127.0.0.1:" + std::to_string(port) + "/?token=" + token;
     std::printf("%s\n", url.c_str());
     std::fflush(stdout);
