@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.20)
 project(isoplane VERSION 0.3.0 LANGUAGES C CXX)
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """pip's build of isoplane: CMake configures and builds the tree (no tests, no benchmarks) and
 installs its python, tools and (optionally) tables components into the package folder:
 

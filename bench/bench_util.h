@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared helpers for the benchmarks: wall-clock timing and medians. Benchmarks print one JSON
 // object per line; compare figures from one run side by side (the machine is shared and noisy).
 #pragma once

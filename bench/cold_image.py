@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The cold first image against the warm ones, for several renderer builds side by side.
 
     bench/cold_image.py [--variant LABEL=BINDIR[,FLAGS]] ... [--case SPEC:ISO] ... [--threads T]

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """isoview measured in the browser (headless Chromium through selenium): what a user sees, frames
 drawn on the page's canvas, with the request, render, PNG encoding, transport and decoding all
 included. One JSON line per measurement:

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The race against Flying Edges (docs/peer-race.md): isoplane against VTK's vtkFlyingEdges3D plus an
 OpenGL render of the mesh, for the same view and image size, measured in one run.
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PNG image-data encoding of rendered frames: isoplane's run-matching deflate
 // (formats/image/png_deflate.h) against libpng with zlib at level 1 and the Sub filter (the encoder
 // isoplane used before), alternated per repeat, on the samples writePng would store for each PNG

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """How soon Ctrl-C stops a render of the isoplane Python module: a child process renders
 builtin:marschner-lobb:320 at scale 2 in a loop through one Renderer; SIGINT is sent after a
 delay that differs from run to run; the child stamps the moment its KeyboardInterrupt arrives.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Batched table look-ups from Python against lookup_bench's batched C++ figure, side by side.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/python_lookup_bench.py [--bin build/bin] [--count 1000000]

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Warm renders through isoplane.Renderer for several builds of the Python module side by side:
 the wall time of one render() call as Python sees it (the call's own cost included: argument
 checks, the watched render thread, the image array) and the renderer's render_s.

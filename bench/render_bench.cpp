@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // render_bench: per-stage times and throughput of the renderer (docs/renderer.md, "Speed").
 // One JSON line per run:
 //   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL]

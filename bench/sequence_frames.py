@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The warm frames of an isorender sequence (a turntable) for several builds or settings side by
 side: CPU and wall time per frame, which a shared machine's load moves less when compared within
 one run.

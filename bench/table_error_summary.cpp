@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // table_error_bench [--r R]: per-entry cost of the table error (tablegen/entry_error.h), one
 // JSON line per stage: the trilinear surface at several subdivisions, the surface with
 // moments, and the Ceres orthogonal fit, over every exact48 class of r (default 5), one thread.

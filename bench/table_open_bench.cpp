@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table open time with and without the decompressed-table cache (runtime/table_cache.h): the
 // median wall time of Table::open on the standard r = 8 and r = 10 tables (zstd-compressed)
 //   - uncached: Cache::Off, every open decompresses (what every start paid before the cache);

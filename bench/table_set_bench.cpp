@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Wall and CPU time of writing the standard table set (tablegen/table_set.h: r = 2..10 x the three
 // standard methods, exact48, midpoint levels, zstd level 3) into a temporary folder, per thread
 // count; one JSON line per thread count with the medians over the repeats, and the first run

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 add_executable(tablegen_bench ${CMAKE_CURRENT_LIST_DIR}/tablegen_bench.cpp)
 target_link_libraries(tablegen_bench PRIVATE isoplane_tablegen)
 add_executable(lookup_bench ${CMAKE_CURRENT_LIST_DIR}/lookup_bench.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table generation throughput (docs/tables.md, "Performance"): entries per second per core of the fast path
 // (tablegen/entry.h: exact integer fits, dominant-axis clipping) against the straightforward
 // baseline (tablegen/baseline_entry.h: Eigen QR per entry, generic 3-D polygon clipper), per

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The turntable race: an N-frame turntable of one volume rendered by isoplane in one `isorender`
 process against VTK re-rendering its Flying Edges mesh for the same N views, run side by side.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The --variant LABEL=BINDIR[,FLAGS] option the side-by-side benchmarks share (cold_image.py,
 sequence_frames.py): a label for the output, the folder of the build's programs, and the
 programs' extra options separated by spaces."""

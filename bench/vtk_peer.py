@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The polygonal peer of isoplane: VTK's vtkFlyingEdges3D plus an OpenGL render of the mesh, on
 exactly isorender's pixel grid, camera and lighting (docs/accuracy.md, docs/peer-race.md).
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Header-only helpers below every other layer, standard library and POSIX only: the thread pool,
 # huge-page memory and the uninitialized large arrays built on it.
 add_library(isoplane_parallel INTERFACE)

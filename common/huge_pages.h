@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Memory for large buffers that are written soon after they are allocated: images, coverage
 // masks, min-max blocks, sample volumes. Standard library and POSIX only, so every layer can use it.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Large arrays that are written in full before they are read (a table's entries, an
 // enumeration's arrays, compressed sections), in the huge-page memory of common/huge_pages.h.
 // On the VM this project is measured on, 256 MiB first touched one byte per page took 0.9 s in

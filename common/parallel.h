@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The tree's one thread pool: fork-join over the indices [0, n), standard library only, so that
 // every layer can use it. Two ways to split the work:
 //   parallelFor(n, threads, body(begin, end)): `threads` contiguous chunks of equal size, fixed

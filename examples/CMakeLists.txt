@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A program outside isoplane that uses an installed isoplane: build it against an install prefix,
 #   cmake -S examples -B build-examples -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build-examples
 # lookup_cpp uses the C++ API, lookup_c the C API; both print the same line for the same tuple.

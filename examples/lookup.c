@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /* Opens the table given on the command line and looks up one 8-tuple with the C API:
  *   lookup_c TABLE v0 v1 v2 v3 v4 v5 v6 v7 */
 #include <stdio.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Each on-disk format lives in its own folder with its SPEC.md, reader and writer.
 # file_io: whole-file reads and atomic writes, shared by every writer.
 add_library(isoplane_file_io STATIC file_io.cpp)

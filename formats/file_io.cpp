@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Atomic writes: temporary file in the destination folder + fsync + rename(2) (formats/file_io.h),
 // with the destination checked first and the temporary files removed on the catchable signals.
 #include "formats/file_io.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Whole-file reads and atomic whole-file writes, shared by every writer of isoplane's formats
 // (tables, images, manifests, HDF5 exports): a reader never sees a half-written file, and a
 // failed or interrupted write leaves nothing behind that can be caught.

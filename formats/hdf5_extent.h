@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What an HDF5 dataset can hold, checked before anything of its declared size is allocated: a
 // few KB of file can declare terabytes (chunks never written read back as the fill value, and the
 // library fills whatever the reader allocated), so a reader compares the declared bytes with the

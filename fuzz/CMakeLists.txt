@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # libFuzzer targets, one per parser and one for the PNG encoder (scripts/fuzz.sh builds and runs them all; seeds in
 # fuzz/corpus/<target>/). libFuzzer ships with clang only. The parsers' sources are compiled
 # into object libraries with coverage and sanitizer instrumentation, rather than linked from the

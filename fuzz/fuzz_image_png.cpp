@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the PNG reader (formats/image/png_read.cpp, through libpng): any bytes
 // must give an image or an isoplane::Error.
 #include "formats/image/image_io.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the raw float RGBA reader (formats/image/raw_rgba.cpp, "IPRGBA32"): any
 // bytes must give an image or an isoplane::Error.
 #include "formats/image/image_io.h"

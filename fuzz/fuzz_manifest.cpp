@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the table manifest parser (tablegen/manifest.cpp, tables/MANIFEST.tsv):
 // any text must give rows or an isoplane::Error, and every row it gives is well formed.
 #include "tablegen/manifest.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the PNG image-data encoder (formats/image/png_deflate.cpp), the one encoder
 // isoplane writes itself: the first two bytes choose the pixel size (1..8) and the row length, the
 // rest are the samples; zlib's inflate must give back exactly their Sub-filtered rows.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the scene-table path (tablegen --scene): a small volume made of the
 // input's bytes -> its surface cells' quantized tuples (render/scene/scene_tuples.cpp) -> a
 // scene subset of the exact48/96 table -> the file's bytes (formats/table/table_writer.cpp) ->

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the table cache's entry reader (runtime/table_cache.cpp): any bytes in
 // an entry file must be refused (damaged, unsafe) or read and then answer look-ups, never a
 // crash, a hang or a read past the buffer. The input is the entry's table bytes; the raw-copy

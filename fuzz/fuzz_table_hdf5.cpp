@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the HDF5 table importer (formats/table/table_hdf5.cpp, tableh5 import).
 // The importer reads a file by name and writes a table file, so each input goes to a
 // per-process file and the table to another; an input that imports must give a table the

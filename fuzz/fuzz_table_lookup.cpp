@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for what a renderer does with a table it was handed: open with
 // Verify::Structure (header and directory only, mapped sections unchecked), then look up. Every
 // look-up must be memory-safe for any file that opens, and the four look-up paths must agree.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the table file reader (runtime/table_reader.cpp) with Verify::Full:
 // any bytes must give a table or an isoplane::Error, never a crash, a hang or a read past the
 // buffer; a table that opens answers look-ups. In memory (Table::openMemory): no file per input.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared by the fuzz targets whose readers take a path (volumes, images): a private folder under
 // $TMPDIR (default /tmp) for this process, removed at exit, so that parallel fuzzers (-jobs,
 // -workers) never share a file. Also the memory cap that turns a header declaring gigabytes

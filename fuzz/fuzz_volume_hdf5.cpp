@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for the HDF5 volume reader (formats/volume/hdf5_reader.cpp). The reader opens
 // files by name, so each input is written to a per-process file; the dataset named is /volume
 // (the seeds' name) and, for a tenth of the inputs, /data, so that a missing dataset is reached

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for NIfTI-1: the header parser on the bytes alone, then the whole reader on
 // the same bytes as a .nii file, through the samples (gzip detected from the content, byte
 // swapping of big-endian files, vox_offset). Any input must give a volume or an isoplane::Error;

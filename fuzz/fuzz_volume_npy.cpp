@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for NumPy .npy: the header parser on the bytes alone, then the whole reader on
 // the same bytes as a .npy file, through the samples (both byte orders, C order mapped or read,
 // Fortran order reordered into memory). Any input must give a volume or an isoplane::Error; a

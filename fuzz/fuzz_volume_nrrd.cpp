@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libFuzzer target for NRRD: the header parser on the bytes alone, then the whole reader on the
 // same bytes as a file, through the samples (attached or detached raw, gzip, 'endian: big' byte
 // swapping, line and byte skips). Any input must give a volume or an isoplane::Error; a crash,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes the checked-in seed corpus of the fuzz targets (fuzz/corpus/<target>/) and the crafted
 // files of the hostile-input corpus (tests/hostile/files/). The files are small (a few KB) and
 // checked in; rerun after a format change:

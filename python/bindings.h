@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared pieces of the isoplane Python module (docs/python.md): how a Python object becomes an
 // isoplane Volume or Image without copying, and how each area registers its functions.
 //

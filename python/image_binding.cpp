@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Images between isoplane and numpy, and isoplane.compare: isocompare's metrics
 // (render/metrics/metrics.h) of an image against a reference.
 #include "python/bindings.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The isoplane Python module (docs/python.md): tables, volumes, the renderer, the reference ray
 // caster and the image metrics of the C++ library on numpy arrays, without copies where the
 // layout allows and with the GIL released during the work.

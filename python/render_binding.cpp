@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane.render and isoplane.reference: isorender's renderer (render/renderer.h) and isoref's
 // reference ray caster (render/reference/reference.h) on a numpy array or a volume file, with the
 // same defaults as the tools, so that the same settings give the same float image bit for bit.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane.Table and isoplane.generate: table files opened for look-ups (runtime/isoplane.h) and
 // written by the generator (tablegen/generate.h), with batch look-ups on numpy arrays.
 #include "python/bindings.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane.Volume: numpy arrays and volume files as isoplane Volumes, in place where the layout
 // allows (bindings.h states the axis order and the zero-copy rule).
 #include "python/bindings.h"

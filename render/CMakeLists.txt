@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The renderer library (its sources in render/sources.cmake), the reference ray caster, the image
 # metrics and the scene tuples.
 include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)

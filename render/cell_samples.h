@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // How the traversal reads a cell's samples: the inside/outside bits of sample rows and the
 // surface cells of a cell row (paper section 3: a cell holds surface when its vertices lie on both
 // sides of the level), the cell's real samples relative to its first one, and its gradients. Shared

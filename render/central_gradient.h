@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The renderer's central-difference normals: at each of a cell's 8 corner samples the central
 // difference of the samples along each axis (one-sided on the volume's border), interpolated
 // trilinearly at a point of the cell. It is the smooth normal of VTK's contour filters and of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 'add' compositing operator of paper section 4.4. The pixel A holds premultiplied colour and
 // coverage alpha_A; an incoming fragment B (premultiplied colour C_B = colour * alpha_B) is added
 // with F_A = 1 and F_B = min((1 - alpha_A) / alpha_B, 1): adjoining fragments of one surface fill

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sub-pixel coverage of a fragment's polygon: the slab form of the ray-plane-cell test derived in
 // coverage.h, in 16-bit fixed point with SSE4.1.
 #include "render/coverage.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sub-pixel coverage compositing: the alternative to the paper's 'add' (section 4.4) that closes.
 //
 // Why. The paper spreads a fragment's projected area evenly over its whole cell's projection

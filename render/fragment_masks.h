@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The slab test of render/coverage.h over a fragment's footprint, as an inline kernel that hands
 // each pixel's 4 x 4 sub-sample mask to the caller as it is made: the compositing loop unites it
 // with the pixel's mask at once, and pixels outside the image or the band are not tested at all.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Paged, lazily filled intensity table (paper section 4.2); see intensity_table.h for the layout
 // and the thread-safety argument.
 #include "render/intensity_table.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The intensity table of paper section 4.2: the colour reflected by the isoplane of each 8-tuple,
 // computed on demand and cached. r^4 page pointers are indexed by v0..v3; a page is a directory
 // of r^2 line pointers indexed by v4, v5, and a line holds the r^2 entries of v6, v7. A page and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Builds the min-max blocks of minmax_blocks.h in one pass over the volume, one row of blocks at a
 // time (see fillBlocks).
 #include "render/minmax_blocks.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Min-max blocks for empty-space skipping (the "spatial data structure" the paper
 // anticipates in section 6). The cells are grouped into blocks of kBlockCells^3; each block keeps
 // the minimum and maximum of its voxels, including the voxels it shares with the next block, so a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Octahedral normal codes and the per-view shading table of normal_shading.h.
 #include "render/normal_shading.h"
 

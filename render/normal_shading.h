@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shading by a quantized normal: the colour of a unit normal looked up in a per-view table indexed
 // by its octahedral code (Meyer et al., "On floating-point normal vectors", EGSR 2010), 2 x 9 bits,
 // bins under 0.4 degrees wide. It lets the renderer shade each cell with a normal from its real,

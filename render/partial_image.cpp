@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Replays recorded pixel changes with the operators' own float operations (partial_image.h).
 #include "render/partial_image.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Cell projection table of paper section 4.3: convex hull of the projected cell, then
 // Sutherland-Hodgman clipping of the hull against each footprint pixel at every marker position.
 #include "render/projection_table.h"

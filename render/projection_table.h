@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The cell projection table (paper section 4.3). With an orthographic view all cells project to
 // congruent polygons, so one cell is projected once: its 8 vertices, their convex hull, and the
 // hull's bounding-rectangle minimum corner, the projection marker (the paper's "lower left"; here

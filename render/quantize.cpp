@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Quantization maps (paper sections 3 and 5.1); the formulas and the topology guard are derived in
 // quantize.h.
 #include "render/quantize.h"

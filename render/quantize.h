@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Quantization of voxel values to the table's range 0..r-1 around the isovalue (paper sections 3
 // and 5.1). Every mode is one linear map around the isovalue,
 //     t = level' + (x - iso) * s,   q = clamp(roundHalfDown(t), 0, r-1),

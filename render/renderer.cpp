@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sets up one render (quantization, camera, tables, block order, bands) and runs the traversal of
 // traversal.cpp on a pool of threads, each taking whole bands of image rows. Bands do not share
 // pixels and every band composites its pixels' fragments in the one global visibility order, so

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane's renderer: the non-polygonal isosurface renderer of Durkin & Hughes 1994 (sections 3 to
 // 5) with empty-space skipping, occlusion culling and threads, and its coverage pipeline beyond the
 // paper (render/coverage.h). docs/renderer.md

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Block visit order and band split (render/schedule.h); the visibility-order argument is in traversal.h.
 #include "render/schedule.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Work order of the traversal: the front-to-back list of blocks to visit
 // with each block's pixel rectangle, and the split of the image into bands for the threads.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Blinn-Phong shading (the lighting model behind the intensity table of paper section 4.2): an
 // ambient term, and per directional light a Lambertian diffuse term and a specular highlight
 // around the half vector between the light and the eye.

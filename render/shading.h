@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The lighting model shared by isorender's intensity table (paper section 4.2) and the reference
 // ray caster: Blinn-Phong with ambient, diffuse and specular terms and directional lights.
 #pragma once

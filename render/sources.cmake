@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The renderer library: paper sections 3 to 5 and the traversal with skipping and threads (docs/renderer.md).
 add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/view.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The surface cells of one isovalue, kept for the images of a sequence (a turntable, a list of
 // views). Most of a cell's work in the traversal does not depend on the view: finding that the
 // cell straddles the level (paper section 3), its quantized tuple (sections 3 and 5.1), and beyond

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What one image's counters say of the table that drew it (RenderStats::table_answers_*). A table
 // can pass every checksum and still answer nonsense (crafted, or written by a broken generator):
 // that must not give a quiet blank or wrong image. The renderer counts, once per distinct tuple,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Front-to-back traversal of paper sections 3-4 with block skipping and occlusion culling: the
 // per-cell steps are the empty-cell test, quantization, isoplane look-up, back-face test, the
 // non-uniform transform of section 5.2, the intensity table (4.2), the cell projection table (4.3)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The front-to-back cell traversal (paper sections 3 and 4, with block skipping and occlusion).
 // Internal to the renderer: renderer.cpp sets a Traversal up and runs traverseBand() for each
 // horizontal band of the image, possibly on several threads.

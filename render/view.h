@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Orthographic view set-up shared by isorender and the reference ray caster, so that both use
 // exactly the same pixel grid (paper section 3: inter-pixel spacing equals inter-voxel spacing).
 //

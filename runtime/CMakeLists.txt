@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The runtime: standard library and zstd only. It reads table files: their spec (SPEC.md), layout
 # (table_layout.h) and reader live here; formats/table/ holds the writer and the HDF5 interchange.
 #

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CRC-32, slicing-by-8 (Kounavis & Berry, "A systematic approach to building high performance,
 // software-based CRC generators", 2005): eight table look-ups per 8 input bytes.
 #include "runtime/crc32.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // CRC-32 (the IEEE 802.3 polynomial, reflected, as zlib and PNG compute it), slicing-by-8.
 // The table file's section checksums (runtime/SPEC.md); tests cross-check it with zlib.
 #pragma once

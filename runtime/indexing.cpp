@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Ranking of 8-tuples (paper section 4.1; runtime/SPEC.md section "schemes").
 #include "runtime/indexing.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Canonical forms and entry indices of 8-tuples for the four table schemes (paper section 4.1;
 // the exact schemes are isoplane's, runtime/SPEC.md section "schemes").
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane runtime: the public interface a renderer or a validation tool uses to read isoplane
 // tables. Depends on the C++17 standard library and zstd only.
 //

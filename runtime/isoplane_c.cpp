@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The C API: every entry point catches every exception, since none may unwind into C.
 #include "runtime/isoplane_c.h"
 

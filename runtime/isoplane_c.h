@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /* isoplane C API: table files opened and looked up from C99 (or Rust, Julia, ctypes...) without
  * C++. A thin layer over isoplane::Table (isoplane.h), in the same library; the conventions of
  * isoplane.h apply (vertex numbering, the normal's direction, the entry flags).

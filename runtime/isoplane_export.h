@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /* ISOPLANE_API marks the runtime's public interface. The runtime library is compiled with hidden
  * visibility, so that a shared libisoplane exports its public API and nothing of its internals
  * (indexing, symmetry, the file reader), whose names may change between any two versions.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 /* The isoplane version. CMake refuses to configure when these numbers differ from the project
  * VERSION in the top-level CMakeLists.txt, so the header and the build cannot drift apart.
  * isoplane::version() and isoplane_version() return the version of the library actually linked,

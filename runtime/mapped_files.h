@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Files isoplane reads through mmap (uncompressed tables, raw volumes) and what happens when one
 // shrinks while mapped. A read of a mapped page past the file's new end raises SIGBUS, which by
 // default kills the process without a word; LMDB and SQLite document the same hazard for their

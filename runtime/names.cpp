@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Names of the enumerations in runtime/isoplane.h, as the tools and file names spell them.
 #include <cstring>
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """An isoplane table reader written from the format's specification (SPEC.md beside this file)
 alone, as a second implementation that checks the SPEC says enough: it shares no code with the C++
 runtime. Debian's python3 with numpy and zstandard (scripts/setup.sh installs them).

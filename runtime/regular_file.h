@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The one way isoplane opens a file it reads. Opening a FIFO for reading waits for a writer, and a
 // device such as /dev/zero or a terminal never ends, so an input named by a user (a table, a
 // volume, an image, a views list) would hang the process or grow its memory without bound. The

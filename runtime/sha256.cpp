@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SHA-256 after FIPS 180-4, section 6.2; on x86 with the SHA extensions, the same rounds by the
 // sha256rnds2/sha256msg1/sha256msg2 instructions as laid out in Intel's "Intel SHA Extensions"
 // (Gulley et al., 2013): the state held as ABEF and CDGH, two rounds per sha256rnds2, the

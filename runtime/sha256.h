@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SHA-256 (FIPS 180-4), for the golden checksums of tables/MANIFEST.tsv, which `sha256sum` can
 // check, and the table cache's content keys and entry digests (runtime/table_cache.h). A whole-file CRC-32 would not do: each table header ends with the CRC-32 of the bytes
 // before it, and CRC(M || CRC(M)) is the same for every M, so a whole-file CRC-32 never sees a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The cube's symmetry group, built once from its definition (runtime/symmetry.h) and checked by
 // tests/runtime/symmetry_test.cpp against the group axioms.
 #include "runtime/symmetry.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 48 symmetries of the unit cube (the hyperoctahedral group B3), as vertex permutations and as
 // signed 3x3 permutation matrices. Paper section 4.1: "rotations about the x-, y- and z-axes,
 // reflections ... and combinations of these".

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table look-ups (paper section 4.1, "In accessing the compressed table ... we apply the inverse
 // adjoint of this transformation in extracting the normal vector"): rank the tuple, read the
 // entry, carry the normal back with M^T (runtime/symmetry.h).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The decompressed-table cache (runtime/table_cache.h). The runtime depends on the standard
 // library and zstd only, so the folder checks, the atomic write and the sweep are its own.
 #include "runtime/table_cache.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The decompressed-table cache: a folder of raw copies of compressed table files, so that a
 // renderer pays zstd once per table instead of on every start, while the shipped files (and
 // their checksums in tables/MANIFEST.tsv) stay compressed.

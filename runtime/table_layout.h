@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // On-disk layout of an isoplane table file, version 1.0 (runtime/SPEC.md is the normative
 // text; these structs mirror it and static_asserts pin every offset). Plain data only: the views
 // over it are in runtime/table_reader.h and runtime/isoplane.h. All fields little-endian.

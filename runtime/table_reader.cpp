@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reader for table files, format 1.0 (runtime/SPEC.md). Validation order follows the
 // spec's "validation" section so that a damaged file reports its first problem.
 #include "runtime/table_reader.h"

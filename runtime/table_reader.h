@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading and validating isoplane table files (runtime/SPEC.md). Validation runs in tiers
 // and reports the first failure as a sentence that names the file:
 //   1. header: size, magic, version, header checksum, reserved bytes, parameters, counts;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The version of the linked library, for a program that wants to check it at run time against
 // the ISOPLANE_VERSION_* macros it was compiled with.
 #include "runtime/isoplane.h"

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds the libFuzzer targets (fuzz/CMakeLists.txt) with clang, AddressSanitizer and
 # UndefinedBehaviorSanitizer into ${BUILD_DIR:-build-fuzz}, and runs every target for SECONDS
 # (default 60) on a copy of its checked-in seed corpus (fuzz/corpus/<target>/), PARALLEL

@@ -1,4 +1,5 @@
 #!/bin/sh
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds isoplane with AddressSanitizer and UndefinedBehaviorSanitizer (-DISOPLANE_SANITIZE=ON,
 # Debug) and runs the test suite there. Any sanitizer report aborts the test that triggered it,
 # so a clean ctest run is a pass.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the Debian 12 packages that isoplane builds and tests with, and any further packages
 # named as arguments (scripts/setup-fuzz.sh). Idempotent: when every package is already installed
 # it does nothing.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Offline table generation: enumeration, fits, clipping, the slow reference path and the
 # straightforward baseline kept for the benchmark.
 add_library(isoplane_tablegen STATIC

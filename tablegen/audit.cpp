@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table audit (tablegen/audit.h).
 #include "tablegen/audit.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Auditing a table file against the slow reference path (tablegen/reference_entry.h) and the slow
 // canonical forms (runtime/indexing.h canonicalForm). Used by `tableaudit` and the tests.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Baseline entry computation (tablegen/baseline_entry.h).
 #include "tablegen/baseline_entry.h"
 

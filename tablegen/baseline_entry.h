@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The straightforward way to compute an entry, kept only as the benchmark's baseline
 // (bench/tablegen_bench.cpp): per entry, build the design matrix of the marked vertices and solve
 // it with Eigen's column-pivoting Householder QR, then clip a large square lying in the plane

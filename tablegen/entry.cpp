@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // computeEntry: paper section 4.1, with the decisions documented in tablegen/entry.h.
 #include "tablegen/entry.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // One isoplane table entry from one 8-tuple: marking, least-squares fit and clipping, exactly as
 // paper section 4.1 describes (the decisions where it is vague are in docs/tables.md):
 // - a vertex is above the level when v > level; the cell straddles when some vertex is above and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Per-entry table error against the trilinear isosurface, with the orthogonal plane fit (Ceres).
 # Built only when Ceres is installed; tableerror and its tests depend on it.
 if(TARGET Ceres::ceres OR TARGET ceres)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-entry error against the trilinear isosurface (derivation in tablegen/entry_error.h).
 #include "tablegen/entry_error.h"
 

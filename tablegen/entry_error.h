@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-entry error of an isoplane table against the trilinear isosurface of the same 8 quantized
 // values (the paper's section 6 names per-entry error as future work).
 //

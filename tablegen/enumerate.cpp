@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Class enumeration for the exact schemes (derivation in tablegen/enumerate.h).
 #include "tablegen/enumerate.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The entries of a scheme: which 8-tuple each entry holds and, for the exact schemes, the remap
 // from paper indices to classes (runtime/indexing.h describes both).
 //

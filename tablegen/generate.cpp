@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table generation (tablegen/generate.h).
 #include "tablegen/generate.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Generation of one table: every entry of a scheme computed with tablegen/entry.h, in parallel
 // chunks whose results depend only on the entry index (bytes identical for any thread count).
 #pragma once

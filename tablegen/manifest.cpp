@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The table manifest's parser (tablegen/manifest.h).
 #include "tablegen/manifest.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The table set's manifest (tables/MANIFEST.tsv, written by tablegen --manifest): one row per
 // table file, tab-separated: file, r, method, scheme, level, entries, bytes, sha256 of the file.
 // Lines starting with '#' are comments; blank lines are skipped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Orthogonal-distance plane fit with Ceres (derivation in tablegen/orthogonal_plane_fit.h).
 #include "tablegen/orthogonal_plane_fit.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The best plane to a surface in the orthogonal-distance sense: the error any plane must make,
 // as opposed to the paper's value fit of section 4.1.
 //

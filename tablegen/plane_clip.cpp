@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Plane-cube section area by dominant-axis projection (derivation in tablegen/plane_clip.h).
 #include "tablegen/plane_clip.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Area of the plane n . p = c inside the unit cube [0,1]^3 (paper section 4.1, "We clip this plane
 // to the bounds of the cell, compute the area remaining").
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-mask exact least-squares operators (derivation in tablegen/plane_fit.h).
 #include "tablegen/plane_fit.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Least-squares fit of f(p) = A x + B y + C z + D to the marked vertices of a cell (paper section
 // 4.1), in exact integer arithmetic.
 //

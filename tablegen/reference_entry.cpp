@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Slow reference entry (tablegen/reference_entry.h).
 #include "tablegen/reference_entry.h"
 

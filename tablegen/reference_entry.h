@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The slow, independent reference for one table entry, kept beside the fast path (zstd's
 // educational decoder is the model): the same specification (tablegen/entry.h), different code.
 // Marking walks an explicit list of the cube's 12 edges; the fit solves the 4x4 normal equations

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Generation and writing of a set of table files as one graph of tasks (tablegen/table_set.h).
 #include "tablegen/table_set.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writing a set of table files, e.g. the standard set (r = 2..10 x three methods, exact48, the
 // midpoint level; tables/MANIFEST.tsv), as one graph of tasks on the thread pool (TaskGraph):
 // per r its enumeration, then per file its fits in ranges of entries, the compression and

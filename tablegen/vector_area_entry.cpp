@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The vector-area method (derivation in tablegen/vector_area_entry.h).
 #include "tablegen/vector_area_entry.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The vector-area table method: the entry's area and normal are the exact vector area of the
 // trilinear isosurface patch of the cell's 8 values, A = ∫_S n dA (n = ∇t/|∇t|, towards
 // increasing values), stored as area |A| and normal A/|A|.

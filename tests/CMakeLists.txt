@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Tests mirror the source tree: tests/<area>/ holds the Catch2 tests of <area>/ (tests/render/
 # reference/ those of render/reference/, and so on); hardcases/, hostile/, package/, structure/
 # and python/ test the whole tree.

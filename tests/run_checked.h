@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // runCommand for the Catch tests that run programs: a program that did not exit normally (killed
 // by a signal, or not started) fails the test at once, whatever its output.
 #pragma once

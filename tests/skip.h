@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Skipping checks whose input file is absent, and only then. A test that needs a file outside
 // the tree (../shared/data) calls skipUnlessPresent(path) first: true when the file exists;
 // otherwise the skip is recorded and shown (a WARN naming the file) and the caller returns.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The one Catch2 main of every test executable. Debug builds trap floating-point invalid
 // operations and division by zero, so a NaN born anywhere under test stops the test where it is
 // born (libigl's practice). Skips are counted as tests/skip.h describes.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Helpers shared by the tests: a temporary folder removed at scope exit, file bytes, a program
 // run through the shell with its output captured, a body run in a child process, and the
 // invalid-operation trap switched off for a scope.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # One tools/<name>.cmake per command-line program (and per library the programs share), so that
 # each program's build lines sit with it. A new program gets its .cmake file and a line here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)

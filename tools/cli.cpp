@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The shared command-line parser, number checks, exit statuses and progress line (tools/cli.h).
 #include "tools/cli.h"
 

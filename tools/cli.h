@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The command-line parser every isoplane program shares, so that they all behave alike
 // (docs/tools.md): -h/--help and --version answered (exit 0), --quiet, "--name VALUE" and
 // "--name=VALUE", every numeric value checked (not a number, NaN, negative, out of range) with

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Small shared helpers for the command-line programs: strict number parsing and lists such as
 // "2..10" or "2,4,8". Every failure throws isoplane::Error naming the option.
 #pragma once

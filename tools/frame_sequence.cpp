@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 #include "tools/frame_sequence.h"
 
 #include <sys/stat.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The images one isorender process renders warm, one after the other: several views (a turntable
 // or a list of views) times several isovalues (a list or a sweep), each written to a file named
 // by a pattern with the frame number, with progress on a terminal and frames/s at the end.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoplane-hdf5-check FILE DATASET: reads one HDF5 dataset as isoplane's HDF5 reader does, in a
 // process of its own, and exits 0 when it read, 1 when the reader refused the file. It exists so
 // that the volume reader can let libhdf5 meet an untrusted file first where a crash costs only

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # What `cmake --install` puts beside the runtime (runtime/CMakeLists.txt) and the Python module
 # (python/CMakeLists.txt): the tools into bin/ (component "tools") and the standard table set into
 # share/isoplane/tables (component "tables"), where the installed tools look after the user's data

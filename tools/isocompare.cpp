@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isocompare: image metrics of an image against a reference (docs/reference.md).
 #include <cmath>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoref: the ground-truth reference image (docs/reference.md) on isorender's pixel grid.
 #include <cmath>
 #include <cstdio>

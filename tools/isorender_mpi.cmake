@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # isorender-mpi: the distributed renderer, built only where MPI is found (Debian: libopenmpi-dev).
 find_package(MPI QUIET COMPONENTS C)
 if(MPI_C_FOUND)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isorender-mpi: isorender's renderer on MPI for volumes that do not fit one machine
 // (docs/distributed.md). Each process reads one z slab of cells (with the ghost samples its cells'
 // normals need), renders it with the whole volume's camera while recording its pixel changes, and

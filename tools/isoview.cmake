@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # isoview: the browser viewer, a cpp-httplib server (Debian's libcpp-httplib-dev) on 127.0.0.1.
 # Its page (tools/isoview/page) is compiled in by tools/isoview/embed_page.cmake.
 add_library(isoplane_isoview STATIC ${CMAKE_CURRENT_LIST_DIR}/isoview_session.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview: a page on 127.0.0.1 that turns a volume's isosurface and slides its isovalue, every
 // image rendered as isorender renders it (tools/isoview_session.h). docs/guide/viewer.md.
 #include <httplib.h>

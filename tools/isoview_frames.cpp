@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's frame worker (tools/isoview_frames.h).
 #include "tools/isoview_frames.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's frames: one render at a time on one worker thread, and for each client (a browser
 // tab) only its newest request waits. A request that a newer one of its client overtakes before
 // its render starts is answered at once as superseded, so no queue builds up while the user

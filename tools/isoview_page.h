@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The files of isoview's page (tools/isoview/page), compiled into the program by
 // tools/isoview/embed_page.cmake, so that the page needs nothing from the disk or the internet.
 #pragma once

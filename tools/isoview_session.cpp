@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's requests as isorender command lines (tools/isoview_session.h).
 #include "tools/isoview_session.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // What isoview's page may ask for, as isorender command lines: the page's query parameters become
 // isorender options, parsed by isorender's own option declarations (tools/render_args.h), so that
 // the image served for a request is the image `isorender INPUT ARGS -o OUT.png` writes, and the

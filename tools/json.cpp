@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The tools' JSON writer (tools/json.h).
 #include "tools/json.h"
 

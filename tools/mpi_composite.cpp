@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Compositing of recorded pixel changes in tiles owned by their front-most process (mpi_composite.h).
 #include "tools/mpi_composite.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sort-last compositing of the partial images of a distributed render across MPI processes
 // (docs/distributed.md), from the pixel changes each process recorded (render/partial_image.h).
 //

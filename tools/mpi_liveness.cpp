@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The ring of heartbeats and the sleeping wait (mpi_liveness.h).
 #include "tools/mpi_liveness.h"
 

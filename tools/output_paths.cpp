@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Outputs that would replace inputs or each other (output_paths.h).
 #include "tools/output_paths.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The options of every program that renders with the isoplane renderer (isorender, isorender-mpi),
 // declared once on the shared parser (tools/cli.h) so that they are spelled, defaulted, checked
 // and described alike: the table (--r, --method, --level, --tables, --table), the renderer's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The command-line options isorender and isoref share — view, lights, colour, raw layout, output,
 // threads, statistics — parsed once, spelled and defaulted alike, so that the same command line
 // gives both images on the same pixel grid (render/view.h) with the same lighting.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Where the tools find a standard table (the set tablegen writes, one file per r, method, scheme
 // and level, named by standardTableName in tablegen/generate.h), and the build of a missing one.
 // A tool-layer library: it generates tables with the tablegen library, in the calling process.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableaudit FILE... | tableaudit --manifest MANIFEST.tsv DIR | tableaudit lookup FILE: audit
 // tables against the slow reference path, or answer look-ups read from standard input.
 #include <sys/stat.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--samples N] [--threads N] [--json]
 // Per-entry error of a table against the trilinear isosurface of each entry's tuple, and of the
 // best orthogonal plane to that surface (tablegen/entry_error.h; docs/table-error.md).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tablegen: writes isoplane table files (paper section 4.1; tablegen/table_set.h does the work).
 // See `tablegen --help`.
 #include <sys/stat.h>

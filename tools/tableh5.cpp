@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableh5: HDF5 export and import of isoplane tables (formats/table/table_hdf5.h).
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableinfo FILE [--json]: a table file's header, parameters, counts and section checksums.
 #include <cstdio>
 #include <cstring>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // volinfo: what isoplane reads from a volume file, as one JSON object on standard output.
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"

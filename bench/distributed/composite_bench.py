@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Render and compositing times of isorender-mpi builds side by side (docs/distributed.md).
 
     bench/distributed/composite_bench.py --variant LABEL=EXE [--variant ...] [--case NP:INPUT[:FLAGS]] ...

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The cost model of docs/distributed.md: isorender-mpi's time per frame and memory per node for a
 sphere-like surface in an n^3 uint8 volume on N nodes. Prints one JSON line per (n, N, pipeline,
 network). Every parameter is a figure measured on the 2-core machine of docs/distributed.md (one

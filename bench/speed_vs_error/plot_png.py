@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """A tiny scatter/line plotter that writes PNG with the standard library only (zlib + struct), so
 the speed-against-error report needs no matplotlib. Text uses a built-in 5 x 7 bitmap font
 (upper-case letters, digits and a few signs; lower case is drawn as upper case)."""

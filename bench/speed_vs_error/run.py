@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The speed-against-error report (docs/accuracy.md explains the results).
 
 For every scene (built-in sphere and Marschner-Lobb, the shared datasets at their isovalues), both

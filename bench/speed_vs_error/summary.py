@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Tables (Markdown) and plots (PNG) of the speed-against-error results; used by run.py, and
 runnable alone to redraw them from a results.json:  summary.py OUT/results.json"""
 

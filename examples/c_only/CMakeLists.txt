@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # A C program in a project without C++: the installed isoplane::runtime names everything its link
 # needs (for a static libisoplane, the C++ standard library too), so no C++ compiler is enabled.
 #   cmake -S examples/c_only -B build-c-only -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build-c-only

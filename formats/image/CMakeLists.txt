@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Image files: PNG (written by png_deflate.cpp, read through libpng), and the raw float RGBA format of SPEC.md.
 add_library(isoplane_image STATIC
   png_write.cpp

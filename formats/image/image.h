@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The image every isoplane renderer writes and every image format reads: premultiplied RGBA in
 // float, row 0 at the top.
 #pragma once

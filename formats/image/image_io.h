@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Image files: PNG (RGBA, 8 or 16 bits, straight alpha as PNG requires) and a raw float RGBA file
 // for analysis (formats/image/SPEC.md: magic "IPRGBA32", u32 width, u32 height, u32 reserved = 0,
 // then width*height*4 little-endian float32, premultiplied, row 0 at the top).

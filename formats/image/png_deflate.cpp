@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Run-matching deflate of Sub-filtered PNG rows (png_deflate.h). Block format: RFC 1951 sections
 // 3.2.3 (block header), 3.2.4 (stored blocks), 3.2.5 (length and distance codes), 3.2.7 (dynamic
 // Huffman codes and the code-length alphabet); stream: RFC 1950 (zlib header, Adler-32 trailer).

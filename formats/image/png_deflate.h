@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PNG image data (the concatenated IDAT payload, PNG specification section 10) for 8- or 16-bit
 // samples: every row Sub-filtered (section 9.2), then deflated (RFC 1951) into a zlib stream
 // (RFC 1950). The encoder looks for one kind of redundancy only, the kind a rendered frame has:

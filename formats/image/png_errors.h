@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // libpng's error and warning callbacks, shared by the PNG reader and writer (internal to
 // formats/image). The context passed to png_create_*_struct is a Context with a
 // `char message[256]`: an error keeps libpng's message there and returns by longjmp to the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PNG reader: any PNG colour type and bit depth (grey, grey+alpha, palette, RGB, RGBA; 1 to 16
 // bits) -> premultiplied float RGBA. The file is read into memory first so that a truncated file is
 // reported as such rather than as a libpng I/O error.

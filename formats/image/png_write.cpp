@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // PNG writer: premultiplied float RGBA -> straight-alpha RGBA, 8 or 16 bits, encoded into memory
 // by formats/image/png_deflate.h (the image data) and the chunks below, then written atomically.
 // No gamma chunk: the values are written as computed.

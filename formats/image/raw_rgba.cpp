@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The raw float RGBA format of formats/image/SPEC.md, and readImage's dispatch on the extension.
 #include <cmath>
 #include <cstring>

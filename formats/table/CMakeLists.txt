@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Writing table files, and the HDF5 interchange. The format's spec, layout and reader belong to
 # the runtime (runtime/SPEC.md, runtime/table_layout.h, runtime/table_reader.h).
 add_library(isoplane_table_writer STATIC table_writer.cpp)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HDF5 export and import of tables (formats/table/table_hdf5.h; layout: formats/table/HDF5.md),
 // HDF5 1.10 C API.
 #include "formats/table/table_hdf5.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HDF5 interchange of isoplane tables, for analysis tools (h5py, MATLAB): the layout, its
 // attributes and measured sizes are in formats/table/HDF5.md (version 1.1: chunked, deflated
 // datasets with descriptions and units, UTF-8 variable-length strings, each entry's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writer for table files, format 1.0 (runtime/SPEC.md, section 8).
 #include "formats/table/table_writer.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writing table files, format 1.0 (runtime/SPEC.md). The writer lays sections out at
 // 64-byte boundaries in the order given, compresses each (when asked) as one zstd frame at a
 // fixed level with the frame content size recorded, and writes atomically: a temporary file in

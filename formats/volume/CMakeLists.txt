@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Volume input (SPEC.md): NRRD, NIfTI-1, NumPy .npy, raw, HDF5, and the built-in test volumes.
 add_library(isoplane_volume STATIC
   volume.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Built-in volumes: the paper's Figure 5 sphere (section 5.1) and Marschner-Lobb (Vis 1994).
 #include "formats/volume/builtin.h"
 

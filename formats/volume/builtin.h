@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Built-in test volumes (builtin:NAME[:N], no file needed) and the analytic fields they sample, for demos, tests
 // and an analytic reference renderer.
 #pragma once

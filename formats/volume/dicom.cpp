@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // DICOM series through GDCM (gdcm::ImageReader gives each slice's decoded pixels, position,
 // orientation, pixel spacing and rescale); the geometry checks and the assembly are isoplane's.
 #include "formats/volume/dicom.h"

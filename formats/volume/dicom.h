@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // DICOM series (formats/volume/SPEC.md, "DICOM series"): the slice files of one series, read
 // with GDCM, assembled into one volume in the RAS frame the other readers use.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HDF5 datasets through the HDF5 C library (1.10 API).
 #include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NIfTI-1 header and data, after the NIfTI-1 definition (nifti1.h, NIfTI DFWG 2004): the fields
 // that place, type and scale the samples are read; the qform/sform placement is applied at load
 // (orientation.h) so that the renderer, which works in index space, shows the RAS world.

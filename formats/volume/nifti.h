@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NIfTI-1 single-file volumes (.nii, .nii.gz) (formats/volume/SPEC.md, "NIfTI-1"). The header
 // parser works on bytes alone so that it can be fuzzed (fuzz/fuzz_volume_nifti.cpp).
 #pragma once

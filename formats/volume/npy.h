@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NumPy .npy files (formats/volume/SPEC.md, "NumPy .npy"): the format numpy.save writes, as
 // specified in numpy's numpy/lib/format.py (versions 1.0, 2.0 and 3.0). The header parser is
 // separate from the file reading so that it can be tested and fuzzed on bytes alone.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The .npy reader (SPEC.md, "NumPy .npy"), following the format description of numpy's
 // numpy/lib/format.py: magic "\x93NUMPY", version, header length, a Python dict literal.
 #include "formats/volume/npy.h"

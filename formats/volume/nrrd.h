@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NRRD headers (formats/volume/SPEC.md, "NRRD"): the parser is separate from the file reading so
 // that it can be fuzzed on bytes alone (fuzz/fuzz_volume_nrrd.cpp).
 #pragma once

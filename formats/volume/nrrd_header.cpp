@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NRRD header parsing, after the NRRD0005 format definition (teem.sourceforge.net/nrrd/format.html)
 // restricted to what SPEC.md lists: 3-D scalar volumes, raw or gzip encoding.
 #include "formats/volume/nrrd.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // NRRD files: reads the header text, then hands the data's position to the shared sample reader.
 #include "formats/volume/nrrd.h"
 

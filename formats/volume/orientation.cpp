@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Axis-aligned placements applied by permuting and flipping the samples once at load, so that the
 // renderer, which works in index space with per-axis spacing, needs no notion of orientation.
 #include "formats/volume/orientation.h"

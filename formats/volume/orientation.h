@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to formats/volume: turning a header's placement of the samples (NIfTI sform/qform,
 // NRRD space directions, DICOM positions) into Volume's frame, and its value scaling into a
 // positive value_scale (SPEC.md, "Orientation" and "Value scaling").

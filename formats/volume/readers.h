@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to formats/volume: the readers loadVolume chooses between (SPEC.md).
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Sample blocks: mapping, reading, gzip, byte order (formats/volume/SPEC.md).
 #include "formats/volume/sample_io.h"
 

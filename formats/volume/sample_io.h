@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Internal to formats/volume: turning "these bytes of that file hold X*Y*Z samples of type T"
 // into a Volume's data, by mapping the file when no conversion is needed and reading it into an
 // aligned heap buffer otherwise. Every reader (NRRD, NIfTI-1, raw, HDF5) ends here, so the size,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Reading one z slab of a volume (slab.h): by the cheapest means each format allows.
 #include "formats/volume/slab.h"
 

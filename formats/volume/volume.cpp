@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Scalar types, the slow sample accessor, the headerless raw reader and the choice of reader.
 #include "formats/volume/volume.h"
 

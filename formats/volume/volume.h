@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Volumes as isoplane reads them: a regular grid of scalars, x fastest (index = x + X*(y + Y*z)),
 // held in the file's own scalar type, native-endian, either memory-mapped or in memory.
 #pragma once

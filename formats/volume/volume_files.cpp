@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The files a volume argument reads (volume.h: volumeFiles).
 #include "formats/volume/volume.h"
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """isoplane: table-driven non-polygonal isosurface rendering (Durkin & Hughes 1994).
 
 Volumes are numpy arrays indexed [z, y, x] (C order, used in place); see docs/python.md. The

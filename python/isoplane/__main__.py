@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """python3 -m isoplane COMMAND [ARGS...]: the command-line tools installed with this module.
 
 COMMAND is a tool's name (isorender, tablegen, ...) or its short form (render, gen, ...); the

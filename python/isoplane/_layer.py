@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The isoplane package's Python layer over the compiled module (isoplane._isoplane), whose names it
 # takes as its own and re-exports through isoplane/__init__.py: what is easier said in Python
 # than through pybind11.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Image metrics shared by isocompare and the benchmarks (docs/reference.md).
 add_library(isoplane_metrics STATIC
   pixel_errors.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The difference picture isocompare --diff writes: amplified absolute colour error, with the
 // silhouette disagreements painted in colours that cannot come from the error itself.
 #include <algorithm>

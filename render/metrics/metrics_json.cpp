@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // JSON form of ImageMetrics, for isocompare --json and the benchmarks' JSON lines.
 #include <cmath>
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Per-pixel error metrics: RMSE of colour and alpha, PSNR and the coverage counts.
 #include <cmath>
 #include <limits>

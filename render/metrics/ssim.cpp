@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Structural similarity (Wang, Bovik, Sheikh, Simoncelli 2004, eq. 13 with the paper's constants),
 // on luminance, with the 11 x 11 circular-symmetric Gaussian window (sigma 1.5) normalised to unit
 // sum, evaluated at every position where the window fits inside the image. The window is separable,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The ground-truth ray caster (docs/reference.md).
 add_library(isoplane_reference STATIC
   cubic_root.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Analytic reference surfaces. Sphere: |o + t d - c|^2 = R^2, solved in the cancellation-free form.
 // Marschner-Lobb (Marschner and Lobb, "An evaluation of reconstruction filters for volume
 // rendering", Vis 1994): with rho in [-1, 1] the function equals the level only where

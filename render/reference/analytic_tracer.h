@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Exact surfaces of the built-in volumes (formats/volume/builtin.h), for an analytic reference that
 // owes nothing to sampling: the sphere by the closed-form ray-sphere intersection, Marschner-Lobb by
 // root finding on the function itself. Same index space and hit record as trilinear_tracer.h.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Central differences at the corners, then the trilinear weights of the point: the normals of
 // vtkFlyingEdges3D with ComputeNormalsOn (the VTK peer's), which are the same corner differences
 // interpolated to the triangle vertices on the edges and then across each triangle; here they are

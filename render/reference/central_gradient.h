@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The smooth normal of VTK's contour filters and of volume renderers: at each of a cell's 8 corner
 // samples the central-difference gradient of the samples (one-sided differences on the volume's
 // border), interpolated trilinearly at a point of the cell. Unlike the cell's own trilinear

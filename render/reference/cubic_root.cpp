@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Root isolation for a cubic on an interval (Marmitt et al. 2004, section 4; the cubic itself is
 // that of Parker et al., "Interactive ray tracing for isosurface rendering", Vis 1998, section 3.2).
 // Bisection rather than Newton: each bracket is monotone, so bisection cannot fail, and the cost is

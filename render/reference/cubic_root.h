@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The first root of a cubic in an interval, for the ray-trilinear intersection of the reference
 // ray caster (Marmitt, Kleer, Wald, Friedrich, Slusallek, "Fast and accurate ray-voxel
 // intersection techniques for iso-surface ray tracing", VMV 2004, section 4: isolate the roots with

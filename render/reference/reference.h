@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The ground-truth renderer: a ray cast of the trilinear isosurface of the original,
 // unquantized samples (or of the exact surface of a built-in volume), on the pixel grid, camera
 // and lighting that isorender uses (render/view.h, render/shading.h). docs/reference.md describes

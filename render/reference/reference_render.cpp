@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The reference's pixel loop: k x k parallel rays per pixel on makeCamera's grid, rows handed to
 // the workers of common/parallel.h one at a time, shading by shade() with the interpolant's own
 // gradient or the interpolated central differences.

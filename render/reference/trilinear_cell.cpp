@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The cubic of the trilinear interpolant along a ray (Parker, Shirley, Livnat, Hansen, Sloan,
 // "Interactive ray tracing for isosurface rendering", Vis 1998, section 3.2): each vertex weight is
 // a product of three factors, x or 1 - x per axis, each linear in s along the ray, so the weighted

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The trilinear interpolant of one cell, restricted to a ray (Parker et al. 1998, section 3.2),
 // and its gradient. Vertex i of the cell sits at ((i>>2)&1, (i>>1)&1, i&1) (runtime/isoplane.h).
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Two-level front-to-back grid traversal (Amanatides and Woo 1987) with exact per-cell roots
 // (Parker et al. 1998; Marmitt et al. 2004). The sample type is a template parameter so that the
 // original values are read as stored, without a converted copy of the volume.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // First intersection of a ray with the trilinear isosurface of a volume's original samples: a 3-D
 // DDA (Amanatides and Woo, "A fast voxel traversal algorithm for ray tracing", Eurographics 1987)
 // over the min-max blocks of render/minmax_blocks.h, and inside every block that can hold the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Surface-cell tuples of a volume (render/scene/scene_tuples.h). One pass over the cells; the
 // quantization follows render/renderer.cpp's set-up of each mode.
 #include "render/scene/scene_tuples.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The quantized 8-tuples a volume's surface cells present to the renderer, for scene tables
 // (tables that model only what a scene needs). The quantization is the renderer's own
 // (render/quantize.h), with the same options and defaults as render/renderer.h's RenderOptions,

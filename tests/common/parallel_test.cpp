@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The thread pool (common/parallel.h): every index exactly once, chunks fixed by n and threads
 // alone, worker indices in range, a worker's exception rethrown to the caller, and TaskGraph's
 // order: no task before its prerequisites, the ready one of highest priority first.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Tests of formats/: one executable per format.
 isoplane_add_test(volume_test
   SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp

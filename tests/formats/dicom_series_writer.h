@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Small DICOM CT series written by GDCM itself (gdcm::ImageWriter), for the DICOM reader's tests
 // and isorender's: one int16 file per slice, in the order and with the geometry a test asks for.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The atomic writer against destinations that are not regular files, full disks (the file size
 // limit), signals and other threads: nothing is replaced that is not a regular file, no
 // temporary file stays, and no other thread's file is created under a changed umask.

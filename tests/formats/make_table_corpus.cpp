@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes the checked-in golden and corrupted table files of tests/formats/data/table/ (format
 // 1.0). Run once per format version: make_table_corpus tests/formats/data/table
 // Each corrupted file damages one thing and keeps every checksum that would otherwise fire first,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The table format's golden files keep reading, and every validation path gives its own
 // sentence naming the file (files written by make_table_corpus.cpp).
 #include <catch2/catch.hpp>

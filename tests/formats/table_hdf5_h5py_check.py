@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Reads an HDF5 table export with h5py as a Python user would, checks it against the layout of
 formats/table/HDF5.md, and compares its arrays with the runtime's table, dumped by
 table_hdf5_test.cpp as raw little-endian arrays in the order normal (f32 n x 3), area (f32 n),

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HDF5 round trips of tables, the self-description of the export (formats/table/HDF5.md: the
 // representative tuples, the symmetry table, chunked and deflated datasets, UTF-8 strings), its
 // reading through h5py when installed, and rejection of malformed HDF5 files.

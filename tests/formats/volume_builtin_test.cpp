@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The built-in sphere (paper section 5.1, Figure 5) and Marschner-Lobb volumes against their
 // defining formulas.
 #include "formats/volume/builtin.h"

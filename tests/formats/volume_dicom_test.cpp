@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // DICOM series (formats/volume/dicom.h) written by GDCM itself: slice order from the positions
 // whatever the file order, spacing from the positions, rescale carried as value_scale/offset,
 // the LPS patient frame turned into RAS like an LPS NRRD of the same samples, and every

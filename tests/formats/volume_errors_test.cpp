@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Every rejection path of the NRRD, NIfTI-1 and raw readers: each message names the file and the
 // field at fault (SPEC.md, "Errors").
 #include "formats/volume/builtin.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // HDF5 datasets written here with the HDF5 C API, read back through loadVolume("f.h5:/path").
 #include "formats/volume/volume.h"
 #include "runtime/isoplane.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The .npy reader (SPEC.md, "NumPy .npy"): files as numpy.save writes them, in both orders and
 // byte orders and all three format versions, and the malformed headers it must refuse.
 #include "formats/volume/npy.h"

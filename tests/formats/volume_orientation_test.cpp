@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Placement and value scaling at load (formats/volume/orientation.h, SPEC.md "Orientation" and
 // "Value scaling"): NIfTI sform/qform and NRRD space directions turn into flips and permutations
 // of the samples into the RAS frame, oblique grids are refused naming the file, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Each accepted NRRD, NIfTI-1 and raw variant (SPEC.md) read back from files written here.
 #include "formats/volume/nrrd.h"
 #include "formats/volume/volume.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The shared datasets load with the dims, types and spacings the data README gives, and their
 // samples are the raw files' bytes, through every route (NRRD, NIfTI-1 .nii.gz, raw layout).
 #include "formats/volume/volume.h"

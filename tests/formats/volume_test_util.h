@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Helpers shared by the volume reader tests: a scratch folder, file writers, gzip, NIfTI headers.
 #pragma once
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The stability suite (hard cases through the whole pipeline: table look-up,
 # quantization, renderer, reference, metrics). Tables are generated in-process, so no table set is
 # needed; the stent case skips cleanly when ../shared/data is absent. Also run under ASan and UBSan

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Ambiguous cells (saddles): tuples whose fitted linear function has A = B = C = 0. The table
 // must flag them with area 0 and a finite normal, and the renderer must draw nothing for them and
 // never a NaN (paper section 4.1 leaves the case open).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared pieces of the hard-case suite (see hardcase_support.h).
 #include "tests/hardcases/hardcase_support.h"
 

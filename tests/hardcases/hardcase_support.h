@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Shared pieces of the hard-case suite: tables generated in-process, volumes
 // built from a function, and the checks every image of the suite must pass.
 #pragma once

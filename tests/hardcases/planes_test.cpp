@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Planes through voxel positions, near-degenerate gradients and an integer level l' equal to
 // vertex values. The isosurface of a linear ramp at an integer isovalue runs
 // exactly through sample positions and cell edges, where "x > iso is inside" decides every vertex;

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Float against double, and the integer types against float: the same samples
 // stored in different scalar types must give the same image. Integer-valued samples are exact in
 // every type, so the images must be bit-identical; samples that float32 rounds differ only where

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // r = 10 everywhere and thin structures: the largest range with every method and
 // quantization mode, on the built-in sphere (coverage against the disc) and the float
 // Marschner-Lobb volume, and the stent's struts at isovalue 800.

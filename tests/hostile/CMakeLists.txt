@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The hostile-input corpus (cases.txt, files/): each case a tool command that must exit with its
 # status and message, never by a signal, within 60 s and bounded memory.
 isoplane_add_test(hostile_inputs_test

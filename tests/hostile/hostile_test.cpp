@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Runs every case of tests/hostile/cases.txt: a command on a crafted file or option, the exit
 // status it must end with (1 for bad input, 2 for usage) and the words its output must contain.
 // Each case runs in a child with limits of its own (setrlimit: 60 s of CPU, 4 GiB of address

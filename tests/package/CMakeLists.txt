@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The installed package as another project sees it: a runtime-only build of this tree installed
 # into a temporary prefix, examples/ built out of tree against that prefix alone (find_package
 # and pkg-config), static and shared.

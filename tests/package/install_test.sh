@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # install_test.sh SOURCE_DIR BUILD_DIR PYTHON ENGINE_NHDR (see CMakeLists.txt): the whole toolkit
 # installed as users install it, used from a folder outside the tree with a fresh HOME:
 #   1. cmake --install BUILD_DIR --prefix P: the tools in P/bin, the standard tables in

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: BSD-3-Clause
 # package_test.sh SOURCE_DIR TABLEGEN TABLEAUDIT CC CXX VERSION (see CMakeLists.txt). Everything
 # happens in a temporary folder; the consumer sees the install prefix and nothing of this tree.
 # Under pipefail no reader here may stop before its writer is done (grep -q, head): a writer killed

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The Python module's tests (pytest from Debian, run by ISOPLANE_PYTHON with the built module on
 # PYTHONPATH): they compare the module with the tools, so they need the tools built first.
 if(TARGET isoplane_python)

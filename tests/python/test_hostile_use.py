@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Hostile use of the isoplane Python module: other threads, FIFOs, files that change underneath.
 
 Each scenario that could kill the interpreter runs in a child interpreter of its own with a

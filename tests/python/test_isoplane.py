@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """Tests of the isoplane Python module (python/, docs/python.md) against the C++ tools.
 
 Run by ctest (tests/python/CMakeLists.txt) as ISOPLANE_PYTHON -m pytest with the built module on

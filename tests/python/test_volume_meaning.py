@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 """The Python module reads volumes through the same readers as the tools (formats/volume/SPEC.md):
 a NIfTI's scl_slope/scl_inter make render()'s iso physical, and its sform mirrors the image; a
 list of DICOM slice files is one series. The NIfTI files are written by nibabel and the DICOM

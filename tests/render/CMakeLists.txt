@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Tests of the renderer (render/), then of its subfolders.
 isoplane_add_test(render_units_test
   SOURCES quantize_test.cpp projection_table_test.cpp composite_test.cpp intensity_table_test.cpp

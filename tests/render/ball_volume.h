@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A volume that looks different from every side: a ball of radius 6 at (28, 10, 28) in a 40^3
 // uint8 volume (centre 19.5: high x, low y, high z), 255 inside, 0 outside, a linear ramp over
 // 4 voxels between; its isosurface at 127.5 is that ball.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The renderer's central-difference normals (render/central_gradient.h) against the reference ray
 // caster's double-precision implementation (render/reference/central_gradient.h), written apart.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The 'add' operator (render/composite.h, paper section 4.4) against hand-computed pixels.
 #include <catch2/catch.hpp>
 

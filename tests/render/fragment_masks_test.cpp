@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The fragment mask kernel (render/fragment_masks.h): clipping to the image and the band must not
 // change a mask, only which pixels are visited, and the visits come in row order; and the masks
 // must agree with a direct ray-plane-cell test in double wherever the sub-sample is not within

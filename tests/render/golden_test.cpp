@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Small golden images: what a user sees for four scenes, pixel for pixel. Each scene is
 // rendered here and compared, as 8-bit RGBA (what isorender writes to a PNG), with its image in
 // tests/render/golden/. The renderer is deterministic (one global compositing order, no fused

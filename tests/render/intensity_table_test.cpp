@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Intensity table (render/intensity_table.h, paper section 4.2).
 #include <catch2/catch.hpp>
 

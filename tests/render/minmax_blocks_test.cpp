@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Min-max blocks (render/minmax_blocks.h): the skip test never drops a surface cell.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Which way up and which way round the images are, decided without the camera code
 // (render/view.h) that the renderer and the reference ray caster share: a ball near one corner
 // of a volume must land in the image quadrant that a right-handed viewer sees, the way

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Cell projection table (render/projection_table.h, paper section 4.3).
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Quantization (render/quantize.h): the maps' formulas and the inside/outside guarantee.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Whole-scene checks of the renderer (render/renderer.h) on built-in and shared volumes.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A Renderer kept between images (render/renderer.h: min-max blocks, the intensity table's pages,
 // the real normals' shading, kept surface cells) draws every image bit for bit as a fresh
 // Renderer does with the same options, whatever images came before: each image here is compared

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The renderer's account of table answers that cannot be right (RenderStats::table_answers_*):
 // none for a sound table, every wrong answer counted and drawn as nothing for a tampered one
 // whose checksums are valid.

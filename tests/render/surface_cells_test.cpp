@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The surface cells kept for a sequence of views (render/surface_cells.h): a renderer that keeps
 // them draws every view bit for bit as one that scans the volume for each image, in every
 // pipeline, quantization and sample type, and collects them again when what they depend on

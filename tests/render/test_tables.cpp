@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // In-process generation of the scene tests' tables (see test_tables.h).
 #include "tests/render/test_tables.h"
 

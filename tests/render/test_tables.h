@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Tables for the renderer's scene tests, generated in-process (tablegen library) into the test's
 // working folder on first use, so the tests need no pre-built table set.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Orthographic camera (render/view.h) and shading (render/shading.h).
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Tests of runtime/: symmetry, indexing, checksums and look-ups.
 isoplane_add_test(runtime_test
   SOURCES symmetry_test.cpp indexing_test.cpp crc32_test.cpp sha256_test.cpp table_test.cpp mapped_files_test.cpp

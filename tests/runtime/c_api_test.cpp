@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The C API (runtime/isoplane_c.h) against the C++ one it wraps: the same answers for many
 // tuples, one at a time and in batches, errors as text instead of exceptions, and the table
 // cache's settings and messages.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The runtime's CRC-32 against zlib's.
 #include <catch2/catch.hpp>
 #include <zlib.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Entry counts, canonical forms and rank/unrank for the four schemes.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Writes the tables reference_reader_test.py reads with the SPEC-only Python reader and with the
 // runtime: the standard set's files for r = 2..MAX_R (their SHA-256 must be tables/MANIFEST.tsv's,
 // which the test checks, so they are the golden files), and one table of every scheme, every

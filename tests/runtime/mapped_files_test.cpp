@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // A mapped file that shrinks under a reader: with exitOnMappedFileFault the process ends with
 // status 1 and a line naming the file, not a bare SIGBUS; Load::Read is immune.
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """The SPEC-only Python reader (runtime/reference_reader.py) against the runtime, through
 the C API (runtime/isoplane_c.h, loaded with ctypes, so that no C++ tool stands between them):
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // SHA-256 (runtime/sha256.h): the FIPS 180-4 examples, the SHA extensions against the portable
 // code for any split of the input, and the raw digest bytes against the hex digest.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The cube's symmetry group against its definition and the group axioms.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The decompressed-table cache (runtime/table_cache.h): a hit answers exactly as decompressing
 // does, a damaged or stale cache file is ignored and rewritten, an unwritable folder falls back
 // to decompressing, two processes opening at once are safe; and against a hostile cache: other

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Look-ups through table files: every tuple's look-up equals the direct fit of the tuple itself.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The source tree's shape: #include lines point down the layers of README.md (check_layers.py
 # names each include that breaks a rule), no function body is longer than 80 lines
 # (check_function_length.py names each one), and each checker fails on made-up broken trees.
@@ -22,5 +23,7 @@ add_test(NAME structure_c_enums_test
 add_test(NAME structure_c_enums_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_c_enums.py --self-test)
 # check_spdx.py names every source file without its SPDX line; its self-test runs on made-up trees.
+add_test(NAME structure_spdx_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_spdx_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py --self-test)

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Checks that the C API mirrors every C++ enum it stands for, enumerator by enumerator.
 
 runtime/isoplane.h declares the C++ enums; runtime/isoplane_c.h their C twins, named

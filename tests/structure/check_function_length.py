@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Checks that no function of the project's C++ sources has a body longer than 80 lines.
 
 A body's length is the line of its closing brace minus the line of its opening brace: the lines

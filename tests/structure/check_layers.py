@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Checks that the source folders' #include lines point one way, down the layers of README.md:
 
     common -> runtime -> formats -> tablegen / render -> tools -> bench / python

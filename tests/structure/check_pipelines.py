@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Flags shell pipelines that fail at random under pipefail: a writer piped into a reader that may
 stop reading before the writer is done.
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
 """Checks that every source file of the tree names its license with an SPDX line.
 
 A source file (C and C++ sources and headers, Python, shell, CMake files and their .in templates,
-pyproject.toml) must hold `SPDX-License-Identifier: BSD-3-Clause` in one of its first
+pyproject.toml, the viewer's HTML, JavaScript and CSS) must hold `SPDX-License-Identifier: BSD-3-Clause` in one of its first
 HEAD_LINES lines (after a shebang or an encoding line, in the file's comment syntax). Build
 folders, .git, generated tables and the data corpora (tests/hostile/files, fuzz/corpus,
 bench results) are not sources and are not checked.
@@ -17,7 +18,7 @@ import tempfile
 LICENSE = "BSD-3-Clause"
 TAG = "SPDX-License-Identifier:"
 HEAD_LINES = 5
-SOURCE_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp", ".py", ".sh", ".cmake", ".in", ".toml")
+SOURCE_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp", ".py", ".sh", ".cmake", ".in", ".toml", ".html", ".js", ".css")
 SOURCE_NAMES = ("CMakeLists.txt",)
 # Folders (relative to the root) that hold no sources of the project's own.
 SKIPPED = ("tests/hostile/files", "fuzz/corpus", "tables/generated")
@@ -46,7 +47,11 @@ def license_of(path):
     with open(path, encoding="utf-8", errors="replace") as f:
         for _, line in zip(range(HEAD_LINES), f):
             if TAG in line:
-                return line.split(TAG, 1)[1].strip().rstrip("*/").strip()
+                expression = line.split(TAG, 1)[1].strip()
+                for closer in ("*/", "-->"):  # the end of a C or an HTML comment
+                    if expression.endswith(closer):
+                        expression = expression[: -len(closer)].strip()
+                return expression
     return ""
 
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The audit passes good tables and names the first problem of a bad one.
 #include <catch2/catch.hpp>
 

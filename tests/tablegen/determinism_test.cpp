@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Table bytes are identical across runs and thread counts.
 #include <catch2/catch.hpp>
 

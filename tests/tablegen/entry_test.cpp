@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Entries on hard cases: levels equal to vertex values, planes through vertices, edges and faces,
 // the marking rules, and no NaN anywhere.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The orthogonal plane fit with Ceres: exact on planar points, equal to the closed form on every
 // r = 4 trilinear surface, and not trapped when the start is a stationary point.
 #include <catch2/catch.hpp>

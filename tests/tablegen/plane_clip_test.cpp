@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Plane-cube section areas on hard cases, against closed forms and the brute-force reference.
 #include <catch2/catch.hpp>
 

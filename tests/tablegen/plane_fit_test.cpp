@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Exact least-squares fits: closed forms, masks and rank.
 #include <catch2/catch.hpp>
 

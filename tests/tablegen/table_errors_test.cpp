@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // EntryErrors rows of whole tables: the flag rules, thread independence, sampling, and the
 // rewritten file, which must open with full verification and return the rows.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // writeTableSet: the files of a set are those generateTableFile writes one at a time, for any
 // thread count and compressed or not, and its manifest holds their sizes and SHA-256s.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableerror as a program: summary, JSON, --write, and its error messages and exit codes.
 #include <catch2/catch.hpp>
 

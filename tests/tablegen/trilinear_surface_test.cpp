@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The trilinear isosurface by subdivision: exact on planar data, convergent, and checked against
 // two references computed another way (a 2D quadrature of a graph surface, the divergence
 // theorem on the cell's faces).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The vector-area method: closed-form face areas, the entry's decisions, and agreement with the
 // quadrature reference path.
 #include <catch2/catch.hpp>

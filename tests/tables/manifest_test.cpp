@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tables/MANIFEST.tsv lists the standard set (r = 2..10 x three methods, exact48, midpoint
 // level) with golden SHA-256s; regenerating a few files must reproduce them byte for byte.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # The table tools run as programs: exit codes, messages and output formats.
 isoplane_add_test(table_tools_test
   SOURCES table_tools_test.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isorender-mpi under mpirun (docs/distributed.md): on 1 to 4 processes it gives isorender's image
 // byte for byte, in both pipelines, for views whose slab order runs either way along z, for every
 // way of reading a slab (generated, mapped NRRD, HDF5 hyperslab), with processes that own no cells

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isorender as a user runs it: help, bad input, a missing standard table built on demand, the
 // --stats fields, and the measuring switches (--no-skip, --no-occlusion, --audit-occlusion) that
 // must leave the image unchanged.

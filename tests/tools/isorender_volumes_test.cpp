@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Volumes keep their meaning through isorender and volinfo, run as a user runs them: a mirrored
 // NIfTI (sform with a negative x step) or NRRD (a flipped space direction) renders as the
 // horizontal mirror of the plain file, a scaled NIfTI renders at its physical isovalue exactly as

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """isoview's page in headless Chromium (Debian's chromium, chromium-driver and python3-selenium):
 it loads, a drag turns the view, the slider moves the isovalue, and each time the page settles
 on the image of its state its pixels (read back from the page's canvas) equal those of the PNG

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's frame worker: a newer request of a client supersedes its waiting one, stale requests
 // are refused, two clients are served in turn, and stop() answers whoever waits.
 #include <catch2/catch.hpp>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
 """isoview as a server, over loopback only: the token (403 without it), 200+ malformed requests
 (each answered 4xx, never a crash, and the server still serving after them), bit-for-bit images
 against isorender run on the copied command line, two clients at once, a newer request

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's requests as isorender command lines: the page's keys in order, every refusal, the
 // startup command split into fixed options and the page's first state, and shell quoting.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // No tool writes over its own inputs or writes one output over another (tools/output_paths.h):
 // the check itself on names, links and missing files, then every tool that writes, on the outputs
 // that replaced inputs with exit 0 before: each run must fail with the message, leave every input

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The standard table search order of tools/table_locator.h, with the environment set per case.
 #include "tools/table_locator.h"
 

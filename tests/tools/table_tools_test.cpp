@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tablegen, tableinfo, tableaudit and tableh5 as a user runs them.
 #include <catch2/catch.hpp>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // tableaudit as scripts use it: one JSON object per file on standard output whatever the file's
 // fault, naming the tier that refused it and the first failing entries; several files per run;
 // --manifest over a whole table set.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Small volume files for the tool tests, written into the test program's temporary folder.
 #pragma once
 

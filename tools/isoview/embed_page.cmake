@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: BSD-3-Clause
 # Writes OUT, a C++ file holding the page's files (FILES, separated by '|') as byte arrays, so that
 # isoview serves its page without reading or fetching anything: cmake -DOUT=... -DFILES=... -P this.
 string(REPLACE "|" ";" files "${FILES}")

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Image files (formats/image/SPEC.md): PNG and raw float RGBA round trips, the other PNG colour
 // types, and every error path of both readers.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The PNG image-data encoder (formats/image/png_deflate.h): zlib's inflate must give back exactly
 // the Sub-filtered rows, computed here independently, for every shape of input the encoder has a
 // path for (stored blocks, long runs, runs at both distances, code lengths that need limiting,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // Image metrics (render/metrics): identities, hand-computed cases, and SSIM against a direct
 // two-dimensional evaluation of Wang et al.'s formula.
 #include <catch2/catch.hpp>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The interpolated central-difference gradient (render/reference/central_gradient.h): exact on
 // linear and, away from the border, quadratic fields; one-sided on the border; the same for every
 // sample type; and close to the exact normal on the built-in sphere.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The ray-cell cubic (render/reference/trilinear_cell.h) and its first root
 // (render/reference/cubic_root.h) on hand-built cells, and against brute-force sampling.
 #include <catch2/catch.hpp>

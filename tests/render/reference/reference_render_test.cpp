@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // The reference renderer (render/reference/reference.h): coverage of the sphere against the area of
 // its disc, analytic against trilinear surfaces, mirrored views, non-uniform spacing and shading.
 #include <catch2/catch.hpp>

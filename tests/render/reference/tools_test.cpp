@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isocompare and isoref as programs: output format, error messages and exit codes.
 #include <catch2/catch.hpp>
 

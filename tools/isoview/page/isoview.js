@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: BSD-3-Clause
 // isoview's page: the state of the controls becomes isorender's options (tools/isoview_session.h);
 // the server renders the newest request of this tab and sends the PNG isorender would write.
 // While the user moves, frames come from the fast pipeline (--paper at a reduced --scale); when
