@@ -46,15 +46,6 @@ DicomSliceSpec ctSpec() {
     return s;
 }
 
-std::string loadError(const std::string& path) {
-    try {
-        loadVolume(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 }  // namespace
 
 TEST_CASE("a DICOM series folder in shuffled file order loads as the LPS NRRD of the same samples") {

@@ -49,15 +49,6 @@ void requireSamples(const Volume& v, const std::function<std::array<size_t, 3>(s
             }
 }
 
-std::string loadError(const std::string& path) {
-    try {
-        loadVolume(path);
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "";
-}
-
 }  // namespace
 
 TEST_CASE("NIfTI without sform or qform keeps index space, mapped and unchanged") {

@@ -15,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "formats/volume/volume.h"
+#include "runtime/isoplane.h"
+
 namespace volume_test {
 
 // A fresh folder under /tmp, removed with everything in it when the test ends.
@@ -31,6 +34,16 @@ struct ScratchDir {
     }
     std::string file(const std::string& name) const { return path + "/" + name; }
 };
+
+// What loading the file says when it is refused ("" when it loads).
+inline std::string loadError(const std::string& path) {
+    try {
+        isoplane::loadVolume(path);
+    } catch (const isoplane::Error& e) {
+        return e.what();
+    }
+    return "";
+}
 
 inline void writeFile(const std::string& path, const void* data, size_t size) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
