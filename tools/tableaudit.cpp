@@ -146,14 +146,15 @@ void printText(const FileAudit& f, const AuditOptions& options) {
     std::printf("  %s (%.2f s)\n", a.passed() ? "PASSED" : "FAILED", f.seconds);
 }
 
-// The open tier: a regular file that can be read.
+// The open tier: a file that exists and opens for reading as every reader opens it, a regular file
+// (runtime/regular_file.h: a FIFO or a folder is refused without waiting).
 bool checkOpens(FileAudit& f) {
     struct stat st;
-    if (::stat(f.path.c_str(), &st) != 0) f.message = f.path + ": cannot open the table file: " + std::strerror(errno);
-    else if (!S_ISREG(st.st_mode)) f.message = f.path + ": not a regular file (" + fileKindName(st.st_mode) + ")";
-    else if (::access(f.path.c_str(), R_OK) != 0) f.message = f.path + ": cannot read the table file: " + std::strerror(errno);
-    if (!f.message.empty()) f.tier = "open";
-    return f.message.empty();
+    const std::string problem = ::stat(f.path.c_str(), &st) != 0
+                                    ? std::string("cannot open the table file: ") + std::strerror(errno)
+                                    : regularFileProblem(f.path);
+    if (!problem.empty()) f.message = f.path + ": " + problem, f.tier = "open";
+    return problem.empty();
 }
 
 // The manifest tier before the file is parsed: its size and SHA-256.
