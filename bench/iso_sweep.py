@@ -1,0 +1,127 @@
+#!/usr/bin/python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""Isovalue sweeps: the cost of one new isovalue, isoplane against the polygonal peer. A table
+method needs no mesh, so a new isovalue costs one render from the samples; the peer extracts a
+mesh (VTK Flying Edges) and renders it for the first time. One JSON line per (volume, pipeline,
+isovalue), then one summary line per volume and pipeline with the medians and their ratio.
+
+    /usr/bin/python3 bench/iso_sweep.py [--build build] [--threads 2] [--rounds 3] [--steps 9]
+        [--volume SPEC:LO:HI ...] [--no-vtk]
+
+isoplane: one `isoplane.Renderer` per volume (min-max blocks and tables kept, as the viewer keeps
+them); each isovalue rendered once as a new isovalue (a first image: surface scan, entries,
+composite; the kept surface cells of an earlier isovalue are of no use), in both pipelines, in
+alternated rounds. The peer: bench/vtk_peer.py under xvfb-run, extract_s + first_render_s per
+isovalue, the same views, pixel grid and threads. Isovalues: --steps values evenly inside
+(LO, HI), the same for both.
+"""
+import argparse
+import json
+import os
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DATA = os.path.normpath(os.path.join(HERE, "..", "..", "shared", "data"))
+DEFAULT_VOLUMES = [
+    "builtin:sphere:512:40:215",
+    f"{DATA}/engine/engine.nhdr:50:200",
+    f"{DATA}/bonsai/bonsai.nhdr:30:120",
+]
+PIPELINES = {"default": {}, "paper": {"paper": True}}
+
+
+def emit(obj):
+    print(json.dumps(obj), flush=True)
+
+
+def split_volume(spec):
+    path, lo, hi = spec.rsplit(":", 2)
+    return path, float(lo), float(hi)
+
+
+def isovalues(lo, hi, steps):
+    return [lo + (hi - lo) * (i + 0.5) / steps for i in range(steps)]
+
+
+def measure_isoplane(build, spec, isos, threads, rounds):
+    sys.path.insert(0, os.path.join(build, "python"))
+    import isoplane  # noqa: E402 (the build's module)
+
+    t0 = time.perf_counter()
+    vol = isoplane.Volume(spec)
+    load_s = time.perf_counter() - t0
+    times = {name: {iso: [] for iso in isos} for name in PIPELINES}
+    for rnd in range(rounds):
+        # A renderer per round and pipeline: every isovalue of the round is new to it.
+        for name, kw in (PIPELINES.items() if rnd % 2 == 0 else reversed(PIPELINES.items())):
+            r = isoplane.Renderer(vol)
+            r.render(isos[0] + 0.25 * (isos[1] - isos[0]), view=(30, 20), threads=threads, **kw)  # blocks, tables
+            for iso in isos:
+                t0 = time.perf_counter()
+                r.render(iso, view=(30, 20), threads=threads, **kw)
+                times[name][iso].append(time.perf_counter() - t0)
+    return load_s, times
+
+
+def measure_vtk(spec, isos, threads):
+    if not shutil.which("xvfb-run"):
+        return None, "xvfb-run absent"
+    if subprocess.run(["/usr/bin/python3", "-c", "import vtk"], capture_output=True).returncode != 0:
+        return None, "python3-vtk9 absent"
+    with tempfile.TemporaryDirectory() as tmp:
+        jobs = os.path.join(tmp, "jobs.json")
+        with open(jobs, "w") as f:
+            json.dump([dict(input=spec, iso=iso, view=[30, 20], threads=threads, runs=0) for iso in isos], f)
+        out = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1600x1400x24", "/usr/bin/python3",
+                              os.path.join(HERE, "vtk_peer.py"), "--jobs", jobs, "--runs", "0"],
+                             capture_output=True, text=True, check=True).stdout
+    return {r["iso"]: r for r in map(json.loads, out.split("\n")[:-1])}, None
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--build", default=os.path.join(HERE, "..", "build"))
+    ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--steps", type=int, default=9)
+    ap.add_argument("--volume", action="append", help="SPEC:LO:HI (repeatable)")
+    ap.add_argument("--no-vtk", action="store_true")
+    a = ap.parse_args()
+    for spec_range in a.volume or DEFAULT_VOLUMES:
+        spec, lo, hi = split_volume(spec_range)
+        isos = isovalues(lo, hi, a.steps)
+        load_s, times = measure_isoplane(os.path.abspath(a.build), spec, isos, a.threads, a.rounds)
+        vtk, skipped = (None, "--no-vtk") if a.no_vtk else measure_vtk(spec, isos, a.threads)
+        peer = {}
+        for iso in isos:
+            row = dict(bench="iso_sweep", volume=spec, iso=iso, threads=a.threads)
+            for name in PIPELINES:
+                row[f"{name}_s"] = statistics.median(times[name][iso])
+            if vtk:
+                v = vtk[min(vtk, key=lambda k: abs(k - iso))]
+                peer[iso] = v["extract_s"] + v["first_render_s"]
+                row.update(vtk_extract_s=v["extract_s"], vtk_first_render_s=v["first_render_s"],
+                           vtk_s=peer[iso], triangles=v["triangles"])
+            emit(row)
+        summary = dict(bench="iso_sweep", volume=spec, summary=True, isovalues=len(isos), rounds=a.rounds,
+                       threads=a.threads, load_s=load_s)
+        for name in PIPELINES:
+            med = statistics.median(statistics.median(times[name][iso]) for iso in isos)
+            summary[f"{name}_median_s"] = med
+            if peer:
+                summary[f"{name}_vs_vtk"] = statistics.median(peer[iso] / statistics.median(times[name][iso])
+                                                              for iso in isos)
+        if peer:
+            summary["vtk_median_s"] = statistics.median(peer.values())
+        else:
+            summary["vtk_skipped"] = skipped
+        emit(summary)
+
+
+if __name__ == "__main__":
+    main()
