@@ -21,17 +21,17 @@
 #include "runtime/crc32.h"
 #include "runtime/indexing.h"
 #include "runtime/table_reader.h"
+#include "fuzz/volume_bytes.h"
 #include "tablegen/generate.h"
-#include "tests/formats/volume_test_util.h"
 
 using namespace isoplane;
 using Bytes = std::vector<uint8_t>;
 
 namespace {
 
-void put(const std::string& path, const Bytes& b) { volume_test::writeFile(path, b); }
-void put(const std::string& path, const std::string& s) { volume_test::writeFile(path, s); }
-Bytes cat(const std::string& s, const Bytes& b) { return volume_test::concat(s, b); }
+void put(const std::string& path, const Bytes& b) { volume_bytes::writeFile(path, b); }
+void put(const std::string& path, const std::string& s) { volume_bytes::writeFile(path, s); }
+Bytes cat(const std::string& s, const Bytes& b) { return volume_bytes::concat(s, b); }
 
 TableFileHeader& header(Bytes& b) { return *reinterpret_cast<TableFileHeader*>(b.data()); }
 SectionRecord& record(Bytes& b, int i) { return *reinterpret_cast<SectionRecord*>(b.data() + 128 + 64 * i); }
@@ -54,15 +54,15 @@ Bytes tableBytes(const GeneratedTable& t, int zstd_level, const std::vector<uint
     return encodeTableFile(t.params, sections, zstd_level);
 }
 
-// 5 x 4 x 3 int16 samples with values around 0 (volume_test's pattern).
-Bytes le16() { return volume_test::testVolumeBytes(); }
+// 5 x 4 x 3 int16 samples with values around 0 (volume_bytes' pattern).
+Bytes le16() { return volume_bytes::testVolumeBytes(); }
 
 void writeHdf5(const std::string& path, hid_t file_type, bool chunked, bool spacing) {
     const std::vector<uint8_t> bytes = le16();
     std::vector<int16_t> s(bytes.size() / 2);
     std::memcpy(s.data(), bytes.data(), bytes.size());
     const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    const hsize_t dims[3] = {volume_test::kZ, volume_test::kY, volume_test::kX};
+    const hsize_t dims[3] = {volume_bytes::kZ, volume_bytes::kY, volume_bytes::kX};
     const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
     if (chunked) {
         H5Pset_chunk(dcpl, 3, dims);
@@ -312,11 +312,11 @@ Bytes pngDeclaringHugeImage() {
 
 // NRRD: attached raw, gzip, big-endian, detached with skips, 4-D with a size-1 axis.
 void writeNrrdSeeds(const std::string& fz) {
-    const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
+    const Bytes v = le16(), be = volume_bytes::swapBytes(le16(), 2);
     const std::string dims = "sizes: 5 4 3\n";
     const std::string n = fz + "/fuzz_volume_nrrd/";
     put(n + "attached-raw-int16.nrrd", cat("NRRD0004\ntype: short\ndimension: 3\n" + dims + "endian: little\nencoding: raw\n\n", v));
-    put(n + "attached-gzip-int16.nrrd", cat("NRRD0005\ntype: int16\ndimension: 3\n" + dims + "encoding: gzip\nspacings: 1 2 0.5\n\n", volume_test::gzipBytes(v)));
+    put(n + "attached-gzip-int16.nrrd", cat("NRRD0005\ntype: int16\ndimension: 3\n" + dims + "encoding: gzip\nspacings: 1 2 0.5\n\n", volume_bytes::gzipBytes(v)));
     put(n + "attached-big-endian.nrrd", cat("NRRD0004\ntype: short\ndimension: 3\n" + dims + "endian: big\nencoding: raw\n\n", be));
     put(n + "attached-uint8-4d.nrrd", cat("NRRD0004\ntype: uchar\ndimension: 4\nsizes: 1 4 3 2\nencoding: raw\n\n", Bytes(v.begin(), v.begin() + 24)));
     put(n + "attached-float.nrrd", cat("NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 3\nendian: little\nencoding: raw\n\n", Bytes(v.begin(), v.begin() + 48)));
@@ -327,17 +327,17 @@ void writeNrrdSeeds(const std::string& fz) {
 
 // NIfTI-1: int16 little- and big-endian, gzip, float with scaling, uint8.
 void writeNiftiSeeds(const std::string& fz) {
-    const Bytes v = le16(), be = volume_test::swapBytes(le16(), 2);
+    const Bytes v = le16(), be = volume_bytes::swapBytes(le16(), 2);
     const std::string ni = fz + "/fuzz_volume_nifti/";
-    volume_test::NiftiBytes h16({5, 4, 3}, 4, 16, {0.5f, 1.0f, 2.0f});
+    volume_bytes::NiftiBytes h16({5, 4, 3}, 4, 16, {0.5f, 1.0f, 2.0f});
     put(ni + "int16.nii", cat("", [&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
     put(ni + "int16-big-endian.nii", [&] { Bytes b = h16.bigEndian(); b.insert(b.end(), be.begin(), be.end()); return b; }());
-    put(ni + "int16.nii.gz", volume_test::gzipBytes([&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
-    volume_test::NiftiBytes hf32({2, 2, 3}, 16, 32);
+    put(ni + "int16.nii.gz", volume_bytes::gzipBytes([&] { Bytes b = h16.b; b.insert(b.end(), v.begin(), v.end()); return b; }()));
+    volume_bytes::NiftiBytes hf32({2, 2, 3}, 16, 32);
     hf32.put<float>(112, 2.0f);
     hf32.put<float>(116, -1.0f);
     put(ni + "float-scaled.nii", [&] { Bytes b = hf32.b; b.insert(b.end(), v.begin(), v.begin() + 48); return b; }());
-    volume_test::NiftiBytes h8({2, 2, 2}, 2, 8);
+    volume_bytes::NiftiBytes h8({2, 2, 2}, 2, 8);
     put(ni + "uint8.nii", [&] { Bytes b = h8.b; b.insert(b.end(), v.begin(), v.begin() + 8); return b; }());
 }
 
