@@ -17,7 +17,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
     target_link_libraries(${name} PRIVATE PkgConfig::ZSTD PNG::PNG ZLIB::ZLIB Eigen3::Eigen)
   endfunction()
   fuzz_objects(fuzz_runtime_objs ${src}/runtime/table_reader.cpp ${src}/runtime/table.cpp ${src}/runtime/table_cache.cpp
-    ${src}/runtime/indexing.cpp ${src}/runtime/symmetry.cpp ${src}/runtime/crc32.cpp ${src}/runtime/names.cpp
+    ${src}/runtime/table_cache_io.cpp ${src}/runtime/indexing.cpp ${src}/runtime/symmetry.cpp ${src}/runtime/crc32.cpp ${src}/runtime/names.cpp
     ${src}/runtime/sha256.cpp)
   fuzz_objects(fuzz_volume_objs ${src}/formats/volume/nrrd_header.cpp ${src}/formats/volume/nifti.cpp
     ${src}/formats/volume/sample_io.cpp ${src}/formats/volume/volume.cpp ${src}/formats/volume/nrrd_reader.cpp

@@ -27,6 +27,7 @@ add_library(isoplane_runtime_objects OBJECT
   table.cpp
   sha256.cpp
   table_cache.cpp
+  table_cache_io.cpp
   version.cpp
   isoplane_c.cpp
   table_reader.cpp)

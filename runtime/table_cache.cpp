@@ -27,14 +27,16 @@
 #include "runtime/crc32.h"
 #include "runtime/mapped_files.h"
 #include "runtime/sha256.h"
+#include "runtime/table_cache_io.h"
 
 namespace isoplane {
 namespace {
 
+using namespace table_cache_io;
+
 // Part of every key: a change to the entry format gives every entry a new name.
 constexpr char kLayoutVersion[] = "isoplane table cache entry 3";
 constexpr char kEntrySuffix[] = ".raw.iptab";
-constexpr char kTemporaryMark[] = ".tmp-";
 
 std::mutex g_settings_mutex;
 bool g_settings_set = false;
@@ -53,19 +55,6 @@ bool endsWith(const std::string& s, const std::string& tail) {
     return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
 
-std::string octal(mode_t mode) {
-    char text[8];
-    std::snprintf(text, sizeof text, "%04o", unsigned(mode & 07777));
-    return text;
-}
-
-// Why a file or folder of the cache, by its fstat, cannot be trusted; "" when it can.
-std::string untrusted(const struct stat& st) {
-    if (st.st_uid != geteuid())
-        return "is owned by uid " + std::to_string(st.st_uid) + ", not by this user (uid " + std::to_string(geteuid()) + ")";
-    if (st.st_mode & (S_IWGRP | S_IWOTH)) return "is writable by its group or by others (mode " + octal(st.st_mode) + ")";
-    return "";
-}
 
 // mkdir -p of the folders above the cache folder, each new one private to the user, as the XDG
 // base directory rules ask.
@@ -77,159 +66,6 @@ void makeParents(const std::string& folder) {
     }
 }
 
-bool writeAll(int fd, const void* data, uint64_t size) {
-    const char* p = static_cast<const char*>(data);
-    while (size > 0) {
-        const ssize_t wrote = ::write(fd, p, size_t(size < (1u << 30) ? size : (1u << 30)));
-        if (wrote < 0 && errno == EINTR) continue;
-        if (wrote < 0) return false;
-        if (wrote == 0) {
-            errno = EIO;
-            return false;
-        }
-        p += wrote, size -= uint64_t(wrote);
-    }
-    return true;
-}
-
-// Blocks SIGXFSZ in this thread while the cache writes, so that a write past RLIMIT_FSIZE fails
-// with EFBIG instead of ending the process; a signal the writes raised meanwhile is taken off
-// the pending set before the old mask is back. Thread-local: the process's dispositions stay
-// the application's.
-class FileSizeSignalBlock {
-public:
-    FileSizeSignalBlock() {
-        sigemptyset(&set_);
-        sigaddset(&set_, SIGXFSZ);
-        pthread_sigmask(SIG_BLOCK, &set_, &old_);
-    }
-    ~FileSizeSignalBlock() {
-        const timespec zero{0, 0};
-        if (!sigismember(&old_, SIGXFSZ))
-            while (sigtimedwait(&set_, nullptr, &zero) == SIGXFSZ) {
-            }
-        pthread_sigmask(SIG_SETMASK, &old_, nullptr);
-    }
-
-private:
-    sigset_t set_, old_;
-};
-
-std::string temporaryName(const std::string& name) {
-    static std::mutex mutex;
-    static std::mt19937_64 random{std::random_device{}()};
-    uint64_t r;
-    {
-        std::lock_guard<std::mutex> lock(mutex);
-        r = random();
-    }
-    char tail[48];
-    std::snprintf(tail, sizeof tail, "%s%ld-%016llx", kTemporaryMark, long(getpid()), (unsigned long long)r);
-    return name + tail;
-}
-
-// The writer's process id in a temporary's name, or 0 when the name is not one of ours.
-long temporaryOwner(const std::string& name) {
-    const size_t mark = name.rfind(kTemporaryMark);
-    if (mark == std::string::npos) return 0;
-    char* end = nullptr;
-    const long pid = std::strtol(name.c_str() + mark + std::strlen(kTemporaryMark), &end, 10);
-    return end && *end == '-' && pid > 0 ? pid : 0;
-}
-
-// Private anonymous memory of `bytes` bytes, unmapped with the last reference.
-std::shared_ptr<uint8_t> anonymousMemory(uint64_t bytes) {
-    void* p = ::mmap(nullptr, size_t(bytes), PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (p == MAP_FAILED) return nullptr;
-    return std::shared_ptr<uint8_t>(static_cast<uint8_t*>(p), [bytes](uint8_t* q) { ::munmap(q, size_t(bytes)); });
-}
-
-bool readAll(int fd, uint8_t* p, uint64_t size, uint64_t offset) {
-    uint64_t done = 0;
-    while (done < size) {
-        const ssize_t got = ::pread(fd, p + done, size_t(std::min<uint64_t>(size - done, 1u << 30)), off_t(offset + done));
-        if (got < 0 && errno == EINTR) continue;
-        if (got <= 0) return false;
-        done += uint64_t(got);
-    }
-    return true;
-}
-
-// Digests are over chunks: SHA-256(prefix || SHA-256(chunk 0) || SHA-256(chunk 1) || ...), so that
-// a hit hashes (and reads) its chunks on every core instead of one.
-constexpr uint64_t kDigestChunkBytes = uint64_t(4) << 20;
-
-// The chunked digest of bytes that arrive in pieces (the writer's).
-class ChunkedDigest {
-public:
-    explicit ChunkedDigest(const std::string& prefix) : prefix_(prefix) {}
-    void update(const void* data, uint64_t size) {
-        const uint8_t* p = static_cast<const uint8_t*>(data);
-        while (size > 0) {
-            const uint64_t take = std::min(size, kDigestChunkBytes - in_chunk_);
-            chunk_.update(p, size_t(take));
-            in_chunk_ += take, p += take, size -= take;
-            if (in_chunk_ == kDigestChunkBytes) closeChunk();
-        }
-    }
-    void digest(uint8_t out[32]) {
-        if (in_chunk_ > 0) closeChunk();
-        Sha256 hash;
-        hash.update(prefix_.data(), prefix_.size());
-        hash.update(digests_.data(), digests_.size());
-        hash.digest(out);
-    }
-
-private:
-    void closeChunk() {
-        uint8_t d[32];
-        chunk_.digest(d);
-        digests_.insert(digests_.end(), d, d + 32);
-        chunk_ = Sha256();
-        in_chunk_ = 0;
-    }
-    std::string prefix_;
-    Sha256 chunk_;
-    uint64_t in_chunk_ = 0;
-    std::vector<uint8_t> digests_;
-};
-
-// The same digest of `size` bytes, its chunks hashed on up to 8 threads: of `bytes`, or, with
-// fd >= 0, of the file's first `size` bytes, each chunk read into read_into by the thread that
-// hashes it. False when a read comes short.
-bool parallelDigest(const std::string& prefix, uint64_t size, uint8_t out[32], const uint8_t* bytes, int fd = -1,
-                    uint8_t* read_into = nullptr) {
-    const uint64_t chunks = (size + kDigestChunkBytes - 1) / kDigestChunkBytes;
-    std::vector<uint8_t> digests(32 * chunks);
-    std::atomic<uint64_t> next{0};
-    std::atomic<bool> failed{false};
-    auto work = [&] {
-        for (uint64_t c; (c = next.fetch_add(1)) < chunks;) {
-            const uint64_t at = c * kDigestChunkBytes, n = std::min(kDigestChunkBytes, size - at);
-            if (fd >= 0 && !readAll(fd, read_into + at, n, at)) {
-                failed = true;
-                return;
-            }
-            Sha256 hash;
-            hash.update((fd >= 0 ? read_into : bytes) + at, size_t(n));
-            hash.digest(&digests[32 * c]);
-        }
-    };
-    const uint64_t cores = std::max(1u, std::thread::hardware_concurrency());
-    std::vector<std::thread> pool;
-    try {
-        for (uint64_t t = 1; t < std::min<uint64_t>({chunks, cores, 8}); ++t) pool.emplace_back(work);
-    } catch (const std::system_error&) {  // no more threads: the ones there are do the work
-    }
-    work();
-    for (std::thread& t : pool) t.join();
-    if (failed) return false;
-    Sha256 hash;
-    hash.update(prefix.data(), prefix.size());
-    hash.update(digests.data(), digests.size());
-    hash.digest(out);
-    return true;
-}
 
 }  // namespace
 

@@ -9,7 +9,7 @@ isoplane_add_test(runtime_c_api_test
   LIBS isoplane_runtime isoplane_tablegen)
 # The decompressed-table cache: hits, damaged files, unwritable folders, concurrent processes.
 isoplane_add_test(runtime_table_cache_test
-  SOURCES table_cache_test.cpp
+  SOURCES table_cache_test.cpp table_cache_hostile_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
 
 # The format's second, independent reader (runtime/reference_reader.py, written from the
