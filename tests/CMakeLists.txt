@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Tests mirror the source tree: tests/<area>/ holds the Catch2 tests of <area>/ (tests/render/
 # reference/ those of render/reference/, and so on); hardcases/, hostile/, package/, structure/
-# and python/ test the whole tree.
+# and python/ test the whole tree; e2e/ runs the tools as programs.
 #
 # To add a test:
 #   1. write tests/<area>/<name>_test.cpp with TEST_CASEs (Catch2 2.13; helpers in
@@ -54,6 +54,7 @@ add_subdirectory(tablegen)
 add_subdirectory(tables)
 add_subdirectory(render)
 add_subdirectory(tools)
+add_subdirectory(e2e)
 add_subdirectory(hardcases)
 add_subdirectory(hostile)
 add_subdirectory(package)

@@ -9,23 +9,23 @@ isoplane_add_test(render_central_gradient_test
   LIBS isoplane_render isoplane_reference)
 # Image orientation against a right-handed viewer, worked out without the camera code.
 isoplane_add_test(render_orientation_test
-  SOURCES orientation_test.cpp test_tables.cpp
+  SOURCES renderer_orientation_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_image isoplane_tablegen)
 target_compile_definitions(render_orientation_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>")
 add_dependencies(render_orientation_test isorender)
-# Golden images of four small scenes (tests/render/golden/; how to update them: golden_test.cpp).
+# Golden images of four small scenes (tests/render/golden/; how to update them: renderer_golden_test.cpp).
 isoplane_add_test(render_golden_test
-  SOURCES golden_test.cpp test_tables.cpp
+  SOURCES renderer_golden_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_image isoplane_tablegen)
 isoplane_add_test(render_scene_test
-  SOURCES render_scene_test.cpp test_tables.cpp
+  SOURCES renderer_scene_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
 isoplane_add_test(render_surface_cells_test
   SOURCES surface_cells_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
 if(TARGET isoplane_entry_error)  # built when Ceres is found
   isoplane_add_test(render_refine_test
-    SOURCES render_refine_test.cpp test_tables.cpp
+    SOURCES renderer_refine_test.cpp test_tables.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
 add_subdirectory(metrics)

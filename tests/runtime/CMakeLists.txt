@@ -5,7 +5,7 @@ isoplane_add_test(runtime_test
   LIBS isoplane_runtime isoplane_tablegen isoplane_volume ZLIB::ZLIB)
 # The C API against the C++ one.
 isoplane_add_test(runtime_c_api_test
-  SOURCES c_api_test.cpp
+  SOURCES isoplane_c_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
 # The decompressed-table cache: hits, damaged files, unwritable folders, concurrent processes.
 isoplane_add_test(runtime_table_cache_test

@@ -1,25 +1,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The table tools run as programs: exit codes, messages and output formats.
-isoplane_add_test(table_tools_test
-  SOURCES table_tools_test.cpp
-  LIBS isoplane_runtime)
-target_compile_definitions(table_tools_test PRIVATE
-  TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEINFO_EXE="$<TARGET_FILE:tableinfo>"
-  TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>" TABLEH5_EXE="$<TARGET_FILE:tableh5>")
-add_dependencies(table_tools_test tablegen tableinfo tableaudit tableh5)
-
-isoplane_add_test(isorender_test
-  SOURCES isorender_test.cpp isorender_volumes_test.cpp
-  LIBS isoplane_runtime isoplane_image)
-target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
-  VOLINFO_EXE="$<TARGET_FILE:volinfo>")
-add_dependencies(isorender_test isorender tablegen volinfo)
-# The DICOM series case writes its series with GDCM.
-if(ISOPLANE_HAVE_GDCM)
-  find_package(GDCM REQUIRED)
-  target_link_libraries(isorender_test PRIVATE gdcmMSFF)
-  target_compile_definitions(isorender_test PRIVATE ISOPLANE_TEST_HAVE_GDCM=1)
-endif()
+# The tools' own units (tools/): the table locator, output paths, the viewer's session and frames;
+# and the distributed renderer under mpirun. The tools run as a user runs them are in tests/e2e/.
 
 # The distributed renderer under mpirun, when MPI was found. CI runs as root, which Open MPI refuses
 # unless told otherwise: the permission is given to these tests only. Shared-memory transfers copy
@@ -36,31 +17,6 @@ if(ISOPLANE_HAVE_MPI)
   add_dependencies(isorender_mpi_test isorender isorender-mpi tablegen)
   set_tests_properties(isorender_mpi_test PROPERTIES
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
-endif()
-
-# The conventions every tool keeps (docs/tools.md); nlohmann-json checks that --json output parses.
-find_package(nlohmann_json 3 QUIET)
-if(nlohmann_json_FOUND)
-  isoplane_add_test(cli_conventions_test
-    SOURCES cli_conventions_test.cpp
-    LIBS isoplane_runtime nlohmann_json::nlohmann_json)
-  target_compile_definitions(cli_conventions_test PRIVATE
-    TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEINFO_EXE="$<TARGET_FILE:tableinfo>"
-    TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>" TABLEH5_EXE="$<TARGET_FILE:tableh5>"
-    VOLINFO_EXE="$<TARGET_FILE:volinfo>" ISOCOMPARE_EXE="$<TARGET_FILE:isocompare>"
-    ISOREF_EXE="$<TARGET_FILE:isoref>" ISORENDER_EXE="$<TARGET_FILE:isorender>")
-  add_dependencies(cli_conventions_test tablegen tableinfo tableaudit tableh5 volinfo isocompare isoref isorender)
-  if(TARGET tableerror)
-    target_compile_definitions(cli_conventions_test PRIVATE TABLEERROR_EXE="$<TARGET_FILE:tableerror>")
-    add_dependencies(cli_conventions_test tableerror)
-  endif()
-  if(ISOPLANE_HAVE_MPI)
-    target_compile_definitions(cli_conventions_test PRIVATE ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>"
-      MPIEXEC_EXE="${MPIEXEC_EXECUTABLE}")
-    add_dependencies(cli_conventions_test isorender-mpi)
-  endif()
-else()
-  message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
 
 # The standard table search order (tools/table_locator.h).
@@ -95,15 +51,4 @@ if(TARGET isoview)
       ENVIRONMENT "ISOPLANE_CACHE_DIR=${CMAKE_BINARY_DIR}/test-table-cache;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
   add_dependencies(isoview_session_test isoview isorender)
-endif()
-
-# tableaudit's JSON and --manifest, parsed as scripts parse them.
-if(nlohmann_json_FOUND)
-  isoplane_add_test(tableaudit_test
-    SOURCES tableaudit_test.cpp
-    LIBS isoplane_runtime nlohmann_json::nlohmann_json)
-  target_compile_definitions(tableaudit_test PRIVATE
-    TABLEGEN_EXE="$<TARGET_FILE:tablegen>" TABLEAUDIT_EXE="$<TARGET_FILE:tableaudit>"
-    SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  add_dependencies(tableaudit_test tablegen tableaudit)
 endif()

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// isorender-mpi under mpirun (docs/distributed.md): on 1 to 4 processes it gives isorender's image
+// isorender-mpi under mpirun (docs/design/distributed.md): on 1 to 4 processes it gives isorender's image
 // byte for byte, in both pipelines, for views whose slab order runs either way along z, for every
 // way of reading a slab (generated, mapped NRRD, HDF5 hyperslab), with processes that own no cells
 // or no surface; and every fault ends the job with a message from every process, never a hang.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The conventions every command-line program keeps (docs/tools.md): --version and -h answer with
+// The conventions every command-line program keeps (docs/guide/tools.md): --version and -h answer with
 // exit 0, a usage error exits 2 naming the problem, numeric options are refused when negative,
 // NaN or out of range, and --json output stays valid JSON for any file name.
 #include <catch2/catch.hpp>

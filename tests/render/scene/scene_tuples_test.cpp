@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Scene tables (docs/scene-tables.md): a table holding only the classes a volume's surface cells use
+// Scene tables (docs/design/scene-tables.md): a table holding only the classes a volume's surface cells use
 // answers those cells exactly like the full table, reports every other class as missing, and
 // renders the same image.
 #include <catch2/catch.hpp>

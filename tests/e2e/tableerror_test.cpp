@@ -65,7 +65,7 @@ TEST_CASE("tableerror refuses bad input with a message and a non-zero status", "
     CHECK(junk.status == 1);
     CHECK(junk.output.find("junk.iptab") != std::string::npos);
 
-    // Command-line mistakes are usage errors (docs/tools.md).
+    // Command-line mistakes are usage errors (docs/guide/tools.md).
     CHECK(run(table + " --subdivision 0").status == 2);
     CHECK(run(table + " --subdivision x").status == 2);
     CHECK(run(table + " --sample -3").status == 2);

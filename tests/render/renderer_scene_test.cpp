@@ -106,7 +106,7 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
                           << ", projected-area error " << geometric);
             std::printf("coverage %s %g,%g: %+.5f (fragments %+.5f)\n", quantModeName(q), view[0], view[1], rel,
                         geometric);
-            // docs/renderer.md, "Coverage of the test sphere", derives these bounds: the fragments'
+            // docs/design/renderer.md, "Coverage of the test sphere", derives these bounds: the fragments'
             // projected areas exceed the disc (quantized planes are rougher than the sphere), and
             // 'add' can only discard the excess of a pixel, never create coverage, so the image
             // lies between the disc minus the unfilled share and the fragment total.
@@ -121,7 +121,7 @@ TEST_CASE("the sphere's total coverage matches the area of its disc") {
 TEST_CASE("coverage compositing closes the sphere: opaque interior, total coverage of its disc") {
     // Interior: pixels whose centre lies more than 2 pixels inside the disc's outline (all their
     // sub-samples see the sphere). The paper's 'add' leaves 43 % of them below 1 on sphere 256
-    // (docs/accuracy.md); the masks must leave at most 1 %, and the total within 0.5 % of the disc,
+    // (docs/results/2026-12-12-speed-vs-error.md); the masks must leave at most 1 %, and the total within 0.5 % of the disc,
     // in cell mode (measured: none open, -0.35 % .. -0.08 %).
     const size_t n = 128;
     const Volume vol = makeSphereVolume(n);
