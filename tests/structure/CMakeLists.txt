@@ -27,3 +27,17 @@ add_test(NAME structure_spdx_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_spdx_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_spdx.py --self-test)
+# Nothing outside tests/ includes a file of tests/ (check_test_includes.py names each include).
+add_test(NAME structure_test_includes_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_includes.py ${PROJECT_SOURCE_DIR})
+add_test(NAME structure_test_includes_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_includes.py --self-test)
+# Every tests/<dir>/<name>_test.cpp names the source or folder it tests (check_test_mirror.py).
+add_test(NAME structure_test_mirror_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.py ${PROJECT_SOURCE_DIR})
+add_test(NAME structure_test_mirror_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.py --self-test)
+# No source file over 600 lines, no class over 300 (check_file_size.py). Only its self-test is
+# registered until the files over the limits are split.
+add_test(NAME structure_file_size_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.py --self-test)

@@ -1,0 +1,140 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: BSD-3-Clause
+"""Checks that the tests mirror the sources path for path.
+
+Every tests/<dir>/<name>_test.cpp must name what it tests: a source <dir>/<stem>.{c,cc,cpp,h,hpp}
+or a folder <dir>/<stem>/, where <stem> is <name> or <name> cut at an underscore
+(tests/render/renderer_golden_test.cpp tests render/renderer.h: its golden images;
+tests/formats/volume_npy_test.cpp tests the folder formats/volume/). A reader looking for the
+tests of a file finds them beside its path, and a test named after nothing points at nothing.
+
+Folders of tests that test the whole tree rather than one source are not checked: tests/e2e/
+(the tools run as programs), tests/structure/, tests/hardcases/, tests/package/, tests/hostile/
+and tests/python/. What does not fit yet is named in ALLOWED below, each with its reason; an
+entry that no longer matches a misplaced test is reported so that it can be deleted.
+
+Usage: check_test_mirror.py [SOURCE_DIR] | --self-test. Prints every test that names no source
+as file: problem; exits 1 when there is one, 0 otherwise. --self-test runs the checker on small
+made-up trees, clean ones and ones that must fail.
+"""
+import os
+import sys
+
+WHOLE_TREE_FOLDERS = ("e2e", "structure", "hardcases", "package", "hostile", "python")
+SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".h", ".hpp")
+TEST_SUFFIX = "_test.cpp"
+
+# Test file (relative to the root) -> why it does not mirror a source yet. Keep this short.
+ALLOWED = {
+    # tables/ holds data, not sources: the test checks tables/MANIFEST.tsv's golden checksums.
+    "tests/tables/manifest_test.cpp": "tests the data of tables/, which has no sources",
+}
+
+
+def test_files(root):
+    """Every tests/.../*_test.cpp under a checked folder, relative to root, sorted."""
+    tests = os.path.join(root, "tests")
+    for folder, dirs, files in os.walk(tests):
+        rel_folder = os.path.relpath(folder, tests).replace(os.sep, "/")
+        if rel_folder == ".":
+            dirs[:] = sorted(d for d in dirs if d not in WHOLE_TREE_FOLDERS)
+        else:
+            dirs.sort()
+        for name in sorted(files):
+            if name.endswith(TEST_SUFFIX) and rel_folder != ".":
+                yield "tests/%s/%s" % (rel_folder, name)
+
+
+def stems(name):
+    """name and every prefix of it ending before an underscore, longest first."""
+    parts = name.split("_")
+    return ["_".join(parts[:k]) for k in range(len(parts), 0, -1)]
+
+
+def tested_source(root, rel):
+    """The source or folder that the test rel names, or None."""
+    source_dir = os.path.dirname(rel)[len("tests/"):]
+    name = os.path.basename(rel)[: -len(TEST_SUFFIX)]
+    for stem in stems(name):
+        base = os.path.join(root, source_dir, stem)
+        if os.path.isdir(base):
+            return "%s/%s/" % (source_dir, stem)
+        for suffix in SOURCE_SUFFIXES:
+            if os.path.isfile(base + suffix):
+                return "%s/%s%s" % (source_dir, stem, suffix)
+    return None
+
+
+def check(root, allowed=None):
+    """(problems, notes, number of tests seen) for the tree at root."""
+    allowed = ALLOWED if allowed is None else allowed
+    problems, used, count = [], set(), 0
+    for rel in test_files(root):
+        count += 1
+        if tested_source(root, rel):
+            continue
+        if rel in allowed:
+            used.add(rel)
+            continue
+        source_dir = os.path.dirname(rel)[len("tests/"):]
+        name = os.path.basename(rel)[: -len(TEST_SUFFIX)]
+        problems.append("%s: names no source %s/%s.{cpp,h} nor a folder %s/%s/: rename it after what it tests, "
+                        "or move a test of a whole tool to tests/e2e/"
+                        % (rel, source_dir, name, source_dir, name))
+    notes = ["allow-list entry no longer needed, delete it: %s (%s)" % (k, allowed[k])
+             for k in sorted(set(allowed) - used)]
+    return problems, notes, count
+
+
+def self_test():
+    """The checker on small made-up trees: what must pass and what must fail."""
+    import tempfile
+
+    sources = ["render/renderer.h", "render/cpu/band.cpp", "formats/volume/nifti.cpp", "tools/isorender.cpp"]
+    cases = [
+        ("tests beside their sources", ["tests/render/renderer_test.cpp", "tests/render/cpu/band_test.cpp",
+                                        "tests/formats/volume/nifti_test.cpp"], [], None),
+        ("a test of one aspect of a source, a test of a folder",
+         ["tests/render/renderer_golden_test.cpp", "tests/formats/volume_errors_test.cpp"], [], None),
+        ("tests of the whole tree and of tools run as programs",
+         ["tests/e2e/isorender_test.cpp", "tests/hardcases/planes_test.cpp", "tests/structure/x_test.cpp"], [], None),
+        ("a test named after nothing", ["tests/render/golden_test.cpp"], ["tests/render/golden_test.cpp"], None),
+        ("a test in the wrong folder", ["tests/render/band_test.cpp", "tests/tools/nifti_test.cpp"],
+         ["tests/render/band_test.cpp", "tests/tools/nifti_test.cpp"], None),
+        ("a prefix that is a folder name elsewhere does not count", ["tests/render/volume_test.cpp"],
+         ["tests/render/volume_test.cpp"], None),
+        ("an allowed test", ["tests/tables/manifest_test.cpp"], [], {"tests/tables/manifest_test.cpp": "data"}),
+        ("an allow-list entry no longer needed is only a note", ["tests/render/renderer_test.cpp"], [],
+         {"tests/render/old_test.cpp": "gone"}),
+    ]
+    failures = 0
+    for name, tests, expected, allowed in cases:
+        with tempfile.TemporaryDirectory() as root:
+            for path in sources + tests:
+                os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
+                with open(os.path.join(root, path), "w") as f:
+                    f.write("// SPDX-License-Identifier: BSD-3-Clause\n")
+            problems, _, _ = check(root, allowed or {})
+            ok = len(problems) == len(expected) and all(p.startswith(e + ":") for p, e in zip(problems, expected))
+            print("%s: %s (%s)" % ("ok" if ok else "WRONG", name, "; ".join(problems) or "no problem"))
+            failures += not ok
+    print("check_test_mirror self-test: %s" % ("failed" if failures else "passed"))
+    return 1 if failures else 0
+
+
+def main():
+    if sys.argv[1:] == ["--self-test"]:
+        return self_test()
+    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
+    problems, notes, count = check(root)
+    for p in problems + notes:
+        print(p)
+    if count == 0:
+        print("no test found under %s/tests: wrong source folder?" % root)
+        return 1
+    print("%d tests checked, %d name no source" % (count, len(problems)))
+    return 1 if problems else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
