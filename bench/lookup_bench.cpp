@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Look-up cost (docs/tables.md, "Performance"): ns per look-up through the paper, exact48 and exact96 schemes
+// Look-up cost (docs/results/2026-12-15-table-generation.md): ns per look-up through the paper, exact48 and exact96 schemes
 // and the uncompressed r^8 table, on uniformly random tuples and on the cells of a real volume
 // quantized to r, all tables mapped and warm, measured side by side in one run.
 //   lookup_bench [--r 8] [--volume PATH --iso L --step S] [--repeats N]

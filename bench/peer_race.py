@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""The race against Flying Edges (docs/peer-race.md): isoplane against VTK's vtkFlyingEdges3D plus an
+"""The race against Flying Edges (docs/results/2026-12-24-turntable-race.md): isoplane against VTK's vtkFlyingEdges3D plus an
 OpenGL render of the mesh, for the same view and image size, measured in one run.
 
     bench/peer_race.py [--bin DIR] [--tables DIR] [--out DIR] [--quick] [--no-peer] [--max-n N]
@@ -26,6 +26,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "speed_vs_error"))
@@ -68,7 +69,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
     ap.add_argument("--tables", default=os.path.join(REPO, "tables", "generated"))
-    ap.add_argument("--out", default=os.path.join(REPO, "out", "peer_race"))
+    ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "peer_race"),
+                    help="folder for the results (default: $TMPDIR/isoplane-bench/peer_race; never the source tree)")
     ap.add_argument("--quick", action="store_true", help="sphere 256 and bonsai only")
     ap.add_argument("--no-peer", action="store_true")
     ap.add_argument("--runs", type=int, default=5)

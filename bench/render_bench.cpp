@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// render_bench: per-stage times and throughput of the renderer (docs/renderer.md, "Speed").
+// render_bench: per-stage times and throughput of the renderer (docs/results/2026-12-15-renderer-performance.md).
 // One JSON line per run:
 //   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL]
 //                [--composite C] [--normals N] [--paper] [SPEC:ISO ...]
@@ -15,7 +15,7 @@
 // --skip-only / --no-skip-only run one of the two settings; --no-occlusion keeps the empty-space
 // skipping but draws every surface cell ("occlusion":false in the lines), which with a run at an
 // isovalue without surface (only the scan of the cells) splits the time into its parts
-// (docs/renderer.md, "What skipping can gain").
+// (docs/results/2026-12-15-renderer-performance.md, "What skipping can gain").
 // With --summary (off by default, so scripts reading the per-run lines see only those), after the
 // runs of a case and setting one "render_summary" line: the cold figures and the medians of each
 // warm kind (wall and CPU time, cells/s, surface cells/s); after a case run with both settings one

@@ -27,6 +27,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 
 from variants import parse_variant
 
@@ -60,7 +61,8 @@ def main():
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--tables", default=os.path.join(REPO, "tables", "generated"))
-    ap.add_argument("--out", default=os.path.join(REPO, "out", "sequence_frames"))
+    ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "sequence_frames"),
+                    help="folder for the results (default: $TMPDIR/isoplane-bench/sequence_frames; never the source tree)")
     args = ap.parse_args()
     if args.frames < 3:
         raise SystemExit("sequence_frames.py: --frames must be at least 3 (the first frame is left out)")

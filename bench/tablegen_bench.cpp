@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Table generation throughput (docs/tables.md, "Performance"): entries per second per core of the fast path
+// Table generation throughput (docs/results/2026-12-15-table-generation.md): entries per second per core of the fast path
 // (tablegen/entry.h: exact integer fits, dominant-axis clipping) against the straightforward
 // baseline (tablegen/baseline_entry.h: Eigen QR per entry, generic 3-D polygon clipper), per
 // method and scheme, single-threaded, measured side by side in one run.

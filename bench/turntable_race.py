@@ -27,6 +27,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -167,7 +168,8 @@ def main():
     ap.add_argument("--view", default="30,20")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--rounds", type=int, default=1)
-    ap.add_argument("--out", default=os.path.join(REPO, "out", "turntable_race"))
+    ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "turntable_race"),
+                    help="folder for the results (default: $TMPDIR/isoplane-bench/turntable_race; never the source tree)")
     ap.add_argument("--no-peer", action="store_true")
     ap.add_argument("--pipelines", default="default,paper",
                     help="isorender pipelines to race, comma-separated: default, paper (--paper)")

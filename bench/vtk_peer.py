@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # SPDX-License-Identifier: BSD-3-Clause
 """The polygonal peer of isoplane: VTK's vtkFlyingEdges3D plus an OpenGL render of the mesh, on
-exactly isorender's pixel grid, camera and lighting (docs/accuracy.md, docs/peer-race.md).
+exactly isorender's pixel grid, camera and lighting (docs/results/2026-12-12-speed-vs-error.md, docs/results/2026-12-24-turntable-race.md).
 
 Run it under Xvfb (Debian's VTK 9.1 has only the X11 window; shared/notes/vtk-peer.md):
     xvfb-run -a -s "-screen 0 1280x1024x24" /usr/bin/python3 bench/vtk_peer.py \

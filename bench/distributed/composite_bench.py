@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""Render and compositing times of isorender-mpi builds side by side (docs/distributed.md).
+"""Render and compositing times of isorender-mpi builds side by side (docs/design/distributed.md).
 
     bench/distributed/composite_bench.py --variant LABEL=EXE [--variant ...] [--case NP:INPUT[:FLAGS]] ...
                                          [--rounds N] [--tables DIR]
@@ -17,7 +17,7 @@ image after compositing (the direct-send build) reports its resolve_s; composite
 adds it, so that builds that resolve in the compositing compare like with like. Every run's PNG
 must equal the first variant's (cmp), or the bench stops.
 
-Example (what docs/distributed.md reports):
+Example (what docs/design/distributed.md reports):
     OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 bench/distributed/composite_bench.py \\
         --variant old=/tmp/old/isorender-mpi --variant new=build/bin/isorender-mpi \\
         --case '4:builtin:sphere:1024:--view-dir 0,0,-1' --case 4:builtin:sphere:1024 --rounds 5

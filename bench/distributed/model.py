@@ -1,18 +1,18 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""The cost model of docs/distributed.md: isorender-mpi's time per frame and memory per node for a
+"""The cost model of docs/design/distributed.md: isorender-mpi's time per frame and memory per node for a
 sphere-like surface in an n^3 uint8 volume on N nodes. Prints one JSON line per (n, N, pipeline,
-network). Every parameter is a figure measured on the 2-core machine of docs/distributed.md (one
+network). Every parameter is a figure measured on the 2-core machine of docs/design/distributed.md (one
 thread per process) or a stated assumption; change them here."""
 import json
 
-# Measured (docs/distributed.md, "Measured"): one thread, builtin:sphere:1024, default view.
+# Measured (docs/results/2026-12-15-distributed-rendering.md, "5. Measured"): one thread, builtin:sphere:1024, default view.
 T_BLOCK = 0.8e-9        # s per cell: min-max blocks, read every sample once (first frame of a volume)
 T_SURFACE = 0.3e-6      # s per surface cell visited: quantize, look up, composite
 SURFACE_1024 = 4.29e6   # surface cells of the sphere at n = 1024 (grows as n^2)
 IMAGE_SIDE = (1.365, 1.406)  # default view (30, 20), scale 1: width, height per n
 EVENTS_PER_PIXEL = {"coverage": 1.78, "add": 5.30}  # change records per image pixel, any N (sphere)
-# Compositing in tiles owned by their front-most process (docs/distributed.md, section 2).
+# Compositing in tiles owned by their front-most process (docs/design/distributed.md, section 2).
 TILE = 8                # pixels along a tile's side: one bit a tile in the tile maps
 SHARED_1024_4 = 0.02    # records in tiles a slab in front also touches: 2.0 % at n = 1024, N = 4
 T_RECORD = 6.2e-9       # s per own record: the tile count and mask pass, and the sorting pass

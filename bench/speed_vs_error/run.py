@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: BSD-3-Clause
-"""The speed-against-error report (docs/accuracy.md explains the results).
+"""The speed-against-error report (docs/results/2026-12-12-speed-vs-error.md explains the results).
 
 For every scene (built-in sphere and Marschner-Lobb, the shared datasets at their isovalues), both
 of isorender's pipelines (the default, coverage masks and central-difference normals, and --paper, the 1994
@@ -12,7 +12,7 @@ for the data scenes the trilinear surface twice, shaded with the cell's own grad
 differences (--normals central, the smooth normals of VTK and volume renderers). When Debian's
 python3-vtk9 and xvfb-run exist, the VTK peer (bench/vtk_peer.py: vtkFlyingEdges3D + OpenGL mesh
 render of the same view) is measured in the same run and compared with the same references.
-Writes OUT/results.csv, OUT/results.json, OUT/summary.md (the tables of docs/accuracy.md) and
+Writes OUT/results.csv, OUT/results.json, OUT/summary.md (the tables of docs/results/2026-12-12-speed-vs-error.md) and
 OUT/accuracy_*.png plots.
 
     bench/speed_vs_error/run.py [--bin DIR] [--ref-bin DIR] [--out DIR] [--quick] [--configs all|r8-only]
@@ -33,6 +33,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -185,10 +186,11 @@ def run_peer(args, scene_list, work, multisamples, suffix):
 
 
 def main():
-    ap = argparse.ArgumentParser(description="isoplane speed-against-error report (docs/accuracy.md)")
+    ap = argparse.ArgumentParser(description="isoplane speed-against-error report (docs/results/2026-12-12-speed-vs-error.md)")
     ap.add_argument("--bin", help="folder with isorender, isoref, isocompare, tablegen")
     ap.add_argument("--ref-bin", help="folder with the isoref and isocompare to use instead of --bin's")
-    ap.add_argument("--out", default=os.path.join(REPO, "out", "speed_vs_error"))
+    ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "speed_vs_error"),
+                    help="folder for the results (default: $TMPDIR/isoplane-bench/speed_vs_error; never the source tree)")
     ap.add_argument("--tables", default=os.environ.get("ISOPLANE_TABLES") or os.path.join(REPO, "tables", "generated"))
     ap.add_argument("--quick", action="store_true", help="sphere:128 and engine 80, r = 2, 5, 8, 10")
     ap.add_argument("--configs", choices=["all", "r8-only"], default="all",
