@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Tests of formats/: one executable per format.
+# Tests of formats/: one executable per format; tests/formats/volume/ and table/ mirror
+# formats/volume/ and formats/table/.
 isoplane_add_test(volume_test
-  SOURCES volume_readers_test.cpp volume_errors_test.cpp volume_shared_data_test.cpp
-          volume_hdf5_test.cpp volume_builtin_test.cpp volume_npy_test.cpp volume_orientation_test.cpp
+  SOURCES volume/readers_test.cpp volume/volume_errors_test.cpp volume/volume_shared_data_test.cpp
+          volume/hdf5_reader_test.cpp volume/builtin_test.cpp volume/npy_reader_test.cpp volume/orientation_test.cpp
   LIBS isoplane_volume)
 add_dependencies(volume_test isoplane-hdf5-check)  # the HDF5 reader's child process
 
@@ -11,7 +12,7 @@ add_dependencies(volume_test isoplane-hdf5-check)  # the HDF5 reader's child pro
 if(ISOPLANE_HAVE_GDCM)
   find_package(GDCM REQUIRED)  # its imported targets are per folder
   isoplane_add_test(volume_dicom_test
-    SOURCES volume_dicom_test.cpp
+    SOURCES volume/dicom_test.cpp
     LIBS isoplane_volume gdcmMSFF)
 else()
   message(STATUS "GDCM not found: volume_dicom_test is not built (scripts/setup.sh installs libgdcm-dev)")
@@ -24,7 +25,7 @@ isoplane_add_test(table_format_test
   SOURCES table_format_test.cpp
   LIBS isoplane_tablegen)
 isoplane_add_test(table_hdf5_test
-  SOURCES table_hdf5_test.cpp
+  SOURCES table/table_hdf5_test.cpp
   LIBS isoplane_table_hdf5 isoplane_tablegen)
 target_include_directories(table_hdf5_test PRIVATE ${HDF5_C_INCLUDE_DIRS})
 

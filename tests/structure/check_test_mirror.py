@@ -5,7 +5,7 @@
 Every tests/<dir>/<name>_test.cpp must name what it tests: a source <dir>/<stem>.{c,cc,cpp,h,hpp}
 or a folder <dir>/<stem>/, where <stem> is <name> or <name> cut at an underscore
 (tests/render/renderer_golden_test.cpp tests render/renderer.h: its golden images;
-tests/formats/volume_npy_test.cpp tests the folder formats/volume/). A reader looking for the
+tests/formats/table_format_test.cpp tests the folder formats/table/). A reader looking for the
 tests of a file finds them beside its path, and a test named after nothing points at nothing.
 
 Folders of tests that test the whole tree rather than one source are not checked: tests/e2e/
