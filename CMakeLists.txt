@@ -82,7 +82,7 @@ add_subdirectory(tablegen)
 add_subdirectory(render)
 add_subdirectory(tools)
 add_subdirectory(fuzz)  # libFuzzer targets; built only with clang
-# The Python module (python/, docs/python.md), when pybind11 is installed: built for and tested
+# The Python module (python/, docs/guide/python.md), when pybind11 is installed: built for and tested
 # with ISOPLANE_PYTHON, Debian's interpreter by default (it has python3-numpy), not whichever
 # python3 comes first on PATH.
 option(ISOPLANE_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)

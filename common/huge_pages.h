@@ -4,7 +4,7 @@
 //
 // Why: the first touch of a fresh 4 KiB page is a page fault, and on a virtual machine such as
 // the one this project is measured on a fault costs about 13 us: an 8 MiB image takes 27 ms to
-// fault in, more than a warm render of the same scene (docs/renderer.md, "The cold first image").
+// fault in, more than a warm render of the same scene (docs/results/2026-12-15-renderer-performance.md, "The cold first image").
 // A request of kHugePageMinimum bytes or more is therefore mapped on its own, aligned to 2 MiB and
 // advised MADV_HUGEPAGE, so that where the kernel has transparent huge pages ("always" or
 // "madvise") a first touch faults once per 2 MiB. The advice is only advice: without huge pages

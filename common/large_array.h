@@ -3,7 +3,7 @@
 // enumeration's arrays, compressed sections), in the huge-page memory of common/huge_pages.h.
 // On the VM this project is measured on, 256 MiB first touched one byte per page took 0.9 s in
 // 4 KiB pages and 0.03 s in 2 MiB pages, more than generating the standard table set spends on
-// most of its stages (docs/tables.md, "Performance").
+// most of its stages (docs/results/2026-12-15-table-generation.md).
 //   LargeArray<T>(n): n elements left uninitialized, where a std::vector would first write zeros;
 //   reserveLarge(v, n): reserve for a std::vector that must stay one (a public member), with the
 //     storage advised MADV_HUGEPAGE before anything is written to it.

@@ -3,7 +3,7 @@
 // The importer reads a file by name and writes a table file, so each input goes to a
 // per-process file and the table to another; an input that imports must give a table the
 // reader accepts (the importer verifies it before renaming it into place). Findings inside
-// libhdf5 itself are reported as such in docs/hostile-inputs.md.
+// libhdf5 itself are reported as such in docs/design/hostile-inputs.md.
 #include "formats/table/table_hdf5.h"
 #include "fuzz/fuzz_util.h"
 #include "runtime/isoplane.h"

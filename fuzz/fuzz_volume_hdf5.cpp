@@ -2,7 +2,7 @@
 // libFuzzer target for the HDF5 volume reader (formats/volume/hdf5_reader.cpp). The reader opens
 // files by name, so each input is written to a per-process file; the dataset named is /volume
 // (the seeds' name) and, for a tenth of the inputs, /data, so that a missing dataset is reached
-// too. Findings inside libhdf5 itself are reported as such in docs/hostile-inputs.md.
+// too. Findings inside libhdf5 itself are reported as such in docs/design/hostile-inputs.md.
 #include "formats/volume/volume.h"
 #include "fuzz/fuzz_util.h"
 #include "runtime/isoplane.h"

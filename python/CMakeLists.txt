@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The isoplane Python package (docs/python.md), built against ISOPLANE_PYTHON (see the top-level
+# The isoplane Python package (docs/guide/python.md), built against ISOPLANE_PYTHON (see the top-level
 # CMakeLists.txt) into ${CMAKE_BINARY_DIR}/python/isoplane: the compiled module _isoplane and the
 # package's Python files, so that PYTHONPATH=<build>/python makes `import isoplane` work.
 pybind11_add_module(isoplane_python MODULE

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Shared pieces of the isoplane Python module (docs/python.md): how a Python object becomes an
+// Shared pieces of the isoplane Python module (docs/guide/python.md): how a Python object becomes an
 // isoplane Volume or Image without copying, and how each area registers its functions.
 //
 // Axis order: an isoplane Volume stores x fastest (index = x + X*(y + Y*z), formats/volume/volume.h),

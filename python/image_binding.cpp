@@ -167,7 +167,7 @@ void bindImage(py::module_& m) {
 isocompare's metrics of image against reference (the reference first), each an (H, W, 4)
 premultiplied RGBA array or a PNG / raw RGBA file: a dict with width, height, rgb_rmse, psnr,
 rgb_rmse_covered, psnr_covered, covered_any, ssim, alpha_rmse, silhouette_mismatch, hole_pixels,
-covered_reference, covered_test (docs/reference.md). Identical colour gives psnr = inf.)doc");
+covered_reference, covered_test (docs/design/reference.md). Identical colour gives psnr = inf.)doc");
     m.def(
         "read_image",
         [](py::object path) { return imageToArray(imageFromPython(path, "path")); }, py::arg("path"),

@@ -383,7 +383,7 @@ frame    "box" (default: the volume's box fills the image) or "sphere" (its boun
 threads  0: every core; skip, occlusion: empty-space skipping and occlusion culling
 keep_cells  with an isoplane.Renderer: keep this isovalue's surface cells for its next images
          (several views of one isovalue; the first collects them, the later ones read them
-         instead of the volume; the same images; docs/renderer.md "Sequences")
+         instead of the volume; the same images; docs/design/renderer.md "Sequences")
 straight_alpha  return straight (not premultiplied) colour, clamped to 0..1, as matplotlib's
          imshow and PIL expect; the default premultiplied image is isorender's --raw-out
 progress a callable, called with the fraction done (0..1) about every 20 ms and with 1.0 at the end
@@ -487,7 +487,7 @@ void bindReferenceFunction(py::module_& m) {
           py::arg("frame") = py::none(), py::arg("lights") = py::none(),
           py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
           py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, R"doc(
-The reference ray cast of the trilinear isosurface (isoref; docs/reference.md) on the pixel grid
+The reference ray cast of the trilinear isosurface (isoref; docs/design/reference.md) on the pixel grid
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact

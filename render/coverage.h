@@ -42,7 +42,7 @@ namespace isoplane {
 constexpr int kCoverageGrid = 4;  // sub-samples per pixel side
 constexpr uint32_t kCoverageFull = 0xffffu;
 // Half-width of the overlap between neighbouring cells' polygons, in cells. Measured on the ten
-// scenes of docs/accuracy.md: 0 leaves cracks between independently fitted planes, larger values
+// scenes of docs/results/2026-12-12-speed-vs-error.md: 0 leaves cracks between independently fitted planes, larger values
 // thicken silhouettes and occluding edges (engine 80: 45.1 dB at 1/32, 43.9 at 1/16, 41.0 at 1/8
 // against the trilinear reference); 1/16 with the resolve's crack closing keeps fewer than 1 % of
 // the sphere's interior pixels below opaque.

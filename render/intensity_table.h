@@ -21,7 +21,7 @@
 // the kernel allows. A scene uses a few hundred to a few thousand pages, each with a handful of
 // live entries: with whole pages of r^4 entries (32 KB at r = 8) the sphere 512 touched 31 MB for
 // its 15 k entries, and first touching fresh memory is the dearest part of a cold image on a
-// virtual machine (docs/renderer.md, "The cold first image"). Lines of r^2 entries (512 B at
+// virtual machine (docs/results/2026-12-15-renderer-performance.md, "The cold first image"). Lines of r^2 entries (512 B at
 // r = 8) hold the same entries in a few MB, packed in first-use order, which also keeps the
 // look-ups within a few 2 MB pages of the TLB (with 4 KB pages nearly every look-up was a TLB
 // miss, measured with perf). Fresh anonymous memory is zero, so a new directory or line needs no

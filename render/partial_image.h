@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Partial images for sort-last compositing (docs/distributed.md): the record of every change a
+// Partial images for sort-last compositing (docs/design/distributed.md): the record of every change a
 // render made to its pixels, so that the renders of the parts of a volume, each from an empty
 // image, can be combined into exactly the image of the whole volume.
 //

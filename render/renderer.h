@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isoplane's renderer: the non-polygonal isosurface renderer of Durkin & Hughes 1994 (sections 3 to
 // 5) with empty-space skipping, occlusion culling and threads, and its coverage pipeline beyond the
-// paper (render/coverage.h). docs/renderer.md
+// paper (render/coverage.h). docs/design/renderer.md
 // describes the pipeline, the quantization formulas and the statistics.
 #pragma once
 
@@ -75,7 +75,7 @@ public:
 struct RenderOptions {
     double iso = NAN;                   // NaN: the midpoint of the data range
     QuantMode quant = QuantMode::Cell;
-    // The defaults give the smallest image error per millisecond (docs/accuracy.md); Add with
+    // The defaults give the smallest image error per millisecond (docs/results/2026-12-12-speed-vs-error.md); Add with
     // Table is the paper's renderer, image for image.
     CompositeMode composite = CompositeMode::Coverage;
     NormalSource normals = NormalSource::Central;
@@ -154,7 +154,7 @@ struct RenderStats {
 // One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
 std::string statsJson(const RenderStats& stats, const std::string& extra = "");
 
-// A part of a larger volume (one brick of a distributed render, docs/distributed.md): the Volume
+// A part of a larger volume (one brick of a distributed render, docs/design/distributed.md): the Volume
 // given to the Renderer holds the samples [origin, origin + its dims) of a volume of full_dims
 // samples, and only the cells [cell_lo, cell_hi) (indices in the whole volume) are drawn, with the
 // whole volume's camera, at the pixels the whole volume's render gives them. The samples must

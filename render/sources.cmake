@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The renderer library: paper sections 3 to 5 and the traversal with skipping and threads (docs/renderer.md).
+# The renderer library: paper sections 3 to 5 and the traversal with skipping and threads (docs/design/renderer.md).
 add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/view.cpp
   ${CMAKE_CURRENT_LIST_DIR}/shading.cpp

@@ -4,7 +4,7 @@
 // that must not give a quiet blank or wrong image. The renderer counts, once per distinct tuple,
 // answers that are not finite and answers that give no area to a tuple crossing the level
 // without flagging it ambiguous or a hole; a sound table has none of the second kind (every tuple
-// of r = 2..5 of every method checked, docs/hostile-inputs.md). The verdict is the one rule that
+// of r = 2..5 of every method checked, docs/design/hostile-inputs.md). The verdict is the one rule that
 // isorender, the Python module and other callers apply.
 #pragma once
 

@@ -5,7 +5,7 @@
 // - Full: index = sum v[i] r^(7-i), no symmetry.
 // - Paper: a symmetry moves a minimal vertex to vertex 0 and sorts v1 <= v2 <= v4; entries are
 //   numbered in the order of the paper's sum formula (a = v0, b = v1, c = v2, d = v4, then
-//   v3, v5, v6, v7 in base r - a). Ties leave several entries for one class (docs/tables.md, "Schemes").
+//   v3, v5, v6, v7 in base r - a). Ties leave several entries for one class (docs/design/tables.md, "Schemes").
 // - Exact48 / Exact96: one entry per class. The class representative is the orbit's tuple with
 //   the smallest key (v0 most significant, see tupleKey), which is always paper-form; classes are
 //   numbered in the order of their representatives' paper index. A look-up ranks the tuple in the

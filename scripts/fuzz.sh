@@ -43,7 +43,7 @@ run_one() {
   # makes runaway memory one.
   # libhdf5 keeps allocations of a file it failed to open (its free lists and caches, freed only by
   # H5close), which LeakSanitizer would report for every damaged input: leaks are not counted there.
-  # It also overflows buffers on crafted files (docs/hostile-inputs.md), so that target runs in
+  # It also overflows buffers on crafted files (docs/design/hostile-inputs.md), so that target runs in
   # fork mode, which goes on after a crash; its findings are then triaged by their stacks.
   local extra=(-detect_leaks=1)
   [ "$t" = fuzz_volume_hdf5 ] || [ "$t" = fuzz_table_hdf5 ] && extra=(-detect_leaks=0 -fork=1 -ignore_crashes=1)

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // One isoplane table entry from one 8-tuple: marking, least-squares fit and clipping, exactly as
-// paper section 4.1 describes (the decisions where it is vague are in docs/tables.md):
+// paper section 4.1 describes (the decisions where it is vague are in docs/design/tables.md):
 // - a vertex is above the level when v > level; the cell straddles when some vertex is above and
 //   some is not; a cell that does not straddle is `empty` (area 0, normal 0, residual 0);
 // - all-voxels marks every vertex; edge-crossings marks both ends of every edge whose ends lie on

@@ -13,7 +13,7 @@
 // over the box are at the box's corners: boxes whose 8 corners lie on one side of the level are
 // skipped whole (an octree descent), and only O(s^2) sub-cells are visited.
 //
-// The EntryErrors section (kind 0x8001, docs/table-error.md) stores kEntryErrorColumns float32
+// The EntryErrors section (kind 0x8001, docs/design/table-error.md) stores kEntryErrorColumns float32
 // per entry, in the order of EntryErrorColumn.
 #pragma once
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The command-line parser every isoplane program shares, so that they all behave alike
-// (docs/tools.md): -h/--help and --version answered (exit 0), --quiet, "--name VALUE" and
+// (docs/guide/tools.md): -h/--help and --version answered (exit 0), --quiet, "--name VALUE" and
 // "--name=VALUE", every numeric value checked (not a number, NaN, negative, out of range) with
 // the option's name in the message, usage errors reported with exit status 2 and failures with 1
 // (cli::runTool), the help text built from the options declared, old spellings kept as aliases.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// isocompare: image metrics of an image against a reference (docs/reference.md).
+// isocompare: image metrics of an image against a reference (docs/design/reference.md).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>

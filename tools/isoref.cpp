@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// isoref: the ground-truth reference image (docs/reference.md) on isorender's pixel grid.
+// isoref: the ground-truth reference image (docs/design/reference.md) on isorender's pixel grid.
 #include <cmath>
 #include <cstdio>
 #include <string>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
-// 1994 (docs/renderer.md). See `isorender --help`.
+// 1994 (docs/design/renderer.md). See `isorender --help`.
 #include <chrono>
 #include <cmath>
 #include <cstdio>

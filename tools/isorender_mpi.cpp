@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isorender-mpi: isorender's renderer on MPI for volumes that do not fit one machine
-// (docs/distributed.md). Each process reads one z slab of cells (with the ghost samples its cells'
+// (docs/design/distributed.md). Each process reads one z slab of cells (with the ghost samples its cells'
 // normals need), renders it with the whole volume's camera while recording its pixel changes, and
 // the changes are composited in the slabs' visibility order, in tiles owned by their front-most
 // process, into exactly the image one process renders. See `isorender-mpi --help`.
@@ -50,7 +50,7 @@ const char* kDescription =
     "Run under mpirun -np N. isorender on N MPI processes: each reads one z slab of the volume (a\n"
     "mapped byte range of a raw or NRRD file, a hyperslab of an HDF5 dataset, planes of\n"
     "builtin:sphere), and the partial images are composited in visibility order into the image\n"
-    "isorender gives, byte for byte (docs/distributed.md). INPUT and the options are isorender's,\n"
+    "isorender gives, byte for byte (docs/design/distributed.md). INPUT and the options are isorender's,\n"
     "for one isovalue and one view: a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset,\n"
     "or a raw file with --raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
 const char* kEpilog =

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Sort-last compositing of the partial images of a distributed render across MPI processes
-// (docs/distributed.md), from the pixel changes each process recorded (render/partial_image.h).
+// (docs/design/distributed.md), from the pixel changes each process recorded (render/partial_image.h).
 //
 // Tiles owned by their front-most process. The image is cut into kCompositeTile x kCompositeTile
 // tiles. Every process tells every other which tiles it changed (one bit a tile); a tile belongs

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Liveness of the processes of an MPI job (docs/distributed.md, "Faults"). A process that cannot
+// Liveness of the processes of an MPI job (docs/design/distributed.md, "Faults"). A process that cannot
 // run (stopped by SIGSTOP, frozen by a debugger, its node unreachable) neither fails nor exits,
 // so neither the agreement on failures nor mpirun notices it, and the others wait in a collective
 // for it until the watchdog's --timeout. So each process has a thread of its own that sends its

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The one check every tool that writes makes before it writes anything (docs/tools.md): no output
+// The one check every tool that writes makes before it writes anything (docs/guide/tools.md): no output
 // may be one of the command's inputs, or another of its outputs. Writes are atomic renames
 // (formats/file_io.h), so an output named like an input replaces it whole, silently: an image
 // over the volume's data file, an HDF5 export over the table it reads.

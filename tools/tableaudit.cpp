@@ -59,7 +59,7 @@ int runLookup(const std::string& path) {
     return bad ? cli::kExitFailure : 0;
 }
 
-// Why an audit of one file failed: the first tier that refused it (docs/tools.md).
+// Why an audit of one file failed: the first tier that refused it (docs/guide/tools.md).
 //   open      the file cannot be opened or read, or is not a regular file
 //   manifest  (--manifest) its size, SHA-256 or parameters disagree with its row
 //   structure header and section directory (Verify::Structure)

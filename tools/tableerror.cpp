@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--samples N] [--threads N] [--json]
 // Per-entry error of a table against the trilinear isosurface of each entry's tuple, and of the
-// best orthogonal plane to that surface (tablegen/entry_error.h; docs/table-error.md).
+// best orthogonal plane to that surface (tablegen/entry_error.h; docs/design/table-error.md).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -70,7 +70,7 @@ struct Group {
         if (row[kColAngleError] >= 0) angle.push_back(row[kColAngleError]);
         vector_area.push_back(row[kColVectorAreaError]);
         // arccos of the flatness: any plane's normal n has mean (1 − n·n_S) over S of at least
-        // 1 − flatness (docs/table-error.md), so this is the angle no plane avoids.
+        // 1 − flatness (docs/design/table-error.md), so this is the angle no plane avoids.
         if (row[kColTrilinearArea] > 0)
             spread.push_back(std::acos(std::min(1.0, double(row[kColTrilinearVector]) / row[kColTrilinearArea])));
         if (row[kColFitRmsDistance] >= 0) {
@@ -183,7 +183,7 @@ int run(int argc, char** argv) {
     cli::Parser p("tableerror",
                   "tableerror TABLE.iptab [--write OUT.iptab] [--subdivision S] [--samples N] [--threads N] [--json]",
                   "Per-entry error of a table against the trilinear isosurface of each entry's tuple, and of\n"
-                  "the best orthogonal plane to that surface (docs/table-error.md).");
+                  "the best orthogonal plane to that surface (docs/design/table-error.md).");
     p.positional("TABLE.iptab", &run.path)
         .text("--write", "OUT", "rewrite the table with the entry-errors section (may equal TABLE)", &run.out)
         .integer("--subdivision", "S", "sub-cells per axis for the trilinear surface, 1..1024 (default 16)",

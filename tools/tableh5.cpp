@@ -25,7 +25,7 @@ const char* kSynopsis =
     "tableh5 import IN.h5 OUT.iptab [--zstd-level N | --uncompressed]";
 
 // libhdf5 1.10 itself dies by SIGSEGV, or reads past its own buffers, on some crafted files
-// (docs/hostile-inputs.md), before isoplane sees any data. The import therefore runs in a child
+// (docs/design/hostile-inputs.md), before isoplane sees any data. The import therefore runs in a child
 // process (this tool has no other threads, so the fork is safe): a death there becomes a message
 // and exit status 1, and the child's temporary table is removed. The child reports its own errors.
 constexpr int kImportSeconds = 30;

@@ -350,7 +350,7 @@ void writeOptionalSections(hid_t file, const OpenedTableFile& f, const std::stri
                               f.sections.entry_error_stride, path),
                  "per-entry errors of the plane against the cell's trilinear isosurface (tableerror --write), "
                  "one column per measure in the order of EntryErrorColumn in tablegen/entry_error.h "
-                 "(docs/table-error.md)", "per column: cell edge^2 for areas, radians for angles");
+                 "(docs/design/table-error.md)", "per column: cell edge^2 for areas, radians for angles");
 }
 
 // The bytes of the finished in-memory file.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The part of a volume that one process of a distributed render reads (docs/distributed.md): the
+// The part of a volume that one process of a distributed render reads (docs/design/distributed.md): the
 // planes z0 <= z < z1 of the whole volume, every x and y. In the samples' order (x fastest, z
 // slowest) such a slab is one contiguous run of the file, which is why the distributed renderer
 // cuts volumes into z slabs.

@@ -95,7 +95,7 @@ struct VolumeLoadOptions {
     // into a message and exit status 1); false is the safe mode that copies the samples.
     bool allow_mmap = true;
     // Read an HDF5 file in a child process first: libhdf5 crashes (SIGSEGV, heap overflows) on
-    // some malformed files (docs/hostile-inputs.md), and a crash there then becomes an Error naming
+    // some malformed files (docs/design/hostile-inputs.md), and a crash there then becomes an Error naming
     // the file instead of killing the caller. The child is the program isoplane-hdf5-check, started
     // by posix_spawn (safe from any thread) and found in $ISOPLANE_LIBEXEC, beside the program or
     // module that holds the reader, or in the build's and the install's folders of programs; a

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """isoplane: table-driven non-polygonal isosurface rendering (Durkin & Hughes 1994).
 
-Volumes are numpy arrays indexed [z, y, x] (C order, used in place); see docs/python.md. The
+Volumes are numpy arrays indexed [z, y, x] (C order, used in place); see docs/guide/python.md. The
 compiled module is isoplane._isoplane; this package re-exports it, and ``python3 -m isoplane``
 runs the command-line tools installed with it (isoplane/__main__.py).
 """

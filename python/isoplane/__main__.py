@@ -12,16 +12,16 @@ from . import _paths
 
 # Short name -> tool, with the one-line purpose shown by the listing.
 COMMANDS = {
-    "render": ("isorender", "render an isosurface of a volume to a PNG (docs/renderer.md)"),
-    "ref": ("isoref", "the reference ray caster (docs/reference.md)"),
-    "compare": ("isocompare", "compare two images: RMSE, PSNR, SSIM (docs/reference.md)"),
+    "render": ("isorender", "render an isosurface of a volume to a PNG (docs/design/renderer.md)"),
+    "ref": ("isoref", "the reference ray caster (docs/design/reference.md)"),
+    "compare": ("isocompare", "compare two images: RMSE, PSNR, SSIM (docs/design/reference.md)"),
     "volinfo": ("volinfo", "describe a volume file: dimensions, spacing, range"),
-    "gen": ("tablegen", "write isoplane tables: the standard set or a scene's (docs/tables.md)"),
+    "gen": ("tablegen", "write isoplane tables: the standard set or a scene's (docs/design/tables.md)"),
     "info": ("tableinfo", "describe a table file"),
     "audit": ("tableaudit", "check a table file against its generator"),
     "h5": ("tableh5", "export a table to HDF5 and back"),
-    "error": ("tableerror", "per-entry error of a table (docs/table-error.md)"),
-    "mpi": ("isorender-mpi", "isorender on MPI (docs/distributed.md)"),
+    "error": ("tableerror", "per-entry error of a table (docs/design/table-error.md)"),
+    "mpi": ("isorender-mpi", "isorender on MPI (docs/design/distributed.md)"),
 }
 
 

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# Image metrics shared by isocompare and the benchmarks (docs/reference.md).
+# Image metrics shared by isocompare and the benchmarks (docs/design/reference.md).
 add_library(isoplane_metrics STATIC
   pixel_errors.cpp
   ssim.cpp

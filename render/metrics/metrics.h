@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Image metrics for comparing a rendered image against the reference (docs/reference.md has the
+// Image metrics for comparing a rendered image against the reference (docs/design/reference.md has the
 // definitions). Every function takes premultiplied float RGBA images (formats/image/image.h) of
 // the same size; the first argument is the reference. Colour metrics use the premultiplied
 // colour, i.e. the image composited over black, so a pixel's coverage error shows in its colour

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-# The ground-truth ray caster (docs/reference.md).
+# The ground-truth ray caster (docs/design/reference.md).
 add_library(isoplane_reference STATIC
   cubic_root.cpp
   trilinear_cell.cpp

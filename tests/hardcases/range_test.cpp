@@ -33,7 +33,7 @@ TEST_CASE("r = 10 renders the sphere with every method and mode", "[hardcases][r
             std::printf("r10 sphere %s %s: coverage %+.4f\n", methodName(m), quantModeName(q), rel);
             checkImage(im, "r = 10 sphere");
             CHECK(st.surface_cells == countSurfaceCells(vol, kSphereLevel));
-            // The bounds of tests/render (docs/renderer.md): 'add' leaves interior pixels a little
+            // The bounds of tests/render (docs/design/renderer.md): 'add' leaves interior pixels a little
             // short of 1, the silhouette adds +-half a pixel of perimeter. Clamp mode with step 1
             // makes this 32-units-per-voxel ramp nearly binary, where all-voxels loses most
             // (measured -5.1 %).

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Tests of how the isoplane module is called (docs/python.md): short TypeErrors, os.PathLike paths,
+"""Tests of how the isoplane module is called (docs/guide/python.md): short TypeErrors, os.PathLike paths,
 Ctrl-C and progress during a render, size=/frame= and straight_alpha, each against the tools or
 the module's own default output where there is one to compare with."""
 import os

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Tests of the isoplane Python module (python/, docs/python.md) against the C++ tools.
+"""Tests of the isoplane Python module (python/, docs/guide/python.md) against the C++ tools.
 
 Run by ctest (tests/python/CMakeLists.txt) as ISOPLANE_PYTHON -m pytest with the built module on
 PYTHONPATH and ISOPLANE_BIN naming the tools' folder: every answer of the module is checked

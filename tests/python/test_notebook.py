@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Tests of isoplane in notebooks (docs/python.md, "Notebooks"): an image displays itself through
+"""Tests of isoplane in notebooks (docs/guide/python.md, "Notebooks"): an image displays itself through
 _repr_png_ with the bytes write_png writes, and show() builds its ipywidgets controls and renders
 again when one of them changes, driven here through the widgets' observers without a kernel."""
 import base64
