@@ -32,7 +32,7 @@ add_test(NAME structure_test_includes_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_includes.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_test_includes_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_includes.py --self-test)
-# Every tests/<dir>/<name>_test.cpp names the source or folder it tests (check_test_mirror.py).
+# Every tests/<dir>/<name>_test.{cpp,py} names the source or folder it tests (check_test_mirror.py).
 add_test(NAME structure_test_mirror_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_test_mirror_self_test

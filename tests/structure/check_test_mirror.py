@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Checks that the tests mirror the sources path for path.
 
-Every tests/<dir>/<name>_test.cpp must name what it tests: a source <dir>/<stem>.{c,cc,cpp,h,hpp}
-or a folder <dir>/<stem>/, where <stem> is <name> or <name> cut at an underscore
+Every tests/<dir>/<name>_test.cpp (or _test.py) must name what it tests: a source
+<dir>/<stem>.{c,cc,cpp,h,hpp,py} or a folder <dir>/<stem>/, where <stem> is <name> or <name> cut at an underscore
 (tests/render/renderer_golden_test.cpp tests render/renderer.h: its golden images;
 tests/formats/table_format_test.cpp tests the folder formats/table/). A reader looking for the
 tests of a file finds them beside its path, and a test named after nothing points at nothing.
@@ -21,8 +21,8 @@ import os
 import sys
 
 WHOLE_TREE_FOLDERS = ("e2e", "structure", "hardcases", "package", "hostile", "python")
-SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".h", ".hpp")
-TEST_SUFFIX = "_test.cpp"
+SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".h", ".hpp", ".py")
+TEST_SUFFIXES = ("_test.cpp", "_test.py")
 
 # Test file (relative to the root) -> why it does not mirror a source yet. Keep this short.
 ALLOWED = {
@@ -32,7 +32,7 @@ ALLOWED = {
 
 
 def test_files(root):
-    """Every tests/.../*_test.cpp under a checked folder, relative to root, sorted."""
+    """Every tests/.../*_test.{cpp,py} under a checked folder, relative to root, sorted."""
     tests = os.path.join(root, "tests")
     for folder, dirs, files in os.walk(tests):
         rel_folder = os.path.relpath(folder, tests).replace(os.sep, "/")
@@ -41,7 +41,7 @@ def test_files(root):
         else:
             dirs.sort()
         for name in sorted(files):
-            if name.endswith(TEST_SUFFIX) and rel_folder != ".":
+            if name.endswith(TEST_SUFFIXES) and rel_folder != ".":
                 yield "tests/%s/%s" % (rel_folder, name)
 
 
@@ -51,10 +51,16 @@ def stems(name):
     return ["_".join(parts[:k]) for k in range(len(parts), 0, -1)]
 
 
+def test_name(rel):
+    """The <name> of tests/<dir>/<name>_test.{cpp,py}."""
+    base = os.path.basename(rel)
+    return next(base[: -len(s)] for s in TEST_SUFFIXES if base.endswith(s))
+
+
 def tested_source(root, rel):
     """The source or folder that the test rel names, or None."""
     source_dir = os.path.dirname(rel)[len("tests/"):]
-    name = os.path.basename(rel)[: -len(TEST_SUFFIX)]
+    name = test_name(rel)
     for stem in stems(name):
         base = os.path.join(root, source_dir, stem)
         if os.path.isdir(base):
@@ -77,7 +83,7 @@ def check(root, allowed=None):
             used.add(rel)
             continue
         source_dir = os.path.dirname(rel)[len("tests/"):]
-        name = os.path.basename(rel)[: -len(TEST_SUFFIX)]
+        name = test_name(rel)
         problems.append("%s: names no source %s/%s.{cpp,h} nor a folder %s/%s/: rename it after what it tests, "
                         "or move a test of a whole tool to tests/e2e/"
                         % (rel, source_dir, name, source_dir, name))
@@ -90,7 +96,8 @@ def self_test():
     """The checker on small made-up trees: what must pass and what must fail."""
     import tempfile
 
-    sources = ["render/renderer.h", "render/cpu/band.cpp", "formats/volume/nifti.cpp", "tools/isorender.cpp"]
+    sources = ["render/renderer.h", "render/cpu/band.cpp", "formats/volume/nifti.cpp", "tools/isorender.cpp",
+               "runtime/reference_reader.py"]
     cases = [
         ("tests beside their sources", ["tests/render/renderer_test.cpp", "tests/render/cpu/band_test.cpp",
                                         "tests/formats/volume/nifti_test.cpp"], [], None),
@@ -99,6 +106,8 @@ def self_test():
         ("tests of the whole tree and of tools run as programs",
          ["tests/e2e/isorender_test.cpp", "tests/hardcases/planes_test.cpp", "tests/structure/x_test.cpp"], [], None),
         ("a test named after nothing", ["tests/render/golden_test.cpp"], ["tests/render/golden_test.cpp"], None),
+        ("Python tests: of a Python source, and of nothing", ["tests/runtime/reference_reader_test.py",
+                                                             "tests/tools/viewer_test.py"], ["tests/tools/viewer_test.py"], None),
         ("a test in the wrong folder", ["tests/render/band_test.cpp", "tests/tools/nifti_test.cpp"],
          ["tests/render/band_test.cpp", "tests/tools/nifti_test.cpp"], None),
         ("a prefix that is a folder name elsewhere does not count", ["tests/render/volume_test.cpp"],
