@@ -41,3 +41,9 @@ add_test(NAME structure_test_mirror_self_test
 # registered until the files over the limits are split.
 add_test(NAME structure_file_size_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.py --self-test)
+# Every docs/ path the tree cites, and every relative link of a Markdown file, names a file that
+# exists (check_doc_links.py).
+add_test(NAME structure_doc_links_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py ${PROJECT_SOURCE_DIR})
+add_test(NAME structure_doc_links_self_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py --self-test)
