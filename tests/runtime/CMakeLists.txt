@@ -5,11 +5,11 @@ isoplane_add_test(runtime_test
   LIBS isoplane_runtime isoplane_tablegen isoplane_volume ZLIB::ZLIB)
 # The C API against the C++ one.
 isoplane_add_test(runtime_c_api_test
-  SOURCES c_api_test.cpp
+  SOURCES isoplane_c_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
 # The decompressed-table cache: hits, damaged files, unwritable folders, concurrent processes.
 isoplane_add_test(runtime_table_cache_test
-  SOURCES table_cache_test.cpp
+  SOURCES table_cache_test.cpp table_cache_hostile_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
 
 # The format's second, independent reader (runtime/reference_reader.py, written from the
