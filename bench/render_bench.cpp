@@ -36,14 +36,14 @@
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "tools/cli_args.h"
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 using namespace isoplane;
 
 namespace {
 
 struct BenchArgs {
-    std::string tables;  // empty: the search order of tools/table_locator.h
+    std::string tables;  // empty: the search order of tablegen/standard_tables.h
     int threads = 1, runs = 4;
     RenderOptions base;
     std::vector<std::pair<std::string, double>> cases;  // SPEC, ISO

@@ -24,7 +24,7 @@
 #include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "tablegen/generate.h"
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 namespace isoplane {
 namespace python {

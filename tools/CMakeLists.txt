@@ -2,7 +2,6 @@
 # One tools/<name>.cmake per command-line program (and per library the programs share), so that
 # each program's build lines sit with it. A new program gets its .cmake file and a line here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/table_locator.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tablegen.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tableinfo.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tableaudit.cmake)

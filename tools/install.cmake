@@ -2,7 +2,7 @@
 # What `cmake --install` puts beside the runtime (runtime/CMakeLists.txt) and the Python module
 # (python/CMakeLists.txt): the tools into bin/ (component "tools") and the standard table set into
 # share/isoplane/tables (component "tables"), where the installed tools look after the user's data
-# folder (table_locator.h). With ISOPLANE_INSTALL_TABLES=OFF nothing is put there and each tool
+# folder (standard_tables.h). With ISOPLANE_INSTALL_TABLES=OFF nothing is put there and each tool
 # builds a missing table on first use in the user's folder instead.
 include(GNUInstallDirs)
 option(ISOPLANE_INSTALL_TABLES "Generate the standard table set (82 MB) into share/isoplane/tables at install" ON)

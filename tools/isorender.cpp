@@ -22,7 +22,7 @@
 #include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 using namespace isoplane;
 

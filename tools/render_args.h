@@ -17,7 +17,7 @@
 #include "runtime/isoplane.h"
 #include "tools/cli.h"
 #include "tools/render_cli.h"
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 namespace isoplane {
 namespace cli {
@@ -54,7 +54,7 @@ struct TableChoice {
     Method method = Method::EdgeCrossings;
     double level = NAN;          // NaN: midpointLevel(r)
     std::string file;            // --table; empty: the standard table in dir
-    std::string dir;             // --tables; empty: the search order of table_locator.h
+    std::string dir;             // --tables; empty: the search order of standard_tables.h
 
     double tableLevel() const { return std::isnan(level) ? midpointLevel(r) : level; }
     // The folder of the standard table: dir, or the first folder of the search path holding it.
@@ -64,7 +64,7 @@ struct TableChoice {
         return file.empty() ? standardTablePath(tableDir(), r, method, Scheme::Exact48, tableLevel()) : file;
     }
     // Without --table: generates the standard table with `threads` threads when its file does not
-    // exist, telling on_build its path first (table_locator.h). Error when it cannot be built.
+    // exist, telling on_build its path first (standard_tables.h). Error when it cannot be built.
     void ensureBuilt(int threads, const std::function<void(const std::string& path)>& on_build) const {
         if (file.empty()) ensureStandardTable(tableDir(), r, method, Scheme::Exact48, tableLevel(), threads, on_build);
     }

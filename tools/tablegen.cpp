@@ -19,7 +19,7 @@
 #include "tools/cli_args.h"
 #include "tools/json.h"
 #include "tools/output_paths.h"
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 using namespace isoplane;
 

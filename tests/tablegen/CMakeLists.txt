@@ -14,3 +14,8 @@ if(TARGET isoplane_entry_error)
   target_compile_definitions(tablegen_error_tool_test PRIVATE TABLEERROR_EXE="$<TARGET_FILE:tableerror>")
   add_dependencies(tablegen_error_tool_test tableerror)
 endif()
+
+# The standard table search order (tablegen/standard_tables.h).
+isoplane_add_test(tablegen_standard_tables_test
+  SOURCES standard_tables_test.cpp
+  LIBS isoplane_standard_tables)

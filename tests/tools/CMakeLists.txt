@@ -63,11 +63,6 @@ else()
   message(STATUS "nlohmann-json not found: cli_conventions_test is not built (scripts/setup.sh installs it)")
 endif()
 
-# The standard table search order (tools/table_locator.h).
-isoplane_add_test(tools_table_locator_test
-  SOURCES table_locator_test.cpp
-  LIBS isoplane_table_locator)
-
 # No tool writes over its inputs (tools/output_paths.h): the check, and every tool that writes.
 isoplane_add_test(output_paths_test
   SOURCES output_paths_test.cpp

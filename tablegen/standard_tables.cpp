@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Standard table paths, their search order and the in-process build of a missing standard table.
-#include "tools/table_locator.h"
+#include "tablegen/standard_tables.h"
 
 #include <algorithm>
 #include <cstdlib>

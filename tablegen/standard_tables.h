@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Where the tools find a standard table (the set tablegen writes, one file per r, method, scheme
 // and level, named by standardTableName in tablegen/generate.h), and the build of a missing one.
-// A tool-layer library: it generates tables with the tablegen library, in the calling process.
+// It generates a missing table with the tablegen library, in the calling process.
 //
 // The search order when no folder is given (docs/guide/install.md): $ISOPLANE_TABLES alone when
 // set; else the user's data folder, then the installed share folder. A missing table is built in

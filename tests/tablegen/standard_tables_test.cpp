@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The standard table search order of tools/table_locator.h, with the environment set per case.
-#include "tools/table_locator.h"
+// The standard table search order of tablegen/standard_tables.h, with the environment set per case.
+#include "tablegen/standard_tables.h"
 
 #include <cstdlib>
 #include <fstream>
