@@ -13,7 +13,7 @@
 // Both operators do combine exactly when the changes of the part behind are applied, one by one in
 // their order, to the pixels the part in front left: a change is a fragment's packed colour and
 // its alpha_B ('add') or the sub-samples it newly covered (coverage), and applying it repeats the
-// operator's own float operations.
+// operator's own float operations (each operator's replay; replayEvents in render/ops/operator.h).
 //
 // Why that is exact. Parts whose cells are each a run of the traversal's visibility order, and
 // that are taken in that order, see every pixel's fragments in the sequence the whole volume's
@@ -54,11 +54,5 @@ inline uint32_t floatBits(float f) {
     std::memcpy(&u, &f, 4);
     return u;
 }
-
-// Applies events[0..count) in order to the pixels [first_pixel, first_pixel + pixels) of an image,
-// whose premultiplied RGBA is rgba and, for coverage, whose sub-sample masks are masks (both
-// indexed from first_pixel). Events outside that range are ignored.
-void replayEvents(CompositeMode mode, const PixelEvent* events, size_t count, size_t first_pixel, size_t pixels,
-                  float* rgba, uint16_t* masks);
 
 }  // namespace isoplane

@@ -12,7 +12,7 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/partial_image.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/ops/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )

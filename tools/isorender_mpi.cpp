@@ -28,7 +28,11 @@
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/slab.h"
+#include "render/distributed/mpi_exchange.h"
+#include "render/distributed/slab_plan.h"
+#include "render/distributed/tile_compositor.h"
 #include "render/minmax_blocks.h"
+#include "render/ops/operator.h"
 #include "render/partial_image.h"
 #include "render/renderer.h"
 #include "render/table_answers.h"
@@ -36,7 +40,6 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/json.h"
-#include "tools/mpi_composite.h"
 #include "tools/mpi_liveness.h"
 #include "tools/output_paths.h"
 #include "tools/render_args.h"
@@ -269,24 +272,6 @@ struct Job {
     std::vector<double> fig = std::vector<double>(kFigures, 0.0);
 };
 
-// The z slab of cells [lo, hi) of process `rank` of `n`: whole min-max blocks, as equal in number
-// as they can be; empty (lo == hi) for the processes beyond the volume's blocks along z.
-std::array<size_t, 2> slabCells(size_t cells_z, int rank, int n) {
-    const size_t blocks = (cells_z + kBlockCells - 1) / kBlockCells;
-    const size_t b0 = blocks * size_t(rank) / size_t(n), b1 = blocks * size_t(rank + 1) / size_t(n);
-    return {std::min(b0 * kBlockCells, cells_z), std::min(b1 * kBlockCells, cells_z)};
-}
-
-// The sample planes the cells [lo, hi) read: their corners lo..hi, and with central-difference
-// normals one more plane on each side where the volume has one (the difference at a corner
-// reaches its neighbours on both sides): a ghost layer of one plane below the slab's own samples
-// lo..hi-1 and two above.
-std::array<size_t, 2> slabSamples(std::array<size_t, 2> cells, size_t planes, bool central) {
-    if (cells[0] >= cells[1]) return {0, 1};  // no cells: one plane, for the volume's header
-    if (!central) return {cells[0], cells[1] + 1};
-    return {cells[0] > 0 ? cells[0] - 1 : 0, std::min(cells[1] + 2, planes)};
-}
-
 double peakRssBytes() {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
@@ -426,8 +411,7 @@ void composite(MPI_Comm comm, Job& job) {
     // with every process already there, starts the compositing together.
     MPI_Barrier(comm);
     job.fig[kWaitS] += seconds(t0);
-    std::vector<int> order(static_cast<size_t>(g_size));
-    for (int k = 0; k < g_size; ++k) order[size_t(k)] = job.cam.d[2] >= 0 ? k : g_size - 1 - k;  // z slabs front to back
+    const std::vector<int> order = slabVisibilityOrder(job.cam, g_size);
     const cli::SharedRenderOptions& shared = job.c.shared;
     CompositeOutput output;
     output.float_rgba = !shared.raw_out.empty();
@@ -436,8 +420,9 @@ void composite(MPI_Comm comm, Job& job) {
     std::copy(shared.background, shared.background + 3, output.background);
     std::string error;
     try {
-        job.result = compositeTiles(comm, job.c.opt.composite, job.events, job.partial, order, job.cam.width,
-                                    job.cam.height, output);
+        MpiExchange exchange(comm);
+        job.result = compositeTiles(exchange, compositeOperator(job.c.opt.composite), job.events, job.partial, order,
+                                    job.cam.width, job.cam.height, output);
     } catch (const CompositeError& e) {
         error = e.what();
     } catch (const std::exception& e) {

@@ -1,6 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Sort-last compositing of the partial images of a distributed render across MPI processes
-// (docs/distributed.md), from the pixel changes each process recorded (render/partial_image.h).
+// Sort-last compositing of the partial images of a distributed render (docs/distributed.md,
+// docs/design/compositing.md), from the pixel changes each process recorded
+// (render/partial_image.h), over any transport with the collectives of exchange.h: MPI processes
+// (mpi_exchange.h) or parts simulated in one process (thread_exchange.h). The operator's row
+// (render/ops/operator.h) says how changes replay, whether pixels keep masks and what resolve
+// runs after the replay.
 //
 // Tiles owned by their front-most process. The image is cut into kCompositeTile x kCompositeTile
 // tiles. Every process tells every other which tiles it changed (one bit a tile); a tile belongs
@@ -23,14 +27,14 @@
 // move a bit a tile.
 #pragma once
 
-#include <mpi.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "formats/image/image.h"
+#include "render/distributed/exchange.h"
+#include "render/ops/operator.h"
 #include "render/partial_image.h"
 #include "runtime/isoplane.h"
 
@@ -90,19 +94,23 @@ struct CompositeResult {
     double total_s() const { return classify_s + replay_s + exchange_s + resolve_s + convert_s + gather_s; }
 };
 
-// Collective over comm: every process calls it with the same mode, order, size and output.
+// Collective over ex: every process calls it with the same operator, order, size and output.
 // events: this process's recorded changes, one list per render band, each list in the order made
 // (a pixel's changes lie in one list). own: the image its render drew from those changes
 // (Renderer::render's, the coverage resolve included), width x height, or empty when it recorded
 // nothing: used in place as the start of the tiles this process owns, and its memory then holds
 // the pixels the process sends; at the root it becomes the result's image or holds its PNG
 // samples. Either way its contents are used up.
-// order: the ranks of comm front to back along the view direction. Throws CompositeError when the
+// order: the ranks of ex front to back along the view direction. Throws CompositeError when the
 // changes or pixels exceed what one MPI message can count, and when a composited pixel is not
-// finite (PNG samples); Error when own does not fit. MPI's own failures abort the job
-// (MPI_ERRORS_ARE_FATAL).
-CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vector<std::vector<PixelEvent>>& events,
-                               Image& own, const std::vector<int>& order, int width, int height,
-                               const CompositeOutput& output, int root = 0);
+// finite (PNG samples); Error when own does not fit. The transport's own failures are its own
+// (MPI's abort the job: MPI_ERRORS_ARE_FATAL).
+// The replay order is the contract that makes the result exact: a tile's owner is the first of
+// `order` to change it, and the changes it receives are replayed source by source in `order`,
+// whatever order they arrive in.
+CompositeResult compositeTiles(PartExchange& ex, const CompositeOperator& op,
+                               const std::vector<std::vector<PixelEvent>>& events, Image& own,
+                               const std::vector<int>& order, int width, int height, const CompositeOutput& output,
+                               int root = 0);
 
 }  // namespace isoplane

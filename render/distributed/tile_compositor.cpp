@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Compositing of recorded pixel changes in tiles owned by their front-most process (mpi_composite.h).
-#include "tools/mpi_composite.h"
+// Compositing of recorded pixel changes in tiles owned by their front-most part (tile_compositor.h).
+#include "render/distributed/tile_compositor.h"
 
 #include <algorithm>
 #include <chrono>
@@ -11,7 +11,7 @@
 
 #include "common/huge_pages.h"
 #include "formats/image/image_io.h"
-#include "render/coverage.h"
+#include "render/ops/operator.h"
 
 namespace isoplane {
 namespace {
@@ -23,12 +23,10 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 bool bitAt(const uint64_t* bits, size_t i) { return (bits[i >> 6] >> (i & 63)) & 1; }
 void setBit(uint64_t* bits, size_t i) { bits[i >> 6] |= uint64_t(1) << (i & 63); }
 
-// Whether every process's count fits an MPI count; every process learns it, so that all throw or
-// none does and no process is left waiting in the next collective.
-void agreeCountsFit(MPI_Comm comm, uint64_t largest, const char* what) {
-    int fits = largest <= uint64_t(INT_MAX), all = 0;
-    MPI_Allreduce(&fits, &all, 1, MPI_INT, MPI_MIN, comm);
-    if (!all) throw CompositeError(std::string("compositing: ") + what + " exceed one MPI message on some process; use more processes");
+// Whether every process's count fits one message's count (an int, as MPI counts); every process
+// learns it, so that all throw or none does and no process is left waiting in the next collective.
+void agreeCountsFit(PartExchange& ex, uint64_t largest, const char* what) {
+    if (!ex.everywhere(largest <= uint64_t(INT_MAX))) throw CompositeError(std::string("compositing: ") + what + " exceed one MPI message on some process; use more processes");
 }
 
 // The image's tiles, row by row.
@@ -59,7 +57,7 @@ int sameCount(uint64_t n, const char* what) {
 // touched. Each process sends every other one bit a tile. Also counts this process's changes in
 // each tile (changes) and, with masks (coverage), unites into each pixel the sub-samples its
 // changes covered: its own mask.
-std::vector<int> tileOwners(MPI_Comm comm, const TileGrid& grid, const std::vector<std::vector<PixelEvent>>& events,
+std::vector<int> tileOwners(PartExchange& ex, const CompositeOperator& op, const TileGrid& grid, const std::vector<std::vector<PixelEvent>>& events,
                             const std::vector<int>& order, uint16_t* masks, std::vector<uint32_t>& changes,
                             CompositeResult& out) {
     const size_t words = (grid.tiles() + 63) / 64, n = order.size();
@@ -68,12 +66,12 @@ std::vector<int> tileOwners(MPI_Comm comm, const TileGrid& grid, const std::vect
     for (const std::vector<PixelEvent>& list : events)
         for (const PixelEvent& e : list) {
             ++changes[grid.tileOf(e.pixel)];
-            if (masks) masks[e.pixel] = uint16_t(masks[e.pixel] | e.amount);
+            if (masks) op.note_own(e, masks + e.pixel);
         }
     for (size_t t = 0; t < grid.tiles(); ++t)
         if (changes[t]) setBit(mine.data(), t);
     sameCount(words * n, "the tile maps");
-    MPI_Allgather(mine.data(), int(words), MPI_UINT64_T, all.data(), int(words), MPI_UINT64_T, comm);
+    ex.allGather(mine.data(), words, all.data());
     out.bytes_sent += words * 8 * (n - 1), out.bytes_received += words * 8 * (n - 1);
     std::vector<int> owner(grid.tiles(), -1);
     for (size_t w = 0; w < words; ++w) {
@@ -93,8 +91,8 @@ std::vector<int> tileOwners(MPI_Comm comm, const TileGrid& grid, const std::vect
 // where its mask is not full, while every other pixel's alpha is its coverage (popcount / 16 < 1
 // unless full): so the closed pixels are those with alpha 1 and a mask not full. Returns them
 // (one bit a pixel).
-std::vector<uint64_t> reopenClosedPixels(const TileGrid& grid, const std::vector<int>& owner, int rank, float* rgba,
-                                         uint16_t* masks) {
+std::vector<uint64_t> reopenClosedPixels(const CompositeOperator& op, const TileGrid& grid, const std::vector<int>& owner,
+                                         int rank, float* rgba, uint16_t* masks) {
     std::vector<uint64_t> reopened((grid.pixels() + 63) / 64, 0);
     for (size_t t = 0; t < grid.tiles(); ++t) {
         if (owner[t] != rank) continue;
@@ -103,7 +101,7 @@ std::vector<uint64_t> reopenClosedPixels(const TileGrid& grid, const std::vector
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const size_t p = size_t(y) * size_t(grid.width) + size_t(x);
-                if (masks[p] == kCoverageFull || rgba[4 * p + 3] != 1.0f) continue;
+                if (!op.reopens(rgba + 4 * p, masks[p])) continue;
                 setBit(reopened.data(), p);
                 masks[p] = 0;
                 std::fill(rgba + 4 * p, rgba + 4 * p + 4, 0.0f);
@@ -121,7 +119,7 @@ struct Outgoing {
 // This process's changes: those of the pixels reopened above replayed (each pixel's in their
 // order), those of other processes' tiles sorted by the tile's owner, in order, into a buffer of
 // exactly their number. The render's image already holds the rest.
-Outgoing sortOwnChanges(CompositeMode mode, const TileGrid& grid, const std::vector<int>& owner, int rank,
+Outgoing sortOwnChanges(const CompositeOperator& op, const TileGrid& grid, const std::vector<int>& owner, int rank,
                         const std::vector<uint32_t>& changes, const std::vector<uint64_t>& reopened,
                         const std::vector<std::vector<PixelEvent>>& events, float* rgba, uint16_t* masks, size_t n,
                         CompositeResult& out) {
@@ -140,7 +138,7 @@ Outgoing sortOwnChanges(CompositeMode mode, const TileGrid& grid, const std::vec
             if (k != rank) {
                 o.records[at[size_t(k)]++] = e;
             } else if (!reopened.empty() && bitAt(reopened.data(), e.pixel)) {
-                replayEvents(mode, &e, 1, 0, grid.pixels(), rgba, masks);
+                op.replay(&e, 1, 0, grid.pixels(), rgba, masks);
                 ++out.events_replayed;
             }
         }
@@ -149,35 +147,30 @@ Outgoing sortOwnChanges(CompositeMode mode, const TileGrid& grid, const std::vec
 
 // One exchange: every process sends each tile owner its changes there; the owner replays them
 // source by source in visibility order (every source lies behind the owner).
-void exchangeAndReplay(MPI_Comm comm, CompositeMode mode, const TileGrid& grid, const std::vector<int>& order,
+void exchangeAndReplay(PartExchange& ex, const CompositeOperator& op, const TileGrid& grid, const std::vector<int>& order,
                        const Outgoing& outgoing, float* rgba, uint16_t* masks, CompositeResult& out) {
     auto t0 = Clock::now();
     const size_t n = order.size();
     std::vector<uint64_t> incoming(n);
-    MPI_Alltoall(outgoing.count.data(), 1, MPI_UINT64_T, incoming.data(), 1, MPI_UINT64_T, comm);
+    ex.allToAllCounts(outgoing.count.data(), incoming.data());
     uint64_t sent = 0, received = 0;
     for (size_t k = 0; k < n; ++k) sent += outgoing.count[k], received += incoming[k];
-    agreeCountsFit(comm, std::max(sent, received), "the changes exchanged");
+    agreeCountsFit(ex, std::max(sent, received), "the changes exchanged");
     std::vector<int> send_count(n), send_displ(n), recv_count(n), recv_displ(n);
     for (size_t k = 0, at = 0; k < n; ++k) {
         send_count[k] = int(outgoing.count[k]), send_displ[k] = int(outgoing.first[k]);
         recv_count[k] = int(incoming[k]), recv_displ[k] = int(at), at += incoming[k];
     }
-    MPI_Datatype event_type;
-    MPI_Type_contiguous(int(sizeof(PixelEvent)), MPI_BYTE, &event_type);
-    MPI_Type_commit(&event_type);
     std::unique_ptr<PixelEvent[]> recv(new PixelEvent[received]);
-    MPI_Alltoallv(outgoing.records.get(), send_count.data(), send_displ.data(), event_type, recv.get(),
-                  recv_count.data(), recv_displ.data(), event_type, comm);
-    MPI_Type_free(&event_type);
+    ex.allToAllEvents(outgoing.records.get(), send_count.data(), send_displ.data(), recv.get(), recv_count.data(),
+                      recv_displ.data());
     out.events_sent = sent;
     out.bytes_sent += sent * sizeof(PixelEvent), out.bytes_received += received * sizeof(PixelEvent);
     out.exchange_s = secondsSince(t0);
 
     t0 = Clock::now();
     for (int src : order)
-        replayEvents(mode, recv.get() + recv_displ[size_t(src)], size_t(recv_count[size_t(src)]), 0, grid.pixels(),
-                     rgba, masks);
+        op.replay(recv.get() + recv_displ[size_t(src)], size_t(recv_count[size_t(src)]), 0, grid.pixels(), rgba, masks);
     out.events_replayed += received;
     out.replay_s += secondsSince(t0);
 }
@@ -186,7 +179,7 @@ void exchangeAndReplay(MPI_Comm comm, CompositeMode mode, const TileGrid& grid, 
 // of every neighbouring pixel only whether it is half covered: that bit, united over the
 // processes' tiles, stands in for the masks of the tiles around this process's own, as full or
 // empty masks, which the resolve leaves alone. Returns the pixels this process closed.
-uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<int>& owner, int rank, float* rgba,
+uint64_t resolveOwnTiles(PartExchange& ex, const CompositeOperator& op, const TileGrid& grid, const std::vector<int>& owner, int rank, float* rgba,
                          uint16_t* masks, CompositeResult& out) {
     const size_t W = size_t(grid.width), words = (grid.pixels() + 63) / 64;
     std::vector<uint64_t> half(words, 0);
@@ -199,14 +192,12 @@ uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const size_t p = size_t(y) * W + size_t(x);
-                if (__builtin_popcount(masks[p]) >= kCloseMinSamples) setBit(half.data(), p);
+                if (op.summary(masks[p])) setBit(half.data(), p);
             }
     }
     sameCount(words, "the half-coverage map");
-    MPI_Allreduce(MPI_IN_PLACE, half.data(), int(words), MPI_UINT64_T, MPI_BOR, comm);
-    int processes = 1;
-    MPI_Comm_size(comm, &processes);
-    if (processes > 1) out.bytes_sent += words * 8, out.bytes_received += words * 8;  // its share, the union
+    ex.unite(half.data(), words);
+    if (ex.size() > 1) out.bytes_sent += words * 8, out.bytes_received += words * 8;  // its share, the union
     if (row_lo >= row_hi) return 0;
     // Other tiles hold this process's own masks, or none: the bit stands in for them, so that the
     // resolve reads the right neighbours and changes no pixel outside this process's tiles.
@@ -218,16 +209,14 @@ uint64_t resolveOwnTiles(MPI_Comm comm, const TileGrid& grid, const std::vector<
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
                 const size_t p = size_t(y) * W + size_t(x);
-                masks[p] = bitAt(half.data(), p) ? uint16_t(kCoverageFull) : uint16_t(0);
+                masks[p] = op.expand(bitAt(half.data(), p));
             }
     }
-    return closeCoverageCracks(masks, grid.width, grid.height, row_lo, row_hi, rgba);
+    return op.resolve(masks, grid.width, grid.height, row_lo, row_hi, rgba);
 }
 
 // Pixels [first, first + count) of one row, all of one owner.
-struct Run {
-    size_t first, count;
-};
+using Run = PixelPiece;
 
 // Every process's pixels as runs in row-major order, neighbouring tiles of one owner merged; the
 // last list holds the pixels nobody touched.
@@ -304,28 +293,11 @@ struct Conversion {
     }
 };
 
-// A datatype of bytes at base + unit * run.first, unit * run.count long, for each run: where the
-// root receives a process's packed pixels.
-MPI_Datatype placesOf(const std::vector<Run>& runs, size_t unit) {
-    std::vector<int> lengths(runs.size());
-    std::vector<MPI_Aint> places(runs.size());
-    for (size_t i = 0; i < runs.size(); ++i) {
-        lengths[i] = int(unit * runs[i].count);  // within the process's count, checked
-        places[i] = MPI_Aint(unit * runs[i].first);
-    }
-    MPI_Datatype type;
-    MPI_Type_create_hindexed(int(runs.size()), lengths.data(), places.data(), MPI_BYTE, &type);
-    MPI_Type_commit(&type);
-    return type;
-}
-
 // Every process converts the pixels it owns; the root places its own in the image and receives
 // the others' into theirs. Throws CompositeError, on every process, when a pixel is not finite.
-void gatherPixels(MPI_Comm comm, const TileGrid& grid, const std::vector<int>& owner, int rank, int root, Image& own,
+void gatherPixels(PartExchange& ex, const TileGrid& grid, const std::vector<int>& owner, int rank, int root, Image& own,
                   const CompositeOutput& output, CompositeResult& out) {
-    int processes = 1;
-    MPI_Comm_size(comm, &processes);
-    const size_t n = size_t(processes);
+    const size_t n = size_t(ex.size());
     const std::vector<std::vector<Run>> runs = pixelRuns(grid, owner, n);
     const auto t0 = Clock::now();
     Conversion convert(output);
@@ -350,34 +322,30 @@ void gatherPixels(MPI_Comm comm, const TileGrid& grid, const std::vector<int>& o
         out.png = png;
     }
     out.convert_s = secondsSince(t0);
-    MPI_Allreduce(MPI_IN_PLACE, &convert.bad, 1, MPI_DOUBLE, MPI_MIN, comm);
+    convert.bad = ex.minimum(convert.bad);
     if (convert.bad != HUGE_VAL)
         throw CompositeError("compositing: pixel (" + std::to_string(size_t(convert.bad) % size_t(grid.width)) + ", " +
                              std::to_string(size_t(convert.bad) / size_t(grid.width)) + ") is not a finite value");
     // Every process's message sizes, known to all: all refuse alike what one message cannot count.
     std::vector<size_t> pixels(n);
     for (size_t k = 0; k < n; ++k) pixels[k] = pixelCount(runs[k]), sameCount(pixels[k] * 16, "the pixels of one process");
-    std::vector<MPI_Request> requests;
-    std::vector<MPI_Datatype> types;
+    std::vector<PixelTransfer> transfers;
     for (size_t k = 0; k < n; ++k) {
         if (int(k) == root || pixels[k] == 0 || (rank != root && int(k) != rank)) continue;
         for (int part = 0; part < 2; ++part) {
             uint8_t* const data = part == 0 ? floats : png;
             const size_t unit = part == 0 ? (output.float_rgba ? 16 : 0) : pb;
             if (!unit) continue;
-            requests.emplace_back();
             if (rank == root) {
-                types.push_back(placesOf(runs[k], unit));
-                MPI_Irecv(data, 1, types.back(), int(k), part, comm, &requests.back());
+                transfers.push_back({int(k), part, data, pixels[k] * unit, unit, &runs[k]});
                 out.bytes_received += pixels[k] * unit;
             } else {
-                MPI_Isend(data, int(pixels[k] * unit), MPI_BYTE, root, part, comm, &requests.back());
+                transfers.push_back({root, part, data, pixels[k] * unit, unit, nullptr});
                 out.bytes_sent += pixels[k] * unit;
             }
         }
     }
-    MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-    for (MPI_Datatype& t : types) MPI_Type_free(&t);
+    ex.transfer(transfers);
 }
 
 }  // namespace
@@ -399,14 +367,12 @@ FreshBytes& FreshBytes::operator=(FreshBytes&& other) noexcept {
     return *this;
 }
 
-CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vector<std::vector<PixelEvent>>& events,
+CompositeResult compositeTiles(PartExchange& ex, const CompositeOperator& op, const std::vector<std::vector<PixelEvent>>& events,
                                Image& own, const std::vector<int>& order, int width, int height,
                                const CompositeOutput& output, int root) {
-    int rank = 0;
-    MPI_Comm_rank(comm, &rank);
+    const int rank = ex.rank();
     CompositeResult out;
     const TileGrid grid(width, height);
-    const bool coverage = mode == CompositeMode::Coverage;
     bool have_events = false;
     for (const std::vector<PixelEvent>& list : events) have_events |= !list.empty();
     if (have_events && (own.width != width || own.height != height || own.rgba.size() != 4 * grid.pixels()))
@@ -415,29 +381,29 @@ CompositeResult compositeTiles(MPI_Comm comm, CompositeMode mode, const std::vec
     float* const rgba = own.rgba.empty() ? nullptr : own.rgba.data();
 
     auto t0 = Clock::now();
-    const FreshBytes mask_bytes(coverage ? 2 * grid.pixels() : 0);
+    const FreshBytes mask_bytes(op.keeps_masks ? 2 * grid.pixels() : 0);
     uint16_t* const masks = mask_bytes.as<uint16_t>();
     std::vector<uint32_t> changes;  // this process's in each tile
-    const std::vector<int> owner = tileOwners(comm, grid, events, order, masks, changes, out);
+    const std::vector<int> owner = tileOwners(ex, op, grid, events, order, masks, changes, out);
     for (int o : owner) out.tiles_owned += o == rank;
     out.classify_s = secondsSince(t0);
 
     t0 = Clock::now();
     const std::vector<uint64_t> reopened =
-        coverage && out.tiles_owned ? reopenClosedPixels(grid, owner, rank, rgba, masks) : std::vector<uint64_t>();
+        op.resolves && out.tiles_owned ? reopenClosedPixels(op, grid, owner, rank, rgba, masks) : std::vector<uint64_t>();
     const Outgoing outgoing =
-        sortOwnChanges(mode, grid, owner, rank, changes, reopened, events, rgba, masks, order.size(), out);
+        sortOwnChanges(op, grid, owner, rank, changes, reopened, events, rgba, masks, order.size(), out);
     out.replay_s = secondsSince(t0);
-    exchangeAndReplay(comm, mode, grid, order, outgoing, rgba, masks, out);
+    exchangeAndReplay(ex, op, grid, order, outgoing, rgba, masks, out);
 
     t0 = Clock::now();
-    uint64_t closed = coverage ? resolveOwnTiles(comm, grid, owner, rank, rgba, masks, out) : 0;
-    MPI_Reduce(rank == root ? MPI_IN_PLACE : &closed, &closed, 1, MPI_UINT64_T, MPI_SUM, root, comm);
+    uint64_t closed = op.resolves ? resolveOwnTiles(ex, op, grid, owner, rank, rgba, masks, out) : 0;
+    closed = ex.sumAt(closed, root);
     out.pixels_closed = rank == root ? closed : 0;
     out.resolve_s = secondsSince(t0);
 
     t0 = Clock::now();
-    gatherPixels(comm, grid, owner, rank, root, own, output, out);
+    gatherPixels(ex, grid, owner, rank, root, own, output, out);
     out.gather_s = secondsSince(t0) - out.convert_s;
     return out;
 }
