@@ -40,12 +40,14 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/json.h"
+#include "tools/mpi_agreement.h"
 #include "tools/mpi_liveness.h"
 #include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
 
 using namespace isoplane;
+using namespace isoplane::mpi_tool;
 
 namespace {
 
@@ -83,57 +85,16 @@ void onTimeout(int) {
     _exit(cli::kExitFailure);
 }
 
-// The collectives outside the compositing, which can wait as long as the slowest process (or
-// forever for a stopped one), wait asleep (waitSleeping): the waiting processes then leave their
-// cores to the working ones.
-void allreduceAsleep(const void* mine, void* result, int count, MPI_Datatype type, MPI_Op op, MPI_Comm comm) {
-    MPI_Request request;
-    MPI_Iallreduce(mine, result, count, type, op, comm, &request);
-    waitSleeping(&request);
-}
-
-void bcastAsleep(void* data, int count, MPI_Datatype type, MPI_Comm comm) {
-    MPI_Request request;
-    MPI_Ibcast(data, count, type, 0, comm, &request);
-    waitSleeping(&request);
-}
-
-// Thrown once every process has agreed to stop; each has printed its line.
-struct Stop {
-    int status;
-};
-
 double seconds(std::chrono::steady_clock::time_point since) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// Runs step on every process, then lets all of them learn whether it failed anywhere (the wait
-// for the others is kept in g_agreement_wait_s): on failure
-// the failing processes print their error, the others which process stopped them, and all throw
-// Stop with exit status 1. Every process must call it at the same points, which keeps every
-// collective reachable.
+// agreeOnStep (mpi_agreement.h) in a stage: the watchdog names it, and the wait for the others
+// is kept in g_agreement_wait_s.
 void agree(MPI_Comm comm, Stage stage, const std::function<void()>& step) {
     g_stage = stage;
-    std::string error;
-    try {
-        step();
-    } catch (const std::exception& e) {
-        error = e.what();
-        if (error.empty()) error = "unknown error";
-    }
-    int mine = error.empty() ? g_size : g_rank, first = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    allreduceAsleep(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-    g_agreement_wait_s = seconds(t0);
-    if (first == g_size) return;
-    if (!error.empty())
-        std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, error.c_str());
-    else
-        std::fprintf(stderr, "isorender-mpi: rank %d of %d: stopping (%s): rank %d failed\n", g_rank, g_size,
-                     kStages[stage], first);
-    throw Stop{cli::kExitFailure};
+    g_agreement_wait_s = agreeOnStep(comm, "isorender-mpi", kStages[stage], step);
 }
-
 
 struct Command {
     std::string input;
@@ -172,72 +133,11 @@ int parseOn(int argc, char** argv, Command& c, bool speak) {
     }
 }
 
-// Rank 0's text (its length first), on every process.
-std::string broadcastText(MPI_Comm comm, const std::string& mine) {
-    unsigned long long size = mine.size();
-    bcastAsleep(&size, 1, MPI_UNSIGNED_LONG_LONG, comm);
-    std::string text = g_rank == 0 ? mine : std::string(size_t(size), '\0');
-    if (size > 0) bcastAsleep(&text[0], int(size), MPI_CHAR, comm);
-    return text;
-}
-
-// The arguments of joined, each ended by a NUL (so that empty ones count too).
-std::vector<std::string> splitOnNul(const std::string& joined) {
-    std::vector<std::string> out;
-    for (size_t start = 0, end; (end = joined.find('\0', start)) != std::string::npos; start = end + 1)
-        out.push_back(joined.substr(start, end - start));
-    return out;
-}
-
-// How this process's arguments differ from rank 0's, naming the option whose name or value
-// differs first ("option --iso: '--iso 140' here, '--iso 100' on rank 0"); empty when they are
-// the same.
-std::string argumentDifference(const std::vector<std::string>& mine, const std::vector<std::string>& root) {
-    size_t i = 0;
-    while (i < mine.size() && i < root.size() && mine[i] == root[i]) ++i;
-    if (i == mine.size() && i == root.size()) return "";
-    auto isOption = [](const std::string& a) { return a.size() >= 2 && a[0] == '-'; };
-    const std::vector<std::string>& at = i < mine.size() ? mine : root;
-    // The option the differing argument names, or whose value it is.
-    size_t first = i;
-    if (!isOption(at[i]) && i > 0 && isOption(at[i - 1]) && at[i - 1].find('=') == std::string::npos) first = i - 1;
-    // ... and with an option, its value.
-    size_t last = i;
-    if (isOption(at[i]) && at[i].find('=') == std::string::npos && i + 1 < at.size() && !isOption(at[i + 1])) last = i + 1;
-    auto words = [&](const std::vector<std::string>& args) {
-        std::string text;
-        for (size_t k = first; k <= last && k < args.size(); ++k) text += (text.empty() ? "" : " ") + args[k];
-        return text.empty() ? std::string("nothing") : "'" + text + "'";
-    };
-    const std::string named = isOption(at[first]) ? "option " + at[first].substr(0, at[first].find('='))
-                                                  : "argument " + std::to_string(i + 1);
-    return "the command line differs from rank 0's at " + named + ": " + words(mine) + " here, " + words(root) +
-           " on rank 0; every process must be given the same command line";
-}
-
-// Whether every process was given rank 0's arguments: the processes whose arguments differ say
-// how, the others which process stopped them. Usage status 2, or -1 when all agree.
-int checkSameArguments(int argc, char** argv, MPI_Comm comm) {
-    std::string joined;
-    for (int k = 1; k < argc; ++k) joined += std::string(argv[k]) + std::string(1, '\0');
-    const std::string root = broadcastText(comm, joined);
-    const std::string difference = argumentDifference(splitOnNul(joined), splitOnNul(root));
-    int mine = difference.empty() ? g_size : g_rank, first = g_size;
-    allreduceAsleep(&mine, &first, 1, MPI_INT, MPI_MIN, comm);
-    if (first == g_size) return -1;
-    if (!difference.empty())
-        std::fprintf(stderr, "isorender-mpi: rank %d of %d: %s\n", g_rank, g_size, difference.c_str());
-    else
-        std::fprintf(stderr, "isorender-mpi: rank %d of %d: stopping: rank %d was given another command line\n",
-                     g_rank, g_size, first);
-    return cli::kExitUsage;
-}
-
 // Every process must get the same command line, which is checked first; rank 0 parses it and
 // alone answers --help and --version or says what is wrong, so that each is said once; the others
 // parse it once rank 0 has accepted it. -1: go on; otherwise every process's exit status.
 int parseCommand(int argc, char** argv, MPI_Comm comm, Command& c) {
-    if (checkSameArguments(argc, argv, comm) >= 0) return cli::kExitUsage;
+    if (checkSameArguments(argc, argv, comm, "isorender-mpi") >= 0) return cli::kExitUsage;
     int status = g_rank == 0 ? parseOn(argc, argv, c, true) : -1;
     bcastAsleep(&status, 1, MPI_INT, comm);
     if (status >= 0) return status;
