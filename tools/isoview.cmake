@@ -3,7 +3,7 @@
 # Its page (tools/isoview/page) is compiled in by tools/isoview/embed_page.cmake.
 add_library(isoplane_isoview STATIC ${CMAKE_CURRENT_LIST_DIR}/isoview_session.cpp
   ${CMAKE_CURRENT_LIST_DIR}/isoview_frames.cpp ${CMAKE_CURRENT_LIST_DIR}/frame_sequence.cpp)
-target_link_libraries(isoplane_isoview PUBLIC isoplane_render isoplane_standard_tables isoplane_cli Threads::Threads)
+target_link_libraries(isoplane_isoview PUBLIC isoplane_sequence isoplane_render isoplane_standard_tables isoplane_cli Threads::Threads)
 pkg_check_modules(HTTPLIB QUIET IMPORTED_TARGET cpp-httplib)
 if(HTTPLIB_FOUND)
   set(isoview_page_files ${CMAKE_CURRENT_LIST_DIR}/isoview/page/index.html

@@ -41,3 +41,4 @@ isoplane_add_test(render_renderer_reuse_test
   LIBS isoplane_render isoplane_tablegen)
 add_subdirectory(ops)
 add_subdirectory(distributed)
+add_subdirectory(sequence)
