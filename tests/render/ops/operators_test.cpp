@@ -102,6 +102,13 @@ TEST_CASE("coverage replay: the first fragment over a sub-sample keeps it; a ful
 
 namespace {
 
+// A mask of `bits` random sub-samples.
+uint32_t randomBits(std::mt19937& rng, int bits) {
+    uint32_t m = 0;
+    while (__builtin_popcount(m) < bits) m |= 1u << (rng() % 16);
+    return m;
+}
+
 // A width x height image of masks with colours from their own coverage (as a replay leaves it).
 struct MaskImage {
     int width, height;
@@ -110,9 +117,10 @@ struct MaskImage {
     MaskImage(int w, int h, uint32_t seed) : width(w), height(h), masks(size_t(w) * size_t(h)), rgba(4 * masks.size()) {
         std::mt19937 rng(seed);
         for (size_t p = 0; p < masks.size(); ++p) {
-            // Mostly full, some partly covered, a few empty: cracks inside, silhouettes beside.
+            // Mostly full, some partly covered (around the resolve's threshold of half), a few
+            // empty: cracks inside, silhouettes beside.
             const uint32_t kind = rng() % 10;
-            masks[p] = uint16_t(kind == 0 ? 0 : kind <= 3 ? rng() & 0xffffu : kCoverageFull);
+            masks[p] = uint16_t(kind == 0 ? 0 : kind <= 3 ? randomBits(rng, kCloseMinSamples - 1 + int(rng() % 3)) : kCoverageFull);
             const float share = float(__builtin_popcount(masks[p])) / 16.0f;
             for (int c = 0; c < 3; ++c) rgba[4 * p + size_t(c)] = share * 0.5f;
             rgba[4 * p + 3] = share;
