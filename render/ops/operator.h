@@ -16,6 +16,8 @@
 // What Op provides (every member static):
 //   kMode, kName            the CompositeMode it implements and its name on command lines;
 //   kKeepsMasks             whether each pixel carries a 16-bit mask beside its RGBA (coverage);
+//   kResolves               whether its resolve can change pixels (needs kKeepsMasks): the tile
+//                           compositor then reopens, exchanges summaries and resolves tiles;
 //   finished(px)            the occlusion test: true when no later fragment can change pixel px,
 //                           so that the traversal may skip whatever covers only finished pixels;
 //   composite(px, ...)      the per-fragment update the renderer applies (signature per operator);
@@ -75,9 +77,10 @@ void replayWith(const PixelEvent* events, size_t count, size_t first_pixel, size
 
 // The row of operator type Op: a new operator is its type and this call in the registry.
 template <class Op>
-constexpr CompositeOperator operatorRow(bool resolves) {
-    return {Op::kMode,     Op::kName,     Op::kKeepsMasks, resolves,   &replayWith<Op>,
-            &Op::noteOwn,  &Op::reopens,  &Op::resolve,    &Op::summary, &Op::expand};
+constexpr CompositeOperator operatorRow() {
+    static_assert(Op::kKeepsMasks || !Op::kResolves, "a resolve reads the masks");
+    return {Op::kMode,    Op::kName,    Op::kKeepsMasks, Op::kResolves, &replayWith<Op>,
+            &Op::noteOwn, &Op::reopens, &Op::resolve,    &Op::summary,  &Op::expand};
 }
 
 // Applies events[0..count) in order to the pixels [first_pixel, first_pixel + pixels) of an image,

@@ -11,8 +11,8 @@ namespace isoplane {
 
 const std::vector<CompositeOperator>& compositeOperators() {
     static const std::vector<CompositeOperator> rows = {
-        operatorRow<AddOperator>(false),
-        operatorRow<CoverageOperator>(true),
+        operatorRow<AddOperator>(),
+        operatorRow<CoverageOperator>(),
     };
     return rows;
 }

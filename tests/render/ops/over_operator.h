@@ -17,6 +17,7 @@ struct OverOperator {
     static constexpr isoplane::CompositeMode kMode = isoplane::CompositeMode(7);
     static constexpr const char* kName = "over";
     static constexpr bool kKeepsMasks = false;
+    static constexpr bool kResolves = false;
 
     static bool finished(const float* px) { return px[3] >= 1.0f; }
     // rgb: straight colour; alpha_b in [0, 1].
@@ -43,7 +44,7 @@ struct OverOperator {
 };
 
 inline const isoplane::CompositeOperator& overOperatorRow() {
-    static const isoplane::CompositeOperator row = isoplane::operatorRow<OverOperator>(false);
+    static const isoplane::CompositeOperator row = isoplane::operatorRow<OverOperator>();
     return row;
 }
 
