@@ -32,4 +32,9 @@ struct AddOperator {
     static uint16_t expand(bool) { return 0; }
 };
 
+template <>
+struct OperatorOf<CompositeMode::Add> {
+    using type = AddOperator;
+};
+
 }  // namespace isoplane

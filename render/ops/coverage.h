@@ -43,4 +43,9 @@ struct CoverageOperator {
     static uint16_t expand(bool bit) { return bit ? uint16_t(kCoverageFull) : uint16_t(0); }
 };
 
+template <>
+struct OperatorOf<CompositeMode::Coverage> {
+    using type = CoverageOperator;
+};
+
 }  // namespace isoplane

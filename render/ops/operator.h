@@ -4,13 +4,13 @@
 // contract; this header states it.
 //
 // An operator type Op is a struct of static members only, so that a caller templated on Op (the
-// CPU band kernel, the replay loop below) inlines every call: Op::composite is the same inline
-// function the kernel calls today (render/composite.h), reached through one more inline
-// forwarding call that the compiler removes. That is how the kernel's hot calls, compositeAdd4
-// and compositeCoverageShare, become AddOperator::composite and CoverageOperator::composite
-// without a speed loss: BandRun<T, kCellQuant, kMode> takes Op in place of kMode (or maps kMode to
-// Op with OperatorOf<kMode>), and each `if constexpr (kMode == ...)` branch becomes a call of Op's
-// member of the same name. No virtual call and no function pointer lies on the per-fragment path;
+// CPU band kernel, the replay loop below) inlines every call: Op::composite forwards to the
+// inline function of render/composite.h the kernel would call directly, and the compiler removes
+// the forwarding call (the instructions are the same). That is how the kernel's hot calls,
+// compositeAdd4 and compositeCoverageShare, become AddOperator::composite and
+// CoverageOperator::composite without a speed loss: a kernel templated on a CompositeMode takes
+// Op = OperatorOf<kMode>::type (or Op itself as its parameter), and each
+// `if constexpr (kMode == ...)` branch becomes a call of Op's member of the same name. No virtual call and no function pointer lies on the per-fragment path;
 // the registry's function pointers are taken per list of events or per tile.
 //
 // What Op provides (every member static):
@@ -45,6 +45,10 @@
 #include "runtime/isoplane.h"
 
 namespace isoplane {
+
+// The operator type of a mode; each operator's own header specializes it.
+template <CompositeMode kMode>
+struct OperatorOf;
 
 // One registry row: an operator type's members as functions, for the code that dispatches per list
 // of changes or per tile (partial-image replay, tile compositing) rather than per fragment.

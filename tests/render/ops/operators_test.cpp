@@ -8,6 +8,7 @@
 #include <random>
 #include <set>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "render/ops/add.h"
@@ -44,6 +45,14 @@ TEST_CASE("the registry has one row per composite mode, named as the command lin
     CHECK(compositeOperator(CompositeMode::Coverage).keeps_masks);
     CHECK(compositeOperator(CompositeMode::Coverage).resolves);
     CHECK_THROWS_AS(compositeOperator(CompositeMode(7)), Error);
+}
+
+TEST_CASE("each mode's operator type is the one its row describes") {
+    static_assert(std::is_same<OperatorOf<CompositeMode::Add>::type, AddOperator>::value, "add");
+    static_assert(std::is_same<OperatorOf<CompositeMode::Coverage>::type, CoverageOperator>::value, "coverage");
+    CHECK(std::string(compositeOperator(CompositeMode::Add).name) == OperatorOf<CompositeMode::Add>::type::kName);
+    CHECK(std::string(compositeOperator(CompositeMode::Coverage).name) ==
+          OperatorOf<CompositeMode::Coverage>::type::kName);
 }
 
 TEST_CASE("'add' replays recorded fragments with the float operations of its composite") {
