@@ -11,3 +11,8 @@ if(TARGET isoplane_entry_error)
     SOURCES entry_error_surface_test.cpp orthogonal_plane_fit_test.cpp entry_error_tables_test.cpp
     LIBS isoplane_entry_error)
 endif()
+
+# The standard table search order (tablegen/standard_tables.h).
+isoplane_add_test(tablegen_standard_tables_test
+  SOURCES standard_tables_test.cpp
+  LIBS isoplane_standard_tables)

@@ -19,10 +19,6 @@ if(ISOPLANE_HAVE_MPI)
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_btl_vader_single_copy_mechanism=none")
 endif()
 
-# The standard table search order (tools/table_locator.h).
-isoplane_add_test(tools_table_locator_test
-  SOURCES table_locator_test.cpp
-  LIBS isoplane_table_locator)
 
 # No tool writes over its inputs (tools/output_paths.h): the check, and every tool that writes.
 isoplane_add_test(output_paths_test
