@@ -14,20 +14,19 @@
 
 #include "formats/volume/volume.h"
 #include "render/central_gradient.h"
-#include "render/simd.h"
+#include "common/simd.h"
 
 namespace isoplane {
+ISOPLANE_SIMD_KERNELS_BEGIN
 
 // Bit i set when sample i of p[0..count) is inside (above the level); count <= 16.
 inline uint32_t aboveBits(const uint8_t* p, int count, int threshold, const uint8_t* end) {
     const uint32_t keep = (1u << count) - 1;
     if (threshold < 0) return keep;
     if (end - p >= 16) {
-        // SSE2 has only signed byte compares: flip the sign bit of both sides.
-        const __m128i bias = _mm_set1_epi8(char(0x80));
-        __m128i v = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)), bias);
-        __m128i t = _mm_set1_epi8(char(threshold ^ 0x80));
-        return uint32_t(_mm_movemask_epi8(_mm_cmpgt_epi8(v, t))) & keep;
+        // threshold is 0 ..= 255 here: the level of uint8 samples.
+        const simd::u8x16 above = simd::greater(simd::u8x16::load(p), simd::u8x16::splat(uint8_t(threshold)));
+        return simd::signMask(above) & keep;
     }
     uint32_t bits = 0;
     for (int i = 0; i < count; ++i) bits |= uint32_t(p[i] > threshold) << i;
@@ -124,4 +123,5 @@ inline SeparateSamples separateSamples(ScalarType type) {
     return separateSamplesOf<uint8_t>();
 }
 
+ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

@@ -11,9 +11,10 @@
 #include <cstddef>
 #include <type_traits>
 
-#include "render/simd.h"
+#include "common/simd.h"
 
 namespace isoplane {
+ISOPLANE_SIMD_KERNELS_BEGIN
 
 // g: the gradient per index unit at p (cell coordinates in [0, 1]^3) of the cell whose lowest
 // corner is sample (x, y, z) of a volume of dims samples (each at least 2; x <= dims[0] - 2, ...).
@@ -39,44 +40,44 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
         using O = std::array<ptrdiff_t, 3>;
         // Four samples as one float vector: small integers widened and subtracted in integer
         // lanes (one conversion for four), other types one at a time.
+        using simd::f32x4;
         auto four = [&](O a, O b, O c, O d) {
             if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) {
-                const __m128i v = _mm_setr_epi32(int(sample(a[0], a[1], a[2])), int(sample(b[0], b[1], b[2])),
-                                                 int(sample(c[0], c[1], c[2])), int(sample(d[0], d[1], d[2])));
-                return _mm_cvtepi32_ps(_mm_sub_epi32(v, _mm_set1_epi32(int(first))));
+                const simd::i32x4 v(int(sample(a[0], a[1], a[2])), int(sample(b[0], b[1], b[2])),
+                                    int(sample(c[0], c[1], c[2])), int(sample(d[0], d[1], d[2])));
+                return simd::toFloat(v - simd::i32x4::splat(int(first)));
             } else {
-                return _mm_setr_ps(rel(sample(a[0], a[1], a[2])), rel(sample(b[0], b[1], b[2])),
-                                   rel(sample(c[0], c[1], c[2])), rel(sample(d[0], d[1], d[2])));
+                return f32x4(rel(sample(a[0], a[1], a[2])), rel(sample(b[0], b[1], b[2])), rel(sample(c[0], c[1], c[2])),
+                             rel(sample(d[0], d[1], d[2])));
             }
         };
         // Corners i = 4x + 2y + z: lo holds x = 0, hi x = 1.
-        const __m128 lo = four(O{0, 0, 0}, O{0, 0, 1}, O{0, 1, 0}, O{0, 1, 1});
-        const __m128 hi = four(O{1, 0, 0}, O{1, 0, 1}, O{1, 1, 0}, O{1, 1, 1});
+        const f32x4 lo = four(O{0, 0, 0}, O{0, 0, 1}, O{0, 1, 0}, O{0, 1, 1});
+        const f32x4 hi = four(O{1, 0, 0}, O{1, 0, 1}, O{1, 1, 0}, O{1, 1, 1});
         // Along x over (y, z) = (0,0), (0,1), (1,0), (1,1); along y over (x, z); along z over (x, y).
-        const __m128 x_before = four(O{-1, 0, 0}, O{-1, 0, 1}, O{-1, 1, 0}, O{-1, 1, 1});
-        const __m128 x_after = four(O{2, 0, 0}, O{2, 0, 1}, O{2, 1, 0}, O{2, 1, 1});
-        const __m128 y_before = four(O{0, -1, 0}, O{0, -1, 1}, O{1, -1, 0}, O{1, -1, 1});
-        const __m128 y_after = four(O{0, 2, 0}, O{0, 2, 1}, O{1, 2, 0}, O{1, 2, 1});
-        const __m128 z_before = four(O{0, 0, -1}, O{0, 1, -1}, O{1, 0, -1}, O{1, 1, -1});
-        const __m128 z_after = four(O{0, 0, 2}, O{0, 1, 2}, O{1, 0, 2}, O{1, 1, 2});
+        const f32x4 x_before = four(O{-1, 0, 0}, O{-1, 0, 1}, O{-1, 1, 0}, O{-1, 1, 1});
+        const f32x4 x_after = four(O{2, 0, 0}, O{2, 0, 1}, O{2, 1, 0}, O{2, 1, 1});
+        const f32x4 y_before = four(O{0, -1, 0}, O{0, -1, 1}, O{1, -1, 0}, O{1, -1, 1});
+        const f32x4 y_after = four(O{0, 2, 0}, O{0, 2, 1}, O{1, 2, 0}, O{1, 2, 1});
+        const f32x4 z_before = four(O{0, 0, -1}, O{0, 1, -1}, O{1, 0, -1}, O{1, 1, -1});
+        const f32x4 z_after = four(O{0, 0, 2}, O{0, 1, 2}, O{1, 0, 2}, O{1, 1, 2});
         // The corners at coordinate 0 and 1 of each axis, in the same (j, k) order.
-        const __m128 y0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(1, 0, 1, 0)), y1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 2, 3, 2));
-        const __m128 z0 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(2, 0, 2, 0)), z1 = _mm_shuffle_ps(lo, hi, _MM_SHUFFLE(3, 1, 3, 1));
-        const __m128 w0 = _mm_setr_ps(1 - p[0], 1 - p[0], p[0], p[0]), w1 = _mm_setr_ps(1 - p[1], 1 - p[1], p[1], p[1]);
-        const __m128 u1 = _mm_setr_ps(1 - p[1], p[1], 1 - p[1], p[1]), u2 = _mm_setr_ps(1 - p[2], p[2], 1 - p[2], p[2]);
-        auto term = [](__m128 near0, __m128 near1, __m128 before, __m128 after, float pa, __m128 weight) {
-            const __m128 d = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(1 - pa), _mm_sub_ps(near1, before)),
-                                        _mm_mul_ps(_mm_set1_ps(pa), _mm_sub_ps(after, near0)));
-            return _mm_mul_ps(weight, d);
+        const f32x4 y0 = simd::shuffle<0, 1, 0, 1>(lo, hi), y1 = simd::shuffle<2, 3, 2, 3>(lo, hi);
+        const f32x4 z0 = simd::shuffle<0, 2, 0, 2>(lo, hi), z1 = simd::shuffle<1, 3, 1, 3>(lo, hi);
+        const f32x4 w0(1 - p[0], 1 - p[0], p[0], p[0]), w1(1 - p[1], 1 - p[1], p[1], p[1]);
+        const f32x4 u1(1 - p[1], p[1], 1 - p[1], p[1]), u2(1 - p[2], p[2], 1 - p[2], p[2]);
+        auto term = [](f32x4 near0, f32x4 near1, f32x4 before, f32x4 after, float pa, f32x4 weight) {
+            const f32x4 d = f32x4::splat(1 - pa) * (near1 - before) + f32x4::splat(pa) * (after - near0);
+            return weight * d;
         };
-        __m128 tx = term(lo, hi, x_before, x_after, p[0], _mm_mul_ps(w1, u2));
-        __m128 ty = term(y0, y1, y_before, y_after, p[1], _mm_mul_ps(w0, u2));
-        __m128 tz = term(z0, z1, z_before, z_after, p[2], _mm_mul_ps(w0, u1));
-        __m128 tw = _mm_setzero_ps();
-        _MM_TRANSPOSE4_PS(tx, ty, tz, tw);
-        const __m128 sum = _mm_mul_ps(_mm_set1_ps(0.5f), _mm_add_ps(_mm_add_ps(tx, ty), _mm_add_ps(tz, tw)));
-        alignas(16) float out[4];
-        _mm_store_ps(out, sum);
+        f32x4 tx = term(lo, hi, x_before, x_after, p[0], w1 * u2);
+        f32x4 ty = term(y0, y1, y_before, y_after, p[1], w0 * u2);
+        f32x4 tz = term(z0, z1, z_before, z_after, p[2], w0 * u1);
+        f32x4 tw = f32x4::zero();
+        simd::transpose(tx, ty, tz, tw);
+        const f32x4 sum = f32x4::splat(0.5f) * ((tx + ty) + (tz + tw));
+        float out[4];
+        sum.store(out);
         g[0] = out[0], g[1] = out[1], g[2] = out[2];
         return;
     }
@@ -96,4 +97,5 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
     for (int a = 0; a < 3; ++a) g[a] = float(sum[a]);
 }
 
+ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

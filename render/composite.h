@@ -11,7 +11,7 @@
 #pragma once
 
 #include <cstdint>
-#include "render/simd.h"
+#include "common/simd.h"
 
 namespace isoplane {
 
@@ -35,6 +35,8 @@ inline void compositeAdd(float* px, const float rgb[3], float alpha_b) {
     }
 }
 
+ISOPLANE_SIMD_KERNELS_BEGIN
+
 // The same operator on the four channels at once and without branches (whether a fragment fills
 // its pixel is unpredictable); rgb1 = (r, g, b, 1). Bit for bit the result of compositeAdd: with
 // t = min(1 - alpha_A, alpha_B) each lane is one multiply and one add (-ffp-contract=off forbids
@@ -44,37 +46,40 @@ inline void compositeAdd(float* px, const float rgb[3], float alpha_b) {
 // finished afterwards (it was, or this fragment filled it), else 0: for a finished pixel room = 0
 // <= alpha_b, so the fill test holds exactly when the pixel ends at alpha 1.
 // b4: alpha_b in all four lanes.
-inline int compositeAdd4(float* px, __m128 rgb1, __m128 b4) {
+inline int compositeAdd4(float* px, simd::f32x4 rgb1, simd::f32x4 b4) {
+    using simd::f32x4;
     static_assert(kFinishedAlpha == 1.0f, "the branchless form relies on 'finished' meaning alpha = 1");
-    const __m128 p = _mm_loadu_ps(px);
-    const __m128 room = _mm_sub_ps(_mm_set1_ps(1.0f), _mm_shuffle_ps(p, p, _MM_SHUFFLE(3, 3, 3, 3)));
-    const __m128 b = b4;
-    const __m128 fill = _mm_cmpge_ps(b, room);
-    const __m128 t = _mm_blendv_ps(b, room, fill);
-    const __m128 v = _mm_add_ps(p, _mm_mul_ps(rgb1, t));
-    const __m128 lane3 = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, -1));
-    _mm_storeu_ps(px, _mm_blendv_ps(v, _mm_set1_ps(1.0f), _mm_and_ps(fill, lane3)));
-    return _mm_movemask_ps(fill) & 1;
+    const f32x4 p = f32x4::load(px);
+    const f32x4 room = f32x4::splat(1.0f) - simd::broadcast<3>(p);
+    const f32x4 fill = simd::greaterEqual(b4, room);
+    const f32x4 t = simd::select(fill, room, b4);
+    const f32x4 v = p + rgb1 * t;
+    simd::select(simd::blend<0x8>(f32x4::zero(), fill), f32x4::splat(1.0f), v).store(px);
+    return simd::signMask(fill) & 1;
 }
 
-inline int compositeAdd4(float* px, __m128 rgb1, float alpha_b) { return compositeAdd4(px, rgb1, _mm_set1_ps(alpha_b)); }
+inline int compositeAdd4(float* px, simd::f32x4 rgb1, float alpha_b) {
+    return compositeAdd4(px, rgb1, simd::f32x4::splat(alpha_b));
+}
 
 // (R, G, B) / 255 and 1 of a colour packed as the intensity and shading tables store it (byte 0
 // red): the bytes widened, converted and scaled at once. Every fragment colour passes through
 // here, so a fragment is fully described by its packed colour (render/partial_image.h relies on it).
-inline __m128 unpackColor(uint32_t e) {
-    return _mm_blend_ps(
-        _mm_mul_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_cvtsi32_si128(int(e)))), _mm_set1_ps(1.0f / 255.0f)),
-        _mm_set1_ps(1.0f), 0x8);
+inline simd::f32x4 unpackColor(uint32_t e) {
+    using simd::f32x4;
+    return simd::blend<0x8>(simd::toFloat(simd::i32x4::fromBytes(e)) * f32x4::splat(1.0f / 255.0f), f32x4::splat(1.0f));
 }
 
 // The coverage operator's pixel update (render/coverage.h): `added` sub-samples, newly covered,
 // take the colour rgb1 = (r, g, b, 1); their share is a multiple of 1/16, exact in float, and a
 // pixel whose mask became full gets alpha exactly 1.
-inline void compositeCoverageShare(float* px, __m128 rgb1, uint32_t added, bool full) {
-    const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
-    _mm_storeu_ps(px, _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share)));
+inline void compositeCoverageShare(float* px, simd::f32x4 rgb1, uint32_t added, bool full) {
+    using simd::f32x4;
+    const f32x4 share = f32x4::splat(float(simd::popcount(added)) * (1.0f / 16.0f));
+    (f32x4::load(px) + rgb1 * share).store(px);
     if (full) px[3] = 1.0f;
 }
+
+ISOPLANE_SIMD_KERNELS_END
 
 }  // namespace isoplane

@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Sub-pixel coverage of a fragment's polygon: the slab form of the ray-plane-cell test derived in
-// coverage.h, in 16-bit fixed point with SSE4.1.
+// coverage.h, in 16-bit fixed point with 128-bit vectors (common/simd.h).
 #include "render/coverage.h"
 
 #include <algorithm>
 #include <cmath>
-#include "render/simd.h"
+#include "common/simd.h"
 
 namespace isoplane {
 namespace {
@@ -107,7 +107,7 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation, Q = view.fixed_scale;
-    auto fixed = [](double x) { return int16_t(_mm_cvtsd_si32(_mm_set_sd(std::clamp(x, -32767.0, 32767.0)))); };
+    auto fixed = [](double x) { return int16_t(simd::roundToInt32(std::clamp(x, -32767.0, 32767.0))); };
     for (int k = 0; k < 3; ++k) {
         out->normal[k] = nf[k];
         const double g = (ne * view.a[k] - na * view.e[k]) * Q, h = (ne * view.b[k] - nb * view.e[k]) * Q;
@@ -180,30 +180,27 @@ const CrossingMarks kCrossingMarks;
 }  // namespace
 
 float planeOffset(const FragmentShape& s, const float v[8], float iso) {
-    const __m128 n0 = _mm_set1_ps(s.normal[0]), n1 = _mm_set1_ps(s.normal[1]), n2 = _mm_set1_ps(s.normal[2]);
+    using simd::f32x4;
+    using simd::i32x4;
+    const f32x4 n0 = f32x4::splat(s.normal[0]), n1 = f32x4::splat(s.normal[1]), n2 = f32x4::splat(s.normal[2]);
     // n.p_i for vertex i = 4x + 2y + z: (0, n2, n1, n1 + n2) and n0 plus those.
-    const __m128 d_lo = _mm_add_ps(_mm_mul_ps(n1, _mm_setr_ps(0, 0, 1, 1)), _mm_mul_ps(n2, _mm_setr_ps(0, 1, 0, 1)));
-    const __m128 d_hi = _mm_add_ps(d_lo, n0);
-    const __m128 v_lo = _mm_loadu_ps(v), v_hi = _mm_loadu_ps(v + 4), iso4 = _mm_set1_ps(iso);
-    const int above = _mm_movemask_ps(_mm_cmpgt_ps(v_lo, iso4)) | _mm_movemask_ps(_mm_cmpgt_ps(v_hi, iso4)) << 4;
+    const f32x4 d_lo = n1 * f32x4(0, 0, 1, 1) + n2 * f32x4(0, 1, 0, 1);
+    const f32x4 d_hi = d_lo + n0;
+    const f32x4 v_lo = f32x4::load(v), v_hi = f32x4::load(v + 4), iso4 = f32x4::splat(iso);
+    const int above = simd::signMask(simd::greater(v_lo, iso4)) | simd::signMask(simd::greater(v_hi, iso4)) << 4;
     const int marks = kCrossingMarks.marks[above];
-    const __m128 m_lo = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(
-                                       _mm_and_si128(_mm_set1_epi32(marks), _mm_setr_epi32(1, 2, 4, 8)), _mm_setzero_si128())),
-                                   _mm_set1_ps(1.0f));
-    const __m128 m_hi = _mm_and_ps(_mm_castsi128_ps(_mm_cmpgt_epi32(
-                                       _mm_and_si128(_mm_set1_epi32(marks), _mm_setr_epi32(16, 32, 64, 128)), _mm_setzero_si128())),
-                                   _mm_set1_ps(1.0f));
-    // Sums over the marked vertices of 1, d, d^2, v and d v, four lanes each.
-    const __m128 md_lo = _mm_mul_ps(m_lo, d_lo), md_hi = _mm_mul_ps(m_hi, d_hi);
-    auto total = [](__m128 x) {
-        x = _mm_add_ps(x, _mm_movehl_ps(x, x));
-        return _mm_cvtss_f32(_mm_add_ss(x, _mm_shuffle_ps(x, x, 1)));
+    auto marked = [marks](i32x4 bits) {
+        const i32x4 set = simd::greater(i32x4::splat(marks) & bits, i32x4::zero());
+        return simd::bitsToFloat(set) & f32x4::splat(1.0f);
     };
-    const float w = total(_mm_add_ps(m_lo, m_hi));
-    const float sd = total(_mm_add_ps(md_lo, md_hi));
-    const float sdd = total(_mm_add_ps(_mm_mul_ps(md_lo, d_lo), _mm_mul_ps(md_hi, d_hi)));
-    const float sv = total(_mm_add_ps(_mm_mul_ps(m_lo, v_lo), _mm_mul_ps(m_hi, v_hi)));
-    const float sdv = total(_mm_add_ps(_mm_mul_ps(md_lo, v_lo), _mm_mul_ps(md_hi, v_hi)));
+    const f32x4 m_lo = marked(i32x4(1, 2, 4, 8)), m_hi = marked(i32x4(16, 32, 64, 128));
+    // Sums over the marked vertices of 1, d, d^2, v and d v, four lanes each.
+    const f32x4 md_lo = m_lo * d_lo, md_hi = m_hi * d_hi;
+    const float w = simd::horizontalSum(m_lo + m_hi);
+    const float sd = simd::horizontalSum(md_lo + md_hi);
+    const float sdd = simd::horizontalSum(md_lo * d_lo + md_hi * d_hi);
+    const float sv = simd::horizontalSum(m_lo * v_lo + m_hi * v_hi);
+    const float sdv = simd::horizontalSum(md_lo * v_lo + md_hi * v_hi);
     const float det = w * sdd - sd * sd;
     if (!(det > 1e-6f * w * w)) return s.rho;
     const float slope = (w * sdv - sd * sv) / det;
@@ -215,12 +212,12 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
 
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {
     uint64_t closed = 0;
-    auto half = [&](size_t p) { return __builtin_popcount(masks[p]) >= kCloseMinSamples; };
+    auto half = [&](size_t p) { return simd::popcount(masks[p]) >= kCloseMinSamples; };
     for (int y = std::max(row0, 1); y < std::min(row1, height - 1); ++y)
         for (int x = 1; x < width - 1; ++x) {
             const size_t p = size_t(y) * size_t(width) + size_t(x);
             const uint32_t m = masks[p];
-            if (m == kCoverageFull || __builtin_popcount(m) < kCloseMinSamples) continue;
+            if (m == kCoverageFull || simd::popcount(m) < kCloseMinSamples) continue;
             bool inside = true;
             for (int dy = -1; dy <= 1 && inside; ++dy)
                 for (int dx = -1; dx <= 1; ++dx)
@@ -230,7 +227,7 @@ uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int r
                     }
             if (!inside) continue;
             float* px = rgba + 4 * p;
-            const float scale = 16.0f / float(__builtin_popcount(m));
+            const float scale = 16.0f / float(simd::popcount(m));
             px[0] *= scale, px[1] *= scale, px[2] *= scale;
             px[3] = 1.0f;
             ++closed;

@@ -9,14 +9,15 @@
 #include <cstdint>
 
 #include "render/coverage.h"
-#include "render/simd.h"
+#include "common/simd.h"
 
 namespace isoplane {
+ISOPLANE_SIMD_KERNELS_BEGIN
 namespace fragment_masks_detail {
 
 // Lanes of 16-bit slab values whose value lies in 0 ..= width (unsigned: a negative value wraps
 // above any width), as all-ones lanes.
-inline __m128i inSlab(__m128i v, __m128i width) { return _mm_cmpeq_epi16(_mm_min_epu16(v, width), v); }
+inline simd::i16x8 inSlab(simd::i16x8 v, simd::i16x8 width) { return simd::equal(simd::minUnsigned(v, width), v); }
 
 }  // namespace fragment_masks_detail
 
@@ -43,35 +44,37 @@ inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, f
     const float Q = float(view.fixed_scale);
     // Sub-sample (i, j) sits at ((2i + 1) / 8, (2j + 1) / 8) of its pixel: lanes i + 4 j of two
     // registers, rows 0-1 and 2-3.
-    const __m128i odd_i = _mm_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7);
-    const __m128i odd_j0 = _mm_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3), odd_j1 = _mm_setr_epi16(5, 5, 5, 5, 7, 7, 7, 7);
-    const __m128i skip_cols = _mm_set1_epi16(int16_t(first_col - c0)), skip_rows = _mm_set1_epi16(int16_t(first_row - r0));
-    __m128i lo[3], hi[3], dcol[3], drow[3];
+    using simd::i16x8;
+    const i16x8 odd_i(1, 3, 5, 7, 1, 3, 5, 7);
+    const i16x8 odd_j0(1, 1, 1, 1, 3, 3, 3, 3), odd_j1(5, 5, 5, 5, 7, 7, 7, 7);
+    const i16x8 skip_cols = i16x8::splat(int16_t(first_col - c0)), skip_rows = i16x8::splat(int16_t(first_row - r0));
+    i16x8 lo[3], hi[3], dcol[3], drow[3];
     for (int k = 0; k < 3; ++k) {
         const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
         const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
-        const __m128i b = _mm_set1_epi16(int16_t(_mm_cvtss_si32(_mm_set_ss(base))));  // nearest
-        dcol[k] = _mm_set1_epi16(s.slab_g[k]);
-        drow[k] = _mm_set1_epi16(s.slab_h[k]);
-        const __m128i skipped = _mm_add_epi16(_mm_mullo_epi16(dcol[k], skip_cols), _mm_mullo_epi16(drow[k], skip_rows));
-        const __m128i start = _mm_add_epi16(_mm_add_epi16(b, skipped), _mm_mullo_epi16(_mm_set1_epi16(s.slab_g8[k]), odd_i));
-        const __m128i down = _mm_set1_epi16(s.slab_h8[k]);
-        lo[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j0));
-        hi[k] = _mm_add_epi16(start, _mm_mullo_epi16(down, odd_j1));
+        const i16x8 b = i16x8::splat(int16_t(simd::roundToInt32(base)));  // nearest
+        dcol[k] = i16x8::splat(s.slab_g[k]);
+        drow[k] = i16x8::splat(s.slab_h[k]);
+        const i16x8 skipped = dcol[k] * skip_cols + drow[k] * skip_rows;
+        const i16x8 start = (b + skipped) + i16x8::splat(s.slab_g8[k]) * odd_i;
+        const i16x8 down = i16x8::splat(s.slab_h8[k]);
+        lo[k] = start + down * odd_j0;
+        hi[k] = start + down * odd_j1;
     }
-    const __m128i width = _mm_set1_epi16(s.slab_width);
+    const i16x8 width = i16x8::splat(s.slab_width);
     for (int row = first_row; row <= last_row; ++row) {
-        __m128i x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
+        i16x8 x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
         for (int col = first_col; col <= last_col; ++col) {
-            const __m128i in0 = _mm_and_si128(_mm_and_si128(inSlab(x0, width), inSlab(y0, width)), inSlab(z0, width));
-            const __m128i in1 = _mm_and_si128(_mm_and_si128(inSlab(x1, width), inSlab(y1, width)), inSlab(z1, width));
-            visit(row, col, uint32_t(_mm_movemask_epi8(_mm_packs_epi16(in0, in1))));
-            x0 = _mm_add_epi16(x0, dcol[0]), x1 = _mm_add_epi16(x1, dcol[0]);
-            y0 = _mm_add_epi16(y0, dcol[1]), y1 = _mm_add_epi16(y1, dcol[1]);
-            z0 = _mm_add_epi16(z0, dcol[2]), z1 = _mm_add_epi16(z1, dcol[2]);
+            const i16x8 in0 = inSlab(x0, width) & inSlab(y0, width) & inSlab(z0, width);
+            const i16x8 in1 = inSlab(x1, width) & inSlab(y1, width) & inSlab(z1, width);
+            visit(row, col, simd::signMask(in0, in1));
+            x0 = x0 + dcol[0], x1 = x1 + dcol[0];
+            y0 = y0 + dcol[1], y1 = y1 + dcol[1];
+            z0 = z0 + dcol[2], z1 = z1 + dcol[2];
         }
-        for (int k = 0; k < 3; ++k) lo[k] = _mm_add_epi16(lo[k], drow[k]), hi[k] = _mm_add_epi16(hi[k], drow[k]);
+        for (int k = 0; k < 3; ++k) lo[k] = lo[k] + drow[k], hi[k] = hi[k] + drow[k];
     }
 }
 
+ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
-#include "render/simd.h"
 
 #include "common/parallel.h"
+#include "common/simd.h"
 
 #include "runtime/isoplane.h"
 
@@ -37,11 +37,9 @@ template <>
 void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* hi) {
     size_t x = 0;
     for (; x + 16 <= n; x += 16) {
-        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + x));
-        __m128i* l = reinterpret_cast<__m128i*>(lo + x);
-        __m128i* h = reinterpret_cast<__m128i*>(hi + x);
-        _mm_storeu_si128(l, _mm_min_epu8(_mm_loadu_si128(l), v));
-        _mm_storeu_si128(h, _mm_max_epu8(_mm_loadu_si128(h), v));
+        const simd::u8x16 v = simd::u8x16::load(row + x);
+        simd::min(simd::u8x16::load(lo + x), v).store(lo + x);
+        simd::max(simd::u8x16::load(hi + x), v).store(hi + x);
     }
     for (; x < n; ++x) {
         lo[x] = row[x] < lo[x] ? row[x] : lo[x];

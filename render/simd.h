@@ -1,12 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The SIMD instruction set of the renderer's inner loops: SSE4.1, part of x86-64-v2, the
-// minimum the build targets by default (ISOPLANE_ARCH in CMakeLists.txt). The runtime's look-up
-// has a plain C++ path for other machines; the renderer has none, so a build without SSE4.1
-// stops here with the reason instead of failing deep inside an intrinsic.
+// The renderer's vector types: common/simd.h (SSE4.1, or plain C++ with the same results). Code
+// still written with SSE4.1 intrinsics gets them from there too, where the target has them.
 #pragma once
 
-#if defined(__SSE4_1__)
-#include <smmintrin.h>
-#else
-#error "render/ needs SSE4.1: build for x86-64 with -DISOPLANE_ARCH=x86-64-v2 (the default) or newer"
-#endif
+#include "common/simd.h"
