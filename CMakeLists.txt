@@ -24,11 +24,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # Table bytes must not depend on the compiler's choice to fuse multiply-adds.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 # The minimum instruction set (x86-64-v2: SSE4.2, SSSE3, POPCNT; every x86-64 CPU since 2009).
-# The runtime's look-up uses SSE4.1 where present and plain C++ elsewhere. v2 has no FMA, so
-# float results do not depend on it.
-set(ISOPLANE_ARCH "x86-64-v2" CACHE STRING "-march value (empty: the compiler's default)")
+# The runtime's look-up and the renderer's vector types (common/simd.h) use SSE4.1 where present
+# and plain C++ with the same results elsewhere. v2 has no FMA, so float results do not depend on
+# it. The value is ignored on other processors.
+set(ISOPLANE_ARCH "x86-64-v2" CACHE STRING "-march value on x86-64 (empty: the compiler's default)")
 if(ISOPLANE_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   add_compile_options(-march=${ISOPLANE_ARCH})
+endif()
+# The plain C++ backend of common/simd.h even where SSE4.1 is there: a CI job builds it to check
+# that both backends render the same images.
+option(ISOPLANE_SIMD_SCALAR "Use the plain C++ backend of common/simd.h on every target" OFF)
+if(ISOPLANE_SIMD_SCALAR)
+  add_compile_definitions(ISOPLANE_SIMD_SCALAR)
 endif()
 if(ISOPLANE_WERROR)
   add_compile_options(-Werror)
