@@ -54,7 +54,8 @@ inline int compositeAdd4(float* px, simd::f32x4 rgb1, simd::f32x4 b4) {
     const f32x4 fill = simd::greaterEqual(b4, room);
     const f32x4 t = simd::select(fill, room, b4);
     const f32x4 v = p + rgb1 * t;
-    simd::select(simd::blend<0x8>(f32x4::zero(), fill), f32x4::splat(1.0f), v).store(px);
+    const f32x4 lane3 = simd::bitsToFloat(simd::i32x4(0, 0, 0, -1));
+    simd::select(fill & lane3, f32x4::splat(1.0f), v).store(px);
     return simd::signMask(fill) & 1;
 }
 
