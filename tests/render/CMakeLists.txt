@@ -42,7 +42,7 @@ isoplane_add_test(render_renderer_reuse_test
 # The vector kernels in both backends of common/simd.h on one scene, bit for bit: simd_scene.cpp
 # compiled once as it is and once with the plain C++ backend forced.
 add_library(render_simd_scene_scalar OBJECT simd_scene.cpp)
-target_compile_definitions(render_simd_scene_scalar PRIVATE ISOPLANE_SIMD_SCALAR)
+target_compile_definitions(render_simd_scene_scalar PRIVATE ISOPLANE_TEST_SCALAR_SCENE)
 target_link_libraries(render_simd_scene_scalar PRIVATE isoplane_render)
 isoplane_add_test(render_simd_test
   SOURCES simd_test.cpp simd_scene.cpp $<TARGET_OBJECTS:render_simd_scene_scalar>

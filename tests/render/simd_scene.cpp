@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The scene of simd_scene.h. Built with and without ISOPLANE_SIMD_SCALAR; the kernels it calls
-// live in backend-named namespaces (common/simd.h), so the two builds do not share them.
+// The scene of simd_scene.h. Built twice: as it is, and with ISOPLANE_TEST_SCALAR_SCENE, which
+// forces the plain C++ backend. The kernels it calls live in backend-named namespaces
+// (common/simd.h), so the two builds do not share them. A build with ISOPLANE_SIMD_SCALAR set
+// everywhere compiles both with the plain backend.
+#if defined(ISOPLANE_TEST_SCALAR_SCENE) && !defined(ISOPLANE_SIMD_SCALAR)
+#define ISOPLANE_SIMD_SCALAR 1
+#endif
 #include "tests/render/simd_scene.h"
 
 #include <algorithm>
@@ -16,7 +21,7 @@
 #include "render/projection_table.h"
 #include "render/view.h"
 
-#if defined(ISOPLANE_SIMD_SCALAR)
+#if defined(ISOPLANE_TEST_SCALAR_SCENE)
 #define ISOPLANE_TEST_KERNEL_SCENE kernelSceneForcedScalar
 #else
 #define ISOPLANE_TEST_KERNEL_SCENE kernelSceneDefaultBackend
