@@ -60,16 +60,16 @@ TEST_CASE("compositeAdd4 is compositeAdd bit for bit, and leaves finished pixels
             const int pick = int(rng() % 8);
             const float alpha = pick == 0 ? 0.0f : pick == 1 ? 1.0f : unit(rng) * 0.6f;
             compositeAdd(a, rgb, alpha);
-            compositeAdd4(b, _mm_setr_ps(rgb[0], rgb[1], rgb[2], 1.0f), alpha);
+            compositeAdd4(b, simd::f32x4(rgb[0], rgb[1], rgb[2], 1.0f), alpha);
             for (int c = 0; c < 4; ++c) REQUIRE(std::memcmp(&a[c], &b[c], sizeof(float)) == 0);
         }
     }
     float px[4] = {0.3f, 0.2f, 0.1f, 1.0f};
-    compositeAdd4(px, _mm_setr_ps(1, 1, 1, 1), 0.5f);
+    compositeAdd4(px, simd::f32x4(1, 1, 1, 1), 0.5f);
     CHECK(px[0] == 0.3f);
     CHECK(px[3] == 1.0f);
     float open[4] = {0.1f, 0.1f, 0.1f, 0.25f};
-    compositeAdd4(open, _mm_setr_ps(1, 1, 1, 1), 0.0f);
+    compositeAdd4(open, simd::f32x4(1, 1, 1, 1), 0.0f);
     CHECK(open[0] == 0.1f);
     CHECK(open[3] == 0.25f);
 }
