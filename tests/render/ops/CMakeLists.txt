@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Tests of the compositing operators (render/ops/) and of a third operator through its row.
 isoplane_add_test(render_ops_test
-  SOURCES operators_test.cpp
+  SOURCES operator_test.cpp
   LIBS isoplane_render)
