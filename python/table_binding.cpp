@@ -12,6 +12,7 @@
 
 #include "common/parallel.h"
 #include "runtime/isoplane.h"
+#include "runtime/methods.h"
 #include "tablegen/generate.h"
 
 namespace isoplane {
@@ -85,7 +86,7 @@ std::vector<py::ssize_t> resultShape(const py::array& tuples, std::vector<py::ss
 Method methodArg(const std::string& name) {
     Method m;
     if (!parseMethod(name, &m))
-        throw py::value_error("unknown method '" + name + "' (all-voxels, edge-crossings, sans-clamped)");
+        throw py::value_error("unknown method '" + name + "' (" + methodNameList() + ")");
     return m;
 }
 
@@ -219,6 +220,14 @@ defaults to (r-1)/2. The GIL is released while generating.)doc";
 }  // namespace
 
 void bindTable(py::module_& m) {
+    // The method rows (runtime/methods.h), for callers that list or validate a method= argument.
+    py::list methods, standard;
+    for (const MethodRow& row : kMethodRows) {
+        methods.append(row.name);
+        if (row.standard) standard.append(row.name);
+    }
+    m.attr("methods") = py::tuple(methods);
+    m.attr("standard_methods") = py::tuple(standard);
     m.attr("Lookup") = py::module_::import("collections").attr("namedtuple")("Lookup", "normal area flags residual entry");
 
     py::class_<Table>(m, "Table", "An isoplane table file opened for look-ups (runtime/SPEC.md).")

@@ -3,11 +3,10 @@
 #include <cstring>
 
 #include "runtime/isoplane.h"
+#include "runtime/methods.h"
 
 namespace isoplane {
 namespace {
-constexpr const char* kMethodNames[] = {"all-voxels", "edge-crossings", "sans-clamped", "vector-area"};
-static_assert(sizeof kMethodNames / sizeof *kMethodNames == kMethodCount, "one name per Method");
 constexpr unsigned kSchemeCount = unsigned(Scheme::Exact96) + 1;
 constexpr const char* kSchemeNames[] = {"full", "paper", "exact48", "exact96"};
 static_assert(sizeof kSchemeNames / sizeof *kSchemeNames == kSchemeCount, "one name per Scheme");
@@ -17,7 +16,7 @@ static_assert(sizeof kFlagNames / sizeof *kFlagNames == 4 && kFlagMissing == 1 <
 
 const char* methodName(Method m) {
     const unsigned i = unsigned(m);
-    return i < unsigned(kMethodCount) ? kMethodNames[i] : "unknown";
+    return i < unsigned(kMethodCount) ? kMethodRows[i].name : "unknown";
 }
 
 const char* schemeName(Scheme s) {
@@ -26,8 +25,8 @@ const char* schemeName(Scheme s) {
 }
 
 bool parseMethod(const std::string& name, Method* out) {
-    for (unsigned i = 0; i < unsigned(kMethodCount); ++i)
-        if (name == kMethodNames[i]) return *out = Method(i), true;
+    for (const MethodRow& row : kMethodRows)
+        if (name == row.name) return *out = row.method, true;
     return false;
 }
 

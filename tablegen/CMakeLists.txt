@@ -3,6 +3,7 @@
 # straightforward baseline kept for the benchmark.
 add_library(isoplane_tablegen STATIC
   entry.cpp
+  method_registry.cpp
   vector_area_entry.cpp
   plane_fit.cpp
   plane_clip.cpp

@@ -5,9 +5,9 @@
 #include <array>
 #include <cmath>
 
+#include "tablegen/method_registry.h"
 #include "tablegen/plane_clip.h"
 #include "tablegen/plane_fit.h"
-#include "tablegen/vector_area_entry.h"
 
 namespace isoplane {
 namespace {
@@ -18,35 +18,36 @@ constexpr double kZeroGradient = 1e-9;
 
 }  // namespace
 
-uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
-    switch (method) {
-        case Method::AllVoxels: return 0xFF;
-        case Method::VectorArea: return 0;  // no vertex is fitted
-        case Method::EdgeCrossings: {
-            // The marked set depends only on which vertices are above: one table of 256 masks.
-            static const auto table = [] {
-                std::array<uint8_t, 256> t{};
-                for (int above = 0; above < 256; ++above)
-                    for (int i = 0; i < 8; ++i)
-                        for (int bit = 1; bit < 8; bit <<= 1)
-                            if ((above >> i & 1) != (above >> (i ^ bit) & 1)) t[above] |= uint8_t(1u << i);
-                return t;
-            }();
-            int above = 0;
-            for (int i = 0; i < 8; ++i) above |= int(v[i] > level) << i;
-            return table[above];
-        }
-        case Method::SansClamped: {
-            uint8_t mask = 0;
-            for (int i = 0; i < 8; ++i) {
-                const bool extreme = v[i] == 0 || v[i] == r - 1;
-                const bool plateau = v[i ^ 1] == v[i] && v[i ^ 2] == v[i] && v[i ^ 4] == v[i];
-                if (!(extreme && plateau)) mask |= uint8_t(1u << i);
-            }
-            return mask;
-        }
+uint8_t markAllVoxels(const uint8_t*, int, double) { return 0xFF; }
+
+uint8_t markEdgeCrossings(const uint8_t v[8], int, double level) {
+    // The marked set depends only on which vertices are above: one table of 256 masks.
+    static const auto table = [] {
+        std::array<uint8_t, 256> t{};
+        for (int above = 0; above < 256; ++above)
+            for (int i = 0; i < 8; ++i)
+                for (int bit = 1; bit < 8; bit <<= 1)
+                    if ((above >> i & 1) != (above >> (i ^ bit) & 1)) t[above] |= uint8_t(1u << i);
+        return t;
+    }();
+    int above = 0;
+    for (int i = 0; i < 8; ++i) above |= int(v[i] > level) << i;
+    return table[above];
+}
+
+uint8_t markSansClamped(const uint8_t v[8], int r, double) {
+    uint8_t mask = 0;
+    for (int i = 0; i < 8; ++i) {
+        const bool extreme = v[i] == 0 || v[i] == r - 1;
+        const bool plateau = v[i ^ 1] == v[i] && v[i ^ 2] == v[i] && v[i ^ 4] == v[i];
+        if (!(extreme && plateau)) mask |= uint8_t(1u << i);
     }
-    return 0;
+    return mask;
+}
+
+uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method) {
+    const MethodFitRow& row = methodFit(method);
+    return row.marked ? row.marked(v, r, level) : 0;  // a method without a fit marks no vertex
 }
 
 EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) {
@@ -57,8 +58,9 @@ EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method) 
         out.flags = kFlagEmpty;
         return out;
     }
-    if (method == Method::VectorArea) return vectorAreaEntry(v, level);
-    const uint8_t mask = markedVertices(v, r, level, method);
+    const MethodFitRow& row = methodFit(method);
+    if (!row.marked) return row.unfitted_entry(v, level);
+    const uint8_t mask = row.marked(v, r, level);
     const PlaneFit fit = fitPlane(v, mask);
     out.residual = float(fit.residual);
     // The scaled plane det*(A,B,C) . p = det*(level - D) has integer coefficients (exact for

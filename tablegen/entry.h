@@ -25,8 +25,12 @@ struct EntryValue {
     uint8_t flags = 0;
 };
 
-// Bit i set: vertex i is marked.
+// Bit i set: vertex i is marked (0 for a method that fits no plane).
 uint8_t markedVertices(const uint8_t v[8], int r, double level, Method method);
+// The markings of the least-squares methods, as tablegen/method_registry.h's rows name them.
+uint8_t markAllVoxels(const uint8_t v[8], int r, double level);
+uint8_t markEdgeCrossings(const uint8_t v[8], int r, double level);
+uint8_t markSansClamped(const uint8_t v[8], int r, double level);
 
 // The fast path used by tablegen (tablegen/plane_fit.h, tablegen/plane_clip.h).
 EntryValue computeEntry(const uint8_t v[8], int r, double level, Method method);

@@ -2,6 +2,8 @@
 // Slow reference entry (tablegen/reference_entry.h).
 #include "tablegen/reference_entry.h"
 
+#include "tablegen/method_registry.h"
+
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -22,24 +24,6 @@ bool isNeighbour(int i, int j) {
     for (const auto& e : kEdges)
         if ((e[0] == i && e[1] == j) || (e[0] == j && e[1] == i)) return true;
     return false;
-}
-
-bool marked(const uint8_t v[8], int r, double level, Method method, int i) {
-    switch (method) {
-        case Method::AllVoxels: return true;
-        case Method::VectorArea: return false;
-        case Method::EdgeCrossings:
-            for (const auto& e : kEdges)
-                if ((e[0] == i || e[1] == i) && ((v[e[0]] > level) != (v[e[1]] > level))) return true;
-            return false;
-        case Method::SansClamped: {
-            if (v[i] != 0 && v[i] != r - 1) return true;
-            for (int j = 0; j < 8; ++j)
-                if (isNeighbour(i, j) && v[j] != v[i]) return true;
-            return false;
-        }
-    }
-    return true;
 }
 
 // Exact rationals, enough for the normal equations of a unit cube (numerators and denominators
@@ -83,6 +67,21 @@ bool solve4(Rational G[4][5], Rational x[4]) {
 }
 
 }  // namespace
+
+bool referenceMarkedAllVoxels(const uint8_t*, int, double, int) { return true; }
+
+bool referenceMarkedEdgeCrossings(const uint8_t v[8], int, double level, int i) {
+    for (const auto& e : kEdges)
+        if ((e[0] == i || e[1] == i) && ((v[e[0]] > level) != (v[e[1]] > level))) return true;
+    return false;
+}
+
+bool referenceMarkedSansClamped(const uint8_t v[8], int r, double, int i) {
+    if (v[i] != 0 && v[i] != r - 1) return true;
+    for (int j = 0; j < 8; ++j)
+        if (isNeighbour(i, j) && v[j] != v[i]) return true;
+    return false;
+}
 
 long double referencePlaneArea(const Vec& n, long double c) {
     const long double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
@@ -180,6 +179,8 @@ Real referenceFaceArea(Real f00, Real f10, Real f01, Real f11, Real level) {
     return area;
 }
 
+}  // namespace
+
 // The vector-area method: the divergence-theorem face sums of tablegen/vector_area_entry.h by
 // quadrature instead of its closed form.
 ReferenceEntry referenceVectorAreaEntry(const uint8_t v[8], double level) {
@@ -206,8 +207,6 @@ ReferenceEntry referenceVectorAreaEntry(const uint8_t v[8], double level) {
     return out;
 }
 
-}  // namespace
-
 ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method method) {
     ReferenceEntry out;
     int above = 0;
@@ -216,11 +215,12 @@ ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method me
         out.flags = kFlagEmpty;
         return out;
     }
-    if (method == Method::VectorArea) return referenceVectorAreaEntry(v, level);
+    const MethodFitRow& method_row = methodFit(method);
+    if (!method_row.reference_marked) return method_row.reference_unfitted_entry(v, level);
     Rational G[4][5];
     int marked_count = 0;
     for (int i = 0; i < 8; ++i) {
-        if (!marked(v, r, level, method, i)) continue;
+        if (!method_row.reference_marked(v, r, level, i)) continue;
         ++marked_count;
         const int64_t a[4] = {(i >> 2) & 1, (i >> 1) & 1, i & 1, 1};
         for (int row = 0; row < 4; ++row) {
@@ -240,7 +240,7 @@ ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method me
     Real n[4];
     for (int k = 0; k < 4; ++k) n[k] = Real(x[k].num * (L / x[k].den));
     for (int i = 0; i < 8; ++i) {
-        if (!marked(v, r, level, method, i)) continue;
+        if (!method_row.reference_marked(v, r, level, i)) continue;
         const Vec p = corner(i);
         const Real e = (n[0] * p[0] + n[1] * p[1] + n[2] * p[2] + n[3]) / Real(L) - v[i];
         out.residual += e * e;

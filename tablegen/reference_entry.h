@@ -24,6 +24,13 @@ struct ReferenceEntry {
 
 ReferenceEntry referenceEntry(const uint8_t v[8], int r, double level, Method method);
 
+// The reference's markings (vertex i marked?) of the least-squares methods and its vector-area
+// entry, as tablegen/method_registry.h's rows name them.
+bool referenceMarkedAllVoxels(const uint8_t v[8], int r, double level, int i);
+bool referenceMarkedEdgeCrossings(const uint8_t v[8], int r, double level, int i);
+bool referenceMarkedSansClamped(const uint8_t v[8], int r, double level, int i);
+ReferenceEntry referenceVectorAreaEntry(const uint8_t v[8], double level);
+
 // Area of n . p = c inside the unit cube by the brute-force polygon.
 long double referencePlaneArea(const std::array<long double, 3>& n, long double c);
 

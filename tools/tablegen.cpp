@@ -13,6 +13,7 @@
 #include "formats/volume/builtin.h"
 #include "render/scene/scene_tuples.h"
 #include "runtime/mapped_files.h"
+#include "runtime/methods.h"
 #include "tablegen/generate.h"
 #include "tablegen/table_set.h"
 #include "tools/cli.h"
@@ -40,7 +41,8 @@ void addSetOptions(cli::Parser& p, Options& o) {
     p.value("--r", "LIST", "ranges to generate, e.g. " + cli::supportedRanges() + " (default) or 2,4,8",
             [&q](const std::string& opt, const std::string& v) { q.ranges = cli::parseIntList(opt, v, kMinRange, kMaxRange); })
         .value("--method", "LIST",
-               cli::nameList(kMethodCount, methodName, ",") + "\n(default: the first three, the standard set's)",
+               cli::nameList(kMethodCount, methodName, ",") + "\n(default: the standard set's, " +
+                   standardMethodNames() + ")",
                [&q](const std::string& opt, const std::string& v) {
                    q.methods.clear();
                    for (const std::string& name : cli::split(v, ','))
@@ -211,7 +213,7 @@ int writeStandardTables(const Options& o) {
 int run(int argc, char** argv) {
     Options o;
     o.set.ranges = cli::parseIntList("--r", cli::supportedRanges(), kMinRange, kMaxRange);
-    o.set.methods = {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped};
+    o.set.methods = standardMethods();
     o.set.threads = defaultThreadCount();
     o.set.zstd_level = kStandardZstdLevel;
     cli::Parser p("tablegen", "tablegen --out DIR | --all [--r LIST] [--method LIST] [--scheme S] [--level L]\n"
