@@ -102,16 +102,9 @@ CellQuantLut buildCellQuantLut(double iso, double level, int r) {
 std::vector<uint8_t> quantizeVolume(const Volume& volume, const QuantMap& map) {
     std::vector<uint8_t> out(volume.voxelCount());
     const size_t n = out.size();
-    switch (volume.type) {
-        case ScalarType::Int8: quantizeTyped(volume.as<int8_t>(), n, map, out.data()); break;
-        case ScalarType::UInt8: quantizeTyped(volume.as<uint8_t>(), n, map, out.data()); break;
-        case ScalarType::Int16: quantizeTyped(volume.as<int16_t>(), n, map, out.data()); break;
-        case ScalarType::UInt16: quantizeTyped(volume.as<uint16_t>(), n, map, out.data()); break;
-        case ScalarType::Int32: quantizeTyped(volume.as<int32_t>(), n, map, out.data()); break;
-        case ScalarType::UInt32: quantizeTyped(volume.as<uint32_t>(), n, map, out.data()); break;
-        case ScalarType::Float32: quantizeTyped(volume.as<float>(), n, map, out.data()); break;
-        case ScalarType::Float64: quantizeTyped(volume.as<double>(), n, map, out.data()); break;
-    }
+    visitScalar(volume.type, [&](auto tag) {
+        quantizeTyped(volume.as<typename decltype(tag)::type>(), n, map, out.data());
+    });
     return out;
 }
 

@@ -123,16 +123,7 @@ VolumeFacts volumeFacts(const Volume& v, std::atomic<double>& progress) {
     f.counts.assign(kHistogramBins, 0);
     f.has_samples = sampleRange(v, &f.lo, &f.hi);
     if (!f.has_samples) return f;
-    switch (v.type) {
-        case ScalarType::Int8: countSamples<int8_t>(v, f, progress); break;
-        case ScalarType::UInt8: countSamples<uint8_t>(v, f, progress); break;
-        case ScalarType::Int16: countSamples<int16_t>(v, f, progress); break;
-        case ScalarType::UInt16: countSamples<uint16_t>(v, f, progress); break;
-        case ScalarType::Int32: countSamples<int32_t>(v, f, progress); break;
-        case ScalarType::UInt32: countSamples<uint32_t>(v, f, progress); break;
-        case ScalarType::Float32: countSamples<float>(v, f, progress); break;
-        case ScalarType::Float64: countSamples<double>(v, f, progress); break;
-    }
+    visitScalar(v.type, [&](auto tag) { countSamples<typename decltype(tag)::type>(v, f, progress); });
     return f;
 }
 

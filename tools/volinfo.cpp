@@ -53,16 +53,7 @@ template <class T> __attribute__((noinline)) void range(const T* s, size_t n, do
 
 void valueRange(const Volume& v, double* lo, double* hi) {
     const size_t n = v.voxelCount();
-    switch (v.type) {
-        case ScalarType::Int8: return range(v.as<int8_t>(), n, lo, hi);
-        case ScalarType::UInt8: return range(v.as<uint8_t>(), n, lo, hi);
-        case ScalarType::Int16: return range(v.as<int16_t>(), n, lo, hi);
-        case ScalarType::UInt16: return range(v.as<uint16_t>(), n, lo, hi);
-        case ScalarType::Int32: return range(v.as<int32_t>(), n, lo, hi);
-        case ScalarType::UInt32: return range(v.as<uint32_t>(), n, lo, hi);
-        case ScalarType::Float32: return range(v.as<float>(), n, lo, hi);
-        case ScalarType::Float64: return range(v.as<double>(), n, lo, hi);
-    }
+    visitScalar(v.type, [&](auto tag) { range(v.as<typename decltype(tag)::type>(), n, lo, hi); });
 }
 
 // Where the file placed its samples and what the reader did (formats/volume/SPEC.md, "Orientation").

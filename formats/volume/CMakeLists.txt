@@ -2,6 +2,7 @@
 # Volume input (SPEC.md): NRRD, NIfTI-1, NumPy .npy, raw, HDF5, and the built-in test volumes.
 add_library(isoplane_volume STATIC
   volume.cpp
+  registry.cpp
   sample_io.cpp
   nrrd_header.cpp
   nrrd_reader.cpp

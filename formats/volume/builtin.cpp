@@ -2,6 +2,7 @@
 // Built-in volumes: the paper's Figure 5 sphere (section 5.1) and Marschner-Lobb (Vis 1994).
 #include "formats/volume/builtin.h"
 
+#include "formats/volume/registry.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
 
@@ -180,10 +181,7 @@ bool parseBuiltinSpec(const std::string& spec, std::string* name_out, size_t* n_
 }
 
 Volume loadVolumeOrBuiltin(const std::string& spec, const VolumeLoadOptions& options) {
-    std::string name;
-    size_t n = 0;
-    if (!parseBuiltinSpec(spec, &name, &n)) return loadVolume(spec, options);
-    return name == "sphere" ? makeSphereVolume(n) : makeMarschnerLobbVolume(n);
+    return volumeFormatOf(spec, options).load(spec, options);
 }
 
 }  // namespace isoplane

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <type_traits>
 
 namespace isoplane {
@@ -148,32 +149,20 @@ void applyValueScaling(Volume* v, double slope, double intercept) {
     }
     // stored' = C - stored with C = -1 for signed integers (~v), the type's maximum for unsigned
     // ones (~v) and 0 for floats (-v): physical = slope * (C - stored') + intercept.
-    double c = 0;
-    switch (v->type) {
-        case ScalarType::Int8:
-        case ScalarType::Int16:
-        case ScalarType::Int32: c = -1; break;
-        case ScalarType::UInt8: c = 255; break;
-        case ScalarType::UInt16: c = 65535; break;
-        case ScalarType::UInt32: c = 4294967295.0; break;
-        case ScalarType::Float32:
-        case ScalarType::Float64: c = 0; break;
-    }
+    const double c = visitScalar(v->type, [](auto tag) {
+        using T = typename decltype(tag)::type;
+        if (std::is_floating_point<T>::value) return 0.0;
+        return std::is_signed<T>::value ? -1.0 : double(std::numeric_limits<T>::max());
+    });
     v->value_scale = -slope;
     v->value_offset = slope * c + intercept;
     if (!v->data) return;
     std::shared_ptr<uint8_t> buffer = allocateSamples(v->byteCount(), v->source);
     const size_t n = v->voxelCount();
-    switch (v->type) {
-        case ScalarType::Int8: reflectSamples(v->as<int8_t>(), reinterpret_cast<int8_t*>(buffer.get()), n); break;
-        case ScalarType::UInt8: reflectSamples(v->as<uint8_t>(), buffer.get(), n); break;
-        case ScalarType::Int16: reflectSamples(v->as<int16_t>(), reinterpret_cast<int16_t*>(buffer.get()), n); break;
-        case ScalarType::UInt16: reflectSamples(v->as<uint16_t>(), reinterpret_cast<uint16_t*>(buffer.get()), n); break;
-        case ScalarType::Int32: reflectSamples(v->as<int32_t>(), reinterpret_cast<int32_t*>(buffer.get()), n); break;
-        case ScalarType::UInt32: reflectSamples(v->as<uint32_t>(), reinterpret_cast<uint32_t*>(buffer.get()), n); break;
-        case ScalarType::Float32: reflectSamples(v->as<float>(), reinterpret_cast<float*>(buffer.get()), n); break;
-        case ScalarType::Float64: reflectSamples(v->as<double>(), reinterpret_cast<double*>(buffer.get()), n); break;
-    }
+    visitScalar(v->type, [&](auto tag) {
+        using T = typename decltype(tag)::type;
+        reflectSamples(v->as<T>(), reinterpret_cast<T*>(buffer.get()), n);
+    });
     v->data = buffer.get();
     v->owner = buffer;
     v->mapped = false;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 namespace isoplane {
 
@@ -28,5 +29,13 @@ Volume loadHdf5Slab(const std::string& file, const std::string& dataset, const Z
 
 // Splits "FILE.h5:/path/to/dataset" (also .hdf5, .he5; any case); false when `spec` is not one.
 bool splitHdf5Spec(const std::string& spec, std::string* file, std::string* dataset);
+
+// The planes choose(dims) of a volume of `dims` (slab.h), checked: Error naming `spec` when they
+// are empty or lie outside its planes.
+std::array<size_t, 2> checkedSlabRange(const std::string& spec, const ZRangeChooser& choose,
+                                       const std::array<size_t, 3>& dims);
+
+// The files a NRRD header reads: itself and its 'data file' (volume.h, volumeFiles).
+std::vector<std::string> nrrdFiles(const std::string& spec);
 
 }  // namespace isoplane

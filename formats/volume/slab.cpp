@@ -6,13 +6,14 @@
 
 #include "formats/volume/builtin.h"
 #include "formats/volume/readers.h"
+#include "formats/volume/registry.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
-namespace {
 
-std::array<size_t, 2> checkedRange(const std::string& spec, const ZRangeChooser& choose, const std::array<size_t, 3>& dims) {
+std::array<size_t, 2> checkedSlabRange(const std::string& spec, const ZRangeChooser& choose,
+                                       const std::array<size_t, 3>& dims) {
     const std::array<size_t, 2> r = choose(dims);
     if (!(r[0] < r[1] && r[1] <= dims[2]))
         throw Error(spec + ": the planes " + std::to_string(r[0]) + ".." + std::to_string(r[1]) +
@@ -20,28 +21,12 @@ std::array<size_t, 2> checkedRange(const std::string& spec, const ZRangeChooser&
     return r;
 }
 
-}  // namespace
+namespace {
 
-VolumeSlab loadVolumeSlab(const std::string& spec, const VolumeLoadOptions& options, const ZRangeChooser& choose) {
+VolumeSlab slabOfVolume(const Volume& whole, const std::string& spec, const ZRangeChooser& choose) {
     VolumeSlab out;
-    std::string name, h5_file, h5_dataset;
-    size_t n = 0;
-    if (parseBuiltinSpec(spec, &name, &n) && name == "sphere") {
-        out.full_dims = {n, n, n};
-        const std::array<size_t, 2> r = checkedRange(spec, choose, out.full_dims);
-        out.volume = makeSphereSlab(n, r[0], r[1]);
-        out.z_first = r[0];
-        out.access = "generated";
-        return out;
-    }
-    if (splitHdf5Spec(spec, &h5_file, &h5_dataset)) {
-        out.volume = loadHdf5Slab(h5_file, h5_dataset, choose, &out.full_dims, &out.z_first);
-        out.access = "hyperslab";
-        return out;
-    }
-    const Volume whole = loadVolumeOrBuiltin(spec, options);
     out.full_dims = whole.dims;
-    const std::array<size_t, 2> r = checkedRange(spec, choose, whole.dims);
+    const std::array<size_t, 2> r = checkedSlabRange(spec, choose, whole.dims);
     out.z_first = r[0];
     Volume& v = out.volume;
     v = whole;
@@ -59,6 +44,18 @@ VolumeSlab loadVolumeSlab(const std::string& spec, const VolumeLoadOptions& opti
     v.owner = buffer;
     out.access = "copied";
     return out;
+}
+
+}  // namespace
+
+VolumeSlab volumeSlabOfWhole(const std::string& spec, const VolumeLoadOptions& options, const ZRangeChooser& choose) {
+    return slabOfVolume(loadVolumeOrBuiltin(spec, options), spec, choose);
+}
+
+VolumeSlab loadVolumeSlab(const std::string& spec, const VolumeLoadOptions& options, const ZRangeChooser& choose) {
+    const VolumeFormat& format = volumeFormatOf(spec, options);
+    if (format.load_slab) return format.load_slab(spec, options, choose);
+    return slabOfVolume(format.load(spec, options), spec, choose);
 }
 
 }  // namespace isoplane

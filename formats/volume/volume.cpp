@@ -2,9 +2,8 @@
 // Scalar types, the slow sample accessor, the headerless raw reader and the choice of reader.
 #include "formats/volume/volume.h"
 
-#include "formats/volume/dicom.h"
-#include "formats/volume/npy.h"
 #include "formats/volume/readers.h"
+#include "formats/volume/registry.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
 
@@ -17,50 +16,17 @@
 namespace isoplane {
 
 size_t scalarSize(ScalarType type) {
-    switch (type) {
-        case ScalarType::Int8:
-        case ScalarType::UInt8: return 1;
-        case ScalarType::Int16:
-        case ScalarType::UInt16: return 2;
-        case ScalarType::Int32:
-        case ScalarType::UInt32:
-        case ScalarType::Float32: return 4;
-        case ScalarType::Float64: return 8;
-    }
-    return 1;
+    return size_t(type) < kScalarTypeCount ? kScalarTypes[size_t(type)].size : 1;
 }
 
 const char* scalarTypeName(ScalarType type) {
-    switch (type) {
-        case ScalarType::Int8: return "int8";
-        case ScalarType::UInt8: return "uint8";
-        case ScalarType::Int16: return "int16";
-        case ScalarType::UInt16: return "uint16";
-        case ScalarType::Int32: return "int32";
-        case ScalarType::UInt32: return "uint32";
-        case ScalarType::Float32: return "float32";
-        case ScalarType::Float64: return "float64";
-    }
-    return "?";
+    return size_t(type) < kScalarTypeCount ? kScalarTypes[size_t(type)].name : "?";
 }
 
 bool parseScalarType(const std::string& name, ScalarType* out) {
-    static const struct {
-        const char* name;
-        ScalarType type;
-    } names[] = {
-        {"int8", ScalarType::Int8},       {"char", ScalarType::Int8},
-        {"uint8", ScalarType::UInt8},     {"uchar", ScalarType::UInt8},
-        {"int16", ScalarType::Int16},     {"short", ScalarType::Int16},
-        {"uint16", ScalarType::UInt16},   {"ushort", ScalarType::UInt16},
-        {"int32", ScalarType::Int32},     {"int", ScalarType::Int32},
-        {"uint32", ScalarType::UInt32},   {"uint", ScalarType::UInt32},
-        {"float32", ScalarType::Float32}, {"float", ScalarType::Float32},
-        {"float64", ScalarType::Float64}, {"double", ScalarType::Float64},
-    };
-    for (const auto& n : names)
-        if (name == n.name) {
-            *out = n.type;
+    for (const ScalarTypeRow& row : kScalarTypes)
+        if (name == row.name || name == row.c_name) {
+            *out = row.type;
             return true;
         }
     return false;
@@ -71,17 +37,7 @@ double Volume::value(size_t x, size_t y, size_t z) const {
         throw Error(source + ": sample (" + std::to_string(x) + ", " + std::to_string(y) + ", " +
                     std::to_string(z) + ") is outside the volume.");
     const size_t i = x + dims[0] * (y + dims[1] * z);
-    switch (type) {
-        case ScalarType::Int8: return as<int8_t>()[i];
-        case ScalarType::UInt8: return as<uint8_t>()[i];
-        case ScalarType::Int16: return as<int16_t>()[i];
-        case ScalarType::UInt16: return as<uint16_t>()[i];
-        case ScalarType::Int32: return as<int32_t>()[i];
-        case ScalarType::UInt32: return as<uint32_t>()[i];
-        case ScalarType::Float32: return as<float>()[i];
-        case ScalarType::Float64: return as<double>()[i];
-    }
-    return 0;
+    return visitScalar(type, [&](auto tag) { return double(as<typename decltype(tag)::type>()[i]); });
 }
 
 namespace {
@@ -105,17 +61,7 @@ bool typedRange(const T* p, size_t n, double* lo, double* hi) {
 
 bool sampleRange(const Volume& v, double* lo, double* hi) {
     const size_t n = v.data ? v.voxelCount() : 0;
-    switch (v.type) {
-        case ScalarType::Int8: return typedRange(v.as<int8_t>(), n, lo, hi);
-        case ScalarType::UInt8: return typedRange(v.as<uint8_t>(), n, lo, hi);
-        case ScalarType::Int16: return typedRange(v.as<int16_t>(), n, lo, hi);
-        case ScalarType::UInt16: return typedRange(v.as<uint16_t>(), n, lo, hi);
-        case ScalarType::Int32: return typedRange(v.as<int32_t>(), n, lo, hi);
-        case ScalarType::UInt32: return typedRange(v.as<uint32_t>(), n, lo, hi);
-        case ScalarType::Float32: return typedRange(v.as<float>(), n, lo, hi);
-        case ScalarType::Float64: return typedRange(v.as<double>(), n, lo, hi);
-    }
-    return false;
+    return visitScalar(v.type, [&](auto tag) { return typedRange(v.as<typename decltype(tag)::type>(), n, lo, hi); });
 }
 
 Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
@@ -156,32 +102,8 @@ Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
     return v;
 }
 
-namespace {
-
-bool endsWith(const std::string& s, const char* suffix) {
-    const size_t n = std::strlen(suffix);
-    if (s.size() < n) return false;
-    for (size_t i = 0; i < n; ++i)
-        if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != suffix[i]) return false;
-    return true;
-}
-
-}  // namespace
-
 Volume loadVolume(const std::string& path, const VolumeLoadOptions& options) {
-    std::string h5_file, h5_dataset;
-    if (splitHdf5Spec(path, &h5_file, &h5_dataset)) return loadHdf5(h5_file, h5_dataset, options);
-    if (endsWith(path, ".nhdr") || endsWith(path, ".nrrd")) return loadNrrd(path, options);
-    if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) return loadNifti(path, options);
-    if (endsWith(path, ".npy")) return loadNpy(path, options);
-    if (!options.have_raw_layout && looksLikeDicom(path)) {
-        struct stat st {};
-        const bool folder = ::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
-        Volume v = loadDicomSeries(folder ? dicomFolderFiles(path) : std::vector<std::string>{path}, options);
-        v.source = path;
-        return v;
-    }
-    return loadRaw(path, options);
+    return volumeFormatOf(path, options, false).load(path, options);
 }
 
 }  // namespace isoplane

@@ -10,14 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "formats/volume/scalar_type.h"
+
 namespace isoplane {
-
-enum class ScalarType : uint8_t { Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32, Float64 };
-
-size_t scalarSize(ScalarType type);
-const char* scalarTypeName(ScalarType type);  // "int8", "uint8", ..., "float64"
-// Inverse of scalarTypeName; also takes the C names "uchar", "short", "float", ... (SPEC.md).
-bool parseScalarType(const std::string& name, ScalarType* out);
 
 // Where a file placed its samples in its world frame, and what the reader made of it
 // (SPEC.md, "Orientation"). The readers turn every axis-aligned placement into the renderer's

@@ -6,23 +6,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cctype>
 #include <cstring>
 #include <exception>
 #include <vector>
 
 #include "formats/volume/readers.h"
+#include "formats/volume/registry.h"
 
 namespace isoplane {
 namespace {
-
-bool endsWithNoCase(const std::string& s, const char* suffix) {
-    const size_t n = std::strlen(suffix);
-    if (s.size() < n) return false;
-    for (size_t i = 0; i < n; ++i)
-        if (std::tolower(static_cast<unsigned char>(s[s.size() - n + i])) != suffix[i]) return false;
-    return true;
-}
 
 // The start of a regular file, at most `limit` bytes; empty for anything else (never waits on a
 // FIFO or a device).
@@ -44,11 +36,15 @@ std::vector<char> regularFileStart(const std::string& path, size_t limit) {
 }  // namespace
 
 std::vector<std::string> volumeFiles(const std::string& spec) {
-    if (spec.rfind("builtin:", 0) == 0) return {};
-    std::string h5_file, h5_dataset;
-    if (splitHdf5Spec(spec, &h5_file, &h5_dataset)) return {h5_file};
+    // Only rows that detect by the spec's text alone have a files function, so choosing never
+    // reads a file (volumeFiles must not wait on a FIFO).
+    for (const VolumeFormat& f : volumeFormats())
+        if (f.files && f.detects(spec, VolumeLoadOptions{})) return f.files(spec);
+    return {spec};
+}
+
+std::vector<std::string> nrrdFiles(const std::string& spec) {
     std::vector<std::string> files{spec};
-    if (!endsWithNoCase(spec, ".nhdr") && !endsWithNoCase(spec, ".nrrd")) return files;
     const std::vector<char> text = regularFileStart(spec, size_t(1) << 20);
     try {
         const NrrdHeader h = parseNrrdHeader(text.data(), text.size(), spec);

@@ -46,17 +46,8 @@ std::array<double, 3> centralDifferenceGradient(const Volume& volume, const std:
                         std::to_string(volume.dims[1]) + "x" + std::to_string(volume.dims[2]) + " samples.");
         }
     }
-    switch (volume.type) {
-        case ScalarType::Int8: return gradientTyped<int8_t>(volume, cell, local);
-        case ScalarType::UInt8: return gradientTyped<uint8_t>(volume, cell, local);
-        case ScalarType::Int16: return gradientTyped<int16_t>(volume, cell, local);
-        case ScalarType::UInt16: return gradientTyped<uint16_t>(volume, cell, local);
-        case ScalarType::Int32: return gradientTyped<int32_t>(volume, cell, local);
-        case ScalarType::UInt32: return gradientTyped<uint32_t>(volume, cell, local);
-        case ScalarType::Float32: return gradientTyped<float>(volume, cell, local);
-        case ScalarType::Float64: return gradientTyped<double>(volume, cell, local);
-    }
-    return {0, 0, 0};
+    return visitScalar(volume.type,
+                       [&](auto tag) { return gradientTyped<typename decltype(tag)::type>(volume, cell, local); });
 }
 
 }  // namespace isoplane

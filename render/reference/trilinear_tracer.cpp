@@ -154,17 +154,10 @@ TrilinearTracer::TrilinearTracer(const Volume& volume, const MinMaxBlocks& block
 
 bool TrilinearTracer::trace(const Vec3& o, const Vec3& d, double t0, double t1, SurfaceHit* hit,
                             TraceCounters* counters) const {
-    switch (volume_.type) {
-        case ScalarType::Int8: return traceTyped<int8_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt8: return traceTyped<uint8_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::Int16: return traceTyped<int16_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt16: return traceTyped<uint16_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::Int32: return traceTyped<int32_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::UInt32: return traceTyped<uint32_t>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::Float32: return traceTyped<float>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-        case ScalarType::Float64: return traceTyped<double>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit, counters);
-    }
-    return false;
+    return visitScalar(volume_.type, [&](auto tag) {
+        return traceTyped<typename decltype(tag)::type>(volume_, blocks_, level_, front_only_, o, d, t0, t1, hit,
+                                                         counters);
+    });
 }
 
 }  // namespace isoplane

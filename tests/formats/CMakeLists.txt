@@ -34,3 +34,4 @@ isoplane_add_test(file_io_test
   LIBS isoplane_file_io)
 
 add_subdirectory(image)
+add_subdirectory(volume)
