@@ -16,6 +16,7 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/dicom.h"
 #include "formats/volume/npy.h"
+#include "formats/volume/registry.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 
@@ -184,22 +185,23 @@ void addMeaning(py::class_<PyVolume>& c) {
 }
 
 void bindVolume(py::module_& m) {
-    py::class_<PyVolume> volume_class(m, "Volume", R"doc(
+    // The formats come from their rows (formats/volume/registry.h); pybind11 keeps the pointer.
+    static const std::string volume_doc = R"doc(
 A volume as isoplane renders it: samples x fastest, which is a C-contiguous numpy array indexed
 [z, y, x] (the layout scikit-image, h5py and numpy.load give). Such an array is used in place, not
 copied (copied is False and array() shares its memory); a Fortran-contiguous array indexed
 [x, y, z] also is, with axes="xyz". Any other layout or a non-native byte order is copied once.
 
 Volume(source, spacing=None, axes="zyx", mmap=False)
-  source   numpy array, or a path (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM
-           series folder; orientation and scaling applied as formats/volume/SPEC.md says), a
-           list of a DICOM series' slice files (any order), or
-           "builtin:sphere[:N]" / "builtin:marschner-lobb[:N]"
+  source   numpy array, a list of a DICOM series' slice files (any order), or a path or name:
+           )doc" + volumeFormatsHelp(11, 100, std::string(11, ' ')) + R"doc(
+           (orientation and scaling applied as formats/volume/SPEC.md says)
   spacing  3 positive numbers in the array's axis order ((sz, sy, sx) for "zyx"); default the
            file's spacing, or 1
   axes     "zyx" or "xyz": the meaning of the array's axes and of spacing
   mmap     for a path: map the file where the format allows instead of reading it (faster and
-           no copy, but a file that shrinks while mapped ends the process with a message))doc");
+           no copy, but a file that shrinks while mapped ends the process with a message))doc";
+    py::class_<PyVolume> volume_class(m, "Volume", volume_doc.c_str());
     addMeaning(volume_class);
     volume_class
         .def(py::init([](py::object source, py::object spacing, const std::string& axes, bool mmap) {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "runtime/isoplane.h"
+#include "runtime/methods.h"
 
 struct isoplane_table {
     isoplane::Table table;
@@ -96,6 +97,10 @@ int failOutOfRange(const uint8_t* tuples, size_t bad, int r) {
 extern "C" {
 
 const char* isoplane_last_error(void) { return g_last_error.c_str(); }
+
+const char* isoplane_method_name(int method) {
+    return method >= 0 && method < isoplane::kMethodCount ? isoplane::kMethodRows[method].name : nullptr;
+}
 
 isoplane_table* isoplane_table_open(const char* path, isoplane_verify verify, isoplane_load load) {
     if (!path) {

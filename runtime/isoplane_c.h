@@ -76,6 +76,11 @@ typedef struct isoplane_lookup_result {
 /* The linked library's version, "MAJOR.MINOR.PATCH". */
 ISOPLANE_API const char* isoplane_version(void);
 
+/* The name of method ISOPLANE_METHOD_* ("all-voxels", "edge-crossings", ...: what file names and
+ * the tools' --method use), a static string; NULL for a value that is no method. Counting up from
+ * 0 until NULL lists every method the library knows. */
+ISOPLANE_API const char* isoplane_method_name(int method);
+
 /* The message of the latest failed call on the calling thread (thread-local), or "" when none
  * has failed. Valid until the thread's next failing call. */
 ISOPLANE_API const char* isoplane_last_error(void);

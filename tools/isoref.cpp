@@ -8,6 +8,7 @@
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
+#include "formats/volume/registry.h"
 #include "render/reference/reference.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
@@ -20,12 +21,11 @@ namespace {
 
 using namespace isoplane;
 
-const char* kDescription =
+const std::string kDescription =
     "Ray casts the trilinear isosurface of INPUT's original samples at level L: k x k rays per\n"
     "pixel, exact ray-cell cubic roots, normals from the interpolant's gradient, on the pixel grid,\n"
     "camera and lighting isorender uses for the same options.\n"
-    "INPUT: a volume file (NRRD, NIfTI-1, .npy, FILE.h5:/dataset) or builtin:sphere[:N] or\n"
-    "       builtin:marschner-lobb[:N]";
+    "INPUT: " + volumeFormatsHelp(7, 100, "       ");
 
 // The rows of render_cli.h's shared options, as isorender's --help shows them.
 const char* kSharedRows =

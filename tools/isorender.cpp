@@ -11,6 +11,7 @@
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
+#include "formats/volume/registry.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
 #include "render/table_answers.h"
@@ -28,9 +29,8 @@ using namespace isoplane;
 
 namespace {
 
-const char* kDescription =
-    "INPUT is a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, or a raw file with\n"
-    "--raw-*), a DICOM series folder, or builtin:sphere[:N] / builtin:marschner-lobb[:N]. Files are\n"
+const std::string kDescription =
+    "INPUT is a volume: " + volumeFormatsHelp(19, 100) + ".\nFiles are "
     "shown in their world frame (RAS for patient data: flips and axis swaps of the header applied).";
 
 const char* kSequenceRows =

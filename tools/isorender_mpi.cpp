@@ -27,6 +27,7 @@
 #include "common/parallel.h"
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
+#include "formats/volume/registry.h"
 #include "formats/volume/slab.h"
 #include "render/minmax_blocks.h"
 #include "render/partial_image.h"
@@ -46,13 +47,12 @@ using namespace isoplane;
 
 namespace {
 
-const char* kDescription =
+const std::string kDescription =
     "Run under mpirun -np N. isorender on N MPI processes: each reads one z slab of the volume (a\n"
     "mapped byte range of a raw or NRRD file, a hyperslab of an HDF5 dataset, planes of\n"
     "builtin:sphere), and the partial images are composited in visibility order into the image\n"
     "isorender gives, byte for byte (docs/distributed.md). INPUT and the options are isorender's,\n"
-    "for one isovalue and one view: a volume file (.nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset,\n"
-    "or a raw file with --raw-*), or builtin:sphere[:N] / builtin:marschner-lobb[:N].";
+    "for one isovalue and one view: " + volumeFormatsHelp(31, 100) + ".";
 const char* kEpilog =
     "--stats prints one JSON object on stdout: the image's figures and, per process, its slab,\n"
     "cells, render time, bytes sent and received, compositing times and peak RSS. Messages name\n"

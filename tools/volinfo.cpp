@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // volinfo: what isoplane reads from a volume file, as one JSON object on standard output.
 #include "formats/volume/builtin.h"
+#include "formats/volume/registry.h"
 #include "formats/volume/volume.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
@@ -98,7 +99,7 @@ void addRawOptions(cli::Parser& p, VolumeLoadOptions& options, bool& have_dims, 
          options.raw.dims = {d[0], d[1], d[2]};
          have_dims = true;
      })
-        .value("--raw-type", "T", "int8 uint8 int16 uint16 int32 uint32 float32 float64 (or uchar, short, ...)",
+        .value("--raw-type", "T", scalarTypeNameList() + " (or uchar, short, ...)",
                [&](const std::string& o, const std::string& v) {
                    if (!parseScalarType(v, &options.raw.type))
                        throw cli::UsageError("option " + o + ": unknown type '" + v + "'");
@@ -121,9 +122,7 @@ int run(int argc, char** argv) {
     cli::Parser p("volinfo", "volinfo FILE [options]",
                   "Prints the dims, scalar type, spacing, value range (stored and physical), orientation and\n"
                   "storage (mapped or in memory) of a\n"
-                  "volume as JSON. FILE is a .nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, a DICOM series folder,\n"
-                  "builtin:sphere[:N], builtin:marschner-lobb[:N], or a headerless raw file with --raw-dims\n"
-                  "and --raw-type.");
+                  "volume as JSON. FILE is one of " + volumeFormatsHelp(31, 100) + "\n(--raw-dims and --raw-type).");
     p.positional("FILE", &file);
     addRawOptions(p, options, have_dims, have_type);
     p.action("--no-mmap", "read into memory even when the file could be mapped", [&] { options.allow_mmap = false; });

@@ -104,7 +104,7 @@ bool anySpec(const std::string&, const VolumeLoadOptions&) { return true; }
 
 const std::vector<VolumeFormat>& volumeFormats() {
     static const std::vector<VolumeFormat> rows = {
-        {"built-in", "builtin:sphere[:N], builtin:marschner-lobb[:N]", isBuiltinSpec, loadBuiltin, loadBuiltinSlab,
+        {"built-in", "builtin:sphere[:N] / builtin:marschner-lobb[:N]", isBuiltinSpec, loadBuiltin, loadBuiltinSlab,
          noFiles, true},
         {"HDF5", "FILE.h5:/dataset", isHdf5Spec, loadHdf5Spec, loadHdf5SpecSlab, hdf5Files, false},
         {"NRRD", ".nhdr/.nrrd", isNrrdName, loadNrrd, nullptr, nrrdFiles, false},
@@ -122,15 +122,27 @@ const VolumeFormat& volumeFormatOf(const std::string& spec, const VolumeLoadOpti
     return volumeFormats().back();
 }
 
-std::string volumeFormatsHelp() {
-    std::string out;
-    for (const VolumeFormat& f : volumeFormats()) {
-        if (f.built_in) continue;
-        out += out.empty() ? "" : ", ";
-        out += f.help;
-    }
+std::string volumeFormatsHelp(size_t first_column, size_t width, const std::string& indent) {
+    std::vector<std::string> items;
     for (const VolumeFormat& f : volumeFormats())
-        if (f.built_in) out += std::string(", or ") + f.help;
+        if (!f.built_in) items.push_back(f.help);
+    for (const VolumeFormat& f : volumeFormats())
+        if (f.built_in) items.push_back(std::string("or ") + f.help);
+    std::string out;
+    size_t column = first_column;
+    for (size_t i = 0; i < items.size(); ++i) {
+        const std::string item = items[i] + (i + 1 < items.size() ? "," : "");
+        const bool first = i == 0;
+        if (!first && width && column + 1 + item.size() > width) {
+            out += '\n' + indent;
+            column = indent.size();
+        } else if (!first) {
+            out += ' ';
+            ++column;
+        }
+        out += item;
+        column += item.size();
+    }
     return out;
 }
 

@@ -6,6 +6,7 @@
 // is its reader and one row (docs/design/registries.md).
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -39,9 +40,11 @@ const std::vector<VolumeFormat>& volumeFormats();
 const VolumeFormat& volumeFormatOf(const std::string& spec, const VolumeLoadOptions& options,
                                    bool include_built_in = true);
 
-// The rows' help names joined: ".nhdr/.nrrd, .nii/.nii.gz, .npy, FILE.h5:/dataset, ...", the
-// list every tool's help and the Python docstrings give for a volume argument.
-std::string volumeFormatsHelp();
+// The rows' help names joined, the built-ins last: "FILE.h5:/dataset, .nhdr/.nrrd, ..., or
+// builtin:sphere[:N], or builtin:marschner-lobb[:N]", the list every tool's help and the Python
+// docstrings give for a volume argument. With width > 0 a line break and `indent` replace the
+// space before an item that would end past column `width`, the text starting at first_column.
+std::string volumeFormatsHelp(size_t first_column = 0, size_t width = 0, const std::string& indent = "");
 
 // The planes choose(dims) of loadVolumeOrBuiltin(spec): a view into its mapping when the whole
 // volume is mapped ("mapped"), else a copy of the planes ("copied").

@@ -67,6 +67,13 @@ constexpr bool scalarRowsInEnumeratorOrder() {
 }
 static_assert(scalarRowsInEnumeratorOrder(), "kScalarTypes[i] is the row of ScalarType(i)");
 
+// Every row's name, in row order, joined by `separator`: "int8 uint8 ... float64".
+inline std::string scalarTypeNameList(const char* separator = " ") {
+    std::string out;
+    for (const ScalarTypeRow& row : kScalarTypes) out += (out.empty() ? "" : separator) + std::string(row.name);
+    return out;
+}
+
 size_t scalarSize(ScalarType type);           // 1 for a value outside the enumeration
 const char* scalarTypeName(ScalarType type);  // "int8", "uint8", ..., "float64"; "?" outside
 // Inverse of scalarTypeName; also takes the C names "uchar", "short", "float", ... (SPEC.md).

@@ -17,7 +17,8 @@ add_test(NAME structure_pipelines_test
 add_test(NAME structure_pipelines_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_pipelines.py --self-test)
 # The C API's enums are the C++ enums' twins (check_c_enums.py names an enumerator without its
-# twin, of another value, or not tied by a static_assert in runtime/isoplane_c.cpp).
+# twin, of another value, or not tied by a static_assert in runtime/isoplane_c.cpp), the method
+# rows match them, and every method, volume format and sample type row appears in the user docs.
 add_test(NAME structure_c_enums_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_c_enums.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_c_enums_self_test

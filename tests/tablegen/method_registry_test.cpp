@@ -63,6 +63,10 @@ TEST_CASE("every method row's C enumerator has its value in isoplane_c.h") {
         REQUIRE(std::regex_search(header, m, std::regex(std::string("\\b") + row.c_enumerator + "\\s*=\\s*(\\d+)")));
         CHECK(std::stoi(m[1]) == int(row.method));
     }
+    // The C API lists the rows' names by value, and nothing past them.
+    for (const MethodRow& row : kMethodRows) CHECK(std::string(isoplane_method_name(int(row.method))) == row.name);
+    CHECK(isoplane_method_name(kMethodCount) == nullptr);
+    CHECK(isoplane_method_name(-1) == nullptr);
     // The values the compiler sees, for the rows that exist today.
     CHECK(ISOPLANE_METHOD_ALL_VOXELS == int(kMethodRows[0].method));
     CHECK(ISOPLANE_METHOD_VECTOR_AREA == int(kMethodRows[kMethodCount - 1].method));

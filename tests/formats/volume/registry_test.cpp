@@ -6,6 +6,7 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <map>
@@ -37,11 +38,8 @@ std::vector<uint8_t> npyBytes() {
     std::string dict = "{'descr': '<i2', 'fortran_order': False, 'shape': (3, 4, 5), }";
     while ((10 + dict.size() + 1) % 64) dict += ' ';
     dict += '\n';
-    std::vector<uint8_t> out = {0x93, 'N', 'U', 'M', 'P', 'Y', 1, 0, uint8_t(dict.size() & 0xff), uint8_t(dict.size() >> 8)};
-    out.insert(out.end(), dict.begin(), dict.end());
-    const std::vector<uint8_t> samples = testVolumeBytes();
-    out.insert(out.end(), samples.begin(), samples.end());
-    return out;
+    const std::string start = std::string("\x93NUMPY\x01\x00", 8) + char(dict.size() & 0xff) + char(dict.size() >> 8);
+    return concat(start + dict, testVolumeBytes());
 }
 
 void writeHdf5(const std::string& path) {
@@ -211,4 +209,18 @@ TEST_CASE("the formats' help lists every row in detection order, built-ins last"
     CHECK(help.find("FILE.h5:/dataset, .nhdr/.nrrd, .nii/.nii.gz, .npy") == 0);
     CHECK(help.find("FILE.h5:/dataset") != std::string::npos);
     CHECK(help.find("builtin:sphere[:N]") != std::string::npos);
+    CHECK(help.find('\n') == std::string::npos);
+    // Wrapped: no line past the width, continuation lines indented, the same words.
+    std::string wrapped = volumeFormatsHelp(30, 60, "  ");
+    size_t column = 30, longest = 0;
+    for (char c : wrapped) {
+        column = c == '\n' ? 0 : column + 1;
+        longest = std::max(longest, column);
+    }
+    CHECK(longest <= 60);
+    CHECK(wrapped.find("\n  ") != std::string::npos);
+    for (size_t nl; (nl = wrapped.find("\n  ")) != std::string::npos;) wrapped.replace(nl, 3, " ");
+    CHECK(wrapped.find('\n') == std::string::npos);
+    const std::string joined = wrapped;
+    CHECK(joined == help);
 }

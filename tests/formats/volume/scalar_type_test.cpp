@@ -81,6 +81,7 @@ TEST_CASE("every sample type row's names round-trip") {
     CHECK(std::string(scalarTypeName(ScalarType::UInt16)) == "uint16");
     CHECK(std::string(scalarTypeName(ScalarType(kScalarTypeCount))) == "?");
     CHECK(scalarSize(ScalarType::Float64) == 8);
+    CHECK(scalarTypeNameList() == "int8 uint8 int16 uint16 int32 uint32 float32 float64");
     ScalarType unchanged = ScalarType::UInt8;
     CHECK_FALSE(parseScalarType("float16", &unchanged));
     CHECK(unchanged == ScalarType::UInt8);
