@@ -65,10 +65,13 @@ bool sampleRange(const Volume& v, double* lo, double* hi) {
 }
 
 Volume loadRaw(const std::string& path, const VolumeLoadOptions& options) {
-    if (!options.have_raw_layout)
-        volume_detail::fail(path, "not a NRRD (.nhdr, .nrrd), NIfTI-1 (.nii, .nii.gz), NumPy (.npy) or "
-                                  "HDF5 (FILE.h5:/dataset) name, nor a DICOM file or series folder, and no raw "
-                                  "layout (dims, type, spacing) was given for a headerless file.");
+    if (!options.have_raw_layout) {
+        std::string recognised;  // every file row's but this one's
+        for (const VolumeFormat& f : volumeFormats())
+            if (!f.built_in && f.load != loadRaw) recognised += (recognised.empty() ? "" : ", ") + std::string(f.help);
+        volume_detail::fail(path, "not one of " + recognised +
+                                      ", and no raw layout (dims, type, spacing) was given for a headerless file.");
+    }
     const RawLayout& raw = options.raw;
     for (int a = 0; a < 3; ++a)
         if (!(raw.spacing[a] > 0) || raw.spacing[a] > 1e300)

@@ -126,6 +126,10 @@ TEST_CASE("every volume format row detects its own files and only those") {
     // loadVolume reads files only: a built-in spec goes to the raw row, which asks for a layout.
     CHECK(volumeFormatOf("builtin:sphere", {}, false).name == std::string("raw"));
     CHECK_THROWS_WITH(loadVolume("builtin:sphere"), Catch::Contains("no raw layout"));
+    // That message names every other file row.
+    for (const VolumeFormat& f : volumeFormats())
+        if (!f.built_in && &f != &volumeFormats().back())
+            CHECK_THROWS_WITH(loadVolume(dir.file("v.bin")), Catch::Contains(f.help));
     CHECK(std::string(volumeFormatOf(dir.file("V.NHDR"), {}).name) == "NRRD");
     CHECK(std::string(volumeFormatOf(dir.file("v.nii.gz"), {}).name) == "NIfTI-1");
     CHECK(std::string(volumeFormatOf(dir.file("v.bin"), {}).name) == "raw");
