@@ -11,7 +11,9 @@ EntryFlag's kFlagHole -> ISOPLANE_FLAG_HOLE). For every enumerator of a mirrored
   - a pair that runtime/isoplane_c.cpp does not tie with a static_assert (so the compiler checks it).
 
 The registries (docs/design/registries.md): runtime/methods.h's kMethodRows, one per Method in
-enumerator order, each naming its C twin (which must hold the method's value);
+enumerator order, each naming its C twin (which must hold the method's value), and the same
+names in the same order in runtime/reference_reader.py's METHODS (the second reader, written
+from the spec, keeps its own list);
 formats/volume/registry.cpp's volume format rows and formats/volume/scalar_type.h's sample type
 rows. Every method name, format name and sample type name must appear, as a whole word, in the
 user docs (README.md, docs/**/*.md, formats/volume/SPEC.md, runtime/SPEC.md), since the help
@@ -112,6 +114,13 @@ def check_registries(root, cpp, c):
                             % (twin, c[twin], enumerator, values[enumerator]))
         if not documented(docs, name):
             problems.append("runtime/methods.h: method '%s' appears in no user doc (README.md, docs/)" % name)
+    reader = os.path.join(root, "runtime", "reference_reader.py")
+    if os.path.isfile(reader):
+        m = re.search(r"^METHODS\s*=\s*\[([^\]]*)\]", read(root, os.path.join("runtime", "reference_reader.py")), re.M)
+        listed = re.findall(r'"([^"]+)"', m.group(1)) if m else []
+        if listed != [r[1] for r in rows]:
+            problems.append("runtime/reference_reader.py: METHODS = %s, but the method rows name %s"
+                            % (listed, [r[1] for r in rows]))
     formats = FORMAT_ROW.findall(strip_comments(read(root, os.path.join("formats", "volume", "registry.cpp"))))
     if not formats:
         problems.append("formats/volume/registry.cpp: no volume format rows found")
@@ -198,7 +207,9 @@ CLEAN_SCALARS = """
     X(Float32, float, "float32", "float")
 """
 CLEAN_DOC = "Methods all-voxels and edge-crossings; NRRD or raw files of uint8 or float32 samples.\n"
-CLEAN_REGISTRIES = {"methods": CLEAN_METHODS, "formats": CLEAN_FORMATS, "scalars": CLEAN_SCALARS, "doc": CLEAN_DOC}
+CLEAN_READER = 'METHODS = ["all-voxels", "edge-crossings"]\n'
+CLEAN_REGISTRIES = {"methods": CLEAN_METHODS, "formats": CLEAN_FORMATS, "scalars": CLEAN_SCALARS, "doc": CLEAN_DOC,
+                    "reader": CLEAN_READER}
 
 # (what is broken, the C++ header, the C header, the C++ source, a text the report must hold)
 BROKEN = [
@@ -232,6 +243,8 @@ BROKEN_REGISTRIES = [
     ("an undocumented sample type", "doc", CLEAN_DOC.replace("float32", "float"),
      "sample type 'float32' appears in no user doc"),
     ("no format rows", "formats", "", "no volume format rows found"),
+    ("the second reader's method list out of date", "reader", 'METHODS = ["all-voxels"]\n',
+     "runtime/reference_reader.py: METHODS = ['all-voxels']"),
 ]
 
 
@@ -242,7 +255,8 @@ def run_case(cpp, c, cc, registries=None):
             os.makedirs(os.path.join(root, folder))
         files = (("runtime/isoplane.h", cpp), ("runtime/isoplane_c.h", c), ("runtime/isoplane_c.cpp", cc),
                  ("runtime/methods.h", r["methods"]), ("formats/volume/registry.cpp", r["formats"]),
-                 ("formats/volume/scalar_type.h", r["scalars"]), ("docs/guide/tools.md", r["doc"]))
+                 ("formats/volume/scalar_type.h", r["scalars"]), ("docs/guide/tools.md", r["doc"]),
+                 ("runtime/reference_reader.py", r["reader"]))
         for name, text in files:
             with open(os.path.join(root, name), "w", encoding="utf-8") as f:
                 f.write(text)
