@@ -19,6 +19,7 @@
 
 #include "bench/bench_util.h"
 #include "formats/file_io.h"
+#include "runtime/methods.h"
 #include "tablegen/table_set.h"
 #include "tools/cli_args.h"
 
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
     if (!mkdtemp(folder)) return 1;
     TableSetRequest q;
     q.ranges = ranges;
-    q.methods = {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped};
+    q.methods = standardMethods();
     q.out_dir = folder;
     for (int threads : thread_counts) {
         q.threads = threads;

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench/bench_util.h"
+#include "runtime/methods.h"
 #include "tablegen/baseline_entry.h"
 #include "tablegen/entry.h"
 #include "tablegen/enumerate.h"
@@ -29,7 +30,7 @@ int main(int argc, char** argv) {
         const double t0 = isoplane_bench::now();
         const SchemeEnumeration e = enumerateScheme(scheme, r, 1);
         const double enumerate_s = isoplane_bench::now() - t0;
-        for (Method m : {Method::AllVoxels, Method::EdgeCrossings, Method::SansClamped}) {
+        for (Method m : standardMethods()) {
             double sink = 0;
             const double fast_s = isoplane_bench::medianSeconds(repeats, [&] {
                 uint8_t t[8];
