@@ -35,3 +35,4 @@ isoplane_add_test(file_io_test
   LIBS isoplane_file_io)
 
 add_subdirectory(image)
+add_subdirectory(volume)
