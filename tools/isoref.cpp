@@ -13,7 +13,7 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/output_paths.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/render_cli.h"
 
 namespace {

@@ -18,7 +18,7 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/frame_sequence.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"

@@ -35,7 +35,7 @@
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/mpi_composite.h"
 #include "tools/mpi_liveness.h"
 #include "tools/output_paths.h"

@@ -35,7 +35,7 @@
 #include "tools/isoview_frames.h"
 #include "tools/isoview_page.h"
 #include "tools/isoview_session.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/render_args.h"
 
 extern char** environ;

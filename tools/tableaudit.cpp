@@ -20,7 +20,7 @@
 #include "tablegen/audit.h"
 #include "tablegen/manifest.h"
 #include "tools/cli.h"
-#include "tools/json.h"
+#include "common/json.h"
 
 using namespace isoplane;
 

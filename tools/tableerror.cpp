@@ -16,7 +16,7 @@
 #include "tablegen/entry_error.h"
 #include "common/parallel.h"
 #include "tools/cli.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "runtime/mapped_files.h"
 
 using namespace isoplane;

@@ -17,7 +17,7 @@
 #include "tablegen/table_set.h"
 #include "tools/cli.h"
 #include "tools/cli_args.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/output_paths.h"
 #include "tools/table_locator.h"
 

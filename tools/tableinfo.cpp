@@ -6,7 +6,7 @@
 #include "runtime/table_reader.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
-#include "tools/json.h"
+#include "common/json.h"
 
 using namespace isoplane;
 

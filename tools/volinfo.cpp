@@ -6,7 +6,7 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/cli_args.h"
-#include "tools/json.h"
+#include "common/json.h"
 
 #include <algorithm>
 #include <chrono>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The tools' JSON writer (tools/json.h).
-#include "tools/json.h"
+// The JSON writer (common/json.h).
+#include "common/json.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The one JSON writer of the command-line programs: objects built key by key, every string
-// escaped (RFC 8259), numbers printed with the printf format the caller chooses so that a tool's
-// figures keep their digits, and non-finite numbers written as null (JSON has no NaN).
+// The one JSON writer of the project (the tools and the renderer's statistics): objects built
+// key by key, every string escaped (RFC 8259), numbers printed with the printf format the caller
+// chooses so that a tool's figures keep their digits, and non-finite numbers written as null
+// (JSON has no NaN). Standard library only.
 #pragma once
 
 #include <cstdint>
