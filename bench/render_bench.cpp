@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "tools/cli_args.h"
@@ -107,16 +108,19 @@ struct SettingRuns {
 
 void printRunLine(const std::string& input, const RenderOptions& o, bool skip, int run, const char* kind,
                   const RenderStats& s) {
-    char extra[600];
-    std::snprintf(extra, sizeof extra,
-                  "\"bench\":\"render\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"run\":%d,"
-                  "\"case\":\"%s\",\"cells_per_s\":%.4g,\"surface_cells_per_s\":%.4g,"
-                  "\"surface_cells_per_cpu_s\":%.4g,",
-                  input.c_str(), quantModeName(o.quant), compositeModeName(o.composite),
-                  normalSourceName(o.normals), skip ? "true" : "false",
-                  skip && o.occlusion ? "true" : "false", run + 1, kind,
-                  s.cells_visited / s.traverse_s,
-                  s.surface_cells / s.traverse_s, s.surface_cells / s.traverse_cpu_s);
+    json::Object extra(json::Spacing::Compact);
+    extra.add("bench", "render")
+        .add("input", input)
+        .add("quant", quantModeName(o.quant))
+        .add("composite", compositeModeName(o.composite))
+        .add("normals", normalSourceName(o.normals))
+        .add("skip", skip)
+        .add("occlusion", skip && o.occlusion)
+        .add("run", run + 1)
+        .add("case", kind)
+        .add("cells_per_s", s.cells_visited / s.traverse_s, "%.4g")
+        .add("surface_cells_per_s", s.surface_cells / s.traverse_s, "%.4g")
+        .add("surface_cells_per_cpu_s", s.surface_cells / s.traverse_cpu_s, "%.4g");
     std::printf("%s\n", statsJson(s, extra).c_str());
     std::fflush(stdout);
 }

@@ -11,13 +11,16 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
+#include "common/json.h"
 #include "common/parallel.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
@@ -118,6 +121,29 @@ int threadsArg(int threads) {
 }
 
 py::object parseJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
+
+// A real figure as --stats writes it (through its row's format), None when not finite.
+py::object statReal(const StatField& f, double value) {
+    const std::string text = json::number(value, f.format);
+    if (text == "null") return py::none();
+    return py::float_(std::strtod(text.c_str(), nullptr));
+}
+
+// isorender's --stats line as a dict, key for key and value for value, from the statistics' list.
+py::dict statsDict(const RenderStats& st) {
+    py::dict out;
+    forEachListedStat(st, [&out](const StatField& f, const auto& value) {
+        using T = std::decay_t<decltype(value)>;
+        if constexpr (std::is_same<T, double>::value) {
+            out[f.name] = statReal(f, value);
+        } else if constexpr (std::is_same<T, int64_t>::value) {
+            out[f.name] = value < 0 ? py::object(py::none()) : py::object(py::int_(value));
+        } else {
+            out[f.name] = py::cast(value);
+        }
+    });
+    return out;
+}
 
 // The table to render with: `table` (an isoplane.Table or a path) or the standard one for r,
 // method and level in `tables`, generated there first when it is missing, as isorender does.
@@ -353,7 +379,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     if (straight_alpha) toStraightAlpha(image);
     py::array out = imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;
-    return py::make_tuple(out, parseJson(statsJson(st)));
+    return py::make_tuple(out, statsDict(st));
 }
 
 constexpr const char* kRenderDoc = R"doc(

@@ -167,29 +167,6 @@ void prepareBuffers(Image& image, const Camera& cam, bool coverage, Traversal& t
                 "tablegen --scene for this volume and isovalue, or use the full table.");
 }
 
-// The bands' counters summed into the frame's statistics.
-void addBandCounters(const std::vector<BandCounters>& counters, bool audit_occlusion, RenderStats* out) {
-    RenderStats& st = *out;
-    for (const BandCounters& c : counters) {
-        st.cells_visited += c.cells_visited;
-        st.surface_cells += c.surface_cells;
-        st.backfacing_cells += c.backfacing_cells;
-        st.distinct_entries += c.distinct_entries;
-        st.blocks_visited += c.blocks_visited;
-        st.blocks_occluded += c.blocks_occluded;
-        st.blocks_backfacing += c.blocks_backfacing;
-        st.cells_occluded += c.cells_occluded;
-        st.cells_composited += c.cells_composited;
-        st.projected_area += c.projected_area;
-        st.cells_refined += c.cells_refined;
-        st.table_entries_touched += c.table_entries;
-    }
-    if (audit_occlusion) {
-        st.cells_changing = 0;
-        for (const BandCounters& c : counters) st.cells_changing += int64_t(c.cells_changing);
-    }
-}
-
 // The grid the traversal walks: the volume's samples, the cells of the min-max blocks, and for
 // a part of a larger volume where its samples sit in the whole.
 void setUpGrid(Traversal& t, const Volume& volume, const MinMaxBlocks& mb, const VolumePart* part, double iso,
@@ -493,33 +470,6 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     addFrameFigures(mb, t, info, cam, projection, plan, opt.skip, st);
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;
-}
-
-std::string statsJson(const RenderStats& s, const std::string& extra) {
-    const std::string changing = s.cells_changing < 0 ? "null" : std::to_string(s.cells_changing);
-    char buf[2000];
-    std::snprintf(buf, sizeof buf,
-                  "{%s\"width\":%d,\"height\":%d,\"threads\":%d,\"bands\":%d,\"iso\":%.17g,\"footprint\":%d,"
-                  "\"cells_total\":%llu,\"cells_visited\":%llu,\"surface_cells\":%llu,\"backfacing_cells\":%llu,"
-                  "\"distinct_entries\":%llu,\"table_entries_touched\":%llu,\"table_entries\":%llu,\"intensity_pages\":%llu,\"intensity_page_slots\":%llu,"
-                  "\"intensity_reused\":%s,\"blocks_total\":%llu,\"blocks_visited\":%llu,\"blocks_empty\":%llu,\"blocks_occluded\":%llu,\"cells_occluded\":%llu,\"cells_composited\":%llu,\"cells_changing\":%s,"
-                  "\"blocks_backfacing\":%llu,\"surface_cells_kept\":\"%s\",\"surface_cells_s\":%.6f,\"surface_cells_bytes\":%llu,"
-                  "\"cells_refined\":%llu,\"pixels_closed\":%llu,\"projected_area\":%.3f,\"blocks_s\":%.6f,\"quantize_s\":%.6f,\"setup_s\":%.6f,\"traverse_s\":%.6f,\"traverse_cpu_s\":%.6f,\"resolve_s\":%.6f,\"render_s\":%.6f}",
-                  extra.c_str(), s.width, s.height, s.threads, s.bands, s.iso, s.footprint,
-                  (unsigned long long)s.cells_total, (unsigned long long)s.cells_visited,
-                  (unsigned long long)s.surface_cells, (unsigned long long)s.backfacing_cells,
-                  (unsigned long long)s.distinct_entries, (unsigned long long)s.table_entries_touched,
-                  (unsigned long long)s.table_entries, (unsigned long long)s.intensity_pages,
-                  (unsigned long long)s.intensity_page_slots, s.intensity_reused ? "true" : "false",
-                  (unsigned long long)s.blocks_total,
-                  (unsigned long long)s.blocks_visited, (unsigned long long)s.blocks_empty,
-                  (unsigned long long)s.blocks_occluded, (unsigned long long)s.cells_occluded,
-                  (unsigned long long)s.cells_composited, changing.c_str(), (unsigned long long)s.blocks_backfacing,
-                  s.surface_cells_kept, s.surface_cells_s, (unsigned long long)s.surface_cells_bytes,
-                  (unsigned long long)s.cells_refined, (unsigned long long)s.pixels_closed,
-                  s.projected_area, s.blocks_s, s.quantize_s, s.setup_s, s.traverse_s, s.traverse_cpu_s, s.resolve_s,
-                  s.render_s);
-    return buf;
 }
 
 }  // namespace isoplane

@@ -19,6 +19,7 @@
 #include "render/normal_shading.h"
 #include "render/quantize.h"
 #include "render/shading.h"
+#include "render/stats/render_stats.h"
 #include "render/view.h"
 #include "runtime/isoplane.h"
 
@@ -109,50 +110,6 @@ struct RenderOptions {
 // The options with iso, window_lo/hi and clamp_step in the volume's stored units; `opt` itself
 // when the volume is not scaled.
 RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt);
-
-struct RenderStats {
-    uint64_t cells_total = 0;       // cells in the volume
-    uint64_t cells_visited = 0;     // cells of the blocks the traversal entered
-    uint64_t surface_cells = 0;     // cells with vertices on both sides of iso
-    uint64_t backfacing_cells = 0;  // surface cells whose isoplane faces away from the eye
-    uint64_t distinct_entries = 0;  // intensity-table entries computed (distinct 8-tuples lit)
-    // Stored isoplane-table entries (classes) the tuples computed for this image fell into, of
-    // table_entries: the share of the table the scene touches.
-    uint64_t table_entries_touched = 0, table_entries = 0;
-    uint64_t intensity_pages = 0;   // intensity-table pages allocated
-    uint64_t intensity_page_slots = 0;  // r^4
-    bool intensity_reused = false;  // same view, lighting and table as the last image: entries kept
-    uint64_t blocks_total = 0, blocks_visited = 0, blocks_empty = 0, blocks_occluded = 0;
-    uint64_t blocks_backfacing = 0;  // with kept surface cells: blocks whose cells all face away
-    uint64_t cells_occluded = 0;  // surface cells skipped because every pixel they cover was finished
-    uint64_t cells_composited = 0;  // front-facing fragments drawn with 'add'
-    // With audit_occlusion: of those, the ones that changed a pixel (one covered pixel not yet
-    // finished), the least any exact occlusion test has to draw; -1 when not audited.
-    int64_t cells_changing = -1;
-    uint64_t cells_refined = 0;     // with refine: composited cells drawn as sub-cells
-    // Coverage mode: pixels the resolve made opaque (closeCoverageCracks, render/coverage.h).
-    uint64_t pixels_closed = 0;
-    double projected_area = 0;      // sum of front-facing projected areas (pixels), before 'add'
-    // Distinct tuples of this image whose table answer cannot be right, drawn as nothing: a
-    // normal or area that is not finite; or values on both sides of the level that the table
-    // calls empty, or answers with no area without calling the tuple ambiguous or a hole. Both 0
-    // for a sound table; tuples whose colours were kept from the last image are not counted again.
-    uint64_t table_answers_nonfinite = 0, table_answers_contradicting = 0;
-    int width = 0, height = 0, footprint = 0, threads = 0, bands = 0;
-    double iso = 0;                 // the isovalue drawn, in physical units
-    // Seconds per stage; render_s covers everything from volume in memory to finished image.
-    double blocks_s = 0, quantize_s = 0, setup_s = 0, traverse_s = 0, resolve_s = 0, render_s = 0;
-    double traverse_cpu_s = 0;  // CPU time of the whole process during the traversal (all threads)
-    // keep_surface_cells: "built" (collected for this image, in surface_cells_s, part of render_s),
-    // "reused", "too-many" (more than max_kept_surface_cells: counted once, in surface_cells_s,
-    // then scanned), or "off".
-    const char* surface_cells_kept = "off";
-    double surface_cells_s = 0;
-    uint64_t surface_cells_bytes = 0;
-};
-
-// One line of JSON; extra is inserted verbatim after the opening brace (e.g. "\"input\":\"x\",").
-std::string statsJson(const RenderStats& stats, const std::string& extra = "");
 
 // A part of a larger volume (one brick of a distributed render, docs/distributed.md): the Volume
 // given to the Renderer holds the samples [origin, origin + its dims) of a volume of full_dims

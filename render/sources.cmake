@@ -17,4 +17,5 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image)
+target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image
+                      isoplane_render_stats)

@@ -33,6 +33,7 @@
 #include "render/projection_table.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
+#include "render/stats/render_stats.h"
 #include "render/surface_cells.h"
 #include "render/view.h"
 #include "runtime/isoplane.h"
@@ -43,22 +44,6 @@ namespace isoplane {
 struct BlockVisit {
     uint32_t bx, by, bz;
     int col0, col1, row0, row1;
-};
-
-struct BandCounters {
-    uint64_t cells_visited = 0;     // cells of visited blocks (owned by this band)
-    uint64_t surface_cells = 0;     // cells straddling iso (owned by this band)
-    uint64_t backfacing_cells = 0;  // surface cells whose isoplane faces away
-    uint64_t distinct_entries = 0;  // intensity entries this band computed
-    uint64_t blocks_visited = 0;
-    uint64_t blocks_occluded = 0;
-    uint64_t blocks_backfacing = 0;  // with surface_cells: blocks skipped as facing away
-    uint64_t cells_occluded = 0;    // surface cells whose covered pixels were all finished
-    uint64_t cells_composited = 0;  // front-facing fragments drawn (owned by this band)
-    uint64_t cells_changing = 0;    // with audit_occlusion: of those, the ones that changed a pixel
-    uint64_t cells_refined = 0;     // composited cells drawn as sub-cells (owned by this band)
-    double projected_area = 0;      // sum of the front-facing fragments' projected areas, pixels
-    uint64_t table_entries = 0;     // stored table entries this band used first
 };
 
 constexpr size_t kControlStride = 16;  // block visits between two looks at Traversal::cancel

@@ -106,8 +106,8 @@ struct Timings {
 };
 
 // The members of a frame's --stats line before the renderer's statistics.
-std::string frameStatsPrefix(const Command& c, const Volume& volume, const Table& table, const Timings& t,
-                             double write_s, const cli::Frame& frame) {
+json::Object frameStatsPrefix(const Command& c, const Volume& volume, const Table& table, const Timings& t,
+                              double write_s, const cli::Frame& frame) {
     const json::Spacing compact = json::Spacing::Compact;
     json::Object o(compact);
     o.add("input", c.input)
@@ -130,8 +130,7 @@ std::string frameStatsPrefix(const Command& c, const Volume& volume, const Table
         .add("iso_index", frame.iso_index)
         .add("azimuth", frame.view.azimuth_deg)
         .add("elevation", frame.view.elevation_deg);
-    const std::string text = o.text();
-    return text.substr(1, text.size() - 2) + ",";
+    return o;
 }
 
 void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) {

@@ -19,6 +19,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
@@ -406,10 +407,15 @@ void renderSlab(MPI_Comm comm, Job& job) {
     }
     job.renderer.reset();
     job.slab.volume = Volume();
-    const RenderStats& st = job.st;
-    job.fig[kCells] = double(st.cells_total), job.fig[kSurfaceCells] = double(st.surface_cells);
-    job.fig[kCellsComposited] = double(st.cells_composited), job.fig[kRenderS] = st.render_s;
-    job.fig[kCellsChanging] = double(std::max<int64_t>(st.cells_changing, 0));
+    // The per-process figures that are the renderer's statistics, by their row in the list
+    // (render/stats/render_stats.h); an unmeasured count is 0.
+    static const std::pair<const char*, Figure> kFromStats[] = {
+        {"cells_total", kCells}, {"surface_cells", kSurfaceCells}, {"cells_composited", kCellsComposited},
+        {"cells_changing", kCellsChanging}, {"render_s", kRenderS}};
+    forEachStatNumber(job.st, [&job](const StatField& f, double value) {
+        for (const auto& row : kFromStats)
+            if (std::strcmp(f.name, row.first) == 0) job.fig[row.second] = std::isnan(value) ? 0.0 : value;
+    });
 }
 
 // The compositing, after a barrier: the processes release their samples at different speeds, and

@@ -292,8 +292,7 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     json::Object extra(json::Spacing::Compact);
     extra.add("pipeline", interactive ? "moving" : "resting").add("encode_s", encode_s, "%.6f")
         .add("png_bytes", (unsigned long long)out.body.size());
-    const std::string e = extra.text();
-    out.stats = statsJson(st, e.substr(1, e.size() - 2) + ",");
+    out.stats = statsJson(st, extra);
     out.content_type = "image/png";
     out.command = shellCommand(startup_.input, c.args, "isoview.png");
     return out;
