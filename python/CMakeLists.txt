@@ -14,7 +14,8 @@ set_target_properties(isoplane_python PROPERTIES
 target_include_directories(isoplane_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_python PRIVATE
   isoplane_render isoplane_reference isoplane_metrics isoplane_image isoplane_volume
-  isoplane_table_locator isoplane_tablegen isoplane_parallel isoplane_runtime)
+  isoplane_table_locator isoplane_tablegen isoplane_parallel isoplane_runtime
+  isoplane_cli)  # the options' declarations (tools/render_args.h) check the keywords
 
 include(GNUInstallDirs)
 set(package_sources ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__init__.py ${CMAKE_CURRENT_SOURCE_DIR}/isoplane/__main__.py

@@ -16,6 +16,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -27,6 +28,8 @@
 #include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "tablegen/generate.h"
+#include "tools/render_args.h"
+#include "tools/render_cli.h"
 #include "tools/table_locator.h"
 
 namespace isoplane {
@@ -39,85 +42,72 @@ struct Scene {
     Lighting lighting;
 };
 
-std::vector<double> numbers(py::handle obj, const char* name, size_t lo, size_t hi) {
+// A Python number as the command line spells it (%.17g: the same double back).
+std::string numberText(double value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.17g", value);
+    return buf;
+}
+
+// A sequence of numbers as the command line spells it, joined by `separator`; TypeError otherwise.
+std::string numbersText(py::handle obj, const char* name, const char* separator = ",") {
     std::vector<double> v;
     try {
         v = obj.cast<std::vector<double>>();
     } catch (const py::cast_error&) {
         throw py::type_error(std::string(name) + " must be a sequence of numbers");
     }
-    if (v.size() < lo || v.size() > hi)
-        throw py::value_error(std::string(name) + " needs " + std::to_string(lo) +
-                              (hi != lo ? " to " + std::to_string(hi) : std::string()) + " numbers, got " +
-                              std::to_string(v.size()));
-    for (double x : v)
-        if (!std::isfinite(x)) throw py::value_error(std::string(name) + ": " + std::to_string(x) + " is not a finite number");
-    return v;
+    std::string out;
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? separator : "") + numberText(v[i]);
+    return out;
 }
 
-// size=(W, H) and frame="box" | "sphere" (render/view.h) into view.
-void framingArgs(py::handle size, py::handle frame, double scale, ViewSpec& view) {
-    if (!size.is_none()) {
-        const std::vector<double> wh = numbers(size, "size", 2, 2);
-        for (double x : wh)
-            if (!(x >= 1 && x <= 32768 && x == std::floor(x)))
-                throw py::value_error("size is (width, height), whole numbers of pixels in 1..32768");
-        if (scale != 1.0) throw py::value_error("give size or scale, not both: size fits the volume to the image");
-        view.width = int(wh[0]), view.height = int(wh[1]);
+// A keyword's value checked and stored by the option declared for it (tools/render_args.h,
+// tools/render_cli.h), so that Python refuses a bad value as the tools do: "option --threads:
+// 300 is outside 1..256" on the command line is ValueError "threads: 300 is outside 1..256" here.
+template <class T>
+void applyKeyword(const std::vector<cli::OptionDecl<T>>& decls, T& target, const char* keyword, const std::string& text) {
+    const cli::OptionDecl<T>* decl = cli::findKeyword(decls, keyword);
+    if (!decl) throw std::logic_error(std::string("no option is declared for the keyword ") + keyword);
+    try {
+        decl->apply(target, keyword, text);
+    } catch (const Error& e) {
+        const std::string message = e.what();
+        throw py::value_error(message.rfind("option ", 0) == 0 ? message.substr(7) : message);
     }
-    if (frame.is_none()) return;
-    const std::string name = py::str(frame).cast<std::string>();
-    if (name != "box" && name != "sphere")
-        throw py::value_error("frame must be 'box' (the volume's box, the default) or 'sphere' (its bounding sphere: "
-                              "every view the same size), not '" + name + "'");
-    view.framing = name == "box" ? ViewSpec::Framing::Box : ViewSpec::Framing::Sphere;
+}
+
+// A flag's keyword: the flag is given when the bool says so (skip=False gives --no-skip).
+template <class T>
+void applyFlagKeyword(const std::vector<cli::OptionDecl<T>>& decls, T& target, const char* keyword, bool value) {
+    const cli::OptionDecl<T>* decl = cli::findKeyword(decls, keyword);
+    if (decl && value != decl->keyword_negates) applyKeyword(decls, target, keyword, "");
 }
 
 Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle size, py::handle frame,
                 py::handle lights, bool headlight, py::handle color) {
+    const auto& decls = cli::sharedRenderOptionDecls();
+    cli::SharedRenderOptions shared;
+    if (!view_dir.is_none()) applyKeyword(decls, shared, "view_dir", numbersText(view_dir, "view_dir"));
+    else applyKeyword(decls, shared, "view", numbersText(view, "view"));
+    if (scale != 1.0) applyKeyword(decls, shared, "scale", numberText(scale));
+    if (!size.is_none()) applyKeyword(decls, shared, "size", numbersText(size, "size", "x"));
+    if (!frame.is_none()) applyKeyword(decls, shared, "frame", py::str(frame).cast<std::string>());
+    if (!color.is_none()) applyKeyword(decls, shared, "color", numbersText(color, "color"));
+    if (!lights.is_none())
+        for (py::handle item : lights) applyKeyword(decls, shared, "lights", numbersText(item, "each light"));
+    applyFlagKeyword(decls, shared, "headlight", headlight);
     Scene s;
-    if (!view_dir.is_none()) {
-        const std::vector<double> d = numbers(view_dir, "view_dir", 3, 3);
-        s.view.use_direction = true;
-        s.view.direction = {d[0], d[1], d[2]};
-    } else {
-        const std::vector<double> v = numbers(view, "view", 2, 2);
-        s.view.azimuth_deg = v[0], s.view.elevation_deg = v[1];
-    }
-    if (!(scale >= 1e-3) || !std::isfinite(scale)) throw py::value_error("scale must be at least 0.001 pixels per voxel spacing");
-    s.view.scale = scale;
-    framingArgs(size, frame, scale, s.view);
-    if (!color.is_none()) {
-        const std::vector<double> c = numbers(color, "color", 3, 3);
-        for (double x : c)
-            if (x < 0 || x > 1) throw py::value_error("color components must lie in 0..1");
-        s.lighting.surface = {c[0], c[1], c[2]};
-    }
-    // As isorender's --light: the lights replace the default headlight; headlight adds it back.
-    if (!lights.is_none()) {
-        std::vector<DirectionalLight> list;
-        for (py::handle item : lights) {
-            const std::vector<double> v = numbers(item, "each light", 3, 6);
-            if (v.size() != 3 && v.size() != 6) throw py::value_error("each light is (x, y, z) or (x, y, z, r, g, b)");
-            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            if (!(len > 0)) throw py::value_error("a light's direction must not be zero");
-            DirectionalLight light;
-            light.headlight = false;
-            light.to_light = {v[0] / len, v[1] / len, v[2] / len};
-            if (v.size() == 6) light.color = {v[3], v[4], v[5]};
-            list.push_back(light);
-        }
-        if (!list.empty()) {
-            s.lighting.lights = list;
-            if (headlight) s.lighting.lights.push_back(DirectionalLight{{0, 0, 1}, {1, 1, 1}, true});
-        }
-    }
+    s.view = shared.view;
+    s.lighting = shared.lighting(s.lighting);
     return s;
 }
 
+// threads=0: every core; else checked as --threads.
 int threadsArg(int threads) {
-    if (threads < 0 || threads > 256) throw py::value_error("threads must be 0 (every core) or 1..256");
-    return threads;
+    cli::SharedRenderOptions shared;
+    if (threads != 0) applyKeyword(cli::sharedRenderOptionDecls(), shared, "threads", std::to_string(threads));
+    return shared.threads;
 }
 
 py::object parseJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
@@ -196,12 +186,14 @@ TableChoice chooseTable(py::handle table, py::handle r_arg, const std::string& m
         py::gil_scoped_release release;
         c.owned = openTable(c.name, kept);
     } else {
-        const int r = r_arg.is_none() ? 8 : r_arg.cast<int>();
-        if (r < kMinRange || r > kMaxRange) throw py::value_error("r must be 2..10");
-        Method method;
-        if (!parseMethod(method_name, &method))
-            throw py::value_error("unknown method '" + method_name + "' (all-voxels, edge-crossings, sans-clamped)");
-        const double level = level_arg.is_none() ? midpointLevel(r) : level_arg.cast<double>();
+        const auto& decls = cli::tableOptionDecls();
+        cli::TableChoice choice;
+        if (!r_arg.is_none()) applyKeyword(decls, choice, "r", std::to_string(r_arg.cast<int>()));
+        applyKeyword(decls, choice, "method", method_name);
+        if (!level_arg.is_none()) applyKeyword(decls, choice, "level", numberText(level_arg.cast<double>()));
+        const int r = choice.r;
+        const Method method = choice.method;
+        const double level = choice.tableLevel();
         const std::string dir =
             tables.is_none()
                 ? standardTableDir("", r, method, Scheme::Exact48, level, installedTablesOfPackage())
@@ -231,34 +223,30 @@ struct PyRenderer {
     explicit PyRenderer(PyVolume v) : volume(std::move(v)), renderer(std::make_unique<Renderer>(volume.volume)) {}
 };
 
-// RenderOptions from render()'s keywords, checked in the order isorender checks its options.
+// RenderOptions from render()'s keywords, checked by the options declared for them, in the order
+// isorender checks its options.
 RenderOptions renderOptions(py::object iso, bool paper, py::object composite, py::object normals,
-                            const std::string& quant, py::object refine, double clamp_step, py::object window) {
+                            const std::string& quant, py::object refine, double clamp_step, py::object window,
+                            bool skip, bool occlusion) {
+    const auto& decls = cli::rendererOptionDecls();
     RenderOptions opt;
     opt.iso = iso.is_none() ? NAN : iso.cast<double>();
     if (!iso.is_none() && !std::isfinite(opt.iso)) throw py::value_error("iso must be a finite number (None: the midpoint of the data range)");
-    if (!parseQuantMode(quant.c_str(), &opt.quant)) throw py::value_error("unknown quant '" + quant + "' (cell, clamp, scale)");
-    if (paper) opt.composite = CompositeMode::Add, opt.normals = NormalSource::Table;
+    applyKeyword(decls, opt, "quant", quant);
+    applyFlagKeyword(decls, opt, "paper", paper);
     if (!composite.is_none()) {
-        const std::string name = composite.cast<std::string>();
-        if (!parseCompositeMode(name, &opt.composite)) throw py::value_error("unknown composite '" + name + "' (coverage, add)");
+        applyKeyword(decls, opt, "composite", composite.cast<std::string>());
         if (paper && opt.composite != CompositeMode::Add) throw py::value_error("paper=True composites with 'add'");
     }
     if (!normals.is_none()) {
-        const std::string name = normals.cast<std::string>();
-        if (!parseNormalSource(name, &opt.normals))
-            throw py::value_error("unknown normals '" + name + "' (central, gradient, table)");
+        applyKeyword(decls, opt, "normals", normals.cast<std::string>());
         if (paper && opt.normals != NormalSource::Table) throw py::value_error("paper=True shades with the table's normals");
     }
-    if (!refine.is_none()) {
-        opt.refine = refine.cast<double>();
-        if (!(opt.refine >= 0) || !std::isfinite(opt.refine)) throw py::value_error("refine must be a finite number >= 0");
-    }
-    opt.clamp_step = clamp_step;
-    if (!window.is_none()) {
-        const std::vector<double> w = numbers(window, "window", 2, 2);
-        opt.window_lo = w[0], opt.window_hi = w[1];
-    }
+    if (!refine.is_none()) applyKeyword(decls, opt, "refine", numberText(refine.cast<double>()));
+    applyKeyword(decls, opt, "clamp_step", numberText(clamp_step));
+    if (!window.is_none()) applyKeyword(decls, opt, "window", numbersText(window, "window"));
+    applyFlagKeyword(decls, opt, "skip", skip);
+    applyFlagKeyword(decls, opt, "occlusion", occlusion);
     return opt;
 }
 
@@ -356,14 +344,12 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     if (kept && (!spacing.is_none() || axes != "zyx"))
         throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
     const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
-    RenderOptions opt = renderOptions(iso, paper, composite, normals, quant, refine, clamp_step, window);
+    RenderOptions opt = renderOptions(iso, paper, composite, normals, quant, refine, clamp_step, window, skip, occlusion);
     const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color);
     opt.view = scene.view;
     opt.lighting = scene.lighting;
     opt.threads = threadsArg(threads);
     checkProgress(progress);
-    opt.skip = skip;
-    opt.occlusion = occlusion;
     opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
     TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
     opt.table_name = chosen.name;
@@ -521,9 +507,25 @@ surface. size, frame, straight_alpha and progress as render()'s. The GIL is rele
 tracing; Ctrl-C stops it after the rows being traced.)doc");
 }
 
+// The keywords that stand for a declared option of the tools, in the declarations' order.
+std::vector<std::string> declaredKeywords() {
+    std::vector<std::string> out;
+    auto add = [&out](const auto& decls) {
+        for (const auto& d : decls)
+            if (*d.keyword) out.push_back(d.keyword);
+    };
+    add(cli::tableOptionDecls());
+    add(cli::rendererOptionDecls());
+    add(cli::sharedRenderOptionDecls());
+    return out;
+}
+
 }  // namespace
 
 void bindRender(py::module_& m) {
+    m.def("_declared_keywords", &declaredKeywords,
+          "The keywords of render() and reference() that stand for an option of the tools (isorender's\n"
+          "declarations), which check their values with the tools' own code.");
     bindRenderFunction(m);
     bindRendererClass(m);
     bindReferenceFunction(m);

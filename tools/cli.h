@@ -18,7 +18,10 @@ namespace cli {
 
 constexpr int kExitFailure = 1;  // the work failed: bad file, failed audit, write error
 constexpr int kExitUsage = 2;    // the command line is wrong; nothing was done
-constexpr int kMaxThreads = 1024;  // the largest --threads any tool takes
+constexpr int kMaxThreads = 1024;  // the largest --threads of the table tools (tablegen, tableaudit, tableerror)
+// The largest --threads of the renderers (isorender, isoref, isorender-mpi, isoview) and of the
+// Python module's threads: the renderer splits an image into at most this many threads' bands.
+constexpr int kMaxRenderThreads = 256;
 
 // A mistake in the command line. runTool prints it with a pointer to --help and exits 2.
 struct UsageError : Error {
@@ -100,6 +103,41 @@ private:
     std::vector<Group> groups_;
     bool quiet_ = false;
 };
+
+// An option declared once for every program and interface that takes it: its spellings (as
+// Parser's `names`), value, help row, the keyword of the Python module that stands for it, and
+// how a value is checked and stored in a T. apply gets the spelling used (or the keyword) and the
+// value's text ("" for a flag) and throws isoplane::Error "option NAME: ..." on a bad value, so
+// that a command line and a Python call are refused with the same words.
+template <class T>
+struct OptionDecl {
+    const char* names;    // "--view", "-o|--output"
+    const char* metavar;  // "" for a flag
+    std::string help;
+    // The Python keyword ("" when Python has none). A flag's keyword is a bool that gives the
+    // flag when it is true, or when it is false if keyword_negates ("--no-skip": skip=False).
+    const char* keyword;
+    void (*apply)(T& target, const std::string& option, const std::string& value);
+    bool keyword_negates = false;
+};
+
+// Every declaration of `decls` as an option of `p` that stores into target.
+template <class T>
+void declare(Parser& p, const std::vector<OptionDecl<T>>& decls, T& target) {
+    for (const OptionDecl<T>& d : decls) {
+        auto apply = d.apply;
+        p.value(d.names, d.metavar, d.help,
+                [apply, &target](const std::string& option, const std::string& value) { apply(target, option, value); });
+    }
+}
+
+// The declaration whose Python keyword is `keyword`, or nullptr.
+template <class T>
+const OptionDecl<T>* findKeyword(const std::vector<OptionDecl<T>>& decls, const std::string& keyword) {
+    for (const OptionDecl<T>& d : decls)
+        if (keyword == d.keyword) return &d;
+    return nullptr;
+}
 
 // Strict number parsing, every failure a UsageError naming the option: "option --samples: -5
 // is negative", "... 'nan' is not a finite number", "... 1e+30 is outside 1..1e+12".

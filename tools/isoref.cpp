@@ -27,26 +27,6 @@ const char* kDescription =
     "INPUT: a volume file (NRRD, NIfTI-1, .npy, FILE.h5:/dataset) or builtin:sphere[:N] or\n"
     "       builtin:marschner-lobb[:N]";
 
-// The rows of render_cli.h's shared options, as isorender's --help shows them.
-const char* kSharedRows =
-    "  --view AZ,EL          azimuth and elevation in degrees (default 30,20)\n"
-    "  --view-dir X,Y,Z      view direction, eye to scene, instead of --view\n"
-    "  --scale S             pixels per smallest voxel spacing (default 1)\n"
-    "  --size WxH            the image's size in pixels, the volume fitted into it (instead of --scale)\n"
-    "  --frame box|sphere    frame the volume's box (default) or its bounding sphere\n"
-    "  --threads N           threads (default: every core)\n"
-    "  --light X,Y,Z[,R,G,B] directional light towards (X,Y,Z) with colour; repeatable;\n"
-    "                        replaces the default headlight (--headlight adds it back)\n"
-    "  --headlight           add a white light from the eye\n"
-    "  --color R,G,B         surface colour in 0..1 (default 0.90,0.86,0.78)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header-bytes N]\n"
-    "                        layout of a headerless raw INPUT\n"
-    "  -o, --output FILE     PNG to write (RGBA, straight alpha; opaque with --background)\n"
-    "  --png16               16-bit PNG\n"
-    "  --background R,G,B    composite over this colour (0..1) and write an opaque PNG\n"
-    "  --raw-out FILE        also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats               print a JSON line of statistics on standard output\n";
-
 struct Command {
     std::string input;
     ReferenceOptions opt;
@@ -73,9 +53,9 @@ bool parseCommand(int argc, char** argv, Command& c) {
                    else if (v == "central") c.opt.normals = ReferenceNormals::CentralDifference;
                    else throw cli::UsageError("option " + o + ": '" + v + "' is neither 'trilinear' nor 'central'");
                })
-        .group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, kSharedRows)
         .epilog("The options shared with isorender are spelled, and default, as there, so that the same\n"
                 "command line gives both images on the same pixel grid.");
+    cli::addSharedRenderOptions(p, c.shared);
     if (!p.parse(argc, argv)) return false;
     if (!std::isfinite(c.opt.iso)) throw cli::UsageError("--iso L is required");
     if (c.shared.output.empty() && c.shared.raw_out.empty())

@@ -63,8 +63,8 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     p.positional("INPUT", &c.input);
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
-    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
-        .group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
+    cli::addSharedRenderOptions(p, c.shared);
+    p.group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
         .epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
     c.sequence.quiet = cli::quiet();

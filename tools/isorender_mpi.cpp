@@ -147,8 +147,8 @@ void declareOptions(cli::Parser& p, Command& c) {
                 HUGE_VAL);
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
-    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
-        .integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
+    cli::addSharedRenderOptions(p, c.shared);
+    p.integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
                  "S seconds (default 600; 0: never)", &g_timeout, 0, 1000000000)
         .number("--stall-timeout", "S", "end the job when a process has not been heard from for S seconds:\n"
                 "stopped (SIGSTOP), frozen or unreachable (default 10; 0: never)", &g_stall_timeout, 0, 1e9)

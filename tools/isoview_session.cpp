@@ -207,8 +207,8 @@ RenderCommand parseRenderCommand(const std::string& input, const std::vector<std
         p.positional("INPUT", &parsed_input);
         cli::addTableOptions(p, c.table);
         cli::addRenderOptions(p, c.opt);
-        p.group([&shared](int n, char** a, int& i) { return shared.parse(n, a, i); }, cli::kSharedRenderRows)
-            .group([&sequence](int n, char** a, int& i) { return sequence.parse(n, a, i); }, "");
+        cli::addSharedRenderOptions(p, shared);
+        p.group([&sequence](int n, char** a, int& i) { return sequence.parse(n, a, i); }, "");
         if (!p.parse(int(argv.size()), argv.data())) throw BadRequest("--help and --version are not requests");
         if (sequence.isSequence()) throw BadRequest("one image per request: no list or sweep of isovalues, no views");
         if (!shared.output.empty() || !shared.raw_out.empty()) throw BadRequest("no output files in a request");
@@ -242,8 +242,10 @@ bool parseStartup(int argc, char** argv, Startup* s) {
             cli::TableChoice table;
             RenderOptions opt;
             cli::addTableOptions(p, table);
+            cli::SharedRenderOptions shared;
             cli::addRenderOptions(p, opt);
-            p.group([](int, char**, int&) { return false; }, std::string(cli::kSharedRenderRows) + kStartupRows +
+            cli::addSharedRenderOptions(p, shared);
+            p.group([](int, char**, int&) { return false; }, std::string(kStartupRows) +
                                                               "  --iso L               the first isovalue\n");
             p.epilog("Exit status: 0 stopped by Ctrl-C or SIGTERM, 1 failure (input, table, port), 2 bad command line.");
             char* one[] = {argv[0], argv[i]};

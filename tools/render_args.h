@@ -1,11 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The options of every program that renders with the isoplane renderer (isorender, isorender-mpi),
-// declared once on the shared parser (tools/cli.h) so that they are spelled, defaulted, checked
-// and described alike: the table (--r, --method, --level, --tables, --table), the renderer's
-// settings (--quant, --composite, --normals, --paper, --refine, --clamp-step, --window,
-// --no-skip, --no-occlusion, --audit-occlusion) and the --help rows of render_cli.h's view,
-// light, raw-layout, output, thread and statistics options. --iso is each program's own: a list
-// or sweep in isorender, one value in isorender-mpi.
+// The options of every program that renders with the isoplane renderer (isorender,
+// isorender-mpi, isoview) and of the Python module's render(), declared once (cli::OptionDecl)
+// so that they are spelled, defaulted, checked and described alike: the table (--r, --method,
+// --level, --tables, --table) and the renderer's settings (--quant, --composite, --normals,
+// --paper, --refine, --clamp-step, --window, --no-skip, --no-occlusion, --audit-occlusion);
+// render_cli.h declares the view, light, raw-layout, output, thread and statistics options.
+// --iso is each program's own: a list or sweep in isorender, one value in isorender-mpi.
 #pragma once
 
 #include <cmath>
@@ -25,27 +25,6 @@ namespace cli {
 constexpr int kQuantModeCount = int(QuantMode::Cell) + 1;
 constexpr int kCompositeModeCount = int(CompositeMode::Coverage) + 1;
 constexpr int kNormalSourceCount = int(NormalSource::Central) + 1;
-
-// The --help rows of SharedRenderOptions (render_cli.h), which parses them as a Parser::group.
-constexpr const char* kSharedRenderRows =
-    "  --view AZ,EL          azimuth and elevation of the eye in degrees (default 30,20)\n"
-    "  --view-dir X,Y,Z      view direction from the eye into the scene, instead of --view\n"
-    "  --scale S             pixels per minimum voxel spacing (default 1)\n"
-    "  --size WxH            the image's size in pixels, the volume fitted into it (instead of --scale)\n"
-    "  --frame box|sphere    frame the volume's box (default for one view) or its bounding sphere\n"
-    "                        (default for several views: every frame the same size)\n"
-    "  --light X,Y,Z[,R,G,B] directional light towards (X,Y,Z) with colour; repeatable;\n"
-    "                        replaces the default headlight (--headlight adds it back)\n"
-    "  --headlight           add a white light from the eye\n"
-    "  --color R,G,B         surface colour in 0..1 (default 0.90,0.86,0.78)\n"
-    "  --threads N           render threads, 1..256 (default: all cores)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian]\n"
-    "  [--raw-header-bytes N] layout of a headerless raw INPUT (--raw-header N also works)\n"
-    "  -o, --output FILE     PNG to write (RGBA; opaque with --background)\n"
-    "  --png16               16-bit PNG\n"
-    "  --background R,G,B    composite over this colour (0..1) and write an opaque PNG\n"
-    "  --raw-out FILE        also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats               print render statistics as JSON on stdout (one object per image)\n";
 
 // The table a render uses.
 struct TableChoice {
@@ -83,61 +62,80 @@ struct TableChoice {
     }
 };
 
-inline void addTableOptions(Parser& p, TableChoice& c) {
-    p.value("--r", "R", "quantization range " + supportedRanges() + " (default 8)",
-            [&c](const std::string& o, const std::string& v) {
-                c.r = checkRange(o, parseInteger(o, v, -1000000000, 1000000000));
-                c.have_r = true;
-            })
-        .value("--method", "M", nameList(kMethodCount, methodName) + " (default edge-crossings)",
-               [&c](const std::string& o, const std::string& v) {
-                   c.method = parseName(o, "method", v, kMethodCount, methodName);
-               })
-        .number("--level", "L", "the table level l' (default (r-1)/2)", &c.level, 0, kMaxRange - 1)
-        .text("--tables", "DIR", "table folder (default $ISOPLANE_TABLES, else the user's\n"
-              "~/.local/share/isoplane/tables, then the installed\n"
-              "share/isoplane/tables); a missing standard table is built\n"
-              "there (in the user's folder when none is given)", &c.dir)
-        .text("--table", "FILE", "use this table file (full or scene table)", &c.file);
+// --method's names and help, one named function so that a registry of table methods can give them.
+inline std::string methodNames(const char* separator = " | ") { return nameList(kMethodCount, methodName, separator); }
+
+// The table options (--r, --method, --level, --tables, --table), declared once for the programs
+// and the Python module.
+inline const std::vector<OptionDecl<TableChoice>>& tableOptionDecls() {
+    using Str = const std::string&;
+    static const std::vector<OptionDecl<TableChoice>> decls{
+        {"--r", "R", "quantization range " + supportedRanges() + " (default 8)", "r",
+         [](TableChoice& c, Str o, Str v) {
+             c.r = checkRange(o, parseInteger(o, v, -1000000000, 1000000000));
+             c.have_r = true;
+         }},
+        {"--method", "M", methodNames() + " (default edge-crossings)", "method",
+         [](TableChoice& c, Str o, Str v) { c.method = parseName(o, "method", v, kMethodCount, methodName); }},
+        {"--level", "L", "the table level l' (default (r-1)/2)", "level",
+         [](TableChoice& c, Str o, Str v) { c.level = parseBoundedNumber(o, v, 0, kMaxRange - 1); }},
+        {"--tables", "DIR", "table folder (default $ISOPLANE_TABLES, else the user's\n"
+         "~/.local/share/isoplane/tables, then the installed\n"
+         "share/isoplane/tables); a missing standard table is built\n"
+         "there (in the user's folder when none is given)", "tables",
+         [](TableChoice& c, Str, Str v) { c.dir = v; }},
+        {"--table", "FILE", "use this table file (full or scene table)", "table",
+         [](TableChoice& c, Str, Str v) { c.file = v; }},
+    };
+    return decls;
 }
 
-inline void addRenderOptions(Parser& p, RenderOptions& opt) {
-    p.value("--quant", "Q", nameList(kQuantModeCount, quantModeName) + " (default cell; section 5.1)",
-            [&opt](const std::string& o, const std::string& v) {
-                opt.quant = parseName(o, "mode", v, kQuantModeCount, quantModeName);
-            })
-        .value("--composite", "C", nameList(kCompositeModeCount, compositeModeName) +
-               ": the paper's 'add' over the cell's\nprojection (section 4.4), or coverage (default: 4x4 sub-sample "
-               "masks of each\nfragment's polygon, united)",
-               [&opt](const std::string& o, const std::string& v) {
-                   opt.composite = parseName(o, "operator", v, kCompositeModeCount, compositeModeName);
-               })
-        .value("--normals", "N", nameList(kNormalSourceCount, normalSourceName) +
-               ": the isoplane table's normal, the cell's\nown trilinear gradient, or central (default: central "
-               "differences of the real\nsamples at the cell's corners, interpolated at the fragment: VTK's smooth normals)",
-               [&opt](const std::string& o, const std::string& v) {
-                   opt.normals = parseName(o, "source", v, kNormalSourceCount, normalSourceName);
-               })
-        .action("--paper", "the paper's renderer: --composite add --normals table", [&opt] {
-            opt.composite = CompositeMode::Add;
-            opt.normals = NormalSource::Table;
-        })
-        .number("--refine", "E", "draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
-                "(paper section 7; needs a table with entry errors: tableerror --write)", &opt.refine, 0, HUGE_VAL)
-        .positive("--clamp-step", "S", "clamp mode: physical units per quantization step, above 0 (default 1)",
-                  &opt.clamp_step)
-        .value("--window", "LO,HI", "scale mode: physical window mapped onto 0..r-1 (default: data min,max)",
-               [&opt](const std::string& o, const std::string& v) {
-                   const std::vector<double> w = numbers(o, v, 2, 2);
-                   opt.window_lo = w[0], opt.window_hi = w[1];
-               })
-        .action("--no-skip", "visit every block (no empty-space skipping, no occlusion culling)",
-                [&opt] { opt.skip = false; })
-        .action("--no-occlusion", "skip empty blocks but draw every surface cell (for measuring)",
-                [&opt] { opt.occlusion = false; })
-        .flag("--audit-occlusion", "count in --stats the drawn cells that change a pixel (cells_changing;\n"
-              "one thread)", &opt.audit_occlusion);
+// The renderer's settings, declared once for the programs and the Python module.
+inline const std::vector<OptionDecl<RenderOptions>>& rendererOptionDecls() {
+    using Str = const std::string&;
+    static const std::vector<OptionDecl<RenderOptions>> decls{
+        {"--quant", "Q", nameList(kQuantModeCount, quantModeName) + " (default cell; section 5.1)", "quant",
+         [](RenderOptions& opt, Str o, Str v) { opt.quant = parseName(o, "mode", v, kQuantModeCount, quantModeName); }},
+        {"--composite", "C", nameList(kCompositeModeCount, compositeModeName) +
+         ": the paper's 'add' over the cell's\nprojection (section 4.4), or coverage (default: 4x4 sub-sample "
+         "masks of each\nfragment's polygon, united)", "composite",
+         [](RenderOptions& opt, Str o, Str v) {
+             opt.composite = parseName(o, "operator", v, kCompositeModeCount, compositeModeName);
+         }},
+        {"--normals", "N", nameList(kNormalSourceCount, normalSourceName) +
+         ": the isoplane table's normal, the cell's\nown trilinear gradient, or central (default: central "
+         "differences of the real\nsamples at the cell's corners, interpolated at the fragment: VTK's smooth normals)",
+         "normals",
+         [](RenderOptions& opt, Str o, Str v) {
+             opt.normals = parseName(o, "source", v, kNormalSourceCount, normalSourceName);
+         }},
+        {"--paper", "", "the paper's renderer: --composite add --normals table", "paper",
+         [](RenderOptions& opt, Str, Str) {
+             opt.composite = CompositeMode::Add;
+             opt.normals = NormalSource::Table;
+         }},
+        {"--refine", "E", "draw cells whose table entry's vector-area error exceeds E as 8 sub-cells\n"
+         "(paper section 7; needs a table with entry errors: tableerror --write)", "refine",
+         [](RenderOptions& opt, Str o, Str v) { opt.refine = parseBoundedNumber(o, v, 0, HUGE_VAL); }},
+        {"--clamp-step", "S", "clamp mode: physical units per quantization step, above 0 (default 1)", "clamp_step",
+         [](RenderOptions& opt, Str o, Str v) { opt.clamp_step = parsePositiveNumber(o, v); }},
+        {"--window", "LO,HI", "scale mode: physical window mapped onto 0..r-1 (default: data min,max)", "window",
+         [](RenderOptions& opt, Str o, Str v) {
+             const std::vector<double> w = numbers(o, v, 2, 2);
+             opt.window_lo = w[0], opt.window_hi = w[1];
+         }},
+        {"--no-skip", "", "visit every block (no empty-space skipping, no occlusion culling)", "skip",
+         [](RenderOptions& opt, Str, Str) { opt.skip = false; }, true},
+        {"--no-occlusion", "", "skip empty blocks but draw every surface cell (for measuring)", "occlusion",
+         [](RenderOptions& opt, Str, Str) { opt.occlusion = false; }, true},
+        {"--audit-occlusion", "", "count in --stats the drawn cells that change a pixel (cells_changing;\n"
+         "one thread)", "", [](RenderOptions& opt, Str, Str) { opt.audit_occlusion = true; }},
+    };
+    return decls;
 }
+
+inline void addTableOptions(Parser& p, TableChoice& c) { declare(p, tableOptionDecls(), c); }
+inline void addRenderOptions(Parser& p, RenderOptions& opt) { declare(p, rendererOptionDecls(), opt); }
 
 }  // namespace cli
 }  // namespace isoplane

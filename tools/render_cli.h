@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The command-line options isorender and isoref share — view, lights, colour, raw layout, output,
-// threads, statistics — parsed once, spelled and defaulted alike, so that the same command line
-// gives both images on the same pixel grid (render/view.h) with the same lighting.
+// threads, statistics — declared once (sharedRenderOptionDecls), spelled, defaulted and checked
+// alike, so that the same command line gives both images on the same pixel grid (render/view.h)
+// with the same lighting, and the Python module refuses a bad value with the same words.
 #pragma once
 
 #include <array>
@@ -12,6 +13,7 @@
 #include "formats/volume/volume.h"
 #include "render/shading.h"
 #include "render/view.h"
+#include "tools/cli.h"
 #include "tools/cli_args.h"
 
 namespace isoplane {
@@ -45,8 +47,25 @@ inline void parseImageSize(const std::string& option, const std::string& text, V
     if (parts.size() != 2) throw Error("option " + option + ": expected WIDTHxHEIGHT in pixels, got '" + text + "'");
     const int w = parseInt(option, parts[0]), h = parseInt(option, parts[1]);
     if (w < 1 || h < 1 || w > 32768 || h > 32768)
-        throw Error("option " + option + ": each side must be 1..32768 pixels, got '" + text + "'");
+        throw Error("option " + option + ": the size is WIDTHxHEIGHT with each side in 1..32768 pixels, got '" + text +
+                    "'");
     view.width = w, view.height = h;
+}
+
+// The one answer to both --size and --scale: each sets the image's size.
+constexpr const char* kSizeOrScale = "give size or scale, not both: size fits the volume to the image";
+
+// --light's value X,Y,Z[,R,G,B]: a light towards (X,Y,Z), of colour (R,G,B) (default white).
+inline DirectionalLight parseLight(const std::string& option, const std::string& text) {
+    const std::vector<double> v = numbers(option, text, 3, 6);
+    if (v.size() != 3 && v.size() != 6) throw Error("option " + option + ": give X,Y,Z or X,Y,Z,R,G,B");
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(len > 0)) throw Error("option " + option + ": the direction must not be zero");
+    DirectionalLight light;
+    light.headlight = false;
+    light.to_light = {v[0] / len, v[1] / len, v[2] / len};
+    if (v.size() == 6) light.color = {v[3], v[4], v[5]};
+    return light;
 }
 
 struct SharedRenderOptions {
@@ -65,87 +84,6 @@ struct SharedRenderOptions {
     bool have_scale = false;               // --scale given
     bool have_framing = false;             // --frame given
 
-    // Consumes argv[i] (advancing i past its value) when it is one of the shared options, and
-    // returns false for any other argument.
-    bool parse(int argc, char** argv, int& i) {
-        const std::string arg = argv[i];
-        if (arg == "--view") {
-            const std::vector<double> v = numbers(arg, value(argc, argv, i), 2, 2);
-            view.use_direction = false;
-            view.azimuth_deg = v[0], view.elevation_deg = v[1];
-        } else if (arg == "--view-dir") {
-            const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 3);
-            view.use_direction = true;
-            view.direction = {v[0], v[1], v[2]};
-        } else if (arg == "--scale") {
-            view.scale = numbers(arg, value(argc, argv, i), 1, 1)[0];
-            if (!(view.scale >= 1e-3)) throw Error("option --scale: must be at least 0.001 pixels per voxel spacing");
-            if (view.width > 0) throw Error("option --scale: --size already sets the image's size");
-            have_scale = true;
-        } else if (arg == "--size") {
-            parseImageSize(arg, value(argc, argv, i), view);
-            if (have_scale) throw Error("option --size: --scale already sets the image's size");
-        } else if (arg == "--frame") {
-            const std::string name = value(argc, argv, i);
-            if (name != "box" && name != "sphere") throw Error("option --frame: give box or sphere, not '" + name + "'");
-            view.framing = name == "box" ? ViewSpec::Framing::Box : ViewSpec::Framing::Sphere;
-            have_framing = true;
-        } else if (arg == "--light") {
-            const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 6);
-            if (v.size() != 3 && v.size() != 6) throw Error("option --light: give X,Y,Z or X,Y,Z,R,G,B");
-            const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            if (!(len > 0)) throw Error("option --light: the direction must not be zero");
-            DirectionalLight light;
-            light.headlight = false;
-            light.to_light = {v[0] / len, v[1] / len, v[2] / len};
-            if (v.size() == 6) light.color = {v[3], v[4], v[5]};
-            lights.push_back(light);
-        } else if (arg == "--headlight") {
-            headlight = true;
-        } else if (arg == "--color") {
-            surface = color3(arg, value(argc, argv, i));
-            have_surface = true;
-        } else if (arg == "--threads") {
-            threads = parseInt(arg, value(argc, argv, i));
-            if (threads < 1 || threads > 256) throw Error("option --threads: must be 1..256");
-        } else if (arg == "--raw-dims") {
-            const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 3);
-            for (size_t a = 0; a < 3; ++a) {
-                if (v[a] < 1 || v[a] != std::floor(v[a]) || v[a] > 1e9)
-                    throw Error("option --raw-dims: dimensions must be positive integers");
-                load.raw.dims[a] = size_t(v[a]);
-            }
-            load.have_raw_layout = true;
-        } else if (arg == "--raw-type") {
-            const std::string name = value(argc, argv, i);
-            if (!parseScalarType(name, &load.raw.type)) throw Error("option --raw-type: unknown type '" + name + "'");
-        } else if (arg == "--raw-spacing") {
-            const std::vector<double> v = numbers(arg, value(argc, argv, i), 3, 3);
-            load.raw.spacing = {v[0], v[1], v[2]};
-        } else if (arg == "--raw-big-endian") {
-            load.raw.big_endian = true;
-        } else if (arg == "--raw-header-bytes" || arg == "--raw-header") {  // volinfo's spelling and the old one
-            const int n = parseInt(arg, value(argc, argv, i));
-            if (n < 0) throw Error("option " + arg + ": " + std::to_string(n) + " is negative");
-            load.raw.header_bytes = uint64_t(n);
-        } else if (arg == "-o" || arg == "--output") {
-            output = value(argc, argv, i);
-        } else if (arg == "--png16") {
-            bits = 16;
-        } else if (arg == "--background") {
-            const std::array<double, 3> c = color3(arg, value(argc, argv, i));
-            for (int k = 0; k < 3; ++k) background[k] = float(c[size_t(k)]);
-            have_background = true;
-        } else if (arg == "--raw-out") {
-            raw_out = value(argc, argv, i);
-        } else if (arg == "--stats") {
-            stats = true;
-        } else {
-            return false;
-        }
-        return true;
-    }
-
     // `base` with the colour and lights given: --light replaces the default headlight, and
     // --headlight adds it back.
     Lighting lighting(Lighting base) const {
@@ -157,6 +95,132 @@ struct SharedRenderOptions {
         return base;
     }
 };
+
+// --frame's help.
+inline std::string frameHelp() {
+    return "frame the volume's box (the default for one view) or its bounding\n"
+           "sphere (the default for several views: every frame the same size)";
+}
+
+// The view, lights, colour and threads.
+inline std::vector<OptionDecl<SharedRenderOptions>> viewOptionDecls() {
+    using S = SharedRenderOptions;
+    using Str = const std::string&;
+    return {
+        {"--view", "AZ,EL", "azimuth and elevation of the eye in degrees (default 30,20)", "view",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> a = numbers(o, v, 2, 2);
+             s.view.use_direction = false;
+             s.view.azimuth_deg = a[0], s.view.elevation_deg = a[1];
+         }},
+        {"--view-dir", "X,Y,Z", "view direction from the eye into the scene, instead of --view", "view_dir",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> d = numbers(o, v, 3, 3);
+             s.view.use_direction = true;
+             s.view.direction = {d[0], d[1], d[2]};
+         }},
+        {"--scale", "S", "pixels per minimum voxel spacing, at least 0.001 (default 1)", "scale",
+         [](S& s, Str o, Str v) {
+             s.view.scale = numbers(o, v, 1, 1)[0];
+             if (!(s.view.scale >= 1e-3)) throw Error("option " + o + ": must be at least 0.001 pixels per voxel spacing");
+             if (s.view.width > 0) throw Error("option " + o + ": " + kSizeOrScale);
+             s.have_scale = true;
+         }},
+        {"--size", "WxH", "the image's size in pixels, 1..32768 each, the volume fitted into it\n(instead of --scale)",
+         "size",
+         [](S& s, Str o, Str v) {
+             parseImageSize(o, v, s.view);
+             if (s.have_scale) throw Error("option " + o + ": " + kSizeOrScale);
+         }},
+        {"--frame", "box|sphere", frameHelp(), "frame",
+         [](S& s, Str o, Str v) {
+             if (v != "box" && v != "sphere") throw Error("option " + o + ": the frame must be box or sphere, not '" + v + "'");
+             s.view.framing = v == "box" ? ViewSpec::Framing::Box : ViewSpec::Framing::Sphere;
+             s.have_framing = true;
+         }},
+        {"--light", "X,Y,Z[,R,G,B]", "directional light towards (X,Y,Z) with colour; repeatable;\n"
+         "replaces the default headlight (--headlight adds it back)", "lights",
+         [](S& s, Str o, Str v) { s.lights.push_back(parseLight(o, v)); }},
+        {"--headlight", "", "add a white light from the eye", "headlight", [](S& s, Str, Str) { s.headlight = true; }},
+        {"--color", "R,G,B", "surface colour in 0..1 (default 0.90,0.86,0.78)", "color",
+         [](S& s, Str o, Str v) {
+             s.surface = color3(o, v);
+             s.have_surface = true;
+         }},
+        {"--threads", "N", "render threads, 1.." + std::to_string(kMaxRenderThreads) + " (default: all cores)", "threads",
+         [](S& s, Str o, Str v) { s.threads = parseInteger(o, v, 1, kMaxRenderThreads); }},
+    };
+}
+
+// The layout of a headerless raw INPUT.
+inline std::vector<OptionDecl<SharedRenderOptions>> rawLayoutOptionDecls() {
+    using S = SharedRenderOptions;
+    using Str = const std::string&;
+    return {
+        {"--raw-dims", "X,Y,Z", "dimensions of a headerless raw INPUT", "",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> d = numbers(o, v, 3, 3);
+             for (size_t a = 0; a < 3; ++a) {
+                 if (d[a] < 1 || d[a] != std::floor(d[a]) || d[a] > 1e9)
+                     throw Error("option " + o + ": dimensions must be positive integers");
+                 s.load.raw.dims[a] = size_t(d[a]);
+             }
+             s.load.have_raw_layout = true;
+         }},
+        {"--raw-type", "T", "sample type of a raw INPUT", "",
+         [](S& s, Str o, Str v) {
+             if (!parseScalarType(v, &s.load.raw.type)) throw Error("option " + o + ": unknown type '" + v + "'");
+         }},
+        {"--raw-spacing", "SX,SY,SZ", "voxel spacing of a raw INPUT", "",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> d = numbers(o, v, 3, 3);
+             s.load.raw.spacing = {d[0], d[1], d[2]};
+         }},
+        {"--raw-big-endian", "", "a raw INPUT's samples are big-endian", "",
+         [](S& s, Str, Str) { s.load.raw.big_endian = true; }},
+        {"--raw-header-bytes|--raw-header", "N", "bytes to skip before a raw INPUT's samples", "",
+         [](S& s, Str o, Str v) {
+             const int n = parseInt(o, v);
+             if (n < 0) throw Error("option " + o + ": " + std::to_string(n) + " is negative");
+             s.load.raw.header_bytes = uint64_t(n);
+         }},
+    };
+}
+
+// The files written and the statistics.
+inline std::vector<OptionDecl<SharedRenderOptions>> outputOptionDecls() {
+    using S = SharedRenderOptions;
+    using Str = const std::string&;
+    return {
+        {"-o|--output", "FILE", "PNG to write (RGBA, straight alpha; opaque with --background)", "",
+         [](S& s, Str, Str v) { s.output = v; }},
+        {"--png16", "", "16-bit PNG", "", [](S& s, Str, Str) { s.bits = 16; }},
+        {"--background", "R,G,B", "composite over this colour (0..1) and write an opaque PNG", "",
+         [](S& s, Str o, Str v) {
+             const std::array<double, 3> c = color3(o, v);
+             for (int k = 0; k < 3; ++k) s.background[k] = float(c[size_t(k)]);
+             s.have_background = true;
+         }},
+        {"--raw-out", "FILE", "also write the float RGBA image (formats/image/SPEC.md)", "",
+         [](S& s, Str, Str v) { s.raw_out = v; }},
+        {"--stats", "", "print the statistics as JSON on standard output, one line per image", "stats",
+         [](S& s, Str, Str) { s.stats = true; }},
+    };
+}
+
+// The view, light, colour, raw-layout, output, thread and statistics options of every program
+// that renders (isorender, isoref, isorender-mpi, isoview) and of the Python module's render()
+// and reference(), declared once, in the order of --help.
+inline const std::vector<OptionDecl<SharedRenderOptions>>& sharedRenderOptionDecls() {
+    static const std::vector<OptionDecl<SharedRenderOptions>> decls = [] {
+        std::vector<OptionDecl<SharedRenderOptions>> all = viewOptionDecls();
+        for (auto part : {rawLayoutOptionDecls(), outputOptionDecls()}) all.insert(all.end(), part.begin(), part.end());
+        return all;
+    }();
+    return decls;
+}
+
+inline void addSharedRenderOptions(Parser& p, SharedRenderOptions& s) { declare(p, sharedRenderOptionDecls(), s); }
 
 }  // namespace cli
 }  // namespace isoplane

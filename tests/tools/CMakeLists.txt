@@ -107,3 +107,19 @@ if(nlohmann_json_FOUND)
     SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(tableaudit_test tablegen tableaudit)
 endif()
+
+# The render options declared once (tools/render_args.h, render_cli.h) on every renderer's --help.
+isoplane_add_test(tools_render_args_test
+  SOURCES render_args_test.cpp
+  LIBS isoplane_cli isoplane_render isoplane_table_locator)
+target_compile_definitions(tools_render_args_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
+  ISOREF_EXE="$<TARGET_FILE:isoref>")
+add_dependencies(tools_render_args_test isorender isoref)
+if(TARGET isoview)
+  target_compile_definitions(tools_render_args_test PRIVATE ISOVIEW_EXE="$<TARGET_FILE:isoview>")
+  add_dependencies(tools_render_args_test isoview)
+endif()
+if(ISOPLANE_HAVE_MPI)
+  target_compile_definitions(tools_render_args_test PRIVATE ISORENDER_MPI_EXE="$<TARGET_FILE:isorender-mpi>")
+  add_dependencies(tools_render_args_test isorender-mpi)
+endif()

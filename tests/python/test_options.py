@@ -1,0 +1,66 @@
+# SPDX-License-Identifier: BSD-3-Clause
+"""render()'s keywords are the tools' declared options: the same names, checked by the same code,
+refused with the same words."""
+import os
+import re
+import subprocess
+
+import pytest
+
+import isoplane
+from isoplane import _isoplane
+
+BIN = os.environ.get("ISOPLANE_BIN", "")
+needs_tools = pytest.mark.skipif(not os.path.isfile(os.path.join(BIN, "isorender")), reason="ISOPLANE_BIN has no isorender")
+
+# render()'s keywords that stand for no option of the tools: the input, and what only Python has.
+PYTHON_ONLY = {"volume", "iso", "spacing", "axes", "keep_cells", "straight_alpha", "progress"}
+
+
+def keywords(function):
+    signature = function.__doc__.splitlines()[0]
+    return re.findall(r"(\w+): [\w.]+(?: = [^,]+)?", signature[signature.index("(") + 1:])
+
+
+def test_render_takes_exactly_the_declared_keywords():
+    declared = _isoplane._declared_keywords()
+    assert len(declared) == len(set(declared))
+    assert set(keywords(_isoplane.render)) - PYTHON_ONLY == set(declared)
+    for name in ("view", "threads", "method", "composite", "lights", "skip"):
+        assert name in declared
+
+
+# (keyword, value, the same setting on isorender's command line)
+BAD_VALUES = [
+    ("threads", 300, ["--threads", "300"]),
+    ("threads", -2, ["--threads", "-2"]),
+    ("frame", "circle", ["--frame", "circle"]),
+    ("composite", "over", ["--composite", "over"]),
+    ("normals", "flat", ["--normals", "flat"]),
+    ("quant", "none", ["--quant", "none"]),
+    ("method", "marching", ["--method", "marching"]),
+    ("r", 11, ["--r", "11"]),
+    ("level", -1, ["--level", "-1"]),
+    ("clamp_step", 0, ["--clamp-step", "0"]),
+    ("refine", -1, ["--refine", "-1"]),
+    ("window", (1, 2, 3), ["--window", "1,2,3"]),
+    ("view", (1, 2, 3), ["--view", "1,2,3"]),
+    ("view_dir", (0, float("nan"), 1), ["--view-dir", "0,nan,1"]),
+    ("scale", 0.0001, ["--scale", "0.0001"]),
+    ("size", (0, 10), ["--size", "0x10"]),
+    ("color", (2, 0, 0), ["--color", "2,0,0"]),
+    ("lights", [(0, 0, 0)], ["--light", "0,0,0"]),
+]
+
+
+@needs_tools
+@pytest.mark.parametrize("keyword,value,args", BAD_VALUES, ids=[f"{k}={v}" for k, v, _ in BAD_VALUES])
+def test_a_bad_value_is_refused_with_the_tools_words(keyword, value, args, tmp_path):
+    tool = subprocess.run([os.path.join(BIN, "isorender"), "builtin:sphere:8", *args, "-o", str(tmp_path / "x.png")],
+                          capture_output=True, text=True)
+    assert tool.returncode == 2
+    found = re.search(r"isorender: option " + re.escape(args[0]) + r": (.*) \(see isorender --help\)", tool.stderr)
+    assert found, tool.stderr
+    with pytest.raises(ValueError) as caught:
+        isoplane.render("builtin:sphere:8", 127.5, **{keyword: value})
+    assert str(caught.value) == keyword + ": " + found.group(1)

@@ -1,0 +1,144 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The render options declared once (tools/render_args.h, tools/render_cli.h): every declaration
+// on every renderer's --help, parsed by the shared parser into its field, refused with the same
+// message however it is reached.
+#include "tools/render_args.h"
+
+#include <catch2/catch.hpp>
+
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tests/run_checked.h"
+#include "tools/render_cli.h"
+
+using namespace isoplane;
+
+namespace {
+
+std::vector<std::string> spellings(const char* names) { return cli::split(names, '|'); }
+
+template <class T>
+void collectNames(const std::vector<cli::OptionDecl<T>>& decls, std::vector<std::string>& out) {
+    for (const auto& d : decls)
+        for (const std::string& n : spellings(d.names)) out.push_back(n);
+}
+
+std::vector<std::string> sharedNames() {
+    std::vector<std::string> out;
+    collectNames(cli::sharedRenderOptionDecls(), out);
+    return out;
+}
+
+std::vector<std::string> allNames() {
+    std::vector<std::string> out;
+    collectNames(cli::tableOptionDecls(), out);
+    collectNames(cli::rendererOptionDecls(), out);
+    collectNames(cli::sharedRenderOptionDecls(), out);
+    return out;
+}
+
+// The program's --help, each option name as the first word of a row or in an "(also ...)".
+void checkHelpLists(const std::string& command, const std::vector<std::string>& names) {
+    const isoplane_test::CommandResult r = isoplane_test::runChecked(command + " --help");
+    REQUIRE(r.status == 0);
+    for (const std::string& n : names) {
+        INFO(command << " " << n);
+        const bool row = r.output.find("\n  " + n + " ") != std::string::npos ||
+                         r.output.find("\n  " + n + "\n") != std::string::npos;
+        CHECK((row || r.output.find("also " + n) != std::string::npos));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("options: every declared option is on the --help of every renderer") {
+    const std::vector<std::string> all = allNames();
+    REQUIRE(all.size() >= 35);
+    checkHelpLists(ISORENDER_EXE, all);
+#ifdef ISOVIEW_EXE
+    checkHelpLists(ISOVIEW_EXE, all);
+#endif
+    checkHelpLists(ISOREF_EXE, sharedNames());
+#ifdef ISORENDER_MPI_EXE
+    checkHelpLists("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 60 " ISORENDER_MPI_EXE, all);
+#endif
+}
+
+TEST_CASE("options: names and Python keywords are declared once each") {
+    std::set<std::string> names, keywords;
+    for (const std::string& n : allNames()) CHECK(names.insert(n).second);
+    auto take = [&keywords](const auto& decls) {
+        for (const auto& d : decls) {
+            CHECK(!d.help.empty());
+            if (*d.keyword) CHECK(keywords.insert(d.keyword).second);
+        }
+    };
+    take(cli::tableOptionDecls());
+    take(cli::rendererOptionDecls());
+    take(cli::sharedRenderOptionDecls());
+    for (const char* k : {"r", "method", "composite", "normals", "refine", "window", "skip", "view", "size", "lights",
+                          "threads", "color"})
+        CHECK(keywords.count(k) == 1);
+}
+
+TEST_CASE("options: the parser stores each declared option in its field") {
+    cli::TableChoice table;
+    RenderOptions opt;
+    cli::SharedRenderOptions shared;
+    cli::Parser p("t", "t [options]");
+    cli::addTableOptions(p, table);
+    cli::addRenderOptions(p, opt);
+    cli::addSharedRenderOptions(p, shared);
+    std::vector<std::string> words = {"t", "--r", "5", "--method=vector-area", "--composite", "add", "--normals",
+                                      "gradient", "--refine", "0.25", "--window", "1,9", "--no-skip", "--view",
+                                      "-40,15", "--size", "64x48", "--frame", "sphere", "--light", "0,0,2,1,0,0",
+                                      "--headlight", "--threads", "256", "--raw-header", "12", "-o", "x.png",
+                                      "--stats"};
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(&w[0]);
+    REQUIRE(p.parse(int(argv.size()), argv.data()));
+    CHECK(table.r == 5);
+    CHECK(table.have_r);
+    CHECK(table.method == Method::VectorArea);
+    CHECK(opt.composite == CompositeMode::Add);
+    CHECK(opt.normals == NormalSource::Gradient);
+    CHECK(opt.refine == 0.25);
+    CHECK(opt.window_lo == 1);
+    CHECK(opt.window_hi == 9);
+    CHECK(!opt.skip);
+    CHECK(opt.occlusion);
+    CHECK(shared.view.azimuth_deg == -40);
+    CHECK(shared.view.elevation_deg == 15);
+    CHECK(shared.view.width == 64);
+    CHECK(shared.view.height == 48);
+    CHECK(shared.view.framing == ViewSpec::Framing::Sphere);
+    REQUIRE(shared.lights.size() == 1);
+    CHECK(shared.lights[0].to_light[2] == 1.0);
+    CHECK(shared.lights[0].color[0] == 1.0);
+    CHECK(shared.lighting(Lighting()).lights.size() == 2);  // --headlight adds the eye's light back
+    CHECK(shared.threads == 256);
+    CHECK(shared.load.raw.header_bytes == 12);
+    CHECK(shared.output == "x.png");
+    CHECK(shared.stats);
+    const std::string help = p.help();
+    for (const std::string& n : allNames()) CHECK(help.find(n) != std::string::npos);
+}
+
+TEST_CASE("options: a bad value gives one message, by spelling or by keyword") {
+    const auto& decls = cli::sharedRenderOptionDecls();
+    const cli::OptionDecl<cli::SharedRenderOptions>* threads = cli::findKeyword(decls, "threads");
+    REQUIRE(threads);
+    cli::SharedRenderOptions s;
+    CHECK_THROWS_WITH(threads->apply(s, "threads", "257"), "option threads: 257 is outside 1.." +
+                                                               std::to_string(cli::kMaxRenderThreads));
+    const isoplane_test::CommandResult r =
+        isoplane_test::runChecked(std::string(ISORENDER_EXE) + " builtin:sphere:8 -o never.png --threads 257 2>&1");
+    CHECK(r.status == cli::kExitUsage);
+    CHECK_THAT(r.output, Catch::Contains("option --threads: 257 is outside 1..256"));
+    const isoplane_test::CommandResult ref =
+        isoplane_test::runChecked(std::string(ISOREF_EXE) + " builtin:sphere:8 --iso 1 -o never.png --threads 257 2>&1");
+    CHECK_THAT(ref.output, Catch::Contains("option --threads: 257 is outside 1..256"));
+    CHECK(cli::findKeyword(decls, "no-such-keyword") == nullptr);
+}
