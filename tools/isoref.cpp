@@ -68,7 +68,7 @@ bool parseCommand(int argc, char** argv, Command& c) {
     return true;
 }
 
-std::string statsExtra(const ReferenceOptions& opt) {
+json::Object statsExtra(const ReferenceOptions& opt) {
     const char* surface = opt.surface == ReferenceSurface::Trilinear        ? "trilinear"
                           : opt.surface == ReferenceSurface::AnalyticSphere ? "analytic-sphere"
                                                                             : "analytic-marschner-lobb";
@@ -77,8 +77,7 @@ std::string statsExtra(const ReferenceOptions& opt) {
                                                                                : "trilinear";
     json::Object o(json::Spacing::Compact);
     o.add("tool", "isoref").add("surface", surface).add("normals", normals).add("iso", opt.iso, "%.9g");
-    const std::string text = o.text();
-    return text.substr(1, text.size() - 2) + ",";  // members to go before the statistics'
+    return o;  // the members before the statistics'
 }
 
 int run(int argc, char** argv) {

@@ -6,3 +6,4 @@ add_library(isoplane_metrics STATIC
   difference_image.cpp
   metrics_json.cpp)
 target_include_directories(isoplane_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(isoplane_metrics PUBLIC isoplane_json)

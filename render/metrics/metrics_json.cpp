@@ -1,32 +1,27 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // JSON form of ImageMetrics, for isocompare --json and the benchmarks' JSON lines.
-#include <cmath>
-#include <cstdio>
-
+#include "common/json.h"
 #include "render/metrics/metrics.h"
 
 namespace isoplane {
-namespace {
-
-std::string number(double v) {
-    if (!std::isfinite(v)) return "null";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.9g", v);
-    return buf;
-}
-
-}  // namespace
 
 std::string metricsJson(const ImageMetrics& m) {
-    return "{\"width\":" + std::to_string(m.width) + ",\"height\":" + std::to_string(m.height) +
-           ",\"rgb_rmse\":" + number(m.rgb_rmse) + ",\"psnr\":" + number(m.psnr) +
-           ",\"rgb_rmse_covered\":" + number(m.rgb_rmse_covered) + ",\"psnr_covered\":" + number(m.psnr_covered) +
-           ",\"covered_any\":" + std::to_string(m.covered_any) +
-           ",\"ssim\":" + number(m.ssim) + ",\"alpha_rmse\":" + number(m.alpha_rmse) +
-           ",\"silhouette_mismatch\":" + std::to_string(m.silhouette_mismatch) +
-           ",\"hole_pixels\":" + std::to_string(m.hole_pixels) +
-           ",\"covered_reference\":" + std::to_string(m.covered_reference) +
-           ",\"covered_test\":" + std::to_string(m.covered_test) + "}";
+    const char* const real = "%.9g";
+    json::Object o(json::Spacing::Compact);
+    o.add("width", m.width)
+        .add("height", m.height)
+        .add("rgb_rmse", m.rgb_rmse, real)
+        .add("psnr", m.psnr, real)
+        .add("rgb_rmse_covered", m.rgb_rmse_covered, real)
+        .add("psnr_covered", m.psnr_covered, real)
+        .add("covered_any", (long long)m.covered_any)
+        .add("ssim", m.ssim, real)
+        .add("alpha_rmse", m.alpha_rmse, real)
+        .add("silhouette_mismatch", (long long)m.silhouette_mismatch)
+        .add("hole_pixels", (long long)m.hole_pixels)
+        .add("covered_reference", (long long)m.covered_reference)
+        .add("covered_test", (long long)m.covered_test);
+    return o.text();
 }
 
 }  // namespace isoplane

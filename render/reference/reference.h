@@ -18,6 +18,7 @@
 #include <functional>
 #include <string>
 
+#include "common/json.h"
 #include "formats/volume/volume.h"
 #include "formats/image/image.h"
 #include "render/shading.h"
@@ -73,7 +74,7 @@ struct ReferenceStats {
 // fewer than 2 samples on an axis, or an analytic surface on a volume that does not match it.
 Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats = nullptr);
 
-// One line of JSON; extra is inserted verbatim after the opening brace.
-std::string referenceStatsJson(const ReferenceStats& stats, const std::string& extra = "");
+// One line of compact JSON: the members of `before` (the caller's), then the figures.
+std::string referenceStatsJson(const ReferenceStats& stats, json::Object before = json::Object(json::Spacing::Compact));
 
 }  // namespace isoplane

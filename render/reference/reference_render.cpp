@@ -193,18 +193,18 @@ Image renderReference(const Volume& volume, const ReferenceOptions& options, Ref
     return image;
 }
 
-std::string referenceStatsJson(const ReferenceStats& s, const std::string& extra) {
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "\"width\":%d,\"height\":%d,\"rays_per_pixel\":%d,\"threads\":%d,\"rays\":%llu,"
-                  "\"hits\":%llu,\"back_hits\":%llu,\"blocks_visited\":%llu,\"cells_solved\":%llu,"
-                  "\"render_s\":%.6f}",
-                  s.width, s.height, s.rays_per_pixel, s.threads,
-                  static_cast<unsigned long long>(s.rays), static_cast<unsigned long long>(s.hits),
-                  static_cast<unsigned long long>(s.back_hits),
-                  static_cast<unsigned long long>(s.blocks_visited),
-                  static_cast<unsigned long long>(s.cells_solved), s.render_s);
-    return "{" + extra + buf;
+std::string referenceStatsJson(const ReferenceStats& s, json::Object before) {
+    before.add("width", s.width)
+        .add("height", s.height)
+        .add("rays_per_pixel", s.rays_per_pixel)
+        .add("threads", s.threads)
+        .add("rays", (unsigned long long)s.rays)
+        .add("hits", (unsigned long long)s.hits)
+        .add("back_hits", (unsigned long long)s.back_hits)
+        .add("blocks_visited", (unsigned long long)s.blocks_visited)
+        .add("cells_solved", (unsigned long long)s.cells_solved)
+        .add("render_s", s.render_s, "%.6f");
+    return before.text();
 }
 
 }  // namespace isoplane
