@@ -156,26 +156,37 @@ SettingRuns runSetting(const Table& table, const Volume& volume, const std::pair
 void printSummary(const std::string& input, const RenderOptions& base, bool skip, const SettingRuns& r) {
     using isoplane_bench::median;
     const RenderStats& cold = r.cold;
-    std::printf("{\"bench\":\"render_summary\",\"input\":\"%s\",\"quant\":\"%s\",\"composite\":\"%s\",\"normals\":\"%s\",\"skip\":%s,\"occlusion\":%s,\"threads\":%d,"
-                "\"cells_total\":%llu,\"cold_traverse_s\":%.6f,\"cold_traverse_cpu_s\":%.6f,"
-                "\"cold_cells_visited\":%llu,\"cold_surface_cells\":%llu,\"cold_cells_per_s\":%.4g,"
-                "\"cold_surface_cells_per_s\":%.4g,\"cold_surface_cells_per_cpu_s\":%.4g",
-                input.c_str(), quantModeName(base.quant), compositeModeName(base.composite),
-                normalSourceName(base.normals), skip ? "true" : "false",
-                skip && base.occlusion ? "true" : "false", cold.threads,
-                (unsigned long long)cold.cells_total, cold.traverse_s, cold.traverse_cpu_s,
-                (unsigned long long)cold.cells_visited, (unsigned long long)cold.surface_cells,
-                cold.cells_visited / cold.traverse_s, cold.surface_cells / cold.traverse_s,
-                cold.surface_cells / cold.traverse_cpu_s);
+    const char* const rate = "%.4g";
+    const char* const time = "%.6f";
+    json::Object o(json::Spacing::Compact);
+    o.add("bench", "render_summary")
+        .add("input", input)
+        .add("quant", quantModeName(base.quant))
+        .add("composite", compositeModeName(base.composite))
+        .add("normals", normalSourceName(base.normals))
+        .add("skip", skip)
+        .add("occlusion", skip && base.occlusion)
+        .add("threads", cold.threads)
+        .add("cells_total", (unsigned long long)cold.cells_total)
+        .add("cold_traverse_s", cold.traverse_s, time)
+        .add("cold_traverse_cpu_s", cold.traverse_cpu_s, time)
+        .add("cold_cells_visited", (unsigned long long)cold.cells_visited)
+        .add("cold_surface_cells", (unsigned long long)cold.surface_cells)
+        .add("cold_cells_per_s", cold.cells_visited / cold.traverse_s, rate)
+        .add("cold_surface_cells_per_s", cold.surface_cells / cold.traverse_s, rate)
+        .add("cold_surface_cells_per_cpu_s", cold.surface_cells / cold.traverse_cpu_s, rate);
     for (int k = 0; k < 2; ++k) {
-        const char* name = k == 0 ? "warm_same_view" : "warm_new_view";
+        const std::string name = k == 0 ? "warm_same_view" : "warm_new_view";
         const double w = median(r.wall[k]), u = median(r.cpu[k]), n = median(r.cells[k]), m = median(r.surface[k]);
-        std::printf(",\"%s_traverse_s\":%.6f,\"%s_traverse_cpu_s\":%.6f,\"%s_cells_visited\":%.0f,"
-                    "\"%s_surface_cells\":%.0f,\"%s_cells_per_s\":%.4g,\"%s_surface_cells_per_s\":%.4g,"
-                    "\"%s_surface_cells_per_cpu_s\":%.4g",
-                    name, w, name, u, name, n, name, m, name, n / w, name, m / w, name, m / u);
+        o.add((name + "_traverse_s").c_str(), w, time)
+            .add((name + "_traverse_cpu_s").c_str(), u, time)
+            .add((name + "_cells_visited").c_str(), n, "%.0f")
+            .add((name + "_surface_cells").c_str(), m, "%.0f")
+            .add((name + "_cells_per_s").c_str(), n / w, rate)
+            .add((name + "_surface_cells_per_s").c_str(), m / w, rate)
+            .add((name + "_surface_cells_per_cpu_s").c_str(), m / u, rate);
     }
-    std::printf("}\n");
+    std::printf("%s\n", o.text().c_str());
     std::fflush(stdout);
 }
 
@@ -183,7 +194,7 @@ void printSummary(const std::string& input, const RenderOptions& base, bool skip
 void runCase(const Table& table, const std::pair<std::string, double>& c, const BenchArgs& a) {
     struct stat st {};
     if (c.first.rfind("builtin:", 0) != 0 && ::stat(c.first.c_str(), &st) != 0) {
-        std::printf("{\"input\":\"%s\",\"skipped\":\"not found\"}\n", c.first.c_str());
+        std::printf("%s\n", json::Object(json::Spacing::Compact).add("input", c.first).add("skipped", "not found").text().c_str());
         return;
     }
     const Volume volume = loadVolumeOrBuiltin(c.first);
@@ -200,11 +211,16 @@ void runCase(const Table& table, const std::pair<std::string, double>& c, const 
         if (a.summary) printSummary(c.first, a.base, skip, r);
     }
     if (settings == 2 && a.summary)
-        std::printf("{\"bench\":\"render_skip_ratio\",\"input\":\"%s\",\"threads\":%d,"
-                    "\"warm_same_view\":%.3f,\"warm_same_view_cpu\":%.3f,\"warm_new_view\":%.3f,"
-                    "\"warm_new_view_cpu\":%.3f}\n",
-                    c.first.c_str(), a.threads, med[0][0][0] / med[1][0][0], med[0][0][1] / med[1][0][1],
-                    med[0][1][0] / med[1][1][0], med[0][1][1] / med[1][1][1]);
+        std::printf("%s\n", json::Object(json::Spacing::Compact)
+                                 .add("bench", "render_skip_ratio")
+                                 .add("input", c.first)
+                                 .add("threads", a.threads)
+                                 .add("warm_same_view", med[0][0][0] / med[1][0][0], "%.3f")
+                                 .add("warm_same_view_cpu", med[0][0][1] / med[1][0][1], "%.3f")
+                                 .add("warm_new_view", med[0][1][0] / med[1][1][0], "%.3f")
+                                 .add("warm_new_view_cpu", med[0][1][1] / med[1][1][1], "%.3f")
+                                 .text()
+                                 .c_str());
 }
 
 }  // namespace
