@@ -102,6 +102,8 @@ TEST_CASE("stats: the JSON keeps the order and formats of the list") {
     CHECK(text.find("\"surface_cells_kept\":\"off\"") != std::string::npos);
     CHECK(text.find("\"projected_area\":1.235,") != std::string::npos);
     CHECK(text.find(",\"render_s\":0.500000}") != std::string::npos);
+    st.cells_changing = 0;  // audited, and no drawn cell changed a pixel: 0, not "not measured"
+    CHECK(statsJson(st).find("\"cells_changing\":0,") != std::string::npos);
     st.traverse_s = NAN;
     CHECK(nlohmann::json::parse(statsJson(st))["traverse_s"].is_null());
 }
