@@ -29,6 +29,7 @@
 #include "runtime/isoplane.h"
 #include "tablegen/generate.h"
 #include "tools/render_args.h"
+#include "tools/reference_args.h"
 #include "tools/render_cli.h"
 #include "tools/table_locator.h"
 
@@ -443,17 +444,15 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
                      double scale, py::object size, py::object frame, py::object lights, bool headlight,
                      py::object color, int threads, bool straight_alpha, py::object progress, bool stats) {
     if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
-    ReferenceOptions opt;
+    const auto& decls = cli::referenceOptionDecls();
+    cli::ReferenceChoice own;
+    applyKeyword(decls, own, "rays", std::to_string(rays));
+    applyFlagKeyword(decls, own, "front_only", front_only);
+    applyKeyword(decls, own, "normals", normals);
+    applyFlagKeyword(decls, own, "analytic", analytic);
+    ReferenceOptions opt = own.opt;
     opt.iso = iso;
-    opt.rays = rays;
-    opt.front_only = front_only;
-    if (normals == "trilinear")
-        opt.normals = ReferenceNormals::Trilinear;
-    else if (normals == "central")
-        opt.normals = ReferenceNormals::CentralDifference;
-    else
-        throw py::value_error("normals must be 'trilinear' or 'central', not '" + normals + "'");
-    if (analytic) {
+    if (own.analytic) {
         const std::string spec = py::isinstance<py::str>(volume_obj) ? volume_obj.cast<std::string>() : "";
         if (spec.rfind("builtin:sphere", 0) == 0)
             opt.surface = ReferenceSurface::AnalyticSphere;
@@ -507,15 +506,22 @@ surface. size, frame, straight_alpha and progress as render()'s. The GIL is rele
 tracing; Ctrl-C stops it after the rows being traced.)doc");
 }
 
-// The keywords that stand for a declared option of the tools, in the declarations' order.
-std::vector<std::string> declaredKeywords() {
+// The keywords of render() (or of reference()) that stand for a declared option of the tools, in
+// the declarations' order.
+std::vector<std::string> declaredKeywords(const std::string& function) {
     std::vector<std::string> out;
     auto add = [&out](const auto& decls) {
         for (const auto& d : decls)
             if (*d.keyword) out.push_back(d.keyword);
     };
-    add(cli::tableOptionDecls());
-    add(cli::rendererOptionDecls());
+    if (function == "render") {
+        add(cli::tableOptionDecls());
+        add(cli::rendererOptionDecls());
+    } else if (function == "reference") {
+        add(cli::referenceOptionDecls());
+    } else {
+        throw py::value_error("function must be 'render' or 'reference', not '" + function + "'");
+    }
     add(cli::sharedRenderOptionDecls());
     return out;
 }
@@ -523,9 +529,9 @@ std::vector<std::string> declaredKeywords() {
 }  // namespace
 
 void bindRender(py::module_& m) {
-    m.def("_declared_keywords", &declaredKeywords,
-          "The keywords of render() and reference() that stand for an option of the tools (isorender's\n"
-          "declarations), which check their values with the tools' own code.");
+    m.def("_declared_keywords", &declaredKeywords, py::arg("function") = "render",
+          "The keywords of render() or reference() that stand for an option of the tools (isorender's and\n"
+          "isoref's declarations), which check their values with the tools' own code.");
     bindRenderFunction(m);
     bindRendererClass(m);
     bindReferenceFunction(m);

@@ -13,6 +13,7 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/output_paths.h"
+#include "tools/reference_args.h"
 #include "common/json.h"
 #include "tools/render_cli.h"
 
@@ -37,26 +38,15 @@ struct Command {
 // false: --help or --version was answered.
 bool parseCommand(int argc, char** argv, Command& c) {
     cli::Parser p("isoref", "isoref INPUT --iso L -o OUT.png [options]", kDescription);
-    p.positional("INPUT", &c.input)
-        .number("--iso", "L", "isovalue (required)", &c.opt.iso, -HUGE_VAL, HUGE_VAL)
-        .integer("--rays", "K", "K x K rays per pixel, 1..64 (default 4)", &c.opt.rays, 1, 64)
-        .flag("--analytic", "for a built-in volume: its exact surface instead of the trilinear one", &c.analytic)
-        .flag("--front-only", "only surfaces the ray enters the material through (isorender's front\n"
-              "faces); by default the first surface counts, lit two-sided", &c.opt.front_only)
-        .value("--normals", "trilinear|central",
-               "shading normal of the trilinear surface: the cell's own interpolant's\n"
-               "gradient (default), or central differences at the cell's 8 corners interpolated\n"
-               "trilinearly at the hit (VTK's and volume renderers' smooth normals); no effect\n"
-               "with --analytic, whose surfaces use their exact normals",
-               [&c](const std::string& o, const std::string& v) {
-                   if (v == "trilinear") c.opt.normals = ReferenceNormals::Trilinear;
-                   else if (v == "central") c.opt.normals = ReferenceNormals::CentralDifference;
-                   else throw cli::UsageError("option " + o + ": '" + v + "' is neither 'trilinear' nor 'central'");
-               })
-        .epilog("The options shared with isorender are spelled, and default, as there, so that the same\n"
-                "command line gives both images on the same pixel grid.");
+    cli::ReferenceChoice own;
+    p.positional("INPUT", &c.input);
+    cli::declare(p, cli::referenceOptionDecls(), own);
+    p.epilog("The options shared with isorender are spelled, and default, as there, so that the same\n"
+             "command line gives both images on the same pixel grid.");
     cli::addSharedRenderOptions(p, c.shared);
     if (!p.parse(argc, argv)) return false;
+    c.opt = own.opt;
+    c.analytic = own.analytic;
     if (!std::isfinite(c.opt.iso)) throw cli::UsageError("--iso L is required");
     if (c.shared.output.empty() && c.shared.raw_out.empty())
         throw cli::UsageError("no output given: use -o OUT.png and/or --raw-out F");

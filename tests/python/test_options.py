@@ -13,8 +13,9 @@ from isoplane import _isoplane
 BIN = os.environ.get("ISOPLANE_BIN", "")
 needs_tools = pytest.mark.skipif(not os.path.isfile(os.path.join(BIN, "isorender")), reason="ISOPLANE_BIN has no isorender")
 
-# render()'s keywords that stand for no option of the tools: the input, and what only Python has.
+# The keywords that stand for no option of the tools: the input, and what only Python has.
 PYTHON_ONLY = {"volume", "iso", "spacing", "axes", "keep_cells", "straight_alpha", "progress"}
+REFERENCE_PYTHON_ONLY = {"volume", "iso", "spacing", "axes", "straight_alpha", "progress"}
 
 
 def keywords(function):
@@ -28,6 +29,13 @@ def test_render_takes_exactly_the_declared_keywords():
     assert set(keywords(_isoplane.render)) - PYTHON_ONLY == set(declared)
     for name in ("view", "threads", "method", "composite", "lights", "skip"):
         assert name in declared
+
+
+def test_reference_takes_exactly_the_declared_keywords():
+    declared = _isoplane._declared_keywords("reference")
+    assert set(keywords(_isoplane.reference)) - REFERENCE_PYTHON_ONLY == set(declared)
+    assert {"rays", "normals", "front_only", "analytic", "view", "threads"} <= set(declared)
+    assert "method" not in declared
 
 
 # (keyword, value, the same setting on isorender's command line)
@@ -51,6 +59,28 @@ BAD_VALUES = [
     ("color", (2, 0, 0), ["--color", "2,0,0"]),
     ("lights", [(0, 0, 0)], ["--light", "0,0,0"]),
 ]
+
+
+REFERENCE_BAD_VALUES = [
+    ("rays", 0, ["--rays", "0"]),
+    ("rays", 65, ["--rays", "65"]),
+    ("normals", "gouraud", ["--normals", "gouraud"]),
+    ("threads", 1000, ["--threads", "1000"]),
+    ("frame", "disc", ["--frame", "disc"]),
+]
+
+
+@needs_tools
+@pytest.mark.parametrize("keyword,value,args", REFERENCE_BAD_VALUES, ids=[f"{k}={v}" for k, v, _ in REFERENCE_BAD_VALUES])
+def test_reference_refuses_a_bad_value_with_isorefs_words(keyword, value, args, tmp_path):
+    tool = subprocess.run([os.path.join(BIN, "isoref"), "builtin:sphere:8", "--iso", "127.5", *args,
+                           "-o", str(tmp_path / "x.png")], capture_output=True, text=True)
+    assert tool.returncode == 2
+    found = re.search(r"isoref: option " + re.escape(args[0]) + r": (.*) \(see isoref --help\)", tool.stderr)
+    assert found, tool.stderr
+    with pytest.raises(ValueError) as caught:
+        isoplane.reference("builtin:sphere:8", 127.5, **{keyword: value})
+    assert str(caught.value) == keyword + ": " + found.group(1)
 
 
 @needs_tools

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The render options declared once (tools/render_args.h, tools/render_cli.h): every declaration
-// on every renderer's --help, parsed by the shared parser into its field, refused with the same
-// message however it is reached.
+// The render options declared once (tools/render_args.h, render_cli.h, reference_args.h):
+// every declaration on every renderer's --help, parsed by the shared parser into its field,
+// refused with the same message however it is reached.
 #include "tools/render_args.h"
 
 #include <catch2/catch.hpp>
@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tests/run_checked.h"
+#include "tools/reference_args.h"
 #include "tools/render_cli.h"
 
 using namespace isoplane;
@@ -60,7 +61,9 @@ TEST_CASE("options: every declared option is on the --help of every renderer") {
 #ifdef ISOVIEW_EXE
     checkHelpLists(ISOVIEW_EXE, all);
 #endif
-    checkHelpLists(ISOREF_EXE, sharedNames());
+    std::vector<std::string> isoref = sharedNames();
+    collectNames(cli::referenceOptionDecls(), isoref);
+    checkHelpLists(ISOREF_EXE, isoref);
 #ifdef ISORENDER_MPI_EXE
     checkHelpLists("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 timeout 60 " ISORENDER_MPI_EXE, all);
 #endif
