@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""render()'s keywords are the tools' declared options: the same names, checked by the same code,
-refused with the same words."""
+"""render()'s and reference()'s keywords are the tools' declared options: the same names, checked by
+the same code, refused with the same words; render()'s stats dict is isorender's --stats line."""
+import json
 import os
 import re
 import subprocess
@@ -94,3 +95,22 @@ def test_a_bad_value_is_refused_with_the_tools_words(keyword, value, args, tmp_p
     with pytest.raises(ValueError) as caught:
         isoplane.render("builtin:sphere:8", 127.5, **{keyword: value})
     assert str(caught.value) == keyword + ": " + found.group(1)
+
+
+@needs_tools
+def test_the_stats_dict_is_the_stats_line(tmp_path):
+    """render(stats=True) returns isorender's --stats figures: the same keys in the same order, the
+    same values (timings aside)."""
+    line = subprocess.run([os.path.join(BIN, "isorender"), "builtin:sphere:24", "--iso", "127.5", "--stats",
+                           "--threads", "2", "--quiet", "-o", str(tmp_path / "x.png")],
+                          capture_output=True, text=True, check=True).stdout
+    tool = json.loads(line)
+    _, stats = isoplane.render("builtin:sphere:24", 127.5, threads=2, stats=True)
+    keys = list(tool)
+    figures = keys[keys.index("width"):]  # the renderer's, after isorender's own members
+    assert list(stats) == figures
+    for key in figures:
+        if not key.endswith("_s"):
+            assert stats[key] == tool[key], key
+    assert stats["cells_changing"] is None  # not audited: null in the line
+    assert stats["surface_cells"] > 0 and isinstance(stats["projected_area"], float)
