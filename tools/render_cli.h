@@ -52,8 +52,12 @@ inline void parseImageSize(const std::string& option, const std::string& text, V
     view.width = w, view.height = h;
 }
 
-// The one answer to both --size and --scale: each sets the image's size.
-constexpr const char* kSizeOrScale = "give size or scale, not both: size fits the volume to the image";
+// The answer to --size after --scale and to --scale after --size: `other`, spelled as `option` is
+// (an option or a Python keyword), already sets the image's size.
+inline std::string sizeOrScale(const std::string& option, const char* other) {
+    return (option.rfind("--", 0) == 0 ? "--" : "") + std::string(other) +
+           " already sets the image's size: give size or scale, not both";
+}
 
 // --light's value X,Y,Z[,R,G,B]: a light towards (X,Y,Z), of colour (R,G,B) (default white).
 inline DirectionalLight parseLight(const std::string& option, const std::string& text) {
@@ -123,14 +127,14 @@ inline std::vector<OptionDecl<SharedRenderOptions>> viewOptionDecls() {
          [](S& s, Str o, Str v) {
              s.view.scale = numbers(o, v, 1, 1)[0];
              if (!(s.view.scale >= 1e-3)) throw Error("option " + o + ": must be at least 0.001 pixels per voxel spacing");
-             if (s.view.width > 0) throw Error("option " + o + ": " + kSizeOrScale);
+             if (s.view.width > 0) throw Error("option " + o + ": " + sizeOrScale(o, "size"));
              s.have_scale = true;
          }},
         {"--size", "WxH", "the image's size in pixels, 1..32768 each, the volume fitted into it\n(instead of --scale)",
          "size",
          [](S& s, Str o, Str v) {
              parseImageSize(o, v, s.view);
-             if (s.have_scale) throw Error("option " + o + ": " + kSizeOrScale);
+             if (s.have_scale) throw Error("option " + o + ": " + sizeOrScale(o, "scale"));
          }},
         {"--frame", "box|sphere", frameHelp(), "frame",
          [](S& s, Str o, Str v) {
