@@ -14,7 +14,8 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/output_paths.h"
-#include "tools/json.h"
+#include "tools/reference_args.h"
+#include "common/json.h"
 #include "tools/render_cli.h"
 
 namespace {
@@ -27,26 +28,6 @@ const std::string kDescription =
     "camera and lighting isorender uses for the same options.\n"
     "INPUT: " + volumeFormatsHelp(7, 100, "       ");
 
-// The rows of render_cli.h's shared options, as isorender's --help shows them.
-const char* kSharedRows =
-    "  --view AZ,EL          azimuth and elevation in degrees (default 30,20)\n"
-    "  --view-dir X,Y,Z      view direction, eye to scene, instead of --view\n"
-    "  --scale S             pixels per smallest voxel spacing (default 1)\n"
-    "  --size WxH            the image's size in pixels, the volume fitted into it (instead of --scale)\n"
-    "  --frame box|sphere    frame the volume's box (default) or its bounding sphere\n"
-    "  --threads N           threads (default: every core)\n"
-    "  --light X,Y,Z[,R,G,B] directional light towards (X,Y,Z) with colour; repeatable;\n"
-    "                        replaces the default headlight (--headlight adds it back)\n"
-    "  --headlight           add a white light from the eye\n"
-    "  --color R,G,B         surface colour in 0..1 (default 0.90,0.86,0.78)\n"
-    "  --raw-dims X,Y,Z --raw-type T [--raw-spacing SX,SY,SZ] [--raw-big-endian] [--raw-header-bytes N]\n"
-    "                        layout of a headerless raw INPUT\n"
-    "  -o, --output FILE     PNG to write (RGBA, straight alpha; opaque with --background)\n"
-    "  --png16               16-bit PNG\n"
-    "  --background R,G,B    composite over this colour (0..1) and write an opaque PNG\n"
-    "  --raw-out FILE        also write the float RGBA image (formats/image/SPEC.md)\n"
-    "  --stats               print a JSON line of statistics on standard output\n";
-
 struct Command {
     std::string input;
     ReferenceOptions opt;
@@ -57,26 +38,15 @@ struct Command {
 // false: --help or --version was answered.
 bool parseCommand(int argc, char** argv, Command& c) {
     cli::Parser p("isoref", "isoref INPUT --iso L -o OUT.png [options]", kDescription);
-    p.positional("INPUT", &c.input)
-        .number("--iso", "L", "isovalue (required)", &c.opt.iso, -HUGE_VAL, HUGE_VAL)
-        .integer("--rays", "K", "K x K rays per pixel, 1..64 (default 4)", &c.opt.rays, 1, 64)
-        .flag("--analytic", "for a built-in volume: its exact surface instead of the trilinear one", &c.analytic)
-        .flag("--front-only", "only surfaces the ray enters the material through (isorender's front\n"
-              "faces); by default the first surface counts, lit two-sided", &c.opt.front_only)
-        .value("--normals", "trilinear|central",
-               "shading normal of the trilinear surface: the cell's own interpolant's\n"
-               "gradient (default), or central differences at the cell's 8 corners interpolated\n"
-               "trilinearly at the hit (VTK's and volume renderers' smooth normals); no effect\n"
-               "with --analytic, whose surfaces use their exact normals",
-               [&c](const std::string& o, const std::string& v) {
-                   if (v == "trilinear") c.opt.normals = ReferenceNormals::Trilinear;
-                   else if (v == "central") c.opt.normals = ReferenceNormals::CentralDifference;
-                   else throw cli::UsageError("option " + o + ": '" + v + "' is neither 'trilinear' nor 'central'");
-               })
-        .group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, kSharedRows)
-        .epilog("The options shared with isorender are spelled, and default, as there, so that the same\n"
-                "command line gives both images on the same pixel grid.");
+    cli::ReferenceChoice own;
+    p.positional("INPUT", &c.input);
+    cli::declare(p, cli::referenceOptionDecls(), own);
+    p.epilog("The options shared with isorender are spelled, and default, as there, so that the same\n"
+             "command line gives both images on the same pixel grid.");
+    cli::addSharedRenderOptions(p, c.shared);
     if (!p.parse(argc, argv)) return false;
+    c.opt = own.opt;
+    c.analytic = own.analytic;
     if (!std::isfinite(c.opt.iso)) throw cli::UsageError("--iso L is required");
     if (c.shared.output.empty() && c.shared.raw_out.empty())
         throw cli::UsageError("no output given: use -o OUT.png and/or --raw-out F");
@@ -88,7 +58,7 @@ bool parseCommand(int argc, char** argv, Command& c) {
     return true;
 }
 
-std::string statsExtra(const ReferenceOptions& opt) {
+json::Object statsExtra(const ReferenceOptions& opt) {
     const char* surface = opt.surface == ReferenceSurface::Trilinear        ? "trilinear"
                           : opt.surface == ReferenceSurface::AnalyticSphere ? "analytic-sphere"
                                                                             : "analytic-marschner-lobb";
@@ -97,8 +67,7 @@ std::string statsExtra(const ReferenceOptions& opt) {
                                                                                : "trilinear";
     json::Object o(json::Spacing::Compact);
     o.add("tool", "isoref").add("surface", surface).add("normals", normals).add("iso", opt.iso, "%.9g");
-    const std::string text = o.text();
-    return text.substr(1, text.size() - 2) + ",";  // members to go before the statistics'
+    return o;  // the members before the statistics'
 }
 
 int run(int argc, char** argv) {

@@ -19,7 +19,7 @@
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
 #include "tools/frame_sequence.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/output_paths.h"
 #include "tools/render_args.h"
 #include "tools/render_cli.h"
@@ -63,8 +63,8 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     p.positional("INPUT", &c.input);
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
-    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
-        .group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
+    cli::addSharedRenderOptions(p, c.shared);
+    p.group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
         .epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
     c.sequence.quiet = cli::quiet();
@@ -106,8 +106,8 @@ struct Timings {
 };
 
 // The members of a frame's --stats line before the renderer's statistics.
-std::string frameStatsPrefix(const Command& c, const Volume& volume, const Table& table, const Timings& t,
-                             double write_s, const cli::Frame& frame) {
+json::Object frameStatsPrefix(const Command& c, const Volume& volume, const Table& table, const Timings& t,
+                              double write_s, const cli::Frame& frame) {
     const json::Spacing compact = json::Spacing::Compact;
     json::Object o(compact);
     o.add("input", c.input)
@@ -130,8 +130,7 @@ std::string frameStatsPrefix(const Command& c, const Volume& volume, const Table
         .add("iso_index", frame.iso_index)
         .add("azimuth", frame.view.azimuth_deg)
         .add("elevation", frame.view.elevation_deg);
-    const std::string text = o.text();
-    return text.substr(1, text.size() - 2) + ",";
+    return o;
 }
 
 void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) {

@@ -19,11 +19,13 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common/json.h"
 #include "common/parallel.h"
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
@@ -40,7 +42,6 @@
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"
-#include "tools/json.h"
 #include "tools/mpi_agreement.h"
 #include "tools/mpi_liveness.h"
 #include "tools/output_paths.h"
@@ -110,8 +111,8 @@ void declareOptions(cli::Parser& p, Command& c) {
                 HUGE_VAL);
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
-    p.group([&c](int n, char** args, int& i) { return c.shared.parse(n, args, i); }, cli::kSharedRenderRows)
-        .integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
+    cli::addSharedRenderOptions(p, c.shared);
+    p.integer("--timeout", "S", "stop every process with a message when the job has not finished after\n"
                  "S seconds (default 600; 0: never)", &g_timeout, 0, 1000000000)
         .number("--stall-timeout", "S", "end the job when a process has not been heard from for S seconds:\n"
                 "stopped (SIGSTOP), frozen or unreachable (default 10; 0: never)", &g_stall_timeout, 0, 1e9)
@@ -291,10 +292,15 @@ void renderSlab(MPI_Comm comm, Job& job) {
     }
     job.renderer.reset();
     job.slab.volume = Volume();
-    const RenderStats& st = job.st;
-    job.fig[kCells] = double(st.cells_total), job.fig[kSurfaceCells] = double(st.surface_cells);
-    job.fig[kCellsComposited] = double(st.cells_composited), job.fig[kRenderS] = st.render_s;
-    job.fig[kCellsChanging] = double(std::max<int64_t>(st.cells_changing, 0));
+    // The per-process figures that are the renderer's statistics, by their row in the list
+    // (render/stats/render_stats.h); an unmeasured count is 0.
+    static const std::pair<const char*, Figure> kFromStats[] = {
+        {"cells_total", kCells}, {"surface_cells", kSurfaceCells}, {"cells_composited", kCellsComposited},
+        {"cells_changing", kCellsChanging}, {"render_s", kRenderS}};
+    forEachStatNumber(job.st, [&job](const StatField& f, double value) {
+        for (const auto& row : kFromStats)
+            if (std::strcmp(f.name, row.first) == 0) job.fig[row.second] = std::isnan(value) ? 0.0 : value;
+    });
 }
 
 // The compositing, after a barrier: the processes release their samples at different speeds, and

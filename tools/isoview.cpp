@@ -35,7 +35,7 @@
 #include "tools/isoview_frames.h"
 #include "tools/isoview_page.h"
 #include "tools/isoview_session.h"
-#include "tools/json.h"
+#include "common/json.h"
 #include "tools/render_args.h"
 
 extern char** environ;
@@ -283,8 +283,7 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     json::Object extra(json::Spacing::Compact);
     extra.add("pipeline", interactive ? "moving" : "resting").add("encode_s", encode_s, "%.6f")
         .add("png_bytes", (unsigned long long)out.body.size());
-    const std::string e = extra.text();
-    out.stats = statsJson(st, e.substr(1, e.size() - 2) + ",");
+    out.stats = statsJson(st, extra);
     out.content_type = "image/png";
     out.command = shellCommand(startup_.input, c.args, "isoview.png");
     return out;

@@ -5,3 +5,4 @@ isoplane_add_test(common_parallel_test SOURCES parallel_test.cpp LIBS isoplane_p
 isoplane_add_test(common_simd_test SOURCES simd_test.cpp LIBS isoplane_parallel)
 isoplane_add_test(common_simd_scalar_test SOURCES simd_test.cpp LIBS isoplane_parallel)
 target_compile_definitions(common_simd_scalar_test PRIVATE ISOPLANE_SIMD_SCALAR)
+isoplane_add_test(common_json_test SOURCES json_test.cpp LIBS isoplane_json)

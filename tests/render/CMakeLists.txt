@@ -50,3 +50,4 @@ isoplane_add_test(render_simd_test
 add_subdirectory(ops)
 add_subdirectory(distributed)
 add_subdirectory(sequence)
+add_subdirectory(stats)
