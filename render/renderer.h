@@ -14,12 +14,12 @@
 
 #include "formats/volume/volume.h"
 #include "formats/image/image.h"
+#include "render/camera/camera.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
 #include "render/normal_shading.h"
 #include "render/quantize.h"
 #include "render/shading.h"
-#include "render/view.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -190,18 +190,26 @@ public:
                 std::vector<std::vector<PixelEvent>>* events = nullptr);
 
 private:
+    // What outlives a frame, and what keys it: a frame's plan (render/plan/frame_plan.h) decides
+    // whether each is kept or rebuilt.
     const Volume& volume_;
     bool has_part_ = false;
     VolumePart part_;  // with has_part_
-    std::unique_ptr<MinMaxBlocks> blocks_;
-    std::unique_ptr<StraddlingBlocks> straddling_;  // of the last isovalue (schedule.h)
-    std::unique_ptr<IntensityTable> intensity_;  // reused by the next image of the same r
-    std::vector<uint8_t> quantized_;             // non-uint8 clamp/scale: the quantized copy
-    std::unique_ptr<CellQuantLut> cell_lut_;     // uint8 cell mode, for the last isovalue
+    std::unique_ptr<MinMaxBlocks> blocks_;          // of the volume (or part): built on first use
+    std::unique_ptr<StraddlingBlocks> straddling_;  // keyed by the isovalue (stored units; schedule.h)
+    // Keyed by the table's range r (rebuilt when it changes); its entries are kept while the
+    // lighting, the view direction, the table, the shapes, the refinement bound and the geometry key
+    // stay (IntensityTable::prepare).
+    std::unique_ptr<IntensityTable> intensity_;
+    std::vector<uint8_t> quantized_;  // non-uint8 clamp/scale: the quantized copy, made every frame
+    std::unique_ptr<CellQuantLut> cell_lut_;  // uint8 cell mode: keyed by (isovalue, level, r)
+    // Per-pixel buffers sized for each frame and cleared by its bands: no content outlives a frame.
     std::vector<uint8_t, HugePageAllocator<uint8_t>> finished_;     // the traversal's finished-pixel map (traversal.h)
     std::vector<uint16_t, HugePageAllocator<uint16_t>> coverage_;   // coverage mode: each pixel's sub-sample mask
-    std::unique_ptr<NormalShading> normal_shading_;  // gradient normals, kept between images
-    std::unique_ptr<SurfaceCells> surface_cells_;    // with keep_surface_cells
+    std::unique_ptr<NormalShading> normal_shading_;  // gradient normals: entries kept while lighting and d stay
+    // With keep_surface_cells: keyed by SurfaceCellsKey (isovalue, table, r, level, quantization and
+    // its map, composite mode, normal source; render/surface_cells.h).
+    std::unique_ptr<SurfaceCells> surface_cells_;
 };
 
 }  // namespace isoplane

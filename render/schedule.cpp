@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Block visit order and band split (render/schedule.h); the visibility-order argument is in traversal.h.
+// Block visit order and band split (render/schedule.h); the visibility-order argument is in
+// render/camera/camera.h.
 #include "render/schedule.h"
 
 #include <algorithm>
@@ -21,9 +22,8 @@ StraddlingBlocks findStraddling(const MinMaxBlocks& mb, double iso) {
     return out;
 }
 
-std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P,
-                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling,
-                                    const std::array<size_t, 3>& first_cell) {
+std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P, const GridOrder& order,
+                                    const StraddlingBlocks* straddling, const std::array<size_t, 3>& first_cell) {
     std::vector<BlockVisit> out;
     const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
     const size_t ncell[3] = {mb.cells[0], mb.cells[1], mb.cells[2]};
@@ -31,36 +31,29 @@ std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection
     out.reserve(straddling ? straddling->bx.size() : mb.count());
     auto visit = [&](size_t bx, size_t by, size_t bz) {
         const size_t b[3] = {bx, by, bz};
-        double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
+        std::array<size_t, 3> first, last;
         for (int a = 0; a < 3; ++a) {
-            const double first = double(first_cell[a] + b[a] * kBlockCells);
-            const double last = double(first_cell[a] + std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1);
-            for (int k = 0; k < 2; ++k) {
-                const double s0 = first * P.step[a][k], s1 = last * P.step[a][k];
-                lo[k] += std::min(s0, s1);
-                hi[k] += std::max(s0, s1);
-            }
+            first[a] = first_cell[a] + b[a] * kBlockCells;
+            last[a] = first_cell[a] + std::min(b[a] * kBlockCells + kBlockCells, ncell[a]) - 1;
         }
+        const PixelRect rect = cellRangeFootprint(P, first, last);
         BlockVisit v;
         v.bx = uint32_t(bx), v.by = uint32_t(by), v.bz = uint32_t(bz);
-        v.col0 = int(std::floor(lo[0]));
-        v.row0 = int(std::floor(lo[1]));
-        v.col1 = int(std::floor(hi[0])) + P.K - 1;
-        v.row1 = int(std::floor(hi[1])) + P.K - 1;
+        v.col0 = rect.col0, v.col1 = rect.col1, v.row0 = rect.row0, v.row1 = rect.row1;
         out.push_back(v);
     };
     for (size_t kz = 0; kz < nb[2]; ++kz) {
-        const size_t bz = d[2] >= 0 ? kz : nb[2] - 1 - kz;
+        const size_t bz = order.at(2, kz, nb[2]);
         for (size_t ky = 0; ky < nb[1]; ++ky) {
-            const size_t by = d[1] >= 0 ? ky : nb[1] - 1 - ky;
+            const size_t by = order.at(1, ky, nb[1]);
             if (!straddling) {
-                for (size_t kx = 0; kx < nb[0]; ++kx) visit(d[0] >= 0 ? kx : nb[0] - 1 - kx, by, bz);
+                for (size_t kx = 0; kx < nb[0]; ++kx) visit(order.at(0, kx, nb[0]), by, bz);
                 continue;
             }
             // The row's straddling blocks, ascending in bx: forwards or backwards.
             const size_t row = by + nb[1] * bz;
             const uint32_t s = straddling->row_start[row], e = straddling->row_start[row + 1];
-            if (d[0] >= 0)
+            if (order.ascending[0])
                 for (uint32_t i = s; i < e; ++i) visit(straddling->bx[i], by, bz);
             else
                 for (uint32_t i = e; i-- > s;) visit(straddling->bx[i], by, bz);

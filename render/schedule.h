@@ -6,8 +6,9 @@
 #include <cstdint>
 #include <vector>
 
+#include "render/camera/camera.h"
+#include "render/camera/projection_table.h"
 #include "render/minmax_blocks.h"
-#include "render/projection_table.h"
 #include "render/traversal.h"
 
 namespace isoplane {
@@ -22,13 +23,12 @@ struct StraddlingBlocks {
 };
 StraddlingBlocks findStraddling(const MinMaxBlocks& blocks, double iso);
 
-// The blocks in visibility order for view direction d (see traversal.h): every block, or only the
-// straddling ones when straddling is given. A block's rectangle holds every pixel of the K x K
-// footprints of its cells: the marker is affine in the cell position, so its extremes are at the
-// block's corner cells. first_cell: the index, in the projection's volume, of the first cell of
-// block (0, 0, 0) (not 0 for a part of a larger volume).
+// The blocks in the camera's visibility order (visibilityOrder, render/camera/camera.h): every
+// block, or only the straddling ones when straddling is given. A block's rectangle is the
+// footprint of its cells (cellRangeFootprint). first_cell: the index, in the projection's volume,
+// of the first cell of block (0, 0, 0) (not 0 for a part of a larger volume).
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& blocks, const CellProjection& projection,
-                                    const std::array<double, 3>& d, const StraddlingBlocks* straddling,
+                                    const GridOrder& order, const StraddlingBlocks* straddling,
                                     const std::array<size_t, 3>& first_cell = {0, 0, 0});
 
 // Row boundaries b[0] = 0 < ... < b[n] = height of at most max_bands bands with about equal work,

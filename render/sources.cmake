@@ -1,11 +1,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The renderer library: paper sections 3 to 5 and the traversal with skipping and threads (docs/renderer.md).
 add_library(isoplane_render STATIC
-  ${CMAKE_CURRENT_LIST_DIR}/view.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera/camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/quantize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/minmax_blocks.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/projection_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera/projection_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/coverage.cpp
   ${CMAKE_CURRENT_LIST_DIR}/normal_shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
@@ -13,6 +13,8 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/partial_image.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/frame_plan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Tests of the renderer (render/), then of its subfolders.
 isoplane_add_test(render_units_test
-  SOURCES quantize_test.cpp projection_table_test.cpp composite_test.cpp intensity_table_test.cpp
-          view_test.cpp minmax_blocks_test.cpp fragment_masks_test.cpp
+  SOURCES quantize_test.cpp composite_test.cpp intensity_table_test.cpp
+          minmax_blocks_test.cpp fragment_masks_test.cpp
   LIBS isoplane_render)
 isoplane_add_test(render_central_gradient_test
   SOURCES central_gradient_test.cpp
@@ -28,6 +28,8 @@ if(TARGET isoplane_entry_error)  # built when Ceres is found
     SOURCES render_refine_test.cpp test_tables.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
+add_subdirectory(camera)
+add_subdirectory(plan)
 add_subdirectory(metrics)
 add_subdirectory(reference)
 add_subdirectory(scene)

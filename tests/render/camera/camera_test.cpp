@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Orthographic camera (render/view.h) and shading (render/shading.h).
+// Orthographic camera (render/camera/camera.h) and shading (render/shading.h).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <random>
+#include <utility>
 #include <vector>
 
+#include "render/camera/camera.h"
 #include "render/shading.h"
-#include "render/view.h"
 #include "runtime/isoplane.h"
 
 using namespace isoplane;
@@ -177,4 +179,96 @@ TEST_CASE("framing the bounding sphere gives every view the same size, the box i
     CHECK(width == height);
     // The box framing of the same views does change size (what the sphere framing is for).
     CHECK(*std::min_element(box_widths.begin(), box_widths.end()) < *std::max_element(box_widths.begin(), box_widths.end()));
+}
+
+namespace {
+
+// The world boxes of an n[0] x n[1] x n[2] grid of boxes of size box (world units), visited in
+// GridOrder: each box's visit index.
+struct BoxGrid {
+    std::array<size_t, 3> n;
+    std::array<double, 3> box;
+    std::vector<size_t> visit;  // by index x + n0 (y + n1 z)
+    BoxGrid(const std::array<size_t, 3>& n_, const std::array<double, 3>& box_, const GridOrder& order)
+        : n(n_), box(box_), visit(n_[0] * n_[1] * n_[2]) {
+        size_t k = 0;
+        for (size_t kz = 0; kz < n[2]; ++kz)
+            for (size_t ky = 0; ky < n[1]; ++ky)
+                for (size_t kx = 0; kx < n[0]; ++kx) {
+                    const size_t x = order.at(0, kx, n[0]), y = order.at(1, ky, n[1]), z = order.at(2, kz, n[2]);
+                    visit[x + n[0] * (y + n[1] * z)] = k++;
+                }
+    }
+};
+
+// Where the ray o + t d enters and leaves the box [lo, hi]; false when it misses or only grazes it.
+bool rayBox(const std::array<double, 3>& o, const std::array<double, 3>& d, const std::array<double, 3>& lo,
+            const std::array<double, 3>& hi, double* t_in, double* t_out) {
+    double t0 = -HUGE_VAL, t1 = HUGE_VAL;
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0) {
+            if (o[a] <= lo[a] || o[a] >= hi[a]) return false;
+            continue;
+        }
+        double ta = (lo[a] - o[a]) / d[a], tb = (hi[a] - o[a]) / d[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+    }
+    *t_in = t0, *t_out = t1;
+    return t1 > t0 + 1e-9;
+}
+
+}  // namespace
+
+TEST_CASE("the visibility order meets the boxes on every ray front to back, for any direction") {
+    std::mt19937 rng(2026);
+    std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+    const std::array<size_t, 3> n{5, 4, 6};
+    int rays_checked = 0;
+    for (int view = 0; view < 60; ++view) {
+        ViewSpec spec;
+        spec.use_direction = true;
+        spec.direction = {u(rng), u(rng), u(rng)};
+        if (view % 5 == 0) spec.direction[size_t(view / 5 % 3)] = 0;  // a component of 0: either way
+        const std::array<double, 3> spacing{0.5 + unit(rng), 0.5 + unit(rng), 0.5 + 2 * unit(rng)};
+        const Camera cam = makeCamera(spec, {41, 33, 49}, spacing);
+        const std::array<double, 3> box{8 * spacing[0], 8 * spacing[1], 8 * spacing[2]};
+        const BoxGrid grid(n, box, visibilityOrder(cam));
+        const std::array<double, 3>& d = cam.d;
+        for (int ray = 0; ray < 200; ++ray) {
+            // A ray through a random point of the grid's box, from far in front.
+            std::array<double, 3> o;
+            for (int a = 0; a < 3; ++a) o[a] = unit(rng) * double(n[a]) * box[a] - 1000 * d[a];
+            std::vector<std::pair<size_t, double>> hits;  // visit index, entry
+            for (size_t z = 0; z < n[2]; ++z)
+                for (size_t y = 0; y < n[1]; ++y)
+                    for (size_t x = 0; x < n[0]; ++x) {
+                        const std::array<double, 3> lo{x * box[0], y * box[1], z * box[2]};
+                        const std::array<double, 3> hi{lo[0] + box[0], lo[1] + box[1], lo[2] + box[2]};
+                        double t_in, t_out;
+                        if (rayBox(o, d, lo, hi, &t_in, &t_out))
+                            hits.push_back({grid.visit[x + n[0] * (y + n[1] * z)], t_in});
+                    }
+            std::sort(hits.begin(), hits.end());
+            for (size_t i = 1; i < hits.size(); ++i) {
+                INFO("view " << view << " d = (" << d[0] << ", " << d[1] << ", " << d[2] << ")");
+                REQUIRE(hits[i].second >= hits[i - 1].second - 1e-9);
+            }
+            rays_checked += hits.size() > 1;
+        }
+    }
+    CHECK(rays_checked > 5000);
+}
+
+TEST_CASE("the orthographic camera has one view direction for every block") {
+    ViewSpec spec;
+    spec.azimuth_deg = 123;
+    spec.elevation_deg = -41;
+    const Camera cam = makeCamera(spec, {30, 20, 10}, {1, 2, 3});
+    for (const auto& lo : {std::array<double, 3>{0, 0, 0}, std::array<double, 3>{10, 5, 2}})
+        CHECK(viewDirection(cam, lo, {lo[0] + 8, lo[1] + 16, lo[2] + 24}) == cam.d);
+    const GridOrder order = visibilityOrder(cam);
+    for (int a = 0; a < 3; ++a) CHECK(order.ascending[size_t(a)] == (cam.d[size_t(a)] >= 0));
+    CHECK(order.at(0, 0, 7) == (order.ascending[0] ? 0u : 6u));
 }

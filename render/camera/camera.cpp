@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Orthographic camera set-up (paper section 3: one pixel per voxel spacing by default). The
-// contract, including the image-axis convention the reference ray caster relies on, is in view.h.
-#include "render/view.h"
+// contract, including the image-axis convention the reference ray caster relies on, is in camera.h.
+#include "render/camera/camera.h"
 
 #include <cmath>
 #include <cstdio>

@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The frame plan's pure functions (render/plan/frame_plan.h).
+#include "render/plan/frame_plan.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "render/schedule.h"
+
+namespace isoplane {
+namespace {
+
+// Largest integer threshold t with (v > t) == (v > iso) for every integer v in 0..255, clamped to
+// -1 (every sample inside) .. 255 (none).
+int uint8Threshold(double iso) {
+    if (iso < 0) return -1;
+    if (iso >= 255) return 255;
+    return int(std::floor(iso));
+}
+
+}  // namespace
+
+GridPlan planGrid(const Volume& volume, const MinMaxBlocks& mb, const VolumePart* part, double iso,
+                  const TableInfo& info) {
+    GridPlan g;
+    g.dims = volume.dims;
+    g.cell_origin = mb.origin;
+    for (int a = 0; a < 3; ++a) g.cell_end[a] = mb.origin[a] + mb.cells[a];
+    if (part) g.global_origin = part->origin;
+    for (int a = 0; a < 3; ++a) g.first_cell[a] = g.cell_origin[a] + g.global_origin[a];
+    g.iso = iso;
+    g.level = info.level;
+    g.r = info.r;
+    return g;
+}
+
+QuantizationPlan planQuantization(ScalarType volume_type, const RenderOptions& stored, const TableInfo& info,
+                                  double data_min, double data_max, double iso) {
+    QuantizationPlan q;
+    const bool uint8 = volume_type == ScalarType::UInt8;
+    if (stored.quant == QuantMode::Cell) {
+        makeClampMap(iso, info.level, info.r, 1.0);  // validates r, level and iso
+        q.cell_quant = true;
+        q.type = volume_type;
+        q.below_max = int(std::floor(info.level));
+        q.threshold_u8 = uint8Threshold(iso);
+        q.cell_lut = uint8;
+        return q;
+    }
+    QuantMap map;
+    if (stored.quant == QuantMode::Clamp) {
+        map = makeClampMap(iso, info.level, info.r, stored.clamp_step);
+    } else {
+        const double lo = std::isnan(stored.window_lo) ? data_min : stored.window_lo;
+        const double hi = std::isnan(stored.window_hi) ? data_max : stored.window_hi;
+        map = makeScaleMap(iso, info.level, info.r, lo, hi);
+    }
+    q.below_max = map.below_max;
+    q.type = ScalarType::UInt8;
+    if (uint8) {
+        q.lut = buildQuantLut(map);  // applied on the fly: no copy of the volume
+        q.threshold_u8 = uint8Threshold(iso);
+    } else {
+        q.quantized_copy = true;
+        q.map = map;
+        for (int v = 0; v < 256; ++v) q.lut[size_t(v)] = uint8_t(v);
+        q.threshold_u8 = map.below_max;
+    }
+    return q;
+}
+
+ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims, const std::array<double, 3>& spacing) {
+    ViewPlan v;
+    v.camera = makeCamera(opt.view, full_dims, spacing);
+    v.composite = opt.composite;
+    v.normals = opt.normals;
+    const Camera& cam = v.camera;
+    v.projection = buildCellProjection(cam, spacing, kMarkerSteps, v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0);
+    if (v.coverage()) v.coverage_view = makeCoverageView(cam, spacing, v.projection);
+    const std::array<double, 3> far{double(full_dims[0]) * spacing[0], double(full_dims[1]) * spacing[1],
+                                    double(full_dims[2]) * spacing[2]};
+    v.d = viewDirection(cam, {0, 0, 0}, far);
+    for (int a = 0; a < 3; ++a) v.inv_spacing[a] = 1.0 / spacing[a];
+    v.area_factor = spacing[0] * spacing[1] * spacing[2] / (cam.pixel_size * cam.pixel_size);
+    v.occlusion = opt.skip && opt.occlusion;
+    v.audit_occlusion = opt.audit_occlusion;
+    return v;
+}
+
+RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, const ViewPlan& view) {
+    RefinementPlan p;
+    if (std::isnan(opt.refine)) return p;
+    if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
+        throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
+    if (!view.coverage()) throw Error("Refinement needs coverage compositing (--composite coverage).");
+    if (!table.entryErrors() || table.entryErrorStride() < 3)
+        throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
+                    "add it with tableerror TABLE --write OUT.");
+    p.on = true;
+    p.subcell_view = makeSubcellView(view.coverage_view, view.projection.K);
+    p.refine = opt.refine;
+    p.entry_errors = table.entryErrors();
+    p.entry_error_stride = table.entryErrorStride();
+    return p;
+}
+
+std::vector<double> intensityGeometryKey(const ViewPlan& view) {
+    std::vector<double> key{view.area_factor, view.normals == NormalSource::Table ? 1.0 : 0.0};
+    if (view.coverage()) {
+        const CoverageView* v = &view.coverage_view;
+        for (const auto* a : {&v->a, &v->b, &v->e}) key.insert(key.end(), a->begin(), a->end());
+        key.insert(key.end(), v->vertex0.begin(), v->vertex0.end());
+        for (const auto& s : v->step) key.insert(key.end(), s.begin(), s.end());
+        key.push_back(v->fixed_scale);
+        key.push_back(v->dilation);
+        for (const auto& c : v->corner) key.insert(key.end(), c.begin(), c.end());
+        for (const auto& c : v->corner_screen) key.insert(key.end(), c.begin(), c.end());
+    }
+    return key;
+}
+
+std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
+                                   const StraddlingBlocks* straddling) {
+    return orderBlocks(mb, view.projection, visibilityOrder(view.camera), straddling, grid.first_cell);
+}
+
+BandPlan planBands(const std::vector<BlockVisit>& blocks, int height, int threads, bool audit_occlusion) {
+    BandPlan p;
+    threads = audit_occlusion ? 1 : std::min(threads, 256);
+    // Two bands per thread, split by the blocks' work, even it out: more bands draw more cells twice
+    // (those on a boundary) for no better balance (docs/renderer.md). One band when single-threaded.
+    p.bounds = splitBands(blocks, height, threads == 1 ? 1 : 2 * threads);
+    p.bands = int(p.bounds.size()) - 1;
+    p.threads = std::min(threads, p.bands);
+    return p;
+}
+
+BufferPlan planBuffers(int width, int height, size_t image_capacity, bool occlusion, bool coverage) {
+    BufferPlan b;
+    // A buffer with room enough is reused (a new view changes the size a little) and cleared by the
+    // bands, each its own rows, on their threads; a new one comes zeroed from the allocation.
+    b.rgba_floats = size_t(width) * size_t(height) * 4;
+    b.reuse_image = image_capacity >= b.rgba_floats;
+    // Room for views a little larger than this one, so that turning the view keeps the buffer.
+    b.rgba_reserve = b.reuse_image ? 0 : b.rgba_floats + b.rgba_floats / 4;
+    if (occlusion) {
+        // >= width + 16, so that a 16-byte read from any column stays in its row.
+        b.finished_stride = (size_t(width) + 16 + 15) / 16 * 16;
+        b.finished_bytes = b.finished_stride * size_t(height);
+    }
+    if (coverage) b.coverage_masks = size_t(width) * size_t(height);
+    return b;
+}
+
+FramePlan planFrame(const FrameInputs& in) {
+    const Volume& volume = *in.volume;
+    const MinMaxBlocks& mb = *in.blocks;
+    const TableInfo& info = in.table->info();
+    FramePlan p;
+    p.grid = planGrid(volume, mb, in.part, in.iso, info);
+    p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);
+    p.view = planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing);
+    p.refinement = planRefinement(*in.table, *in.options, p.view);
+    p.intensity_key = intensityGeometryKey(p.view);
+    p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
+    p.bands = planBands(p.blocks, p.view.camera.height, in.threads, in.options->audit_occlusion);
+    p.buffers = planBuffers(p.view.camera.width, p.view.camera.height, in.image_capacity, p.view.occlusion,
+                            p.view.coverage());
+    return p;
+}
+
+}  // namespace isoplane

@@ -1,0 +1,354 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// One render (Renderer::render, render/renderer.h): builds the frame's plan (render/plan/
+// frame_plan.h), brings the caches and buffers the Renderer keeps up to date with it, fills the
+// traversal's input from both in one function, and runs the traversal of traversal.cpp on a pool
+// of threads, each taking whole bands of image rows. Bands do not share pixels and every band
+// composites its pixels' fragments in the one global visibility order, so the image does not
+// depend on the number of threads. The rest of the Renderer is in render/renderer.cpp; this part
+// lives in render/plan/ because it uses the plan, and render/ itself includes none of its
+// subfolders (folders never include each other both ways: tests/structure/check_layers.py).
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <ctime>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/parallel.h"
+#include "render/intensity_table.h"
+#include "render/plan/frame_plan.h"
+#include "render/renderer.h"
+#include "render/schedule.h"
+#include "render/surface_cells.h"
+#include "render/traversal.h"
+
+namespace isoplane {
+namespace {
+
+double processCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::string tupleText(const std::array<uint8_t, 8>& v) {
+    std::string s;
+    for (int i = 0; i < 8; ++i) s += (i ? "," : "") + std::to_string(int(v[i]));
+    return s;
+}
+
+
+// What the traversal reads or writes besides the plan: the Renderer's caches brought up to date for
+// this frame, and this frame's buffers.
+struct FrameResources {
+    const void* data = nullptr;    // the samples the traversal reads: the volume's or the quantized copy
+    const void* values = nullptr;  // the real samples when data is the quantized copy, else nullptr
+    ScalarType values_type = ScalarType::UInt8;
+    const CellQuantLut* cell_lut = nullptr;
+    const Table* table = nullptr;
+    IntensityTable* intensity = nullptr;
+    bool intensity_reused = false;  // the last image's entries kept (IntensityTable::prepare)
+    NormalShading* normal_shading = nullptr;
+    uint8_t* finished = nullptr;
+    uint16_t* coverage = nullptr;
+    std::atomic<uint64_t>* entries_touched = nullptr;
+    RenderControl* control = nullptr;
+};
+
+// The samples the plan's quantization reads: the volume itself, or its quantized copy (made for
+// this frame); uint8 cell mode's table, kept while the isovalue, level and range stay.
+void prepareSamples(const QuantizationPlan& q, const GridPlan& grid, const Volume& volume,
+                    std::vector<uint8_t>& quantized, std::unique_ptr<CellQuantLut>& cell_lut, FrameResources& r) {
+    if (q.quantized_copy) {
+        quantized = quantizeVolume(volume, q.map);
+    } else if (q.cell_quant) {
+        std::vector<uint8_t>().swap(quantized);
+    }
+    r.data = q.quantized_copy ? static_cast<const void*>(quantized.data()) : volume.data;
+    if (q.quantized_copy && !quantized.empty()) {
+        r.values = volume.data;
+        r.values_type = volume.type;
+    }
+    if (q.cell_lut) {
+        if (!cell_lut || cell_lut->iso != grid.iso || cell_lut->level != grid.level || cell_lut->r != grid.r)
+            cell_lut = std::make_unique<CellQuantLut>(buildCellQuantLut(grid.iso, grid.level, grid.r));
+        r.cell_lut = cell_lut.get();
+    }
+}
+
+// The intensity table for this view and lighting (its entries kept while they, the table and the
+// entries' geometry stay) and, for gradient normals or refined sub-cells, the shading of real normals.
+void prepareShading(const FramePlan& plan, const Table& table, const Lighting& lighting,
+                    std::unique_ptr<IntensityTable>& intensity, std::unique_ptr<NormalShading>& normal_shading,
+                    FrameResources& r) {
+    const ViewPlan& view = plan.view;
+    const int range = table.info().r;
+    if (!intensity || intensity->range() != range) intensity = std::make_unique<IntensityTable>(range, lighting, view.d);
+    if (view.coverage()) intensity->keepShapes();
+    r.intensity_reused = intensity->prepare(lighting, view.d, &table, view.coverage(), plan.refinement.refine,
+                                            plan.intensity_key);
+    if (view.normals != NormalSource::Table || plan.refinement.on) {
+        if (!normal_shading) normal_shading = std::make_unique<NormalShading>();
+        normal_shading->prepare(lighting, view.d);
+        r.normal_shading = normal_shading.get();
+    }
+    r.table = &table;
+    r.intensity = intensity.get();
+}
+
+// The image and the per-pixel buffers sized as the plan says (cleared by the bands).
+void prepareBuffers(const BufferPlan& b, const Camera& cam, Image& image,
+                    std::vector<uint8_t, HugePageAllocator<uint8_t>>& finished,
+                    std::vector<uint16_t, HugePageAllocator<uint16_t>>& coverage, FrameResources& r) {
+    if (!b.reuse_image) {
+        image = Image();
+        image.rgba.reserve(b.rgba_reserve);
+    }
+    image.rgba.resize(b.rgba_floats);
+    image.width = cam.width;
+    image.height = cam.height;
+    if (b.finished_bytes) {
+        finished.resize(b.finished_bytes);
+        r.finished = finished.data();
+    }
+    if (b.coverage_masks) {
+        coverage.resize(b.coverage_masks);
+        r.coverage = coverage.data();
+    }
+}
+
+// The kernel's input, every field the plan or the resources decide, in one place. The kept surface
+// cells and their intensity slots come later: they are collected by a traversal filled here.
+void fillTraversal(Traversal& t, const FramePlan& plan, const FrameResources& r) {
+    const GridPlan& g = plan.grid;
+    t.dims = g.dims, t.cell_origin = g.cell_origin, t.cell_end = g.cell_end, t.global_origin = g.global_origin;
+    t.iso = g.iso, t.level = g.level, t.r = g.r;
+    const QuantizationPlan& q = plan.quantization;
+    t.cell_quant = q.cell_quant, t.type = q.type, t.below_max = q.below_max, t.threshold_u8 = q.threshold_u8;
+    t.lut = q.lut;
+    t.cell_lut = r.cell_lut;
+    t.data = r.data;
+    t.values = r.values, t.values_type = r.values_type;
+    const ViewPlan& v = plan.view;
+    t.composite = v.composite, t.normals = v.normals;
+    t.coverage_view = v.coverage() ? &v.coverage_view : nullptr;
+    t.projection = &v.projection;
+    t.width = v.camera.width, t.height = v.camera.height;
+    t.d = v.d, t.inv_spacing = v.inv_spacing, t.area_factor = v.area_factor;
+    t.occlusion = v.occlusion, t.audit_occlusion = v.audit_occlusion;
+    const RefinementPlan& rf = plan.refinement;
+    if (rf.on) {
+        t.subcell_view = &rf.subcell_view;
+        t.refine = rf.refine, t.entry_errors = rf.entry_errors, t.entry_error_stride = rf.entry_error_stride;
+    }
+    t.table = r.table, t.intensity = r.intensity, t.normal_shading = r.normal_shading;
+    t.batch_stale_entries = !r.intensity_reused;
+    t.blocks = plan.blocks;
+    t.entries_touched = r.entries_touched;
+    t.clear_image = plan.buffers.reuse_image;
+    t.finished_stride = plan.buffers.finished_stride, t.finished = r.finished;
+    t.coverage = r.coverage;
+    if (r.control) t.cancel = &r.control->cancel, t.blocks_done = &r.control->blocks_done;
+}
+
+// A look-up found no entry: a damaged remap section, or a scene table without the scene's class.
+[[noreturn]] void throwMissingEntry(const Traversal& t, const TableInfo& info, const RenderOptions& opt) {
+    if (!info.scene_subset)
+        throw Error("The table '" + opt.table_name + "' has no valid entry for cell tuple (" +
+                    tupleText(t.missing_tuple) + "): its remap section points outside the entries; " +
+                    "check the file with tableaudit.");
+    throw Error("The table '" + opt.table_name + "' is a scene table without the class of cell tuple (" +
+                tupleText(t.missing_tuple) + "), which this volume and isovalue need; rebuild it with " +
+                "tablegen --scene for this volume and isovalue, or use the full table.");
+}
+
+// The bands' counters summed into the frame's statistics.
+void addBandCounters(const std::vector<BandCounters>& counters, bool audit_occlusion, RenderStats* out) {
+    RenderStats& st = *out;
+    for (const BandCounters& c : counters) {
+        st.cells_visited += c.cells_visited;
+        st.surface_cells += c.surface_cells;
+        st.backfacing_cells += c.backfacing_cells;
+        st.distinct_entries += c.distinct_entries;
+        st.blocks_visited += c.blocks_visited;
+        st.blocks_occluded += c.blocks_occluded;
+        st.blocks_backfacing += c.blocks_backfacing;
+        st.cells_occluded += c.cells_occluded;
+        st.cells_composited += c.cells_composited;
+        st.projected_area += c.projected_area;
+        st.cells_refined += c.cells_refined;
+        st.table_entries_touched += c.table_entries;
+    }
+    if (audit_occlusion) {
+        st.cells_changing = 0;
+        for (const BandCounters& c : counters) st.cells_changing += int64_t(c.cells_changing);
+    }
+}
+
+// One bit per stored table entry, all clear.
+std::unique_ptr<std::atomic<uint64_t>[]> clearedEntryBits(uint64_t entries) {
+    const size_t words = size_t((entries + 63) / 64);
+    std::unique_ptr<std::atomic<uint64_t>[]> bits(new std::atomic<uint64_t>[words]);
+    for (size_t i = 0; i < words; ++i) bits[i].store(0, std::memory_order_relaxed);
+    return bits;
+}
+
+// Every band traversed on the pool, with its counters (and its pixel events when asked for);
+// the wall and CPU time go to st.
+std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Image& image,
+                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double cpu0 = processCpuSeconds();
+    std::vector<BandCounters> counters(plan.bands);
+    if (events) events->resize(size_t(plan.bands));
+    runTasks(size_t(plan.bands), plan.threads, [&](size_t b) {
+        traverseBand(t, plan.bounds[b], plan.bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
+    });
+    st.traverse_s = secondsSince(t0);
+    st.traverse_cpu_s = processCpuSeconds() - cpu0;
+    return counters;
+}
+
+// The frame's sizes and totals, beside the bands' counters.
+void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, const TableInfo& info,
+                     const IntensityTable& intensity, bool skip, RenderStats& st) {
+    st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
+    st.blocks_total = mb.count();
+    st.blocks_empty = skip ? st.blocks_total - plan.blocks.size() : 0;
+    st.table_entries = info.entries;
+    st.intensity_pages = intensity.pagesAllocated();
+    st.intensity_page_slots = intensity.pageCount();
+    st.width = plan.view.camera.width;
+    st.height = plan.view.camera.height;
+    st.footprint = plan.view.projection.K;
+    st.threads = plan.bands.threads;
+    st.bands = plan.bands.bands;
+}
+
+// With keep_surface_cells, the surface cells t reads: those kept when they were collected for the
+// same isovalue, table and quantization, else collected now.
+void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
+                     Image& image, int threads, std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine)) {
+        kept.reset();
+        return;
+    }
+    SurfaceCellsKey key;
+    key.iso = iso, key.table = &table, key.r = t.r, key.level = t.level, key.quant = opt.quant;
+    if (opt.quant != QuantMode::Cell)
+        key.clamp_step = opt.clamp_step, key.window_lo = opt.window_lo, key.window_hi = opt.window_hi;
+    key.composite = uint8_t(opt.composite), key.normals = uint8_t(opt.normals);
+    if (kept && kept->key == key) {
+        st.surface_cells_kept = "reused";
+    } else {
+        const auto t0 = std::chrono::steady_clock::now();
+        kept.reset();
+        kept = std::make_unique<SurfaceCells>();
+        kept->key = key;
+        kept->has_offset = opt.composite == CompositeMode::Coverage;
+        kept->has_normal = opt.normals != NormalSource::Table;
+        kept->blocks_per_axis = mb.blocks;
+        kept->block_index.assign(mb.count(), -1);
+        // Too many: kept without cells, so that this key's next images do not count them again.
+        kept->too_many = !collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *kept);
+        if (t.cancelled()) {
+            kept.reset();  // partly collected
+            throw RenderCancelled();
+        }
+        st.surface_cells_s = secondsSince(t0);
+        st.surface_cells_kept = "built";
+    }
+    if (kept->too_many) {
+        st.surface_cells_kept = "too-many";
+        return;
+    }
+    st.surface_cells_bytes = kept->bytes();
+    t.surface_cells = kept.get();
+}
+
+}  // namespace
+
+void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out,
+                      std::vector<std::vector<PixelEvent>>* events) {
+    using Clock = std::chrono::steady_clock;
+    const auto t_start = Clock::now();
+    RenderStats st;
+
+    auto t0 = Clock::now();
+    const bool had_blocks = blocks_ != nullptr;
+    const int threads = opt.threads > 0 ? opt.threads : defaultThreadCount();
+    const MinMaxBlocks& mb = blocks(threads);
+    st.blocks_s = had_blocks ? 0.0 : secondsSince(t0);
+
+    const TableInfo& info = table.info();
+    // The options speak physical units; the samples, the blocks and the tables stored ones.
+    const RenderOptions stored = inStoredUnits(volume_, opt);
+    const double iso = std::isnan(stored.iso) ? 0.5 * (mb.data_min + mb.data_max) : stored.iso;
+    st.iso = std::isnan(opt.iso) ? volume_.physicalValue(iso) : opt.iso;
+    if (opt.control) {
+        opt.control->blocks_done.store(0);
+        opt.control->blocks_total.store(0);
+        if (opt.control->cancel.load(std::memory_order_relaxed)) throw RenderCancelled();
+    }
+
+    // The plan (grid, quantization, view, refinement, blocks, bands, buffers), from the straddling
+    // blocks of iso (found once for every view of iso).
+    t0 = Clock::now();
+    if (opt.skip && (!straddling_ || !(straddling_->iso == iso)))
+        straddling_ = std::make_unique<StraddlingBlocks>(findStraddling(mb, iso));
+    FrameInputs in;
+    in.volume = &volume_, in.blocks = &mb, in.part = has_part_ ? &part_ : nullptr, in.table = &table;
+    in.options = &opt, in.stored = &stored, in.iso = iso, in.threads = threads;
+    in.straddling = opt.skip ? straddling_.get() : nullptr;
+    in.image_capacity = image.rgba.capacity();
+    const FramePlan plan = planFrame(in);
+    const double plan_s = secondsSince(t0);
+
+    // The caches and buffers the plan asks for, then the kernel's input from both.
+    t0 = Clock::now();
+    FrameResources res;
+    res.control = opt.control;
+    prepareSamples(plan.quantization, plan.grid, volume_, quantized_, cell_lut_, res);
+    st.quantize_s = secondsSince(t0);
+    t0 = Clock::now();
+    prepareShading(plan, table, opt.lighting, intensity_, normal_shading_, res);
+    st.intensity_reused = res.intensity_reused;
+    const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
+    res.entries_touched = touched.get();
+    prepareBuffers(plan.buffers, plan.view.camera, image, finished_, coverage_, res);
+    Traversal t;
+    fillTraversal(t, plan, res);
+    st.setup_s = plan_s + secondsSince(t0);
+    useSurfaceCells(t, table, opt, mb, iso, image, plan.bands.threads, surface_cells_, st);
+
+    std::vector<IntensityTable::Slot*> cached_slots;
+    BandCounters entry_counters;
+    const auto t_entries = Clock::now();
+    if (t.surface_cells) prepareSurfaceEntries(t, image, plan.bands.threads, cached_slots, entry_counters);
+    const double entries_s = secondsSince(t_entries);
+    if (opt.control) opt.control->blocks_total.store(uint64_t(plan.bands.bands) * t.blocks.size());
+    std::vector<BandCounters> counters = traverseBands(t, plan.bands, image, events, st);
+    if (t.cancelled()) throw RenderCancelled();
+    st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
+    counters.push_back(entry_counters);
+    const Camera& cam = plan.view.camera;
+    if (plan.view.coverage()) {
+        const auto t_resolve = Clock::now();
+        st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
+        st.resolve_s = secondsSince(t_resolve);
+    }
+    if (t.missing.load()) throwMissingEntry(t, info, opt);
+    addBandCounters(counters, opt.audit_occlusion, &st);
+    st.table_answers_nonfinite = t.answers_nonfinite.load();
+    st.table_answers_contradicting = t.answers_contradicting.load();
+    addFrameFigures(mb, plan, info, *t.intensity, opt.skip, st);
+    st.render_s = secondsSince(t_start);
+    if (stats_out) *stats_out = st;
+}
+
+}  // namespace isoplane
