@@ -13,6 +13,7 @@
 #include <ctime>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "common/parallel.h"
@@ -123,8 +124,10 @@ void prepareBuffers(const BufferPlan& b, const Camera& cam, Image& image,
 }
 
 // The kernel's input, every field the plan or the resources decide, in one place. The kept surface
-// cells and their intensity slots come later: they are collected by a traversal filled here.
-void fillTraversal(Traversal& t, const FramePlan& plan, const FrameResources& r) {
+// cells and their intensity slots come later: they are collected by a traversal filled here. The
+// plan's block list, its one large part, moves into the traversal rather than being copied (a copy
+// is a fresh allocation of up to megabytes every frame); the rest of the plan must outlive t.
+void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
     const GridPlan& g = plan.grid;
     t.dims = g.dims, t.cell_origin = g.cell_origin, t.cell_end = g.cell_end, t.global_origin = g.global_origin;
     t.iso = g.iso, t.level = g.level, t.r = g.r;
@@ -148,7 +151,7 @@ void fillTraversal(Traversal& t, const FramePlan& plan, const FrameResources& r)
     }
     t.table = r.table, t.intensity = r.intensity, t.normal_shading = r.normal_shading;
     t.batch_stale_entries = !r.intensity_reused;
-    t.blocks = plan.blocks;
+    t.blocks = std::move(plan.blocks);
     t.entries_touched = r.entries_touched;
     t.clear_image = plan.buffers.reuse_image;
     t.finished_stride = plan.buffers.finished_stride, t.finished = r.finished;
@@ -215,11 +218,11 @@ std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Imag
 }
 
 // The frame's sizes and totals, beside the bands' counters.
-void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, const TableInfo& info,
+void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t blocks_planned, const TableInfo& info,
                      const IntensityTable& intensity, bool skip, RenderStats& st) {
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
-    st.blocks_empty = skip ? st.blocks_total - plan.blocks.size() : 0;
+    st.blocks_empty = skip ? st.blocks_total - blocks_planned : 0;
     st.table_entries = info.entries;
     st.intensity_pages = intensity.pagesAllocated();
     st.intensity_page_slots = intensity.pageCount();
@@ -306,7 +309,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     in.options = &opt, in.stored = &stored, in.iso = iso, in.threads = threads;
     in.straddling = opt.skip ? straddling_.get() : nullptr;
     in.image_capacity = image.rgba.capacity();
-    const FramePlan plan = planFrame(in);
+    FramePlan plan = planFrame(in);  // not const: fillTraversal moves its block list
     const double plan_s = secondsSince(t0);
 
     // The caches and buffers the plan asks for, then the kernel's input from both.
@@ -346,7 +349,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     addBandCounters(counters, opt.audit_occlusion, &st);
     st.table_answers_nonfinite = t.answers_nonfinite.load();
     st.table_answers_contradicting = t.answers_contradicting.load();
-    addFrameFigures(mb, plan, info, *t.intensity, opt.skip, st);
+    addFrameFigures(mb, plan, t.blocks.size(), info, *t.intensity, opt.skip, st);
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;
 }
