@@ -7,8 +7,8 @@
 // What the renderer asks of a camera; a second camera (perspective) must provide each:
 //   1. Cell marker: where a cell projects, as the image position (pixels) of its footprint's
 //      marker. Orthographic: affine in the cell index (cellMarker, render/camera/projection_table.h);
-//      the band kernel (render/traversal.cpp, BlockScan) steps it by CellProjection::step along x,
-//      which relies on that affinity.
+//      the band kernel's volume scan (BlockScan) steps it by CellProjection::step along x, which
+//      relies on that affinity.
 //   2. Block order: a visibility order of the grid's boxes (blocks, the cells of a block, the
 //      sub-cells of a refined cell) for this camera: of two boxes on one ray, the nearer comes
 //      first. Orthographic: nested loops, z outermost, each axis running the way of the sign of
@@ -23,7 +23,7 @@
 //      (render/intensity_table.h) keys its colours and projected areas by d alone and keeps one
 //      entry per tuple for the whole image, the kept surface cells drop a block all of whose cells
 //      face away from d (SurfaceCells::facesAway), the kernel's projected area and back-face test
-//      (traversal.cpp, the fragment geometry) read Traversal::d, and the coverage view
+//      of a tuple (its intensity entry's geometry) read Traversal::d, and the coverage view
 //      (render/coverage.h) has one set of ray constants. With a direction per block those caches
 //      are keyed by the block's direction and the area is computed per cell.
 //   The distributed render's order of z slabs is point 2 applied to slabs (the sign of d[2]).

@@ -210,3 +210,37 @@ TEST_CASE("refinement is planned only with a finite bound, coverage and entry er
     CHECK_THROWS_WITH(planRefinement(table, f.opt, planView(f.opt, f.volume.dims, f.volume.spacing)),
                       Catch::Contains("coverage"));
 }
+
+TEST_CASE("a part of a volume plans the whole volume's camera, grid position and block rectangles") {
+    const Table& table = testTable(8);
+    const RenderOptions opt = viewAt(57, -23, CompositeMode::Coverage);
+    Frame whole(makeSphereVolume(64), table, opt, 2);
+    whole.in.straddling = nullptr;
+    const FramePlan w = planFrame(whole.in);
+
+    VolumePart part;
+    part.full_dims = {64, 64, 64};
+    part.origin = {0, 0, 15};
+    part.cell_lo = {0, 0, 16};
+    part.cell_hi = {63, 63, 32};
+    const Volume slab = makeSphereSlab(64, 15, 34);
+    const MinMaxBlocks mb = buildMinMaxBlocks(slab, {0, 0, 1}, {63, 63, 16}, 1);
+    FrameInputs in = whole.in;
+    in.volume = &slab, in.blocks = &mb, in.part = &part;
+    const FramePlan p = planFrame(in);
+    CHECK(sameBytes(p.view.camera, w.view.camera));
+    CHECK(p.grid.global_origin == part.origin);
+    CHECK(p.grid.first_cell == std::array<size_t, 3>{0, 0, 16});
+    REQUIRE(p.blocks.size() == mb.count());
+    for (const BlockVisit& v : p.blocks) {
+        // The whole volume's block at the same place: two blocks further along z.
+        const BlockVisit* match = nullptr;
+        for (const BlockVisit& u : w.blocks)
+            if (u.bx == v.bx && u.by == v.by && u.bz == v.bz + 2) match = &u;
+        REQUIRE(match != nullptr);
+        CHECK(match->col0 == v.col0);
+        CHECK(match->col1 == v.col1);
+        CHECK(match->row0 == v.row0);
+        CHECK(match->row1 == v.row1);
+    }
+}
