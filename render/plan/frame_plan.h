@@ -134,7 +134,7 @@ struct FramePlan {
     ViewPlan view;
     RefinementPlan refinement;
     std::vector<double> intensity_key;  // intensityGeometryKey(view)
-    std::vector<BlockVisit> blocks;
+    std::vector<BlockVisit> blocks;     // moved into the traversal when it is filled
     BandPlan bands;
     BufferPlan buffers;
 };

@@ -43,7 +43,6 @@ std::string tupleText(const std::array<uint8_t, 8>& v) {
     return s;
 }
 
-
 // What the traversal reads or writes besides the plan: the Renderer's caches brought up to date for
 // this frame, and this frame's buffers.
 struct FrameResources {
