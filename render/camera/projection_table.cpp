@@ -93,24 +93,6 @@ double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double 
     return clippedArea(polygon.data(), polygon.size(), x0, y0, x1, y1);
 }
 
-PixelRect cellRangeFootprint(const CellProjection& P, const std::array<size_t, 3>& first,
-                             const std::array<size_t, 3>& last) {
-    double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
-    for (int a = 0; a < 3; ++a)
-        for (int k = 0; k < 2; ++k) {
-            const double s0 = double(first[size_t(a)]) * P.step[size_t(a)][size_t(k)];
-            const double s1 = double(last[size_t(a)]) * P.step[size_t(a)][size_t(k)];
-            lo[k] += std::min(s0, s1);
-            hi[k] += std::max(s0, s1);
-        }
-    PixelRect r;
-    r.col0 = int(std::floor(lo[0]));
-    r.row0 = int(std::floor(lo[1]));
-    r.col1 = int(std::floor(hi[0])) + P.K - 1;
-    r.row1 = int(std::floor(hi[1])) + P.K - 1;
-    return r;
-}
-
 CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n, double margin) {
     CellProjection cp;
     cp.n = n;

@@ -12,7 +12,10 @@
 // incremental offsets from the first cell).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -60,8 +63,24 @@ struct PixelRect {
 // pixel with a non-zero fraction (or cover bit) of any of those cells lies inside. The marker is
 // affine in the cell index, so its extremes are at the corner cells of the range; the footprint
 // of a marker m holds the pixels floor(m) .. floor(m) + K - 1 on each image axis.
-PixelRect cellRangeFootprint(const CellProjection& P, const std::array<size_t, 3>& first,
-                             const std::array<size_t, 3>& last);
+// Inline: the block order calls it once per block, tens of thousands of times a frame.
+inline PixelRect cellRangeFootprint(const CellProjection& P, const std::array<size_t, 3>& first,
+                                    const std::array<size_t, 3>& last) {
+    double lo[2] = {P.marker0[0], P.marker0[1]}, hi[2] = {P.marker0[0], P.marker0[1]};
+    for (int a = 0; a < 3; ++a)
+        for (int k = 0; k < 2; ++k) {
+            const double s0 = double(first[size_t(a)]) * P.step[size_t(a)][size_t(k)];
+            const double s1 = double(last[size_t(a)]) * P.step[size_t(a)][size_t(k)];
+            lo[k] += std::min(s0, s1);
+            hi[k] += std::max(s0, s1);
+        }
+    PixelRect r;
+    r.col0 = int(std::floor(lo[0]));
+    r.row0 = int(std::floor(lo[1]));
+    r.col1 = int(std::floor(hi[0])) + P.K - 1;
+    r.row1 = int(std::floor(hi[1])) + P.K - 1;
+    return r;
+}
 
 // Throws isoplane::Error if the footprint would exceed 16 x 16 pixels (a scale far above 1).
 // margin > 0 (pixels) makes room for fragments that reach that far beyond the cell's projection
