@@ -70,13 +70,15 @@ QuantizationPlan planQuantization(ScalarType volume_type, const RenderOptions& s
     return q;
 }
 
-ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims, const std::array<double, 3>& spacing) {
+ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
+                  const std::array<double, 3>& spacing) {
     ViewPlan v;
     v.camera = makeCamera(opt.view, full_dims, spacing);
     v.composite = opt.composite;
     v.normals = opt.normals;
     const Camera& cam = v.camera;
-    v.projection = buildCellProjection(cam, spacing, kMarkerSteps, v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0);
+    const double margin = v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0;
+    v.projection = buildCellProjection(cam, spacing, kMarkerSteps, margin);
     if (v.coverage()) v.coverage_view = makeCoverageView(cam, spacing, v.projection);
     const std::array<double, 3> far{double(full_dims[0]) * spacing[0], double(full_dims[1]) * spacing[1],
                                     double(full_dims[2]) * spacing[2]};

@@ -82,7 +82,8 @@ struct ViewPlan {
 };
 // full_dims: the whole volume's dims (a part is drawn with the whole volume's camera). Throws
 // isoplane::Error for a bad view (makeCamera) or a footprint over 16 x 16 pixels.
-ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims, const std::array<double, 3>& spacing);
+ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
+                  const std::array<double, 3>& spacing);
 
 // Refinement (paper section 7): cells whose entry's vector-area error exceeds refine are drawn as
 // 8 sub-cells with a view of half the cell's size.

@@ -88,7 +88,8 @@ void prepareShading(const FramePlan& plan, const Table& table, const Lighting& l
                     FrameResources& r) {
     const ViewPlan& view = plan.view;
     const int range = table.info().r;
-    if (!intensity || intensity->range() != range) intensity = std::make_unique<IntensityTable>(range, lighting, view.d);
+    if (!intensity || intensity->range() != range)
+        intensity = std::make_unique<IntensityTable>(range, lighting, view.d);
     if (view.coverage()) intensity->keepShapes();
     r.intensity_reused = intensity->prepare(lighting, view.d, &table, view.coverage(), plan.refinement.refine,
                                             plan.intensity_key);
