@@ -14,12 +14,12 @@
 
 #include "formats/volume/volume.h"
 #include "formats/image/image.h"
-#include "render/camera/camera.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
 #include "render/normal_shading.h"
 #include "render/quantize.h"
 #include "render/shading.h"
+#include "render/view.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {

@@ -9,12 +9,12 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/coverage.cpp
   ${CMAKE_CURRENT_LIST_DIR}/normal_shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/frame_plan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/partial_image.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/plan/frame_plan.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )
