@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The ground-truth renderer: a ray cast of the trilinear isosurface of the original,
 // unquantized samples (or of the exact surface of a built-in volume), on the pixel grid, camera
-// and lighting that isorender uses (render/camera/camera.h, render/shading.h).
-// docs/reference.md describes what it computes.
+// and lighting that isorender uses (render/view.h, render/shading.h). docs/reference.md describes
+// what it computes.
 //
 // Each pixel is sampled by k x k rays at the centres of a regular k x k grid of sub-pixels, parallel
 // to the view direction. A ray's colour is shade() at its first intersection with the surface, with
@@ -21,7 +21,7 @@
 #include "formats/volume/volume.h"
 #include "formats/image/image.h"
 #include "render/shading.h"
-#include "render/camera/camera.h"
+#include "render/view.h"
 
 namespace isoplane {
 
