@@ -131,7 +131,7 @@ BandPlan planBands(const std::vector<BlockVisit>& blocks, int height, int thread
     BandPlan p;
     threads = audit_occlusion ? 1 : std::min(threads, 256);
     // Two bands per thread, split by the blocks' work, even it out: more bands draw more cells twice
-    // (those on a boundary) for no better balance (docs/renderer.md). One band when single-threaded.
+    // (those on a boundary) for no better balance (docs/design/renderer.md). One band when single-threaded.
     p.bounds = splitBands(blocks, height, threads == 1 ? 1 : 2 * threads);
     p.bands = int(p.bounds.size()) - 1;
     p.threads = std::min(threads, p.bands);
