@@ -11,10 +11,10 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/partial_image.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image)
+include(${CMAKE_CURRENT_LIST_DIR}/cpu/sources.cmake)

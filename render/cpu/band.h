@@ -1,0 +1,59 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The traversal's entry points per sample type and quantization, behind traversal.h's functions.
+// Each (T, kCellQuant) is instantiated in a thin translation unit of its own
+// (render/cpu/band_<type>.cpp, through band_definitions.h), so that the build compiles the
+// instantiations in parallel and a change to one unit recompiles them all at once but each alone
+// is small. dispatchSamples picks the instantiation a traversal's data and quantization need.
+// Internal to the renderer.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "render/traversal.h"
+
+namespace isoplane {
+
+// traverseBand for samples T (the quantized uint8 copy outside cell mode) and cell quantization
+// kCellQuant; the rows already cleared.
+template <class T, bool kCellQuant>
+void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
+                    std::vector<PixelEvent>* log);
+
+// The surface cells of each of the n blocks into counts, stopping early when t.cancelled().
+template <class T, bool kCellQuant>
+void countSurfaceCellsOf(Traversal& t, Image& image, const BlockVisit* blocks, size_t n, uint32_t* counts);
+
+// Fills the kept cells of each of the n blocks with kept[k] >= 0 into out.blocks[kept[k]] and
+// tuples (see collectSurfaceCells), stopping early when t.cancelled().
+template <class T, bool kCellQuant>
+void fillSurfaceCellsOf(Traversal& t, Image& image, const BlockVisit* blocks, const int32_t* kept, size_t n,
+                        SurfaceCells& out, LargeArray<std::array<uint8_t, 8>>& tuples);
+
+// The traversal's sample type T and quantization, as a tag.
+template <class T, bool kCellQuant>
+struct SampleKind {
+    using Type = T;
+    static constexpr bool kCell = kCellQuant;
+};
+
+// f(SampleKind<T, kCellQuant>{}) for t's data and quantization: outside cell mode the data are
+// uint8 (the volume's, or its quantized copy).
+template <class F>
+void dispatchSamples(const Traversal& t, F&& f) {
+    if (!t.cell_quant) return f(SampleKind<uint8_t, false>{});
+    switch (t.type) {
+        case ScalarType::Int8: return f(SampleKind<int8_t, true>{});
+        case ScalarType::UInt8: return f(SampleKind<uint8_t, true>{});
+        case ScalarType::Int16: return f(SampleKind<int16_t, true>{});
+        case ScalarType::UInt16: return f(SampleKind<uint16_t, true>{});
+        case ScalarType::Int32: return f(SampleKind<int32_t, true>{});
+        case ScalarType::UInt32: return f(SampleKind<uint32_t, true>{});
+        case ScalarType::Float32: return f(SampleKind<float, true>{});
+        case ScalarType::Float64: return f(SampleKind<double, true>{});
+    }
+}
+
+}  // namespace isoplane

@@ -1,0 +1,165 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Cell sources: where the band loop (render/cpu/band_loop.h) gets a block's surface cells. Two
+// sources give the same cells in the same order with the same tuples: the volume scan
+// (render/cpu/volume_scan.h) reads the samples, the kept cells (render/cpu/kept_cells.h) read the
+// surface cells collected for an isovalue (surface_cells.h). A source provides
+//   void advance(size_t visit)     before the block of visit `visit` (kept: locate it, prefetch
+//                                  the next one's cells);
+//   bool blockFacesAway() const    every cell of that block faces away (then it is skipped);
+//   int gather(const BlockScan<T>& s, ScanCounts& counts)
+//                                  the block's surface cells in traversal order into s.work, those
+//                                  whose footprint misses the band or is finished left out
+//                                  (placeCell); returns their number.
+// This file holds what both share: a block's scan constants, its cell rows in traversal order,
+// and the placement of a cell's footprint. Internal to the renderer.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+#include "render/cell_samples.h"
+#include "render/cpu/band_context.h"
+#include "render/cpu/occlusion.h"
+#include "render/simd.h"
+
+namespace isoplane {
+
+template <class T>
+struct Rows {
+    const T *p00, *p01, *p10, *p11;  // rows (y, z), (y, z+1), (y+1, z), (y+1, z+1)
+};
+
+// The constants of one block's cell scan, copied into a local: the byte stores of the tuples may
+// alias any object, so values read through the traversal or a unit inside the cell loop would be
+// reloaded after each of them.
+template <class T>
+struct BlockScan {
+    size_t X, Y, XY;
+    const T* data;
+    const T* end;
+    int K, n, W, H, band_lo, band_hi;
+    bool fwd_x, fwd_y, fwd_z, occlusion, keep_values, keep_position, separate_values;
+    void (*load_values)(const void*, size_t, size_t, size_t, double, float*, float*);
+    uint8_t* fin_map;
+    size_t fs;
+    __m128d step_uv, n_pd;
+    __m128i n_max;
+    const CellQuantLut* cell_lut;
+    IntensityTable* intensity;
+    CellWork* work;
+    size_t x0, y0, z0;  // the block's first cell
+    int nx, ny, nz;     // its cells along each axis
+    // Every footprint of the block inside the image and the band, with a pixel to spare
+    // against rounding between the rectangle and the markers: no per-cell tests needed.
+    bool block_inside;
+};
+
+// Block b's scan constants in band ctx; data: the traversed samples (Traversal::data).
+template <class T>
+BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const SeparateSamples& separate, CellWork* work,
+                           const BlockVisit& b) {
+    const Traversal& t = ctx.t;
+    BlockScan<T> s;
+    s.X = t.dims[0], s.Y = t.dims[1], s.XY = s.X * s.Y;
+    s.data = data;
+    s.end = data + s.XY * t.dims[2];
+    const CellProjection& P = ctx.P;
+    s.K = P.K, s.n = P.n, s.W = ctx.W, s.H = ctx.H, s.band_lo = ctx.band_lo, s.band_hi = ctx.band_hi;
+    s.fwd_x = t.d[0] >= 0, s.fwd_y = t.d[1] >= 0, s.fwd_z = t.d[2] >= 0;
+    s.occlusion = ctx.occlusion;
+    s.keep_values = t.normals != NormalSource::Table || t.composite == CompositeMode::Coverage;
+    s.keep_position = t.normals == NormalSource::Central;
+    s.separate_values = t.values != nullptr;
+    s.load_values = separate.values;
+    s.fin_map = ctx.fin_map;
+    s.fs = t.finished_stride;
+    s.step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
+    s.n_pd = _mm_set1_pd(double(s.n));
+    s.n_max = _mm_set1_epi32(s.n - 1);
+    s.cell_lut = t.cell_lut;
+    s.intensity = t.intensity;
+    s.work = work;
+    const std::array<size_t, 3>& co = t.cell_origin;
+    s.x0 = co[0] + size_t(b.bx) * kBlockCells, s.y0 = co[1] + size_t(b.by) * kBlockCells,
+    s.z0 = co[2] + size_t(b.bz) * kBlockCells;
+    s.nx = int(std::min<size_t>(kBlockCells, t.cell_end[0] - s.x0));
+    s.ny = int(std::min<size_t>(kBlockCells, t.cell_end[1] - s.y0));
+    s.nz = int(std::min<size_t>(kBlockCells, t.cell_end[2] - s.z0));
+    s.block_inside = b.col0 >= 1 && b.col1 <= s.W - 2 && b.row0 >= s.band_lo + 1 && b.row1 <= s.band_hi - 2;
+    return s;
+}
+
+// f(ly, lz) for the block's cell rows in traversal order: z outer, y inner, each rising when
+// d's component is >= 0 (traversal.h); the cells of a row follow in x, likewise.
+template <class T, class F>
+void forRowsInOrder(const BlockScan<T>& s, F&& f) {
+    for (int zi = 0; zi < s.nz; ++zi) {
+        const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+        for (int yi = 0; yi < s.ny; ++yi) f(s.fwd_y ? yi : s.ny - 1 - yi, lz);
+    }
+}
+
+// The four sample rows of cell row (y, z) of the block.
+template <class T>
+Rows<T> rowsAt(const BlockScan<T>& s, size_t y, size_t z) {
+    Rows<T> rows;
+    rows.p00 = s.data + s.x0 + s.X * (y + s.Y * z);
+    rows.p01 = rows.p00 + s.XY;
+    rows.p10 = rows.p00 + s.X;
+    rows.p11 = rows.p10 + s.XY;
+    return rows;
+}
+
+// The marker of the block's first cell in cell row (y, z), u and v. From the cell's position in
+// the whole volume (global_origin): a part renders its cells at the same pixels and sub-pixel
+// positions, bit for bit, as the whole volume does.
+template <class T>
+__m128d rowMarker(const BlockScan<T>& s, const CellProjection& P, const std::array<size_t, 3>& g, size_t y, size_t z) {
+    const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
+                      double(s.x0 + g[0]) * P.step[0][0];
+    const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
+                      double(s.x0 + g[0]) * P.step[0][1];
+    return _mm_setr_pd(mu, mv);
+}
+
+// Cell i of a row whose first marker is m_uv: its footprint, sub-pixel position, band ownership
+// and (coverage) exact sub-pixel position in w. False when the footprint misses the band, or when
+// the cell is occluded (counted).
+template <CompositeMode kMode, class T>
+inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, __m128d m_uv, int i, CellWork& w,
+                      ScanCounts& counts) {
+    // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel position, for
+    // u and v at once; the same operations as in scalar form.
+    const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), s.step_uv));
+    const __m128d f_uv = _mm_floor_pd(c_uv);
+    const __m128i fi = _mm_cvttpd_epi32(f_uv);
+    const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
+    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, s.n_pd)), s.n_max);
+    const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
+    bool own = true, inside = true;
+    if (!s.block_inside) {
+        if (fv + s.K <= s.band_lo || fv >= s.band_hi) return false;  // footprint outside the band
+        const int own_row = std::clamp(fv, 0, s.H - 1);
+        own = own_row >= s.band_lo && own_row < s.band_hi;
+        // Whether the footprint lies within the image and the band: only then may pixels be read
+        // and written without checks.
+        inside = fu >= 0 && fu + s.K <= s.W && fv >= s.band_lo && fv + s.K <= s.band_hi;
+    }
+    counts.surface_cells += own;
+    w.fu = fu, w.fv = fv, w.own = own;
+    w.sx = uint8_t(_mm_cvtsi128_si32(si));
+    w.sy = uint8_t(_mm_extract_epi32(si, 1));
+    w.inside = inside;
+    if (s.occlusion && w.inside && footprintFinished<kMode>(s.fin_map, s.fs, P, w.fu, w.fv, w.sx, w.sy)) {
+        counts.cells_occluded += own;
+        return false;
+    }
+    if constexpr (kMode == CompositeMode::Coverage) {
+        w.frac_u = float(_mm_cvtsd_f64(frac_uv));
+        w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
+    }
+    return true;
+}
+
+}  // namespace isoplane

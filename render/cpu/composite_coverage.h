@@ -1,0 +1,142 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The coverage composite step (coverage.h): each visible cell's fragment, the polygon where its
+// plane crosses the dilated cell, as 16 sub-sample masks over its footprint, united with each
+// pixel's mask; the sub-samples it adds take its colour, so a pixel's colour is the mean of its
+// sub-samples' and its alpha reaches exactly 1 with the last one. A refined cell's sub-cells
+// (render/cpu/refinement.h) are drawn the same way at half size. Internal to the renderer.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "render/composite.h"
+#include "render/cpu/entries.h"
+#include "render/cpu/real_normals.h"
+#include "render/cpu/refinement.h"
+#include "render/fragment_masks.h"
+
+namespace isoplane {
+
+template <class T>
+class CoverageComposite {
+public:
+    CoverageComposite(const BandContext& ctx, EntryResolver<CompositeMode::Coverage>& entries,
+                      const RealNormals<T>& normals)
+        : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
+          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(entries), normals_(normals) {}
+
+    // Composites the block's count cells of work in traversal order.
+    void compositeBlock(const CellWork* work, int count) {
+        const CoverageView& view = *t_.coverage_view;
+        // The colour first when it is cheap: the entry's, or the shading of a kept normal.
+        const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
+        // The block's shapes are spread over the pool: start their loads together.
+        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work[k];
+            float alpha_total = 0;
+            uint32_t e;
+            if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
+            const FragmentShape& shape = t_.intensity->shape(w.slot);
+            if (shape.refine) {
+                c_.cells_refined += w.own;
+                c_.cells_changing += compositeSubcells(w);
+                continue;
+            }
+            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
+                                               [&] { return normals_.fragmentColor(w, e, &shape, rho); });
+        }
+    }
+
+private:
+    // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
+    // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
+    // sub-samples it adds take the packed colour colorOf() returns. With eager, the colour is
+    // asked for first and each pixel is written without a branch on its mask; else only once a
+    // mask adds a sub-sample (most fragments behind the front surface add none, and shading may
+    // need a gradient). Returns whether a pixel changed.
+    template <class ColorOf>
+    bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
+                       float fv, bool eager, ColorOf&& colorOf) {
+        const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
+        int rect[4];
+        uint32_t any_added = 0;
+        bool have_color = eager;
+        uint32_t color = eager ? colorOf() : 0;
+        __m128 rgb1 = unpackColor(color);
+        forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
+            const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
+            const uint32_t had = t_.coverage[p], added = m & ~had;
+            any_added |= added;
+            if (!have_color) {
+                if (!added) return;
+                color = colorOf();
+                rgb1 = unpackColor(color);
+                have_color = true;
+            }
+            if (log_ || !eager) {
+                if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
+                return;
+            }
+            compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, had, added, rgb1);
+        });
+        return any_added != 0;
+    }
+
+    // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
+    void compositeSubsamples(size_t p, int col, int row, uint32_t had, uint32_t added, uint32_t color, __m128 rgb1) {
+        const uint32_t now = had | added;
+        t_.coverage[p] = uint16_t(now);
+        if (log_) log_->push_back({uint32_t(p), color, added});
+        // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+        compositeCoverageShare(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
+        if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
+    }
+
+    // compositeSubsamples without a branch on the mask, which no predictor guesses (no pixel
+    // events): a pixel it adds nothing to is written back unchanged (its colour plus 0, its mask,
+    // its finished byte).
+    void compositeSubsamplesAlways(size_t p, int col, int row, uint32_t had, uint32_t added, __m128 rgb1) {
+        const uint32_t now = had | added;
+        t_.coverage[p] = uint16_t(now);
+        float* px = pixels_ + 4 * p;
+        const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
+        const __m128 sum = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share));
+        const __m128 full = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, now == kCoverageFull ? -1 : 0));
+        _mm_storeu_ps(px, _mm_blendv_ps(sum, _mm_set1_ps(1.0f), full));
+        if (fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] |= uint8_t(now == kCoverageFull);
+    }
+
+    // The refined cell w drawn as its sub-cells in visibility order. Returns whether a pixel changed.
+    bool compositeSubcells(const CellWork& w) {
+        const CoverageView& cell_view = *t_.coverage_view;
+        const CoverageView& view = *t_.subcell_view;
+        SubcellLattice lattice;
+        subcellLattice(w.value, lattice);
+        bool changed = false;
+        for (int k = 0; k < 8; ++k) {
+            const std::array<int, 3> o = subcellOrigin(k, t_.d);
+            float sv[8];
+            subcellValues(lattice, o, sv);
+            SubcellFragment f;
+            if (!subcellFragment(t_, sv, w.iso, &f)) continue;
+            const std::array<float, 2> shift = subcellShift(cell_view, o[0], o[1], o[2]);
+            changed |= uniteFragment(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1], false,
+                                     [&] { return subcellColor(t_, f); });
+        }
+        return changed;
+    }
+
+    Traversal& t_;
+    BandCounters& c_;
+    std::vector<PixelEvent>* const log_;
+    const CellProjection& P_;
+    float* const pixels_;
+    const int W_, band_lo_, band_hi_;
+    uint8_t* const fin_map_;
+    EntryResolver<CompositeMode::Coverage>& entries_;
+    const RealNormals<T>& normals_;
+};
+
+}  // namespace isoplane

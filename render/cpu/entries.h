@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Entries: a tuple's intensity entry (paper section 4.2, intensity_table.h), computed once per
+// distinct tuple and image from the table's answer: the back-face test and projected area of the
+// non-uniform transform (section 5.2), the colour, and in coverage mode the fragment's shape or
+// its refinement. A block's stale entries are looked up in one batch before its cells are drawn
+// (Table::lookupFullBatch overlaps the look-ups' cache misses), and before the bands the entries
+// of the kept cells' distinct tuples (prepareEntries). Independent of the sample type: compiled
+// once per compositing operator. Internal to the renderer.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <vector>
+
+#include "render/coverage.h"
+#include "render/cpu/band_context.h"
+
+namespace isoplane {
+
+// Records the first tuple the table had no entry for (Traversal::missing_tuple).
+inline void recordMissing(Traversal& t, const uint8_t q[8]) {
+    if (!t.missing.exchange(true)) {
+        std::lock_guard<std::mutex> lock(t.missing_mutex);
+        std::copy(q, q + 8, t.missing_tuple.begin());
+    }
+}
+
+template <CompositeMode kMode>
+class EntryResolver {
+public:
+    explicit EntryResolver(const BandContext& ctx)
+        : t_(ctx.t), c_(ctx.c), stale_tuples_(8 * kWorkCells), stale_cells_(kWorkCells), stale_found_(kWorkCells) {}
+
+    // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
+    // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
+    bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
+        bool computed = false;
+        *e = t_.intensity->entryAt(w.slot, w.q, alpha,
+                                   [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
+                                   &computed);
+        c_.distinct_entries += computed;
+        if (*e & kIntensityInvisible) {
+            c_.backfacing_cells += w.own && (*e & kIntensityBackfacing);
+            return false;
+        }
+        if constexpr (kMode == CompositeMode::Coverage) *alpha = t_.intensity->shape(w.slot).alpha;
+        if (w.own) {
+            c_.projected_area += *alpha;
+            ++c_.cells_composited;
+        }
+        return true;
+    }
+
+    // The stale entries among a block's count cells of work, looked up together before they are
+    // drawn. Skipped when the last image's entries were kept (Traversal::batch_stale_entries),
+    // where few are stale.
+    void refreshStaleEntries(const CellWork* work, int count) {
+        if (!t_.batch_stale_entries) return;
+        computeStaleEntries(
+            count, [&](int k) { return work[k].slot; }, [&](int k) { return work[k].q; }, false);
+    }
+
+    // The intensity slots of the kept cells' distinct tuples [lo, hi) (Traversal::surface_cells)
+    // into slots, with their entries computed for this image, looked up in batches. A tuple the
+    // table has no entry for is left stale: a cell that reaches it reports it, as in the scan.
+    void prepareEntries(size_t lo, size_t hi, IntensityTable::Slot** slots) {
+        const SurfaceCells& cells = *t_.surface_cells;
+        for (size_t start = lo; start < hi; start += kWorkCells) {
+            const int n = int(std::min(kWorkCells, hi - start));
+            for (int k = 0; k < n; ++k) slots[start + size_t(k)] = t_.intensity->locate(cells.distinct[start + size_t(k)].data());
+            computeStaleEntries(
+                n, [&](int k) { return slots[start + size_t(k)]; },
+                [&](int k) { return cells.distinct[start + size_t(k)].data(); }, true);
+        }
+    }
+
+private:
+    // The stale entries among n slots (at most kWorkCells), slotOf(k) and tupleOf(k) giving the
+    // k-th slot and its tuple, looked up in one batch and computed. A tuple met twice is computed
+    // once: entryAt() computes only a stale entry. With defer_missing, a tuple the table has no
+    // entry for stays stale, for the cell that reaches it to report.
+    template <class SlotOf, class TupleOf>
+    void computeStaleEntries(int n, SlotOf&& slotOf, TupleOf&& tupleOf, bool defer_missing) {
+        IntensityTable* const intensity = t_.intensity;
+        int stale = 0;
+        for (int k = 0; k < n; ++k) {
+            if (intensity->isCurrent(slotOf(k))) continue;
+            std::memcpy(&stale_tuples_[8 * size_t(stale)], tupleOf(k), 8);
+            stale_cells_[size_t(stale++)] = k;
+        }
+        if (stale == 0) return;
+        t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
+        for (int m = 0; m < stale; ++m) {
+            const LookupResult& found = stale_found_[size_t(m)];
+            if (defer_missing && (found.flags & kFlagMissing)) continue;
+            float alpha_unused;
+            bool computed = false;
+            intensity->entryAt(slotOf(stale_cells_[size_t(m)]), &stale_tuples_[8 * size_t(m)], &alpha_unused,
+                               [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
+            c_.distinct_entries += computed;
+        }
+    }
+
+    // Counts a table answer that cannot be right (Traversal::answers_*); false when it is not
+    // finite, which nothing may draw.
+    bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) {
+        const Isoplane& p = found.plane;
+        if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
+            !std::isfinite(p.area)) {
+            t_.answers_nonfinite.fetch_add(1, std::memory_order_relaxed);
+            return false;
+        }
+        bool below = false, above = false;
+        for (int i = 0; i < 8; ++i) below |= tuple[i] < t_.level, above |= tuple[i] > t_.level;
+        const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
+        if (below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))))
+            t_.answers_contradicting.fetch_add(1, std::memory_order_relaxed);
+        return true;
+    }
+
+    // Coverage mode: whether the entry is drawn through its sub-cells (its vector-area error above
+    // Traversal::refine), which decide their own facing.
+    bool refined(const LookupResult& found) const {
+        return t_.refine >= 0 && !(found.flags & kFlagEmpty) &&
+               t_.entry_errors[size_t(found.entry) * t_.entry_error_stride + 2] > t_.refine;
+    }
+
+    // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
+    // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
+    // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
+    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple) {
+        FragmentGeometry g;
+        if (found.flags & kFlagMissing) {
+            recordMissing(t_, tuple);
+            g.flags = kIntensityNoArea;
+            return g;
+        }
+        // Which stored entries this image uses.
+        const uint64_t bit = uint64_t(1) << (found.entry & 63);
+        if (!(t_.entries_touched[found.entry >> 6].fetch_or(bit, std::memory_order_relaxed) & bit))
+            ++c_.table_entries;
+        const Isoplane& plane = found.plane;
+        const float* n = plane.normal;
+        if (!answerLooksRight(found, tuple)) {
+            g.flags = kIntensityNoArea;
+            return g;
+        }
+        if (kMode == CompositeMode::Coverage && refined(found)) {
+            g.has_shape = true;
+            g.shape.refine = 1;
+            g.alpha = float(plane.area * t_.area_factor *
+                            std::fabs(n[0] * t_.inv_spacing[0] * t_.d[0] + n[1] * t_.inv_spacing[1] * t_.d[1] +
+                                      n[2] * t_.inv_spacing[2] * t_.d[2]));
+            g.shaded = false;
+            return g;
+        }
+        // A hole's plane misses the cell, but coverage mode places it through the cell's edge
+        // crossings (coverage.h), so it is drawn there.
+        const bool drawable = plane.area > 0 ||
+                              (kMode == CompositeMode::Coverage && (found.flags & kFlagHole) &&
+                               n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f);
+        if (!drawable) {  // empty, ambiguous, or (with 'add') a hole: nothing to draw
+            g.flags = kIntensityNoArea;
+            return g;
+        }
+        const double ux = n[0] * t_.inv_spacing[0], uy = n[1] * t_.inv_spacing[1], uz = n[2] * t_.inv_spacing[2];
+        const double ud = ux * t_.d[0] + uy * t_.d[1] + uz * t_.d[2];
+        if (!(ud > 0)) {
+            g.flags = kIntensityBackfacing;
+            return g;
+        }
+        const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
+        g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
+        g.alpha = float(plane.area * t_.area_factor * ud);
+        g.shaded = t_.normals == NormalSource::Table;
+        if constexpr (kMode == CompositeMode::Coverage) {
+            g.has_shape = makeFragmentShape(*t_.coverage_view, n, tuple, t_.level, &g.shape);
+            if (!g.has_shape) g.flags = kIntensityNoArea;
+        }
+        return g;
+    }
+
+    Traversal& t_;
+    BandCounters& c_;
+    std::vector<uint8_t> stale_tuples_;
+    std::vector<int> stale_cells_;
+    std::vector<LookupResult> stale_found_;
+};
+
+}  // namespace isoplane

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The kept cells, a cell source (render/cpu/cell_source.h): a block's surface cells read from the
+// cells collected for this isovalue, table and quantization (surface_cells.h) instead of the
+// samples, with their tuples, plane offsets and real normals; the same cells in the same order as
+// the volume scan gives. Only the view-dependent work is left: the footprint, the occlusion test
+// and the intensity slot, read through the cell's distinct-tuple index (Traversal::cached_slots).
+// The next block's cells are located and prefetched while this one is drawn: a view runs through
+// the blocks in another order than they are stored. Internal to the renderer.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "render/cpu/cell_source.h"
+
+namespace isoplane {
+
+// The kept cells of block b of cells, or nullptr when it holds none.
+inline const SurfaceCells::Block* keptBlock(const SurfaceCells& cells, const BlockVisit& b) {
+    const std::array<size_t, 3>& nb = cells.blocks_per_axis;
+    const int32_t k = cells.block_index[b.bx + nb[0] * (b.by + nb[1] * size_t(b.bz))];
+    return k >= 0 ? &cells.blocks[size_t(k)] : nullptr;
+}
+
+template <class T, CompositeMode kMode>
+class KeptCellSource {
+public:
+    // ctx.t.surface_cells must be set.
+    explicit KeptCellSource(const BandContext& ctx) : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells) {
+        next_ = t_.blocks.empty() ? nullptr : keptBlock(cells_, t_.blocks[0]);
+    }
+
+    void advance(size_t visit) {
+        current_ = next_;
+        if (visit + 1 < t_.blocks.size()) {
+            next_ = keptBlock(cells_, t_.blocks[visit + 1]);
+            if (next_) cells_.prefetch(*next_);
+        }
+    }
+    bool blockFacesAway() const { return current_ && cells_.facesAway(*current_, t_.d); }
+
+    int gather(const BlockScan<T>& s, ScanCounts& counts) {
+        const SurfaceCells::Block* const cached = current_;
+        if (!cached) return 0;
+        // The arrays in locals: the stores into the work list may alias anything read through
+        // t_ or cells, which would otherwise be reloaded for every cell.
+        const SurfaceCells& cells = cells_;
+        const uint8_t* const xs = cells.x.data();
+        const uint32_t* const tuples = cells.tuple.data();
+        const std::array<uint8_t, 8>* const distinct = cells.distinct.data();
+        const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
+        const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
+        IntensityTable::Slot* const* const slots = t_.cached_slots;
+        int count = 0;
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const int row = ly + kBlockCells * lz;
+            const uint32_t begin = cached->first + cached->row_start[row];
+            const uint32_t end = cached->first + cached->row_start[row + 1];
+            if (begin == end) return;
+            const __m128d m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            for (uint32_t k = 0; k < end - begin; ++k) {
+                const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
+                CellWork& w = s.work[count];
+                if (!placeCell<kMode>(s, P_, m_uv, xs[c], w, counts)) continue;
+                ++count;
+                const uint32_t tuple = tuples[c];
+                w.slot = slots[tuple];
+                __builtin_prefetch(w.slot);
+                std::memcpy(w.q, distinct[tuple].data(), 8);
+                if (offsets) w.offset = offsets[c];
+                if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
+            }
+        });
+        return count;
+    }
+
+private:
+    const Traversal& t_;
+    const CellProjection& P_;
+    const SurfaceCells& cells_;
+    const SurfaceCells::Block* current_ = nullptr;
+    const SurfaceCells::Block* next_ = nullptr;
+};
+
+}  // namespace isoplane

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The volume scan, a cell source (render/cpu/cell_source.h): a block's surface cells found in the
+// samples (paper section 3: a cell holds surface when its vertices lie on both sides of the
+// level), each quantized to its table tuple (section 3, or per cell, section 5.1) and its
+// intensity slot located. The inside bits of each sample row are computed once per block: a cell
+// row's four sample rows are shared with its neighbours'. The surface-cell collection
+// (render/cpu/surface_collection.h) and the scene tuples (render/scene) scan with the same
+// functions, so the tuples they keep are those the bands would compute. Internal to the renderer.
+#pragma once
+
+#include <cstdint>
+#include <type_traits>
+
+#include "render/cpu/cell_source.h"
+
+namespace isoplane {
+
+// Bit i set when sample i of the row p[0..samples) is above the level (uint8 data: above
+// t.threshold_u8, else above t.iso).
+template <class T>
+inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* end) {
+    if constexpr (std::is_same<T, uint8_t>::value) return aboveBits(p, samples, t.threshold_u8, end);
+    else return aboveBits(p, samples, t.iso);
+}
+
+// The above-bits of the block's (ny + 1) x (nz + 1) sample rows, [z - z0][y - y0].
+using BlockAbove = uint32_t[kBlockCells + 1][kBlockCells + 1];
+template <class T>
+void blockAbove(const Traversal& t, const BlockScan<T>& s, BlockAbove& above) {
+    for (int lz = 0; lz <= s.nz; ++lz)
+        for (int ly = 0; ly <= s.ny; ++ly)
+            above[lz][ly] = rowAbove(t, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);
+}
+
+// The surface cells of cell row (ly, lz) of the block, one bit per cell (bit i: cell x0 + i).
+inline uint32_t rowCells(const BlockAbove& above, int ly, int lz, int nx) {
+    return cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], nx);
+}
+
+// The cell's real samples less its first one (CellWork::value), when its shading or its coverage
+// shape needs them (s.keep_values).
+template <class T>
+inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, CellWork& w) {
+    if (s.keep_values && s.separate_values) {
+        s.load_values(t.values, size_t(rows.p00 - s.data) + size_t(i), s.X, s.XY, t.iso, w.value, &w.iso);
+    } else if (s.keep_values) {
+        const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                        rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+        relativeValues(v, t.iso, w.value, &w.iso);
+    }
+}
+
+// The table tuple q of cell i of the row: per cell (section 5.1) with kCellQuant, else each
+// sample through the quantization table (section 3).
+template <bool kCellQuant, class T>
+inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
+    if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
+        const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                              rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+        quantizeCellU8(*s.cell_lut, v, q);
+    } else if constexpr (kCellQuant) {
+        const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),     double(rows.p10[i]),
+                             double(rows.p11[i]),     double(rows.p00[i + 1]), double(rows.p01[i + 1]),
+                             double(rows.p10[i + 1]), double(rows.p11[i + 1])};
+        quantizeCell(v, t.iso, t.level, t.r, t.below_max, q);
+    } else {
+        q[0] = t.lut[rows.p00[i]], q[1] = t.lut[rows.p01[i]];
+        q[2] = t.lut[rows.p10[i]], q[3] = t.lut[rows.p11[i]];
+        q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
+        q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
+    }
+}
+
+template <class T, bool kCellQuant, CompositeMode kMode>
+class VolumeScanSource {
+public:
+    explicit VolumeScanSource(const BandContext& ctx) : t_(ctx.t), P_(ctx.P) {}
+
+    void advance(size_t) {}
+    bool blockFacesAway() const { return false; }
+
+    // The block's surface cells in traversal order, minus those the finished-pixel map proves
+    // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
+    int gather(const BlockScan<T>& s, ScanCounts& counts) {
+        BlockAbove above;
+        blockAbove(t_, s, above);
+        int count = 0;
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const uint32_t mask = rowCells(above, ly, lz, s.nx);
+            if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, counts);
+        });
+        return count;
+    }
+
+private:
+    // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
+    // from position count in traversal order. Returns the new count.
+    int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        const Rows<T> rows = rowsAt(s, y, z);
+        const __m128d m_uv = rowMarker(s, P_, t_.global_origin, y, z);
+        while (mask) {
+            const int i = takeNextCell(mask, s.fwd_x);
+            CellWork& w = s.work[count];
+            if (!placeCell<kMode>(s, P_, m_uv, i, w, counts)) continue;
+            ++count;
+            if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
+            keepValues(t_, s, rows, i, w);
+            quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
+            w.slot = s.intensity->locate(w.q);
+        }
+        return count;
+    }
+
+    const Traversal& t_;
+    const CellProjection& P_;
+};
+
+}  // namespace isoplane
