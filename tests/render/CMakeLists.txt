@@ -39,3 +39,4 @@ isoplane_add_test(render_renderer_test
 isoplane_add_test(render_renderer_reuse_test
   SOURCES renderer_reuse_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+add_subdirectory(cpu)

@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The volume scan (render/cpu/volume_scan.h), a cell source: every surface cell of the volume
+// once, in traversal order within each block, for views of every sign pattern.
+#include <catch2/catch.hpp>
+
+#include <set>
+#include <tuple>
+
+#include "render/cpu/volume_scan.h"
+#include "tests/render/cpu/cpu_scene.h"
+
+using namespace isoplane;
+using isoplane_test::CpuScene;
+
+namespace {
+
+std::vector<ViewSpec> signViews() {
+    std::vector<ViewSpec> views;
+    for (double az : {30.0, 120.0, 210.0, 300.0})
+        for (double el : {25.0, -25.0}) {
+            ViewSpec v;
+            v.azimuth_deg = az, v.elevation_deg = el;
+            views.push_back(v);
+        }
+    return views;
+}
+
+}  // namespace
+
+TEST_CASE("the volume scan gives each surface cell once, in traversal order", "[cpu][volume_scan]") {
+    for (const ViewSpec& view : signViews()) {
+        CpuScene scene(view);
+        scene.t.normals = NormalSource::Central;  // the scan keeps each cell's position
+        Traversal& t = scene.t;
+        BandCounters counters;
+        const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
+        VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+        std::vector<CellWork> work(kWorkCells);
+        std::set<std::tuple<uint32_t, uint32_t, uint32_t>> seen;
+        ScanCounts counts;
+        size_t cells = 0;
+        for (size_t visit = 0; visit < t.blocks.size(); ++visit) {
+            source.advance(visit);
+            const BlockScan<uint8_t> s = makeBlockScan(ctx, static_cast<const uint8_t*>(t.data),
+                                                       separateSamples(t.values_type), work.data(), t.blocks[visit]);
+            const int n = source.gather(s, counts);
+            for (int k = 0; k < n; ++k) {
+                const CellWork& w = work[size_t(k)];
+                CHECK(seen.insert({w.x, w.y, w.z}).second);
+                CHECK(w.x >= s.x0);
+                CHECK(w.x < s.x0 + size_t(s.nx));
+                if (k == 0) continue;
+                // Rising along each axis whose d component is >= 0, z outermost, x innermost.
+                const CellWork& p = work[size_t(k - 1)];
+                auto key = [&](const CellWork& c) {
+                    return std::make_tuple(t.d[2] >= 0 ? int64_t(c.z) : -int64_t(c.z),
+                                           t.d[1] >= 0 ? int64_t(c.y) : -int64_t(c.y),
+                                           t.d[0] >= 0 ? int64_t(c.x) : -int64_t(c.x));
+                };
+                CHECK(key(p) < key(w));
+            }
+            cells += size_t(n);
+        }
+        CHECK(cells == scene.surfaceCellCount());
+        CHECK(counts.surface_cells == cells);
+        CHECK(counts.cells_occluded == 0);
+    }
+}
+
+TEST_CASE("the volume scan quantizes each cell as quantizeCellU8 does", "[cpu][volume_scan]") {
+    CpuScene scene;
+    scene.t.normals = NormalSource::Central;
+    Traversal& t = scene.t;
+    BandCounters counters;
+    const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
+    VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+    std::vector<CellWork> work(kWorkCells);
+    ScanCounts counts;
+    const uint8_t* v = static_cast<const uint8_t*>(t.data);
+    const size_t X = t.dims[0], Y = t.dims[1];
+    size_t checked = 0;
+    for (size_t visit = 0; visit < t.blocks.size(); ++visit) {
+        source.advance(visit);
+        const BlockScan<uint8_t> s = makeBlockScan(ctx, v, separateSamples(t.values_type), work.data(), t.blocks[visit]);
+        const int n = source.gather(s, counts);
+        for (int k = 0; k < n; ++k) {
+            const CellWork& w = work[size_t(k)];
+            uint8_t samples[8], q[8];
+            for (int i = 0; i < 8; ++i)
+                samples[i] = v[(w.x + (i >> 2 & 1)) + X * ((w.y + (i >> 1 & 1)) + Y * (w.z + (i & 1)))];
+            quantizeCellU8(scene.cell_lut, samples, q);
+            CHECK(std::equal(q, q + 8, w.q));
+            CHECK(w.slot == t.intensity->locate(q));
+            // The real samples less the first one.
+            CHECK(w.value[7] == float(double(samples[7]) - double(samples[0])));
+            ++checked;
+        }
+    }
+    CHECK(checked > 500);
+}
