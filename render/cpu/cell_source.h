@@ -55,37 +55,45 @@ struct BlockScan {
     bool block_inside;
 };
 
-// Block b's scan constants in band ctx; data: the traversed samples (Traversal::data).
+// Block b's scan constants that do not depend on a view: its cells and samples in t's grid, and
+// the quantization; data: the traversed samples (Traversal::data). The view's fields are unset.
 template <class T>
-BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const SeparateSamples& separate, CellWork* work,
-                           const BlockVisit& b) {
-    const Traversal& t = ctx.t;
+BlockScan<T> makeGridScan(const Traversal& t, const T* data, const BlockVisit& b) {
     BlockScan<T> s;
     s.X = t.dims[0], s.Y = t.dims[1], s.XY = s.X * s.Y;
     s.data = data;
     s.end = data + s.XY * t.dims[2];
-    const CellProjection& P = ctx.P;
-    s.K = P.K, s.n = P.n, s.W = ctx.W, s.H = ctx.H, s.band_lo = ctx.band_lo, s.band_hi = ctx.band_hi;
-    s.fwd_x = t.d[0] >= 0, s.fwd_y = t.d[1] >= 0, s.fwd_z = t.d[2] >= 0;
-    s.occlusion = ctx.occlusion;
     s.keep_values = t.normals != NormalSource::Table || t.composite == CompositeMode::Coverage;
     s.keep_position = t.normals == NormalSource::Central;
     s.separate_values = t.values != nullptr;
-    s.load_values = separate.values;
-    s.fin_map = ctx.fin_map;
-    s.fs = t.finished_stride;
-    s.step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
-    s.n_pd = _mm_set1_pd(double(s.n));
-    s.n_max = _mm_set1_epi32(s.n - 1);
     s.cell_lut = t.cell_lut;
-    s.intensity = t.intensity;
-    s.work = work;
     const std::array<size_t, 3>& co = t.cell_origin;
     s.x0 = co[0] + size_t(b.bx) * kBlockCells, s.y0 = co[1] + size_t(b.by) * kBlockCells,
     s.z0 = co[2] + size_t(b.bz) * kBlockCells;
     s.nx = int(std::min<size_t>(kBlockCells, t.cell_end[0] - s.x0));
     s.ny = int(std::min<size_t>(kBlockCells, t.cell_end[1] - s.y0));
     s.nz = int(std::min<size_t>(kBlockCells, t.cell_end[2] - s.z0));
+    return s;
+}
+
+// Block b's scan constants in band ctx (makeGridScan and the view's, the band's and the work list's).
+template <class T>
+BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const SeparateSamples& separate, CellWork* work,
+                           const BlockVisit& b) {
+    const Traversal& t = ctx.t;
+    BlockScan<T> s = makeGridScan(t, data, b);
+    const CellProjection& P = ctx.P;
+    s.K = P.K, s.n = P.n, s.W = ctx.W, s.H = ctx.H, s.band_lo = ctx.band_lo, s.band_hi = ctx.band_hi;
+    s.fwd_x = t.d[0] >= 0, s.fwd_y = t.d[1] >= 0, s.fwd_z = t.d[2] >= 0;
+    s.occlusion = ctx.occlusion;
+    s.load_values = separate.values;
+    s.fin_map = ctx.fin_map;
+    s.fs = t.finished_stride;
+    s.step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
+    s.n_pd = _mm_set1_pd(double(s.n));
+    s.n_max = _mm_set1_epi32(s.n - 1);
+    s.intensity = t.intensity;
+    s.work = work;
     s.block_inside = b.col0 >= 1 && b.col1 <= s.W - 2 && b.row0 >= s.band_lo + 1 && b.row1 <= s.band_hi - 2;
     return s;
 }

@@ -8,6 +8,7 @@
 // functions, so the tuples they keep are those the bands would compute. Internal to the renderer.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <type_traits>
 
@@ -69,6 +70,33 @@ inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<
         q[4] = t.lut[rows.p00[i + 1]], q[5] = t.lut[rows.p01[i + 1]];
         q[6] = t.lut[rows.p10[i + 1]], q[7] = t.lut[rows.p11[i + 1]];
     }
+}
+
+// f(q) for the tuple q of every surface cell of t's grid (dims, cell_origin, cell_end) and
+// quantization, without a view: the blocks in ascending (bz, by, bx), the cells of a block in
+// rising z, y and x. The cells and tuples are those the bands draw.
+template <class T, bool kCellQuant, class F>
+void forEachSurfaceTuple(const Traversal& t, F&& f) {
+    std::array<size_t, 3> blocks;
+    for (int a = 0; a < 3; ++a) blocks[a] = (t.cell_end[a] - t.cell_origin[a] + kBlockCells - 1) / kBlockCells;
+    BlockVisit b{};
+    for (b.bz = 0; b.bz < blocks[2]; ++b.bz)
+        for (b.by = 0; b.by < blocks[1]; ++b.by)
+            for (b.bx = 0; b.bx < blocks[0]; ++b.bx) {
+                const BlockScan<T> s = makeGridScan(t, static_cast<const T*>(t.data), b);
+                BlockAbove above;
+                blockAbove(t, s, above);
+                for (int lz = 0; lz < s.nz; ++lz)
+                    for (int ly = 0; ly < s.ny; ++ly) {
+                        uint32_t mask = rowCells(above, ly, lz, s.nx);
+                        const Rows<T> rows = rowsAt(s, s.y0 + size_t(ly), s.z0 + size_t(lz));
+                        while (mask) {
+                            uint8_t q[8];
+                            quantizeTuple<kCellQuant>(t, s, rows, takeNextCell(mask, true), q);
+                            f(static_cast<const uint8_t*>(q));
+                        }
+                    }
+            }
 }
 
 template <class T, bool kCellQuant, CompositeMode kMode>

@@ -1,38 +1,59 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Surface-cell tuples of a volume (render/scene/scene_tuples.h). One pass over the cells; the
-// quantization follows render/renderer.cpp's set-up of each mode.
+// Surface-cell tuples of a volume (render/scene/scene_tuples.h). The cells and their tuples come
+// from the traversal's own volume scan (render/cpu/volume_scan.h) on a traversal whose
+// quantization is set up as render/renderer.cpp sets up each mode, so the tuples are those the
+// bands look up.
 #include "render/scene/scene_tuples.h"
 
 #include <algorithm>
 #include <cmath>
 
+#include "render/cpu/band.h"
+#include "render/cpu/volume_scan.h"
 #include "runtime/indexing.h"
 
 namespace isoplane {
 namespace {
 
-template <class T>
-void collect(const Volume& vol, const T* data, double iso, const RenderOptions& opt, const QuantMap* map, int r,
-             double level, std::vector<uint32_t>& keys, uint64_t& surface) {
-    const size_t X = vol.dims[0], Y = vol.dims[1], Z = vol.dims[2];
-    const int below_max = int(std::floor(level));
-    for (size_t z = 0; z + 1 < Z; ++z)
-        for (size_t y = 0; y + 1 < Y; ++y)
-            for (size_t x = 0; x + 1 < X; ++x) {
-                double v[8];
-                bool above = false, below = false;
-                for (int k = 0; k < 8; ++k) {
-                    v[k] = double(data[(x + ((k >> 2) & 1)) + X * ((y + ((k >> 1) & 1)) + Y * (z + (k & 1)))]);
-                    (v[k] > iso ? above : below) = true;
-                }
-                if (!(above && below)) continue;
-                ++surface;
-                uint8_t q[8];
-                if (opt.quant == QuantMode::Cell) quantizeCell(v, iso, level, r, below_max, q);
-                else
-                    for (int k = 0; k < 8; ++k) q[k] = quantize(*map, v[k]);
-                keys.push_back(tupleKey(q));
-            }
+// Largest integer threshold t with (v > t) == (v > iso) for every integer v in 0..255, clamped to
+// -1 (every sample inside) .. 255 (none): the uint8 scan's inside test.
+int uint8Threshold(double iso) {
+    if (iso < 0) return -1;
+    if (iso >= 255) return 255;
+    return int(std::floor(iso));
+}
+
+// The quantization of t for the volume in options' mode, as the renderer sets it up: cell mode
+// reads the volume (uint8 through cell_lut); clamp and scale map uint8 samples through t.lut and
+// quantize a copy of other types into quantized.
+void setUpScan(Traversal& t, const Volume& vol, const RenderOptions& opt, const QuantMap& map, double level,
+               CellQuantLut& cell_lut, std::vector<uint8_t>& quantized) {
+    t.dims = vol.dims;
+    for (int a = 0; a < 3; ++a) t.cell_end[a] = vol.dims[a] > 1 ? vol.dims[a] - 1 : 0;
+    if (opt.quant == QuantMode::Cell) {
+        t.cell_quant = true;
+        t.data = vol.data;
+        t.type = vol.type;
+        t.below_max = int(std::floor(level));
+        t.threshold_u8 = uint8Threshold(t.iso);
+        if (vol.type == ScalarType::UInt8) {
+            cell_lut = buildCellQuantLut(t.iso, level, t.r);
+            t.cell_lut = &cell_lut;
+        }
+        return;
+    }
+    t.below_max = map.below_max;
+    t.type = ScalarType::UInt8;
+    if (vol.type == ScalarType::UInt8) {
+        t.lut = buildQuantLut(map);
+        t.data = vol.data;
+        t.threshold_u8 = uint8Threshold(t.iso);
+    } else {
+        quantized = quantizeVolume(vol, map);
+        for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
+        t.data = quantized.data();
+        t.threshold_u8 = map.below_max;
+    }
 }
 
 }  // namespace
@@ -49,16 +70,16 @@ SceneTuples sceneTuples(const Volume& vol, const RenderOptions& physical, int r,
     if (opt.quant == QuantMode::Scale)
         map = makeScaleMap(out.iso, level, r, std::isnan(opt.window_lo) ? lo : opt.window_lo,
                            std::isnan(opt.window_hi) ? hi : opt.window_hi);
-    switch (vol.type) {
-        case ScalarType::Int8: collect(vol, vol.as<int8_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::UInt8: collect(vol, vol.as<uint8_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::Int16: collect(vol, vol.as<int16_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::UInt16: collect(vol, vol.as<uint16_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::Int32: collect(vol, vol.as<int32_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::UInt32: collect(vol, vol.as<uint32_t>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::Float32: collect(vol, vol.as<float>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-        case ScalarType::Float64: collect(vol, vol.as<double>(), out.iso, opt, &map, r, level, out.keys, out.surface_cells); break;
-    }
+    Traversal t;
+    t.iso = out.iso, t.level = level, t.r = r;
+    CellQuantLut cell_lut;
+    std::vector<uint8_t> quantized;
+    setUpScan(t, vol, opt, map, level, cell_lut, quantized);
+    dispatchSamples(t, [&](auto kind) {
+        using K = decltype(kind);
+        forEachSurfaceTuple<typename K::Type, K::kCell>(t, [&](const uint8_t* q) { out.keys.push_back(tupleKey(q)); });
+    });
+    out.surface_cells = out.keys.size();
     // One key per surface cell (4 bytes each), then counted: sort and run-length.
     std::sort(out.keys.begin(), out.keys.end());
     size_t distinct = 0;

@@ -98,3 +98,32 @@ TEST_CASE("the volume scan quantizes each cell as quantizeCellU8 does", "[cpu][v
     }
     CHECK(checked > 500);
 }
+
+TEST_CASE("the scan without a view gives the band scan's tuples", "[cpu][volume_scan]") {
+    CpuScene scene;
+    Traversal& t = scene.t;
+    std::multiset<std::array<uint8_t, 8>> viewless, banded;
+    forEachSurfaceTuple<uint8_t, true>(t, [&](const uint8_t* q) {
+        std::array<uint8_t, 8> a;
+        std::copy(q, q + 8, a.begin());
+        viewless.insert(a);
+    });
+    BandCounters counters;
+    const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
+    VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+    std::vector<CellWork> work(kWorkCells);
+    ScanCounts counts;
+    for (size_t visit = 0; visit < t.blocks.size(); ++visit) {
+        source.advance(visit);
+        const int n = source.gather(makeBlockScan(ctx, static_cast<const uint8_t*>(t.data), separateSamples(t.values_type),
+                                                  work.data(), t.blocks[visit]),
+                                    counts);
+        for (int k = 0; k < n; ++k) {
+            std::array<uint8_t, 8> a;
+            std::copy(work[size_t(k)].q, work[size_t(k)].q + 8, a.begin());
+            banded.insert(a);
+        }
+    }
+    CHECK(viewless.size() == scene.surfaceCellCount());
+    CHECK(viewless == banded);
+}
