@@ -16,11 +16,17 @@
 
 namespace isoplane {
 
-// traverseBand for samples T (the quantized uint8 copy outside cell mode) and cell quantization
-// kCellQuant; the rows already cleared.
+// traverseBand by the volume scan, for samples T (the quantized uint8 copy outside cell mode) and
+// cell quantization kCellQuant; the rows already cleared.
 template <class T, bool kCellQuant>
 void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                     std::vector<PixelEvent>* log);
+
+// traverseBand from the kept cells (t.surface_cells), whatever the sample type: they read no
+// samples (their tuples, offsets and normals are kept, and refinement, which reads samples, does
+// not keep cells), so their band loop is compiled once per operator (render/cpu/band_kept.cpp).
+void traverseKeptBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
+                      std::vector<PixelEvent>* log);
 
 // The surface cells of each of the n blocks into counts, stopping early when t.cancelled().
 template <class T, bool kCellQuant>

@@ -13,8 +13,12 @@ namespace isoplane {
 template <class T, bool kCellQuant>
 void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                     std::vector<PixelEvent>* log) {
-    if (t.composite == CompositeMode::Add) BandLoop<T, kCellQuant, CompositeMode::Add>(t, row0, row1, image, counters, log).run();
-    else BandLoop<T, kCellQuant, CompositeMode::Coverage>(t, row0, row1, image, counters, log).run();
+    constexpr CompositeMode kAdd = CompositeMode::Add, kCoverage = CompositeMode::Coverage;
+    if (t.composite == kAdd)
+        BandLoop<T, kCellQuant, kAdd, VolumeScanSource<T, kCellQuant, kAdd>>(t, row0, row1, image, counters, log).run();
+    else
+        BandLoop<T, kCellQuant, kCoverage, VolumeScanSource<T, kCellQuant, kCoverage>>(t, row0, row1, image, counters, log)
+            .run();
 }
 
 template <class T, bool kCellQuant>

@@ -22,23 +22,19 @@
 
 namespace isoplane {
 
-template <class T, bool kCellQuant, CompositeMode kMode>
+// Source: the cell source (cell_source.h), VolumeScanSource<T, kCellQuant, kMode> or
+// KeptCellSource<T, kMode>.
+template <class T, bool kCellQuant, CompositeMode kMode, class Source>
 class BandLoop {
 public:
     // Draws rows [row0, row1) of image (see traverseBand), counting into counters.
     BandLoop(Traversal& t, int row0, int row1, Image& image, BandCounters& counters, std::vector<PixelEvent>* log)
         : ctx_(t, row0, row1, image, counters, log), data_(static_cast<const T*>(t.data)),
-          separate_(separateSamples(t.values_type)), work_(kWorkCells), entries_(ctx_), normals_(t, data_),
-          composite_(ctx_, entries_, normals_) {}
+          separate_(separateSamples(t.values_type)), work_(kWorkCells), composite_(ctx_, data_) {}
 
     void run() {
-        if (ctx_.t.surface_cells) {
-            KeptCellSource<T, kMode> source(ctx_);
-            runWith(source);
-        } else {
-            VolumeScanSource<T, kCellQuant, kMode> source(ctx_);
-            runWith(source);
-        }
+        Source source(ctx_);
+        runWith(source);
         ctx_.c.surface_cells += counts_.surface_cells;
         ctx_.c.cells_occluded += counts_.cells_occluded;
     }
@@ -46,7 +42,6 @@ public:
 private:
     using Composite = std::conditional_t<kMode == CompositeMode::Add, AddComposite<T>, CoverageComposite<T>>;
 
-    template <class Source>
     void runWith(Source& source) {
         const Traversal& t = ctx_.t;
         BandCounters& c = ctx_.c;
@@ -68,7 +63,7 @@ private:
                 continue;
             }
             const int count = source.gather(enterBlock(b, owner), counts_);
-            entries_.refreshStaleEntries(work_.data(), count);
+            composite_.entries().refreshStaleEntries(work_.data(), count);
             composite_.compositeBlock(work_.data(), count);
         }
         if (t.blocks_done) t.blocks_done->fetch_add(t.blocks.size() % kControlStride, std::memory_order_relaxed);
@@ -94,8 +89,6 @@ private:
     const T* const data_;
     const SeparateSamples separate_;
     std::vector<CellWork> work_;
-    EntryResolver<kMode> entries_;
-    RealNormals<T> normals_;
     Composite composite_;
     ScanCounts counts_;
 };

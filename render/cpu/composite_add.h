@@ -47,9 +47,12 @@ inline void compositeFootprint(float* line, size_t stride, const float* frac, __
 template <class T>
 class AddComposite {
 public:
-    AddComposite(const BandContext& ctx, EntryResolver<CompositeMode::Add>& entries, const RealNormals<T>& normals)
+    AddComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
-          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(entries), normals_(normals) {}
+          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
+
+    // The entries the block's cells read, to refresh before compositeBlock.
+    EntryResolver<CompositeMode::Add>& entries() { return entries_; }
 
     // Composites the block's count cells of work in traversal order; their table slots were
     // prefetched by the cell source, so the misses of one block overlap instead of queueing.
@@ -131,8 +134,9 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
-    EntryResolver<CompositeMode::Add>& entries_;
-    const RealNormals<T>& normals_;
+    // Owned rather than referred to: one load less per cell on the hot path.
+    EntryResolver<CompositeMode::Add> entries_;
+    const RealNormals<T> normals_;
 };
 
 }  // namespace isoplane

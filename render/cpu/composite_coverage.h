@@ -20,10 +20,12 @@ namespace isoplane {
 template <class T>
 class CoverageComposite {
 public:
-    CoverageComposite(const BandContext& ctx, EntryResolver<CompositeMode::Coverage>& entries,
-                      const RealNormals<T>& normals)
+    CoverageComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
-          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(entries), normals_(normals) {}
+          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
+
+    // The entries the block's cells read, to refresh before compositeBlock.
+    EntryResolver<CompositeMode::Coverage>& entries() { return entries_; }
 
     // Composites the block's count cells of work in traversal order.
     void compositeBlock(const CellWork* work, int count) {
@@ -135,8 +137,9 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
-    EntryResolver<CompositeMode::Coverage>& entries_;
-    const RealNormals<T>& normals_;
+    // Owned rather than referred to: one load less per cell on the hot path.
+    EntryResolver<CompositeMode::Coverage> entries_;
+    const RealNormals<T> normals_;
 };
 
 }  // namespace isoplane

@@ -4,6 +4,7 @@
 target_sources(isoplane_render PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/refinement.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/band_kept.cpp
   ${CMAKE_CURRENT_LIST_DIR}/band_quantized.cpp
   ${CMAKE_CURRENT_LIST_DIR}/band_uint8.cpp
   ${CMAKE_CURRENT_LIST_DIR}/band_int8.cpp

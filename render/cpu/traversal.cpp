@@ -66,10 +66,14 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
-    dispatchSamples(t, [&](auto kind) {
-        using K = decltype(kind);
-        traverseBandOf<typename K::Type, K::kCell>(t, row0, row1, image, counters, log);
-    });
+    if (t.surface_cells) {
+        traverseKeptBand(t, row0, row1, image, counters, log);
+    } else {
+        dispatchSamples(t, [&](auto kind) {
+            using K = decltype(kind);
+            traverseBandOf<typename K::Type, K::kCell>(t, row0, row1, image, counters, log);
+        });
+    }
     out = counters;
 }
 

@@ -62,7 +62,9 @@ TEST_CASE("a band loop draws only its own rows", "[cpu][band_loop]") {
     CpuScene scene;
     const int h = scene.t.height, lo = h / 3, hi = 2 * h / 3;
     BandCounters c;
-    BandLoop<uint8_t, true, CompositeMode::Add>(scene.t, lo, hi, scene.image, c, nullptr).run();
+    BandLoop<uint8_t, true, CompositeMode::Add, VolumeScanSource<uint8_t, true, CompositeMode::Add>>(scene.t, lo, hi,
+                                                                                          scene.image, c, nullptr)
+        .run();
     double inside = 0, outside = 0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < scene.image.width; ++x) (y >= lo && y < hi ? inside : outside) += scene.image.pixel(x, y)[3];
