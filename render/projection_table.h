@@ -34,7 +34,7 @@ struct CellProjection {
     std::vector<float> fraction;              // n*n*K*K (+4 padding): [(sy*n + sx)*K*K + row*K + col]
     // For K <= 4, per marker position and footprint row, the byte mask of the columns with a
     // non-zero fraction (byte col = 0x01): n*n*K words, [(sy*n + sx)*K + row]. It lets the
-    // traversal test four bytes of its finished-pixel map at once (traversal.cpp).
+    // traversal test four bytes of its finished-pixel map at once (render/cpu/occlusion.h).
     std::vector<uint32_t> cover;
 
     const float* fractions(int sx, int sy) const { return &fraction[size_t(sy * n + sx) * K * K]; }

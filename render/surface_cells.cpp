@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The surface cells kept for a sequence of views (surface_cells.h): the key and the back-face
-// test of a block. The cells themselves are collected by the traversal (traversal.cpp), which
-// reads them with the same code it uses for the volume's samples.
+// test of a block. The cells themselves are collected by the traversal
+// (render/cpu/surface_collection.h) with the same scan the bands use for the volume's samples.
 #include "render/surface_cells.h"
 
 #include <algorithm>

@@ -16,7 +16,8 @@
 // Memory: 5 bytes a surface cell with the paper's pipeline and 21 with the coverage pipeline's
 // offsets and real normals, 8 bytes a distinct tuple, 192 bytes a block holding cells and 4 bytes
 // a min-max block (the sphere 512: 1.09 M cells, 18 k distinct tuples; 7 and 25 MB).
-// Internal to the renderer: renderer.cpp builds and keeps it, traversal.cpp reads it.
+// Internal to the renderer: renderer.cpp keeps it, render/cpu/surface_collection.h fills it and
+// render/cpu/kept_cells.h reads it.
 #pragma once
 
 #include <array>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Refinement (render/traversal.cpp, paper section 7): cells whose table entry's error exceeds the
+// Refinement (render/cpu/refinement.h, paper section 7): cells whose table entry's error exceeds the
 // bound are drawn as sub-cells. Needs a table with the entry-error section (tablegen/entry_error.h).
 #include <catch2/catch.hpp>
 
