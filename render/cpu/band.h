@@ -1,9 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The traversal's entry points per sample type and quantization, behind traversal.h's functions.
-// Each (T, kCellQuant) is instantiated in a thin translation unit of its own
-// (render/cpu/band_<type>.cpp, through band_definitions.h), so that the build compiles the
-// instantiations in parallel and a change to one unit recompiles them all at once but each alone
-// is small. dispatchSamples picks the instantiation a traversal's data and quantization need.
+// The (T, kCellQuant) pairs are instantiated through band_definitions.h in two translation units
+// of about equal size (render/cpu/band_narrow.cpp, band_wide.cpp), which a build compiles side by
+// side. dispatchSamples picks the instantiation a traversal's data and quantization need.
 // Internal to the renderer.
 #pragma once
 
@@ -24,7 +23,7 @@ void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters
 
 // traverseBand from the kept cells (t.surface_cells), whatever the sample type: they read no
 // samples (their tuples, offsets and normals are kept, and refinement, which reads samples, does
-// not keep cells), so their band loop is compiled once per operator (render/cpu/band_kept.cpp).
+// not keep cells), so their band loop is compiled once per operator (render/cpu/band_wide.cpp).
 void traverseKeptBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                       std::vector<PixelEvent>* log);
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The definitions of render/cpu/band.h's entry points, included only by the thin translation
-// units that instantiate them (render/cpu/band_<type>.cpp): ISOPLANE_CPU_BAND_INSTANCES(T, cell)
+// units that instantiate them (render/cpu/band_narrow.cpp, band_wide.cpp): ISOPLANE_CPU_BAND_INSTANCES(T, cell)
 // instantiates all three for one sample type and quantization.
 #pragma once
 

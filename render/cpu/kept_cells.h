@@ -51,6 +51,7 @@ public:
         const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
         const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
         IntensityTable::Slot* const* const slots = t_.cached_slots;
+        ScanCounts block;  // in a local, for the same reason
         int count = 0;
         forRowsInOrder(s, [&](int ly, int lz) {
             const int row = ly + kBlockCells * lz;
@@ -61,7 +62,7 @@ public:
             for (uint32_t k = 0; k < end - begin; ++k) {
                 const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
                 CellWork& w = s.work[count];
-                if (!placeCell<kMode>(s, P_, m_uv, xs[c], w, counts)) continue;
+                if (!placeCell<kMode>(s, P_, m_uv, xs[c], w, block)) continue;
                 ++count;
                 const uint32_t tuple = tuples[c];
                 w.slot = slots[tuple];
@@ -71,6 +72,8 @@ public:
                 if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
             }
         });
+        counts.surface_cells += block.surface_cells;
+        counts.cells_occluded += block.cells_occluded;
         return count;
     }
 

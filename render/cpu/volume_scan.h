@@ -112,11 +112,15 @@ public:
     int gather(const BlockScan<T>& s, ScanCounts& counts) {
         BlockAbove above;
         blockAbove(t_, s, above);
+        // Counted in a local: the tuples' byte stores may alias the caller's counters.
+        ScanCounts block;
         int count = 0;
         forRowsInOrder(s, [&](int ly, int lz) {
             const uint32_t mask = rowCells(above, ly, lz, s.nx);
-            if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, counts);
+            if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, block);
         });
+        counts.surface_cells += block.surface_cells;
+        counts.cells_occluded += block.cells_occluded;
         return count;
     }
 

@@ -1,9 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The traversal from the kept cells (render/cpu/band.h), once per compositing operator. The
-// sample type parameter is uint8_t for every volume: nothing in this loop reads t.data through it
-// (the kept cells hold what the samples would give; RealNormals reads samples only without kept
-// cells, refinement only in a traversal that keeps none).
+// The traversal's instantiations for 32- and 64-bit samples in cell mode (render/cpu/band.h), and
+// the kept cells' band loop, once per operator: the kept cells read no samples (their tuples,
+// offsets and normals are kept, and refinement, which reads samples, keeps no cells), so the loop's
+// sample type parameter is uint8_t for every volume and nothing reads t.data through it. See
+// render/cpu/band_narrow.cpp for why two units.
 #include "render/cpu/band_definitions.h"
+
+ISOPLANE_CPU_BAND_INSTANCES(int32_t, true)
+ISOPLANE_CPU_BAND_INSTANCES(uint32_t, true)
+ISOPLANE_CPU_BAND_INSTANCES(float, true)
+ISOPLANE_CPU_BAND_INSTANCES(double, true)
 
 namespace isoplane {
 

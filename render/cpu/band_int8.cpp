@@ -1,5 +1,0 @@
-// SPDX-License-Identifier: BSD-3-Clause
-// The traversal of int8 samples (render/cpu/band.h), in a translation unit of its own.
-#include "render/cpu/band_definitions.h"
-
-ISOPLANE_CPU_BAND_INSTANCES(int8_t, true)

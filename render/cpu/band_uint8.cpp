@@ -1,5 +1,0 @@
-// SPDX-License-Identifier: BSD-3-Clause
-// The traversal of uint8 samples in cell mode (render/cpu/band.h), in a translation unit of its own.
-#include "render/cpu/band_definitions.h"
-
-ISOPLANE_CPU_BAND_INSTANCES(uint8_t, true)
