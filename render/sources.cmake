@@ -13,7 +13,6 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/traversal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ops/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
@@ -21,3 +20,4 @@ add_library(isoplane_render STATIC
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(isoplane_render PUBLIC isoplane_parallel isoplane_runtime isoplane_volume isoplane_image
                       isoplane_render_stats)
+include(${CMAKE_CURRENT_LIST_DIR}/cpu/sources.cmake)
