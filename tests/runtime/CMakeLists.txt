@@ -45,3 +45,7 @@ set_tests_properties(reference_reader_test PROPERTIES FIXTURES_REQUIRED referenc
 if(ISOPLANE_TEST_HOST_ENV)
   set_property(TEST reference_reader_test APPEND PROPERTY ENVIRONMENT ${ISOPLANE_TEST_HOST_ENV})
 endif()
+# What the table cache checks before it trusts an entry (owner, mode, size, key, checksum tier).
+isoplane_add_test(runtime_table_cache_acceptance_test
+  SOURCES table_cache_acceptance_test.cpp
+  LIBS isoplane_runtime isoplane_tablegen)
