@@ -39,3 +39,18 @@ isoplane_add_test(render_renderer_test
 isoplane_add_test(render_renderer_reuse_test
   SOURCES renderer_reuse_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+# The coverage operator's contracts: the footprint's bounds hold every covered pixel; crack
+# closing fills exactly the pixels its rule names.
+isoplane_add_test(render_coverage_bounds_test SOURCES coverage_bounds_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_coverage_cracks_test SOURCES coverage_cracks_test.cpp LIBS isoplane_render)
+# What the kept surface cells are keyed by, and that a change of any of it collects them again.
+isoplane_add_test(render_surface_cells_key_test SOURCES surface_cells_key_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_renderer_kept_cells_test
+  SOURCES renderer_kept_cells_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
+# The refinement's sub-cells: their view, their offsets, their masks in the parent's coordinates.
+isoplane_add_test(render_coverage_subcell_test SOURCES coverage_subcell_test.cpp LIBS isoplane_render)
+# Partial images replayed in visibility order, with N simulated parts in one process.
+isoplane_add_test(render_partial_image_replay_test
+  SOURCES partial_image_replay_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
