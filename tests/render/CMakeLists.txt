@@ -54,3 +54,6 @@ isoplane_add_test(render_coverage_subcell_test SOURCES coverage_subcell_test.cpp
 isoplane_add_test(render_partial_image_replay_test
   SOURCES partial_image_replay_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+isoplane_add_test(render_renderer_kept_quantization_test
+  SOURCES renderer_kept_quantization_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)

@@ -147,3 +147,28 @@ TEST_CASE("coverage bounds: the rectangle follows the marker's position on each 
     CHECK(moved_u > 20);
     CHECK(moved_v > 20);
 }
+
+TEST_CASE("coverage bounds: a sub-cell's bounds lie within its half-size projection", "[coverage][refine]") {
+    // A sub-cell's screen offsets from its vertex 0 are half its parent's: its dilated corners
+    // project inside half the parent's dilated box, and so must every bound.
+    for (const auto& spec : {ViewSpec{30, 20, false, {0, 0, -1}, 1.0}, ViewSpec{-120, 50, false, {0, 0, -1}, 1.4}}) {
+        const Scene scene = makeScene(spec, {1, 1, 1});
+        const CoverageView sub = makeSubcellView(scene.view, scene.K);
+        double box[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
+        for (const auto& c : scene.view.corner_screen) {
+            box[0] = std::min(box[0], c[0] / 2), box[1] = std::max(box[1], c[0] / 2);
+            box[2] = std::min(box[2], c[1] / 2), box[3] = std::max(box[3], c[1] / 2);
+        }
+        std::mt19937 rng(3);
+        for (int shapes = 0; shapes < 200;) {
+            FragmentShape s;
+            if (!randomShape(sub, rng, &s)) continue;
+            ++shapes;
+            INFO("bounds " << s.bbox[0] << " " << s.bbox[1] << " " << s.bbox[2] << " " << s.bbox[3] << " (1/256 pixel)");
+            CHECK(s.bbox[0] >= std::floor(box[0] * 256) - 1);
+            CHECK(s.bbox[1] <= std::ceil(box[1] * 256) + 1);
+            CHECK(s.bbox[2] >= std::floor(box[2] * 256) - 1);
+            CHECK(s.bbox[3] <= std::ceil(box[3] * 256) + 1);
+        }
+    }
+}

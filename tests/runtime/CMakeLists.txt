@@ -49,3 +49,7 @@ endif()
 isoplane_add_test(runtime_table_cache_acceptance_test
   SOURCES table_cache_acceptance_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
+# The same rules as Table::open meets them: replaced entries, new keys, no unverified sharing.
+isoplane_add_test(runtime_table_cache_open_test
+  SOURCES table_cache_open_test.cpp
+  LIBS isoplane_runtime isoplane_tablegen)
