@@ -57,3 +57,9 @@ isoplane_add_test(render_partial_image_replay_test
 isoplane_add_test(render_renderer_kept_quantization_test
   SOURCES renderer_kept_quantization_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+# Refinement's sub-cells, made again from their definition, against a one-cell render's records.
+if(TARGET isoplane_entry_error)
+  isoplane_add_test(render_refine_order_test
+    SOURCES render_refine_order_test.cpp
+    LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
+endif()
