@@ -53,3 +53,5 @@ isoplane_add_test(runtime_table_cache_acceptance_test
 isoplane_add_test(runtime_table_cache_open_test
   SOURCES table_cache_open_test.cpp
   LIBS isoplane_runtime isoplane_tablegen)
+# How the symmetries carry normals, against the matrices written out.
+isoplane_add_test(runtime_symmetry_normals_test SOURCES symmetry_normals_test.cpp LIBS isoplane_runtime)
