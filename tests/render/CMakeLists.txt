@@ -63,3 +63,4 @@ if(TARGET isoplane_entry_error)
     SOURCES render_refine_order_test.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
+isoplane_add_test(render_composite_fill_test SOURCES composite_fill_test.cpp LIBS isoplane_render)
