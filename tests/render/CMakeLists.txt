@@ -54,3 +54,34 @@ add_subdirectory(distributed)
 add_subdirectory(sequence)
 add_subdirectory(stats)
 add_subdirectory(cpu)
+# The coverage operator's contracts: the footprint's bounds hold every covered pixel; crack
+# closing fills exactly the pixels its rule names.
+isoplane_add_test(render_coverage_bounds_test SOURCES coverage_bounds_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_coverage_cracks_test SOURCES coverage_cracks_test.cpp LIBS isoplane_render)
+# What the kept surface cells are keyed by, and that a change of any of it collects them again.
+isoplane_add_test(render_surface_cells_key_test SOURCES surface_cells_key_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_renderer_kept_cells_test
+  SOURCES renderer_kept_cells_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
+# The refinement's sub-cells: their view, their offsets, their masks in the parent's coordinates.
+isoplane_add_test(render_coverage_subcell_test SOURCES coverage_subcell_test.cpp LIBS isoplane_render)
+# Partial images replayed in visibility order, with N simulated parts in one process.
+isoplane_add_test(render_partial_image_replay_test
+  SOURCES partial_image_replay_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
+isoplane_add_test(render_renderer_kept_quantization_test
+  SOURCES renderer_kept_quantization_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
+# Refinement's sub-cells, made again from their definition, against a one-cell render's records.
+if(TARGET isoplane_entry_error)
+  isoplane_add_test(render_refine_order_test
+    SOURCES render_refine_order_test.cpp
+    LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
+endif()
+isoplane_add_test(render_composite_fill_test SOURCES composite_fill_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_quantize_clamp_test SOURCES quantize_clamp_test.cpp LIBS isoplane_render)
+if(TARGET isoplane_entry_error)
+  isoplane_add_test(render_refine_order_spacing_test
+    SOURCES render_refine_order_spacing_test.cpp
+    LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
+endif()
