@@ -15,6 +15,7 @@
 #include "formats/volume/volume.h"
 #include "render/coverage.h"
 #include "render/minmax_blocks.h"
+#include "render/ops/operator.h"
 #include "render/partial_image.h"
 #include "render/renderer.h"
 #include "tests/render/test_tables.h"
