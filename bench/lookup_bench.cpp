@@ -13,6 +13,7 @@
 #include <string>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "formats/volume/volume.h"
 #include "tablegen/generate.h"
 
@@ -112,9 +113,11 @@ int main(int argc, char** argv) {
                 sink += out[n / 2].area;
             };
             batch_ns[k] = 1e9 * isoplane_bench::medianSeconds(repeats, batch) / double(n);
-            std::printf("{\"bench\": \"lookup\", \"r\": %d, \"tuples\": \"%s\", \"count\": %zu, \"scheme\": \"%s\", "
-                        "\"ns_per_lookup\": %.2f, \"ns_per_batched_lookup\": %.2f, \"checksum\": %.6g}\n",
-                        r, set.name.c_str(), n, schemeName(schemes[k]), ns[k], batch_ns[k], sink);
+            json::Object line;
+            line.add("bench", "lookup").add("r", r).add("tuples", set.name).add("count", n);
+            line.add("scheme", schemeName(schemes[k])).add("ns_per_lookup", ns[k], "%.2f");
+            line.add("ns_per_batched_lookup", batch_ns[k], "%.2f").add("checksum", sink, "%.6g");
+            std::puts(line.text().c_str());
         }
         auto find = [&](const std::vector<double>& v, Scheme s) {
             for (size_t k = 0; k < schemes.size(); ++k)
@@ -123,11 +126,12 @@ int main(int argc, char** argv) {
         };
         for (const auto* v : {&ns, &batch_ns}) {
             const double full = find(*v, Scheme::Full), exact96 = find(*v, Scheme::Exact96);
-            std::printf("{\"bench\": \"lookup_ratio\", \"r\": %d, \"tuples\": \"%s\", \"mode\": \"%s\", "
-                        "\"exact48_over_paper\": %.3f, \"exact48_over_full\": %.3f, \"exact96_over_paper\": %.3f}\n",
-                        r, set.name.c_str(), v == &ns ? "single" : "batch",
-                        find(*v, Scheme::Exact48) / find(*v, Scheme::Paper), full > 0 ? find(*v, Scheme::Exact48) / full : 0.0,
-                        exact96 > 0 ? exact96 / find(*v, Scheme::Paper) : 0.0);
+            json::Object line;
+            line.add("bench", "lookup_ratio").add("r", r).add("tuples", set.name).add("mode", v == &ns ? "single" : "batch");
+            line.add("exact48_over_paper", find(*v, Scheme::Exact48) / find(*v, Scheme::Paper), "%.3f");
+            line.add("exact48_over_full", full > 0 ? find(*v, Scheme::Exact48) / full : 0.0, "%.3f");
+            line.add("exact96_over_paper", exact96 > 0 ? exact96 / find(*v, Scheme::Paper) : 0.0, "%.3f");
+            std::puts(line.text().c_str());
         }
         std::fflush(stdout);
     }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "formats/image/image_io.h"
 #include "formats/image/png_deflate.h"
 
@@ -70,12 +71,13 @@ int main(int argc, char** argv) {
             their_bytes = libpngLevel1(image.width, image.height, samples.data()).size();
             theirs.push_back(isoplane_bench::now() - t0);
         }
-        std::printf("{\"bench\": \"png_write\", \"file\": \"%s\", \"width\": %d, \"height\": %d, \"repeats\": %d, "
-                    "\"run_deflate_ms\": %.3f, \"libpng_zlib1_ms\": %.3f, \"speedup\": %.2f, "
-                    "\"run_deflate_idat_bytes\": %zu, \"libpng_zlib1_file_bytes\": %zu}\n",
-                    file.c_str(), image.width, image.height, repeats, 1e3 * isoplane_bench::median(ours),
-                    1e3 * isoplane_bench::median(theirs),
-                    isoplane_bench::median(theirs) / isoplane_bench::median(ours), our_bytes, their_bytes);
+        isoplane::json::Object line;
+        line.add("bench", "png_write").add("file", file).add("width", image.width).add("height", image.height);
+        line.add("repeats", repeats).add("run_deflate_ms", 1e3 * isoplane_bench::median(ours), "%.3f");
+        line.add("libpng_zlib1_ms", 1e3 * isoplane_bench::median(theirs), "%.3f");
+        line.add("speedup", isoplane_bench::median(theirs) / isoplane_bench::median(ours), "%.2f");
+        line.add("run_deflate_idat_bytes", our_bytes).add("libpng_zlib1_file_bytes", their_bytes);
+        std::puts(line.text().c_str());
     }
     return 0;
 }

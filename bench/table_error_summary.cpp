@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "common/json.h"
 #include "tablegen/entry_error.h"
 #include "tablegen/enumerate.h"
 #include "tools/cli_args.h"
@@ -48,11 +49,11 @@ int main(int argc, char** argv) {
                     triangles += surface.triangles;
                 }
                 const double t = seconds(start);
-                std::printf("{\"bench\": \"trilinear_surface\", \"r\": %d, \"subdivision\": %d, \"moments\": %s, "
-                            "\"entries\": %llu, \"us_per_entry\": %.3f, \"triangles_per_entry\": %.1f, "
-                            "\"area_sum\": %.6f}\n",
-                            r, s, moments ? "true" : "false", (unsigned long long)e.entries, 1e6 * t / e.entries,
-                            double(triangles) / e.entries, area);
+                json::Object line;
+                line.add("bench", "trilinear_surface").add("r", r).add("subdivision", s).add("moments", moments);
+                line.add("entries", (unsigned long long)e.entries).add("us_per_entry", 1e6 * t / e.entries, "%.3f");
+                line.add("triangles_per_entry", double(triangles) / e.entries, "%.1f").add("area_sum", area, "%.6f");
+                std::puts(line.text().c_str());
             }
         }
         std::vector<TrilinearSurface> surfaces;
@@ -71,11 +72,12 @@ int main(int argc, char** argv) {
                 rms += p.rms_distance;
             }
             const double t = seconds(start);
-            std::printf("{\"bench\": \"%s\", \"r\": %d, \"fits\": %llu, \"us_per_fit\": %.3f, "
-                        "\"iterations_per_fit\": %.1f, \"mean_rms\": %.6f}\n",
-                        with_ceres ? "orthogonal_fit_ceres" : "orthogonal_fit_closed_form", r,
-                        (unsigned long long)fitted, 1e6 * t / double(fitted), double(iterations) / double(fitted),
-                        rms / double(fitted));
+            json::Object line;
+            line.add("bench", with_ceres ? "orthogonal_fit_ceres" : "orthogonal_fit_closed_form").add("r", r);
+            line.add("fits", (unsigned long long)fitted).add("us_per_fit", 1e6 * t / double(fitted), "%.3f");
+            line.add("iterations_per_fit", double(iterations) / double(fitted), "%.1f");
+            line.add("mean_rms", rms / double(fitted), "%.6f");
+            std::puts(line.text().c_str());
         }
         return 0;
     } catch (const std::exception& ex) {

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "tablegen/generate.h"
 
 using namespace isoplane;
@@ -136,10 +137,10 @@ int main(int argc, char** argv) {
             } rows[] = {{"uncached", uncached}, {"first", isoplane_bench::median(first_times)}, {"repeated", repeated},
                         {"repeated-held", held}, {"new-process", new_process}};
             for (const auto& row : rows)
-                std::printf("{\"bench\": \"table_open\", \"r\": %d, \"verify\": \"%s\", \"mode\": \"%s\", \"median_ms\": %.3f, "
-                            "\"repeats\": %d, \"file_bytes\": %lld, \"cache_bytes\": %lld}\n",
-                            r, verifyName(verify), row.mode, 1e3 * row.seconds, repeats, (long long)st.st_size,
-                            (long long)cs.st_size);
+                std::puts(json::Object().add("bench", "table_open").add("r", r).add("verify", verifyName(verify))
+                              .add("mode", row.mode).add("median_ms", 1e3 * row.seconds, "%.3f").add("repeats", repeats)
+                              .add("file_bytes", (long long)st.st_size).add("cache_bytes", (long long)cs.st_size)
+                              .text().c_str());
             std::fflush(stdout);
             ::unlink(cache_file.c_str());
         }

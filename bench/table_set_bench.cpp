@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "formats/file_io.h"
 #include "runtime/methods.h"
 #include "tablegen/table_set.h"
@@ -77,13 +78,15 @@ int main(int argc, char** argv) {
             cpu.push_back(user.back() + sys.back());
             faults.push_back(u1.minor_faults - u0.minor_faults);
         }
-        std::printf("{\"bench\": \"table_set\", \"ranges\": %zu, \"methods\": 3, \"threads\": %d, \"repeats\": %d, "
-                    "\"bytes\": %llu, \"wall_s_median\": %.3f, \"cpu_s_median\": %.3f, \"user_s_median\": %.3f, "
-                    "\"sys_s_median\": %.3f, \"minor_faults_median\": %.0f, \"first_wall_s\": %.3f, "
-                    "\"first_cpu_s\": %.3f, \"first_sys_s\": %.3f, \"first_minor_faults\": %.0f, \"load_1min\": %.2f}\n",
-                    ranges.size(), threads, repeats, (unsigned long long)bytes, isoplane_bench::median(wall),
-                    isoplane_bench::median(cpu), isoplane_bench::median(user), isoplane_bench::median(sys),
-                    isoplane_bench::median(faults), wall[0], cpu[0], sys[0], faults[0], load);
+        json::Object line;
+        line.add("bench", "table_set").add("ranges", ranges.size()).add("methods", 3).add("threads", threads);
+        line.add("repeats", repeats).add("bytes", (unsigned long long)bytes);
+        line.add("wall_s_median", isoplane_bench::median(wall), "%.3f").add("cpu_s_median", isoplane_bench::median(cpu), "%.3f");
+        line.add("user_s_median", isoplane_bench::median(user), "%.3f").add("sys_s_median", isoplane_bench::median(sys), "%.3f");
+        line.add("minor_faults_median", isoplane_bench::median(faults), "%.0f").add("first_wall_s", wall[0], "%.3f");
+        line.add("first_cpu_s", cpu[0], "%.3f").add("first_sys_s", sys[0], "%.3f");
+        line.add("first_minor_faults", faults[0], "%.0f").add("load_1min", load, "%.2f");
+        std::puts(line.text().c_str());
         std::fflush(stdout);
     }
     std::system((std::string("rm -rf ") + folder).c_str());

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench/bench_util.h"
+#include "common/json.h"
 #include "runtime/methods.h"
 #include "tablegen/baseline_entry.h"
 #include "tablegen/entry.h"
@@ -49,11 +50,13 @@ int main(int argc, char** argv) {
                 }
             });
             const double fast_rate = double(e.entries) / fast_s, base_rate = double(n_base) / base_s;
-            std::printf("{\"bench\": \"tablegen_fit\", \"r\": %d, \"scheme\": \"%s\", \"method\": \"%s\", \"entries\": %llu, "
-                        "\"enumerate_s\": %.4f, \"fit_s\": %.4f, \"entries_per_s_per_core\": %.4g, "
-                        "\"baseline_entries_per_s_per_core\": %.4g, \"speedup_vs_baseline\": %.2f, \"checksum\": %.6g}\n",
-                        r, schemeName(scheme), methodName(m), (unsigned long long)e.entries, enumerate_s, fast_s, fast_rate,
-                        base_rate, fast_rate / base_rate, sink);
+            json::Object line;
+            line.add("bench", "tablegen_fit").add("r", r).add("scheme", schemeName(scheme)).add("method", methodName(m));
+            line.add("entries", (unsigned long long)e.entries).add("enumerate_s", enumerate_s, "%.4f");
+            line.add("fit_s", fast_s, "%.4f").add("entries_per_s_per_core", fast_rate, "%.4g");
+            line.add("baseline_entries_per_s_per_core", base_rate, "%.4g");
+            line.add("speedup_vs_baseline", fast_rate / base_rate, "%.2f").add("checksum", sink, "%.6g");
+            std::puts(line.text().c_str());
             std::fflush(stdout);
         }
     }
