@@ -35,26 +35,30 @@ std::vector<double> parseIsovalues(const std::string& option, const std::string&
     return out;
 }
 
-bool SequenceOptions::parse(int argc, char** argv, int& i) {
-    const std::string arg = argv[i];
-    if (arg == "--iso") {
-        const std::string text = value(argc, argv, i);
-        isovalues = parseIsovalues(arg, text);
-        iso_list = text.find_first_of(",:") != std::string::npos;
-    } else if (arg == "--turntable") {
-        turntable = parseInt(arg, value(argc, argv, i));
-        if (turntable < 1 || turntable > kMaxFrames)
-            throw Error("option --turntable: the frame count must be 1.." + std::to_string(kMaxFrames));
-    } else if (arg == "--views") {
-        views_file = value(argc, argv, i);
-    } else if (arg == "--quiet") {
-        quiet = true;
-    } else if (arg == "--rescan") {
-        rescan = true;
-    } else {
-        return false;
-    }
-    return true;
+const std::vector<OptionDecl<SequenceOptions>>& sequenceOptionDecls() {
+    using S = SequenceOptions;
+    using Str = const std::string&;
+    static const std::vector<OptionDecl<SequenceOptions>> decls{
+        {"--iso", "L", "isovalue in physical units (NIfTI/DICOM scaling applied; default: the\n"
+         "midpoint of the data range); a list\n"
+         "L1,L2,... or a sweep A:B:STEP (B included) renders one image each", "",
+         [](S& s, Str o, Str v) {
+             s.isovalues = parseIsovalues(o, v);
+             s.iso_list = v.find_first_of(",:") != std::string::npos;
+         }},
+        {"--turntable", "N", "N views, the azimuth turned by 360/N degrees each time from --view's", "",
+         [](S& s, Str o, Str v) {
+             s.turntable = parseInt(o, v);
+             if (s.turntable < 1 || s.turntable > kMaxFrames)
+                 throw Error("option " + o + ": the frame count must be 1.." + std::to_string(kMaxFrames));
+         }},
+        {"--views", "FILE", "the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)", "",
+         [](S& s, Str, Str v) { s.views_file = v; }},
+        {"--rescan", "", "scan the volume for every frame instead of keeping each isovalue's surface\n"
+         "cells for its other views (the same images; for measuring)", "",
+         [](S& s, Str, Str) { s.rescan = true; }},
+    };
+    return decls;
 }
 
 SequenceProgress::SequenceProgress(int frames, bool quiet)

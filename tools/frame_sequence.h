@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The sequence options of isorender and isoview on the command line (--iso lists and sweeps,
-// --turntable, --views, --quiet, --rescan) and the progress a sequence prints; the sequence itself
-// is render/sequence/frame_sequence.h.
+// --turntable, --views, --rescan), declared once as cli::OptionDecl rows, and the progress a
+// sequence prints; the sequence itself is render/sequence/frame_sequence.h.
 #pragma once
 
 #include <chrono>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "render/sequence/frame_sequence.h"
+#include "tools/cli.h"
 
 namespace isoplane {
 namespace cli {
@@ -21,18 +22,20 @@ using isoplane::frameFileName;
 using isoplane::kMaxFrames;
 using isoplane::readViewsFile;
 
-// The sequence options as given on the command line. Every parse function throws
-// isoplane::Error naming the option on bad input.
+// The sequence options as given on the command line.
 struct SequenceOptions : FrameSequence {
-    bool quiet = false;              // --quiet: no progress line and no summary on stderr
+    bool quiet = false;              // the parser's --quiet: no progress line and no summary on stderr
     // --rescan: scan the volume for every frame instead of keeping each isovalue's surface cells
     // for its views (RenderOptions::keep_surface_cells); the same images, for measuring.
     bool rescan = false;
-
-    // Consumes argv[i] (advancing i past its value) when it is --iso, --turntable, --views,
-    // --quiet or --rescan, and returns false for any other argument.
-    bool parse(int argc, char** argv, int& i);
 };
+
+// --iso, --turntable, --views and --rescan, in the order of isorender's --help. Each apply throws
+// isoplane::Error naming the option on a bad value. None has a Python keyword: the Python module
+// renders one image per call (its iso is one number).
+const std::vector<OptionDecl<SequenceOptions>>& sequenceOptionDecls();
+
+inline void addSequenceOptions(Parser& p, SequenceOptions& s) { declare(p, sequenceOptionDecls(), s); }
 
 // --iso's value: "L" (one isovalue), "L1,L2,..." (a list) or "A:B:STEP" (A, A+STEP, ... up to B
 // inclusive, ascending or descending; B itself is included when it lies within 1e-9 steps of the

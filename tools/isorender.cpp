@@ -33,14 +33,6 @@ const std::string kDescription =
     "INPUT is a volume: " + volumeFormatsHelp(19, 100) + ".\nFiles are "
     "shown in their world frame (RAS for patient data: flips and axis swaps of the header applied).";
 
-const char* kSequenceRows =
-    "  --iso L               isovalue in physical units (NIfTI/DICOM scaling applied; default: the\n"
-    "                        midpoint of the data range); a list\n"
-    "                        L1,L2,... or a sweep A:B:STEP (B included) renders one image each\n"
-    "  --turntable N         N views, the azimuth turned by 360/N degrees each time from --view's\n"
-    "  --views FILE          the views of FILE, one a line: AZ,EL (as --view) or X,Y,Z (as --view-dir)\n"
-    "  --rescan              scan the volume for every frame instead of keeping each isovalue's surface\n"
-    "                        cells for its other views (the same images; for measuring)\n";
 const char* kEpilog =
     "Sequences: many images in one process (volume, table and blocks loaded once). Frames run\n"
     "isovalue by isovalue, each through every view; -o and --raw-out are then name patterns with\n"
@@ -64,8 +56,8 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     cli::addTableOptions(p, c.table);
     cli::addRenderOptions(p, c.opt);
     cli::addSharedRenderOptions(p, c.shared);
-    p.group([&c](int n, char** args, int& i) { return c.sequence.parse(n, args, i); }, kSequenceRows)
-        .epilog(kEpilog);
+    cli::addSequenceOptions(p, c.sequence);
+    p.epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
     c.sequence.quiet = cli::quiet();
     if (c.shared.output.empty() && c.shared.raw_out.empty()) throw cli::UsageError("no output given: use -o OUT.png");

@@ -17,18 +17,26 @@ namespace {
 // cli::Parser keeps --quiet in a process-wide flag; requests are parsed on several threads.
 std::mutex g_parse_mutex;
 
-const char* kStartupRows =
-    "  --port N              listen on 127.0.0.1:N (default 8765, or the next free one; 0: any)\n"
-    "  --no-browser          print the URL only (otherwise a desktop's browser opens it)\n";
-
-// isorender's options that take no value; every other option of isorender takes one.
-bool isFlagOption(const std::string& name) {
-    static const char* const kFlags[] = {"--paper",  "--no-skip",        "--no-occlusion", "--audit-occlusion",
-                                         "--headlight", "--raw-big-endian", "--png16",       "--stats",
-                                         "--quiet",  "--rescan"};
-    for (const char* f : kFlags)
-        if (name == f) return true;
+template <class T>
+bool isFlagOf(const std::vector<cli::OptionDecl<T>>& decls, const std::string& name) {
+    for (const cli::OptionDecl<T>& d : decls)
+        if (*d.metavar == '\0')
+            for (const std::string& n : cli::split(d.names, '|'))
+                if (n == name) return true;
     return false;
+}
+
+// isorender's options that take no value, from their declarations; every other option of
+// isorender takes one.
+bool isFlagOption(const std::string& name) {
+    return name == "--quiet" || isFlagOf(cli::tableOptionDecls(), name) || isFlagOf(cli::rendererOptionDecls(), name) ||
+           isFlagOf(cli::sharedRenderOptionDecls(), name) || isFlagOf(cli::sequenceOptionDecls(), name);
+}
+
+const cli::OptionDecl<Startup>* viewerOptionNamed(const std::string& name) {
+    for (const cli::OptionDecl<Startup>& d : viewerOptionDecls())
+        if (name == d.names) return &d;
+    return nullptr;
 }
 
 const PageKey* pageKeyOfOption(const std::string& option) {
@@ -71,12 +79,18 @@ std::vector<std::string> words(int argc, char** argv) {
 void takeViewerOptions(std::vector<std::string>& w, Startup* s) {
     std::vector<std::string> rest;
     for (size_t i = 0; i < w.size(); ++i) {
-        if (w[i] == "--no-browser") {
-            s->open_browser = false;
-        } else if (w[i] == "--port") {
-            if (i + 1 >= w.size()) throw cli::UsageError("option --port needs a value");
-            s->port = cli::parseInteger("--port", w[++i], 0, 65535);
-            s->port_given = true;
+        if (const cli::OptionDecl<Startup>* d = viewerOptionNamed(w[i])) {
+            const bool flag = *d->metavar == '\0';
+            if (!flag && i + 1 >= w.size())
+                throw cli::UsageError("option " + w[i] + " needs a value (" + d->metavar + ")");
+            try {
+                d->apply(*s, w[i], flag ? "" : w[i + 1]);
+            } catch (const cli::UsageError&) {
+                throw;
+            } catch (const Error& e) {
+                throw cli::UsageError(e.what());
+            }
+            if (!flag) ++i;
         } else {
             if (w[i] == "--quiet") s->quiet = true;
             rest.push_back(w[i]);
@@ -149,6 +163,20 @@ std::string shellWord(const std::string& word) {
 
 }  // namespace
 
+const std::vector<cli::OptionDecl<Startup>>& viewerOptionDecls() {
+    using Str = const std::string&;
+    static const std::vector<cli::OptionDecl<Startup>> decls{
+        {"--port", "N", "listen on 127.0.0.1:N (default 8765, or the next free one; 0: any)", "",
+         [](Startup& s, Str o, Str v) {
+             s.port = cli::parseInteger(o, v, 0, 65535);
+             s.port_given = true;
+         }},
+        {"--no-browser", "", "print the URL only (otherwise a desktop's browser opens it)", "",
+         [](Startup& s, Str, Str) { s.open_browser = false; }},
+    };
+    return decls;
+}
+
 const std::vector<PageKey>& pageKeys() {
     static const std::vector<PageKey> keys = {
         {"iso", "--iso", false, false},           {"view", "--view", false, false},
@@ -208,7 +236,7 @@ RenderCommand parseRenderCommand(const std::string& input, const std::vector<std
         cli::addTableOptions(p, c.table);
         cli::addRenderOptions(p, c.opt);
         cli::addSharedRenderOptions(p, shared);
-        p.group([&sequence](int n, char** a, int& i) { return sequence.parse(n, a, i); }, "");
+        cli::addSequenceOptions(p, sequence);
         if (!p.parse(int(argv.size()), argv.data())) throw BadRequest("--help and --version are not requests");
         if (sequence.isSequence()) throw BadRequest("one image per request: no list or sweep of isovalues, no views");
         if (!shared.output.empty() || !shared.raw_out.empty()) throw BadRequest("no output files in a request");
@@ -245,8 +273,9 @@ bool parseStartup(int argc, char** argv, Startup* s) {
             cli::SharedRenderOptions shared;
             cli::addRenderOptions(p, opt);
             cli::addSharedRenderOptions(p, shared);
-            p.group([](int, char**, int&) { return false; }, std::string(kStartupRows) +
-                                                              "  --iso L               the first isovalue\n");
+            Startup viewer;
+            cli::declare(p, viewerOptionDecls(), viewer);
+            p.value("--iso", "L", "the first isovalue", [](const std::string&, const std::string&) {});
             p.epilog("Exit status: 0 stopped by Ctrl-C or SIGTERM, 1 failure (input, table, port), 2 bad command line.");
             char* one[] = {argv[0], argv[i]};
             return p.parse(2, one);

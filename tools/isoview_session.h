@@ -69,6 +69,9 @@ struct Startup {
     bool open_browser = true;        // --no-browser: print the URL only
     bool quiet = false;
 };
+// isoview's own options, --port and --no-browser; the others are isorender's.
+const std::vector<cli::OptionDecl<Startup>>& viewerOptionDecls();
+
 // false when --help or --version was answered. cli::UsageError for a bad command line, isorender's
 // checks included.
 bool parseStartup(int argc, char** argv, Startup* out);

@@ -52,7 +52,7 @@ endif()
 # The render options declared once (tools/render_args.h, render_cli.h) on every renderer's --help.
 isoplane_add_test(tools_render_args_test
   SOURCES render_args_test.cpp
-  LIBS isoplane_cli isoplane_render isoplane_reference isoplane_standard_tables)
+  LIBS isoplane_cli isoplane_render isoplane_reference isoplane_standard_tables isoplane_isoview)
 target_compile_definitions(tools_render_args_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
   ISOREF_EXE="$<TARGET_FILE:isoref>")
 add_dependencies(tools_render_args_test isorender isoref)

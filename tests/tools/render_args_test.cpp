@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "tests/run_checked.h"
+#include "tools/frame_sequence.h"
+#include "tools/isoview_session.h"
 #include "tools/reference_args.h"
 #include "tools/render_cli.h"
 
@@ -57,9 +59,14 @@ void checkHelpLists(const std::string& command, const std::vector<std::string>& 
 TEST_CASE("options: every declared option is on the --help of every renderer") {
     const std::vector<std::string> all = allNames();
     REQUIRE(all.size() >= 35);
-    checkHelpLists(ISORENDER_EXE, all);
+    std::vector<std::string> isorender = all;
+    collectNames(cli::sequenceOptionDecls(), isorender);
+    checkHelpLists(ISORENDER_EXE, isorender);
 #ifdef ISOVIEW_EXE
-    checkHelpLists(ISOVIEW_EXE, all);
+    std::vector<std::string> isoview = all;
+    collectNames(viewer::viewerOptionDecls(), isoview);
+    isoview.push_back("--iso");
+    checkHelpLists(ISOVIEW_EXE, isoview);
 #endif
     std::vector<std::string> isoref = sharedNames();
     collectNames(cli::referenceOptionDecls(), isoref);
@@ -144,4 +151,95 @@ TEST_CASE("options: a bad value gives one message, by spelling or by keyword") {
         isoplane_test::runChecked(std::string(ISOREF_EXE) + " builtin:sphere:8 --iso 1 -o never.png --threads 257 2>&1");
     CHECK_THAT(ref.output, Catch::Contains("option --threads: 257 is outside 1..256"));
     CHECK(cli::findKeyword(decls, "no-such-keyword") == nullptr);
+}
+
+namespace {
+
+// The message `decl` gives for the first of a few bad values it refuses ("" when it takes them
+// all: a file name), and that value.
+template <class T>
+std::pair<std::string, std::string> declaredRefusal(const cli::OptionDecl<T>& decl) {
+    const std::string option = spellings(decl.names)[0];
+    for (const char* bad : {"bogus", "nan", "0", "-1", "1e400"}) {
+        T target{};
+        try {
+            decl.apply(target, option, bad);
+        } catch (const Error& e) {
+            return {bad, e.what()};
+        }
+    }
+    return {"", ""};
+}
+
+// Runs `command OPTION BAD` for every declaration with a value that refuses some value, and
+// checks that the program exits 2 with the declaration's own message. Returns how many it ran.
+template <class T>
+int checkRefusals(const std::string& command, const std::vector<cli::OptionDecl<T>>& decls,
+                  const std::set<std::string>& skipped = {}) {
+    int checked = 0;
+    for (const cli::OptionDecl<T>& d : decls) {
+        const std::string option = spellings(d.names)[0];
+        if (!*d.metavar || skipped.count(option)) continue;
+        const auto [bad, message] = declaredRefusal(d);
+        if (message.empty()) continue;
+        const isoplane_test::CommandResult r = isoplane_test::runChecked(command + " " + option + " " + bad + " 2>&1");
+        INFO(command << " " << option << " " << bad << ": " << r.output);
+        CHECK(r.status == cli::kExitUsage);
+        CHECK_THAT(r.output, Catch::Contains(message));
+        ++checked;
+    }
+    return checked;
+}
+
+}  // namespace
+
+TEST_CASE("options: a bad value of every declared option gives the declared message on every renderer") {
+    const std::string isorender = std::string(ISORENDER_EXE) + " builtin:sphere:8 -o never.png";
+    int checked = checkRefusals(isorender, cli::tableOptionDecls()) + checkRefusals(isorender, cli::rendererOptionDecls()) +
+                  checkRefusals(isorender, cli::sharedRenderOptionDecls()) +
+                  checkRefusals(isorender, cli::sequenceOptionDecls());
+    CHECK(checked >= 20);
+    const std::string isoref = std::string(ISOREF_EXE) + " builtin:sphere:8 --iso 1 -o never.png";
+    checked = checkRefusals(isoref, cli::sharedRenderOptionDecls()) + checkRefusals(isoref, cli::referenceOptionDecls());
+    CHECK(checked >= 15);
+#ifdef ISOVIEW_EXE
+    // isoview refuses the options of files and sequences whatever their value; --port is its own.
+    const std::string isoview = "timeout 30 " + std::string(ISOVIEW_EXE) + " builtin:sphere:8 --no-browser";
+    const std::set<std::string> refused_whole = {"--view-dir", "--turntable", "--views"};
+    checked = checkRefusals(isoview, viewer::viewerOptionDecls()) + checkRefusals(isoview, cli::tableOptionDecls()) +
+              checkRefusals(isoview, cli::rendererOptionDecls()) +
+              checkRefusals(isoview, cli::sharedRenderOptionDecls(), refused_whole) +
+              checkRefusals(isoview, cli::sequenceOptionDecls(), refused_whole);
+    CHECK(checked >= 20);
+#endif
+}
+
+TEST_CASE("options: the sequence options are parsed by their declarations") {
+    cli::SequenceOptions seq;
+    cli::Parser p("t", "t [options]");
+    cli::addSequenceOptions(p, seq);
+    std::vector<std::string> words = {"t", "--iso=1:3:1", "--turntable", "4", "--views", "v.txt", "--rescan"};
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(&w[0]);
+    REQUIRE(p.parse(int(argv.size()), argv.data()));
+    CHECK(seq.isovalues == std::vector<double>{1, 2, 3});
+    CHECK(seq.iso_list);
+    CHECK(seq.turntable == 4);
+    CHECK(seq.views_file == "v.txt");
+    CHECK(seq.rescan);
+    const cli::OptionDecl<cli::SequenceOptions>& turntable = cli::sequenceOptionDecls()[1];
+    REQUIRE(std::string(turntable.names) == "--turntable");
+    CHECK_THROWS_WITH(turntable.apply(seq, "--turntable", "0"), "option --turntable: the frame count must be 1..100000");
+    cli::SequenceOptions one;
+    cli::sequenceOptionDecls()[0].apply(one, "--iso", "7");
+    CHECK(one.isovalues == std::vector<double>{7});
+    CHECK_FALSE(one.iso_list);
+    viewer::Startup s;
+    for (const auto& d : viewer::viewerOptionDecls())
+        if (std::string(d.names) == "--port") {
+            CHECK_THROWS_WITH(d.apply(s, "--port", "70000"), "option --port: 70000 is outside 0..65535");
+            d.apply(s, "--port", "0");
+        }
+    CHECK(s.port == 0);
+    CHECK(s.port_given);
 }
