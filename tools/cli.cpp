@@ -156,24 +156,6 @@ Parser& Parser::positional(const std::string& metavar, std::string* target, bool
     return *this;
 }
 
-Parser& Parser::group(std::function<bool(int, char**, int&)> consume, const std::string& help_rows) {
-    groups_.push_back({std::move(consume), help_rows});
-    return *this;
-}
-
-bool Parser::takeGroup(int argc, char** argv, int& i) const {
-    for (const Group& g : groups_) {
-        try {
-            if (g.consume(argc, argv, i)) return true;
-        } catch (const UsageError&) {
-            throw;
-        } catch (const Error& e) {
-            throw UsageError(e.what());
-        }
-    }
-    return false;
-}
-
 Parser& Parser::epilog(const std::string& text) {
     epilog_ = text;
     return *this;
@@ -226,7 +208,6 @@ bool Parser::parse(int argc, char** argv, int first) {
         const size_t eq = arg.rfind("--", 0) == 0 ? arg.find('=') : std::string::npos;
         const std::string name = arg.substr(0, eq);
         const Option* o = find(name);
-        if (!o && takeGroup(argc, argv, i)) continue;
         if (!o) throw UsageError("unknown option '" + name + "'");
         if (o->metavar.empty()) {
             if (eq != std::string::npos) throw UsageError("option " + name + " takes no value");
@@ -272,15 +253,10 @@ std::string Parser::optionRows() const {
     rows.push_back({"--version", "the program's name and isoplane version"});
     size_t width = 0;
     for (const auto& row : rows) width = std::max(width, std::min<size_t>(row.first.size(), 20));
-    if (!groups_.empty()) width = 20;  // the column the groups' rows are written for
     const std::string indent = "\n" + std::string(width + 4, ' ');
-    for (size_t i = 0; i < rows.size(); ++i) {
-        // The shared structures' rows before the three every tool has.
-        if (i + 3 == rows.size())
-            for (const Group& g : groups_) out += g.help_rows;
+    for (const auto& row : rows) {
         // The help column starts two spaces after the widest name; a longer name gets a line
         // of its own.
-        const auto& row = rows[i];
         out += "  " + row.first;
         out += row.first.size() > width ? indent : std::string(width - row.first.size() + 2, ' ');
         for (char c : row.second) out += c == '\n' ? indent : std::string(1, c);

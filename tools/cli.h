@@ -62,11 +62,6 @@ public:
     // Positional arguments after those given to positional() go to *target, in order, instead of
     // being refused.
     Parser& rest(std::vector<std::string>* target);
-    // Options that a structure shared by several tools parses itself (render_cli.h): consume
-    // returns true when argv[i] is one of them, having moved i past its value, and false for any
-    // other argument; an isoplane::Error it throws becomes a UsageError. help_rows: their lines
-    // of --help, formatted as the rows above ("  --name VALUE   text\n").
-    Parser& group(std::function<bool(int argc, char** argv, int& i)> consume, const std::string& help_rows);
     // Text printed after the options in --help.
     Parser& epilog(const std::string& text);
 
@@ -87,20 +82,14 @@ private:
         std::string* target;
         bool required;
     };
-    struct Group {
-        std::function<bool(int, char**, int&)> consume;
-        std::string help_rows;
-    };
     const Option* find(const std::string& name) const;
     void take(const Option& o, const std::string& name, const std::string& value) const;
-    bool takeGroup(int argc, char** argv, int& i) const;
     std::string optionRows() const;
 
     std::string tool_, synopsis_, description_, epilog_;
     std::vector<Option> options_;
     std::vector<Positional> positionals_;
     std::vector<std::string>* rest_ = nullptr;
-    std::vector<Group> groups_;
     bool quiet_ = false;
 };
 
