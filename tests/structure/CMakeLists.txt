@@ -38,8 +38,9 @@ add_test(NAME structure_test_mirror_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_test_mirror_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_test_mirror.py --self-test)
-# No source file over 600 lines, no class over 300 (check_file_size.py). Only its self-test is
-# registered until the files over the limits are split.
+# No source file over 600 lines, no class over 300 (check_file_size.py).
+add_test(NAME structure_file_size_test
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.py ${PROJECT_SOURCE_DIR})
 add_test(NAME structure_file_size_self_test
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_file_size.py --self-test)
 # Every docs/ path the tree cites, and every relative link of a Markdown file, names a file that
