@@ -75,13 +75,13 @@ isoplane_add_test(render_renderer_kept_quantization_test
 # Refinement's sub-cells, made again from their definition, against a one-cell render's records.
 if(TARGET isoplane_entry_error)
   isoplane_add_test(render_refine_order_test
-    SOURCES render_refine_order_test.cpp
+    SOURCES renderer_refine_order_test.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
 isoplane_add_test(render_composite_fill_test SOURCES composite_fill_test.cpp LIBS isoplane_render)
 isoplane_add_test(render_quantize_clamp_test SOURCES quantize_clamp_test.cpp LIBS isoplane_render)
 if(TARGET isoplane_entry_error)
   isoplane_add_test(render_refine_order_spacing_test
-    SOURCES render_refine_order_spacing_test.cpp
+    SOURCES renderer_refine_order_spacing_test.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
