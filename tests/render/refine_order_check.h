@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The check of refinement's sub-cell order shared by render_refine_order_test.cpp and
-// render_refine_order_spacing_test.cpp: a volume of one cell, refined, is rendered with its pixel
+// The check of refinement's sub-cell order shared by renderer_refine_order_test.cpp and
+// renderer_refine_order_spacing_test.cpp: a volume of one cell, refined, is rendered with its pixel
 // changes recorded; the sub-cells' fragments are then made again from their definition (the
 // trilinear lattice of the cell, each sub-cell quantized with its own range, looked up, its plane
 // offset, its marker shifted by subcellShift) and united in visibility order (for each axis the
