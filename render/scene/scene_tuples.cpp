@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Surface-cell tuples of a volume (render/scene/scene_tuples.h). The cells and their tuples come
 // from the traversal's own volume scan (render/cpu/volume_scan.h) on a traversal whose
-// quantization is set up as render/renderer.cpp sets up each mode, so the tuples are those the
-// bands look up.
+// quantization is the frame plan's (planQuantization), so the tuples are those the bands look up.
 #include "render/scene/scene_tuples.h"
 
 #include <algorithm>
@@ -10,49 +9,32 @@
 
 #include "render/cpu/band.h"
 #include "render/cpu/volume_scan.h"
+#include "render/plan/frame_plan.h"
 #include "runtime/indexing.h"
 
 namespace isoplane {
 namespace {
 
-// Largest integer threshold t with (v > t) == (v > iso) for every integer v in 0..255, clamped to
-// -1 (every sample inside) .. 255 (none): the uint8 scan's inside test.
-int uint8Threshold(double iso) {
-    if (iso < 0) return -1;
-    if (iso >= 255) return 255;
-    return int(std::floor(iso));
-}
-
-// The quantization of t for the volume in options' mode, as the renderer sets it up: cell mode
-// reads the volume (uint8 through cell_lut); clamp and scale map uint8 samples through t.lut and
-// quantize a copy of other types into quantized.
-void setUpScan(Traversal& t, const Volume& vol, const RenderOptions& opt, const QuantMap& map, double level,
-               CellQuantLut& cell_lut, std::vector<uint8_t>& quantized) {
+// The quantization of t as the renderer plans it (render/plan/frame_plan.h): cell mode reads the
+// volume (uint8 through cell_lut); clamp and scale map uint8 samples through t.lut and quantize a
+// copy of other types into quantized.
+void setUpScan(Traversal& t, const Volume& vol, const QuantizationPlan& q, CellQuantLut& cell_lut,
+               std::vector<uint8_t>& quantized) {
     t.dims = vol.dims;
     for (int a = 0; a < 3; ++a) t.cell_end[a] = vol.dims[a] > 1 ? vol.dims[a] - 1 : 0;
-    if (opt.quant == QuantMode::Cell) {
-        t.cell_quant = true;
-        t.data = vol.data;
-        t.type = vol.type;
-        t.below_max = int(std::floor(level));
-        t.threshold_u8 = uint8Threshold(t.iso);
-        if (vol.type == ScalarType::UInt8) {
-            cell_lut = buildCellQuantLut(t.iso, level, t.r);
-            t.cell_lut = &cell_lut;
-        }
-        return;
+    t.cell_quant = q.cell_quant;
+    t.type = q.type;
+    t.below_max = q.below_max;
+    t.threshold_u8 = q.threshold_u8;
+    t.lut = q.lut;
+    t.data = vol.data;
+    if (q.cell_lut) {
+        cell_lut = buildCellQuantLut(t.iso, t.level, t.r);
+        t.cell_lut = &cell_lut;
     }
-    t.below_max = map.below_max;
-    t.type = ScalarType::UInt8;
-    if (vol.type == ScalarType::UInt8) {
-        t.lut = buildQuantLut(map);
-        t.data = vol.data;
-        t.threshold_u8 = uint8Threshold(t.iso);
-    } else {
-        quantized = quantizeVolume(vol, map);
-        for (int v = 0; v < 256; ++v) t.lut[v] = uint8_t(v);
+    if (q.quantized_copy) {
+        quantized = quantizeVolume(vol, q.map);
         t.data = quantized.data();
-        t.threshold_u8 = map.below_max;
     }
 }
 
@@ -66,15 +48,14 @@ SceneTuples sceneTuples(const Volume& vol, const RenderOptions& physical, int r,
         throw Error(vol.source + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
     out.data_min = lo, out.data_max = hi;
     out.iso = std::isnan(opt.iso) ? 0.5 * (lo + hi) : opt.iso;
-    QuantMap map = makeClampMap(out.iso, level, r, opt.quant == QuantMode::Clamp ? opt.clamp_step : 1.0);
-    if (opt.quant == QuantMode::Scale)
-        map = makeScaleMap(out.iso, level, r, std::isnan(opt.window_lo) ? lo : opt.window_lo,
-                           std::isnan(opt.window_hi) ? hi : opt.window_hi);
+    TableInfo info;
+    info.r = r, info.level = level;
+    const QuantizationPlan q = planQuantization(vol.type, opt, info, lo, hi, out.iso);
     Traversal t;
     t.iso = out.iso, t.level = level, t.r = r;
     CellQuantLut cell_lut;
     std::vector<uint8_t> quantized;
-    setUpScan(t, vol, opt, map, level, cell_lut, quantized);
+    setUpScan(t, vol, q, cell_lut, quantized);
     dispatchSamples(t, [&](auto kind) {
         using K = decltype(kind);
         forEachSurfaceTuple<typename K::Type, K::kCell>(t, [&](const uint8_t* q) { out.keys.push_back(tupleKey(q)); });
