@@ -17,6 +17,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from structure_cli import run_check, write_tree  # noqa: E402
+
 TEXT_SUFFIXES = (".h", ".hpp", ".c", ".cc", ".cpp", ".py", ".sh", ".cmake", ".txt", ".md", ".in", ".toml",
                  ".cff", ".html", ".js", ".css", ".ipynb")
 # Data corpora, and the structure checks, whose self-tests cite made-up documents on purpose.
@@ -99,10 +102,7 @@ def self_test():
     failures = 0
     for name, files, expected in cases:
         with tempfile.TemporaryDirectory() as root:
-            for path, text in list(docs.items()) + list(files.items()):
-                os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
-                with open(os.path.join(root, path), "w") as f:
-                    f.write(text)
+            write_tree(root, {**docs, **files})
             problems, _ = check(root)
             ok = len(problems) == len(expected) and all(p.startswith(e) for p, e in zip(problems, expected))
             print("%s: %s (%s)" % ("ok" if ok else "WRONG", name, "; ".join(problems) or "no problem"))
@@ -112,17 +112,7 @@ def self_test():
 
 
 def main():
-    if sys.argv[1:] == ["--self-test"]:
-        return self_test()
-    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
-    problems, count = check(root)
-    for p in problems:
-        print(p)
-    if count == 0:
-        print("no citation of docs/ found under %s: wrong source folder?" % root)
-        return 1
-    print("%d citations of documents checked, %d of a missing file" % (count, len(problems)))
-    return 1 if problems else 0
+    return run_check(check, self_test, "citation of docs/", lambda count, n: "%d citations of documents checked, %d of a missing file" % (count, n))
 
 
 if __name__ == "__main__":

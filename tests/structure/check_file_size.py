@@ -24,6 +24,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from structure_cli import run_check, write_tree  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import check_function_length as functions_check  # noqa: E402  (the shared brace-aware scan)
 
 FILE_LIMIT = 600
@@ -182,10 +185,7 @@ def self_test():
     failures = 0
     for name, files, expected, exempt in cases:
         with tempfile.TemporaryDirectory() as root:
-            for path, text in files.items():
-                os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
-                with open(os.path.join(root, path), "w") as f:
-                    f.write(text)
+            write_tree(root, files)
             problems, _, _ = check(root, exempt or {})
             ok = len(problems) == len(expected) and all(p.startswith(e) for p, e in zip(problems, expected))
             print("%s: %s (%s)" % ("ok" if ok else "WRONG", name, "; ".join(problems) or "no problem"))
@@ -195,18 +195,7 @@ def self_test():
 
 
 def main():
-    if sys.argv[1:] == ["--self-test"]:
-        return self_test()
-    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
-    problems, notes, count = check(root)
-    for p in problems + notes:
-        print(p)
-    if count == 0:
-        print("no source file found under %s: wrong source folder?" % root)
-        return 1
-    print("%d files checked, %d over a limit (file %d lines, class %d lines)"
-          % (count, len(problems), FILE_LIMIT, CLASS_LIMIT))
-    return 1 if problems else 0
+    return run_check(check, self_test, "source file", lambda count, n: "%d files checked, %d over a limit (file %d lines, class %d lines)" % (count, n, FILE_LIMIT, CLASS_LIMIT))
 
 
 if __name__ == "__main__":

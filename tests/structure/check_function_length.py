@@ -21,6 +21,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from structure_cli import run_check, write_tree  # noqa: E402
+
 LIMIT = 80
 FOLDERS = ("common", "runtime", "formats", "tablegen", "render", "tools", "fuzz", "bench", "python",
            "examples", "tests")
@@ -353,10 +356,7 @@ def self_test():
     failures = 0
     for name, files, expected, exempt in cases:
         with tempfile.TemporaryDirectory() as root:
-            for path, text in files.items():
-                os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
-                with open(os.path.join(root, path), "w") as f:
-                    f.write(text)
+            write_tree(root, files)
             problems, _, _ = check(root, exempt or {})
             got = [p.split(": %d lines" % (LIMIT + 1))[0].split(": ", 1) for p in problems]
             got = [": ".join(g) for g in got]
@@ -367,17 +367,7 @@ def self_test():
 
 
 def main():
-    if sys.argv[1:] == ["--self-test"]:
-        return self_test()
-    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
-    problems, notes, count = check(root)
-    for p in problems + notes:
-        print(p)
-    if count == 0:
-        print("no function found under %s: wrong source folder?" % root)
-        return 1
-    print("%d functions checked, %d over %d lines" % (count, len(problems), LIMIT))
-    return 1 if problems else 0
+    return run_check(check, self_test, "function", lambda count, n: "%d functions checked, %d over %d lines" % (count, n, LIMIT))
 
 
 if __name__ == "__main__":

@@ -22,6 +22,9 @@ import os
 import re
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from structure_cli import run_check  # noqa: E402
+
 # Layer rank of each top-level source folder; peers share a rank and must not include each other.
 RANKS = {"common": 0, "runtime": 1, "formats": 2, "tablegen": 3, "render": 3, "tools": 4, "fuzz": 4, "bench": 5, "python": 5}
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"]+)"')
@@ -176,17 +179,7 @@ def self_test():
 
 
 def main():
-    if sys.argv[1:] == ["--self-test"]:
-        return self_test()
-    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
-    problems, count = check(root)
-    for p in problems:
-        print(p)
-    if count == 0:
-        print("no #include line found under %s: wrong source folder?" % root)
-        return 1
-    print("%d #include lines checked, %d problem%s" % (count, len(problems), "" if len(problems) == 1 else "s"))
-    return 1 if problems else 0
+    return run_check(check, self_test, "#include line", lambda count, n: "%d #include lines checked, %d problem%s" % (count, n, "" if n == 1 else "s"))
 
 
 if __name__ == "__main__":

@@ -20,6 +20,9 @@ made-up trees, clean ones and ones that must fail.
 import os
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from structure_cli import run_check, write_tree  # noqa: E402
+
 WHOLE_TREE_FOLDERS = ("e2e", "structure", "hardcases", "package", "hostile", "python")
 SOURCE_SUFFIXES = (".c", ".cc", ".cpp", ".h", ".hpp", ".py")
 TEST_SUFFIXES = ("_test.cpp", "_test.py")
@@ -119,10 +122,7 @@ def self_test():
     failures = 0
     for name, tests, expected, allowed in cases:
         with tempfile.TemporaryDirectory() as root:
-            for path in sources + tests:
-                os.makedirs(os.path.join(root, os.path.dirname(path)), exist_ok=True)
-                with open(os.path.join(root, path), "w") as f:
-                    f.write("// SPDX-License-Identifier: BSD-3-Clause\n")
+            write_tree(root, {path: "// SPDX-License-Identifier: BSD-3-Clause\n" for path in sources + tests})
             problems, _, _ = check(root, allowed or {})
             ok = len(problems) == len(expected) and all(p.startswith(e + ":") for p, e in zip(problems, expected))
             print("%s: %s (%s)" % ("ok" if ok else "WRONG", name, "; ".join(problems) or "no problem"))
@@ -132,17 +132,7 @@ def self_test():
 
 
 def main():
-    if sys.argv[1:] == ["--self-test"]:
-        return self_test()
-    root = os.path.abspath(sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(__file__), "..", ".."))
-    problems, notes, count = check(root)
-    for p in problems + notes:
-        print(p)
-    if count == 0:
-        print("no test found under %s/tests: wrong source folder?" % root)
-        return 1
-    print("%d tests checked, %d name no source" % (count, len(problems)))
-    return 1 if problems else 0
+    return run_check(check, self_test, "test", lambda count, n: "%d tests checked, %d name no source" % (count, n))
 
 
 if __name__ == "__main__":
