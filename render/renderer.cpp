@@ -24,14 +24,8 @@ RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt) {
     return s;
 }
 
-const char* compositeModeName(CompositeMode m) { return m == CompositeMode::Add ? "add" : "coverage"; }
 const char* normalSourceName(NormalSource n) {
     return n == NormalSource::Table ? "table" : n == NormalSource::Gradient ? "gradient" : "central";
-}
-bool parseCompositeMode(const std::string& name, CompositeMode* out) {
-    for (CompositeMode m : {CompositeMode::Add, CompositeMode::Coverage})
-        if (name == compositeModeName(m)) return *out = m, true;
-    return false;
 }
 bool parseNormalSource(const std::string& name, NormalSource* out) {
     for (NormalSource n : {NormalSource::Table, NormalSource::Gradient, NormalSource::Central})

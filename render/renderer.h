@@ -42,6 +42,7 @@ enum class NormalSource : uint8_t {
     Central = 2,   // the central differences at the cell's corners, interpolated at the fragment
                    // (render/central_gradient.h): smooth across cells, like VTK's normals
 };
+// The operators' names (render/ops/operators.h lists them; defined in render/ops/registry.cpp).
 const char* compositeModeName(CompositeMode m);  // "add", "coverage"
 const char* normalSourceName(NormalSource n);    // "table", "gradient", "central"
 bool parseCompositeMode(const std::string& name, CompositeMode* out);

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "render/ops/operators.h"
 #include "render/renderer.h"
 #include "runtime/isoplane.h"
 #include "tools/cli.h"
@@ -23,7 +24,7 @@ namespace isoplane {
 namespace cli {
 
 constexpr int kQuantModeCount = int(QuantMode::Cell) + 1;
-constexpr int kCompositeModeCount = int(CompositeMode::Coverage) + 1;
+constexpr int kCompositeModeCount = kCompositeOperatorCount;  // the operator list (render/ops/operators.h)
 constexpr int kNormalSourceCount = int(NormalSource::Central) + 1;
 
 // The table a render uses.

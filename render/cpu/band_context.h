@@ -35,6 +35,14 @@ struct CellWork {
     float shade[3];
 };
 
+// The composite step of operator Op (render/ops/operator.h) for samples T: a class with
+//   Step(const BandContext& ctx, const T* data);
+//   EntryResolver<Op>& entries();                      the entries its cells read;
+//   void compositeBlock(const CellWork* work, int count);  draws a block's cells in order.
+// Each step's header specializes it (render/cpu/composite_add.h, composite_coverage.h).
+template <class Op, class T>
+struct CompositeStep;
+
 // The most cells a block holds: the length of a work list.
 constexpr size_t kWorkCells = size_t(kBlockCells) * kBlockCells * kBlockCells;
 

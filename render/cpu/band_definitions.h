@@ -13,12 +13,11 @@ namespace isoplane {
 template <class T, bool kCellQuant>
 void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                     std::vector<PixelEvent>* log) {
-    constexpr CompositeMode kAdd = CompositeMode::Add, kCoverage = CompositeMode::Coverage;
-    if (t.composite == kAdd)
-        BandLoop<T, kCellQuant, kAdd, VolumeScanSource<T, kCellQuant, kAdd>>(t, row0, row1, image, counters, log).run();
-    else
-        BandLoop<T, kCellQuant, kCoverage, VolumeScanSource<T, kCellQuant, kCoverage>>(t, row0, row1, image, counters, log)
-            .run();
+    // One band loop per operator of the list (render/ops/operators.h).
+    visitOperator(t.composite, [&](auto op) {
+        using Op = typename decltype(op)::type;
+        BandLoop<T, kCellQuant, Op, VolumeScanSource<T, kCellQuant, Op>>(t, row0, row1, image, counters, log).run();
+    });
 }
 
 template <class T, bool kCellQuant>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The band loop: one band's traversal (traversal.h), for samples of type T, quantization
-// kCellQuant and compositing operator kMode. For each block in visibility order it skips a block
+// kCellQuant and compositing operator Op (render/ops/operator.h). For each block in visibility order it skips a block
 // that misses the band, faces away (kept cells) or whose pixel rectangle is finished (occlusion.h),
 // then has the cell source put the block's surface cells in the work list, the entries refresh
 // their stale ones in one batch, and the composite step draw them in traversal order. The units
@@ -22,9 +22,9 @@
 
 namespace isoplane {
 
-// Source: the cell source (cell_source.h), VolumeScanSource<T, kCellQuant, kMode> or
-// KeptCellSource<T, kMode>.
-template <class T, bool kCellQuant, CompositeMode kMode, class Source>
+// Source: the cell source (cell_source.h), VolumeScanSource<T, kCellQuant, Op> or
+// KeptCellSource<T, Op>.
+template <class T, bool kCellQuant, class Op, class Source>
 class BandLoop {
 public:
     // Draws rows [row0, row1) of image (see traverseBand), counting into counters.
@@ -40,7 +40,7 @@ public:
     }
 
 private:
-    using Composite = std::conditional_t<kMode == CompositeMode::Add, AddComposite<T>, CoverageComposite<T>>;
+    using Composite = typename CompositeStep<Op, T>::type;
 
     void runWith(Source& source) {
         const Traversal& t = ctx_.t;

@@ -15,11 +15,10 @@ namespace isoplane {
 
 void traverseKeptBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                       std::vector<PixelEvent>* log) {
-    constexpr CompositeMode kAdd = CompositeMode::Add, kCoverage = CompositeMode::Coverage;
-    if (t.composite == kAdd)
-        BandLoop<uint8_t, false, kAdd, KeptCellSource<uint8_t, kAdd>>(t, row0, row1, image, counters, log).run();
-    else
-        BandLoop<uint8_t, false, kCoverage, KeptCellSource<uint8_t, kCoverage>>(t, row0, row1, image, counters, log).run();
+    visitOperator(t.composite, [&](auto op) {
+        using Op = typename decltype(op)::type;
+        BandLoop<uint8_t, false, Op, KeptCellSource<uint8_t, Op>>(t, row0, row1, image, counters, log).run();
+    });
 }
 
 }  // namespace isoplane

@@ -21,6 +21,7 @@
 #include "render/cell_samples.h"
 #include "render/cpu/band_context.h"
 #include "render/cpu/occlusion.h"
+#include "render/ops/operators.h"
 #include "render/simd.h"
 
 namespace isoplane {
@@ -63,7 +64,7 @@ BlockScan<T> makeGridScan(const Traversal& t, const T* data, const BlockVisit& b
     s.X = t.dims[0], s.Y = t.dims[1], s.XY = s.X * s.Y;
     s.data = data;
     s.end = data + s.XY * t.dims[2];
-    s.keep_values = t.normals != NormalSource::Table || t.composite == CompositeMode::Coverage;
+    s.keep_values = t.normals != NormalSource::Table || drawsPolygons(t.composite);
     s.keep_position = t.normals == NormalSource::Central;
     s.separate_values = t.values != nullptr;
     s.cell_lut = t.cell_lut;
@@ -132,9 +133,9 @@ __m128d rowMarker(const BlockScan<T>& s, const CellProjection& P, const std::arr
 }
 
 // Cell i of a row whose first marker is m_uv: its footprint, sub-pixel position, band ownership
-// and (coverage) exact sub-pixel position in w. False when the footprint misses the band, or when
+// and (an operator drawing polygons) exact sub-pixel position in w. False when the footprint misses the band, or when
 // the cell is occluded (counted).
-template <CompositeMode kMode, class T>
+template <class Op, class T>
 inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, __m128d m_uv, int i, CellWork& w,
                       ScanCounts& counts) {
     // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel position, for
@@ -159,11 +160,11 @@ inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, __m128d m_
     w.sx = uint8_t(_mm_cvtsi128_si32(si));
     w.sy = uint8_t(_mm_extract_epi32(si, 1));
     w.inside = inside;
-    if (s.occlusion && w.inside && footprintFinished<kMode>(s.fin_map, s.fs, P, w.fu, w.fv, w.sx, w.sy)) {
+    if (s.occlusion && w.inside && footprintFinished<Op>(s.fin_map, s.fs, P, w.fu, w.fv, w.sx, w.sy)) {
         counts.cells_occluded += own;
         return false;
     }
-    if constexpr (kMode == CompositeMode::Coverage) {
+    if constexpr (Op::kDrawsPolygons) {
         w.frac_u = float(_mm_cvtsd_f64(frac_uv));
         w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
     }

@@ -13,6 +13,7 @@
 #include "render/composite.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/real_normals.h"
+#include "render/ops/add.h"
 
 namespace isoplane {
 
@@ -38,7 +39,7 @@ inline void compositeFootprint(float* line, size_t stride, const float* frac, __
         const int K = kK ? kK : k;
         for (int rr = 0; rr < K; ++rr, line += stride, frac += K, fin += fin_stride)
             for (int cc = 0; cc < K; ++cc) {
-                const int done = compositeAdd4(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
+                const int done = AddOperator::composite(line + 4 * cc, rgb1, std::min(alpha * frac[cc], 1.0f));
                 if constexpr (kTrack) fin[cc] = uint8_t(done);
             }
     }
@@ -52,7 +53,7 @@ public:
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
-    EntryResolver<CompositeMode::Add>& entries() { return entries_; }
+    EntryResolver<AddOperator>& entries() { return entries_; }
 
     // Composites the block's count cells of work in traversal order; their table slots were
     // prefetched by the cell source, so the misses of one block overlap instead of queueing.
@@ -100,7 +101,7 @@ private:
             for (int cc = 0; cc < K; ++cc) {
                 const int row = w.fv + rr, col = w.fu + cc;
                 if (row < band_lo_ || row >= band_hi_ || col < 0 || col >= W_ || !(frac_audit[rr * K + cc] > 0)) continue;
-                open |= pixels_[(size_t(row) * W_ + size_t(col)) * 4 + 3] < kFinishedAlpha;
+                open |= !AddOperator::finished(pixels_ + (size_t(row) * W_ + size_t(col)) * 4);
             }
         return open;
     }
@@ -119,9 +120,9 @@ private:
                 if (f <= 0 || col < 0 || col >= W) continue;
                 const float b = std::min(alpha_total * f, 1.0f);
                 // A finished pixel takes no more light here nor behind anything in front.
-                if (log_ && line[4 * col + 3] < kFinishedAlpha)
+                if (log_ && !AddOperator::finished(line + 4 * col))
                     log_->push_back({uint32_t(size_t(row) * size_t(W) + size_t(col)), color, floatBits(b)});
-                const int done = compositeAdd4(line + 4 * col, rgb1, b);
+                const int done = AddOperator::composite(line + 4 * col, rgb1, b);
                 if (fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = uint8_t(done);
             }
         }
@@ -135,8 +136,13 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     // Owned rather than referred to: one load less per cell on the hot path.
-    EntryResolver<CompositeMode::Add> entries_;
+    EntryResolver<AddOperator> entries_;
     const RealNormals<T> normals_;
+};
+
+template <class T>
+struct CompositeStep<AddOperator, T> {
+    using type = AddComposite<T>;
 };
 
 }  // namespace isoplane

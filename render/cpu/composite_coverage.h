@@ -14,6 +14,7 @@
 #include "render/cpu/real_normals.h"
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
+#include "render/ops/coverage.h"
 
 namespace isoplane {
 
@@ -25,7 +26,7 @@ public:
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
-    EntryResolver<CompositeMode::Coverage>& entries() { return entries_; }
+    EntryResolver<CoverageOperator>& entries() { return entries_; }
 
     // Composites the block's count cells of work in traversal order.
     void compositeBlock(const CellWork* work, int count) {
@@ -92,7 +93,7 @@ private:
         t_.coverage[p] = uint16_t(now);
         if (log_) log_->push_back({uint32_t(p), color, added});
         // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-        compositeCoverageShare(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
+        CoverageOperator::composite(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
         if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
     }
 
@@ -138,8 +139,13 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     // Owned rather than referred to: one load less per cell on the hot path.
-    EntryResolver<CompositeMode::Coverage> entries_;
+    EntryResolver<CoverageOperator> entries_;
     const RealNormals<T> normals_;
+};
+
+template <class T>
+struct CompositeStep<CoverageOperator, T> {
+    using type = CoverageComposite<T>;
 };
 
 }  // namespace isoplane

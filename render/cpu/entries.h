@@ -27,7 +27,9 @@ inline void recordMissing(Traversal& t, const uint8_t q[8]) {
     }
 }
 
-template <CompositeMode kMode>
+// Op: the compositing operator (render/ops/operator.h), whose kDrawsPolygons decides whether an
+// entry holds the fragment's polygon.
+template <class Op>
 class EntryResolver {
 public:
     explicit EntryResolver(const BandContext& ctx)
@@ -45,7 +47,7 @@ public:
             c_.backfacing_cells += w.own && (*e & kIntensityBackfacing);
             return false;
         }
-        if constexpr (kMode == CompositeMode::Coverage) *alpha = t_.intensity->shape(w.slot).alpha;
+        if constexpr (Op::kDrawsPolygons) *alpha = t_.intensity->shape(w.slot).alpha;
         if (w.own) {
             c_.projected_area += *alpha;
             ++c_.cells_composited;
@@ -147,7 +149,7 @@ private:
             g.flags = kIntensityNoArea;
             return g;
         }
-        if (kMode == CompositeMode::Coverage && refined(found)) {
+        if (Op::kDrawsPolygons && refined(found)) {
             g.has_shape = true;
             g.shape.refine = 1;
             g.alpha = float(plane.area * t_.area_factor *
@@ -159,7 +161,7 @@ private:
         // A hole's plane misses the cell, but coverage mode places it through the cell's edge
         // crossings (coverage.h), so it is drawn there.
         const bool drawable = plane.area > 0 ||
-                              (kMode == CompositeMode::Coverage && (found.flags & kFlagHole) &&
+                              (Op::kDrawsPolygons && (found.flags & kFlagHole) &&
                                n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.25f);
         if (!drawable) {  // empty, ambiguous, or (with 'add') a hole: nothing to draw
             g.flags = kIntensityNoArea;
@@ -175,7 +177,7 @@ private:
         g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
         g.alpha = float(plane.area * t_.area_factor * ud);
         g.shaded = t_.normals == NormalSource::Table;
-        if constexpr (kMode == CompositeMode::Coverage) {
+        if constexpr (Op::kDrawsPolygons) {
             g.has_shape = makeFragmentShape(*t_.coverage_view, n, tuple, t_.level, &g.shape);
             if (!g.has_shape) g.flags = kIntensityNoArea;
         }

@@ -22,7 +22,7 @@ inline const SurfaceCells::Block* keptBlock(const SurfaceCells& cells, const Blo
     return k >= 0 ? &cells.blocks[size_t(k)] : nullptr;
 }
 
-template <class T, CompositeMode kMode>
+template <class T, class Op>
 class KeptCellSource {
 public:
     // ctx.t.surface_cells must be set.
@@ -62,7 +62,7 @@ public:
             for (uint32_t k = 0; k < end - begin; ++k) {
                 const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
                 CellWork& w = s.work[count];
-                if (!placeCell<kMode>(s, P_, m_uv, xs[c], w, block)) continue;
+                if (!placeCell<Op>(s, P_, m_uv, xs[c], w, block)) continue;
                 ++count;
                 const uint32_t tuple = tuples[c];
                 w.slot = slots[tuple];

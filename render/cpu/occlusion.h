@@ -40,7 +40,7 @@ inline bool rectFinished(const uint8_t* finished, size_t stride, int r0, int r1,
 // pixel of a footprint larger than 4 (for K <= 4 P's cover masks already hold the dilation). The
 // centre pixel first: when it is open (the common case on a surface seen for the first time) the
 // others are not read.
-template <CompositeMode kMode>
+template <class Op>
 inline bool footprintFinished(const uint8_t* fin_map, size_t fs, const CellProjection& P, int fu, int fv, int sx,
                               int sy) {
     const int K = P.K;
@@ -57,7 +57,7 @@ inline bool footprintFinished(const uint8_t* fin_map, size_t fs, const CellProje
             missing |= cov[rr] & ~done;
         }
         open = missing != 0;
-    } else if constexpr (kMode == CompositeMode::Add) {
+    } else if constexpr (!Op::kDrawsPolygons) {
         const float* frac = P.fractions(sx, sy);
         for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
             for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);

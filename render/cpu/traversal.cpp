@@ -13,6 +13,7 @@
 #include "common/parallel.h"
 #include "render/cpu/band.h"
 #include "render/cpu/entries.h"
+#include "render/ops/operators.h"
 
 namespace isoplane {
 namespace {
@@ -21,8 +22,9 @@ namespace {
 void prepareEntriesOf(Traversal& t, Image& image, BandCounters& counters, size_t lo, size_t hi,
                       IntensityTable::Slot** slots) {
     const BandContext ctx(t, 0, t.height, image, counters, nullptr);
-    if (t.composite == CompositeMode::Add) EntryResolver<CompositeMode::Add>(ctx).prepareEntries(lo, hi, slots);
-    else EntryResolver<CompositeMode::Coverage>(ctx).prepareEntries(lo, hi, slots);
+    visitOperator(t.composite, [&](auto op) {
+        EntryResolver<typename decltype(op)::type>(ctx).prepareEntries(lo, hi, slots);
+    });
 }
 
 // The blocks sorted in ascending (bz, by, bx): the kept cells' storage order.

@@ -99,7 +99,7 @@ void forEachSurfaceTuple(const Traversal& t, F&& f) {
             }
 }
 
-template <class T, bool kCellQuant, CompositeMode kMode>
+template <class T, bool kCellQuant, class Op>
 class VolumeScanSource {
 public:
     explicit VolumeScanSource(const BandContext& ctx) : t_(ctx.t), P_(ctx.P) {}
@@ -133,7 +133,7 @@ private:
         while (mask) {
             const int i = takeNextCell(mask, s.fwd_x);
             CellWork& w = s.work[count];
-            if (!placeCell<kMode>(s, P_, m_uv, i, w, counts)) continue;
+            if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
             ++count;
             if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);

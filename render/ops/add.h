@@ -15,6 +15,7 @@ struct AddOperator {
     static constexpr const char* kName = "add";
     static constexpr bool kKeepsMasks = false;
     static constexpr bool kResolves = false;
+    static constexpr bool kDrawsPolygons = false;
 
     static bool finished(const float* px) { return px[3] >= kFinishedAlpha; }
     // The band kernel's call: compositeAdd4's contract (returns 1 when the pixel is finished after).

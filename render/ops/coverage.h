@@ -15,6 +15,7 @@ struct CoverageOperator {
     static constexpr const char* kName = "coverage";
     static constexpr bool kKeepsMasks = true;
     static constexpr bool kResolves = true;
+    static constexpr bool kDrawsPolygons = true;
 
     // A full mask has alpha exactly 1, and only a full mask has: the alpha test is the mask test.
     static bool finished(const float* px) { return px[3] >= kFinishedAlpha; }

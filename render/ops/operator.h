@@ -18,6 +18,10 @@
 //   kKeepsMasks             whether each pixel carries a 16-bit mask beside its RGBA (coverage);
 //   kResolves               whether its resolve can change pixels (needs kKeepsMasks): the tile
 //                           compositor then reopens, exchanges summaries and resolves tiles;
+//   kDrawsPolygons          the CPU band kernel's fragment: the polygon where the cell's plane
+//                           crosses it (sub-sample masks, refinement, holes placed through the
+//                           cell's edge crossings), else the cell's projected area spread over its
+//                           footprint by the cell projection table (paper section 4.3);
 //   finished(px)            the occlusion test: true when no later fragment can change pixel px,
 //                           so that the traversal may skip whatever covers only finished pixels;
 //   composite(px, ...)      the per-fragment update the renderer applies (signature per operator);

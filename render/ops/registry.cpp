@@ -4,16 +4,30 @@
 
 #include <string>
 
-#include "render/ops/add.h"
-#include "render/ops/coverage.h"
+#include "render/ops/operators.h"
 
 namespace isoplane {
 
+// renderer.h's names of the modes, from the operator list.
+const char* compositeModeName(CompositeMode m) {
+#define ISOPLANE_OPERATOR_NAME(Op) \
+    if (m == Op::kMode) return Op::kName;
+    ISOPLANE_COMPOSITE_OPERATORS(ISOPLANE_OPERATOR_NAME)
+#undef ISOPLANE_OPERATOR_NAME
+    return "unknown";
+}
+bool parseCompositeMode(const std::string& name, CompositeMode* out) {
+#define ISOPLANE_PARSE_OPERATOR(Op) \
+    if (name == Op::kName) return *out = Op::kMode, true;
+    ISOPLANE_COMPOSITE_OPERATORS(ISOPLANE_PARSE_OPERATOR)
+#undef ISOPLANE_PARSE_OPERATOR
+    return false;
+}
+
 const std::vector<CompositeOperator>& compositeOperators() {
-    static const std::vector<CompositeOperator> rows = {
-        operatorRow<AddOperator>(),
-        operatorRow<CoverageOperator>(),
-    };
+#define ISOPLANE_OPERATOR_ROW(Op) operatorRow<Op>(),
+    static const std::vector<CompositeOperator> rows = {ISOPLANE_COMPOSITE_OPERATORS(ISOPLANE_OPERATOR_ROW)};
+#undef ISOPLANE_OPERATOR_ROW
     return rows;
 }
 

@@ -62,7 +62,7 @@ TEST_CASE("a band loop draws only its own rows", "[cpu][band_loop]") {
     CpuScene scene;
     const int h = scene.t.height, lo = h / 3, hi = 2 * h / 3;
     BandCounters c;
-    BandLoop<uint8_t, true, CompositeMode::Add, VolumeScanSource<uint8_t, true, CompositeMode::Add>>(scene.t, lo, hi,
+    BandLoop<uint8_t, true, AddOperator, VolumeScanSource<uint8_t, true, AddOperator>>(scene.t, lo, hi,
                                                                                           scene.image, c, nullptr)
         .run();
     double inside = 0, outside = 0;

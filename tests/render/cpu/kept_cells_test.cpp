@@ -28,8 +28,8 @@ size_t compareSources(CpuScene& scene) {
     Traversal& t = scene.t;
     BandCounters counters;
     const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
-    VolumeScanSource<uint8_t, true, CompositeMode::Add> scan(ctx);
-    KeptCellSource<uint8_t, CompositeMode::Add> kept(ctx);
+    VolumeScanSource<uint8_t, true, AddOperator> scan(ctx);
+    KeptCellSource<uint8_t, AddOperator> kept(ctx);
     std::vector<CellWork> a(kWorkCells), b(kWorkCells);
     const SeparateSamples separate = separateSamples(t.values_type);
     const uint8_t* data = static_cast<const uint8_t*>(t.data);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "render/cpu/occlusion.h"
+#include "render/ops/operators.h"
 #include "render/view.h"
 
 using namespace isoplane;
@@ -46,8 +47,8 @@ TEST_CASE("a footprint is finished only when every pixel it can write is", "[cpu
         for (int sy = 0; sy < P.n; sy += 7)
             for (int sx = 0; sx < P.n; sx += 5) {
                 std::vector<uint8_t> map(fs * size_t(K + 4), 1);
-                CHECK(footprintFinished<CompositeMode::Add>(map.data(), fs, P, fu, fv, sx, sy));
-                CHECK(footprintFinished<CompositeMode::Coverage>(map.data(), fs, P, fu, fv, sx, sy));
+                CHECK(footprintFinished<AddOperator>(map.data(), fs, P, fu, fv, sx, sy));
+                CHECK(footprintFinished<CoverageOperator>(map.data(), fs, P, fu, fv, sx, sy));
                 const float* frac = P.fractions(sx, sy);
                 for (int rr = 0; rr < K; ++rr)
                     for (int cc = 0; cc < K; ++cc) {
@@ -56,14 +57,14 @@ TEST_CASE("a footprint is finished only when every pixel it can write is", "[cpu
                         // A pixel with a share is written by 'add'; with K <= 4 the cover masks say
                         // which pixels either operator can write, beyond K any pixel for coverage.
                         const bool covered = K <= 4 ? (P.covers(sx, sy)[rr] >> (8 * cc) & 1) != 0 : frac[rr * K + cc] > 0;
-                        CHECK(footprintFinished<CompositeMode::Add>(map.data(), fs, P, fu, fv, sx, sy) == !covered);
-                        if (K > 4) CHECK_FALSE(footprintFinished<CompositeMode::Coverage>(map.data(), fs, P, fu, fv, sx, sy));
+                        CHECK(footprintFinished<AddOperator>(map.data(), fs, P, fu, fv, sx, sy) == !covered);
+                        if (K > 4) CHECK_FALSE(footprintFinished<CoverageOperator>(map.data(), fs, P, fu, fv, sx, sy));
                         px = 1;
                     }
                 // A pixel beside the footprint does not matter.
                 map[size_t(fv) * fs + size_t(fu + K)] = 0;
                 map[size_t(fv + K) * fs + size_t(fu)] = 0;
-                CHECK(footprintFinished<CompositeMode::Add>(map.data(), fs, P, fu, fv, sx, sy));
+                CHECK(footprintFinished<AddOperator>(map.data(), fs, P, fu, fv, sx, sy));
             }
         CHECK((scale == 1.0) == (K <= 4));  // both branches are reached
     }

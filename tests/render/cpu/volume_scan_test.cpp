@@ -34,7 +34,7 @@ TEST_CASE("the volume scan gives each surface cell once, in traversal order", "[
         Traversal& t = scene.t;
         BandCounters counters;
         const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
-        VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+        VolumeScanSource<uint8_t, true, AddOperator> source(ctx);
         std::vector<CellWork> work(kWorkCells);
         std::set<std::tuple<uint32_t, uint32_t, uint32_t>> seen;
         ScanCounts counts;
@@ -73,7 +73,7 @@ TEST_CASE("the volume scan quantizes each cell as quantizeCellU8 does", "[cpu][v
     Traversal& t = scene.t;
     BandCounters counters;
     const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
-    VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+    VolumeScanSource<uint8_t, true, AddOperator> source(ctx);
     std::vector<CellWork> work(kWorkCells);
     ScanCounts counts;
     const uint8_t* v = static_cast<const uint8_t*>(t.data);
@@ -110,7 +110,7 @@ TEST_CASE("the scan without a view gives the band scan's tuples", "[cpu][volume_
     });
     BandCounters counters;
     const BandContext ctx(t, 0, t.height, scene.image, counters, nullptr);
-    VolumeScanSource<uint8_t, true, CompositeMode::Add> source(ctx);
+    VolumeScanSource<uint8_t, true, AddOperator> source(ctx);
     std::vector<CellWork> work(kWorkCells);
     ScanCounts counts;
     for (size_t visit = 0; visit < t.blocks.size(); ++visit) {

@@ -3,3 +3,7 @@
 isoplane_add_test(render_ops_test
   SOURCES operator_test.cpp
   LIBS isoplane_render)
+# The operator list read by the names, the option parser and the band kernel.
+isoplane_add_test(render_ops_operators_test
+  SOURCES operators_test.cpp
+  LIBS isoplane_cli isoplane_render isoplane_tablegen)
