@@ -101,7 +101,7 @@ private:
             for (int cc = 0; cc < K; ++cc) {
                 const int row = w.fv + rr, col = w.fu + cc;
                 if (row < band_lo_ || row >= band_hi_ || col < 0 || col >= W_ || !(frac_audit[rr * K + cc] > 0)) continue;
-                open |= !AddOperator::finished(pixels_ + (size_t(row) * W_ + size_t(col)) * 4);
+                open |= pixels_[(size_t(row) * W_ + size_t(col)) * 4 + 3] < kFinishedAlpha;
             }
         return open;
     }
@@ -120,7 +120,7 @@ private:
                 if (f <= 0 || col < 0 || col >= W) continue;
                 const float b = std::min(alpha_total * f, 1.0f);
                 // A finished pixel takes no more light here nor behind anything in front.
-                if (log_ && !AddOperator::finished(line + 4 * col))
+                if (log_ && line[4 * col + 3] < kFinishedAlpha)
                     log_->push_back({uint32_t(size_t(row) * size_t(W) + size_t(col)), color, floatBits(b)});
                 const int done = AddOperator::composite(line + 4 * col, rgb1, b);
                 if (fin_map_) fin_map_[size_t(row) * fs + size_t(col)] = uint8_t(done);
