@@ -18,10 +18,10 @@
 #include <array>
 #include <cstdint>
 
+#include "common/simd.h"
 #include "render/cell_samples.h"
 #include "render/cpu/band_context.h"
 #include "render/cpu/occlusion.h"
-#include "render/simd.h"
 
 namespace isoplane {
 
@@ -33,6 +33,7 @@ struct Rows {
 // The constants of one block's cell scan, copied into a local: the byte stores of the tuples may
 // alias any object, so values read through the traversal or a unit inside the cell loop would be
 // reloaded after each of them.
+ISOPLANE_SIMD_KERNELS_BEGIN  // its vector fields' layout is the backend's
 template <class T>
 struct BlockScan {
     size_t X, Y, XY;
@@ -43,8 +44,8 @@ struct BlockScan {
     void (*load_values)(const void*, size_t, size_t, size_t, double, float*, float*);
     uint8_t* fin_map;
     size_t fs;
-    __m128d step_uv, n_pd;
-    __m128i n_max;
+    simd::f64x2 step_uv, n_pd;
+    simd::i32x4 n_max;
     const CellQuantLut* cell_lut;
     IntensityTable* intensity;
     CellWork* work;
@@ -54,6 +55,7 @@ struct BlockScan {
     // against rounding between the rectangle and the markers: no per-cell tests needed.
     bool block_inside;
 };
+ISOPLANE_SIMD_KERNELS_END
 
 // Block b's scan constants that do not depend on a view: its cells and samples in t's grid, and
 // the quantization; data: the traversed samples (Traversal::data). The view's fields are unset.
@@ -89,9 +91,9 @@ BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const Separate
     s.load_values = separate.values;
     s.fin_map = ctx.fin_map;
     s.fs = t.finished_stride;
-    s.step_uv = _mm_setr_pd(P.step[0][0], P.step[0][1]);
-    s.n_pd = _mm_set1_pd(double(s.n));
-    s.n_max = _mm_set1_epi32(s.n - 1);
+    s.step_uv = simd::f64x2(P.step[0][0], P.step[0][1]);
+    s.n_pd = simd::f64x2::splat(double(s.n));
+    s.n_max = simd::i32x4::splat(s.n - 1);
     s.intensity = t.intensity;
     s.work = work;
     s.block_inside = b.col0 >= 1 && b.col1 <= s.W - 2 && b.row0 >= s.band_lo + 1 && b.row1 <= s.band_hi - 2;
@@ -123,28 +125,28 @@ Rows<T> rowsAt(const BlockScan<T>& s, size_t y, size_t z) {
 // the whole volume (global_origin): a part renders its cells at the same pixels and sub-pixel
 // positions, bit for bit, as the whole volume does.
 template <class T>
-__m128d rowMarker(const BlockScan<T>& s, const CellProjection& P, const std::array<size_t, 3>& g, size_t y, size_t z) {
+simd::f64x2 rowMarker(const BlockScan<T>& s, const CellProjection& P, const std::array<size_t, 3>& g, size_t y, size_t z) {
     const double mu = P.marker0[0] + double(y + g[1]) * P.step[1][0] + double(z + g[2]) * P.step[2][0] +
                       double(s.x0 + g[0]) * P.step[0][0];
     const double mv = P.marker0[1] + double(y + g[1]) * P.step[1][1] + double(z + g[2]) * P.step[2][1] +
                       double(s.x0 + g[0]) * P.step[0][1];
-    return _mm_setr_pd(mu, mv);
+    return simd::f64x2(mu, mv);
 }
 
 // Cell i of a row whose first marker is m_uv: its footprint, sub-pixel position, band ownership
 // and (coverage) exact sub-pixel position in w. False when the footprint misses the band, or when
 // the cell is occluded (counted).
 template <CompositeMode kMode, class T>
-inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, __m128d m_uv, int i, CellWork& w,
+inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 m_uv, int i, CellWork& w,
                       ScanCounts& counts) {
     // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel position, for
     // u and v at once; the same operations as in scalar form.
-    const __m128d c_uv = _mm_add_pd(m_uv, _mm_mul_pd(_mm_set1_pd(double(i)), s.step_uv));
-    const __m128d f_uv = _mm_floor_pd(c_uv);
-    const __m128i fi = _mm_cvttpd_epi32(f_uv);
-    const __m128d frac_uv = _mm_sub_pd(c_uv, f_uv);
-    const __m128i si = _mm_min_epi32(_mm_cvttpd_epi32(_mm_mul_pd(frac_uv, s.n_pd)), s.n_max);
-    const int fu = _mm_cvtsi128_si32(fi), fv = _mm_extract_epi32(fi, 1);
+    const simd::f64x2 c_uv = m_uv + simd::f64x2::splat(double(i)) * s.step_uv;
+    const simd::f64x2 f_uv = simd::floor(c_uv);
+    const simd::i32x4 fi = simd::truncateToInt32(f_uv);
+    const simd::f64x2 frac_uv = c_uv - f_uv;
+    const simd::i32x4 si = simd::min(simd::truncateToInt32(frac_uv * s.n_pd), s.n_max);
+    const int fu = fi.lane<0>(), fv = fi.lane<1>();
     bool own = true, inside = true;
     if (!s.block_inside) {
         if (fv + s.K <= s.band_lo || fv >= s.band_hi) return false;  // footprint outside the band
@@ -156,16 +158,16 @@ inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, __m128d m_
     }
     counts.surface_cells += own;
     w.fu = fu, w.fv = fv, w.own = own;
-    w.sx = uint8_t(_mm_cvtsi128_si32(si));
-    w.sy = uint8_t(_mm_extract_epi32(si, 1));
+    w.sx = uint8_t(si.lane<0>());
+    w.sy = uint8_t(si.lane<1>());
     w.inside = inside;
     if (s.occlusion && w.inside && footprintFinished<kMode>(s.fin_map, s.fs, P, w.fu, w.fv, w.sx, w.sy)) {
         counts.cells_occluded += own;
         return false;
     }
     if constexpr (kMode == CompositeMode::Coverage) {
-        w.frac_u = float(_mm_cvtsd_f64(frac_uv));
-        w.frac_v = float(_mm_cvtsd_f64(_mm_unpackhi_pd(frac_uv, frac_uv)));
+        w.frac_u = float(frac_uv.lane<0>());
+        w.frac_v = float(frac_uv.lane<1>());
     }
     return true;
 }

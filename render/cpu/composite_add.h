@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "common/simd.h"
 #include "render/composite.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/real_normals.h"
@@ -20,18 +21,18 @@ namespace isoplane {
 // time, else 0 and k given); with kTrack, records in fin (the finished-pixel map at the
 // footprint's first pixel) which pixels are finished afterwards.
 template <int kK, bool kTrack>
-inline void compositeFootprint(float* line, size_t stride, const float* frac, __m128 rgb1, float alpha, uint8_t* fin,
+inline void compositeFootprint(float* line, size_t stride, const float* frac, simd::f32x4 rgb1, float alpha, uint8_t* fin,
                                size_t fin_stride, int k = kK) {
     // No test of f > 0: a zero fraction gives alpha_b = 0, which compositeAdd4 leaves unchanged.
     if constexpr (kK == 3) {
         // A row's three fragment alphas min(alpha f, 1) in one multiply (the fourth lane is
         // unused; the fraction table is padded for it), the same values as one at a time.
-        const __m128 a4 = _mm_set1_ps(alpha), one = _mm_set1_ps(1.0f);
+        const simd::f32x4 a4 = simd::f32x4::splat(alpha), one = simd::f32x4::splat(1.0f);
         for (int rr = 0; rr < 3; ++rr, line += stride, frac += 3, fin += fin_stride) {
-            const __m128 ab = _mm_min_ps(_mm_mul_ps(a4, _mm_loadu_ps(frac)), one);
-            const int d0 = compositeAdd4(line, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(0, 0, 0, 0)));
-            const int d1 = compositeAdd4(line + 4, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(1, 1, 1, 1)));
-            const int d2 = compositeAdd4(line + 8, rgb1, _mm_shuffle_ps(ab, ab, _MM_SHUFFLE(2, 2, 2, 2)));
+            const simd::f32x4 ab = simd::min(a4 * simd::f32x4::load(frac), one);
+            const int d0 = compositeAdd4(line, rgb1, simd::broadcast<0>(ab));
+            const int d1 = compositeAdd4(line + 4, rgb1, simd::broadcast<1>(ab));
+            const int d2 = compositeAdd4(line + 8, rgb1, simd::broadcast<2>(ab));
             if constexpr (kTrack) fin[0] = uint8_t(d0), fin[1] = uint8_t(d1), fin[2] = uint8_t(d2);
         }
     } else {
@@ -70,7 +71,7 @@ public:
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             if (t_.audit_occlusion) c_.cells_changing += footprintOpen(w);
             const uint32_t color = normals_.fragmentColor(w, e, nullptr, 0.0f);
-            const __m128 rgb1 = unpackColor(color);
+            const simd::f32x4 rgb1 = unpackColor(color);
             const float* frac = P.fractions(w.sx, w.sy);
             if (w.inside && !log_) {
                 float* line = pixels + size_t(fv) * stride + size_t(fu) * 4;
@@ -106,7 +107,7 @@ private:
     }
 
     // A footprint reaching out of the image or the band, or one whose changes are recorded.
-    void compositeClipped(const CellWork& w, const float* frac, __m128 rgb1, uint32_t color, float alpha_total) {
+    void compositeClipped(const CellWork& w, const float* frac, simd::f32x4 rgb1, uint32_t color, float alpha_total) {
         const int K = P_.K, W = W_, band_lo = band_lo_, band_hi = band_hi_;
         const size_t stride = size_t(W) * 4, fs = t_.finished_stride;
         for (int rr = 0; rr < K; ++rr) {

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstdint>
 
+#include "common/simd.h"
 #include "render/composite.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/real_normals.h"
@@ -66,7 +67,7 @@ private:
         uint32_t any_added = 0;
         bool have_color = eager;
         uint32_t color = eager ? colorOf() : 0;
-        __m128 rgb1 = unpackColor(color);
+        simd::f32x4 rgb1 = unpackColor(color);
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
             const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
             const uint32_t had = t_.coverage[p], added = m & ~had;
@@ -87,7 +88,7 @@ private:
     }
 
     // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
-    void compositeSubsamples(size_t p, int col, int row, uint32_t had, uint32_t added, uint32_t color, __m128 rgb1) {
+    void compositeSubsamples(size_t p, int col, int row, uint32_t had, uint32_t added, uint32_t color, simd::f32x4 rgb1) {
         const uint32_t now = had | added;
         t_.coverage[p] = uint16_t(now);
         if (log_) log_->push_back({uint32_t(p), color, added});
@@ -99,14 +100,14 @@ private:
     // compositeSubsamples without a branch on the mask, which no predictor guesses (no pixel
     // events): a pixel it adds nothing to is written back unchanged (its colour plus 0, its mask,
     // its finished byte).
-    void compositeSubsamplesAlways(size_t p, int col, int row, uint32_t had, uint32_t added, __m128 rgb1) {
+    void compositeSubsamplesAlways(size_t p, int col, int row, uint32_t had, uint32_t added, simd::f32x4 rgb1) {
         const uint32_t now = had | added;
         t_.coverage[p] = uint16_t(now);
         float* px = pixels_ + 4 * p;
-        const __m128 share = _mm_set1_ps(float(__builtin_popcount(added)) * (1.0f / 16.0f));
-        const __m128 sum = _mm_add_ps(_mm_loadu_ps(px), _mm_mul_ps(rgb1, share));
-        const __m128 full = _mm_castsi128_ps(_mm_setr_epi32(0, 0, 0, now == kCoverageFull ? -1 : 0));
-        _mm_storeu_ps(px, _mm_blendv_ps(sum, _mm_set1_ps(1.0f), full));
+        const simd::f32x4 share = simd::f32x4::splat(float(simd::popcount(added)) * (1.0f / 16.0f));
+        const simd::f32x4 sum = simd::f32x4::load(px) + rgb1 * share;
+        const simd::f32x4 full = simd::bitsToFloat(simd::i32x4(0, 0, 0, now == kCoverageFull ? -1 : 0));
+        simd::select(full, simd::f32x4::splat(1.0f), sum).store(px);
         if (fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] |= uint8_t(now == kCoverageFull);
     }
 

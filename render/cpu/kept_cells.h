@@ -58,7 +58,7 @@ public:
             const uint32_t begin = cached->first + cached->row_start[row];
             const uint32_t end = cached->first + cached->row_start[row + 1];
             if (begin == end) return;
-            const __m128d m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
             for (uint32_t k = 0; k < end - begin; ++k) {
                 const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
                 CellWork& w = s.work[count];

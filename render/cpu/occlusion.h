@@ -11,28 +11,29 @@
 #include <cstdint>
 #include <cstring>
 
+#include "common/simd.h"
 #include "render/projection_table.h"
 #include "render/renderer.h"
-#include "render/simd.h"
 
 namespace isoplane {
 
+ISOPLANE_SIMD_KERNELS_BEGIN
 // Whether every pixel of rows r0..r1 and columns c0..c1 (inclusive) is finished, sixteen pixels
 // per compare. finished: the map's first row, stride bytes a row; each row readable 16 bytes past
 // c1 (the map's padding).
 inline bool rectFinished(const uint8_t* finished, size_t stride, int r0, int r1, int c0, int c1) {
-    const __m128i zero = _mm_setzero_si128();
+    const simd::u8x16 zero = simd::u8x16::zero();
     for (int row = r0; row <= r1; ++row) {
         const uint8_t* p = finished + size_t(row) * stride;
         for (int col = c0; col <= c1; col += 16) {
             const int left = c1 - col + 1;
             const uint32_t keep = left >= 16 ? 0xffffu : (1u << left) - 1;
-            const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + col));
-            if (uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(v, zero))) & keep) return false;
+            if (simd::signMask(simd::equal(simd::u8x16::load(p + col), zero)) & keep) return false;
         }
     }
     return true;
 }
+ISOPLANE_SIMD_KERNELS_END
 
 // Whether every pixel the cell can write is finished already: the K x K footprint at its first
 // pixel (fu, fv), with its marker in sub-pixel bin (sx, sy) of P, lying inside the map. 'add'

@@ -129,7 +129,7 @@ private:
     // from position count in traversal order. Returns the new count.
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
-        const __m128d m_uv = rowMarker(s, P_, t_.global_origin, y, z);
+        const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
         while (mask) {
             const int i = takeNextCell(mask, s.fwd_x);
             CellWork& w = s.work[count];

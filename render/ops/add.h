@@ -18,8 +18,8 @@ struct AddOperator {
 
     static bool finished(const float* px) { return px[3] >= kFinishedAlpha; }
     // The band kernel's call: compositeAdd4's contract (returns 1 when the pixel is finished after).
-    static int composite(float* px, __m128 rgb1, __m128 b4) { return compositeAdd4(px, rgb1, b4); }
-    static int composite(float* px, __m128 rgb1, float alpha_b) { return compositeAdd4(px, rgb1, alpha_b); }
+    static int composite(float* px, simd::f32x4 rgb1, simd::f32x4 b4) { return compositeAdd4(px, rgb1, b4); }
+    static int composite(float* px, simd::f32x4 rgb1, float alpha_b) { return compositeAdd4(px, rgb1, alpha_b); }
     static void replay(const PixelEvent& e, float* px, uint16_t*) {
         float b;
         std::memcpy(&b, &e.amount, 4);

@@ -19,7 +19,7 @@ struct CoverageOperator {
     // A full mask has alpha exactly 1, and only a full mask has: the alpha test is the mask test.
     static bool finished(const float* px) { return px[3] >= kFinishedAlpha; }
     // The band kernel's call: `added` sub-samples, newly covered, take the colour rgb1.
-    static void composite(float* px, __m128 rgb1, uint32_t added, bool full) {
+    static void composite(float* px, simd::f32x4 rgb1, uint32_t added, bool full) {
         compositeCoverageShare(px, rgb1, added, full);
     }
     // Sub-samples already taken drop out: the first fragment over a sub-sample keeps it.

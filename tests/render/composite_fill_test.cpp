@@ -10,7 +10,7 @@ using namespace isoplane;
 
 TEST_CASE("a fragment that exactly fills the room finishes the pixel", "[composite]") {
     const float rgb[3] = {0.2f, 0.6f, 1.0f};
-    const __m128 rgb1 = _mm_setr_ps(rgb[0], rgb[1], rgb[2], 1.0f);
+    const simd::f32x4 rgb1(rgb[0], rgb[1], rgb[2], 1.0f);
     for (float alpha_a : {0.0f, 0.3f, 0.5f, 0.7f, 0.1f, 0.93f}) {
         INFO("alpha_A " << alpha_a);
         const float room = 1.0f - alpha_a;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// The renderer's vector kernels give the same bits with either backend of common/simd.h
-// (render/simd.h): one scene (simd_scene.h) drawn by the target's backend and by the plain C++
+// The renderer's vector kernels give the same bits with either backend of common/simd.h:
+// one scene (simd_scene.h) drawn by the target's backend and by the plain C++
 // one, compared word for word. On a target without SSE4.1, or with ISOPLANE_SIMD_SCALAR set for
 // the whole build, both are the plain C++ backend and the comparison is trivially equal.
 #include <catch2/catch.hpp>

@@ -28,6 +28,8 @@ TEST_SUFFIXES = ("_test.cpp", "_test.py")
 ALLOWED = {
     # tables/ holds data, not sources: the test checks tables/MANIFEST.tsv's golden checksums.
     "tests/tables/manifest_test.cpp": "tests the data of tables/, which has no sources",
+    # One scene through cell_samples.h, central_gradient.h, fragment_masks.h and composite.h at once.
+    "tests/render/simd_test.cpp": "tests four kernel headers together, in both backends of common/simd.h",
 }
 
 
