@@ -110,17 +110,7 @@ SeparateSamples separateSamplesOf() {
     return {loadCellValues<S>, centralOf<S>};
 }
 inline SeparateSamples separateSamples(ScalarType type) {
-    switch (type) {
-        case ScalarType::Int8: return separateSamplesOf<int8_t>();
-        case ScalarType::UInt8: return separateSamplesOf<uint8_t>();
-        case ScalarType::Int16: return separateSamplesOf<int16_t>();
-        case ScalarType::UInt16: return separateSamplesOf<uint16_t>();
-        case ScalarType::Int32: return separateSamplesOf<int32_t>();
-        case ScalarType::UInt32: return separateSamplesOf<uint32_t>();
-        case ScalarType::Float32: return separateSamplesOf<float>();
-        case ScalarType::Float64: return separateSamplesOf<double>();
-    }
-    return separateSamplesOf<uint8_t>();
+    return visitScalar(type, [](auto tag) { return separateSamplesOf<typename decltype(tag)::type>(); });
 }
 
 ISOPLANE_SIMD_KERNELS_END

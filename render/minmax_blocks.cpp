@@ -122,16 +122,9 @@ MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>
     for (int a = 0; a < 3; ++a) mb.blocks[a] = std::max<size_t>(mb.blocks[a], 1);
     mb.min.assign(mb.count(), HUGE_VAL);
     mb.max.assign(mb.count(), -HUGE_VAL);
-    switch (volume.type) {
-        case ScalarType::Int8: fillBlocks(volume.as<int8_t>(), volume.dims, mb, threads); break;
-        case ScalarType::UInt8: fillBlocks(volume.as<uint8_t>(), volume.dims, mb, threads); break;
-        case ScalarType::Int16: fillBlocks(volume.as<int16_t>(), volume.dims, mb, threads); break;
-        case ScalarType::UInt16: fillBlocks(volume.as<uint16_t>(), volume.dims, mb, threads); break;
-        case ScalarType::Int32: fillBlocks(volume.as<int32_t>(), volume.dims, mb, threads); break;
-        case ScalarType::UInt32: fillBlocks(volume.as<uint32_t>(), volume.dims, mb, threads); break;
-        case ScalarType::Float32: fillBlocks(volume.as<float>(), volume.dims, mb, threads); break;
-        case ScalarType::Float64: fillBlocks(volume.as<double>(), volume.dims, mb, threads); break;
-    }
+    visitScalar(volume.type, [&](auto tag) {
+        fillBlocks(volume.as<typename decltype(tag)::type>(), volume.dims, mb, threads);
+    });
     if (blocks_for_fill != mb.blocks) {
         mb.blocks = blocks_for_fill;
         mb.min.clear();

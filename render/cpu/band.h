@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "formats/volume/scalar_type.h"
 #include "render/traversal.h"
 
 namespace isoplane {
@@ -49,16 +50,7 @@ struct SampleKind {
 template <class F>
 void dispatchSamples(const Traversal& t, F&& f) {
     if (!t.cell_quant) return f(SampleKind<uint8_t, false>{});
-    switch (t.type) {
-        case ScalarType::Int8: return f(SampleKind<int8_t, true>{});
-        case ScalarType::UInt8: return f(SampleKind<uint8_t, true>{});
-        case ScalarType::Int16: return f(SampleKind<int16_t, true>{});
-        case ScalarType::UInt16: return f(SampleKind<uint16_t, true>{});
-        case ScalarType::Int32: return f(SampleKind<int32_t, true>{});
-        case ScalarType::UInt32: return f(SampleKind<uint32_t, true>{});
-        case ScalarType::Float32: return f(SampleKind<float, true>{});
-        case ScalarType::Float64: return f(SampleKind<double, true>{});
-    }
+    return visitScalar(t.type, [&](auto tag) { return f(SampleKind<typename decltype(tag)::type, true>{}); });
 }
 
 }  // namespace isoplane
