@@ -13,7 +13,7 @@ scene on standard output: extract_s (Flying Edges' Update, the SMP threads given
 (the first Render of the new mesh: upload plus draw), steady_render_s (median of --runs further
 Renders), triangles, width, height, vtk_version, smp_backend, threads, multisamples.
 
-Camera (render/view.h, makeCamera): d = view direction, u = normalize(d x up), v = d x u (down the
+Camera (render/camera/camera.h, makeCamera): d = view direction, u = normalize(d x up), v = d x u (down the
 screen); pixel (i, j) covers image-plane [i, i+1) x [j, j+1) from (origin_u, origin_v) in steps of
 pixel_size. VTK: parallel projection, direction of projection d, view up -v, parallel scale
 height * pixel_size / 2 (half the viewport's height), window width x height, focal point at the

@@ -34,8 +34,8 @@
 #include <array>
 #include <cstdint>
 
-#include "render/projection_table.h"
-#include "render/view.h"
+#include "render/camera/projection_table.h"
+#include "render/camera/camera.h"
 
 namespace isoplane {
 

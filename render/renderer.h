@@ -20,7 +20,7 @@
 #include "render/quantize.h"
 #include "render/shading.h"
 #include "render/stats/render_stats.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {

@@ -30,12 +30,12 @@
 #include "render/minmax_blocks.h"
 #include "render/normal_shading.h"
 #include "render/partial_image.h"
-#include "render/projection_table.h"
+#include "render/camera/projection_table.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
 #include "render/stats/render_stats.h"
 #include "render/surface_cells.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {

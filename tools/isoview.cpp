@@ -28,7 +28,7 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
 #include "tools/cli.h"

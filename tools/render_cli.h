@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The command-line options isorender and isoref share — view, lights, colour, raw layout, output,
 // threads, statistics — declared once (sharedRenderOptionDecls), spelled, defaulted and checked
-// alike, so that the same command line gives both images on the same pixel grid (render/view.h)
+// alike, so that the same command line gives both images on the same pixel grid (render/camera/camera.h)
 // with the same lighting, and the Python module refuses a bad value with the same words.
 #pragma once
 
@@ -12,7 +12,7 @@
 
 #include "formats/volume/volume.h"
 #include "render/shading.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "tools/cli.h"
 #include "tools/cli_args.h"
 

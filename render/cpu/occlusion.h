@@ -12,7 +12,7 @@
 #include <cstring>
 
 #include "common/simd.h"
-#include "render/projection_table.h"
+#include "render/camera/projection_table.h"
 #include "render/renderer.h"
 
 namespace isoplane {

@@ -14,7 +14,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "render/view.h"
+#include "render/camera/camera.h"
 
 namespace isoplane {
 

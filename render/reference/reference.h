@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The ground-truth renderer: a ray cast of the trilinear isosurface of the original,
 // unquantized samples (or of the exact surface of a built-in volume), on the pixel grid, camera
-// and lighting that isorender uses (render/view.h, render/shading.h). docs/design/reference.md describes
+// and lighting that isorender uses (render/camera/camera.h, render/shading.h). docs/design/reference.md describes
 // what it computes.
 //
 // Each pixel is sampled by k x k rays at the centres of a regular k x k grid of sub-pixels, parallel
@@ -22,7 +22,7 @@
 #include "formats/volume/volume.h"
 #include "formats/image/image.h"
 #include "render/shading.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 
 namespace isoplane {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {

@@ -40,7 +40,7 @@ enum class StatKind : uint8_t {
     FRAME(Int, threads, 0, "", "threads the traversal ran on")                                                      \
     FRAME(Int, bands, 0, "", "bands of image rows the traversal was split into")                                    \
     FRAME(Real, iso, 0, "%.17g", "the isovalue drawn, in physical units")                                           \
-    FRAME(Int, footprint, 0, "", "K: a cell's footprint is K x K pixels (render/projection_table.h)")                         \
+    FRAME(Int, footprint, 0, "", "K: a cell's footprint is K x K pixels (render/camera/projection_table.h)")                         \
     FRAME(Count, cells_total, 0, "", "cells in the volume")                                                         \
     BAND(Count, cells_visited, 0, "", cells_visited, "cells of the blocks the traversal entered")                   \
     BAND(Count, surface_cells, 0, "", surface_cells, "cells with vertices on both sides of iso")                    \

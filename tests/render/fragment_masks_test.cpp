@@ -11,8 +11,8 @@
 
 #include "render/coverage.h"
 #include "render/fragment_masks.h"
-#include "render/projection_table.h"
-#include "render/view.h"
+#include "render/camera/projection_table.h"
+#include "render/camera/camera.h"
 
 using namespace isoplane;
 

@@ -24,7 +24,7 @@
 #include "render/coverage.h"
 #include "render/fragment_masks.h"
 #include "render/partial_image.h"
-#include "render/projection_table.h"
+#include "render/camera/projection_table.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
 #include "runtime/table_reader.h"

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Which way up and which way round the images are, decided without the camera code
-// (render/view.h) that the renderer and the reference ray caster share: a ball near one corner
+// (render/camera/camera.h) that the renderer and the reference ray caster share: a ball near one corner
 // of a volume must land in the image quadrant that a right-handed viewer sees, the way
 // VTK/ParaView shows the same data. For an eye at azimuth a, elevation e (view.h), image right is
 // view direction x world up and image up is world up (+z; +y for views straight along z), so:

@@ -18,8 +18,8 @@
 #include "render/composite.h"
 #include "render/coverage.h"
 #include "render/fragment_masks.h"
-#include "render/projection_table.h"
-#include "render/view.h"
+#include "render/camera/projection_table.h"
+#include "render/camera/camera.h"
 
 #if defined(ISOPLANE_TEST_SCALAR_SCENE)
 #define ISOPLANE_TEST_KERNEL_SCENE kernelSceneForcedScalar

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "render/minmax_blocks.h"
-#include "render/projection_table.h"
+#include "render/camera/projection_table.h"
 #include "render/schedule.h"
 #include "render/traversal.h"
 #include "tests/render/ball_volume.h"

@@ -7,7 +7,7 @@
 
 #include "render/cpu/occlusion.h"
 #include "render/ops/operators.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 
 using namespace isoplane;
 

@@ -10,7 +10,7 @@
 #include "formats/volume/builtin.h"
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
-#include "render/view.h"
+#include "render/camera/camera.h"
 #include "runtime/isoplane.h"
 
 using namespace isoplane;
