@@ -42,7 +42,7 @@ public:
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
                                    [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
                                    &computed);
-        c_.distinct_entries += computed;
+        countEntry(computed);
         if (*e & kIntensityInvisible) {
             c_.backfacing_cells += w.own && (*e & kIntensityBackfacing);
             return false;
@@ -101,24 +101,35 @@ private:
             bool computed = false;
             intensity->entryAt(slotOf(stale_cells_[size_t(m)]), &stale_tuples_[8 * size_t(m)], &alpha_unused,
                                [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
-            c_.distinct_entries += computed;
+            countEntry(computed);
         }
     }
 
-    // Counts a table answer that cannot be right (Traversal::answers_*); false when it is not
-    // finite, which nothing may draw.
+    // An entry's verdicts count only when this band's computation is the one the entry keeps:
+    // two bands may compute the same stale entry at once (entryAt evaluates the geometry before it
+    // claims the slot), and both would otherwise count the same distinct tuple.
+    void countEntry(bool computed) {
+        if (computed) {
+            ++c_.distinct_entries;
+            if (nonfinite_) t_.answers_nonfinite.fetch_add(1, std::memory_order_relaxed);
+            if (contradicting_) t_.answers_contradicting.fetch_add(1, std::memory_order_relaxed);
+        }
+        nonfinite_ = contradicting_ = false;
+    }
+
+    // Notes a table answer that cannot be right (Traversal::answers_*, counted by countEntry);
+    // false when it is not finite, which nothing may draw.
     bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) {
         const Isoplane& p = found.plane;
         if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
             !std::isfinite(p.area)) {
-            t_.answers_nonfinite.fetch_add(1, std::memory_order_relaxed);
+            nonfinite_ = true;
             return false;
         }
         bool below = false, above = false;
         for (int i = 0; i < 8; ++i) below |= tuple[i] < t_.level, above |= tuple[i] > t_.level;
         const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
-        if (below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))))
-            t_.answers_contradicting.fetch_add(1, std::memory_order_relaxed);
+        if (below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0)))) contradicting_ = true;
         return true;
     }
 
@@ -189,6 +200,7 @@ private:
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;
+    bool nonfinite_ = false, contradicting_ = false;  // the verdicts of the geometry just computed
 };
 
 }  // namespace isoplane
