@@ -95,36 +95,6 @@ void plant(const std::string& folder, const std::string& name, const std::vector
     isoplane_test::writeBytes(folder + "/" + name, bytes);
 }
 
-// Sets the 4 bytes at `at` so that the CRC-32 of data[0..n) becomes `target`: CRC-32 is affine
-// over GF(2), so the 32 bits there solve a 32 x 32 linear system.
-void forgeCrc(uint8_t* data, size_t n, size_t at, uint32_t target) {
-    std::memset(data + at, 0, 4);
-    const uint32_t base = crc32(data, n);
-    uint32_t effect[32];
-    for (int b = 0; b < 32; ++b) {
-        data[at + b / 8] = uint8_t(1u << (b % 8));
-        effect[b] = crc32(data, n) ^ base;
-        data[at + b / 8] = 0;
-    }
-    // Gaussian elimination: rows are the effects, each tracked with the bits that make it.
-    uint32_t combo[32];
-    for (int b = 0; b < 32; ++b) combo[b] = 1u << b;
-    uint32_t want = base ^ target, patch = 0;
-    for (int bit = 31, row = 0; bit >= 0; --bit) {
-        int pivot = -1;
-        for (int r = row; r < 32 && pivot < 0; ++r)
-            if (effect[r] >> bit & 1) pivot = r;
-        if (pivot < 0) continue;
-        std::swap(effect[row], effect[pivot]);
-        std::swap(combo[row], combo[pivot]);
-        for (int r = 0; r < 32; ++r)
-            if (r != row && (effect[r] >> bit & 1)) effect[r] ^= effect[row], combo[r] ^= combo[row];
-        if (want >> bit & 1) want ^= effect[row], patch ^= combo[row];
-        ++row;
-    }
-    for (int i = 0; i < 4; ++i) data[at + i] = uint8_t(patch >> (8 * i));
-}
-
 std::vector<std::string> filesIn(const std::string& folder) {
     std::vector<std::string> names;
     if (DIR* d = opendir(folder.c_str())) {

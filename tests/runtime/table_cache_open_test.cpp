@@ -20,9 +20,13 @@
 #include "runtime/indexing.h"
 #include "runtime/table_layout.h"
 #include "tablegen/generate.h"
+#include "tests/runtime/table_cache_test_util.h"
 #include "tests/test_util.h"
 
 using namespace isoplane;
+using table_cache_test::everyLookup;
+using table_cache_test::forgeCrc;
+using table_cache_test::sameLookups;
 
 namespace {
 
@@ -37,51 +41,6 @@ struct Cached {
         generateTableFile(source, Scheme::Exact48, 6, Method::EdgeCrossings, 2.5, 3, 2);
     }
 };
-
-std::vector<LookupResult> everyLookup(const Table& t) {
-    const PaperIndexer paper(t.range());
-    std::vector<uint8_t> tuples(8 * paper.entryCount());
-    for (uint64_t p = 0; p < paper.entryCount(); ++p) paper.unrank(p, &tuples[8 * p]);
-    std::vector<LookupResult> out(paper.entryCount());
-    t.lookupFullBatch(tuples.data(), paper.entryCount(), out.data());
-    return out;
-}
-
-bool sameLookups(const std::vector<LookupResult>& a, const std::vector<LookupResult>& b) {
-    if (a.size() != b.size()) return false;
-    for (size_t i = 0; i < a.size(); ++i)
-        if (std::memcmp(&a[i].plane, &b[i].plane, sizeof(Isoplane)) != 0 || a[i].flags != b[i].flags ||
-            a[i].entry != b[i].entry)
-            return false;
-    return true;
-}
-
-// The 4 bytes at `at` set so that the CRC-32 of data[0..n) becomes target (CRC-32 is affine over
-// GF(2): 32 bits solve a 32 x 32 system).
-void forgeCrc(uint8_t* data, size_t n, size_t at, uint32_t target) {
-    std::memset(data + at, 0, 4);
-    const uint32_t base = crc32(data, n);
-    uint32_t effect[32], combo[32];
-    for (int b = 0; b < 32; ++b) {
-        data[at + b / 8] = uint8_t(1u << (b % 8));
-        effect[b] = crc32(data, n) ^ base, combo[b] = 1u << b;
-        data[at + b / 8] = 0;
-    }
-    uint32_t want = base ^ target, patch = 0;
-    for (int bit = 31, row = 0; bit >= 0; --bit) {
-        int pivot = -1;
-        for (int r = row; r < 32 && pivot < 0; ++r)
-            if (effect[r] >> bit & 1) pivot = r;
-        if (pivot < 0) continue;
-        std::swap(effect[row], effect[pivot]);
-        std::swap(combo[row], combo[pivot]);
-        for (int r = 0; r < 32; ++r)
-            if (r != row && (effect[r] >> bit & 1)) effect[r] ^= effect[row], combo[r] ^= combo[row];
-        if (want >> bit & 1) want ^= effect[row], patch ^= combo[row];
-        ++row;
-    }
-    for (int i = 0; i < 4; ++i) data[at + i] = uint8_t(patch >> (8 * i));
-}
 
 // Opens the source through the cache after `spoil` changed its entry; the entry must be replaced
 // with a message holding `why`, and the table must answer as without the cache.
