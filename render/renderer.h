@@ -21,6 +21,7 @@
 #include "render/shading.h"
 #include "render/stats/render_stats.h"
 #include "render/camera/camera.h"
+#include "render/scene_options.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -87,6 +88,9 @@ struct RenderOptions {
     double refine = NAN;
     double clamp_step = 1.0;            // clamp mode: data units per quantization step
     double window_lo = NAN, window_hi = NAN;  // scale mode: NaN = the data's min / max
+    // Several translucent isosurfaces instead of iso (empty: the one opaque surface at iso).
+    std::vector<SurfaceLayer> surfaces;
+    Cutaway cut;  // empty: the whole volume
     ViewSpec view;
     Lighting lighting;
     int threads = 0;                    // 0: every core

@@ -67,6 +67,7 @@ Extent framedExtent(const Camera& cam, ViewSpec::Framing framing, const std::arr
 
 Camera makeCamera(const ViewSpec& spec, const std::array<size_t, 3>& dims,
                   const std::array<double, 3>& spacing) {
+    if (spec.perspective) throw Error("This camera is orthographic: a perspective view cannot be set up.");
     const bool sized = spec.width > 0 || spec.height > 0;
     if (sized && (spec.width <= 0 || spec.height <= 0))
         throw Error("A requested image size needs both a width and a height of at least 1 pixel.");

@@ -46,6 +46,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 namespace isoplane {
@@ -59,6 +60,14 @@ struct ViewSpec {
     enum class Framing { Box, Sphere };
     Framing framing = Framing::Box;
     int width = 0, height = 0;    // both > 0: the image size in pixels, fitted to the framing
+    // A perspective camera instead (scale and framing do not apply; the size defaults to 512 x 512):
+    // d = normalize(look_at - eye), u and v as above; the ray through image point (x, y) (pixels)
+    // leaves the eye in direction d + s (x - W/2) u + s (y - H/2) v, s = 2 tan(fov_deg / 2) / H;
+    // only points at depth (p - eye).d >= near are drawn (NaN: 1e-3 of the volume box's diagonal).
+    bool perspective = false;
+    std::array<double, 3> eye{0, 0, 0}, look_at{0, 0, 0};
+    double fov_deg = 40.0;  // full vertical angle, in (0, 170)
+    double near = NAN;
 };
 
 struct Camera {

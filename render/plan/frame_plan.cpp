@@ -159,6 +159,8 @@ FramePlan planFrame(const FrameInputs& in) {
     const Volume& volume = *in.volume;
     const MinMaxBlocks& mb = *in.blocks;
     const TableInfo& info = in.table->info();
+    if (!in.options->surfaces.empty()) throw Error("The renderer does not draw layered surfaces.");
+    if (!in.options->cut.empty()) throw Error("The renderer does not draw cut-aways.");
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);
     p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);

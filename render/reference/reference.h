@@ -23,6 +23,7 @@
 #include "formats/image/image.h"
 #include "render/shading.h"
 #include "render/camera/camera.h"
+#include "render/scene_options.h"
 
 namespace isoplane {
 
@@ -46,6 +47,8 @@ constexpr int kReferenceMaxRays = 64;  // k at most 64 (4096 rays per pixel)
 
 struct ReferenceOptions {
     double iso = NAN;  // required; in physical units (Volume::value_scale/value_offset applied)
+    std::vector<SurfaceLayer> surfaces;  // as RenderOptions::surfaces
+    Cutaway cut;                        // as RenderOptions::cut
     ViewSpec view;
     Lighting lighting;
     int rays = 4;      // k: k x k rays per pixel

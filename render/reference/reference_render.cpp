@@ -30,6 +30,8 @@ struct ThreadTally {
 
 void checkReferenceInput(const Volume& volume, const ReferenceOptions& options) {
     if (!std::isfinite(options.iso)) throw Error("The reference renderer needs a finite isovalue.");
+    if (!options.surfaces.empty()) throw Error("The reference renderer does not draw layered surfaces.");
+    if (!options.cut.empty()) throw Error("The reference renderer does not draw cut-aways.");
     if (options.rays < 1 || options.rays > kReferenceMaxRays) {
         throw Error("The reference renderer takes 1 to " + std::to_string(kReferenceMaxRays) +
                     " rays per pixel side, not " + std::to_string(options.rays) + ".");
