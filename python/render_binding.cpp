@@ -3,6 +3,7 @@
 // reference ray caster (render/reference/reference.h) on a numpy array or a volume file, with the
 // same defaults as the tools, so that the same settings give the same float image bit for bit.
 #include "python/bindings.h"
+#include "python/keyword_args.h"
 
 #include <pybind11/stl.h>
 
@@ -36,80 +37,6 @@
 namespace isoplane {
 namespace python {
 namespace {
-
-// The view, lights and colour isorender and isoref share (tools/render_cli.h), from keywords.
-struct Scene {
-    ViewSpec view;
-    Lighting lighting;
-};
-
-// A Python number as the command line spells it (%.17g: the same double back).
-std::string numberText(double value) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.17g", value);
-    return buf;
-}
-
-// A sequence of numbers as the command line spells it, joined by `separator`; TypeError otherwise.
-std::string numbersText(py::handle obj, const char* name, const char* separator = ",") {
-    std::vector<double> v;
-    try {
-        v = obj.cast<std::vector<double>>();
-    } catch (const py::cast_error&) {
-        throw py::type_error(std::string(name) + " must be a sequence of numbers");
-    }
-    std::string out;
-    for (size_t i = 0; i < v.size(); ++i) out += (i ? separator : "") + numberText(v[i]);
-    return out;
-}
-
-// A keyword's value checked and stored by the option declared for it (tools/render_args.h,
-// tools/render_cli.h), so that Python refuses a bad value as the tools do: "option --threads:
-// 300 is outside 1..256" on the command line is ValueError "threads: 300 is outside 1..256" here.
-template <class T>
-void applyKeyword(const std::vector<cli::OptionDecl<T>>& decls, T& target, const char* keyword, const std::string& text) {
-    const cli::OptionDecl<T>* decl = cli::findKeyword(decls, keyword);
-    if (!decl) throw std::logic_error(std::string("no option is declared for the keyword ") + keyword);
-    try {
-        decl->apply(target, keyword, text);
-    } catch (const Error& e) {
-        const std::string message = e.what();
-        throw py::value_error(message.rfind("option ", 0) == 0 ? message.substr(7) : message);
-    }
-}
-
-// A flag's keyword: the flag is given when the bool says so (skip=False gives --no-skip).
-template <class T>
-void applyFlagKeyword(const std::vector<cli::OptionDecl<T>>& decls, T& target, const char* keyword, bool value) {
-    const cli::OptionDecl<T>* decl = cli::findKeyword(decls, keyword);
-    if (decl && value != decl->keyword_negates) applyKeyword(decls, target, keyword, "");
-}
-
-Scene sceneArgs(py::handle view, py::handle view_dir, double scale, py::handle size, py::handle frame,
-                py::handle lights, bool headlight, py::handle color) {
-    const auto& decls = cli::sharedRenderOptionDecls();
-    cli::SharedRenderOptions shared;
-    if (!view_dir.is_none()) applyKeyword(decls, shared, "view_dir", numbersText(view_dir, "view_dir"));
-    else applyKeyword(decls, shared, "view", numbersText(view, "view"));
-    if (scale != 1.0) applyKeyword(decls, shared, "scale", numberText(scale));
-    if (!size.is_none()) applyKeyword(decls, shared, "size", numbersText(size, "size", "x"));
-    if (!frame.is_none()) applyKeyword(decls, shared, "frame", py::str(frame).cast<std::string>());
-    if (!color.is_none()) applyKeyword(decls, shared, "color", numbersText(color, "color"));
-    if (!lights.is_none())
-        for (py::handle item : lights) applyKeyword(decls, shared, "lights", numbersText(item, "each light"));
-    applyFlagKeyword(decls, shared, "headlight", headlight);
-    Scene s;
-    s.view = shared.view;
-    s.lighting = shared.lighting(s.lighting);
-    return s;
-}
-
-// threads=0: every core; else checked as --threads.
-int threadsArg(int threads) {
-    cli::SharedRenderOptions shared;
-    if (threads != 0) applyKeyword(cli::sharedRenderOptionDecls(), shared, "threads", std::to_string(threads));
-    return shared.threads;
-}
 
 py::object parseJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
@@ -339,16 +266,21 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
                   py::object r, const std::string& method, py::object level, py::object tables, bool paper,
                   py::object composite, py::object normals, const std::string& quant, py::object refine,
                   double clamp_step, py::object window, py::object view, py::object view_dir, double scale,
-                  py::object size, py::object frame, py::object lights, bool headlight, py::object color, int threads,
-                  bool skip, bool occlusion, bool keep_cells, bool straight_alpha, py::object progress, bool stats) {
+                  py::object size, py::object frame, py::object lights, bool headlight, py::object color,
+                  py::object surfaces, py::object clip, py::object crop, bool cap, py::object eye, py::object look_at,
+                  py::object fov, py::object near, int threads, bool skip, bool occlusion, bool keep_cells,
+                  bool straight_alpha, py::object progress, bool stats) {
     PyRenderer* kept = py::isinstance<PyRenderer>(volume_obj) ? &volume_obj.cast<PyRenderer&>() : nullptr;
     if (kept && (!spacing.is_none() || axes != "zyx"))
         throw py::value_error("an isoplane.Renderer keeps the spacing and axes it was made with");
     const PyVolume pv = kept ? kept->volume : toVolume(volume_obj, spacing, axes);
     RenderOptions opt = renderOptions(iso, paper, composite, normals, quant, refine, clamp_step, window, skip, occlusion);
-    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color);
+    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color,
+                                  {surfaces, clip, crop, cap, eye, look_at, fov, near});
     opt.view = scene.view;
     opt.lighting = scene.lighting;
+    opt.surfaces = scene.surfaces;
+    opt.cut = scene.cut;
     opt.threads = threadsArg(threads);
     checkProgress(progress);
     opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
@@ -389,6 +321,10 @@ paper    the paper's renderer (composite "add", normals "table"); default compos
 quant "cell" | "clamp" | "scale", refine, clamp_step, window=(lo, hi): as isorender's options
 view=(azimuth, elevation) degrees, view_dir=(x, y, z), scale (pixels per minimum spacing),
 lights=[(x, y, z[, r, g, b]), ...], headlight, color=(r, g, b): as isorender's
+surfaces=[iso or (iso, opacity[, (r, g, b)]), ...]  translucent layers instead of iso
+         (isorender --surface); clip=[(nx, ny, nz, d), ...], crop=((x0, x1), (y0, y1), (z0, z1)),
+         cap: cut-aways (--clip, --crop, --cap); eye=(x, y, z), look_at=(x, y, z), fov, near: a
+         perspective camera (--eye, --look-at, --fov, --near)
 size=(W, H)  the image's size in pixels, the volume fitted into it (isorender --size WxH;
          instead of scale)
 frame    "box" (default: the volume's box fills the image) or "sphere" (its bounding sphere
@@ -413,8 +349,10 @@ void bindRenderFunction(py::module_& m) {
           py::arg("clamp_step") = 1.0, py::arg("window") = py::none(), py::arg("view") = py::make_tuple(30.0, 20.0),
           py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
           py::arg("frame") = py::none(), py::arg("lights") = py::none(),
-          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
-          py::arg("skip") = true, py::arg("occlusion") = true, py::arg("keep_cells") = false,
+          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("surfaces") = py::none(),
+          py::arg("clip") = py::none(), py::arg("crop") = py::none(), py::arg("cap") = false,
+          py::arg("eye") = py::none(), py::arg("look_at") = py::none(), py::arg("fov") = py::none(),
+          py::arg("near") = py::none(), py::arg("threads") = 0, py::arg("skip") = true, py::arg("occlusion") = true, py::arg("keep_cells") = false,
           py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, kRenderDoc);
 }
 
@@ -442,7 +380,9 @@ image at a time per Renderer (calls from several threads wait for each other).)d
 py::object reference(py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays,
                      bool front_only, const std::string& normals, bool analytic, py::object view, py::object view_dir,
                      double scale, py::object size, py::object frame, py::object lights, bool headlight,
-                     py::object color, int threads, bool straight_alpha, py::object progress, bool stats) {
+                     py::object color, py::object surfaces, py::object clip, py::object crop, bool cap, py::object eye,
+                     py::object look_at, py::object fov, py::object near, int threads, bool straight_alpha,
+                     py::object progress, bool stats) {
     if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
     const auto& decls = cli::referenceOptionDecls();
     cli::ReferenceChoice own;
@@ -461,9 +401,12 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
         else
             throw py::value_error("analytic=True needs volume 'builtin:sphere[:N]' or 'builtin:marschner-lobb[:N]'");
     }
-    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color);
+    const Scene scene = sceneArgs(view, view_dir, scale, size, frame, lights, headlight, color,
+                                  {surfaces, clip, crop, cap, eye, look_at, fov, near});
     opt.view = scene.view;
     opt.lighting = scene.lighting;
+    opt.surfaces = scene.surfaces;
+    opt.cut = scene.cut;
     opt.threads = threadsArg(threads);
     checkProgress(progress);
     const PyVolume pv = toVolume(volume_obj, spacing, axes);
@@ -496,13 +439,16 @@ void bindReferenceFunction(py::module_& m) {
           py::arg("normals") = "trilinear", py::arg("analytic") = false, py::arg("view") = py::make_tuple(30.0, 20.0),
           py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
           py::arg("frame") = py::none(), py::arg("lights") = py::none(),
-          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("threads") = 0,
-          py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, R"doc(
+          py::arg("headlight") = false, py::arg("color") = py::none(), py::arg("surfaces") = py::none(),
+          py::arg("clip") = py::none(), py::arg("crop") = py::none(), py::arg("cap") = false,
+          py::arg("eye") = py::none(), py::arg("look_at") = py::none(), py::arg("fov") = py::none(),
+          py::arg("near") = py::none(), py::arg("threads") = 0, py::arg("straight_alpha") = false, py::arg("progress") = py::none(), py::arg("stats") = false, R"doc(
 The reference ray cast of the trilinear isosurface (isoref; docs/design/reference.md) on the pixel grid
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
-surface. size, frame, straight_alpha and progress as render()'s. The GIL is released while
+surface. size, frame, surfaces, clip, crop, cap, eye, look_at, fov, near, straight_alpha and
+progress as render()'s. The GIL is released while
 tracing; Ctrl-C stops it after the rows being traced.)doc");
 }
 

@@ -45,6 +45,11 @@ bool parseCommand(int argc, char** argv, Command& c) {
              "command line gives both images on the same pixel grid.");
     cli::addSharedRenderOptions(p, c.shared);
     if (!p.parse(argc, argv)) return false;
+    try {
+        cli::finishScene(c.shared);
+    } catch (const Error& e) {
+        throw cli::UsageError(e.what());
+    }
     c.opt = own.opt;
     c.analytic = own.analytic;
     if (!std::isfinite(c.opt.iso)) throw cli::UsageError("--iso L is required");
@@ -80,6 +85,8 @@ int run(int argc, char** argv) {
     if (!shared.raw_out.empty()) checkDestination(shared.raw_out, "raw RGBA image");
     c.opt.view = shared.view;
     c.opt.lighting = shared.lighting(c.opt.lighting);
+    c.opt.surfaces = shared.layers(c.opt.lighting);
+    c.opt.cut = shared.cut;
     c.opt.threads = shared.threads;
     Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
     double lo = 0, hi = 0;

@@ -62,6 +62,7 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     c.sequence.quiet = cli::quiet();
     if (c.shared.output.empty() && c.shared.raw_out.empty()) throw cli::UsageError("no output given: use -o OUT.png");
     try {
+        cli::finishScene(c.shared);
         if (c.sequence.isSequence()) {
             if (!c.shared.output.empty()) cli::checkFramePattern(c.shared.output, "-o");
             if (!c.shared.raw_out.empty()) cli::checkFramePattern(c.shared.raw_out, "--raw-out");
@@ -239,6 +240,8 @@ int run(int argc, char** argv) {
     checkFiles(c, frames);
     c.opt.view = shared.view;
     c.opt.lighting = shared.lighting(c.opt.lighting);
+    c.opt.surfaces = shared.layers(c.opt.lighting);
+    c.opt.cut = shared.cut;
     c.opt.threads = shared.threads;
 
     Timings t;

@@ -127,6 +127,14 @@ int parseOn(int argc, char** argv, Command& c, bool speak) {
         declareOptions(p, c);
         if (!p.parse(argc, argv)) return 0;
         if (c.shared.output.empty() && c.shared.raw_out.empty()) throw cli::UsageError("no output given: use -o OUT.png");
+        try {
+            cli::finishScene(c.shared);
+        } catch (const Error& e) {
+            throw cli::UsageError(e.what());
+        }
+        if (!c.shared.surfaces.empty() || !c.shared.cut.empty() || c.shared.view.perspective)
+            throw cli::UsageError("--surface, --clip, --crop and --eye are isorender's: isorender-mpi draws one opaque "
+                                  "surface of the whole volume with the orthographic camera");
         return -1;
     } catch (const cli::UsageError& e) {
         if (speak) std::fprintf(stderr, "isorender-mpi: %s (see isorender-mpi --help)\n", e.what());

@@ -240,6 +240,7 @@ RenderCommand parseRenderCommand(const std::string& input, const std::vector<std
         if (!p.parse(int(argv.size()), argv.data())) throw BadRequest("--help and --version are not requests");
         if (sequence.isSequence()) throw BadRequest("one image per request: no list or sweep of isovalues, no views");
         if (!shared.output.empty() || !shared.raw_out.empty()) throw BadRequest("no output files in a request");
+        cli::finishScene(shared);
         frames = cli::expandFrames(sequence, shared.view);
     } catch (const BadRequest&) {
         throw;
@@ -250,6 +251,8 @@ RenderCommand parseRenderCommand(const std::string& input, const std::vector<std
     c.opt.view = frames.at(0).view;
     c.opt.iso = frames.at(0).iso;
     c.opt.lighting = shared.lighting(c.opt.lighting);
+    c.opt.surfaces = shared.layers(c.opt.lighting);
+    c.opt.cut = shared.cut;
     c.opt.threads = shared.threads;
     c.bits = shared.bits;
     c.load = shared.load;

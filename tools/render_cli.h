@@ -13,6 +13,7 @@
 #include "formats/volume/volume.h"
 #include "render/shading.h"
 #include "render/camera/camera.h"
+#include "render/scene_options.h"
 #include "tools/cli.h"
 #include "tools/cli_args.h"
 
@@ -87,6 +88,19 @@ struct SharedRenderOptions {
     int threads = 0;                       // 0: every core
     bool have_scale = false;               // --scale given
     bool have_framing = false;             // --frame given
+    std::vector<SurfaceLayer> surfaces;    // --surface, in order
+    std::vector<bool> surface_colored;     // per --surface: it gave R,G,B (else the --color)
+    Cutaway cut;                           // --clip, --crop, --cap
+    bool have_look_at = false;             // --look-at given (view.perspective: --eye given)
+    bool have_lens = false;                // --fov or --near given
+
+    // The layers with the --color where a --surface gave none.
+    std::vector<SurfaceLayer> layers(const Lighting& lighting) const {
+        std::vector<SurfaceLayer> out = surfaces;
+        for (size_t i = 0; i < out.size(); ++i)
+            if (!surface_colored[i]) out[i].color = lighting.surface;
+        return out;
+    }
 
     // `base` with the colour and lights given: --light replaces the default headlight, and
     // --headlight adds it back.
@@ -212,13 +226,115 @@ inline std::vector<OptionDecl<SharedRenderOptions>> outputOptionDecls() {
     };
 }
 
+// --surface's value ISO[,OPACITY[,R,G,B]].
+inline void parseSurfaceLayer(const std::string& option, const std::string& text, SharedRenderOptions& s) {
+    const std::vector<double> v = numbers(option, text, 1, 5);
+    if (v.size() == 3 || v.size() == 4) throw Error("option " + option + ": give ISO, ISO,OPACITY or ISO,OPACITY,R,G,B");
+    SurfaceLayer layer;
+    layer.iso = v[0];
+    if (v.size() >= 2) layer.opacity = v[1];
+    if (!(layer.opacity > 0 && layer.opacity <= 1)) throw Error("option " + option + ": the opacity must lie in (0, 1]");
+    if (v.size() == 5) {
+        for (size_t k = 0; k < 3; ++k) {
+            if (v[2 + k] < 0 || v[2 + k] > 1) throw Error("option " + option + ": colour components must lie in 0..1");
+            layer.color[k] = v[2 + k];
+        }
+    }
+    s.surfaces.push_back(layer);
+    s.surface_colored.push_back(v.size() == 5);
+}
+
+// --crop's value X0:X1,Y0:Y1,Z0:Z1 (sample indices; the volume's size is checked by the renderer).
+inline void parseCrop(const std::string& option, const std::string& text, Cutaway& cut) {
+    const std::vector<std::string> axes = split(text, ',');
+    if (axes.size() != 3) throw Error("option " + option + ": expected X0:X1,Y0:Y1,Z0:Z1, got '" + text + "'");
+    for (size_t a = 0; a < 3; ++a) {
+        const std::vector<std::string> ends = split(axes[a], ':');
+        if (ends.size() != 2) throw Error("option " + option + ": expected X0:X1,Y0:Y1,Z0:Z1, got '" + text + "'");
+        for (size_t k = 0; k < 2; ++k) {
+            cut.crop[a][k] = parseNumber(option, ends[k]);
+            if (!std::isfinite(cut.crop[a][k])) throw Error("option " + option + ": '" + ends[k] + "' is not a finite number");
+        }
+        if (!(cut.crop[a][0] >= 0 && cut.crop[a][0] < cut.crop[a][1]))
+            throw Error("option " + option + ": each range LO:HI needs 0 <= LO < HI, got '" + axes[a] + "'");
+    }
+    cut.has_crop = true;
+}
+
+// Translucent layers, cut-aways and the perspective camera (render/scene_options.h, camera.h).
+inline std::vector<OptionDecl<SharedRenderOptions>> sceneOptionDecls() {
+    using S = SharedRenderOptions;
+    using Str = const std::string&;
+    return {
+        {"--surface", "ISO[,OPACITY[,R,G,B]]", "an isosurface layer (physical units) with opacity in (0, 1] (default 1)\n"
+         "and colour (default --color); repeatable, composited front to back; instead of --iso", "surfaces",
+         [](S& s, Str o, Str v) { parseSurfaceLayer(o, v, s); }},
+        {"--clip", "NX,NY,NZ,D", "cut away the world points with NX*x + NY*y + NZ*z > D; repeatable, at most " +
+         std::to_string(Cutaway::kMaxPlanes), "clip",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> c = numbers(o, v, 4, 4);
+             if (!(c[0] * c[0] + c[1] * c[1] + c[2] * c[2] > 0)) throw Error("option " + o + ": the normal must not be zero");
+             if (s.cut.planes.size() == size_t(Cutaway::kMaxPlanes))
+                 throw Error("option " + o + ": at most " + std::to_string(Cutaway::kMaxPlanes) + " clip planes");
+             s.cut.planes.push_back({c[0], c[1], c[2], c[3]});
+         }},
+        {"--crop", "X0:X1,Y0:Y1,Z0:Z1", "keep only this box of sample indices", "crop",
+         [](S& s, Str o, Str v) { parseCrop(o, v, s.cut); }},
+        {"--cap", "", "draw the cut faces where they pass through material", "cap",
+         [](S& s, Str, Str) { s.cut.cap = true; }},
+        {"--eye", "X,Y,Z", "a perspective camera at this world point (with --look-at; the size\n"
+         "defaults to 512x512, --scale and --frame do not apply)", "eye",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> e = numbers(o, v, 3, 3);
+             s.view.perspective = true;
+             s.view.eye = {e[0], e[1], e[2]};
+         }},
+        {"--look-at", "X,Y,Z", "the world point the perspective camera looks at", "look_at",
+         [](S& s, Str o, Str v) {
+             const std::vector<double> e = numbers(o, v, 3, 3);
+             s.view.look_at = {e[0], e[1], e[2]};
+             s.have_look_at = true;
+         }},
+        {"--fov", "DEG", "the perspective camera's full vertical angle, in (0, 170) degrees (default 40)", "fov",
+         [](S& s, Str o, Str v) {
+             s.view.fov_deg = numbers(o, v, 1, 1)[0];
+             if (!(s.view.fov_deg > 0 && s.view.fov_deg < 170)) throw Error("option " + o + ": must lie in (0, 170) degrees");
+             s.have_lens = true;
+         }},
+        {"--near", "N", "draw only what lies at least N world units in front of the eye\n"
+         "(default 1/1000 of the volume box's diagonal)", "near",
+         [](S& s, Str o, Str v) {
+             s.view.near = numbers(o, v, 1, 1)[0];
+             if (!(s.view.near > 0)) throw Error("option " + o + ": must be greater than 0");
+             s.have_lens = true;
+         }},
+    };
+}
+
+// The checks between scene options, once every option is read: --eye and --look-at come together,
+// a perspective camera has no --scale or --frame and a size of 512 x 512 unless --size gives one.
+// Error naming the options otherwise (spelled as options, or as Python keywords when python).
+inline void finishScene(SharedRenderOptions& s, bool python = false) {
+    const auto name = [python](const char* option) { return python ? std::string(option) : "--" + std::string(option); };
+    const std::string look_at = python ? "look_at" : "--look-at";
+    if (s.view.perspective != s.have_look_at)
+        throw Error(s.view.perspective ? name("eye") + " needs " + look_at : look_at + " needs " + name("eye"));
+    if (!s.view.perspective && s.have_lens)
+        throw Error(name("fov") + " and " + name("near") + " need a perspective camera (" + name("eye") + ")");
+    if (!s.view.perspective) return;
+    if (s.have_scale) throw Error(name("scale") + " does not apply to a perspective camera: give " + name("size"));
+    if (s.have_framing) throw Error(name("frame") + " does not apply to a perspective camera");
+    if (s.view.eye == s.view.look_at) throw Error(name("eye") + " and " + look_at + " must differ");
+    if (s.view.width <= 0) s.view.width = 512, s.view.height = 512;
+}
+
 // The view, light, colour, raw-layout, output, thread and statistics options of every program
 // that renders (isorender, isoref, isorender-mpi, isoview) and of the Python module's render()
 // and reference(), declared once, in the order of --help.
 inline const std::vector<OptionDecl<SharedRenderOptions>>& sharedRenderOptionDecls() {
     static const std::vector<OptionDecl<SharedRenderOptions>> decls = [] {
         std::vector<OptionDecl<SharedRenderOptions>> all = viewOptionDecls();
-        for (auto part : {rawLayoutOptionDecls(), outputOptionDecls()}) all.insert(all.end(), part.begin(), part.end());
+        for (auto part : {sceneOptionDecls(), rawLayoutOptionDecls(), outputOptionDecls()}) all.insert(all.end(), part.begin(), part.end());
         return all;
     }();
     return decls;

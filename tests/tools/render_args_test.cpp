@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -242,4 +243,85 @@ TEST_CASE("options: the sequence options are parsed by their declarations") {
         }
     CHECK(s.port == 0);
     CHECK(s.port_given);
+}
+
+namespace {
+
+// The shared options of `words` (each an option or its value), parsed, with finishScene applied.
+cli::SharedRenderOptions parsedScene(std::vector<std::string> words) {
+    cli::SharedRenderOptions s;
+    cli::Parser p("isorender", "isorender INPUT");
+    std::string input;
+    p.positional("INPUT", &input);
+    cli::addSharedRenderOptions(p, s);
+    words.insert(words.begin(), {"isorender", "in.nhdr"});
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    if (!p.parse(int(argv.size()), argv.data())) throw std::logic_error("--help answered");
+    cli::finishScene(s);
+    return s;
+}
+
+std::string sceneError(const std::vector<std::string>& words) {
+    try {
+        parsedScene(words);
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("options: layers, cut-aways and the perspective camera parse into the scene") {
+    const cli::SharedRenderOptions s =
+        parsedScene({"--color", "0.1,0.2,0.3", "--surface", "40", "--surface", "90,0.3", "--surface", "120,0.5,1,0,0.5",
+                     "--clip", "1,0,0,30", "--crop", "0:10,2.5:20,3:4", "--cap", "--eye", "1,2,3", "--look-at", "4,5,6",
+                     "--fov", "30", "--near", "0.5"});
+    Lighting base;
+    const std::vector<SurfaceLayer> layers = s.layers(s.lighting(base));
+    REQUIRE(layers.size() == 3);
+    CHECK(layers[0].iso == 40);
+    CHECK(layers[0].opacity == 1);
+    CHECK(layers[0].color == std::array<double, 3>{0.1, 0.2, 0.3});  // the --color
+    CHECK(layers[1].opacity == 0.3);
+    CHECK(layers[2].color == std::array<double, 3>{1, 0, 0.5});
+    REQUIRE(s.cut.planes.size() == 1);
+    CHECK(s.cut.planes[0] == std::array<double, 4>{1, 0, 0, 30});
+    CHECK(s.cut.has_crop);
+    CHECK(s.cut.crop[1][0] == 2.5);
+    CHECK(s.cut.crop[2][1] == 4);
+    CHECK(s.cut.cap);
+    CHECK(s.view.perspective);
+    CHECK(s.view.eye == std::array<double, 3>{1, 2, 3});
+    CHECK(s.view.look_at == std::array<double, 3>{4, 5, 6});
+    CHECK(s.view.fov_deg == 30);
+    CHECK(s.view.near == 0.5);
+    CHECK((s.view.width == 512 && s.view.height == 512));
+    CHECK(parsedScene({"--eye", "1,2,3", "--look-at", "0,0,0", "--size", "64x32"}).view.width == 64);
+    CHECK(parsedScene({}).cut.empty());
+}
+
+TEST_CASE("options: bad layers, cut-aways and perspective cameras are refused, naming the option") {
+    CHECK(sceneError({"--surface", "1,0"}).find("--surface: the opacity must lie in (0, 1]") != std::string::npos);
+    CHECK(sceneError({"--surface", "1,1.5"}).find("opacity") != std::string::npos);
+    CHECK(sceneError({"--surface", "1,1,0.5"}).find("give ISO, ISO,OPACITY or ISO,OPACITY,R,G,B") != std::string::npos);
+    CHECK(sceneError({"--surface", "1,1,0.5,2,0"}).find("0..1") != std::string::npos);
+    CHECK(sceneError({"--clip", "0,0,0,1"}).find("--clip: the normal must not be zero") != std::string::npos);
+    std::vector<std::string> seven;
+    for (int i = 0; i < 7; ++i) seven.insert(seven.end(), {"--clip", "1,0,0,1"});
+    CHECK(sceneError(seven).find("at most 6 clip planes") != std::string::npos);
+    CHECK(sceneError({"--crop", "0:1,0:1"}).find("--crop: expected X0:X1,Y0:Y1,Z0:Z1") != std::string::npos);
+    CHECK(sceneError({"--crop", "0:1,5:2,0:1"}).find("0 <= LO < HI") != std::string::npos);
+    CHECK(sceneError({"--crop", "-1:1,0:2,0:1"}).find("0 <= LO < HI") != std::string::npos);
+    CHECK(sceneError({"--eye", "1,2,3"}) == "--eye needs --look-at");
+    CHECK(sceneError({"--look-at", "1,2,3"}) == "--look-at needs --eye");
+    CHECK(sceneError({"--fov", "30"}).find("need a perspective camera") != std::string::npos);
+    CHECK(sceneError({"--eye", "1,2,3", "--look-at", "1,2,3"}) == "--eye and --look-at must differ");
+    CHECK(sceneError({"--eye", "1,2,3", "--look-at", "0,0,0", "--fov", "170"}).find("(0, 170)") != std::string::npos);
+    CHECK(sceneError({"--eye", "1,2,3", "--look-at", "0,0,0", "--near", "0"}).find("greater than 0") != std::string::npos);
+    CHECK(sceneError({"--eye", "1,2,3", "--look-at", "0,0,0", "--scale", "2"}).find("--scale does not apply") !=
+          std::string::npos);
+    CHECK(sceneError({"--eye", "1,2,3", "--look-at", "0,0,0", "--frame", "sphere"}).find("--frame does not apply") !=
+          std::string::npos);
 }
