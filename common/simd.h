@@ -420,6 +420,10 @@ inline i16x8 equal(i16x8 a, i16x8 b) { ISOPLANE_SIMD_I16(_mm_cmpeq_epi16(a.v, b.
 inline i16x8 minUnsigned(i16x8 a, i16x8 b) {
     ISOPLANE_SIMD_I16(_mm_min_epu16(a.v, b.v), uint16_t(a.v[i]) < uint16_t(b.v[i]) ? a.v[i] : b.v[i]);
 }
+// The maximum of the lanes read as uint16 (-1 is the largest). _mm_max_epu16.
+inline i16x8 maxUnsigned(i16x8 a, i16x8 b) {
+    ISOPLANE_SIMD_I16(_mm_max_epu16(a.v, b.v), uint16_t(a.v[i]) < uint16_t(b.v[i]) ? b.v[i] : a.v[i]);
+}
 #undef ISOPLANE_SIMD_I16
 // Bit i set when lane i of lo (bits 0-7) or lane i - 8 of hi (bits 8-15) is negative.
 // _mm_movemask_epi8(_mm_packs_epi16(lo, hi)): signed saturation keeps the sign.

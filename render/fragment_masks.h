@@ -15,9 +15,13 @@ namespace isoplane {
 ISOPLANE_SIMD_KERNELS_BEGIN
 namespace fragment_masks_detail {
 
-// Lanes of 16-bit slab values whose value lies in 0 ..= width (unsigned: a negative value wraps
-// above any width), as all-ones lanes.
-inline simd::i16x8 inSlab(simd::i16x8 v, simd::i16x8 width) { return simd::equal(simd::minUnsigned(v, width), v); }
+// Lanes whose three 16-bit slab values all lie in 0 ..= width, as all-ones lanes. Read as
+// unsigned, a negative value wraps above any width, so the three tests are one on their unsigned
+// maximum: four instructions a register instead of eight.
+inline simd::i16x8 inSlabs(simd::i16x8 x, simd::i16x8 y, simd::i16x8 z, simd::i16x8 width) {
+    const simd::i16x8 v = simd::maxUnsigned(simd::maxUnsigned(x, y), z);
+    return simd::equal(simd::minUnsigned(v, width), v);
+}
 
 }  // namespace fragment_masks_detail
 
@@ -32,7 +36,7 @@ inline simd::i16x8 inSlab(simd::i16x8 v, simd::i16x8 width) { return simd::equal
 template <class Visit>
 inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
                              const int clip[4], int rect[4], Visit&& visit) {
-    using fragment_masks_detail::inSlab;
+    using fragment_masks_detail::inSlabs;
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
     const float unit = 1.0f / 256.0f;
     const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
@@ -65,9 +69,7 @@ inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, f
     for (int row = first_row; row <= last_row; ++row) {
         i16x8 x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
         for (int col = first_col; col <= last_col; ++col) {
-            const i16x8 in0 = inSlab(x0, width) & inSlab(y0, width) & inSlab(z0, width);
-            const i16x8 in1 = inSlab(x1, width) & inSlab(y1, width) & inSlab(z1, width);
-            visit(row, col, simd::signMask(in0, in1));
+            visit(row, col, simd::signMask(inSlabs(x0, y0, z0, width), inSlabs(x1, y1, z1, width)));
             x0 = x0 + dcol[0], x1 = x1 + dcol[0];
             y0 = y0 + dcol[1], y1 = y1 + dcol[1];
             z0 = z0 + dcol[2], z1 = z1 + dcol[2];

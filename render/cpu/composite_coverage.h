@@ -19,6 +19,9 @@
 
 namespace isoplane {
 
+// The largest footprint side buildCellProjection accepts (render/camera/projection_table.h).
+constexpr int kMaxFootprint = 16;
+
 template <class T>
 class CoverageComposite {
 public:
@@ -29,26 +32,36 @@ public:
     // The entries the block's cells read, to refresh before compositeBlock.
     EntryResolver<CoverageOperator>& entries() { return entries_; }
 
-    // Composites the block's count cells of work in traversal order.
+    // Composites the block's count cells of work in traversal order. The entries and plane
+    // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
+    // cells taken one after the other overlap theirs, which a cell followed by its masks does not.
     void compositeBlock(const CellWork* work, int count) {
         const CoverageView& view = *t_.coverage_view;
-        // The colour first when it is cheap: the entry's, or the shading of a kept normal.
-        const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        int drawn = 0;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = t_.intensity->shape(w.slot);
+            Drawn& d = drawn_[size_t(drawn++)];
+            d.cell = k, d.entry = e;
+            d.rho = shape.refine || t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+        }
+        for (int k = 0; k < drawn; ++k) {
+            const Drawn& d = drawn_[size_t(k)];
+            const CellWork& w = work[d.cell];
+            const FragmentShape& shape = t_.intensity->shape(w.slot);
             if (shape.refine) {
                 c_.cells_refined += w.own;
                 c_.cells_changing += compositeSubcells(w);
                 continue;
             }
-            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
+            const float rho = d.rho;
+            const uint32_t e = d.entry;
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v,
                                                [&] { return normals_.fragmentColor(w, e, &shape, rho); });
         }
     }
@@ -56,36 +69,45 @@ public:
 private:
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
     // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
-    // sub-samples it adds take the packed colour colorOf() returns. With eager, the colour is
-    // asked for first and each pixel is written without a branch on its mask; else only once a
-    // mask adds a sub-sample (most fragments behind the front surface add none, and shading may
-    // need a gradient). Returns whether a pixel changed.
+    // sub-samples it adds take the packed colour colorOf() returns. In two passes: first what
+    // each pixel's mask adds, with no branch; then, only when something is added, the colour and
+    // the writes. Most fragments behind the front surface add nothing, and which pixel of a
+    // footprint gains a sub-sample follows no pattern a branch predictor learns. Without pixel
+    // events each pixel is written without a branch on its mask (one it adds nothing to is
+    // written back unchanged). Returns whether a pixel changed.
     template <class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
-                       float fv, bool eager, ColorOf&& colorOf) {
+                       float fv, ColorOf&& colorOf) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
+        // Locals: the pixel stores below may alias anything read through a member.
+        uint16_t* const coverage = t_.coverage;
+        const size_t W = size_t(W_);
+        const size_t first = size_t(w.fv) * W + size_t(w.fu);
+        uint16_t added[kMaxFootprint * kMaxFootprint];
+        int n = 0;
         uint32_t any_added = 0;
-        bool have_color = eager;
-        uint32_t color = eager ? colorOf() : 0;
-        simd::f32x4 rgb1 = unpackColor(color);
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-            const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
-            const uint32_t had = t_.coverage[p], added = m & ~had;
-            any_added |= added;
-            if (!have_color) {
-                if (!added) return;
-                color = colorOf();
-                rgb1 = unpackColor(color);
-                have_color = true;
-            }
-            if (log_ || !eager) {
-                if (added) compositeSubsamples(p, w.fu + cc, w.fv + rr, had, added, color, rgb1);
-                return;
-            }
-            compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, had, added, rgb1);
+            const uint32_t add = m & ~uint32_t(coverage[first + size_t(rr) * W + size_t(cc)]);
+            added[n++] = uint16_t(add);
+            any_added |= add;
         });
-        return any_added != 0;
+        if (!any_added) return false;
+        const uint32_t color = colorOf();
+        const simd::f32x4 rgb1 = unpackColor(color);
+        const int col0 = std::max(rect[0], clip[0]), col1 = std::min(rect[1], clip[1]);
+        const int row0 = std::max(rect[2], clip[2]), row1 = std::min(rect[3], clip[3]);
+        int i = 0;
+        for (int rr = row0; rr <= row1; ++rr)
+            for (int cc = col0; cc <= col1; ++cc, ++i) {
+                const size_t p = first + size_t(rr) * W + size_t(cc);
+                if (log_) {
+                    if (added[i]) compositeSubsamples(p, w.fu + cc, w.fv + rr, coverage[p], added[i], color, rgb1);
+                } else {
+                    compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, coverage[p], added[i], rgb1);
+                }
+            }
+        return true;
     }
 
     // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
@@ -126,7 +148,7 @@ private:
             SubcellFragment f;
             if (!subcellFragment(t_, sv, w.iso, &f)) continue;
             const std::array<float, 2> shift = subcellShift(cell_view, o[0], o[1], o[2]);
-            changed |= uniteFragment(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1], false,
+            changed |= uniteFragment(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1],
                                      [&] { return subcellColor(t_, f); });
         }
         return changed;
@@ -139,6 +161,13 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
+    // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
+    struct Drawn {
+        int cell;
+        uint32_t entry;
+        float rho;
+    };
+    std::array<Drawn, kWorkCells> drawn_;
     // Owned rather than referred to: one load less per cell on the hot path.
     EntryResolver<CoverageOperator> entries_;
     const RealNormals<T> normals_;

@@ -281,9 +281,9 @@ TEST_CASE("i16x8 wraps modulo 2^16, compares, takes the unsigned minimum, packs 
         for (int16_t y : e) {
             const i16x8 a(x, y, x, -32768, 1, x, y, 32767), b(y, x, -1, -1, 0, x, x, 1);
             const int16_t al[8] = {x, y, x, -32768, 1, x, y, 32767}, bl[8] = {y, x, -1, -1, 0, x, x, 1};
-            int16_t got[5][8];
-            const i16x8 results[5] = {a + b, a * b, a & b, equal(a, b), minUnsigned(a, b)};
-            for (int r = 0; r < 5; ++r) std::memcpy(got[r], &results[r], 16);  // lanes in memory order
+            int16_t got[6][8];
+            const i16x8 results[6] = {a + b, a * b, a & b, equal(a, b), minUnsigned(a, b), maxUnsigned(a, b)};
+            for (int r = 0; r < 6; ++r) std::memcpy(got[r], &results[r], 16);  // lanes in memory order
             uint32_t sign_want = 0;
             for (int k = 0; k < 8; ++k) {
                 INFO(x << " " << y << " lane " << k);
@@ -292,6 +292,7 @@ TEST_CASE("i16x8 wraps modulo 2^16, compares, takes the unsigned minimum, packs 
                 REQUIRE(got[2][k] == int16_t(al[k] & bl[k]));
                 REQUIRE(got[3][k] == (al[k] == bl[k] ? -1 : 0));
                 REQUIRE(uint16_t(got[4][k]) == std::min(uint16_t(al[k]), uint16_t(bl[k])));
+                REQUIRE(uint16_t(got[5][k]) == std::max(uint16_t(al[k]), uint16_t(bl[k])));
                 sign_want |= uint32_t(al[k] < 0) << k | uint32_t(bl[k] < 0) << (k + 8);
             }
             REQUIRE(signMask(a, b) == sign_want);
