@@ -16,71 +16,118 @@
 namespace isoplane {
 ISOPLANE_SIMD_KERNELS_BEGIN
 
-// g: the gradient per index unit at p (cell coordinates in [0, 1]^3) of the cell whose lowest
-// corner is sample (x, y, z) of a volume of dims samples (each at least 2; x <= dims[0] - 2, ...).
+namespace central_detail {
+
+// Whether S's samples convert to int exactly and their differences to float exactly: then a
+// sample less the first corner is the same float whichever way it is loaded.
 template <class S>
-void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
-                         const float p[3], float g[3]) {
-    const size_t X = dims[0], XY = dims[0] * dims[1];
-    if (x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2]) {
-        // Away from the border every difference is central. The 8 corners and the 24 samples one
-        // step outside the cell along each axis are loaded once, relative to the first corner
-        // (differences only; exact in float for integer-valued samples of any type, so that the
-        // same values give the same normal whether stored as uint8, int16, float32 or float64),
-        // and per axis a the corners' differences are weighted by their trilinear weights:
-        //   g_a = 1/2 Σ_{j,k} w_j w_k [(1 - p_a)(s(1,j,k) - s(-1,j,k)) + p_a (s(2,j,k) - s(0,j,k))]
-        // over the other two coordinates (j, k), the four (j, k) terms in one vector.
-        const S* base = data + x + X * y + XY * z;
-        const S first = base[0];
-        auto rel = [first](S value) {
-            if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) return float(int(value) - int(first));
-            else return float(double(value) - double(first));
-        };
-        auto sample = [&](ptrdiff_t dx, ptrdiff_t dy, ptrdiff_t dz) { return base[dx + ptrdiff_t(X) * dy + ptrdiff_t(XY) * dz]; };
-        using O = std::array<ptrdiff_t, 3>;
-        // Four samples as one float vector: small integers widened and subtracted in integer
-        // lanes (one conversion for four), other types one at a time.
-        using simd::f32x4;
-        auto four = [&](O a, O b, O c, O d) {
-            if constexpr (std::is_integral_v<S> && sizeof(S) <= 2) {
-                const simd::i32x4 v(int(sample(a[0], a[1], a[2])), int(sample(b[0], b[1], b[2])),
-                                    int(sample(c[0], c[1], c[2])), int(sample(d[0], d[1], d[2])));
-                return simd::toFloat(v - simd::i32x4::splat(int(first)));
-            } else {
-                return f32x4(rel(sample(a[0], a[1], a[2])), rel(sample(b[0], b[1], b[2])), rel(sample(c[0], c[1], c[2])),
-                             rel(sample(d[0], d[1], d[2])));
-            }
-        };
-        // Corners i = 4x + 2y + z: lo holds x = 0, hi x = 1.
-        const f32x4 lo = four(O{0, 0, 0}, O{0, 0, 1}, O{0, 1, 0}, O{0, 1, 1});
-        const f32x4 hi = four(O{1, 0, 0}, O{1, 0, 1}, O{1, 1, 0}, O{1, 1, 1});
-        // Along x over (y, z) = (0,0), (0,1), (1,0), (1,1); along y over (x, z); along z over (x, y).
-        const f32x4 x_before = four(O{-1, 0, 0}, O{-1, 0, 1}, O{-1, 1, 0}, O{-1, 1, 1});
-        const f32x4 x_after = four(O{2, 0, 0}, O{2, 0, 1}, O{2, 1, 0}, O{2, 1, 1});
-        const f32x4 y_before = four(O{0, -1, 0}, O{0, -1, 1}, O{1, -1, 0}, O{1, -1, 1});
-        const f32x4 y_after = four(O{0, 2, 0}, O{0, 2, 1}, O{1, 2, 0}, O{1, 2, 1});
-        const f32x4 z_before = four(O{0, 0, -1}, O{0, 1, -1}, O{1, 0, -1}, O{1, 1, -1});
-        const f32x4 z_after = four(O{0, 0, 2}, O{0, 1, 2}, O{1, 0, 2}, O{1, 1, 2});
-        // The corners at coordinate 0 and 1 of each axis, in the same (j, k) order.
-        const f32x4 y0 = simd::shuffle<0, 1, 0, 1>(lo, hi), y1 = simd::shuffle<2, 3, 2, 3>(lo, hi);
-        const f32x4 z0 = simd::shuffle<0, 2, 0, 2>(lo, hi), z1 = simd::shuffle<1, 3, 1, 3>(lo, hi);
-        const f32x4 w0(1 - p[0], 1 - p[0], p[0], p[0]), w1(1 - p[1], 1 - p[1], p[1], p[1]);
-        const f32x4 u1(1 - p[1], p[1], 1 - p[1], p[1]), u2(1 - p[2], p[2], 1 - p[2], p[2]);
-        auto term = [](f32x4 near0, f32x4 near1, f32x4 before, f32x4 after, float pa, f32x4 weight) {
-            const f32x4 d = f32x4::splat(1 - pa) * (near1 - before) + f32x4::splat(pa) * (after - near0);
-            return weight * d;
-        };
-        f32x4 tx = term(lo, hi, x_before, x_after, p[0], w1 * u2);
-        f32x4 ty = term(y0, y1, y_before, y_after, p[1], w0 * u2);
-        f32x4 tz = term(z0, z1, z_before, z_after, p[2], w0 * u1);
-        f32x4 tw = f32x4::zero();
-        simd::transpose(tx, ty, tz, tw);
-        const f32x4 sum = f32x4::splat(0.5f) * ((tx + ty) + (tz + tw));
-        float out[4];
-        sum.store(out);
-        g[0] = out[0], g[1] = out[1], g[2] = out[2];
-        return;
+constexpr bool kSmallInteger = std::is_integral_v<S> && sizeof(S) <= 2;
+
+// The four samples p[0..3] less first, as floats (S a small integer type): the integer
+// differences of the samples, as the element-wise loads compute them.
+template <class S>
+[[gnu::always_inline]] inline simd::f32x4 fourLessFirst(const S* p, int first) {
+    if constexpr (std::is_same_v<S, uint8_t>) {
+        // One 32-bit load on little-endian targets, widened to four lanes at once.
+        const uint32_t bytes = uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24;
+        return simd::toFloat(simd::i32x4::fromBytes(bytes) - simd::i32x4::splat(first));
+    } else {
+        const simd::i32x4 v{int(p[0]), int(p[1]), int(p[2]), int(p[3])};
+        return simd::toFloat(v - simd::i32x4::splat(first));
     }
+}
+
+// The samples around an interior cell, less its first corner, grouped per axis: the corners
+// with axis coordinate 0 (near0) and 1 (near1), the samples one step before 0 and after 1; each
+// vector over the other two coordinates (j, k) in the order (0,0), (0,1), (1,0), (1,1).
+struct Neighbourhood {
+    simd::f32x4 near0[3], near1[3], before[3], after[3];
+};
+
+// The rows of 4 samples from (x - 1, y + dy, z + dz), less the first corner.
+template <class S>
+struct SampleRows {
+    const S* start;  // sample (x - 1, y, z)
+    ptrdiff_t X, XY;
+    int first;
+    [[gnu::always_inline]] simd::f32x4 operator()(ptrdiff_t dy, ptrdiff_t dz) const {
+        return fourLessFirst(start + X * dy + XY * dz, first);
+    }
+};
+
+// Neighbourhood of a small-integer volume from 12 row loads of 4 samples (x - 1 .. x + 2) instead
+// of 32 single loads: each 4 x 4 block of rows transposed gives the columns x - 1 .. x + 2.
+template <class S>
+[[gnu::always_inline]] inline void loadNeighbourhoodRows(const S* base, ptrdiff_t X, ptrdiff_t XY, Neighbourhood& n) {
+    using simd::f32x4;
+    const SampleRows<S> row{base - 1, X, XY, int(base[0])};
+    // Rows (y + j, z + k), j, k in {0, 1}: columns x - 1, x, x + 1, x + 2.
+    f32x4 xb = row(0, 0), lo = row(0, 1), hi = row(1, 0), xa = row(1, 1);
+    simd::transpose(xb, lo, hi, xa);
+    // Rows y - 1 and y + 2 at z and z + 1; rows z - 1 and z + 2 at y and y + 1.
+    f32x4 y0 = row(-1, 0), y1 = row(-1, 1), y2 = row(2, 0), y3 = row(2, 1);
+    simd::transpose(y0, y1, y2, y3);  // y1: column x, y2: column x + 1; lanes before, before, after, after
+    f32x4 z0 = row(0, -1), z1 = row(1, -1), z2 = row(0, 2), z3 = row(1, 2);
+    simd::transpose(z0, z1, z2, z3);
+    n.near0[0] = lo, n.near1[0] = hi, n.before[0] = xb, n.after[0] = xa;
+    n.near0[1] = simd::shuffle<0, 1, 0, 1>(lo, hi), n.near1[1] = simd::shuffle<2, 3, 2, 3>(lo, hi);
+    n.before[1] = simd::shuffle<0, 1, 0, 1>(y1, y2), n.after[1] = simd::shuffle<2, 3, 2, 3>(y1, y2);
+    n.near0[2] = simd::shuffle<0, 2, 0, 2>(lo, hi), n.near1[2] = simd::shuffle<1, 3, 1, 3>(lo, hi);
+    n.before[2] = simd::shuffle<0, 1, 0, 1>(z1, z2), n.after[2] = simd::shuffle<2, 3, 2, 3>(z1, z2);
+}
+
+// Neighbourhood of any other sample type, one sample at a time, each less the first corner in
+// double (exact for integer-valued samples of any type).
+template <class S>
+void loadNeighbourhoodSamples(const S* base, ptrdiff_t X, ptrdiff_t XY, Neighbourhood& n) {
+    const double first = double(base[0]);
+    auto four = [&](const ptrdiff_t (&o)[4][3]) {
+        float v[4];
+        for (int i = 0; i < 4; ++i) v[i] = float(double(base[o[i][0] + X * o[i][1] + XY * o[i][2]]) - first);
+        return simd::f32x4(v[0], v[1], v[2], v[3]);
+    };
+    // Per axis: the offsets of near0, near1, before, after over (j, k).
+    static constexpr ptrdiff_t kOffsets[3][4][4][3] = {
+        {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}, {0, 1, 1}}, {{1, 0, 0}, {1, 0, 1}, {1, 1, 0}, {1, 1, 1}},
+         {{-1, 0, 0}, {-1, 0, 1}, {-1, 1, 0}, {-1, 1, 1}}, {{2, 0, 0}, {2, 0, 1}, {2, 1, 0}, {2, 1, 1}}},
+        {{{0, 0, 0}, {0, 0, 1}, {1, 0, 0}, {1, 0, 1}}, {{0, 1, 0}, {0, 1, 1}, {1, 1, 0}, {1, 1, 1}},
+         {{0, -1, 0}, {0, -1, 1}, {1, -1, 0}, {1, -1, 1}}, {{0, 2, 0}, {0, 2, 1}, {1, 2, 0}, {1, 2, 1}}},
+        {{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}}, {{0, 0, 1}, {0, 1, 1}, {1, 0, 1}, {1, 1, 1}},
+         {{0, 0, -1}, {0, 1, -1}, {1, 0, -1}, {1, 1, -1}}, {{0, 0, 2}, {0, 1, 2}, {1, 0, 2}, {1, 1, 2}}},
+    };
+    for (int a = 0; a < 3; ++a) {
+        n.near0[a] = four(kOffsets[a][0]), n.near1[a] = four(kOffsets[a][1]);
+        n.before[a] = four(kOffsets[a][2]), n.after[a] = four(kOffsets[a][3]);
+    }
+}
+
+// Per axis a the corners' central differences weighted by their trilinear weights:
+//   g_a = 1/2 Σ_{j,k} w_j w_k [(1 - p_a)(s(1,j,k) - s(-1,j,k)) + p_a (s(2,j,k) - s(0,j,k))]
+// over the other two coordinates (j, k), the four (j, k) terms in one vector. Both loads feed it
+// the same floats, so every sample type and both backends give the same bits for the same values.
+[[gnu::always_inline]] inline void combineNeighbourhood(const Neighbourhood& n, const float p[3], float g[3]) {
+    using simd::f32x4;
+    const f32x4 w0(1 - p[0], 1 - p[0], p[0], p[0]), w1(1 - p[1], 1 - p[1], p[1], p[1]);
+    const f32x4 u1(1 - p[1], p[1], 1 - p[1], p[1]), u2(1 - p[2], p[2], 1 - p[2], p[2]);
+    const f32x4 weight[3] = {w1 * u2, w0 * u2, w0 * u1};
+    f32x4 t[4];
+    for (int a = 0; a < 3; ++a) {
+        const f32x4 d = f32x4::splat(1 - p[a]) * (n.near1[a] - n.before[a]) + f32x4::splat(p[a]) * (n.after[a] - n.near0[a]);
+        t[a] = weight[a] * d;
+    }
+    t[3] = f32x4::zero();
+    simd::transpose(t[0], t[1], t[2], t[3]);
+    const f32x4 sum = f32x4::splat(0.5f) * ((t[0] + t[1]) + (t[2] + t[3]));
+    float out[4];
+    sum.store(out);
+    g[0] = out[0], g[1] = out[1], g[2] = out[2];
+}
+
+// One-sided differences on the volume's border, in double.
+template <class S>
+void centralDifferenceOnBorder(const S* data, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
+                               const float p[3], float g[3]) {
+    const size_t X = dims[0], XY = dims[0] * dims[1];
     const size_t stride[3] = {1, X, XY};
     const float w[3][2] = {{1 - p[0], p[0]}, {1 - p[1], p[1]}, {1 - p[2], p[2]}};
     double sum[3] = {0, 0, 0};
@@ -95,6 +142,29 @@ void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_
         }
     }
     for (int a = 0; a < 3; ++a) g[a] = float(sum[a]);
+}
+
+}  // namespace central_detail
+
+// g: the gradient per index unit at p (cell coordinates in [0, 1]^3) of the cell whose lowest
+// corner is sample (x, y, z) of a volume of dims samples (each at least 2; x <= dims[0] - 2, ...).
+// Away from the border every difference is central: the 8 corners and the 24 samples one step
+// outside the cell along each axis, relative to the first corner (differences only; exact in
+// float for integer-valued samples of any type, so that the same values give the same normal
+// whether stored as uint8, int16, float32 or float64).
+template <class S>
+void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
+                         const float p[3], float g[3]) {
+    if (!(x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2])) {
+        central_detail::centralDifferenceOnBorder(data, dims, x, y, z, p, g);
+        return;
+    }
+    const ptrdiff_t X = ptrdiff_t(dims[0]), XY = ptrdiff_t(dims[0] * dims[1]);
+    const S* base = data + x + size_t(X) * y + size_t(XY) * z;
+    central_detail::Neighbourhood n;
+    if constexpr (central_detail::kSmallInteger<S>) central_detail::loadNeighbourhoodRows(base, X, XY, n);
+    else central_detail::loadNeighbourhoodSamples(base, X, XY, n);
+    central_detail::combineNeighbourhood(n, p, g);
 }
 
 ISOPLANE_SIMD_KERNELS_END

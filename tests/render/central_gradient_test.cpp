@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -45,4 +47,95 @@ TEST_CASE("central differences at any cell and point equal the reference's") {
             }
     CHECK(interior > 10);
     CHECK(border > 10);
+}
+
+namespace {
+
+uint32_t bitsOf(float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+}
+
+// The interior gradient written out one lane at a time in the kernel's order of operations: per
+// axis a, over the other two coordinates (j, k) in the order (0,0), (0,1), (1,0), (1,1),
+//   t_jk = (w_j w_k) ((1 - p_a)(s(1) - s(-1)) + p_a (s(2) - s(0))),  g_a = 0.5 ((t_00 + t_01) + (t_10 + t_11)),
+// with s the samples less the cell's first corner, as floats.
+std::array<float, 3> centralByLanes(const std::vector<int>& v, const std::array<size_t, 3>& dims, size_t x, size_t y,
+                                    size_t z, const float p[3]) {
+    auto s = [&](int dx, int dy, int dz) {
+        const size_t at = (x + dx) + dims[0] * ((y + dy) + dims[1] * (z + dz));
+        return float(v[at] - v[x + dims[0] * (y + dims[1] * z)]);
+    };
+    std::array<float, 3> g{};
+    for (int a = 0; a < 3; ++a) {
+        const int other[2] = {a == 0 ? 1 : 0, a == 2 ? 1 : 2};
+        float t[4];
+        for (int l = 0; l < 4; ++l) {
+            const int jk[2] = {l >> 1, l & 1};
+            auto at = [&](int along) {
+                int o[3] = {0, 0, 0};
+                o[a] = along, o[other[0]] = jk[0], o[other[1]] = jk[1];
+                return s(o[0], o[1], o[2]);
+            };
+            const float wj = jk[0] ? p[other[0]] : 1 - p[other[0]], wk = jk[1] ? p[other[1]] : 1 - p[other[1]];
+            const float d = (1 - p[a]) * (at(1) - at(-1)) + p[a] * (at(2) - at(0));
+            t[l] = (wj * wk) * d;
+        }
+        g[size_t(a)] = 0.5f * ((t[0] + t[1]) + (t[2] + t[3]));
+    }
+    return g;
+}
+
+}  // namespace
+
+TEST_CASE("interior central differences: the same bits from every sample type, lane by lane") {
+    // The row loads of small integer types and the sample loads of the others must feed the
+    // arithmetic the same floats: the images do not depend on how a volume stores its values.
+    const std::array<size_t, 3> dims{9, 7, 6};
+    const size_t n = dims[0] * dims[1] * dims[2];
+    std::vector<int> v(n);
+    std::mt19937 rng(11);
+    std::vector<uint8_t> u8(n);
+    std::vector<uint16_t> u16(n);
+    std::vector<int16_t> i16(n);
+    std::vector<float> f32(n);
+    std::vector<double> f64(n);
+    std::vector<int32_t> i32(n);
+    for (size_t i = 0; i < n; ++i) {
+        v[i] = int(rng() % 256);
+        u8[i] = uint8_t(v[i]), u16[i] = uint16_t(v[i] * 3), i16[i] = int16_t(v[i] - 128);
+        f32[i] = float(v[i]), f64[i] = double(v[i]), i32[i] = v[i];
+    }
+    std::vector<int> v16(n), vi16(n);
+    for (size_t i = 0; i < n; ++i) v16[i] = int(u16[i]), vi16[i] = int(i16[i]);
+    std::uniform_real_distribution<float> unit(0, 1);
+    int checked = 0;
+    for (size_t z = 1; z + 2 < dims[2]; ++z)
+        for (size_t y = 1; y + 2 < dims[1]; ++y)
+            for (size_t x = 1; x + 2 < dims[0]; ++x)
+                for (int k = 0; k < 3; ++k) {
+                    const float p[3] = {unit(rng), unit(rng), unit(rng)};
+                    const std::array<float, 3> want = centralByLanes(v, dims, x, y, z, p);
+                    const std::array<float, 3> want16 = centralByLanes(v16, dims, x, y, z, p);
+                    const std::array<float, 3> want_i16 = centralByLanes(vi16, dims, x, y, z, p);
+                    float g8[3], g16[3], gi16[3], gf[3], gd[3], gi[3];
+                    centralDifferenceAt(u8.data(), dims, x, y, z, p, g8);
+                    centralDifferenceAt(u16.data(), dims, x, y, z, p, g16);
+                    centralDifferenceAt(i16.data(), dims, x, y, z, p, gi16);
+                    centralDifferenceAt(f32.data(), dims, x, y, z, p, gf);
+                    centralDifferenceAt(f64.data(), dims, x, y, z, p, gd);
+                    centralDifferenceAt(i32.data(), dims, x, y, z, p, gi);
+                    for (int a = 0; a < 3; ++a) {
+                        INFO("cell " << x << "," << y << "," << z << " axis " << a);
+                        CHECK(bitsOf(g8[a]) == bitsOf(want[size_t(a)]));
+                        CHECK(bitsOf(gf[a]) == bitsOf(want[size_t(a)]));
+                        CHECK(bitsOf(gd[a]) == bitsOf(want[size_t(a)]));
+                        CHECK(bitsOf(gi[a]) == bitsOf(want[size_t(a)]));
+                        CHECK(bitsOf(g16[a]) == bitsOf(want16[size_t(a)]));
+                        CHECK(bitsOf(gi16[a]) == bitsOf(want_i16[size_t(a)]));
+                    }
+                    ++checked;
+                }
+    CHECK(checked == 6 * 4 * 3 * 3);  // x in 1..6, y in 1..4, z in 1..3
 }
