@@ -377,13 +377,17 @@ image at a time per Renderer (calls from several threads wait for each other).)d
         .def_property_readonly("volume", [](const PyRenderer& r) { return r.volume; });
 }
 
-py::object reference(py::object volume_obj, double iso, py::object spacing, const std::string& axes, int rays,
+py::object reference(py::object volume_obj, py::object iso_obj, py::object spacing, const std::string& axes, int rays,
                      bool front_only, const std::string& normals, bool analytic, py::object view, py::object view_dir,
                      double scale, py::object size, py::object frame, py::object lights, bool headlight,
                      py::object color, py::object surfaces, py::object clip, py::object crop, bool cap, py::object eye,
                      py::object look_at, py::object fov, py::object near, int threads, bool straight_alpha,
                      py::object progress, bool stats) {
-    if (!std::isfinite(iso)) throw py::value_error("iso must be a finite number");
+    // iso or surfaces, as render(): a layered scene gives its levels in surfaces=.
+    if (!iso_obj.is_none() && !surfaces.is_none()) throw py::value_error("iso and surfaces exclude each other: give iso as a surface");
+    if (iso_obj.is_none() && surfaces.is_none()) throw py::value_error("reference() needs iso or surfaces");
+    const double iso = iso_obj.is_none() ? NAN : iso_obj.cast<double>();
+    if (!iso_obj.is_none() && !std::isfinite(iso)) throw py::value_error("iso must be a finite number");
     const auto& decls = cli::referenceOptionDecls();
     cli::ReferenceChoice own;
     applyKeyword(decls, own, "rays", std::to_string(rays));
@@ -434,7 +438,7 @@ py::object reference(py::object volume_obj, double iso, py::object spacing, cons
 }
 
 void bindReferenceFunction(py::module_& m) {
-    m.def("reference", &reference, py::arg("volume"), py::arg("iso"), py::kw_only(), py::arg("spacing") = py::none(),
+    m.def("reference", &reference, py::arg("volume"), py::arg("iso") = py::none(), py::kw_only(), py::arg("spacing") = py::none(),
           py::arg("axes") = "zyx", py::arg("rays") = 4, py::arg("front_only") = false,
           py::arg("normals") = "trilinear", py::arg("analytic") = false, py::arg("view") = py::make_tuple(30.0, 20.0),
           py::arg("view_dir") = py::none(), py::arg("scale") = 1.0, py::arg("size") = py::none(),
@@ -447,7 +451,7 @@ The reference ray cast of the trilinear isosurface (isoref; docs/design/referenc
 and lighting render() uses for the same view options: an (H, W, 4) float32 premultiplied image,
 equal to isoref --raw-out's. rays: k for k x k rays per pixel; normals "trilinear" | "central";
 analytic=True with volume "builtin:sphere[:N]" or "builtin:marschner-lobb[:N]" traces the exact
-surface. size, frame, surfaces, clip, crop, cap, eye, look_at, fov, near, straight_alpha and
+surface. iso=None with surfaces=: every crossing of every layer composited front to back. size, frame, surfaces, clip, crop, cap, eye, look_at, fov, near, straight_alpha and
 progress as render()'s. The GIL is released while
 tracing; Ctrl-C stops it after the rows being traced.)doc");
 }

@@ -25,7 +25,10 @@ using namespace isoplane;
 const std::string kDescription =
     "Ray casts the trilinear isosurface of INPUT's original samples at level L: k x k rays per\n"
     "pixel, exact ray-cell cubic roots, normals from the interpolant's gradient, on the pixel grid,\n"
-    "camera and lighting isorender uses for the same options.\n"
+    "camera and lighting isorender uses for the same options. With --surface, every crossing of\n"
+    "every layer along a ray is composited front to back with 'over'; --clip and --crop clip each\n"
+    "ray to the kept region (--cap shades the cut face inside material); --eye casts the rays of\n"
+    "the perspective camera.\n"
     "INPUT: " + volumeFormatsHelp(7, 100, "       ");
 
 struct Command {
@@ -37,7 +40,7 @@ struct Command {
 
 // false: --help or --version was answered.
 bool parseCommand(int argc, char** argv, Command& c) {
-    cli::Parser p("isoref", "isoref INPUT --iso L -o OUT.png [options]", kDescription);
+    cli::Parser p("isoref", "isoref INPUT --iso L | --surface ISO[,OPACITY[,R,G,B]]... -o OUT.png [options]", kDescription);
     cli::ReferenceChoice own;
     p.positional("INPUT", &c.input);
     cli::declare(p, cli::referenceOptionDecls(), own);
@@ -52,7 +55,10 @@ bool parseCommand(int argc, char** argv, Command& c) {
     }
     c.opt = own.opt;
     c.analytic = own.analytic;
-    if (!std::isfinite(c.opt.iso)) throw cli::UsageError("--iso L is required");
+    if (!c.shared.surfaces.empty() && !std::isnan(c.opt.iso))
+        throw cli::UsageError("--iso and --surface exclude each other: give the --iso level as a --surface");
+    if (c.shared.surfaces.empty() && !std::isfinite(c.opt.iso))
+        throw cli::UsageError("--iso L (or at least one --surface) is required");
     if (c.shared.output.empty() && c.shared.raw_out.empty())
         throw cli::UsageError("no output given: use -o OUT.png and/or --raw-out F");
     if (c.analytic) {
@@ -71,7 +77,9 @@ json::Object statsExtra(const ReferenceOptions& opt) {
                           : opt.normals == ReferenceNormals::CentralDifference ? "central"
                                                                                : "trilinear";
     json::Object o(json::Spacing::Compact);
-    o.add("tool", "isoref").add("surface", surface).add("normals", normals).add("iso", opt.iso, "%.9g");
+    o.add("tool", "isoref").add("surface", surface).add("normals", normals);
+    if (opt.surfaces.empty()) o.add("iso", opt.iso, "%.9g");
+    else o.add("layers", int(opt.surfaces.size()));
     return o;  // the members before the statistics'
 }
 
@@ -93,9 +101,15 @@ int run(int argc, char** argv) {
     if (!sampleRange(volume, &lo, &hi))
         throw Error(c.input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
     lo = volume.physicalValue(lo), hi = volume.physicalValue(hi);  // --iso's units
-    if (!(c.opt.iso >= lo && c.opt.iso < hi))
-        cli::warn("isoref", "the isovalue " + json::number(c.opt.iso, "%g") + " lies outside " + c.input + "'s samples (" +
-                                json::number(lo, "%g") + ".." + json::number(hi, "%g") + "); the image is empty");
+    std::vector<double> levels;
+    for (const SurfaceLayer& l : c.opt.surfaces) levels.push_back(l.iso);
+    if (levels.empty()) levels.push_back(c.opt.iso);
+    for (double level : levels) {
+        if (!(level >= lo && level < hi))
+            cli::warn("isoref", "the isovalue " + json::number(level, "%g") + " lies outside " + c.input + "'s samples (" +
+                                    json::number(lo, "%g") + ".." + json::number(hi, "%g") + "); " +
+                                    (c.opt.surfaces.empty() ? "the image is empty" : "its layer is empty"));
+    }
     ReferenceStats stats;
     cli::Progress progress("isoref", "ray casting");
     c.opt.progress = progress.callback();

@@ -26,7 +26,7 @@ inline const std::vector<OptionDecl<ReferenceChoice>>& referenceOptionDecls() {
     using R = ReferenceChoice;
     using Str = const std::string&;
     static const std::vector<OptionDecl<R>> decls{
-        {"--iso", "L", "isovalue (required)", "",
+        {"--iso", "L", "isovalue (required unless --surface gives the layers)", "",
          [](R& r, Str o, Str v) { r.opt.iso = parseBoundedNumber(o, v, -HUGE_VAL, HUGE_VAL); }},
         {"--rays", "K", "K x K rays per pixel, 1..64 (default 4)", "rays",
          [](R& r, Str o, Str v) { r.opt.rays = parseInteger(o, v, 1, 64); }},

@@ -47,7 +47,50 @@ double bisect(const double c[4], double lo, double hi, double g_lo) {
     return 0.5 * (lo + hi);
 }
 
+// The ends and the extrema of g strictly inside [s0, s1], ascending; returns their count.
+int breakPoints(const double c[4], double s0, double s1, double pts[4]) {
+    int n = 0;
+    pts[n++] = s0;
+    double ext[2];
+    int m = quadraticRoots(3 * c[3], 2 * c[2], c[1], ext);
+    for (int i = 0; i < m; ++i) {
+        if (ext[i] > s0 && ext[i] < s1) pts[n++] = ext[i];
+    }
+    pts[n++] = s1;
+    return n;
+}
+
+double touchTolerance(const double c[4]) {
+    const double scale = std::fabs(c[0]) + std::fabs(c[1]) + std::fabs(c[2]) + std::fabs(c[3]);
+    return 64 * 2.220446049250313e-16 * scale;
+}
+
 }  // namespace
+
+int allCubicRoots(const double c[4], double s0, double s1, double roots[3], bool rising_only) {
+    double pts[4];
+    const int n = breakPoints(c, s0, s1, pts);
+    const double touch = touchTolerance(c);
+    int count = 0;
+    double g_prev = evalCubic(c, pts[0]);
+    if (!rising_only && g_prev == 0) roots[count++] = pts[0];
+    for (int i = 1; i < n && count < 3; ++i) {
+        const double g = evalCubic(c, pts[i]);
+        if (rising_only) {
+            if (g_prev <= 0 && g > 0) roots[count++] = g_prev == 0 ? pts[i - 1] : bisect(c, pts[i - 1], pts[i], g_prev);
+        } else if (g == 0) {
+            roots[count++] = pts[i];  // the next piece starts on this zero and does not list it again
+        } else if (g_prev != 0 && (g < 0) != (g_prev < 0)) {
+            roots[count++] = bisect(c, pts[i - 1], pts[i], g_prev);
+        } else if (i < n - 1 && std::fabs(g) <= touch) {
+            roots[count++] = pts[i];
+            g_prev = 0;  // a touching extremum is a zero: the next piece must not list it again
+            continue;
+        }
+        g_prev = g;
+    }
+    return count;
+}
 
 bool firstCubicRoot(const double c[4], double s0, double s1, double* root, bool rising_only) {
     // Break points: the ends and the extrema of g strictly inside.

@@ -18,6 +18,12 @@ namespace isoplane {
 // the region above the level); touching roots are then skipped.
 bool firstCubicRoot(const double c[4], double s0, double s1, double* root, bool rising_only = false);
 
+// Every root of g in [s0, s1], ascending, by the same pieces, brackets and tolerances as
+// firstCubicRoot (whose root is always roots[0]): a root shared by two pieces (an exact zero at a
+// break point) is listed once. Returns the count, at most 3. With rising_only, only the roots where
+// g goes from negative to positive.
+int allCubicRoots(const double c[4], double s0, double s1, double roots[3], bool rising_only = false);
+
 // g(s) for the same coefficients (Horner).
 inline double evalCubic(const double c[4], double s) { return ((c[3] * s + c[2]) * s + c[1]) * s + c[0]; }
 

@@ -15,6 +15,8 @@
 #include "render/minmax_blocks.h"
 #include "render/reference/analytic_tracer.h"
 #include "render/reference/central_gradient.h"
+#include "render/reference/hit_shading.h"
+#include "render/reference/scene_tracer.h"
 #include "render/reference/trilinear_tracer.h"
 #include "runtime/isoplane.h"
 
@@ -23,15 +25,18 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-struct ThreadTally {
-    uint64_t rays = 0, hits = 0, back_hits = 0;
-    TraceCounters counters;
-};
-
 void checkReferenceInput(const Volume& volume, const ReferenceOptions& options) {
-    if (!std::isfinite(options.iso)) throw Error("The reference renderer needs a finite isovalue.");
-    if (!options.surfaces.empty()) throw Error("The reference renderer does not draw layered surfaces.");
-    if (!options.cut.empty()) throw Error("The reference renderer does not draw cut-aways.");
+    if (options.surfaces.empty() && !std::isfinite(options.iso))
+        throw Error("The reference renderer needs a finite isovalue or at least one surface layer.");
+    if (!options.surfaces.empty() && !std::isnan(options.iso))
+        throw Error("The reference renderer takes an isovalue or surface layers, not both.");
+    for (const SurfaceLayer& l : options.surfaces) {
+        if (!std::isfinite(l.iso)) throw Error("A surface layer's isovalue must be a finite number.");
+        if (!(l.opacity > 0 && l.opacity <= 1)) throw Error("A surface layer's opacity must lie in (0, 1].");
+        for (double c : l.color)
+            if (!(c >= 0 && c <= 1)) throw Error("A surface layer's colour components must lie in 0..1.");
+    }
+    if (options.cut.cap && options.cut.empty()) throw Error("The reference renderer's cap needs a clip plane or a crop box.");
     if (options.rays < 1 || options.rays > kReferenceMaxRays) {
         throw Error("The reference renderer takes 1 to " + std::to_string(kReferenceMaxRays) +
                     " rays per pixel side, not " + std::to_string(options.rays) + ".");
@@ -39,6 +44,29 @@ void checkReferenceInput(const Volume& volume, const ReferenceOptions& options) 
     for (int a = 0; a < 3; ++a) {
         if (volume.dims[a] < 2) throw Error("The volume '" + volume.source + "' has fewer than 2 samples on an axis.");
     }
+    if (options.cut.has_crop) {
+        static const char* const kAxis[3] = {"x", "y", "z"};
+        for (int a = 0; a < 3; ++a) {
+            const double lo = options.cut.crop[size_t(a)][0], hi = options.cut.crop[size_t(a)][1];
+            const double top = double(volume.dims[size_t(a)]) - 1;
+            if (!(lo >= 0 && lo < hi && hi <= top))
+                throw Error("The crop box's " + std::string(kAxis[a]) + " range " + json::number(lo, "%g") + ":" +
+                            json::number(hi, "%g") + " does not lie in 0:" + json::number(top, "%g") + " of '" +
+                            volume.source + "' with LO < HI.");
+        }
+    }
+    const size_t n = volume.dims[0];
+    if (options.surface != ReferenceSurface::Trilinear &&
+        (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
+         volume.spacing[2] != 1)) {
+        throw Error("An analytic reference needs the built-in n^3 volume with spacing 1, not '" + volume.source + "'.");
+    }
+}
+
+// One opaque surface seen orthographically, uncut: the single-surface tracers, whose images
+// every earlier reference measurement used. Anything else goes to SceneTracer.
+bool singleSurfaceScene(const ReferenceOptions& options) {
+    return options.surfaces.empty() && options.cut.empty() && !options.view.perspective;
 }
 
 // The tracer of the surface options.surface names: one of the three is set.
@@ -64,30 +92,12 @@ SurfaceTracer makeSurfaceTracer(const Volume& volume, const ReferenceOptions& op
         return s;
     }
     const size_t n = volume.dims[0];
-    if (volume.dims[1] != n || volume.dims[2] != n || volume.spacing[0] != 1 || volume.spacing[1] != 1 ||
-        volume.spacing[2] != 1) {
-        throw Error("An analytic reference needs the built-in n^3 volume with spacing 1, not '" + volume.source + "'.");
-    }
     if (options.surface == ReferenceSurface::AnalyticSphere) {
         s.sphere = std::make_unique<SphereTracer>(n, options.iso, options.front_only);
     } else {
         s.ml = std::make_unique<MarschnerLobbTracer>(n, options.iso, options.front_only);
     }
     return s;
-}
-
-// The unit outward normal -grad / |grad| in world units (df/dworld = (df/dq) / spacing); false at
-// a critical point, where it has no direction.
-bool outwardNormal(const Vec3& spacing, const Vec3& gradient, Vec3* n) {
-    double len2 = 0;
-    for (int a = 0; a < 3; ++a) {
-        (*n)[size_t(a)] = -gradient[size_t(a)] / spacing[size_t(a)];
-        len2 += (*n)[size_t(a)] * (*n)[size_t(a)];
-    }
-    if (!(len2 > 0)) return false;
-    const double len = std::sqrt(len2);
-    for (double& c : *n) c /= len;
-    return true;
 }
 
 // The k x k rays of each pixel, traced and shaded, for the workers of runTasks.
@@ -155,10 +165,10 @@ private:
     const Vec3 dir_;
 };
 
-ReferenceStats tallyStats(const Camera& cam, int k, const std::vector<ThreadTally>& tallies) {
+ReferenceStats tallyStats(int width, int height, int k, const std::vector<ThreadTally>& tallies) {
     ReferenceStats stats;
-    stats.width = cam.width;
-    stats.height = cam.height;
+    stats.width = width;
+    stats.height = height;
     stats.rays_per_pixel = k * k;
     stats.threads = int(tallies.size());
     for (const ThreadTally& t : tallies) {
@@ -171,25 +181,39 @@ ReferenceStats tallyStats(const Camera& cam, int k, const std::vector<ThreadTall
     return stats;
 }
 
+// Rows handed to the workers one at a time; Pixels has traceRow(y, image, tally).
+template <class Pixels>
+Image traceRows(const Pixels& pixels, int width, int height, const ReferenceOptions& options,
+                std::vector<ThreadTally>* tallies) {
+    Image image(width, height);
+    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
+    tallies->assign(size_t(taskWorkers(size_t(height), threads)), ThreadTally());
+    std::atomic<uint64_t> rows_done{0};
+    runTasks(size_t(height), threads, [&](size_t row, int worker) {
+        pixels.traceRow(int(row), image, &(*tallies)[size_t(worker)]);
+        if (options.progress) options.progress(++rows_done, uint64_t(height));
+    });
+    return image;
+}
+
 }  // namespace
 
 Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats) {
     const auto start = std::chrono::steady_clock::now();
     checkReferenceInput(volume, options);
-    const Camera cam = makeCamera(options.view, volume.dims, volume.spacing);
-    const SurfaceTracer tracer = makeSurfaceTracer(volume, options);
-    const PixelTracer pixels(volume, options, cam, tracer);
-
-    Image image(cam.width, cam.height);
-    const int threads = options.threads > 0 ? options.threads : defaultThreadCount();
-    std::vector<ThreadTally> tallies(size_t(taskWorkers(size_t(cam.height), threads)));
-    std::atomic<uint64_t> rows_done{0};
-    runTasks(size_t(cam.height), threads, [&](size_t row, int worker) {
-        pixels.traceRow(int(row), image, &tallies[size_t(worker)]);
-        if (options.progress) options.progress(++rows_done, uint64_t(cam.height));
-    });
+    std::vector<ThreadTally> tallies;
+    Image image;
+    if (singleSurfaceScene(options)) {
+        const Camera cam = makeCamera(options.view, volume.dims, volume.spacing);
+        const SurfaceTracer tracer = makeSurfaceTracer(volume, options);
+        const PixelTracer pixels(volume, options, cam, tracer);
+        image = traceRows(pixels, cam.width, cam.height, options, &tallies);
+    } else {
+        const SceneTracer scene(volume, options);
+        image = traceRows(scene, scene.width(), scene.height(), options, &tallies);
+    }
     if (stats) {
-        *stats = tallyStats(cam, options.rays, tallies);
+        *stats = tallyStats(image.width, image.height, options.rays, tallies);
         stats->render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
     return image;

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "render/reference/cubic_root.h"
+#include "render/reference/grid_dda.h"
 #include "render/reference/trilinear_cell.h"
 #include "runtime/isoplane.h"
 
@@ -18,46 +19,6 @@ namespace {
 using Vec3 = std::array<double, 3>;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// One level of the traversal: cells of edge `size` numbered lo..hi per axis.
-struct Dda {
-    long cell[3];
-    long lo[3], hi[3];
-    int step[3];
-    double t_max[3], t_delta[3];
-
-    void start(const Vec3& o, const Vec3& d, double t, double size, const long l[3], const long h[3]) {
-        for (int a = 0; a < 3; ++a) {
-            lo[a] = l[a];
-            hi[a] = h[a];
-            double p = o[a] + t * d[a];
-            // The entry point lies on a boundary: rounding may put it in the neighbour, which the
-            // clamp undoes (for the other axes the neighbour's segment is empty, which is harmless).
-            cell[a] = std::clamp(long(std::floor(p / size)), lo[a], hi[a]);
-            if (d[a] > 0) {
-                step[a] = 1;
-                t_max[a] = ((cell[a] + 1) * size - o[a]) / d[a];
-                t_delta[a] = size / d[a];
-            } else if (d[a] < 0) {
-                step[a] = -1;
-                t_max[a] = (cell[a] * size - o[a]) / d[a];
-                t_delta[a] = -size / d[a];
-            } else {
-                step[a] = 0;
-                t_max[a] = kInf;
-                t_delta[a] = kInf;
-            }
-        }
-    }
-    double exitT() const { return std::min(t_max[0], std::min(t_max[1], t_max[2])); }
-    // Steps into the next cell; false when that leaves lo..hi.
-    bool advance() {
-        int a = t_max[0] <= t_max[1] ? (t_max[0] <= t_max[2] ? 0 : 2) : (t_max[1] <= t_max[2] ? 1 : 2);
-        cell[a] += step[a];
-        t_max[a] += t_delta[a];
-        return cell[a] >= lo[a] && cell[a] <= hi[a];
-    }
-};
-
 template <class T>
 bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, bool front_only, const Vec3& o,
                 const Vec3& d, double t0, double t1, SurfaceHit* hit, TraceCounters* counters) {
@@ -65,7 +26,7 @@ bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, boo
     const size_t sx = 1, sy = vol.dims[0], sz = vol.dims[0] * vol.dims[1];
     const long block_lo[3] = {0, 0, 0};
     const long block_hi[3] = {long(blocks.blocks[0]) - 1, long(blocks.blocks[1]) - 1, long(blocks.blocks[2]) - 1};
-    Dda bdda;
+    GridDda bdda;
     bdda.start(o, d, t0, kBlockCells, block_lo, block_hi);
     double tb = t0;
     while (true) {
@@ -78,7 +39,7 @@ bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, boo
                 clo[a] = bdda.cell[a] * kBlockCells;
                 chi[a] = std::min(clo[a] + kBlockCells, long(blocks.cells[a])) - 1;
             }
-            Dda cdda;
+            GridDda cdda;
             cdda.start(o, d, tb, 1.0, clo, chi);
             double tc = tb;
             while (true) {
