@@ -348,6 +348,22 @@ def test_reference_and_compare_match_isoref_and_isocompare(tmp_path):
         isoplane.reference(np.zeros((4, 4, 4), dtype=np.uint8), 1, analytic=True)
 
 
+@needs_tools
+def test_reference_scene_keywords_match_isorefs_options(tmp_path):
+    spec = "builtin:sphere:40"
+    args = ["--surface", "90,0.3,0.9,0.8,0.7", "--surface", "170", "--clip", "1,0.2,0,20", "--cap",
+            "--eye", "70,60,50", "--look-at", "19.5,19.5,19.5", "--size", "48x40", "--rays", 2]
+    raw = tmp_path / "scene.rgba"
+    tool("isoref", spec, *args, "--raw-out", raw)
+    image = isoplane.reference(spec, surfaces=[(90, 0.3, (0.9, 0.8, 0.7)), 170], clip=[(1, 0.2, 0, 20)], cap=True,
+                               eye=(70, 60, 50), look_at=(19.5, 19.5, 19.5), size=(48, 40), rays=2)
+    assert_bit_identical(image, read_raw_rgba(raw))
+    assert 0 < image[..., 3].sum() < 48 * 40
+    assert_bit_identical(isoplane.reference(spec, surfaces=[127.5]), isoplane.reference(spec, 127.5))
+    with pytest.raises(ValueError, match="exclude each other"):
+        isoplane.reference(spec, 127.5, surfaces=[127.5])
+
+
 def test_write_and_read_raw_images(tmp_path):
     image = isoplane.render("builtin:marschner-lobb:24", 0.5)
     path = tmp_path / "ml.rgba"
