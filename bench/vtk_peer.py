@@ -13,6 +13,13 @@ scene on standard output: extract_s (Flying Edges' Update, the SMP threads given
 (the first Render of the new mesh: upload plus draw), steady_render_s (median of --runs further
 Renders), triangles, width, height, vtk_version, smp_backend, threads, multisamples.
 
+The scene options of isorender (render/scene_options.h) have VTK's counterparts: --surface
+ISO[,OPACITY[,R,G,B]] (repeatable; job key surfaces) extracts one Flying Edges mesh per layer
+(extract_s is their sum) and, when a layer is translucent, renders with depth peeling as ParaView
+does (--max-peels, occlusion ratio 0); --clip NX,NY,NZ,D and --crop X0:X1,Y0:Y1,Z0:Z1 (clip, crop)
+become the mapper's clipping planes (at most 6 in all; VTK draws no caps); --eye, --look-at, --fov,
+--near, --size (eye, look_at, fov, near, size) a perspective vtkCamera on the same pixel grid.
+
 Camera (render/camera/camera.h, makeCamera): d = view direction, u = normalize(d x up), v = d x u (down the
 screen); pixel (i, j) covers image-plane [i, i+1) x [j, j+1) from (origin_u, origin_v) in steps of
 pixel_size. VTK: parallel projection, direction of projection d, view up -v, parallel scale
@@ -174,6 +181,101 @@ def set_vtk_camera(renderer, cam):
     c.SetClippingRange(max(1e-3, dist - 0.5 * depth - 1.0), dist + 0.5 * depth + 1.0)
 
 
+def normalized(a):
+    n = math.sqrt(dot(a, a))
+    return tuple(c / n for c in a)
+
+
+def make_perspective_camera(dims, spacing, eye, look_at, fov=40.0, near=None, size=None):
+    """The perspective camera of render/camera/camera.h's ViewSpec: d = normalize(look_at - eye), u
+    and v as make_camera's; the ray through image point (x, y) leaves the eye along
+    d + s (x - W/2) u + s (y - H/2) v with s = 2 tan(fov / 2) / H, which is VTK's perspective
+    projection with view angle fov (vertical), view up -v and a W x H window. Only depths
+    (p - eye).d >= near are drawn (default 1/1000 of the box's diagonal): VTK's near clipping plane."""
+    d = normalized(tuple(look_at[i] - eye[i] for i in range(3)))
+    up = (0.0, 0.0, 1.0)
+    if math.sqrt(dot(cross(d, up), cross(d, up))) < 1e-6:
+        up = (0.0, 1.0, 0.0)
+    u = normalized(cross(d, up))
+    v = cross(d, u)
+    box = [(dims[a] - 1) * spacing[a] for a in range(3)]
+    near = near if near else 1e-3 * math.sqrt(dot(box, box))
+    corners = [(((i >> 2) & 1) * box[0], ((i >> 1) & 1) * box[1], (i & 1) * box[2]) for i in range(8)]
+    far = max(dot(tuple(p[i] - eye[i] for i in range(3)), d) for p in corners)
+    width, height = size or (512, 512)
+    return dict(perspective=True, d=d, u=u, v=v, eye=tuple(eye), look_at=tuple(look_at), fov=fov, near=near,
+                far=max(far + 1.0, 2 * near), width=width, height=height)
+
+
+def set_vtk_perspective(renderer, cam):
+    """The camera, and the headlight made a point light at the eye: the reference's headlight lights
+    each ray's hit from the ray's own direction (render/shading.h with d the ray's), which a
+    directional light along the camera's axis would not."""
+    light = renderer.GetLights().GetItemAsObject(0)
+    light.SetPositional(1)
+    light.SetConeAngle(180)
+    c = renderer.GetActiveCamera()
+    c.ParallelProjectionOff()
+    c.SetPosition(*cam["eye"])
+    c.SetFocalPoint(*cam["look_at"])
+    c.SetViewUp(*(-x for x in cam["v"]))
+    c.UseHorizontalViewAngleOff()
+    c.SetViewAngle(cam["fov"])
+    c.SetClippingRange(cam["near"], cam["far"])
+
+
+def kept_planes(clip, crop, spacing):
+    """vtkPlanes for the mapper's clipping (VTK keeps the side a plane's normal points to): each
+    clip plane (nx, ny, nz, d) keeps n.p <= d; the crop box ((x0, x1), (y0, y1), (z0, z1)), in
+    sample indices, keeps index * spacing between its ends on each axis. OpenGL clips by 6 planes."""
+    planes = []
+    for nx, ny, nz, dd in clip or ():
+        n2 = nx * nx + ny * ny + nz * nz
+        plane = vtk.vtkPlane()
+        plane.SetNormal(-nx, -ny, -nz)
+        plane.SetOrigin(dd * nx / n2, dd * ny / n2, dd * nz / n2)
+        planes.append(plane)
+    for axis, (lo, hi) in enumerate(crop or ()):
+        for end, sign in ((lo, 1.0), (hi, -1.0)):
+            normal, origin = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+            normal[axis], origin[axis] = sign, end * spacing[axis]
+            plane = vtk.vtkPlane()
+            plane.SetNormal(*normal)
+            plane.SetOrigin(*origin)
+            planes.append(plane)
+    if len(planes) > 6:
+        raise SystemExit(f"vtk_peer.py: {len(planes)} clipping planes (clip planes + 6 for a crop box); "
+                         "VTK's OpenGL mapper takes at most 6.")
+    return planes
+
+
+def job_layers(job):
+    """[(iso, opacity, colour)] of the job: its surfaces ([iso] or [iso, opacity[, [r, g, b]]] each),
+    or its iso, opaque, in the default colour."""
+    if not job.get("surfaces"):
+        return [(float(job["iso"]), 1.0, SURFACE)]
+    out = []
+    for layer in job["surfaces"]:
+        layer = layer if isinstance(layer, (list, tuple)) else [layer]
+        out.append((float(layer[0]), float(layer[1]) if len(layer) > 1 else 1.0,
+                    tuple(layer[2]) if len(layer) > 2 else SURFACE))
+    return out
+
+
+def scene_renderer(meshes, layers, cull, planes, max_peels):
+    """The meshes' actors (one per layer) and, when a layer is translucent, depth peeling as
+    ParaView sets it up: SetUseDepthPeeling, at most max_peels peels, occlusion ratio 0 (peel until
+    nothing is left, up to the maximum)."""
+    renderer = headlit_renderer()
+    for mesh, (_, opacity, color) in zip(meshes, layers):
+        add_mesh_actor(renderer, mesh, cull, color, opacity, planes)
+    if any(opacity < 1 for _, opacity, _ in layers):
+        renderer.SetUseDepthPeeling(1)
+        renderer.SetMaximumNumberOfPeels(max_peels)
+        renderer.SetOcclusionRatio(0.0)
+    return renderer
+
+
 # ---- image output ------------------------------------------------------------------------------
 def write_atomic(path, data):
     tmp = f"{path}.tmp{os.getpid()}"
@@ -233,8 +335,8 @@ def extract_flying_edges(image, iso, threads):
     return fe.GetOutput(), time.perf_counter() - t0
 
 
-def make_renderer(mesh, cull):
-    """A renderer of the mesh with isorender's lighting and material (see the module's docstring)."""
+def headlit_renderer():
+    """An empty renderer with isorender's light: one white headlight over a transparent black background."""
     renderer = vtk.vtkRenderer()
     renderer.SetBackground(0, 0, 0)
     renderer.SetBackgroundAlpha(0.0)
@@ -244,26 +346,40 @@ def make_renderer(mesh, cull):
     light.SetColor(1, 1, 1)
     light.SetIntensity(1.0)
     renderer.AddLight(light)
+    return renderer
+
+
+def add_mesh_actor(renderer, mesh, cull, color=SURFACE, opacity=1.0, planes=()):
+    """The mesh with isorender's material in colour, at opacity, clipped by the vtkPlanes given."""
     mapper = vtk.vtkPolyDataMapper()
     mapper.SetInputData(mesh)
     mapper.ScalarVisibilityOff()
+    for plane in planes:
+        mapper.AddClippingPlane(plane)
     actor = vtk.vtkActor()
     actor.SetMapper(mapper)
     prop = actor.GetProperty()
-    prop.SetColor(*SURFACE)
-    prop.SetAmbientColor(*SURFACE)
-    prop.SetDiffuseColor(*SURFACE)
+    prop.SetColor(*color)
+    prop.SetAmbientColor(*color)
+    prop.SetDiffuseColor(*color)
     prop.SetSpecularColor(1, 1, 1)
     prop.SetAmbient(AMBIENT)
     prop.SetDiffuse(DIFFUSE)
     prop.SetSpecular(SPECULAR)
     prop.SetSpecularPower(SHININESS)
     prop.SetInterpolationToPhong()
+    prop.SetOpacity(opacity)
     # isorender culls back faces (and the report's reference is --front-only); Flying Edges
     # winds its triangles so that the front faces the lower values, i.e. the outside of a
     # bright object (checked: culling keeps the whole sphere).
     prop.SetBackfaceCulling(1 if cull else 0)
     renderer.AddActor(actor)
+
+
+def make_renderer(mesh, cull):
+    """A renderer of the mesh with isorender's lighting and material (see the module's docstring)."""
+    renderer = headlit_renderer()
+    add_mesh_actor(renderer, mesh, cull)
     return renderer
 
 
@@ -287,11 +403,23 @@ class Peer:
     def run(self, job):
         image, dims, spacing = self.volume(job["input"])
         threads = int(job.get("threads", 2))
-        mesh, extract_s = extract_flying_edges(image, float(job["iso"]), threads)
+        layers = job_layers(job)
+        meshes, extract_s = [], 0.0
+        for iso, _, _ in layers:
+            mesh, seconds = extract_flying_edges(image, iso, threads)
+            meshes.append(mesh)
+            extract_s += seconds
 
-        cam = make_camera(dims, spacing, job.get("view"), job.get("view_dir"), float(job.get("scale", 1.0)))
-        renderer = make_renderer(mesh, job.get("cull", self.cull))
-        set_vtk_camera(renderer, cam)
+        cull = job.get("cull", self.cull)
+        renderer = scene_renderer(meshes, layers, cull, kept_planes(job.get("clip"), job.get("crop"), spacing),
+                                  int(job.get("max_peels", 4)))
+        if job.get("eye"):
+            cam = make_perspective_camera(dims, spacing, job["eye"], job["look_at"], float(job.get("fov", 40.0)),
+                                          job.get("near"), job.get("size"))
+            set_vtk_perspective(renderer, cam)
+        else:
+            cam = make_camera(dims, spacing, job.get("view"), job.get("view_dir"), float(job.get("scale", 1.0)))
+            set_vtk_camera(renderer, cam)
 
         for r in list(self.window.GetRenderers()):
             self.window.RemoveRenderer(r)
@@ -315,14 +443,20 @@ class Peer:
             write_png(job["png"], rgba)
         if job.get("raw"):
             write_raw(job["raw"], rgba)
-        result = dict(input=job["input"], iso=float(job["iso"]), extract_s=extract_s,
+        result = dict(input=job["input"], extract_s=extract_s,
                       first_render_s=first_render_s,
                       steady_render_s=statistics.median(steady) if steady else None,
-                      triangles=mesh.GetNumberOfPolys(), width=cam["width"], height=cam["height"],
+                      triangles=sum(m.GetNumberOfPolys() for m in meshes), width=cam["width"], height=cam["height"],
                       threads=threads, smp_backend=vtk.vtkSMPTools.GetBackend(),
-                      multisamples=self.multisamples, backface_culling=bool(job.get("cull", self.cull)),
+                      multisamples=self.multisamples, backface_culling=bool(cull),
                       vtk_version=vtk.vtkVersion.GetVTKVersion())
-        for key in ("tag", "view", "view_dir", "scale"):
+        if job.get("surfaces"):
+            result["surfaces"] = [list(layer[:2]) + [list(layer[2])] for layer in layers]
+            result["depth_peeling"] = bool(renderer.GetUseDepthPeeling())
+            result["max_peels"] = renderer.GetMaximumNumberOfPeels()
+        else:
+            result["iso"] = float(job["iso"])
+        for key in ("tag", "view", "view_dir", "scale", "clip", "crop", "eye", "look_at", "fov", "near"):
             if key in job:
                 result[key] = job[key]
         self.window.RemoveRenderer(renderer)
@@ -334,6 +468,31 @@ def parse_triple(text, n):
     if len(vals) != n:
         raise argparse.ArgumentTypeError(f"expected {n} comma-separated numbers, got '{text}'")
     return vals
+
+
+def parse_surface(text):
+    vals = [float(x) for x in text.split(",")]
+    if len(vals) not in (1, 2, 5) or (len(vals) > 1 and not 0 < vals[1] <= 1):
+        raise argparse.ArgumentTypeError(f"expected ISO[,OPACITY[,R,G,B]] with OPACITY in (0, 1], got '{text}'")
+    return [vals[0], vals[1] if len(vals) > 1 else 1.0] + ([vals[2:5]] if len(vals) == 5 else [])
+
+
+def parse_crop(text):
+    try:
+        box = [[float(x) for x in axis.split(":")] for axis in text.split(",")]
+    except ValueError:
+        box = []
+    if len(box) != 3 or any(len(r) != 2 or not 0 <= r[0] < r[1] for r in box):
+        raise argparse.ArgumentTypeError(f"expected X0:X1,Y0:Y1,Z0:Z1 with 0 <= LO < HI, got '{text}'")
+    return box
+
+
+def parse_size(text):
+    try:
+        w, h = (int(x) for x in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected WxH, got '{text}'")
+    return [w, h]
 
 
 def main():
@@ -350,6 +509,16 @@ def main():
                     help="draw back faces too (VTK's default); by default they are culled, like isorender")
     ap.add_argument("--no-warmup", action="store_true",
                     help="do not draw a small scene first (shader compilation then counts in the first render)")
+    ap.add_argument("--surface", action="append", type=parse_surface,
+                    help="ISO[,OPACITY[,R,G,B]] as isorender's, repeatable, instead of --iso: one Flying Edges mesh each")
+    ap.add_argument("--max-peels", type=int, default=4, help="depth peels for translucent layers (default 4, ParaView's)")
+    ap.add_argument("--clip", action="append", type=lambda s: parse_triple(s, 4), help="NX,NY,NZ,D: keep n.p <= D")
+    ap.add_argument("--crop", type=parse_crop, help="X0:X1,Y0:Y1,Z0:Z1 in sample indices")
+    ap.add_argument("--eye", type=lambda s: parse_triple(s, 3), help="a perspective camera (with --look-at)")
+    ap.add_argument("--look-at", type=lambda s: parse_triple(s, 3))
+    ap.add_argument("--fov", type=float, default=40.0, help="full vertical angle in degrees (default 40)")
+    ap.add_argument("--near", type=float, help="near plane depth (default 1/1000 of the box's diagonal)")
+    ap.add_argument("--size", type=parse_size, help="WxH of a perspective image (default 512x512)")
     ap.add_argument("-o", dest="png")
     ap.add_argument("--raw-out", dest="raw")
     ap.add_argument("--jobs", help="JSON file: a list of scenes (keys as the options)")
@@ -359,13 +528,20 @@ def main():
         with open(args.jobs) as f:
             jobs = json.load(f)
     else:
-        if not args.input or args.iso is None:
-            ap.error("INPUT and --iso are required (or --jobs FILE)")
+        if not args.input or (args.iso is None) == (not args.surface):
+            ap.error("INPUT and --iso or --surface (not both) are required (or --jobs FILE)")
+        if (args.eye is None) != (args.look_at is None):
+            ap.error("--eye and --look-at go together")
         job = dict(input=args.input, iso=args.iso, scale=args.scale, threads=args.threads, runs=args.runs,
-                   png=args.png, raw=args.raw)
+                   png=args.png, raw=args.raw, max_peels=args.max_peels)
+        for key in ("surface", "clip", "crop", "eye", "look_at", "near", "size"):
+            if getattr(args, key) is not None:
+                job["surfaces" if key == "surface" else key] = getattr(args, key)
+        if args.eye is not None:
+            job["fov"] = args.fov
         if args.view_dir:
             job["view_dir"] = args.view_dir
-        else:
+        elif args.eye is None:
             job["view"] = args.view or [30.0, 20.0]
         jobs = [job]
 
@@ -374,6 +550,9 @@ def main():
         # Shader compilation and the first X round trips happen once per process; keep them out of
         # the first scene's first render.
         peer.run(dict(input="builtin:sphere:16", iso=127.5, view=[30, 20], threads=1, runs=0))
+        if any(job.get("surfaces") for job in jobs):  # and the depth peeling shaders
+            peer.run(dict(input="builtin:sphere:16", surfaces=[[100, 0.5], [150, 1]], view=[30, 20], threads=1,
+                          runs=0))
         peer.volumes.clear()
     for job in jobs:
         print(json.dumps(peer.run(job)), flush=True)
