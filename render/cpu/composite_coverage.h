@@ -69,69 +69,46 @@ public:
 private:
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
     // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
-    // sub-samples it adds take the packed colour colorOf() returns. In two passes: first what
-    // each pixel's mask adds, with no branch; then, only when something is added, the colour and
-    // the writes. Most fragments behind the front surface add nothing, and which pixel of a
-    // footprint gains a sub-sample follows no pattern a branch predictor learns. Without pixel
-    // events each pixel is written without a branch on its mask (one it adds nothing to is
-    // written back unchanged). Returns whether a pixel changed.
+    // sub-samples it adds take the packed colour colorOf() returns. In two passes: first, with no
+    // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
+    // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
+    // sub-sample follows no pattern a branch predictor learns, and about two in three of the
+    // pixels tested gain none. Returns whether a pixel changed.
     template <class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
                        float fv, ColorOf&& colorOf) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
-        // Locals: the pixel stores below may alias anything read through a member.
+        // Locals: the pixel stores below may alias anything read through a member. Without a
+        // finished-pixel map the finished bytes all go to one byte of the composite's own.
         uint16_t* const coverage = t_.coverage;
-        const size_t W = size_t(W_);
-        const size_t first = size_t(w.fv) * W + size_t(w.fu);
-        uint16_t added[kMaxFootprint * kMaxFootprint];
+        const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
+        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
+        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
+        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
+        uint32_t pixel[kMaxFootprint * kMaxFootprint], fin_pixel[kMaxFootprint * kMaxFootprint];
+        uint32_t added[kMaxFootprint * kMaxFootprint];
         int n = 0;
-        uint32_t any_added = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-            const uint32_t add = m & ~uint32_t(coverage[first + size_t(rr) * W + size_t(cc)]);
-            added[n++] = uint16_t(add);
-            any_added |= add;
+            const int64_t p = first + rr * W + cc;
+            const uint32_t add = m & ~uint32_t(coverage[p]);
+            pixel[n] = uint32_t(p), added[n] = add, fin_pixel[n] = uint32_t(fin_first + rr * fs + cc * fin_col);
+            n += add != 0;
         });
-        if (!any_added) return false;
+        if (n == 0) return false;
         const uint32_t color = colorOf();
         const simd::f32x4 rgb1 = unpackColor(color);
-        const int col0 = std::max(rect[0], clip[0]), col1 = std::min(rect[1], clip[1]);
-        const int row0 = std::max(rect[2], clip[2]), row1 = std::min(rect[3], clip[3]);
-        int i = 0;
-        for (int rr = row0; rr <= row1; ++rr)
-            for (int cc = col0; cc <= col1; ++cc, ++i) {
-                const size_t p = first + size_t(rr) * W + size_t(cc);
-                if (log_) {
-                    if (added[i]) compositeSubsamples(p, w.fu + cc, w.fv + rr, coverage[p], added[i], color, rgb1);
-                } else {
-                    compositeSubsamplesAlways(p, w.fu + cc, w.fv + rr, coverage[p], added[i], rgb1);
-                }
-            }
+        float* const pixels = pixels_;
+        for (int i = 0; i < n; ++i) {
+            const size_t p = pixel[i];
+            const uint32_t now = coverage[p] | added[i];
+            coverage[p] = uint16_t(now);
+            if (log_) log_->push_back({uint32_t(p), color, added[i]});
+            // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+            CoverageOperator::composite(pixels + 4 * p, rgb1, added[i], now == kCoverageFull);
+            fin[fin_pixel[i]] |= uint8_t(now == kCoverageFull);
+        }
         return true;
-    }
-
-    // Pixel p = (col, row), whose mask was had: the sub-samples added take the colour.
-    void compositeSubsamples(size_t p, int col, int row, uint32_t had, uint32_t added, uint32_t color, simd::f32x4 rgb1) {
-        const uint32_t now = had | added;
-        t_.coverage[p] = uint16_t(now);
-        if (log_) log_->push_back({uint32_t(p), color, added});
-        // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-        CoverageOperator::composite(pixels_ + 4 * p, rgb1, added, now == kCoverageFull);
-        if (now == kCoverageFull && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
-    }
-
-    // compositeSubsamples without a branch on the mask, which no predictor guesses (no pixel
-    // events): a pixel it adds nothing to is written back unchanged (its colour plus 0, its mask,
-    // its finished byte).
-    void compositeSubsamplesAlways(size_t p, int col, int row, uint32_t had, uint32_t added, simd::f32x4 rgb1) {
-        const uint32_t now = had | added;
-        t_.coverage[p] = uint16_t(now);
-        float* px = pixels_ + 4 * p;
-        const simd::f32x4 share = simd::f32x4::splat(float(simd::popcount(added)) * (1.0f / 16.0f));
-        const simd::f32x4 sum = simd::f32x4::load(px) + rgb1 * share;
-        const simd::f32x4 full = simd::bitsToFloat(simd::i32x4(0, 0, 0, now == kCoverageFull ? -1 : 0));
-        simd::select(full, simd::f32x4::splat(1.0f), sum).store(px);
-        if (fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] |= uint8_t(now == kCoverageFull);
     }
 
     // The refined cell w drawn as its sub-cells in visibility order. Returns whether a pixel changed.
@@ -168,6 +145,8 @@ private:
         float rho;
     };
     std::array<Drawn, kWorkCells> drawn_;
+    // Where the finished bytes of a band without a finished-pixel map go.
+    uint8_t fin_sink_ = 0;
     // Owned rather than referred to: one load less per cell on the hot path.
     EntryResolver<CoverageOperator> entries_;
     const RealNormals<T> normals_;

@@ -142,3 +142,51 @@ TEST_CASE("the masks agree with the ray-plane-cell test away from the slabs' edg
     CHECK(decided > 10000);
     CHECK(covered > 1000);
 }
+
+TEST_CASE("each mask bit is the 16-bit slab test of its sub-sample", "[coverage]") {
+    // The kernel tests several slabs and sub-samples per instruction; here each sub-sample's three
+    // slab values are made on their own, from the footprint's first pixel in wrapping 16-bit
+    // arithmetic, and each is compared with the width separately.
+    const std::array<double, 3> spacing = {1.0, 1.0, 2.0};
+    for (const ViewSpec& spec : {ViewSpec{40, 25, false, {0, 0, -1}, 1.0}, ViewSpec{-110, -60, false, {0, 0, -1}, 1.6}}) {
+        const Camera cam = makeCamera(spec, {64, 64, 32}, spacing);
+        const CellProjection footprint =
+            buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
+        const CoverageView view = makeCoverageView(cam, spacing, footprint);
+        const int K = footprint.K;
+        std::mt19937 rng(23);
+        std::uniform_real_distribution<float> frac(0.0f, 0.999f);
+        size_t bits = 0, covered = 0;
+        for (const Fragment& f : randomFragments(view, rng, 300)) {
+            const float fu = frac(rng), fv = frac(rng);
+            int rect[4];
+            const std::vector<uint16_t> masks = footprintMasks(view, f, K, fu, fv, rect);
+            const FragmentShape& s = f.shape;
+            const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
+            for (int row = rect[2]; row <= rect[3]; ++row)
+                for (int col = rect[0]; col <= rect[1]; ++col)
+                    for (int j = 0; j < 4; ++j)
+                        for (int i = 0; i < 4; ++i) {
+                            bool inside = true;
+                            for (int k = 0; k < 3; ++k) {
+                                const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
+                                const float base = (float(view.e[k]) * f.rho + s.slab_eps) * float(view.fixed_scale) +
+                                                   g * (float(rect[0]) - ou) + h * (float(rect[2]) - ov);
+                                const uint16_t v = uint16_t(uint32_t(int32_t(std::nearbyint(base))) +
+                                                            uint32_t(s.slab_g[k] * (col - rect[0])) +
+                                                            uint32_t(s.slab_h[k] * (row - rect[2])) +
+                                                            uint32_t(s.slab_g8[k] * (2 * i + 1)) +
+                                                            uint32_t(s.slab_h8[k] * (2 * j + 1)));
+                                inside &= v <= uint16_t(s.slab_width);
+                            }
+                            const bool bit = (masks[size_t(row) * size_t(K) + size_t(col)] >> (4 * j + i)) & 1;
+                            INFO("pixel " << col << ", " << row << ", sub-sample " << i << ", " << j);
+                            REQUIRE(bit == inside);
+                            ++bits;
+                            covered += inside;
+                        }
+        }
+        CHECK(bits > 20000);
+        CHECK(covered > 1000);
+    }
+}
