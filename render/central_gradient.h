@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <type_traits>
 
 #include "common/simd.h"
@@ -112,7 +113,8 @@ void loadNeighbourhoodSamples(const S* base, ptrdiff_t X, ptrdiff_t XY, Neighbou
     const f32x4 weight[3] = {w1 * u2, w0 * u2, w0 * u1};
     f32x4 t[4];
     for (int a = 0; a < 3; ++a) {
-        const f32x4 d = f32x4::splat(1 - p[a]) * (n.near1[a] - n.before[a]) + f32x4::splat(p[a]) * (n.after[a] - n.near0[a]);
+        const f32x4 d =
+            f32x4::splat(1 - p[a]) * (n.near1[a] - n.before[a]) + f32x4::splat(p[a]) * (n.after[a] - n.near0[a]);
         t[a] = weight[a] * d;
     }
     t[3] = f32x4::zero();

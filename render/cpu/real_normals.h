@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "render/cell_samples.h"
@@ -17,20 +18,23 @@ template <class T>
 class RealNormals {
 public:
     // data: the traversed samples (Traversal::data).
-    RealNormals(const Traversal& t, const T* data) : t_(t), data_(data), separate_(separateSamples(t.values_type)) {}
+    RealNormals(const Traversal& t, const T* data)
+        : t_(t), data_(data), separate_(separateSamples(t.values_type)), values_(t.values), dims_(t.dims),
+          shading_(t.normal_shading), source_(t.normals), kept_(t.surface_cells != nullptr),
+          inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])} {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
     // fragment's plane in coverage mode, else nullptr.
     uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) const {
-        if (t_.normals == NormalSource::Table) return e;
-        if (t_.surface_cells) {
+        if (source_ == NormalSource::Table) return e;
+        if (kept_) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
-            return t_.normal_shading->color(w.shade[0], w.shade[1], w.shade[2]);
+            return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
         }
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
-        return t_.normal_shading->color(n[0], n[1], n[2]);
+        return shading_->color(n[0], n[1], n[2]);
     }
 
     // The outward normal in world orientation of the real samples' gradient at the fragment: the
@@ -44,16 +48,15 @@ public:
             const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
             for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
         }
-        if (t_.normals == NormalSource::Central) centralGradient(w, centre, g);
+        if (source_ == NormalSource::Central) centralGradient(w, centre, g);
         else trilinearGradient(w.value, centre, g);
         // Outward (towards falling values) in world orientation.
-        float nx = -g[0] * float(t_.inv_spacing[0]), ny = -g[1] * float(t_.inv_spacing[1]),
-              nz = -g[2] * float(t_.inv_spacing[2]);
+        float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
         if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) {
             // (Rare: one more look-up.) U = N / S, as in the entry's geometry.
             const LookupResult found = t_.table->lookupFull(w.q);
             const float* n = found.plane.normal;
-            nx = -n[0] * float(t_.inv_spacing[0]), ny = -n[1] * float(t_.inv_spacing[1]), nz = -n[2] * float(t_.inv_spacing[2]);
+            nx = -n[0] * inv_spacing_[0], ny = -n[1] * inv_spacing_[1], nz = -n[2] * inv_spacing_[2];
             if (nx == 0 && ny == 0 && nz == 0) return false;
         }
         out[0] = nx, out[1] = ny, out[2] = nz;
@@ -63,13 +66,21 @@ public:
 private:
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
-        if (t_.values) separate_.central(t_.values, t_.dims, w.x, w.y, w.z, p, g);
-        else centralDifferenceAt(data_, t_.dims, w.x, w.y, w.z, p, g);
+        if (values_) separate_.central(values_, dims_, w.x, w.y, w.z, p, g);
+        else centralDifferenceAt(data_, dims_, w.x, w.y, w.z, p, g);
     }
 
     const Traversal& t_;
     const T* const data_;
     const SeparateSamples separate_;
+    // The traversal's fields read per fragment, in members: the composite steps' stores into
+    // pixels may alias anything, and a field read through t_ would be reloaded after each.
+    const void* const values_;
+    const std::array<size_t, 3> dims_;
+    NormalShading* const shading_;
+    const NormalSource source_;
+    const bool kept_;
+    const float inv_spacing_[3];  // float(Traversal::inv_spacing), as the normal's scale
 };
 
 }  // namespace isoplane

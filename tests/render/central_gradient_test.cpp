@@ -59,7 +59,8 @@ uint32_t bitsOf(float f) {
 
 // The interior gradient written out one lane at a time in the kernel's order of operations: per
 // axis a, over the other two coordinates (j, k) in the order (0,0), (0,1), (1,0), (1,1),
-//   t_jk = (w_j w_k) ((1 - p_a)(s(1) - s(-1)) + p_a (s(2) - s(0))),  g_a = 0.5 ((t_00 + t_01) + (t_10 + t_11)),
+//   t_jk = (w_j w_k) ((1 - p_a)(s(1) - s(-1)) + p_a (s(2) - s(0))),
+//   g_a = 0.5 ((t_00 + t_01) + (t_10 + t_11)),
 // with s the samples less the cell's first corner, as floats.
 std::array<float, 3> centralByLanes(const std::vector<int>& v, const std::array<size_t, 3>& dims, size_t x, size_t y,
                                     size_t z, const float p[3]) {
