@@ -30,8 +30,17 @@ else()
 endif()
 if(GDCM_FOUND)
   target_compile_definitions(isoplane_volume PRIVATE ISOPLANE_HAVE_GDCM=1)
-  target_link_libraries(isoplane_volume PRIVATE gdcmMSFF)
-  target_include_directories(isoplane_volume PRIVATE ${GDCM_INCLUDE_DIRS})
+  # GDCM's libraries build their dictionaries when loaded (about 13 ms of CPU per process), so
+  # they live in a module that dicom.cpp loads on the first DICOM file (dicom_slice.h); it sits
+  # beside the tools, where helperFolders() looks, in the build and in an installation.
+  add_library(isoplane_dicom_gdcm MODULE dicom_gdcm.cpp)
+  target_include_directories(isoplane_dicom_gdcm PRIVATE ${PROJECT_SOURCE_DIR} ${GDCM_INCLUDE_DIRS})
+  target_link_libraries(isoplane_dicom_gdcm PRIVATE gdcmMSFF)
+  set_target_properties(isoplane_dicom_gdcm PROPERTIES PREFIX "lib" OUTPUT_NAME isoplane_dicom_gdcm
+                        LIBRARY_OUTPUT_DIRECTORY "${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  add_dependencies(isoplane_volume isoplane_dicom_gdcm)
+  include(GNUInstallDirs)
+  install(TARGETS isoplane_dicom_gdcm LIBRARY DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT tools)
 else()
   target_compile_definitions(isoplane_volume PRIVATE ISOPLANE_HAVE_GDCM=0)
   message(WARNING "GDCM not found (Debian: libgdcm-dev): DICOM series are not read (isorender DIR fails with a message)")

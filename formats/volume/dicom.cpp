@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// DICOM series through GDCM (gdcm::ImageReader gives each slice's decoded pixels, position,
-// orientation, pixel spacing and rescale); the geometry checks and the assembly are isoplane's.
+// DICOM series: each slice's decoded pixels, position, orientation, pixel spacing and rescale from
+// GDCM (gdcm::ImageReader, in the module of dicom_slice.h, loaded on the first DICOM file); the
+// geometry checks and the assembly are isoplane's.
 #include "formats/volume/dicom.h"
 
+#include "formats/volume/dicom_slice.h"
 #include "formats/volume/orientation.h"
+#include "formats/volume/readers.h"
 #include "formats/volume/sample_io.h"
 #include "runtime/isoplane.h"
 
 #include <dirent.h>
+#include <dlfcn.h>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -17,12 +21,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
-
-#if ISOPLANE_HAVE_GDCM
-#include <gdcmAttribute.h>
-#include <gdcmImageReader.h>
-#include <gdcmTrace.h>
-#endif
+#include <mutex>
 
 namespace isoplane {
 
@@ -76,75 +75,63 @@ std::string mm(double v) {
     return s;
 }
 
-struct Slice {
+struct Slice : DicomSliceFacts {
     std::string file;
-    std::string series_uid;
-    size_t cols = 0, rows = 0;
-    ScalarType type = ScalarType::UInt8;
-    Vec3 position{}, row_dir{}, col_dir{};  // ImagePositionPatient, ImageOrientationPatient (LPS)
-    double spacing_i = 1, spacing_j = 1;    // along a row (between columns), along a column
-    double slope = 1, intercept = 0;
-    std::vector<char> pixels;
-    double along = 0;                       // position along the slice normal
+    double along = 0;  // position along the slice normal
 };
 
-bool scalarTypeOf(const gdcm::PixelFormat& pf, ScalarType* out) {
-    switch (pf.GetScalarType()) {
-        case gdcm::PixelFormat::UINT8: *out = ScalarType::UInt8; return true;
-        case gdcm::PixelFormat::INT8: *out = ScalarType::Int8; return true;
-        case gdcm::PixelFormat::UINT12:  // GDCM unpacks 12-bit samples to 16 bits
-        case gdcm::PixelFormat::UINT16: *out = ScalarType::UInt16; return true;
-        case gdcm::PixelFormat::INT12:
-        case gdcm::PixelFormat::INT16: *out = ScalarType::Int16; return true;
-        case gdcm::PixelFormat::UINT32: *out = ScalarType::UInt32; return true;
-        case gdcm::PixelFormat::INT32: *out = ScalarType::Int32; return true;
-        case gdcm::PixelFormat::FLOAT32: *out = ScalarType::Float32; return true;
-        case gdcm::PixelFormat::FLOAT64: *out = ScalarType::Float64; return true;
-        default: return false;
-    }
+// GDCM's module, loaded once per process from the first folder of helperFolders() that holds it.
+DicomReadSlice dicomModule(const std::string& file) {
+    static std::once_flag once;
+    static DicomReadSlice entry = nullptr;
+    static std::string looked;
+    std::call_once(once, [] {
+        for (const std::string& folder : helperFolders()) {
+            const std::string path = folder + "/" + kDicomModule;
+            struct stat st {};
+            if (::stat(path.c_str(), &st) != 0) {
+                looked += (looked.empty() ? "" : ", ") + folder;
+                continue;
+            }
+            // Never closed: GDCM builds its dictionaries once per process.
+            void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+            if (handle) entry = reinterpret_cast<DicomReadSlice>(::dlsym(handle, kDicomModuleEntry));
+            if (entry) return;
+            const char* why = ::dlerror();
+            looked += (looked.empty() ? "" : ", ") + path + " (" + (why ? why : "no entry point") + ")";
+        }
+    });
+    if (!entry)
+        fail(file, std::string("cannot read DICOM: GDCM's reader module '") + kDicomModule + "' loads from none of " +
+                       looked + " (set ISOPLANE_LIBEXEC to the folder of the tools).");
+    return entry;
 }
 
 Slice readSlice(const std::string& file) {
-    // GDCM's warnings go to stderr; the reader's own messages name what matters.
-    gdcm::Trace::WarningOff();
-    gdcm::Trace::DebugOff();
-    gdcm::ImageReader reader;
-    reader.SetFileName(file.c_str());
-    if (!reader.Read()) fail(file, "GDCM cannot read it as a DICOM image.");
-    const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
-    const gdcm::Image& im = reader.GetImage();
     Slice s;
     s.file = file;
-    if (!ds.FindDataElement(gdcm::Tag(0x0020, 0x000e))) fail(file, "has no SeriesInstanceUID (0020,000E).");
-    if (!ds.FindDataElement(gdcm::Tag(0x0020, 0x0032)) || !ds.FindDataElement(gdcm::Tag(0x0020, 0x0037)))
-        fail(file, "has no ImagePositionPatient (0020,0032) or ImageOrientationPatient (0020,0037), so the slice "
-                   "cannot be placed in the series.");
-    gdcm::Attribute<0x0020, 0x000e> uid;
-    uid.SetFromDataSet(ds);
-    s.series_uid = uid.GetValue();
-    while (!s.series_uid.empty() && (s.series_uid.back() == ' ' || s.series_uid.back() == '\0')) s.series_uid.pop_back();
-    if (im.GetNumberOfDimensions() > 2 && im.GetDimension(2) != 1)
-        fail(file, "is a multi-frame image; isoplane reads series of single-frame slices.");
-    const gdcm::PixelFormat& pf = im.GetPixelFormat();
-    if (pf.GetSamplesPerPixel() != 1)
-        fail(file, "has " + std::to_string(pf.GetSamplesPerPixel()) + " samples per pixel; isoplane reads grey images.");
-    if (!scalarTypeOf(pf, &s.type))
-        fail(file, std::string("has pixels of type ") + pf.GetScalarTypeAsString() + ", which isoplane does not read.");
-    s.cols = im.GetDimension(0), s.rows = im.GetDimension(1);
-    for (int a = 0; a < 3; ++a) {
-        s.position[a] = im.GetOrigin(a);
-        s.row_dir[a] = im.GetDirectionCosines(a);
-        s.col_dir[a] = im.GetDirectionCosines(3 + a);
+    std::string problem;
+    if (!dicomModule(file)(file.c_str(), &s, &problem)) fail(file, "GDCM failed reading it: " + problem + ".");
+    using Stop = DicomSliceFacts::Stop;
+    switch (s.stop) {
+        case Stop::Unreadable: fail(file, "GDCM cannot read it as a DICOM image.");
+        case Stop::NoSeriesUid: fail(file, "has no SeriesInstanceUID (0020,000E).");
+        case Stop::NoPlacement:
+            fail(file, "has no ImagePositionPatient (0020,0032) or ImageOrientationPatient (0020,0037), so the slice "
+                       "cannot be placed in the series.");
+        case Stop::MultiFrame: fail(file, "is a multi-frame image; isoplane reads series of single-frame slices.");
+        case Stop::SamplesPerPixel:
+            fail(file, "has " + std::to_string(s.samples_per_pixel) + " samples per pixel; isoplane reads grey images.");
+        case Stop::PixelType: fail(file, "has pixels of type " + s.gdcm_type + ", which isoplane does not read.");
+        case Stop::None:
+        case Stop::Undecodable: break;
     }
-    s.spacing_i = im.GetSpacing(0), s.spacing_j = im.GetSpacing(1);
-    s.slope = im.GetSlope(), s.intercept = im.GetIntercept();
     if (!(s.slope != 0) || !std::isfinite(s.slope) || !std::isfinite(s.intercept))
         fail(file, "RescaleSlope " + std::to_string(s.slope) + " / RescaleIntercept " + std::to_string(s.intercept) +
                        " do not scale the values (the slope must be a finite non-zero number).");
     const uint64_t bytes = uint64_t(s.cols) * s.rows * scalarSize(s.type);
-    s.pixels.resize(im.GetBufferLength());
-    if (im.GetBufferLength() != bytes || !im.GetBuffer(s.pixels.data()))
-        fail(file, "GDCM cannot decode its pixel data (" + std::to_string(im.GetBufferLength()) + " bytes for " +
+    if (s.buffer_bytes != bytes || s.stop == Stop::Undecodable)
+        fail(file, "GDCM cannot decode its pixel data (" + std::to_string(s.buffer_bytes) + " bytes for " +
                        std::to_string(s.cols) + " x " + std::to_string(s.rows) + " " + scalarTypeName(s.type) + ").");
     return s;
 }

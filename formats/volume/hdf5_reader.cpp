@@ -123,10 +123,8 @@ std::string folderOf(const std::string& path) {
     return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
 }
 
-// Where the helper may be, in order: $ISOPLANE_LIBEXEC; beside the program or shared object that
-// holds this code (a tool in bin/, or the Python module), its bin/ (the module of a pip
-// install, whose tools are inside the package), ../bin and ../libexec/isoplane;
-// beside the running executable; the install's and the build's folders of programs.
+}  // namespace
+
 std::vector<std::string> helperFolders() {
     std::vector<std::string> out;
     if (const char* env = std::getenv("ISOPLANE_LIBEXEC")) out.push_back(env);
@@ -152,6 +150,9 @@ std::vector<std::string> helperFolders() {
 #endif
     return out;
 }
+
+namespace {
+
 
 std::string findCheckHelper(const std::string& file) {
     std::string looked;

@@ -35,6 +35,13 @@ bool splitHdf5Spec(const std::string& spec, std::string* file, std::string* data
 std::array<size_t, 2> checkedSlabRange(const std::string& spec, const ZRangeChooser& choose,
                                        const std::array<size_t, 3>& dims);
 
+// The folders where the readers' helpers (the HDF5 reader's check program, GDCM's module of
+// dicom_slice.h) may be, in order: $ISOPLANE_LIBEXEC; beside the program or shared object that
+// holds this code (a tool in bin/, or the Python module), its bin/ (the module of a pip install,
+// whose tools are inside the package), ../bin and ../libexec/isoplane; beside the running
+// executable; the install's and the build's folders of programs.
+std::vector<std::string> helperFolders();
+
 // The files a NRRD header reads: itself and its 'data file' (volume.h, volumeFiles).
 std::vector<std::string> nrrdFiles(const std::string& spec);
 

@@ -11,8 +11,11 @@
 #include "tests/formats/dicom_series_writer.h"
 #include "tests/formats/volume_test_util.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 using namespace isoplane;
@@ -195,4 +198,22 @@ TEST_CASE("inconsistent DICOM series are refused naming the file") {
         std::filesystem::create_directory(empty);
         CHECK_THAT(loadError(empty), Catch::Contains(empty) && Catch::Contains("holds no files"));
     }
+}
+
+// GDCM's libraries are loaded by a module on the first DICOM file (dicom_slice.h); this test
+// program links GDCM itself to write the files, so only the module's own mapping shows the load.
+TEST_CASE("the first DICOM file loads GDCM's reader module, which then reads every series") {
+    ScratchDir dir;
+    const std::string folder = dir.file("ct");
+    std::filesystem::create_directory(folder);
+    writeDicomSeries(folder, storedVolume(), kDims, ctSpec(), 2.5, shuffledName);
+    const Volume v = loadVolume(folder);
+    CHECK(v.dims == kDims);
+    const int16_t* samples = v.as<int16_t>();
+    const auto range = std::minmax_element(samples, samples + v.voxelCount());
+    CHECK(*range.first == stored(0, 0, 0));
+    CHECK(*range.second == stored(kDims[0] - 1, kDims[1] - 1, kDims[2] - 1));
+    std::ifstream maps("/proc/self/maps");
+    const std::string mapped((std::istreambuf_iterator<char>(maps)), std::istreambuf_iterator<char>());
+    CHECK_THAT(mapped, Catch::Contains("libisoplane_dicom_gdcm.so"));
 }

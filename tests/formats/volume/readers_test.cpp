@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Each accepted NRRD, NIfTI-1 and raw variant (SPEC.md) read back from files written here.
+#include "formats/volume/builtin.h"
 #include "formats/volume/nrrd.h"
+#include "formats/volume/readers.h"
 #include "formats/volume/volume.h"
 #include "tests/formats/volume_test_util.h"
 #include "tests/skip.h"
@@ -9,6 +11,11 @@
 
 #include <fcntl.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
 
 using namespace isoplane;
 using namespace volume_test;
@@ -274,4 +281,29 @@ TEST_CASE("a 1024^3 uint8 raw volume is memory-mapped, not copied") {
     CHECK(v.byteCount() == uint64_t(bytes));
     CHECK(v.value(1023, 1023, 1023) == 77);
     CHECK(v.value(512, 100, 3) == 0);
+}
+
+// GDCM's libraries build their dictionaries when loaded; the readers leave them to the module of
+// formats/volume/dicom_slice.h, so a program that reads no DICOM file never maps them.
+TEST_CASE("reading volumes other than DICOM never maps GDCM's libraries") {
+    const Volume v = loadVolumeOrBuiltin("builtin:sphere:16");
+    CHECK(v.dims[0] == 16);
+    std::ifstream maps("/proc/self/maps");
+    const std::string mapped((std::istreambuf_iterator<char>(maps)), std::istreambuf_iterator<char>());
+    CHECK_THAT(mapped, Catch::Contains("[stack]"));  // the maps were read
+    CHECK_THAT(mapped, !Catch::Contains("libgdcm"));
+}
+
+TEST_CASE("the readers' helper folders start with $ISOPLANE_LIBEXEC and include the build's programs") {
+    ::setenv("ISOPLANE_LIBEXEC", "/nonexistent/libexec", 1);
+    const std::vector<std::string> folders = helperFolders();
+    ::unsetenv("ISOPLANE_LIBEXEC");
+    REQUIRE(!folders.empty());
+    CHECK(folders.front() == "/nonexistent/libexec");
+    char exe[4096];
+    const ssize_t n = ::readlink("/proc/self/exe", exe, sizeof exe - 1);
+    REQUIRE(n > 0);
+    const std::string path(exe, size_t(n));
+    const std::string exe_folder = path.substr(0, path.rfind('/'));
+    CHECK(std::find(folders.begin(), folders.end(), exe_folder) != folders.end());
 }
