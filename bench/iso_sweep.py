@@ -11,7 +11,8 @@ isovalue), then one summary line per volume and pipeline with the medians and th
 isoplane: one `isoplane.Renderer` per volume (min-max blocks and tables kept, as the viewer keeps
 them); each isovalue rendered once as a new isovalue (a first image: surface scan, entries,
 composite; the kept surface cells of an earlier isovalue are of no use), in both pipelines, in
-alternated rounds. The peer: bench/vtk_peer.py under xvfb-run, extract_s + first_render_s per
+alternated rounds; per isovalue also the medians of the renderer's setup_s, traverse_s,
+traverse_cpu_s and render_s (its stats). The peer: bench/vtk_peer.py under xvfb-run, extract_s + first_render_s per
 isovalue, the same views, pixel grid and threads. Isovalues: --steps values evenly inside
 (LO, HI), the same for both.
 """
@@ -31,8 +32,12 @@ DEFAULT_VOLUMES = [
     "builtin:sphere:512:40:215",
     f"{DATA}/engine/engine.nhdr:50:200",
     f"{DATA}/bonsai/bonsai.nhdr:30:120",
+    f"{DATA}/stent/stent.nhdr:150:1200",
 ]
 PIPELINES = {"default": {}, "paper": {"paper": True}}
+# The renderer's own split of each new isovalue's image (its --stats figures): setup_s holds the
+# search for the straddling blocks and the plan, traverse_s the scan, look-ups and composite.
+PHASES = ("setup_s", "traverse_s", "traverse_cpu_s", "render_s")
 
 
 def emit(obj):
@@ -56,6 +61,7 @@ def measure_isoplane(build, spec, isos, threads, rounds):
     vol = isoplane.Volume(spec)
     load_s = time.perf_counter() - t0
     times = {name: {iso: [] for iso in isos} for name in PIPELINES}
+    phases = {name: {iso: {k: [] for k in PHASES} for iso in isos} for name in PIPELINES}
     for rnd in range(rounds):
         # A renderer per round and pipeline: every isovalue of the round is new to it.
         for name, kw in (PIPELINES.items() if rnd % 2 == 0 else reversed(PIPELINES.items())):
@@ -63,9 +69,11 @@ def measure_isoplane(build, spec, isos, threads, rounds):
             r.render(isos[0] + 0.25 * (isos[1] - isos[0]), view=(30, 20), threads=threads, **kw)  # blocks, tables
             for iso in isos:
                 t0 = time.perf_counter()
-                r.render(iso, view=(30, 20), threads=threads, **kw)
+                _, st = r.render(iso, view=(30, 20), threads=threads, stats=True, **kw)
                 times[name][iso].append(time.perf_counter() - t0)
-    return load_s, times
+                for k in PHASES:
+                    phases[name][iso][k].append(st[k])
+    return load_s, times, phases
 
 
 def measure_vtk(spec, isos, threads):
@@ -95,13 +103,15 @@ def main():
     for spec_range in a.volume or DEFAULT_VOLUMES:
         spec, lo, hi = split_volume(spec_range)
         isos = isovalues(lo, hi, a.steps)
-        load_s, times = measure_isoplane(os.path.abspath(a.build), spec, isos, a.threads, a.rounds)
+        load_s, times, phases = measure_isoplane(os.path.abspath(a.build), spec, isos, a.threads, a.rounds)
         vtk, skipped = (None, "--no-vtk") if a.no_vtk else measure_vtk(spec, isos, a.threads)
         peer = {}
         for iso in isos:
             row = dict(bench="iso_sweep", volume=spec, iso=iso, threads=a.threads)
             for name in PIPELINES:
                 row[f"{name}_s"] = statistics.median(times[name][iso])
+                for k in PHASES:
+                    row[f"{name}_{k}"] = statistics.median(phases[name][iso][k])
             if vtk:
                 v = vtk[min(vtk, key=lambda k: abs(k - iso))]
                 peer[iso] = v["extract_s"] + v["first_render_s"]

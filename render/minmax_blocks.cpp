@@ -23,27 +23,41 @@ inline bool less(T a, T b) {
     else return a < b;
 }
 
-// Column-wise min and max of one more sample row: lo[x] = min(lo[x], row[x]), hi likewise.
+// Column-wise min and max of `rows` more sample rows, `stride` samples apart:
+// lo[x] = min(lo[x], row_r[x]) over r, hi likewise.
 template <class T>
-void accumulateRow(const T* row, size_t n, T* lo, T* hi) {
-    for (size_t x = 0; x < n; ++x) {
-        lo[x] = less(row[x], lo[x]) ? row[x] : lo[x];
-        hi[x] = less(hi[x], row[x]) ? row[x] : hi[x];
+void accumulateRows(const T* first, size_t stride, size_t rows, size_t n, T* lo, T* hi) {
+    for (size_t r = 0; r < rows; ++r) {
+        const T* row = first + r * stride;
+        for (size_t x = 0; x < n; ++x) {
+            lo[x] = less(row[x], lo[x]) ? row[x] : lo[x];
+            hi[x] = less(hi[x], row[x]) ? row[x] : hi[x];
+        }
     }
 }
 
-// uint8, the common case of large volumes: 16 samples per instruction.
+// uint8, the common case of large volumes: 16 samples per instruction, and every row of the
+// block row's slice folded in while the 16 columns' min and max stay in registers (one load and
+// store of lo and hi per 16 columns and slice, rather than per row).
 template <>
-void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* hi) {
+void accumulateRows<uint8_t>(const uint8_t* first, size_t stride, size_t rows, size_t n, uint8_t* lo, uint8_t* hi) {
     size_t x = 0;
     for (; x + 16 <= n; x += 16) {
-        const simd::u8x16 v = simd::u8x16::load(row + x);
-        simd::min(simd::u8x16::load(lo + x), v).store(lo + x);
-        simd::max(simd::u8x16::load(hi + x), v).store(hi + x);
+        simd::u8x16 l = simd::u8x16::load(lo + x), h = simd::u8x16::load(hi + x);
+        for (size_t r = 0; r < rows; ++r) {
+            const simd::u8x16 v = simd::u8x16::load(first + r * stride + x);
+            l = simd::min(l, v);
+            h = simd::max(h, v);
+        }
+        l.store(lo + x);
+        h.store(hi + x);
     }
-    for (; x < n; ++x) {
-        lo[x] = row[x] < lo[x] ? row[x] : lo[x];
-        hi[x] = row[x] > hi[x] ? row[x] : hi[x];
+    for (size_t r = 0; r < rows; ++r) {
+        const uint8_t* row = first + r * stride;
+        for (size_t k = x; k < n; ++k) {
+            lo[k] = row[k] < lo[k] ? row[k] : lo[k];
+            hi[k] = row[k] > hi[k] ? row[k] : hi[k];
+        }
     }
 }
 
@@ -75,8 +89,9 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
             std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
             std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
             for (size_t z = z0; z <= z1; ++z)
-                for (size_t y = y0; y <= y1; ++y) accumulateRow(data + ox + X * (y + Y * z), sx, lo.data(), hi.data());
+                accumulateRows(data + ox + X * (y0 + Y * z), X, y1 - y0 + 1, sx, lo.data(), hi.data());
             const size_t base = mb.index(0, by, bz);
+            double row_lo = HUGE_VAL, row_hi = -HUGE_VAL;
             for (size_t bx = 0; bx < nbx; ++bx) {
                 const size_t x0 = bx * kBlockCells, x1 = std::min(x0 + kBlockCells, sx - 1);
                 T l = lo[x0], h = hi[x0];
@@ -86,9 +101,13 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
                 }
                 mb.min[base + bx] = double(l);
                 mb.max[base + bx] = double(h);
-                gmin = std::min(gmin, double(l));
-                gmax = std::max(gmax, double(h));
+                row_lo = std::min(row_lo, mb.min[base + bx]);
+                row_hi = std::max(row_hi, mb.max[base + bx]);
             }
+            mb.row_min[by + mb.blocks[1] * bz] = row_lo;
+            mb.row_max[by + mb.blocks[1] * bz] = row_hi;
+            gmin = std::min(gmin, row_lo);
+            gmax = std::max(gmax, row_hi);
         }
         slice_min[bz] = gmin;
         slice_max[bz] = gmax;
@@ -122,6 +141,8 @@ MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>
     for (int a = 0; a < 3; ++a) mb.blocks[a] = std::max<size_t>(mb.blocks[a], 1);
     mb.min.assign(mb.count(), HUGE_VAL);
     mb.max.assign(mb.count(), -HUGE_VAL);
+    mb.row_min.assign(mb.blocks[1] * mb.blocks[2], HUGE_VAL);
+    mb.row_max.assign(mb.blocks[1] * mb.blocks[2], -HUGE_VAL);
     visitScalar(volume.type, [&](auto tag) {
         fillBlocks(volume.as<typename decltype(tag)::type>(), volume.dims, mb, threads);
     });
@@ -129,6 +150,8 @@ MinMaxBlocks buildMinMaxBlocks(const Volume& volume, const std::array<size_t, 3>
         mb.blocks = blocks_for_fill;
         mb.min.clear();
         mb.max.clear();
+        mb.row_min.clear();
+        mb.row_max.clear();
     }
     return mb;
 }

@@ -24,11 +24,19 @@ struct MinMaxBlocks {
     std::array<size_t, 3> blocks{0, 0, 0};  // ceil(cells / kBlockCells) per axis
     std::vector<double, HugePageAllocator<double>> min, max;  // per block, index bx + nbx*(by + nby*bz)
     double data_min = 0, data_max = 0;      // over the whole volume
+    // Per block row (by, bz), index by + nby*bz: the least min and the greatest max of its blocks.
+    // A row whose range leaves an isovalue out holds no straddling block, so a search for the
+    // blocks of a new isovalue passes over it whole.
+    std::vector<double> row_min, row_max;
 
     size_t count() const { return blocks[0] * blocks[1] * blocks[2]; }
     size_t index(size_t bx, size_t by, size_t bz) const { return bx + blocks[0] * (by + blocks[1] * bz); }
     // Whether block i can hold a cell with a vertex above iso and one at or below it.
     bool straddles(size_t i, double iso) const { return min[i] <= iso && iso < max[i]; }
+    // Whether block row `row` can hold a straddling block (true when the rows' ranges are unknown).
+    bool rowMayStraddle(size_t row, double iso) const {
+        return row >= row_min.size() || (row_min[row] <= iso && iso < row_max[row]);
+    }
 };
 
 // Reads every voxel once, on up to `threads` threads (the blocks are the same for every count).

@@ -14,9 +14,20 @@ StraddlingBlocks findStraddling(const MinMaxBlocks& mb, double iso) {
     const size_t nbx = mb.blocks[0], rows = mb.blocks[1] * mb.blocks[2];
     out.row_start.reserve(rows + 1);
     out.row_start.push_back(0);
+    // A row's blocks are tested without a branch per block (whether a block straddles follows no
+    // pattern a branch predictor learns), into a row buffer appended at once.
+    std::vector<uint32_t> row_bx(nbx);
     for (size_t row = 0; row < rows; ++row) {
-        for (size_t bx = 0; bx < nbx; ++bx)
-            if (mb.straddles(bx + nbx * row, iso)) out.bx.push_back(uint32_t(bx));
+        if (mb.rowMayStraddle(row, iso)) {
+            const double* lo = mb.min.data() + nbx * row;
+            const double* hi = mb.max.data() + nbx * row;
+            size_t n = 0;
+            for (size_t bx = 0; bx < nbx; ++bx) {
+                row_bx[n] = uint32_t(bx);
+                n += size_t(lo[bx] <= iso) & size_t(iso < hi[bx]);
+            }
+            out.bx.insert(out.bx.end(), row_bx.begin(), row_bx.begin() + std::ptrdiff_t(n));
+        }
         out.row_start.push_back(uint32_t(out.bx.size()));
     }
     return out;

@@ -2,7 +2,7 @@
 # Tests of the renderer (render/), then of its subfolders.
 isoplane_add_test(render_units_test
   SOURCES quantize_test.cpp composite_test.cpp intensity_table_test.cpp
-          minmax_blocks_test.cpp fragment_masks_test.cpp
+          minmax_blocks_test.cpp fragment_masks_test.cpp schedule_test.cpp
   LIBS isoplane_render)
 isoplane_add_test(render_central_gradient_test
   SOURCES central_gradient_test.cpp

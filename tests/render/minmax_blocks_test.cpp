@@ -94,3 +94,32 @@ TEST_CASE("the blocks are the same for every thread count") {
     CHECK(part.max == part_one.max);
     CHECK(part.data_min == part_one.data_min);
 }
+
+TEST_CASE("a block row's range is the range of its blocks, the same for every thread count") {
+    const size_t X = 37, Y = 29, Z = 26;  // rows of 5 blocks, 4 x 4 rows
+    std::vector<uint16_t> v(X * Y * Z, 500);
+    std::mt19937 rng(11);
+    for (int k = 0; k < 40; ++k) v[rng() % v.size()] = uint16_t(rng() % 1000);
+    Volume vol;
+    vol.dims = {X, Y, Z};
+    vol.type = ScalarType::UInt16;
+    vol.data = v.data();
+    const MinMaxBlocks one = buildMinMaxBlocks(vol, 1);
+    const MinMaxBlocks two = buildMinMaxBlocks(vol, 2);
+    const size_t nbx = one.blocks[0], rows = one.blocks[1] * one.blocks[2];
+    REQUIRE(one.row_min.size() == rows);
+    REQUIRE(one.row_max.size() == rows);
+    size_t uniform_rows = 0;
+    for (size_t row = 0; row < rows; ++row) {
+        const auto lo = std::min_element(one.min.begin() + std::ptrdiff_t(nbx * row), one.min.begin() + std::ptrdiff_t(nbx * (row + 1)));
+        const auto hi = std::max_element(one.max.begin() + std::ptrdiff_t(nbx * row), one.max.begin() + std::ptrdiff_t(nbx * (row + 1)));
+        CHECK(one.row_min[row] == *lo);
+        CHECK(one.row_max[row] == *hi);
+        uniform_rows += one.row_min[row] == 500.0 && one.row_max[row] == 500.0;
+        CHECK_FALSE(one.rowMayStraddle(row, one.row_max[row]));  // iso < max fails at the max
+        CHECK(one.rowMayStraddle(row, one.row_min[row]) == (one.row_min[row] < one.row_max[row]));
+    }
+    CHECK(uniform_rows > 0);  // some rows are passed over whole
+    CHECK(one.row_min == two.row_min);
+    CHECK(one.row_max == two.row_max);
+}
