@@ -18,7 +18,8 @@ The 512^3 file (`sphere512.nhdr` + raw, the built-in sphere that vtk_peer.py als
 written once into --work with the build's Python module, never into the source tree. One
 untimed run of each program comes first, so that the page cache holds the volume for everyone.
 
-One JSON line per run: wall_s (this script's clock around the process), time_wall_s,
+One JSON line per run: wall_s (this script's clock around the process), cpu_s (its user and
+system CPU, all threads, from the rusage of the finished children), time_wall_s,
 user_s, sys_s, max_rss_kb (/usr/bin/time), and for isorender the phases of its --stats line
 (load_s, table_s, blocks_s, setup_s, traverse_s, resolve_s, render_s, write_s) and outside_s =
 wall_s minus them (process start, exit, option parsing); for the peer extract_s and
@@ -28,6 +29,7 @@ ratios peer / isoplane of the whole process.
 import argparse
 import json
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -63,18 +65,29 @@ def sphere_file(build_dir, work, n=512):
     return nhdr
 
 
-def timed(cmd, work, env=None):
-    """Runs cmd under /usr/bin/time: (stdout, figures of the process)."""
+def children_cpu():
+    """CPU seconds (user + system, all threads) of the finished child processes, to the microsecond."""
+    u = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return u.ru_utime + u.ru_stime
+
+
+def timed(cmd, work, env=None, attempts=1):
+    """Runs cmd under /usr/bin/time: (stdout, figures of the process). A failed run is repeated
+    up to `attempts` times in all (VTK's X connection fails now and then under Xvfb)."""
     time_out = os.path.join(work, "time.txt")
-    t0 = time.perf_counter()
-    p = subprocess.run(["/usr/bin/time", "-o", time_out, "-f", TIME_FORMAT, *cmd], capture_output=True, text=True,
-                       env=env)
-    wall = time.perf_counter() - t0
-    if p.returncode != 0:
-        raise SystemExit(f"whole_command.py: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
+    for attempt in range(attempts):
+        t0, cpu0 = time.perf_counter(), children_cpu()
+        p = subprocess.run(["/usr/bin/time", "-o", time_out, "-f", TIME_FORMAT, *cmd], capture_output=True,
+                           text=True, env=env)
+        wall, cpu = time.perf_counter() - t0, children_cpu() - cpu0
+        if p.returncode == 0:
+            break
+        if attempt + 1 == attempts:
+            raise SystemExit(f"whole_command.py: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr}")
     with open(time_out) as f:
         e, u, s, m = f.read().split()[-4:]
-    return p.stdout, dict(wall_s=wall, time_wall_s=float(e), user_s=float(u), sys_s=float(s), max_rss_kb=int(m))
+    return p.stdout, dict(wall_s=wall, cpu_s=cpu, time_wall_s=float(e), user_s=float(u), sys_s=float(s),
+                          max_rss_kb=int(m))
 
 
 def run_isorender(bin_dir, spec, iso, a, out):
@@ -98,7 +111,7 @@ def run_peer(spec, iso, a, out, display):
     env = dict(os.environ, DISPLAY=display)
     cmd = ["/usr/bin/python3", os.path.join(HERE, "vtk_peer.py"), spec, "--iso", repr(iso), "--view", "30,20",
            "--threads", str(a.threads), "--runs", "0", "--no-warmup", "-o", out]
-    stdout, row = timed(cmd, a.work, env)
+    stdout, row = timed(cmd, a.work, env, attempts=3)
     peer = json.loads(stdout.splitlines()[-1])
     row.update(extract_s=peer["extract_s"], first_render_s=peer["first_render_s"], triangles=peer["triangles"])
     return row
@@ -140,8 +153,10 @@ def summarize(spec, iso, rows, a):
     for name in ("isoplane", "isoplane_old"):
         if "peer" in summary and name in summary:
             summary[f"peer_over_{name}"] = summary["peer"]["wall_s"] / summary[name]["wall_s"]
+            summary[f"peer_over_{name}_cpu"] = summary["peer"]["cpu_s"] / summary[name]["cpu_s"]
     if "isoplane_old" in summary:
         summary["old_over_new"] = summary["isoplane_old"]["wall_s"] / summary["isoplane"]["wall_s"]
+        summary["old_over_new_cpu"] = summary["isoplane_old"]["cpu_s"] / summary["isoplane"]["cpu_s"]
     emit(summary)
 
 
