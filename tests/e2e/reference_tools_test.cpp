@@ -2,12 +2,14 @@
 // isocompare and isoref as programs: output format, error messages and exit codes.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "common/json.h"
 #include "formats/image/image_io.h"
 #include "render/metrics/metrics.h"
 #include "tests/test_util.h"
@@ -125,4 +127,32 @@ TEST_CASE("isoref --normals central keeps the coverage and changes the shading",
     CHECK(bad.output.find("option --normals: 'gouraud' is neither 'trilinear' nor 'central'") != std::string::npos);
     Run help = run(std::string(ISOREF_EXE) + " --help");
     CHECK(help.output.find("--normals trilinear|central") != std::string::npos);
+}
+
+TEST_CASE("isocompare --by-alpha splits the errors by the reference's alpha", "[tools]") {
+    // Reference: one opaque, one translucent and two empty pixels; the image errs by 0.1 in
+    // colour on the opaque one, by 0.2 in alpha on the translucent one, and covers one empty one.
+    Image ref(4, 1), img(4, 1);
+    const float ref_px[4][4] = {{0.5f, 0.5f, 0.5f, 1}, {0.2f, 0.2f, 0.2f, 0.5f}, {0, 0, 0, 0}, {0, 0, 0, 0}};
+    const float img_px[4][4] = {{0.6f, 0.6f, 0.6f, 1}, {0.2f, 0.2f, 0.2f, 0.7f}, {0, 0, 0, 0}, {0.3f, 0.3f, 0.3f, 1}};
+    for (int x = 0; x < 4; ++x)
+        for (int c = 0; c < 4; ++c) ref.pixel(x, 0)[c] = ref_px[x][c], img.pixel(x, 0)[c] = img_px[x][c];
+    const std::string a = tempDir() + "/alpha-ref.rgba", b = tempDir() + "/alpha-img.rgba";
+    writeRawRgba(a, ref);
+    writeRawRgba(b, img);
+    Run r = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b + " --json --by-alpha");
+    REQUIRE(r.status == 0);
+    // The same float differences in double, as isocompare takes them.
+    const std::string opaque = json::number(double(0.6f - 0.5f), "%.9g");
+    const std::string translucent = json::number(double(0.7f - 0.5f), "%.9g");
+    const std::string empty = json::number(std::sqrt(3 * double(0.3f) * double(0.3f) / 6), "%.9g");
+    CHECK(r.output.find("\"by_alpha\":{\"opaque\":{\"pixels\":1,\"rgb_rmse\":" + opaque + ",") != std::string::npos);
+    CHECK(r.output.find("\"translucent\":{\"pixels\":1,\"rgb_rmse\":0,\"psnr\":null,\"alpha_rmse\":" + translucent + "}") !=
+          std::string::npos);
+    CHECK(r.output.find("\"empty\":{\"pixels\":2,\"rgb_rmse\":" + empty + ",") != std::string::npos);
+    // Without the option the JSON is compareImages' alone.
+    CHECK(run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b + " --json").output ==
+          metricsJson(compareImages(ref, img)) + "\n");
+    Run text = run(std::string(ISOCOMPARE_EXE) + " " + a + " " + b + " --by-alpha");
+    CHECK(text.output.find("translucent  1 pixels") != std::string::npos);
 }
