@@ -210,10 +210,18 @@ def make_perspective_camera(dims, spacing, eye, look_at, fov=40.0, near=None, si
 def set_vtk_perspective(renderer, cam):
     """The camera, and the headlight made a point light at the eye: the reference's headlight lights
     each ray's hit from the ray's own direction (render/shading.h with d the ray's), which a
-    directional light along the camera's axis would not."""
+    directional light along the camera's axis would not. VTK shades a point light's highlight
+    with Phong's reflection vector, (r.v)^p = cos(2 theta)^p for a light at the eye, where
+    isoplane's Blinn-Phong gives (n.h)^24 = cos(theta)^24; both are 1 - 12 theta^2 to second order
+    for p = 24 / 4, so the actors' specular power becomes SHININESS / 4 (measured on the 64^3
+    sphere: 32.7 dB against the reference with 24, 45.6 dB with 6; eye inside 21.0 and 56.7 dB)."""
     light = renderer.GetLights().GetItemAsObject(0)
     light.SetPositional(1)
     light.SetConeAngle(180)
+    actors = renderer.GetActors()
+    actors.InitTraversal()
+    for _ in range(actors.GetNumberOfItems()):
+        actors.GetNextActor().GetProperty().SetSpecularPower(SHININESS / 4)
     c = renderer.GetActiveCamera()
     c.ParallelProjectionOff()
     c.SetPosition(*cam["eye"])
