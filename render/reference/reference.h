@@ -11,6 +11,13 @@
 // is lit two-sided, with the normal flipped to face the viewer, and counted in back_hits. The
 // pixel's alpha is the fraction of its rays that hit, its colour the sum of their shades over k^2,
 // so it is premultiplied, and alpha is comparable with isorender's coverage.
+//
+// A scene with layers (surfaces), a cut-away (cut) or a perspective view (view.perspective) is
+// drawn as render/scene_options.h and camera.h's ViewSpec define them: each ray from the eye (or
+// parallel to d) is clipped to the kept region, every crossing of every layer's level along it is
+// shaded as above in its layer's colour and composited front to back with 'over' (a ray stops at
+// alpha 1), and with cut.cap the entry face through material is shaded with its outward normal;
+// the pixel is the mean of its rays' premultiplied RGBA (render/reference/scene_tracer.h).
 #pragma once
 
 #include <cmath>
@@ -46,7 +53,7 @@ enum class ReferenceNormals : uint8_t {
 constexpr int kReferenceMaxRays = 64;  // k at most 64 (4096 rays per pixel)
 
 struct ReferenceOptions {
-    double iso = NAN;  // required; in physical units (Volume::value_scale/value_offset applied)
+    double iso = NAN;  // in physical units (Volume::value_scale/value_offset applied); NaN with surfaces
     std::vector<SurfaceLayer> surfaces;  // as RenderOptions::surfaces
     Cutaway cut;                        // as RenderOptions::cut
     ViewSpec view;
@@ -73,8 +80,11 @@ struct ReferenceStats {
 };
 
 // For the analytic surfaces the volume must be the matching built-in (n^3, spacing 1); it supplies
-// the camera's box. Throws isoplane::Error for a missing iso, k outside 1..64, a volume with
-// fewer than 2 samples on an axis, or an analytic surface on a volume that does not match it.
+// the camera's box. Throws isoplane::Error for a missing iso (or an iso with surfaces), a layer
+// outside its ranges, k outside 1..64, a volume with fewer than 2 samples on an axis, an analytic
+// surface on a volume that does not match it, a crop box outside the volume, a cap with nothing
+// cut, or a perspective view with eye == look_at, a field of view outside (0, 170) degrees or a
+// near plane that is not positive.
 Image renderReference(const Volume& volume, const ReferenceOptions& options, ReferenceStats* stats = nullptr);
 
 // One line of compact JSON: the members of `before` (the caller's), then the figures.

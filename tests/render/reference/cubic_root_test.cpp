@@ -175,3 +175,29 @@ TEST_CASE("rising_only skips the roots where g falls and the touching ones", "[r
     const double f[4] = {0.0, -1.0, 0.0, 0.0};  // g = -s falls from it
     CHECK_FALSE(firstCubicRoot(f, 0.0, 1.0, &s, true));
 }
+
+TEST_CASE("allCubicRoots lists every root once, the first being firstCubicRoot's", "[reference][cubic]") {
+    // g = (s - 0.2)(s - 0.5)(s - 0.8) = s^3 - 1.5 s^2 + 0.66 s - 0.08: in, out, in again.
+    const double c[4] = {-0.08, 0.66, -1.5, 1.0};
+    double roots[3], first;
+    REQUIRE(allCubicRoots(c, 0.0, 1.0, roots) == 3);
+    CHECK(roots[0] == Approx(0.2).margin(1e-12));
+    CHECK(roots[1] == Approx(0.5).margin(1e-12));
+    CHECK(roots[2] == Approx(0.8).margin(1e-12));
+    REQUIRE(firstCubicRoot(c, 0.0, 1.0, &first));
+    CHECK(first == roots[0]);
+    REQUIRE(allCubicRoots(c, 0.0, 1.0, roots, true) == 2);  // the rising ones
+    CHECK(roots[0] == Approx(0.2).margin(1e-12));
+    CHECK(roots[1] == Approx(0.8).margin(1e-12));
+    CHECK(allCubicRoots(c, 0.3, 0.45, roots) == 0);
+    // Exact zeros at both ends of g = s^2 - s, each listed once.
+    const double ends[4] = {0.0, -1.0, 1.0, 0.0};
+    REQUIRE(allCubicRoots(ends, 0.0, 1.0, roots) == 2);
+    CHECK(roots[0] == 0.0);
+    CHECK(roots[1] == 1.0);
+    // A touching extremum -(s - 0.5)^2 is one root, not two, and no rising one.
+    const double touch[4] = {-0.25, 1.0, -1.0, 0.0};
+    REQUIRE(allCubicRoots(touch, 0.0, 1.0, roots) == 1);
+    CHECK(roots[0] == 0.5);
+    CHECK(allCubicRoots(touch, 0.0, 1.0, roots, true) == 0);
+}

@@ -117,11 +117,20 @@ TEST_CASE("layered images do not depend on the number of threads", "[reference][
     opt.surfaces = {SurfaceLayer{90, 0.3, {0.9, 0.8, 0.7}}, SurfaceLayer{170, 1.0, {0.8, 0.8, 0.9}}};
     opt.cut.planes = {{0.2, 1, 0.1, 26}};
     opt.cut.cap = true;
-    opt.threads = 1;
-    const Image one = renderReference(vol, opt);
-    opt.threads = 3;
-    const Image three = renderReference(vol, opt);
-    CHECK(one.rgba == three.rgba);
+    for (bool perspective : {false, true}) {
+        opt.view.perspective = perspective;
+        opt.view.eye = {60, -20, 50};
+        opt.view.look_at = {23.5, 23.5, 23.5};
+        opt.view.width = perspective ? 40 : 0;
+        opt.view.height = perspective ? 30 : 0;
+        opt.threads = 1;
+        const Image one = renderReference(vol, opt);
+        opt.threads = 3;
+        const Image three = renderReference(vol, opt);
+        INFO("perspective " << perspective);
+        CHECK(one.rgba == three.rgba);
+        CHECK(alphaSum(one) > 100);
+    }
 }
 
 TEST_CASE("a half-space clip of the sphere, open and capped", "[reference][cut]") {
