@@ -29,12 +29,14 @@ other round), medians over rounds:
 Bound: bytes read (the entered blocks' samples, the min-max blocks, the touched table entries'
 16-byte geometry, the intensity slots) over the read bandwidth plus bytes written (the float RGBA
 image, the slots) over the write bandwidth, both at one thread. Prints one JSON line per scene
-and pipeline and a Markdown table.
+and pipeline and a Markdown table. --instructions adds callgrind's count of the traversal's
+instructions per warm frame and per composited cell, and the instructions per cycle.
 """
 
 import argparse
 import json
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -179,6 +181,37 @@ def markdown(rows):
     return "\n".join(out)
 
 
+def traversal_instructions(args, scene, variant, runs):
+    """Instructions callgrind counts inside traverseBand for render_bench --runs `runs` (one cold
+    image, then runs - 1 of the same view and runs - 1 of new views)."""
+    spec, iso, _, _ = SCENES[scene]
+    cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", "--toggle-collect=isoplane::traverseBand*",
+           os.path.join(args.bin, "render_bench"), "--tables", args.tables, "--threads", "1", "--runs", str(runs),
+           "--view", "30,20", "--skip-only", *VARIANTS[variant], f"{spec}:{iso!r}"]
+    p = subprocess.run(cmd, capture_output=True, text=True)
+    found = [l for l in p.stderr.splitlines() if "Collected :" in l]
+    if p.returncode != 0 or not found:
+        raise SystemExit(f"cost_model.py: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr[-2000:]}")
+    return int(found[-1].split(":")[-1].strip().replace(",", ""))
+
+
+def instructions(args, scenes, m, mach):
+    """Per scene and pipeline: instructions per warm frame (the difference between --runs 3 and
+    --runs 2 is one same-view and one new-view image: its half), per composited cell, and the
+    instructions per cycle against the measured CPU time of the same two images. callgrind counts
+    are exact and do not depend on the machine's load, unlike every time here."""
+    for scene in scenes:
+        for pipeline in ("default", "paper"):
+            pair = traversal_instructions(args, scene, pipeline, 3) - traversal_instructions(args, scene, pipeline, 2)
+            f = m[(scene, pipeline)]
+            cycles = (f["same_cpu_s"] + f["new_cpu_s"]) * mach["clock_ghz"] * 1e9
+            row = dict(bench="cost_model_instructions", scene=scene, pipeline=pipeline,
+                       instructions_per_frame=pair / 2,
+                       instructions_per_composited_cell=pair / 2 / f["cells_composited"],
+                       instructions_per_cycle=pair / cycles)
+            print(json.dumps(row), flush=True)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--bin", default=os.path.join(REPO, "build", "bin"))
@@ -187,6 +220,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--scenes", default=",".join(SCENES))
     ap.add_argument("--quick", action="store_true", help="--runs 4 --rounds 1")
+    ap.add_argument("--instructions", action="store_true",
+                    help="also count the traversal's instructions with callgrind (valgrind; minutes per scene)")
     args = ap.parse_args()
     if args.quick:
         args.runs, args.rounds = 4, 1
@@ -199,9 +234,14 @@ def main():
     mach = machine(args.bin)
     mach["load_average"] = os.getloadavg()  # other jobs inflate even CPU times (shared caches and memory bus)
     print(json.dumps(mach), flush=True)
-    rows = report(measure(args, scenes), scenes, mach)
+    m = measure(args, scenes)
+    rows = report(m, scenes, mach)
     print(json.dumps(dict(bench="cost_model_machine", at="end", load_average=os.getloadavg())), flush=True)
     print(markdown(rows))
+    if args.instructions:
+        if not shutil.which("valgrind"):
+            raise SystemExit("cost_model.py: --instructions needs valgrind (apt-get install valgrind)")
+        instructions(args, scenes, m, mach)
 
 
 if __name__ == "__main__":

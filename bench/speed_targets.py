@@ -25,9 +25,10 @@ other round, so that a change of the machine's load falls on both):
 The peer (python3-vtk9 under xvfb-run, bench/vtk_peer.py's camera, lighting and material) runs
 once per round and is the same for both builds; without it (or with --no-peer) vs_fe and
 turntable are reported without a ratio. The ratios to the peer are medians over rounds of the
-ratio within a round, since the load of a shared machine changes between rounds. Prints one JSON line per measurement, one per target and
-build, then a Markdown table. --quick: 2 rounds, 5 images per kind, one 90-frame turntable
-per build and pipeline (about a minute on a quiet 2-core machine; the full run about six).
+ratio within a round, since the load of a shared machine changes between rounds. Prints one
+JSON line per measurement, one per target and build, then a Markdown table. --quick: 2 rounds, 5 images per kind, one 60-frame turntable
+per build and pipeline, VTK's re-render over 30 azimuths. The run time follows the machine's
+load: docs/results/2026-12-24-speed-targets.md gives it measured.
 """
 
 import argparse
@@ -287,7 +288,8 @@ def parse_args():
     ap.add_argument("--peer-turntable-frames", type=int, default=120,
                     help="VTK's steady re-render is timed over this many azimuths spread over the whole turn "
                          "(at most --frames): its rate per frame does not depend on the count, its run time does")
-    ap.add_argument("--quick", action="store_true", help="--rounds 2 --runs 5 --frames 90 --turntable-rounds 1")
+    ap.add_argument("--quick", action="store_true",
+                    help="--rounds 2 --runs 5 --frames 60 --turntable-rounds 1 --peer-turntable-frames 30")
     ap.add_argument("--no-peer", action="store_true")
     ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "speed_targets"),
                     help="folder for the turntables' PNGs (default: $TMPDIR/isoplane-bench/speed_targets)")
@@ -297,7 +299,8 @@ def parse_args():
     ap.add_argument("--peer-frames", type=int, default=0, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.quick:
-        args.rounds, args.runs, args.frames, args.turntable_rounds = 2, 5, 90, 1
+        args.rounds, args.runs, args.frames, args.turntable_rounds = 2, 5, 60, 1
+        args.peer_turntable_frames = min(args.peer_turntable_frames, 30)
     for name in ("rounds", "runs", "frames", "peer_turntable_frames"):
         if getattr(args, name) < 1:
             ap.error(f"--{name.replace('_', '-')} must be at least 1")
