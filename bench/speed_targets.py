@@ -24,7 +24,9 @@ other round, so that a change of the machine's load falls on both):
               target >= 20 M.
 The peer (python3-vtk9 under xvfb-run, bench/vtk_peer.py's camera, lighting and material) runs
 once per round and is the same for both builds; without it (or with --no-peer) vs_fe and
-turntable are reported without a ratio. The ratios to the peer are medians over rounds of the
+turntable are reported without a ratio. --instructions adds callgrind's count of engine 80's
+traversal instructions per warm frame (bench/cost_model.py), per build and pipeline: exact, so
+it compares two builds on a loaded machine where no time can. The ratios to the peer are medians over rounds of the
 ratio within a round, since the load of a shared machine changes between rounds. Prints one
 JSON line per measurement, one per target and build, then a Markdown table. --quick: 2 rounds, 5 images per kind, one 60-frame turntable
 per build and pipeline, VTK's re-render over 30 azimuths. The run time follows the machine's
@@ -45,6 +47,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.dirname(HERE)
 DATA = os.path.join(os.path.dirname(REPO), "shared", "data")
 sys.path.insert(0, HERE)
+import cost_model  # noqa: E402  (traversal_instructions: callgrind's count)
 import turntable_race  # noqa: E402  (run_isoplane: the turntable command and its figures)
 
 SPHERE = ("builtin:sphere:512", 127.5)
@@ -55,7 +58,8 @@ RATIO_SCENES = {
 }
 PIPELINES = {"default": [], "paper": ["--paper"]}
 VIEW = "30,20"
-TARGETS = dict(ratio=("<=", 1.25), vs_fe=(">=", 20.0), turntable=(">=", 8.0), cells=(">=", 20e6))
+TARGETS = dict(ratio=("<=", 1.25), vs_fe=(">=", 20.0), turntable=(">=", 8.0), cells=(">=", 20e6),
+               instructions=None)  # a figure to compare builds by, without a goal
 
 
 def run_json(cmd):
@@ -221,11 +225,34 @@ def targets(rows, peers, builds):
             out.append(dict(target="cells", build=build, scene="engine80", pipeline=pipeline,
                             value=m("engine_no_skip", "surface_cells_per_cpu_s", pipeline=pipeline),
                             surface_cells_per_wall_s=m("engine_no_skip", "surface_cells_per_s", pipeline=pipeline)))
+        for pipeline in PIPELINES:
+            n = m("instructions", "instructions_per_frame", pipeline=pipeline)
+            if n is not None:
+                out.append(dict(target="instructions", build=build, scene="engine80", pipeline=pipeline, value=n))
     for row in out:
+        if TARGETS[row["target"]] is None:
+            row["goal"], row["met"] = "-", None
+            continue
         op, goal = TARGETS[row["target"]]
         row["goal"] = f"{op} {goal:g}"
         row["met"] = None if row["value"] is None else (row["value"] <= goal if op == "<=" else row["value"] >= goal)
     return out
+
+
+def count_instructions(args, builds):
+    """callgrind's instructions per warm frame of engine 80 (one thread, skipping), per build and
+    pipeline: exact, so one count per build, and the one figure a loaded machine does not move."""
+    rows = []
+    for build, bin_dir in builds:
+        ns = argparse.Namespace(bin=bin_dir, tables=args.tables)
+        for pipeline in PIPELINES:
+            pair = (cost_model.traversal_instructions(ns, "engine80", pipeline, 3)
+                    - cost_model.traversal_instructions(ns, "engine80", pipeline, 2))
+            row = dict(bench="speed_targets", round=0, build=build, kind="instructions", scene="engine80",
+                       pipeline=pipeline, instructions_per_frame=pair / 2)
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+    return rows
 
 
 def fmt(v):
@@ -291,6 +318,8 @@ def parse_args():
     ap.add_argument("--quick", action="store_true",
                     help="--rounds 2 --runs 5 --frames 60 --turntable-rounds 1 --peer-turntable-frames 30")
     ap.add_argument("--no-peer", action="store_true")
+    ap.add_argument("--instructions", action="store_true",
+                    help="also count engine 80's instructions per warm frame per build with callgrind (valgrind)")
     ap.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "isoplane-bench", "speed_targets"),
                     help="folder for the turntables' PNGs (default: $TMPDIR/isoplane-bench/speed_targets)")
     ap.add_argument("--summarize", metavar="FILE",
@@ -337,6 +366,10 @@ def main():
             peer["round"] = k
             print(json.dumps(peer), flush=True)
             peers.append(peer)
+    if args.instructions:
+        if not shutil.which("valgrind"):
+            raise SystemExit("speed_targets.py: --instructions needs valgrind (apt-get install valgrind)")
+        rows += count_instructions(args, builds)
     print(json.dumps(dict(bench="speed_targets_machine", at="end", load_average=os.getloadavg(),
                           seconds=time.perf_counter() - t0)), flush=True)
     report(rows, peers, [b[0] for b in builds])

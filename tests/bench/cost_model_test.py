@@ -77,6 +77,8 @@ def test_targets():
             rows.append(dict(kind="engine_no_skip", build="new", round=k, scene="engine80", pipeline=pipeline,
                              surface_cells_per_cpu_s=cells, surface_cells_per_s=cells / 2))
             rows.append(dict(kind="turntable", build="new", round=k, pipeline=pipeline, frames_per_s=1 / (render_s * slow)))
+    rows.append(dict(kind="instructions", build="new", round=0, scene="engine80", pipeline="default",
+                     instructions_per_frame=2e8))
     peers = [dict(round=0, fe_first_render_s=0.6, steady_render_frames_per_s=5.0),
              dict(round=1, fe_first_render_s=1.2, steady_render_frames_per_s=2.5)]
     lines = speed_targets.targets(rows, peers, ["new"])
@@ -92,6 +94,9 @@ def test_targets():
     check(math.isclose(tt["value"], 10.0), f"a round without the peer's turntable is left out: {tt}")
     cells = by[("cells", "engine80", "default")]
     check(math.isclose(cells["value"], 25e6) and cells["met"] is True, f"cells line {cells}")
+    ins = by[("instructions", "engine80", "default")]
+    check(ins["value"] == 2e8 and ins["met"] is None and ins["goal"] == "-", f"instructions line {ins}")
+    check(("instructions", "engine80", "paper") not in by, "no instructions line where none was counted")
     alone = speed_targets.targets(rows, [], ["new"])
     check(all(l["met"] is None for l in alone if l["target"] in ("vs_fe", "turntable")), "no peer: no verdict")
     check("| ratio | engine80 |" in speed_targets.markdown(lines), "the table has a row per target")
