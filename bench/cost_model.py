@@ -181,13 +181,15 @@ def markdown(rows):
     return "\n".join(out)
 
 
-def traversal_instructions(args, scene, variant, runs):
+def traversal_instructions(args, scene, variant, runs, empty=False):
     """Instructions callgrind counts inside traverseBand for render_bench --runs `runs` (one cold
-    image, then runs - 1 of the same view and runs - 1 of new views)."""
-    spec, iso, _, _ = SCENES[scene]
+    image, then runs - 1 of the same view and runs - 1 of new views); empty: --no-skip at the
+    level above every sample (the scan alone)."""
+    spec, iso, empty_iso, _ = SCENES[scene]
+    case = ["--no-skip-only", f"{spec}:{empty_iso!r}"] if empty else ["--skip-only", f"{spec}:{iso!r}"]
     cmd = ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", "--toggle-collect=isoplane::traverseBand*",
            os.path.join(args.bin, "render_bench"), "--tables", args.tables, "--threads", "1", "--runs", str(runs),
-           "--view", "30,20", "--skip-only", *VARIANTS[variant], f"{spec}:{iso!r}"]
+           "--view", "30,20", *VARIANTS[variant], *case]
     p = subprocess.run(cmd, capture_output=True, text=True)
     found = [l for l in p.stderr.splitlines() if "Collected :" in l]
     if p.returncode != 0 or not found:
@@ -197,18 +199,29 @@ def traversal_instructions(args, scene, variant, runs):
 
 def instructions(args, scenes, m, mach):
     """Per scene and pipeline: instructions per warm frame (the difference between --runs 3 and
-    --runs 2 is one same-view and one new-view image: its half), per composited cell, and the
-    instructions per cycle against the measured CPU time of the same two images. callgrind counts
-    are exact and do not depend on the machine's load, unlike every time here."""
+    --runs 2 is one same-view and one new-view image: its half), per composited cell, per stage,
+    and the instructions per cycle against the measured CPU time of the same two images. callgrind
+    counts are exact and do not depend on the machine's load, unlike every time here. The stages
+    are stages() on the counts; look-up is not split off (both images of a pair are counted
+    together), so each variant's per-cell figures include its own look-ups."""
     for scene in scenes:
+        counts = {}
+        for variant in VARIANTS:
+            pair = traversal_instructions(args, scene, variant, 3) - traversal_instructions(args, scene, variant, 2)
+            counts[(scene, variant)] = dict(m[(scene, variant)], same_cpu_s=pair / 2, new_cpu_s=pair / 2)
+        pair = (traversal_instructions(args, scene, "paper", 3, True)
+                - traversal_instructions(args, scene, "paper", 2, True))
+        counts[(scene, "scan")] = dict(m[(scene, "scan")], same_cpu_s=pair / 2, new_cpu_s=pair / 2)
         for pipeline in ("default", "paper"):
-            pair = traversal_instructions(args, scene, pipeline, 3) - traversal_instructions(args, scene, pipeline, 2)
-            f = m[(scene, pipeline)]
+            f, per_frame = m[(scene, pipeline)], counts[(scene, pipeline)]["new_cpu_s"]
             cycles = (f["same_cpu_s"] + f["new_cpu_s"]) * mach["clock_ghz"] * 1e9
+            st = stages(counts, scene, pipeline)
+            st.pop("lookup")
             row = dict(bench="cost_model_instructions", scene=scene, pipeline=pipeline,
-                       instructions_per_frame=pair / 2,
-                       instructions_per_composited_cell=pair / 2 / f["cells_composited"],
-                       instructions_per_cycle=pair / cycles)
+                       instructions_per_frame=per_frame,
+                       instructions_per_composited_cell=per_frame / f["cells_composited"],
+                       instructions_per_cycle=2 * per_frame / cycles,
+                       stage_instructions_per_composited_cell={k: v / f["cells_composited"] for k, v in st.items()})
             print(json.dumps(row), flush=True)
 
 
