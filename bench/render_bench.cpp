@@ -21,6 +21,7 @@
 // warm kind (wall and CPU time, cells/s, surface cells/s); after a case run with both settings one
 // "render_skip_ratio" line: no-skip time / skip time per warm kind, from the medians of wall and
 // of CPU time (the target: >= 5 on engine at 80, one thread).
+// --crop X0:X1,Y0:Y1,Z0:Z1, --clip NX,NY,NZ,D (repeatable) and --cap draw a cut-away, as isorender's.
 //   render_bench --sphere-series [--max-n N] [--threads T] [--summary]
 // renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
 // one cold, then warm-same-view and warm-new-view images, so the growth law shows; the
@@ -37,6 +38,7 @@
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "tools/cli_args.h"
+#include "tools/render_cli.h"
 #include "tablegen/standard_tables.h"
 
 using namespace isoplane;
@@ -65,6 +67,11 @@ BenchArgs parseArgs(int argc, char** argv) {
         else if (arg == "--summary") a.summary = true;
         else if (arg == "--no-skip-only") a.only_noskip = true;
         else if (arg == "--no-occlusion") base.occlusion = false;
+        else if (arg == "--crop") cli::parseCrop(arg, cli::value(argc, argv, i), base.cut);
+        else if (arg == "--clip") {
+            const std::vector<double> c = cli::numbers(arg, cli::value(argc, argv, i), 4, 4);
+            base.cut.planes.push_back({c[0], c[1], c[2], c[3]});
+        } else if (arg == "--cap") base.cut.cap = true;
         else if (arg == "--max-n") a.max_n = cli::parseInt(arg, cli::value(argc, argv, i));
         else if (arg == "--paper") base.composite = CompositeMode::Add, base.normals = NormalSource::Table;
         else if (arg == "--composite") {

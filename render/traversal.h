@@ -25,6 +25,7 @@
 
 #include "formats/volume/volume.h"
 #include "render/coverage.h"
+#include "render/cutaway.h"
 #include "formats/image/image.h"
 #include "render/intensity_table.h"
 #include "render/minmax_blocks.h"
@@ -105,6 +106,12 @@ struct Traversal {
     bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back
+    // A cut-away (coverage mode): the kept region, nullptr for the whole volume. Cells beyond it
+    // are skipped, cells it crosses drawn with their cut masks; with its cap, each band first
+    // draws the cut faces (cutaway.h) from cap_samples seen by camera.
+    const KeptRegion* cut = nullptr;
+    const Camera* camera = nullptr;
+    CapSamples cap_samples;
     // The surface cells of this isovalue, table and quantization (surface_cells.h), read instead
     // of the samples; nullptr: the samples are scanned. Not with refinement, which reads the
     // samples of each refined cell.

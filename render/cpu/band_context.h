@@ -22,6 +22,7 @@ struct CellWork {
     uint8_t sx, sy;  // marker's sub-pixel position
     bool own;        // counted by this band
     bool inside;     // footprint inside the image and the band
+    bool cut;        // volume scan with a cut-away: the kept region's boundary crosses the cell
     float frac_u, frac_v;  // coverage mode: the marker's exact sub-pixel position
     // The cell's real samples less its first one, and the isovalue less it, subtracted in double:
     // plane offsets and gradients depend on differences only, which float keeps for data on any

@@ -48,8 +48,16 @@ public:
                 continue;
             }
             const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
-                                               [&] { return normals_.fragmentColor(w, e, &shape, rho); });
+            auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho); };
+            if (t_.cut && w.cut) {
+                c_.cells_cut += w.own;
+                const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
+                                                 w.z + t_.global_origin[2]};
+                const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
+                c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager, colorOf, &cut);
+                continue;
+            }
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager, colorOf);
         }
     }
 
@@ -59,10 +67,11 @@ private:
     // sub-samples it adds take the packed colour colorOf() returns. With eager, the colour is
     // asked for first and each pixel is written without a branch on its mask; else only once a
     // mask adds a sub-sample (most fragments behind the front surface add none, and shading may
-    // need a gradient). Returns whether a pixel changed.
+    // need a gradient). With cut, only the sub-samples it keeps (cutaway.h). Returns whether a
+    // pixel changed.
     template <class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
-                       float fv, bool eager, ColorOf&& colorOf) {
+                       float fv, bool eager, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
         uint32_t any_added = 0;
@@ -70,6 +79,7 @@ private:
         uint32_t color = eager ? colorOf() : 0;
         simd::f32x4 rgb1 = unpackColor(color);
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
+            if (cut) m &= cut->mask(rr, cc);
             const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
             const uint32_t had = t_.coverage[p], added = m & ~had;
             any_added |= added;

@@ -68,6 +68,11 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
+    if (t.cut && t.cut->cap && t.coverage) {
+        // The cut faces are in front of every fragment drawn (cutaway.h): drawn first.
+        const CapTarget target{image.width, image.rgba.data(), t.coverage, t.finished, t.finished_stride};
+        counters.pixels_capped += drawCaps(*t.cut, *t.camera, t.cut->spacing, t.cap_samples, lo, hi, target, log);
+    }
     if (t.surface_cells) {
         traverseKeptBand(t, row0, row1, image, counters, log);
     } else {

@@ -110,6 +110,7 @@ public:
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
     // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
     int gather(const BlockScan<T>& s, ScanCounts& counts) {
+        cut_block_ = t_.cut && blockSide(s) == BoxSide::Cut;
         BlockAbove above;
         blockAbove(t_, s, above);
         // Counted in a local: the tuples' byte stores may alias the caller's counters.
@@ -133,9 +134,12 @@ private:
         while (mask) {
             const int i = takeNextCell(mask, s.fwd_x);
             CellWork& w = s.work[count];
+            const BoxSide side = cut_block_ ? cellSide(s.x0 + size_t(i), y, z) : BoxSide::Inside;
+            if (side == BoxSide::Outside) continue;
             if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
             ++count;
-            if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
+            w.cut = side == BoxSide::Cut;
+            if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);
             quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
             w.slot = s.intensity->locate(w.q);
@@ -143,8 +147,22 @@ private:
         return count;
     }
 
+    // Where the block's cells lie against the kept region (t_.cut).
+    BoxSide blockSide(const BlockScan<T>& s) const {
+        const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
+        const int count[3] = {s.nx, s.ny, s.nz};
+        return cellRangeSide(*t_.cut, first, count);
+    }
+    // Where cell (x, y, z) of the held samples lies against the kept region.
+    BoxSide cellSide(size_t x, size_t y, size_t z) const {
+        const size_t first[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
+        const int one[3] = {1, 1, 1};
+        return cellRangeSide(*t_.cut, first, one);
+    }
+
     const Traversal& t_;
     const CellProjection& P_;
+    bool cut_block_ = false;  // the block being gathered is crossed by the kept region's boundary
 };
 
 }  // namespace isoplane

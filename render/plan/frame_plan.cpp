@@ -127,6 +127,40 @@ std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view,
     return orderBlocks(mb, view.projection, visibilityOrder(view.camera), straddling, grid.first_cell);
 }
 
+KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::array<size_t, 3>& full_dims,
+                   const std::array<double, 3>& spacing, bool part) {
+    const char* what = "Cut-aways (--clip, --crop)";
+    if (!view.coverage())
+        throw Error(std::string(what) + " need coverage compositing: the 'add' operator (--paper, --composite add) " +
+                    "draws a cell's projected area, which has no polygon to cut.");
+    if (!std::isnan(opt.refine)) throw Error(std::string(what) + " are not drawn with refinement (--refine).");
+    if (!opt.surfaces.empty()) throw Error(std::string(what) + " are not drawn with layered surfaces (--surface).");
+    if (opt.view.perspective) throw Error(std::string(what) + " are not drawn with a perspective camera (--eye).");
+    if (part) throw Error(std::string(what) + " are not drawn for a part of a volume (a distributed render).");
+    KeptRegion region = makeKeptRegion(opt.cut, full_dims, spacing);
+    if (region.cap) shadeCaps(region, opt.lighting, view.d);
+    return region;
+}
+
+size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector<BlockVisit>& blocks) {
+    if (region.empty()) return 0;
+    const size_t before = blocks.size();
+    blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
+                                [&](const BlockVisit& b) {
+                                    const size_t index[3] = {b.bx, b.by, b.bz};
+                                    size_t first[3];
+                                    int count[3];
+                                    for (int a = 0; a < 3; ++a) {
+                                        const size_t local = grid.cell_origin[a] + index[a] * kBlockCells;
+                                        first[a] = local + grid.global_origin[a];
+                                        count[a] = int(std::min<size_t>(kBlockCells, grid.cell_end[a] - local));
+                                    }
+                                    return cellRangeSide(region, first, count) == BoxSide::Outside;
+                                }),
+                 blocks.end());
+    return before - blocks.size();
+}
+
 BandPlan planBands(const std::vector<BlockVisit>& blocks, int height, int threads, bool audit_occlusion) {
     BandPlan p;
     threads = audit_occlusion ? 1 : std::min(threads, 256);
@@ -160,7 +194,6 @@ FramePlan planFrame(const FrameInputs& in) {
     const MinMaxBlocks& mb = *in.blocks;
     const TableInfo& info = in.table->info();
     if (!in.options->surfaces.empty()) throw Error("The renderer does not draw layered surfaces.");
-    if (!in.options->cut.empty()) throw Error("The renderer does not draw cut-aways.");
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);
     p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);
@@ -168,6 +201,14 @@ FramePlan planFrame(const FrameInputs& in) {
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
     p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
+    if (!in.options->cut.empty()) {
+        try {
+            p.cut = planCut(*in.options, p.view, in.part ? in.part->full_dims : volume.dims, volume.spacing, in.part);
+        } catch (const Error& e) {
+            throw Error(volume.source.empty() ? std::string(e.what()) : volume.source + ": " + e.what());
+        }
+        p.blocks_cut_away = cutAwayBlocks(p.cut, p.grid, p.blocks);
+    }
     p.bands = planBands(p.blocks, p.view.camera.height, in.threads, in.options->audit_occlusion);
     p.buffers = planBuffers(p.view.camera.width, p.view.camera.height, in.image_capacity, p.view.occlusion,
                             p.view.coverage());

@@ -19,6 +19,7 @@
 #include "render/camera/camera.h"
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
+#include "render/cutaway.h"
 #include "render/minmax_blocks.h"
 #include "render/quantize.h"
 #include "render/renderer.h"
@@ -109,6 +110,17 @@ std::vector<double> intensityGeometryKey(const ViewPlan& view);
 std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                    const StraddlingBlocks* straddling);
 
+// The kept region of opt.cut (render/cutaway.h), its caps shaded for the view. Throws
+// isoplane::Error for a cut makeKeptRegion refuses, and for what cut-aways are not drawn with: the
+// 'add' operator (a fragment there is its cell's projected area, with no polygon to cut),
+// refinement, layered surfaces, a perspective camera and a part of a volume.
+KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::array<size_t, 3>& full_dims,
+                   const std::array<double, 3>& spacing, bool part);
+
+// Removes from blocks those whose cells (with their polygons' dilation) lie beyond the kept
+// region, keeping the others' order. Returns how many it removed.
+size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector<BlockVisit>& blocks);
+
 // The bands of image rows and the threads that take them.
 struct BandPlan {
     std::vector<int> bounds;  // band b is rows bounds[b] .. bounds[b + 1] - 1; covers 0..height once
@@ -136,6 +148,8 @@ struct FramePlan {
     RefinementPlan refinement;
     std::vector<double> intensity_key;  // intensityGeometryKey(view)
     std::vector<BlockVisit> blocks;     // moved into the traversal when it is filled
+    KeptRegion cut;                     // empty: the whole volume
+    size_t blocks_cut_away = 0;         // removed from blocks by cutAwayBlocks
     BandPlan bands;
     BufferPlan buffers;
 };

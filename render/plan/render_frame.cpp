@@ -157,6 +157,14 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
     t.clear_image = plan.buffers.reuse_image;
     t.finished_stride = plan.buffers.finished_stride, t.finished = r.finished;
     t.coverage = r.coverage;
+    if (!plan.cut.empty()) {
+        t.cut = &plan.cut;
+        t.camera = &plan.view.camera;
+        t.cap_samples.data = r.values ? r.values : r.data;
+        t.cap_samples.type = r.values ? r.values_type : q.type;
+        t.cap_samples.dims = g.dims;
+        t.cap_samples.iso = g.iso;
+    }
     if (r.control) t.cancel = &r.control->cancel, t.blocks_done = &r.control->blocks_done;
 }
 
@@ -200,7 +208,8 @@ void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t block
                      const IntensityTable& intensity, bool skip, RenderStats& st) {
     st.cells_total = uint64_t(mb.cells[0]) * mb.cells[1] * mb.cells[2];
     st.blocks_total = mb.count();
-    st.blocks_empty = skip ? st.blocks_total - blocks_planned : 0;
+    st.blocks_cut_away = plan.blocks_cut_away;
+    st.blocks_empty = skip ? st.blocks_total - blocks_planned - plan.blocks_cut_away : 0;
     st.table_entries = info.entries;
     st.intensity_pages = intensity.pagesAllocated();
     st.intensity_page_slots = intensity.pageCount();
@@ -215,7 +224,8 @@ void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t block
 // same isovalue, table and quantization, else collected now.
 void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
                      Image& image, int threads, std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
-    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine)) {
+    // The kept cells are those of every block, and a cut-away removes blocks and cells: not kept.
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || !opt.cut.empty()) {
         kept.reset();
         return;
     }

@@ -76,6 +76,9 @@ enum class StatKind : uint8_t {
           "coverage mode: pixels the resolve made opaque (closeCoverageCracks, render/coverage.h)")                 \
     BAND(Real, projected_area, 0, "%.3f", projected_area,                                                           \
          "sum of the front-facing fragments' projected areas in pixels, before compositing")                       \
+    FRAME(Count, blocks_cut_away, 0, "", "blocks skipped as lying beyond the cut-away's kept region")              \
+    BAND(Count, cells_cut, 0, "", cells_cut, "composited cells whose fragment the cut-away's boundary cuts")       \
+    BAND(Count, pixels_capped, 0, "", pixels_capped, "pixels the cut-away's cap faces cover sub-samples of")       \
     FRAME(Real, blocks_s, 0, "%.6f", "seconds building the min-max blocks, 0 when the renderer had them")                      \
     FRAME(Real, quantize_s, 0, "%.6f", "seconds quantizing the volume")                                             \
     FRAME(Real, setup_s, 0, "%.6f", "seconds setting up the image's tables and buffers")                                    \

@@ -85,3 +85,7 @@ if(TARGET isoplane_entry_error)
     SOURCES renderer_refine_order_spacing_test.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
+# Cut-aways: crops and clip planes, their cut fragments and caps, against images without a cut.
+isoplane_add_test(render_cutaway_test
+  SOURCES cutaway_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Cut-aways (render/cutaway.h) in the renderer: what keeps the whole volume draws the image without
+// a cut bit for bit; cut blocks are never visited; a cut fragment keeps exactly the sub-samples on
+// the kept side; caps cover the cut face where it passes through material; occlusion, threads and
+// refusals.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "formats/volume/builtin.h"
+#include "render/camera/camera.h"
+#include "render/cutaway.h"
+#include "render/renderer.h"
+#include "tests/render/test_tables.h"
+
+using namespace isoplane;
+
+namespace {
+
+constexpr size_t kN = 64;
+
+RenderOptions sphereOptions(double az, double el) {
+    RenderOptions o;
+    o.iso = kSphereLevel;
+    o.view.azimuth_deg = az;
+    o.view.elevation_deg = el;
+    o.threads = 1;
+    o.composite = CompositeMode::Coverage;
+    o.normals = NormalSource::Central;
+    return o;
+}
+
+bool sameImage(const Image& a, const Image& b) {
+    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
+           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
+}
+
+Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {
+    Cutaway c;
+    c.has_crop = true;
+    c.crop = {{{x0, x1}, {y0, y1}, {z0, z1}}};
+    return c;
+}
+
+}  // namespace
+
+TEST_CASE("cutaway: a crop of the whole volume and planes beyond it draw the uncut image bit for bit") {
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    const double last = double(kN - 1);
+    for (auto view : {std::array<double, 2>{30, 20}, {-120, -45}}) {
+        RenderOptions o = sphereOptions(view[0], view[1]);
+        const Image whole = renderer.render(testTable(), o);
+        RenderOptions cropped = o;
+        cropped.cut = crop(0, last, 0, last, 0, last);
+        cropped.cut.cap = true;
+        CHECK(sameImage(renderer.render(testTable(), cropped), whole));
+        RenderOptions planes = o;
+        planes.cut.planes = {{1, 0, 0, last}, {0, -1, 0, 0}, {1, 1, 1, 3 * last + 1}};
+        CHECK(sameImage(renderer.render(testTable(), planes), whole));
+    }
+}
+
+TEST_CASE("cutaway: an octant's crop visits only that octant's blocks and draws only inside its box") {
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    // Seen from the octant's side (from below, -x, -y): its part of the sphere faces the eye.
+    RenderOptions o = sphereOptions(210, -20);
+    o.skip = true;
+    RenderStats whole_st, oct_st;
+    renderer.render(testTable(), o, &whole_st);
+    const double half = double(kN) / 2;  // 32: a block boundary
+    o.cut = crop(0, half, 0, half, 0, half);
+    const Image im = renderer.render(testTable(), o, &oct_st);
+    INFO("blocks visited " << oct_st.blocks_visited << " of " << whole_st.blocks_visited << ", cut away "
+                           << oct_st.blocks_cut_away);
+    CHECK(oct_st.blocks_cut_away > 0);
+    // The octant's blocks and the neighbours its polygons' dilation reaches into.
+    CHECK(oct_st.blocks_visited * 4 <= whole_st.blocks_visited);
+    CHECK(oct_st.blocks_cut_away + oct_st.blocks_visited + oct_st.blocks_empty <= oct_st.blocks_total);
+    CHECK(oct_st.cells_cut > 0);
+    // Every covered pixel lies within the projection of the octant's box (a pixel to spare).
+    const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
+    double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
+    for (int i = 0; i < 8; ++i) {
+        const std::array<double, 3> p{(i & 1) ? half : 0, (i & 2) ? half : 0, (i & 4) ? half : 0};
+        u0 = std::min(u0, cam.px(p)), u1 = std::max(u1, cam.px(p));
+        v0 = std::min(v0, cam.py(p)), v1 = std::max(v1, cam.py(p));
+    }
+    size_t outside = 0, covered = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            if (im.rgba[4 * (size_t(y) * im.width + x) + 3] == 0) continue;
+            ++covered;
+            outside += x + 1 < u0 - 1 || x > u1 + 1 || y + 1 < v0 - 1 || y > v1 + 1;
+        }
+    CHECK(covered > 100);
+    CHECK(outside == 0);
+}
+
+TEST_CASE("cutaway: a half-space seen from its cut side shows the cap disc, and nothing without the cap") {
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    const double c = (double(kN) - 1) / 2, R = sphereRadius(kN);
+    // The eye on +x (azimuth 0, elevation 0), the half x > c cut away: the sphere's far half is seen
+    // from inside, all back faces.
+    RenderOptions o = sphereOptions(0, 0);
+    o.cut.planes = {{1, 0, 0, c}};
+    const Image open = renderer.render(testTable(), o);
+    const double disc = 3.14159265358979 * R * R;
+    INFO("alpha without cap " << alphaSum(open) << " of a disc of " << disc);
+    CHECK(alphaSum(open) < 0.02 * disc);
+    o.cut.cap = true;
+    RenderStats cap_st;
+    const Image capped = renderer.render(testTable(), o, &cap_st);
+    INFO("alpha with cap " << alphaSum(capped) << ", pixels capped " << cap_st.pixels_capped);
+    CHECK(std::fabs(alphaSum(capped) / disc - 1) < 0.03);
+    CHECK(cap_st.pixels_capped > 0);
+    // The centre pixel is the cap's, lit head-on by the headlight: the face's colour, opaque.
+    const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
+    const int x = int(cam.px({c, c, c})), y = int(cam.py({c, c, c}));
+    const float* px = capped.rgba.data() + 4 * (size_t(y) * capped.width + x);
+    const std::array<double, 3> lit = shade(o.lighting, {1, 0, 0}, cam.d);
+    CHECK(px[3] == 1.0f);
+    for (int k = 0; k < 3; ++k) CHECK(std::fabs(px[k] - lit[k]) < 1.0 / 255 + 1e-6);
+}
+
+TEST_CASE("cutaway: the other half seen from outside is the uncut sphere's image within the cut's pixels") {
+    // The eye on -x sees the kept half x <= c from outside: its image covers the same disc.
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    const double c = (double(kN) - 1) / 2;
+    RenderOptions o = sphereOptions(180, 0);
+    const Image whole = renderer.render(testTable(), o);
+    o.cut.planes = {{1, 0, 0, c}};
+    RenderStats st;
+    const Image half = renderer.render(testTable(), o, &st);
+    CHECK(st.cells_cut > 0);
+    REQUIRE(half.rgba.size() == whole.rgba.size());
+    // The cut runs along the silhouette (the great circle x = c): only pixels near it may differ.
+    const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
+    const double cu = cam.px({c, c, c}), cv = cam.py({c, c, c}), R = sphereRadius(kN);
+    size_t differ_near = 0, differ_far = 0;
+    for (int y = 0; y < whole.height; ++y)
+        for (int x = 0; x < whole.width; ++x) {
+            const size_t p = 4 * (size_t(y) * whole.width + x);
+            const bool same = std::memcmp(&half.rgba[p], &whole.rgba[p], 4 * sizeof(float)) == 0;
+            const double r = std::hypot(x + 0.5 - cu, y + 0.5 - cv);
+            (std::fabs(r - R) < 2.5 ? differ_near : differ_far) += !same;
+        }
+    INFO("pixels differing near the silhouette " << differ_near);
+    CHECK(differ_far == 0);
+}
+
+TEST_CASE("cutaway: occlusion and the thread count do not change a cut or capped image") {
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    RenderOptions o = sphereOptions(35, 25);
+    o.cut.planes = {{0.3, 0.8, -0.5, 5.0}, {-1, 0.2, 0.1, -10}};
+    o.cut.has_crop = true;
+    o.cut.crop = {{{3.5, 60}, {0, 50.25}, {8, 63}}};
+    for (bool cap : {false, true}) {
+        o.cut.cap = cap;
+        const Image base = renderer.render(testTable(), o);
+        RenderOptions no_occlusion = o;
+        no_occlusion.occlusion = false;
+        CHECK(sameImage(renderer.render(testTable(), no_occlusion), base));
+        RenderOptions no_skip = o;
+        no_skip.skip = false;
+        CHECK(sameImage(renderer.render(testTable(), no_skip), base));
+        for (int threads : {2, 3, 7}) {
+            RenderOptions many = o;
+            many.threads = threads;
+            CHECK(sameImage(renderer.render(testTable(), many), base));
+        }
+    }
+}
+
+TEST_CASE("cutaway: bad cuts and what cut-aways are not drawn with are refused") {
+    const Volume vol = makeSphereVolume(16);
+    Renderer renderer(vol);
+    auto refused = [&](const RenderOptions& o, const char* words) {
+        try {
+            renderer.render(testTable(), o);
+        } catch (const Error& e) {
+            INFO(e.what());
+            CHECK(std::string(e.what()).find(words) != std::string::npos);
+            return true;
+        }
+        return false;
+    };
+    RenderOptions o = sphereOptions(30, 20);
+    RenderOptions outside = o;
+    outside.cut = crop(0, 15.5, 0, 4, 0, 4);
+    CHECK(refused(outside, "outside the volume's samples 0:15"));
+    RenderOptions many = o;
+    for (int i = 0; i < 7; ++i) many.cut.planes.push_back({1, 0, 0, double(i)});
+    CHECK(refused(many, "At most 6 clip planes"));
+    RenderOptions zero = o;
+    zero.cut.planes = {{0, 0, 0, 1}};
+    CHECK(refused(zero, "not zero"));
+    RenderOptions infinite = o;
+    infinite.cut.planes = {{1, 0, 0, INFINITY}};
+    CHECK(refused(infinite, "finite"));
+    RenderOptions paper = o;
+    paper.composite = CompositeMode::Add;
+    paper.cut = crop(0, 8, 0, 8, 0, 8);
+    CHECK(refused(paper, "need coverage compositing"));
+}
+
+TEST_CASE("cutaway: boxes against the kept region") {
+    Cutaway cut;
+    cut.planes = {{1, 0, 0, 10}};  // keep x <= 10 (world), spacing 2 along x: index x <= 5
+    const KeptRegion r = makeKeptRegion(cut, {32, 32, 32}, {2, 1, 1});
+    REQUIRE(r.cuts.size() == 1);
+    const double in_lo[3] = {0, 0, 0}, in_hi[3] = {5, 3, 3};
+    const double cut_lo[3] = {4, 0, 0}, cut_hi[3] = {6, 1, 1};
+    const double out_lo[3] = {5.01, 0, 0}, out_hi[3] = {9, 1, 1};
+    CHECK(boxSide(r, in_lo, in_hi) == BoxSide::Inside);
+    CHECK(boxSide(r, cut_lo, cut_hi) == BoxSide::Cut);
+    CHECK(boxSide(r, out_lo, out_hi) == BoxSide::Outside);
+    // A plane keeping the whole box is dropped.
+    Cutaway beyond;
+    beyond.planes = {{1, 0, 0, 62}};
+    CHECK(makeKeptRegion(beyond, {32, 32, 32}, {2, 1, 1}).empty());
+}
