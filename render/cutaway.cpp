@@ -55,6 +55,10 @@ KeptRegion makeKeptRegion(const Cutaway& cut, const std::array<size_t, 3>& dims,
     region.dims = dims;
     region.spacing = spacing;
     region.cap = cut.cap;
+    for (int a = 0; a < 3; ++a) {
+        region.box_lo[a] = cut.has_crop ? cut.crop[a][0] : 0.0;
+        region.box_hi[a] = cut.has_crop ? cut.crop[a][1] : double(dims[a] - 1);
+    }
     std::vector<IndexHalfSpace> all;
     if (cut.has_crop) addCropFaces(cut, dims, all);
     for (const std::array<double, 4>& p : cut.planes) {
@@ -117,37 +121,76 @@ struct Affine {
 };
 
 // Per sub-sample ray q(t) = q0(x, y) + t dir (index coordinates), the ray parameter at which it
-// crosses each cut's plane and each box face, as affine functions of the image point.
+// crosses each box face and each cut's plane, as affine functions of the image point (x, y): the
+// orthographic rays are parallel, so no division is left per sub-sample.
 struct CapRays {
     std::array<Affine, 3> q0;
     std::array<double, 3> dir{};
-    std::vector<Affine> cut_t;      // crossing of cut k's plane
-    std::vector<int> cut_entering;  // +1: entering the cut's half-space there, -1: leaving, 0: parallel
-    std::vector<Affine> cut_value;  // parallel cuts: m.q0 - d (kept when <= 0)
+    std::vector<Affine> box_enter, box_leave;  // the volume box's slabs of the axes dir crosses
+    std::vector<Affine> box_outside;            // axes dir runs along: outside the slab when > 0
+    std::vector<Affine> cut_enter, cut_leave;   // crossings into and out of the cuts' half-spaces
+    std::vector<int> enter_cut;                 // cut_enter[i] is cut enter_cut[i]'s
+    std::vector<Affine> cut_outside;            // cuts parallel to the rays: outside when > 0
+    int col0 = 0, col1 = -1, row0 = 0, row1 = -1;  // the pixels the kept box can project to
 };
 
-CapRays capRays(const KeptRegion& region, const Camera& cam, const std::array<double, 3>& S) {
+Affine scaled(const Affine& a, double f, double offset) { return {(a.c + offset) * f, a.x * f, a.y * f}; }
+
+// The pixel rectangle (inclusive) of the projection of the volume box, or of the crop box.
+void capRectangle(const KeptRegion& region, const Camera& cam, CapRays& r) {
+    double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
+    for (int i = 0; i < 8; ++i) {
+        std::array<double, 3> p;
+        for (int k = 0; k < 3; ++k) p[k] = ((i >> k) & 1 ? region.box_hi[k] : region.box_lo[k]) * region.spacing[k];
+        u0 = std::min(u0, cam.px(p)), u1 = std::max(u1, cam.px(p));
+        v0 = std::min(v0, cam.py(p)), v1 = std::max(v1, cam.py(p));
+    }
+    r.col0 = std::max(0, int(std::floor(u0)) - 1), r.col1 = std::min(cam.width - 1, int(std::floor(u1)) + 1);
+    r.row0 = std::max(0, int(std::floor(v0)) - 1), r.row1 = std::min(cam.height - 1, int(std::floor(v1)) + 1);
+}
+
+CapRays capRays(const KeptRegion& region, const Camera& cam) {
     CapRays r;
+    const std::array<double, 3>& S = region.spacing;
     for (int k = 0; k < 3; ++k) {
         // World q0 = (origin_u + x ps) u + (origin_v + y ps) v, in index units.
         r.q0[k].c = (cam.origin_u * cam.u[k] + cam.origin_v * cam.v[k]) / S[k];
         r.q0[k].x = cam.pixel_size * cam.u[k] / S[k];
         r.q0[k].y = cam.pixel_size * cam.v[k] / S[k];
         r.dir[k] = cam.d[k] / S[k];
+        const double top = double(region.dims[k] - 1);
+        if (r.dir[k] == 0) {
+            r.box_outside.push_back(scaled(r.q0[k], -1, 0));               // q0 < 0
+            r.box_outside.push_back(scaled(r.q0[k], 1, -top));             // q0 > top
+            continue;
+        }
+        // q0 + t dir = 0 at t = -q0 / dir, = top at t = (top - q0) / dir.
+        const Affine at_zero = scaled(r.q0[k], -1 / r.dir[k], 0), at_top = scaled(r.q0[k], -1 / r.dir[k], -top);
+        r.box_enter.push_back(r.dir[k] > 0 ? at_zero : at_top);
+        r.box_leave.push_back(r.dir[k] > 0 ? at_top : at_zero);
     }
-    for (const IndexHalfSpace& h : region.cuts) {
+    for (size_t i = 0; i < region.cuts.size(); ++i) {
+        const IndexHalfSpace& h = region.cuts[i];
         double a = 0;
-        Affine b;
+        Affine value{-h.d, 0, 0};  // m.q0 - d
         for (int k = 0; k < 3; ++k) {
             a += h.m[k] * r.dir[k];
-            b.c += h.m[k] * r.q0[k].c, b.x += h.m[k] * r.q0[k].x, b.y += h.m[k] * r.q0[k].y;
+            value.c += h.m[k] * r.q0[k].c, value.x += h.m[k] * r.q0[k].x, value.y += h.m[k] * r.q0[k].y;
         }
-        Affine value{b.c - h.d, b.x, b.y};
-        r.cut_value.push_back(value);
-        r.cut_entering.push_back(a < 0 ? 1 : (a > 0 ? -1 : 0));
-        // m.(q0 + t dir) = d at t = (d - m.q0) / a.
-        r.cut_t.push_back(a != 0 ? Affine{-value.c / a, -value.x / a, -value.y / a} : Affine{});
+        if (a == 0) {
+            r.cut_outside.push_back(value);
+            continue;
+        }
+        // m.(q0 + t dir) = d at t = -(m.q0 - d) / a; a < 0: the ray enters the half-space there.
+        const Affine t = scaled(value, -1 / a, 0);
+        if (a < 0) {
+            r.cut_enter.push_back(t);
+            r.enter_cut.push_back(int(i));
+        } else {
+            r.cut_leave.push_back(t);
+        }
     }
+    capRectangle(region, cam, r);
     return r;
 }
 
@@ -177,36 +220,23 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
 // point lies in material; -1 otherwise.
 template <class T>
 int capAt(const CapRays& r, const CapSamples& s, const T* data, double x, double y) {
-    double enter = -std::numeric_limits<double>::infinity(), leave = std::numeric_limits<double>::infinity();
-    double q0[3];
-    for (int k = 0; k < 3; ++k) {
-        q0[k] = r.q0[k].at(x, y);
-        const double top = double(s.dims[k] - 1);
-        if (r.dir[k] == 0) {
-            if (q0[k] < 0 || q0[k] > top) return -1;
-            continue;
-        }
-        const double t1 = -q0[k] / r.dir[k], t2 = (top - q0[k]) / r.dir[k];
-        enter = std::max(enter, std::min(t1, t2));
-        leave = std::min(leave, std::max(t1, t2));
-    }
+    for (const Affine& a : r.box_outside)
+        if (a.at(x, y) > 0) return -1;
+    for (const Affine& a : r.cut_outside)
+        if (a.at(x, y) > 0) return -1;
+    double enter = -HUGE_VAL, leave = HUGE_VAL;
+    for (const Affine& a : r.box_enter) enter = std::max(enter, a.at(x, y));
+    for (const Affine& a : r.box_leave) leave = std::min(leave, a.at(x, y));
+    for (const Affine& a : r.cut_leave) leave = std::min(leave, a.at(x, y));
     int best = -1;
     double best_t = enter;
-    for (size_t k = 0; k < r.cut_t.size(); ++k) {
-        if (r.cut_entering[k] == 0) {
-            if (r.cut_value[k].at(x, y) > 0) return -1;
-            continue;
-        }
-        const double t = r.cut_t[k].at(x, y);
-        if (r.cut_entering[k] < 0) {
-            leave = std::min(leave, t);
-        } else if (t > best_t) {
-            best_t = t;
-            best = int(k);
-        }
+    for (size_t i = 0; i < r.cut_enter.size(); ++i) {
+        const double t = r.cut_enter[i].at(x, y);
+        if (t > best_t) best_t = t, best = r.enter_cut[i];
     }
     if (best < 0 || best_t > leave) return -1;
-    const double q[3] = {q0[0] + best_t * r.dir[0], q0[1] + best_t * r.dir[1], q0[2] + best_t * r.dir[2]};
+    const double q[3] = {r.q0[0].at(x, y) + best_t * r.dir[0], r.q0[1].at(x, y) + best_t * r.dir[1],
+                         r.q0[2].at(x, y) + best_t * r.dir[2]};
     return trilinearAt(data, s.dims, q) > s.iso ? best : -1;
 }
 
@@ -234,8 +264,8 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapRays& rays, const CapSamp
     const T* data = static_cast<const T*>(s.data);
     uint64_t changed = 0;
     uint32_t masks[Cutaway::kMaxPlanes + 6];
-    for (int row = row0; row < row1; ++row)
-        for (int col = 0; col < target.width; ++col) {
+    for (int row = std::max(row0, rays.row0); row < std::min(row1, rays.row1 + 1); ++row)
+        for (int col = rays.col0; col <= rays.col1; ++col) {
             bool any = false;
             std::fill(masks, masks + region.cuts.size(), 0u);
             for (int j = 0; j < 4; ++j)
@@ -253,11 +283,10 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapRays& rays, const CapSamp
 
 }  // namespace
 
-uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const std::array<double, 3>& spacing,
-                  const CapSamples& samples, int row0, int row1, const CapTarget& target,
+uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const CapSamples& samples, int row0, int row1, const CapTarget& target,
                   std::vector<PixelEvent>* events) {
     if (!region.cap || region.cuts.empty() || row0 >= row1) return 0;
-    const CapRays rays = capRays(region, cam, spacing);
+    const CapRays rays = capRays(region, cam);
     return visitScalar(samples.type, [&](auto tag) {
         using T = typename decltype(tag)::type;
         return drawCapsOf<T>(region, rays, samples, row0, row1, target, events);

@@ -53,6 +53,8 @@ struct KeptRegion {
     std::vector<IndexHalfSpace> cuts;
     std::array<size_t, 3> dims{};     // of the whole volume
     std::array<double, 3> spacing{};  // world units per index step
+    // The index box holding the kept region: the crop box, else the volume's [0, dims - 1].
+    std::array<double, 3> box_lo{}, box_hi{};
     bool cap = false;
     std::vector<uint32_t> cap_colors;  // with cap: the packed colour of each cut's face
     bool empty() const { return cuts.empty(); }
@@ -148,8 +150,7 @@ struct CapTarget {
 // Covers the sub-samples of rows [row0, row1) whose ray enters the kept region through a cut face
 // in material, with that face's colour; the rows' masks must be empty. Returns the pixels changed;
 // each change (pixel, colour, mask) is appended to events when given.
-uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const std::array<double, 3>& spacing,
-                  const CapSamples& samples, int row0, int row1, const CapTarget& target,
-                  std::vector<PixelEvent>* events);
+uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const CapSamples& samples, int row0, int row1,
+                  const CapTarget& target, std::vector<PixelEvent>* events);
 
 }  // namespace isoplane
