@@ -61,8 +61,16 @@ public:
             }
             const float rho = d.rho;
             const uint32_t e = d.entry;
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v,
-                                               [&] { return normals_.fragmentColor(w, e, &shape, rho); });
+            auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho); };
+            if (t_.cut && w.cut) {
+                c_.cells_cut += w.own;
+                const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
+                                                 w.z + t_.global_origin[2]};
+                const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
+                c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
+                continue;
+            }
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
         }
     }
 
@@ -73,10 +81,11 @@ private:
     // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
     // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
     // sub-sample follows no pattern a branch predictor learns, and about two in three of the
-    // pixels tested gain none. Returns whether a pixel changed.
+    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). Returns
+    // whether a pixel changed.
     template <class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
-                       float fv, ColorOf&& colorOf) {
+                       float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
         // Locals: the pixel stores below may alias anything read through a member. Without a
@@ -91,6 +100,7 @@ private:
         int n = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
             const int64_t p = first + rr * W + cc;
+            if (cut) m &= cut->mask(rr, cc);
             const uint32_t add = m & ~uint32_t(coverage[p]);
             pixel[n] = uint32_t(p), added[n] = add, fin_pixel[n] = uint32_t(fin_first + rr * fs + cc * fin_col);
             n += add != 0;
