@@ -34,6 +34,7 @@ struct PixelEvent;        // render/partial_image.h
 enum class CompositeMode : uint8_t {
     Add = 0,       // the paper's 'add' over the cell's whole projection (sections 4.3, 4.4)
     Coverage = 1,  // 4 x 4 sub-sample masks of the fragment's polygon, united (render/coverage.h)
+    Over = 2,      // translucent layers composited per sub-sample front to back (render/ops/over.h)
 };
 // Where a fragment's shading normal comes from.
 enum class NormalSource : uint8_t {
@@ -44,7 +45,7 @@ enum class NormalSource : uint8_t {
                    // (render/central_gradient.h): smooth across cells, like VTK's normals
 };
 // The operators' names (render/ops/operators.h lists them; defined in render/ops/registry.cpp).
-const char* compositeModeName(CompositeMode m);  // "add", "coverage"
+const char* compositeModeName(CompositeMode m);  // "add", "coverage", "over"
 const char* normalSourceName(NormalSource n);    // "table", "gradient", "central"
 bool parseCompositeMode(const std::string& name, CompositeMode* out);
 bool parseNormalSource(const std::string& name, NormalSource* out);

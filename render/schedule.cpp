@@ -22,6 +22,32 @@ StraddlingBlocks findStraddling(const MinMaxBlocks& mb, double iso) {
     return out;
 }
 
+StraddlingBlocks findStraddlingAny(const MinMaxBlocks& mb, const std::vector<double>& isos) {
+    StraddlingBlocks out;
+    out.iso = isos.empty() ? 0.0 : isos[0];
+    const size_t nbx = mb.blocks[0], rows = mb.blocks[1] * mb.blocks[2];
+    out.row_start.reserve(rows + 1);
+    out.row_start.push_back(0);
+    for (size_t row = 0; row < rows; ++row) {
+        for (size_t bx = 0; bx < nbx; ++bx)
+            if (std::any_of(isos.begin(), isos.end(), [&](double iso) { return mb.straddles(bx + nbx * row, iso); }))
+                out.bx.push_back(uint32_t(bx));
+        out.row_start.push_back(uint32_t(out.bx.size()));
+    }
+    return out;
+}
+
+std::vector<uint32_t> straddledLayers(const MinMaxBlocks& mb, const std::vector<BlockVisit>& visits,
+                                      const std::vector<double>& isos) {
+    std::vector<uint32_t> out(visits.size(), 0);
+    for (size_t k = 0; k < visits.size(); ++k) {
+        const BlockVisit& v = visits[k];
+        const size_t i = v.bx + mb.blocks[0] * (v.by + mb.blocks[1] * size_t(v.bz));
+        for (size_t L = 0; L < isos.size() && L < 32; ++L) out[k] |= uint32_t(mb.straddles(i, isos[L])) << L;
+    }
+    return out;
+}
+
 std::vector<BlockVisit> orderBlocks(const MinMaxBlocks& mb, const CellProjection& P, const GridOrder& order,
                                     const StraddlingBlocks* straddling, const std::array<size_t, 3>& first_cell) {
     std::vector<BlockVisit> out;

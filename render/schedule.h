@@ -22,6 +22,11 @@ struct StraddlingBlocks {
     std::vector<uint32_t> row_start;  // nby*nbz + 1 offsets into bx
 };
 StraddlingBlocks findStraddling(const MinMaxBlocks& blocks, double iso);
+// The blocks that straddle any of isos (a scene of several layers), in the same form; iso is the first.
+StraddlingBlocks findStraddlingAny(const MinMaxBlocks& blocks, const std::vector<double>& isos);
+// For each of visits, bit L set when the block straddles isos[L] (at most 32 isovalues).
+std::vector<uint32_t> straddledLayers(const MinMaxBlocks& blocks, const std::vector<BlockVisit>& visits,
+                                      const std::vector<double>& isos);
 
 // The blocks in the camera's visibility order (visibilityOrder, render/camera/camera.h): every
 // block, or only the straddling ones when straddling is given. A block's rectangle is the

@@ -47,6 +47,8 @@ struct BlockVisit {
 };
 
 constexpr size_t kControlStride = 16;  // block visits between two looks at Traversal::cancel
+// The most layers of a scene (RenderOptions::surfaces) the traversal draws.
+constexpr int kMaxSurfaceLayers = 16;
 
 struct Traversal {
     std::array<size_t, 3> dims{};
@@ -105,6 +107,19 @@ struct Traversal {
     bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back
+    // Layers (CompositeMode::Over, render/cpu/composite_over.h): this traversal draws layer
+    // layer_index of layer_count, numbered by ascending isovalue. coverage then holds layer_count
+    // sub-sample masks per pixel (pixel p's at p * layer_count), each the sub-samples that layer
+    // covered; layer_opacity[L] is layer L's opacity (nullptr: every layer opaque), bit L of
+    // opaque_layers set when it is 1.
+    int layer_index = 0, layer_count = 1;
+    const float* layer_opacity = nullptr;
+    uint32_t opaque_layers = 1;
+    // A scene of several layers, on its first layer's traversal: every layer's traversal (this one
+    // first; they differ in the isovalue, its quantization, intensity table and shading), and for
+    // each block of blocks (the blocks straddling any layer) bit L set when it straddles layer L.
+    std::vector<Traversal*> layers;
+    std::vector<uint32_t> block_layers;
     // The surface cells of this isovalue, table and quantization (surface_cells.h), read instead
     // of the samples; nullptr: the samples are scanned. Not with refinement, which reads the
     // samples of each refined cell.

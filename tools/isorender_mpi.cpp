@@ -135,6 +135,9 @@ int parseOn(int argc, char** argv, Command& c, bool speak) {
         if (!c.shared.surfaces.empty() || !c.shared.cut.empty() || c.shared.view.perspective)
             throw cli::UsageError("--surface, --clip, --crop and --eye are isorender's: isorender-mpi draws one opaque "
                                   "surface of the whole volume with the orthographic camera");
+        // A part behind does not know the transmittance in front of it (render/ops/over.h).
+        if (c.opt.composite == CompositeMode::Over)
+            throw cli::UsageError("--composite over does not combine across processes: use coverage or add");
         return -1;
     } catch (const cli::UsageError& e) {
         if (speak) std::fprintf(stderr, "isorender-mpi: %s (see isorender-mpi --help)\n", e.what());

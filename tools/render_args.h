@@ -99,7 +99,7 @@ inline const std::vector<OptionDecl<RenderOptions>>& rendererOptionDecls() {
          [](RenderOptions& opt, Str o, Str v) { opt.quant = parseName(o, "mode", v, kQuantModeCount, quantModeName); }},
         {"--composite", "C", nameList(kCompositeModeCount, compositeModeName) +
          ": the paper's 'add' over the cell's\nprojection (section 4.4), or coverage (default: 4x4 sub-sample "
-         "masks of each\nfragment's polygon, united)", "composite",
+         "masks of each\nfragment's polygon, united),\nor over (translucent --surface layers, per sub-sample)", "composite",
          [](RenderOptions& opt, Str o, Str v) {
              opt.composite = parseName(o, "operator", v, kCompositeModeCount, compositeModeName);
          }},

@@ -6,6 +6,7 @@
 
 #include "render/cpu/band.h"
 #include "render/cpu/band_loop.h"
+#include "render/cpu/layered_band_loop.h"
 #include "render/cpu/surface_collection.h"
 
 namespace isoplane {
@@ -13,6 +14,10 @@ namespace isoplane {
 template <class T, bool kCellQuant>
 void traverseBandOf(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                     std::vector<PixelEvent>* log) {
+    if (!t.layers.empty()) {  // several layers: one loop over all of them
+        LayeredBandLoop<T, kCellQuant>(t, row0, row1, image, counters, log).run();
+        return;
+    }
     // One band loop per operator of the list (render/ops/operators.h).
     visitOperator(t.composite, [&](auto op) {
         using Op = typename decltype(op)::type;

@@ -14,6 +14,7 @@
 
 #include "render/cpu/composite_add.h"
 #include "render/cpu/composite_coverage.h"
+#include "render/cpu/composite_over.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/kept_cells.h"
 #include "render/cpu/occlusion.h"

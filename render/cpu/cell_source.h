@@ -67,7 +67,8 @@ BlockScan<T> makeGridScan(const Traversal& t, const T* data, const BlockVisit& b
     s.data = data;
     s.end = data + s.XY * t.dims[2];
     s.keep_values = t.normals != NormalSource::Table || drawsPolygons(t.composite);
-    s.keep_position = t.normals == NormalSource::Central;
+    // Layers merge their cells by position (render/cpu/layered_band_loop.h).
+    s.keep_position = t.normals == NormalSource::Central || t.composite == CompositeMode::Over;
     s.separate_values = t.values != nullptr;
     s.cell_lut = t.cell_lut;
     const std::array<size_t, 3>& co = t.cell_origin;

@@ -67,7 +67,10 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     if (t.clear_image && hi > lo)
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
-    if (t.coverage && hi > lo) std::memset(t.coverage + size_t(lo) * size_t(image.width), 0, size_t(hi - lo) * size_t(image.width) * 2);
+    if (t.coverage && hi > lo) {
+        const size_t row_masks = size_t(image.width) * size_t(t.layer_count);
+        std::memset(t.coverage + size_t(lo) * row_masks, 0, size_t(hi - lo) * row_masks * 2);
+    }
     if (t.surface_cells) {
         traverseKeptBand(t, row0, row1, image, counters, log);
     } else {

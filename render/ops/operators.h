@@ -10,11 +10,13 @@
 
 #include "render/ops/add.h"
 #include "render/ops/coverage.h"
+#include "render/ops/over.h"
 
 // X(Op) for each operator type Op, in CompositeMode order.
 #define ISOPLANE_COMPOSITE_OPERATORS(X) \
     X(AddOperator)                      \
-    X(CoverageOperator)
+    X(CoverageOperator)                 \
+    X(OverOperator)
 
 namespace isoplane {
 

@@ -95,7 +95,7 @@ RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, cons
     if (std::isnan(opt.refine)) return p;
     if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
         throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
-    if (!view.coverage()) throw Error("Refinement needs coverage compositing (--composite coverage).");
+    if (view.composite != CompositeMode::Coverage) throw Error("Refinement needs coverage compositing (--composite coverage).");
     if (!table.entryErrors() || table.entryErrorStride() < 3)
         throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
                     "add it with tableerror TABLE --write OUT.");
@@ -159,7 +159,6 @@ FramePlan planFrame(const FrameInputs& in) {
     const Volume& volume = *in.volume;
     const MinMaxBlocks& mb = *in.blocks;
     const TableInfo& info = in.table->info();
-    if (!in.options->surfaces.empty()) throw Error("The renderer does not draw layered surfaces.");
     if (!in.options->cut.empty()) throw Error("The renderer does not draw cut-aways.");
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);

@@ -78,7 +78,8 @@ struct ViewPlan {
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;                // skip and occlusion
     bool audit_occlusion = false;
-    bool coverage() const { return composite == CompositeMode::Coverage; }
+    // Fragments are the cell's polygon with sub-sample masks (coverage and 'over').
+    bool coverage() const { return composite == CompositeMode::Coverage || composite == CompositeMode::Over; }
 };
 // full_dims: the whole volume's dims (a part is drawn with the whole volume's camera). Throws
 // isoplane::Error for a bad view (makeCamera) or a footprint over 16 x 16 pixels.

@@ -231,7 +231,7 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
         kept.reset();
         kept = std::make_unique<SurfaceCells>();
         kept->key = key;
-        kept->has_offset = opt.composite == CompositeMode::Coverage;
+        kept->has_offset = opt.composite == CompositeMode::Coverage || opt.composite == CompositeMode::Over;
         kept->has_normal = opt.normals != NormalSource::Table;
         kept->blocks_per_axis = mb.blocks;
         kept->block_index.assign(mb.count(), -1);
@@ -252,10 +252,157 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
     t.surface_cells = kept.get();
 }
 
+// A scene of several layers (RenderOptions::surfaces): what one layer's traversal reads, built as
+// a frame of its own isovalue (plan, samples, intensity table and shading in its colour), beside
+// the buffers every layer shares.
+struct LayerFrame {
+    RenderOptions opt, stored;
+    StraddlingBlocks straddling;
+    FramePlan plan;
+    FrameResources res;
+    std::vector<uint8_t> quantized;
+    std::unique_ptr<CellQuantLut> cell_lut;
+    std::unique_ptr<IntensityTable> intensity;
+    std::unique_ptr<NormalShading> normal_shading;
+    Traversal t;
+};
+
+// The renderer's state a layered frame reads and the buffers it fills.
+struct LayeredScene {
+    const Volume& volume;
+    const MinMaxBlocks& mb;
+    const VolumePart* part;
+    const Table& table;
+    const RenderOptions& opt;
+    int threads;
+    std::vector<uint8_t, HugePageAllocator<uint8_t>>& finished;
+    std::vector<uint16_t, HugePageAllocator<uint16_t>>& coverage;
+};
+
+// Refuses what a layered scene cannot be drawn with.
+void checkSurfaces(const RenderOptions& opt) {
+    if (!std::isnan(opt.iso)) throw Error("--iso and --surface exclude each other: give the isovalues as --surface layers.");
+    if (opt.surfaces.size() > size_t(kMaxSurfaceLayers))
+        throw Error("at most " + std::to_string(kMaxSurfaceLayers) + " --surface layers, got " +
+                    std::to_string(opt.surfaces.size()));
+    for (const SurfaceLayer& layer : opt.surfaces) {
+        if (!std::isfinite(layer.iso)) throw Error("a --surface isovalue must be a finite number");
+        if (!(layer.opacity > 0 && layer.opacity <= 1)) throw Error("a --surface opacity must lie in (0, 1]");
+        for (double c : layer.color)
+            if (!(c >= 0 && c <= 1)) throw Error("--surface colour components must lie in 0..1");
+    }
+}
+
+// One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
+bool isOneOpaqueSurface(const RenderOptions& opt) { return opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1; }
+RenderOptions asSingleSurface(const RenderOptions& opt) {
+    RenderOptions one = opt;
+    one.iso = opt.surfaces[0].iso;
+    one.lighting.surface = opt.surfaces[0].color;
+    one.surfaces.clear();
+    return one;
+}
+
+// Layer frame f for layer (of the scene's options), planned as a frame of its own with 'over'.
+void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image,
+               std::atomic<uint64_t>* touched, LayerFrame& f) {
+    f.opt = s.opt;
+    f.opt.surfaces.clear();
+    f.opt.iso = layer.iso;
+    f.opt.lighting.surface = layer.color;
+    f.opt.composite = CompositeMode::Over;
+    f.stored = inStoredUnits(s.volume, f.opt);
+    if (s.opt.skip) f.straddling = findStraddling(s.mb, f.stored.iso);
+    FrameInputs in;
+    in.volume = &s.volume, in.blocks = &s.mb, in.part = s.part, in.table = &s.table;
+    in.options = &f.opt, in.stored = &f.stored, in.iso = f.stored.iso, in.threads = s.threads;
+    in.straddling = s.opt.skip ? &f.straddling : nullptr;
+    in.image_capacity = image.rgba.capacity();
+    f.plan = planFrame(in);
+    f.res.control = s.opt.control;
+    prepareSamples(f.plan.quantization, f.plan.grid, s.volume, f.quantized, f.cell_lut, f.res);
+    prepareShading(f.plan, s.table, f.opt.lighting, f.intensity, f.normal_shading, f.res);
+    f.res.entries_touched = touched;
+}
+
+// The layers' traversals filled, sharing the image's buffers; the first one's holds the blocks
+// straddling any layer and the list of layers. Returns the bands.
+BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFrame>>& frames,
+                    const std::vector<float>& opacity, Image& image) {
+    const int n = int(frames.size());
+    std::vector<double> isos;
+    uint32_t opaque = 0;
+    for (int L = 0; L < n; ++L) {
+        isos.push_back(frames[size_t(L)]->stored.iso);
+        opaque |= uint32_t(opacity[size_t(L)] == 1.0f) << L;
+    }
+    FramePlan& first = frames[0]->plan;
+    const StraddlingBlocks any = findStraddlingAny(s.mb, isos);
+    std::vector<BlockVisit> blocks = planBlocks(s.mb, first.view, first.grid, s.opt.skip ? &any : nullptr);
+    std::vector<uint32_t> block_layers =
+        s.opt.skip ? straddledLayers(s.mb, blocks, isos) : std::vector<uint32_t>(blocks.size(), (1u << n) - 1);
+    const BandPlan bands = planBands(blocks, first.view.camera.height, s.threads, s.opt.audit_occlusion);
+    BufferPlan buffers = first.buffers;
+    buffers.coverage_masks *= size_t(n);
+    prepareBuffers(buffers, first.view.camera, image, s.finished, s.coverage, frames[0]->res);
+    for (int L = 0; L < n; ++L) {
+        LayerFrame& f = *frames[size_t(L)];
+        f.res.finished = frames[0]->res.finished, f.res.coverage = frames[0]->res.coverage;
+        fillTraversal(f.t, f.plan, f.res);
+        f.t.clear_image = buffers.reuse_image;
+        f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
+        frames[0]->t.layers.push_back(&f.t);
+    }
+    frames[0]->t.blocks = std::move(blocks);
+    frames[0]->t.block_layers = std::move(block_layers);
+    return bands;
+}
+
+// Renders the scene's layers (checkSurfaces passed, several or translucent) in one pass into
+// image, the statistics into st and then *stats_out (when given), the render timed from t_start.
+void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<PixelEvent>>* events,
+                  std::chrono::steady_clock::time_point t_start, RenderStats& st, RenderStats* stats_out) {
+    if (s.opt.composite != CompositeMode::Coverage && s.opt.composite != CompositeMode::Over)
+        throw Error("translucent or several --surface layers need --composite coverage or over, not " +
+                    std::string(compositeModeName(s.opt.composite)));
+    if (!std::isnan(s.opt.refine)) throw Error("--refine does not apply to translucent or several --surface layers");
+    std::vector<SurfaceLayer> layers = s.opt.surfaces;
+    std::stable_sort(layers.begin(), layers.end(), [](const SurfaceLayer& a, const SurfaceLayer& b) { return a.iso < b.iso; });
+    const TableInfo& info = s.table.info();
+    const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
+    std::vector<std::unique_ptr<LayerFrame>> frames;
+    std::vector<float> opacity;
+    for (const SurfaceLayer& layer : layers) {
+        frames.push_back(std::make_unique<LayerFrame>());
+        planLayer(s, layer, image, touched.get(), *frames.back());
+        opacity.push_back(float(layer.opacity));
+    }
+    const BandPlan bands = fillLayers(s, frames, opacity, image);
+    Traversal& t = frames[0]->t;
+    st.iso = layers[0].iso;
+    st.intensity_reused = frames[0]->res.intensity_reused;
+    if (s.opt.control) s.opt.control->blocks_total.store(uint64_t(bands.bands) * t.blocks.size());
+    std::vector<BandCounters> counters = traverseBands(t, bands, image, events, st);
+    if (t.cancelled()) throw RenderCancelled();
+    for (const auto& f : frames) {
+        if (f->t.missing.load()) throwMissingEntry(f->t, info, s.opt);
+        st.table_answers_nonfinite += f->t.answers_nonfinite.load();
+        st.table_answers_contradicting += f->t.answers_contradicting.load();
+    }
+    addBandCounters(counters, s.opt.audit_occlusion, &st);
+    FramePlan& first = frames[0]->plan;
+    first.bands = bands;
+    addFrameFigures(s.mb, first, t.blocks.size(), info, *t.intensity, s.opt.skip, st);
+    st.render_s = secondsSince(t_start);
+    if (stats_out) *stats_out = st;
+}
+
 }  // namespace
 
 void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out,
                       std::vector<std::vector<PixelEvent>>* events) {
+    if (!opt.surfaces.empty()) checkSurfaces(opt);
+    if (isOneOpaqueSurface(opt)) return render(table, asSingleSurface(opt), image, stats_out, events);
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();
     RenderStats st;
@@ -277,6 +424,9 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
         if (opt.control->cancel.load(std::memory_order_relaxed)) throw RenderCancelled();
     }
 
+    if (!opt.surfaces.empty())
+        return renderLayers({volume_, mb, has_part_ ? &part_ : nullptr, table, opt, threads, finished_, coverage_}, image,
+                            events, t_start, st, stats_out);
     // The plan (grid, quantization, view, refinement, blocks, bands, buffers), from the straddling
     // blocks of iso (found once for every view of iso).
     t0 = Clock::now();
@@ -318,7 +468,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
     counters.push_back(entry_counters);
     const Camera& cam = plan.view.camera;
-    if (plan.view.coverage()) {
+    if (plan.view.composite == CompositeMode::Coverage) {
         const auto t_resolve = Clock::now();
         st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
         st.resolve_s = secondsSince(t_resolve);

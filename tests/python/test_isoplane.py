@@ -191,7 +191,7 @@ def test_volume_errors(tmp_path):
     with pytest.raises(ValueError, match="view"):
         isoplane.render("builtin:sphere:16", 127.5, view=(1, 2, 3))
     with pytest.raises(ValueError, match="composite"):
-        isoplane.render("builtin:sphere:16", 127.5, composite="over")
+        isoplane.render("builtin:sphere:16", 127.5, composite="max")
     with pytest.raises(ValueError, match="paper"):
         isoplane.render("builtin:sphere:16", 127.5, paper=True, normals="central")
 
@@ -443,3 +443,18 @@ def test_table_cache_settings_and_refusals(tmp_path):
             isoplane.set_table_cache(folder="relative/cache")
     finally:
         isoplane.reset_table_cache()
+
+
+@needs_tools
+def test_surfaces_draw_translucent_layers_as_isorender_does(tmp_path):
+    # Nested spheres: the outer layer at opacity 0.5 over the inner, opaque one.
+    layers = [(60, 0.5, (0.9, 0.3, 0.2)), 127.5]
+    image = isoplane.render("builtin:sphere:48", surfaces=layers)
+    raw = tmp_path / "layers.rgba"
+    tool("isorender", "builtin:sphere:48", "--surface", "60,0.5,0.9,0.3,0.2", "--surface", "127.5", "--raw-out", raw)
+    assert_bit_identical(image, read_raw_rgba(raw))
+    assert image[..., 3].max() == 1.0 and 0.49 < image[..., 3][image[..., 3] < 1].max() < 1
+    # One opaque layer is the plain isosurface bit for bit.
+    assert_bit_identical(isoplane.render("builtin:sphere:48", surfaces=[127.5]), isoplane.render("builtin:sphere:48", 127.5))
+    with pytest.raises(isoplane.Error, match="--iso and --surface"):
+        isoplane.render("builtin:sphere:48", 127.5, surfaces=layers)

@@ -44,7 +44,7 @@ BAD_VALUES = [
     ("threads", 300, ["--threads", "300"]),
     ("threads", -2, ["--threads", "-2"]),
     ("frame", "circle", ["--frame", "circle"]),
-    ("composite", "over", ["--composite", "over"]),
+    ("composite", "max", ["--composite", "max"]),
     ("normals", "flat", ["--normals", "flat"]),
     ("quant", "none", ["--quant", "none"]),
     ("method", "marching", ["--method", "marching"]),

@@ -13,6 +13,7 @@
 
 #include "render/ops/add.h"
 #include "render/ops/coverage.h"
+#include "render/ops/over.h"
 #include "render/ops/operator.h"
 #include "render/partial_image.h"
 #include "tests/render/ops/over_operator.h"
@@ -31,15 +32,15 @@ uint32_t randomColor(std::mt19937& rng) { return uint32_t(rng()) & 0xffffffu; }
 
 TEST_CASE("the registry has one row per composite mode, named as the command lines name it") {
     const std::vector<CompositeOperator>& rows = compositeOperators();
-    REQUIRE(rows.size() == 2);
+    REQUIRE(rows.size() == 3);
     std::set<std::string> names;
-    for (CompositeMode mode : {CompositeMode::Add, CompositeMode::Coverage}) {
+    for (CompositeMode mode : {CompositeMode::Add, CompositeMode::Coverage, CompositeMode::Over}) {
         const CompositeOperator& op = compositeOperator(mode);
         CHECK(op.mode == mode);
         CHECK(std::string(op.name) == compositeModeName(mode));
         names.insert(op.name);
     }
-    CHECK(names.size() == 2);
+    CHECK(names.size() == 3);
     CHECK(!compositeOperator(CompositeMode::Add).keeps_masks);
     CHECK(!compositeOperator(CompositeMode::Add).resolves);
     CHECK(compositeOperator(CompositeMode::Coverage).keeps_masks);
@@ -50,6 +51,7 @@ TEST_CASE("the registry has one row per composite mode, named as the command lin
 TEST_CASE("each mode's operator type is the one its row describes") {
     static_assert(std::is_same<OperatorOf<CompositeMode::Add>::type, AddOperator>::value, "add");
     static_assert(std::is_same<OperatorOf<CompositeMode::Coverage>::type, CoverageOperator>::value, "coverage");
+    static_assert(std::is_same<OperatorOf<CompositeMode::Over>::type, isoplane::OverOperator>::value, "over");
     CHECK(std::string(compositeOperator(CompositeMode::Add).name) == OperatorOf<CompositeMode::Add>::type::kName);
     CHECK(std::string(compositeOperator(CompositeMode::Coverage).name) ==
           OperatorOf<CompositeMode::Coverage>::type::kName);

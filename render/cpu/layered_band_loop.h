@@ -1,0 +1,131 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The band loop of a scene of several layers (Traversal::layers, CompositeMode::Over): the band
+// loop of render/cpu/band_loop.h with one volume scan, entry resolver and composite step per layer
+// (each reading its layer's traversal: isovalue, quantization, intensity table, shading), so that
+// the cells of every layer are drawn in one front-to-back pass. For each block in visibility order
+// (the blocks straddling any layer) each layer whose isovalue the block straddles gathers its
+// surface cells; the layers' lists, each in traversal order, are merged into that order, and a cell
+// that straddles several isovalues is drawn layer by layer in ascending isovalue: a drawn fragment
+// faces the eye, so the values rise along the view through it and the lower isovalue is crossed
+// first. Every pixel thus receives the same fragments in the same sequence whatever the skipping
+// and threads. Internal to the renderer.
+#pragma once
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "render/cpu/composite_over.h"
+#include "render/cpu/entries.h"
+#include "render/cpu/occlusion.h"
+#include "render/cpu/volume_scan.h"
+
+namespace isoplane {
+
+template <class T, bool kCellQuant>
+class LayeredBandLoop {
+public:
+    // Draws rows [row0, row1) of image from every layer of t.layers (see traverseBand).
+    LayeredBandLoop(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
+                    std::vector<PixelEvent>* log)
+        : t_(t) {
+        for (Traversal* layer : t.layers) layers_.push_back(std::make_unique<Layer>(*layer, row0, row1, image, counters, log));
+    }
+
+    void run() {
+        Layer& first = *layers_.front();
+        const BandContext& ctx = first.ctx;
+        for (size_t visit = 0; visit < t_.blocks.size(); ++visit) {
+            if (visit % kControlStride == kControlStride - 1 && stopRequested()) break;
+            const BlockVisit& b = t_.blocks[visit];
+            const int r0 = std::max(b.row0, ctx.band_lo), r1 = std::min(b.row1, ctx.band_hi - 1);
+            const int c0 = std::max(b.col0, 0), c1 = std::min(b.col1, ctx.W - 1);
+            if (r0 > r1 || c0 > c1) continue;
+            const int owner_row = std::clamp(b.row0, 0, ctx.H - 1);
+            const bool owner = owner_row >= ctx.band_lo && owner_row < ctx.band_hi;
+            if (ctx.occlusion && rectFinished(ctx.fin_map, t_.finished_stride, r0, r1, c0, c1)) {
+                ctx.c.blocks_occluded += owner;
+                continue;
+            }
+            gatherLayers(b, t_.block_layers[visit], owner);
+            mergeAndComposite();
+        }
+        if (t_.blocks_done) t_.blocks_done->fetch_add(t_.blocks.size() % kControlStride, std::memory_order_relaxed);
+        for (const auto& layer : layers_) {
+            ctx.c.surface_cells += layer->counts.surface_cells;
+            ctx.c.cells_occluded += layer->counts.cells_occluded;
+        }
+    }
+
+private:
+    // One layer's units over its own traversal, and its share of the block being drawn.
+    struct Layer {
+        Layer(Traversal& t, int row0, int row1, Image& image, BandCounters& counters, std::vector<PixelEvent>* log)
+            : ctx(t, row0, row1, image, counters, log), data(static_cast<const T*>(t.data)),
+              separate(separateSamples(t.values_type)), source(ctx), composite(ctx, data), work(kWorkCells) {}
+        BandContext ctx;
+        const T* const data;
+        const SeparateSamples separate;
+        VolumeScanSource<T, kCellQuant, OverOperator> source;
+        OverComposite<T> composite;
+        std::vector<CellWork> work;
+        int count = 0;
+        ScanCounts counts;
+    };
+
+    // Each layer of mask (bit L: layer L) gathers block b's surface cells and refreshes their entries.
+    void gatherLayers(const BlockVisit& b, uint32_t mask, bool owner) {
+        bool counted = false;
+        for (size_t L = 0; L < layers_.size(); ++L) {
+            Layer& layer = *layers_[L];
+            layer.count = 0;
+            if (!(mask >> L & 1u)) continue;
+            const BlockScan<T> s = makeBlockScan(layer.ctx, layer.data, layer.separate, layer.work.data(), b);
+            if (owner && !counted) {
+                layer.ctx.c.cells_visited += uint64_t(s.nx) * s.ny * s.nz;
+                ++layer.ctx.c.blocks_visited;
+                counted = true;
+            }
+            layer.count = layer.source.gather(s, layer.counts);
+            layer.composite.entries().refreshStaleEntries(layer.work.data(), layer.count);
+        }
+    }
+
+    // Whether cell a comes before cell b in traversal order (z outer, then y, then x, each rising
+    // when d's component is >= 0).
+    bool before(const CellWork& a, const CellWork& b) const {
+        const std::array<double, 3>& d = t_.d;
+        if (a.z != b.z) return (d[2] >= 0) == (a.z < b.z);
+        if (a.y != b.y) return (d[1] >= 0) == (a.y < b.y);
+        if (a.x != b.x) return (d[0] >= 0) == (a.x < b.x);
+        return false;
+    }
+
+    // The layers' cells of the block drawn in traversal order, a cell's layers in ascending order.
+    void mergeAndComposite() {
+        std::array<int, kMaxSurfaceLayers> next{};
+        for (;;) {
+            int pick = -1;
+            for (size_t L = 0; L < layers_.size(); ++L) {
+                const Layer& layer = *layers_[L];
+                if (next[L] == layer.count) continue;
+                if (pick < 0 || before(layer.work[size_t(next[L])], layers_[size_t(pick)]->work[size_t(next[size_t(pick)])]))
+                    pick = int(L);
+            }
+            if (pick < 0) return;
+            Layer& layer = *layers_[size_t(pick)];
+            layer.composite.compositeCell(layer.work[size_t(next[size_t(pick)]++)]);
+        }
+    }
+
+    // Counts the last kControlStride visits as done; true when the render is to stop.
+    bool stopRequested() {
+        if (t_.blocks_done) t_.blocks_done->fetch_add(kControlStride, std::memory_order_relaxed);
+        return t_.cancelled();
+    }
+
+    Traversal& t_;
+    std::vector<std::unique_ptr<Layer>> layers_;
+};
+
+}  // namespace isoplane

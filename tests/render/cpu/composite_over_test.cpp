@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The 'over' composite step (render/cpu/composite_over.h) through the renderer: translucent
+// layers of the built-in sphere (nested spheres, the outer one translucent over the inner), each
+// pixel against the two opaque surfaces drawn alone, occlusion culling and thread counts that leave
+// the image unchanged, one opaque layer equal to --iso bit for bit, and the refusals.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "formats/volume/builtin.h"
+#include "render/ops/operator.h"
+#include "render/renderer.h"
+#include "tests/render/test_tables.h"
+
+using namespace isoplane;
+
+namespace {
+
+constexpr double kOuterIso = 60, kInnerIso = 127.5;
+
+bool sameBits(const Image& a, const Image& b) {
+    return a.rgba.size() == b.rgba.size() && std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
+}
+
+SurfaceLayer layer(double iso, double opacity, std::array<double, 3> color) {
+    SurfaceLayer l;
+    l.iso = iso, l.opacity = opacity, l.color = color;
+    return l;
+}
+
+RenderOptions view(int threads) {
+    RenderOptions o;
+    o.view.azimuth_deg = 30, o.view.elevation_deg = 20;
+    o.threads = threads;
+    return o;
+}
+
+// The outer sphere at opacity a (reddish) over the inner one (opaque, the default colour).
+RenderOptions nested(double a, int threads) {
+    RenderOptions o = view(threads);
+    o.surfaces = {layer(kInnerIso, 1, Lighting().surface), layer(kOuterIso, a, {0.9, 0.3, 0.2})};
+    return o;
+}
+
+// One opaque surface through the 'over' operator (no crack-closing resolve), in colour.
+Image single(Renderer& r, double iso, std::array<double, 3> color) {
+    RenderOptions o = view(2);
+    o.iso = iso;
+    o.composite = CompositeMode::Over;
+    o.lighting.surface = color;
+    return r.render(testTable(), o);
+}
+
+}  // namespace
+
+TEST_CASE("nested spheres: the translucent outer layer is 'over' the inner one, pixel by pixel", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(64);
+    Renderer r(vol);
+    const double a = 0.5;
+    const Image both = r.render(testTable(), nested(a, 2));
+    const Image outer = single(r, kOuterIso, {0.9, 0.3, 0.2});
+    const Image inner = single(r, kInnerIso, Lighting().surface);
+    REQUIRE(both.rgba.size() == outer.rgba.size());
+    REQUIRE(both.rgba.size() == inner.rgba.size());
+    // Where both surfaces cover a pixel wholly, each sub-sample sees a of the outer layer's colour
+    // and (1 - a) of the inner's: the pixel is a C_outer + (1 - a) C_inner, and opaque.
+    size_t checked = 0, outer_only = 0;
+    double worst = 0;
+    for (size_t p = 0; p < both.rgba.size(); p += 4) {
+        if (outer.rgba[p + 3] == 1.0f && inner.rgba[p + 3] == 1.0f) {
+            ++checked;
+            CHECK(both.rgba[p + 3] == 1.0f);
+            for (int c = 0; c < 3; ++c)
+                worst = std::max(worst, std::fabs(double(both.rgba[p + c]) -
+                                                  (a * outer.rgba[p + c] + (1 - a) * inner.rgba[p + c])));
+        } else if (outer.rgba[p + 3] == 1.0f && inner.rgba[p + 3] == 0.0f) {
+            // The rim of the outer sphere alone: translucent, alpha a.
+            ++outer_only;
+            CHECK(std::fabs(both.rgba[p + 3] - a) < 1e-6);
+            for (int c = 0; c < 3; ++c) CHECK(std::fabs(both.rgba[p + c] - a * outer.rgba[p + c]) < 1e-6);
+        }
+    }
+    INFO("pixels covered by both: " << checked << ", by the outer only: " << outer_only);
+    CHECK(checked > 1000);
+    CHECK(outer_only > 50);
+    CHECK(worst < 1e-5);
+}
+
+TEST_CASE("layers: occlusion culling and thread counts leave the image unchanged", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(64);
+    Renderer r(vol);
+    RenderStats culled_stats, plain_stats;
+    const Image culled = r.render(testTable(), nested(0.3, 1), &culled_stats);
+    RenderOptions plain = nested(0.3, 1);
+    plain.occlusion = false;
+    CHECK(sameBits(culled, r.render(testTable(), plain, &plain_stats)));
+    // The inner sphere is opaque: culling skips what lies behind it, and only that.
+    CHECK(culled_stats.cells_occluded + culled_stats.blocks_occluded > 0);
+    CHECK(plain_stats.cells_occluded + plain_stats.blocks_occluded == 0);
+    RenderOptions no_skip = nested(0.3, 1);
+    no_skip.skip = false;
+    CHECK(sameBits(culled, r.render(testTable(), no_skip)));
+    for (int threads : {2, 3, 7}) {
+        INFO("threads " << threads);
+        CHECK(sameBits(culled, r.render(testTable(), nested(0.3, threads))));
+    }
+}
+
+TEST_CASE("layers: translucent layers only never finish a pixel, so nothing is culled", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(48);
+    Renderer r(vol);
+    RenderOptions o = view(2);
+    o.surfaces = {layer(kOuterIso, 0.4, {0.2, 0.8, 0.3}), layer(kInnerIso, 0.6, {0.8, 0.8, 0.8})};
+    RenderStats st;
+    const Image im = r.render(testTable(), o, &st);
+    CHECK(st.cells_occluded + st.blocks_occluded == 0);
+    float most = 0;
+    for (size_t p = 3; p < im.rgba.size(); p += 4) most = std::max(most, im.rgba[p]);
+    // Two front-facing layers over a sub-sample: 1 - 0.6 * 0.4 at most.
+    CHECK(most > 0.7f);
+    CHECK(most <= 0.76f + 1e-6f);
+    // The layers' order in the list does not matter: they are drawn by ascending isovalue.
+    std::swap(o.surfaces[0], o.surfaces[1]);
+    CHECK(sameBits(im, r.render(testTable(), o)));
+}
+
+TEST_CASE("one opaque layer in the default colour is --iso bit for bit", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(48);
+    Renderer r(vol);
+    for (CompositeMode mode : {CompositeMode::Coverage, CompositeMode::Add}) {
+        RenderOptions iso = view(2), one = view(2);
+        iso.composite = one.composite = mode;
+        iso.iso = kInnerIso;
+        one.surfaces = {layer(kInnerIso, 1, Lighting().surface)};
+        CHECK(sameBits(r.render(testTable(), iso), r.render(testTable(), one)));
+    }
+}
+
+TEST_CASE("layers: bad scenes are refused with a message", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(32);
+    Renderer r(vol);
+    RenderOptions both = nested(0.5, 1);
+    both.iso = kInnerIso;
+    CHECK_THROWS_WITH(r.render(testTable(), both), Catch::Contains("--iso and --surface"));
+    RenderOptions bad = nested(1.5, 1);
+    CHECK_THROWS_WITH(r.render(testTable(), bad), Catch::Contains("opacity"));
+    RenderOptions zero = nested(0, 1);
+    CHECK_THROWS_WITH(r.render(testTable(), zero), Catch::Contains("opacity"));
+    RenderOptions add = nested(0.5, 1);
+    add.composite = CompositeMode::Add;
+    CHECK_THROWS_WITH(r.render(testTable(), add), Catch::Contains("--composite coverage or over"));
+    RenderOptions many = view(1);
+    for (int k = 0; k < 17; ++k) many.surfaces.push_back(layer(50 + k, 0.5, {1, 1, 1}));
+    CHECK_THROWS_WITH(r.render(testTable(), many), Catch::Contains("at most 16"));
+}
+
+TEST_CASE("layers: the recorded changes replay into the same image", "[cpu][over]") {
+    const Volume vol = makeSphereVolume(48);
+    Renderer r(vol);
+    Image image;
+    std::vector<std::vector<PixelEvent>> events;
+    r.render(testTable(), nested(0.5, 2), image, nullptr, &events);
+    std::vector<float> replayed(image.rgba.size(), 0.0f);
+    size_t count = 0;
+    for (const std::vector<PixelEvent>& band : events) {
+        replayEvents(CompositeMode::Over, band.data(), band.size(), 0, replayed.size() / 4, replayed.data(), nullptr);
+        count += band.size();
+    }
+    CHECK(count > 1000);
+    CHECK(std::memcmp(replayed.data(), image.rgba.data(), replayed.size() * sizeof(float)) == 0);
+}
