@@ -63,6 +63,8 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     if (c.shared.output.empty() && c.shared.raw_out.empty()) throw cli::UsageError("no output given: use -o OUT.png");
     try {
         cli::finishScene(c.shared);
+        if (!c.shared.surfaces.empty() && !c.sequence.isovalues.empty())
+            throw Error("--iso and --surface exclude each other: give the isovalues as --surface layers");
         if (c.sequence.isSequence()) {
             if (!c.shared.output.empty()) cli::checkFramePattern(c.shared.output, "-o");
             if (!c.shared.raw_out.empty()) cli::checkFramePattern(c.shared.raw_out, "--raw-out");

@@ -270,3 +270,31 @@ TEST_CASE("isorender refuses bad sweeps, views and patterns with exit status 2 a
     }
     CHECK(run("ls " + dir + "/*.png 2>/dev/null").output.empty());  // nothing rendered
 }
+
+TEST_CASE("isorender --surface: layers drawn, one opaque layer is --iso, bad layers refused with status 2") {
+    const std::string dir = isoplane_test::processTempDir() + "/surfaces";
+    REQUIRE(run("mkdir -p " + dir).status == 0);
+    render("--iso 100", dir + "/iso.rgba");
+    render("--surface 100", dir + "/one.rgba");
+    CHECK(run("cmp " + dir + "/iso.rgba " + dir + "/one.rgba").status == 0);
+    render("--surface 60,0.5,0.9,0.3,0.2 --surface 100", dir + "/two.rgba");
+    CHECK(run("cmp -s " + dir + "/iso.rgba " + dir + "/two.rgba").status != 0);
+    const std::string base = kIsorender + " builtin:sphere:16 --r 4 --tables " + tables() + " -o " + dir + "/bad.png ";
+    const std::pair<std::string, std::string> cases[] = {
+        {"--iso 100 --surface 60", "--iso and --surface"},
+        {"--surface 60,0", "opacity"},
+        {"--surface 60,1.5", "opacity"},
+        {"--surface 60,0.5,1,2,0", "colour"},
+        {"--surface 60,0.5,1", "ISO,OPACITY"},
+    };
+    for (const auto& c : cases) {
+        const Run bad = run(base + c.first + " 2>&1");
+        INFO(c.first << ": " << bad.output);
+        CHECK(bad.status == 2);
+        CHECK_THAT(bad.output, Catch::Contains(c.second));
+    }
+    const Run paper = run(base + "--surface 60,0.5 --surface 100 --paper 2>&1");
+    CHECK(paper.status == 1);
+    CHECK_THAT(paper.output, Catch::Contains("--composite coverage or over"));
+    CHECK(run("ls " + dir + "/bad.png 2>/dev/null").output.empty());
+}

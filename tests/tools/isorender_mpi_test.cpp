@@ -396,7 +396,8 @@ TEST_CASE("isorender-mpi faults end the job with a message from every process") 
         CHECK_THAT(r.output, Catch::Contains("rank 1 of 2: stopping"));
     }
     SECTION("a bad command line is said once, exit 2") {
-        for (const char* bad : {"--frobnicate", "--threads 0", "--timeout -1", "--iso nan", "--r 11"}) {
+        for (const char* bad : {"--frobnicate", "--threads 0", "--timeout -1", "--iso nan", "--r 11", "--composite over",
+                                "--surface 60,0.5"}) {
             INFO(bad);
             const Run r = mpi(2, "builtin:sphere:16", bad + out);
             CHECK(r.status == 2);
