@@ -59,8 +59,14 @@ TEST_CASE("nested spheres: the translucent outer layer is 'over' the inner one, 
     const Volume vol = makeSphereVolume(64);
     Renderer r(vol);
     const double a = 0.5;
-    const Image both = r.render(testTable(), nested(a, 2));
-    const Image outer = single(r, kOuterIso, {0.9, 0.3, 0.2});
+    // 60 lies two voxels outside 127.5; 120 a quarter voxel, so that many cells straddle both
+    // isovalues and must draw the outer layer first.
+    const double outer_iso = GENERATE(kOuterIso, 120.0);
+    INFO("outer isovalue " << outer_iso);
+    RenderOptions layered = nested(a, 2);
+    layered.surfaces[1].iso = outer_iso;
+    const Image both = r.render(testTable(), layered);
+    const Image outer = single(r, outer_iso, {0.9, 0.3, 0.2});
     const Image inner = single(r, kInnerIso, Lighting().surface);
     REQUIRE(both.rgba.size() == outer.rgba.size());
     REQUIRE(both.rgba.size() == inner.rgba.size());
