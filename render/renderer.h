@@ -29,6 +29,7 @@ namespace isoplane {
 struct StraddlingBlocks;  // render/schedule.h
 struct SurfaceCells;      // render/surface_cells.h
 struct PixelEvent;        // render/partial_image.h
+struct LayerCaches;       // render/plan/render_frame.cpp
 
 // How fragments combine into pixels.
 enum class CompositeMode : uint8_t {
@@ -173,6 +174,10 @@ private:
     // With keep_surface_cells: keyed by SurfaceCellsKey (isovalue, table, r, level, quantization and
     // its map, composite mode, normal source; render/surface_cells.h).
     std::unique_ptr<SurfaceCells> surface_cells_;
+    // Translucent layers (RenderOptions::surfaces): each layer's intensity table, shading and
+    // samples, kept as the single surface's above are, by ascending isovalue. shared_ptr: the
+    // type is complete only where the layers are drawn.
+    std::vector<std::shared_ptr<LayerCaches>> layer_caches_;
 };
 
 }  // namespace isoplane

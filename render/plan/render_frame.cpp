@@ -252,18 +252,26 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
     t.surface_cells = kept.get();
 }
 
+}  // namespace
+
+// What one layer of a scene keeps from frame to frame, as the Renderer keeps for a single surface.
+struct LayerCaches {
+    std::vector<uint8_t> quantized;
+    std::unique_ptr<CellQuantLut> cell_lut;
+    std::unique_ptr<IntensityTable> intensity;
+    std::unique_ptr<NormalShading> normal_shading;
+};
+
+namespace {
+
 // A scene of several layers (RenderOptions::surfaces): what one layer's traversal reads, built as
-// a frame of its own isovalue (plan, samples, intensity table and shading in its colour), beside
-// the buffers every layer shares.
+// a frame of its own isovalue (plan, and its caches brought up to date: samples, intensity table
+// and shading in its colour), beside the buffers every layer shares.
 struct LayerFrame {
     RenderOptions opt, stored;
     StraddlingBlocks straddling;
     FramePlan plan;
     FrameResources res;
-    std::vector<uint8_t> quantized;
-    std::unique_ptr<CellQuantLut> cell_lut;
-    std::unique_ptr<IntensityTable> intensity;
-    std::unique_ptr<NormalShading> normal_shading;
     Traversal t;
 };
 
@@ -277,6 +285,7 @@ struct LayeredScene {
     int threads;
     std::vector<uint8_t, HugePageAllocator<uint8_t>>& finished;
     std::vector<uint16_t, HugePageAllocator<uint16_t>>& coverage;
+    std::vector<std::shared_ptr<LayerCaches>>& caches;
 };
 
 // Refuses what a layered scene cannot be drawn with.
@@ -305,7 +314,7 @@ RenderOptions asSingleSurface(const RenderOptions& opt) {
 
 // Layer frame f for layer (of the scene's options), planned as a frame of its own with 'over'.
 void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image,
-               std::atomic<uint64_t>* touched, LayerFrame& f) {
+               std::atomic<uint64_t>* touched, LayerCaches& caches, LayerFrame& f) {
     f.opt = s.opt;
     f.opt.surfaces.clear();
     f.opt.iso = layer.iso;
@@ -320,8 +329,8 @@ void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& im
     in.image_capacity = image.rgba.capacity();
     f.plan = planFrame(in);
     f.res.control = s.opt.control;
-    prepareSamples(f.plan.quantization, f.plan.grid, s.volume, f.quantized, f.cell_lut, f.res);
-    prepareShading(f.plan, s.table, f.opt.lighting, f.intensity, f.normal_shading, f.res);
+    prepareSamples(f.plan.quantization, f.plan.grid, s.volume, caches.quantized, caches.cell_lut, f.res);
+    prepareShading(f.plan, s.table, f.opt.lighting, caches.intensity, caches.normal_shading, f.res);
     f.res.entries_touched = touched;
 }
 
@@ -372,9 +381,12 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
     std::vector<std::unique_ptr<LayerFrame>> frames;
     std::vector<float> opacity;
+    s.caches.resize(layers.size());
     for (const SurfaceLayer& layer : layers) {
+        std::shared_ptr<LayerCaches>& caches = s.caches[frames.size()];
+        if (!caches) caches = std::make_shared<LayerCaches>();
         frames.push_back(std::make_unique<LayerFrame>());
-        planLayer(s, layer, image, touched.get(), *frames.back());
+        planLayer(s, layer, image, touched.get(), *caches, *frames.back());
         opacity.push_back(float(layer.opacity));
     }
     const BandPlan bands = fillLayers(s, frames, opacity, image);
@@ -425,8 +437,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     }
 
     if (!opt.surfaces.empty())
-        return renderLayers({volume_, mb, has_part_ ? &part_ : nullptr, table, opt, threads, finished_, coverage_}, image,
-                            events, t_start, st, stats_out);
+        return renderLayers({volume_, mb, has_part_ ? &part_ : nullptr, table, opt, threads, finished_, coverage_, layer_caches_},
+                            image, events, t_start, st, stats_out);
     // The plan (grid, quantization, view, refinement, blocks, bands, buffers), from the straddling
     // blocks of iso (found once for every view of iso).
     t0 = Clock::now();
