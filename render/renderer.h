@@ -29,11 +29,13 @@ namespace isoplane {
 struct StraddlingBlocks;  // render/schedule.h
 struct SurfaceCells;      // render/surface_cells.h
 struct PixelEvent;        // render/partial_image.h
+struct LayerCaches;       // render/plan/render_frame.cpp
 
 // How fragments combine into pixels.
 enum class CompositeMode : uint8_t {
     Add = 0,       // the paper's 'add' over the cell's whole projection (sections 4.3, 4.4)
     Coverage = 1,  // 4 x 4 sub-sample masks of the fragment's polygon, united (render/coverage.h)
+    Over = 2,      // translucent layers composited per sub-sample front to back (render/ops/over.h)
 };
 // Where a fragment's shading normal comes from.
 enum class NormalSource : uint8_t {
@@ -44,7 +46,7 @@ enum class NormalSource : uint8_t {
                    // (render/central_gradient.h): smooth across cells, like VTK's normals
 };
 // The operators' names (render/ops/operators.h lists them; defined in render/ops/registry.cpp).
-const char* compositeModeName(CompositeMode m);  // "add", "coverage"
+const char* compositeModeName(CompositeMode m);  // "add", "coverage", "over"
 const char* normalSourceName(NormalSource n);    // "table", "gradient", "central"
 bool parseCompositeMode(const std::string& name, CompositeMode* out);
 bool parseNormalSource(const std::string& name, NormalSource* out);
@@ -172,6 +174,10 @@ private:
     // With keep_surface_cells: keyed by SurfaceCellsKey (isovalue, table, r, level, quantization and
     // its map, composite mode, normal source; render/surface_cells.h).
     std::unique_ptr<SurfaceCells> surface_cells_;
+    // Translucent layers (RenderOptions::surfaces): each layer's intensity table, shading and
+    // samples, kept as the single surface's above are, by ascending isovalue. shared_ptr: the
+    // type is complete only where the layers are drawn.
+    std::vector<std::shared_ptr<LayerCaches>> layer_caches_;
 };
 
 }  // namespace isoplane
