@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "formats/volume/builtin.h"
+#include "formats/volume/volume.h"
 #include "render/ops/operator.h"
 #include "render/renderer.h"
 #include "tests/render/test_tables.h"
@@ -176,4 +177,40 @@ TEST_CASE("layers: the recorded changes replay into the same image", "[cpu][over
     }
     CHECK(count > 1000);
     CHECK(std::memcmp(replayed.data(), image.rgba.data(), replayed.size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("layers: two isovalues crossed within one cell are drawn front one first", "[cpu][over]") {
+    // A ramp rising along z (40 per sample) seen along +z: the rays enter 50 and then 70 inside
+    // the cells between z = 1 and z = 2, so each of those cells holds both fragments, and only
+    // the order within the cell puts the translucent 50 over the opaque 70.
+    const std::array<size_t, 3> dims{10, 10, 4};
+    std::vector<uint8_t> samples(dims[0] * dims[1] * dims[2]);
+    for (size_t i = 0; i < samples.size(); ++i) samples[i] = uint8_t(40 * (i / (dims[0] * dims[1])));
+    Volume vol;
+    vol.dims = dims, vol.spacing = {1, 1, 1}, vol.type = ScalarType::UInt8, vol.data = samples.data();
+    vol.source = "ramp";
+    Renderer r(vol);
+    RenderOptions o;
+    o.view.use_direction = true, o.view.direction = {0.05, 0.03, 1};
+    o.view.scale = 4;
+    o.threads = 1;
+    const double a = 0.4;
+    RenderOptions layered = o, front = o, back = o;
+    layered.surfaces = {layer(70, 1, Lighting().surface), layer(50, a, {0.2, 0.4, 0.9})};
+    front.composite = back.composite = CompositeMode::Over;
+    front.iso = 50, front.lighting.surface = {0.2, 0.4, 0.9};
+    back.iso = 70;
+    const Image both = r.render(testTable(), layered), f = r.render(testTable(), front), b = r.render(testTable(), back);
+    REQUIRE(both.rgba.size() == f.rgba.size());
+    size_t checked = 0;
+    double worst = 0;
+    for (size_t p = 0; p < both.rgba.size(); p += 4) {
+        if (f.rgba[p + 3] != 1.0f || b.rgba[p + 3] != 1.0f) continue;
+        ++checked;
+        for (int c = 0; c < 3; ++c)
+            worst = std::max(worst, std::fabs(double(both.rgba[p + c]) - (a * f.rgba[p + c] + (1 - a) * b.rgba[p + c])));
+    }
+    INFO("pixels covered by both: " << checked);
+    CHECK(checked > 400);
+    CHECK(worst < 1e-5);
 }
