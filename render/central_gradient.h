@@ -155,8 +155,8 @@ void centralDifferenceOnBorder(const S* data, const std::array<size_t, 3>& dims,
 // float for integer-valued samples of any type, so that the same values give the same normal
 // whether stored as uint8, int16, float32 or float64).
 template <class S>
-void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
-                         const float p[3], float g[3]) {
+[[gnu::always_inline]] inline void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x,
+                                                       size_t y, size_t z, const float p[3], float g[3]) {
     if (!(x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2])) {
         central_detail::centralDifferenceOnBorder(data, dims, x, y, z, p, g);
         return;

@@ -43,7 +43,7 @@ public:
     void prepare(const Lighting& lighting, const std::array<double, 3>& d);
     // Packed colour R | G << 8 | B << 16 (the high byte is not colour) of the outward normal
     // (x, y, z), which need not be unit but must not be zero.
-    uint32_t color(float x, float y, float z) {
+    [[gnu::always_inline]] uint32_t color(float x, float y, float z) {
         if (headlight_only_) {
             const float c = -(x * dx_ + y * dy_ + z * dz_) / std::sqrt(x * x + y * y + z * z);
             const int bin = std::min(kHeadlightBins - 1, std::max(0, int((c + 1.0f) * (0.5f * float(kHeadlightBins)))));
