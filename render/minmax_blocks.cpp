@@ -23,41 +23,27 @@ inline bool less(T a, T b) {
     else return a < b;
 }
 
-// Column-wise min and max of `rows` more sample rows, `stride` samples apart:
-// lo[x] = min(lo[x], row_r[x]) over r, hi likewise.
+// Column-wise min and max of one more sample row: lo[x] = min(lo[x], row[x]), hi likewise.
 template <class T>
-void accumulateRows(const T* first, size_t stride, size_t rows, size_t n, T* lo, T* hi) {
-    for (size_t r = 0; r < rows; ++r) {
-        const T* row = first + r * stride;
-        for (size_t x = 0; x < n; ++x) {
-            lo[x] = less(row[x], lo[x]) ? row[x] : lo[x];
-            hi[x] = less(hi[x], row[x]) ? row[x] : hi[x];
-        }
+void accumulateRow(const T* row, size_t n, T* lo, T* hi) {
+    for (size_t x = 0; x < n; ++x) {
+        lo[x] = less(row[x], lo[x]) ? row[x] : lo[x];
+        hi[x] = less(hi[x], row[x]) ? row[x] : hi[x];
     }
 }
 
-// uint8, the common case of large volumes: 16 samples per instruction, and every row of the
-// block row's slice folded in while the 16 columns' min and max stay in registers (one load and
-// store of lo and hi per 16 columns and slice, rather than per row).
+// uint8, the common case of large volumes: 16 samples per instruction.
 template <>
-void accumulateRows<uint8_t>(const uint8_t* first, size_t stride, size_t rows, size_t n, uint8_t* lo, uint8_t* hi) {
+void accumulateRow<uint8_t>(const uint8_t* row, size_t n, uint8_t* lo, uint8_t* hi) {
     size_t x = 0;
     for (; x + 16 <= n; x += 16) {
-        simd::u8x16 l = simd::u8x16::load(lo + x), h = simd::u8x16::load(hi + x);
-        for (size_t r = 0; r < rows; ++r) {
-            const simd::u8x16 v = simd::u8x16::load(first + r * stride + x);
-            l = simd::min(l, v);
-            h = simd::max(h, v);
-        }
-        l.store(lo + x);
-        h.store(hi + x);
+        const simd::u8x16 v = simd::u8x16::load(row + x);
+        simd::min(simd::u8x16::load(lo + x), v).store(lo + x);
+        simd::max(simd::u8x16::load(hi + x), v).store(hi + x);
     }
-    for (size_t r = 0; r < rows; ++r) {
-        const uint8_t* row = first + r * stride;
-        for (size_t k = x; k < n; ++k) {
-            lo[k] = row[k] < lo[k] ? row[k] : lo[k];
-            hi[k] = row[k] > hi[k] ? row[k] : hi[k];
-        }
+    for (; x < n; ++x) {
+        lo[x] = row[x] < lo[x] ? row[x] : lo[x];
+        hi[x] = row[x] > hi[x] ? row[x] : hi[x];
     }
 }
 
@@ -89,7 +75,7 @@ void fillBlocks(const T* data, const std::array<size_t, 3>& dims, MinMaxBlocks& 
             std::fill(lo.begin(), lo.end(), std::numeric_limits<T>::max());
             std::fill(hi.begin(), hi.end(), std::numeric_limits<T>::lowest());
             for (size_t z = z0; z <= z1; ++z)
-                accumulateRows(data + ox + X * (y0 + Y * z), X, y1 - y0 + 1, sx, lo.data(), hi.data());
+                for (size_t y = y0; y <= y1; ++y) accumulateRow(data + ox + X * (y + Y * z), sx, lo.data(), hi.data());
             const size_t base = mb.index(0, by, bz);
             double row_lo = HUGE_VAL, row_hi = -HUGE_VAL;
             for (size_t bx = 0; bx < nbx; ++bx) {
