@@ -201,6 +201,8 @@ FramePlan planFrame(const FrameInputs& in) {
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
     p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
+    if (in.options->cut.cap && in.options->cut.empty())
+        throw Error("The cap (--cap) draws cut faces: it needs a clip plane (--clip) or a crop box (--crop).");
     if (!in.options->cut.empty()) {
         try {
             p.cut = planCut(*in.options, p.view, in.part ? in.part->full_dims : volume.dims, volume.spacing, in.part);

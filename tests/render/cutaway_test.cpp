@@ -204,6 +204,9 @@ TEST_CASE("cutaway: bad cuts and what cut-aways are not drawn with are refused")
     RenderOptions infinite = o;
     infinite.cut.planes = {{1, 0, 0, INFINITY}};
     CHECK(refused(infinite, "finite"));
+    RenderOptions cap_alone = o;
+    cap_alone.cut.cap = true;
+    CHECK(refused(cap_alone, "needs a clip plane"));
     RenderOptions paper = o;
     paper.composite = CompositeMode::Add;
     paper.cut = crop(0, 8, 0, 8, 0, 8);
