@@ -127,6 +127,11 @@ json::Object frameStatsPrefix(const Command& c, const Volume& volume, const Tabl
 }
 
 void warnIfEmpty(const Command& c, const Volume& volume, const RenderStats& st) {
+    if (st.blocks_cut_away > 0) {
+        cli::warn("isorender", "the cut-away (--clip, --crop) keeps no surface cell of " + c.input +
+                                   " at the isovalue " + json::number(st.iso, "%g") + "; the image is empty");
+        return;
+    }
     double lo = 0, hi = 0;
     if (!sampleRange(volume, &lo, &hi))
         throw Error(c.input + ": every sample is NaN, so the volume has no isosurface at any isovalue.");
