@@ -26,8 +26,14 @@ public:
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
     // fragment's plane in coverage mode, else nullptr.
-    uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) const {
-        if (source_ == NormalSource::Table) return e;
+    [[gnu::always_inline]] uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape,
+                                                  float rho) const {
+        if (source_ == NormalSource::Table) return e;  // inline: the paper's pipeline stops here
+        return shadedColor(w, e, shape, rho);
+    }
+
+    // fragmentColor of a real normal.
+    uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) const {
         if (kept_) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
             return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
