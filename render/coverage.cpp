@@ -59,6 +59,22 @@ CoverageView makeCoverageView(const Camera& cam, const std::array<double, 3>& sp
     return view;
 }
 
+CoverageView makeAffineCoverageView(const std::array<std::array<double, 3>, 2>& pixel_axes,
+                                    const std::array<double, 3>& dir, const std::array<double, 3>& spacing,
+                                    const CellProjection& P, double dilation) {
+    CoverageView view;
+    view.dilation = dilation;
+    for (int k = 0; k < 3; ++k) {
+        view.a[k] = pixel_axes[0][k] / spacing[k];
+        view.b[k] = pixel_axes[1][k] / spacing[k];
+        view.e[k] = dir[k] / spacing[k];
+        view.step[k] = P.step[k];
+    }
+    view.vertex0 = P.vertex0;
+    finishView(view, P.K);
+    return view;
+}
+
 CoverageView makeSubcellView(const CoverageView& cell, int K) {
     CoverageView view = cell;
     for (int k = 0; k < 3; ++k) {

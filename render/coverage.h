@@ -87,6 +87,14 @@ struct CoverageView {
 CoverageView makeCoverageView(const Camera& camera, const std::array<double, 3>& spacing,
                               const CellProjection& footprint);
 
+// The coverage view of an affine (oblique parallel) projection: pixel_axes[0] and [1] the world
+// steps of one pixel along the image's columns and rows, dir the unit direction of its parallel
+// rays (the perspective camera's per-block map, render/camera/perspective.h); footprint as above.
+// dilation: the polygons' (CoverageView::dilation), at least kCoverageDilation.
+CoverageView makeAffineCoverageView(const std::array<std::array<double, 3>, 2>& pixel_axes,
+                                    const std::array<double, 3>& dir, const std::array<double, 3>& spacing,
+                                    const CellProjection& footprint, double dilation);
+
 // The view of the cells' half-size sub-cells (refinement, paper section 7): the same pixels, with
 // index steps doubled and screen steps halved, for K x K footprints of the parent cell. A sub-cell
 // (ox, oy, oz) in {0, 1}^3 uses its parent's footprint with the marker position shifted by

@@ -78,6 +78,14 @@ uint32_t NormalShading::computeHeadlight(int bin) {
     return e;
 }
 
+uint32_t NormalShading::shadeAlong(float x, float y, float z, const std::array<double, 3>& d) const {
+    const double len = std::sqrt(double(x) * x + double(y) * y + double(z) * z);
+    const std::array<double, 3> c = shade(lighting_, {x / len, y / len, z / len}, d);
+    uint32_t e = 0;
+    for (int k = 0; k < 3; ++k) e |= uint32_t(c[k] * 255.0 + 0.5) << (8 * k);  // c in [0, 1]
+    return e;
+}
+
 uint32_t NormalShading::compute(uint32_t code) {
     const std::array<double, 3> c = shade(lighting_, octahedralDirection(code), d_);
     uint32_t e = epoch_ << 24;

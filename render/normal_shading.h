@@ -55,7 +55,20 @@ public:
         return (e >> 24) == epoch_ ? e : compute(code);
     }
 
+    // color() seen along a view direction of its own, d (unit; a perspective box's), with the
+    // lighting of the last prepare(). Headlights only: the same bins; other lights: shaded now.
+    uint32_t colorAlong(float x, float y, float z, const std::array<double, 3>& d) {
+        if (headlight_only_) {
+            const float c = -(x * float(d[0]) + y * float(d[1]) + z * float(d[2])) / std::sqrt(x * x + y * y + z * z);
+            const int bin = std::min(kHeadlightBins - 1, std::max(0, int((c + 1.0f) * (0.5f * float(kHeadlightBins)))));
+            const uint32_t e = headlight_[size_t(bin)].load(std::memory_order_relaxed);
+            return (e & kHeadlightReady) ? e : computeHeadlight(bin);
+        }
+        return shadeAlong(x, y, z, d);
+    }
+
 private:
+    uint32_t shadeAlong(float x, float y, float z, const std::array<double, 3>& d) const;
     uint32_t compute(uint32_t code);
     uint32_t computeHeadlight(int bin);
     static constexpr uint32_t kHeadlightReady = 1u << 31;

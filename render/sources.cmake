@@ -6,11 +6,13 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/quantize.cpp
   ${CMAKE_CURRENT_LIST_DIR}/minmax_blocks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera/projection_table.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera/perspective.cpp
   ${CMAKE_CURRENT_LIST_DIR}/coverage.cpp
   ${CMAKE_CURRENT_LIST_DIR}/normal_shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan/frame_plan.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/perspective_blocks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ops/registry.cpp

@@ -36,6 +36,7 @@
 #include "render/stats/render_stats.h"
 #include "render/surface_cells.h"
 #include "render/camera/camera.h"
+#include "render/camera/perspective.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
@@ -44,6 +45,26 @@ namespace isoplane {
 struct BlockVisit {
     uint32_t bx, by, bz;
     int col0, col1, row0, row1;
+};
+
+// A perspective frame (render/camera/perspective.h): each visit draws a box of cells with the
+// affine map tangent to the camera at the box's centre. The box of visit k is the part of block
+// (bx, by, bz) starting at cell offset (ox, oy, oz) within it, size cells a side (kBlockCells for
+// a whole block; less where a block had to be subdivided to keep the map within its error bound
+// or in front of the near plane), clipped to the grid's cells.
+struct PerspectiveVisit {
+    uint8_t ox = 0, oy = 0, oz = 0, size = 0;
+};
+struct PerspectiveFrame {
+    PerspectiveCamera camera;
+    std::array<double, 3> spacing{};
+    std::array<size_t, 3> first_cell{};  // the camera's cell index of block (0, 0, 0)'s first cell
+    Lighting lighting;
+    // The eye inside the volume's box: the back sides of planes are drawn too (turned to face the
+    // eye), since the eye may sit inside material; from outside, only front sides, as the
+    // orthographic camera draws.
+    bool two_sided = false;
+    std::vector<PerspectiveVisit> visits;  // one per Traversal::blocks entry
 };
 
 constexpr size_t kControlStride = 16;  // block visits between two looks at Traversal::cancel
@@ -105,6 +126,8 @@ struct Traversal {
     bool clear_image = false;  // each band zeroes its rows before drawing (a reused buffer)
 
     std::vector<BlockVisit> blocks;  // front to back
+    // A perspective frame's camera and boxes; nullptr: the orthographic camera (projection, d).
+    const PerspectiveFrame* perspective = nullptr;
     // The surface cells of this isovalue, table and quantization (surface_cells.h), read instead
     // of the samples; nullptr: the samples are scanned. Not with refinement, which reads the
     // samples of each refined cell.

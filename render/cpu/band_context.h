@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -51,12 +52,29 @@ struct ScanCounts {
     uint64_t surface_cells = 0, cells_occluded = 0;
 };
 
+// What a perspective visit's box is drawn with (Traversal::perspective): the affine map tangent to
+// the camera at its centre as a cell projection and a coverage view, its view direction and
+// scale, its cells (sample indices of the traversed data) and, per axis, the local index of the
+// cell holding the eye's coordinate (render/camera/perspective.h's SplitOrder within the box).
+struct BlockCamera {
+    CellProjection P;
+    CoverageView view;
+    std::array<double, 3> d{};
+    double area_factor = 1;
+    size_t x0 = 0, y0 = 0, z0 = 0;
+    int nx = 0, ny = 0, nz = 0;
+    std::array<int, 3> split{0, 0, 0};
+};
+
 // The band rows [band_lo, band_hi) of the image, clipped to it; occlusion only with a
 // finished-pixel map (traversal.h).
 struct BandContext {
     Traversal& t;
     BandCounters& c;
     std::vector<PixelEvent>* log;  // every pixel change, when recorded (partial_image.h)
+    // A perspective frame's current box (set by the band loop before its cells are gathered);
+    // P refers to its projection then, else to the traversal's.
+    BlockCamera block;
     const CellProjection& P;
     float* pixels;
     int W, H, band_lo, band_hi;
@@ -65,7 +83,7 @@ struct BandContext {
 
     BandContext(Traversal& traversal, int row0, int row1, Image& image, BandCounters& counters,
                 std::vector<PixelEvent>* events)
-        : t(traversal), c(counters), log(events), P(*traversal.projection), pixels(image.rgba.data()),
+        : t(traversal), c(counters), log(events), P(traversal.perspective ? block.P : *traversal.projection), pixels(image.rgba.data()),
           W(traversal.width), H(traversal.height), band_lo(std::max(row0, 0)), band_hi(std::min(row1, traversal.height)),
           occlusion(traversal.occlusion && traversal.finished != nullptr),
           fin_map(occlusion ? traversal.finished : nullptr) {}

@@ -12,6 +12,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "render/cpu/block_camera.h"
 #include "render/cpu/composite_add.h"
 #include "render/cpu/composite_coverage.h"
 #include "render/cpu/entries.h"
@@ -62,6 +63,7 @@ private:
                 c.blocks_occluded += owner;
                 continue;
             }
+            if (t.perspective && !setBlockCamera(t, b, visit, ctx_.block)) continue;
             const int count = source.gather(enterBlock(b, owner), counts_);
             composite_.entries().refreshStaleEntries(work_.data(), count);
             composite_.compositeBlock(work_.data(), count);

@@ -42,6 +42,9 @@ struct BlockScan {
     const T* end;
     int K, n, W, H, band_lo, band_hi;
     bool fwd_x, fwd_y, fwd_z, occlusion, keep_values, keep_position, separate_values;
+    // A perspective box holding the eye's coordinate on an axis: the local index of the eye's
+    // cell there, cells from it rising first, then those below it falling; 0: fwd_* alone.
+    int split_x, split_y, split_z;
     void (*load_values)(const void*, size_t, size_t, size_t, double, float*, float*);
     uint8_t* fin_map;
     size_t fs;
@@ -79,6 +82,28 @@ BlockScan<T> makeGridScan(const Traversal& t, const T* data, const BlockVisit& b
     return s;
 }
 
+// A perspective box's cells and their order (BlockCamera) in place of the whole block's.
+template <class T>
+void applyBlockCamera(const BlockCamera& bc, BlockScan<T>& s) {
+    s.x0 = bc.x0, s.y0 = bc.y0, s.z0 = bc.z0;
+    s.nx = bc.nx, s.ny = bc.ny, s.nz = bc.nz;
+    const int n[3] = {bc.nx, bc.ny, bc.nz};
+    bool* fwd[3] = {&s.fwd_x, &s.fwd_y, &s.fwd_z};
+    int* split[3] = {&s.split_x, &s.split_y, &s.split_z};
+    for (int a = 0; a < 3; ++a) {
+        const int k = bc.split[size_t(a)];
+        *fwd[a] = k < n[a];
+        *split[a] = k > 0 && k < n[a] ? k : 0;
+    }
+}
+
+// The local index visited k-th of n along an axis: rising when fwd, else falling; with a split,
+// split .. n - 1 rising, then split - 1 .. 0 falling (SplitOrder, render/camera/perspective.h).
+inline int orderedIndex(bool fwd, int split, int k, int n) {
+    if (split > 0) return k < n - split ? split + k : split - 1 - (k - (n - split));
+    return fwd ? k : n - 1 - k;
+}
+
 // Block b's scan constants in band ctx (makeGridScan and the view's, the band's and the work list's).
 template <class T>
 BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const SeparateSamples& separate, CellWork* work,
@@ -88,6 +113,8 @@ BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const Separate
     const CellProjection& P = ctx.P;
     s.K = P.K, s.n = P.n, s.W = ctx.W, s.H = ctx.H, s.band_lo = ctx.band_lo, s.band_hi = ctx.band_hi;
     s.fwd_x = t.d[0] >= 0, s.fwd_y = t.d[1] >= 0, s.fwd_z = t.d[2] >= 0;
+    s.split_x = s.split_y = s.split_z = 0;
+    if (t.perspective) applyBlockCamera(ctx.block, s);
     s.occlusion = ctx.occlusion;
     s.load_values = separate.values;
     s.fin_map = ctx.fin_map;
@@ -102,12 +129,13 @@ BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const Separate
 }
 
 // f(ly, lz) for the block's cell rows in traversal order: z outer, y inner, each rising when
-// d's component is >= 0 (traversal.h); the cells of a row follow in x, likewise.
+// d's component is >= 0 (traversal.h), or split at the eye's cell (perspective); the cells of a
+// row follow in x, likewise.
 template <class T, class F>
 void forRowsInOrder(const BlockScan<T>& s, F&& f) {
     for (int zi = 0; zi < s.nz; ++zi) {
-        const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
-        for (int yi = 0; yi < s.ny; ++yi) f(s.fwd_y ? yi : s.ny - 1 - yi, lz);
+        const int lz = orderedIndex(s.fwd_z, s.split_z, zi, s.nz);
+        for (int yi = 0; yi < s.ny; ++yi) f(orderedIndex(s.fwd_y, s.split_y, yi, s.ny), lz);
     }
 }
 

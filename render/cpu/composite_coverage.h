@@ -23,7 +23,8 @@ template <class T>
 class CoverageComposite {
 public:
     CoverageComposite(const BandContext& ctx, const T* data)
-        : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
+        : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), block_(ctx.block),
+          along_(ctx.t.perspective ? &ctx.block.d : nullptr), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
@@ -31,17 +32,18 @@ public:
 
     // Composites the block's count cells of work in traversal order.
     void compositeBlock(const CellWork* work, int count) {
-        const CoverageView& view = *t_.coverage_view;
+        const CoverageView& view = t_.perspective ? block_.view : *t_.coverage_view;
         // The colour first when it is cheap: the entry's, or the shading of a kept normal.
         const bool eager = t_.surface_cells || t_.normals == NormalSource::Table;
         // The block's shapes are spread over the pool: start their loads together.
-        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        if (!t_.perspective)
+            for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
-            const FragmentShape& shape = t_.intensity->shape(w.slot);
+            const FragmentShape& shape = entries_.shapeOf(w);
             if (shape.refine) {
                 c_.cells_refined += w.own;
                 c_.cells_changing += compositeSubcells(w);
@@ -49,7 +51,7 @@ public:
             }
             const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
             c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
-                                               [&] { return normals_.fragmentColor(w, e, &shape, rho); });
+                                               [&] { return normals_.fragmentColor(w, e, &shape, rho, along_, entries_.backSide()); });
         }
     }
 
@@ -136,6 +138,8 @@ private:
     BandCounters& c_;
     std::vector<PixelEvent>* const log_;
     const CellProjection& P_;
+    const BlockCamera& block_;  // a perspective frame's current box
+    const std::array<double, 3>* const along_;  // its view direction for real normals, else nullptr
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;

@@ -16,6 +16,7 @@
 
 #include "render/coverage.h"
 #include "render/cpu/band_context.h"
+#include "render/shading.h"
 
 namespace isoplane {
 
@@ -33,11 +34,13 @@ template <class Op>
 class EntryResolver {
 public:
     explicit EntryResolver(const BandContext& ctx)
-        : t_(ctx.t), c_(ctx.c), stale_tuples_(8 * kWorkCells), stale_cells_(kWorkCells), stale_found_(kWorkCells) {}
+        : t_(ctx.t), c_(ctx.c), block_(ctx.t.perspective ? &ctx.block : nullptr), stale_tuples_(8 * kWorkCells),
+          stale_cells_(kWorkCells), stale_found_(kWorkCells) {}
 
     // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
     // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
     bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
+        if (block_) return boxEntry(w, e, alpha);
         bool computed = false;
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
                                    [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
@@ -55,11 +58,19 @@ public:
         return true;
     }
 
+    // The fragment shape of a cell whose visibleEntry() was true, before the next visibleEntry().
+    const FragmentShape& shapeOf(const CellWork& w) const {
+        return block_ ? box_shape_ : t_.intensity->shape(w.slot);
+    }
+    // Whether that fragment is the back side of its plane (a perspective box only): seen from
+    // the side of higher values, its real normals turned to face the eye.
+    bool backSide() const { return box_back_; }
+
     // The stale entries among a block's count cells of work, looked up together before they are
     // drawn. Skipped when the last image's entries were kept (Traversal::batch_stale_entries),
-    // where few are stale.
+    // where few are stale, and in a perspective frame, whose entries are each box's own.
     void refreshStaleEntries(const CellWork* work, int count) {
-        if (!t_.batch_stale_entries) return;
+        if (!t_.batch_stale_entries || block_) return;
         computeStaleEntries(
             count, [&](int k) { return work[k].slot; }, [&](int k) { return work[k].q; }, false);
     }
@@ -79,6 +90,39 @@ public:
     }
 
 private:
+    // A perspective box's cell: its entry computed for the box's view (direction, scale, coverage
+    // view) and shaded along the box's direction, kept for the composite step in box_shape_. The
+    // intensity table keys entries by the tuple alone, which holds for one view per image only.
+    bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
+        const uint8_t* q = w.q;
+        const FragmentGeometry g = geometryOf(t_.table->lookupFull(q), q);
+        countEntry(true);
+        if (g.flags & kIntensityInvisible) {
+            c_.backfacing_cells += w.own && (g.flags & kIntensityBackfacing);
+            return false;
+        }
+        uint32_t packed = kIntensityComputed;
+        if (g.shaded) {
+            const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
+            const std::array<double, 3> c = shade(t_.perspective->lighting, outward, block_->d);
+            for (int k = 0; k < 3; ++k) packed |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+        }
+        box_shape_ = g.shape;
+        box_shape_.alpha = g.alpha;
+        *e = packed;
+        *alpha = g.alpha;
+        if (w.own) {
+            c_.projected_area += *alpha;
+            ++c_.cells_composited;
+        }
+        return true;
+    }
+
+    // The view the entries are computed for: the perspective box's, else the image's.
+    const std::array<double, 3>& viewDir() const { return block_ ? block_->d : t_.d; }
+    double areaFactor() const { return block_ ? block_->area_factor : t_.area_factor; }
+    const CoverageView& coverageView() const { return block_ ? block_->view : *t_.coverage_view; }
+
     // The stale entries among n slots (at most kWorkCells), slotOf(k) and tupleOf(k) giving the
     // k-th slot and its tuple, looked up in one batch and computed. A tuple met twice is computed
     // once: entryAt() computes only a stale entry. With defer_missing, a tuple the table has no
@@ -163,9 +207,10 @@ private:
         if (Op::kDrawsPolygons && refined(found)) {
             g.has_shape = true;
             g.shape.refine = 1;
-            g.alpha = float(plane.area * t_.area_factor *
-                            std::fabs(n[0] * t_.inv_spacing[0] * t_.d[0] + n[1] * t_.inv_spacing[1] * t_.d[1] +
-                                      n[2] * t_.inv_spacing[2] * t_.d[2]));
+            const std::array<double, 3>& d = viewDir();
+            g.alpha = float(plane.area * areaFactor() *
+                            std::fabs(n[0] * t_.inv_spacing[0] * d[0] + n[1] * t_.inv_spacing[1] * d[1] +
+                                      n[2] * t_.inv_spacing[2] * d[2]));
             g.shaded = false;
             return g;
         }
@@ -179,17 +224,23 @@ private:
             return g;
         }
         const double ux = n[0] * t_.inv_spacing[0], uy = n[1] * t_.inv_spacing[1], uz = n[2] * t_.inv_spacing[2];
-        const double ud = ux * t_.d[0] + uy * t_.d[1] + uz * t_.d[2];
-        if (!(ud > 0)) {
+        const std::array<double, 3>& d = viewDir();
+        const double ud = ux * d[0] + uy * d[1] + uz * d[2];
+        box_back_ = block_ && ud < 0 && t_.perspective->two_sided;
+        if (!(ud > 0) && !box_back_) {
             g.flags = kIntensityBackfacing;
             return g;
         }
+        // A perspective box seen from inside the volume draws the back side too, as its plane
+        // turned to face the eye.
+        const double side = box_back_ ? -1.0 : 1.0;
         const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
-        g.normal[0] = ux / ulen, g.normal[1] = uy / ulen, g.normal[2] = uz / ulen;
-        g.alpha = float(plane.area * t_.area_factor * ud);
+        g.normal[0] = side * ux / ulen, g.normal[1] = side * uy / ulen, g.normal[2] = side * uz / ulen;
+        g.alpha = float(plane.area * areaFactor() * (side * ud));
         g.shaded = t_.normals == NormalSource::Table;
         if constexpr (Op::kDrawsPolygons) {
-            g.has_shape = makeFragmentShape(*t_.coverage_view, n, tuple, t_.level, &g.shape);
+            const float turned[3] = {-n[0], -n[1], -n[2]};
+            g.has_shape = makeFragmentShape(coverageView(), box_back_ ? turned : n, tuple, t_.level, &g.shape);
             if (!g.has_shape) g.flags = kIntensityNoArea;
         }
         return g;
@@ -197,6 +248,9 @@ private:
 
     Traversal& t_;
     BandCounters& c_;
+    const BlockCamera* const block_;  // the perspective box drawn, else nullptr
+    FragmentShape box_shape_{};       // boxEntry()'s shape
+    bool box_back_ = false;           // and whether it is the back side of its plane
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;

@@ -38,7 +38,8 @@ ISOPLANE_SIMD_KERNELS_END
 // Whether every pixel the cell can write is finished already: the K x K footprint at its first
 // pixel (fu, fv), with its marker in sub-pixel bin (sx, sy) of P, lying inside the map. 'add'
 // writes only the pixels with a non-zero share of P; a coverage polygon, dilated, may reach any
-// pixel of a footprint larger than 4 (for K <= 4 P's cover masks already hold the dilation). The
+// pixel of a footprint larger than 4 (for K <= 4 P's cover masks already hold the dilation; a
+// projection without cover masks, a perspective box's, has every pixel read). The
 // centre pixel first: when it is open (the common case on a surface seen for the first time) the
 // others are not read.
 template <class Op>
@@ -48,7 +49,7 @@ inline bool footprintFinished(const uint8_t* fin_map, size_t fs, const CellProje
     if (!fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) return false;
     const uint8_t* f = fin_map + size_t(fv) * fs + size_t(fu);
     bool open = false;
-    if (K <= 4) {
+    if (K <= 4 && !P.cover.empty()) {
         // Four map bytes per row against the footprint row's cover mask.
         const uint32_t* cov = P.covers(sx, sy);
         uint32_t missing = 0;

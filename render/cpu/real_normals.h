@@ -22,7 +22,10 @@ public:
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
     // fragment's plane in coverage mode, else nullptr.
-    uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) const {
+    // along: a perspective box's view direction, else nullptr (the image's); back: the fragment
+    // is its plane's back side (then the real normal is turned towards the eye).
+    uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
+                           const std::array<double, 3>* along = nullptr, bool back = false) const {
         if (t_.normals == NormalSource::Table) return e;
         if (t_.surface_cells) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
@@ -30,6 +33,8 @@ public:
         }
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
+        if (back) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
+        if (along) return t_.normal_shading->colorAlong(n[0], n[1], n[2], *along);
         return t_.normal_shading->color(n[0], n[1], n[2]);
     }
 

@@ -130,15 +130,28 @@ private:
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
+        if (s.split_x > 0) {
+            // From the eye's cell rising, then the cells below it falling.
+            const uint32_t below = mask & ((1u << s.split_x) - 1);
+            count = gatherCells(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
+            return gatherCells(s, rows, m_uv, y, z, below, false, count, counts);
+        }
+        return gatherCells(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+    }
+
+    // The cells of mask in row (y, z), rising in x when forward, appended from position count.
+    int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y, size_t z, uint32_t mask,
+                    bool forward, int count, ScanCounts& counts) {
+        const bool locate = t_.perspective == nullptr;  // perspective entries are the box's own
         while (mask) {
-            const int i = takeNextCell(mask, s.fwd_x);
+            const int i = takeNextCell(mask, forward);
             CellWork& w = s.work[count];
             if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
             ++count;
             if (s.keep_position) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);
             quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
-            w.slot = s.intensity->locate(w.q);
+            w.slot = locate ? s.intensity->locate(w.q) : nullptr;
         }
         return count;
     }

@@ -72,6 +72,7 @@ QuantizationPlan planQuantization(ScalarType volume_type, const RenderOptions& s
 
 ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
                   const std::array<double, 3>& spacing) {
+    if (opt.view.perspective) return planPerspectiveView(opt, full_dims, spacing);
     ViewPlan v;
     v.camera = makeCamera(opt.view, full_dims, spacing);
     v.composite = opt.composite;
@@ -96,6 +97,7 @@ RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, cons
     if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
         throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
     if (!view.coverage()) throw Error("Refinement needs coverage compositing (--composite coverage).");
+    if (view.perspective) throw Error("Refinement (--refine) is not available with a perspective camera (--eye).");
     if (!table.entryErrors() || table.entryErrorStride() < 3)
         throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
                     "add it with tableerror TABLE --write OUT.");
@@ -167,7 +169,22 @@ FramePlan planFrame(const FrameInputs& in) {
     p.view = planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing);
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
-    p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
+    if (p.view.perspective) {
+        if (in.part) throw Error("A part of a volume cannot be drawn with a perspective camera (--eye).");
+        p.blocks = planPerspectiveBlocks(mb, p.view, p.grid, in.straddling, volume.spacing, p.perspective.visits);
+        p.perspective.camera = p.view.perspective_camera;
+        p.perspective.spacing = volume.spacing;
+        p.perspective.first_cell = p.grid.first_cell;
+        p.perspective.lighting = in.options->lighting;
+        const std::array<size_t, 3>& dims = in.part ? in.part->full_dims : volume.dims;
+        p.perspective.two_sided = true;
+        for (int a = 0; a < 3; ++a) {
+            const double e = p.perspective.camera.eye[size_t(a)];
+            p.perspective.two_sided &= e >= 0 && e <= double(dims[size_t(a)] - 1) * volume.spacing[size_t(a)];
+        }
+    } else {
+        p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
+    }
     p.bands = planBands(p.blocks, p.view.camera.height, in.threads, in.options->audit_occlusion);
     p.buffers = planBuffers(p.view.camera.width, p.view.camera.height, in.image_capacity, p.view.occlusion,
                             p.view.coverage());

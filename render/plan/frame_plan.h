@@ -17,6 +17,7 @@
 
 #include "formats/volume/volume.h"
 #include "render/camera/camera.h"
+#include "render/camera/perspective.h"
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
 #include "render/minmax_blocks.h"
@@ -78,12 +79,21 @@ struct ViewPlan {
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;                // skip and occlusion
     bool audit_occlusion = false;
+    // A perspective view (render/camera/perspective.h): camera holds its image axes and size only,
+    // projection and coverage_view are unused (each drawn box has its own).
+    bool perspective = false;
+    PerspectiveCamera perspective_camera;
     bool coverage() const { return composite == CompositeMode::Coverage; }
 };
 // full_dims: the whole volume's dims (a part is drawn with the whole volume's camera). Throws
 // isoplane::Error for a bad view (makeCamera) or a footprint over 16 x 16 pixels.
 ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
                   const std::array<double, 3>& spacing);
+
+// planView for a perspective view (opt.view.perspective). Throws isoplane::Error for a bad camera
+// (makePerspectiveCamera) and for what a perspective frame does not draw: 'add' compositing.
+ViewPlan planPerspectiveView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
+                             const std::array<double, 3>& spacing);
 
 // Refinement (paper section 7): cells whose entry's vector-area error exceeds refine are drawn as
 // 8 sub-cells with a view of half the cell's size.
@@ -108,6 +118,19 @@ std::vector<double> intensityGeometryKey(const ViewPlan& view);
 // straddling is given (it must be findStraddling(mb, grid.iso)), else every block.
 std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                    const StraddlingBlocks* straddling);
+
+// A perspective view's boxes to visit, front to back (SplitOrder over the blocks, straddling ones
+// only when straddling is given), each with its pixel rectangle, into the returned list and, one
+// per visit, its part of the block into visits. A block is subdivided into octants, recursively,
+// where its tangent map's error bound exceeds kPerspectiveErrorPx, where it reaches in front of
+// the near plane or where its cells would cover more than 16 x 16 pixels; a single cell is drawn
+// with its own tangent map whatever its bound, and left out when part of it lies in front of the
+// near plane (behind the eye, in particular) or it is too large to draw. Boxes whose rectangle
+// misses the image are left out.
+constexpr double kPerspectiveErrorPx = 0.25;
+std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
+                                              const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
+                                              std::vector<PerspectiveVisit>& visits);
 
 // The bands of image rows and the threads that take them.
 struct BandPlan {
@@ -136,6 +159,7 @@ struct FramePlan {
     RefinementPlan refinement;
     std::vector<double> intensity_key;  // intensityGeometryKey(view)
     std::vector<BlockVisit> blocks;     // moved into the traversal when it is filled
+    PerspectiveFrame perspective;       // with view.perspective: the traversal's camera and boxes
     BandPlan bands;
     BufferPlan buffers;
 };

@@ -153,6 +153,7 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
     t.table = r.table, t.intensity = r.intensity, t.normal_shading = r.normal_shading;
     t.batch_stale_entries = !r.intensity_reused;
     t.blocks = std::move(plan.blocks);
+    t.perspective = v.perspective ? &plan.perspective : nullptr;
     t.entries_touched = r.entries_touched;
     t.clear_image = plan.buffers.reuse_image;
     t.finished_stride = plan.buffers.finished_stride, t.finished = r.finished;
@@ -211,11 +212,23 @@ void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t block
     st.bands = plan.bands.bands;
 }
 
+// The blocks t visits: a perspective frame may visit a block as several consecutive boxes.
+size_t plannedBlocks(const Traversal& t) {
+    if (!t.perspective) return t.blocks.size();
+    size_t n = 0;
+    for (size_t k = 0; k < t.blocks.size(); ++k) {
+        const BlockVisit &b = t.blocks[k], *prev = k ? &t.blocks[k - 1] : nullptr;
+        n += !prev || prev->bx != b.bx || prev->by != b.by || prev->bz != b.bz;
+    }
+    return n;
+}
+
 // With keep_surface_cells, the surface cells t reads: those kept when they were collected for the
 // same isovalue, table and quantization, else collected now.
 void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
                      Image& image, int threads, std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
-    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine)) {
+    // A perspective frame's entries are each box's own: the kept cells' per-tuple entries do not apply.
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || t.perspective) {
         kept.reset();
         return;
     }
@@ -327,7 +340,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     addBandCounters(counters, opt.audit_occlusion, &st);
     st.table_answers_nonfinite = t.answers_nonfinite.load();
     st.table_answers_contradicting = t.answers_contradicting.load();
-    addFrameFigures(mb, plan, t.blocks.size(), info, *t.intensity, opt.skip, st);
+    addFrameFigures(mb, plan, plannedBlocks(t), info, *t.intensity, opt.skip, st);
     st.render_s = secondsSince(t_start);
     if (stats_out) *stats_out = st;
 }

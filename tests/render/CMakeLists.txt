@@ -85,3 +85,7 @@ if(TARGET isoplane_entry_error)
     SOURCES renderer_refine_order_spacing_test.cpp
     LIBS isoplane_render isoplane_tablegen isoplane_entry_error)
 endif()
+# The perspective camera end to end: against the orthographic image, threads, an eye inside.
+isoplane_add_test(render_renderer_perspective_test
+  SOURCES renderer_perspective_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen isoplane_metrics)

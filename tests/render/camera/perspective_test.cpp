@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The perspective camera (render/camera/perspective.h): its conventions, its refusals, the error
+// bound of a box's tangent map against the exact projection, and its visibility order against
+// ray/box intersections from the eye.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "render/camera/perspective.h"
+#include "runtime/isoplane.h"
+
+using namespace isoplane;
+
+namespace {
+
+using Vec3 = std::array<double, 3>;
+
+ViewSpec perspectiveSpec(Vec3 eye, Vec3 look_at, double fov = 40) {
+    ViewSpec spec;
+    spec.perspective = true;
+    spec.eye = eye;
+    spec.look_at = look_at;
+    spec.fov_deg = fov;
+    return spec;
+}
+
+// Entry parameter of the ray eye + t dir into box [lo, hi], or -1 when it misses (slabs).
+double rayEntry(const Vec3& eye, const Vec3& dir, const Vec3& lo, const Vec3& hi) {
+    double t0 = 0, t1 = HUGE_VAL;
+    for (int a = 0; a < 3; ++a) {
+        if (dir[a] == 0) {
+            if (eye[a] < lo[a] || eye[a] > hi[a]) return -1;
+            continue;
+        }
+        double ta = (lo[a] - eye[a]) / dir[a], tb = (hi[a] - eye[a]) / dir[a];
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+    }
+    return t0 < t1 ? t0 : -1;
+}
+
+}  // namespace
+
+TEST_CASE("perspective camera: image axes, default size and near plane, rays through pixels") {
+    const PerspectiveCamera cam = makePerspectiveCamera(perspectiveSpec({100, 10, 5}, {10, 10, 5}), {64, 64, 64}, {1, 1, 2});
+    CHECK(cam.width == 512);
+    CHECK(cam.height == 512);
+    CHECK(cam.d[0] == Approx(-1));
+    // u = d x up (+z), v = d x u.
+    CHECK(cam.u[1] == Approx(1));
+    CHECK(cam.v[2] == Approx(-1));  // rows grow down the screen
+    CHECK(cam.near == Approx(1e-3 * std::sqrt(63.0 * 63 + 63 * 63 + 126 * 126)));
+    CHECK(cam.s == Approx(2 * std::tan(20 * 3.14159265358979 / 180) / 512));
+    // A point on the ray through (x, y) projects back to (x, y).
+    for (double x : {0.0, 17.25, 256.0, 511.5})
+        for (double y : {3.5, 300.0}) {
+            const Vec3 r = rayDirection(cam, x, y);
+            const Vec3 p{cam.eye[0] + 37 * r[0], cam.eye[1] + 37 * r[1], cam.eye[2] + 37 * r[2]};
+            const ImagePoint ip = projectPoint(cam, p);
+            CHECK(ip.x == Approx(x).margin(1e-9));
+            CHECK(ip.y == Approx(y).margin(1e-9));
+            CHECK(ip.depth > 0);
+        }
+    // Looking straight down: up falls back to +y.
+    const PerspectiveCamera down = makePerspectiveCamera(perspectiveSpec({5, 5, 50}, {5, 5, 0}), {8, 8, 8}, {1, 1, 1});
+    CHECK(std::fabs(down.u[0]) + std::fabs(down.u[1]) == Approx(1));
+}
+
+TEST_CASE("perspective camera refuses what it cannot set up") {
+    const std::array<size_t, 3> dims{8, 8, 8};
+    const Vec3 sp{1, 1, 1};
+    CHECK_THROWS_WITH(makePerspectiveCamera(perspectiveSpec({1, 2, 3}, {1, 2, 3}), dims, sp), Catch::Contains("must differ"));
+    for (double fov : {0.0, -5.0, 170.0, 200.0, double(NAN)})
+        CHECK_THROWS_WITH(makePerspectiveCamera(perspectiveSpec({0, 0, 0}, {1, 0, 0}, fov), dims, sp),
+                          Catch::Contains("field of view"));
+    ViewSpec spec = perspectiveSpec({0, 0, 0}, {1, 0, 0});
+    spec.near = -1;
+    CHECK_THROWS_WITH(makePerspectiveCamera(spec, dims, sp), Catch::Contains("near"));
+    spec = perspectiveSpec({0, 0, double(INFINITY)}, {1, 0, 0});
+    CHECK_THROWS_WITH(makePerspectiveCamera(spec, dims, sp), Catch::Contains("finite"));
+    spec = perspectiveSpec({0, 0, 0}, {1, 0, 0});
+    spec.width = 10;
+    CHECK_THROWS_WITH(makePerspectiveCamera(spec, dims, sp), Catch::Contains("width and a height"));
+}
+
+TEST_CASE("a box's tangent map stays within its error bound of the exact projection") {
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int checked = 0;
+    double worst_ratio = 0;
+    for (int trial = 0; trial < 200; ++trial) {
+        const Vec3 eye{unit(rng) * 100 - 50, unit(rng) * 100 - 50, unit(rng) * 100 - 50};
+        const Vec3 look{unit(rng) * 10, unit(rng) * 10, unit(rng) * 10};
+        const PerspectiveCamera cam = makePerspectiveCamera(perspectiveSpec(eye, look, 10 + 100 * unit(rng)), {8, 8, 8}, {1, 1, 1});
+        const double size = 0.5 + 8 * unit(rng);
+        const Vec3 lo{unit(rng) * 20 - 10, unit(rng) * 20 - 10, unit(rng) * 20 - 10};
+        const Vec3 hi{lo[0] + size, lo[1] + size * 0.5, lo[2] + size * 2};
+        const AffineView m = blockAffine(cam, lo, hi);
+        if (!(m.error_px < HUGE_VAL)) continue;
+        ++checked;
+        double worst = 0;
+        for (int k = 0; k < 64; ++k) {
+            const Vec3 p{lo[0] + unit(rng) * (hi[0] - lo[0]), lo[1] + unit(rng) * (hi[1] - lo[1]), lo[2] + unit(rng) * (hi[2] - lo[2])};
+            const ImagePoint ip = projectPoint(cam, p);
+            REQUIRE(ip.depth > 0);
+            const double ax = m.at_origin[0] + m.J[0][0] * p[0] + m.J[0][1] * p[1] + m.J[0][2] * p[2];
+            const double ay = m.at_origin[1] + m.J[1][0] * p[0] + m.J[1][1] * p[1] + m.J[1][2] * p[2];
+            worst = std::max({worst, std::fabs(ax - ip.x), std::fabs(ay - ip.y)});
+        }
+        CHECK(worst <= m.error_px * (1 + 1e-9) + 1e-9);
+        worst_ratio = std::max(worst_ratio, worst / m.error_px);
+        // The map's null direction is the box's view direction.
+        const double along = m.J[0][0] * m.dir[0] + m.J[0][1] * m.dir[1] + m.J[0][2] * m.dir[2];
+        CHECK(std::fabs(along) < 1e-9 * (1 + std::fabs(m.J[0][0]) + std::fabs(m.J[0][1]) + std::fabs(m.J[0][2])));
+    }
+    CHECK(checked > 100);
+    CHECK(worst_ratio > 0.05);  // the bound is not vacuous
+}
+
+TEST_CASE("split order visits every box before the boxes behind it on a ray from the eye") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(0, 1);
+    const std::array<size_t, 3> n{5, 4, 6};
+    const Vec3 sp{1, 1.5, 0.75};
+    const size_t box = 2;
+    for (int trial = 0; trial < 60; ++trial) {
+        // Eyes inside the grid, beside it and far from it.
+        const double reach = trial < 20 ? 1.0 : trial < 40 ? 2.0 : 6.0;
+        Vec3 eye;
+        for (int a = 0; a < 3; ++a) eye[a] = (unit(rng) * reach * 2 - (reach - 1)) * double(n[a] * box) * sp[a] * 0.5;
+        const PerspectiveCamera cam = makePerspectiveCamera(perspectiveSpec(eye, {1, 1, 1}), {11, 9, 13}, sp);
+        const SplitOrder order = splitOrder(cam, sp, {0, 0, 0}, box);
+        std::vector<size_t> rank(n[0] * n[1] * n[2]);
+        size_t k = 0;
+        for (size_t kz = 0; kz < n[2]; ++kz)
+            for (size_t ky = 0; ky < n[1]; ++ky)
+                for (size_t kx = 0; kx < n[0]; ++kx)
+                    rank[order.at(0, kx, n[0]) + n[0] * (order.at(1, ky, n[1]) + n[1] * order.at(2, kz, n[2]))] = k++;
+        for (int ray = 0; ray < 200; ++ray) {
+            Vec3 dir{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5};
+            std::vector<std::pair<double, size_t>> hits;
+            for (size_t z = 0; z < n[2]; ++z)
+                for (size_t y = 0; y < n[1]; ++y)
+                    for (size_t x = 0; x < n[0]; ++x) {
+                        const Vec3 lo{double(x * box) * sp[0], double(y * box) * sp[1], double(z * box) * sp[2]};
+                        const Vec3 hi{lo[0] + box * sp[0], lo[1] + box * sp[1], lo[2] + box * sp[2]};
+                        const double t = rayEntry(eye, dir, lo, hi);
+                        if (t >= 0) hits.push_back({t, rank[x + n[0] * (y + n[1] * z)]});
+                    }
+            std::sort(hits.begin(), hits.end());
+            for (size_t h = 1; h < hits.size(); ++h)
+                if (hits[h].first > hits[h - 1].first + 1e-9) CHECK(hits[h - 1].second < hits[h].second);
+        }
+    }
+}
