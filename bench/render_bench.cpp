@@ -2,7 +2,8 @@
 // render_bench: per-stage times and throughput of the renderer (docs/results/2026-12-15-renderer-performance.md).
 // One JSON line per run:
 //   render_bench [--tables DIR] [--threads N] [--runs K] [--quant Q] [--view AZ,EL]
-//                [--composite C] [--normals N] [--paper] [SPEC:ISO ...]
+//                [--composite C] [--normals N] [--paper] [--eye X,Y,Z --look-at X,Y,Z [--fov DEG]]
+//                [--size WxH] [SPEC:ISO ...]
 // Default cases: engine at 80 and bonsai at 40 from ../shared/data (skipped when absent), r = 8,
 // edge-crossings, one thread, skipping off and on. Per setting: one "cold" run (fresh renderer: the
 // min-max blocks are built and every buffer is touched for the first time), K-1 "warm-same-view"
@@ -25,6 +26,7 @@
 // renders the built-in sphere for N = 64, 128, ... up to --max-n (default 512) with skipping on,
 // one cold, then warm-same-view and warm-new-view images, so the growth law shows; the
 // summary lines give time, cells visited and surface cells per N.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -82,6 +84,18 @@ BenchArgs parseArgs(int argc, char** argv) {
             if (p.size() != 2) throw Error("option --view: expected AZ,EL");
             base.view.azimuth_deg = cli::parseNumber(arg, p[0]);
             base.view.elevation_deg = cli::parseNumber(arg, p[1]);
+        } else if (arg == "--eye" || arg == "--look-at") {
+            const std::vector<std::string> p = cli::split(cli::value(argc, argv, i), ',');
+            if (p.size() != 3) throw Error("option " + arg + ": expected X,Y,Z");
+            std::array<double, 3>& point = arg == "--eye" ? base.view.eye : base.view.look_at;
+            for (int k = 0; k < 3; ++k) point[size_t(k)] = cli::parseNumber(arg, p[size_t(k)]);
+            base.view.perspective = true;
+        } else if (arg == "--fov") {
+            base.view.fov_deg = cli::parseNumber(arg, cli::value(argc, argv, i));
+        } else if (arg == "--size") {
+            const std::vector<std::string> p = cli::split(cli::value(argc, argv, i), 'x');
+            if (p.size() != 2) throw Error("option --size: expected WxH");
+            base.view.width = cli::parseInt(arg, p[0]), base.view.height = cli::parseInt(arg, p[1]);
         } else {
             const size_t colon = arg.rfind(':');
             if (colon == std::string::npos) throw Error("expected SPEC:ISO, got '" + arg + "'");
