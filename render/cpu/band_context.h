@@ -64,6 +64,7 @@ struct BlockCamera {
     size_t x0 = 0, y0 = 0, z0 = 0;
     int nx = 0, ny = 0, nz = 0;
     std::array<int, 3> split{0, 0, 0};
+    uint32_t serial = 0;  // changes with every box a band draws: what the box's entries are kept by
 };
 
 // The band rows [band_lo, band_hi) of the image, clipped to it; occlusion only with a

@@ -34,6 +34,7 @@ inline bool setBlockCamera(const Traversal& t, const BlockVisit& b, size_t visit
     }
     const BoxMap m = boxMap(f.camera, f.spacing, first, count, kCoverageDilation);
     if (m.projection.K == 0) return false;
+    ++out.serial;
     out.P = m.projection;
     out.view = makeAffineCoverageView(affinePixelAxes(m.affine), m.affine.dir, f.spacing, out.P, m.dilation);
     out.d = m.affine.dir;

@@ -70,7 +70,9 @@ BlockScan<T> makeGridScan(const Traversal& t, const T* data, const BlockVisit& b
     s.data = data;
     s.end = data + s.XY * t.dims[2];
     s.keep_values = t.normals != NormalSource::Table || drawsPolygons(t.composite);
-    s.keep_position = t.normals == NormalSource::Central;
+    // Central normals read the cell's neighbours; a perspective frame shades real normals along
+    // the direction to the cell.
+    s.keep_position = t.normals == NormalSource::Central || (t.perspective && t.normals != NormalSource::Table);
     s.separate_values = t.values != nullptr;
     s.cell_lut = t.cell_lut;
     const std::array<size_t, 3>& co = t.cell_origin;

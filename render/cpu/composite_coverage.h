@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "common/simd.h"
@@ -51,11 +52,30 @@ public:
             }
             const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
             c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, eager,
-                                               [&] { return normals_.fragmentColor(w, e, &shape, rho, along_, entries_.backSide()); });
+                                               [&] {
+                                                   std::array<double, 3> dir;
+                                                   const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+                                                   return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
+                                               });
         }
     }
 
 private:
+    // A perspective frame's view direction at cell w's centre (its real normals are shaded along
+    // it: the box's direction is off by up to the box's angular size), into dir.
+    const std::array<double, 3>* cellDirection(const CellWork& w, std::array<double, 3>& dir) const {
+        const PerspectiveFrame& f = *t_.perspective;
+        const uint32_t c[3] = {w.x, w.y, w.z};
+        double len2 = 0;
+        for (int a = 0; a < 3; ++a) {
+            dir[size_t(a)] = (double(c[a] + t_.global_origin[size_t(a)]) + 0.5) * f.spacing[size_t(a)] - f.camera.eye[size_t(a)];
+            len2 += dir[size_t(a)] * dir[size_t(a)];
+        }
+        const double inv = 1 / std::sqrt(len2);
+        for (double& x : dir) x *= inv;
+        return &dir;
+    }
+
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
     // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
     // sub-samples it adds take the packed colour colorOf() returns. With eager, the colour is

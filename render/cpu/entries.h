@@ -94,28 +94,48 @@ private:
     // view) and shaded along the box's direction, kept for the composite step in box_shape_. The
     // intensity table keys entries by the tuple alone, which holds for one view per image only.
     bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
-        const uint8_t* q = w.q;
-        const FragmentGeometry g = geometryOf(t_.table->lookupFull(q), q);
-        countEntry(true);
-        if (g.flags & kIntensityInvisible) {
-            c_.backfacing_cells += w.own && (g.flags & kIntensityBackfacing);
+        uint64_t key;
+        std::memcpy(&key, w.q, 8);
+        BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kBoxMemoBits))];
+        if (m.serial != block_->serial || m.key != key) computeBoxEntry(w.q, key, m);
+        if (m.packed & kIntensityInvisible) {
+            c_.backfacing_cells += w.own && (m.packed & kIntensityBackfacing);
             return false;
         }
-        uint32_t packed = kIntensityComputed;
-        if (g.shaded) {
-            const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
-            const std::array<double, 3> c = shade(t_.perspective->lighting, outward, block_->d);
-            for (int k = 0; k < 3; ++k) packed |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
-        }
-        box_shape_ = g.shape;
-        box_shape_.alpha = g.alpha;
-        *e = packed;
-        *alpha = g.alpha;
+        box_shape_ = m.shape;
+        box_back_ = m.back;
+        *e = m.packed;
+        *alpha = m.shape.alpha;
         if (w.own) {
             c_.projected_area += *alpha;
             ++c_.cells_composited;
         }
         return true;
+    }
+
+    // A box's entries, kept while its cells are drawn (a tuple recurs among a block's cells):
+    // direct-mapped by the tuple, valid for the box of `serial` only.
+    static constexpr int kBoxMemoBits = 6;
+    struct BoxMemo {
+        uint64_t key = 0;
+        uint32_t serial = 0;  // BlockCamera::serial; 0: never the current box's (serials start at 1)
+        uint32_t packed = 0;  // colour and kIntensity* flags
+        bool back = false;
+        FragmentShape shape{};
+    };
+    void computeBoxEntry(const uint8_t* q, uint64_t key, BoxMemo& m) {
+        const FragmentGeometry g = geometryOf(t_.table->lookupFull(q), q);
+        countEntry(true);
+        m.key = key, m.serial = block_->serial, m.back = box_back_;
+        m.packed = kIntensityComputed | g.flags;
+        if (g.flags & kIntensityInvisible) return;
+        if (g.shaded) {
+            const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
+            const std::array<double, 3> c = shade(t_.perspective->lighting, outward, block_->d);
+            for (int k = 0; k < 3; ++k) m.packed |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
+        }
+        m.shape = g.shape;
+        m.shape.alpha = g.alpha;
     }
 
     // The view the entries are computed for: the perspective box's, else the image's.
@@ -251,6 +271,7 @@ private:
     const BlockCamera* const block_;  // the perspective box drawn, else nullptr
     FragmentShape box_shape_{};       // boxEntry()'s shape
     bool box_back_ = false;           // and whether it is the back side of its plane
+    std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kBoxMemoBits);
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;

@@ -127,7 +127,7 @@ std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view,
 // with its own tangent map whatever its bound, and left out when part of it lies in front of the
 // near plane (behind the eye, in particular) or it is too large to draw. Boxes whose rectangle
 // misses the image are left out.
-constexpr double kPerspectiveErrorPx = 0.25;
+constexpr double kPerspectiveErrorPx = 0.05;
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
                                               std::vector<PerspectiveVisit>& visits);
