@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "common/simd.h"
@@ -26,7 +27,8 @@ template <class T>
 class CoverageComposite {
 public:
     CoverageComposite(const BandContext& ctx, const T* data)
-        : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
+        : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), block_(ctx.block),
+          along_(ctx.t.perspective ? &ctx.block.d : nullptr), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
@@ -36,16 +38,17 @@ public:
     // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
     // cells taken one after the other overlap theirs, which a cell followed by its masks does not.
     void compositeBlock(const CellWork* work, int count) {
-        const CoverageView& view = *t_.coverage_view;
+        const CoverageView& view = t_.perspective ? block_.view : *t_.coverage_view;
         // The block's shapes are spread over the pool: start their loads together.
-        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        if (!t_.perspective)
+            for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
-            const FragmentShape& shape = t_.intensity->shape(w.slot);
+            const FragmentShape& shape = entries_.shapeOf(w);
             Drawn& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e;
             d.rho = shape.refine || t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
@@ -53,7 +56,7 @@ public:
         for (int k = 0; k < drawn; ++k) {
             const Drawn& d = drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
-            const FragmentShape& shape = t_.intensity->shape(w.slot);
+            const FragmentShape& shape = entries_.shapeOf(w);
             if (shape.refine) {
                 c_.cells_refined += w.own;
                 c_.cells_changing += compositeSubcells(w);
@@ -61,7 +64,11 @@ public:
             }
             const float rho = d.rho;
             const uint32_t e = d.entry;
-            auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho); };
+            auto colorOf = [&] {
+                std::array<double, 3> dir;
+                const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+                return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
+            };
             if (t_.cut && w.cut) {
                 c_.cells_cut += w.own;
                 const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
@@ -75,6 +82,21 @@ public:
     }
 
 private:
+    // A perspective frame's view direction at cell w's centre (its real normals are shaded along
+    // it: the box's direction is off by up to the box's angular size), into dir.
+    const std::array<double, 3>* cellDirection(const CellWork& w, std::array<double, 3>& dir) const {
+        const PerspectiveFrame& f = *t_.perspective;
+        const uint32_t c[3] = {w.x, w.y, w.z};
+        double len2 = 0;
+        for (int a = 0; a < 3; ++a) {
+            dir[size_t(a)] = (double(c[a] + t_.global_origin[size_t(a)]) + 0.5) * f.spacing[size_t(a)] - f.camera.eye[size_t(a)];
+            len2 += dir[size_t(a)] * dir[size_t(a)];
+        }
+        const double inv = 1 / std::sqrt(len2);
+        for (double& x : dir) x *= inv;
+        return &dir;
+    }
+
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
     // pixels in the image and the band (a finished pixel is full, so its mask adds nothing); the
     // sub-samples it adds take the packed colour colorOf() returns. In two passes: first, with no
@@ -145,6 +167,8 @@ private:
     BandCounters& c_;
     std::vector<PixelEvent>* const log_;
     const CellProjection& P_;
+    const BlockCamera& block_;  // a perspective frame's current box
+    const std::array<double, 3>* const along_;  // its view direction for real normals, else nullptr
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;

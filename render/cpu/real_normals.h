@@ -26,20 +26,26 @@ public:
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
     // fragment's plane in coverage mode, else nullptr.
-    [[gnu::always_inline]] uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape,
-                                                  float rho) const {
+    // along: a perspective box's view direction, else nullptr (the image's); back: the fragment
+    // is its plane's back side (then the real normal is turned towards the eye).
+    [[gnu::always_inline]] uint32_t fragmentColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
+                                                  const std::array<double, 3>* along = nullptr,
+                                                  bool back = false) const {
         if (source_ == NormalSource::Table) return e;  // inline: the paper's pipeline stops here
-        return shadedColor(w, e, shape, rho);
+        return shadedColor(w, e, shape, rho, along, back);
     }
 
     // fragmentColor of a real normal.
-    uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho) const {
+    uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
+                         const std::array<double, 3>* along, bool back) const {
         if (kept_) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
             return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
         }
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
+        if (back) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
+        if (along) return shading_->colorAlong(n[0], n[1], n[2], *along);
         return shading_->color(n[0], n[1], n[2]);
     }
 

@@ -89,3 +89,7 @@ endif()
 isoplane_add_test(render_cutaway_test
   SOURCES cutaway_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+# The perspective camera end to end: against the orthographic image, threads, an eye inside.
+isoplane_add_test(render_renderer_perspective_test
+  SOURCES renderer_perspective_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen isoplane_metrics)
