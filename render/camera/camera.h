@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The camera: where the volume's cells land in the image and in which order they must be drawn.
-// isoplane has one camera, the orthographic one below, shared by isorender and the reference ray
-// caster so that both use exactly the same pixel grid (paper section 3: inter-pixel spacing equals
-// inter-voxel spacing). docs/design/camera.md explains the contract.
+// This is the orthographic camera, shared by isorender and the reference ray caster so that both
+// use exactly the same pixel grid (paper section 3: inter-pixel spacing equals inter-voxel
+// spacing); the perspective camera is render/camera/perspective.h. docs/design/camera.md explains
+// the contract.
 //
-// What the renderer asks of a camera; a second camera (perspective) must provide each:
+// What the renderer asks of a camera; the perspective camera answers each in perspective.h:
 //   1. Cell marker: where a cell projects, as the image position (pixels) of its footprint's
 //      marker. Orthographic: affine in the cell index (cellMarker, render/camera/projection_table.h);
 //      the band kernel's volume scan (BlockScan) steps it by CellProjection::step along x, which
