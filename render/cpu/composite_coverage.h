@@ -38,10 +38,12 @@ public:
     // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
     // cells taken one after the other overlap theirs, which a cell followed by its masks does not.
     void compositeBlock(const CellWork* work, int count) {
-        const CoverageView& view = t_.perspective ? block_.view : *t_.coverage_view;
+        // A perspective box's entry and shape live only until the next cell's (EntryResolver::
+        // shapeOf): its cells are drawn one by one.
+        if (t_.perspective) return compositeBoxCells(work, count);
+        const CoverageView& view = *t_.coverage_view;
         // The block's shapes are spread over the pool: start their loads together.
-        if (!t_.perspective)
-            for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
@@ -62,26 +64,43 @@ public:
                 c_.cells_changing += compositeSubcells(w);
                 continue;
             }
-            const float rho = d.rho;
-            const uint32_t e = d.entry;
-            auto colorOf = [&] {
-                std::array<double, 3> dir;
-                const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
-                return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
-            };
-            if (t_.cut && w.cut) {
-                c_.cells_cut += w.own;
-                const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
-                                                 w.z + t_.global_origin[2]};
-                const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-                c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
-                continue;
-            }
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+            drawFragment(w, view, shape, d.rho, d.entry);
         }
     }
 
 private:
+    // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
+    // current box's coverage view (no refinement there).
+    void compositeBoxCells(const CellWork* work, int count) {
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work[k];
+            float alpha_total = 0;
+            uint32_t e;
+            if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
+            const FragmentShape& shape = entries_.shapeOf(w);
+            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            drawFragment(w, block_.view, shape, rho, e);
+        }
+    }
+
+    // Cell w's fragment n.x = rho of entry e, cut when the cell crosses a cut-away.
+    void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, uint32_t e) {
+        auto colorOf = [&] {
+            std::array<double, 3> dir;
+            const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+            return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
+        };
+        if (t_.cut && w.cut) {
+            c_.cells_cut += w.own;
+            const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
+                                             w.z + t_.global_origin[2]};
+            const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
+            return;
+        }
+        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+    }
+
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along
     // it: the box's direction is off by up to the box's angular size), into dir.
     const std::array<double, 3>* cellDirection(const CellWork& w, std::array<double, 3>& dir) const {
