@@ -100,7 +100,7 @@ public:
     // The slot of tuple v, its page installed and claimed for this image, and prefetched: the
     // traversal calls this for a block's surface cells before it composites them, so that the
     // cache misses overlap, and keeps the slot for entryAt().
-    Slot* locate(const uint8_t v[8]) {
+    [[gnu::always_inline]] Slot* locate(const uint8_t v[8]) {
         const uint32_t hi = index4(v), mid = index2(v + 4), lo = index2(v + 6);
         Line* page = pages_[hi].load(std::memory_order_acquire);
         if (page == nullptr) page = installPage(hi);

@@ -170,7 +170,7 @@ simd::f64x2 rowMarker(const BlockScan<T>& s, const CellProjection& P, const std:
 // and (an operator drawing polygons) exact sub-pixel position in w. False when the footprint
 // misses the band, or when the cell is occluded (counted).
 template <class Op, class T>
-inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 m_uv, int i, CellWork& w,
+[[gnu::always_inline]] inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 m_uv, int i, CellWork& w,
                       ScanCounts& counts) {
     // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel position, for
     // u and v at once; the same operations as in scalar form.

@@ -39,7 +39,7 @@ public:
 
     // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
     // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
-    bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
+    [[gnu::always_inline]] bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
         if (block_) return boxEntry(w, e, alpha);
         bool computed = false;
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
@@ -93,7 +93,7 @@ private:
     // A perspective box's cell: its entry computed for the box's view (direction, scale, coverage
     // view) and shaded along the box's direction, kept for the composite step in box_shape_. The
     // intensity table keys entries by the tuple alone, which holds for one view per image only.
-    bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
+    [[gnu::noinline]] bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
         uint64_t key;
         std::memcpy(&key, w.q, 8);
         BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kBoxMemoBits))];

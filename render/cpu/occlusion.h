@@ -43,7 +43,7 @@ ISOPLANE_SIMD_KERNELS_END
 // centre pixel first: when it is open (the common case on a surface seen for the first time) the
 // others are not read.
 template <class Op>
-inline bool footprintFinished(const uint8_t* fin_map, size_t fs, const CellProjection& P, int fu, int fv, int sx,
+[[gnu::always_inline]] inline bool footprintFinished(const uint8_t* fin_map, size_t fs, const CellProjection& P, int fu, int fv, int sx,
                               int sy) {
     const int K = P.K;
     if (!fin_map[size_t(fv + K / 2) * fs + size_t(fu + K / 2)]) return false;

@@ -54,7 +54,7 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
 // The table tuple q of cell i of the row: per cell (section 5.1) with kCellQuant, else each
 // sample through the quantization table (section 3).
 template <bool kCellQuant, class T>
-inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
+[[gnu::always_inline]] inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
@@ -131,24 +131,48 @@ private:
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
-        if (s.split_x > 0) {
-            // From the eye's cell rising, then the cells below it falling.
-            const uint32_t below = mask & ((1u << s.split_x) - 1);
-            count = gatherCells(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
-            return gatherCells(s, rows, m_uv, y, z, below, false, count, counts);
-        }
-        return gatherCells(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+        if (s.split_x > 0) return gatherSplitRow(s, rows, m_uv, y, z, mask, count, counts);
+        if (!cut_block_ && !t_.perspective) return gatherPlainRow(s, rows, m_uv, y, z, mask, count, counts);
+        return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
+    }
+
+    // gatherRow of the common case, every call in the cell loop inlined (the scan is the frame's
+    // largest cost, and the compiler's own inlining of it varies with unrelated code).
+    [[gnu::flatten]] int gatherPlainRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
+                                        size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        return gatherCells<true>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+    }
+
+    // gatherRow of a perspective box holding the eye's x: from the eye's cell rising, then the
+    // cells below it falling. This and gatherCutRow are out of line so that the plain scan keeps
+    // one inlined copy of the cell loop, without their tests.
+    [[gnu::noinline]] int gatherSplitRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
+                                         size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        const uint32_t below = mask & ((1u << s.split_x) - 1);
+        count = gatherCells<false>(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
+        return gatherCells<false>(s, rows, m_uv, y, z, below, false, count, counts);
+    }
+
+    // gatherRow of a block a cut-away crosses, or of a perspective box.
+    [[gnu::noinline]] int gatherCutRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
+                                       size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        return gatherCells<false>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
     }
 
     // The cells of mask in row (y, z), rising in x when forward, appended from position count.
-    int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y, size_t z, uint32_t mask,
-                    bool forward, int count, ScanCounts& counts) {
-        const bool locate = t_.perspective == nullptr;  // perspective entries are the box's own
+    // kPlain: no cut-away crosses the block and the camera is orthographic.
+    template <bool kPlain>
+    [[gnu::always_inline]] int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
+                                           size_t z, uint32_t mask, bool forward, int count, ScanCounts& counts) {
+        const bool locate = kPlain || t_.perspective == nullptr;  // perspective entries are the box's own
         while (mask) {
             const int i = takeNextCell(mask, forward);
             CellWork& w = s.work[count];
-            const BoxSide side = cut_block_ ? cellSide(s.x0 + size_t(i), y, z) : BoxSide::Inside;
-            if (side == BoxSide::Outside) continue;
+            BoxSide side = BoxSide::Inside;
+            if constexpr (!kPlain) {
+                side = cut_block_ ? cellSide(s.x0 + size_t(i), y, z) : BoxSide::Inside;
+                if (side == BoxSide::Outside) continue;
+            }
             if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
             ++count;
             w.cut = side == BoxSide::Cut;
