@@ -137,6 +137,13 @@ BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const Separate
 // row follow in x, likewise.
 template <class T, class F>
 void forRowsInOrder(const BlockScan<T>& s, F&& f) {
+    if (s.split_y == 0 && s.split_z == 0) {  // every orthographic block: no index arithmetic per row
+        for (int zi = 0; zi < s.nz; ++zi) {
+            const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+            for (int yi = 0; yi < s.ny; ++yi) f(s.fwd_y ? yi : s.ny - 1 - yi, lz);
+        }
+        return;
+    }
     for (int zi = 0; zi < s.nz; ++zi) {
         const int lz = orderedIndex(s.fwd_z, s.split_z, zi, s.nz);
         for (int yi = 0; yi < s.ny; ++yi) f(orderedIndex(s.fwd_y, s.split_y, yi, s.ny), lz);
