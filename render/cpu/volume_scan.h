@@ -27,7 +27,7 @@ inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* e
 // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, [z - z0][y - y0].
 using BlockAbove = uint32_t[kBlockCells + 1][kBlockCells + 1];
 template <class T>
-void blockAbove(const Traversal& t, const BlockScan<T>& s, BlockAbove& above) {
+[[gnu::noinline]] void blockAbove(const Traversal& t, const BlockScan<T>& s, BlockAbove& above) {
     for (int lz = 0; lz <= s.nz; ++lz)
         for (int ly = 0; ly <= s.ny; ++ly)
             above[lz][ly] = rowAbove(t, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);
@@ -109,7 +109,10 @@ public:
 
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
     // occluded: quantized, their intensity slots located (and prefetched). Returns their number.
-    int gather(const BlockScan<T>& s, ScanCounts& counts) {
+    // Flattened: every call of the plain rows' cell loop inlined into one function (the scan is
+    // the frame's largest cost, and the compiler's own inlining of it shifts with unrelated code);
+    // blockAbove and the cut and perspective rows stay out of line.
+    [[gnu::flatten]] int gather(const BlockScan<T>& s, ScanCounts& counts) {
         cut_block_ = t_.cut && blockSide(s) == BoxSide::Cut;
         BlockAbove above;
         blockAbove(t_, s, above);
@@ -136,9 +139,8 @@ private:
         return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
     }
 
-    // gatherRow of the common case, every call in the cell loop inlined (the scan is the frame's
-    // largest cost, and the compiler's own inlining of it varies with unrelated code).
-    [[gnu::flatten]] int gatherPlainRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
+    // gatherRow of the common case: no cut, no perspective box.
+    int gatherPlainRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                         size_t z, uint32_t mask, int count, ScanCounts& counts) {
         return gatherCells<true>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
     }
