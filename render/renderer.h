@@ -118,6 +118,11 @@ struct RenderOptions {
 // when the volume is not scaled.
 RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt);
 
+// The operator render() composites opt with: 'over' for layered surfaces (several, or one
+// translucent; one opaque --surface is drawn as the single surface at its isovalue), else
+// opt.composite. What --stats reports as the frame's composite mode.
+CompositeMode effectiveCompositeMode(const RenderOptions& opt);
+
 // A part of a larger volume (one brick of a distributed render, docs/design/distributed.md): the Volume
 // given to the Renderer holds the samples [origin, origin + its dims) of a volume of full_dims
 // samples, and only the cells [cell_lo, cell_hi) (indices in the whole volume) are drawn, with the

@@ -113,7 +113,7 @@ json::Object frameStatsPrefix(const Command& c, const Volume& volume, const Tabl
         .add("method", methodName(table.info().method))
         .add("level", table.info().level, "%g")
         .add("quant", quantModeName(c.opt.quant))
-        .add("composite", compositeModeName(c.opt.composite))
+        .add("composite", compositeModeName(effectiveCompositeMode(c.opt)))
         .add("normals", normalSourceName(c.opt.normals))
         .add("skip", c.opt.skip)
         .add("table", c.table.path())

@@ -517,4 +517,8 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     if (stats_out) *stats_out = st;
 }
 
+CompositeMode effectiveCompositeMode(const RenderOptions& opt) {
+    return opt.surfaces.empty() || isOneOpaqueSurface(opt) ? opt.composite : CompositeMode::Over;
+}
+
 }  // namespace isoplane

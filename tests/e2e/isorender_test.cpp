@@ -297,4 +297,8 @@ TEST_CASE("isorender --surface: layers drawn, one opaque layer is --iso, bad lay
     CHECK(paper.status == 1);
     CHECK_THAT(paper.output, Catch::Contains("--composite coverage or over"));
     CHECK(run("ls " + dir + "/bad.png 2>/dev/null").output.empty());
+    // --stats names the operator the frame was composited with.
+    const std::string stats = kIsorender + " builtin:sphere:16 --r 4 --tables " + tables() + " --stats -o " + dir + "/s.png ";
+    CHECK_THAT(run(stats + "--surface 60,0.5 --surface 100").output, Catch::Contains("\"composite\":\"over\""));
+    CHECK_THAT(run(stats + "--surface 100").output, Catch::Contains("\"composite\":\"coverage\""));
 }
