@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "render/camera/perspective.h"
 #include "render/reference/trilinear_tracer.h"
 #include "runtime/isoplane.h"
 
@@ -14,16 +15,8 @@ namespace {
 
 using Vec3 = std::array<double, 3>;
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr int kDefaultPerspectiveSide = 512;
-
-Vec3 cross(const Vec3& a, const Vec3& b) {
-    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
 double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
-
-bool finite3(const Vec3& a) { return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]); }
 
 }  // namespace
 
@@ -39,34 +32,14 @@ SceneRays::SceneRays(const ViewSpec& view, const std::array<size_t, 3>& dims, co
     addCuts(cut, dims, spacing);
 }
 
+// The renderer's perspective camera (render/camera/perspective.h), so that both draw the same
+// rays: its axes, lens, image size, near plane and refusals.
 void SceneRays::setPerspective(const ViewSpec& view, const std::array<size_t, 3>& dims, const Vec3& spacing) {
-    if (!finite3(view.eye) || !finite3(view.look_at)) throw Error("The perspective camera needs a finite eye and look-at point.");
-    if (!(view.fov_deg > 0 && view.fov_deg < 170))
-        throw Error("The perspective camera's field of view must lie in (0, 170) degrees, not " +
-                    std::to_string(view.fov_deg) + ".");
-    Vec3 d{view.look_at[0] - view.eye[0], view.look_at[1] - view.eye[1], view.look_at[2] - view.eye[2]};
-    const double len = norm(d);
-    if (!(len > 0)) throw Error("The perspective camera's eye and look-at point must differ.");
-    for (double& c : d) c /= len;
-    Vec3 up{0, 0, 1};
-    if (norm(cross(d, up)) < 1e-6) up = {0, 1, 0};
-    Vec3 u = cross(d, up);
-    const double ulen = norm(u);
-    for (double& c : u) c /= ulen;
+    lens_camera_ = makePerspectiveCamera(view, dims, spacing);
     perspective_ = true;
-    cam_.d = d;
-    cam_.u = u;
-    cam_.v = cross(d, u);
-    const bool sized = view.width > 0 && view.height > 0;
-    if (!sized && (view.width > 0 || view.height > 0))
-        throw Error("A requested image size needs both a width and a height of at least 1 pixel.");
-    width_ = sized ? view.width : kDefaultPerspectiveSide;
-    height_ = sized ? view.height : kDefaultPerspectiveSide;
-    if (width_ > 32768 || height_ > 32768) throw Error("The requested image size exceeds 32768 pixels a side.");
-    lens_ = 2 * std::tan(view.fov_deg * kPi / 360) / height_;
-    const Vec3 box{double(dims[0] - 1) * spacing[0], double(dims[1] - 1) * spacing[1], double(dims[2] - 1) * spacing[2]};
-    near_ = std::isnan(view.near) ? 1e-3 * norm(box) : view.near;
-    if (!(near_ > 0) || !std::isfinite(near_)) throw Error("The perspective camera's near plane must be a finite distance above 0.");
+    cam_ = imageAxes(lens_camera_);
+    width_ = lens_camera_.width;
+    height_ = lens_camera_.height;
     for (int a = 0; a < 3; ++a) eye_[size_t(a)] = view.eye[size_t(a)] / spacing[size_t(a)];
 }
 
@@ -99,10 +72,10 @@ void SceneRays::addCuts(const Cutaway& cut, const std::array<size_t, 3>& dims, c
 bool SceneRays::ray(double x, double y, SceneRay* r) const {
     Vec3 world_dir;
     if (perspective_) {
-        const double du = lens_ * (x - 0.5 * width_), dv = lens_ * (y - 0.5 * height_);
+        // Not normalized: its component along d is 1, so t is the depth.
+        const double s = lens_camera_.s, du = s * (x - 0.5 * width_), dv = s * (y - 0.5 * height_);
         for (int a = 0; a < 3; ++a) world_dir[size_t(a)] = cam_.d[size_t(a)] + du * cam_.u[size_t(a)] + dv * cam_.v[size_t(a)];
-        const double len = norm(world_dir);
-        for (int a = 0; a < 3; ++a) r->view[size_t(a)] = world_dir[size_t(a)] / len;
+        r->view = rayDirection(lens_camera_, x, y);
         r->origin = eye_;
     } else {
         // The orthographic reference's own expressions, so that its rays are the same doubles.
@@ -113,7 +86,7 @@ bool SceneRays::ray(double x, double y, SceneRay* r) const {
     }
     for (int a = 0; a < 3; ++a) r->dir[size_t(a)] = world_dir[size_t(a)] / spacing_[size_t(a)];
     if (!clipToVolumeBox(dims_, r->origin, r->dir, &r->t0, &r->t1)) return false;
-    if (perspective_) r->t0 = std::fmax(r->t0, near_);
+    if (perspective_) r->t0 = std::fmax(r->t0, lens_camera_.near);
     r->entry_cut = -1;
     for (size_t i = 0; i < cuts_.size(); ++i) {
         const HalfSpace& h = cuts_[i];

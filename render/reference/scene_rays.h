@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "render/camera/camera.h"
+#include "render/camera/perspective.h"
 #include "render/scene_options.h"
 
 namespace isoplane {
@@ -53,10 +54,9 @@ private:
     void setPerspective(const ViewSpec& view, const std::array<size_t, 3>& dims, const std::array<double, 3>& spacing);
 
     bool perspective_ = false;
-    Camera cam_;                 // the orthographic camera, or d, u, v of the perspective one
-    std::array<double, 3> eye_{};  // perspective: the eye in index space
-    double lens_ = 0;            // perspective: s = 2 tan(fov / 2) / H
-    double near_ = 0;
+    Camera cam_;                     // the orthographic camera, or d, u, v of the perspective one
+    PerspectiveCamera lens_camera_;  // perspective: the camera itself (lens s, near plane)
+    std::array<double, 3> eye_{};    // perspective: the eye in index space
     int width_ = 0, height_ = 0;
     std::array<size_t, 3> dims_{};
     std::array<double, 3> spacing_{};
