@@ -11,7 +11,7 @@
 
 #include "formats/volume/builtin.h"
 #include "render/reference/cubic_root.h"
-#include "render/reference/grid_dda.h"
+#include "render/reference/ray_cells.h"
 #include "render/reference/trilinear_cell.h"
 #include "runtime/isoplane.h"
 
@@ -62,55 +62,25 @@ bool straddlesAny(const MinMaxBlocks& blocks, size_t bi, const std::vector<doubl
     return false;
 }
 
-// The walk of trilinear_tracer.cpp's traceTyped, visiting every crossing instead of stopping at
-// the first. false: the visitor ended the ray.
+// Every crossing along the ray through the blocks straddling any layer (ray_cells.h, the walk of
+// the single-surface tracer). false: the visitor ended the ray.
 template <class T>
 bool traceLayersTyped(const Volume& vol, const MinMaxBlocks& blocks, const std::vector<double>& levels,
                       bool front_only, const Vec3& o, const Vec3& d, double t0, double t1,
                       const CrossingVisitor& visit, TraceCounters* counters) {
-    const T* data = vol.as<T>();
-    const size_t sy = vol.dims[0], sz = vol.dims[0] * vol.dims[1];
-    const long block_lo[3] = {0, 0, 0};
-    const long block_hi[3] = {long(blocks.blocks[0]) - 1, long(blocks.blocks[1]) - 1, long(blocks.blocks[2]) - 1};
     std::vector<LayerCrossing> found;
     std::vector<double> last_t(levels.size(), -kInf);  // a root on a shared face shows in both cells
-    GridDda bdda;
-    bdda.start(o, d, t0, kBlockCells, block_lo, block_hi);
-    double tb = t0;
-    while (true) {
-        const double tb_exit = std::min(bdda.exitT(), t1);
-        ++counters->blocks_visited;
-        const size_t bi = blocks.index(size_t(bdda.cell[0]), size_t(bdda.cell[1]), size_t(bdda.cell[2]));
-        if (tb_exit > tb && straddlesAny(blocks, bi, levels)) {
-            long clo[3], chi[3];
-            for (int a = 0; a < 3; ++a) {
-                clo[a] = bdda.cell[a] * kBlockCells;
-                chi[a] = std::min(clo[a] + kBlockCells, long(blocks.cells[a])) - 1;
-            }
-            GridDda cdda;
-            cdda.start(o, d, tb, 1.0, clo, chi);
-            double tc = tb;
-            while (true) {
-                const double tc_exit = std::min(cdda.exitT(), tb_exit);
-                if (tc_exit > tc) {
-                    const size_t base = size_t(cdda.cell[0]) + size_t(cdda.cell[1]) * sy + size_t(cdda.cell[2]) * sz;
-                    double v[8];
-                    for (int i = 0; i < 8; ++i)
-                        v[i] = double(data[base + ((i >> 2) & 1) + ((i >> 1) & 1) * sy + (i & 1) * sz]);
-                    cellCrossings(v, cdda.cell, o, d, tc, tc_exit - tc, levels, front_only, &found, counters);
-                    for (const LayerCrossing& x : found) {
-                        if (x.hit.t <= last_t[size_t(x.layer)]) continue;
-                        last_t[size_t(x.layer)] = x.hit.t;
-                        if (!visit(x)) return false;
-                    }
-                }
-                if (cdda.exitT() >= tb_exit || !cdda.advance()) break;
-                tc = std::max(tc, tc_exit);
-            }
+    const auto straddles = [&](size_t bi) { return straddlesAny(blocks, bi, levels); };
+    const auto crossings = [&](const long cell[3], const double v[8], double tc, double tc_exit) {
+        cellCrossings(v, cell, o, d, tc, tc_exit - tc, levels, front_only, &found, counters);
+        for (const LayerCrossing& x : found) {
+            if (x.hit.t <= last_t[size_t(x.layer)]) continue;
+            last_t[size_t(x.layer)] = x.hit.t;
+            if (!visit(x)) return false;
         }
-        if (bdda.exitT() >= t1 || !bdda.advance()) return true;
-        tb = std::max(tb, tb_exit);
-    }
+        return true;
+    };
+    return walkRayCells<T>(vol, blocks, o, d, t0, t1, straddles, crossings, counters);
 }
 
 template <class T>

@@ -9,7 +9,7 @@
 #include <limits>
 
 #include "render/reference/cubic_root.h"
-#include "render/reference/grid_dda.h"
+#include "render/reference/ray_cells.h"
 #include "render/reference/trilinear_cell.h"
 #include "runtime/isoplane.h"
 
@@ -22,65 +22,33 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 template <class T>
 bool traceTyped(const Volume& vol, const MinMaxBlocks& blocks, double level, bool front_only, const Vec3& o,
                 const Vec3& d, double t0, double t1, SurfaceHit* hit, TraceCounters* counters) {
-    const T* data = vol.as<T>();
-    const size_t sx = 1, sy = vol.dims[0], sz = vol.dims[0] * vol.dims[1];
-    const long block_lo[3] = {0, 0, 0};
-    const long block_hi[3] = {long(blocks.blocks[0]) - 1, long(blocks.blocks[1]) - 1, long(blocks.blocks[2]) - 1};
-    GridDda bdda;
-    bdda.start(o, d, t0, kBlockCells, block_lo, block_hi);
-    double tb = t0;
-    while (true) {
-        const double tb_exit = std::min(bdda.exitT(), t1);
-        ++counters->blocks_visited;
-        size_t bi = blocks.index(size_t(bdda.cell[0]), size_t(bdda.cell[1]), size_t(bdda.cell[2]));
-        if (tb_exit > tb && blocks.straddles(bi, level)) {
-            long clo[3], chi[3];
-            for (int a = 0; a < 3; ++a) {
-                clo[a] = bdda.cell[a] * kBlockCells;
-                chi[a] = std::min(clo[a] + kBlockCells, long(blocks.cells[a])) - 1;
-            }
-            GridDda cdda;
-            cdda.start(o, d, tb, 1.0, clo, chi);
-            double tc = tb;
-            while (true) {
-                const double tc_exit = std::min(cdda.exitT(), tb_exit);
-                if (tc_exit > tc) {
-                    const size_t base = size_t(cdda.cell[0]) * sx + size_t(cdda.cell[1]) * sy + size_t(cdda.cell[2]) * sz;
-                    double v[8];
-                    double vmin = kInf, vmax = -kInf;
-                    for (int i = 0; i < 8; ++i) {
-                        v[i] = double(data[base + ((i >> 2) & 1) * sx + ((i >> 1) & 1) * sy + (i & 1) * sz]);
-                        vmin = std::min(vmin, v[i]);
-                        vmax = std::max(vmax, v[i]);
-                    }
-                    if (vmin <= level && level < vmax) {
-                        ++counters->cells_solved;
-                        Vec3 a, b;
-                        const double len = tc_exit - tc;
-                        for (int k = 0; k < 3; ++k) {
-                            a[k] = o[k] + tc * d[k] - double(cdda.cell[k]);
-                            b[k] = d[k] * len;
-                        }
-                        double c[4], s;
-                        cubicAlongRay(v, a, b, level, c);
-                        if (firstCubicRoot(c, 0.0, 1.0, &s, front_only)) {
-                            Vec3 p;
-                            for (int k = 0; k < 3; ++k) p[k] = std::clamp(a[k] + s * b[k], 0.0, 1.0);
-                            hit->t = tc + s * len;
-                            hit->gradient = trilinearGradient(v, p);
-                            for (int k = 0; k < 3; ++k) hit->cell[size_t(k)] = size_t(cdda.cell[k]);
-                            hit->local = p;
-                            return true;
-                        }
-                    }
-                }
-                if (cdda.exitT() >= tb_exit || !cdda.advance()) break;
-                tc = std::max(tc, tc_exit);
-            }
+    const auto straddles = [&](size_t bi) { return blocks.straddles(bi, level); };
+    const auto firstHit = [&](const long cell[3], const double v[8], double tc, double tc_exit) {
+        double vmin = kInf, vmax = -kInf;
+        for (int i = 0; i < 8; ++i) {
+            vmin = std::min(vmin, v[i]);
+            vmax = std::max(vmax, v[i]);
         }
-        if (bdda.exitT() >= t1 || !bdda.advance()) return false;
-        tb = std::max(tb, tb_exit);
-    }
+        if (!(vmin <= level && level < vmax)) return true;
+        ++counters->cells_solved;
+        Vec3 a, b;
+        const double len = tc_exit - tc;
+        for (int k = 0; k < 3; ++k) {
+            a[k] = o[k] + tc * d[k] - double(cell[k]);
+            b[k] = d[k] * len;
+        }
+        double c[4], s;
+        cubicAlongRay(v, a, b, level, c);
+        if (!firstCubicRoot(c, 0.0, 1.0, &s, front_only)) return true;
+        Vec3 p;
+        for (int k = 0; k < 3; ++k) p[k] = std::clamp(a[k] + s * b[k], 0.0, 1.0);
+        hit->t = tc + s * len;
+        hit->gradient = trilinearGradient(v, p);
+        for (int k = 0; k < 3; ++k) hit->cell[size_t(k)] = size_t(cell[k]);
+        hit->local = p;
+        return false;  // the first hit ends the walk
+    };
+    return !walkRayCells<T>(vol, blocks, o, d, t0, t1, straddles, firstHit, counters);
 }
 
 }  // namespace
