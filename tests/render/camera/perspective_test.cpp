@@ -11,8 +11,10 @@
 
 #include "render/camera/perspective.h"
 #include "runtime/isoplane.h"
+#include "tests/render/camera/ray_box_entry.h"
 
 using namespace isoplane;
+using isoplane_test::rayEntry;
 
 namespace {
 
@@ -25,21 +27,6 @@ ViewSpec perspectiveSpec(Vec3 eye, Vec3 look_at, double fov = 40) {
     spec.look_at = look_at;
     spec.fov_deg = fov;
     return spec;
-}
-
-// Entry parameter of the ray eye + t dir into box [lo, hi], or -1 when it misses (slabs).
-double rayEntry(const Vec3& eye, const Vec3& dir, const Vec3& lo, const Vec3& hi) {
-    double t0 = 0, t1 = HUGE_VAL;
-    for (int a = 0; a < 3; ++a) {
-        if (dir[a] == 0) {
-            if (eye[a] < lo[a] || eye[a] > hi[a]) return -1;
-            continue;
-        }
-        double ta = (lo[a] - eye[a]) / dir[a], tb = (hi[a] - eye[a]) / dir[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-    }
-    return t0 < t1 ? t0 : -1;
 }
 
 }  // namespace

@@ -16,26 +16,14 @@
 #include "render/minmax_blocks.h"
 #include "render/plan/frame_plan.h"
 #include "render/schedule.h"
+#include "tests/render/camera/ray_box_entry.h"
 
 using namespace isoplane;
+using isoplane_test::rayEntry;
 
 namespace {
 
 using Vec3 = std::array<double, 3>;
-
-double rayEntry(const Vec3& eye, const Vec3& dir, const Vec3& lo, const Vec3& hi) {
-    double t0 = 0, t1 = HUGE_VAL;
-    for (int a = 0; a < 3; ++a) {
-        if (dir[a] == 0) {
-            if (eye[a] < lo[a] || eye[a] > hi[a]) return -1;
-            continue;
-        }
-        double ta = (lo[a] - eye[a]) / dir[a], tb = (hi[a] - eye[a]) / dir[a];
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-    }
-    return t0 < t1 ? t0 : -1;
-}
 
 struct Box {
     std::array<size_t, 3> first, count;
