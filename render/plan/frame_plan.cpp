@@ -136,7 +136,6 @@ KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::ar
         throw Error(std::string(what) + " need coverage compositing: the 'add' operator (--paper, --composite add) " +
                     "draws a cell's projected area, which has no polygon to cut.");
     if (!std::isnan(opt.refine)) throw Error(std::string(what) + " are not drawn with refinement (--refine).");
-    if (!opt.surfaces.empty()) throw Error(std::string(what) + " are not drawn with layered surfaces (--surface).");
     if (opt.view.perspective) throw Error(std::string(what) + " are not drawn with a perspective camera (--eye).");
     if (part) throw Error(std::string(what) + " are not drawn for a part of a volume (a distributed render).");
     KeptRegion region = makeKeptRegion(opt.cut, full_dims, spacing);
@@ -195,8 +194,6 @@ FramePlan planFrame(const FrameInputs& in) {
     const Volume& volume = *in.volume;
     const MinMaxBlocks& mb = *in.blocks;
     const TableInfo& info = in.table->info();
-    if (!in.options->surfaces.empty() && !in.options->cut.empty())
-        throw Error("The renderer does not draw cut-aways of layered surfaces.");
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);
     p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);
@@ -205,8 +202,6 @@ FramePlan planFrame(const FrameInputs& in) {
     p.intensity_key = intensityGeometryKey(p.view);
     if (p.view.perspective) {
         if (in.part) throw Error("A part of a volume cannot be drawn with a perspective camera (--eye).");
-        if (!in.options->surfaces.empty())
-            throw Error("Layered surfaces (--surface) are not drawn with a perspective camera (--eye).");
         p.blocks = planPerspectiveBlocks(mb, p.view, p.grid, in.straddling, volume.spacing, p.perspective.visits);
         p.perspective.camera = p.view.perspective_camera;
         p.perspective.spacing = volume.spacing;

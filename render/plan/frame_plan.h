@@ -124,7 +124,7 @@ std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view,
 // The kept region of opt.cut (render/cutaway.h), its caps shaded for the view. Throws
 // isoplane::Error for a cut makeKeptRegion refuses, and for what cut-aways are not drawn with: the
 // 'add' operator (a fragment there is its cell's projected area, with no polygon to cut),
-// refinement, layered surfaces, a perspective camera and a part of a volume.
+// refinement, a perspective camera and a part of a volume (layered surfaces: Renderer::render).
 KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::array<size_t, 3>& full_dims,
                    const std::array<double, 3>& spacing, bool part);
 

@@ -311,7 +311,11 @@ struct LayeredScene {
     std::vector<std::shared_ptr<LayerCaches>>& caches;
 };
 
-// Refuses what a layered scene cannot be drawn with.
+// One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
+bool isOneOpaqueSurface(const RenderOptions& opt) { return opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1; }
+
+// Refuses what a layered scene cannot be drawn with. Here, not in planFrame: each layer's frame is
+// planned with its own single isovalue, its surfaces cleared.
 void checkSurfaces(const RenderOptions& opt) {
     if (!std::isnan(opt.iso)) throw Error("--iso and --surface exclude each other: give the isovalues as --surface layers.");
     if (opt.surfaces.size() > size_t(kMaxSurfaceLayers))
@@ -323,10 +327,11 @@ void checkSurfaces(const RenderOptions& opt) {
         for (double c : layer.color)
             if (!(c >= 0 && c <= 1)) throw Error("--surface colour components must lie in 0..1");
     }
+    if (isOneOpaqueSurface(opt)) return;  // drawn as the single surface
+    if (!opt.cut.empty()) throw Error("Cut-aways (--clip, --crop) are not drawn with layered surfaces (--surface).");
+    if (opt.view.perspective) throw Error("Layered surfaces (--surface) are not drawn with a perspective camera (--eye).");
 }
 
-// One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
-bool isOneOpaqueSurface(const RenderOptions& opt) { return opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1; }
 RenderOptions asSingleSurface(const RenderOptions& opt) {
     RenderOptions one = opt;
     one.iso = opt.surfaces[0].iso;

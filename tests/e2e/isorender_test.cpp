@@ -296,6 +296,9 @@ TEST_CASE("isorender --surface: layers drawn, one opaque layer is --iso, bad lay
     const Run paper = run(base + "--surface 60,0.5 --surface 100 --paper 2>&1");
     CHECK(paper.status == 1);
     CHECK_THAT(paper.output, Catch::Contains("--composite coverage or over"));
+    const Run cut = run(base + "--surface 60,0.5 --surface 100 --clip 1,0,0,5 2>&1");
+    CHECK(cut.status == 1);
+    CHECK_THAT(cut.output, Catch::Contains("Cut-aways (--clip, --crop) are not drawn with layered surfaces"));
     CHECK(run("ls " + dir + "/bad.png 2>/dev/null").output.empty());
     // --stats names the operator the frame was composited with.
     const std::string stats = kIsorender + " builtin:sphere:16 --r 4 --tables " + tables() + " --stats -o " + dir + "/s.png ";
