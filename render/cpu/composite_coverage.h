@@ -13,6 +13,7 @@
 #include "common/simd.h"
 #include "render/composite.h"
 #include "render/cpu/entries.h"
+#include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
@@ -29,7 +30,10 @@ public:
     CoverageComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), block_(ctx.block),
           along_(ctx.t.perspective ? &ctx.block.d : nullptr), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
-          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), entries_(ctx), normals_(ctx.t, data) {}
+          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map),
+          magnified_(ctx.t.normals == NormalSource::Central && ctx.t.coverage_view &&
+                     magnifiedCells(*ctx.t.coverage_view)),
+          entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
     EntryResolver<CoverageOperator>& entries() { return entries_; }
@@ -90,15 +94,17 @@ private:
             const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
             return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
         };
+        // A perspective frame's boxes magnify differently; its view is the box's.
+        const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
         if (t_.cut && w.cut) {
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
             const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut, per_pixel);
             return;
         }
-        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, nullptr, per_pixel);
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along
@@ -122,11 +128,12 @@ private:
     // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
     // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
     // sub-sample follows no pattern a branch predictor learns, and about two in three of the
-    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). Returns
+    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). per_pixel: a
+    // magnified cell's fragment, each pixel shaded at its own point (magnified_shading.h). Returns
     // whether a pixel changed.
     template <class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
-                       float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
+                       float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr, bool per_pixel = false) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
         // Locals: the pixel stores below may alias anything read through a member. Without a
@@ -147,6 +154,11 @@ private:
             n += add != 0;
         });
         if (n == 0) return false;
+        if (per_pixel) {
+            const PixelList list{pixel, added, fin_pixel, n};
+            writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), list, fin, colorOf);
+            return true;
+        }
         const uint32_t color = colorOf();
         const simd::f32x4 rgb1 = unpackColor(color);
         float* const pixels = pixels_;
@@ -160,6 +172,45 @@ private:
             fin[fin_pixel[i]] |= uint8_t(now == kCoverageFull);
         }
         return true;
+    }
+
+    // The pixels a fragment adds sub-samples to: image index, added mask, finished-map index.
+    struct PixelList {
+        const uint32_t *pixel, *added, *fin_pixel;
+        int n;
+    };
+
+    // uniteFragment's writes of a magnified cell w's fragment: each pixel's colour that of the
+    // real normal at the point of the plane under the sub-samples it gains (colorOf()'s, the
+    // fragment's one colour, where that normal is not defined).
+    template <class ColorOf>
+    void writeShadedPixels(const CellWork& w, const FragmentPoints& points, const PixelList& list, uint8_t* fin,
+                           ColorOf&& colorOf) {
+        std::array<double, 3> dir;
+        const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+        const bool back = entries_.backSide();
+        uint16_t* const coverage = t_.coverage;
+        float* const pixels = pixels_;
+        const uint32_t W = uint32_t(W_);
+        uint32_t fragment_color = 0;
+        bool have_fragment_color = false;
+        for (int i = 0; i < list.n; ++i) {
+            const size_t p = list.pixel[i];
+            const uint32_t add = list.added[i];
+            float cu, cv, x[3];
+            maskCentroid(add, &cu, &cv);
+            points.at(int(p % W) - w.fu, int(p / W) - w.fv, cu, cv, x);
+            uint32_t color;
+            if (!normals_.pointColor(w, x, along, back, &color)) {
+                if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
+                color = fragment_color;
+            }
+            const uint32_t now = coverage[p] | add;
+            coverage[p] = uint16_t(now);
+            if (log_) log_->push_back({uint32_t(p), color, add});
+            CoverageOperator::composite(pixels + 4 * p, unpackColor(color), add, now == kCoverageFull);
+            fin[list.fin_pixel[i]] |= uint8_t(now == kCoverageFull);
+        }
     }
 
     // The refined cell w drawn as its sub-cells in visibility order. Returns whether a pixel changed.
@@ -191,6 +242,7 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
+    const bool magnified_;  // central normals and an orthographic view whose cells are magnified
     // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
     struct Drawn {
         int cell;

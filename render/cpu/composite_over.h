@@ -19,6 +19,7 @@
 #include "common/simd.h"
 #include "render/composite.h"
 #include "render/cpu/entries.h"
+#include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
 #include "render/fragment_masks.h"
 #include "render/ops/over.h"
@@ -31,7 +32,9 @@ public:
     OverComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), layer_(ctx.t.layer_index), layers_(ctx.t.layer_count),
-          opaque_layers_(ctx.t.opaque_layers), entries_(ctx), normals_(ctx.t, data) {
+          opaque_layers_(ctx.t.opaque_layers),
+          magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
+          entries_(ctx), normals_(ctx.t, data) {
         for (int L = 0; L < kMaxSurfaceLayers; ++L)
             clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L] : 0.0f;
         opacity_ = t_.layer_opacity ? t_.layer_opacity[layer_] : 1.0f;
@@ -47,7 +50,8 @@ public:
     }
 
     // Composites one cell of this traversal's layer: its fragment's sub-samples not yet covered by
-    // the layer take its colour, weighted by their transmittance.
+    // the layer take its colour, weighted by their transmittance. A magnified cell's pixels are
+    // shaded each at its own point (magnified_shading.h), as the coverage step shades them.
     void compositeCell(const CellWork& w) {
         float alpha_total = 0;
         uint32_t e;
@@ -59,6 +63,8 @@ public:
         bool have_color = false, changed = false;
         uint32_t color = 0;
         simd::f32x4 rgb1 = simd::f32x4::splat(0.0f);
+        FragmentPoints points;
+        if (magnified_) points = FragmentPoints(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
         forFragmentMasks(*t_.coverage_view, shape, rho, P_.K, w.frac_u, w.frac_v, clip, rect,
                          [&](int rr, int cc, uint32_t m) {
                              const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
@@ -72,12 +78,25 @@ public:
                              }
                              masks[layer_] = uint16_t(masks[layer_] | added);
                              changed = true;
-                             compositePixel(p, w.fu + cc, w.fv + rr, masks, added, color, rgb1);
+                             uint32_t pixel_color;
+                             if (magnified_ && pointColor(w, points, rr, cc, added, &pixel_color))
+                                 compositePixel(p, w.fu + cc, w.fv + rr, masks, added, pixel_color,
+                                                unpackColor(pixel_color));
+                             else compositePixel(p, w.fu + cc, w.fv + rr, masks, added, color, rgb1);
                          });
         c_.cells_changing += changed;
     }
 
 private:
+    // The colour of footprint pixel (cc, rr)'s point of the fragment under its added sub-samples.
+    bool pointColor(const CellWork& w, const FragmentPoints& points, int rr, int cc, uint32_t added,
+                    uint32_t* color) const {
+        float cu, cv, x[3];
+        maskCentroid(added, &cu, &cv);
+        points.at(cc, rr, cu, cv, x);
+        return normals_.pointColor(w, x, nullptr, false, color);
+    }
+
     // Pixel p = (col, row), whose layer masks (this layer's already holding added) are masks.
     void compositePixel(size_t p, int col, int row, const uint16_t* masks, uint32_t added, uint32_t color,
                         simd::f32x4 rgb1) {
@@ -116,6 +135,7 @@ private:
     const uint32_t opaque_layers_;
     std::array<float, kMaxSurfaceLayers> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
+    const bool magnified_;  // central normals and a view whose cells are magnified
     // Owned rather than referred to: one load less per cell on the hot path.
     EntryResolver<OverOperator> entries_;
     const RealNormals<T> normals_;

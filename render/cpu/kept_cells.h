@@ -64,6 +64,9 @@ public:
                 CellWork& w = s.work[count];
                 if (!placeCell<Op>(s, P_, m_uv, xs[c], w, block)) continue;
                 ++count;
+                // Central normals of magnified cells are evaluated per pixel from the samples.
+                if (s.keep_position)
+                    w.x = uint32_t(s.x0 + xs[c]), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
                 const uint32_t tuple = tuples[c];
                 w.slot = slots[tuple];
                 __builtin_prefetch(w.slot);

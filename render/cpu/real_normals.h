@@ -21,7 +21,9 @@ public:
     RealNormals(const Traversal& t, const T* data)
         : t_(t), data_(data), separate_(separateSamples(t.values_type)), values_(t.values), dims_(t.dims),
           shading_(t.normal_shading), source_(t.normals), kept_(t.surface_cells != nullptr),
-          inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])} {}
+          inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])},
+          kept_samples_(t.values ? t.values : t.data),
+          kept_central_(separateSamples(t.values ? t.values_type : t.type).central) {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
@@ -75,6 +77,25 @@ public:
         return true;
     }
 
+    // Whether shading a point of a fragment (pointColor) is possible: central normals.
+    bool shadesPoints() const { return source_ == NormalSource::Central; }
+
+    // The packed colour of the central-difference normal at point p (cell coordinates) of cell w,
+    // into *color; along and back as in fragmentColor. False where the gradient vanishes or is not
+    // finite (then the fragment's own colour stands). shadesPoints() must hold; with kept cells w
+    // must carry its position (x, y, z).
+    bool pointColor(const CellWork& w, const float p[3], const std::array<double, 3>* along, bool back,
+                    uint32_t* color) const {
+        float g[3];
+        if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
+        else centralGradient(w, p, g);
+        float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
+        if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) return false;
+        if (back) nx = -nx, ny = -ny, nz = -nz;
+        *color = along ? shading_->colorAlong(nx, ny, nz, *along) : shading_->color(nx, ny, nz);
+        return true;
+    }
+
 private:
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
@@ -93,6 +114,11 @@ private:
     const NormalSource source_;
     const bool kept_;
     const float inv_spacing_[3];  // float(Traversal::inv_spacing), as the normal's scale
+    // The real samples as the kept cells' points read them (the kept cells' loop is not typed by
+    // the volume's sample type).
+    const void* const kept_samples_;
+    void (*const kept_central_)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*,
+                                float*);
 };
 
 }  // namespace isoplane
