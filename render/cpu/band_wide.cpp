@@ -15,6 +15,10 @@ namespace isoplane {
 
 void traverseKeptBand(Traversal& t, int row0, int row1, Image& image, BandCounters& counters,
                       std::vector<PixelEvent>* log) {
+    if (!t.layers.empty()) {  // several layers, each from its own kept cells
+        LayeredBandLoop<uint8_t, false, KeptCellSource<uint8_t, OverOperator>>(t, row0, row1, image, counters, log).run();
+        return;
+    }
     visitOperator(t.composite, [&](auto op) {
         using Op = typename decltype(op)::type;
         BandLoop<uint8_t, false, Op, KeptCellSource<uint8_t, Op>>(t, row0, row1, image, counters, log).run();

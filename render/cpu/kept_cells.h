@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <vector>
 
 #include "render/cpu/cell_source.h"
 
@@ -25,15 +26,20 @@ inline const SurfaceCells::Block* keptBlock(const SurfaceCells& cells, const Blo
 template <class T, class Op>
 class KeptCellSource {
 public:
-    // ctx.t.surface_cells must be set.
-    explicit KeptCellSource(const BandContext& ctx) : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells) {
-        next_ = t_.blocks.empty() ? nullptr : keptBlock(cells_, t_.blocks[0]);
+    // ctx.t.surface_cells must be set. The band loop visits ctx.t.blocks.
+    explicit KeptCellSource(const BandContext& ctx) : KeptCellSource(ctx, ctx.t.blocks) {}
+    // The band loop visits blocks (a layered scene's blocks straddling any layer, which the first
+    // layer's traversal holds); each gathered cell carries its position (CellWork::x, y, z), by
+    // which the layers' cells are merged when ctx.t is one layer of several.
+    KeptCellSource(const BandContext& ctx, const std::vector<BlockVisit>& blocks)
+        : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells), blocks_(blocks), keep_position_(ctx.t.layer_count > 1) {
+        next_ = blocks_.empty() ? nullptr : keptBlock(cells_, blocks_[0]);
     }
 
     void advance(size_t visit) {
         current_ = next_;
-        if (visit + 1 < t_.blocks.size()) {
-            next_ = keptBlock(cells_, t_.blocks[visit + 1]);
+        if (visit + 1 < blocks_.size()) {
+            next_ = keptBlock(cells_, blocks_[visit + 1]);
             if (next_) cells_.prefetch(*next_);
         }
     }
@@ -52,6 +58,7 @@ public:
         const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
         IntensityTable::Slot* const* const slots = t_.cached_slots;
         ScanCounts block;  // in a local, for the same reason
+        const bool keep_position = keep_position_;
         int count = 0;
         forRowsInOrder(s, [&](int ly, int lz) {
             const int row = ly + kBlockCells * lz;
@@ -70,6 +77,8 @@ public:
                 std::memcpy(w.q, distinct[tuple].data(), 8);
                 if (offsets) w.offset = offsets[c];
                 if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
+                if (keep_position)
+                    w.x = uint32_t(s.x0 + xs[c]), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
             }
         });
         counts.surface_cells += block.surface_cells;
@@ -81,6 +90,8 @@ private:
     const Traversal& t_;
     const CellProjection& P_;
     const SurfaceCells& cells_;
+    const std::vector<BlockVisit>& blocks_;
+    const bool keep_position_;
     const SurfaceCells::Block* current_ = nullptr;
     const SurfaceCells::Block* next_ = nullptr;
 };

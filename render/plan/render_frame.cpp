@@ -283,6 +283,7 @@ struct LayerCaches {
     std::unique_ptr<CellQuantLut> cell_lut;
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
+    std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
 };
 
 namespace {
@@ -296,6 +297,7 @@ struct LayerFrame {
     FramePlan plan;
     FrameResources res;
     Traversal t;
+    std::vector<IntensityTable::Slot*> cached_slots;  // with kept cells: per distinct tuple
 };
 
 // The renderer's state a layered frame reads and the buffers it fills.
@@ -362,10 +364,32 @@ void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& im
     f.res.entries_touched = touched;
 }
 
+// With keep_surface_cells, every layer's traversal reads its layer's kept surface cells (kept
+// per layer as for the single surface, collected from the layer's own straddling blocks), or, when
+// one layer has too many, every layer scans the volume. The statistics sum the layers'.
+void keepLayerCells(const LayeredScene& s, std::vector<std::unique_ptr<LayerFrame>>& frames, Image& image,
+                    int threads, RenderStats& st) {
+    bool built = false, too_many = false;
+    for (size_t L = 0; L < frames.size(); ++L) {
+        LayerFrame& f = *frames[L];
+        RenderStats layer;
+        useSurfaceCells(f.t, s.table, f.opt, s.mb, f.stored.iso, image, threads, s.caches[L]->surface_cells, layer);
+        const std::string kept = layer.surface_cells_kept;
+        if (kept == "off") return;
+        built |= kept == "built";
+        too_many |= kept == "too-many";
+        st.surface_cells_s += layer.surface_cells_s;
+        st.surface_cells_bytes += layer.surface_cells_bytes;
+    }
+    st.surface_cells_kept = too_many ? "too-many" : built ? "built" : "reused";
+    if (too_many)
+        for (const auto& f : frames) f->t.surface_cells = nullptr;
+}
+
 // The layers' traversals filled, sharing the image's buffers; the first one's holds the blocks
 // straddling any layer and the list of layers. Returns the bands.
 BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFrame>>& frames,
-                    const std::vector<float>& opacity, Image& image) {
+                    const std::vector<float>& opacity, Image& image, RenderStats& st) {
     const int n = int(frames.size());
     std::vector<double> isos;
     uint32_t opaque = 0;
@@ -390,6 +414,7 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
         frames[0]->t.layers.push_back(&f.t);
     }
+    keepLayerCells(s, frames, image, bands.threads, st);
     frames[0]->t.blocks = std::move(blocks);
     frames[0]->t.block_layers = std::move(block_layers);
     return bands;
@@ -417,13 +442,20 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
         planLayer(s, layer, image, touched.get(), *caches, *frames.back());
         opacity.push_back(float(layer.opacity));
     }
-    const BandPlan bands = fillLayers(s, frames, opacity, image);
+    const BandPlan bands = fillLayers(s, frames, opacity, image, st);
     Traversal& t = frames[0]->t;
     st.iso = layers[0].iso;
     st.intensity_reused = frames[0]->res.intensity_reused;
+    BandCounters entry_counters;
+    const auto t_entries = std::chrono::steady_clock::now();
+    for (const auto& f : frames)
+        if (f->t.surface_cells) prepareSurfaceEntries(f->t, image, bands.threads, f->cached_slots, entry_counters);
+    const double entries_s = secondsSince(t_entries);
     if (s.opt.control) s.opt.control->blocks_total.store(uint64_t(bands.bands) * t.blocks.size());
     std::vector<BandCounters> counters = traverseBands(t, bands, image, events, st);
     if (t.cancelled()) throw RenderCancelled();
+    st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
+    counters.push_back(entry_counters);
     for (const auto& f : frames) {
         if (f->t.missing.load()) throwMissingEntry(f->t, info, s.opt);
         st.table_answers_nonfinite += f->t.answers_nonfinite.load();
