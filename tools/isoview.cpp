@@ -34,6 +34,7 @@
 #include "tools/cli.h"
 #include "tools/isoview_frames.h"
 #include "tools/isoview_page.h"
+#include "tools/isoview_scene.h"
 #include "tools/isoview_session.h"
 #include "common/json.h"
 #include "tools/render_args.h"
@@ -46,8 +47,7 @@ using namespace isoplane::viewer;
 namespace {
 
 constexpr size_t kMaxTarget = 4096;          // request line's target, bytes
-constexpr size_t kMaxParams = 48;
-constexpr double kMaxPixels = 4096.0 * 4096.0;  // of one image
+constexpr size_t kMaxParams = 64;
 constexpr int kHistogramBins = 256;
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
@@ -143,8 +143,8 @@ public:
     void load();
     std::string infoJson() const;
     std::string histogramJson() const;
-    // Throws BadRequest for an image the viewer does not serve (larger than kMaxPixels).
-    void checkImageSize(const RenderCommand& c) const;
+    // Throws BadRequest for an image the viewer does not serve (checkScene).
+    void checkRequest(const RenderCommand& c) const { checkScene(c, volume_.dims, volume_.spacing); }
     FrameResult render(const RenderCommand& c, bool interactive);
 
 private:
@@ -165,6 +165,7 @@ private:
     }
 
     Startup startup_;
+    std::vector<SceneRefusal> refusals_;  // set before ready_
     Volume volume_;
     VolumeFacts facts_;
     double load_s_ = 0;
@@ -195,7 +196,9 @@ void Viewer::load() {
         if (!facts_.has_samples) throw Error(startup_.input + ": every sample is NaN: there is no isosurface to show");
         load_s_ = secondsSince(t0);
         setStatus("opening the table");
-        table(first);
+        const Table& t = table(first);
+        setStatus("checking which scene features combine");
+        refusals_ = probeRefusals(t, startup_.fixed, first.opt.threads > 0 ? first.opt.threads : defaultThreadCount());
         setStatus("ready");
         ready_ = true;
     } catch (const std::exception& e) {
@@ -215,21 +218,20 @@ const Table& Viewer::table(const RenderCommand& c) {
     return tables_.emplace(path, std::move(t)).first->second;
 }
 
-void Viewer::checkImageSize(const RenderCommand& c) const {
-    Camera cam;
-    try {
-        cam = makeCamera(c.opt.view, volume_.dims, volume_.spacing);
-    } catch (const Error& e) {
-        throw BadRequest(e.what());
-    }
-    if (double(cam.width) * double(cam.height) > kMaxPixels)
-        throw BadRequest("the image would be " + std::to_string(cam.width) + " x " + std::to_string(cam.height) +
-                         " pixels; isoview serves at most 4096 x 4096 (lower --scale)");
+// The layers and cut-aways of a frame, for the key of the surface cells a renderer keeps.
+std::string sceneKey(const RenderOptions& opt) {
+    std::string key;
+    for (const SurfaceLayer& l : opt.surfaces) key += "|s" + json::shortestNumber(l.iso) + "," + json::shortestNumber(l.opacity);
+    for (const auto& p : opt.cut.planes)
+        for (double x : p) key += "|p" + json::shortestNumber(x);
+    if (opt.cut.has_crop)
+        for (const auto& range : opt.cut.crop) key += "|c" + json::shortestNumber(range[0]) + ":" + json::shortestNumber(range[1]);
+    return key + (opt.cut.cap ? "|cap" : "");
 }
 
 Viewer::Pipeline& Viewer::pipelineFor(const RenderCommand& c, bool moving, std::string* key) {
     *key = json::shortestNumber(c.opt.iso) + "|" + c.table.path() + "|" + quantModeName(c.opt.quant) +
-           compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals);
+           compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals) + sceneKey(c.opt);
     Pipeline& p = moving ? moving_ : resting_;
     if (!p.renderer) p.renderer = std::make_unique<Renderer>(volume_);
     return p;
@@ -281,7 +283,8 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     }();
     const double encode_s = secondsSince(t0);
     json::Object extra(json::Spacing::Compact);
-    extra.add("pipeline", interactive ? "moving" : "resting").add("encode_s", encode_s, "%.6f")
+    extra.add("pipeline", interactive ? "moving" : "resting").add("composite", compositeModeName(effectiveCompositeMode(opt)))
+        .add("encode_s", encode_s, "%.6f")
         .add("png_bytes", (unsigned long long)out.body.size());
     out.stats = statsJson(st, extra);
     out.content_type = "image/png";
@@ -329,7 +332,8 @@ std::string Viewer::infoJson() const {
                                     [](int i) { return std::string(compositeModeName(CompositeMode(i))); }))
         .addJson("normals", names(cli::kNormalSourceCount,
                                   [](int i) { return std::string(normalSourceName(NormalSource(i))); }));
-    o.addJson("choices", choices.text());
+    o.addJson("choices", choices.text()).addJson("refusals", refusalsJson(refusals_))
+        .add("max_surfaces", (unsigned long long)kMaxSurfaces).add("max_clips", (unsigned long long)Cutaway::kMaxPlanes);
     return o.text();
 }
 
@@ -394,6 +398,27 @@ void frameIdentity(const httplib::Request& req, std::string* client, uint64_t* s
     *moving = m == "1";
 }
 
+// The parameters of a request target as sent. httplib's own parse drops a repeated key=value
+// pair, but two equal --surface layers or --light lights are not one.
+Query queryOf(const std::string& target) {
+    Query out;
+    const size_t start = target.find('?');
+    if (start == std::string::npos) return out;
+    const std::string text = target.substr(start + 1, target.find('#', start) - start - 1);
+    for (size_t at = 0; at <= text.size();) {
+        const size_t end = std::min(text.find('&', at), text.size());
+        const std::string pair = text.substr(at, end - at);
+        if (!pair.empty()) {
+            if (out.size() >= kMaxParams) throw BadRequest("too many parameters");
+            const size_t eq = pair.find('=');
+            out.emplace_back(httplib::detail::decode_url(pair.substr(0, eq), true),
+                             eq == std::string::npos ? "" : httplib::detail::decode_url(pair.substr(eq + 1), true));
+        }
+        at = end + 1;
+    }
+    return out;
+}
+
 void serveFrame(Viewer& viewer, FrameWorker& worker, const httplib::Request& req, httplib::Response& res) {
     std::string client;
     uint64_t seq = 0;
@@ -401,13 +426,13 @@ void serveFrame(Viewer& viewer, FrameWorker& worker, const httplib::Request& req
     RenderCommand command;
     try {
         frameIdentity(req, &client, &seq, &moving);
-        Query query(req.params.begin(), req.params.end());
+        const Query query = queryOf(req.target);
         std::vector<std::string> args = viewer.startup().fixed;
         const std::vector<std::string> page = pageArguments(query, {"token", "client", "seq", "moving"});
         args.insert(args.end(), page.begin(), page.end());
         command = parseRenderCommand(viewer.startup().input, args);
         if (!viewer.ready()) return reply(res, 503, "the volume is not loaded yet");
-        viewer.checkImageSize(command);
+        viewer.checkRequest(command);
     } catch (const BadRequest& e) {
         return reply(res, 400, e.what());
     }

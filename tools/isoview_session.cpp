@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <mutex>
 
+#include "render/traversal.h"
 #include "tools/cli.h"
 #include "tools/frame_sequence.h"
 #include "tools/render_cli.h"
@@ -123,7 +124,7 @@ void splitWords(const std::vector<std::string>& w, Startup* s) {
             auto& in = s->initial;
             in.erase(std::remove_if(in.begin(), in.end(),
                                     [&](const auto& kv) {
-                                        return (kv.first == key && !k->repeatable) ||
+                                        return (kv.first == key && k->max_count == 1) ||
                                                (key == "paper" && (kv.first == "composite" || kv.first == "normals"));
                                     }),
                      in.end());
@@ -178,14 +179,19 @@ const std::vector<cli::OptionDecl<Startup>>& viewerOptionDecls() {
 }
 
 const std::vector<PageKey>& pageKeys() {
+    static_assert(kMaxSurfaces == size_t(kMaxSurfaceLayers), "the page offers the renderer's layers");
     static const std::vector<PageKey> keys = {
-        {"iso", "--iso", false, false},           {"view", "--view", false, false},
-        {"scale", "--scale", false, false},       {"r", "--r", false, false},
-        {"method", "--method", false, false},     {"quant", "--quant", false, false},
-        {"paper", "--paper", true, false},        {"composite", "--composite", false, false},
-        {"normals", "--normals", false, false},   {"color", "--color", false, false},
-        {"background", "--background", false, false}, {"light", "--light", false, true},
-        {"headlight", "--headlight", true, false},
+        {"iso", "--iso", false, 1},           {"surface", "--surface", false, kMaxSurfaces},
+        {"view", "--view", false, 1},         {"scale", "--scale", false, 1},
+        {"size", "--size", false, 1},         {"eye", "--eye", false, 1},
+        {"look_at", "--look-at", false, 1},   {"fov", "--fov", false, 1},
+        {"near", "--near", false, 1},         {"r", "--r", false, 1},
+        {"method", "--method", false, 1},     {"quant", "--quant", false, 1},
+        {"paper", "--paper", true, 1},        {"composite", "--composite", false, 1},
+        {"normals", "--normals", false, 1},   {"color", "--color", false, 1},
+        {"background", "--background", false, 1}, {"light", "--light", false, kMaxLights},
+        {"headlight", "--headlight", true, 1}, {"clip", "--clip", false, size_t(Cutaway::kMaxPlanes)},
+        {"crop", "--crop", false, 1},         {"cap", "--cap", true, 1},
     };
     return keys;
 }
@@ -198,8 +204,9 @@ std::vector<std::string> pageArguments(const Query& query, const std::vector<std
         const auto it = std::find_if(keys.begin(), keys.end(), [&](const PageKey& k) { return key == k.key; });
         if (it == keys.end()) throw BadRequest("unknown parameter '" + key.substr(0, 40) + "'");
         std::vector<std::string>& slot = values[size_t(it - keys.begin())];
-        if (!slot.empty() && !it->repeatable) throw BadRequest("parameter " + key + " given twice");
-        if (slot.size() >= kMaxLights) throw BadRequest("parameter " + key + ": more than " + std::to_string(kMaxLights));
+        if (slot.size() >= it->max_count)
+            throw BadRequest(it->max_count == 1 ? "parameter " + key + " given twice"
+                                                : "parameter " + key + ": more than " + std::to_string(it->max_count));
         checkValue(key, value);
         if (it->flag && value != "0" && value != "1") throw BadRequest("parameter " + key + ": give 0 or 1");
         slot.push_back(value);

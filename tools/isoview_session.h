@@ -40,22 +40,24 @@ struct RenderCommand {
 RenderCommand parseRenderCommand(const std::string& input, const std::vector<std::string>& args);
 
 // A query parameter of the page and the isorender option it stands for. A flag's value is "1"
-// (given) or "0" (not given); only --light may repeat.
+// (given) or "0" (not given). max_count: how often it may be given (1: once; --light, --surface
+// and --clip repeat up to the most the renderer draws).
 struct PageKey {
     const char* key;
     const char* option;
     bool flag;
-    bool repeatable;
+    size_t max_count;
 };
 // In the order their options go on a command line.
 const std::vector<PageKey>& pageKeys();
 
 constexpr size_t kMaxValueLength = 120;
 constexpr size_t kMaxLights = 8;
+constexpr size_t kMaxSurfaces = 16;  // the renderer's most layers (render/traversal.h kMaxSurfaceLayers)
 
 // The isorender arguments of the page's parameters, in pageKeys() order. Parameters that are not
 // page keys are skipped when listed in `ignored` (the token, the sequence number...). BadRequest
-// for any other key, a repeated key that may not repeat, a value that is empty, longer than
+// for any other key, a key given more often than its max_count, a value that is empty, longer than
 // kMaxValueLength, holds a character outside [0-9A-Za-z.,:+_-] or starts with "--".
 std::vector<std::string> pageArguments(const Query& query, const std::vector<std::string>& ignored);
 

@@ -36,9 +36,9 @@ endif()
 # its page in headless Chromium, both driven by Debian's python3 with the built programs.
 if(TARGET isoview)
   isoplane_add_test(isoview_session_test
-    SOURCES isoview_session_test.cpp isoview_frames_test.cpp
-    LIBS isoplane_isoview)
-  foreach(script server browser)
+    SOURCES isoview_session_test.cpp isoview_frames_test.cpp isoview_scene_test.cpp ../render/test_tables.cpp
+    LIBS isoplane_isoview isoplane_tablegen)
+  foreach(script server browser scene_browser)
     add_test(NAME isoview_${script}_test
       COMMAND ${ISOPLANE_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/isoview_${script}_test.py
         $<TARGET_FILE:isoview> $<TARGET_FILE:isorender> ${CMAKE_BINARY_DIR}/test-data-home/isoplane/tables

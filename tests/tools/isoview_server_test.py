@@ -137,6 +137,46 @@ def test_same_bytes(server, workdir):
         check(status == 200 and body == isorender_bytes(command, workdir), "kept surface cells, view %s" % az)
 
 
+def scene_cases(dims, iso):
+    """Layers, cut-aways and perspective states the page sends, at rest and moving (reduced size),
+    placed by the volume's dims (the engine, or the sphere without the shared data)."""
+    x, y, z = (n - 1 for n in dims)
+    c = "%g,%g,%g" % (x / 2, y / 2, z / 2)
+    lo = "%g" % (0.75 * float(iso))
+    return [dict(surface=[lo + ",0.3,0.95,0.75,0.6", iso + ",1,0.9,0.86,0.78"], view="40,15"),
+            dict(surface=[iso + ",0.5,1,0,0"], view="100,-20", scale="0.6", moving="1"),
+            dict(iso=iso, clip="1,0,0,%g" % (x / 2), cap="1", view="30,20"),
+            dict(iso=iso, clip="0.5,0.5,0.7071,%g" % (0.6 * (x + y)), view="210,40", composite="over"),
+            dict(iso=iso, crop="0:%g,%g:%g,0:%g" % (x / 2, y / 10, 0.8 * y, z / 2), cap="1", view="300,25", scale="0.7", moving="1"),
+            dict(iso=iso, eye="%g,%g,%g" % (1.3 * x, -0.35 * y, 3 * z), look_at=c, fov="45"),
+            dict(iso=iso, eye="%g,%g,%g" % (0.78 * x, 0.16 * y, 0.86 * z), look_at="%g,%g,%g" % (0.47 * x, 0.5 * y, 0.47 * z),
+                 fov="70", size="180x180", moving="1"),
+            dict(iso=iso, eye="%g,%g,%g" % (1.3 * x, -0.35 * y, 3 * z), look_at=c, size="200x150", normals="gradient"),
+            dict(surface=[lo + ",0.3", lo + ",0.3", iso], view="60,30", scale="0.5")]  # two equal layers are two
+
+
+def test_scene_bytes(server, workdir):
+    """Every scene state's image is the image isorender writes for the copied command."""
+    status, body, _ = server.get("/info")
+    dims = [int(v) for v in body.decode().split('"dims":[')[1].split("]")[0].replace('"', "").split(",")]
+    for seq, params in enumerate(scene_cases(dims, "80" if dims[0] == 256 else "127.5"), 1):
+        p = [("client", "scene"), ("seq", str(seq))]
+        for k, v in params.items():
+            p += [(k, x) for x in (v if isinstance(v, list) else [v])]
+        status, body, headers = server.get("/frame", p)
+        command = urllib.parse.unquote(headers.get("X-Isoview-Command", ""))
+        same = status == 200 and body == isorender_bytes(command, workdir)
+        same = same and command.count("--surface") == len(params.get("surface", []))
+        check(same, "scene frame %s equals `%s` byte for byte (%d %s)" % (params, command, status, body[:100] if status != 200 else ""))
+    status, body, _ = server.get("/info")
+    check(status == 200 and b'"refusals":[' in body and b'"feature":"layers"' in body,
+          "/info lists the refused pairs: " + body.decode()[body.find(b"refusals"):][:160])
+    # A refused pair asked for anyway: a 400 with the renderer's reason, never an error of the server.
+    status, body, _ = server.get("/frame", [("client", "scene"), ("seq", "50"), ("surface", "60,0.3"), ("surface", "120"),
+                                            ("clip", "1,0,0,100")])
+    check(status == 400 and b"--surface" in body, "layers with a clip plane: 400 naming them (%d %r)" % (status, body[:120]))
+
+
 def test_walk(server, workdir, steps=40):
     """A random walk through states the page reaches, on one server: every image is isorender's."""
     rng = random.Random(7)
@@ -179,6 +219,15 @@ def malformed_requests(server):
         "seq": ["-1", "x", "1.5", "1e99", ""],
         "client": ["", "a" * 41, "a b", "../x", "a;b"],
         "moving": ["2", "yes"],
+        "surface": ["", "80,0", "80,1.5", "80,0.5,1,1", "80,0.5,2,0,0", "nan", "a", "80,0.5,1,0,0,1"],
+        "clip": ["", "1,0,0", "0,0,0,5", "1,0,0,nan", "1,0,0,5,6", "x"],
+        "crop": ["", "0:10", "0:300,0:10,0:10", "5:1,0:10,0:10", "0:10,0:10", "a:b,0:1,0:1", "-1:5,0:5,0:5"],
+        "cap": ["2", "yes", ""],
+        "eye": ["", "1,2", "nan,0,0", "1e9,0,0", "a,b,c"],
+        "look_at": ["", "1,2", "1e9,0,0"],
+        "fov": ["0", "170", "-5", "x", "40"],
+        "near": ["0", "-1", "x", "0.5"],
+        "size": ["0x0", "10", "5000x5000", "axb"],
     }
     for key, values in bad_values.items():
         for v in values:
@@ -188,10 +237,19 @@ def malformed_requests(server):
     for key in ("tables", "table", "threads", "output", "o", "raw-out", "views", "turntable", "stats", "x", ""):
         cases.append(("unknown key %r" % key, None, "/frame", [("client", "f"), ("seq", "5"), ("iso", "80"), (key, "1")]))
     cases.append(("iso twice", None, "/frame", [("client", "f"), ("seq", "6"), ("iso", "80"), ("iso", "81")]))
+    cases.append(("17 surfaces", None, "/frame", [("client", "f"), ("seq", "11")] + [("surface", "%d,0.5" % k) for k in range(17)]))
+    cases.append(("7 clips", None, "/frame", [("client", "f"), ("seq", "12"), ("iso", "80")] + [("clip", "1,0,0,%d" % k) for k in range(7)]))
+    cases.append(("crop twice", None, "/frame", [("client", "f"), ("seq", "13"), ("iso", "80"), ("crop", "0:9,0:9,0:9"), ("crop", "0:9,0:9,0:9")]))
+    cases.append(("eye without look_at", None, "/frame", [("client", "f"), ("seq", "14"), ("iso", "80"), ("eye", "1,2,3")]))
+    cases.append(("eye with scale", None, "/frame", [("client", "f"), ("seq", "15"), ("iso", "80"), ("eye", "1,2,3"), ("look_at", "0,0,0"), ("scale", "2")]))
+    cases.append(("perspective too large", None, "/frame", [("client", "f"), ("seq", "16"), ("iso", "80"), ("eye", "1,2,3"), ("look_at", "0,0,0"), ("size", "4097x4096")]))
+    cases.append(("eye far away", None, "/frame", [("client", "f"), ("seq", "17"), ("iso", "80"), ("eye", "1e7,2,3"), ("look_at", "0,0,0")]))
+    cases.append(("iso with surface", None, "/frame", [("client", "f"), ("seq", "18"), ("iso", "80"), ("surface", "90")]))
+    cases.append(("cap without a cut", None, "/frame", [("client", "f"), ("seq", "19"), ("iso", "80"), ("cap", "1")]))
     cases.append(("9 lights", None, "/frame", [("client", "f"), ("seq", "7")] + [("light", "1,0,%d" % k) for k in range(9)]))
     cases.append(("no client", None, "/frame", [("seq", "1"), ("iso", "80")]))
     cases.append(("no seq", None, "/frame", [("client", "f"), ("iso", "80")]))
-    cases.append(("too many params", None, "/frame", [("client", "f"), ("seq", "8")] + [("light", "1,%d,0" % k) for k in range(60)]))
+    cases.append(("too many params", None, "/frame", [("client", "f"), ("seq", "8")] + [("light", "1,%d,0" % k) for k in range(70)]))
     cases.append(("image too large", None, "/frame", [("client", "f"), ("seq", "9"), ("iso", "80"), ("scale", "40")]))
     cases.append(("long target", None, "/frame", [("client", "f"), ("seq", "10"), ("pad", "x" * 5000)]))
     for path in ("/nope", "/../etc/passwd", "/index.html/x", "/%2e%2e/x", "/frame/", "/info.json", "/a" * 40):
@@ -294,6 +352,7 @@ def main():
             test_token(server)
             test_same_bytes(server, workdir)
             test_walk(server, workdir)
+            test_scene_bytes(server, workdir)
             test_malformed(server)
             test_two_clients_and_supersession(server)
             check(server.alive(), "still serving at the end")

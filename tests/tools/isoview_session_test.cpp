@@ -47,6 +47,48 @@ TEST_CASE("pageArguments refuses unknown keys, repeats, bad characters and long 
     CHECK_NOTHROW(arguments({{"iso", "-1.5e-3"}}));
 }
 
+TEST_CASE("pageArguments takes the scene keys up to the renderer's counts") {
+    const Words args = arguments({{"cap", "1"}, {"surface", "80,0.3"}, {"clip", "1,0,0,5"}, {"eye", "1,2,3"},
+                                  {"look_at", "0,0,0"}, {"surface", "120"}, {"crop", "0:9,0:9,0:9"}, {"fov", "50"},
+                                  {"size", "64x48"}, {"near", "0.5"}});
+    CHECK(args == Words{"--surface", "80,0.3", "--surface", "120", "--size", "64x48", "--eye", "1,2,3", "--look-at",
+                        "0,0,0", "--fov", "50", "--near", "0.5", "--clip", "1,0,0,5", "--crop", "0:9,0:9,0:9", "--cap"});
+    Query surfaces, clips;
+    for (size_t k = 0; k < kMaxSurfaces; ++k) surfaces.push_back({"surface", std::to_string(k) + ",0.5"});
+    CHECK(arguments(surfaces).size() == 2 * kMaxSurfaces);
+    surfaces.push_back({"surface", "99"});
+    CHECK_THROWS_WITH(arguments(surfaces), Catch::Contains("parameter surface: more than 16"));
+    for (size_t k = 0; k <= size_t(Cutaway::kMaxPlanes); ++k) clips.push_back({"clip", "1,0,0," + std::to_string(k)});
+    CHECK_THROWS_WITH(arguments(clips), Catch::Contains("parameter clip: more than 6"));
+    CHECK_THROWS_WITH(arguments({{"crop", "0:1,0:1,0:1"}, {"crop", "0:2,0:1,0:1"}}), Catch::Contains("crop given twice"));
+    CHECK_THROWS_WITH(arguments({{"cap", "yes"}}), Catch::Contains("parameter cap: give 0 or 1"));
+    CHECK_THROWS_WITH(arguments({{"eye", "1;2;3"}}), Catch::Contains("parameter eye"));
+    CHECK(arguments({{"cap", "0"}, {"iso", "3"}}) == Words{"--iso", "3"});
+}
+
+TEST_CASE("parseRenderCommand reads layers, cut-aways and the perspective camera as isorender does") {
+    const RenderCommand layers = parseRenderCommand("x", {"--surface", "80,0.3,1,0,0", "--surface", "120"});
+    REQUIRE(layers.opt.surfaces.size() == 2);
+    CHECK(layers.opt.surfaces[0].opacity == 0.3);
+    CHECK(layers.opt.surfaces[0].color[0] == 1.0);
+    const RenderCommand cut = parseRenderCommand("x", {"--iso", "1", "--clip", "0,1,0,5", "--crop", "0:9,1:8,2:7", "--cap"});
+    REQUIRE(cut.opt.cut.planes.size() == 1);
+    CHECK(cut.opt.cut.planes[0][3] == 5);
+    CHECK(cut.opt.cut.crop[2][1] == 7);
+    CHECK(cut.opt.cut.cap);
+    const RenderCommand eye = parseRenderCommand("x", {"--iso", "1", "--eye", "1,2,3", "--look-at", "4,5,6", "--fov", "30"});
+    CHECK(eye.opt.view.perspective);
+    CHECK(eye.opt.view.width == 512);
+    CHECK(eye.opt.view.fov_deg == 30);
+    CHECK_THROWS_WITH(parseRenderCommand("x", {"--eye", "1,2,3"}), Catch::Contains("--look-at"));
+    CHECK_THROWS_WITH(parseRenderCommand("x", {"--eye", "1,2,3", "--look-at", "0,0,0", "--scale", "2"}),
+                      Catch::Contains("--scale"));
+    CHECK_THROWS_WITH(parseRenderCommand("x", {"--surface", "1,2"}), Catch::Contains("opacity"));
+    CHECK_THROWS_WITH(parseRenderCommand("x", {"--crop", "5:1,0:1,0:1"}), Catch::Contains("--crop"));
+    CHECK_THROWS_WITH(parseRenderCommand("x", {"--fov", "200", "--eye", "1,2,3", "--look-at", "0,0,0"}),
+                      Catch::Contains("--fov"));
+}
+
 TEST_CASE("parseRenderCommand sets what isorender sets, and refuses what it refuses") {
     const RenderCommand c = parseRenderCommand("builtin:sphere:32",
                                                {"--iso", "100", "--view", "45,10", "--paper", "--background", "0,0,1", "--png16"});
@@ -76,6 +118,13 @@ TEST_CASE("parseStartup splits the fixed options from the page's first state") {
     CHECK(s.port == 0);
     CHECK(s.port_given);
     CHECK_FALSE(s.open_browser);
+    Startup scene;
+    REQUIRE(startup({"vol.nhdr", "--surface", "80,0.3", "--surface", "120", "--eye", "1,2,3", "--look-at", "0,0,0",
+                     "--size", "64x64", "--clip", "1,0,0,3", "--no-browser"},
+                    &scene));
+    CHECK(scene.fixed.empty());
+    CHECK(scene.initial == Query{{"surface", "80,0.3"}, {"surface", "120"}, {"eye", "1,2,3"}, {"look_at", "0,0,0"},
+                                 {"size", "64x64"}, {"clip", "1,0,0,3"}});
     for (const Words& bad : {Words{"vol.nhdr", "-o", "x.png"}, Words{"vol.nhdr", "--turntable", "4"},
                              Words{"vol.nhdr", "--iso", "1:5:1"}, Words{"vol.nhdr", "--port", "70000"},
                              Words{"--threads", "2"}, Words{"a", "b"}}) {

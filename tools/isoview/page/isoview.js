@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isoview's page: the state of the controls becomes isorender's options (tools/isoview_session.h);
 // the server renders the newest request of this tab and sends the PNG isorender would write.
-// While the user moves, frames come from the fast pipeline (--paper at a reduced --scale); when
-// the input stops, the image of the state itself follows. A frame older than the one shown is
+// While the user moves, frames come from the fast pipeline (--paper at a reduced --scale, or for
+// layers, cut-aways and the perspective camera, which --paper does not draw, the state's own
+// pipeline at a reduced --scale or --size); when the input stops, the image of the state itself
+// follows (its scene controls: isoview_scene.js). A frame older than the one shown is
 // never drawn (sequence numbers).
 'use strict';
 
@@ -12,8 +14,9 @@ const MAX_IN_FLIGHT = 2;
 const DEFAULTS = { r: '8', method: 'edge-crossings', quant: 'cell', composite: 'coverage', normals: 'central' };
 const $ = id => document.getElementById(id);
 
-const state = { iso: '', az: 30, el: 20, scale: 1, r: '8', method: 'edge-crossings', quant: 'cell',
-                composite: 'coverage', normals: 'central', color: '', background: '', lights: '', headlight: false };
+const state = Object.assign({ iso: '', az: 30, el: 20, scale: 1, r: '8', method: 'edge-crossings', quant: 'cell',
+                composite: 'coverage', normals: 'central', color: '', background: '', lights: '', headlight: false },
+                SCENE_DEFAULTS);
 let initialView = { az: 30, el: 20, scale: 1 };
 let info = null, histogram = null;
 let seq = 0, shownSeq = -1, inFlight = 0, dirty = false, lastSentKey = '', errorSeq = -1;
@@ -43,16 +46,18 @@ function viewText() {
 }
 
 // The page keys of the state (and, while moving, of the fast pipeline): isorender's options.
+// Sets fastFactor: the image's side over that of the image at rest.
+let fastFactor = 1;
 function pageQuery(fast) {
-  const q = [['iso', state.iso], ['view', viewText()]];
-  const scale = fast ? Math.max(0.02, state.scale * movingFactor) : state.scale;
-  if (Number(scale.toFixed(3)) !== 1) q.push(['scale', trimNumber(scale, 3)]);
+  const q = [];
+  surfaceQuery(q);
+  fastFactor = viewQuery(q, fast);
   if (!info.table_given) {
     if (state.r !== DEFAULTS.r) q.push(['r', state.r]);
     if (state.method !== DEFAULTS.method) q.push(['method', state.method]);
   }
   if (state.quant !== DEFAULTS.quant) q.push(['quant', state.quant]);
-  if (fast || (state.composite === 'add' && state.normals === 'table')) {
+  if ((fast && !sceneActive()) || (state.composite === 'add' && state.normals === 'table')) {
     q.push(['paper', '1']);
   } else {
     if (state.composite !== DEFAULTS.composite) q.push(['composite', state.composite]);
@@ -62,6 +67,7 @@ function pageQuery(fast) {
   if (state.background) q.push(['background', state.background]);
   for (const l of state.lights.split(';').map(s => s.trim()).filter(s => s)) q.push(['light', l]);
   if (state.headlight) q.push(['headlight', '1']);
+  cutQuery(q);
   return q;
 }
 
@@ -85,6 +91,7 @@ function setMoving(on) {
 
 function pump() {
   const fast = moving && $('fast-moving').checked;
+  movingLevels();
   // The image at rest does not wait for the fast frames in flight: the server drops the one
   // that waits, so the rest image starts right after the frame being rendered.
   const limit = fast ? MAX_IN_FLIGHT : MAX_IN_FLIGHT + 1;
@@ -94,8 +101,7 @@ function pump() {
   dirty = false;
   if (key === lastSentKey) return;
   lastSentKey = key;
-  const factor = fast ? Number(trimNumber(Math.max(0.02, state.scale * movingFactor), 3)) / state.scale : 1;
-  requestFrame(query, fast, factor);
+  requestFrame(query, fast, fastFactor);
 }
 
 async function requestFrame(query, fast, factor) {
@@ -142,7 +148,8 @@ function show(bitmap, fast, frame) {
   const entry = { seq: frame.seq, fast, sent: frame.sent, received: frame.received, shown,
                   render_ms: 1000 * (frame.stats.render_s || 0), encode_ms: 1000 * (frame.stats.encode_s || 0),
                   bytes: frame.stats.png_bytes || 0, width: bw, height: bh,
-                  surface_cells: frame.stats.surface_cells || 0, kept: frame.stats.surface_cells_kept || '' };
+                  surface_cells: frame.stats.surface_cells || 0, kept: frame.stats.surface_cells_kept || '',
+                  factor: frame.factor, composite: frame.stats.composite || '' };
   window.isoview.log.push(entry);
   if (window.isoview.log.length > 5000) window.isoview.log.splice(0, 1000);
   if (fast) adaptMovingFactor(shown);
@@ -157,9 +164,16 @@ function show(bitmap, fast, frame) {
 
 
 // Keeps fast frames at about 20 to 30 per second: fewer pixels when they come slower. A few
-// levels only, since a new --scale starts a new renderer on the server.
-const MOVING_LEVELS = [1, 0.7, 0.5, 0.35];
+// levels only, since a new --scale starts a new renderer on the server. The state's own pipeline
+// (layers, cut-aways, perspective) costs about twice --paper's: its levels start lower.
+const PAPER_LEVELS = [1, 0.7, 0.5, 0.35], SCENE_LEVELS = [0.7, 0.5, 0.35, 0.25];
+let MOVING_LEVELS = PAPER_LEVELS;
 let movingLevel = 0, framesAtLevel = 0;
+function movingLevels() {
+  const levels = sceneActive() ? SCENE_LEVELS : PAPER_LEVELS;
+  if (levels !== MOVING_LEVELS) { MOVING_LEVELS = levels; movingLevel = 0; framesAtLevel = 0; }
+  movingFactor = MOVING_LEVELS[movingLevel];
+}
 function adaptMovingFactor(shown) {
   if (lastMovingShown > 0 && shown - lastMovingShown < 500) {
     const dt = shown - lastMovingShown;
@@ -213,6 +227,7 @@ function syncControls() {
   for (const k of ['r', 'method', 'quant', 'composite', 'normals']) set(k, state[k]);
   $('pipeline').value = state.composite === 'add' && state.normals === 'table' ? 'paper'
     : state.composite === 'coverage' && state.normals === 'central' ? 'default' : 'custom';
+  syncScene();
   drawHistogram();
 }
 
@@ -226,9 +241,12 @@ function drawHistogram() {
   ctx.fillStyle = '#7a8db0';
   logs.forEach((v, i) => { const h = (v / top) * c.height; ctx.fillRect(i * bw, c.height - h, Math.max(1, bw), h); });
   const span = histogram.hi - histogram.lo || 1;
-  const x = ((Number(state.iso) - histogram.lo) / span) * c.width;
-  ctx.fillStyle = '#ffcf5a';
-  ctx.fillRect(Math.round(x) - 1, 0, 2, c.height);
+  const marks = [[state.iso, '#ffcf5a'], ...state.layers.map(l => [l.iso, l.hex])];
+  for (const [iso, colour] of marks) {
+    const x = ((Number(iso) - histogram.lo) / span) * c.width;
+    ctx.fillStyle = colour;
+    ctx.fillRect(Math.round(x) - 1, 0, 2, c.height);
+  }
 }
 
 function hexToUnit(hex) {
@@ -247,9 +265,10 @@ function applyInitial() {
     else if (k === 'paper') { state.composite = 'add'; state.normals = 'table'; }
     else if (k === 'light') state.lights = state.lights ? state.lights + '; ' + v : v;
     else if (k === 'headlight') state.headlight = v === '1';
-    else state[k] = v;
+    else if (!applySceneInitial(k, v)) state[k] = v;
   }
   if (!state.iso) state.iso = info.default_iso;
+  finishSceneInitial();
   initialView = { az: state.az, el: state.el, scale: state.scale };
   $('color').value = state.color;
   $('bg-on').checked = state.background !== '';
@@ -302,6 +321,7 @@ async function start() {
   $('r').disabled = $('method').disabled = info.table_given;
   applyInitial();
   setUpSlider();
+  setUpScene();
   showVolume();
   window.isoview.ready = true;
   setStatus('rendering');
@@ -334,10 +354,12 @@ function bindControls() {
   $('headlight').addEventListener('change', () => { state.headlight = $('headlight').checked; changed(); });
   $('save').addEventListener('click', savePng);
   $('copy').addEventListener('click', copyCommand);
+  bindScene();
 }
 
 function resetView() {
   state.az = initialView.az; state.el = initialView.el; state.scale = initialView.scale;
+  resetSceneCamera();
   changed();
 }
 
@@ -376,7 +398,8 @@ function bindStage() {
   stage.addEventListener('wheel', e => {
     e.preventDefault();
     moving = true;
-    zoomBy(Math.exp(-e.deltaY * 0.0015));
+    if (perspective()) dolly(Math.exp(e.deltaY * 0.0015));
+    else zoomBy(Math.exp(-e.deltaY * 0.0015));
     clearTimeout(wheelTimer);
     wheelTimer = setTimeout(() => setMoving(false), 120);
   }, { passive: false });
@@ -392,11 +415,14 @@ function pinchSpan() {
 }
 
 function zoomBy(f) {
+  if (perspective()) return dolly(1 / f);
+  if (state.size) { state.size = ''; state.scale = 1; }  // the page zooms with --scale
   state.scale = Math.max(0.05, Math.min(16, state.scale * f));
   changed();
 }
 
 function keyDown(e) {
+  if (sceneKey(e)) return;
   const steps = { ArrowLeft: [5, 0], ArrowRight: [-5, 0], ArrowUp: [0, 5], ArrowDown: [0, -5] };
   if (steps[e.key]) {
     e.preventDefault();

@@ -1,0 +1,92 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// isoview's scene features: the refused pairs the server learns by rendering them are exactly the
+// pairs the renderer refuses, and the checks of a request's scene name the parameter.
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "formats/volume/builtin.h"
+#include "render/renderer.h"
+#include "tests/render/test_tables.h"
+#include "tools/isoview_scene.h"
+
+using namespace isoplane;
+using namespace isoplane::viewer;
+
+namespace {
+
+using Words = std::vector<std::string>;
+
+bool renders(const Table& table, const Words& args) {
+    try {
+        const RenderCommand c = parseRenderCommand("builtin:sphere:24", args);
+        const Volume v = makeSphereVolume(24);
+        Renderer(v).render(table, c.opt);
+        return true;
+    } catch (const std::exception&) {
+        return false;
+    }
+}
+
+const SceneRefusal* find(const std::vector<SceneRefusal>& all, const std::string& a, const std::string& b) {
+    for (const SceneRefusal& r : all)
+        if ((r.feature == a && r.other == b) || (r.feature == b && r.other == a)) return &r;
+    return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("probeRefusals lists exactly the scene pairs the renderer refuses, with its reasons") {
+    const Table& table = testTable(4);
+    const std::vector<SceneRefusal> refusals = probeRefusals(table, {}, 2);
+    const std::vector<SceneFeature> features = sceneFeatures();
+    REQUIRE(features.size() >= 5);
+    CHECK(features[0].name == "layers");
+    CHECK(features[1].name == "cut");
+    CHECK(features[2].name == "perspective");
+    int refused = 0;
+    for (size_t i = 0; i < 3; ++i) {
+        CHECK(renders(table, features[i].args));  // each scene feature alone is drawn
+        for (size_t j = i + 1; j < features.size(); ++j) {
+            Words pair = features[i].args;
+            pair.insert(pair.end(), features[j].args.begin(), features[j].args.end());
+            const SceneRefusal* r = find(refusals, features[i].name, features[j].name);
+            INFO(features[i].name << " with " << features[j].name);
+            CHECK(renders(table, pair) == (r == nullptr));
+            if (r) {
+                CHECK_FALSE(r->reason.empty());
+                ++refused;
+            }
+        }
+    }
+    // The paper's 'add' draws one opaque surface of the whole volume in parallel projection.
+    CHECK(find(refusals, "layers", "composite:add") != nullptr);
+    CHECK(find(refusals, "perspective", "composite:add") != nullptr);
+    CHECK(refused == int(refusals.size()));
+    const std::string json = refusalsJson(refusals);
+    CHECK(json.find("\"feature\":\"layers\"") != std::string::npos);
+}
+
+TEST_CASE("probeRefusals learns the refusals of the session's fixed options") {
+    const Table& table = testTable(4);
+    // --threads and --iso of the command line do not change what combines.
+    CHECK(probeRefusals(table, {"--threads", "1", "--iso", "3"}, 2).size() == probeRefusals(table, {}, 2).size());
+}
+
+TEST_CASE("checkScene refuses a scene the volume cannot hold, naming the parameter") {
+    const std::array<size_t, 3> dims{64, 64, 32};
+    const std::array<double, 3> spacing{1, 1, 2};
+    const auto check = [&](const Words& args) { checkScene(parseRenderCommand("x", args), dims, spacing); };
+    CHECK_NOTHROW(check({"--iso", "1"}));
+    CHECK_NOTHROW(check({"--iso", "1", "--crop", "0:63,0:63,0:31", "--clip", "1,0,0,30", "--cap"}));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--crop", "0:64,0:63,0:31"}), Catch::Contains("parameter crop"));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--clip", "0,0,0,3"}), Catch::Contains("--clip"));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--scale", "100"}), Catch::Contains("4096"));
+    CHECK_NOTHROW(check({"--iso", "1", "--eye", "100,-50,80", "--look-at", "32,32,32"}));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--eye", "100,-50,80", "--look-at", "32,32,32", "--size", "4097x4096"}),
+                      Catch::Contains("parameter size"));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--eye", "1e6,0,0", "--look-at", "32,32,32"}), Catch::Contains("parameter eye"));
+    CHECK_THROWS_WITH(check({"--iso", "1", "--eye", "1,0,0", "--look-at", "-1e6,32,32"}),
+                      Catch::Contains("parameter look_at"));
+}
