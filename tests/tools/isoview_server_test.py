@@ -168,6 +168,13 @@ def test_scene_bytes(server, workdir):
         same = status == 200 and body == isorender_bytes(command, workdir)
         same = same and command.count("--surface") == len(params.get("surface", []))
         check(same, "scene frame %s equals `%s` byte for byte (%d %s)" % (params, command, status, body[:100] if status != 200 else ""))
+    # Turning a layered or cut scene while moving (the renderer may keep cells from one view to the next).
+    for seq, az in enumerate((10, 20, 30, 40), 20):
+        for what, extra in (("layers", [("surface", "60,0.3"), ("surface", "80")]), ("clip", [("iso", "80"), ("clip", "1,0,0,100")])):
+            p = [("client", "turn-" + what), ("seq", str(seq)), ("moving", "1"), ("view", "%d,20" % az), ("scale", "0.5")] + extra
+            status, body, headers = server.get("/frame", p)
+            command = urllib.parse.unquote(headers.get("X-Isoview-Command", ""))
+            check(status == 200 and body == isorender_bytes(command, workdir), "turning %s, view %d: `%s`" % (what, az, command))
     status, body, _ = server.get("/info")
     check(status == 200 and b'"refusals":[' in body and b'"feature":"layers"' in body,
           "/info lists the refused pairs: " + body.decode()[body.find(b"refusals"):][:160])

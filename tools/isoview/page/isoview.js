@@ -241,7 +241,7 @@ function drawHistogram() {
   ctx.fillStyle = '#7a8db0';
   logs.forEach((v, i) => { const h = (v / top) * c.height; ctx.fillRect(i * bw, c.height - h, Math.max(1, bw), h); });
   const span = histogram.hi - histogram.lo || 1;
-  const marks = [[state.iso, '#ffcf5a'], ...state.layers.map(l => [l.iso, l.hex])];
+  const marks = [[state.iso, '#ffcf5a'], ...state.layers.map(l => [l.iso, l.hex || '#ffcf5a'])];
   for (const [iso, colour] of marks) {
     const x = ((Number(iso) - histogram.lo) / span) * c.width;
     ctx.fillStyle = colour;
@@ -345,8 +345,8 @@ function bindControls() {
     if (p === 'default') { state.composite = 'coverage'; state.normals = 'central'; }
     changed();
   });
-  $('color-pick').addEventListener('input', () => { state.color = hexToUnit($('color-pick').value); $('color').value = state.color; changed(); });
-  $('color').addEventListener('change', () => { state.color = $('color').value.trim(); changed(); });
+  $('color-pick').addEventListener('input', () => { state.color = hexToUnit($('color-pick').value); $('color').value = state.color; state.color0 = ''; changed(); });
+  $('color').addEventListener('change', () => { state.color = $('color').value.trim(); state.color0 = ''; changed(); });
   const background = () => { state.background = $('bg-on').checked ? hexToUnit($('bg-pick').value) : ''; changed(); };
   $('bg-on').addEventListener('change', background);
   $('bg-pick').addEventListener('input', () => { $('bg-on').checked = true; background(); });

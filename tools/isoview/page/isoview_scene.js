@@ -12,7 +12,9 @@ const PERSPECTIVE_SIZE = '512x512';  // isorender's size of a perspective image
 const CLIP_AXES = { '+x': [1, 0, 0], '+y': [0, 1, 0], '+z': [0, 0, 1], '-x': [-1, 0, 0], '-y': [0, -1, 0], '-z': [0, 0, -1] };
 
 const SCENE_DEFAULTS = {
-  opacity: 1, layers: [],            // layer 0 is iso, color and opacity; more layers in layers
+  // Layer 0 is iso and opacity, in color0 (a --surface's own R,G,B) or else the surface colour
+  // (--color); more layers in layers, each {iso, opacity, hex} (hex '': the surface colour).
+  opacity: 1, color0: '', layers: [],
   clipOn: false, clipAxis: '+x', clipNormal: '1,0,0', clipD: 0, extraClips: [],
   cropOn: false, crop: [[0, 1], [0, 1], [0, 1]], cap: false,
   camera: 'orthographic', fov: 40, near: '', lookAt: [0, 0, 0], dist: 1, size: '',
@@ -74,8 +76,8 @@ function surfaceText(iso, opacity, color) {
 // --iso for the one opaque surface, else a --surface per layer.
 function surfaceQuery(q) {
   if (!layered()) { q.push(['iso', state.iso]); return; }
-  q.push(['surface', surfaceText(state.iso, state.opacity, state.color)]);
-  for (const l of state.layers) q.push(['surface', surfaceText(l.iso, l.opacity, hexToUnit(l.hex))]);
+  q.push(['surface', surfaceText(state.iso, state.opacity, state.color0 || state.color)]);
+  for (const l of state.layers) q.push(['surface', surfaceText(l.iso, l.opacity, l.hex ? hexToUnit(l.hex) : state.color)]);
 }
 
 function cameraMatchesInitial() {
@@ -145,13 +147,12 @@ function cutQuery(q) {
 function applySceneInitial(k, v) {
   const nums = t => t.split(',').map(Number);
   if (k === 'surface') {
-    const s = nums(v), hex = s.length === 5 ? unitToHex(s.slice(2).join(',')) : '';
+    const s = nums(v), rgb = s.length === 5 ? s.slice(2).join(',') : '';
     if (!state.surfaceSeen) {
       state.surfaceSeen = true;
-      state.iso = String(s[0]); state.opacity = s.length > 1 ? s[1] : 1;
-      if (hex) state.color = s.slice(2).join(',');
+      state.iso = String(s[0]); state.opacity = s.length > 1 ? s[1] : 1; state.color0 = rgb;
     } else {
-      state.layers.push({ iso: String(s[0]), opacity: s.length > 1 ? s[1] : 1, hex: hex || unitToHex(state.color) });
+      state.layers.push({ iso: String(s[0]), opacity: s.length > 1 ? s[1] : 1, hex: rgb ? unitToHex(rgb) : '' });
     }
   } else if (k === 'clip') {
     if (state.clipOn) { state.extraClips.push(v); return true; }
@@ -230,7 +231,7 @@ function layerRow(i) {
   value.className = 'layer-iso';
   const opacity = Object.assign(document.createElement('input'), { type: 'number', min: 0.05, max: 1, step: 0.05, value: l.opacity });
   opacity.className = 'layer-opacity';
-  const colour = Object.assign(document.createElement('input'), { type: 'color', value: l.hex });
+  const colour = Object.assign(document.createElement('input'), { type: 'color', value: l.hex || unitToHex(state.color) });
   const remove = Object.assign(document.createElement('button'), { type: 'button', textContent: 'remove', className: 'layer-remove' });
   slider.addEventListener('input', () => { l.iso = String(Number(slider.value)); value.value = l.iso; moving = true; changed(); });
   slider.addEventListener('change', () => { l.iso = String(Number(slider.value)); setMoving(false); changed(); });
