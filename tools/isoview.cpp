@@ -398,27 +398,6 @@ void frameIdentity(const httplib::Request& req, std::string* client, uint64_t* s
     *moving = m == "1";
 }
 
-// The parameters of a request target as sent. httplib's own parse drops a repeated key=value
-// pair, but two equal --surface layers or --light lights are not one.
-Query queryOf(const std::string& target) {
-    Query out;
-    const size_t start = target.find('?');
-    if (start == std::string::npos) return out;
-    const std::string text = target.substr(start + 1, target.find('#', start) - start - 1);
-    for (size_t at = 0; at <= text.size();) {
-        const size_t end = std::min(text.find('&', at), text.size());
-        const std::string pair = text.substr(at, end - at);
-        if (!pair.empty()) {
-            if (out.size() >= kMaxParams) throw BadRequest("too many parameters");
-            const size_t eq = pair.find('=');
-            out.emplace_back(httplib::detail::decode_url(pair.substr(0, eq), true),
-                             eq == std::string::npos ? "" : httplib::detail::decode_url(pair.substr(eq + 1), true));
-        }
-        at = end + 1;
-    }
-    return out;
-}
-
 void serveFrame(Viewer& viewer, FrameWorker& worker, const httplib::Request& req, httplib::Response& res) {
     std::string client;
     uint64_t seq = 0;
@@ -426,7 +405,7 @@ void serveFrame(Viewer& viewer, FrameWorker& worker, const httplib::Request& req
     RenderCommand command;
     try {
         frameIdentity(req, &client, &seq, &moving);
-        const Query query = queryOf(req.target);
+        const Query query = parseQuery(req.target, kMaxParams);
         std::vector<std::string> args = viewer.startup().fixed;
         const std::vector<std::string> page = pageArguments(query, {"token", "client", "seq", "moving"});
         args.insert(args.end(), page.begin(), page.end());

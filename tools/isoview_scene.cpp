@@ -17,6 +17,7 @@ namespace viewer {
 namespace {
 
 constexpr size_t kProbeSide = 24;  // the probe sphere's samples per axis
+constexpr size_t kSceneFeatureCount = 3;  // layers, cut, perspective: first in sceneFeatures()
 
 // The choices of one pipeline option other than isorender's default.
 void addChoices(std::vector<SceneFeature>& out, const char* option, int count, const char* (*name_of)(int),
@@ -73,7 +74,7 @@ std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<st
     if (!probe(volume, table, base).empty()) return out;
     const std::vector<SceneFeature> features = sceneFeatures();
     for (size_t i = 0; i < features.size(); ++i) {
-        const bool scene = i < 3;
+        const bool scene = i < kSceneFeatureCount;
         std::vector<std::string> alone = base;
         alone.insert(alone.end(), features[i].args.begin(), features[i].args.end());
         const std::string refused = probe(volume, table, alone);

@@ -3,6 +3,8 @@
 #include "tools/isoview_session.h"
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <cstdio>
 #include <mutex>
 
@@ -223,6 +225,50 @@ std::vector<std::string> pageArguments(const Query& query, const std::vector<std
         }
     }
     return args;
+}
+
+namespace {
+
+std::string percentDecode(const std::string& text) {
+    std::string out;
+    for (size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '+') {
+            out += ' ';
+        } else if (text[i] != '%') {
+            out += text[i];
+        } else {
+            const auto hex = [&](size_t k) {
+                const char c = k < text.size() ? text[k] : '\0';
+                const char* digits = "0123456789abcdef";
+                const char* at = c ? std::strchr(digits, std::tolower(static_cast<unsigned char>(c))) : nullptr;
+                if (!at) throw BadRequest("a malformed percent escape in the request");
+                return int(at - digits);
+            };
+            out += char(16 * hex(i + 1) + hex(i + 2));
+            i += 2;
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+Query parseQuery(const std::string& target, size_t max_params) {
+    Query out;
+    const size_t start = target.find('?');
+    if (start == std::string::npos) return out;
+    const std::string text = target.substr(start + 1, target.find('#', start) - start - 1);
+    for (size_t at = 0; at <= text.size();) {
+        const size_t end = std::min(text.find('&', at), text.size());
+        const std::string pair = text.substr(at, end - at);
+        if (!pair.empty()) {
+            if (out.size() >= max_params) throw BadRequest("too many parameters");
+            const size_t eq = pair.find('=');
+            out.emplace_back(percentDecode(pair.substr(0, eq)), eq == std::string::npos ? "" : percentDecode(pair.substr(eq + 1)));
+        }
+        at = end + 1;
+    }
+    return out;
 }
 
 RenderCommand parseRenderCommand(const std::string& input, const std::vector<std::string>& args) {

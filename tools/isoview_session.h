@@ -61,6 +61,12 @@ constexpr size_t kMaxSurfaces = 16;  // the renderer's most layers (render/trave
 // kMaxValueLength, holds a character outside [0-9A-Za-z.,:+_-] or starts with "--".
 std::vector<std::string> pageArguments(const Query& query, const std::vector<std::string>& ignored);
 
+// The query parameters of a request target ("/frame?a=1&b=2"), percent-decoded ('+' is a space),
+// in order, every pair kept: two equal `surface` or `light` values are two layers or lights (a
+// parser that keeps one of each key=value pair would draw another image than the command's).
+// BadRequest when there are more than max_params, or for a malformed percent escape.
+Query parseQuery(const std::string& target, size_t max_params);
+
 // isoview's command line: isoview INPUT [isorender options] [--port N] [--no-browser].
 struct Startup {
     std::string input;

@@ -66,6 +66,16 @@ TEST_CASE("pageArguments takes the scene keys up to the renderer's counts") {
     CHECK(arguments({{"cap", "0"}, {"iso", "3"}}) == Words{"--iso", "3"});
 }
 
+TEST_CASE("parseQuery keeps every pair as sent, decoded") {
+    CHECK(parseQuery("/frame?surface=80%2C0.3&surface=80%2C0.3&iso=1+2&flag&x=", 10) ==
+          Query{{"surface", "80,0.3"}, {"surface", "80,0.3"}, {"iso", "1 2"}, {"flag", ""}, {"x", ""}});
+    CHECK(parseQuery("/frame", 10).empty());
+    CHECK(parseQuery("/frame?a=1#b=2", 10) == Query{{"a", "1"}});
+    CHECK_THROWS_WITH(parseQuery("/frame?a=1&b=2&c=3", 2), Catch::Contains("too many"));
+    CHECK_THROWS_WITH(parseQuery("/frame?a=%zz", 2), Catch::Contains("percent"));
+    CHECK_THROWS_AS(parseQuery("/frame?a=%4", 2), BadRequest);
+}
+
 TEST_CASE("parseRenderCommand reads layers, cut-aways and the perspective camera as isorender does") {
     const RenderCommand layers = parseRenderCommand("x", {"--surface", "80,0.3,1,0,0", "--surface", "120"});
     REQUIRE(layers.opt.surfaces.size() == 2);
