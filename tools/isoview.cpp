@@ -198,7 +198,7 @@ void Viewer::load() {
         setStatus("opening the table");
         const Table& t = table(first);
         setStatus("checking which scene features combine");
-        refusals_ = probeRefusals(t, startup_.fixed, first.opt.threads > 0 ? first.opt.threads : defaultThreadCount());
+        refusals_ = probeRefusals(t, startup_.fixed, 1);
         setStatus("ready");
         ready_ = true;
     } catch (const std::exception& e) {

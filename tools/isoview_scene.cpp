@@ -29,12 +29,14 @@ void addChoices(std::vector<SceneFeature>& out, const char* option, int count, c
     }
 }
 
-// The message of the render of `args` on the probe volume; empty when it renders.
-std::string probe(const Volume& volume, const Table& table, const std::vector<std::string>& args) {
+// The message of the render of `args` on the probe volume; empty when it renders. One renderer
+// for every probe: what it refuses does not depend on what it drew before, and it keeps the
+// intensity tables of the probes' few views (most of a probe's cost).
+std::string probe(Renderer& renderer, const Volume& volume, const Table& table, const std::vector<std::string>& args) {
     try {
         RenderCommand c = parseRenderCommand("builtin:sphere:" + std::to_string(kProbeSide), args);
-        Renderer renderer(volume);
-        renderer.render(table, c.opt);
+        Image image;
+        renderer.render(table, c.opt, image);
         return "";
     } catch (const std::exception& e) {
         // The renderer names the probe volume; the page shows the reason for the user's volume.
@@ -64,6 +66,7 @@ std::vector<SceneFeature> sceneFeatures() {
 
 std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<std::string>& fixed, int threads) {
     const Volume volume = makeSphereVolume(kProbeSide);
+    Renderer renderer(volume);
     std::vector<std::string> base = fixed;
     for (const char* a : {"--threads", "--iso"}) {
         for (size_t i = 0; i + 1 < base.size(); ++i)
@@ -71,13 +74,13 @@ std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<st
     }
     base.insert(base.end(), {"--threads", std::to_string(threads)});
     std::vector<SceneRefusal> out;
-    if (!probe(volume, table, base).empty()) return out;
+    if (!probe(renderer, volume, table, base).empty()) return out;
     const std::vector<SceneFeature> features = sceneFeatures();
     for (size_t i = 0; i < features.size(); ++i) {
         const bool scene = i < kSceneFeatureCount;
         std::vector<std::string> alone = base;
         alone.insert(alone.end(), features[i].args.begin(), features[i].args.end());
-        const std::string refused = probe(volume, table, alone);
+        const std::string refused = probe(renderer, volume, table, alone);
         if (!refused.empty()) {
             out.push_back({features[i].name, "", refused});
             continue;
@@ -85,7 +88,7 @@ std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<st
         for (size_t j = i + 1; j < features.size() && scene; ++j) {
             std::vector<std::string> pair = alone;
             pair.insert(pair.end(), features[j].args.begin(), features[j].args.end());
-            const std::string reason = probe(volume, table, pair);
+            const std::string reason = probe(renderer, volume, table, pair);
             if (!reason.empty()) out.push_back({features[i].name, features[j].name, reason});
         }
     }
