@@ -207,13 +207,13 @@ function dolly(f) {
 }
 
 // W/S forward and back, A/D left and right: eye and look-at point move together.
-function fly(forward, right) {
+function fly(forward, sideways) {
   const box = worldBox(), step = 0.025 * box.diagonal;
   const a = state.az * Math.PI / 180, e = state.el * Math.PI / 180;
   const toEye = [Math.cos(e) * Math.cos(a), Math.cos(e) * Math.sin(a), Math.sin(e)];
-  const side = [Math.sin(a), -Math.cos(a), 0];
+  const right = [-Math.sin(a), Math.cos(a), 0];  // the image's x axis (render/camera/perspective.h u)
   state.lookAt = state.lookAt.map((x, k) => {
-    const moved = x - forward * step * toEye[k] + right * step * side[k];
+    const moved = x - forward * step * toEye[k] + sideways * step * right[k];
     return Math.max(box.centre[k] - 10 * box.diagonal, Math.min(box.centre[k] + 10 * box.diagonal, moved));
   });
   changed();
