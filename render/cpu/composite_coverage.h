@@ -201,7 +201,7 @@ private:
             maskCentroid(add, &cu, &cv);
             points.at(int(p % W) - w.fu, int(p / W) - w.fv, cu, cv, x);
             uint32_t color;
-            if (!normals_.pointColor(w, x, along, back, &color)) {
+            if (!normals_.pointColor(w, x, points.e, along, back, &color)) {
                 if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
                 color = fragment_color;
             }

@@ -94,7 +94,7 @@ private:
         float cu, cv, x[3];
         maskCentroid(added, &cu, &cv);
         points.at(cc, rr, cu, cv, x);
-        return normals_.pointColor(w, x, nullptr, false, color);
+        return normals_.pointColor(w, x, points.e, nullptr, false, color);
     }
 
     // Pixel p = (col, row), whose layer masks (this layer's already holding added) are masks.

@@ -5,9 +5,13 @@
 // drawn in one colour is a flat facet, and the smooth central-difference normal the reference
 // and VTK's per-vertex normals interpolate across it shows as a mosaic of cells instead. So
 // where a cell edge projects longer than kMagnifiedCellPixels, each pixel a fragment adds
-// sub-samples to is shaded on its own: the real samples' gradient at the point of the fragment's
-// plane under the centroid of those sub-samples, as the rays through them would meet it.
-// Internal to the renderer.
+// sub-samples to is shaded on its own, as the rays through those sub-samples would meet the
+// surface: the ray through their centroid is followed through the cell to where the trilinear
+// interpolant of the cell's samples first rises through the isovalue, and the real samples'
+// gradient is shaded there. The fragment's plane only stands in for that crossing where the ray
+// finds none in the cell: a plane fitted to a cell holding two sheets of a thin structure lies
+// between them, where the gradient is weak and turns at random, and shading it there shows as
+// specks. Internal to the renderer.
 #pragma once
 
 #include <algorithm>
@@ -50,6 +54,7 @@ inline void maskCentroid(uint32_t mask, float* cu, float* cv) {
 // marker's fraction, so that footprint pixel (col, row) starts at screen offset (col - ou, row - ov).
 struct FragmentPoints {
     float origin[3], col[3], row[3];
+    float e[3];  // the rays' direction (index units per unit depth, away from the eye)
 
     FragmentPoints() = default;
 
@@ -61,14 +66,61 @@ struct FragmentPoints {
             const double A = view.a[k] - na / ne * view.e[k], B = view.b[k] - nb / ne * view.e[k];
             col[k] = float(A), row[k] = float(B);
             origin[k] = float(rho / ne * view.e[k] - ou * A - ov * B);
+            e[k] = float(view.e[k]);
         }
     }
 
-    // The point under (cc + cu, rr + cv) of the footprint, clamped to the cell.
+    // The point under (cc + cu, rr + cv) of the footprint (it may lie outside the cell).
     void at(int cc, int rr, float cu, float cv, float p[3]) const {
         const float u = float(cc) + cu, v = float(rr) + cv;
-        for (int k = 0; k < 3; ++k) p[k] = std::clamp(origin[k] + u * col[k] + v * row[k], 0.0f, 1.0f);
+        for (int k = 0; k < 3; ++k) p[k] = origin[k] + u * col[k] + v * row[k];
     }
 };
+
+// The trilinear interpolant at p of values v (vertex 4 x + 2 y + z).
+inline float trilinearAt(const float v[8], const float p[3]) {
+    const float x = p[0], y = p[1], z = p[2];
+    const float c00 = v[0] + (v[1] - v[0]) * z, c01 = v[2] + (v[3] - v[2]) * z;
+    const float c10 = v[4] + (v[5] - v[4]) * z, c11 = v[6] + (v[7] - v[6]) * z;
+    const float c0 = c00 + (c01 - c00) * y, c1 = c10 + (c11 - c10) * y;
+    return c0 + (c1 - c0) * x;
+}
+
+// The steps a ray's path through a cell is sampled at for its first crossing: fine enough for the
+// two sheets of a structure one cell thick.
+constexpr int kCrossingSteps = 8;
+
+// Where the ray through point through, direction e, first rises through iso inside the cell
+// (values v, vertex 4 x + 2 y + z, iso and v relative to the same sample): into p, linearly
+// between the two samples of the path that bracket it, else through clamped to the cell. Returns
+// whether a crossing was found.
+inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3]) {
+    float t0 = -1e30f, t1 = 1e30f;
+    for (int k = 0; k < 3; ++k) {
+        if (e[k] == 0) {
+            if (!(through[k] >= 0 && through[k] <= 1)) t1 = -1e30f;
+            continue;
+        }
+        const float a = -through[k] / e[k], b = (1 - through[k]) / e[k];
+        t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+    }
+    if (t0 < t1) {
+        const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
+        float prev_t = t0, prev = 0, x[3];
+        for (int i = 0; i <= kCrossingSteps; ++i) {
+            const float t = t0 + float(i) * dt;
+            for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
+            const float f = trilinearAt(v, x) - iso;
+            if (i > 0 && prev < 0 && f >= 0) {
+                const float at = prev_t + dt * (prev / (prev - f));
+                for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
+                return true;
+            }
+            prev_t = t, prev = f;
+        }
+    }
+    for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k], 0.0f, 1.0f);
+    return false;
+}
 
 }  // namespace isoplane

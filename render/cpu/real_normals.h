@@ -11,6 +11,7 @@
 
 #include "render/cell_samples.h"
 #include "render/cpu/band_context.h"
+#include "render/cpu/magnified_shading.h"
 
 namespace isoplane {
 
@@ -23,6 +24,7 @@ public:
           shading_(t.normal_shading), source_(t.normals), kept_(t.surface_cells != nullptr),
           inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])},
           kept_samples_(t.values ? t.values : t.data),
+          kept_values_(separateSamples(t.values ? t.values_type : t.type).values),
           kept_central_(separateSamples(t.values ? t.values_type : t.type).central) {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
@@ -80,15 +82,25 @@ public:
     // Whether shading a point of a fragment (pointColor) is possible: central normals.
     bool shadesPoints() const { return source_ == NormalSource::Central; }
 
-    // The packed colour of the central-difference normal at point p (cell coordinates) of cell w,
-    // into *color; along and back as in fragmentColor. False where the gradient vanishes or is not
-    // finite (then the fragment's own colour stands). shadesPoints() must hold; with kept cells w
-    // must carry its position (x, y, z).
-    bool pointColor(const CellWork& w, const float p[3], const std::array<double, 3>* along, bool back,
-                    uint32_t* color) const {
-        float g[3];
-        if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
-        else centralGradient(w, p, g);
+    // The packed colour of the central-difference normal of cell w where the ray through point
+    // through (cell coordinates), direction e, meets its surface (surfacePoint), into *color;
+    // along and back as in fragmentColor. False where the gradient vanishes or is not finite (then
+    // the fragment's own colour stands). shadesPoints() must hold; with kept cells w must carry
+    // its position (x, y, z), else its values.
+    bool pointColor(const CellWork& w, const float through[3], const float e[3], const std::array<double, 3>* along,
+                    bool back, uint32_t* color) const {
+        float g[3], p[3];
+        if (kept_) {
+            // The values the volume scan keeps, from the same samples: the same point.
+            float v[8], iso;
+            const size_t X = dims_[0], XY = dims_[0] * dims_[1];
+            kept_values_(kept_samples_, w.x + X * w.y + XY * size_t(w.z), X, XY, t_.iso, v, &iso);
+            surfacePoint(v, iso, through, e, p);
+            kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
+        } else {
+            surfacePoint(w.value, w.iso, through, e, p);
+            centralGradient(w, p, g);
+        }
         float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
         if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) return false;
         if (back) nx = -nx, ny = -ny, nz = -nz;
@@ -117,6 +129,7 @@ private:
     // The real samples as the kept cells' points read them (the kept cells' loop is not typed by
     // the volume's sample type).
     const void* const kept_samples_;
+    void (*const kept_values_)(const void*, size_t, size_t, size_t, double, float*, float*);
     void (*const kept_central_)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*,
                                 float*);
 };

@@ -109,7 +109,7 @@ TEST_CASE("FragmentPoints: the point of the plane where each pixel's ray meets i
             points.at(cc, rr, cu, cv, p);
             for (int k = 0; k < 3; ++k) {
                 INFO("trial " << trial << ", axis " << k);
-                CHECK(p[k] == Approx(std::clamp(x[k], 0.0, 1.0)).margin(1e-4));
+                CHECK(p[k] == Approx(x[k]).margin(1e-4));
             }
             checked += inside;
         }
@@ -138,7 +138,7 @@ TEST_CASE("a magnified anisotropic sphere is shaded per pixel, as the reference 
     ro.front_only = true, ro.normals = ReferenceNormals::CentralDifference;
     const Image reference = renderReference(sphere, ro);
     const ImageMetrics m = compareImages(reference, image);
-    // One colour per cell gives 41.7 dB here, per-pixel shading 48.4 dB.
+    // One colour per cell gives 41.7 dB here, per-pixel shading 48.7 dB.
     CHECK(m.psnr > 45.0);
 }
 
