@@ -88,7 +88,8 @@ private:
     }
 
     // Cell w's fragment n.x = rho of entry e, cut when the cell crosses a cut-away.
-    void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, uint32_t e) {
+    [[gnu::always_inline]] void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
+                                             float rho, uint32_t e) {
         auto colorOf = [&] {
             std::array<double, 3> dir;
             const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
@@ -96,15 +97,20 @@ private:
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
         const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
+        // Two instances: the common one's loop is the same as without magnified cells.
+        auto unite = [&](const FragmentCut* cut) {
+            return per_pixel ? uniteMagnified(w, view, shape, rho, colorOf, cut)
+                             : uniteFragment<false>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
+        };
         if (t_.cut && w.cut) {
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
             const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut, per_pixel);
+            c_.cells_changing += unite(&cut);
             return;
         }
-        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, nullptr, per_pixel);
+        c_.cells_changing += unite(nullptr);
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along
@@ -128,12 +134,12 @@ private:
     // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
     // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
     // sub-sample follows no pattern a branch predictor learns, and about two in three of the
-    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). per_pixel: a
+    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). kPerPixel: a
     // magnified cell's fragment, each pixel shaded at its own point (magnified_shading.h). Returns
     // whether a pixel changed.
-    template <class ColorOf>
+    template <bool kPerPixel = false, class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
-                       float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr, bool per_pixel = false) {
+                       float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
         // Locals: the pixel stores below may alias anything read through a member. Without a
@@ -154,7 +160,7 @@ private:
             n += add != 0;
         });
         if (n == 0) return false;
-        if (per_pixel) {
+        if constexpr (kPerPixel) {
             const PixelList list{pixel, added, fin_pixel, n};
             writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), list, fin, colorOf);
             return true;
@@ -172,6 +178,14 @@ private:
             fin[fin_pixel[i]] |= uint8_t(now == kCoverageFull);
         }
         return true;
+    }
+
+    // uniteFragment of a magnified cell's fragment, out of line: the common case is inlined as
+    // it would be without it.
+    template <class ColorOf>
+    [[gnu::noinline]] bool uniteMagnified(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
+                                          float rho, ColorOf& colorOf, const FragmentCut* cut) {
+        return uniteFragment<true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
 
     // The pixels a fragment adds sub-samples to: image index, added mask, finished-map index.

@@ -86,8 +86,9 @@ public:
     // through (cell coordinates), direction e, meets its surface (surfacePoint), into *color;
     // along and back as in fragmentColor. False where the gradient vanishes or is not finite (then
     // the fragment's own colour stands). shadesPoints() must hold; with kept cells w must carry
-    // its position (x, y, z), else its values.
-    bool pointColor(const CellWork& w, const float through[3], const float e[3], const std::array<double, 3>* along,
+    // its position (x, y, z), else its values. Out of line: the fragments' one colour (realNormal)
+    // stays inlined where it was.
+    [[gnu::noinline]] bool pointColor(const CellWork& w, const float through[3], const float e[3], const std::array<double, 3>* along,
                     bool back, uint32_t* color) const {
         float g[3], p[3];
         if (kept_) {
