@@ -35,65 +35,131 @@ public:
         for (int L = 0; L < kMaxSurfaceLayers; ++L)
             clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L] : 0.0f;
         opacity_ = t_.layer_opacity ? t_.layer_opacity[layer_] : 1.0f;
+        if (layers_ <= kThroughLayers) fillThrough();
     }
 
-    // The entries the block's cells read, to refresh before compositeBlock.
+    // The entries the block's cells read, to refresh before prepareBlock.
     EntryResolver<OverOperator>& entries() { return entries_; }
 
     // Composites the block's count cells of work in traversal order.
     void compositeBlock(const CellWork* work, int count) {
-        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
-        for (int k = 0; k < count; ++k) compositeCell(work[k]);
+        prepareBlock(work, count);
+        for (int k = 0; k < count; ++k) compositeCell(k);
     }
 
-    // Composites one cell of this traversal's layer: its fragment's sub-samples not yet covered by
-    // the layer take its colour, weighted by their transmittance.
-    void compositeCell(const CellWork& w) {
-        float alpha_total = 0;
-        uint32_t e;
-        if (!entries_.visibleEntry(w, &e, &alpha_total)) return;
+    // The entries and plane offsets of the block's count cells of work (refreshed), before their
+    // fragments: computed for the whole block first, the offsets' chains of divisions are
+    // independent and overlap. work must stay unchanged until the block's cells are composited.
+    void prepareBlock(const CellWork* work, int count) {
+        work_ = work;
+        for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
+        const bool kept = t_.surface_cells != nullptr;
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work[k];
+            Drawn& d = drawn_[size_t(k)];
+            float alpha_total = 0;
+            d.visible = entries_.visibleEntry(w, &d.entry, &alpha_total);
+            if (d.visible) d.rho = kept ? w.offset : planeOffset(t_.intensity->shape(w.slot), w.value, w.iso);
+        }
+    }
+
+    // Composites cell k of the prepared block: its fragment's sub-samples not yet covered by this
+    // traversal's layer take its colour, weighted by their transmittance. In two passes, as the
+    // coverage step's (composite_coverage.h): first, without a branch, the pixels whose mask adds a
+    // sub-sample; then, only when there are any, the colour and those pixels' writes.
+    void compositeCell(int k) {
+        const Drawn& d = drawn_[size_t(k)];
+        if (!d.visible) return;
+        const CellWork& w = work_[k];
         const FragmentShape& shape = t_.intensity->shape(w.slot);
-        const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
         int rect[4];
-        bool have_color = false, changed = false;
-        uint32_t color = 0;
-        simd::f32x4 rgb1 = simd::f32x4::splat(0.0f);
-        forFragmentMasks(*t_.coverage_view, shape, rho, P_.K, w.frac_u, w.frac_v, clip, rect,
+        // Locals: the pixel stores below may alias anything read through a member.
+        uint16_t* const coverage = t_.coverage;
+        const size_t layers = size_t(layers_), layer = size_t(layer_);
+        const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
+        uint32_t pixel[kFootprintPixels], added[kFootprintPixels];
+        int n = 0;
+        forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
                          [&](int rr, int cc, uint32_t m) {
-                             const size_t p = size_t(w.fv + rr) * size_t(W_) + size_t(w.fu + cc);
-                             uint16_t* masks = t_.coverage + p * size_t(layers_);
-                             const uint32_t added = m & ~uint32_t(masks[layer_]);
-                             if (!added) return;
-                             if (!have_color) {
-                                 color = normals_.fragmentColor(w, e, &shape, rho);
-                                 rgb1 = unpackColor(color);
-                                 have_color = true;
-                             }
-                             masks[layer_] = uint16_t(masks[layer_] | added);
-                             changed = true;
-                             compositePixel(p, w.fu + cc, w.fv + rr, masks, added, color, rgb1);
+                             const int64_t p = first + rr * W + cc;
+                             const uint32_t add = m & ~uint32_t(coverage[size_t(p) * layers + layer]);
+                             pixel[n] = uint32_t(p), added[n] = add;
+                             n += add != 0;
                          });
-        c_.cells_changing += changed;
+        if (n == 0) return;
+        const uint32_t color = normals_.fragmentColor(w, d.entry, &shape, d.rho);
+        const simd::f32x4 rgb1 = unpackColor(color);
+        for (int i = 0; i < n; ++i) {
+            uint16_t* masks = coverage + size_t(pixel[i]) * layers;
+            masks[layer] = uint16_t(masks[layer] | added[i]);
+            compositePixel(pixel[i], masks, added[i], color, rgb1);
+        }
+        c_.cells_changing += 1;
     }
 
 private:
-    // Pixel p = (col, row), whose layer masks (this layer's already holding added) are masks.
-    void compositePixel(size_t p, int col, int row, const uint16_t* masks, uint32_t added, uint32_t color,
-                        simd::f32x4 rgb1) {
+    // Layers up to which the transmittance of a sub-sample is read from a table of the products
+    // over the sets of layers in front (2^layers floats); beyond it, multiplied out per sub-sample.
+    static constexpr int kThroughLayers = 8;
+    // The most pixels of a footprint (planView refuses footprints over 16 x 16).
+    static constexpr int kFootprintPixels = 16 * 16;
+
+    // through_[set] for every set of layers (bits) without this one: the product of (1 - opacity)
+    // over the set in ascending layer order, the order transmittanceByProduct multiplies in, so
+    // that both give the same float; and uniform_[set][k], the sum of k of them added one by one,
+    // as the per-sub-sample loop adds them.
+    void fillThrough() {
+        for (uint32_t set = 0; set < (1u << layers_); ++set) {
+            float through = 1.0f;
+            for (int L = 0; L < layers_; ++L)
+                if (L != layer_ && (set >> L & 1u)) through *= clear_[size_t(L)];
+            through_[set] = through;
+            float sum = 0;
+            uniform_[set][0] = 0;
+            for (int k = 1; k <= 16; ++k) uniform_[set][size_t(k)] = sum += through;
+        }
+    }
+
+    // Pixel p, whose layer masks (this layer's already holding added) are masks.
+    void compositePixel(size_t p, const uint16_t* masks, uint32_t added, uint32_t color, simd::f32x4 rgb1) {
         const float weight = transmittance(masks, added) * (opacity_ * (1.0f / 16.0f));
         uint32_t opaque = 0;
-        for (int L = 0; L < layers_; ++L) opaque |= (opaque_layers_ >> L & 1u) ? uint32_t(masks[L]) : 0u;
+        for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
         const bool full = opaque == kCoverageFull;
         if (log_) log_->push_back({uint32_t(p), color, OverOperator::amount(weight, full)});
         OverOperator::composite(pixels_ + 4 * p, rgb1, weight, full);
-        if (full && fin_map_) fin_map_[size_t(row) * t_.finished_stride + size_t(col)] = 1;
+        if (full && fin_map_) {
+            const size_t row = p / size_t(W_), col = p - row * size_t(W_);
+            fin_map_[row * t_.finished_stride + col] = 1;
+        }
     }
 
-    // The sum over the sub-samples of added of their transmittance in front of this layer: the
-    // product of (1 - opacity) of the other layers that covered each.
+    // The sum over the sub-samples of added, in ascending order, of their transmittance in front
+    // of this layer: the product of (1 - opacity) of the other layers that covered each.
     float transmittance(const uint16_t* masks, uint32_t added) const {
         if (layers_ == 1) return float(simd::popcount(added));
+        if (layers_ > kThroughLayers) return transmittanceByProduct(masks, added);
+        // Most pixels lie wholly in front of, or wholly behind, each other layer: every sub-sample
+        // of added then has the same layers in front, and the sum is read from the table.
+        uint32_t front = 0, mixed = 0;
+        for (int L = 0; L < layers_; ++L) {
+            const uint32_t covered = uint32_t(masks[L]) & added;
+            front |= uint32_t(covered == added && L != layer_) << L;
+            mixed |= uint32_t(covered != 0 && covered != added && L != layer_);
+        }
+        if (!mixed) return uniform_[front][size_t(simd::popcount(added))];
+        float sum = 0;
+        for (uint32_t bits = added; bits; bits &= bits - 1) {
+            const int s = __builtin_ctz(bits);
+            uint32_t set = 0;
+            for (int L = 0; L < layers_; ++L) set |= (uint32_t(masks[L]) >> s & 1u) << L;
+            sum += through_[set & ~(1u << layer_)];
+        }
+        return sum;
+    }
+
+    float transmittanceByProduct(const uint16_t* masks, uint32_t added) const {
         float sum = 0;
         for (uint32_t bits = added; bits; bits &= bits - 1) {
             const int s = __builtin_ctz(bits);
@@ -116,6 +182,16 @@ private:
     const uint32_t opaque_layers_;
     std::array<float, kMaxSurfaceLayers> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
+    std::array<float, 1u << kThroughLayers> through_{};
+    std::array<std::array<float, 17>, 1u << kThroughLayers> uniform_;  // filled up to 2^layers_ sets
+    // The prepared block: its cells, and per cell its entry and plane offset.
+    struct Drawn {
+        bool visible;
+        uint32_t entry;
+        float rho;
+    };
+    const CellWork* work_ = nullptr;
+    std::array<Drawn, kWorkCells> drawn_;
     // Owned rather than referred to: one load less per cell on the hot path.
     EntryResolver<OverOperator> entries_;
     const RealNormals<T> normals_;

@@ -119,6 +119,7 @@ private:
             }
             layer.count = layer.source.gather(s, layer.counts);
             layer.composite.entries().refreshStaleEntries(layer.work.data(), layer.count);
+            layer.composite.prepareBlock(layer.work.data(), layer.count);
         }
     }
 
@@ -145,7 +146,7 @@ private:
             }
             if (pick < 0) return;
             Layer& layer = *layers_[size_t(pick)];
-            layer.composite.compositeCell(layer.work[size_t(next[size_t(pick)]++)]);
+            layer.composite.compositeCell(next[size_t(pick)]++);
         }
     }
 

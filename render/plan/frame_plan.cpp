@@ -197,7 +197,7 @@ FramePlan planFrame(const FrameInputs& in) {
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);
     p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);
-    p.view = planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing);
+    p.view = in.view ? *in.view : planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing);
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
     if (p.view.perspective) {

@@ -190,6 +190,9 @@ struct FrameInputs {
     const StraddlingBlocks* straddling = nullptr;  // with skip: findStraddling(*blocks, iso)
     int threads = 1;                         // > 0
     size_t image_capacity = 0;               // floats the caller's image buffer holds
+    // The view planned already from options that differ only in the isovalue and the colour (the
+    // layers of a scene share one), copied instead of planned again; nullptr: planned here.
+    const ViewPlan* view = nullptr;
 };
 // Throws isoplane::Error for what the parts above reject, in that order.
 FramePlan planFrame(const FrameInputs& in);

@@ -343,7 +343,8 @@ RenderOptions asSingleSurface(const RenderOptions& opt) {
 }
 
 // Layer frame f for layer (of the scene's options), planned as a frame of its own with 'over'.
-void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image,
+// view: the view planned for the scene's first layer (nullptr for that one): every layer shares it.
+void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image, const ViewPlan* view,
                std::atomic<uint64_t>* touched, LayerCaches& caches, LayerFrame& f) {
     f.opt = s.opt;
     f.opt.surfaces.clear();
@@ -357,6 +358,7 @@ void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& im
     in.options = &f.opt, in.stored = &f.stored, in.iso = f.stored.iso, in.threads = s.threads;
     in.straddling = s.opt.skip ? &f.straddling : nullptr;
     in.image_capacity = image.rgba.capacity();
+    in.view = view;
     f.plan = planFrame(in);
     f.res.control = s.opt.control;
     prepareSamples(f.plan.quantization, f.plan.grid, s.volume, caches.quantized, caches.cell_lut, f.res);
@@ -439,7 +441,8 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
         std::shared_ptr<LayerCaches>& caches = s.caches[frames.size()];
         if (!caches) caches = std::make_shared<LayerCaches>();
         frames.push_back(std::make_unique<LayerFrame>());
-        planLayer(s, layer, image, touched.get(), *caches, *frames.back());
+        planLayer(s, layer, image, frames.size() > 1 ? &frames[0]->plan.view : nullptr, touched.get(), *caches,
+                  *frames.back());
         opacity.push_back(float(layer.opacity));
     }
     const BandPlan bands = fillLayers(s, frames, opacity, image, st);
