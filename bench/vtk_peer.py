@@ -11,7 +11,8 @@ view_dir, scale, threads, png, raw) to measure many scenes in one process, one w
 connection (opening a connection per window fails intermittently under Xvfb). One JSON line per
 scene on standard output: extract_s (Flying Edges' Update, the SMP threads given), first_render_s
 (the first Render of the new mesh: upload plus draw), steady_render_s (median of --runs further
-Renders), triangles, width, height, vtk_version, smp_backend, threads, multisamples.
+Renders), triangles, width, height, vtk_version, smp_backend, threads, multisamples; and the three
+phases' process CPU time, every thread's (extract_cpu_s, first_render_cpu_s, steady_render_cpu_s).
 
 The scene options of isorender (render/scene_options.h) have VTK's counterparts: --surface
 ISO[,OPACITY[,R,G,B]] (repeatable; job key surfaces) extracts one Flying Edges mesh per layer
@@ -413,10 +414,12 @@ class Peer:
         threads = int(job.get("threads", 2))
         layers = job_layers(job)
         meshes, extract_s = [], 0.0
+        cpu0 = time.process_time()  # CPU of every thread of the process (llvmpipe's too)
         for iso, _, _ in layers:
             mesh, seconds = extract_flying_edges(image, iso, threads)
             meshes.append(mesh)
             extract_s += seconds
+        extract_cpu_s = time.process_time() - cpu0
 
         cull = job.get("cull", self.cull)
         renderer = scene_renderer(meshes, layers, cull, kept_planes(job.get("clip"), job.get("crop"), spacing),
@@ -433,15 +436,16 @@ class Peer:
             self.window.RemoveRenderer(r)
         self.window.AddRenderer(renderer)
         self.window.SetSize(cam["width"], cam["height"])
-        t0 = time.perf_counter()
+        t0, cpu0 = time.perf_counter(), time.process_time()
         self.window.Render()
-        first_render_s = time.perf_counter() - t0
-        steady = []
+        first_render_s, first_render_cpu_s = time.perf_counter() - t0, time.process_time() - cpu0
+        steady, steady_cpu = [], []
         for _ in range(int(job.get("runs", 3))):
             renderer.GetActiveCamera().Modified()
-            t0 = time.perf_counter()
+            t0, cpu0 = time.perf_counter(), time.process_time()
             self.window.Render()
             steady.append(time.perf_counter() - t0)
+            steady_cpu.append(time.process_time() - cpu0)
         size = self.window.GetSize()
         if tuple(size) != (cam["width"], cam["height"]):
             raise SystemExit(f"vtk_peer.py: the window is {size[0]}x{size[1]}, not "
@@ -454,6 +458,8 @@ class Peer:
         result = dict(input=job["input"], extract_s=extract_s,
                       first_render_s=first_render_s,
                       steady_render_s=statistics.median(steady) if steady else None,
+                      extract_cpu_s=extract_cpu_s, first_render_cpu_s=first_render_cpu_s,
+                      steady_render_cpu_s=statistics.median(steady_cpu) if steady_cpu else None,
                       triangles=sum(m.GetNumberOfPolys() for m in meshes), width=cam["width"], height=cam["height"],
                       threads=threads, smp_backend=vtk.vtkSMPTools.GetBackend(),
                       multisamples=self.multisamples, backface_culling=bool(cull),

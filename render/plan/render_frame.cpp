@@ -436,6 +436,7 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
     std::vector<std::unique_ptr<LayerFrame>> frames;
     std::vector<float> opacity;
+    const auto t_setup = std::chrono::steady_clock::now();
     s.caches.resize(layers.size());
     for (const SurfaceLayer& layer : layers) {
         std::shared_ptr<LayerCaches>& caches = s.caches[frames.size()];
@@ -446,6 +447,7 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
         opacity.push_back(float(layer.opacity));
     }
     const BandPlan bands = fillLayers(s, frames, opacity, image, st);
+    st.setup_s = secondsSince(t_setup) - st.surface_cells_s;  // the plans, caches and buffers
     Traversal& t = frames[0]->t;
     st.iso = layers[0].iso;
     st.intensity_reused = frames[0]->res.intensity_reused;
