@@ -193,5 +193,9 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
 // bands' batched look-ups off. The entries computed and the table entries used go to counters.
 void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<IntensityTable::Slot*>& slots,
                            BandCounters& counters);
+// prepareSurfaceEntries of several traversals at once (the layers of a scene, each with its
+// surface_cells), their entries spread over one set of up to `threads` threads: slots[k] for ts[k].
+void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int threads,
+                           const std::vector<std::vector<IntensityTable::Slot*>*>& slots, BandCounters& counters);
 
 }  // namespace isoplane

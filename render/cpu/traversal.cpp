@@ -105,6 +105,33 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
     t.batch_stale_entries = false;
 }
 
+void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int threads,
+                           const std::vector<std::vector<IntensityTable::Slot*>*>& slots, BandCounters& counters) {
+    threads = std::max(threads, 1);
+    struct Chunk {
+        size_t layer, lo, hi;
+    };
+    std::vector<Chunk> chunks;
+    for (size_t L = 0; L < ts.size(); ++L) {
+        const size_t n = ts[L]->surface_cells->distinct.size(), parts = std::min(n, size_t(threads) * 4);
+        slots[L]->assign(n, nullptr);
+        for (size_t c = 0; c < parts; ++c) chunks.push_back({L, n * c / parts, n * (c + 1) / parts});
+    }
+    std::vector<BandCounters> parts(chunks.size());
+    runTasks(chunks.size(), threads, [&](size_t c) {
+        const Chunk& k = chunks[c];
+        prepareEntriesOf(*ts[k.layer], image, parts[c], k.lo, k.hi, slots[k.layer]->data());
+    });
+    for (const BandCounters& p : parts) {
+        counters.distinct_entries += p.distinct_entries;
+        counters.table_entries += p.table_entries;
+    }
+    for (size_t L = 0; L < ts.size(); ++L) {
+        ts[L]->cached_slots = slots[L]->data();
+        ts[L]->batch_stale_entries = false;
+    }
+}
+
 bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_cells, SurfaceCells& out) {
     // Two passes over chunks of blocks in parallel: count each block's cells, then write them
     // where the counts place them, so that the arrays are allocated once and first touched by the

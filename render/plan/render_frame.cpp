@@ -453,8 +453,12 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     st.intensity_reused = frames[0]->res.intensity_reused;
     BandCounters entry_counters;
     const auto t_entries = std::chrono::steady_clock::now();
-    for (const auto& f : frames)
-        if (f->t.surface_cells) prepareSurfaceEntries(f->t, image, bands.threads, f->cached_slots, entry_counters);
+    if (t.surface_cells) {  // then every layer's
+        std::vector<Traversal*> kept;
+        std::vector<std::vector<IntensityTable::Slot*>*> slots;
+        for (const auto& f : frames) kept.push_back(&f->t), slots.push_back(&f->cached_slots);
+        prepareSurfaceEntries(kept, image, bands.threads, slots, entry_counters);
+    }
     const double entries_s = secondsSince(t_entries);
     if (s.opt.control) s.opt.control->blocks_total.store(uint64_t(bands.bands) * t.blocks.size());
     std::vector<BandCounters> counters = traverseBands(t, bands, image, events, st);
