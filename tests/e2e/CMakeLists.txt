@@ -13,7 +13,7 @@ target_compile_definitions(table_tools_test PRIVATE
 add_dependencies(table_tools_test tablegen tableinfo tableaudit tableh5)
 
 isoplane_add_test(isorender_test
-  SOURCES isorender_test.cpp isorender_volumes_test.cpp
+  SOURCES isorender_test.cpp isorender_volumes_test.cpp isorender_layers_test.cpp
   LIBS isoplane_runtime isoplane_image)
 target_compile_definitions(isorender_test PRIVATE ISORENDER_EXE="$<TARGET_FILE:isorender>"
   VOLINFO_EXE="$<TARGET_FILE:volinfo>")
