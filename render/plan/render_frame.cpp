@@ -343,7 +343,8 @@ RenderOptions asSingleSurface(const RenderOptions& opt) {
 }
 
 // Layer frame f for layer (of the scene's options), planned as a frame of its own with 'over'.
-void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image,
+// view: the view planned for the scene's first layer (nullptr for that one): every layer shares it.
+void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& image, const ViewPlan* view,
                std::atomic<uint64_t>* touched, LayerCaches& caches, LayerFrame& f) {
     f.opt = s.opt;
     f.opt.surfaces.clear();
@@ -357,6 +358,7 @@ void planLayer(const LayeredScene& s, const SurfaceLayer& layer, const Image& im
     in.options = &f.opt, in.stored = &f.stored, in.iso = f.stored.iso, in.threads = s.threads;
     in.straddling = s.opt.skip ? &f.straddling : nullptr;
     in.image_capacity = image.rgba.capacity();
+    in.view = view;
     f.plan = planFrame(in);
     f.res.control = s.opt.control;
     prepareSamples(f.plan.quantization, f.plan.grid, s.volume, caches.quantized, caches.cell_lut, f.res);
@@ -434,22 +436,29 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     const std::unique_ptr<std::atomic<uint64_t>[]> touched = clearedEntryBits(info.entries);
     std::vector<std::unique_ptr<LayerFrame>> frames;
     std::vector<float> opacity;
+    const auto t_setup = std::chrono::steady_clock::now();
     s.caches.resize(layers.size());
     for (const SurfaceLayer& layer : layers) {
         std::shared_ptr<LayerCaches>& caches = s.caches[frames.size()];
         if (!caches) caches = std::make_shared<LayerCaches>();
         frames.push_back(std::make_unique<LayerFrame>());
-        planLayer(s, layer, image, touched.get(), *caches, *frames.back());
+        planLayer(s, layer, image, frames.size() > 1 ? &frames[0]->plan.view : nullptr, touched.get(), *caches,
+                  *frames.back());
         opacity.push_back(float(layer.opacity));
     }
     const BandPlan bands = fillLayers(s, frames, opacity, image, st);
+    st.setup_s = secondsSince(t_setup) - st.surface_cells_s;  // the plans, caches and buffers
     Traversal& t = frames[0]->t;
     st.iso = layers[0].iso;
     st.intensity_reused = frames[0]->res.intensity_reused;
     BandCounters entry_counters;
     const auto t_entries = std::chrono::steady_clock::now();
-    for (const auto& f : frames)
-        if (f->t.surface_cells) prepareSurfaceEntries(f->t, image, bands.threads, f->cached_slots, entry_counters);
+    if (t.surface_cells) {  // then every layer's
+        std::vector<Traversal*> kept;
+        std::vector<std::vector<IntensityTable::Slot*>*> slots;
+        for (const auto& f : frames) kept.push_back(&f->t), slots.push_back(&f->cached_slots);
+        prepareSurfaceEntries(kept, image, bands.threads, slots, entry_counters);
+    }
     const double entries_s = secondsSince(t_entries);
     if (s.opt.control) s.opt.control->blocks_total.store(uint64_t(bands.bands) * t.blocks.size());
     std::vector<BandCounters> counters = traverseBands(t, bands, image, events, st);
