@@ -135,7 +135,7 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     out->rho = float(rho);
     out->alpha = 0;
     out->refine = 0;
-    for (int16_t& r : out->reserved) r = 0;
+    out->back_side = 0, out->reserved = 0;
 
     // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: its
     // corners between them and the planes' crossings of its 12 edges, projected (a crossing's

@@ -63,7 +63,8 @@ struct FragmentShape {
     int16_t slab_g[3], slab_h[3], slab_g8[3], slab_h8[3];
     int16_t slab_width;
     int16_t refine;         // 1: draw the cell as 8 sub-cells (RenderOptions::refine), else 0
-    int16_t reserved[2];
+    int16_t back_side;      // 1: the back side of its plane, drawn only where a cut-away exposes it
+    int16_t reserved;
 };
 static_assert(sizeof(FragmentShape) == 64, "one shape per cache line");
 

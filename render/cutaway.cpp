@@ -114,30 +114,23 @@ FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, cons
 
 namespace {
 
-// An affine function of the image point (x, y), pixels.
-struct Affine {
-    double c = 0, x = 0, y = 0;
-    double at(double px, double py) const { return c + x * px + y * py; }
-};
+ImageAffine scaled(const ImageAffine& a, double f, double offset) { return {(a.c + offset) * f, a.x * f, a.y * f}; }
+ImageAffine minus(const ImageAffine& a, const ImageAffine& b) { return {a.c - b.c, a.x - b.x, a.y - b.y}; }
 
 // Per sub-sample ray q(t) = q0(x, y) + t dir (index coordinates), the ray parameter at which it
 // crosses each box face and each cut's plane, as affine functions of the image point (x, y): the
 // orthographic rays are parallel, so no division is left per sub-sample.
-struct CapRays {
-    std::array<Affine, 3> q0;
+struct Crossings {
+    std::array<ImageAffine, 3> q0;
     std::array<double, 3> dir{};
-    std::vector<Affine> box_enter, box_leave;  // the volume box's slabs of the axes dir crosses
-    std::vector<Affine> box_outside;            // axes dir runs along: outside the slab when > 0
-    std::vector<Affine> cut_enter, cut_leave;   // crossings into and out of the cuts' half-spaces
+    std::vector<ImageAffine> box_enter, leave;  // entering the volume box's slabs; leaving a slab or a cut
+    std::vector<ImageAffine> outside;           // slabs and cuts parallel to the rays: outside when > 0
+    std::vector<ImageAffine> cut_enter;         // entering the cuts' half-spaces
     std::vector<int> enter_cut;                 // cut_enter[i] is cut enter_cut[i]'s
-    std::vector<Affine> cut_outside;            // cuts parallel to the rays: outside when > 0
-    int col0 = 0, col1 = -1, row0 = 0, row1 = -1;  // the pixels the kept box can project to
 };
 
-Affine scaled(const Affine& a, double f, double offset) { return {(a.c + offset) * f, a.x * f, a.y * f}; }
-
 // The pixel rectangle (inclusive) of the projection of the volume box, or of the crop box.
-void capRectangle(const KeptRegion& region, const Camera& cam, CapRays& r) {
+void keptRectangle(KeptRegion& region, const Camera& cam) {
     double u0 = HUGE_VAL, u1 = -HUGE_VAL, v0 = HUGE_VAL, v1 = -HUGE_VAL;
     for (int i = 0; i < 8; ++i) {
         std::array<double, 3> p;
@@ -145,12 +138,11 @@ void capRectangle(const KeptRegion& region, const Camera& cam, CapRays& r) {
         u0 = std::min(u0, cam.px(p)), u1 = std::max(u1, cam.px(p));
         v0 = std::min(v0, cam.py(p)), v1 = std::max(v1, cam.py(p));
     }
-    r.col0 = std::max(0, int(std::floor(u0)) - 1), r.col1 = std::min(cam.width - 1, int(std::floor(u1)) + 1);
-    r.row0 = std::max(0, int(std::floor(v0)) - 1), r.row1 = std::min(cam.height - 1, int(std::floor(v1)) + 1);
+    region.col0 = std::max(0, int(std::floor(u0)) - 1), region.col1 = std::min(cam.width - 1, int(std::floor(u1)) + 1);
+    region.row0 = std::max(0, int(std::floor(v0)) - 1), region.row1 = std::min(cam.height - 1, int(std::floor(v1)) + 1);
 }
 
-CapRays capRays(const KeptRegion& region, const Camera& cam) {
-    CapRays r;
+void boxCrossings(const KeptRegion& region, const Camera& cam, Crossings& r) {
     const std::array<double, 3>& S = region.spacing;
     for (int k = 0; k < 3; ++k) {
         // World q0 = (origin_u + x ps) u + (origin_v + y ps) v, in index units.
@@ -160,39 +152,117 @@ CapRays capRays(const KeptRegion& region, const Camera& cam) {
         r.dir[k] = cam.d[k] / S[k];
         const double top = double(region.dims[k] - 1);
         if (r.dir[k] == 0) {
-            r.box_outside.push_back(scaled(r.q0[k], -1, 0));               // q0 < 0
-            r.box_outside.push_back(scaled(r.q0[k], 1, -top));             // q0 > top
+            r.outside.push_back(scaled(r.q0[k], -1, 0));    // q0 < 0
+            r.outside.push_back(scaled(r.q0[k], 1, -top));  // q0 > top
             continue;
         }
         // q0 + t dir = 0 at t = -q0 / dir, = top at t = (top - q0) / dir.
-        const Affine at_zero = scaled(r.q0[k], -1 / r.dir[k], 0), at_top = scaled(r.q0[k], -1 / r.dir[k], -top);
+        const ImageAffine at_zero = scaled(r.q0[k], -1 / r.dir[k], 0), at_top = scaled(r.q0[k], -1 / r.dir[k], -top);
         r.box_enter.push_back(r.dir[k] > 0 ? at_zero : at_top);
-        r.box_leave.push_back(r.dir[k] > 0 ? at_top : at_zero);
+        r.leave.push_back(r.dir[k] > 0 ? at_top : at_zero);
     }
+}
+
+Crossings crossings(const KeptRegion& region, const Camera& cam) {
+    Crossings r;
+    boxCrossings(region, cam, r);
     for (size_t i = 0; i < region.cuts.size(); ++i) {
         const IndexHalfSpace& h = region.cuts[i];
         double a = 0;
-        Affine value{-h.d, 0, 0};  // m.q0 - d
+        ImageAffine value{-h.d, 0, 0};  // m.q0 - d
         for (int k = 0; k < 3; ++k) {
             a += h.m[k] * r.dir[k];
             value.c += h.m[k] * r.q0[k].c, value.x += h.m[k] * r.q0[k].x, value.y += h.m[k] * r.q0[k].y;
         }
         if (a == 0) {
-            r.cut_outside.push_back(value);
+            r.outside.push_back(value);
             continue;
         }
         // m.(q0 + t dir) = d at t = -(m.q0 - d) / a; a < 0: the ray enters the half-space there.
-        const Affine t = scaled(value, -1 / a, 0);
+        const ImageAffine t = scaled(value, -1 / a, 0);
         if (a < 0) {
             r.cut_enter.push_back(t);
             r.enter_cut.push_back(int(i));
         } else {
-            r.cut_leave.push_back(t);
+            r.leave.push_back(t);
         }
     }
-    capRectangle(region, cam, r);
     return r;
 }
+
+// The face of cut_enter[i]: its entry parameter is the largest (beyond every box slab's, beyond
+// the earlier cuts' and not below the later ones', so that each ray has one face) and not beyond
+// any exit, and the ray is inside the slabs and cuts it runs along.
+EntryFace entryFace(const Crossings& r, size_t i) {
+    EntryFace f;
+    f.cut = r.enter_cut[i];
+    const ImageAffine& t = r.cut_enter[i];
+    auto bound = [&](const ImageAffine& g, bool strict) {
+        f.bounds.push_back(g);
+        f.strict.push_back(strict);
+    };
+    for (const ImageAffine& b : r.box_enter) bound(minus(t, b), true);
+    for (size_t j = 0; j < r.cut_enter.size(); ++j)
+        if (j != i) bound(minus(t, r.cut_enter[j]), j < i);
+    for (const ImageAffine& l : r.leave) bound(minus(l, t), false);
+    for (const ImageAffine& o : r.outside) bound(scaled(o, -1, 0), false);
+    for (int k = 0; k < 3; ++k)
+        f.entry[k] = {r.q0[k].c + t.c * r.dir[k], r.q0[k].x + t.x * r.dir[k], r.q0[k].y + t.y * r.dir[k]};
+    return f;
+}
+
+bool holds(const EntryFace& f, size_t b, double x, double y) {
+    const double g = f.bounds[b].at(x, y);
+    return f.strict[b] ? g > 0 : g >= 0;
+}
+
+}  // namespace
+
+void planEntryFaces(KeptRegion& region, const Camera& cam) {
+    region.faces.clear();
+    keptRectangle(region, cam);
+    const Crossings r = crossings(region, cam);
+    for (size_t i = 0; i < r.cut_enter.size(); ++i) region.faces.push_back(entryFace(r, i));
+}
+
+uint32_t faceMask(const EntryFace& f, int col, int row) {
+    // Each bound is affine: its least and largest values over the pixel's sub-samples (offsets
+    // 1/8 to 7/8) are at the centre less and plus 3/8 of its slopes. Only a pixel the face's
+    // edge crosses tests its sub-samples one by one.
+    const double cx = col + 0.5, cy = row + 0.5;
+    bool full = true;
+    for (size_t b = 0; b < f.bounds.size(); ++b) {
+        const ImageAffine& g = f.bounds[b];
+        const double mid = g.at(cx, cy), spread = 0.375 * (std::fabs(g.x) + std::fabs(g.y));
+        const double slack = 1e-9 * (std::fabs(mid) + spread) + 1e-12;
+        if (mid + spread < -slack) return 0;
+        full &= mid - spread > slack;
+    }
+    if (full) return 0xFFFFu;
+    uint32_t m = 0;
+    for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+            const double x = col + (2 * i + 1) * 0.125, y = row + (2 * j + 1) * 0.125;
+            bool in = true;
+            for (size_t b = 0; b < f.bounds.size() && in; ++b) in = holds(f, b, x, y);
+            m |= uint32_t(in) << (4 * j + i);
+        }
+    return m;
+}
+
+void exposeRows(const KeptRegion& region, int row0, int row1, int width, uint16_t* exposed) {
+    if (row0 >= row1) return;
+    uint16_t* const rows = exposed + size_t(row0) * size_t(width);
+    std::fill(rows, rows + size_t(row1 - row0) * size_t(width), uint16_t(0));
+    for (int row = std::max(row0, region.row0); row < std::min(row1, region.row1 + 1); ++row)
+        for (int col = region.col0; col <= region.col1; ++col) {
+            uint32_t m = 0;
+            for (const EntryFace& f : region.faces) m |= faceMask(f, col, row);
+            exposed[size_t(row) * size_t(width) + size_t(col)] = uint16_t(m);
+        }
+}
+
+namespace {
 
 // The value of the trilinear interpolant of data at index point q (clamped into the volume).
 template <class T>
@@ -216,30 +286,6 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
     return c0 + f[2] * (c1 - c0);
 }
 
-// The cut whose face the ray through image point (x, y) enters the kept region by, when that
-// point lies in material; -1 otherwise.
-template <class T>
-int capAt(const CapRays& r, const CapSamples& s, const T* data, double x, double y) {
-    for (const Affine& a : r.box_outside)
-        if (a.at(x, y) > 0) return -1;
-    for (const Affine& a : r.cut_outside)
-        if (a.at(x, y) > 0) return -1;
-    double enter = -HUGE_VAL, leave = HUGE_VAL;
-    for (const Affine& a : r.box_enter) enter = std::max(enter, a.at(x, y));
-    for (const Affine& a : r.box_leave) leave = std::min(leave, a.at(x, y));
-    for (const Affine& a : r.cut_leave) leave = std::min(leave, a.at(x, y));
-    int best = -1;
-    double best_t = enter;
-    for (size_t i = 0; i < r.cut_enter.size(); ++i) {
-        const double t = r.cut_enter[i].at(x, y);
-        if (t > best_t) best_t = t, best = r.enter_cut[i];
-    }
-    if (best < 0 || best_t > leave) return -1;
-    const double q[3] = {r.q0[0].at(x, y) + best_t * r.dir[0], r.q0[1].at(x, y) + best_t * r.dir[1],
-                         r.q0[2].at(x, y) + best_t * r.dir[2]};
-    return trilinearAt(data, s.dims, q) > s.iso ? best : -1;
-}
-
 // Pixel p's sub-samples of each cut's face composited, one colour after the other.
 uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
                     const uint32_t* masks, std::vector<PixelEvent>* events) {
@@ -258,23 +304,34 @@ uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p,
     return had != 0;
 }
 
+// The sub-samples of pixel (col, row) in face f whose entry point lies in material.
 template <class T>
-uint64_t drawCapsOf(const KeptRegion& region, const CapRays& rays, const CapSamples& s, int row0, int row1,
-                    const CapTarget& target, std::vector<PixelEvent>* events) {
+uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
+    const uint32_t in_face = faceMask(f, col, row);
+    uint32_t m = 0;
+    for (int bit = 0; bit < 16; ++bit) {
+        if (!(in_face >> bit & 1)) continue;
+        const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
+        const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
+        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
+    }
+    return m;
+}
+
+template <class T>
+uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
+                    std::vector<PixelEvent>* events) {
     const T* data = static_cast<const T*>(s.data);
     uint64_t changed = 0;
     uint32_t masks[Cutaway::kMaxPlanes + 6];
-    for (int row = std::max(row0, rays.row0); row < std::min(row1, rays.row1 + 1); ++row)
-        for (int col = rays.col0; col <= rays.col1; ++col) {
+    for (int row = std::max(row0, region.row0); row < std::min(row1, region.row1 + 1); ++row)
+        for (int col = region.col0; col <= region.col1; ++col) {
             bool any = false;
             std::fill(masks, masks + region.cuts.size(), 0u);
-            for (int j = 0; j < 4; ++j)
-                for (int i = 0; i < 4; ++i) {
-                    const int k = capAt(rays, s, data, col + (2 * i + 1) * 0.125, row + (2 * j + 1) * 0.125);
-                    if (k < 0) continue;
-                    masks[k] |= 1u << (4 * j + i);
-                    any = true;
-                }
+            for (const EntryFace& f : region.faces) {
+                masks[f.cut] = materialMask(f, s, data, col, row);
+                any |= masks[f.cut] != 0;
+            }
             if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col, row,
                                            masks, events);
         }
@@ -283,13 +340,12 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapRays& rays, const CapSamp
 
 }  // namespace
 
-uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const CapSamples& samples, int row0, int row1, const CapTarget& target,
+uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
                   std::vector<PixelEvent>* events) {
     if (!region.cap || region.cuts.empty() || row0 >= row1) return 0;
-    const CapRays rays = capRays(region, cam);
     return visitScalar(samples.type, [&](auto tag) {
         using T = typename decltype(tag)::type;
-        return drawCapsOf<T>(region, rays, samples, row0, row1, target, events);
+        return drawCapsOf<T>(region, samples, row0, row1, target, events);
     });
 }
 

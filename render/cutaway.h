@@ -48,6 +48,22 @@ struct IndexHalfSpace {
     std::array<double, 3> normal{};
 };
 
+// g(x, y) = c + gx x + gy y of the image point (x, y), pixels.
+struct ImageAffine {
+    double c = 0, x = 0, y = 0;
+    double at(double px, double py) const { return c + x * px + y * py; }
+};
+
+// Where the rays enter the kept region through one cut's face: the image points where every
+// bound is >= 0 (> 0 where strict), a convex polygon; entry: the index point where such a ray
+// enters, affine in the image point for the orthographic camera.
+struct EntryFace {
+    int cut = 0;  // index into KeptRegion::cuts
+    std::vector<ImageAffine> bounds;
+    std::vector<uint8_t> strict;
+    std::array<ImageAffine, 3> entry;
+};
+
 // The kept region of a frame. cuts: the half-spaces that cut the volume box, crop faces first.
 struct KeptRegion {
     std::vector<IndexHalfSpace> cuts;
@@ -57,8 +73,26 @@ struct KeptRegion {
     std::array<double, 3> box_lo{}, box_hi{};
     bool cap = false;
     std::vector<uint32_t> cap_colors;  // with cap: the packed colour of each cut's face
+    // For the view (planEntryFaces): the cut faces rays enter the region through, and the pixel
+    // rectangle (inclusive) the kept box projects to.
+    std::vector<EntryFace> faces;
+    int col0 = 0, col1 = -1, row0 = 0, row1 = -1;
+    // Without cap: per pixel (rows of the image), the sub-samples whose ray enters the region
+    // through a cut face (exposeRows); the back sides of the planes are drawn there only.
+    std::vector<uint16_t> exposed;
     bool empty() const { return cuts.empty(); }
 };
+
+// The image points whose rays enter the kept region through the face of cut `cut`, for one
+// orthographic view.
+void planEntryFaces(KeptRegion& region, const Camera& cam);
+
+// The sub-samples of pixel (col, row) (bit 4 j + i, as forFragmentMasks) in face f.
+uint32_t faceMask(const EntryFace& f, int col, int row);
+
+// Rows [row0, row1) of exposed (width pixels each, as KeptRegion::exposed): per pixel the
+// sub-samples in any of region's entry faces.
+void exposeRows(const KeptRegion& region, int row0, int row1, int width, uint16_t* exposed);
 
 // The kept region of cut for a volume of dims samples spaced by spacing. Throws isoplane::Error
 // for more than Cutaway::kMaxPlanes planes, a plane whose numbers are not finite or whose normal
@@ -106,11 +140,22 @@ struct FragmentCut {
     float base[Cutaway::kMaxPlanes + 6], du[Cutaway::kMaxPlanes + 6], dv[Cutaway::kMaxPlanes + 6];
     float ou = 0, ov = 0;  // the footprint's first pixel's corner is at screen offset (-ou, -ov)
     bool none = false;     // the fragment is edge-on: nothing kept
+    // The back side of a plane: only the sub-samples of exposed (KeptRegion::exposed from the
+    // footprint's first pixel, rows exposed_stride apart) are kept.
+    const uint16_t* exposed = nullptr;
+    int64_t exposed_stride = 0;
 
     // The 4 x 4 sub-sample mask (bit 4 j + i, as forFragmentMasks) of footprint pixel (col, row)
-    // where every half-space holds.
+    // where every half-space holds (and, for a back side, exposed).
     uint32_t mask(int row, int col) const {
         if (none) return 0;
+        const uint32_t shown = exposed ? exposed[row * exposed_stride + col] : 0xFFFFu;
+        if (count == 0 || shown == 0) return shown;
+        return shown & keptMask(row, col);
+    }
+
+private:
+    uint32_t keptMask(int row, int col) const {
         uint32_t m = 0;
         for (int j = 0; j < 4; ++j) {
             const float sv = float(row) - ov + float(2 * j + 1) * 0.125f;
@@ -148,9 +193,9 @@ struct CapTarget {
 };
 
 // Covers the sub-samples of rows [row0, row1) whose ray enters the kept region through a cut face
-// in material, with that face's colour; the rows' masks must be empty. Returns the pixels changed;
-// each change (pixel, colour, mask) is appended to events when given.
-uint64_t drawCaps(const KeptRegion& region, const Camera& cam, const CapSamples& samples, int row0, int row1,
-                  const CapTarget& target, std::vector<PixelEvent>* events);
+// in material, with that face's colour; the rows' masks must be empty and planEntryFaces done.
+// Returns the pixels changed; each change (pixel, colour, mask) is appended to events when given.
+uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
+                  std::vector<PixelEvent>* events);
 
 }  // namespace isoplane

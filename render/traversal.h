@@ -135,6 +135,10 @@ struct Traversal {
     const KeptRegion* cut = nullptr;
     const Camera* camera = nullptr;
     CapSamples cap_samples;
+    // A cut-away without its cap: per pixel, the sub-samples whose ray enters the kept region
+    // through a cut face (cutaway.h exposeRows, each band its rows). The back sides of the
+    // planes are drawn there, turned to the eye: the inside of the material the cut opens.
+    uint16_t* exposed = nullptr;
     // Layers (CompositeMode::Over, render/cpu/composite_over.h): this traversal draws layer
     // layer_index of layer_count, numbered by ascending isovalue. coverage then holds layer_count
     // sub-sample masks per pixel (pixel p's at p * layer_count), each the sub-samples that layer

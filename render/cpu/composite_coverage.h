@@ -85,20 +85,37 @@ private:
 
     // Cell w's fragment n.x = rho of entry e, cut when the cell crosses a cut-away.
     void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, uint32_t e) {
+        if (t_.cut) return drawCutFragment(w, view, shape, rho, e);
         auto colorOf = [&] {
             std::array<double, 3> dir;
             const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
             return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
         };
-        if (t_.cut && w.cut) {
+        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+    }
+
+    // drawFragment in a frame with a cut-away (cutaway.h): the cut part removed, and a back
+    // side drawn only where the cut exposes it. Out of line: the uncut frames' loop stays as it is.
+    [[gnu::noinline]] void drawCutFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
+                                           float rho, uint32_t e) {
+        const bool back = shape.back_side != 0;
+        auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho, nullptr, back); };
+        if (!w.cut && !back) {
+            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+            return;
+        }
+        FragmentCut cut;
+        if (w.cut) {
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
-            const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
-            return;
+            cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
         }
-        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+        if (back) {
+            cut.exposed = t_.exposed + int64_t(w.fv) * W_ + w.fu;
+            cut.exposed_stride = W_;
+        }
+        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along

@@ -247,21 +247,24 @@ private:
         const std::array<double, 3>& d = viewDir();
         const double ud = ux * d[0] + uy * d[1] + uz * d[2];
         box_back_ = block_ && ud < 0 && t_.perspective->two_sided;
-        if (!(ud > 0) && !box_back_) {
+        const bool exposed_back = !block_ && ud < 0 && t_.exposed;
+        if (!(ud > 0) && !box_back_ && !exposed_back) {
             g.flags = kIntensityBackfacing;
             return g;
         }
         // A perspective box seen from inside the volume draws the back side too, as its plane
-        // turned to face the eye.
-        const double side = box_back_ ? -1.0 : 1.0;
+        // turned to face the eye, and so does a cut-away where it exposes the inside.
+        const bool back = box_back_ || exposed_back;
+        const double side = back ? -1.0 : 1.0;
         const double ulen = std::sqrt(ux * ux + uy * uy + uz * uz);
         g.normal[0] = side * ux / ulen, g.normal[1] = side * uy / ulen, g.normal[2] = side * uz / ulen;
         g.alpha = float(plane.area * areaFactor() * (side * ud));
         g.shaded = t_.normals == NormalSource::Table;
         if constexpr (Op::kDrawsPolygons) {
             const float turned[3] = {-n[0], -n[1], -n[2]};
-            g.has_shape = makeFragmentShape(coverageView(), box_back_ ? turned : n, tuple, t_.level, &g.shape);
+            g.has_shape = makeFragmentShape(coverageView(), back ? turned : n, tuple, t_.level, &g.shape);
             if (!g.has_shape) g.flags = kIntensityNoArea;
+            g.shape.back_side = exposed_back;
         }
         return g;
     }

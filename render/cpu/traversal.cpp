@@ -74,8 +74,9 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
     if (t.cut && t.cut->cap && t.coverage) {
         // The cut faces are in front of every fragment drawn (cutaway.h): drawn first.
         const CapTarget target{image.width, image.rgba.data(), t.coverage, t.finished, t.finished_stride};
-        counters.pixels_capped += drawCaps(*t.cut, *t.camera, t.cap_samples, lo, hi, target, log);
+        counters.pixels_capped += drawCaps(*t.cut, t.cap_samples, lo, hi, target, log);
     }
+    if (t.cut && t.exposed) exposeRows(*t.cut, lo, hi, image.width, t.exposed);
     if (t.surface_cells) {
         traverseKeptBand(t, row0, row1, image, counters, log);
     } else {

@@ -140,6 +140,9 @@ KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::ar
     if (part) throw Error(std::string(what) + " are not drawn for a part of a volume (a distributed render).");
     KeptRegion region = makeKeptRegion(opt.cut, full_dims, spacing);
     if (region.cap) shadeCaps(region, opt.lighting, view.d);
+    if (!region.empty()) planEntryFaces(region, view.camera);
+    if (!region.empty() && !region.cap)
+        region.exposed.assign(size_t(view.camera.width) * size_t(view.camera.height), 0);
     return region;
 }
 
@@ -225,6 +228,8 @@ FramePlan planFrame(const FrameInputs& in) {
             throw Error(volume.source.empty() ? std::string(e.what()) : volume.source + ": " + e.what());
         }
         p.blocks_cut_away = cutAwayBlocks(p.cut, p.grid, p.blocks);
+        // The back sides' entries differ from the entries of a frame without them.
+        if (!p.cut.exposed.empty()) p.intensity_key.push_back(1);
     }
     p.bands = planBands(p.blocks, p.view.camera.height, in.threads, in.options->audit_occlusion);
     p.buffers = planBuffers(p.view.camera.width, p.view.camera.height, in.image_capacity, p.view.occlusion,

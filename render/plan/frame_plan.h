@@ -121,7 +121,8 @@ std::vector<double> intensityGeometryKey(const ViewPlan& view);
 std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                    const StraddlingBlocks* straddling);
 
-// The kept region of opt.cut (render/cutaway.h), its caps shaded for the view. Throws
+// The kept region of opt.cut (render/cutaway.h), its caps shaded and entry faces planned for the
+// view, and without a cap its exposure buffer (one mask per pixel). Throws
 // isoplane::Error for a cut makeKeptRegion refuses, and for what cut-aways are not drawn with: the
 // 'add' operator (a fragment there is its cell's projected area, with no polygon to cut),
 // refinement, a perspective camera and a part of a volume (layered surfaces: Renderer::render).

@@ -165,6 +165,7 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
         t.cap_samples.type = r.values ? r.values_type : q.type;
         t.cap_samples.dims = g.dims;
         t.cap_samples.iso = g.iso;
+        if (!plan.cut.exposed.empty()) t.exposed = plan.cut.exposed.data();
     }
     if (r.control) t.cancel = &r.control->cancel, t.blocks_done = &r.control->blocks_done;
 }

@@ -88,7 +88,7 @@ endif()
 # Cut-aways: crops and clip planes, their cut fragments and caps, against images without a cut.
 isoplane_add_test(render_cutaway_test
   SOURCES cutaway_test.cpp test_tables.cpp
-  LIBS isoplane_render isoplane_tablegen)
+  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
 # The perspective camera end to end: against the orthographic image, threads, an eye inside.
 isoplane_add_test(render_renderer_perspective_test
   SOURCES renderer_perspective_test.cpp test_tables.cpp

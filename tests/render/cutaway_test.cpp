@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Cut-aways (render/cutaway.h) in the renderer: what keeps the whole volume draws the image without
 // a cut bit for bit; cut blocks are never visited; a cut fragment keeps exactly the sub-samples on
-// the kept side; caps cover the cut face where it passes through material; occlusion, threads and
-// refusals.
+// the kept side; without a cap the inside the cut exposes is drawn, as close to the reference as
+// the uncut image, and only there; caps cover the cut face where it passes through material;
+// occlusion, threads and refusals.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,6 +13,8 @@
 #include "formats/volume/builtin.h"
 #include "render/camera/camera.h"
 #include "render/cutaway.h"
+#include "render/metrics/metrics.h"
+#include "render/reference/reference.h"
 #include "render/renderer.h"
 #include "tests/render/test_tables.h"
 
@@ -100,18 +103,25 @@ TEST_CASE("cutaway: an octant's crop visits only that octant's blocks and draws 
     CHECK(outside == 0);
 }
 
-TEST_CASE("cutaway: a half-space seen from its cut side shows the cap disc, and nothing without the cap") {
+TEST_CASE("cutaway: a half-space seen from its cut side shows the inside, and the cap disc with the cap") {
     const Volume vol = makeSphereVolume(kN);
     Renderer renderer(vol);
     const double c = (double(kN) - 1) / 2, R = sphereRadius(kN);
     // The eye on +x (azimuth 0, elevation 0), the half x > c cut away: the sphere's far half is seen
-    // from inside, all back faces.
+    // from inside, all back faces, which the cut exposes.
     RenderOptions o = sphereOptions(0, 0);
     o.cut.planes = {{1, 0, 0, c}};
-    const Image open = renderer.render(testTable(), o);
+    const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
+    const int x = int(cam.px({c, c, c})), y = int(cam.py({c, c, c}));
+    const std::array<double, 3> lit = shade(o.lighting, {1, 0, 0}, cam.d);
     const double disc = 3.14159265358979 * R * R;
+    const Image open = renderer.render(testTable(), o);
     INFO("alpha without cap " << alphaSum(open) << " of a disc of " << disc);
-    CHECK(alphaSum(open) < 0.02 * disc);
+    CHECK(std::fabs(alphaSum(open) / disc - 1) < 0.03);
+    // The centre pixel is the far pole's inside, its normal turned to the eye: lit head-on.
+    const float* inside = open.rgba.data() + 4 * (size_t(y) * open.width + x);
+    CHECK(inside[3] == 1.0f);
+    for (int k = 0; k < 3; ++k) CHECK(std::fabs(inside[k] - lit[k]) < 0.02);
     o.cut.cap = true;
     RenderStats cap_st;
     const Image capped = renderer.render(testTable(), o, &cap_st);
@@ -119,12 +129,65 @@ TEST_CASE("cutaway: a half-space seen from its cut side shows the cap disc, and 
     CHECK(std::fabs(alphaSum(capped) / disc - 1) < 0.03);
     CHECK(cap_st.pixels_capped > 0);
     // The centre pixel is the cap's, lit head-on by the headlight: the face's colour, opaque.
-    const Camera cam = makeCamera(o.view, vol.dims, vol.spacing);
-    const int x = int(cam.px({c, c, c})), y = int(cam.py({c, c, c}));
     const float* px = capped.rgba.data() + 4 * (size_t(y) * capped.width + x);
-    const std::array<double, 3> lit = shade(o.lighting, {1, 0, 0}, cam.d);
     CHECK(px[3] == 1.0f);
     for (int k = 0; k < 3; ++k) CHECK(std::fabs(px[k] - lit[k]) < 1.0 / 255 + 1e-6);
+}
+
+TEST_CASE("cutaway: without the cap a cut image is as close to the reference as the uncut one") {
+    const Volume vol = makeSphereVolume(kN);
+    Renderer renderer(vol);
+    const double c = (double(kN) - 1) / 2;
+    auto psnrOf = [&](const Cutaway& cut) {
+        RenderOptions o = sphereOptions(30, 20);
+        o.cut = cut;
+        ReferenceOptions ro;
+        ro.iso = o.iso, ro.cut = cut, ro.view = o.view, ro.lighting = o.lighting, ro.threads = 1;
+        ro.normals = ReferenceNormals::CentralDifference;
+        return compareImages(renderReference(vol, ro), renderer.render(testTable(), o)).psnr;
+    };
+    Cutaway half;
+    // The eye is on +x, +y, +z: the half and the quarter facing it cut away, the inside shows.
+    half.planes = {{1, 0.5, 0.3, 1.8 * c}};
+    Cutaway quarter = crop(0, c, 0, double(kN) - 1, 0, c);
+    const double whole = psnrOf(Cutaway()), halved = psnrOf(half), cropped = psnrOf(quarter);
+    INFO("PSNR uncut " << whole << " dB, clipped " << halved << " dB, cropped " << cropped << " dB");
+    // Front faces only, the cut open halves would show the far inner wall missing: far below.
+    CHECK(halved >= whole - 0.5);
+    CHECK(cropped >= whole - 0.5);
+}
+
+TEST_CASE("cutaway: back sides are drawn only at sub-samples whose ray enters through a cut face") {
+    // A ramp rising along x, material beyond x = 15.5: seen from +x its surface is a back face,
+    // behind the volume box's face x = 31 (not drawn, as without a cut) and behind the cut face
+    // y = 16 (drawn where that face is in material).
+    constexpr size_t n = 32;
+    std::vector<uint8_t> samples(n * n * n);
+    for (size_t i = 0; i < samples.size(); ++i) samples[i] = uint8_t(4 * (i % n));
+    Volume vol;
+    vol.dims = {n, n, n};
+    vol.data = samples.data();
+    Renderer renderer(vol);
+    for (double az : {25.0, -25.0}) {
+        RenderOptions o = sphereOptions(az, 15);
+        o.iso = 62;
+        CHECK(alphaSum(renderer.render(testTable(), o)) == 0);
+        o.cut.planes = {{0, az > 0 ? 1.0 : -1.0, 0, az > 0 ? 16.0 : -16.0}};
+        const Image im = renderer.render(testTable(), o);
+        KeptRegion region = makeKeptRegion(o.cut, vol.dims, vol.spacing);
+        planEntryFaces(region, makeCamera(o.view, vol.dims, vol.spacing));
+        REQUIRE(region.faces.size() == 1);
+        size_t beyond = 0, covered = 0;
+        for (int y = 0; y < im.height; ++y)
+            for (int x = 0; x < im.width; ++x) {
+                const float alpha = im.rgba[4 * (size_t(y) * im.width + x) + 3];
+                covered += alpha > 0;
+                beyond += alpha * 16 > float(__builtin_popcount(faceMask(region.faces[0], x, y))) + 1e-3f;
+            }
+        INFO("azimuth " << az << ": pixels covered " << covered << ", beyond the cut face " << beyond);
+        CHECK(covered > 50);
+        CHECK(beyond == 0);
+    }
 }
 
 TEST_CASE("cutaway: the other half seen from outside is the uncut sphere's image within the cut's pixels") {
