@@ -86,6 +86,23 @@ void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<do
     }
 }
 
+uint32_t FragmentCut::mask(int row, int col) const {
+    if (none) return 0;
+    const uint32_t shown = exposed ? exposed[row * exposed_stride + col] : 0xFFFFu;
+    if (count == 0 || shown == 0) return shown;
+    uint32_t m = 0;
+    for (int j = 0; j < 4; ++j) {
+        const float sv = float(row) - ov + float(2 * j + 1) * 0.125f;
+        for (int i = 0; i < 4; ++i) {
+            const float su = float(col) - ou + float(2 * i + 1) * 0.125f;
+            bool keep = true;
+            for (int k = 0; k < count; ++k) keep &= base[k] + du[k] * su + dv[k] * sv <= 0.0f;
+            m |= uint32_t(keep) << (4 * j + i);
+        }
+    }
+    return shown & m;
+}
+
 FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, const float nf[3], float rho,
                         const std::array<size_t, 3>& cell, float fu, float fv) {
     FragmentCut f;
@@ -216,6 +233,51 @@ bool holds(const EntryFace& f, size_t b, double x, double y) {
     return f.strict[b] ? g > 0 : g >= 0;
 }
 
+// A rectangle of pixels [c0, c1] x [r0, r1] (inclusive) drawn together: its faces and material
+// are decided once where they are the same over all of it.
+constexpr int kTilePixels = 8;
+struct Tile {
+    int c0, c1, r0, r1;
+    // The least and largest value of g over the tile's sub-samples (offsets 1/8 to 7/8 of each
+    // pixel), widened by a rounding slack.
+    void range(const ImageAffine& g, double* lo, double* hi) const {
+        const double mid = g.at(0.5 * (c0 + c1 + 1), 0.5 * (r0 + r1 + 1));
+        const double spread = 0.5 * (std::fabs(g.x) * (c1 - c0 + 0.75) + std::fabs(g.y) * (r1 - r0 + 0.75));
+        const double slack = 1e-9 * (std::fabs(mid) + spread) + 1e-12;
+        *lo = mid - spread - slack, *hi = mid + spread + slack;
+    }
+};
+
+// Where the tile lies against face f: 0 wholly outside it, 1 wholly inside, -1 across its edge.
+int tileFaceSide(const EntryFace& f, const Tile& t) {
+    bool full = true;
+    for (const ImageAffine& g : f.bounds) {
+        double lo, hi;
+        t.range(g, &lo, &hi);
+        if (hi < 0) return 0;
+        full &= lo > 0;
+    }
+    return full ? 1 : -1;
+}
+
+// The tiles of rows [row0, row1) within the kept box's rectangle, each given with the side of
+// every face (faces sides[i] for face i), those outside every face skipped.
+template <class F>
+void forTiles(const KeptRegion& region, int row0, int row1, F&& f) {
+    int sides[Cutaway::kMaxPlanes + 6];
+    for (int r0 = std::max(row0, region.row0); r0 < std::min(row1, region.row1 + 1); r0 += kTilePixels)
+        for (int c0 = region.col0; c0 <= region.col1; c0 += kTilePixels) {
+            const Tile t{c0, std::min(c0 + kTilePixels - 1, region.col1), r0,
+                         std::min({r0 + kTilePixels, row1, region.row1 + 1}) - 1};
+            bool any = false;
+            for (size_t i = 0; i < region.faces.size(); ++i) {
+                sides[i] = tileFaceSide(region.faces[i], t);
+                any |= sides[i] != 0;
+            }
+            if (any) f(t, static_cast<const int*>(sides));
+        }
+}
+
 }  // namespace
 
 void planEntryFaces(KeptRegion& region, const Camera& cam) {
@@ -254,12 +316,15 @@ void exposeRows(const KeptRegion& region, int row0, int row1, int width, uint16_
     if (row0 >= row1) return;
     uint16_t* const rows = exposed + size_t(row0) * size_t(width);
     std::fill(rows, rows + size_t(row1 - row0) * size_t(width), uint16_t(0));
-    for (int row = std::max(row0, region.row0); row < std::min(row1, region.row1 + 1); ++row)
-        for (int col = region.col0; col <= region.col1; ++col) {
-            uint32_t m = 0;
-            for (const EntryFace& f : region.faces) m |= faceMask(f, col, row);
-            exposed[size_t(row) * size_t(width) + size_t(col)] = uint16_t(m);
-        }
+    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
+        for (int row = t.r0; row <= t.r1; ++row)
+            for (int col = t.c0; col <= t.c1; ++col) {
+                uint32_t m = 0;
+                for (size_t i = 0; i < region.faces.size(); ++i)
+                    if (sides[i]) m |= sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
+                exposed[size_t(row) * size_t(width) + size_t(col)] = uint16_t(m);
+            }
+    });
 }
 
 namespace {
@@ -304,10 +369,52 @@ uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p,
     return had != 0;
 }
 
-// The sub-samples of pixel (col, row) in face f whose entry point lies in material.
+// 1 when every sample of the cells the index box [lo, hi] reaches (clamped into the volume) is
+// above iso, 0 when none is, -1 when some are or the box holds more than kBoxSamples samples.
+// The trilinear interpolant is a mean of its cell's samples, so the first two decide it
+// everywhere in the box.
+constexpr size_t kBoxSamples = 4096;
+template <class T>
+int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, const double lo[3], const double hi[3]) {
+    size_t a[3], b[3], samples = 1;
+    for (int k = 0; k < 3; ++k) {
+        if (dims[k] < 2) return -1;
+        const double top = double(dims[k] - 1);
+        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
+        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
+        samples *= b[k] - a[k] + 1;
+    }
+    if (samples > kBoxSamples) return -1;
+    bool above = true, below = true;
+    for (size_t z = a[2]; z <= b[2]; ++z)
+        for (size_t y = a[1]; y <= b[1]; ++y) {
+            const T* row = data + dims[0] * (y + dims[1] * z);
+            for (size_t x = a[0]; x <= b[0]; ++x) {
+                const bool in = double(row[x]) > iso;
+                above &= in, below &= !in;
+            }
+            if (!above && !below) return -1;
+        }
+    return above ? 1 : 0;
+}
+
+// boxMaterial of the entry points of face f over the tile.
+template <class T>
+int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
+    return boxMaterial(data, s.dims, s.iso, lo, hi);
+}
+
+// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
+// the cells the pixel's entry points reach where they are wholly in or out of material, else one
+// interpolant per sub-sample.
 template <class T>
 uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
     const uint32_t in_face = faceMask(f, col, row);
+    if (in_face == 0) return 0;
+    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
+    if (side >= 0) return side ? in_face : 0;
     uint32_t m = 0;
     for (int bit = 0; bit < 16; ++bit) {
         if (!(in_face >> bit & 1)) continue;
@@ -324,17 +431,29 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int
     const T* data = static_cast<const T*>(s.data);
     uint64_t changed = 0;
     uint32_t masks[Cutaway::kMaxPlanes + 6];
-    for (int row = std::max(row0, region.row0); row < std::min(row1, region.row1 + 1); ++row)
-        for (int col = region.col0; col <= region.col1; ++col) {
-            bool any = false;
-            std::fill(masks, masks + region.cuts.size(), 0u);
-            for (const EntryFace& f : region.faces) {
-                masks[f.cut] = materialMask(f, s, data, col, row);
-                any |= masks[f.cut] != 0;
-            }
-            if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col, row,
-                                           masks, events);
+    int material[Cutaway::kMaxPlanes + 6];
+    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
+        bool any_tile = false;
+        for (size_t i = 0; i < region.faces.size(); ++i) {
+            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
+            any_tile |= material[i] != 0;
         }
+        if (!any_tile) return;
+        for (int row = t.r0; row <= t.r1; ++row)
+            for (int col = t.c0; col <= t.c1; ++col) {
+                bool any = false;
+                std::fill(masks, masks + region.cuts.size(), 0u);
+                for (size_t i = 0; i < region.faces.size(); ++i) {
+                    if (material[i] == 0) continue;
+                    const EntryFace& f = region.faces[i];
+                    const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
+                    masks[f.cut] = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
+                    any |= masks[f.cut] != 0;
+                }
+                if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col,
+                                               row, masks, events);
+            }
+    });
     return changed;
 }
 

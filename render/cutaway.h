@@ -146,28 +146,9 @@ struct FragmentCut {
     int64_t exposed_stride = 0;
 
     // The 4 x 4 sub-sample mask (bit 4 j + i, as forFragmentMasks) of footprint pixel (col, row)
-    // where every half-space holds (and, for a back side, exposed).
-    uint32_t mask(int row, int col) const {
-        if (none) return 0;
-        const uint32_t shown = exposed ? exposed[row * exposed_stride + col] : 0xFFFFu;
-        if (count == 0 || shown == 0) return shown;
-        return shown & keptMask(row, col);
-    }
-
-private:
-    uint32_t keptMask(int row, int col) const {
-        uint32_t m = 0;
-        for (int j = 0; j < 4; ++j) {
-            const float sv = float(row) - ov + float(2 * j + 1) * 0.125f;
-            for (int i = 0; i < 4; ++i) {
-                const float su = float(col) - ou + float(2 * i + 1) * 0.125f;
-                bool keep = true;
-                for (int k = 0; k < count; ++k) keep &= base[k] + du[k] * su + dv[k] * sv <= 0.0f;
-                m |= uint32_t(keep) << (4 * j + i);
-            }
-        }
-        return m;
-    }
+    // where every half-space holds (and, for a back side, exposed). Out of line: the composite
+    // step's pixel loop, shared with the uncut fragments, stays small.
+    uint32_t mask(int row, int col) const;
 };
 
 // The cut of the fragment n.x = rho (cell index coordinates, n.e > 0 to be drawn) of the cell
