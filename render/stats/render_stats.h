@@ -79,6 +79,8 @@ enum class StatKind : uint8_t {
     FRAME(Count, blocks_cut_away, 0, "", "blocks skipped as lying beyond the cut-away's kept region")              \
     BAND(Count, cells_cut, 0, "", cells_cut, "composited cells whose fragment the cut-away's boundary cuts")       \
     BAND(Count, pixels_capped, 0, "", pixels_capped, "pixels the cut-away's cap faces cover sub-samples of")       \
+    BAND(Count, cells_inside, 0, "", cells_inside,                                                                  \
+         "composited back sides of planes, drawn where a cut-away without cap exposes the material's inside")      \
     FRAME(Real, blocks_s, 0, "%.6f", "seconds building the min-max blocks, 0 when the renderer had them")                      \
     FRAME(Real, quantize_s, 0, "%.6f", "seconds quantizing the volume")                                             \
     FRAME(Real, setup_s, 0, "%.6f", "seconds setting up the image's tables and buffers")                                    \
