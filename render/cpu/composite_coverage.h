@@ -90,6 +90,7 @@ private:
     // Cell w's fragment n.x = rho of entry e, cut when the cell crosses a cut-away.
     [[gnu::always_inline]] void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
                                              float rho, uint32_t e) {
+        if (t_.cut) return drawCutFragment(w, view, shape, rho, e);
         auto colorOf = [&] {
             std::array<double, 3> dir;
             const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
@@ -97,20 +98,61 @@ private:
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
         const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
-        // Two instances: the common one's loop is the same as without magnified cells.
-        auto unite = [&](const FragmentCut* cut) {
-            return per_pixel ? uniteMagnified(w, view, shape, rho, colorOf, cut)
-                             : uniteFragment<false>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
-        };
-        if (t_.cut && w.cut) {
+        c_.cells_changing += unite(w, view, shape, rho, colorOf, nullptr, per_pixel);
+    }
+
+    // uniteFragment of cell w's fragment; per_pixel: each pixel of a magnified cell's fragment
+    // shaded at its own point. Two instances: the common one's loop is the same as without
+    // magnified cells.
+    template <class ColorOf>
+    [[gnu::always_inline]] bool unite(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
+                                      float rho, ColorOf& colorOf, const FragmentCut* cut, bool per_pixel) {
+        return per_pixel ? uniteMagnified(w, view, shape, rho, colorOf, cut)
+                         : uniteFragment<false>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
+    }
+
+    // drawFragment in a frame with a cut-away (cutaway.h): the cut part removed, and a back
+    // side drawn only where the cut exposes it. Out of line: the uncut frames' loop stays as it is.
+    [[gnu::noinline]] void drawCutFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
+                                           float rho, uint32_t e) {
+        const bool back = shape.back_side != 0;
+        auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho, nullptr, back); };
+        if (!w.cut && !back) {
+            c_.cells_changing += unite(w, view, shape, rho, colorOf, nullptr, magnified_);
+            return;
+        }
+        if (back) {
+            // Most back sides lie behind surfaces drawn before them: skipped unless a footprint
+            // pixel has an exposed sub-sample still free.
+            if (!exposedAndFree(w)) return;
+            c_.cells_inside += w.own;
+        }
+        FragmentCut cut;
+        if (w.cut) {
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
-            const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-            c_.cells_changing += unite(&cut);
-            return;
+            cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
         }
-        c_.cells_changing += unite(nullptr);
+        if (back) {
+            cut.exposed = t_.exposed + int64_t(w.fv) * W_ + w.fu;
+            cut.exposed_stride = W_;
+        }
+        // A back side takes its fragment's one colour: the per-pixel normals face the front.
+        c_.cells_changing += unite(w, view, shape, rho, colorOf, &cut, magnified_ && !back);
+    }
+
+    // Whether a pixel of cell w's footprint (within the image and the band) has a sub-sample in
+    // the cut's exposure that no fragment has covered yet.
+    bool exposedAndFree(const CellWork& w) const {
+        const int c0 = std::max(0, -w.fu), c1 = std::min(P_.K - 1, W_ - 1 - w.fu);
+        const int r0 = std::max(0, band_lo_ - w.fv), r1 = std::min(P_.K - 1, band_hi_ - 1 - w.fv);
+        uint32_t open = 0;
+        for (int rr = r0; rr <= r1; ++rr) {
+            const int64_t row = (int64_t(w.fv) + rr) * W_ + w.fu;
+            for (int cc = c0; cc <= c1; ++cc) open |= uint32_t(t_.exposed[row + cc]) & ~uint32_t(t_.coverage[row + cc]);
+        }
+        return open != 0;
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along
