@@ -92,9 +92,9 @@ std::array<float, 2> subcellShift(const CoverageView& cell, int ox, int oy, int 
     return {float(u), float(v)};
 }
 
-bool crossingOffset(const float nf[3], const uint8_t q[8], double level, double* rho) {
+bool crossingCentroid(const uint8_t q[8], double level, double c[3]) {
     // The centroid of the edge crossings (vertex i at ((i >> 2) & 1, (i >> 1) & 1, i & 1)).
-    double c[3] = {0, 0, 0};
+    c[0] = c[1] = c[2] = 0;
     int crossings = 0;
     for (int i = 0; i < 8; ++i)
         for (int axis = 0; axis < 3; ++axis) {
@@ -109,9 +109,19 @@ bool crossingOffset(const float nf[3], const uint8_t q[8], double level, double*
             ++crossings;
         }
     if (crossings == 0) return false;
-    for (double& x : c) x /= crossings;
+    for (int k = 0; k < 3; ++k) c[k] /= crossings;
+    return true;
+}
+
+double offsetAlong(const float nf[3], const double c[3]) {
     const double n[3] = {nf[0], nf[1], nf[2]};
-    *rho = n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+    return n[0] * c[0] + n[1] * c[1] + n[2] * c[2];
+}
+
+bool crossingOffset(const float nf[3], const uint8_t q[8], double level, double* rho) {
+    double c[3];
+    if (!crossingCentroid(q, level, c)) return false;
+    *rho = offsetAlong(nf, c);
     return true;
 }
 
@@ -119,6 +129,10 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
                        FragmentShape* out) {
     double rho;
     if (!crossingOffset(nf, q, level, &rho)) return false;
+    return fragmentShapeAt(view, nf, rho, out);
+}
+
+bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, FragmentShape* out) {
     const double n[3] = {nf[0], nf[1], nf[2]};
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];

@@ -115,6 +115,14 @@ bool makeFragmentShape(const CoverageView& view, const float n[3], const uint8_t
 // level (FragmentShape::rho, before its rounding to float). Returns false when q has no crossing.
 bool crossingOffset(const float n[3], const uint8_t q[8], double level, double* rho);
 
+// The parts of makeFragmentShape that do not depend on the view, for a caller that draws one tuple
+// under many views (the perspective camera's boxes): the centroid p of q's edge crossings at level
+// (false when q has none), and n.p as crossingOffset computes it; and the shape for a view from
+// that offset, the same shape as makeFragmentShape(view, n, q, level) when rho = offsetAlong(n, p).
+bool crossingCentroid(const uint8_t q[8], double level, double p[3]);
+double offsetAlong(const float n[3], const double p[3]);
+bool fragmentShapeAt(const CoverageView& view, const float n[3], double rho, FragmentShape* out);
+
 // The plane offset rho of the cell with real samples v[0..7] (data units) at isovalue iso, for the
 // shape's normal n: the least-squares fit v_i ~ alpha (n.p_i) + beta over the vertices that end a
 // crossing edge (the edge-crossings marking of paper section 4.1, on the real values), solved for

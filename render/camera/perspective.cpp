@@ -107,46 +107,79 @@ std::array<double, 3> rayDirection(const PerspectiveCamera& cam, double x, doubl
     return dir;
 }
 
+namespace {
+
+// A box's centre c, r = c - eye, its half diagonal rho (and rho^2), and r's depth z and image-plane
+// components X, Y.
+struct BoxCentre {
+    Vec3 c, r;
+    double rho2 = 0, rho = 0, z = 0, X = 0, Y = 0;
+};
+BoxCentre boxCentre(const PerspectiveCamera& cam, const Vec3& lo, const Vec3& hi) {
+    BoxCentre b;
+    for (int k = 0; k < 3; ++k) {
+        b.c[size_t(k)] = 0.5 * (lo[size_t(k)] + hi[size_t(k)]);
+        b.r[size_t(k)] = b.c[size_t(k)] - cam.eye[size_t(k)];
+        b.rho2 += 0.25 * (hi[size_t(k)] - lo[size_t(k)]) * (hi[size_t(k)] - lo[size_t(k)]);
+    }
+    b.z = dot(b.r, cam.d), b.X = dot(b.r, cam.u), b.Y = dot(b.r, cam.v), b.rho = std::sqrt(b.rho2);
+    return b;
+}
+
+// The least and greatest depth (p - eye).d of the box's corners p. Per axis the corner's term
+// p_k d_k is chosen independently and rounded addition is monotonic, so the corner of the least
+// terms gives the least depth, to the bit, as a loop over the eight corners would.
+void depthRange(const PerspectiveCamera& cam, const Vec3& lo, const Vec3& hi, BoxReach& out) {
+    double t_lo[3], t_hi[3];
+    for (int k = 0; k < 3; ++k) {
+        const double a = lo[size_t(k)] * cam.d[size_t(k)], b = hi[size_t(k)] * cam.d[size_t(k)];
+        t_lo[k] = std::min(a, b), t_hi[k] = std::max(a, b);
+    }
+    const double eye_depth = dot(cam.eye, cam.d);
+    out.min_depth = t_lo[0] + t_lo[1] + t_lo[2] - eye_depth;
+    out.max_depth = t_hi[0] + t_hi[1] + t_hi[2] - eye_depth;
+}
+
+// The error bound of the tangent map over the box (blockAffine).
+double errorBound(const PerspectiveCamera& cam, const BoxCentre& b) {
+    if (!(b.z > b.rho) || !(b.z > 0)) return HUGE_VAL;
+    return b.rho2 * std::sqrt(std::max(b.X * b.X, b.Y * b.Y) + b.z * b.z) / (cam.s * b.z * b.z * (b.z - b.rho));
+}
+
+}  // namespace
+
+BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+    BoxReach reach;
+    depthRange(cam, lo, hi, reach);
+    reach.error_px = errorBound(cam, boxCentre(cam, lo, hi));
+    return reach;
+}
+
 // With r = c - eye, z = r.d, X = r.u: column = W/2 + X / (s z), whose gradient is
 // (u - (X / z) d) / (s z), likewise for rows with v. For p = c + delta the tangent map's error is
 // exactly delta.d (X delta.d - z delta.u) / (s z^2 (z + delta.d)), at most
 // rho^2 sqrt(X^2 + z^2) / (s z^2 (z - rho)) for |delta| <= rho < z (Cauchy-Schwarz).
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
     AffineView view;
-    Vec3 c, r;
-    double rho2 = 0;
-    for (int k = 0; k < 3; ++k) {
-        c[size_t(k)] = 0.5 * (lo[size_t(k)] + hi[size_t(k)]);
-        r[size_t(k)] = c[size_t(k)] - cam.eye[size_t(k)];
-        rho2 += 0.25 * (hi[size_t(k)] - lo[size_t(k)]) * (hi[size_t(k)] - lo[size_t(k)]);
-    }
-    view.min_depth = HUGE_VAL;
-    view.max_depth = -HUGE_VAL;
-    for (int i = 0; i < 8; ++i) {
-        const Vec3 p{(i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]};
-        const double depth = dot(p, cam.d) - dot(cam.eye, cam.d);
-        view.min_depth = std::fmin(view.min_depth, depth);
-        view.max_depth = std::fmax(view.max_depth, depth);
-    }
-    const double z = dot(r, cam.d), X = dot(r, cam.u), Y = dot(r, cam.v), rho = std::sqrt(rho2);
-    const double len = norm(r);
+    const BoxCentre b = boxCentre(cam, lo, hi);
+    BoxReach reach;
+    depthRange(cam, lo, hi, reach);
+    view.min_depth = reach.min_depth, view.max_depth = reach.max_depth;
+    const double len = norm(b.r);
     if (len > 0)
-        for (int k = 0; k < 3; ++k) view.dir[size_t(k)] = r[size_t(k)] / len;
-    if (!(z > rho) || !(z > 0)) {
-        view.error_px = HUGE_VAL;
-        return view;
-    }
+        for (int k = 0; k < 3; ++k) view.dir[size_t(k)] = b.r[size_t(k)] / len;
+    view.error_px = errorBound(cam, b);
+    if (!(view.error_px < HUGE_VAL)) return view;
     const Vec3* axis[2] = {&cam.u, &cam.v};
-    const double off[2] = {X, Y};
+    const double off[2] = {b.X, b.Y};
     for (int row = 0; row < 2; ++row) {
-        double at_c = 0.5 * (row == 0 ? cam.width : cam.height) + off[row] / (cam.s * z);
+        double at_c = 0.5 * (row == 0 ? cam.width : cam.height) + off[row] / (cam.s * b.z);
         for (int k = 0; k < 3; ++k) {
-            view.J[size_t(row)][size_t(k)] = ((*axis[row])[size_t(k)] - off[row] / z * cam.d[size_t(k)]) / (cam.s * z);
-            at_c -= view.J[size_t(row)][size_t(k)] * c[size_t(k)];
+            view.J[size_t(row)][size_t(k)] = ((*axis[row])[size_t(k)] - off[row] / b.z * cam.d[size_t(k)]) / (cam.s * b.z);
+            at_c -= view.J[size_t(row)][size_t(k)] * b.c[size_t(k)];
         }
         view.at_origin[size_t(row)] = at_c;
     }
-    view.error_px = rho2 * std::sqrt(std::fmax(X * X, Y * Y) + z * z) / (cam.s * z * z * (z - rho));
     return view;
 }
 
@@ -213,6 +246,20 @@ BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing
     m.dilation = dilation + std::fmin(0.25, 2 * m.affine.error_px / cell_px);
     m.projection = affineCellProjection(m.affine, spacing, affineFootprintMargin(m.affine, spacing, m.dilation));
     return m;
+}
+
+BoxDrawMap drawMap(const BoxMap& m) {
+    BoxDrawMap d;
+    d.J = m.affine.J, d.dir = m.affine.dir;
+    d.marker0 = m.projection.marker0, d.vertex0 = m.projection.vertex0, d.step = m.projection.step;
+    d.dilation = m.dilation, d.K = m.projection.K;
+    return d;
+}
+
+void drawProjection(const BoxDrawMap& m, CellProjection& P) {
+    P.n = kMarkerSteps;
+    P.K = m.K;
+    P.marker0 = m.marker0, P.vertex0 = m.vertex0, P.step = m.step;
 }
 
 SplitOrder splitOrder(const PerspectiveCamera& cam, const std::array<double, 3>& spacing,

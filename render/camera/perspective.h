@@ -75,6 +75,14 @@ struct AffineView {
 };
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
 
+// What decides whether a box is drawn as it is or split (planPerspectiveBlocks): blockAffine's
+// error_px, min_depth and max_depth, the same numbers, without the map. A box that is split needs
+// no map of its own, and most boxes of a frame are.
+struct BoxReach {
+    double error_px = 0, min_depth = 0, max_depth = 0;
+};
+BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+
 // The cell marker and footprint size of cells drawn with an affine map (camera point 1 and 3): the
 // steps, marker0 and vertex0 of a CellProjection as buildCellProjection computes them for an
 // orthographic camera, margin pixels of room around the cell's projection (coverage). Neither the
@@ -103,6 +111,20 @@ struct BoxMap {
 };
 BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const std::array<size_t, 3>& first,
               const std::array<size_t, 3>& count, double dilation);
+
+// What drawing a box needs of its BoxMap (the plan computes it once per visit, the bands read it):
+// the map's linear part and direction, the cell projection's marker, steps and footprint size.
+struct BoxDrawMap {
+    std::array<std::array<double, 3>, 2> J{};
+    std::array<double, 3> dir{0, 0, 1};
+    std::array<double, 2> marker0{0, 0}, vertex0{0, 0};
+    std::array<std::array<double, 2>, 3> step{};
+    double dilation = 0;
+    int K = 0;
+};
+BoxDrawMap drawMap(const BoxMap& m);
+// The cell projection of a box's draw map (n = kMarkerSteps; no fraction or cover tables).
+void drawProjection(const BoxDrawMap& m, CellProjection& P);
 
 // A visibility order of a grid of n boxes per axis from a point eye: along axis a the boxes
 // split[a], split[a] + 1, ..., n - 1, then split[a] - 1, ..., 0, axes nested with z outermost.

@@ -124,7 +124,8 @@ private:
         FragmentShape shape{};
     };
     void computeBoxEntry(const uint8_t* q, uint64_t key, BoxMemo& m) {
-        const FragmentGeometry g = geometryOf(t_.table->lookupFull(q), q);
+        const TupleMemo& tuple = tupleMemo(q, key);
+        const FragmentGeometry g = geometryOf(tuple.found, q, &tuple);
         countEntry(true);
         m.key = key, m.serial = block_->serial, m.back = box_back_;
         m.packed = kIntensityComputed | g.flags;
@@ -136,6 +137,27 @@ private:
         }
         m.shape = g.shape;
         m.shape.alpha = g.alpha;
+    }
+
+    // What a tuple's entry reads that no box's view changes: the table's answer and its edge
+    // crossings' centroid, kept for the band's whole frame (a tuple recurs across boxes far more
+    // than within one). Direct-mapped by the tuple.
+    static constexpr int kTupleMemoBits = 13;
+    struct TupleMemo {
+        uint64_t key = 0;
+        bool valid = false;
+        bool crossing = false;  // the tuple has an edge crossing: centroid is set
+        LookupResult found{};
+        double centroid[3] = {0, 0, 0};
+    };
+    const TupleMemo& tupleMemo(const uint8_t* q, uint64_t key) {
+        if (tuple_memo_.empty()) tuple_memo_.resize(size_t(1) << kTupleMemoBits);
+        TupleMemo& m = tuple_memo_[size_t((key * 0xD6E8FEB86659FD93ull) >> (64 - kTupleMemoBits))];
+        if (m.valid && m.key == key) return m;
+        m.key = key, m.valid = true;
+        m.found = t_.table->lookupFull(q);
+        m.crossing = crossingCentroid(q, t_.level, m.centroid);
+        return m;
     }
 
     // The view the entries are computed for: the perspective box's, else the image's.
@@ -207,7 +229,8 @@ private:
     // Section 5.2: U = N / S; the fragment faces the eye when U.d > 0 and its projected area is
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
     // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
-    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple) {
+    // tuple_memo: the tuple's kept centroid (a perspective box), else nullptr.
+    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple, const TupleMemo* tuple_memo = nullptr) {
         FragmentGeometry g;
         if (found.flags & kFlagMissing) {
             recordMissing(t_, tuple);
@@ -260,7 +283,10 @@ private:
         g.shaded = t_.normals == NormalSource::Table;
         if constexpr (Op::kDrawsPolygons) {
             const float turned[3] = {-n[0], -n[1], -n[2]};
-            g.has_shape = makeFragmentShape(coverageView(), box_back_ ? turned : n, tuple, t_.level, &g.shape);
+            const float* facing = box_back_ ? turned : n;
+            if (!tuple_memo) g.has_shape = makeFragmentShape(coverageView(), facing, tuple, t_.level, &g.shape);
+            else g.has_shape = tuple_memo->crossing &&
+                               fragmentShapeAt(coverageView(), facing, offsetAlong(facing, tuple_memo->centroid), &g.shape);
             if (!g.has_shape) g.flags = kIntensityNoArea;
         }
         return g;
@@ -272,6 +298,7 @@ private:
     FragmentShape box_shape_{};       // boxEntry()'s shape
     bool box_back_ = false;           // and whether it is the back side of its plane
     std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kBoxMemoBits);
+    std::vector<TupleMemo> tuple_memo_;  // a perspective frame's, sized at its first use
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;

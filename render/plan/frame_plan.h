@@ -138,11 +138,12 @@ size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector
 // the near plane or where its cells would cover more than 16 x 16 pixels; a single cell is drawn
 // with its own tangent map whatever its bound, and left out when part of it lies in front of the
 // near plane (behind the eye, in particular) or it is too large to draw. Boxes whose rectangle
-// misses the image are left out.
+// misses the image are left out, and with straddling and samples (the whole volume mb was built
+// from) the parts of a split block whose samples do not straddle grid.iso.
 constexpr double kPerspectiveErrorPx = 0.05;
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
-                                              std::vector<PerspectiveVisit>& visits);
+                                              std::vector<PerspectiveVisit>& visits, const Volume* samples = nullptr);
 
 // The bands of image rows and the threads that take them.
 struct BandPlan {

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
+#include "render/cell_samples.h"
 #include "render/coverage.h"
 #include "render/plan/frame_plan.h"
 #include "render/schedule.h"
@@ -32,12 +34,47 @@ ViewPlan planPerspectiveView(const RenderOptions& opt, const std::array<size_t, 
 
 namespace {
 
+// The sides of iso a block's samples lie on: bit i of rows[z][y] set when sample (x0 + i, y0 + y,
+// z0 + z) of the block's (up to 9 x 9 x 9) lies above iso (render/cell_samples.h's aboveBits: a NaN
+// sample counts as not above). A part of the block whose samples are all on one side holds no
+// surface cell and is not visited; where the min-max blocks' rule (minmax_blocks.h: a NaN sample
+// is on neither side) finds samples on both sides, so does this one.
+struct BlockSides {
+    uint32_t rows[kBlockCells + 1][kBlockCells + 1];
+    bool set = false;
+    std::array<size_t, 3> block{};
+
+    template <class T>
+    void fill(const T* data, const std::array<size_t, 3>& dims, const std::array<size_t, 3>& first_sample,
+              const std::array<int, 3>& samples, double iso) {
+        const T* const end = data + dims[0] * dims[1] * dims[2];
+        // An integer sample lies above iso exactly when it lies above floor(iso).
+        [[maybe_unused]] const int level = iso < 0 ? -1 : iso >= 255 ? 255 : int(std::floor(iso));
+        for (int z = 0; z < samples[2]; ++z)
+            for (int y = 0; y < samples[1]; ++y) {
+                const T* row = data + first_sample[0] + dims[0] * (first_sample[1] + size_t(y) + dims[1] * (first_sample[2] + size_t(z)));
+                if constexpr (std::is_same<T, uint8_t>::value) rows[z][y] = aboveBits(row, samples[0], level, end);
+                else rows[z][y] = aboveBits(row, samples[0], iso);
+            }
+    }
+
+    // Whether the samples offset + [0, count] (block-local, per axis) lie on both sides.
+    bool straddle(const std::array<size_t, 3>& offset, const std::array<size_t, 3>& count) const {
+        const uint32_t mask = ((1u << (count[0] + 1)) - 1) << offset[0];
+        uint32_t any = 0, all = mask;
+        for (size_t z = offset[2]; z <= offset[2] + count[2]; ++z)
+            for (size_t y = offset[1]; y <= offset[1] + count[1]; ++y) any |= rows[z][y], all &= rows[z][y];
+        return (any & mask) != 0 && (all & mask) != mask;
+    }
+};
+
 // Appends the boxes of one block in visibility order (see planPerspectiveBlocks).
 class BoxPlanner {
 public:
     BoxPlanner(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid, const std::array<double, 3>& spacing,
-               std::vector<BlockVisit>& out, std::vector<PerspectiveVisit>& visits)
-        : mb_(mb), cam_(view.perspective_camera), grid_(grid), spacing_(spacing), out_(out), visits_(visits) {}
+               const Volume* samples, std::vector<BlockVisit>& out, std::vector<PerspectiveVisit>& visits)
+        : mb_(mb), cam_(view.perspective_camera), grid_(grid), spacing_(spacing), samples_(samples), out_(out),
+          visits_(visits) {}
 
     // The box of block b at cell offset o within it, size cells a side.
     void add(const std::array<size_t, 3>& b, const std::array<size_t, 3>& o, size_t size) {
@@ -48,10 +85,23 @@ public:
             first[size_t(a)] = grid_.first_cell[size_t(a)] + start;
             count[size_t(a)] = std::min(size, mb_.cells[size_t(a)] - start);
         }
+        if (samples_ && size < kBlockCells && !partStraddles(b, o, count)) return;
+        // The split is decided from the bound and the depths first: a box that is split needs no map.
+        std::array<double, 3> lo, hi;
+        for (int a = 0; a < 3; ++a) {
+            lo[size_t(a)] = double(first[size_t(a)]) * spacing_[size_t(a)];
+            hi[size_t(a)] = double(first[size_t(a)] + count[size_t(a)]) * spacing_[size_t(a)];
+        }
+        const BoxReach reach = boxReach(cam_, lo, hi);
+        if (reach.max_depth < cam_.near) return;  // wholly in front of the near plane
+        const bool in_front = reach.min_depth >= cam_.near;
+        if (size > 1 && (!in_front || !(reach.error_px <= kPerspectiveErrorPx))) {
+            subdivide(b, o, size, first);
+            return;
+        }
         const BoxMap m = boxMap(cam_, spacing_, first, count, kCoverageDilation);
-        if (m.affine.max_depth < cam_.near) return;  // wholly in front of the near plane
-        const bool drawable = m.affine.min_depth >= cam_.near && m.projection.K > 0;
-        if (size > 1 && (!drawable || !(m.affine.error_px <= kPerspectiveErrorPx))) {
+        const bool drawable = in_front && m.projection.K > 0;
+        if (size > 1 && !drawable) {
             subdivide(b, o, size, first);
             return;
         }
@@ -64,10 +114,29 @@ public:
         v.bx = uint32_t(b[0]), v.by = uint32_t(b[1]), v.bz = uint32_t(b[2]);
         v.col0 = rect.col0, v.col1 = rect.col1, v.row0 = rect.row0, v.row1 = rect.row1;
         out_.push_back(v);
-        visits_.push_back(PerspectiveVisit{uint8_t(o[0]), uint8_t(o[1]), uint8_t(o[2]), uint8_t(size)});
+        visits_.push_back(PerspectiveVisit{uint8_t(o[0]), uint8_t(o[1]), uint8_t(o[2]), uint8_t(size), drawMap(m)});
     }
 
 private:
+    // Whether the part of straddling block b with cells o + [0, count) can hold surface (the
+    // camera's cell indices are the samples' in a whole volume).
+    bool partStraddles(const std::array<size_t, 3>& b, const std::array<size_t, 3>& o, const std::array<size_t, 3>& count) {
+        if (!sides_.set || sides_.block != b) {
+            std::array<size_t, 3> first;
+            std::array<int, 3> samples;
+            for (int a = 0; a < 3; ++a) {
+                const size_t start = b[size_t(a)] * kBlockCells;
+                first[size_t(a)] = grid_.first_cell[size_t(a)] + start;
+                samples[size_t(a)] = int(std::min<size_t>(kBlockCells, mb_.cells[size_t(a)] - start)) + 1;
+            }
+            visitScalar(samples_->type, [&](auto tag) {
+                sides_.fill(samples_->as<typename decltype(tag)::type>(), samples_->dims, first, samples, grid_.iso);
+            });
+            sides_.set = true, sides_.block = b;
+        }
+        return sides_.straddle(o, count);
+    }
+
     // The box's eight octants in visibility order: per axis the half holding the eye's
     // coordinate first (SplitOrder over two boxes).
     void subdivide(const std::array<size_t, 3>& b, const std::array<size_t, 3>& o, size_t size,
@@ -87,6 +156,8 @@ private:
     const PerspectiveCamera& cam_;
     const GridPlan& grid_;
     const std::array<double, 3>& spacing_;
+    const Volume* const samples_;  // with skipping: the volume whose empty parts of blocks are left out
+    BlockSides sides_;             // of the block last split
     std::vector<BlockVisit>& out_;
     std::vector<PerspectiveVisit>& visits_;
 };
@@ -95,13 +166,13 @@ private:
 
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
-                                              std::vector<PerspectiveVisit>& visits) {
+                                              std::vector<PerspectiveVisit>& visits, const Volume* samples) {
     std::vector<BlockVisit> out;
     visits.clear();
     const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
     if (mb.cells[0] == 0 || mb.cells[1] == 0 || mb.cells[2] == 0) return out;
     const SplitOrder order = splitOrder(view.perspective_camera, spacing, grid.first_cell, kBlockCells);
-    BoxPlanner planner(mb, view, grid, spacing, out, visits);
+    BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, out, visits);
     const size_t split_x = std::min(order.split[0], nb[0]);
     for (size_t kz = 0; kz < nb[2]; ++kz) {
         const size_t bz = order.at(2, kz, nb[2]);
