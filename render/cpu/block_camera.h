@@ -35,7 +35,7 @@ inline bool setBlockCamera(const Traversal& t, const BlockVisit& b, size_t visit
     const BoxDrawMap& m = pv.map;
     if (m.K == 0) return false;
     ++out.serial;
-    drawProjection(m, out.P);
+    drawProjection(m, f.spacing, out.P);
     AffineView affine;
     affine.J = m.J;
     out.view = makeAffineCoverageView(affinePixelAxes(affine), m.dir, f.spacing, out.P, m.dilation);

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/parallel.h"
 #include "render/cell_samples.h"
 #include "render/coverage.h"
 #include "render/plan/frame_plan.h"
@@ -164,32 +165,55 @@ private:
 
 }  // namespace
 
+namespace {
+
+// The boxes of the blocks of slab bz (by in order, then each row's straddling blocks or all of
+// them), appended to out and visits.
+void planSlab(BoxPlanner& planner, const MinMaxBlocks& mb, const StraddlingBlocks* straddling, const SplitOrder& order,
+              size_t bz) {
+    const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
+    const size_t split_x = std::min(order.split[0], nb[0]);
+    for (size_t ky = 0; ky < nb[1]; ++ky) {
+        const size_t by = order.at(1, ky, nb[1]);
+        if (!straddling) {
+            for (size_t kx = 0; kx < nb[0]; ++kx) planner.add({order.at(0, kx, nb[0]), by, bz}, {0, 0, 0}, kBlockCells);
+            continue;
+        }
+        // The row's straddling blocks, ascending in bx: from the eye's block up, then below it down.
+        const size_t row = by + nb[1] * bz;
+        const uint32_t* begin = straddling->bx.data() + straddling->row_start[row];
+        const uint32_t* end = straddling->bx.data() + straddling->row_start[row + 1];
+        const uint32_t* mid = std::lower_bound(begin, end, uint32_t(split_x));
+        for (const uint32_t* p = mid; p < end; ++p) planner.add({*p, by, bz}, {0, 0, 0}, kBlockCells);
+        for (const uint32_t* p = mid; p-- > begin;) planner.add({*p, by, bz}, {0, 0, 0}, kBlockCells);
+    }
+}
+
+}  // namespace
+
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
-                                              std::vector<PerspectiveVisit>& visits, const Volume* samples) {
+                                              std::vector<PerspectiveVisit>& visits, const Volume* samples, int threads) {
     std::vector<BlockVisit> out;
     visits.clear();
-    const size_t nb[3] = {mb.blocks[0], mb.blocks[1], mb.blocks[2]};
+    const size_t slabs = mb.blocks[2];
     if (mb.cells[0] == 0 || mb.cells[1] == 0 || mb.cells[2] == 0) return out;
     const SplitOrder order = splitOrder(view.perspective_camera, spacing, grid.first_cell, kBlockCells);
-    BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, out, visits);
-    const size_t split_x = std::min(order.split[0], nb[0]);
-    for (size_t kz = 0; kz < nb[2]; ++kz) {
-        const size_t bz = order.at(2, kz, nb[2]);
-        for (size_t ky = 0; ky < nb[1]; ++ky) {
-            const size_t by = order.at(1, ky, nb[1]);
-            if (!straddling) {
-                for (size_t kx = 0; kx < nb[0]; ++kx) planner.add({order.at(0, kx, nb[0]), by, bz}, {0, 0, 0}, kBlockCells);
-                continue;
-            }
-            // The row's straddling blocks, ascending in bx: from the eye's block up, then below it down.
-            const size_t row = by + nb[1] * bz;
-            const uint32_t* begin = straddling->bx.data() + straddling->row_start[row];
-            const uint32_t* end = straddling->bx.data() + straddling->row_start[row + 1];
-            const uint32_t* mid = std::lower_bound(begin, end, uint32_t(split_x));
-            for (const uint32_t* p = mid; p < end; ++p) planner.add({*p, by, bz}, {0, 0, 0}, kBlockCells);
-            for (const uint32_t* p = mid; p-- > begin;) planner.add({*p, by, bz}, {0, 0, 0}, kBlockCells);
-        }
+    // A slab's boxes depend on its blocks alone: the slabs are planned on the threads and joined
+    // in their visibility order, the same list for every thread count.
+    std::vector<std::vector<BlockVisit>> slab_blocks(slabs);
+    std::vector<std::vector<PerspectiveVisit>> slab_visits(slabs);
+    runTasks(slabs, threads, [&](size_t kz) {
+        BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, slab_blocks[kz], slab_visits[kz]);
+        planSlab(planner, mb, straddling, order, order.at(2, kz, slabs));
+    });
+    size_t total = 0;
+    for (const std::vector<BlockVisit>& b : slab_blocks) total += b.size();
+    out.reserve(total);
+    visits.reserve(total);
+    for (size_t kz = 0; kz < slabs; ++kz) {
+        out.insert(out.end(), slab_blocks[kz].begin(), slab_blocks[kz].end());
+        visits.insert(visits.end(), slab_visits[kz].begin(), slab_visits[kz].end());
     }
     return out;
 }

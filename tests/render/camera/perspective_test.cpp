@@ -143,3 +143,47 @@ TEST_CASE("split order visits every box before the boxes behind it on a ray from
         }
     }
 }
+
+TEST_CASE("boxReach gives blockAffine's bound and depths, and a box's draw map its cell projection") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int drawn = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Vec3 eye{unit(rng) * 100 - 50, unit(rng) * 100 - 50, unit(rng) * 100 - 50};
+        const PerspectiveCamera cam = makePerspectiveCamera(perspectiveSpec(eye, {5, 6, 7}, 20 + 80 * unit(rng)), {8, 8, 8}, {1, 1, 1});
+        const Vec3 spacing{0.5 + unit(rng), 0.5 + unit(rng), 0.5 + unit(rng)};
+        const std::array<size_t, 3> first{size_t(unit(rng) * 30), size_t(unit(rng) * 30), size_t(unit(rng) * 30)};
+        const size_t size = size_t(1) << int(unit(rng) * 4);
+        const std::array<size_t, 3> count{size, size, size};
+        Vec3 lo, hi;
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = double(first[a]) * spacing[a];
+            hi[a] = double(first[a] + count[a]) * spacing[a];
+        }
+        const AffineView m = blockAffine(cam, lo, hi);
+        const BoxReach reach = boxReach(cam, lo, hi);
+        CHECK(reach.error_px == m.error_px);
+        // The depths of the eight corners, one by one.
+        double min_depth = HUGE_VAL, max_depth = -HUGE_VAL;
+        for (int i = 0; i < 8; ++i) {
+            const Vec3 p{(i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]};
+            const double depth = (p[0] * cam.d[0] + p[1] * cam.d[1] + p[2] * cam.d[2]) -
+                                 (cam.eye[0] * cam.d[0] + cam.eye[1] * cam.d[1] + cam.eye[2] * cam.d[2]);
+            min_depth = std::min(min_depth, depth), max_depth = std::max(max_depth, depth);
+        }
+        CHECK(reach.min_depth == min_depth);
+        CHECK(reach.max_depth == max_depth);
+        CHECK(m.min_depth == min_depth);
+        CHECK(m.max_depth == max_depth);
+        const BoxMap box = boxMap(cam, spacing, first, count, 0.0625);
+        if (box.projection.K == 0) continue;
+        ++drawn;
+        CellProjection P;
+        drawProjection(drawMap(box), spacing, P);
+        CHECK(P.K == box.projection.K);
+        CHECK(P.marker0 == box.projection.marker0);
+        CHECK(P.vertex0 == box.projection.vertex0);
+        CHECK(P.step == box.projection.step);
+    }
+    CHECK(drawn > 50);
+}

@@ -103,3 +103,79 @@ TEST_CASE("a perspective view refuses what it does not draw") {
     opt.view.look_at = opt.view.eye;
     CHECK_THROWS_WITH(planPerspectiveView(opt, {16, 16, 16}, {1, 1, 1}), Catch::Contains("must differ"));
 }
+
+namespace {
+
+bool sameVisit(const BlockVisit& a, const PerspectiveVisit& va, const BlockVisit& b, const PerspectiveVisit& vb) {
+    return a.bx == b.bx && a.by == b.by && a.bz == b.bz && va.ox == vb.ox && va.oy == vb.oy && va.oz == vb.oz &&
+           va.size == vb.size;
+}
+
+// Whether a cell of the box has vertices on both sides of iso (by the samples, one by one).
+bool holdsSurface(const Volume& volume, const std::array<size_t, 3>& first, const std::array<size_t, 3>& count, double iso) {
+    for (size_t z = first[2]; z < first[2] + count[2]; ++z)
+        for (size_t y = first[1]; y < first[1] + count[1]; ++y)
+            for (size_t x = first[0]; x < first[0] + count[0]; ++x) {
+                bool above = false, below = false;
+                for (int i = 0; i < 8; ++i) {
+                    const double v = volume.value(x + (i & 1), y + ((i >> 1) & 1), z + ((i >> 2) & 1));
+                    above |= v > iso, below |= v <= iso;
+                }
+                if (above && below) return true;
+            }
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("a perspective plan leaves out the parts of split blocks without surface, on any thread count") {
+    const Volume volume = makeSphereVolume(40);
+    const MinMaxBlocks mb = buildMinMaxBlocks(volume, 1);
+    const StraddlingBlocks straddling = findStraddling(mb, 0.5);
+    RenderOptions opt;
+    opt.iso = 0.5;
+    opt.view.perspective = true;
+    opt.view.eye = {3.5, 30.25, 12};
+    opt.view.look_at = {19.5, 19.5, 19.5};
+    opt.view.fov_deg = 90;
+    opt.view.width = opt.view.height = 96;
+    const ViewPlan view = planPerspectiveView(opt, volume.dims, volume.spacing);
+    GridPlan grid;
+    grid.first_cell = mb.origin;
+    grid.iso = 0.5;
+    std::vector<PerspectiveVisit> all_visits, visits, visits2;
+    const std::vector<BlockVisit> all = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, all_visits);
+    const std::vector<BlockVisit> kept = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, visits, &volume, 1);
+    const std::vector<BlockVisit> kept2 = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, visits2, &volume, 2);
+    REQUIRE(kept.size() == kept2.size());
+    for (size_t k = 0; k < kept.size(); ++k) {
+        CHECK(sameVisit(kept[k], visits[k], kept2[k], visits2[k]));
+        CHECK(kept[k].col0 == kept2[k].col0);
+        CHECK(kept[k].row1 == kept2[k].row1);
+        CHECK(visits[k].map.marker0 == visits2[k].map.marker0);
+    }
+    // kept is all less boxes without surface, in the same order; each visit carries its box's map.
+    size_t j = 0, left_out = 0;
+    for (size_t k = 0; k < all.size(); ++k) {
+        const size_t b[3] = {all[k].bx, all[k].by, all[k].bz}, o[3] = {all_visits[k].ox, all_visits[k].oy, all_visits[k].oz};
+        std::array<size_t, 3> first, count;
+        for (int a = 0; a < 3; ++a) {
+            const size_t start = b[a] * kBlockCells + o[a];
+            first[size_t(a)] = mb.origin[size_t(a)] + start;
+            count[size_t(a)] = std::min<size_t>(all_visits[k].size, mb.cells[size_t(a)] - start);
+        }
+        if (j < kept.size() && sameVisit(all[k], all_visits[k], kept[j], visits[j])) {
+            const BoxDrawMap m = drawMap(boxMap(view.perspective_camera, volume.spacing, first, count, kCoverageDilation));
+            CHECK(visits[j].map.J == m.J);
+            CHECK(visits[j].map.marker0 == m.marker0);
+            CHECK(visits[j].map.K == m.K);
+            ++j;
+            continue;
+        }
+        ++left_out;
+        CHECK(all_visits[k].size < kBlockCells);
+        CHECK_FALSE(holdsSurface(volume, first, count, 0.5));
+    }
+    CHECK(j == kept.size());
+    CHECK(left_out > 0);
+}
