@@ -41,7 +41,9 @@ void finishView(CoverageView& view, int K) {
     // room for the per-pixel increments' rounding.
     const double ae = norm3(view.a) * norm3(view.e), be = norm3(view.b) * norm3(view.e);
     const double bound = norm3(view.e) * (std::sqrt(3.0) + kPlaneShift + 3 * view.dilation) + 2 * (ae + be) * (K + 2);
-    view.fixed_scale = std::exp2(std::floor(std::log2(30000.0 / bound)));
+    int exponent = 0;
+    std::frexp(30000.0 / bound, &exponent);  // 30000 / bound = m 2^exponent, m in [0.5, 1)
+    view.fixed_scale = std::ldexp(1.0, exponent - 1);
 }
 
 }  // namespace

@@ -160,10 +160,15 @@ BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo,
 // exactly delta.d (X delta.d - z delta.u) / (s z^2 (z + delta.d)), at most
 // rho^2 sqrt(X^2 + z^2) / (s z^2 (z - rho)) for |delta| <= rho < z (Cauchy-Schwarz).
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
-    AffineView view;
-    const BoxCentre b = boxCentre(cam, lo, hi);
     BoxReach reach;
     depthRange(cam, lo, hi, reach);
+    return blockAffine(cam, lo, hi, reach);
+}
+
+AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                       const BoxReach& reach) {
+    AffineView view;
+    const BoxCentre b = boxCentre(cam, lo, hi);
     view.min_depth = reach.min_depth, view.max_depth = reach.max_depth;
     const double len = norm(b.r);
     if (len > 0)
@@ -188,14 +193,17 @@ CellProjection affineCellProjection(const AffineView& view, const std::array<dou
     cp.n = kMarkerSteps;
     for (int a = 0; a < 3; ++a)
         cp.step[size_t(a)] = {view.J[0][size_t(a)] * spacing[size_t(a)], view.J[1][size_t(a)] * spacing[size_t(a)]};
-    double umin = HUGE_VAL, vmin = HUGE_VAL, umax = -HUGE_VAL, vmax = -HUGE_VAL;
-    for (int i = 0; i < 8; ++i) {
-        const int x = (i >> 2) & 1, y = (i >> 1) & 1, z = i & 1;
-        const double pu = x * cp.step[0][0] + y * cp.step[1][0] + z * cp.step[2][0];
-        const double pv = x * cp.step[0][1] + y * cp.step[1][1] + z * cp.step[2][1];
-        umin = std::min(umin, pu), umax = std::max(umax, pu);
-        vmin = std::min(vmin, pv), vmax = std::max(vmax, pv);
-    }
+    // The extremes of the cell's eight corners x step[0] + y step[1] + z step[2], x, y, z in
+    // {0, 1}: per axis the lesser (greater) of 0 and the step, summed in the same order, which by
+    // the monotonicity of rounded addition is the least (greatest) corner's value.
+    double lo[2][3], hi[2][3];
+    for (int c = 0; c < 2; ++c)
+        for (int a = 0; a < 3; ++a) {
+            const double step = cp.step[size_t(a)][size_t(c)];
+            lo[c][a] = std::min(0.0, step), hi[c][a] = std::max(0.0, step);
+        }
+    const double umin = lo[0][0] + lo[0][1] + lo[0][2], umax = hi[0][0] + hi[0][1] + hi[0][2];
+    const double vmin = lo[1][0] + lo[1][1] + lo[1][2], vmax = hi[1][0] + hi[1][1] + hi[1][2];
     cp.vertex0 = {margin - umin, margin - vmin};
     cp.marker0 = {view.at_origin[0] + umin - margin, view.at_origin[1] + vmin - margin};
     const double extent = std::max(umax - umin, vmax - vmin) + 2 * margin;
@@ -228,21 +236,22 @@ std::array<std::array<double, 3>, 2> affinePixelAxes(const AffineView& view) {
 }
 
 BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const std::array<size_t, 3>& first,
-              const std::array<size_t, 3>& count, double dilation) {
+              const std::array<size_t, 3>& count, double dilation, const BoxReach* reach) {
     Vec3 lo, hi;
     for (int a = 0; a < 3; ++a) {
         lo[size_t(a)] = double(first[size_t(a)]) * spacing[size_t(a)];
         hi[size_t(a)] = double(first[size_t(a)] + count[size_t(a)]) * spacing[size_t(a)];
     }
     BoxMap m;
-    m.affine = blockAffine(cam, lo, hi);
+    m.affine = reach ? blockAffine(cam, lo, hi, *reach) : blockAffine(cam, lo, hi);
     if (!(m.affine.error_px < HUGE_VAL)) {
         m.projection.K = 0;
         return m;
     }
     double cell_px = 0;  // the longest cell edge's length in pixels
     for (int a = 0; a < 3; ++a)
-        cell_px = std::fmax(cell_px, std::hypot(m.affine.J[0][size_t(a)], m.affine.J[1][size_t(a)]) * spacing[size_t(a)]);
+        cell_px = std::max(cell_px, std::sqrt(m.affine.J[0][size_t(a)] * m.affine.J[0][size_t(a)] +
+                                              m.affine.J[1][size_t(a)] * m.affine.J[1][size_t(a)]) * spacing[size_t(a)]);
     m.dilation = dilation + std::fmin(0.25, 2 * m.affine.error_px / cell_px);
     m.projection = affineCellProjection(m.affine, spacing, affineFootprintMargin(m.affine, spacing, m.dilation));
     return m;

@@ -82,6 +82,9 @@ struct BoxReach {
     double error_px = 0, min_depth = 0, max_depth = 0;
 };
 BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+// blockAffine with the box's depths known: reach is boxReach(cam, lo, hi).
+AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                       const BoxReach& reach);
 
 // The cell marker and footprint size of cells drawn with an affine map (camera point 1 and 3): the
 // steps, marker0 and vertex0 of a CellProjection as buildCellProjection computes them for an
@@ -109,8 +112,9 @@ struct BoxMap {
     CellProjection projection;
     double dilation = 0;  // of the box's polygons, in cells
 };
+// reach: the box's boxReach when known, else nullptr.
 BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const std::array<size_t, 3>& first,
-              const std::array<size_t, 3>& count, double dilation);
+              const std::array<size_t, 3>& count, double dilation, const BoxReach* reach = nullptr);
 
 // What drawing a box needs of its BoxMap (the plan computes it once per visit, the bands read it):
 // the map's linear part and direction, the cell projection's marker and footprint size.

@@ -139,14 +139,15 @@ private:
         m.shape.alpha = g.alpha;
     }
 
-    // What a tuple's entry reads that no box's view changes: the table's answer and its edge
-    // crossings' centroid, kept for the band's whole frame (a tuple recurs across boxes far more
+    // What a tuple's entry reads that no box's view changes: the table's answer, its verdict and
+    // its edge crossings' centroid, kept for the band's whole frame (a tuple recurs across boxes far more
     // than within one). Direct-mapped by the tuple.
-    static constexpr int kTupleMemoBits = 13;
+    static constexpr int kTupleMemoBits = 14;
     struct TupleMemo {
         uint64_t key = 0;
         bool valid = false;
         bool crossing = false;  // the tuple has an edge crossing: centroid is set
+        uint8_t verdict = 0;    // verdictOf(found, tuple)
         LookupResult found{};
         double centroid[3] = {0, 0, 0};
     };
@@ -157,6 +158,7 @@ private:
         m.key = key, m.valid = true;
         m.found = t_.table->lookupFull(q);
         m.crossing = crossingCentroid(q, t_.level, m.centroid);
+        m.verdict = verdictOf(m.found, q);
         return m;
     }
 
@@ -205,18 +207,24 @@ private:
 
     // Notes a table answer that cannot be right (Traversal::answers_*, counted by countEntry);
     // false when it is not finite, which nothing may draw.
-    bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) {
+    bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) { return noteVerdict(verdictOf(found, tuple)); }
+
+    // What answerLooksRight finds of an answer, as bits: kNonfinite, kContradicting.
+    static constexpr uint8_t kNonfinite = 1, kContradicting = 2;
+    uint8_t verdictOf(const LookupResult& found, const uint8_t* tuple) const {
         const Isoplane& p = found.plane;
         if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
-            !std::isfinite(p.area)) {
-            nonfinite_ = true;
-            return false;
-        }
+            !std::isfinite(p.area))
+            return kNonfinite;
         bool below = false, above = false;
         for (int i = 0; i < 8; ++i) below |= tuple[i] < t_.level, above |= tuple[i] > t_.level;
         const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
-        if (below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0)))) contradicting_ = true;
-        return true;
+        return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kContradicting : 0;
+    }
+    bool noteVerdict(uint8_t verdict) {
+        nonfinite_ |= (verdict & kNonfinite) != 0;
+        contradicting_ |= (verdict & kContradicting) != 0;
+        return !(verdict & kNonfinite);
     }
 
     // Coverage mode: whether the entry is drawn through its sub-cells (its vector-area error above
@@ -243,7 +251,7 @@ private:
             ++c_.table_entries;
         const Isoplane& plane = found.plane;
         const float* n = plane.normal;
-        if (!answerLooksRight(found, tuple)) {
+        if (!(tuple_memo ? noteVerdict(tuple_memo->verdict) : answerLooksRight(found, tuple))) {
             g.flags = kIntensityNoArea;
             return g;
         }

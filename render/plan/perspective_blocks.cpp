@@ -51,21 +51,80 @@ struct BlockSides {
         const T* const end = data + dims[0] * dims[1] * dims[2];
         // An integer sample lies above iso exactly when it lies above floor(iso).
         [[maybe_unused]] const int level = iso < 0 ? -1 : iso >= 255 ? 255 : int(std::floor(iso));
+        // aboveBits's vector form for every row at once, when the block's last row has 16 bytes to read.
+        const T* last_row = data + first_sample[0] +
+                            dims[0] * (first_sample[1] + size_t(samples[1] - 1) + dims[1] * (first_sample[2] + size_t(samples[2] - 1)));
+        [[maybe_unused]] const bool whole_loads = level >= 0 && end - last_row >= 16;
+        [[maybe_unused]] const simd::u8x16 threshold = simd::u8x16::splat(uint8_t(std::max(level, 0)));
+        [[maybe_unused]] const uint32_t keep = (1u << samples[0]) - 1;
         for (int z = 0; z < samples[2]; ++z)
             for (int y = 0; y < samples[1]; ++y) {
                 const T* row = data + first_sample[0] + dims[0] * (first_sample[1] + size_t(y) + dims[1] * (first_sample[2] + size_t(z)));
-                if constexpr (std::is_same<T, uint8_t>::value) rows[z][y] = aboveBits(row, samples[0], level, end);
+                if constexpr (std::is_same<T, uint8_t>::value)
+                    rows[z][y] = whole_loads ? simd::signMask(simd::greater(simd::u8x16::load(row), threshold)) & keep
+                                             : aboveBits(row, samples[0], level, end);
                 else rows[z][y] = aboveBits(row, samples[0], iso);
             }
     }
 
     // Whether the samples offset + [0, count] (block-local, per axis) lie on both sides.
     bool straddle(const std::array<size_t, 3>& offset, const std::array<size_t, 3>& count) const {
+        if (octant_size != 0 && count == octantCount(offset)) return (octants >> octantIndex(offset)) & 1;
         const uint32_t mask = ((1u << (count[0] + 1)) - 1) << offset[0];
         uint32_t any = 0, all = mask;
         for (size_t z = offset[2]; z <= offset[2] + count[2]; ++z)
             for (size_t y = offset[1]; y <= offset[1] + count[1]; ++y) any |= rows[z][y], all &= rows[z][y];
         return (any & mask) != 0 && (all & mask) != mask;
+    }
+
+    // The octants of the block, the parts a split makes first, decided together: bit
+    // octantIndex(o) of octants is straddle(o, octantCount(o)) for o in {0, half}^3.
+    void fillOctants(const std::array<int, 3>& samples) {
+        constexpr size_t half = kBlockCells / 2;
+        octant_size = half;
+        last_ = samples;
+        uint32_t any_y[kBlockCells + 1][2], all_y[kBlockCells + 1][2];
+        const size_t y_end[2] = {octantEnd(1, 0), octantEnd(1, 1)};
+        for (int z = 0; z < samples[2]; ++z)
+            for (size_t h = 0; h < 2; ++h) {
+                uint32_t any = 0, all = ~0u;
+                for (size_t y = h * half; y <= y_end[h]; ++y) any |= rows[z][y], all &= rows[z][y];
+                any_y[z][h] = any, all_y[z][h] = all;
+            }
+        octants = 0;
+        for (size_t hz = 0; hz < 2 && hz * half < size_t(samples[2] - 1); ++hz)
+            for (size_t hy = 0; hy < 2 && hy * half < size_t(samples[1] - 1); ++hy) {
+                uint32_t any = 0, all = ~0u;
+                for (size_t z = hz * half; z <= octantEnd(2, hz); ++z) any |= any_y[z][hy], all &= all_y[z][hy];
+                for (size_t hx = 0; hx < 2 && hx * half < size_t(samples[0] - 1); ++hx) {
+                    const size_t x0 = hx * half, x1 = octantEnd(0, hx);
+                    const uint32_t mask = ((1u << (x1 - x0 + 1)) - 1) << x0;
+                    const bool both = (any & mask) != 0 && (all & mask) != mask;
+                    octants |= uint32_t(both) << octantIndex({x0, hy * half, hz * half});
+                }
+            }
+    }
+
+    uint32_t octants = 0;
+    size_t octant_size = 0;  // 0: octants not filled
+
+private:
+    std::array<int, 3> last_{};  // samples per axis of the block
+    // The last sample of half h along axis a.
+    size_t octantEnd(int a, size_t h) const {
+        return std::min<size_t>((h + 1) * (kBlockCells / 2), size_t(last_[size_t(a)] - 1));
+    }
+    std::array<size_t, 3> octantCount(const std::array<size_t, 3>& offset) const {
+        std::array<size_t, 3> c;
+        for (int a = 0; a < 3; ++a) {
+            if (offset[size_t(a)] % octant_size != 0) return {0, 0, 0};
+            c[size_t(a)] = octantEnd(a, offset[size_t(a)] / octant_size) - offset[size_t(a)];
+        }
+        return c;
+    }
+    static int octantIndex(const std::array<size_t, 3>& offset) {
+        constexpr size_t half = kBlockCells / 2;
+        return int(offset[0] / half + 2 * (offset[1] / half) + 4 * (offset[2] / half));
     }
 };
 
@@ -100,7 +159,7 @@ public:
             subdivide(b, o, size, first);
             return;
         }
-        const BoxMap m = boxMap(cam_, spacing_, first, count, kCoverageDilation);
+        const BoxMap m = boxMap(cam_, spacing_, first, count, kCoverageDilation, &reach);
         const bool drawable = in_front && m.projection.K > 0;
         if (size > 1 && !drawable) {
             subdivide(b, o, size, first);
@@ -122,7 +181,7 @@ private:
     // Whether the part of straddling block b with cells o + [0, count) can hold surface (the
     // camera's cell indices are the samples' in a whole volume).
     bool partStraddles(const std::array<size_t, 3>& b, const std::array<size_t, 3>& o, const std::array<size_t, 3>& count) {
-        if (!sides_.set || sides_.block != b) {
+        if (!sides_.set || sides_.block[0] != b[0] || sides_.block[1] != b[1] || sides_.block[2] != b[2]) {
             std::array<size_t, 3> first;
             std::array<int, 3> samples;
             for (int a = 0; a < 3; ++a) {
@@ -133,6 +192,7 @@ private:
             visitScalar(samples_->type, [&](auto tag) {
                 sides_.fill(samples_->as<typename decltype(tag)::type>(), samples_->dims, first, samples, grid_.iso);
             });
+            sides_.fillOctants(samples);
             sides_.set = true, sides_.block = b;
         }
         return sides_.straddle(o, count);
@@ -204,6 +264,11 @@ std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const View
     std::vector<std::vector<BlockVisit>> slab_blocks(slabs);
     std::vector<std::vector<PerspectiveVisit>> slab_visits(slabs);
     runTasks(slabs, threads, [&](size_t kz) {
+        const size_t expected = 2 * (straddling ? straddling->row_start[mb.blocks[1] * (order.at(2, kz, slabs) + 1)] -
+                                                      straddling->row_start[mb.blocks[1] * order.at(2, kz, slabs)]
+                                                : mb.blocks[0] * mb.blocks[1]);
+        slab_blocks[kz].reserve(expected);
+        slab_visits[kz].reserve(expected);
         BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, slab_blocks[kz], slab_visits[kz]);
         planSlab(planner, mb, straddling, order, order.at(2, kz, slabs));
     });
