@@ -107,46 +107,84 @@ std::array<double, 3> rayDirection(const PerspectiveCamera& cam, double x, doubl
     return dir;
 }
 
+namespace {
+
+// A box's centre c, r = c - eye, its half diagonal rho (and rho^2), and r's depth z and image-plane
+// components X, Y.
+struct BoxCentre {
+    Vec3 c, r;
+    double rho2 = 0, rho = 0, z = 0, X = 0, Y = 0;
+};
+BoxCentre boxCentre(const PerspectiveCamera& cam, const Vec3& lo, const Vec3& hi) {
+    BoxCentre b;
+    for (int k = 0; k < 3; ++k) {
+        b.c[size_t(k)] = 0.5 * (lo[size_t(k)] + hi[size_t(k)]);
+        b.r[size_t(k)] = b.c[size_t(k)] - cam.eye[size_t(k)];
+        b.rho2 += 0.25 * (hi[size_t(k)] - lo[size_t(k)]) * (hi[size_t(k)] - lo[size_t(k)]);
+    }
+    b.z = dot(b.r, cam.d), b.X = dot(b.r, cam.u), b.Y = dot(b.r, cam.v), b.rho = std::sqrt(b.rho2);
+    return b;
+}
+
+// The least and greatest depth (p - eye).d of the box's corners p. Per axis the corner's term
+// p_k d_k is chosen independently and rounded addition is monotonic, so the corner of the least
+// terms gives the least depth, to the bit, as a loop over the eight corners would.
+void depthRange(const PerspectiveCamera& cam, const Vec3& lo, const Vec3& hi, BoxReach& out) {
+    double t_lo[3], t_hi[3];
+    for (int k = 0; k < 3; ++k) {
+        const double a = lo[size_t(k)] * cam.d[size_t(k)], b = hi[size_t(k)] * cam.d[size_t(k)];
+        t_lo[k] = std::min(a, b), t_hi[k] = std::max(a, b);
+    }
+    const double eye_depth = dot(cam.eye, cam.d);
+    out.min_depth = t_lo[0] + t_lo[1] + t_lo[2] - eye_depth;
+    out.max_depth = t_hi[0] + t_hi[1] + t_hi[2] - eye_depth;
+}
+
+// The error bound of the tangent map over the box (blockAffine).
+double errorBound(const PerspectiveCamera& cam, const BoxCentre& b) {
+    if (!(b.z > b.rho) || !(b.z > 0)) return HUGE_VAL;
+    return b.rho2 * std::sqrt(std::max(b.X * b.X, b.Y * b.Y) + b.z * b.z) / (cam.s * b.z * b.z * (b.z - b.rho));
+}
+
+}  // namespace
+
+BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+    BoxReach reach;
+    depthRange(cam, lo, hi, reach);
+    reach.error_px = errorBound(cam, boxCentre(cam, lo, hi));
+    return reach;
+}
+
 // With r = c - eye, z = r.d, X = r.u: column = W/2 + X / (s z), whose gradient is
 // (u - (X / z) d) / (s z), likewise for rows with v. For p = c + delta the tangent map's error is
 // exactly delta.d (X delta.d - z delta.u) / (s z^2 (z + delta.d)), at most
 // rho^2 sqrt(X^2 + z^2) / (s z^2 (z - rho)) for |delta| <= rho < z (Cauchy-Schwarz).
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+    BoxReach reach;
+    depthRange(cam, lo, hi, reach);
+    return blockAffine(cam, lo, hi, reach);
+}
+
+AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                       const BoxReach& reach) {
     AffineView view;
-    Vec3 c, r;
-    double rho2 = 0;
-    for (int k = 0; k < 3; ++k) {
-        c[size_t(k)] = 0.5 * (lo[size_t(k)] + hi[size_t(k)]);
-        r[size_t(k)] = c[size_t(k)] - cam.eye[size_t(k)];
-        rho2 += 0.25 * (hi[size_t(k)] - lo[size_t(k)]) * (hi[size_t(k)] - lo[size_t(k)]);
-    }
-    view.min_depth = HUGE_VAL;
-    view.max_depth = -HUGE_VAL;
-    for (int i = 0; i < 8; ++i) {
-        const Vec3 p{(i & 1) ? hi[0] : lo[0], (i & 2) ? hi[1] : lo[1], (i & 4) ? hi[2] : lo[2]};
-        const double depth = dot(p, cam.d) - dot(cam.eye, cam.d);
-        view.min_depth = std::fmin(view.min_depth, depth);
-        view.max_depth = std::fmax(view.max_depth, depth);
-    }
-    const double z = dot(r, cam.d), X = dot(r, cam.u), Y = dot(r, cam.v), rho = std::sqrt(rho2);
-    const double len = norm(r);
+    const BoxCentre b = boxCentre(cam, lo, hi);
+    view.min_depth = reach.min_depth, view.max_depth = reach.max_depth;
+    const double len = norm(b.r);
     if (len > 0)
-        for (int k = 0; k < 3; ++k) view.dir[size_t(k)] = r[size_t(k)] / len;
-    if (!(z > rho) || !(z > 0)) {
-        view.error_px = HUGE_VAL;
-        return view;
-    }
+        for (int k = 0; k < 3; ++k) view.dir[size_t(k)] = b.r[size_t(k)] / len;
+    view.error_px = errorBound(cam, b);
+    if (!(view.error_px < HUGE_VAL)) return view;
     const Vec3* axis[2] = {&cam.u, &cam.v};
-    const double off[2] = {X, Y};
+    const double off[2] = {b.X, b.Y};
     for (int row = 0; row < 2; ++row) {
-        double at_c = 0.5 * (row == 0 ? cam.width : cam.height) + off[row] / (cam.s * z);
+        double at_c = 0.5 * (row == 0 ? cam.width : cam.height) + off[row] / (cam.s * b.z);
         for (int k = 0; k < 3; ++k) {
-            view.J[size_t(row)][size_t(k)] = ((*axis[row])[size_t(k)] - off[row] / z * cam.d[size_t(k)]) / (cam.s * z);
-            at_c -= view.J[size_t(row)][size_t(k)] * c[size_t(k)];
+            view.J[size_t(row)][size_t(k)] = ((*axis[row])[size_t(k)] - off[row] / b.z * cam.d[size_t(k)]) / (cam.s * b.z);
+            at_c -= view.J[size_t(row)][size_t(k)] * b.c[size_t(k)];
         }
         view.at_origin[size_t(row)] = at_c;
     }
-    view.error_px = rho2 * std::sqrt(std::fmax(X * X, Y * Y) + z * z) / (cam.s * z * z * (z - rho));
     return view;
 }
 
@@ -155,14 +193,17 @@ CellProjection affineCellProjection(const AffineView& view, const std::array<dou
     cp.n = kMarkerSteps;
     for (int a = 0; a < 3; ++a)
         cp.step[size_t(a)] = {view.J[0][size_t(a)] * spacing[size_t(a)], view.J[1][size_t(a)] * spacing[size_t(a)]};
-    double umin = HUGE_VAL, vmin = HUGE_VAL, umax = -HUGE_VAL, vmax = -HUGE_VAL;
-    for (int i = 0; i < 8; ++i) {
-        const int x = (i >> 2) & 1, y = (i >> 1) & 1, z = i & 1;
-        const double pu = x * cp.step[0][0] + y * cp.step[1][0] + z * cp.step[2][0];
-        const double pv = x * cp.step[0][1] + y * cp.step[1][1] + z * cp.step[2][1];
-        umin = std::min(umin, pu), umax = std::max(umax, pu);
-        vmin = std::min(vmin, pv), vmax = std::max(vmax, pv);
-    }
+    // The extremes of the cell's eight corners x step[0] + y step[1] + z step[2], x, y, z in
+    // {0, 1}: per axis the lesser (greater) of 0 and the step, summed in the same order, which by
+    // the monotonicity of rounded addition is the least (greatest) corner's value.
+    double lo[2][3], hi[2][3];
+    for (int c = 0; c < 2; ++c)
+        for (int a = 0; a < 3; ++a) {
+            const double step = cp.step[size_t(a)][size_t(c)];
+            lo[c][a] = std::min(0.0, step), hi[c][a] = std::max(0.0, step);
+        }
+    const double umin = lo[0][0] + lo[0][1] + lo[0][2], umax = hi[0][0] + hi[0][1] + hi[0][2];
+    const double vmin = lo[1][0] + lo[1][1] + lo[1][2], vmax = hi[1][0] + hi[1][1] + hi[1][2];
     cp.vertex0 = {margin - umin, margin - vmin};
     cp.marker0 = {view.at_origin[0] + umin - margin, view.at_origin[1] + vmin - margin};
     const double extent = std::max(umax - umin, vmax - vmin) + 2 * margin;
@@ -195,24 +236,40 @@ std::array<std::array<double, 3>, 2> affinePixelAxes(const AffineView& view) {
 }
 
 BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const std::array<size_t, 3>& first,
-              const std::array<size_t, 3>& count, double dilation) {
+              const std::array<size_t, 3>& count, double dilation, const BoxReach* reach) {
     Vec3 lo, hi;
     for (int a = 0; a < 3; ++a) {
         lo[size_t(a)] = double(first[size_t(a)]) * spacing[size_t(a)];
         hi[size_t(a)] = double(first[size_t(a)] + count[size_t(a)]) * spacing[size_t(a)];
     }
     BoxMap m;
-    m.affine = blockAffine(cam, lo, hi);
+    m.affine = reach ? blockAffine(cam, lo, hi, *reach) : blockAffine(cam, lo, hi);
     if (!(m.affine.error_px < HUGE_VAL)) {
         m.projection.K = 0;
         return m;
     }
     double cell_px = 0;  // the longest cell edge's length in pixels
     for (int a = 0; a < 3; ++a)
-        cell_px = std::fmax(cell_px, std::hypot(m.affine.J[0][size_t(a)], m.affine.J[1][size_t(a)]) * spacing[size_t(a)]);
+        cell_px = std::max(cell_px, std::sqrt(m.affine.J[0][size_t(a)] * m.affine.J[0][size_t(a)] +
+                                              m.affine.J[1][size_t(a)] * m.affine.J[1][size_t(a)]) * spacing[size_t(a)]);
     m.dilation = dilation + std::fmin(0.25, 2 * m.affine.error_px / cell_px);
     m.projection = affineCellProjection(m.affine, spacing, affineFootprintMargin(m.affine, spacing, m.dilation));
     return m;
+}
+
+BoxDrawMap drawMap(const BoxMap& m) {
+    BoxDrawMap d;
+    d.J = m.affine.J, d.dir = m.affine.dir;
+    d.marker0 = m.projection.marker0, d.vertex0 = m.projection.vertex0;
+    d.dilation = m.dilation, d.K = m.projection.K;
+    return d;
+}
+
+void drawProjection(const BoxDrawMap& m, const std::array<double, 3>& spacing, CellProjection& P) {
+    P.n = kMarkerSteps;
+    P.K = m.K;
+    P.marker0 = m.marker0, P.vertex0 = m.vertex0;
+    for (int a = 0; a < 3; ++a) P.step[size_t(a)] = {m.J[0][size_t(a)] * spacing[size_t(a)], m.J[1][size_t(a)] * spacing[size_t(a)]};
 }
 
 SplitOrder splitOrder(const PerspectiveCamera& cam, const std::array<double, 3>& spacing,
