@@ -110,6 +110,28 @@ public:
         __builtin_prefetch(&line[lo]);
         return &line[lo];
     }
+    // locate() in two steps, for a block's cells at once: directoryOf(v) installs and claims the
+    // tuple's page and starts loading the directory word that names its line; slotAt(word, v)
+    // then is locate(v). The directories of a scene's pages take megabytes when its tuples are
+    // many (a noisy CT: thousands of pages), and that word is a cache miss locate() waits for
+    // before it can prefetch the slot; all words of a block requested first, the misses overlap.
+    using DirectoryWord = std::atomic<Slot*>;
+    [[gnu::always_inline]] DirectoryWord* directoryOf(const uint8_t v[8]) {
+        const uint32_t hi = index4(v);
+        Line* page = pages_[hi].load(std::memory_order_acquire);
+        if (page == nullptr) page = installPage(hi);
+        if (page_epoch_[hi].load(std::memory_order_relaxed) != use_epoch_) claimPage(hi);
+        DirectoryWord* word = &page[index2(v + 4)];
+        __builtin_prefetch(word);
+        return word;
+    }
+    [[gnu::always_inline]] Slot* slotAt(DirectoryWord* word, const uint8_t v[8]) {
+        Slot* line = word->load(std::memory_order_acquire);
+        if (line == nullptr) line = installLine(word, 0);  // word is its page's entry mid: page + mid
+        const uint32_t lo = index2(v + 6);
+        __builtin_prefetch(&line[lo]);
+        return &line[lo];
+    }
     // entry() for a slot from locate(v).
     template <class Geometry>
     uint32_t entryAt(Slot* slot, const uint8_t v[8], float* alpha, Geometry&& geometry, bool* computed_now) {

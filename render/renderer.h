@@ -30,6 +30,7 @@ struct StraddlingBlocks;  // render/schedule.h
 struct SurfaceCells;      // render/surface_cells.h
 struct PixelEvent;        // render/partial_image.h
 struct LayerCaches;       // render/plan/render_frame.cpp
+struct ViewPlan;          // render/plan/frame_plan.h
 
 // How fragments combine into pixels.
 enum class CompositeMode : uint8_t {
@@ -183,6 +184,9 @@ private:
     // samples, kept as the single surface's above are, by ascending isovalue. shared_ptr: the
     // type is complete only where the layers are drawn.
     std::vector<std::shared_ptr<LayerCaches>> layer_caches_;
+    // The last single-surface frame's view plan: its projection table serves the next frame of the
+    // same camera (planView). shared_ptr: the type is complete only where frames are planned.
+    std::shared_ptr<ViewPlan> last_view_;
 };
 
 }  // namespace isoplane

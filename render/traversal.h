@@ -117,8 +117,11 @@ struct Traversal {
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;
     bool audit_occlusion = false;  // count cells_changing (RenderOptions::audit_occlusion)
-    // The intensity entries start stale (a new view or table): look each block's stale tuples up
-    // in one batch. Off when the last image's entries were kept, where few are stale.
+    // Look each block's stale tuples up in one batch, so that their table reads' cache misses
+    // overlap. Also when the last image's entries were kept: a new isovalue of the same view meets
+    // new tuples in every block (the stent CT: four in ten of a frame's surface cells), and each one
+    // looked up alone waits for two misses in turn; a block without any costs a load per cell. Off
+    // for the kept surface cells, whose entries are all computed before the bands.
     bool batch_stale_entries = true;
     // With occlusion: one byte per pixel, 1 once the pixel is finished (alpha = 1), rows of
     // finished_stride bytes (>= width + 16, so a 16-byte read from any column stays in its row).

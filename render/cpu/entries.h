@@ -67,8 +67,8 @@ public:
     bool backSide() const { return box_back_; }
 
     // The stale entries among a block's count cells of work, looked up together before they are
-    // drawn. Skipped when the last image's entries were kept (Traversal::batch_stale_entries),
-    // where few are stale, and in a perspective frame, whose entries are each box's own.
+    // drawn. Skipped for the kept surface cells (Traversal::batch_stale_entries), whose entries
+    // are computed before the bands, and in a perspective frame, whose entries are each box's own.
     void refreshStaleEntries(const CellWork* work, int count) {
         if (!t_.batch_stale_entries || block_) return;
         computeStaleEntries(

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include "render/cpu/cell_source.h"
 
@@ -102,9 +103,26 @@ void forEachSurfaceTuple(const Traversal& t, F&& f) {
 template <class T, bool kCellQuant, class Op>
 class VolumeScanSource {
 public:
-    explicit VolumeScanSource(const BandContext& ctx) : t_(ctx.t), P_(ctx.P) {}
+    explicit VolumeScanSource(const BandContext& ctx)
+        : t_(ctx.t), P_(ctx.P), data_(static_cast<const T*>(ctx.t.data)), band_lo_(ctx.band_lo), band_hi_(ctx.band_hi) {}
 
-    void advance(size_t) {}
+    // Starts loading the sample rows of the block visited after `visit`, when it meets the band's
+    // rows. A block's (ny + 1) (nz + 1) rows lie a volume row apart, each a cache miss the
+    // hardware prefetchers do not foresee, which blockAbove would otherwise wait for one after
+    // another (80 % of its time on the stent CT). Hints only: the images do not depend on them.
+    void advance(size_t visit) {
+        if (visit + 1 >= t_.blocks.size()) return;
+        const BlockVisit& b = t_.blocks[visit + 1];
+        if (b.row0 > band_hi_ - 1 || b.row1 < band_lo_) return;
+        const BlockScan<T> s = makeGridScan(t_, data_, b);
+        // A row's first sample only: a row of 8- or 16-bit samples crosses into a second cache
+        // line in one block of eight or four.
+        const T* plane = data_ + s.x0 + s.X * (s.y0 + s.Y * s.z0);
+        for (int lz = 0; lz <= s.nz; ++lz, plane += s.XY) {
+            const T* row = plane;
+            for (int ly = 0; ly <= s.ny; ++ly, row += s.X) __builtin_prefetch(row);
+        }
+    }
     bool blockFacesAway() const { return false; }
 
     // The block's surface cells in traversal order, minus those the finished-pixel map proves
@@ -125,6 +143,9 @@ public:
         });
         counts.surface_cells += block.surface_cells;
         counts.cells_occluded += block.cells_occluded;
+        if (!t_.perspective) locateSlots(s, count);
+        else
+            for (int k = 0; k < count; ++k) s.work[k].slot = nullptr;
         return count;
     }
 
@@ -166,7 +187,6 @@ private:
     template <bool kPlain>
     [[gnu::always_inline]] int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                            size_t z, uint32_t mask, bool forward, int count, ScanCounts& counts) {
-        const bool locate = kPlain || t_.perspective == nullptr;  // perspective entries are the box's own
         while (mask) {
             const int i = takeNextCell(mask, forward);
             CellWork& w = s.work[count];
@@ -181,9 +201,19 @@ private:
             if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);
             quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
-            w.slot = locate ? s.intensity->locate(w.q) : nullptr;
+            if (kPlain || !t_.perspective) words_[size_t(count - 1)] = s.intensity->directoryOf(w.q);  // locateSlots
         }
         return count;
+    }
+
+    // The intensity slots of the block's count cells of work, located in two passes (the cell
+    // loop asked for each directory word, this one reads them) so that the words' cache misses
+    // overlap instead of each cell waiting for its own (a noisy 16-bit CT meets another page
+    // directory in most cells). A perspective frame's entries are each box's own, with no slot.
+    void locateSlots(const BlockScan<T>& s, int count) {
+        IntensityTable& intensity = *s.intensity;
+        IntensityTable::DirectoryWord* const* const words = words_.data();
+        for (int k = 0; k < count; ++k) s.work[k].slot = intensity.slotAt(words[k], s.work[k].q);
     }
 
     // Where the block's cells lie against the kept region (t_.cut).
@@ -201,6 +231,9 @@ private:
 
     const Traversal& t_;
     const CellProjection& P_;
+    const T* const data_;
+    const int band_lo_, band_hi_;
+    std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
     bool cut_block_ = false;  // the block being gathered is crossed by the kept region's boundary
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "render/schedule.h"
@@ -17,6 +18,24 @@ int uint8Threshold(double iso) {
     if (iso < 0) return -1;
     if (iso >= 255) return 255;
     return int(std::floor(iso));
+}
+
+// Whether two doubles are the same bits (so -0 differs from 0, and a NaN matches itself).
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+template <size_t N>
+bool sameBits(const std::array<double, N>& a, const std::array<double, N>& b) {
+    return std::memcmp(a.data(), b.data(), sizeof(double) * N) == 0;
+}
+
+// Whether a plan made for camera `made_for` serves cam: what buildCellProjection and
+// makeCoverageView read is the camera, the spacing and whether fragments are polygons.
+bool sameProjection(const ViewPlan& made_for, const Camera& cam, const std::array<double, 3>& spacing, bool coverage) {
+    const Camera& c = made_for.camera;
+    return !made_for.perspective && made_for.coverage() == coverage && sameBits(made_for.spacing, spacing) &&
+           sameBits(c.d, cam.d) && sameBits(c.u, cam.u) && sameBits(c.v, cam.v) && sameBits(c.origin_u, cam.origin_u) &&
+           sameBits(c.origin_v, cam.origin_v) && sameBits(c.pixel_size, cam.pixel_size) && c.width == cam.width &&
+           c.height == cam.height;
 }
 
 }  // namespace
@@ -71,16 +90,22 @@ QuantizationPlan planQuantization(ScalarType volume_type, const RenderOptions& s
 }
 
 ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
-                  const std::array<double, 3>& spacing) {
+                  const std::array<double, 3>& spacing, const ViewPlan* previous) {
     if (opt.view.perspective) return planPerspectiveView(opt, full_dims, spacing);
     ViewPlan v;
     v.camera = makeCamera(opt.view, full_dims, spacing);
     v.composite = opt.composite;
     v.normals = opt.normals;
+    v.spacing = spacing;
     const Camera& cam = v.camera;
-    const double margin = v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0;
-    v.projection = buildCellProjection(cam, spacing, kMarkerSteps, margin);
-    if (v.coverage()) v.coverage_view = makeCoverageView(cam, spacing, v.projection);
+    if (previous && sameProjection(*previous, cam, spacing, v.coverage())) {
+        v.projection = previous->projection;
+        v.coverage_view = previous->coverage_view;
+    } else {
+        const double margin = v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0;
+        v.projection = buildCellProjection(cam, spacing, kMarkerSteps, margin);
+        if (v.coverage()) v.coverage_view = makeCoverageView(cam, spacing, v.projection);
+    }
     const std::array<double, 3> far{double(full_dims[0]) * spacing[0], double(full_dims[1]) * spacing[1],
                                     double(full_dims[2]) * spacing[2]};
     v.d = viewDirection(cam, {0, 0, 0}, far);
@@ -197,7 +222,7 @@ FramePlan planFrame(const FrameInputs& in) {
     FramePlan p;
     p.grid = planGrid(volume, mb, in.part, in.iso, info);
     p.quantization = planQuantization(volume.type, *in.stored, info, mb.data_min, mb.data_max, in.iso);
-    p.view = planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing);
+    p.view = planView(*in.options, in.part ? in.part->full_dims : volume.dims, volume.spacing, in.previous_view);
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
     if (p.view.perspective) {

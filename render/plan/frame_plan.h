@@ -77,6 +77,7 @@ struct ViewPlan {
     // single d is the orthographic camera's (render/camera/camera.h, point 4).
     std::array<double, 3> d{};
     std::array<double, 3> inv_spacing{};  // 1 / S per axis
+    std::array<double, 3> spacing{};      // S, what projection and coverage_view were made for
     double area_factor = 1;               // Sx Sy Sz / pixel_size^2: table area -> pixels
     bool occlusion = true;                // skip and occlusion
     bool audit_occlusion = false;
@@ -89,8 +90,12 @@ struct ViewPlan {
 };
 // full_dims: the whole volume's dims (a part is drawn with the whole volume's camera). Throws
 // isoplane::Error for a bad view (makeCamera) or a footprint over 16 x 16 pixels.
+// previous: an earlier frame's orthographic plan (or nullptr); when this frame's camera, spacing
+// and fragment kind are bit for bit the ones it was made for, its cell projection and coverage view
+// are taken instead of built again (a sweep of isovalues keeps its view: the projection table was
+// a few million instructions of every new isovalue's frame). The plan is the same either way.
 ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
-                  const std::array<double, 3>& spacing);
+                  const std::array<double, 3>& spacing, const ViewPlan* previous = nullptr);
 
 // planView for a perspective view (opt.view.perspective). Throws isoplane::Error for a bad camera
 // (makePerspectiveCamera) and for what a perspective frame does not draw: 'add' compositing.
@@ -190,6 +195,7 @@ struct FrameInputs {
     const StraddlingBlocks* straddling = nullptr;  // with skip: findStraddling(*blocks, iso)
     int threads = 1;                         // > 0
     size_t image_capacity = 0;               // floats the caller's image buffer holds
+    const ViewPlan* previous_view = nullptr; // the last frame's view plan, for planView's reuse
 };
 // Throws isoplane::Error for what the parts above reject, in that order.
 FramePlan planFrame(const FrameInputs& in);

@@ -151,7 +151,7 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
         t.refine = rf.refine, t.entry_errors = rf.entry_errors, t.entry_error_stride = rf.entry_error_stride;
     }
     t.table = r.table, t.intensity = r.intensity, t.normal_shading = r.normal_shading;
-    t.batch_stale_entries = !r.intensity_reused;
+    t.batch_stale_entries = true;
     t.blocks = std::move(plan.blocks);
     t.perspective = v.perspective ? &plan.perspective : nullptr;
     t.entries_touched = r.entries_touched;
@@ -437,6 +437,14 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     if (stats_out) *stats_out = st;
 }
 
+// planFrame with the last frame's view plan lent to planView; this frame's plan then replaces it.
+FramePlan planKeepingView(FrameInputs in, std::shared_ptr<ViewPlan>& last_view) {
+    in.previous_view = last_view.get();
+    FramePlan plan = planFrame(in);
+    if (!plan.view.perspective) last_view = std::make_shared<ViewPlan>(plan.view);
+    return plan;
+}
+
 }  // namespace
 
 void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out,
@@ -477,7 +485,7 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     in.options = &opt, in.stored = &stored, in.iso = iso, in.threads = threads;
     in.straddling = opt.skip ? straddling_.get() : nullptr;
     in.image_capacity = image.rgba.capacity();
-    FramePlan plan = planFrame(in);  // not const: fillTraversal moves its block list
+    FramePlan plan = planKeepingView(in, last_view_);  // not const: fillTraversal moves its block list
     const double plan_s = secondsSince(t0);
 
     // The caches and buffers the plan asks for, then the kernel's input from both.

@@ -6,7 +6,9 @@
 // of options that mix what the kept state depends on.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -187,4 +189,47 @@ TEST_CASE("reused renderer: random option sequences match fresh renders") {
     INFO("engine\n" << describe(steps, result.differing));
     CHECK(result.differing.empty());
     CHECK(result.intensity_reused + result.cells_reused > 0);
+}
+
+namespace {
+
+// A noisy 16-bit volume (a ball plus hash noise), whose cells quantized one by one meet new tuples
+// at every isovalue, as a CT's do.
+Volume noisyInt16Ball(size_t n) {
+    auto samples = std::make_shared<std::vector<int16_t>>(n * n * n);
+    const double c = 0.5 * double(n - 1);
+    for (size_t z = 0; z < n; ++z)
+        for (size_t y = 0; y < n; ++y)
+            for (size_t x = 0; x < n; ++x) {
+                const double r = std::sqrt((x - c) * (x - c) + (y - c) * (y - c) + (z - c) * (z - c));
+                const uint32_t h = uint32_t((x * 73856093u) ^ (y * 19349663u) ^ (z * 83492791u)) % 97u;
+                (*samples)[x + n * (y + n * z)] = int16_t(1000.0 - 40.0 * r + double(h));
+            }
+    Volume v;
+    v.dims = {n, n, n};
+    v.type = ScalarType::Int16;
+    v.data = samples->data();
+    v.owner = samples;
+    v.source = "noisy int16 ball";
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("reused renderer: an isovalue sweep of a noisy 16-bit volume matches fresh renders") {
+    const Volume ball = noisyInt16Ball(40);
+    for (const bool paper : {false, true}) {
+        std::vector<Step> steps;
+        for (double iso : {500.0, 560.0, 620.0, 700.0, 560.0}) {
+            Step s;
+            s.opt = baseOptions(iso, 30, 20);
+            if (paper) s.opt.composite = CompositeMode::Add, s.opt.normals = NormalSource::Table;
+            steps.push_back(s);
+        }
+        steps.back().opt.threads = 1;
+        const SequenceResult result = runSequence(ball, steps);
+        INFO((paper ? "paper\n" : "default\n") << describe(steps, result.differing));
+        CHECK(result.differing.empty());
+        CHECK(result.intensity_reused == 4);  // the entries of the view are kept from isovalue to isovalue
+    }
 }

@@ -244,3 +244,34 @@ TEST_CASE("a part of a volume plans the whole volume's camera, grid position and
         CHECK(match->row1 == v.row1);
     }
 }
+
+TEST_CASE("a previous view plan lends its projection table only to the same camera, spacing and fragments") {
+    const Table& table = testTable(8);
+    Frame f(makeSphereVolume(48), table, viewAt(30, 20, CompositeMode::Coverage), 2);
+    const FramePlan fresh = planFrame(f.in);
+    // Another isovalue of the same view, planned with the first frame's view: the same plan.
+    f.in.previous_view = &fresh.view;
+    requireEqualPlans(planFrame(f.in), fresh);
+    // A marked copy shows which plans took the previous table and which built their own.
+    ViewPlan marked = fresh.view;
+    marked.projection.fraction[0] = -1.0f;
+    marked.coverage_view.fixed_scale = -1;
+    auto lent = [&](const RenderOptions& opt, const std::array<double, 3>& spacing) {
+        const ViewPlan v = planView(opt, f.volume.dims, spacing, &marked);
+        return v.projection.fraction[0] == -1.0f;
+    };
+    CHECK(lent(f.opt, f.volume.spacing));
+    CHECK(planView(f.opt, f.volume.dims, f.volume.spacing, &marked).coverage_view.fixed_scale == -1);
+    CHECK_FALSE(lent(viewAt(31, 20, CompositeMode::Coverage), f.volume.spacing));
+    CHECK_FALSE(lent(viewAt(30, 20, CompositeMode::Add), f.volume.spacing));
+    CHECK_FALSE(lent(f.opt, {1.0, 1.0, 1.5}));
+    RenderOptions scaled = f.opt;
+    scaled.view.scale = 0.75;
+    CHECK_FALSE(lent(scaled, f.volume.spacing));
+    // 'add' plans lend to 'add' plans (no coverage view), and the result matches a fresh one.
+    const RenderOptions add = viewAt(30, 20, CompositeMode::Add);
+    const ViewPlan add_fresh = planView(add, f.volume.dims, f.volume.spacing);
+    const ViewPlan add_lent = planView(add, f.volume.dims, f.volume.spacing, &add_fresh);
+    CHECK(add_lent.projection.fraction == add_fresh.projection.fraction);
+    CHECK(add_lent.projection.cover == add_fresh.projection.cover);
+}
