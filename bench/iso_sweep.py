@@ -6,7 +6,7 @@ mesh (VTK Flying Edges) and renders it for the first time. One JSON line per (vo
 isovalue), then one summary line per volume and pipeline with the medians and their ratio.
 
     /usr/bin/python3 bench/iso_sweep.py [--build build] [--threads 2] [--rounds 3] [--steps 9]
-        [--volume SPEC:LO:HI ...] [--no-vtk]
+        [--volume SPEC:LO:HI ...] [--no-vtk] [--compare BIN_DIR ...]
 
 isoplane: one `isoplane.Renderer` per volume (min-max blocks and tables kept, as the viewer keeps
 them); each isovalue rendered once as a new isovalue (a first image: surface scan, entries,
@@ -15,6 +15,14 @@ alternated rounds; per isovalue also the medians of the renderer's setup_s, trav
 traverse_cpu_s and render_s (its stats). The peer: bench/vtk_peer.py under xvfb-run, extract_s + first_render_s per
 isovalue, the same views, pixel grid and threads. Isovalues: --steps values evenly inside
 (LO, HI), the same for both.
+
+--compare BIN_DIR (repeatable; e.g. an older build's bin/ beside build/bin) measures builds
+against each other instead of the Python module: per round, volume and pipeline, each build's
+isorender draws one sequence (a warm-up isovalue, then every isovalue once, each new to its
+renderer, the view kept), the builds in alternated order; per isovalue the medians of each build's
+render_s and traverse_cpu_s (its --stats), then one "iso_sweep_compare" line per volume, pipeline
+and build with the medians over the isovalues, the ratio of the first build's time to each
+build's, and VTK's per isovalue against each build when the peer runs.
 """
 import argparse
 import json
@@ -91,6 +99,58 @@ def measure_vtk(spec, isos, threads):
     return {r["iso"]: r for r in map(json.loads, out.split("\n")[:-1])}, None
 
 
+def measure_builds(bins, spec, isos, threads, rounds):
+    """{(pipeline, bin): {iso: {"render_s": [...], "traverse_cpu_s": [...]}}} from isorender sequences."""
+    warm = isos[0] + 0.25 * (isos[1] - isos[0])  # the blocks and tables, as the module's first render
+    out = {(name, b): {iso: {"render_s": [], "traverse_cpu_s": []} for iso in isos} for name in PIPELINES for b in bins}
+    with tempfile.TemporaryDirectory() as tmp:
+        for rnd in range(rounds):
+            for name in (PIPELINES if rnd % 2 == 0 else list(reversed(list(PIPELINES)))):
+                for b in (bins if rnd % 2 == 0 else list(reversed(bins))):
+                    cmd = [os.path.join(b, "isorender"), spec, "--iso", ",".join(repr(v) for v in [warm] + isos),
+                           "--view", "30,20", "--threads", str(threads), "--stats", "--quiet",
+                           "-o", os.path.join(tmp, "f-%d.png")] + (["--paper"] if name == "paper" else [])
+                    lines = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.split("\n")
+                    frames = [json.loads(l) for l in lines if l.startswith("{") and '"frame"' in l]
+                    for f in frames[1:]:
+                        for k in ("render_s", "traverse_cpu_s"):
+                            out[(name, b)][isos[f["iso_index"] - 1]][k].append(f[k])
+    return out
+
+
+def compare_builds(a, spec, isos):
+    runs = measure_builds(a.compare, spec, isos, a.threads, a.rounds)
+    vtk, skipped = (None, "--no-vtk") if a.no_vtk else measure_vtk(spec, isos, a.threads)
+    peer = {}
+    if vtk:
+        for iso in isos:
+            v = vtk[min(vtk, key=lambda k: abs(k - iso))]
+            peer[iso] = v["extract_s"] + v["first_render_s"]
+    med = statistics.median
+    for name in PIPELINES:
+        first = None
+        for b in a.compare:
+            per_iso = {iso: {k: med(x) for k, x in r.items()} for iso, r in runs[(name, b)].items()}
+            for iso, r in per_iso.items():
+                emit(dict(bench="iso_sweep", volume=spec, pipeline=name, build=b, iso=iso, threads=a.threads,
+                          **r, **({"vtk_s": peer[iso]} if peer else {})))
+            row = dict(bench="iso_sweep_compare", volume=spec, pipeline=name, build=b, rounds=a.rounds,
+                       threads=a.threads, isovalues=len(isos),
+                       render_median_s=med(r["render_s"] for r in per_iso.values()),
+                       traverse_cpu_median_s=med(r["traverse_cpu_s"] for r in per_iso.values()))
+            if first is None:
+                first = per_iso
+            else:
+                row["first_over_this"] = med(first[i]["render_s"] / per_iso[i]["render_s"] for i in isos)
+                row["first_over_this_cpu"] = med(first[i]["traverse_cpu_s"] / per_iso[i]["traverse_cpu_s"] for i in isos)
+            if peer:
+                row["vtk_median_s"] = med(peer.values())
+                row["vs_vtk"] = med(peer[i] / per_iso[i]["render_s"] for i in isos)
+            else:
+                row["vtk_skipped"] = skipped
+            emit(row)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--build", default=os.path.join(HERE, "..", "build"))
@@ -99,10 +159,15 @@ def main():
     ap.add_argument("--steps", type=int, default=9)
     ap.add_argument("--volume", action="append", help="SPEC:LO:HI (repeatable)")
     ap.add_argument("--no-vtk", action="store_true")
+    ap.add_argument("--compare", action="append", metavar="BIN_DIR",
+                    help="a build's bin/ (repeatable): isorender sequences of each, alternated")
     a = ap.parse_args()
     for spec_range in a.volume or DEFAULT_VOLUMES:
         spec, lo, hi = split_volume(spec_range)
         isos = isovalues(lo, hi, a.steps)
+        if a.compare:
+            compare_builds(a, spec, isos)
+            continue
         load_s, times, phases = measure_isoplane(os.path.abspath(a.build), spec, isos, a.threads, a.rounds)
         vtk, skipped = (None, "--no-vtk") if a.no_vtk else measure_vtk(spec, isos, a.threads)
         peer = {}
