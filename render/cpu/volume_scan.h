@@ -111,6 +111,9 @@ public:
     // hardware prefetchers do not foresee, which blockAbove would otherwise wait for one after
     // another (80 % of its time on the stent CT). Hints only: the images do not depend on them.
     void advance(size_t visit) {
+        // A visible effect: GCC counts a prefetch as none, finds this function pure and drops
+        // its calls (the loop below vanished from the band loop without it).
+        asm volatile("");
         if (visit + 1 >= t_.blocks.size()) return;
         const BlockVisit& b = t_.blocks[visit + 1];
         if (b.row0 > band_hi_ - 1 || b.row1 < band_lo_) return;
