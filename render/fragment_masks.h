@@ -6,21 +6,48 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "render/coverage.h"
 #include "common/simd.h"
+#include "render/simd_lanes.h"
 
 namespace isoplane {
 ISOPLANE_SIMD_KERNELS_BEGIN
 namespace fragment_masks_detail {
 
-// Lanes whose three 16-bit slab values all lie in 0 ..= width, as all-ones lanes. Read as
-// unsigned, a negative value wraps above any width, so the three tests are one on their unsigned
-// maximum: four instructions a register instead of eight.
-inline simd::i16x8 inSlabs(simd::i16x8 x, simd::i16x8 y, simd::i16x8 z, simd::i16x8 width) {
-    const simd::i16x8 v = simd::maxUnsigned(simd::maxUnsigned(x, y), z);
-    return simd::equal(simd::minUnsigned(v, width), v);
+// The slab test on biased values. A sub-sample is inside when each of its three slab values lies
+// in 0 ..= width read as unsigned, that is when their unsigned maximum does. Biased by 2^15
+// (v + 0x8000 modulo 2^16), unsigned order becomes signed order, so the lanes outside are those
+// whose signed maximum of the three biased values exceeds width - 2^15 (outside_above): two
+// maxima and one compare a register, with no copy kept for the compare.
+inline simd::i16x8 outsideSlabs(simd::i16x8 x, simd::i16x8 y, simd::i16x8 z, simd::i16x8 outside_above) {
+    return simd::greaterSigned(simd::maxSigned(simd::maxSigned(x, y), z), outside_above);
+}
+
+// The 16-bit coefficients of a shape as two loads: [g0 g1 g2 h0 h1 h2 . .] (per pixel) and
+// [g8_0 g8_1 g8_2 h8_0 h8_1 h8_2 width .] (per eighth of a pixel, and the slab width).
+static_assert(offsetof(FragmentShape, slab_h) == offsetof(FragmentShape, slab_g) + 6 &&
+                  offsetof(FragmentShape, slab_h8) == offsetof(FragmentShape, slab_g8) + 6 &&
+                  offsetof(FragmentShape, slab_width) == offsetof(FragmentShape, slab_g8) + 12 &&
+                  offsetof(FragmentShape, slab_g8) + 16 <= sizeof(FragmentShape),
+              "the shape's slab coefficients in the order the kernel loads them");
+
+// Slab k's lane vectors: its sub-samples' biased values at the rectangle's first pixel (rows 0-1
+// in lo, 2-3 in hi: sub-sample (i, j) at ((2i + 1) / 8, (2j + 1) / 8) of the pixel, lane i + 4 j)
+// and its steps per pixel column and row.
+template <int k>
+[[gnu::always_inline]] inline void slabLanes(simd::i16x8 start, simd::i16x8 per_pixel, simd::i16x8 per_eighth,
+                                             simd::i16x8& lo, simd::i16x8& hi, simd::i16x8& dcol, simd::i16x8& drow) {
+    using simd::broadcastLane;
+    using simd::i16x8;
+    const i16x8 odd_i(1, 3, 5, 7, 1, 3, 5, 7), odd_j0(1, 1, 1, 1, 3, 3, 3, 3);
+    const i16x8 down = broadcastLane<k + 3>(per_eighth);
+    lo = broadcastLane<k>(start) + broadcastLane<k>(per_eighth) * odd_i + down * odd_j0;
+    hi = lo + down * i16x8::splat(4);  // rows 2-3: odd_j0 + 4
+    dcol = broadcastLane<k>(per_pixel);
+    drow = broadcastLane<k + 3>(per_pixel);
 }
 
 }  // namespace fragment_masks_detail
@@ -32,11 +59,15 @@ inline simd::i16x8 inSlabs(simd::i16x8 x, simd::i16x8 y, simd::i16x8 z, simd::i1
 // last column, first row, last row} (written: the shape's bounding box within the footprint, empty
 // when first > last) that also lie in clip (the same form, footprint coordinates). The slab values
 // of a pixel are those of the rectangle's first pixel stepped by whole pixels in 16-bit wrapping
-// arithmetic, so clipping does not change any mask.
+// arithmetic, so clipping does not change any mask. Always inlined: the visitor's state stays in
+// registers, not behind the closure's references.
 template <class Visit>
-inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K, float fu, float fv,
-                             const int clip[4], int rect[4], Visit&& visit) {
-    using fragment_masks_detail::inSlabs;
+[[gnu::always_inline]] inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K,
+                                                    float fu, float fv, const int clip[4], int rect[4], Visit&& visit) {
+    using fragment_masks_detail::outsideSlabs;
+    using fragment_masks_detail::slabLanes;
+    using simd::f32x4;
+    using simd::i16x8;
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
     const float unit = 1.0f / 256.0f;
     const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
@@ -45,31 +76,29 @@ inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, f
     const int first_col = std::max(c0, clip[0]), last_col = std::min(c1, clip[1]);
     const int first_row = std::max(r0, clip[2]), last_row = std::min(r1, clip[3]);
     if (first_col > last_col || first_row > last_row) return;
-    const float Q = float(view.fixed_scale);
-    // Sub-sample (i, j) sits at ((2i + 1) / 8, (2j + 1) / 8) of its pixel: lanes i + 4 j of two
-    // registers, rows 0-1 and 2-3.
-    using simd::i16x8;
-    const i16x8 odd_i(1, 3, 5, 7, 1, 3, 5, 7);
-    const i16x8 odd_j0(1, 1, 1, 1, 3, 3, 3, 3), odd_j1(5, 5, 5, 5, 7, 7, 7, 7);
-    const i16x8 skip_cols = i16x8::splat(int16_t(first_col - c0)), skip_rows = i16x8::splat(int16_t(first_row - r0));
+    // The three slabs' bases at the box's first pixel, one float lane each:
+    // (e_k rho + eps) Q + g_k (c0 - ou) + h_k (r0 - ov), rounded to the nearest fixed-point unit.
+    const unsigned char* const bytes = reinterpret_cast<const unsigned char*>(&s);
+    const i16x8 per_pixel = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g));
+    const i16x8 per_eighth = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g8));
+    const i16x8 per_row = simd::shiftLanesDown<3>(per_pixel);
+    const f32x4 e(float(view.e[0]), float(view.e[1]), float(view.e[2]), 0.0f);
+    const f32x4 base = (e * f32x4::splat(rho) + f32x4::splat(s.slab_eps)) * f32x4::splat(float(view.fixed_scale)) +
+                       simd::lowLanesToFloat(per_pixel) * f32x4::splat(float(c0) - ou) +
+                       simd::lowLanesToFloat(per_row) * f32x4::splat(float(r0) - ov);
+    // At the first pixel visited, biased by 2^15 (outsideSlabs).
+    const i16x8 start = simd::roundToInt16Low(base) + per_pixel * i16x8::splat(int16_t(first_col - c0)) +
+                        per_row * i16x8::splat(int16_t(first_row - r0)) + i16x8::splat(int16_t(-32768));
     i16x8 lo[3], hi[3], dcol[3], drow[3];
-    for (int k = 0; k < 3; ++k) {
-        const float g = float(s.slab_g[k]), h = float(s.slab_h[k]);
-        const float base = (float(view.e[k]) * rho + s.slab_eps) * Q + g * (float(c0) - ou) + h * (float(r0) - ov);
-        const i16x8 b = i16x8::splat(int16_t(simd::roundToInt32(base)));  // nearest
-        dcol[k] = i16x8::splat(s.slab_g[k]);
-        drow[k] = i16x8::splat(s.slab_h[k]);
-        const i16x8 skipped = dcol[k] * skip_cols + drow[k] * skip_rows;
-        const i16x8 start = (b + skipped) + i16x8::splat(s.slab_g8[k]) * odd_i;
-        const i16x8 down = i16x8::splat(s.slab_h8[k]);
-        lo[k] = start + down * odd_j0;
-        hi[k] = start + down * odd_j1;
-    }
-    const i16x8 width = i16x8::splat(s.slab_width);
+    slabLanes<0>(start, per_pixel, per_eighth, lo[0], hi[0], dcol[0], drow[0]);
+    slabLanes<1>(start, per_pixel, per_eighth, lo[1], hi[1], dcol[1], drow[1]);
+    slabLanes<2>(start, per_pixel, per_eighth, lo[2], hi[2], dcol[2], drow[2]);
+    const i16x8 outside_above = simd::broadcastLane<6>(per_eighth) + i16x8::splat(int16_t(-32768));
     for (int row = first_row; row <= last_row; ++row) {
         i16x8 x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
         for (int col = first_col; col <= last_col; ++col) {
-            visit(row, col, simd::signMask(inSlabs(x0, y0, z0, width), inSlabs(x1, y1, z1, width)));
+            const uint32_t outside = simd::signMask(outsideSlabs(x0, y0, z0, outside_above), outsideSlabs(x1, y1, z1, outside_above));
+            visit(row, col, outside ^ kCoverageFull);
             x0 = x0 + dcol[0], x1 = x1 + dcol[0];
             y0 = y0 + dcol[1], y1 = y1 + dcol[1];
             z0 = z0 + dcol[2], z1 = z1 + dcol[2];

@@ -95,10 +95,10 @@ private:
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
             const FragmentCut cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
-            c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
+            c_.cells_changing += uniteFragment<true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
             return;
         }
-        c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
+        c_.cells_changing += uniteFragment<false>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along
@@ -122,9 +122,9 @@ private:
     // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
     // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
     // sub-sample follows no pattern a branch predictor learns, and about two in three of the
-    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). Returns
-    // whether a pixel changed.
-    template <class ColorOf>
+    // pixels tested gain none. With kCut, only the sub-samples *cut keeps (cutaway.h); without it
+    // cut is unused, and the mask loop has no test for it. Returns whether a pixel changed.
+    template <bool kCut, class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
                        float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
@@ -133,31 +133,35 @@ private:
         // finished-pixel map the finished bytes all go to one byte of the composite's own.
         uint16_t* const coverage = t_.coverage;
         const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
-        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
-        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
-        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
-        uint32_t pixel[kMaxFootprint * kMaxFootprint], fin_pixel[kMaxFootprint * kMaxFootprint];
-        uint32_t added[kMaxFootprint * kMaxFootprint];
+        // One word a tested pixel, its added sub-samples above its footprint row and column
+        // (4 bits each, K <= kMaxFootprint): one store a pixel in the branch-free pass, the
+        // image and finished-map positions worked out only for the pixels written.
+        static_assert(kMaxFootprint <= 16, "a footprint row and column fit in 4 bits each");
+        uint32_t listed[kMaxFootprint * kMaxFootprint];
         int n = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-            const int64_t p = first + rr * W + cc;
-            if (cut) m &= cut->mask(rr, cc);
-            const uint32_t add = m & ~uint32_t(coverage[p]);
-            pixel[n] = uint32_t(p), added[n] = add, fin_pixel[n] = uint32_t(fin_first + rr * fs + cc * fin_col);
+            if constexpr (kCut) m &= cut->mask(rr, cc);
+            const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
+            listed[n] = add << 8 | uint32_t(rr << 4 | cc);
             n += add != 0;
         });
         if (n == 0) return false;
         const uint32_t color = colorOf();
         const simd::f32x4 rgb1 = unpackColor(color);
         float* const pixels = pixels_;
+        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
+        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
+        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         for (int i = 0; i < n; ++i) {
-            const size_t p = pixel[i];
-            const uint32_t now = coverage[p] | added[i];
+            const uint32_t added = listed[i] >> 8;
+            const int64_t rr = (listed[i] >> 4) & 15, cc = listed[i] & 15;
+            const size_t p = size_t(first + rr * W + cc);
+            const uint32_t now = coverage[p] | added;
             coverage[p] = uint16_t(now);
-            if (log_) log_->push_back({uint32_t(p), color, added[i]});
+            if (log_) log_->push_back({uint32_t(p), color, added});
             // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-            CoverageOperator::composite(pixels + 4 * p, rgb1, added[i], now == kCoverageFull);
-            fin[fin_pixel[i]] |= uint8_t(now == kCoverageFull);
+            CoverageOperator::composite(pixels + 4 * p, rgb1, added, now == kCoverageFull);
+            fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
         }
         return true;
     }
@@ -176,7 +180,7 @@ private:
             SubcellFragment f;
             if (!subcellFragment(t_, sv, w.iso, &f)) continue;
             const std::array<float, 2> shift = subcellShift(cell_view, o[0], o[1], o[2]);
-            changed |= uniteFragment(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1],
+            changed |= uniteFragment<false>(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1],
                                      [&] { return subcellColor(t_, f); });
         }
         return changed;

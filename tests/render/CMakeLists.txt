@@ -93,3 +93,5 @@ isoplane_add_test(render_cutaway_test
 isoplane_add_test(render_renderer_perspective_test
   SOURCES renderer_perspective_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen isoplane_metrics)
+# The coverage kernels' lane operations beyond common/simd.h.
+isoplane_add_test(render_simd_lanes_test SOURCES simd_lanes_test.cpp LIBS isoplane_render)

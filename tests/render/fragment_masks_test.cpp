@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -189,4 +190,33 @@ TEST_CASE("each mask bit is the 16-bit slab test of its sub-sample", "[coverage]
         CHECK(bits > 20000);
         CHECK(covered > 1000);
     }
+}
+
+TEST_CASE("the biased slab test is the unsigned one: 0 <= x, y, z <= width read as unsigned", "[coverage]") {
+    using simd::i16x8;
+    std::mt19937 rng(23);
+    std::uniform_int_distribution<int> any(-32768, 32767);
+    const int edges[] = {-32768, -32767, -1, 0, 1, 2, 32766, 32767};
+    auto pick = [&](int trial) { return trial % 3 == 0 ? edges[size_t(any(rng)) % 8] : any(rng); };
+    size_t inside = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        const int16_t width = int16_t(pick(trial));
+        int16_t x[8], y[8], z[8];
+        for (int i = 0; i < 8; ++i) x[i] = int16_t(pick(trial)), y[i] = int16_t(pick(trial)), z[i] = int16_t(pick(trial));
+        // Values near the width, where the test turns.
+        if (trial % 2 == 0) x[0] = width, y[1] = int16_t(width + 1), z[2] = int16_t(width - 1), x[3] = y[3] = z[3] = 0;
+        auto biased = [](const int16_t* v) { return simd::loadI16x8(v) + i16x8::splat(int16_t(-32768)); };
+        const i16x8 out = fragment_masks_detail::outsideSlabs(biased(x), biased(y), biased(z),
+                                                              i16x8::splat(int16_t(width - 32768)));
+        int16_t got[8];
+        std::memcpy(got, &out, sizeof got);
+        for (int i = 0; i < 8; ++i) {
+            const uint16_t w = uint16_t(width);
+            const bool in = uint16_t(x[i]) <= w && uint16_t(y[i]) <= w && uint16_t(z[i]) <= w;
+            INFO("x " << x[i] << " y " << y[i] << " z " << z[i] << " width " << width);
+            REQUIRE(got[i] == (in ? 0 : -1));
+            inside += in;
+        }
+    }
+    CHECK(inside > 1000);  // both outcomes met
 }

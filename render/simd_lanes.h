@@ -1,0 +1,102 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Lane operations the coverage kernels need beyond common/simd.h: loads of a shape's 16-bit
+// fields, a lane broadcast, signed 16-bit compares, and the conversions between a shape's 16-bit
+// coefficients and the float arithmetic of its slab bases. Same two backends as common/simd.h,
+// bit for bit (tests/render/simd_lanes_test.cpp checks both on edge values); each operation names
+// the SSE instruction it is.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "common/simd.h"
+
+namespace isoplane {
+namespace simd {
+inline namespace ISOPLANE_SIMD_BACKEND {
+
+// The eight int16 of the 16 bytes at p (any object's representation), no alignment needed.
+// _mm_loadu_si128.
+inline i16x8 loadI16x8(const void* p) {
+#if ISOPLANE_SIMD_SSE41
+    return i16x8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+#else
+    i16x8 r;
+    std::memcpy(r.v, p, sizeof r.v);
+    return r;
+#endif
+}
+
+// Every lane set to lane kLane of a. _mm_shuffle_epi8.
+template <int kLane>
+inline i16x8 broadcastLane(i16x8 a) {
+    static_assert(kLane >= 0 && kLane < 8, "a lane of eight");
+#if ISOPLANE_SIMD_SSE41
+    const __m128i pick = _mm_set1_epi16(int16_t((2 * kLane + 1) << 8 | 2 * kLane));
+    return i16x8(_mm_shuffle_epi8(a.v, pick));
+#else
+    return i16x8::splat(a.v[kLane]);
+#endif
+}
+
+// Lane i set to lane i + kLanes of a, the top kLanes lanes zero. _mm_srli_si128.
+template <int kLanes>
+inline i16x8 shiftLanesDown(i16x8 a) {
+    static_assert(kLanes >= 0 && kLanes < 8, "a shift within eight lanes");
+#if ISOPLANE_SIMD_SSE41
+    return i16x8(_mm_srli_si128(a.v, 2 * kLanes));
+#else
+    i16x8 r;
+    for (int i = 0; i < 8; ++i) r.v[i] = i + kLanes < 8 ? a.v[i + kLanes] : int16_t(0);
+    return r;
+#endif
+}
+
+// The lane-wise signed maximum. _mm_max_epi16.
+inline i16x8 maxSigned(i16x8 a, i16x8 b) {
+#if ISOPLANE_SIMD_SSE41
+    return i16x8(_mm_max_epi16(a.v, b.v));
+#else
+    i16x8 r;
+    for (int i = 0; i < 8; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
+    return r;
+#endif
+}
+
+// All-ones lanes where a > b read as signed, else zero. _mm_cmpgt_epi16.
+inline i16x8 greaterSigned(i16x8 a, i16x8 b) {
+#if ISOPLANE_SIMD_SSE41
+    return i16x8(_mm_cmpgt_epi16(a.v, b.v));
+#else
+    i16x8 r;
+    for (int i = 0; i < 8; ++i) r.v[i] = a.v[i] > b.v[i] ? int16_t(-1) : int16_t(0);
+    return r;
+#endif
+}
+
+// Lanes 0-3 of a, sign-extended, as floats (exact). _mm_cvtepi16_epi32, _mm_cvtepi32_ps.
+inline f32x4 lowLanesToFloat(i16x8 a) {
+#if ISOPLANE_SIMD_SSE41
+    return f32x4(_mm_cvtepi32_ps(_mm_cvtepi16_epi32(a.v)));
+#else
+    return f32x4(float(a.v[0]), float(a.v[1]), float(a.v[2]), float(a.v[3]));
+#endif
+}
+
+// Lane i < 4: the low 16 bits of roundToInt32(lane i of a) (nearest, ties to even; NaN and
+// out-of-range lanes give INT32_MIN's, 0), as int16_t(roundToInt32(x)) gives them; lanes 4-7
+// zero. _mm_cvtps_epi32, _mm_shuffle_epi8.
+inline i16x8 roundToInt16Low(f32x4 a) {
+#if ISOPLANE_SIMD_SSE41
+    const __m128i low_halves = _mm_setr_epi8(0, 1, 4, 5, 8, 9, 12, 13, -1, -1, -1, -1, -1, -1, -1, -1);
+    return i16x8(_mm_shuffle_epi8(_mm_cvtps_epi32(a.v), low_halves));
+#else
+    i16x8 r = i16x8::splat(0);
+    for (int i = 0; i < 4; ++i) r.v[i] = int16_t(uint16_t(uint32_t(roundToInt32(a.v[i]))));
+    return r;
+#endif
+}
+
+}  // namespace ISOPLANE_SIMD_BACKEND
+}  // namespace simd
+}  // namespace isoplane
