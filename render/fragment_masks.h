@@ -28,7 +28,8 @@ inline simd::i16x8 outsideSlabs(simd::i16x8 x, simd::i16x8 y, simd::i16x8 z, sim
 
 // The 16-bit coefficients of a shape as two loads: [g0 g1 g2 h0 h1 h2 . .] (per pixel) and
 // [g8_0 g8_1 g8_2 h8_0 h8_1 h8_2 width .] (per eighth of a pixel, and the slab width).
-static_assert(offsetof(FragmentShape, slab_h) == offsetof(FragmentShape, slab_g) + 6 &&
+static_assert(offsetof(FragmentShape, bbox) + 16 <= sizeof(FragmentShape) &&
+                  offsetof(FragmentShape, slab_h) == offsetof(FragmentShape, slab_g) + 6 &&
                   offsetof(FragmentShape, slab_h8) == offsetof(FragmentShape, slab_g8) + 6 &&
                   offsetof(FragmentShape, slab_width) == offsetof(FragmentShape, slab_g8) + 12 &&
                   offsetof(FragmentShape, slab_g8) + 16 <= sizeof(FragmentShape),
@@ -68,17 +69,25 @@ template <class Visit>
     using fragment_masks_detail::slabLanes;
     using simd::f32x4;
     using simd::i16x8;
+    using simd::i32x4;
     const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
-    const float unit = 1.0f / 256.0f;
-    const int c0 = std::max(0, int(std::floor(s.bbox[0] * unit + ou))), c1 = std::min(K - 1, int(std::floor(s.bbox[1] * unit + ou)));
-    const int r0 = std::max(0, int(std::floor(s.bbox[2] * unit + ov))), r1 = std::min(K - 1, int(std::floor(s.bbox[3] * unit + ov)));
-    rect[0] = c0, rect[1] = c1, rect[2] = r0, rect[3] = r1;
-    const int first_col = std::max(c0, clip[0]), last_col = std::min(c1, clip[1]);
-    const int first_row = std::max(r0, clip[2]), last_row = std::min(r1, clip[3]);
+    // The box's pixels, one lane each (first column, last column, first row, last row):
+    // floor(bbox / 256 + marker offset), within the footprint, then within clip.
+    const unsigned char* const bytes = reinterpret_cast<const unsigned char*>(&s);
+    const f32x4 box_units = simd::lowLanesToFloat(simd::loadI16x8(bytes + offsetof(FragmentShape, bbox)));
+    const i32x4 box_floor = simd::floorToInt32(box_units * f32x4::splat(1.0f / 256.0f) + f32x4(ou, ou, ov, ov));
+    const i32x4 box = simd::min(simd::maxSigned(box_floor, i32x4(0, INT32_MIN, 0, INT32_MIN)),
+                                i32x4(INT32_MAX, K - 1, INT32_MAX, K - 1));
+    simd::storeI32x4(box, rect);
+    const i32x4 clip_v = simd::loadI32x4(clip);
+    const i32x4 visited = simd::min(simd::maxSigned(box, simd::evenOddLanes(clip_v, i32x4::splat(INT32_MIN))),
+                                    simd::evenOddLanes(i32x4::splat(INT32_MAX), clip_v));
+    const int c0 = box.lane<0>(), r0 = box.lane<2>();
+    const int first_col = visited.lane<0>(), last_col = visited.lane<1>();
+    const int first_row = visited.lane<2>(), last_row = visited.lane<3>();
     if (first_col > last_col || first_row > last_row) return;
     // The three slabs' bases at the box's first pixel, one float lane each:
     // (e_k rho + eps) Q + g_k (c0 - ou) + h_k (r0 - ov), rounded to the nearest fixed-point unit.
-    const unsigned char* const bytes = reinterpret_cast<const unsigned char*>(&s);
     const i16x8 per_pixel = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g));
     const i16x8 per_eighth = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g8));
     const i16x8 per_row = simd::shiftLanesDown<3>(per_pixel);

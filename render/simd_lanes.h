@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Lane operations the coverage kernels need beyond common/simd.h: loads of a shape's 16-bit
-// fields, a lane broadcast, signed 16-bit compares, and the conversions between a shape's 16-bit
-// coefficients and the float arithmetic of its slab bases. Same two backends as common/simd.h,
+// fields, a lane broadcast, signed compares and extrema, and the conversions between a shape's
+// 16-bit coefficients and the float arithmetic of its box and slab bases. Same two backends as common/simd.h,
 // bit for bit (tests/render/simd_lanes_test.cpp checks both on edge values); each operation names
 // the SSE instruction it is.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -95,6 +96,101 @@ inline i16x8 roundToInt16Low(f32x4 a) {
     for (int i = 0; i < 4; ++i) r.v[i] = int16_t(uint16_t(uint32_t(roundToInt32(a.v[i]))));
     return r;
 #endif
+}
+
+// The four int32 at p. _mm_loadu_si128.
+inline i32x4 loadI32x4(const int32_t* p) {
+#if ISOPLANE_SIMD_SSE41
+    return i32x4(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+#else
+    return i32x4(p[0], p[1], p[2], p[3]);
+#endif
+}
+
+// The four lanes of a to p[0..3]. _mm_storeu_si128.
+inline void storeI32x4(i32x4 a, int32_t* p) {
+#if ISOPLANE_SIMD_SSE41
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(p), a.v);
+#else
+    for (int i = 0; i < 4; ++i) p[i] = a.v[i];
+#endif
+}
+
+// The lane-wise signed maximum. _mm_max_epi32.
+inline i32x4 maxSigned(i32x4 a, i32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return i32x4(_mm_max_epi32(a.v, b.v));
+#else
+    return i32x4(a.v[0] < b.v[0] ? b.v[0] : a.v[0], a.v[1] < b.v[1] ? b.v[1] : a.v[1],
+                 a.v[2] < b.v[2] ? b.v[2] : a.v[2], a.v[3] < b.v[3] ? b.v[3] : a.v[3]);
+#endif
+}
+
+// Lanes 0 and 2 of a, 1 and 3 of b. _mm_blend_epi16.
+inline i32x4 evenOddLanes(i32x4 a, i32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return i32x4(_mm_blend_epi16(a.v, b.v, 0xcc));
+#else
+    return i32x4(a.v[0], b.v[1], a.v[2], b.v[3]);
+#endif
+}
+
+// int(std::floor(x)) of each lane, INT32_MIN where that is NaN or outside int32.
+// _mm_floor_ps, _mm_cvttps_epi32.
+inline i32x4 floorToInt32(f32x4 a) {
+#if ISOPLANE_SIMD_SSE41
+    return i32x4(_mm_cvttps_epi32(_mm_floor_ps(a.v)));
+#else
+    i32x4 r;
+    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::toInt32OrIndefinite(double(std::floor(a.v[i])));
+    return r;
+#endif
+}
+
+// a / b per lane, IEEE. _mm_div_ps.
+inline f32x4 divide(f32x4 a, f32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return f32x4(_mm_div_ps(a.v, b.v));
+#else
+    return f32x4(a.v[0] / b.v[0], a.v[1] / b.v[1], a.v[2] / b.v[2], a.v[3] / b.v[3]);
+#endif
+}
+
+// Mask of a != b: true when either is NaN, as the scalar operator. _mm_cmpneq_ps.
+inline f32x4 notEqual(f32x4 a, f32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return f32x4(_mm_cmpneq_ps(a.v, b.v));
+#else
+    f32x4 r;
+    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(a.v[i] != b.v[i] ? ~0u : 0u);
+    return r;
+#endif
+}
+
+// Bitwise or and exclusive or of the lanes' bits (of masks). _mm_or_ps, _mm_xor_ps.
+inline f32x4 bitOr(f32x4 a, f32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return f32x4(_mm_or_ps(a.v, b.v));
+#else
+    f32x4 r;
+    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) | simd_detail::bitsOf(b.v[i]));
+    return r;
+#endif
+}
+inline f32x4 bitXor(f32x4 a, f32x4 b) {
+#if ISOPLANE_SIMD_SSE41
+    return f32x4(_mm_xor_ps(a.v, b.v));
+#else
+    f32x4 r;
+    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) ^ simd_detail::bitsOf(b.v[i]));
+    return r;
+#endif
+}
+
+// Mask of the lanes that are finite (neither infinite nor NaN), as std::isfinite.
+inline f32x4 finiteLanes(f32x4 a) {
+    const i32x4 magnitude = floatToBits(a) & i32x4::splat(0x7fffffff);
+    return bitsToFloat(greater(i32x4::splat(0x7f800000), magnitude));
 }
 
 }  // namespace ISOPLANE_SIMD_BACKEND

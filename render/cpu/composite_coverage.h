@@ -17,6 +17,7 @@
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
 #include "render/ops/coverage.h"
+#include "render/simd_plane_offsets.h"
 
 namespace isoplane {
 
@@ -36,7 +37,8 @@ public:
 
     // Composites the block's count cells of work in traversal order. The entries and plane
     // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
-    // cells taken one after the other overlap theirs, which a cell followed by its masks does not.
+    // cells taken one after the other overlap theirs, which a cell followed by its masks does not;
+    // four cells' offsets are one vector computation (render/simd_plane_offsets.h).
     void compositeBlock(const CellWork* work, int count) {
         // A perspective box's entry and shape live only until the next cell's (EntryResolver::
         // shapeOf): its cells are drawn one by one.
@@ -45,6 +47,7 @@ public:
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
+        PendingOffsets pending;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
@@ -53,8 +56,10 @@ public:
             const FragmentShape& shape = entries_.shapeOf(w);
             Drawn& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e;
-            d.rho = shape.refine || t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            if (shape.refine || t_.surface_cells) d.rho = w.offset;
+            else pending.add(shape, w, &d.rho);
         }
+        pending.finish();
         for (int k = 0; k < drawn; ++k) {
             const Drawn& d = drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
@@ -195,6 +200,34 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
+    // The plane offsets of a block's cells computed four at once (planeOffsets4), each written
+    // to where add() was told; finish() computes the last group, filled up with its first cell.
+    class PendingOffsets {
+    public:
+        [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
+            shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
+            if (++n_ == 4) flush();
+        }
+        void finish() {
+            if (n_ == 0) return;
+            for (int c = n_; c < 4; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
+            flush();
+        }
+
+    private:
+        [[gnu::always_inline]] void flush() {
+            float rho[4];
+            planeOffsets4(shape_, value_, iso_, rho);
+            for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
+            n_ = 0;
+        }
+        const FragmentShape* shape_[4];
+        const float* value_[4];
+        float iso_[4];
+        float* out_[4];
+        int n_ = 0;
+    };
+
     // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
     struct Drawn {
         int cell;

@@ -95,3 +95,5 @@ isoplane_add_test(render_renderer_perspective_test
   LIBS isoplane_render isoplane_tablegen isoplane_metrics)
 # The coverage kernels' lane operations beyond common/simd.h.
 isoplane_add_test(render_simd_lanes_test SOURCES simd_lanes_test.cpp LIBS isoplane_render)
+# Four cells' plane offsets at once against planeOffset, bit for bit.
+isoplane_add_test(render_simd_plane_offsets_test SOURCES simd_plane_offsets_test.cpp LIBS isoplane_render)
