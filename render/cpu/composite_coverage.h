@@ -18,6 +18,7 @@
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
 #include "render/ops/coverage.h"
+#include "render/simd_plane_offsets.h"
 
 namespace isoplane {
 
@@ -40,7 +41,8 @@ public:
 
     // Composites the block's count cells of work in traversal order. The entries and plane
     // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
-    // cells taken one after the other overlap theirs, which a cell followed by its masks does not.
+    // cells taken one after the other overlap theirs, which a cell followed by its masks does not;
+    // four cells' offsets are one vector computation (render/simd_plane_offsets.h).
     void compositeBlock(const CellWork* work, int count) {
         // A perspective box's entry and shape live only until the next cell's (EntryResolver::
         // shapeOf): its cells are drawn one by one.
@@ -49,6 +51,7 @@ public:
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
+        PendingOffsets pending;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
@@ -57,8 +60,10 @@ public:
             const FragmentShape& shape = entries_.shapeOf(w);
             Drawn& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e;
-            d.rho = shape.refine || t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            if (shape.refine || t_.surface_cells) d.rho = w.offset;
+            else pending.add(shape, w, &d.rho);
         }
+        pending.finish();
         for (int k = 0; k < drawn; ++k) {
             const Drawn& d = drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
@@ -98,17 +103,17 @@ private:
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
         const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
-        c_.cells_changing += unite(w, view, shape, rho, colorOf, nullptr, per_pixel);
+        c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, per_pixel);
     }
 
     // uniteFragment of cell w's fragment; per_pixel: each pixel of a magnified cell's fragment
     // shaded at its own point. Two instances: the common one's loop is the same as without
     // magnified cells.
-    template <class ColorOf>
+    template <bool kCut, class ColorOf>
     [[gnu::always_inline]] bool unite(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
                                       float rho, ColorOf& colorOf, const FragmentCut* cut, bool per_pixel) {
-        return per_pixel ? uniteMagnified(w, view, shape, rho, colorOf, cut)
-                         : uniteFragment<false>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
+        return per_pixel ? uniteMagnified<kCut>(w, view, shape, rho, colorOf, cut)
+                         : uniteFragment<kCut>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
 
     // drawFragment in a frame with a cut-away (cutaway.h): the cut part removed, and a back
@@ -118,7 +123,7 @@ private:
         const bool back = shape.back_side != 0;
         auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho, nullptr, back); };
         if (!w.cut && !back) {
-            c_.cells_changing += unite(w, view, shape, rho, colorOf, nullptr, magnified_);
+            c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, magnified_);
             return;
         }
         if (back) {
@@ -139,7 +144,7 @@ private:
             cut.exposed_stride = W_;
         }
         // A back side takes its fragment's one colour: the per-pixel normals face the front.
-        c_.cells_changing += unite(w, view, shape, rho, colorOf, &cut, magnified_ && !back);
+        c_.cells_changing += unite<true>(w, view, shape, rho, colorOf, &cut, magnified_ && !back);
     }
 
     // Whether a pixel of cell w's footprint (within the image and the band) has a sub-sample in
@@ -176,10 +181,11 @@ private:
     // branch, the pixels whose mask adds a sub-sample, listed in visiting order; then, only when
     // there are any, the colour and those pixels' writes. Which pixels of a footprint gain a
     // sub-sample follows no pattern a branch predictor learns, and about two in three of the
-    // pixels tested gain none. With cut, only the sub-samples it keeps (cutaway.h). kPerPixel: a
-    // magnified cell's fragment, each pixel shaded at its own point (magnified_shading.h). Returns
-    // whether a pixel changed.
-    template <bool kPerPixel = false, class ColorOf>
+    // pixels tested gain none. With kCut, only the sub-samples *cut keeps (cutaway.h); without it
+    // cut is unused, and the mask loop has no test for it. kPerPixel: a magnified cell's
+    // fragment, each pixel shaded at its own point (magnified_shading.h). Returns whether a pixel
+    // changed.
+    template <bool kCut, bool kPerPixel = false, class ColorOf>
     bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
                        float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
@@ -188,74 +194,85 @@ private:
         // finished-pixel map the finished bytes all go to one byte of the composite's own.
         uint16_t* const coverage = t_.coverage;
         const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
-        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
-        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
-        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
-        uint32_t pixel[kMaxFootprint * kMaxFootprint], fin_pixel[kMaxFootprint * kMaxFootprint];
-        uint32_t added[kMaxFootprint * kMaxFootprint];
+        // One word a tested pixel, its added sub-samples above its footprint row and column
+        // (4 bits each, K <= kMaxFootprint): one store a pixel in the branch-free pass, the
+        // image and finished-map positions worked out only for the pixels written.
+        static_assert(kMaxFootprint <= 16, "a footprint row and column fit in 4 bits each");
+        uint32_t listed[kMaxFootprint * kMaxFootprint];
+        uint32_t own[kPerPixel ? kMaxFootprint * kMaxFootprint : 1];
         int n = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-            const int64_t p = first + rr * W + cc;
-            if (cut) m &= cut->mask(rr, cc);
-            const uint32_t add = m & ~uint32_t(coverage[p]);
-            pixel[n] = uint32_t(p), added[n] = add, fin_pixel[n] = uint32_t(fin_first + rr * fs + cc * fin_col);
+            if constexpr (kCut) m &= cut->mask(rr, cc);
+            const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
+            listed[n] = add << 8 | uint32_t(rr << 4 | cc);
+            if constexpr (kPerPixel) own[n] = m;
             n += add != 0;
         });
         if (n == 0) return false;
         if constexpr (kPerPixel) {
-            const PixelList list{pixel, added, fin_pixel, n};
-            writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), list, fin, colorOf);
+            writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), PixelList{listed, own, n}, colorOf);
             return true;
         }
         const uint32_t color = colorOf();
         const simd::f32x4 rgb1 = unpackColor(color);
         float* const pixels = pixels_;
+        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
+        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
+        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         for (int i = 0; i < n; ++i) {
-            const size_t p = pixel[i];
-            const uint32_t now = coverage[p] | added[i];
+            const uint32_t added = listed[i] >> 8;
+            const int64_t rr = (listed[i] >> 4) & 15, cc = listed[i] & 15;
+            const size_t p = size_t(first + rr * W + cc);
+            const uint32_t now = coverage[p] | added;
             coverage[p] = uint16_t(now);
-            if (log_) log_->push_back({uint32_t(p), color, added[i]});
+            if (log_) log_->push_back({uint32_t(p), color, added});
             // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-            CoverageOperator::composite(pixels + 4 * p, rgb1, added[i], now == kCoverageFull);
-            fin[fin_pixel[i]] |= uint8_t(now == kCoverageFull);
+            CoverageOperator::composite(pixels + 4 * p, rgb1, added, now == kCoverageFull);
+            fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
         }
         return true;
     }
 
     // uniteFragment of a magnified cell's fragment, out of line: the common case is inlined as
     // it would be without it.
-    template <class ColorOf>
+    template <bool kCut, class ColorOf>
     [[gnu::noinline]] bool uniteMagnified(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
                                           float rho, ColorOf& colorOf, const FragmentCut* cut) {
-        return uniteFragment<true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
+        return uniteFragment<kCut, true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
 
-    // The pixels a fragment adds sub-samples to: image index, added mask, finished-map index.
+    // The pixels a fragment adds sub-samples to, as uniteFragment lists them (added mask above
+    // the footprint row and column), and the fragment's own mask in each.
     struct PixelList {
-        const uint32_t *pixel, *added, *fin_pixel;
+        const uint32_t *listed, *own;
         int n;
     };
 
     // uniteFragment's writes of a magnified cell w's fragment: each pixel's colour that of the
-    // real normal at the point of the plane under the sub-samples it gains (colorOf()'s, the
-    // fragment's one colour, where that normal is not defined).
+    // real normal at the point of the plane under the fragment's own sub-samples there
+    // (colorOf()'s, the fragment's one colour, where that normal is not defined). The fragment's
+    // own mask, not what it adds: a pixel's colour must not depend on which fragments covered it
+    // first, or a slab composited apart (render/distributed/) would differ from the whole render.
     template <class ColorOf>
-    void writeShadedPixels(const CellWork& w, const FragmentPoints& points, const PixelList& list, uint8_t* fin,
-                           ColorOf&& colorOf) {
+    void writeShadedPixels(const CellWork& w, const FragmentPoints& points, const PixelList& list, ColorOf&& colorOf) {
         std::array<double, 3> dir;
         const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
         const bool back = entries_.backSide();
         uint16_t* const coverage = t_.coverage;
         float* const pixels = pixels_;
-        const uint32_t W = uint32_t(W_);
+        const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
+        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
+        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
+        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         uint32_t fragment_color = 0;
         bool have_fragment_color = false;
         for (int i = 0; i < list.n; ++i) {
-            const size_t p = list.pixel[i];
-            const uint32_t add = list.added[i];
+            const uint32_t add = list.listed[i] >> 8;
+            const int rr = int(list.listed[i] >> 4) & 15, cc = int(list.listed[i]) & 15;
+            const size_t p = size_t(first + rr * W + cc);
             float cu, cv, x[3];
-            maskCentroid(add, &cu, &cv);
-            points.at(int(p % W) - w.fu, int(p / W) - w.fv, cu, cv, x);
+            maskCentroid(list.own[i], &cu, &cv);
+            points.at(cc, rr, cu, cv, x);
             uint32_t color;
             if (!normals_.pointColor(w, x, points.e, along, back, &color)) {
                 if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
@@ -265,7 +282,7 @@ private:
             coverage[p] = uint16_t(now);
             if (log_) log_->push_back({uint32_t(p), color, add});
             CoverageOperator::composite(pixels + 4 * p, unpackColor(color), add, now == kCoverageFull);
-            fin[list.fin_pixel[i]] |= uint8_t(now == kCoverageFull);
+            fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
         }
     }
 
@@ -283,7 +300,7 @@ private:
             SubcellFragment f;
             if (!subcellFragment(t_, sv, w.iso, &f)) continue;
             const std::array<float, 2> shift = subcellShift(cell_view, o[0], o[1], o[2]);
-            changed |= uniteFragment(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1],
+            changed |= uniteFragment<false>(w, view, f.shape, f.rho, w.frac_u + shift[0], w.frac_v + shift[1],
                                      [&] { return subcellColor(t_, f); });
         }
         return changed;
@@ -299,6 +316,34 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     const bool magnified_;  // central normals and an orthographic view whose cells are magnified
+    // The plane offsets of a block's cells computed four at once (planeOffsets4), each written
+    // to where add() was told; finish() computes the last group, filled up with its first cell.
+    class PendingOffsets {
+    public:
+        [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
+            shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
+            if (++n_ == 4) flush();
+        }
+        void finish() {
+            if (n_ == 0) return;
+            for (int c = n_; c < 4; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
+            flush();
+        }
+
+    private:
+        [[gnu::always_inline]] void flush() {
+            float rho[4];
+            planeOffsets4(shape_, value_, iso_, rho);
+            for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
+            n_ = 0;
+        }
+        const FragmentShape* shape_[4];
+        const float* value_[4];
+        float iso_[4];
+        float* out_[4];
+        int n_ = 0;
+    };
+
     // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
     struct Drawn {
         int cell;
