@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Lane operations the coverage kernels need beyond common/simd.h: loads of a shape's 16-bit
 // fields, a lane broadcast, signed compares and extrema, and the conversions between a shape's
-// 16-bit coefficients and the float arithmetic of its box and slab bases. Same two backends as common/simd.h,
-// bit for bit (tests/render/simd_lanes_test.cpp checks both on edge values); each operation names
+// 16-bit coefficients and the float arithmetic of its box and slab bases. Same two backends as
+// common/simd.h, bit for bit: tests/render/simd_lanes_test.cpp checks each operation on edge
+// values, tests/render/simd_test.cpp the kernels built with either backend. Each operation names
 // the SSE instruction it is.
 #pragma once
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 
 #include "common/simd.h"
 #include "render/cell_samples.h"
@@ -18,6 +19,7 @@
 #include "render/composite.h"
 #include "render/coverage.h"
 #include "render/fragment_masks.h"
+#include "render/simd_plane_offsets.h"
 #include "render/camera/projection_table.h"
 #include "render/camera/camera.h"
 
@@ -111,7 +113,16 @@ void drawCell(KernelScene& out, const SceneSetUp& set, const std::vector<uint8_t
     if (!(n[0] * set.view.e[0] + n[1] * set.view.e[1] + n[2] * set.view.e[2] > 0)) return;
     FragmentShape shape;
     if (!makeFragmentShape(set.view, n, q, kIso, &shape)) return;
-    const float rho = planeOffset(shape, v, iso_rel);
+    // planeOffsets4 in this translation unit's backend (planeOffset is the library's): it must
+    // give planeOffset's float, so the scene is the same in both.
+    const FragmentShape* shapes[4] = {&shape, &shape, &shape, &shape};
+    const float* values[4] = {v, v, v, v};
+    const float isos[4] = {iso_rel, iso_rel, iso_rel, iso_rel};
+    float rhos[4];
+    planeOffsets4(shapes, values, isos, rhos);
+    const float rho = rhos[0];
+    const float library_rho = planeOffset(shape, v, iso_rel);
+    out.offset_mismatches += std::memcmp(&rho, &library_rho, sizeof rho) != 0;
     ++out.fragments;
     const int clip[4] = {-fu, out.width - 1 - fu, -fv, out.height - 1 - fv};
     int rect[4];

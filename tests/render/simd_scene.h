@@ -20,6 +20,7 @@ struct KernelScene {
     std::vector<float> coverage_rgba;   // coverage compositing of each cell's fragment
     std::vector<uint16_t> masks;        // the coverage masks afterwards
     size_t fragments = 0;               // cells that reached the coverage kernel
+    size_t offset_mismatches = 0;       // fragments whose planeOffsets4 differs from planeOffset
     int width = 0, height = 0;
 };
 

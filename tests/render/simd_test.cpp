@@ -34,6 +34,8 @@ TEST_CASE("the vector kernels draw the same scene bit for bit in both backends")
     REQUIRE(native.width == scalar.width);
     REQUIRE(native.height == scalar.height);
     REQUIRE(native.fragments == scalar.fragments);
+    CHECK(native.offset_mismatches == 0);
+    CHECK(scalar.offset_mismatches == 0);
     // The scene must reach every kernel, or equal outputs would prove nothing.
     CHECK(native.fragments > 500);
     CHECK(native.normals.size() > 3000);
