@@ -159,6 +159,7 @@ private:
         return sum;
     }
 
+    // transmittance() multiplied out per sub-sample: more layers than the tables are made for.
     float transmittanceByProduct(const uint16_t* masks, uint32_t added) const {
         float sum = 0;
         for (uint32_t bits = added; bits; bits &= bits - 1) {
