@@ -151,17 +151,19 @@ private:
         const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         uint32_t pixel[kMaxFootprint * kMaxFootprint], fin_pixel[kMaxFootprint * kMaxFootprint];
         uint32_t added[kMaxFootprint * kMaxFootprint];
+        uint32_t covers[kPerPixel ? kMaxFootprint * kMaxFootprint : 1];
         int n = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
             const int64_t p = first + rr * W + cc;
             if (cut) m &= cut->mask(rr, cc);
             const uint32_t add = m & ~uint32_t(coverage[p]);
             pixel[n] = uint32_t(p), added[n] = add, fin_pixel[n] = uint32_t(fin_first + rr * fs + cc * fin_col);
+            if constexpr (kPerPixel) covers[n] = m;
             n += add != 0;
         });
         if (n == 0) return false;
         if constexpr (kPerPixel) {
-            const PixelList list{pixel, added, fin_pixel, n};
+            const PixelList list{pixel, added, covers, fin_pixel, n};
             writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), list, fin, colorOf);
             return true;
         }
@@ -188,15 +190,19 @@ private:
         return uniteFragment<true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
 
-    // The pixels a fragment adds sub-samples to: image index, added mask, finished-map index.
+    // The pixels a fragment adds sub-samples to: image index, added mask, the fragment's whole
+    // mask there, finished-map index.
     struct PixelList {
-        const uint32_t *pixel, *added, *fin_pixel;
+        const uint32_t *pixel, *added, *covers, *fin_pixel;
         int n;
     };
 
     // uniteFragment's writes of a magnified cell w's fragment: each pixel's colour that of the
-    // real normal at the point of the plane under the sub-samples it gains (colorOf()'s, the
-    // fragment's one colour, where that normal is not defined).
+    // real normal where the ray through the centroid of the fragment's sub-samples in the pixel
+    // meets the surface (colorOf()'s, the fragment's one colour, where that normal is not
+    // defined). The fragment's own mask, not the sub-samples it gains, decides the point: a
+    // pixel's colour must not depend on what lies in front, which a part of a distributed render
+    // does not know (render/distributed/).
     template <class ColorOf>
     void writeShadedPixels(const CellWork& w, const FragmentPoints& points, const PixelList& list, uint8_t* fin,
                            ColorOf&& colorOf) {
@@ -212,7 +218,7 @@ private:
             const size_t p = list.pixel[i];
             const uint32_t add = list.added[i];
             float cu, cv, x[3];
-            maskCentroid(add, &cu, &cv);
+            maskCentroid(list.covers[i], &cu, &cv);
             points.at(int(p % W) - w.fu, int(p / W) - w.fv, cu, cv, x);
             uint32_t color;
             if (!normals_.pointColor(w, x, points.e, along, back, &color)) {

@@ -79,7 +79,7 @@ public:
                              masks[layer_] = uint16_t(masks[layer_] | added);
                              changed = true;
                              uint32_t pixel_color;
-                             if (magnified_ && pointColor(w, points, rr, cc, added, &pixel_color))
+                             if (magnified_ && pointColor(w, points, rr, cc, m, &pixel_color))
                                  compositePixel(p, w.fu + cc, w.fv + rr, masks, added, pixel_color,
                                                 unpackColor(pixel_color));
                              else compositePixel(p, w.fu + cc, w.fv + rr, masks, added, color, rgb1);
@@ -88,11 +88,12 @@ public:
     }
 
 private:
-    // The colour of footprint pixel (cc, rr)'s point of the fragment under its added sub-samples.
-    bool pointColor(const CellWork& w, const FragmentPoints& points, int rr, int cc, uint32_t added,
+    // The colour of footprint pixel (cc, rr) at the surface under the fragment's sub-samples
+    // covers there (the fragment's own, not those it adds: as in the coverage step).
+    bool pointColor(const CellWork& w, const FragmentPoints& points, int rr, int cc, uint32_t covers,
                     uint32_t* color) const {
         float cu, cv, x[3];
-        maskCentroid(added, &cu, &cv);
+        maskCentroid(covers, &cu, &cv);
         points.at(cc, rr, cu, cv, x);
         return normals_.pointColor(w, x, points.e, nullptr, false, color);
     }

@@ -5,8 +5,8 @@
 // drawn in one colour is a flat facet, and the smooth central-difference normal the reference
 // and VTK's per-vertex normals interpolate across it shows as a mosaic of cells instead. So
 // where a cell edge projects longer than kMagnifiedCellPixels, each pixel a fragment adds
-// sub-samples to is shaded on its own, as the rays through those sub-samples would meet the
-// surface: the ray through their centroid is followed through the cell to where the trilinear
+// sub-samples to is shaded on its own, as the rays through the fragment's sub-samples there would
+// meet the surface: the ray through their centroid is followed through the cell to where the trilinear
 // interpolant of the cell's samples first rises through the isovalue, and the real samples'
 // gradient is shaded there. The fragment's plane only stands in for that crossing where the ray
 // finds none in the cell: a plane fitted to a cell holding two sheets of a thin structure lies

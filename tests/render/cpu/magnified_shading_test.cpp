@@ -138,7 +138,7 @@ TEST_CASE("a magnified anisotropic sphere is shaded per pixel, as the reference 
     ro.front_only = true, ro.normals = ReferenceNormals::CentralDifference;
     const Image reference = renderReference(sphere, ro);
     const ImageMetrics m = compareImages(reference, image);
-    // One colour per cell gives 41.7 dB here, per-pixel shading 48.7 dB.
+    // One colour per cell gives 41.7 dB here, per-pixel shading 48.4 dB.
     CHECK(m.psnr > 45.0);
 }
 
