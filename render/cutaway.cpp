@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "render/composite.h"
 #include "runtime/isoplane.h"
@@ -389,9 +390,17 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     for (size_t z = a[2]; z <= b[2]; ++z)
         for (size_t y = a[1]; y <= b[1]; ++y) {
             const T* row = data + dims[0] * (y + dims[1] * z);
-            for (size_t x = a[0]; x <= b[0]; ++x) {
-                const bool in = double(row[x]) > iso;
-                above &= in, below &= !in;
+            if constexpr (std::is_integral<T>::value) {
+                // The row's least and largest values: a loop the compiler vectorizes.
+                T least = row[a[0]], most = least;
+                for (size_t x = a[0] + 1; x <= b[0]; ++x) least = std::min(least, row[x]), most = std::max(most, row[x]);
+                above &= double(least) > iso, below &= !(double(most) > iso);
+            } else {
+                // Sample by sample: a NaN sample is not above the level, as in the interpolant.
+                for (size_t x = a[0]; x <= b[0]; ++x) {
+                    const bool in = double(row[x]) > iso;
+                    above &= in, below &= !in;
+                }
             }
             if (!above && !below) return -1;
         }

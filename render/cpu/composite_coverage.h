@@ -104,12 +104,7 @@ private:
             c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf);
             return;
         }
-        if (back) {
-            // Most back sides lie behind surfaces drawn before them: skipped unless a footprint
-            // pixel has an exposed sub-sample still free.
-            if (!exposedAndFree(w)) return;
-            c_.cells_inside += w.own;
-        }
+        c_.cells_inside += back && w.own;
         FragmentCut cut;
         if (w.cut) {
             c_.cells_cut += w.own;
@@ -122,19 +117,6 @@ private:
             cut.exposed_stride = W_;
         }
         c_.cells_changing += uniteFragment(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, &cut);
-    }
-
-    // Whether a pixel of cell w's footprint (within the image and the band) has a sub-sample in
-    // the cut's exposure that no fragment has covered yet.
-    bool exposedAndFree(const CellWork& w) const {
-        const int c0 = std::max(0, -w.fu), c1 = std::min(P_.K - 1, W_ - 1 - w.fu);
-        const int r0 = std::max(0, band_lo_ - w.fv), r1 = std::min(P_.K - 1, band_hi_ - 1 - w.fv);
-        uint32_t open = 0;
-        for (int rr = r0; rr <= r1; ++rr) {
-            const int64_t row = (int64_t(w.fv) + rr) * W_ + w.fu;
-            for (int cc = c0; cc <= c1; ++cc) open |= uint32_t(t_.exposed[row + cc]) & ~uint32_t(t_.coverage[row + cc]);
-        }
-        return open != 0;
     }
 
     // A perspective frame's view direction at cell w's centre (its real normals are shaded along

@@ -141,7 +141,9 @@ KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::ar
     KeptRegion region = makeKeptRegion(opt.cut, full_dims, spacing);
     if (region.cap) shadeCaps(region, opt.lighting, view.d);
     if (!region.empty()) planEntryFaces(region, view.camera);
-    if (!region.empty() && !region.cap)
+    // No ray enters through a cut face when every face the eye sees is the volume's own: then
+    // no back side can show, and none is computed.
+    if (!region.empty() && !region.cap && !region.faces.empty())
         region.exposed.assign(size_t(view.camera.width) * size_t(view.camera.height), 0);
     return region;
 }
