@@ -116,11 +116,15 @@ FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, cons
         return f;
     }
     for (const IndexHalfSpace& h : region.cuts) {
-        double me = 0, ma = 0, mb = 0, mc = 0;
+        double me = 0, ma = 0, mb = 0, mc = 0, reach = 0;
         for (int k = 0; k < 3; ++k) {
             me += h.m[k] * view.e[k], ma += h.m[k] * view.a[k], mb += h.m[k] * view.b[k];
             mc += h.m[k] * double(cell[k]);
+            reach += std::max(h.m[k] * -kCoverageDilation, h.m[k] * (1 + kCoverageDilation));
         }
+        // A half-space holding the whole dilated cell holds at every sub-sample the fragment
+        // covers (its rays meet the plane inside that cell): left out.
+        if (mc + reach <= h.d) continue;
         // m.x(s) - d with x(s) = cell + (e rho + s_u G + s_v H) / (n.e) (render/coverage.h).
         f.base[f.count] = float(mc - h.d + me * double(rho) / ne);
         f.du[f.count] = float(ma - na * me / ne);
