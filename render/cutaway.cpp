@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "render/composite.h"
 #include "runtime/isoplane.h"
@@ -115,11 +116,15 @@ FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, cons
         return f;
     }
     for (const IndexHalfSpace& h : region.cuts) {
-        double me = 0, ma = 0, mb = 0, mc = 0;
+        double me = 0, ma = 0, mb = 0, mc = 0, reach = 0;
         for (int k = 0; k < 3; ++k) {
             me += h.m[k] * view.e[k], ma += h.m[k] * view.a[k], mb += h.m[k] * view.b[k];
             mc += h.m[k] * double(cell[k]);
+            reach += std::max(h.m[k] * -kCoverageDilation, h.m[k] * (1 + kCoverageDilation));
         }
+        // A half-space holding the whole dilated cell holds at every sub-sample the fragment
+        // covers (its rays meet the plane inside that cell): left out.
+        if (mc + reach <= h.d) continue;
         // m.x(s) - d with x(s) = cell + (e rho + s_u G + s_v H) / (n.e) (render/coverage.h).
         f.base[f.count] = float(mc - h.d + me * double(rho) / ne);
         f.du[f.count] = float(ma - na * me / ne);
@@ -389,9 +394,17 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     for (size_t z = a[2]; z <= b[2]; ++z)
         for (size_t y = a[1]; y <= b[1]; ++y) {
             const T* row = data + dims[0] * (y + dims[1] * z);
-            for (size_t x = a[0]; x <= b[0]; ++x) {
-                const bool in = double(row[x]) > iso;
-                above &= in, below &= !in;
+            if constexpr (std::is_integral<T>::value) {
+                // The row's least and largest values: a loop the compiler vectorizes.
+                T least = row[a[0]], most = least;
+                for (size_t x = a[0] + 1; x <= b[0]; ++x) least = std::min(least, row[x]), most = std::max(most, row[x]);
+                above &= double(least) > iso, below &= !(double(most) > iso);
+            } else {
+                // Sample by sample: a NaN sample is not above the level, as in the interpolant.
+                for (size_t x = a[0]; x <= b[0]; ++x) {
+                    const bool in = double(row[x]) > iso;
+                    above &= in, below &= !in;
+                }
             }
             if (!above && !below) return -1;
         }
