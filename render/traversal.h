@@ -52,10 +52,9 @@ struct BlockVisit {
 // affine map tangent to the camera at the box's centre. The box of visit k is the part of block
 // (bx, by, bz) starting at cell offset (ox, oy, oz) within it, size cells a side (kBlockCells for
 // a whole block; less where a block had to be subdivided to keep the map within its error bound
-// or in front of the near plane), clipped to the grid's cells, drawn with map.
+// or in front of the near plane), clipped to the grid's cells.
 struct PerspectiveVisit {
     uint8_t ox = 0, oy = 0, oz = 0, size = 0;
-    BoxDrawMap map;  // the box's map, computed by the plan
 };
 struct PerspectiveFrame {
     PerspectiveCamera camera;

@@ -257,21 +257,6 @@ BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing
     return m;
 }
 
-BoxDrawMap drawMap(const BoxMap& m) {
-    BoxDrawMap d;
-    d.J = m.affine.J, d.dir = m.affine.dir;
-    d.marker0 = m.projection.marker0, d.vertex0 = m.projection.vertex0;
-    d.dilation = m.dilation, d.K = m.projection.K;
-    return d;
-}
-
-void drawProjection(const BoxDrawMap& m, const std::array<double, 3>& spacing, CellProjection& P) {
-    P.n = kMarkerSteps;
-    P.K = m.K;
-    P.marker0 = m.marker0, P.vertex0 = m.vertex0;
-    for (int a = 0; a < 3; ++a) P.step[size_t(a)] = {m.J[0][size_t(a)] * spacing[size_t(a)], m.J[1][size_t(a)] * spacing[size_t(a)]};
-}
-
 SplitOrder splitOrder(const PerspectiveCamera& cam, const std::array<double, 3>& spacing,
                       const std::array<size_t, 3>& first_cell, size_t box_cells) {
     SplitOrder order;

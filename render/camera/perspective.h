@@ -116,19 +116,6 @@ struct BoxMap {
 BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const std::array<size_t, 3>& first,
               const std::array<size_t, 3>& count, double dilation, const BoxReach* reach = nullptr);
 
-// What drawing a box needs of its BoxMap (the plan computes it once per visit, the bands read it):
-// the map's linear part and direction, the cell projection's marker and footprint size.
-struct BoxDrawMap {
-    std::array<std::array<double, 3>, 2> J{};
-    std::array<double, 3> dir{0, 0, 1};
-    std::array<double, 2> marker0{0, 0}, vertex0{0, 0};
-    double dilation = 0;
-    int K = 0;
-};
-BoxDrawMap drawMap(const BoxMap& m);
-// The cell projection of a box's draw map for cells of size spacing, as affineCellProjection made
-// it (n = kMarkerSteps; no fraction or cover tables).
-void drawProjection(const BoxDrawMap& m, const std::array<double, 3>& spacing, CellProjection& P);
 
 // A visibility order of a grid of n boxes per axis from a point eye: along axis a the boxes
 // split[a], split[a] + 1, ..., n - 1, then split[a] - 1, ..., 0, axes nested with z outermost.

@@ -142,7 +142,7 @@ private:
     // What a tuple's entry reads that no box's view changes: the table's answer, its verdict and
     // its edge crossings' centroid, kept for the band's whole frame (a tuple recurs across boxes far more
     // than within one). Direct-mapped by the tuple.
-    static constexpr int kTupleMemoBits = 14;
+    static constexpr int kTupleMemoBits = 13;
     struct TupleMemo {
         uint64_t key = 0;
         bool valid = false;

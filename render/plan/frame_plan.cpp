@@ -202,8 +202,7 @@ FramePlan planFrame(const FrameInputs& in) {
     p.intensity_key = intensityGeometryKey(p.view);
     if (p.view.perspective) {
         if (in.part) throw Error("A part of a volume cannot be drawn with a perspective camera (--eye).");
-        p.blocks = planPerspectiveBlocks(mb, p.view, p.grid, in.straddling, volume.spacing, p.perspective.visits, &volume,
-                                         in.threads);
+        p.blocks = planPerspectiveBlocks(mb, p.view, p.grid, in.straddling, volume.spacing, p.perspective.visits, &volume);
         p.perspective.camera = p.view.perspective_camera;
         p.perspective.spacing = volume.spacing;
         p.perspective.first_cell = p.grid.first_cell;

@@ -139,13 +139,11 @@ size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector
 // with its own tangent map whatever its bound, and left out when part of it lies in front of the
 // near plane (behind the eye, in particular) or it is too large to draw. Boxes whose rectangle
 // misses the image are left out, and with straddling and samples (the whole volume mb was built
-// from) the parts of a split block whose samples do not straddle grid.iso. threads: the threads
-// it plans on (> 0; the result is the same for every count).
+// from) the parts of a split block whose samples do not straddle grid.iso.
 constexpr double kPerspectiveErrorPx = 0.05;
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
-                                              std::vector<PerspectiveVisit>& visits, const Volume* samples = nullptr,
-                                              int threads = 1);
+                                              std::vector<PerspectiveVisit>& visits, const Volume* samples = nullptr);
 
 // The bands of image rows and the threads that take them.
 struct BandPlan {

@@ -7,7 +7,6 @@
 #include <type_traits>
 #include <vector>
 
-#include "common/parallel.h"
 #include "render/cell_samples.h"
 #include "render/coverage.h"
 #include "render/plan/frame_plan.h"
@@ -174,7 +173,7 @@ public:
         v.bx = uint32_t(b[0]), v.by = uint32_t(b[1]), v.bz = uint32_t(b[2]);
         v.col0 = rect.col0, v.col1 = rect.col1, v.row0 = rect.row0, v.row1 = rect.row1;
         out_.push_back(v);
-        visits_.push_back(PerspectiveVisit{uint8_t(o[0]), uint8_t(o[1]), uint8_t(o[2]), uint8_t(size), drawMap(m)});
+        visits_.push_back(PerspectiveVisit{uint8_t(o[0]), uint8_t(o[1]), uint8_t(o[2]), uint8_t(size)});
     }
 
 private:
@@ -253,33 +252,18 @@ void planSlab(BoxPlanner& planner, const MinMaxBlocks& mb, const StraddlingBlock
 
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
-                                              std::vector<PerspectiveVisit>& visits, const Volume* samples, int threads) {
+                                              std::vector<PerspectiveVisit>& visits, const Volume* samples) {
     std::vector<BlockVisit> out;
     visits.clear();
-    const size_t slabs = mb.blocks[2];
     if (mb.cells[0] == 0 || mb.cells[1] == 0 || mb.cells[2] == 0) return out;
     const SplitOrder order = splitOrder(view.perspective_camera, spacing, grid.first_cell, kBlockCells);
-    // A slab's boxes depend on its blocks alone: the slabs are planned on the threads and joined
-    // in their visibility order, the same list for every thread count.
-    std::vector<std::vector<BlockVisit>> slab_blocks(slabs);
-    std::vector<std::vector<PerspectiveVisit>> slab_visits(slabs);
-    runTasks(slabs, threads, [&](size_t kz) {
-        const size_t expected = 2 * (straddling ? straddling->row_start[mb.blocks[1] * (order.at(2, kz, slabs) + 1)] -
-                                                      straddling->row_start[mb.blocks[1] * order.at(2, kz, slabs)]
-                                                : mb.blocks[0] * mb.blocks[1]);
-        slab_blocks[kz].reserve(expected);
-        slab_visits[kz].reserve(expected);
-        BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, slab_blocks[kz], slab_visits[kz]);
-        planSlab(planner, mb, straddling, order, order.at(2, kz, slabs));
-    });
-    size_t total = 0;
-    for (const std::vector<BlockVisit>& b : slab_blocks) total += b.size();
-    out.reserve(total);
-    visits.reserve(total);
-    for (size_t kz = 0; kz < slabs; ++kz) {
-        out.insert(out.end(), slab_blocks[kz].begin(), slab_blocks[kz].end());
-        visits.insert(visits.end(), slab_visits[kz].begin(), slab_visits[kz].end());
-    }
+    const size_t expected = 2 * (straddling ? straddling->bx.size() : mb.count());
+    out.reserve(expected);
+    visits.reserve(expected);
+    // On one thread: a frame's plan takes a few milliseconds, and on a loaded machine a second
+    // thread's start and join cost more than it saves (docs/results/2026-12-24-perspective-cost.md).
+    BoxPlanner planner(mb, view, grid, spacing, straddling ? samples : nullptr, out, visits);
+    for (size_t kz = 0; kz < mb.blocks[2]; ++kz) planSlab(planner, mb, straddling, order, order.at(2, kz, mb.blocks[2]));
     return out;
 }
 

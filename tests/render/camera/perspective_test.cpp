@@ -144,7 +144,7 @@ TEST_CASE("split order visits every box before the boxes behind it on a ray from
     }
 }
 
-TEST_CASE("boxReach gives blockAffine's bound and depths, and a box's draw map its cell projection") {
+TEST_CASE("boxReach gives blockAffine's bound and depths, to the bit") {
     std::mt19937 rng(11);
     std::uniform_real_distribution<double> unit(0, 1);
     int drawn = 0;
@@ -175,15 +175,14 @@ TEST_CASE("boxReach gives blockAffine's bound and depths, and a box's draw map i
         CHECK(reach.max_depth == max_depth);
         CHECK(m.min_depth == min_depth);
         CHECK(m.max_depth == max_depth);
-        const BoxMap box = boxMap(cam, spacing, first, count, 0.0625);
-        if (box.projection.K == 0) continue;
-        ++drawn;
-        CellProjection P;
-        drawProjection(drawMap(box), spacing, P);
-        CHECK(P.K == box.projection.K);
-        CHECK(P.marker0 == box.projection.marker0);
-        CHECK(P.vertex0 == box.projection.vertex0);
-        CHECK(P.step == box.projection.step);
+        // The plan's map of a box, given its reach, is the map computed without it.
+        const BoxMap box = boxMap(cam, spacing, first, count, 0.0625, &reach);
+        const BoxMap plain = boxMap(cam, spacing, first, count, 0.0625);
+        CHECK(box.projection.K == plain.projection.K);
+        CHECK(box.projection.marker0 == plain.projection.marker0);
+        CHECK(box.projection.step == plain.projection.step);
+        CHECK(box.dilation == plain.dilation);
+        drawn += box.projection.K > 0;
     }
     CHECK(drawn > 50);
 }

@@ -128,7 +128,7 @@ bool holdsSurface(const Volume& volume, const std::array<size_t, 3>& first, cons
 
 }  // namespace
 
-TEST_CASE("a perspective plan leaves out the parts of split blocks without surface, on any thread count") {
+TEST_CASE("a perspective plan leaves out the parts of split blocks without surface") {
     const Volume volume = makeSphereVolume(40);
     const MinMaxBlocks mb = buildMinMaxBlocks(volume, 1);
     const StraddlingBlocks straddling = findStraddling(mb, 0.5);
@@ -143,18 +143,10 @@ TEST_CASE("a perspective plan leaves out the parts of split blocks without surfa
     GridPlan grid;
     grid.first_cell = mb.origin;
     grid.iso = 0.5;
-    std::vector<PerspectiveVisit> all_visits, visits, visits2;
+    std::vector<PerspectiveVisit> all_visits, visits;
     const std::vector<BlockVisit> all = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, all_visits);
-    const std::vector<BlockVisit> kept = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, visits, &volume, 1);
-    const std::vector<BlockVisit> kept2 = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, visits2, &volume, 2);
-    REQUIRE(kept.size() == kept2.size());
-    for (size_t k = 0; k < kept.size(); ++k) {
-        CHECK(sameVisit(kept[k], visits[k], kept2[k], visits2[k]));
-        CHECK(kept[k].col0 == kept2[k].col0);
-        CHECK(kept[k].row1 == kept2[k].row1);
-        CHECK(visits[k].map.marker0 == visits2[k].map.marker0);
-    }
-    // kept is all less boxes without surface, in the same order; each visit carries its box's map.
+    const std::vector<BlockVisit> kept = planPerspectiveBlocks(mb, view, grid, &straddling, volume.spacing, visits, &volume);
+    // kept is all less boxes without surface, in the same order and with the same rectangles.
     size_t j = 0, left_out = 0;
     for (size_t k = 0; k < all.size(); ++k) {
         const size_t b[3] = {all[k].bx, all[k].by, all[k].bz}, o[3] = {all_visits[k].ox, all_visits[k].oy, all_visits[k].oz};
@@ -165,10 +157,10 @@ TEST_CASE("a perspective plan leaves out the parts of split blocks without surfa
             count[size_t(a)] = std::min<size_t>(all_visits[k].size, mb.cells[size_t(a)] - start);
         }
         if (j < kept.size() && sameVisit(all[k], all_visits[k], kept[j], visits[j])) {
-            const BoxDrawMap m = drawMap(boxMap(view.perspective_camera, volume.spacing, first, count, kCoverageDilation));
-            CHECK(visits[j].map.J == m.J);
-            CHECK(visits[j].map.marker0 == m.marker0);
-            CHECK(visits[j].map.K == m.K);
+            CHECK(kept[j].col0 == all[k].col0);
+            CHECK(kept[j].col1 == all[k].col1);
+            CHECK(kept[j].row0 == all[k].row0);
+            CHECK(kept[j].row1 == all[k].row1);
             ++j;
             continue;
         }
