@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "formats/volume/volume.h"
@@ -91,6 +92,30 @@ inline void quantizeCell(const double x[8], double iso, double level, int r, int
     }
     const double s = windowScale(iso, level, r, lo, hi);
     for (int i = 0; i < 8; ++i) q[i] = quantizeValue(x[i], iso, level, s, r, below_max);
+}
+
+// quantizeCell for integer samples of at most 16 bits (exact in double, never NaN), bit for bit
+// its result (tests/render/quantize_test.cpp) with the cell's range found in integers rather than
+// in quiet double comparisons, and no NaN test of a sample. iso must be finite.
+template <class I>
+inline void quantizeCellInt(const I x[8], double iso, double level, int r, int below_max, uint8_t q[8]) {
+    static_assert(std::is_integral<I>::value && sizeof(I) <= 2, "samples exact in double");
+    int lo = x[0], hi = x[0];
+    for (int i = 1; i < 8; ++i) {
+        lo = x[i] < lo ? int(x[i]) : lo;
+        hi = x[i] > hi ? int(x[i]) : hi;
+    }
+    const double s = windowScale(iso, level, r, double(lo), double(hi));
+    for (int i = 0; i < 8; ++i) {
+        const double xi = double(x[i]);
+        double t = level + (xi - iso) * s;
+        if (std::isnan(t)) t = xi > iso ? double(r) : -1.0;  // quantizeValue's case of an infinite s
+        t = t < -1.0 ? -1.0 : t;
+        t = t > double(r) ? double(r) : t;
+        int qi = 16 - int(16.5 - t);
+        qi = qi < 0 ? 0 : (qi > r - 1 ? r - 1 : qi);
+        q[i] = uint8_t(xi > iso ? (qi > below_max ? qi : below_max + 1) : (qi <= below_max ? qi : below_max));
+    }
 }
 
 // Cell mode for uint8 samples. s = min(down(lo), up(hi)) is decided by one end of the cell's

@@ -60,6 +60,10 @@ template <bool kCellQuant, class T>
         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
         quantizeCellU8(*s.cell_lut, v, q);
+    } else if constexpr (kCellQuant && std::is_integral<T>::value && sizeof(T) <= 2) {
+        const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                        rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+        quantizeCellInt(v, t.iso, t.level, t.r, t.below_max, q);
     } else if constexpr (kCellQuant) {
         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),     double(rows.p10[i]),
                              double(rows.p11[i]),     double(rows.p00[i + 1]), double(rows.p01[i + 1]),

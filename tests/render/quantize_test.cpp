@@ -148,3 +148,41 @@ TEST_CASE("the uint8 cell-mode tables give exactly quantizeCell's result") {
         }
     }
 }
+
+template <class I>
+void checkIntegerCells(std::mt19937& rng, double iso, double level, int r, int spread) {
+    const int lo_limit = int(std::numeric_limits<I>::min()), hi_limit = int(std::numeric_limits<I>::max());
+    for (int i = 0; i < 3000; ++i) {
+        I x[8];
+        double xd[8];
+        int above = 0;
+        for (int k = 0; k < 8; ++k) {
+            const int wide = lo_limit + int(rng() % uint32_t(hi_limit - lo_limit + 1));
+            const int near = int(std::floor(iso)) - spread + int(rng() % uint32_t(2 * spread + 1));
+            x[k] = I(std::clamp(i % 4 == 0 ? wide : near, lo_limit, hi_limit));
+            xd[k] = double(x[k]);
+            above += xd[k] > iso;
+        }
+        if (above == 0 || above == 8) continue;  // cell mode quantizes surface cells only
+        uint8_t a[8], b[8];
+        quantizeCellInt(x, iso, level, r, int(std::floor(level)), a);
+        quantizeCell(xd, iso, level, r, int(std::floor(level)), b);
+        for (int k = 0; k < 8; ++k) REQUIRE(a[k] == b[k]);
+    }
+}
+
+TEST_CASE("integer cells of 8 and 16 bits quantize exactly as quantizeCell does") {
+    std::mt19937 rng(12);
+    for (double iso : {225.0, 224.5, 0.0, -0.25, 0.5, 32766.5, -32768.0, 100.000001}) {
+        for (double level : {3.5, 0.0, 3.0, 8.25}) {
+            for (int r : {8, 10}) {
+                if (!(level < r - 1)) continue;
+                for (int spread : {3, 40, 3000}) {
+                    checkIntegerCells<int16_t>(rng, iso, level, r, spread);
+                    checkIntegerCells<uint16_t>(rng, iso, level, r, spread);
+                    checkIntegerCells<int8_t>(rng, iso, level, r, spread);
+                }
+            }
+        }
+    }
+}
