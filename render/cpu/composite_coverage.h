@@ -25,6 +25,34 @@ namespace isoplane {
 // The largest footprint side buildCellProjection accepts (render/camera/projection_table.h).
 constexpr int kMaxFootprint = 16;
 
+// The plane offsets of a block's cells computed four at once (planeOffsets4), each written
+// to where add() was told; finish() computes the last group, filled up with its first cell.
+class PendingPlaneOffsets {
+public:
+    [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
+        shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
+        if (++n_ == 4) flush();
+    }
+    void finish() {
+        if (n_ == 0) return;
+        for (int c = n_; c < 4; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
+        flush();
+    }
+
+private:
+    [[gnu::always_inline]] void flush() {
+        float rho[4];
+        planeOffsets4(shape_, value_, iso_, rho);
+        for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
+        n_ = 0;
+    }
+    const FragmentShape* shape_[4];
+    const float* value_[4];
+    float iso_[4];
+    float* out_[4];
+    int n_ = 0;
+};
+
 template <class T>
 class CoverageComposite {
 public:
@@ -51,7 +79,7 @@ public:
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
-        PendingOffsets pending;
+        PendingPlaneOffsets pending;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
@@ -298,34 +326,6 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     const bool magnified_;  // central normals and an orthographic view whose cells are magnified
-    // The plane offsets of a block's cells computed four at once (planeOffsets4), each written
-    // to where add() was told; finish() computes the last group, filled up with its first cell.
-    class PendingOffsets {
-    public:
-        [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
-            shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
-            if (++n_ == 4) flush();
-        }
-        void finish() {
-            if (n_ == 0) return;
-            for (int c = n_; c < 4; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
-            flush();
-        }
-
-    private:
-        [[gnu::always_inline]] void flush() {
-            float rho[4];
-            planeOffsets4(shape_, value_, iso_, rho);
-            for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
-            n_ = 0;
-        }
-        const FragmentShape* shape_[4];
-        const float* value_[4];
-        float iso_[4];
-        float* out_[4];
-        int n_ = 0;
-    };
-
     // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
     struct Drawn {
         int cell;
