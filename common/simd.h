@@ -154,6 +154,8 @@ inline i32x4 operator&(i32x4 a, i32x4 b) { ISOPLANE_SIMD_I32(_mm_and_si128(a.v, 
 inline i32x4 min(i32x4 a, i32x4 b) { ISOPLANE_SIMD_I32(_mm_min_epi32(a.v, b.v), a.v[i] < b.v[i] ? a.v[i] : b.v[i]); }
 // All-ones lanes where a > b (signed), else zero. _mm_cmpgt_epi32.
 inline i32x4 greater(i32x4 a, i32x4 b) { ISOPLANE_SIMD_I32(_mm_cmpgt_epi32(a.v, b.v), a.v[i] > b.v[i] ? -1 : 0); }
+// Signed maximum. _mm_max_epi32.
+inline i32x4 maxSigned(i32x4 a, i32x4 b) { ISOPLANE_SIMD_I32(_mm_max_epi32(a.v, b.v), a.v[i] < b.v[i] ? b.v[i] : a.v[i]); }
 #undef ISOPLANE_SIMD_I32
 
 // ---------------------------------------------------------------------------------------------
@@ -255,6 +257,19 @@ inline f32x4 blend(f32x4 a, f32x4 b) {
 inline f32x4 toFloat(i32x4 a) { ISOPLANE_SIMD_F32(_mm_cvtepi32_ps(a.v), float(a.v[i])); }
 // The lanes' bits reinterpreted. _mm_castsi128_ps / _mm_castps_si128.
 inline f32x4 bitsToFloat(i32x4 a) { ISOPLANE_SIMD_F32(_mm_castsi128_ps(a.v), simd_detail::floatOf(uint32_t(a.v[i]))); }
+// a / b per lane, IEEE. _mm_div_ps.
+inline f32x4 divide(f32x4 a, f32x4 b) { ISOPLANE_SIMD_F32(_mm_div_ps(a.v, b.v), a.v[i] / b.v[i]); }
+// Mask of a != b: true when either is NaN, as the scalar operator. _mm_cmpneq_ps.
+inline f32x4 notEqual(f32x4 a, f32x4 b) {
+    ISOPLANE_SIMD_F32(_mm_cmpneq_ps(a.v, b.v), simd_detail::floatOf(a.v[i] != b.v[i] ? ~0u : 0u));
+}
+// Bitwise or and exclusive or of the lanes' bits (of masks). _mm_or_ps, _mm_xor_ps.
+inline f32x4 bitOr(f32x4 a, f32x4 b) {
+    ISOPLANE_SIMD_F32(_mm_or_ps(a.v, b.v), simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) | simd_detail::bitsOf(b.v[i])));
+}
+inline f32x4 bitXor(f32x4 a, f32x4 b) {
+    ISOPLANE_SIMD_F32(_mm_xor_ps(a.v, b.v), simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) ^ simd_detail::bitsOf(b.v[i])));
+}
 #undef ISOPLANE_SIMD_F32
 inline i32x4 floatToBits(f32x4 a) {
 #if ISOPLANE_SIMD_SSE41
@@ -424,6 +439,10 @@ inline i16x8 minUnsigned(i16x8 a, i16x8 b) {
 inline i16x8 maxUnsigned(i16x8 a, i16x8 b) {
     ISOPLANE_SIMD_I16(_mm_max_epu16(a.v, b.v), uint16_t(a.v[i]) < uint16_t(b.v[i]) ? b.v[i] : a.v[i]);
 }
+// The signed maximum. _mm_max_epi16.
+inline i16x8 maxSigned(i16x8 a, i16x8 b) { ISOPLANE_SIMD_I16(_mm_max_epi16(a.v, b.v), a.v[i] < b.v[i] ? b.v[i] : a.v[i]); }
+// All-ones lanes where a > b read as signed, else zero. _mm_cmpgt_epi16.
+inline i16x8 greaterSigned(i16x8 a, i16x8 b) { ISOPLANE_SIMD_I16(_mm_cmpgt_epi16(a.v, b.v), a.v[i] > b.v[i] ? 0xffff : 0); }
 #undef ISOPLANE_SIMD_I16
 // Bit i set when lane i of lo (bits 0-7) or lane i - 8 of hi (bits 8-15) is negative.
 // _mm_movemask_epi8(_mm_packs_epi16(lo, hi)): signed saturation keeps the sign.

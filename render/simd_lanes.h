@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Lane operations the coverage kernels need beyond common/simd.h: loads of a shape's 16-bit
-// fields, a lane broadcast, signed compares and extrema, and the conversions between a shape's
-// 16-bit coefficients and the float arithmetic of its box and slab bases. Same two backends as
-// common/simd.h, bit for bit: tests/render/simd_lanes_test.cpp checks each operation on edge
-// values, tests/render/simd_test.cpp the kernels built with either backend. Each operation names
-// the SSE instruction it is.
+// fields, a lane broadcast and shift, and the conversions between a shape's 16-bit coefficients
+// and the float arithmetic of its box and slab bases (the lane-wise compares, extrema and bit
+// operations they use are common/simd.h's). Same two backends as common/simd.h, bit for bit:
+// tests/render/simd_lanes_test.cpp checks each operation on edge values,
+// tests/render/simd_test.cpp the kernels built with either backend. Each operation names the SSE
+// instruction it is.
 #pragma once
 
 #include <cmath>
@@ -54,28 +55,6 @@ inline i16x8 shiftLanesDown(i16x8 a) {
 #endif
 }
 
-// The lane-wise signed maximum. _mm_max_epi16.
-inline i16x8 maxSigned(i16x8 a, i16x8 b) {
-#if ISOPLANE_SIMD_SSE41
-    return i16x8(_mm_max_epi16(a.v, b.v));
-#else
-    i16x8 r;
-    for (int i = 0; i < 8; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
-    return r;
-#endif
-}
-
-// All-ones lanes where a > b read as signed, else zero. _mm_cmpgt_epi16.
-inline i16x8 greaterSigned(i16x8 a, i16x8 b) {
-#if ISOPLANE_SIMD_SSE41
-    return i16x8(_mm_cmpgt_epi16(a.v, b.v));
-#else
-    i16x8 r;
-    for (int i = 0; i < 8; ++i) r.v[i] = a.v[i] > b.v[i] ? int16_t(-1) : int16_t(0);
-    return r;
-#endif
-}
-
 // Lanes 0-3 of a, sign-extended, as floats (exact). _mm_cvtepi16_epi32, _mm_cvtepi32_ps.
 inline f32x4 lowLanesToFloat(i16x8 a) {
 #if ISOPLANE_SIMD_SSE41
@@ -117,16 +96,6 @@ inline void storeI32x4(i32x4 a, int32_t* p) {
 #endif
 }
 
-// The lane-wise signed maximum. _mm_max_epi32.
-inline i32x4 maxSigned(i32x4 a, i32x4 b) {
-#if ISOPLANE_SIMD_SSE41
-    return i32x4(_mm_max_epi32(a.v, b.v));
-#else
-    return i32x4(a.v[0] < b.v[0] ? b.v[0] : a.v[0], a.v[1] < b.v[1] ? b.v[1] : a.v[1],
-                 a.v[2] < b.v[2] ? b.v[2] : a.v[2], a.v[3] < b.v[3] ? b.v[3] : a.v[3]);
-#endif
-}
-
 // Lanes 0 and 2 of a, 1 and 3 of b. _mm_blend_epi16.
 inline i32x4 evenOddLanes(i32x4 a, i32x4 b) {
 #if ISOPLANE_SIMD_SSE41
@@ -144,46 +113,6 @@ inline i32x4 floorToInt32(f32x4 a) {
 #else
     i32x4 r;
     for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::toInt32OrIndefinite(double(std::floor(a.v[i])));
-    return r;
-#endif
-}
-
-// a / b per lane, IEEE. _mm_div_ps.
-inline f32x4 divide(f32x4 a, f32x4 b) {
-#if ISOPLANE_SIMD_SSE41
-    return f32x4(_mm_div_ps(a.v, b.v));
-#else
-    return f32x4(a.v[0] / b.v[0], a.v[1] / b.v[1], a.v[2] / b.v[2], a.v[3] / b.v[3]);
-#endif
-}
-
-// Mask of a != b: true when either is NaN, as the scalar operator. _mm_cmpneq_ps.
-inline f32x4 notEqual(f32x4 a, f32x4 b) {
-#if ISOPLANE_SIMD_SSE41
-    return f32x4(_mm_cmpneq_ps(a.v, b.v));
-#else
-    f32x4 r;
-    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(a.v[i] != b.v[i] ? ~0u : 0u);
-    return r;
-#endif
-}
-
-// Bitwise or and exclusive or of the lanes' bits (of masks). _mm_or_ps, _mm_xor_ps.
-inline f32x4 bitOr(f32x4 a, f32x4 b) {
-#if ISOPLANE_SIMD_SSE41
-    return f32x4(_mm_or_ps(a.v, b.v));
-#else
-    f32x4 r;
-    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) | simd_detail::bitsOf(b.v[i]));
-    return r;
-#endif
-}
-inline f32x4 bitXor(f32x4 a, f32x4 b) {
-#if ISOPLANE_SIMD_SSE41
-    return f32x4(_mm_xor_ps(a.v, b.v));
-#else
-    f32x4 r;
-    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::floatOf(simd_detail::bitsOf(a.v[i]) ^ simd_detail::bitsOf(b.v[i]));
     return r;
 #endif
 }
