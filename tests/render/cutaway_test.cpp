@@ -16,6 +16,7 @@
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -33,11 +34,6 @@ RenderOptions sphereOptions(double az, double el) {
     o.composite = CompositeMode::Coverage;
     o.normals = NormalSource::Central;
     return o;
-}
-
-bool sameImage(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {

@@ -11,16 +11,12 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
 
 namespace {
-
-bool sameImage(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
 
 struct Quantization {
     QuantMode mode;

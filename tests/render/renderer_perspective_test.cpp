@@ -11,6 +11,7 @@
 #include "formats/volume/builtin.h"
 #include "render/metrics/metrics.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -27,11 +28,6 @@ RenderOptions perspectiveAt(std::array<double, 3> eye, std::array<double, 3> loo
     opt.view.fov_deg = fov;
     opt.view.width = opt.view.height = side;
     return opt;
-}
-
-bool sameImage(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 }  // namespace

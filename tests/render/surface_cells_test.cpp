@@ -12,6 +12,7 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -34,11 +35,6 @@ std::vector<ViewSpec> sequenceViews() {
     dir.direction = {-0.3, 0.5, -0.8};
     views.push_back(dir);
     return views;
-}
-
-bool sameImage(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 // Renders every view with a renderer that keeps the surface cells and one that does not; both

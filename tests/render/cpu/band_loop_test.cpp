@@ -9,15 +9,12 @@
 
 #include "render/cpu/band_loop.h"
 #include "tests/render/cpu/cpu_scene.h"
+#include "tests/render/same_image.h"
 
 using namespace isoplane;
 using isoplane_test::CpuScene;
 
 namespace {
-
-bool sameBits(const Image& a, const Image& b) {
-    return a.rgba.size() == b.rgba.size() && std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
 
 }  // namespace
 
@@ -28,7 +25,7 @@ TEST_CASE("occlusion skipping leaves the band's image unchanged", "[cpu][band_lo
     traverseBand(plain.t, 0, plain.t.height, plain.image, a);
     traverseBand(skipping.t, 0, skipping.t.height, skipping.image, b);
     CHECK(alphaSum(plain.image) > 100);
-    CHECK(sameBits(plain.image, skipping.image));
+    CHECK(sameImage(plain.image, skipping.image));
     CHECK(a.surface_cells == plain.surfaceCellCount());
     CHECK(b.surface_cells == a.surface_cells);
     CHECK(a.blocks_occluded + a.cells_occluded == 0);
@@ -52,7 +49,7 @@ TEST_CASE("bands draw the image of one band and count each cell once", "[cpu][ba
         sum.cells_visited += c.cells_visited;
         sum.blocks_visited += c.blocks_visited;
     }
-    CHECK(sameBits(whole.image, split.image));
+    CHECK(sameImage(whole.image, split.image));
     CHECK(sum.surface_cells == all.surface_cells);
     CHECK(sum.cells_visited == all.cells_visited);
     CHECK(sum.blocks_visited == all.blocks_visited);

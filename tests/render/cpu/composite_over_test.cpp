@@ -13,6 +13,7 @@
 #include "formats/volume/volume.h"
 #include "render/ops/operator.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -20,10 +21,6 @@ using namespace isoplane;
 namespace {
 
 constexpr double kOuterIso = 60, kInnerIso = 127.5;
-
-bool sameBits(const Image& a, const Image& b) {
-    return a.rgba.size() == b.rgba.size() && std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
 
 SurfaceLayer layer(double iso, double opacity, std::array<double, 3> color) {
     SurfaceLayer l;
@@ -102,16 +99,16 @@ TEST_CASE("layers: occlusion culling and thread counts leave the image unchanged
     const Image culled = r.render(testTable(), nested(0.3, 1), &culled_stats);
     RenderOptions plain = nested(0.3, 1);
     plain.occlusion = false;
-    CHECK(sameBits(culled, r.render(testTable(), plain, &plain_stats)));
+    CHECK(sameImage(culled, r.render(testTable(), plain, &plain_stats)));
     // The inner sphere is opaque: culling skips what lies behind it, and only that.
     CHECK(culled_stats.cells_occluded + culled_stats.blocks_occluded > 0);
     CHECK(plain_stats.cells_occluded + plain_stats.blocks_occluded == 0);
     RenderOptions no_skip = nested(0.3, 1);
     no_skip.skip = false;
-    CHECK(sameBits(culled, r.render(testTable(), no_skip)));
+    CHECK(sameImage(culled, r.render(testTable(), no_skip)));
     for (int threads : {2, 3, 7}) {
         INFO("threads " << threads);
-        CHECK(sameBits(culled, r.render(testTable(), nested(0.3, threads))));
+        CHECK(sameImage(culled, r.render(testTable(), nested(0.3, threads))));
     }
 }
 
@@ -130,7 +127,7 @@ TEST_CASE("layers: translucent layers only never finish a pixel, so nothing is c
     CHECK(most <= 0.76f + 1e-6f);
     // The layers' order in the list does not matter: they are drawn by ascending isovalue.
     std::swap(o.surfaces[0], o.surfaces[1]);
-    CHECK(sameBits(im, r.render(testTable(), o)));
+    CHECK(sameImage(im, r.render(testTable(), o)));
 }
 
 TEST_CASE("one opaque layer in the default colour is --iso bit for bit", "[cpu][over]") {
@@ -141,7 +138,7 @@ TEST_CASE("one opaque layer in the default colour is --iso bit for bit", "[cpu][
         iso.composite = one.composite = mode;
         iso.iso = kInnerIso;
         one.surfaces = {layer(kInnerIso, 1, Lighting().surface)};
-        CHECK(sameBits(r.render(testTable(), iso), r.render(testTable(), one)));
+        CHECK(sameImage(r.render(testTable(), iso), r.render(testTable(), one)));
     }
 }
 

@@ -14,15 +14,12 @@
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
 
 namespace {
-
-bool sameBits(const Image& a, const Image& b) {
-    return a.rgba.size() == b.rgba.size() && std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
-}
 
 SurfaceLayer layer(double iso, double opacity, std::array<double, 3> color) {
     SurfaceLayer l;
@@ -72,7 +69,7 @@ std::vector<std::string> checkKeptAgainstScan(const Volume& vol, double outer_is
         RenderStats st, scan_st;
         const Image a = kept.render(testTable(), keep, &st);
         const Image b = scanned.render(testTable(), o, &scan_st);
-        CHECK(sameBits(a, b));
+        CHECK(sameImage(a, b));
         CHECK(st.cells_composited > 1000);
         CHECK(st.surface_cells_bytes > 0);
         CHECK(std::string(scan_st.surface_cells_kept) == "off");
@@ -118,5 +115,5 @@ TEST_CASE("layered kept cells: a changed layer collects again, back-facing block
     CHECK(std::string(changed.surface_cells_kept) == "built");
     RenderOptions scan = o;
     scan.keep_surface_cells = false;
-    CHECK(sameBits(moved, Renderer(vol).render(testTable(), scan)));
+    CHECK(sameImage(moved, Renderer(vol).render(testTable(), scan)));
 }

@@ -19,6 +19,7 @@
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -29,10 +30,6 @@ CoverageView viewOf(const ViewSpec& spec, const std::array<size_t, 3>& dims, con
     const Camera cam = makeCamera(spec, dims, spacing);
     const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
     return makeCoverageView(cam, spacing, footprint);
-}
-
-bool sameBits(const Image& a, const Image& b) {
-    return a.rgba.size() == b.rgba.size() && std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 // The sphere of makeSphereVolume(n) stretched to spacing (2, 2, 1): cells of a coarse and a fine axis.
@@ -151,9 +148,9 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
     const Image first = one.render(testTable(), o);
     o.threads = 3;
     Renderer three(sphere);
-    CHECK(sameBits(first, three.render(testTable(), o)));
+    CHECK(sameImage(first, three.render(testTable(), o)));
     Renderer int16(wide);
-    CHECK(sameBits(first, int16.render(testTable(), o)));
+    CHECK(sameImage(first, int16.render(testTable(), o)));
     o.keep_surface_cells = true;
     for (const Volume* v : {&sphere, &wide}) {
         Renderer kept(*v);
@@ -163,6 +160,6 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
         RenderStats st;
         const Image again = kept.render(testTable(), o, &st);
         CHECK(std::string(st.surface_cells_kept) == "reused");
-        CHECK(sameBits(first, again));
+        CHECK(sameImage(first, again));
     }
 }

@@ -21,6 +21,7 @@
 #include "render/partial_image.h"
 #include "render/renderer.h"
 #include "tests/render/ops/over_operator.h"
+#include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
@@ -125,11 +126,6 @@ Composited composite(const CompositeOperator& op, std::vector<Part> parts, const
         out.pixels_closed = r.pixels_closed;
     });
     return out;
-}
-
-bool sameImage(const Image& a, const Image& b) {
-    return a.width == b.width && a.height == b.height && a.rgba.size() == b.rgba.size() &&
-           std::memcmp(a.rgba.data(), b.rgba.data(), a.rgba.size() * sizeof(float)) == 0;
 }
 
 std::vector<uint8_t> pngSamplesOf(const Image& image) {
