@@ -80,9 +80,9 @@ def decode_png(data):
     return w, h, ch, rows
 
 
-def start_server(source):
-    proc = subprocess.Popen([ISOVIEW, source, "--threads", "2", "--port", "0", "--no-browser", "--tables", TABLES],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+def start_server(source, extra=()):
+    proc = subprocess.Popen([ISOVIEW, source, "--threads", "2", "--port", "0", "--no-browser", "--tables", TABLES]
+                            + list(extra), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     url = proc.stdout.readline().strip()
     assert urllib.parse.urlsplit(url).hostname == "127.0.0.1", url
     return proc, url
@@ -220,14 +220,17 @@ def run(d, url, workdir):
     check(not errors, "no errors in the browser's console: %s" % errors[:3])
 
 
-def main():
+def serve_and_run(run, extra=lambda source: []):
+    """Serves the engine CT (a built-in sphere without the shared data) with isoview and the
+    options extra(source), and calls run(driver, url, workdir) in headless Chromium; the exit
+    status of a test program (77: skipped)."""
     if not os.path.exists(CHROMEDRIVER):
         print("SKIPPED: %s is absent (scripts/setup.sh installs chromium-driver)" % CHROMEDRIVER)
         return 77
     here = os.path.dirname(os.path.abspath(__file__))
     engine = os.path.normpath(os.path.join(here, "..", "..", "..", "shared", "data", "engine", "engine.nhdr"))
     source = engine if os.path.exists(engine) else "builtin:sphere:128"
-    proc, url = start_server(source)
+    proc, url = start_server(source, extra(source))
     with tempfile.TemporaryDirectory() as workdir:
         d = browser()
         try:
@@ -240,6 +243,9 @@ def main():
     print("%d failure(s)" % len(FAILURES))
     return 1 if FAILURES else 0
 
+
+def main():
+    return serve_and_run(run)
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -14,7 +14,6 @@ Usage: isoview_scene_browser_test.py ISOVIEW ISORENDER TABLES_DIR (ctest passes 
 import os
 import shutil
 import sys
-import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -157,29 +156,10 @@ def run(d, url, workdir):
 
 
 def main():
-    if not os.path.exists(base.CHROMEDRIVER):
-        print("SKIPPED: %s is absent (scripts/setup.sh installs chromium-driver)" % base.CHROMEDRIVER)
-        return 77
-    here = os.path.dirname(os.path.abspath(__file__))
-    engine = os.path.normpath(os.path.join(here, "..", "..", "..", "shared", "data", "engine", "engine.nhdr"))
-    source = engine if os.path.exists(engine) else "builtin:sphere:128"
-    proc = base.subprocess.Popen([base.ISOVIEW, source, "--threads", "2", "--port", "0", "--no-browser", "--tables",
-                                  base.TABLES, "--scale", "1.6", "--background", "0.12,0.12,0.14"]
-                                 + (["--iso", "80"] if source == engine else []),
-                                 stdout=base.subprocess.PIPE, stderr=base.subprocess.PIPE, text=True)
-    url = proc.stdout.readline().strip()
-    with tempfile.TemporaryDirectory() as workdir:
-        d = base.browser()
-        try:
-            run(d, url, workdir)
-        finally:
-            d.quit()
-            proc.terminate()
-            rc = proc.wait(timeout=20)
-            check(rc == 0, "isoview stopped cleanly (%s)" % rc)
-    print("%d failure(s)" % len(base.FAILURES))
-    return 1 if base.FAILURES else 0
-
+    def options(source):
+        engine = source.endswith("engine.nhdr")
+        return ["--scale", "1.6", "--background", "0.12,0.12,0.14"] + (["--iso", "80"] if engine else [])
+    return base.serve_and_run(run, options)
 
 if __name__ == "__main__":
     sys.exit(main())
