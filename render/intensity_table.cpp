@@ -51,6 +51,7 @@ IntensityTable::IntensityTable(int r, const Lighting& lighting, const std::array
 void IntensityTable::reset(const Lighting& lighting, const std::array<double, 3>& d) {
     lighting_ = lighting;
     d_ = d;
+    kept_ = false;
     pages_used_.store(0);
     ++use_epoch_;
     shape_count_.store(0, std::memory_order_relaxed);
@@ -70,6 +71,7 @@ bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 
         refine == refine_ && geometry_key == geometry_key_) {
         pages_used_.store(0);
         ++use_epoch_;
+        kept_ = true;
         return true;
     }
     table_key_ = table_key;
@@ -78,6 +80,12 @@ bool IntensityTable::prepare(const Lighting& lighting, const std::array<double, 
     geometry_key_ = geometry_key;
     reset(lighting, d);
     return false;
+}
+
+bool IntensityTable::meetsNewTuples(const std::vector<uint64_t>& scan_key) {
+    const bool other = kept_ && scan_key != scan_key_;
+    scan_key_ = scan_key;
+    return other;
 }
 
 uint64_t IntensityTable::nextShapeGeneration() {

@@ -84,6 +84,12 @@ public:
     // is the last image's too, compared exactly.
     bool prepare(const Lighting& lighting, const std::array<double, 3>& d, const void* table_key,
                  bool with_shapes = false, double refine = -1, const std::vector<double>& geometry_key = {});
+    // Whether this image, whose entries prepare() has just kept, meets tuples the kept entries
+    // have not seen: scan_key (what decides the tuples a scan meets: the samples, the isovalue,
+    // the quantization, the cells drawn) differs from the last image's. Records scan_key; false
+    // when prepare() did not keep the entries. A hint for how the traversal overlaps its cache
+    // misses (a new isovalue of a kept view); a stale entry is computed whatever it answers.
+    bool meetsNewTuples(const std::vector<uint64_t>& scan_key);
     ~IntensityTable();
     IntensityTable(const IntensityTable&) = delete;
     IntensityTable& operator=(const IntensityTable&) = delete;
@@ -222,6 +228,8 @@ private:
     bool shapes_current_ = false;  // the entries of this epoch were computed with their shapes
     double refine_ = -1;           // and for this refinement bound
     std::vector<double> geometry_key_;  // and for this geometry (prepare)
+    bool kept_ = false;                 // the last prepare() kept the entries
+    std::vector<uint64_t> scan_key_;    // the last image's meetsNewTuples key
 };
 
 // Unpacks an entry's colour to [0, 1].

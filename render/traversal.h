@@ -123,6 +123,12 @@ struct Traversal {
     // looked up alone waits for two misses in turn; a block without any costs a load per cell. Off
     // for the kept surface cells, whose entries are all computed before the bands.
     bool batch_stale_entries = true;
+    // A new isovalue (or other scan) of a view whose entries were kept: the frame meets stale
+    // entries in most blocks, so the volume scan locates a block's intensity slots in two passes
+    // and prefetches the next block's sample rows, and the stale entries are batched, each to
+    // overlap cache misses. Off for a frame of the kept view's last scan, whose entries are all
+    // current (the work would buy nothing), and for a new view (every entry stale, the batch on).
+    bool new_tuples = false;
     // With occlusion: one byte per pixel, 1 once the pixel is finished (alpha = 1), rows of
     // finished_stride bytes (>= width + 16, so a 16-byte read from any column stays in its row).
     // Each band clears and writes only its own rows. Occlusion tests read it instead of the

@@ -114,11 +114,13 @@ public:
     // rows. A block's (ny + 1) (nz + 1) rows lie a volume row apart, each a cache miss the
     // hardware prefetchers do not foresee, which blockAbove would otherwise wait for one after
     // another (80 % of its time on the stent CT). Hints only: the images do not depend on them.
+    // Only for a new isovalue of a kept view (Traversal::new_tuples): a frame of the kept scan
+    // finds its samples' rows in cache more often, and the loop's instructions bought nothing there.
     void advance(size_t visit) {
         // A visible effect: GCC counts a prefetch as none, finds this function pure and drops
         // its calls (the loop below vanished from the band loop without it).
         asm volatile("");
-        if (visit + 1 >= t_.blocks.size()) return;
+        if (!new_tuples_ || visit + 1 >= t_.blocks.size()) return;
         const BlockVisit& b = t_.blocks[visit + 1];
         if (b.row0 > band_hi_ - 1 || b.row1 < band_lo_) return;
         const BlockScan<T> s = makeGridScan(t_, data_, b);
@@ -143,34 +145,45 @@ public:
         blockAbove(t_, s, above);
         // Counted in a local: the tuples' byte stores may alias the caller's counters.
         ScanCounts block;
-        int count = 0;
-        forRowsInOrder(s, [&](int ly, int lz) {
-            const uint32_t mask = rowCells(above, ly, lz, s.nx);
-            if (mask != 0) count = gatherRow(s, s.y0 + ly, s.z0 + lz, mask, count, block);
-        });
+        const int count = new_tuples_ ? gatherBlock<true>(s, above, block) : gatherBlock<false>(s, above, block);
         counts.surface_cells += block.surface_cells;
         counts.cells_occluded += block.cells_occluded;
-        if (!t_.perspective) locateSlots(s, count);
-        else
-            for (int k = 0; k < count; ++k) s.work[k].slot = nullptr;
         return count;
     }
 
 private:
+    // gather's cells, their slots located in two passes (kTwoPass, locateSlots) or each in the
+    // cell loop: two passes overlap the directory words' cache misses when most entries are stale
+    // (a new isovalue), and cost about eight instructions a cell more when they are current.
+    template <bool kTwoPass>
+    int gatherBlock(const BlockScan<T>& s, const BlockAbove& above, ScanCounts& block) {
+        int count = 0;
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const uint32_t mask = rowCells(above, ly, lz, s.nx);
+            if (mask != 0) count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, mask, count, block);
+        });
+        if (t_.perspective)
+            for (int k = 0; k < count; ++k) s.work[k].slot = nullptr;
+        else if (kTwoPass || cut_block_) locateSlots(s, count);
+        return count;
+    }
+
     // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
     // from position count in traversal order. Returns the new count.
+    template <bool kTwoPass>
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
         if (s.split_x > 0) return gatherSplitRow(s, rows, m_uv, y, z, mask, count, counts);
-        if (!cut_block_ && !t_.perspective) return gatherPlainRow(s, rows, m_uv, y, z, mask, count, counts);
+        if (!cut_block_ && !t_.perspective) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
         return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
     }
 
     // gatherRow of the common case: no cut, no perspective box.
+    template <bool kTwoPass>
     int gatherPlainRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                         size_t z, uint32_t mask, int count, ScanCounts& counts) {
-        return gatherCells<true>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+        return gatherCells<true, kTwoPass>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
     }
 
     // gatherRow of a perspective box holding the eye's x: from the eye's cell rising, then the
@@ -179,19 +192,20 @@ private:
     [[gnu::noinline]] int gatherSplitRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                          size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const uint32_t below = mask & ((1u << s.split_x) - 1);
-        count = gatherCells<false>(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
-        return gatherCells<false>(s, rows, m_uv, y, z, below, false, count, counts);
+        count = gatherCells<false, true>(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
+        return gatherCells<false, true>(s, rows, m_uv, y, z, below, false, count, counts);
     }
 
     // gatherRow of a block a cut-away crosses, or of a perspective box.
     [[gnu::noinline]] int gatherCutRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                        size_t z, uint32_t mask, int count, ScanCounts& counts) {
-        return gatherCells<false>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+        return gatherCells<false, true>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
     }
 
     // The cells of mask in row (y, z), rising in x when forward, appended from position count.
-    // kPlain: no cut-away crosses the block and the camera is orthographic.
-    template <bool kPlain>
+    // kPlain: no cut-away crosses the block and the camera is orthographic. kTwoPass: the slots
+    // are left to locateSlots (always so outside the plain rows), else located here.
+    template <bool kPlain, bool kTwoPass>
     [[gnu::always_inline]] int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                            size_t z, uint32_t mask, bool forward, int count, ScanCounts& counts) {
         while (mask) {
@@ -208,7 +222,8 @@ private:
             if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);
             quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
-            if (kPlain || !t_.perspective) words_[size_t(count - 1)] = s.intensity->directoryOf(w.q);  // locateSlots
+            if constexpr (!kTwoPass) w.slot = s.intensity->locate(w.q);
+            else if (kPlain || !t_.perspective) words_[size_t(count - 1)] = s.intensity->directoryOf(w.q);  // locateSlots
         }
         return count;
     }
@@ -240,6 +255,7 @@ private:
     const CellProjection& P_;
     const T* const data_;
     const int band_lo_, band_hi_;
+    const bool new_tuples_ = t_.new_tuples;
     std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
     bool cut_block_ = false;  // the block being gathered is crossed by the kept region's boundary
 };

@@ -149,6 +149,23 @@ std::vector<double> intensityGeometryKey(const ViewPlan& view) {
     return key;
 }
 
+std::vector<uint64_t> scanKey(const GridPlan& g, const QuantizationPlan& q, const KeptRegion& cut,
+                              const void* samples) {
+    std::vector<uint64_t> key{reinterpret_cast<uintptr_t>(samples), uint64_t(g.r), uint64_t(q.cell_quant),
+                              uint64_t(q.type), uint64_t(cut.empty())};
+    auto bits = [&key](double x) {
+        uint64_t b = 0;
+        std::memcpy(&b, &x, 8);
+        key.push_back(b);
+    };
+    bits(g.iso), bits(g.level);
+    for (int a = 0; a < 3; ++a) {
+        key.insert(key.end(), {g.cell_origin[a], g.cell_end[a], g.global_origin[a]});
+        bits(cut.box_lo[a]), bits(cut.box_hi[a]);
+    }
+    return key;
+}
+
 std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                    const StraddlingBlocks* straddling) {
     return orderBlocks(mb, view.projection, visibilityOrder(view.camera), straddling, grid.first_cell);

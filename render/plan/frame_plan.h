@@ -121,6 +121,11 @@ RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, cons
 // constants its shape is made for.
 std::vector<double> intensityGeometryKey(const ViewPlan& view);
 
+// What decides the tuples a frame's scan meets (IntensityTable::meetsNewTuples): the samples it
+// reads, the isovalue, the quantization and the cells drawn (grid, crop box).
+std::vector<uint64_t> scanKey(const GridPlan& grid, const QuantizationPlan& q, const KeptRegion& cut,
+                              const void* samples);
+
 // The blocks to visit, in the camera's visibility order: only those straddling the isovalue when
 // straddling is given (it must be findStraddling(mb, grid.iso)), else every block.
 std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,

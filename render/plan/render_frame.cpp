@@ -54,6 +54,7 @@ struct FrameResources {
     const Table* table = nullptr;
     IntensityTable* intensity = nullptr;
     bool intensity_reused = false;  // the last image's entries kept (IntensityTable::prepare)
+    bool new_tuples = false;        // and this frame's scan is not the last image's (meetsNewTuples)
     NormalShading* normal_shading = nullptr;
     uint8_t* finished = nullptr;
     uint16_t* coverage = nullptr;
@@ -94,6 +95,7 @@ void prepareShading(const FramePlan& plan, const Table& table, const Lighting& l
     if (view.coverage()) intensity->keepShapes();
     r.intensity_reused = intensity->prepare(lighting, view.d, &table, view.coverage(), plan.refinement.refine,
                                             plan.intensity_key);
+    r.new_tuples = intensity->meetsNewTuples(scanKey(plan.grid, plan.quantization, plan.cut, r.data));
     if (view.normals != NormalSource::Table || plan.refinement.on) {
         if (!normal_shading) normal_shading = std::make_unique<NormalShading>();
         normal_shading->prepare(lighting, view.d);
@@ -151,7 +153,8 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r) {
         t.refine = rf.refine, t.entry_errors = rf.entry_errors, t.entry_error_stride = rf.entry_error_stride;
     }
     t.table = r.table, t.intensity = r.intensity, t.normal_shading = r.normal_shading;
-    t.batch_stale_entries = true;
+    t.batch_stale_entries = !r.intensity_reused || r.new_tuples;
+    t.new_tuples = r.new_tuples;
     t.blocks = std::move(plan.blocks);
     t.perspective = v.perspective ? &plan.perspective : nullptr;
     t.entries_touched = r.entries_touched;

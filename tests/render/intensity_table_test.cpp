@@ -120,6 +120,32 @@ TEST_CASE("prepare keeps entries only for the same view, lighting and table") {
     CHECK_FALSE(table.prepare(lighting, {0, 1, 0}, &key2));
 }
 
+TEST_CASE("meetsNewTuples: only a new scan of a view whose entries were kept") {
+    Lighting lighting;
+    IntensityTable table(4, lighting, {0, 0, 1});
+    int key = 0;
+    const std::vector<uint64_t> iso_a{1, 2, 3}, iso_b{1, 2, 4};
+    // A new view: every entry is stale, which is not what the hint is for.
+    CHECK_FALSE(table.prepare(lighting, {0, 0, 1}, &key));
+    CHECK_FALSE(table.meetsNewTuples(iso_a));
+    // The same view and scan: the kept entries are the ones this image meets.
+    CHECK(table.prepare(lighting, {0, 0, 1}, &key));
+    CHECK_FALSE(table.meetsNewTuples(iso_a));
+    // The same view, another isovalue: tuples the kept entries have not seen.
+    CHECK(table.prepare(lighting, {0, 0, 1}, &key));
+    CHECK(table.meetsNewTuples(iso_b));
+    CHECK(table.prepare(lighting, {0, 0, 1}, &key));
+    CHECK_FALSE(table.meetsNewTuples(iso_b));
+    CHECK(table.prepare(lighting, {0, 0, 1}, &key));
+    CHECK(table.meetsNewTuples(iso_a));
+    // A new view with a new isovalue, and a reset: the entries were not kept.
+    CHECK_FALSE(table.prepare(lighting, {0, 1, 0}, &key));
+    CHECK_FALSE(table.meetsNewTuples(iso_b));
+    CHECK(table.prepare(lighting, {0, 1, 0}, &key));
+    table.reset(lighting, {0, 1, 0});
+    CHECK_FALSE(table.meetsNewTuples(iso_a));
+}
+
 TEST_CASE("concurrent readers count each entry once") {
     Lighting lighting;
     IntensityTable table(4, lighting, {0, 0.6, 0.8});

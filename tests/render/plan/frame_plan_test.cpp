@@ -275,3 +275,27 @@ TEST_CASE("a previous view plan lends its projection table only to the same came
     CHECK(add_lent.projection.fraction == add_fresh.projection.fraction);
     CHECK(add_lent.projection.cover == add_fresh.projection.cover);
 }
+
+TEST_CASE("a scan's key names its samples, isovalue, quantization and cells") {
+    GridPlan g;
+    g.dims = {16, 16, 16}, g.cell_end = {15, 15, 15}, g.iso = 0.5, g.level = 3.5, g.r = 8;
+    QuantizationPlan q;
+    q.cell_quant = true;
+    KeptRegion cut;
+    const int samples[2] = {0, 0};
+    const std::vector<uint64_t> key = scanKey(g, q, cut, &samples[0]);
+    CHECK(scanKey(g, q, cut, &samples[0]) == key);
+    CHECK(scanKey(g, q, cut, &samples[1]) != key);
+    GridPlan other = g;
+    other.iso = std::nextafter(0.5, 1.0);
+    CHECK(scanKey(other, q, cut, &samples[0]) != key);
+    other = g;
+    other.cell_end[2] = 8;
+    CHECK(scanKey(other, q, cut, &samples[0]) != key);
+    QuantizationPlan clamp = q;
+    clamp.cell_quant = false;
+    CHECK(scanKey(g, clamp, cut, &samples[0]) != key);
+    KeptRegion crop = cut;
+    crop.box_hi[0] = 7;
+    CHECK(scanKey(g, q, crop, &samples[0]) != key);
+}
