@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
 #include "common/simd.h"
 
 namespace isoplane {
@@ -94,24 +96,83 @@ std::array<float, 2> subcellShift(const CoverageView& cell, int ox, int oy, int 
     return {float(u), float(v)};
 }
 
-bool crossingCentroid(const uint8_t q[8], double level, double c[3]) {
-    // The centroid of the edge crossings (vertex i at ((i >> 2) & 1, (i >> 1) & 1, i & 1)).
-    c[0] = c[1] = c[2] = 0;
-    int crossings = 0;
-    for (int i = 0; i < 8; ++i)
-        for (int axis = 0; axis < 3; ++axis) {
-            const int bit = 4 >> axis;
-            if (i & bit) continue;
-            const int j = i | bit;
-            const bool above_i = q[i] > level, above_j = q[j] > level;
-            if (above_i == above_j) continue;
-            const double t = (level - q[i]) / (double(q[j]) - double(q[i]));
-            c[0] += (i >> 2) & 1, c[1] += (i >> 1) & 1, c[2] += i & 1;
-            c[axis] += t;
-            ++crossings;
+namespace {
+
+// The 12 cell edges in the order crossingCentroid sums their crossings (lower vertex i rising, then
+// the axis x, y, z), each with what its crossing adds to the centroid's sums: its lower vertex's
+// coordinates, and 1 on its axis for the crossing's parameter. Two lanes hold x and y, z apart.
+struct CellEdge {
+    uint8_t i, j;                 // lower and upper vertex (vertex i at ((i >> 2) & 1, (i >> 1) & 1, i & 1))
+    double corner_xy[2], axis_xy[2];
+    double corner_z, axis_z;
+};
+
+// For each above-pattern of the 8 vertices (bit i: vertex i above the level), its edges with a
+// crossing, as indices into edges in their order. Scanning all 24 (vertex, axis) pairs for them
+// cost about 250 instructions of each shape.
+struct CrossingEdges {
+    CellEdge edges[12];
+    uint8_t count[256];
+    uint8_t edge[256][12];
+    CrossingEdges() {
+        int e = 0;
+        for (int i = 0; i < 8; ++i)
+            for (int axis = 0; axis < 3; ++axis) {
+                const int bit = 4 >> axis;
+                if (i & bit) continue;
+                edges[e] = CellEdge{uint8_t(i), uint8_t(i | bit), {double((i >> 2) & 1), double((i >> 1) & 1)},
+                                    {axis == 0 ? 1.0 : 0.0, axis == 1 ? 1.0 : 0.0}, double(i & 1), axis == 2 ? 1.0 : 0.0};
+                ++e;
+            }
+        for (int above = 0; above < 256; ++above) {
+            int n = 0;
+            for (int k = 0; k < 12; ++k)
+                if (((above >> edges[k].i) & 1) != ((above >> edges[k].j) & 1)) edge[above][n++] = uint8_t(k);
+            count[above] = uint8_t(n);
         }
+    }
+};
+const CrossingEdges kCrossingEdges;
+
+// Bit i set when q[i] > level. For values below 128 and a level in [0, 127), eight bytes at once:
+// q > level is q > floor(level) for an integer q, and q + 127 - floor(level) reaches 128 (the byte's
+// top bit, no carry into the next byte) exactly then.
+int abovePattern(const uint8_t q[8], double level) {
+    uint64_t word;
+    std::memcpy(&word, q, 8);
+    if ((word & 0x8080808080808080ull) == 0 && level >= 0 && level < 127) {
+        const uint64_t bias = uint64_t(127 - int(std::floor(level))) * 0x0101010101010101ull;
+        const uint64_t top = ((word + bias) >> 7) & 0x0101010101010101ull;
+        return int((top * 0x0102040810204080ull) >> 56);  // byte i's bit to bit i
+    }
+    int above = 0;
+    for (int i = 0; i < 8; ++i) above |= int(q[i] > level) << i;
+    return above;
+}
+
+}  // namespace
+
+bool crossingCentroid(const uint8_t q[8], double level, double c[3]) {
+    // The centroid of the edge crossings: per crossing edge in order, its lower vertex's
+    // coordinates plus the crossing's parameter t along its axis. Each coordinate's sum takes the
+    // same terms in the same order as one summed edge by edge (adding a zero term keeps a sum's
+    // bits, and t >= 0), so the centroid keeps its bits.
+    const int above = abovePattern(q, level);
+    const int crossings = kCrossingEdges.count[above];
+    c[0] = c[1] = c[2] = 0;
     if (crossings == 0) return false;
-    for (int k = 0; k < 3; ++k) c[k] /= crossings;
+    simd::f64x2 sum_xy = simd::f64x2::splat(0.0);
+    double sum_z = 0;
+    const uint8_t* list = kCrossingEdges.edge[above];
+    for (int k = 0; k < crossings; ++k) {
+        const CellEdge& e = kCrossingEdges.edges[list[k]];
+        const double t = (level - q[e.i]) / (double(q[e.j]) - double(q[e.i]));
+        sum_xy = sum_xy + simd::f64x2(e.corner_xy[0], e.corner_xy[1]);
+        sum_xy = sum_xy + simd::f64x2::splat(t) * simd::f64x2(e.axis_xy[0], e.axis_xy[1]);
+        sum_z = sum_z + e.corner_z;
+        sum_z = sum_z + t * e.axis_z;
+    }
+    c[0] = sum_xy.lane<0>() / crossings, c[1] = sum_xy.lane<1>() / crossings, c[2] = sum_z / crossings;
     return true;
 }
 
@@ -134,8 +195,27 @@ bool makeFragmentShape(const CoverageView& view, const float nf[3], const uint8_
     return fragmentShapeAt(view, nf, rho, out);
 }
 
-bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, FragmentShape* out) {
-    const double n[3] = {nf[0], nf[1], nf[2]};
+namespace {
+
+// A screen box grown point by point, both coordinates in one vector: lo holds the smallest
+// (u, v), hi the largest. Each lane follows std::min(lo, p) and std::max(hi, p), so the box is
+// the one a scalar min and max of the same points in the same order give.
+struct ScreenBox {
+    simd::f64x2 lo = simd::f64x2::splat(HUGE_VAL), hi = simd::f64x2::splat(-HUGE_VAL);
+    void add(simd::f64x2 p) {
+#if ISOPLANE_SIMD_SSE41
+        lo = _mm_min_pd(p, lo), hi = _mm_max_pd(p, hi);
+#else
+        lo = simd::f64x2(std::min(lo.lane<0>(), p.lane<0>()), std::min(lo.lane<1>(), p.lane<1>()));
+        hi = simd::f64x2(std::max(hi.lane<0>(), p.lane<0>()), std::max(hi.lane<1>(), p.lane<1>()));
+#endif
+    }
+};
+
+simd::f64x2 loadPoint(const std::array<double, 2>& p) { return simd::f64x2(p[0], p[1]); }
+
+// The slab coefficients of shape out for unit normal n (fragmentShapeAt).
+void setSlabs(const CoverageView& view, const double n[3], const float nf[3], FragmentShape* out) {
     double ne = 0, na = 0, nb = 0;
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation, Q = view.fixed_scale;
@@ -148,26 +228,26 @@ bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, Fr
     }
     out->slab_eps = float(eps * ne);
     out->slab_width = fixed((1 + 2 * eps) * ne * Q);
-    out->rho = float(rho);
-    out->alpha = 0;
-    out->refine = 0;
-    out->back_side = 0, out->reserved = 0;
+}
 
-    // Bounding box of the dilated cell's part between the planes n.x = rho -+ kPlaneShift: its
-    // corners between them and the planes' crossings of its 12 edges, projected (a crossing's
-    // screen offset interpolates its edge's ends').
-    double box[4] = {HUGE_VAL, -HUGE_VAL, HUGE_VAL, -HUGE_VAL};
-    auto add = [&](double su, double sv) {
-        box[0] = std::min(box[0], su), box[1] = std::max(box[1], su);
-        box[2] = std::min(box[2], sv), box[3] = std::max(box[3], sv);
-    };
-    const double r_lo = rho - kPlaneShift, r_hi = rho + kPlaneShift;
+}  // namespace
+
+namespace {
+
+// The screen box of the dilated cell's part between the planes n.x = r_lo and n.x = r_hi: its
+// corners between them and the planes' crossings of its 12 edges, projected (a crossing's screen
+// offset interpolates its edge's ends'). A corner's distance n.x sums the products of n with the
+// cell's two coordinates per axis, the same products for every corner.
+ScreenBox boxBetweenPlanes(const CoverageView& view, const double n[3], double r_lo, double r_hi) {
+    ScreenBox box;
+    double along[3][2];
+    for (int k = 0; k < 3; ++k) along[k][0] = n[k] * view.corner[0][k], along[k][1] = n[k] * view.corner[7][k];
     double dist[8];
     for (int i = 0; i < 8; ++i) {
-        const std::array<double, 3>& x = view.corner[i];
-        dist[i] = n[0] * x[0] + n[1] * x[1] + n[2] * x[2];
-        if (dist[i] >= r_lo && dist[i] <= r_hi) add(view.corner_screen[i][0], view.corner_screen[i][1]);
+        dist[i] = along[0][(i >> 2) & 1] + along[1][(i >> 1) & 1] + along[2][i & 1];
+        if (dist[i] >= r_lo && dist[i] <= r_hi) box.add(loadPoint(view.corner_screen[i]));
     }
+    const simd::f64x2 planes(r_lo, r_hi);
     for (int i = 0; i < 8; ++i)
         for (int bit : {1, 2, 4}) {
             if (i & bit) continue;
@@ -176,17 +256,31 @@ bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, Fr
             // Only edges that reach one of the planes: both ends beyond the same one do not.
             if ((da < r_lo && db < r_lo) || (da > r_hi && db > r_hi) || da == db) continue;
             const double inv = 1 / (db - da);
-            const double du = view.corner_screen[j][0] - view.corner_screen[i][0];
-            const double dv = view.corner_screen[j][1] - view.corner_screen[i][1];
-            for (const double r : {r_lo, r_hi}) {
-                const double t = (r - da) * inv;
-                if (!(t >= 0 && t <= 1)) continue;
-                add(view.corner_screen[i][0] + t * du, view.corner_screen[i][1] + t * dv);
-            }
+            const simd::f64x2 from = loadPoint(view.corner_screen[i]);
+            const simd::f64x2 step = loadPoint(view.corner_screen[j]) - from;
+            const simd::f64x2 t = (planes - simd::f64x2::splat(da)) * simd::f64x2::splat(inv);
+            const double t_lo = t.lane<0>(), t_hi = t.lane<1>();
+            if (t_lo >= 0 && t_lo <= 1) box.add(from + simd::f64x2::splat(t_lo) * step);
+            if (t_hi >= 0 && t_hi <= 1) box.add(from + simd::f64x2::splat(t_hi) * step);
         }
-    if (!(box[0] <= box[1])) return false;  // cannot happen: the centroid lies in the cell
+    return box;
+}
+
+}  // namespace
+
+bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, FragmentShape* out) {
+    const double n[3] = {nf[0], nf[1], nf[2]};
+    setSlabs(view, n, nf, out);
+    out->rho = float(rho);
+    out->alpha = 0;
+    out->refine = 0;
+    out->back_side = 0, out->reserved = 0;
+    const ScreenBox box = boxBetweenPlanes(view, n, rho - kPlaneShift, rho + kPlaneShift);
+    const double lo_u = box.lo.lane<0>(), lo_v = box.lo.lane<1>(), hi_u = box.hi.lane<0>(), hi_v = box.hi.lane<1>();
+    if (!(lo_u <= hi_u)) return false;  // cannot happen: the centroid lies in the cell
+    const double bounds[4] = {lo_u, hi_u, lo_v, hi_v};
     for (int k = 0; k < 4; ++k) {
-        const double units = (k % 2 == 0 ? std::floor(box[k] * 256) : std::ceil(box[k] * 256));
+        const double units = (k % 2 == 0 ? std::floor(bounds[k] * 256) : std::ceil(bounds[k] * 256));
         out->bbox[k] = int16_t(std::clamp(units, -32768.0, 32767.0));
     }
     return true;

@@ -97,3 +97,5 @@ isoplane_add_test(render_renderer_perspective_test
 isoplane_add_test(render_simd_lanes_test SOURCES simd_lanes_test.cpp LIBS isoplane_render)
 # Four cells' plane offsets at once against planeOffset, bit for bit.
 isoplane_add_test(render_simd_plane_offsets_test SOURCES simd_plane_offsets_test.cpp LIBS isoplane_render)
+# A fragment's shape bit for bit against the plain form of its contract.
+isoplane_add_test(render_coverage_shape_test SOURCES coverage_test.cpp LIBS isoplane_render)
