@@ -130,7 +130,7 @@ void IntensityTable::keepShapes() {
     // Each entry is computed once per epoch, plus at most one more per extra thread racing on it.
     shape_capacity_ = std::min<size_t>(page_count_ * page_count_ * 2, size_t(1) << 32);
     const size_t bytes = shape_capacity_ * sizeof(FragmentShape);
-    shapes_ = static_cast<std::atomic<uint32_t>*>(reserveArena(bytes, "the fragment shapes of r = " + std::to_string(r_)));
+    shapes_ = static_cast<std::atomic<uint64_t>*>(reserveArena(bytes, "the fragment shapes of r = " + std::to_string(r_)));
 }
 
 IntensityTable::Line* IntensityTable::installPage(uint32_t hi) {
@@ -168,9 +168,9 @@ uint32_t IntensityTable::computeEntry(Slot& slot, uint32_t old, const FragmentGe
         if (index >= shape_capacity_) throw Error("The intensity table's shape pool is full.");
         FragmentShape shape = g.shape;
         shape.alpha = g.alpha;
-        uint32_t words[kShapeWords];
+        uint64_t words[kShapeWords];
         std::memcpy(words, &shape, sizeof words);
-        std::atomic<uint32_t>* dst = &shapes_[size_t(index) * kShapeWords];
+        std::atomic<uint64_t>* dst = &shapes_[size_t(index) * kShapeWords];
         for (size_t k = 0; k < kShapeWords; ++k) dst[k].store(words[k], std::memory_order_relaxed);
         slot.payload.store(index, std::memory_order_release);
     } else {

@@ -204,10 +204,10 @@ private:
     std::unique_ptr<std::atomic<Line*>[]> pages_;  // r^4 pointers to pages
     Line* page_arena_ = nullptr;   // r^4 pages of reserved memory, handed out in first-use order
     Slot* line_arena_ = nullptr;   // r^6 lines of reserved memory, likewise
-    static constexpr size_t kShapeWords = sizeof(FragmentShape) / 4;
+    static constexpr size_t kShapeWords = sizeof(FragmentShape) / 8;
     // Written as relaxed atomic words: two threads may compute one entry at once (each into its
-    // own pool place, with the same values).
-    std::atomic<uint32_t>* shapes_ = nullptr;
+    // own pool place, with the same values). 64-bit words: half the stores of 32-bit ones.
+    std::atomic<uint64_t>* shapes_ = nullptr;
     size_t shape_capacity_ = 0;
     std::atomic<uint32_t> shape_count_{0};
     // The pool places of this image's shapes are claimed in chunks per thread (claimShapeIndex),

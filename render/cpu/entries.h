@@ -216,8 +216,11 @@ private:
         if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
             !std::isfinite(p.area))
             return kNonfinite;
-        bool below = false, above = false;
-        for (int i = 0; i < 8; ++i) below |= tuple[i] < t_.level, above |= tuple[i] > t_.level;
+        // Some value below the level and some above: the least below, the largest above (eight
+        // byte compares instead of sixteen conversions and compares).
+        uint8_t least = tuple[0], largest = tuple[0];
+        for (int i = 1; i < 8; ++i) least = std::min(least, tuple[i]), largest = std::max(largest, tuple[i]);
+        const bool below = least < t_.level, above = largest > t_.level;
         const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
         return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kContradicting : 0;
     }
