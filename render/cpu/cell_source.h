@@ -136,7 +136,7 @@ BlockScan<T> makeBlockScan(const BandContext& ctx, const T* data, const Separate
 // d's component is >= 0 (traversal.h), or split at the eye's cell (perspective); the cells of a
 // row follow in x, likewise.
 template <class T, class F>
-void forRowsInOrder(const BlockScan<T>& s, F&& f) {
+[[gnu::always_inline]] inline void forRowsInOrder(const BlockScan<T>& s, F&& f) {
     if (s.split_y == 0 && s.split_z == 0) {  // every orthographic block: no index arithmetic per row
         for (int zi = 0; zi < s.nz; ++zi) {
             const int lz = s.fwd_z ? zi : s.nz - 1 - zi;

@@ -60,7 +60,9 @@ public:
         ScanCounts block;  // in a local, for the same reason
         const bool keep_position = keep_position_;
         int count = 0;
-        forRowsInOrder(s, [&](int ly, int lz) {
+        // Inlined with its rows' loop: out of line, every cell reloaded the arrays and counters
+        // through the closure, since the work list's stores may alias what it refers to.
+        forRowsInOrder(s, [&](int ly, int lz) __attribute__((always_inline)) {
             const int row = ly + kBlockCells * lz;
             const uint32_t begin = cached->first + cached->row_start[row];
             const uint32_t end = cached->first + cached->row_start[row + 1];
