@@ -45,11 +45,13 @@ public:
     }
     bool blockFacesAway() const { return current_ && cells_.facesAway(*current_, t_.d); }
 
-    int gather(const BlockScan<T>& s, ScanCounts& counts) {
+    int gather(const BlockScan<T>& scan, ScanCounts& counts) {
         const SurfaceCells::Block* const cached = current_;
         if (!cached) return 0;
-        // The arrays in locals: the stores into the work list may alias anything read through
-        // t_ or cells, which would otherwise be reloaded for every cell.
+        // The scan constants, the arrays and the counters in locals: the stores into the work
+        // list may alias anything read through a reference (scan, t_, cells), which would
+        // otherwise be reloaded for every cell.
+        const BlockScan<T> s = scan;
         const SurfaceCells& cells = cells_;
         const uint8_t* const xs = cells.x.data();
         const uint32_t* const tuples = cells.tuple.data();

@@ -36,16 +36,15 @@ public:
                                                   const std::array<double, 3>* along = nullptr,
                                                   bool back = false) const {
         if (source_ == NormalSource::Table) return e;  // inline: the paper's pipeline stops here
+        // Inline too: a kept normal's colour is one look-up, less than a call's own cost.
+        if (kept_) return keptColor(w, e);
         return shadedColor(w, e, shape, rho, along, back);
     }
 
     // fragmentColor of a real normal.
     uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
                          const std::array<double, 3>* along, bool back) const {
-        if (kept_) {
-            if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
-            return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
-        }
+        if (kept_) return keptColor(w, e);
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
         if (back) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
@@ -110,6 +109,13 @@ public:
     }
 
 private:
+    // The colour of the normal the collection kept for cell w (surface_collection.h), e where it
+    // kept none.
+    [[gnu::always_inline]] uint32_t keptColor(const CellWork& w, uint32_t e) const {
+        if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
+        return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
+    }
+
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
         if (values_) separate_.central(values_, dims_, w.x, w.y, w.z, p, g);
