@@ -58,7 +58,8 @@ template <int k>
 // whose first pixel is at screen offset -(vertex0 + f) from the cell's vertex 0, f = (fu, fv) the
 // marker's sub-pixel position in [0, 1)^2. Row by row, for the pixels of rect = {first column,
 // last column, first row, last row} (written: the shape's bounding box within the footprint, empty
-// when first > last) that also lie in clip (the same form, footprint coordinates). The slab values
+// when first > last) that also lie in clip (the same form, footprint coordinates; nullptr: the
+// whole footprint lies in the image and the band, so nothing is clipped). The slab values
 // of a pixel are those of the rectangle's first pixel stepped by whole pixels in 16-bit wrapping
 // arithmetic, so clipping does not change any mask. Always inlined: the visitor's state stays in
 // registers, not behind the closure's references.
@@ -79,9 +80,12 @@ template <class Visit>
     const i32x4 box = simd::min(simd::maxSigned(box_floor, i32x4(0, INT32_MIN, 0, INT32_MIN)),
                                 i32x4(INT32_MAX, K - 1, INT32_MAX, K - 1));
     simd::storeI32x4(box, rect);
-    const i32x4 clip_v = simd::loadI32x4(clip);
-    const i32x4 visited = simd::min(simd::maxSigned(box, simd::evenOddLanes(clip_v, i32x4::splat(INT32_MIN))),
-                                    simd::evenOddLanes(i32x4::splat(INT32_MAX), clip_v));
+    i32x4 visited = box;
+    if (clip) {
+        const i32x4 clip_v = simd::loadI32x4(clip);
+        visited = simd::min(simd::maxSigned(box, simd::evenOddLanes(clip_v, i32x4::splat(INT32_MIN))),
+                            simd::evenOddLanes(i32x4::splat(INT32_MAX), clip_v));
+    }
     const int c0 = box.lane<0>(), r0 = box.lane<2>();
     const int first_col = visited.lane<0>(), last_col = visited.lane<1>();
     const int first_row = visited.lane<2>(), last_row = visited.lane<3>();

@@ -87,7 +87,7 @@ public:
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
             Drawn& d = drawn_[size_t(drawn++)];
-            d.cell = k, d.entry = e;
+            d.cell = k, d.entry = e, d.shape = &shape;
             if (shape.refine || t_.surface_cells) d.rho = w.offset;
             else pending.add(shape, w, &d.rho);
         }
@@ -95,7 +95,7 @@ public:
         for (int k = 0; k < drawn; ++k) {
             const Drawn& d = drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
-            const FragmentShape& shape = entries_.shapeOf(w);
+            const FragmentShape& shape = *d.shape;
             if (shape.refine) {
                 c_.cells_refined += w.own;
                 c_.cells_changing += compositeSubcells(w);
@@ -196,9 +196,11 @@ private:
     // fragment, each pixel shaded at its own point (magnified_shading.h). Returns whether a pixel
     // changed.
     template <bool kCut, bool kPerPixel = false, class ColorOf>
-    bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
+    [[gnu::always_inline]] bool uniteFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape, float rho, float fu,
                        float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
-        const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
+        // Most footprints lie inside the image and the band (CellWork::inside), and clip nothing.
+        int clip[4];
+        if (!w.inside) clip[0] = -w.fu, clip[1] = W_ - 1 - w.fu, clip[2] = band_lo_ - w.fv, clip[3] = band_hi_ - 1 - w.fv;
         int rect[4];
         // Locals: the pixel stores below may alias anything read through a member. Without a
         // finished-pixel map the finished bytes all go to one byte of the composite's own.
@@ -211,7 +213,7 @@ private:
         uint32_t listed[kMaxFootprint * kMaxFootprint];
         uint32_t own[kPerPixel ? kMaxFootprint * kMaxFootprint : 1];
         int n = 0;
-        forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
+        forFragmentMasks(view, shape, rho, P_.K, fu, fv, w.inside ? nullptr : clip, rect, [&](int rr, int cc, uint32_t m) {
             if constexpr (kCut) m &= cut->mask(rr, cc);
             const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
             listed[n] = add << 8 | uint32_t(rr << 4 | cc);
@@ -326,11 +328,13 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     const bool magnified_;  // central normals and an orthographic view whose cells are magnified
-    // A visible cell of the block being drawn: its index in the work list, entry and plane offset.
+    // A visible cell of the block being drawn: its index in the work list, entry, shape (the
+    // intensity table's shapes stay in place) and plane offset.
     struct Drawn {
         int cell;
         uint32_t entry;
         float rho;
+        const FragmentShape* shape;
     };
     std::array<Drawn, kWorkCells> drawn_;
     // Where the finished bytes of a band without a finished-pixel map go.
