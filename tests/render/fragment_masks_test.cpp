@@ -97,6 +97,33 @@ TEST_CASE("forFragmentMasks: a clip changes which pixels are visited, not their 
     }
 }
 
+TEST_CASE("forFragmentMasks: no clip visits what the whole footprint's clip visits", "[coverage]") {
+    const std::array<double, 3> spacing = {1.0, 1.0, 1.0};
+    const Camera cam = makeCamera(ViewSpec{30, 20, false, {0, 0, -1}, 1.3}, {64, 64, 64}, spacing);
+    const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
+    const CoverageView view = makeCoverageView(cam, spacing, footprint);
+    const int K = footprint.K;
+    std::mt19937 rng(29);
+    std::uniform_real_distribution<float> frac(0.0f, 0.999f);
+    int visits = 0;
+    for (const Fragment& f : randomFragments(view, rng, 300)) {
+        const float fu = frac(rng), fv = frac(rng);
+        int rect[4], unclipped_rect[4];
+        const std::vector<uint16_t> whole = footprintMasks(view, f, K, fu, fv, rect);
+        std::vector<uint16_t> unclipped(size_t(K) * size_t(K), 0);
+        int unclipped_visits = 0;
+        forFragmentMasks(view, f.shape, f.rho, K, fu, fv, nullptr, unclipped_rect, [&](int row, int col, uint32_t m) {
+            unclipped[size_t(row) * size_t(K) + size_t(col)] = uint16_t(m);
+            ++unclipped_visits;
+        });
+        for (int k = 0; k < 4; ++k) REQUIRE(unclipped_rect[k] == rect[k]);
+        REQUIRE(unclipped == whole);
+        REQUIRE(unclipped_visits == std::max(0, rect[1] - rect[0] + 1) * std::max(0, rect[3] - rect[2] + 1));
+        visits += unclipped_visits;
+    }
+    CHECK(visits > 300);
+}
+
 TEST_CASE("the masks agree with the ray-plane-cell test away from the slabs' edges", "[coverage]") {
     const std::array<double, 3> spacing = {1.0, 1.0, 1.0};
     const Camera cam = makeCamera(ViewSpec{40, 25, false, {0, 0, -1}, 1.0}, {64, 64, 64}, spacing);
