@@ -99,15 +99,39 @@ void centralOf(const void* samples, const std::array<size_t, 3>& dims, size_t x,
     centralDifferenceAt(static_cast<const S*>(samples), dims, x, y, z, p, g);
 }
 
+// The samples centralDifferenceAt reads for the cell whose lowest corner is (x, y, z), into n, when
+// the cell is away from the volume's border (then combineNeighbourhood(n, p, g) gives the bits of
+// centralDifferenceAt(data, dims, x, y, z, p, g) at every p); false on the border. Loaded once, a
+// magnified cell's pixels weight the same samples at their own points.
+template <class S>
+[[gnu::always_inline]] inline bool loadCentralNeighbourhood(const S* data, const std::array<size_t, 3>& dims, size_t x,
+                                                            size_t y, size_t z, central_detail::Neighbourhood& n) {
+    if (!(x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2])) return false;
+    const ptrdiff_t X = ptrdiff_t(dims[0]), XY = ptrdiff_t(dims[0] * dims[1]);
+    const S* base = data + x + size_t(X) * y + size_t(XY) * z;
+    if constexpr (central_detail::kSmallInteger<S>) central_detail::loadNeighbourhoodRows(base, X, XY, n);
+    else central_detail::loadNeighbourhoodSamples(base, X, XY, n);
+    return true;
+}
+
+template <class S>
+bool neighbourhoodOf(const void* samples, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
+                     central_detail::Neighbourhood& n) {
+    return loadCentralNeighbourhood(static_cast<const S*>(samples), dims, x, y, z, n);
+}
+
 // How the traversal reads the real samples when they are not the ones it traverses (a quantized
-// copy): a cell's values and its central-difference gradient, for the volume's sample type.
+// copy): a cell's values, its central-difference gradient and the samples that gradient weighs
+// (loadCentralNeighbourhood), for the volume's sample type.
 struct SeparateSamples {
     void (*values)(const void*, size_t, size_t, size_t, double, float*, float*);
     void (*central)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*, float*);
+    bool (*neighbourhood)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t,
+                          central_detail::Neighbourhood&);
 };
 template <class S>
 SeparateSamples separateSamplesOf() {
-    return {loadCellValues<S>, centralOf<S>};
+    return {loadCellValues<S>, centralOf<S>, neighbourhoodOf<S>};
 }
 inline SeparateSamples separateSamples(ScalarType type) {
     return visitScalar(type, [](auto tag) { return separateSamplesOf<typename decltype(tag)::type>(); });

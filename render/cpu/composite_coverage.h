@@ -276,6 +276,8 @@ private:
         const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         uint32_t fragment_color = 0;
         bool have_fragment_color = false;
+        CellShadingSamples samples;
+        normals_.shadingSamples(w, &samples);
         for (int i = 0; i < list.n; ++i) {
             const uint32_t add = list.listed[i] >> 8;
             const int rr = int(list.listed[i] >> 4) & 15, cc = int(list.listed[i]) & 15;
@@ -284,7 +286,7 @@ private:
             maskCentroid(list.own[i], &cu, &cv);
             points.at(cc, rr, cu, cv, x);
             uint32_t color;
-            if (!normals_.pointColor(w, x, points.e, along, back, &color)) {
+            if (!normals_.pointColor(samples, w, x, points.e, along, back, &color)) {
                 if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
                 color = fragment_color;
             }

@@ -94,13 +94,17 @@ public:
         const uint32_t color = normals_.fragmentColor(w, d.entry, &shape, d.rho);
         const simd::f32x4 rgb1 = unpackColor(color);
         FragmentPoints points;
-        if (magnified_) points = FragmentPoints(*t_.coverage_view, shape.normal, d.rho, w.frac_u, w.frac_v);
+        CellShadingSamples samples;
+        if (magnified_) {
+            points = FragmentPoints(*t_.coverage_view, shape.normal, d.rho, w.frac_u, w.frac_v);
+            normals_.shadingSamples(w, &samples);
+        }
         for (int i = 0; i < n; ++i) {
             uint16_t* masks = coverage + size_t(pixel[i]) * layers;
             masks[layer] = uint16_t(masks[layer] | added[i]);
             uint32_t pixel_color;
             const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
-            if (magnified_ && pointColor(w, points, row - w.fv, col - w.fu, own[i], &pixel_color))
+            if (magnified_ && pointColor(w, points, samples, row - w.fv, col - w.fu, own[i], &pixel_color))
                 compositePixel(pixel[i], masks, added[i], pixel_color, unpackColor(pixel_color));
             else compositePixel(pixel[i], masks, added[i], color, rgb1);
         }
@@ -111,12 +115,12 @@ private:
     // The colour of the fragment's point under the sub-samples own of footprint pixel (cc, rr): the
     // fragment's own mask there, not what it adds, so that a pixel's colour does not depend on
     // which fragments covered it first (a slab composited apart gets the same colour).
-    bool pointColor(const CellWork& w, const FragmentPoints& points, int rr, int cc, uint32_t own,
-                    uint32_t* color) const {
+    bool pointColor(const CellWork& w, const FragmentPoints& points, const CellShadingSamples& samples, int rr,
+                    int cc, uint32_t own, uint32_t* color) const {
         float cu, cv, x[3];
         maskCentroid(own, &cu, &cv);
         points.at(cc, rr, cu, cv, x);
-        return normals_.pointColor(w, x, points.e, nullptr, false, color);
+        return normals_.pointColor(samples, w, x, points.e, nullptr, false, color);
     }
 
     // Layers up to which the transmittance of a sub-sample is read from a table of the products

@@ -17,6 +17,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "common/simd.h"
+#include "render/central_gradient.h"
 #include "render/coverage.h"
 
 namespace isoplane {
@@ -86,15 +88,41 @@ inline float trilinearAt(const float v[8], const float p[3]) {
     return c0 + (c1 - c0) * x;
 }
 
+ISOPLANE_SIMD_KERNELS_BEGIN
+
 // The steps a ray's path through a cell is sampled at for its first crossing: fine enough for the
 // two sheets of a structure one cell thick.
 constexpr int kCrossingSteps = 8;
 
+namespace magnified_detail {
+
+// std::clamp(x, 0, 1) per lane, NaN and -0 kept as it keeps them.
+[[gnu::always_inline]] inline simd::f32x4 clampUnit(simd::f32x4 x) {
+    const simd::f32x4 zero = simd::f32x4::zero(), one = simd::f32x4::splat(1.0f);
+    return simd::select(simd::greater(x, one), one, simd::select(simd::greater(zero, x), zero, x));
+}
+
+// trilinearAt at four points (lanes of x, y, z), each lane the same operations as the scalar.
+[[gnu::always_inline]] inline simd::f32x4 trilinear4(const float v[8], simd::f32x4 x, simd::f32x4 y, simd::f32x4 z) {
+    using simd::f32x4;
+    const f32x4 c00 = f32x4::splat(v[0]) + f32x4::splat(v[1] - v[0]) * z;
+    const f32x4 c01 = f32x4::splat(v[2]) + f32x4::splat(v[3] - v[2]) * z;
+    const f32x4 c10 = f32x4::splat(v[4]) + f32x4::splat(v[5] - v[4]) * z;
+    const f32x4 c11 = f32x4::splat(v[6]) + f32x4::splat(v[7] - v[6]) * z;
+    const f32x4 c0 = c00 + (c01 - c00) * y, c1 = c10 + (c11 - c10) * y;
+    return c0 + (c1 - c0) * x;
+}
+
+}  // namespace magnified_detail
+
 // Where the ray through point through, direction e, first rises through iso inside the cell
 // (values v, vertex 4 x + 2 y + z, iso and v relative to the same sample): into p, linearly
-// between the two samples of the path that bracket it, else through clamped to the cell. Returns
-// whether a crossing was found.
+// between the two of the path's kCrossingSteps + 1 evenly spaced samples (from where the ray
+// enters the cell to where it leaves) that bracket it, else through clamped to the cell. Returns
+// whether a crossing was found. The samples are taken four at once, each lane the float
+// operations of one sample taken alone, so the point does not depend on the vector width.
 inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3]) {
+    using simd::f32x4;
     float t0 = -1e30f, t1 = 1e30f;
     for (int k = 0; k < 3; ++k) {
         if (e[k] == 0) {
@@ -106,21 +134,41 @@ inline bool surfacePoint(const float v[8], float iso, const float through[3], co
     }
     if (t0 < t1) {
         const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
-        float prev_t = t0, prev = 0, x[3];
-        for (int i = 0; i <= kCrossingSteps; ++i) {
-            const float t = t0 + float(i) * dt;
-            for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
-            const float f = trilinearAt(v, x) - iso;
-            if (i > 0 && prev < 0 && f >= 0) {
-                const float at = prev_t + dt * (prev / (prev - f));
-                for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
-                return true;
-            }
-            prev_t = t, prev = f;
+        const f32x4 start = f32x4::splat(t0), step = f32x4::splat(dt), zero = f32x4::zero();
+        const f32x4 ox = f32x4::splat(through[0]), oy = f32x4::splat(through[1]), oz = f32x4::splat(through[2]);
+        const f32x4 ex = f32x4::splat(e[0]), ey = f32x4::splat(e[1]), ez = f32x4::splat(e[2]);
+        alignas(16) float f[kCrossingSteps + 4];
+        uint32_t below = 0, above = 0;  // bit i: sample i's f < 0, f >= 0
+        constexpr uint32_t kSteps = (2u << kCrossingSteps) - 2;  // samples 1 ..= kCrossingSteps end a bracket
+        for (int i = 0; i <= kCrossingSteps; i += 4) {
+            const f32x4 t = start + f32x4(float(i), float(i + 1), float(i + 2), float(i + 3)) * step;
+            const f32x4 x = magnified_detail::clampUnit(ox + t * ex), y = magnified_detail::clampUnit(oy + t * ey),
+                        z = magnified_detail::clampUnit(oz + t * ez);
+            const f32x4 fi = magnified_detail::trilinear4(v, x, y, z) - f32x4::splat(iso);
+            fi.store(f + i);
+            below |= uint32_t(simd::signMask(simd::greater(zero, fi))) << i;
+            above |= uint32_t(simd::signMask(simd::greaterEqual(fi, zero))) << i;
+            const uint32_t rising = above & (below << 1) & kSteps & ((16u << i) - 1);
+            if (rising == 0) continue;
+            const int j = __builtin_ctz(rising);
+            const float prev = f[j - 1], prev_t = t0 + float(j - 1) * dt;
+            const float at = prev_t + dt * (prev / (prev - f[j]));
+            for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
+            return true;
         }
     }
     for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k], 0.0f, 1.0f);
     return false;
 }
 
+// A cell's real samples as the pixels of its magnified fragment read them, loaded once per
+// fragment: its values and isovalue (relative to vertex 0, as CellWork's) and, away from the
+// volume's border (interior), the samples of its central differences (loadCentralNeighbourhood).
+struct CellShadingSamples {
+    float v[8], iso;
+    bool interior;
+    central_detail::Neighbourhood around;
+};
+
+ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

@@ -25,7 +25,8 @@ public:
           inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])},
           kept_samples_(t.values ? t.values : t.data),
           kept_values_(separateSamples(t.values ? t.values_type : t.type).values),
-          kept_central_(separateSamples(t.values ? t.values_type : t.type).central) {}
+          kept_central_(separateSamples(t.values ? t.values_type : t.type).central),
+          kept_neighbourhood_(separateSamples(t.values ? t.values_type : t.type).neighbourhood) {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
@@ -82,26 +83,36 @@ public:
     // Whether shading a point of a fragment (pointColor) is possible: central normals.
     bool shadesPoints() const { return source_ == NormalSource::Central; }
 
-    // The packed colour of the central-difference normal of cell w where the ray through point
-    // through (cell coordinates), direction e, meets its surface (surfacePoint), into *color;
-    // along and back as in fragmentColor. False where the gradient vanishes or is not finite (then
-    // the fragment's own colour stands). shadesPoints() must hold; with kept cells w must carry
-    // its position (x, y, z), else its values. Out of line: the fragments' one colour (realNormal)
-    // stays inlined where it was.
-    [[gnu::noinline]] bool pointColor(const CellWork& w, const float through[3], const float e[3], const std::array<double, 3>* along,
-                    bool back, uint32_t* color) const {
-        float g[3], p[3];
+    // The samples pointColor reads for cell w's points, into *s: once per fragment, however many
+    // of its pixels are shaded. shadesPoints() must hold; with kept cells w must carry its position
+    // (x, y, z), else its values.
+    void shadingSamples(const CellWork& w, CellShadingSamples* s) const {
         if (kept_) {
-            // The values the volume scan keeps, from the same samples: the same point.
-            float v[8], iso;
+            // The values the volume scan keeps, from the same samples: the same points.
             const size_t X = dims_[0], XY = dims_[0] * dims_[1];
-            kept_values_(kept_samples_, w.x + X * w.y + XY * size_t(w.z), X, XY, t_.iso, v, &iso);
-            surfacePoint(v, iso, through, e, p);
-            kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
-        } else {
-            surfacePoint(w.value, w.iso, through, e, p);
-            centralGradient(w, p, g);
+            kept_values_(kept_samples_, w.x + X * w.y + XY * size_t(w.z), X, XY, t_.iso, s->v, &s->iso);
+            s->interior = kept_neighbourhood_(kept_samples_, dims_, w.x, w.y, w.z, s->around);
+            return;
         }
+        std::copy(w.value, w.value + 8, s->v);
+        s->iso = w.iso;
+        s->interior = values_ ? separate_.neighbourhood(values_, dims_, w.x, w.y, w.z, s->around)
+                              : loadCentralNeighbourhood(data_, dims_, w.x, w.y, w.z, s->around);
+    }
+
+    // The packed colour of the central-difference normal of cell w (its samples s, from
+    // shadingSamples) where the ray through point through (cell coordinates), direction e, meets
+    // its surface (surfacePoint), into *color; along and back as in fragmentColor. False where the
+    // gradient vanishes or is not finite (then the fragment's own colour stands). Out of line: the
+    // fragments' one colour (realNormal) stays inlined where it was.
+    [[gnu::noinline]] bool pointColor(const CellShadingSamples& s, const CellWork& w, const float through[3],
+                                      const float e[3], const std::array<double, 3>* along, bool back,
+                                      uint32_t* color) const {
+        float g[3], p[3];
+        surfacePoint(s.v, s.iso, through, e, p);
+        if (s.interior) central_detail::combineNeighbourhood(s.around, p, g);
+        else if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
+        else centralGradient(w, p, g);
         float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
         if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) return false;
         if (back) nx = -nx, ny = -ny, nz = -nz;
@@ -133,6 +144,8 @@ private:
     void (*const kept_values_)(const void*, size_t, size_t, size_t, double, float*, float*);
     void (*const kept_central_)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t, const float*,
                                 float*);
+    bool (*const kept_neighbourhood_)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t,
+                                      central_detail::Neighbourhood&);
 };
 
 }  // namespace isoplane

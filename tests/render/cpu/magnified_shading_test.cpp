@@ -6,6 +6,7 @@
 // 16-bit samples giving the same bits.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -162,4 +163,67 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
         CHECK(std::string(st.surface_cells_kept) == "reused");
         CHECK(sameImage(first, again));
     }
+}
+
+namespace {
+
+// surfacePoint as a loop over the path's samples one at a time: the contract's definition.
+// *step: the index of the sample that ends the bracket found.
+bool surfacePointStepwise(const float v[8], float iso, const float through[3], const float e[3], float p[3],
+                          int* step) {
+    float t0 = -1e30f, t1 = 1e30f;
+    for (int k = 0; k < 3; ++k) {
+        if (e[k] == 0) {
+            if (!(through[k] >= 0 && through[k] <= 1)) t1 = -1e30f;
+            continue;
+        }
+        const float a = -through[k] / e[k], b = (1 - through[k]) / e[k];
+        t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
+    }
+    if (t0 < t1) {
+        const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
+        float prev_t = t0, prev = 0, x[3];
+        for (int i = 0; i <= kCrossingSteps; ++i) {
+            const float t = t0 + float(i) * dt;
+            for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
+            const float f = trilinearAt(v, x) - iso;
+            if (i > 0 && prev < 0 && f >= 0) {
+                const float at = prev_t + dt * (prev / (prev - f));
+                for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
+                *step = i;
+                return true;
+            }
+            prev_t = t, prev = f;
+        }
+    }
+    for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k], 0.0f, 1.0f);
+    return false;
+}
+
+}  // namespace
+
+TEST_CASE("surfacePoint: the bits of stepping the ray one sample at a time", "[magnified]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> value(-100.0f, 100.0f), coord(-0.3f, 1.3f), dir(-1.0f, 1.0f);
+    int found = 0, late = 0;
+    for (int trial = 0; trial < 20000; ++trial) {
+        float v[8], through[3], e[3];
+        for (float& x : v) x = value(rng);
+        v[0] = 0;  // relative to vertex 0, as CellWork's
+        for (float& x : through) x = coord(rng);
+        for (float& x : e) x = dir(rng);
+        if (trial % 7 == 0) e[trial % 3] = 0;  // a ray parallel to a face
+        const float iso = value(rng) * 0.5f;
+        float want[3], got[3];
+        int step = 0;
+        const bool w = surfacePointStepwise(v, iso, through, e, want, &step);
+        const bool g = surfacePoint(v, iso, through, e, got);
+        INFO("trial " << trial);
+        REQUIRE(w == g);
+        REQUIRE(std::memcmp(want, got, sizeof want) == 0);
+        found += w;
+        late += w && step >= 4;  // found by a later group of four samples
+    }
+    CHECK(found > 1000);
+    CHECK(late > 0);
 }
