@@ -278,15 +278,19 @@ private:
         bool have_fragment_color = false;
         CellShadingSamples samples;
         normals_.shadingSamples(w, &samples);
+        FragmentRays rays;
+        for (int i = 0; i < list.n; ++i)
+            rays.add(points, int(list.listed[i]) & 15, int(list.listed[i] >> 4) & 15, list.own[i]);
+        rays.pad();
+        uint32_t colors[FragmentRays::kMost];
+        uint8_t shaded[FragmentRays::kMost];
+        normals_.pointColors(samples, w, rays, points.e, along, back, colors, shaded);
         for (int i = 0; i < list.n; ++i) {
             const uint32_t add = list.listed[i] >> 8;
             const int rr = int(list.listed[i] >> 4) & 15, cc = int(list.listed[i]) & 15;
             const size_t p = size_t(first + rr * W + cc);
-            float cu, cv, x[3];
-            maskCentroid(list.own[i], &cu, &cv);
-            points.at(cc, rr, cu, cv, x);
-            uint32_t color;
-            if (!normals_.pointColor(samples, w, x, points.e, along, back, &color)) {
+            uint32_t color = colors[i];
+            if (!shaded[i]) {
                 if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
                 color = fragment_color;
             }

@@ -93,34 +93,36 @@ public:
         if (n == 0) return;
         const uint32_t color = normals_.fragmentColor(w, d.entry, &shape, d.rho);
         const simd::f32x4 rgb1 = unpackColor(color);
-        FragmentPoints points;
-        CellShadingSamples samples;
-        if (magnified_) {
-            points = FragmentPoints(*t_.coverage_view, shape.normal, d.rho, w.frac_u, w.frac_v);
-            normals_.shadingSamples(w, &samples);
-        }
+        uint32_t pixel_color[kFootprintPixels];
+        uint8_t shaded[kFootprintPixels];
+        if (magnified_) shadePixels(w, shape, d.rho, pixel, own, n, pixel_color, shaded);
         for (int i = 0; i < n; ++i) {
             uint16_t* masks = coverage + size_t(pixel[i]) * layers;
             masks[layer] = uint16_t(masks[layer] | added[i]);
-            uint32_t pixel_color;
-            const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
-            if (magnified_ && pointColor(w, points, samples, row - w.fv, col - w.fu, own[i], &pixel_color))
-                compositePixel(pixel[i], masks, added[i], pixel_color, unpackColor(pixel_color));
+            if (magnified_ && shaded[i])
+                compositePixel(pixel[i], masks, added[i], pixel_color[i], unpackColor(pixel_color[i]));
             else compositePixel(pixel[i], masks, added[i], color, rgb1);
         }
         c_.cells_changing += 1;
     }
 
 private:
-    // The colour of the fragment's point under the sub-samples own of footprint pixel (cc, rr): the
-    // fragment's own mask there, not what it adds, so that a pixel's colour does not depend on
-    // which fragments covered it first (a slab composited apart gets the same colour).
-    bool pointColor(const CellWork& w, const FragmentPoints& points, const CellShadingSamples& samples, int rr,
-                    int cc, uint32_t own, uint32_t* color) const {
-        float cu, cv, x[3];
-        maskCentroid(own, &cu, &cv);
-        points.at(cc, rr, cu, cv, x);
-        return normals_.pointColor(samples, w, x, points.e, nullptr, false, color);
+    // The colours of magnified cell w's fragment (shape, plane offset rho) at image pixels
+    // pixel[0..n), each at its point under the sub-samples own[i] there (RealNormals::pointColors):
+    // the fragment's own mask, not what it adds, so that a pixel's colour does not depend on which
+    // fragments covered it first (a slab composited apart gets the same colour).
+    [[gnu::noinline]] void shadePixels(const CellWork& w, const FragmentShape& shape, float rho, const uint32_t* pixel,
+                                       const uint32_t* own, int n, uint32_t* color, uint8_t* shaded) const {
+        const FragmentPoints points(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
+        CellShadingSamples samples;
+        normals_.shadingSamples(w, &samples);
+        FragmentRays rays;
+        for (int i = 0; i < n; ++i) {
+            const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
+            rays.add(points, col - w.fu, row - w.fv, own[i]);
+        }
+        rays.pad();
+        normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded);
     }
 
     // Layers up to which the transmittance of a sub-sample is read from a table of the products

@@ -119,10 +119,8 @@ namespace magnified_detail {
 // (values v, vertex 4 x + 2 y + z, iso and v relative to the same sample): into p, linearly
 // between the two of the path's kCrossingSteps + 1 evenly spaced samples (from where the ray
 // enters the cell to where it leaves) that bracket it, else through clamped to the cell. Returns
-// whether a crossing was found. The samples are taken four at once, each lane the float
-// operations of one sample taken alone, so the point does not depend on the vector width.
+// whether a crossing was found. The definition of surfacePoints4, which the renderer runs.
 inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3]) {
-    using simd::f32x4;
     float t0 = -1e30f, t1 = 1e30f;
     for (int k = 0; k < 3; ++k) {
         if (e[k] == 0) {
@@ -134,41 +132,126 @@ inline bool surfacePoint(const float v[8], float iso, const float through[3], co
     }
     if (t0 < t1) {
         const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
-        const f32x4 start = f32x4::splat(t0), step = f32x4::splat(dt), zero = f32x4::zero();
-        const f32x4 ox = f32x4::splat(through[0]), oy = f32x4::splat(through[1]), oz = f32x4::splat(through[2]);
-        const f32x4 ex = f32x4::splat(e[0]), ey = f32x4::splat(e[1]), ez = f32x4::splat(e[2]);
-        alignas(16) float f[kCrossingSteps + 4];
-        uint32_t below = 0, above = 0;  // bit i: sample i's f < 0, f >= 0
-        constexpr uint32_t kSteps = (2u << kCrossingSteps) - 2;  // samples 1 ..= kCrossingSteps end a bracket
-        for (int i = 0; i <= kCrossingSteps; i += 4) {
-            const f32x4 t = start + f32x4(float(i), float(i + 1), float(i + 2), float(i + 3)) * step;
-            const f32x4 x = magnified_detail::clampUnit(ox + t * ex), y = magnified_detail::clampUnit(oy + t * ey),
-                        z = magnified_detail::clampUnit(oz + t * ez);
-            const f32x4 fi = magnified_detail::trilinear4(v, x, y, z) - f32x4::splat(iso);
-            fi.store(f + i);
-            below |= uint32_t(simd::signMask(simd::greater(zero, fi))) << i;
-            above |= uint32_t(simd::signMask(simd::greaterEqual(fi, zero))) << i;
-            const uint32_t rising = above & (below << 1) & kSteps & ((16u << i) - 1);
-            if (rising == 0) continue;
-            const int j = __builtin_ctz(rising);
-            const float prev = f[j - 1], prev_t = t0 + float(j - 1) * dt;
-            const float at = prev_t + dt * (prev / (prev - f[j]));
-            for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
-            return true;
+        float prev_t = t0, prev = 0, x[3];
+        for (int i = 0; i <= kCrossingSteps; ++i) {
+            const float t = t0 + float(i) * dt;
+            for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
+            const float f = trilinearAt(v, x) - iso;
+            if (i > 0 && prev < 0 && f >= 0) {
+                const float at = prev_t + dt * (prev / (prev - f));
+                for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
+                return true;
+            }
+            prev_t = t, prev = f;
         }
     }
     for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k], 0.0f, 1.0f);
     return false;
 }
 
+// The rays of the pixels a magnified fragment shades, where each meets the fragment's plane
+// (FragmentPoints::at under the centroid of the fragment's own sub-samples there), in lanes of four:
+// the first n in the order added, the rest of the last group copies of the last ray.
+struct FragmentRays {
+    static constexpr int kMost = 16 * 16;  // the most pixels of a footprint (planView's limit)
+    alignas(16) float x[kMost], y[kMost], z[kMost];
+    int n = 0;
+
+    // The ray of footprint pixel (cc, rr) whose sub-samples own (not 0) the fragment covers.
+    void add(const FragmentPoints& points, int cc, int rr, uint32_t own) {
+        float cu, cv, p[3];
+        maskCentroid(own, &cu, &cv);
+        points.at(cc, rr, cu, cv, p);
+        x[n] = p[0], y[n] = p[1], z[n] = p[2];
+        ++n;
+    }
+    // Fills the last group of four (n > 0).
+    void pad() {
+        for (int i = n; i % 4 != 0; ++i) x[i] = x[n - 1], y[i] = y[n - 1], z[i] = z[n - 1];
+    }
+};
+
+// surfacePoint of four rays of direction e through (x, y, z) (lanes), into (px, py, pz): each lane
+// the float operations of surfacePoint for its ray alone, so a pixel's point does not depend on
+// the rays beside it. Returns the lanes that found a crossing (bit per lane).
+inline int surfacePoints4(const float v[8], float iso, simd::f32x4 x, simd::f32x4 y, simd::f32x4 z, const float e[3],
+                          simd::f32x4* px, simd::f32x4* py, simd::f32x4* pz) {
+    using simd::f32x4;
+    using magnified_detail::clampUnit;
+    const f32x4 through[3] = {x, y, z}, zero = f32x4::zero(), one = f32x4::splat(1.0f);
+    const f32x4 far = f32x4::splat(1e30f), sign = f32x4::splat(-0.0f);
+    f32x4 t0 = simd::bitXor(far, sign), t1 = far;
+    for (int k = 0; k < 3; ++k) {
+        if (e[k] == 0) {
+            const f32x4 inside = simd::greaterEqual(through[k], zero) & simd::greaterEqual(one, through[k]);
+            t1 = simd::select(inside, t1, simd::bitXor(far, sign));
+            continue;
+        }
+        const f32x4 ek = f32x4::splat(e[k]);
+        const f32x4 a = simd::divide(simd::bitXor(through[k], sign), ek), b = simd::divide(one - through[k], ek);
+        // std::min(a, b) and std::max(t0, .): b < a ? b : a, t0 < m ? m : t0.
+        const f32x4 lo = simd::select(simd::greater(a, b), b, a), hi = simd::select(simd::greater(b, a), b, a);
+        t0 = simd::select(simd::greater(lo, t0), lo, t0), t1 = simd::select(simd::greater(t1, hi), hi, t1);
+    }
+    const f32x4 open = simd::greater(t1, t0);
+    const f32x4 dt = (t1 - t0) * f32x4::splat(1.0f / float(kCrossingSteps));
+    const f32x4 ex = f32x4::splat(e[0]), ey = f32x4::splat(e[1]), ez = f32x4::splat(e[2]);
+    f32x4 prev = zero, prev_t = t0, at_prev = zero, at_f = one, at_t = zero, found = zero;
+    const int lanes_open = simd::signMask(open);
+    for (int i = 0; i <= kCrossingSteps && lanes_open != 0; ++i) {
+        const f32x4 t = t0 + f32x4::splat(float(i)) * dt;
+        const f32x4 f = magnified_detail::trilinear4(v, clampUnit(x + t * ex), clampUnit(y + t * ey),
+                                                     clampUnit(z + t * ez)) - f32x4::splat(iso);
+        if (i > 0) {
+            const f32x4 rising = simd::bitXor(found, simd::bitOr(found, open & simd::greater(zero, prev) &
+                                                                            simd::greaterEqual(f, zero)));
+            at_prev = simd::select(rising, prev, at_prev), at_f = simd::select(rising, f, at_f);
+            at_t = simd::select(rising, prev_t, at_t), found = simd::bitOr(found, rising);
+            if (simd::signMask(found) == lanes_open) break;
+        }
+        prev = f, prev_t = t;
+    }
+    const f32x4 at = at_t + dt * simd::divide(at_prev, at_prev - at_f);
+    const f32x4 hit[3] = {clampUnit(x + at * ex), clampUnit(y + at * ey), clampUnit(z + at * ez)};
+    *px = simd::select(found, hit[0], clampUnit(x));
+    *py = simd::select(found, hit[1], clampUnit(y));
+    *pz = simd::select(found, hit[2], clampUnit(z));
+    return simd::signMask(found);
+}
+
 // A cell's real samples as the pixels of its magnified fragment read them, loaded once per
 // fragment: its values and isovalue (relative to vertex 0, as CellWork's) and, away from the
-// volume's border (interior), the samples of its central differences (loadCentralNeighbourhood).
+// volume's border (interior), the differences its central-difference gradient weighs: per axis
+// a and pair (j, k) of the other two coordinates, inner = s(1) - s(-1) and outer = s(2) - s(0)
+// along a (render/central_gradient.h's combineNeighbourhood).
 struct CellShadingSamples {
     float v[8], iso;
     bool interior;
-    central_detail::Neighbourhood around;
+    alignas(16) float inner[3][4], outer[3][4];
+
+    // The differences of n, as combineNeighbourhood subtracts them.
+    void setNeighbourhood(const central_detail::Neighbourhood& n) {
+        for (int a = 0; a < 3; ++a) (n.near1[a] - n.before[a]).store(inner[a]), (n.after[a] - n.near0[a]).store(outer[a]);
+    }
 };
+
+// combineNeighbourhood at four points (lanes of p) of an interior cell s, into g: each lane the
+// float operations of combineNeighbourhood at its point alone.
+inline void centralGradients4(const CellShadingSamples& s, const simd::f32x4 p[3], simd::f32x4 g[3]) {
+    using simd::f32x4;
+    const f32x4 one = f32x4::splat(1.0f);
+    const f32x4 q[3] = {one - p[0], one - p[1], one - p[2]};
+    // Per axis the weights of the pairs (j, k) of the other two axes, (0,0), (0,1), (1,0), (1,1).
+    const int other[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+    for (int a = 0; a < 3; ++a) {
+        const int j = other[a][0], k = other[a][1];
+        const f32x4 w[4] = {q[j] * q[k], q[j] * p[k], p[j] * q[k], p[j] * p[k]};
+        f32x4 t[4];
+        for (int c = 0; c < 4; ++c)
+            t[c] = w[c] * (q[a] * f32x4::splat(s.inner[a][c]) + p[a] * f32x4::splat(s.outer[a][c]));
+        g[a] = f32x4::splat(0.5f) * ((t[0] + t[1]) + (t[2] + t[3]));
+    }
+}
 
 ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

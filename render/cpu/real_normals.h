@@ -83,44 +83,72 @@ public:
     // Whether shading a point of a fragment (pointColor) is possible: central normals.
     bool shadesPoints() const { return source_ == NormalSource::Central; }
 
-    // The samples pointColor reads for cell w's points, into *s: once per fragment, however many
+    // The samples pointColors reads for cell w's points, into *s: once per fragment, however many
     // of its pixels are shaded. shadesPoints() must hold; with kept cells w must carry its position
     // (x, y, z), else its values.
     void shadingSamples(const CellWork& w, CellShadingSamples* s) const {
+        central_detail::Neighbourhood around;
         if (kept_) {
             // The values the volume scan keeps, from the same samples: the same points.
             const size_t X = dims_[0], XY = dims_[0] * dims_[1];
             kept_values_(kept_samples_, w.x + X * w.y + XY * size_t(w.z), X, XY, t_.iso, s->v, &s->iso);
-            s->interior = kept_neighbourhood_(kept_samples_, dims_, w.x, w.y, w.z, s->around);
-            return;
+            s->interior = kept_neighbourhood_(kept_samples_, dims_, w.x, w.y, w.z, around);
+        } else {
+            std::copy(w.value, w.value + 8, s->v);
+            s->iso = w.iso;
+            s->interior = values_ ? separate_.neighbourhood(values_, dims_, w.x, w.y, w.z, around)
+                                  : loadCentralNeighbourhood(data_, dims_, w.x, w.y, w.z, around);
         }
-        std::copy(w.value, w.value + 8, s->v);
-        s->iso = w.iso;
-        s->interior = values_ ? separate_.neighbourhood(values_, dims_, w.x, w.y, w.z, s->around)
-                              : loadCentralNeighbourhood(data_, dims_, w.x, w.y, w.z, s->around);
+        if (s->interior) s->setNeighbourhood(around);
     }
 
-    // The packed colour of the central-difference normal of cell w (its samples s, from
-    // shadingSamples) where the ray through point through (cell coordinates), direction e, meets
-    // its surface (surfacePoint), into *color; along and back as in fragmentColor. False where the
-    // gradient vanishes or is not finite (then the fragment's own colour stands). Out of line: the
-    // fragments' one colour (realNormal) stays inlined where it was.
-    [[gnu::noinline]] bool pointColor(const CellShadingSamples& s, const CellWork& w, const float through[3],
-                                      const float e[3], const std::array<double, 3>* along, bool back,
-                                      uint32_t* color) const {
-        float g[3], p[3];
-        surfacePoint(s.v, s.iso, through, e, p);
-        if (s.interior) central_detail::combineNeighbourhood(s.around, p, g);
-        else if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, p, g);
-        else centralGradient(w, p, g);
-        float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
+    // The packed colours of the central-difference normals of cell w (its samples s, from
+    // shadingSamples) where the rays (direction e) meet its surface (surfacePoint), into color[i]
+    // for ray i, shaded[i] = 1; shaded[i] = 0 where the gradient vanishes or is not finite (then the
+    // fragment's own colour stands). along and back as in fragmentColor. rays must be padded. Four
+    // rays at once, each the float operations of one alone: the colours do not depend on which
+    // pixels a fragment shades together. Out of line: the fragments' one colour (realNormal) stays
+    // inlined where it was.
+    [[gnu::noinline]] void pointColors(const CellShadingSamples& s, const CellWork& w, const FragmentRays& rays,
+                                       const float e[3], const std::array<double, 3>* along, bool back,
+                                       uint32_t* color, uint8_t* shaded) const {
+        using simd::f32x4;
+        for (int i = 0; i < rays.n; i += 4) {
+            f32x4 p[3], g[3];
+            surfacePoints4(s.v, s.iso, f32x4::load(rays.x + i), f32x4::load(rays.y + i), f32x4::load(rays.z + i), e,
+                           &p[0], &p[1], &p[2]);
+            alignas(16) float gl[3][4];
+            if (s.interior) {
+                centralGradients4(s, p, g);
+                for (int k = 0; k < 3; ++k) g[k].store(gl[k]);
+            } else {
+                alignas(16) float pl[3][4];
+                for (int k = 0; k < 3; ++k) p[k].store(pl[k]);
+                for (int l = 0; l < 4; ++l) {
+                    const float at[3] = {pl[0][l], pl[1][l], pl[2][l]};
+                    float gp[3];
+                    if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, at, gp);
+                    else centralGradient(w, at, gp);
+                    for (int k = 0; k < 3; ++k) gl[k][l] = gp[k];
+                }
+            }
+            for (int l = 0; l < 4 && i + l < rays.n; ++l)
+                shaded[i + l] = shadeGradient(gl[0][l], gl[1][l], gl[2][l], along, back, &color[i + l]);
+        }
+    }
+
+private:
+    // The packed colour of the index-space gradient g into *color, as pointColors shades it; false
+    // where the gradient vanishes or is not finite.
+    bool shadeGradient(float gx, float gy, float gz, const std::array<double, 3>* along, bool back,
+                       uint32_t* color) const {
+        float nx = -gx * inv_spacing_[0], ny = -gy * inv_spacing_[1], nz = -gz * inv_spacing_[2];
         if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) return false;
         if (back) nx = -nx, ny = -ny, nz = -nz;
         *color = along ? shading_->colorAlong(nx, ny, nz, *along) : shading_->color(nx, ny, nz);
         return true;
     }
 
-private:
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
         if (values_) separate_.central(values_, dims_, w.x, w.y, w.z, p, g);

@@ -16,6 +16,7 @@
 #include "render/camera/camera.h"
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
+#include "render/cell_samples.h"
 #include "render/cpu/magnified_shading.h"
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
@@ -165,65 +166,76 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
     }
 }
 
-namespace {
-
-// surfacePoint as a loop over the path's samples one at a time: the contract's definition.
-// *step: the index of the sample that ends the bracket found.
-bool surfacePointStepwise(const float v[8], float iso, const float through[3], const float e[3], float p[3],
-                          int* step) {
-    float t0 = -1e30f, t1 = 1e30f;
-    for (int k = 0; k < 3; ++k) {
-        if (e[k] == 0) {
-            if (!(through[k] >= 0 && through[k] <= 1)) t1 = -1e30f;
-            continue;
-        }
-        const float a = -through[k] / e[k], b = (1 - through[k]) / e[k];
-        t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
-    }
-    if (t0 < t1) {
-        const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
-        float prev_t = t0, prev = 0, x[3];
-        for (int i = 0; i <= kCrossingSteps; ++i) {
-            const float t = t0 + float(i) * dt;
-            for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
-            const float f = trilinearAt(v, x) - iso;
-            if (i > 0 && prev < 0 && f >= 0) {
-                const float at = prev_t + dt * (prev / (prev - f));
-                for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k] + at * e[k], 0.0f, 1.0f);
-                *step = i;
-                return true;
-            }
-            prev_t = t, prev = f;
-        }
-    }
-    for (int k = 0; k < 3; ++k) p[k] = std::clamp(through[k], 0.0f, 1.0f);
-    return false;
-}
-
-}  // namespace
-
-TEST_CASE("surfacePoint: the bits of stepping the ray one sample at a time", "[magnified]") {
+TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[magnified]") {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> value(-100.0f, 100.0f), coord(-0.3f, 1.3f), dir(-1.0f, 1.0f);
-    int found = 0, late = 0;
-    for (int trial = 0; trial < 20000; ++trial) {
-        float v[8], through[3], e[3];
+    int found = 0, missed = 0, mixed = 0;
+    for (int trial = 0; trial < 5000; ++trial) {
+        float v[8], e[3], through[3][4];
         for (float& x : v) x = value(rng);
         v[0] = 0;  // relative to vertex 0, as CellWork's
-        for (float& x : through) x = coord(rng);
         for (float& x : e) x = dir(rng);
-        if (trial % 7 == 0) e[trial % 3] = 0;  // a ray parallel to a face
+        if (trial % 7 == 0) e[trial % 3] = 0;  // rays parallel to a face
+        for (auto& axis : through)
+            for (float& x : axis) x = coord(rng);
         const float iso = value(rng) * 0.5f;
-        float want[3], got[3];
-        int step = 0;
-        const bool w = surfacePointStepwise(v, iso, through, e, want, &step);
-        const bool g = surfacePoint(v, iso, through, e, got);
-        INFO("trial " << trial);
-        REQUIRE(w == g);
-        REQUIRE(std::memcmp(want, got, sizeof want) == 0);
-        found += w;
-        late += w && step >= 4;  // found by a later group of four samples
+        simd::f32x4 p[3];
+        const int lanes = surfacePoints4(v, iso, simd::f32x4::load(through[0]), simd::f32x4::load(through[1]),
+                                         simd::f32x4::load(through[2]), e, &p[0], &p[1], &p[2]);
+        float got[3][4];
+        for (int k = 0; k < 3; ++k) p[k].store(got[k]);
+        int hits = 0;
+        for (int l = 0; l < 4; ++l) {
+            const float ray[3] = {through[0][l], through[1][l], through[2][l]};
+            float want[3];
+            const bool hit = surfacePoint(v, iso, ray, e, want);
+            INFO("trial " << trial << ", lane " << l);
+            REQUIRE(hit == bool(lanes >> l & 1));
+            for (int k = 0; k < 3; ++k) REQUIRE(std::memcmp(&want[k], &got[k][l], sizeof(float)) == 0);
+            hits += hit;
+        }
+        found += hits, missed += 4 - hits, mixed += hits > 0 && hits < 4;
     }
+    // Both outcomes, and groups whose lanes differ (one lane's crossing must not end another's search).
     CHECK(found > 1000);
-    CHECK(late > 0);
+    CHECK(missed > 1000);
+    CHECK(mixed > 500);
+}
+
+TEST_CASE("centralGradients4: each lane the bits of centralDifferenceAt at its point", "[magnified]") {
+    const std::array<size_t, 3> dims = {6, 5, 7};
+    std::vector<int16_t> samples(dims[0] * dims[1] * dims[2]);
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> value(-2000, 2000);
+    for (int16_t& s : samples) s = int16_t(value(rng));
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    int interior = 0;
+    for (size_t z = 0; z + 1 < dims[2]; ++z)
+        for (size_t y = 0; y + 1 < dims[1]; ++y)
+            for (size_t x = 0; x + 1 < dims[0]; ++x) {
+                central_detail::Neighbourhood n;
+                CellShadingSamples s;
+                s.interior = loadCentralNeighbourhood(samples.data(), dims, x, y, z, n);
+                const bool inside = x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2];
+                REQUIRE(s.interior == inside);
+                if (!s.interior) continue;
+                ++interior;
+                s.setNeighbourhood(n);
+                float p[3][4];
+                for (auto& axis : p)
+                    for (float& c : axis) c = unit(rng);
+                p[0][3] = 0, p[1][3] = 1, p[2][3] = 0;  // a corner
+                const simd::f32x4 pv[3] = {simd::f32x4::load(p[0]), simd::f32x4::load(p[1]), simd::f32x4::load(p[2])};
+                simd::f32x4 g[3];
+                centralGradients4(s, pv, g);
+                float got[3][4];
+                for (int k = 0; k < 3; ++k) g[k].store(got[k]);
+                for (int l = 0; l < 4; ++l) {
+                    const float at[3] = {p[0][l], p[1][l], p[2][l]};
+                    float want[3];
+                    centralDifferenceAt(samples.data(), dims, x, y, z, at, want);
+                    for (int k = 0; k < 3; ++k) REQUIRE(std::memcmp(&want[k], &got[k][l], sizeof(float)) == 0);
+                }
+            }
+    CHECK(interior == 3 * 2 * 4);
 }
