@@ -91,11 +91,12 @@ public:
                              n += add != 0;
                          });
         if (n == 0) return;
-        const uint32_t color = normals_.fragmentColor(w, d.entry, &shape, d.rho);
-        const simd::f32x4 rgb1 = unpackColor(color);
         uint32_t pixel_color[kFootprintPixels];
         uint8_t shaded[kFootprintPixels];
-        if (magnified_) shadePixels(w, shape, d.rho, pixel, own, n, pixel_color, shaded);
+        // A magnified fragment's own colour only where a pixel's normal is not defined.
+        const bool all_shaded = magnified_ && shadePixels(w, shape, d.rho, pixel, own, n, pixel_color, shaded) == n;
+        const uint32_t color = all_shaded ? 0 : normals_.fragmentColor(w, d.entry, &shape, d.rho);
+        const simd::f32x4 rgb1 = unpackColor(color);
         for (int i = 0; i < n; ++i) {
             uint16_t* masks = coverage + size_t(pixel[i]) * layers;
             masks[layer] = uint16_t(masks[layer] | added[i]);
@@ -110,8 +111,9 @@ private:
     // The colours of magnified cell w's fragment (shape, plane offset rho) at image pixels
     // pixel[0..n), each at its point under the sub-samples own[i] there (RealNormals::pointColors):
     // the fragment's own mask, not what it adds, so that a pixel's colour does not depend on which
-    // fragments covered it first (a slab composited apart gets the same colour).
-    [[gnu::noinline]] void shadePixels(const CellWork& w, const FragmentShape& shape, float rho, const uint32_t* pixel,
+    // fragments covered it first (a slab composited apart gets the same colour). Returns how many
+    // were shaded.
+    [[gnu::noinline]] int shadePixels(const CellWork& w, const FragmentShape& shape, float rho, const uint32_t* pixel,
                                        const uint32_t* own, int n, uint32_t* color, uint8_t* shaded) const {
         const FragmentPoints points(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
         CellShadingSamples samples;
@@ -122,7 +124,7 @@ private:
             rays.add(points, col - w.fu, row - w.fv, own[i]);
         }
         rays.pad();
-        normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded);
+        return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded);
     }
 
     // Layers up to which the transmittance of a sub-sample is read from a table of the products

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
 #include "common/simd.h"
@@ -36,16 +37,36 @@ inline bool magnifiedCells(const CoverageView& view) {
     return longest > kMagnifiedCellPixels * kMagnifiedCellPixels;
 }
 
+namespace magnified_detail {
+
+// Per byte of a mask (two rows of four sub-samples, bit 4 j + i): its count, the sum of 2 i + 1
+// and the sum of 2 j + 1 over its set bits (j = 0, 1 within the byte).
+struct ByteSums {
+    uint8_t count, su, sv;
+};
+constexpr std::array<ByteSums, 256> byteSums() {
+    std::array<ByteSums, 256> t{};
+    for (int b = 0; b < 256; ++b)
+        for (int bit = 0; bit < 8; ++bit)
+            if (b >> bit & 1) {
+                t[size_t(b)].count = uint8_t(t[size_t(b)].count + 1);
+                t[size_t(b)].su = uint8_t(t[size_t(b)].su + 2 * (bit & 3) + 1);
+                t[size_t(b)].sv = uint8_t(t[size_t(b)].sv + 2 * (bit >> 2) + 1);
+            }
+    return t;
+}
+inline constexpr std::array<ByteSums, 256> kByteSums = byteSums();
+
+}  // namespace magnified_detail
+
 // The centroid of a 4 x 4 sub-sample mask's set bits (bit 4 j + i at ((2i + 1) / 8, (2j + 1) / 8)
-// of its pixel), in pixel units from the pixel's corner. mask must not be 0.
+// of its pixel), in pixel units from the pixel's corner. mask must not be 0. The sums are
+// integers, read per byte: rows 2 and 3 lie 4 / 8 further down than rows 0 and 1.
 inline void maskCentroid(uint32_t mask, float* cu, float* cv) {
-    constexpr uint32_t kColumn = 0x1111u, kRow = 0x000fu;
-    int su = 0, sv = 0;
-    for (int i = 0; i < 4; ++i) {
-        su += (2 * i + 1) * __builtin_popcount(mask & (kColumn << i));
-        sv += (2 * i + 1) * __builtin_popcount(mask & (kRow << (4 * i)));
-    }
-    const float scale = 1.0f / (8.0f * float(__builtin_popcount(mask)));
+    const magnified_detail::ByteSums lo = magnified_detail::kByteSums[mask & 0xffu];
+    const magnified_detail::ByteSums hi = magnified_detail::kByteSums[(mask >> 8) & 0xffu];
+    const int su = lo.su + hi.su, sv = lo.sv + hi.sv + 4 * hi.count;
+    const float scale = 1.0f / (8.0f * float(lo.count + hi.count));
     *cu = float(su) * scale, *cv = float(sv) * scale;
 }
 

@@ -105,14 +105,16 @@ public:
     // The packed colours of the central-difference normals of cell w (its samples s, from
     // shadingSamples) where the rays (direction e) meet its surface (surfacePoint), into color[i]
     // for ray i, shaded[i] = 1; shaded[i] = 0 where the gradient vanishes or is not finite (then the
-    // fragment's own colour stands). along and back as in fragmentColor. rays must be padded. Four
+    // fragment's own colour stands). along and back as in fragmentColor. rays must be padded.
+    // Returns how many rays were shaded (the fragment's colour is needed only when fewer). Four
     // rays at once, each the float operations of one alone: the colours do not depend on which
     // pixels a fragment shades together. Out of line: the fragments' one colour (realNormal) stays
     // inlined where it was.
-    [[gnu::noinline]] void pointColors(const CellShadingSamples& s, const CellWork& w, const FragmentRays& rays,
+    [[gnu::noinline]] int pointColors(const CellShadingSamples& s, const CellWork& w, const FragmentRays& rays,
                                        const float e[3], const std::array<double, 3>* along, bool back,
                                        uint32_t* color, uint8_t* shaded) const {
         using simd::f32x4;
+        int count = 0;
         for (int i = 0; i < rays.n; i += 4) {
             f32x4 p[3], g[3];
             surfacePoints4(s.v, s.iso, f32x4::load(rays.x + i), f32x4::load(rays.y + i), f32x4::load(rays.z + i), e,
@@ -132,9 +134,12 @@ public:
                     for (int k = 0; k < 3; ++k) gl[k][l] = gp[k];
                 }
             }
-            for (int l = 0; l < 4 && i + l < rays.n; ++l)
+            for (int l = 0; l < 4 && i + l < rays.n; ++l) {
                 shaded[i + l] = shadeGradient(gl[0][l], gl[1][l], gl[2][l], along, back, &color[i + l]);
+                count += shaded[i + l];
+            }
         }
+        return count;
     }
 
 private:

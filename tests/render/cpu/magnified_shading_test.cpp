@@ -239,3 +239,17 @@ TEST_CASE("centralGradients4: each lane the bits of centralDifferenceAt at its p
             }
     CHECK(interior == 3 * 2 * 4);
 }
+
+TEST_CASE("maskCentroid: every mask's centroid as the mean of its sub-sample positions", "[magnified]") {
+    for (uint32_t mask = 1; mask < 0x10000u; ++mask) {
+        int su = 0, sv = 0, count = 0;
+        for (int bit = 0; bit < 16; ++bit)
+            if (mask >> bit & 1) su += 2 * (bit & 3) + 1, sv += 2 * (bit >> 2) + 1, ++count;
+        const float scale = 1.0f / (8.0f * float(count));
+        float cu = 0, cv = 0;
+        maskCentroid(mask, &cu, &cv);
+        INFO("mask " << mask);
+        REQUIRE(cu == float(su) * scale);
+        REQUIRE(cv == float(sv) * scale);
+    }
+}
