@@ -15,8 +15,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 
+#include "common/simd.h"
+#include "render/central_gradient.h"
 #include "render/coverage.h"
 
 namespace isoplane {
@@ -34,16 +37,36 @@ inline bool magnifiedCells(const CoverageView& view) {
     return longest > kMagnifiedCellPixels * kMagnifiedCellPixels;
 }
 
+namespace magnified_detail {
+
+// Per byte of a mask (two rows of four sub-samples, bit 4 j + i): its count, the sum of 2 i + 1
+// and the sum of 2 j + 1 over its set bits (j = 0, 1 within the byte).
+struct ByteSums {
+    uint8_t count, su, sv;
+};
+constexpr std::array<ByteSums, 256> byteSums() {
+    std::array<ByteSums, 256> t{};
+    for (int b = 0; b < 256; ++b)
+        for (int bit = 0; bit < 8; ++bit)
+            if (b >> bit & 1) {
+                t[size_t(b)].count = uint8_t(t[size_t(b)].count + 1);
+                t[size_t(b)].su = uint8_t(t[size_t(b)].su + 2 * (bit & 3) + 1);
+                t[size_t(b)].sv = uint8_t(t[size_t(b)].sv + 2 * (bit >> 2) + 1);
+            }
+    return t;
+}
+inline constexpr std::array<ByteSums, 256> kByteSums = byteSums();
+
+}  // namespace magnified_detail
+
 // The centroid of a 4 x 4 sub-sample mask's set bits (bit 4 j + i at ((2i + 1) / 8, (2j + 1) / 8)
-// of its pixel), in pixel units from the pixel's corner. mask must not be 0.
+// of its pixel), in pixel units from the pixel's corner. mask must not be 0. The sums are
+// integers, read per byte: rows 2 and 3 lie 4 / 8 further down than rows 0 and 1.
 inline void maskCentroid(uint32_t mask, float* cu, float* cv) {
-    constexpr uint32_t kColumn = 0x1111u, kRow = 0x000fu;
-    int su = 0, sv = 0;
-    for (int i = 0; i < 4; ++i) {
-        su += (2 * i + 1) * __builtin_popcount(mask & (kColumn << i));
-        sv += (2 * i + 1) * __builtin_popcount(mask & (kRow << (4 * i)));
-    }
-    const float scale = 1.0f / (8.0f * float(__builtin_popcount(mask)));
+    const magnified_detail::ByteSums lo = magnified_detail::kByteSums[mask & 0xffu];
+    const magnified_detail::ByteSums hi = magnified_detail::kByteSums[(mask >> 8) & 0xffu];
+    const int su = lo.su + hi.su, sv = lo.sv + hi.sv + 4 * hi.count;
+    const float scale = 1.0f / (8.0f * float(lo.count + hi.count));
     *cu = float(su) * scale, *cv = float(sv) * scale;
 }
 
@@ -86,14 +109,38 @@ inline float trilinearAt(const float v[8], const float p[3]) {
     return c0 + (c1 - c0) * x;
 }
 
+ISOPLANE_SIMD_KERNELS_BEGIN
+
 // The steps a ray's path through a cell is sampled at for its first crossing: fine enough for the
 // two sheets of a structure one cell thick.
 constexpr int kCrossingSteps = 8;
 
+namespace magnified_detail {
+
+// std::clamp(x, 0, 1) per lane, NaN and -0 kept as it keeps them.
+[[gnu::always_inline]] inline simd::f32x4 clampUnit(simd::f32x4 x) {
+    const simd::f32x4 zero = simd::f32x4::zero(), one = simd::f32x4::splat(1.0f);
+    return simd::select(simd::greater(x, one), one, simd::select(simd::greater(zero, x), zero, x));
+}
+
+// trilinearAt at four points (lanes of x, y, z), each lane the same operations as the scalar.
+[[gnu::always_inline]] inline simd::f32x4 trilinear4(const float v[8], simd::f32x4 x, simd::f32x4 y, simd::f32x4 z) {
+    using simd::f32x4;
+    const f32x4 c00 = f32x4::splat(v[0]) + f32x4::splat(v[1] - v[0]) * z;
+    const f32x4 c01 = f32x4::splat(v[2]) + f32x4::splat(v[3] - v[2]) * z;
+    const f32x4 c10 = f32x4::splat(v[4]) + f32x4::splat(v[5] - v[4]) * z;
+    const f32x4 c11 = f32x4::splat(v[6]) + f32x4::splat(v[7] - v[6]) * z;
+    const f32x4 c0 = c00 + (c01 - c00) * y, c1 = c10 + (c11 - c10) * y;
+    return c0 + (c1 - c0) * x;
+}
+
+}  // namespace magnified_detail
+
 // Where the ray through point through, direction e, first rises through iso inside the cell
 // (values v, vertex 4 x + 2 y + z, iso and v relative to the same sample): into p, linearly
-// between the two samples of the path that bracket it, else through clamped to the cell. Returns
-// whether a crossing was found.
+// between the two of the path's kCrossingSteps + 1 evenly spaced samples (from where the ray
+// enters the cell to where it leaves) that bracket it, else through clamped to the cell. Returns
+// whether a crossing was found. The definition of surfacePoints4, which the renderer runs.
 inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3]) {
     float t0 = -1e30f, t1 = 1e30f;
     for (int k = 0; k < 3; ++k) {
@@ -123,4 +170,109 @@ inline bool surfacePoint(const float v[8], float iso, const float through[3], co
     return false;
 }
 
+// The rays of the pixels a magnified fragment shades, where each meets the fragment's plane
+// (FragmentPoints::at under the centroid of the fragment's own sub-samples there), in lanes of four:
+// the first n in the order added, the rest of the last group copies of the last ray.
+struct FragmentRays {
+    static constexpr int kMost = 16 * 16;  // the most pixels of a footprint (planView's limit)
+    alignas(16) float x[kMost], y[kMost], z[kMost];
+    int n = 0;
+
+    // The ray of footprint pixel (cc, rr) whose sub-samples own (not 0) the fragment covers.
+    void add(const FragmentPoints& points, int cc, int rr, uint32_t own) {
+        float cu, cv, p[3];
+        maskCentroid(own, &cu, &cv);
+        points.at(cc, rr, cu, cv, p);
+        x[n] = p[0], y[n] = p[1], z[n] = p[2];
+        ++n;
+    }
+    // Fills the last group of four (n > 0).
+    void pad() {
+        for (int i = n; i % 4 != 0; ++i) x[i] = x[n - 1], y[i] = y[n - 1], z[i] = z[n - 1];
+    }
+};
+
+// surfacePoint of four rays of direction e through (x, y, z) (lanes), into (px, py, pz): each lane
+// the float operations of surfacePoint for its ray alone, so a pixel's point does not depend on
+// the rays beside it. Returns the lanes that found a crossing (bit per lane).
+inline int surfacePoints4(const float v[8], float iso, simd::f32x4 x, simd::f32x4 y, simd::f32x4 z, const float e[3],
+                          simd::f32x4* px, simd::f32x4* py, simd::f32x4* pz) {
+    using simd::f32x4;
+    using magnified_detail::clampUnit;
+    const f32x4 through[3] = {x, y, z}, zero = f32x4::zero(), one = f32x4::splat(1.0f);
+    const f32x4 far = f32x4::splat(1e30f), sign = f32x4::splat(-0.0f);
+    f32x4 t0 = simd::bitXor(far, sign), t1 = far;
+    for (int k = 0; k < 3; ++k) {
+        if (e[k] == 0) {
+            const f32x4 inside = simd::greaterEqual(through[k], zero) & simd::greaterEqual(one, through[k]);
+            t1 = simd::select(inside, t1, simd::bitXor(far, sign));
+            continue;
+        }
+        const f32x4 ek = f32x4::splat(e[k]);
+        const f32x4 a = simd::divide(simd::bitXor(through[k], sign), ek), b = simd::divide(one - through[k], ek);
+        // std::min(a, b) and std::max(t0, .): b < a ? b : a, t0 < m ? m : t0.
+        const f32x4 lo = simd::select(simd::greater(a, b), b, a), hi = simd::select(simd::greater(b, a), b, a);
+        t0 = simd::select(simd::greater(lo, t0), lo, t0), t1 = simd::select(simd::greater(t1, hi), hi, t1);
+    }
+    const f32x4 open = simd::greater(t1, t0);
+    const f32x4 dt = (t1 - t0) * f32x4::splat(1.0f / float(kCrossingSteps));
+    const f32x4 ex = f32x4::splat(e[0]), ey = f32x4::splat(e[1]), ez = f32x4::splat(e[2]);
+    f32x4 prev = zero, prev_t = t0, at_prev = zero, at_f = one, at_t = zero, found = zero;
+    const int lanes_open = simd::signMask(open);
+    for (int i = 0; i <= kCrossingSteps && lanes_open != 0; ++i) {
+        const f32x4 t = t0 + f32x4::splat(float(i)) * dt;
+        const f32x4 f = magnified_detail::trilinear4(v, clampUnit(x + t * ex), clampUnit(y + t * ey),
+                                                     clampUnit(z + t * ez)) - f32x4::splat(iso);
+        if (i > 0) {
+            const f32x4 rising = simd::bitXor(found, simd::bitOr(found, open & simd::greater(zero, prev) &
+                                                                            simd::greaterEqual(f, zero)));
+            at_prev = simd::select(rising, prev, at_prev), at_f = simd::select(rising, f, at_f);
+            at_t = simd::select(rising, prev_t, at_t), found = simd::bitOr(found, rising);
+            if (simd::signMask(found) == lanes_open) break;
+        }
+        prev = f, prev_t = t;
+    }
+    const f32x4 at = at_t + dt * simd::divide(at_prev, at_prev - at_f);
+    const f32x4 hit[3] = {clampUnit(x + at * ex), clampUnit(y + at * ey), clampUnit(z + at * ez)};
+    *px = simd::select(found, hit[0], clampUnit(x));
+    *py = simd::select(found, hit[1], clampUnit(y));
+    *pz = simd::select(found, hit[2], clampUnit(z));
+    return simd::signMask(found);
+}
+
+// A cell's real samples as the pixels of its magnified fragment read them, loaded once per
+// fragment: its values and isovalue (relative to vertex 0, as CellWork's) and, away from the
+// volume's border (interior), the differences its central-difference gradient weighs: per axis
+// a and pair (j, k) of the other two coordinates, inner = s(1) - s(-1) and outer = s(2) - s(0)
+// along a (render/central_gradient.h's combineNeighbourhood).
+struct CellShadingSamples {
+    float v[8], iso;
+    bool interior;
+    alignas(16) float inner[3][4], outer[3][4];
+
+    // The differences of n, as combineNeighbourhood subtracts them.
+    void setNeighbourhood(const central_detail::Neighbourhood& n) {
+        for (int a = 0; a < 3; ++a) (n.near1[a] - n.before[a]).store(inner[a]), (n.after[a] - n.near0[a]).store(outer[a]);
+    }
+};
+
+// combineNeighbourhood at four points (lanes of p) of an interior cell s, into g: each lane the
+// float operations of combineNeighbourhood at its point alone.
+inline void centralGradients4(const CellShadingSamples& s, const simd::f32x4 p[3], simd::f32x4 g[3]) {
+    using simd::f32x4;
+    const f32x4 one = f32x4::splat(1.0f);
+    const f32x4 q[3] = {one - p[0], one - p[1], one - p[2]};
+    // Per axis the weights of the pairs (j, k) of the other two axes, (0,0), (0,1), (1,0), (1,1).
+    const int other[3][2] = {{1, 2}, {0, 2}, {0, 1}};
+    for (int a = 0; a < 3; ++a) {
+        const int j = other[a][0], k = other[a][1];
+        const f32x4 w[4] = {q[j] * q[k], q[j] * p[k], p[j] * q[k], p[j] * p[k]};
+        f32x4 t[4];
+        for (int c = 0; c < 4; ++c)
+            t[c] = w[c] * (q[a] * f32x4::splat(s.inner[a][c]) + p[a] * f32x4::splat(s.outer[a][c]));
+        g[a] = f32x4::splat(0.5f) * ((t[0] + t[1]) + (t[2] + t[3]));
+    }
+}
+
+ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane

@@ -6,6 +6,7 @@
 // 16-bit samples giving the same bits.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "render/camera/camera.h"
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
+#include "render/cell_samples.h"
 #include "render/cpu/magnified_shading.h"
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
@@ -161,5 +163,93 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
         const Image again = kept.render(testTable(), o, &st);
         CHECK(std::string(st.surface_cells_kept) == "reused");
         CHECK(sameImage(first, again));
+    }
+}
+
+TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[magnified]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> value(-100.0f, 100.0f), coord(-0.3f, 1.3f), dir(-1.0f, 1.0f);
+    int found = 0, missed = 0, mixed = 0;
+    for (int trial = 0; trial < 5000; ++trial) {
+        float v[8], e[3], through[3][4];
+        for (float& x : v) x = value(rng);
+        v[0] = 0;  // relative to vertex 0, as CellWork's
+        for (float& x : e) x = dir(rng);
+        if (trial % 7 == 0) e[trial % 3] = 0;  // rays parallel to a face
+        for (auto& axis : through)
+            for (float& x : axis) x = coord(rng);
+        const float iso = value(rng) * 0.5f;
+        simd::f32x4 p[3];
+        const int lanes = surfacePoints4(v, iso, simd::f32x4::load(through[0]), simd::f32x4::load(through[1]),
+                                         simd::f32x4::load(through[2]), e, &p[0], &p[1], &p[2]);
+        float got[3][4];
+        for (int k = 0; k < 3; ++k) p[k].store(got[k]);
+        int hits = 0;
+        for (int l = 0; l < 4; ++l) {
+            const float ray[3] = {through[0][l], through[1][l], through[2][l]};
+            float want[3];
+            const bool hit = surfacePoint(v, iso, ray, e, want);
+            INFO("trial " << trial << ", lane " << l);
+            REQUIRE(hit == bool(lanes >> l & 1));
+            for (int k = 0; k < 3; ++k) REQUIRE(std::memcmp(&want[k], &got[k][l], sizeof(float)) == 0);
+            hits += hit;
+        }
+        found += hits, missed += 4 - hits, mixed += hits > 0 && hits < 4;
+    }
+    // Both outcomes, and groups whose lanes differ (one lane's crossing must not end another's search).
+    CHECK(found > 1000);
+    CHECK(missed > 1000);
+    CHECK(mixed > 500);
+}
+
+TEST_CASE("centralGradients4: each lane the bits of centralDifferenceAt at its point", "[magnified]") {
+    const std::array<size_t, 3> dims = {6, 5, 7};
+    std::vector<int16_t> samples(dims[0] * dims[1] * dims[2]);
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> value(-2000, 2000);
+    for (int16_t& s : samples) s = int16_t(value(rng));
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    int interior = 0;
+    for (size_t z = 0; z + 1 < dims[2]; ++z)
+        for (size_t y = 0; y + 1 < dims[1]; ++y)
+            for (size_t x = 0; x + 1 < dims[0]; ++x) {
+                central_detail::Neighbourhood n;
+                CellShadingSamples s;
+                s.interior = loadCentralNeighbourhood(samples.data(), dims, x, y, z, n);
+                const bool inside = x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2];
+                REQUIRE(s.interior == inside);
+                if (!s.interior) continue;
+                ++interior;
+                s.setNeighbourhood(n);
+                float p[3][4];
+                for (auto& axis : p)
+                    for (float& c : axis) c = unit(rng);
+                p[0][3] = 0, p[1][3] = 1, p[2][3] = 0;  // a corner
+                const simd::f32x4 pv[3] = {simd::f32x4::load(p[0]), simd::f32x4::load(p[1]), simd::f32x4::load(p[2])};
+                simd::f32x4 g[3];
+                centralGradients4(s, pv, g);
+                float got[3][4];
+                for (int k = 0; k < 3; ++k) g[k].store(got[k]);
+                for (int l = 0; l < 4; ++l) {
+                    const float at[3] = {p[0][l], p[1][l], p[2][l]};
+                    float want[3];
+                    centralDifferenceAt(samples.data(), dims, x, y, z, at, want);
+                    for (int k = 0; k < 3; ++k) REQUIRE(std::memcmp(&want[k], &got[k][l], sizeof(float)) == 0);
+                }
+            }
+    CHECK(interior == 3 * 2 * 4);
+}
+
+TEST_CASE("maskCentroid: every mask's centroid as the mean of its sub-sample positions", "[magnified]") {
+    for (uint32_t mask = 1; mask < 0x10000u; ++mask) {
+        int su = 0, sv = 0, count = 0;
+        for (int bit = 0; bit < 16; ++bit)
+            if (mask >> bit & 1) su += 2 * (bit & 3) + 1, sv += 2 * (bit >> 2) + 1, ++count;
+        const float scale = 1.0f / (8.0f * float(count));
+        float cu = 0, cv = 0;
+        maskCentroid(mask, &cu, &cv);
+        INFO("mask " << mask);
+        REQUIRE(cu == float(su) * scale);
+        REQUIRE(cv == float(sv) * scale);
     }
 }
