@@ -150,6 +150,10 @@ struct Traversal {
     int layer_index = 0, layer_count = 1;
     const float* layer_opacity = nullptr;
     uint32_t opaque_layers = 1;
+    // Layers: per pixel, the packed colour of this layer's last fragment there (width x height),
+    // what the resolve (render/ops/over_resolve.h) closes the layer's cracks with; nullptr when
+    // there is no resolve (one surface through --composite over).
+    uint32_t* layer_colors = nullptr;
     // A scene of several layers, on its first layer's traversal: every layer's traversal (this one
     // first; they differ in the isovalue, its quantization, intensity table and shading), and for
     // each block of blocks (the blocks straddling any layer) bit L set when it straddles layer L.

@@ -32,7 +32,7 @@ public:
     OverComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), layer_(ctx.t.layer_index), layers_(ctx.t.layer_count),
-          opaque_layers_(ctx.t.opaque_layers),
+          opaque_layers_(ctx.t.opaque_layers), colors_(ctx.t.layer_colors),
           magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
           entries_(ctx), normals_(ctx.t, data) {
         for (int L = 0; L < kMaxSurfaceLayers; ++L)
@@ -148,6 +148,7 @@ private:
         for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
         const bool full = opaque == kCoverageFull;
         if (log_) log_->push_back({uint32_t(p), color, OverOperator::amount(weight, full)});
+        if (colors_) colors_[p] = color;
         OverOperator::composite(pixels_ + 4 * p, rgb1, weight, full);
         if (full && fin_map_) {
             const size_t row = p / size_t(W_), col = p - row * size_t(W_);
@@ -201,6 +202,7 @@ private:
     uint8_t* const fin_map_;
     const int layer_, layers_;
     const uint32_t opaque_layers_;
+    uint32_t* const colors_;  // the layer's last colour per pixel, for the resolve
     std::array<float, kMaxSurfaceLayers> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
     const bool magnified_;  // central normals and a view whose cells are magnified

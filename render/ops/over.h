@@ -6,8 +6,9 @@
 // kernel turns a fragment into one weight per pixel, the sum over the sub-samples it adds of their
 // transmittance times the layer's opacity / 16, and this operator adds that weight times the
 // colour. A recorded change holds the packed colour and the weight's float bits, its sign bit set
-// when the pixel became opaque (every sub-sample behind an opaque layer): replaying the changes of
-// one render in order repeats its float operations. Two parts' changes do not combine (a part
+// when the pixel became opaque (every sub-sample behind an opaque layer) and bit 30 when the weight
+// is negative (the resolve, render/ops/over_resolve.h, takes back the share of a layer behind a
+// closed crack): replaying the changes of one render in order repeats its float operations. Two parts' changes do not combine (a part
 // behind does not know the transmittance in front), so the distributed renderer refuses layers.
 #pragma once
 
@@ -26,6 +27,9 @@ struct OverOperator {
     static constexpr bool kResolves = false;
     static constexpr bool kDrawsPolygons = true;
     static constexpr uint32_t kOpaqueBit = 0x80000000u;
+    // Set for a negative weight. Free in the bits of |weight|: every weight has |weight| <= 1,
+    // whose exponent's top bit (bit 30) is clear.
+    static constexpr uint32_t kNegativeBit = 0x40000000u;
 
     // Alpha is set to exactly 1 when, and only when, every sub-sample lies behind an opaque layer.
     static bool finished(const float* px) { return px[3] >= kFinishedAlpha; }
@@ -35,14 +39,16 @@ struct OverOperator {
         sum.store(px);
         if (opaque) px[3] = 1.0f;
     }
-    // The amount a change records: the weight's bits, the sign bit for an opaque pixel.
+    // The amount a change records: the bits of |weight| (at most 1), the sign bit for an opaque
+    // pixel, kNegativeBit for a negative weight.
     static uint32_t amount(float weight, bool opaque) {
         uint32_t bits;
         std::memcpy(&bits, &weight, 4);
-        return (bits & ~kOpaqueBit) | (opaque ? kOpaqueBit : 0u);
+        const uint32_t negative = (bits & 0x80000000u) ? kNegativeBit : 0u;
+        return (bits & ~(kOpaqueBit | kNegativeBit)) | negative | (opaque ? kOpaqueBit : 0u);
     }
     static void replay(const PixelEvent& e, float* px, uint16_t*) {
-        const uint32_t bits = e.amount & ~kOpaqueBit;
+        const uint32_t bits = (e.amount & ~(kOpaqueBit | kNegativeBit)) | ((e.amount & kNegativeBit) ? 0x80000000u : 0u);
         float weight;
         std::memcpy(&weight, &bits, 4);
         composite(px, unpackColor(e.color), weight, (e.amount & kOpaqueBit) != 0);

@@ -18,6 +18,7 @@
 
 #include "common/parallel.h"
 #include "render/intensity_table.h"
+#include "render/ops/over_resolve.h"
 #include "render/plan/frame_plan.h"
 #include "render/renderer.h"
 #include "render/schedule.h"
@@ -285,6 +286,7 @@ struct LayerCaches {
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
     std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
+    std::vector<uint32_t> colors;  // Traversal::layer_colors, one per pixel
 };
 
 namespace {
@@ -415,12 +417,30 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         fillTraversal(f.t, f.plan, f.res);
         f.t.clear_image = buffers.reuse_image;
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
+        std::vector<uint32_t>& colors = s.caches[size_t(L)]->colors;
+        colors.resize(size_t(image.width) * size_t(image.height));  // read only where written this frame
+        f.t.layer_colors = colors.data();
         frames[0]->t.layers.push_back(&f.t);
     }
     keepLayerCells(s, frames, image, bands.threads, st);
     frames[0]->t.blocks = std::move(blocks);
     frames[0]->t.block_layers = std::move(block_layers);
     return bands;
+}
+
+// The layers' crack-closing resolve (render/ops/over_resolve.h) on the traversed image; its changes
+// follow the last band's in *events, after every change the traversal made to any pixel.
+void resolveLayers(const std::vector<std::unique_ptr<LayerFrame>>& frames, const std::vector<float>& opacity,
+                   Image& image, std::vector<std::vector<PixelEvent>>* events, RenderStats& st) {
+    const auto t_resolve = std::chrono::steady_clock::now();
+    std::vector<const uint32_t*> colors;
+    for (const auto& f : frames) colors.push_back(f->t.layer_colors);
+    LayerCoverage in;
+    in.masks = frames[0]->t.coverage, in.colors = colors.data(), in.opacity = opacity.data();
+    in.layers = int(frames.size()), in.width = image.width, in.height = image.height;
+    in.close_gaps = closesGaps(frames[0]->plan.view.coverage_view);
+    st.pixels_closed = closeLayerCracks(in, image.rgba.data(), events && !events->empty() ? &events->back() : nullptr);
+    st.resolve_s = secondsSince(t_resolve);
 }
 
 // Renders the scene's layers (checkSurfaces passed, several or translucent) in one pass into
@@ -466,6 +486,7 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     if (t.cancelled()) throw RenderCancelled();
     st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
     counters.push_back(entry_counters);
+    resolveLayers(frames, opacity, image, events, st);
     for (const auto& f : frames) {
         if (f->t.missing.load()) throwMissingEntry(f->t, info, s.opt);
         st.table_answers_nonfinite += f->t.answers_nonfinite.load();

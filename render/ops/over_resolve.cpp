@@ -1,0 +1,143 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "render/ops/over_resolve.h"
+
+#include <algorithm>
+#include <array>
+
+#include "common/simd.h"
+#include "render/composite.h"
+#include "render/coverage.h"
+#include "render/ops/over.h"
+#include "render/traversal.h"
+
+
+namespace isoplane {
+
+namespace {
+
+bool halfCovered(uint16_t m) { return simd::popcount(m) >= kCloseMinSamples; }
+
+// Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full).
+struct CoverBits {
+    std::vector<uint16_t> half, full;
+};
+
+CoverBits coverBits(const LayerCoverage& in) {
+    const size_t pixels = size_t(in.width) * size_t(in.height), n = size_t(in.layers);
+    CoverBits b{std::vector<uint16_t>(pixels), std::vector<uint16_t>(pixels)};
+    for (size_t p = 0; p < pixels; ++p) {
+        uint32_t half = 0, full = 0;
+        for (size_t L = 0; L < n; ++L) {
+            const uint16_t m = in.masks[p * n + L];
+            // Most masks are empty or full: no count for them.
+            half |= uint32_t(m == kCoverageFull || (m != 0 && halfCovered(m))) << L;
+            full |= uint32_t(m == kCoverageFull) << L;
+        }
+        b.half[p] = uint16_t(half), b.full[p] = uint16_t(full);
+    }
+    return b;
+}
+
+// The layers (bit L) whose mask at pixel p, not on the border, is a crack: not full, and
+// - at least half covered itself, its eight neighbours too (the coverage resolve's test), or
+// - with gaps: both the columns beside it or both the rows above and below it (three pixels
+//   each) at least half covered, whatever it holds itself (gaps: all bits set, else 0). A silhouette has an empty side,
+//   while a gap a pixel wide between magnified cells' planes, fitted apart, is narrower than a
+//   cell.
+uint32_t crackedLayers(const CoverBits& b, size_t p, size_t W, uint32_t gaps) {
+    const uint16_t* h = b.half.data();
+    const uint32_t columns = h[p - 1] & h[p + 1] & h[p - 1 - W] & h[p + 1 - W] & h[p - 1 + W] & h[p + 1 + W];
+    const uint32_t rows = h[p - W] & h[p + W] & h[p - W - 1] & h[p - W + 1] & h[p + W - 1] & h[p + W + 1];
+    const uint32_t inside = columns & rows & h[p];
+    return ~uint32_t(b.full[p]) & (((columns | rows) & gaps) | inside);
+}
+
+// Layer L's colour at pixel (x, y) whose mask is a crack: its own where it drew there, else the
+// mean of the two neighbours across the crack (both drawn by L).
+uint32_t crackColor(const LayerCoverage& in, int x, int y, int L) {
+    const size_t n = size_t(in.layers), W = size_t(in.width), p = size_t(y) * W + size_t(x);
+    if (in.masks[p * n + size_t(L)] != 0) return in.colors[L][p];
+    const bool columns = halfCovered(in.masks[(p - 1) * n + size_t(L)]) && halfCovered(in.masks[(p + 1) * n + size_t(L)]);
+    const uint32_t a = columns ? in.colors[L][p - 1] : in.colors[L][p - W];
+    const uint32_t b = columns ? in.colors[L][p + 1] : in.colors[L][p + W];
+    uint32_t mean = 0;
+    for (int c = 0; c < 32; c += 8) mean |= ((((a >> c) & 0xffu) + ((b >> c) & 0xffu) + 1) / 2) << c;
+    return mean;
+}
+
+using LayerWeights = std::array<float, kMaxSurfaceLayers>;
+
+// Per layer, the sum over the sub-samples it covers in masks of its opacity times the
+// transmittance of the layers before it (ascending index) covering the same sub-sample, / 16.
+LayerWeights layerWeights(const uint16_t* masks, const float* opacity, int layers) {
+    LayerWeights w{};
+    for (int s = 0; s < kCoverageGrid * kCoverageGrid; ++s) {
+        float through = 1.0f;
+        for (int L = 0; L < layers && through > 0.0f; ++L)
+            if (masks[L] >> s & 1u) {
+                w[size_t(L)] += through * opacity[L];
+                through *= 1.0f - opacity[L];
+            }
+    }
+    for (int L = 0; L < layers; ++L) w[size_t(L)] *= 1.0f / 16.0f;
+    return w;
+}
+
+// Pixel (x, y): its cracked layers (bit L) closed in *px. Returns whether it changed.
+bool closePixel(const LayerCoverage& in, int x, int y, uint32_t cracked, float* px, std::vector<PixelEvent>* log) {
+    const size_t p = size_t(y) * size_t(in.width) + size_t(x);
+    const uint16_t* masks = in.masks + p * size_t(in.layers);
+    std::array<uint16_t, kMaxSurfaceLayers> closed{};
+    std::array<uint32_t, kMaxSurfaceLayers> colors{};
+    uint32_t opaque = 0;
+    for (int L = 0; L < in.layers; ++L) {
+        const bool crack = (cracked >> L & 1u) != 0;
+        closed[size_t(L)] = crack ? uint16_t(kCoverageFull) : masks[L];
+        colors[size_t(L)] = crack ? crackColor(in, x, y, L) : masks[L] ? in.colors[L][p] : 0u;
+        if (in.opacity[L] >= 1.0f) opaque |= closed[size_t(L)];
+    }
+    const LayerWeights before = layerWeights(masks, in.opacity, in.layers);
+    const LayerWeights after = layerWeights(closed.data(), in.opacity, in.layers);
+    int last = -1;
+    for (int L = 0; L < in.layers; ++L)
+        if (after[size_t(L)] != before[size_t(L)]) last = L;
+    if (last < 0) return false;
+    const bool full = opaque == kCoverageFull;
+    for (int L = 0; L <= last; ++L) {
+        const float weight = after[size_t(L)] - before[size_t(L)];
+        if (weight == 0.0f) continue;
+        const uint32_t color = colors[size_t(L)];
+        const bool opaque_now = full && L == last;
+        if (log) log->push_back({uint32_t(p), color, OverOperator::amount(weight, opaque_now)});
+        OverOperator::composite(px, unpackColor(color), weight, opaque_now);
+    }
+    return true;
+}
+
+}  // namespace
+
+bool closesGaps(const CoverageView& view) {
+    double longest = 0;
+    for (const auto& step : view.step) longest = std::max(longest, step[0] * step[0] + step[1] * step[1]);
+    return longest > kGapCellPixels * kGapCellPixels;
+}
+
+uint64_t closeLayerCracks(const LayerCoverage& in, float* rgba, std::vector<PixelEvent>* log) {
+    uint64_t changed = 0;
+    if (in.width < 3 || in.height < 3) return 0;
+    const CoverBits bits = coverBits(in);
+    const size_t W = size_t(in.width);
+    std::vector<uint16_t> row(W);
+    const uint32_t gaps = in.close_gaps ? ~0u : 0u;
+    for (int y = 1; y < in.height - 1; ++y) {
+        // The row's cracked layers without a branch (a loop the compiler vectorizes), then the
+        // few pixels that have any.
+        const size_t first = size_t(y) * W;
+        for (size_t x = 1; x + 1 < W; ++x) row[x] = uint16_t(crackedLayers(bits, first + x, W, gaps));
+        for (size_t x = 1; x + 1 < W; ++x)
+            if (row[x]) changed += closePixel(in, int(x), y, row[x], rgba + 4 * (first + x), log);
+    }
+    return changed;
+}
+
+}  // namespace isoplane
