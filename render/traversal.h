@@ -71,6 +71,8 @@ struct PerspectiveFrame {
 constexpr size_t kControlStride = 16;  // block visits between two looks at Traversal::cancel
 // The most layers of a scene (RenderOptions::surfaces) the traversal draws.
 constexpr int kMaxSurfaceLayers = 16;
+// The most sub-sample masks a pixel of a layered scene keeps: two per layer (Traversal::layer_depths).
+constexpr int kMaxMaskSlots = 2 * kMaxSurfaceLayers;
 
 struct Traversal {
     std::array<size_t, 3> dims{};
@@ -154,6 +156,13 @@ struct Traversal {
     // what the resolve (render/ops/over_resolve.h) closes the layer's cracks with; nullptr when
     // there is no resolve (one surface through --composite over).
     uint32_t* layer_colors = nullptr;
+    // Layers: per pixel, the depth along the view of this layer's deepest fragment there of its
+    // first sheet (width x height), read only where the layer has covered a sub-sample. With it,
+    // coverage holds two masks per layer (pixel p's layer L at p * 2 layer_count + 2 L, then its
+    // second sheet), layer_colors two planes (first sheet, second sheet), and a translucent
+    // layer's fragment lying well behind its first sheet composites again where the first sheet
+    // covered: a ray entering the layer a second time (composite_over.h).
+    float* layer_depths = nullptr;
     // A scene of several layers, on its first layer's traversal: every layer's traversal (this one
     // first; they differ in the isovalue, its quantization, intensity table and shading), and for
     // each block of blocks (the blocks straddling any layer) bit L set when it straddles layer L.

@@ -13,7 +13,9 @@
 // docs/design/compositing.md gives the reasons and the error bound. Internal to the renderer.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "common/simd.h"
@@ -31,13 +33,25 @@ class OverComposite {
 public:
     OverComposite(const BandContext& ctx, const T* data)
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
-          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), layer_(ctx.t.layer_index), layers_(ctx.t.layer_count),
-          opaque_layers_(ctx.t.opaque_layers), colors_(ctx.t.layer_colors),
+          band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), sheets_(ctx.t.layer_depths ? 2 : 1),
+          layer_(ctx.t.layer_index * sheets_), layers_(ctx.t.layer_count * sheets_),
+          opaque_layers_(slotBits(ctx.t.opaque_layers, sheets_)), colors_(ctx.t.layer_colors),
+          depths_(ctx.t.layer_depths), plane_(size_t(ctx.t.width) * size_t(ctx.t.height)),
           magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
           entries_(ctx), normals_(ctx.t, data) {
-        for (int L = 0; L < kMaxSurfaceLayers; ++L)
-            clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L] : 0.0f;
-        opacity_ = t_.layer_opacity ? t_.layer_opacity[layer_] : 1.0f;
+        for (int L = 0; L < kMaxMaskSlots; ++L)
+            clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L / sheets_] : 0.0f;
+        opacity_ = t_.layer_opacity ? t_.layer_opacity[t_.layer_index] : 1.0f;
+        second_ = depths_ != nullptr && opacity_ < 1.0f;
+        double step = 0;
+        for (int k = 0; k < 3; ++k) {
+            depth_step_[size_t(k)] = float(t_.d[size_t(k)] / t_.inv_spacing[size_t(k)]);
+            step += std::fabs(double(depth_step_[size_t(k)]));
+        }
+        sheet_gap_ = float(kSheetGapCells * step);
+        double pixel = 0;
+        for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
+        pixel_depth_ = float(kGrazingPixels * std::sqrt(pixel));
         if (layers_ <= kThroughLayers) fillThrough();
     }
 
@@ -82,14 +96,34 @@ public:
         const size_t layers = size_t(layers_), layer = size_t(layer_);
         const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
         uint32_t pixel[kFootprintPixels], added[kFootprintPixels], own[kFootprintPixels];
+        uint32_t again[kFootprintPixels];  // sub-samples of the layer's second sheet
         int n = 0;
-        forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
-                         [&](int rr, int cc, uint32_t m) {
-                             const int64_t p = first + rr * W + cc;
-                             const uint32_t add = m & ~uint32_t(coverage[size_t(p) * layers + layer]);
-                             pixel[n] = uint32_t(p), added[n] = add, own[n] = m;
-                             n += add != 0;
-                         });
+        if (second_) {
+            const float depth = cellDepth(w), reach = depth + sheetSlack(shape);
+            float* const depths = depths_;
+            forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
+                             [&](int rr, int cc, uint32_t m) {
+                                 if (!m) return;
+                                 const int64_t p = first + rr * W + cc;
+                                 const uint16_t* masks = coverage + size_t(p) * layers + layer;
+                                 const uint32_t had = masks[0];
+                                 uint32_t add2 = 0;
+                                 float& farthest = depths[p];
+                                 if (!had) farthest = reach;
+                                 else if (depth > farthest) add2 = m & had & ~uint32_t(masks[1]);
+                                 else farthest = std::max(farthest, reach);
+                                 pixel[n] = uint32_t(p), added[n] = m & ~had, again[n] = add2, own[n] = m;
+                                 n += (added[n] | add2) != 0;
+                             });
+        } else {
+            forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
+                             [&](int rr, int cc, uint32_t m) {
+                                 const int64_t p = first + rr * W + cc;
+                                 const uint32_t add = m & ~uint32_t(coverage[size_t(p) * layers + layer]);
+                                 pixel[n] = uint32_t(p), added[n] = add, again[n] = 0, own[n] = m;
+                                 n += add != 0;
+                             });
+        }
         if (n == 0) return;
         const uint32_t color = normals_.fragmentColor(w, d.entry, &shape, d.rho);
         const simd::f32x4 rgb1 = unpackColor(color);
@@ -98,11 +132,14 @@ public:
         for (int i = 0; i < n; ++i) {
             uint16_t* masks = coverage + size_t(pixel[i]) * layers;
             masks[layer] = uint16_t(masks[layer] | added[i]);
-            uint32_t pixel_color;
+            if (again[i]) masks[layer + 1] = uint16_t(masks[layer + 1] | again[i]);
+            uint32_t pixel_color = color;
+            simd::f32x4 pixel_rgb1 = rgb1;
             const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
             if (magnified_ && pointColor(w, points, row - w.fv, col - w.fu, own[i], &pixel_color))
-                compositePixel(pixel[i], masks, added[i], pixel_color, unpackColor(pixel_color));
-            else compositePixel(pixel[i], masks, added[i], color, rgb1);
+                pixel_rgb1 = unpackColor(pixel_color);
+            if (added[i]) compositePixel(pixel[i], masks, added[i], layer_, pixel_color, pixel_rgb1);
+            if (again[i]) compositePixel(pixel[i], masks, again[i], layer_ + 1, pixel_color, pixel_rgb1);
         }
         c_.cells_changing += 1;
     }
@@ -119,21 +156,48 @@ private:
         return normals_.pointColor(w, x, points.e, nullptr, false, color);
     }
 
+    // The depth along the view of cell w's lowest corner.
+    float cellDepth(const CellWork& w) const {
+        return float(w.x) * depth_step_[0] + float(w.y) * depth_step_[1] + float(w.z) * depth_step_[2];
+    }
+    // bits (bit L: layer L) as the bits of the layers' first mask slots.
+    static uint32_t slotBits(uint32_t bits, int sheets) {
+        uint32_t slots = 0;
+        for (int L = 0; L < kMaxSurfaceLayers; ++L) slots |= (bits >> L & 1u) << (L * sheets);
+        return slots;
+    }
+    // How much deeper than a fragment of the layer's first sheet at a pixel a fragment must lie to
+    // be a second sheet: kSheetGapCells times the depth a cell spans (neighbouring cells of one
+    // sheet, whose dilated polygons overlap, lie within one of each other), plus the depth the
+    // first fragment's plane spans over kGrazingPixels pixels (at a grazing angle, one sheet's
+    // cells covering different sub-samples of a pixel lie far apart along the view).
+    static constexpr double kSheetGapCells = 2.0;
+    static constexpr double kGrazingPixels = 2.0;
+    float sheetSlack(const FragmentShape& shape) const {
+        float nd = 0, nn = 0;
+        for (int k = 0; k < 3; ++k) {
+            const float n = shape.normal[k] * float(t_.inv_spacing[size_t(k)]);  // the world gradient
+            nd += n * float(t_.d[size_t(k)]), nn += n * n;
+        }
+        const float c = std::max(std::fabs(nd) / std::sqrt(std::max(nn, 1e-30f)), 0.05f);
+        return sheet_gap_ + pixel_depth_ * std::sqrt(std::max(1.0f - c * c, 0.0f)) / c;
+    }
+
     // Layers up to which the transmittance of a sub-sample is read from a table of the products
     // over the sets of layers in front (2^layers floats); beyond it, multiplied out per sub-sample.
     static constexpr int kThroughLayers = 8;
     // The most pixels of a footprint (planView refuses footprints over 16 x 16).
     static constexpr int kFootprintPixels = 16 * 16;
 
-    // through_[set] for every set of layers (bits) without this one: the product of (1 - opacity)
-    // over the set in ascending layer order, the order transmittanceByProduct multiplies in, so
-    // that both give the same float; and uniform_[set][k], the sum of k of them added one by one,
-    // as the per-sub-sample loop adds them.
+    // through_[set] for every set of mask slots (bits): the product of (1 - opacity) over the set
+    // in ascending order, the order transmittanceByProduct multiplies in, so that both give the
+    // same float; and uniform_[set][k], the sum of k of them added one by one, as the
+    // per-sub-sample loop adds them. Read for sets without the slot being drawn.
     void fillThrough() {
         for (uint32_t set = 0; set < (1u << layers_); ++set) {
             float through = 1.0f;
             for (int L = 0; L < layers_; ++L)
-                if (L != layer_ && (set >> L & 1u)) through *= clear_[size_t(L)];
+                if (set >> L & 1u) through *= clear_[size_t(L)];
             through_[set] = through;
             float sum = 0;
             uniform_[set][0] = 0;
@@ -141,14 +205,14 @@ private:
         }
     }
 
-    // Pixel p, whose layer masks (this layer's already holding added) are masks.
-    void compositePixel(size_t p, const uint16_t* masks, uint32_t added, uint32_t color, simd::f32x4 rgb1) {
-        const float weight = transmittance(masks, added) * (opacity_ * (1.0f / 16.0f));
+    // Pixel p, whose layer masks (mask slot's already holding added) are masks.
+    void compositePixel(size_t p, const uint16_t* masks, uint32_t added, int slot, uint32_t color, simd::f32x4 rgb1) {
+        const float weight = transmittance(masks, added, slot) * (opacity_ * (1.0f / 16.0f));
         uint32_t opaque = 0;
         for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
         const bool full = opaque == kCoverageFull;
         if (log_) log_->push_back({uint32_t(p), color, OverOperator::amount(weight, full)});
-        if (colors_) colors_[p] = color;
+        if (colors_) colors_[size_t(slot - layer_) * plane_ + p] = color;
         OverOperator::composite(pixels_ + 4 * p, rgb1, weight, full);
         if (full && fin_map_) {
             const size_t row = p / size_t(W_), col = p - row * size_t(W_);
@@ -157,17 +221,17 @@ private:
     }
 
     // The sum over the sub-samples of added, in ascending order, of their transmittance in front
-    // of this layer: the product of (1 - opacity) of the other layers that covered each.
-    float transmittance(const uint16_t* masks, uint32_t added) const {
+    // of mask slot `slot`: the product of (1 - opacity) of the other slots that covered each.
+    float transmittance(const uint16_t* masks, uint32_t added, int slot) const {
         if (layers_ == 1) return float(simd::popcount(added));
-        if (layers_ > kThroughLayers) return transmittanceByProduct(masks, added);
+        if (layers_ > kThroughLayers) return transmittanceByProduct(masks, added, slot);
         // Most pixels lie wholly in front of, or wholly behind, each other layer: every sub-sample
         // of added then has the same layers in front, and the sum is read from the table.
         uint32_t front = 0, mixed = 0;
         for (int L = 0; L < layers_; ++L) {
             const uint32_t covered = uint32_t(masks[L]) & added;
-            front |= uint32_t(covered == added && L != layer_) << L;
-            mixed |= uint32_t(covered != 0 && covered != added && L != layer_);
+            front |= uint32_t(covered == added && L != slot) << L;
+            mixed |= uint32_t(covered != 0 && covered != added && L != slot);
         }
         if (!mixed) return uniform_[front][size_t(simd::popcount(added))];
         float sum = 0;
@@ -175,19 +239,19 @@ private:
             const int s = __builtin_ctz(bits);
             uint32_t set = 0;
             for (int L = 0; L < layers_; ++L) set |= (uint32_t(masks[L]) >> s & 1u) << L;
-            sum += through_[set & ~(1u << layer_)];
+            sum += through_[set & ~(1u << slot)];
         }
         return sum;
     }
 
     // transmittance() multiplied out per sub-sample: more layers than the tables are made for.
-    float transmittanceByProduct(const uint16_t* masks, uint32_t added) const {
+    float transmittanceByProduct(const uint16_t* masks, uint32_t added, int slot) const {
         float sum = 0;
         for (uint32_t bits = added; bits; bits &= bits - 1) {
             const int s = __builtin_ctz(bits);
             float through = 1.0f;
             for (int L = 0; L < layers_; ++L)
-                if (L != layer_ && (masks[L] >> s & 1u)) through *= clear_[size_t(L)];
+                if (L != slot && (masks[L] >> s & 1u)) through *= clear_[size_t(L)];
             sum += through;
         }
         return sum;
@@ -200,10 +264,17 @@ private:
     float* const pixels_;
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
-    const int layer_, layers_;
-    const uint32_t opaque_layers_;
-    uint32_t* const colors_;  // the layer's last colour per pixel, for the resolve
-    std::array<float, kMaxSurfaceLayers> clear_{};  // 1 - each layer's opacity
+    const int sheets_;          // mask slots per layer: 2 with second sheets (layer_depths), else 1
+    const int layer_, layers_;  // this layer's first mask slot, and the slots per pixel
+    const uint32_t opaque_layers_;  // the opaque layers' first slots
+    uint32_t* const colors_;  // per slot of the layer, its last colour per pixel, for the resolve
+    float* const depths_;     // Traversal::layer_depths
+    const size_t plane_;      // pixels of the image: the colour planes' size
+    bool second_ = false;     // this layer draws second sheets
+    std::array<float, 3> depth_step_{};  // a cell's depth along the view per cell index step
+    float sheet_gap_ = 0;
+    float pixel_depth_ = 0;  // kGrazingPixels pixels, world units
+    std::array<float, kMaxMaskSlots> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
     const bool magnified_;  // central normals and a view whose cells are magnified
     std::array<float, 1u << kThroughLayers> through_{};

@@ -32,7 +32,7 @@ public:
     // layer's traversal holds); each gathered cell carries its position (CellWork::x, y, z), by
     // which the layers' cells are merged when ctx.t is one layer of several.
     KeptCellSource(const BandContext& ctx, const std::vector<BlockVisit>& blocks)
-        : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells), blocks_(blocks), keep_position_(ctx.t.layer_count > 1) {
+        : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells), blocks_(blocks), keep_position_(ctx.t.layer_count > 1 || ctx.t.layer_depths) {
         next_ = blocks_.empty() ? nullptr : keptBlock(cells_, blocks_[0]);
     }
 

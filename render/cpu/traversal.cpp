@@ -68,7 +68,7 @@ void traverseBand(Traversal& t, int row0, int row1, Image& image, BandCounters& 
         std::memset(image.pixel(0, lo), 0, size_t(hi - lo) * size_t(image.width) * 4 * sizeof(float));
     if (t.finished && hi > lo) std::memset(t.finished + size_t(lo) * t.finished_stride, 0, size_t(hi - lo) * t.finished_stride);
     if (t.coverage && hi > lo) {
-        const size_t row_masks = size_t(image.width) * size_t(t.layer_count);
+        const size_t row_masks = size_t(image.width) * size_t(t.layer_count) * (t.layer_depths ? 2 : 1);
         std::memset(t.coverage + size_t(lo) * row_masks, 0, size_t(hi - lo) * row_masks * 2);
     }
     if (t.cut && t.cut->cap && t.coverage) {

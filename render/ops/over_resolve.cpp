@@ -19,12 +19,12 @@ bool halfCovered(uint16_t m) { return simd::popcount(m) >= kCloseMinSamples; }
 
 // Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full).
 struct CoverBits {
-    std::vector<uint16_t> half, full;
+    std::vector<uint32_t> half, full;
 };
 
 CoverBits coverBits(const LayerCoverage& in) {
     const size_t pixels = size_t(in.width) * size_t(in.height), n = size_t(in.layers);
-    CoverBits b{std::vector<uint16_t>(pixels), std::vector<uint16_t>(pixels)};
+    CoverBits b{std::vector<uint32_t>(pixels), std::vector<uint32_t>(pixels)};
     for (size_t p = 0; p < pixels; ++p) {
         uint32_t half = 0, full = 0;
         for (size_t L = 0; L < n; ++L) {
@@ -33,7 +33,7 @@ CoverBits coverBits(const LayerCoverage& in) {
             half |= uint32_t(m == kCoverageFull || (m != 0 && halfCovered(m))) << L;
             full |= uint32_t(m == kCoverageFull) << L;
         }
-        b.half[p] = uint16_t(half), b.full[p] = uint16_t(full);
+        b.half[p] = half, b.full[p] = full;
     }
     return b;
 }
@@ -45,11 +45,11 @@ CoverBits coverBits(const LayerCoverage& in) {
 //   while a gap a pixel wide between magnified cells' planes, fitted apart, is narrower than a
 //   cell.
 uint32_t crackedLayers(const CoverBits& b, size_t p, size_t W, uint32_t gaps) {
-    const uint16_t* h = b.half.data();
+    const uint32_t* h = b.half.data();
     const uint32_t columns = h[p - 1] & h[p + 1] & h[p - 1 - W] & h[p + 1 - W] & h[p - 1 + W] & h[p + 1 + W];
     const uint32_t rows = h[p - W] & h[p + W] & h[p - W - 1] & h[p - W + 1] & h[p + W - 1] & h[p + W + 1];
     const uint32_t inside = columns & rows & h[p];
-    return ~uint32_t(b.full[p]) & (((columns | rows) & gaps) | inside);
+    return ~b.full[p] & (((columns | rows) & gaps) | inside);
 }
 
 // Layer L's colour at pixel (x, y) whose mask is a crack: its own where it drew there, else the
@@ -65,7 +65,7 @@ uint32_t crackColor(const LayerCoverage& in, int x, int y, int L) {
     return mean;
 }
 
-using LayerWeights = std::array<float, kMaxSurfaceLayers>;
+using LayerWeights = std::array<float, kMaxMaskSlots>;
 
 // Per layer, the sum over the sub-samples it covers in masks of its opacity times the
 // transmittance of the layers before it (ascending index) covering the same sub-sample, / 16.
@@ -87,8 +87,8 @@ LayerWeights layerWeights(const uint16_t* masks, const float* opacity, int layer
 bool closePixel(const LayerCoverage& in, int x, int y, uint32_t cracked, float* px, std::vector<PixelEvent>* log) {
     const size_t p = size_t(y) * size_t(in.width) + size_t(x);
     const uint16_t* masks = in.masks + p * size_t(in.layers);
-    std::array<uint16_t, kMaxSurfaceLayers> closed{};
-    std::array<uint32_t, kMaxSurfaceLayers> colors{};
+    std::array<uint16_t, kMaxMaskSlots> closed{};
+    std::array<uint32_t, kMaxMaskSlots> colors{};
     uint32_t opaque = 0;
     for (int L = 0; L < in.layers; ++L) {
         const bool crack = (cracked >> L & 1u) != 0;
@@ -127,17 +127,36 @@ uint64_t closeLayerCracks(const LayerCoverage& in, float* rgba, std::vector<Pixe
     if (in.width < 3 || in.height < 3) return 0;
     const CoverBits bits = coverBits(in);
     const size_t W = size_t(in.width);
-    std::vector<uint16_t> row(W);
+    std::vector<uint32_t> row(W);
     const uint32_t gaps = in.close_gaps ? ~0u : 0u;
     for (int y = 1; y < in.height - 1; ++y) {
         // The row's cracked layers without a branch (a loop the compiler vectorizes), then the
         // few pixels that have any.
         const size_t first = size_t(y) * W;
-        for (size_t x = 1; x + 1 < W; ++x) row[x] = uint16_t(crackedLayers(bits, first + x, W, gaps));
+        for (size_t x = 1; x + 1 < W; ++x) row[x] = crackedLayers(bits, first + x, W, gaps) & in.closable;
         for (size_t x = 1; x + 1 < W; ++x)
             if (row[x]) changed += closePixel(in, int(x), y, row[x], rgba + 4 * (first + x), log);
     }
     return changed;
+}
+
+uint64_t closeSheetCracks(const uint16_t* masks, const std::vector<const uint32_t*>& colors,
+                          const std::vector<float>& opacity, int width, int height, bool close_gaps, float* rgba,
+                          std::vector<PixelEvent>* log) {
+    std::vector<const uint32_t*> slot_colors;
+    std::vector<float> slot_opacity;
+    const size_t pixels = size_t(width) * size_t(height);
+    for (size_t L = 0; L < colors.size(); ++L)
+        for (size_t sheet = 0; sheet < 2; ++sheet) {
+            slot_colors.push_back(colors[L] + sheet * pixels);
+            slot_opacity.push_back(opacity[L]);
+        }
+    LayerCoverage in;
+    in.masks = masks, in.colors = slot_colors.data(), in.opacity = slot_opacity.data();
+    in.layers = int(slot_colors.size()), in.width = width, in.height = height;
+    in.close_gaps = close_gaps;
+    in.closable = 0x55555555u;  // the first sheets
+    return closeLayerCracks(in, rgba, log);
 }
 
 }  // namespace isoplane

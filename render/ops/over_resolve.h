@@ -40,10 +40,18 @@ struct LayerCoverage {
     int layers = 0;
     int width = 0, height = 0;
     bool close_gaps = false;  // closesGaps of the view
+    uint32_t closable = ~0u;  // the layers (bit L) whose cracks are closed
 };
 
 // The longest projected cell edge (pixels) beyond which gaps a pixel wide are cracks.
 constexpr double kGapCellPixels = 2.0;
+// closeLayerCracks of a render whose layers keep two sheets each (Traversal::layer_depths): layer
+// L's masks at p * 2 layers + 2 L (first sheet) and + 1 (second), colors[L] its two colour planes
+// of width x height one after the other, opacity[L] its opacity. Only first sheets' cracks close.
+uint64_t closeSheetCracks(const uint16_t* masks, const std::vector<const uint32_t*>& colors,
+                          const std::vector<float>& opacity, int width, int height, bool close_gaps, float* rgba,
+                          std::vector<PixelEvent>* log);
+
 // Whether view's longest projected cell edge exceeds kGapCellPixels.
 bool closesGaps(const CoverageView& view);
 

@@ -286,7 +286,8 @@ struct LayerCaches {
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
     std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
-    std::vector<uint32_t> colors;  // Traversal::layer_colors, one per pixel
+    std::vector<uint32_t> colors;  // Traversal::layer_colors, two planes of one per pixel
+    std::vector<float> depths;     // Traversal::layer_depths
 };
 
 namespace {
@@ -409,7 +410,7 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         s.opt.skip ? straddledLayers(s.mb, blocks, isos) : std::vector<uint32_t>(blocks.size(), (1u << n) - 1);
     const BandPlan bands = planBands(blocks, first.view.camera.height, s.threads, s.opt.audit_occlusion);
     BufferPlan buffers = first.buffers;
-    buffers.coverage_masks *= size_t(n);
+    buffers.coverage_masks *= 2 * size_t(n);  // a first and a second sheet per layer
     prepareBuffers(buffers, first.view.camera, image, s.finished, s.coverage, frames[0]->res);
     for (int L = 0; L < n; ++L) {
         LayerFrame& f = *frames[size_t(L)];
@@ -417,9 +418,10 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         fillTraversal(f.t, f.plan, f.res);
         f.t.clear_image = buffers.reuse_image;
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
-        std::vector<uint32_t>& colors = s.caches[size_t(L)]->colors;
-        colors.resize(size_t(image.width) * size_t(image.height));  // read only where written this frame
-        f.t.layer_colors = colors.data();
+        LayerCaches& caches = *s.caches[size_t(L)];
+        const size_t pixels = size_t(image.width) * size_t(image.height);
+        caches.colors.resize(2 * pixels), caches.depths.resize(pixels);  // read only where written this frame
+        f.t.layer_colors = caches.colors.data(), f.t.layer_depths = caches.depths.data();
         frames[0]->t.layers.push_back(&f.t);
     }
     keepLayerCells(s, frames, image, bands.threads, st);
@@ -435,11 +437,9 @@ void resolveLayers(const std::vector<std::unique_ptr<LayerFrame>>& frames, const
     const auto t_resolve = std::chrono::steady_clock::now();
     std::vector<const uint32_t*> colors;
     for (const auto& f : frames) colors.push_back(f->t.layer_colors);
-    LayerCoverage in;
-    in.masks = frames[0]->t.coverage, in.colors = colors.data(), in.opacity = opacity.data();
-    in.layers = int(frames.size()), in.width = image.width, in.height = image.height;
-    in.close_gaps = closesGaps(frames[0]->plan.view.coverage_view);
-    st.pixels_closed = closeLayerCracks(in, image.rgba.data(), events && !events->empty() ? &events->back() : nullptr);
+    st.pixels_closed = closeSheetCracks(frames[0]->t.coverage, colors, opacity, image.width, image.height,
+                                        closesGaps(frames[0]->plan.view.coverage_view), image.rgba.data(),
+                                        events && !events->empty() ? &events->back() : nullptr);
     st.resolve_s = secondsSince(t_resolve);
 }
 

@@ -211,3 +211,34 @@ TEST_CASE("layers: two isovalues crossed within one cell are drawn front one fir
     CHECK(checked > 400);
     CHECK(worst < 1e-5);
 }
+
+TEST_CASE("layers: a ray entering a translucent layer twice composites both sheets", "[cpu][over]") {
+    // Two slabs of the same material along z, seen along +z: each ray enters the isosurface at
+    // z = 2.5 and again at z = 7.5 (the exits face away and are not drawn). Both crossings count:
+    // alpha 1 - (1 - a)^2 where both slabs cover the pixel, not a.
+    const std::array<size_t, 3> dims{12, 12, 12};
+    std::vector<uint8_t> samples(dims[0] * dims[1] * dims[2], 0);
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const size_t z = i / (dims[0] * dims[1]);
+        if ((z >= 3 && z <= 4) || (z >= 8 && z <= 9)) samples[i] = 200;
+    }
+    Volume vol;
+    vol.dims = dims, vol.spacing = {1, 1, 1}, vol.type = ScalarType::UInt8, vol.data = samples.data();
+    vol.source = "two slabs";
+    Renderer r(vol);
+    RenderOptions o;
+    o.view.use_direction = true, o.view.direction = {0.05, 0.03, 1};
+    o.view.scale = 4;
+    o.threads = 1;
+    const double a = 0.4;
+    o.surfaces = {layer(100, a, {0.2, 0.4, 0.9})};
+    const Image im = r.render(testTable(), o);
+    size_t both = 0, once = 0;
+    for (size_t p = 3; p < im.rgba.size(); p += 4) {
+        both += std::fabs(im.rgba[p] - (1 - (1 - a) * (1 - a))) < 1e-5;
+        once += std::fabs(im.rgba[p] - a) < 1e-5;
+    }
+    INFO("pixels at alpha 1 - (1 - a)^2: " << both << ", at a: " << once);
+    CHECK(both > 500);
+    CHECK(both > 4 * once);
+}
