@@ -28,6 +28,7 @@ CoverBits coverBits(const LayerCoverage& in) {
     for (size_t p = 0; p < pixels; ++p) {
         uint32_t half = 0, full = 0;
         for (size_t L = 0; L < n; ++L) {
+            if (!(in.closable >> L & 1u)) continue;  // never closed: its bits are not read
             const uint16_t m = in.masks[p * n + L];
             // Most masks are empty or full: no count for them.
             half |= uint32_t(m == kCoverageFull || (m != 0 && halfCovered(m))) << L;
