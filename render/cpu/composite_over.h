@@ -97,14 +97,17 @@ public:
         const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
         uint32_t pixel[kFootprintPixels], added[kFootprintPixels], own[kFootprintPixels];
         uint32_t again[kFootprintPixels];  // sub-samples of the layer's second sheet
+        // A finished pixel takes nothing and keeps its masks, so that the masks the resolve reads
+        // are the same whether occlusion culling skipped the cell or not.
+        const float* const image = pixels_;
         int n = 0;
         if (second_) {
             const float depth = cellDepth(w), reach = depth + sheetSlack(shape);
             float* const depths = depths_;
             forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
                              [&](int rr, int cc, uint32_t m) {
-                                 if (!m) return;
                                  const int64_t p = first + rr * W + cc;
+                                 if (!m || OverOperator::finished(image + 4 * p)) return;
                                  const uint16_t* masks = coverage + size_t(p) * layers + layer;
                                  const uint32_t had = masks[0];
                                  uint32_t add2 = 0;
@@ -119,7 +122,8 @@ public:
             forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
                              [&](int rr, int cc, uint32_t m) {
                                  const int64_t p = first + rr * W + cc;
-                                 const uint32_t add = m & ~uint32_t(coverage[size_t(p) * layers + layer]);
+                                 const uint32_t open = OverOperator::finished(image + 4 * p) ? 0u : m;
+                                 const uint32_t add = open & ~uint32_t(coverage[size_t(p) * layers + layer]);
                                  pixel[n] = uint32_t(p), added[n] = add, again[n] = 0, own[n] = m;
                                  n += add != 0;
                              });
