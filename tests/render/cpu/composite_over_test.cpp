@@ -241,4 +241,8 @@ TEST_CASE("layers: a ray entering a translucent layer twice composites both shee
     INFO("pixels at alpha 1 - (1 - a)^2: " << both << ", at a: " << once);
     CHECK(both > 500);
     CHECK(both > 4 * once);
+    // The second sheets do not depend on the bands or on culling.
+    RenderOptions other = o;
+    other.threads = 3, other.occlusion = false;
+    CHECK(sameImage(im, r.render(testTable(), other)));
 }
