@@ -18,6 +18,7 @@
 
 #include "common/parallel.h"
 #include "render/intensity_table.h"
+#include "render/ops/over_resolve.h"
 #include "render/plan/frame_plan.h"
 #include "render/renderer.h"
 #include "render/schedule.h"
@@ -288,6 +289,8 @@ struct LayerCaches {
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
     std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
+    std::vector<uint32_t> colors;  // Traversal::layer_colors, two planes of one per pixel
+    std::vector<float> depths;     // Traversal::layer_depths
 };
 
 namespace {
@@ -410,7 +413,7 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         s.opt.skip ? straddledLayers(s.mb, blocks, isos) : std::vector<uint32_t>(blocks.size(), (1u << n) - 1);
     const BandPlan bands = planBands(blocks, first.view.camera.height, s.threads, s.opt.audit_occlusion);
     BufferPlan buffers = first.buffers;
-    buffers.coverage_masks *= size_t(n);
+    buffers.coverage_masks *= 2 * size_t(n);  // a first and a second sheet per layer
     prepareBuffers(buffers, first.view.camera, image, s.finished, s.coverage, frames[0]->res);
     for (int L = 0; L < n; ++L) {
         LayerFrame& f = *frames[size_t(L)];
@@ -418,12 +421,29 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         fillTraversal(f.t, f.plan, f.res);
         f.t.clear_image = buffers.reuse_image;
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
+        LayerCaches& caches = *s.caches[size_t(L)];
+        const size_t pixels = size_t(image.width) * size_t(image.height);
+        caches.colors.resize(2 * pixels), caches.depths.resize(pixels);  // read only where written this frame
+        f.t.layer_colors = caches.colors.data(), f.t.layer_depths = caches.depths.data();
         frames[0]->t.layers.push_back(&f.t);
     }
     keepLayerCells(s, frames, image, bands.threads, st);
     frames[0]->t.blocks = std::move(blocks);
     frames[0]->t.block_layers = std::move(block_layers);
     return bands;
+}
+
+// The layers' crack-closing resolve (render/ops/over_resolve.h) on the traversed image; its changes
+// follow the last band's in *events, after every change the traversal made to any pixel.
+void resolveLayers(const std::vector<std::unique_ptr<LayerFrame>>& frames, const std::vector<float>& opacity,
+                   Image& image, std::vector<std::vector<PixelEvent>>* events, RenderStats& st) {
+    const auto t_resolve = std::chrono::steady_clock::now();
+    std::vector<const uint32_t*> colors;
+    for (const auto& f : frames) colors.push_back(f->t.layer_colors);
+    st.pixels_closed = closeSheetCracks(frames[0]->t.coverage, colors, opacity, image.width, image.height,
+                                        closesGaps(frames[0]->plan.view.coverage_view), image.rgba.data(),
+                                        events && !events->empty() ? &events->back() : nullptr);
+    st.resolve_s = secondsSince(t_resolve);
 }
 
 // Renders the scene's layers (checkSurfaces passed, several or translucent) in one pass into
@@ -469,6 +489,7 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     if (t.cancelled()) throw RenderCancelled();
     st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
     counters.push_back(entry_counters);
+    resolveLayers(frames, opacity, image, events, st);
     for (const auto& f : frames) {
         if (f->t.missing.load()) throwMissingEntry(f->t, info, s.opt);
         st.table_answers_nonfinite += f->t.answers_nonfinite.load();
