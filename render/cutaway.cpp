@@ -9,6 +9,7 @@
 #include <string>
 #include <type_traits>
 
+#include "common/simd.h"
 #include "render/composite.h"
 #include "runtime/isoplane.h"
 
@@ -87,25 +88,109 @@ void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<do
     }
 }
 
+namespace {
+
+// The one index axis half-space h's normal runs along, else -1.
+int alongAxis(const IndexHalfSpace& h) {
+    int axis = -1;
+    for (int k = 0; k < 3; ++k) {
+        if (h.m[k] == 0) continue;
+        if (axis >= 0) return -1;
+        axis = k;
+    }
+    return axis;
+}
+
+// boxSide's test of one half-space on the box [lo, hi]: 1 beyond it, -1 within it, 0 across.
+int halfSpaceSide(const IndexHalfSpace& h, const double lo[3], const double hi[3]) {
+    double centre = 0, reach = 0;
+    for (int k = 0; k < 3; ++k) {
+        centre += h.m[k] * 0.5 * (lo[k] + hi[k]);
+        reach += std::fabs(h.m[k]) * 0.5 * (hi[k] - lo[k]);
+    }
+    if (centre - reach > h.d) return 1;
+    return centre + reach <= h.d ? -1 : 0;
+}
+
+}  // namespace
+
+BlockCellSides blockCellSides(const KeptRegion& region, const size_t first[3], const int count[3]) {
+    BlockCellSides sides;
+    for (const IndexHalfSpace& h : region.cuts) {
+        const int a = alongAxis(h);
+        if (a < 0) {
+            sides.oblique = true;
+            continue;
+        }
+        // The cell layer's box; along the other axes any extent gives the same verdict.
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        for (int i = 0; i < count[a]; ++i) {
+            lo[a] = double(first[a] + size_t(i)) - kCoverageDilation;
+            hi[a] = double(first[a] + size_t(i)) + 1 + kCoverageDilation;
+            const int side = halfSpaceSide(h, lo, hi);
+            sides.outside[a] |= uint32_t(side > 0) << i;
+            sides.cut[a] |= uint32_t(side == 0) << i;
+        }
+    }
+    return sides;
+}
+
+BoxSide obliqueCellSide(const KeptRegion& region, const size_t cell[3]) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) lo[k] = double(cell[k]) - kCoverageDilation, hi[k] = double(cell[k]) + 1 + kCoverageDilation;
+    bool inside = true;
+    for (const IndexHalfSpace& h : region.cuts) {
+        if (alongAxis(h) >= 0) continue;
+        const int side = halfSpaceSide(h, lo, hi);
+        if (side > 0) return BoxSide::Outside;
+        inside &= side < 0;
+    }
+    return inside ? BoxSide::Inside : BoxSide::Cut;
+}
+
 uint32_t FragmentCut::mask(int row, int col) const {
     if (none) return 0;
     const uint32_t shown = exposed ? exposed[row * exposed_stride + col] : 0xFFFFu;
     if (count == 0 || shown == 0) return shown;
+    // Four sub-samples of a row in one vector, each lane the same float operations as one
+    // sub-sample's own test: (col - ou) + (2 i + 1) / 8, then (base + du su) + dv sv <= 0.
+    using simd::f32x4;
+    const f32x4 su = f32x4::splat(float(col) - ou) + f32x4(0.125f, 0.375f, 0.625f, 0.875f);
+    const f32x4 zero = f32x4::zero();
     uint32_t m = 0;
     for (int j = 0; j < 4; ++j) {
-        const float sv = float(row) - ov + float(2 * j + 1) * 0.125f;
-        for (int i = 0; i < 4; ++i) {
-            const float su = float(col) - ou + float(2 * i + 1) * 0.125f;
-            bool keep = true;
-            for (int k = 0; k < count; ++k) keep &= base[k] + du[k] * su + dv[k] * sv <= 0.0f;
-            m |= uint32_t(keep) << (4 * j + i);
-        }
+        const f32x4 sv = f32x4::splat(float(row) - ov + float(2 * j + 1) * 0.125f);
+        f32x4 keep = greaterEqual(zero, f32x4::splat(base[0]) + f32x4::splat(du[0]) * su + f32x4::splat(dv[0]) * sv);
+        for (int k = 1; k < count; ++k)
+            keep = keep & greaterEqual(zero, f32x4::splat(base[k]) + f32x4::splat(du[k]) * su + f32x4::splat(dv[k]) * sv);
+        m |= uint32_t(signMask(keep)) << (4 * j);
     }
     return shown & m;
 }
 
+namespace {
+
+// Where g(su, sv) = base + du su + dv sv lies over the sub-samples of a K x K footprint whose
+// first pixel's corner is at (-ou, -ov), as FragmentCut::mask evaluates it: -1 at most 0 at
+// every one, 1 above 0 at every one, 0 across. The bounds are widened by far more than the
+// float evaluation's rounding (a few units in the last place of its terms' magnitudes).
+int footprintSide(float base, float du, float dv, float ou, float ov, int K) {
+    const double su0 = 0.125 - double(ou), su1 = double(K) - 0.125 - double(ou);
+    const double sv0 = 0.125 - double(ov), sv1 = double(K) - 0.125 - double(ov);
+    const double mid = double(base) + double(du) * 0.5 * (su0 + su1) + double(dv) * 0.5 * (sv0 + sv1);
+    const double spread = 0.5 * (std::fabs(double(du)) * (su1 - su0) + std::fabs(double(dv)) * (sv1 - sv0));
+    const double magnitude = std::fabs(double(base)) + std::fabs(double(du)) * std::max(std::fabs(su0), std::fabs(su1)) +
+                             std::fabs(double(dv)) * std::max(std::fabs(sv0), std::fabs(sv1));
+    const double slack = 1e-5 * magnitude + 1e-30;
+    if (mid + spread < -slack) return -1;
+    if (mid - spread > slack) return 1;
+    return 0;
+}
+
+}  // namespace
+
 FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, const float nf[3], float rho,
-                        const std::array<size_t, 3>& cell, float fu, float fv) {
+                        const std::array<size_t, 3>& cell, float fu, float fv, int K) {
     FragmentCut f;
     f.ou = float(view.vertex0[0]) + fu;
     f.ov = float(view.vertex0[1]) + fv;
@@ -126,9 +211,16 @@ FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, cons
         // covers (its rays meet the plane inside that cell): left out.
         if (mc + reach <= h.d) continue;
         // m.x(s) - d with x(s) = cell + (e rho + s_u G + s_v H) / (n.e) (render/coverage.h).
-        f.base[f.count] = float(mc - h.d + me * double(rho) / ne);
-        f.du[f.count] = float(ma - na * me / ne);
-        f.dv[f.count] = float(mb - nb * me / ne);
+        const float base = float(mc - h.d + me * double(rho) / ne);
+        const float du = float(ma - na * me / ne), dv = float(mb - nb * me / ne);
+        const int side = footprintSide(base, du, dv, f.ou, f.ov, K);
+        if (side < 0) continue;
+        if (side > 0) {
+            f.none = true;
+            f.count = 0;
+            return f;
+        }
+        f.base[f.count] = base, f.du[f.count] = du, f.dv[f.count] = dv;
         ++f.count;
     }
     return f;

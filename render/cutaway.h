@@ -133,6 +133,22 @@ inline BoxSide cellRangeSide(const KeptRegion& region, const size_t first[3], co
     return boxSide(region, lo, hi);
 }
 
+// Where each cell of a block lies against the kept region, decided once per block. A half-space
+// whose normal runs along one index axis (a crop face, a clip plane along an axis) classifies a
+// cell by that one coordinate, so its verdicts over the block are a bit per cell layer; bit i of
+// outside[a] / cut[a] is for the block's cells at first[a] + i along axis a. The other
+// half-spaces (oblique) are tested cell by cell (obliqueCellSide). Per cell the verdict is the
+// one cellRangeSide gives: each half-space's test is the same arithmetic (the zero terms of an
+// axis-aligned normal add exact zeros), and the region's verdict combines them alike.
+struct BlockCellSides {
+    uint32_t outside[3] = {0, 0, 0}, cut[3] = {0, 0, 0};
+    bool oblique = false;  // some half-space is not along an axis
+};
+BlockCellSides blockCellSides(const KeptRegion& region, const size_t first[3], const int count[3]);
+
+// cellRangeSide of the one cell at global index cell, over the oblique half-spaces only.
+BoxSide obliqueCellSide(const KeptRegion& region, const size_t cell[3]);
+
 // The cut of one fragment: half-space k holds at the meeting point of the ray through screen
 // offset s (pixels from the cell's vertex 0) when base[k] + du[k] s_u + dv[k] s_v <= 0.
 struct FragmentCut {
@@ -152,9 +168,12 @@ struct FragmentCut {
 };
 
 // The cut of the fragment n.x = rho (cell index coordinates, n.e > 0 to be drawn) of the cell
-// whose vertex 0 is at global index cell, in view, with the marker's sub-pixel position (fu, fv).
+// whose vertex 0 is at global index cell, in view, with the marker's sub-pixel position (fu, fv),
+// drawn in a footprint of K x K pixels. A half-space that holds at every sub-sample of the
+// footprint is left out, and one that holds at none makes the cut none: the masks are those the
+// per-sub-sample test gives (the bounds allow for its float rounding).
 FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, const float n[3], float rho,
-                        const std::array<size_t, 3>& cell, float fu, float fv);
+                        const std::array<size_t, 3>& cell, float fu, float fv, int K);
 
 // The samples a cap reads: the real samples (stored units) and the isovalue.
 struct CapSamples {

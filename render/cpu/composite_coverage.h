@@ -160,8 +160,15 @@ private:
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
-            cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v);
+            cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v, P_.K);
+            if (cut.none) return;
+            // Every half-space holds over the footprint: the uncut fragment's masks.
+            if (cut.count == 0 && !back) {
+                c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, magnified_);
+                return;
+            }
         }
+        // Here a cut without half-spaces is a back side's, whose exposure uniteFragment reads.
         if (back) {
             cut.exposed = t_.exposed + int64_t(w.fv) * W_ + w.fu;
             cut.exposed_stride = W_;
@@ -212,7 +219,9 @@ private:
         uint32_t own[kPerPixel ? kMaxFootprint * kMaxFootprint : 1];
         int n = 0;
         forFragmentMasks(view, shape, rho, P_.K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-            if constexpr (kCut) m &= cut->mask(rr, cc);
+            // A back side inside the region (no half-space to test) reads its exposure here:
+            // most cut frames' cut fragments are such.
+            if constexpr (kCut) m &= cut->count ? cut->mask(rr, cc) : cut->exposed[rr * cut->exposed_stride + cc];
             const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
             listed[n] = add << 8 | uint32_t(rr << 4 | cc);
             if constexpr (kPerPixel) own[n] = m;

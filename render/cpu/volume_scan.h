@@ -139,6 +139,8 @@ public:
     // blockAbove and the cut and perspective rows stay out of line.
     [[gnu::flatten]] int gather(const BlockScan<T>& s, ScanCounts& counts) {
         cut_block_ = t_.cut && blockSide(s) == BoxSide::Cut;
+        row_cut_ = 0;
+        if (cut_block_) planCellSides(s);
         BlockAbove above;
         blockAbove(t_, s, above);
         // Counted in a local: the tuples' byte stores may alias the caller's counters.
@@ -183,9 +185,18 @@ private:
         return gatherCells<false>(s, rows, m_uv, y, z, below, false, count, counts);
     }
 
-    // gatherRow of a block a cut-away crosses, or of a perspective box.
+    // gatherRow of a block a cut-away crosses, or of a perspective box. The row's cells beyond
+    // the kept region are dropped and those its boundary crosses marked by the block's cell
+    // layers (planCellSides), before any cell is placed.
     [[gnu::noinline]] int gatherCutRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                        size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        row_cut_ = 0;
+        if (cut_block_) {
+            const size_t ly = y - s.y0, lz = z - s.z0;
+            if ((sides_.outside[1] >> ly | sides_.outside[2] >> lz) & 1) return count;
+            mask &= ~sides_.outside[0];
+            row_cut_ = (sides_.cut[1] >> ly | sides_.cut[2] >> lz) & 1 ? ~0u : sides_.cut[0];
+        }
         return gatherCells<false>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
     }
 
@@ -199,8 +210,12 @@ private:
             CellWork& w = s.work[count];
             BoxSide side = BoxSide::Inside;
             if constexpr (!kPlain) {
-                side = cut_block_ ? cellSide(s.x0 + size_t(i), y, z) : BoxSide::Inside;
-                if (side == BoxSide::Outside) continue;
+                if (row_cut_ >> i & 1) side = BoxSide::Cut;
+                if (sides_.oblique && cut_block_) {
+                    const BoxSide oblique = cellSide(s.x0 + size_t(i), y, z);
+                    if (oblique == BoxSide::Outside) continue;
+                    if (oblique == BoxSide::Cut) side = BoxSide::Cut;
+                }
             }
             if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
             ++count;
@@ -229,11 +244,16 @@ private:
         const int count[3] = {s.nx, s.ny, s.nz};
         return cellRangeSide(*t_.cut, first, count);
     }
-    // Where cell (x, y, z) of the held samples lies against the kept region.
+    // The block's cell layers against the axis-aligned half-spaces of the kept region (t_.cut).
+    void planCellSides(const BlockScan<T>& s) {
+        const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
+        const int count[3] = {s.nx, s.ny, s.nz};
+        sides_ = blockCellSides(*t_.cut, first, count);
+    }
+    // Where cell (x, y, z) of the held samples lies against the oblique half-spaces.
     BoxSide cellSide(size_t x, size_t y, size_t z) const {
-        const size_t first[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
-        const int one[3] = {1, 1, 1};
-        return cellRangeSide(*t_.cut, first, one);
+        const size_t cell[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
+        return obliqueCellSide(*t_.cut, cell);
     }
 
     const Traversal& t_;
@@ -242,6 +262,8 @@ private:
     const int band_lo_, band_hi_;
     std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
     bool cut_block_ = false;  // the block being gathered is crossed by the kept region's boundary
+    BlockCellSides sides_;    // and its cell layers' sides
+    uint32_t row_cut_ = 0;    // the row's cells the boundary crosses (bit i: cell x0 + i)
 };
 
 }  // namespace isoplane

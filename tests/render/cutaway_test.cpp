@@ -288,3 +288,80 @@ TEST_CASE("cutaway: boxes against the kept region") {
     beyond.planes = {{1, 0, 0, 62}};
     CHECK(makeKeptRegion(beyond, {32, 32, 32}, {2, 1, 1}).empty());
 }
+
+TEST_CASE("cutaway: a block's cell layers give every cell the side cellRangeSide gives it") {
+    Cutaway cut = crop(3, 20.5, 7.9375, 40, 0, 33);
+    cut.planes = {{1, 0, 0, 30}, {0.6, -0.5, 0.62, 9}};  // one along an axis, one oblique
+    const KeptRegion r = makeKeptRegion(cut, {48, 48, 48}, {1, 1.5, 0.75});
+    REQUIRE(r.cuts.size() == 7);
+    int sides_seen[3] = {0, 0, 0};
+    for (size_t bz = 0; bz < 48; bz += 8)
+        for (size_t by = 0; by < 48; by += 8)
+            for (size_t bx = 0; bx < 48; bx += 8) {
+                const size_t first[3] = {bx, by, bz};
+                const int count[3] = {8, 8, 7};
+                const BlockCellSides s = blockCellSides(r, first, count);
+                CHECK(s.oblique);
+                for (int z = 0; z < count[2]; ++z)
+                    for (int y = 0; y < count[1]; ++y)
+                        for (int x = 0; x < count[0]; ++x) {
+                            const size_t cell[3] = {bx + size_t(x), by + size_t(y), bz + size_t(z)};
+                            const int one[3] = {1, 1, 1};
+                            const BoxSide want = cellRangeSide(r, cell, one);
+                            const bool out = (s.outside[0] >> x | s.outside[1] >> y | s.outside[2] >> z) & 1;
+                            const bool crossed = (s.cut[0] >> x | s.cut[1] >> y | s.cut[2] >> z) & 1;
+                            const BoxSide oblique = obliqueCellSide(r, cell);
+                            const BoxSide got = out || oblique == BoxSide::Outside ? BoxSide::Outside
+                                                : crossed || oblique == BoxSide::Cut ? BoxSide::Cut
+                                                                                     : BoxSide::Inside;
+                            REQUIRE(got == want);
+                            ++sides_seen[int(want)];
+                        }
+            }
+    CHECK(sides_seen[0] > 0);
+    CHECK(sides_seen[1] > 0);
+    CHECK(sides_seen[2] > 0);
+}
+
+TEST_CASE("cutaway: a fragment's cut over its footprint keeps the sub-samples each half-space's test keeps") {
+    Cutaway cut = crop(10, 20, 10, 20, 10, 20);
+    cut.planes = {{0.3, 0.9, -0.2, 12}};
+    const KeptRegion r = makeKeptRegion(cut, {32, 32, 32}, {1, 1, 1});
+    CoverageView view;
+    view.a = {0.8, 0.25, -0.3};
+    view.b = {-0.2, 0.7, 0.45};
+    view.e = {0.35, -0.4, 0.85};
+    view.vertex0 = {0.6, 1.3};
+    int dropped = 0, none = 0, tested = 0;
+    for (int k = 0; k < 400; ++k) {
+        const float n[3] = {float(std::sin(0.7 * k)), float(std::cos(1.3 * k)), 0.9f + 0.1f * float(k % 3)};
+        const float rho = 0.2f + 0.003f * float(k);
+        const std::array<size_t, 3> cell{size_t(8 + k % 15), size_t(9 + k % 13), size_t(8 + k % 14)};
+        const float fu = 0.1f * float(k % 10), fv = 0.05f * float(k % 20);
+        for (int K : {2, 3, 5}) {
+            const FragmentCut fit = fragmentCut(r, view, n, rho, cell, fu, fv, K);
+            // A footprint too large to hold anything wholly: every half-space the cell crosses kept.
+            const FragmentCut all = fragmentCut(r, view, n, rho, cell, fu, fv, 1 << 20);
+            dropped += fit.count < all.count;
+            none += fit.none && !all.none;
+            for (int row = 0; row < K; ++row)
+                for (int col = 0; col < K; ++col) {
+                    // The reference: every sub-sample's own float test.
+                    uint32_t want = 0;
+                    for (int bit = 0; bit < 16 && !all.none; ++bit) {
+                        const float su = float(col) - all.ou + float(2 * (bit & 3) + 1) * 0.125f;
+                        const float sv = float(row) - all.ov + float(2 * (bit >> 2) + 1) * 0.125f;
+                        bool keep = true;
+                        for (int h = 0; h < all.count; ++h) keep &= all.base[h] + all.du[h] * su + all.dv[h] * sv <= 0.0f;
+                        want |= uint32_t(keep) << bit;
+                    }
+                    REQUIRE(all.mask(row, col) == want);
+                    REQUIRE(fit.mask(row, col) == want);
+                    ++tested;
+                }
+        }
+    }
+    CHECK(tested > 0);
+    CHECK(dropped > 0);  // the footprint's bounds leave half-spaces out...
+    CHECK(none > 0);     // ...and find fragments with nothing kept
+}
