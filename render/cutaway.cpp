@@ -10,10 +10,11 @@
 #include <type_traits>
 
 #include "common/simd.h"
-#include "render/composite.h"
+#include "render/cutaway_tiles.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
+using namespace cutaway_tiles;
 namespace {
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
@@ -76,16 +77,6 @@ KeptRegion makeKeptRegion(const Cutaway& cut, const std::array<size_t, 3>& dims,
     for (const IndexHalfSpace& h : all)
         if (!keepsWholeBox(h, dims)) region.cuts.push_back(h);
     return region;
-}
-
-void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<double, 3>& d) {
-    region.cap_colors.clear();
-    for (const IndexHalfSpace& h : region.cuts) {
-        const std::array<double, 3> c = shade(lighting, h.normal, d);
-        uint32_t e = 0;
-        for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0)) << (8 * k);
-        region.cap_colors.push_back(e);
-    }
 }
 
 namespace {
@@ -330,49 +321,33 @@ bool holds(const EntryFace& f, size_t b, double x, double y) {
     return f.strict[b] ? g > 0 : g >= 0;
 }
 
-// A rectangle of pixels [c0, c1] x [r0, r1] (inclusive) drawn together: its faces and material
-// are decided once where they are the same over all of it.
-constexpr int kTilePixels = 8;
-struct Tile {
-    int c0, c1, r0, r1;
-    // The least and largest value of g over the tile's sub-samples (offsets 1/8 to 7/8 of each
-    // pixel), widened by a rounding slack.
-    void range(const ImageAffine& g, double* lo, double* hi) const {
-        const double mid = g.at(0.5 * (c0 + c1 + 1), 0.5 * (r0 + r1 + 1));
-        const double spread = 0.5 * (std::fabs(g.x) * (c1 - c0 + 0.75) + std::fabs(g.y) * (r1 - r0 + 0.75));
-        const double slack = 1e-9 * (std::fabs(mid) + spread) + 1e-12;
-        *lo = mid - spread - slack, *hi = mid + spread + slack;
-    }
-};
 
-// Where the tile lies against face f: 0 wholly outside it, 1 wholly inside, -1 across its edge.
-int tileFaceSide(const EntryFace& f, const Tile& t) {
-    bool full = true;
-    for (const ImageAffine& g : f.bounds) {
-        double lo, hi;
-        t.range(g, &lo, &hi);
-        if (hi < 0) return 0;
-        full &= lo > 0;
+// exposeRows of tile t, whose sides against the faces are sides: a tile wholly in a face is
+// exposed everywhere, one across a face's edge is decided again by quadrants, down to the pixels
+// the edge crosses, so the work follows the edges' length, not the tiles' area.
+void exposeTile(const KeptRegion& region, const Tile& t, const int* sides, int width, uint16_t* exposed) {
+    const size_t faces = region.faces.size();
+    bool full = false, across = false;
+    for (size_t i = 0; i < faces; ++i) full |= sides[i] > 0, across |= sides[i] < 0;
+    if (full || !across) {
+        if (full)
+            for (int row = t.r0; row <= t.r1; ++row)
+                std::fill(exposed + size_t(row) * size_t(width) + size_t(t.c0),
+                          exposed + size_t(row) * size_t(width) + size_t(t.c1) + 1, uint16_t(0xFFFFu));
+        return;
     }
-    return full ? 1 : -1;
-}
-
-// The tiles of rows [row0, row1) within the kept box's rectangle, each given with the side of
-// every face (faces sides[i] for face i), those outside every face skipped.
-template <class F>
-void forTiles(const KeptRegion& region, int row0, int row1, F&& f) {
-    int sides[Cutaway::kMaxPlanes + 6];
-    for (int r0 = std::max(row0, region.row0); r0 < std::min(row1, region.row1 + 1); r0 += kTilePixels)
-        for (int c0 = region.col0; c0 <= region.col1; c0 += kTilePixels) {
-            const Tile t{c0, std::min(c0 + kTilePixels - 1, region.col1), r0,
-                         std::min({r0 + kTilePixels, row1, region.row1 + 1}) - 1};
-            bool any = false;
-            for (size_t i = 0; i < region.faces.size(); ++i) {
-                sides[i] = tileFaceSide(region.faces[i], t);
-                any |= sides[i] != 0;
-            }
-            if (any) f(t, static_cast<const int*>(sides));
-        }
+    if (onePixel(t)) {
+        uint32_t m = 0;
+        for (size_t i = 0; i < faces; ++i)
+            if (sides[i] < 0) m |= faceMask(region.faces[i], t.c0, t.r0);
+        exposed[size_t(t.r0) * size_t(width) + size_t(t.c0)] = uint16_t(m);
+        return;
+    }
+    forQuadrants(t, [&](const Tile& q) {
+        int child[kMaxFaces];
+        for (size_t i = 0; i < faces; ++i) child[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
+        exposeTile(region, q, child, width, exposed);
+    });
 }
 
 }  // namespace
@@ -413,164 +388,7 @@ void exposeRows(const KeptRegion& region, int row0, int row1, int width, uint16_
     if (row0 >= row1) return;
     uint16_t* const rows = exposed + size_t(row0) * size_t(width);
     std::fill(rows, rows + size_t(row1 - row0) * size_t(width), uint16_t(0));
-    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
-        for (int row = t.r0; row <= t.r1; ++row)
-            for (int col = t.c0; col <= t.c1; ++col) {
-                uint32_t m = 0;
-                for (size_t i = 0; i < region.faces.size(); ++i)
-                    if (sides[i]) m |= sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
-                exposed[size_t(row) * size_t(width) + size_t(col)] = uint16_t(m);
-            }
-    });
-}
-
-namespace {
-
-// The value of the trilinear interpolant of data at index point q (clamped into the volume).
-template <class T>
-double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const double q[3]) {
-    size_t i0[3];
-    double f[3];
-    for (int k = 0; k < 3; ++k) {
-        const double top = double(dims[k] - 1);
-        const double x = std::clamp(q[k], 0.0, top);
-        const size_t cell = dims[k] >= 2 ? std::min(size_t(x), dims[k] - 2) : 0;
-        i0[k] = cell;
-        f[k] = dims[k] >= 2 ? x - double(cell) : 0.0;
-    }
-    const size_t X = dims[0], XY = dims[0] * dims[1];
-    const size_t sx = dims[0] >= 2 ? 1 : 0, sy = dims[1] >= 2 ? X : 0, sz = dims[2] >= 2 ? XY : 0;
-    const T* p = data + i0[0] + X * i0[1] + XY * i0[2];
-    auto v = [&](size_t off) { return double(p[off]); };
-    const double c00 = v(0) + f[0] * (v(sx) - v(0)), c10 = v(sy) + f[0] * (v(sy + sx) - v(sy));
-    const double c01 = v(sz) + f[0] * (v(sz + sx) - v(sz)), c11 = v(sz + sy) + f[0] * (v(sz + sy + sx) - v(sz + sy));
-    const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
-    return c0 + f[2] * (c1 - c0);
-}
-
-// Pixel p's sub-samples of each cut's face composited, one colour after the other.
-uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
-                    const uint32_t* masks, std::vector<PixelEvent>* events) {
-    uint32_t had = 0;
-    for (size_t k = 0; k < region.cuts.size(); ++k) {
-        const uint32_t added = masks[k];
-        if (!added) continue;
-        const uint32_t now = had | added;
-        target.coverage[p] = uint16_t(now);
-        const uint32_t color = region.cap_colors[k];
-        compositeCoverageShare(target.rgba + 4 * p, unpackColor(color), added, now == kCoverageFull);
-        if (events) events->push_back({uint32_t(p), color, added});
-        if (now == kCoverageFull && target.finished) target.finished[size_t(row) * target.finished_stride + size_t(col)] = 1;
-        had = now;
-    }
-    return had != 0;
-}
-
-// 1 when every sample of the cells the index box [lo, hi] reaches (clamped into the volume) is
-// above iso, 0 when none is, -1 when some are or the box holds more than kBoxSamples samples.
-// The trilinear interpolant is a mean of its cell's samples, so the first two decide it
-// everywhere in the box.
-constexpr size_t kBoxSamples = 4096;
-template <class T>
-int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, const double lo[3], const double hi[3]) {
-    size_t a[3], b[3], samples = 1;
-    for (int k = 0; k < 3; ++k) {
-        if (dims[k] < 2) return -1;
-        const double top = double(dims[k] - 1);
-        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
-        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
-        samples *= b[k] - a[k] + 1;
-    }
-    if (samples > kBoxSamples) return -1;
-    bool above = true, below = true;
-    for (size_t z = a[2]; z <= b[2]; ++z)
-        for (size_t y = a[1]; y <= b[1]; ++y) {
-            const T* row = data + dims[0] * (y + dims[1] * z);
-            if constexpr (std::is_integral<T>::value) {
-                // The row's least and largest values: a loop the compiler vectorizes.
-                T least = row[a[0]], most = least;
-                for (size_t x = a[0] + 1; x <= b[0]; ++x) least = std::min(least, row[x]), most = std::max(most, row[x]);
-                above &= double(least) > iso, below &= !(double(most) > iso);
-            } else {
-                // Sample by sample: a NaN sample is not above the level, as in the interpolant.
-                for (size_t x = a[0]; x <= b[0]; ++x) {
-                    const bool in = double(row[x]) > iso;
-                    above &= in, below &= !in;
-                }
-            }
-            if (!above && !below) return -1;
-        }
-    return above ? 1 : 0;
-}
-
-// boxMaterial of the entry points of face f over the tile.
-template <class T>
-int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
-    return boxMaterial(data, s.dims, s.iso, lo, hi);
-}
-
-// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
-// the cells the pixel's entry points reach where they are wholly in or out of material, else one
-// interpolant per sub-sample.
-template <class T>
-uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
-    const uint32_t in_face = faceMask(f, col, row);
-    if (in_face == 0) return 0;
-    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
-    if (side >= 0) return side ? in_face : 0;
-    uint32_t m = 0;
-    for (int bit = 0; bit < 16; ++bit) {
-        if (!(in_face >> bit & 1)) continue;
-        const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
-        const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
-        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
-    }
-    return m;
-}
-
-template <class T>
-uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
-                    std::vector<PixelEvent>* events) {
-    const T* data = static_cast<const T*>(s.data);
-    uint64_t changed = 0;
-    uint32_t masks[Cutaway::kMaxPlanes + 6];
-    int material[Cutaway::kMaxPlanes + 6];
-    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
-        bool any_tile = false;
-        for (size_t i = 0; i < region.faces.size(); ++i) {
-            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
-            any_tile |= material[i] != 0;
-        }
-        if (!any_tile) return;
-        for (int row = t.r0; row <= t.r1; ++row)
-            for (int col = t.c0; col <= t.c1; ++col) {
-                bool any = false;
-                std::fill(masks, masks + region.cuts.size(), 0u);
-                for (size_t i = 0; i < region.faces.size(); ++i) {
-                    if (material[i] == 0) continue;
-                    const EntryFace& f = region.faces[i];
-                    const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
-                    masks[f.cut] = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
-                    any |= masks[f.cut] != 0;
-                }
-                if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col,
-                                               row, masks, events);
-            }
-    });
-    return changed;
-}
-
-}  // namespace
-
-uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
-                  std::vector<PixelEvent>* events) {
-    if (!region.cap || region.cuts.empty() || row0 >= row1) return 0;
-    return visitScalar(samples.type, [&](auto tag) {
-        using T = typename decltype(tag)::type;
-        return drawCapsOf<T>(region, samples, row0, row1, target, events);
-    });
+    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) { exposeTile(region, t, sides, width, exposed); });
 }
 
 }  // namespace isoplane

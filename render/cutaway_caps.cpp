@@ -1,0 +1,211 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The caps of a cut-away (render/cutaway.h): the cut faces drawn where they pass through material.
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+
+#include "render/composite.h"
+#include "render/cutaway.h"
+#include "render/cutaway_tiles.h"
+
+namespace isoplane {
+using namespace cutaway_tiles;
+
+void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<double, 3>& d) {
+    region.cap_colors.clear();
+    for (const IndexHalfSpace& h : region.cuts) {
+        const std::array<double, 3> c = shade(lighting, h.normal, d);
+        uint32_t e = 0;
+        for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0)) << (8 * k);
+        region.cap_colors.push_back(e);
+    }
+}
+
+namespace {
+
+// The value of the trilinear interpolant of data at index point q (clamped into the volume).
+template <class T>
+double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const double q[3]) {
+    size_t i0[3];
+    double f[3];
+    for (int k = 0; k < 3; ++k) {
+        const double top = double(dims[k] - 1);
+        const double x = std::clamp(q[k], 0.0, top);
+        const size_t cell = dims[k] >= 2 ? std::min(size_t(x), dims[k] - 2) : 0;
+        i0[k] = cell;
+        f[k] = dims[k] >= 2 ? x - double(cell) : 0.0;
+    }
+    const size_t X = dims[0], XY = dims[0] * dims[1];
+    const size_t sx = dims[0] >= 2 ? 1 : 0, sy = dims[1] >= 2 ? X : 0, sz = dims[2] >= 2 ? XY : 0;
+    const T* p = data + i0[0] + X * i0[1] + XY * i0[2];
+    auto v = [&](size_t off) { return double(p[off]); };
+    const double c00 = v(0) + f[0] * (v(sx) - v(0)), c10 = v(sy) + f[0] * (v(sy + sx) - v(sy));
+    const double c01 = v(sz) + f[0] * (v(sz + sx) - v(sz)), c11 = v(sz + sy) + f[0] * (v(sz + sy + sx) - v(sz + sy));
+    const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
+    return c0 + f[2] * (c1 - c0);
+}
+
+// Pixel p's sub-samples of each cut's face composited, one colour after the other.
+uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
+                    const uint32_t* masks, std::vector<PixelEvent>* events) {
+    uint32_t had = 0;
+    for (size_t k = 0; k < region.cuts.size(); ++k) {
+        const uint32_t added = masks[k];
+        if (!added) continue;
+        const uint32_t now = had | added;
+        target.coverage[p] = uint16_t(now);
+        const uint32_t color = region.cap_colors[k];
+        compositeCoverageShare(target.rgba + 4 * p, unpackColor(color), added, now == kCoverageFull);
+        if (events) events->push_back({uint32_t(p), color, added});
+        if (now == kCoverageFull && target.finished) target.finished[size_t(row) * target.finished_stride + size_t(col)] = 1;
+        had = now;
+    }
+    return had != 0;
+}
+
+// 1 when every sample of the cells the index box [lo, hi] reaches (clamped into the volume) is
+// above iso, 0 when none is, -1 when some are or the box holds more than kBoxSamples samples.
+// The trilinear interpolant is a mean of its cell's samples, so the first two decide it
+// everywhere in the box.
+constexpr size_t kBoxSamples = 4096;
+template <class T>
+int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, const double lo[3], const double hi[3]) {
+    size_t a[3], b[3], samples = 1;
+    for (int k = 0; k < 3; ++k) {
+        if (dims[k] < 2) return -1;
+        const double top = double(dims[k] - 1);
+        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
+        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
+        samples *= b[k] - a[k] + 1;
+    }
+    if (samples > kBoxSamples) return -1;
+    bool above = true, below = true;
+    for (size_t z = a[2]; z <= b[2]; ++z)
+        for (size_t y = a[1]; y <= b[1]; ++y) {
+            const T* row = data + dims[0] * (y + dims[1] * z);
+            if constexpr (std::is_integral<T>::value) {
+                // The row's least and largest values: a loop the compiler vectorizes.
+                T least = row[a[0]], most = least;
+                for (size_t x = a[0] + 1; x <= b[0]; ++x) least = std::min(least, row[x]), most = std::max(most, row[x]);
+                above &= double(least) > iso, below &= !(double(most) > iso);
+            } else {
+                // Sample by sample: a NaN sample is not above the level, as in the interpolant.
+                for (size_t x = a[0]; x <= b[0]; ++x) {
+                    const bool in = double(row[x]) > iso;
+                    above &= in, below &= !in;
+                }
+            }
+            if (!above && !below) return -1;
+        }
+    return above ? 1 : 0;
+}
+
+// boxMaterial of the entry points of face f over the tile.
+template <class T>
+int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
+    return boxMaterial(data, s.dims, s.iso, lo, hi);
+}
+
+// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
+// the cells the pixel's entry points reach where they are wholly in or out of material, else one
+// interpolant per sub-sample.
+template <class T>
+uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
+    const uint32_t in_face = faceMask(f, col, row);
+    if (in_face == 0) return 0;
+    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
+    if (side >= 0) return side ? in_face : 0;
+    uint32_t m = 0;
+    for (int bit = 0; bit < 16; ++bit) {
+        if (!(in_face >> bit & 1)) continue;
+        const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
+        const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
+        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
+    }
+    return m;
+}
+
+// The cap masks of tile t (within the 8 x 8 tile root, masks[(row - root.r0) kTilePixels +
+// col - root.c0][face]), given each face's side and material over t (material: 1 all in
+// material, 0 none, -1 mixed): a face decided over t gives its mask to all of t; across a face's
+// edge or a material boundary the quadrants are decided again, down to single pixels, which test
+// their sub-samples as materialMask does.
+template <class T>
+void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const Tile& root, const Tile& t,
+             const int* sides, const int* material, uint32_t (*masks)[kMaxFaces]) {
+    const size_t faces = region.faces.size();
+    bool decided = true;
+    for (size_t i = 0; i < faces; ++i) decided &= sides[i] == 0 || material[i] == 0 || (sides[i] > 0 && material[i] > 0);
+    if (decided || onePixel(t)) {
+        for (int row = t.r0; row <= t.r1; ++row)
+            for (int col = t.c0; col <= t.c1; ++col)
+                for (size_t i = 0; i < faces; ++i) {
+                    uint32_t m = 0;
+                    if (sides[i] != 0 && material[i] != 0) {
+                        const EntryFace& f = region.faces[i];
+                        const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
+                        m = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
+                    }
+                    masks[(row - root.r0) * kTilePixels + (col - root.c0)][i] = m;
+                }
+        return;
+    }
+    forQuadrants(t, [&](const Tile& q) {
+        int child_sides[kMaxFaces], child_material[kMaxFaces];
+        for (size_t i = 0; i < faces; ++i) {
+            child_sides[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
+            child_material[i] = child_sides[i] == 0 ? 0
+                                : material[i] < 0 ? tileMaterial(region.faces[i], s, data, q)
+                                                  : material[i];
+        }
+        capTile(region, s, data, root, q, child_sides, child_material, masks);
+    });
+}
+
+template <class T>
+uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
+                    std::vector<PixelEvent>* events) {
+    const T* data = static_cast<const T*>(s.data);
+    uint64_t changed = 0;
+    uint32_t masks[kMaxFaces];
+    int material[kMaxFaces];
+    uint32_t tile_masks[kTilePixels * kTilePixels][kMaxFaces];
+    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
+        bool any_tile = false;
+        for (size_t i = 0; i < region.faces.size(); ++i) {
+            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
+            any_tile |= material[i] != 0;
+        }
+        if (!any_tile) return;
+        capTile(region, s, data, t, t, sides, material, tile_masks);
+        // Row by row, as the pixels' events are listed.
+        for (int row = t.r0; row <= t.r1; ++row)
+            for (int col = t.c0; col <= t.c1; ++col) {
+                const uint32_t* face_masks = tile_masks[(row - t.r0) * kTilePixels + (col - t.c0)];
+                bool any = false;
+                std::fill(masks, masks + region.cuts.size(), 0u);
+                for (size_t i = 0; i < region.faces.size(); ++i) {
+                    masks[region.faces[i].cut] = face_masks[i];
+                    any |= face_masks[i] != 0;
+                }
+                if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col,
+                                               row, masks, events);
+            }
+    });
+    return changed;
+}
+
+}  // namespace
+
+uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
+                  std::vector<PixelEvent>* events) {
+    if (!region.cap || region.cuts.empty() || row0 >= row1) return 0;
+    return visitScalar(samples.type, [&](auto tag) {
+        using T = typename decltype(tag)::type;
+        return drawCapsOf<T>(region, samples, row0, row1, target, events);
+    });
+}
+
+}  // namespace isoplane
