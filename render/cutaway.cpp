@@ -127,8 +127,23 @@ BlockCellSides blockCellSides(const KeptRegion& region, const size_t first[3], c
 }
 
 BoxSide obliqueCellSide(const KeptRegion& region, const size_t cell[3]) {
+    const int one[3] = {1, 1, 1};
+    return obliqueRangeSide(region, cell, one);
+}
+
+bool axisRangeOutside(const KeptRegion& region, int a, size_t first, int count) {
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    lo[a] = double(first) - kCoverageDilation;
+    hi[a] = double(first) + double(count) + kCoverageDilation;
+    for (const IndexHalfSpace& h : region.cuts)
+        if (alongAxis(h) == a && halfSpaceSide(h, lo, hi) > 0) return true;
+    return false;
+}
+
+BoxSide obliqueRangeSide(const KeptRegion& region, const size_t first[3], const int count[3]) {
     double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) lo[k] = double(cell[k]) - kCoverageDilation, hi[k] = double(cell[k]) + 1 + kCoverageDilation;
+    for (int k = 0; k < 3; ++k)
+        lo[k] = double(first[k]) - kCoverageDilation, hi[k] = double(first[k]) + double(count[k]) + kCoverageDilation;
     bool inside = true;
     for (const IndexHalfSpace& h : region.cuts) {
         if (alongAxis(h) >= 0) continue;

@@ -149,6 +149,15 @@ BlockCellSides blockCellSides(const KeptRegion& region, const size_t first[3], c
 // cellRangeSide of the one cell at global index cell, over the oblique half-spaces only.
 BoxSide obliqueCellSide(const KeptRegion& region, const size_t cell[3]);
 
+// Whether the cells [first, first + count) along axis a (global indices) lie wholly beyond one of
+// region's half-spaces along that axis: cellRangeSide's Outside from those half-spaces, for any
+// range of cells along the other axes.
+bool axisRangeOutside(const KeptRegion& region, int a, size_t first, int count);
+
+// cellRangeSide of the cells [first, first + count) over the oblique half-spaces only (Inside
+// when there are none).
+BoxSide obliqueRangeSide(const KeptRegion& region, const size_t first[3], const int count[3]);
+
 // The cut of one fragment: half-space k holds at the meeting point of the ray through screen
 // offset s (pixels from the cell's vertex 0) when base[k] + du[k] s_u + dv[k] s_v <= 0.
 struct FragmentCut {

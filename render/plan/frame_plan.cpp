@@ -175,18 +175,35 @@ KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::ar
 
 size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector<BlockVisit>& blocks) {
     if (region.empty()) return 0;
+    // A block's cells along each axis, and whether the half-spaces along that axis put its layer
+    // of blocks beyond the region: decided once per layer, not per block.
+    std::array<std::vector<uint8_t>, 3> layer_outside;
+    auto range = [&](int a, size_t index, size_t* first, int* count) {
+        const size_t local = grid.cell_origin[a] + index * kBlockCells;
+        *first = local + grid.global_origin[a];
+        *count = int(std::min<size_t>(kBlockCells, grid.cell_end[a] - local));
+    };
+    for (int a = 0; a < 3; ++a) {
+        const size_t layers = (grid.cell_end[a] - grid.cell_origin[a] + kBlockCells - 1) / kBlockCells;
+        layer_outside[a].resize(layers);
+        for (size_t i = 0; i < layers; ++i) {
+            size_t first;
+            int count;
+            range(a, i, &first, &count);
+            layer_outside[a][i] = axisRangeOutside(region, a, first, count);
+        }
+    }
     const size_t before = blocks.size();
     blocks.erase(std::remove_if(blocks.begin(), blocks.end(),
                                 [&](const BlockVisit& b) {
                                     const size_t index[3] = {b.bx, b.by, b.bz};
+                                    if (layer_outside[0][index[0]] || layer_outside[1][index[1]] ||
+                                        layer_outside[2][index[2]])
+                                        return true;
                                     size_t first[3];
                                     int count[3];
-                                    for (int a = 0; a < 3; ++a) {
-                                        const size_t local = grid.cell_origin[a] + index[a] * kBlockCells;
-                                        first[a] = local + grid.global_origin[a];
-                                        count[a] = int(std::min<size_t>(kBlockCells, grid.cell_end[a] - local));
-                                    }
-                                    return cellRangeSide(region, first, count) == BoxSide::Outside;
+                                    for (int a = 0; a < 3; ++a) range(a, index[a], &first[a], &count[a]);
+                                    return obliqueRangeSide(region, first, count) == BoxSide::Outside;
                                 }),
                  blocks.end());
     return before - blocks.size();
