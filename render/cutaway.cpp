@@ -9,10 +9,12 @@
 #include <string>
 #include <type_traits>
 
-#include "render/composite.h"
+#include "common/simd.h"
+#include "render/cutaway_tiles.h"
 #include "runtime/isoplane.h"
 
 namespace isoplane {
+using namespace cutaway_tiles;
 namespace {
 
 const char* const kAxisNames[3] = {"x", "y", "z"};
@@ -77,35 +79,124 @@ KeptRegion makeKeptRegion(const Cutaway& cut, const std::array<size_t, 3>& dims,
     return region;
 }
 
-void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<double, 3>& d) {
-    region.cap_colors.clear();
-    for (const IndexHalfSpace& h : region.cuts) {
-        const std::array<double, 3> c = shade(lighting, h.normal, d);
-        uint32_t e = 0;
-        for (int k = 0; k < 3; ++k) e |= uint32_t(std::lround(std::clamp(c[k], 0.0, 1.0) * 255.0)) << (8 * k);
-        region.cap_colors.push_back(e);
+namespace {
+
+// The one index axis half-space h's normal runs along, else -1.
+int alongAxis(const IndexHalfSpace& h) {
+    int axis = -1;
+    for (int k = 0; k < 3; ++k) {
+        if (h.m[k] == 0) continue;
+        if (axis >= 0) return -1;
+        axis = k;
     }
+    return axis;
+}
+
+// boxSide's test of one half-space on the box [lo, hi]: 1 beyond it, -1 within it, 0 across.
+int halfSpaceSide(const IndexHalfSpace& h, const double lo[3], const double hi[3]) {
+    double centre = 0, reach = 0;
+    for (int k = 0; k < 3; ++k) {
+        centre += h.m[k] * 0.5 * (lo[k] + hi[k]);
+        reach += std::fabs(h.m[k]) * 0.5 * (hi[k] - lo[k]);
+    }
+    if (centre - reach > h.d) return 1;
+    return centre + reach <= h.d ? -1 : 0;
+}
+
+}  // namespace
+
+BlockCellSides blockCellSides(const KeptRegion& region, const size_t first[3], const int count[3]) {
+    BlockCellSides sides;
+    for (const IndexHalfSpace& h : region.cuts) {
+        const int a = alongAxis(h);
+        if (a < 0) {
+            sides.oblique = true;
+            continue;
+        }
+        // The cell layer's box; along the other axes any extent gives the same verdict.
+        double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+        for (int i = 0; i < count[a]; ++i) {
+            lo[a] = double(first[a] + size_t(i)) - kCoverageDilation;
+            hi[a] = double(first[a] + size_t(i)) + 1 + kCoverageDilation;
+            const int side = halfSpaceSide(h, lo, hi);
+            sides.outside[a] |= uint32_t(side > 0) << i;
+            sides.cut[a] |= uint32_t(side == 0) << i;
+        }
+    }
+    return sides;
+}
+
+BoxSide obliqueCellSide(const KeptRegion& region, const size_t cell[3]) {
+    const int one[3] = {1, 1, 1};
+    return obliqueRangeSide(region, cell, one);
+}
+
+bool axisRangeOutside(const KeptRegion& region, int a, size_t first, int count) {
+    double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1};
+    lo[a] = double(first) - kCoverageDilation;
+    hi[a] = double(first) + double(count) + kCoverageDilation;
+    for (const IndexHalfSpace& h : region.cuts)
+        if (alongAxis(h) == a && halfSpaceSide(h, lo, hi) > 0) return true;
+    return false;
+}
+
+BoxSide obliqueRangeSide(const KeptRegion& region, const size_t first[3], const int count[3]) {
+    double lo[3], hi[3];
+    for (int k = 0; k < 3; ++k)
+        lo[k] = double(first[k]) - kCoverageDilation, hi[k] = double(first[k]) + double(count[k]) + kCoverageDilation;
+    bool inside = true;
+    for (const IndexHalfSpace& h : region.cuts) {
+        if (alongAxis(h) >= 0) continue;
+        const int side = halfSpaceSide(h, lo, hi);
+        if (side > 0) return BoxSide::Outside;
+        inside &= side < 0;
+    }
+    return inside ? BoxSide::Inside : BoxSide::Cut;
 }
 
 uint32_t FragmentCut::mask(int row, int col) const {
     if (none) return 0;
     const uint32_t shown = exposed ? exposed[row * exposed_stride + col] : 0xFFFFu;
     if (count == 0 || shown == 0) return shown;
+    // Four sub-samples of a row in one vector, each lane the same float operations as one
+    // sub-sample's own test: (col - ou) + (2 i + 1) / 8, then (base + du su) + dv sv <= 0.
+    using simd::f32x4;
+    const f32x4 su = f32x4::splat(float(col) - ou) + f32x4(0.125f, 0.375f, 0.625f, 0.875f);
+    const f32x4 zero = f32x4::zero();
     uint32_t m = 0;
     for (int j = 0; j < 4; ++j) {
-        const float sv = float(row) - ov + float(2 * j + 1) * 0.125f;
-        for (int i = 0; i < 4; ++i) {
-            const float su = float(col) - ou + float(2 * i + 1) * 0.125f;
-            bool keep = true;
-            for (int k = 0; k < count; ++k) keep &= base[k] + du[k] * su + dv[k] * sv <= 0.0f;
-            m |= uint32_t(keep) << (4 * j + i);
-        }
+        const f32x4 sv = f32x4::splat(float(row) - ov + float(2 * j + 1) * 0.125f);
+        f32x4 keep = greaterEqual(zero, f32x4::splat(base[0]) + f32x4::splat(du[0]) * su + f32x4::splat(dv[0]) * sv);
+        for (int k = 1; k < count; ++k)
+            keep = keep & greaterEqual(zero, f32x4::splat(base[k]) + f32x4::splat(du[k]) * su + f32x4::splat(dv[k]) * sv);
+        m |= uint32_t(signMask(keep)) << (4 * j);
     }
     return shown & m;
 }
 
+namespace {
+
+// Where g(su, sv) = base + du su + dv sv lies over the sub-samples of a K x K footprint whose
+// first pixel's corner is at (-ou, -ov), as FragmentCut::mask evaluates it: -1 at most 0 at
+// every one, 1 above 0 at every one, 0 across. The bounds are widened by far more than the
+// float evaluation's rounding (a few units in the last place of its terms' magnitudes).
+int footprintSide(float base, float du, float dv, float ou, float ov, int K) {
+    const double su0 = 0.125 - double(ou), su1 = double(K) - 0.125 - double(ou);
+    const double sv0 = 0.125 - double(ov), sv1 = double(K) - 0.125 - double(ov);
+    const double mid = double(base) + double(du) * 0.5 * (su0 + su1) + double(dv) * 0.5 * (sv0 + sv1);
+    const double spread = 0.5 * (std::fabs(double(du)) * (su1 - su0) + std::fabs(double(dv)) * (sv1 - sv0));
+    const double magnitude = std::fabs(double(base)) + std::fabs(double(du)) * std::max(std::fabs(su0), std::fabs(su1)) +
+                             std::fabs(double(dv)) * std::max(std::fabs(sv0), std::fabs(sv1));
+    const double slack = 1e-5 * magnitude + 1e-30;
+    if (mid + spread < -slack) return -1;
+    if (mid - spread > slack) return 1;
+    return 0;
+}
+
+}  // namespace
+
 FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, const float nf[3], float rho,
-                        const std::array<size_t, 3>& cell, float fu, float fv) {
+                        const std::array<size_t, 3>& cell, float fu, float fv, int K) {
     FragmentCut f;
     f.ou = float(view.vertex0[0]) + fu;
     f.ov = float(view.vertex0[1]) + fv;
@@ -126,9 +217,16 @@ FragmentCut fragmentCut(const KeptRegion& region, const CoverageView& view, cons
         // covers (its rays meet the plane inside that cell): left out.
         if (mc + reach <= h.d) continue;
         // m.x(s) - d with x(s) = cell + (e rho + s_u G + s_v H) / (n.e) (render/coverage.h).
-        f.base[f.count] = float(mc - h.d + me * double(rho) / ne);
-        f.du[f.count] = float(ma - na * me / ne);
-        f.dv[f.count] = float(mb - nb * me / ne);
+        const float base = float(mc - h.d + me * double(rho) / ne);
+        const float du = float(ma - na * me / ne), dv = float(mb - nb * me / ne);
+        const int side = footprintSide(base, du, dv, f.ou, f.ov, K);
+        if (side < 0) continue;
+        if (side > 0) {
+            f.none = true;
+            f.count = 0;
+            return f;
+        }
+        f.base[f.count] = base, f.du[f.count] = du, f.dv[f.count] = dv;
         ++f.count;
     }
     return f;
@@ -238,49 +336,33 @@ bool holds(const EntryFace& f, size_t b, double x, double y) {
     return f.strict[b] ? g > 0 : g >= 0;
 }
 
-// A rectangle of pixels [c0, c1] x [r0, r1] (inclusive) drawn together: its faces and material
-// are decided once where they are the same over all of it.
-constexpr int kTilePixels = 8;
-struct Tile {
-    int c0, c1, r0, r1;
-    // The least and largest value of g over the tile's sub-samples (offsets 1/8 to 7/8 of each
-    // pixel), widened by a rounding slack.
-    void range(const ImageAffine& g, double* lo, double* hi) const {
-        const double mid = g.at(0.5 * (c0 + c1 + 1), 0.5 * (r0 + r1 + 1));
-        const double spread = 0.5 * (std::fabs(g.x) * (c1 - c0 + 0.75) + std::fabs(g.y) * (r1 - r0 + 0.75));
-        const double slack = 1e-9 * (std::fabs(mid) + spread) + 1e-12;
-        *lo = mid - spread - slack, *hi = mid + spread + slack;
-    }
-};
 
-// Where the tile lies against face f: 0 wholly outside it, 1 wholly inside, -1 across its edge.
-int tileFaceSide(const EntryFace& f, const Tile& t) {
-    bool full = true;
-    for (const ImageAffine& g : f.bounds) {
-        double lo, hi;
-        t.range(g, &lo, &hi);
-        if (hi < 0) return 0;
-        full &= lo > 0;
+// exposeRows of tile t, whose sides against the faces are sides: a tile wholly in a face is
+// exposed everywhere, one across a face's edge is decided again by quadrants, down to the pixels
+// the edge crosses, so the work follows the edges' length, not the tiles' area.
+void exposeTile(const KeptRegion& region, const Tile& t, const int* sides, int width, uint16_t* exposed) {
+    const size_t faces = region.faces.size();
+    bool full = false, across = false;
+    for (size_t i = 0; i < faces; ++i) full |= sides[i] > 0, across |= sides[i] < 0;
+    if (full || !across) {
+        if (full)
+            for (int row = t.r0; row <= t.r1; ++row)
+                std::fill(exposed + size_t(row) * size_t(width) + size_t(t.c0),
+                          exposed + size_t(row) * size_t(width) + size_t(t.c1) + 1, uint16_t(0xFFFFu));
+        return;
     }
-    return full ? 1 : -1;
-}
-
-// The tiles of rows [row0, row1) within the kept box's rectangle, each given with the side of
-// every face (faces sides[i] for face i), those outside every face skipped.
-template <class F>
-void forTiles(const KeptRegion& region, int row0, int row1, F&& f) {
-    int sides[Cutaway::kMaxPlanes + 6];
-    for (int r0 = std::max(row0, region.row0); r0 < std::min(row1, region.row1 + 1); r0 += kTilePixels)
-        for (int c0 = region.col0; c0 <= region.col1; c0 += kTilePixels) {
-            const Tile t{c0, std::min(c0 + kTilePixels - 1, region.col1), r0,
-                         std::min({r0 + kTilePixels, row1, region.row1 + 1}) - 1};
-            bool any = false;
-            for (size_t i = 0; i < region.faces.size(); ++i) {
-                sides[i] = tileFaceSide(region.faces[i], t);
-                any |= sides[i] != 0;
-            }
-            if (any) f(t, static_cast<const int*>(sides));
-        }
+    if (onePixel(t)) {
+        uint32_t m = 0;
+        for (size_t i = 0; i < faces; ++i)
+            if (sides[i] < 0) m |= faceMask(region.faces[i], t.c0, t.r0);
+        exposed[size_t(t.r0) * size_t(width) + size_t(t.c0)] = uint16_t(m);
+        return;
+    }
+    forQuadrants(t, [&](const Tile& q) {
+        int child[kMaxFaces];
+        for (size_t i = 0; i < faces; ++i) child[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
+        exposeTile(region, q, child, width, exposed);
+    });
 }
 
 }  // namespace
@@ -321,164 +403,7 @@ void exposeRows(const KeptRegion& region, int row0, int row1, int width, uint16_
     if (row0 >= row1) return;
     uint16_t* const rows = exposed + size_t(row0) * size_t(width);
     std::fill(rows, rows + size_t(row1 - row0) * size_t(width), uint16_t(0));
-    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
-        for (int row = t.r0; row <= t.r1; ++row)
-            for (int col = t.c0; col <= t.c1; ++col) {
-                uint32_t m = 0;
-                for (size_t i = 0; i < region.faces.size(); ++i)
-                    if (sides[i]) m |= sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
-                exposed[size_t(row) * size_t(width) + size_t(col)] = uint16_t(m);
-            }
-    });
-}
-
-namespace {
-
-// The value of the trilinear interpolant of data at index point q (clamped into the volume).
-template <class T>
-double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const double q[3]) {
-    size_t i0[3];
-    double f[3];
-    for (int k = 0; k < 3; ++k) {
-        const double top = double(dims[k] - 1);
-        const double x = std::clamp(q[k], 0.0, top);
-        const size_t cell = dims[k] >= 2 ? std::min(size_t(x), dims[k] - 2) : 0;
-        i0[k] = cell;
-        f[k] = dims[k] >= 2 ? x - double(cell) : 0.0;
-    }
-    const size_t X = dims[0], XY = dims[0] * dims[1];
-    const size_t sx = dims[0] >= 2 ? 1 : 0, sy = dims[1] >= 2 ? X : 0, sz = dims[2] >= 2 ? XY : 0;
-    const T* p = data + i0[0] + X * i0[1] + XY * i0[2];
-    auto v = [&](size_t off) { return double(p[off]); };
-    const double c00 = v(0) + f[0] * (v(sx) - v(0)), c10 = v(sy) + f[0] * (v(sy + sx) - v(sy));
-    const double c01 = v(sz) + f[0] * (v(sz + sx) - v(sz)), c11 = v(sz + sy) + f[0] * (v(sz + sy + sx) - v(sz + sy));
-    const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
-    return c0 + f[2] * (c1 - c0);
-}
-
-// Pixel p's sub-samples of each cut's face composited, one colour after the other.
-uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
-                    const uint32_t* masks, std::vector<PixelEvent>* events) {
-    uint32_t had = 0;
-    for (size_t k = 0; k < region.cuts.size(); ++k) {
-        const uint32_t added = masks[k];
-        if (!added) continue;
-        const uint32_t now = had | added;
-        target.coverage[p] = uint16_t(now);
-        const uint32_t color = region.cap_colors[k];
-        compositeCoverageShare(target.rgba + 4 * p, unpackColor(color), added, now == kCoverageFull);
-        if (events) events->push_back({uint32_t(p), color, added});
-        if (now == kCoverageFull && target.finished) target.finished[size_t(row) * target.finished_stride + size_t(col)] = 1;
-        had = now;
-    }
-    return had != 0;
-}
-
-// 1 when every sample of the cells the index box [lo, hi] reaches (clamped into the volume) is
-// above iso, 0 when none is, -1 when some are or the box holds more than kBoxSamples samples.
-// The trilinear interpolant is a mean of its cell's samples, so the first two decide it
-// everywhere in the box.
-constexpr size_t kBoxSamples = 4096;
-template <class T>
-int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, const double lo[3], const double hi[3]) {
-    size_t a[3], b[3], samples = 1;
-    for (int k = 0; k < 3; ++k) {
-        if (dims[k] < 2) return -1;
-        const double top = double(dims[k] - 1);
-        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
-        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
-        samples *= b[k] - a[k] + 1;
-    }
-    if (samples > kBoxSamples) return -1;
-    bool above = true, below = true;
-    for (size_t z = a[2]; z <= b[2]; ++z)
-        for (size_t y = a[1]; y <= b[1]; ++y) {
-            const T* row = data + dims[0] * (y + dims[1] * z);
-            if constexpr (std::is_integral<T>::value) {
-                // The row's least and largest values: a loop the compiler vectorizes.
-                T least = row[a[0]], most = least;
-                for (size_t x = a[0] + 1; x <= b[0]; ++x) least = std::min(least, row[x]), most = std::max(most, row[x]);
-                above &= double(least) > iso, below &= !(double(most) > iso);
-            } else {
-                // Sample by sample: a NaN sample is not above the level, as in the interpolant.
-                for (size_t x = a[0]; x <= b[0]; ++x) {
-                    const bool in = double(row[x]) > iso;
-                    above &= in, below &= !in;
-                }
-            }
-            if (!above && !below) return -1;
-        }
-    return above ? 1 : 0;
-}
-
-// boxMaterial of the entry points of face f over the tile.
-template <class T>
-int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
-    return boxMaterial(data, s.dims, s.iso, lo, hi);
-}
-
-// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
-// the cells the pixel's entry points reach where they are wholly in or out of material, else one
-// interpolant per sub-sample.
-template <class T>
-uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
-    const uint32_t in_face = faceMask(f, col, row);
-    if (in_face == 0) return 0;
-    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
-    if (side >= 0) return side ? in_face : 0;
-    uint32_t m = 0;
-    for (int bit = 0; bit < 16; ++bit) {
-        if (!(in_face >> bit & 1)) continue;
-        const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
-        const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
-        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
-    }
-    return m;
-}
-
-template <class T>
-uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
-                    std::vector<PixelEvent>* events) {
-    const T* data = static_cast<const T*>(s.data);
-    uint64_t changed = 0;
-    uint32_t masks[Cutaway::kMaxPlanes + 6];
-    int material[Cutaway::kMaxPlanes + 6];
-    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
-        bool any_tile = false;
-        for (size_t i = 0; i < region.faces.size(); ++i) {
-            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
-            any_tile |= material[i] != 0;
-        }
-        if (!any_tile) return;
-        for (int row = t.r0; row <= t.r1; ++row)
-            for (int col = t.c0; col <= t.c1; ++col) {
-                bool any = false;
-                std::fill(masks, masks + region.cuts.size(), 0u);
-                for (size_t i = 0; i < region.faces.size(); ++i) {
-                    if (material[i] == 0) continue;
-                    const EntryFace& f = region.faces[i];
-                    const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
-                    masks[f.cut] = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
-                    any |= masks[f.cut] != 0;
-                }
-                if (any) changed += coverPixel(region, target, size_t(row) * size_t(target.width) + size_t(col), col,
-                                               row, masks, events);
-            }
-    });
-    return changed;
-}
-
-}  // namespace
-
-uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
-                  std::vector<PixelEvent>* events) {
-    if (!region.cap || region.cuts.empty() || row0 >= row1) return 0;
-    return visitScalar(samples.type, [&](auto tag) {
-        using T = typename decltype(tag)::type;
-        return drawCapsOf<T>(region, samples, row0, row1, target, events);
-    });
+    forTiles(region, row0, row1, [&](const Tile& t, const int* sides) { exposeTile(region, t, sides, width, exposed); });
 }
 
 }  // namespace isoplane
