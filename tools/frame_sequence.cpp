@@ -46,7 +46,8 @@ const std::vector<OptionDecl<SequenceOptions>>& sequenceOptionDecls() {
              s.isovalues = parseIsovalues(o, v);
              s.iso_list = v.find_first_of(",:") != std::string::npos;
          }},
-        {"--turntable", "N", "N views, the azimuth turned by 360/N degrees each time from --view's", "",
+        {"--turntable", "N", "N views, the azimuth turned by 360/N degrees each time from --view's\n"
+         "(with --eye: the eye turned about the vertical through --look-at)", "",
          [](S& s, Str o, Str v) {
              s.turntable = parseInt(o, v);
              if (s.turntable < 1 || s.turntable > kMaxFrames)

@@ -115,7 +115,10 @@ private:
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
-            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            // A kept offset is along the front side's normal; a back side's plane is its negation
+            // (planeOffset is odd in the normal, bit for bit).
+            const float kept = entries_.backSide() ? -w.offset : w.offset;
+            const float rho = t_.surface_cells ? kept : planeOffset(shape, w.value, w.iso);
             drawFragment(w, block_.view, shape, rho, e);
         }
     }

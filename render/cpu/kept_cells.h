@@ -43,11 +43,13 @@ public:
             if (next_) cells_.prefetch(*next_);
         }
     }
-    bool blockFacesAway() const { return current_ && cells_.facesAway(*current_, t_.d); }
+    // A perspective frame's boxes each have their own direction: no test for the whole block.
+    bool blockFacesAway() const { return current_ && !t_.perspective && cells_.facesAway(*current_, t_.d); }
 
     int gather(const BlockScan<T>& s, ScanCounts& counts) {
         const SurfaceCells::Block* const cached = current_;
         if (!cached) return 0;
+        if (t_.perspective) return gatherBox(s, counts);
         // The arrays in locals: the stores into the work list may alias anything read through
         // t_ or cells, which would otherwise be reloaded for every cell.
         const SurfaceCells& cells = cells_;
@@ -90,6 +92,56 @@ public:
     }
 
 private:
+    // gather of a perspective box (s: its cells and order, applyBlockCamera), a part of its
+    // block: the kept rows it crosses, each cut to the box's x range, in the box's order (rising
+    // or falling, or split at the eye's cell as gatherSplitRow splits), with the box's markers.
+    // No intensity slot: a box computes its own entries.
+    [[gnu::noinline]] int gatherBox(const BlockScan<T>& s, ScanCounts& counts) {
+        const SurfaceCells::Block& cached = *current_;
+        const SurfaceCells& cells = cells_;
+        const uint8_t* const xs = cells.x.data();
+        const uint32_t* const tuples = cells.tuple.data();
+        const std::array<uint8_t, 8>* const distinct = cells.distinct.data();
+        const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
+        const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
+        // The box's cell offset within its block (blocks start every kBlockCells cells from cell_origin).
+        const int ox = int((s.x0 - t_.cell_origin[0]) % kBlockCells), oy = int((s.y0 - t_.cell_origin[1]) % kBlockCells),
+                  oz = int((s.z0 - t_.cell_origin[2]) % kBlockCells);
+        ScanCounts block;
+        int count = 0;
+        auto take = [&](uint32_t c, int ly, int lz, simd::f64x2 m_uv) {
+            CellWork& w = s.work[count];
+            if (!placeCell<Op>(s, P_, m_uv, int(xs[c]) - ox, w, block)) return;
+            ++count;
+            w.x = uint32_t(s.x0 + size_t(int(xs[c]) - ox)), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
+            w.slot = nullptr;
+            std::memcpy(w.q, distinct[tuples[c]].data(), 8);
+            if (offsets) w.offset = offsets[c];
+            if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
+        };
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const int row = (oy + ly) + kBlockCells * (oz + lz);
+            uint32_t begin = cached.first + cached.row_start[row], end = cached.first + cached.row_start[row + 1];
+            while (begin < end && xs[begin] < ox) ++begin;
+            while (end > begin && xs[end - 1] >= ox + s.nx) --end;
+            if (begin == end) return;
+            const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            if (s.split_x > 0) {
+                uint32_t mid = begin;  // the first cell at or beyond the eye's
+                while (mid < end && xs[mid] < ox + s.split_x) ++mid;
+                for (uint32_t c = mid; c < end; ++c) take(c, ly, lz, m_uv);
+                for (uint32_t c = mid; c-- > begin;) take(c, ly, lz, m_uv);
+            } else if (s.fwd_x) {
+                for (uint32_t c = begin; c < end; ++c) take(c, ly, lz, m_uv);
+            } else {
+                for (uint32_t c = end; c-- > begin;) take(c, ly, lz, m_uv);
+            }
+        });
+        counts.surface_cells += block.surface_cells;
+        counts.cells_occluded += block.cells_occluded;
+        return count;
+    }
+
     const Traversal& t_;
     const CellProjection& P_;
     const SurfaceCells& cells_;

@@ -44,7 +44,11 @@ public:
                          const std::array<double, 3>* along, bool back) const {
         if (kept_) {
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
-            return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
+            if (!along) return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
+            // A perspective box: the kept normal is the front side's (realNormal reads the back
+            // side's plane as the same point).
+            const float sign = back ? -1.0f : 1.0f;
+            return shading_->colorAlong(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2], *along);
         }
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;

@@ -27,7 +27,7 @@ public:
 
     // The number of surface cells of block b.
     uint32_t countBlock(const BlockVisit& b) {
-        const BlockScan<T> s = makeBlockScan(ctx_, data_, separate_, work_.data(), b);
+        const BlockScan<T> s = gridScan(b);
         BlockAbove above;
         blockAbove(t_, s, above);
         uint32_t n = 0;
@@ -40,7 +40,7 @@ public:
     // tuples into tuples, and block's rows and box.
     void fillBlock(const BlockVisit& b, SurfaceCells& out, LargeArray<std::array<uint8_t, 8>>& tuples,
                    SurfaceCells::Block& block) {
-        const BlockScan<T> s = makeBlockScan(ctx_, data_, separate_, work_.data(), b);
+        const BlockScan<T> s = gridScan(b);
         BlockAbove above;
         blockAbove(t_, s, above);
         int count = 0;
@@ -72,6 +72,14 @@ public:
     }
 
 private:
+    // Block b's whole grid of cells, whatever the camera: a perspective frame's box is a part of
+    // a block, and the cells kept serve every view.
+    BlockScan<T> gridScan(const BlockVisit& b) const {
+        BlockScan<T> s = makeGridScan(t_, data_, b);
+        s.load_values = separate_.values;
+        return s;
+    }
+
     // crossingOffset(n, q, level) through tuple_offsets_; n is the table's normal of q.
     bool tupleOffset(const float n[3], const uint8_t q[8], double* offset) {
         if (tuple_offsets_.empty()) tuple_offsets_.resize(4096);

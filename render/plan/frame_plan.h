@@ -150,6 +150,10 @@ constexpr double kPerspectiveErrorPx = 0.05;
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
                                               std::vector<PerspectiveVisit>& visits, const Volume* samples = nullptr);
+// The blocks whose surface cells a perspective frame keeps (RenderOptions::keep_surface_cells):
+// every block of straddling (findStraddling(mb, iso)), ascending in (bz, by, bx), rectangles unset.
+// The boxes a frame visits depend on its eye (none behind it), the kept cells serve every eye.
+std::vector<BlockVisit> perspectiveKeptBlocks(const MinMaxBlocks& mb, const StraddlingBlocks& straddling);
 
 // The bands of image rows and the threads that take them.
 struct BandPlan {

@@ -267,4 +267,16 @@ std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const View
     return out;
 }
 
+std::vector<BlockVisit> perspectiveKeptBlocks(const MinMaxBlocks& mb, const StraddlingBlocks& straddling) {
+    std::vector<BlockVisit> out;
+    out.reserve(straddling.bx.size());
+    for (size_t bz = 0; bz < mb.blocks[2]; ++bz)
+        for (size_t by = 0; by < mb.blocks[1]; ++by) {
+            const size_t row = by + mb.blocks[1] * bz;
+            for (uint32_t k = straddling.row_start[row]; k < straddling.row_start[row + 1]; ++k)
+                out.push_back(BlockVisit{straddling.bx[k], uint32_t(by), uint32_t(bz), 0, 0, 0, 0});
+        }
+    return out;
+}
+
 }  // namespace isoplane

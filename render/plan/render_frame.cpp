@@ -233,13 +233,26 @@ size_t plannedBlocks(const Traversal& t) {
     return n;
 }
 
+// collectSurfaceCells of t's blocks, or for a perspective frame of every block of straddling.
+bool collectFrameCells(Traversal& t, const MinMaxBlocks& mb, const StraddlingBlocks* straddling, Image& image,
+                       int threads, uint64_t max_cells, SurfaceCells& out) {
+    if (!t.perspective) return collectSurfaceCells(t, image, threads, max_cells, out);
+    std::vector<BlockVisit> visits = perspectiveKeptBlocks(mb, *straddling);
+    visits.swap(t.blocks);
+    const bool collected = collectSurfaceCells(t, image, threads, max_cells, out);
+    visits.swap(t.blocks);
+    return collected;
+}
+
 // With keep_surface_cells, the surface cells t reads: those kept when they were collected for the
-// same isovalue, table and quantization, else collected now.
+// same isovalue, table and quantization, else collected now. A perspective frame reads them too
+// (its boxes' parts of the blocks), but its entries are each box's own: no prepareSurfaceEntries.
 void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
-                     Image& image, int threads, std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
+                     const StraddlingBlocks* straddling, Image& image, int threads,
+                     std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
     // The kept cells are those of every block, and a cut-away removes blocks and cells: not kept.
-    // A perspective frame's entries are each box's own: the kept cells' per-tuple entries do not apply.
-    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || !opt.cut.empty() || t.perspective) {
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || !opt.cut.empty() ||
+        (t.perspective && !straddling)) {
         kept.reset();
         return;
     }
@@ -260,7 +273,7 @@ void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt,
         kept->blocks_per_axis = mb.blocks;
         kept->block_index.assign(mb.count(), -1);
         // Too many: kept without cells, so that this key's next images do not count them again.
-        kept->too_many = !collectSurfaceCells(t, image, threads, opt.max_kept_surface_cells, *kept);
+        kept->too_many = !collectFrameCells(t, mb, straddling, image, threads, opt.max_kept_surface_cells, *kept);
         if (t.cancelled()) {
             kept.reset();  // partly collected
             throw RenderCancelled();
@@ -376,7 +389,8 @@ void keepLayerCells(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
     for (size_t L = 0; L < frames.size(); ++L) {
         LayerFrame& f = *frames[L];
         RenderStats layer;
-        useSurfaceCells(f.t, s.table, f.opt, s.mb, f.stored.iso, image, threads, s.caches[L]->surface_cells, layer);
+        useSurfaceCells(f.t, s.table, f.opt, s.mb, f.stored.iso, &f.straddling, image, threads,
+                        s.caches[L]->surface_cells, layer);
         const std::string kept = layer.surface_cells_kept;
         if (kept == "off") return;
         built |= kept == "built";
@@ -545,12 +559,12 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     Traversal t;
     fillTraversal(t, plan, res);
     st.setup_s = plan_s + secondsSince(t0);
-    useSurfaceCells(t, table, opt, mb, iso, image, plan.bands.threads, surface_cells_, st);
+    useSurfaceCells(t, table, opt, mb, iso, straddling_.get(), image, plan.bands.threads, surface_cells_, st);
 
     std::vector<IntensityTable::Slot*> cached_slots;
     BandCounters entry_counters;
     const auto t_entries = Clock::now();
-    if (t.surface_cells) prepareSurfaceEntries(t, image, plan.bands.threads, cached_slots, entry_counters);
+    if (t.surface_cells && !t.perspective) prepareSurfaceEntries(t, image, plan.bands.threads, cached_slots, entry_counters);
     const double entries_s = secondsSince(t_entries);
     if (opt.control) opt.control->blocks_total.store(uint64_t(plan.bands.bands) * t.blocks.size());
     std::vector<BandCounters> counters = traverseBands(t, plan.bands, image, events, st);

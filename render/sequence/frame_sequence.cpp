@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <cstdint>
@@ -133,6 +134,19 @@ std::string frameFileName(const std::string& pattern, int frame) {
     return name;
 }
 
+namespace {
+
+// A perspective view's eye turned by deg degrees about the vertical (+z, the azimuth's axis)
+// through its look-at point: a perspective turntable orbits the eye, as an orthographic one
+// turns the azimuth.
+std::array<double, 3> turnedEye(const ViewSpec& view, double deg) {
+    const double a = deg * 3.14159265358979323846 / 180.0, c = std::cos(a), s = std::sin(a);
+    const double dx = view.eye[0] - view.look_at[0], dy = view.eye[1] - view.look_at[1];
+    return {view.look_at[0] + c * dx - s * dy, view.look_at[1] + s * dx + c * dy, view.eye[2]};
+}
+
+}  // namespace
+
 std::vector<Frame> expandFrames(const FrameSequence& options, const ViewSpec& base_view) {
     if (options.turntable > 0 && !options.views_file.empty())
         throw Error("options --turntable and --views both give the views: use one");
@@ -144,6 +158,7 @@ std::vector<Frame> expandFrames(const FrameSequence& options, const ViewSpec& ba
         for (int k = 0; k < options.turntable; ++k) {
             ViewSpec v = base_view;
             v.azimuth_deg = base_view.azimuth_deg + 360.0 * k / options.turntable;
+            if (base_view.perspective && k > 0) v.eye = turnedEye(base_view, 360.0 * k / options.turntable);
             views.push_back(v);
         }
     }

@@ -1,12 +1,21 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The kept cells (render/cpu/kept_cells.h), a cell source: the same cells, in the same order, at
 // the same pixels and with the same tuples and intensity slots as the volume scan gives, for
-// views of every sign pattern; a block without kept cells gives none.
+// views of every sign pattern; a block without kept cells gives none. A perspective frame reads
+// each box's part of its block's kept cells: every view of a perspective turntable, the eye
+// outside, near and inside the volume, has the bits of the same view scanned afresh.
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <string>
+
+#include "formats/volume/builtin.h"
 #include "render/cpu/kept_cells.h"
 #include "render/cpu/volume_scan.h"
+#include "render/renderer.h"
 #include "tests/render/cpu/cpu_scene.h"
+#include "tests/render/same_image.h"
+#include "tests/render/test_tables.h"
 
 using namespace isoplane;
 using isoplane_test::CpuScene;
@@ -105,4 +114,86 @@ TEST_CASE("a block without kept cells gives none", "[cpu][kept_cells]") {
     }
     CHECK(empty_blocks > 0);
     CHECK(empty_blocks < scene.t.blocks.size());
+}
+
+namespace {
+
+// View k of a perspective turntable around the volume's centre c at distance r (the eye inside
+// the volume when r is small), 96 x 96 pixels.
+RenderOptions perspectiveTurn(int k, double r, NormalSource normals, int threads, bool occlusion) {
+    RenderOptions o;
+    o.iso = 127.5;
+    o.threads = threads;
+    o.occlusion = occlusion;
+    o.normals = normals;
+    o.view.perspective = true;
+    const double c = 23.5, angle = 0.7 + 1.1 * k;
+    o.view.eye = {c + r * std::cos(angle), c + r * std::sin(angle), c + 0.4 * r * std::sin(2.0 * angle)};
+    o.view.look_at = {c, c, c + 0.2 * k};
+    o.view.fov_deg = 50;
+    o.view.width = o.view.height = 96;
+    return o;
+}
+
+// The views of a perspective turntable drawn by a renderer keeping the surface cells, each
+// against a renderer scanning the volume: the same bits and counts; returns the kept statistics.
+std::vector<std::string> checkPerspectiveKept(const Volume& vol, double r, NormalSource normals, int threads,
+                                               bool occlusion) {
+    Renderer kept(vol), scanned(vol);
+    std::vector<std::string> status;
+    for (int k = 0; k < 4; ++k) {
+        INFO("view " << k << ", distance " << r << ", normals " << int(normals) << ", threads " << threads
+                     << ", occlusion " << occlusion);
+        RenderOptions o = perspectiveTurn(k, r, normals, threads, occlusion);
+        RenderOptions keep = o;
+        keep.keep_surface_cells = true;
+        RenderStats st, scan_st;
+        const Image a = kept.render(testTable(), keep, &st);
+        const Image b = scanned.render(testTable(), o, &scan_st);
+        CHECK(sameImage(a, b));
+        CHECK(st.cells_composited == scan_st.cells_composited);
+        CHECK(st.surface_cells == scan_st.surface_cells);
+        CHECK(st.cells_composited > 100);
+        CHECK(std::string(scan_st.surface_cells_kept) == "off");
+        status.push_back(st.surface_cells_kept);
+    }
+    return status;
+}
+
+}  // namespace
+
+TEST_CASE("perspective frames read the kept cells with the bits of the volume scan", "[cpu][kept_cells][perspective]") {
+    const Volume vol = makeSphereVolume(48);
+    // Far, near the surface (magnified cells), and inside the sphere (the planes' back sides).
+    for (double r : {90.0, 40.0, 6.0})
+        for (NormalSource normals : {NormalSource::Table, NormalSource::Gradient, NormalSource::Central}) {
+            const std::vector<std::string> status = checkPerspectiveKept(vol, r, normals, 2, true);
+            CHECK(status.front() == "built");
+            for (size_t k = 1; k < status.size(); ++k) CHECK(status[k] == "reused");
+        }
+    checkPerspectiveKept(vol, 40.0, NormalSource::Gradient, 1, true);
+    checkPerspectiveKept(vol, 6.0, NormalSource::Table, 3, false);
+}
+
+TEST_CASE("cells kept by an orthographic view serve a perspective one, and back", "[cpu][kept_cells][perspective]") {
+    const Volume vol = makeSphereVolume(48);
+    Renderer kept(vol);
+    RenderOptions ortho;
+    ortho.iso = 127.5;
+    ortho.threads = 2;
+    ortho.keep_surface_cells = true;
+    ortho.normals = NormalSource::Gradient;
+    ortho.view.azimuth_deg = 30, ortho.view.elevation_deg = 20;
+    RenderOptions persp = perspectiveTurn(1, 6.0, NormalSource::Gradient, 2, true);
+    persp.keep_surface_cells = true;
+    RenderStats a, b, c;
+    kept.render(testTable(), ortho, &a);
+    const Image p = kept.render(testTable(), persp, &b);
+    const Image o = kept.render(testTable(), ortho, &c);
+    CHECK(std::string(a.surface_cells_kept) == "built");
+    CHECK(std::string(b.surface_cells_kept) == "reused");
+    CHECK(std::string(c.surface_cells_kept) == "reused");
+    persp.keep_surface_cells = ortho.keep_surface_cells = false;
+    CHECK(sameImage(p, Renderer(vol).render(testTable(), persp)));
+    CHECK(sameImage(o, Renderer(vol).render(testTable(), ortho)));
 }

@@ -2,7 +2,8 @@
 // A perspective frame's planned boxes (render/plan/perspective_blocks.cpp): on every ray from the
 // eye, a box is visited before every box behind it (brute force over ray/box intersections, eyes
 // inside and outside the volume, with the subdivided boxes near the eye); no box reaches in front
-// of the near plane; each box's tangent map is within the error bound or the box is one cell.
+// of the near plane; each box's tangent map is within the error bound or the box is one cell. The
+// blocks whose cells a perspective frame keeps are every straddling block, whatever the eye.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -170,4 +171,26 @@ TEST_CASE("a perspective plan leaves out the parts of split blocks without surfa
     }
     CHECK(j == kept.size());
     CHECK(left_out > 0);
+}
+
+TEST_CASE("a perspective frame keeps the cells of every straddling block, also those behind the eye") {
+    const Volume volume = makeSphereVolume(40);
+    const MinMaxBlocks mb = buildMinMaxBlocks(volume, 1);
+    const StraddlingBlocks straddling = findStraddling(mb, 127.5);
+    const std::vector<BlockVisit> kept = perspectiveKeptBlocks(mb, straddling);
+    size_t expected = 0;
+    for (size_t bz = 0; bz < mb.blocks[2]; ++bz)
+        for (size_t by = 0; by < mb.blocks[1]; ++by)
+            for (size_t bx = 0; bx < mb.blocks[0]; ++bx) {
+                const size_t i = mb.index(bx, by, bz);
+                if (!mb.straddles(i, 127.5)) continue;
+                REQUIRE(expected < kept.size());
+                const BlockVisit& b = kept[expected++];
+                CHECK(b.bx == bx);
+                CHECK(b.by == by);
+                CHECK(b.bz == bz);
+            }
+    CHECK(kept.size() == expected);
+    CHECK(expected > 0);
+    CHECK(expected < mb.count());
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Frame sequences (render/sequence/frame_sequence.h): the frames' order and views, views files,
-// file name patterns and the frame writer.
+// file name patterns and the frame writer; a perspective turntable orbits its eye.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -135,4 +135,25 @@ TEST_CASE("the frame writer runs one write at a time and hands back its failure"
     CHECK(written == 2);
     writer.start([] { throw Error("disk full"); });
     CHECK(messageOf([&] { writer.wait(); }) == "disk full");
+}
+
+TEST_CASE("a perspective turntable turns the eye about the vertical through the look-at point") {
+    ViewSpec base;
+    base.perspective = true;
+    base.eye = {520, 355, 250};
+    base.look_at = {127.5, 127.5, 63.5};
+    FrameSequence seq;
+    seq.turntable = 4;
+    const std::vector<Frame> frames = expandFrames(seq, base);
+    REQUIRE(frames.size() == 4);
+    CHECK(frames[0].view.eye == base.eye);  // the first view is the one given, bit for bit
+    const double dx = 520 - 127.5, dy = 355 - 127.5;
+    const double expected[4][2] = {{dx, dy}, {-dy, dx}, {-dx, -dy}, {dy, -dx}};
+    for (int k = 0; k < 4; ++k) {
+        const ViewSpec& v = frames[size_t(k)].view;
+        CHECK(v.eye[0] - 127.5 == Approx(expected[k][0]).margin(1e-9));
+        CHECK(v.eye[1] - 127.5 == Approx(expected[k][1]).margin(1e-9));
+        CHECK(v.eye[2] == 250);
+        CHECK(v.look_at == base.look_at);
+    }
 }
