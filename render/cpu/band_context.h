@@ -65,6 +65,7 @@ struct BlockCamera {
     size_t x0 = 0, y0 = 0, z0 = 0;
     int nx = 0, ny = 0, nz = 0;
     std::array<int, 3> split{0, 0, 0};
+    bool magnified = false;  // magnifiedCells(view): decided once per box, not per fragment
     uint32_t serial = 0;  // changes with every box a band draws: what the box's entries are kept by
 };
 

@@ -15,6 +15,7 @@
 #include <cstddef>
 
 #include "render/cpu/band_context.h"
+#include "render/cpu/magnified_shading.h"
 
 namespace isoplane {
 
@@ -39,6 +40,7 @@ inline bool setBlockCamera(const Traversal& t, const BlockVisit& b, size_t visit
     out.P.n = m.projection.n, out.P.K = m.projection.K;
     out.P.marker0 = m.projection.marker0, out.P.step = m.projection.step, out.P.vertex0 = m.projection.vertex0;
     out.view = makeAffineCoverageView(affinePixelAxes(m.affine), m.affine.dir, f.spacing, out.P, m.dilation);
+    out.magnified = magnifiedCells(out.view);
     out.d = m.affine.dir;
     const std::array<double, 3>& jx = m.affine.J[0], &jy = m.affine.J[1];
     const double cx = jx[1] * jy[2] - jx[2] * jy[1], cy = jx[2] * jy[0] - jx[0] * jy[2], cz = jx[0] * jy[1] - jx[1] * jy[0];

@@ -133,7 +133,7 @@ private:
             return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
-        const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
+        const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && block_.magnified : magnified_;
         c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, per_pixel);
     }
 

@@ -121,6 +121,7 @@ public:
         if (visit + 1 >= t_.blocks.size()) return;
         const BlockVisit& b = t_.blocks[visit + 1];
         if (b.row0 > band_hi_ - 1 || b.row1 < band_lo_) return;
+        if (t_.perspective) return prefetchBox(visit + 1, b);
         const BlockScan<T> s = makeGridScan(t_, data_, b);
         // A row's first sample only: a row of 8- or 16-bit samples crosses into a second cache
         // line in one block of eight or four.
@@ -157,6 +158,19 @@ public:
     }
 
 private:
+    // advance's prefetch for a perspective visit: only the sample rows of its box, a part of the
+    // block (a block is visited as up to dozens of boxes, most of them found occluded).
+    [[gnu::noinline]] void prefetchBox(size_t visit, const BlockVisit& b) const {
+        const PerspectiveVisit& pv = t_.perspective->visits[visit];
+        const BlockScan<T> s = makeGridScan(t_, data_, b);
+        const int ny = std::min(s.ny, int(pv.oy) + int(pv.size)), nz = std::min(s.nz, int(pv.oz) + int(pv.size));
+        const T* plane = data_ + s.x0 + pv.ox + s.X * (s.y0 + pv.oy + s.Y * (s.z0 + pv.oz));
+        for (int lz = pv.oz; lz <= nz; ++lz, plane += s.XY) {
+            const T* row = plane;
+            for (int ly = pv.oy; ly <= ny; ++ly, row += s.X) __builtin_prefetch(row);
+        }
+    }
+
     // The surface cells of cell row (y, z) of the block, those of mask, appended to the work list
     // from position count in traversal order. Returns the new count.
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
