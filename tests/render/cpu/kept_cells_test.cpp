@@ -8,6 +8,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "formats/volume/builtin.h"
 #include "render/cpu/kept_cells.h"
@@ -173,6 +174,18 @@ TEST_CASE("perspective frames read the kept cells with the bits of the volume sc
         }
     checkPerspectiveKept(vol, 40.0, NormalSource::Gradient, 1, true);
     checkPerspectiveKept(vol, 6.0, NormalSource::Table, 3, false);
+}
+
+TEST_CASE("perspective frames read float samples' kept cells as the scan reads them", "[cpu][kept_cells][perspective]") {
+    const Volume u8 = makeSphereVolume(40);
+    std::vector<float> samples(u8.dims[0] * u8.dims[1] * u8.dims[2]);
+    const uint8_t* p = static_cast<const uint8_t*>(u8.data);
+    for (size_t i = 0; i < samples.size(); ++i) samples[i] = float(p[i]) + 0.25f * float(i % 3);
+    Volume f = u8;
+    f.type = ScalarType::Float32;
+    f.data = samples.data();
+    checkPerspectiveKept(f, 5.0, NormalSource::Central, 2, true);
+    checkPerspectiveKept(f, 35.0, NormalSource::Gradient, 2, true);
 }
 
 TEST_CASE("cells kept by an orthographic view serve a perspective one, and back", "[cpu][kept_cells][perspective]") {
