@@ -115,7 +115,10 @@ private:
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
-            const float rho = t_.surface_cells ? w.offset : planeOffset(shape, w.value, w.iso);
+            // A kept offset is along the front side's normal; a back side's plane is its negation
+            // (planeOffset is odd in the normal, bit for bit).
+            const float kept = entries_.backSide() ? -w.offset : w.offset;
+            const float rho = t_.surface_cells ? kept : planeOffset(shape, w.value, w.iso);
             drawFragment(w, block_.view, shape, rho, e);
         }
     }
@@ -130,7 +133,7 @@ private:
             return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
-        const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && magnifiedCells(view) : magnified_;
+        const bool per_pixel = t_.perspective ? t_.normals == NormalSource::Central && block_.magnified : magnified_;
         c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, per_pixel);
     }
 

@@ -45,7 +45,14 @@ public:
     // fragmentColor of a real normal.
     uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
                          const std::array<double, 3>* along, bool back) const {
-        if (kept_) return keptColor(w, e);
+        if (kept_) {
+            if (!along) return keptColor(w, e);
+            if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
+            // A perspective box: the kept normal is the front side's (realNormal reads the back
+            // side's plane as the same point).
+            const float sign = back ? -1.0f : 1.0f;
+            return shading_->colorAlong(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2], *along);
+        }
         float n[3];
         if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
         if (back) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
