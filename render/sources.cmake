@@ -18,6 +18,7 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/surface_cells.cpp
   ${CMAKE_CURRENT_LIST_DIR}/ops/registry.cpp
   ${CMAKE_CURRENT_LIST_DIR}/renderer.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_refusal.cpp
   ${CMAKE_CURRENT_LIST_DIR}/table_answers.cpp
 )
 target_include_directories(isoplane_render PUBLIC ${PROJECT_SOURCE_DIR})

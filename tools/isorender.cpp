@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "formats/volume/registry.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "render/scene_refusal.h"
 #include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
@@ -250,6 +252,8 @@ int run(int argc, char** argv) {
     c.opt.surfaces = shared.layers(c.opt.lighting);
     c.opt.cut = shared.cut;
     c.opt.threads = shared.threads;
+    // Before the volume is loaded: a refused combination fails at once, in the renderer's words.
+    if (const std::optional<std::string> why = sceneRefusal(c.opt)) throw Error(c.input + ": " + *why);
 
     Timings t;
     auto t0 = std::chrono::steady_clock::now();

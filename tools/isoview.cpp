@@ -196,9 +196,8 @@ void Viewer::load() {
         if (!facts_.has_samples) throw Error(startup_.input + ": every sample is NaN: there is no isosurface to show");
         load_s_ = secondsSince(t0);
         setStatus("opening the table");
-        const Table& t = table(first);
-        setStatus("checking which scene features combine");
-        refusals_ = probeRefusals(t, startup_.fixed, 1);
+        table(first);  // opened (or built) before the page may ask for a frame
+        refusals_ = sceneRefusals(startup_.fixed);
         setStatus("ready");
         ready_ = true;
     } catch (const std::exception& e) {

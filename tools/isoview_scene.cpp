@@ -3,12 +3,13 @@
 #include "tools/isoview_scene.h"
 
 #include <cmath>
+#include <optional>
 
 #include "common/json.h"
-#include "formats/volume/builtin.h"
 #include "render/camera/camera.h"
 #include "render/cutaway.h"
 #include "render/renderer.h"
+#include "render/scene_refusal.h"
 #include "tools/cli.h"
 #include "tools/render_args.h"
 
@@ -16,7 +17,6 @@ namespace isoplane {
 namespace viewer {
 namespace {
 
-constexpr size_t kProbeSide = 24;  // the probe sphere's samples per axis
 constexpr size_t kSceneFeatureCount = 3;  // layers, cut, perspective: first in sceneFeatures()
 
 // The choices of one pipeline option other than isorender's default.
@@ -29,30 +29,24 @@ void addChoices(std::vector<SceneFeature>& out, const char* option, int count, c
     }
 }
 
-// The message of the render of `args` on the probe volume; empty when it renders. One renderer
-// for every probe: what it refuses does not depend on what it drew before, and it keeps the
-// intensity tables of the probes' few views (most of a probe's cost).
-std::string probe(Renderer& renderer, const Volume& volume, const Table& table, const std::vector<std::string>& args) {
+// The renderer's reason for refusing the image of `args`, or the parser's; empty when it is drawn.
+std::string refusal(const std::vector<std::string>& args) {
     try {
-        RenderCommand c = parseRenderCommand("builtin:sphere:" + std::to_string(kProbeSide), args);
-        Image image;
-        renderer.render(table, c.opt, image);
-        return "";
+        const RenderCommand c = parseRenderCommand("volume", args);
+        const std::optional<std::string> why = sceneRefusal(c.opt);
+        return why ? *why : "";
     } catch (const std::exception& e) {
-        // The renderer names the probe volume; the page shows the reason for the user's volume.
-        const std::string message = e.what(), prefix = volume.source + ": ";
-        return message.compare(0, prefix.size(), prefix) == 0 ? message.substr(prefix.size()) : message;
+        return e.what();
     }
 }
 
 }  // namespace
 
 std::vector<SceneFeature> sceneFeatures() {
-    const std::string centre = std::to_string(0.5 * double(kProbeSide - 1));
     std::vector<SceneFeature> out = {
         {"layers", {"--surface", "100,0.5", "--surface", "127.5"}},
-        {"cut", {"--clip", "1,0,0," + centre, "--crop", "1:20,1:20,1:20", "--cap"}},
-        {"perspective", {"--eye", "60,-30,40", "--look-at", centre + "," + centre + "," + centre, "--size", "32x32"}},
+        {"cut", {"--clip", "1,0,0,11.5", "--crop", "1:20,1:20,1:20", "--cap"}},
+        {"perspective", {"--eye", "60,-30,40", "--look-at", "11.5,11.5,11.5", "--size", "32x32"}},
     };
     const RenderOptions defaults;
     addChoices(out, "--composite", cli::kCompositeModeCount, [](int i) { return compositeModeName(CompositeMode(i)); },
@@ -64,23 +58,19 @@ std::vector<SceneFeature> sceneFeatures() {
     return out;
 }
 
-std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<std::string>& fixed, int threads) {
-    const Volume volume = makeSphereVolume(kProbeSide);
-    Renderer renderer(volume);
+std::vector<SceneRefusal> sceneRefusals(const std::vector<std::string>& fixed) {
     std::vector<std::string> base = fixed;
     for (const char* a : {"--threads", "--iso"}) {
         for (size_t i = 0; i + 1 < base.size(); ++i)
             if (base[i] == a) base.erase(base.begin() + long(i), base.begin() + long(i) + 2);
     }
-    base.insert(base.end(), {"--threads", std::to_string(threads)});
     std::vector<SceneRefusal> out;
-    if (!probe(renderer, volume, table, base).empty()) return out;
     const std::vector<SceneFeature> features = sceneFeatures();
     for (size_t i = 0; i < features.size(); ++i) {
         const bool scene = i < kSceneFeatureCount;
         std::vector<std::string> alone = base;
         alone.insert(alone.end(), features[i].args.begin(), features[i].args.end());
-        const std::string refused = probe(renderer, volume, table, alone);
+        const std::string refused = refusal(alone);
         if (!refused.empty()) {
             out.push_back({features[i].name, "", refused});
             continue;
@@ -88,7 +78,7 @@ std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<st
         for (size_t j = i + 1; j < features.size() && scene; ++j) {
             std::vector<std::string> pair = alone;
             pair.insert(pair.end(), features[j].args.begin(), features[j].args.end());
-            const std::string reason = probe(renderer, volume, table, pair);
+            const std::string reason = refusal(pair);
             if (!reason.empty()) out.push_back({features[i].name, features[j].name, reason});
         }
     }
@@ -106,6 +96,7 @@ std::string refusalsJson(const std::vector<SceneRefusal>& refusals) {
 }
 
 void checkScene(const RenderCommand& c, const std::array<size_t, 3>& dims, const std::array<double, 3>& spacing) {
+    if (const std::optional<std::string> why = sceneRefusal(c.opt)) throw BadRequest(*why);
     const ViewSpec& view = c.opt.view;
     double width = view.width, height = view.height;
     if (!view.perspective) {

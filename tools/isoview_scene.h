@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // What isoview's page may combine. The scene features (translucent layers, cut-aways, a
 // perspective camera) and the pipeline choices (--composite, --normals, --quant) do not all go
-// together; which pairs the renderer refuses is learnt once per session by rendering a tiny
-// volume with each pair, so that the page disables exactly the combinations the renderer of this
-// build refuses, showing the renderer's own reason, and never sends a request that fails.
+// together; which pairs the renderer refuses is the renderer's own rule (render/scene_refusal.h),
+// asked once per session for each pair, so that the page disables exactly the combinations the
+// renderer refuses, showing the renderer's reason, and never sends a request that fails.
 #pragma once
 
 #include <array>
@@ -11,13 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "runtime/isoplane.h"
 #include "tools/isoview_session.h"
 
 namespace isoplane {
 namespace viewer {
 
-// A feature the page turns on, as the isorender arguments that turn it on for the probe volume.
+// A feature the page turns on, as isorender arguments that turn it on (their values only stand
+// for any the page sends: the rule judges the combination, not the values).
 // name: "layers", "cut", "perspective", or CHOICE:VALUE for a pipeline choice ("composite:add").
 struct SceneFeature {
     std::string name;
@@ -32,11 +32,10 @@ struct SceneRefusal {
     std::string feature, other, reason;
 };
 
-// Renders the probe volume (a small sphere) with each scene feature alone and with every other
-// feature, with `fixed` (the session's isorender options) and the session's table, and lists the
-// refusals. Nothing when even the probe without a feature fails (a scene table without the
-// sphere's cells): then the server's 400s are all the page learns.
-std::vector<SceneRefusal> probeRefusals(const Table& table, const std::vector<std::string>& fixed, int threads);
+// Each scene feature alone and with every other feature, with `fixed` (the session's isorender
+// options), judged by the renderer's rule (sceneRefusal); lists the refusals. A combination
+// isorender's parser refuses is listed with the parser's message.
+std::vector<SceneRefusal> sceneRefusals(const std::vector<std::string>& fixed);
 
 // [{"feature":..,"other":..,"reason":..}, ...]
 std::string refusalsJson(const std::vector<SceneRefusal>& refusals);
@@ -45,7 +44,8 @@ constexpr double kMaxImagePixels = 4096.0 * 4096.0;
 // The perspective eye and look-at point at most this many volume diagonals from the volume's centre.
 constexpr double kMaxEyeDiagonals = 100;
 
-// The checks of a request against the volume before it is queued: the image's size (at most
+// The checks of a request against the volume before it is queued: the combination of its scene
+// features (sceneRefusal: BadRequest with the renderer's reason), the image's size (at most
 // kMaxImagePixels), the crop box and clip planes (as the renderer checks them), the eye and
 // look-at point (within kMaxEyeDiagonals). BadRequest naming the parameter otherwise.
 void checkScene(const RenderCommand& c, const std::array<size_t, 3>& dims, const std::array<double, 3>& spacing);

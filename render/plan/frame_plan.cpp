@@ -121,8 +121,6 @@ RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, cons
     if (std::isnan(opt.refine)) return p;
     if (!(opt.refine >= 0) || !std::isfinite(opt.refine))
         throw Error("The refinement bound must be a finite number >= 0, not " + std::to_string(opt.refine) + ".");
-    if (view.composite != CompositeMode::Coverage) throw Error("Refinement needs coverage compositing (--composite coverage).");
-    if (view.perspective) throw Error("Refinement (--refine) is not available with a perspective camera (--eye).");
     if (!table.entryErrors() || table.entryErrorStride() < 3)
         throw Error("The table '" + opt.table_name + "' has no entry-error section, which refinement needs; " +
                     "add it with tableerror TABLE --write OUT.");
@@ -155,14 +153,7 @@ std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view,
 }
 
 KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::array<size_t, 3>& full_dims,
-                   const std::array<double, 3>& spacing, bool part) {
-    const char* what = "Cut-aways (--clip, --crop)";
-    if (!view.coverage())
-        throw Error(std::string(what) + " need coverage compositing: the 'add' operator (--paper, --composite add) " +
-                    "draws a cell's projected area, which has no polygon to cut.");
-    if (!std::isnan(opt.refine)) throw Error(std::string(what) + " are not drawn with refinement (--refine).");
-    if (opt.view.perspective) throw Error(std::string(what) + " are not drawn with a perspective camera (--eye).");
-    if (part) throw Error(std::string(what) + " are not drawn for a part of a volume (a distributed render).");
+                   const std::array<double, 3>& spacing) {
     KeptRegion region = makeKeptRegion(opt.cut, full_dims, spacing);
     if (region.cap) shadeCaps(region, opt.lighting, view.d);
     if (!region.empty()) planEntryFaces(region, view.camera);
@@ -232,7 +223,6 @@ FramePlan planFrame(const FrameInputs& in) {
     p.refinement = planRefinement(*in.table, *in.options, p.view);
     p.intensity_key = intensityGeometryKey(p.view);
     if (p.view.perspective) {
-        if (in.part) throw Error("A part of a volume cannot be drawn with a perspective camera (--eye).");
         p.blocks = planPerspectiveBlocks(mb, p.view, p.grid, in.straddling, volume.spacing, p.perspective.visits, &volume);
         p.perspective.camera = p.view.perspective_camera;
         p.perspective.spacing = volume.spacing;
@@ -247,11 +237,9 @@ FramePlan planFrame(const FrameInputs& in) {
     } else {
         p.blocks = planBlocks(mb, p.view, p.grid, in.straddling);
     }
-    if (in.options->cut.cap && in.options->cut.empty())
-        throw Error("The cap (--cap) draws cut faces: it needs a clip plane (--clip) or a crop box (--crop).");
     if (!in.options->cut.empty()) {
         try {
-            p.cut = planCut(*in.options, p.view, in.part ? in.part->full_dims : volume.dims, volume.spacing, in.part);
+            p.cut = planCut(*in.options, p.view, in.part ? in.part->full_dims : volume.dims, volume.spacing);
         } catch (const Error& e) {
             throw Error(volume.source.empty() ? std::string(e.what()) : volume.source + ": " + e.what());
         }

@@ -98,7 +98,8 @@ ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_di
                   const std::array<double, 3>& spacing, const ViewPlan* previous = nullptr);
 
 // planView for a perspective view (opt.view.perspective). Throws isoplane::Error for a bad camera
-// (makePerspectiveCamera) and for what a perspective frame does not draw: 'add' compositing.
+// (makePerspectiveCamera); what a perspective frame does not draw is refused before any plan
+// (render/scene_refusal.h).
 ViewPlan planPerspectiveView(const RenderOptions& opt, const std::array<size_t, 3>& full_dims,
                              const std::array<double, 3>& spacing);
 
@@ -111,8 +112,9 @@ struct RefinementPlan {
     size_t entry_error_stride = 0;
     CoverageView subcell_view;
 };
-// Off when opt.refine is NaN. Throws isoplane::Error for a bound that is not finite and >= 0, a
-// view without coverage compositing, or a table without an entry-error section.
+// Off when opt.refine is NaN. Throws isoplane::Error for a bound that is not finite and >= 0 or a
+// table without an entry-error section (what refinement does not combine with:
+// render/scene_refusal.h).
 RefinementPlan planRefinement(const Table& table, const RenderOptions& opt, const ViewPlan& view);
 
 // What an intensity entry's geometry reads besides the tuple, the table, the view direction, the
@@ -128,11 +130,10 @@ std::vector<BlockVisit> planBlocks(const MinMaxBlocks& mb, const ViewPlan& view,
 
 // The kept region of opt.cut (render/cutaway.h), its caps shaded and entry faces planned for the
 // view, and without a cap its exposure buffer (one mask per pixel). Throws
-// isoplane::Error for a cut makeKeptRegion refuses, and for what cut-aways are not drawn with: the
-// 'add' operator (a fragment there is its cell's projected area, with no polygon to cut),
-// refinement, a perspective camera and a part of a volume (layered surfaces: Renderer::render).
+// isoplane::Error for a cut makeKeptRegion refuses; what cut-aways are not drawn with is refused
+// before any plan (render/scene_refusal.h).
 KeptRegion planCut(const RenderOptions& opt, const ViewPlan& view, const std::array<size_t, 3>& full_dims,
-                   const std::array<double, 3>& spacing, bool part);
+                   const std::array<double, 3>& spacing);
 
 // Removes from blocks those whose cells (with their polygons' dilation) lie beyond the kept
 // region, keeping the others' order. Returns how many it removed.

@@ -19,9 +19,6 @@ ViewPlan planPerspectiveView(const RenderOptions& opt, const std::array<size_t, 
     ViewPlan v;
     v.perspective = true;
     v.perspective_camera = makePerspectiveCamera(opt.view, full_dims, spacing);
-    if (opt.composite != CompositeMode::Coverage)
-        throw Error("A perspective camera (--eye) draws with coverage compositing only, not --composite " +
-                    std::string(compositeModeName(opt.composite)) + ".");
     v.camera = imageAxes(v.perspective_camera);
     v.composite = opt.composite;
     v.normals = opt.normals;

@@ -12,6 +12,7 @@
 #include <chrono>
 #include <ctime>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -20,6 +21,7 @@
 #include "render/intensity_table.h"
 #include "render/plan/frame_plan.h"
 #include "render/renderer.h"
+#include "render/scene_refusal.h"
 #include "render/schedule.h"
 #include "render/stats/render_stats.h"
 #include "render/surface_cells.h"
@@ -317,8 +319,8 @@ struct LayeredScene {
 // One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
 bool isOneOpaqueSurface(const RenderOptions& opt) { return opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1; }
 
-// Refuses what a layered scene cannot be drawn with. Here, not in planFrame: each layer's frame is
-// planned with its own single isovalue, its surfaces cleared.
+// Refuses layers whose values cannot be drawn (their combinations: render/scene_refusal.h). Here,
+// not in planFrame: each layer's frame is planned with its own single isovalue, its surfaces cleared.
 void checkSurfaces(const RenderOptions& opt) {
     if (!std::isnan(opt.iso)) throw Error("--iso and --surface exclude each other: give the isovalues as --surface layers.");
     if (opt.surfaces.size() > size_t(kMaxSurfaceLayers))
@@ -330,9 +332,13 @@ void checkSurfaces(const RenderOptions& opt) {
         for (double c : layer.color)
             if (!(c >= 0 && c <= 1)) throw Error("--surface colour components must lie in 0..1");
     }
-    if (isOneOpaqueSurface(opt)) return;  // drawn as the single surface
-    if (!opt.cut.empty()) throw Error("Cut-aways (--clip, --crop) are not drawn with layered surfaces (--surface).");
-    if (opt.view.perspective) throw Error("Layered surfaces (--surface) are not drawn with a perspective camera (--eye).");
+}
+
+// Refuses layers' values, then what the renderer does not combine, naming the volume.
+void refuseScene(const Volume& volume, const RenderOptions& opt, bool part) {
+    if (!opt.surfaces.empty()) checkSurfaces(opt);
+    if (const std::optional<std::string> why = sceneRefusal(opt, part))
+        throw Error(volume.source.empty() ? *why : volume.source + ": " + *why);
 }
 
 RenderOptions asSingleSurface(const RenderOptions& opt) {
@@ -427,10 +433,6 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
 // image, the statistics into st and then *stats_out (when given), the render timed from t_start.
 void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<PixelEvent>>* events,
                   std::chrono::steady_clock::time_point t_start, RenderStats& st, RenderStats* stats_out) {
-    if (s.opt.composite != CompositeMode::Coverage && s.opt.composite != CompositeMode::Over)
-        throw Error("translucent or several --surface layers need --composite coverage or over, not " +
-                    std::string(compositeModeName(s.opt.composite)));
-    if (!std::isnan(s.opt.refine)) throw Error("--refine does not apply to translucent or several --surface layers");
     std::vector<SurfaceLayer> layers = s.opt.surfaces;
     std::stable_sort(layers.begin(), layers.end(), [](const SurfaceLayer& a, const SurfaceLayer& b) { return a.iso < b.iso; });
     const TableInfo& info = s.table.info();
@@ -491,7 +493,7 @@ FramePlan planKeepingView(FrameInputs in, std::shared_ptr<ViewPlan>& last_view) 
 
 void Renderer::render(const Table& table, const RenderOptions& opt, Image& image, RenderStats* stats_out,
                       std::vector<std::vector<PixelEvent>>* events) {
-    if (!opt.surfaces.empty()) checkSurfaces(opt);
+    refuseScene(volume_, opt, has_part_);
     if (isOneOpaqueSurface(opt)) return render(table, asSingleSurface(opt), image, stats_out, events);
     using Clock = std::chrono::steady_clock;
     const auto t_start = Clock::now();

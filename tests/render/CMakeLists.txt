@@ -97,3 +97,7 @@ isoplane_add_test(render_renderer_perspective_test
 isoplane_add_test(render_simd_lanes_test SOURCES simd_lanes_test.cpp LIBS isoplane_render)
 # Four cells' plane offsets at once against planeOffset, bit for bit.
 isoplane_add_test(render_simd_plane_offsets_test SOURCES simd_plane_offsets_test.cpp LIBS isoplane_render)
+# The scene rule (render/scene_refusal.h) against what the renderer draws, pair by pair.
+isoplane_add_test(render_scene_refusal_test
+  SOURCES scene_refusal_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)

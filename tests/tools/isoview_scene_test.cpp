@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// isoview's scene features: the refused pairs the server learns by rendering them are exactly the
-// pairs the renderer refuses, and the checks of a request's scene name the parameter.
+// isoview's scene features: the refused pairs the server learns from the renderer's rule are
+// exactly the pairs the renderer refuses, and the checks of a request's scene name the parameter.
 #include <catch2/catch.hpp>
 
 #include <string>
@@ -18,16 +18,19 @@ namespace {
 
 using Words = std::vector<std::string>;
 
-bool renders(const Table& table, const Words& args) {
+// The renderer's message for the image of args on a small sphere; empty when it is drawn.
+std::string renderMessage(const Table& table, const Words& args) {
     try {
         const RenderCommand c = parseRenderCommand("builtin:sphere:24", args);
         const Volume v = makeSphereVolume(24);
         Renderer(v).render(table, c.opt);
-        return true;
-    } catch (const std::exception&) {
-        return false;
+        return "";
+    } catch (const std::exception& e) {
+        return e.what();
     }
 }
+
+bool renders(const Table& table, const Words& args) { return renderMessage(table, args).empty(); }
 
 const SceneRefusal* find(const std::vector<SceneRefusal>& all, const std::string& a, const std::string& b) {
     for (const SceneRefusal& r : all)
@@ -37,9 +40,9 @@ const SceneRefusal* find(const std::vector<SceneRefusal>& all, const std::string
 
 }  // namespace
 
-TEST_CASE("probeRefusals lists exactly the scene pairs the renderer refuses, with its reasons") {
+TEST_CASE("sceneRefusals lists exactly the scene pairs the renderer refuses, with its reasons") {
     const Table& table = testTable(4);
-    const std::vector<SceneRefusal> refusals = probeRefusals(table, {}, 2);
+    const std::vector<SceneRefusal> refusals = sceneRefusals({});
     const std::vector<SceneFeature> features = sceneFeatures();
     REQUIRE(features.size() >= 5);
     CHECK(features[0].name == "layers");
@@ -55,7 +58,7 @@ TEST_CASE("probeRefusals lists exactly the scene pairs the renderer refuses, wit
             INFO(features[i].name << " with " << features[j].name);
             CHECK(renders(table, pair) == (r == nullptr));
             if (r) {
-                CHECK_FALSE(r->reason.empty());
+                CHECK(renderMessage(table, pair) == "builtin:sphere:24: " + r->reason);
                 ++refused;
             }
         }
@@ -68,10 +71,28 @@ TEST_CASE("probeRefusals lists exactly the scene pairs the renderer refuses, wit
     CHECK(json.find("\"feature\":\"layers\"") != std::string::npos);
 }
 
-TEST_CASE("probeRefusals learns the refusals of the session's fixed options") {
-    const Table& table = testTable(4);
+TEST_CASE("sceneRefusals learns the refusals of the session's fixed options") {
     // --threads and --iso of the command line do not change what combines.
-    CHECK(probeRefusals(table, {"--threads", "1", "--iso", "3"}, 2).size() == probeRefusals(table, {}, 2).size());
+    CHECK(sceneRefusals({"--threads", "1", "--iso", "3"}).size() == sceneRefusals({}).size());
+    // With --paper every scene feature is refused on its own, for the 'add' operator.
+    const std::vector<SceneRefusal> paper = sceneRefusals({"--paper"});
+    for (const char* feature : {"layers", "cut", "perspective"}) {
+        INFO(feature);
+        const SceneRefusal* r = find(paper, feature, "");
+        REQUIRE(r != nullptr);
+        CHECK(r->reason.find("add") != std::string::npos);
+    }
+}
+
+TEST_CASE("checkScene refuses a refused combination with the renderer's reason") {
+    const std::array<size_t, 3> dims{64, 64, 32};
+    const std::array<double, 3> spacing{1, 1, 2};
+    try {
+        checkScene(parseRenderCommand("x", {"--surface", "10,0.5", "--clip", "1,0,0,5"}), dims, spacing);
+        FAIL("a layered, clipped scene is not drawn");
+    } catch (const BadRequest& e) {
+        CHECK(std::string(e.what()).find("layered surfaces (--surface)") != std::string::npos);
+    }
 }
 
 TEST_CASE("checkScene refuses a scene the volume cannot hold, naming the parameter") {

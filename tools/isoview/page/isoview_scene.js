@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isoview's scene controls: translucent layers (--surface), cut-aways (--clip, --crop, --cap) and
 // the perspective camera (--eye, --look-at, --fov), as page keys (tools/isoview_session.h). What
-// the renderer refuses to combine comes from the server (/info "refusals", learnt by rendering a
-// tiny volume with each pair, tools/isoview_scene.h): such a control is disabled and the reason
+// the renderer refuses to combine comes from the server (/info "refusals", the renderer's own rule
+// asked for each pair, tools/isoview_scene.h): such a control is disabled and the reason
 // shown, so the page never asks for an image the renderer refuses.
 'use strict';
 
