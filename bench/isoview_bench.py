@@ -93,7 +93,9 @@ def measure_drag(d, volume, seconds, rounds):
               "median_render_ms": round(statistics.median(e["render_ms"] for e in fast), 1) if fast else None,
               "median_encode_ms": round(statistics.median(e["encode_ms"] for e in fast), 1) if fast else None,
               "median_request_to_screen_ms": round(statistics.median(e["shown"] - e["sent"] for e in fast), 1) if fast else None,
-              "fast_width": fast[-1]["width"] if fast else None, "rest_width": last["width"]})
+              "fast_width": fast[-1]["width"] if fast else None, "rest_width": last["width"],
+              "fast_kept": sorted({e["kept"] for e in fast}),
+              "median_cpu_ms": round(statistics.median(e.get("traverse_cpu_ms", 0) for e in fast), 1) if fast else None})
         emit({"bench": "isoview", "measure": "rest", "volume": volume, "round": k,
               "release_to_screen_ms": round(last["shown"] - release, 1), "render_ms": round(last["render_ms"], 1),
               "surface_cells_kept": last["kept"],

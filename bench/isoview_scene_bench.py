@@ -11,15 +11,22 @@ JSON line per measurement, with "scene" added to bench/isoview_bench.py's lines.
     /usr/bin/python3 bench/isoview_scene_bench.py [--isoview build/bin/isoview] [--threads 2]
         [--volume ../shared/data/engine/engine.nhdr] [--iso 80] [--seconds 3] [--rounds 3]
 
+With --stages N: no browser; N moving frames of each scene requested over HTTP as the page
+requests them while dragging (the view turned 3 degrees a frame, --scale 0.5, perspective at half
+its 512 x 512 size), the scenes alternated, and per scene the medians of each stage the server
+reports (render_s and its parts, encode_s) and of the rest of the request ("stages" lines).
+
 With --startup N: no browser; from isoview's start to its /info answering ready, N runs of each
 --isoview given (give it twice or more: old and new), alternated run by run ("startup" lines).
 """
 import argparse
 import json
+import math
 import os
 import statistics
 import sys
 import time
+import urllib.parse
 import urllib.request
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -37,6 +44,88 @@ def scenes(iso, dims):
         "crop": ["--iso", iso, "--crop", "0:%g,0:%g,0:%g" % (x / 2, y / 2, z / 2)],
         "perspective": ["--iso", iso, "--eye", "%g,%g,%g" % (2.2 * x, -0.9 * y, 2.5 * z), "--look-at", centre],
     }
+
+
+def page_query(args):
+    """isorender arguments as the page's query keys (tools/isoview_session.cpp pageKeys)."""
+    q, k = [], 0
+    while k < len(args):
+        key = args[k][2:].replace("-", "_")
+        if key == "cap":
+            q.append((key, "1"))
+            k += 1
+        else:
+            q.append((key, args[k + 1]))
+            k += 2
+    return q
+
+
+def moving_query(name, args, dims, frame, factor):
+    """The page's query of moving frame `frame` of a scene: its keys, the view turned, the size reduced."""
+    q = [kv for kv in page_query(args) if kv[0] not in ("eye", "look_at")]
+    az = (30 + 3 * frame) % 360
+    if name == "perspective":
+        centre = [(n - 1) / 2 for n in dims]
+        eye = dict(page_query(args))["eye"].split(",")
+        dist = math.dist([float(v) for v in eye], centre)
+        a, e = math.radians(az - 30 - 22.2), math.radians(28)
+        p = [centre[0] + dist * math.cos(e) * math.cos(a), centre[1] + dist * math.cos(e) * math.sin(a),
+             centre[2] + dist * math.sin(e)]
+        q += [("eye", ",".join("%.3f" % v for v in p)), ("look_at", ",".join("%g" % v for v in centre)),
+              ("size", "%dx%d" % (round(512 * factor), round(512 * factor)))]
+    else:
+        q += [("view", "%d,20" % az), ("scale", "%g" % factor)]
+        if name == "plain":
+            q.append(("paper", "1"))
+    if name != "plain" and os.environ.get("MOVING_NORMALS"):
+        q.append(("normals", os.environ["MOVING_NORMALS"]))
+    return q
+
+
+def frame_stages(url, query, seq):
+    base, token = url.split("/?token=")
+    full = [("token", token), ("client", "stages"), ("seq", str(seq)), ("moving", "1")] + query
+    t0 = time.monotonic()
+    with urllib.request.urlopen(base + "/frame?" + urllib.parse.urlencode(full), timeout=120) as r:
+        body = r.read()
+        stats = json.loads(r.headers["X-Isoview-Stats"])
+    wall = time.monotonic() - t0
+    stats["request_s"] = wall
+    stats["rest_of_request_s"] = wall - stats["render_s"] - stats["encode_s"]
+    stats["received_bytes"] = len(body)
+    return stats
+
+
+STAGES = ("request_s", "render_s", "setup_s", "quantize_s", "surface_cells_s", "traverse_s", "traverse_cpu_s", "resolve_s", "encode_s",
+          "rest_of_request_s")
+
+
+def measure_stages(isoview, volume, threads, dims, iso, frames, rounds):
+    seq = 0
+    per = {}
+    for k in range(rounds):
+        for name, args in scenes(iso, dims).items():
+            proc, url = bench.start(isoview, volume, threads)
+            try:
+                while not json.loads(urllib.request.urlopen(url.replace("/?token=", "/info?token=")).read())["ready"]:
+                    time.sleep(0.01)
+                for f in range(frames):
+                    seq += 1
+                    st = frame_stages(url, moving_query(name, args, dims, f, 0.5), seq)
+                    if f >= 2:  # the first frames collect the kept cells and the tables
+                        per.setdefault(name, []).append(st)
+            finally:
+                proc.terminate()
+                proc.wait(timeout=30)
+    for name, rows in per.items():
+        out = {"bench": "isoview", "measure": "stages", "scene": name, "isoview": isoview, "frames": len(rows)}
+        for key in STAGES:
+            out["median_" + key[:-2] + "_ms"] = round(1000 * statistics.median(r.get(key, 0) for r in rows), 2)
+        out["frames_per_s_server"] = round(1 / statistics.median(r["request_s"] for r in rows), 2)
+        out["kept"] = sorted({r.get("surface_cells_kept", "") for r in rows})
+        out["width"] = rows[-1]["width"]
+        out["png_bytes"] = int(statistics.median(r["png_bytes"] for r in rows))
+        bench.emit(out)
 
 
 def startup_seconds(isoview, volume, threads):
@@ -79,8 +168,13 @@ def main():
     ap.add_argument("--seconds", type=float, default=3)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--startup", type=int, default=0, metavar="N", help="measure the start-up, N runs each")
+    ap.add_argument("--stages", type=int, default=0, metavar="N", help="measure N moving frames' stages per scene")
     a = ap.parse_args()
     isoviews = a.isoview or [os.path.join(here, "..", "build", "bin", "isoview")]
+    if a.stages:
+        for v in isoviews:
+            measure_stages(v, a.volume, a.threads, [int(x) for x in a.dims.split(",")], a.iso, a.stages, a.rounds)
+        return 0
     if a.startup:
         measure_startup(isoviews, a.volume, a.threads, a.startup)
         return 0

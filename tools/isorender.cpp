@@ -13,6 +13,7 @@
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
 #include "formats/volume/registry.h"
+#include "formats/volume/sample_step.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
 #include "render/scene_refusal.h"
@@ -48,6 +49,7 @@ struct Command {
     RenderOptions opt;
     cli::SharedRenderOptions shared;
     cli::SequenceOptions sequence;
+    int sample_step = 1;
 };
 
 // false: --help or --version was answered. UsageError for anything wrong with the command line,
@@ -59,6 +61,10 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     cli::addRenderOptions(p, c.opt);
     cli::addSharedRenderOptions(p, c.shared);
     cli::addSequenceOptions(p, c.sequence);
+    p.integer("--sample-step", "N",
+              "draw from every N-th sample along each axis, at N times the spacing (a preview, as isoview's moving "
+              "frames of a scene; --scale and --crop count the kept samples)",
+              &c.sample_step, 1, 64);
     p.epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
     c.sequence.quiet = cli::quiet();
@@ -257,7 +263,8 @@ int run(int argc, char** argv) {
 
     Timings t;
     auto t0 = std::chrono::steady_clock::now();
-    const Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
+    Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
+    if (c.sample_step > 1) volume = everyNthSample(volume, size_t(c.sample_step));
     t.load_s = seconds(t0);
     t0 = std::chrono::steady_clock::now();
     const Table table = openTable(c);

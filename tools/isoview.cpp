@@ -127,8 +127,9 @@ VolumeFacts volumeFacts(const Volume& v, std::atomic<double>& progress) {
     return f;
 }
 
-// The volume, its tables and the two renderers: one for frames while the user moves (kept
-// surface cells of the isovalue being turned), one for the images at rest. Only the frame worker
+// The volume, its tables and three renderers: one for frames while the user moves (kept surface
+// cells of the isovalue being turned), one for the moving frames of a scene drawn by its own
+// pipeline, from the coarse volume (tools/isoview_scene.h coarseVolume), one for the images at rest. Only the frame worker
 // renders; the rest is read by the request threads once `ready` is set.
 class Viewer {
 public:
@@ -157,7 +158,9 @@ private:
         std::string last_key;   // of its last render
         std::string cells_key;  // the surface cells it keeps; empty: none
     };
-    Pipeline& pipelineFor(const RenderCommand& c, bool moving, std::string* key);
+    Pipeline& pipelineFor(const RenderCommand& c, Pipeline& p, std::string* key);
+    // opt turned into the coarse volume's when a moving frame is drawn from it.
+    bool drawCoarse(RenderOptions& opt, bool interactive);
     const Table& table(const RenderCommand& c);
     void setStatus(const std::string& s) {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -175,7 +178,9 @@ private:
     mutable std::mutex mutex_;
     std::string failure_, status_ = "loading";
     std::map<std::string, Table> tables_;
-    Pipeline moving_, resting_;
+    Pipeline moving_, resting_, coarse_moving_;
+    Volume coarse_;  // made with the first frame that is drawn from it
+    bool coarse_made_ = false;
     // The last image at rest whose surface cells are not kept yet: collected when idle, so that
     // turning it from there reads them.
     std::unique_ptr<RenderCommand> uncollected_;
@@ -217,30 +222,38 @@ const Table& Viewer::table(const RenderCommand& c) {
     return tables_.emplace(path, std::move(t)).first->second;
 }
 
-// The layers and cut-aways of a frame, for the key of the surface cells a renderer keeps.
-std::string sceneKey(const RenderOptions& opt) {
+// The layers' isovalues, for the key of the surface cells a renderer keeps. Not their opacities,
+// the cut-aways or the camera: the cells do not depend on them, and whether the renderer keeps
+// cells for such a frame is its own decision (it reports surface_cells_kept "off" when it keeps none).
+std::string layersKey(const RenderOptions& opt) {
     std::string key;
-    for (const SurfaceLayer& l : opt.surfaces) key += "|s" + json::shortestNumber(l.iso) + "," + json::shortestNumber(l.opacity);
-    for (const auto& p : opt.cut.planes)
-        for (double x : p) key += "|p" + json::shortestNumber(x);
-    if (opt.cut.has_crop)
-        for (const auto& range : opt.cut.crop) key += "|c" + json::shortestNumber(range[0]) + ":" + json::shortestNumber(range[1]);
-    return key + (opt.cut.cap ? "|cap" : "");
+    for (const SurfaceLayer& l : opt.surfaces) key += "|s" + json::shortestNumber(l.iso);
+    return key;
 }
 
-Viewer::Pipeline& Viewer::pipelineFor(const RenderCommand& c, bool moving, std::string* key) {
+Viewer::Pipeline& Viewer::pipelineFor(const RenderCommand& c, Pipeline& p, std::string* key) {
     *key = json::shortestNumber(c.opt.iso) + "|" + c.table.path() + "|" + quantModeName(c.opt.quant) +
-           compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals) + sceneKey(c.opt);
-    Pipeline& p = moving ? moving_ : resting_;
-    if (!p.renderer) p.renderer = std::make_unique<Renderer>(volume_);
+           compositeModeName(c.opt.composite) + normalSourceName(c.opt.normals) + layersKey(c.opt);
+    if (!p.renderer) p.renderer = std::make_unique<Renderer>(&p == &coarse_moving_ ? coarse_ : volume_);
     return p;
+}
+
+bool Viewer::drawCoarse(RenderOptions& opt, bool interactive) {
+    // The paper's pipeline moves the plain surface fast enough from the whole volume.
+    if (!interactive || effectiveCompositeMode(opt) == CompositeMode::Add) return false;
+    if (!coarse_made_) coarse_ = coarseVolume(volume_), coarse_made_ = true;
+    if (coarse_.dims[0] == 0) return false;
+    RenderOptions coarse = opt;
+    if (!coarseOptions(coarse, coarse_.dims)) return false;
+    opt = coarse;
+    return true;
 }
 
 void Viewer::collectWhenIdle() {
     if (!uncollected_) return;
     const std::unique_ptr<RenderCommand> c = std::move(uncollected_);
     std::string key;
-    Pipeline& p = pipelineFor(*c, false, &key);
+    Pipeline& p = pipelineFor(*c, resting_, &key);
     if (p.cells_key == key) return;
     RenderOptions opt = c->opt;
     opt.table_name = c->table.path();
@@ -254,10 +267,11 @@ void Viewer::collectWhenIdle() {
 FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     FrameResult out;
     const Table& t = table(c);
-    std::string key;
-    Pipeline& p = pipelineFor(c, interactive, &key);
     RenderOptions opt = c.opt;
     opt.table_name = c.table.path();
+    const bool coarse = drawCoarse(opt, interactive);
+    std::string key;
+    Pipeline& p = pipelineFor(c, coarse ? coarse_moving_ : interactive ? moving_ : resting_, &key);
     // Surface cells, once kept, make the next views of an isovalue cost a fraction of a scan, with
     // the same pixels (render/renderer.h); collecting them costs more than a plain render. While
     // moving they are collected by the second frame of an isovalue; at rest by collectWhenIdle.
@@ -273,7 +287,8 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     p.cells_key = kept == "built" || kept == "reused" ? key : "";
     // Collected when the user turned this isovalue just before (they will likely turn it again);
     // not after a new isovalue, whose collection would delay the next one.
-    const bool turned = moving_.last_key.rfind(json::shortestNumber(c.opt.iso) + "|", 0) == 0;
+    const std::string iso_key = json::shortestNumber(c.opt.iso) + "|";
+    const bool turned = moving_.last_key.rfind(iso_key, 0) == 0 || coarse_moving_.last_key.rfind(iso_key, 0) == 0;
     if (!interactive && turned && p.cells_key.empty() && key != too_many_cells_key_) uncollected_ = std::make_unique<RenderCommand>(c);
     const auto t0 = std::chrono::steady_clock::now();
     out.body = [&] {
@@ -282,12 +297,12 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     }();
     const double encode_s = secondsSince(t0);
     json::Object extra(json::Spacing::Compact);
-    extra.add("pipeline", interactive ? "moving" : "resting").add("composite", compositeModeName(effectiveCompositeMode(opt)))
+    extra.add("pipeline", interactive ? "moving" : "resting").add("coarse", coarse).add("composite", compositeModeName(effectiveCompositeMode(opt)))
         .add("encode_s", encode_s, "%.6f")
         .add("png_bytes", (unsigned long long)out.body.size());
     out.stats = statsJson(st, extra);
     out.content_type = "image/png";
-    out.command = shellCommand(startup_.input, c.args, "isoview.png");
+    out.command = shellCommand(startup_.input, coarse ? coarseArgs(c.args, opt) : c.args, "isoview.png");
     return out;
 }
 

@@ -3,9 +3,11 @@
 #include "tools/isoview_scene.h"
 
 #include <cmath>
+#include <memory>
 #include <optional>
 
 #include "common/json.h"
+#include "formats/volume/sample_step.h"
 #include "render/camera/camera.h"
 #include "render/cutaway.h"
 #include "render/renderer.h"
@@ -82,6 +84,44 @@ std::vector<SceneRefusal> sceneRefusals(const std::vector<std::string>& fixed) {
             if (!reason.empty()) out.push_back({features[i].name, features[j].name, reason});
         }
     }
+    return out;
+}
+
+Volume coarseVolume(const Volume& v) {
+    for (size_t a = 0; a < 3; ++a)
+        if (v.dims[a] < kMinCoarseSide) return Volume();
+    return everyNthSample(v, kCoarseStep);
+}
+
+bool coarseOptions(RenderOptions& opt, const std::array<size_t, 3>& coarse_dims) {
+    if (!opt.view.perspective && opt.view.width == 0) opt.view.scale *= double(kCoarseStep);
+    if (!opt.cut.has_crop) return true;
+    for (size_t a = 0; a < 3; ++a) {
+        const double last = double(coarse_dims[a] - 1);
+        std::array<double, 2>& range = opt.cut.crop[a];
+        range = {std::fmin(range[0] / double(kCoarseStep), last), std::fmin(range[1] / double(kCoarseStep), last)};
+        if (!(range[0] < range[1])) return false;
+    }
+    return true;
+}
+
+std::vector<std::string> coarseArgs(const std::vector<std::string>& args, const RenderOptions& coarse) {
+    std::vector<std::string> out;
+    for (size_t i = 0; i < args.size(); ++i) {
+        if ((args[i] == "--scale" || args[i] == "--crop") && i + 1 < args.size()) {
+            ++i;
+            continue;
+        }
+        out.push_back(args[i]);
+    }
+    if (!coarse.view.perspective && coarse.view.width == 0) out.insert(out.end(), {"--scale", json::shortestNumber(coarse.view.scale)});
+    if (coarse.cut.has_crop) {
+        std::string crop;
+        for (const auto& range : coarse.cut.crop)
+            crop += (crop.empty() ? "" : ",") + json::shortestNumber(range[0]) + ":" + json::shortestNumber(range[1]);
+        out.insert(out.end(), {"--crop", crop});
+    }
+    out.insert(out.end(), {"--sample-step", std::to_string(kCoarseStep)});
     return out;
 }
 

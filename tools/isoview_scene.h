@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "formats/volume/volume.h"
+#include "render/renderer.h"
 #include "tools/isoview_session.h"
 
 namespace isoplane {
@@ -39,6 +41,26 @@ std::vector<SceneRefusal> sceneRefusals(const std::vector<std::string>& fixed);
 
 // [{"feature":..,"other":..,"reason":..}, ...]
 std::string refusalsJson(const std::vector<SceneRefusal>& refusals);
+
+// Moving frames of a scene drawn by its own pipeline (layers, cut-aways, the perspective camera
+// cost two to four times the paper's pipeline per surface cell) come from the volume's every
+// second sample along each axis: a quarter of the surface cells, the same world box, the same
+// image. Volumes with fewer than kMinCoarseSide samples along an axis are drawn whole.
+constexpr size_t kMinCoarseSide = 32;
+constexpr size_t kCoarseStep = 2;
+
+// Every kCoarseStep-th sample of v (formats/volume/sample_step.h: what isorender --sample-step
+// draws from); an empty volume (dims 0) when an axis has fewer than kMinCoarseSide samples.
+Volume coarseVolume(const Volume& v);
+
+// opt for the coarse volume of dims coarse_dims: the same image (an orthographic --scale
+// doubled: it counts pixels per sample spacing) and the crop box in its sample indices. False
+// when the crop box holds no cell of the coarse volume: then the frame is drawn from the volume.
+bool coarseOptions(RenderOptions& opt, const std::array<size_t, 3>& coarse_dims);
+
+// The isorender arguments of a frame drawn from the coarse volume with `coarse` (coarseOptions of
+// the frame of args): args with coarse's --scale and --crop, and --sample-step.
+std::vector<std::string> coarseArgs(const std::vector<std::string>& args, const RenderOptions& coarse);
 
 constexpr double kMaxImagePixels = 4096.0 * 4096.0;
 // The perspective eye and look-at point at most this many volume diagonals from the volume's centre.

@@ -11,6 +11,7 @@ add_library(isoplane_volume STATIC
   hdf5_reader.cpp
   builtin.cpp
   slab.cpp
+  sample_step.cpp
   orientation.cpp
   dicom.cpp
   volume_files.cpp)

@@ -111,3 +111,40 @@ TEST_CASE("checkScene refuses a scene the volume cannot hold, naming the paramet
     CHECK_THROWS_WITH(check({"--iso", "1", "--eye", "1,0,0", "--look-at", "-1e6,32,32"}),
                       Catch::Contains("parameter look_at"));
 }
+
+TEST_CASE("coarseVolume keeps every second sample at its world position") {
+    const Volume v = makeSphereVolume(41);
+    const Volume c = coarseVolume(v);
+    REQUIRE(c.dims == std::array<size_t, 3>{21, 21, 21});
+    CHECK(c.spacing == std::array<double, 3>{2 * v.spacing[0], 2 * v.spacing[1], 2 * v.spacing[2]});
+    CHECK(c.type == v.type);
+    CHECK(c.source == v.source);
+    for (size_t z = 0; z < 21; z += 5)
+        for (size_t y = 0; y < 21; y += 3)
+            for (size_t x = 0; x < 21; ++x) CHECK(c.value(x, y, z) == v.value(2 * x, 2 * y, 2 * z));
+    CHECK(coarseVolume(makeSphereVolume(kMinCoarseSide - 1)).dims[0] == 0);  // small: drawn whole
+    CHECK(coarseVolume(makeSphereVolume(kMinCoarseSide)).dims[0] == kMinCoarseSide / 2);
+}
+
+TEST_CASE("coarseOptions draws the same image from the coarse volume") {
+    const std::array<size_t, 3> dims{128, 128, 64};
+    RenderOptions o;
+    o.view.scale = 0.5;
+    REQUIRE(coarseOptions(o, dims));
+    CHECK(o.view.scale == 1.0);  // pixels per sample spacing: twice the spacing, twice the scale
+    RenderOptions sized;
+    sized.view.width = 200, sized.view.height = 100;
+    REQUIRE(coarseOptions(sized, dims));
+    CHECK(sized.view.scale == RenderOptions().view.scale);
+    RenderOptions crop;
+    crop.cut.has_crop = true;
+    crop.cut.crop = {{{0, 127.5}, {10, 255}, {3, 63.5}}};
+    REQUIRE(coarseOptions(crop, dims));
+    CHECK(crop.cut.crop[0] == std::array<double, 2>{0, 63.75});
+    CHECK(crop.cut.crop[1] == std::array<double, 2>{5, 127});  // clamped to the last sample
+    CHECK(crop.cut.crop[2] == std::array<double, 2>{1.5, 31.75});
+    RenderOptions beyond;
+    beyond.cut.has_crop = true;
+    beyond.cut.crop = {{{0, 10}, {0, 10}, {130, 140}}};  // past the coarse volume's last sample
+    CHECK_FALSE(coarseOptions(beyond, dims));
+}

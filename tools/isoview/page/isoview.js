@@ -146,7 +146,8 @@ function show(bitmap, fast, frame) {
   window.isoview.shownSeq = frame.seq;
   if (frame.seq > errorSeq) setStatus(fast ? 'moving' : 'at rest');  // a newer state than the refused one
   const entry = { seq: frame.seq, fast, sent: frame.sent, received: frame.received, shown,
-                  render_ms: 1000 * (frame.stats.render_s || 0), encode_ms: 1000 * (frame.stats.encode_s || 0),
+                  render_ms: 1000 * (frame.stats.render_s || 0), traverse_cpu_ms: 1000 * (frame.stats.traverse_cpu_s || 0),
+                  encode_ms: 1000 * (frame.stats.encode_s || 0),
                   bytes: frame.stats.png_bytes || 0, width: bw, height: bh,
                   surface_cells: frame.stats.surface_cells || 0, kept: frame.stats.surface_cells_kept || '',
                   factor: frame.factor, composite: frame.stats.composite || '' };
