@@ -77,8 +77,6 @@ def moving_query(name, args, dims, frame, factor):
         q += [("view", "%d,20" % az), ("scale", "%g" % factor)]
         if name == "plain":
             q.append(("paper", "1"))
-    if name != "plain" and os.environ.get("MOVING_NORMALS"):
-        q.append(("normals", os.environ["MOVING_NORMALS"]))
     return q
 
 
@@ -100,29 +98,32 @@ STAGES = ("request_s", "render_s", "setup_s", "quantize_s", "surface_cells_s", "
           "rest_of_request_s")
 
 
-def measure_stages(isoview, volume, threads, dims, iso, frames, rounds):
+def measure_stages(isoviews, volume, threads, dims, iso, frames, rounds):
+    """The scenes and the isoviews alternated, round by round; medians per isoview and scene."""
     seq = 0
     per = {}
     for k in range(rounds):
         for name, args in scenes(iso, dims).items():
-            proc, url = bench.start(isoview, volume, threads)
-            try:
-                while not json.loads(urllib.request.urlopen(url.replace("/?token=", "/info?token=")).read())["ready"]:
-                    time.sleep(0.01)
-                for f in range(frames):
-                    seq += 1
-                    st = frame_stages(url, moving_query(name, args, dims, f, 0.5), seq)
-                    if f >= 2:  # the first frames collect the kept cells and the tables
-                        per.setdefault(name, []).append(st)
-            finally:
-                proc.terminate()
-                proc.wait(timeout=30)
-    for name, rows in per.items():
+            for isoview in isoviews:
+                proc, url = bench.start(isoview, volume, threads)
+                try:
+                    while not json.loads(urllib.request.urlopen(url.replace("/?token=", "/info?token=")).read())["ready"]:
+                        time.sleep(0.01)
+                    for f in range(frames):
+                        seq += 1
+                        st = frame_stages(url, moving_query(name, args, dims, f, 0.5), seq)
+                        if f >= 2:  # the first frames collect the kept cells and the tables
+                            per.setdefault((isoview, name), []).append(st)
+                finally:
+                    proc.terminate()
+                    proc.wait(timeout=30)
+    for (isoview, name), rows in per.items():
         out = {"bench": "isoview", "measure": "stages", "scene": name, "isoview": isoview, "frames": len(rows)}
         for key in STAGES:
             out["median_" + key[:-2] + "_ms"] = round(1000 * statistics.median(r.get(key, 0) for r in rows), 2)
         out["frames_per_s_server"] = round(1 / statistics.median(r["request_s"] for r in rows), 2)
         out["kept"] = sorted({r.get("surface_cells_kept", "") for r in rows})
+        out["coarse"] = sorted({bool(r.get("coarse", False)) for r in rows})
         out["width"] = rows[-1]["width"]
         out["png_bytes"] = int(statistics.median(r["png_bytes"] for r in rows))
         bench.emit(out)
@@ -160,7 +161,7 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--isoview", action="append", help="isoview to run (default build/bin/isoview); "
-                    "with --startup, repeat it to alternate several")
+                    "repeat it to alternate several (old and new), scene by scene")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--volume", default=os.path.join(here, "..", "..", "shared", "data", "engine", "engine.nhdr"))
     ap.add_argument("--dims", default="256,256,128", help="the volume's dims, to place the cuts and the eye")
@@ -172,8 +173,7 @@ def main():
     a = ap.parse_args()
     isoviews = a.isoview or [os.path.join(here, "..", "build", "bin", "isoview")]
     if a.stages:
-        for v in isoviews:
-            measure_stages(v, a.volume, a.threads, [int(x) for x in a.dims.split(",")], a.iso, a.stages, a.rounds)
+        measure_stages(isoviews, a.volume, a.threads, [int(x) for x in a.dims.split(",")], a.iso, a.stages, a.rounds)
         return 0
     if a.startup:
         measure_startup(isoviews, a.volume, a.threads, a.startup)
@@ -181,12 +181,12 @@ def main():
     dims = [int(v) for v in a.dims.split(",")]
     emit = bench.emit
     for k in range(a.rounds):
-        for name, args in scenes(a.iso, dims).items():
-            proc, url = bench.start(isoviews[0], a.volume, a.threads, args)
+        for (name, args), isoview in ((s, v) for s in scenes(a.iso, dims).items() for v in isoviews):
+            proc, url = bench.start(isoview, a.volume, a.threads, args)
             d = bench.browser()
             try:
                 d.get(url)
-                bench.emit = lambda obj, name=name, k=k: emit(dict(obj, scene=name, round=k))
+                bench.emit = lambda obj, name=name, k=k, v=isoview: emit(dict(obj, scene=name, round=k, isoview=v))
                 bench.measure_drag(d, a.volume, a.seconds, 1)
             finally:
                 bench.emit = emit

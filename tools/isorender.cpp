@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
 // 1994 (docs/design/renderer.md). See `isorender --help`.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -264,7 +265,12 @@ int run(int argc, char** argv) {
     Timings t;
     auto t0 = std::chrono::steady_clock::now();
     Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
-    if (c.sample_step > 1) volume = everyNthSample(volume, size_t(c.sample_step));
+    if (c.sample_step > 1) {
+        volume = everyNthSample(volume, size_t(c.sample_step));
+        if (std::min({volume.dims[0], volume.dims[1], volume.dims[2]}) < 2)
+            throw Error(c.input + ": --sample-step " + std::to_string(c.sample_step) +
+                        " keeps fewer than 2 samples along an axis, so no cell is left to draw");
+    }
     t.load_s = seconds(t0);
     t0 = std::chrono::steady_clock::now();
     const Table table = openTable(c);

@@ -76,8 +76,9 @@ def layers(d, rest, workdir):
     drag(d)
     rest = settle(d, rest, "layers after a drag", workdir)
     fast = fast_frames_since(d, before)
-    check(fast and all(e["factor"] < 1 and e["composite"] == "over" for e in fast),
-          "moving frames of layers with 'over' at a reduced scale: %s" % [(e["factor"], e["composite"]) for e in fast][:6])
+    check(fast and all(e["factor"] < 1 and e["composite"] == "over" and e["coarse"] for e in fast),
+          "moving frames of layers with 'over' at a reduced scale, from every second sample: %s" %
+          [(e["factor"], e["composite"], e["coarse"]) for e in fast][:6])
     slider = d.find_element(By.CLASS_NAME, "layer-slider")
     slider.send_keys(Keys.ARROW_RIGHT * 4)
     rest = settle(d, rest, "the layer's slider moved", workdir)

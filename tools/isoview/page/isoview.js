@@ -150,7 +150,7 @@ function show(bitmap, fast, frame) {
                   encode_ms: 1000 * (frame.stats.encode_s || 0),
                   bytes: frame.stats.png_bytes || 0, width: bw, height: bh,
                   surface_cells: frame.stats.surface_cells || 0, kept: frame.stats.surface_cells_kept || '',
-                  factor: frame.factor, composite: frame.stats.composite || '' };
+                  factor: frame.factor, composite: frame.stats.composite || '', coarse: !!frame.stats.coarse };
   window.isoview.log.push(entry);
   if (window.isoview.log.length > 5000) window.isoview.log.splice(0, 1000);
   if (fast) adaptMovingFactor(shown);
