@@ -129,8 +129,8 @@ VolumeFacts volumeFacts(const Volume& v, std::atomic<double>& progress) {
 
 // The volume, its tables and three renderers: one for frames while the user moves (kept surface
 // cells of the isovalue being turned), one for the moving frames of a scene drawn by its own
-// pipeline, from the coarse volume (tools/isoview_scene.h coarseVolume), one for the images at rest. Only the frame worker
-// renders; the rest is read by the request threads once `ready` is set.
+// pipeline, from the coarse volume (tools/isoview_scene.h coarseVolume), one for the images at
+// rest. Only the frame worker renders; the rest is read by the request threads once `ready` is set.
 class Viewer {
 public:
     explicit Viewer(Startup startup) : startup_(std::move(startup)) {}
@@ -297,7 +297,8 @@ FrameResult Viewer::render(const RenderCommand& c, bool interactive) {
     }();
     const double encode_s = secondsSince(t0);
     json::Object extra(json::Spacing::Compact);
-    extra.add("pipeline", interactive ? "moving" : "resting").add("coarse", coarse).add("composite", compositeModeName(effectiveCompositeMode(opt)))
+    extra.add("pipeline", interactive ? "moving" : "resting").add("coarse", coarse)
+        .add("composite", compositeModeName(effectiveCompositeMode(opt)))
         .add("encode_s", encode_s, "%.6f")
         .add("png_bytes", (unsigned long long)out.body.size());
     out.stats = statsJson(st, extra);

@@ -114,7 +114,8 @@ std::vector<std::string> coarseArgs(const std::vector<std::string>& args, const 
         }
         out.push_back(args[i]);
     }
-    if (!coarse.view.perspective && coarse.view.width == 0) out.insert(out.end(), {"--scale", json::shortestNumber(coarse.view.scale)});
+    if (!coarse.view.perspective && coarse.view.width == 0)
+        out.insert(out.end(), {"--scale", json::shortestNumber(coarse.view.scale)});
     if (coarse.cut.has_crop) {
         std::string crop;
         for (const auto& range : coarse.cut.crop)

@@ -11,7 +11,10 @@ Volume everyNthSample(const Volume& v, size_t step) {
     if (step <= 1 || v.voxelCount() == 0) return v;
     Volume out = v;
     out.mapped = false;
-    for (size_t a = 0; a < 3; ++a) out.dims[a] = (v.dims[a] - 1) / step + 1, out.spacing[a] = double(step) * v.spacing[a];
+    for (size_t a = 0; a < 3; ++a) {
+        out.dims[a] = (v.dims[a] - 1) / step + 1;
+        out.spacing[a] = double(step) * v.spacing[a];
+    }
     visitScalar(v.type, [&](auto tag) {
         using T = typename decltype(tag)::type;
         auto samples = std::make_shared<std::vector<T>>(out.voxelCount());

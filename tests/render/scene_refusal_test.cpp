@@ -31,7 +31,8 @@ struct Feature {
 std::vector<Feature> features() {
     const double centre = 0.5 * double(kSide - 1);
     std::vector<Feature> out = {
-        {"layers", [](RenderOptions& o) { o.iso = NAN, o.surfaces = {{100, 0.5, {1, 0.5, 0.5}}, {127.5, 1, {0.9, 0.9, 0.9}}}; }},
+        {"layers",
+         [](RenderOptions& o) { o.iso = NAN, o.surfaces = {{100, 0.5, {1, 0.5, 0.5}}, {127.5, 1, {0.9, 0.9, 0.9}}}; }},
         {"translucent", [](RenderOptions& o) { o.iso = NAN, o.surfaces = {{127.5, 0.4, {0.9, 0.9, 0.9}}}; }},
         {"one opaque layer", [](RenderOptions& o) { o.iso = NAN, o.surfaces = {{127.5, 1, {0.9, 0.9, 0.9}}}; }},
         {"clip", [=](RenderOptions& o) { o.cut.planes.push_back({1, 0, 0, centre}); }},
@@ -52,7 +53,8 @@ std::vector<Feature> features() {
         out.push_back({std::string("normals ") + normalSourceName(NormalSource(i)),
                        [i](RenderOptions& o) { o.normals = NormalSource(i); }});
     for (int i = 0; i <= int(QuantMode::Cell); ++i)
-        out.push_back({std::string("quant ") + quantModeName(QuantMode(i)), [i](RenderOptions& o) { o.quant = QuantMode(i); }});
+        out.push_back({std::string("quant ") + quantModeName(QuantMode(i)),
+                       [i](RenderOptions& o) { o.quant = QuantMode(i); }});
     return out;
 }
 
@@ -111,7 +113,8 @@ TEST_CASE("sceneRefusal refuses exactly the features and pairs the renderer refu
     int refused_alone = 0, refused_pairs = 0, pairs = 0;
     for (size_t i = 0; i < all.size(); ++i) {
         refused_alone += checkCombination(volume, {&all[i]});
-        for (size_t j = i + 1; j < all.size(); ++j, ++pairs) refused_pairs += checkCombination(volume, {&all[i], &all[j]});
+        for (size_t j = i + 1; j < all.size(); ++j, ++pairs)
+            refused_pairs += checkCombination(volume, {&all[i], &all[j]});
     }
     // The cap alone; layers with a cut, a perspective camera, 'add' and refinement; perspective with
     // a part, 'add', 'over' and refinement; cut-aways with 'add', refinement, perspective and a part...

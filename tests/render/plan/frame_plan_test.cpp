@@ -12,6 +12,7 @@
 #include "formats/volume/builtin.h"
 #include "render/minmax_blocks.h"
 #include "render/plan/frame_plan.h"
+#include "render/scene_refusal.h"
 #include "render/schedule.h"
 #include "tests/render/test_tables.h"
 
@@ -206,9 +207,10 @@ TEST_CASE("refinement is planned only with a finite bound, coverage and entry er
     CHECK_THROWS_AS(planRefinement(table, f.opt, view), Error);
     f.opt.refine = 0.1;  // the test table has no entry-error section
     CHECK_THROWS_WITH(planRefinement(table, f.opt, view), Catch::Contains("entry-error"));
+    // Refinement without coverage is refused before any plan, by the renderer's scene rule.
     f.opt.composite = CompositeMode::Add;
-    CHECK_THROWS_WITH(planRefinement(table, f.opt, planView(f.opt, f.volume.dims, f.volume.spacing)),
-                      Catch::Contains("coverage"));
+    REQUIRE(sceneRefusal(f.opt));
+    CHECK_THAT(*sceneRefusal(f.opt), Catch::Contains("coverage"));
 }
 
 TEST_CASE("a part of a volume plans the whole volume's camera, grid position and block rectangles") {

@@ -15,6 +15,7 @@
 #include "render/coverage.h"
 #include "render/minmax_blocks.h"
 #include "render/plan/frame_plan.h"
+#include "render/scene_refusal.h"
 #include "render/schedule.h"
 #include "tests/render/camera/ray_box_entry.h"
 
@@ -97,8 +98,9 @@ TEST_CASE("a perspective view refuses what it does not draw") {
     opt.view.perspective = true;
     opt.view.eye = {100, 0, 0};
     opt.view.look_at = {0, 0, 0};
-    opt.composite = CompositeMode::Add;
-    CHECK_THROWS_WITH(planPerspectiveView(opt, {16, 16, 16}, {1, 1, 1}), Catch::Contains("coverage"));
+    opt.composite = CompositeMode::Add;  // refused before any plan, by the renderer's scene rule
+    REQUIRE(sceneRefusal(opt));
+    CHECK_THAT(*sceneRefusal(opt), Catch::Contains("coverage"));
     opt.composite = CompositeMode::Coverage;
     opt.view.look_at = opt.view.eye;
     CHECK_THROWS_WITH(planPerspectiveView(opt, {16, 16, 16}, {1, 1, 1}), Catch::Contains("must differ"));
