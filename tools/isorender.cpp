@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // isorender: renders the isosurface of a volume with the non-polygonal method of Durkin & Hughes
 // 1994 (docs/design/renderer.md). See `isorender --help`.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,8 +14,10 @@
 #include "formats/image/image_io.h"
 #include "formats/volume/builtin.h"
 #include "formats/volume/registry.h"
+#include "formats/volume/sample_step.h"
 #include "formats/volume/volume.h"
 #include "render/renderer.h"
+#include "render/scene_refusal.h"
 #include "render/table_answers.h"
 #include "runtime/isoplane.h"
 #include "runtime/mapped_files.h"
@@ -46,6 +50,7 @@ struct Command {
     RenderOptions opt;
     cli::SharedRenderOptions shared;
     cli::SequenceOptions sequence;
+    int sample_step = 1;
 };
 
 // false: --help or --version was answered. UsageError for anything wrong with the command line,
@@ -57,6 +62,10 @@ bool parseCommand(int argc, char** argv, Command& c, std::vector<cli::Frame>* fr
     cli::addRenderOptions(p, c.opt);
     cli::addSharedRenderOptions(p, c.shared);
     cli::addSequenceOptions(p, c.sequence);
+    p.integer("--sample-step", "N",
+              "draw from every N-th sample along each axis, at N times the spacing (a preview, as isoview's moving "
+              "frames of a scene; --scale and --crop count the kept samples)",
+              &c.sample_step, 1, 64);
     p.epilog(kEpilog);
     if (!p.parse(argc, argv)) return false;
     c.sequence.quiet = cli::quiet();
@@ -250,10 +259,18 @@ int run(int argc, char** argv) {
     c.opt.surfaces = shared.layers(c.opt.lighting);
     c.opt.cut = shared.cut;
     c.opt.threads = shared.threads;
+    // Before the volume is loaded: a refused combination fails at once, in the renderer's words.
+    if (const std::optional<std::string> why = sceneRefusal(c.opt)) throw Error(c.input + ": " + *why);
 
     Timings t;
     auto t0 = std::chrono::steady_clock::now();
-    const Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
+    Volume volume = loadVolumeOrBuiltin(c.input, shared.load);
+    if (c.sample_step > 1) {
+        volume = everyNthSample(volume, size_t(c.sample_step));
+        if (std::min({volume.dims[0], volume.dims[1], volume.dims[2]}) < 2)
+            throw Error(c.input + ": --sample-step " + std::to_string(c.sample_step) +
+                        " keeps fewer than 2 samples along an axis, so no cell is left to draw");
+    }
     t.load_s = seconds(t0);
     t0 = std::chrono::steady_clock::now();
     const Table table = openTable(c);
