@@ -13,6 +13,7 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/normal_shading.cpp
   ${CMAKE_CURRENT_LIST_DIR}/intensity_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan/frame_plan.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/plan/frame_steps.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan/render_frame.cpp
   ${CMAKE_CURRENT_LIST_DIR}/plan/perspective_blocks.cpp
   ${CMAKE_CURRENT_LIST_DIR}/schedule.cpp

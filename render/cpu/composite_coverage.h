@@ -53,6 +53,22 @@ private:
     int n_ = 0;
 };
 
+// A perspective frame's view direction at cell w's centre (its real normals are shaded along
+// it: the box's direction is off by up to the box's angular size), into dir.
+inline const std::array<double, 3>* perspectiveCellDirection(const Traversal& t, const CellWork& w,
+                                                             std::array<double, 3>& dir) {
+    const PerspectiveFrame& f = *t.perspective;
+    const uint32_t c[3] = {w.x, w.y, w.z};
+    double len2 = 0;
+    for (int a = 0; a < 3; ++a) {
+        dir[size_t(a)] = (double(c[a] + t.global_origin[size_t(a)]) + 0.5) * f.spacing[size_t(a)] - f.camera.eye[size_t(a)];
+        len2 += dir[size_t(a)] * dir[size_t(a)];
+    }
+    const double inv = 1 / std::sqrt(len2);
+    for (double& x : dir) x *= inv;
+    return &dir;
+}
+
 template <class T>
 class CoverageComposite {
 public:
@@ -129,7 +145,7 @@ private:
         if (t_.cut) return drawCutFragment(w, view, shape, rho, e);
         auto colorOf = [&] {
             std::array<double, 3> dir;
-            const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+            const std::array<double, 3>* along = along_ ? perspectiveCellDirection(t_, w, dir) : nullptr;
             return normals_.fragmentColor(w, e, &shape, rho, along, entries_.backSide());
         };
         // A perspective frame's boxes magnify differently; its view is the box's.
@@ -178,21 +194,6 @@ private:
         }
         // A back side takes its fragment's one colour: the per-pixel normals face the front.
         c_.cells_changing += unite<true>(w, view, shape, rho, colorOf, &cut, magnified_ && !back);
-    }
-
-    // A perspective frame's view direction at cell w's centre (its real normals are shaded along
-    // it: the box's direction is off by up to the box's angular size), into dir.
-    const std::array<double, 3>* cellDirection(const CellWork& w, std::array<double, 3>& dir) const {
-        const PerspectiveFrame& f = *t_.perspective;
-        const uint32_t c[3] = {w.x, w.y, w.z};
-        double len2 = 0;
-        for (int a = 0; a < 3; ++a) {
-            dir[size_t(a)] = (double(c[a] + t_.global_origin[size_t(a)]) + 0.5) * f.spacing[size_t(a)] - f.camera.eye[size_t(a)];
-            len2 += dir[size_t(a)] * dir[size_t(a)];
-        }
-        const double inv = 1 / std::sqrt(len2);
-        for (double& x : dir) x *= inv;
-        return &dir;
     }
 
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
@@ -280,7 +281,7 @@ private:
     template <class ColorOf>
     void writeShadedPixels(const CellWork& w, const FragmentPoints& points, const PixelList& list, ColorOf&& colorOf) {
         std::array<double, 3> dir;
-        const std::array<double, 3>* along = along_ ? cellDirection(w, dir) : nullptr;
+        const std::array<double, 3>* along = along_ ? perspectiveCellDirection(t_, w, dir) : nullptr;
         const bool back = entries_.backSide();
         uint16_t* const coverage = t_.coverage;
         float* const pixels = pixels_;

@@ -37,8 +37,9 @@ public:
                                                   const std::array<double, 3>* along = nullptr,
                                                   bool back = false) const {
         if (source_ == NormalSource::Table) return e;  // inline: the paper's pipeline stops here
-        // Inline too: a kept normal's colour is one look-up, less than a call's own cost.
-        if (kept_) return keptColor(w, e);
+        // Inline too: a kept normal's colour is one look-up, less than a call's own cost (a
+        // perspective box shades it along the box's own direction: shadedColor).
+        if (kept_ && !along) return keptColor(w, e);
         return shadedColor(w, e, shape, rho, along, back);
     }
 
