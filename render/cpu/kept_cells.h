@@ -23,6 +23,26 @@ inline const SurfaceCells::Block* keptBlock(const SurfaceCells& cells, const Blo
     return k >= 0 ? &cells.blocks[size_t(k)] : nullptr;
 }
 
+// The arrays of the kept cells a gather reads, in locals of the gather: the work list's stores
+// may alias anything read through a reference, which would be reloaded for every cell.
+struct KeptArrays {
+    explicit KeptArrays(const SurfaceCells& cells)
+        : xs(cells.x.data()), tuples(cells.tuple.data()), distinct(cells.distinct.data()),
+          offsets(cells.has_offset ? cells.offset.data() : nullptr),
+          normals(cells.has_normal ? cells.normal.data() : nullptr) {}
+    // Kept cell c's fields into w: its tuple's values (tuple = tuples[c]), plane offset and normal.
+    [[gnu::always_inline]] void copyTo(uint32_t c, uint32_t tuple, CellWork& w) const {
+        std::memcpy(w.q, distinct[tuple].data(), 8);
+        if (offsets) w.offset = offsets[c];
+        if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
+    }
+    const uint8_t* const xs;
+    const uint32_t* const tuples;
+    const std::array<uint8_t, 8>* const distinct;
+    const float* const offsets;
+    const float* const normals;
+};
+
 template <class T, class Op>
 class KeptCellSource {
 public:
@@ -54,12 +74,8 @@ public:
         // list may alias anything read through a reference (scan, t_, cells), which would
         // otherwise be reloaded for every cell.
         const BlockScan<T> s = scan;
-        const SurfaceCells& cells = cells_;
-        const uint8_t* const xs = cells.x.data();
-        const uint32_t* const tuples = cells.tuple.data();
-        const std::array<uint8_t, 8>* const distinct = cells.distinct.data();
-        const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
-        const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
+        const KeptArrays kept(cells_);
+        const uint8_t* const xs = kept.xs;
         IntensityTable::Slot* const* const slots = t_.cached_slots;
         ScanCounts block;  // in a local, for the same reason
         const bool keep_position = keep_position_;
@@ -77,17 +93,14 @@ public:
                 CellWork& w = s.work[count];
                 if (!placeCell<Op>(s, P_, m_uv, xs[c], w, block)) continue;
                 ++count;
-                // Central normals of magnified cells are evaluated per pixel from the samples.
-                if (s.keep_position)
+                // Central normals of magnified cells are evaluated per pixel from the samples, and
+                // the layers' cells are merged by position.
+                if (s.keep_position || keep_position)
                     w.x = uint32_t(s.x0 + xs[c]), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
-                const uint32_t tuple = tuples[c];
+                const uint32_t tuple = kept.tuples[c];
                 w.slot = slots[tuple];
                 __builtin_prefetch(w.slot);
-                std::memcpy(w.q, distinct[tuple].data(), 8);
-                if (offsets) w.offset = offsets[c];
-                if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
-                if (keep_position)
-                    w.x = uint32_t(s.x0 + xs[c]), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
+                kept.copyTo(c, tuple, w);
             }
         });
         counts.surface_cells += block.surface_cells;
@@ -102,12 +115,8 @@ private:
     // No intensity slot: a box computes its own entries.
     [[gnu::noinline]] int gatherBox(const BlockScan<T>& s, ScanCounts& counts) {
         const SurfaceCells::Block& cached = *current_;
-        const SurfaceCells& cells = cells_;
-        const uint8_t* const xs = cells.x.data();
-        const uint32_t* const tuples = cells.tuple.data();
-        const std::array<uint8_t, 8>* const distinct = cells.distinct.data();
-        const float* const offsets = cells.has_offset ? cells.offset.data() : nullptr;
-        const float* const normals = cells.has_normal ? cells.normal.data() : nullptr;
+        const KeptArrays kept(cells_);
+        const uint8_t* const xs = kept.xs;
         // The box's cell offset within its block (blocks start every kBlockCells cells from cell_origin).
         const int ox = int((s.x0 - t_.cell_origin[0]) % kBlockCells), oy = int((s.y0 - t_.cell_origin[1]) % kBlockCells),
                   oz = int((s.z0 - t_.cell_origin[2]) % kBlockCells);
@@ -119,9 +128,7 @@ private:
             ++count;
             w.x = uint32_t(s.x0 + size_t(int(xs[c]) - ox)), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
             w.slot = nullptr;
-            std::memcpy(w.q, distinct[tuples[c]].data(), 8);
-            if (offsets) w.offset = offsets[c];
-            if (normals) std::memcpy(w.shade, normals + 3 * size_t(c), sizeof w.shade);
+            kept.copyTo(c, kept.tuples[c], w);
         };
         forRowsInOrder(s, [&](int ly, int lz) {
             const int row = (oy + ly) + kBlockCells * (oz + lz);
