@@ -2,6 +2,11 @@
 // The shared steps of one render: render/plan/frame_steps.h.
 #include "render/plan/frame_steps.h"
 
+#include <ctime>
+#include <utility>
+
+#include "common/parallel.h"
+
 namespace isoplane::frame_steps {
 
 double processCpuSeconds() {

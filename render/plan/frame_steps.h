@@ -5,22 +5,17 @@
 // surface cells used, and the frame's figures. Internal to render/plan/.
 #pragma once
 
-#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
-#include <ctime>
+#include <cstdint>
 #include <memory>
-#include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
-#include "common/parallel.h"
 #include "render/intensity_table.h"
-#include "render/ops/over_resolve.h"
 #include "render/plan/frame_plan.h"
 #include "render/renderer.h"
-#include "render/scene_refusal.h"
 #include "render/schedule.h"
 #include "render/stats/render_stats.h"
 #include "render/surface_cells.h"
