@@ -74,6 +74,13 @@ inline const std::string& processTempDir() {
     return dir.path();
 }
 
+// The tables folder of the whole test program, in processTempDir: the first tool run that needs
+// a table builds it there, and every later run of the program reads it.
+inline const std::string& processTablesDir() {
+    static const std::string dir = processTempDir() + "/tables";
+    return dir;
+}
+
 struct CommandResult {
     int status;          // the exit code, or -1 when the command did not exit normally
     std::string output;  // standard output, and standard error when the command redirects it

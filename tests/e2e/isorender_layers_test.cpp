@@ -14,12 +14,7 @@ using Run = isoplane_test::CommandResult;
 const auto run = isoplane_test::runChecked;
 
 const std::string kIsorender = ISORENDER_EXE;
-
-// The r = 4 table built on demand in the test program's own tables folder.
-const std::string& tables() {
-    static const std::string dir = isoplane_test::processTempDir() + "/tables";
-    return dir;
-}
+const auto tables = isoplane_test::processTablesDir;
 
 }  // namespace
 

@@ -20,12 +20,7 @@ using Run = isoplane_test::CommandResult;
 const auto run = isoplane_test::runChecked;
 
 const std::string kIsorender = ISORENDER_EXE;
-
-// The tables folder of the whole test program: the first render builds the r = 4 table in it.
-const std::string& tables() {
-    static const std::string dir = isoplane_test::processTempDir() + "/tables";
-    return dir;
-}
+const auto tables = isoplane_test::processTablesDir;
 
 std::string render(const std::string& args, const std::string& raw_out) {
     const Run r = run(kIsorender + " builtin:sphere:48 --r 4 --threads 2 --tables " + tables() + " --raw-out " +

@@ -28,14 +28,10 @@ using Run = isoplane_test::CommandResult;
 const auto run = isoplane_test::runChecked;
 
 const std::string kIsorender = ISORENDER_EXE;
+const auto tables = isoplane_test::processTablesDir;
 const std::string kIsorenderMpi = ISORENDER_MPI_EXE;
 // Each job is bounded: a hang fails the test (status 124) instead of stalling the suite.
 const std::string kMpirun = "timeout 60 " MPIEXEC_EXE " --oversubscribe";
-
-const std::string& tables() {
-    static const std::string dir = isoplane_test::processTempDir() + "/tables";
-    return dir;
-}
 
 std::string common() { return " --r 4 --threads 1 --tables " + tables(); }
 
