@@ -119,6 +119,10 @@ struct RenderOptions {
 // when the volume is not scaled.
 RenderOptions inStoredUnits(const Volume& volume, const RenderOptions& opt);
 
+// Whether render() draws opt's surfaces as layers with 'over': several, or one translucent. One
+// opaque --surface is the single surface at its isovalue, in its colour, the same image bit for bit.
+bool drawsLayers(const RenderOptions& opt);
+
 // The operator render() composites opt with: 'over' for layered surfaces (several, or one
 // translucent; one opaque --surface is drawn as the single surface at its isovalue), else
 // opt.composite. What --stats reports as the frame's composite mode.

@@ -7,11 +7,6 @@
 namespace isoplane {
 namespace {
 
-// Several layers, or one translucent one; one opaque layer is drawn as the single surface.
-bool layered(const RenderOptions& opt) {
-    return !opt.surfaces.empty() && !(opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1);
-}
-
 // A layered scene composites with 'over'; the pipeline choices it takes.
 std::optional<std::string> layersRefusal(const RenderOptions& opt) {
     if (!opt.cut.empty()) return "Cut-aways (--clip, --crop) are not drawn with layered surfaces (--surface).";
@@ -38,7 +33,7 @@ std::optional<std::string> cutRefusal(const RenderOptions& opt, bool part) {
 }  // namespace
 
 std::optional<std::string> sceneRefusal(const RenderOptions& opt, bool part) {
-    if (layered(opt)) {
+    if (drawsLayers(opt)) {
         if (std::optional<std::string> why = layersRefusal(opt)) return why;
     } else {
         const bool perspective = opt.view.perspective;

@@ -70,9 +70,6 @@ struct LayeredScene {
     std::vector<std::shared_ptr<LayerCaches>>& caches;
 };
 
-// One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
-bool isOneOpaqueSurface(const RenderOptions& opt) { return opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1; }
-
 // Refuses layers whose values cannot be drawn (their combinations: render/scene_refusal.h). Here,
 // not in planFrame: each layer's frame is planned with its own single isovalue, its surfaces cleared.
 void checkSurfaces(const RenderOptions& opt) {
@@ -94,6 +91,9 @@ void refuseScene(const Volume& volume, const RenderOptions& opt, bool part) {
     if (const std::optional<std::string> why = sceneRefusal(opt, part))
         throw Error(volume.source.empty() ? *why : volume.source + ": " + *why);
 }
+
+// One opaque layer is the single surface at its isovalue, in its colour: the same image bit for bit.
+bool isOneOpaqueSurface(const RenderOptions& opt) { return !opt.surfaces.empty() && !drawsLayers(opt); }
 
 RenderOptions asSingleSurface(const RenderOptions& opt) {
     RenderOptions one = opt;
@@ -347,8 +347,12 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     if (stats_out) *stats_out = st;
 }
 
+bool drawsLayers(const RenderOptions& opt) {
+    return !opt.surfaces.empty() && !(opt.surfaces.size() == 1 && opt.surfaces[0].opacity == 1);
+}
+
 CompositeMode effectiveCompositeMode(const RenderOptions& opt) {
-    return opt.surfaces.empty() || isOneOpaqueSurface(opt) ? opt.composite : CompositeMode::Over;
+    return drawsLayers(opt) ? CompositeMode::Over : opt.composite;
 }
 
 }  // namespace isoplane
