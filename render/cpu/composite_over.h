@@ -23,10 +23,20 @@
 #include "render/cpu/entries.h"
 #include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
+#include "render/cpu/second_sheets.h"
 #include "render/fragment_masks.h"
 #include "render/ops/over.h"
 
 namespace isoplane {
+
+// bits (bit L: layer L) as the bits of the layers' first mask slots, sheets slots a layer.
+namespace over_detail {
+inline uint32_t slotBits(uint32_t bits, int sheets) {
+    uint32_t slots = 0;
+    for (int L = 0; L < kMaxSurfaceLayers; ++L) slots |= (bits >> L & 1u) << (L * sheets);
+    return slots;
+}
+}  // namespace over_detail
 
 template <class T>
 class OverComposite {
@@ -35,7 +45,7 @@ public:
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), sheets_(ctx.t.layer_depths ? 2 : 1),
           layer_(ctx.t.layer_index * sheets_), layers_(ctx.t.layer_count * sheets_),
-          opaque_layers_(slotBits(ctx.t.opaque_layers, sheets_)), colors_(ctx.t.layer_colors),
+          opaque_layers_(over_detail::slotBits(ctx.t.opaque_layers, sheets_)), colors_(ctx.t.layer_colors),
           depths_(ctx.t.layer_depths), plane_(size_t(ctx.t.width) * size_t(ctx.t.height)),
           magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
           entries_(ctx), normals_(ctx.t, data) {
@@ -43,15 +53,16 @@ public:
             clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L / sheets_] : 0.0f;
         opacity_ = t_.layer_opacity ? t_.layer_opacity[t_.layer_index] : 1.0f;
         second_ = depths_ != nullptr && opacity_ < 1.0f;
+        rays_tested_ = second_ && normals_.shadesPoints();
         double step = 0;
         for (int k = 0; k < 3; ++k) {
             depth_step_[size_t(k)] = float(t_.d[size_t(k)] / t_.inv_spacing[size_t(k)]);
             step += std::fabs(double(depth_step_[size_t(k)]));
         }
-        sheet_gap_ = float(kSheetGapCells * step);
+        sheet_gap_ = float((rays_tested_ ? kTestedSheetGapCells : kSheetGapCells) * step);
         double pixel = 0;
         for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
-        pixel_depth_ = float(kGrazingPixels * std::sqrt(pixel));
+        pixel_depth_ = rays_tested_ ? 0.0f : float(kGrazingPixels * std::sqrt(pixel));
         if (layers_ <= kThroughLayers) fillThrough();
     }
 
@@ -113,7 +124,10 @@ public:
                                  uint32_t add2 = 0;
                                  float& farthest = depths[p];
                                  if (!had) farthest = reach;
-                                 else if (depth > farthest) add2 = m & had & ~uint32_t(masks[1]);
+                                 else if (depth > farthest) {
+                                     add2 = m & had & ~uint32_t(masks[1]);
+                                     if (rays_tested_ && !add2) farthest = reach;  // wholly a first sheet here
+                                 }
                                  else farthest = std::max(farthest, reach);
                                  pixel[n] = uint32_t(p), added[n] = m & ~had, again[n] = add2, own[n] = m;
                                  n += (added[n] | add2) != 0;
@@ -128,6 +142,7 @@ public:
                                  n += add != 0;
                              });
         }
+        if (rays_tested_ && n > 0) n = keepRealSecondSheets(w, shape, d.rho, pixel, added, again, own, n);
         if (n == 0) return;
         uint32_t pixel_color[kFootprintPixels];
         uint8_t shaded[kFootprintPixels];
@@ -168,23 +183,41 @@ private:
         return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded);
     }
 
+    // Keeps, of the sub-samples again[i] that pixels pixel[0..n) of cell w's fragment took for a
+    // second sheet, those whose rays enter the layer in this cell (second_sheets.h), and drops
+    // the pixels left with nothing to add. Returns how many stay.
+    [[gnu::noinline]] int keepRealSecondSheets(const CellWork& w, const FragmentShape& shape, float rho, uint32_t* pixel,
+                                               uint32_t* added, uint32_t* again, uint32_t* own, int n) const {
+        bool loaded = false;
+        float v[8], iso = 0;
+        FragmentPoints points;
+        int kept = 0;
+        for (int i = 0; i < n; ++i) {
+            if (again[i]) {
+                if (!loaded) normals_.cellValues(w, v, &iso);
+                if (!loaded) points = FragmentPoints(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
+                loaded = true;
+                const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
+                again[i] = subSamplesEnteringCell(v, iso, points, col - w.fu, row - w.fv, again[i]);
+            }
+            if (added[i] | again[i]) pixel[kept] = pixel[i], added[kept] = added[i], again[kept] = again[i], own[kept++] = own[i];
+        }
+        return kept;
+    }
+
     // The depth along the view of cell w's lowest corner.
     float cellDepth(const CellWork& w) const {
         return float(w.x) * depth_step_[0] + float(w.y) * depth_step_[1] + float(w.z) * depth_step_[2];
-    }
-    // bits (bit L: layer L) as the bits of the layers' first mask slots.
-    static uint32_t slotBits(uint32_t bits, int sheets) {
-        uint32_t slots = 0;
-        for (int L = 0; L < kMaxSurfaceLayers; ++L) slots |= (bits >> L & 1u) << (L * sheets);
-        return slots;
     }
     // How much deeper than a fragment of the layer's first sheet at a pixel a fragment must lie to
     // be a second sheet: kSheetGapCells times the depth a cell spans (neighbouring cells of one
     // sheet, whose dilated polygons overlap, lie within one of each other), plus the depth the
     // first fragment's plane spans over kGrazingPixels pixels (at a grazing angle, one sheet's
-    // cells covering different sub-samples of a pixel lie far apart along the view).
+    // cells covering different sub-samples of a pixel lie far apart along the view). Where rays
+    // are tested (keepRealSecondSheets: grazing overlaps rejected), kTestedSheetGapCells alone.
     static constexpr double kSheetGapCells = 2.0;
     static constexpr double kGrazingPixels = 2.0;
+    static constexpr double kTestedSheetGapCells = 1.25;
     float sheetSlack(const FragmentShape& shape) const {
         float nd = 0, nn = 0;
         for (int k = 0; k < 3; ++k) {
@@ -283,6 +316,7 @@ private:
     float* const depths_;     // Traversal::layer_depths
     const size_t plane_;      // pixels of the image: the colour planes' size
     bool second_ = false;     // this layer draws second sheets
+    bool rays_tested_ = false;  // and tests their sub-samples' rays (central normals read the samples)
     std::array<float, 3> depth_step_{};  // a cell's depth along the view per cell index step
     float sheet_gap_ = 0;
     float pixel_depth_ = 0;  // kGrazingPixels pixels, world units

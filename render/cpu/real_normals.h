@@ -109,6 +109,18 @@ public:
         if (s->interior) s->setNeighbourhood(around);
     }
 
+    // Cell w's values and isovalue as shadingSamples reads them, into v and *iso, without the
+    // neighbourhood. shadesPoints() must hold, as there.
+    void cellValues(const CellWork& w, float v[8], float* iso) const {
+        if (kept_) {
+            const size_t X = dims_[0], XY = dims_[0] * dims_[1];
+            kept_values_(kept_samples_, w.x + X * w.y + XY * size_t(w.z), X, XY, t_.iso, v, iso);
+        } else {
+            std::copy(w.value, w.value + 8, v);
+            *iso = w.iso;
+        }
+    }
+
     // The packed colours of the central-difference normals of cell w (its samples s, from
     // shadingSamples) where the rays (direction e) meet its surface (surfacePoint), into color[i]
     // for ray i, shaded[i] = 1; shaded[i] = 0 where the gradient vanishes or is not finite (then the

@@ -4,6 +4,7 @@
 isoplane_add_test(render_cpu_test
   SOURCES volume_scan_test.cpp kept_cells_test.cpp occlusion_test.cpp refinement_test.cpp
           surface_collection_test.cpp band_loop_test.cpp composite_over_test.cpp layered_band_loop_test.cpp
+          second_sheets_test.cpp
           ../test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
 isoplane_add_test(render_cpu_magnified_shading_test

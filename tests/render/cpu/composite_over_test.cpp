@@ -246,3 +246,38 @@ TEST_CASE("layers: a ray entering a translucent layer twice composites both shee
     other.threads = 3, other.occlusion = false;
     CHECK(sameImage(im, r.render(testTable(), other)));
 }
+
+TEST_CASE("layers: a second sheet close behind the first counts, its rays tested", "[cpu][over]") {
+    // Two sheets one sample thick, one empty sample apart along z: each ray enters the layer at
+    // z = 2.5, leaves it at 3.5 and enters again at 4.5, two cells behind the first entry: closer
+    // than two cells' depth plus a grazing slack, and counted because the rays through the
+    // second cells' sub-samples rise through the isovalue inside them.
+    const std::array<size_t, 3> dims{12, 12, 10};
+    std::vector<uint8_t> samples(dims[0] * dims[1] * dims[2], 0);
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const size_t z = i / (dims[0] * dims[1]);
+        if (z == 3 || z == 5) samples[i] = 200;
+    }
+    Volume vol;
+    vol.dims = dims, vol.spacing = {1, 1, 1}, vol.type = ScalarType::UInt8, vol.data = samples.data();
+    vol.source = "two thin sheets";
+    Renderer r(vol);
+    RenderOptions o;
+    o.view.use_direction = true, o.view.direction = {0.05, 0.03, 1};
+    o.view.scale = 4;
+    o.threads = 2;
+    const double a = 0.4;
+    o.surfaces = {layer(100, a, {0.2, 0.4, 0.9})};
+    const Image im = r.render(testTable(), o);
+    size_t both = 0, once = 0;
+    for (size_t p = 3; p < im.rgba.size(); p += 4) {
+        both += std::fabs(im.rgba[p] - (1 - (1 - a) * (1 - a))) < 1e-5;
+        once += std::fabs(im.rgba[p] - a) < 1e-5;
+    }
+    INFO("pixels at alpha 1 - (1 - a)^2: " << both << ", at a: " << once);
+    CHECK(both > 500);
+    CHECK(both > 4 * once);
+    RenderOptions other = o;
+    other.threads = 1, other.occlusion = false;
+    CHECK(sameImage(im, r.render(testTable(), other)));
+}

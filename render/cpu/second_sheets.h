@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Telling a translucent layer's second sheet from the overlap of one sheet's dilated polygons
+// (render/cpu/composite_over.h): a sub-sample that a fragment lying well behind the layer's first
+// sheet covers again counts as a second crossing only where the ray through it rises through the
+// isovalue inside the fragment's own cell. A ray that enters the layer twice has left it in
+// between, and its second entry lies in a cell of the second sheet; at a grazing angle the
+// dilated polygons of one sheet's cells far apart along the view cover sub-samples whose rays
+// meet no rising crossing in those cells, or none at all. Internal to the renderer.
+#pragma once
+
+#include <cstdint>
+
+#include "render/cpu/magnified_shading.h"
+
+namespace isoplane {
+
+// The sub-samples of bits (bit 4 j + i at ((2 i + 1) / 8, (2 j + 1) / 8) of footprint pixel
+// (cc, rr) of a fragment whose plane points are points) whose rays rise through the isovalue
+// inside the cell of values v and isovalue iso (vertex 4 x + 2 y + z, both relative to the same
+// sample; surfacePoint finds a crossing). Four rays at once (surfacePoints4: each lane
+// surfacePoint's operations).
+inline uint32_t subSamplesEnteringCell(const float v[8], float iso, const FragmentPoints& points, int cc, int rr,
+                                       uint32_t bits) {
+    uint32_t entering = 0;
+    while (bits) {
+        alignas(16) float x[4], y[4], z[4];
+        int bit[4], lanes = 0;
+        for (; lanes < 4 && bits; ++lanes, bits &= bits - 1) {
+            const int b = __builtin_ctz(bits);
+            float p[3];
+            points.at(cc, rr, float(2 * (b & 3) + 1) * 0.125f, float(2 * (b >> 2) + 1) * 0.125f, p);
+            bit[lanes] = b, x[lanes] = p[0], y[lanes] = p[1], z[lanes] = p[2];
+        }
+        for (int l = lanes; l < 4; ++l) x[l] = x[lanes - 1], y[l] = y[lanes - 1], z[l] = z[lanes - 1];
+        simd::f32x4 px, py, pz;
+        const int found = surfacePoints4(v, iso, simd::f32x4::load(x), simd::f32x4::load(y), simd::f32x4::load(z),
+                                         points.e, &px, &py, &pz);
+        for (int l = 0; l < lanes; ++l) entering |= uint32_t(found >> l & 1) << bit[l];
+    }
+    return entering;
+}
+
+}  // namespace isoplane
