@@ -188,20 +188,22 @@ private:
     // the pixels left with nothing to add. Returns how many stay.
     [[gnu::noinline]] int keepRealSecondSheets(const CellWork& w, const FragmentShape& shape, float rho, uint32_t* pixel,
                                                uint32_t* added, uint32_t* again, uint32_t* own, int n) const {
-        bool loaded = false;
-        float v[8], iso = 0;
-        FragmentPoints points;
-        int kept = 0;
-        for (int i = 0; i < n; ++i) {
+        int cc[kFootprintPixels], rr[kFootprintPixels], at[kFootprintPixels], m = 0;
+        uint32_t bits[kFootprintPixels];
+        for (int i = 0; i < n; ++i)
             if (again[i]) {
-                if (!loaded) normals_.cellValues(w, v, &iso);
-                if (!loaded) points = FragmentPoints(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
-                loaded = true;
-                const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
-                again[i] = subSamplesEnteringCell(v, iso, points, col - w.fu, row - w.fv, again[i]);
+                rr[m] = int(pixel[i] / uint32_t(W_)) - w.fv, cc[m] = int(pixel[i] % uint32_t(W_)) - w.fu;
+                at[m] = i, bits[m++] = again[i];
             }
+        if (m == 0) return n;
+        float v[8], iso = 0;
+        normals_.cellValues(w, v, &iso);
+        const FragmentPoints points(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
+        keepSubSamplesEnteringCell(v, iso, points, cc, rr, bits, m);
+        for (int j = 0; j < m; ++j) again[at[j]] = bits[j];
+        int kept = 0;
+        for (int i = 0; i < n; ++i)
             if (added[i] | again[i]) pixel[kept] = pixel[i], added[kept] = added[i], again[kept] = again[i], own[kept++] = own[i];
-        }
         return kept;
     }
 

@@ -14,30 +14,35 @@
 
 namespace isoplane {
 
-// The sub-samples of bits (bit 4 j + i at ((2 i + 1) / 8, (2 j + 1) / 8) of footprint pixel
-// (cc, rr) of a fragment whose plane points are points) whose rays rise through the isovalue
-// inside the cell of values v and isovalue iso (vertex 4 x + 2 y + z, both relative to the same
-// sample; surfacePoint finds a crossing). Four rays at once (surfacePoints4: each lane
-// surfacePoint's operations).
-inline uint32_t subSamplesEnteringCell(const float v[8], float iso, const FragmentPoints& points, int cc, int rr,
-                                       uint32_t bits) {
-    uint32_t entering = 0;
-    while (bits) {
-        alignas(16) float x[4], y[4], z[4];
-        int bit[4], lanes = 0;
-        for (; lanes < 4 && bits; ++lanes, bits &= bits - 1) {
-            const int b = __builtin_ctz(bits);
-            float p[3];
-            points.at(cc, rr, float(2 * (b & 3) + 1) * 0.125f, float(2 * (b >> 2) + 1) * 0.125f, p);
-            bit[lanes] = b, x[lanes] = p[0], y[lanes] = p[1], z[lanes] = p[2];
-        }
+// Of the sub-samples bits[i] of footprint pixels (cc[i], rr[i]), i < n (bit 4 j + i at
+// ((2 i + 1) / 8, (2 j + 1) / 8) of its pixel, of a fragment whose plane points are points), keeps in
+// place those whose rays rise through the isovalue inside the cell of values v and isovalue iso
+// (vertex 4 x + 2 y + z, both relative to the same sample; surfacePoint finds a crossing). The rays
+// of all the pixels go four at a time (surfacePoints4: each lane surfacePoint's operations alone).
+inline void keepSubSamplesEnteringCell(const float v[8], float iso, const FragmentPoints& points, const int* cc,
+                                       const int* rr, uint32_t* bits, int n) {
+    alignas(16) float x[4], y[4], z[4];
+    int owner[4], bit[4], lanes = 0;
+    const auto flush = [&](uint32_t* out) {
         for (int l = lanes; l < 4; ++l) x[l] = x[lanes - 1], y[l] = y[lanes - 1], z[l] = z[lanes - 1];
         simd::f32x4 px, py, pz;
         const int found = surfacePoints4(v, iso, simd::f32x4::load(x), simd::f32x4::load(y), simd::f32x4::load(z),
                                          points.e, &px, &py, &pz);
-        for (int l = 0; l < lanes; ++l) entering |= uint32_t(found >> l & 1) << bit[l];
+        for (int l = 0; l < lanes; ++l) out[owner[l]] |= uint32_t(found >> l & 1) << bit[l];
+        lanes = 0;
+    };
+    uint32_t found_bits[256] = {};  // the most pixels of a footprint (planView's limit)
+    for (int i = 0; i < n; ++i) {
+        for (uint32_t left = bits[i]; left; left &= left - 1) {
+            const int b = __builtin_ctz(left);
+            float p[3];
+            points.at(cc[i], rr[i], float(2 * (b & 3) + 1) * 0.125f, float(2 * (b >> 2) + 1) * 0.125f, p);
+            owner[lanes] = i, bit[lanes] = b, x[lanes] = p[0], y[lanes] = p[1], z[lanes] = p[2];
+            if (++lanes == 4) flush(found_bits);
+        }
     }
-    return entering;
+    if (lanes) flush(found_bits);
+    for (int i = 0; i < n; ++i) bits[i] = found_bits[i];
 }
 
 }  // namespace isoplane

@@ -30,7 +30,8 @@ Cell cellAlongZ(bool rising) {
     return s;
 }
 uint32_t entering(const Cell& c, const FragmentPoints& rays, int cc, int rr, uint32_t bits) {
-    return subSamplesEnteringCell(c.v, c.iso, rays, cc, rr, bits);
+    keepSubSamplesEnteringCell(c.v, c.iso, rays, &cc, &rr, &bits, 1);
+    return bits;
 }
 
 }  // namespace
@@ -49,4 +50,11 @@ TEST_CASE("second sheets: only sub-samples whose rays enter the layer in the cel
     Cell below = rising;
     below.iso = 2.0f;
     CHECK(entering(below, rays, 0, 0, 0xffffu) == 0u);
+    // Several pixels at once share the lanes: each keeps its own sub-samples.
+    const int cc[3] = {0, 1, 0}, rr[3] = {0, 0, 1};
+    uint32_t bits[3] = {0x0137u, 0xffffu, 0x8001u};
+    keepSubSamplesEnteringCell(rising.v, rising.iso, rays, cc, rr, bits, 3);
+    CHECK(bits[0] == 0x0133u);
+    CHECK(bits[1] == 0u);
+    CHECK(bits[2] == 0u);  // y of row 1 lies beside the cell
 }
