@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <type_traits>
 
 #include "common/simd.h"
@@ -102,19 +103,97 @@ void loadNeighbourhoodSamples(const S* base, ptrdiff_t X, ptrdiff_t XY, Neighbou
     }
 }
 
+// Per axis a the two differences the central-difference weighting takes at each (j, k) of the other
+// two coordinates: lo = s(1,j,k) - s(-1,j,k) and hi = s(2,j,k) - s(0,j,k), in Neighbourhood's lane order.
+struct CentralDifferences {
+    simd::f32x4 lo[3], hi[3];
+};
+
+// The differences of n, each the float subtraction of its two loaded samples.
+[[gnu::always_inline]] inline CentralDifferences differencesOf(const Neighbourhood& n) {
+    CentralDifferences d;
+    for (int a = 0; a < 3; ++a) d.lo[a] = n.near1[a] - n.before[a], d.hi[a] = n.after[a] - n.near0[a];
+    return d;
+}
+
+#if ISOPLANE_SIMD_SSE41
+// The differences of the uint8 cell at base (interior), subtracted as integers before one conversion
+// each. The float subtraction of two samples less the first corner gives the same float: both
+// operands and the difference are integers below 2^9 in magnitude, so every step is exact, and an
+// equal pair gives +0 either way. The 12 rows of 4 samples (x - 1 .. x + 2) go into three
+// vectors of four rows; a byte shuffle per axis picks each lane's samples, widened to 16 bits, so
+// one 16-bit subtraction gives the axis's 4 lo and 4 hi differences.
+[[gnu::always_inline]] inline CentralDifferences loadDifferencesU8(const uint8_t* base, ptrdiff_t X, ptrdiff_t XY) {
+    const uint8_t* start = base - 1;
+    auto row = [&](ptrdiff_t dy, ptrdiff_t dz) {
+        int32_t bytes;
+        std::memcpy(&bytes, start + X * dy + XY * dz, 4);
+        return bytes;
+    };
+    // Rows (dy, dz): the cell's own (0,0), (0,1), (1,0), (1,1); those before and after it in y
+    // and in z, in the lane order of the axis's other two coordinates.
+    const __m128i own = _mm_setr_epi32(row(0, 0), row(0, 1), row(1, 0), row(1, 1));
+    const __m128i ys = _mm_setr_epi32(row(-1, 0), row(-1, 1), row(2, 0), row(2, 1));
+    const __m128i zs = _mm_setr_epi32(row(0, -1), row(1, -1), row(0, 2), row(1, 2));
+    // Byte 4 r + c holds column x - 1 + c of row r; -1 makes a zero byte (the high byte of each
+    // 16-bit lane).
+    const __m128i near1_after = _mm_setr_epi8(2, -1, 6, -1, 10, -1, 14, -1, 3, -1, 7, -1, 11, -1, 15, -1);
+    const __m128i before_near0 = _mm_setr_epi8(0, -1, 4, -1, 8, -1, 12, -1, 1, -1, 5, -1, 9, -1, 13, -1);
+    // y and z: the own rows give near1 and near0, the outer rows before and after; near1 - before
+    // in the low lanes and near0 - after, negated, in the high ones.
+    const __m128i y_near = _mm_setr_epi8(9, -1, 13, -1, 10, -1, 14, -1, 1, -1, 5, -1, 2, -1, 6, -1);
+    const __m128i z_near = _mm_setr_epi8(5, -1, 13, -1, 6, -1, 14, -1, 1, -1, 9, -1, 2, -1, 10, -1);
+    const __m128i outer = _mm_setr_epi8(1, -1, 5, -1, 2, -1, 6, -1, 9, -1, 13, -1, 10, -1, 14, -1);
+    const __m128i flip_high = _mm_setr_epi16(1, 1, 1, 1, -1, -1, -1, -1);
+    const __m128i diff[3] = {
+        _mm_sub_epi16(_mm_shuffle_epi8(own, near1_after), _mm_shuffle_epi8(own, before_near0)),
+        _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, y_near), _mm_shuffle_epi8(ys, outer)), flip_high),
+        _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, z_near), _mm_shuffle_epi8(zs, outer)), flip_high),
+    };
+    CentralDifferences d;
+    for (int a = 0; a < 3; ++a) {
+        d.lo[a] = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(diff[a]));
+        d.hi[a] = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(_mm_unpackhi_epi64(diff[a], diff[a])));
+    }
+    return d;
+}
+#endif
+
 // Per axis a the corners' central differences weighted by their trilinear weights:
 //   g_a = 1/2 Σ_{j,k} w_j w_k [(1 - p_a)(s(1,j,k) - s(-1,j,k)) + p_a (s(2,j,k) - s(0,j,k))]
-// over the other two coordinates (j, k), the four (j, k) terms in one vector. Both loads feed it
+// over the other two coordinates (j, k), the four (j, k) terms in one vector. Every load feeds it
 // the same floats, so every sample type and both backends give the same bits for the same values.
-[[gnu::always_inline]] inline void combineNeighbourhood(const Neighbourhood& n, const float p[3], float g[3]) {
+[[gnu::always_inline]] inline void combineDifferences(const CentralDifferences& dif, const float p[3], float g[3]) {
+#if ISOPLANE_SIMD_SSE41
+    // The same products and sums from fewer shuffles: the weights' lanes picked from one vector
+    // of 1 - p_k and one of p_k, and each axis's ((t0 + t1) + (t2 + t3)) as two horizontal adds,
+    // which add the same pairs in the same order as the transposed sum below.
+    const __m128 at = _mm_setr_ps(p[0], p[1], p[2], 0.0f);
+    const __m128 rest = _mm_sub_ps(_mm_set1_ps(1.0f), at);
+    const __m128 w0 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(0, 0, 0, 0));
+    const __m128 w1 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(1, 1, 1, 1));
+    const __m128 w2 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(2, 2, 2, 2));
+    const __m128 u1 = _mm_shuffle_ps(w1, w1, _MM_SHUFFLE(2, 0, 2, 0)), u2 = _mm_shuffle_ps(w2, w2, _MM_SHUFFLE(2, 0, 2, 0));
+    const __m128 weight[3] = {_mm_mul_ps(w1, u2), _mm_mul_ps(w0, u2), _mm_mul_ps(w0, u1)};
+    const __m128 rest_of[3] = {_mm_shuffle_ps(rest, rest, 0x00), _mm_shuffle_ps(rest, rest, 0x55),
+                               _mm_shuffle_ps(rest, rest, 0xaa)};
+    const __m128 at_of[3] = {_mm_shuffle_ps(at, at, 0x00), _mm_shuffle_ps(at, at, 0x55), _mm_shuffle_ps(at, at, 0xaa)};
+    __m128 t[3];
+    for (int a = 0; a < 3; ++a)
+        t[a] = _mm_mul_ps(weight[a], _mm_add_ps(_mm_mul_ps(rest_of[a], dif.lo[a].v), _mm_mul_ps(at_of[a], dif.hi[a].v)));
+    const __m128 sum = _mm_mul_ps(_mm_set1_ps(0.5f),
+                                  _mm_hadd_ps(_mm_hadd_ps(t[0], t[1]), _mm_hadd_ps(t[2], _mm_setzero_ps())));
+    float out[4];
+    _mm_storeu_ps(out, sum);
+    g[0] = out[0], g[1] = out[1], g[2] = out[2];
+#else
     using simd::f32x4;
     const f32x4 w0(1 - p[0], 1 - p[0], p[0], p[0]), w1(1 - p[1], 1 - p[1], p[1], p[1]);
     const f32x4 u1(1 - p[1], p[1], 1 - p[1], p[1]), u2(1 - p[2], p[2], 1 - p[2], p[2]);
     const f32x4 weight[3] = {w1 * u2, w0 * u2, w0 * u1};
     f32x4 t[4];
     for (int a = 0; a < 3; ++a) {
-        const f32x4 d =
-            f32x4::splat(1 - p[a]) * (n.near1[a] - n.before[a]) + f32x4::splat(p[a]) * (n.after[a] - n.near0[a]);
+        const f32x4 d = f32x4::splat(1 - p[a]) * dif.lo[a] + f32x4::splat(p[a]) * dif.hi[a];
         t[a] = weight[a] * d;
     }
     t[3] = f32x4::zero();
@@ -123,6 +202,12 @@ void loadNeighbourhoodSamples(const S* base, ptrdiff_t X, ptrdiff_t XY, Neighbou
     float out[4];
     sum.store(out);
     g[0] = out[0], g[1] = out[1], g[2] = out[2];
+#endif
+}
+
+// combineDifferences of the neighbourhood n.
+[[gnu::always_inline]] inline void combineNeighbourhood(const Neighbourhood& n, const float p[3], float g[3]) {
+    combineDifferences(differencesOf(n), p, g);
 }
 
 // One-sided differences on the volume's border, in double.
@@ -163,6 +248,12 @@ template <class S>
     }
     const ptrdiff_t X = ptrdiff_t(dims[0]), XY = ptrdiff_t(dims[0] * dims[1]);
     const S* base = data + x + size_t(X) * y + size_t(XY) * z;
+#if ISOPLANE_SIMD_SSE41
+    if constexpr (std::is_same_v<S, uint8_t>) {
+        central_detail::combineDifferences(central_detail::loadDifferencesU8(base, X, XY), p, g);
+        return;
+    }
+#endif
     central_detail::Neighbourhood n;
     if constexpr (central_detail::kSmallInteger<S>) central_detail::loadNeighbourhoodRows(base, X, XY, n);
     else central_detail::loadNeighbourhoodSamples(base, X, XY, n);

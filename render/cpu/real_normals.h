@@ -66,11 +66,16 @@ public:
     // centre. Where the gradient vanishes (a saddle's centre) or is not finite (infinite samples),
     // the table's normal; false when that is 0 too (then the entry's colour is used).
     bool realNormal(const CellWork& w, const float* plane_normal, float rho, float out[3]) const {
-        float centre[3] = {0.5f, 0.5f, 0.5f}, g[3];
+        alignas(16) float centre[4] = {0.5f, 0.5f, 0.5f, 0.5f};
+        float g[3];
         if (plane_normal) {
+            using simd::f32x4;
             const float* n = plane_normal;
             const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
-            for (int k = 0; k < 3; ++k) centre[k] = std::clamp(0.5f + off * n[k], 0.0f, 1.0f);
+            // std::clamp(0.5f + off n_k, 0, 1) in each lane: max(0, x) is 0 where x < 0 and x
+            // otherwise (a NaN and -0 included), min(1, that) is 1 where it exceeds 1.
+            const f32x4 x = f32x4::splat(0.5f) + f32x4::splat(off) * f32x4(n[0], n[1], n[2], 0.0f);
+            simd::min(f32x4::splat(1.0f), simd::max(f32x4::zero(), x)).store(centre);
         }
         if (source_ == NormalSource::Central) centralGradient(w, centre, g);
         else trilinearGradient(w.value, centre, g);
@@ -169,7 +174,8 @@ private:
     }
 
     // Central differences of the real samples (the volume's, also beside a quantized copy).
-    void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
+    // Inlined: as a call per shaded fragment it passed its arguments and saved registers.
+    [[gnu::always_inline]] void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
         if (values_) separate_.central(values_, dims_, w.x, w.y, w.z, p, g);
         else centralDifferenceAt(data_, dims_, w.x, w.y, w.z, p, g);
     }

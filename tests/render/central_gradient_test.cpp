@@ -140,3 +140,40 @@ TEST_CASE("interior central differences: the same bits from every sample type, l
                 }
     CHECK(checked == 6 * 4 * 3 * 3);  // x in 1..6, y in 1..4, z in 1..3
 }
+
+TEST_CASE("interior central differences of uint8 at the extremes: the bits of the lane-by-lane order") {
+    // The uint8 differences are subtracted as integers: samples 0 and 255 side by side give the
+    // largest differences of either sign, and points on the cell's faces give weights 0 and 1.
+    const std::array<size_t, 3> dims{6, 6, 6};
+    const size_t n = dims[0] * dims[1] * dims[2];
+    std::mt19937 rng(5);
+    std::vector<int> v(n);
+    std::vector<uint8_t> u8(n);
+    std::vector<double> f64(n);
+    for (size_t i = 0; i < n; ++i) {
+        v[i] = (rng() % 3 == 0) ? 255 : (rng() % 2 == 0 ? 0 : int(rng() % 256));
+        u8[i] = uint8_t(v[i]), f64[i] = double(v[i]);
+    }
+    const float faces[] = {0.0f, 1.0f, 0.5f, 0.25f, 0.999f};
+    int checked = 0, nonzero = 0;
+    for (size_t z = 1; z + 2 < dims[2]; ++z)
+        for (size_t y = 1; y + 2 < dims[1]; ++y)
+            for (size_t x = 1; x + 2 < dims[0]; ++x)
+                for (float a : faces)
+                    for (float b : faces) {
+                        const float p[3] = {a, b, faces[size_t(checked) % 5]};
+                        const std::array<float, 3> want = centralByLanes(v, dims, x, y, z, p);
+                        float g8[3], gd[3];
+                        centralDifferenceAt(u8.data(), dims, x, y, z, p, g8);
+                        centralDifferenceAt(f64.data(), dims, x, y, z, p, gd);
+                        for (int k = 0; k < 3; ++k) {
+                            INFO("cell " << x << "," << y << "," << z << " axis " << k);
+                            CHECK(bitsOf(g8[k]) == bitsOf(want[size_t(k)]));
+                            CHECK(bitsOf(gd[k]) == bitsOf(want[size_t(k)]));
+                            nonzero += std::fabs(g8[k]) > 100;
+                        }
+                        ++checked;
+                    }
+    CHECK(checked == 27 * 25);
+    CHECK(nonzero > 100);  // the extremes were met
+}
