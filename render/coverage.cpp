@@ -336,12 +336,29 @@ float planeOffset(const FragmentShape& s, const float v[8], float iso) {
     return std::clamp(rho, s.rho - float(kPlaneShift), s.rho + float(kPlaneShift));
 }
 
+namespace {
+
+// Whether each of the four masks from p on is empty or full (neither is closed): every bit of a
+// 16-bit lane equals the bit below it, the lowest bit of each lane left out.
+bool fourEmptyOrFull(const uint16_t* p) {
+    uint64_t word;
+    std::memcpy(&word, p, 8);
+    return ((word ^ (word << 1)) & 0xfffefffefffefffeull) == 0;
+}
+
+}  // namespace
+
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {
     uint64_t closed = 0;
     auto half = [&](size_t p) { return simd::popcount(masks[p]) >= kCloseMinSamples; };
     for (int y = std::max(row0, 1); y < std::min(row1, height - 1); ++y)
         for (int x = 1; x < width - 1; ++x) {
             const size_t p = size_t(y) * size_t(width) + size_t(x);
+            // Most pixels are background or inside: skip them four at a time.
+            if (x + 4 <= width - 1 && fourEmptyOrFull(masks + p)) {
+                x += 3;
+                continue;
+            }
             const uint32_t m = masks[p];
             if (m == kCoverageFull || simd::popcount(m) < kCloseMinSamples) continue;
             bool inside = true;

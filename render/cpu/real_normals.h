@@ -65,7 +65,8 @@ public:
     // point of the plane plane_normal.x = rho nearest the cell's centre with a plane, else the
     // centre. Where the gradient vanishes (a saddle's centre) or is not finite (infinite samples),
     // the table's normal; false when that is 0 too (then the entry's colour is used).
-    bool realNormal(const CellWork& w, const float* plane_normal, float rho, float out[3]) const {
+    // Inlined into shadedColor: as a call of its own it saved registers and stored its normal.
+    [[gnu::always_inline]] bool realNormal(const CellWork& w, const float* plane_normal, float rho, float out[3]) const {
         alignas(16) float centre[4] = {0.5f, 0.5f, 0.5f, 0.5f};
         float g[3];
         if (plane_normal) {

@@ -137,3 +137,31 @@ TEST_CASE("crack closing: a crack inside the surface closes, a silhouette and th
     }
     CHECK(got[4 * (4 * 9 + 2) + 3] == 0.75f);  // its neighbour (1, 5) is empty: a silhouette
 }
+
+TEST_CASE("crack closing: runs of empty and full pixels around lone partial ones", "[coverage]") {
+    // The resolve passes over empty and full pixels four at a time; a partial pixel at any
+    // position after or inside such a run, and runs that end at the row's last inner pixel, must
+    // still be decided by the rule.
+    std::mt19937 rng(3);
+    for (int width : {5, 6, 7, 8, 9, 37}) {
+        Frame f;
+        f.width = width, f.height = 12;
+        f.masks.assign(size_t(width) * 12, 0xffff);
+        f.rgba.assign(4 * f.masks.size(), 1.0f);
+        for (int x = 0; x < width; ++x) f.masks[size_t(x)] = 0;  // an empty first row
+        for (int y = 1; y < 12; ++y) {
+            const int x = 1 + (y * 5) % (width - 2);  // one partial inner pixel per row, at every offset
+            const size_t p = size_t(y) * size_t(width) + size_t(x);
+            f.masks[p] = uint16_t(y % 2 ? 0x0fff : 0x00ff);
+            for (int c = 0; c < 4; ++c) f.rgba[4 * p + size_t(c)] = 0.5f + 0.01f * float(rng() % 10);
+        }
+        uint64_t want_closed = 0;
+        const std::vector<float> want = expectedClosing(f, &want_closed);
+        std::vector<float> got = f.rgba;
+        const uint64_t closed = closeCoverageCracks(f.masks.data(), f.width, f.height, 0, f.height, got.data());
+        INFO("width " << width);
+        CHECK(closed == want_closed);
+        requireSamePixels(got, want, f.width);
+        CHECK(want_closed >= 4);
+    }
+}
