@@ -220,12 +220,30 @@ void setSlabs(const CoverageView& view, const double n[3], const float nf[3], Fr
     for (int k = 0; k < 3; ++k) ne += n[k] * view.e[k], na += n[k] * view.a[k], nb += n[k] * view.b[k];
     const double eps = view.dilation, Q = view.fixed_scale;
     auto fixed = [](double x) { return int16_t(simd::roundToInt32(std::clamp(x, -32767.0, 32767.0))); };
+#if ISOPLANE_SIMD_SSE41
+    // (g, h) per axis as one vector, clamped and rounded as `fixed` does each: max(-32767, x) and
+    // min(32767, that) are std::clamp's choices (a NaN stays x and rounds to INT32_MIN, as
+    // _mm_cvtsd_si32 gives), and x / 8 is x * 0.125 exactly.
+    const __m128d ne2 = _mm_set1_pd(ne), nab = _mm_setr_pd(na, nb), Q2 = _mm_set1_pd(Q);
+    const __m128d lo = _mm_set1_pd(-32767.0), hi = _mm_set1_pd(32767.0);
+    auto fixed2 = [&](__m128d x) { return _mm_cvtpd_epi32(_mm_min_pd(hi, _mm_max_pd(lo, x))); };
+    for (int k = 0; k < 3; ++k) {
+        out->normal[k] = nf[k];
+        const __m128d gh = _mm_mul_pd(_mm_sub_pd(_mm_mul_pd(ne2, _mm_setr_pd(view.a[k], view.b[k])),
+                                                 _mm_mul_pd(nab, _mm_set1_pd(view.e[k]))),
+                                      Q2);
+        const __m128i whole = fixed2(gh), eighth = fixed2(_mm_mul_pd(gh, _mm_set1_pd(0.125)));
+        out->slab_g[k] = int16_t(_mm_cvtsi128_si32(whole)), out->slab_h[k] = int16_t(_mm_extract_epi32(whole, 1));
+        out->slab_g8[k] = int16_t(_mm_cvtsi128_si32(eighth)), out->slab_h8[k] = int16_t(_mm_extract_epi32(eighth, 1));
+    }
+#else
     for (int k = 0; k < 3; ++k) {
         out->normal[k] = nf[k];
         const double g = (ne * view.a[k] - na * view.e[k]) * Q, h = (ne * view.b[k] - nb * view.e[k]) * Q;
         out->slab_g[k] = fixed(g), out->slab_h[k] = fixed(h);
         out->slab_g8[k] = fixed(g / 8), out->slab_h8[k] = fixed(h / 8);
     }
+#endif
     out->slab_eps = float(eps * ne);
     out->slab_width = fixed((1 + 2 * eps) * ne * Q);
 }
@@ -276,13 +294,23 @@ bool fragmentShapeAt(const CoverageView& view, const float nf[3], double rho, Fr
     out->refine = 0;
     out->back_side = 0, out->reserved = 0;
     const ScreenBox box = boxBetweenPlanes(view, n, rho - kPlaneShift, rho + kPlaneShift);
-    const double lo_u = box.lo.lane<0>(), lo_v = box.lo.lane<1>(), hi_u = box.hi.lane<0>(), hi_v = box.hi.lane<1>();
-    if (!(lo_u <= hi_u)) return false;  // cannot happen: the centroid lies in the cell
-    const double bounds[4] = {lo_u, hi_u, lo_v, hi_v};
+    if (!(box.lo.lane<0>() <= box.hi.lane<0>())) return false;  // cannot happen: the centroid lies in the cell
+#if ISOPLANE_SIMD_SSE41
+    // (u, v) at once: floor of the minima and ceiling of the maxima in 1/256 pixel, clamped as
+    // std::clamp does a finite value; the results are integers, so truncation converts them.
+    const __m128d scale = _mm_set1_pd(256.0), lo = _mm_set1_pd(-32768.0), hi = _mm_set1_pd(32767.0);
+    auto units = [&](__m128d x) { return _mm_cvttpd_epi32(_mm_min_pd(hi, _mm_max_pd(lo, x))); };
+    const __m128i low = units(_mm_floor_pd(_mm_mul_pd(box.lo.v, scale)));
+    const __m128i high = units(_mm_ceil_pd(_mm_mul_pd(box.hi.v, scale)));
+    out->bbox[0] = int16_t(_mm_cvtsi128_si32(low)), out->bbox[1] = int16_t(_mm_cvtsi128_si32(high));
+    out->bbox[2] = int16_t(_mm_extract_epi32(low, 1)), out->bbox[3] = int16_t(_mm_extract_epi32(high, 1));
+#else
+    const double bounds[4] = {box.lo.lane<0>(), box.hi.lane<0>(), box.lo.lane<1>(), box.hi.lane<1>()};
     for (int k = 0; k < 4; ++k) {
         const double units = (k % 2 == 0 ? std::floor(bounds[k] * 256) : std::ceil(bounds[k] * 256));
         out->bbox[k] = int16_t(std::clamp(units, -32768.0, 32767.0));
     }
+#endif
     return true;
 }
 
