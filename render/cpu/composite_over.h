@@ -160,8 +160,12 @@ private:
         CellShadingSamples samples;
         normals_.shadingSamples(w, &samples);
         FragmentRays rays;
+        // A pixel's row without an integer division: its index is row W + col with 0 <= col < W,
+        // so (index + 1/2) / W lies at least 1 / (2 W) clear of an integer, far beyond the double's
+        // rounding for any image the renderer draws.
+        const double inv_width = 1.0 / double(W_);
         for (int i = 0; i < n; ++i) {
-            const int row = int(pixel[i] / uint32_t(W_)), col = int(pixel[i] % uint32_t(W_));
+            const int row = int((double(pixel[i]) + 0.5) * inv_width), col = int(pixel[i]) - row * W_;
             rays.add(points, col - w.fu, row - w.fv, own[i]);
         }
         rays.pad();

@@ -126,15 +126,26 @@ private:
     // Whether cell a comes before cell b in traversal order (z outer, then y, then x, each rising
     // when d's component is >= 0).
     bool before(const CellWork& a, const CellWork& b) const {
-        const std::array<double, 3>& d = t_.d;
-        if (a.z != b.z) return (d[2] >= 0) == (a.z < b.z);
-        if (a.y != b.y) return (d[1] >= 0) == (a.y < b.y);
-        if (a.x != b.x) return (d[0] >= 0) == (a.x < b.x);
+        if (a.z != b.z) return fwd_[2] == (a.z < b.z);
+        if (a.y != b.y) return fwd_[1] == (a.y < b.y);
+        if (a.x != b.x) return fwd_[0] == (a.x < b.x);
         return false;
     }
 
     // The layers' cells of the block drawn in traversal order, a cell's layers in ascending order.
+    // A block most layers do not straddle (nested surfaces seldom share a block's cells) has one
+    // list, drawn as it is.
     void mergeAndComposite() {
+        int only = -1, lists = 0;
+        for (size_t L = 0; L < layers_.size(); ++L)
+            if (layers_[L]->count > 0) only = int(L), ++lists;
+        if (lists <= 1) {
+            if (only >= 0) {
+                Layer& layer = *layers_[size_t(only)];
+                for (int k = 0; k < layer.count; ++k) layer.composite.compositeCell(k);
+            }
+            return;
+        }
         std::array<int, kMaxSurfaceLayers> next{};
         for (;;) {
             int pick = -1;
@@ -157,6 +168,7 @@ private:
     }
 
     Traversal& t_;
+    const std::array<bool, 3> fwd_{t_.d[0] >= 0, t_.d[1] >= 0, t_.d[2] >= 0};  // traversal order per axis
     std::vector<std::unique_ptr<Layer>> layers_;
 };
 

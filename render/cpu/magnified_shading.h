@@ -39,23 +39,32 @@ inline bool magnifiedCells(const CoverageView& view) {
 
 namespace magnified_detail {
 
-// Per byte of a mask (two rows of four sub-samples, bit 4 j + i): its count, the sum of 2 i + 1
-// and the sum of 2 j + 1 over its set bits (j = 0, 1 within the byte).
-struct ByteSums {
-    uint8_t count, su, sv;
-};
-constexpr std::array<ByteSums, 256> byteSums() {
-    std::array<ByteSums, 256> t{};
-    for (int b = 0; b < 256; ++b)
+// Per byte of a mask (two rows of four sub-samples, bit 4 j + i) in one word, count | su << 8 |
+// sv << 16: its count, the sum of 2 i + 1 and the sum of 2 j + 1 over its set bits (j = 0, 1
+// within the byte), in the mask's high byte (rows 2 and 3, 4 / 8 further down) the sum of
+// 2 j + 1 + 4. A mask's two words add without a carry between the fields (each sum stays under
+// 256), so its sums are one addition and three extractions.
+constexpr std::array<uint32_t, 256> byteSums(bool high) {
+    std::array<uint32_t, 256> t{};
+    for (int b = 0; b < 256; ++b) {
+        uint32_t count = 0, su = 0, sv = 0;
         for (int bit = 0; bit < 8; ++bit)
-            if (b >> bit & 1) {
-                t[size_t(b)].count = uint8_t(t[size_t(b)].count + 1);
-                t[size_t(b)].su = uint8_t(t[size_t(b)].su + 2 * (bit & 3) + 1);
-                t[size_t(b)].sv = uint8_t(t[size_t(b)].sv + 2 * (bit >> 2) + 1);
-            }
+            if (b >> bit & 1) count += 1, su += 2 * (bit & 3) + 1, sv += 2 * (bit >> 2) + 1 + (high ? 4 : 0);
+        t[size_t(b)] = count | su << 8 | sv << 16;
+    }
     return t;
 }
-inline constexpr std::array<ByteSums, 256> kByteSums = byteSums();
+inline constexpr std::array<uint32_t, 256> kLowByteSums = byteSums(false);
+inline constexpr std::array<uint32_t, 256> kHighByteSums = byteSums(true);
+
+// 1 / (8 count) for a mask of count sub-samples, as the division would give it (a constant
+// expression rounds as the run-time division does): a table look-up instead of a division a pixel.
+constexpr std::array<float, 17> centroidScales() {
+    std::array<float, 17> t{};
+    for (int count = 1; count <= 16; ++count) t[size_t(count)] = 1.0f / (8.0f * float(count));
+    return t;
+}
+inline constexpr std::array<float, 17> kCentroidScale = centroidScales();
 
 }  // namespace magnified_detail
 
@@ -63,11 +72,10 @@ inline constexpr std::array<ByteSums, 256> kByteSums = byteSums();
 // of its pixel), in pixel units from the pixel's corner. mask must not be 0. The sums are
 // integers, read per byte: rows 2 and 3 lie 4 / 8 further down than rows 0 and 1.
 inline void maskCentroid(uint32_t mask, float* cu, float* cv) {
-    const magnified_detail::ByteSums lo = magnified_detail::kByteSums[mask & 0xffu];
-    const magnified_detail::ByteSums hi = magnified_detail::kByteSums[(mask >> 8) & 0xffu];
-    const int su = lo.su + hi.su, sv = lo.sv + hi.sv + 4 * hi.count;
-    const float scale = 1.0f / (8.0f * float(lo.count + hi.count));
-    *cu = float(su) * scale, *cv = float(sv) * scale;
+    using magnified_detail::kHighByteSums, magnified_detail::kLowByteSums;
+    const uint32_t sums = kLowByteSums[mask & 0xffu] + kHighByteSums[(mask >> 8) & 0xffu];
+    const float scale = magnified_detail::kCentroidScale[sums & 0xffu];
+    *cu = float(int(sums >> 8 & 0xffu)) * scale, *cv = float(int(sums >> 16)) * scale;
 }
 
 // The points of the plane n.x = rho (cell index coordinates from the cell's vertex 0, n facing
