@@ -28,6 +28,7 @@
 #include "common/large_array.h"
 #include "render/minmax_blocks.h"
 #include "render/quantize.h"
+#include "runtime/isoplane.h"
 
 namespace isoplane {
 
@@ -79,6 +80,12 @@ struct SurfaceCells {
     // intensity entries once before its traversal (the paper's intensity table, section 4.2), and
     // a cell reads its slot through its index instead of locating its tuple.
     std::vector<std::array<uint8_t, 8>> distinct;
+    // The table's answers for distinct (Table::lookupFull), which do not depend on the view: looked
+    // up by the first image that computes the entries (prepareSurfaceEntries), read by the later
+    // ones, whose entries then cost the view's part alone. Written while the cells are read-only
+    // to the bands, before them.
+    mutable std::vector<LookupResult> answers;
+    mutable bool answers_ready = false;
 
     size_t cells() const { return x.size(); }
     // Sets tuple and distinct from the cells' own tuples (collected in that order).

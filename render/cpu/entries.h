@@ -76,16 +76,26 @@ public:
     }
 
     // The intensity slots of the kept cells' distinct tuples [lo, hi) (Traversal::surface_cells)
-    // into slots, with their entries computed for this image, looked up in batches. A tuple the
-    // table has no entry for is left stale: a cell that reaches it reports it, as in the scan.
-    void prepareEntries(size_t lo, size_t hi, IntensityTable::Slot** slots) {
+    // into slots, with their entries computed for this image from the table's answers the cells
+    // keep (SurfaceCells::answers; looked up now, in batches, when look_up). A tuple the table has
+    // no entry for is left stale: a cell that reaches it reports it, as in the scan.
+    void prepareEntries(size_t lo, size_t hi, IntensityTable::Slot** slots, bool look_up) {
         const SurfaceCells& cells = *t_.surface_cells;
+        LookupResult* const answers = cells.answers.data();
+        IntensityTable* const intensity = t_.intensity;
         for (size_t start = lo; start < hi; start += kWorkCells) {
-            const int n = int(std::min(kWorkCells, hi - start));
-            for (int k = 0; k < n; ++k) slots[start + size_t(k)] = t_.intensity->locate(cells.distinct[start + size_t(k)].data());
-            computeStaleEntries(
-                n, [&](int k) { return slots[start + size_t(k)]; },
-                [&](int k) { return cells.distinct[start + size_t(k)].data(); }, true);
+            const size_t n = std::min(kWorkCells, hi - start);
+            if (look_up) t_.table->lookupFullBatch(cells.distinct[start].data(), n, answers + start);
+            for (size_t k = start; k < start + n; ++k) slots[k] = intensity->locate(cells.distinct[k].data());
+            for (size_t k = start; k < start + n; ++k) {
+                const LookupResult& found = answers[k];
+                if (intensity->isCurrent(slots[k]) || (found.flags & kFlagMissing)) continue;
+                float alpha_unused;
+                bool computed = false;
+                intensity->entryAt(slots[k], cells.distinct[k].data(), &alpha_unused,
+                                   [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
+                countEntry(computed);
+            }
         }
     }
 

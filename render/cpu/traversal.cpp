@@ -20,10 +20,10 @@ namespace {
 
 // The entries of the kept cells' distinct tuples [lo, hi) for t's compositing operator.
 void prepareEntriesOf(Traversal& t, Image& image, BandCounters& counters, size_t lo, size_t hi,
-                      IntensityTable::Slot** slots) {
+                      IntensityTable::Slot** slots, bool look_up) {
     const BandContext ctx(t, 0, t.height, image, counters, nullptr);
     visitOperator(t.composite, [&](auto op) {
-        EntryResolver<typename decltype(op)::type>(ctx).prepareEntries(lo, hi, slots);
+        EntryResolver<typename decltype(op)::type>(ctx).prepareEntries(lo, hi, slots, look_up);
     });
 }
 
@@ -54,6 +54,14 @@ void placeBlocks(const std::vector<BlockVisit>& order, const std::vector<uint32_
         out.blocks.back().first = first;
         first += counts[b];
     }
+}
+
+// Whether the table's answers for cells' distinct tuples are still to be looked up (then sized
+// for the entries' tasks to fill).
+bool startAnswers(const SurfaceCells& cells) {
+    if (cells.answers_ready) return false;
+    cells.answers.resize(cells.distinct.size());
+    return true;
 }
 
 }  // namespace
@@ -94,10 +102,12 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
     slots.assign(cells.distinct.size(), nullptr);
     threads = std::max(threads, 1);
     const size_t n = cells.distinct.size(), chunks = std::min(n, size_t(threads) * 4);
+    const bool look_up = startAnswers(cells);
     std::vector<BandCounters> parts(chunks);
     runTasks(chunks, threads, [&](size_t c) {
-        prepareEntriesOf(t, image, parts[c], n * c / chunks, n * (c + 1) / chunks, slots.data());
+        prepareEntriesOf(t, image, parts[c], n * c / chunks, n * (c + 1) / chunks, slots.data(), look_up);
     });
+    cells.answers_ready = true;
     for (const BandCounters& p : parts) {
         counters.distinct_entries += p.distinct_entries;
         counters.table_entries += p.table_entries;
@@ -113,7 +123,9 @@ void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int 
         size_t layer, lo, hi;
     };
     std::vector<Chunk> chunks;
+    std::vector<uint8_t> look_up;
     for (size_t L = 0; L < ts.size(); ++L) {
+        look_up.push_back(startAnswers(*ts[L]->surface_cells));
         const size_t n = ts[L]->surface_cells->distinct.size(), parts = std::min(n, size_t(threads) * 4);
         slots[L]->assign(n, nullptr);
         for (size_t c = 0; c < parts; ++c) chunks.push_back({L, n * c / parts, n * (c + 1) / parts});
@@ -121,8 +133,9 @@ void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int 
     std::vector<BandCounters> parts(chunks.size());
     runTasks(chunks.size(), threads, [&](size_t c) {
         const Chunk& k = chunks[c];
-        prepareEntriesOf(*ts[k.layer], image, parts[c], k.lo, k.hi, slots[k.layer]->data());
+        prepareEntriesOf(*ts[k.layer], image, parts[c], k.lo, k.hi, slots[k.layer]->data(), look_up[k.layer]);
     });
+    for (const Traversal* t : ts) t->surface_cells->answers_ready = true;
     for (const BandCounters& p : parts) {
         counters.distinct_entries += p.distinct_entries;
         counters.table_entries += p.table_entries;
