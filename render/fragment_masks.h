@@ -53,25 +53,35 @@ template <int k>
 
 }  // namespace fragment_masks_detail
 
-// Calls visit(row, col, mask) with the 4 x 4 sub-sample mask (bit 4 j + i: column i, row j of the
-// pixel's sub-samples) that the fragment n.x = rho covers in pixel (col, row) of a K x K footprint
-// whose first pixel is at screen offset -(vertex0 + f) from the cell's vertex 0, f = (fu, fv) the
-// marker's sub-pixel position in [0, 1)^2. Row by row, for the pixels of rect = {first column,
-// last column, first row, last row} (written: the shape's bounding box within the footprint, empty
-// when first > last) that also lie in clip (the same form, footprint coordinates; nullptr: the
-// whole footprint lies in the image and the band, so nothing is clipped). The slab values
-// of a pixel are those of the rectangle's first pixel stepped by whole pixels in 16-bit wrapping
-// arithmetic, so clipping does not change any mask. Always inlined: the visitor's state stays in
-// registers, not behind the closure's references.
-template <class Visit>
-[[gnu::always_inline]] inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K,
-                                                    float fu, float fv, const int clip[4], int rect[4], Visit&& visit) {
-    using fragment_masks_detail::outsideSlabs;
-    using fragment_masks_detail::slabLanes;
+// Where a fragment's slab test starts, as both kernels of the masks (this one and
+// render/fragment_masks_avx2.h) take it: the pixels visited (first and last column and row), and
+// the three slabs' biased values (outsideSlabs) at the first pixel visited, lanes 0-2.
+struct FragmentStart {
+    simd::i16x8 start;
+    int first_col, last_col, first_row, last_row;
+};
+
+// The view's constants of the slab test in single precision, as the test converts them. A
+// block's cells may take them once: the pixel stores in between may alias the view's fields,
+// which the test would otherwise load and convert again for every cell.
+struct FragmentViewConstants {
+    explicit FragmentViewConstants(const CoverageView& view)
+        : vertex0_u(float(view.vertex0[0])), vertex0_v(float(view.vertex0[1])),
+          e(float(view.e[0]), float(view.e[1]), float(view.e[2]), 0.0f), fixed_scale(float(view.fixed_scale)) {}
+    float vertex0_u, vertex0_v;
+    simd::f32x4 e;
+    float fixed_scale;
+};
+
+// The start of forFragmentMasks' test (its arguments, the view's constants in vc); writes rect
+// and returns false when no pixel is visited.
+[[gnu::always_inline]] inline bool fragmentStart(const FragmentViewConstants& vc, const FragmentShape& s, float rho,
+                                                 int K, float fu, float fv, const int clip[4], int rect[4],
+                                                 FragmentStart& out) {
     using simd::f32x4;
     using simd::i16x8;
     using simd::i32x4;
-    const float ou = float(view.vertex0[0]) + fu, ov = float(view.vertex0[1]) + fv;
+    const float ou = vc.vertex0_u + fu, ov = vc.vertex0_v + fv;
     // The box's pixels, one lane each (first column, last column, first row, last row):
     // floor(bbox / 256 + marker offset), within the footprint, then within clip.
     const unsigned char* const bytes = reinterpret_cast<const unsigned char*>(&s);
@@ -87,29 +97,51 @@ template <class Visit>
                             simd::evenOddLanes(i32x4::splat(INT32_MAX), clip_v));
     }
     const int c0 = box.lane<0>(), r0 = box.lane<2>();
-    const int first_col = visited.lane<0>(), last_col = visited.lane<1>();
-    const int first_row = visited.lane<2>(), last_row = visited.lane<3>();
-    if (first_col > last_col || first_row > last_row) return;
+    out.first_col = visited.lane<0>(), out.last_col = visited.lane<1>();
+    out.first_row = visited.lane<2>(), out.last_row = visited.lane<3>();
+    if (out.first_col > out.last_col || out.first_row > out.last_row) return false;
     // The three slabs' bases at the box's first pixel, one float lane each:
     // (e_k rho + eps) Q + g_k (c0 - ou) + h_k (r0 - ov), rounded to the nearest fixed-point unit.
     const i16x8 per_pixel = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g));
-    const i16x8 per_eighth = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g8));
     const i16x8 per_row = simd::shiftLanesDown<3>(per_pixel);
-    const f32x4 e(float(view.e[0]), float(view.e[1]), float(view.e[2]), 0.0f);
-    const f32x4 base = (e * f32x4::splat(rho) + f32x4::splat(s.slab_eps)) * f32x4::splat(float(view.fixed_scale)) +
+    const f32x4 base = (vc.e * f32x4::splat(rho) + f32x4::splat(s.slab_eps)) * f32x4::splat(vc.fixed_scale) +
                        simd::lowLanesToFloat(per_pixel) * f32x4::splat(float(c0) - ou) +
                        simd::lowLanesToFloat(per_row) * f32x4::splat(float(r0) - ov);
     // At the first pixel visited, biased by 2^15 (outsideSlabs).
-    const i16x8 start = simd::roundToInt16Low(base) + per_pixel * i16x8::splat(int16_t(first_col - c0)) +
-                        per_row * i16x8::splat(int16_t(first_row - r0)) + i16x8::splat(int16_t(-32768));
+    out.start = simd::roundToInt16Low(base) + per_pixel * i16x8::splat(int16_t(out.first_col - c0)) +
+                per_row * i16x8::splat(int16_t(out.first_row - r0)) + i16x8::splat(int16_t(-32768));
+    return true;
+}
+
+// Calls visit(row, col, mask) with the 4 x 4 sub-sample mask (bit 4 j + i: column i, row j of the
+// pixel's sub-samples) that the fragment n.x = rho covers in pixel (col, row) of a K x K footprint
+// whose first pixel is at screen offset -(vertex0 + f) from the cell's vertex 0, f = (fu, fv) the
+// marker's sub-pixel position in [0, 1)^2. Row by row, for the pixels of rect = {first column,
+// last column, first row, last row} (written: the shape's bounding box within the footprint, empty
+// when first > last) that also lie in clip (the same form, footprint coordinates; nullptr: the
+// whole footprint lies in the image and the band, so nothing is clipped). The slab values
+// of a pixel are those of the rectangle's first pixel stepped by whole pixels in 16-bit wrapping
+// arithmetic, so clipping does not change any mask. Always inlined: the visitor's state stays in
+// registers, not behind the closure's references.
+template <class Visit>
+[[gnu::always_inline]] inline void forFragmentMasks(const CoverageView& view, const FragmentShape& s, float rho, int K,
+                                                    float fu, float fv, const int clip[4], int rect[4], Visit&& visit) {
+    using fragment_masks_detail::outsideSlabs;
+    using fragment_masks_detail::slabLanes;
+    using simd::i16x8;
+    FragmentStart at;
+    if (!fragmentStart(FragmentViewConstants(view), s, rho, K, fu, fv, clip, rect, at)) return;
+    const unsigned char* const bytes = reinterpret_cast<const unsigned char*>(&s);
+    const i16x8 per_pixel = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g));
+    const i16x8 per_eighth = simd::loadI16x8(bytes + offsetof(FragmentShape, slab_g8));
     i16x8 lo[3], hi[3], dcol[3], drow[3];
-    slabLanes<0>(start, per_pixel, per_eighth, lo[0], hi[0], dcol[0], drow[0]);
-    slabLanes<1>(start, per_pixel, per_eighth, lo[1], hi[1], dcol[1], drow[1]);
-    slabLanes<2>(start, per_pixel, per_eighth, lo[2], hi[2], dcol[2], drow[2]);
+    slabLanes<0>(at.start, per_pixel, per_eighth, lo[0], hi[0], dcol[0], drow[0]);
+    slabLanes<1>(at.start, per_pixel, per_eighth, lo[1], hi[1], dcol[1], drow[1]);
+    slabLanes<2>(at.start, per_pixel, per_eighth, lo[2], hi[2], dcol[2], drow[2]);
     const i16x8 outside_above = simd::broadcastLane<6>(per_eighth) + i16x8::splat(int16_t(-32768));
-    for (int row = first_row; row <= last_row; ++row) {
+    for (int row = at.first_row; row <= at.last_row; ++row) {
         i16x8 x0 = lo[0], x1 = hi[0], y0 = lo[1], y1 = hi[1], z0 = lo[2], z1 = hi[2];
-        for (int col = first_col; col <= last_col; ++col) {
+        for (int col = at.first_col; col <= at.last_col; ++col) {
             const uint32_t outside = simd::signMask(outsideSlabs(x0, y0, z0, outside_above), outsideSlabs(x1, y1, z1, outside_above));
             visit(row, col, outside ^ kCoverageFull);
             x0 = x0 + dcol[0], x1 = x1 + dcol[0];

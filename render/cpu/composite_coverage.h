@@ -17,6 +17,8 @@
 #include "render/cpu/real_normals.h"
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
+#include "render/fragment_masks_avx2.h"
+#include "render/mask_kernel.h"
 #include "render/ops/coverage.h"
 #include "render/simd_plane_offsets.h"
 
@@ -69,6 +71,49 @@ inline const std::array<double, 3>* perspectiveCellDirection(const Traversal& t,
     return &dir;
 }
 
+// Where a fragment's pixel writes go, copied into locals of the writing loop: the stores may
+// alias anything read through the composite's members. fin is the finished-pixel map, or one
+// sink byte (fs = fin_col = 0) for a band without one.
+struct FootprintWrites {
+    uint16_t* coverage;
+    float* pixels;
+    uint8_t* fin;
+    int64_t first, W, fs, fin_col, fin_first;
+    std::vector<PixelEvent>* log;
+    // Footprint pixel (rr, cc) gains the sub-samples added in colour rgb1 (color packed).
+    [[gnu::always_inline]] void add(int64_t rr, int64_t cc, uint32_t added, uint32_t color, simd::f32x4 rgb1) {
+        const size_t p = size_t(first + rr * W + cc);
+        const uint32_t now = coverage[p] | added;
+        coverage[p] = uint16_t(now);
+        if (log) log->push_back({uint32_t(p), color, added});
+        // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
+        CoverageOperator::composite(pixels + 4 * p, rgb1, added, now == kCoverageFull);
+        fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
+    }
+};
+
+// The pixels a fragment adds sub-samples to, as uniteFragment lists them (added mask above
+// the footprint row and column), and the fragment's own mask in each.
+struct PixelList {
+    const uint32_t *listed, *own;
+    int n;
+};
+
+// The clip of cell w's footprint in an image W pixels wide and the band's rows band_lo ..
+// band_hi - 1 (forFragmentMasks' form), set only when the footprint does not lie inside.
+inline void footprintClip(const CellWork& w, int W, int band_lo, int band_hi, int clip[4]) {
+    if (!w.inside) clip[0] = -w.fu, clip[1] = W - 1 - w.fu, clip[2] = band_lo - w.fv, clip[3] = band_hi - 1 - w.fv;
+}
+
+// A visible cell of the block being drawn: its index in the work list, entry, shape (the
+// intensity table's shapes stay in place) and plane offset.
+struct DrawnCell {
+    int cell;
+    uint32_t entry;
+    float rho;
+    const FragmentShape* shape;
+};
+
 template <class T>
 class CoverageComposite {
 public:
@@ -78,7 +123,7 @@ public:
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map),
           magnified_(ctx.t.normals == NormalSource::Central && ctx.t.coverage_view &&
                      magnifiedCells(*ctx.t.coverage_view)),
-          entries_(ctx), normals_(ctx.t, data) {}
+          avx2_(maskKernel() == MaskKernel::Avx2), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
     EntryResolver<CoverageOperator>& entries() { return entries_; }
@@ -102,14 +147,17 @@ public:
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
-            Drawn& d = drawn_[size_t(drawn++)];
+            DrawnCell& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e, d.shape = &shape;
             if (shape.refine || t_.surface_cells) d.rho = w.offset;
             else pending.add(shape, w, &d.rho);
         }
         pending.finish();
+#if ISOPLANE_MASKS_AVX2
+        if (avx2_) return drawCellsAvx2(work, drawn);
+#endif
         for (int k = 0; k < drawn; ++k) {
-            const Drawn& d = drawn_[size_t(k)];
+            const DrawnCell& d = drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
             const FragmentShape& shape = *d.shape;
             if (shape.refine) {
@@ -122,6 +170,34 @@ public:
     }
 
 private:
+#if ISOPLANE_MASKS_AVX2
+    // compositeBlock's drawing with the AVX2 masks for plain fragments (compiled for AVX2 with all
+    // it inlines); refined cells, cut-away frames and magnified views as drawFragment draws them.
+    [[gnu::target("avx2"), gnu::noinline]] void drawCellsAvx2(const CellWork* work, int drawn) {
+        const CoverageView& view = *t_.coverage_view;
+        const FragmentViewConstants constants(view);
+        for (int k = 0; k < drawn; ++k) {
+            const DrawnCell& d = drawn_[size_t(k)];
+            const CellWork& w = work[d.cell];
+            if (d.shape->refine) {
+                c_.cells_refined += w.own;
+                c_.cells_changing += compositeSubcells(w);
+            } else if (t_.cut || magnified_) {
+                drawFragment(w, view, *d.shape, d.rho, d.entry);
+            } else {
+                int clip[4];
+                footprintClip(w, W_, band_lo_, band_hi_, clip);
+                uint32_t listed[kMaxFootprint * kMaxFootprint];
+                const int n = listAddingPixelsAvx2(constants, *d.shape, d.rho, P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip,
+                                                   t_.coverage, int64_t(w.fv) * W_ + w.fu, W_, listed);
+                if (n == 0) continue;
+                writeListed(w, listed, n, normals_.fragmentColor(w, d.entry, d.shape, d.rho, nullptr, entries_.backSide()));
+                c_.cells_changing += 1;
+            }
+        }
+    }
+#endif
+
     // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
     // current box's coverage view (no refinement there).
     void compositeBoxCells(const CellWork* work, int count) {
@@ -211,7 +287,7 @@ private:
                        float fv, ColorOf&& colorOf, const FragmentCut* cut = nullptr) {
         // Most footprints lie inside the image and the band (CellWork::inside), and clip nothing.
         int clip[4];
-        if (!w.inside) clip[0] = -w.fu, clip[1] = W_ - 1 - w.fu, clip[2] = band_lo_ - w.fv, clip[3] = band_hi_ - 1 - w.fv;
+        footprintClip(w, W_, band_lo_, band_hi_, clip);
         int rect[4];
         // Locals: the pixel stores below may alias anything read through a member. Without a
         // finished-pixel map the finished bytes all go to one byte of the composite's own.
@@ -238,24 +314,23 @@ private:
             writeShadedPixels(w, FragmentPoints(view, shape.normal, rho, fu, fv), PixelList{listed, own, n}, colorOf);
             return true;
         }
-        const uint32_t color = colorOf();
-        const simd::f32x4 rgb1 = unpackColor(color);
-        float* const pixels = pixels_;
-        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
-        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
-        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
-        for (int i = 0; i < n; ++i) {
-            const uint32_t added = listed[i] >> 8;
-            const int64_t rr = (listed[i] >> 4) & 15, cc = listed[i] & 15;
-            const size_t p = size_t(first + rr * W + cc);
-            const uint32_t now = coverage[p] | added;
-            coverage[p] = uint16_t(now);
-            if (log_) log_->push_back({uint32_t(p), color, added});
-            // Multiples of 1/16: alpha is exact and reaches exactly 1 with the last bit.
-            CoverageOperator::composite(pixels + 4 * p, rgb1, added, now == kCoverageFull);
-            fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
-        }
+        writeListed(w, listed, n, colorOf());
         return true;
+    }
+
+    // uniteFragment's second pass: the n listed pixels of cell w's footprint (added sub-samples
+    // above the footprint row and column) take color for the sub-samples they gain.
+    [[gnu::always_inline]] void writeListed(const CellWork& w, const uint32_t* listed, int n, uint32_t color) {
+        const simd::f32x4 rgb1 = unpackColor(color);
+        FootprintWrites out = writesOf(w);
+        for (int i = 0; i < n; ++i) out.add((listed[i] >> 4) & 15, listed[i] & 15, listed[i] >> 8, color, rgb1);
+    }
+
+    // Where the writes to cell w's footprint go.
+    [[gnu::always_inline]] FootprintWrites writesOf(const CellWork& w) {
+        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
+        return {t_.coverage, pixels_,  fin_map_ ? fin_map_ : &fin_sink_, int64_t(w.fv) * W_ + w.fu, W_, fs, fin_col,
+                int64_t(w.fv) * fs + w.fu * fin_col, log_};
     }
 
     // uniteFragment of a magnified cell's fragment, out of line: the common case is inlined as
@@ -265,13 +340,6 @@ private:
                                           float rho, ColorOf& colorOf, const FragmentCut* cut) {
         return uniteFragment<kCut, true>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
-
-    // The pixels a fragment adds sub-samples to, as uniteFragment lists them (added mask above
-    // the footprint row and column), and the fragment's own mask in each.
-    struct PixelList {
-        const uint32_t *listed, *own;
-        int n;
-    };
 
     // uniteFragment's writes of a magnified cell w's fragment: each pixel's colour that of the
     // real normal at the point of the plane under the fragment's own sub-samples there
@@ -283,12 +351,6 @@ private:
         std::array<double, 3> dir;
         const std::array<double, 3>* along = along_ ? perspectiveCellDirection(t_, w, dir) : nullptr;
         const bool back = entries_.backSide();
-        uint16_t* const coverage = t_.coverage;
-        float* const pixels = pixels_;
-        const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
-        uint8_t* const fin = fin_map_ ? fin_map_ : &fin_sink_;
-        const int64_t fs = fin_map_ ? int64_t(t_.finished_stride) : 0, fin_col = fin_map_ ? 1 : 0;
-        const int64_t fin_first = int64_t(w.fv) * fs + w.fu * fin_col;
         uint32_t fragment_color = 0;
         bool have_fragment_color = false;
         CellShadingSamples samples;
@@ -300,20 +362,14 @@ private:
         uint32_t colors[FragmentRays::kMost];
         uint8_t shaded[FragmentRays::kMost];
         normals_.pointColors(samples, w, rays, points.e, along, back, colors, shaded);
+        FootprintWrites out = writesOf(w);
         for (int i = 0; i < list.n; ++i) {
-            const uint32_t add = list.listed[i] >> 8;
-            const int rr = int(list.listed[i] >> 4) & 15, cc = int(list.listed[i]) & 15;
-            const size_t p = size_t(first + rr * W + cc);
             uint32_t color = colors[i];
             if (!shaded[i]) {
                 if (!have_fragment_color) fragment_color = colorOf(), have_fragment_color = true;
                 color = fragment_color;
             }
-            const uint32_t now = coverage[p] | add;
-            coverage[p] = uint16_t(now);
-            if (log_) log_->push_back({uint32_t(p), color, add});
-            CoverageOperator::composite(pixels + 4 * p, unpackColor(color), add, now == kCoverageFull);
-            fin[fin_first + rr * fs + cc * fin_col] |= uint8_t(now == kCoverageFull);
+            out.add((list.listed[i] >> 4) & 15, list.listed[i] & 15, list.listed[i] >> 8, color, unpackColor(color));
         }
     }
 
@@ -347,15 +403,8 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     const bool magnified_;  // central normals and an orthographic view whose cells are magnified
-    // A visible cell of the block being drawn: its index in the work list, entry, shape (the
-    // intensity table's shapes stay in place) and plane offset.
-    struct Drawn {
-        int cell;
-        uint32_t entry;
-        float rho;
-        const FragmentShape* shape;
-    };
-    std::array<Drawn, kWorkCells> drawn_;
+    const bool avx2_;       // the masks' kernel is AVX2's (render/mask_kernel.h)
+    std::array<DrawnCell, kWorkCells> drawn_;
     // Where the finished bytes of a band without a finished-pixel map go.
     uint8_t fin_sink_ = 0;
     // Owned rather than referred to: one load less per cell on the hot path.

@@ -103,3 +103,7 @@ isoplane_add_test(render_coverage_shape_test SOURCES coverage_test.cpp LIBS isop
 isoplane_add_test(render_scene_refusal_test
   SOURCES scene_refusal_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+# The AVX2 mask kernel against the 128-bit one, mask for mask; images the same with either kernel.
+isoplane_add_test(render_mask_kernel_test
+  SOURCES fragment_masks_avx2_test.cpp mask_kernel_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The choice of the coverage masks' kernel (render/mask_kernel.h) changes no image: scenes drawn
+// with each kernel are the same bits (plain, clipped by the band and the image, refined-free
+// kept-cell turntable views, sub-sampled magnified views), and a kernel that does not run here
+// is not selected.
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "formats/volume/builtin.h"
+#include "formats/volume/volume.h"
+#include "render/mask_kernel.h"
+#include "render/renderer.h"
+#include "tests/render/same_image.h"
+#include "tests/render/test_tables.h"
+#include "tests/skip.h"
+
+using namespace isoplane;
+
+namespace {
+
+// Restores the kernel chosen at start-up when a test case ends.
+struct KernelScope {
+    MaskKernel saved = maskKernel();
+    ~KernelScope() { setMaskKernel(saved); }
+};
+
+}  // namespace
+
+TEST_CASE("setMaskKernel selects only a kernel that runs here", "[mask_kernel]") {
+    KernelScope scope;
+    CHECK(maskKernelRuns(MaskKernel::Baseline));
+    CHECK(setMaskKernel(MaskKernel::Baseline) == MaskKernel::Baseline);
+    CHECK(maskKernel() == MaskKernel::Baseline);
+    const MaskKernel chosen = setMaskKernel(MaskKernel::Avx2);
+    CHECK(chosen == (maskKernelRuns(MaskKernel::Avx2) ? MaskKernel::Avx2 : MaskKernel::Baseline));
+    CHECK(maskKernel() == chosen);
+    CHECK(std::string(maskKernelName(MaskKernel::Avx2)) == "avx2");
+    CHECK(std::string(maskKernelName(MaskKernel::Baseline)) == "baseline");
+}
+
+TEST_CASE("images are the same bits with either mask kernel", "[mask_kernel]") {
+    KernelScope scope;
+    if (!maskKernelRuns(MaskKernel::Avx2)) {
+        ++isoplane_test::skippedFiles();
+        WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
+        return;
+    }
+    const Volume sphere = makeSphereVolume(48);
+    struct Scene {
+        const char* what;
+        double azimuth, elevation, scale;
+        int threads;
+        NormalSource normals;
+        bool keep;
+    };
+    const Scene scenes[] = {{"central normals, 2 threads", 30, 20, 1.0, 2, NormalSource::Central, false},
+                            {"table normals, 1 thread", -65, 40, 1.3, 1, NormalSource::Table, false},
+                            {"magnified cells", 10, -35, 4.0, 2, NormalSource::Central, false},
+                            {"kept cells, a second view", 75, 5, 1.0, 2, NormalSource::Central, true}};
+    for (const Scene& sc : scenes) {
+        RenderOptions opt;
+        opt.iso = kSphereLevel;
+        opt.view.azimuth_deg = sc.azimuth, opt.view.elevation_deg = sc.elevation, opt.view.scale = sc.scale;
+        opt.threads = sc.threads;
+        opt.normals = sc.normals;
+        opt.keep_surface_cells = sc.keep;
+        Image images[2];
+        for (int k = 0; k < 2; ++k) {
+            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+            Renderer renderer(sphere);
+            if (sc.keep) {
+                RenderOptions first = opt;
+                first.view.azimuth_deg -= 20;
+                renderer.render(testTable(), first);
+            }
+            images[k] = renderer.render(testTable(), opt);
+        }
+        INFO(sc.what);
+        CHECK(images[0].width > 0);
+        CHECK(sameImage(images[0], images[1]));
+    }
+}
