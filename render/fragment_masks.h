@@ -107,9 +107,12 @@ struct FragmentViewConstants {
     const f32x4 base = (vc.e * f32x4::splat(rho) + f32x4::splat(s.slab_eps)) * f32x4::splat(vc.fixed_scale) +
                        simd::lowLanesToFloat(per_pixel) * f32x4::splat(float(c0) - ou) +
                        simd::lowLanesToFloat(per_row) * f32x4::splat(float(r0) - ov);
-    // At the first pixel visited, biased by 2^15 (outsideSlabs).
-    out.start = simd::roundToInt16Low(base) + per_pixel * i16x8::splat(int16_t(out.first_col - c0)) +
-                per_row * i16x8::splat(int16_t(out.first_row - r0)) + i16x8::splat(int16_t(-32768));
+    // Biased by 2^15 (outsideSlabs), then stepped to the first pixel visited: without a clip that
+    // is the box's first pixel, and a step of zero pixels would add zero.
+    out.start = simd::roundToInt16Low(base) + i16x8::splat(int16_t(-32768));
+    if (clip)
+        out.start = out.start + per_pixel * i16x8::splat(int16_t(out.first_col - c0)) +
+                    per_row * i16x8::splat(int16_t(out.first_row - r0));
     return true;
 }
 

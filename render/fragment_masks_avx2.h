@@ -65,13 +65,13 @@ template <class Visit>
     const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],
     const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
     int rect[4];
-    uint32_t* next = listed;  // a pointer, not an index: no sign extension a pixel
+    size_t n = 0;  // pointer-sized: no sign extension a pixel
     forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
         const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
-        *next = add << 8 | uint32_t(rr << 4 | cc);
-        next += add != 0;
+        listed[n] = add << 8 | uint32_t(rr * 16 + cc);  // cc < 16: rr << 4 | cc
+        n += add != 0;
     });
-    return int(next - listed);
+    return int(n);
 }
 
 ISOPLANE_SIMD_KERNELS_END
