@@ -408,6 +408,16 @@ struct i16x8 {
 #endif
     }
     static i16x8 splat(int16_t a) { return i16x8(a, a, a, a, a, a, a, a); }
+    // p[0..8) from memory of any alignment.
+    static i16x8 load(const int16_t* p) {
+#if ISOPLANE_SIMD_SSE41
+        return i16x8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+#else
+        i16x8 r;
+        for (int i = 0; i < 8; ++i) r.v[i] = p[i];
+        return r;
+#endif
+    }
 #if ISOPLANE_SIMD_SSE41
     i16x8(__m128i x) : v(x) {}
     operator __m128i() const { return v; }

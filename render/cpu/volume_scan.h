@@ -9,7 +9,9 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -17,11 +19,64 @@
 
 namespace isoplane {
 
+template <class T>
+constexpr bool kSixteenBit = std::is_integral<T>::value && sizeof(T) == 2;
+
+// The level of 16-bit samples as a lane value: an integer x lies above iso exactly when x >
+// floor(iso), and uint16 samples are compared as int16 less 2^15 (unsigned order kept as signed
+// order). `all` or `none` when iso lies beyond the type's range (none too for a NaN iso, which
+// no sample is above).
+struct SixteenBitLevel {
+    int16_t lane = 0;
+    bool all = false, none = false;
+};
+template <class T>
+SixteenBitLevel sixteenBitLevel(double iso) {
+    static_assert(kSixteenBit<T>, "16-bit samples");
+    constexpr double lo = double(std::numeric_limits<T>::min()), hi = double(std::numeric_limits<T>::max());
+    SixteenBitLevel l;
+    if (std::isnan(iso) || iso >= hi) {
+        l.none = true;
+    } else if (iso < lo) {
+        l.all = true;
+    } else {
+        const int floor_iso = int(std::floor(iso));  // lo ..= hi - 1
+        l.lane = int16_t(std::is_signed<T>::value ? floor_iso : floor_iso - 32768);
+    }
+    return l;
+}
+
+// aboveBits of 16-bit samples (count <= 9): the first eight in one compare when they lie before
+// end, the ninth alone. The same bits as aboveBits(p, count, iso) for the iso of `level`.
+template <class T>
+inline uint32_t aboveBits16(const T* p, int count, const SixteenBitLevel& level, const T* end) {
+    const uint32_t keep = (1u << count) - 1;
+    if (level.none) return 0;
+    if (level.all) return keep;
+    if (end - p < 8) {
+        uint32_t bits = 0;
+        for (int i = 0; i < count; ++i) {
+            const int lane = std::is_signed<T>::value ? int(p[i]) : int(p[i]) - 32768;
+            bits |= uint32_t(lane > level.lane) << i;
+        }
+        return bits;
+    }
+    simd::i16x8 v = simd::i16x8::load(reinterpret_cast<const int16_t*>(p));
+    if constexpr (!std::is_signed<T>::value) v = v + simd::i16x8::splat(int16_t(-32768));
+    uint32_t bits = simd::signMask(simd::greaterSigned(v, simd::i16x8::splat(level.lane)), simd::i16x8::splat(0));
+    if (count > 8) {
+        const int lane = std::is_signed<T>::value ? int(p[8]) : int(p[8]) - 32768;
+        bits |= uint32_t(lane > level.lane) << 8;
+    }
+    return bits & keep;
+}
+
 // Bit i set when sample i of the row p[0..samples) is above the level (uint8 data: above
 // t.threshold_u8, else above t.iso).
 template <class T>
 inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* end) {
     if constexpr (std::is_same<T, uint8_t>::value) return aboveBits(p, samples, t.threshold_u8, end);
+    else if constexpr (kSixteenBit<T>) return aboveBits16(p, samples, sixteenBitLevel<T>(t.iso), end);
     else return aboveBits(p, samples, t.iso);
 }
 
@@ -29,6 +84,14 @@ inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* e
 using BlockAbove = uint32_t[kBlockCells + 1][kBlockCells + 1];
 template <class T>
 [[gnu::noinline]] void blockAbove(const Traversal& t, const BlockScan<T>& s, BlockAbove& above) {
+    if constexpr (kSixteenBit<T>) {
+        // The level once per block, not per row.
+        const SixteenBitLevel level = sixteenBitLevel<T>(t.iso);
+        for (int lz = 0; lz <= s.nz; ++lz)
+            for (int ly = 0; ly <= s.ny; ++ly)
+                above[lz][ly] = aboveBits16(s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, level, s.end);
+        return;
+    }
     for (int lz = 0; lz <= s.nz; ++lz)
         for (int ly = 0; ly <= s.ny; ++ly)
             above[lz][ly] = rowAbove(t, s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, s.end);

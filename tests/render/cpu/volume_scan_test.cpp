@@ -3,6 +3,8 @@
 // once, in traversal order within each block, for views of every sign pattern.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -126,4 +128,42 @@ TEST_CASE("the scan without a view gives the band scan's tuples", "[cpu][volume_
     }
     CHECK(viewless.size() == scene.surfaceCellCount());
     CHECK(viewless == banded);
+}
+
+namespace {
+
+// rowAbove of 16-bit rows against its definition, a sample above iso as a double, for rows of
+// every length a block reads, isovalues on, between and beyond the samples, and rows that end
+// within eight samples of the volume's end.
+template <class T>
+void checkSixteenBitRows() {
+    std::vector<T> samples(64);
+    uint32_t state = 12345;
+    for (T& v : samples) {
+        state = state * 1664525u + 1013904223u;
+        v = T(state >> 16);
+    }
+    samples[3] = std::numeric_limits<T>::min(), samples[4] = std::numeric_limits<T>::max();
+    samples[5] = T(100), samples[6] = T(101);
+    const T* end = samples.data() + samples.size();
+    Traversal t;
+    const double lo = double(std::numeric_limits<T>::min()), hi = double(std::numeric_limits<T>::max());
+    for (double iso : {100.0, 100.5, 99.999, -0.5, 0.0, lo, lo - 0.5, lo + 0.5, hi, hi - 0.5, hi + 3.0, -1e9, 1e9,
+                       std::nan(""), double(samples[10]), double(samples[10]) - 0.25}) {
+        t.iso = iso;
+        for (size_t first = 0; first + 1 < samples.size(); ++first)
+            for (int count = 1; count <= 9 && first + size_t(count) <= samples.size(); ++count) {
+                uint32_t expected = 0;
+                for (int i = 0; i < count; ++i) expected |= uint32_t(std::isgreater(double(samples[first + size_t(i)]), iso)) << i;
+                INFO("iso " << iso << " first " << first << " count " << count);
+                REQUIRE(rowAbove(t, samples.data() + first, count, end) == expected);
+            }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("16-bit rows' above-bits are those of the samples against iso", "[cpu][volume_scan]") {
+    checkSixteenBitRows<int16_t>();
+    checkSixteenBitRows<uint16_t>();
 }
