@@ -2,6 +2,7 @@
 // The shared steps of one render: render/plan/frame_steps.h.
 #include "render/plan/frame_steps.h"
 
+#include <algorithm>
 #include <ctime>
 #include <utility>
 
@@ -12,6 +13,12 @@ namespace isoplane::frame_steps {
 double processCpuSeconds() {
     timespec ts{};
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+double threadCpuSeconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
     return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
 }
 
@@ -163,11 +170,18 @@ std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Imag
     const double cpu0 = processCpuSeconds();
     std::vector<BandCounters> counters(plan.bands);
     if (events) events->resize(size_t(plan.bands));
-    runTasks(size_t(plan.bands), plan.threads, [&](size_t b) {
+    // Each worker's own CPU time in its bands: under load the wall time says little about whether
+    // the bands kept both threads equally busy, the threads' CPU times do.
+    std::vector<double> busy(size_t(taskWorkers(size_t(plan.bands), plan.threads)), 0.0);
+    runTasks(size_t(plan.bands), plan.threads, [&](size_t b, int worker) {
+        const double c0 = threadCpuSeconds();
         traverseBand(t, plan.bounds[b], plan.bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
+        busy[size_t(worker)] += threadCpuSeconds() - c0;
     });
     st.traverse_s = secondsSince(t0);
     st.traverse_cpu_s = processCpuSeconds() - cpu0;
+    st.traverse_busy_max_s = *std::max_element(busy.begin(), busy.end());
+    st.traverse_busy_min_s = *std::min_element(busy.begin(), busy.end());
     return counters;
 }
 

@@ -25,6 +25,8 @@ namespace isoplane::frame_steps {
 
 // CPU seconds of the whole process, all threads.
 double processCpuSeconds();
+// CPU seconds of the calling thread.
+double threadCpuSeconds();
 
 // Wall seconds since t0.
 double secondsSince(std::chrono::steady_clock::time_point t0);

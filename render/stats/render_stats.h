@@ -86,6 +86,9 @@ enum class StatKind : uint8_t {
     FRAME(Real, setup_s, 0, "%.6f", "seconds setting up the image's tables and buffers")                                    \
     FRAME(Real, traverse_s, 0, "%.6f", "seconds of the traversal")                                                  \
     FRAME(Real, traverse_cpu_s, 0, "%.6f", "CPU seconds of the whole process during the traversal (all threads)")   \
+    FRAME(Real, traverse_busy_max_s, 0, "%.6f",                                                                     \
+          "CPU seconds of the traversal's busiest thread, its bands' own (the load balance: against _min_s)")        \
+    FRAME(Real, traverse_busy_min_s, 0, "%.6f", "CPU seconds of the traversal's least busy thread, its bands' own") \
     FRAME(Real, resolve_s, 0, "%.6f", "seconds of the coverage resolve")                                            \
     FRAME(Real, render_s, 0, "%.6f", "seconds from volume in memory to finished image")                             \
     UNLISTED(Count, table_answers_nonfinite, 0, "",                                                                 \

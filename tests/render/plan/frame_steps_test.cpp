@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The shared steps of one render (render/plan/frame_steps.h), seen through the statistics they
+// fill: the traversal's per-thread busy times.
+#include <catch2/catch.hpp>
+
+#include "formats/volume/builtin.h"
+#include "render/renderer.h"
+#include "tests/render/test_tables.h"
+
+using namespace isoplane;
+
+TEST_CASE("the traversal's busy times are its threads' own CPU time in the bands", "[plan][frame_steps]") {
+    const Volume volume = makeSphereVolume(96);
+    for (int threads : {1, 2}) {
+        RenderOptions opt;
+        opt.iso = 127.5;
+        opt.threads = threads;
+        Renderer renderer(volume);
+        RenderStats st;
+        renderer.render(testTable(), opt, &st);
+        INFO("threads " << threads);
+        CHECK(st.traverse_busy_min_s > 0);
+        CHECK(st.traverse_busy_min_s <= st.traverse_busy_max_s);
+        // Each thread's time is part of the process's over the traversal (a little slack for
+        // the clocks' granularity).
+        CHECK(st.traverse_busy_max_s + st.traverse_busy_min_s * (threads - 1) <= st.traverse_cpu_s + 1e-3);
+        if (threads == 1) CHECK(st.traverse_busy_min_s == st.traverse_busy_max_s);
+    }
+}
