@@ -115,6 +115,46 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
     }
 }
 
+// quantizeCellInt, its result bit for bit (tests/render/cpu/volume_scan_test.cpp), with the cell's
+// range found and its eight values mapped in vectors: two values a double vector, in the scalar
+// form's operations and order (sub, mul, add; the clamps are max and min, which choose as the
+// scalar comparisons do for numbers; truncation; the integer clamps and the guard). About 310
+// instructions a cell in scalar form on the stent CT, the scan's largest part there.
+template <class I>
+[[gnu::always_inline]] inline void quantizeCellIntLanes(const I x[8], double iso, double level, int r, int below_max,
+                                                        uint8_t q[8]) {
+#if ISOPLANE_SIMD_SSE41
+    const __m128i x03 = _mm_setr_epi32(x[0], x[1], x[2], x[3]), x47 = _mm_setr_epi32(x[4], x[5], x[6], x[7]);
+    __m128i lo = _mm_min_epi32(x03, x47), hi = _mm_max_epi32(x03, x47);
+    lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0x4E)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0x4E));
+    lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0xB1)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0xB1));
+    const double s = windowScale(iso, level, r, double(_mm_cvtsi128_si32(lo)), double(_mm_cvtsi128_si32(hi)));
+    const __m128d iso2 = _mm_set1_pd(iso), s2 = _mm_set1_pd(s), level2 = _mm_set1_pd(level);
+    const __m128d r2 = _mm_set1_pd(double(r)), minus1 = _mm_set1_pd(-1.0), half16 = _mm_set1_pd(16.5);
+    auto truncated = [&](__m128d xi) {  // int(16.5 - t) in lanes 0 and 1
+        __m128d t = _mm_add_pd(level2, _mm_mul_pd(_mm_sub_pd(xi, iso2), s2));
+        const __m128d side = _mm_blendv_pd(minus1, r2, _mm_cmpgt_pd(xi, iso2));  // an infinite s: t = inf * 0
+        t = _mm_blendv_pd(t, side, _mm_cmpunord_pd(t, t));
+        t = _mm_min_pd(_mm_max_pd(t, minus1), r2);
+        return _mm_cvttpd_epi32(_mm_sub_pd(half16, t));
+    };
+    // x > iso for an integer x: x > floor(iso), iso clamped into a range beyond every 16-bit value.
+    const __m128i floor_iso = _mm_set1_epi32(int(std::floor(std::min(std::max(iso, -70000.0), 70000.0))));
+    const __m128i sixteen = _mm_set1_epi32(16), zero = _mm_setzero_si128(), top = _mm_set1_epi32(r - 1);
+    const __m128i below = _mm_set1_epi32(below_max), above_min = _mm_set1_epi32(below_max + 1);
+    auto guarded = [&](__m128i xs) {  // four values' q as int32
+        const __m128i lanes01 = truncated(_mm_cvtepi32_pd(xs)), lanes23 = truncated(_mm_cvtepi32_pd(_mm_shuffle_epi32(xs, 0x4E)));
+        __m128i qi = _mm_sub_epi32(sixteen, _mm_unpacklo_epi64(lanes01, lanes23));
+        qi = _mm_min_epi32(_mm_max_epi32(qi, zero), top);
+        return _mm_blendv_epi8(_mm_min_epi32(qi, below), _mm_max_epi32(qi, above_min), _mm_cmpgt_epi32(xs, floor_iso));
+    };
+    const __m128i words = _mm_packs_epi32(guarded(x03), guarded(x47));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(words, words));
+#else
+    quantizeCellInt(x, iso, level, r, below_max, q);
+#endif
+}
+
 // The table tuple q of cell i of the row: per cell (section 5.1) with kCellQuant, else each
 // sample through the quantization table (section 3).
 template <bool kCellQuant, class T>
@@ -126,7 +166,7 @@ template <bool kCellQuant, class T>
     } else if constexpr (kCellQuant && std::is_integral<T>::value && sizeof(T) <= 2) {
         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                         rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
-        quantizeCellInt(v, t.iso, t.level, t.r, t.below_max, q);
+        quantizeCellIntLanes(v, t.iso, t.level, t.r, t.below_max, q);
     } else if constexpr (kCellQuant) {
         const double v[8] = {double(rows.p00[i]),     double(rows.p01[i]),     double(rows.p10[i]),
                              double(rows.p11[i]),     double(rows.p00[i + 1]), double(rows.p01[i + 1]),

@@ -4,7 +4,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <random>
 #include <set>
 #include <tuple>
 
@@ -166,4 +168,47 @@ void checkSixteenBitRows() {
 TEST_CASE("16-bit rows' above-bits are those of the samples against iso", "[cpu][volume_scan]") {
     checkSixteenBitRows<int16_t>();
     checkSixteenBitRows<uint16_t>();
+}
+
+namespace {
+
+// quantizeCellIntLanes against quantizeCell on cells that straddle iso: values near iso (a few,
+// tens or thousands of units away) and anywhere in the type's range.
+template <class I>
+void checkCellLanes(std::mt19937& rng, double iso, double level, int r, int spread) {
+    const int lo_limit = int(std::numeric_limits<I>::min()), hi_limit = int(std::numeric_limits<I>::max());
+    for (int i = 0; i < 2000; ++i) {
+        I x[8];
+        double xd[8];
+        int above = 0;
+        for (int k = 0; k < 8; ++k) {
+            const int wide = lo_limit + int(rng() % uint32_t(hi_limit - lo_limit + 1));
+            const int near = int(std::floor(iso)) - spread + int(rng() % uint32_t(2 * spread + 1));
+            x[k] = I(std::clamp(i % 4 == 0 ? wide : near, lo_limit, hi_limit));
+            xd[k] = double(x[k]);
+            above += xd[k] > iso;
+        }
+        if (above == 0 || above == 8) continue;  // the scan quantizes surface cells only
+        uint8_t a[8], b[8];
+        quantizeCellIntLanes(x, iso, level, r, int(std::floor(level)), a);
+        quantizeCell(xd, iso, level, r, int(std::floor(level)), b);
+        INFO("iso " << iso << " level " << level << " r " << r);
+        for (int k = 0; k < 8; ++k) REQUIRE(int(a[k]) == int(b[k]));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the scan's integer cells quantize in lanes exactly as quantizeCell does", "[cpu][volume_scan]") {
+    std::mt19937 rng(24);
+    for (double iso : {225.0, 224.5, 0.0, -0.25, 0.5, 32766.5, -32768.0, 100.000001, 65534.75, -127.5})
+        for (double level : {3.5, 0.0, 3.0, 8.25})
+            for (int r : {8, 10}) {
+                if (!(level < r - 1)) continue;
+                for (int spread : {1, 3, 40, 3000}) {
+                    checkCellLanes<int16_t>(rng, iso, level, r, spread);
+                    checkCellLanes<uint16_t>(rng, iso, level, r, spread);
+                    checkCellLanes<int8_t>(rng, iso, level, r, spread);
+                }
+            }
 }
