@@ -3,6 +3,8 @@
 // quantize.h.
 #include "render/quantize.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -73,6 +75,28 @@ std::array<uint8_t, 256> buildQuantLut(const QuantMap& map) {
     return lut;
 }
 
+namespace {
+
+// row[x] = quantizeValue(x) with scale s for x in [first, last]. With s fixed, q is non-decreasing
+// in x (each floating-point step is monotone, and so are the clamps, the rounding and the guard,
+// whose sides meet at iso: q <= below_max at or below it, q > below_max above), so from iso
+// downward the first 0 holds for every smaller x and upward the first r - 1 for every larger one:
+// a row is computed only where it changes (a few tens of its 256 values), every value the same.
+void fillCellQuantRow(const CellQuantLut& lut, double s, int first, int last, uint8_t* row) {
+    auto q = [&](int x) { return quantizeValue(double(x), lut.iso, lut.level, s, lut.r, lut.below_max); };
+    const int split = std::clamp(int(std::floor(lut.iso)), first - 1, last);  // x <= split: at or below iso
+    for (int x = split; x >= first; --x)
+        if ((row[x] = q(x)) == 0) break;  // the rest of the row below stays 0
+    const uint8_t top = uint8_t(lut.r - 1);
+    for (int x = split + 1; x <= last; ++x)
+        if ((row[x] = q(x)) == top) {
+            std::fill(row + x + 1, row + last + 1, top);
+            break;
+        }
+}
+
+}  // namespace
+
 CellQuantLut buildCellQuantLut(double iso, double level, int r) {
     CellQuantLut lut;
     lut.iso = iso;
@@ -85,16 +109,13 @@ CellQuantLut buildCellQuantLut(double iso, double level, int r) {
         lut.up[v] = v > iso ? (double(r - 1) - level) / (double(v) - iso) : HUGE_VAL;
     }
     // Only rows with a finite s can be chosen (a straddling cell has hi > iso, so up[hi] is finite
-    // and an infinite down never wins); the other rows stay 0 and are never read.
+    // and an infinite down never wins); the other rows stay 0 and are never read. Of a chosen row
+    // only the cell's own values are read: x >= lo in row lo of q_down, x <= hi in row hi of q_up.
     lut.q_down.assign(256 * 256, 0);
     lut.q_up.assign(256 * 256, 0);
     for (int e = 0; e < 256; ++e) {
-        if (lut.down[e] != HUGE_VAL)
-            for (int x = 0; x < 256; ++x)
-                lut.q_down[size_t(e) * 256 + x] = quantizeValue(double(x), iso, level, lut.down[e], r, lut.below_max);
-        if (lut.up[e] != HUGE_VAL)
-            for (int x = 0; x < 256; ++x)
-                lut.q_up[size_t(e) * 256 + x] = quantizeValue(double(x), iso, level, lut.up[e], r, lut.below_max);
+        if (lut.down[e] != HUGE_VAL) fillCellQuantRow(lut, lut.down[e], e, 255, &lut.q_down[size_t(e) * 256]);
+        if (lut.up[e] != HUGE_VAL) fillCellQuantRow(lut, lut.up[e], 0, e, &lut.q_up[size_t(e) * 256]);
     }
     return lut;
 }

@@ -186,3 +186,27 @@ TEST_CASE("integer cells of 8 and 16 bits quantize exactly as quantizeCell does"
         }
     }
 }
+
+TEST_CASE("every cell-mode table value a cell can read is quantizeValue's") {
+    for (double iso : {80.0, 79.5, 0.0, 0.25, 254.5, 127.5, 255.0, -3.0, 300.0, 1.0 / 3.0})
+        for (double level : {3.5, 0.0, 3.0, 8.25})
+            for (int r : {8, 10}) {
+                if (!(level < r - 1)) continue;
+                const CellQuantLut lut = buildCellQuantLut(iso, level, r);
+                const int below_max = int(std::floor(level));
+                size_t checked = 0;
+                for (int e = 0; e < 256; ++e) {
+                    // Row lo = e of the lower side holds x >= lo; row hi = e of the upper side x <= hi.
+                    if (lut.down[e] != HUGE_VAL)
+                        for (int x = e; x < 256; ++x, ++checked)
+                            REQUIRE(int(lut.q_down[size_t(e) * 256 + size_t(x)]) ==
+                                    int(quantizeValue(double(x), iso, level, lut.down[e], r, below_max)));
+                    if (lut.up[e] != HUGE_VAL)
+                        for (int x = 0; x <= e; ++x, ++checked)
+                            REQUIRE(int(lut.q_up[size_t(e) * 256 + size_t(x)]) ==
+                                    int(quantizeValue(double(x), iso, level, lut.up[e], r, below_max)));
+                }
+                INFO("iso " << iso << " level " << level << " r " << r);
+                CHECK((checked > 0 || (level == 0 && iso >= 255)));
+            }
+}
