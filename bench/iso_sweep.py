@@ -20,8 +20,9 @@ isovalue, the same views, pixel grid and threads. Isovalues: --steps values even
 against each other instead of the Python module: per round, volume and pipeline, each build's
 isorender draws one sequence (a warm-up isovalue, then every isovalue once, each new to its
 renderer, the view kept), the builds in alternated order; per isovalue the medians of each build's
-render_s and traverse_cpu_s (its --stats), then one "iso_sweep_compare" line per volume, pipeline
-and build with the medians over the isovalues, the ratio of the first build's time to each
+render_s and traverse_cpu_s (its --stats; and the traversal's busiest and least busy thread's CPU
+time, traverse_busy_max_s and _min_s, from builds that report them), then one "iso_sweep_compare"
+line per volume, pipeline and build with the medians over the isovalues, the ratio of the first build's time to each
 build's, and VTK's per isovalue against each build when the peer runs.
 """
 import argparse
@@ -46,6 +47,8 @@ PIPELINES = {"default": {}, "paper": {"paper": True}}
 # The renderer's own split of each new isovalue's image (its --stats figures): setup_s holds the
 # search for the straddling blocks and the plan, traverse_s the scan, look-ups and composite.
 PHASES = ("setup_s", "traverse_s", "traverse_cpu_s", "render_s")
+# The traversal's busiest and least busy thread's CPU time: whether the bands kept both busy.
+BUSY = ("traverse_busy_max_s", "traverse_busy_min_s")
 
 
 def emit(obj):
@@ -113,8 +116,9 @@ def measure_builds(bins, spec, isos, threads, rounds):
                     lines = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.split("\n")
                     frames = [json.loads(l) for l in lines if l.startswith("{") and '"frame"' in l]
                     for f in frames[1:]:
-                        for k in ("render_s", "traverse_cpu_s"):
-                            out[(name, b)][isos[f["iso_index"] - 1]][k].append(f[k])
+                        for k in ("render_s", "traverse_cpu_s") + BUSY:
+                            if k in f:  # the busy times: builds that report them
+                                out[(name, b)][isos[f["iso_index"] - 1]].setdefault(k, []).append(f[k])
     return out
 
 
@@ -138,6 +142,9 @@ def compare_builds(a, spec, isos):
                        threads=a.threads, isovalues=len(isos),
                        render_median_s=med(r["render_s"] for r in per_iso.values()),
                        traverse_cpu_median_s=med(r["traverse_cpu_s"] for r in per_iso.values()))
+            for k in BUSY:
+                if all(k in r for r in per_iso.values()):
+                    row[k.replace("_s", "_median_s")] = med(r[k] for r in per_iso.values())
             if first is None:
                 first = per_iso
             else:
