@@ -52,11 +52,11 @@ TEST_CASE("stats: the list names every figure once, in the documented JSON order
         if (f.kind == StatKind::Real) CHECK(std::string(f.format).size() > 1);
     }
     // The first and last keys that scripts read by position, and the ones kept out of JSON.
-    REQUIRE(fields.size() == 43);
+    REQUIRE(fields.size() == 45);
     CHECK(std::string(fields.front().name) == "width");
-    CHECK(std::string(fields[40].name) == "render_s");
-    CHECK(!fields[41].listed);
-    CHECK(!fields[42].listed);
+    CHECK(std::string(fields[42].name) == "render_s");
+    CHECK(!fields[43].listed);
+    CHECK(!fields[44].listed);
 }
 
 TEST_CASE("stats: the JSON line parses and holds every listed figure with its value") {
