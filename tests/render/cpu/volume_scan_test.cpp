@@ -3,6 +3,10 @@
 // once, in traversal order within each block, for views of every sign pattern.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+#include <algorithm>
+#include <limits>
+#include <random>
 #include <set>
 #include <tuple>
 
@@ -126,4 +130,85 @@ TEST_CASE("the scan without a view gives the band scan's tuples", "[cpu][volume_
     }
     CHECK(viewless.size() == scene.surfaceCellCount());
     CHECK(viewless == banded);
+}
+
+namespace {
+
+// rowAbove of 16-bit rows against its definition, a sample above iso as a double, for rows of
+// every length a block reads, isovalues on, between and beyond the samples, and rows that end
+// within eight samples of the volume's end.
+template <class T>
+void checkSixteenBitRows() {
+    std::vector<T> samples(64);
+    uint32_t state = 12345;
+    for (T& v : samples) {
+        state = state * 1664525u + 1013904223u;
+        v = T(state >> 16);
+    }
+    samples[3] = std::numeric_limits<T>::min(), samples[4] = std::numeric_limits<T>::max();
+    samples[5] = T(100), samples[6] = T(101);
+    const T* end = samples.data() + samples.size();
+    Traversal t;
+    const double lo = double(std::numeric_limits<T>::min()), hi = double(std::numeric_limits<T>::max());
+    for (double iso : {100.0, 100.5, 99.999, -0.5, 0.0, lo, lo - 0.5, lo + 0.5, hi, hi - 0.5, hi + 3.0, -1e9, 1e9,
+                       std::nan(""), double(samples[10]), double(samples[10]) - 0.25}) {
+        t.iso = iso;
+        for (size_t first = 0; first + 1 < samples.size(); ++first)
+            for (int count = 1; count <= 9 && first + size_t(count) <= samples.size(); ++count) {
+                uint32_t expected = 0;
+                for (int i = 0; i < count; ++i) expected |= uint32_t(std::isgreater(double(samples[first + size_t(i)]), iso)) << i;
+                INFO("iso " << iso << " first " << first << " count " << count);
+                REQUIRE(rowAbove(t, samples.data() + first, count, end) == expected);
+            }
+    }
+}
+
+}  // namespace
+
+TEST_CASE("16-bit rows' above-bits are those of the samples against iso", "[cpu][volume_scan]") {
+    checkSixteenBitRows<int16_t>();
+    checkSixteenBitRows<uint16_t>();
+}
+
+namespace {
+
+// quantizeCellIntLanes against quantizeCell on cells that straddle iso: values near iso (a few,
+// tens or thousands of units away) and anywhere in the type's range.
+template <class I>
+void checkCellLanes(std::mt19937& rng, double iso, double level, int r, int spread) {
+    const int lo_limit = int(std::numeric_limits<I>::min()), hi_limit = int(std::numeric_limits<I>::max());
+    for (int i = 0; i < 2000; ++i) {
+        I x[8];
+        double xd[8];
+        int above = 0;
+        for (int k = 0; k < 8; ++k) {
+            const int wide = lo_limit + int(rng() % uint32_t(hi_limit - lo_limit + 1));
+            const int near = int(std::floor(iso)) - spread + int(rng() % uint32_t(2 * spread + 1));
+            x[k] = I(std::clamp(i % 4 == 0 ? wide : near, lo_limit, hi_limit));
+            xd[k] = double(x[k]);
+            above += xd[k] > iso;
+        }
+        if (above == 0 || above == 8) continue;  // the scan quantizes surface cells only
+        uint8_t a[8], b[8];
+        quantizeCellIntLanes(x, iso, level, r, int(std::floor(level)), a);
+        quantizeCell(xd, iso, level, r, int(std::floor(level)), b);
+        INFO("iso " << iso << " level " << level << " r " << r);
+        for (int k = 0; k < 8; ++k) REQUIRE(int(a[k]) == int(b[k]));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the scan's integer cells quantize in lanes exactly as quantizeCell does", "[cpu][volume_scan]") {
+    std::mt19937 rng(24);
+    for (double iso : {225.0, 224.5, 0.0, -0.25, 0.5, 32766.5, -32768.0, 100.000001, 65534.75, -127.5})
+        for (double level : {3.5, 0.0, 3.0, 8.25})
+            for (int r : {8, 10}) {
+                if (!(level < r - 1)) continue;
+                for (int spread : {1, 3, 40, 3000}) {
+                    checkCellLanes<int16_t>(rng, iso, level, r, spread);
+                    checkCellLanes<uint16_t>(rng, iso, level, r, spread);
+                    checkCellLanes<int8_t>(rng, iso, level, r, spread);
+                }
+            }
 }
