@@ -104,7 +104,8 @@ public:
             const FragmentShape& shape = entries_.shapeOf(w);
             Drawn& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e, d.shape = &shape;
-            if (shape.refine || t_.surface_cells) d.rho = w.offset;
+            // A kept offset is along the front side's normal; a back side's plane is its negation.
+            if (shape.refine || t_.surface_cells) d.rho = shape.back_side ? -w.offset : w.offset;
             else pending.add(shape, w, &d.rho);
         }
         pending.finish();

@@ -63,13 +63,17 @@ public:
             if (next_) cells_.prefetch(*next_);
         }
     }
-    // A perspective frame's boxes each have their own direction: no test for the whole block.
-    bool blockFacesAway() const { return current_ && !t_.perspective && cells_.facesAway(*current_, t_.d); }
+    // A perspective frame's boxes each have their own direction: no test for the whole block. A
+    // cut-away exposing the inside (t_.exposed) draws the back sides of blocks facing away.
+    bool blockFacesAway() const {
+        return current_ && !t_.perspective && !t_.exposed && cells_.facesAway(*current_, t_.d);
+    }
 
     int gather(const BlockScan<T>& scan, ScanCounts& counts) {
         const SurfaceCells::Block* const cached = current_;
         if (!cached) return 0;
         if (t_.perspective) return gatherBox(scan, counts);
+        if (t_.cut) return gatherCut(scan, counts);
         // The scan constants, the arrays and the counters in locals: the stores into the work
         // list may alias anything read through a reference (scan, t_, cells), which would
         // otherwise be reloaded for every cell.
@@ -109,6 +113,53 @@ public:
     }
 
 private:
+    // gather of a block in a frame with a cut-away (t_.cut): the cells beyond the kept region
+    // left out and those its boundary crosses marked (CellWork::cut, with their positions, which
+    // their cut masks read), by the verdicts the volume scan's cut rows give (volume_scan.h).
+    [[gnu::noinline]] int gatherCut(const BlockScan<T>& s, ScanCounts& counts) {
+        const SurfaceCells::Block& cached = *current_;
+        const KeptArrays kept(cells_);
+        const uint8_t* const xs = kept.xs;
+        IntensityTable::Slot* const* const slots = t_.cached_slots;
+        const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
+        const int n[3] = {s.nx, s.ny, s.nz};
+        const bool cut_block = cellRangeSide(*t_.cut, first, n) == BoxSide::Cut;
+        const BlockCellSides sides = cut_block ? blockCellSides(*t_.cut, first, n) : BlockCellSides{};
+        ScanCounts block;
+        int count = 0;
+        forRowsInOrder(s, [&](int ly, int lz) {
+            const int row = ly + kBlockCells * lz;
+            const uint32_t begin = cached.first + cached.row_start[row], end = cached.first + cached.row_start[row + 1];
+            if (begin == end || (sides.outside[1] >> ly | sides.outside[2] >> lz) & 1) return;
+            const uint32_t row_cut = (sides.cut[1] >> ly | sides.cut[2] >> lz) & 1 ? ~0u : sides.cut[0];
+            const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            for (uint32_t k = 0; k < end - begin; ++k) {
+                const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
+                const int i = xs[c];
+                if (sides.outside[0] >> i & 1) continue;
+                bool cut = row_cut >> i & 1;
+                const size_t x = s.x0 + size_t(i), y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
+                if (sides.oblique) {
+                    const size_t cell[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
+                    const BoxSide oblique = obliqueCellSide(*t_.cut, cell);
+                    if (oblique == BoxSide::Outside) continue;
+                    cut |= oblique == BoxSide::Cut;
+                }
+                CellWork& w = s.work[count];
+                if (!placeCell<Op>(s, P_, m_uv, i, w, block)) continue;
+                ++count;
+                w.cut = cut;
+                w.x = uint32_t(x), w.y = uint32_t(y), w.z = uint32_t(z);
+                const uint32_t tuple = kept.tuples[c];
+                w.slot = slots[tuple];
+                kept.copyTo(c, tuple, w);
+            }
+        });
+        counts.surface_cells += block.surface_cells;
+        counts.cells_occluded += block.cells_occluded;
+        return count;
+    }
+
     // gather of a perspective box (s: its cells and order, applyBlockCamera), a part of its
     // block: the kept rows it crosses, each cut to the box's x range, in the box's order (rising
     // or falling, or split at the eye's cell as gatherSplitRow splits), with the box's markers.

@@ -39,7 +39,7 @@ public:
         if (source_ == NormalSource::Table) return e;  // inline: the paper's pipeline stops here
         // Inline too: a kept normal's colour is one look-up, less than a call's own cost (a
         // perspective box shades it along the box's own direction: shadedColor).
-        if (kept_ && !along) return keptColor(w, e);
+        if (kept_ && !along && !back) return keptColor(w, e);
         return shadedColor(w, e, shape, rho, along, back);
     }
 
@@ -47,11 +47,12 @@ public:
     uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
                          const std::array<double, 3>* along, bool back) const {
         if (kept_) {
-            if (!along) return keptColor(w, e);
+            if (!along && !back) return keptColor(w, e);
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
-            // A perspective box: the kept normal is the front side's (realNormal reads the back
-            // side's plane as the same point).
+            // A back side (a perspective box, or a cut-away's exposed inside): the kept normal is
+            // the front side's (realNormal reads the back side's plane as the same point).
             const float sign = back ? -1.0f : 1.0f;
+            if (!along) return shading_->color(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2]);
             return shading_->colorAlong(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2], *along);
         }
         float n[3];

@@ -158,7 +158,8 @@ std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const View
                                               std::vector<PerspectiveVisit>& visits, const Volume* samples = nullptr);
 // The blocks whose surface cells a perspective frame keeps (RenderOptions::keep_surface_cells):
 // every block of straddling (findStraddling(mb, iso)), ascending in (bz, by, bx), rectangles unset.
-// The boxes a frame visits depend on its eye (none behind it), the kept cells serve every eye.
+// The boxes a frame visits depend on its eye (none behind it), the kept cells serve every eye; a
+// cut-away frame keeps them too, as the blocks it draws depend on its cut.
 std::vector<BlockVisit> perspectiveKeptBlocks(const MinMaxBlocks& mb, const StraddlingBlocks& straddling);
 
 // The bands of image rows and the threads that take them.

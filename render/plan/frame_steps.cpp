@@ -199,10 +199,11 @@ size_t plannedBlocks(const Traversal& t) {
     return n;
 }
 
-// collectSurfaceCells of t's blocks, or for a perspective frame of every block of straddling.
+// collectSurfaceCells of t's blocks, or for a perspective frame or a cut-away's (whose blocks are
+// a part of those straddling) of every block of straddling.
 bool collectFrameCells(Traversal& t, const MinMaxBlocks& mb, const StraddlingBlocks* straddling, Image& image,
                        int threads, uint64_t max_cells, SurfaceCells& out) {
-    if (!t.perspective) return collectSurfaceCells(t, image, threads, max_cells, out);
+    if (!t.perspective && !t.cut) return collectSurfaceCells(t, image, threads, max_cells, out);
     std::vector<BlockVisit> visits = perspectiveKeptBlocks(mb, *straddling);
     visits.swap(t.blocks);
     const bool collected = collectSurfaceCells(t, image, threads, max_cells, out);
@@ -216,9 +217,9 @@ bool collectFrameCells(Traversal& t, const MinMaxBlocks& mb, const StraddlingBlo
 void useSurfaceCells(Traversal& t, const Table& table, const RenderOptions& opt, const MinMaxBlocks& mb, double iso,
                      const StraddlingBlocks* straddling, Image& image, int threads,
                      std::unique_ptr<SurfaceCells>& kept, RenderStats& st) {
-    // The kept cells are those of every block, and a cut-away removes blocks and cells: not kept.
-    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || !opt.cut.empty() ||
-        (t.perspective && !straddling)) {
+    // The kept cells are those of every straddling block: a cut-away frame collects them from
+    // every such block, not from the ones it draws, and cuts them as it reads them.
+    if (!opt.keep_surface_cells || !opt.skip || !std::isnan(opt.refine) || ((t.perspective || t.cut) && !straddling)) {
         kept.reset();
         return;
     }

@@ -90,7 +90,8 @@ void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t block
 // The blocks t visits: a perspective frame may visit a block as several consecutive boxes.
 size_t plannedBlocks(const Traversal& t);
 
-// collectSurfaceCells of t's blocks, or for a perspective frame of every block of straddling.
+// collectSurfaceCells of t's blocks, or for a perspective frame or a cut-away's of every block of
+// straddling.
 bool collectFrameCells(Traversal& t, const MinMaxBlocks& mb, const StraddlingBlocks* straddling, Image& image,
                        int threads, uint64_t max_cells, SurfaceCells& out);
 

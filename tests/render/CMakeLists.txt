@@ -89,6 +89,10 @@ endif()
 isoplane_add_test(render_cutaway_test
   SOURCES cutaway_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
+# Cut-aways reading the kept surface cells: every view the bits of the volume scan's.
+isoplane_add_test(render_cutaway_kept_test
+  SOURCES cutaway_kept_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_tablegen)
 # The perspective camera end to end: against the orthographic image, threads, an eye inside.
 isoplane_add_test(render_renderer_perspective_test
   SOURCES renderer_perspective_test.cpp test_tables.cpp
