@@ -133,6 +133,21 @@ inline BoxSide cellRangeSide(const KeptRegion& region, const size_t first[3], co
     return boxSide(region, lo, hi);
 }
 
+// Whether the cell at global index cell itself (not its dilated polygons) lies beyond one of
+// region's half-spaces or on its boundary. Such a cell of the cut boundary reaches into the
+// region by its polygons' dilation only, over the cells on the kept side, which draw that part
+// themselves; where that sliver is the back side of its plane it shows where the trilinear
+// surface has none (the rims where a cut face meets the surface at a shallow angle), so a back
+// side is not drawn there.
+inline bool cellBeyondCut(const KeptRegion& region, const std::array<size_t, 3>& cell) {
+    for (const IndexHalfSpace& h : region.cuts) {
+        double low = 0;  // the least value of m.x over the cell's box
+        for (int k = 0; k < 3; ++k) low += h.m[k] * (double(cell[size_t(k)]) + (h.m[k] < 0 ? 1.0 : 0.0));
+        if (low >= h.d) return true;
+    }
+    return false;
+}
+
 // Where each cell of a block lies against the kept region, decided once per block. A half-space
 // whose normal runs along one index axis (a crop face, a clip plane along an axis) classifies a
 // cell by that one coordinate, so its verdicts over the block are a bit per cell layer; bit i of

@@ -180,6 +180,7 @@ private:
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
+            if (back && cellBeyondCut(*t_.cut, cell)) return;
             cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v, P_.K);
             if (cut.none) return;
             // Every half-space holds over the footprint: the uncut fragment's masks.

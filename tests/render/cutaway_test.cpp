@@ -3,7 +3,7 @@
 // a cut bit for bit; cut blocks are never visited; a cut fragment keeps exactly the sub-samples on
 // the kept side; without a cap the inside the cut exposes is drawn, as close to the reference as
 // the uncut image, and only there; caps cover the cut face where it passes through material;
-// occlusion, threads and refusals.
+// occlusion, threads and refusals; the rims where a crop face meets the surface.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -364,4 +364,38 @@ TEST_CASE("cutaway: a fragment's cut over its footprint keeps the sub-samples ea
     CHECK(tested > 0);
     CHECK(dropped > 0);  // the footprint's bounds leave half-spaces out...
     CHECK(none > 0);     // ...and find fragments with nothing kept
+}
+
+TEST_CASE("cutaway: a cell on or beyond a cut face is beyond it, one inside is not") {
+    const KeptRegion r = makeKeptRegion(crop(20, 40, 0, 30.5, 5, 47), {48, 48, 48}, {1, 1, 1});
+    auto beyond = [&](size_t x, size_t y, size_t z) { return cellBeyondCut(r, {x, y, z}); };
+    CHECK(beyond(19, 10, 10));  // touches x = 20 from outside
+    CHECK(beyond(18, 10, 10));
+    CHECK_FALSE(beyond(20, 10, 10));
+    CHECK_FALSE(beyond(39, 10, 10));
+    CHECK(beyond(40, 10, 10));  // touches x = 40 from outside
+    CHECK_FALSE(beyond(25, 30, 10));  // crossed by y = 30.5
+    CHECK(beyond(25, 31, 10));
+    CHECK(beyond(25, 10, 4));
+    Cutaway plane;
+    plane.planes = {{1, 1, 0, 30}};  // keep x + y <= 30
+    const KeptRegion p = makeKeptRegion(plane, {48, 48, 48}, {1, 1, 1});
+    CHECK(cellBeyondCut(p, {15, 15, 3}));  // its lowest corner is on the plane
+    CHECK_FALSE(cellBeyondCut(p, {14, 15, 3}));
+}
+
+TEST_CASE("cutaway: the rims where crop faces on sample planes meet the sphere follow the reference") {
+    // The back sides of the cells just beyond a face reached a sub-sample or more past the
+    // reference's rim (48.0 dB); without them 51.2 dB, against 52.5 dB uncut.
+    const Volume vol = makeSphereVolume(128);
+    Renderer renderer(vol);
+    RenderOptions o = sphereOptions(30, 20);
+    o.threads = 2;
+    o.cut = crop(10, 100, 20, 115.25, 0, 70);
+    ReferenceOptions ro;
+    ro.iso = o.iso, ro.cut = o.cut, ro.view = o.view, ro.lighting = o.lighting, ro.threads = 2;
+    ro.normals = ReferenceNormals::CentralDifference;
+    const double psnr = compareImages(renderReference(vol, ro), renderer.render(testTable(), o)).psnr;
+    INFO("PSNR " << psnr << " dB");
+    CHECK(psnr > 50.0);
 }
