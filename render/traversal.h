@@ -217,6 +217,8 @@ bool collectSurfaceCells(Traversal& t, Image& image, int threads, uint64_t max_c
 // slots, their entries computed for this image, on up to `threads` threads (the paper's intensity
 // table, section 4.2, filled for the tuples the isovalue has); sets t.cached_slots and turns the
 // bands' batched look-ups off. The entries computed and the table entries used go to counters.
+// With a cut-away (t.cut) only the slots are located: the entries are computed as the bands meet
+// them, the batched look-ups left as the frame plan set them.
 void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<IntensityTable::Slot*>& slots,
                            BandCounters& counters);
 // prepareSurfaceEntries of several traversals at once (the layers of a scene, each with its

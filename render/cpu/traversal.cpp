@@ -21,6 +21,12 @@ namespace {
 // The entries of the kept cells' distinct tuples [lo, hi) for t's compositing operator.
 void prepareEntriesOf(Traversal& t, Image& image, BandCounters& counters, size_t lo, size_t hi,
                       IntensityTable::Slot** slots) {
+    // A cut-away draws the cells of a part of the volume: their entries are computed as its
+    // blocks meet them (the bands' batched look-ups), not every kept tuple's.
+    if (t.cut) {
+        for (size_t k = lo; k < hi; ++k) slots[k] = t.intensity->locate(t.surface_cells->distinct[k].data());
+        return;
+    }
     const BandContext ctx(t, 0, t.height, image, counters, nullptr);
     visitOperator(t.composite, [&](auto op) {
         EntryResolver<typename decltype(op)::type>(ctx).prepareEntries(lo, hi, slots);
@@ -103,7 +109,7 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
         counters.table_entries += p.table_entries;
     }
     t.cached_slots = slots.data();
-    t.batch_stale_entries = false;
+    if (!t.cut) t.batch_stale_entries = false;  // else the frame plan's choice, as for the scan
 }
 
 void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int threads,
