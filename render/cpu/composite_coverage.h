@@ -149,7 +149,8 @@ public:
             const FragmentShape& shape = entries_.shapeOf(w);
             DrawnCell& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e, d.shape = &shape;
-            if (shape.refine || t_.surface_cells) d.rho = w.offset;
+            // A kept offset is along the front side's normal; a back side's plane is its negation.
+            if (shape.refine || t_.surface_cells) d.rho = shape.back_side ? -w.offset : w.offset;
             else pending.add(shape, w, &d.rho);
         }
         pending.finish();
@@ -255,6 +256,7 @@ private:
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
+            if (back && cellBeyondCut(*t_.cut, cell)) return;
             cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v, P_.K);
             if (cut.none) return;
             // Every half-space holds over the footprint: the uncut fragment's masks.

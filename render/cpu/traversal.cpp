@@ -21,6 +21,12 @@ namespace {
 // The entries of the kept cells' distinct tuples [lo, hi) for t's compositing operator.
 void prepareEntriesOf(Traversal& t, Image& image, BandCounters& counters, size_t lo, size_t hi,
                       IntensityTable::Slot** slots, bool look_up) {
+    // A cut-away draws the cells of a part of the volume: their entries are computed as its
+    // blocks meet them (the bands' batched look-ups), not every kept tuple's.
+    if (t.cut) {
+        for (size_t k = lo; k < hi; ++k) slots[k] = t.intensity->locate(t.surface_cells->distinct[k].data());
+        return;
+    }
     const BandContext ctx(t, 0, t.height, image, counters, nullptr);
     visitOperator(t.composite, [&](auto op) {
         EntryResolver<typename decltype(op)::type>(ctx).prepareEntries(lo, hi, slots, look_up);
@@ -102,18 +108,19 @@ void prepareSurfaceEntries(Traversal& t, Image& image, int threads, std::vector<
     slots.assign(cells.distinct.size(), nullptr);
     threads = std::max(threads, 1);
     const size_t n = cells.distinct.size(), chunks = std::min(n, size_t(threads) * 4);
-    const bool look_up = startAnswers(cells);
+    // A cut frame looks no answers up (prepareEntriesOf), so it leaves them to the next uncut one.
+    const bool look_up = !t.cut && startAnswers(cells);
     std::vector<BandCounters> parts(chunks);
     runTasks(chunks, threads, [&](size_t c) {
         prepareEntriesOf(t, image, parts[c], n * c / chunks, n * (c + 1) / chunks, slots.data(), look_up);
     });
-    cells.answers_ready = true;
+    if (!t.cut) cells.answers_ready = true;
     for (const BandCounters& p : parts) {
         counters.distinct_entries += p.distinct_entries;
         counters.table_entries += p.table_entries;
     }
     t.cached_slots = slots.data();
-    t.batch_stale_entries = false;
+    if (!t.cut) t.batch_stale_entries = false;  // else the frame plan's choice, as for the scan
 }
 
 void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int threads,
@@ -125,7 +132,7 @@ void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int 
     std::vector<Chunk> chunks;
     std::vector<uint8_t> look_up;
     for (size_t L = 0; L < ts.size(); ++L) {
-        look_up.push_back(startAnswers(*ts[L]->surface_cells));
+        look_up.push_back(!ts[L]->cut && startAnswers(*ts[L]->surface_cells));
         const size_t n = ts[L]->surface_cells->distinct.size(), parts = std::min(n, size_t(threads) * 4);
         slots[L]->assign(n, nullptr);
         for (size_t c = 0; c < parts; ++c) chunks.push_back({L, n * c / parts, n * (c + 1) / parts});
@@ -135,7 +142,8 @@ void prepareSurfaceEntries(const std::vector<Traversal*>& ts, Image& image, int 
         const Chunk& k = chunks[c];
         prepareEntriesOf(*ts[k.layer], image, parts[c], k.lo, k.hi, slots[k.layer]->data(), look_up[k.layer]);
     });
-    for (const Traversal* t : ts) t->surface_cells->answers_ready = true;
+    for (const Traversal* t : ts)
+        if (!t->cut) t->surface_cells->answers_ready = true;
     for (const BandCounters& p : parts) {
         counters.distinct_entries += p.distinct_entries;
         counters.table_entries += p.table_entries;
