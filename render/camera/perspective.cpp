@@ -140,18 +140,31 @@ void depthRange(const PerspectiveCamera& cam, const Vec3& lo, const Vec3& hi, Bo
     out.max_depth = t_hi[0] + t_hi[1] + t_hi[2] - eye_depth;
 }
 
-// The error bound of the tangent map over the box (blockAffine).
-double errorBound(const PerspectiveCamera& cam, const BoxCentre& b) {
+// The tangent map's error over the box (AffineView::marker_px).
+double tangentBound(const PerspectiveCamera& cam, const BoxCentre& b) {
     if (!(b.z > b.rho) || !(b.z > 0)) return HUGE_VAL;
     return b.rho2 * std::sqrt(std::max(b.X * b.X, b.Y * b.Y) + b.z * b.z) / (cam.s * b.z * b.z * (b.z - b.rho));
 }
 
+// The error of a cell's linear shape about its exact marker (AffineView::error_px): the change of
+// the map's gradient across the box, rho_box times the bound of the projection's second
+// derivative over the box, applied to the rho_cell a cell's points lie from its centre.
+double shapeBound(const PerspectiveCamera& cam, const BoxCentre& b, const std::array<double, 3>& spacing) {
+    const double z_min = b.z - b.rho;
+    if (!(z_min > 0)) return HUGE_VAL;
+    const double rho_cell = 0.5 * std::sqrt(spacing[0] * spacing[0] + spacing[1] * spacing[1] + spacing[2] * spacing[2]);
+    const double t = (std::max(std::fabs(b.X), std::fabs(b.Y)) + b.rho) / z_min;
+    const double hessian = (t + std::sqrt(1 + t * t)) / (cam.s * z_min * z_min);
+    return b.rho * rho_cell * hessian;
+}
+
 }  // namespace
 
-BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                  const std::array<double, 3>& spacing) {
     BoxReach reach;
     depthRange(cam, lo, hi, reach);
-    reach.error_px = errorBound(cam, boxCentre(cam, lo, hi));
+    reach.error_px = shapeBound(cam, boxCentre(cam, lo, hi), spacing);
     return reach;
 }
 
@@ -159,10 +172,9 @@ BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo,
 // (u - (X / z) d) / (s z), likewise for rows with v. For p = c + delta the tangent map's error is
 // exactly delta.d (X delta.d - z delta.u) / (s z^2 (z + delta.d)), at most
 // rho^2 sqrt(X^2 + z^2) / (s z^2 (z - rho)) for |delta| <= rho < z (Cauchy-Schwarz).
-AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
-    BoxReach reach;
-    depthRange(cam, lo, hi, reach);
-    return blockAffine(cam, lo, hi, reach);
+AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                       const std::array<double, 3>& spacing) {
+    return blockAffine(cam, lo, hi, boxReach(cam, lo, hi, spacing));
 }
 
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
@@ -173,8 +185,8 @@ AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>
     const double len = norm(b.r);
     if (len > 0)
         for (int k = 0; k < 3; ++k) view.dir[size_t(k)] = b.r[size_t(k)] / len;
-    view.error_px = errorBound(cam, b);
-    if (!(view.error_px < HUGE_VAL)) return view;
+    view.error_px = reach.error_px, view.marker_px = tangentBound(cam, b);
+    if (!(view.marker_px < HUGE_VAL) || !(view.error_px < HUGE_VAL)) return view;
     const Vec3* axis[2] = {&cam.u, &cam.v};
     const double off[2] = {b.X, b.Y};
     for (int row = 0; row < 2; ++row) {
@@ -186,6 +198,24 @@ AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>
         view.at_origin[size_t(row)] = at_c;
     }
     return view;
+}
+
+ExactMarkers exactMarkers(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const AffineView& view,
+                          const CellProjection& projection) {
+    ExactMarkers m;
+    Vec3 r0;
+    for (int k = 0; k < 3; ++k) r0[size_t(k)] = 0.5 * spacing[size_t(k)] - cam.eye[size_t(k)];
+    m.origin = {dot(r0, cam.u), dot(r0, cam.v), cam.s * dot(r0, cam.d)};
+    for (int a = 0; a < 3; ++a)
+        m.step[size_t(a)] = {cam.u[size_t(a)] * spacing[size_t(a)], cam.v[size_t(a)] * spacing[size_t(a)],
+                             cam.s * cam.d[size_t(a)] * spacing[size_t(a)]};
+    const double centre[2] = {0.5 * cam.width, 0.5 * cam.height};
+    for (int c = 0; c < 2; ++c) {
+        double half_cell = 0;
+        for (int a = 0; a < 3; ++a) half_cell += 0.5 * projection.step[size_t(a)][size_t(c)];
+        m.offset[size_t(c)] = centre[c] + projection.marker0[size_t(c)] - view.at_origin[size_t(c)] - half_cell;
+    }
+    return m;
 }
 
 CellProjection affineCellProjection(const AffineView& view, const std::array<double, 3>& spacing, double margin) {
@@ -243,8 +273,8 @@ BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing
         hi[size_t(a)] = double(first[size_t(a)] + count[size_t(a)]) * spacing[size_t(a)];
     }
     BoxMap m;
-    m.affine = reach ? blockAffine(cam, lo, hi, *reach) : blockAffine(cam, lo, hi);
-    if (!(m.affine.error_px < HUGE_VAL)) {
+    m.affine = reach ? blockAffine(cam, lo, hi, *reach) : blockAffine(cam, lo, hi, spacing);
+    if (!(m.affine.error_px < HUGE_VAL) || !(m.affine.marker_px < HUGE_VAL)) {
         m.projection.K = 0;
         return m;
     }
@@ -254,6 +284,7 @@ BoxMap boxMap(const PerspectiveCamera& cam, const std::array<double, 3>& spacing
                                               m.affine.J[1][size_t(a)] * m.affine.J[1][size_t(a)]) * spacing[size_t(a)]);
     m.dilation = dilation + std::fmin(0.25, 2 * m.affine.error_px / cell_px);
     m.projection = affineCellProjection(m.affine, spacing, affineFootprintMargin(m.affine, spacing, m.dilation));
+    m.markers = exactMarkers(cam, spacing, m.affine, m.projection);
     return m;
 }
 

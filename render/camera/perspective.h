@@ -12,10 +12,12 @@
 // The camera's answers:
 //   1. Cell marker and 3. footprint: the perspective map is not affine, so each drawn box of
 //      cells (a block, or a part of one near the eye) gets the affine map tangent to it at its
-//      centre (blockAffine), with a bound on how far that map can place any point of the box
-//      from its true image position. The box is drawn like an orthographic block whose
-//      projection is that affine map: its CellProjection steps and footprint size K follow from
-//      the map (affineCellProjection), so fragment shapes depend on the box's direction and scale.
+//      centre (blockAffine). Each cell's marker is its centre's exact projection (ExactMarkers);
+//      only the fragment's shape is the box's linear map, with a bound on how far that places
+//      any point of a cell from its true image position. The box is drawn like an orthographic
+//      block whose projection is that affine map: its CellProjection steps and footprint size K
+//      follow from the map (affineCellProjection), so fragment shapes depend on the box's
+//      direction and scale.
 //   2. Block order: from a point, a ray runs away from the eye's coordinate on every axis, so
 //      nested loops (z outermost) that run each axis away from the eye's slab, first from it
 //      upwards and then from below it downwards, visit any box before the boxes behind it on a
@@ -59,32 +61,72 @@ ImagePoint projectPoint(const PerspectiveCamera& cam, const std::array<double, 3
 // The unit direction of the ray through image point (x, y) (pixels).
 std::array<double, 3> rayDirection(const PerspectiveCamera& cam, double x, double y);
 
-// The perspective map's tangent at the centre c of a world box: image position ~ at_origin + J p
-// (pixels, p a world point). Its null direction is dir = normalize(c - eye): the map is a parallel
-// projection along dir, the box's view direction. error_px bounds, over every point of the box,
-// the distance in pixels (per image axis) between the tangent map's position and the true one;
-// infinite when the box reaches within its half diagonal of the eye's depth. min_depth is the
-// least depth of the box's corners: below near, part of the box is not to be drawn.
+// The perspective map's tangent at the centre c of a world box of cells (spacing: a cell's
+// edges): image position ~ at_origin + J p (pixels, p a world point). Its null direction is
+// dir = normalize(c - eye): the map is a parallel projection along dir, the box's view direction.
+// Per image axis, over every point of the box, marker_px bounds the distance in pixels between
+// the tangent map's position and the true one. A cell drawn with its centre q projected exactly
+// and its shape from the map (p drawn at P(q) + J (p - q)) lands within error_px of the true
+// position for every point p of the cell (docs/design/camera.md derives both). Both are infinite
+// when the box reaches within its half diagonal of the eye's depth. min_depth is the least depth
+// of the box's corners: below near, part of the box is not to be drawn.
 struct AffineView {
     std::array<std::array<double, 3>, 2> J{};  // d(column)/dp, d(row)/dp: pixels per world unit
     std::array<double, 2> at_origin{0, 0};     // the map's image position of the world origin
     std::array<double, 3> dir{0, 0, 1};
-    double error_px = 0;
+    double error_px = 0;   // of a cell's shape about its exact marker
+    double marker_px = 0;  // of the tangent map itself: how far an exact marker moves from the map's
     double min_depth = 0;
     double max_depth = 0;  // the greatest depth of the box's corners
 };
-AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                       const std::array<double, 3>& spacing);
 
 // What decides whether a box is drawn as it is or split (planPerspectiveBlocks): blockAffine's
-// error_px, min_depth and max_depth, the same numbers, without the map. A box that is split needs
-// no map of its own, and most boxes of a frame are.
+// error_px, min_depth and max_depth, the same numbers, without the map. A box that is split
+// needs no map of its own, and most boxes of a frame are.
 struct BoxReach {
     double error_px = 0, min_depth = 0, max_depth = 0;
 };
-BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi);
-// blockAffine with the box's depths known: reach is boxReach(cam, lo, hi).
+BoxReach boxReach(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+                  const std::array<double, 3>& spacing);
+// blockAffine with the box's bounds and depths known: reach is boxReach(cam, lo, hi, spacing).
 AffineView blockAffine(const PerspectiveCamera& cam, const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                        const BoxReach& reach);
+
+// The exact cell markers of a box (camera point 1): the marker of cell (x, y, z) (camera cell
+// indices) is offset + (X, Y) / Z with (X, Y, Z) = origin + x step[0] + y step[1] + z step[2],
+// the ray from the eye to the cell's centre in the coordinates (u, v, s d). offset places the
+// cell's linear shape (the box's CellProjection) about that point as the linear marker places
+// it about the map's image of the centre. Every cell source computes a marker with
+// markerRow and rowMarkerAt, so cells read from the samples and from kept cells land on the same
+// bits.
+struct ExactMarkers {
+    std::array<double, 3> origin{};
+    std::array<std::array<double, 3>, 3> step{};
+    std::array<double, 2> offset{};
+};
+ExactMarkers exactMarkers(const PerspectiveCamera& cam, const std::array<double, 3>& spacing, const AffineView& view,
+                          const CellProjection& projection);
+// The ray of cell (x, y, z), the first of a row whose cells follow along x.
+struct MarkerRow {
+    double X = 0, Y = 0, Z = 0;
+};
+inline MarkerRow markerRow(const ExactMarkers& m, size_t x, size_t y, size_t z) {
+    MarkerRow r;
+    const double i[3] = {double(x), double(y), double(z)};
+    double* out[3] = {&r.X, &r.Y, &r.Z};
+    for (int c = 0; c < 3; ++c)
+        *out[c] = m.origin[size_t(c)] + i[0] * m.step[0][size_t(c)] + i[1] * m.step[1][size_t(c)] + i[2] * m.step[2][size_t(c)];
+    return r;
+}
+// The marker (u, v) of cell i of the row: one division per cell.
+inline void rowMarkerAt(const ExactMarkers& m, const MarkerRow& r, int i, double& mu, double& mv) {
+    const double k = double(i);
+    const double inv = 1.0 / (r.Z + k * m.step[0][2]);
+    mu = m.offset[0] + (r.X + k * m.step[0][0]) * inv;
+    mv = m.offset[1] + (r.Y + k * m.step[0][1]) * inv;
+}
 
 // The cell marker and footprint size of cells drawn with an affine map (camera point 1 and 3): the
 // steps, marker0 and vertex0 of a CellProjection as buildCellProjection computes them for an
@@ -102,14 +144,15 @@ double affineFootprintMargin(const AffineView& view, const std::array<double, 3>
 std::array<std::array<double, 3>, 2> affinePixelAxes(const AffineView& view);
 
 // The map a box of cells is drawn with: count[a] cells from cell first[a] on each axis (camera
-// cell indices), its tangent affine map and the cell projection of that map, with room for
-// coverage polygons dilated by `dilation` of a cell (projection.K = 0: cells too large to draw).
-// Two neighbouring boxes' maps may place their shared face up to the sum of their error bounds
-// apart, so their polygons are dilated by that much more (in cells, at most a quarter of a cell):
-// the boxes overlap rather than leave a crack between them.
+// cell indices), its tangent affine map, the cell projection of that map, with room for
+// coverage polygons dilated by `dilation` of a cell (projection.K = 0: cells too large to draw),
+// and its cells' exact markers. Two neighbouring cells (of one box or of two) may place their
+// shared face up to the sum of their error bounds apart, so the polygons are dilated by that
+// much more (in cells, at most a quarter of a cell): cells overlap rather than leave a crack.
 struct BoxMap {
     AffineView affine;
     CellProjection projection;
+    ExactMarkers markers;
     double dilation = 0;  // of the box's polygons, in cells
 };
 // reach: the box's boxReach when known, else nullptr.

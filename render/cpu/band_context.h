@@ -59,6 +59,7 @@ struct ScanCounts {
 // cell holding the eye's coordinate (render/camera/perspective.h's SplitOrder within the box).
 struct BlockCamera {
     CellProjection P;
+    ExactMarkers markers;  // the box's cell markers (P's marker0 and steps give its linear map's)
     CoverageView view;
     std::array<double, 3> d{};
     double area_factor = 1;

@@ -39,6 +39,7 @@ inline bool setBlockCamera(const Traversal& t, const BlockVisit& b, size_t visit
     ++out.serial;
     out.P.n = m.projection.n, out.P.K = m.projection.K;
     out.P.marker0 = m.projection.marker0, out.P.step = m.projection.step, out.P.vertex0 = m.projection.vertex0;
+    out.markers = m.markers;
     out.view = makeAffineCoverageView(affinePixelAxes(m.affine), m.affine.dir, f.spacing, out.P, m.dilation);
     out.magnified = magnifiedCells(out.view);
     out.d = m.affine.dir;

@@ -173,15 +173,14 @@ simd::f64x2 rowMarker(const BlockScan<T>& s, const CellProjection& P, const std:
     return simd::f64x2(mu, mv);
 }
 
-// Cell i of a row whose first marker is m_uv: its footprint, sub-pixel position, band ownership
-// and (an operator drawing polygons) exact sub-pixel position in w. False when the footprint
-// misses the band, or when the cell is occluded (counted).
+// The cell whose marker is c_uv: its footprint, sub-pixel position, band ownership and (an
+// operator drawing polygons) exact sub-pixel position in w. False when the footprint misses the
+// band, or when the cell is occluded (counted).
 template <class Op, class T>
-[[gnu::always_inline]] inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 m_uv, int i, CellWork& w,
-                      ScanCounts& counts) {
-    // The marker (cu, cv) = (mu, mv) + i (step_u, step_v), its pixel and sub-pixel position, for
-    // u and v at once; the same operations as in scalar form.
-    const simd::f64x2 c_uv = m_uv + simd::f64x2::splat(double(i)) * s.step_uv;
+[[gnu::always_inline]] inline bool placeMarker(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 c_uv, CellWork& w,
+                                               ScanCounts& counts) {
+    // The marker's pixel and sub-pixel position, for u and v at once; the same operations as in
+    // scalar form.
     const simd::f64x2 f_uv = simd::floor(c_uv);
     const simd::i32x4 fi = simd::truncateToInt32(f_uv);
     const simd::f64x2 frac_uv = c_uv - f_uv;
@@ -210,6 +209,29 @@ template <class Op, class T>
         w.frac_v = float(frac_uv.lane<1>());
     }
     return true;
+}
+
+// placeMarker of cell i of a row whose first marker is m_uv: the marker (mu, mv) + i (step_u, step_v).
+template <class Op, class T>
+[[gnu::always_inline]] inline bool placeCell(const BlockScan<T>& s, const CellProjection& P, simd::f64x2 m_uv, int i, CellWork& w,
+                                             ScanCounts& counts) {
+    return placeMarker<Op>(s, P, m_uv + simd::f64x2::splat(double(i)) * s.step_uv, w, counts);
+}
+
+// placeMarker of cell i of a perspective box's row whose first cell's ray is row (ExactMarkers).
+template <class Op, class T>
+[[gnu::always_inline]] inline bool placeBoxCell(const BlockScan<T>& s, const CellProjection& P, const ExactMarkers& markers,
+                                                const MarkerRow& row, int i, CellWork& w, ScanCounts& counts) {
+    double mu, mv;
+    rowMarkerAt(markers, row, i, mu, mv);
+    return placeMarker<Op>(s, P, simd::f64x2(mu, mv), w, counts);
+}
+
+// The ray of the first cell of the box's row (y, z) (BlockScan::x0), from the cell's position in
+// the whole volume (global_origin), as rowMarker places orthographic rows.
+template <class T>
+MarkerRow boxMarkerRow(const BlockScan<T>& s, const ExactMarkers& markers, const std::array<size_t, 3>& g, size_t y, size_t z) {
+    return markerRow(markers, s.x0 + g[0], y + g[1], z + g[2]);
 }
 
 }  // namespace isoplane

@@ -52,7 +52,8 @@ public:
     // layer's traversal holds); each gathered cell carries its position (CellWork::x, y, z), by
     // which the layers' cells are merged when ctx.t is one layer of several.
     KeptCellSource(const BandContext& ctx, const std::vector<BlockVisit>& blocks)
-        : t_(ctx.t), P_(ctx.P), cells_(*ctx.t.surface_cells), blocks_(blocks), keep_position_(ctx.t.layer_count > 1 || ctx.t.layer_depths) {
+        : t_(ctx.t), P_(ctx.P), ctx_block_(ctx.block), cells_(*ctx.t.surface_cells), blocks_(blocks),
+          keep_position_(ctx.t.layer_count > 1 || ctx.t.layer_depths) {
         next_ = blocks_.empty() ? nullptr : keptBlock(cells_, blocks_[0]);
     }
 
@@ -111,7 +112,7 @@ public:
 private:
     // gather of a perspective box (s: its cells and order, applyBlockCamera), a part of its
     // block: the kept rows it crosses, each cut to the box's x range, in the box's order (rising
-    // or falling, or split at the eye's cell as gatherSplitRow splits), with the box's markers.
+    // or falling, or split at the eye's cell as gatherBoxRow splits), with the box's exact markers.
     // No intensity slot: a box computes its own entries.
     [[gnu::noinline]] int gatherBox(const BlockScan<T>& s, ScanCounts& counts) {
         const SurfaceCells::Block& cached = *current_;
@@ -122,9 +123,10 @@ private:
                   oz = int((s.z0 - t_.cell_origin[2]) % kBlockCells);
         ScanCounts block;
         int count = 0;
-        auto take = [&](uint32_t c, int ly, int lz, simd::f64x2 m_uv) {
+        const ExactMarkers& markers = ctx_block_.markers;
+        auto take = [&](uint32_t c, int ly, int lz, const MarkerRow& m_row) {
             CellWork& w = s.work[count];
-            if (!placeCell<Op>(s, P_, m_uv, int(xs[c]) - ox, w, block)) return;
+            if (!placeBoxCell<Op>(s, P_, markers, m_row, int(xs[c]) - ox, w, block)) return;
             ++count;
             w.x = uint32_t(s.x0 + size_t(int(xs[c]) - ox)), w.y = uint32_t(s.y0 + size_t(ly)), w.z = uint32_t(s.z0 + size_t(lz));
             w.slot = nullptr;
@@ -136,16 +138,16 @@ private:
             while (begin < end && xs[begin] < ox) ++begin;
             while (end > begin && xs[end - 1] >= ox + s.nx) --end;
             if (begin == end) return;
-            const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
+            const MarkerRow m_row = boxMarkerRow(s, markers, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
             if (s.split_x > 0) {
                 uint32_t mid = begin;  // the first cell at or beyond the eye's
                 while (mid < end && xs[mid] < ox + s.split_x) ++mid;
-                for (uint32_t c = mid; c < end; ++c) take(c, ly, lz, m_uv);
-                for (uint32_t c = mid; c-- > begin;) take(c, ly, lz, m_uv);
+                for (uint32_t c = mid; c < end; ++c) take(c, ly, lz, m_row);
+                for (uint32_t c = mid; c-- > begin;) take(c, ly, lz, m_row);
             } else if (s.fwd_x) {
-                for (uint32_t c = begin; c < end; ++c) take(c, ly, lz, m_uv);
+                for (uint32_t c = begin; c < end; ++c) take(c, ly, lz, m_row);
             } else {
-                for (uint32_t c = end; c-- > begin;) take(c, ly, lz, m_uv);
+                for (uint32_t c = end; c-- > begin;) take(c, ly, lz, m_row);
             }
         });
         counts.surface_cells += block.surface_cells;
@@ -155,6 +157,7 @@ private:
 
     const Traversal& t_;
     const CellProjection& P_;
+    const BlockCamera& ctx_block_;  // a perspective frame's current box
     const SurfaceCells& cells_;
     const std::vector<BlockVisit>& blocks_;
     const bool keep_position_;

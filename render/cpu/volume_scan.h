@@ -108,7 +108,8 @@ template <class T, bool kCellQuant, class Op>
 class VolumeScanSource {
 public:
     explicit VolumeScanSource(const BandContext& ctx)
-        : t_(ctx.t), P_(ctx.P), data_(static_cast<const T*>(ctx.t.data)), band_lo_(ctx.band_lo), band_hi_(ctx.band_hi) {}
+        : t_(ctx.t), P_(ctx.P), block_(ctx.block), data_(static_cast<const T*>(ctx.t.data)), band_lo_(ctx.band_lo),
+          band_hi_(ctx.band_hi) {}
 
     // Starts loading the sample rows of the block visited after `visit`, when it meets the band's
     // rows. A block's (ny + 1) (nz + 1) rows lie a volume row apart, each a cache miss the
@@ -189,9 +190,9 @@ private:
     template <bool kTwoPass>
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
+        if (t_.perspective) return gatherBoxRow(s, rows, y, z, mask, count, counts);
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
-        if (s.split_x > 0) return gatherSplitRow(s, rows, m_uv, y, z, mask, count, counts);
-        if (!cut_block_ && !t_.perspective) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
+        if (!cut_block_) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
         return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
     }
 
@@ -199,40 +200,52 @@ private:
     template <bool kTwoPass>
     int gatherPlainRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                         size_t z, uint32_t mask, int count, ScanCounts& counts) {
-        return gatherCells<true, kTwoPass>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+        return gatherCells<true, kTwoPass>(s, rows, m_uv, nullptr, y, z, mask, s.fwd_x, count, counts);
     }
 
-    // gatherRow of a perspective box holding the eye's x: from the eye's cell rising, then the
-    // cells below it falling. This and gatherCutRow are out of line so that the plain scan keeps
-    // one inlined copy of the cell loop, without their tests.
-    [[gnu::noinline]] int gatherSplitRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
-                                         size_t z, uint32_t mask, int count, ScanCounts& counts) {
+    // gatherRow of a perspective box, each cell's marker its exact one (ExactMarkers); in a box
+    // holding the eye's x, from the eye's cell rising, then the cells below it falling. This and
+    // gatherCutRow are out of line so that the plain scan keeps one inlined copy of the cell loop,
+    // without their tests.
+    [[gnu::noinline]] int gatherBoxRow(const BlockScan<T>& s, const Rows<T>& rows, size_t y, size_t z, uint32_t mask,
+                                       int count, ScanCounts& counts) {
+        if (!cutRow(s, y, z, mask)) return count;
+        const MarkerRow box_row = boxMarkerRow(s, block_.markers, t_.global_origin, y, z);
+        const simd::f64x2 unused{0, 0};
+        if (s.split_x == 0) return gatherCells<false, true>(s, rows, unused, &box_row, y, z, mask, s.fwd_x, count, counts);
         const uint32_t below = mask & ((1u << s.split_x) - 1);
-        count = gatherCells<false, true>(s, rows, m_uv, y, z, mask & ~below, true, count, counts);
-        return gatherCells<false, true>(s, rows, m_uv, y, z, below, false, count, counts);
+        count = gatherCells<false, true>(s, rows, unused, &box_row, y, z, mask & ~below, true, count, counts);
+        return gatherCells<false, true>(s, rows, unused, &box_row, y, z, below, false, count, counts);
     }
 
-    // gatherRow of a block a cut-away crosses, or of a perspective box. The row's cells beyond
-    // the kept region are dropped and those its boundary crosses marked by the block's cell
-    // layers (planCellSides), before any cell is placed.
+    // gatherRow of a block a cut-away crosses.
     [[gnu::noinline]] int gatherCutRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                        size_t z, uint32_t mask, int count, ScanCounts& counts) {
-        row_cut_ = 0;
-        if (cut_block_) {
-            const size_t ly = y - s.y0, lz = z - s.z0;
-            if ((sides_.outside[1] >> ly | sides_.outside[2] >> lz) & 1) return count;
-            mask &= ~sides_.outside[0];
-            row_cut_ = (sides_.cut[1] >> ly | sides_.cut[2] >> lz) & 1 ? ~0u : sides_.cut[0];
-        }
-        return gatherCells<false, true>(s, rows, m_uv, y, z, mask, s.fwd_x, count, counts);
+        if (!cutRow(s, y, z, mask)) return count;
+        return gatherCells<false, true>(s, rows, m_uv, nullptr, y, z, mask, s.fwd_x, count, counts);
     }
 
-    // The cells of mask in row (y, z), rising in x when forward, appended from position count.
+    // In a block a cut-away crosses, the row's cells beyond the kept region dropped from mask and
+    // those its boundary crosses marked by the block's cell layers (planCellSides, row_cut_),
+    // before any cell is placed. False when the whole row lies beyond it.
+    bool cutRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t& mask) {
+        row_cut_ = 0;
+        if (!cut_block_) return true;
+        const size_t ly = y - s.y0, lz = z - s.z0;
+        if ((sides_.outside[1] >> ly | sides_.outside[2] >> lz) & 1) return false;
+        mask &= ~sides_.outside[0];
+        row_cut_ = (sides_.cut[1] >> ly | sides_.cut[2] >> lz) & 1 ? ~0u : sides_.cut[0];
+        return true;
+    }
+
+    // The cells of mask in row (y, z), rising in x when forward, appended from position count,
+    // their markers from m_uv (the row's first, orthographic) or from box_row (a perspective box).
     // kPlain: no cut-away crosses the block and the camera is orthographic. kTwoPass: the slots
     // are left to locateSlots (always so outside the plain rows), else located here.
     template <bool kPlain, bool kTwoPass>
-    [[gnu::always_inline]] int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
-                                           size_t z, uint32_t mask, bool forward, int count, ScanCounts& counts) {
+    [[gnu::always_inline]] int gatherCells(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv,
+                                           const MarkerRow* box_row, size_t y, size_t z, uint32_t mask, bool forward,
+                                           int count, ScanCounts& counts) {
         while (mask) {
             const int i = takeNextCell(mask, forward);
             CellWork& w = s.work[count];
@@ -245,7 +258,9 @@ private:
                     if (oblique == BoxSide::Cut) side = BoxSide::Cut;
                 }
             }
-            if (!placeCell<Op>(s, P_, m_uv, i, w, counts)) continue;
+            if (box_row ? !placeBoxCell<Op>(s, P_, block_.markers, *box_row, i, w, counts)
+                        : !placeCell<Op>(s, P_, m_uv, i, w, counts))
+                continue;
             ++count;
             w.cut = side == BoxSide::Cut;
             if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
@@ -287,6 +302,7 @@ private:
 
     const Traversal& t_;
     const CellProjection& P_;
+    const BlockCamera& block_;  // a perspective frame's current box
     const T* const data_;
     const int band_lo_, band_hi_;
     const bool new_tuples_ = t_.new_tuples;

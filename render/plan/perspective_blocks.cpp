@@ -124,6 +124,26 @@ private:
     }
 };
 
+// The pixels the box's cells can touch. A projection maps the box of the cells' centres, in front
+// of the eye, into the convex hull of its corners' images, so the exact markers of the eight
+// corner cells bound every cell's (rowMarkerAt's rounding aside, which the margin covers).
+PixelRect boxFootprint(const BoxMap& m, const std::array<size_t, 3>& first, const std::array<size_t, 3>& last) {
+    constexpr double kRounding = 1e-9;
+    double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
+    for (int corner = 0; corner < 8; ++corner) {
+        const MarkerRow row = markerRow(m.markers, corner & 1 ? last[0] : first[0], corner & 2 ? last[1] : first[1],
+                                        corner & 4 ? last[2] : first[2]);
+        double at[2];
+        rowMarkerAt(m.markers, row, 0, at[0], at[1]);
+        for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], at[c]), hi[c] = std::max(hi[c], at[c]);
+    }
+    PixelRect r;
+    r.col0 = int(std::floor(lo[0] - kRounding)), r.row0 = int(std::floor(lo[1] - kRounding));
+    r.col1 = int(std::floor(hi[0] + kRounding)) + m.projection.K - 1;
+    r.row1 = int(std::floor(hi[1] + kRounding)) + m.projection.K - 1;
+    return r;
+}
+
 // Appends the boxes of one block in visibility order (see planPerspectiveBlocks).
 class BoxPlanner {
 public:
@@ -148,7 +168,7 @@ public:
             lo[size_t(a)] = double(first[size_t(a)]) * spacing_[size_t(a)];
             hi[size_t(a)] = double(first[size_t(a)] + count[size_t(a)]) * spacing_[size_t(a)];
         }
-        const BoxReach reach = boxReach(cam_, lo, hi);
+        const BoxReach reach = boxReach(cam_, lo, hi, spacing_);
         if (reach.max_depth < cam_.near) return;  // wholly in front of the near plane
         const bool in_front = reach.min_depth >= cam_.near;
         if (size > 1 && (!in_front || !(reach.error_px <= kPerspectiveErrorPx))) {
@@ -164,7 +184,7 @@ public:
         if (!drawable) return;
         std::array<size_t, 3> last;
         for (int a = 0; a < 3; ++a) last[size_t(a)] = first[size_t(a)] + count[size_t(a)] - 1;
-        const PixelRect rect = cellRangeFootprint(m.projection, first, last);
+        const PixelRect rect = boxFootprint(m, first, last);
         if (rect.col1 < 0 || rect.row1 < 0 || rect.col0 >= cam_.width || rect.row0 >= cam_.height) return;
         BlockVisit v;
         v.bx = uint32_t(b[0]), v.by = uint32_t(b[1]), v.bz = uint32_t(b[2]);

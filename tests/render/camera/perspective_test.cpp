@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The perspective camera (render/camera/perspective.h): its conventions, its refusals, the error
-// bound of a box's tangent map against the exact projection, and its visibility order against
-// ray/box intersections from the eye.
+// bounds of a box's tangent map and of a cell's shape about its exact marker against the exact
+// projection, and its visibility order against ray/box intersections from the eye.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -85,8 +85,8 @@ TEST_CASE("a box's tangent map stays within its error bound of the exact project
         const double size = 0.5 + 8 * unit(rng);
         const Vec3 lo{unit(rng) * 20 - 10, unit(rng) * 20 - 10, unit(rng) * 20 - 10};
         const Vec3 hi{lo[0] + size, lo[1] + size * 0.5, lo[2] + size * 2};
-        const AffineView m = blockAffine(cam, lo, hi);
-        if (!(m.error_px < HUGE_VAL)) continue;
+        const AffineView m = blockAffine(cam, lo, hi, Vec3{1, 1, 1});
+        if (!(m.marker_px < HUGE_VAL)) continue;
         ++checked;
         double worst = 0;
         for (int k = 0; k < 64; ++k) {
@@ -97,8 +97,8 @@ TEST_CASE("a box's tangent map stays within its error bound of the exact project
             const double ay = m.at_origin[1] + m.J[1][0] * p[0] + m.J[1][1] * p[1] + m.J[1][2] * p[2];
             worst = std::max({worst, std::fabs(ax - ip.x), std::fabs(ay - ip.y)});
         }
-        CHECK(worst <= m.error_px * (1 + 1e-9) + 1e-9);
-        worst_ratio = std::max(worst_ratio, worst / m.error_px);
+        CHECK(worst <= m.marker_px * (1 + 1e-9) + 1e-9);
+        worst_ratio = std::max(worst_ratio, worst / m.marker_px);
         // The map's null direction is the box's view direction.
         const double along = m.J[0][0] * m.dir[0] + m.J[0][1] * m.dir[1] + m.J[0][2] * m.dir[2];
         CHECK(std::fabs(along) < 1e-9 * (1 + std::fabs(m.J[0][0]) + std::fabs(m.J[0][1]) + std::fabs(m.J[0][2])));
@@ -160,8 +160,8 @@ TEST_CASE("boxReach gives blockAffine's bound and depths, to the bit") {
             lo[a] = double(first[a]) * spacing[a];
             hi[a] = double(first[a] + count[a]) * spacing[a];
         }
-        const AffineView m = blockAffine(cam, lo, hi);
-        const BoxReach reach = boxReach(cam, lo, hi);
+        const AffineView m = blockAffine(cam, lo, hi, spacing);
+        const BoxReach reach = boxReach(cam, lo, hi, spacing);
         CHECK(reach.error_px == m.error_px);
         // The depths of the eight corners, one by one.
         double min_depth = HUGE_VAL, max_depth = -HUGE_VAL;
@@ -182,7 +182,68 @@ TEST_CASE("boxReach gives blockAffine's bound and depths, to the bit") {
         CHECK(box.projection.marker0 == plain.projection.marker0);
         CHECK(box.projection.step == plain.projection.step);
         CHECK(box.dilation == plain.dilation);
+        CHECK(box.markers.offset == plain.markers.offset);
         drawn += box.projection.K > 0;
     }
     CHECK(drawn > 50);
+}
+
+namespace {
+
+// The image position at which a cell drawn with box map m places world point p of cell `cell`:
+// the cell's exact marker (rowMarkerAt) plus p's offset from the linear marker under the map.
+std::array<double, 2> drawnPosition(const BoxMap& m, const std::array<size_t, 3>& cell, const Vec3& p) {
+    double mu, mv;
+    rowMarkerAt(m.markers, markerRow(m.markers, cell[0], cell[1], cell[2]), 0, mu, mv);
+    std::array<double, 2> at{mu, mv};
+    for (int c = 0; c < 2; ++c) {
+        double linear = m.affine.at_origin[size_t(c)] + m.affine.J[size_t(c)][0] * p[0] + m.affine.J[size_t(c)][1] * p[1] +
+                        m.affine.J[size_t(c)][2] * p[2];
+        double marker = m.projection.marker0[size_t(c)];
+        for (int a = 0; a < 3; ++a) marker += double(cell[size_t(a)]) * m.projection.step[size_t(a)][size_t(c)];
+        at[size_t(c)] += linear - marker;
+    }
+    return at;
+}
+
+}  // namespace
+
+TEST_CASE("a cell drawn at its exact marker with its box's linear shape stays within the shape bound") {
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> unit(0, 1);
+    int checked = 0;
+    double worst_ratio = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Vec3 eye{unit(rng) * 100 - 50, unit(rng) * 100 - 50, unit(rng) * 100 - 50};
+        const PerspectiveCamera cam =
+            makePerspectiveCamera(perspectiveSpec(eye, {unit(rng) * 10, 5, 7}, 20 + 80 * unit(rng)), {8, 8, 8}, {1, 1, 1});
+        const Vec3 spacing{0.5 + unit(rng), 0.5 + unit(rng), 0.5 + unit(rng)};
+        const std::array<size_t, 3> first{size_t(unit(rng) * 30), size_t(unit(rng) * 30), size_t(unit(rng) * 30)};
+        const size_t size = size_t(1) << int(unit(rng) * 4);
+        const BoxMap m = boxMap(cam, spacing, first, {size, size, size}, 0.0625);
+        if (!(m.affine.error_px < HUGE_VAL) || m.affine.min_depth <= 0) continue;
+        ++checked;
+        double worst = 0, worst_marker = 0;
+        for (int k = 0; k < 32; ++k) {
+            const std::array<size_t, 3> cell{first[0] + size_t(unit(rng) * double(size)), first[1] + size_t(unit(rng) * double(size)),
+                                             first[2] + size_t(unit(rng) * double(size))};
+            const Vec3 p{(double(cell[0]) + unit(rng)) * spacing[0], (double(cell[1]) + unit(rng)) * spacing[1],
+                         (double(cell[2]) + unit(rng)) * spacing[2]};
+            const ImagePoint ip = projectPoint(cam, p);
+            const std::array<double, 2> at = drawnPosition(m, cell, p);
+            worst = std::max({worst, std::fabs(at[0] - ip.x), std::fabs(at[1] - ip.y)});
+            // The marker is the exact projection of the cell's centre: drawn there, the centre
+            // lands on its true position.
+            const Vec3 centre{(double(cell[0]) + 0.5) * spacing[0], (double(cell[1]) + 0.5) * spacing[1],
+                              (double(cell[2]) + 0.5) * spacing[2]};
+            const ImagePoint ic = projectPoint(cam, centre);
+            const std::array<double, 2> lin = drawnPosition(m, cell, centre);
+            worst_marker = std::max({worst_marker, std::fabs(lin[0] - ic.x), std::fabs(lin[1] - ic.y)});
+        }
+        CHECK(worst <= m.affine.error_px * (1 + 1e-9) + 1e-9);
+        CHECK(worst_marker <= 1e-9 * (1 + std::fabs(m.markers.offset[0]) + std::fabs(m.markers.offset[1])));
+        worst_ratio = std::max(worst_ratio, worst / m.affine.error_px);
+    }
+    CHECK(checked > 100);
+    CHECK(worst_ratio > 0.1);  // the bound is not vacuous
 }
