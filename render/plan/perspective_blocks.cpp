@@ -126,15 +126,23 @@ private:
 
 // The pixels the box's cells can touch. A projection maps the box of the cells' centres, in front
 // of the eye, into the convex hull of its corners' images, so the exact markers of the eight
-// corner cells bound every cell's (rowMarkerAt's rounding aside, which the margin covers).
+// corner cells bound every cell's (the rounding of rowMarkerAt's sums aside, which kRounding
+// covers).
 PixelRect boxFootprint(const BoxMap& m, const std::array<size_t, 3>& first, const std::array<size_t, 3>& last) {
     constexpr double kRounding = 1e-9;
+    const ExactMarkers& em = m.markers;
+    const MarkerRow base = markerRow(em, first[0], first[1], first[2]);
+    double span[3][3];  // the ray's change from the first corner cell to the last along each axis
+    for (int a = 0; a < 3; ++a)
+        for (int c = 0; c < 3; ++c) span[a][c] = double(last[size_t(a)] - first[size_t(a)]) * em.step[size_t(a)][size_t(c)];
     double lo[2] = {HUGE_VAL, HUGE_VAL}, hi[2] = {-HUGE_VAL, -HUGE_VAL};
     for (int corner = 0; corner < 8; ++corner) {
-        const MarkerRow row = markerRow(m.markers, corner & 1 ? last[0] : first[0], corner & 2 ? last[1] : first[1],
-                                        corner & 4 ? last[2] : first[2]);
-        double at[2];
-        rowMarkerAt(m.markers, row, 0, at[0], at[1]);
+        double ray[3] = {base.X, base.Y, base.Z};
+        for (int a = 0; a < 3; ++a)
+            if (corner >> a & 1)
+                for (int c = 0; c < 3; ++c) ray[c] += span[a][c];
+        const double inv = 1.0 / ray[2];
+        const double at[2] = {em.offset[0] + ray[0] * inv, em.offset[1] + ray[1] * inv};
         for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], at[c]), hi[c] = std::max(hi[c], at[c]);
     }
     PixelRect r;
