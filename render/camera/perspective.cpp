@@ -148,14 +148,18 @@ double tangentBound(const PerspectiveCamera& cam, const BoxCentre& b) {
 
 // The error of a cell's linear shape about its exact marker (AffineView::error_px): the change of
 // the map's gradient across the box, rho_box times the bound of the projection's second
-// derivative over the box, applied to the rho_cell a cell's points lie from its centre.
+// derivative over the box, applied to the rho_cell a cell's points lie from its centre. The error
+// is also the difference of the tangent map's errors at the point and at the cell's centre, so at
+// most twice the tangent map's bound, and the bound itself for a box of one cell (whose centre is
+// the map's, where its error vanishes): the least of these.
 double shapeBound(const PerspectiveCamera& cam, const BoxCentre& b, const std::array<double, 3>& spacing) {
     const double z_min = b.z - b.rho;
     if (!(z_min > 0)) return HUGE_VAL;
     const double rho_cell = 0.5 * std::sqrt(spacing[0] * spacing[0] + spacing[1] * spacing[1] + spacing[2] * spacing[2]);
     const double t = (std::max(std::fabs(b.X), std::fabs(b.Y)) + b.rho) / z_min;
     const double hessian = (t + std::sqrt(1 + t * t)) / (cam.s * z_min * z_min);
-    return b.rho * rho_cell * hessian;
+    const double one_cell = b.rho <= rho_cell * (1 + 1e-12) ? 1 : 2;
+    return std::min(b.rho * rho_cell * hessian, one_cell * tangentBound(cam, b));
 }
 
 }  // namespace
