@@ -190,9 +190,10 @@ private:
     template <bool kTwoPass>
     int gatherRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t mask, int count, ScanCounts& counts) {
         const Rows<T> rows = rowsAt(s, y, z);
-        if (t_.perspective) return gatherBoxRow(s, rows, y, z, mask, count, counts);
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
-        if (!cut_block_) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
+        // split_x > 0: a perspective box holding the eye's x.
+        if (s.split_x > 0) return gatherBoxRow(s, rows, y, z, mask, count, counts);
+        if (!cut_block_ && !t_.perspective) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
         return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
     }
 
@@ -218,9 +219,10 @@ private:
         return gatherCells<false, true>(s, rows, unused, &box_row, y, z, below, false, count, counts);
     }
 
-    // gatherRow of a block a cut-away crosses.
+    // gatherRow of a block a cut-away crosses, or of a perspective box.
     [[gnu::noinline]] int gatherCutRow(const BlockScan<T>& s, const Rows<T>& rows, simd::f64x2 m_uv, size_t y,
                                        size_t z, uint32_t mask, int count, ScanCounts& counts) {
+        if (t_.perspective) return gatherBoxRow(s, rows, y, z, mask, count, counts);
         if (!cutRow(s, y, z, mask)) return count;
         return gatherCells<false, true>(s, rows, m_uv, nullptr, y, z, mask, s.fwd_x, count, counts);
     }
