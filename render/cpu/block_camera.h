@@ -2,7 +2,8 @@
 // A perspective visit's box camera (band_context.h's BlockCamera): the perspective camera's
 // tangent affine map at the box (render/camera/perspective.h) made into what the orthographic
 // camera gives the whole image, a cell projection, a coverage view, a view direction and an area
-// scale, so that the cell sources, the entries and the composite step draw the box unchanged. The
+// scale, so that the cell sources, the entries and the composite step draw the box unchanged, and
+// the box's exact cell markers (ExactMarkers), which the cell sources place its cells by. The
 // plan (render/plan/perspective_blocks.cpp) computes the same box maps with the same function for
 // the visit's pixel rectangle, so a band's cells stay inside the rectangle it was scheduled by; a
 // band computes the map of a box it draws only, not of the boxes it finds occluded.

@@ -146,12 +146,12 @@ size_t cutAwayBlocks(const KeptRegion& region, const GridPlan& grid, std::vector
 // A perspective view's boxes to visit, front to back (SplitOrder over the blocks, straddling ones
 // only when straddling is given), each with its pixel rectangle, into the returned list and, one
 // per visit, its part of the block into visits. A block is subdivided into octants, recursively,
-// where its tangent map's error bound exceeds kPerspectiveErrorPx, where it reaches in front of
-// the near plane or where its cells would cover more than 16 x 16 pixels; a single cell is drawn
-// with its own tangent map whatever its bound, and left out when part of it lies in front of the
-// near plane (behind the eye, in particular) or it is too large to draw. Boxes whose rectangle
-// misses the image are left out, and with straddling and samples (the whole volume mb was built
-// from) the parts of a split block whose samples do not straddle grid.iso.
+// where its cells' shape bound (AffineView::error_px) exceeds kPerspectiveErrorPx, where it
+// reaches in front of the near plane or where its cells would cover more than 16 x 16 pixels; a
+// single cell is drawn with its own tangent map whatever its bound, and left out when part of it
+// lies in front of the near plane (behind the eye, in particular) or it is too large to draw.
+// Boxes whose rectangle misses the image are left out, and with straddling and samples (the whole
+// volume mb was built from) the parts of a split block whose samples do not straddle grid.iso.
 constexpr double kPerspectiveErrorPx = 0.05;
 std::vector<BlockVisit> planPerspectiveBlocks(const MinMaxBlocks& mb, const ViewPlan& view, const GridPlan& grid,
                                               const StraddlingBlocks* straddling, const std::array<double, 3>& spacing,
