@@ -2,7 +2,8 @@
 // A perspective visit's box camera (band_context.h's BlockCamera): the perspective camera's
 // tangent affine map at the box (render/camera/perspective.h) made into what the orthographic
 // camera gives the whole image, a cell projection, a coverage view, a view direction and an area
-// scale, so that the cell sources, the entries and the composite step draw the box unchanged. The
+// scale, so that the cell sources, the entries and the composite step draw the box unchanged, and
+// the box's exact cell markers (ExactMarkers), which the cell sources place its cells by. The
 // plan (render/plan/perspective_blocks.cpp) computes the same box maps with the same function for
 // the visit's pixel rectangle, so a band's cells stay inside the rectangle it was scheduled by; a
 // band computes the map of a box it draws only, not of the boxes it finds occluded.
@@ -39,6 +40,7 @@ inline bool setBlockCamera(const Traversal& t, const BlockVisit& b, size_t visit
     ++out.serial;
     out.P.n = m.projection.n, out.P.K = m.projection.K;
     out.P.marker0 = m.projection.marker0, out.P.step = m.projection.step, out.P.vertex0 = m.projection.vertex0;
+    out.markers = m.markers;
     out.view = makeAffineCoverageView(affinePixelAxes(m.affine), m.affine.dir, f.spacing, out.P, m.dilation);
     out.magnified = magnifiedCells(out.view);
     out.d = m.affine.dir;
