@@ -29,13 +29,22 @@
 
 namespace isoplane {
 
-// bits (bit L: layer L) as the bits of the layers' first mask slots, sheets slots a layer.
 namespace over_detail {
+// bits (bit L: layer L) as the bits of the layers' first mask slots, sheets slots a layer.
 inline uint32_t slotBits(uint32_t bits, int sheets) {
     uint32_t slots = 0;
     for (int L = 0; L < kMaxSurfaceLayers; ++L) slots |= (bits >> L & 1u) << (L * sheets);
     return slots;
 }
+// How much deeper than a fragment of the layer's first sheet at a pixel a fragment must lie to
+// be a second sheet: kSheetGapCells times the depth a cell spans (neighbouring cells of one
+// sheet, whose dilated polygons overlap, lie within one of each other), plus the depth the
+// first fragment's plane spans over kGrazingPixels pixels (at a grazing angle, one sheet's
+// cells covering different sub-samples of a pixel lie far apart along the view). Where rays
+// are tested (keepRealSecondSheets: grazing overlaps rejected), kTestedSheetGapCells alone.
+constexpr double kSheetGapCells = 2.0;
+constexpr double kGrazingPixels = 2.0;
+constexpr double kTestedSheetGapCells = 1.25;
 }  // namespace over_detail
 
 template <class T>
@@ -59,10 +68,11 @@ public:
             depth_step_[size_t(k)] = float(t_.d[size_t(k)] / t_.inv_spacing[size_t(k)]);
             step += std::fabs(double(depth_step_[size_t(k)]));
         }
+        using over_detail::kSheetGapCells, over_detail::kTestedSheetGapCells;
         sheet_gap_ = float((rays_tested_ ? kTestedSheetGapCells : kSheetGapCells) * step);
         double pixel = 0;
         for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
-        pixel_depth_ = rays_tested_ ? 0.0f : float(kGrazingPixels * std::sqrt(pixel));
+        pixel_depth_ = rays_tested_ ? 0.0f : float(over_detail::kGrazingPixels * std::sqrt(pixel));
         if (layers_ <= kThroughLayers) fillThrough();
     }
 
@@ -215,15 +225,7 @@ private:
     float cellDepth(const CellWork& w) const {
         return float(w.x) * depth_step_[0] + float(w.y) * depth_step_[1] + float(w.z) * depth_step_[2];
     }
-    // How much deeper than a fragment of the layer's first sheet at a pixel a fragment must lie to
-    // be a second sheet: kSheetGapCells times the depth a cell spans (neighbouring cells of one
-    // sheet, whose dilated polygons overlap, lie within one of each other), plus the depth the
-    // first fragment's plane spans over kGrazingPixels pixels (at a grazing angle, one sheet's
-    // cells covering different sub-samples of a pixel lie far apart along the view). Where rays
-    // are tested (keepRealSecondSheets: grazing overlaps rejected), kTestedSheetGapCells alone.
-    static constexpr double kSheetGapCells = 2.0;
-    static constexpr double kGrazingPixels = 2.0;
-    static constexpr double kTestedSheetGapCells = 1.25;
+    // The slack of the second-sheet rule (over_detail::kSheetGapCells) for a fragment's shape.
     float sheetSlack(const FragmentShape& shape) const {
         float nd = 0, nn = 0;
         for (int k = 0; k < 3; ++k) {
