@@ -25,22 +25,17 @@ import sys
 import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from callgrind_counts import annotated_counts  # noqa: E402
+
 REPO = os.path.dirname(HERE)
 
 
 def per_function(path):
     """Self instructions per function name of a callgrind output, and the program's total."""
-    out = subprocess.run(["callgrind_annotate", "--threshold=100", path], capture_output=True, text=True,
-                         check=True).stdout
-    funcs, total = collections.Counter(), 0
-    for line in out.splitlines():
-        m = re.match(r"\s*([\d,]+) \([^)]*\)\s+(\S.*)", line)
-        if not m:
-            continue
-        count, name = int(m.group(1).replace(",", "")), m.group(2)
-        if "PROGRAM TOTALS" in name:
-            total = count
-            continue
+    total, rows = annotated_counts(path)
+    funcs = collections.Counter()
+    for count, name in rows:
         name = re.sub(r" \[[^\]]*\]$", "", name)
         name = re.sub(r"^(\?\?\?|\./[^:]*):", "", name)
         funcs[name.split("(")[0]] += count

@@ -28,6 +28,7 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
+from callgrind_counts import annotated_counts  # noqa: E402
 from iso_sweep import DATA, PIPELINES, isovalues, split_volume  # noqa: E402
 
 DEFAULT_VOLUMES = [f"{DATA}/stent/stent.nhdr:150:1200", f"{DATA}/bonsai/bonsai.nhdr:30:120"]
@@ -67,20 +68,11 @@ def callgrind_stages(build, spec, isos, pipeline, tmp):
            "--toggle-collect=isoplane::Renderer::render*"] + command(build, spec, isos, 1, pipeline,
                                                                      os.path.join(tmp, "f%d.png"))
     subprocess.run(cmd, capture_output=True, check=True)
-    text = subprocess.run(["callgrind_annotate", "--threshold=100", out], capture_output=True, text=True,
-                          check=True).stdout
+    total, rows = annotated_counts(out)
     stages = {name: 0 for name, _ in STAGES}
     stages["other"] = 0
-    total = 0
     functions = {}
-    for line in text.split("\n"):
-        m = re.match(r"\s*([\d,]+) \([ \d.]+%\)\s+(.*)$", line)
-        if not m:
-            continue
-        count, name = int(m.group(1).replace(",", "")), m.group(2)
-        if "PROGRAM TOTALS" in name:
-            total = count
-            continue
+    for count, name in rows:
         stage = next((s for s, rx in STAGES if re.search(rx, name)), "other")
         stages[stage] += count
         short = re.sub(r"\s*\[.*\]$", "", name.split(":", 1)[-1])
