@@ -114,6 +114,11 @@ struct DrawnCell {
     const FragmentShape* shape;
 };
 
+// The coverage composite's drawing with the AVX2 masks (render/fragment_masks_avx2.h), compiled
+// for AVX2 with all it inlines; defined after CoverageComposite, whose members it reads.
+template <class C>
+struct CoverageAvx2;
+
 template <class T>
 class CoverageComposite {
 public:
@@ -155,7 +160,7 @@ public:
         }
         pending.finish();
 #if ISOPLANE_MASKS_AVX2
-        if (avx2_) return drawCellsAvx2(work, drawn);
+        if (avx2_) return CoverageAvx2<CoverageComposite>::drawCells(*this, work, drawn);
 #endif
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = drawn_[size_t(k)];
@@ -171,37 +176,17 @@ public:
     }
 
 private:
-#if ISOPLANE_MASKS_AVX2
-    // compositeBlock's drawing with the AVX2 masks for plain fragments (compiled for AVX2 with all
-    // it inlines); refined cells, cut-away frames and magnified views as drawFragment draws them.
-    [[gnu::target("avx2"), gnu::noinline]] void drawCellsAvx2(const CellWork* work, int drawn) {
-        const CoverageView& view = *t_.coverage_view;
-        const FragmentViewConstants constants(view);
-        for (int k = 0; k < drawn; ++k) {
-            const DrawnCell& d = drawn_[size_t(k)];
-            const CellWork& w = work[d.cell];
-            if (d.shape->refine) {
-                c_.cells_refined += w.own;
-                c_.cells_changing += compositeSubcells(w);
-            } else if (t_.cut || magnified_) {
-                drawFragment(w, view, *d.shape, d.rho, d.entry);
-            } else {
-                int clip[4];
-                footprintClip(w, W_, band_lo_, band_hi_, clip);
-                uint32_t listed[kMaxFootprint * kMaxFootprint];
-                const int n = listAddingPixelsAvx2(constants, *d.shape, d.rho, P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip,
-                                                   t_.coverage, int64_t(w.fv) * W_ + w.fu, W_, listed);
-                if (n == 0) continue;
-                writeListed(w, listed, n, normals_.fragmentColor(w, d.entry, d.shape, d.rho, nullptr, entries_.backSide()));
-                c_.cells_changing += 1;
-            }
-        }
-    }
-#endif
+    template <class C>
+    friend struct CoverageAvx2;
+
 
     // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
     // current box's coverage view (no refinement there).
     void compositeBoxCells(const CellWork* work, int count) {
+#if ISOPLANE_MASKS_AVX2
+        const FragmentViewConstants constants(block_.view);
+        const bool avx2 = avx2_ && !t_.cut && !(t_.normals == NormalSource::Central && block_.magnified);
+#endif
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
@@ -212,6 +197,12 @@ private:
             // (planeOffset is odd in the normal, bit for bit).
             const float kept = entries_.backSide() ? -w.offset : w.offset;
             const float rho = t_.surface_cells ? kept : planeOffset(shape, w.value, w.iso);
+#if ISOPLANE_MASKS_AVX2
+            if (avx2) {
+                CoverageAvx2<CoverageComposite>::drawBoxCell(*this, w, constants, shape, rho, e);
+                continue;
+            }
+#endif
             drawFragment(w, block_.view, shape, rho, e);
         }
     }
@@ -418,5 +409,50 @@ template <class T>
 struct CompositeStep<CoverageOperator, T> {
     using type = CoverageComposite<T>;
 };
+
+#if ISOPLANE_MASKS_AVX2
+template <class C>
+struct CoverageAvx2 {
+    // compositeBlock's drawing of its drawn cells; refined cells, cut-away frames and magnified
+    // views as drawFragment draws them.
+    [[gnu::target("avx2"), gnu::noinline]] static void drawCells(C& c, const CellWork* work, int drawn) {
+        const CoverageView& view = *c.t_.coverage_view;
+        const FragmentViewConstants constants(view);
+        for (int k = 0; k < drawn; ++k) {
+            const DrawnCell& d = c.drawn_[size_t(k)];
+            const CellWork& w = work[d.cell];
+            if (d.shape->refine) {
+                c.c_.cells_refined += w.own;
+                c.c_.cells_changing += c.compositeSubcells(w);
+            } else if (c.t_.cut || c.magnified_) {
+                c.drawFragment(w, view, *d.shape, d.rho, d.entry);
+            } else {
+                drawPlain(c, w, constants, *d.shape, d.rho, d.entry);
+            }
+        }
+    }
+    // A perspective box's plain fragment (compositeBoxCells), in the box's view (constants).
+    [[gnu::target("avx2"), gnu::noinline]] static void drawBoxCell(C& c, const CellWork& w,
+                                                                   const FragmentViewConstants& constants,
+                                                                   const FragmentShape& shape, float rho, uint32_t e) {
+        drawPlain(c, w, constants, shape, rho, e);
+    }
+    // A fragment neither refined, cut nor magnified; a perspective frame's shaded along its box.
+    [[gnu::target("avx2"), gnu::always_inline]] static void drawPlain(C& c, const CellWork& w,
+                                                                      const FragmentViewConstants& constants,
+                                                                      const FragmentShape& shape, float rho, uint32_t e) {
+        int clip[4];
+        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
+        uint32_t listed[kMaxFootprint * kMaxFootprint];
+        const int n = listAddingPixelsAvx2(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip,
+                                           c.t_.coverage, int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
+        if (n == 0) return;
+        std::array<double, 3> dir;
+        const std::array<double, 3>* along = c.along_ ? perspectiveCellDirection(c.t_, w, dir) : nullptr;
+        c.writeListed(w, listed, n, c.normals_.fragmentColor(w, e, &shape, rho, along, c.entries_.backSide()));
+        c.c_.cells_changing += 1;
+    }
+};
+#endif
 
 }  // namespace isoplane

@@ -81,3 +81,48 @@ TEST_CASE("images are the same bits with either mask kernel", "[mask_kernel]") {
         CHECK(sameImage(images[0], images[1]));
     }
 }
+
+TEST_CASE("perspective images are the same bits with either mask kernel", "[mask_kernel]") {
+    KernelScope scope;
+    if (!maskKernelRuns(MaskKernel::Avx2)) {
+        ++isoplane_test::skippedFiles();
+        WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
+        return;
+    }
+    const Volume sphere = makeSphereVolume(48);
+    struct Eye {
+        const char* what;
+        std::array<double, 3> eye;
+        double fov;
+        NormalSource normals;
+        bool keep;
+    };
+    // Far, near (cells magnified in part of the image) and inside the sphere looking out.
+    const Eye eyes[] = {{"far, central normals", {140, 95, 80}, 30, NormalSource::Central, false},
+                        {"near, table normals", {60, 45, 40}, 50, NormalSource::Table, false},
+                        {"inside, kept cells", {26, 23.5, 23.5}, 70, NormalSource::Central, true}};
+    for (const Eye& e : eyes) {
+        RenderOptions opt;
+        opt.iso = kSphereLevel;
+        opt.threads = 2;
+        opt.normals = e.normals;
+        opt.keep_surface_cells = e.keep;
+        opt.view.perspective = true;
+        opt.view.eye = e.eye;
+        opt.view.look_at = {23.5, 23.5, 23.5};
+        opt.view.fov_deg = e.fov;
+        opt.view.width = opt.view.height = 128;
+        Image images[2];
+        RenderStats stats[2];
+        for (int k = 0; k < 2; ++k) {
+            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+            Renderer renderer(sphere);
+            if (e.keep) renderer.render(testTable(), opt);
+            images[k] = renderer.render(testTable(), opt, &stats[k]);
+        }
+        INFO(e.what);
+        CHECK(stats[1].cells_composited > 100);
+        CHECK(stats[0].cells_composited == stats[1].cells_composited);
+        CHECK(sameImage(images[0], images[1]));
+    }
+}
