@@ -25,6 +25,15 @@ struct KernelScope {
     ~KernelScope() { setMaskKernel(saved); }
 };
 
+// Whether the AVX2 kernel runs in this build on this CPU; where it does not, the case is
+// counted as skipped, with a warning.
+bool avx2KernelRunsOrSkips() {
+    if (maskKernelRuns(MaskKernel::Avx2)) return true;
+    ++isoplane_test::skippedFiles();
+    WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
+    return false;
+}
+
 }  // namespace
 
 TEST_CASE("setMaskKernel selects only a kernel that runs here", "[mask_kernel]") {
@@ -41,11 +50,7 @@ TEST_CASE("setMaskKernel selects only a kernel that runs here", "[mask_kernel]")
 
 TEST_CASE("images are the same bits with either mask kernel", "[mask_kernel]") {
     KernelScope scope;
-    if (!maskKernelRuns(MaskKernel::Avx2)) {
-        ++isoplane_test::skippedFiles();
-        WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
-        return;
-    }
+    if (!avx2KernelRunsOrSkips()) return;
     const Volume sphere = makeSphereVolume(48);
     struct Scene {
         const char* what;
@@ -84,11 +89,7 @@ TEST_CASE("images are the same bits with either mask kernel", "[mask_kernel]") {
 
 TEST_CASE("perspective images are the same bits with either mask kernel", "[mask_kernel]") {
     KernelScope scope;
-    if (!maskKernelRuns(MaskKernel::Avx2)) {
-        ++isoplane_test::skippedFiles();
-        WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
-        return;
-    }
+    if (!avx2KernelRunsOrSkips()) return;
     const Volume sphere = makeSphereVolume(48);
     struct Eye {
         const char* what;
