@@ -27,23 +27,10 @@ import statistics
 import subprocess
 import tempfile
 
+from perspective_cases import FIELDS, PERSPECTIVE, inputs, pair_table
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-
-CAMERAS = {
-    "engine": {
-        "ortho": ["--view", "30,20"],
-        "persp": ["--size", "512x512", "--eye", "520,355,250", "--look-at", "127.5,127.5,63.5", "--fov", "40"],
-    },
-    "sphere": {
-        "ortho": ["--view", "30,20"],
-        "persp": ["--size", "512x512", "--eye", "1175,830,635", "--look-at", "255.5,255.5,255.5", "--fov", "35"],
-    },
-}
-FIELDS = ["render_s", "traverse_s", "traverse_cpu_s"]
-
-
-def inputs(data):
-    return {"engine": (os.path.join(data, "engine", "engine.nhdr"), "80"), "sphere": ("builtin:sphere:512", "0.5")}
+CAMERAS = {scene: {"ortho": ["--view", "30,20"], "persp": camera} for scene, camera in PERSPECTIVE.items()}
 
 
 def bench_runs(bin_dir, spec, iso, camera, args, env):
@@ -108,15 +95,7 @@ def main():
                                         "ratio": round(p["frame"] / o["frame"], 3)}
             print(json.dumps(line), flush=True)
             rows.append(line)
-    print("\n| build | scene | " + " | ".join(f"{f} ortho / persp (ratio)" for f in FIELDS) +
-          (" | instructions ortho / persp (ratio)" if args.instructions else "") + " |")
-    print("|---|---|" + "---|" * (len(FIELDS) + (1 if args.instructions else 0)))
-    for line in rows:
-        cells = [f"{line[f]['ortho']:.4f} / {line[f]['persp']:.4f} ({line[f]['ratio']:.2f})" for f in FIELDS]
-        if args.instructions:
-            i = line["instructions"]
-            cells.append(f"{i['ortho'] / 1e6:.1f} M / {i['persp'] / 1e6:.1f} M ({i['ratio']:.3f})")
-        print(f"| {line['build']} | {line['scene']} | " + " | ".join(cells) + " |")
+    print("\n".join(pair_table(rows, ["build", "scene"], "ortho", "persp", args.instructions)))
 
 
 if __name__ == "__main__":

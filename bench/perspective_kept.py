@@ -19,21 +19,13 @@ cells) and the mean of frames 1 and 2, exact on a loaded machine. Prints one JSO
 import argparse
 import json
 import os
-import re
 import statistics
 import subprocess
 import tempfile
 
+from perspective_cases import FIELDS, PERSPECTIVE as CAMERAS, inputs, pair_table
+
 HERE = os.path.dirname(os.path.abspath(__file__))
-CAMERAS = {
-    "engine": ["--size", "512x512", "--eye", "520,355,250", "--look-at", "127.5,127.5,63.5", "--fov", "40"],
-    "sphere": ["--size", "512x512", "--eye", "1175,830,635", "--look-at", "255.5,255.5,255.5", "--fov", "35"],
-}
-FIELDS = ["render_s", "traverse_s", "traverse_cpu_s"]
-
-
-def inputs(data):
-    return {"engine": (os.path.join(data, "engine", "engine.nhdr"), "80"), "sphere": ("builtin:sphere:512", "0.5")}
 
 
 def turntable(bin_dir, spec, iso, camera, frames, threads, rescan, env):
@@ -109,15 +101,7 @@ def main():
                                     "rescanned_per_frame": s}
         print(json.dumps(line), flush=True)
         rows.append(line)
-    print("\n| scene | " + " | ".join(f"{f} kept / rescanned (ratio)" for f in FIELDS) +
-          (" | instructions kept / rescanned (ratio)" if args.instructions else "") + " |")
-    print("|---|" + "---|" * (len(FIELDS) + (1 if args.instructions else 0)))
-    for line in rows:
-        cells = [f"{line[f]['kept']:.4f} / {line[f]['rescanned']:.4f} ({line[f]['ratio']:.2f})" for f in FIELDS]
-        if args.instructions:
-            i = line["instructions"]
-            cells.append(f"{i['kept'] / 1e6:.1f} M / {i['rescanned'] / 1e6:.1f} M ({i['ratio']:.3f})")
-        print(f"| {line['scene']} | " + " | ".join(cells) + " |")
+    print("\n".join(pair_table(rows, ["scene"], "kept", "rescanned", args.instructions)))
 
 
 if __name__ == "__main__":
