@@ -303,6 +303,11 @@ SignalledJob signalRank(int processes, const std::string& args, int victim, int 
     waitpid(shell, &wstatus, 0);
     job.seconds_after_signal = std::chrono::duration<double>(Clock::now() - signalled).count();
     job.status = WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : -1;
+    // mpirun's SIGKILL of a stopped rank lands a moment after mpirun itself may have exited; on a
+    // loaded machine that moment can be long, so a rank counts as left behind only if it outlives
+    // a grace period after the job.
+    for (int waited_ms = 0; target && running(target) && waited_ms < 3000; waited_ms += 50)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     if (target && running(target)) {  // left behind by mpirun: not this test's to keep
         job.output += "[the signalled process was still there after the job]\n";
         kill(target, SIGKILL);
