@@ -12,6 +12,7 @@
 
 #include "common/simd.h"
 #include "render/composite.h"
+#include "render/cpu/cut_cell_plane.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
@@ -232,27 +233,36 @@ private:
     }
 
     // drawFragment in a frame with a cut-away (cutaway.h): the cut part removed, and a back
-    // side drawn only where the cut exposes it. Out of line: the uncut frames' loop stays as it is.
-    [[gnu::noinline]] void drawCutFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
-                                           float rho, uint32_t e) {
-        const bool back = shape.back_side != 0;
-        auto colorOf = [&] { return normals_.fragmentColor(w, e, &shape, rho, nullptr, back); };
+    // side drawn only where the cut exposes it; a cell the cut crosses drawn with the plane of its
+    // real samples (cut_cell_plane.h), the tuple's elsewhere. Out of line: the uncut frames' loop
+    // stays as it is.
+    [[gnu::noinline]] void drawCutFragment(const CellWork& w, const CoverageView& view, const FragmentShape& tuple_shape,
+                                           float tuple_rho, uint32_t e) {
+        const bool back = tuple_shape.back_side != 0;
+        const FragmentShape* drawn = &tuple_shape;
+        float rho = tuple_rho;
+        // The colour stays the tuple plane's: the kept cells hold the real normal at that plane.
+        auto colorOf = [&] { return normals_.fragmentColor(w, e, &tuple_shape, tuple_rho, nullptr, back); };
         if (!w.cut && !back) {
-            c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, magnified_);
+            c_.cells_changing += unite<false>(w, view, tuple_shape, rho, colorOf, nullptr, magnified_);
             return;
         }
         c_.cells_inside += back && w.own;
         FragmentCut cut;
+        CutCellPlane real;
         if (w.cut) {
             c_.cells_cut += w.own;
             const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
                                              w.z + t_.global_origin[2]};
             if (back && cellBeyondCut(*t_.cut, cell)) return;
-            cut = fragmentCut(*t_.cut, view, shape.normal, rho, cell, w.frac_u, w.frac_v, P_.K);
+            float v[8], iso;
+            normals_.cellValues(w, v, &iso);
+            if (cutCellPlane(view, v, iso, back, &real)) drawn = &real.shape, rho = real.rho;
+            cut = fragmentCut(*t_.cut, view, drawn->normal, rho, cell, w.frac_u, w.frac_v, P_.K);
             if (cut.none) return;
             // Every half-space holds over the footprint: the uncut fragment's masks.
             if (cut.count == 0 && !back) {
-                c_.cells_changing += unite<false>(w, view, shape, rho, colorOf, nullptr, magnified_);
+                c_.cells_changing += unite<false>(w, view, *drawn, rho, colorOf, nullptr, magnified_);
                 return;
             }
         }
@@ -262,7 +272,7 @@ private:
             cut.exposed_stride = W_;
         }
         // A back side takes its fragment's one colour: the per-pixel normals face the front.
-        c_.cells_changing += unite<true>(w, view, shape, rho, colorOf, &cut, magnified_ && !back);
+        c_.cells_changing += unite<true>(w, view, *drawn, rho, colorOf, &cut, magnified_ && !back);
     }
 
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
