@@ -111,3 +111,7 @@ isoplane_add_test(render_scene_refusal_test
 isoplane_add_test(render_mask_kernel_test
   SOURCES fragment_masks_avx2_test.cpp mask_kernel_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
+# The rims of cut-aways against the reference: crops at least as close as the uncut image.
+isoplane_add_test(render_cutaway_rim_test
+  SOURCES cutaway_rim_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)

@@ -10,3 +10,5 @@ isoplane_add_test(render_cpu_test
 isoplane_add_test(render_cpu_magnified_shading_test
   SOURCES magnified_shading_test.cpp ../test_tables.cpp
   LIBS isoplane_render isoplane_tablegen isoplane_reference isoplane_metrics)
+# A cut cell's plane from its real samples (render/cpu/cut_cell_plane.h).
+isoplane_add_test(render_cpu_cut_cell_plane_test SOURCES cut_cell_plane_test.cpp LIBS isoplane_render)
