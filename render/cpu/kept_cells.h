@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "render/cpu/cell_source.h"
+#include "render/cutaway_rows.h"
 
 namespace isoplane {
 
@@ -116,7 +117,7 @@ public:
 private:
     // gather of a block in a frame with a cut-away (t_.cut): the cells beyond the kept region
     // left out and those its boundary crosses marked (CellWork::cut, with their positions, which
-    // their cut masks read), by the verdicts the volume scan's cut rows give (volume_scan.h).
+    // their cut masks read), by the block's cut rows (render/cutaway_rows.h), as the volume scan.
     [[gnu::noinline]] int gatherCut(const BlockScan<T>& s, ScanCounts& counts) {
         const SurfaceCells::Block& cached = *current_;
         const KeptArrays kept(cells_);
@@ -124,32 +125,27 @@ private:
         IntensityTable::Slot* const* const slots = t_.cached_slots;
         const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
         const int n[3] = {s.nx, s.ny, s.nz};
-        const bool cut_block = cellRangeSide(*t_.cut, first, n) == BoxSide::Cut;
-        const BlockCellSides sides = cut_block ? blockCellSides(*t_.cut, first, n) : BlockCellSides{};
+        CutRows cut_rows;
+        cut_rows.plan(t_.cut, first, n);
         ScanCounts block;
         int count = 0;
         forRowsInOrder(s, [&](int ly, int lz) {
             const int row = ly + kBlockCells * lz;
             const uint32_t begin = cached.first + cached.row_start[row], end = cached.first + cached.row_start[row + 1];
-            if (begin == end || (sides.outside[1] >> ly | sides.outside[2] >> lz) & 1) return;
-            const uint32_t row_cut = (sides.cut[1] >> ly | sides.cut[2] >> lz) & 1 ? ~0u : sides.cut[0];
+            CutRow cut_row;
+            if (begin == end || !cut_rows.row(ly, lz, cut_row)) return;
             const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, s.y0 + size_t(ly), s.z0 + size_t(lz));
             for (uint32_t k = 0; k < end - begin; ++k) {
                 const uint32_t c = s.fwd_x ? begin + k : end - 1 - k;
                 const int i = xs[c];
-                if (sides.outside[0] >> i & 1) continue;
-                bool cut = row_cut >> i & 1;
-                const size_t x = s.x0 + size_t(i), y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
-                if (sides.oblique) {
-                    const size_t cell[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
-                    const BoxSide oblique = obliqueCellSide(*t_.cut, cell);
-                    if (oblique == BoxSide::Outside) continue;
-                    cut |= oblique == BoxSide::Cut;
-                }
+                if (!(cut_row.kept >> i & 1)) continue;
+                const BoxSide side = cut_rows.cell(cut_row, i, ly, lz);
+                if (side == BoxSide::Outside) continue;
                 CellWork& w = s.work[count];
                 if (!placeCell<Op>(s, P_, m_uv, i, w, block)) continue;
                 ++count;
-                w.cut = cut;
+                w.cut = side == BoxSide::Cut;
+                const size_t x = s.x0 + size_t(i), y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
                 w.x = uint32_t(x), w.y = uint32_t(y), w.z = uint32_t(z);
                 const uint32_t tuple = kept.tuples[c];
                 w.slot = slots[tuple];

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "render/cpu/cell_source.h"
+#include "render/cutaway_rows.h"
 
 namespace isoplane {
 
@@ -245,9 +246,7 @@ public:
     // the frame's largest cost, and the compiler's own inlining of it shifts with unrelated code);
     // blockAbove and the cut and perspective rows stay out of line.
     [[gnu::flatten]] int gather(const BlockScan<T>& s, ScanCounts& counts) {
-        cut_block_ = t_.cut && blockSide(s) == BoxSide::Cut;
-        row_cut_ = 0;
-        if (cut_block_) planCellSides(s);
+        planCutRows(s);
         BlockAbove above;
         blockAbove(t_, s, above);
         // Counted in a local: the tuples' byte stores may alias the caller's counters.
@@ -271,7 +270,7 @@ private:
         });
         if (t_.perspective)
             for (int k = 0; k < count; ++k) s.work[k].slot = nullptr;
-        else if (kTwoPass || cut_block_) locateSlots(s, count);
+        else if (kTwoPass || cut_rows_.crossed()) locateSlots(s, count);
         return count;
     }
 
@@ -296,7 +295,7 @@ private:
         const simd::f64x2 m_uv = rowMarker(s, P_, t_.global_origin, y, z);
         // split_x > 0: a perspective box holding the eye's x.
         if (s.split_x > 0) return gatherBoxRow(s, rows, y, z, mask, count, counts);
-        if (!cut_block_ && !t_.perspective) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
+        if (!cut_rows_.crossed() && !t_.perspective) return gatherPlainRow<kTwoPass>(s, rows, m_uv, y, z, mask, count, counts);
         return gatherCutRow(s, rows, m_uv, y, z, mask, count, counts);
     }
 
@@ -330,16 +329,12 @@ private:
         return gatherCells<false, true>(s, rows, m_uv, nullptr, y, z, mask, s.fwd_x, count, counts);
     }
 
-    // In a block a cut-away crosses, the row's cells beyond the kept region dropped from mask and
-    // those its boundary crosses marked by the block's cell layers (planCellSides, row_cut_),
-    // before any cell is placed. False when the whole row lies beyond it.
+    // The row's cells beyond the kept region dropped from mask by the block's cut rows
+    // (render/cutaway_rows.h), before any cell is placed, and its verdicts kept in row_ for its
+    // cells. False when the whole row lies beyond the region.
     bool cutRow(const BlockScan<T>& s, size_t y, size_t z, uint32_t& mask) {
-        row_cut_ = 0;
-        if (!cut_block_) return true;
-        const size_t ly = y - s.y0, lz = z - s.z0;
-        if ((sides_.outside[1] >> ly | sides_.outside[2] >> lz) & 1) return false;
-        mask &= ~sides_.outside[0];
-        row_cut_ = (sides_.cut[1] >> ly | sides_.cut[2] >> lz) & 1 ? ~0u : sides_.cut[0];
+        if (!cut_rows_.row(int(y - s.y0), int(z - s.z0), row_)) return false;
+        mask &= row_.kept;
         return true;
     }
 
@@ -356,12 +351,8 @@ private:
             CellWork& w = s.work[count];
             BoxSide side = BoxSide::Inside;
             if constexpr (!kPlain) {
-                if (row_cut_ >> i & 1) side = BoxSide::Cut;
-                if (sides_.oblique && cut_block_) {
-                    const BoxSide oblique = cellSide(s.x0 + size_t(i), y, z);
-                    if (oblique == BoxSide::Outside) continue;
-                    if (oblique == BoxSide::Cut) side = BoxSide::Cut;
-                }
+                side = cut_rows_.cell(row_, i, int(y - s.y0), int(z - s.z0));
+                if (side == BoxSide::Outside) continue;
             }
             if (box_row ? !placeBoxCell<Op>(s, P_, block_.markers, *box_row, i, w, counts)
                         : !placeCell<Op>(s, P_, m_uv, i, w, counts))
@@ -387,22 +378,12 @@ private:
         for (int k = 0; k < count; ++k) s.work[k].slot = intensity.slotAt(words[k], s.work[k].q);
     }
 
-    // Where the block's cells lie against the kept region (t_.cut).
-    BoxSide blockSide(const BlockScan<T>& s) const {
+    // The block's cells against the kept region (t_.cut; none without a cut-away).
+    void planCutRows(const BlockScan<T>& s) {
+        if (!t_.cut) return cut_rows_.plan(nullptr, nullptr, nullptr);
         const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
         const int count[3] = {s.nx, s.ny, s.nz};
-        return cellRangeSide(*t_.cut, first, count);
-    }
-    // The block's cell layers against the axis-aligned half-spaces of the kept region (t_.cut).
-    void planCellSides(const BlockScan<T>& s) {
-        const size_t first[3] = {s.x0 + t_.global_origin[0], s.y0 + t_.global_origin[1], s.z0 + t_.global_origin[2]};
-        const int count[3] = {s.nx, s.ny, s.nz};
-        sides_ = blockCellSides(*t_.cut, first, count);
-    }
-    // Where cell (x, y, z) of the held samples lies against the oblique half-spaces.
-    BoxSide cellSide(size_t x, size_t y, size_t z) const {
-        const size_t cell[3] = {x + t_.global_origin[0], y + t_.global_origin[1], z + t_.global_origin[2]};
-        return obliqueCellSide(*t_.cut, cell);
+        cut_rows_.plan(t_.cut, first, count);
     }
 
     const Traversal& t_;
@@ -412,9 +393,8 @@ private:
     const int band_lo_, band_hi_;
     const bool new_tuples_ = t_.new_tuples;
     std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
-    bool cut_block_ = false;  // the block being gathered is crossed by the kept region's boundary
-    BlockCellSides sides_;    // and its cell layers' sides
-    uint32_t row_cut_ = 0;    // the row's cells the boundary crosses (bit i: cell x0 + i)
+    CutRows cut_rows_;  // the verdicts of the block being gathered
+    CutRow row_;        // and of its row being gathered
 };
 
 }  // namespace isoplane

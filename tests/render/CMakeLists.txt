@@ -89,6 +89,10 @@ endif()
 isoplane_add_test(render_cutaway_test
   SOURCES cutaway_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
+# A block's cut rows: every cell's verdict the per-cell box test's.
+isoplane_add_test(render_cutaway_rows_test
+  SOURCES cutaway_rows_test.cpp
+  LIBS isoplane_render)
 # Cut-aways reading the kept surface cells: every view the bits of the volume scan's.
 isoplane_add_test(render_cutaway_kept_test
   SOURCES cutaway_kept_test.cpp test_tables.cpp
