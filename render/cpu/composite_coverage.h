@@ -413,8 +413,9 @@ struct CompositeStep<CoverageOperator, T> {
 #if ISOPLANE_MASKS_AVX2
 template <class C>
 struct CoverageAvx2 {
-    // compositeBlock's drawing of its drawn cells; refined cells, cut-away frames and magnified
-    // views as drawFragment draws them.
+    // compositeBlock's drawing of its drawn cells; refined cells, magnified views and the cut or
+    // back-side fragments of a cut-away frame as drawFragment draws them. A cut-away frame's
+    // other cells are plain fragments, the same bits as drawCutFragment's uncut masks give.
     [[gnu::target("avx2"), gnu::noinline]] static void drawCells(C& c, const CellWork* work, int drawn) {
         const CoverageView& view = *c.t_.coverage_view;
         const FragmentViewConstants constants(view);
@@ -424,7 +425,7 @@ struct CoverageAvx2 {
             if (d.shape->refine) {
                 c.c_.cells_refined += w.own;
                 c.c_.cells_changing += c.compositeSubcells(w);
-            } else if (c.t_.cut || c.magnified_) {
+            } else if (c.magnified_ || (c.t_.cut && (w.cut || d.shape->back_side))) {
                 c.drawFragment(w, view, *d.shape, d.rho, d.entry);
             } else {
                 drawPlain(c, w, constants, *d.shape, d.rho, d.entry);
