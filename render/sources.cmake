@@ -8,6 +8,7 @@ add_library(isoplane_render STATIC
   ${CMAKE_CURRENT_LIST_DIR}/camera/projection_table.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera/perspective.cpp
   ${CMAKE_CURRENT_LIST_DIR}/coverage.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/fragment_shapes.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mask_kernel.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cutaway.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cutaway_caps.cpp

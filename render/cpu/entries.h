@@ -11,11 +11,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <vector>
 
 #include "render/coverage.h"
 #include "render/cpu/band_context.h"
+#include "render/cpu/entry_batch.h"
+#include "render/mask_kernel.h"
 #include "render/shading.h"
 
 namespace isoplane {
@@ -27,6 +30,48 @@ inline void recordMissing(Traversal& t, const uint8_t q[8]) {
         std::copy(q, q + 8, t.missing_tuple.begin());
     }
 }
+
+// What EntryResolver finds of a table's answer for tuple at level, as bits: kAnswerNonfinite
+// (nothing may draw it), kAnswerContradicting (it straddles the level, yet the answer is empty or
+// has no area without a hole or an ambiguity to explain it).
+constexpr uint8_t kAnswerNonfinite = 1, kAnswerContradicting = 2;
+inline uint8_t answerVerdict(const LookupResult& found, const uint8_t* tuple, double level) {
+    const Isoplane& p = found.plane;
+    if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
+        !std::isfinite(p.area))
+        return kAnswerNonfinite;
+    // Some value below the level and some above: the least below, the largest above (eight
+    // byte compares instead of sixteen conversions and compares).
+    uint8_t least = tuple[0], largest = tuple[0];
+    for (int i = 1; i < 8; ++i) least = std::min(least, tuple[i]), largest = std::max(largest, tuple[i]);
+    const bool below = least < level, above = largest > level;
+    const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
+    return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kAnswerContradicting : 0;
+}
+
+// A perspective box's entries (EntryResolver), kept while its cells are drawn (a tuple recurs
+// among a block's cells): direct-mapped by the tuple, valid for the box of `serial` only.
+constexpr int kEntryBoxMemoBits = 6;
+struct EntryBoxMemo {
+    uint64_t key = 0;
+    uint32_t serial = 0;  // BlockCamera::serial; 0: never the current box's (serials start at 1)
+    uint32_t packed = 0;  // colour and kIntensity* flags
+    bool back = false;
+    FragmentShape shape{};
+};
+
+// What a perspective frame's entry of a tuple reads that no box's view changes: the table's
+// answer, its verdict and its edge crossings' centroid, kept for the band's whole frame (a tuple
+// recurs across boxes far more than within one). Direct-mapped by the tuple.
+constexpr int kEntryTupleMemoBits = 13;
+struct EntryTupleMemo {
+    uint64_t key = 0;
+    bool valid = false;
+    bool crossing = false;  // the tuple has an edge crossing: centroid is set
+    uint8_t verdict = 0;    // answerVerdict(found, tuple, level)
+    LookupResult found{};
+    double centroid[3] = {0, 0, 0};
+};
 
 // Op: the compositing operator (render/ops/operator.h), whose kDrawsPolygons decides whether an
 // entry holds the fragment's polygon.
@@ -90,12 +135,17 @@ public:
             for (size_t k = start; k < start + n; ++k) {
                 const LookupResult& found = answers[k];
                 if (intensity->isCurrent(slots[k]) || (found.flags & kFlagMissing)) continue;
+                if (batchesShapes()) {
+                    addToBatch(slots[k], cells.distinct[k].data(), found);
+                    continue;
+                }
                 float alpha_unused;
                 bool computed = false;
                 intensity->entryAt(slots[k], cells.distinct[k].data(), &alpha_unused,
                                    [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
                 countEntry(computed);
             }
+            if (batchesShapes()) storeBatch();
         }
     }
 
@@ -106,7 +156,7 @@ private:
     [[gnu::noinline]] bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
         uint64_t key;
         std::memcpy(&key, w.q, 8);
-        BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kBoxMemoBits))];
+        BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kEntryBoxMemoBits))];
         if (m.serial != block_->serial || m.key != key) computeBoxEntry(w.q, key, m);
         if (m.packed & kIntensityInvisible) {
             c_.backfacing_cells += w.own && (m.packed & kIntensityBackfacing);
@@ -123,16 +173,7 @@ private:
         return true;
     }
 
-    // A box's entries, kept while its cells are drawn (a tuple recurs among a block's cells):
-    // direct-mapped by the tuple, valid for the box of `serial` only.
-    static constexpr int kBoxMemoBits = 6;
-    struct BoxMemo {
-        uint64_t key = 0;
-        uint32_t serial = 0;  // BlockCamera::serial; 0: never the current box's (serials start at 1)
-        uint32_t packed = 0;  // colour and kIntensity* flags
-        bool back = false;
-        FragmentShape shape{};
-    };
+    using BoxMemo = EntryBoxMemo;
     void computeBoxEntry(const uint8_t* q, uint64_t key, BoxMemo& m) {
         const TupleMemo& tuple = tupleMemo(q, key);
         const FragmentGeometry g = geometryOf(tuple.found, q, &tuple);
@@ -149,21 +190,10 @@ private:
         m.shape.alpha = g.alpha;
     }
 
-    // What a tuple's entry reads that no box's view changes: the table's answer, its verdict and
-    // its edge crossings' centroid, kept for the band's whole frame (a tuple recurs across boxes far more
-    // than within one). Direct-mapped by the tuple.
-    static constexpr int kTupleMemoBits = 13;
-    struct TupleMemo {
-        uint64_t key = 0;
-        bool valid = false;
-        bool crossing = false;  // the tuple has an edge crossing: centroid is set
-        uint8_t verdict = 0;    // verdictOf(found, tuple)
-        LookupResult found{};
-        double centroid[3] = {0, 0, 0};
-    };
+    using TupleMemo = EntryTupleMemo;
     const TupleMemo& tupleMemo(const uint8_t* q, uint64_t key) {
-        if (tuple_memo_.empty()) tuple_memo_.resize(size_t(1) << kTupleMemoBits);
-        TupleMemo& m = tuple_memo_[size_t((key * 0xD6E8FEB86659FD93ull) >> (64 - kTupleMemoBits))];
+        if (tuple_memo_.empty()) tuple_memo_.resize(size_t(1) << kEntryTupleMemoBits);
+        TupleMemo& m = tuple_memo_[size_t((key * 0xD6E8FEB86659FD93ull) >> (64 - kEntryTupleMemoBits))];
         if (m.valid && m.key == key) return m;
         m.key = key, m.valid = true;
         m.found = t_.table->lookupFull(q);
@@ -195,12 +225,35 @@ private:
         for (int m = 0; m < stale; ++m) {
             const LookupResult& found = stale_found_[size_t(m)];
             if (defer_missing && (found.flags & kFlagMissing)) continue;
+            if (batchesShapes()) {
+                addToBatch(slotOf(stale_cells_[size_t(m)]), &stale_tuples_[8 * size_t(m)], found);
+                continue;
+            }
             float alpha_unused;
             bool computed = false;
             intensity->entryAt(slotOf(stale_cells_[size_t(m)]), &stale_tuples_[8 * size_t(m)], &alpha_unused,
                                [&](const uint8_t* tuple) { return geometryOf(found, tuple); }, &computed);
             countEntry(computed);
         }
+        if (batchesShapes()) storeBatch();
+    }
+
+    // Coverage mode at the image's view: the entries of a batch through EntryBatch.
+    bool batchesShapes() const { return Op::kDrawsPolygons && !block_; }
+    void addToBatch(IntensityTable::Slot* slot, const uint8_t* tuple, const LookupResult& found) {
+        if (!batch_) batch_.reset(new EntryBatch(kWorkCells));
+        EntryBatch::Pending* p = batch_->add(slot, tuple);
+        if (!p) return;  // met earlier in the batch
+        p->g = geometryOf(found, tuple, nullptr, p);
+        p->verdict = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
+        nonfinite_ = contradicting_ = false;
+    }
+    void storeBatch() {
+        if (batch_)
+            batch_->store(*t_.intensity, shape_kernel_, coverageView(), t_.level, [&](bool computed, uint8_t verdict) {
+                noteVerdict(verdict);
+                countEntry(computed);
+            });
     }
 
     // An entry's verdicts count only when this band's computation is the one the entry keeps:
@@ -219,25 +272,11 @@ private:
     // false when it is not finite, which nothing may draw.
     bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) { return noteVerdict(verdictOf(found, tuple)); }
 
-    // What answerLooksRight finds of an answer, as bits: kNonfinite, kContradicting.
-    static constexpr uint8_t kNonfinite = 1, kContradicting = 2;
-    uint8_t verdictOf(const LookupResult& found, const uint8_t* tuple) const {
-        const Isoplane& p = found.plane;
-        if (!std::isfinite(p.normal[0]) || !std::isfinite(p.normal[1]) || !std::isfinite(p.normal[2]) ||
-            !std::isfinite(p.area))
-            return kNonfinite;
-        // Some value below the level and some above: the least below, the largest above (eight
-        // byte compares instead of sixteen conversions and compares).
-        uint8_t least = tuple[0], largest = tuple[0];
-        for (int i = 1; i < 8; ++i) least = std::min(least, tuple[i]), largest = std::max(largest, tuple[i]);
-        const bool below = least < t_.level, above = largest > t_.level;
-        const bool explained = found.flags & (kFlagAmbiguous | kFlagHole);
-        return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kContradicting : 0;
-    }
+    uint8_t verdictOf(const LookupResult& found, const uint8_t* tuple) const { return answerVerdict(found, tuple, t_.level); }
     bool noteVerdict(uint8_t verdict) {
-        nonfinite_ |= (verdict & kNonfinite) != 0;
-        contradicting_ |= (verdict & kContradicting) != 0;
-        return !(verdict & kNonfinite);
+        nonfinite_ |= (verdict & kAnswerNonfinite) != 0;
+        contradicting_ |= (verdict & kAnswerContradicting) != 0;
+        return !(verdict & kAnswerNonfinite);
     }
 
     // Coverage mode: whether the entry is drawn through its sub-cells (its vector-area error above
@@ -251,7 +290,9 @@ private:
     // A (Sx Sy Sz) |U| (N'.d) = A (Sx Sy Sz) (U.d). Computed once per distinct tuple, then cached
     // beside its colour (intensity_table.h), with the polygon's shape in coverage mode.
     // tuple_memo: the tuple's kept centroid (a perspective box), else nullptr.
-    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple, const TupleMemo* tuple_memo = nullptr) {
+    // deferred: the shape is left for the caller's batch, which deferred names (EntryBatch).
+    FragmentGeometry geometryOf(const LookupResult& found, const uint8_t* tuple, const TupleMemo* tuple_memo = nullptr,
+                                EntryBatch::Pending* deferred = nullptr) {
         FragmentGeometry g;
         if (found.flags & kFlagMissing) {
             recordMissing(t_, tuple);
@@ -307,6 +348,11 @@ private:
         if constexpr (Op::kDrawsPolygons) {
             const float turned[3] = {-n[0], -n[1], -n[2]};
             const float* facing = back ? turned : n;
+            if (deferred) {
+                deferred->wants_shape = true, deferred->back_side = exposed_back;
+                std::copy(facing, facing + 3, deferred->facing);
+                return g;
+            }
             if (!tuple_memo) g.has_shape = makeFragmentShape(coverageView(), facing, tuple, t_.level, &g.shape);
             else g.has_shape = tuple_memo->crossing &&
                                fragmentShapeAt(coverageView(), facing, offsetAlong(facing, tuple_memo->centroid), &g.shape);
@@ -321,11 +367,13 @@ private:
     const BlockCamera* const block_;  // the perspective box drawn, else nullptr
     FragmentShape box_shape_{};       // boxEntry()'s shape
     bool box_back_ = false;           // and whether it is the back side of its plane
-    std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kBoxMemoBits);
+    std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kEntryBoxMemoBits);
     std::vector<TupleMemo> tuple_memo_;  // a perspective frame's, sized at its first use
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;
     std::vector<LookupResult> stale_found_;
+    std::unique_ptr<EntryBatch> batch_;  // sized at its first use
+    const MaskKernel shape_kernel_ = maskKernel();
     bool nonfinite_ = false, contradicting_ = false;  // the verdicts of the geometry just computed
 };
 

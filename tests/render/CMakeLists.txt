@@ -103,6 +103,8 @@ isoplane_add_test(render_simd_lanes_test SOURCES simd_lanes_test.cpp LIBS isopla
 isoplane_add_test(render_simd_plane_offsets_test SOURCES simd_plane_offsets_test.cpp LIBS isoplane_render)
 # A fragment's shape bit for bit against the plain form of its contract.
 isoplane_add_test(render_coverage_shape_test SOURCES coverage_test.cpp LIBS isoplane_render)
+# Many tuples' shapes at once (both kernels) against one at a time, bit for bit.
+isoplane_add_test(render_fragment_shapes_test SOURCES fragment_shapes_test.cpp LIBS isoplane_render)
 # The scene rule (render/scene_refusal.h) against what the renderer draws, pair by pair.
 isoplane_add_test(render_scene_refusal_test
   SOURCES scene_refusal_test.cpp test_tables.cpp
