@@ -217,8 +217,8 @@ struct BoxLanes {
 
 // Four shapes (fragment_shapes.h), lanes at nf[c], q[c], out[c] (every lane's written; those
 // without a crossing or a box hold values of no meaning).
-[[gnu::target("avx2")]] void shapes4(const CoverageView& view, double level, const float* const nf[4],
-                                     const uint8_t* const q[4], FragmentShape* const out[4], bool ok[4]) {
+[[gnu::target("avx2")]] void makeFragmentShapes4(const CoverageView& view, double level, const float* const nf[4],
+                                                 const uint8_t* const q[4], FragmentShape* const out[4], bool ok[4]) {
     v4d value[8], c[3];
     loadSamples(q, value);
     const int crossing = _mm256_movemask_pd(centroids(value, level, c));
@@ -248,7 +248,7 @@ void makeFragmentShapes(MaskKernel kernel, const CoverageView& view, double leve
     size_t k = 0;
 #if ISOPLANE_MASKS_AVX2
     if (kernel == MaskKernel::Avx2 && maskKernelRuns(MaskKernel::Avx2) && count > 0) {
-        for (; k + 4 <= count; k += 4) shapes4(view, level, normal + k, tuple + k, out + k, ok + k);
+        for (; k + 4 <= count; k += 4) makeFragmentShapes4(view, level, normal + k, tuple + k, out + k, ok + k);
         if (k == count) return;
         // The last one to three, their lanes filled with the last tuple again into a spare shape.
         const float* n4[4];
@@ -262,7 +262,7 @@ void makeFragmentShapes(MaskKernel kernel, const CoverageView& view, double leve
             n4[c] = normal[from], q4[c] = tuple[from];
             out4[c] = k + c < count ? out[k + c] : &spare[c - (count - k)];
         }
-        shapes4(view, level, n4, q4, out4, ok4);
+        makeFragmentShapes4(view, level, n4, q4, out4, ok4);
         for (; k < count; ++k) ok[k] = ok4[k - base];
         return;
     }

@@ -212,7 +212,7 @@ private:
     // once: entryAt() computes only a stale entry. With defer_missing, a tuple the table has no
     // entry for stays stale, for the cell that reaches it to report.
     template <class SlotOf, class TupleOf>
-    void computeStaleEntries(int n, SlotOf&& slotOf, TupleOf&& tupleOf, bool defer_missing) {
+    [[gnu::always_inline]] void computeStaleEntries(int n, SlotOf&& slotOf, TupleOf&& tupleOf, bool defer_missing) {
         IntensityTable* const intensity = t_.intensity;
         int stale = 0;
         for (int k = 0; k < n; ++k) {
@@ -220,7 +220,11 @@ private:
             std::memcpy(&stale_tuples_[8 * size_t(stale)], tupleOf(k), 8);
             stale_cells_[size_t(stale++)] = k;
         }
-        if (stale == 0) return;
+        if (stale != 0) computeStale(stale, slotOf, defer_missing);
+    }
+    template <class SlotOf>  // computeStaleEntries' entries, out of its cells' loop
+    [[gnu::noinline]] void computeStale(int stale, SlotOf& slotOf, bool defer_missing) {
+        IntensityTable* const intensity = t_.intensity;
         t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
         for (int m = 0; m < stale; ++m) {
             const LookupResult& found = stale_found_[size_t(m)];
@@ -242,18 +246,15 @@ private:
     bool batchesShapes() const { return Op::kDrawsPolygons && !block_; }
     void addToBatch(IntensityTable::Slot* slot, const uint8_t* tuple, const LookupResult& found) {
         if (!batch_) batch_.reset(new EntryBatch(kWorkCells));
-        EntryBatch::Pending* p = batch_->add(slot, tuple);
-        if (!p) return;  // met earlier in the batch
+        EntryBatch::Pending* p = batch_->add(slot, tuple);  // nullptr: met earlier in the batch
+        if (!p) return;
         p->g = geometryOf(found, tuple, nullptr, p);
         p->verdict = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
         nonfinite_ = contradicting_ = false;
     }
     void storeBatch() {
-        if (batch_)
-            batch_->store(*t_.intensity, shape_kernel_, coverageView(), t_.level, [&](bool computed, uint8_t verdict) {
-                noteVerdict(verdict);
-                countEntry(computed);
-            });
+        auto count = [&](bool computed, uint8_t verdict) { noteVerdict(verdict), countEntry(computed); };
+        if (batch_) batch_->store(*t_.intensity, shape_kernel_, coverageView(), t_.level, count);
     }
 
     // An entry's verdicts count only when this band's computation is the one the entry keeps:

@@ -32,7 +32,9 @@ public:
     };
 
     // A batch of at most capacity entries.
-    explicit EntryBatch(size_t capacity) : pending_(capacity), seen_(hashSize(capacity), nullptr) {}
+    explicit EntryBatch(size_t capacity)
+        : pending_(capacity), seen_(hashSize(capacity), nullptr), seen_at_(capacity), wanted_(capacity),
+          normals_(capacity), tuples_(capacity), out_(capacity), ok_(new bool[capacity]) {}
 
     // The entry of slot (tuple: its 8 values, valid until clear()), added at the end; nullptr
     // when the batch has that slot already. Call at most capacity times between clear()s.
@@ -44,7 +46,7 @@ public:
             at = (at + 1) & mask;
         }
         seen_[at] = slot;
-        seen_at_.push_back(at);
+        seen_at_[count_] = at;
         Pending& p = pending_[count_++];
         p.slot = slot, p.tuple = tuple, p.wants_shape = false;
         return &p;
@@ -53,20 +55,18 @@ public:
     // The shapes the entries wait for, for view at level: makeFragmentShape's, and where there is
     // none the entry draws nothing (kIntensityNoArea), as geometryOf decides one at a time.
     void computeShapes(MaskKernel kernel, const CoverageView& view, double level) {
-        normals_.clear(), tuples_.clear(), out_.clear();
+        size_t wanted = 0;
         for (size_t k = 0; k < count_; ++k) {
             Pending& p = pending_[k];
             if (!p.wants_shape) continue;
-            normals_.push_back(p.facing), tuples_.push_back(p.tuple), out_.push_back(&p.g.shape);
+            normals_[wanted] = p.facing, tuples_[wanted] = p.tuple, out_[wanted] = &p.g.shape;
+            wanted_[wanted++] = uint32_t(k);
         }
-        if (out_.empty()) return;
-        if (ok_size_ < out_.size()) ok_.reset(new bool[pending_.size()]), ok_size_ = pending_.size();
-        makeFragmentShapes(kernel, view, level, out_.size(), normals_.data(), tuples_.data(), out_.data(), ok_.get());
-        size_t m = 0;
-        for (size_t k = 0; k < count_; ++k) {
-            Pending& p = pending_[k];
-            if (!p.wants_shape) continue;
-            p.g.has_shape = ok_[m++];
+        if (wanted == 0) return;
+        makeFragmentShapes(kernel, view, level, wanted, normals_.data(), tuples_.data(), out_.data(), ok_.get());
+        for (size_t m = 0; m < wanted; ++m) {
+            Pending& p = pending_[wanted_[m]];
+            p.g.has_shape = ok_[m];
             if (!p.g.has_shape) p.g.flags = kIntensityNoArea;
             p.g.shape.back_side = p.back_side;
         }
@@ -90,8 +90,7 @@ public:
 
     size_t size() const { return count_; }
     void clear() {
-        for (const size_t at : seen_at_) seen_[at] = nullptr;
-        seen_at_.clear();
+        for (size_t k = 0; k < count_; ++k) seen_[seen_at_[k]] = nullptr;
         count_ = 0;
     }
 
@@ -106,12 +105,13 @@ private:
     std::vector<Pending> pending_;
     size_t count_ = 0;
     std::vector<IntensityTable::Slot*> seen_;  // open addressing by slot
-    std::vector<size_t> seen_at_;              // the positions filled, for clear()
+    std::vector<size_t> seen_at_;              // the position each entry filled, for clear()
+    // computeShapes' lists: the entries that want a shape, and makeFragmentShapes' arguments.
+    std::vector<uint32_t> wanted_;
     std::vector<const float*> normals_;
     std::vector<const uint8_t*> tuples_;
     std::vector<FragmentShape*> out_;
     std::unique_ptr<bool[]> ok_;
-    size_t ok_size_ = 0;
 };
 
 }  // namespace isoplane
