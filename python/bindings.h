@@ -12,7 +12,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <memory>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "formats/image/image.h"
 #include "formats/volume/volume.h"
@@ -74,6 +77,28 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes, b
 // isoplane.Image (asImage) when premultiplied, else (straight colour) a plain ndarray, which
 // would not display as it is.
 py::array imageToArray(Image&& image, bool premultiplied = true);
+
+// The spare image buffers of an isoplane.Renderer. A fresh buffer costs every image a serial
+// zero-fill and a page fault per page (13 MB for a 512³ volume's view) before the bands start,
+// where a reused one is cleared by the bands themselves, in parallel (as isorender's two kept
+// images are); so an array's buffer comes back here when numpy frees the array, and the
+// renderer's next image takes it. A buffer is only ever reused once no array refers to it.
+class ImageBuffers {
+public:
+    // The spare image of largest capacity, or an empty one when none is spare.
+    Image take();
+    // Keeps image's buffer as a spare, at most kSpare of them (a caller that holds the last image
+    // while asking for the next frees the one before: two cover that).
+    void give(Image&& image);
+    static constexpr size_t kSpare = 2;
+
+private:
+    std::mutex lock_;
+    std::vector<Image> spare_;
+};
+
+// imageToArray, the buffer given back to `back_to` (when it still exists) once numpy frees it.
+py::array imageToArray(Image&& image, bool premultiplied, const std::shared_ptr<ImageBuffers>& back_to);
 // Premultiplied colour to straight colour in place: rgb / alpha (0 where alpha is 0), each
 // channel and alpha clamped to 0..1, computed as the PNG writer computes it before quantizing.
 void toStraightAlpha(Image& image);

@@ -25,6 +25,40 @@ py::array imageToArray(Image&& image, bool premultiplied) {
     return py::reinterpret_borrow<py::array>(asImage(plain));
 }
 
+Image ImageBuffers::take() {
+    std::lock_guard<std::mutex> hold(lock_);
+    if (spare_.empty()) return Image();
+    auto largest = std::max_element(spare_.begin(), spare_.end(), [](const Image& a, const Image& b) {
+        return a.rgba.capacity() < b.rgba.capacity();
+    });
+    Image out = std::move(*largest);
+    spare_.erase(largest);
+    return out;
+}
+
+void ImageBuffers::give(Image&& image) {
+    std::lock_guard<std::mutex> hold(lock_);
+    if (spare_.size() < kSpare) spare_.push_back(std::move(image));
+}
+
+py::array imageToArray(Image&& image, bool premultiplied, const std::shared_ptr<ImageBuffers>& back_to) {
+    struct Held {
+        Image image;
+        std::weak_ptr<ImageBuffers> back;
+    };
+    auto* owned = new Held{std::move(image), back_to};
+    py::capsule free_image(owned, [](void* p) {
+        auto* held = static_cast<Held*>(p);
+        if (auto buffers = held->back.lock()) buffers->give(std::move(held->image));
+        delete held;
+    });
+    const Image& im = owned->image;
+    const py::ssize_t w = im.width, h = im.height, f = py::ssize_t(sizeof(float));
+    py::array plain = py::array_t<float>({h, w, py::ssize_t(4)}, {w * 4 * f, 4 * f, f}, im.rgba.data(), free_image);
+    if (!premultiplied) return plain;
+    return py::reinterpret_borrow<py::array>(asImage(plain));
+}
+
 py::object asImage(py::array array) {
     py::module_ self = py::module_::import("isoplane");
     if (!py::hasattr(self, "Image")) return std::move(array);

@@ -148,6 +148,7 @@ struct PyRenderer {
     std::unique_ptr<Renderer> renderer;
     std::mutex busy;
     KeptTable table;
+    std::shared_ptr<ImageBuffers> images = std::make_shared<ImageBuffers>();
     explicit PyRenderer(PyVolume v) : volume(std::move(v)), renderer(std::make_unique<Renderer>(volume.volume)) {}
 };
 
@@ -286,7 +287,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     opt.keep_surface_cells = keep_cells && kept;  // a one-off renderer has no next image
     TableChoice chosen = chooseTable(table, r, method, level, tables, opt.threads, kept ? &kept->table : nullptr);
     opt.table_name = chosen.name;
-    Image image;
+    Image image = kept ? kept->images->take() : Image();
     RenderStats st;
     const MemmapCheck memmap(pv);
     renderWatched(kept, pv, *chosen.table, opt, image, &st, progress);
@@ -296,7 +297,8 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     if (!verdict.failure.empty()) throw Error(verdict.failure);
     if (!verdict.warning.empty()) py::module_::import("warnings").attr("warn")(verdict.warning);
     if (straight_alpha) toStraightAlpha(image);
-    py::array out = imageToArray(std::move(image), !straight_alpha);
+    py::array out = kept ? imageToArray(std::move(image), !straight_alpha, kept->images)
+                         : imageToArray(std::move(image), !straight_alpha);
     if (!stats) return out;
     return py::make_tuple(out, statsDict(st));
 }

@@ -427,6 +427,39 @@ def test_renderer_keeps_state_and_gives_the_same_images():
         assert_bit_identical(results[az], image)
 
 
+
+def test_renderer_reuses_a_freed_image_buffer_and_never_a_held_one():
+    volume = np.array(isoplane.Volume("builtin:sphere:96").array())
+    renderer = isoplane.Renderer(volume)
+    for kwargs in ({}, dict(paper=True)):
+        # A held image keeps its pixels while later images of the same renderer are drawn.
+        held = renderer.render(100.0, view=(30, 20), **kwargs)
+        copy = held.copy()
+        later = [renderer.render(iso, view=(30, 20), **kwargs) for iso in (60.0, 140.0, 180.0)]
+        assert_bit_identical(held, copy)
+        del later
+        # The freed buffers come back: the next image is drawn into one of them (its old pixels
+        # cleared by the bands) and equals the one-off render's, which draws into a fresh buffer.
+        for iso, view, scale in ((127.5, (30, 20), 1.0), (90.0, (200, -40), 0.5), (150.0, (10, 70), 1.5)):
+            image = renderer.render(iso, view=view, scale=scale, **kwargs)
+            assert_bit_identical(image, isoplane.render(volume, iso, view=view, scale=scale, **kwargs))
+            image[::3, ::5] = np.float32(-1.0)  # stale pixels for the image after it
+            del image
+        image = renderer.render(100.0, view=(30, 20), **kwargs)
+        assert_bit_identical(image, copy)
+        assert image.ctypes.data != held.ctypes.data
+        del held
+        # With no other spare, the next image is drawn in the buffer of the one freed last.
+        fresh = isoplane.Renderer(volume)
+        first = fresh.render(100.0, view=(30, 20), **kwargs)
+        address = first.ctypes.data
+        first[...] = np.float32(7.0)  # stale pixels the next image must not show
+        del first
+        second = fresh.render(140.0, view=(30, 20), **kwargs)
+        assert second.ctypes.data == address
+        assert_bit_identical(second, isoplane.render(volume, 140.0, view=(30, 20), **kwargs))
+
+
 # ---- the table cache ------------------------------------------------------------------------
 
 def test_table_cache_settings_and_refusals(tmp_path):
