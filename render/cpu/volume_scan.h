@@ -115,11 +115,14 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
     }
 }
 
-// quantizeCellInt, its result bit for bit (tests/render/cpu/volume_scan_test.cpp), with the cell's
-// range found and its eight values mapped in vectors: two values a double vector, in the scalar
-// form's operations and order (sub, mul, add; the clamps are max and min, which choose as the
-// scalar comparisons do for numbers; truncation; the integer clamps and the guard). About 310
-// instructions a cell in scalar form on the stent CT, the scan's largest part there.
+// quantizeCellInt of a surface cell (some sample above iso, some not), its result bit for bit
+// (tests/render/cpu/volume_scan_test.cpp), with the cell's range found and its eight values mapped
+// in vectors: two values a double vector, in the scalar form's operations and order (sub, mul,
+// add; the clamps are max and min, which choose as the scalar comparisons do for numbers;
+// truncation; the integer clamps and the guard). About 310 instructions a cell in scalar form on
+// the stent CT, the scan's largest part there. The scalar form's NaN case has no lanes: integer
+// samples are never NaN, and a surface cell's scale is finite (its largest sample lies above iso,
+// so hi - iso > 0; the lower side only counts when iso - lo > 0), so t is finite.
 template <class I>
 [[gnu::always_inline]] inline void quantizeCellIntLanes(const I x[8], double iso, double level, int r, int below_max,
                                                         uint8_t q[8]) {
@@ -133,8 +136,6 @@ template <class I>
     const __m128d r2 = _mm_set1_pd(double(r)), minus1 = _mm_set1_pd(-1.0), half16 = _mm_set1_pd(16.5);
     auto truncated = [&](__m128d xi) {  // int(16.5 - t) in lanes 0 and 1
         __m128d t = _mm_add_pd(level2, _mm_mul_pd(_mm_sub_pd(xi, iso2), s2));
-        const __m128d side = _mm_blendv_pd(minus1, r2, _mm_cmpgt_pd(xi, iso2));  // an infinite s: t = inf * 0
-        t = _mm_blendv_pd(t, side, _mm_cmpunord_pd(t, t));
         t = _mm_min_pd(_mm_max_pd(t, minus1), r2);
         return _mm_cvttpd_epi32(_mm_sub_pd(half16, t));
     };
