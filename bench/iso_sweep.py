@@ -6,7 +6,7 @@ mesh (VTK Flying Edges) and renders it for the first time. One JSON line per (vo
 isovalue), then one summary line per volume and pipeline with the medians and their ratio.
 
     /usr/bin/python3 bench/iso_sweep.py [--build build] [--threads 2] [--rounds 3] [--steps 9]
-        [--volume SPEC:LO:HI ...] [--no-vtk] [--compare BIN_DIR ...]
+        [--volume SPEC:LO:HI ...] [--no-vtk] [--compare BIN_DIR ...] [--module-vs-tool]
 
 isoplane: one `isoplane.Renderer` per volume (min-max blocks and tables kept, as the viewer keeps
 them); each isovalue rendered once as a new isovalue (a first image: surface scan, entries,
@@ -15,6 +15,13 @@ alternated rounds; per isovalue also the medians of the renderer's setup_s, trav
 traverse_cpu_s and render_s (its stats). The peer: bench/vtk_peer.py under xvfb-run, extract_s + first_render_s per
 isovalue, the same views, pixel grid and threads. Isovalues: --steps values evenly inside
 (LO, HI), the same for both.
+
+--module-vs-tool measures the module's path against isorender's in one run: per round and
+pipeline, one isoplane.Renderer's sweep (timed around each call, as above) and one isorender
+sequence of the same isovalues from the same build, in alternated order; then one
+"iso_sweep_module_vs_tool" line per volume and pipeline with the medians over the isovalues of the
+call's wall time, the module's own render_s and setup_s, and isorender's render_s and setup_s,
+and what the call adds to its render_s (wall less render_s).
 
 --compare BIN_DIR (repeatable; e.g. an older build's bin/ beside build/bin) measures builds
 against each other instead of the Python module: per round, volume and pipeline, each build's
@@ -102,13 +109,16 @@ def measure_vtk(spec, isos, threads):
     return {r["iso"]: r for r in map(json.loads, out.split("\n")[:-1])}, None
 
 
-def measure_builds(bins, spec, isos, threads, rounds):
+def measure_builds(bins, spec, isos, threads, rounds, frame_keys=("render_s", "traverse_cpu_s") + BUSY,
+                   pipelines=None):
     """{(pipeline, bin): {iso: {"render_s": [...], "traverse_cpu_s": [...]}}} from isorender sequences."""
     warm = isos[0] + 0.25 * (isos[1] - isos[0])  # the blocks and tables, as the module's first render
-    out = {(name, b): {iso: {"render_s": [], "traverse_cpu_s": []} for iso in isos} for name in PIPELINES for b in bins}
+    pipelines = pipelines or list(PIPELINES)
+    out = {(name, b): {iso: {k: [] for k in frame_keys if k not in BUSY} for iso in isos}
+           for name in pipelines for b in bins}
     with tempfile.TemporaryDirectory() as tmp:
         for rnd in range(rounds):
-            for name in (PIPELINES if rnd % 2 == 0 else list(reversed(list(PIPELINES)))):
+            for name in (pipelines if rnd % 2 == 0 else list(reversed(pipelines))):
                 for b in (bins if rnd % 2 == 0 else list(reversed(bins))):
                     cmd = [os.path.join(b, "isorender"), spec, "--iso", ",".join(repr(v) for v in [warm] + isos),
                            "--view", "30,20", "--threads", str(threads), "--stats", "--quiet",
@@ -116,10 +126,51 @@ def measure_builds(bins, spec, isos, threads, rounds):
                     lines = subprocess.run(cmd, capture_output=True, text=True, check=True).stdout.split("\n")
                     frames = [json.loads(l) for l in lines if l.startswith("{") and '"frame"' in l]
                     for f in frames[1:]:
-                        for k in ("render_s", "traverse_cpu_s") + BUSY:
+                        for k in frame_keys:
                             if k in f:  # the busy times: builds that report them
                                 out[(name, b)][isos[f["iso_index"] - 1]].setdefault(k, []).append(f[k])
     return out
+
+
+def module_vs_tool(a, spec, isos):
+    """The module's sweep and isorender's sequence of the same build, alternated per round."""
+    sys.path.insert(0, os.path.join(os.path.abspath(a.build), "python"))
+    import isoplane  # noqa: E402 (the build's module)
+
+    vol = isoplane.Volume(spec)
+    tool = [os.path.join(os.path.abspath(a.build), "bin")]
+    keys = ("wall_s", "render_s", "setup_s")
+    warm = isos[0] + 0.25 * (isos[1] - isos[0])
+    med = statistics.median
+    for name, kw in PIPELINES.items():
+        mod = {iso: {k: [] for k in keys} for iso in isos}
+        cli = {iso: {"render_s": [], "setup_s": []} for iso in isos}
+        for rnd in range(a.rounds):
+            for part in (("module", "tool") if rnd % 2 == 0 else ("tool", "module")):
+                if part == "module":
+                    r = isoplane.Renderer(vol)
+                    r.render(warm, view=(30, 20), threads=a.threads, **kw)
+                    for iso in isos:
+                        t0 = time.perf_counter()
+                        _, st = r.render(iso, view=(30, 20), threads=a.threads, stats=True, **kw)
+                        mod[iso]["wall_s"].append(time.perf_counter() - t0)
+                        mod[iso]["render_s"].append(st["render_s"])
+                        mod[iso]["setup_s"].append(st["setup_s"])
+                    del r, _
+                else:
+                    runs = measure_builds(tool, spec, isos, a.threads, 1, frame_keys=("render_s", "setup_s"),
+                                          pipelines=[name])
+                    for iso in isos:
+                        for k in ("render_s", "setup_s"):
+                            cli[iso][k] += runs[(name, tool[0])][iso][k]
+        per = {iso: {**{f"module_{k}": med(v) for k, v in mod[iso].items()},
+                     **{f"isorender_{k}": med(v) for k, v in cli[iso].items()}} for iso in isos}
+        row = dict(bench="iso_sweep_module_vs_tool", volume=spec, pipeline=name, rounds=a.rounds, threads=a.threads,
+                   isovalues=len(isos))
+        for k in per[isos[0]]:
+            row[k[:-2] + "_median_s"] = med(p[k] for p in per.values())
+        row["call_less_render_median_s"] = med(p["module_wall_s"] - p["module_render_s"] for p in per.values())
+        emit(row)
 
 
 def compare_builds(a, spec, isos):
@@ -168,10 +219,15 @@ def main():
     ap.add_argument("--no-vtk", action="store_true")
     ap.add_argument("--compare", action="append", metavar="BIN_DIR",
                     help="a build's bin/ (repeatable): isorender sequences of each, alternated")
+    ap.add_argument("--module-vs-tool", action="store_true",
+                    help="the module's calls against the same build's isorender, alternated, no VTK")
     a = ap.parse_args()
     for spec_range in a.volume or DEFAULT_VOLUMES:
         spec, lo, hi = split_volume(spec_range)
         isos = isovalues(lo, hi, a.steps)
+        if a.module_vs_tool:
+            module_vs_tool(a, spec, isos)
+            continue
         if a.compare:
             compare_builds(a, spec, isos)
             continue
