@@ -79,7 +79,7 @@ PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes, b
 py::array imageToArray(Image&& image, bool premultiplied = true);
 
 // The spare image buffers of an isoplane.Renderer. A fresh buffer costs every image a serial
-// zero-fill and a page fault per page (13 MB for a 512³ volume's view) before the bands start,
+// zero-fill and a page fault per page (8 MB for a view of a 512³ volume) before the bands start,
 // where a reused one is cleared by the bands themselves, in parallel (as isorender's two kept
 // images are); so an array's buffer comes back here when numpy frees the array, and the
 // renderer's next image takes it. A buffer is only ever reused once no array refers to it.
