@@ -11,6 +11,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 #include <vector>
@@ -109,6 +110,18 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
     if (s.keep_values && s.separate_values) {
         s.load_values(t.values, size_t(rows.p00 - s.data) + size_t(i), s.X, s.XY, t.iso, w.value, &w.iso);
     } else if (s.keep_values) {
+#if ISOPLANE_SIMD_SSE41
+        if constexpr (kSixteenBit<T>) {
+            // relativeValues' operations in lanes: the samples are exact in float, then one subtraction each.
+            __m128i x03, x47;
+            cellLanes16(rows, i, x03, x47);
+            const __m128 base = _mm_set1_ps(float(rows.p00[i]));
+            _mm_storeu_ps(w.value, _mm_sub_ps(_mm_cvtepi32_ps(x03), base));
+            _mm_storeu_ps(w.value + 4, _mm_sub_ps(_mm_cvtepi32_ps(x47), base));
+            w.iso = float(t.iso - double(rows.p00[i]));
+            return;
+        }
+#endif
         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                         rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
         relativeValues(v, t.iso, w.value, &w.iso);
@@ -123,11 +136,10 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
 // the stent CT, the scan's largest part there. The scalar form's NaN case has no lanes: integer
 // samples are never NaN, and a surface cell's scale is finite (its largest sample lies above iso,
 // so hi - iso > 0; the lower side only counts when iso - lo > 0), so t is finite.
-template <class I>
-[[gnu::always_inline]] inline void quantizeCellIntLanes(const I x[8], double iso, double level, int r, int below_max,
-                                                        uint8_t q[8]) {
 #if ISOPLANE_SIMD_SSE41
-    const __m128i x03 = _mm_setr_epi32(x[0], x[1], x[2], x[3]), x47 = _mm_setr_epi32(x[4], x[5], x[6], x[7]);
+// quantizeCellIntLanes of the cell whose eight values are the int32 lanes x03 (values 0-3) and x47.
+[[gnu::always_inline]] inline void quantizeLanes(__m128i x03, __m128i x47, double iso, double level, int r,
+                                                 int below_max, uint8_t q[8]) {
     __m128i lo = _mm_min_epi32(x03, x47), hi = _mm_max_epi32(x03, x47);
     lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0x4E)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0x4E));
     lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0xB1)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0xB1));
@@ -151,6 +163,35 @@ template <class I>
     };
     const __m128i words = _mm_packs_epi32(guarded(x03), guarded(x47));
     _mm_storel_epi64(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(words, words));
+}
+
+// The eight 16-bit samples of cell i of rows in the cell's vertex order ({p00[i], p01[i], p10[i],
+// p11[i], p00[i + 1], ...}) as int32 lanes: a row's two samples of the cell lie side by side, so
+// four 4-byte loads and one shuffle replace eight loads and their lane inserts.
+template <class T>
+[[gnu::always_inline]] inline void cellLanes16(const Rows<T>& rows, int i, __m128i& x03, __m128i& x47) {
+    static_assert(kSixteenBit<T>, "16-bit samples");
+    auto pair = [](const T* p) {
+        int32_t w;
+        std::memcpy(&w, p, 4);
+        return w;
+    };
+    const __m128i words = _mm_setr_epi32(pair(rows.p00 + i), pair(rows.p01 + i), pair(rows.p10 + i), pair(rows.p11 + i));
+    const __m128i v = _mm_shuffle_epi8(words, _mm_setr_epi8(0, 1, 4, 5, 8, 9, 12, 13, 2, 3, 6, 7, 10, 11, 14, 15));
+    if constexpr (std::is_signed<T>::value) {
+        x03 = _mm_cvtepi16_epi32(v), x47 = _mm_cvtepi16_epi32(_mm_srli_si128(v, 8));
+    } else {
+        x03 = _mm_cvtepu16_epi32(v), x47 = _mm_cvtepu16_epi32(_mm_srli_si128(v, 8));
+    }
+}
+#endif
+
+template <class I>
+[[gnu::always_inline]] inline void quantizeCellIntLanes(const I x[8], double iso, double level, int r, int below_max,
+                                                        uint8_t q[8]) {
+#if ISOPLANE_SIMD_SSE41
+    quantizeLanes(_mm_setr_epi32(x[0], x[1], x[2], x[3]), _mm_setr_epi32(x[4], x[5], x[6], x[7]), iso, level, r,
+                  below_max, q);
 #else
     quantizeCellInt(x, iso, level, r, below_max, q);
 #endif
@@ -164,6 +205,12 @@ template <bool kCellQuant, class T>
         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
         quantizeCellU8(*s.cell_lut, v, q);
+#if ISOPLANE_SIMD_SSE41
+    } else if constexpr (kCellQuant && kSixteenBit<T>) {
+        __m128i x03, x47;
+        cellLanes16(rows, i, x03, x47);
+        quantizeLanes(x03, x47, t.iso, t.level, t.r, t.below_max, q);
+#endif
     } else if constexpr (kCellQuant && std::is_integral<T>::value && sizeof(T) <= 2) {
         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                         rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};

@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 #include <tuple>
+#include <vector>
 
 #include "render/cpu/volume_scan.h"
 #include "tests/render/cpu/cpu_scene.h"
@@ -212,3 +213,37 @@ TEST_CASE("the scan's integer cells quantize in lanes exactly as quantizeCell do
                 }
             }
 }
+
+#if ISOPLANE_SIMD_SSE41
+namespace {
+
+// cellLanes16 against the cell's eight samples read one by one, in the vertex order the scalar
+// scan uses, over every cell of random rows (the full range of the type: sign and zero extension).
+template <class T>
+void checkCellLanes16(std::mt19937& rng) {
+    constexpr int kRow = 12;
+    std::vector<T> rows_data(4 * kRow);
+    for (T& v : rows_data) v = T(rng());
+    Rows<T> rows{rows_data.data(), rows_data.data() + kRow, rows_data.data() + 2 * kRow, rows_data.data() + 3 * kRow};
+    for (int i = 0; i + 1 < kRow; ++i) {
+        __m128i x03, x47;
+        cellLanes16(rows, i, x03, x47);
+        int32_t got[8];
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(got), x03);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(got + 4), x47);
+        const T want[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                           rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+        for (int k = 0; k < 8; ++k) REQUIRE(got[k] == int32_t(want[k]));
+    }
+}
+
+}  // namespace
+
+TEST_CASE("a 16-bit cell's samples load as lanes in the cell's vertex order", "[cpu][volume_scan]") {
+    std::mt19937 rng(25);
+    for (int round = 0; round < 50; ++round) {
+        checkCellLanes16<int16_t>(rng);
+        checkCellLanes16<uint16_t>(rng);
+    }
+}
+#endif
