@@ -45,6 +45,11 @@ inline uint32_t slotBits(uint32_t bits, int sheets) {
 constexpr double kSheetGapCells = 2.0;
 constexpr double kGrazingPixels = 2.0;
 constexpr double kTestedSheetGapCells = 1.25;
+// The opacity up to which a layer's magnified pixels are shaded where their rays meet the
+// fragment's plane (PixelPoint::Plane) rather than at their first crossing: on headsq's skin at
+// 0.3 the search was half the layer's per-pixel shading and moved its images' PSNR against the
+// reference by 0.05 dB; an opaque layer's thin bone needs it (2 dB).
+constexpr float kPlanePointOpacity = 0.5f;
 }  // namespace over_detail
 
 template <class T>
@@ -63,6 +68,7 @@ public:
         opacity_ = t_.layer_opacity ? t_.layer_opacity[t_.layer_index] : 1.0f;
         second_ = depths_ != nullptr && opacity_ < 1.0f;
         rays_tested_ = second_ && normals_.shadesPoints();
+        pixel_point_ = opacity_ <= over_detail::kPlanePointOpacity ? PixelPoint::Plane : PixelPoint::FirstCrossing;
         double step = 0;
         for (int k = 0; k < 3; ++k) {
             depth_step_[size_t(k)] = float(t_.d[size_t(k)] / t_.inv_spacing[size_t(k)]);
@@ -194,7 +200,7 @@ private:
             rays.add(points, col - w.fu, row - w.fv, own[i]);
         }
         rays.pad();
-        return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded);
+        return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded, pixel_point_);
     }
 
     // Keeps, of the sub-samples again[i] that pixels pixel[0..n) of cell w's fragment took for a
@@ -325,6 +331,7 @@ private:
     const size_t plane_;      // pixels of the image: the colour planes' size
     bool second_ = false;     // this layer draws second sheets
     bool rays_tested_ = false;  // and tests their sub-samples' rays (central normals read the samples)
+    PixelPoint pixel_point_ = PixelPoint::FirstCrossing;  // where a magnified pixel is shaded
     std::array<float, 3> depth_step_{};  // a cell's depth along the view per cell index step
     float sheet_gap_ = 0;
     float pixel_depth_ = 0;  // kGrazingPixels pixels, world units

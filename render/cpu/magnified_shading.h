@@ -123,6 +123,14 @@ ISOPLANE_SIMD_KERNELS_BEGIN
 // two sheets of a structure one cell thick.
 constexpr int kCrossingSteps = 8;
 
+// Where a magnified fragment's pixel is shaded. FirstCrossing: where its ray first rises through
+// the isovalue in the cell (surfacePoints4), which a plane fitted to a cell holding two sheets
+// of a thin structure misses. Plane: where the ray meets the fragment's plane, clamped to the
+// cell, without the search: for a layer seen at a small weight (a translucent layer's colour
+// enters a pixel at most at its opacity), whose specks show that much fainter, and which is
+// mostly a thick surface (a skin) rather than thin sheets.
+enum class PixelPoint { FirstCrossing, Plane };
+
 namespace magnified_detail {
 
 // std::clamp(x, 0, 1) per lane, NaN and -0 kept as it keeps them.
@@ -148,8 +156,10 @@ namespace magnified_detail {
 // (values v, vertex 4 x + 2 y + z, iso and v relative to the same sample): into p, linearly
 // between the two of the path's kCrossingSteps + 1 evenly spaced samples (from where the ray
 // enters the cell to where it leaves) that bracket it, else through clamped to the cell. Returns
-// whether a crossing was found. The definition of surfacePoints4, which the renderer runs.
-inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3]) {
+// whether a crossing was found. The definition of surfacePoints4, which the renderer runs; steps
+// in place of kCrossingSteps defines surfacePoints4<steps>.
+inline bool surfacePoint(const float v[8], float iso, const float through[3], const float e[3], float p[3],
+                         int steps = kCrossingSteps) {
     float t0 = -1e30f, t1 = 1e30f;
     for (int k = 0; k < 3; ++k) {
         if (e[k] == 0) {
@@ -160,9 +170,9 @@ inline bool surfacePoint(const float v[8], float iso, const float through[3], co
         t0 = std::max(t0, std::min(a, b)), t1 = std::min(t1, std::max(a, b));
     }
     if (t0 < t1) {
-        const float dt = (t1 - t0) * (1.0f / float(kCrossingSteps));
+        const float dt = (t1 - t0) * (1.0f / float(steps));
         float prev_t = t0, prev = 0, x[3];
-        for (int i = 0; i <= kCrossingSteps; ++i) {
+        for (int i = 0; i <= steps; ++i) {
             const float t = t0 + float(i) * dt;
             for (int k = 0; k < 3; ++k) x[k] = std::clamp(through[k] + t * e[k], 0.0f, 1.0f);
             const float f = trilinearAt(v, x) - iso;
@@ -202,7 +212,9 @@ struct FragmentRays {
 
 // surfacePoint of four rays of direction e through (x, y, z) (lanes), into (px, py, pz): each lane
 // the float operations of surfacePoint for its ray alone, so a pixel's point does not depend on
-// the rays beside it. Returns the lanes that found a crossing (bit per lane).
+// the rays beside it. Returns the lanes that found a crossing (bit per lane). kSteps: the
+// samples of the path, as surfacePoint's steps.
+template <int kSteps = kCrossingSteps>
 inline int surfacePoints4(const float v[8], float iso, simd::f32x4 x, simd::f32x4 y, simd::f32x4 z, const float e[3],
                           simd::f32x4* px, simd::f32x4* py, simd::f32x4* pz) {
     using simd::f32x4;
@@ -223,11 +235,11 @@ inline int surfacePoints4(const float v[8], float iso, simd::f32x4 x, simd::f32x
         t0 = simd::select(simd::greater(lo, t0), lo, t0), t1 = simd::select(simd::greater(t1, hi), hi, t1);
     }
     const f32x4 open = simd::greater(t1, t0);
-    const f32x4 dt = (t1 - t0) * f32x4::splat(1.0f / float(kCrossingSteps));
+    const f32x4 dt = (t1 - t0) * f32x4::splat(1.0f / float(kSteps));
     const f32x4 ex = f32x4::splat(e[0]), ey = f32x4::splat(e[1]), ez = f32x4::splat(e[2]);
     f32x4 prev = zero, prev_t = t0, at_prev = zero, at_f = one, at_t = zero, found = zero;
     const int lanes_open = simd::signMask(open);
-    for (int i = 0; i <= kCrossingSteps && lanes_open != 0; ++i) {
+    for (int i = 0; i <= kSteps && lanes_open != 0; ++i) {
         const f32x4 t = t0 + f32x4::splat(float(i)) * dt;
         const f32x4 f = magnified_detail::trilinear4(v, clampUnit(x + t * ex), clampUnit(y + t * ey),
                                                      clampUnit(z + t * ez)) - f32x4::splat(iso);
@@ -246,6 +258,15 @@ inline int surfacePoints4(const float v[8], float iso, simd::f32x4 x, simd::f32x
     *py = simd::select(found, hit[1], clampUnit(y));
     *pz = simd::select(found, hit[2], clampUnit(z));
     return simd::signMask(found);
+}
+
+// The PixelPoint::Plane points of four rays through (x, y, z) (lanes; their points of the
+// fragment's plane), into (px, py, pz): clamped to the cell, as surfacePoints4 gives a ray's
+// point where it finds no crossing.
+inline void planePoints4(simd::f32x4 x, simd::f32x4 y, simd::f32x4 z, simd::f32x4* px, simd::f32x4* py,
+                         simd::f32x4* pz) {
+    using magnified_detail::clampUnit;
+    *px = clampUnit(x), *py = clampUnit(y), *pz = clampUnit(z);
 }
 
 // A cell's real samples as the pixels of its magnified fragment read them, loaded once per

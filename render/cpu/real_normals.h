@@ -132,19 +132,22 @@ public:
     // shadingSamples) where the rays (direction e) meet its surface (surfacePoint), into color[i]
     // for ray i, shaded[i] = 1; shaded[i] = 0 where the gradient vanishes or is not finite (then the
     // fragment's own colour stands). along and back as in fragmentColor. rays must be padded.
+    // where: the point of each ray that is shaded (magnified_shading.h's PixelPoint).
     // Returns how many rays were shaded (the fragment's colour is needed only when fewer). Four
     // rays at once, each the float operations of one alone: the colours do not depend on which
     // pixels a fragment shades together. Out of line: the fragments' one colour (realNormal) stays
     // inlined where it was.
     [[gnu::noinline]] int pointColors(const CellShadingSamples& s, const CellWork& w, const FragmentRays& rays,
                                        const float e[3], const std::array<double, 3>* along, bool back,
-                                       uint32_t* color, uint8_t* shaded) const {
+                                       uint32_t* color, uint8_t* shaded,
+                                       PixelPoint where = PixelPoint::FirstCrossing) const {
         using simd::f32x4;
         int count = 0;
         for (int i = 0; i < rays.n; i += 4) {
             f32x4 p[3], g[3];
-            surfacePoints4(s.v, s.iso, f32x4::load(rays.x + i), f32x4::load(rays.y + i), f32x4::load(rays.z + i), e,
-                           &p[0], &p[1], &p[2]);
+            const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
+            if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
+            else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
             alignas(16) float gl[3][4];
             if (s.interior) {
                 centralGradients4(s, p, g);

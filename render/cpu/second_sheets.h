@@ -14,11 +14,18 @@
 
 namespace isoplane {
 
+// The samples of a candidate ray's path through the cell (surfacePoints4's kSteps): half the
+// shading's, since the test asks only whether the ray rises through the isovalue in the cell,
+// not where; on the layered scenes measured the images' figures against the reference moved by
+// at most 0.001 dB (docs/results/2026-12-25-layer-speed-3.md).
+constexpr int kSecondSheetSteps = 4;
+
 // Of the sub-samples bits[i] of footprint pixels (cc[i], rr[i]), i < n (bit 4 j + i at
 // ((2 i + 1) / 8, (2 j + 1) / 8) of its pixel, of a fragment whose plane points are points), keeps in
 // place those whose rays rise through the isovalue inside the cell of values v and isovalue iso
-// (vertex 4 x + 2 y + z, both relative to the same sample; surfacePoint finds a crossing). The rays
-// of all the pixels go four at a time (surfacePoints4: each lane surfacePoint's operations alone).
+// (vertex 4 x + 2 y + z, both relative to the same sample; surfacePoint with kSecondSheetSteps
+// finds a crossing). The rays of all the pixels go four at a time (surfacePoints4: each lane
+// surfacePoint's operations alone).
 inline void keepSubSamplesEnteringCell(const float v[8], float iso, const FragmentPoints& points, const int* cc,
                                        const int* rr, uint32_t* bits, int n) {
     alignas(16) float x[4], y[4], z[4];
@@ -26,8 +33,8 @@ inline void keepSubSamplesEnteringCell(const float v[8], float iso, const Fragme
     const auto flush = [&](uint32_t* out) {
         for (int l = lanes; l < 4; ++l) x[l] = x[lanes - 1], y[l] = y[lanes - 1], z[l] = z[lanes - 1];
         simd::f32x4 px, py, pz;
-        const int found = surfacePoints4(v, iso, simd::f32x4::load(x), simd::f32x4::load(y), simd::f32x4::load(z),
-                                         points.e, &px, &py, &pz);
+        const int found = surfacePoints4<kSecondSheetSteps>(v, iso, simd::f32x4::load(x), simd::f32x4::load(y),
+                                                            simd::f32x4::load(z), points.e, &px, &py, &pz);
         for (int l = 0; l < lanes; ++l) out[owner[l]] |= uint32_t(found >> l & 1) << bit[l];
         lanes = 0;
     };

@@ -3,7 +3,7 @@
 // and the plane points under a footprint's pixels against direct computations in double, which
 // views count as magnified, and through the renderer: a magnified anisotropic sphere closer to
 // the central-difference reference than one colour per cell allows, with kept cells, threads and
-// 16-bit samples giving the same bits.
+// 16-bit samples giving the same bits; the same for a translucent layer over an opaque one.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -18,6 +18,7 @@
 #include "render/coverage.h"
 #include "render/cell_samples.h"
 #include "render/cpu/magnified_shading.h"
+#include "render/cpu/second_sheets.h"
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
@@ -166,7 +167,11 @@ TEST_CASE("magnified cells: kept cells, threads and 16-bit samples give the same
     }
 }
 
-TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[magnified]") {
+namespace {
+
+// surfacePoints4<kSteps> against surfacePoint(..., kSteps), lane by lane, over random cells and rays.
+template <int kSteps>
+void checkSurfacePoints4() {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> value(-100.0f, 100.0f), coord(-0.3f, 1.3f), dir(-1.0f, 1.0f);
     int found = 0, missed = 0, mixed = 0;
@@ -180,16 +185,17 @@ TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[ma
             for (float& x : axis) x = coord(rng);
         const float iso = value(rng) * 0.5f;
         simd::f32x4 p[3];
-        const int lanes = surfacePoints4(v, iso, simd::f32x4::load(through[0]), simd::f32x4::load(through[1]),
-                                         simd::f32x4::load(through[2]), e, &p[0], &p[1], &p[2]);
+        const int lanes = surfacePoints4<kSteps>(v, iso, simd::f32x4::load(through[0]),
+                                                 simd::f32x4::load(through[1]), simd::f32x4::load(through[2]), e,
+                                                 &p[0], &p[1], &p[2]);
         float got[3][4];
         for (int k = 0; k < 3; ++k) p[k].store(got[k]);
         int hits = 0;
         for (int l = 0; l < 4; ++l) {
             const float ray[3] = {through[0][l], through[1][l], through[2][l]};
             float want[3];
-            const bool hit = surfacePoint(v, iso, ray, e, want);
-            INFO("trial " << trial << ", lane " << l);
+            const bool hit = surfacePoint(v, iso, ray, e, want, kSteps);
+            INFO("steps " << kSteps << ", trial " << trial << ", lane " << l);
             REQUIRE(hit == bool(lanes >> l & 1));
             for (int k = 0; k < 3; ++k) REQUIRE(std::memcmp(&want[k], &got[k][l], sizeof(float)) == 0);
             hits += hit;
@@ -200,6 +206,14 @@ TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[ma
     CHECK(found > 1000);
     CHECK(missed > 1000);
     CHECK(mixed > 500);
+}
+
+}  // namespace
+
+TEST_CASE("surfacePoints4: each lane the bits of surfacePoint for its ray", "[magnified]") {
+    checkSurfacePoints4<kCrossingSteps>();
+    // The second-sheet test's shorter search (render/cpu/second_sheets.h).
+    checkSurfacePoints4<kSecondSheetSteps>();
 }
 
 TEST_CASE("centralGradients4: each lane the bits of centralDifferenceAt at its point", "[magnified]") {
@@ -252,4 +266,40 @@ TEST_CASE("maskCentroid: every mask's centroid as the mean of its sub-sample pos
         REQUIRE(cu == float(su) * scale);
         REQUIRE(cv == float(sv) * scale);
     }
+}
+
+TEST_CASE("magnified layers: plane-shaded translucent pixels stay close to the reference", "[cpu][over]") {
+    // The nested spheres stretched to spacing (2, 2, 1) at scale 2: cell edges of four pixels, so
+    // each pixel is shaded on its own, the translucent outer layer where its rays meet the
+    // fragments' planes and the opaque inner one at its rays' first crossings.
+    const Volume vol = stretchedSphere(48);
+    RenderOptions o;
+    o.view.azimuth_deg = 30, o.view.elevation_deg = 20, o.view.scale = 2;
+    o.threads = 1;
+    SurfaceLayer outer, inner;
+    outer.iso = 60, outer.opacity = 0.3, outer.color = {0.9, 0.3, 0.2};
+    inner.iso = 127.5, inner.opacity = 1;
+    o.surfaces = {inner, outer};
+    Renderer r(vol);
+    const Image image = r.render(testTable(), o);
+    ReferenceOptions ro;
+    ro.surfaces = o.surfaces, ro.view = o.view, ro.threads = 2, ro.rays = 4;
+    ro.front_only = true, ro.normals = ReferenceNormals::CentralDifference;
+    const ImageMetrics m = compareImages(renderReference(vol, ro), image);
+    INFO("psnr " << m.psnr << ", ssim " << m.ssim);
+    CHECK(m.psnr > 48.0);  // 49.63 dB, SSIM 0.9974
+    CHECK(m.ssim > 0.995);
+    // Threads and kept cells draw the same bits.
+    for (int threads : {2, 3}) {
+        RenderOptions t = o;
+        t.threads = threads;
+        CHECK(sameImage(image, r.render(testTable(), t)));
+    }
+    RenderOptions kept = o;
+    kept.keep_surface_cells = true;
+    Renderer turning(vol);
+    RenderOptions before = kept;
+    before.view.azimuth_deg -= 20;
+    (void)turning.render(testTable(), before);  // collects the cells
+    CHECK(sameImage(image, turning.render(testTable(), kept)));
 }
