@@ -17,25 +17,42 @@ namespace {
 
 bool halfCovered(uint16_t m) { return simd::popcount(m) >= kCloseMinSamples; }
 
-// Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full).
+// Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full); per
+// row, the columns [first, last] holding the row's pixels with any half bit (first > last: none).
 struct CoverBits {
     std::vector<uint32_t> half, full;
+    std::vector<int> first, last;
 };
 
-CoverBits coverBits(const LayerCoverage& in) {
-    const size_t pixels = size_t(in.width) * size_t(in.height), n = size_t(in.layers);
-    CoverBits b{std::vector<uint32_t>(pixels), std::vector<uint32_t>(pixels)};
-    for (size_t p = 0; p < pixels; ++p) {
+// The bits of the closable layers (slots[0..count)) at the pixels of row y, from its masks.
+void coverRow(const LayerCoverage& in, const int* slots, int count, CoverBits& b, int y) {
+    const size_t n = size_t(in.layers), row_start = size_t(y) * size_t(in.width);
+    int first = in.width, last = -1;
+    for (int x = 0; x < in.width; ++x) {
+        const size_t p = row_start + size_t(x);
         uint32_t half = 0, full = 0;
-        for (size_t L = 0; L < n; ++L) {
-            if (!(in.closable >> L & 1u)) continue;  // never closed: its bits are not read
-            const uint16_t m = in.masks[p * n + L];
+        for (int i = 0; i < count; ++i) {
+            const int L = slots[i];
+            const uint16_t m = in.masks[p * n + size_t(L)];
             // Most masks are empty or full: no count for them.
             half |= uint32_t(m == kCoverageFull || (m != 0 && halfCovered(m))) << L;
             full |= uint32_t(m == kCoverageFull) << L;
         }
         b.half[p] = half, b.full[p] = full;
+        if (half) first = last < 0 ? x : first, last = x;
     }
+    b.first[size_t(y)] = first, b.last[size_t(y)] = last;
+}
+
+CoverBits coverBits(const LayerCoverage& in) {
+    const size_t pixels = size_t(in.width) * size_t(in.height);
+    CoverBits b{std::vector<uint32_t>(pixels), std::vector<uint32_t>(pixels), std::vector<int>(size_t(in.height)),
+                std::vector<int>(size_t(in.height))};
+    // Only the closable layers' bits are read.
+    int slots[32], count = 0;  // closable holds 32 bits
+    for (int L = 0; L < in.layers; ++L)
+        if (in.closable >> L & 1u) slots[count++] = L;
+    for (int y = 0; y < in.height; ++y) coverRow(in, slots, count, b, y);
     return b;
 }
 
@@ -133,9 +150,16 @@ uint64_t closeLayerCracks(const LayerCoverage& in, float* rgba, std::vector<Pixe
     for (int y = 1; y < in.height - 1; ++y) {
         // The row's cracked layers without a branch (a loop the compiler vectorizes), then the
         // few pixels that have any.
+        // A crack needs half-covered pixels on both sides in one of the three rows: none left of
+        // the rows' first such column, or right of their last.
+        const size_t rows[3] = {size_t(y) - 1, size_t(y), size_t(y) + 1};
+        int lo = in.width, hi = -1;
+        for (size_t r : rows) lo = std::min(lo, bits.first[r]), hi = std::max(hi, bits.last[r]);
+        if (hi < 0) continue;
+        const size_t x0 = size_t(std::max(lo + 1, 1)), x1 = size_t(std::min(hi, in.width - 1));  // [x0, x1)
         const size_t first = size_t(y) * W;
-        for (size_t x = 1; x + 1 < W; ++x) row[x] = crackedLayers(bits, first + x, W, gaps) & in.closable;
-        for (size_t x = 1; x + 1 < W; ++x)
+        for (size_t x = x0; x < x1; ++x) row[x] = crackedLayers(bits, first + x, W, gaps) & in.closable;
+        for (size_t x = x0; x < x1; ++x)
             if (row[x]) changed += closePixel(in, int(x), y, row[x], rgba + 4 * (first + x), log);
     }
     return changed;

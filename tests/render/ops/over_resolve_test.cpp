@@ -129,3 +129,22 @@ TEST_CASE("over resolve: gaps close where the view's cells span more than two pi
     view.step[2] = {{1.5, 1.5}};  // an edge of 2.1 pixels
     CHECK(closesGaps(view));
 }
+
+TEST_CASE("over resolve: a crack next to the border closes where the drawn pixels end there", "[ops][over]") {
+    // Only a 3 x 3 patch is drawn, against the left or the right border: the columns searched for
+    // cracks end at the drawn pixels, and the patch's centre next to the border is still found.
+    for (int left : {0, kW - 3}) {
+        INFO("patch from column " << left);
+        Scene s(1, {1.0f}, {kRed});
+        std::fill(s.masks.begin(), s.masks.end(), uint16_t(0));
+        for (int y = 1; y <= 3; ++y)
+            for (int x = left; x < left + 3; ++x) s.mask(x, y, 0) = 0xffffu;
+        const int cx = left + 1;
+        s.mask(cx, 2, 0) = 0x00ff;  // half covered, its neighbours full: a crack
+        float* px = s.px(cx, 2);
+        px[0] = 0.5f, px[3] = 0.5f;
+        CHECK(closeLayerCracks(s.coverage(), s.rgba.data(), nullptr) == 1);
+        CHECK(px[3] == 1.0f);
+        CHECK(px[0] == Approx(1.0f));
+    }
+}
