@@ -165,7 +165,8 @@ std::unique_ptr<std::atomic<uint64_t>[]> clearedEntryBits(uint64_t entries) {
 // Every band traversed on the pool, with its counters (and its pixel events when asked for);
 // the wall and CPU time go to st.
 std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Image& image,
-                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st) {
+                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st,
+                                        const BandFinish& finish) {
     const auto t0 = std::chrono::steady_clock::now();
     const double cpu0 = processCpuSeconds();
     std::vector<BandCounters> counters(plan.bands);
@@ -176,6 +177,7 @@ std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Imag
     runTasks(size_t(plan.bands), plan.threads, [&](size_t b, int worker) {
         const double c0 = threadCpuSeconds();
         traverseBand(t, plan.bounds[b], plan.bounds[b + 1], image, counters[b], events ? &(*events)[b] : nullptr);
+        if (finish) finish(b);
         busy[size_t(worker)] += threadCpuSeconds() - c0;
     });
     st.traverse_s = secondsSince(t0);

@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -80,10 +81,15 @@ void fillTraversal(Traversal& t, FramePlan& plan, const FrameResources& r);
 // One bit per stored table entry, all clear.
 std::unique_ptr<std::atomic<uint64_t>[]> clearedEntryBits(uint64_t entries);
 
-// Every band traversed on the pool, with its counters (and its pixel events when asked for);
-// the wall and CPU time go to st.
+// What a band does on its thread once it has drawn its rows (band b: rows plan.bounds[b] ..
+// plan.bounds[b + 1] - 1): work on its own rows that needs no other band's pixels.
+using BandFinish = std::function<void(size_t band)>;
+
+// Every band traversed on the pool, each followed by finish (when given) on the same thread, with
+// its counters (and its pixel events when asked for); the wall and CPU time go to st.
 std::vector<BandCounters> traverseBands(Traversal& t, const BandPlan& plan, Image& image,
-                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st);
+                                        std::vector<std::vector<PixelEvent>>* events, RenderStats& st,
+                                        const BandFinish& finish = nullptr);
 
 // The frame's sizes and totals, beside the bands' counters.
 void addFrameFigures(const MinMaxBlocks& mb, const FramePlan& plan, size_t blocks_planned, const TableInfo& info,

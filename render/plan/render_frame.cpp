@@ -254,6 +254,40 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
     if (stats_out) *stats_out = st;
 }
 
+// The crack closing of the rows beside the bands' boundaries (the first and the last row of
+// every band), which the bands left: each reads a row of the band beside it. Returns the pixels closed.
+uint64_t closeBandEdges(const uint16_t* masks, const Camera& cam, const std::vector<int>& bounds, float* rgba) {
+    uint64_t closed = 0;
+    for (size_t b = 0; b + 1 < bounds.size(); ++b) {
+        const int lo = bounds[b], hi = bounds[b + 1];
+        closed += closeCoverageCracks(masks, cam.width, cam.height, lo, std::min(lo + 1, hi), rgba);
+        if (hi - 1 > lo) closed += closeCoverageCracks(masks, cam.width, cam.height, hi - 1, hi, rgba);
+    }
+    return closed;
+}
+
+// The bands traversed (traverseBands) and, in coverage mode, the image's cracks closed. The crack
+// closing reads each pixel's neighbours' masks: a band closes the rows whose neighbours are all
+// its own on its thread, the rows beside a boundary wait for the traversal's end.
+std::vector<BandCounters> traverseClosingCracks(Traversal& t, const FramePlan& plan, Image& image,
+                                                std::vector<std::vector<PixelEvent>>* events, const uint16_t* masks,
+                                                RenderStats& st) {
+    const Camera& cam = plan.view.camera;
+    const bool close_cracks = plan.view.composite == CompositeMode::Coverage;
+    std::vector<uint64_t> closed(size_t(plan.bands.bands), 0);
+    const BandFinish close_inner = [&](size_t b) {
+        closed[b] = closeCoverageCracks(masks, cam.width, cam.height, plan.bands.bounds[b] + 1, plan.bands.bounds[b + 1] - 1,
+                                        image.rgba.data());
+    };
+    std::vector<BandCounters> counters = traverseBands(t, plan.bands, image, events, st, close_cracks ? close_inner : nullptr);
+    if (!close_cracks || t.cancelled()) return counters;
+    const auto t_resolve = std::chrono::steady_clock::now();
+    st.pixels_closed = closeBandEdges(masks, cam, plan.bands.bounds, image.rgba.data());
+    for (uint64_t n : closed) st.pixels_closed += n;
+    st.resolve_s = secondsSince(t_resolve);
+    return counters;
+}
+
 // planFrame with the last frame's view plan lent to planView; this frame's plan then replaces it.
 FramePlan planKeepingView(FrameInputs in, std::shared_ptr<ViewPlan>& last_view) {
     in.previous_view = last_view.get();
@@ -328,16 +362,10 @@ void Renderer::render(const Table& table, const RenderOptions& opt, Image& image
     if (t.surface_cells && !t.perspective) prepareSurfaceEntries(t, image, plan.bands.threads, cached_slots, entry_counters);
     const double entries_s = secondsSince(t_entries);
     if (opt.control) opt.control->blocks_total.store(uint64_t(plan.bands.bands) * t.blocks.size());
-    std::vector<BandCounters> counters = traverseBands(t, plan.bands, image, events, st);
+    std::vector<BandCounters> counters = traverseClosingCracks(t, plan, image, events, coverage_.data(), st);
     if (t.cancelled()) throw RenderCancelled();
     st.traverse_s += entries_s;  // the kept cells' intensity entries are part of the traversal
     counters.push_back(entry_counters);
-    const Camera& cam = plan.view.camera;
-    if (plan.view.composite == CompositeMode::Coverage) {
-        const auto t_resolve = Clock::now();
-        st.pixels_closed = closeCoverageCracks(coverage_.data(), cam.width, cam.height, 0, cam.height, image.rgba.data());
-        st.resolve_s = secondsSince(t_resolve);
-    }
     if (t.missing.load()) throwMissingEntry(t, info, opt);
     addBandCounters(counters, opt.audit_occlusion, &st);
     st.table_answers_nonfinite = t.answers_nonfinite.load();
