@@ -413,9 +413,9 @@ struct CompositeStep<CoverageOperator, T> {
 #if ISOPLANE_MASKS_AVX2
 template <class C>
 struct CoverageAvx2 {
-    // compositeBlock's drawing of its drawn cells; refined cells, magnified views and the cut or
-    // back-side fragments of a cut-away frame as drawFragment draws them. A cut-away frame's
-    // other cells are plain fragments, the same bits as drawCutFragment's uncut masks give.
+    // compositeBlock's drawing of its drawn cells; refined cells, magnified views and the cut
+    // fragments of a cut-away frame as drawFragment draws them. A cut-away frame's other cells
+    // are plain fragments or back sides inside the region, the same bits as drawCutFragment's.
     [[gnu::target("avx2"), gnu::noinline]] static void drawCells(C& c, const CellWork* work, int drawn) {
         const CoverageView& view = *c.t_.coverage_view;
         const FragmentViewConstants constants(view);
@@ -425,12 +425,38 @@ struct CoverageAvx2 {
             if (d.shape->refine) {
                 c.c_.cells_refined += w.own;
                 c.c_.cells_changing += c.compositeSubcells(w);
-            } else if (c.magnified_ || (c.t_.cut && (w.cut || d.shape->back_side))) {
+            } else if (c.magnified_ || (c.t_.cut && w.cut)) {
                 c.drawFragment(w, view, *d.shape, d.rho, d.entry);
+            } else if (c.t_.cut && d.shape->back_side) {
+                drawExposedBack(c, w, constants, *d.shape, d.rho, d.entry);
             } else {
                 drawPlain(c, w, constants, *d.shape, d.rho, d.entry);
             }
         }
+    }
+    // A back side of a cut-away frame whose cell the region's boundary does not cross: its masks
+    // kept at the sub-samples the cut exposes only, in one colour, as drawCutFragment draws it.
+    [[gnu::target("avx2"), gnu::noinline]] static void drawExposedBack(C& c, const CellWork& w,
+                                                                       const FragmentViewConstants& constants,
+                                                                       const FragmentShape& shape, float rho, uint32_t e) {
+        c.c_.cells_inside += w.own;
+        int clip[4], rect[4];
+        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
+        const int64_t W = c.W_, first = int64_t(w.fv) * W + w.fu;
+        const uint16_t* const exposed = c.t_.exposed + first;
+        const uint16_t* const coverage = c.t_.coverage + first;
+        uint32_t listed[kMaxFootprint * kMaxFootprint];
+        size_t n = 0;
+        forFragmentMasksAvx2(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip, rect,
+                             [&](int rr, int cc, uint32_t m) {
+                                 const int64_t p = rr * W + cc;
+                                 const uint32_t add = m & exposed[p] & ~uint32_t(coverage[p]);
+                                 listed[n] = add << 8 | uint32_t(rr * 16 + cc);
+                                 n += add != 0;
+                             });
+        if (n == 0) return;
+        c.writeListed(w, listed, int(n), c.normals_.fragmentColor(w, e, &shape, rho, nullptr, true));
+        c.c_.cells_changing += 1;
     }
     // A perspective box's plain fragment (compositeBoxCells), in the box's view (constants).
     [[gnu::target("avx2"), gnu::noinline]] static void drawBoxCell(C& c, const CellWork& w,
