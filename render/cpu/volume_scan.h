@@ -111,6 +111,15 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
         s.load_values(t.values, size_t(rows.p00 - s.data) + size_t(i), s.X, s.XY, t.iso, w.value, &w.iso);
     } else if (s.keep_values) {
 #if ISOPLANE_SIMD_SSE41
+        if constexpr (std::is_same<T, uint8_t>::value) {
+            // relativeValues' operations in lanes, as for 16-bit samples below.
+            const __m128i v = cellLanes8(rows, i);
+            const __m128 base = _mm_set1_ps(float(rows.p00[i]));
+            _mm_storeu_ps(w.value, _mm_sub_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)), base));
+            _mm_storeu_ps(w.value + 4, _mm_sub_ps(_mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))), base));
+            w.iso = float(t.iso - double(rows.p00[i]));
+            return;
+        }
         if constexpr (kSixteenBit<T>) {
             // relativeValues' operations in lanes: the samples are exact in float, then one subtraction each.
             __m128i x03, x47;
@@ -184,6 +193,31 @@ template <class T>
         x03 = _mm_cvtepu16_epi32(v), x47 = _mm_cvtepu16_epi32(_mm_srli_si128(v, 8));
     }
 }
+
+// The eight uint8 samples of cell i of rows in the cell's vertex order, in bytes 0-7 (the rest 0):
+// four 2-byte loads and one shuffle, as cellLanes16.
+[[gnu::always_inline]] inline __m128i cellLanes8(const Rows<uint8_t>& rows, int i) {
+    auto pair = [](const uint8_t* p) {
+        uint16_t w;
+        std::memcpy(&w, p, 2);
+        return short(w);
+    };
+    const __m128i words = _mm_setr_epi16(pair(rows.p00 + i), pair(rows.p01 + i), pair(rows.p10 + i), pair(rows.p11 + i), 0, 0, 0, 0);
+    return _mm_shuffle_epi8(words, _mm_setr_epi8(0, 2, 4, 6, 1, 3, 5, 7, -1, -1, -1, -1, -1, -1, -1, -1));
+}
+
+// quantizeCellU8 of the cell whose samples are bytes 0-7 of v (cellLanes8): the range by two
+// horizontal minima of the samples as 16-bit lanes (the largest is 255 less the least of 255 - x).
+[[gnu::always_inline]] inline void quantizeCellU8Lanes(const CellQuantLut& lut, __m128i v, uint8_t q[8]) {
+    const __m128i wide = _mm_cvtepu8_epi16(v);
+    const int lo = _mm_extract_epi16(_mm_minpos_epu16(wide), 0);
+    const int hi = 255 - _mm_extract_epi16(_mm_minpos_epu16(_mm_sub_epi16(_mm_set1_epi16(255), wide)), 0);
+    alignas(8) uint8_t x[8];
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(x), v);
+    // Ties take up, as quantizeCellU8 (and windowScale) does.
+    const uint8_t* row = lut.down[lo] < lut.up[hi] ? &lut.q_down[size_t(lo) << 8] : &lut.q_up[size_t(hi) << 8];
+    for (int k = 0; k < 8; ++k) q[k] = row[x[k]];
+}
 #endif
 
 template <class I>
@@ -202,6 +236,10 @@ template <class I>
 template <bool kCellQuant, class T>
 [[gnu::always_inline]] inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
+#if ISOPLANE_SIMD_SSE41
+        quantizeCellU8Lanes(*s.cell_lut, cellLanes8(rows, i), q);
+        return;
+#endif
         const uint8_t v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
                               rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
         quantizeCellU8(*s.cell_lut, v, q);

@@ -247,3 +247,36 @@ TEST_CASE("a 16-bit cell's samples load as lanes in the cell's vertex order", "[
     }
 }
 #endif
+
+#if ISOPLANE_SIMD_SSE41
+TEST_CASE("a uint8 cell's lanes give quantizeCellU8's tuple and the samples in vertex order", "[cpu][volume_scan]") {
+    std::mt19937 rng(26);
+    constexpr int kRow = 12;
+    for (double iso : {0.5, 37.25, 127.5, 200.0, 254.5})
+        for (double level : {3.5, 0.0, 6.25}) {
+            const CellQuantLut lut = buildCellQuantLut(iso, level, 8);
+            for (int round = 0; round < 40; ++round) {
+                std::vector<uint8_t> data(4 * kRow);
+                const int spread = round % 2 ? 255 : 6;
+                for (uint8_t& v : data)
+                    v = uint8_t(std::clamp(int(iso) - spread + int(rng() % uint32_t(2 * spread + 1)), 0, 255));
+                const Rows<uint8_t> rows{data.data(), data.data() + kRow, data.data() + 2 * kRow, data.data() + 3 * kRow};
+                for (int i = 0; i + 1 < kRow; ++i) {
+                    const uint8_t x[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
+                                          rows.p00[i + 1], rows.p01[i + 1], rows.p10[i + 1], rows.p11[i + 1]};
+                    alignas(8) uint8_t lanes[8];
+                    _mm_storel_epi64(reinterpret_cast<__m128i*>(lanes), cellLanes8(rows, i));
+                    for (int k = 0; k < 8; ++k) REQUIRE(int(lanes[k]) == int(x[k]));
+                    int above = 0;
+                    for (uint8_t v : x) above += double(v) > iso;
+                    if (above == 0 || above == 8) continue;  // the scan quantizes surface cells only
+                    uint8_t a[8], b[8];
+                    quantizeCellU8Lanes(lut, cellLanes8(rows, i), a);
+                    quantizeCellU8(lut, x, b);
+                    INFO("iso " << iso << " level " << level);
+                    for (int k = 0; k < 8; ++k) REQUIRE(int(a[k]) == int(b[k]));
+                }
+            }
+        }
+}
+#endif
