@@ -5,11 +5,10 @@
 // Why. Where a cut face meets the surface at a shallow angle, the rim of the cut (the line where
 // the cell's plane meets the face) moves by the plane's error divided by the sine of that angle,
 // and a table normal's quantization is a few degrees: enough to move the rim of a crop by a
-// sub-sample or more, one way or the other, along its whole length (with the tuples' planes, 95 %
-// of an uncapped crop's squared error against the reference is in the rims' partly covered
-// pixels). A cut cell's
-// plane through its real edge crossings, along the trilinear gradient there, follows the
-// trilinear surface the reference casts rays against. Only cut cells pay for it: their shape is
+// sub-sample or more, one way or the other, along its whole length (with the tuples' planes, 71 %
+// of the sphere crop's squared error against the reference is in the rims' partly covered
+// pixels). A cut cell's plane through its real edge crossings, along the trilinear gradient
+// there, follows the trilinear surface the reference casts rays against. Only cut cells pay for it: their shape is
 // computed per cell instead of per tuple, and they are a thin shell of the cells drawn.
 #pragma once
 
