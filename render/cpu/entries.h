@@ -198,7 +198,7 @@ private:
         m.key = key, m.valid = true;
         m.found = t_.table->lookupFull(q);
         m.crossing = crossingCentroid(q, t_.level, m.centroid);
-        m.verdict = verdictOf(m.found, q);
+        m.verdict = answerVerdict(m.found, q, t_.level);
         return m;
     }
 
@@ -220,10 +220,12 @@ private:
             std::memcpy(&stale_tuples_[8 * size_t(stale)], tupleOf(k), 8);
             stale_cells_[size_t(stale++)] = k;
         }
-        if (stale != 0) computeStale(stale, slotOf, defer_missing);
+        if (stale != 0 && Op::kDrawsPolygons) computeApart(stale, slotOf, defer_missing);  // the batch's
+        else if (stale != 0) computeStale(stale, slotOf, defer_missing);
     }
-    template <class SlotOf>  // computeStaleEntries' entries, out of its cells' loop
-    [[gnu::noinline]] void computeStale(int stale, SlotOf& slotOf, bool defer_missing) {
+    template <class S> [[gnu::noinline]] void computeApart(int n, S& s, bool d) { computeStale(n, s, d); }
+    template <class SlotOf>  // computeStaleEntries' entries
+    [[gnu::always_inline]] void computeStale(int stale, SlotOf& slotOf, bool defer_missing) {
         IntensityTable* const intensity = t_.intensity;
         t_.table->lookupFullBatch(stale_tuples_.data(), size_t(stale), stale_found_.data());
         for (int m = 0; m < stale; ++m) {
@@ -242,8 +244,7 @@ private:
         if (batchesShapes()) storeBatch();
     }
 
-    // Coverage mode at the image's view: the entries of a batch through EntryBatch.
-    bool batchesShapes() const { return Op::kDrawsPolygons && !block_; }
+    bool batchesShapes() const { return Op::kDrawsPolygons && !block_; }  // coverage, the image's view
     void addToBatch(IntensityTable::Slot* slot, const uint8_t* tuple, const LookupResult& found) {
         if (!batch_) batch_.reset(new EntryBatch(kWorkCells));
         EntryBatch::Pending* p = batch_->add(slot, tuple);  // nullptr: met earlier in the batch
@@ -271,9 +272,8 @@ private:
 
     // Notes a table answer that cannot be right (Traversal::answers_*, counted by countEntry);
     // false when it is not finite, which nothing may draw.
-    bool answerLooksRight(const LookupResult& found, const uint8_t* tuple) { return noteVerdict(verdictOf(found, tuple)); }
+    bool answerLooksRight(const LookupResult& found, const uint8_t* t) { return noteVerdict(answerVerdict(found, t, t_.level)); }
 
-    uint8_t verdictOf(const LookupResult& found, const uint8_t* tuple) const { return answerVerdict(found, tuple, t_.level); }
     bool noteVerdict(uint8_t verdict) {
         nonfinite_ |= (verdict & kAnswerNonfinite) != 0;
         contradicting_ |= (verdict & kAnswerContradicting) != 0;
