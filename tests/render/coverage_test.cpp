@@ -17,6 +17,7 @@
 #include "render/camera/camera.h"
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
+#include "tests/render/coverage_views.h"
 
 using namespace isoplane;
 
@@ -92,14 +93,6 @@ bool plainShape(const CoverageView& view, const float nf[3], double rho, Fragmen
     return true;
 }
 
-CoverageView viewOf(double azimuth, double elevation, const std::array<double, 3>& spacing, double scale) {
-    ViewSpec spec;
-    spec.azimuth_deg = azimuth, spec.elevation_deg = elevation, spec.scale = scale;
-    const Camera cam = makeCamera(spec, {64, 48, 80}, spacing);
-    const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
-    return makeCoverageView(cam, spacing, footprint);
-}
-
 bool sameShape(const FragmentShape& a, const FragmentShape& b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 }  // namespace
@@ -138,7 +131,7 @@ TEST_CASE("fragmentShapeAt gives the plain form's shape bit for bit on views of 
         for (const double elevation : {20.0, -35.0, 0.0, 89.0})
             for (const std::array<double, 3>& spacing :
                  {std::array<double, 3>{1, 1, 1}, std::array<double, 3>{3.2, 3.2, 1.5}}) {
-                const CoverageView view = viewOf(azimuth, elevation, spacing, spacing[0] > 1 ? 2.0 : 1.0);
+                const CoverageView view = testCoverageView(azimuth, elevation, spacing, spacing[0] > 1 ? 2.0 : 1.0);
                 for (int trial = 0; trial < 600; ++trial) {
                     float n[3] = {unit(rng), unit(rng), unit(rng)};
                     if (trial % 7 == 0) n[trial % 3] = 0, n[(trial + 1) % 3] = 0;  // along an axis
@@ -165,7 +158,7 @@ TEST_CASE("fragmentShapeAt gives the plain form's shape bit for bit on views of 
 }
 
 TEST_CASE("makeFragmentShape is fragmentShapeAt at the crossings' offset") {
-    const CoverageView view = viewOf(30, 20, {1, 1, 1}, 1);
+    const CoverageView view = testCoverageView(30, 20, {1, 1, 1}, 1);
     const uint8_t q[8] = {1, 2, 5, 6, 0, 7, 3, 4};
     const float n[3] = {0.267f, 0.535f, 0.802f};
     double c[3], rho = 0;

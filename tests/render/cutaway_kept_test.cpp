@@ -11,25 +11,13 @@
 
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
+#include "tests/render/cut_scenes.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
 
 namespace {
-
-Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {
-    Cutaway c;
-    c.has_crop = true;
-    c.crop = {{{x0, x1}, {y0, y1}, {z0, z1}}};
-    return c;
-}
-
-Cutaway clip(double nx, double ny, double nz, double d) {
-    Cutaway c;
-    c.planes = {{nx, ny, nz, d}};
-    return c;
-}
 
 // View k of a turntable of the cut scene, 96 x 96 pixels.
 RenderOptions cutTurn(const Cutaway& cut, int k, NormalSource normals, int threads) {

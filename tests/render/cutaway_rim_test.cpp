@@ -12,18 +12,12 @@
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
+#include "tests/render/cut_scenes.h"
 #include "tests/render/test_tables.h"
 
 using namespace isoplane;
 
 namespace {
-
-Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {
-    Cutaway c;
-    c.has_crop = true;
-    c.crop = {{{x0, x1}, {y0, y1}, {z0, z1}}};
-    return c;
-}
 
 // PSNR (dB) of the renderer's image of vol under cut against the reference's, from (az, el).
 double psnrAgainstReference(Renderer& renderer, const Volume& vol, const Cutaway& cut, double az, double el) {

@@ -8,6 +8,7 @@
 #include <array>
 
 #include "render/cutaway_rows.h"
+#include "tests/render/cut_scenes.h"
 
 using namespace isoplane;
 
@@ -46,13 +47,6 @@ std::array<int, 4> checkBlocks(const KeptRegion& r, size_t n, int side) {
                         }
             }
     return seen;
-}
-
-Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {
-    Cutaway c;
-    c.has_crop = true;
-    c.crop = {{{x0, x1}, {y0, y1}, {z0, z1}}};
-    return c;
 }
 
 }  // namespace

@@ -16,6 +16,7 @@
 #include "render/metrics/metrics.h"
 #include "render/reference/reference.h"
 #include "render/renderer.h"
+#include "tests/render/cut_scenes.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
@@ -34,13 +35,6 @@ RenderOptions sphereOptions(double az, double el) {
     o.composite = CompositeMode::Coverage;
     o.normals = NormalSource::Central;
     return o;
-}
-
-Cutaway crop(double x0, double x1, double y0, double y1, double z0, double z1) {
-    Cutaway c;
-    c.has_crop = true;
-    c.crop = {{{x0, x1}, {y0, y1}, {z0, z1}}};
-    return c;
 }
 
 }  // namespace

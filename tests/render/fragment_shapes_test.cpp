@@ -18,19 +18,12 @@
 #include "render/coverage.h"
 #include "render/fragment_shapes.h"
 #include "render/mask_kernel.h"
+#include "tests/render/coverage_views.h"
 #include "tests/skip.h"
 
 using namespace isoplane;
 
 namespace {
-
-CoverageView viewOf(double azimuth, double elevation, const std::array<double, 3>& spacing, double scale) {
-    ViewSpec spec;
-    spec.azimuth_deg = azimuth, spec.elevation_deg = elevation, spec.scale = scale;
-    const Camera cam = makeCamera(spec, {64, 48, 80}, spacing);
-    const CellProjection footprint = buildCellProjection(cam, spacing, kMarkerSteps, coverageFootprintMargin(cam, spacing));
-    return makeCoverageView(cam, spacing, footprint);
-}
 
 struct Batch {
     std::vector<std::array<float, 3>> normals;
@@ -94,7 +87,7 @@ TEST_CASE("makeFragmentShapes gives makeFragmentShape's shapes bit for bit, with
     for (const double azimuth : {30.0, 145.0, 210.0, 300.0, 0.0, 90.0})
         for (const double elevation : {20.0, -35.0, 0.0, 89.0})
             for (const std::array<double, 3>& spacing : {std::array<double, 3>{1, 1, 1}, std::array<double, 3>{3.2, 3.2, 1.5}}) {
-                const CoverageView view = viewOf(azimuth, elevation, spacing, spacing[0] > 1 ? 2.0 : 1.0);
+                const CoverageView view = testCoverageView(azimuth, elevation, spacing, spacing[0] > 1 ? 2.0 : 1.0);
                 for (const double level : {3.5, 2.0, 4.25, 0.5, 6.0})
                     for (const size_t count : {size_t(1), size_t(2), size_t(3), size_t(4), size_t(37), size_t(64)}) {
                         const Batch b = randomBatch(rng, count, 7);
@@ -108,7 +101,7 @@ TEST_CASE("makeFragmentShapes keeps the bits for samples of the whole byte range
     std::vector<MaskKernel> kernels{MaskKernel::Baseline};
     if (maskKernelRuns(MaskKernel::Avx2)) kernels.push_back(MaskKernel::Avx2);
     std::mt19937 rng(2512);
-    const CoverageView view = viewOf(37, 24, {1, 1, 1}, 1);
+    const CoverageView view = testCoverageView(37, 24, {1, 1, 1}, 1);
     int compared = 0;
     for (const double level : {127.5, 200.0, 0.25, -1.0, 255.0})
         for (const MaskKernel kernel : kernels) compared += compareBatch(kernel, view, level, randomBatch(rng, 203, 255));
@@ -116,7 +109,7 @@ TEST_CASE("makeFragmentShapes keeps the bits for samples of the whole byte range
 }
 
 TEST_CASE("makeFragmentShapes with nothing to do writes nothing") {
-    const CoverageView view = viewOf(30, 20, {1, 1, 1}, 1);
+    const CoverageView view = testCoverageView(30, 20, {1, 1, 1}, 1);
     for (const MaskKernel kernel : {MaskKernel::Baseline, MaskKernel::Avx2}) {
         bool ok = true;
         makeFragmentShapes(kernel, view, 3.5, 0, nullptr, nullptr, nullptr, &ok);
