@@ -87,6 +87,29 @@ double clippedArea(const Pt* polygon, size_t count, double x0, double y0, double
     return std::fabs(0.5 * a);
 }
 
+// The bounding box of a polygon, to skip the pixels it cannot reach.
+struct Bounds {
+    double x0 = HUGE_VAL, y0 = HUGE_VAL, x1 = -HUGE_VAL, y1 = -HUGE_VAL;
+};
+
+Bounds boundsOf(const std::vector<Pt>& p) {
+    Bounds b;
+    for (const Pt& q : p) {
+        b.x0 = std::min(b.x0, q[0]), b.x1 = std::max(b.x1, q[0]);
+        b.y0 = std::min(b.y0, q[1]), b.y1 = std::max(b.y1, q[1]);
+    }
+    return b;
+}
+
+// Whether the polygon within b lies wholly outside [x0, x1] x [y0, y1] by more than rounding:
+// then clippedArea gives exactly 0 (the first half-plane it fails keeps no vertex, and an
+// intersection point of an earlier clip lies within the polygon's box up to an ulp, far below
+// the 1e-9 pixels asked here), so the clip need not run.
+bool clearlyOutside(const Bounds& b, double x0, double y0, double x1, double y1) {
+    constexpr double kSlack = 1e-9;
+    return b.x1 < x0 - kSlack || b.x0 > x1 + kSlack || b.y1 < y0 - kSlack || b.y0 > y1 + kSlack;
+}
+
 }  // namespace
 
 double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double x1, double y1) {
@@ -129,10 +152,14 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
         for (int sx = 0; sx < n; ++sx) {
             const double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
             for (size_t i = 0; i < cp.hull.size(); ++i) moved[i] = {cp.hull[i][0] + ox, cp.hull[i][1] + oy};
+            const Bounds box = boundsOf(moved);
             float* f = &cp.fraction[size_t(sy * n + sx) * cp.K * cp.K];
+            // The hull covers about a third of its K x K footprint: the other pixels keep the
+            // 0 the table was filled with, which is what their clip would give.
             for (int row = 0; row < cp.K; ++row)
                 for (int col = 0; col < cp.K; ++col)
-                    f[row * cp.K + col] = float(clippedArea(moved.data(), moved.size(), col, row, col + 1, row + 1) / cp.hull_area);
+                    if (!clearlyOutside(box, col, row, col + 1, row + 1))
+                        f[row * cp.K + col] = float(clippedArea(moved.data(), moved.size(), col, row, col + 1, row + 1) / cp.hull_area);
         }
     if (cp.K <= 4) {
         cp.cover.assign(size_t(n) * n * cp.K, 0);
@@ -147,11 +174,18 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
                 for (int sx = 0; sx < n; ++sx) {
                     const double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
                     for (size_t i = 0; i < cp.hull.size(); ++i) moved[i] = {cp.hull[i][0] + ox, cp.hull[i][1] + oy};
+                    const Bounds box = boundsOf(moved);
                     const size_t m = size_t(sy * n + sx);
                     for (int row = 0; row < cp.K; ++row)
-                        for (int col = 0; col < cp.K; ++col)
+                        for (int col = 0; col < cp.K; ++col) {
+                            const uint32_t bit = 1u << (8 * col);
+                            // A bit the fraction set already, or a pixel beyond reach, needs no clip.
+                            if ((cp.cover[m * cp.K + row] & bit) ||
+                                clearlyOutside(box, col - reach, row - reach, col + 1 + reach, row + 1 + reach))
+                                continue;
                             if (clippedArea(moved.data(), moved.size(), col - reach, row - reach, col + 1 + reach, row + 1 + reach) > 0)
-                                cp.cover[m * cp.K + row] |= 1u << (8 * col);
+                                cp.cover[m * cp.K + row] |= bit;
+                        }
                 }
         }
     }

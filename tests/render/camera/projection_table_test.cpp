@@ -6,6 +6,9 @@
 #include <climits>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <exception>
+#include <vector>
 #include <random>
 
 #include "render/camera/camera.h"
@@ -154,4 +157,54 @@ TEST_CASE("a range's footprint holds every pixel its cells' projections touch, a
         CHECK(one.col1 - one.col0 == cp.K - 1);
         CHECK(one.row1 - one.row0 == cp.K - 1);
     }
+}
+
+// Every entry of the table is the hull's clipped area over its pixel at its sub-pixel position,
+// computed here for every pixel of the footprint, bit for bit: the table may skip the pixels the
+// hull cannot reach, but only where the clip would give exactly 0. Likewise every cover bit is
+// set exactly where the fraction is non-zero or, with a margin, where the hull comes within the
+// margin (plus half a sub-pixel bin) of the pixel.
+TEST_CASE("the table's fractions and cover bits are the clipped areas, pixel for pixel") {
+    const std::array<double, 3> dirs[] = {{0, 0, -1}, {1, 1, 1}, {-0.3, 0.8, 0.2}, {0.1, 0.05, -1}, {-1, -2, -3}};
+    const std::array<double, 3> spacings[] = {{1, 1, 1}, {1, 1, 2}, {3.2, 3.2, 1.5}};
+    int tables = 0;
+    for (const auto& s : spacings)
+        for (const auto& d : dirs)
+            for (double scale : {1.0, 2.0})
+                for (double margin : {0.0, 0.25}) {
+                    ViewSpec spec;
+                    spec.use_direction = true;
+                    spec.direction = d;
+                    spec.scale = scale;
+                    const Camera cam = makeCamera(spec, {33, 33, 33}, s);
+                    CellProjection cp;
+                    try {
+                        cp = buildCellProjection(cam, s, kMarkerSteps, margin);
+                    } catch (const std::exception&) {
+                        continue;  // a footprint above 16 x 16 pixels: refused, nothing to compare
+                    }
+                    ++tables;
+                    const int n = cp.n, K = cp.K;
+                    const double reach = margin + 0.5 / n + 1e-6;
+                    std::vector<std::array<double, 2>> moved(cp.hull.size());
+                    for (int sy = 0; sy < n; ++sy)
+                        for (int sx = 0; sx < n; ++sx) {
+                            const double ox = (sx + 0.5) / n, oy = (sy + 0.5) / n;
+                            for (size_t i = 0; i < cp.hull.size(); ++i)
+                                moved[i] = {cp.hull[i][0] + ox, cp.hull[i][1] + oy};
+                            const float* f = cp.fractions(sx, sy);
+                            for (int row = 0; row < K; ++row) {
+                                uint32_t cover = 0;
+                                for (int col = 0; col < K; ++col) {
+                                    const float want = float(clippedArea(moved, col, row, col + 1, row + 1) / cp.hull_area);
+                                    REQUIRE(std::memcmp(&f[row * K + col], &want, sizeof want) == 0);
+                                    if (want > 0 || (margin > 0 && clippedArea(moved, col - reach, row - reach,
+                                                                               col + 1 + reach, row + 1 + reach) > 0))
+                                        cover |= 1u << (8 * col);
+                                }
+                                if (K <= 4) REQUIRE(cp.covers(sx, sy)[row] == cover);
+                            }
+                        }
+                }
+    CHECK(tables >= 40);
 }
