@@ -12,6 +12,7 @@
 #include "formats/volume/builtin.h"
 #include "render/renderer.h"
 #include "tests/render/cut_scenes.h"
+#include "tests/render/kept_round_trip.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
@@ -111,18 +112,6 @@ TEST_CASE("cutaway kept: one thread and three give the kept cut images alike") {
 
 TEST_CASE("cutaway kept: cells kept by an uncut frame serve a cut one, and back") {
     const Volume vol = makeSphereVolume(48);
-    Renderer kept(vol);
-    RenderOptions whole = cutTurn(Cutaway{}, 1, NormalSource::Gradient, 2);
-    RenderOptions cut = cutTurn(crop(0, 30, 0, 47, 0, 30), 2, NormalSource::Gradient, 2);
-    whole.keep_surface_cells = cut.keep_surface_cells = true;
-    RenderStats a, b, c;
-    kept.render(testTable(), cut, &a);
-    const Image w = kept.render(testTable(), whole, &b);
-    const Image k = kept.render(testTable(), cut, &c);
-    CHECK(std::string(a.surface_cells_kept) == "built");
-    CHECK(std::string(b.surface_cells_kept) == "reused");
-    CHECK(std::string(c.surface_cells_kept) == "reused");
-    whole.keep_surface_cells = cut.keep_surface_cells = false;
-    CHECK(sameImage(w, Renderer(vol).render(testTable(), whole)));
-    CHECK(sameImage(k, Renderer(vol).render(testTable(), cut)));
+    checkKeptCellsServeBoth(vol, cutTurn(crop(0, 30, 0, 47, 0, 30), 2, NormalSource::Gradient, 2),
+                            cutTurn(Cutaway{}, 1, NormalSource::Gradient, 2));
 }

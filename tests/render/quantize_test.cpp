@@ -10,6 +10,7 @@
 #include "formats/volume/volume.h"
 #include "render/quantize.h"
 #include "runtime/isoplane.h"
+#include "tests/render/straddling_cells.h"
 
 using namespace isoplane;
 
@@ -151,24 +152,12 @@ TEST_CASE("the uint8 cell-mode tables give exactly quantizeCell's result") {
 
 template <class I>
 void checkIntegerCells(std::mt19937& rng, double iso, double level, int r, int spread) {
-    const int lo_limit = int(std::numeric_limits<I>::min()), hi_limit = int(std::numeric_limits<I>::max());
-    for (int i = 0; i < 3000; ++i) {
-        I x[8];
-        double xd[8];
-        int above = 0;
-        for (int k = 0; k < 8; ++k) {
-            const int wide = lo_limit + int(rng() % uint32_t(hi_limit - lo_limit + 1));
-            const int near = int(std::floor(iso)) - spread + int(rng() % uint32_t(2 * spread + 1));
-            x[k] = I(std::clamp(i % 4 == 0 ? wide : near, lo_limit, hi_limit));
-            xd[k] = double(x[k]);
-            above += xd[k] > iso;
-        }
-        if (above == 0 || above == 8) continue;  // cell mode quantizes surface cells only
+    forStraddlingCells<I>(rng, iso, spread, 3000, [&](const I* x, const double* xd) {
         uint8_t a[8], b[8];
         quantizeCellInt(x, iso, level, r, int(std::floor(level)), a);
         quantizeCell(xd, iso, level, r, int(std::floor(level)), b);
         for (int k = 0; k < 8; ++k) REQUIRE(a[k] == b[k]);
-    }
+    });
 }
 
 TEST_CASE("integer cells of 8 and 16 bits quantize exactly as quantizeCell does") {

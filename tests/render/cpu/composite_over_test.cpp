@@ -212,24 +212,25 @@ TEST_CASE("layers: two isovalues crossed within one cell are drawn front one fir
     CHECK(worst < 1e-5);
 }
 
-TEST_CASE("layers: a ray entering a translucent layer twice composites both sheets", "[cpu][over]") {
-    // Two slabs of the same material along z, seen along +z: each ray enters the isosurface at
-    // z = 2.5 and again at z = 7.5 (the exits face away and are not drawn). Both crossings count:
-    // alpha 1 - (1 - a)^2 where both slabs cover the pixel, not a.
-    const std::array<size_t, 3> dims{12, 12, 12};
+namespace {
+
+// A translucent layer (alpha a) over sheets of one material stacked along z (the z layers where
+// in_sheet holds), seen nearly along +z at scale 4 on `threads` threads: where a ray enters both
+// sheets, the pixel's alpha is 1 - (1 - a)^2, not a; and the image does not depend on the bands
+// or on culling (other_threads, no occlusion).
+void checkBothSheetsCount(const std::array<size_t, 3>& dims, bool (*in_sheet)(size_t z), const char* source,
+                          int threads, int other_threads) {
     std::vector<uint8_t> samples(dims[0] * dims[1] * dims[2], 0);
-    for (size_t i = 0; i < samples.size(); ++i) {
-        const size_t z = i / (dims[0] * dims[1]);
-        if ((z >= 3 && z <= 4) || (z >= 8 && z <= 9)) samples[i] = 200;
-    }
+    for (size_t i = 0; i < samples.size(); ++i)
+        if (in_sheet(i / (dims[0] * dims[1]))) samples[i] = 200;
     Volume vol;
     vol.dims = dims, vol.spacing = {1, 1, 1}, vol.type = ScalarType::UInt8, vol.data = samples.data();
-    vol.source = "two slabs";
+    vol.source = source;
     Renderer r(vol);
     RenderOptions o;
     o.view.use_direction = true, o.view.direction = {0.05, 0.03, 1};
     o.view.scale = 4;
-    o.threads = 1;
+    o.threads = threads;
     const double a = 0.4;
     o.surfaces = {layer(100, a, {0.2, 0.4, 0.9})};
     const Image im = r.render(testTable(), o);
@@ -241,10 +242,19 @@ TEST_CASE("layers: a ray entering a translucent layer twice composites both shee
     INFO("pixels at alpha 1 - (1 - a)^2: " << both << ", at a: " << once);
     CHECK(both > 500);
     CHECK(both > 4 * once);
-    // The second sheets do not depend on the bands or on culling.
     RenderOptions other = o;
-    other.threads = 3, other.occlusion = false;
+    other.threads = other_threads, other.occlusion = false;
     CHECK(sameImage(im, r.render(testTable(), other)));
+}
+
+}  // namespace
+
+TEST_CASE("layers: a ray entering a translucent layer twice composites both sheets", "[cpu][over]") {
+    // Two slabs of the same material along z, seen along +z: each ray enters the isosurface at
+    // z = 2.5 and again at z = 7.5 (the exits face away and are not drawn). Both crossings count:
+    // alpha 1 - (1 - a)^2 where both slabs cover the pixel, not a.
+    checkBothSheetsCount({12, 12, 12}, [](size_t z) { return (z >= 3 && z <= 4) || (z >= 8 && z <= 9); },
+                         "two slabs", 1, 3);
 }
 
 TEST_CASE("layers: a second sheet close behind the first counts, its rays tested", "[cpu][over]") {
@@ -252,32 +262,5 @@ TEST_CASE("layers: a second sheet close behind the first counts, its rays tested
     // z = 2.5, leaves it at 3.5 and enters again at 4.5, two cells behind the first entry: closer
     // than two cells' depth plus a grazing slack, and counted because the rays through the
     // second cells' sub-samples rise through the isovalue inside them.
-    const std::array<size_t, 3> dims{12, 12, 10};
-    std::vector<uint8_t> samples(dims[0] * dims[1] * dims[2], 0);
-    for (size_t i = 0; i < samples.size(); ++i) {
-        const size_t z = i / (dims[0] * dims[1]);
-        if (z == 3 || z == 5) samples[i] = 200;
-    }
-    Volume vol;
-    vol.dims = dims, vol.spacing = {1, 1, 1}, vol.type = ScalarType::UInt8, vol.data = samples.data();
-    vol.source = "two thin sheets";
-    Renderer r(vol);
-    RenderOptions o;
-    o.view.use_direction = true, o.view.direction = {0.05, 0.03, 1};
-    o.view.scale = 4;
-    o.threads = 2;
-    const double a = 0.4;
-    o.surfaces = {layer(100, a, {0.2, 0.4, 0.9})};
-    const Image im = r.render(testTable(), o);
-    size_t both = 0, once = 0;
-    for (size_t p = 3; p < im.rgba.size(); p += 4) {
-        both += std::fabs(im.rgba[p] - (1 - (1 - a) * (1 - a))) < 1e-5;
-        once += std::fabs(im.rgba[p] - a) < 1e-5;
-    }
-    INFO("pixels at alpha 1 - (1 - a)^2: " << both << ", at a: " << once);
-    CHECK(both > 500);
-    CHECK(both > 4 * once);
-    RenderOptions other = o;
-    other.threads = 1, other.occlusion = false;
-    CHECK(sameImage(im, r.render(testTable(), other)));
+    checkBothSheetsCount({12, 12, 10}, [](size_t z) { return z == 3 || z == 5; }, "two thin sheets", 2, 1);
 }

@@ -15,6 +15,7 @@
 #include "render/cpu/volume_scan.h"
 #include "render/renderer.h"
 #include "tests/render/cpu/cpu_scene.h"
+#include "tests/render/kept_round_trip.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 
@@ -190,23 +191,10 @@ TEST_CASE("perspective frames read float samples' kept cells as the scan reads t
 
 TEST_CASE("cells kept by an orthographic view serve a perspective one, and back", "[cpu][kept_cells][perspective]") {
     const Volume vol = makeSphereVolume(48);
-    Renderer kept(vol);
     RenderOptions ortho;
     ortho.iso = 127.5;
     ortho.threads = 2;
-    ortho.keep_surface_cells = true;
     ortho.normals = NormalSource::Gradient;
     ortho.view.azimuth_deg = 30, ortho.view.elevation_deg = 20;
-    RenderOptions persp = perspectiveTurn(1, 6.0, NormalSource::Gradient, 2, true);
-    persp.keep_surface_cells = true;
-    RenderStats a, b, c;
-    kept.render(testTable(), ortho, &a);
-    const Image p = kept.render(testTable(), persp, &b);
-    const Image o = kept.render(testTable(), ortho, &c);
-    CHECK(std::string(a.surface_cells_kept) == "built");
-    CHECK(std::string(b.surface_cells_kept) == "reused");
-    CHECK(std::string(c.surface_cells_kept) == "reused");
-    persp.keep_surface_cells = ortho.keep_surface_cells = false;
-    CHECK(sameImage(p, Renderer(vol).render(testTable(), persp)));
-    CHECK(sameImage(o, Renderer(vol).render(testTable(), ortho)));
+    checkKeptCellsServeBoth(vol, ortho, perspectiveTurn(1, 6.0, NormalSource::Gradient, 2, true));
 }

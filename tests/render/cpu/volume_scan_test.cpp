@@ -13,6 +13,7 @@
 
 #include "render/cpu/volume_scan.h"
 #include "tests/render/cpu/cpu_scene.h"
+#include "tests/render/straddling_cells.h"
 
 using namespace isoplane;
 using isoplane_test::CpuScene;
@@ -177,25 +178,13 @@ namespace {
 // tens or thousands of units away) and anywhere in the type's range.
 template <class I>
 void checkCellLanes(std::mt19937& rng, double iso, double level, int r, int spread) {
-    const int lo_limit = int(std::numeric_limits<I>::min()), hi_limit = int(std::numeric_limits<I>::max());
-    for (int i = 0; i < 2000; ++i) {
-        I x[8];
-        double xd[8];
-        int above = 0;
-        for (int k = 0; k < 8; ++k) {
-            const int wide = lo_limit + int(rng() % uint32_t(hi_limit - lo_limit + 1));
-            const int near = int(std::floor(iso)) - spread + int(rng() % uint32_t(2 * spread + 1));
-            x[k] = I(std::clamp(i % 4 == 0 ? wide : near, lo_limit, hi_limit));
-            xd[k] = double(x[k]);
-            above += xd[k] > iso;
-        }
-        if (above == 0 || above == 8) continue;  // the scan quantizes surface cells only
+    forStraddlingCells<I>(rng, iso, spread, 2000, [&](const I* x, const double* xd) {
         uint8_t a[8], b[8];
         quantizeCellIntLanes(x, iso, level, r, int(std::floor(level)), a);
         quantizeCell(xd, iso, level, r, int(std::floor(level)), b);
         INFO("iso " << iso << " level " << level << " r " << r);
         for (int k = 0; k < 8; ++k) REQUIRE(int(a[k]) == int(b[k]));
-    }
+    });
 }
 
 }  // namespace
