@@ -73,10 +73,6 @@ struct PathArg {
 // raises SIGBUS, which the module turns into a message and exit status 1).
 PyVolume toVolume(py::handle obj, py::handle spacing, const std::string& axes, bool mmap = false);
 
-// The image as a numpy (height, width, 4) float32 array that takes over its buffer (no copy): an
-// isoplane.Image (asImage) when premultiplied, else (straight colour) a plain ndarray, which
-// would not display as it is.
-py::array imageToArray(Image&& image, bool premultiplied = true);
 
 // The spare image buffers of an isoplane.Renderer. A fresh buffer costs every image a serial
 // zero-fill and a page fault per page (8 MB for a view of a 512³ volume) before the bands start,
@@ -97,8 +93,12 @@ private:
     std::vector<Image> spare_;
 };
 
-// imageToArray, the buffer given back to `back_to` (when it still exists) once numpy frees it.
-py::array imageToArray(Image&& image, bool premultiplied, const std::shared_ptr<ImageBuffers>& back_to);
+// The image as a numpy (height, width, 4) float32 array that takes over its buffer (no copy): an
+// isoplane.Image (asImage) when premultiplied, else (straight colour) a plain ndarray, which
+// would not display as it is. Once numpy frees the array, its buffer goes back to `back_to` when
+// one is given and still exists, else it is freed.
+py::array imageToArray(Image&& image, bool premultiplied = true,
+                       const std::shared_ptr<ImageBuffers>& back_to = nullptr);
 // Premultiplied colour to straight colour in place: rgb / alpha (0 where alpha is 0), each
 // channel and alpha clamped to 0..1, computed as the PNG writer computes it before quantizing.
 void toStraightAlpha(Image& image);

@@ -16,15 +16,6 @@
 namespace isoplane {
 namespace python {
 
-py::array imageToArray(Image&& image, bool premultiplied) {
-    auto* owned = new Image(std::move(image));
-    py::capsule free_image(owned, [](void* p) { delete static_cast<Image*>(p); });
-    const py::ssize_t w = owned->width, h = owned->height, f = py::ssize_t(sizeof(float));
-    py::array plain = py::array_t<float>({h, w, py::ssize_t(4)}, {w * 4 * f, 4 * f, f}, owned->rgba.data(), free_image);
-    if (!premultiplied) return plain;
-    return py::reinterpret_borrow<py::array>(asImage(plain));
-}
-
 Image ImageBuffers::take() {
     std::lock_guard<std::mutex> hold(lock_);
     if (spare_.empty()) return Image();

@@ -297,8 +297,7 @@ py::object render(py::object volume_obj, py::object iso, py::object spacing, con
     if (!verdict.failure.empty()) throw Error(verdict.failure);
     if (!verdict.warning.empty()) py::module_::import("warnings").attr("warn")(verdict.warning);
     if (straight_alpha) toStraightAlpha(image);
-    py::array out = kept ? imageToArray(std::move(image), !straight_alpha, kept->images)
-                         : imageToArray(std::move(image), !straight_alpha);
+    py::array out = imageToArray(std::move(image), !straight_alpha, kept ? kept->images : nullptr);
     if (!stats) return out;
     return py::make_tuple(out, statsDict(st));
 }
