@@ -11,6 +11,7 @@
 #include "formats/volume/volume.h"
 #include "render/mask_kernel.h"
 #include "render/renderer.h"
+#include "tests/render/cut_scenes.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
 #include "tests/skip.h"
@@ -124,6 +125,49 @@ TEST_CASE("perspective images are the same bits with either mask kernel", "[mask
         INFO(e.what);
         CHECK(stats[1].cells_composited > 100);
         CHECK(stats[0].cells_composited == stats[1].cells_composited);
+        CHECK(sameImage(images[0], images[1]));
+    }
+}
+
+TEST_CASE("cut-away images are the same bits with either mask kernel", "[mask_kernel]") {
+    // A cut frame's plain fragments and the back sides it exposes inside the region take the AVX2
+    // masks, its cut cells the 128-bit kernel: the images must not depend on the split.
+    KernelScope scope;
+    if (!avx2KernelRunsOrSkips()) return;
+    const Volume sphere = makeSphereVolume(48);
+    struct Scene {
+        const char* what;
+        Cutaway cut;
+        bool cap, keep;
+    };
+    Cutaway crop_and_plane = crop(4, 40, 0, 30.5, 6, 47);
+    crop_and_plane.planes = {{0.6, -0.5, 0.62, 20}};
+    const Scene scenes[] = {{"a crop, its inside seen", crop(0, 30, 0, 47, 0, 30), false, false},
+                            {"a crop, capped", crop(0, 30, 0, 47, 0, 30), true, false},
+                            {"an oblique plane", clip(0.6, 0.5, 0.62, 30), false, false},
+                            {"a crop and a plane, kept cells", crop_and_plane, false, true}};
+    for (const Scene& sc : scenes) {
+        RenderOptions opt;
+        opt.iso = kSphereLevel;
+        opt.view.azimuth_deg = 30, opt.view.elevation_deg = 20;
+        opt.threads = 2;
+        opt.normals = NormalSource::Central;
+        opt.cut = sc.cut;
+        opt.cut.cap = sc.cap;
+        opt.keep_surface_cells = sc.keep;
+        Image images[2];
+        for (int k = 0; k < 2; ++k) {
+            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+            Renderer renderer(sphere);
+            if (sc.keep) {
+                RenderOptions first = opt;
+                first.view.azimuth_deg -= 20;
+                renderer.render(testTable(), first);
+            }
+            images[k] = renderer.render(testTable(), opt);
+        }
+        INFO(sc.what);
+        CHECK(images[0].width > 0);
         CHECK(sameImage(images[0], images[1]));
     }
 }
