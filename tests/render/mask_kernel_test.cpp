@@ -35,6 +35,24 @@ bool avx2KernelRunsOrSkips() {
     return false;
 }
 
+// opt drawn by a fresh renderer with each kernel gives the same bits; with keep_first, a view
+// 20 degrees before it is drawn first, so that opt reads the cells that view kept.
+void checkSameWithEitherKernel(const Volume& vol, const RenderOptions& opt, bool keep_first) {
+    Image images[2];
+    for (int k = 0; k < 2; ++k) {
+        setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+        Renderer renderer(vol);
+        if (keep_first) {
+            RenderOptions first = opt;
+            first.view.azimuth_deg -= 20;
+            renderer.render(testTable(), first);
+        }
+        images[k] = renderer.render(testTable(), opt);
+    }
+    CHECK(images[0].width > 0);
+    CHECK(sameImage(images[0], images[1]));
+}
+
 }  // namespace
 
 TEST_CASE("setMaskKernel selects only a kernel that runs here", "[mask_kernel]") {
@@ -71,20 +89,8 @@ TEST_CASE("images are the same bits with either mask kernel", "[mask_kernel]") {
         opt.threads = sc.threads;
         opt.normals = sc.normals;
         opt.keep_surface_cells = sc.keep;
-        Image images[2];
-        for (int k = 0; k < 2; ++k) {
-            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
-            Renderer renderer(sphere);
-            if (sc.keep) {
-                RenderOptions first = opt;
-                first.view.azimuth_deg -= 20;
-                renderer.render(testTable(), first);
-            }
-            images[k] = renderer.render(testTable(), opt);
-        }
         INFO(sc.what);
-        CHECK(images[0].width > 0);
-        CHECK(sameImage(images[0], images[1]));
+        checkSameWithEitherKernel(sphere, opt, sc.keep);
     }
 }
 
@@ -155,19 +161,7 @@ TEST_CASE("cut-away images are the same bits with either mask kernel", "[mask_ke
         opt.cut = sc.cut;
         opt.cut.cap = sc.cap;
         opt.keep_surface_cells = sc.keep;
-        Image images[2];
-        for (int k = 0; k < 2; ++k) {
-            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
-            Renderer renderer(sphere);
-            if (sc.keep) {
-                RenderOptions first = opt;
-                first.view.azimuth_deg -= 20;
-                renderer.render(testTable(), first);
-            }
-            images[k] = renderer.render(testTable(), opt);
-        }
         INFO(sc.what);
-        CHECK(images[0].width > 0);
-        CHECK(sameImage(images[0], images[1]));
+        checkSameWithEitherKernel(sphere, opt, sc.keep);
     }
 }
