@@ -73,6 +73,22 @@ inline uint32_t aboveBits16(const T* p, int count, const SixteenBitLevel& level,
     return bits & keep;
 }
 
+// aboveBits16 of a row of nine samples that lie before end (end - p >= 9), with level neither
+// `all` nor `none`, its lane `lane` splatted: samples 0-7 and 1-8 in one compare each and one
+// pack, where the ninth sample alone took a scalar compare.
+template <class T>
+[[gnu::always_inline]] inline uint32_t aboveBits16Nine(const T* p, simd::i16x8 lane, uint32_t keep) {
+    simd::i16x8 first = simd::i16x8::load(reinterpret_cast<const int16_t*>(p));
+    simd::i16x8 next = simd::i16x8::load(reinterpret_cast<const int16_t*>(p + 1));
+    if constexpr (!std::is_signed<T>::value) {
+        first = first + simd::i16x8::splat(int16_t(-32768));
+        next = next + simd::i16x8::splat(int16_t(-32768));
+    }
+    // Bits 0-7: samples 0-7; bits 8-15: samples 1-8, so bit 7 + k is sample k.
+    const uint32_t m = simd::signMask(simd::greaterSigned(first, lane), simd::greaterSigned(next, lane));
+    return ((m & 0xffu) | ((m >> 7) & 0x1feu)) & keep;
+}
+
 // Bit i set when sample i of the row p[0..samples) is above the level (uint8 data: above
 // t.threshold_u8, else above t.iso).
 template <class T>
@@ -89,6 +105,21 @@ template <class T>
     if constexpr (kSixteenBit<T>) {
         // The level once per block, not per row.
         const SixteenBitLevel level = sixteenBitLevel<T>(t.iso);
+        const uint32_t keep = (1u << (s.nx + 1)) - 1;
+        const simd::i16x8 lane = simd::i16x8::splat(level.lane);
+        const T* plane = s.data + s.x0 + s.X * (s.y0 + s.Y * s.z0);
+        const T* last = plane + s.X * size_t(s.ny) + s.XY * size_t(s.nz);
+        if (!level.all && !level.none && s.end - last >= 9) {
+            // Every row has nine samples before the end (rows rise in memory): no test per row,
+            // and the block's constants in locals (the stores into above may alias s).
+            const size_t X = s.X, XY = s.XY;
+            const int ny = s.ny, nz = s.nz;
+            for (int lz = 0; lz <= nz; ++lz, plane += XY) {
+                const T* p = plane;
+                for (int ly = 0; ly <= ny; ++ly, p += X) above[lz][ly] = aboveBits16Nine(p, lane, keep);
+            }
+            return;
+        }
         for (int lz = 0; lz <= s.nz; ++lz)
             for (int ly = 0; ly <= s.ny; ++ly)
                 above[lz][ly] = aboveBits16(s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, level, s.end);

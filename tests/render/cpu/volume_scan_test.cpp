@@ -161,6 +161,11 @@ void checkSixteenBitRows() {
                 for (int i = 0; i < count; ++i) expected |= uint32_t(std::isgreater(double(samples[first + size_t(i)]), iso)) << i;
                 INFO("iso " << iso << " first " << first << " count " << count);
                 REQUIRE(rowAbove(t, samples.data() + first, count, end) == expected);
+                // The block scan's form for rows with nine samples before the end.
+                const SixteenBitLevel level = sixteenBitLevel<T>(iso);
+                if (level.all || level.none || first + 9 > samples.size()) continue;
+                const uint32_t keep = (1u << count) - 1;
+                REQUIRE(aboveBits16Nine(samples.data() + first, simd::i16x8::splat(level.lane), keep) == expected);
             }
     }
 }
