@@ -100,30 +100,48 @@ inline uint32_t rowAbove(const Traversal& t, const T* p, int samples, const T* e
 
 // The above-bits of the block's (ny + 1) x (nz + 1) sample rows, [z - z0][y - y0].
 using BlockAbove = uint32_t[kBlockCells + 1][kBlockCells + 1];
+
+// Whether every sample row of the block has `samples` samples before the volume's end (the
+// rows rise in memory, so the last one decides).
+template <class T>
+bool blockRowsReach(const BlockScan<T>& s, ptrdiff_t samples) {
+    const T* last = s.data + s.x0 + s.X * (s.y0 + size_t(s.ny) + s.Y * (s.z0 + size_t(s.nz)));
+    return s.end - last >= samples;
+}
+
+// above[lz][ly] = bits(first sample of row (ly, lz)) for the block's sample rows, the block's
+// constants in locals: the stores into above may alias s, which would be reloaded each row.
+template <class T, class F>
+[[gnu::always_inline]] inline void fillBlockRows(const BlockScan<T>& s, BlockAbove& above, F&& bits) {
+    const T* plane = s.data + s.x0 + s.X * (s.y0 + s.Y * s.z0);
+    const size_t X = s.X, XY = s.XY;
+    const int ny = s.ny, nz = s.nz;
+    for (int lz = 0; lz <= nz; ++lz, plane += XY) {
+        const T* p = plane;
+        for (int ly = 0; ly <= ny; ++ly, p += X) above[lz][ly] = bits(p);
+    }
+}
+
 template <class T>
 [[gnu::noinline]] void blockAbove(const Traversal& t, const BlockScan<T>& s, BlockAbove& above) {
+    const uint32_t keep = (1u << (s.nx + 1)) - 1;
     if constexpr (kSixteenBit<T>) {
         // The level once per block, not per row.
         const SixteenBitLevel level = sixteenBitLevel<T>(t.iso);
-        const uint32_t keep = (1u << (s.nx + 1)) - 1;
-        const simd::i16x8 lane = simd::i16x8::splat(level.lane);
-        const T* plane = s.data + s.x0 + s.X * (s.y0 + s.Y * s.z0);
-        const T* last = plane + s.X * size_t(s.ny) + s.XY * size_t(s.nz);
-        if (!level.all && !level.none && s.end - last >= 9) {
-            // Every row has nine samples before the end (rows rise in memory): no test per row,
-            // and the block's constants in locals (the stores into above may alias s).
-            const size_t X = s.X, XY = s.XY;
-            const int ny = s.ny, nz = s.nz;
-            for (int lz = 0; lz <= nz; ++lz, plane += XY) {
-                const T* p = plane;
-                for (int ly = 0; ly <= ny; ++ly, p += X) above[lz][ly] = aboveBits16Nine(p, lane, keep);
-            }
-            return;
+        if (!level.all && !level.none && blockRowsReach(s, 9)) {
+            const simd::i16x8 lane = simd::i16x8::splat(level.lane);
+            return fillBlockRows(s, above, [&](const T* p) { return aboveBits16Nine(p, lane, keep); });
         }
-        for (int lz = 0; lz <= s.nz; ++lz)
-            for (int ly = 0; ly <= s.ny; ++ly)
-                above[lz][ly] = aboveBits16(s.data + s.x0 + s.X * ((s.y0 + ly) + s.Y * (s.z0 + lz)), s.nx + 1, level, s.end);
-        return;
+        return fillBlockRows(s, above, [&](const T* p) { return aboveBits16(p, s.nx + 1, level, s.end); });
+    }
+    if constexpr (std::is_same<T, uint8_t>::value) {
+        if (t.threshold_u8 >= 0 && blockRowsReach(s, 16)) {
+            // aboveBits' sixteen-lane compare without its per-row tests (threshold is 0 ..= 255).
+            const simd::u8x16 level = simd::u8x16::splat(uint8_t(t.threshold_u8));
+            return fillBlockRows(s, above, [&](const T* p) {
+                return simd::signMask(simd::greater(simd::u8x16::load(p), level)) & keep;
+            });
+        }
     }
     for (int lz = 0; lz <= s.nz; ++lz)
         for (int ly = 0; ly <= s.ny; ++ly)
@@ -133,6 +151,50 @@ template <class T>
 // The surface cells of cell row (ly, lz) of the block, one bit per cell (bit i: cell x0 + i).
 inline uint32_t rowCells(const BlockAbove& above, int ly, int lz, int nx) {
     return cellMask(above[lz][ly], above[lz + 1][ly], above[lz][ly + 1], above[lz + 1][ly + 1], nx);
+}
+
+// The surface cells of every cell row of a block (row[lz][ly], bit i: cell x0 + i, as rowCells)
+// and per layer the rows holding one (rows[lz], bit ly), so that a scan visits only those rows.
+struct BlockCells {
+    uint8_t row[kBlockCells][kBlockCells];
+    uint8_t rows[kBlockCells];
+};
+
+// BlockCells of the block whose above-bits are `above` (nx, ny, nz cells): rowCells of eight
+// rows at once, in two vectors of four, then packed to bytes.
+inline void blockCells(const BlockAbove& above, int nx, int ny, int nz, BlockCells& cells) {
+    static_assert(kBlockCells == 8, "a row's cells in one byte, a layer's rows in eight");
+    const uint32_t row_keep = (1u << ny) - 1;
+#if ISOPLANE_SIMD_SSE41
+    const __m128i cell_keep = _mm_set1_epi32((1 << nx) - 1), zero = _mm_setzero_si128();
+    auto load = [](const uint32_t* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+    // Rows first .. first + 3 of layer lz (their sample rows ly, ly + 1 of layers lz, lz + 1).
+    auto four = [&](int lz, int first) {
+        const __m128i a = load(&above[lz][first]), b = load(&above[lz][first + 1]);
+        const __m128i c = load(&above[lz + 1][first]), d = load(&above[lz + 1][first + 1]);
+        const __m128i any = _mm_or_si128(_mm_or_si128(a, b), _mm_or_si128(c, d));
+        const __m128i all = _mm_and_si128(_mm_and_si128(a, b), _mm_and_si128(c, d));
+        const __m128i mixed = _mm_andnot_si128(_mm_and_si128(all, _mm_srli_epi32(all, 1)), _mm_or_si128(any, _mm_srli_epi32(any, 1)));
+        return _mm_and_si128(mixed, cell_keep);
+    };
+    for (int lz = 0; lz < nz; ++lz) {
+        const __m128i words = _mm_packus_epi32(four(lz, 0), four(lz, 4));
+        const __m128i bytes = _mm_packus_epi16(words, words);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cells.row[lz]), bytes);
+        cells.rows[lz] = uint8_t(~uint32_t(_mm_movemask_epi8(_mm_cmpeq_epi8(bytes, zero))) & row_keep);
+    }
+#else
+    for (int lz = 0; lz < nz; ++lz) {
+        uint32_t rows = 0;
+        for (int ly = 0; ly < kBlockCells; ++ly) {
+            // The rows beyond ny read above-bits left unset; their bits are dropped below.
+            const uint32_t mask = ly < ny ? rowCells(above, ly, lz, nx) : 0;
+            cells.row[lz][ly] = uint8_t(mask);
+            rows |= uint32_t(mask != 0) << ly;
+        }
+        cells.rows[lz] = uint8_t(rows & row_keep);
+    }
+#endif
 }
 
 // The cell's real samples less its first one (CellWork::value), when its shading or its coverage
@@ -381,10 +443,23 @@ private:
     template <bool kTwoPass>
     int gatherBlock(const BlockScan<T>& s, const BlockAbove& above, ScanCounts& block) {
         int count = 0;
-        forRowsInOrder(s, [&](int ly, int lz) {
-            const uint32_t mask = rowCells(above, ly, lz, s.nx);
-            if (mask != 0) count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, mask, count, block);
-        });
+        if (s.split_y == 0 && s.split_z == 0) {
+            // forRowsInOrder's order, visiting only the rows that hold a surface cell.
+            BlockCells cells;
+            blockCells(above, s.nx, s.ny, s.nz, cells);
+            for (int zi = 0; zi < s.nz; ++zi) {
+                const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+                for (uint32_t rows = cells.rows[lz]; rows != 0;) {
+                    const int ly = takeNextCell(rows, s.fwd_y);
+                    count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, cells.row[lz][ly], count, block);
+                }
+            }
+        } else {
+            forRowsInOrder(s, [&](int ly, int lz) {
+                const uint32_t mask = rowCells(above, ly, lz, s.nx);
+                if (mask != 0) count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, mask, count, block);
+            });
+        }
         if (t_.perspective)
             for (int k = 0; k < count; ++k) s.work[k].slot = nullptr;
         else if (kTwoPass || cut_rows_.crossed()) locateSlots(s, count);

@@ -274,3 +274,30 @@ TEST_CASE("a uint8 cell's lanes give quantizeCellU8's tuple and the samples in v
         }
 }
 #endif
+
+TEST_CASE("a block's cell rows are rowCells' masks, and its row bits the rows holding a cell", "[cpu][volume_scan]") {
+    std::mt19937 rng(7);
+    for (int trial = 0; trial < 2000; ++trial) {
+        const int nx = 1 + int(rng() % 8), ny = 1 + int(rng() % 8), nz = 1 + int(rng() % 8);
+        BlockAbove above;
+        // Sparse, dense and mixed rows, so that empty and full rows both occur.
+        const uint32_t density = rng() % 3;
+        for (auto& plane : above)
+            for (uint32_t& bits : plane) {
+                const uint32_t r = rng() & 0x1ffu;
+                bits = density == 0 ? (r & rng() & rng()) : density == 1 ? (r | rng()) & 0x1ffu : r;
+            }
+        BlockCells cells;
+        blockCells(above, nx, ny, nz, cells);
+        for (int lz = 0; lz < nz; ++lz) {
+            uint32_t rows = 0;
+            for (int ly = 0; ly < ny; ++ly) {
+                const uint32_t mask = rowCells(above, ly, lz, nx);
+                INFO("trial " << trial << " row " << ly << " layer " << lz);
+                REQUIRE(uint32_t(cells.row[lz][ly]) == mask);
+                rows |= uint32_t(mask != 0) << ly;
+            }
+            REQUIRE(uint32_t(cells.rows[lz]) == rows);
+        }
+    }
+}
