@@ -239,30 +239,53 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
 // the stent CT, the scan's largest part there. The scalar form's NaN case has no lanes: integer
 // samples are never NaN, and a surface cell's scale is finite (its largest sample lies above iso,
 // so hi - iso > 0; the lower side only counts when iso - lo > 0), so t is finite.
+// quantizeLanes' constants for one isovalue, made once per scan rather than once per cell: the
+// cell loop reads them as memory operands where it built each of them per cell (its byte stores
+// may alias anything, so nothing derived from the traversal stays in a register across cells).
+struct LaneQuant {
+    double iso, level, up_numerator;
+    bool lower_side;  // level > 0: the lower side can limit s (windowScale)
+#if ISOPLANE_SIMD_SSE41
+    __m128d iso2, level2, r2, minus1, half16;
+    __m128i floor_iso, sixteen, zero, top, below, above_min;
+#endif
+    LaneQuant(double iso_, double level_, int r, int below_max)
+        : iso(iso_), level(level_), up_numerator(double(r - 1) - level_), lower_side(level_ > 0) {
+#if ISOPLANE_SIMD_SSE41
+        iso2 = _mm_set1_pd(iso), level2 = _mm_set1_pd(level);
+        r2 = _mm_set1_pd(double(r)), minus1 = _mm_set1_pd(-1.0), half16 = _mm_set1_pd(16.5);
+        // x > iso for an integer x: x > floor(iso), iso clamped into a range beyond every 16-bit value.
+        floor_iso = _mm_set1_epi32(int(std::floor(std::min(std::max(iso, -70000.0), 70000.0))));
+        sixteen = _mm_set1_epi32(16), zero = _mm_setzero_si128(), top = _mm_set1_epi32(r - 1);
+        below = _mm_set1_epi32(below_max), above_min = _mm_set1_epi32(below_max + 1);
+#endif
+    }
+    // windowScale(iso, level, r, lo, hi), the same operations (its numerator made once).
+    double scale(double lo, double hi) const {
+        const double up = up_numerator / (hi - iso);
+        if (!(iso > lo && lower_side)) return up;
+        const double down = level / (iso - lo);
+        return down < up ? down : up;
+    }
+};
+
 #if ISOPLANE_SIMD_SSE41
 // quantizeCellIntLanes of the cell whose eight values are the int32 lanes x03 (values 0-3) and x47.
-[[gnu::always_inline]] inline void quantizeLanes(__m128i x03, __m128i x47, double iso, double level, int r,
-                                                 int below_max, uint8_t q[8]) {
+[[gnu::always_inline]] inline void quantizeLanes(__m128i x03, __m128i x47, const LaneQuant& c, uint8_t q[8]) {
     __m128i lo = _mm_min_epi32(x03, x47), hi = _mm_max_epi32(x03, x47);
     lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0x4E)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0x4E));
     lo = _mm_min_epi32(lo, _mm_shuffle_epi32(lo, 0xB1)), hi = _mm_max_epi32(hi, _mm_shuffle_epi32(hi, 0xB1));
-    const double s = windowScale(iso, level, r, double(_mm_cvtsi128_si32(lo)), double(_mm_cvtsi128_si32(hi)));
-    const __m128d iso2 = _mm_set1_pd(iso), s2 = _mm_set1_pd(s), level2 = _mm_set1_pd(level);
-    const __m128d r2 = _mm_set1_pd(double(r)), minus1 = _mm_set1_pd(-1.0), half16 = _mm_set1_pd(16.5);
+    const __m128d s2 = _mm_set1_pd(c.scale(double(_mm_cvtsi128_si32(lo)), double(_mm_cvtsi128_si32(hi))));
     auto truncated = [&](__m128d xi) {  // int(16.5 - t) in lanes 0 and 1
-        __m128d t = _mm_add_pd(level2, _mm_mul_pd(_mm_sub_pd(xi, iso2), s2));
-        t = _mm_min_pd(_mm_max_pd(t, minus1), r2);
-        return _mm_cvttpd_epi32(_mm_sub_pd(half16, t));
+        __m128d t = _mm_add_pd(c.level2, _mm_mul_pd(_mm_sub_pd(xi, c.iso2), s2));
+        t = _mm_min_pd(_mm_max_pd(t, c.minus1), c.r2);
+        return _mm_cvttpd_epi32(_mm_sub_pd(c.half16, t));
     };
-    // x > iso for an integer x: x > floor(iso), iso clamped into a range beyond every 16-bit value.
-    const __m128i floor_iso = _mm_set1_epi32(int(std::floor(std::min(std::max(iso, -70000.0), 70000.0))));
-    const __m128i sixteen = _mm_set1_epi32(16), zero = _mm_setzero_si128(), top = _mm_set1_epi32(r - 1);
-    const __m128i below = _mm_set1_epi32(below_max), above_min = _mm_set1_epi32(below_max + 1);
     auto guarded = [&](__m128i xs) {  // four values' q as int32
         const __m128i lanes01 = truncated(_mm_cvtepi32_pd(xs)), lanes23 = truncated(_mm_cvtepi32_pd(_mm_shuffle_epi32(xs, 0x4E)));
-        __m128i qi = _mm_sub_epi32(sixteen, _mm_unpacklo_epi64(lanes01, lanes23));
-        qi = _mm_min_epi32(_mm_max_epi32(qi, zero), top);
-        return _mm_blendv_epi8(_mm_min_epi32(qi, below), _mm_max_epi32(qi, above_min), _mm_cmpgt_epi32(xs, floor_iso));
+        __m128i qi = _mm_sub_epi32(c.sixteen, _mm_unpacklo_epi64(lanes01, lanes23));
+        qi = _mm_min_epi32(_mm_max_epi32(qi, c.zero), c.top);
+        return _mm_blendv_epi8(_mm_min_epi32(qi, c.below), _mm_max_epi32(qi, c.above_min), _mm_cmpgt_epi32(xs, c.floor_iso));
     };
     const __m128i words = _mm_packs_epi32(guarded(x03), guarded(x47));
     _mm_storel_epi64(reinterpret_cast<__m128i*>(q), _mm_packus_epi16(words, words));
@@ -318,17 +341,18 @@ template <class I>
 [[gnu::always_inline]] inline void quantizeCellIntLanes(const I x[8], double iso, double level, int r, int below_max,
                                                         uint8_t q[8]) {
 #if ISOPLANE_SIMD_SSE41
-    quantizeLanes(_mm_setr_epi32(x[0], x[1], x[2], x[3]), _mm_setr_epi32(x[4], x[5], x[6], x[7]), iso, level, r,
-                  below_max, q);
+    quantizeLanes(_mm_setr_epi32(x[0], x[1], x[2], x[3]), _mm_setr_epi32(x[4], x[5], x[6], x[7]),
+                  LaneQuant(iso, level, r, below_max), q);
 #else
     quantizeCellInt(x, iso, level, r, below_max, q);
 #endif
 }
 
 // The table tuple q of cell i of the row: per cell (section 5.1) with kCellQuant, else each
-// sample through the quantization table (section 3).
+// sample through the quantization table (section 3). lanes: t's LaneQuant.
 template <bool kCellQuant, class T>
-[[gnu::always_inline]] inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
+[[gnu::always_inline]] inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i,
+                                                 const LaneQuant& lanes, uint8_t* q) {
     if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
 #if ISOPLANE_SIMD_SSE41
         quantizeCellU8Lanes(*s.cell_lut, cellLanes8(rows, i), q);
@@ -341,7 +365,7 @@ template <bool kCellQuant, class T>
     } else if constexpr (kCellQuant && kSixteenBit<T>) {
         __m128i x03, x47;
         cellLanes16(rows, i, x03, x47);
-        quantizeLanes(x03, x47, t.iso, t.level, t.r, t.below_max, q);
+        quantizeLanes(x03, x47, lanes, q);
 #endif
     } else if constexpr (kCellQuant && std::is_integral<T>::value && sizeof(T) <= 2) {
         const T v[8] = {rows.p00[i],     rows.p01[i],     rows.p10[i],     rows.p11[i],
@@ -360,6 +384,12 @@ template <bool kCellQuant, class T>
     }
 }
 
+// quantizeTuple with t's LaneQuant made for this cell alone.
+template <bool kCellQuant, class T>
+[[gnu::always_inline]] inline void quantizeTuple(const Traversal& t, const BlockScan<T>& s, const Rows<T>& rows, int i, uint8_t* q) {
+    quantizeTuple<kCellQuant>(t, s, rows, i, LaneQuant(t.iso, t.level, t.r, t.below_max), q);
+}
+
 // f(q) for the tuple q of every surface cell of t's grid (dims, cell_origin, cell_end) and
 // quantization, without a view: the blocks in ascending (bz, by, bx), the cells of a block in
 // rising z, y and x. The cells and tuples are those the bands draw.
@@ -367,6 +397,7 @@ template <class T, bool kCellQuant, class F>
 void forEachSurfaceTuple(const Traversal& t, F&& f) {
     std::array<size_t, 3> blocks;
     for (int a = 0; a < 3; ++a) blocks[a] = (t.cell_end[a] - t.cell_origin[a] + kBlockCells - 1) / kBlockCells;
+    const LaneQuant lanes(t.iso, t.level, t.r, t.below_max);
     BlockVisit b{};
     for (b.bz = 0; b.bz < blocks[2]; ++b.bz)
         for (b.by = 0; b.by < blocks[1]; ++b.by)
@@ -380,7 +411,7 @@ void forEachSurfaceTuple(const Traversal& t, F&& f) {
                         const Rows<T> rows = rowsAt(s, s.y0 + size_t(ly), s.z0 + size_t(lz));
                         while (mask) {
                             uint8_t q[8];
-                            quantizeTuple<kCellQuant>(t, s, rows, takeNextCell(mask, true), q);
+                            quantizeTuple<kCellQuant>(t, s, rows, takeNextCell(mask, true), lanes, q);
                             f(static_cast<const uint8_t*>(q));
                         }
                     }
@@ -553,7 +584,7 @@ private:
             w.cut = side == BoxSide::Cut;
             if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
             keepValues(t_, s, rows, i, w);
-            quantizeTuple<kCellQuant>(t_, s, rows, i, w.q);
+            quantizeTuple<kCellQuant>(t_, s, rows, i, lanes_, w.q);
             if constexpr (!kTwoPass) w.slot = s.intensity->locate(w.q);
             else if (kPlain || !t_.perspective) words_[size_t(count - 1)] = s.intensity->directoryOf(w.q);  // locateSlots
         }
@@ -584,6 +615,7 @@ private:
     const T* const data_;
     const int band_lo_, band_hi_;
     const bool new_tuples_ = t_.new_tuples;
+    const LaneQuant lanes_{t_.iso, t_.level, t_.r, t_.below_max};
     std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
     CutRows cut_rows_;  // the verdicts of the block being gathered
     CutRow row_;        // and of its row being gathered
