@@ -259,6 +259,9 @@ inline f32x4 toFloat(i32x4 a) { ISOPLANE_SIMD_F32(_mm_cvtepi32_ps(a.v), float(a.
 inline f32x4 bitsToFloat(i32x4 a) { ISOPLANE_SIMD_F32(_mm_castsi128_ps(a.v), simd_detail::floatOf(uint32_t(a.v[i]))); }
 // a / b per lane, IEEE. _mm_div_ps.
 inline f32x4 divide(f32x4 a, f32x4 b) { ISOPLANE_SIMD_F32(_mm_div_ps(a.v, b.v), a.v[i] / b.v[i]); }
+// The square root per lane, IEEE (correctly rounded, as std::sqrt of a float); -0 stays -0, NaN
+// where a is negative or NaN. _mm_sqrt_ps.
+inline f32x4 sqrt(f32x4 a) { ISOPLANE_SIMD_F32(_mm_sqrt_ps(a.v), std::sqrt(a.v[i])); }
 // Mask of a != b: true when either is NaN, as the scalar operator. _mm_cmpneq_ps.
 inline f32x4 notEqual(f32x4 a, f32x4 b) {
     ISOPLANE_SIMD_F32(_mm_cmpneq_ps(a.v, b.v), simd_detail::floatOf(a.v[i] != b.v[i] ? ~0u : 0u));

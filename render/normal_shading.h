@@ -24,6 +24,7 @@
 #include <memory>
 
 #include "render/shading.h"
+#include "render/simd_lanes.h"
 
 namespace isoplane {
 
@@ -53,6 +54,29 @@ public:
         const uint32_t code = octahedralCode(x, y, z);
         const uint32_t e = entries_[code].load(std::memory_order_relaxed);
         return (e >> 24) == epoch_ ? e : compute(code);
+    }
+
+    // Whether color() reads the headlight bins (headlights only): headlightColors4 applies.
+    bool headlightOnly() const { return headlight_only_; }
+
+    // color() of four outward normals (lanes of x, y, z), into out[l] for each lane l set in
+    // lanes, whose normals must not be zero: each lane the float operations of color() for its
+    // normal alone, so a colour does not depend on the normals beside it. headlightOnly() must hold.
+    [[gnu::always_inline]] void headlightColors4(simd::f32x4 x, simd::f32x4 y, simd::f32x4 z, int lanes,
+                                                 uint32_t out[4]) {
+        using simd::f32x4;
+        const f32x4 dot = (x * f32x4::splat(dx_) + y * f32x4::splat(dy_)) + z * f32x4::splat(dz_);
+        const f32x4 c = simd::divide(simd::bitXor(dot, f32x4::splat(-0.0f)), simd::sqrt((x * x + y * y) + z * z));
+        const f32x4 scaled = (c + f32x4::splat(1.0f)) * f32x4::splat(0.5f * float(kHeadlightBins));
+        alignas(16) int32_t bins[4];
+        simd::storeI32x4(simd::min(simd::i32x4::splat(kHeadlightBins - 1),
+                                   simd::maxSigned(simd::i32x4::zero(), simd::truncateToInt32(scaled))),
+                         bins);
+        for (int l = 0; l < 4; ++l) {
+            if (!(lanes >> l & 1)) continue;
+            const uint32_t e = headlight_[size_t(bins[l])].load(std::memory_order_relaxed);
+            out[l] = (e & kHeadlightReady) ? e : computeHeadlight(bins[l]);
+        }
     }
 
     // color() seen along a view direction of its own, d (unit; a perspective box's), with the

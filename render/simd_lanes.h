@@ -105,6 +105,18 @@ inline i32x4 evenOddLanes(i32x4 a, i32x4 b) {
 #endif
 }
 
+// Each lane truncated toward zero to int32 (as int(x) compiles on x86-64), INT32_MIN where x is
+// NaN or its truncation lies outside int32. _mm_cvttps_epi32.
+inline i32x4 truncateToInt32(f32x4 a) {
+#if ISOPLANE_SIMD_SSE41
+    return i32x4(_mm_cvttps_epi32(a.v));
+#else
+    i32x4 r;
+    for (int i = 0; i < 4; ++i) r.v[i] = simd_detail::toInt32OrIndefinite(double(std::trunc(a.v[i])));
+    return r;
+#endif
+}
+
 // int(std::floor(x)) of each lane, INT32_MIN where that is NaN or outside int32.
 // _mm_floor_ps, _mm_cvttps_epi32.
 inline i32x4 floorToInt32(f32x4 a) {

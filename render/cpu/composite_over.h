@@ -25,6 +25,8 @@
 #include "render/cpu/real_normals.h"
 #include "render/cpu/second_sheets.h"
 #include "render/fragment_masks.h"
+#include "render/fragment_masks_avx2.h"
+#include "render/mask_kernel.h"
 #include "render/ops/over.h"
 
 namespace isoplane {
@@ -52,6 +54,97 @@ constexpr double kTestedSheetGapCells = 1.25;
 constexpr float kPlanePointOpacity = 0.5f;
 }  // namespace over_detail
 
+// The pixels of a fragment whose masks add sub-samples (OverComposite::compositeCell's first
+// pass), in visiting order: the pixel's index, the sub-samples it adds to the layer's first and
+// second sheets, and the fragment's own mask there.
+struct AddedPixels {
+    static constexpr int kMost = 16 * 16;  // the most pixels of a footprint (planView's limit)
+    uint32_t pixel[kMost], added[kMost], again[kMost], own[kMost];
+};
+
+// The first pass's visit of footprint pixel (rr, cc), mask m, for a layer without second sheets:
+// listed when m adds sub-samples the layer had not covered and the pixel is not finished. A
+// finished pixel takes nothing and keeps its masks, so that the masks the resolve reads are the
+// same whether occlusion culling skipped the cell or not. Without a branch on the mask.
+struct FirstSheetVisit {
+    const float* image;
+    const uint16_t* coverage;
+    size_t layers, layer;  // mask slots per pixel, and the layer's first
+    int64_t first, W;      // the footprint's first pixel, the image's width
+    AddedPixels* out;
+    int n = 0;
+    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t m) {
+        const int64_t p = first + rr * W + cc;
+        const uint32_t open = OverOperator::finished(image + 4 * p) ? 0u : m;
+        const uint32_t add = open & ~uint32_t(coverage[size_t(p) * layers + layer]);
+        out->pixel[n] = uint32_t(p), out->added[n] = add, out->again[n] = 0, out->own[n] = m;
+        n += add != 0;
+    }
+};
+
+// The same visit for a layer with second sheets: a fragment lying deeper than the farthest reach
+// of the layer's first sheet at the pixel (depths) takes the sub-samples the first sheet covered
+// for the second; depth and reach: the fragment's depth and how far behind it its sheet reaches.
+struct SecondSheetVisit {
+    const float* image;
+    const uint16_t* coverage;
+    float* depths;
+    size_t layers, layer;
+    int64_t first, W;
+    float depth, reach;
+    bool rays_tested;  // the second sheets' rays are tested (keepRealSecondSheets)
+    AddedPixels* out;
+    int n = 0;
+    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t m) {
+        const int64_t p = first + rr * W + cc;
+        if (!m || OverOperator::finished(image + 4 * p)) return;
+        const uint16_t* masks = coverage + size_t(p) * layers + layer;
+        const uint32_t had = masks[0];
+        uint32_t add2 = 0;
+        float& farthest = depths[p];
+        if (!had) farthest = reach;
+        else if (depth > farthest) {
+            add2 = m & had & ~uint32_t(masks[1]);
+            if (rays_tested && !add2) farthest = reach;  // wholly a first sheet here
+        }
+        else farthest = std::max(farthest, reach);
+        out->pixel[n] = uint32_t(p), out->added[n] = m & ~had, out->again[n] = add2, out->own[n] = m;
+        n += (out->added[n] | add2) != 0;
+    }
+};
+
+// The pixels visit lists of cell w's fragment (shape, plane offset rho, K x K footprint, clipped
+// to clip), with the x86-64-v2 masks; returns how many. The visitor is copied into a local, so
+// that its fields stay in registers across the list's stores.
+template <class Visit>
+[[gnu::always_inline]] inline int listFragmentPixels(const CoverageView& view, const FragmentShape& shape, float rho,
+                                                     int K, const CellWork& w, const int clip[4], Visit visit) {
+    int rect[4];
+    forFragmentMasks(view, shape, rho, K, w.frac_u, w.frac_v, clip, rect, visit);
+    return visit.n;
+}
+
+// listFragmentPixels with the AVX2 masks (render/fragment_masks_avx2.h), the same bits: compiled
+// for AVX2 with the visit it inlines, reached only where maskKernel() is MaskKernel::Avx2.
+struct OverAvx2 {
+#if ISOPLANE_MASKS_AVX2
+    template <class Visit>
+    [[gnu::target("avx2"), gnu::noinline]] static int listPixels(const CoverageView& view, const FragmentShape& shape,
+                                                                 float rho, int K, const CellWork& w, const int clip[4],
+                                                                 Visit visit) {
+        int rect[4];
+        forFragmentMasksAvx2(FragmentViewConstants(view), shape, rho, K, w.frac_u, w.frac_v, clip, rect, visit);
+        return visit.n;
+    }
+#else
+    template <class Visit>
+    static int listPixels(const CoverageView& view, const FragmentShape& shape, float rho, int K, const CellWork& w,
+                          const int clip[4], Visit visit) {
+        return listFragmentPixels(view, shape, rho, K, w, clip, visit);
+    }
+#endif
+};
+
 template <class T>
 class OverComposite {
 public:
@@ -62,6 +155,7 @@ public:
           opaque_layers_(over_detail::slotBits(ctx.t.opaque_layers, sheets_)), colors_(ctx.t.layer_colors),
           depths_(ctx.t.layer_depths), plane_(size_t(ctx.t.width) * size_t(ctx.t.height)),
           magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
+          avx2_(maskKernel() == MaskKernel::Avx2),
           entries_(ctx), normals_(ctx.t, data) {
         for (int L = 0; L < kMaxMaskSlots; ++L)
             clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L / sheets_] : 0.0f;
@@ -117,46 +211,26 @@ public:
         const CellWork& w = work_[k];
         const FragmentShape& shape = t_.intensity->shape(w.slot);
         const int clip[4] = {-w.fu, W_ - 1 - w.fu, band_lo_ - w.fv, band_hi_ - 1 - w.fv};
-        int rect[4];
         // Locals: the pixel stores below may alias anything read through a member.
         uint16_t* const coverage = t_.coverage;
         const size_t layers = size_t(layers_), layer = size_t(layer_);
         const int64_t W = W_, first = int64_t(w.fv) * W + w.fu;
-        uint32_t pixel[kFootprintPixels], added[kFootprintPixels], own[kFootprintPixels];
-        uint32_t again[kFootprintPixels];  // sub-samples of the layer's second sheet
-        // A finished pixel takes nothing and keeps its masks, so that the masks the resolve reads
-        // are the same whether occlusion culling skipped the cell or not.
-        const float* const image = pixels_;
+        AddedPixels listed;
+        uint32_t* const pixel = listed.pixel;
+        uint32_t* const added = listed.added;
+        uint32_t* const again = listed.again;
+        uint32_t* const own = listed.own;
         int n = 0;
         if (second_) {
-            const float depth = cellDepth(w), reach = depth + sheetSlack(shape);
-            float* const depths = depths_;
-            forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
-                             [&](int rr, int cc, uint32_t m) {
-                                 const int64_t p = first + rr * W + cc;
-                                 if (!m || OverOperator::finished(image + 4 * p)) return;
-                                 const uint16_t* masks = coverage + size_t(p) * layers + layer;
-                                 const uint32_t had = masks[0];
-                                 uint32_t add2 = 0;
-                                 float& farthest = depths[p];
-                                 if (!had) farthest = reach;
-                                 else if (depth > farthest) {
-                                     add2 = m & had & ~uint32_t(masks[1]);
-                                     if (rays_tested_ && !add2) farthest = reach;  // wholly a first sheet here
-                                 }
-                                 else farthest = std::max(farthest, reach);
-                                 pixel[n] = uint32_t(p), added[n] = m & ~had, again[n] = add2, own[n] = m;
-                                 n += (added[n] | add2) != 0;
-                             });
+            const float depth = cellDepth(w);
+            SecondSheetVisit visit{pixels_, coverage, depths_, layers, layer, first, W, depth,
+                                   depth + sheetSlack(shape), rays_tested_, &listed};
+            n = avx2_ ? OverAvx2::listPixels(*t_.coverage_view, shape, d.rho, P_.K, w, clip, visit)
+                      : listFragmentPixels(*t_.coverage_view, shape, d.rho, P_.K, w, clip, visit);
         } else {
-            forFragmentMasks(*t_.coverage_view, shape, d.rho, P_.K, w.frac_u, w.frac_v, clip, rect,
-                             [&](int rr, int cc, uint32_t m) {
-                                 const int64_t p = first + rr * W + cc;
-                                 const uint32_t open = OverOperator::finished(image + 4 * p) ? 0u : m;
-                                 const uint32_t add = open & ~uint32_t(coverage[size_t(p) * layers + layer]);
-                                 pixel[n] = uint32_t(p), added[n] = add, again[n] = 0, own[n] = m;
-                                 n += add != 0;
-                             });
+            FirstSheetVisit visit{pixels_, coverage, layers, layer, first, W, &listed};
+            n = avx2_ ? OverAvx2::listPixels(*t_.coverage_view, shape, d.rho, P_.K, w, clip, visit)
+                      : listFragmentPixels(*t_.coverage_view, shape, d.rho, P_.K, w, clip, visit);
         }
         if (rays_tested_ && n > 0) n = keepRealSecondSheets(w, shape, d.rho, pixel, added, again, own, n);
         if (n == 0) return;
@@ -338,6 +412,7 @@ private:
     std::array<float, kMaxMaskSlots> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
     const bool magnified_;  // central normals and a view whose cells are magnified
+    const bool avx2_;       // the masks' kernel is AVX2's (render/mask_kernel.h)
     std::array<float, 1u << kThroughLayers> through_{};
     std::array<std::array<float, 17>, 1u << kThroughLayers> uniform_;  // filled up to 2^layers_ sets
     // The prepared block: its cells, and per cell its entry and plane offset.

@@ -143,6 +143,7 @@ public:
                                        PixelPoint where = PixelPoint::FirstCrossing) const {
         using simd::f32x4;
         int count = 0;
+        const bool headlights = shading_->headlightOnly();
         for (int i = 0; i < rays.n; i += 4) {
             f32x4 p[3], g[3];
             const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
@@ -151,7 +152,6 @@ public:
             alignas(16) float gl[3][4];
             if (s.interior) {
                 centralGradients4(s, p, g);
-                for (int k = 0; k < 3; ++k) g[k].store(gl[k]);
             } else {
                 alignas(16) float pl[3][4];
                 for (int k = 0; k < 3; ++k) p[k].store(pl[k]);
@@ -162,7 +162,13 @@ public:
                     else centralGradient(w, at, gp);
                     for (int k = 0; k < 3; ++k) gl[k][l] = gp[k];
                 }
+                for (int k = 0; k < 3; ++k) g[k] = f32x4::load(gl[k]);
             }
+            if (!along && headlights) {
+                count += shadeGradients4(g, back, std::min(4, rays.n - i), color + i, shaded + i);
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) g[k].store(gl[k]);
             for (int l = 0; l < 4 && i + l < rays.n; ++l) {
                 shaded[i + l] = shadeGradient(gl[0][l], gl[1][l], gl[2][l], along, back, &color[i + l]);
                 count += shaded[i + l];
@@ -181,6 +187,31 @@ private:
         if (back) nx = -nx, ny = -ny, nz = -nz;
         *color = along ? shading_->colorAlong(nx, ny, nz, *along) : shading_->color(nx, ny, nz);
         return true;
+    }
+
+    // shadeGradient of four index-space gradients (lanes of g) seen along the image's view with
+    // headlights only (NormalShading::headlightOnly), for lanes [0, lanes): the same colours into
+    // color[l] and shaded[l], four at a time. Returns how many were shaded.
+    [[gnu::always_inline]] int shadeGradients4(const simd::f32x4 g[3], bool back, int lanes, uint32_t* color,
+                                               uint8_t* shaded) const {
+        using simd::f32x4;
+        const f32x4 sign = f32x4::splat(-0.0f), zero = f32x4::zero();
+        f32x4 n[3];
+        for (int k = 0; k < 3; ++k) n[k] = simd::bitXor(g[k], sign) * f32x4::splat(inv_spacing_[k]);
+        // Not all zero, and finite: a finite sum times zero is a zero, an infinite or NaN one NaN.
+        const int nonzero = simd::signMask(
+            simd::bitOr(simd::bitOr(simd::notEqual(n[0], zero), simd::notEqual(n[1], zero)), simd::notEqual(n[2], zero)));
+        const int infinite = simd::signMask(simd::notEqual(((n[0] + n[1]) + n[2]) * zero, zero));
+        const int valid = nonzero & ~infinite & ((1 << lanes) - 1);
+        if (back)
+            for (int k = 0; k < 3; ++k) n[k] = simd::bitXor(n[k], sign);
+        uint32_t out[4];
+        shading_->headlightColors4(n[0], n[1], n[2], valid, out);
+        for (int l = 0; l < lanes; ++l) {
+            shaded[l] = uint8_t(valid >> l & 1);
+            if (valid >> l & 1) color[l] = out[l];
+        }
+        return simd::popcount(uint32_t(valid));
     }
 
     // The colour of the normal the collection kept for cell w (surface_collection.h), e where it

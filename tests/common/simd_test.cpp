@@ -117,6 +117,24 @@ TEST_CASE("f32x4 arithmetic is IEEE lane by lane, NaN payloads and signed zeros 
     });
 }
 
+TEST_CASE("f32x4 square root is IEEE lane by lane: -0 kept, NaN for negatives and NaNs") {
+    forEveryLanePair([](const float* a, const float*) {
+        float got[4];
+        sqrt(f32x4::load(a)).store(got);
+        for (int k = 0; k < 4; ++k) {
+            INFO("sqrt of 0x" << std::hex << bits(a[k]) << ": got 0x" << bits(got[k]));
+            if (std::isnan(a[k])) REQUIRE(bits(got[k]) == quieted(a[k]));
+            else if (a[k] < 0) REQUIRE(std::isnan(got[k]));
+            else if (a[k] == 0) REQUIRE(bits(got[k]) == bits(a[k]));
+            else {
+                // Correctly rounded: the float nearest the exact root, which double holds exactly.
+                const double root = std::sqrt(double(a[k]));
+                REQUIRE(bits(got[k]) == bits(float(root)));
+            }
+        }
+    });
+}
+
 TEST_CASE("f32x4 compares, select, and, signMask") {
     forEveryLanePair([](const float* a, const float* b) {
         const f32x4 va = f32x4::load(a), vb = f32x4::load(b);

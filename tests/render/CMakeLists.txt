@@ -121,3 +121,5 @@ isoplane_add_test(render_mask_kernel_test
 isoplane_add_test(render_cutaway_rim_test
   SOURCES cutaway_rim_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
+# The headlight colours of four normals at once against one at a time, bit for bit.
+isoplane_add_test(render_normal_shading_test SOURCES normal_shading_test.cpp LIBS isoplane_render)

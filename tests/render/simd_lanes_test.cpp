@@ -63,3 +63,23 @@ TEST_CASE("simd lanes: int16 to float and float to the low 16 bits of the neares
         for (int i = 4; i < 8; ++i) CHECK(out[i] == 0);
     }
 }
+
+TEST_CASE("simd lanes: float to int32 truncated toward zero, INT32_MIN for NaN and overflow", "[simd]") {
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    const float in[][4] = {{0.5f, -0.5f, 1.99f, -1.99f},
+                           {2147483520.0f, -2147483648.0f, 2147483648.0f, -2147483904.0f},
+                           {nan, -nan, inf, -inf},
+                           {-0.0f, 1e-30f, 4096.9f, -8191.5f}};
+    const int32_t want[][4] = {{0, 0, 1, -1},
+                               {2147483520, INT32_MIN, INT32_MIN, INT32_MIN},
+                               {INT32_MIN, INT32_MIN, INT32_MIN, INT32_MIN},
+                               {0, 0, 4096, -8191}};
+    for (int r = 0; r < 4; ++r) {
+        int32_t out[4];
+        simd::storeI32x4(simd::truncateToInt32(f32x4(in[r][0], in[r][1], in[r][2], in[r][3])), out);
+        for (int i = 0; i < 4; ++i) {
+            INFO("row " << r << " lane " << i);
+            CHECK(out[i] == want[r][i]);
+        }
+    }
+}

@@ -11,10 +11,12 @@
 
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
+#include "render/mask_kernel.h"
 #include "render/ops/operator.h"
 #include "render/renderer.h"
 #include "tests/render/same_image.h"
 #include "tests/render/test_tables.h"
+#include "tests/skip.h"
 
 using namespace isoplane;
 
@@ -263,4 +265,64 @@ TEST_CASE("layers: a second sheet close behind the first counts, its rays tested
     // than two cells' depth plus a grazing slack, and counted because the rays through the
     // second cells' sub-samples rise through the isovalue inside them.
     checkBothSheetsCount({12, 12, 10}, [](size_t z) { return z == 3 || z == 5; }, "two thin sheets", 2, 1);
+}
+
+TEST_CASE("layers: the same bits with either mask kernel", "[cpu][over]") {
+    const MaskKernel saved = maskKernel();
+    if (!maskKernelRuns(MaskKernel::Avx2)) {
+        ++isoplane_test::skippedFiles();
+        WARN("skipped: this build or CPU does not run the AVX2 mask kernel");
+        return;
+    }
+    const Volume sphere = makeSphereVolume(48);
+    // Two thin sheets of one translucent layer, one behind the other: second sheets, rays tested.
+    const std::array<size_t, 3> dims{12, 12, 10};
+    std::vector<uint8_t> sheets(dims[0] * dims[1] * dims[2], 0);
+    for (size_t i = 0; i < sheets.size(); ++i) {
+        const size_t z = i / (dims[0] * dims[1]);
+        if (z == 3 || z == 6) sheets[i] = 200;
+    }
+    Volume two_sheets;
+    two_sheets.dims = dims, two_sheets.spacing = {1, 1, 1}, two_sheets.type = ScalarType::UInt8;
+    two_sheets.data = sheets.data(), two_sheets.source = "two sheets";
+    struct Scene {
+        const char* what;
+        const Volume* vol;
+        RenderOptions opt;
+        bool keep;  // drawn from the cells a view 20 degrees before kept
+    };
+    RenderOptions magnified = nested(0.3, 2);
+    magnified.view.scale = 4, magnified.view.azimuth_deg = -50;
+    RenderOptions band_clipped = nested(0.5, 3);
+    band_clipped.view.scale = 1.7;
+    RenderOptions kept = nested(0.3, 2);
+    kept.keep_surface_cells = true;
+    RenderOptions sheet;
+    sheet.view.use_direction = true, sheet.view.direction = {0.05, 0.03, 1};
+    sheet.view.scale = 4, sheet.threads = 2;
+    sheet.surfaces = {layer(100, 0.4, {0.2, 0.4, 0.9})};
+    const Scene scenes[] = {{"nested spheres, 1 thread", &sphere, nested(0.3, 1), false},
+                            {"magnified, 2 threads", &sphere, magnified, false},
+                            {"clipped by 3 bands", &sphere, band_clipped, false},
+                            {"kept cells, a second view", &sphere, kept, true},
+                            {"second sheets", &two_sheets, sheet, false}};
+    for (const Scene& sc : scenes) {
+        INFO(sc.what);
+        Image images[2];
+        for (int k = 0; k < 2; ++k) {
+            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+            Renderer r(*sc.vol);
+            if (sc.keep) {
+                RenderOptions first = sc.opt;
+                first.view.azimuth_deg -= 20;
+                r.render(testTable(), first);
+            }
+            images[k] = r.render(testTable(), sc.opt);
+        }
+        double alpha = 0;
+        for (size_t p = 3; p < images[0].rgba.size(); p += 4) alpha += images[0].rgba[p];
+        CHECK(alpha > 100);
+        CHECK(sameImage(images[0], images[1]));
+    }
+    setMaskKernel(saved);
 }
