@@ -17,6 +17,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "common/simd.h"
 #include "render/composite.h"
@@ -52,6 +53,17 @@ constexpr double kTestedSheetGapCells = 1.25;
 // 0.3 the search was half the layer's per-pixel shading and moved its images' PSNR against the
 // reference by 0.05 dB; an opaque layer's thin bone needs it (2 dB).
 constexpr float kPlanePointOpacity = 0.5f;
+
+// Bit L set for each 16-bit lane L of x (lane 0 in the low bits) that is not zero, without a
+// branch: bit 15 of ((lane & 0x7fff) + 0x7fff) | lane is set exactly then, and no lane carries
+// into the next; the product moves the four bits 15, 31, 47, 63 to 48 .. 51, its other terms
+// landing on distinct bits below 48.
+inline uint32_t nonzeroLanes(uint64_t x) {
+    constexpr uint64_t kLow15 = 0x7fff7fff7fff7fffull, kHigh = 0x8000800080008000ull;
+    const uint64_t high = (((x & kLow15) + kLow15) | x) & kHigh;
+    return uint32_t(((high >> 15) * ((1ull << 48) | (1ull << 33) | (1ull << 18) | (1ull << 3))) >> 48) & 0xfu;
+}
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "a pixel's mask slots are read as the lanes of one word");
 }  // namespace over_detail
 
 // The pixels of a fragment whose masks add sub-samples (OverComposite::compositeCell's first
@@ -174,6 +186,7 @@ public:
         for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
         pixel_depth_ = rays_tested_ ? 0.0f : float(over_detail::kGrazingPixels * std::sqrt(pixel));
         if (layers_ <= kThroughLayers) fillThrough();
+        for (int L = 0; L < 4; ++L) opaque_lanes_ |= uint64_t(0xffffu * (opaque_layers_ >> L & 1u)) << (16 * L);
     }
 
     // The entries the block's cells read, to refresh before prepareBlock.
@@ -340,10 +353,23 @@ private:
 
     // Pixel p, whose layer masks (mask slot's already holding added) are masks.
     void compositePixel(size_t p, const uint16_t* masks, uint32_t added, int slot, uint32_t color, simd::f32x4 rgb1) {
-        const float weight = transmittance(masks, added, slot) * (opacity_ * (1.0f / 16.0f));
-        uint32_t opaque = 0;
-        for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
-        const bool full = opaque == kCoverageFull;
+        float through;
+        bool full;
+        if (layers_ == 4) {
+            uint64_t lanes;
+            std::memcpy(&lanes, masks, sizeof lanes);
+            through = transmittance4(lanes, masks, added, slot);
+            uint64_t opaque = lanes & opaque_lanes_;
+            opaque |= opaque >> 32;
+            opaque |= opaque >> 16;
+            full = (opaque & 0xffffu) == kCoverageFull;
+        } else {
+            through = transmittance(masks, added, slot);
+            uint32_t opaque = 0;
+            for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
+            full = opaque == kCoverageFull;
+        }
+        const float weight = through * (opacity_ * (1.0f / 16.0f));
         if (log_) log_->push_back({uint32_t(p), color, OverOperator::amount(weight, full)});
         if (colors_) colors_[size_t(slot - layer_) * plane_ + p] = color;
         OverOperator::composite(pixels_ + 4 * p, rgb1, weight, full);
@@ -377,6 +403,18 @@ private:
         return sum;
     }
 
+    // transmittance() of a pixel of four mask slots (two layers with second sheets, the common
+    // layered scene), whose masks are also the 16-bit lanes of lanes (slot L in bits 16 L ..):
+    // the slots' tests against added at once.
+    float transmittance4(uint64_t lanes, const uint16_t* masks, uint32_t added, int slot) const {
+        using over_detail::nonzeroLanes;
+        const uint64_t spread = uint64_t(added) * 0x0001000100010001ull, covered = lanes & spread;
+        const uint32_t others = 0xfu & ~(1u << slot);
+        const uint32_t partly = nonzeroLanes(covered ^ spread);  // slots not covering all of added
+        if (nonzeroLanes(covered) & partly & others) return transmittance(masks, added, slot);
+        return uniform_[~partly & others][size_t(simd::popcount(added))];
+    }
+
     // transmittance() multiplied out per sub-sample: more layers than the tables are made for.
     float transmittanceByProduct(const uint16_t* masks, uint32_t added, int slot) const {
         float sum = 0;
@@ -400,6 +438,7 @@ private:
     const int sheets_;          // mask slots per layer: 2 with second sheets (layer_depths), else 1
     const int layer_, layers_;  // this layer's first mask slot, and the slots per pixel
     const uint32_t opaque_layers_;  // the opaque layers' first slots
+    uint64_t opaque_lanes_ = 0;     // with four slots: 0xffff in the opaque slots' 16-bit lanes
     uint32_t* const colors_;  // per slot of the layer, its last colour per pixel, for the resolve
     float* const depths_;     // Traversal::layer_depths
     const size_t plane_;      // pixels of the image: the colour planes' size
