@@ -17,7 +17,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 #include "common/simd.h"
 #include "render/composite.h"
@@ -53,17 +52,6 @@ constexpr double kTestedSheetGapCells = 1.25;
 // 0.3 the search was half the layer's per-pixel shading and moved its images' PSNR against the
 // reference by 0.05 dB; an opaque layer's thin bone needs it (2 dB).
 constexpr float kPlanePointOpacity = 0.5f;
-
-// Bit L set for each 16-bit lane L of x (lane 0 in the low bits) that is not zero, without a
-// branch: bit 15 of ((lane & 0x7fff) + 0x7fff) | lane is set exactly then, and no lane carries
-// into the next; the product moves the four bits 15, 31, 47, 63 to 48 .. 51, its other terms
-// landing on distinct bits below 48.
-inline uint32_t nonzeroLanes(uint64_t x) {
-    constexpr uint64_t kLow15 = 0x7fff7fff7fff7fffull, kHigh = 0x8000800080008000ull;
-    const uint64_t high = (((x & kLow15) + kLow15) | x) & kHigh;
-    return uint32_t(((high >> 15) * ((1ull << 48) | (1ull << 33) | (1ull << 18) | (1ull << 3))) >> 48) & 0xfu;
-}
-static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "a pixel's mask slots are read as the lanes of one word");
 }  // namespace over_detail
 
 // The pixels of a fragment whose masks add sub-samples (OverComposite::compositeCell's first
@@ -186,7 +174,7 @@ public:
         for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
         pixel_depth_ = rays_tested_ ? 0.0f : float(over_detail::kGrazingPixels * std::sqrt(pixel));
         if (layers_ <= kThroughLayers) fillThrough();
-        for (int L = 0; L < 4; ++L) opaque_lanes_ |= uint64_t(0xffffu * (opaque_layers_ >> L & 1u)) << (16 * L);
+        opaque_lanes_ = mask_lanes::spread(opaque_layers_ & 0xfu);
     }
 
     // The entries the block's cells read, to refresh before prepareBlock.
@@ -356,8 +344,7 @@ private:
         float through;
         bool full;
         if (layers_ == 4) {
-            uint64_t lanes;
-            std::memcpy(&lanes, masks, sizeof lanes);
+            const uint64_t lanes = mask_lanes::load(masks);
             through = transmittance4(lanes, masks, added, slot);
             uint64_t opaque = lanes & opaque_lanes_;
             opaque |= opaque >> 32;
@@ -405,13 +392,13 @@ private:
 
     // transmittance() of a pixel of four mask slots (two layers with second sheets, the common
     // layered scene), whose masks are also the 16-bit lanes of lanes (slot L in bits 16 L ..):
-    // the slots' tests against added at once.
+    // the slots' tests against added at once (render/ops/over.h's mask_lanes).
     float transmittance4(uint64_t lanes, const uint16_t* masks, uint32_t added, int slot) const {
-        using over_detail::nonzeroLanes;
+        using mask_lanes::nonzero;
         const uint64_t spread = uint64_t(added) * 0x0001000100010001ull, covered = lanes & spread;
         const uint32_t others = 0xfu & ~(1u << slot);
-        const uint32_t partly = nonzeroLanes(covered ^ spread);  // slots not covering all of added
-        if (nonzeroLanes(covered) & partly & others) return transmittance(masks, added, slot);
+        const uint32_t partly = nonzero(covered ^ spread);  // slots not covering all of added
+        if (nonzero(covered) & partly & others) return transmittance(masks, added, slot);
         return uniform_[~partly & others][size_t(simd::popcount(added))];
     }
 

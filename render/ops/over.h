@@ -20,6 +20,46 @@
 
 namespace isoplane {
 
+// A pixel's mask slots four at a time, as the 16-bit lanes of one word (slot L in bits 16 L to
+// 16 L + 15): tests of all four at once, without a branch or a loop over the slots.
+namespace mask_lanes {
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "mask slots are read as the lanes of one word");
+
+inline uint64_t load(const uint16_t* masks) {
+    uint64_t lanes;
+    std::memcpy(&lanes, masks, sizeof lanes);
+    return lanes;
+}
+// Bit 0 of each lane (bits 0, 16, 32, 48) as bits 0 to 3: the product moves them to bits 48 to
+// 51, its other terms landing on distinct bits below 48.
+inline uint32_t gather(uint64_t low_bits) {
+    return uint32_t((low_bits * ((1ull << 48) | (1ull << 33) | (1ull << 18) | (1ull << 3))) >> 48) & 0xfu;
+}
+// Bit L set for each lane L of x that is not zero: bit 15 of ((lane & 0x7fff) + 0x7fff) | lane is
+// set exactly then, and no lane carries into the next.
+inline uint32_t nonzero(uint64_t x) {
+    constexpr uint64_t kLow15 = 0x7fff7fff7fff7fffull, kHigh = 0x8000800080008000ull;
+    return gather(((((x & kLow15) + kLow15) | x) & kHigh) >> 15);
+}
+// Bit L set for each lane L of x with at least k set bits (1 <= k <= 16): the lanes' bits counted
+// in place (each byte's count, then the lane's in its low 5 bits), and count + 32 - k reaching 32.
+inline uint32_t atLeast(uint64_t x, int k) {
+    x = x - ((x >> 1) & 0x5555555555555555ull);
+    x = (x & 0x3333333333333333ull) + ((x >> 2) & 0x3333333333333333ull);
+    x = (x + (x >> 4)) & 0x0f0f0f0f0f0f0f0full;
+    x = (x + (x >> 8)) & 0x001f001f001f001full;
+    return gather(((x + uint64_t(32 - k) * 0x0001000100010001ull) & 0x0020002000200020ull) >> 5);
+}
+// Lanes of 0xffff where bit L of slots is set (slots < 16).
+inline uint64_t spread(uint32_t slots) {
+    uint64_t lanes = 0;
+    for (int L = 0; L < 4; ++L) lanes |= uint64_t(0xffffu * (slots >> L & 1u)) << (16 * L);
+    return lanes;
+}
+
+}  // namespace mask_lanes
+
 struct OverOperator {
     static constexpr CompositeMode kMode = CompositeMode::Over;
     static constexpr const char* kName = "over";

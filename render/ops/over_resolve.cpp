@@ -44,6 +44,29 @@ void coverRow(const LayerCoverage& in, const int* slots, int count, CoverBits& b
     b.first[size_t(y)] = first, b.last[size_t(y)] = last;
 }
 
+// coverRow for pixels of four mask slots (two layers with second sheets), the closable slots'
+// tests on the lanes of one word (mask_lanes): a mask is at least half covered exactly when it
+// has kCloseMinSamples sub-samples, full or not.
+static_assert(kCloseMinSamples >= 1 && kCloseMinSamples <= 16, "a mask of kCloseMinSamples sub-samples is half covered");
+void coverRow4(const LayerCoverage& in, CoverBits& b, int y) {
+    const uint32_t closable = in.closable & 0xfu;
+    const uint64_t closable_lanes = mask_lanes::spread(closable);
+    const size_t row_start = size_t(y) * size_t(in.width);
+    int first = in.width, last = -1;
+    for (int x = 0; x < in.width; ++x) {
+        const size_t p = row_start + size_t(x);
+        const uint64_t lanes = mask_lanes::load(in.masks + 4 * p) & closable_lanes;
+        uint32_t half = 0, full = 0;
+        if (lanes) {
+            half = mask_lanes::atLeast(lanes, kCloseMinSamples);
+            full = ~mask_lanes::nonzero(~lanes) & closable;
+        }
+        b.half[p] = half, b.full[p] = full;
+        if (half) first = last < 0 ? x : first, last = x;
+    }
+    b.first[size_t(y)] = first, b.last[size_t(y)] = last;
+}
+
 CoverBits coverBits(const LayerCoverage& in) {
     const size_t pixels = size_t(in.width) * size_t(in.height);
     CoverBits b{std::vector<uint32_t>(pixels), std::vector<uint32_t>(pixels), std::vector<int>(size_t(in.height)),
@@ -52,7 +75,10 @@ CoverBits coverBits(const LayerCoverage& in) {
     int slots[32], count = 0;  // closable holds 32 bits
     for (int L = 0; L < in.layers; ++L)
         if (in.closable >> L & 1u) slots[count++] = L;
-    for (int y = 0; y < in.height; ++y) coverRow(in, slots, count, b, y);
+    for (int y = 0; y < in.height; ++y) {
+        if (in.layers == 4) coverRow4(in, b, y);
+        else coverRow(in, slots, count, b, y);
+    }
     return b;
 }
 

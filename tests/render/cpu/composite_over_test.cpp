@@ -11,7 +11,6 @@
 
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
-#include "render/cpu/composite_over.h"
 #include "render/mask_kernel.h"
 #include "render/ops/operator.h"
 #include "render/renderer.h"
@@ -326,23 +325,4 @@ TEST_CASE("layers: the same bits with either mask kernel", "[cpu][over]") {
         CHECK(sameImage(images[0], images[1]));
     }
     setMaskKernel(saved);
-}
-
-TEST_CASE("layers: the lanes of a pixel's four mask slots that are not zero", "[cpu][over]") {
-    const uint16_t edges[] = {0, 1, 0x7fff, 0x8000, 0x8001, 0xffff, 0x0100};
-    size_t checked = 0;
-    for (uint16_t a : edges)
-        for (uint16_t b : edges)
-            for (uint16_t c : edges)
-                for (uint16_t d : edges) {
-                    const uint16_t lanes[4] = {a, b, c, d};
-                    uint64_t word;
-                    std::memcpy(&word, lanes, sizeof word);
-                    uint32_t want = 0;
-                    for (int L = 0; L < 4; ++L) want |= uint32_t(lanes[L] != 0) << L;
-                    INFO(a << " " << b << " " << c << " " << d);
-                    REQUIRE(over_detail::nonzeroLanes(word) == want);
-                    ++checked;
-                }
-    CHECK(checked == 7 * 7 * 7 * 7);
 }

@@ -54,3 +54,28 @@ TEST_CASE("'over' changes replay through the registry row bit for bit, in order"
     replayEvents(row, events.data(), events.size(), 1, 1, second.data(), nullptr);
     CHECK(std::memcmp(second.data(), &direct[4], 4 * sizeof(float)) == 0);
 }
+
+TEST_CASE("mask lanes: four mask slots tested at once, as one slot at a time", "[over]") {
+    const uint16_t edges[] = {0, 1, 0x00ff, 0x7fff, 0x8000, 0x8001, 0xffff, 0x0f0f, 0xfffe, 0x5555};
+    size_t checked = 0;
+    for (uint16_t a : edges)
+        for (uint16_t b : edges)
+            for (uint16_t c : edges)
+                for (uint16_t d : edges) {
+                    const uint16_t slots[4] = {a, b, c, d};
+                    const uint64_t lanes = mask_lanes::load(slots);
+                    INFO(a << " " << b << " " << c << " " << d);
+                    uint32_t nonzero = 0;
+                    for (int L = 0; L < 4; ++L) nonzero |= uint32_t(slots[L] != 0) << L;
+                    REQUIRE(mask_lanes::nonzero(lanes) == nonzero);
+                    for (int k = 1; k <= 16; ++k) {
+                        uint32_t at_least = 0;
+                        for (int L = 0; L < 4; ++L) at_least |= uint32_t(__builtin_popcount(slots[L]) >= k) << L;
+                        REQUIRE(mask_lanes::atLeast(lanes, k) == at_least);
+                    }
+                    ++checked;
+                }
+    CHECK(checked == 10000);
+    CHECK(mask_lanes::spread(0x5) == 0x0000ffff0000ffffull);
+    CHECK(mask_lanes::spread(0xa) == 0xffff0000ffff0000ull);
+}
