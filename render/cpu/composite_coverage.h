@@ -13,6 +13,8 @@
 #include "common/simd.h"
 #include "render/composite.h"
 #include "render/cpu/cut_cell_plane.h"
+#include "render/cpu/cut_fragment_plan.h"
+#include "render/cpu/cut_masks_avx2.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
@@ -232,47 +234,22 @@ private:
                          : uniteFragment<kCut>(w, view, shape, rho, w.frac_u, w.frac_v, colorOf, cut);
     }
 
-    // drawFragment in a frame with a cut-away (cutaway.h): the cut part removed, and a back
-    // side drawn only where the cut exposes it; a cell the cut crosses drawn with the plane of its
-    // real samples (cut_cell_plane.h), the tuple's elsewhere. Out of line: the uncut frames' loop
-    // stays as it is.
+    // drawFragment in a frame with a cut-away, as planCutFragment plans it. Out of line: the
+    // uncut frames' loop stays as it is.
     [[gnu::noinline]] void drawCutFragment(const CellWork& w, const CoverageView& view, const FragmentShape& tuple_shape,
                                            float tuple_rho, uint32_t e) {
         const bool back = tuple_shape.back_side != 0;
-        const FragmentShape* drawn = &tuple_shape;
-        float rho = tuple_rho;
         // The colour stays the tuple plane's: the kept cells hold the real normal at that plane.
         auto colorOf = [&] { return normals_.fragmentColor(w, e, &tuple_shape, tuple_rho, nullptr, back); };
-        if (!w.cut && !back) {
-            c_.cells_changing += unite<false>(w, view, tuple_shape, rho, colorOf, nullptr, magnified_);
+        CutFragmentPlan p;
+        const CutDraw how = planCutFragment(t_, c_, normals_, P_.K, W_, w, view, tuple_shape, tuple_rho, p);
+        if (how == CutDraw::None) return;
+        if (how == CutDraw::Plain) {
+            c_.cells_changing += unite<false>(w, view, *p.shape, p.rho, colorOf, nullptr, magnified_);
             return;
         }
-        c_.cells_inside += back && w.own;
-        FragmentCut cut;
-        CutCellPlane real;
-        if (w.cut) {
-            c_.cells_cut += w.own;
-            const std::array<size_t, 3> cell{w.x + t_.global_origin[0], w.y + t_.global_origin[1],
-                                             w.z + t_.global_origin[2]};
-            if (back && cellBeyondCut(*t_.cut, cell)) return;
-            float v[8], iso;
-            normals_.cellValues(w, v, &iso);
-            if (cutCellPlane(view, v, iso, back, &real)) drawn = &real.shape, rho = real.rho;
-            cut = fragmentCut(*t_.cut, view, drawn->normal, rho, cell, w.frac_u, w.frac_v, P_.K);
-            if (cut.none) return;
-            // Every half-space holds over the footprint: the uncut fragment's masks.
-            if (cut.count == 0 && !back) {
-                c_.cells_changing += unite<false>(w, view, *drawn, rho, colorOf, nullptr, magnified_);
-                return;
-            }
-        }
-        // Here a cut without half-spaces is a back side's, whose exposure uniteFragment reads.
-        if (back) {
-            cut.exposed = t_.exposed + int64_t(w.fv) * W_ + w.fu;
-            cut.exposed_stride = W_;
-        }
         // A back side takes its fragment's one colour: the per-pixel normals face the front.
-        c_.cells_changing += unite<true>(w, view, *drawn, rho, colorOf, &cut, magnified_ && !back);
+        c_.cells_changing += unite<true>(w, view, *p.shape, p.rho, colorOf, &p.cut, magnified_ && !back);
     }
 
     // Unites the masks of the fragment n.x = rho (shape, marker position fu, fv) with those of the
@@ -436,13 +413,46 @@ struct CoverageAvx2 {
                 c.c_.cells_refined += w.own;
                 c.c_.cells_changing += c.compositeSubcells(w);
             } else if (c.magnified_ || (c.t_.cut && w.cut)) {
-                c.drawFragment(w, view, *d.shape, d.rho, d.entry);
+                drawCutOrMagnified(c, w, view, constants, d);
             } else if (c.t_.cut && d.shape->back_side) {
                 drawExposedBack(c, w, constants, *d.shape, d.rho, d.entry);
             } else {
                 drawPlain(c, w, constants, *d.shape, d.rho, d.entry);
             }
         }
+    }
+    // A magnified cell's fragment as drawFragment draws it, else the fragment of a cut-away
+    // frame's cell the region's boundary crosses (drawCut). Out of line: the common loop above
+    // stays as small as it is without them.
+    [[gnu::target("avx2"), gnu::noinline]] static void drawCutOrMagnified(C& c, const CellWork& w,
+                                                                          const CoverageView& view,
+                                                                          const FragmentViewConstants& constants,
+                                                                          const DrawnCell& d) {
+        if (c.magnified_) return c.drawFragment(w, view, *d.shape, d.rho, d.entry);
+        drawCut(c, w, view, constants, *d.shape, d.rho, d.entry);
+    }
+    // A fragment of a cut-away frame whose cell the region's boundary crosses, as drawCutFragment
+    // draws it (not magnified), with the AVX2 cut masks (render/cpu/cut_masks_avx2.h).
+    [[gnu::target("avx2"), gnu::always_inline]] static void drawCut(C& c, const CellWork& w, const CoverageView& view,
+                                                                     const FragmentViewConstants& constants,
+                                                                     const FragmentShape& shape, float rho, uint32_t e) {
+        CutFragmentPlan p;
+        const CutDraw how = planCutFragment(c.t_, c.c_, c.normals_, c.P_.K, c.W_, w, view, shape, rho, p);
+        if (how == CutDraw::None) return;
+        int clip[4];
+        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
+        const int* const clipped = w.inside ? nullptr : clip;
+        const int64_t first = int64_t(w.fv) * c.W_ + w.fu;
+        uint32_t listed[kMaxFootprint * kMaxFootprint];
+        const int n = how == CutDraw::Plain
+                          ? listAddingPixelsAvx2(constants, *p.shape, p.rho, c.P_.K, w.frac_u, w.frac_v, clipped,
+                                                 c.t_.coverage, first, c.W_, listed)
+                          : listCutAddingPixelsAvx2(constants, *p.shape, p.rho, c.P_.K, w.frac_u, w.frac_v, clipped,
+                                                    p.cut, c.t_.coverage, first, c.W_, listed);
+        if (n == 0) return;
+        // The colour stays the tuple plane's, as drawCutFragment's.
+        c.writeListed(w, listed, n, c.normals_.fragmentColor(w, e, &shape, rho, nullptr, shape.back_side != 0));
+        c.c_.cells_changing += 1;
     }
     // A back side of a cut-away frame whose cell the region's boundary does not cross: its masks
     // kept at the sub-samples the cut exposes only, in one colour, as drawCutFragment draws it.

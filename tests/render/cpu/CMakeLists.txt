@@ -12,3 +12,5 @@ isoplane_add_test(render_cpu_magnified_shading_test
   LIBS isoplane_render isoplane_tablegen isoplane_reference isoplane_metrics)
 # A cut cell's plane from its real samples (render/cpu/cut_cell_plane.h).
 isoplane_add_test(render_cpu_cut_cell_plane_test SOURCES cut_cell_plane_test.cpp LIBS isoplane_render)
+# The AVX2 cut masks against FragmentCut::mask (render/cpu/cut_masks_avx2.h).
+isoplane_add_test(render_cpu_cut_masks_avx2_test SOURCES cut_masks_avx2_test.cpp LIBS isoplane_render)
