@@ -149,12 +149,22 @@ public:
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
         PendingPlaneOffsets pending;
+        // A cut frame's back sides show at exposed sub-samples only: asked at the block's first.
+        const bool cut_backs = t_.exposed != nullptr;
+        int backs_hidden = -1;
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
+            if (cut_backs && shape.back_side) {
+                if (backs_hidden < 0) backs_hidden = exposureCovered(t_, work, count, w, P_.K, W_, band_lo_, band_hi_);
+                if (backs_hidden) {  // counted as drawn: the same statistics
+                    c_.cells_inside += w.own, c_.cells_cut += w.cut && w.own;
+                    continue;
+                }
+            }
             DrawnCell& d = drawn_[size_t(drawn++)];
             d.cell = k, d.entry = e, d.shape = &shape;
             // A kept offset is along the front side's normal; a back side's plane is its negation.

@@ -5,7 +5,9 @@
 // draw the same fragments of the same cells. Internal to the renderer.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <climits>
 #include <cstddef>
 #include <cstdint>
 
@@ -62,6 +64,44 @@ inline CutDraw planCutFragment(const Traversal& t, BandCounters& c, const Normal
         p.cut.exposed_stride = W;
     }
     return CutDraw::Masked;
+}
+
+// Whether any sub-sample of the rectangle [c0, c1] x [r0, r1] of the image (W pixels wide) is
+// exposed (exposed) and not covered yet (coverage).
+inline bool exposureOpen(const uint16_t* exposed, const uint16_t* coverage, int W, int c0, int c1, int r0, int r1) {
+    for (int row = r0; row <= r1; ++row) {
+        const int64_t at = int64_t(row) * W;
+        uint32_t open = 0;
+        for (int col = c0; col <= c1; ++col) open |= uint32_t(exposed[at + col] & ~coverage[at + col]);
+        if (open) return true;
+    }
+    return false;
+}
+
+// Whether no back side among the count cells of work (one block's) can add a sub-sample: every
+// sub-sample the cut exposes (t.exposed) in the rectangle of their K x K footprints, within the
+// image (W pixels wide) and the band's rows band_lo .. band_hi - 1, is covered already. A cut
+// frame draws back sides at exposed sub-samples only (planCutFragment, and the AVX2 kernel's
+// back sides alike), so then the block's back sides change no pixel and need no plane or mask.
+// first: a back side among them, whose own footprint is looked at first (where a back side is
+// about to be drawn, an open sub-sample is likeliest).
+inline bool exposureCovered(const Traversal& t, const CellWork* work, int count, const CellWork& first, int K, int W,
+                            int band_lo, int band_hi) {
+    if (!t.exposed || count == 0) return false;
+    const auto clipped = [&](int& c0, int& c1, int& r0, int& r1) {
+        c0 = std::max(c0, 0), c1 = std::min(c1 + K - 1, W - 1);
+        r0 = std::max(r0, band_lo), r1 = std::min(r1 + K - 1, band_hi - 1);
+    };
+    int c0 = first.fu, c1 = first.fu, r0 = first.fv, r1 = first.fv;
+    clipped(c0, c1, r0, r1);
+    if (exposureOpen(t.exposed, t.coverage, W, c0, c1, r0, r1)) return false;
+    c0 = INT_MAX, c1 = INT_MIN, r0 = INT_MAX, r1 = INT_MIN;
+    for (int k = 0; k < count; ++k) {
+        c0 = std::min(c0, work[k].fu), c1 = std::max(c1, work[k].fu);
+        r0 = std::min(r0, work[k].fv), r1 = std::max(r1, work[k].fv);
+    }
+    clipped(c0, c1, r0, r1);
+    return !exposureOpen(t.exposed, t.coverage, W, c0, c1, r0, r1);
 }
 
 }  // namespace isoplane
