@@ -377,6 +377,11 @@ bool fourEmptyOrFull(const uint16_t* p) {
 }  // namespace
 
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba) {
+    return closeCoverageCracks(masks, width, height, row0, row1, rgba, nullptr);
+}
+
+uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba,
+                             const OpenSamples* open) {
     uint64_t closed = 0;
     auto half = [&](size_t p) { return simd::popcount(masks[p]) >= kCloseMinSamples; };
     for (int y = std::max(row0, 1); y < std::min(row1, height - 1); ++y)
@@ -397,10 +402,13 @@ uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int r
                         break;
                     }
             if (!inside) continue;
+            const uint32_t kept_open = open ? open->open(x, y, ~m & kCoverageFull) & ~m & kCoverageFull : 0;
+            const int covered = 16 - simd::popcount(kept_open);
+            if (covered == simd::popcount(m)) continue;
             float* px = rgba + 4 * p;
-            const float scale = 16.0f / float(simd::popcount(m));
+            const float scale = float(covered) / float(simd::popcount(m));
             px[0] *= scale, px[1] *= scale, px[2] *= scale;
-            px[3] = 1.0f;
+            px[3] = kept_open ? float(covered) / 16.0f : 1.0f;
             ++closed;
         }
     return closed;

@@ -142,4 +142,17 @@ float planeOffset(const FragmentShape& shape, const float v[8], float iso);
 constexpr int kCloseMinSamples = 8;
 uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba);
 
+// Which of a pixel's empty sub-samples (bit 4 j + i, as forFragmentMasks) are no crack: their
+// ray is known to meet no surface (a cut-away's slit, render/cutaway_see_through.h).
+struct OpenSamples {
+    virtual ~OpenSamples() = default;
+    virtual uint32_t open(int col, int row, uint32_t empty) const = 0;
+};
+
+// closeCoverageCracks, leaving empty the sub-samples open names: a pixel it closes is covered
+// at every other sub-sample, its colour scaled to that coverage; nothing to close is a pixel left
+// as it is. With open nullptr, closeCoverageCracks bit for bit.
+uint64_t closeCoverageCracks(const uint16_t* masks, int width, int height, int row0, int row1, float* rgba,
+                             const OpenSamples* open);
+
 }  // namespace isoplane

@@ -6,6 +6,7 @@
 
 #include "render/composite.h"
 #include "render/cutaway.h"
+#include "render/cutaway_see_through.h"
 #include "render/cutaway_tiles.h"
 
 namespace isoplane {
@@ -197,7 +198,97 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int
     return changed;
 }
 
+// A sub-sample's ray q(t) = q0 + t dir (index coordinates) and the interval [t0, t1] it keeps in
+// the region; false when it keeps none.
+struct ClippedRay {
+    double q0[3], dir[3], t0 = -HUGE_VAL, t1 = HUGE_VAL;
+    void at(double t, double q[3]) const {
+        for (int k = 0; k < 3; ++k) q[k] = q0[k] + t * dir[k];
+    }
+};
+
+bool clipRay(const KeptRegion& region, const Camera& cam, double x, double y, ClippedRay* r) {
+    for (int k = 0; k < 3; ++k) {
+        const double S = region.spacing[size_t(k)];
+        r->q0[k] = ((cam.origin_u + x * cam.pixel_size) * cam.u[size_t(k)] +
+                    (cam.origin_v + y * cam.pixel_size) * cam.v[size_t(k)]) / S;
+        r->dir[k] = cam.d[size_t(k)] / S;
+    }
+    // m.q(t) <= d: the volume box's slabs and the cuts alike.
+    auto keep = [&](const double m[3], double d) {
+        double a = 0, value = -d;
+        for (int k = 0; k < 3; ++k) a += m[k] * r->dir[k], value += m[k] * r->q0[k];
+        if (a == 0) return value <= 0;
+        const double t = -value / a;
+        if (a < 0) r->t0 = std::max(r->t0, t);
+        else r->t1 = std::min(r->t1, t);
+        return true;
+    };
+    bool inside = true;
+    for (int k = 0; k < 3 && inside; ++k) {
+        double m[3] = {0, 0, 0};
+        m[k] = -1;
+        inside = keep(m, 0);
+        m[k] = 1;
+        inside = inside && keep(m, double(region.dims[size_t(k)] - 1));
+    }
+    for (size_t i = 0; i < region.cuts.size() && inside; ++i) inside = keep(region.cuts[i].m.data(), region.cuts[i].d);
+    return inside && r->t0 <= r->t1;
+}
+
+// Whether the interpolant of data changes sides of iso along r's kept interval: cell by cell,
+// a cell whose eight samples are all on the ray's side passed at once, a mixed one sampled at
+// 1/16 of a cell along the ray.
+template <class T>
+bool crossesLevel(const T* data, const std::array<size_t, 3>& dims, double iso, const ClippedRay& r) {
+    double q[3];
+    r.at(r.t0, q);
+    const bool side = trilinearAt(data, dims, q) > iso;
+    double length = 0;
+    for (double c : r.dir) length += c * c;
+    const double step = 1.0 / (16.0 * std::sqrt(length));
+    for (double t = r.t0; t < r.t1;) {
+        r.at(t, q);
+        double exit = r.t1, lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) {
+            const double top = double(dims[size_t(k)] - 2);
+            const double cell = std::clamp(r.dir[k] >= 0 ? std::floor(q[k]) : std::ceil(q[k]) - 1, 0.0, top);
+            lo[k] = hi[k] = cell;
+            if (r.dir[k] != 0) exit = std::min(exit, t + (cell + (r.dir[k] > 0 ? 1 : 0) - q[k]) / r.dir[k]);
+        }
+        exit = std::max(exit, t + step);
+        if (boxMaterial(data, dims, iso, lo, hi) != int(side)) {
+            for (double s = t + step; s < exit; s += step) {
+                r.at(s, q);
+                if ((trilinearAt(data, dims, q) > iso) != side) return true;
+            }
+        }
+        t = exit;
+    }
+    r.at(r.t1, q);
+    return (trilinearAt(data, dims, q) > iso) != side;
+}
+
 }  // namespace
+
+uint32_t seeThroughSamples(const KeptRegion& region, const CapSamples& samples, const Camera& cam, int col, int row,
+                           uint32_t candidates) {
+    for (size_t k : samples.dims)
+        if (k < 2) return 0;
+    return visitScalar(samples.type, [&](auto tag) {
+        using T = typename decltype(tag)::type;
+        const T* data = static_cast<const T*>(samples.data);
+        uint32_t open = 0;
+        for (int bit = 0; bit < 16; ++bit) {
+            if (!(candidates >> bit & 1)) continue;
+            ClippedRay r;
+            const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
+            if (!clipRay(region, cam, x, y, &r) || !crossesLevel(data, samples.dims, samples.iso, r))
+                open |= 1u << bit;
+        }
+        return open;
+    });
+}
 
 uint64_t drawCaps(const KeptRegion& region, const CapSamples& samples, int row0, int row1, const CapTarget& target,
                   std::vector<PixelEvent>* events) {

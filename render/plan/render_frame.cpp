@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/parallel.h"
+#include "render/cutaway_see_through.h"
 #include "render/intensity_table.h"
 #include "render/ops/over_resolve.h"
 #include "render/plan/frame_plan.h"
@@ -256,12 +257,13 @@ void renderLayers(const LayeredScene& s, Image& image, std::vector<std::vector<P
 
 // The crack closing of the rows beside the bands' boundaries (the first and the last row of
 // every band), which the bands left: each reads a row of the band beside it. Returns the pixels closed.
-uint64_t closeBandEdges(const uint16_t* masks, const Camera& cam, const std::vector<int>& bounds, float* rgba) {
+uint64_t closeBandEdges(const uint16_t* masks, const Camera& cam, const std::vector<int>& bounds, float* rgba,
+                        const OpenSamples* open) {
     uint64_t closed = 0;
     for (size_t b = 0; b + 1 < bounds.size(); ++b) {
         const int lo = bounds[b], hi = bounds[b + 1];
-        closed += closeCoverageCracks(masks, cam.width, cam.height, lo, std::min(lo + 1, hi), rgba);
-        if (hi - 1 > lo) closed += closeCoverageCracks(masks, cam.width, cam.height, hi - 1, hi, rgba);
+        closed += closeCoverageCracks(masks, cam.width, cam.height, lo, std::min(lo + 1, hi), rgba, open);
+        if (hi - 1 > lo) closed += closeCoverageCracks(masks, cam.width, cam.height, hi - 1, hi, rgba, open);
     }
     return closed;
 }
@@ -275,14 +277,18 @@ std::vector<BandCounters> traverseClosingCracks(Traversal& t, const FramePlan& p
     const Camera& cam = plan.view.camera;
     const bool close_cracks = plan.view.composite == CompositeMode::Coverage;
     std::vector<uint64_t> closed(size_t(plan.bands.bands), 0);
+    // A cut's slits are no cracks (render/cutaway_see_through.h).
+    std::optional<CutSlits> slits;
+    if (t.cut) slits.emplace(*t.cut, t.cap_samples, cam);
+    const OpenSamples* open = slits ? &*slits : nullptr;
     const BandFinish close_inner = [&](size_t b) {
         closed[b] = closeCoverageCracks(masks, cam.width, cam.height, plan.bands.bounds[b] + 1, plan.bands.bounds[b + 1] - 1,
-                                        image.rgba.data());
+                                        image.rgba.data(), open);
     };
     std::vector<BandCounters> counters = traverseBands(t, plan.bands, image, events, st, close_cracks ? close_inner : nullptr);
     if (!close_cracks || t.cancelled()) return counters;
     const auto t_resolve = std::chrono::steady_clock::now();
-    st.pixels_closed = closeBandEdges(masks, cam, plan.bands.bounds, image.rgba.data());
+    st.pixels_closed = closeBandEdges(masks, cam, plan.bands.bounds, image.rgba.data(), open);
     for (uint64_t n : closed) st.pixels_closed += n;
     st.resolve_s = secondsSince(t_resolve);
     return counters;

@@ -121,3 +121,7 @@ isoplane_add_test(render_mask_kernel_test
 isoplane_add_test(render_cutaway_rim_test
   SOURCES cutaway_rim_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
+# A cut-away's slits against the reference: rays that meet no surface, not closed as cracks.
+isoplane_add_test(render_cutaway_see_through_test
+  SOURCES cutaway_see_through_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)

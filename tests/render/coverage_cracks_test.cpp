@@ -165,3 +165,47 @@ TEST_CASE("crack closing: runs of empty and full pixels around lone partial ones
         CHECK(want_closed >= 4);
     }
 }
+
+namespace {
+
+// Names a fixed set of sub-samples open at one pixel, none elsewhere.
+struct OpenAt : OpenSamples {
+    int col = 0, row = 0;
+    uint32_t bits = 0;
+    uint32_t open(int c, int r, uint32_t empty) const override { return c == col && r == row ? bits & empty : 0; }
+};
+
+}  // namespace
+
+TEST_CASE("coverage cracks: sub-samples named open stay empty, the rest of the pixel closes") {
+    Frame f;
+    f.width = 3, f.height = 3;
+    f.masks.assign(9, uint16_t(0xffff));
+    f.rgba.assign(36, 1.0f);
+    f.masks[4] = uint16_t(0xfec8);  // 10 of 16 covered
+    for (int c = 0; c < 3; ++c) f.rgba[16 + size_t(c)] = 0.5f;
+    f.rgba[19] = 0.625f;
+    OpenAt open;
+    open.col = 1, open.row = 1;
+    SECTION("two of its six empty sub-samples open: closed to 14 of 16") {
+        open.bits = 0x0003;
+        std::vector<float> got = f.rgba;
+        CHECK(closeCoverageCracks(f.masks.data(), 3, 3, 0, 3, got.data(), &open) == 1);
+        CHECK(got[19] == Approx(14.0 / 16));
+        CHECK(got[16] == Approx(0.5 * 14 / 10));
+    }
+    SECTION("every empty sub-sample open: the pixel stays as it was") {
+        open.bits = 0xffff;
+        std::vector<float> got = f.rgba;
+        CHECK(closeCoverageCracks(f.masks.data(), 3, 3, 0, 3, got.data(), &open) == 0);
+        CHECK(got == f.rgba);
+    }
+    SECTION("none open: closed as without them, bit for bit") {
+        open.bits = 0;
+        std::vector<float> with = f.rgba, without = f.rgba;
+        CHECK(closeCoverageCracks(f.masks.data(), 3, 3, 0, 3, with.data(), &open) == 1);
+        CHECK(closeCoverageCracks(f.masks.data(), 3, 3, 0, 3, without.data()) == 1);
+        CHECK(std::memcmp(with.data(), without.data(), with.size() * sizeof(float)) == 0);
+        CHECK(with[19] == 1.0f);
+    }
+}
