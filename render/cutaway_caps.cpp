@@ -236,37 +236,57 @@ bool clipRay(const KeptRegion& region, const Camera& cam, double x, double y, Cl
     return inside && r->t0 <= r->t1;
 }
 
-// Whether the interpolant of data changes sides of iso along r's kept interval: cell by cell,
-// a cell whose eight samples are all on the ray's side passed at once, a mixed one sampled at
+// Whether the cell at lowest corner c (clamped into the volume) has all eight samples above
+// iso (side true) or none above (side false): the interpolant then stays on that side in it.
+template <class T>
+bool cellOnSide(const T* data, const std::array<size_t, 3>& dims, double iso, const long c[3], bool side) {
+    const size_t X = dims[0], XY = dims[0] * dims[1];
+    const T* p = data + size_t(c[0]) + X * size_t(c[1]) + XY * size_t(c[2]);
+    const size_t off[8] = {0, 1, X, X + 1, XY, XY + 1, XY + X, XY + X + 1};
+    for (size_t o : off)
+        if ((double(p[o]) > iso) != side) return false;
+    return true;
+}
+
+// Whether the interpolant of data is in material at both ends of r's kept interval and changes
+// sides of iso between them (true too when an end is not in material: the ray crosses a surface
+// or starts outside material, and is no slit). Cell by cell along the ray (Amanatides and Woo's
+// walk), a cell whose eight samples are all in material passed at once, a mixed one sampled at
 // 1/16 of a cell along the ray.
 template <class T>
 bool crossesLevel(const T* data, const std::array<size_t, 3>& dims, double iso, const ClippedRay& r) {
     double q[3];
+    r.at(r.t1, q);
+    if (!(trilinearAt(data, dims, q) > iso)) return true;
     r.at(r.t0, q);
-    const bool side = trilinearAt(data, dims, q) > iso;
+    if (!(trilinearAt(data, dims, q) > iso)) return true;
     double length = 0;
     for (double c : r.dir) length += c * c;
     const double step = 1.0 / (16.0 * std::sqrt(length));
+    long cell[3], stride[3];
+    double next[3], delta[3];
+    for (int k = 0; k < 3; ++k) {
+        const double top = double(dims[size_t(k)] - 2);
+        cell[k] = long(std::clamp(r.dir[k] >= 0 ? std::floor(q[k]) : std::ceil(q[k]) - 1, 0.0, top));
+        stride[k] = r.dir[k] > 0 ? 1 : -1;
+        delta[k] = r.dir[k] != 0 ? std::fabs(1.0 / r.dir[k]) : HUGE_VAL;
+        next[k] = r.dir[k] != 0 ? r.t0 + (double(cell[k]) + (r.dir[k] > 0 ? 1 : 0) - q[k]) / r.dir[k] : HUGE_VAL;
+    }
     for (double t = r.t0; t < r.t1;) {
-        r.at(t, q);
-        double exit = r.t1, lo[3], hi[3];
-        for (int k = 0; k < 3; ++k) {
-            const double top = double(dims[size_t(k)] - 2);
-            const double cell = std::clamp(r.dir[k] >= 0 ? std::floor(q[k]) : std::ceil(q[k]) - 1, 0.0, top);
-            lo[k] = hi[k] = cell;
-            if (r.dir[k] != 0) exit = std::min(exit, t + (cell + (r.dir[k] > 0 ? 1 : 0) - q[k]) / r.dir[k]);
-        }
-        exit = std::max(exit, t + step);
-        if (boxMaterial(data, dims, iso, lo, hi) != int(side)) {
+        const int a = next[0] <= next[1] && next[0] <= next[2] ? 0 : next[1] <= next[2] ? 1 : 2;
+        const double exit = std::min(std::max(next[a], t), r.t1);
+        if (!cellOnSide(data, dims, iso, cell, true))
             for (double s = t + step; s < exit; s += step) {
                 r.at(s, q);
-                if ((trilinearAt(data, dims, q) > iso) != side) return true;
+                if (!(trilinearAt(data, dims, q) > iso)) return true;
             }
-        }
         t = exit;
+        next[a] += delta[a];
+        const long moved = cell[a] + stride[a];
+        if (moved < 0 || moved > long(dims[size_t(a)]) - 2) break;
+        cell[a] = moved;
     }
-    r.at(r.t1, q);
-    return (trilinearAt(data, dims, q) > iso) != side;
+    return false;
 }
 
 }  // namespace
