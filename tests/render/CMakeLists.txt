@@ -123,3 +123,7 @@ isoplane_add_test(render_cutaway_rim_test
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
 # The headlight colours of four normals at once against one at a time, bit for bit.
 isoplane_add_test(render_normal_shading_test SOURCES normal_shading_test.cpp LIBS isoplane_render)
+# A cut-away's slits against the reference: rays that meet no surface, not closed as cracks.
+isoplane_add_test(render_cutaway_see_through_test
+  SOURCES cutaway_see_through_test.cpp test_tables.cpp
+  LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
