@@ -163,31 +163,30 @@ struct CentralDifferences {
 //   g_a = 1/2 Σ_{j,k} w_j w_k [(1 - p_a)(s(1,j,k) - s(-1,j,k)) + p_a (s(2,j,k) - s(0,j,k))]
 // over the other two coordinates (j, k), the four (j, k) terms in one vector. Every load feeds it
 // the same floats, so every sample type and both backends give the same bits for the same values.
-[[gnu::always_inline]] inline void combineDifferences(const CentralDifferences& dif, const float p[3], float g[3]) {
+// at: p_0, p_1, p_2 in lanes 0..2 (lane 3 is not read); returns g_0, g_1, g_2 in lanes 0..2 and 0
+// in lane 3, so that a caller keeps the gradient in a register.
+[[gnu::always_inline]] inline simd::f32x4 combineDifferences(const CentralDifferences& dif, simd::f32x4 at) {
 #if ISOPLANE_SIMD_SSE41
     // The same products and sums from fewer shuffles: the weights' lanes picked from one vector
     // of 1 - p_k and one of p_k, and each axis's ((t0 + t1) + (t2 + t3)) as two horizontal adds,
     // which add the same pairs in the same order as the transposed sum below.
-    const __m128 at = _mm_setr_ps(p[0], p[1], p[2], 0.0f);
-    const __m128 rest = _mm_sub_ps(_mm_set1_ps(1.0f), at);
-    const __m128 w0 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(0, 0, 0, 0));
-    const __m128 w1 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(1, 1, 1, 1));
-    const __m128 w2 = _mm_shuffle_ps(rest, at, _MM_SHUFFLE(2, 2, 2, 2));
+    const __m128 rest = _mm_sub_ps(_mm_set1_ps(1.0f), at.v);
+    const __m128 w0 = _mm_shuffle_ps(rest, at.v, _MM_SHUFFLE(0, 0, 0, 0));
+    const __m128 w1 = _mm_shuffle_ps(rest, at.v, _MM_SHUFFLE(1, 1, 1, 1));
+    const __m128 w2 = _mm_shuffle_ps(rest, at.v, _MM_SHUFFLE(2, 2, 2, 2));
     const __m128 u1 = _mm_shuffle_ps(w1, w1, _MM_SHUFFLE(2, 0, 2, 0)), u2 = _mm_shuffle_ps(w2, w2, _MM_SHUFFLE(2, 0, 2, 0));
     const __m128 weight[3] = {_mm_mul_ps(w1, u2), _mm_mul_ps(w0, u2), _mm_mul_ps(w0, u1)};
     const __m128 rest_of[3] = {_mm_shuffle_ps(rest, rest, 0x00), _mm_shuffle_ps(rest, rest, 0x55),
                                _mm_shuffle_ps(rest, rest, 0xaa)};
-    const __m128 at_of[3] = {_mm_shuffle_ps(at, at, 0x00), _mm_shuffle_ps(at, at, 0x55), _mm_shuffle_ps(at, at, 0xaa)};
+    const __m128 at_of[3] = {_mm_shuffle_ps(at.v, at.v, 0x00), _mm_shuffle_ps(at.v, at.v, 0x55),
+                             _mm_shuffle_ps(at.v, at.v, 0xaa)};
     __m128 t[3];
     for (int a = 0; a < 3; ++a)
         t[a] = _mm_mul_ps(weight[a], _mm_add_ps(_mm_mul_ps(rest_of[a], dif.lo[a].v), _mm_mul_ps(at_of[a], dif.hi[a].v)));
-    const __m128 sum = _mm_mul_ps(_mm_set1_ps(0.5f),
-                                  _mm_hadd_ps(_mm_hadd_ps(t[0], t[1]), _mm_hadd_ps(t[2], _mm_setzero_ps())));
-    float out[4];
-    _mm_storeu_ps(out, sum);
-    g[0] = out[0], g[1] = out[1], g[2] = out[2];
+    return _mm_mul_ps(_mm_set1_ps(0.5f), _mm_hadd_ps(_mm_hadd_ps(t[0], t[1]), _mm_hadd_ps(t[2], _mm_setzero_ps())));
 #else
     using simd::f32x4;
+    const float p[3] = {at.lane<0>(), at.lane<1>(), at.lane<2>()};
     const f32x4 w0(1 - p[0], 1 - p[0], p[0], p[0]), w1(1 - p[1], 1 - p[1], p[1], p[1]);
     const f32x4 u1(1 - p[1], p[1], 1 - p[1], p[1]), u2(1 - p[2], p[2], 1 - p[2], p[2]);
     const f32x4 weight[3] = {w1 * u2, w0 * u2, w0 * u1};
@@ -198,16 +197,15 @@ struct CentralDifferences {
     }
     t[3] = f32x4::zero();
     simd::transpose(t[0], t[1], t[2], t[3]);
-    const f32x4 sum = f32x4::splat(0.5f) * ((t[0] + t[1]) + (t[2] + t[3]));
-    float out[4];
-    sum.store(out);
-    g[0] = out[0], g[1] = out[1], g[2] = out[2];
+    return f32x4::splat(0.5f) * ((t[0] + t[1]) + (t[2] + t[3]));
 #endif
 }
 
-// combineDifferences of the neighbourhood n.
+// combineDifferences of the neighbourhood n at p, into g.
 [[gnu::always_inline]] inline void combineNeighbourhood(const Neighbourhood& n, const float p[3], float g[3]) {
-    combineDifferences(differencesOf(n), p, g);
+    alignas(16) float out[4];
+    combineDifferences(differencesOf(n), simd::f32x4(p[0], p[1], p[2], 0.0f)).store(out);
+    g[0] = out[0], g[1] = out[1], g[2] = out[2];
 }
 
 // One-sided differences on the volume's border, in double.
@@ -239,25 +237,36 @@ void centralDifferenceOnBorder(const S* data, const std::array<size_t, 3>& dims,
 // outside the cell along each axis, relative to the first corner (differences only; exact in
 // float for integer-valued samples of any type, so that the same values give the same normal
 // whether stored as uint8, int16, float32 or float64).
+// at: p in lanes 0..2 (lane 3 is not read); returns g in lanes 0..2, 0 in lane 3.
 template <class S>
-[[gnu::always_inline]] inline void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x,
-                                                       size_t y, size_t z, const float p[3], float g[3]) {
-    if (!(x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2])) {
+[[gnu::always_inline]] inline simd::f32x4 centralDifferenceVector(const S* data, const std::array<size_t, 3>& dims,
+                                                                  size_t x, size_t y, size_t z, simd::f32x4 at) {
+    // 1 <= x and x + 2 < dims[0] as one unsigned compare (x - 1 wraps below 1; dims[0] >= 2).
+    if (!(x - 1 < dims[0] - 3 && y - 1 < dims[1] - 3 && z - 1 < dims[2] - 3)) {
+        const float p[3] = {at.lane<0>(), at.lane<1>(), at.lane<2>()};
+        float g[3];
         central_detail::centralDifferenceOnBorder(data, dims, x, y, z, p, g);
-        return;
+        return simd::f32x4(g[0], g[1], g[2], 0.0f);
     }
     const ptrdiff_t X = ptrdiff_t(dims[0]), XY = ptrdiff_t(dims[0] * dims[1]);
     const S* base = data + x + size_t(X) * y + size_t(XY) * z;
 #if ISOPLANE_SIMD_SSE41
-    if constexpr (std::is_same_v<S, uint8_t>) {
-        central_detail::combineDifferences(central_detail::loadDifferencesU8(base, X, XY), p, g);
-        return;
-    }
+    if constexpr (std::is_same_v<S, uint8_t>)
+        return central_detail::combineDifferences(central_detail::loadDifferencesU8(base, X, XY), at);
 #endif
     central_detail::Neighbourhood n;
     if constexpr (central_detail::kSmallInteger<S>) central_detail::loadNeighbourhoodRows(base, X, XY, n);
     else central_detail::loadNeighbourhoodSamples(base, X, XY, n);
-    central_detail::combineNeighbourhood(n, p, g);
+    return central_detail::combineDifferences(central_detail::differencesOf(n), at);
+}
+
+// centralDifferenceVector at p, into g.
+template <class S>
+[[gnu::always_inline]] inline void centralDifferenceAt(const S* data, const std::array<size_t, 3>& dims, size_t x,
+                                                       size_t y, size_t z, const float p[3], float g[3]) {
+    alignas(16) float out[4];
+    centralDifferenceVector(data, dims, x, y, z, simd::f32x4(p[0], p[1], p[2], 0.0f)).store(out);
+    g[0] = out[0], g[1] = out[1], g[2] = out[2];
 }
 
 ISOPLANE_SIMD_KERNELS_END

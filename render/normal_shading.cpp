@@ -42,6 +42,7 @@ void NormalShading::prepare(const Lighting& lighting, const std::array<double, 3
     for (const DirectionalLight& light : lighting.lights) headlight_only_ = headlight_only_ && light.headlight;
     if (headlight_only_) {
         dx_ = float(d[0]), dy_ = float(d[1]), dz_ = float(d[2]);
+        toward_[0] = dx_, toward_[1] = dy_, toward_[2] = dz_;
         if (headlight_ready_ && sameLighting(lighting, headlight_lighting_)) return;
         if (!headlight_) headlight_.reset(new std::atomic<uint32_t>[kHeadlightBins]);
         for (int i = 0; i < kHeadlightBins; ++i) headlight_[size_t(i)].store(0, std::memory_order_relaxed);

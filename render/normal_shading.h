@@ -23,6 +23,7 @@
 #include <cmath>
 #include <memory>
 
+#include "common/simd.h"
 #include "render/shading.h"
 
 namespace isoplane {
@@ -55,6 +56,21 @@ public:
         return (e >> 24) == epoch_ ? e : compute(code);
     }
 
+    // color(n[0], n[1], n[2]) of the normal in lanes 0..2 of n (lane 3 is not read), the same
+    // float operations in the same order: the products with the direction and with itself summed
+    // left to right in lanes 0 and 2 at once.
+    [[gnu::always_inline]] uint32_t color(simd::f32x4 n) {
+        if (!headlight_only_) return color(n.lane<0>(), n.lane<1>(), n.lane<2>());
+        using simd::f32x4;
+        const f32x4 toward = n * f32x4::load(toward_), square = n * n;
+        const f32x4 sums = (simd::shuffle<0, 0, 0, 0>(toward, square) + simd::shuffle<1, 1, 1, 1>(toward, square)) +
+                           simd::shuffle<2, 2, 2, 2>(toward, square);
+        const float c = -sums.lane<0>() / std::sqrt(sums.lane<2>());
+        const int bin = std::min(kHeadlightBins - 1, std::max(0, int((c + 1.0f) * (0.5f * float(kHeadlightBins)))));
+        const uint32_t e = headlight_[size_t(bin)].load(std::memory_order_relaxed);
+        return (e & kHeadlightReady) ? e : computeHeadlight(bin);
+    }
+
     // color() seen along a view direction of its own, d (unit; a perspective box's), with the
     // lighting of the last prepare(). Headlights only: the same bins; other lights: shaded now.
     uint32_t colorAlong(float x, float y, float z, const std::array<double, 3>& d) {
@@ -74,6 +90,7 @@ private:
     static constexpr uint32_t kHeadlightReady = 1u << 31;
     bool headlight_only_ = false;
     float dx_ = 0, dy_ = 0, dz_ = 1;
+    float toward_[4] = {0, 0, 1, 0};  // dx_, dy_, dz_, 0
     std::unique_ptr<std::atomic<uint32_t>[]> headlight_;  // kHeadlightBins colours by n.(-d), | ready
     Lighting headlight_lighting_;            // the lighting headlight_ was filled for
     bool headlight_ready_ = false;

@@ -22,11 +22,14 @@ public:
     RealNormals(const Traversal& t, const T* data)
         : t_(t), data_(data), separate_(separateSamples(t.values_type)), values_(t.values), dims_(t.dims),
           shading_(t.normal_shading), source_(t.normals), kept_(t.surface_cells != nullptr),
-          inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2])},
+          inv_spacing_{float(t.inv_spacing[0]), float(t.inv_spacing[1]), float(t.inv_spacing[2]), 0.0f},
           kept_samples_(t.values ? t.values : t.data),
           kept_values_(separateSamples(t.values ? t.values_type : t.type).values),
           kept_central_(separateSamples(t.values ? t.values_type : t.type).central),
-          kept_neighbourhood_(separateSamples(t.values ? t.values_type : t.type).neighbourhood) {}
+          kept_neighbourhood_(separateSamples(t.values ? t.values_type : t.type).neighbourhood),
+          finite_normals_(central_detail::kSmallInteger<T> && !t.values && !t.surface_cells &&
+                          std::max({std::fabs(inv_spacing_[0]), std::fabs(inv_spacing_[1]),
+                                    std::fabs(inv_spacing_[2])}) < 1e30f) {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
@@ -55,42 +58,53 @@ public:
             if (!along) return shading_->color(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2]);
             return shading_->colorAlong(sign * w.shade[0], sign * w.shade[1], sign * w.shade[2], *along);
         }
-        float n[3];
-        if (!realNormal(w, shape ? shape->normal : nullptr, rho, n)) return e;
-        if (back) n[0] = -n[0], n[1] = -n[1], n[2] = -n[2];
-        if (along) return shading_->colorAlong(n[0], n[1], n[2], *along);
-        return shading_->color(n[0], n[1], n[2]);
+        simd::f32x4 n;
+        if (!realNormalVector(w, shape ? shape->normal : nullptr, rho, &n)) return e;
+        if (back) n = simd::bitXor(n, simd::f32x4::splat(-0.0f));
+        if (along) return shading_->colorAlong(n.lane<0>(), n.lane<1>(), n.lane<2>(), *along);
+        return shading_->color(n);
     }
 
     // The outward normal in world orientation of the real samples' gradient at the fragment: the
     // point of the plane plane_normal.x = rho nearest the cell's centre with a plane, else the
     // centre. Where the gradient vanishes (a saddle's centre) or is not finite (infinite samples),
     // the table's normal; false when that is 0 too (then the entry's colour is used).
-    // Inlined into shadedColor: as a call of its own it saved registers and stored its normal.
     [[gnu::always_inline]] bool realNormal(const CellWork& w, const float* plane_normal, float rho, float out[3]) const {
-        alignas(16) float centre[4] = {0.5f, 0.5f, 0.5f, 0.5f};
-        float g[3];
+        simd::f32x4 n;
+        if (!realNormalVector(w, plane_normal, rho, &n)) return false;
+        out[0] = n.lane<0>(), out[1] = n.lane<1>(), out[2] = n.lane<2>();
+        return true;
+    }
+
+    // realNormal's normal in lanes 0..2 of *out (lane 3 is not defined), kept in a register from
+    // the gradient to the shading table. Inlined into shadedColor: as a call of its own it saved
+    // registers and stored its normal.
+    [[gnu::always_inline]] bool realNormalVector(const CellWork& w, const float* plane_normal, float rho,
+                                                 simd::f32x4* out) const {
+        using simd::f32x4;
+        f32x4 centre = f32x4::splat(0.5f);
         if (plane_normal) {
-            using simd::f32x4;
             const float* n = plane_normal;
             const float off = rho - 0.5f * (n[0] + n[1] + n[2]);
             // std::clamp(0.5f + off n_k, 0, 1) in each lane: max(0, x) is 0 where x < 0 and x
             // otherwise (a NaN and -0 included), min(1, that) is 1 where it exceeds 1.
             const f32x4 x = f32x4::splat(0.5f) + f32x4::splat(off) * f32x4(n[0], n[1], n[2], 0.0f);
-            simd::min(f32x4::splat(1.0f), simd::max(f32x4::zero(), x)).store(centre);
+            centre = simd::min(f32x4::splat(1.0f), simd::max(f32x4::zero(), x));
         }
-        if (source_ == NormalSource::Central) centralGradient(w, centre, g);
-        else trilinearGradient(w.value, centre, g);
-        // Outward (towards falling values) in world orientation.
-        float nx = -g[0] * inv_spacing_[0], ny = -g[1] * inv_spacing_[1], nz = -g[2] * inv_spacing_[2];
-        if ((nx == 0 && ny == 0 && nz == 0) || !std::isfinite(nx + ny + nz)) {
+        // Outward (towards falling values) in world orientation: -g_k / S_k, the sign flipped
+        // before the product as in (-g_k) * (1 / S_k).
+        const f32x4 n = simd::bitXor(gradientAt(w, centre), f32x4::splat(-0.0f)) * f32x4::load(inv_spacing_);
+        const bool zero = (simd::signMask(simd::notEqual(n, f32x4::zero())) & 7) == 0;
+        if (zero || (!finite_normals_ && !std::isfinite((n.lane<0>() + n.lane<1>()) + n.lane<2>()))) {
             // (Rare: one more look-up.) U = N / S, as in the entry's geometry.
             const LookupResult found = t_.table->lookupFull(w.q);
-            const float* n = found.plane.normal;
-            nx = -n[0] * inv_spacing_[0], ny = -n[1] * inv_spacing_[1], nz = -n[2] * inv_spacing_[2];
+            const float* u = found.plane.normal;
+            const float nx = -u[0] * inv_spacing_[0], ny = -u[1] * inv_spacing_[1], nz = -u[2] * inv_spacing_[2];
             if (nx == 0 && ny == 0 && nz == 0) return false;
+            *out = f32x4(nx, ny, nz, 0.0f);
+            return true;
         }
-        out[0] = nx, out[1] = ny, out[2] = nz;
+        *out = n;
         return true;
     }
 
@@ -190,6 +204,18 @@ private:
         return shading_->color(w.shade[0], w.shade[1], w.shade[2]);
     }
 
+    // The gradient of the real samples at the point p (lanes 0..2) of cell w, in lanes 0..2.
+    [[gnu::always_inline]] simd::f32x4 gradientAt(const CellWork& w, simd::f32x4 p) const {
+        if (source_ == NormalSource::Central && !values_)
+            return centralDifferenceVector(data_, dims_, w.x, w.y, w.z, p);
+        alignas(16) float at[4];
+        p.store(at);
+        float g[3];
+        if (source_ == NormalSource::Central) centralGradient(w, at, g);
+        else trilinearGradient(w.value, at, g);
+        return simd::f32x4(g[0], g[1], g[2], 0.0f);
+    }
+
     // Central differences of the real samples (the volume's, also beside a quantized copy).
     // Inlined: as a call per shaded fragment it passed its arguments and saved registers.
     [[gnu::always_inline]] void centralGradient(const CellWork& w, const float p[3], float g[3]) const {
@@ -207,7 +233,7 @@ private:
     NormalShading* const shading_;
     const NormalSource source_;
     const bool kept_;
-    const float inv_spacing_[3];  // float(Traversal::inv_spacing), as the normal's scale
+    const float inv_spacing_[4];  // float(Traversal::inv_spacing), as the normal's scale; lane 3: 0
     // The real samples as the kept cells' points read them (the kept cells' loop is not typed by
     // the volume's sample type).
     const void* const kept_samples_;
@@ -216,6 +242,10 @@ private:
                                 float*);
     bool (*const kept_neighbourhood_)(const void*, const std::array<size_t, 3>&, size_t, size_t, size_t,
                                       central_detail::Neighbourhood&);
+    // Whether every real normal is finite, so realNormal need not test it: samples of 8 or 16
+    // bits (no separate real samples) give gradients below 2^16 in magnitude, times a scale
+    // below 1e30.
+    const bool finite_normals_;
 };
 
 }  // namespace isoplane

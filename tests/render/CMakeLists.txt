@@ -7,6 +7,9 @@ isoplane_add_test(render_units_test
 isoplane_add_test(render_central_gradient_test
   SOURCES central_gradient_test.cpp
   LIBS isoplane_render isoplane_reference)
+isoplane_add_test(render_normal_shading_test
+  SOURCES normal_shading_test.cpp
+  LIBS isoplane_render)
 # Image orientation against a right-handed viewer, worked out without the camera code.
 isoplane_add_test(render_orientation_test
   SOURCES renderer_orientation_test.cpp test_tables.cpp

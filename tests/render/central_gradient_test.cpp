@@ -177,3 +177,66 @@ TEST_CASE("interior central differences of uint8 at the extremes: the bits of th
     CHECK(checked == 27 * 25);
     CHECK(nonzero > 100);  // the extremes were met
 }
+
+TEST_CASE("central differences as a vector: the lanes of centralDifferenceAt, whatever the point's fourth lane") {
+    // The renderer keeps the gradient in a register from the point to the shading table: lanes
+    // 0..2 must be centralDifferenceAt's bits and lane 3 zero, also with a NaN in the point's lane 3.
+    const std::array<size_t, 3> dims{8, 6, 5};
+    const size_t n = dims[0] * dims[1] * dims[2];
+    std::mt19937 rng(13);
+    std::vector<uint8_t> u8(n);
+    std::vector<int16_t> i16(n);
+    std::vector<float> f32(n);
+    for (size_t i = 0; i < n; ++i) u8[i] = uint8_t(rng() % 256), i16[i] = int16_t(int(rng() % 2000) - 1000),
+                                   f32[i] = float(rng() % 5000) * 0.25f;
+    std::uniform_real_distribution<float> unit(0, 1);
+    int interior = 0, checked = 0;
+    auto check = [&](const auto* data, size_t x, size_t y, size_t z, const float p[3]) {
+        float want[3];
+        centralDifferenceAt(data, dims, x, y, z, p, want);
+        alignas(16) float got[4];
+        centralDifferenceVector(data, dims, x, y, z, simd::f32x4(p[0], p[1], p[2], std::nanf(""))).store(got);
+        for (int a = 0; a < 3; ++a) CHECK(bitsOf(got[a]) == bitsOf(want[a]));
+        CHECK(bitsOf(got[3]) == 0u);
+        ++checked;
+    };
+    for (size_t z = 0; z + 1 < dims[2]; ++z)
+        for (size_t y = 0; y + 1 < dims[1]; ++y)
+            for (size_t x = 0; x + 1 < dims[0]; ++x) {
+                interior += x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2];
+                const float p[3] = {unit(rng), unit(rng), unit(rng)};
+                INFO("cell " << x << "," << y << "," << z);
+                check(u8.data(), x, y, z, p);
+                check(i16.data(), x, y, z, p);
+                check(f32.data(), x, y, z, p);
+            }
+    CHECK(interior == 5 * 3 * 2);
+    CHECK(checked == 3 * 7 * 5 * 4);
+}
+
+TEST_CASE("central differences of volumes two and three samples thin: every cell on the border") {
+    // The interior test is one unsigned compare per axis (x - 1 < dims - 3): with 2 or 3 samples
+    // along an axis it must send every cell to the one-sided differences.
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> unit(0, 1);
+    for (const std::array<size_t, 3> dims : {std::array<size_t, 3>{2, 6, 6}, std::array<size_t, 3>{6, 3, 6},
+                                             std::array<size_t, 3>{6, 6, 2}, std::array<size_t, 3>{3, 3, 3}}) {
+        std::vector<uint8_t> u8(dims[0] * dims[1] * dims[2]);
+        for (uint8_t& s : u8) s = uint8_t(rng() % 256);
+        Volume v;
+        v.dims = dims, v.type = ScalarType::UInt8, v.data = u8.data();
+        for (size_t z = 0; z + 1 < dims[2]; ++z)
+            for (size_t y = 0; y + 1 < dims[1]; ++y)
+                for (size_t x = 0; x + 1 < dims[0]; ++x) {
+                    const float p[3] = {unit(rng), unit(rng), unit(rng)};
+                    float g[3];
+                    centralDifferenceAt(u8.data(), dims, x, y, z, p, g);
+                    const std::array<double, 3> r = centralDifferenceGradient(v, {x, y, z}, {p[0], p[1], p[2]});
+                    for (int a = 0; a < 3; ++a) {
+                        INFO("dims " << dims[0] << "x" << dims[1] << "x" << dims[2] << " cell " << x << "," << y
+                                     << "," << z << " axis " << a);
+                        CHECK(g[a] == Approx(r[size_t(a)]).margin(1e-3).epsilon(1e-5));
+                    }
+                }
+    }
+}
