@@ -47,8 +47,8 @@ public:
     }
 
     // fragmentColor of a real normal.
-    uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
-                         const std::array<double, 3>* along, bool back) const {
+    [[gnu::always_inline]] uint32_t shadedColor(const CellWork& w, uint32_t e, const FragmentShape* shape, float rho,
+                                                const std::array<double, 3>* along, bool back) const {
         if (kept_) {
             if (!along && !back) return keptColor(w, e);
             if (w.shade[0] == 0 && w.shade[1] == 0 && w.shade[2] == 0) return e;
