@@ -7,6 +7,9 @@ isoplane_add_test(render_units_test
 isoplane_add_test(render_central_gradient_test
   SOURCES central_gradient_test.cpp
   LIBS isoplane_render isoplane_reference)
+isoplane_add_test(render_normal_shading_test
+  SOURCES normal_shading_test.cpp
+  LIBS isoplane_render)
 # Image orientation against a right-handed viewer, worked out without the camera code.
 isoplane_add_test(render_orientation_test
   SOURCES renderer_orientation_test.cpp test_tables.cpp
@@ -121,8 +124,6 @@ isoplane_add_test(render_mask_kernel_test
 isoplane_add_test(render_cutaway_rim_test
   SOURCES cutaway_rim_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
-# The headlight colours of four normals at once against one at a time, bit for bit.
-isoplane_add_test(render_normal_shading_test SOURCES normal_shading_test.cpp LIBS isoplane_render)
 # A cut-away's slits against the reference: rays that meet no surface, not closed as cracks.
 isoplane_add_test(render_cutaway_see_through_test
   SOURCES cutaway_see_through_test.cpp test_tables.cpp
