@@ -74,9 +74,19 @@ inline simd::f32x4 unpackColor(uint32_t e) {
 // The coverage operator's pixel update (render/coverage.h): `added` sub-samples, newly covered,
 // take the colour rgb1 = (r, g, b, 1); their share is a multiple of 1/16, exact in float, and a
 // pixel whose mask became full gets alpha exactly 1.
+// k / 16 for k = 0 ..= 16, as float(k) * (1.0f / 16.0f) gives it: one load a pixel, where the
+// conversion and the product are three instructions more.
+struct CoverageShares {
+    float of[17];
+    constexpr CoverageShares() : of() {
+        for (int k = 0; k <= 16; ++k) of[k] = float(k) * (1.0f / 16.0f);
+    }
+};
+inline constexpr CoverageShares kCoverageShares{};
+
 inline void compositeCoverageShare(float* px, simd::f32x4 rgb1, uint32_t added, bool full) {
     using simd::f32x4;
-    const f32x4 share = f32x4::splat(float(simd::popcount(added)) * (1.0f / 16.0f));
+    const f32x4 share = f32x4::splat(kCoverageShares.of[simd::popcount(added)]);
     (f32x4::load(px) + rgb1 * share).store(px);
     if (full) px[3] = 1.0f;
 }

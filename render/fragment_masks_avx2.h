@@ -19,6 +19,54 @@
 namespace isoplane {
 ISOPLANE_SIMD_KERNELS_BEGIN
 
+// A fragment's 16-lane slab vectors (lane i + 4 j: sub-sample (i, j) at ((2i + 1) / 8, (2j + 1) / 8)
+// of the pixel): slab k's values at the first pixel visited, start_k + g8_k (2i + 1) + h8_k (2j + 1),
+// its steps per column g_k and per row h_k, and the biased bound above which a lane is outside.
+// Shared by the AVX2 kernel and the AVX-512 one (render/fragment_masks_avx512.h), which differ only
+// in how a pixel's 16 compares become its mask.
+struct SlabLanes16 {
+    __m256i lanes[3], dcol[3], drow[3], outside_above;
+};
+
+[[gnu::always_inline, gnu::target("avx2")]] inline SlabLanes16 slabLanes16(const FragmentShape& s, __m128i start) {
+    SlabLanes16 l;
+    const __m256i odd_i = _mm256_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7, 1, 3, 5, 7, 1, 3, 5, 7);
+    const __m256i odd_j = _mm256_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3, 5, 5, 5, 5, 7, 7, 7, 7);
+    const __m128i start_k[3] = {start, _mm_srli_si128(start, 2), _mm_srli_si128(start, 4)};
+    for (int k = 0; k < 3; ++k) {
+        l.lanes[k] = _mm256_add_epi16(
+            _mm256_broadcastw_epi16(start_k[k]),
+            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_set1_epi16(s.slab_g8[k]), odd_i),
+                             _mm256_mullo_epi16(_mm256_set1_epi16(s.slab_h8[k]), odd_j)));
+        l.dcol[k] = _mm256_set1_epi16(s.slab_g[k]);
+        l.drow[k] = _mm256_set1_epi16(s.slab_h[k]);
+    }
+    l.outside_above = _mm256_set1_epi16(int16_t(uint16_t(s.slab_width) + 0x8000u));
+    return l;
+}
+
+// As forFragmentMasks of the view whose constants vc holds, the same visits in the same order,
+// each handed the sub-samples outside the fragment (the mask's complement in kCoverageFull).
+template <class Visit>
+[[gnu::always_inline, gnu::target("avx2")]] inline void forFragmentOutsideAvx2(const FragmentViewConstants& vc,
+                                                                               const FragmentShape& s, float rho, int K,
+                                                                               float fu, float fv, const int clip[4],
+                                                                               int rect[4], Visit&& visit) {
+    FragmentStart at;
+    if (!fragmentStart(vc, s, rho, K, fu, fv, clip, rect, at)) return;
+    SlabLanes16 l = slabLanes16(s, at.start);
+    for (int row = at.first_row; row <= at.last_row; ++row) {
+        __m256i x = l.lanes[0], y = l.lanes[1], z = l.lanes[2];
+        for (int col = at.first_col; col <= at.last_col; ++col) {
+            const __m256i outside = _mm256_cmpgt_epi16(_mm256_max_epi16(_mm256_max_epi16(x, y), z), l.outside_above);
+            const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(outside), _mm256_extracti128_si256(outside, 1));
+            visit(row, col, uint32_t(_mm_movemask_epi8(bytes)));
+            x = _mm256_add_epi16(x, l.dcol[0]), y = _mm256_add_epi16(y, l.dcol[1]), z = _mm256_add_epi16(z, l.dcol[2]);
+        }
+        for (int k = 0; k < 3; ++k) l.lanes[k] = _mm256_add_epi16(l.lanes[k], l.drow[k]);
+    }
+}
+
 // As forFragmentMasks of the view whose constants vc holds: the same visits with the same masks
 // in the same order.
 template <class Visit>
@@ -26,52 +74,44 @@ template <class Visit>
                                                                              const FragmentShape& s, float rho, int K,
                                                                              float fu, float fv, const int clip[4],
                                                                              int rect[4], Visit&& visit) {
-    FragmentStart at;
-    if (!fragmentStart(vc, s, rho, K, fu, fv, clip, rect, at)) return;
-    const __m128i start = at.start;
-    // Sub-sample (i, j) at ((2i + 1) / 8, (2j + 1) / 8) of the pixel, lane i + 4 j.
-    const __m256i odd_i = _mm256_setr_epi16(1, 3, 5, 7, 1, 3, 5, 7, 1, 3, 5, 7, 1, 3, 5, 7);
-    const __m256i odd_j = _mm256_setr_epi16(1, 1, 1, 1, 3, 3, 3, 3, 5, 5, 5, 5, 7, 7, 7, 7);
-    // Slab k at the first pixel visited: start_k + g8_k (2i + 1) + h8_k (2j + 1); its steps per
-    // column g_k and per row h_k.
-    __m256i lanes[3], dcol[3], drow[3];
-    const __m128i start_k[3] = {start, _mm_srli_si128(start, 2), _mm_srli_si128(start, 4)};
-    for (int k = 0; k < 3; ++k) {
-        lanes[k] = _mm256_add_epi16(
-            _mm256_broadcastw_epi16(start_k[k]),
-            _mm256_add_epi16(_mm256_mullo_epi16(_mm256_set1_epi16(s.slab_g8[k]), odd_i),
-                             _mm256_mullo_epi16(_mm256_set1_epi16(s.slab_h8[k]), odd_j)));
-        dcol[k] = _mm256_set1_epi16(s.slab_g[k]);
-        drow[k] = _mm256_set1_epi16(s.slab_h[k]);
-    }
-    const __m256i outside_above = _mm256_set1_epi16(int16_t(uint16_t(s.slab_width) + 0x8000u));
-    for (int row = at.first_row; row <= at.last_row; ++row) {
-        __m256i x = lanes[0], y = lanes[1], z = lanes[2];
-        for (int col = at.first_col; col <= at.last_col; ++col) {
-            const __m256i outside = _mm256_cmpgt_epi16(_mm256_max_epi16(_mm256_max_epi16(x, y), z), outside_above);
-            const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(outside), _mm256_extracti128_si256(outside, 1));
-            visit(row, col, uint32_t(_mm_movemask_epi8(bytes)) ^ kCoverageFull);
-            x = _mm256_add_epi16(x, dcol[0]), y = _mm256_add_epi16(y, dcol[1]), z = _mm256_add_epi16(z, dcol[2]);
-        }
-        for (int k = 0; k < 3; ++k) lanes[k] = _mm256_add_epi16(lanes[k], drow[k]);
-    }
+    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect,
+                           [&](int row, int col, uint32_t outside) { visit(row, col, outside ^ kCoverageFull); });
 }
 
-// The coverage composite's first pass over a fragment (render/cpu/composite_coverage.h) with
-// these masks: each visited pixel whose mask adds a sub-sample to coverage[first + row * W + col]
-// listed as one word, the added sub-samples above row << 4 | col, in visiting order, with no
-// branch on the mask. Returns how many were listed.
+// The coverage composite's first pass over a fragment (render/cpu/composite_coverage.h), as a
+// visitor of either 16-lane kernel's outside masks: each visited pixel whose mask adds a
+// sub-sample to coverage[first + row * W + col] listed as one word (AddingPixelWord), in visiting
+// order, with no branch on the mask; n counts them. A word holds the sub-samples the fragment
+// does not add (outside it or covered already), which is one OR of the two masks, where the
+// added ones would take an inversion more a pixel tested (one in three is written).
+struct AddingPixelList {
+    const uint16_t* coverage;
+    int64_t first, W;
+    uint32_t* listed;
+    size_t n = 0;  // pointer-sized: no sign extension a pixel
+    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t outside) {
+        const uint32_t kept = outside | uint32_t(coverage[first + rr * W + cc]);
+        listed[n] = uint32_t(rr * 16 + cc) << 16 | kept;  // cc < 16: rr << 4 | cc
+        n += kept != kCoverageFull;
+    }
+};
+
+// An AddingPixelList word: the footprint row and column, and the sub-samples the pixel gains.
+struct AddingPixelWord {
+    int64_t row, col;
+    uint32_t added;
+    [[gnu::always_inline]] explicit AddingPixelWord(uint32_t word)
+        : row(word >> 20), col((word >> 16) & 15), added(~word & kCoverageFull) {}
+};
+
+// AddingPixelList's pass with these masks. Returns how many were listed.
 [[gnu::always_inline, gnu::target("avx2")]] inline int listAddingPixelsAvx2(
     const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],
     const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
     int rect[4];
-    size_t n = 0;  // pointer-sized: no sign extension a pixel
-    forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, [&](int rr, int cc, uint32_t m) {
-        const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
-        listed[n] = add << 8 | uint32_t(rr * 16 + cc);  // cc < 16: rr << 4 | cc
-        n += add != 0;
-    });
-    return int(n);
+    AddingPixelList list{coverage, first, W, listed};
+    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
+    return int(list.n);
 }
 
 ISOPLANE_SIMD_KERNELS_END

@@ -247,7 +247,7 @@ void makeFragmentShapes(MaskKernel kernel, const CoverageView& view, double leve
                         const float* const normal[], const uint8_t* const tuple[], FragmentShape* const out[], bool ok[]) {
     size_t k = 0;
 #if ISOPLANE_MASKS_AVX2
-    if (kernel == MaskKernel::Avx2 && maskKernelRuns(MaskKernel::Avx2) && count > 0) {
+    if (kernel != MaskKernel::Baseline && maskKernelRuns(MaskKernel::Avx2) && count > 0) {
         for (; k + 4 <= count; k += 4) makeFragmentShapes4(view, level, normal + k, tuple + k, out + k, ok + k);
         if (k == count) return;
         // The last one to three, their lanes filled with the last tuple again into a spare shape.

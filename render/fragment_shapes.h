@@ -21,8 +21,8 @@
 namespace isoplane {
 
 // For k < count: ok[k] = makeFragmentShape(view, normal[k], tuple[k], level, out[k]), and where
-// ok[k] out[k] is that shape bit for bit; where not, out[k] is unspecified. kernel: Avx2 runs
-// four tuples a step (where maskKernelRuns(Avx2); otherwise, and for Baseline, one at a time
+// ok[k] out[k] is that shape bit for bit; where not, out[k] is unspecified. kernel: Avx2 and
+// Avx512 run four tuples a step (where maskKernelRuns(Avx2); otherwise, and for Baseline, one at a time
 // through makeFragmentShape). The shapes follow the mask kernel's choice: the composites pass
 // maskKernel().
 void makeFragmentShapes(MaskKernel kernel, const CoverageView& view, double level, size_t count,

@@ -8,11 +8,19 @@
 namespace isoplane {
 namespace {
 
+// The fastest kernel that runs here and is no faster than k.
+MaskKernel runningKernelUpTo(MaskKernel k) {
+    while (k != MaskKernel::Baseline && !maskKernelRuns(k)) k = MaskKernel(int(k) - 1);
+    return k;
+}
+
 MaskKernel startupKernel() {
-    // A selector of speed alone: both kernels give the same bits (maskKernelRuns decides).
+    // A selector of speed alone: all kernels give the same bits (maskKernelRuns decides).
     const char* forced = std::getenv("ISOPLANE_MASK_KERNEL");
-    if (forced && std::strcmp(forced, "baseline") == 0) return MaskKernel::Baseline;
-    return maskKernelRuns(MaskKernel::Avx2) ? MaskKernel::Avx2 : MaskKernel::Baseline;
+    MaskKernel k = MaskKernel::Avx512;
+    if (forced && std::strcmp(forced, "baseline") == 0) k = MaskKernel::Baseline;
+    if (forced && std::strcmp(forced, "avx2") == 0) k = MaskKernel::Avx2;
+    return runningKernelUpTo(k);
 }
 
 std::atomic<MaskKernel>& selected() {
@@ -25,7 +33,10 @@ std::atomic<MaskKernel>& selected() {
 bool maskKernelRuns(MaskKernel k) {
     if (k == MaskKernel::Baseline) return true;
 #if ISOPLANE_MASKS_AVX2
-    return __builtin_cpu_supports("avx2");
+    if (k == MaskKernel::Avx2) return __builtin_cpu_supports("avx2");
+    return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") &&
+           __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+           __builtin_cpu_supports("avx512vl");
 #else
     return false;
 #endif
@@ -34,11 +45,13 @@ bool maskKernelRuns(MaskKernel k) {
 MaskKernel maskKernel() { return selected().load(std::memory_order_relaxed); }
 
 MaskKernel setMaskKernel(MaskKernel k) {
-    const MaskKernel chosen = maskKernelRuns(k) ? k : MaskKernel::Baseline;
+    const MaskKernel chosen = runningKernelUpTo(k);
     selected().store(chosen, std::memory_order_relaxed);
     return chosen;
 }
 
-const char* maskKernelName(MaskKernel k) { return k == MaskKernel::Avx2 ? "avx2" : "baseline"; }
+const char* maskKernelName(MaskKernel k) {
+    return k == MaskKernel::Avx512 ? "avx512" : k == MaskKernel::Avx2 ? "avx2" : "baseline";
+}
 
 }  // namespace isoplane

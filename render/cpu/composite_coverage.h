@@ -93,6 +93,34 @@ struct FootprintWrites {
     }
 };
 
+// FootprintWrites for the bands that have a finished-pixel map and keep no pixel log, nearly
+// all: taken once per block, where FootprintWrites is made per fragment (the stores may alias the
+// composite's members, so each fragment would load them again), and with neither the log's test
+// nor the sink's stride left in the loop. The same stores with the same values.
+struct BlockWrites {
+    uint16_t* coverage;
+    float* pixels;
+    uint8_t* fin;
+    int64_t W, fs;
+    // The n pixels listed (AddingPixelList's words, render/fragment_masks_avx2.h) of cell w's
+    // footprint gain their sub-samples in colour color.
+    [[gnu::always_inline]] void write(const CellWork& w, const uint32_t* listed, int n, uint32_t color) const {
+        const simd::f32x4 rgb1 = unpackColor(color);
+        const int64_t first = int64_t(w.fv) * W + w.fu;
+        uint16_t* const cov = coverage + first;
+        float* const px = pixels + 4 * first;
+        uint8_t* const f = fin + int64_t(w.fv) * fs + w.fu;
+        for (int i = 0; i < n; ++i) {
+            const AddingPixelWord pixel(listed[i]);
+            const int64_t p = pixel.row * W + pixel.col;
+            const uint32_t now = cov[p] | pixel.added;
+            cov[p] = uint16_t(now);
+            CoverageOperator::composite(px + 4 * p, rgb1, pixel.added, now == kCoverageFull);
+            f[pixel.row * fs + pixel.col] |= uint8_t(now == kCoverageFull);
+        }
+    }
+};
+
 // The pixels a fragment adds sub-samples to, as uniteFragment lists them (added mask above
 // the footprint row and column), and the fragment's own mask in each.
 struct PixelList {
@@ -119,6 +147,9 @@ struct DrawnCell {
 // for AVX2 with all it inlines; defined after CoverageComposite, whose members it reads.
 template <class C>
 struct CoverageAvx2;
+// The same with the AVX-512 masks (render/fragment_masks_avx512.h).
+template <class C>
+struct CoverageAvx512;
 
 template <class T>
 class CoverageComposite {
@@ -129,7 +160,7 @@ public:
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map),
           magnified_(ctx.t.normals == NormalSource::Central && ctx.t.coverage_view &&
                      magnifiedCells(*ctx.t.coverage_view)),
-          avx2_(maskKernel() == MaskKernel::Avx2), entries_(ctx), normals_(ctx.t, data) {}
+          kernel_(maskKernel()), entries_(ctx), normals_(ctx.t, data) {}
 
     // The entries the block's cells read, to refresh before compositeBlock.
     EntryResolver<CoverageOperator>& entries() { return entries_; }
@@ -160,8 +191,11 @@ public:
             else pending.add(shape, w, &d.rho);
         }
         pending.finish();
+#if ISOPLANE_MASKS_AVX512
+        if (kernel_ == MaskKernel::Avx512) return CoverageAvx512<CoverageComposite>::drawCells(*this, work, drawn);
+#endif
 #if ISOPLANE_MASKS_AVX2
-        if (avx2_) return CoverageAvx2<CoverageComposite>::drawCells(*this, work, drawn);
+        if (kernel_ == MaskKernel::Avx2) return CoverageAvx2<CoverageComposite>::drawCells(*this, work, drawn);
 #endif
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = drawn_[size_t(k)];
@@ -179,14 +213,16 @@ public:
 private:
     template <class C>
     friend struct CoverageAvx2;
-
+    template <class C>
+    friend struct CoverageAvx512;
 
     // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
     // current box's coverage view (no refinement there).
     void compositeBoxCells(const CellWork* work, int count) {
 #if ISOPLANE_MASKS_AVX2
         const FragmentViewConstants constants(block_.view);
-        const bool avx2 = avx2_ && !t_.cut && !(t_.normals == NormalSource::Central && block_.magnified);
+        const bool simd16 = kernel_ != MaskKernel::Baseline && !t_.cut &&
+                            !(t_.normals == NormalSource::Central && block_.magnified);
 #endif
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
@@ -199,7 +235,7 @@ private:
             const float kept = entries_.backSide() ? -w.offset : w.offset;
             const float rho = t_.surface_cells ? kept : planeOffset(shape, w.value, w.iso);
 #if ISOPLANE_MASKS_AVX2
-            if (avx2) {
+            if (simd16) {
                 CoverageAvx2<CoverageComposite>::drawBoxCell(*this, w, constants, shape, rho, e);
                 continue;
             }
@@ -406,7 +442,7 @@ private:
     const int W_, band_lo_, band_hi_;
     uint8_t* const fin_map_;
     const bool magnified_;  // central normals and an orthographic view whose cells are magnified
-    const bool avx2_;       // the masks' kernel is AVX2's (render/mask_kernel.h)
+    const MaskKernel kernel_;  // the masks' kernel (render/mask_kernel.h)
     std::array<DrawnCell, kWorkCells> drawn_;
     // Where the finished bytes of a band without a finished-pixel map go.
     uint8_t fin_sink_ = 0;
@@ -429,20 +465,28 @@ struct CoverageAvx2 {
     [[gnu::target("avx2"), gnu::noinline]] static void drawCells(C& c, const CellWork* work, int drawn) {
         const CoverageView& view = *c.t_.coverage_view;
         const FragmentViewConstants constants(view);
+        const BlockWrites writes = blockWrites(c);
+        // Neither magnified nor cut, as nearly every block is: its cells need no other test than
+        // the refinement's (the members would be loaded again for every cell).
+        const bool plain = !c.magnified_ && !c.t_.cut;
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = c.drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
             if (d.shape->refine) {
                 c.c_.cells_refined += w.own;
                 c.c_.cells_changing += c.compositeSubcells(w);
-            } else if (c.magnified_ || (c.t_.cut && w.cut)) {
+            } else if (!plain && (c.magnified_ || (c.t_.cut && w.cut))) {
                 c.drawFragment(w, view, *d.shape, d.rho, d.entry);
-            } else if (c.t_.cut && d.shape->back_side) {
+            } else if (!plain && c.t_.cut && d.shape->back_side) {
                 drawExposedBack(c, w, constants, *d.shape, d.rho, d.entry);
             } else {
-                drawPlain(c, w, constants, *d.shape, d.rho, d.entry);
+                drawPlain(c, w, constants, *d.shape, d.rho, d.entry, writes);
             }
         }
+    }
+    // The block's writes where they are BlockWrites' (fin non-null), else fin nullptr.
+    [[gnu::always_inline]] static BlockWrites blockWrites(const C& c) {
+        return {c.t_.coverage, c.pixels_, c.log_ ? nullptr : c.fin_map_, c.W_, int64_t(c.t_.finished_stride)};
     }
     // A back side of a cut-away frame whose cell the region's boundary does not cross: its masks
     // kept at the sub-samples the cut exposes only, in one colour, as drawCutFragment draws it.
@@ -468,28 +512,53 @@ struct CoverageAvx2 {
         c.writeListed(w, listed, int(n), c.normals_.fragmentColor(w, e, &shape, rho, nullptr, true));
         c.c_.cells_changing += 1;
     }
-    // A perspective box's plain fragment (compositeBoxCells), in the box's view (constants).
+    // A perspective box's plain fragment (compositeBoxCells), in the box's view (constants), with
+    // the AVX-512 masks where they are the kernel.
     [[gnu::target("avx2"), gnu::noinline]] static void drawBoxCell(C& c, const CellWork& w,
                                                                    const FragmentViewConstants& constants,
                                                                    const FragmentShape& shape, float rho, uint32_t e) {
-        drawPlain(c, w, constants, shape, rho, e);
+#if ISOPLANE_MASKS_AVX512
+        if (c.kernel_ == MaskKernel::Avx512) return CoverageAvx512<C>::drawBoxCell(c, w, constants, shape, rho, e);
+#endif
+        drawPlain(c, w, constants, shape, rho, e, blockWrites(c));
     }
     // A fragment neither refined, cut nor magnified; a perspective frame's shaded along its box.
     [[gnu::target("avx2"), gnu::always_inline]] static void drawPlain(C& c, const CellWork& w,
                                                                       const FragmentViewConstants& constants,
-                                                                      const FragmentShape& shape, float rho, uint32_t e) {
+                                                                      const FragmentShape& shape, float rho, uint32_t e,
+                                                                      const BlockWrites& writes) {
         int clip[4];
         footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
         uint32_t listed[kMaxFootprint * kMaxFootprint];
         const int n = listAddingPixelsAvx2(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip,
                                            c.t_.coverage, int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
+        writePlain(c, w, shape, rho, e, listed, n, writes);
+    }
+    // drawPlain's second pass: the n pixels listed by AddingPixelList (n may be 0) take the
+    // fragment's colour.
+    [[gnu::always_inline]] static void writePlain(C& c, const CellWork& w, const FragmentShape& shape, float rho,
+                                                  uint32_t e, uint32_t* listed, int n, const BlockWrites& writes) {
         if (n == 0) return;
         std::array<double, 3> dir;
         const std::array<double, 3>* along = c.along_ ? perspectiveCellDirection(c.t_, w, dir) : nullptr;
-        c.writeListed(w, listed, n, c.normals_.fragmentColor(w, e, &shape, rho, along, c.entries_.backSide()));
+        const uint32_t color = c.normals_.fragmentColor(w, e, &shape, rho, along, c.entries_.backSide());
+        if (writes.fin) {
+            writes.write(w, listed, n, color);
+        } else {
+            // A band with a pixel log or without a finished-pixel map: uniteFragment's words.
+            for (int i = 0; i < n; ++i) {
+                const AddingPixelWord pixel(listed[i]);
+                listed[i] = pixel.added << 8 | uint32_t(pixel.row << 4 | pixel.col);
+            }
+            c.writeListed(w, listed, n, color);
+        }
         c.c_.cells_changing += 1;
     }
 };
 #endif
 
+
 }  // namespace isoplane
+
+// CoverageAvx512, which reads the members CoverageAvx2 reads.
+#include "render/cpu/composite_coverage_avx512.h"

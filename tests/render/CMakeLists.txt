@@ -115,7 +115,7 @@ isoplane_add_test(render_scene_refusal_test
   LIBS isoplane_render isoplane_tablegen)
 # The AVX2 mask kernel against the 128-bit one, mask for mask; images the same with either kernel.
 isoplane_add_test(render_mask_kernel_test
-  SOURCES fragment_masks_avx2_test.cpp mask_kernel_test.cpp test_tables.cpp
+  SOURCES fragment_masks_avx2_test.cpp fragment_masks_avx512_test.cpp mask_kernel_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_tablegen)
 # The rims of cut-aways against the reference: crops at least as close as the uncut image.
 isoplane_add_test(render_cutaway_rim_test

@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The choice of the coverage masks' kernel (render/mask_kernel.h) changes no image: scenes drawn
-// with each kernel are the same bits (plain, clipped by the band and the image, refined-free
+// with each kernel that runs here (128-bit, AVX2, AVX-512) are the same bits (plain, clipped by the band and the image, refined-free
 // kept-cell turntable views, sub-sampled magnified views), and a kernel that does not run here
 // is not selected.
 #include <catch2/catch.hpp>
 
 #include <string>
+#include <vector>
 
 #include "formats/volume/builtin.h"
 #include "formats/volume/volume.h"
@@ -35,22 +36,37 @@ bool avx2KernelRunsOrSkips() {
     return false;
 }
 
+// The kernels that run here, the 128-bit one first. A CPU without AVX-512 still tests AVX2's
+// (a warning says the AVX-512 kernel was not compared).
+std::vector<MaskKernel> runningKernels() {
+    std::vector<MaskKernel> kernels{MaskKernel::Baseline};
+    for (MaskKernel k : {MaskKernel::Avx2, MaskKernel::Avx512}) {
+        if (maskKernelRuns(k)) kernels.push_back(k);
+        else WARN("not compared: this build or CPU does not run the " << maskKernelName(k) << " mask kernel");
+    }
+    return kernels;
+}
+
 // opt drawn by a fresh renderer with each kernel gives the same bits; with keep_first, a view
 // 20 degrees before it is drawn first, so that opt reads the cells that view kept.
 void checkSameWithEitherKernel(const Volume& vol, const RenderOptions& opt, bool keep_first) {
-    Image images[2];
-    for (int k = 0; k < 2; ++k) {
-        setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+    const std::vector<MaskKernel> kernels = runningKernels();
+    std::vector<Image> images;
+    for (MaskKernel k : kernels) {
+        REQUIRE(setMaskKernel(k) == k);
         Renderer renderer(vol);
         if (keep_first) {
             RenderOptions first = opt;
             first.view.azimuth_deg -= 20;
             renderer.render(testTable(), first);
         }
-        images[k] = renderer.render(testTable(), opt);
+        images.push_back(renderer.render(testTable(), opt));
     }
     CHECK(images[0].width > 0);
-    CHECK(sameImage(images[0], images[1]));
+    for (size_t k = 1; k < images.size(); ++k) {
+        INFO("kernel " << maskKernelName(kernels[k]));
+        CHECK(sameImage(images[0], images[k]));
+    }
 }
 
 }  // namespace
@@ -63,6 +79,12 @@ TEST_CASE("setMaskKernel selects only a kernel that runs here", "[mask_kernel]")
     const MaskKernel chosen = setMaskKernel(MaskKernel::Avx2);
     CHECK(chosen == (maskKernelRuns(MaskKernel::Avx2) ? MaskKernel::Avx2 : MaskKernel::Baseline));
     CHECK(maskKernel() == chosen);
+    const MaskKernel widest = setMaskKernel(MaskKernel::Avx512);
+    CHECK(widest == (maskKernelRuns(MaskKernel::Avx512) ? MaskKernel::Avx512 : chosen));
+    CHECK(maskKernel() == widest);
+    // A kernel runs only where the one before it does.
+    CHECK((!maskKernelRuns(MaskKernel::Avx512) || maskKernelRuns(MaskKernel::Avx2)));
+    CHECK(std::string(maskKernelName(MaskKernel::Avx512)) == "avx512");
     CHECK(std::string(maskKernelName(MaskKernel::Avx2)) == "avx2");
     CHECK(std::string(maskKernelName(MaskKernel::Baseline)) == "baseline");
 }
@@ -120,18 +142,22 @@ TEST_CASE("perspective images are the same bits with either mask kernel", "[mask
         opt.view.look_at = {23.5, 23.5, 23.5};
         opt.view.fov_deg = e.fov;
         opt.view.width = opt.view.height = 128;
-        Image images[2];
-        RenderStats stats[2];
-        for (int k = 0; k < 2; ++k) {
-            setMaskKernel(k == 0 ? MaskKernel::Baseline : MaskKernel::Avx2);
+        const std::vector<MaskKernel> kernels = runningKernels();
+        std::vector<Image> images(kernels.size());
+        std::vector<RenderStats> stats(kernels.size());
+        for (size_t k = 0; k < kernels.size(); ++k) {
+            REQUIRE(setMaskKernel(kernels[k]) == kernels[k]);
             Renderer renderer(sphere);
             if (e.keep) renderer.render(testTable(), opt);
             images[k] = renderer.render(testTable(), opt, &stats[k]);
         }
         INFO(e.what);
-        CHECK(stats[1].cells_composited > 100);
-        CHECK(stats[0].cells_composited == stats[1].cells_composited);
-        CHECK(sameImage(images[0], images[1]));
+        CHECK(stats[0].cells_composited > 100);
+        for (size_t k = 1; k < kernels.size(); ++k) {
+            INFO("kernel " << maskKernelName(kernels[k]));
+            CHECK(stats[0].cells_composited == stats[k].cells_composited);
+            CHECK(sameImage(images[0], images[k]));
+        }
     }
 }
 
