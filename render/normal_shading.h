@@ -78,6 +78,7 @@ public:
             const uint32_t e = headlight_[size_t(bins[l])].load(std::memory_order_relaxed);
             out[l] = (e & kHeadlightReady) ? e : computeHeadlight(bins[l]);
         }
+    }
 
     // color(n[0], n[1], n[2]) of the normal in lanes 0..2 of n (lane 3 is not read), the same
     // float operations in the same order: the products with the direction and with itself summed
