@@ -23,8 +23,9 @@ namespace isoplane {
 // Of the sub-samples candidates of pixel (col, row) (bit 4 j + i, as forFragmentMasks, the ray
 // through the sub-pixel's centre), those whose orthographic ray of cam meets no surface of the
 // trilinear interpolant of samples inside region: it misses the region, or the interpolant stays
-// on one side of the isovalue from where it enters the region to where it leaves. A crossing
-// closer together than 1/16 of a cell along the ray within one mixed cell may be missed.
+// above the isovalue (in material) from where it enters the region to where it leaves. A ray
+// through empty space only is not named (the uncut resolve's rule stands there), and two
+// crossings closer together than 1/16 of a cell along the ray within one cell may be missed.
 uint32_t seeThroughSamples(const KeptRegion& region, const CapSamples& samples, const Camera& cam, int col, int row,
                            uint32_t candidates);
 
