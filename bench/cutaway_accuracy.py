@@ -7,6 +7,7 @@ one summary line (how many rose, fell, stayed; how many stay below their uncut f
 
     /usr/bin/python3 bench/cutaway_accuracy.py [--old DIR] [--new DIR] [--reference DIR]
         [--table] [--random N] [--seed S] [--threads 2] [--keep DIR]
+    /usr/bin/python3 bench/cutaway_accuracy.py --summarize OUT.jsonl
 
 Per scene, with BIN/isorender of each build and the reference build's isoref and isocompare:
 
@@ -152,7 +153,13 @@ def main():
     p.add_argument("--seed", type=int, default=25)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--keep", default=None, help="keep the images in this folder")
+    p.add_argument("--summarize", default=None, metavar="FILE",
+                   help="print the summary line of the scene lines of FILE (an earlier run's output) only")
     args = p.parse_args()
+    if args.summarize:
+        with open(args.summarize) as f:
+            emit(summary([json.loads(line) for line in f if '"summary"' not in line]))
+        return
     args.reference = args.reference or args.old
     scenes = [("table", s) for s in TABLE] if args.table else []
     scenes += [("random", s) for s in random_scenes(args.random, args.seed)]
@@ -171,13 +178,20 @@ def main():
                 row[f"{build}_{k}"] = round(v, 4) if isinstance(v, float) else v
         rows.append(row)
         emit(row)
-    below = [r for r in rows if r["new_psnr"] < r["uncut_psnr"]]
-    emit({"summary": True, "scenes": len(rows),
-          "rose": sum(r["new_psnr"] > r["old_psnr"] for r in rows),
-          "fell": sum(r["new_psnr"] < r["old_psnr"] for r in rows),
-          "same": sum(r["new_psnr"] == r["old_psnr"] for r in rows),
-          "below_uncut_old": sum(r["old_psnr"] < r["uncut_psnr"] for r in rows),
-          "below_uncut_new": len(below), "below": [r["scene"] for r in below]})
+    emit(summary(rows))
+
+
+def summary(rows):
+    """The summary line of the scenes' rows; a PSNR of null (identical colour) counts as infinite."""
+    def db(r, key):
+        return float("inf") if r[key] is None else r[key]
+    below = [r for r in rows if db(r, "new_psnr") < db(r, "uncut_psnr")]
+    return {"summary": True, "scenes": len(rows),
+            "rose": sum(db(r, "new_psnr") > db(r, "old_psnr") for r in rows),
+            "fell": sum(db(r, "new_psnr") < db(r, "old_psnr") for r in rows),
+            "same": sum(db(r, "new_psnr") == db(r, "old_psnr") for r in rows),
+            "below_uncut_old": sum(db(r, "old_psnr") < db(r, "uncut_psnr") for r in rows),
+            "below_uncut_new": len(below), "below": [r["scene"] for r in below]}
 
 
 if __name__ == "__main__":
