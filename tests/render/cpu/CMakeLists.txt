@@ -2,7 +2,7 @@
 # Tests of the CPU traversal's units (render/cpu/), each against its own contract on a traversal
 # set up by hand (cpu_scene.h).
 isoplane_add_test(render_cpu_test
-  SOURCES volume_scan_test.cpp kept_cells_test.cpp occlusion_test.cpp refinement_test.cpp
+  SOURCES volume_scan_test.cpp block_above_test.cpp kept_cells_test.cpp occlusion_test.cpp refinement_test.cpp
           surface_collection_test.cpp band_loop_test.cpp composite_over_test.cpp layered_band_loop_test.cpp
           second_sheets_test.cpp
           ../test_tables.cpp
