@@ -70,7 +70,7 @@ inline uint32_t aboveBits16(const T* p, int count, const SixteenBitLevel& level,
 
 // aboveBits16 of a row of nine samples that lie before end (end - p >= 9), with level neither
 // `all` nor `none`, its lane `lane` splatted: samples 0-7 and 1-8 in one compare each and one
-// pack, where the ninth sample alone took a scalar compare.
+// pack, so that the ninth sample needs no scalar compare of its own.
 template <class T>
 [[gnu::always_inline]] inline uint32_t aboveBits16Nine(const T* p, simd::i16x8 lane, uint32_t keep) {
     simd::i16x8 first = simd::i16x8::load(reinterpret_cast<const int16_t*>(p));

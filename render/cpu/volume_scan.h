@@ -62,9 +62,9 @@ inline void keepValues(const Traversal& t, const BlockScan<T>& s, const Rows<T>&
 // the stent CT, the scan's largest part there. The scalar form's NaN case has no lanes: integer
 // samples are never NaN, and a surface cell's scale is finite (its largest sample lies above iso,
 // so hi - iso > 0; the lower side only counts when iso - lo > 0), so t is finite.
-// quantizeLanes' constants for one isovalue, made once per scan rather than once per cell: the
-// cell loop reads them as memory operands where it built each of them per cell (its byte stores
-// may alias anything, so nothing derived from the traversal stays in a register across cells).
+// quantizeLanes' constants for one isovalue, made once per scan and read by the cell loop as
+// memory operands: the loop's byte stores may alias anything, so constants derived from the
+// traversal inside the loop would be rebuilt for every cell.
 struct LaneQuant {
     double iso, level, up_numerator;
     bool lower_side;  // level > 0: the lower side can limit s (windowScale)
