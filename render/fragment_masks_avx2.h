@@ -69,13 +69,22 @@ template <class Visit>
 
 // As forFragmentMasks of the view whose constants vc holds: the same visits with the same masks
 // in the same order.
+// A visitor of outside masks that hands visit the inside ones. A type rather than a lambda: its
+// call carries the AVX2 target, so a visitor compiled for AVX2 inlines into it.
+template <class Visit>
+struct InsideMaskVisit {
+    Visit& visit;
+    [[gnu::always_inline, gnu::target("avx2")]] void operator()(int row, int col, uint32_t outside) {
+        visit(row, col, outside ^ kCoverageFull);
+    }
+};
+
 template <class Visit>
 [[gnu::always_inline, gnu::target("avx2")]] inline void forFragmentMasksAvx2(const FragmentViewConstants& vc,
                                                                              const FragmentShape& s, float rho, int K,
                                                                              float fu, float fv, const int clip[4],
                                                                              int rect[4], Visit&& visit) {
-    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect,
-                           [&](int row, int col, uint32_t outside) { visit(row, col, outside ^ kCoverageFull); });
+    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect, InsideMaskVisit<Visit>{visit});
 }
 
 // The coverage composite's first pass over a fragment (render/cpu/composite_coverage.h), as a
