@@ -145,6 +145,95 @@ struct OverAvx2 {
 #endif
 };
 
+// The transmittance in front of a mask slot of the sub-samples a fragment adds: per sub-sample
+// the product of (1 - opacity) over the other slots that covered it, summed over the sub-samples.
+// For up to kThroughLayers slots read from tables of the products over the sets of slots in
+// front, in the order and with the rounding of the per-sub-sample loop.
+class SlotTransmittance {
+public:
+    // layers: mask slots a pixel, sheets of them a layer; opacity: each layer's (nullptr: all 1).
+    SlotTransmittance(int layers, int sheets, const float* opacity) : layers_(layers) {
+        for (int L = 0; L < kMaxMaskSlots; ++L)
+            clear_[size_t(L)] = L < layers_ && opacity ? 1.0f - opacity[L / sheets] : 0.0f;
+        if (layers_ <= kThroughLayers) fill();
+    }
+
+    // The sum over the sub-samples of added, in ascending order, of their transmittance in front
+    // of mask slot `slot`: the product of (1 - opacity) of the other slots that covered each.
+    float sum(const uint16_t* masks, uint32_t added, int slot) const {
+        if (layers_ == 1) return float(simd::popcount(added));
+        if (layers_ > kThroughLayers) return byProduct(masks, added, slot);
+        // Most pixels lie wholly in front of, or wholly behind, each other layer: every sub-sample
+        // of added then has the same layers in front, and the sum is read from the table.
+        uint32_t front = 0, mixed = 0;
+        for (int L = 0; L < layers_; ++L) {
+            const uint32_t covered = uint32_t(masks[L]) & added;
+            front |= uint32_t(covered == added && L != slot) << L;
+            mixed |= uint32_t(covered != 0 && covered != added && L != slot);
+        }
+        if (!mixed) return uniform_[front][size_t(simd::popcount(added))];
+        float total = 0;
+        for (uint32_t bits = added; bits; bits &= bits - 1) {
+            const int s = __builtin_ctz(bits);
+            uint32_t set = 0;
+            for (int L = 0; L < layers_; ++L) set |= (uint32_t(masks[L]) >> s & 1u) << L;
+            total += through_[set & ~(1u << slot)];
+        }
+        return total;
+    }
+
+    // sum() of a pixel of four mask slots (two layers with second sheets, the common
+    // layered scene), whose masks are also the 16-bit lanes of lanes (slot L in bits 16 L ..):
+    // the slots' tests against added at once (render/ops/over.h's mask_lanes).
+    float sum4(uint64_t lanes, const uint16_t* masks, uint32_t added, int slot) const {
+        using mask_lanes::nonzero;
+        const uint64_t spread = uint64_t(added) * 0x0001000100010001ull, covered = lanes & spread;
+        const uint32_t others = 0xfu & ~(1u << slot);
+        const uint32_t partly = nonzero(covered ^ spread);  // slots not covering all of added
+        if (nonzero(covered) & partly & others) return sum(masks, added, slot);
+        return uniform_[~partly & others][size_t(simd::popcount(added))];
+    }
+
+private:
+    // Layers up to which the transmittance of a sub-sample is read from a table of the products
+    // over the sets of layers in front (2^layers floats); beyond it, multiplied out per sub-sample.
+    static constexpr int kThroughLayers = 8;
+
+    // through_[set] for every set of mask slots (bits): the product of (1 - opacity) over the set
+    // in ascending order, the order byProduct multiplies in, so that both give the
+    // same float; and uniform_[set][k], the sum of k of them added one by one, as the
+    // per-sub-sample loop adds them. Read for sets without the slot being drawn.
+    void fill() {
+        for (uint32_t set = 0; set < (1u << layers_); ++set) {
+            float through = 1.0f;
+            for (int L = 0; L < layers_; ++L)
+                if (set >> L & 1u) through *= clear_[size_t(L)];
+            through_[set] = through;
+            float running = 0;
+            uniform_[set][0] = 0;
+            for (int k = 1; k <= 16; ++k) uniform_[set][size_t(k)] = running += through;
+        }
+    }
+
+    // sum() multiplied out per sub-sample: more layers than the tables are made for.
+    float byProduct(const uint16_t* masks, uint32_t added, int slot) const {
+        float total = 0;
+        for (uint32_t bits = added; bits; bits &= bits - 1) {
+            const int s = __builtin_ctz(bits);
+            float through = 1.0f;
+            for (int L = 0; L < layers_; ++L)
+                if (L != slot && (masks[L] >> s & 1u)) through *= clear_[size_t(L)];
+            total += through;
+        }
+        return total;
+    }
+
+    const int layers_;
+    std::array<float, kMaxMaskSlots> clear_{};  // 1 - each slot's layer's opacity
+    std::array<float, 1u << kThroughLayers> through_{};
+    std::array<std::array<float, 17>, 1u << kThroughLayers> uniform_;  // filled up to 2^layers_ sets
+};
+
 template <class T>
 class OverComposite {
 public:
@@ -152,13 +241,12 @@ public:
         : t_(ctx.t), c_(ctx.c), log_(ctx.log), P_(ctx.P), pixels_(ctx.pixels), W_(ctx.W), band_lo_(ctx.band_lo),
           band_hi_(ctx.band_hi), fin_map_(ctx.fin_map), sheets_(ctx.t.layer_depths ? 2 : 1),
           layer_(ctx.t.layer_index * sheets_), layers_(ctx.t.layer_count * sheets_),
-          opaque_layers_(over_detail::slotBits(ctx.t.opaque_layers, sheets_)), colors_(ctx.t.layer_colors),
+          opaque_layers_(over_detail::slotBits(ctx.t.opaque_layers, sheets_)),
+          transmittance_(layers_, sheets_, ctx.t.layer_opacity), colors_(ctx.t.layer_colors),
           depths_(ctx.t.layer_depths), plane_(size_t(ctx.t.width) * size_t(ctx.t.height)),
           magnified_(ctx.t.normals == NormalSource::Central && magnifiedCells(*ctx.t.coverage_view)),
           avx2_(maskKernel() == MaskKernel::Avx2),
           entries_(ctx), normals_(ctx.t, data) {
-        for (int L = 0; L < kMaxMaskSlots; ++L)
-            clear_[size_t(L)] = L < layers_ && t_.layer_opacity ? 1.0f - t_.layer_opacity[L / sheets_] : 0.0f;
         opacity_ = t_.layer_opacity ? t_.layer_opacity[t_.layer_index] : 1.0f;
         second_ = depths_ != nullptr && opacity_ < 1.0f;
         rays_tested_ = second_ && normals_.shadesPoints();
@@ -173,7 +261,6 @@ public:
         double pixel = 0;
         for (int k = 0; k < 3; ++k) pixel += std::pow(t_.coverage_view->a[size_t(k)] / t_.inv_spacing[size_t(k)], 2);
         pixel_depth_ = rays_tested_ ? 0.0f : float(over_detail::kGrazingPixels * std::sqrt(pixel));
-        if (layers_ <= kThroughLayers) fillThrough();
         opaque_lanes_ = mask_lanes::spread(opaque_layers_ & 0xfu);
     }
 
@@ -317,27 +404,8 @@ private:
         return sheet_gap_ + pixel_depth_ * std::sqrt(std::max(1.0f - c * c, 0.0f)) / c;
     }
 
-    // Layers up to which the transmittance of a sub-sample is read from a table of the products
-    // over the sets of layers in front (2^layers floats); beyond it, multiplied out per sub-sample.
-    static constexpr int kThroughLayers = 8;
     // The most pixels of a footprint (planView refuses footprints over 16 x 16).
     static constexpr int kFootprintPixels = 16 * 16;
-
-    // through_[set] for every set of mask slots (bits): the product of (1 - opacity) over the set
-    // in ascending order, the order transmittanceByProduct multiplies in, so that both give the
-    // same float; and uniform_[set][k], the sum of k of them added one by one, as the
-    // per-sub-sample loop adds them. Read for sets without the slot being drawn.
-    void fillThrough() {
-        for (uint32_t set = 0; set < (1u << layers_); ++set) {
-            float through = 1.0f;
-            for (int L = 0; L < layers_; ++L)
-                if (set >> L & 1u) through *= clear_[size_t(L)];
-            through_[set] = through;
-            float sum = 0;
-            uniform_[set][0] = 0;
-            for (int k = 1; k <= 16; ++k) uniform_[set][size_t(k)] = sum += through;
-        }
-    }
 
     // Pixel p, whose layer masks (mask slot's already holding added) are masks.
     void compositePixel(size_t p, const uint16_t* masks, uint32_t added, int slot, uint32_t color, simd::f32x4 rgb1) {
@@ -345,13 +413,13 @@ private:
         bool full;
         if (layers_ == 4) {
             const uint64_t lanes = mask_lanes::load(masks);
-            through = transmittance4(lanes, masks, added, slot);
+            through = transmittance_.sum4(lanes, masks, added, slot);
             uint64_t opaque = lanes & opaque_lanes_;
             opaque |= opaque >> 32;
             opaque |= opaque >> 16;
             full = (opaque & 0xffffu) == kCoverageFull;
         } else {
-            through = transmittance(masks, added, slot);
+            through = transmittance_.sum(masks, added, slot);
             uint32_t opaque = 0;
             for (int L = 0; L < layers_; ++L) opaque |= uint32_t(masks[L]) & (0u - (opaque_layers_ >> L & 1u));
             full = opaque == kCoverageFull;
@@ -366,55 +434,6 @@ private:
         }
     }
 
-    // The sum over the sub-samples of added, in ascending order, of their transmittance in front
-    // of mask slot `slot`: the product of (1 - opacity) of the other slots that covered each.
-    float transmittance(const uint16_t* masks, uint32_t added, int slot) const {
-        if (layers_ == 1) return float(simd::popcount(added));
-        if (layers_ > kThroughLayers) return transmittanceByProduct(masks, added, slot);
-        // Most pixels lie wholly in front of, or wholly behind, each other layer: every sub-sample
-        // of added then has the same layers in front, and the sum is read from the table.
-        uint32_t front = 0, mixed = 0;
-        for (int L = 0; L < layers_; ++L) {
-            const uint32_t covered = uint32_t(masks[L]) & added;
-            front |= uint32_t(covered == added && L != slot) << L;
-            mixed |= uint32_t(covered != 0 && covered != added && L != slot);
-        }
-        if (!mixed) return uniform_[front][size_t(simd::popcount(added))];
-        float sum = 0;
-        for (uint32_t bits = added; bits; bits &= bits - 1) {
-            const int s = __builtin_ctz(bits);
-            uint32_t set = 0;
-            for (int L = 0; L < layers_; ++L) set |= (uint32_t(masks[L]) >> s & 1u) << L;
-            sum += through_[set & ~(1u << slot)];
-        }
-        return sum;
-    }
-
-    // transmittance() of a pixel of four mask slots (two layers with second sheets, the common
-    // layered scene), whose masks are also the 16-bit lanes of lanes (slot L in bits 16 L ..):
-    // the slots' tests against added at once (render/ops/over.h's mask_lanes).
-    float transmittance4(uint64_t lanes, const uint16_t* masks, uint32_t added, int slot) const {
-        using mask_lanes::nonzero;
-        const uint64_t spread = uint64_t(added) * 0x0001000100010001ull, covered = lanes & spread;
-        const uint32_t others = 0xfu & ~(1u << slot);
-        const uint32_t partly = nonzero(covered ^ spread);  // slots not covering all of added
-        if (nonzero(covered) & partly & others) return transmittance(masks, added, slot);
-        return uniform_[~partly & others][size_t(simd::popcount(added))];
-    }
-
-    // transmittance() multiplied out per sub-sample: more layers than the tables are made for.
-    float transmittanceByProduct(const uint16_t* masks, uint32_t added, int slot) const {
-        float sum = 0;
-        for (uint32_t bits = added; bits; bits &= bits - 1) {
-            const int s = __builtin_ctz(bits);
-            float through = 1.0f;
-            for (int L = 0; L < layers_; ++L)
-                if (L != slot && (masks[L] >> s & 1u)) through *= clear_[size_t(L)];
-            sum += through;
-        }
-        return sum;
-    }
-
     Traversal& t_;
     BandCounters& c_;
     std::vector<PixelEvent>* const log_;
@@ -426,6 +445,7 @@ private:
     const int layer_, layers_;  // this layer's first mask slot, and the slots per pixel
     const uint32_t opaque_layers_;  // the opaque layers' first slots
     uint64_t opaque_lanes_ = 0;     // with four slots: 0xffff in the opaque slots' 16-bit lanes
+    const SlotTransmittance transmittance_;
     uint32_t* const colors_;  // per slot of the layer, its last colour per pixel, for the resolve
     float* const depths_;     // Traversal::layer_depths
     const size_t plane_;      // pixels of the image: the colour planes' size
@@ -435,12 +455,9 @@ private:
     std::array<float, 3> depth_step_{};  // a cell's depth along the view per cell index step
     float sheet_gap_ = 0;
     float pixel_depth_ = 0;  // kGrazingPixels pixels, world units
-    std::array<float, kMaxMaskSlots> clear_{};  // 1 - each layer's opacity
     float opacity_ = 1.0f;
     const bool magnified_;  // central normals and a view whose cells are magnified
     const bool avx2_;       // the masks' kernel is AVX2's (render/mask_kernel.h)
-    std::array<float, 1u << kThroughLayers> through_{};
-    std::array<std::array<float, 17>, 1u << kThroughLayers> uniform_;  // filled up to 2^layers_ sets
     // The prepared block: its cells, and per cell its entry and plane offset.
     struct Drawn {
         bool visible;
