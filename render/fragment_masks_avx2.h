@@ -45,13 +45,13 @@ struct SlabLanes16 {
     return l;
 }
 
-// As forFragmentMasks of the view whose constants vc holds, the same visits in the same order,
-// each handed the sub-samples outside the fragment (the mask's complement in kCoverageFull).
+// As forFragmentMasks of the view whose constants vc holds: the same visits with the same masks
+// in the same order.
 template <class Visit>
-[[gnu::always_inline, gnu::target("avx2")]] inline void forFragmentOutsideAvx2(const FragmentViewConstants& vc,
-                                                                               const FragmentShape& s, float rho, int K,
-                                                                               float fu, float fv, const int clip[4],
-                                                                               int rect[4], Visit&& visit) {
+[[gnu::always_inline, gnu::target("avx2")]] inline void forFragmentMasksAvx2(const FragmentViewConstants& vc,
+                                                                             const FragmentShape& s, float rho, int K,
+                                                                             float fu, float fv, const int clip[4],
+                                                                             int rect[4], Visit&& visit) {
     FragmentStart at;
     if (!fragmentStart(vc, s, rho, K, fu, fv, clip, rect, at)) return;
     SlabLanes16 l = slabLanes16(s, at.start);
@@ -60,48 +60,27 @@ template <class Visit>
         for (int col = at.first_col; col <= at.last_col; ++col) {
             const __m256i outside = _mm256_cmpgt_epi16(_mm256_max_epi16(_mm256_max_epi16(x, y), z), l.outside_above);
             const __m128i bytes = _mm_packs_epi16(_mm256_castsi256_si128(outside), _mm256_extracti128_si256(outside, 1));
-            visit(row, col, uint32_t(_mm_movemask_epi8(bytes)));
+            visit(row, col, uint32_t(_mm_movemask_epi8(bytes)) ^ kCoverageFull);
             x = _mm256_add_epi16(x, l.dcol[0]), y = _mm256_add_epi16(y, l.dcol[1]), z = _mm256_add_epi16(z, l.dcol[2]);
         }
         for (int k = 0; k < 3; ++k) l.lanes[k] = _mm256_add_epi16(l.lanes[k], l.drow[k]);
     }
 }
 
-// As forFragmentMasks of the view whose constants vc holds: the same visits with the same masks
-// in the same order.
-template <class Visit>
-[[gnu::always_inline, gnu::target("avx2")]] inline void forFragmentMasksAvx2(const FragmentViewConstants& vc,
-                                                                             const FragmentShape& s, float rho, int K,
-                                                                             float fu, float fv, const int clip[4],
-                                                                             int rect[4], Visit&& visit) {
-    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect,
-                           [&](int row, int col, uint32_t outside) { visit(row, col, outside ^ kCoverageFull); });
-}
-
 // The coverage composite's first pass over a fragment (render/cpu/composite_coverage.h), as a
-// visitor of either 16-lane kernel's outside masks: each visited pixel whose mask adds a
-// sub-sample to coverage[first + row * W + col] listed as one word (AddingPixelWord), in visiting
-// order, with no branch on the mask; n counts them. A word holds the sub-samples the fragment
-// does not add (outside it or covered already), which is one OR of the two masks, where the
-// added ones would take an inversion more a pixel tested (one in three is written).
+// visitor of either 16-lane kernel: each visited pixel whose mask adds a sub-sample to
+// coverage[first + row * W + col] listed as one word, the added sub-samples above row << 4 | col,
+// in visiting order, with no branch on the mask; n counts them.
 struct AddingPixelList {
     const uint16_t* coverage;
     int64_t first, W;
     uint32_t* listed;
     size_t n = 0;  // pointer-sized: no sign extension a pixel
-    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t outside) {
-        const uint32_t kept = outside | uint32_t(coverage[first + rr * W + cc]);
-        listed[n] = uint32_t(rr * 16 + cc) << 16 | kept;  // cc < 16: rr << 4 | cc
-        n += kept != kCoverageFull;
+    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t m) {
+        const uint32_t add = m & ~uint32_t(coverage[first + rr * W + cc]);
+        listed[n] = add << 8 | uint32_t(rr * 16 + cc);  // cc < 16: rr << 4 | cc
+        n += add != 0;
     }
-};
-
-// An AddingPixelList word: the footprint row and column, and the sub-samples the pixel gains.
-struct AddingPixelWord {
-    int64_t row, col;
-    uint32_t added;
-    [[gnu::always_inline]] explicit AddingPixelWord(uint32_t word)
-        : row(word >> 20), col((word >> 16) & 15), added(~word & kCoverageFull) {}
 };
 
 // AddingPixelList's pass with these masks. Returns how many were listed.
@@ -110,7 +89,7 @@ struct AddingPixelWord {
     const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
     int rect[4];
     AddingPixelList list{coverage, first, W, listed};
-    forFragmentOutsideAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
+    forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
     return int(list.n);
 }
 

@@ -8,7 +8,7 @@
 namespace isoplane {
 namespace {
 
-// The fastest kernel that runs here and is no faster than k.
+// The widest kernel that runs here and is no wider than k.
 MaskKernel runningKernelUpTo(MaskKernel k) {
     while (k != MaskKernel::Baseline && !maskKernelRuns(k)) k = MaskKernel(int(k) - 1);
     return k;
@@ -17,9 +17,9 @@ MaskKernel runningKernelUpTo(MaskKernel k) {
 MaskKernel startupKernel() {
     // A selector of speed alone: all kernels give the same bits (maskKernelRuns decides).
     const char* forced = std::getenv("ISOPLANE_MASK_KERNEL");
-    MaskKernel k = MaskKernel::Avx512;
+    MaskKernel k = MaskKernel::Avx2;
     if (forced && std::strcmp(forced, "baseline") == 0) k = MaskKernel::Baseline;
-    if (forced && std::strcmp(forced, "avx2") == 0) k = MaskKernel::Avx2;
+    if (forced && std::strcmp(forced, "avx512") == 0) k = MaskKernel::Avx512;
     return runningKernelUpTo(k);
 }
 

@@ -102,8 +102,8 @@ struct BlockWrites {
     float* pixels;
     uint8_t* fin;
     int64_t W, fs;
-    // The n pixels listed (AddingPixelList's words, render/fragment_masks_avx2.h) of cell w's
-    // footprint gain their sub-samples in colour color.
+    // The n pixels listed (uniteFragment's words) of cell w's footprint gain their sub-samples
+    // in colour color.
     [[gnu::always_inline]] void write(const CellWork& w, const uint32_t* listed, int n, uint32_t color) const {
         const simd::f32x4 rgb1 = unpackColor(color);
         const int64_t first = int64_t(w.fv) * W + w.fu;
@@ -111,12 +111,13 @@ struct BlockWrites {
         float* const px = pixels + 4 * first;
         uint8_t* const f = fin + int64_t(w.fv) * fs + w.fu;
         for (int i = 0; i < n; ++i) {
-            const AddingPixelWord pixel(listed[i]);
-            const int64_t p = pixel.row * W + pixel.col;
-            const uint32_t now = cov[p] | pixel.added;
+            const int64_t rr = (listed[i] >> 4) & 15, cc = listed[i] & 15;
+            const uint32_t added = listed[i] >> 8;
+            const int64_t p = rr * W + cc;
+            const uint32_t now = cov[p] | added;
             cov[p] = uint16_t(now);
-            CoverageOperator::composite(px + 4 * p, rgb1, pixel.added, now == kCoverageFull);
-            f[pixel.row * fs + pixel.col] |= uint8_t(now == kCoverageFull);
+            CoverageOperator::composite(px + 4 * p, rgb1, added, now == kCoverageFull);
+            f[rr * fs + cc] |= uint8_t(now == kCoverageFull);
         }
     }
 };
@@ -534,24 +535,15 @@ struct CoverageAvx2 {
                                            c.t_.coverage, int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
         writePlain(c, w, shape, rho, e, listed, n, writes);
     }
-    // drawPlain's second pass: the n pixels listed by AddingPixelList (n may be 0) take the
-    // fragment's colour.
+    // drawPlain's second pass: the n listed pixels (n may be 0) take the fragment's colour.
     [[gnu::always_inline]] static void writePlain(C& c, const CellWork& w, const FragmentShape& shape, float rho,
-                                                  uint32_t e, uint32_t* listed, int n, const BlockWrites& writes) {
+                                                  uint32_t e, const uint32_t* listed, int n, const BlockWrites& writes) {
         if (n == 0) return;
         std::array<double, 3> dir;
         const std::array<double, 3>* along = c.along_ ? perspectiveCellDirection(c.t_, w, dir) : nullptr;
         const uint32_t color = c.normals_.fragmentColor(w, e, &shape, rho, along, c.entries_.backSide());
-        if (writes.fin) {
-            writes.write(w, listed, n, color);
-        } else {
-            // A band with a pixel log or without a finished-pixel map: uniteFragment's words.
-            for (int i = 0; i < n; ++i) {
-                const AddingPixelWord pixel(listed[i]);
-                listed[i] = pixel.added << 8 | uint32_t(pixel.row << 4 | pixel.col);
-            }
-            c.writeListed(w, listed, n, color);
-        }
+        if (writes.fin) writes.write(w, listed, n, color);
+        else c.writeListed(w, listed, n, color);
         c.c_.cells_changing += 1;
     }
 };
