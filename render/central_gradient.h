@@ -208,22 +208,33 @@ struct CentralDifferences {
     g[0] = out[0], g[1] = out[1], g[2] = out[2];
 }
 
-// One-sided differences on the volume's border, in double.
+// One-sided differences on the volume's border, in double. Per axis and corner coordinate the
+// offsets of the samples after and before and the difference's scale are set once, not per
+// corner: the same products and sums in the same order, and x * 0.5 is x / 2 exactly.
 template <class S>
 void centralDifferenceOnBorder(const S* data, const std::array<size_t, 3>& dims, size_t x, size_t y, size_t z,
                                const float p[3], float g[3]) {
     const size_t X = dims[0], XY = dims[0] * dims[1];
-    const size_t stride[3] = {1, X, XY};
+    const size_t cell[3] = {x, y, z};
+    const ptrdiff_t stride[3] = {1, ptrdiff_t(X), ptrdiff_t(XY)};
     const float w[3][2] = {{1 - p[0], p[0]}, {1 - p[1], p[1]}, {1 - p[2], p[2]}};
+    ptrdiff_t after[3][2], before[3][2];
+    double scale[3][2];
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 2; ++b) {
+            const bool first = cell[a] + size_t(b) == 0, last = cell[a] + size_t(b) + 1 == dims[a];
+            after[a][b] = last ? 0 : stride[a], before[a][b] = first ? 0 : -stride[a];
+            scale[a][b] = first || last ? 1.0 : 0.5;
+        }
+    const S* const base = data + x + X * y + XY * z;
     double sum[3] = {0, 0, 0};
     for (int i = 0; i < 8; ++i) {
-        const size_t c[3] = {x + ((i >> 2) & 1), y + ((i >> 1) & 1), z + (i & 1)};
-        const size_t at = c[0] + X * c[1] + XY * c[2];
-        const double weight = double(w[0][(i >> 2) & 1]) * w[1][(i >> 1) & 1] * w[2][i & 1];
+        const int b[3] = {(i >> 2) & 1, (i >> 1) & 1, i & 1};
+        const S* const s = base + b[0] + stride[1] * b[1] + stride[2] * b[2];
+        const double weight = double(w[0][b[0]]) * w[1][b[1]] * w[2][b[2]];
         for (int a = 0; a < 3; ++a) {
-            const bool first = c[a] == 0, last = c[a] + 1 == dims[a];
-            const double hi = double(data[last ? at : at + stride[a]]), lo = double(data[first ? at : at - stride[a]]);
-            sum[a] += weight * (hi - lo) / (first || last ? 1.0 : 2.0);
+            const double hi = double(s[after[a][b[a]]]), lo = double(s[before[a][b[a]]]);
+            sum[a] += weight * (hi - lo) * scale[a][b[a]];
         }
     }
     for (int a = 0; a < 3; ++a) g[a] = float(sum[a]);

@@ -240,3 +240,59 @@ TEST_CASE("central differences of volumes two and three samples thin: every cell
                 }
     }
 }
+
+namespace {
+
+// The border's one-sided differences written out in double in the kernel's order: per corner i
+// (x bit 4, y bit 2, z bit 1) in turn, each axis's term weight (hi - lo) / (1 or 2) added.
+template <class S>
+std::array<float, 3> borderByCorners(const std::vector<S>& v, const std::array<size_t, 3>& dims, size_t x, size_t y,
+                                     size_t z, const float p[3]) {
+    const size_t stride[3] = {1, dims[0], dims[0] * dims[1]};
+    double sum[3] = {0, 0, 0};
+    for (int i = 0; i < 8; ++i) {
+        const size_t c[3] = {x + ((i >> 2) & 1), y + ((i >> 1) & 1), z + (i & 1)};
+        const size_t at = c[0] + stride[1] * c[1] + stride[2] * c[2];
+        const float w[3] = {(i >> 2) & 1 ? p[0] : 1 - p[0], (i >> 1) & 1 ? p[1] : 1 - p[1], i & 1 ? p[2] : 1 - p[2]};
+        const double weight = double(w[0]) * w[1] * w[2];
+        for (int a = 0; a < 3; ++a) {
+            const bool first = c[a] == 0, last = c[a] + 1 == dims[a];
+            const double hi = double(v[last ? at : at + stride[a]]), lo = double(v[first ? at : at - stride[a]]);
+            sum[a] += weight * (hi - lo) / (first || last ? 1.0 : 2.0);
+        }
+    }
+    return {float(sum[0]), float(sum[1]), float(sum[2])};
+}
+
+}  // namespace
+
+TEST_CASE("border central differences: the bits of the corner-by-corner order in double") {
+    const std::array<size_t, 3> dims{6, 5, 4};
+    const size_t n = dims[0] * dims[1] * dims[2];
+    std::mt19937 rng(19);
+    std::vector<uint8_t> u8(n);
+    std::vector<double> f64(n);
+    for (size_t i = 0; i < n; ++i) u8[i] = uint8_t(rng() % 256), f64[i] = double(rng() % 100000) * 1e-3 - 40.0;
+    std::uniform_real_distribution<float> unit(0, 1);
+    int border = 0;
+    for (size_t z = 0; z + 1 < dims[2]; ++z)
+        for (size_t y = 0; y + 1 < dims[1]; ++y)
+            for (size_t x = 0; x + 1 < dims[0]; ++x) {
+                if (x >= 1 && x + 2 < dims[0] && y >= 1 && y + 2 < dims[1] && z >= 1 && z + 2 < dims[2]) continue;
+                ++border;
+                for (int k = 0; k < 4; ++k) {
+                    const float p[3] = {unit(rng), unit(rng), k == 0 ? 0.0f : unit(rng)};
+                    const std::array<float, 3> want8 = borderByCorners(u8, dims, x, y, z, p);
+                    const std::array<float, 3> want64 = borderByCorners(f64, dims, x, y, z, p);
+                    float g8[3], g64[3];
+                    centralDifferenceAt(u8.data(), dims, x, y, z, p, g8);
+                    centralDifferenceAt(f64.data(), dims, x, y, z, p, g64);
+                    for (int a = 0; a < 3; ++a) {
+                        INFO("cell " << x << "," << y << "," << z << " axis " << a);
+                        CHECK(bitsOf(g8[a]) == bitsOf(want8[size_t(a)]));
+                        CHECK(bitsOf(g64[a]) == bitsOf(want64[size_t(a)]));
+                    }
+                }
+            }
+    CHECK(border == 5 * 4 * 3 - 3 * 2 * 1);
+}
