@@ -14,6 +14,7 @@
 #include "render/fragment_masks.h"
 #include "render/camera/projection_table.h"
 #include "render/camera/camera.h"
+#include "tests/render/random_shapes.h"
 
 using namespace isoplane;
 
@@ -30,19 +31,9 @@ Scene makeScene(const ViewSpec& spec, const std::array<double, 3>& spacing) {
     return Scene{makeCoverageView(cam, spacing, footprint), footprint.K};
 }
 
-// A random facing fragment of a tuple at level 3.5 (r = 8), its normal the tuple's gradient.
+// A random facing fragment of a tuple at level 3.5 (r = 8), not grazing the view.
 bool randomShape(const CoverageView& view, std::mt19937& rng, FragmentShape* shape) {
-    std::uniform_int_distribution<int> sample(0, 7);
-    uint8_t q[8];
-    for (uint8_t& v : q) v = uint8_t(sample(rng));
-    float g[3] = {0, 0, 0};  // vertex i = 4x + 2y + z
-    for (int i = 0; i < 8; ++i)
-        for (int k = 0; k < 3; ++k) g[k] += float(q[i]) * (((i >> (2 - k)) & 1) ? 1.0f : -1.0f);
-    const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-    if (!(len > 0)) return false;
-    const float n[3] = {g[0] / len, g[1] / len, g[2] / len};
-    if (!(n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2] > 0.3)) return false;  // not grazing
-    return makeFragmentShape(view, n, q, 3.5, shape);
+    return randomFacingShape(view, rng, 0.3, shape);
 }
 
 // Whether the ray through sub-sample (i, j) of pixel (col, row) meets n.x = rho inside the

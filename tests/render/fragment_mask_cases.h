@@ -18,6 +18,7 @@
 #include "render/camera/projection_table.h"
 #include "render/coverage.h"
 #include "render/fragment_masks.h"
+#include "tests/render/random_shapes.h"
 
 namespace isoplane {
 
@@ -72,21 +73,12 @@ inline void compareOnRealViews(MaskKernelVisits kernel) {
         const CoverageView view = makeCoverageView(cam, spacing, footprint);
         const int K = footprint.K;
         std::mt19937 rng(41);
-        std::uniform_int_distribution<int> sample(0, 7), edge(-1, K);
+        std::uniform_int_distribution<int> edge(-1, K);
         std::uniform_real_distribution<float> frac(0.0f, 0.999f), shift(-float(kPlaneShift), float(kPlaneShift));
         int made = 0;
         while (made < 500) {
-            uint8_t q[8];
-            for (uint8_t& v : q) v = uint8_t(sample(rng));
-            float g[3] = {0, 0, 0};  // vertex i = 4x + 2y + z
-            for (int i = 0; i < 8; ++i)
-                for (int k = 0; k < 3; ++k) g[k] += float(q[i]) * (((i >> (2 - k)) & 1) ? 1.0f : -1.0f);
-            const float len = std::sqrt(g[0] * g[0] + g[1] * g[1] + g[2] * g[2]);
-            if (!(len > 0)) continue;
-            const float n[3] = {g[0] / len, g[1] / len, g[2] / len};
-            if (!(n[0] * view.e[0] + n[1] * view.e[1] + n[2] * view.e[2] > 0)) continue;
             MaskCase c{};
-            if (!makeFragmentShape(view, n, q, 3.5, &c.shape)) continue;
+            if (!randomFacingShape(view, rng, 0.0, &c.shape)) continue;
             ++made;
             c.rho = c.shape.rho + shift(rng), c.fu = frac(rng), c.fv = frac(rng);
             for (int trial = 0; trial < 3; ++trial) {
