@@ -24,6 +24,7 @@
 #include "render/cpu/magnified_shading.h"
 #include "render/cpu/real_normals.h"
 #include "render/cpu/second_sheets.h"
+#include "render/cpu/second_sheets_avx2.h"
 #include "render/fragment_masks.h"
 #include "render/fragment_masks_avx2.h"
 #include "render/mask_kernel.h"
@@ -381,7 +382,12 @@ private:
         float v[8], iso = 0;
         normals_.cellValues(w, v, &iso);
         const FragmentPoints points(*t_.coverage_view, shape.normal, rho, w.frac_u, w.frac_v);
+#if ISOPLANE_MASKS_AVX2
+        if (avx2_) keepSubSamplesEnteringCellAvx2(v, iso, points, cc, rr, bits, m);
+        else keepSubSamplesEnteringCell(v, iso, points, cc, rr, bits, m);
+#else
         keepSubSamplesEnteringCell(v, iso, points, cc, rr, bits, m);
+#endif
         for (int j = 0; j < m; ++j) again[at[j]] = bits[j];
         int kept = 0;
         for (int i = 0; i < n; ++i)

@@ -190,7 +190,7 @@ inline bool surfacePoint(const float v[8], float iso, const float through[3], co
 
 // The rays of the pixels a magnified fragment shades, where each meets the fragment's plane
 // (FragmentPoints::at under the centroid of the fragment's own sub-samples there), in lanes of four:
-// the first n in the order added, the rest of the last group copies of the last ray.
+// the first n in the order added, the rest of the last group of eight copies of the last ray.
 struct FragmentRays {
     static constexpr int kMost = 16 * 16;  // the most pixels of a footprint (planView's limit)
     alignas(16) float x[kMost], y[kMost], z[kMost];
@@ -204,9 +204,10 @@ struct FragmentRays {
         x[n] = p[0], y[n] = p[1], z[n] = p[2];
         ++n;
     }
-    // Fills the last group of four (n > 0).
+    // Fills the last group of eight (n > 0): the AVX2 kernels read rays eight at a time
+    // (render/cpu/magnified_shading_avx2.h), the others four.
     void pad() {
-        for (int i = n; i % 4 != 0; ++i) x[i] = x[n - 1], y[i] = y[n - 1], z[i] = z[n - 1];
+        for (int i = n; i % 8 != 0; ++i) x[i] = x[n - 1], y[i] = y[n - 1], z[i] = z[n - 1];
     }
 };
 

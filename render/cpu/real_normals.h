@@ -12,6 +12,8 @@
 #include "render/cell_samples.h"
 #include "render/cpu/band_context.h"
 #include "render/cpu/magnified_shading.h"
+#include "render/cpu/magnified_shading_avx2.h"
+#include "render/mask_kernel.h"
 
 namespace isoplane {
 
@@ -29,7 +31,8 @@ public:
           kept_neighbourhood_(separateSamples(t.values ? t.values_type : t.type).neighbourhood),
           finite_normals_(central_detail::kSmallInteger<T> && !t.values && !t.surface_cells &&
                           std::max({std::fabs(inv_spacing_[0]), std::fabs(inv_spacing_[1]),
-                                    std::fabs(inv_spacing_[2])}) < 1e30f) {}
+                                    std::fabs(inv_spacing_[2])}) < 1e30f),
+          wide_(ISOPLANE_MASKS_AVX2 && maskKernel() != MaskKernel::Baseline) {}
 
     // The fragment's packed colour: the entry's e (table normal) or the shading of the real
     // normal (realNormal; read from the surface-cell cache when it is used). shape, rho: the
@@ -148,7 +151,7 @@ public:
     // fragment's own colour stands). along and back as in fragmentColor. rays must be padded.
     // where: the point of each ray that is shaded (magnified_shading.h's PixelPoint).
     // Returns how many rays were shaded (the fragment's colour is needed only when fewer). Four
-    // rays at once, each the float operations of one alone: the colours do not depend on which
+    // rays at once (an interior cell's eight on AVX2), each the float operations of one alone: the colours do not depend on which
     // pixels a fragment shades together. Out of line: the fragments' one colour (realNormal) stays
     // inlined where it was.
     [[gnu::noinline]] int pointColors(const CellShadingSamples& s, const CellWork& w, const FragmentRays& rays,
@@ -158,15 +161,29 @@ public:
         using simd::f32x4;
         int count = 0;
         const bool headlights = shading_->headlightOnly();
+#if ISOPLANE_MASKS_AVX2
+        // An interior cell's points and gradients eight rays at a time, the same bits.
+        alignas(32) float wide[3][FragmentRays::kMost];
+        const bool eight = wide_ && s.interior;
+        if (eight) interiorGradients8(s, rays, e, where, wide);
+#else
+        const bool eight = false;
+        const float (*const wide)[FragmentRays::kMost] = nullptr;
+#endif
         for (int i = 0; i < rays.n; i += 4) {
             f32x4 p[3], g[3];
-            const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
-            if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
-            else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
             alignas(16) float gl[3][4];
-            if (s.interior) {
+            if (eight) {
+                for (int k = 0; k < 3; ++k) g[k] = f32x4::load(wide[k] + i);
+            } else if (s.interior) {
+                const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
+                if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
+                else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
                 centralGradients4(s, p, g);
             } else {
+                const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
+                if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
+                else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
                 alignas(16) float pl[3][4];
                 for (int k = 0; k < 3; ++k) p[k].store(pl[k]);
                 for (int l = 0; l < 4; ++l) {
@@ -277,6 +294,9 @@ private:
     // bits (no separate real samples) give gradients below 2^16 in magnitude, times a scale
     // below 1e30.
     const bool finite_normals_;
+    // pointColors' interior cells on the AVX2 kernels (render/cpu/magnified_shading_avx2.h): the
+    // same bits; chosen with the masks' kernel (render/mask_kernel.h), once per band.
+    const bool wide_;
 };
 
 }  // namespace isoplane

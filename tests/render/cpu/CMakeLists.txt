@@ -16,3 +16,7 @@ isoplane_add_test(render_cpu_cut_cell_plane_test SOURCES cut_cell_plane_test.cpp
 isoplane_add_test(render_cpu_cut_masks_avx2_test SOURCES cut_masks_avx2_test.cpp LIBS isoplane_render)
 # Which blocks' back sides a cut frame skips (render/cpu/cut_fragment_plan.h).
 isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_test.cpp LIBS isoplane_render)
+# The eight-lane magnified shading kernels and second-sheet test against the four-lane ones
+# (render/cpu/magnified_shading_avx2.h, render/cpu/second_sheets_avx2.h).
+isoplane_add_test(render_cpu_magnified_shading_avx2_test SOURCES magnified_shading_avx2_test.cpp LIBS isoplane_render)
+isoplane_add_test(render_cpu_second_sheets_avx2_test SOURCES second_sheets_avx2_test.cpp LIBS isoplane_render)
