@@ -354,6 +354,19 @@ private:
         CellShadingSamples samples;
         normals_.shadingSamples(w, &samples);
         FragmentRays rays;
+#if ISOPLANE_MASKS_AVX2
+        if (avx2_) addImagePixels8(rays, points, pixel, own, n, W_, w.fu, w.fv);
+        else addImagePixels(rays, points, pixel, own, n, w);
+#else
+        addImagePixels(rays, points, pixel, own, n, w);
+#endif
+        return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded, pixel_point_);
+    }
+
+    // The rays of cell w's fragment (plane points points) under image pixels pixel[0..n), each
+    // under its own mask own[i], added to rays and padded.
+    void addImagePixels(FragmentRays& rays, const FragmentPoints& points, const uint32_t* pixel, const uint32_t* own,
+                        int n, const CellWork& w) const {
         // A pixel's row without an integer division: its index is row W + col with 0 <= col < W,
         // so (index + 1/2) / W lies at least 1 / (2 W) clear of an integer, far beyond the double's
         // rounding for any image the renderer draws.
@@ -363,7 +376,6 @@ private:
             rays.add(points, col - w.fu, row - w.fv, own[i]);
         }
         rays.pad();
-        return normals_.pointColors(samples, w, rays, points.e, nullptr, false, color, shaded, pixel_point_);
     }
 
     // Keeps, of the sub-samples again[i] that pixels pixel[0..n) of cell w's fragment took for a

@@ -143,6 +143,42 @@ template <int kSteps = kCrossingSteps>
     }
 }
 
+// FragmentRays::add of the pixels pixel[0..n) of an image W pixels wide (pixel row r W + c),
+// whose fragment's footprint starts at image column fu and row fv, each under its own mask own[i]
+// (not 0), eight at a time, then FragmentRays::pad: the same points bit for bit (the row in
+// double as OverComposite::shadePixels finds it, the centroid by maskCentroid, the point as
+// FragmentPoints::at). rays must be empty; pixel indices below 2^31, and pixel readable
+// up to n rounded up to eight (the lanes beyond n are computed, then overwritten by the padding).
+[[gnu::target("avx2"), gnu::noinline]] inline void addImagePixels8(FragmentRays& rays, const FragmentPoints& points,
+                                                                  const uint32_t* pixel, const uint32_t* own, int n,
+                                                                  int W, int fu, int fv) {
+    alignas(32) float cu[FragmentRays::kMost], cv[FragmentRays::kMost];
+    for (int i = 0; i < n; ++i) maskCentroid(own[i], &cu[i], &cv[i]);
+    const __m256d half = _mm256_set1_pd(0.5), inv_width = _mm256_set1_pd(1.0 / double(W));
+    const __m256i width = _mm256_set1_epi32(W), first_col = _mm256_set1_epi32(fu), first_row = _mm256_set1_epi32(fv);
+    __m256 origin[3], col[3], row[3];
+    for (int k = 0; k < 3; ++k)
+        origin[k] = _mm256_set1_ps(points.origin[k]), col[k] = _mm256_set1_ps(points.col[k]),
+        row[k] = _mm256_set1_ps(points.row[k]);
+    for (int i = 0; i < n; i += 8) {
+        const __m256i index = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(pixel + i));
+        const __m128i row_lo = _mm256_cvttpd_epi32(
+            _mm256_mul_pd(_mm256_add_pd(_mm256_cvtepi32_pd(_mm256_castsi256_si128(index)), half), inv_width));
+        const __m128i row_hi = _mm256_cvttpd_epi32(
+            _mm256_mul_pd(_mm256_add_pd(_mm256_cvtepi32_pd(_mm256_extracti128_si256(index, 1)), half), inv_width));
+        const __m256i image_row = _mm256_set_m128i(row_hi, row_lo);
+        const __m256i image_col = _mm256_sub_epi32(index, _mm256_mullo_epi32(image_row, width));
+        const __m256 u = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_sub_epi32(image_col, first_col)), _mm256_load_ps(cu + i));
+        const __m256 v = _mm256_add_ps(_mm256_cvtepi32_ps(_mm256_sub_epi32(image_row, first_row)), _mm256_load_ps(cv + i));
+        float* const out[3] = {rays.x + i, rays.y + i, rays.z + i};
+        for (int k = 0; k < 3; ++k)
+            _mm256_storeu_ps(out[k], _mm256_add_ps(_mm256_add_ps(origin[k], _mm256_mul_ps(u, col[k])),
+                                                   _mm256_mul_ps(v, row[k])));
+    }
+    rays.n = n;
+    rays.pad();
+}
+
 ISOPLANE_SIMD_KERNELS_END
 }  // namespace isoplane
 

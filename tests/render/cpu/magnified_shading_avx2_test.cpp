@@ -3,7 +3,8 @@
 // four-lane ones they stand for, bit for bit: surfacePoints8 against surfacePoints4 over random
 // cells and rays (rays parallel to a face, lanes that find a crossing beside lanes that do not),
 // and interiorGradients8 against surfacePoints4 or planePoints4 followed by centralGradients4,
-// for fragments of every ray count up to a footprint's, with rays.n not a multiple of eight.
+// for fragments of every ray count up to a footprint's, with rays.n not a multiple of eight; and
+// addImagePixels8 against FragmentRays::add of the same pixels.
 #include <catch2/catch.hpp>
 
 #include <cstring>
@@ -128,6 +129,39 @@ TEST_CASE("interiorGradients8: each ray's gradient the bits of the four-lane ker
                 for (int k = 0; k < 3; ++k)
                     for (int l = 0; l < 4 && i + l < rays.n; ++l) REQUIRE(sameBits(want[k][l], got[k][i + l]));
             }
+        }
+    }
+}
+
+TEST_CASE("addImagePixels8: the rays FragmentRays::add places, bit for bit", "[magnified][avx2]") {
+    if (!maskKernelRuns(MaskKernel::Avx2)) {
+        WARN("skipped: this CPU does not run AVX2");
+        return;
+    }
+    std::mt19937 rng(53);
+    std::uniform_real_distribution<float> step(-0.7f, 0.7f);
+    std::uniform_int_distribution<uint32_t> mask(1, 0xffffu);
+    const int W = 1013, fu = 500, fv = 300;
+    for (int trial = 0; trial < 400; ++trial) {
+        FragmentPoints points;
+        for (int k = 0; k < 3; ++k)
+            points.origin[k] = step(rng), points.col[k] = step(rng), points.row[k] = step(rng), points.e[k] = step(rng);
+        const int n = 1 + trial % FragmentRays::kMost;
+        uint32_t pixel[FragmentRays::kMost] = {}, own[FragmentRays::kMost] = {};
+        for (int i = 0; i < n; ++i) {
+            const int cc = i % 16, rr = i / 16;  // a footprint's pixels, rows and columns from (fu, fv)
+            pixel[i] = uint32_t((fv + rr) * W + fu + cc), own[i] = trial % 3 == 0 ? 0xffffu : mask(rng);
+        }
+        FragmentRays want, got;
+        for (int i = 0; i < n; ++i) want.add(points, i % 16, i / 16, own[i]);
+        want.pad();
+        addImagePixels8(got, points, pixel, own, n, W, fu, fv);
+        INFO("trial " << trial << ", pixels " << n);
+        REQUIRE(got.n == want.n);
+        for (int i = 0; i < (n + 7) / 8 * 8; ++i) {
+            REQUIRE(sameBits(got.x[i], want.x[i]));
+            REQUIRE(sameBits(got.y[i], want.y[i]));
+            REQUIRE(sameBits(got.z[i], want.z[i]));
         }
     }
 }
