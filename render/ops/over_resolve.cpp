@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 
+#include "common/large_array.h"
 #include "common/simd.h"
 #include "render/composite.h"
 #include "render/coverage.h"
@@ -19,9 +20,10 @@ bool halfCovered(uint16_t m) { return simd::popcount(m) >= kCloseMinSamples; }
 
 // Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full); per
 // row, the columns [first, last] holding the row's pixels with any half bit (first > last: none).
+// Uninitialized until coverBits writes every pixel and row.
 struct CoverBits {
-    std::vector<uint32_t> half, full;
-    std::vector<int> first, last;
+    LargeArray<uint32_t> half, full;
+    LargeArray<int> first, last;
 };
 
 // The bits of the closable layers (slots[0..count)) at the pixels of row y, from its masks.
@@ -69,8 +71,8 @@ void coverRow4(const LayerCoverage& in, CoverBits& b, int y) {
 
 CoverBits coverBits(const LayerCoverage& in) {
     const size_t pixels = size_t(in.width) * size_t(in.height);
-    CoverBits b{std::vector<uint32_t>(pixels), std::vector<uint32_t>(pixels), std::vector<int>(size_t(in.height)),
-                std::vector<int>(size_t(in.height))};
+    CoverBits b{LargeArray<uint32_t>(pixels), LargeArray<uint32_t>(pixels), LargeArray<int>(size_t(in.height)),
+                LargeArray<int>(size_t(in.height))};
     // Only the closable layers' bits are read.
     int slots[32], count = 0;  // closable holds 32 bits
     for (int L = 0; L < in.layers; ++L)
@@ -171,7 +173,7 @@ uint64_t closeLayerCracks(const LayerCoverage& in, float* rgba, std::vector<Pixe
     if (in.width < 3 || in.height < 3) return 0;
     const CoverBits bits = coverBits(in);
     const size_t W = size_t(in.width);
-    std::vector<uint32_t> row(W);
+    LargeArray<uint32_t> row(W);  // written over [x0, x1) of each row before it is read there
     const uint32_t gaps = in.close_gaps ? ~0u : 0u;
     for (int y = 1; y < in.height - 1; ++y) {
         // The row's cracked layers without a branch (a loop the compiler vectorizes), then the

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/large_array.h"
 #include "common/parallel.h"
 #include "render/cutaway_see_through.h"
 #include "render/intensity_table.h"
@@ -40,8 +41,10 @@ struct LayerCaches {
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
     std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
-    std::vector<uint32_t> colors;  // Traversal::layer_colors, two planes of one per pixel
-    std::vector<float> depths;     // Traversal::layer_depths
+    // Traversal::layer_colors (two planes of one per pixel) and Traversal::layer_depths: read
+    // only where written this frame, so left uninitialized.
+    LargeArray<uint32_t> colors;
+    LargeArray<float> depths;
 };
 
 namespace {
@@ -179,7 +182,8 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
         LayerCaches& caches = *s.caches[size_t(L)];
         const size_t pixels = size_t(image.width) * size_t(image.height);
-        caches.colors.resize(2 * pixels), caches.depths.resize(pixels);  // read only where written this frame
+        if (caches.colors.size() < 2 * pixels) caches.colors = LargeArray<uint32_t>(2 * pixels);
+        if (caches.depths.size() < pixels) caches.depths = LargeArray<float>(pixels);
         f.t.layer_colors = caches.colors.data(), f.t.layer_depths = caches.depths.data();
         frames[0]->t.layers.push_back(&f.t);
     }
