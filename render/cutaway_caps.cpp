@@ -6,11 +6,13 @@
 
 #include "render/composite.h"
 #include "render/cutaway.h"
+#include "render/cutaway_cap_material.h"
 #include "render/cutaway_see_through.h"
 #include "render/cutaway_tiles.h"
 
 namespace isoplane {
 using namespace cutaway_tiles;
+using namespace cutaway_caps;
 
 void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<double, 3>& d) {
     region.cap_colors.clear();
@@ -32,9 +34,11 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
     for (int k = 0; k < 3; ++k) {
         const double top = double(dims[k] - 1);
         const double x = std::clamp(q[k], 0.0, top);
-        const size_t cell = dims[k] >= 2 ? std::min(size_t(x), dims[k] - 2) : 0;
+        // x lies in [0, top]: the signed conversions give the unsigned ones' values, in fewer
+        // instructions.
+        const size_t cell = dims[k] >= 2 ? std::min(size_t(int64_t(x)), dims[k] - 2) : 0;
         i0[k] = cell;
-        f[k] = dims[k] >= 2 ? x - double(cell) : 0.0;
+        f[k] = dims[k] >= 2 ? x - double(int64_t(cell)) : 0.0;
     }
     const size_t X = dims[0], XY = dims[0] * dims[1];
     const size_t sx = dims[0] >= 2 ? 1 : 0, sy = dims[1] >= 2 ? X : 0, sz = dims[2] >= 2 ? XY : 0;
@@ -74,9 +78,7 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     size_t a[3], b[3], samples = 1;
     for (int k = 0; k < 3; ++k) {
         if (dims[k] < 2) return -1;
-        const double top = double(dims[k] - 1);
-        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
-        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
+        cellSamples(lo[k], hi[k], dims[k], &a[k], &b[k]);
         samples *= b[k] - a[k] + 1;
     }
     if (samples > kBoxSamples) return -1;
@@ -101,29 +103,64 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     return above ? 1 : 0;
 }
 
-// boxMaterial of the entry points of face f over the tile.
+// The material tests of one band's caps: boxMaterial of the entry points of a face over a box,
+// from the face's material map (cutaway_cap_material.h) where it has one, read at the face's
+// first test, else from the samples.
 template <class T>
-int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
-    return boxMaterial(data, s.dims, s.iso, lo, hi);
-}
+class CapMaterial {
+public:
+    CapMaterial(const KeptRegion& region, const CapSamples& s, const Tile& band)
+        : region_(region), s_(s), data_(static_cast<const T*>(s.data)), band_(band) {}
 
-// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
+    const T* data() const { return data_; }
+    const CapSamples& samples() const { return s_; }
+
+    // Over the entry points of face i in tile t.
+    int tile(size_t i, const Tile& t) {
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) t.range(region_.faces[i].entry[size_t(k)], &lo[k], &hi[k]);
+        return box(i, lo, hi);
+    }
+
+    int box(size_t i, const double lo[3], const double hi[3]) {
+        if (map_state_[i] == kUnplanned)
+            map_state_[i] = maps_[i].plan(region_.faces[i].entry, band_, s_, data_, region_.box_lo, region_.box_hi)
+                               ? kMapped
+                               : kUnmapped;
+        if (map_state_[i] == kMapped) {
+            const int side = maps_[i].box(lo, hi);
+            if (side != -2) return side;
+        }
+        return boxMaterial(data_, s_.dims, s_.iso, lo, hi);
+    }
+
+private:
+    enum : uint8_t { kUnplanned, kMapped, kUnmapped };
+    const KeptRegion& region_;
+    const CapSamples& s_;
+    const T* data_;
+    Tile band_;  // the pixels of the band's tiles: what each map covers
+    FaceMaterial<T> maps_[kMaxFaces];
+    uint8_t map_state_[kMaxFaces] = {};
+};
+
+// The sub-samples of pixel (col, row) in face i whose entry point lies in material: decided by
 // the cells the pixel's entry points reach where they are wholly in or out of material, else one
 // interpolant per sub-sample.
 template <class T>
-uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
+uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t i, int col, int row) {
+    const EntryFace& f = region.faces[i];
     const uint32_t in_face = faceMask(f, col, row);
     if (in_face == 0) return 0;
-    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
+    const int side = material.tile(i, Tile{col, col, row, row});
     if (side >= 0) return side ? in_face : 0;
+    const CapSamples& s = material.samples();
     uint32_t m = 0;
     for (int bit = 0; bit < 16; ++bit) {
         if (!(in_face >> bit & 1)) continue;
         const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
         const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
-        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
+        m |= uint32_t(trilinearAt(material.data(), s.dims, q) > s.iso) << bit;
     }
     return m;
 }
@@ -134,8 +171,8 @@ uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, in
 // edge or a material boundary the quadrants are decided again, down to single pixels, which test
 // their sub-samples as materialMask does.
 template <class T>
-void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const Tile& root, const Tile& t,
-             const int* sides, const int* material, uint32_t (*masks)[kMaxFaces]) {
+void capTile(const KeptRegion& region, CapMaterial<T>& tests, const Tile& root, const Tile& t, const int* sides,
+             const int* material, uint32_t (*masks)[kMaxFaces]) {
     const size_t faces = region.faces.size();
     bool decided = true;
     for (size_t i = 0; i < faces; ++i) decided &= sides[i] == 0 || material[i] == 0 || (sides[i] > 0 && material[i] > 0);
@@ -145,9 +182,8 @@ void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const
                 for (size_t i = 0; i < faces; ++i) {
                     uint32_t m = 0;
                     if (sides[i] != 0 && material[i] != 0) {
-                        const EntryFace& f = region.faces[i];
-                        const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
-                        m = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
+                        const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
+                        m = material[i] > 0 ? in_face : in_face ? materialMask(region, tests, i, col, row) : 0;
                     }
                     masks[(row - root.r0) * kTilePixels + (col - root.c0)][i] = m;
                 }
@@ -157,18 +193,18 @@ void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const
         int child_sides[kMaxFaces], child_material[kMaxFaces];
         for (size_t i = 0; i < faces; ++i) {
             child_sides[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
-            child_material[i] = child_sides[i] == 0 ? 0
-                                : material[i] < 0 ? tileMaterial(region.faces[i], s, data, q)
-                                                  : material[i];
+            child_material[i] = child_sides[i] == 0 ? 0 : material[i] < 0 ? tests.tile(i, q) : material[i];
         }
-        capTile(region, s, data, root, q, child_sides, child_material, masks);
+        capTile(region, tests, root, q, child_sides, child_material, masks);
     });
 }
 
 template <class T>
 uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
                     std::vector<PixelEvent>* events) {
-    const T* data = static_cast<const T*>(s.data);
+    const Tile band{region.col0, region.col1, std::max(row0, region.row0), std::min(row1, region.row1 + 1) - 1};
+    if (band.r0 > band.r1 || band.c0 > band.c1) return 0;
+    CapMaterial<T> tests(region, s, band);
     uint64_t changed = 0;
     uint32_t masks[kMaxFaces];
     int material[kMaxFaces];
@@ -176,11 +212,11 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int
     forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
         bool any_tile = false;
         for (size_t i = 0; i < region.faces.size(); ++i) {
-            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
+            material[i] = sides[i] ? tests.tile(i, t) : 0;
             any_tile |= material[i] != 0;
         }
         if (!any_tile) return;
-        capTile(region, s, data, t, t, sides, material, tile_masks);
+        capTile(region, tests, t, t, sides, material, tile_masks);
         // Row by row, as the pixels' events are listed.
         for (int row = t.r0; row <= t.r1; ++row)
             for (int col = t.c0; col <= t.c1; ++col) {

@@ -92,6 +92,14 @@ endif()
 isoplane_add_test(render_cutaway_test
   SOURCES cutaway_test.cpp test_tables.cpp
   LIBS isoplane_render isoplane_reference isoplane_metrics isoplane_tablegen)
+# A cap face's material map: every box's verdict that of its samples.
+isoplane_add_test(render_cutaway_cap_material_test
+  SOURCES cutaway_cap_material_test.cpp
+  LIBS isoplane_render)
+# The caps: every capped sub-sample the per-sub-sample test's, in one band or many.
+isoplane_add_test(render_cutaway_caps_test
+  SOURCES cutaway_caps_test.cpp
+  LIBS isoplane_render)
 # A block's cut rows: every cell's verdict the per-cell box test's.
 isoplane_add_test(render_cutaway_rows_test
   SOURCES cutaway_rows_test.cpp
