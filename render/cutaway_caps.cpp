@@ -144,14 +144,13 @@ private:
     uint8_t map_state_[kMaxFaces] = {};
 };
 
-// The sub-samples of pixel (col, row) in face i whose entry point lies in material: decided by
-// the cells the pixel's entry points reach where they are wholly in or out of material, else one
-// interpolant per sub-sample.
+// The sub-samples in_face (not 0) of pixel (col, row) in face i whose entry point lies in
+// material: decided by the cells the pixel's entry points reach where they are wholly in or out
+// of material, else one interpolant per sub-sample.
 template <class T>
-uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t i, int col, int row) {
+uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t i, int col, int row,
+                      uint32_t in_face) {
     const EntryFace& f = region.faces[i];
-    const uint32_t in_face = faceMask(f, col, row);
-    if (in_face == 0) return 0;
     const int side = material.tile(i, Tile{col, col, row, row});
     if (side >= 0) return side ? in_face : 0;
     const CapSamples& s = material.samples();
@@ -169,7 +168,8 @@ uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t
 // col - root.c0][face]), given each face's side and material over t (material: 1 all in
 // material, 0 none, -1 mixed): a face decided over t gives its mask to all of t; across a face's
 // edge or a material boundary the quadrants are decided again, down to single pixels, which test
-// their sub-samples as materialMask does.
+// their sub-samples as materialMask does. A pixel's side is left to faceMask, which tests the
+// same bounds over it first, and its material to materialMask, for the sub-samples in the face.
 template <class T>
 void capTile(const KeptRegion& region, CapMaterial<T>& tests, const Tile& root, const Tile& t, const int* sides,
              const int* material, uint32_t (*masks)[kMaxFaces]) {
@@ -183,7 +183,7 @@ void capTile(const KeptRegion& region, CapMaterial<T>& tests, const Tile& root, 
                     uint32_t m = 0;
                     if (sides[i] != 0 && material[i] != 0) {
                         const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
-                        m = material[i] > 0 ? in_face : in_face ? materialMask(region, tests, i, col, row) : 0;
+                        m = material[i] > 0 ? in_face : in_face ? materialMask(region, tests, i, col, row, in_face) : 0;
                     }
                     masks[(row - root.r0) * kTilePixels + (col - root.c0)][i] = m;
                 }
@@ -191,9 +191,10 @@ void capTile(const KeptRegion& region, CapMaterial<T>& tests, const Tile& root, 
     }
     forQuadrants(t, [&](const Tile& q) {
         int child_sides[kMaxFaces], child_material[kMaxFaces];
+        const bool tile = !onePixel(q);
         for (size_t i = 0; i < faces; ++i) {
-            child_sides[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
-            child_material[i] = child_sides[i] == 0 ? 0 : material[i] < 0 ? tests.tile(i, q) : material[i];
+            child_sides[i] = sides[i] < 0 && tile ? tileFaceSide(region.faces[i], q) : sides[i];
+            child_material[i] = child_sides[i] == 0 ? 0 : material[i] < 0 && tile ? tests.tile(i, q) : material[i];
         }
         capTile(region, tests, root, q, child_sides, child_material, masks);
     });
