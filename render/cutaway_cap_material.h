@@ -104,22 +104,19 @@ public:
         const size_t height = last_[v_] - first_[v_] + 2;
         if (layers > kMaxLayers || (width_ - 1) * (height - 1) > kMaxPositions) return false;
         const size_t stride[3] = {1, s.dims[0], s.dims[0] * s.dims[1]};
+        const size_t across = stride[u_], along = stride[axis_];
         const AboveLevel<T> above(s.iso);
-        all_above_.assign(width_ * height, 0);
-        none_above_.assign(width_ * height, 0);
+        counts_.assign(width_ * height, 0);
         for (size_t j = 1; j < height; ++j) {
-            const T* row = data + first_[axis_] * stride[axis_] + (first_[v_] + j - 1) * stride[v_] +
-                           first_[u_] * stride[u_];
-            uint32_t all_run = 0, none_run = 0;
-            for (size_t i = 1; i < width_; ++i, row += stride[u_]) {
-                bool all = true, none = true;
-                for (size_t l = 0; l < layers; ++l) {
-                    const bool in = above(row[l * stride[axis_]]);
-                    all &= in, none &= !in;
-                }
-                all_run += all, none_run += none;
-                all_above_[j * width_ + i] = all_above_[(j - 1) * width_ + i] + all_run;
-                none_above_[j * width_ + i] = none_above_[(j - 1) * width_ + i] + none_run;
+            const T* row = data + first_[axis_] * along + (first_[v_] + j - 1) * stride[v_] + first_[u_] * across;
+            const uint64_t* previous = counts_.data() + (j - 1) * width_;
+            uint64_t* counts = counts_.data() + j * width_;
+            uint64_t run = 0;
+            for (size_t i = 1; i < width_; ++i, row += across) {
+                unsigned in = 0;
+                for (size_t l = 0; l < layers; ++l) in += above(row[l * along]);
+                run += uint64_t(in == layers) | uint64_t(in == 0) << 32;
+                counts[i] = previous[i] + run;
             }
         }
         return true;
@@ -136,25 +133,23 @@ public:
         }
         const size_t i0 = first[u_] - first_[u_], i1 = last[u_] - first_[u_] + 1;
         const size_t j0 = first[v_] - first_[v_], j1 = last[v_] - first_[v_] + 1;
-        const uint32_t positions = uint32_t((i1 - i0) * (j1 - j0));
-        if (count(all_above_, i0, i1, j0, j1) == positions) return 1;
-        if (count(none_above_, i0, i1, j0, j1) == positions) return 0;
+        const uint64_t positions = (i1 - i0) * (j1 - j0);
+        const uint64_t* t = counts_.data();
+        const uint64_t both = t[j1 * width_ + i1] - t[j0 * width_ + i1] - t[j1 * width_ + i0] + t[j0 * width_ + i0];
+        if ((both & 0xFFFFFFFFu) == positions) return 1;
+        if (both >> 32 == positions) return 0;
         return -1;
     }
 
 private:
-    // The flags set over positions [i0, i1) x [j0, j1) of the map.
-    uint32_t count(const std::vector<uint32_t>& table, size_t i0, size_t i1, size_t j0, size_t j1) const {
-        return table[j1 * width_ + i1] - table[j0 * width_ + i1] - table[j1 * width_ + i0] + table[j0 * width_ + i0];
-    }
-
     std::array<size_t, 3> dims_{};
     size_t first_[3] = {0, 0, 0}, last_[3] = {0, 0, 0};  // the samples mapped per axis
     int axis_ = 0, u_ = 1, v_ = 2;                       // the thin axis; the two across it
     size_t width_ = 0;                                   // the tables' row length: positions along u + 1
-    // Summed-area tables (a zero row and column first): the positions whose layers are all above
-    // iso, or none.
-    std::vector<uint32_t> all_above_, none_above_;
+    // The summed-area tables (a zero row and column first) of the positions whose layers are all
+    // above iso (the low 32 bits) and of those whose layers none is (the high 32 bits): both
+    // counts stay below kMaxPositions, so one sum carries both.
+    std::vector<uint64_t> counts_;
 };
 
 }  // namespace cutaway_caps

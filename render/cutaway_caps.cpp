@@ -2,6 +2,7 @@
 // The caps of a cut-away (render/cutaway.h): the cut faces drawn where they pass through material.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <type_traits>
 
 #include "render/composite.h"
@@ -49,6 +50,39 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
     const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
     return c0 + f[2] * (c1 - c0);
 }
+
+// trilinearAt of a volume with at least two samples along every axis, its bounds converted once:
+// the same operations on the same values, so the same bits.
+template <class T>
+class Interpolant {
+public:
+    Interpolant(const T* data, const std::array<size_t, 3>& dims)
+        : data_(data), X_(dims[0]), XY_(dims[0] * dims[1]) {
+        for (int k = 0; k < 3; ++k) top_[k] = double(dims[size_t(k)] - 1), last_cell_[k] = int64_t(dims[size_t(k)] - 2);
+    }
+    double at(const double q[3]) const {
+        int64_t i0[3];
+        double f[3];
+        for (int k = 0; k < 3; ++k) {
+            const double x = std::clamp(q[k], 0.0, top_[k]);
+            i0[k] = std::min(int64_t(x), last_cell_[k]);
+            f[k] = x - double(i0[k]);
+        }
+        const size_t X = X_, XY = XY_;
+        const T* p = data_ + size_t(i0[0]) + X * size_t(i0[1]) + XY * size_t(i0[2]);
+        auto v = [&](size_t off) { return double(p[off]); };
+        const double c00 = v(0) + f[0] * (v(1) - v(0)), c10 = v(X) + f[0] * (v(X + 1) - v(X));
+        const double c01 = v(XY) + f[0] * (v(XY + 1) - v(XY)), c11 = v(XY + X) + f[0] * (v(XY + X + 1) - v(XY + X));
+        const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
+        return c0 + f[2] * (c1 - c0);
+    }
+
+private:
+    const T* data_;
+    size_t X_, XY_;
+    double top_[3];
+    int64_t last_cell_[3];
+};
 
 // Pixel p's sub-samples of each cut's face composited, one colour after the other.
 uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
@@ -110,10 +144,15 @@ template <class T>
 class CapMaterial {
 public:
     CapMaterial(const KeptRegion& region, const CapSamples& s, const Tile& band)
-        : region_(region), s_(s), data_(static_cast<const T*>(s.data)), band_(band) {}
+        : region_(region), s_(s), data_(static_cast<const T*>(s.data)), band_(band) {
+        if (s.dims[0] >= 2 && s.dims[1] >= 2 && s.dims[2] >= 2) interpolant_.emplace(data_, s.dims);
+    }
 
-    const T* data() const { return data_; }
     const CapSamples& samples() const { return s_; }
+    // The samples' trilinear interpolant at index point q (trilinearAt's bits).
+    double interpolant(const double q[3]) const {
+        return interpolant_ ? interpolant_->at(q) : trilinearAt(data_, s_.dims, q);
+    }
 
     // Over the entry points of face i in tile t.
     int tile(size_t i, const Tile& t) {
@@ -141,6 +180,7 @@ private:
     const T* data_;
     Tile band_;  // the pixels of the band's tiles: what each map covers
     FaceMaterial<T> maps_[kMaxFaces];
+    std::optional<Interpolant<T>> interpolant_;  // where every axis has two samples
     uint8_t map_state_[kMaxFaces] = {};
 };
 
@@ -159,7 +199,7 @@ uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t
         if (!(in_face >> bit & 1)) continue;
         const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
         const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
-        m |= uint32_t(trilinearAt(material.data(), s.dims, q) > s.iso) << bit;
+        m |= uint32_t(material.interpolant(q) > s.iso) << bit;
     }
     return m;
 }
