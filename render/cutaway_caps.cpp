@@ -2,15 +2,18 @@
 // The caps of a cut-away (render/cutaway.h): the cut faces drawn where they pass through material.
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <type_traits>
 
 #include "render/composite.h"
 #include "render/cutaway.h"
+#include "render/cutaway_cap_material.h"
 #include "render/cutaway_see_through.h"
 #include "render/cutaway_tiles.h"
 
 namespace isoplane {
 using namespace cutaway_tiles;
+using namespace cutaway_caps;
 
 void shadeCaps(KeptRegion& region, const Lighting& lighting, const std::array<double, 3>& d) {
     region.cap_colors.clear();
@@ -32,9 +35,11 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
     for (int k = 0; k < 3; ++k) {
         const double top = double(dims[k] - 1);
         const double x = std::clamp(q[k], 0.0, top);
-        const size_t cell = dims[k] >= 2 ? std::min(size_t(x), dims[k] - 2) : 0;
+        // x lies in [0, top]: the signed conversions give the unsigned ones' values, in fewer
+        // instructions.
+        const size_t cell = dims[k] >= 2 ? std::min(size_t(int64_t(x)), dims[k] - 2) : 0;
         i0[k] = cell;
-        f[k] = dims[k] >= 2 ? x - double(cell) : 0.0;
+        f[k] = dims[k] >= 2 ? x - double(int64_t(cell)) : 0.0;
     }
     const size_t X = dims[0], XY = dims[0] * dims[1];
     const size_t sx = dims[0] >= 2 ? 1 : 0, sy = dims[1] >= 2 ? X : 0, sz = dims[2] >= 2 ? XY : 0;
@@ -45,6 +50,39 @@ double trilinearAt(const T* data, const std::array<size_t, 3>& dims, const doubl
     const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
     return c0 + f[2] * (c1 - c0);
 }
+
+// trilinearAt of a volume with at least two samples along every axis, its bounds converted once:
+// the same operations on the same values, so the same bits.
+template <class T>
+class Interpolant {
+public:
+    Interpolant(const T* data, const std::array<size_t, 3>& dims)
+        : data_(data), X_(dims[0]), XY_(dims[0] * dims[1]) {
+        for (int k = 0; k < 3; ++k) top_[k] = double(dims[size_t(k)] - 1), last_cell_[k] = int64_t(dims[size_t(k)] - 2);
+    }
+    double at(const double q[3]) const {
+        int64_t i0[3];
+        double f[3];
+        for (int k = 0; k < 3; ++k) {
+            const double x = std::clamp(q[k], 0.0, top_[k]);
+            i0[k] = std::min(int64_t(x), last_cell_[k]);
+            f[k] = x - double(i0[k]);
+        }
+        const size_t X = X_, XY = XY_;
+        const T* p = data_ + size_t(i0[0]) + X * size_t(i0[1]) + XY * size_t(i0[2]);
+        auto v = [&](size_t off) { return double(p[off]); };
+        const double c00 = v(0) + f[0] * (v(1) - v(0)), c10 = v(X) + f[0] * (v(X + 1) - v(X));
+        const double c01 = v(XY) + f[0] * (v(XY + 1) - v(XY)), c11 = v(XY + X) + f[0] * (v(XY + X + 1) - v(XY + X));
+        const double c0 = c00 + f[1] * (c10 - c00), c1 = c01 + f[1] * (c11 - c01);
+        return c0 + f[2] * (c1 - c0);
+    }
+
+private:
+    const T* data_;
+    size_t X_, XY_;
+    double top_[3];
+    int64_t last_cell_[3];
+};
 
 // Pixel p's sub-samples of each cut's face composited, one colour after the other.
 uint64_t coverPixel(const KeptRegion& region, const CapTarget& target, size_t p, int col, int row,
@@ -74,9 +112,7 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     size_t a[3], b[3], samples = 1;
     for (int k = 0; k < 3; ++k) {
         if (dims[k] < 2) return -1;
-        const double top = double(dims[k] - 1);
-        a[k] = std::min(size_t(std::clamp(lo[k], 0.0, top)), dims[k] - 2);
-        b[k] = std::min(size_t(std::clamp(hi[k], 0.0, top)), dims[k] - 2) + 1;
+        cellSamples(lo[k], hi[k], dims[k], &a[k], &b[k]);
         samples *= b[k] - a[k] + 1;
     }
     if (samples > kBoxSamples) return -1;
@@ -101,29 +137,69 @@ int boxMaterial(const T* data, const std::array<size_t, 3>& dims, double iso, co
     return above ? 1 : 0;
 }
 
-// boxMaterial of the entry points of face f over the tile.
+// The material tests of one band's caps: boxMaterial of the entry points of a face over a box,
+// from the face's material map (cutaway_cap_material.h) where it has one, read at the face's
+// first test, else from the samples.
 template <class T>
-int tileMaterial(const EntryFace& f, const CapSamples& s, const T* data, const Tile& t) {
-    double lo[3], hi[3];
-    for (int k = 0; k < 3; ++k) t.range(f.entry[k], &lo[k], &hi[k]);
-    return boxMaterial(data, s.dims, s.iso, lo, hi);
-}
+class CapMaterial {
+public:
+    CapMaterial(const KeptRegion& region, const CapSamples& s, const Tile& band)
+        : region_(region), s_(s), data_(static_cast<const T*>(s.data)), band_(band) {
+        if (s.dims[0] >= 2 && s.dims[1] >= 2 && s.dims[2] >= 2) interpolant_.emplace(data_, s.dims);
+    }
 
-// The sub-samples of pixel (col, row) in face f whose entry point lies in material: decided by
-// the cells the pixel's entry points reach where they are wholly in or out of material, else one
-// interpolant per sub-sample.
+    const CapSamples& samples() const { return s_; }
+    // The samples' trilinear interpolant at index point q (trilinearAt's bits).
+    double interpolant(const double q[3]) const {
+        return interpolant_ ? interpolant_->at(q) : trilinearAt(data_, s_.dims, q);
+    }
+
+    // Over the entry points of face i in tile t.
+    int tile(size_t i, const Tile& t) {
+        double lo[3], hi[3];
+        for (int k = 0; k < 3; ++k) t.range(region_.faces[i].entry[size_t(k)], &lo[k], &hi[k]);
+        return box(i, lo, hi);
+    }
+
+    int box(size_t i, const double lo[3], const double hi[3]) {
+        if (map_state_[i] == kUnplanned)
+            map_state_[i] = maps_[i].plan(region_.faces[i].entry, band_, s_, data_, region_.box_lo, region_.box_hi)
+                               ? kMapped
+                               : kUnmapped;
+        if (map_state_[i] == kMapped) {
+            const int side = maps_[i].box(lo, hi);
+            if (side != -2) return side;
+        }
+        return boxMaterial(data_, s_.dims, s_.iso, lo, hi);
+    }
+
+private:
+    enum : uint8_t { kUnplanned, kMapped, kUnmapped };
+    const KeptRegion& region_;
+    const CapSamples& s_;
+    const T* data_;
+    Tile band_;  // the pixels of the band's tiles: what each map covers
+    FaceMaterial<T> maps_[kMaxFaces];
+    std::optional<Interpolant<T>> interpolant_;  // where every axis has two samples
+    uint8_t map_state_[kMaxFaces] = {};
+};
+
+// The sub-samples in_face (not 0) of pixel (col, row) in face i whose entry point lies in
+// material: decided by the cells the pixel's entry points reach where they are wholly in or out
+// of material, else one interpolant per sub-sample.
 template <class T>
-uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, int col, int row) {
-    const uint32_t in_face = faceMask(f, col, row);
-    if (in_face == 0) return 0;
-    const int side = tileMaterial(f, s, data, Tile{col, col, row, row});
+uint32_t materialMask(const KeptRegion& region, CapMaterial<T>& material, size_t i, int col, int row,
+                      uint32_t in_face) {
+    const EntryFace& f = region.faces[i];
+    const int side = material.tile(i, Tile{col, col, row, row});
     if (side >= 0) return side ? in_face : 0;
+    const CapSamples& s = material.samples();
     uint32_t m = 0;
     for (int bit = 0; bit < 16; ++bit) {
         if (!(in_face >> bit & 1)) continue;
         const double x = col + (2 * (bit & 3) + 1) * 0.125, y = row + (2 * (bit >> 2) + 1) * 0.125;
         const double q[3] = {f.entry[0].at(x, y), f.entry[1].at(x, y), f.entry[2].at(x, y)};
-        m |= uint32_t(trilinearAt(data, s.dims, q) > s.iso) << bit;
+        m |= uint32_t(material.interpolant(q) > s.iso) << bit;
     }
     return m;
 }
@@ -132,10 +208,11 @@ uint32_t materialMask(const EntryFace& f, const CapSamples& s, const T* data, in
 // col - root.c0][face]), given each face's side and material over t (material: 1 all in
 // material, 0 none, -1 mixed): a face decided over t gives its mask to all of t; across a face's
 // edge or a material boundary the quadrants are decided again, down to single pixels, which test
-// their sub-samples as materialMask does.
+// their sub-samples as materialMask does. A pixel's side is left to faceMask, which tests the
+// same bounds over it first, and its material to materialMask, for the sub-samples in the face.
 template <class T>
-void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const Tile& root, const Tile& t,
-             const int* sides, const int* material, uint32_t (*masks)[kMaxFaces]) {
+void capTile(const KeptRegion& region, CapMaterial<T>& tests, const Tile& root, const Tile& t, const int* sides,
+             const int* material, uint32_t (*masks)[kMaxFaces]) {
     const size_t faces = region.faces.size();
     bool decided = true;
     for (size_t i = 0; i < faces; ++i) decided &= sides[i] == 0 || material[i] == 0 || (sides[i] > 0 && material[i] > 0);
@@ -145,9 +222,8 @@ void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const
                 for (size_t i = 0; i < faces; ++i) {
                     uint32_t m = 0;
                     if (sides[i] != 0 && material[i] != 0) {
-                        const EntryFace& f = region.faces[i];
-                        const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(f, col, row);
-                        m = material[i] > 0 ? in_face : in_face ? materialMask(f, s, data, col, row) : 0;
+                        const uint32_t in_face = sides[i] > 0 ? 0xFFFFu : faceMask(region.faces[i], col, row);
+                        m = material[i] > 0 ? in_face : in_face ? materialMask(region, tests, i, col, row, in_face) : 0;
                     }
                     masks[(row - root.r0) * kTilePixels + (col - root.c0)][i] = m;
                 }
@@ -155,20 +231,21 @@ void capTile(const KeptRegion& region, const CapSamples& s, const T* data, const
     }
     forQuadrants(t, [&](const Tile& q) {
         int child_sides[kMaxFaces], child_material[kMaxFaces];
+        const bool tile = !onePixel(q);
         for (size_t i = 0; i < faces; ++i) {
-            child_sides[i] = sides[i] < 0 ? tileFaceSide(region.faces[i], q) : sides[i];
-            child_material[i] = child_sides[i] == 0 ? 0
-                                : material[i] < 0 ? tileMaterial(region.faces[i], s, data, q)
-                                                  : material[i];
+            child_sides[i] = sides[i] < 0 && tile ? tileFaceSide(region.faces[i], q) : sides[i];
+            child_material[i] = child_sides[i] == 0 ? 0 : material[i] < 0 && tile ? tests.tile(i, q) : material[i];
         }
-        capTile(region, s, data, root, q, child_sides, child_material, masks);
+        capTile(region, tests, root, q, child_sides, child_material, masks);
     });
 }
 
 template <class T>
 uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int row1, const CapTarget& target,
                     std::vector<PixelEvent>* events) {
-    const T* data = static_cast<const T*>(s.data);
+    const Tile band{region.col0, region.col1, std::max(row0, region.row0), std::min(row1, region.row1 + 1) - 1};
+    if (band.r0 > band.r1 || band.c0 > band.c1) return 0;
+    CapMaterial<T> tests(region, s, band);
     uint64_t changed = 0;
     uint32_t masks[kMaxFaces];
     int material[kMaxFaces];
@@ -176,11 +253,11 @@ uint64_t drawCapsOf(const KeptRegion& region, const CapSamples& s, int row0, int
     forTiles(region, row0, row1, [&](const Tile& t, const int* sides) {
         bool any_tile = false;
         for (size_t i = 0; i < region.faces.size(); ++i) {
-            material[i] = sides[i] ? tileMaterial(region.faces[i], s, data, t) : 0;
+            material[i] = sides[i] ? tests.tile(i, t) : 0;
             any_tile |= material[i] != 0;
         }
         if (!any_tile) return;
-        capTile(region, s, data, t, t, sides, material, tile_masks);
+        capTile(region, tests, t, t, sides, material, tile_masks);
         // Row by row, as the pixels' events are listed.
         for (int row = t.r0; row <= t.r1; ++row)
             for (int col = t.c0; col <= t.c1; ++col) {
