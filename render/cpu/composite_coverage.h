@@ -12,6 +12,7 @@
 
 #include "common/simd.h"
 #include "render/composite.h"
+#include "render/cpu/composite_coverage_offsets_avx2.h"
 #include "render/cpu/cut_cell_plane.h"
 #include "render/cpu/cut_fragment_plan.h"
 #include "render/cpu/cut_masks_avx2.h"
@@ -30,32 +31,44 @@ namespace isoplane {
 // The largest footprint side buildCellProjection accepts (render/camera/projection_table.h).
 constexpr int kMaxFootprint = 16;
 
-// The plane offsets of a block's cells computed four at once (planeOffsets4), each written
-// to where add() was told; finish() computes the last group, filled up with its first cell.
+// The plane offsets of a block's cells computed eight at once where the AVX2 masks run
+// (planeOffsets8Avx2, render/cpu/composite_coverage_offsets_avx2.h), else four at once
+// (planeOffsets4), each written to where add() was told; finish() computes the last group,
+// filled up with its first cell.
 class PendingPlaneOffsets {
 public:
+    explicit PendingPlaneOffsets(bool eight) : lanes_(eight ? 8 : 4) {}
     [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
         shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
-        if (++n_ == 4) flush();
+        if (++n_ == lanes_) flush();
     }
     void finish() {
         if (n_ == 0) return;
-        for (int c = n_; c < 4; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
+        for (int c = n_; c < lanes_; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
         flush();
     }
 
 private:
     [[gnu::always_inline]] void flush() {
-        float rho[4];
+        float rho[8];
+#if ISOPLANE_MASKS_AVX2
+        if (lanes_ == 8) {
+            planeOffsets8Avx2(shape_, value_, iso_, rho);
+            for (int c = 0; c < 8; ++c) *out_[c] = rho[c];
+            n_ = 0;
+            return;
+        }
+#endif
         planeOffsets4(shape_, value_, iso_, rho);
         for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
         n_ = 0;
     }
-    const FragmentShape* shape_[4];
-    const float* value_[4];
-    float iso_[4];
-    float* out_[4];
+    const FragmentShape* shape_[8];
+    const float* value_[8];
+    float iso_[8];
+    float* out_[8];
     int n_ = 0;
+    const int lanes_;
 };
 
 // A perspective frame's view direction at cell w's centre (its real normals are shaded along
@@ -180,7 +193,8 @@ public:
         // The block's shapes are spread over the pool: start their loads together.
         for (int k = 0; k < count; ++k) t_.intensity->prefetchShape(work[k].slot);
         int drawn = 0;
-        PendingPlaneOffsets pending;
+        // Eight offsets a vector where the 16-lane masks run: those CPUs run AVX2.
+        PendingPlaneOffsets pending(ISOPLANE_MASKS_AVX2 && kernel_ != MaskKernel::Baseline);
         // A cut frame's back sides show at exposed sub-samples only: asked at the block's first.
         const bool cut_backs = t_.exposed != nullptr;
         int backs_hidden = -1;

@@ -14,5 +14,9 @@ isoplane_add_test(render_cpu_magnified_shading_test
 isoplane_add_test(render_cpu_cut_cell_plane_test SOURCES cut_cell_plane_test.cpp LIBS isoplane_render)
 # The AVX2 cut masks against FragmentCut::mask (render/cpu/cut_masks_avx2.h).
 isoplane_add_test(render_cpu_cut_masks_avx2_test SOURCES cut_masks_avx2_test.cpp LIBS isoplane_render)
+# The coverage composite's eight plane offsets a vector against planeOffset
+# (render/cpu/composite_coverage_offsets_avx2.h).
+isoplane_add_test(render_cpu_composite_coverage_offsets_avx2_test SOURCES composite_coverage_offsets_avx2_test.cpp
+                  LIBS isoplane_render)
 # Which blocks' back sides a cut frame skips (render/cpu/cut_fragment_plan.h).
 isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_test.cpp LIBS isoplane_render)
