@@ -237,6 +237,7 @@ private:
         const bool simd16 = kernel_ != MaskKernel::Baseline && !t_.cut &&
                             !(t_.normals == NormalSource::Central && block_.magnified);
 #endif
+        entries_.prepareBoxEntries(work, count);
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;

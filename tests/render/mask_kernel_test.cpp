@@ -156,6 +156,9 @@ TEST_CASE("perspective images are the same bits with either mask kernel", "[mask
         for (size_t k = 1; k < kernels.size(); ++k) {
             INFO("kernel " << maskKernelName(kernels[k]));
             CHECK(stats[0].cells_composited == stats[k].cells_composited);
+            // A box's entries are made together, their shapes in the kernel's lanes: each as
+            // often as the cells' own turns would make it.
+            CHECK(stats[0].distinct_entries == stats[k].distinct_entries);
             CHECK(sameImage(images[0], images[k]));
         }
     }

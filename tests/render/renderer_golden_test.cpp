@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Small golden images: what a user sees for four scenes, pixel for pixel. Each scene is
+// Small golden images: what a user sees for five scenes, pixel for pixel. Each scene is
 // rendered here and compared, as 8-bit RGBA (what isorender writes to a PNG), with its image in
 // tests/render/golden/. The renderer is deterministic (one global compositing order, no fused
 // multiply-adds, the same image for any thread count), so on the project's compiler the images
@@ -112,4 +112,17 @@ TEST_CASE("golden: Marschner-Lobb (builtin:marschner-lobb:40) from above, the de
     const Volume ml = makeMarschnerLobbVolume(40);
     Renderer renderer(ml);
     checkGolden("marschner-lobb40-30-60", renderer.render(testTable(), view(NAN, 30, 60)));
+}
+
+TEST_CASE("golden: Marschner-Lobb (builtin:marschner-lobb:40) through a perspective eye, the default pipeline") {
+    const Volume ml = makeMarschnerLobbVolume(40);
+    Renderer renderer(ml);
+    RenderOptions o;
+    o.threads = 2;
+    o.view.perspective = true;
+    o.view.eye = {70, 55, 60};
+    o.view.look_at = {19.5, 19.5, 19.5};
+    o.view.fov_deg = 45;
+    o.view.width = o.view.height = 160;
+    checkGolden("marschner-lobb40-perspective", renderer.render(testTable(), o));
 }
