@@ -17,6 +17,7 @@
 
 #include "render/coverage.h"
 #include "render/cpu/band_context.h"
+#include "render/cpu/box_entries.h"
 #include "render/cpu/entry_batch.h"
 #include "render/mask_kernel.h"
 #include "render/shading.h"
@@ -49,17 +50,6 @@ inline uint8_t answerVerdict(const LookupResult& found, const uint8_t* tuple, do
     return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kAnswerContradicting : 0;
 }
 
-// A perspective box's entries (EntryResolver), kept while its cells are drawn (a tuple recurs
-// among a block's cells): direct-mapped by the tuple, valid for the box of `serial` only.
-constexpr int kEntryBoxMemoBits = 6;
-struct EntryBoxMemo {
-    uint64_t key = 0;
-    uint32_t serial = 0;  // BlockCamera::serial; 0: never the current box's (serials start at 1)
-    uint32_t packed = 0;  // colour and kIntensity* flags
-    bool back = false;
-    FragmentShape shape{};
-};
-
 // What a perspective frame's entry of a tuple reads that no box's view changes: the table's
 // answer, its verdict and its edge crossings' centroid, kept for the band's whole frame (a tuple
 // recurs across boxes far more than within one). Direct-mapped by the tuple.
@@ -85,7 +75,7 @@ public:
     // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
     // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
     [[gnu::always_inline]] bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
-        if (block_) return boxEntry(w, e, alpha);
+        if (block_) return box_.entry(*this, w, e, alpha);
         bool computed = false;
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
                                    [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
@@ -105,7 +95,7 @@ public:
 
     // The fragment shape of a cell whose visibleEntry() was true, before the next visibleEntry().
     const FragmentShape& shapeOf(const CellWork& w) const {
-        return block_ ? *box_shape_ : t_.intensity->shape(w.slot);
+        return block_ ? box_.shape() : t_.intensity->shape(w.slot);
     }
     // Whether that fragment is the back side of its plane (a perspective box only): seen from
     // the side of higher values, its real normals turned to face the eye.
@@ -150,146 +140,15 @@ public:
     }
 
 private:
-    // A perspective box's cell: its entry computed for the box's view (direction, scale, coverage
-    // view) and shaded along the box's direction, its shape read by the composite step in the
-    // memo slot (box_shape_). The intensity table keys entries by the tuple alone, which holds
-    // for one view per image only.
-    [[gnu::noinline]] bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
-        uint64_t key;
-        std::memcpy(&key, w.q, 8);
-        BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kEntryBoxMemoBits))];
-        if (m.serial != block_->serial || m.key != key) computeBoxEntry(w.q, key, m);
-        if (m.packed & kIntensityInvisible) {
-            c_.backfacing_cells += w.own && (m.packed & kIntensityBackfacing);
-            return false;
-        }
-        box_shape_ = &m.shape;  // valid until the next cell's entry may displace m
-        box_back_ = m.back;
-        *e = m.packed;
-        *alpha = m.shape.alpha;
-        if (w.own) {
-            c_.projected_area += *alpha;
-            ++c_.cells_composited;
-        }
-        return true;
-    }
-
-    using BoxMemo = EntryBoxMemo;
-    void computeBoxEntry(const uint8_t* q, uint64_t key, BoxMemo& m) {
-        if (const BoxPrepared* prepared = preparedEntry(key)) {
-            noteVerdict(prepared->verdict);
-            countEntry(true);
-            m = prepared->memo;
-            return;
-        }
-        const TupleMemo& tuple = tupleMemo(q, key);
-        const FragmentGeometry g = geometryOf(tuple.found, q, &tuple);
-        countEntry(true);
-        m.key = key, m.serial = block_->serial, m.back = box_back_;
-        finishBoxEntry(g, m);
-    }
-    // m's colour, flags and shape from the entry's geometry g.
-    void finishBoxEntry(const FragmentGeometry& g, BoxMemo& m) {
-        m.packed = kIntensityComputed | g.flags;
-        if (g.flags & kIntensityInvisible) return;
-        if (g.shaded) {
-            const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
-            const std::array<double, 3> c = shade(t_.perspective->lighting, outward, block_->d);
-            for (int k = 0; k < 3; ++k) m.packed |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
-        }
-        m.shape = g.shape;
-        m.shape.alpha = g.alpha;
-    }
-
 public:
-    // The entries of the distinct tuples among a perspective box's count cells of work, computed
-    // before its cells are drawn, their shapes together (makeFragmentShapes: four in AVX2 lanes,
-    // against one at a time in a cell's turn; about every second cell of a box meets a tuple
-    // first). boxEntry still decides, through its memo, when a cell's entry counts as computed,
-    // and then copies the prepared one: the counters and every entry's bits are those of
-    // computing it in the cell's turn (the shapes are makeFragmentShape's bit for bit, the same
-    // centroid, offset and box).
+    // A perspective box's entries, those of its count cells of work made together before its
+    // cells are drawn (BoxEntries::prepare).
     void prepareBoxEntries(const CellWork* work, int count) {
-        if (!Op::kDrawsPolygons || !block_ || count == 0) return;
-        if (box_records_.empty()) box_records_.resize(kWorkCells), box_slots_.resize(2 * kWorkCells);
-        if (++box_stamp_ == 0) std::fill(box_slots_.begin(), box_slots_.end(), BoxSlot{}), box_stamp_ = 1;
-        box_prepared_serial_ = block_->serial;
-        box_mask_ = 1;
-        while (box_mask_ < 2 * size_t(count)) box_mask_ <<= 1;
-        --box_mask_;
-        size_t records = 0;
-        int pending = 0;
-        for (int k = 0; k < count; ++k) {
-            uint64_t key;
-            std::memcpy(&key, work[k].q, 8);
-            BoxSlot& slot = probeBoxSlot(key);
-            if (slot.stamp == box_stamp_) continue;
-            slot.key = key, slot.stamp = box_stamp_, slot.record = uint32_t(records);
-            BoxPrepared& r = box_records_[records++];
-            EntryBatch::Pending& p = box_pending_[size_t(pending)];
-            p.wants_shape = false;  // what geometryOf sets of p: wants_shape, back_side, facing
-            p.tuple = work[k].q;
-            const TupleMemo& tuple = tupleMemo(work[k].q, key);
-            const FragmentGeometry g = geometryOf(tuple.found, work[k].q, &tuple, &p);
-            // The verdict counts when boxEntry takes the entry (computeBoxEntry), not here.
-            r.verdict = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
-            nonfinite_ = contradicting_ = false;
-            r.memo.key = key, r.memo.serial = block_->serial, r.memo.back = box_back_;
-            if (!p.wants_shape) {
-                finishBoxEntry(g, r.memo);
-                continue;
-            }
-            p.g = g;
-            box_pending_record_[pending++] = &r;
-            if (pending == kBoxBatch) finishBoxShapes(pending), pending = 0;
-        }
-        finishBoxShapes(pending);
+        if (Op::kDrawsPolygons && block_ && count != 0) box_.prepare(*this, work, count);
     }
 
 private:
-    // prepareBoxEntries' entries: one record per distinct tuple of the box, found through an
-    // open-addressed table of 2 count (rounded up to a power of two) slots, which a stamp
-    // empties between boxes.
-    struct BoxPrepared {
-        BoxMemo memo;
-        uint8_t verdict = 0;
-    };
-    struct BoxSlot {
-        uint64_t key = 0;
-        uint32_t stamp = 0;  // box_stamp_ of the box that filled it; 0: never filled
-        uint32_t record = 0;
-    };
-    BoxSlot& probeBoxSlot(uint64_t key) {
-        size_t at = size_t((key * 0xD6E8FEB86659FD93ull) >> 40) & box_mask_;
-        while (box_slots_[at].stamp == box_stamp_ && box_slots_[at].key != key) at = (at + 1) & box_mask_;
-        return box_slots_[at];
-    }
-    const BoxPrepared* preparedEntry(uint64_t key) {
-        if (box_prepared_serial_ != block_->serial) return nullptr;
-        const BoxSlot& slot = probeBoxSlot(key);
-        return slot.stamp == box_stamp_ ? &box_records_[slot.record] : nullptr;
-    }
-    static constexpr int kBoxBatch = 16;
-    // The shapes of prepareBoxEntries' pending entries, and so their records.
-    void finishBoxShapes(int pending) {
-        if (pending == 0) return;
-        const float* normals[kBoxBatch];
-        const uint8_t* tuples[kBoxBatch];
-        FragmentShape* out[kBoxBatch];
-        bool ok[kBoxBatch];
-        for (int k = 0; k < pending; ++k) {
-            EntryBatch::Pending& p = box_pending_[size_t(k)];
-            normals[k] = p.facing, tuples[k] = p.tuple, out[k] = &p.g.shape;
-        }
-        makeFragmentShapes(shape_kernel_, block_->view, t_.level, size_t(pending), normals, tuples, out, ok);
-        for (int k = 0; k < pending; ++k) {
-            FragmentGeometry& g = box_pending_[size_t(k)].g;
-            g.has_shape = ok[k];
-            if (!g.has_shape) g.flags = kIntensityNoArea;
-            g.shape.back_side = box_pending_[size_t(k)].back_side;
-            finishBoxEntry(g, box_pending_record_[k]->memo);
-        }
-    }
+    friend class BoxEntries<EntryResolver>;
 
     using TupleMemo = EntryTupleMemo;
     const TupleMemo& tupleMemo(const uint8_t* q, uint64_t key) {
@@ -380,6 +239,12 @@ private:
         contradicting_ |= (verdict & kAnswerContradicting) != 0;
         return !(verdict & kAnswerNonfinite);
     }
+    // The verdicts of the geometry just computed, as bits, taken uncounted.
+    uint8_t takeVerdict() {
+        const uint8_t bits = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
+        nonfinite_ = contradicting_ = false;
+        return bits;
+    }
 
     // Coverage mode: whether the entry is drawn through its sub-cells (its vector-area error above
     // Traversal::refine), which decide their own facing.
@@ -467,16 +332,8 @@ private:
     Traversal& t_;
     BandCounters& c_;
     const BlockCamera* const block_;  // the perspective box drawn, else nullptr
-    const FragmentShape* box_shape_ = nullptr;  // boxEntry()'s shape, in its memo slot
-    bool box_back_ = false;           // and whether it is the back side of its plane
-    std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kEntryBoxMemoBits);
-    std::vector<BoxPrepared> box_records_;  // prepareBoxEntries', sized at its first use
-    std::vector<BoxSlot> box_slots_;
-    size_t box_mask_ = 0;
-    uint32_t box_stamp_ = 0;
-    uint32_t box_prepared_serial_ = 0;  // the box they were prepared for (serials start at 1)
-    EntryBatch::Pending box_pending_[kBoxBatch];
-    BoxPrepared* box_pending_record_[kBoxBatch];
+    bool box_back_ = false;  // whether the entry last taken in a perspective box is a back side
+    BoxEntries<EntryResolver> box_;  // a perspective frame's
     std::vector<TupleMemo> tuple_memo_;  // a perspective frame's, sized at its first use
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;

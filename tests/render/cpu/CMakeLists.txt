@@ -16,3 +16,5 @@ isoplane_add_test(render_cpu_cut_cell_plane_test SOURCES cut_cell_plane_test.cpp
 isoplane_add_test(render_cpu_cut_masks_avx2_test SOURCES cut_masks_avx2_test.cpp LIBS isoplane_render)
 # Which blocks' back sides a cut frame skips (render/cpu/cut_fragment_plan.h).
 isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_test.cpp LIBS isoplane_render)
+# A perspective box's prepared entries and their shapes made together (render/cpu/box_entries.h).
+isoplane_add_test(render_cpu_box_entries_test SOURCES box_entries_test.cpp LIBS isoplane_render)
