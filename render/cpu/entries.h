@@ -17,6 +17,7 @@
 
 #include "render/coverage.h"
 #include "render/cpu/band_context.h"
+#include "render/cpu/box_entries.h"
 #include "render/cpu/entry_batch.h"
 #include "render/mask_kernel.h"
 #include "render/shading.h"
@@ -49,17 +50,6 @@ inline uint8_t answerVerdict(const LookupResult& found, const uint8_t* tuple, do
     return below && above && ((found.flags & kFlagEmpty) || (!explained && !(p.area > 0))) ? kAnswerContradicting : 0;
 }
 
-// A perspective box's entries (EntryResolver), kept while its cells are drawn (a tuple recurs
-// among a block's cells): direct-mapped by the tuple, valid for the box of `serial` only.
-constexpr int kEntryBoxMemoBits = 6;
-struct EntryBoxMemo {
-    uint64_t key = 0;
-    uint32_t serial = 0;  // BlockCamera::serial; 0: never the current box's (serials start at 1)
-    uint32_t packed = 0;  // colour and kIntensity* flags
-    bool back = false;
-    FragmentShape shape{};
-};
-
 // What a perspective frame's entry of a tuple reads that no box's view changes: the table's
 // answer, its verdict and its edge crossings' centroid, kept for the band's whole frame (a tuple
 // recurs across boxes far more than within one). Direct-mapped by the tuple.
@@ -85,7 +75,7 @@ public:
     // The cell's entry (computed now if stale), counted; false when there is nothing to draw.
     // In coverage mode *alpha is only meaningful once the shape is read (coverage.h).
     [[gnu::always_inline]] bool visibleEntry(const CellWork& w, uint32_t* e, float* alpha) {
-        if (block_) return boxEntry(w, e, alpha);
+        if (block_) return box_.entry(*this, w, e, alpha);
         bool computed = false;
         *e = t_.intensity->entryAt(w.slot, w.q, alpha,
                                    [&](const uint8_t* tuple) { return geometryOf(t_.table->lookupFull(tuple), tuple); },
@@ -105,7 +95,7 @@ public:
 
     // The fragment shape of a cell whose visibleEntry() was true, before the next visibleEntry().
     const FragmentShape& shapeOf(const CellWork& w) const {
-        return block_ ? box_shape_ : t_.intensity->shape(w.slot);
+        return block_ ? box_.shape() : t_.intensity->shape(w.slot);
     }
     // Whether that fragment is the back side of its plane (a perspective box only): seen from
     // the side of higher values, its real normals turned to face the eye.
@@ -150,45 +140,15 @@ public:
     }
 
 private:
-    // A perspective box's cell: its entry computed for the box's view (direction, scale, coverage
-    // view) and shaded along the box's direction, kept for the composite step in box_shape_. The
-    // intensity table keys entries by the tuple alone, which holds for one view per image only.
-    [[gnu::noinline]] bool boxEntry(const CellWork& w, uint32_t* e, float* alpha) {
-        uint64_t key;
-        std::memcpy(&key, w.q, 8);
-        BoxMemo& m = box_memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kEntryBoxMemoBits))];
-        if (m.serial != block_->serial || m.key != key) computeBoxEntry(w.q, key, m);
-        if (m.packed & kIntensityInvisible) {
-            c_.backfacing_cells += w.own && (m.packed & kIntensityBackfacing);
-            return false;
-        }
-        box_shape_ = m.shape;
-        box_back_ = m.back;
-        *e = m.packed;
-        *alpha = m.shape.alpha;
-        if (w.own) {
-            c_.projected_area += *alpha;
-            ++c_.cells_composited;
-        }
-        return true;
+public:
+    // A perspective box's entries, those of its count cells of work made together before its
+    // cells are drawn (BoxEntries::prepare).
+    void prepareBoxEntries(const CellWork* work, int count) {
+        if (Op::kDrawsPolygons && block_ && count != 0) box_.prepare(*this, work, count);
     }
 
-    using BoxMemo = EntryBoxMemo;
-    void computeBoxEntry(const uint8_t* q, uint64_t key, BoxMemo& m) {
-        const TupleMemo& tuple = tupleMemo(q, key);
-        const FragmentGeometry g = geometryOf(tuple.found, q, &tuple);
-        countEntry(true);
-        m.key = key, m.serial = block_->serial, m.back = box_back_;
-        m.packed = kIntensityComputed | g.flags;
-        if (g.flags & kIntensityInvisible) return;
-        if (g.shaded) {
-            const std::array<double, 3> outward{-g.normal[0], -g.normal[1], -g.normal[2]};
-            const std::array<double, 3> c = shade(t_.perspective->lighting, outward, block_->d);
-            for (int k = 0; k < 3; ++k) m.packed |= uint32_t(std::lround(c[k] * 255.0)) << (8 * k);
-        }
-        m.shape = g.shape;
-        m.shape.alpha = g.alpha;
-    }
+private:
+    friend class BoxEntries<EntryResolver>;
 
     using TupleMemo = EntryTupleMemo;
     const TupleMemo& tupleMemo(const uint8_t* q, uint64_t key) {
@@ -279,6 +239,12 @@ private:
         contradicting_ |= (verdict & kAnswerContradicting) != 0;
         return !(verdict & kAnswerNonfinite);
     }
+    // The verdicts of the geometry just computed, as bits, taken uncounted.
+    uint8_t takeVerdict() {
+        const uint8_t bits = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
+        nonfinite_ = contradicting_ = false;
+        return bits;
+    }
 
     // Coverage mode: whether the entry is drawn through its sub-cells (its vector-area error above
     // Traversal::refine), which decide their own facing.
@@ -366,9 +332,8 @@ private:
     Traversal& t_;
     BandCounters& c_;
     const BlockCamera* const block_;  // the perspective box drawn, else nullptr
-    FragmentShape box_shape_{};       // boxEntry()'s shape
-    bool box_back_ = false;           // and whether it is the back side of its plane
-    std::vector<BoxMemo> box_memo_ = std::vector<BoxMemo>(size_t(1) << kEntryBoxMemoBits);
+    bool box_back_ = false;  // whether the entry last taken in a perspective box is a back side
+    BoxEntries<EntryResolver> box_;  // a perspective frame's
     std::vector<TupleMemo> tuple_memo_;  // a perspective frame's, sized at its first use
     std::vector<uint8_t> stale_tuples_;
     std::vector<int> stale_cells_;

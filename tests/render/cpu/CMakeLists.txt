@@ -24,3 +24,5 @@ isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_te
 # (render/cpu/magnified_shading_avx2.h, render/cpu/second_sheets_avx2.h).
 isoplane_add_test(render_cpu_magnified_shading_avx2_test SOURCES magnified_shading_avx2_test.cpp LIBS isoplane_render)
 isoplane_add_test(render_cpu_second_sheets_avx2_test SOURCES second_sheets_avx2_test.cpp LIBS isoplane_render)
+# A perspective box's prepared entries and their shapes made together (render/cpu/box_entries.h).
+isoplane_add_test(render_cpu_box_entries_test SOURCES box_entries_test.cpp LIBS isoplane_render)
