@@ -4,6 +4,8 @@
 // isovalue, tiny differences), with infinite or NaN samples, or with a normal along an axis.
 #pragma once
 
+#include <catch2/catch.hpp>
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -63,6 +65,33 @@ inline uint32_t bitsOf(float x) {
     uint32_t b;
     std::memcpy(&b, &x, 4);
     return b;
+}
+
+// Checks that kernel (N cells' shapes, values and isovalues -> N offsets) gives planeOffset's
+// float bit for bit in every lane, over trials groups of randomCell(rng, trial + stride c) for
+// lane c: lanes of every kind in every position, so that a lane's result cannot depend on its
+// neighbours'. Requires both of planeOffset's branches to be met often, or equal outputs would
+// prove little.
+template <int N, class Kernel>
+void checkLanes(Kernel&& kernel, std::mt19937& rng, int trials, int stride) {
+    size_t fitted = 0, fallback = 0;
+    for (int trial = 0; trial < trials; ++trial) {
+        Cell cells[N];
+        for (int c = 0; c < N; ++c) cells[c] = randomCell(rng, trial + stride * c);
+        const FragmentShape* shapes[N];
+        const float* values[N];
+        float isos[N], got[N];
+        for (int c = 0; c < N; ++c) shapes[c] = &cells[c].shape, values[c] = cells[c].value, isos[c] = cells[c].iso;
+        kernel(shapes, values, isos, got);
+        for (int c = 0; c < N; ++c) {
+            const float want = planeOffset(cells[c].shape, cells[c].value, cells[c].iso);
+            INFO("trial " << trial << ", lane " << c << ": " << got[c] << " against " << want);
+            REQUIRE(bitsOf(got[c]) == bitsOf(want));
+            (bitsOf(want) == bitsOf(cells[c].shape.rho) ? fallback : fitted) += 1;
+        }
+    }
+    CHECK(fitted > 20000);
+    CHECK(fallback > 5000);
 }
 
 }  // namespace plane_offset_cases

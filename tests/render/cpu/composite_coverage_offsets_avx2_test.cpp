@@ -22,25 +22,8 @@ TEST_CASE("planeOffsets8Avx2 is planeOffset in each of its eight lanes, bit for 
 #if ISOPLANE_MASKS_AVX2
     }
     std::mt19937 rng(43);
-    size_t fitted = 0, fallback = 0;
-    for (int trial = 0; trial < 10000; ++trial) {
-        Cell cells[8];
-        // Lanes of every kind in every position: a lane's result must not depend on its neighbours'.
-        for (int c = 0; c < 8; ++c) cells[c] = randomCell(rng, trial + 5 * c);
-        const FragmentShape* shapes[8];
-        const float* values[8];
-        float isos[8], got[8];
-        for (int c = 0; c < 8; ++c) shapes[c] = &cells[c].shape, values[c] = cells[c].value, isos[c] = cells[c].iso;
-        planeOffsets8Avx2(shapes, values, isos, got);
-        for (int c = 0; c < 8; ++c) {
-            const float want = planeOffset(cells[c].shape, cells[c].value, cells[c].iso);
-            INFO("trial " << trial << ", lane " << c << ": " << got[c] << " against " << want);
-            REQUIRE(bitsOf(got[c]) == bitsOf(want));
-            (bitsOf(want) == bitsOf(cells[c].shape.rho) ? fallback : fitted) += 1;
-        }
-    }
-    // Both branches met often, or equal outputs would prove little.
-    CHECK(fitted > 20000);
-    CHECK(fallback > 5000);
+    checkLanes<8>([](const FragmentShape* const* shapes, const float* const* values, const float* isos,
+                     float* out) { planeOffsets8Avx2(shapes, values, isos, out); },
+                  rng, 10000, 5);
 #endif
 }
