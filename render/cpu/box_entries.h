@@ -79,28 +79,18 @@ public:
     // Takes back the last defer() (its record needs no shape).
     void undefer() { --pending_; }
 
-    // The pending shapes, made together (makeFragmentShapes with kernel, view and level); then
-    // finish(record, geometry) for each in the order deferred, geometry's shape, has_shape and
-    // flags set as EntryResolver::geometryOf sets them.
+    // The pending shapes, made together (EntryBatch::makeShapesOf with kernel, view and level);
+    // then finish(record, geometry) for each in the order deferred.
     template <class Finish>
     void makeShapes(MaskKernel kernel, const CoverageView& view, double level, Finish&& finish) {
-        if (pending_ == 0) return;
+        EntryBatch::Pending* pending[kShapeBatch];
         const float* normals[kShapeBatch];
         const uint8_t* tuples[kShapeBatch];
         FragmentShape* out[kShapeBatch];
         bool ok[kShapeBatch];
-        for (int k = 0; k < pending_; ++k) {
-            EntryBatch::Pending& p = pending_shape_[k];
-            normals[k] = p.facing, tuples[k] = p.tuple, out[k] = &p.g.shape;
-        }
-        makeFragmentShapes(kernel, view, level, size_t(pending_), normals, tuples, out, ok);
-        for (int k = 0; k < pending_; ++k) {
-            FragmentGeometry& g = pending_shape_[k].g;
-            g.has_shape = ok[k];
-            if (!g.has_shape) g.flags = kIntensityNoArea;
-            g.shape.back_side = pending_shape_[k].back_side;
-            finish(*pending_record_[k], g);
-        }
+        for (int k = 0; k < pending_; ++k) pending[k] = &pending_shape_[k];
+        EntryBatch::makeShapesOf(kernel, view, level, size_t(pending_), pending, normals, tuples, out, ok);
+        for (int k = 0; k < pending_; ++k) finish(*pending_record_[k], pending_shape_[k].g);
         pending_ = 0;
     }
 

@@ -210,8 +210,7 @@ private:
         EntryBatch::Pending* p = batch_->add(slot, tuple);  // nullptr: met earlier in the batch
         if (!p) return;
         p->g = geometryOf(found, tuple, nullptr, p);
-        p->verdict = uint8_t((nonfinite_ ? kAnswerNonfinite : 0) | (contradicting_ ? kAnswerContradicting : 0));
-        nonfinite_ = contradicting_ = false;
+        p->verdict = takeVerdict();  // counted when the batch stores the entry
     }
     void storeBatch() {
         auto count = [&](bool computed, uint8_t verdict) { noteVerdict(verdict), countEntry(computed); };

@@ -52,21 +52,29 @@ public:
         return &p;
     }
 
-    // The shapes the entries wait for, for view at level: makeFragmentShape's, and where there is
-    // none the entry draws nothing (kIntensityNoArea), as geometryOf decides one at a time.
+    // The shapes the entries wait for, for view at level (makeShapesOf).
     void computeShapes(MaskKernel kernel, const CoverageView& view, double level) {
         size_t wanted = 0;
-        for (size_t k = 0; k < count_; ++k) {
-            Pending& p = pending_[k];
-            if (!p.wants_shape) continue;
-            normals_[wanted] = p.facing, tuples_[wanted] = p.tuple, out_[wanted] = &p.g.shape;
-            wanted_[wanted++] = uint32_t(k);
-        }
-        if (wanted == 0) return;
-        makeFragmentShapes(kernel, view, level, wanted, normals_.data(), tuples_.data(), out_.data(), ok_.get());
-        for (size_t m = 0; m < wanted; ++m) {
-            Pending& p = pending_[wanted_[m]];
-            p.g.has_shape = ok_[m];
+        for (size_t k = 0; k < count_; ++k)
+            if (pending_[k].wants_shape) wanted_[wanted++] = &pending_[k];
+        makeShapesOf(kernel, view, level, wanted, wanted_.data(), normals_.data(), tuples_.data(), out_.data(),
+                     ok_.get());
+    }
+
+    // The shapes of n entries that want one, pending[m] for m < n, made together for view at
+    // level: makeFragmentShape's, and where there is none the entry draws nothing
+    // (kIntensityNoArea), as geometryOf decides one at a time. normals, tuples, out and ok: room
+    // for n each, makeFragmentShapes' arguments.
+    static void makeShapesOf(MaskKernel kernel, const CoverageView& view, double level, size_t n,
+                             Pending* const pending[], const float* normals[], const uint8_t* tuples[],
+                             FragmentShape* out[], bool ok[]) {
+        if (n == 0) return;
+        for (size_t m = 0; m < n; ++m)
+            normals[m] = pending[m]->facing, tuples[m] = pending[m]->tuple, out[m] = &pending[m]->g.shape;
+        makeFragmentShapes(kernel, view, level, n, normals, tuples, out, ok);
+        for (size_t m = 0; m < n; ++m) {
+            Pending& p = *pending[m];
+            p.g.has_shape = ok[m];
             if (!p.g.has_shape) p.g.flags = kIntensityNoArea;
             p.g.shape.back_side = p.back_side;
         }
@@ -107,7 +115,7 @@ private:
     std::vector<IntensityTable::Slot*> seen_;  // open addressing by slot
     std::vector<size_t> seen_at_;              // the position each entry filled, for clear()
     // computeShapes' lists: the entries that want a shape, and makeFragmentShapes' arguments.
-    std::vector<uint32_t> wanted_;
+    std::vector<Pending*> wanted_;
     std::vector<const float*> normals_;
     std::vector<const uint8_t*> tuples_;
     std::vector<FragmentShape*> out_;
