@@ -30,6 +30,9 @@ struct EntryBoxMemo {
     uint32_t packed = 0;  // colour and kIntensity* flags
     bool back = false;
     FragmentShape shape{};
+    // The entry a memo slot stands for: its box's prepared record (which stays until the next
+    // box's, so a cell's shape outlives the next cell's entry), else the slot itself.
+    const EntryBoxMemo* at = nullptr;
 };
 
 // A prepared entry: the memo slot boxEntry copies and the table verdict bits it then counts.
@@ -127,17 +130,19 @@ template <class Resolver>
 class BoxEntries {
 public:
     // The cell's entry (computed now when the memo has none of this box), counted; false when
-    // there is nothing to draw. Its shape and side stay until the next cell's entry.
+    // there is nothing to draw. Its shape stays until the next box's prepare() when prepare()
+    // ran for this box, else until the next cell's entry; its side until the next cell's entry.
     [[gnu::noinline]] bool entry(Resolver& r, const CellWork& w, uint32_t* e, float* alpha) {
         uint64_t key;
         std::memcpy(&key, w.q, 8);
-        EntryBoxMemo& m = memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kMemoBits))];
-        if (m.serial != r.block_->serial || m.key != key) compute(r, w.q, key, m);
+        EntryBoxMemo& slot = memo_[size_t((key * 0x9E3779B97F4A7C15ull) >> (64 - kMemoBits))];
+        if (slot.serial != r.block_->serial || slot.key != key) compute(r, w.q, key, slot);
+        const EntryBoxMemo& m = *slot.at;
         if (m.packed & kIntensityInvisible) {
             r.c_.backfacing_cells += w.own && (m.packed & kIntensityBackfacing);
             return false;
         }
-        shape_ = &m.shape;  // in the memo: valid until the next cell's entry may displace m
+        shape_ = &m.shape;
         r.box_back_ = m.back;
         *e = m.packed;
         *alpha = m.shape.alpha;
@@ -188,13 +193,13 @@ private:
         if (const BoxEntryRecord* prepared = records_.find(r.block_->serial, key)) {
             r.noteVerdict(prepared->verdict);
             r.countEntry(true);
-            m = prepared->memo;
+            m.key = key, m.serial = r.block_->serial, m.at = &prepared->memo;
             return;
         }
         const auto& tuple = r.tupleMemo(q, key);
         const FragmentGeometry g = r.geometryOf(tuple.found, q, &tuple);
         r.countEntry(true);
-        m.key = key, m.serial = r.block_->serial, m.back = r.box_back_;
+        m.key = key, m.serial = r.block_->serial, m.back = r.box_back_, m.at = &m;
         finish(r, g, m);
     }
     // m's colour, flags and shape from the entry's geometry g.

@@ -156,6 +156,7 @@ struct DrawnCell {
     int cell;
     uint32_t entry;
     float rho;
+    bool back;  // a perspective box's back side (EntryResolver::backSide); else unset
     const FragmentShape* shape;
 };
 
@@ -243,34 +244,50 @@ private:
     template <class C>
     friend struct CoverageAvx512;
 
-    // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
-    // current box's coverage view (no refinement there).
+    // compositeBlock in a perspective frame, in the box's coverage view (no refinement there).
+    // Where the 16-lane masks draw every cell, as compositeBlock: the entries and offsets first
+    // (a box's shapes stay until the next box's), then the fragments; else cell by cell.
     void compositeBoxCells(const CellWork* work, int count) {
-#if ISOPLANE_MASKS_AVX2
-        const FragmentViewConstants constants(block_.view);
-        const bool simd16 = kernel_ != MaskKernel::Baseline && !t_.cut &&
-                            !(t_.normals == NormalSource::Central && block_.magnified);
-#endif
         entries_.prepareBoxEntries(work, count);
+#if ISOPLANE_MASKS_AVX2
+        if (kernel_ != MaskKernel::Baseline && !t_.cut && !(t_.normals == NormalSource::Central && block_.magnified))
+            return CoverageAvx2<CoverageComposite>::drawBoxCells(*this, work, collectBoxCells(work, count));
+#endif
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work[k];
             float alpha_total = 0;
             uint32_t e;
             if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
             const FragmentShape& shape = entries_.shapeOf(w);
-            // A kept offset is along the front side's normal; a back side's plane is its negation
-            // (planeOffset is odd in the normal, bit for bit).
-            const float kept = entries_.backSide() ? -w.offset : w.offset;
-            const float rho = t_.surface_cells ? kept : planeOffset(shape, w.value, w.iso);
-#if ISOPLANE_MASKS_AVX2
-            if (simd16) {
-                CoverageAvx2<CoverageComposite>::drawBoxCell(*this, w, constants, shape, rho, e);
-                continue;
-            }
-#endif
-            drawFragment(w, block_.view, shape, rho, e);
+            drawFragment(w, block_.view, shape, boxCellOffset(w, shape, entries_.backSide()), e);
         }
     }
+    // The plane offset of a perspective box's cell w of the given side: a kept offset is along
+    // the front side's normal, and a back side's plane is its negation (planeOffset is odd in
+    // the normal, bit for bit).
+    float boxCellOffset(const CellWork& w, const FragmentShape& shape, bool back) const {
+        return t_.surface_cells ? (back ? -w.offset : w.offset) : planeOffset(shape, w.value, w.iso);
+    }
+#if ISOPLANE_MASKS_AVX2
+    // The visible cells of a prepared perspective box into drawn_, their offsets eight at once
+    // (bit for bit boxCellOffset's); returns how many.
+    int collectBoxCells(const CellWork* work, int count) {
+        int drawn = 0;
+        PendingPlaneOffsets pending(true);
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work[k];
+            float alpha_total = 0;
+            uint32_t e;
+            if (!entries_.visibleEntry(w, &e, &alpha_total)) continue;
+            DrawnCell& d = drawn_[size_t(drawn++)];
+            d.cell = k, d.entry = e, d.shape = &entries_.shapeOf(w), d.back = entries_.backSide();
+            if (t_.surface_cells) d.rho = boxCellOffset(w, *d.shape, d.back);
+            else pending.add(*d.shape, w, &d.rho);
+        }
+        pending.finish();
+        return drawn;
+    }
+#endif
 
     // Cell w's fragment n.x = rho of entry e, cut when the cell crosses a cut-away.
     [[gnu::always_inline]] void drawFragment(const CellWork& w, const CoverageView& view, const FragmentShape& shape,
@@ -459,133 +476,9 @@ struct CompositeStep<CoverageOperator, T> {
     using type = CoverageComposite<T>;
 };
 
-#if ISOPLANE_MASKS_AVX2
-template <class C>
-struct CoverageAvx2 {
-    // compositeBlock's drawing of its drawn cells; refined cells, magnified views and the cut
-    // fragments of a cut-away frame as drawFragment draws them. A cut-away frame's other cells
-    // are plain fragments or back sides inside the region, the same bits as drawCutFragment's.
-    [[gnu::target("avx2"), gnu::noinline]] static void drawCells(C& c, const CellWork* work, int drawn) {
-        const CoverageView& view = *c.t_.coverage_view;
-        const FragmentViewConstants constants(view);
-        const BlockWrites writes = blockWrites(c);
-        // Neither magnified nor cut, as nearly every block is: its cells need no other test than
-        // the refinement's (the members would be loaded again for every cell).
-        const bool plain = !c.magnified_ && !c.t_.cut;
-        for (int k = 0; k < drawn; ++k) {
-            const DrawnCell& d = c.drawn_[size_t(k)];
-            const CellWork& w = work[d.cell];
-            if (d.shape->refine) {
-                c.c_.cells_refined += w.own;
-                c.c_.cells_changing += c.compositeSubcells(w);
-            } else if (!plain && (c.magnified_ || (c.t_.cut && w.cut))) {
-                drawCutOrMagnified(c, w, view, constants, d);
-            } else if (!plain && c.t_.cut && d.shape->back_side) {
-                drawExposedBack(c, w, constants, *d.shape, d.rho, d.entry);
-            } else {
-                drawPlain(c, w, constants, *d.shape, d.rho, d.entry, writes);
-            }
-        }
-    }
-    // A magnified cell's fragment as drawFragment draws it, else the fragment of a cut-away
-    // frame's cell the region's boundary crosses (drawCut). Out of line: the common loop above
-    // stays as small as it is without them.
-    [[gnu::target("avx2"), gnu::noinline]] static void drawCutOrMagnified(C& c, const CellWork& w,
-                                                                          const CoverageView& view,
-                                                                          const FragmentViewConstants& constants,
-                                                                          const DrawnCell& d) {
-        if (c.magnified_) return c.drawFragment(w, view, *d.shape, d.rho, d.entry);
-        drawCut(c, w, view, constants, *d.shape, d.rho, d.entry);
-    }
-    // A fragment of a cut-away frame whose cell the region's boundary crosses, as drawCutFragment
-    // draws it (not magnified), with the AVX2 cut masks (render/cpu/cut_masks_avx2.h).
-    [[gnu::target("avx2"), gnu::always_inline]] static void drawCut(C& c, const CellWork& w, const CoverageView& view,
-                                                                     const FragmentViewConstants& constants,
-                                                                     const FragmentShape& shape, float rho, uint32_t e) {
-        CutFragmentPlan p;
-        const CutDraw how = planCutFragment(c.t_, c.c_, c.normals_, c.P_.K, c.W_, w, view, shape, rho, p);
-        if (how == CutDraw::None) return;
-        int clip[4];
-        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
-        const int* const clipped = w.inside ? nullptr : clip;
-        const int64_t first = int64_t(w.fv) * c.W_ + w.fu;
-        uint32_t listed[kMaxFootprint * kMaxFootprint];
-        const int n = how == CutDraw::Plain
-                          ? listAddingPixelsAvx2(constants, *p.shape, p.rho, c.P_.K, w.frac_u, w.frac_v, clipped,
-                                                 c.t_.coverage, first, c.W_, listed)
-                          : listCutAddingPixelsAvx2(constants, *p.shape, p.rho, c.P_.K, w.frac_u, w.frac_v, clipped,
-                                                    p.cut, c.t_.coverage, first, c.W_, listed);
-        if (n == 0) return;
-        // The colour stays the tuple plane's, as drawCutFragment's.
-        c.writeListed(w, listed, n, c.normals_.fragmentColor(w, e, &shape, rho, nullptr, shape.back_side != 0));
-        c.c_.cells_changing += 1;
-    }
-    // The block's writes where they are BlockWrites' (fin non-null), else fin nullptr.
-    [[gnu::always_inline]] static BlockWrites blockWrites(const C& c) {
-        return {c.t_.coverage, c.pixels_, c.log_ ? nullptr : c.fin_map_, c.W_, int64_t(c.t_.finished_stride)};
-    }
-    // A back side of a cut-away frame whose cell the region's boundary does not cross: its masks
-    // kept at the sub-samples the cut exposes only, in one colour, as drawCutFragment draws it.
-    [[gnu::target("avx2"), gnu::noinline]] static void drawExposedBack(C& c, const CellWork& w,
-                                                                       const FragmentViewConstants& constants,
-                                                                       const FragmentShape& shape, float rho, uint32_t e) {
-        c.c_.cells_inside += w.own;
-        int clip[4], rect[4];
-        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
-        const int64_t W = c.W_, first = int64_t(w.fv) * W + w.fu;
-        const uint16_t* const exposed = c.t_.exposed + first;
-        const uint16_t* const coverage = c.t_.coverage + first;
-        uint32_t listed[kMaxFootprint * kMaxFootprint];
-        size_t n = 0;
-        forFragmentMasksAvx2(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip, rect,
-                             [&](int rr, int cc, uint32_t m) {
-                                 const int64_t p = rr * W + cc;
-                                 const uint32_t add = m & exposed[p] & ~uint32_t(coverage[p]);
-                                 listed[n] = add << 8 | uint32_t(rr * 16 + cc);
-                                 n += add != 0;
-                             });
-        if (n == 0) return;
-        c.writeListed(w, listed, int(n), c.normals_.fragmentColor(w, e, &shape, rho, nullptr, true));
-        c.c_.cells_changing += 1;
-    }
-    // A perspective box's plain fragment (compositeBoxCells), in the box's view (constants), with
-    // the AVX-512 masks where they are the kernel.
-    [[gnu::target("avx2"), gnu::noinline]] static void drawBoxCell(C& c, const CellWork& w,
-                                                                   const FragmentViewConstants& constants,
-                                                                   const FragmentShape& shape, float rho, uint32_t e) {
-#if ISOPLANE_MASKS_AVX512
-        if (c.kernel_ == MaskKernel::Avx512) return CoverageAvx512<C>::drawBoxCell(c, w, constants, shape, rho, e);
-#endif
-        drawPlain(c, w, constants, shape, rho, e, blockWrites(c));
-    }
-    // A fragment neither refined, cut nor magnified; a perspective frame's shaded along its box.
-    [[gnu::target("avx2"), gnu::always_inline]] static void drawPlain(C& c, const CellWork& w,
-                                                                      const FragmentViewConstants& constants,
-                                                                      const FragmentShape& shape, float rho, uint32_t e,
-                                                                      const BlockWrites& writes) {
-        int clip[4];
-        footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
-        uint32_t listed[kMaxFootprint * kMaxFootprint];
-        const int n = listAddingPixelsAvx2(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip,
-                                           c.t_.coverage, int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
-        writePlain(c, w, shape, rho, e, listed, n, writes);
-    }
-    // drawPlain's second pass: the n listed pixels (n may be 0) take the fragment's colour.
-    [[gnu::always_inline]] static void writePlain(C& c, const CellWork& w, const FragmentShape& shape, float rho,
-                                                  uint32_t e, const uint32_t* listed, int n, const BlockWrites& writes) {
-        if (n == 0) return;
-        std::array<double, 3> dir;
-        const std::array<double, 3>* along = c.along_ ? perspectiveCellDirection(c.t_, w, dir) : nullptr;
-        const uint32_t color = c.normals_.fragmentColor(w, e, &shape, rho, along, c.entries_.backSide());
-        if (writes.fin) writes.write(w, listed, n, color);
-        else c.writeListed(w, listed, n, color);
-        c.c_.cells_changing += 1;
-    }
-};
-#endif
-
 
 }  // namespace isoplane
 
-// CoverageAvx512, which reads the members CoverageAvx2 reads.
+// CoverageAvx2 and CoverageAvx512, which read CoverageComposite's members.
+#include "render/cpu/composite_coverage_avx2.h"
 #include "render/cpu/composite_coverage_avx512.h"

@@ -32,27 +32,31 @@ struct CoverageAvx512 {
             } else if (!plain && c.t_.cut && d.shape->back_side) {
                 CoverageAvx2<C>::drawExposedBack(c, w, constants, *d.shape, d.rho, d.entry);
             } else {
-                drawPlain(c, w, constants, *d.shape, d.rho, d.entry, writes);
+                drawPlain(c, w, constants, *d.shape, d.rho, d.entry, writes, false);
             }
         }
     }
-    // CoverageAvx2::drawBoxCell with these masks.
-    [[gnu::target(ISOPLANE_AVX512_TARGET), gnu::noinline]] static void drawBoxCell(
-        C& c, const CellWork& w, const FragmentViewConstants& constants, const FragmentShape& shape, float rho,
-        uint32_t e) {
-        drawPlain(c, w, constants, shape, rho, e, CoverageAvx2<C>::blockWrites(c));
+    // CoverageAvx2::drawBoxCells with these masks.
+    [[gnu::target(ISOPLANE_AVX512_TARGET), gnu::noinline]] static void drawBoxCells(C& c, const CellWork* work,
+                                                                                   int drawn) {
+        const FragmentViewConstants constants(c.block_.view);
+        const BlockWrites writes = CoverageAvx2<C>::blockWrites(c);
+        for (int k = 0; k < drawn; ++k) {
+            const DrawnCell& d = c.drawn_[size_t(k)];
+            drawPlain(c, work[d.cell], constants, *d.shape, d.rho, d.entry, writes, d.back);
+        }
     }
     // CoverageAvx2::drawPlain with these masks: the same list, the same writes.
     [[gnu::target(ISOPLANE_AVX512_TARGET), gnu::always_inline]] static void drawPlain(
         C& c, const CellWork& w, const FragmentViewConstants& constants, const FragmentShape& shape, float rho,
-        uint32_t e, const BlockWrites& writes) {
+        uint32_t e, const BlockWrites& writes, bool back) {
         int clip[4];
         footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
         uint32_t listed[kMaxFootprint * kMaxFootprint];
         const int n = listAddingPixelsAvx512(constants, shape, rho, c.P_.K, w.frac_u, w.frac_v,
                                              w.inside ? nullptr : clip, c.t_.coverage, int64_t(w.fv) * c.W_ + w.fu,
                                              c.W_, listed);
-        CoverageAvx2<C>::writePlain(c, w, shape, rho, e, listed, n, writes);
+        CoverageAvx2<C>::writePlain(c, w, shape, rho, e, listed, n, writes, back);
     }
 };
 #endif

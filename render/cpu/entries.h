@@ -93,7 +93,8 @@ public:
         return true;
     }
 
-    // The fragment shape of a cell whose visibleEntry() was true, before the next visibleEntry().
+    // The fragment shape of a cell whose visibleEntry() was true, before the next visibleEntry();
+    // in a perspective box whose entries were prepared (prepareBoxEntries), until the next box's.
     const FragmentShape& shapeOf(const CellWork& w) const {
         return block_ ? box_.shape() : t_.intensity->shape(w.slot);
     }
