@@ -12,64 +12,23 @@
 
 #include "common/simd.h"
 #include "render/composite.h"
-#include "render/cpu/composite_coverage_offsets_avx2.h"
 #include "render/cpu/cut_cell_plane.h"
 #include "render/cpu/cut_fragment_plan.h"
 #include "render/cpu/cut_masks_avx2.h"
 #include "render/cpu/entries.h"
 #include "render/cpu/magnified_shading.h"
+#include "render/cpu/pending_plane_offsets.h"
 #include "render/cpu/real_normals.h"
 #include "render/cpu/refinement.h"
 #include "render/fragment_masks.h"
 #include "render/fragment_masks_avx2.h"
 #include "render/mask_kernel.h"
 #include "render/ops/coverage.h"
-#include "render/simd_plane_offsets.h"
 
 namespace isoplane {
 
 // The largest footprint side buildCellProjection accepts (render/camera/projection_table.h).
 constexpr int kMaxFootprint = 16;
-
-// The plane offsets of a block's cells computed eight at once where the AVX2 masks run
-// (planeOffsets8Avx2, render/cpu/composite_coverage_offsets_avx2.h), else four at once
-// (planeOffsets4), each written to where add() was told; finish() computes the last group,
-// filled up with its first cell.
-class PendingPlaneOffsets {
-public:
-    explicit PendingPlaneOffsets(bool eight) : lanes_(eight ? 8 : 4) {}
-    [[gnu::always_inline]] void add(const FragmentShape& shape, const CellWork& w, float* rho) {
-        shape_[n_] = &shape, value_[n_] = w.value, iso_[n_] = w.iso, out_[n_] = rho;
-        if (++n_ == lanes_) flush();
-    }
-    void finish() {
-        if (n_ == 0) return;
-        for (int c = n_; c < lanes_; ++c) shape_[c] = shape_[0], value_[c] = value_[0], iso_[c] = iso_[0], out_[c] = out_[0];
-        flush();
-    }
-
-private:
-    [[gnu::always_inline]] void flush() {
-        float rho[8];
-#if ISOPLANE_MASKS_AVX2
-        if (lanes_ == 8) {
-            planeOffsets8Avx2(shape_, value_, iso_, rho);
-            for (int c = 0; c < 8; ++c) *out_[c] = rho[c];
-            n_ = 0;
-            return;
-        }
-#endif
-        planeOffsets4(shape_, value_, iso_, rho);
-        for (int c = 0; c < 4; ++c) *out_[c] = rho[c];
-        n_ = 0;
-    }
-    const FragmentShape* shape_[8];
-    const float* value_[8];
-    float iso_[8];
-    float* out_[8];
-    int n_ = 0;
-    const int lanes_;
-};
 
 // A perspective frame's view direction at cell w's centre (its real normals are shaded along
 // it: the box's direction is off by up to the box's angular size), into dir.
@@ -185,10 +144,9 @@ public:
     // Composites the block's count cells of work in traversal order. The entries and plane
     // offsets first, for the whole block: a cell's offset is a chain of three divisions, and
     // cells taken one after the other overlap theirs, which a cell followed by its masks does not;
-    // four cells' offsets are one vector computation (render/simd_plane_offsets.h).
+    // several cells' offsets are one vector computation (render/cpu/pending_plane_offsets.h).
     void compositeBlock(const CellWork* work, int count) {
-        // A perspective box's entry and shape live only until the next cell's (EntryResolver::
-        // shapeOf): its cells are drawn one by one.
+        // A perspective box's entries are made for the box (EntryResolver::prepareBoxEntries).
         if (t_.perspective) return compositeBoxCells(work, count);
         const CoverageView& view = *t_.coverage_view;
         // The block's shapes are spread over the pool: start their loads together.

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <vector>
 
+#include "render/cpu/pending_plane_offsets.h"
 #include "render/cpu/real_normals.h"
 #include "render/cpu/volume_scan.h"
 
@@ -63,9 +64,10 @@ public:
         block.row_start[kBlockCells * kBlockCells] = uint16_t(count);
         for (int k = 0; k < 3; ++k) block.facing_lo[k] = HUGE_VAL, block.facing_hi[k] = -HUGE_VAL;
         t_.table->lookupFullBatch(tuples_.data(), size_t(count), found_.data());
+        if (out.has_offset) computeOffsets(count);
         for (int k = 0; k < count; ++k) {
             const CellWork& w = work_[size_t(k)];
-            collectCell(w, found_[size_t(k)], out, block.first + uint32_t(k), block);
+            collectCell(w, found_[size_t(k)], out, block.first + uint32_t(k), block, size_t(k));
             std::memcpy(tuples[block.first + uint32_t(k)].data(), w.q, 8);
             out.x[block.first + uint32_t(k)] = uint8_t(w.x - s.x0);
         }
@@ -95,28 +97,43 @@ private:
         return memo.has_crossing;
     }
 
-    // The cell w with table entry found, as cell `index` of out: its offset and normal when the
-    // pipeline uses them, computed as the composite steps compute them (planeOffset,
-    // RealNormals::realNormal); its U = N / S widens the block's box.
+    // The plane offsets of the block's count cells of work (found_ their entries) into offset_,
+    // where their tuple has a plane through its edge crossings (has_shape_), else 0: computed as
+    // the composite steps compute them (planeOffset), several cells a vector.
+    void computeOffsets(int count) {
+        PendingPlaneOffsets pending(eight_lanes_);
+        for (int k = 0; k < count; ++k) {
+            const CellWork& w = work_[size_t(k)];
+            const LookupResult& found = found_[size_t(k)];
+            offset_[size_t(k)] = 0;
+            double tuple_offset;
+            has_shape_[size_t(k)] = !(found.flags & kFlagMissing) && tupleOffset(found.plane.normal, w.q, &tuple_offset);
+            if (!has_shape_[size_t(k)]) continue;
+            FragmentShape& shape = shapes_[size_t(k)];  // planeOffset reads its normal and rho only
+            const float* n = found.plane.normal;
+            shape.normal[0] = n[0], shape.normal[1] = n[1], shape.normal[2] = n[2];
+            shape.rho = float(tuple_offset);
+            pending.add(shape, w, &offset_[size_t(k)]);
+        }
+        pending.finish();
+    }
+
+    // The cell w (the block's cell k) with table entry found, as cell `index` of out: its offset
+    // (computeOffsets) and normal when the pipeline uses them, computed as the composite steps
+    // compute them (RealNormals::realNormal); its U = N / S widens the block's box.
     void collectCell(const CellWork& w, const LookupResult& found, SurfaceCells& out, uint32_t index,
-                     SurfaceCells::Block& block) {
+                     SurfaceCells::Block& block, size_t k) {
         float offset = 0, normal[3] = {0, 0, 0};
         if (found.flags & kFlagMissing) {
             block.always_read = true;
         } else {
             const float* n = found.plane.normal;
-            for (int k = 0; k < 3; ++k) {
-                const double u = n[k] * t_.inv_spacing[k];
-                block.facing_lo[k] = std::min(block.facing_lo[k], u), block.facing_hi[k] = std::max(block.facing_hi[k], u);
+            for (int a = 0; a < 3; ++a) {
+                const double u = n[a] * t_.inv_spacing[a];
+                block.facing_lo[a] = std::min(block.facing_lo[a], u), block.facing_hi[a] = std::max(block.facing_hi[a], u);
             }
-            double tuple_offset;
-            const bool has_shape = out.has_offset && tupleOffset(n, w.q, &tuple_offset);
-            if (has_shape) {
-                FragmentShape shape{};
-                std::copy(n, n + 3, shape.normal);
-                shape.rho = float(tuple_offset);
-                offset = planeOffset(shape, w.value, w.iso);
-            }
+            const bool has_shape = out.has_offset && has_shape_[k];
+            if (has_shape) offset = offset_[k];
             if (out.has_normal && !normals_.realNormal(w, has_shape ? n : nullptr, offset, normal))
                 normal[0] = normal[1] = normal[2] = 0;
         }
@@ -132,6 +149,11 @@ private:
     std::vector<CellWork> work_;
     std::vector<uint8_t> tuples_;
     std::vector<LookupResult> found_;
+    // computeOffsets' results and the shapes they read, by the block's cell.
+    std::vector<FragmentShape> shapes_ = std::vector<FragmentShape>(kWorkCells);
+    std::vector<float> offset_ = std::vector<float>(kWorkCells);
+    std::vector<uint8_t> has_shape_ = std::vector<uint8_t>(kWorkCells);
+    const bool eight_lanes_ = ISOPLANE_MASKS_AVX2 && maskKernel() != MaskKernel::Baseline;
     // The collection's crossingOffset results by tuple, direct-mapped: a scene has far fewer
     // distinct tuples than surface cells (the sphere 512: 18 k for 1.09 M).
     struct TupleOffset {

@@ -18,6 +18,8 @@ isoplane_add_test(render_cpu_cut_masks_avx2_test SOURCES cut_masks_avx2_test.cpp
 # (render/cpu/composite_coverage_offsets_avx2.h).
 isoplane_add_test(render_cpu_composite_coverage_offsets_avx2_test SOURCES composite_coverage_offsets_avx2_test.cpp
                   LIBS isoplane_render)
+# Plane offsets gathered and computed several cells a vector (render/cpu/pending_plane_offsets.h).
+isoplane_add_test(render_cpu_pending_plane_offsets_test SOURCES pending_plane_offsets_test.cpp LIBS isoplane_render)
 # Which blocks' back sides a cut frame skips (render/cpu/cut_fragment_plan.h).
 isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_test.cpp LIBS isoplane_render)
 # The eight-lane magnified shading kernels and second-sheet test against the four-lane ones
