@@ -3,8 +3,9 @@
 // a cell's footprint, is finished in the finished-pixel map (traversal.h: one byte per pixel, 1
 // once alpha = 1 exactly). A finished pixel takes no more light ('add', composite.h) and no more
 // sub-samples (coverage, coverage.h), so whatever lies behind it cannot change the image: skipping
-// it leaves the image unchanged. The map is read sixteen (rectangle) or four (footprint row) bytes
-// at a time, which is why it is a byte map and why its rows are padded (finished_stride).
+// it leaves the image unchanged. The map is read sixteen (a rectangle's or a footprint's row) or
+// four (a footprint row of at most four pixels) bytes at a time, which is why it is a byte map and
+// why its rows are padded (finished_stride).
 // Internal to the renderer.
 #pragma once
 
@@ -33,7 +34,6 @@ inline bool rectFinished(const uint8_t* finished, size_t stride, int r0, int r1,
     }
     return true;
 }
-ISOPLANE_SIMD_KERNELS_END
 
 // Whether every pixel the cell can write is finished already: the K x K footprint at its first
 // pixel (fu, fv), with its marker in sub-pixel bin (sx, sy) of P, lying inside the map. 'add'
@@ -63,11 +63,19 @@ template <class Op>
         const float* frac = P.fractions(sx, sy);
         for (int rr = 0; rr < K; ++rr, f += fs, frac += K)
             for (int cc = 0; cc < K; ++cc) open |= (frac[cc] > 0) & (f[cc] == 0);
+    } else if (K <= 16) {
+        // Sixteen map bytes a row (the padding keeps the read in the map) and their least per
+        // column, then one compare for the footprint: every cell whose centre pixel is finished
+        // comes here, and behind an opaque layer most cells do.
+        simd::u8x16 least = simd::u8x16::load(f);
+        for (int rr = 1; rr < K; ++rr) least = simd::min(least, simd::u8x16::load(f += fs));
+        open = (simd::signMask(simd::equal(least, simd::u8x16::zero())) & ((1u << K) - 1)) != 0;
     } else {
         for (int rr = 0; rr < K; ++rr, f += fs)
             for (int cc = 0; cc < K; ++cc) open |= f[cc] == 0;
     }
     return !open;
 }
+ISOPLANE_SIMD_KERNELS_END
 
 }  // namespace isoplane

@@ -65,6 +65,7 @@ TEST_CASE("a footprint is finished only when every pixel it can write is", "[cpu
                 map[size_t(fv) * fs + size_t(fu + K)] = 0;
                 map[size_t(fv + K) * fs + size_t(fu)] = 0;
                 CHECK(footprintFinished<AddOperator>(map.data(), fs, P, fu, fv, sx, sy));
+                CHECK(footprintFinished<CoverageOperator>(map.data(), fs, P, fu, fv, sx, sy));
             }
         CHECK((scale == 1.0) == (K <= 4));  // both branches are reached
     }
