@@ -116,7 +116,8 @@ double clippedArea(const std::vector<Pt>& polygon, double x0, double y0, double 
     return clippedArea(polygon.data(), polygon.size(), x0, y0, x1, y1);
 }
 
-CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n, double margin) {
+CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3>& spacing, int n, double margin,
+                                   bool polygons) {
     CellProjection cp;
     cp.n = n;
     for (int a = 0; a < 3; ++a) {
@@ -145,6 +146,7 @@ CellProjection buildCellProjection(const Camera& cam, const std::array<double, 3
     const double last_offset = (n - 0.5) / n;
     cp.K = int(std::ceil(extent + last_offset - 1e-9));
     if (cp.K > 16) throw Error("The image scale makes one cell cover more than 16 x 16 pixels; use a smaller --scale.");
+    if (polygons && cp.K > 4) return cp;
     // Four floats of padding: the traversal reads a footprint row of 3 as 4 floats.
     cp.fraction.assign(size_t(n) * n * cp.K * cp.K + 4, 0.0f);
     std::vector<Pt> moved(cp.hull.size());

@@ -35,7 +35,8 @@ struct CellProjection {
     std::array<double, 2> vertex0{0, 0};      // the cell's vertex 0 relative to its marker
     std::vector<std::array<double, 2>> hull;  // counter-clockwise, marker at (0, 0)
     double hull_area = 0;                     // in pixels^2
-    std::vector<float> fraction;              // n*n*K*K (+4 padding): [(sy*n + sx)*K*K + row*K + col]
+    // n*n*K*K (+4 padding): [(sy*n + sx)*K*K + row*K + col]; empty when built for polygons with K > 4
+    std::vector<float> fraction;
     // For K <= 4, per marker position and footprint row, the byte mask of the columns with a
     // non-zero fraction (byte col = 0x01): n*n*K words, [(sy*n + sx)*K + row]. It lets the
     // traversal test four bytes of its finished-pixel map at once (render/cpu/occlusion.h).
@@ -86,9 +87,12 @@ inline PixelRect cellRangeFootprint(const CellProjection& P, const std::array<si
 // margin > 0 (pixels) makes room for fragments that reach that far beyond the cell's projection
 // (coverage.h): the marker moves up and left by margin, K grows to hold the larger shape, and a
 // footprint row's cover mask holds every pixel within margin of the hull at the positions of its
-// sub-pixel bin. margin = 0 is the paper's table.
+// sub-pixel bin. margin = 0 is the paper's table. polygons: the cells are drawn as fragment
+// polygons (coverage, 'over'), which read the fractions only through the cover masks, so beyond
+// K = 4, where there are none, the table is not built (at scale 2 its 25,600 clips are most of a
+// new view's planning).
 CellProjection buildCellProjection(const Camera& camera, const std::array<double, 3>& spacing,
-                                   int n = kMarkerSteps, double margin = 0);
+                                   int n = kMarkerSteps, double margin = 0, bool polygons = false);
 
 // Area of the part of a convex polygon inside the axis-aligned box [x0, x1] x [y0, y1].
 double clippedArea(const std::vector<std::array<double, 2>>& polygon, double x0, double y0, double x1,

@@ -103,7 +103,7 @@ ViewPlan planView(const RenderOptions& opt, const std::array<size_t, 3>& full_di
         v.coverage_view = previous->coverage_view;
     } else {
         const double margin = v.coverage() ? coverageFootprintMargin(cam, spacing) : 0.0;
-        v.projection = buildCellProjection(cam, spacing, kMarkerSteps, margin);
+        v.projection = buildCellProjection(cam, spacing, kMarkerSteps, margin, v.coverage());
         if (v.coverage()) v.coverage_view = makeCoverageView(cam, spacing, v.projection);
     }
     const std::array<double, 3> far{double(full_dims[0]) * spacing[0], double(full_dims[1]) * spacing[1],

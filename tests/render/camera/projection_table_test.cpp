@@ -208,3 +208,30 @@ TEST_CASE("the table's fractions and cover bits are the clipped areas, pixel for
                 }
     CHECK(tables >= 40);
 }
+
+// Fragment polygons read the fractions only through the cover masks: a table built for them is the
+// full one where K <= 4 and, beyond, the same marker, steps and footprint without the fractions.
+TEST_CASE("a table for polygons leaves out the fractions only where there are no cover masks") {
+    const std::array<double, 3> spacing{3.2, 3.2, 1.5};
+    int without = 0;
+    for (double scale : {1.0, 2.0, 3.0}) {
+        ViewSpec spec;
+        spec.azimuth_deg = 30, spec.elevation_deg = 20, spec.scale = scale;
+        const Camera cam = makeCamera(spec, {33, 33, 33}, spacing);
+        const CellProjection full = buildCellProjection(cam, spacing, kMarkerSteps, 0.25);
+        const CellProjection polygons = buildCellProjection(cam, spacing, kMarkerSteps, 0.25, true);
+        CHECK(polygons.K == full.K);
+        CHECK(polygons.marker0 == full.marker0);
+        CHECK(polygons.step == full.step);
+        CHECK(polygons.vertex0 == full.vertex0);
+        CHECK(polygons.hull == full.hull);
+        CHECK(polygons.cover == full.cover);
+        if (full.K <= 4) {
+            CHECK(polygons.fraction == full.fraction);
+        } else {
+            CHECK(polygons.fraction.empty());
+            ++without;
+        }
+    }
+    CHECK(without > 0);
+}

@@ -256,11 +256,11 @@ TEST_CASE("a previous view plan lends its projection table only to the same came
     requireEqualPlans(planFrame(f.in), fresh);
     // A marked copy shows which plans took the previous table and which built their own.
     ViewPlan marked = fresh.view;
-    marked.projection.fraction[0] = -1.0f;
+    marked.projection.hull_area = -1.0;
     marked.coverage_view.fixed_scale = -1;
     auto lent = [&](const RenderOptions& opt, const std::array<double, 3>& spacing) {
         const ViewPlan v = planView(opt, f.volume.dims, spacing, &marked);
-        return v.projection.fraction[0] == -1.0f;
+        return v.projection.hull_area == -1.0;
     };
     CHECK(lent(f.opt, f.volume.spacing));
     CHECK(planView(f.opt, f.volume.dims, f.volume.spacing, &marked).coverage_view.fixed_scale == -1);
