@@ -158,6 +158,19 @@ template <class T>
     const uint8_t* row = lut.down[lo] < lut.up[hi] ? &lut.q_down[size_t(lo) << 8] : &lut.q_up[size_t(hi) << 8];
     for (int k = 0; k < 8; ++k) q[k] = row[x[k]];
 }
+
+// keepValues of an 8-bit cell whose samples are bytes 0-7 of v (cellLanes8), the load its tuple
+// takes too: each sample less the first as integers, then converted, the same floats (both
+// operands and the difference are integers below 2^8 in magnitude, so every step is exact, and an
+// equal pair gives +0 either way); the isovalue less the first from iso_less, float(iso - x) for
+// each x in double.
+[[gnu::always_inline]] inline void relativeValuesU8(__m128i v, const float* iso_less, CellWork& w) {
+    const __m128i x03 = _mm_cvtepu8_epi32(v), x47 = _mm_cvtepu8_epi32(_mm_srli_si128(v, 4));
+    const __m128i first = _mm_shuffle_epi32(x03, 0);
+    _mm_storeu_ps(w.value, _mm_cvtepi32_ps(_mm_sub_epi32(x03, first)));
+    _mm_storeu_ps(w.value + 4, _mm_cvtepi32_ps(_mm_sub_epi32(x47, first)));
+    w.iso = iso_less[_mm_cvtsi128_si32(x03)];
+}
 #endif
 
 template <class I>
@@ -246,7 +259,10 @@ class VolumeScanSource {
 public:
     explicit VolumeScanSource(const BandContext& ctx)
         : t_(ctx.t), P_(ctx.P), block_(ctx.block), data_(static_cast<const T*>(ctx.t.data)), band_lo_(ctx.band_lo),
-          band_hi_(ctx.band_hi) {}
+          band_hi_(ctx.band_hi) {
+        if constexpr (std::is_same<T, uint8_t>::value)
+            for (int x = 0; x < 256; ++x) iso_less_[size_t(x)] = float(t_.iso - double(x));
+    }
 
     // Starts loading the sample rows of the block visited after `visit`, when it meets the band's
     // rows. A block's (ny + 1) (nz + 1) rows lie a volume row apart, each a cache miss the
@@ -406,12 +422,29 @@ private:
             ++count;
             w.cut = side == BoxSide::Cut;
             if (s.keep_position || w.cut) w.x = uint32_t(s.x0 + size_t(i)), w.y = uint32_t(y), w.z = uint32_t(z);
-            keepValues(t_, s, rows, i, w);
-            quantizeTuple<kCellQuant>(t_, s, rows, i, lanes_, w.q);
+            keepAndQuantize(s, rows, i, w);
             if constexpr (!kTwoPass) w.slot = s.intensity->locate(w.q);
             else if (kPlain || !t_.perspective) words_[size_t(count - 1)] = s.intensity->directoryOf(w.q);  // locateSlots
         }
         return count;
+    }
+
+    // keepValues and quantizeTuple of cell i of rows, an 8-bit cell quantized per cell from one
+    // load of its samples (the values' float stores may alias the samples, so the two would each
+    // load them).
+    [[gnu::always_inline]] void keepAndQuantize(const BlockScan<T>& s, const Rows<T>& rows, int i, CellWork& w) {
+#if ISOPLANE_SIMD_SSE41
+        if constexpr (kCellQuant && std::is_same<T, uint8_t>::value) {
+            if (s.keep_values && !s.separate_values) {
+                const __m128i v = cellLanes8(rows, i);
+                relativeValuesU8(v, iso_less_.data(), w);
+                quantizeCellU8Lanes(*s.cell_lut, v, w.q);
+                return;
+            }
+        }
+#endif
+        keepValues(t_, s, rows, i, w);
+        quantizeTuple<kCellQuant>(t_, s, rows, i, lanes_, w.q);
     }
 
     // The intensity slots of the block's count cells of work, located in two passes (the cell
@@ -439,6 +472,7 @@ private:
     const int band_lo_, band_hi_;
     const bool new_tuples_ = t_.new_tuples;
     const LaneQuant lanes_{t_.iso, t_.level, t_.r, t_.below_max};
+    std::array<float, 256> iso_less_{};  // 8-bit samples: float(iso - x) for each sample x (relativeValuesU8)
     std::vector<IntensityTable::DirectoryWord*> words_ = std::vector<IntensityTable::DirectoryWord*>(kWorkCells);
     CutRows cut_rows_;  // the verdicts of the block being gathered
     CutRow row_;        // and of its row being gathered
