@@ -117,24 +117,10 @@ struct CentralDifferences {
 }
 
 #if ISOPLANE_SIMD_SSE41
-// The differences of the uint8 cell at base (interior), subtracted as integers before one conversion
-// each. The float subtraction of two samples less the first corner gives the same float: both
-// operands and the difference are integers below 2^9 in magnitude, so every step is exact, and an
-// equal pair gives +0 either way. The 12 rows of 4 samples (x - 1 .. x + 2) go into three
-// vectors of four rows; a byte shuffle per axis picks each lane's samples, widened to 16 bits, so
-// one 16-bit subtraction gives the axis's 4 lo and 4 hi differences.
-[[gnu::always_inline]] inline CentralDifferences loadDifferencesU8(const uint8_t* base, ptrdiff_t X, ptrdiff_t XY) {
-    const uint8_t* start = base - 1;
-    auto row = [&](ptrdiff_t dy, ptrdiff_t dz) {
-        int32_t bytes;
-        std::memcpy(&bytes, start + X * dy + XY * dz, 4);
-        return bytes;
-    };
-    // Rows (dy, dz): the cell's own (0,0), (0,1), (1,0), (1,1); those before and after it in y
-    // and in z, in the lane order of the axis's other two coordinates.
-    const __m128i own = _mm_setr_epi32(row(0, 0), row(0, 1), row(1, 0), row(1, 1));
-    const __m128i ys = _mm_setr_epi32(row(-1, 0), row(-1, 1), row(2, 0), row(2, 1));
-    const __m128i zs = _mm_setr_epi32(row(0, -1), row(1, -1), row(0, 2), row(1, 2));
+// differencesU8 of the cell's 12 rows of 4 samples (x - 1 .. x + 2) loaded into three vectors of
+// four rows: own, the cell's own rows (dy, dz) = (0,0), (0,1), (1,0), (1,1); ys, those before and
+// after it in y, (-1,0), (-1,1), (2,0), (2,1); zs, in z, (0,-1), (1,-1), (0,2), (1,2).
+[[gnu::always_inline]] inline void differencesOfRows(__m128i own, __m128i ys, __m128i zs, __m128i diff[3]) {
     // Byte 4 r + c holds column x - 1 + c of row r; -1 makes a zero byte (the high byte of each
     // 16-bit lane).
     const __m128i near1_after = _mm_setr_epi8(2, -1, 6, -1, 10, -1, 14, -1, 3, -1, 7, -1, 11, -1, 15, -1);
@@ -145,11 +131,34 @@ struct CentralDifferences {
     const __m128i z_near = _mm_setr_epi8(5, -1, 13, -1, 6, -1, 14, -1, 1, -1, 9, -1, 2, -1, 10, -1);
     const __m128i outer = _mm_setr_epi8(1, -1, 5, -1, 2, -1, 6, -1, 9, -1, 13, -1, 10, -1, 14, -1);
     const __m128i flip_high = _mm_setr_epi16(1, 1, 1, 1, -1, -1, -1, -1);
-    const __m128i diff[3] = {
-        _mm_sub_epi16(_mm_shuffle_epi8(own, near1_after), _mm_shuffle_epi8(own, before_near0)),
-        _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, y_near), _mm_shuffle_epi8(ys, outer)), flip_high),
-        _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, z_near), _mm_shuffle_epi8(zs, outer)), flip_high),
+    diff[0] = _mm_sub_epi16(_mm_shuffle_epi8(own, near1_after), _mm_shuffle_epi8(own, before_near0));
+    diff[1] = _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, y_near), _mm_shuffle_epi8(ys, outer)), flip_high);
+    diff[2] = _mm_sign_epi16(_mm_sub_epi16(_mm_shuffle_epi8(own, z_near), _mm_shuffle_epi8(zs, outer)), flip_high);
+}
+
+// The differences of the uint8 cell at base (interior) as three vectors of 16-bit lanes, one an
+// axis: its 4 lo differences in lanes 0-3, its 4 hi ones in lanes 4-7. A byte shuffle per axis
+// picks each lane's samples of the rows, widened to 16 bits, so one 16-bit subtraction gives the
+// axis's 4 lo and 4 hi differences.
+[[gnu::always_inline]] inline void differencesU8(const uint8_t* base, ptrdiff_t X, ptrdiff_t XY, __m128i diff[3]) {
+    const uint8_t* start = base - 1;
+    auto row = [&](ptrdiff_t dy, ptrdiff_t dz) {
+        int32_t bytes;
+        std::memcpy(&bytes, start + X * dy + XY * dz, 4);
+        return bytes;
     };
+    // The rows in the lane order of each axis's other two coordinates.
+    differencesOfRows(_mm_setr_epi32(row(0, 0), row(0, 1), row(1, 0), row(1, 1)),
+                      _mm_setr_epi32(row(-1, 0), row(-1, 1), row(2, 0), row(2, 1)),
+                      _mm_setr_epi32(row(0, -1), row(1, -1), row(0, 2), row(1, 2)), diff);
+}
+
+// differencesU8 as floats, each converted once. The float subtraction of two samples less the first
+// corner gives the same float: both operands and the difference are integers below 2^9 in
+// magnitude, so every step is exact, and an equal pair gives +0 either way.
+[[gnu::always_inline]] inline CentralDifferences loadDifferencesU8(const uint8_t* base, ptrdiff_t X, ptrdiff_t XY) {
+    __m128i diff[3];
+    differencesU8(base, X, XY, diff);
     CentralDifferences d;
     for (int a = 0; a < 3; ++a) {
         d.lo[a] = _mm_cvtepi32_ps(_mm_cvtepi16_epi32(diff[a]));

@@ -83,6 +83,32 @@ struct AddingPixelList {
     }
 };
 
+// AddingPixelList with the pixel's position above its added sub-samples, added | (row << 4 |
+// col) << 16: the position advances as the pixels do, where the added mask would be shifted for
+// every pixel tested, and the word exceeds the position alone just where it adds a sub-sample.
+struct AddingPixelWords {
+    const uint16_t* coverage;
+    int64_t first, W;
+    uint32_t* listed;
+    size_t n = 0;
+    [[gnu::always_inline]] void operator()(int rr, int cc, uint32_t m) {
+        const uint32_t at = uint32_t(rr * 16 + cc) << 16;
+        const uint32_t word = (m & ~uint32_t(coverage[first + rr * W + cc])) | at;
+        listed[n] = word;
+        n += at < word;
+    }
+};
+
+// AddingPixelWords' pass with these masks. Returns how many were listed.
+[[gnu::always_inline, gnu::target("avx2")]] inline int listAddingWordsAvx2(
+    const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],
+    const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
+    int rect[4];
+    AddingPixelWords list{coverage, first, W, listed};
+    forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
+    return int(list.n);
+}
+
 // AddingPixelList's pass with these masks. Returns how many were listed.
 [[gnu::always_inline, gnu::target("avx2")]] inline int listAddingPixelsAvx2(
     const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],

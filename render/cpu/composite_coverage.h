@@ -166,6 +166,9 @@ struct CoverageAvx2;
 // The same with the AVX-512 masks (render/fragment_masks_avx512.h).
 template <class C>
 struct CoverageAvx512;
+// CoverageAvx2's plain blocks with real normals' colours eight cells at a time.
+template <class C>
+struct CoverageColorsAvx2;
 
 template <class T>
 class CoverageComposite {
@@ -242,6 +245,8 @@ private:
     friend struct CoverageAvx2;
     template <class C>
     friend struct CoverageAvx512;
+    template <class C>
+    friend struct CoverageColorsAvx2;
 
     // compositeBlock in a perspective frame: each cell's entry, shape and fragment in turn, in the
     // current box's coverage view (no refinement there).
@@ -472,6 +477,9 @@ struct CoverageAvx2 {
         // Neither magnified nor cut, as nearly every block is: its cells need no other test than
         // the refinement's (the members would be loaded again for every cell).
         const bool plain = !c.magnified_ && !c.t_.cut;
+        const CentralShading shading = c.normals_.centralShading();
+        if (plain && writes.fin && shading.data)
+            return CoverageColorsAvx2<C>::drawCells(c, work, drawn, constants, writes, shading);
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = c.drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
@@ -587,5 +595,6 @@ struct CoverageAvx2 {
 
 }  // namespace isoplane
 
-// CoverageAvx512, which reads the members CoverageAvx2 reads.
+// CoverageAvx512 and CoverageColorsAvx2, which read the members CoverageAvx2 reads.
 #include "render/cpu/composite_coverage_avx512.h"
+#include "render/cpu/composite_coverage_colors_avx2.h"

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <type_traits>
 
 #include "render/cell_samples.h"
 #include "render/cpu/band_context.h"
@@ -16,6 +18,17 @@
 #include "render/mask_kernel.h"
 
 namespace isoplane {
+
+// What fragment colours made eight at a time (render/cpu/fragment_colors_avx2.h) read, where they
+// are RealNormals::fragmentColor's for front sides seen along the image's view: central
+// differences of the volume's own 8-bit samples, whose normals are all finite, shaded by
+// headlights only. data is nullptr where they are not.
+struct CentralShading {
+    const uint8_t* data = nullptr;
+    std::array<size_t, 3> dims{};
+    float inv_spacing[3] = {0, 0, 0};
+    NormalShading* shading = nullptr;
+};
 
 template <class T>
 class RealNormals {
@@ -109,6 +122,16 @@ public:
         }
         *out = n;
         return true;
+    }
+
+    // These normals' CentralShading (data nullptr where it does not apply).
+    CentralShading centralShading() const {
+        CentralShading s{nullptr, dims_, {inv_spacing_[0], inv_spacing_[1], inv_spacing_[2]}, shading_};
+        if constexpr (std::is_same_v<T, uint8_t> && ISOPLANE_MASKS_AVX2)
+            if (source_ == NormalSource::Central && !kept_ && !values_ && finite_normals_ && shading_->headlightOnly() &&
+                dims_[0] * dims_[1] < (size_t(1) << 29))  // the rows' offsets in 32 bits
+                s.data = data_;
+        return s;
     }
 
     // Whether shading a point of a fragment (pointColor) is possible: central normals.

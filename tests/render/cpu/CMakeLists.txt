@@ -24,5 +24,7 @@ isoplane_add_test(render_cpu_cut_fragment_plan_test SOURCES cut_fragment_plan_te
 # (render/cpu/magnified_shading_avx2.h, render/cpu/second_sheets_avx2.h).
 isoplane_add_test(render_cpu_magnified_shading_avx2_test SOURCES magnified_shading_avx2_test.cpp LIBS isoplane_render)
 isoplane_add_test(render_cpu_second_sheets_avx2_test SOURCES second_sheets_avx2_test.cpp LIBS isoplane_render)
+# The fragment colours eight at a time against the one-fragment form (render/cpu/fragment_colors_avx2.h).
+isoplane_add_test(render_cpu_fragment_colors_avx2_test SOURCES fragment_colors_avx2_test.cpp LIBS isoplane_render)
 # A perspective box's prepared entries and their shapes made together (render/cpu/box_entries.h).
 isoplane_add_test(render_cpu_box_entries_test SOURCES box_entries_test.cpp LIBS isoplane_render)
