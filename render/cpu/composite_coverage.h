@@ -126,6 +126,9 @@ struct CoverageAvx2;
 // The same with the AVX-512 masks (render/fragment_masks_avx512.h).
 template <class C>
 struct CoverageAvx512;
+// CoverageAvx2's plain blocks with real normals' colours eight cells at a time.
+template <class C>
+struct CoverageColorsAvx2;
 
 template <class T>
 class CoverageComposite {
@@ -201,6 +204,8 @@ private:
     friend struct CoverageAvx2;
     template <class C>
     friend struct CoverageAvx512;
+    template <class C>
+    friend struct CoverageColorsAvx2;
 
     // compositeBlock in a perspective frame, in the box's coverage view (no refinement there).
     // Where the 16-lane masks draw every cell, as compositeBlock: the entries and offsets first
@@ -437,6 +442,7 @@ struct CompositeStep<CoverageOperator, T> {
 
 }  // namespace isoplane
 
-// CoverageAvx2 and CoverageAvx512, which read CoverageComposite's members.
+// CoverageAvx2, CoverageAvx512 and CoverageColorsAvx2, which read CoverageComposite's members.
 #include "render/cpu/composite_coverage_avx2.h"
 #include "render/cpu/composite_coverage_avx512.h"
+#include "render/cpu/composite_coverage_colors_avx2.h"

@@ -22,6 +22,9 @@ struct CoverageAvx2 {
         // Neither magnified nor cut, as nearly every block is: its cells need no other test than
         // the refinement's (the members would be loaded again for every cell).
         const bool plain = !c.magnified_ && !c.t_.cut;
+        const CentralShading shading = c.normals_.centralShading();
+        if (plain && writes.fin && shading.data)
+            return CoverageColorsAvx2<C>::drawCells(c, work, drawn, constants, writes, shading);
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = c.drawn_[size_t(k)];
             const CellWork& w = work[d.cell];
