@@ -225,9 +225,8 @@ private:
             drawFragment(w, block_.view, shape, boxCellOffset(w, shape, entries_.backSide()), e);
         }
     }
-    // The plane offset of a perspective box's cell w of the given side: a kept offset is along
-    // the front side's normal, and a back side's plane is its negation (planeOffset is odd in
-    // the normal, bit for bit).
+    // A perspective box's cell's plane offset: a kept one is along the front side's normal, a
+    // back side's plane its negation (planeOffset is odd in the normal, bit for bit).
     float boxCellOffset(const CellWork& w, const FragmentShape& shape, bool back) const {
         return t_.surface_cells ? (back ? -w.offset : w.offset) : planeOffset(shape, w.value, w.iso);
     }
