@@ -30,8 +30,9 @@ const auto run = isoplane_test::runChecked;
 const std::string kIsorender = ISORENDER_EXE;
 const auto tables = isoplane_test::processTablesDir;
 const std::string kIsorenderMpi = ISORENDER_MPI_EXE;
-// Each job is bounded: a hang fails the test (status 124) instead of stalling the suite.
-const std::string kMpirun = "timeout 60 " MPIEXEC_EXE " --oversubscribe";
+// Each job is bounded: a hang fails the test (status 124, or 137 when mpiexec ignores the
+// TERM and is killed 5 s later) instead of stalling the suite.
+const std::string kMpirun = "timeout -k 5 60 " MPIEXEC_EXE " --oversubscribe";
 
 std::string common() { return " --r 4 --threads 1 --tables " + tables(); }
 
