@@ -81,6 +81,10 @@ struct AddingPixelList {
         listed[n] = add << 8 | uint32_t(rr * 16 + cc);  // cc < 16: rr << 4 | cc
         n += add != 0;
     }
+    // A listed word's footprint row, column and added sub-samples.
+    static int64_t row(uint32_t word) { return (word >> 4) & 15; }
+    static int64_t col(uint32_t word) { return word & 15; }
+    static uint32_t added(uint32_t word) { return word >> 8; }
 };
 
 // AddingPixelList with the pixel's position above its added sub-samples, added | (row << 4 |
@@ -97,24 +101,20 @@ struct AddingPixelWords {
         listed[n] = word;
         n += at < word;
     }
+    // A listed word's footprint row, column and added sub-samples.
+    static int64_t row(uint32_t word) { return word >> 20; }
+    static int64_t col(uint32_t word) { return (word >> 16) & 15; }
+    static uint32_t added(uint32_t word) { return word & kCoverageFull; }
 };
 
-// AddingPixelWords' pass with these masks. Returns how many were listed.
-[[gnu::always_inline, gnu::target("avx2")]] inline int listAddingWordsAvx2(
-    const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],
-    const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
-    int rect[4];
-    AddingPixelWords list{coverage, first, W, listed};
-    forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
-    return int(list.n);
-}
-
-// AddingPixelList's pass with these masks. Returns how many were listed.
+// The pass of List (AddingPixelList or AddingPixelWords) with these masks. Returns how many
+// were listed.
+template <class List = AddingPixelList>
 [[gnu::always_inline, gnu::target("avx2")]] inline int listAddingPixelsAvx2(
     const FragmentViewConstants& vc, const FragmentShape& s, float rho, int K, float fu, float fv, const int clip[4],
     const uint16_t* coverage, int64_t first, int64_t W, uint32_t* listed) {
     int rect[4];
-    AddingPixelList list{coverage, first, W, listed};
+    List list{coverage, first, W, listed};
     forFragmentMasksAvx2(vc, s, rho, K, fu, fv, clip, rect, list);
     return int(list.n);
 }

@@ -76,8 +76,9 @@ struct BlockWrites {
     float* pixels;
     uint8_t* fin;
     int64_t W, fs;
-    // The n pixels listed (uniteFragment's words) of cell w's footprint gain their sub-samples
-    // in colour color.
+    // The n pixels listed (in the words of List, render/fragment_masks_avx2.h) of cell w's
+    // footprint gain their sub-samples in colour color.
+    template <class List>
     [[gnu::always_inline]] void write(const CellWork& w, const uint32_t* listed, int n, uint32_t color) const {
         const simd::f32x4 rgb1 = unpackColor(color);
         const int64_t first = int64_t(w.fv) * W + w.fu;
@@ -85,8 +86,8 @@ struct BlockWrites {
         float* const px = pixels + 4 * first;
         uint8_t* const f = fin + int64_t(w.fv) * fs + w.fu;
         for (int i = 0; i < n; ++i) {
-            const int64_t rr = (listed[i] >> 4) & 15, cc = listed[i] & 15;
-            const uint32_t added = listed[i] >> 8;
+            const int64_t rr = List::row(listed[i]), cc = List::col(listed[i]);
+            const uint32_t added = List::added(listed[i]);
             const int64_t p = rr * W + cc;
             const uint32_t now = cov[p] | added;
             cov[p] = uint16_t(now);

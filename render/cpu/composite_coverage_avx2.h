@@ -134,7 +134,7 @@ struct CoverageAvx2 {
         std::array<double, 3> dir;
         const std::array<double, 3>* along = c.along_ ? perspectiveCellDirection(c.t_, w, dir) : nullptr;
         const uint32_t color = c.normals_.fragmentColor(w, e, &shape, rho, along, back);
-        if (writes.fin) writes.write(w, listed, n, color);
+        if (writes.fin) writes.write<AddingPixelList>(w, listed, n, color);
         else c.writeListed(w, listed, n, color);
         c.c_.cells_changing += 1;
     }

@@ -13,26 +13,6 @@
 namespace isoplane {
 
 #if ISOPLANE_MASKS_AVX2
-// BlockWrites::write of the n pixels listed as AddingPixelWords lists them (the position above
-// the added sub-samples): the same stores with the same values.
-[[gnu::always_inline]] inline void writeWords(const BlockWrites& b, const CellWork& w, const uint32_t* listed, int n,
-                                              uint32_t color) {
-    const simd::f32x4 rgb1 = unpackColor(color);
-    const int64_t first = int64_t(w.fv) * b.W + w.fu;
-    uint16_t* const cov = b.coverage + first;
-    float* const px = b.pixels + 4 * first;
-    uint8_t* const f = b.fin + int64_t(w.fv) * b.fs + w.fu;
-    for (int i = 0; i < n; ++i) {
-        const int64_t rr = listed[i] >> 20, cc = (listed[i] >> 16) & 15;
-        const uint32_t added = listed[i] & kCoverageFull;
-        const int64_t p = rr * b.W + cc;
-        const uint32_t now = cov[p] | added;
-        cov[p] = uint16_t(now);
-        CoverageOperator::composite(px + 4 * p, rgb1, added, now == kCoverageFull);
-        f[rr * b.fs + cc] |= uint8_t(now == kCoverageFull);
-    }
-}
-
 template <class C>
 struct CoverageColorsAvx2 {
     // CoverageAvx2::drawCells of a plain block (writes with a finished-pixel map) whose colours
@@ -69,15 +49,15 @@ struct CoverageColorsAvx2 {
                 int clip[4];
                 footprintClip(w, c.W_, c.band_lo_, c.band_hi_, clip);
                 uint32_t listed[kMaxFootprint * kMaxFootprint];
-                const int n = listAddingWordsAvx2(constants, *d.shape, d.rho, c.P_.K, w.frac_u, w.frac_v,
-                                                  w.inside ? nullptr : clip, c.t_.coverage,
-                                                  int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
+                const int n = listAddingPixelsAvx2<AddingPixelWords>(
+                    constants, *d.shape, d.rho, c.P_.K, w.frac_u, w.frac_v, w.inside ? nullptr : clip, c.t_.coverage,
+                    int64_t(w.fv) * c.W_ + w.fu, c.W_, listed);
                 if (n == 0) continue;
                 // Outside the lanes (a cell on the volume's border, or a zero normal): the
                 // one-fragment form.
-                writeWords(writes, w, listed, n,
-                           made >> i & 1 ? color[i]
-                                         : c.normals_.fragmentColor(w, d.entry, d.shape, d.rho, nullptr, false));
+                writes.write<AddingPixelWords>(
+                    w, listed, n,
+                    made >> i & 1 ? color[i] : c.normals_.fragmentColor(w, d.entry, d.shape, d.rho, nullptr, false));
                 c.c_.cells_changing += 1;
             }
         }

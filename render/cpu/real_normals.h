@@ -198,25 +198,12 @@ public:
             alignas(16) float gl[3][4];
             if (eight) {
                 for (int k = 0; k < 3; ++k) g[k] = f32x4::load(wide[k] + i);
-            } else if (s.interior) {
-                const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
-                if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
-                else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
-                centralGradients4(s, p, g);
             } else {
                 const f32x4 x = f32x4::load(rays.x + i), y = f32x4::load(rays.y + i), z = f32x4::load(rays.z + i);
                 if (where == PixelPoint::Plane) planePoints4(x, y, z, &p[0], &p[1], &p[2]);
                 else surfacePoints4(s.v, s.iso, x, y, z, e, &p[0], &p[1], &p[2]);
-                alignas(16) float pl[3][4];
-                for (int k = 0; k < 3; ++k) p[k].store(pl[k]);
-                for (int l = 0; l < 4; ++l) {
-                    const float at[3] = {pl[0][l], pl[1][l], pl[2][l]};
-                    float gp[3];
-                    if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, at, gp);
-                    else centralGradient(w, at, gp);
-                    for (int k = 0; k < 3; ++k) gl[k][l] = gp[k];
-                }
-                for (int k = 0; k < 3; ++k) g[k] = f32x4::load(gl[k]);
+                if (s.interior) centralGradients4(s, p, g);
+                else borderGradients4(w, p, g);
             }
             if (!along && headlights) {
                 count += shadeGradients4(g, back, std::min(4, rays.n - i), color + i, shaded + i);
@@ -232,6 +219,20 @@ public:
     }
 
 private:
+    // pointColors' gradients of a cell on the volume's border at the four points p, one point at
+    // a time, from the kept samples or the volume's.
+    void borderGradients4(const CellWork& w, const simd::f32x4 p[3], simd::f32x4 g[3]) const {
+        alignas(16) float pl[3][4], gl[3][4];
+        for (int k = 0; k < 3; ++k) p[k].store(pl[k]);
+        for (int l = 0; l < 4; ++l) {
+            const float at[3] = {pl[0][l], pl[1][l], pl[2][l]};
+            float gp[3];
+            if (kept_) kept_central_(kept_samples_, dims_, w.x, w.y, w.z, at, gp);
+            else centralGradient(w, at, gp);
+            for (int k = 0; k < 3; ++k) gl[k][l] = gp[k];
+        }
+        for (int k = 0; k < 3; ++k) g[k] = simd::f32x4::load(gl[k]);
+    }
     // The packed colour of the index-space gradient g into *color, as pointColors shades it; false
     // where the gradient vanishes or is not finite.
     bool shadeGradient(float gx, float gy, float gz, const std::array<double, 3>* along, bool back,

@@ -106,7 +106,7 @@ private:
             const CellWork& w = work_[size_t(k)];
             const LookupResult& found = found_[size_t(k)];
             offset_[size_t(k)] = 0;
-            double tuple_offset;
+            double tuple_offset = 0;  // set where tupleOffset is true
             has_shape_[size_t(k)] = !(found.flags & kFlagMissing) && tupleOffset(found.plane.normal, w.q, &tuple_offset);
             if (!has_shape_[size_t(k)]) continue;
             FragmentShape& shape = shapes_[size_t(k)];  // planeOffset reads its normal and rho only
