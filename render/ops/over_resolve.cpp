@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <array>
+#include <vector>
 
-#include "common/large_array.h"
 #include "common/simd.h"
 #include "render/composite.h"
 #include "render/coverage.h"
@@ -18,16 +18,17 @@ namespace {
 
 bool halfCovered(uint16_t m) { return simd::popcount(m) >= kCloseMinSamples; }
 
-// Per pixel, bit L set when layer L's mask is at least half covered (half) or full (full); per
-// row, the columns [first, last] holding the row's pixels with any half bit (first > last: none).
-// Uninitialized until coverBits writes every pixel and row.
-struct CoverBits {
-    LargeArray<uint32_t> half, full;
-    LargeArray<int> first, last;
+// Per pixel of one row, bit L set when layer L's mask is at least half covered (half) or full
+// (full); the columns [first, last] holding the row's pixels with any half bit (first > last:
+// none). Uninitialized until coverRow writes every pixel.
+struct CoverRow {
+    std::vector<uint32_t> half, full;
+    int first = 0, last = -1;
+    explicit CoverRow(size_t width) : half(width), full(width) {}
 };
 
 // The bits of the closable layers (slots[0..count)) at the pixels of row y, from its masks.
-void coverRow(const LayerCoverage& in, const int* slots, int count, CoverBits& b, int y) {
+void coverRow(const LayerCoverage& in, const int* slots, int count, CoverRow& b, int y) {
     const size_t n = size_t(in.layers), row_start = size_t(y) * size_t(in.width);
     int first = in.width, last = -1;
     for (int x = 0; x < in.width; ++x) {
@@ -40,17 +41,17 @@ void coverRow(const LayerCoverage& in, const int* slots, int count, CoverBits& b
             half |= uint32_t(m == kCoverageFull || (m != 0 && halfCovered(m))) << L;
             full |= uint32_t(m == kCoverageFull) << L;
         }
-        b.half[p] = half, b.full[p] = full;
+        b.half[size_t(x)] = half, b.full[size_t(x)] = full;
         if (half) first = last < 0 ? x : first, last = x;
     }
-    b.first[size_t(y)] = first, b.last[size_t(y)] = last;
+    b.first = first, b.last = last;
 }
 
 // coverRow for pixels of four mask slots (two layers with second sheets), the closable slots'
 // tests on the lanes of one word (mask_lanes): a mask is at least half covered exactly when it
 // has kCloseMinSamples sub-samples, full or not.
 static_assert(kCloseMinSamples >= 1 && kCloseMinSamples <= 16, "a mask of kCloseMinSamples sub-samples is half covered");
-void coverRow4(const LayerCoverage& in, CoverBits& b, int y) {
+void coverRow4(const LayerCoverage& in, CoverRow& b, int y) {
     const uint32_t closable = in.closable & 0xfu;
     const uint64_t closable_lanes = mask_lanes::spread(closable);
     const size_t row_start = size_t(y) * size_t(in.width);
@@ -63,39 +64,55 @@ void coverRow4(const LayerCoverage& in, CoverBits& b, int y) {
             half = mask_lanes::atLeast(lanes, kCloseMinSamples);
             full = ~mask_lanes::nonzero(~lanes) & closable;
         }
-        b.half[p] = half, b.full[p] = full;
+        b.half[size_t(x)] = half, b.full[size_t(x)] = full;
         if (half) first = last < 0 ? x : first, last = x;
     }
-    b.first[size_t(y)] = first, b.last[size_t(y)] = last;
+    b.first = first, b.last = last;
 }
 
-CoverBits coverBits(const LayerCoverage& in) {
-    const size_t pixels = size_t(in.width) * size_t(in.height);
-    CoverBits b{LargeArray<uint32_t>(pixels), LargeArray<uint32_t>(pixels), LargeArray<int>(size_t(in.height)),
-                LargeArray<int>(size_t(in.height))};
-    // Only the closable layers' bits are read.
-    int slots[32], count = 0;  // closable holds 32 bits
-    for (int L = 0; L < in.layers; ++L)
-        if (in.closable >> L & 1u) slots[count++] = L;
-    for (int y = 0; y < in.height; ++y) {
-        if (in.layers == 4) coverRow4(in, b, y);
-        else coverRow(in, slots, count, b, y);
+// The cover bits of three consecutive rows, above, here and below, made row by row as the crack
+// test moves down the image: a crack depends on its own row and the two beside it only, so the
+// whole image's bits (8 bytes a pixel, first-touched memory each frame) are never needed.
+class CoverWindow {
+public:
+    explicit CoverWindow(const LayerCoverage& in)
+        : in_(in), rows_{CoverRow(size_t(in.width)), CoverRow(size_t(in.width)), CoverRow(size_t(in.width))} {
+        for (int L = 0; L < in.layers; ++L)  // only the closable layers' bits are read
+            if (in.closable >> L & 1u) slots_[count_++] = L;
+        make(0), make(1), make(2);
     }
-    return b;
-}
+    // Moves the window down one row: rows y - 1, y, y + 1 for the next y.
+    void advance() { make(next_row_); }
+    const CoverRow& above() const { return rows_[size_t((next_row_ + 0) % 3)]; }
+    const CoverRow& here() const { return rows_[size_t((next_row_ + 1) % 3)]; }
+    const CoverRow& below() const { return rows_[size_t((next_row_ + 2) % 3)]; }
 
-// The layers (bit L) whose mask at pixel p, not on the border, is a crack: not full, and
+private:
+    void make(int y) {
+        CoverRow& b = rows_[size_t(y % 3)];
+        if (in_.layers == 4) coverRow4(in_, b, y);
+        else coverRow(in_, slots_, count_, b, y);
+        next_row_ = y + 1;
+    }
+    const LayerCoverage& in_;
+    std::array<CoverRow, 3> rows_;
+    int slots_[32] = {}, count_ = 0;  // closable holds 32 bits
+    int next_row_ = 0;
+};
+
+// The layers (bit L) whose mask at pixel x of the window's middle row, not on the border, is a
+// crack: not full, and
 // - at least half covered itself, its eight neighbours too (the coverage resolve's test), or
 // - with gaps: both the columns beside it or both the rows above and below it (three pixels
 //   each) at least half covered, whatever it holds itself (gaps: all bits set, else 0). A silhouette has an empty side,
 //   while a gap a pixel wide between magnified cells' planes, fitted apart, is narrower than a
 //   cell.
-uint32_t crackedLayers(const CoverBits& b, size_t p, size_t W, uint32_t gaps) {
-    const uint32_t* h = b.half.data();
-    const uint32_t columns = h[p - 1] & h[p + 1] & h[p - 1 - W] & h[p + 1 - W] & h[p - 1 + W] & h[p + 1 + W];
-    const uint32_t rows = h[p - W] & h[p + W] & h[p - W - 1] & h[p - W + 1] & h[p + W - 1] & h[p + W + 1];
-    const uint32_t inside = columns & rows & h[p];
-    return ~b.full[p] & (((columns | rows) & gaps) | inside);
+uint32_t crackedLayers(const CoverWindow& b, size_t x, uint32_t gaps) {
+    const uint32_t *u = b.above().half.data(), *h = b.here().half.data(), *d = b.below().half.data();
+    const uint32_t columns = h[x - 1] & h[x + 1] & u[x - 1] & u[x + 1] & d[x - 1] & d[x + 1];
+    const uint32_t rows = u[x] & d[x] & u[x - 1] & u[x + 1] & d[x - 1] & d[x + 1];
+    const uint32_t inside = columns & rows & h[x];
+    return ~b.here().full[x] & (((columns | rows) & gaps) | inside);
 }
 
 // Layer L's colour at pixel (x, y) whose mask is a crack: its own where it drew there, else the
@@ -171,22 +188,23 @@ bool closesGaps(const CoverageView& view) {
 uint64_t closeLayerCracks(const LayerCoverage& in, float* rgba, std::vector<PixelEvent>* log) {
     uint64_t changed = 0;
     if (in.width < 3 || in.height < 3) return 0;
-    const CoverBits bits = coverBits(in);
+    CoverWindow bits(in);  // rows 0, 1, 2: the window of y = 1
     const size_t W = size_t(in.width);
-    LargeArray<uint32_t> row(W);  // written over [x0, x1) of each row before it is read there
+    std::vector<uint32_t> row(W);  // written over [x0, x1) of each row before it is read there
     const uint32_t gaps = in.close_gaps ? ~0u : 0u;
     for (int y = 1; y < in.height - 1; ++y) {
+        if (y > 1) bits.advance();
         // The row's cracked layers without a branch (a loop the compiler vectorizes), then the
         // few pixels that have any.
         // A crack needs half-covered pixels on both sides in one of the three rows: none left of
         // the rows' first such column, or right of their last.
-        const size_t rows[3] = {size_t(y) - 1, size_t(y), size_t(y) + 1};
         int lo = in.width, hi = -1;
-        for (size_t r : rows) lo = std::min(lo, bits.first[r]), hi = std::max(hi, bits.last[r]);
+        for (const CoverRow* r : {&bits.above(), &bits.here(), &bits.below()})
+            lo = std::min(lo, r->first), hi = std::max(hi, r->last);
         if (hi < 0) continue;
         const size_t x0 = size_t(std::max(lo + 1, 1)), x1 = size_t(std::min(hi, in.width - 1));  // [x0, x1)
         const size_t first = size_t(y) * W;
-        for (size_t x = x0; x < x1; ++x) row[x] = crackedLayers(bits, first + x, W, gaps) & in.closable;
+        for (size_t x = x0; x < x1; ++x) row[x] = crackedLayers(bits, x, gaps) & in.closable;
         for (size_t x = x0; x < x1; ++x)
             if (row[x]) changed += closePixel(in, int(x), y, row[x], rgba + 4 * (first + x), log);
     }

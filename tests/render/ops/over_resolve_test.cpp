@@ -148,3 +148,23 @@ TEST_CASE("over resolve: a crack next to the border closes where the drawn pixel
         CHECK(px[0] == Approx(1.0f));
     }
 }
+
+TEST_CASE("over resolve: the three rows a crack reads, at the image's first and last inner rows", "[ops][over]") {
+    // The smallest image with an inner pixel: the window over rows 0 to 2 never moves.
+    Scene s(1, {1.0f}, {kRed});
+    LayerCoverage c = s.coverage();
+    c.width = 3, c.height = 3;
+    std::vector<uint16_t> masks(9, 0xffffu);
+    masks[4] = 0x00ff;  // the centre half covered, its neighbours full
+    c.masks = masks.data();
+    CHECK(closeLayerCracks(c, s.rgba.data(), nullptr) == 1);
+    // Rows 1 and 3 of the 5 x 5 image, each a crack only by what lies in the rows beside it:
+    // emptying the row below the last inner row's crack makes it a silhouette.
+    Scene t(1, {1.0f}, {kRed});
+    t.mask(2, 1, 0) = 0x00ff, t.mask(2, 3, 0) = 0x00ff;
+    CHECK(closeLayerCracks(t.coverage(), t.rgba.data(), nullptr) == 2);
+    Scene u(1, {1.0f}, {kRed});
+    u.mask(2, 1, 0) = 0x00ff, u.mask(2, 3, 0) = 0x00ff;
+    for (int x = 0; x < kW; ++x) u.mask(x, 4, 0) = 0;
+    CHECK(closeLayerCracks(u.coverage(), u.rgba.data(), nullptr) == 1);
+}
