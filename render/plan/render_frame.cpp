@@ -41,10 +41,10 @@ struct LayerCaches {
     std::unique_ptr<IntensityTable> intensity;
     std::unique_ptr<NormalShading> normal_shading;
     std::unique_ptr<SurfaceCells> surface_cells;  // with keep_surface_cells, as the single surface's
-    // Traversal::layer_colors (two planes of one per pixel) and Traversal::layer_depths: read
-    // only where written this frame, so left uninitialized.
-    LargeArray<uint32_t> colors;
-    LargeArray<float> depths;
+    // Traversal::layer_colors (two planes of 4 bytes a pixel) and then Traversal::layer_depths
+    // (one plane of floats) in one allocation, which first touches one huge page where three
+    // apart touched two: read only where written this frame, so left uninitialized.
+    LargeArray<unsigned char> sheets;
 };
 
 namespace {
@@ -182,9 +182,10 @@ BandPlan fillLayers(const LayeredScene& s, std::vector<std::unique_ptr<LayerFram
         f.t.layer_index = L, f.t.layer_count = n, f.t.layer_opacity = opacity.data(), f.t.opaque_layers = opaque;
         LayerCaches& caches = *s.caches[size_t(L)];
         const size_t pixels = size_t(image.width) * size_t(image.height);
-        if (caches.colors.size() < 2 * pixels) caches.colors = LargeArray<uint32_t>(2 * pixels);
-        if (caches.depths.size() < pixels) caches.depths = LargeArray<float>(pixels);
-        f.t.layer_colors = caches.colors.data(), f.t.layer_depths = caches.depths.data();
+        static_assert(sizeof(uint32_t) == 4 && sizeof(float) == 4, "a sheet plane holds 4 bytes a pixel");
+        if (caches.sheets.size() < 12 * pixels) caches.sheets = LargeArray<unsigned char>(12 * pixels);
+        f.t.layer_colors = reinterpret_cast<uint32_t*>(caches.sheets.data());
+        f.t.layer_depths = reinterpret_cast<float*>(caches.sheets.data() + 8 * pixels);
         frames[0]->t.layers.push_back(&f.t);
     }
     keepLayerCells(s, frames, image, bands.threads, st);
