@@ -5,6 +5,7 @@
 #include "formats/volume/sample_io.h"
 #include "runtime/regular_file.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -36,8 +37,15 @@ Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
         ::close(fd);
         fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
     }
-    std::vector<char> text(kMaxHeaderBytes);
-    const size_t got = std::fread(text.data(), 1, text.size(), f);
+    // The header is at most kMaxHeaderBytes; the buffer is sized by the file first (a byte more
+    // shows that it grew) and made that large only if needed: zero-filled, it is a page fault a
+    // page, for a detached header of a few lines.
+    std::vector<char> text(std::min(kMaxHeaderBytes, size_t(std::max<off_t>(st.st_size, 0)) + 1));
+    size_t got = std::fread(text.data(), 1, text.size(), f);
+    if (got == text.size() && text.size() < kMaxHeaderBytes) {
+        text.resize(kMaxHeaderBytes);
+        got += std::fread(text.data() + got, 1, text.size() - got, f);
+    }
     const bool more = got == text.size() && std::fgetc(f) != EOF;
     std::fclose(f);
 

@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <vector>
@@ -24,9 +25,14 @@ std::vector<char> regularFileStart(const std::string& path, size_t limit) {
     if (fd < 0) return text;
     struct stat st {};
     if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
-        text.resize(limit);
+        // Sized by the file first (a byte more shows that it grew), up to limit only if it did:
+        // a zero-filled buffer of limit bytes is a page fault a page for a header of a few lines.
+        text.resize(std::min(limit, size_t(std::max<off_t>(st.st_size, 0)) + 1));
         size_t got = 0;
-        for (ssize_t n; got < limit && (n = ::read(fd, text.data() + got, limit - got)) > 0;) got += size_t(n);
+        for (ssize_t n = 0;; got += size_t(n)) {
+            if (got == text.size() && got < limit) text.resize(limit);
+            if (got == text.size() || (n = ::read(fd, text.data() + got, text.size() - got)) <= 0) break;
+        }
         text.resize(got);
     }
     ::close(fd);
