@@ -20,6 +20,16 @@ namespace {
 // Headers are short; one this long without its blank line is not a NRRD header.
 constexpr size_t kMaxHeaderBytes = size_t(1) << 20;
 
+// Whether text holds an empty line ("\n\n" or "\n\r\n"), the end of a header: checked before
+// the fields when the file goes on past kMaxHeaderBytes, so that a header that long is refused
+// as too long rather than for the first field its cut-off text lacks.
+bool holdsBlankLine(const char* text, size_t size) {
+    for (size_t i = 0; i + 1 < size; ++i)
+        if (text[i] == '\n' && (text[i + 1] == '\n' || (text[i + 1] == '\r' && i + 2 < size && text[i + 2] == '\n')))
+            return true;
+    return false;
+}
+
 std::string folderOf(const std::string& path) {
     const size_t slash = path.rfind('/');
     return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
@@ -49,9 +59,9 @@ Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
     const bool more = got == text.size() && std::fgetc(f) != EOF;
     std::fclose(f);
 
-    const NrrdHeader h = parseNrrdHeader(text.data(), got, path);
-    if (!h.blank_line && more)
+    if (more && !holdsBlankLine(text.data(), got))
         fail(path, "the header is longer than 1 MiB or lacks the blank line that ends it.");
+    const NrrdHeader h = parseNrrdHeader(text.data(), got, path);
 
     Volume v;
     v.dims = h.dims;

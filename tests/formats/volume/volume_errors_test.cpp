@@ -122,6 +122,34 @@ TEST_CASE("NRRD data errors: truncation, skips, missing or bad data files") {
     REQUIRE_THROWS_WITH(loadVolume(dir.file("none.nhdr")), Contains(dir.file("none.nhdr")) && Contains("cannot open"));
 }
 
+TEST_CASE("NRRD headers up to the 1 MiB limit load; a longer one is refused") {
+    // The reader sizes its buffer by the file and grows it to the limit only for a longer file:
+    // headers of every length up to the limit, detached and attached, read whole.
+    ScratchDir dir;
+    auto comments = [](size_t bytes) {  // whole comment lines of about `bytes` bytes
+        const std::string line = "# " + std::string(76, 'c') + "\n";
+        std::string s;
+        while (s.size() + line.size() <= bytes) s += line;
+        return s;
+    };
+    const std::string magic = "NRRD0004\n";
+    for (const size_t pad : {size_t(0), size_t(4095), size_t(600) << 10, (size_t(1) << 20) - 400}) {
+        INFO(pad);
+        const std::string detached = magic + comments(pad) + kGood.substr(magic.size());
+        CHECK(detached.size() <= (size_t(1) << 20));
+        CHECK(loadHeader(dir, detached).voxelCount() == kX * kY * kZ);
+        std::vector<uint8_t> attached;
+        const std::string text = replaced(detached, "data file: v.raw\n", "\n");
+        attached.assign(text.begin(), text.end());
+        const std::vector<uint8_t> data = testVolumeBytes();
+        attached.insert(attached.end(), data.begin(), data.end());
+        writeFile(dir.file("a.nrrd"), attached);
+        CHECK(loadVolume(dir.file("a.nrrd")).voxelCount() == kX * kY * kZ);
+    }
+    const std::string longer = magic + comments((size_t(1) << 20) + 4096) + kGood.substr(magic.size());
+    REQUIRE_THROWS_WITH(loadHeader(dir, longer), Contains(dir.file("v.nhdr")) && Contains("longer than 1 MiB"));
+}
+
 TEST_CASE("overflowing or oversized NRRD dims are refused before any allocation") {
     ScratchDir dir;
     const std::string f = dir.file("v.nhdr");
