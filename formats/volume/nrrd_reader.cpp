@@ -5,10 +5,6 @@
 #include "formats/volume/sample_io.h"
 #include "runtime/regular_file.h"
 
-#include <algorithm>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <vector>
 
 namespace isoplane {
@@ -42,26 +38,12 @@ Volume loadNrrd(const std::string& path, const VolumeLoadOptions& options) {
     std::string problem;
     const int fd = openRegularFile(path, &st, &problem);
     if (fd < 0) fail(path, problem + ".");
-    std::FILE* f = fdopen(fd, "rb");
-    if (!f) {
-        ::close(fd);
-        fail(path, std::string("cannot open: ") + std::strerror(errno) + ".");
-    }
-    // The header is at most kMaxHeaderBytes; the buffer is sized by the file first (a byte more
-    // shows that it grew) and made that large only if needed: zero-filled, it is a page fault a
-    // page, for a detached header of a few lines.
-    std::vector<char> text(std::min(kMaxHeaderBytes, size_t(std::max<off_t>(st.st_size, 0)) + 1));
-    size_t got = std::fread(text.data(), 1, text.size(), f);
-    if (got == text.size() && text.size() < kMaxHeaderBytes) {
-        text.resize(kMaxHeaderBytes);
-        got += std::fread(text.data() + got, 1, text.size() - got, f);
-    }
-    const bool more = got == text.size() && std::fgetc(f) != EOF;
-    std::fclose(f);
-
-    if (more && !holdsBlankLine(text.data(), got))
+    bool more = false;
+    const std::vector<char> text = volume_detail::readFileStart(fd, int64_t(st.st_size), kMaxHeaderBytes, &more);
+    ::close(fd);
+    if (more && !holdsBlankLine(text.data(), text.size()))
         fail(path, "the header is longer than 1 MiB or lacks the blank line that ends it.");
-    const NrrdHeader h = parseNrrdHeader(text.data(), got, path);
+    const NrrdHeader h = parseNrrdHeader(text.data(), text.size(), path);
 
     Volume v;
     v.dims = h.dims;

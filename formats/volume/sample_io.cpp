@@ -145,6 +145,28 @@ bool hostIsBigEndian() {
     return first == 0;
 }
 
+std::vector<char> readFileStart(int fd, int64_t file_size, size_t limit, bool* more) {
+    std::vector<char> text(std::min(limit, size_t(std::max<int64_t>(file_size, 0)) + 1));
+    size_t got = 0;
+    for (;;) {
+        if (got == text.size() && got < limit) text.resize(limit);
+        if (got == text.size()) break;
+        const ssize_t n = ::read(fd, text.data() + got, text.size() - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        got += size_t(n);
+    }
+    if (more) {
+        char next = 0;
+        ssize_t n;
+        do n = got == limit ? ::read(fd, &next, 1) : 0;
+        while (n < 0 && errno == EINTR);
+        *more = n > 0;
+    }
+    text.resize(got);
+    return text;
+}
+
 uint64_t gzReadFully(gzFile gz, void* dst, uint64_t bytes, const std::string& file,
                      const std::string& stream) {
     uint8_t* out = static_cast<uint8_t*>(dst);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace isoplane {
 namespace volume_detail {
@@ -45,6 +46,13 @@ std::shared_ptr<uint8_t> allocateSamples(uint64_t bytes, const std::string& file
 void byteSwapSamples(void* data, uint64_t count, size_t size);
 
 bool hostIsBigEndian();
+
+// The first bytes of the regular file open on `fd` (`file_size`: its fstat size), at most `limit`;
+// *more, where asked, tells whether the file goes on past them. The buffer is sized by the file
+// first (a byte more shows that it grew) and made `limit` bytes only for a file that long: a
+// zero-filled buffer of `limit` bytes is a page fault a page, for a header of a few lines. A read
+// error ends the bytes early, as the file's end does.
+std::vector<char> readFileStart(int fd, int64_t file_size, size_t limit, bool* more = nullptr);
 
 // Where the samples of an uncompressed or gzip-compressed stream are.
 struct SampleSource {

@@ -2,17 +2,17 @@
 // The files a volume argument reads (volume.h: volumeFiles).
 #include "formats/volume/volume.h"
 
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstring>
 #include <exception>
 #include <vector>
 
 #include "formats/volume/readers.h"
 #include "formats/volume/registry.h"
+#include "formats/volume/sample_io.h"
+#include "runtime/regular_file.h"
 
 namespace isoplane {
 namespace {
@@ -20,21 +20,11 @@ namespace {
 // The start of a regular file, at most `limit` bytes; empty for anything else (never waits on a
 // FIFO or a device).
 std::vector<char> regularFileStart(const std::string& path, size_t limit) {
-    std::vector<char> text;
-    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
-    if (fd < 0) return text;
     struct stat st {};
-    if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
-        // Sized by the file first (a byte more shows that it grew), up to limit only if it did:
-        // a zero-filled buffer of limit bytes is a page fault a page for a header of a few lines.
-        text.resize(std::min(limit, size_t(std::max<off_t>(st.st_size, 0)) + 1));
-        size_t got = 0;
-        for (ssize_t n = 0;; got += size_t(n)) {
-            if (got == text.size() && got < limit) text.resize(limit);
-            if (got == text.size() || (n = ::read(fd, text.data() + got, text.size() - got)) <= 0) break;
-        }
-        text.resize(got);
-    }
+    std::string problem;  // no message: the reader that loads the file says what is wrong
+    const int fd = openRegularFile(path, &st, &problem);
+    if (fd < 0) return {};
+    std::vector<char> text = volume_detail::readFileStart(fd, int64_t(st.st_size), limit);
     ::close(fd);
     return text;
 }
