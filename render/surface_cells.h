@@ -56,6 +56,9 @@ struct SurfaceCells {
     struct Block {
         uint32_t first = 0;
         uint16_t row_start[kBlockCells * kBlockCells + 1] = {};
+        // Bit ly of rows_held[lz]: cell row (ly, lz) holds a cell. A view visits the rows that
+        // do, and most of a block's 64 rows hold none (the surface passes through a block).
+        uint8_t rows_held[kBlockCells] = {};
         // The box of the cells' U = N / S per axis (double, as the back-face test computes it).
         double facing_lo[3] = {0, 0, 0}, facing_hi[3] = {0, 0, 0};
         // A cell's tuple has no entry (a scene table without its class): the block is always

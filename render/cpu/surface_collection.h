@@ -45,11 +45,13 @@ public:
         BlockAbove above;
         blockAbove(t_, s, above);
         int count = 0;
+        std::memset(block.rows_held, 0, sizeof block.rows_held);
         for (int lz = 0; lz < kBlockCells; ++lz)
             for (int ly = 0; ly < kBlockCells; ++ly) {
                 block.row_start[ly + kBlockCells * lz] = uint16_t(count);
                 if (lz >= s.nz || ly >= s.ny) continue;
                 uint32_t mask = rowCells(above, ly, lz, s.nx);
+                if (mask) block.rows_held[lz] = uint8_t(block.rows_held[lz] | 1u << ly);
                 const size_t y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
                 const Rows<T> rows = rowsAt(s, y, z);
                 while (mask) {

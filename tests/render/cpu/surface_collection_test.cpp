@@ -63,6 +63,9 @@ TEST_CASE("the collection keys each surface cell by block, row and x", "[cpu][su
                 CHECK(block.first == found);
                 for (int row = 0; row < kBlockCells * kBlockCells; ++row) {
                     const size_t y = by * kBlockCells + size_t(row % kBlockCells), z = bz * kBlockCells + size_t(row / kBlockCells);
+                    // A row is marked held exactly when it holds a cell: the views visit only those.
+                    const bool held = block.rows_held[row / kBlockCells] >> (row % kBlockCells) & 1;
+                    CHECK(held == (block.row_start[row + 1] > block.row_start[row]));
                     for (uint32_t c = block.first + block.row_start[row]; c < block.first + block.row_start[row + 1]; ++c) {
                         const size_t x = bx * kBlockCells + out.x[c];
                         const auto it = expected.find({z, y, x});
