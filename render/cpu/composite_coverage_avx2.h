@@ -25,6 +25,10 @@ struct CoverageAvx2 {
         const CentralShading shading = c.normals_.centralShading();
         if (plain && writes.fin && shading.data)
             return CoverageColorsAvx2<C>::drawCells(c, work, drawn, constants, writes, shading);
+        // drawCells runs for orthographic blocks only (a perspective box's are drawBoxCells').
+        if (plain && writes.fin)
+            if (NormalShading* kept = c.normals_.keptHeadlights())
+                return CoverageColorsAvx2<C>::drawKeptCells(c, work, drawn, constants, writes, *kept);
         for (int k = 0; k < drawn; ++k) {
             const DrawnCell& d = c.drawn_[size_t(k)];
             const CellWork& w = work[d.cell];

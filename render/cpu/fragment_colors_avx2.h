@@ -14,6 +14,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 
@@ -123,6 +124,24 @@ namespace fragment_colors_detail {
     }
 }
 
+// All ones in the lanes of n (x, y, z) whose normal is not zero, a NaN lane's included.
+[[gnu::target("avx2"), gnu::always_inline]] inline __m256 nonzeroNormals8(const __m256 n[3]) {
+    const __m256 zero = _mm256_setzero_ps();
+    return _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(n[0], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(n[1], zero, _CMP_NEQ_UQ)),
+                        _mm256_cmp_ps(n[2], zero, _CMP_NEQ_UQ));
+}
+
+// The packed colours of the outward normals of n (x, y, z) in the lanes of valid into color[i],
+// each lane NormalShading::color's operations (headlightColors4). shading.headlightOnly() must hold.
+[[gnu::target("avx2"), gnu::always_inline]] inline void headlightColors8(const __m256 n[3], int valid, NormalShading& shading,
+                                                                        uint32_t color[8]) {
+    shading.headlightColors4(_mm256_castps256_ps128(n[0]), _mm256_castps256_ps128(n[1]), _mm256_castps256_ps128(n[2]),
+                             valid & 15, color);
+    if (valid >> 4)
+        shading.headlightColors4(_mm256_extractf128_ps(n[0], 1), _mm256_extractf128_ps(n[1], 1),
+                                 _mm256_extractf128_ps(n[2], 1), valid >> 4, color + 4);
+}
+
 // The packed colours of lanes [0, count) of l into color[i], where the normal is not zero (bit i
 // of the result); a lane whose normal is zero takes the table's normal (realNormalVector), left to
 // the caller.
@@ -130,15 +149,32 @@ namespace fragment_colors_detail {
                                                                  NormalShading& shading, int count, uint32_t color[8]) {
     __m256 n[3];
     interiorNormals8(l, inv_spacing, n);
-    const __m256 zero = _mm256_setzero_ps();
-    const __m256 nonzero = _mm256_or_ps(_mm256_or_ps(_mm256_cmp_ps(n[0], zero, _CMP_NEQ_UQ), _mm256_cmp_ps(n[1], zero, _CMP_NEQ_UQ)),
-                                        _mm256_cmp_ps(n[2], zero, _CMP_NEQ_UQ));
-    const int valid = _mm256_movemask_ps(nonzero) & ((1 << count) - 1);
-    shading.headlightColors4(_mm256_castps256_ps128(n[0]), _mm256_castps256_ps128(n[1]), _mm256_castps256_ps128(n[2]),
-                             valid & 15, color);
-    if (valid >> 4)
-        shading.headlightColors4(_mm256_extractf128_ps(n[0], 1), _mm256_extractf128_ps(n[1], 1),
-                                 _mm256_extractf128_ps(n[2], 1), valid >> 4, color + 4);
+    const int valid = _mm256_movemask_ps(nonzeroNormals8(n)) & ((1 << count) - 1);
+    headlightColors8(n, valid, shading, color);
+    return valid;
+}
+
+// The packed colours of the kept outward normals (CellWork::shade, from SurfaceCells::normal) of
+// work[cells[i]] for lanes i < count into color[i] where the normal is not zero (bit i of the
+// result), each lane NormalShading::color's operations for its normal (headlightColors4): the
+// colours keptColor gives. The normals are gathered; a zero one (the entry's colour, left to the
+// caller) and a lane beyond count are shaded as (1, 0, 0), so that no lane divides zero by zero.
+// shading.headlightOnly() must hold.
+[[gnu::target("avx2"), gnu::always_inline]] inline int keptColors8(const CellWork* work, __m256i cells, int count,
+                                                                  NormalShading& shading, uint32_t color[8]) {
+    static_assert(sizeof(CellWork) % sizeof(float) == 0 && offsetof(CellWork, shade) % sizeof(float) == 0,
+                  "a cell's normal as float indices from the work list");
+    constexpr int kStride = int(sizeof(CellWork) / sizeof(float)), kShade = int(offsetof(CellWork, shade) / sizeof(float));
+    const float* const base = reinterpret_cast<const float*>(work);
+    const __m256 asked =
+        _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_set1_epi32(count), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+    const __m256i at = _mm256_add_epi32(_mm256_mullo_epi32(cells, _mm256_set1_epi32(kStride)), _mm256_set1_epi32(kShade));
+    __m256 n[3];
+    for (int k = 0; k < 3; ++k) n[k] = _mm256_mask_i32gather_ps(_mm256_setzero_ps(), base + k, at, asked, 4);
+    const __m256 nonzero = nonzeroNormals8(n);
+    n[0] = _mm256_blendv_ps(_mm256_set1_ps(1.0f), n[0], nonzero);
+    const int valid = _mm256_movemask_ps(nonzero);
+    headlightColors8(n, valid, shading, color);
     return valid;
 }
 

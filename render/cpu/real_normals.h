@@ -134,6 +134,12 @@ public:
         return s;
     }
 
+    // The shading table when the fragments' colours are their kept normals' (keptColor) shaded by
+    // headlights only, along the image's view: keptColors8 makes them; else nullptr.
+    NormalShading* keptHeadlights() const {
+        return kept_ && source_ != NormalSource::Table && shading_->headlightOnly() ? shading_ : nullptr;
+    }
+
     // Whether shading a point of a fragment (pointColor) is possible: central normals.
     bool shadesPoints() const { return source_ == NormalSource::Central; }
 

@@ -5,9 +5,10 @@
 // RealNormals::realNormalVector finds it, negated and scaled, and each lane's colour against
 // NormalShading::color of that normal; over random interior cells of random 8-bit volumes
 // (flat neighbourhoods, whose normal is zero, among them) and random planes, some far off the
-// cell, for every count of lanes.
+// cell, for every count of lanes; and the kept normals' colours (keptColors8) against keptColor's.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -95,6 +96,51 @@ TEST_CASE("interiorColors8: each lane the normal and colour of the one-fragment 
     }
     CHECK(compared > 1000);
     CHECK(zero > 10);
+}
+
+namespace {
+[[gnu::target("avx2")]] int keptLanes(const CellWork* work, const int cells[8], int count, NormalShading& shading,
+                                      uint32_t color[8]) {
+    return keptColors8(work, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(cells)), count, shading, color);
+}
+}  // namespace
+
+TEST_CASE("keptColors8: each lane keptColor's colour of its cell's kept normal", "[normals][avx2]") {
+    if (!maskKernelRuns(MaskKernel::Avx2)) {
+        WARN("the CPU has no AVX2: skipped");
+        return;
+    }
+    std::mt19937 rng(11);
+    NormalShading shading;
+    shading.prepare(Lighting{}, {0.36, -0.48, 0.8});
+    REQUIRE(shading.headlightOnly());
+    std::vector<CellWork> work(kWorkCells);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    // Zero normals (the entry's colour), signed zeros, normals along an axis and of extreme size.
+    const float special[] = {0.0f, -0.0f, 1.0f, -1.0f, 1e-30f, -3e30f};
+    for (size_t c = 0; c < work.size(); ++c) {
+        for (float& v : work[c].shade) v = rng() % 4 == 0 ? special[rng() % 6] : unit(rng);
+        if (c % 17 == 0) std::fill(std::begin(work[c].shade), std::end(work[c].shade), 0.0f);
+    }
+    int compared = 0, zero = 0;
+    for (int trial = 0; trial < 2000; ++trial) {
+        const int count = 1 + trial % 8;
+        int cells[8];
+        for (int& c : cells) c = int(rng() % work.size());
+        uint32_t color[8];
+        const int valid = keptLanes(work.data(), cells, count, shading, color);
+        CHECK(valid >> count == 0);
+        for (int i = 0; i < count; ++i) {
+            const float* n = work[size_t(cells[i])].shade;
+            const bool nonzero = n[0] != 0 || n[1] != 0 || n[2] != 0;
+            CHECK(bool(valid >> i & 1) == nonzero);
+            if (nonzero) CHECK(color[i] == shading.color(n[0], n[1], n[2]));
+            zero += !nonzero;
+            ++compared;
+        }
+    }
+    CHECK(compared > 8000);
+    CHECK(zero > 100);
 }
 
 #else
