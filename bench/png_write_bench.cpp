@@ -2,7 +2,9 @@
 // PNG image-data encoding of rendered frames: isoplane's run-matching deflate
 // (formats/image/png_deflate.h) against libpng with zlib at level 1 and the Sub filter (the encoder
 // isoplane used before), alternated per repeat, on the samples writePng would store for each PNG
-// given (read back to float first). One JSON line per file: median ms of each and sizes in bytes.
+// given (read back to float first); and the conversion of the float pixels into those samples,
+// pngSamples (the AVX2 kernel where the CPU has it) against pngSamplesBaseline, alternated too.
+// One JSON line per file: median ms of each and sizes in bytes.
 //
 //     png_write_bench FRAME.png [FRAME.png ...] [--repeats 15]
 #include <cstdio>
@@ -61,10 +63,17 @@ int main(int argc, char** argv) {
         const size_t count = size_t(image.width) * size_t(image.height);
         std::vector<uint8_t> samples(count * 4);
         isoplane::pngSamples(image.rgba.data(), count, 8, nullptr, samples.data());
-        std::vector<double> ours, theirs;
+        std::vector<double> ours, theirs, convert, convert_baseline;
         size_t our_bytes = 0, their_bytes = 0;
+        std::vector<uint8_t> converted(samples.size());
         for (int r = 0; r < repeats; ++r) {
             double t0 = isoplane_bench::now();
+            isoplane::pngSamples(image.rgba.data(), count, 8, nullptr, converted.data());
+            convert.push_back(isoplane_bench::now() - t0);
+            t0 = isoplane_bench::now();
+            isoplane::pngSamplesBaseline(image.rgba.data(), count, 8, nullptr, converted.data());
+            convert_baseline.push_back(isoplane_bench::now() - t0);
+            t0 = isoplane_bench::now();
             our_bytes = isoplane::deflatePngRows(samples.data(), size_t(image.width) * 4, size_t(image.height), 4).size();
             ours.push_back(isoplane_bench::now() - t0);
             t0 = isoplane_bench::now();
@@ -77,6 +86,9 @@ int main(int argc, char** argv) {
         line.add("libpng_zlib1_ms", 1e3 * isoplane_bench::median(theirs), "%.3f");
         line.add("speedup", isoplane_bench::median(theirs) / isoplane_bench::median(ours), "%.2f");
         line.add("run_deflate_idat_bytes", our_bytes).add("libpng_zlib1_file_bytes", their_bytes);
+        line.add("samples_ms", 1e3 * isoplane_bench::median(convert), "%.3f");
+        line.add("samples_baseline_ms", 1e3 * isoplane_bench::median(convert_baseline), "%.3f");
+        line.add("samples_speedup", isoplane_bench::median(convert_baseline) / isoplane_bench::median(convert), "%.2f");
         std::puts(line.text().c_str());
     }
     return 0;

@@ -29,6 +29,9 @@ std::vector<uint8_t> pngBytes(const Image& image, int bits = 8, const float* bac
 // written to out. Returns the index of the first pixel holding a non-finite value, before which
 // out is complete, or count.
 size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out);
+// pngSamples with the 128-bit kernel whatever the CPU: the same bytes (tests compare the two
+// where the CPU has AVX2, which pngSamples then uses for 8-bit samples without a background).
+size_t pngSamplesBaseline(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out);
 // Encodes width x height pixels of pngSamples' samples (width * height * 4 * bits / 8 bytes), row 0
 // first, and writes them atomically: the file writePng writes for the image they came from.
 void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples);

@@ -9,6 +9,13 @@
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
+// The 8-bit samples in 256-bit vectors where the CPU has AVX2 (x86-64 with GCC or Clang).
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define ISOPLANE_PNG_AVX2 1
+#include <immintrin.h>
+#else
+#define ISOPLANE_PNG_AVX2 0
+#endif
 
 #include "formats/file_io.h"
 #include "formats/image/image_io.h"
@@ -59,6 +66,10 @@ inline unsigned roundHalfUp(double x) {
     return q + (x - double(q) >= 0.5 ? 1u : 0u);
 }
 
+// A kernel converting n non-empty 8-bit pixels without a background; returns how many it
+// converted before the first with a channel that is not finite.
+using StraightRun = size_t (*)(const float* rgba, size_t n, uint8_t* out);
+
 #if defined(__SSE2__)
 // The samples of one pixel, 8 bits, straight alpha (no background), by the scalar code's
 // operations two channels at a time: (r, g) / a and (b, alpha) / (a, 1) in double, clamped to
@@ -91,11 +102,63 @@ inline bool straightSamples8(const float* p, uint8_t* px) {
     std::memcpy(px, &word, 4);
     return true;
 }
+
+// The samples of n non-empty 8-bit pixels without a background, pixel by pixel; returns how many
+// were converted before the first with a channel that is not finite.
+size_t straightRun(const float* rgba, size_t n, uint8_t* out) {
+    for (size_t i = 0; i < n; ++i)
+        if (!straightSamples8(rgba + 4 * i, out + 4 * i)) return i;
+    return n;
+}
 #endif
 
-}  // namespace
+#if ISOPLANE_PNG_AVX2
+// straightSamples8 with the four channels in one 256-bit vector: the same double operations on
+// each channel in the same order ((r, g, b, alpha) / (a, a, a, 1), the clamps max then min, times
+// 255, rounded half up), so the same bytes. Compiled for AVX2 by the target attribute alone and
+// reached only where the CPU has it.
+[[gnu::target("avx2"), gnu::always_inline]] inline bool straightSamples8Avx2(const float* p, uint8_t* px) {
+    const __m128 x = _mm_loadu_ps(p);
+    const __m128i exponent = _mm_set1_epi32(0x7f800000);
+    const __m128i e = _mm_and_si128(_mm_castps_si128(x), exponent);
+    if (_mm_movemask_epi8(_mm_cmpeq_epi32(e, exponent))) return false;
+    const double a = std::clamp(double(p[3]), 0.0, 1.0);
+    const __m256d v4 = _mm256_cvtps_pd(x);
+    const __m256d zero = _mm256_setzero_pd(), one = _mm256_set1_pd(1.0);
+    __m256d v = _mm256_blend_pd(zero, v4, 0x8);  // a = 0: colour 0, alpha clamp(p[3])
+    if (a > 0) v = _mm256_div_pd(v4, _mm256_setr_pd(a, a, a, 1.0));
+    v = _mm256_min_pd(_mm256_max_pd(v, zero), one);
+    const __m256d y = _mm256_mul_pd(v, _mm256_set1_pd(255.0));
+    const __m128i q = _mm256_cvttpd_epi32(y);
+    const __m256d up = _mm256_cmp_pd(_mm256_sub_pd(y, _mm256_cvtepi32_pd(q)), _mm256_set1_pd(0.5), _CMP_GE_OS);
+    // Each 64-bit lane of up is all ones or zero: its low 32 bits, lanes in order.
+    const __m128i up32 = _mm256_castsi256_si128(
+        _mm256_permutevar8x32_epi32(_mm256_castpd_si256(up), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
+    const __m128i r = _mm_sub_epi32(q, up32);
+    const __m128i bytes = _mm_packus_epi16(_mm_packs_epi32(r, r), _mm_setzero_si128());
+    const int word = _mm_cvtsi128_si32(bytes);
+    std::memcpy(px, &word, 4);
+    return true;
+}
 
-size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
+[[gnu::target("avx2")]] size_t straightRunAvx2(const float* rgba, size_t n, uint8_t* out) {
+    for (size_t i = 0; i < n; ++i)
+        if (!straightSamples8Avx2(rgba + 4 * i, out + 4 * i)) return i;
+    return n;
+}
+#endif
+
+// Whether pixel p is empty: all four words +0.0.
+inline bool emptyPixel(const float* p) {
+    uint64_t words[2];
+    std::memcpy(words, p, 16);
+    return (words[0] | words[1]) == 0;
+}
+
+// pngSamples with run converting the runs of non-empty 8-bit pixels without a background
+// (nullptr: every pixel by the scalar formula).
+size_t convertSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out,
+                      StraightRun run) {
     const double maxv = bits == 8 ? 255.0 : 65535.0;
     const size_t pixel_bytes = 4 * size_t(bits / 8);
     // An empty pixel (all four words +0.0, most of a rendered frame) gives the same samples each
@@ -104,19 +167,22 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
     bool have_empty = false;
     for (size_t i = 0; i < count; ++i) {
         const float* p = rgba + 4 * i;
-        uint64_t words[2];
-        std::memcpy(words, p, 16);
-        const bool is_empty = (words[0] | words[1]) == 0;
+        const bool is_empty = emptyPixel(p);
         if (is_empty && have_empty) {
-            std::memcpy(out + i * pixel_bytes, empty, pixel_bytes);
+            // Copies of a constant size, so that neither is a call.
+            if (bits == 8) std::memcpy(out + i * 4, empty, 4);
+            else std::memcpy(out + i * 8, empty, 8);
             continue;
         }
-#if defined(__SSE2__)
-        if (bits == 8 && !background_rgb && !is_empty) {
-            if (!straightSamples8(p, out + i * 4)) return i;
+        if (run && bits == 8 && !background_rgb && !is_empty) {
+            // The run of non-empty pixels from i, converted by the kernel in one call.
+            size_t end = i + 1;
+            while (end < count && !emptyPixel(rgba + 4 * end)) ++end;
+            const size_t done = run(p, end - i, out + i * 4);
+            if (done < end - i) return i + done;
+            i = end - 1;
             continue;
         }
-#endif
         for (int c = 0; c < 4; ++c)
             if (!std::isfinite(p[c])) return i;
         double a = std::clamp(double(p[3]), 0.0, 1.0);
@@ -146,6 +212,23 @@ size_t pngSamples(const float* rgba, size_t count, int bits, const float* backgr
         }
     }
     return count;
+}
+}  // namespace
+
+size_t pngSamplesBaseline(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
+#if defined(__SSE2__)
+    return convertSamples(rgba, count, bits, background_rgb, out, straightRun);
+#else
+    return convertSamples(rgba, count, bits, background_rgb, out, nullptr);
+#endif
+}
+
+size_t pngSamples(const float* rgba, size_t count, int bits, const float* background_rgb, uint8_t* out) {
+#if ISOPLANE_PNG_AVX2
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    if (avx2) return convertSamples(rgba, count, bits, background_rgb, out, straightRunAvx2);
+#endif
+    return pngSamplesBaseline(rgba, count, bits, background_rgb, out);
 }
 
 void writePngSamples(const std::string& path, int width, int height, int bits, const uint8_t* samples) {

@@ -186,19 +186,26 @@ TEST_CASE("pngSamples gives the documented formula's bytes for any finite pixel 
     }
     std::fill(px.begin(), px.begin() + 4 * 100, 0.0f);  // empty pixels too
     const float background[3] = {0.2f, 0.5f, 0.9f};
-    for (const float* bg : {static_cast<const float*>(nullptr), background}) {
-        std::vector<uint8_t> got(4 * n), want(4 * n);
-        REQUIRE(pngSamples(px.data(), n, 8, bg, got.data()) == n);
-        for (size_t i = 0; i < n; ++i) formula(&px[4 * i], bg, &want[4 * i]);
-        CHECK(got == want);
-    }
-    for (const float bad : {NAN, INFINITY, -INFINITY})
-        for (int c = 0; c < 4; ++c) {
-            std::vector<float> q(px.begin(), px.begin() + 4 * 1000);
-            q[4 * 777 + size_t(c)] = bad;
-            std::vector<uint8_t> out(4 * 1000);
-            CHECK(pngSamples(q.data(), 1000, 8, nullptr, out.data()) == 777);
+    // pngSamples picks the AVX2 kernel where the CPU has it; the baseline is the 128-bit one.
+    using Samples = size_t (*)(const float*, size_t, int, const float*, uint8_t*);
+    for (const Samples samples : {Samples(pngSamples), Samples(pngSamplesBaseline)}) {
+        for (const float* bg : {static_cast<const float*>(nullptr), background}) {
+            std::vector<uint8_t> got(4 * n), want(4 * n);
+            REQUIRE(samples(px.data(), n, 8, bg, got.data()) == n);
+            for (size_t i = 0; i < n; ++i) formula(&px[4 * i], bg, &want[4 * i]);
+            CHECK(got == want);
         }
+        // A channel that is not finite stops the conversion there, inside a run of non-empty
+        // pixels or at its start.
+        for (const float bad : {NAN, INFINITY, -INFINITY})
+            for (int c = 0; c < 4; ++c)
+                for (const size_t at : {size_t(100), size_t(777)}) {
+                    std::vector<float> q(px.begin(), px.begin() + 4 * 1000);
+                    q[4 * at + size_t(c)] = bad;
+                    std::vector<uint8_t> out(4 * 1000);
+                    CHECK(samples(q.data(), 1000, 8, nullptr, out.data()) == at);
+                }
+    }
 }
 
 TEST_CASE("PNG reader accepts grey, RGB and palette files", "[image]") {
