@@ -150,6 +150,19 @@ template <class T, class F>
     }
 }
 
+// f(ly, lz) for the block's cell rows that hold a surface cell, bit ly of held[lz] (BlockCells::
+// rows, SurfaceCells::Block::rows_held), in forRowsInOrder's order for a block without a split:
+// z outer, y inner, each rising when d's component is >= 0. The rows without a cell are not
+// visited: most of a block's 64 rows hold none, and a test of each is a branch no predictor
+// learns.
+template <class T, class F>
+[[gnu::always_inline]] inline void forHeldRowsInOrder(const BlockScan<T>& s, const uint8_t held[kBlockCells], F&& f) {
+    for (int zi = 0; zi < s.nz; ++zi) {
+        const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
+        for (uint32_t rows = held[lz]; rows != 0;) f(takeNextCell(rows, s.fwd_y), lz);
+    }
+}
+
 // The four sample rows of cell row (y, z) of the block.
 template <class T>
 Rows<T> rowsAt(const BlockScan<T>& s, size_t y, size_t z) {

@@ -24,18 +24,6 @@ inline const SurfaceCells::Block* keptBlock(const SurfaceCells& cells, const Blo
     return k >= 0 ? &cells.blocks[size_t(k)] : nullptr;
 }
 
-// f(ly, lz) for the rows of a kept block that hold a cell (rows_held), in forRowsInOrder's order
-// for an orthographic block (no split): z outer, y inner, each rising when the view's component
-// is >= 0. The rows without a cell are not visited: their test was a branch that no predictor
-// learns, for about three rows in five.
-template <class T, class F>
-[[gnu::always_inline]] inline void forHeldRowsInOrder(const BlockScan<T>& s, const SurfaceCells::Block& block, F&& f) {
-    for (int zi = 0; zi < s.nz; ++zi) {
-        const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
-        for (uint32_t held = block.rows_held[lz]; held != 0;) f(takeNextCell(held, s.fwd_y), lz);
-    }
-}
-
 // The arrays of the kept cells a gather reads, in locals of the gather: the work list's stores
 // may alias anything read through a reference, which would be reloaded for every cell.
 struct KeptArrays {
@@ -100,7 +88,7 @@ public:
         int count = 0;
         // Inlined with its rows' loop: out of line, every cell reloaded the arrays and counters
         // through the closure, since the work list's stores may alias what it refers to.
-        forHeldRowsInOrder(s, *cached, [&](int ly, int lz) __attribute__((always_inline)) {
+        forHeldRowsInOrder(s, cached->rows_held, [&](int ly, int lz) __attribute__((always_inline)) {
             const int row = ly + kBlockCells * lz;
             const uint32_t begin = cached->first + cached->row_start[row];
             const uint32_t end = cached->first + cached->row_start[row + 1];
@@ -140,7 +128,7 @@ private:
         cut_rows.plan(t_.cut, first, n);
         ScanCounts block;
         int count = 0;
-        forHeldRowsInOrder(s, cached, [&](int ly, int lz) {
+        forHeldRowsInOrder(s, cached.rows_held, [&](int ly, int lz) {
             const int row = ly + kBlockCells * lz;
             const uint32_t begin = cached.first + cached.row_start[row], end = cached.first + cached.row_start[row + 1];
             CutRow cut_row;

@@ -45,13 +45,13 @@ public:
         BlockAbove above;
         blockAbove(t_, s, above);
         int count = 0;
-        std::memset(block.rows_held, 0, sizeof block.rows_held);
-        for (int lz = 0; lz < kBlockCells; ++lz)
+        for (int lz = 0; lz < kBlockCells; ++lz) {
+            uint32_t held = 0;  // the layer's rows holding a cell
             for (int ly = 0; ly < kBlockCells; ++ly) {
                 block.row_start[ly + kBlockCells * lz] = uint16_t(count);
                 if (lz >= s.nz || ly >= s.ny) continue;
                 uint32_t mask = rowCells(above, ly, lz, s.nx);
-                if (mask) block.rows_held[lz] = uint8_t(block.rows_held[lz] | 1u << ly);
+                held |= uint32_t(mask != 0) << ly;
                 const size_t y = s.y0 + size_t(ly), z = s.z0 + size_t(lz);
                 const Rows<T> rows = rowsAt(s, y, z);
                 while (mask) {
@@ -63,6 +63,8 @@ public:
                     std::memcpy(&tuples_[8 * size_t(count++)], w.q, 8);
                 }
             }
+            block.rows_held[lz] = uint8_t(held);
+        }
         block.row_start[kBlockCells * kBlockCells] = uint16_t(count);
         for (int k = 0; k < 3; ++k) block.facing_lo[k] = HUGE_VAL, block.facing_hi[k] = -HUGE_VAL;
         t_.table->lookupFullBatch(tuples_.data(), size_t(count), found_.data());

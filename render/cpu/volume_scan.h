@@ -314,16 +314,11 @@ private:
     int gatherBlock(const BlockScan<T>& s, const BlockAbove& above, ScanCounts& block) {
         int count = 0;
         if (s.split_y == 0 && s.split_z == 0) {
-            // forRowsInOrder's order, visiting only the rows that hold a surface cell.
             BlockCells cells;
             blockCells(above, s.nx, s.ny, s.nz, cells);
-            for (int zi = 0; zi < s.nz; ++zi) {
-                const int lz = s.fwd_z ? zi : s.nz - 1 - zi;
-                for (uint32_t rows = cells.rows[lz]; rows != 0;) {
-                    const int ly = takeNextCell(rows, s.fwd_y);
-                    count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, cells.row[lz][ly], count, block);
-                }
-            }
+            forHeldRowsInOrder(s, cells.rows, [&](int ly, int lz) __attribute__((always_inline)) {
+                count = gatherRow<kTwoPass>(s, s.y0 + ly, s.z0 + lz, cells.row[lz][ly], count, block);
+            });
         } else {
             forRowsInOrder(s, [&](int ly, int lz) {
                 const uint32_t mask = rowCells(above, ly, lz, s.nx);
